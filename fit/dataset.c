@@ -1,0 +1,938 @@
+/* The raw-data reader: docs/FORMATS.md, contract v1.
+ *
+ * The file is read a line at a time (so a file of any length streams), the
+ * metadata block by hand, the header and data rows through libcsv.  Only the
+ * columns the kind knows are stored; extra columns are ignored as the
+ * contract says.  Each data row keeps its source line so that a fit can name
+ * the line of a bad value long after reading.
+ */
+#define _GNU_SOURCE /* getline, fmemopen, strdup */
+#include "matfit/dataset.h"
+
+#include <csv.h>
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- the kinds of the contract -------------------------------------- */
+
+/* Entries in `req_keys` and `req_cols` are alternatives separated by '|';
+ * in `req_cols` an alternative may need several columns joined by '+'. */
+struct kind_spec {
+    const char *name;
+    const char *req_keys[4];
+    const char *num_keys[8];  /* keys that, when present, must be numbers */
+    const char *enum_keys[3]; /* "key=a|b": allowed values */
+    const char *req_cols[3];
+    const char *opt_cols[4];
+    size_t min_rows;
+};
+
+static const struct kind_spec kinds[] = {
+    {"tensile",
+     {"temperature_C"},
+     {"temperature_C", "width_mm", "thickness_mm", "gauge_length_mm",
+      "rate_mm_per_min"},
+     {NULL},
+     {"strain+stress_MPa|extension_mm+force_N"},
+     {"time_s"},
+     5},
+    {"dsc",
+     {"mass_mg", "rate_C_per_min"},
+     {"mass_mg", "rate_C_per_min"},
+     {"exo=up|down"},
+     {"temperature_C", "heat_flow_mW"},
+     {"time_s"},
+     20},
+    {"tma",
+     {"initial_height_mm"},
+     {"initial_height_mm", "rate_C_per_min"},
+     {NULL},
+     {"temperature_C", "dimension_change_um"},
+     {"time_s"},
+     8},
+    {"resistance",
+     {"length_mm", "width_mm", "thickness_mm"},
+     {"length_mm", "width_mm", "thickness_mm"},
+     {NULL},
+     {"temperature_C", "resistance_ohm"},
+     {"time_s"},
+     4},
+    {"uniaxial",
+     {NULL},
+     {NULL},
+     {"mode=uniaxial|equibiaxial|planar"},
+     {"stretch+nominal_stress_MPa|strain+stress_MPa"},
+     {NULL},
+     3},
+    {"joule",
+     {"length_mm", "width_mm", "thickness_mm", "density_kg_m3|mass_g"},
+     {"length_mm", "width_mm", "thickness_mm", "density_kg_m3", "mass_g",
+      "ambient_C"},
+     {"drive=current|voltage"},
+     {"time_s", "current_A", "temperature_C"},
+     {"voltage_V"},
+     10},
+    {"bending",
+     {NULL},
+     {"hinges"},
+     {NULL},
+     {"pressure_psi|pressure_kPa", "active",
+      "joint1_deg"},
+     {"joint2_deg", "joint3_deg"},
+     1},
+};
+#define NKINDS (sizeof kinds / sizeof kinds[0])
+
+/* `ambient_C` is required for joule: listed separately so the table above
+ * stays within its fixed widths. */
+static const char *joule_extra_req = "ambient_C";
+
+/* Conversions between the unit alternatives the contract allows:
+ * canonical = scale * alternative + offset. */
+static const struct alias {
+    const char *canonical, *alternative;
+    double scale, offset;
+} aliases[] = {
+    {"stretch", "strain", 1.0, 1.0},
+    {"strain", "stretch", 1.0, -1.0},
+    {"nominal_stress_MPa", "stress_MPa", 1.0, 0.0},
+    {"stress_MPa", "nominal_stress_MPa", 1.0, 0.0},
+    {"pressure_psi", "pressure_kPa", 1.0 / 6.894757293168361, 0.0},
+    {"pressure_kPa", "pressure_psi", 6.894757293168361, 0.0},
+};
+#define NALIASES (sizeof aliases / sizeof aliases[0])
+
+size_t mf_kind_count(void) { return NKINDS; }
+const char *mf_kind_name(size_t i) { return i < NKINDS ? kinds[i].name : NULL; }
+
+static const struct kind_spec *find_kind(const char *name)
+{
+    for (size_t i = 0; i < NKINDS; i++)
+        if (strcmp(kinds[i].name, name) == 0)
+            return &kinds[i];
+    return NULL;
+}
+
+int mf_kind_known(const char *kind) { return kind && find_kind(kind) != NULL; }
+
+/* ---- the dataset ---------------------------------------------------- */
+
+struct column {
+    char *name;
+    int read;      /* stored as numbers */
+    double *v;     /* rows values when read */
+};
+
+struct meta {
+    char *key, *value;
+    long line;
+};
+
+struct derived {
+    char *name;
+    double *v;
+};
+
+struct mf_dataset {
+    char *path;
+    char *kind;
+    struct meta *meta;
+    size_t nmeta, capmeta;
+    struct column *cols;
+    size_t ncols;
+    long header_line;
+    long *row_line;
+    size_t nrows, caprows;
+    struct derived *der;
+    size_t nder;
+};
+
+void mf_dataset_free(mf_dataset *ds)
+{
+    if (!ds)
+        return;
+    free(ds->path);
+    free(ds->kind);
+    for (size_t i = 0; i < ds->nmeta; i++) {
+        free(ds->meta[i].key);
+        free(ds->meta[i].value);
+    }
+    free(ds->meta);
+    for (size_t j = 0; j < ds->ncols; j++) {
+        free(ds->cols[j].name);
+        free(ds->cols[j].v);
+    }
+    free(ds->cols);
+    free(ds->row_line);
+    for (size_t i = 0; i < ds->nder; i++) {
+        free(ds->der[i].name);
+        free(ds->der[i].v);
+    }
+    free(ds->der);
+    free(ds);
+}
+
+const char *mf_dataset_path(const mf_dataset *ds) { return ds->path; }
+const char *mf_dataset_kind(const mf_dataset *ds) { return ds->kind; }
+size_t mf_dataset_rows(const mf_dataset *ds) { return ds->nrows; }
+long mf_dataset_header_line(const mf_dataset *ds) { return ds->header_line; }
+long mf_dataset_row_line(const mf_dataset *ds, size_t i)
+{
+    return i < ds->nrows ? ds->row_line[i] : -1;
+}
+size_t mf_dataset_ncols(const mf_dataset *ds) { return ds->ncols; }
+const char *mf_dataset_colname(const mf_dataset *ds, size_t j)
+{
+    return j < ds->ncols ? ds->cols[j].name : NULL;
+}
+int mf_dataset_col_is_read(const mf_dataset *ds, size_t j)
+{
+    return j < ds->ncols && ds->cols[j].read;
+}
+size_t mf_dataset_nmeta(const mf_dataset *ds) { return ds->nmeta; }
+const char *mf_dataset_meta_key(const mf_dataset *ds, size_t i)
+{
+    return i < ds->nmeta ? ds->meta[i].key : NULL;
+}
+const char *mf_dataset_meta_value(const mf_dataset *ds, size_t i)
+{
+    return i < ds->nmeta ? ds->meta[i].value : NULL;
+}
+long mf_dataset_meta_line(const mf_dataset *ds, size_t i)
+{
+    return i < ds->nmeta ? ds->meta[i].line : -1;
+}
+
+static const struct meta *find_meta(const mf_dataset *ds, const char *key)
+{
+    for (size_t i = 0; i < ds->nmeta; i++)
+        if (strcmp(ds->meta[i].key, key) == 0)
+            return &ds->meta[i];
+    return NULL;
+}
+
+const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key)
+{
+    const struct meta *m = find_meta(ds, key);
+    return m ? m->value : NULL;
+}
+
+/* A number as the contract writes it: optional sign, digits with '.' as
+ * decimal mark, optional exponent.  strtod alone would also take "nan",
+ * "inf", hexadecimal and locale forms, which the contract excludes. */
+static int parse_number(const char *s, size_t len, double *out)
+{
+    while (len && isspace((unsigned char)*s)) {
+        s++;
+        len--;
+    }
+    while (len && isspace((unsigned char)s[len - 1]))
+        len--;
+    if (len == 0 || len > 64)
+        return -1;
+    char buf[72];
+    size_t i = 0, digits = 0;
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    if (buf[i] == '+' || buf[i] == '-')
+        i++;
+    while (isdigit((unsigned char)buf[i])) {
+        i++;
+        digits++;
+    }
+    if (buf[i] == '.') {
+        i++;
+        while (isdigit((unsigned char)buf[i])) {
+            i++;
+            digits++;
+        }
+    }
+    if (digits == 0)
+        return -1;
+    if (buf[i] == 'e' || buf[i] == 'E') {
+        i++;
+        if (buf[i] == '+' || buf[i] == '-')
+            i++;
+        if (!isdigit((unsigned char)buf[i]))
+            return -1;
+        while (isdigit((unsigned char)buf[i]))
+            i++;
+    }
+    if (buf[i] != '\0')
+        return -1;
+    errno = 0;
+    double v = strtod(buf, NULL);
+    if (!isfinite(v))
+        return -2;
+    *out = v;
+    return 0;
+}
+
+static int meta_number(const mf_dataset *ds, const struct meta *m, double *out,
+                       mf_error *err)
+{
+    int rc = parse_number(m->value, strlen(m->value), out);
+    if (rc == -2)
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: metadata '%s' = '%s' is not finite; expected a "
+                       "finite number",
+                       ds->path, m->line, m->key, m->value);
+    if (rc != 0)
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: metadata '%s' = '%s': expected a number "
+                       "(digits with '.' as decimal mark)",
+                       ds->path, m->line, m->key, m->value);
+    return MF_OK;
+}
+
+int mf_dataset_meta_number(const mf_dataset *ds, const char *key, double *out,
+                           mf_error *err)
+{
+    const struct meta *m = find_meta(ds, key);
+    if (!m)
+        return mf_fail(err, MF_EINPUT,
+                       "%s:1: metadata key '%s' is missing; expected a line "
+                       "'# %s = NUMBER' before the header",
+                       ds->path, key, key);
+    return meta_number(ds, m, out, err);
+}
+
+int mf_dataset_meta_number_or(const mf_dataset *ds, const char *key,
+                              double dflt, double *out, mf_error *err)
+{
+    const struct meta *m = find_meta(ds, key);
+    if (!m) {
+        *out = dflt;
+        return MF_OK;
+    }
+    return meta_number(ds, m, out, err);
+}
+
+static const struct column *find_col(const mf_dataset *ds, const char *name)
+{
+    for (size_t j = 0; j < ds->ncols; j++)
+        if (ds->cols[j].read && strcmp(ds->cols[j].name, name) == 0)
+            return &ds->cols[j];
+    return NULL;
+}
+
+int mf_dataset_has(const mf_dataset *ds, const char *canonical)
+{
+    if (find_col(ds, canonical))
+        return 1;
+    for (size_t a = 0; a < NALIASES; a++)
+        if (strcmp(aliases[a].canonical, canonical) == 0 &&
+            find_col(ds, aliases[a].alternative))
+            return 1;
+    return 0;
+}
+
+const double *mf_dataset_column(mf_dataset *ds, const char *canonical,
+                                mf_error *err)
+{
+    const struct column *c = find_col(ds, canonical);
+    if (c)
+        return c->v;
+    for (size_t i = 0; i < ds->nder; i++)
+        if (strcmp(ds->der[i].name, canonical) == 0)
+            return ds->der[i].v;
+    for (size_t a = 0; a < NALIASES; a++) {
+        if (strcmp(aliases[a].canonical, canonical) != 0)
+            continue;
+        const struct column *alt = find_col(ds, aliases[a].alternative);
+        if (!alt)
+            continue;
+        struct derived *d = realloc(ds->der, (ds->nder + 1) * sizeof *d);
+        if (!d)
+            goto nomem;
+        ds->der = d;
+        double *v = malloc((ds->nrows ? ds->nrows : 1) * sizeof *v);
+        char *nm = strdup(canonical);
+        if (!v || !nm) {
+            free(v);
+            free(nm);
+            goto nomem;
+        }
+        for (size_t i = 0; i < ds->nrows; i++)
+            v[i] = aliases[a].scale * alt->v[i] + aliases[a].offset;
+        ds->der[ds->nder].name = nm;
+        ds->der[ds->nder].v = v;
+        ds->nder++;
+        return v;
+    }
+    mf_fail(err, MF_EINPUT, "%s:%ld: column '%s' is missing (test = %s)",
+            ds->path, ds->header_line, canonical, ds->kind);
+    return NULL;
+nomem:
+    mf_fail(err, MF_ENOMEM, "%s: out of memory", ds->path);
+    return NULL;
+}
+
+/* ---- reading -------------------------------------------------------- */
+
+struct reader {
+    mf_dataset *ds;
+    mf_error *err;
+    int failed;
+    long line;
+    /* header pass */
+    int in_header;
+    char **hdr;
+    size_t nhdr, caphdr;
+    /* data pass */
+    size_t field;  /* index of the field within the current row */
+    int row_open;
+};
+
+static char *trimdup(const char *s, size_t len)
+{
+    while (len && isspace((unsigned char)*s)) {
+        s++;
+        len--;
+    }
+    while (len && isspace((unsigned char)s[len - 1]))
+        len--;
+    char *d = malloc(len + 1);
+    if (d) {
+        memcpy(d, s, len);
+        d[len] = '\0';
+    }
+    return d;
+}
+
+static void fail_nomem(struct reader *r)
+{
+    if (!r->failed)
+        mf_fail(r->err, MF_ENOMEM, "%s: out of memory", r->ds->path);
+    r->failed = 1;
+}
+
+static void on_field(void *s, size_t len, void *data)
+{
+    struct reader *r = data;
+    if (r->failed)
+        return;
+    const char *str = s ? s : "";
+    if (r->in_header) {
+        if (r->nhdr == r->caphdr) {
+            size_t cap = r->caphdr ? 2 * r->caphdr : 16;
+            char **h = realloc(r->hdr, cap * sizeof *h);
+            if (!h) {
+                fail_nomem(r);
+                return;
+            }
+            r->hdr = h;
+            r->caphdr = cap;
+        }
+        char *name = trimdup(str, len);
+        if (!name) {
+            fail_nomem(r);
+            return;
+        }
+        r->hdr[r->nhdr++] = name;
+        return;
+    }
+    mf_dataset *ds = r->ds;
+    size_t j = r->field++;
+    if (j >= ds->ncols || !ds->cols[j].read)
+        return; /* an extra field: counted, checked for raggedness later */
+    double v;
+    int rc = parse_number(str, len, &v);
+    if (rc != 0) {
+        char shown[48];
+        size_t n = len < sizeof shown - 4 ? len : sizeof shown - 4;
+        memcpy(shown, str, n);
+        shown[n] = '\0';
+        if (n < len)
+            strcat(shown, "...");
+        if (len == 0)
+            mf_fail(r->err, MF_EINPUT,
+                    "%s:%ld: column %zu ('%s') is empty; expected a number",
+                    ds->path, r->line, j + 1, ds->cols[j].name);
+        else if (rc == -2 || strncasecmp(shown, "nan", 3) == 0 ||
+                 strncasecmp(shown, "inf", 3) == 0 ||
+                 strncasecmp(shown, "-inf", 4) == 0 ||
+                 strncasecmp(shown, "+inf", 4) == 0)
+            mf_fail(r->err, MF_EINPUT,
+                    "%s:%ld: column %zu ('%s') holds '%s'; expected a finite "
+                    "number (NaN and infinite values are not allowed)",
+                    ds->path, r->line, j + 1, ds->cols[j].name, shown);
+        else
+            mf_fail(r->err, MF_EINPUT,
+                    "%s:%ld: column %zu ('%s') holds '%s'; expected a number "
+                    "(digits with '.' as decimal mark)",
+                    ds->path, r->line, j + 1, ds->cols[j].name, shown);
+        r->failed = 1;
+        return;
+    }
+    ds->cols[j].v[ds->nrows] = v;
+}
+
+static void on_row(int c, void *data)
+{
+    (void)c;
+    struct reader *r = data;
+    r->row_open = 0;
+}
+
+static int grow_rows(mf_dataset *ds)
+{
+    if (ds->nrows < ds->caprows)
+        return 0;
+    size_t cap = ds->caprows ? 2 * ds->caprows : 256;
+    long *rl = realloc(ds->row_line, cap * sizeof *rl);
+    if (!rl)
+        return -1;
+    ds->row_line = rl;
+    for (size_t j = 0; j < ds->ncols; j++) {
+        if (!ds->cols[j].read)
+            continue;
+        double *v = realloc(ds->cols[j].v, cap * sizeof *v);
+        if (!v)
+            return -1;
+        ds->cols[j].v = v;
+    }
+    ds->caprows = cap;
+    return 0;
+}
+
+static int is_blank(const char *s, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!isspace((unsigned char)s[i]))
+            return 0;
+    return 1;
+}
+
+/* "# key = value" (or "key: value"); lines with neither are comments. */
+static int add_meta(struct reader *r, const char *s, size_t n)
+{
+    mf_dataset *ds = r->ds;
+    size_t i = 1; /* past '#' */
+    size_t sep = 0;
+    for (size_t k = i; k < n; k++)
+        if (s[k] == '=' || s[k] == ':') {
+            sep = k;
+            break;
+        }
+    if (!sep)
+        return 0; /* a comment */
+    char *key = trimdup(s + i, sep - i);
+    char *val = trimdup(s + sep + 1, n - sep - 1);
+    if (!key || !val) {
+        free(key);
+        free(val);
+        fail_nomem(r);
+        return -1;
+    }
+    if (key[0] == '\0') {
+        mf_fail(r->err, MF_EINPUT,
+                "%s:%ld: metadata line has no key; expected '# key = value'",
+                ds->path, r->line);
+        free(key);
+        free(val);
+        r->failed = 1;
+        return -1;
+    }
+    const struct meta *prev = find_meta(ds, key);
+    if (prev) {
+        mf_fail(r->err, MF_EINPUT,
+                "%s:%ld: metadata key '%s' given twice (first on line %ld)",
+                ds->path, r->line, key, prev->line);
+        free(key);
+        free(val);
+        r->failed = 1;
+        return -1;
+    }
+    if (ds->nmeta == ds->capmeta) {
+        size_t cap = ds->capmeta ? 2 * ds->capmeta : 16;
+        struct meta *m = realloc(ds->meta, cap * sizeof *m);
+        if (!m) {
+            free(key);
+            free(val);
+            fail_nomem(r);
+            return -1;
+        }
+        ds->meta = m;
+        ds->capmeta = cap;
+    }
+    ds->meta[ds->nmeta].key = key;
+    ds->meta[ds->nmeta].value = val;
+    ds->meta[ds->nmeta].line = r->line;
+    ds->nmeta++;
+    return 0;
+}
+
+static int kind_knows_col(const struct kind_spec *k, const char *name)
+{
+    const char *const *lists[2] = {k->req_cols, k->opt_cols};
+    size_t sizes[2] = {3, 4};
+    size_t len = strlen(name);
+    for (int l = 0; l < 2; l++)
+        for (size_t i = 0; i < sizes[l] && lists[l][i]; i++) {
+            const char *p = lists[l][i];
+            while (*p) {
+                size_t m = strcspn(p, "|+");
+                if (m == len && strncmp(p, name, len) == 0)
+                    return 1;
+                p += m;
+                if (*p)
+                    p++;
+            }
+        }
+    return 0;
+}
+
+/* The header row names the columns; decide which are read. */
+static int take_header(struct reader *r, const struct kind_spec *k)
+{
+    mf_dataset *ds = r->ds;
+    ds->cols = calloc(r->nhdr ? r->nhdr : 1, sizeof *ds->cols);
+    if (!ds->cols) {
+        fail_nomem(r);
+        return -1;
+    }
+    ds->ncols = r->nhdr;
+    for (size_t j = 0; j < r->nhdr; j++) {
+        ds->cols[j].name = r->hdr[j];
+        r->hdr[j] = NULL;
+        if (ds->cols[j].name[0] == '\0') {
+            mf_fail(r->err, MF_EINPUT,
+                    "%s:%ld: column %zu of the header is empty; expected a "
+                    "column name",
+                    ds->path, r->line, j + 1);
+            r->failed = 1;
+            return -1;
+        }
+        for (size_t i = 0; i < j; i++)
+            if (strcmp(ds->cols[i].name, ds->cols[j].name) == 0) {
+                mf_fail(r->err, MF_EINPUT,
+                        "%s:%ld: column '%s' appears twice in the header "
+                        "(columns %zu and %zu)",
+                        ds->path, r->line, ds->cols[j].name, i + 1, j + 1);
+                r->failed = 1;
+                return -1;
+            }
+        ds->cols[j].read = k ? kind_knows_col(k, ds->cols[j].name) : 1;
+    }
+    ds->header_line = r->line;
+    return 0;
+}
+
+/* Checks an alternatives list "a+b|c+d" against present columns (or keys). */
+static int alt_satisfied(const char *spec, int (*has)(const mf_dataset *,
+                                                      const char *),
+                         const mf_dataset *ds)
+{
+    const char *p = spec;
+    while (*p) {
+        size_t alen = strcspn(p, "|");
+        int ok = 1;
+        const char *q = p;
+        while (q < p + alen) {
+            size_t m = strcspn(q, "+|");
+            size_t left = (size_t)(p + alen - q);
+            if (m > left)
+                m = left;
+            char name[64];
+            if (m >= sizeof name)
+                m = sizeof name - 1;
+            memcpy(name, q, m);
+            name[m] = '\0';
+            if (!has(ds, name))
+                ok = 0;
+            q += m;
+            if (*q == '+')
+                q++;
+        }
+        if (ok)
+            return 1;
+        p += alen;
+        if (*p == '|')
+            p++;
+    }
+    return 0;
+}
+
+static int has_col_exact(const mf_dataset *ds, const char *name)
+{
+    return find_col(ds, name) != NULL;
+}
+static int has_key(const mf_dataset *ds, const char *name)
+{
+    return find_meta(ds, name) != NULL;
+}
+
+static void spell_alternatives(const char *spec, char *out, size_t n)
+{
+    size_t o = 0;
+    for (const char *p = spec; *p && o + 8 < n; p++) {
+        if (*p == '|') {
+            o += snprintf(out + o, n - o, "' or '");
+        } else if (*p == '+') {
+            o += snprintf(out + o, n - o, "' with '");
+        } else {
+            out[o++] = *p;
+        }
+    }
+    out[o < n ? o : n - 1] = '\0';
+}
+
+static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
+                         long test_line, mf_error *err)
+{
+    char alts[256];
+    for (size_t i = 0; i < 4 && k->req_keys[i]; i++)
+        if (!alt_satisfied(k->req_keys[i], has_key, ds)) {
+            spell_alternatives(k->req_keys[i], alts, sizeof alts);
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: metadata '%s' is required for test = %s; "
+                           "expected a line '# %s = ...' before the header",
+                           ds->path, test_line, alts, k->name, alts);
+        }
+    if (strcmp(k->name, "joule") == 0 && !has_key(ds, joule_extra_req))
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: metadata '%s' is required for test = joule; "
+                       "expected a line '# %s = ...' before the header",
+                       ds->path, test_line, joule_extra_req, joule_extra_req);
+    for (size_t i = 0; i < 8 && k->num_keys[i]; i++) {
+        const struct meta *m = find_meta(ds, k->num_keys[i]);
+        double v;
+        if (m && meta_number(ds, m, &v, err) != MF_OK)
+            return MF_EINPUT;
+    }
+    for (size_t i = 0; i < 3 && k->enum_keys[i]; i++) {
+        const char *eq = strchr(k->enum_keys[i], '=');
+        char key[32];
+        size_t kl = (size_t)(eq - k->enum_keys[i]);
+        memcpy(key, k->enum_keys[i], kl);
+        key[kl] = '\0';
+        const struct meta *m = find_meta(ds, key);
+        if (!m)
+            continue;
+        const char *p = eq + 1;
+        int ok = 0;
+        while (*p) {
+            size_t len = strcspn(p, "|");
+            if (strlen(m->value) == len && strncmp(m->value, p, len) == 0)
+                ok = 1;
+            p += len;
+            if (*p)
+                p++;
+        }
+        if (!ok) {
+            spell_alternatives(eq + 1, alts, sizeof alts);
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: metadata '%s' = '%s'; expected '%s'",
+                           ds->path, m->line, key, m->value, alts);
+        }
+    }
+    for (size_t i = 0; i < 3 && k->req_cols[i]; i++)
+        if (!alt_satisfied(k->req_cols[i], has_col_exact, ds)) {
+            spell_alternatives(k->req_cols[i], alts, sizeof alts);
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: column '%s' is required for test = %s; the "
+                           "header does not name it",
+                           ds->path, ds->header_line, alts, k->name);
+        }
+    if (ds->nrows < k->min_rows)
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: %zu data row%s; test = %s needs at least %zu",
+                       ds->path, ds->header_line, ds->nrows,
+                       ds->nrows == 1 ? "" : "s", k->name, k->min_rows);
+    return MF_OK;
+}
+
+static int read_stream(FILE *fp, const char *name, unsigned flags,
+                       mf_dataset **out, mf_error *err)
+{
+    mf_dataset *ds = calloc(1, sizeof *ds);
+    if (!ds || !(ds->path = strdup(name))) {
+        free(ds);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
+    struct reader r = {.ds = ds, .err = err};
+    struct csv_parser p;
+    if (csv_init(&p, CSV_APPEND_NULL) != 0) {
+        mf_dataset_free(ds);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t got;
+    int have_header = 0;
+    const struct kind_spec *k = NULL;
+    long test_line = 1;
+    int rc = MF_OK;
+
+    while ((got = getline(&line, &cap, fp)) != -1) {
+        r.line++;
+        char *s = line;
+        size_t n = (size_t)got;
+        if (r.line == 1 && n >= 3 && (unsigned char)s[0] == 0xEF &&
+            (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF) {
+            s += 3;
+            n -= 3;
+        }
+        while (n && (s[n - 1] == '\n' || s[n - 1] == '\r'))
+            n--;
+        if (is_blank(s, n))
+            continue;
+        if (memchr(s, '\0', n)) {
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s:%ld: line holds a NUL byte; expected UTF-8 text",
+                         name, r.line);
+            goto done;
+        }
+        size_t lead = 0;
+        while (lead < n && isspace((unsigned char)s[lead]))
+            lead++;
+        if (s[lead] == '#') {
+            if (have_header) {
+                rc = mf_fail(err, MF_EINPUT,
+                             "%s:%ld: a '#' line after the header row; "
+                             "expected metadata before the header and only "
+                             "data rows after it",
+                             name, r.line);
+                goto done;
+            }
+            if (add_meta(&r, s + lead, n - lead) != 0) {
+                rc = err ? err->code : MF_EINPUT;
+                goto done;
+            }
+            continue;
+        }
+        if (!have_header) {
+            const char *kind = mf_dataset_meta_string(ds, "test");
+            if (!kind) {
+                rc = mf_fail(err, MF_EINPUT,
+                             "%s:%ld: metadata '# test = KIND' is missing "
+                             "before the header; expected one of tensile, "
+                             "dsc, tma, resistance, uniaxial, joule, bending",
+                             name, r.line);
+                goto done;
+            }
+            for (size_t i = 0; i < ds->nmeta; i++)
+                if (strcmp(ds->meta[i].key, "test") == 0)
+                    test_line = ds->meta[i].line;
+            k = find_kind(kind);
+            if (!k && !(flags & MF_READ_ANY_KIND)) {
+                rc = mf_fail(err, MF_EINPUT,
+                             "%s:%ld: test = '%s' is not a kind of the "
+                             "contract; expected one of tensile, dsc, tma, "
+                             "resistance, uniaxial, joule, bending",
+                             name, test_line, kind);
+                goto done;
+            }
+            if (!(ds->kind = strdup(kind))) {
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                goto done;
+            }
+            r.in_header = 1;
+        } else {
+            if (grow_rows(ds) != 0) {
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                goto done;
+            }
+            r.field = 0;
+        }
+        r.row_open = 1;
+        if (csv_parse(&p, s, n, on_field, on_row, &r) != n ||
+            csv_fini(&p, on_field, on_row, &r) != 0) {
+            if (!r.failed)
+                mf_fail(err, MF_EINPUT, "%s:%ld: malformed CSV (%s)", name,
+                        r.line, csv_strerror(csv_error(&p)));
+            rc = err ? err->code : MF_EINPUT;
+            if (!rc)
+                rc = MF_EINPUT;
+            goto done;
+        }
+        if (r.failed) {
+            rc = err ? err->code : MF_EINPUT;
+            if (!rc)
+                rc = MF_EINPUT;
+            goto done;
+        }
+        if (r.in_header) {
+            r.in_header = 0;
+            have_header = 1;
+            if (take_header(&r, k) != 0) {
+                rc = err ? err->code : MF_EINPUT;
+                goto done;
+            }
+            continue;
+        }
+        if (r.field != ds->ncols) {
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s:%ld: row has %zu field%s; expected %zu as in the "
+                         "header on line %ld",
+                         name, r.line, r.field, r.field == 1 ? "" : "s",
+                         ds->ncols, ds->header_line);
+            goto done;
+        }
+        ds->row_line[ds->nrows++] = r.line;
+    }
+    if (ferror(fp)) {
+        rc = mf_fail(err, MF_EIO, "%s: read error", name);
+        goto done;
+    }
+    if (!have_header) {
+        if (!mf_dataset_meta_string(ds, "test"))
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s:%ld: metadata '# test = KIND' is missing and no "
+                         "header row follows; expected a FORMATS.md v1 file",
+                         name, r.line ? r.line : 1);
+        else
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s:%ld: no header row; expected a line of column "
+                         "names after the metadata",
+                         name, r.line ? r.line : 1);
+        goto done;
+    }
+    if (k)
+        rc = validate_kind(ds, k, test_line, err);
+    else if (ds->nrows < 1)
+        rc = mf_fail(err, MF_EINPUT, "%s:%ld: no data rows after the header",
+                     name, ds->header_line);
+done:
+    for (size_t j = 0; j < r.nhdr; j++)
+        free(r.hdr[j]);
+    free(r.hdr);
+    free(line);
+    csv_free(&p);
+    if (rc != MF_OK) {
+        mf_dataset_free(ds);
+        return rc;
+    }
+    *out = ds;
+    return MF_OK;
+}
+
+int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
+                    mf_error *err)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return mf_fail(err, MF_EIO, "%s: cannot open: %s", path,
+                       strerror(errno));
+    int rc = read_stream(fp, path, flags, out, err);
+    fclose(fp);
+    return rc;
+}
+
+int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
+                        unsigned flags, mf_dataset **out, mf_error *err)
+{
+    /* An empty buffer reads as one blank line (fmemopen wants size > 0). */
+    static const char blank[1] = "\n";
+    FILE *fp = fmemopen((void *)(len ? buf : blank), len ? len : 1, "rb");
+    if (!fp)
+        return mf_fail(err, MF_EIO, "%s: cannot open memory buffer", name);
+    int rc = read_stream(fp, name, flags, out, err);
+    fclose(fp);
+    return rc;
+}

@@ -1,0 +1,1028 @@
+/* The least-squares core (include/matfit/lsq.h).
+ *
+ * Local work: GSL gsl_multifit_nlinear, trust-region Levenberg–Marquardt
+ * with Moré scaling; when a run does not converge the next trust-region
+ * method in a short ladder is tried from the same start (geodesic
+ * acceleration, double dogleg, 2D subspace), the way a careful user would.
+ * Bounds: the MINUIT transformation lmfit uses (p = lo + (hi-lo)(sin u+1)/2,
+ * one-sided forms with sqrt(u²+1)), so the trust region works in an
+ * unconstrained space.  Robust losses (soft-l1, Huber) are the scipy forms,
+ * turned into an ordinary sum of squares by r̃ = sign(r)·f·sqrt(ρ(r²/f²)).
+ * Covariance: (JᵀJ)⁻¹ of the Jacobian in the user's parameters at the
+ * solution, rank checked by SVD (numpy's matrix_rank tolerance).
+ */
+#include "matfit/lsq.h"
+
+#include <float.h>
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Residual value used when the model cannot be evaluated: large enough to
+ * reject any trust-region step, small enough that its square stays finite. */
+#define MF_BAD_RESIDUAL 1e100
+
+mf_lsq_param mf_lsq_par(const char *name, const char *unit, double start)
+{
+    mf_lsq_param p = {name, unit ? unit : "", start, -HUGE_VAL, HUGE_VAL, 0};
+    return p;
+}
+
+mf_lsq_param mf_lsq_par_bounded(const char *name, const char *unit,
+                                double start, double lower, double upper)
+{
+    mf_lsq_param p = {name, unit ? unit : "", start, lower, upper, 0};
+    return p;
+}
+
+void mf_lsq_options_default(mf_lsq_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->max_iter = 1000;
+    o->xtol = 1e-12;
+    o->gtol = 1e-12;
+    o->ftol = 1e-15;
+    o->loss = MF_LOSS_LINEAR;
+    o->f_scale = 1.0;
+    o->global = MF_GLOBAL_NONE;
+    o->n_starts = 20;
+    o->seed = 1;
+    o->global_maxeval = 4000;
+}
+
+double mf_aic(double chi2, size_t n, size_t k)
+{
+    return (double)n * log(chi2 / (double)n) + 2.0 * (double)k;
+}
+
+double mf_bic(double chi2, size_t n, size_t k)
+{
+    return (double)n * log(chi2 / (double)n) + log((double)n) * (double)k;
+}
+
+double mf_aicc(double chi2, size_t n, size_t k)
+{
+    if (n <= k + 1)
+        return HUGE_VAL;
+    return mf_aic(chi2, n, k) +
+           2.0 * (double)k * ((double)k + 1) / ((double)n - (double)k - 1);
+}
+
+double mf_lsq_tss(const double *y, const double *w, size_t n)
+{
+    double sw = 0, m = 0;
+    for (size_t i = 0; i < n; i++) {
+        double wi = w ? w[i] : 1.0;
+        sw += wi;
+        m += wi * y[i];
+    }
+    if (sw <= 0)
+        return 0;
+    m /= sw;
+    double s = 0;
+    for (size_t i = 0; i < n; i++) {
+        double wi = w ? w[i] : 1.0;
+        s += wi * (y[i] - m) * (y[i] - m);
+    }
+    return s;
+}
+
+mf_lsq_result *mf_lsq_result_alloc(size_t n, size_t np)
+{
+    mf_lsq_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return NULL;
+    r->n = n;
+    r->np = np;
+    r->value = calloc(np ? np : 1, sizeof *r->value);
+    r->se = calloc(np ? np : 1, sizeof *r->se);
+    size_t nn = np * np;
+    r->cov = calloc(nn ? nn : 1, sizeof *r->cov);
+    r->corr = calloc(nn ? nn : 1, sizeof *r->corr);
+    r->resid = calloc(n ? n : 1, sizeof *r->resid);
+    r->at_bound = calloc(np ? np : 1, sizeof *r->at_bound);
+    r->estimated = calloc(np ? np : 1, sizeof *r->estimated);
+    if (!r->value || !r->se || !r->cov || !r->corr || !r->resid ||
+        !r->at_bound || !r->estimated) {
+        mf_lsq_result_free(r);
+        return NULL;
+    }
+    return r;
+}
+
+void mf_lsq_result_free(mf_lsq_result *r)
+{
+    if (!r)
+        return;
+    free(r->value);
+    free(r->se);
+    free(r->cov);
+    free(r->corr);
+    free(r->resid);
+    free(r->at_bound);
+    free(r->estimated);
+    free(r);
+}
+
+/* ---- the working state ---------------------------------------------- */
+
+struct ctx {
+    const mf_lsq_problem *pb;
+    const mf_lsq_options *opt;
+    size_t n, np, nf;
+    size_t *free_idx; /* [nf] index of each free parameter */
+    double *p;        /* [np] user parameters (fixed ones stay) */
+    double *r;        /* [n] raw residuals */
+    double *Jfull;    /* [n*np] user Jacobian */
+    double *rp;       /* [n] scratch for differences */
+    double *rm;
+    double *rp2, *rm2; /* fourth-order stencil */
+    int fine;          /* polish and covariance: fourth-order differences */
+    int nfev, njev;
+};
+
+static int has_lo(const mf_lsq_param *q) { return isfinite(q->lower); }
+static int has_hi(const mf_lsq_param *q) { return isfinite(q->upper); }
+
+static double to_external(const mf_lsq_param *q, double u)
+{
+    if (has_lo(q) && has_hi(q))
+        return q->lower + (q->upper - q->lower) * (sin(u) + 1.0) / 2.0;
+    if (has_lo(q))
+        return q->lower - 1.0 + sqrt(u * u + 1.0);
+    if (has_hi(q))
+        return q->upper + 1.0 - sqrt(u * u + 1.0);
+    return u;
+}
+
+static double dext_du(const mf_lsq_param *q, double u)
+{
+    if (has_lo(q) && has_hi(q))
+        return (q->upper - q->lower) * cos(u) / 2.0;
+    if (has_lo(q))
+        return u / sqrt(u * u + 1.0);
+    if (has_hi(q))
+        return -u / sqrt(u * u + 1.0);
+    return 1.0;
+}
+
+static double to_internal(const mf_lsq_param *q, double p)
+{
+    if (has_lo(q) && has_hi(q)) {
+        double s = 2.0 * (p - q->lower) / (q->upper - q->lower) - 1.0;
+        if (s > 1)
+            s = 1;
+        if (s < -1)
+            s = -1;
+        return asin(s);
+    }
+    if (has_lo(q)) {
+        double a = p - q->lower + 1.0;
+        return a * a > 1.0 ? sqrt(a * a - 1.0) : 0.0;
+    }
+    if (has_hi(q)) {
+        double a = q->upper - p + 1.0;
+        return a * a > 1.0 ? sqrt(a * a - 1.0) : 0.0;
+    }
+    return p;
+}
+
+/* Robust loss ρ(z), z = (r/f)², and ρ'(z): scipy.optimize.least_squares. */
+static void loss_rho(int loss, double z, double *rho, double *drho)
+{
+    switch (loss) {
+    case MF_LOSS_SOFT_L1:
+        *rho = 2.0 * (sqrt(1.0 + z) - 1.0);
+        *drho = 1.0 / sqrt(1.0 + z);
+        return;
+    case MF_LOSS_HUBER:
+        if (z <= 1.0) {
+            *rho = z;
+            *drho = 1.0;
+        } else {
+            *rho = 2.0 * sqrt(z) - 1.0;
+            *drho = 1.0 / sqrt(z);
+        }
+        return;
+    default:
+        *rho = z;
+        *drho = 1.0;
+    }
+}
+
+/* Residuals at user parameters p: raw into c->r, returns 0 when finite. */
+static int eval_raw(struct ctx *c, const double *p, double *r)
+{
+    c->nfev++;
+    if (c->pb->f(p, r, c->pb->data) != 0)
+        return -1;
+    for (size_t i = 0; i < c->n; i++)
+        if (!isfinite(r[i]))
+            return -1;
+    return 0;
+}
+
+/* Transformed residual and d r̃ / d r for the robust loss. */
+static double robust(const struct ctx *c, double r, double *dr)
+{
+    if (c->opt->loss == MF_LOSS_LINEAR) {
+        if (dr)
+            *dr = 1.0;
+        return r;
+    }
+    double f = c->opt->f_scale;
+    double z = (r / f) * (r / f), rho, drho;
+    loss_rho(c->opt->loss, z, &rho, &drho);
+    double s = r < 0 ? -1.0 : 1.0;
+    double rt = s * f * sqrt(rho);
+    if (dr)
+        *dr = (rho > 0) ? drho * fabs(r) / (f * sqrt(rho)) : 1.0;
+    return rt;
+}
+
+static void set_external(struct ctx *c, const gsl_vector *u)
+{
+    for (size_t k = 0; k < c->nf; k++) {
+        size_t j = c->free_idx[k];
+        c->p[j] = to_external(&c->pb->params[j], gsl_vector_get(u, k));
+    }
+}
+
+static int gsl_f(const gsl_vector *u, void *data, gsl_vector *f)
+{
+    struct ctx *c = data;
+    set_external(c, u);
+    if (eval_raw(c, c->p, c->r) != 0) {
+        for (size_t i = 0; i < c->n; i++)
+            gsl_vector_set(f, i, MF_BAD_RESIDUAL);
+        return GSL_SUCCESS;
+    }
+    for (size_t i = 0; i < c->n; i++)
+        gsl_vector_set(f, i, robust(c, c->r[i], NULL));
+    return GSL_SUCCESS;
+}
+
+/* User Jacobian at p into c->Jfull (analytic or finite differences); only
+ * the columns of free parameters are filled by differences.  Central
+ * differences (error O(h²)) while iterating; the five-point stencil
+ * (error O(h⁴)) for the polish and the covariance, since with residuals
+ * near rounding level (NIST Lanczos1) the Jacobian's own error decides
+ * where Gauss–Newton stops. */
+static int user_jacobian(struct ctx *c, const double *p_in, const double *r0)
+{
+    c->njev++;
+    if (c->pb->df)
+        return c->pb->df(p_in, c->Jfull, c->pb->data);
+    double *p = c->p;
+    if (p != p_in)
+        memcpy(p, p_in, c->np * sizeof *p);
+    const double h0 = c->fine ? pow(DBL_EPSILON, 0.2) : cbrt(DBL_EPSILON);
+    for (size_t k = 0; k < c->nf; k++) {
+        size_t j = c->free_idx[k];
+        const mf_lsq_param *q = &c->pb->params[j];
+        double pj = p[j];
+        double h = h0 * (fabs(pj) > 0 ? fabs(pj) : 1.0);
+        int wide = c->fine ? 2 : 1;
+        int up_ok = !has_hi(q) || pj + wide * h <= q->upper;
+        int dn_ok = !has_lo(q) || pj - wide * h >= q->lower;
+        int okp = 0, okm = 0, ok4 = 0;
+        if (up_ok) {
+            p[j] = pj + h;
+            okp = eval_raw(c, p, c->rp) == 0;
+        }
+        if (dn_ok) {
+            p[j] = pj - h;
+            okm = eval_raw(c, p, c->rm) == 0;
+        }
+        if (c->fine && okp && okm) {
+            p[j] = pj + 2 * h;
+            ok4 = eval_raw(c, p, c->rp2) == 0;
+            p[j] = pj - 2 * h;
+            ok4 = ok4 && eval_raw(c, p, c->rm2) == 0;
+        }
+        p[j] = pj;
+        for (size_t i = 0; i < c->n; i++) {
+            double d;
+            if (ok4)
+                d = (8.0 * (c->rp[i] - c->rm[i]) - (c->rp2[i] - c->rm2[i])) /
+                    (12.0 * h);
+            else if (okp && okm)
+                d = (c->rp[i] - c->rm[i]) / (2 * h);
+            else if (okp)
+                d = (c->rp[i] - r0[i]) / h;
+            else if (okm)
+                d = (r0[i] - c->rm[i]) / h;
+            else
+                return -1;
+            c->Jfull[i * c->np + j] = d;
+        }
+    }
+    return 0;
+}
+
+static int gsl_df(const gsl_vector *u, void *data, gsl_matrix *J)
+{
+    struct ctx *c = data;
+    set_external(c, u);
+    double *p = malloc(c->np * sizeof *p);
+    if (!p)
+        return GSL_ENOMEM;
+    memcpy(p, c->p, c->np * sizeof *p);
+    int bad = eval_raw(c, p, c->r) != 0 || user_jacobian(c, p, c->r) != 0;
+    for (size_t i = 0; i < c->n; i++) {
+        double dr = 1.0;
+        if (!bad)
+            robust(c, c->r[i], &dr);
+        for (size_t k = 0; k < c->nf; k++) {
+            size_t j = c->free_idx[k];
+            double v = bad ? 0.0
+                           : c->Jfull[i * c->np + j] * dr *
+                                 dext_du(&c->pb->params[j],
+                                         gsl_vector_get(u, k));
+            gsl_matrix_set(J, i, k, isfinite(v) ? v : 0.0);
+        }
+    }
+    free(p);
+    return GSL_SUCCESS;
+}
+
+static double chi2_at(struct ctx *c, const double *p)
+{
+    if (eval_raw(c, p, c->r) != 0)
+        return HUGE_VAL;
+    double s = 0;
+    for (size_t i = 0; i < c->n; i++) {
+        double t = robust(c, c->r[i], NULL);
+        s += t * t;
+    }
+    return s;
+}
+
+/* Fills Js (n × nf, row-major) with the Jacobian of the transformed
+ * residuals in the user's parameters at c->p (fourth-order differences);
+ * r0 receives the transformed residuals.  Returns chi-square or HUGE_VAL. */
+static double jac_at(struct ctx *c, double *Js, double *r0)
+{
+    double *p = malloc(c->np * sizeof *p);
+    double chi = HUGE_VAL;
+    if (!p)
+        return chi;
+    memcpy(p, c->p, c->np * sizeof *p);
+    if (eval_raw(c, p, c->r) == 0) {
+        memcpy(r0, c->r, c->n * sizeof *r0);
+        c->fine = 1;
+        int rc = user_jacobian(c, p, r0);
+        c->fine = 0;
+        memcpy(c->p, p, c->np * sizeof *p);
+        if (rc == 0) {
+            chi = 0;
+            for (size_t i = 0; i < c->n; i++) {
+                double dr;
+                double rt = robust(c, r0[i], &dr);
+                for (size_t k = 0; k < c->nf; k++)
+                    Js[i * c->nf + k] = c->Jfull[i * c->np + c->free_idx[k]] * dr;
+                r0[i] = rt;
+                chi += rt * rt;
+            }
+        }
+    }
+    free(p);
+    return chi;
+}
+
+/* SVD of the column-scaled Jacobian A (n × m): fills V, S and the column
+ * scales; returns the numerical rank (numpy's matrix_rank tolerance). */
+static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
+                         double *colscale)
+{
+    size_t n = A->size1, m = A->size2;
+    for (size_t q = 0; q < m; q++) {
+        gsl_vector_view col = gsl_matrix_column(A, q);
+        double nrm = gsl_blas_dnrm2(&col.vector);
+        colscale[q] = nrm > 0 ? nrm : 1.0;
+        gsl_vector_scale(&col.vector, 1.0 / colscale[q]);
+    }
+    gsl_vector *work = gsl_vector_alloc(m);
+    if (!work || gsl_linalg_SV_decomp(A, V, S, work) != GSL_SUCCESS) {
+        if (work)
+            gsl_vector_free(work);
+        return 0;
+    }
+    gsl_vector_free(work);
+    double tol = gsl_vector_get(S, 0) * (double)(n > m ? n : m) * DBL_EPSILON;
+    size_t rank = 0;
+    for (size_t q = 0; q < m; q++)
+        if (gsl_vector_get(S, q) > tol)
+            rank++;
+    return rank;
+}
+
+/* Gauss–Newton polish at c->p: near a minimum it converges where the
+ * damped trust region crawls (ill-conditioned, near-zero residual problems
+ * such as NIST Lanczos1).  Steps are halved until chi-square decreases and
+ * kept inside the bounds.  Returns the rank of the Jacobian at the end. */
+static size_t polish(struct ctx *c, double *chi_out)
+{
+    size_t n = c->n, m = c->nf, rank = 0;
+    double *Js = malloc(n * m * sizeof *Js), *r0 = malloc(n * sizeof *r0);
+    double *cs = malloc(m * sizeof *cs), *p0 = malloc(c->np * sizeof *p0);
+    gsl_matrix *V = gsl_matrix_alloc(m, m);
+    gsl_vector *S = gsl_vector_alloc(m);
+    gsl_vector *dx = gsl_vector_alloc(m);
+    gsl_vector *b = gsl_vector_alloc(n);
+    double chi = HUGE_VAL;
+    if (!Js || !r0 || !cs || !p0 || !V || !S || !dx || !b)
+        goto out;
+    for (int it = 0; it < 30; it++) {
+        chi = jac_at(c, Js, r0);
+        if (!isfinite(chi))
+            break;
+        gsl_matrix_view A = gsl_matrix_view_array(Js, n, m);
+        rank = scaled_svd(&A.matrix, V, S, cs);
+        if (rank == 0)
+            break;
+        /* Truncated-SVD solution of A dz = -r, then dx = dz / colscale. */
+        for (size_t i = 0; i < n; i++)
+            gsl_vector_set(b, i, -r0[i]);
+        gsl_vector_set_zero(dx);
+        for (size_t q = 0; q < rank; q++) {
+            gsl_vector_view uq = gsl_matrix_column(&A.matrix, q);
+            double coef;
+            gsl_blas_ddot(&uq.vector, b, &coef);
+            coef /= gsl_vector_get(S, q);
+            for (size_t k = 0; k < m; k++)
+                gsl_vector_set(dx, k, gsl_vector_get(dx, k) +
+                                          coef * gsl_matrix_get(V, k, q));
+        }
+        memcpy(p0, c->p, c->np * sizeof *p0);
+        int accepted = 0;
+        double t = 1.0, chi_t = HUGE_VAL;
+        for (int h = 0; h < 12 && !accepted; h++, t *= 0.5) {
+            for (size_t k = 0; k < m; k++) {
+                size_t j = c->free_idx[k];
+                const mf_lsq_param *q = &c->pb->params[j];
+                double v = p0[j] + t * gsl_vector_get(dx, k) / cs[k];
+                if ((has_lo(q) && v < q->lower) || (has_hi(q) && v > q->upper))
+                    v = p0[j]; /* a bound is reached: leave that one */
+                c->p[j] = v;
+            }
+            chi_t = chi2_at(c, c->p);
+            accepted = chi_t < chi;
+        }
+        if (!accepted) {
+            memcpy(c->p, p0, c->np * sizeof *p0);
+            break;
+        }
+        double gain = (chi - chi_t) / (chi > DBL_MIN ? chi : DBL_MIN);
+        chi = chi_t;
+        if (gain < 1e-14)
+            break;
+    }
+out:
+    free(Js);
+    free(r0);
+    free(cs);
+    free(p0);
+    if (V)
+        gsl_matrix_free(V);
+    if (S)
+        gsl_vector_free(S);
+    if (dx)
+        gsl_vector_free(dx);
+    if (b)
+        gsl_vector_free(b);
+    *chi_out = chi2_at(c, c->p);
+    return rank;
+}
+
+/* ---- one local run --------------------------------------------------- */
+
+struct run {
+    double chi2;
+    int converged;
+    int info;
+    int gsl_status;
+    size_t niter;
+    size_t rank;
+    const char *trs;
+};
+
+static const gsl_multifit_nlinear_trs *ladder(int i, const char **name)
+{
+    switch (i) {
+    case 0: *name = "Levenberg-Marquardt"; return gsl_multifit_nlinear_trs_lm;
+    case 1: *name = "Levenberg-Marquardt with geodesic acceleration";
+        return gsl_multifit_nlinear_trs_lmaccel;
+    case 2: *name = "double dogleg"; return gsl_multifit_nlinear_trs_ddogleg;
+    case 3: *name = "2D subspace"; return gsl_multifit_nlinear_trs_subspace2D;
+    default: return NULL;
+    }
+}
+
+/* Runs trust-region method `which` from external start p0; on return c->p
+ * holds the end point. */
+static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
+                     struct run *out)
+{
+    const char *name = NULL;
+    const gsl_multifit_nlinear_trs *trs = ladder(which, &name);
+    gsl_multifit_nlinear_parameters fp =
+        gsl_multifit_nlinear_default_parameters();
+    fp.trs = trs;
+    fp.scale = gsl_multifit_nlinear_scale_more;
+    fp.solver = gsl_multifit_nlinear_solver_qr;
+    if (trs == gsl_multifit_nlinear_trs_lmaccel)
+        fp.avmax = 0.75;
+    gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(
+        gsl_multifit_nlinear_trust, &fp, c->n, c->nf);
+    gsl_vector *u = gsl_vector_alloc(c->nf);
+    if (!w || !u) {
+        if (w)
+            gsl_multifit_nlinear_free(w);
+        if (u)
+            gsl_vector_free(u);
+        return MF_ENOMEM;
+    }
+    for (size_t k = 0; k < c->nf; k++) {
+        size_t j = c->free_idx[k];
+        gsl_vector_set(u, k, to_internal(&c->pb->params[j], p0[j]));
+    }
+    gsl_multifit_nlinear_fdf fdf = {0};
+    fdf.f = gsl_f;
+    fdf.df = gsl_df;
+    fdf.n = c->n;
+    fdf.p = c->nf;
+    fdf.params = c;
+    gsl_multifit_nlinear_init(u, &fdf, w);
+    int info = 0;
+    int st = gsl_multifit_nlinear_driver((size_t)max_iter, c->opt->xtol,
+                                         c->opt->gtol, c->opt->ftol, NULL,
+                                         NULL, &info, w);
+    size_t niter = gsl_multifit_nlinear_niter(w);
+    gsl_vector *x = gsl_multifit_nlinear_position(w);
+    set_external(c, x);
+    out->chi2 = chi2_at(c, c->p);
+    out->gsl_status = st;
+    out->info = info;
+    out->niter = niter;
+    out->trs = name;
+    /* GSL_ENOPROG: no step could reduce chi-square.  At a minimum reached to
+     * machine precision that is success; judged by the scaled gradient. */
+    out->converged = (st == GSL_SUCCESS) && isfinite(out->chi2);
+    if (st == GSL_ENOPROG && isfinite(out->chi2)) {
+        gsl_vector *g = gsl_vector_alloc(c->nf);
+        gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+        gsl_vector *f = gsl_multifit_nlinear_residual(w);
+        if (g) {
+            gsl_blas_dgemv(CblasTrans, 1.0, J, f, 0.0, g);
+            double gmax = 0;
+            for (size_t k = 0; k < c->nf; k++) {
+                double xk = fabs(gsl_vector_get(x, k));
+                double gk = fabs(gsl_vector_get(g, k)) * (xk > 1 ? xk : 1);
+                if (gk > gmax)
+                    gmax = gk;
+            }
+            double scale = out->chi2 > DBL_MIN ? out->chi2 : DBL_MIN;
+            if (gmax / scale < 1e-6)
+                out->converged = 1, out->info = 3;
+            gsl_vector_free(g);
+        }
+    }
+    gsl_multifit_nlinear_free(w);
+    gsl_vector_free(u);
+    out->rank = c->nf;
+    if (out->converged) {
+        double chi;
+        out->rank = polish(c, &chi);
+        out->chi2 = chi;
+    }
+    return MF_OK;
+}
+
+/* ---- global starts --------------------------------------------------- */
+
+static void random_start(struct ctx *c, gsl_rng *rng, double *p)
+{
+    for (size_t k = 0; k < c->nf; k++) {
+        size_t j = c->free_idx[k];
+        const mf_lsq_param *q = &c->pb->params[j];
+        double x = gsl_rng_uniform(rng);
+        if (has_lo(q) && has_hi(q)) {
+            if (q->lower > 0 && q->upper / q->lower > 100)
+                p[j] = exp(log(q->lower) + x * (log(q->upper) - log(q->lower)));
+            else
+                p[j] = q->lower + x * (q->upper - q->lower);
+        } else {
+            double s = q->value != 0 ? q->value : 1.0;
+            double v = s * pow(10.0, 2.0 * x - 1.0);
+            if (has_lo(q) && v < q->lower)
+                v = q->lower + fabs(s) * x;
+            if (has_hi(q) && v > q->upper)
+                v = q->upper - fabs(s) * x;
+            p[j] = v;
+        }
+    }
+}
+
+static double nlopt_obj(unsigned nx, const double *x, double *grad, void *d)
+{
+    (void)grad;
+    struct ctx *c = d;
+    double *p = malloc(c->np * sizeof *p);
+    if (!p)
+        return HUGE_VAL;
+    for (size_t j = 0; j < c->np; j++)
+        p[j] = c->pb->params[j].value;
+    for (unsigned k = 0; k < nx; k++)
+        p[c->free_idx[k]] = x[k];
+    double v = chi2_at(c, p);
+    free(p);
+    return isfinite(v) ? v : DBL_MAX;
+}
+
+/* Finds a start by DIRECT-L over the bounded box; writes it into p0. */
+static int direct_start(struct ctx *c, double *p0, mf_error *err)
+{
+    nlopt_opt o = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)c->nf);
+    if (!o)
+        return mf_fail(err, MF_ENOMEM, "out of memory (NLopt)");
+    double *lb = malloc(c->nf * sizeof *lb), *ub = malloc(c->nf * sizeof *ub),
+           *x = malloc(c->nf * sizeof *x);
+    int rc = MF_OK;
+    if (!lb || !ub || !x) {
+        rc = mf_fail(err, MF_ENOMEM, "out of memory");
+        goto out;
+    }
+    for (size_t k = 0; k < c->nf; k++) {
+        const mf_lsq_param *q = &c->pb->params[c->free_idx[k]];
+        if (!has_lo(q) || !has_hi(q)) {
+            rc = mf_fail(err, MF_EINVAL,
+                         "global search DIRECT-L needs finite bounds on every "
+                         "free parameter; '%s' has none",
+                         q->name);
+            goto out;
+        }
+        lb[k] = q->lower;
+        ub[k] = q->upper;
+        x[k] = p0[c->free_idx[k]];
+    }
+    nlopt_set_lower_bounds(o, lb);
+    nlopt_set_upper_bounds(o, ub);
+    nlopt_set_min_objective(o, nlopt_obj, c);
+    nlopt_set_maxeval(o, c->opt->global_maxeval);
+    double fmin;
+    nlopt_result nr = nlopt_optimize(o, x, &fmin);
+    if (nr > 0 || nr == NLOPT_ROUNDOFF_LIMITED)
+        for (size_t k = 0; k < c->nf; k++)
+            p0[c->free_idx[k]] = x[k];
+out:
+    free(lb);
+    free(ub);
+    free(x);
+    nlopt_destroy(o);
+    return rc;
+}
+
+/* ---- statistics at the solution ------------------------------------- */
+
+static void finish_stats(struct ctx *c, mf_lsq_result *res)
+{
+    const mf_lsq_problem *pb = c->pb;
+    size_t n = c->n, np = c->np;
+    memcpy(res->value, c->p, np * sizeof *c->p);
+    double chi2 = chi2_at(c, c->p);
+    memcpy(res->resid, c->r, n * sizeof *c->r);
+    res->chi2 = chi2;
+    res->nfree = c->nf;
+    size_t k = c->nf;
+    res->redchi = n > k ? chi2 / (double)(n - k) : HUGE_VAL;
+    res->aic = mf_aic(chi2 > 0 ? chi2 : DBL_MIN, n, k);
+    res->aicc = mf_aicc(chi2 > 0 ? chi2 : DBL_MIN, n, k);
+    res->bic = mf_bic(chi2 > 0 ? chi2 : DBL_MIN, n, k);
+    res->r2 = pb->tss > 0 ? 1.0 - chi2 / pb->tss : NAN;
+
+    /* Which parameters get a standard error: free and not at a bound. */
+    size_t *est = malloc((k ? k : 1) * sizeof *est);
+    size_t ne = 0;
+    for (size_t q = 0; q < k; q++) {
+        size_t j = c->free_idx[q];
+        const mf_lsq_param *pp = &pb->params[j];
+        double span = (has_lo(pp) && has_hi(pp)) ? pp->upper - pp->lower
+                                                 : fabs(c->p[j]) + 1.0;
+        double tol = 1e-9 * span;
+        res->at_bound[j] = (has_lo(pp) && c->p[j] - pp->lower <= tol) ||
+                           (has_hi(pp) && pp->upper - c->p[j] <= tol);
+        if (!res->at_bound[j] && est)
+            est[ne++] = j;
+    }
+    memset(res->cov, 0, np * np * sizeof *res->cov);
+    memset(res->corr, 0, np * np * sizeof *res->corr);
+    memset(res->se, 0, np * sizeof *res->se);
+    int singular = 0;
+    if (!est || ne == 0 || n < ne) {
+        singular = ne > 0;
+        goto done;
+    }
+    double *pcopy = malloc(np * sizeof *pcopy);
+    if (!pcopy) {
+        singular = 1;
+        goto done;
+    }
+    memcpy(pcopy, c->p, np * sizeof *pcopy);
+    double *r0 = malloc(n * sizeof *r0);
+    if (!r0 || eval_raw(c, pcopy, c->r) != 0) {
+        free(r0);
+        free(pcopy);
+        singular = 1;
+        goto done;
+    }
+    memcpy(r0, c->r, n * sizeof *r0);
+    c->fine = 1;
+    int jrc = user_jacobian(c, pcopy, r0);
+    c->fine = 0;
+    if (jrc != 0) {
+        free(r0);
+        free(pcopy);
+        singular = 1;
+        goto done;
+    }
+    memcpy(c->p, pcopy, np * sizeof *pcopy);
+    gsl_matrix *J = gsl_matrix_alloc(n, ne);
+    gsl_matrix *V = gsl_matrix_alloc(ne, ne);
+    gsl_vector *S = gsl_vector_alloc(ne);
+    gsl_vector *work = gsl_vector_alloc(ne);
+    if (!J || !V || !S || !work) {
+        singular = 1;
+    } else {
+        for (size_t i = 0; i < n; i++) {
+            double dr;
+            robust(c, r0[i], &dr);
+            for (size_t q = 0; q < ne; q++)
+                gsl_matrix_set(J, i, q, c->Jfull[i * np + est[q]] * dr);
+        }
+        /* J = U S Vᵀ, (JᵀJ)⁻¹ = V S⁻² Vᵀ. Column scaling first, so that the
+         * rank test is not fooled by parameters of very different sizes. */
+        double *colscale = calloc(ne, sizeof *colscale);
+        for (size_t q = 0; q < ne && colscale; q++) {
+            gsl_vector_view col = gsl_matrix_column(J, q);
+            double nrm = gsl_blas_dnrm2(&col.vector);
+            colscale[q] = nrm > 0 ? nrm : 1.0;
+            gsl_vector_scale(&col.vector, 1.0 / colscale[q]);
+        }
+        if (!colscale || gsl_linalg_SV_decomp(J, V, S, work) != GSL_SUCCESS) {
+            singular = 1;
+        } else {
+            double smax = gsl_vector_get(S, 0);
+            double tol = smax * (double)(n > ne ? n : ne) * DBL_EPSILON;
+            for (size_t q = 0; q < ne; q++)
+                if (!(gsl_vector_get(S, q) > tol))
+                    singular = 1;
+            if (!singular) {
+                double scale = pb->absolute_sigma ? 1.0 : res->redchi;
+                if (n == ne)
+                    scale = pb->absolute_sigma ? 1.0 : NAN;
+                for (size_t a = 0; a < ne; a++)
+                    for (size_t b = 0; b < ne; b++) {
+                        double s = 0;
+                        for (size_t q = 0; q < ne; q++) {
+                            double sq = gsl_vector_get(S, q);
+                            s += gsl_matrix_get(V, a, q) *
+                                 gsl_matrix_get(V, b, q) / (sq * sq);
+                        }
+                        s *= scale / (colscale[a] * colscale[b]);
+                        res->cov[est[a] * np + est[b]] = s;
+                    }
+                for (size_t a = 0; a < ne; a++) {
+                    double va = res->cov[est[a] * np + est[a]];
+                    res->se[est[a]] = va > 0 ? sqrt(va) : 0.0;
+                    res->estimated[est[a]] = va > 0;
+                }
+                for (size_t a = 0; a < ne; a++)
+                    for (size_t b = 0; b < ne; b++) {
+                        double sa = res->se[est[a]], sb = res->se[est[b]];
+                        res->corr[est[a] * np + est[b]] =
+                            (sa > 0 && sb > 0)
+                                ? res->cov[est[a] * np + est[b]] / (sa * sb)
+                                : 0.0;
+                    }
+            }
+        }
+        free(colscale);
+    }
+    if (J)
+        gsl_matrix_free(J);
+    if (V)
+        gsl_matrix_free(V);
+    if (S)
+        gsl_vector_free(S);
+    if (work)
+        gsl_vector_free(work);
+    free(r0);
+    free(pcopy);
+done:
+    free(est);
+    if (singular) {
+        memset(res->cov, 0, np * np * sizeof *res->cov);
+        memset(res->se, 0, np * sizeof *res->se);
+        memset(res->estimated, 0, np * sizeof *res->estimated);
+        if (res->status == MF_OK) {
+            res->status = MF_ESINGULAR;
+            snprintf(res->reason, sizeof res->reason,
+                     "converged, but the covariance is singular: some "
+                     "parameters cannot be estimated from these data");
+        }
+    }
+}
+
+static const char *info_reason(int info)
+{
+    switch (info) {
+    case 1: return "converged: step smaller than xtol";
+    case 2: return "converged: gradient smaller than gtol";
+    case 3: return "converged: chi-square at a minimum to machine precision";
+    default: return "converged";
+    }
+}
+
+int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
+               mf_lsq_result *res, mf_error *err)
+{
+    mf_lsq_options defopt;
+    if (!opt_in) {
+        mf_lsq_options_default(&defopt);
+        opt_in = &defopt;
+    }
+    if (!pb || !pb->f || !pb->params || pb->np == 0 || pb->n == 0 || !res ||
+        res->np != pb->np || res->n != pb->n)
+        return mf_fail(err, MF_EINVAL, "least squares: invalid problem");
+    struct ctx c = {.pb = pb, .opt = opt_in, .n = pb->n, .np = pb->np};
+    res->params = pb->params;
+    res->nfev = res->njev = 0;
+    res->nstarts = 1;
+    res->status = MF_OK;
+    res->reason[0] = '\0';
+    memset(res->at_bound, 0, pb->np * sizeof *res->at_bound);
+    memset(res->estimated, 0, pb->np * sizeof *res->estimated);
+    for (size_t j = 0; j < pb->np; j++) {
+        const mf_lsq_param *q = &pb->params[j];
+        if (!isfinite(q->value) ||
+            (has_lo(q) && has_hi(q) && !(q->lower < q->upper)) ||
+            (has_lo(q) && q->value < q->lower) ||
+            (has_hi(q) && q->value > q->upper))
+            return mf_fail(err, MF_EINVAL,
+                           "parameter '%s': start %g is not inside its bounds "
+                           "[%g, %g]",
+                           q->name, q->value, q->lower, q->upper);
+        if (!q->fixed)
+            c.nf++;
+    }
+    int rc = MF_OK;
+    c.free_idx = malloc((c.nf ? c.nf : 1) * sizeof *c.free_idx);
+    c.p = malloc(c.np * sizeof *c.p);
+    c.r = malloc(c.n * sizeof *c.r);
+    c.rp = malloc(c.n * sizeof *c.rp);
+    c.rm = malloc(c.n * sizeof *c.rm);
+    c.rp2 = malloc(c.n * sizeof *c.rp2);
+    c.rm2 = malloc(c.n * sizeof *c.rm2);
+    c.Jfull = calloc(c.n * c.np, sizeof *c.Jfull);
+    double *p0 = malloc(c.np * sizeof *p0), *best = malloc(c.np * sizeof *best);
+    if (!c.free_idx || !c.p || !c.r || !c.rp || !c.rm || !c.rp2 || !c.rm2 || !c.Jfull || !p0 ||
+        !best) {
+        rc = mf_fail(err, MF_ENOMEM, "least squares: out of memory");
+        goto out;
+    }
+    for (size_t j = 0, k = 0; j < c.np; j++) {
+        p0[j] = pb->params[j].value;
+        if (!pb->params[j].fixed)
+            c.free_idx[k++] = j;
+    }
+    if (eval_raw(&c, p0, c.r) != 0) {
+        rc = mf_fail(err, MF_EDOMAIN,
+                     "least squares: the model cannot be evaluated at the "
+                     "starting values (non-finite residuals)");
+        goto out;
+    }
+    if (c.nf == 0) {
+        memcpy(c.p, p0, c.np * sizeof *p0);
+        snprintf(res->method, sizeof res->method, "evaluation (all fixed)");
+        snprintf(res->reason, sizeof res->reason, "no free parameters");
+        finish_stats(&c, res);
+        goto out;
+    }
+    if (c.n < c.nf) {
+        rc = mf_fail(err, MF_EINVAL,
+                     "least squares: %zu data points cannot determine %zu "
+                     "free parameters",
+                     c.n, c.nf);
+        goto out;
+    }
+
+    /* Global phase: choose the start. */
+    const char *gname = "";
+    if (opt_in->global == MF_GLOBAL_DIRECT) {
+        if ((rc = direct_start(&c, p0, err)) != MF_OK)
+            goto out;
+        gname = "DIRECT-L (NLopt), then ";
+    } else if (opt_in->global == MF_GLOBAL_MULTISTART && opt_in->n_starts > 1) {
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        if (!rng) {
+            rc = mf_fail(err, MF_ENOMEM, "out of memory");
+            goto out;
+        }
+        gsl_rng_set(rng, opt_in->seed);
+        double bestchi = HUGE_VAL;
+        double *trial = malloc(c.np * sizeof *trial);
+        if (!trial) {
+            gsl_rng_free(rng);
+            rc = mf_fail(err, MF_ENOMEM, "out of memory");
+            goto out;
+        }
+        memcpy(best, p0, c.np * sizeof *p0);
+        for (int s = 0; s < opt_in->n_starts; s++) {
+            memcpy(trial, p0, c.np * sizeof *p0);
+            if (s > 0)
+                random_start(&c, rng, trial);
+            struct run rr;
+            if (local_run(&c, 0, trial, 200, &rr) != MF_OK)
+                continue;
+            if (rr.chi2 < bestchi) {
+                bestchi = rr.chi2;
+                memcpy(best, c.p, c.np * sizeof *best);
+            }
+        }
+        memcpy(p0, best, c.np * sizeof *p0);
+        free(trial);
+        gsl_rng_free(rng);
+        res->nstarts = opt_in->n_starts;
+        gname = "multistart, then ";
+    }
+
+    /* Local phase along the ladder; the best end point is kept. */
+    struct run r, bestrun = {.chi2 = HUGE_VAL};
+    int found = 0;
+    for (int which = 0; ladder(which, &(const char *){NULL}); which++) {
+        if ((rc = local_run(&c, which, p0, opt_in->max_iter, &r)) != MF_OK) {
+            mf_fail(err, rc, "least squares: out of memory");
+            goto out;
+        }
+        res->niter += (int)r.niter;
+        /* Better: converged beats not, full rank beats degenerate (a
+         * plateau such as BoxBOD's b2 -> infinity), then lower chi-square. */
+        int rgood = r.converged && r.rank == c.nf;
+        int bgood = bestrun.converged && bestrun.rank == c.nf;
+        if (!found || rgood > bgood ||
+            (rgood == bgood && (r.converged > bestrun.converged ||
+                                (r.converged == bestrun.converged &&
+                                 r.chi2 < bestrun.chi2)))) {
+            bestrun = r;
+            memcpy(best, c.p, c.np * sizeof *best);
+            found = 1;
+        }
+        if (rgood)
+            break;
+    }
+    if (!found) {
+        rc = mf_fail(err, MF_EDOMAIN,
+                     "least squares: no step could be evaluated");
+        goto out;
+    }
+    memcpy(c.p, best, c.np * sizeof *best);
+    snprintf(res->method, sizeof res->method, "%sGSL trust region (%s)", gname,
+             bestrun.trs);
+    if (bestrun.converged) {
+        res->status = MF_OK;
+        snprintf(res->reason, sizeof res->reason, "%s",
+                 info_reason(bestrun.info));
+    } else {
+        res->status = MF_ENOCONV;
+        if (bestrun.gsl_status == GSL_EMAXITER)
+            snprintf(res->reason, sizeof res->reason,
+                     "did not converge: iteration limit (%d) reached",
+                     opt_in->max_iter);
+        else
+            snprintf(res->reason, sizeof res->reason,
+                     "did not converge: %s",
+                     gsl_strerror(bestrun.gsl_status));
+    }
+    finish_stats(&c, res);
+out:
+    res->nfev = c.nfev;
+    res->njev = c.njev;
+    free(c.free_idx);
+    free(c.p);
+    free(c.r);
+    free(c.rp);
+    free(c.rm);
+    free(c.rp2);
+    free(c.rm2);
+    free(c.Jfull);
+    free(p0);
+    free(best);
+    return rc != MF_OK ? rc : res->status;
+}

@@ -1,0 +1,71 @@
+/* matfit — the raw-data reader (docs/FORMATS.md, contract v1).
+ *
+ * A dataset is one raw file: its metadata block, its header row, and the
+ * numeric columns the kind knows.  Columns are looked up by canonical name;
+ * the unit alternatives the contract allows (strain for stretch, kPa for psi,
+ * ...) are converted on request.  Every error names the file, the line (and
+ * column) and what was expected.
+ */
+#ifndef MATFIT_DATASET_H
+#define MATFIT_DATASET_H
+
+#include <stddef.h>
+#include "matfit/error.h"
+
+typedef struct mf_dataset mf_dataset;
+
+/* Flags for mf_dataset_read. */
+enum {
+    /* Accept a `test` kind the contract does not list (e.g. the NIST StRD
+     * files); every column is then read and must be numeric. */
+    MF_READ_ANY_KIND = 1u << 0
+};
+
+int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
+                    mf_error *err);
+/* The same, from memory; `name` stands for the file name in messages. */
+int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
+                        unsigned flags, mf_dataset **out, mf_error *err);
+void mf_dataset_free(mf_dataset *ds);
+
+const char *mf_dataset_path(const mf_dataset *ds);
+const char *mf_dataset_kind(const mf_dataset *ds);
+size_t mf_dataset_rows(const mf_dataset *ds);
+/* Source line of data row i (1-based line numbers), for messages from fits. */
+long mf_dataset_row_line(const mf_dataset *ds, size_t i);
+long mf_dataset_header_line(const mf_dataset *ds);
+
+/* Header columns as written (all of them, including ignored extras). */
+size_t mf_dataset_ncols(const mf_dataset *ds);
+const char *mf_dataset_colname(const mf_dataset *ds, size_t j);
+/* Non-zero if column j was read as numbers (known to the kind). */
+int mf_dataset_col_is_read(const mf_dataset *ds, size_t j);
+
+/* Non-zero if the column, or a convertible alternative, is present. */
+int mf_dataset_has(const mf_dataset *ds, const char *canonical);
+/* The column in the canonical unit (converted from an alternative where the
+ * contract allows), or NULL with a located message.  Owned by the dataset. */
+const double *mf_dataset_column(mf_dataset *ds, const char *canonical,
+                                mf_error *err);
+
+/* Metadata, in file order. */
+size_t mf_dataset_nmeta(const mf_dataset *ds);
+const char *mf_dataset_meta_key(const mf_dataset *ds, size_t i);
+const char *mf_dataset_meta_value(const mf_dataset *ds, size_t i);
+long mf_dataset_meta_line(const mf_dataset *ds, size_t i);
+
+/* NULL when absent. */
+const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key);
+/* MF_EINPUT with "file:line: key 'k' must be a number" or "missing" message. */
+int mf_dataset_meta_number(const mf_dataset *ds, const char *key, double *out,
+                           mf_error *err);
+/* Like mf_dataset_meta_number but gives `dflt` when the key is absent. */
+int mf_dataset_meta_number_or(const mf_dataset *ds, const char *key,
+                              double dflt, double *out, mf_error *err);
+
+/* The kinds of FORMATS.md v1, for `matfit info` and the batch runner. */
+size_t mf_kind_count(void);
+const char *mf_kind_name(size_t i);
+int mf_kind_known(const char *kind);
+
+#endif

@@ -1,0 +1,36 @@
+/* matfit — error codes and the message buffer every module fills.
+ *
+ * Numerics never print and never exit: a function that can fail returns one
+ * of these codes and, when given an mf_error, writes a message that names the
+ * file, line and expectation.  Only cli/ talks to the user.
+ */
+#ifndef MATFIT_ERROR_H
+#define MATFIT_ERROR_H
+
+#include <stddef.h>
+
+enum mf_status {
+    MF_OK = 0,
+    MF_EINPUT = 1,    /* malformed input file or value */
+    MF_EIO = 2,       /* cannot open, read or write */
+    MF_ENOMEM = 3,    /* out of memory */
+    MF_EINVAL = 4,    /* invalid argument from the caller */
+    MF_ENOCONV = 5,   /* fit did not converge */
+    MF_ESINGULAR = 6, /* covariance singular: parameters not estimable */
+    MF_EDOMAIN = 7    /* model evaluated outside its domain */
+};
+
+typedef struct mf_error {
+    int code;
+    char msg[1024];
+} mf_error;
+
+/* Sets err (if non-NULL) and returns code, so callers can `return mf_fail(...)`. */
+int mf_fail(mf_error *err, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+void mf_error_clear(mf_error *err);
+
+const char *mf_strstatus(int code);
+
+#endif

@@ -1,0 +1,109 @@
+/* matfit — the one least-squares API every fit uses.
+ *
+ * A problem is a residual function r(p) of n residuals in np parameters
+ * (each with a name, unit, start, bounds and a fixed flag), optionally with
+ * its analytic Jacobian.  GSL's trust-region Levenberg–Marquardt
+ * (gsl_multifit_nlinear) does the local work, bounds are honoured by the
+ * smooth MINUIT/lmfit transformation, and global starts come from seeded
+ * multistart or NLopt's DIRECT-L inside the bounds.
+ *
+ * The result carries what a fit report needs: values, standard errors,
+ * covariance and correlation (scaled by the reduced chi-square as lmfit and
+ * scipy do, unscaled when the residuals carry true sigmas), chi-square,
+ * reduced chi-square, R², AIC, AICc, BIC, evaluation counts, and whether and
+ * why it converged.  A fit that did not converge, or whose covariance is
+ * singular, says so in `status`; callers never print its parameters as if
+ * they were fine.
+ */
+#ifndef MATFIT_LSQ_H
+#define MATFIT_LSQ_H
+
+#include <stddef.h>
+#include "matfit/error.h"
+
+/* r[i], i < n.  Non-zero return: p is outside the model's domain. */
+typedef int (*mf_lsq_residual_fn)(const double *p, double *r, void *data);
+/* J[i*np + k] = d r[i] / d p[k] for every parameter, fixed ones included. */
+typedef int (*mf_lsq_jacobian_fn)(const double *p, double *J, void *data);
+
+typedef struct mf_lsq_param {
+    const char *name;
+    const char *unit;   /* "" for dimensionless */
+    double value;       /* start */
+    double lower;       /* -HUGE_VAL for none */
+    double upper;       /* +HUGE_VAL for none */
+    int fixed;
+} mf_lsq_param;
+
+/* Sets a free, unbounded parameter. */
+mf_lsq_param mf_lsq_par(const char *name, const char *unit, double start);
+mf_lsq_param mf_lsq_par_bounded(const char *name, const char *unit,
+                                double start, double lower, double upper);
+
+enum mf_lsq_loss { MF_LOSS_LINEAR = 0, MF_LOSS_SOFT_L1, MF_LOSS_HUBER };
+enum mf_lsq_global {
+    MF_GLOBAL_NONE = 0,
+    MF_GLOBAL_MULTISTART, /* n_starts seeded random starts in the bounds */
+    MF_GLOBAL_DIRECT      /* NLopt DIRECT-L on chi-square, then GSL */
+};
+
+typedef struct mf_lsq_problem {
+    size_t n;
+    size_t np;
+    const mf_lsq_param *params;
+    mf_lsq_residual_fn f;
+    mf_lsq_jacobian_fn df; /* NULL: central differences */
+    void *data;
+    int absolute_sigma;    /* residuals are divided by true sigmas */
+    double tss;            /* sum of squares about the mean, for R² (0: none) */
+} mf_lsq_problem;
+
+typedef struct mf_lsq_options {
+    int max_iter;          /* per local run; default 1000 */
+    double xtol, gtol, ftol;
+    int loss;              /* enum mf_lsq_loss */
+    double f_scale;        /* residual scale of the robust loss */
+    int global;            /* enum mf_lsq_global */
+    int n_starts;          /* multistart: number of starts (default 20) */
+    unsigned long seed;    /* multistart seed */
+    int global_maxeval;    /* DIRECT: chi-square evaluations (default 4000) */
+} mf_lsq_options;
+
+void mf_lsq_options_default(mf_lsq_options *opt);
+
+typedef struct mf_lsq_result {
+    size_t n, np, nfree;
+    double *value;      /* [np] */
+    double *se;         /* [np] standard errors (0 for fixed / at bound) */
+    double *cov;        /* [np*np] */
+    double *corr;       /* [np*np] */
+    double *resid;      /* [n] residuals at the solution */
+    int *at_bound;      /* [np] */
+    int *estimated;     /* [np] 1 when a standard error was computed */
+    const mf_lsq_param *params; /* the problem's, for names and units */
+    double chi2, redchi, r2, aic, aicc, bic;
+    int nfev, njev, niter, nstarts;
+    int status;         /* MF_OK, MF_ENOCONV or MF_ESINGULAR */
+    char method[96];
+    char reason[160];
+} mf_lsq_result;
+
+mf_lsq_result *mf_lsq_result_alloc(size_t n, size_t np);
+void mf_lsq_result_free(mf_lsq_result *res);
+
+/* Returns res->status, or MF_EINVAL / MF_EDOMAIN / MF_ENOMEM with a message
+ * when the problem cannot be started. */
+int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt,
+               mf_lsq_result *res, mf_error *err);
+
+/* Information criteria from chi-square, n points and k free parameters
+ * (lmfit's definitions: AIC = n ln(chi2/n) + 2k, BIC = n ln(chi2/n) + k ln n,
+ * AICc = AIC + 2k(k+1)/(n-k-1)). */
+double mf_aic(double chi2, size_t n, size_t k);
+double mf_aicc(double chi2, size_t n, size_t k);
+double mf_bic(double chi2, size_t n, size_t k);
+
+/* Sum of squares of y (weights w or NULL) about its (weighted) mean. */
+double mf_lsq_tss(const double *y, const double *w, size_t n);
+
+#endif

@@ -1,0 +1,5 @@
+#ifndef MATFIT_VERSION_H
+#define MATFIT_VERSION_H
+#define MF_VERSION "0.1.0"
+const char *mf_version(void);
+#endif
