@@ -691,8 +691,9 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
             spell_alternatives(k->req_keys[i], alts, sizeof alts);
             return mf_fail(err, MF_EINPUT,
                            "%s:%ld: metadata '%s' is required for test = %s; "
-                           "expected a line '# %s = ...' before the header",
-                           ds->path, test_line, alts, k->name, alts);
+                           "expected a line '# key = value' for it before the "
+                           "header",
+                           ds->path, test_line, alts, k->name);
         }
     if (strcmp(k->name, "joule") == 0 && !has_key(ds, joule_extra_req))
         return mf_fail(err, MF_EINPUT,

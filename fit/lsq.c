@@ -364,6 +364,16 @@ static double chi2_at(struct ctx *c, const double *p)
     return s;
 }
 
+/* Relative singular-value tolerance for the rank: numpy's matrix_rank
+ * (max(n,m)·eps) for an analytic Jacobian; for differences, whose own
+ * relative error is ~1e-12, anything below 1e-10 is indistinguishable from
+ * an exact dependence between parameters. */
+static double rank_tol(const struct ctx *c)
+{
+    double m = (double)(c->n > c->nf ? c->n : c->nf);
+    return c->pb->df ? m * DBL_EPSILON : 1e-10;
+}
+
 /* Fills Js (n × nf, row-major) with the Jacobian of the transformed
  * residuals in the user's parameters at c->p (fourth-order differences);
  * r0 receives the transformed residuals.  Returns chi-square or HUGE_VAL. */
@@ -397,11 +407,12 @@ static double jac_at(struct ctx *c, double *Js, double *r0)
 }
 
 /* SVD of the column-scaled Jacobian A (n × m): fills V, S and the column
- * scales; returns the numerical rank (numpy's matrix_rank tolerance). */
+ * scales; returns the numerical rank, singular values below rel_tol·s_max
+ * counting as zero. */
 static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
-                         double *colscale)
+                         double *colscale, double rel_tol)
 {
-    size_t n = A->size1, m = A->size2;
+    size_t m = A->size2;
     for (size_t q = 0; q < m; q++) {
         gsl_vector_view col = gsl_matrix_column(A, q);
         double nrm = gsl_blas_dnrm2(&col.vector);
@@ -415,7 +426,7 @@ static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
         return 0;
     }
     gsl_vector_free(work);
-    double tol = gsl_vector_get(S, 0) * (double)(n > m ? n : m) * DBL_EPSILON;
+    double tol = gsl_vector_get(S, 0) * rel_tol;
     size_t rank = 0;
     for (size_t q = 0; q < m; q++)
         if (gsl_vector_get(S, q) > tol)
@@ -444,7 +455,7 @@ static size_t polish(struct ctx *c, double *chi_out)
         if (!isfinite(chi))
             break;
         gsl_matrix_view A = gsl_matrix_view_array(Js, n, m);
-        rank = scaled_svd(&A.matrix, V, S, cs);
+        rank = scaled_svd(&A.matrix, V, S, cs, rank_tol(c));
         if (rank == 0)
             break;
         /* Truncated-SVD solution of A dz = -r, then dx = dz / colscale. */
@@ -572,10 +583,14 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
     out->info = info;
     out->niter = niter;
     out->trs = name;
-    /* GSL_ENOPROG: no step could reduce chi-square.  At a minimum reached to
-     * machine precision that is success; judged by the scaled gradient. */
+    /* GSL_ENOPROG (no step reduces chi-square) or the iteration limit at a
+     * minimum reached to machine precision is success; judged by the scaled
+     * gradient. */
     out->converged = (st == GSL_SUCCESS) && isfinite(out->chi2);
-    if (st == GSL_ENOPROG && isfinite(out->chi2)) {
+    if (st != GSL_SUCCESS && isfinite(out->chi2) && out->chi2 == 0.0) {
+        out->converged = 1; /* an exact fit */
+        out->info = 4;
+    } else if (st != GSL_SUCCESS && isfinite(out->chi2)) {
         gsl_vector *g = gsl_vector_alloc(c->nf);
         gsl_matrix *J = gsl_multifit_nlinear_jac(w);
         gsl_vector *f = gsl_multifit_nlinear_residual(w);
@@ -756,8 +771,7 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
     gsl_matrix *J = gsl_matrix_alloc(n, ne);
     gsl_matrix *V = gsl_matrix_alloc(ne, ne);
     gsl_vector *S = gsl_vector_alloc(ne);
-    gsl_vector *work = gsl_vector_alloc(ne);
-    if (!J || !V || !S || !work) {
+    if (!J || !V || !S) {
         singular = 1;
     } else {
         for (size_t i = 0; i < n; i++) {
@@ -766,23 +780,13 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
             for (size_t q = 0; q < ne; q++)
                 gsl_matrix_set(J, i, q, c->Jfull[i * np + est[q]] * dr);
         }
-        /* J = U S Vᵀ, (JᵀJ)⁻¹ = V S⁻² Vᵀ. Column scaling first, so that the
-         * rank test is not fooled by parameters of very different sizes. */
+        /* J = U S Vᵀ, (JᵀJ)⁻¹ = V S⁻² Vᵀ, on the column-scaled J so that
+         * the rank test is not fooled by parameters of different sizes. */
         double *colscale = calloc(ne, sizeof *colscale);
-        for (size_t q = 0; q < ne && colscale; q++) {
-            gsl_vector_view col = gsl_matrix_column(J, q);
-            double nrm = gsl_blas_dnrm2(&col.vector);
-            colscale[q] = nrm > 0 ? nrm : 1.0;
-            gsl_vector_scale(&col.vector, 1.0 / colscale[q]);
-        }
-        if (!colscale || gsl_linalg_SV_decomp(J, V, S, work) != GSL_SUCCESS) {
+        if (!colscale ||
+            scaled_svd(J, V, S, colscale, rank_tol(c)) < ne) {
             singular = 1;
         } else {
-            double smax = gsl_vector_get(S, 0);
-            double tol = smax * (double)(n > ne ? n : ne) * DBL_EPSILON;
-            for (size_t q = 0; q < ne; q++)
-                if (!(gsl_vector_get(S, q) > tol))
-                    singular = 1;
             if (!singular) {
                 double scale = pb->absolute_sigma ? 1.0 : res->redchi;
                 if (n == ne)
@@ -821,8 +825,6 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
         gsl_matrix_free(V);
     if (S)
         gsl_vector_free(S);
-    if (work)
-        gsl_vector_free(work);
     free(r0);
     free(pcopy);
 done:
@@ -846,6 +848,7 @@ static const char *info_reason(int info)
     case 1: return "converged: step smaller than xtol";
     case 2: return "converged: gradient smaller than gtol";
     case 3: return "converged: chi-square at a minimum to machine precision";
+    case 4: return "converged: exact fit (zero residuals)";
     default: return "converged";
     }
 }
@@ -902,6 +905,7 @@ int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
         if (!pb->params[j].fixed)
             c.free_idx[k++] = j;
     }
+    memcpy(c.p, p0, c.np * sizeof *p0); /* fixed parameters stay as given */
     if (eval_raw(&c, p0, c.r) != 0) {
         rc = mf_fail(err, MF_EDOMAIN,
                      "least squares: the model cannot be evaluated at the "

@@ -197,7 +197,7 @@ int mf_strd_load(mf_dataset *ds, mf_strd *pb, mf_error *err)
         pb->y = pb->ylog;
     }
     for (size_t j = 0; j < pb->np; j++) {
-        snprintf(pb->pname[j], sizeof pb->pname[j], "b%zu", j + 1);
+        snprintf(pb->pname[j], sizeof pb->pname[j], "b%d", (int)(j + 1) % 100);
         pb->par[j] = mf_lsq_par(pb->pname[j], "", 0.0);
     }
     return MF_OK;

@@ -27,7 +27,7 @@ typedef struct mf_strd {
     double *ylog;        /* Nelson is fitted on log y */
     int model;           /* index into the model table */
     mf_lsq_param par[MF_STRD_MAXP];
-    char pname[MF_STRD_MAXP][4];
+    char pname[MF_STRD_MAXP][8];
 } mf_strd;
 
 /* Reads the problem from a dataset of kind nist-strd (kept alive by the

@@ -1,0 +1,89 @@
+/* matfit COMMAND [OPTIONS] FILES...: the front end. */
+#include "cli.h"
+
+#include <gsl/gsl_errno.h>
+#include <string.h>
+
+#include "matfit/version.h"
+
+#define COMMAND(name)                                                          \
+    int cmd_##name(int, char **);                                              \
+    extern const char cmd_##name##_usage[];
+COMMAND(info)
+COMMAND(eval)
+COMMAND(params)
+COMMAND(strd)
+#undef COMMAND
+
+static const struct cli_command commands[] = {
+    {"info", cmd_info, "validate raw files and show what they hold",
+     cmd_info_usage},
+    {"params", cmd_params, "validate and list parameter files",
+     cmd_params_usage},
+    {"eval", cmd_eval, "evaluate a quantity of a parameter file",
+     cmd_eval_usage},
+    {"strd", cmd_strd, "check the fitter on NIST StRD problems",
+     cmd_strd_usage},
+};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+const struct cli_command *cli_find(const char *name)
+{
+    for (size_t i = 0; name && i < NCOMMANDS; i++)
+        if (strcmp(commands[i].name, name) == 0)
+            return &commands[i];
+    return NULL;
+}
+
+static void usage(FILE *fp)
+{
+    fprintf(fp,
+            "Usage: matfit COMMAND [OPTIONS] FILES...\n"
+            "Fit material parameters from raw test recordings (FORMATS.md "
+            "v1),\nwrite parameter files, and predict a soft actuator.\n\n"
+            "Commands:\n");
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        fprintf(fp, "  %-12s %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp, "  %-12s %s\n", "help", "help on a command");
+    fprintf(fp,
+            "\nEvery command takes --json (machine output), -o FILE (written "
+            "atomically)\nand --help. Exit status: 0 success, 1 bad input or "
+            "failed fit, 2 bad usage.\n");
+}
+
+int main(int argc, char **argv)
+{
+    /* Numerics report errors by return code; GSL must never abort. */
+    gsl_set_error_handler_off();
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
+        printf("matfit %s\n", mf_version());
+        return CLI_OK;
+    }
+    if (strcmp(cmd, "help") == 0) {
+        if (argc < 3) {
+            usage(stdout);
+            return CLI_OK;
+        }
+        const struct cli_command *c = cli_find(argv[2]);
+        if (!c)
+            return cli_usage("help", "unknown command '%s'", argv[2]);
+        fputs(c->usage, stdout);
+        return CLI_OK;
+    }
+    const struct cli_command *c = cli_find(cmd);
+    if (!c) {
+        fprintf(stderr, "matfit: unknown command '%s'\n", cmd);
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    return c->run(argc - 1, argv + 1);
+}

@@ -1,0 +1,87 @@
+/* The functional forms of the parameter file (include/matfit/forms.h).
+ * E(T) forms: the four-parameter log-logistic (dose-response) curve in
+ * absolute temperature, Mahieux–Reifsnider's Weibull form (Compos. A 2001)
+ * and Gibson's tanh form (Gibson et al., J. Compos. Mater. 2006). */
+#include "matfit/forms.h"
+
+#include <math.h>
+#include <string.h>
+
+#define KELVIN 273.15
+
+static double f_constant(const double *p, double x)
+{
+    (void)x;
+    return p[0];
+}
+
+/* y = value + slope·(x − ref): the paper's linear resistivity. */
+static double f_linear(const double *p, double x)
+{
+    return p[0] + p[1] * (x - p[2]);
+}
+
+/* E = E_r + (E_g − E_r) / (1 + (T/T_m)^s), T in kelvin. */
+static double f_log_logistic(const double *p, double x)
+{
+    double t = (x + KELVIN) / (p[2] + KELVIN);
+    if (t <= 0)
+        return p[0];
+    return p[1] + (p[0] - p[1]) / (1.0 + pow(t, p[3]));
+}
+
+/* E = E_r + (E_g − E_r)·exp(−(T/T_β)^m), T in kelvin. */
+static double f_weibull(const double *p, double x)
+{
+    double t = (x + KELVIN) / (p[2] + KELVIN);
+    if (t <= 0)
+        return p[0];
+    return p[1] + (p[0] - p[1]) * exp(-pow(t, p[3]));
+}
+
+/* E = (E_g + E_r)/2 − (E_g − E_r)/2 · tanh(k·(T − T_k)). */
+static double f_tanh(const double *p, double x)
+{
+    return 0.5 * (p[0] + p[1]) - 0.5 * (p[0] - p[1]) * tanh(p[3] * (x - p[2]));
+}
+
+/* Sigmoidal step between two straight lines (cp through Tg):
+ * y = (a + b·(x−x0))·(1−σ) + (a + Δ + b2·(x−x0))·σ, σ = 1/(1+exp(−(x−x0)/w)). */
+static double f_step(const double *p, double x)
+{
+    double z = (x - p[3]) / p[4];
+    double s = 1.0 / (1.0 + exp(-z));
+    return (p[0] + p[1] * (x - p[3])) * (1 - s) +
+           (p[0] + p[2] + p[5] * (x - p[3])) * s;
+}
+
+static const mf_form forms[] = {
+    {"constant", 1, {"value"}, "y = value", f_constant},
+    {"linear", 3, {"value", "slope", "ref"}, "y = value + slope*(x - ref)",
+     f_linear},
+    {"log_logistic", 4, {"E_glassy", "E_rubbery", "T_m", "s"},
+     "E = E_rubbery + (E_glassy - E_rubbery)/(1 + ((T+273.15)/(T_m+273.15))^s)",
+     f_log_logistic},
+    {"weibull", 4, {"E_glassy", "E_rubbery", "T_beta", "m"},
+     "E = E_rubbery + (E_glassy - E_rubbery)*exp(-((T+273.15)/(T_beta+273.15))^m)",
+     f_weibull},
+    {"tanh", 4, {"E_glassy", "E_rubbery", "T_k", "k"},
+     "E = (E_glassy+E_rubbery)/2 - (E_glassy-E_rubbery)/2*tanh(k*(T - T_k))",
+     f_tanh},
+    {"step", 6, {"value", "slope", "delta", "x0", "width", "slope2"},
+     "y = (value + slope*(x-x0))*(1-s) + (value + delta + slope2*(x-x0))*s, "
+     "s = 1/(1+exp(-(x-x0)/width))",
+     f_step},
+};
+#define NFORMS (sizeof forms / sizeof forms[0])
+
+const mf_form *mf_form_find(const char *name)
+{
+    for (size_t i = 0; name && i < NFORMS; i++)
+        if (strcmp(forms[i].name, name) == 0)
+            return &forms[i];
+    return NULL;
+}
+
+size_t mf_form_count(void) { return NFORMS; }
+const mf_form *mf_form_at(size_t i) { return i < NFORMS ? &forms[i] : NULL; }

@@ -1,0 +1,22 @@
+/* matfit — atomic output files: written to a temporary file beside the
+ * target, then renamed over it, so a failure never leaves a half-written
+ * file behind. */
+#ifndef MATFIT_ATOMIC_H
+#define MATFIT_ATOMIC_H
+
+#include <stdio.h>
+#include "matfit/error.h"
+
+typedef struct mf_atomic {
+    FILE *fp;
+    char *path;
+    char *tmp;
+} mf_atomic;
+
+int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err);
+/* Flushes, syncs and renames; on failure removes the temporary file. */
+int mf_atomic_commit(mf_atomic *a, mf_error *err);
+/* Discards the temporary file. */
+void mf_atomic_abort(mf_atomic *a);
+
+#endif

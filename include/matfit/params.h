@@ -1,0 +1,100 @@
+/* matfit — the parameter file (docs/PARAMS.md, schema version 1).
+ *
+ * One JSON file per material batch: every fitted quantity with its value,
+ * unit, standard error, method and provenance (the input files with their
+ * SHA-256, their metadata, the matfit version and the time).  A quantity is
+ * either a scalar or a function of one variable (a form of
+ * include/matfit/forms.h with its parameters and their covariance).
+ * Written atomically; read back exactly (17 significant digits); the reader
+ * validates the schema and the units.
+ */
+#ifndef MATFIT_PARAMS_H
+#define MATFIT_PARAMS_H
+
+#include <stddef.h>
+#include "matfit/dataset.h"
+#include "matfit/error.h"
+#include "matfit/forms.h"
+
+#define MF_PARAMS_SCHEMA "matfit.params"
+#define MF_PARAMS_SCHEMA_VERSION 1
+
+typedef struct mf_params mf_params;
+typedef struct mf_prov mf_prov;
+
+/* Provenance: the raw files a quantity was fitted from. */
+mf_prov *mf_prov_alloc(void);
+void mf_prov_free(mf_prov *p);
+/* Hashes the dataset's file and records its metadata. */
+int mf_prov_add_dataset(mf_prov *p, const mf_dataset *ds, mf_error *err);
+/* Records a named setting of the fit (an option the user gave). */
+int mf_prov_add_setting(mf_prov *p, const char *key, const char *value);
+
+typedef struct mf_function {
+    char form[32];
+    char variable[32];   /* e.g. "temperature_C" */
+    size_t npar;
+    char names[MF_FORM_MAXP][32];
+    char units[MF_FORM_MAXP][24];
+    double value[MF_FORM_MAXP];
+    double se[MF_FORM_MAXP];     /* NAN where not estimated */
+    double cov[MF_FORM_MAXP * MF_FORM_MAXP];
+    int has_cov;
+    double range[2];             /* the fitted data's range of the variable */
+} mf_function;
+
+typedef struct mf_quantity {
+    char name[64];
+    char unit[32];
+    char description[160];
+    char method[256];
+    int is_function;
+    double value;   /* scalar */
+    double se;      /* NAN where not estimated */
+    mf_function fn; /* function */
+} mf_quantity;
+
+mf_params *mf_params_alloc(const char *material, const char *batch);
+void mf_params_free(mf_params *P);
+const char *mf_params_material(const mf_params *P);
+const char *mf_params_batch(const mf_params *P);
+
+int mf_params_set_scalar(mf_params *P, const char *name,
+                         const char *description, double value,
+                         const char *unit, double se, const char *method,
+                         const mf_prov *prov, mf_error *err);
+int mf_params_set_function(mf_params *P, const char *name,
+                           const char *description, const char *unit,
+                           const mf_function *fn, const char *method,
+                           const mf_prov *prov, mf_error *err);
+/* Attaches a JSON text as the quantity's "details" (fit-specific extras:
+ * events, alternatives); it must parse as a JSON object. */
+int mf_params_set_details(mf_params *P, const char *name, const char *json,
+                          mf_error *err);
+
+size_t mf_params_count(const mf_params *P);
+const char *mf_params_name(const mf_params *P, size_t i);
+int mf_params_has(const mf_params *P, const char *name);
+int mf_params_get(const mf_params *P, const char *name, mf_quantity *q,
+                  mf_error *err);
+/* Copies quantity `name` (with provenance and details) from src. */
+int mf_params_copy(mf_params *dst, const mf_params *src, const char *name,
+                   mf_error *err);
+
+/* Value of a quantity at x (scalars ignore x). */
+int mf_quantity_eval(const mf_quantity *q, double x, double *y, mf_error *err);
+/* Standard error of a function quantity at x by the delta method (NAN where
+ * no covariance is stored). */
+double mf_quantity_eval_se(const mf_quantity *q, double x);
+
+int mf_params_write(const mf_params *P, const char *path, mf_error *err);
+/* Serialised text (caller frees). */
+char *mf_params_dumps(const mf_params *P);
+int mf_params_read(const char *path, mf_params **out, mf_error *err);
+int mf_params_parse(const char *name, const char *buf, size_t len,
+                    mf_params **out, mf_error *err);
+
+/* The units a parameter file may use. */
+int mf_unit_known(const char *unit);
+
+#endif

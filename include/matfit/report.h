@@ -1,0 +1,23 @@
+/* matfit — reports: the text report of a least-squares fit in the style
+ * users know from lmfit, and its JSON form.  Reports only format results;
+ * they never compute a fit. */
+#ifndef MATFIT_REPORT_H
+#define MATFIT_REPORT_H
+
+#include <jansson.h>
+#include <stdio.h>
+#include "matfit/lsq.h"
+
+/* [[Fit Statistics]], [[Variables]] (value +/- stderr (rel%) unit),
+ * [[Correlations]] above min_corr, and warnings. */
+void mf_report_lsq(FILE *out, const mf_lsq_result *res, double min_corr);
+
+/* {"method", "converged", "reason", "nfev", "ndata", "nvarys", "chisqr",
+ *  "redchi", "aic", "aicc", "bic", "rsquared", "parameters": {name: {value,
+ *  stderr, unit, fixed, at_bound}}, "correlations": {...}} */
+json_t *mf_report_lsq_json(const mf_lsq_result *res);
+
+/* A number for JSON: a real, or null where not finite. */
+json_t *mf_json_num(double v);
+
+#endif

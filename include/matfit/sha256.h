@@ -1,0 +1,22 @@
+/* matfit — SHA-256 (FIPS 180-4), for the provenance of parameter files. */
+#ifndef MATFIT_SHA256_H
+#define MATFIT_SHA256_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "matfit/error.h"
+
+typedef struct mf_sha256 {
+    uint32_t h[8];
+    uint64_t len;
+    unsigned char buf[64];
+    size_t nbuf;
+} mf_sha256;
+
+void mf_sha256_init(mf_sha256 *s);
+void mf_sha256_update(mf_sha256 *s, const void *data, size_t n);
+/* Writes 64 lower-case hex digits and a NUL into hex[65]. */
+void mf_sha256_final(mf_sha256 *s, char hex[65]);
+int mf_sha256_file(const char *path, char hex[65], mf_error *err);
+
+#endif

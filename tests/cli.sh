@@ -1,0 +1,86 @@
+#!/bin/sh
+# Command-line tests: exit codes, help, output files, and the bad-input
+# suite (each malformed file: exit 1, a message naming the file and line,
+# and no output file left behind).
+M=${1:-build/matfit}
+SHARED=${MATFIT_SHARED:-../shared}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0; failn=0
+ok() { pass=$((pass + 1)); }
+bad() { failn=$((failn + 1)); echo "FAIL: $*" >&2; }
+
+# expect CODE DESCRIPTION -- COMMAND...
+expect() {
+    want=$1; shift; desc=$1; shift
+    "$@" >"$T/out" 2>"$T/err"; got=$?
+    if [ "$got" -eq "$want" ]; then ok; else
+        bad "$desc: exit $got, expected $want"; cat "$T/err" >&2; fi
+}
+has() { # has FILE TEXT DESCRIPTION
+    if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $1"; fi
+}
+
+expect 2 "no arguments" "$M"
+expect 0 "--help" "$M" --help;            has "$T/out" "Usage: matfit" "--help"
+expect 0 "--version" "$M" --version;      has "$T/out" "matfit 0.1.0" "--version"
+expect 2 "unknown command" "$M" frobnicate; has "$T/err" "unknown command" "unknown"
+expect 0 "help info" "$M" help info;      has "$T/out" "Usage: matfit info" "help"
+expect 2 "help unknown" "$M" help nonesuch
+expect 0 "info --help" "$M" info --help;  has "$T/out" "Usage: matfit info" "--help"
+expect 2 "unknown option" "$M" info --bogus tests/data/good_tensile.csv
+expect 2 "option without value" "$M" info tests/data/good_tensile.csv -o
+expect 2 "no files" "$M" info
+expect 2 "bad option value" "$M" strd --start 3 x.csv
+expect 1 "missing file" "$M" info "$T/does-not-exist.csv"
+has "$T/err" "does-not-exist.csv" "missing file message"
+
+expect 0 "info good" "$M" info tests/data/good_tensile.csv
+has "$T/out" "test = tensile" "info text"
+has "$T/out" "not used" "ignored column reported"
+expect 0 "info --json" "$M" info --json tests/data/good_tensile.csv
+has "$T/out" '"test": "tensile"' "info json"
+expect 0 "info -o" "$M" info -o "$T/info.txt" tests/data/good_tensile.csv
+[ -s "$T/info.txt" ] && ok || bad "info -o wrote nothing"
+[ ! -s "$T/out" ] && ok || bad "info -o still printed on stdout"
+# one bad file among good ones: exit 1 and no output file
+expect 1 "info mixed" "$M" info -o "$T/mixed.txt" tests/data/good_tensile.csv tests/bad/05_text_number.csv
+[ ! -e "$T/mixed.txt" ] && ok || bad "output left behind after failure"
+
+expect 0 "params" "$M" params tests/data/sample_params.json
+has "$T/out" "resistivity" "params list"
+expect 1 "params bad version" "$M" params tests/data/bad_version_params.json
+has "$T/err" "schema_version 9 is not supported" "version message"
+expect 0 "eval" "$M" eval tests/data/sample_params.json resistivity 25 35
+has "$T/out" "0.021" "eval value at 35"
+expect 0 "eval json" "$M" eval --json tests/data/sample_params.json resistivity 45
+has "$T/out" '"value": 0.02199999' "eval json value"
+expect 0 "eval scalar" "$M" eval tests/data/sample_params.json density
+has "$T/out" "density = 1210" "eval scalar"
+expect 1 "eval unknown quantity" "$M" eval tests/data/sample_params.json nope 1
+expect 2 "eval bad number" "$M" eval tests/data/sample_params.json resistivity warm
+expect 2 "eval function without x" "$M" eval tests/data/sample_params.json resistivity
+
+# The bad-input suite.
+n=0
+while IFS='|' read -r f line frag; do
+    case "$f" in ''|\#*) continue ;; esac
+    n=$((n + 1))
+    "$M" info -o "$T/bad-out.txt" "tests/bad/$f" >"$T/out" 2>"$T/err"; got=$?
+    [ "$got" -eq 1 ] && ok || bad "$f: exit $got, expected 1"
+    grep -q "tests/bad/$f$line" "$T/err" && ok || { bad "$f: message does not name tests/bad/$f$line"; cat "$T/err" >&2; }
+    [ -z "$frag" ] || { grep -q -- "$frag" "$T/err" && ok || bad "$f: message lacks '$frag'"; }
+    ls "$T" | grep -q 'bad-out' && bad "$f: output file left behind" || ok
+done < tests/bad/EXPECT
+[ "$n" -ge 25 ] && ok || bad "bad-input suite has only $n files"
+
+if [ -d "$SHARED/external/nist" ]; then
+    expect 0 "strd all NIST problems" "$M" strd -o "$T/strd.json" --json "$SHARED"/external/nist/*.csv
+    has "$T/strd.json" '"problem": "MGH09"' "strd json"
+    c=$(grep -c '"ok": true' "$T/strd.json"); [ "$c" -eq 54 ] && ok || bad "strd: $c of 54 fits ok"
+else
+    echo "SKIPPED: $SHARED/external/nist is absent (CI always has it)" >&2
+fi
+
+echo "cli: $pass passed, $failn failed"
+[ "$failn" -eq 0 ]
