@@ -64,3 +64,34 @@ typedef int (*cli_optfn)(int opt, const char *arg, void *ctx);
 int cli_parse(const char *cmd, int argc, char **argv,
               const struct option *extra, struct cli_common *c, cli_optfn fn,
               void *ctx, int *first);
+
+/* ---- the shared driver of every fit command ------------------------ */
+#include "matfit/dataset.h"
+#include "matfit/params.h"
+
+struct fit_kind {
+    const char *cmd;  /* the command, e.g. "resistivity" */
+    const char *test; /* the raw-file kind it takes, e.g. "resistance" */
+    /* Fits one file; returns the result or NULL with err set. */
+    void *(*fit)(mf_dataset *ds, void *opts, mf_error *err);
+    void (*free)(void *res);
+    /* MF_OK when the result may be reported as valid. */
+    int (*status)(const void *res, char *why, size_t n);
+    void (*report)(FILE *fp, const void *res);
+    /* The JSON document for all files (combined values at the top). */
+    json_t *(*json)(void *const *res, mf_dataset *const *ds, size_t n);
+    /* Adds the fitted quantities to P (combined over the files). */
+    int (*to_params)(mf_params *P, void *const *res, mf_dataset *const *ds,
+                     size_t n, const mf_prov *prov, mf_error *err);
+};
+
+/* Runs a fit command: options (common ones, --write-params FILE,
+ * --material, --batch, plus `extra` handled by fn), every file, reports,
+ * parameter file.  Exit code as the CLI conventions say. */
+int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
+                 const struct option *extra, cli_optfn fn, void *opts);
+
+/* Opens the parameter file to update (or a new one) and writes it back
+ * atomically. */
+int cli_params_load(const char *path, const char *material, const char *batch,
+                    mf_params **P);

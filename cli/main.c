@@ -13,6 +13,8 @@ COMMAND(info)
 COMMAND(eval)
 COMMAND(params)
 COMMAND(strd)
+COMMAND(resistivity)
+COMMAND(joule)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -22,6 +24,10 @@ static const struct cli_command commands[] = {
      cmd_params_usage},
     {"eval", cmd_eval, "evaluate a quantity of a parameter file",
      cmd_eval_usage},
+    {"resistivity", cmd_resistivity,
+     "resistivity versus temperature with hysteresis", cmd_resistivity_usage},
+    {"joule", cmd_joule, "heat capacity and loss of Joule heating (Eq. 2)",
+     cmd_joule_usage},
     {"strd", cmd_strd, "check the fitter on NIST StRD problems",
      cmd_strd_usage},
 };

@@ -1,6 +1,17 @@
 #!/bin/sh
-# make demo: the main job on the bundled reference batch.
+# make demo: the main job on the bundled reference batch (datasets/cpla-ref),
+# fit by fit, into one parameter file.
 M=${1:-build/matfit}
+OUT=${DEMO_OUT:-build/demo}
 set -e
-echo "== matfit $($M --version | cut -d' ' -f2): the reference CPLA batch (datasets/cpla-ref)"
-$M info datasets/cpla-ref/*.csv
+mkdir -p "$OUT"
+rm -f "$OUT/params.json"
+R=datasets/cpla-ref
+echo "== matfit $($M --version | cut -d' ' -f2) on the reference CPLA batch ($R)"
+$M info $R/*.csv | grep 'test ='
+echo; echo "== resistivity"
+$M resistivity --write-params "$OUT/params.json" --material CPLA --batch reference $R/resistance.csv
+echo; echo "== Joule heating and cooling (4 recordings at 50 mA)"
+$M joule --write-params "$OUT/params.json" $R/joule_50mA_*.csv | sed -n '/^== .*_1.csv/,/^== .*_2.csv/p' | sed '$d'
+echo; echo "== the parameter file: $OUT/params.json"
+$M params "$OUT/params.json"

@@ -437,8 +437,12 @@ static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
 /* Gauss–Newton polish at c->p: near a minimum it converges where the
  * damped trust region crawls (ill-conditioned, near-zero residual problems
  * such as NIST Lanczos1).  Steps are halved until chi-square decreases and
- * kept inside the bounds.  Returns the rank of the Jacobian at the end. */
-static size_t polish(struct ctx *c, double *chi_out)
+ * kept inside the bounds.  Returns the rank of the Jacobian at the end;
+ * *stationary is set when the full Gauss–Newton step predicts a reduction
+ * of chi-square below 1e-10 of it: the point is a minimum to the precision
+ * the residuals allow.  max_steps = 0 only checks. */
+static size_t polish(struct ctx *c, double *chi_out, int *stationary,
+                     int max_steps)
 {
     size_t n = c->n, m = c->nf, rank = 0;
     double *Js = malloc(n * m * sizeof *Js), *r0 = malloc(n * sizeof *r0);
@@ -448,9 +452,10 @@ static size_t polish(struct ctx *c, double *chi_out)
     gsl_vector *dx = gsl_vector_alloc(m);
     gsl_vector *b = gsl_vector_alloc(n);
     double chi = HUGE_VAL;
+    *stationary = 0;
     if (!Js || !r0 || !cs || !p0 || !V || !S || !dx || !b)
         goto out;
-    for (int it = 0; it < 30; it++) {
+    for (int it = 0;; it++) {
         chi = jac_at(c, Js, r0);
         if (!isfinite(chi))
             break;
@@ -462,15 +467,23 @@ static size_t polish(struct ctx *c, double *chi_out)
         for (size_t i = 0; i < n; i++)
             gsl_vector_set(b, i, -r0[i]);
         gsl_vector_set_zero(dx);
+        double predicted = 0; /* ||U1' r||²: the reduction a GN step promises */
         for (size_t q = 0; q < rank; q++) {
             gsl_vector_view uq = gsl_matrix_column(&A.matrix, q);
             double coef;
             gsl_blas_ddot(&uq.vector, b, &coef);
+            predicted += coef * coef;
             coef /= gsl_vector_get(S, q);
             for (size_t k = 0; k < m; k++)
                 gsl_vector_set(dx, k, gsl_vector_get(dx, k) +
                                           coef * gsl_matrix_get(V, k, q));
         }
+        if (predicted <= 1e-10 * chi || chi == 0.0) {
+            *stationary = 1;
+            break;
+        }
+        if (it >= max_steps)
+            break;
         memcpy(p0, c->p, c->np * sizeof *p0);
         int accepted = 0;
         double t = 1.0, chi_t = HUGE_VAL;
@@ -587,35 +600,22 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
      * minimum reached to machine precision is success; judged by the scaled
      * gradient. */
     out->converged = (st == GSL_SUCCESS) && isfinite(out->chi2);
-    if (st != GSL_SUCCESS && isfinite(out->chi2) && out->chi2 == 0.0) {
-        out->converged = 1; /* an exact fit */
-        out->info = 4;
-    } else if (st != GSL_SUCCESS && isfinite(out->chi2)) {
-        gsl_vector *g = gsl_vector_alloc(c->nf);
-        gsl_matrix *J = gsl_multifit_nlinear_jac(w);
-        gsl_vector *f = gsl_multifit_nlinear_residual(w);
-        if (g) {
-            gsl_blas_dgemv(CblasTrans, 1.0, J, f, 0.0, g);
-            double gmax = 0;
-            for (size_t k = 0; k < c->nf; k++) {
-                double xk = fabs(gsl_vector_get(x, k));
-                double gk = fabs(gsl_vector_get(g, k)) * (xk > 1 ? xk : 1);
-                if (gk > gmax)
-                    gmax = gk;
-            }
-            double scale = out->chi2 > DBL_MIN ? out->chi2 : DBL_MIN;
-            if (gmax / scale < 1e-6)
-                out->converged = 1, out->info = 3;
-            gsl_vector_free(g);
-        }
-    }
     gsl_multifit_nlinear_free(w);
     gsl_vector_free(u);
     out->rank = c->nf;
-    if (out->converged) {
+    /* A converged run ends with the Gauss–Newton polish; a run GSL stopped
+     * for another reason (the iteration limit, or no progress possible from
+     * a start that already was the minimum) counts as converged when the
+     * point is found stationary, without further steps. */
+    if (isfinite(out->chi2)) {
         double chi;
-        out->rank = polish(c, &chi);
+        int stationary;
+        out->rank = polish(c, &chi, &stationary, out->converged ? 30 : 0);
         out->chi2 = chi;
+        if (!out->converged && stationary) {
+            out->converged = 1;
+            out->info = chi == 0.0 ? 4 : 3;
+        }
     }
     return MF_OK;
 }
@@ -847,7 +847,7 @@ static const char *info_reason(int info)
     switch (info) {
     case 1: return "converged: step smaller than xtol";
     case 2: return "converged: gradient smaller than gtol";
-    case 3: return "converged: chi-square at a minimum to machine precision";
+    case 3: return "converged: Gauss-Newton step predicts no further reduction";
     case 4: return "converged: exact fit (zero residuals)";
     default: return "converged";
     }

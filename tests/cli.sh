@@ -82,5 +82,51 @@ else
     echo "SKIPPED: $SHARED/external/nist is absent (CI always has it)" >&2
 fi
 
+# The reference batch is exactly the generator's output (never edited by hand).
+if [ -x build/gen_reference ] || make -s build/gen_reference >/dev/null 2>&1; then
+    build/gen_reference "$T/gen" && ok || bad "gen_reference failed"
+    for f in datasets/cpla-ref/*.csv datasets/cpla-ref.truth.json; do
+        g="$T/gen/${f#datasets/}"
+        cmp -s "$f" "$g" && ok || bad "$f differs from the generator's output"
+    done
+    n_gen=$(ls "$T/gen/cpla-ref" | wc -l); n_ds=$(ls datasets/cpla-ref | wc -l)
+    [ "$n_gen" -eq "$n_ds" ] && ok || bad "datasets/cpla-ref has $n_ds files, the generator writes $n_gen"
+fi
+cmp -s docs/FORMATS.md "$SHARED/FORMATS.md" && ok || bad "docs/FORMATS.md is not in step with $SHARED/FORMATS.md"
+
+# Fits on the reference batch: exit codes, JSON keys, parameter file.
+R=datasets/cpla-ref
+expect 0 "resistivity" "$M" resistivity "$R/resistance.csv"
+has "$T/out" "Hysteresis" "resistivity report"
+expect 0 "resistivity json" "$M" resistivity --json "$R/resistance.csv"
+for k in rho_ref_ohm_m ref_C slope_ohm_m_per_C alpha_per_C branches max_fraction at_C loop_area; do
+    has "$T/out" "\"$k\"" "resistivity json key $k"; done
+expect 2 "resistivity bad --ref" "$M" resistivity --ref warm "$R/resistance.csv"
+expect 1 "resistivity on a joule file" "$M" resistivity "$R/joule_50mA_1.csv"
+has "$T/err" "needs test = resistance" "kind mismatch message"
+expect 0 "resistivity params" "$M" resistivity --write-params "$T/p.json" --material CPLA "$R/resistance.csv"
+expect 0 "joule" "$M" joule --write-params "$T/p.json" "$R"/joule_50mA_*.csv
+has "$T/out" "passive cooling" "joule report"
+expect 0 "joule json" "$M" joule --json "$R/joule_50mA_1.csv"
+for k in heat_capacity_J_per_K loss_W_per_K specific_heat_J_per_kgK h_W_per_m2K ambient_C rmse_C heat_capacity_stderr loss_stderr steady_C time_to_tg_s cooling_time_s; do
+    has "$T/out" "\"$k\"" "joule json key $k"; done
+expect 0 "params after fits" "$M" params "$T/p.json"
+for q in resistivity resistivity_alpha heat_capacity loss_coefficient specific_heat h; do
+    has "$T/out" "$q" "parameter file holds $q"; done
+has "$T/p.json" '"sha256"' "provenance hashes"
+expect 0 "eval resistivity" "$M" eval "$T/p.json" resistivity 25 55
+# joule without voltage needs --params with a resistivity
+grep -v '^[0-9]' "$R/joule_50mA_1.csv" | sed 's/,voltage_V//' > "$T/nov.csv"
+grep '^[0-9]' "$R/joule_50mA_1.csv" | awk -F, '{print $1","$2","$4}' >> "$T/nov.csv"
+expect 1 "joule without voltage" "$M" joule -o "$T/j.txt" "$T/nov.csv"
+has "$T/err" "resistivity" "joule needs resistivity"
+[ ! -e "$T/j.txt" ] && ok || bad "joule left output after failure"
+expect 0 "joule with params" "$M" joule --params "$T/p.json" "$T/nov.csv"
+has "$T/out" "I^2\*R(T)" "joule power from resistivity"
+# a fit that cannot run leaves the parameter file as it was
+cp "$T/p.json" "$T/p_before.json"
+expect 1 "joule bad file keeps params" "$M" joule --write-params "$T/p.json" "$R/joule_50mA_1.csv" tests/bad/05_text_number.csv
+cmp -s "$T/p.json" "$T/p_before.json" && ok || bad "parameter file changed by a failed run"
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -1,0 +1,114 @@
+/* Writes the bundled reference CPLA batch, shaped after the paper
+ * (../shared/reference/000_1ef57b60abdccd94.txt), and its truth.
+ *
+ *   build/gen_reference DIR   writes the CSV files into DIR/cpla-ref/ and
+ *                             the truth into DIR/cpla-ref.truth.json
+ *
+ * Every file comes from datasets/gen/synth.c with a fixed seed, so the
+ * batch is reproducible to the byte; tests regenerate it and compare.
+ * The truth is kept outside the batch folder: nothing in a recording gives
+ * it away. */
+#include <errno.h>
+#include <gsl/gsl_rng.h>
+#include <jansson.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "synth.h"
+
+static char outdir[4096];
+static json_t *truth;
+
+static FILE *open_out(const char *name)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/cpla-ref/%s", outdir, name);
+    FILE *fp = fopen(path, "w");
+    if (!fp) {
+        fprintf(stderr, "gen_reference: %s: %s\n", path, strerror(errno));
+        exit(1);
+    }
+    return fp;
+}
+
+static gsl_rng *rng_for(unsigned long seed)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, seed);
+    return r;
+}
+
+static void gen_resistance(void)
+{
+    struct synth_resistance p;
+    struct synth_resistance_truth t;
+    synth_resistance_default(&p);
+    gsl_rng *r = rng_for(101);
+    FILE *fp = open_out("resistance.csv");
+    synth_resistance(fp, &p, r, &t);
+    fclose(fp);
+    gsl_rng_free(r);
+    json_object_set_new(
+        truth, "resistance.csv",
+        json_pack("{s:f, s:f, s:f, s:f, s:f, s:f}", "rho_ref_ohm_m", t.rho_ref,
+                  "slope_ohm_m_per_C", t.slope, "ref_C", 25.0,
+                  "hysteresis_max_fraction", t.max_fraction, "hysteresis_at_C",
+                  t.at_C, "loop_area_ohm_m_K", t.loop_area));
+}
+
+static void gen_joule(void)
+{
+    /* The paper repeated the 50 mA experiment five times; four here. */
+    for (int k = 0; k < 4; k++) {
+        struct synth_joule p;
+        struct synth_joule_truth t;
+        synth_joule_default(&p);
+        p.ambient = 22.0 + 0.3 * k;
+        p.ambient_logged = 22.0;
+        gsl_rng *r = rng_for(201 + (unsigned long)k);
+        char name[64];
+        snprintf(name, sizeof name, "joule_50mA_%d.csv", k + 1);
+        FILE *fp = open_out(name);
+        synth_joule(fp, &p, r, &t);
+        fclose(fp);
+        gsl_rng_free(r);
+        json_object_set_new(
+            truth, name,
+            json_pack("{s:f, s:f, s:f, s:f, s:f, s:f}", "heat_capacity_J_per_K",
+                      t.C, "loss_W_per_K", t.H, "specific_heat_J_per_kgK", t.c,
+                      "h_W_per_m2K", t.h, "ambient_C", t.ambient, "switch_off_s",
+                      t.t_off));
+    }
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: gen_reference DIR\n");
+        return 2;
+    }
+    snprintf(outdir, sizeof outdir, "%s", argv[1]);
+    char sub[4200];
+    snprintf(sub, sizeof sub, "%s/cpla-ref", outdir);
+    mkdir(outdir, 0755);
+    if (mkdir(sub, 0755) != 0 && errno != EEXIST) {
+        fprintf(stderr, "gen_reference: %s: %s\n", sub, strerror(errno));
+        return 1;
+    }
+    truth = json_object();
+    gen_resistance();
+    gen_joule();
+    char tp[4200];
+    snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
+    json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",
+                            "files", truth);
+    if (json_dump_file(doc, tp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) |
+                                    JSON_SORT_KEYS) != 0) {
+        fprintf(stderr, "gen_reference: cannot write %s\n", tp);
+        return 1;
+    }
+    json_decref(doc);
+    return 0;
+}

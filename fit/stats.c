@@ -1,0 +1,197 @@
+/* Model-free statistics (include/matfit/stats.h). */
+#include "matfit/stats.h"
+
+#include <gsl/gsl_multifit.h>
+#include <gsl/gsl_sort.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+double mf_median(const double *x, size_t n)
+{
+    if (n == 0)
+        return NAN;
+    double *c = malloc(n * sizeof *c);
+    if (!c)
+        return NAN;
+    memcpy(c, x, n * sizeof *c);
+    gsl_sort(c, 1, n);
+    double m = n % 2 ? c[n / 2] : 0.5 * (c[n / 2 - 1] + c[n / 2]);
+    free(c);
+    return m;
+}
+
+double mf_sd(const double *x, size_t n)
+{
+    if (n < 2)
+        return NAN;
+    double m = 0, s = 0;
+    for (size_t i = 0; i < n; i++)
+        m += x[i];
+    m /= (double)n;
+    for (size_t i = 0; i < n; i++)
+        s += (x[i] - m) * (x[i] - m);
+    return sqrt(s / (double)(n - 1));
+}
+
+double mf_noise_sd_diff2(const double *y, size_t n)
+{
+    if (n < 5)
+        return NAN;
+    size_t m = n - 2;
+    double *d = malloc(m * sizeof *d);
+    if (!d)
+        return NAN;
+    for (size_t i = 0; i < m; i++)
+        d[i] = y[i] - 2 * y[i + 1] + y[i + 2];
+    double med = mf_median(d, m);
+    for (size_t i = 0; i < m; i++)
+        d[i] = fabs(d[i] - med);
+    /* 1.4826·MAD estimates the sd of d, which is √6 σ for white noise */
+    double s = 1.482602218505602 * mf_median(d, m) / sqrt(6.0);
+    free(d);
+    return s;
+}
+
+double mf_acf1(const double *x, size_t n)
+{
+    if (n < 3)
+        return NAN;
+    double m = 0;
+    for (size_t i = 0; i < n; i++)
+        m += x[i];
+    m /= (double)n;
+    double num = 0, den = 0;
+    for (size_t i = 0; i < n; i++) {
+        den += (x[i] - m) * (x[i] - m);
+        if (i)
+            num += (x[i] - m) * (x[i - 1] - m);
+    }
+    return den > 0 ? num / den : 0.0;
+}
+
+double mf_durbin_watson(const double *e, size_t n)
+{
+    double num = 0, den = 0;
+    for (size_t i = 0; i < n; i++) {
+        den += e[i] * e[i];
+        if (i)
+            num += (e[i] - e[i - 1]) * (e[i] - e[i - 1]);
+    }
+    return den > 0 ? num / den : 2.0;
+}
+
+double mf_runs_z(const double *e, size_t n)
+{
+    size_t np = 0, nm = 0, runs = 0;
+    int prev = 0;
+    for (size_t i = 0; i < n; i++) {
+        int s = e[i] > 0 ? 1 : (e[i] < 0 ? -1 : 0);
+        if (!s)
+            continue;
+        if (s > 0)
+            np++;
+        else
+            nm++;
+        if (s != prev)
+            runs++;
+        prev = s;
+    }
+    double N = (double)(np + nm);
+    if (np == 0 || nm == 0)
+        return -HUGE_VAL;
+    double mu = 2.0 * np * nm / N + 1.0;
+    double var = (mu - 1.0) * (mu - 2.0) / (N - 1.0);
+    return var > 0 ? ((double)runs - mu) / sqrt(var) : 0.0;
+}
+
+double mf_polyfit(const double *x, const double *y, size_t n, int deg,
+                  double *yfit, double *coef, double *xc_out, double *xs_out)
+{
+    if (deg < 0 || deg > 5 || n <= (size_t)deg)
+        return -1;
+    size_t p = (size_t)deg + 1;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t i = 0; i < n; i++) {
+        if (x[i] < lo)
+            lo = x[i];
+        if (x[i] > hi)
+            hi = x[i];
+    }
+    double xc = 0.5 * (lo + hi), xs = hi > lo ? 0.5 * (hi - lo) : 1.0;
+    gsl_matrix *X = gsl_matrix_alloc(n, p);
+    gsl_vector *Y = gsl_vector_alloc(n), *c = gsl_vector_alloc(p);
+    gsl_matrix *cov = gsl_matrix_alloc(p, p);
+    gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc(n, p);
+    double chisq = -1;
+    if (X && Y && c && cov && w) {
+        for (size_t i = 0; i < n; i++) {
+            double u = (x[i] - xc) / xs, v = 1;
+            for (size_t k = 0; k < p; k++, v *= u)
+                gsl_matrix_set(X, i, k, v);
+            gsl_vector_set(Y, i, y[i]);
+        }
+        if (gsl_multifit_linear(X, Y, c, cov, &chisq, w) != 0)
+            chisq = -1;
+        for (size_t k = 0; coef && k < p; k++)
+            coef[k] = gsl_vector_get(c, k);
+        for (size_t i = 0; yfit && i < n; i++) {
+            double s = 0;
+            for (size_t k = 0; k < p; k++)
+                s += gsl_matrix_get(X, i, k) * gsl_vector_get(c, k);
+            yfit[i] = s;
+        }
+    }
+    if (xc_out)
+        *xc_out = xc;
+    if (xs_out)
+        *xs_out = xs;
+    if (X)
+        gsl_matrix_free(X);
+    if (Y)
+        gsl_vector_free(Y);
+    if (c)
+        gsl_vector_free(c);
+    if (cov)
+        gsl_matrix_free(cov);
+    if (w)
+        gsl_multifit_linear_free(w);
+    return chisq;
+}
+
+double mf_polyval(const double *coef, int deg, double xc, double xs, double x)
+{
+    double u = (x - xc) / xs, s = 0;
+    for (int k = deg; k >= 0; k--)
+        s = s * u + coef[k];
+    return s;
+}
+
+void mf_weighted_mean(const double *x, const double *se, size_t n,
+                      double *mean, double *se_mean)
+{
+    double sw = 0, swx = 0;
+    int weighted = 1;
+    for (size_t i = 0; i < n; i++)
+        if (!(se[i] > 0) || !isfinite(se[i]))
+            weighted = 0;
+    for (size_t i = 0; i < n; i++) {
+        double w = weighted ? 1.0 / (se[i] * se[i]) : 1.0;
+        sw += w;
+        swx += w * x[i];
+    }
+    double m = swx / sw;
+    *mean = m;
+    if (n == 1) {
+        *se_mean = se[0];
+        return;
+    }
+    double chi2 = 0;
+    for (size_t i = 0; i < n; i++) {
+        double w = weighted ? 1.0 / (se[i] * se[i]) : 1.0;
+        chi2 += w * (x[i] - m) * (x[i] - m);
+    }
+    double internal = weighted ? sqrt(1.0 / sw) : NAN;
+    double external = sqrt(chi2 / ((double)(n - 1) * sw));
+    *se_mean = weighted ? fmax(internal, external) : external;
+}

@@ -1,0 +1,45 @@
+/* matfit — model-free statistics shared by the fits and the diagnosis:
+ * noise floor, serial correlation, residual-structure tests, polynomial
+ * smoothing.  Plain arrays in, numbers out. */
+#ifndef MATFIT_STATS_H
+#define MATFIT_STATS_H
+
+#include <stddef.h>
+
+/* Noise standard deviation from the data alone: the robust (MAD) scale of
+ * second differences, d_i = y_{i-1} − 2y_i + y_{i+1}, divided by √6 — exact
+ * for white noise on any curve that is locally linear over three samples. */
+double mf_noise_sd_diff2(const double *y, size_t n);
+
+/* Median of a copy of x. */
+double mf_median(const double *x, size_t n);
+/* Standard deviation (n − 1) of x. */
+double mf_sd(const double *x, size_t n);
+
+/* Lag-1 autocorrelation of x about its mean. */
+double mf_acf1(const double *x, size_t n);
+
+/* Durbin–Watson statistic Σ(e_i − e_{i−1})² / Σ e_i² (≈ 2 for white). */
+double mf_durbin_watson(const double *e, size_t n);
+
+/* Wald–Wolfowitz runs test on the signs of e: the z score of the number of
+ * runs (negative: fewer runs than chance, i.e. structure). */
+double mf_runs_z(const double *e, size_t n);
+
+/* Least-squares polynomial of degree deg (≤ 5) in x (centred and scaled
+ * internally); writes the fitted values into yfit (may be NULL) and the
+ * coefficients of the scaled variable into coef (may be NULL); returns
+ * the residual sum of squares, or -1 on failure. */
+double mf_polyfit(const double *x, const double *y, size_t n, int deg,
+                  double *yfit, double *coef, double *xc, double *xs);
+double mf_polyval(const double *coef, int deg, double xc, double xs, double x);
+
+
+
+/* Inverse-variance weighted mean of n estimates with standard errors; the
+ * returned standard error is the larger of the internal one and the
+ * external one from the scatter (Birge ratio), so disagreeing specimens
+ * widen it.  With one estimate, its own. */
+void mf_weighted_mean(const double *x, const double *se, size_t n,
+                      double *mean, double *se_mean);
+#endif

@@ -1,0 +1,247 @@
+/* Resistivity and Joule fits recover the generator's truth over randomised
+ * cases (geometry, currents, R(T), c, h, noise, sampling rate):
+ * resistivity within 1 %, slope within 4 %, C and H within 2 %. */
+#define _GNU_SOURCE
+#include "harness.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_randist.h>
+
+#include "matfit/joule.h"
+#include "matfit/resistivity.h"
+#include "synth.h"
+
+/* Writes a synthetic file to memory and reads it back through the reader. */
+#define SYNTH_READ(call, ds)                                                   \
+    do {                                                                       \
+        char *buf_ = NULL;                                                     \
+        size_t len_ = 0;                                                       \
+        FILE *fp_ = open_memstream(&buf_, &len_);                              \
+        call;                                                                  \
+        fclose(fp_);                                                           \
+        if (getenv("MF_DUMP")) {                                               \
+            FILE *d_ = fopen(getenv("MF_DUMP"), "a");                          \
+            fwrite(buf_, 1, len_, d_);                                         \
+            fputs("\n#----\n", d_);                                           \
+            fclose(d_);                                                        \
+        }                                                                      \
+        mf_error e_ = {0};                                                     \
+        if (mf_dataset_read_mem("synth.csv", buf_, len_, 0, &(ds), &e_)) {     \
+            print_error("%s\n", e_.msg);                                       \
+            fail();                                                            \
+        }                                                                      \
+        free(buf_);                                                            \
+    } while (0)
+
+static void test_resistivity_truth(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 5150);
+    for (int k = 0; k < 60; k++) {
+        struct synth_resistance p;
+        synth_resistance_default(&p);
+        p.L_mm = gsl_ran_flat(rng, 5, 40);
+        p.W_mm = gsl_ran_flat(rng, 3, 20);
+        p.t_mm = gsl_ran_flat(rng, 0.5, 4);
+        p.rho25 = exp(gsl_ran_flat(rng, log(0.01), log(5)));
+        p.alpha = gsl_ran_flat(rng, -0.002, 0.012);
+        p.curv = gsl_ran_flat(rng, -2e-5, 2e-5);
+        p.hyst = gsl_ran_flat(rng, 0.0, 0.04);
+        p.Tmin = gsl_ran_flat(rng, 18, 26);
+        p.Tmax = gsl_ran_flat(rng, 50, 80);
+        p.step = gsl_ran_flat(rng, 0.5, 2.5);
+        p.noise_rel = gsl_ran_flat(rng, 0.0005, 0.004);
+        struct synth_resistance_truth t;
+        mf_dataset *ds = NULL;
+        SYNTH_READ(synth_resistance(fp_, &p, rng, &t), ds);
+        mf_resistivity_result *r = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_resistivity_fit(ds, NULL, &r, &err), MF_OK);
+        assert_close_rel(r->rho_ref, t.rho_ref, 0.01);
+        /* slope within 4 % of itself, or of the resistivity change over
+         * the sweep where the truth is nearly flat */
+        double tol = fmax(0.04 * fabs(t.slope),
+                          0.004 * t.rho_ref / (p.Tmax - p.Tmin));
+        assert_close_abs(r->slope, t.slope, tol);
+        assert_true(r->has_cooling);
+        /* hysteresis from the smooth branch fits, not the raw noise */
+        assert_close_abs(r->max_fraction, t.max_fraction,
+                         0.25 * fabs(t.max_fraction) + 2 * p.noise_rel);
+        assert_close_abs(r->loop_area, t.loop_area,
+                         0.25 * fabs(t.loop_area) +
+                             2 * p.noise_rel * t.rho_ref * (p.Tmax - p.Tmin));
+        if (p.hyst > 0.01)
+            assert_close_abs(r->at_C, t.at_C, 0.25 * (p.Tmax - p.Tmin));
+        mf_resistivity_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
+/* Adequacy: a straight, hysteresis-free sweep is called adequate; a strong
+ * loop is not. */
+static void test_resistivity_adequacy(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 11);
+    struct synth_resistance p;
+    synth_resistance_default(&p);
+    p.curv = 0;
+    p.hyst = 0;
+    mf_dataset *ds = NULL;
+    SYNTH_READ(synth_resistance(fp_, &p, rng, NULL), ds);
+    mf_resistivity_result *r = NULL;
+    assert_int_equal(mf_resistivity_fit(ds, NULL, &r, NULL), MF_OK);
+    assert_true(r->adequate);
+    mf_resistivity_result_free(r);
+    mf_dataset_free(ds);
+    p.hyst = 0.05;
+    SYNTH_READ(synth_resistance(fp_, &p, rng, NULL), ds);
+    assert_int_equal(mf_resistivity_fit(ds, NULL, &r, NULL), MF_OK);
+    assert_false(r->adequate);
+    assert_non_null(strstr(r->verdict, "not adequate"));
+    mf_resistivity_result_free(r);
+    mf_dataset_free(ds);
+    gsl_rng_free(rng);
+}
+
+static void test_joule_truth(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 2718);
+    for (int k = 0; k < 40; k++) {
+        struct synth_joule p;
+        synth_joule_default(&p);
+        p.L_mm = gsl_ran_flat(rng, 6, 30);
+        p.W_mm = gsl_ran_flat(rng, 5, 20);
+        p.t_mm = gsl_ran_flat(rng, 0.5, 3);
+        p.c = gsl_ran_flat(rng, 1200, 2400);
+        p.h = gsl_ran_flat(rng, 8, 80);
+        p.ambient = gsl_ran_flat(rng, 15, 30);
+        p.ambient_logged = p.ambient + gsl_ran_flat(rng, -1, 1);
+        p.rho25 = exp(gsl_ran_flat(rng, log(0.05), log(2)));
+        p.alpha = gsl_ran_flat(rng, 0, 0.006);
+        p.dt = gsl_ran_flat(rng, 0.1, 2.0);
+        p.noise_T = gsl_ran_flat(rng, 0.02, 0.2);
+        /* a current that heats by 40–90 K at steady state */
+        double L = p.L_mm * 1e-3, W = p.W_mm * 1e-3, t = p.t_mm * 1e-3;
+        double A = 2 * (L * W + L * t + W * t), R = p.rho25 * L / (W * t);
+        double dTss = gsl_ran_flat(rng, 40, 90);
+        p.current = sqrt(p.h * A * dTss / R);
+        p.tg = p.ambient + gsl_ran_flat(rng, 0.4, 0.8) * dTss * 0.6;
+        double tau = p.density * L * W * t * p.c / (p.h * A);
+        p.t_on = 5 * p.dt;
+        p.t_end = p.t_on + 8 * tau;
+        p.log_voltage = 1;
+        struct synth_joule_truth tr;
+        mf_dataset *ds = NULL;
+        SYNTH_READ(synth_joule(fp_, &p, rng, &tr), ds);
+        mf_joule_result *r = NULL;
+        mf_error err = {0};
+        int rc = mf_joule_fit(ds, NULL, &r, &err);
+        if (rc != MF_OK)
+            print_error("case %d: %s\n", k, err.msg);
+        assert_int_equal(rc, MF_OK);
+        if (r->status != MF_OK)
+            print_error("case %d: %s (C %g/%g H %g/%g)\n", k, r->reason, r->C,
+                        tr.C, r->H, tr.H);
+        assert_int_equal(r->status, MF_OK);
+        assert_close_rel(r->C, tr.C, 0.02);
+        assert_close_rel(r->H, tr.H, 0.02);
+        assert_close_rel(r->c, tr.c, 0.02);
+        assert_close_rel(r->h, tr.h, 0.02);
+        assert_close_abs(r->Ta, tr.ambient, 0.3);
+        assert_true(r->rmse < 1.3 * p.noise_T);
+        mf_joule_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
+/* Without voltage_V the power is I²R(T) from the parameter file. */
+static void test_joule_params_resistivity(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 31);
+    struct synth_joule p;
+    synth_joule_default(&p);
+    p.log_voltage = 0;
+    struct synth_joule_truth tr;
+    mf_dataset *ds = NULL;
+    SYNTH_READ(synth_joule(fp_, &p, rng, &tr), ds);
+    mf_joule_result *r = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_joule_fit(ds, NULL, &r, &err), MF_EINPUT);
+    assert_non_null(strstr(err.msg, "resistivity"));
+    mf_params *P = mf_params_alloc("CPLA", "t");
+    mf_function fn = {.form = "linear", .variable = "temperature_C", .npar = 3,
+                      .units = {"ohm*m", "ohm*m/K", "degC"},
+                      .value = {p.rho25, p.rho25 * p.alpha, 25},
+                      .se = {NAN, NAN, NAN}, .range = {20, 60}};
+    assert_int_equal(mf_params_set_function(P, "resistivity", "", "ohm*m", &fn,
+                                            "test", NULL, NULL),
+                     MF_OK);
+    mf_joule_options o;
+    mf_joule_options_default(&o);
+    o.params = P;
+    assert_int_equal(mf_joule_fit(ds, &o, &r, &err), MF_OK);
+    assert_close_rel(r->C, tr.C, 0.02);
+    assert_close_rel(r->H, tr.H, 0.02);
+    /* closed forms: the steady state of the fitted model under the drive
+     * equals a long simulation of it */
+    double Tss = r->steady_C;
+    double R0 = p.rho25 * (p.L_mm / (p.W_mm * p.t_mm)) * 1e3;
+    double dR = R0 * p.alpha;
+    double T = r->Ta;
+    for (int i = 0; i < 200000; i++) {
+        double P_ = p.current * p.current * (R0 + dR * (T - 25));
+        T += 0.01 * (P_ - r->H * (T - r->Ta)) / r->C;
+    }
+    assert_close_abs(Tss, T, 1e-3);
+    assert_close_rel(r->cooling_time_s, r->C / r->H * log(r->tg_C - r->Ta),
+                     1e-12);
+    mf_joule_result_free(r);
+    mf_params_free(P);
+    mf_dataset_free(ds);
+    gsl_rng_free(rng);
+}
+
+static void test_closed_forms(void **s)
+{
+    (void)s;
+    /* constant current, linear R: closed forms against direct integration */
+    double C = 0.45, H = 0.012, Ta = 22, R0 = 250, dR = 1.0, Tr = 25, I = 0.05;
+    double Tss = mf_joule_steady_current(I, R0, dR, Tr, H, Ta);
+    assert_close_abs(H * (Tss - Ta), I * I * (R0 + dR * (Tss - Tr)), 1e-12);
+    double t55 = mf_joule_time_to(I, R0, dR, Tr, C, H, Ta, Ta, 55);
+    double T = Ta, time = 0, dt = 1e-3;
+    while (T < 55) {
+        T = mf_linode_step(T, (I * I * dR - H) / C,
+                           (I * I * (R0 - dR * Tr) + H * Ta) / C, dt);
+        time += dt;
+    }
+    assert_close_abs(t55, time, 2e-3);
+    double Ir = mf_joule_runaway_current(dR, H);
+    assert_close_rel(Ir, sqrt(H / dR), 1e-15);
+    assert_true(isnan(mf_joule_steady_current(1.01 * Ir, R0, dR, Tr, H, Ta)));
+    /* constant voltage: self-limiting */
+    double V = 12, Tv = mf_joule_steady_voltage(V, R0, dR, Tr, H, Ta);
+    assert_close_rel(H * (Tv - Ta), V * V / (R0 + dR * (Tv - Tr)), 1e-12);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_resistivity_truth),
+        cmocka_unit_test(test_resistivity_adequacy),
+        cmocka_unit_test(test_joule_truth),
+        cmocka_unit_test(test_joule_params_resistivity),
+        cmocka_unit_test(test_closed_forms),
+    };
+    return cmocka_run_group_tests_name("electrical", tests, NULL, NULL);
+}
