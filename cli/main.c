@@ -15,6 +15,8 @@ COMMAND(params)
 COMMAND(strd)
 COMMAND(resistivity)
 COMMAND(joule)
+COMMAND(dsc)
+COMMAND(tma)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -24,6 +26,10 @@ static const struct cli_command commands[] = {
      cmd_params_usage},
     {"eval", cmd_eval, "evaluate a quantity of a parameter file",
      cmd_eval_usage},
+    {"dsc", cmd_dsc, "glass transition and thermal events by DSC",
+     cmd_dsc_usage},
+    {"tma", cmd_tma, "thermal expansion below and above Tg by TMA",
+     cmd_tma_usage},
     {"resistivity", cmd_resistivity,
      "resistivity versus temperature with hysteresis", cmd_resistivity_usage},
     {"joule", cmd_joule, "heat capacity and loss of Joule heating (Eq. 2)",

@@ -9,6 +9,10 @@ rm -f "$OUT/params.json"
 R=datasets/cpla-ref
 echo "== matfit $($M --version | cut -d' ' -f2) on the reference CPLA batch ($R)"
 $M info $R/*.csv | grep 'test ='
+echo; echo "== DSC (CPLA: carbon-filled PLA, filler fraction assumed 0.2)"
+$M dsc --write-params "$OUT/params.json" --material CPLA --batch reference --filler-fraction 0.2 $R/dsc.csv
+echo; echo "== TMA"
+$M tma --write-params "$OUT/params.json" $R/tma.csv
 echo; echo "== resistivity"
 $M resistivity --write-params "$OUT/params.json" --material CPLA --batch reference $R/resistance.csv
 echo; echo "== Joule heating and cooling (4 recordings at 50 mA)"

@@ -374,6 +374,16 @@ static double rank_tol(const struct ctx *c)
     return c->pb->df ? m * DBL_EPSILON : 1e-10;
 }
 
+/* A parameter resting on a bound (to 1e-9 of its range). */
+static int on_bound(const struct ctx *c, size_t j)
+{
+    const mf_lsq_param *q = &c->pb->params[j];
+    double span = (has_lo(q) && has_hi(q)) ? q->upper - q->lower
+                                           : fabs(c->p[j]) + 1.0;
+    return (has_lo(q) && c->p[j] - q->lower <= 1e-9 * span) ||
+           (has_hi(q) && q->upper - c->p[j] <= 1e-9 * span);
+}
+
 /* Fills Js (n × nf, row-major) with the Jacobian of the transformed
  * residuals in the user's parameters at c->p (fourth-order differences);
  * r0 receives the transformed residuals.  Returns chi-square or HUGE_VAL. */
@@ -392,11 +402,17 @@ static double jac_at(struct ctx *c, double *Js, double *r0)
         memcpy(c->p, p, c->np * sizeof *p);
         if (rc == 0) {
             chi = 0;
+            /* a parameter on its bound stays there: its column is left out
+             * (the step the polish takes, and the gain it predicts, are
+             * those of the parameters free to move) */
             for (size_t i = 0; i < c->n; i++) {
                 double dr;
                 double rt = robust(c, r0[i], &dr);
                 for (size_t k = 0; k < c->nf; k++)
-                    Js[i * c->nf + k] = c->Jfull[i * c->np + c->free_idx[k]] * dr;
+                    Js[i * c->nf + k] =
+                        on_bound(c, c->free_idx[k])
+                            ? 0.0
+                            : c->Jfull[i * c->np + c->free_idx[k]] * dr;
                 r0[i] = rt;
                 chi += rt * rt;
             }
@@ -440,9 +456,11 @@ static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
  * kept inside the bounds.  Returns the rank of the Jacobian at the end;
  * *stationary is set when the full Gauss–Newton step predicts a reduction
  * of chi-square below 1e-10 of it: the point is a minimum to the precision
- * the residuals allow.  max_steps = 0 only checks. */
+ * the residuals allow.  max_steps = 0 only checks.  *gain_se is the last
+ * predicted reduction over the reduced chi-square: the squared distance
+ * to the Gauss–Newton optimum in standard errors. */
 static size_t polish(struct ctx *c, double *chi_out, int *stationary,
-                     int max_steps)
+                     int max_steps, double *gain_se)
 {
     size_t n = c->n, m = c->nf, rank = 0;
     double *Js = malloc(n * m * sizeof *Js), *r0 = malloc(n * sizeof *r0);
@@ -453,6 +471,7 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
     gsl_vector *b = gsl_vector_alloc(n);
     double chi = HUGE_VAL;
     *stationary = 0;
+    *gain_se = HUGE_VAL;
     if (!Js || !r0 || !cs || !p0 || !V || !S || !dx || !b)
         goto out;
     for (int it = 0;; it++) {
@@ -460,15 +479,22 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
         if (!isfinite(chi))
             break;
         gsl_matrix_view A = gsl_matrix_view_array(Js, n, m);
+        size_t nbound = 0;
+        for (size_t k = 0; k < m; k++)
+            nbound += (size_t)on_bound(c, c->free_idx[k]);
         rank = scaled_svd(&A.matrix, V, S, cs, rank_tol(c));
-        if (rank == 0)
+        if (rank == 0) {
+            rank = nbound;
+            *stationary = nbound == m;
             break;
+        }
+        rank += nbound; /* resting on a bound is determined, not degenerate */
         /* Truncated-SVD solution of A dz = -r, then dx = dz / colscale. */
         for (size_t i = 0; i < n; i++)
             gsl_vector_set(b, i, -r0[i]);
         gsl_vector_set_zero(dx);
         double predicted = 0; /* ||U1' r||²: the reduction a GN step promises */
-        for (size_t q = 0; q < rank; q++) {
+        for (size_t q = 0; q < rank - nbound; q++) {
             gsl_vector_view uq = gsl_matrix_column(&A.matrix, q);
             double coef;
             gsl_blas_ddot(&uq.vector, b, &coef);
@@ -478,6 +504,8 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
                 gsl_vector_set(dx, k, gsl_vector_get(dx, k) +
                                           coef * gsl_matrix_get(V, k, q));
         }
+        double redchi = c->n > m ? chi / (double)(c->n - m) : chi;
+        *gain_se = redchi > 0 ? predicted / redchi : 0.0;
         if (predicted <= 1e-10 * chi || chi == 0.0) {
             *stationary = 1;
             break;
@@ -606,13 +634,17 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
     /* A converged run ends with the Gauss–Newton polish; a run GSL stopped
      * for another reason (the iteration limit, or no progress possible from
      * a start that already was the minimum) counts as converged when the
-     * point is found stationary, without further steps. */
+     * Gauss–Newton step from it would move the parameters by less than
+     * 0.1 of their standard errors (no step could improve chi-square
+     * there, so the residuals are not smooth below that scale: the optimum
+     * is not defined more finely than that); no further steps are taken. */
     if (isfinite(out->chi2)) {
-        double chi;
+        double chi, gain_se;
         int stationary;
-        out->rank = polish(c, &chi, &stationary, out->converged ? 30 : 0);
+        out->rank = polish(c, &chi, &stationary, out->converged ? 30 : 0,
+                           &gain_se);
         out->chi2 = chi;
-        if (!out->converged && stationary) {
+        if (!out->converged && (stationary || gain_se <= 1e-2)) {
             out->converged = 1;
             out->info = chi == 0.0 ? 4 : 3;
         }

@@ -128,5 +128,29 @@ cp "$T/p.json" "$T/p_before.json"
 expect 1 "joule bad file keeps params" "$M" joule --write-params "$T/p.json" "$R/joule_50mA_1.csv" tests/bad/05_text_number.csv
 cmp -s "$T/p.json" "$T/p_before.json" && ok || bad "parameter file changed by a failed run"
 
+# Thermal analysis on the reference batch.
+expect 0 "dsc" "$M" dsc --filler-fraction 0.2 --write-params "$T/p.json" "$R/dsc.csv"
+has "$T/out" "Glass transition" "dsc report"
+expect 0 "dsc json" "$M" dsc --json "$R/dsc.csv"
+for k in onset_C midpoint_C inflection_C end_C delta_cp_J_per_gK events kind peak_C enthalpy_J_per_g crystallinity; do
+    has "$T/out" "\"$k\"" "dsc json key $k"; done
+has "$T/out" '"kind": "exotherm"' "dsc finds the cold crystallisation"
+expect 2 "dsc bad filler" "$M" dsc --filler-fraction 1.5 "$R/dsc.csv"
+expect 2 "dsc bad range" "$M" dsc --tg-before 50 "$R/dsc.csv"
+expect 0 "tma" "$M" tma --write-params "$T/p.json" "$R/tma.csv"
+expect 0 "tma json" "$M" tma --json "$R/tma.csv"
+for k in cte_below_per_C cte_above_per_C break_C cte_below_stderr cte_above_stderr break_stderr; do
+    has "$T/out" "\"$k\"" "tma json key $k"; done
+expect 0 "params with thermal" "$M" params "$T/p.json"
+for q in tg_dsc delta_cp cp crystallinity cte_below cte_above tg_tma; do
+    has "$T/out" "$q" "parameter file holds $q"; done
+expect 0 "eval cp" "$M" eval "$T/p.json" cp 40 80
+# exo down: the same analysis
+# (the sign is flipped as text, so the numbers stay exactly as recorded)
+sed -e 's/# exo = up/# exo = down/' -e '/^[0-9]/{s/,-\([0-9.]*\)$/,+\1/;t;s/,\([0-9.]*\)$/,-\1/;}' -e 's/,+\([0-9.]*\)$/,\1/' "$R/dsc.csv" > "$T/dsc_down.csv"
+"$M" dsc --json "$R/dsc.csv" | grep '"midpoint_C"' > "$T/up.txt"
+"$M" dsc --json "$T/dsc_down.csv" | grep '"midpoint_C"' > "$T/down.txt"
+cmp -s "$T/up.txt" "$T/down.txt" && ok || bad "exo down gives a different Tg"
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -83,6 +83,46 @@ static void gen_joule(void)
     }
 }
 
+static void gen_dsc(void)
+{
+    struct synth_dsc p;
+    struct synth_dsc_truth t;
+    synth_dsc_default(&p);
+    gsl_rng *r = rng_for(301);
+    FILE *fp = open_out("dsc.csv");
+    synth_dsc(fp, &p, r, &t);
+    fclose(fp);
+    gsl_rng_free(r);
+    json_t *ev = json_array();
+    for (size_t k = 0; k < t.npeaks; k++)
+        json_array_append_new(
+            ev, json_pack("{s:s, s:f, s:f, s:f, s:f}", "kind",
+                          t.p_exo[k] ? "exotherm" : "endotherm", "onset_C",
+                          t.p_onset[k], "peak_C", t.p_peak[k], "end_C",
+                          t.p_end[k], "enthalpy_J_per_g", t.p_enthalpy[k]));
+    json_object_set_new(
+        truth, "dsc.csv",
+        json_pack("{s:{s:f, s:f, s:f, s:f, s:f}, s:o}", "tg", "onset_C",
+                  t.onset, "midpoint_C", t.midpoint, "inflection_C",
+                  t.inflection, "end_C", t.end, "delta_cp_J_per_gK",
+                  t.delta_cp, "events", ev));
+}
+
+static void gen_tma(void)
+{
+    struct synth_tma p;
+    synth_tma_default(&p);
+    gsl_rng *r = rng_for(401);
+    FILE *fp = open_out("tma.csv");
+    synth_tma(fp, &p, r);
+    fclose(fp);
+    gsl_rng_free(r);
+    json_object_set_new(truth, "tma.csv",
+                        json_pack("{s:f, s:f, s:f}", "cte_below_per_C",
+                                  p.cte_below, "cte_above_per_C", p.cte_above,
+                                  "break_C", p.Tg));
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -100,6 +140,8 @@ int main(int argc, char **argv)
     truth = json_object();
     gen_resistance();
     gen_joule();
+    gen_dsc();
+    gen_tma();
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",

@@ -3,6 +3,11 @@
 
 #include <gsl/gsl_randist.h>
 #include <math.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 /* ---- resistance ------------------------------------------------------ */
 
@@ -174,6 +179,200 @@ int synth_joule(FILE *fp, const struct synth_joule *p, gsl_rng *rng,
         t->h = p->h;
         t->ambient = p->ambient;
         t->t_off = t_off;
+    }
+    return 0;
+}
+
+/* ---- DSC ----------------------------------------------------------------- */
+
+void synth_dsc_default(struct synth_dsc *p)
+{
+    /* the paper: 35–185 °C at 10 °C/min; Tg 55 °C; melting at 124.4 and
+     * 154 °C; PLA's cold crystallisation near 100 °C */
+    memset(p, 0, sizeof *p);
+    p->mass_mg = 8.0;
+    p->rate = 10.0;
+    p->T0 = 35;
+    p->T1 = 185;
+    p->dT = 0.05;
+    p->cp0 = 1.25;
+    p->cp_slope = 0.0035;
+    p->tg_mid = 57.0;
+    p->tg_sigma = 1.2;
+    p->dcp_tg = 0.40;
+    p->cp_slope2 = 0.0025;
+    p->npeaks = 3;
+    p->peaks[0] = (struct synth_dsc_peak){100.0, 3.5, 3.0, 18.0, 1, 0.0};
+    p->peaks[1] = (struct synth_dsc_peak){124.4, 2.6, 1.8, 6.0, 0, 0.0};
+    p->peaks[2] = (struct synth_dsc_peak){154.0, 3.0, 1.6, 24.0, 0, 0.03};
+    p->drift0 = 0.05;
+    p->drift1 = 4e-4;
+    p->drift2 = 2e-6;
+    p->wiggle_amp = 0.0;
+    p->wiggle_period = 7.0;
+    p->noise = 0.004;
+    p->exo_up = 1;
+}
+
+static double bigauss_pdf(double T, double c, double sl, double sr)
+{
+    double s = T < c ? sl : sr;
+    return 2.0 / (sqrt(2 * M_PI) * (sl + sr)) * exp(-0.5 * (T - c) * (T - c) / (s * s));
+}
+
+static double bigauss_cdf(double T, double c, double sl, double sr)
+{
+    double w = 2.0 / (sl + sr);
+    if (T < c)
+        return w * sl * 0.5 * erfc((c - T) / (sl * sqrt(2.0)));
+    return w * sl * 0.5 + w * sr * 0.5 * erf((T - c) / (sr * sqrt(2.0)));
+}
+
+/* Exothermic-positive specific heat flow (W/g) without the instrument:
+ * −β·cp(T) with an erf glass step, plus the peaks and their cp changes. */
+static double dsc_signal(const struct synth_dsc *p, double T, int with_peaks)
+{
+    double beta = p->rate / 60.0;
+    double cp = p->cp0 + p->cp_slope * (T - 25);
+    if (!p->no_tg) {
+        double F = 0.5 * erfc(-(T - p->tg_mid) / (p->tg_sigma * sqrt(2.0)));
+        double rub = p->cp0 + p->cp_slope * (p->tg_mid - 25) + p->dcp_tg +
+                     p->cp_slope2 * (T - p->tg_mid);
+        cp = cp * (1 - F) + rub * F;
+    }
+    double y = -beta * cp;
+    if (with_peaks)
+        for (size_t k = 0; k < p->npeaks; k++) {
+            const struct synth_dsc_peak *q = &p->peaks[k];
+            double g = bigauss_pdf(T, q->center, q->sl, q->sr);
+            y += (q->exo ? 1 : -1) * q->enthalpy * beta * g;
+            y -= beta * q->dcp * bigauss_cdf(T, q->center, q->sl, q->sr);
+        }
+    return y;
+}
+
+int synth_dsc(FILE *fp, const struct synth_dsc *p, gsl_rng *rng,
+              struct synth_dsc_truth *t)
+{
+    fprintf(fp, "# test = dsc\n# mass_mg = %.6g\n# rate_C_per_min = %.6g\n"
+                "# exo = %s\n# instrument = synthetic (datasets/gen/synth.c)\n"
+                "time_s,temperature_C,heat_flow_mW\n",
+            p->mass_mg, p->rate, p->exo_up ? "up" : "down");
+    int n = (int)floor((p->T1 - p->T0) / p->dT + 0.5);
+    for (int i = 0; i <= n; i++) {
+        double T = p->T0 + i * p->dT;
+        double x = T - p->T0;
+        double hf = p->mass_mg * dsc_signal(p, T, 1) + p->drift0 +
+                    p->drift1 * x + p->drift2 * x * x +
+                    p->wiggle_amp * sin(2 * M_PI * T / p->wiggle_period) +
+                    gsl_ran_gaussian(rng, p->noise);
+        fprintf(fp, "%.3f,%.4f,%.6f\n", x / (p->rate / 60.0), T,
+                (p->exo_up ? 1 : -1) * hf);
+    }
+    if (!t)
+        return 0;
+    memset(t, 0, sizeof *t);
+    /* Tg truth: the ASTM E1356 construction on the noise-free curve, its
+     * baselines fitted over fixed windows well clear of the step. */
+    if (!p->no_tg) {
+        double s = p->tg_sigma, c = p->tg_mid;
+        double lo[2] = {c - 4 * s - 8, c - 4 * s}, hi[2] = {c + 4 * s, c + 4 * s + 8};
+        double L[2][2];
+        for (int b = 0; b < 2; b++) {
+            const double *w = b ? hi : lo;
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            int m = 200;
+            for (int i = 0; i <= m; i++) {
+                double T = w[0] + (w[1] - w[0]) * i / m;
+                double y = p->mass_mg * dsc_signal(p, T, 0) + p->drift0 +
+                           p->drift1 * (T - p->T0) + p->drift2 * (T - p->T0) * (T - p->T0);
+                sx += T;
+                sy += y;
+                sxx += T * T;
+                sxy += T * y;
+            }
+            double k = m + 1;
+            L[b][1] = (k * sxy - sx * sy) / (k * sxx - sx * sx);
+            L[b][0] = (sy - L[b][1] * sx) / k;
+        }
+        double best = 0, Ti = c, h = 1e-4;
+#define SIG(T) (p->mass_mg * dsc_signal(p, (T), 0) + p->drift0 + p->drift1 * ((T) - p->T0) + p->drift2 * ((T) - p->T0) * ((T) - p->T0))
+        for (int i = -4000; i <= 4000; i++) {
+            double T = c + 5 * s * i / 4000.0;
+            double sl = fabs((SIG(T + h) - SIG(T - h)) / (2 * h) -
+                             0.5 * (L[0][1] + L[1][1]));
+            if (sl > best) {
+                best = sl;
+                Ti = T;
+            }
+        }
+        double yi = SIG(Ti), si = (SIG(Ti + h) - SIG(Ti - h)) / (2 * h);
+        t->inflection = Ti;
+        t->onset = Ti - (yi - (L[0][0] + L[0][1] * Ti)) / (si - L[0][1]);
+        t->end = Ti - (yi - (L[1][0] + L[1][1] * Ti)) / (si - L[1][1]);
+        double a = t->onset - s, b = t->end + s;
+        for (int it = 0; it < 200; it++) {
+            double m = 0.5 * (a + b);
+            double fm = SIG(m) - 0.5 * (L[0][0] + L[0][1] * m + L[1][0] + L[1][1] * m);
+            double fa = SIG(a) - 0.5 * (L[0][0] + L[0][1] * a + L[1][0] + L[1][1] * a);
+            if (fm * fa > 0)
+                a = m;
+            else
+                b = m;
+        }
+#undef SIG
+        t->midpoint = 0.5 * (a + b);
+        double ht = (L[1][0] + L[1][1] * t->midpoint) - (L[0][0] + L[0][1] * t->midpoint);
+        t->delta_cp = fabs(ht) / p->mass_mg / (p->rate / 60.0);
+    }
+    /* Peaks: the bi-Gaussian's tangent construction is exact:
+     * onset c − 2σ_left, end c + 2σ_right. */
+    t->npeaks = p->npeaks;
+    for (size_t k = 0; k < p->npeaks; k++) {
+        const struct synth_dsc_peak *q = &p->peaks[k];
+        t->p_onset[k] = q->center - 2 * q->sl;
+        t->p_peak[k] = q->center;
+        t->p_end[k] = q->center + 2 * q->sr;
+        t->p_enthalpy[k] = q->enthalpy;
+        t->p_exo[k] = q->exo;
+    }
+    return 0;
+}
+
+/* ---- TMA ----------------------------------------------------------------- */
+
+void synth_tma_default(struct synth_tma *p)
+{
+    /* the paper: ~12 × 12 × 1.7 mm, room temperature to 80 °C at 3 °C/min;
+     * CTE 169 and 420.16 µm/(m·°C) below and above Tg */
+    p->L0_mm = 1.7;
+    p->rate = 3.0;
+    p->T0 = 25;
+    p->T1 = 80;
+    p->dT = 0.1;
+    p->cte_below = 169e-6;
+    p->cte_above = 420.16e-6;
+    p->Tg = 55;
+    p->width = 1.5;
+    p->noise_um = 0.03;
+}
+
+/* A log-cosh knee: the two lines meet at Tg, rounded over ~width. */
+int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng)
+{
+    fprintf(fp, "# test = tma\n# initial_height_mm = %.6g\n"
+                "# rate_C_per_min = %.6g\n# sample = synthetic CPLA\n"
+                "time_s,temperature_C,dimension_change_um\n",
+            p->L0_mm, p->rate);
+    int n = (int)floor((p->T1 - p->T0) / p->dT + 0.5);
+    double a = 0.5 * (p->cte_below + p->cte_above), b = 0.5 * (p->cte_above - p->cte_below);
+    double x0 = p->T0 - p->Tg;
+    double e0 = a * x0 + b * p->width * log(cosh(x0 / p->width));
+    for (int i = 0; i <= n; i++) {
+        double T = p->T0 + i * p->dT, x = T - p->Tg;
+        double eps = a * x + b * p->width * log(cosh(x / p->width)) - e0;
+        double dl = eps * p->L0_mm * 1e3 + gsl_ran_gaussian(rng, p->noise_um);
+        fprintf(fp, "%.2f,%.4f,%.5f\n", (T - p->T0) / (p->rate / 60.0), T, dl);
     }
     return 0;
 }

@@ -53,4 +53,48 @@ void synth_joule_default(struct synth_joule *p);
 int synth_joule(FILE *fp, const struct synth_joule *p, gsl_rng *rng,
                 struct synth_joule_truth *t);
 
+/* ---- DSC heating scan ----------------------------------------------- */
+#define SYNTH_DSC_MAXPEAKS 6
+struct synth_dsc_peak {
+    double center, sl, sr;  /* °C: bi-Gaussian, left and right widths */
+    double enthalpy;        /* J/g, > 0 */
+    int exo;
+    double dcp;             /* J/(g·K) change of cp across it (sigmoidal) */
+};
+struct synth_dsc {
+    double mass_mg, rate;   /* °C/min */
+    double T0, T1, dT;      /* range and sampling, °C */
+    double cp0, cp_slope;   /* glassy cp at 25 °C, J/(g·K), and slope */
+    double tg_mid, tg_sigma;/* erf step: centre and sd, °C */
+    double dcp_tg, cp_slope2;  /* step height J/(g·K), rubbery slope */
+    size_t npeaks;
+    struct synth_dsc_peak peaks[SYNTH_DSC_MAXPEAKS];
+    double drift0, drift1, drift2;  /* instrument baseline, mW, per °C, per °C² */
+    double wiggle_amp, wiggle_period; /* mW, °C */
+    double noise;           /* mW */
+    int exo_up;
+    int no_tg;              /* baseline or noise only */
+};
+struct synth_dsc_truth {
+    double onset, midpoint, inflection, end, delta_cp;
+    size_t npeaks;
+    double p_onset[SYNTH_DSC_MAXPEAKS], p_peak[SYNTH_DSC_MAXPEAKS],
+        p_end[SYNTH_DSC_MAXPEAKS], p_enthalpy[SYNTH_DSC_MAXPEAKS];
+    int p_exo[SYNTH_DSC_MAXPEAKS];
+};
+void synth_dsc_default(struct synth_dsc *p);
+int synth_dsc(FILE *fp, const struct synth_dsc *p, gsl_rng *rng,
+              struct synth_dsc_truth *t);
+
+/* ---- TMA -------------------------------------------------------------- */
+struct synth_tma {
+    double L0_mm, rate;
+    double T0, T1, dT;
+    double cte_below, cte_above;   /* 1/K */
+    double Tg, width;              /* log-cosh blend, °C */
+    double noise_um;
+};
+void synth_tma_default(struct synth_tma *p);
+int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng);
+
 #endif

@@ -1,0 +1,805 @@
+/* DSC of a heating scan: glass transition by ASTM E1356 / ISO 11357-2,
+ * peaks by ISO 11357-3, crystallinity, cp(T) (include/matfit/dsc.h). */
+#include "matfit/dsc.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/forms.h"
+#include "matfit/stats.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+void mf_dsc_options_default(mf_dsc_options *o)
+{
+    o->filler_fraction = 0.0;
+    o->dh100 = 93.0;
+    o->threshold = 6.0;
+    o->tg_before[0] = o->tg_before[1] = NAN;
+    o->tg_after[0] = o->tg_after[1] = NAN;
+}
+
+void mf_dsc_result_free(mf_dsc_result *r)
+{
+    if (!r)
+        return;
+    free(r->T);
+    free(r->y);
+    free(r->ys);
+    free(r->dy);
+    free(r);
+}
+
+/* ---- smoothing ------------------------------------------------------- */
+
+/* Local quadratic least squares around point i over [i−hw, i+hw]: the
+ * smoothed value and first derivative (a Savitzky–Golay filter on an
+ * uneven grid). */
+static void local_quad(const double *T, const double *y, size_t n, size_t i,
+                       size_t hw, double *val, double *der)
+{
+    size_t a = i > hw ? i - hw : 0, b = i + hw < n ? i + hw : n - 1;
+    double S[5] = {0}, R[3] = {0};
+    for (size_t j = a; j <= b; j++) {
+        double u = T[j] - T[i], p = 1;
+        for (int k = 0; k < 5; k++, p *= u)
+            S[k] += p;
+        R[0] += y[j];
+        R[1] += y[j] * u;
+        R[2] += y[j] * u * u;
+    }
+    /* normal equations [[S0 S1 S2][S1 S2 S3][S2 S3 S4]] c = R by Cramer */
+    double m[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
+    double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                 m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                 m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    if (fabs(det) < 1e-300) {
+        *val = y[i];
+        *der = 0;
+        return;
+    }
+    double c0 = (R[0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                 m[0][1] * (R[1] * m[2][2] - m[1][2] * R[2]) +
+                 m[0][2] * (R[1] * m[2][1] - m[1][1] * R[2])) / det;
+    double c1 = (m[0][0] * (R[1] * m[2][2] - m[1][2] * R[2]) -
+                 R[0] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                 m[0][2] * (m[1][0] * R[2] - R[1] * m[2][0])) / det;
+    *val = c0;
+    *der = c1;
+}
+
+/* ---- detection ------------------------------------------------------- */
+
+struct region {
+    size_t a, b; /* inclusive indices */
+    int step;
+};
+
+/* Robust cubic background of the derivative: refitted while excluding
+ * points more than 3 robust sd away (and their neighbourhood). */
+static double background(const double *T, const double *d, size_t n,
+                         size_t hw, double *bg)
+{
+    unsigned char *mask = malloc(n);
+    double *x = malloc(n * sizeof *x), *v = malloc(n * sizeof *v),
+           *res = malloc(n * sizeof *res);
+    double s = NAN, coef[6] = {0}, xc = 0, xs = 1;
+    if (!mask || !x || !v || !res)
+        goto out;
+    memset(mask, 1, n);
+    for (int it = 0; it < 10; it++) {
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++)
+            if (mask[i]) {
+                x[k] = T[i];
+                v[k++] = d[i];
+            }
+        if (k < 10 || mf_polyfit(x, v, k, 3, NULL, coef, &xc, &xs) < 0)
+            break;
+        k = 0;
+        for (size_t i = 0; i < n; i++) {
+            bg[i] = mf_polyval(coef, 3, xc, xs, T[i]);
+            if (mask[i])
+                res[k++] = fabs(d[i] - bg[i]);
+        }
+        s = 1.482602218505602 * mf_median(res, k);
+        memset(mask, 1, n);
+        for (size_t i = 0; i < n; i++)
+            if (fabs(d[i] - bg[i]) > 3 * s) {
+                size_t lo = i > 2 * hw ? i - 2 * hw : 0;
+                size_t hi = i + 2 * hw < n ? i + 2 * hw : n - 1;
+                memset(mask + lo, 0, hi - lo + 1);
+            }
+    }
+out:
+    free(mask);
+    free(x);
+    free(v);
+    free(res);
+    return s;
+}
+
+/* ---- the glass transition ------------------------------------------- */
+
+struct step_data {
+    const double *T, *y;
+    size_t a, n;
+};
+
+static int step_resid(const double *p, double *r, void *d)
+{
+    const struct step_data *sd = d;
+    const mf_form *f = mf_form_find("step");
+    for (size_t i = 0; i < sd->n; i++)
+        r[i] = sd->y[sd->a + i] - f->eval(p, sd->T[sd->a + i]);
+    return 0;
+}
+
+static size_t index_at(const double *T, size_t n, double t)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (T[mid] < t)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < n ? lo : n - 1;
+}
+
+static void line_fit(const double *T, const double *y, size_t a, size_t b,
+                     double line[2])
+{
+    double c[2], xc, xs;
+    if (b > a + 3 && mf_polyfit(T + a, y + a, b - a, 1, NULL, c, &xc, &xs) >= 0) {
+        line[1] = c[1] / xs;
+        line[0] = c[0] - line[1] * xc;
+    } else {
+        line[1] = 0;
+        line[0] = y[a];
+    }
+}
+
+static double form_slope(const mf_form *f, const double *p, double T)
+{
+    double h = 1e-4;
+    return (f->eval(p, T + h) - f->eval(p, T - h)) / (2 * h);
+}
+
+static int analyse_tg(mf_dsc_result *r, const struct region *rg,
+                      double lo_lim, double hi_lim, const mf_dsc_options *o,
+                      mf_error *err)
+{
+    const double *T = r->T, *y = r->y;
+    size_t n = r->n;
+    double Ta = T[rg->a], Tb = T[rg->b];
+    double b0 = isfinite(o->tg_before[0]) ? o->tg_before[0] : fmax(lo_lim, Ta - 10);
+    double b1 = isfinite(o->tg_before[1]) ? o->tg_before[1] : Ta;
+    double a0 = isfinite(o->tg_after[0]) ? o->tg_after[0] : Tb;
+    double a1 = isfinite(o->tg_after[1]) ? o->tg_after[1] : fmin(hi_lim, Tb + 10);
+    size_t ib0 = index_at(T, n, b0), ib1 = index_at(T, n, b1);
+    size_t ia0 = index_at(T, n, a0), ia1 = index_at(T, n, a1);
+    if (ib1 < ib0 + 4 || ia1 < ia0 + 4)
+        return MF_EINPUT;
+    double L1[2], L2[2];
+    line_fit(T, y, ib0, ib1, L1);
+    line_fit(T, y, ia0, ia1, L2);
+    /* start: the steepest point of the smoothed curve inside the step */
+    size_t im = rg->a;
+    for (size_t i = rg->a; i <= rg->b; i++)
+        if (fabs(r->ys[i + 1 < n ? i + 1 : i] - r->ys[i > 0 ? i - 1 : i]) >
+            fabs(r->ys[im + 1 < n ? im + 1 : im] - r->ys[im > 0 ? im - 1 : im]))
+            im = i;
+    double x0 = T[im];
+    double w0 = fmax((Tb - Ta) / 8, 3 * (T[1] - T[0]));
+    mf_lsq_param par[6] = {
+        mf_lsq_par("value", "W/g", L1[0] + L1[1] * x0),
+        mf_lsq_par("slope", "W/(g*K)", L1[1]),
+        mf_lsq_par("delta", "W/g", (L2[0] + L2[1] * x0) - (L1[0] + L1[1] * x0)),
+        mf_lsq_par_bounded("x0", "degC", x0, Ta - 5, Tb + 5),
+        mf_lsq_par_bounded("width", "K", w0, 0.02, 0.5 * (a1 - b0)),
+        mf_lsq_par("slope2", "W/(g*K)", L2[1])};
+    struct step_data sd = {T, y, ib0, ia1 - ib0 + 1};
+    mf_lsq_problem pb = {.n = sd.n, .np = 6, .params = par, .f = step_resid,
+                         .data = &sd};
+    mf_lsq_result *res = mf_lsq_result_alloc(sd.n, 6);
+    if (!res)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    int rc = mf_lsq_fit(&pb, NULL, res, NULL);
+    if (rc != MF_OK) {
+        mf_lsq_result_free(res);
+        return MF_ENOCONV;
+    }
+    const mf_form *f = mf_form_find("step");
+    const double *p = res->value;
+    mf_dsc_tg *tg = &r->tg;
+    memcpy(tg->step_par, p, sizeof tg->step_par);
+    /* extrapolated baselines of the fitted step, as y = a + b·T */
+    tg->before[1] = p[1];
+    tg->before[0] = p[0] - p[1] * p[3];
+    tg->after[1] = p[5];
+    tg->after[0] = p[0] + p[2] - p[5] * p[3];
+    /* inflection: the steepest point of the fitted curve */
+    double best = 0, Ti = p[3];
+    for (int k = -400; k <= 400; k++) {
+        double t = p[3] + p[4] * k / 40.0;
+        double s = fabs(form_slope(f, p, t) - 0.5 * (p[1] + p[5]));
+        if (s > best) {
+            best = s;
+            Ti = t;
+        }
+    }
+    double yi = f->eval(p, Ti), si = form_slope(f, p, Ti);
+    tg->inflection = Ti;
+    tg->tangent[1] = si;
+    tg->tangent[0] = yi - si * Ti;
+    double l1 = tg->before[0] + tg->before[1] * Ti;
+    double l2 = tg->after[0] + tg->after[1] * Ti;
+    tg->onset = Ti - (yi - l1) / (si - tg->before[1]);
+    tg->end = Ti - (yi - l2) / (si - tg->after[1]);
+    /* midpoint: the curve crosses the line halfway between the baselines */
+    double lo = tg->onset - 2 * p[4], hi = tg->end + 2 * p[4];
+    for (int it = 0; it < 200; it++) {
+        double mid = 0.5 * (lo + hi);
+        double half = 0.5 * (tg->before[0] + tg->before[1] * mid +
+                             tg->after[0] + tg->after[1] * mid);
+        double flo = f->eval(p, lo) - 0.5 * (tg->before[0] + tg->before[1] * lo +
+                                             tg->after[0] + tg->after[1] * lo);
+        if ((f->eval(p, mid) - half) * flo > 0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    tg->midpoint = 0.5 * (lo + hi);
+    double h = (tg->after[0] + tg->after[1] * tg->midpoint) -
+               (tg->before[0] + tg->before[1] * tg->midpoint);
+    tg->delta_cp = fabs(h) / r->rate_K_s;
+    tg->se_delta_cp = res->se[2] / r->rate_K_s;
+    tg->se_midpoint = res->se[3];
+    tg->se_inflection = res->se[3];
+    /* onset and end sit two widths from the centre of a logistic */
+    tg->se_onset = tg->se_end = hypot(res->se[3], 2 * res->se[4]);
+    tg->before_range[0] = T[ib0];
+    tg->before_range[1] = T[ib1];
+    tg->after_range[0] = T[ia0];
+    tg->after_range[1] = T[ia1];
+    tg->found = 1;
+    mf_lsq_result_free(res);
+    return MF_OK;
+}
+
+/* ---- peaks ----------------------------------------------------------- */
+
+/* Normalised bi-Gaussian: area 1, widths sl (left) and sr (right). */
+static double bigauss(double T, double c, double sl, double sr)
+{
+    double s = T < c ? sl : sr;
+    double A = 2.0 / (sqrt(2 * M_PI) * (sl + sr));
+    return A * exp(-0.5 * (T - c) * (T - c) / (s * s));
+}
+
+struct deconv {
+    const double *T, *z;
+    size_t a, n, k;
+};
+
+static int deconv_resid(const double *p, double *r, void *d)
+{
+    const struct deconv *dc = d;
+    for (size_t i = 0; i < dc->n; i++) {
+        double t = dc->T[dc->a + i], m = 0;
+        for (size_t j = 0; j < dc->k; j++)
+            m += p[4 * j] * bigauss(t, p[4 * j + 1], p[4 * j + 2], p[4 * j + 3]);
+        r[i] = dc->z[dc->a + i] - m;
+    }
+    return 0;
+}
+
+static int add_event(mf_dsc_result *r, const mf_dsc_event *e)
+{
+    if (r->nevents >= MF_DSC_MAX_EVENTS)
+        return -1;
+    r->events[r->nevents++] = *e;
+    return 0;
+}
+
+/* One region [a, b] of one sign s (+1 exotherm). */
+static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
+                          double hi_lim, double thr)
+{
+    const double *T = r->T, *y = r->y;
+    size_t n = r->n;
+    double Ta = T[a], Tb = T[b];
+    /* baselines: straight lines over the quiet stretches beside the event */
+    size_t qa0 = index_at(T, n, fmax(lo_lim, Ta - 6)), qb1 = index_at(T, n, fmin(hi_lim, Tb + 6));
+    /* A line needs 3 °C of quiet data; a shorter stretch only sets the
+     * level, with the slope of the other side. */
+    double L1[2] = {r->ys[a], 0}, L2[2] = {r->ys[b], 0};
+    double se1 = HUGE_VAL, se2 = HUGE_VAL; /* of each line at the centre */
+    double Tc = 0.5 * (Ta + Tb);
+    int have1 = a > qa0 + 8 && Ta - T[qa0] >= 3.0;
+    int have2 = qb1 > b + 8 && T[qb1] - Tb >= 3.0;
+    if (have1)
+        line_fit(T, y, qa0, a, L1);
+    if (have2)
+        line_fit(T, y, b + 1, qb1, L2);
+    for (int side = 0; side < 2; side++) {
+        size_t i0 = side ? b + 1 : qa0, i1 = side ? qb1 : a;
+        double *Lx = side ? L2 : L1, *sx = side ? &se2 : &se1;
+        int have = side ? have2 : have1;
+        if (i1 <= i0 + 2)
+            continue;
+        if (!have) { /* level only */
+            Lx[1] = side ? (have1 ? L1[1] : 0) : (have2 ? L2[1] : 0);
+            double mean = 0, tm = 0;
+            for (size_t i = i0; i < i1; i++) {
+                mean += y[i];
+                tm += T[i];
+            }
+            mean /= (double)(i1 - i0);
+            tm /= (double)(i1 - i0);
+            Lx[0] = mean - Lx[1] * tm;
+            continue;
+        }
+        /* standard error of the line's value at the centre */
+        double tm = 0, sxx = 0, rss = 0;
+        for (size_t i = i0; i < i1; i++)
+            tm += T[i];
+        tm /= (double)(i1 - i0);
+        for (size_t i = i0; i < i1; i++) {
+            double e = y[i] - (Lx[0] + Lx[1] * T[i]);
+            rss += e * e;
+            sxx += (T[i] - tm) * (T[i] - tm);
+        }
+        double s2 = rss / (double)(i1 - i0 - 2);
+        *sx = sqrt(s2 * (1.0 / (double)(i1 - i0) + (Tc - tm) * (Tc - tm) / sxx));
+    }
+    double z0 = L1[0] + L1[1] * Ta, z1 = L2[0] + L2[1] * Tb;
+    size_t m = b - a + 1;
+    double *B = malloc(m * sizeof *B), *z = malloc(n * sizeof *z),
+           *zs = malloc(n * sizeof *zs);
+    double area_linear = 0;
+    if (!B || !z || !zs)
+        goto out;
+    for (size_t i = 0; i < m; i++)
+        B[i] = z0 + (z1 - z0) * (T[a + i] - Ta) / (Tb - Ta);
+    for (size_t i = 1; i < m; i++)
+        area_linear += 0.5 * ((y[a + i] - B[i]) + (y[a + i - 1] - B[i - 1])) *
+                       (T[a + i] - T[a + i - 1]);
+    /* The heat capacity differs across the event when the two quiet lines
+     * disagree where they meet: then the sigmoidal baseline of ISO 11357-3,
+     * B = L1·(1 − F) + L2·F with F the partial area, iterated. */
+    double gap = (L2[0] + L2[1] * Tc) - (L1[0] + L1[1] * Tc);
+    double zmax = 0;
+    for (size_t i = 0; i < m; i++)
+        zmax = fmax(zmax, fabs(r->ys[a + i] - B[i]));
+    int sigmoidal = have1 && have2 && fabs(gap) > 5 * hypot(se1, se2) &&
+                    fabs(gap) > 0.03 * zmax;
+    for (int it = 0; sigmoidal && it < 4; it++) {
+        double tot = 0, cum = 0;
+        for (size_t i = 1; i < m; i++)
+            tot += 0.5 * ((y[a + i] - B[i]) + (y[a + i - 1] - B[i - 1])) *
+                   (T[a + i] - T[a + i - 1]);
+        double prev = y[a] - B[0];
+        for (size_t i = 0; i < m; i++) {
+            double zi = y[a + i] - B[i];
+            if (i)
+                cum += 0.5 * (zi + prev) * (T[a + i] - T[a + i - 1]);
+            prev = zi;
+            double F = tot != 0 ? cum / tot : (double)i / (double)(m - 1);
+            F = F < 0 ? 0 : (F > 1 ? 1 : F);
+            double t = T[a + i];
+            B[i] = (L1[0] + L1[1] * t) * (1 - F) + (L2[0] + L2[1] * t) * F;
+        }
+    }
+    for (size_t i = 0; i < m; i++) {
+        z[a + i] = y[a + i] - B[i];
+        zs[a + i] = r->ys[a + i] - B[i];
+    }
+    /* sign of the event, and its maxima (of s·zs) */
+    double ext = 0;
+    for (size_t i = a; i <= b; i++)
+        if (fabs(zs[i]) > fabs(ext))
+            ext = zs[i];
+    int s = ext > 0 ? 1 : -1;
+    size_t peaks[8], np = 0;
+    size_t hw = 1;
+    while (hw < m / 40)
+        hw++;
+    for (size_t i = a + hw; i + hw <= b && np < 8; i++) {
+        double v = s * zs[i];
+        if (v < thr * r->noise)
+            continue;
+        int is_max = 1;
+        for (size_t j = i - hw; j <= i + hw; j++)
+            if (s * zs[j] > v || (s * zs[j] == v && j < i))
+                is_max = 0;
+        if (!is_max)
+            continue;
+        /* prominence: the dip to the previous maximum */
+        if (np) {
+            double dip = HUGE_VAL;
+            for (size_t j = peaks[np - 1]; j <= i; j++)
+                dip = fmin(dip, s * zs[j]);
+            double smaller = fmin(v, s * zs[peaks[np - 1]]);
+            if (dip > 0.8 * smaller) {
+                if (v > s * zs[peaks[np - 1]])
+                    peaks[np - 1] = i;
+                continue;
+            }
+        }
+        peaks[np++] = i;
+    }
+    if (np == 0)
+        goto out;
+    double beta = r->rate_K_s;
+    mf_dsc_event e = {0};
+    e.exo = s > 0;
+    e.from = Ta;
+    e.to = Tb;
+    e.sigmoidal = sigmoidal;
+    memcpy(e.base_before, L1, sizeof L1);
+    memcpy(e.base_after, L2, sizeof L2);
+    if (np == 1) {
+        size_t ip = peaks[0];
+        /* peak temperature: vertex of a parabola through the smoothed top */
+        double tp = T[ip];
+        if (ip > a && ip < b) {
+            double y0 = zs[ip - 1], y1 = zs[ip], y2 = zs[ip + 1];
+            double den = y0 - 2 * y1 + y2;
+            if (den != 0)
+                tp = T[ip] + 0.5 * (y0 - y2) / den * 0.5 * (T[ip + 1] - T[ip - 1]);
+        }
+        /* onset and end: tangents at the steepest points of the edges, the
+         * slope from the local regression (the maximum of a difference
+         * quotient would be biased steep by the noise) */
+        size_t il = a, ir = b;
+        double gl = 0, gr = 0;
+        for (size_t i = a + 1; i < ip; i++) {
+            double Bp = (B[i - a + 1] - B[i - a - 1]) / (T[i + 1] - T[i - 1]);
+            double g = s * (r->dy[i] - Bp);
+            if (g > gl) {
+                gl = g;
+                il = i;
+            }
+        }
+        for (size_t i = ip + 1; i < b; i++) {
+            double Bp = (B[i - a + 1] - B[i - a - 1]) / (T[i + 1] - T[i - 1]);
+            double g = -s * (r->dy[i] - Bp);
+            if (g > gr) {
+                gr = g;
+                ir = i;
+            }
+        }
+        e.peak = tp;
+        e.onset = gl > 0 ? T[il] - s * zs[il] / gl : Ta;
+        e.end = gr > 0 ? T[ir] + s * zs[ir] / gr : Tb;
+        double area = 0;
+        for (size_t i = a + 1; i <= b; i++)
+            area += 0.5 * (z[i] + z[i - 1]) * (T[i] - T[i - 1]);
+        e.enthalpy = fabs(area) / beta;
+        /* noise over the integral, the baseline level at both ends, and
+         * half the difference the choice of baseline makes */
+        double dT = (Tb - Ta) / (double)(m - 1);
+        double s_noise = r->noise * dT * sqrt((double)m);
+        double s_base = r->noise / sqrt(fmax(1.0, (double)(a - qa0))) * (Tb - Ta);
+        double s_choice = 0.5 * fabs(fabs(area) - fabs(area_linear));
+        e.se_enthalpy = sqrt(s_noise * s_noise + s_base * s_base +
+                             s_choice * s_choice) / beta;
+        add_event(r, &e);
+        goto out;
+    }
+    /* Overlapping peaks: a sum of bi-Gaussian components. */
+    {
+        size_t k = np;
+        mf_lsq_param *par = calloc(4 * k, sizeof *par);
+        char (*names)[16] = calloc(4 * k, sizeof *names);
+        if (!par || !names) {
+            free(par);
+            free(names);
+            goto out;
+        }
+        for (size_t j = 0; j < k; j++) {
+            double left = j ? 0.5 * (T[peaks[j]] - T[peaks[j - 1]]) : T[peaks[j]] - Ta;
+            double right = j + 1 < k ? 0.5 * (T[peaks[j + 1]] - T[peaks[j]]) : Tb - T[peaks[j]];
+            double wl = fmax(left / 2.5, 0.05), wr = fmax(right / 2.5, 0.05);
+            double h = zs[peaks[j]];
+            double A0 = h * sqrt(2 * M_PI) * 0.5 * (wl + wr);
+            snprintf(names[4 * j], 16, "area%d", (int)(j + 1) % 10);
+            snprintf(names[4 * j + 1], 16, "center%d", (int)(j + 1) % 10);
+            snprintf(names[4 * j + 2], 16, "wleft%d", (int)(j + 1) % 10);
+            snprintf(names[4 * j + 3], 16, "wright%d", (int)(j + 1) % 10);
+            par[4 * j] = mf_lsq_par(names[4 * j], "W*K/g", A0);
+            par[4 * j + 1] = mf_lsq_par_bounded(names[4 * j + 1], "degC",
+                                                T[peaks[j]], Ta, Tb);
+            par[4 * j + 2] = mf_lsq_par_bounded(names[4 * j + 2], "K", wl,
+                                                0.01, Tb - Ta);
+            par[4 * j + 3] = mf_lsq_par_bounded(names[4 * j + 3], "K", wr,
+                                                0.01, Tb - Ta);
+        }
+        struct deconv dc = {T, z, a, m, k};
+        mf_lsq_problem pb = {.n = m, .np = 4 * k, .params = par,
+                             .f = deconv_resid, .data = &dc};
+        mf_lsq_result *res = mf_lsq_result_alloc(m, 4 * k);
+        if (res && mf_lsq_fit(&pb, NULL, res, NULL) == MF_OK) {
+            for (size_t j = 0; j < k; j++) {
+                const double *q = res->value + 4 * j;
+                e.component = (int)j + 1;
+                e.peak = q[1];
+                e.onset = q[1] - 2 * q[2];
+                e.end = q[1] + 2 * q[3];
+                e.enthalpy = fabs(q[0]) / beta;
+                e.se_enthalpy = res->se[4 * j] / beta;
+                add_event(r, &e);
+            }
+        } else {
+            snprintf(r->notes, sizeof r->notes,
+                     "overlapping peaks between %.1f and %.1f degC could not "
+                     "be separated",
+                     Ta, Tb);
+        }
+        mf_lsq_result_free(res);
+        free(par);
+        free(names);
+    }
+out:
+    free(B);
+    free(z);
+    free(zs);
+}
+
+/* ---- cp(T) ------------------------------------------------------------ */
+
+struct cp_data {
+    const double *T, *cp;
+    size_t n;
+};
+
+static int cp_resid(const double *p, double *r, void *d)
+{
+    const struct cp_data *c = d;
+    const mf_form *f = mf_form_find("step");
+    for (size_t i = 0; i < c->n; i++)
+        r[i] = c->cp[i] - f->eval(p, c->T[i]);
+    return 0;
+}
+
+static void fit_cp(mf_dsc_result *r, const struct region *rg, size_t nr)
+{
+    size_t n = r->n, stride = n > 3000 ? n / 3000 : 1, k = 0;
+    double *T = malloc(n * sizeof *T), *cp = malloc(n * sizeof *cp);
+    if (!T || !cp)
+        goto out;
+    for (size_t i = 0; i < n; i += stride) {
+        int inside = 0;
+        for (size_t j = 0; j < nr; j++)
+            if (!rg[j].step && i >= rg[j].a && i <= rg[j].b)
+                inside = 1;
+        if (inside)
+            continue;
+        T[k] = r->T[i];
+        cp[k++] = -r->y[i] / r->rate_K_s * 1000.0; /* J/(kg·K) */
+    }
+    if (k < 12)
+        goto out;
+    const double *sp = r->tg.step_par;
+    double sc = -1000.0 / r->rate_K_s;
+    mf_lsq_param par[6] = {mf_lsq_par("value", "J/(kg*K)", sc * sp[0]),
+                           mf_lsq_par("slope", "J/(kg*K)", sc * sp[1]),
+                           mf_lsq_par("delta", "J/(kg*K)", sc * sp[2]),
+                           mf_lsq_par("x0", "degC", sp[3]),
+                           mf_lsq_par_bounded("width", "K", sp[4], 0.01, 50),
+                           mf_lsq_par("slope2", "J/(kg*K)", sc * sp[5])};
+    struct cp_data cd = {T, cp, k};
+    mf_lsq_problem pb = {.n = k, .np = 6, .params = par, .f = cp_resid,
+                         .data = &cd};
+    mf_lsq_result *res = mf_lsq_result_alloc(k, 6);
+    if (res && mf_lsq_fit(&pb, NULL, res, NULL) == MF_OK) {
+        memcpy(r->cp_par, res->value, sizeof r->cp_par);
+        memcpy(r->cp_se, res->se, sizeof r->cp_se);
+        r->cp_range[0] = r->T[0];
+        r->cp_range[1] = r->T[n - 1];
+        r->has_cp = 1;
+    }
+    mf_lsq_result_free(res);
+out:
+    free(T);
+    free(cp);
+}
+
+/* ---- the whole analysis --------------------------------------------- */
+
+int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
+               mf_error *err)
+{
+    mf_dsc_options defo;
+    if (!opt) {
+        mf_dsc_options_default(&defo);
+        opt = &defo;
+    }
+    const char *path = mf_dataset_path(ds);
+    double mass, rate;
+    int rc;
+    if ((rc = mf_dataset_meta_number(ds, "mass_mg", &mass, err)) ||
+        (rc = mf_dataset_meta_number(ds, "rate_C_per_min", &rate, err)))
+        return rc;
+    if (!(mass > 0) || !(rate > 0))
+        return mf_fail(err, MF_EINPUT,
+                       "%s: mass_mg and rate_C_per_min must be positive (a "
+                       "heating scan)",
+                       path);
+    const char *exo = mf_dataset_meta_string(ds, "exo");
+    int exo_up = !exo || strcmp(exo, "down") != 0;
+    const double *T = mf_dataset_column(ds, "temperature_C", err);
+    const double *q = T ? mf_dataset_column(ds, "heat_flow_mW", err) : NULL;
+    if (!q)
+        return MF_EINPUT;
+    size_t n = mf_dataset_rows(ds);
+    for (size_t i = 1; i < n; i++)
+        if (!(T[i] > T[i - 1]))
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: temperature_C = %g does not increase; "
+                           "expected a heating scan",
+                           path, mf_dataset_row_line(ds, i), T[i]);
+    if (n < 50)
+        return mf_fail(err, MF_EINPUT,
+                       "%s: %zu rows; the DSC analysis needs at least 50",
+                       path, n);
+    mf_dsc_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    r->n = n;
+    r->mass_mg = mass;
+    r->rate_K_s = rate / 60.0;
+    r->exo_up = exo_up;
+    r->filler_fraction = opt->filler_fraction;
+    r->dh100 = opt->dh100;
+    r->T = malloc(n * sizeof *r->T);
+    r->y = malloc(n * sizeof *r->y);
+    r->ys = malloc(n * sizeof *r->ys);
+    double *d = r->dy = malloc(n * sizeof *d), *bg = malloc(n * sizeof *bg);
+    struct region *rg = calloc(MF_DSC_MAX_EVENTS * 2, sizeof *rg);
+    if (!r->T || !r->y || !r->ys || !d || !bg || !rg) {
+        free(bg);
+        free(rg);
+        mf_dsc_result_free(r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    /* W/g, exothermic positive: mW / mg = W/g */
+    for (size_t i = 0; i < n; i++) {
+        r->T[i] = T[i];
+        r->y[i] = (exo_up ? 1 : -1) * q[i] / mass;
+    }
+    r->noise = mf_noise_sd_diff2(r->y, n);
+    double dTm = (r->T[n - 1] - r->T[0]) / (double)(n - 1);
+    size_t hw = (size_t)fmax(3, floor(0.75 / dTm + 0.5));
+    for (size_t i = 0; i < n; i++)
+        local_quad(r->T, r->y, n, i, hw, &r->ys[i], &d[i]);
+    double sd = background(r->T, d, n, hw, bg);
+
+    /* Event regions: cores where the derivative is beyond thr·sd of its
+     * background; cores closer than 3 °C are one event (the rising and
+     * falling lobes of a peak); each is then extended to the first point
+     * back within 1 sd, and padded by the smoothing half-width. */
+    double thr = opt->threshold;
+    size_t nr = 0;
+    for (size_t i = 0; i < n && nr < MF_DSC_MAX_EVENTS * 2; i++) {
+        if (fabs(d[i] - bg[i]) <= thr * sd)
+            continue;
+        size_t b = i;
+        while (b + 1 < n && fabs(d[b + 1] - bg[b + 1]) > thr * sd)
+            b++;
+        if (nr && r->T[i] - r->T[rg[nr - 1].b] < 3.0)
+            rg[nr - 1].b = b;
+        else {
+            rg[nr].a = i;
+            rg[nr].b = b;
+            nr++;
+        }
+        i = b;
+    }
+    for (size_t j = 0; j < nr; j++) {
+        size_t a = rg[j].a, b = rg[j].b;
+        while (a > 0 && fabs(d[a - 1] - bg[a - 1]) > sd)
+            a--;
+        while (b + 1 < n && fabs(d[b + 1] - bg[b + 1]) > sd)
+            b++;
+        rg[j].a = a > hw ? a - hw : 0;
+        rg[j].b = b + hw < n ? b + hw : n - 1;
+    }
+    /* extension may make neighbours touch: then they are one region */
+    {
+        size_t k = 0;
+        for (size_t j = 0; j < nr; j++) {
+            if (k && rg[j].a <= rg[k - 1].b)
+                rg[k - 1].b = rg[j].b > rg[k - 1].b ? rg[j].b : rg[k - 1].b;
+            else
+                rg[k++] = rg[j];
+        }
+        nr = k;
+    }
+    /* Classify: a step changes the level one way; a peak returns. */
+    size_t keep = 0;
+    for (size_t j = 0; j < nr; j++) {
+        double lev = 0, abs_ = 0;
+        for (size_t i = rg[j].a + 1; i <= rg[j].b; i++) {
+            double dt = r->T[i] - r->T[i - 1];
+            lev += (d[i] - bg[i]) * dt;
+            abs_ += fabs(d[i] - bg[i]) * dt;
+        }
+        rg[j].step = fabs(lev) > 0.6 * abs_;
+        double size = rg[j].step ? fabs(lev) : 0.5 * abs_;
+        if (size < thr * r->noise || rg[j].b - rg[j].a < 2 * hw)
+            continue; /* noise, a wiggle or drift: not an event */
+        rg[keep++] = rg[j];
+    }
+    nr = keep;
+    for (size_t j = 0; j < nr; j++) {
+        double lo = j ? r->T[rg[j - 1].b] : r->T[0];
+        double hi = j + 1 < nr ? r->T[rg[j + 1].a] : r->T[n - 1];
+        if (rg[j].step) {
+            double lev = r->ys[rg[j].b] - r->ys[rg[j].a];
+            if (!r->tg.found && lev < 0)
+                analyse_tg(r, &rg[j], lo, hi, opt, err);
+            continue;
+        }
+        /* a region holding an exotherm and an endotherm side by side is
+         * split where the signal crosses the chord between its ends */
+        size_t a = rg[j].a, b = rg[j].b;
+        double ya = r->ys[a], yb = r->ys[b];
+        double hmax = 0, hmin = 0;
+        size_t imax = a, imin = a;
+        for (size_t i = a; i <= b; i++) {
+            double c = r->ys[i] - (ya + (yb - ya) * (r->T[i] - r->T[a]) /
+                                            (r->T[b] - r->T[a]));
+            if (c > hmax) {
+                hmax = c;
+                imax = i;
+            }
+            if (c < hmin) {
+                hmin = c;
+                imin = i;
+            }
+        }
+        if (hmax > thr * r->noise && -hmin > thr * r->noise &&
+            fmin(hmax, -hmin) > 0.1 * fmax(hmax, -hmin)) {
+            size_t lo_i = imax < imin ? imax : imin, hi_i = imax < imin ? imin : imax;
+            size_t cut = lo_i;
+            double best = HUGE_VAL;
+            for (size_t i = lo_i; i <= hi_i; i++) {
+                double c = fabs(r->ys[i] - (ya + (yb - ya) * (r->T[i] - r->T[a]) /
+                                                     (r->T[b] - r->T[a])));
+                if (c < best) {
+                    best = c;
+                    cut = i;
+                }
+            }
+            analyse_peaks(r, a, cut, lo, r->T[cut], thr);
+            analyse_peaks(r, cut, b, r->T[cut], hi, thr);
+        } else {
+            analyse_peaks(r, a, b, lo, hi, thr);
+        }
+    }
+    /* crystallinity: melting above Tg against cold crystallisation */
+    for (size_t k = 0; k < r->nevents; k++) {
+        const mf_dsc_event *e = &r->events[k];
+        if (e->exo)
+            r->dhcc += e->enthalpy;
+        else if (!r->tg.found || e->peak > r->tg.midpoint)
+            r->dhm += e->enthalpy;
+    }
+    double w = 1.0 - opt->filler_fraction;
+    r->xc = (w > 0 && opt->dh100 > 0) ? (r->dhm - r->dhcc) / (w * opt->dh100)
+                                      : NAN;
+    if (r->tg.found)
+        fit_cp(r, rg, nr);
+    free(bg);
+    free(rg);
+    *out = r;
+    return MF_OK;
+}

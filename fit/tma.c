@@ -1,0 +1,227 @@
+/* Thermal expansion by TMA, ASTM E831 (include/matfit/tma.h). */
+#include "matfit/tma.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/stats.h"
+
+void mf_tma_options_default(mf_tma_options *o) { o->break_guess_C = NAN; }
+
+/* Softplus w·ln(1 + e^{x/w}), stable for large |x|. */
+static double softplus(double x, double w)
+{
+    double z = x / w;
+    return z > 30 ? x : (z < -30 ? 0.0 : w * log1p(exp(z)));
+}
+
+double mf_tma_model_eval(int smooth, const double *p, double T)
+{
+    double x = T - p[3];
+    double hinge = smooth ? softplus(x, p[4]) : (x > 0 ? x : 0.0);
+    return p[0] + p[1] * x + (p[2] - p[1]) * hinge;
+}
+
+struct tma_data {
+    const double *T, *eps;
+    size_t n;
+    int smooth;
+};
+
+static int tma_resid(const double *p, double *r, void *d)
+{
+    const struct tma_data *td = d;
+    for (size_t i = 0; i < td->n; i++)
+        r[i] = td->eps[i] - mf_tma_model_eval(td->smooth, p, td->T[i]);
+    return 0;
+}
+
+void mf_tma_result_free(mf_tma_result *r)
+{
+    if (!r)
+        return;
+    free(r->T);
+    free(r->eps);
+    mf_lsq_result_free(r->sharp.lsq);
+    mf_lsq_result_free(r->blended.lsq);
+    free(r);
+}
+
+/* Start for the break: the temperature that best splits the data into two
+ * straight lines (a scan over candidate breaks, each two linear fits). */
+static double scan_break(const double *T, const double *e, size_t n)
+{
+    double best = HUGE_VAL, Tb = T[n / 2];
+    size_t step = n > 400 ? n / 200 : 1;
+    for (size_t k = 5; k + 5 < n; k += step) {
+        double rss1 = mf_polyfit(T, e, k, 1, NULL, NULL, NULL, NULL);
+        double rss2 = mf_polyfit(T + k, e + k, n - k, 1, NULL, NULL, NULL, NULL);
+        if (rss1 >= 0 && rss2 >= 0 && rss1 + rss2 < best) {
+            best = rss1 + rss2;
+            Tb = T[k];
+        }
+    }
+    return Tb;
+}
+
+static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
+                     double s1, double s2, mf_error *err)
+{
+    double Tlo = r->T[0], Thi = r->T[r->n - 1];
+    double span = Thi - Tlo;
+    double e0 = 0;
+    {
+        /* value at the break guess by interpolation */
+        size_t k = 0;
+        while (k + 1 < r->n && r->T[k] < Tb0)
+            k++;
+        e0 = r->eps[k];
+    }
+    m->smooth = smooth;
+    m->par[0] = mf_lsq_par("eps_break", "1", e0);
+    m->par[1] = mf_lsq_par("cte_below", "1/K", s1);
+    m->par[2] = mf_lsq_par("cte_above", "1/K", s2);
+    m->par[3] = mf_lsq_par_bounded("T_break", "degC", Tb0, Tlo + 0.02 * span,
+                                   Thi - 0.02 * span);
+    /* "Sharp" is sharp at the data's resolution: the blend with its width
+     * fixed at two sampling intervals, so that the residuals stay smooth in
+     * T_break (a true kink makes chi-square rugged from sample to sample
+     * and stalls Levenberg–Marquardt). */
+    double dTs = span / (double)(r->n - 1);
+    m->par[4] = smooth ? mf_lsq_par_bounded("width", "K", fmax(0.03 * span, 4 * dTs),
+                                            2 * dTs, 0.3 * span)
+                       : mf_lsq_par("width", "K", 2 * dTs);
+    m->par[4].fixed = !smooth;
+    struct tma_data td = {r->T, r->eps, r->n, smooth};
+    mf_lsq_problem pb = {.n = r->n, .np = 5, .params = m->par, .f = tma_resid,
+                         .data = &td, .tss = mf_lsq_tss(r->eps, NULL, r->n)};
+    mf_lsq_options o;
+    mf_lsq_options_default(&o);
+    o.global = MF_GLOBAL_MULTISTART;
+    o.n_starts = 6;
+    m->lsq = mf_lsq_result_alloc(r->n, 5);
+    if (!m->lsq)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    int rc = mf_lsq_fit(&pb, &o, m->lsq, err);
+    if (rc != MF_OK && rc != MF_ENOCONV && rc != MF_ESINGULAR)
+        return rc;
+    m->bic = m->lsq->bic;
+    return MF_OK;
+}
+
+int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
+               mf_error *err)
+{
+    mf_tma_options defo;
+    if (!opt) {
+        mf_tma_options_default(&defo);
+        opt = &defo;
+    }
+    double L0;
+    int rc;
+    if ((rc = mf_dataset_meta_number(ds, "initial_height_mm", &L0, err)))
+        return rc;
+    if (!(L0 > 0))
+        return mf_fail(err, MF_EINPUT, "%s: initial_height_mm must be positive",
+                       mf_dataset_path(ds));
+    const double *T = mf_dataset_column(ds, "temperature_C", err);
+    const double *dL = T ? mf_dataset_column(ds, "dimension_change_um", err) : NULL;
+    if (!dL)
+        return MF_EINPUT;
+    size_t n = mf_dataset_rows(ds);
+    for (size_t i = 1; i < n; i++)
+        if (!(T[i] > T[i - 1]))
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: temperature_C = %g does not increase; "
+                           "expected a heating scan",
+                           mf_dataset_path(ds), mf_dataset_row_line(ds, i),
+                           T[i]);
+    mf_tma_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    r->n = n;
+    r->L0_mm = L0;
+    r->T = malloc(n * sizeof *r->T);
+    r->eps = malloc(n * sizeof *r->eps);
+    if (!r->T || !r->eps) {
+        mf_tma_result_free(r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++) {
+        r->T[i] = T[i];
+        r->eps[i] = dL[i] * 1e-3 / L0; /* µm over mm */
+    }
+    double Tb0 = isfinite(opt->break_guess_C) ? opt->break_guess_C
+                                              : scan_break(r->T, r->eps, n);
+    size_t k = 0;
+    while (k + 1 < n && r->T[k] < Tb0)
+        k++;
+    double c1[2], c2[2], xc1, xs1, xc2, xs2;
+    if (k < 3 || n - k < 3 ||
+        mf_polyfit(r->T, r->eps, k, 1, NULL, c1, &xc1, &xs1) < 0 ||
+        mf_polyfit(r->T + k, r->eps + k, n - k, 1, NULL, c2, &xc2, &xs2) < 0) {
+        mf_tma_result_free(r);
+        return mf_fail(err, MF_EINPUT,
+                       "%s: cannot find two linear ranges in %zu points",
+                       mf_dataset_path(ds), n);
+    }
+    double s1 = c1[1] / xs1, s2 = c2[1] / xs2;
+    if ((rc = fit_model(r, &r->sharp, 0, Tb0, s1, s2, err)) ||
+        (rc = fit_model(r, &r->blended, 1, Tb0, s1, s2, err))) {
+        mf_tma_result_free(r);
+        return rc;
+    }
+    /* BIC chooses; a model that did not converge cannot win. */
+    int sharp_ok = r->sharp.lsq->status == MF_OK;
+    int blend_ok = r->blended.lsq->status == MF_OK;
+    r->best = (blend_ok && (!sharp_ok || r->blended.bic < r->sharp.bic))
+                  ? &r->blended
+                  : &r->sharp;
+    const mf_lsq_result *L = r->best->lsq;
+    r->status = L->status;
+    snprintf(r->reason, sizeof r->reason, "%s", L->reason);
+    r->cte_below = L->value[1];
+    r->cte_above = L->value[2];
+    r->se_below = L->se[1];
+    r->se_above = L->se[2];
+    r->break_C = L->value[3];
+    r->se_break = L->se[3];
+    r->width_C = L->value[4];
+    r->rmse_um = sqrt(L->chi2 / (double)n) * L0 * 1e3;
+    /* Linear ranges: where the blend departs from its lines by less than
+     * 1 % of the slope change (softplus: |x| > 4.6 w), plus a sample. */
+    double margin = 4.6 * r->width_C;
+    r->below_range[0] = r->T[0];
+    r->below_range[1] = r->break_C - margin;
+    r->above_range[0] = r->break_C + margin;
+    r->above_range[1] = r->T[n - 1];
+    double *sl[2] = {&r->e831_below, &r->e831_above};
+    double *se[2] = {&r->e831_se_below, &r->e831_se_above};
+    for (int b = 0; b < 2; b++) {
+        const double *rg = b ? r->above_range : r->below_range;
+        size_t i0 = 0, i1;
+        while (i0 < n && r->T[i0] < rg[0])
+            i0++;
+        i1 = i0;
+        while (i1 < n && r->T[i1] <= rg[1])
+            i1++;
+        *sl[b] = *se[b] = NAN;
+        if (i1 - i0 >= 4) {
+            double c[2], xc, xs;
+            double rss = mf_polyfit(r->T + i0, r->eps + i0, i1 - i0, 1, NULL,
+                                    c, &xc, &xs);
+            double sxx = 0, mean = 0;
+            for (size_t i = i0; i < i1; i++)
+                mean += r->T[i];
+            mean /= (double)(i1 - i0);
+            for (size_t i = i0; i < i1; i++)
+                sxx += (r->T[i] - mean) * (r->T[i] - mean);
+            *sl[b] = c[1] / xs;
+            *se[b] = sqrt(rss / (double)(i1 - i0 - 2) / sxx);
+        }
+    }
+    *out = r;
+    return MF_OK;
+}

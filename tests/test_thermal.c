@@ -1,0 +1,319 @@
+/* DSC and TMA recover the generator's truth over randomised cases: Tg
+ * onset and midpoint within 0.5 °C, Δcp within 10 %, peaks within 0.5 °C,
+ * enthalpies within 5 %, CTEs within 2 %, break within 1 °C, and no event
+ * at all on noise-only and baseline-only recordings. */
+#define _GNU_SOURCE
+#include "harness.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_randist.h>
+
+#include "matfit/dsc.h"
+#include "matfit/tma.h"
+#include "synth.h"
+
+static mf_dataset *read_synth(char *buf, size_t len)
+{
+    mf_error e = {0};
+    mf_dataset *ds = NULL;
+    if (getenv("MF_DUMP")) { /* for debugging: every synthetic file */
+        FILE *d = fopen(getenv("MF_DUMP"), "a");
+        fwrite(buf, 1, len, d);
+        fputs("\n#----\n", d);
+        fclose(d);
+    }
+    if (mf_dataset_read_mem("synth.csv", buf, len, 0, &ds, &e) != MF_OK) {
+        print_error("%s\n", e.msg);
+        fail();
+    }
+    free(buf);
+    return ds;
+}
+
+static mf_dsc_result *run_dsc(const struct synth_dsc *p, gsl_rng *rng,
+                              struct synth_dsc_truth *t)
+{
+    char *buf;
+    size_t len;
+    FILE *fp = open_memstream(&buf, &len);
+    synth_dsc(fp, p, rng, t);
+    fclose(fp);
+    mf_dataset *ds = read_synth(buf, len);
+    mf_dsc_result *r = NULL;
+    mf_error e = {0};
+    if (mf_dsc_fit(ds, NULL, &r, &e) != MF_OK) {
+        print_error("%s\n", e.msg);
+        fail();
+    }
+    mf_dataset_free(ds);
+    return r;
+}
+
+static void random_instrument(struct synth_dsc *p, gsl_rng *rng)
+{
+    p->mass_mg = gsl_ran_flat(rng, 3, 15);
+    p->rate = gsl_ran_flat(rng, 5, 20);
+    p->dT = gsl_ran_flat(rng, 0.02, 0.15);
+    p->drift0 = gsl_ran_flat(rng, -0.5, 0.5);
+    p->drift1 = gsl_ran_flat(rng, -1.5e-3, 1.5e-3);
+    p->drift2 = gsl_ran_flat(rng, -6e-6, 6e-6);
+    p->noise = gsl_ran_flat(rng, 0.001, 0.008);
+    p->exo_up = gsl_rng_uniform(rng) < 0.5;
+}
+
+static const mf_dsc_event *match(const mf_dsc_result *r, double peak, int exo)
+{
+    const mf_dsc_event *best = NULL;
+    for (size_t k = 0; k < r->nevents; k++)
+        if (r->events[k].exo == exo &&
+            (!best || fabs(r->events[k].peak - peak) < fabs(best->peak - peak)))
+            best = &r->events[k];
+    return best;
+}
+
+static void test_dsc_truth(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 1944);
+    for (int k = 0; k < 40; k++) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        random_instrument(&p, rng);
+        p.tg_mid = gsl_ran_flat(rng, 40, 90);
+        p.tg_sigma = gsl_ran_flat(rng, 0.6, 2.5);
+        p.dcp_tg = gsl_ran_flat(rng, 0.2, 0.6);
+        p.cp0 = gsl_ran_flat(rng, 1.0, 1.6);
+        p.cp_slope = gsl_ran_flat(rng, 0.001, 0.005);
+        p.cp_slope2 = gsl_ran_flat(rng, 0.0, 0.004);
+        double c = p.tg_mid + 4 * p.tg_sigma + gsl_ran_flat(rng, 20, 35);
+        p.npeaks = 0;
+        int with_cc = gsl_rng_uniform(rng) < 0.7;
+        if (with_cc) {
+            double sl = gsl_ran_flat(rng, 1.5, 4), sr = gsl_ran_flat(rng, 1.5, 4);
+            p.peaks[p.npeaks++] = (struct synth_dsc_peak){
+                c, sl, sr, gsl_ran_flat(rng, 5, 30), 1, 0};
+            c += 2.5 * sr + gsl_ran_flat(rng, 18, 30);
+        }
+        int nm = 1 + (int)gsl_rng_uniform_int(rng, 2);
+        for (int j = 0; j < nm; j++) {
+            double sl = gsl_ran_flat(rng, 1.5, 3.5), sr = gsl_ran_flat(rng, 1.2, 2.5);
+            p.peaks[p.npeaks++] = (struct synth_dsc_peak){
+                c, sl, sr, gsl_ran_flat(rng, 4, 35), 0,
+                gsl_ran_flat(rng, -0.04, 0.04)};
+            c += 2.5 * sr + gsl_ran_flat(rng, 18, 30);
+        }
+        p.T0 = p.tg_mid - 4 * p.tg_sigma - 22;
+        p.T1 = c;
+        struct synth_dsc_truth t;
+        mf_dsc_result *r = run_dsc(&p, rng, &t);
+        if (!r->tg.found)
+            print_error("case %d: no Tg (truth %.2f)\n", k, t.midpoint);
+        assert_true(r->tg.found);
+        assert_close_abs(r->tg.onset, t.onset, 0.5);
+        assert_close_abs(r->tg.midpoint, t.midpoint, 0.5);
+        assert_close_abs(r->tg.end, t.end, 0.5);
+        assert_close_rel(r->tg.delta_cp, t.delta_cp, 0.10);
+        if (r->nevents != t.npeaks)
+            print_error("case %d: %zu events for %zu peaks\n", k, r->nevents,
+                        t.npeaks);
+        assert_int_equal(r->nevents, t.npeaks);
+        for (size_t j = 0; j < t.npeaks; j++) {
+            const mf_dsc_event *e = match(r, t.p_peak[j], t.p_exo[j]);
+            assert_non_null(e);
+            assert_close_abs(e->peak, t.p_peak[j], 0.5);
+            assert_close_abs(e->onset, t.p_onset[j], 0.5);
+            if (fabs(e->end - t.p_end[j]) > 0.5 || fabs(e->onset - t.p_onset[j]) > 0.5)
+                print_error("case %d peak %zu: c %.2f sl %.2f sr %.2f dH %.1f "
+                            "exo %d dT %.3f noise %.4f rate %.1f [%.1f, %.1f] sig %d\n",
+                            k, j, p.peaks[j].center, p.peaks[j].sl,
+                            p.peaks[j].sr, p.peaks[j].enthalpy, p.peaks[j].exo,
+                            p.dT, p.noise, p.rate, e->from, e->to, e->sigmoidal);
+            assert_close_abs(e->end, t.p_end[j], 0.5);
+            assert_close_rel(e->enthalpy, t.p_enthalpy[j], 0.05);
+        }
+        mf_dsc_result_free(r);
+    }
+    gsl_rng_free(rng);
+}
+
+/* Two melting peaks that overlap are separated into two events. */
+static void test_dsc_overlap(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 77);
+    for (int k = 0; k < 12; k++) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        random_instrument(&p, rng);
+        p.noise = gsl_ran_flat(rng, 0.001, 0.004);
+        double c1 = gsl_ran_flat(rng, 120, 140), sep = gsl_ran_flat(rng, 6, 9);
+        p.npeaks = 2;
+        p.peaks[0] = (struct synth_dsc_peak){c1, gsl_ran_flat(rng, 1.2, 2),
+                                             gsl_ran_flat(rng, 1.0, 1.6),
+                                             gsl_ran_flat(rng, 8, 20), 0, 0};
+        p.peaks[1] = (struct synth_dsc_peak){c1 + sep, gsl_ran_flat(rng, 1.2, 2),
+                                             gsl_ran_flat(rng, 1.0, 1.6),
+                                             gsl_ran_flat(rng, 8, 20), 0, 0};
+        p.T1 = c1 + sep + 25;
+        struct synth_dsc_truth t;
+        mf_dsc_result *r = run_dsc(&p, rng, &t);
+        assert_int_equal(r->nevents, 2);
+        for (size_t j = 0; j < 2; j++) {
+            const mf_dsc_event *e = match(r, t.p_peak[j], 0);
+            assert_true(e->component > 0);
+            assert_close_abs(e->peak, t.p_peak[j], 0.5);
+            assert_close_rel(e->enthalpy, t.p_enthalpy[j], 0.05);
+        }
+        mf_dsc_result_free(r);
+    }
+    gsl_rng_free(rng);
+}
+
+/* Noise alone, and a drifting, curved, wiggling baseline alone, give no
+ * event and no glass transition. */
+static void test_dsc_no_spurious(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 404);
+    for (int k = 0; k < 40; k++) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        random_instrument(&p, rng);
+        p.no_tg = 1;
+        p.npeaks = 0;
+        if (k % 2 == 0) { /* noise only: flat instrument */
+            p.drift1 = p.drift2 = 0;
+            p.cp_slope = 0;
+        } else {          /* baseline only, with instrument wiggles */
+            p.wiggle_amp = gsl_ran_flat(rng, 0, 2.0) * p.noise;
+            p.wiggle_period = gsl_ran_flat(rng, 2, 12);
+        }
+        mf_dsc_result *r = run_dsc(&p, rng, NULL);
+        if (r->nevents || r->tg.found)
+            print_error("case %d: %zu events, tg %d\n", k, r->nevents,
+                        r->tg.found);
+        assert_int_equal(r->nevents, 0);
+        assert_false(r->tg.found);
+        mf_dsc_result_free(r);
+    }
+    gsl_rng_free(rng);
+}
+
+/* The paper's scan: Tg near 55 °C, two melting peaks at 124.4 and 154 °C,
+ * cold crystallisation near 100 °C; crystallinity from its enthalpies. */
+static void test_dsc_reference_shape(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 1);
+    struct synth_dsc p;
+    synth_dsc_default(&p);
+    struct synth_dsc_truth t;
+    mf_dsc_result *r = run_dsc(&p, rng, &t);
+    assert_int_equal(r->nevents, 3);
+    assert_close_abs(match(r, 124.4, 0)->peak, 124.4, 0.3);
+    assert_close_abs(match(r, 154, 0)->peak, 154, 0.3);
+    assert_close_abs(match(r, 100, 1)->peak, 100, 0.3);
+    assert_close_rel(r->xc, (r->dhm - r->dhcc) / 93.0, 1e-12);
+    assert_close_abs(r->xc, (6.0 + 24.0 - 18.0) / 93.0, 0.02);
+    assert_true(r->has_cp);
+    /* cp below Tg at 40 °C: cp0 + slope·15, in J/(kg·K), as the raw heat
+     * flow carries it: with the instrument's drift (no empty-pan run) */
+    const double *q = r->cp_par;
+    double cp40 = (q[0] + q[1] * (40 - q[3])) * (1 - 1 / (1 + exp(-(40 - q[3]) / q[4]))) +
+                  (q[0] + q[2] + q[5] * (40 - q[3])) / (1 + exp(-(40 - q[3]) / q[4]));
+    double drift40 = p.drift0 + p.drift1 * 5 + p.drift2 * 25; /* mW */
+    double cp_raw = 1.25 + 0.0035 * 15 - drift40 / p.mass_mg / (p.rate / 60);
+    assert_close_rel(cp40, 1000 * cp_raw, 0.01);
+    mf_dsc_result_free(r);
+    gsl_rng_free(rng);
+}
+
+/* Exo up and exo down give the same analysis of the same sample. */
+static void test_dsc_sign_convention(void **s)
+{
+    (void)s;
+    struct synth_dsc p;
+    synth_dsc_default(&p);
+    mf_dsc_result *r[2];
+    for (int k = 0; k < 2; k++) {
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, 9);
+        p.exo_up = k;
+        r[k] = run_dsc(&p, rng, NULL);
+        gsl_rng_free(rng);
+    }
+    assert_int_equal(r[0]->nevents, r[1]->nevents);
+    assert_close_abs(r[0]->tg.midpoint, r[1]->tg.midpoint, 1e-9);
+    for (size_t j = 0; j < r[0]->nevents; j++) {
+        assert_int_equal(r[0]->events[j].exo, r[1]->events[j].exo);
+        assert_close_rel(r[0]->events[j].enthalpy, r[1]->events[j].enthalpy, 1e-9);
+    }
+    mf_dsc_result_free(r[0]);
+    mf_dsc_result_free(r[1]);
+}
+
+static void test_tma_truth(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 831);
+    for (int k = 0; k < 60; k++) {
+        struct synth_tma p;
+        synth_tma_default(&p);
+        /* realistic TMA precision: mm-size specimens, sub-0.05 µm noise,
+         * so that 2 % is within what the data can tell */
+        p.L0_mm = gsl_ran_flat(rng, 1.0, 5);
+        p.cte_below = gsl_ran_flat(rng, 40e-6, 200e-6);
+        p.cte_above = p.cte_below * gsl_ran_flat(rng, 1.5, 4);
+        p.Tg = gsl_ran_flat(rng, 40, 90);
+        p.width = gsl_ran_flat(rng, 0.2, 4);
+        p.noise_um = gsl_ran_flat(rng, 0.005, 0.05);
+        p.T0 = p.Tg - gsl_ran_flat(rng, 20, 35);
+        p.T1 = p.Tg + gsl_ran_flat(rng, 18, 30);
+        p.dT = gsl_ran_flat(rng, 0.05, 0.25);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_tma(fp, &p, rng);
+        fclose(fp);
+        mf_dataset *ds = read_synth(buf, len);
+        mf_tma_result *r = NULL;
+        mf_error e = {0};
+        assert_int_equal(mf_tma_fit(ds, NULL, &r, &e), MF_OK);
+        if (r->status != MF_OK)
+            print_error("case %d: %s; sharp %s / blended %s; w %.2f\n", k,
+                        r->reason, r->sharp.lsq->reason, r->blended.lsq->reason,
+                        p.width);
+        assert_int_equal(r->status, MF_OK);
+        assert_close_rel(r->cte_below, p.cte_below, 0.02);
+        assert_close_rel(r->cte_above, p.cte_above, 0.02);
+        assert_close_abs(r->break_C, p.Tg, 1.0);
+        /* and the reported uncertainties cover the errors */
+        assert_true(fabs(r->cte_below - p.cte_below) < 4 * r->se_below);
+        assert_true(fabs(r->cte_above - p.cte_above) < 4 * r->se_above);
+        /* a rounded knee is recognised as one when it is wide enough */
+        if (p.width > 2.5)
+            assert_int_equal(r->best->smooth, 1);
+        mf_tma_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dsc_truth),
+        cmocka_unit_test(test_dsc_overlap),
+        cmocka_unit_test(test_dsc_no_spurious),
+        cmocka_unit_test(test_dsc_reference_shape),
+        cmocka_unit_test(test_dsc_sign_convention),
+        cmocka_unit_test(test_tma_truth),
+    };
+    return cmocka_run_group_tests_name("thermal", tests, NULL, NULL);
+}
