@@ -77,12 +77,21 @@ struct fit_kind {
     void (*free)(void *res);
     /* MF_OK when the result may be reported as valid. */
     int (*status)(const void *res, char *why, size_t n);
+    /* The text report of one file (NULL when report_all is given). */
     void (*report)(FILE *fp, const void *res);
     /* The JSON document for all files (combined values at the top). */
-    json_t *(*json)(void *const *res, mf_dataset *const *ds, size_t n);
+    json_t *(*json)(void *const *res, mf_dataset *const *ds, size_t n,
+                    void *opts);
     /* Adds the fitted quantities to P (combined over the files). */
     int (*to_params)(mf_params *P, void *const *res, mf_dataset *const *ds,
-                     size_t n, const mf_prov *prov, mf_error *err);
+                     size_t n, void *opts, const mf_prov *prov, mf_error *err);
+    /* Optional: a fit across all files (kept in opts), run after the
+     * per-file fits; MF_OK or an error that fails the command. */
+    int (*combine)(void *const *res, mf_dataset *const *ds, size_t n,
+                   void *opts, mf_error *err);
+    /* Optional: one text report for all files. */
+    void (*report_all)(FILE *fp, void *const *res, mf_dataset *const *ds,
+                       size_t n, void *opts);
 };
 
 /* Runs a fit command: options (common ones, --write-params FILE,

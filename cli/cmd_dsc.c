@@ -45,8 +45,10 @@ static int dstatus(const void *res, char *why, size_t n)
 }
 static void dreport(FILE *fp, const void *r) { mf_report_dsc(fp, r); }
 
-static json_t *djson(void *const *res, mf_dataset *const *ds, size_t n)
+static json_t *djson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
 {
+    (void)opts;
     json_t *doc = n == 1 ? mf_report_dsc_json(res[0]) : json_object();
     json_t *files = json_array();
     for (size_t i = 0; i < n; i++) {
@@ -59,8 +61,10 @@ static json_t *djson(void *const *res, mf_dataset *const *ds, size_t n)
 }
 
 static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
-                   size_t n, const mf_prov *prov, mf_error *err)
+                   size_t n, void *opts, const mf_prov *prov,
+                   mf_error *err)
 {
+    (void)opts;
     (void)ds;
     double *x = calloc(2 * n, sizeof *x), *s = calloc(2 * n, sizeof *s);
     size_t k = 0;
@@ -182,7 +186,7 @@ static int dopt(int opt, const char *arg, void *ctx)
 int cmd_dsc(int argc, char **argv)
 {
     static const struct fit_kind kind = {"dsc", "dsc", dfit, dfree, dstatus,
-                                         dreport, djson, dparams};
+                                         dreport, djson, dparams, NULL, NULL};
     static const struct option extra[] = {
         {"filler-fraction", required_argument, NULL, 'f'},
         {"dh100", required_argument, NULL, 'H'},

@@ -75,8 +75,10 @@ static void combine(void *const *res, size_t n, double m[4], double se[4])
     free(s);
 }
 
-static json_t *jjson(void *const *res, mf_dataset *const *ds, size_t n)
+static json_t *jjson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
 {
+    (void)opts;
     json_t *doc = n == 1 ? mf_report_joule_json(res[0]) : json_object();
     json_t *files = json_array();
     for (size_t i = 0; i < n; i++) {
@@ -102,8 +104,10 @@ static json_t *jjson(void *const *res, mf_dataset *const *ds, size_t n)
 }
 
 static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
-                   size_t n, const mf_prov *prov, mf_error *err)
+                   size_t n, void *opts, const mf_prov *prov,
+                   mf_error *err)
 {
+    (void)opts;
     (void)ds;
     double m[4], se[4];
     combine(res, n, m, se);
@@ -156,7 +160,7 @@ static int jopt(int opt, const char *arg, void *ctx)
 int cmd_joule(int argc, char **argv)
 {
     static const struct fit_kind kind = {"joule", "joule", jfit, jfree,
-                                         jstatus, jreport, jjson, jparams};
+                                         jstatus, jreport, jjson, jparams, NULL, NULL};
     static const struct option extra[] = {
         {"params", required_argument, NULL, 'P'},
         {"tg", required_argument, NULL, 'g'},

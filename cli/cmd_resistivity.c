@@ -58,8 +58,10 @@ static void combine(void *const *res, size_t n, double *rho, double *se_rho,
     free(s);
 }
 
-static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n)
+static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
 {
+    (void)opts;
     json_t *doc = n == 1 ? mf_report_resistivity_json(res[0]) : json_object();
     json_t *files = json_array();
     for (size_t i = 0; i < n; i++) {
@@ -85,8 +87,10 @@ static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n)
 }
 
 static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
-                   size_t n, const mf_prov *prov, mf_error *err)
+                   size_t n, void *opts, const mf_prov *prov,
+                   mf_error *err)
 {
+    (void)opts;
     (void)ds;
     const mf_resistivity_result *r0 = res[0];
     double rho, se_rho, k, se_k;
@@ -147,7 +151,7 @@ int cmd_resistivity(int argc, char **argv)
 {
     static const struct fit_kind kind = {"resistivity", "resistance", rfit,
                                          rfree, rstatus, rreport, rjson,
-                                         rparams};
+                                         rparams, NULL, NULL};
     static const struct option extra[] = {
         {"ref", required_argument, NULL, 'r'}, {0, 0, 0, 0}};
     mf_resistivity_options o;

@@ -52,8 +52,10 @@ static void combine(void *const *res, size_t n, double m[3], double se[3])
     free(s);
 }
 
-static json_t *tjson(void *const *res, mf_dataset *const *ds, size_t n)
+static json_t *tjson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
 {
+    (void)opts;
     json_t *doc = n == 1 ? mf_report_tma_json(res[0]) : json_object();
     json_t *files = json_array();
     for (size_t i = 0; i < n; i++) {
@@ -76,8 +78,10 @@ static json_t *tjson(void *const *res, mf_dataset *const *ds, size_t n)
 }
 
 static int tparams(mf_params *P, void *const *res, mf_dataset *const *ds,
-                   size_t n, const mf_prov *prov, mf_error *err)
+                   size_t n, void *opts, const mf_prov *prov,
+                   mf_error *err)
 {
+    (void)opts;
     (void)ds;
     double m[3], se[3];
     combine(res, n, m, se);
@@ -115,7 +119,7 @@ static int topt(int opt, const char *arg, void *ctx)
 int cmd_tma(int argc, char **argv)
 {
     static const struct fit_kind kind = {"tma", "tma", tfit, tfree, tstatus,
-                                         treport, tjson, tparams};
+                                         treport, tjson, tparams, NULL, NULL};
     static const struct option extra[] = {
         {"break", required_argument, NULL, 'b'}, {0, 0, 0, 0}};
     mf_tma_options o;

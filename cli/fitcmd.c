@@ -98,10 +98,19 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
             bad = 1;
         }
     }
+    if (!bad && k->combine) {
+        mf_error err = {0};
+        if (k->combine(res, ds, n, opts, &err) != MF_OK) {
+            cli_fail(&err);
+            bad = 1;
+        }
+    }
     struct cli_out out;
     if (!bad && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
         if (c.json)
-            cli_json(out.fp, k->json(res, ds, n));
+            cli_json(out.fp, k->json(res, ds, n, opts));
+        else if (k->report_all)
+            k->report_all(out.fp, res, ds, n, opts);
         else
             for (size_t i = 0; i < n; i++) {
                 fprintf(out.fp, "== %s\n", mf_dataset_path(ds[i]));
@@ -121,7 +130,7 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
                 if (mf_prov_add_dataset(prov, ds[i], &err) != MF_OK)
                     prc = cli_fail(&err);
             if (prc == CLI_OK &&
-                (k->to_params(P, res, ds, n, prov, &err) != MF_OK ||
+                (k->to_params(P, res, ds, n, opts, prov, &err) != MF_OK ||
                  mf_params_write(P, fo.write_params, &err) != MF_OK))
                 prc = cli_fail(&err);
             if (prc != CLI_OK)

@@ -13,6 +13,7 @@
 
 #include "matfit/atomic.h"
 #include "matfit/sha256.h"
+#include "matfit/stats.h"
 #include "matfit/version.h"
 
 struct mf_params {
@@ -425,6 +426,17 @@ int mf_quantity_eval(const mf_quantity *q, double x, double *y, mf_error *err)
     return MF_OK;
 }
 
+struct form_at {
+    const mf_form *form;
+    double x;
+};
+
+static double form_at_x(const double *p, void *d)
+{
+    const struct form_at *f = d;
+    return f->form->eval(p, f->x);
+}
+
 double mf_quantity_eval_se(const mf_quantity *q, double x)
 {
     if (!q->is_function)
@@ -433,22 +445,8 @@ double mf_quantity_eval_se(const mf_quantity *q, double x)
     const mf_form *form = mf_form_find(fn->form);
     if (!form || !fn->has_cov)
         return NAN;
-    double g[MF_FORM_MAXP], p[MF_FORM_MAXP];
-    memcpy(p, fn->value, sizeof p);
-    for (size_t j = 0; j < fn->npar; j++) {
-        double h = 1e-6 * (fabs(p[j]) > 0 ? fabs(p[j]) : 1.0);
-        p[j] = fn->value[j] + h;
-        double up = form->eval(p, x);
-        p[j] = fn->value[j] - h;
-        double dn = form->eval(p, x);
-        p[j] = fn->value[j];
-        g[j] = (up - dn) / (2 * h);
-    }
-    double v = 0;
-    for (size_t a = 0; a < fn->npar; a++)
-        for (size_t b = 0; b < fn->npar; b++)
-            v += g[a] * g[b] * fn->cov[a * fn->npar + b];
-    return v >= 0 ? sqrt(v) : NAN;
+    struct form_at fa = {form, x};
+    return mf_delta_se(fn->value, fn->cov, fn->npar, form_at_x, &fa);
 }
 
 #define DUMP_FLAGS (JSON_INDENT(2) | JSON_REAL_PRECISION(17))

@@ -195,3 +195,60 @@ void mf_weighted_mean(const double *x, const double *se, size_t n,
     double external = sqrt(chi2 / ((double)(n - 1) * sw));
     *se_mean = weighted ? fmax(internal, external) : external;
 }
+
+int mf_linreg(const double *x, const double *y, size_t n, double *slope,
+              double *se_slope, double *intercept, double *r2)
+{
+    if (n < 3)
+        return -1;
+    double mx = 0, my = 0;
+    for (size_t i = 0; i < n; i++) {
+        mx += x[i];
+        my += y[i];
+    }
+    mx /= (double)n;
+    my /= (double)n;
+    double sxx = 0, sxy = 0, syy = 0;
+    for (size_t i = 0; i < n; i++) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (y[i] - my);
+        syy += (y[i] - my) * (y[i] - my);
+    }
+    if (!(sxx > 0))
+        return -1;
+    double b = sxy / sxx, a = my - b * mx;
+    double rss = syy - b * sxy;
+    if (rss < 0)
+        rss = 0;
+    *slope = b;
+    if (intercept)
+        *intercept = a;
+    if (se_slope)
+        *se_slope = sqrt(rss / (double)(n - 2) / sxx);
+    if (r2)
+        *r2 = syy > 0 ? 1 - rss / syy : 1;
+    return 0;
+}
+
+double mf_delta_se(const double *p, const double *cov, size_t np,
+                   double (*g)(const double *p, void *d), void *d)
+{
+    double q[16], grad[16];
+    if (np > 16)
+        return NAN;
+    memcpy(q, p, np * sizeof *q);
+    for (size_t j = 0; j < np; j++) {
+        double h = 1e-6 * (fabs(p[j]) > 0 ? fabs(p[j]) : 1.0);
+        q[j] = p[j] + h;
+        double up = g(q, d);
+        q[j] = p[j] - h;
+        double dn = g(q, d);
+        q[j] = p[j];
+        grad[j] = (up - dn) / (2 * h);
+    }
+    double v = 0;
+    for (size_t a = 0; a < np; a++)
+        for (size_t b = 0; b < np; b++)
+            v += grad[a] * grad[b] * cov[a * np + b];
+    return v >= 0 ? sqrt(v) : NAN;
+}

@@ -376,3 +376,71 @@ int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng)
     }
     return 0;
 }
+
+/* ---- tensile --------------------------------------------------------- */
+
+void synth_tensile_default(struct synth_tensile *p)
+{
+    /* ASTM D638 Type I, 2 mm thick, 3 mm/min (the paper) */
+    memset(p, 0, sizeof *p);
+    p->temperature_C = 25;
+    p->E = 1.0e9;
+    p->prop_limit = 0.012;
+    p->sigma_u = 30e6;
+    p->toe = 0;
+    p->strain_end = 0.03;
+    p->width_mm = 13;
+    p->thickness_mm = 2;
+    p->gauge_mm = 50;
+    p->rate_mm_min = 3;
+    p->sample_hz = 20;
+    p->noise_N = 0.05;
+    snprintf(p->specimen, sizeof p->specimen, "S1");
+}
+
+double synth_cpla_modulus(double T)
+{
+    const double Eg = 1.0e9, Er = 10.0e6, Tm = 56.6, s = 81.7;
+    return Er + (Eg - Er) / (1 + pow((T + 273.15) / (Tm + 273.15), s));
+}
+
+/* Slack taken up quadratically over `toe`, linear to the proportional
+ * limit, then bending smoothly (tanh, C¹) towards a plateau. */
+double synth_tensile_stress(const struct synth_tensile *p, double e)
+{
+    double x = e;
+    if (p->toe > 0) {
+        if (e < p->toe)
+            return p->E * e * e / (2 * p->toe);
+        x = e - p->toe / 2;
+    }
+    if (x <= p->prop_limit)
+        return p->E * x;
+    double sp = p->E * p->prop_limit, span = p->sigma_u - sp;
+    return sp + span * tanh(p->E * (x - p->prop_limit) / span);
+}
+
+int synth_tensile(FILE *fp, const struct synth_tensile *p, gsl_rng *rng)
+{
+    double A = p->width_mm * p->thickness_mm; /* mm² */
+    fprintf(fp, "# test = tensile\n# temperature_C = %.4g\n# specimen = %s\n"
+                "# width_mm = %.6g\n# thickness_mm = %.6g\n"
+                "# gauge_length_mm = %.6g\n# rate_mm_per_min = %.6g\n"
+                "# standard = ASTM D638 Type I\n",
+            p->temperature_C, p->specimen, p->width_mm, p->thickness_mm,
+            p->gauge_mm, p->rate_mm_min);
+    fprintf(fp, p->force_extension ? "time_s,extension_mm,force_N\n"
+                                   : "time_s,strain,stress_MPa\n");
+    double de = p->rate_mm_min / 60.0 / p->sample_hz / p->gauge_mm;
+    int n = (int)ceil(p->strain_end / de);
+    for (int i = 0; i <= n; i++) {
+        double e = i * de;
+        double F = synth_tensile_stress(p, e) * 1e-6 * A + gsl_ran_gaussian(rng, p->noise_N);
+        double t = i / p->sample_hz;
+        if (p->force_extension)
+            fprintf(fp, "%.3f,%.7f,%.5f\n", t, e * p->gauge_mm, F);
+        else
+            fprintf(fp, "%.3f,%.8f,%.7f\n", t, e, F / A);
+    }
+    return 0;
+}

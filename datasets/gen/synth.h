@@ -97,4 +97,25 @@ struct synth_tma {
 void synth_tma_default(struct synth_tma *p);
 int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng);
 
+/* ---- tensile specimen (ASTM D638 Type I) ----------------------------- */
+struct synth_tensile {
+    double temperature_C;
+    double E;            /* Pa, the specimen's true modulus */
+    double prop_limit;   /* strain at the end of the linear region */
+    double sigma_u;      /* Pa, plateau the curve bends towards */
+    double toe;          /* strain of slack take-up (0: none) */
+    double strain_end;
+    double width_mm, thickness_mm, gauge_mm, rate_mm_min, sample_hz;
+    double noise_N;      /* load-cell noise */
+    int force_extension; /* write extension_mm,force_N instead of strain,stress */
+    char specimen[32];
+};
+void synth_tensile_default(struct synth_tensile *p);
+int synth_tensile(FILE *fp, const struct synth_tensile *p, gsl_rng *rng);
+/* The noise-free stress (Pa) at engineering strain e. */
+double synth_tensile_stress(const struct synth_tensile *p, double e);
+/* E(T) of the reference material: the paper's 1 GPa at 25 °C, 60 % at
+ * 55 °C, 13.6 MPa at 80 °C, as a log-logistic curve (PARAMS.md). */
+double synth_cpla_modulus(double T);
+
 #endif

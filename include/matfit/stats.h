@@ -42,4 +42,14 @@ double mf_polyval(const double *coef, int deg, double xc, double xs, double x);
  * widen it.  With one estimate, its own. */
 void mf_weighted_mean(const double *x, const double *se, size_t n,
                       double *mean, double *se_mean);
+/* Least-squares line y = a + b·x: slope, its standard error, intercept and
+ * R².  Returns 0, or -1 with fewer than 3 points or no spread in x. */
+int mf_linreg(const double *x, const double *y, size_t n, double *slope,
+              double *se_slope, double *intercept, double *r2);
+
+/* Standard error of g(p) by the delta method: gradient by central
+ * differences, cov is np × np. */
+double mf_delta_se(const double *p, const double *cov, size_t np,
+                   double (*g)(const double *p, void *d), void *d);
+
 #endif

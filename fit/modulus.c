@@ -1,0 +1,579 @@
+/* Young's modulus per specimen (ISO 527-1, ASTM D638) and E(T) through the
+ * glass transition (include/matfit/modulus.h). */
+#include "matfit/modulus.h"
+
+#include <gsl/gsl_cdf.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/forms.h"
+#include "matfit/stats.h"
+
+void mf_specimen_options_default(mf_specimen_options *o)
+{
+    o->method = MF_MODULUS_CHORD;
+    o->chord_lo = 0.0005;
+    o->chord_hi = 0.0025;
+    o->toe = -1;
+}
+
+/* Slope by least squares over the points with x in [lo, hi]. */
+static int slope_in(const double *x, const double *y, size_t n, double lo,
+                    double hi, double *b, double *se, double *r2, size_t *np)
+{
+    size_t i0 = 0;
+    while (i0 < n && x[i0] < lo)
+        i0++;
+    size_t i1 = i0;
+    while (i1 < n && x[i1] <= hi)
+        i1++;
+    *np = i1 - i0;
+    return mf_linreg(x + i0, y + i0, i1 - i0, b, se, NULL, r2);
+}
+
+/* The linear part of the initial loading (ASTM D638 X1): local slopes of
+ * overlapping windows; the plateau slope is the median of those within
+ * 10 % of the steepest (the maximum alone is picked by the noise); the
+ * linear part runs over the contiguous windows that agree with it, and one
+ * regression over all of it gives the line whose zero-stress strain is the
+ * toe-compensated origin. */
+static void linear_part(const double *e, const double *s, size_t n,
+                        double smax, double win, double *slope,
+                        double *origin, double *lo, double *hi)
+{
+    size_t cap = 64, nw = 0;
+    double *wk = malloc(cap * sizeof *wk), *wse = malloc(cap * sizeof *wse);
+    size_t *wi = malloc(cap * sizeof *wi), *wj = malloc(cap * sizeof *wj);
+    *slope = NAN;
+    *origin = 0;
+    *lo = *hi = e[0];
+    for (size_t i = 0; wk && wse && wi && wj && i < n && s[i] < 0.6 * smax;) {
+        size_t j = i;
+        while (j < n && e[j] < e[i] + win)
+            j++;
+        double k, se;
+        if (j - i >= 8 && mf_linreg(e + i, s + i, j - i, &k, &se, NULL, NULL) == 0) {
+            if (nw == cap) {
+                cap *= 2;
+                double *a1 = realloc(wk, cap * sizeof *wk), *a2 = realloc(wse, cap * sizeof *wse);
+                size_t *a3 = realloc(wi, cap * sizeof *wi), *a4 = realloc(wj, cap * sizeof *wj);
+                if (a1) wk = a1;
+                if (a2) wse = a2;
+                if (a3) wi = a3;
+                if (a4) wj = a4;
+                if (!a1 || !a2 || !a3 || !a4)
+                    break;
+            }
+            wk[nw] = k;
+            wse[nw] = se;
+            wi[nw] = i;
+            wj[nw++] = j;
+        }
+        size_t step = (j - i) / 4;
+        i += step ? step : 1;
+    }
+    if (nw > 0) {
+        double kmax = -HUGE_VAL;
+        for (size_t w = 0; w < nw; w++)
+            kmax = fmax(kmax, wk[w]);
+        double *top = malloc(nw * sizeof *top);
+        size_t nt = 0;
+        for (size_t w = 0; top && w < nw; w++)
+            if (wk[w] >= 0.9 * kmax)
+                top[nt++] = wk[w];
+        double kref = nt ? mf_median(top, nt) : kmax;
+        free(top);
+        size_t first = nw, last = nw;
+        for (size_t w = 0; w < nw; w++) {
+            int agrees = wk[w] >= kref - fmax(0.03 * kref, 2 * wse[w]);
+            if (agrees && first == nw)
+                first = last = w;
+            else if (agrees && first < nw && last == w - 1)
+                last = w;
+            else if (first < nw && w > last + 2)
+                break; /* the contiguous run has ended */
+        }
+        if (first < nw) {
+            size_t i0 = wi[first], i1 = wj[last];
+            double b, a;
+            if (mf_linreg(e + i0, s + i0, i1 - i0, &b, NULL, &a, NULL) == 0 && b > 0) {
+                *slope = b;
+                *origin = -a / b;
+                *lo = e[i0];
+                *hi = e[i1 - 1];
+            }
+        }
+    }
+    free(wk);
+    free(wse);
+    free(wi);
+    free(wj);
+}
+
+int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
+                    mf_specimen *sp, mf_error *err)
+{
+    mf_specimen_options defo;
+    if (!o) {
+        mf_specimen_options_default(&defo);
+        o = &defo;
+    }
+    const char *path = mf_dataset_path(ds);
+    memset(sp, 0, sizeof *sp);
+    snprintf(sp->file, sizeof sp->file, "%s", path);
+    sp->method = o->method;
+    int rc;
+    if ((rc = mf_dataset_meta_number(ds, "temperature_C", &sp->temperature_C,
+                                     err)))
+        return rc;
+    size_t n = mf_dataset_rows(ds);
+    double *e = malloc(n * sizeof *e), *s = malloc(n * sizeof *s);
+    if (!e || !s) {
+        free(e);
+        free(s);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    if (mf_dataset_has(ds, "strain") && mf_dataset_has(ds, "stress_MPa")) {
+        const double *ce = mf_dataset_column(ds, "strain", err);
+        const double *cs = mf_dataset_column(ds, "stress_MPa", err);
+        for (size_t i = 0; i < n; i++) {
+            e[i] = ce[i];
+            s[i] = cs[i] * 1e6;
+        }
+    } else {
+        double L, W, t;
+        if ((rc = mf_dataset_meta_number(ds, "gauge_length_mm", &L, err)) ||
+            (rc = mf_dataset_meta_number(ds, "width_mm", &W, err)) ||
+            (rc = mf_dataset_meta_number(ds, "thickness_mm", &t, err))) {
+            free(e);
+            free(s);
+            return rc;
+        }
+        const double *x = mf_dataset_column(ds, "extension_mm", err);
+        const double *F = mf_dataset_column(ds, "force_N", err);
+        for (size_t i = 0; i < n; i++) {
+            e[i] = x[i] / L;
+            s[i] = F[i] / (W * t) * 1e6; /* N/mm² = MPa */
+        }
+    }
+    /* the loading branch: up to the maximum stress */
+    size_t imax = 0;
+    for (size_t i = 0; i < n; i++)
+        if (s[i] > s[imax])
+            imax = i;
+    n = imax + 1;
+    for (size_t i = 1; i < n; i++)
+        if (e[i] < e[i - 1]) {
+            free(e);
+            free(s);
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: strain decreases before the maximum "
+                           "stress; expected a monotonic tensile loading",
+                           path, mf_dataset_row_line(ds, i));
+        }
+    if (n < 20) {
+        free(e);
+        free(s);
+        return mf_fail(err, MF_EINPUT,
+                       "%s: only %zu points up to the maximum stress; the "
+                       "modulus needs at least 20",
+                       path, n);
+    }
+    double smax = s[n - 1];
+    double noise = mf_noise_sd_diff2(s, n);
+
+    /* Windows for local slopes: at least the chord's width, and wide
+     * enough that a window's slope is resolved to ~1 % against the noise
+     * (se/k = σ·√12·√Δε / (k·w^1.5)), from a crude slope of the lower
+     * third of the curve. */
+    double de = (e[n - 1] - e[0]) / (double)(n - 1);
+    double win = fmax(o->chord_hi - o->chord_lo, 10 * de);
+    {
+        size_t m = 0;
+        while (m < n && s[m] < 0.3 * smax)
+            m++;
+        double kc;
+        if (m >= 5 && mf_linreg(e, s, m, &kc, NULL, NULL, NULL) == 0 && kc > 0) {
+            double w1 = pow(noise * sqrt(12.0 * de) / (0.01 * kc), 2.0 / 3.0);
+            win = fmax(win, fmin(w1, 0.5 * (e[m - 1] - e[0])));
+        }
+    }
+    /* Toe: the start is markedly less steep than the steepest part. */
+    double kmax, origin, lin_lo, lin_hi0, toe_end = 0;
+    linear_part(e, s, n, smax, win, &kmax, &origin, &lin_lo, &lin_hi0);
+    if (o->toe != 0 && isfinite(kmax)) {
+        double k0, se0, r20;
+        size_t np0;
+        int have0 = slope_in(e, s, n, e[0], e[0] + win, &k0, &se0, &r20, &np0) == 0;
+        int toe = o->toe == 1 ||
+                  (have0 && k0 < 0.85 * kmax && origin > e[0] + 0.25 * win);
+        if (toe) {
+            /* strains from the compensated origin; the take-up ends where
+             * the linear part begins */
+            sp->toe_strain = origin;
+            for (size_t i = 0; i < n; i++)
+                e[i] -= origin;
+            /* the take-up ends where the data meet the line (to the noise,
+             * or 0.2 %) and stay on it for 10 points */
+            size_t run = 0;
+            toe_end = lin_lo - origin > 0 ? lin_lo - origin : 0;
+            for (size_t i = 0; i < n && e[i] < lin_hi0 - origin; i++) {
+                if (e[i] <= 0)
+                    continue;
+                double dev = kmax * e[i] - s[i];
+                run = fabs(dev) < fmax(2 * noise, 0.002 * s[i]) ? run + 1 : 0;
+                if (run >= 10) {
+                    toe_end = e[i - 9];
+                    break;
+                }
+            }
+        } else {
+            sp->toe_strain = 0;
+        }
+    }
+    /* Proportional limit: the first strain past which the data fall below
+     * the line of the initial region by more than the noise allows, for
+     * good (10 consecutive points). */
+    double b0, a0;
+    double start = toe_end; /* the linear part begins after any take-up */
+    {
+        double hi = start + fmax(o->chord_hi, 2 * win);
+        size_t i0 = 0;
+        while (i0 < n && e[i0] < start)
+            i0++;
+        size_t i1 = i0;
+        while (i1 < n && e[i1] <= hi)
+            i1++;
+        if (mf_linreg(e + i0, s + i0, i1 - i0, &b0, NULL, &a0, NULL) != 0) {
+            free(e);
+            free(s);
+            return mf_fail(err, MF_EINPUT,
+                           "%s: too few points below %.3g %% strain for a "
+                           "modulus",
+                           path, 100 * hi);
+        }
+    }
+    /* ... iterated: the reference line refitted over half the linear
+     * region found so far, since the first 0.25 % alone is noisy on soft
+     * specimens. */
+    double tol = 4 * noise;
+    double lin_hi = start + fmax(o->chord_hi, 2 * win);
+    size_t ip = n - 1;
+    for (int it = 0; it < 4; it++) {
+        size_t run = 0;
+        ip = n - 1;
+        for (size_t i = 0; i < n; i++) {
+            if (e[i] <= start + fmax(o->chord_hi, 2 * win))
+                continue;
+            double dev = (a0 + b0 * e[i]) - s[i];
+            if (dev > tol && dev > 0.005 * s[i])
+                run++;
+            else
+                run = 0;
+            if (run >= 10) {
+                ip = i - 9;
+                break;
+            }
+        }
+        double next_hi = start + 0.5 * (e[ip] - start);
+        if (next_hi <= lin_hi * 1.05)
+            break;
+        lin_hi = next_hi;
+        size_t i0 = 0;
+        while (i0 < n && e[i0] < start)
+            i0++;
+        size_t i1 = i0;
+        while (i1 < n && e[i1] <= lin_hi)
+            i1++;
+        if (mf_linreg(e + i0, s + i0, i1 - i0, &b0, NULL, &a0, NULL) != 0)
+            break;
+    }
+    sp->prop_limit_strain = e[ip];
+    sp->prop_limit_MPa = s[ip] / 1e6;
+
+    double b = NAN, se = NAN, r2 = NAN;
+    size_t np = 0;
+    int ok = -1;
+    switch (o->method) {
+    case MF_MODULUS_CHORD:
+        /* a toe that reaches into the chord pushes the chord past it */
+        sp->fit_lo = o->chord_lo;
+        sp->fit_hi = o->chord_hi;
+        if (toe_end > o->chord_lo) {
+            sp->fit_lo = toe_end;
+            sp->fit_hi = toe_end + (o->chord_hi - o->chord_lo);
+            snprintf(sp->method_note, sizeof sp->method_note,
+                     "chord moved past the toe: %.3g-%.3g %% strain",
+                     100 * sp->fit_lo, 100 * sp->fit_hi);
+        }
+        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np);
+        if (ok == 0 && b > 0 && se / b > 0.01 &&
+            0.8 * (sp->prop_limit_strain - start) > 2 * o->chord_hi) {
+            double b2, se2, r22;
+            size_t np2;
+            double hi2 = start + 0.8 * (sp->prop_limit_strain - start);
+            if (slope_in(e, s, n, start, hi2, &b2, &se2, &r22, &np2) == 0 &&
+                se2 < se) {
+                snprintf(sp->method_note, sizeof sp->method_note,
+                         "chord too noisy (se %.1f %%): regression over the "
+                         "linear region",
+                         100 * se / b);
+                b = b2;
+                se = se2;
+                r2 = r22;
+                np = np2;
+                sp->method = MF_MODULUS_REGRESSION;
+                sp->fit_lo = start;
+                sp->fit_hi = hi2;
+            }
+        }
+        break;
+    case MF_MODULUS_REGRESSION:
+        /* the linear region, short of the proportional limit */
+        sp->fit_lo = start;
+        sp->fit_hi = start + 0.8 * (sp->prop_limit_strain - start);
+        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np);
+        break;
+    case MF_MODULUS_TANGENT: {
+        double k, org;
+        size_t m = 0;
+        while (m < n && e[m] <= sp->prop_limit_strain)
+            m++;
+        double l0, l1;
+        linear_part(e, s, m, smax, win, &k, &org, &l0, &l1);
+        b = k;
+        ok = isfinite(k) ? 0 : -1;
+        sp->fit_lo = sp->fit_hi = NAN;
+        double dummy;
+        slope_in(e, s, n, 0, sp->prop_limit_strain, &dummy, &se, &r2, &np);
+        break;
+    }
+    default:
+        break;
+    }
+    free(e);
+    free(s);
+    if (ok != 0 || !(b > 0))
+        return mf_fail(err, MF_EINPUT,
+                       "%s: no modulus: too few points in the strain range "
+                       "%.3g-%.3g %% (%zu points)",
+                       path, 100 * sp->fit_lo, 100 * sp->fit_hi, np);
+    sp->modulus_Pa = b;
+    sp->se_Pa = se;
+    sp->r2 = r2;
+    sp->npoints = np;
+    return MF_OK;
+}
+
+/* ---- grouping -------------------------------------------------------- */
+
+double mf_grubbs_critical(size_t n, double alpha)
+{
+    if (n < 3)
+        return HUGE_VAL;
+    double N = (double)n;
+    double t = gsl_cdf_tdist_Qinv(alpha / (2 * N), N - 2);
+    return (N - 1) / sqrt(N) * sqrt(t * t / (N - 2 + t * t));
+}
+
+static int cmp_spec(const void *a, const void *b)
+{
+    const mf_specimen *x = a, *y = b;
+    return (x->temperature_C > y->temperature_C) -
+           (x->temperature_C < y->temperature_C);
+}
+
+/* ---- E(T) ------------------------------------------------------------ */
+
+struct et_data {
+    const mf_specimen *spec;
+    size_t n;
+    const mf_form *form;
+};
+
+static int et_resid(const double *p, double *r, void *d)
+{
+    const struct et_data *ed = d;
+    for (size_t i = 0; i < ed->n; i++) {
+        double m = ed->form->eval(p, ed->spec[i].temperature_C);
+        if (!(m > 0))
+            return -1;
+        r[i] = log(ed->spec[i].modulus_Pa) - log(m);
+    }
+    return 0;
+}
+
+struct et_eval {
+    const mf_form *form;
+    double T;
+};
+static double et_at(const double *p, void *d)
+{
+    const struct et_eval *e = d;
+    return e->form->eval(p, e->T);
+}
+
+void mf_modulus_result_free(mf_modulus_result *r)
+{
+    if (!r)
+        return;
+    free(r->spec);
+    free(r->groups);
+    for (int k = 0; k < MF_ET_MODELS; k++)
+        mf_lsq_result_free(r->models[k].lsq);
+    free(r);
+}
+
+static double lnE(const mf_form *f, const double *p, double T)
+{
+    return log(f->eval(p, T));
+}
+
+int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
+                   double tg_C, mf_modulus_result **out, mf_error *err)
+{
+    if (n == 0)
+        return mf_fail(err, MF_EINVAL, "no specimens");
+    mf_modulus_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    r->n = n;
+    r->spec = malloc(n * sizeof *r->spec);
+    r->groups = calloc(n, sizeof *r->groups);
+    if (!r->spec || !r->groups) {
+        mf_modulus_result_free(r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    memcpy(r->spec, spec, n * sizeof *spec);
+    qsort(r->spec, n, sizeof *r->spec, cmp_spec);
+    /* groups: temperatures within 0.5 °C are one test temperature */
+    for (size_t i = 0; i < n;) {
+        mf_temp_group *g = &r->groups[r->ngroups++];
+        size_t j = i;
+        double sum = 0;
+        while (j < n && r->spec[j].temperature_C - r->spec[i].temperature_C <= 0.5)
+            sum += r->spec[j++].temperature_C;
+        g->first = i;
+        g->n = j - i;
+        g->temperature_C = sum / (double)g->n;
+        double *x = malloc(g->n * sizeof *x);
+        for (size_t k = 0; x && k < g->n; k++)
+            x[k] = r->spec[i + k].modulus_Pa;
+        double m = 0;
+        for (size_t k = 0; k < g->n; k++)
+            m += x[k];
+        g->mean_Pa = m / (double)g->n;
+        g->sd_Pa = g->n > 1 ? mf_sd(x, g->n) : NAN;
+        /* Grubbs: the most extreme member, flagged when G exceeds the
+         * two-sided critical value at α = 0.05 */
+        g->grubbs_crit = mf_grubbs_critical(g->n, 0.05);
+        g->grubbs_G = 0;
+        if (g->n >= 3 && g->sd_Pa > 0) {
+            size_t kx = 0;
+            for (size_t k = 0; k < g->n; k++)
+                if (fabs(x[k] - g->mean_Pa) > fabs(x[kx] - g->mean_Pa))
+                    kx = k;
+            g->grubbs_G = fabs(x[kx] - g->mean_Pa) / g->sd_Pa;
+            if (g->grubbs_G > g->grubbs_crit && kx < 32)
+                g->outlier[kx] = 1;
+        }
+        free(x);
+        i = j;
+    }
+    r->room_C = room_C;
+    r->tg_C = isfinite(tg_C) ? tg_C : 55.0;
+    if (r->ngroups < 5) {
+        *out = r; /* grouped statistics only */
+        return MF_OK;
+    }
+    /* E(T) in log E: three families, multistart inside wide bounds */
+    double Emax = 0, Emin = HUGE_VAL, Tlo = r->spec[0].temperature_C,
+           Thi = r->spec[n - 1].temperature_C;
+    for (size_t g = 0; g < r->ngroups; g++) {
+        Emax = fmax(Emax, r->groups[g].mean_Pa);
+        Emin = fmin(Emin, r->groups[g].mean_Pa);
+    }
+    double Tmid = 0.5 * (Tlo + Thi), gm = sqrt(Emax * Emin);
+    for (size_t g = 0; g + 1 < r->ngroups; g++)
+        if (r->groups[g].mean_Pa >= gm && r->groups[g + 1].mean_Pa < gm)
+            Tmid = 0.5 * (r->groups[g].temperature_C + r->groups[g + 1].temperature_C);
+    static const char *names[MF_ET_MODELS] = {"log_logistic", "weibull", "tanh"};
+    double best_aicc = HUGE_VAL;
+    r->best = -1;
+    for (int k = 0; k < MF_ET_MODELS; k++) {
+        mf_et_model *m = &r->models[k];
+        m->name = names[k];
+        const mf_form *f = mf_form_find(m->name);
+        m->par[0] = mf_lsq_par_bounded("E_glassy", "Pa", Emax, 0.3 * Emax, 3 * Emax);
+        m->par[1] = mf_lsq_par_bounded("E_rubbery", "Pa", 0.7 * Emin,
+                                       1e-3 * Emin, 3 * Emin);
+        m->par[2] = mf_lsq_par_bounded(f->par[2], "degC", Tmid, Tlo - 30, Thi + 30);
+        m->par[3] = k == 2 ? mf_lsq_par_bounded("k", "1/K", 0.2, 0.005, 5)
+                           : mf_lsq_par_bounded(f->par[3], "1", 50, 1, 2000);
+        struct et_data ed = {r->spec, n, f};
+        double *lny = malloc(n * sizeof *lny);
+        for (size_t i = 0; lny && i < n; i++)
+            lny[i] = log(r->spec[i].modulus_Pa);
+        mf_lsq_problem pb = {.n = n, .np = 4, .params = m->par, .f = et_resid,
+                             .data = &ed, .tss = lny ? mf_lsq_tss(lny, NULL, n) : 0};
+        free(lny);
+        mf_lsq_options o;
+        mf_lsq_options_default(&o);
+        o.global = MF_GLOBAL_MULTISTART;
+        o.n_starts = 20;
+        m->lsq = mf_lsq_result_alloc(n, 4);
+        if (!m->lsq)
+            continue;
+        int rc = mf_lsq_fit(&pb, &o, m->lsq, NULL);
+        m->ok = rc == MF_OK;
+        m->aicc = m->lsq->aicc;
+        m->rmse_log = sqrt(m->lsq->chi2 / (double)n);
+        if (m->ok && m->aicc < best_aicc) {
+            best_aicc = m->aicc;
+            r->best = k;
+        }
+    }
+    if (r->best < 0) {
+        *out = r;
+        return MF_OK;
+    }
+    double wsum = 0;
+    for (int k = 0; k < MF_ET_MODELS; k++)
+        if (r->models[k].ok)
+            wsum += exp(-0.5 * (r->models[k].aicc - best_aicc));
+    for (int k = 0; k < MF_ET_MODELS; k++)
+        r->models[k].weight =
+            r->models[k].ok ? exp(-0.5 * (r->models[k].aicc - best_aicc)) / wsum
+                            : 0;
+    r->fitted = 1;
+    const mf_et_model *bm = &r->models[r->best];
+    const mf_form *f = mf_form_find(bm->name);
+    const double *p = bm->lsq->value;
+    r->E_room = f->eval(p, room_C);
+    struct et_eval ev = {f, room_C};
+    r->se_E_room = mf_delta_se(p, bm->lsq->cov, 4, et_at, &ev);
+    r->T_max = Thi;
+    r->E_max_T = f->eval(p, Thi);
+    r->reduction = 1 - r->E_max_T / r->E_room;
+    r->ratio_tg = f->eval(p, r->tg_C) / r->E_room;
+    /* ASTM E1640-style onset in log E: the glassy tangent at the lowest
+     * test temperature meets the tangent at the steepest point. */
+    double h = 1e-3;
+    double m1 = (lnE(f, p, Tlo + h) - lnE(f, p, Tlo - h)) / (2 * h);
+    double b1 = lnE(f, p, Tlo) - m1 * Tlo;
+    double Ti = Tlo, steep = 0;
+    for (int i = 0; i <= 4000; i++) {
+        double T = Tlo + (Thi - Tlo) * i / 4000.0;
+        double sl = -(lnE(f, p, T + h) - lnE(f, p, T - h)) / (2 * h);
+        if (sl > steep) {
+            steep = sl;
+            Ti = T;
+        }
+    }
+    double m2 = -steep, b2 = lnE(f, p, Ti) - m2 * Ti;
+    r->onset_C = fabs(m1 - m2) > 0 ? (b2 - b1) / (m1 - m2) : NAN;
+    *out = r;
+    return MF_OK;
+}

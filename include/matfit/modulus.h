@@ -1,0 +1,97 @@
+/* matfit — Young's modulus of tensile specimens, and E(T) through the glass
+ * transition.
+ *
+ * Per specimen (stress and strain, or force and extension with the
+ * geometry): ISO 527-1 chord modulus, the least-squares slope between
+ * 0.05 % and 0.25 % strain (default); or `regression` / `tangent` over the
+ * linear region below the proportional limit found from the data.  Where
+ * the chord is too noisy to mean anything (relative standard error above
+ * 1 %, as on soft curves above Tg), the specimen falls back to the
+ * regression over its linear region and says so.  A toe
+ * (slack at the start) is compensated as ASTM D638 Appendix X1 says: the
+ * steepest linear part extended to zero stress defines the strain origin.
+ *
+ * Grouped by temperature: mean, sd, n, and outliers flagged by Grubbs'
+ * two-sided test (α = 0.05), never dropped silently.
+ *
+ * E(T) is fitted in log E to all specimens: the four-parameter
+ * log-logistic model (default), Mahieux–Reifsnider (Weibull) and Gibson
+ * (tanh), compared by AICc with Akaike weights. */
+#ifndef MATFIT_MODULUS_H
+#define MATFIT_MODULUS_H
+
+#include "matfit/dataset.h"
+#include "matfit/lsq.h"
+
+enum mf_modulus_method {
+    MF_MODULUS_CHORD = 0,
+    MF_MODULUS_REGRESSION,
+    MF_MODULUS_TANGENT
+};
+
+typedef struct mf_specimen_options {
+    int method;
+    double chord_lo, chord_hi; /* strain, default 0.0005 and 0.0025 */
+    int toe;                   /* -1 auto (default), 0 off, 1 on */
+} mf_specimen_options;
+void mf_specimen_options_default(mf_specimen_options *o);
+
+typedef struct mf_specimen {
+    char file[512];
+    double temperature_C;
+    double modulus_Pa, se_Pa;
+    double prop_limit_strain;  /* end of the linear region */
+    double prop_limit_MPa;
+    double toe_strain;         /* strain offset removed (0 without toe) */
+    double r2;                 /* of the modulus fit */
+    size_t npoints;            /* in the modulus fit */
+    double fit_lo, fit_hi;     /* its strain range (after toe correction) */
+    int method;                /* the method used */
+    char method_note[96];      /* why, where the chord fell back */
+} mf_specimen;
+
+int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
+                    mf_specimen *out, mf_error *err);
+
+typedef struct mf_temp_group {
+    double temperature_C;
+    size_t n;
+    double mean_Pa, sd_Pa;
+    size_t first;         /* index of its first specimen (sorted by T) */
+    int outlier[32];      /* Grubbs flags, per member */
+    double grubbs_G, grubbs_crit;
+} mf_temp_group;
+
+#define MF_ET_MODELS 3
+
+typedef struct mf_et_model {
+    const char *name;   /* form name: log_logistic, weibull, tanh */
+    mf_lsq_param par[4];
+    mf_lsq_result *lsq;
+    double aicc, weight, rmse_log;
+    int ok;
+} mf_et_model;
+
+typedef struct mf_modulus_result {
+    size_t n;
+    mf_specimen *spec;         /* sorted by temperature */
+    size_t ngroups;
+    mf_temp_group *groups;
+    int fitted;                /* E(T) fitted (needs >= 5 temperatures) */
+    mf_et_model models[MF_ET_MODELS];
+    int best;                  /* index by AICc */
+    double room_C, tg_C;
+    double E_room, se_E_room, E_max_T, T_max, reduction;
+    double ratio_tg;           /* E(Tg)/E(room) */
+    double onset_C;            /* E1640-style onset of the drop */
+} mf_modulus_result;
+
+/* Fits E(T) to the specimens (copied); tg_C may be NAN (then 55). */
+int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
+                   double tg_C, mf_modulus_result **out, mf_error *err);
+void mf_modulus_result_free(mf_modulus_result *r);
+
+/* Grubbs' critical value for n values at two-sided α. */
+double mf_grubbs_critical(size_t n, double alpha);
+
+#endif
