@@ -17,6 +17,7 @@ COMMAND(resistivity)
 COMMAND(joule)
 COMMAND(dsc)
 COMMAND(tma)
+COMMAND(modulus)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -30,6 +31,8 @@ static const struct cli_command commands[] = {
      cmd_dsc_usage},
     {"tma", cmd_tma, "thermal expansion below and above Tg by TMA",
      cmd_tma_usage},
+    {"modulus", cmd_modulus, "Young's modulus of tensile specimens and E(T)",
+     cmd_modulus_usage},
     {"resistivity", cmd_resistivity,
      "resistivity versus temperature with hysteresis", cmd_resistivity_usage},
     {"joule", cmd_joule, "heat capacity and loss of Joule heating (Eq. 2)",

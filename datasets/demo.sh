@@ -13,6 +13,8 @@ echo; echo "== DSC (CPLA: carbon-filled PLA, filler fraction assumed 0.2)"
 $M dsc --write-params "$OUT/params.json" --material CPLA --batch reference --filler-fraction 0.2 $R/dsc.csv
 echo; echo "== TMA"
 $M tma --write-params "$OUT/params.json" $R/tma.csv
+echo; echo "== Young's modulus: 50 specimens, 25-80 degC"
+$M modulus --write-params "$OUT/params.json" --params "$OUT/params.json" $R/tensile/*.csv | sed -n '/^By temperature/,$p'
 echo; echo "== resistivity"
 $M resistivity --write-params "$OUT/params.json" --material CPLA --batch reference $R/resistance.csv
 echo; echo "== Joule heating and cooling (4 recordings at 50 mA)"

@@ -152,5 +152,18 @@ sed -e 's/# exo = up/# exo = down/' -e '/^[0-9]/{s/,-\([0-9.]*\)$/,+\1/;t;s/,\([
 "$M" dsc --json "$T/dsc_down.csv" | grep '"midpoint_C"' > "$T/down.txt"
 cmp -s "$T/up.txt" "$T/down.txt" && ok || bad "exo down gives a different Tg"
 
+# Mechanical: the 50 tensile specimens of the reference batch.
+expect 0 "modulus" "$M" modulus --write-params "$T/p.json" "$R"/tensile/*.csv
+has "$T/out" "E(T) in log E" "modulus report"
+has "$T/out" "reduction of 98" "modulus: the paper's reduction"
+expect 0 "modulus json" "$M" modulus --json "$R"/tensile/*.csv
+for k in specimens file temperature_C modulus_Pa by_temperature mean_Pa sd_Pa '"n"' model name parameters aicc alternatives; do
+    has "$T/out" "$k" "modulus json key $k"; done
+expect 0 "eval E" "$M" eval "$T/p.json" E 25 55 80
+has "$T/out" "^25	" "eval E rows"
+expect 2 "modulus bad method" "$M" modulus --method secant "$R"/tensile/tensile_25C_1.csv
+expect 1 "modulus: too few temperatures for params" "$M" modulus --write-params "$T/p2.json" "$R"/tensile/tensile_25C_*.csv
+[ ! -e "$T/p2.json" ] && ok || bad "modulus wrote a parameter file without E(T)"
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -9,7 +9,9 @@
  * The truth is kept outside the batch folder: nothing in a recording gives
  * it away. */
 #include <errno.h>
+#include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+#include <math.h>
 #include <jansson.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +33,16 @@ static FILE *open_out(const char *name)
         exit(1);
     }
     return fp;
+}
+
+static void mkdir_sub(const char *name)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", outdir, name);
+    if (mkdir(path, 0755) != 0 && errno != EEXIST) {
+        fprintf(stderr, "gen_reference: %s: %s\n", path, strerror(errno));
+        exit(1);
+    }
 }
 
 static gsl_rng *rng_for(unsigned long seed)
@@ -123,6 +135,45 @@ static void gen_tma(void)
                                   "break_C", p.Tg));
 }
 
+/* ASTM D638 Type I at 25–80 °C, five each (the paper); each specimen's
+ * modulus scatters 2 % about E(T). */
+static void gen_tensile(void)
+{
+    static const double temps[10] = {25, 35, 45, 50, 55, 60, 65, 70, 75, 80};
+    gsl_rng *r = rng_for(501);
+    json_t *sp = json_object();
+    mkdir_sub("cpla-ref/tensile");
+    for (int t = 0; t < 10; t++)
+        for (int k = 0; k < 5; k++) {
+            struct synth_tensile p;
+            synth_tensile_default(&p);
+            double T = temps[t], E = synth_cpla_modulus(T) * exp(0.02 * gsl_ran_gaussian(r, 1));
+            p.temperature_C = T;
+            p.E = E;
+            /* glassy: yield near 1.5 % strain; rubbery: long linear part */
+            p.prop_limit = T < 55 ? 0.012 : (T < 65 ? 0.02 : 0.05);
+            p.sigma_u = p.E * p.prop_limit * 1.6;
+            p.strain_end = 2 * p.prop_limit + 0.01;
+            p.toe = k == 4 ? 0.002 : 0.0; /* one specimen per temperature starts slack */
+            p.sample_hz = 20;
+            p.force_extension = k % 2;
+            snprintf(p.specimen, sizeof p.specimen, "T%02d-%d", (int)T, k + 1);
+            char name[64];
+            snprintf(name, sizeof name, "tensile/tensile_%02dC_%d.csv", (int)T, k + 1);
+            FILE *fp = open_out(name);
+            synth_tensile(fp, &p, r);
+            fclose(fp);
+            json_object_set_new(sp, name, json_pack("{s:f, s:f}", "temperature_C", T,
+                                                    "modulus_Pa", E));
+        }
+    gsl_rng_free(r);
+    json_object_set_new(truth, "tensile",
+                        json_pack("{s:s, s:{s:f, s:f, s:f, s:f}, s:o}", "E_T_form",
+                                  "log_logistic", "E_T_parameters", "E_glassy", 1.0e9,
+                                  "E_rubbery", 10.0e6, "T_m", 56.6, "s", 81.7,
+                                  "specimens", sp));
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -142,6 +193,7 @@ int main(int argc, char **argv)
     gen_joule();
     gen_dsc();
     gen_tma();
+    gen_tensile();
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",

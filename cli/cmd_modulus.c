@@ -1,0 +1,202 @@
+/* matfit modulus FILE...: Young's modulus of tensile specimens and E(T). */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/report.h"
+#include "matfit/report_mechanical.h"
+
+const char cmd_modulus_usage[] =
+    "Usage: matfit modulus [OPTIONS] FILE...\n"
+    "Young's modulus of tensile specimens (test = tensile), any number at any\n"
+    "temperatures: per specimen by the ISO 527-1 chord (least-squares slope\n"
+    "between 0.05 %% and 0.25 %% strain; a chord too noisy to resolve falls\n"
+    "back to the regression over the linear region, and says so), with\n"
+    "ASTM D638 toe compensation where the curve starts with slack; grouped by\n"
+    "temperature with Grubbs outlier flags; and E(T) through the glass\n"
+    "transition in log E: the log-logistic model, Mahieux-Reifsnider (Weibull)\n"
+    "and Gibson (tanh), compared by AICc.\n"
+    "\n"
+    "  --method M            chord (default), regression or tangent\n"
+    "  --toe auto|on|off     toe compensation (default auto)\n"
+    "  --room T              room temperature in degC (default 25)\n"
+    "  --tg T                Tg for E(Tg)/E(room) (default: tg_dsc of --params,\n"
+    "                        else 55)\n"
+    "  --params FILE         parameter file to take tg_dsc from\n"
+    "  --write-params FILE   add 'E' (the chosen model) to FILE\n"
+    "  --material M, --batch B  for a new parameter file\n"
+    "  --json                machine-readable output\n"
+    "  -o FILE               write the output to FILE (atomically)\n"
+    "  -h, --help            this help\n";
+
+struct modulus_cli {
+    mf_specimen_options so;
+    double room, tg;
+    const char *params;
+    mf_modulus_result *res;
+};
+
+static void *mfit(mf_dataset *ds, void *opts, mf_error *err)
+{
+    struct modulus_cli *mc = opts;
+    mf_specimen *sp = malloc(sizeof *sp);
+    if (!sp) {
+        mf_fail(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    if (mf_specimen_fit(ds, &mc->so, sp, err) != MF_OK) {
+        free(sp);
+        return NULL;
+    }
+    return sp;
+}
+static void mfree(void *r) { free(r); }
+static int mstatus(const void *r, char *why, size_t n)
+{
+    (void)r;
+    (void)why;
+    (void)n;
+    return MF_OK;
+}
+
+static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
+                    void *opts, mf_error *err)
+{
+    (void)ds;
+    struct modulus_cli *mc = opts;
+    mf_specimen *all = malloc(n * sizeof *all);
+    if (!all)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    for (size_t i = 0; i < n; i++)
+        all[i] = *(const mf_specimen *)res[i];
+    double tg = mc->tg;
+    if (!isfinite(tg) && mc->params) {
+        mf_params *P = NULL;
+        mf_quantity q;
+        if (mf_params_read(mc->params, &P, err) != MF_OK) {
+            free(all);
+            return MF_EINPUT;
+        }
+        if (mf_params_get(P, "tg_dsc", &q, NULL) == MF_OK)
+            tg = q.value;
+        mf_params_free(P);
+    }
+    int rc = mf_modulus_fit(all, n, mc->room, tg, &mc->res, err);
+    free(all);
+    return rc;
+}
+
+static void mreport_all(FILE *fp, void *const *res, mf_dataset *const *ds,
+                        size_t n, void *opts)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    mf_report_modulus(fp, ((struct modulus_cli *)opts)->res);
+}
+
+static json_t *mjson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    return mf_report_modulus_json(((struct modulus_cli *)opts)->res);
+}
+
+static int mparams(mf_params *P, void *const *res, mf_dataset *const *ds,
+                   size_t n, void *opts, const mf_prov *prov, mf_error *err)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    const mf_modulus_result *r = ((struct modulus_cli *)opts)->res;
+    if (!r->fitted)
+        return mf_fail(err, MF_EINPUT,
+                       "E(T) was not fitted (fewer than 5 test temperatures, "
+                       "or no model converged): nothing to write");
+    const mf_et_model *m = &r->models[r->best];
+    mf_function fn = {.npar = 4, .has_cov = 1};
+    snprintf(fn.form, sizeof fn.form, "%s", m->name);
+    snprintf(fn.variable, sizeof fn.variable, "temperature_C");
+    for (int j = 0; j < 4; j++) {
+        fn.value[j] = m->lsq->value[j];
+        fn.se[j] = m->lsq->estimated[j] ? m->lsq->se[j] : NAN;
+        snprintf(fn.units[j], sizeof fn.units[j], "%s",
+                 strcmp(m->par[j].unit, "1/K") == 0 ? "1/K" : m->par[j].unit);
+    }
+    memcpy(fn.cov, m->lsq->cov, 16 * sizeof *fn.cov);
+    fn.range[0] = r->spec[0].temperature_C;
+    fn.range[1] = r->spec[r->n - 1].temperature_C;
+    char meth[200];
+    snprintf(meth, sizeof meth,
+             "%s of the ISO 527-1 moduli of %zu specimens, fitted in log E; "
+             "chosen by AICc (weight %.3f)",
+             m->name, r->n, m->weight);
+    int rc = mf_params_set_function(P, "E", "Young's modulus", "Pa", &fn, meth,
+                                    prov, err);
+    if (rc)
+        return rc;
+    char details[512];
+    snprintf(details, sizeof details,
+             "{\"E_room_Pa\": %.8g, \"room_C\": %.6g, \"reduction_to_T_max\": "
+             "%.6g, \"T_max_C\": %.6g, \"E_tg_over_E_room\": %.6g, \"tg_C\": "
+             "%.6g, \"onset_C\": %.6g}",
+             r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C,
+             r->onset_C);
+    return mf_params_set_details(P, "E", details, err);
+}
+
+static int mopt(int opt, const char *arg, void *ctx)
+{
+    struct modulus_cli *mc = ctx;
+    switch (opt) {
+    case 'm':
+        if (strcmp(arg, "chord") == 0)
+            mc->so.method = MF_MODULUS_CHORD;
+        else if (strcmp(arg, "regression") == 0)
+            mc->so.method = MF_MODULUS_REGRESSION;
+        else if (strcmp(arg, "tangent") == 0)
+            mc->so.method = MF_MODULUS_TANGENT;
+        else
+            return cli_usage("modulus", "--method takes chord, regression or "
+                                        "tangent, not '%s'",
+                             arg);
+        return CLI_OK;
+    case 't':
+        if (strcmp(arg, "auto") == 0)
+            mc->so.toe = -1;
+        else if (strcmp(arg, "on") == 0)
+            mc->so.toe = 1;
+        else if (strcmp(arg, "off") == 0)
+            mc->so.toe = 0;
+        else
+            return cli_usage("modulus", "--toe takes auto, on or off");
+        return CLI_OK;
+    case 'r': return cli_number("modulus", "--room", arg, &mc->room);
+    case 'g': return cli_number("modulus", "--tg", arg, &mc->tg);
+    case 'P': mc->params = arg; return CLI_OK;
+    default: return CLI_USAGE;
+    }
+}
+
+int cmd_modulus(int argc, char **argv)
+{
+    static const struct fit_kind kind = {
+        "modulus", "tensile", mfit, mfree, mstatus, NULL, mjson, mparams,
+        mcombine, mreport_all};
+    static const struct option extra[] = {
+        {"method", required_argument, NULL, 'm'},
+        {"toe", required_argument, NULL, 't'},
+        {"room", required_argument, NULL, 'r'},
+        {"tg", required_argument, NULL, 'g'},
+        {"params", required_argument, NULL, 'P'},
+        {0, 0, 0, 0}};
+    struct modulus_cli mc = {.room = 25, .tg = NAN};
+    mf_specimen_options_default(&mc.so);
+    int rc = cli_run_fits(&kind, argc, argv, extra, mopt, &mc);
+    mf_modulus_result_free(mc.res);
+    return rc;
+}
