@@ -18,6 +18,7 @@ COMMAND(joule)
 COMMAND(dsc)
 COMMAND(tma)
 COMMAND(modulus)
+COMMAND(ogden)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -33,6 +34,8 @@ static const struct cli_command commands[] = {
      cmd_tma_usage},
     {"modulus", cmd_modulus, "Young's modulus of tensile specimens and E(T)",
      cmd_modulus_usage},
+    {"ogden", cmd_ogden, "hyperelastic (Ogden) model of the silicone",
+     cmd_ogden_usage},
     {"resistivity", cmd_resistivity,
      "resistivity versus temperature with hysteresis", cmd_resistivity_usage},
     {"joule", cmd_joule, "heat capacity and loss of Joule heating (Eq. 2)",

@@ -15,6 +15,8 @@ echo; echo "== TMA"
 $M tma --write-params "$OUT/params.json" $R/tma.csv
 echo; echo "== Young's modulus: 50 specimens, 25-80 degC"
 $M modulus --write-params "$OUT/params.json" --params "$OUT/params.json" $R/tensile/*.csv | sed -n '/^By temperature/,$p'
+echo; echo "== the silicone (Ogden)"
+$M ogden --write-params "$OUT/params.json" $R/silicone_uniaxial.csv
 echo; echo "== resistivity"
 $M resistivity --write-params "$OUT/params.json" --material CPLA --batch reference $R/resistance.csv
 echo; echo "== Joule heating and cooling (4 recordings at 50 mA)"

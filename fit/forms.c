@@ -55,6 +55,18 @@ static double f_step(const double *p, double x)
            (p[0] + p[2] + p[5] * (x - p[3])) * s;
 }
 
+/* Ogden, uniaxial nominal stress at stretch x (Ogden's convention). */
+static double ogden_uni(const double *p, int N, double x)
+{
+    double s = 0;
+    for (int i = 0; i < N; i++)
+        s += p[2 * i] * (pow(x, p[2 * i + 1] - 1) - pow(x, -p[2 * i + 1] / 2 - 1));
+    return s;
+}
+static double f_ogden1(const double *p, double x) { return ogden_uni(p, 1, x); }
+static double f_ogden2(const double *p, double x) { return ogden_uni(p, 2, x); }
+static double f_ogden3(const double *p, double x) { return ogden_uni(p, 3, x); }
+
 static const mf_form forms[] = {
     {"constant", 1, {"value"}, "y = value", f_constant},
     {"linear", 3, {"value", "slope", "ref"}, "y = value + slope*(x - ref)",
@@ -72,6 +84,18 @@ static const mf_form forms[] = {
      "y = (value + slope*(x-x0))*(1-s) + (value + delta + slope2*(x-x0))*s, "
      "s = 1/(1+exp(-(x-x0)/width))",
      f_step},
+    {"ogden1", 2, {"mu1", "alpha1"},
+     "P = sum mu_i*(x^(alpha_i-1) - x^(-alpha_i/2-1)), W = sum mu_i/alpha_i*"
+     "(l1^alpha_i + l2^alpha_i + l3^alpha_i - 3)",
+     f_ogden1},
+    {"ogden2", 4, {"mu1", "alpha1", "mu2", "alpha2"},
+     "P = sum mu_i*(x^(alpha_i-1) - x^(-alpha_i/2-1)), W = sum mu_i/alpha_i*"
+     "(l1^alpha_i + l2^alpha_i + l3^alpha_i - 3)",
+     f_ogden2},
+    {"ogden3", 6, {"mu1", "alpha1", "mu2", "alpha2", "mu3", "alpha3"},
+     "P = sum mu_i*(x^(alpha_i-1) - x^(-alpha_i/2-1)), W = sum mu_i/alpha_i*"
+     "(l1^alpha_i + l2^alpha_i + l3^alpha_i - 3)",
+     f_ogden3},
 };
 #define NFORMS (sizeof forms / sizeof forms[0])
 

@@ -165,5 +165,22 @@ expect 2 "modulus bad method" "$M" modulus --method secant "$R"/tensile/tensile_
 expect 1 "modulus: too few temperatures for params" "$M" modulus --write-params "$T/p2.json" "$R"/tensile/tensile_25C_*.csv
 [ ! -e "$T/p2.json" ] && ok || bad "modulus wrote a parameter file without E(T)"
 
+# Hyperelastic: the silicone of the batch, and Treloar with validation.
+expect 0 "ogden" "$M" ogden --write-params "$T/p.json" "$R/silicone_uniaxial.csv"
+has "$T/out" "initial shear modulus" "ogden report"
+expect 0 "ogden json" "$M" ogden --json "$R/silicone_uniaxial.csv"
+for k in convention mu_Pa alpha initial_shear_modulus_Pa stable_range mode_relative_rms; do
+    has "$T/out" "\"$k\"" "ogden json key $k"; done
+expect 2 "ogden bad terms" "$M" ogden --terms 4 "$R/silicone_uniaxial.csv"
+expect 1 "ogden on a tensile file" "$M" ogden "$R/tensile/tensile_25C_1.csv"
+if [ -d "$SHARED/external/treloar" ]; then
+    TR="$SHARED/external/treloar"
+    expect 0 "ogden treloar uniaxial only, validated" "$M" ogden "$TR/treloar_uniaxial.csv" --validate "$TR/treloar_equibiaxial.csv" --validate "$TR/treloar_planar.csv"
+    has "$T/out" "WARNING: fitted to uniaxial data only" "uniaxial-only warning"
+    has "$T/out" "predicted badly" "uniaxial-only fit predicts other modes badly"
+    expect 0 "ogden treloar joint" "$M" ogden --terms 3 "$TR"/treloar_*.csv
+fi
+expect 0 "eval silicone" "$M" eval "$T/p.json" silicone 1.5 3
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

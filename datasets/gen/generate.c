@@ -174,6 +174,24 @@ static void gen_tensile(void)
                                   "specimens", sp));
 }
 
+/* The silicone: uniaxial to 250 % strain (ASTM D412, 500 mm/min). */
+static void gen_silicone(void)
+{
+    struct synth_hyper p;
+    synth_hyper_default(&p);
+    gsl_rng *r = rng_for(601);
+    FILE *fp = open_out("silicone_uniaxial.csv");
+    synth_hyper(fp, &p, r);
+    fclose(fp);
+    gsl_rng_free(r);
+    json_object_set_new(
+        truth, "silicone_uniaxial.csv",
+        json_pack("{s:s, s:[f,f], s:[f,f], s:f}", "model", "ogden2", "mu_Pa",
+                  p.mu[0], p.mu[1], "alpha", p.alpha[0], p.alpha[1],
+                  "initial_shear_modulus_Pa",
+                  0.5 * (p.mu[0] * p.alpha[0] + p.mu[1] * p.alpha[1])));
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -194,6 +212,7 @@ int main(int argc, char **argv)
     gen_dsc();
     gen_tma();
     gen_tensile();
+    gen_silicone();
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",

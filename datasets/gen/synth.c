@@ -444,3 +444,52 @@ int synth_tensile(FILE *fp, const struct synth_tensile *p, gsl_rng *rng)
     }
     return 0;
 }
+
+/* ---- hyperelastic ------------------------------------------------------ */
+
+void synth_hyper_default(struct synth_hyper *p)
+{
+    /* a Dragon Skin 30-like silicone to 250 % strain (ASTM D412 at
+     * 500 mm/min, the paper) */
+    memset(p, 0, sizeof *p);
+    p->mode = 0;
+    p->N = 2;
+    p->mu[0] = 0.17e6;
+    p->alpha[0] = 2.4;
+    p->mu[1] = 0.0025e6;
+    p->alpha[1] = 5.5;
+    p->lmax = 3.5;
+    p->npoints = 120;
+    p->noise_rel = 0.005;
+    p->rate_mm_min = 500;
+    snprintf(p->material, sizeof p->material, "silicone (Dragon Skin 30-like)");
+}
+
+double synth_ogden_stress(int mode, int N, const double *mu, const double *alpha,
+                          double l)
+{
+    double s = 0;
+    for (int i = 0; i < N; i++) {
+        double a = alpha[i];
+        double second = mode == 1 ? pow(l, -2 * a - 1)
+                                  : (mode == 2 ? pow(l, -a - 1) : pow(l, -a / 2 - 1));
+        s += mu[i] * (pow(l, a - 1) - second);
+    }
+    return s;
+}
+
+int synth_hyper(FILE *fp, const struct synth_hyper *p, gsl_rng *rng)
+{
+    static const char *modes[3] = {"uniaxial", "equibiaxial", "planar"};
+    fprintf(fp, "# test = uniaxial\n# mode = %s\n# material = %s\n"
+                "# standard = ASTM D412\n# rate_mm_per_min = %.6g\n"
+                "stretch,nominal_stress_MPa\n",
+            modes[p->mode], p->material, p->rate_mm_min);
+    for (int i = 1; i <= p->npoints; i++) {
+        double l = 1 + (p->lmax - 1) * i / p->npoints;
+        double P = synth_ogden_stress(p->mode, p->N, p->mu, p->alpha, l) *
+                   (1 + gsl_ran_gaussian(rng, p->noise_rel));
+        fprintf(fp, "%.6f,%.8f\n", l, P / 1e6);
+    }
+    return 0;
+}

@@ -118,4 +118,20 @@ double synth_tensile_stress(const struct synth_tensile *p, double e);
  * 55 °C, 13.6 MPa at 80 °C, as a log-logistic curve (PARAMS.md). */
 double synth_cpla_modulus(double T);
 
+/* ---- hyperelastic recording --------------------------------------- */
+struct synth_hyper {
+    int mode;              /* 0 uniaxial, 1 equibiaxial, 2 planar */
+    int N;
+    double mu[3], alpha[3];/* Ogden's convention, Pa */
+    double lmax;           /* largest stretch */
+    int npoints;
+    double noise_rel;      /* relative stress noise */
+    double rate_mm_min;
+    char material[48];
+};
+void synth_hyper_default(struct synth_hyper *p);
+int synth_hyper(FILE *fp, const struct synth_hyper *p, gsl_rng *rng);
+double synth_ogden_stress(int mode, int N, const double *mu,
+                          const double *alpha, double l);
+
 #endif

@@ -5,9 +5,17 @@
 #include <jansson.h>
 #include <stdio.h>
 
+#include "matfit/hyperelastic.h"
 #include "matfit/modulus.h"
 
 void mf_report_modulus(FILE *out, const mf_modulus_result *r);
 json_t *mf_report_modulus_json(const mf_modulus_result *r);
+
+/* Validation data (may be NULL): per-mode errors of the chosen model on
+ * recordings it was not fitted to. */
+void mf_report_hyper(FILE *out, const mf_hyper_result *r,
+                     const mf_hyper_data *validate);
+json_t *mf_report_hyper_json(const mf_hyper_result *r,
+                             const mf_hyper_data *validate);
 
 #endif

@@ -1,0 +1,175 @@
+/* matfit ogden FILE...: the silicone's hyperelastic model. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/report.h"
+#include "matfit/report_mechanical.h"
+
+const char cmd_ogden_usage[] =
+    "Usage: matfit ogden [OPTIONS] FILE...\n"
+    "Fit the incompressible Ogden model (N = 1, 2 or 3 terms; default the best\n"
+    "by AICc) to uniaxial, equibiaxial and planar recordings (test = uniaxial,\n"
+    "mode from the metadata) jointly, with neo-Hookean, Mooney-Rivlin and Yeoh\n"
+    "beside it. Global search over alpha by variable projection (mu*alpha > 0\n"
+    "exactly), Drucker stability checked: a model unstable inside the data is\n"
+    "rejected, instability outside it is a warning with the stretch.\n"
+    "Convention: Ogden's own, W = sum mu_i/alpha_i*(l1^a_i + l2^a_i + l3^a_i - 3).\n"
+    "\n"
+    "  --terms N             1, 2 or 3 (default: best by AICc)\n"
+    "  --weight relative|absolute  residuals (default relative)\n"
+    "  --validate FILE       a recording not fitted, for per-mode errors\n"
+    "                        (repeatable); warns when predicted badly\n"
+    "  --write-params FILE   add 'silicone' and 'shear_modulus' to FILE\n"
+    "  --material M, --batch B  for a new parameter file\n"
+    "  --json                machine-readable output\n"
+    "  -o FILE               write the output to FILE (atomically)\n"
+    "  -h, --help            this help\n";
+
+struct ogden_cli {
+    mf_hyper_options o;
+    mf_hyper_data validate;
+    int vbad;
+    mf_hyper_result res;
+};
+
+/* Per file: the dataset itself is the result (the fit is joint). */
+static void *ofit(mf_dataset *ds, void *opts, mf_error *err)
+{
+    (void)opts;
+    (void)err;
+    return ds;
+}
+static void ofree(void *r) { (void)r; }
+static int ostatus(const void *r, char *why, size_t n)
+{
+    (void)r;
+    (void)why;
+    (void)n;
+    return MF_OK;
+}
+
+static int ocombine(void *const *res, mf_dataset *const *ds, size_t n,
+                    void *opts, mf_error *err)
+{
+    (void)res;
+    struct ogden_cli *oc = opts;
+    if (oc->vbad)
+        return mf_fail(err, MF_EINPUT, "a --validate file could not be read");
+    mf_hyper_data d;
+    mf_hyper_data_init(&d);
+    int rc = MF_OK;
+    for (size_t i = 0; i < n && rc == MF_OK; i++)
+        rc = mf_hyper_data_add(&d, ds[i], err);
+    if (rc == MF_OK)
+        rc = mf_hyper_fit(&d, &oc->o, &oc->res, err);
+    mf_hyper_data_free(&d);
+    return rc;
+}
+
+static void oreport(FILE *fp, void *const *res, mf_dataset *const *ds, size_t n,
+                    void *opts)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    struct ogden_cli *oc = opts;
+    mf_report_hyper(fp, &oc->res, &oc->validate);
+}
+
+static json_t *ojson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    struct ogden_cli *oc = opts;
+    return mf_report_hyper_json(&oc->res, &oc->validate);
+}
+
+static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
+                   size_t n, void *opts, const mf_prov *prov, mf_error *err)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    struct ogden_cli *oc = opts;
+    const mf_hyper_model *b = &oc->res.ogden[oc->res.best];
+    mf_function fn = {.npar = (size_t)(2 * b->N), .range = {1, 1}};
+    snprintf(fn.form, sizeof fn.form, "ogden%d", b->N);
+    snprintf(fn.variable, sizeof fn.variable, "stretch");
+    for (int k = 0; k < 2 * b->N; k++) {
+        fn.value[k] = b->p[k];
+        fn.se[k] = b->se[k];
+        snprintf(fn.units[k], sizeof fn.units[k], "%s", k % 2 ? "1" : "Pa");
+    }
+    fn.range[0] = b->stable_lo;
+    fn.range[1] = b->stable_hi;
+    char meth[200];
+    snprintf(meth, sizeof meth,
+             "incompressible Ogden N = %d (Ogden's convention), %s residuals, "
+             "variable projection with NNLS on mu*alpha",
+             b->N, oc->res.weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute");
+    int rc = mf_params_set_function(P, "silicone", "silicone hyperelastic model "
+                                    "(uniaxial nominal stress)", "Pa", &fn, meth,
+                                    prov, err);
+    if (rc)
+        return rc;
+    return mf_params_set_scalar(P, "shear_modulus",
+                                "initial shear modulus of the silicone",
+                                b->mu0, "Pa", b->se_mu0, meth, prov, err);
+}
+
+static int oopt(int opt, const char *arg, void *ctx)
+{
+    struct ogden_cli *oc = ctx;
+    double v;
+    switch (opt) {
+    case 'n':
+        if (cli_number("ogden", "--terms", arg, &v) || (v != 1 && v != 2 && v != 3))
+            return cli_usage("ogden", "--terms takes 1, 2 or 3");
+        oc->o.terms = (int)v;
+        return CLI_OK;
+    case 'w':
+        if (strcmp(arg, "relative") == 0)
+            oc->o.weight = MF_WEIGHT_RELATIVE;
+        else if (strcmp(arg, "absolute") == 0)
+            oc->o.weight = MF_WEIGHT_ABSOLUTE;
+        else
+            return cli_usage("ogden", "--weight takes relative or absolute");
+        return CLI_OK;
+    case 'V': {
+        mf_error err = {0};
+        mf_dataset *ds = NULL;
+        if (mf_dataset_read(arg, 0, &ds, &err) != MF_OK ||
+            mf_hyper_data_add(&oc->validate, ds, &err) != MF_OK) {
+            cli_fail(&err);
+            oc->vbad = 1;
+        }
+        mf_dataset_free(ds);
+        return CLI_OK;
+    }
+    default: return CLI_USAGE;
+    }
+}
+
+int cmd_ogden(int argc, char **argv)
+{
+    static const struct fit_kind kind = {"ogden", "uniaxial", ofit, ofree,
+                                         ostatus, NULL, ojson, oparams,
+                                         ocombine, oreport};
+    static const struct option extra[] = {
+        {"terms", required_argument, NULL, 'n'},
+        {"weight", required_argument, NULL, 'w'},
+        {"validate", required_argument, NULL, 'V'},
+        {0, 0, 0, 0}};
+    struct ogden_cli oc;
+    memset(&oc, 0, sizeof oc);
+    mf_hyper_options_default(&oc.o);
+    mf_hyper_data_init(&oc.validate);
+    int rc = cli_run_fits(&kind, argc, argv, extra, oopt, &oc);
+    mf_hyper_data_free(&oc.validate);
+    return rc;
+}

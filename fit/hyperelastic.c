@@ -1,0 +1,590 @@
+/* Incompressible hyperelastic fits (include/matfit/hyperelastic.h). */
+#include "matfit/hyperelastic.h"
+
+#include <math.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/stats.h"
+
+const char *mf_mode_name(int mode)
+{
+    static const char *names[MF_NMODES] = {"uniaxial", "equibiaxial", "planar"};
+    return mode >= 0 && mode < MF_NMODES ? names[mode] : "?";
+}
+
+void mf_hyper_options_default(mf_hyper_options *o)
+{
+    o->terms = 0;
+    o->weight = MF_WEIGHT_RELATIVE;
+    o->maxeval = 3000;
+}
+
+void mf_hyper_data_init(mf_hyper_data *d)
+{
+    memset(d, 0, sizeof *d);
+    for (int m = 0; m < MF_NMODES; m++) {
+        d->lo[m] = HUGE_VAL;
+        d->hi[m] = -HUGE_VAL;
+    }
+}
+
+void mf_hyper_data_free(mf_hyper_data *d)
+{
+    free(d->stretch);
+    free(d->stress);
+    free(d->mode);
+    mf_hyper_data_init(d);
+}
+
+int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
+{
+    const char *ms = mf_dataset_meta_string(ds, "mode");
+    int mode = MF_UNIAXIAL;
+    if (ms && strcmp(ms, "equibiaxial") == 0)
+        mode = MF_EQUIBIAXIAL;
+    else if (ms && strcmp(ms, "planar") == 0)
+        mode = MF_PLANAR;
+    const double *l = mf_dataset_column(ds, "stretch", err);
+    const double *P = l ? mf_dataset_column(ds, "nominal_stress_MPa", err) : NULL;
+    if (!P)
+        return MF_EINPUT;
+    size_t n = mf_dataset_rows(ds);
+    if (d->n + n > d->cap) {
+        size_t cap = (d->n + n) * 2;
+        double *a = realloc(d->stretch, cap * sizeof *a);
+        if (a)
+            d->stretch = a;
+        double *b = realloc(d->stress, cap * sizeof *b);
+        if (b)
+            d->stress = b;
+        int *c = realloc(d->mode, cap * sizeof *c);
+        if (c)
+            d->mode = c;
+        if (!a || !b || !c)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        d->cap = cap;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (!(l[i] > 0))
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: stretch %g; expected a positive stretch",
+                           mf_dataset_path(ds), mf_dataset_row_line(ds, i), l[i]);
+        /* the undeformed point carries no information on the model */
+        if (fabs(l[i] - 1) < 1e-9)
+            continue;
+        d->stretch[d->n] = l[i];
+        d->stress[d->n] = P[i] * 1e6;
+        d->mode[d->n] = mode;
+        d->n++;
+        d->count[mode]++;
+        d->lo[mode] = fmin(d->lo[mode], l[i]);
+        d->hi[mode] = fmax(d->hi[mode], l[i]);
+    }
+    return MF_OK;
+}
+
+/* ---- the models ------------------------------------------------------ */
+
+/* Ogden basis: the stress of one term per unit μ. */
+static double ogden_basis(int mode, double a, double l)
+{
+    switch (mode) {
+    case MF_EQUIBIAXIAL: return pow(l, a - 1) - pow(l, -2 * a - 1);
+    case MF_PLANAR: return pow(l, a - 1) - pow(l, -a - 1);
+    default: return pow(l, a - 1) - pow(l, -a / 2 - 1);
+    }
+}
+
+double mf_ogden_stress(int mode, int N, const double *mu, const double *alpha,
+                       double l)
+{
+    double s = 0;
+    for (int i = 0; i < N; i++)
+        s += mu[i] * ogden_basis(mode, alpha[i], l);
+    return s;
+}
+
+/* Drucker: d(λP)/dλ > 0 in each mode's loaded direction (true stress
+ * against logarithmic strain). */
+static int drucker_ok(int N, const double *mu, const double *alpha, double l)
+{
+    for (int m = 0; m < MF_NMODES; m++) {
+        double h = 1e-5 * l;
+        double up = (l + h) * mf_ogden_stress(m, N, mu, alpha, l + h);
+        double dn = (l - h) * mf_ogden_stress(m, N, mu, alpha, l - h);
+        if (!((up - dn) / (2 * h) > 0))
+            return 0;
+    }
+    return 1;
+}
+
+void mf_ogden_stable_range(int N, const double *mu, const double *alpha,
+                           double *lo, double *hi)
+{
+    *lo = 1.0;
+    *hi = 1.0;
+    for (int k = 1; k <= 2000; k++) { /* up to λ = 20 */
+        double l = exp(log(20.0) * k / 2000);
+        if (!drucker_ok(N, mu, alpha, l))
+            break;
+        *hi = l;
+    }
+    for (int k = 1; k <= 2000; k++) { /* down to λ = 0.05 */
+        double l = exp(log(0.05) * k / 2000);
+        if (!drucker_ok(N, mu, alpha, l))
+            break;
+        *lo = l;
+    }
+}
+
+/* Invariant models: stress = Σ C_k · basis_k(mode, λ). */
+static double inv_basis(int model, int k, int mode, double l)
+{
+    double I1, dI1, dI2 = 0;
+    switch (mode) {
+    case MF_EQUIBIAXIAL:
+        I1 = 2 * l * l + pow(l, -4);
+        dI1 = 2 * (l - pow(l, -5));      /* ½·dI1/dλ: two loaded directions */
+        dI2 = 2 * (l * l * l - pow(l, -3));
+        break;
+    case MF_PLANAR:
+        I1 = l * l + 1 + 1 / (l * l);
+        dI1 = 2 * (l - pow(l, -3));
+        dI2 = dI1;
+        break;
+    default:
+        I1 = l * l + 2 / l;
+        dI1 = 2 * (l - 1 / (l * l));
+        dI2 = 2 * (1 - pow(l, -3));
+        break;
+    }
+    if (model == 1) /* Mooney–Rivlin: C10, C01 */
+        return k == 0 ? dI1 : dI2;
+    if (model == 2) /* Yeoh: C10, C20, C30 */
+        return (k + 1) * pow(I1 - 3, k) * dI1;
+    return dI1;     /* neo-Hookean: C10 */
+}
+
+double mf_hyper_rel_rms(const mf_hyper_data *d, int N, const double *mu,
+                        const double *alpha, double mode_rms[MF_NMODES])
+{
+    double s = 0, sm[MF_NMODES] = {0};
+    size_t cm[MF_NMODES] = {0};
+    for (size_t i = 0; i < d->n; i++) {
+        double e = (mf_ogden_stress(d->mode[i], N, mu, alpha, d->stretch[i]) -
+                    d->stress[i]) / d->stress[i];
+        s += e * e;
+        sm[d->mode[i]] += e * e;
+        cm[d->mode[i]]++;
+    }
+    for (int m = 0; mode_rms && m < MF_NMODES; m++)
+        mode_rms[m] = cm[m] ? sqrt(sm[m] / cm[m]) : NAN;
+    return d->n ? sqrt(s / d->n) : NAN;
+}
+
+/* ---- variable projection ------------------------------------------- */
+
+struct vp {
+    const mf_hyper_data *d;
+    int N, weight;
+    double *A;      /* n × N design */
+    double best_c[3];
+};
+
+static double weight_of(const struct vp *v, size_t i)
+{
+    return v->weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(v->d->stress[i]) : 1e-6;
+}
+
+/* Non-negative least squares for N ≤ 3, exactly: every active set. */
+static double nnls_small(const double *A, const double *b, size_t n, int N,
+                         double *c)
+{
+    double best = HUGE_VAL;
+    double cb[3] = {0};
+    for (int mask = 1; mask < (1 << N); mask++) {
+        int idx[3], k = 0;
+        for (int j = 0; j < N; j++)
+            if (mask & (1 << j))
+                idx[k++] = j;
+        /* normal equations on the subset (k ≤ 3), by Cholesky-free Gauss */
+        double M[3][4] = {{0}};
+        for (size_t i = 0; i < n; i++)
+            for (int p = 0; p < k; p++) {
+                double ap = A[i * N + idx[p]];
+                for (int q = 0; q < k; q++)
+                    M[p][q] += ap * A[i * N + idx[q]];
+                M[p][3] += ap * b[i];
+            }
+        int singular = 0;
+        for (int p = 0; p < k && !singular; p++) {
+            int piv = p;
+            for (int q = p + 1; q < k; q++)
+                if (fabs(M[q][p]) > fabs(M[piv][p]))
+                    piv = q;
+            if (fabs(M[piv][p]) < 1e-300) {
+                singular = 1;
+                break;
+            }
+            for (int c2 = 0; c2 < 4; c2++) {
+                double t = M[p][c2];
+                M[p][c2] = M[piv][c2];
+                M[piv][c2] = t;
+            }
+            for (int q = 0; q < k; q++)
+                if (q != p) {
+                    double f = M[q][p] / M[p][p];
+                    for (int c2 = p; c2 < 4; c2++)
+                        M[q][c2] -= f * M[p][c2];
+                }
+        }
+        if (singular)
+            continue;
+        double cc[3] = {0};
+        int neg = 0;
+        for (int p = 0; p < k; p++) {
+            cc[idx[p]] = M[p][3] / M[p][p];
+            if (cc[idx[p]] < 0)
+                neg = 1;
+        }
+        if (neg)
+            continue;
+        double r2 = 0;
+        for (size_t i = 0; i < n; i++) {
+            double m = 0;
+            for (int j = 0; j < N; j++)
+                m += A[i * N + j] * cc[j];
+            r2 += (m - b[i]) * (m - b[i]);
+        }
+        if (r2 < best) {
+            best = r2;
+            memcpy(cb, cc, sizeof cb);
+        }
+    }
+    memcpy(c, cb, (size_t)N * sizeof *c);
+    return best;
+}
+
+/* The projected objective: for these α, the best c ≥ 0. */
+static double vp_obj(unsigned N, const double *alpha, double *grad, void *data)
+{
+    (void)grad;
+    struct vp *v = data;
+    const mf_hyper_data *d = v->d;
+    double *b = v->A + d->n * N;
+    for (unsigned j = 0; j < N; j++)
+        if (fabs(alpha[j]) < 1e-6)
+            return 1e300;
+    for (size_t i = 0; i < d->n; i++) {
+        double w = weight_of(v, i);
+        for (unsigned j = 0; j < N; j++)
+            v->A[i * N + j] = w * ogden_basis(d->mode[i], alpha[j], d->stretch[i]) /
+                              alpha[j];
+        b[i] = w * d->stress[i];
+    }
+    double c[3];
+    double r2 = nnls_small(v->A, b, d->n, (int)N, c);
+    if (!isfinite(r2))
+        return 1e300;
+    memcpy(v->best_c, c, N * sizeof *c);
+    return r2;
+}
+
+/* Joint refinement in (c, α) by the shared least-squares core. */
+struct joint {
+    const mf_hyper_data *d;
+    int N, weight;
+};
+
+static int joint_resid(const double *p, double *r, void *data)
+{
+    const struct joint *j = data;
+    double mu[3], al[3];
+    for (int k = 0; k < j->N; k++) {
+        al[k] = p[2 * k + 1];
+        if (fabs(al[k]) < 1e-9)
+            return -1;
+        mu[k] = p[2 * k] / al[k];
+    }
+    for (size_t i = 0; i < j->d->n; i++) {
+        double m = mf_ogden_stress(j->d->mode[i], j->N, mu, al, j->d->stretch[i]);
+        double w = j->weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(j->d->stress[i]) : 1e-6;
+        r[i] = w * (m - j->d->stress[i]);
+    }
+    return 0;
+}
+
+struct mu0_of {
+    int N;
+};
+static double mu0_g(const double *p, void *d)
+{
+    const struct mu0_of *m = d;
+    double s = 0;
+    for (int k = 0; k < m->N; k++)
+        s += p[2 * k];
+    return 0.5 * s;
+}
+struct mu_of {
+    int k;
+};
+static double mu_g(const double *p, void *d)
+{
+    const struct mu_of *m = d;
+    return p[2 * m->k] / p[2 * m->k + 1];
+}
+
+static void finish_model(const mf_hyper_data *d, mf_hyper_model *m)
+{
+    size_t k = m->np;
+    m->aicc = mf_aicc(m->chi2 > 0 ? m->chi2 : 1e-300, d->n, k);
+}
+
+static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
+                     mf_hyper_model *m)
+{
+    memset(m, 0, sizeof *m);
+    snprintf(m->name, sizeof m->name, "ogden%d", N);
+    m->N = N;
+    m->np = 2 * (size_t)N;
+    struct vp v = {d, N, o->weight, malloc((d->n * N + d->n) * sizeof(double)), {0}};
+    if (!v.A)
+        return MF_ENOMEM;
+    /* α in [−12, 12]; DIRECT-L over the box, BOBYQA from its best */
+    double lb[3], ub[3], x[3];
+    for (int j = 0; j < N; j++) {
+        lb[j] = -12;
+        ub[j] = 12;
+        x[j] = j == 0 ? 2.0 : (j == 1 ? 5.0 : -2.0);
+    }
+    double fmin = HUGE_VAL;
+    /* global: DIRECT-L, then MLSL from low-discrepancy (Sobol) starts with
+     * BOBYQA as the local solver; both deterministic */
+    nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)N);
+    nlopt_set_lower_bounds(g, lb);
+    nlopt_set_upper_bounds(g, ub);
+    nlopt_set_min_objective(g, vp_obj, &v);
+    nlopt_set_maxeval(g, o->maxeval * N);
+    nlopt_optimize(g, x, &fmin);
+    nlopt_destroy(g);
+    {
+        double x2[3];
+        memcpy(x2, x, sizeof x2);
+        double f2 = HUGE_VAL;
+        nlopt_opt ml = nlopt_create(NLOPT_G_MLSL_LDS, (unsigned)N);
+        nlopt_opt loc = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+        nlopt_set_xtol_rel(loc, 1e-6);
+        nlopt_set_maxeval(loc, 300);
+        nlopt_set_local_optimizer(ml, loc);
+        nlopt_set_lower_bounds(ml, lb);
+        nlopt_set_upper_bounds(ml, ub);
+        nlopt_set_min_objective(ml, vp_obj, &v);
+        nlopt_set_maxeval(ml, o->maxeval * N);
+        nlopt_optimize(ml, x2, &f2);
+        nlopt_destroy(loc);
+        nlopt_destroy(ml);
+        if (f2 < fmin) {
+            fmin = f2;
+            memcpy(x, x2, sizeof x2);
+        }
+    }
+    nlopt_opt l = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+    nlopt_set_lower_bounds(l, lb);
+    nlopt_set_upper_bounds(l, ub);
+    nlopt_set_min_objective(l, vp_obj, &v);
+    nlopt_set_xtol_rel(l, 1e-10);
+    nlopt_set_maxeval(l, 4000);
+    nlopt_optimize(l, x, &fmin);
+    nlopt_destroy(l);
+    vp_obj((unsigned)N, x, NULL, &v);
+    double c[3];
+    memcpy(c, v.best_c, sizeof c);
+    free(v.A);
+    /* joint (c, α) refinement for the covariance; c ≥ 0 keeps μα ≥ 0 */
+    mf_lsq_param par[6];
+    char names[6][12];
+    for (int k = 0; k < N; k++) {
+        snprintf(names[2 * k], sizeof names[0], "c%d", k + 1);
+        snprintf(names[2 * k + 1], sizeof names[0], "alpha%d", k + 1);
+        par[2 * k] = mf_lsq_par_bounded(names[2 * k], "Pa", c[k], 0, HUGE_VAL);
+        par[2 * k + 1] = mf_lsq_par_bounded(names[2 * k + 1], "1", x[k], -12, 12);
+    }
+    struct joint jd = {d, N, o->weight};
+    mf_lsq_problem pb = {.n = d->n, .np = 2 * (size_t)N, .params = par,
+                         .f = joint_resid, .data = &jd};
+    mf_lsq_result *res = mf_lsq_result_alloc(d->n, 2 * (size_t)N);
+    if (!res)
+        return MF_ENOMEM;
+    int rc = mf_lsq_fit(&pb, NULL, res, NULL);
+    double *p = res->value;
+    /* keep the projected optimum if the refinement did not improve it */
+    if (!(rc == MF_OK || rc == MF_ESINGULAR) || !(res->chi2 <= fmin * (1 + 1e-9))) {
+        for (int k = 0; k < N; k++) {
+            p[2 * k] = c[k];
+            p[2 * k + 1] = x[k];
+        }
+        res->chi2 = fmin;
+        memset(res->cov, 0, 4 * N * N * sizeof *res->cov);
+        memset(res->se, 0, 2 * N * sizeof *res->se);
+    }
+    m->chi2 = res->chi2;
+    double mu[3], al[3];
+    for (int k = 0; k < N; k++) {
+        al[k] = p[2 * k + 1];
+        mu[k] = p[2 * k] / al[k];
+        m->p[2 * k] = mu[k];
+        m->p[2 * k + 1] = al[k];
+        struct mu_of mk = {k};
+        m->se[2 * k] = mf_delta_se(p, res->cov, 2 * (size_t)N, mu_g, &mk);
+        m->se[2 * k + 1] = res->se[2 * k + 1];
+    }
+    struct mu0_of mo = {N};
+    m->mu0 = mu0_g(p, &mo);
+    m->se_mu0 = mf_delta_se(p, res->cov, 2 * (size_t)N, mu0_g, &mo);
+    mf_lsq_result_free(res);
+    m->rel_rms = mf_hyper_rel_rms(d, N, mu, al, m->mode_rms);
+    mf_ogden_stable_range(N, mu, al, &m->stable_lo, &m->stable_hi);
+    for (int md = 0; md < MF_NMODES; md++)
+        if (d->count[md] && (d->lo[md] < m->stable_lo || d->hi[md] > m->stable_hi)) {
+            m->unstable_in_data = 1;
+            snprintf(m->note, sizeof m->note,
+                     "Drucker-unstable inside the %s data (stable only for "
+                     "stretch %.3g-%.3g): rejected",
+                     mf_mode_name(md), m->stable_lo, m->stable_hi);
+        }
+    if (!m->unstable_in_data && (m->stable_lo > 0.051 || m->stable_hi < 19.9))
+        snprintf(m->note, sizeof m->note,
+                 "stable for stretch %.3g-%.3g; unstable beyond (outside the "
+                 "data)",
+                 m->stable_lo, m->stable_hi);
+    finish_model(d, m);
+    m->ok = 1;
+    return MF_OK;
+}
+
+/* The comparison models are linear in their constants. */
+struct lin {
+    const mf_hyper_data *d;
+    int model, weight;
+};
+
+static int lin_resid(const double *p, double *r, void *data)
+{
+    const struct lin *L = data;
+    int k = L->model == 0 ? 1 : (L->model == 1 ? 2 : 3);
+    for (size_t i = 0; i < L->d->n; i++) {
+        double m = 0;
+        for (int j = 0; j < k; j++)
+            m += p[j] * inv_basis(L->model, j, L->d->mode[i], L->d->stretch[i]);
+        double w = L->weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(L->d->stress[i]) : 1e-6;
+        r[i] = w * (m - L->d->stress[i]);
+    }
+    return 0;
+}
+
+static void fit_comparison(const mf_hyper_data *d, int model, int weight,
+                           mf_hyper_model *m)
+{
+    static const char *names[3] = {"neo-Hookean", "Mooney-Rivlin", "Yeoh"};
+    static const char *pn[3][3] = {{"C10"}, {"C10", "C01"}, {"C10", "C20", "C30"}};
+    memset(m, 0, sizeof *m);
+    snprintf(m->name, sizeof m->name, "%s", names[model]);
+    int k = model == 0 ? 1 : (model == 1 ? 2 : 3);
+    m->np = (size_t)k;
+    double guess = 0.2e6;
+    for (size_t i = 0; i < d->n; i++)
+        if (d->mode[i] == MF_UNIAXIAL || i == 0) {
+            guess = d->stress[i] / inv_basis(0, 0, d->mode[i], d->stretch[i]);
+            break;
+        }
+    mf_lsq_param par[3];
+    for (int j = 0; j < k; j++)
+        par[j] = mf_lsq_par(pn[model][j], "Pa", j == 0 ? guess : 0.0);
+    struct lin L = {d, model, weight};
+    mf_lsq_problem pb = {.n = d->n, .np = (size_t)k, .params = par,
+                         .f = lin_resid, .data = &L};
+    mf_lsq_result *res = mf_lsq_result_alloc(d->n, (size_t)k);
+    if (!res)
+        return;
+    int rc = mf_lsq_fit(&pb, NULL, res, NULL);
+    m->ok = rc == MF_OK;
+    for (int j = 0; j < k; j++) {
+        m->p[j] = res->value[j];
+        m->se[j] = res->se[j];
+    }
+    m->chi2 = res->chi2;
+    /* μ₀ = 2(C10 + C01) */
+    m->mu0 = 2 * (m->p[0] + (model == 1 ? m->p[1] : 0));
+    m->se_mu0 = 2 * (model == 1 ? sqrt(res->cov[0] + res->cov[3] + 2 * res->cov[1])
+                                : m->se[0]);
+    double s = 0, sm[MF_NMODES] = {0};
+    size_t cm[MF_NMODES] = {0};
+    for (size_t i = 0; i < d->n; i++) {
+        double mod = 0;
+        for (int j = 0; j < k; j++)
+            mod += m->p[j] * inv_basis(model, j, d->mode[i], d->stretch[i]);
+        double e = (mod - d->stress[i]) / d->stress[i];
+        s += e * e;
+        sm[d->mode[i]] += e * e;
+        cm[d->mode[i]]++;
+    }
+    m->rel_rms = sqrt(s / d->n);
+    for (int md = 0; md < MF_NMODES; md++)
+        m->mode_rms[md] = cm[md] ? sqrt(sm[md] / cm[md]) : NAN;
+    m->stable_lo = m->stable_hi = NAN;
+    finish_model(d, m);
+    mf_lsq_result_free(res);
+}
+
+int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
+                 mf_hyper_result *r, mf_error *err)
+{
+    mf_hyper_options defo;
+    if (!o) {
+        mf_hyper_options_default(&defo);
+        o = &defo;
+    }
+    memset(r, 0, sizeof *r);
+    r->weight = o->weight;
+    if (d->n < 4)
+        return mf_fail(err, MF_EINPUT,
+                       "hyperelastic fit: %zu points off the undeformed state; "
+                       "at least 4 are needed",
+                       d->n);
+    for (int m = 0; m < MF_NMODES; m++)
+        r->modes_present += d->count[m] > 0;
+    double best = HUGE_VAL;
+    r->best = -1;
+    for (int N = 1; N <= 3; N++) {
+        if (o->terms && N != o->terms)
+            continue;
+        if ((size_t)(2 * N + 1) >= d->n)
+            continue;
+        if (fit_ogden(d, o, N, &r->ogden[N - 1]) != MF_OK)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        const mf_hyper_model *m = &r->ogden[N - 1];
+        if (!m->unstable_in_data && m->aicc < best) {
+            best = m->aicc;
+            r->best = N - 1;
+        }
+    }
+    for (int k = 0; k < 3; k++)
+        fit_comparison(d, k, o->weight, &r->cmp[k]);
+    if (r->best < 0)
+        return mf_fail(err, MF_ENOCONV,
+                       "no Ogden model is stable over the data (Drucker): the "
+                       "fit is rejected");
+    if (r->modes_present == 1) {
+        int m = d->count[MF_UNIAXIAL] ? MF_UNIAXIAL
+                                      : (d->count[MF_EQUIBIAXIAL] ? MF_EQUIBIAXIAL
+                                                                  : MF_PLANAR);
+        snprintf(r->warnings, sizeof r->warnings,
+                 "fitted to %s data only: the other modes are extrapolations "
+                 "the data do not constrain (check them with --validate)",
+                 mf_mode_name(m));
+    }
+    return MF_OK;
+}

@@ -1,0 +1,84 @@
+/* matfit — incompressible hyperelastic models of the silicone.
+ *
+ * Convention (Ogden's own): W = Σ μᵢ/αᵢ (λ₁^αᵢ + λ₂^αᵢ + λ₃^αᵢ − 3), initial
+ * shear modulus μ₀ = Σ μᵢαᵢ/2, with μᵢαᵢ > 0.  Nominal (engineering) stress
+ * in the loaded direction:
+ *   uniaxial     P = Σ μᵢ (λ^(αᵢ−1) − λ^(−αᵢ/2−1))
+ *   equibiaxial  P = Σ μᵢ (λ^(αᵢ−1) − λ^(−2αᵢ−1))
+ *   planar       P = Σ μᵢ (λ^(αᵢ−1) − λ^(−αᵢ−1))
+ * Several recordings of different modes are fitted jointly.  The Ogden fit
+ * is a variable projection: for fixed α the stresses are linear in
+ * cᵢ = μᵢαᵢ ≥ 0 (non-negative least squares, exact over active sets), the α
+ * are searched globally in a box (NLopt DIRECT-L, then BOBYQA), and the
+ * joint (c, α) problem is refined by Levenberg–Marquardt for the
+ * uncertainties.  Neo-Hookean, Mooney–Rivlin and Yeoh are fitted for
+ * comparison.  Drucker stability (d(true stress)/d(log strain) > 0 in all
+ * three modes) gives the stable stretch range. */
+#ifndef MATFIT_HYPERELASTIC_H
+#define MATFIT_HYPERELASTIC_H
+
+#include "matfit/dataset.h"
+#include "matfit/lsq.h"
+
+enum mf_mode { MF_UNIAXIAL = 0, MF_EQUIBIAXIAL, MF_PLANAR, MF_NMODES };
+const char *mf_mode_name(int mode);
+
+typedef struct mf_hyper_data {
+    size_t n, cap;
+    double *stretch, *stress; /* stress in Pa, nominal */
+    int *mode;
+    double lo[MF_NMODES], hi[MF_NMODES]; /* stretch range per mode */
+    size_t count[MF_NMODES];
+} mf_hyper_data;
+
+void mf_hyper_data_init(mf_hyper_data *d);
+void mf_hyper_data_free(mf_hyper_data *d);
+/* Adds a `uniaxial`-kind file (its `mode` metadata). */
+int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err);
+
+/* Nominal stress of an Ogden model of N terms. */
+double mf_ogden_stress(int mode, int N, const double *mu, const double *alpha,
+                       double lambda);
+/* Stable range: the widest [lo, hi] around 1 where Drucker holds. */
+void mf_ogden_stable_range(int N, const double *mu, const double *alpha,
+                           double *lo, double *hi);
+
+enum mf_hyper_weight { MF_WEIGHT_RELATIVE = 0, MF_WEIGHT_ABSOLUTE };
+
+typedef struct mf_hyper_options {
+    int terms;   /* 1, 2 or 3; 0: the best by AICc */
+    int weight;  /* enum mf_hyper_weight */
+    int maxeval; /* of the global search over α, per N (default 3000) */
+} mf_hyper_options;
+void mf_hyper_options_default(mf_hyper_options *o);
+
+typedef struct mf_hyper_model {
+    char name[32];
+    int N;                 /* Ogden terms, 0 for the comparison models */
+    size_t np;
+    double p[6], se[6];    /* Ogden: μ₁, α₁, μ₂, α₂, ...; others: C's in Pa */
+    double mu0, se_mu0;    /* initial shear modulus */
+    double chi2, aicc, rel_rms, mode_rms[MF_NMODES];
+    double stable_lo, stable_hi;
+    int unstable_in_data;  /* rejected */
+    int ok;
+    char note[200];
+} mf_hyper_model;
+
+typedef struct mf_hyper_result {
+    mf_hyper_model ogden[3];  /* N = 1, 2, 3 */
+    mf_hyper_model cmp[3];    /* neo-Hookean, Mooney–Rivlin, Yeoh */
+    int best;                 /* index into ogden[] */
+    int weight;
+    int modes_present;
+    char warnings[512];
+} mf_hyper_result;
+
+int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
+                 mf_hyper_result *r, mf_error *err);
+
+/* Relative RMS error of a model over data (all points, and per mode). */
+double mf_hyper_rel_rms(const mf_hyper_data *d, int N, const double *mu,
+                        const double *alpha, double mode_rms[MF_NMODES]);
+
+#endif

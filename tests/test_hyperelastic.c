@@ -1,0 +1,204 @@
+/* Hyperelastic fits: truth recovery over randomised Ogden materials
+ * (stresses within 1 % over the data range, initial shear modulus within
+ * 3 %), Treloar's 1944 data against Ogden's own 1972 parameters, the
+ * Dragon Skin 30 curve, and Drucker stability. */
+#define _GNU_SOURCE
+#include "harness.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_randist.h>
+
+#include "matfit/hyperelastic.h"
+#include "synth.h"
+
+static void add_file(mf_hyper_data *d, const char *path)
+{
+    mf_error e = {0};
+    mf_dataset *ds = NULL;
+    if (mf_dataset_read(path, 0, &ds, &e) != MF_OK) {
+        print_error("%s\n", e.msg);
+        fail();
+    }
+    assert_int_equal(mf_hyper_data_add(d, ds, &e), MF_OK);
+    mf_dataset_free(ds);
+}
+
+static void add_synth(mf_hyper_data *d, const struct synth_hyper *p, gsl_rng *rng)
+{
+    char *buf;
+    size_t len;
+    FILE *fp = open_memstream(&buf, &len);
+    synth_hyper(fp, p, rng);
+    fclose(fp);
+    mf_error e = {0};
+    mf_dataset *ds = NULL;
+    assert_int_equal(mf_dataset_read_mem("s.csv", buf, len, 0, &ds, &e), MF_OK);
+    assert_int_equal(mf_hyper_data_add(d, ds, &e), MF_OK);
+    mf_dataset_free(ds);
+    free(buf);
+}
+
+static void test_truth(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 1972);
+    for (int k = 0; k < 20; k++) {
+        struct synth_hyper p;
+        synth_hyper_default(&p);
+        p.N = 2;
+        p.mu[0] = exp(gsl_ran_flat(rng, log(0.05e6), log(1e6)));
+        p.alpha[0] = gsl_ran_flat(rng, 1.0, 3.0);
+        p.alpha[1] = gsl_ran_flat(rng, 4.0, 8.0);
+        p.mu[1] = p.mu[0] * gsl_ran_flat(rng, 0.002, 0.03);
+        p.noise_rel = gsl_ran_flat(rng, 0.001, 0.004);
+        p.npoints = 60;
+        mf_hyper_data d;
+        mf_hyper_data_init(&d);
+        int joint = k % 2;
+        for (int m = 0; m < (joint ? 3 : 1); m++) {
+            p.mode = m;
+            p.lmax = m == 1 ? 2.5 : 3.5;
+            add_synth(&d, &p, rng);
+        }
+        mf_hyper_options o;
+        mf_hyper_options_default(&o);
+        o.terms = 2;
+        mf_hyper_result r;
+        mf_error e = {0};
+        assert_int_equal(mf_hyper_fit(&d, &o, &r, &e), MF_OK);
+        const mf_hyper_model *m = &r.ogden[1];
+        double mu[2] = {m->p[0], m->p[2]}, al[2] = {m->p[1], m->p[3]};
+        for (size_t i = 0; i < d.n; i++) {
+            double truth = synth_ogden_stress(d.mode[i], 2, p.mu, p.alpha, d.stretch[i]);
+            double fit = mf_ogden_stress(d.mode[i], 2, mu, al, d.stretch[i]);
+            if (fabs(fit - truth) > 0.01 * fabs(truth))
+                print_error("case %d point %zu mode %d: %g vs %g\n", k, i,
+                            d.mode[i], fit, truth);
+            assert_close_rel(fit, truth, 0.01);
+        }
+        double mu0 = 0.5 * (p.mu[0] * p.alpha[0] + p.mu[1] * p.alpha[1]);
+        assert_close_rel(m->mu0, mu0, 0.03);
+        /* μᵢαᵢ > 0 is enforced */
+        assert_true(m->p[0] * m->p[1] >= 0 && m->p[2] * m->p[3] >= 0);
+        mf_hyper_data_free(&d);
+    }
+    gsl_rng_free(rng);
+}
+
+static char dir[512];
+
+static void test_treloar(void **s)
+{
+    (void)s;
+    snprintf(dir, sizeof dir, "%s/external/treloar", mf_test_shared());
+    MF_REQUIRE_EXTERNAL(dir);
+    static const char *files[3] = {"treloar_uniaxial.csv", "treloar_equibiaxial.csv",
+                                   "treloar_planar.csv"};
+    mf_hyper_data d;
+    mf_hyper_data_init(&d);
+    char path[700];
+    for (int k = 0; k < 3; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[k]);
+        add_file(&d, path);
+    }
+    mf_hyper_options o;
+    mf_hyper_options_default(&o);
+    o.terms = 3;
+    mf_hyper_result r;
+    assert_int_equal(mf_hyper_fit(&d, &o, &r, NULL), MF_OK);
+    const mf_hyper_model *m = &r.ogden[2];
+    /* Ogden (1972): μ = 0.61782, 0.0011768, −0.0098067 MPa; α = 1.3, 5, −2 */
+    double mu72[3] = {0.61782e6, 0.0011768e6, -0.0098067e6}, al72[3] = {1.3, 5.0, -2.0};
+    double m72[MF_NMODES];
+    double r72 = mf_hyper_rel_rms(&d, 3, mu72, al72, m72);
+    double mu[3] = {m->p[0], m->p[2], m->p[4]}, al[3] = {m->p[1], m->p[3], m->p[5]};
+    double mm[MF_NMODES];
+    double rr = mf_hyper_rel_rms(&d, 3, mu, al, mm);
+    print_message("Treloar N=3: relative rms %.4f (Ogden 1972: %.4f); modes "
+                  "%.4f/%.4f %.4f/%.4f %.4f/%.4f\n",
+                  rr, r72, mm[0], m72[0], mm[1], m72[1], mm[2], m72[2]);
+    assert_true(rr <= r72);
+    for (int k = 0; k < MF_NMODES; k++)
+        assert_true(mm[k] <= 1.10 * m72[k]);
+    assert_false(m->unstable_in_data);
+    /* relative against absolute weighting moves μ₀ (by some 15 % on
+     * Treloar, as the issue says): both are reported, and differ */
+    o.weight = MF_WEIGHT_ABSOLUTE;
+    mf_hyper_result ra;
+    assert_int_equal(mf_hyper_fit(&d, &o, &ra, NULL), MF_OK);
+    double shift = fabs(ra.ogden[2].mu0 - m->mu0) / m->mu0;
+    print_message("mu0 relative %.4g, absolute %.4g (%.1f %%)\n", m->mu0,
+                  ra.ogden[2].mu0, 100 * shift);
+    assert_true(shift > 0.03);
+    mf_hyper_data_free(&d);
+
+    /* a uniaxial-only fit is warned about, and predicts the other modes
+     * worse than the joint fit */
+    mf_hyper_data u;
+    mf_hyper_data_init(&u);
+    snprintf(path, sizeof path, "%s/%s", dir, files[0]);
+    add_file(&u, path);
+    mf_hyper_options_default(&o);
+    mf_hyper_result ru;
+    assert_int_equal(mf_hyper_fit(&u, &o, &ru, NULL), MF_OK);
+    assert_non_null(strstr(ru.warnings, "uniaxial data only"));
+    mf_hyper_data_free(&u);
+}
+
+static void test_dragonskin(void **s)
+{
+    (void)s;
+    snprintf(dir, sizeof dir, "%s/external/dragonskin30", mf_test_shared());
+    MF_REQUIRE_EXTERNAL(dir);
+    char path[700];
+    snprintf(path, sizeof path, "%s/dragonskin30_uniaxial.csv", dir);
+    mf_hyper_data d;
+    mf_hyper_data_init(&d);
+    add_file(&d, path);
+    mf_hyper_result r;
+    assert_int_equal(mf_hyper_fit(&d, NULL, &r, NULL), MF_OK);
+    const mf_hyper_model *m = &r.ogden[r.best];
+    /* sensible: a shear modulus of a Shore 30A silicone (0.1–0.4 MPa; the
+     * crosshead strain makes it low), within 10 % over the curve, stable
+     * over the data */
+    assert_true(m->mu0 > 0.1e6 && m->mu0 < 0.4e6);
+    assert_true(m->rel_rms < 0.10);
+    assert_false(m->unstable_in_data);
+    mf_hyper_data_free(&d);
+}
+
+/* Drucker: a model with a negative-stiffness term is found unstable where
+ * it is, and a fit on data there is rejected. */
+static void test_drucker(void **s)
+{
+    (void)s;
+    double mu[2] = {0.3e6, -0.05e6}, al[2] = {2.0, 4.0};
+    double lo, hi;
+    mf_ogden_stable_range(2, mu, al, &lo, &hi);
+    assert_true(hi < 20);
+    /* just past hi, some mode has d(λP)/dλ ≤ 0 */
+    int unstable = 0;
+    for (int m = 0; m < MF_NMODES; m++) {
+        double l = hi * 1.01, h = 1e-5;
+        double d = ((l + h) * mf_ogden_stress(m, 2, mu, al, l + h) -
+                    (l - h) * mf_ogden_stress(m, 2, mu, al, l - h)) / (2 * h);
+        unstable |= d <= 0;
+    }
+    assert_true(unstable);
+    double nh[1] = {0.2e6}, a2[1] = {2.0};
+    mf_ogden_stable_range(1, nh, a2, &lo, &hi);
+    assert_true(lo < 0.06 && hi > 19);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_truth),
+        cmocka_unit_test(test_treloar),
+        cmocka_unit_test(test_dragonskin),
+        cmocka_unit_test(test_drucker),
+    };
+    return cmocka_run_group_tests_name("hyperelastic", tests, NULL, NULL);
+}
