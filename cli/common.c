@@ -93,8 +93,10 @@ int cli_number(const char *cmd, const char *opt, const char *s, double *out)
 
 int cli_json(FILE *fp, json_t *doc)
 {
-    if (!doc)
+    if (!doc) {
+        cli_msg("internal error: the JSON document could not be built");
         return CLI_INPUT;
+    }
     int rc = json_dumpf(doc, fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     fputc('\n', fp);
     json_decref(doc);

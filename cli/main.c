@@ -19,6 +19,7 @@ COMMAND(dsc)
 COMMAND(tma)
 COMMAND(modulus)
 COMMAND(ogden)
+COMMAND(predict)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -40,6 +41,8 @@ static const struct cli_command commands[] = {
      "resistivity versus temperature with hysteresis", cmd_resistivity_usage},
     {"joule", cmd_joule, "heat capacity and loss of Joule heating (Eq. 2)",
      cmd_joule_usage},
+    {"predict", cmd_predict, "the actuator model: heating, bending, lock",
+     cmd_predict_usage},
     {"strd", cmd_strd, "check the fitter on NIST StRD problems",
      cmd_strd_usage},
 };

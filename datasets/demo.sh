@@ -21,5 +21,9 @@ echo; echo "== resistivity"
 $M resistivity --write-params "$OUT/params.json" --material CPLA --batch reference $R/resistance.csv
 echo; echo "== Joule heating and cooling (4 recordings at 50 mA)"
 $M joule --write-params "$OUT/params.json" $R/joule_50mA_*.csv | sed -n '/^== .*_1.csv/,/^== .*_2.csv/p' | sed '$d'
+echo; echo "== the actuator: hinge heating at 12 V, bending, locking"
+$M predict heating --params "$OUT/params.json" 2>/dev/null
+$M predict bending --params "$OUT/params.json" --pressure 4,12,24 --active 1,123,none 2>/dev/null
+$M predict lock --params "$OUT/params.json" 2>/dev/null
 echo; echo "== the parameter file: $OUT/params.json"
 $M params "$OUT/params.json"

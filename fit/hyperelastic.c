@@ -405,10 +405,10 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     free(v.A);
     /* joint (c, α) refinement for the covariance; c ≥ 0 keeps μα ≥ 0 */
     mf_lsq_param par[6];
-    char names[6][12];
+    char names[6][16];
     for (int k = 0; k < N; k++) {
-        snprintf(names[2 * k], sizeof names[0], "c%d", k + 1);
-        snprintf(names[2 * k + 1], sizeof names[0], "alpha%d", k + 1);
+        snprintf(names[2 * k], sizeof names[0], "c%d", (k + 1) % 10);
+        snprintf(names[2 * k + 1], sizeof names[0], "alpha%d", (k + 1) % 10);
         par[2 * k] = mf_lsq_par_bounded(names[2 * k], "Pa", c[k], 0, HUGE_VAL);
         par[2 * k + 1] = mf_lsq_par_bounded(names[2 * k + 1], "1", x[k], -12, 12);
     }

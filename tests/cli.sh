@@ -182,5 +182,27 @@ if [ -d "$SHARED/external/treloar" ]; then
 fi
 expect 0 "eval silicone" "$M" eval "$T/p.json" silicone 1.5 3
 
+# The actuator model on the parameter file built above.
+expect 0 "predict heating" "$M" predict heating --params "$T/p.json"
+has "$T/out" "steady state" "heating report"
+expect 0 "predict heating json" "$M" predict heating --json --params "$T/p.json"
+for k in steady_C steady_current_A time_to_tg_s cooling_time_s time_s temperature_C; do
+    has "$T/out" "\"$k\"" "heating json key $k"; done
+expect 0 "predict heating csv" "$M" predict heating --csv --params "$T/p.json" --duration 10
+has "$T/out" "^time_s,temperature_C" "heating csv"
+expect 0 "predict sweep" "$M" predict heating --params "$T/p.json" --sweep thickness=0.5:3:0.5
+has "$T/out" "thickness  3.00 mm" "sweep rows"
+expect 0 "predict bending json" "$M" predict bending --json --params "$T/p.json" --pressure 4,24 --active 1,123,none
+for k in rows pressure_psi active joint_deg; do has "$T/out" "\"$k\"" "bending json key $k"; done
+has "$T/out" '"active": "none"' "bending none"
+expect 0 "predict lock json" "$M" predict lock --json --params "$T/p.json"
+for k in active_joint_deg locked_joint_deg max_payload_g; do has "$T/out" "\"$k\"" "lock json key $k"; done
+expect 2 "predict without params" "$M" predict heating
+expect 2 "predict unknown model" "$M" predict flying --params "$T/p.json"
+expect 2 "predict bad active" "$M" predict bending --params "$T/p.json" --active 4
+expect 1 "predict bad geometry" "$M" predict heating --params "$T/p.json" --geometry tests/data/sample_params.json
+has "$T/err" "unknown geometry key" "geometry key message"
+expect 1 "predict without E" "$M" predict heating --params tests/data/sample_params.json
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

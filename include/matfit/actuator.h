@@ -1,0 +1,157 @@
+/* matfit — the bundled actuator model: a silicone soft pneumatic actuator
+ * with a CPLA sheet whose three heated hinges ("virtual joints") soften
+ * (the paper, Figures 1–3 and 12–17).  The model reads only a parameter
+ * file and a geometry (docs/ACTUATOR.md); it never sees raw data.
+ *
+ *   heating  — the hinge as a lumped node (Eq. 2 of the paper), bare, or
+ *              encapsulated: a second node for the silicone around it, the
+ *              loss to ambient going through it, and conduction along the
+ *              sheet to the unheated CPLA.
+ *   bending  — a chain of constant-curvature segments; each a composite
+ *              section of silicone body, encapsulation and CPLA sheet; the
+ *              chamber pressure acting on the chamber cross-section as an
+ *              axial force above the neutral axis, which moves as the CPLA
+ *              softens; E of the CPLA from E(T) at the segment's
+ *              temperature; the silicone linearised (E = 3μ₀) or, as an
+ *              option, the nonlinear Ogden section balance.
+ *   lock     — cooled under pressure, then pressure off: the CPLA, now
+ *              glassy and stress-free in the bent shape, holds it against
+ *              the silicone; payload at the tip until a hinge angle
+ *              changes by a tolerance. */
+#ifndef MATFIT_ACTUATOR_H
+#define MATFIT_ACTUATOR_H
+
+#include <stddef.h>
+
+#include "matfit/error.h"
+#include "matfit/params.h"
+
+#define MF_HINGES 3
+
+typedef struct mf_actuator {
+    /* body (paper: round profile of 10 mm radius, 140 mm long) */
+    double length_mm, body_radius_mm;
+    double chamber_radius_mm;     /* assumption: half-disc chamber */
+    double chamber_fraction;      /* assumption: share of the length chambered */
+    /* CPLA sheet (paper: 20 × 140 mm), encapsulated in silicone */
+    double sheet_width_mm, sheet_thickness_mm;
+    double hinge_thickness_mm;    /* assumption: the indentation */
+    double hinge_length_mm;       /* assumption */
+    double hinge_pos_mm[MF_HINGES]; /* assumption: centres from the clamp */
+    double encap_below_mm, encap_above_mm; /* paper: 2 mm sheet, 2 mm margin */
+    /* thermal assumptions where the parameter file has no value */
+    double silicone_density, silicone_cp, silicone_k; /* kg/m³, J/(kg·K), W/(m·K) */
+    double cpla_k;                /* W/(m·K) */
+    double ambient_C;
+    /* payload: tolerance of a hinge's angle change */
+    double lock_tolerance_deg;
+    /* the names of the fields that are assumptions, for the report */
+    char source[256];
+} mf_actuator;
+
+void mf_actuator_default(mf_actuator *a);
+/* Reads a JSON object whose keys override the defaults (docs/ACTUATOR.md). */
+int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err);
+/* The assumption list of the default geometry, one per line. */
+const char *mf_actuator_assumptions(void);
+
+/* Material data from the parameter file (quantities it lacks come from the
+ * geometry's stated assumptions, and are listed). */
+typedef struct mf_materials {
+    mf_quantity E;            /* CPLA E(T), Pa */
+    mf_quantity rho;          /* resistivity(T), Ω·m */
+    double c_cpla, density, h;/* J/(kg·K), kg/m³, W/(m²·K) */
+    double k_cpla;
+    double mu0;               /* silicone initial shear modulus, Pa */
+    int ogden_N;
+    double ogden_mu[3], ogden_alpha[3];
+    double tg_C;
+    char assumed[256];        /* quantities taken from assumptions */
+} mf_materials;
+
+int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
+                             mf_materials *m, mf_error *err);
+
+/* ---- heating ------------------------------------------------------- */
+
+typedef struct mf_hinge_geom {
+    double L_mm, W_mm, t_mm;  /* current along L */
+    int encapsulated;
+} mf_hinge_geom;
+
+/* The hinge of the actuator, or a bare sample L × W × t. */
+void mf_hinge_of_actuator(const mf_actuator *a, mf_hinge_geom *g);
+
+enum { MF_DRIVE_VOLTAGE = 0, MF_DRIVE_CURRENT };
+
+typedef struct mf_heating_options {
+    int drive;           /* MF_DRIVE_VOLTAGE or _CURRENT */
+    double value;        /* V or A */
+    double t_on;         /* s the drive is on; then passive cooling */
+    double t_end;        /* s */
+    double dt;           /* output step, s */
+    int stop_at_tg;      /* switch off when the hinge reaches Tg */
+} mf_heating_options;
+
+typedef struct mf_heating_result {
+    size_t n;
+    double *t, *T, *Ts, *I;   /* hinge, silicone node, current */
+    double steady_C, steady_current_A, steady_power_W;
+    double time_to_tg_s, cooling_time_s;
+    double C1, C2, G12, H1, H2; /* the network (J/K, W/K) */
+    double R_ss;
+} mf_heating_result;
+
+int mf_heating_run(const mf_materials *m, const mf_actuator *a,
+                   const mf_hinge_geom *g, const mf_heating_options *o,
+                   mf_heating_result **out, mf_error *err);
+void mf_heating_result_free(mf_heating_result *r);
+
+/* ---- bending -------------------------------------------------------- */
+
+typedef struct mf_section {
+    double EA, ES, EI;        /* about y = 0 (the sheet's bottom), N, N·m, N·m² */
+    double y_na;              /* neutral axis, m */
+    double EI_na;             /* flexural rigidity about it */
+    double EI_cpla, EI_sil;   /* the two materials' shares about it */
+} mf_section;
+
+/* A layered section: rectangles (width, y0, y1, E) and the half-disc body
+ * with its chamber; E of the CPLA given. */
+void mf_section_props(const mf_actuator *a, double t_cpla_mm, double E_cpla,
+                      double E_sil, mf_section *s);
+
+typedef struct mf_bending_options {
+    int nonlinear;            /* Ogden section balance */
+    double hinge_T_C;         /* NAN: from the heating model at 12 V */
+    double drive_V;           /* default 12 */
+} mf_bending_options;
+
+typedef struct mf_bending_row {
+    double pressure_Pa;
+    unsigned active;          /* bit i: hinge i+1 heated */
+    double joint_deg[MF_HINGES];
+    double tip_x_mm, tip_y_mm, tip_angle_deg;
+    double shape_x[64], shape_y[64];
+    size_t nshape;
+} mf_bending_row;
+
+int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
+                       const mf_bending_options *o, double pressure_Pa,
+                       unsigned active, mf_bending_row *row, mf_error *err);
+
+typedef struct mf_lock_result {
+    double active_deg[MF_HINGES], locked_deg[MF_HINGES];
+    double max_payload_g;
+    int limiting_hinge;       /* 1-based */
+} mf_lock_result;
+
+int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
+                    const mf_bending_options *o, double pressure_Pa,
+                    unsigned active, mf_lock_result *r, mf_error *err);
+
+/* The hinge temperature under the bending options (heating model). */
+double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
+                            const mf_bending_options *o);
+
+#endif

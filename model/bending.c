@@ -1,0 +1,349 @@
+/* Actuator bending, locking and payload (include/matfit/actuator.h).
+ *
+ * Section (y upward from the bottom of the encapsulation, m):
+ *   silicone sheet [0, b], CPLA [b, b+t], silicone margin [b+t, b+t+m]
+ *   (all as wide as the sheet), then the half-disc body of radius R with its
+ *   flat side at y₀ = b+t+m, hollowed by a half-disc chamber of radius r
+ *   whose flat side sits on a 1 mm bottom wall.
+ * Composite beam: EA = ΣEᵢAᵢ, ES = ΣEᵢAᵢȳᵢ, EI = ΣEᵢ(Iᵢ + Aᵢȳᵢ²);
+ * neutral axis y_na = ES/EA, EI_na = EI − EA·y_na².  The pressure p on the
+ * chamber's end walls is an axial force F = p·A_ch at the chamber centroid,
+ * so the curvature is κ = F·(y_ch − y_na)/EI_na (linear), or the solution of
+ * the section's force and moment balance with the silicone's Ogden stress
+ * (nonlinear).  A joint's angle is κ over the hinge length. */
+#include "matfit/actuator.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/hyperelastic.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define BOTTOM_WALL 1e-3 /* m, the thin layer over the chambers (assumption) */
+
+struct part {
+    double A, ybar, Iown; /* area, centroid, own second moment */
+    int cpla;
+};
+
+/* The parts of the section; returns their count. */
+static int parts(const mf_actuator *a, double t_cpla, struct part *p,
+                 double *y_ch, double *A_ch)
+{
+    double W = a->sheet_width_mm * 1e-3, b = a->encap_below_mm * 1e-3,
+           m = a->encap_above_mm * 1e-3, t = t_cpla * 1e-3,
+           R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3;
+    int k = 0;
+    p[k++] = (struct part){W * b, b / 2, W * b * b * b / 12, 0};
+    p[k++] = (struct part){W * t, b + t / 2, W * t * t * t / 12, 1};
+    p[k++] = (struct part){W * m, b + t + m / 2, W * m * m * m / 12, 0};
+    double y0 = b + t + m;
+    /* half-disc: area πR²/2, centroid 4R/(3π) above the flat side, own
+     * second moment (π/8 − 8/(9π))R⁴ */
+    double Ab = M_PI * R * R / 2, cb = 4 * R / (3 * M_PI);
+    double Ib = (M_PI / 8 - 8 / (9 * M_PI)) * R * R * R * R;
+    double yc0 = y0 + BOTTOM_WALL;
+    double Ac = M_PI * r * r / 2, cc = 4 * r / (3 * M_PI);
+    double Ic = (M_PI / 8 - 8 / (9 * M_PI)) * r * r * r * r;
+    p[k++] = (struct part){Ab, y0 + cb, Ib, 0};
+    p[k++] = (struct part){-Ac, yc0 + cc, -Ic, 0}; /* the void */
+    *y_ch = yc0 + cc;
+    *A_ch = Ac;
+    return k;
+}
+
+void mf_section_props(const mf_actuator *a, double t_cpla_mm, double E_cpla,
+                      double E_sil, mf_section *s)
+{
+    struct part p[5];
+    double ych, Ach;
+    int k = parts(a, t_cpla_mm, p, &ych, &Ach);
+    memset(s, 0, sizeof *s);
+    for (int i = 0; i < k; i++) {
+        double E = p[i].cpla ? E_cpla : E_sil;
+        s->EA += E * p[i].A;
+        s->ES += E * p[i].A * p[i].ybar;
+        s->EI += E * (p[i].Iown + p[i].A * p[i].ybar * p[i].ybar);
+    }
+    s->y_na = s->ES / s->EA;
+    s->EI_na = s->EI - s->EA * s->y_na * s->y_na;
+    for (int i = 0; i < k; i++) {
+        double E = p[i].cpla ? E_cpla : E_sil;
+        double d = p[i].ybar - s->y_na;
+        double c = E * (p[i].Iown + p[i].A * d * d);
+        if (p[i].cpla)
+            s->EI_cpla += c;
+        else
+            s->EI_sil += c;
+    }
+}
+
+/* The pressure's force and its line of action. */
+static void pressure_load(const mf_actuator *a, double t_mm, double p,
+                          double *F, double *y)
+{
+    struct part parts_[5];
+    double A;
+    parts(a, t_mm, parts_, y, &A);
+    *F = p * A * a->chamber_fraction;
+}
+
+/* Width of the section at height y (strip integration of the nonlinear
+ * balance); *cpla tells which material. */
+static double width_at(const mf_actuator *a, double t_mm, double y, int *cpla)
+{
+    double W = a->sheet_width_mm * 1e-3, b = a->encap_below_mm * 1e-3,
+           m = a->encap_above_mm * 1e-3, t = t_mm * 1e-3,
+           R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3;
+    *cpla = y >= b && y < b + t;
+    if (y < b + t + m)
+        return W;
+    double y0 = b + t + m, yc0 = y0 + BOTTOM_WALL;
+    double u = y - y0;
+    double w = u < R ? 2 * sqrt(R * R - u * u) : 0;
+    double v = y - yc0;
+    if (v >= 0 && v < r)
+        w -= 2 * sqrt(r * r - v * v);
+    return w > 0 ? w : 0;
+}
+
+struct nl {
+    const mf_actuator *a;
+    const mf_materials *m;
+    double t_mm, Ec, F, yF;
+};
+
+/* Axial force and moment (about y = 0) of the strain field ε0 + κy. */
+static void nl_resultants(const struct nl *s, double e0, double k, double *N,
+                          double *M)
+{
+    double top = (s->a->encap_below_mm + s->t_mm + s->a->encap_above_mm +
+                  s->a->body_radius_mm) * 1e-3;
+    int steps = 600;
+    double dy = top / steps;
+    *N = *M = 0;
+    for (int i = 0; i < steps; i++) {
+        double y = (i + 0.5) * dy;
+        int cpla;
+        double w = width_at(s->a, s->t_mm, y, &cpla);
+        double e = e0 + k * y, sig;
+        if (cpla)
+            sig = s->Ec * e;
+        else if (s->m->ogden_N > 0)
+            sig = mf_ogden_stress(MF_UNIAXIAL, s->m->ogden_N, s->m->ogden_mu,
+                                  s->m->ogden_alpha, 1 + e);
+        else
+            sig = 3 * s->m->mu0 * e;
+        *N += sig * w * dy;
+        *M += sig * w * dy * y;
+    }
+}
+
+/* Curvature of one segment. */
+static double curvature(const mf_materials *m, const mf_actuator *a,
+                        const mf_bending_options *o, double t_mm, double T,
+                        double p)
+{
+    double Ec;
+    if (mf_quantity_eval(&m->E, T, &Ec, NULL) != MF_OK)
+        return NAN;
+    double F, yF;
+    pressure_load(a, t_mm, p, &F, &yF);
+    mf_section s;
+    mf_section_props(a, t_mm, Ec, 3 * m->mu0, &s);
+    double k_lin = F * (yF - s.y_na) / s.EI_na;
+    if (!o || !o->nonlinear || p == 0)
+        return k_lin;
+    /* Newton on (ε0, κ): N = F, M = F·yF; from the linear solution */
+    struct nl st = {a, m, t_mm, Ec, F, yF};
+    double e0 = F / s.EA - k_lin * s.y_na, k = k_lin;
+    for (int it = 0; it < 50; it++) {
+        double N, M, N1, M1, N2, M2;
+        nl_resultants(&st, e0, k, &N, &M);
+        double fN = N - F, fM = M - F * yF;
+        double he = 1e-7, hk = 1e-4 * (fabs(k) + 1e-3);
+        nl_resultants(&st, e0 + he, k, &N1, &M1);
+        nl_resultants(&st, e0, k + hk, &N2, &M2);
+        double a11 = (N1 - N) / he, a12 = (N2 - N) / hk;
+        double a21 = (M1 - M) / he, a22 = (M2 - M) / hk;
+        double det = a11 * a22 - a12 * a21;
+        if (det == 0)
+            break;
+        double de = (fN * a22 - fM * a12) / det, dk = (a11 * fM - a21 * fN) / det;
+        e0 -= de;
+        k -= dk;
+        if (fabs(dk) < 1e-10 * (fabs(k) + 1e-6) && fabs(de) < 1e-12)
+            break;
+    }
+    return k;
+}
+
+double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
+                            const mf_bending_options *o)
+{
+    if (o && isfinite(o->hinge_T_C))
+        return o->hinge_T_C;
+    mf_hinge_geom g;
+    mf_hinge_of_actuator(a, &g);
+    mf_heating_options ho = {MF_DRIVE_VOLTAGE, o && o->drive_V > 0 ? o->drive_V : 12.0,
+                             1.0, 1.0, 1.0, 0};
+    mf_heating_result *hr = NULL;
+    if (mf_heating_run(m, a, &g, &ho, &hr, NULL) != MF_OK)
+        return NAN;
+    double T = hr->steady_C;
+    mf_heating_result_free(hr);
+    return T;
+}
+
+/* Segments along the actuator: rigid stretches and the three hinges. */
+struct seg {
+    double len, t_mm;
+    int hinge; /* 0 for rigid, else 1..3 */
+};
+
+static int segments(const mf_actuator *a, struct seg *s)
+{
+    int k = 0;
+    double x = 0, hl = a->hinge_length_mm;
+    for (int h = 0; h < MF_HINGES; h++) {
+        double start = a->hinge_pos_mm[h] - hl / 2;
+        if (start > x)
+            s[k++] = (struct seg){start - x, a->sheet_thickness_mm, 0};
+        s[k++] = (struct seg){hl, a->hinge_thickness_mm, h + 1};
+        x = start + hl;
+    }
+    if (a->length_mm > x)
+        s[k++] = (struct seg){a->length_mm - x, a->sheet_thickness_mm, 0};
+    return k;
+}
+
+/* Integrates the constant-curvature segments into the shape. */
+static void shape(const struct seg *s, int ns, const double *kappa,
+                  mf_bending_row *row)
+{
+    double x = 0, y = 0, th = 0;
+    size_t np = 0;
+    row->shape_x[np] = 0;
+    row->shape_y[np++] = 0;
+    for (int i = 0; i < ns; i++) {
+        int sub = 8;
+        double ds = s[i].len * 1e-3 / sub;
+        for (int j = 0; j < sub; j++) {
+            double dth = kappa[i] * ds;
+            /* exact arc step; bending toward the CPLA side (−y) */
+            if (fabs(dth) > 1e-12) {
+                x += (sin(th + dth) - sin(th)) / kappa[i];
+                y -= (cos(th) - cos(th + dth)) / kappa[i];
+            } else {
+                x += ds * cos(th);
+                y -= ds * sin(th);
+            }
+            th += dth;
+            if (np < 64 && (j == sub - 1 || j % 2 == 1)) {
+                row->shape_x[np] = x * 1e3;
+                row->shape_y[np++] = y * 1e3;
+            }
+        }
+    }
+    row->nshape = np;
+    row->tip_x_mm = x * 1e3;
+    row->tip_y_mm = y * 1e3;
+    row->tip_angle_deg = th * 180 / M_PI;
+}
+
+int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
+                       const mf_bending_options *o, double p, unsigned active,
+                       mf_bending_row *row, mf_error *err)
+{
+    memset(row, 0, sizeof *row);
+    row->pressure_Pa = p;
+    row->active = active;
+    double Th = mf_hinge_temperature(m, a, o);
+    if (!isfinite(Th))
+        return mf_fail(err, MF_EDOMAIN,
+                       "bending: no steady hinge temperature under the drive");
+    struct seg s[2 * MF_HINGES + 2];
+    int ns = segments(a, s);
+    double kappa[2 * MF_HINGES + 2];
+    for (int i = 0; i < ns; i++) {
+        int hot = s[i].hinge && (active & (1u << (s[i].hinge - 1)));
+        kappa[i] = curvature(m, a, o, s[i].t_mm, hot ? Th : a->ambient_C, p);
+        if (!isfinite(kappa[i]))
+            return mf_fail(err, MF_EDOMAIN, "bending: E(T) cannot be evaluated");
+        if (s[i].hinge)
+            row->joint_deg[s[i].hinge - 1] = kappa[i] * s[i].len * 1e-3 * 180 / M_PI;
+    }
+    shape(s, ns, kappa, row);
+    return MF_OK;
+}
+
+int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
+                    const mf_bending_options *o, double p, unsigned active,
+                    mf_lock_result *r, mf_error *err)
+{
+    memset(r, 0, sizeof *r);
+    mf_bending_row row;
+    int rc = mf_bending_predict(m, a, o, p, active, &row, err);
+    if (rc)
+        return rc;
+    double Eg;
+    if (mf_quantity_eval(&m->E, a->ambient_C, &Eg, err) != MF_OK)
+        return MF_EDOMAIN;
+    struct seg s[2 * MF_HINGES + 2];
+    int ns = segments(a, s);
+    /* Cooled under pressure, the glassy CPLA is stress-free in the bent
+     * shape; with the pressure off it balances the silicone's restoring
+     * moment: EI_c(κ − κ_a) + EI_s·κ = 0. */
+    double kappa_l[2 * MF_HINGES + 2], EIh[MF_HINGES] = {0};
+    mf_bending_row locked;
+    memset(&locked, 0, sizeof locked);
+    for (int i = 0; i < ns; i++) {
+        mf_section sec;
+        mf_section_props(a, s[i].t_mm, Eg, 3 * m->mu0, &sec);
+        double ka = s[i].hinge ? row.joint_deg[s[i].hinge - 1] * M_PI / 180 /
+                                     (s[i].len * 1e-3)
+                               : 0;
+        if (!s[i].hinge) {
+            /* a rigid stretch bent slightly under the pressure, the same */
+            ka = 0;
+        }
+        kappa_l[i] = sec.EI_cpla * ka / (sec.EI_cpla + sec.EI_sil);
+        if (s[i].hinge) {
+            r->active_deg[s[i].hinge - 1] = row.joint_deg[s[i].hinge - 1];
+            r->locked_deg[s[i].hinge - 1] = kappa_l[i] * s[i].len * 1e-3 * 180 / M_PI;
+            EIh[s[i].hinge - 1] = sec.EI_na;
+        }
+    }
+    shape(s, ns, kappa_l, &locked);
+    /* Payload at the tip: a hinge turns by Δθ = W·arm·L_h/EI; the largest
+     * W keeping every Δθ below the tolerance.  arm: the horizontal distance
+     * from the hinge centre to the tip in the locked shape. */
+    double tol = a->lock_tolerance_deg * M_PI / 180, wmax = HUGE_VAL;
+    double x = 0;
+    int h = 0;
+    for (int i = 0; i < ns; i++) {
+        if (s[i].hinge) {
+            /* hinge centre position along the locked shape: approximate by
+             * the shape point nearest its arc length */
+            double sc = x + s[i].len / 2;
+            size_t idx = (size_t)fmin((double)locked.nshape - 1,
+                                      floor(sc / a->length_mm * (locked.nshape - 1) + 0.5));
+            double arm = fabs(locked.tip_x_mm - locked.shape_x[idx]) * 1e-3;
+            if (arm < 1e-6)
+                arm = 1e-6;
+            double W = tol * EIh[h] / (arm * s[i].len * 1e-3);
+            if (W < wmax) {
+                wmax = W;
+                r->limiting_hinge = s[i].hinge;
+            }
+            h++;
+        }
+        x += s[i].len;
+    }
+    r->max_payload_g = wmax / 9.80665 * 1e3;
+    return MF_OK;
+}

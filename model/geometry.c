@@ -1,0 +1,168 @@
+/* The actuator's geometry and material data (include/matfit/actuator.h,
+ * docs/ACTUATOR.md).  Every dimension the paper does not give is an
+ * assumption, listed by mf_actuator_assumptions(). */
+#include "matfit/actuator.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+void mf_actuator_default(mf_actuator *a)
+{
+    memset(a, 0, sizeof *a);
+    a->length_mm = 140;          /* paper */
+    a->body_radius_mm = 10;      /* paper */
+    a->chamber_radius_mm = 7;    /* assumption */
+    a->chamber_fraction = 0.8;   /* assumption */
+    a->sheet_width_mm = 20;      /* paper */
+    a->sheet_thickness_mm = 3.0; /* assumption (printed sheet) */
+    a->hinge_thickness_mm = 1.3; /* assumption: the indentation; with the */
+    a->hinge_length_mm = 9;      /* length, R ≈ 200 Ω: the paper's 12 V, 60 mA */
+    a->hinge_pos_mm[0] = 30;     /* assumptions: hinge centres from the clamp */
+    a->hinge_pos_mm[1] = 70;
+    a->hinge_pos_mm[2] = 110;
+    a->encap_below_mm = 2;       /* paper: a 2 mm silicone sheet */
+    a->encap_above_mm = 2;       /* paper: a 2 mm margin above the sheet */
+    a->silicone_density = 1080;  /* Dragon Skin 30 data sheet */
+    a->silicone_cp = 1200;       /* assumption (silicone rubber) */
+    a->silicone_k = 0.20;        /* assumption (silicone rubber) */
+    a->cpla_k = 0.30;            /* assumption (carbon-filled PLA) */
+    a->ambient_C = 22;
+    a->lock_tolerance_deg = 1.0;
+    snprintf(a->source, sizeof a->source, "the paper's actuator (defaults)");
+}
+
+const char *mf_actuator_assumptions(void)
+{
+    return "chamber_radius_mm = 7: the chambers as half-discs of 7 mm radius\n"
+           "chamber_fraction = 0.8: chambers over 80 % of the length\n"
+           "sheet_thickness_mm = 3.0: the printed CPLA sheet\n"
+           "hinge_thickness_mm = 1.3 and hinge_length_mm = 9: the CPLA under "
+           "an indentation, chosen so that the hinge's resistance is about "
+           "200 ohm at its working temperature (the paper: 12 V, 60 mA)\n"
+           "hinge_pos_mm = 30, 70, 110: hinge centres from the clamped end\n"
+           "silicone_cp = 1200 J/(kg*K), silicone_k = 0.20 W/(m*K)\n"
+           "cpla_k = 0.30 W/(m*K) (the paper measured it; the value is not "
+           "in its text)\n"
+           "the bottom wall over the chambers: 1 mm\n";
+}
+
+int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
+{
+    json_error_t je;
+    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
+    if (!root)
+        return mf_fail(err, MF_EINPUT, "%s:%d:%d: not valid JSON: %s", path,
+                       je.line, je.column, je.text);
+    if (!json_is_object(root)) {
+        json_decref(root);
+        return mf_fail(err, MF_EINPUT, "%s: expected a JSON object of "
+                                       "geometry keys (docs/ACTUATOR.md)",
+                       path);
+    }
+    static const struct {
+        const char *key;
+        size_t off;
+    } keys[] = {
+#define K(f) {#f, offsetof(mf_actuator, f)}
+        K(length_mm), K(body_radius_mm), K(chamber_radius_mm),
+        K(chamber_fraction), K(sheet_width_mm), K(sheet_thickness_mm),
+        K(hinge_thickness_mm), K(hinge_length_mm), K(encap_below_mm),
+        K(encap_above_mm), K(silicone_density), K(silicone_cp), K(silicone_k),
+        K(cpla_k), K(ambient_C), K(lock_tolerance_deg),
+#undef K
+    };
+    const char *key;
+    json_t *v;
+    int rc = MF_OK;
+    json_object_foreach(root, key, v)
+    {
+        if (strcmp(key, "hinge_pos_mm") == 0) {
+            if (!json_is_array(v) || json_array_size(v) != MF_HINGES) {
+                rc = mf_fail(err, MF_EINPUT,
+                             "%s: 'hinge_pos_mm' must be an array of %d numbers",
+                             path, MF_HINGES);
+                break;
+            }
+            for (size_t i = 0; i < MF_HINGES; i++)
+                a->hinge_pos_mm[i] = json_number_value(json_array_get(v, i));
+            continue;
+        }
+        size_t k = 0;
+        while (k < sizeof keys / sizeof keys[0] && strcmp(keys[k].key, key) != 0)
+            k++;
+        if (k == sizeof keys / sizeof keys[0]) {
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s: unknown geometry key '%s' (docs/ACTUATOR.md)",
+                         path, key);
+            break;
+        }
+        if (!json_is_number(v) || !(json_number_value(v) > 0 ||
+                                    strcmp(key, "ambient_C") == 0)) {
+            rc = mf_fail(err, MF_EINPUT, "%s: '%s' must be a positive number",
+                         path, key);
+            break;
+        }
+        *(double *)((char *)a + keys[k].off) = json_number_value(v);
+    }
+    json_decref(root);
+    if (rc == MF_OK)
+        snprintf(a->source, sizeof a->source, "%s", path);
+    if (rc == MF_OK && a->chamber_radius_mm >= a->body_radius_mm - 1)
+        rc = mf_fail(err, MF_EINPUT,
+                     "%s: chamber_radius_mm must leave at least 1 mm of wall "
+                     "inside body_radius_mm",
+                     path);
+    return rc;
+}
+
+int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
+                             mf_materials *m, mf_error *err)
+{
+    memset(m, 0, sizeof *m);
+    int rc;
+    if ((rc = mf_params_get(P, "E", &m->E, err)) ||
+        (rc = mf_params_get(P, "resistivity", &m->rho, err)))
+        return mf_fail(err, MF_EINPUT,
+                       "the parameter file needs 'E' (matfit modulus) and "
+                       "'resistivity' (matfit resistivity) for the actuator "
+                       "model: %s",
+                       err ? err->msg : "");
+    mf_quantity q;
+    size_t o = 0;
+#define OR(name, field, dflt)                                                  \
+    do {                                                                       \
+        if (mf_params_get(P, name, &q, NULL) == MF_OK && !q.is_function)       \
+            m->field = q.value;                                                \
+        else {                                                                 \
+            m->field = (dflt);                                                 \
+            o += (size_t)snprintf(m->assumed + o, sizeof m->assumed - o,       \
+                                  "%s%s = %g", o ? ", " : "", name,            \
+                                  (double)(dflt));                             \
+        }                                                                      \
+    } while (0)
+    OR("specific_heat", c_cpla, 1800.0);
+    OR("density", density, 1210.0);
+    OR("h", h, 20.0);
+    OR("conductivity", k_cpla, a->cpla_k);
+    OR("tg_dsc", tg_C, 55.0);
+#undef OR
+    if (mf_params_get(P, "silicone", &q, NULL) == MF_OK && q.is_function &&
+        strncmp(q.fn.form, "ogden", 5) == 0) {
+        m->ogden_N = (int)q.fn.npar / 2;
+        m->mu0 = 0;
+        for (int k = 0; k < m->ogden_N; k++) {
+            m->ogden_mu[k] = q.fn.value[2 * k];
+            m->ogden_alpha[k] = q.fn.value[2 * k + 1];
+            m->mu0 += 0.5 * m->ogden_mu[k] * m->ogden_alpha[k];
+        }
+    } else if (mf_params_get(P, "shear_modulus", &q, NULL) == MF_OK) {
+        m->mu0 = q.value;
+    } else {
+        m->mu0 = 0.2e6; /* Dragon Skin 30-like */
+        o += (size_t)snprintf(m->assumed + o, sizeof m->assumed - o,
+                              "%sshear_modulus = 0.2 MPa", o ? ", " : "");
+    }
+    return MF_OK;
+}

@@ -1,0 +1,215 @@
+/* Hinge heating and cooling (include/matfit/actuator.h): the paper's
+ * Equation (2) for a bare sample, and a two-node network for the
+ * encapsulated hinge:
+ *   C₁ dT₁/dt = P(T₁) − G₁₂ (T₁ − T₂) − H₁ (T₁ − Tₐ)     (CPLA hinge)
+ *   C₂ dT₂/dt = G₁₂ (T₁ − T₂) − H₂ (T₂ − Tₐ)             (silicone around it)
+ * P = V²/R(T₁) at constant voltage, I²·R(T₁) at constant current,
+ * R = ρ(T)·L/(W·t).  G₁₂ is conduction through half of each silicone layer,
+ * H₂ convection from the silicone's outer surface with the fitted h, H₁
+ * conduction along the sheet into the unheated CPLA. */
+#include "matfit/actuator.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void mf_hinge_of_actuator(const mf_actuator *a, mf_hinge_geom *g)
+{
+    g->L_mm = a->hinge_length_mm;
+    g->W_mm = a->sheet_width_mm;
+    g->t_mm = a->hinge_thickness_mm;
+    g->encapsulated = 1;
+}
+
+void mf_heating_result_free(mf_heating_result *r)
+{
+    if (!r)
+        return;
+    free(r->t);
+    free(r->T);
+    free(r->Ts);
+    free(r->I);
+    free(r);
+}
+
+struct net {
+    const mf_materials *m;
+    const mf_heating_options *o;
+    double geo;      /* L/(W·t), 1/m */
+    double C1, C2, G12, H1, H2, Ta;
+    int two, on;
+};
+
+static double resistance(const struct net *n, double T)
+{
+    double rho;
+    if (mf_quantity_eval(&n->m->rho, T, &rho, NULL) != MF_OK || !(rho > 0))
+        return NAN;
+    return rho * n->geo;
+}
+
+static double power(const struct net *n, double T, double *I)
+{
+    if (!n->on) {
+        *I = 0;
+        return 0;
+    }
+    double R = resistance(n, T);
+    if (n->o->drive == MF_DRIVE_VOLTAGE) {
+        *I = n->o->value / R;
+        return n->o->value * n->o->value / R;
+    }
+    *I = n->o->value;
+    return n->o->value * n->o->value * R;
+}
+
+static int rhs(double t, const double y[], double f[], void *p)
+{
+    (void)t;
+    const struct net *n = p;
+    double I, P = power(n, y[0], &I);
+    if (!isfinite(P))
+        return GSL_EDOM;
+    if (n->two) {
+        f[0] = (P - n->G12 * (y[0] - y[1]) - n->H1 * (y[0] - n->Ta)) / n->C1;
+        f[1] = (n->G12 * (y[0] - y[1]) - n->H2 * (y[1] - n->Ta)) / n->C2;
+    } else {
+        f[0] = (P - n->H1 * (y[0] - n->Ta)) / n->C1;
+        f[1] = 0;
+    }
+    return GSL_SUCCESS;
+}
+
+/* The effective loss H of the network at steady state. */
+static double h_eff(const struct net *n)
+{
+    return n->two ? n->H1 + 1.0 / (1.0 / n->G12 + 1.0 / n->H2) : n->H1;
+}
+
+int mf_heating_run(const mf_materials *m, const mf_actuator *a,
+                   const mf_hinge_geom *g, const mf_heating_options *o,
+                   mf_heating_result **out, mf_error *err)
+{
+    double L = g->L_mm * 1e-3, W = g->W_mm * 1e-3, t = g->t_mm * 1e-3;
+    if (!(L > 0 && W > 0 && t > 0) || !(o->dt > 0) || !(o->t_end > 0))
+        return mf_fail(err, MF_EINVAL, "heating: dimensions and times must be "
+                                       "positive");
+    struct net n = {.m = m, .o = o, .geo = L / (W * t), .Ta = a->ambient_C};
+    n.C1 = m->density * L * W * t * m->c_cpla;
+    if (g->encapsulated) {
+        double b = a->encap_below_mm * 1e-3, mg = a->encap_above_mm * 1e-3;
+        double Wo = W + 2 * mg, to = t + b + mg;
+        n.two = 1;
+        n.C2 = a->silicone_density * a->silicone_cp * (L * Wo * to - L * W * t);
+        n.G12 = a->silicone_k * L * W * (1.0 / (b / 2) + 1.0 / (mg / 2));
+        n.H2 = m->h * (2 * L * Wo + 2 * L * to);
+        /* conduction along the sheet into the cold CPLA on both sides */
+        n.H1 = 2 * m->k_cpla * W * (a->sheet_thickness_mm * 1e-3) / L;
+    } else {
+        n.H1 = m->h * 2 * (L * W + L * t + W * t);
+    }
+    mf_heating_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    size_t cap = (size_t)ceil(o->t_end / o->dt) + 2;
+    r->t = malloc(cap * sizeof *r->t);
+    r->T = malloc(cap * sizeof *r->T);
+    r->Ts = malloc(cap * sizeof *r->Ts);
+    r->I = malloc(cap * sizeof *r->I);
+    if (!r->t || !r->T || !r->Ts || !r->I) {
+        mf_heating_result_free(r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    r->C1 = n.C1;
+    r->C2 = n.C2;
+    r->G12 = n.G12;
+    r->H1 = n.H1;
+    r->H2 = n.H2;
+    /* steady state under the drive: P(T) = H_eff (T − Ta), by bisection
+     * (P decreases with T at constant voltage for a rising R; at constant
+     * current a root exists below the runaway current) */
+    double He = h_eff(&n);
+    n.on = 1;
+    double lo = n.Ta, hi = n.Ta + 2000, I;
+    double flo = power(&n, lo, &I) - He * (lo - n.Ta);
+    double fhi = power(&n, hi, &I) - He * (hi - n.Ta);
+    r->steady_C = NAN;
+    if (flo > 0 && fhi < 0) {
+        for (int it = 0; it < 200; it++) {
+            double mid = 0.5 * (lo + hi);
+            double f = power(&n, mid, &I) - He * (mid - n.Ta);
+            if (f > 0)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        r->steady_C = 0.5 * (lo + hi);
+        r->steady_power_W = power(&n, r->steady_C, &r->steady_current_A);
+        r->R_ss = resistance(&n, r->steady_C);
+    }
+    /* the history */
+    gsl_odeiv2_system sys = {rhs, NULL, 2, &n};
+    gsl_odeiv2_driver *drv =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-8, 1e-8);
+    if (!drv) {
+        mf_heating_result_free(r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    double y[2] = {n.Ta, n.Ta}, time = 0;
+    double t_off = o->t_on;
+    r->time_to_tg_s = r->cooling_time_s = NAN;
+    int rc = MF_OK;
+    for (size_t k = 0;; k++) {
+        n.on = time < t_off - 1e-12;
+        double Ik;
+        power(&n, y[0], &Ik);
+        r->t[k] = time;
+        r->T[k] = y[0];
+        r->Ts[k] = n.two ? y[1] : y[0];
+        r->I[k] = Ik;
+        r->n = k + 1;
+        if (k > 0 && isnan(r->time_to_tg_s) && y[0] >= m->tg_C && r->T[k - 1] < m->tg_C) {
+            double f = (m->tg_C - r->T[k - 1]) / (y[0] - r->T[k - 1]);
+            r->time_to_tg_s = r->t[k - 1] + f * o->dt;
+            if (o->stop_at_tg && time < t_off + 1e-12) {
+                /* switch off at the crossing itself: back to it, linearly
+                 * within the step, and on from there without the drive */
+                t_off = time = r->time_to_tg_s;
+                y[1] = r->Ts[k - 1] + f * ((n.two ? y[1] : y[0]) - r->Ts[k - 1]);
+                y[0] = m->tg_C;
+                if (!n.two)
+                    y[1] = y[0];
+                r->t[k] = time;
+                r->T[k] = y[0];
+                r->Ts[k] = y[1];
+                r->I[k] = 0;
+                gsl_odeiv2_driver_reset(drv);
+            }
+        }
+        if (!isnan(r->time_to_tg_s) && isnan(r->cooling_time_s) && time > t_off &&
+            y[0] <= n.Ta + 1.0)
+            r->cooling_time_s = time - t_off;
+        if (k + 1 >= cap || time >= o->t_end - 1e-12)
+            break;
+        double t1 = (floor(time / o->dt + 1e-9) + 1) * o->dt;
+        /* the drive switches on a step boundary */
+        n.on = time < t_off - 1e-12;
+        if (gsl_odeiv2_driver_apply(drv, &time, t1, y) != GSL_SUCCESS) {
+            rc = mf_fail(err, MF_EDOMAIN,
+                         "heating: the model could not be integrated past "
+                         "t = %g s (runaway?)",
+                         time);
+            break;
+        }
+        gsl_odeiv2_driver_reset(drv);
+    }
+    gsl_odeiv2_driver_free(drv);
+    if (rc != MF_OK) {
+        mf_heating_result_free(r);
+        return rc;
+    }
+    *out = r;
+    return MF_OK;
+}
