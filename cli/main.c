@@ -20,6 +20,7 @@ COMMAND(tma)
 COMMAND(modulus)
 COMMAND(ogden)
 COMMAND(predict)
+COMMAND(diagnose)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -43,6 +44,8 @@ static const struct cli_command commands[] = {
      cmd_joule_usage},
     {"predict", cmd_predict, "the actuator model: heating, bending, lock",
      cmd_predict_usage},
+    {"diagnose", cmd_diagnose, "locate and explain model-recording mismatch",
+     cmd_diagnose_usage},
     {"strd", cmd_strd, "check the fitter on NIST StRD problems",
      cmd_strd_usage},
 };

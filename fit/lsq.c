@@ -54,6 +54,8 @@ void mf_lsq_options_default(mf_lsq_options *o)
     o->n_starts = 20;
     o->seed = 1;
     o->global_maxeval = 4000;
+    o->polish = 1;
+    o->methods = 4;
 }
 
 double mf_aic(double chi2, size_t n, size_t k)
@@ -641,8 +643,8 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
     if (isfinite(out->chi2)) {
         double chi, gain_se;
         int stationary;
-        out->rank = polish(c, &chi, &stationary, out->converged ? 30 : 0,
-                           &gain_se);
+        out->rank = polish(c, &chi, &stationary,
+                           out->converged && c->opt->polish ? 30 : 0, &gain_se);
         out->chi2 = chi;
         if (!out->converged && (stationary || gain_se <= 1e-2)) {
             out->converged = 1;
@@ -1002,7 +1004,9 @@ int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
     /* Local phase along the ladder; the best end point is kept. */
     struct run r, bestrun = {.chi2 = HUGE_VAL};
     int found = 0;
-    for (int which = 0; ladder(which, &(const char *){NULL}); which++) {
+    int nmeth = opt_in->methods >= 1 ? opt_in->methods : 4;
+    for (int which = 0; which < nmeth && ladder(which, &(const char *){NULL});
+         which++) {
         if ((rc = local_run(&c, which, p0, opt_in->max_iter, &r)) != MF_OK) {
             mf_fail(err, rc, "least squares: out of memory");
             goto out;

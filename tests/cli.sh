@@ -204,5 +204,15 @@ expect 1 "predict bad geometry" "$M" predict heating --params "$T/p.json" --geom
 has "$T/err" "unknown geometry key" "geometry key message"
 expect 1 "predict without E" "$M" predict heating --params tests/data/sample_params.json
 
+# Diagnosis: a clean reference recording, a concealed effect, bad input.
+expect 0 "diagnose clean" "$M" diagnose "$R/joule_50mA_1.csv"
+has "$T/out" "Verdict: none" "diagnose clean verdict"
+expect 0 "diagnose json" "$M" diagnose --json datasets/concealed/rec_08.csv
+for k in mismatch verdict regions noise_floor rmse_before rmse_after delta_bic candidates mechanism explanation; do
+    has "$T/out" "\"$k\"" "diagnose json key $k"; done
+expect 0 "diagnose with params" "$M" diagnose --params "$T/p.json" "$R/joule_50mA_2.csv"
+expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
+has "$T/err" "takes joule recordings" "diagnose kind message"
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

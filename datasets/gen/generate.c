@@ -23,16 +23,24 @@
 static char outdir[4096];
 static json_t *truth;
 
-static FILE *open_out(const char *name)
+/* A file under DIR (rel) or under DIR/cpla-ref (open_out). */
+static FILE *open_rel(const char *rel)
 {
     char path[4200];
-    snprintf(path, sizeof path, "%s/cpla-ref/%s", outdir, name);
+    snprintf(path, sizeof path, "%s/%s", outdir, rel);
     FILE *fp = fopen(path, "w");
     if (!fp) {
         fprintf(stderr, "gen_reference: %s: %s\n", path, strerror(errno));
         exit(1);
     }
     return fp;
+}
+
+static FILE *open_out(const char *name)
+{
+    char rel[512];
+    snprintf(rel, sizeof rel, "cpla-ref/%s", name);
+    return open_rel(rel);
 }
 
 static void mkdir_sub(const char *name)
@@ -192,6 +200,90 @@ static void gen_silicone(void)
                   0.5 * (p.mu[0] * p.alpha[0] + p.mu[1] * p.alpha[1])));
 }
 
+/* The concealed set for the diagnosis: recordings with physics the
+ * registry only approximates, clean ones, and effects outside it; shuffled
+ * names, the truth in a separate file. */
+static void gen_concealed(void)
+{
+    enum { PER = 7, CLEAN = 8, OUTSIDE = 2 };
+    int effects[64], ne = 0;
+    for (int e = SYN_LAG; e <= SYN_CSTEP; e++)
+        for (int k = 0; k < PER; k++)
+            effects[ne++] = e;
+    for (int k = 0; k < CLEAN; k++)
+        effects[ne++] = SYN_CLEAN;
+    for (int e = SYN_OUT_OFFSET; e <= SYN_OUT_HVAC; e++)
+        for (int k = 0; k < OUTSIDE; k++)
+            effects[ne++] = e;
+    gsl_rng *r = rng_for(701);
+    /* shuffle, so that names say nothing */
+    for (int i = ne - 1; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
+        int t = effects[i];
+        effects[i] = effects[j];
+        effects[j] = t;
+    }
+    mkdir_sub("concealed");
+    json_t *files = json_object();
+    int count[SYN_NEFFECTS] = {0};
+    for (int i = 0; i < ne; i++) {
+        struct synth_concealed c;
+        memset(&c, 0, sizeof c);
+        synth_joule_default(&c.base);
+        struct synth_joule *b = &c.base;
+        b->L_mm = gsl_ran_flat(r, 6, 25);
+        b->W_mm = gsl_ran_flat(r, 5, 15);
+        b->t_mm = gsl_ran_flat(r, 0.8, 3);
+        b->c = gsl_ran_flat(r, 1300, 2300);
+        b->h = gsl_ran_flat(r, 10, 60);
+        b->ambient = gsl_ran_flat(r, 18, 28);
+        b->ambient_logged = b->ambient + gsl_ran_flat(r, -0.5, 0.5);
+        b->rho25 = exp(gsl_ran_flat(r, log(0.1), log(1.5)));
+        b->alpha = gsl_ran_flat(r, 0.0, 0.005);
+        b->noise_T = gsl_ran_flat(r, 0.03, 0.12);
+        double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, t = b->t_mm * 1e-3;
+        double A = 2 * (L * W + L * t + W * t), R = b->rho25 * L / (W * t);
+        double dTss = gsl_ran_flat(r, 45, 90);
+        b->current = sqrt(b->h * A * dTss / R);
+        b->tg = b->ambient + gsl_ran_flat(r, 0.5, 0.75) * dTss;
+        double tau = b->density * L * W * t * b->c / (b->h * A);
+        b->dt = tau / gsl_ran_flat(r, 40, 150);
+        b->t_on = 30 * b->dt;
+        b->t_end = b->t_on + 7 * tau;
+        c.effect = effects[i];
+        int e = c.effect;
+        c.strength = e == SYN_CLEAN ? 0
+                     : e >= SYN_OUT_OFFSET ? (double)(count[e] % OUTSIDE) / (OUTSIDE - 1)
+                                           : (double)(count[e] % PER) / (PER - 1);
+        count[e]++;
+        c.phi = gsl_rng_uniform(r) < 0.5 ? 0 : gsl_ran_flat(r, 0.3, 0.75);
+        /* outside effects: a dropout while the drive is on, the others
+         * anywhere after the start */
+        c.event_t = b->t_on + (e == SYN_OUT_DROPOUT ? gsl_ran_flat(r, 0.15, 0.45)
+                               : e == SYN_OUT_OFFSET ? gsl_ran_flat(r, 2.0, 3.5)
+                                                     : gsl_ran_flat(r, 0.5, 3)) * tau;
+        char name[64];
+        snprintf(name, sizeof name, "concealed/rec_%02d.csv", i + 1);
+        FILE *fp = open_rel(name);
+        double prm = 0;
+        synth_concealed(fp, &c, r, &prm);
+        fclose(fp);
+        json_object_set_new(files, name + 10,
+                            json_pack("{s:s, s:f, s:f, s:f, s:f, s:f}", "effect",
+                                      synth_effect_name(e), "strength", c.strength,
+                                      "parameter", prm, "noise_phi", c.phi,
+                                      "noise_sd", b->noise_T, "event_s",
+                                      e >= SYN_OUT_OFFSET ? c.event_t : 0.0));
+    }
+    gsl_rng_free(r);
+    char tp[4200];
+    snprintf(tp, sizeof tp, "%s/concealed.truth.json", outdir);
+    json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",
+                            "files", files);
+    json_dump_file(doc, tp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_SORT_KEYS);
+    json_decref(doc);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -213,6 +305,7 @@ int main(int argc, char **argv)
     gen_tma();
     gen_tensile();
     gen_silicone();
+    gen_concealed();
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",

@@ -134,4 +134,29 @@ int synth_hyper(FILE *fp, const struct synth_hyper *p, gsl_rng *rng);
 double synth_ogden_stress(int mode, int N, const double *mu,
                           const double *alpha, double l);
 
+/* ---- concealed effects in joule recordings (issue: diagnose) -------- */
+enum synth_effect {
+    SYN_CLEAN = 0,
+    SYN_LAG,        /* a two-pole probe */
+    SYN_ENCAP,      /* a three-node network: sample, silicone, holder */
+    SYN_CONV,       /* natural convection (Churchill-like power) + radiation */
+    SYN_DRIFT,      /* ambient drifting along a curve */
+    SYN_CSTEP,      /* an erf-shaped heat-capacity step */
+    SYN_OUT_OFFSET, /* outside: the probe's offset jumps once */
+    SYN_OUT_DROPOUT,/* outside: the power drops out, not logged */
+    SYN_OUT_HVAC,   /* outside: the ambient oscillates */
+    SYN_NEFFECTS
+};
+const char *synth_effect_name(int e);
+struct synth_concealed {
+    struct synth_joule base;
+    int effect;
+    double strength;  /* 0..1, weak to strong */
+    double phi;       /* AR(1) of the noise, 0 white */
+    double event_t;   /* outside effects: when */
+};
+/* Writes the recording; returns the effect's main parameter in *param. */
+int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
+                    double *param);
+
 #endif

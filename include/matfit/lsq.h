@@ -67,6 +67,8 @@ typedef struct mf_lsq_options {
     int n_starts;          /* multistart: number of starts (default 20) */
     unsigned long seed;    /* multistart seed */
     int global_maxeval;    /* DIRECT: chi-square evaluations (default 4000) */
+    int polish;            /* Gauss–Newton polish of a converged run (1) */
+    int methods;           /* trust-region methods to try in turn (1–4, 4) */
 } mf_lsq_options;
 
 void mf_lsq_options_default(mf_lsq_options *opt);

@@ -1,0 +1,112 @@
+/* matfit diagnose FILE...: where model and recording differ, and why. */
+#include "cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/report.h"
+#include "matfit/report_diagnose.h"
+
+const char cmd_diagnose_usage[] =
+    "Usage: matfit diagnose [OPTIONS] FILE...\n"
+    "Compare each joule recording with the lumped model of the paper's\n"
+    "Equation (2): estimate the noise floor from the data alone (with its\n"
+    "AR(1) colour), fit the base model, locate where it and the recording\n"
+    "differ, fit every named mechanism of the registry (sensor_lag,\n"
+    "encapsulation, natural_convection, ambient_drift, heat_capacity_step),\n"
+    "compare them by BIC and give the verdict: none, the mechanism, or\n"
+    "unexplained.\n"
+    "\n"
+    "  --params FILE   simulate the base from the parameter file (its\n"
+    "                  resistivity, specific heat and h) instead of fitting it\n"
+    "  --recalibrate   with --params: refit the base parameters\n"
+    "  --json          machine-readable output\n"
+    "  -o FILE         write the output to FILE (atomically)\n"
+    "  -h, --help      this help\n"
+    "\n"
+    "Exit status: 0 the diagnosis ran (whatever its verdict), 1 bad input.\n";
+
+struct dg {
+    const char *params_path;
+    mf_params *P;
+    int recal;
+};
+
+static int dopt(int opt, const char *arg, void *ctx)
+{
+    struct dg *d = ctx;
+    if (opt == 'P') {
+        d->params_path = arg;
+        return CLI_OK;
+    }
+    if (opt == 'r') {
+        d->recal = 1;
+        return CLI_OK;
+    }
+    return CLI_USAGE;
+}
+
+int cmd_diagnose(int argc, char **argv)
+{
+    static const struct option extra[] = {
+        {"params", required_argument, NULL, 'P'},
+        {"recalibrate", no_argument, NULL, 'r'},
+        {0, 0, 0, 0}};
+    struct dg d = {0};
+    struct cli_common c;
+    int first;
+    int rc = cli_parse("diagnose", argc, argv, extra, &c, dopt, &d, &first);
+    if (rc)
+        return rc < 0 ? CLI_OK : rc;
+    if (first >= argc)
+        return cli_usage("diagnose", "no input files");
+    mf_error err = {0};
+    if (d.params_path && mf_params_read(d.params_path, &d.P, &err) != MF_OK)
+        return cli_fail(&err);
+    struct cli_out out;
+    if ((rc = cli_out_open(&out, c.output)) != CLI_OK) {
+        mf_params_free(d.P);
+        return rc;
+    }
+    json_t *all = json_array();
+    int bad = 0;
+    for (int i = first; i < argc; i++) {
+        mf_dataset *ds = NULL;
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        mf_diag_result *r = NULL;
+        if (mf_dataset_read(argv[i], 0, &ds, &err) != MF_OK) {
+            cli_fail(&err);
+            bad = 1;
+            continue;
+        }
+        if (strcmp(mf_dataset_kind(ds), "joule") != 0) {
+            cli_msg("%s: test = %s; 'matfit diagnose' takes joule recordings",
+                    argv[i], mf_dataset_kind(ds));
+            mf_dataset_free(ds);
+            bad = 1;
+            continue;
+        }
+        if (mf_diag_joule_alloc(ds, d.P, d.recal, &j, &m, &err) != MF_OK ||
+            mf_diagnose(&m, &r, &err) != MF_OK) {
+            cli_fail(&err);
+            bad = 1;
+        } else if (c.json) {
+            json_t *doc = mf_report_diagnose_json(&m, r);
+            json_object_set_new(doc, "file", json_string(argv[i]));
+            json_array_append_new(all, doc);
+        } else {
+            fprintf(out.fp, "== %s\n", argv[i]);
+            mf_report_diagnose(out.fp, &m, r);
+        }
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        mf_dataset_free(ds);
+    }
+    if (c.json && !bad)
+        cli_json(out.fp, argc - first == 1 ? json_incref(json_array_get(all, 0))
+                                           : json_incref(all));
+    json_decref(all);
+    mf_params_free(d.P);
+    return cli_out_close(&out, !bad);
+}

@@ -1,0 +1,254 @@
+/* The registry of a joule recording: the paper's Equation (2) as the base,
+ * and the physics it leaves out, one entry each
+ * (include/matfit/diagnose.h). */
+#include "matfit/diagnose.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/joule.h"
+
+enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_COUNT };
+
+static const mf_mechanism registry[M_COUNT] = {
+    {"sensor_lag",
+     "the temperature probe responds with a first-order lag, so the recording "
+     "trails the sample on every change of the drive",
+     "record with a second, faster probe (a fine thermocouple) or change the "
+     "drive in steps and compare the first seconds",
+     1, {"tau_sensor"}, {"s"}, {1e-3}, {120}, {1e-3}, {{3}, {15}}, 2},
+    {"encapsulation",
+     "a second thermal mass (silicone, holder) is coupled to the sample and "
+     "the loss to ambient goes through it, giving a fast and a slow time "
+     "constant",
+     "record long enough to see the slow tail, or measure the holder's "
+     "temperature",
+     2, {"C2_over_C", "G_over_H"}, {"1", "1"}, {1e-3, 0.05}, {20, 200},
+     {1e-3, 100}, {{0.5, 3}, {3, 0.8}}, 2},
+    {"natural_convection",
+     "the loss is not linear in T - Ta: the convection coefficient grows with "
+     "the temperature difference (a power law)",
+     "hold the sample at two or more steady temperatures and compare the "
+     "losses per kelvin",
+     1, {"n_convection"}, {"1"}, {-0.5}, {1.5}, {0}, {{0.4}, {1.0}}, 2},
+    {"ambient_drift",
+     "the ambient temperature drifts during the record, so the sample cools "
+     "towards a moving target",
+     "log the ambient with a second probe through the whole recording",
+     1, {"drift"}, {"K/s"}, {-0.05}, {0.05}, {0}, {{0.005}, {-0.005}}, 2},
+    {"heat_capacity_step",
+     "the specific heat rises through the glass transition (a sigmoidal step "
+     "at Tg, as DSC shows), slowing the heating above it",
+     "compare with the DSC heat-capacity step, or heat through Tg at two "
+     "currents",
+     2, {"dC_over_C", "T_step"}, {"1", "degC"}, {-0.6, 20}, {3, 120},
+     {0, 55}, {{0.5, 40}, {0.5, 55}, {0.5, 70}}, 3},
+};
+
+const mf_mechanism *mf_joule_registry(size_t *n)
+{
+    *n = M_COUNT;
+    return registry;
+}
+
+struct mf_diag_joule {
+    mf_joule_result *jr; /* the drive and the Eq. (2) fit */
+    double *Tcopy;
+};
+
+void mf_diag_joule_free(mf_diag_joule *j)
+{
+    if (!j)
+        return;
+    mf_joule_result_free(j->jr);
+    free(j->Tcopy);
+    free(j);
+}
+
+/* State: y[0] the sample, y[1] the probe or the second node. */
+struct jp {
+    double C, H, Ta, T0, e[3];
+    int mech;
+    double t0;
+};
+
+static void rhs(const struct jp *p, double t, const double *y, double P,
+                double *f)
+{
+    double T = y[0], Ta = p->Ta;
+    if (p->mech == M_DRIFT)
+        Ta += p->e[0] * (t - p->t0);
+    double loss = p->H * (T - Ta), C = p->C;
+    switch (p->mech) {
+    case M_CONV: {
+        double d = fabs(T - Ta) / 10.0;
+        loss *= d > 0 ? pow(d, p->e[0]) : 0;
+        break;
+    }
+    case M_CSTEP:
+        C *= 1 + p->e[0] / (1 + exp(-(T - p->e[1]) / 2.0));
+        break;
+    default: break;
+    }
+    if (p->mech == M_ENCAP) {
+        double C2 = p->C * p->e[0], G = p->H * p->e[1];
+        f[0] = (P - G * (T - y[1])) / p->C;
+        f[1] = (G * (T - y[1]) - p->H * (y[1] - Ta)) / C2;
+        return;
+    }
+    f[0] = (P - loss) / C;
+    f[1] = p->mech == M_LAG ? (T - y[1]) / p->e[0] : 0;
+}
+
+/* x' = (T − x)/τ over h with T rising linearly from Ta to Tb: exact. */
+static double lag_step(double x, double Ta, double Tb, double tau, double h)
+{
+    double s = (Tb - Ta) / h, e = exp(-h / tau);
+    return Tb - s * tau + (x - Ta + s * tau) * e;
+}
+
+/* y' = A·y + c over h for a 2×2 system, exactly: y* = −A⁻¹c and
+ * e^{Ah} by Sylvester's formula (the network's eigenvalues are real). */
+static void step2(double *y, const double A[2][2], const double c[2], double h)
+{
+    double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+    double ys[2] = {-(A[1][1] * c[0] - A[0][1] * c[1]) / det,
+                    -(-A[1][0] * c[0] + A[0][0] * c[1]) / det};
+    double tr = A[0][0] + A[1][1], disc = tr * tr / 4 - det;
+    disc = disc > 0 ? sqrt(disc) : 0;
+    double l1 = tr / 2 + disc, l2 = tr / 2 - disc, E[2][2];
+    if (disc > 1e-12 * fabs(tr)) {
+        double e1 = exp(l1 * h), e2 = exp(l2 * h);
+        double p = (l1 * e2 - l2 * e1) / (l1 - l2), q = (e1 - e2) / (l1 - l2);
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                E[i][j] = q * A[i][j] + (i == j ? p : 0);
+    } else {
+        double e = exp(l1 * h);
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                E[i][j] = e * ((i == j ? 1 : 0) + (A[i][j] - (i == j ? l1 : 0)) * h);
+    }
+    double d0 = y[0] - ys[0], d1 = y[1] - ys[1];
+    y[0] = ys[0] + E[0][0] * d0 + E[0][1] * d1;
+    y[1] = ys[1] + E[1][0] * d0 + E[1][1] * d1;
+}
+
+static void rk4(const struct jp *p, const mf_joule_drive *d, size_t i,
+                double *y, double t, double h)
+{
+    double k1[2], k2[2], k3[2], k4[2], yt[2];
+    rhs(p, t, y, mf_joule_power(d, i, y[0]), k1);
+    for (int q = 0; q < 2; q++)
+        yt[q] = y[q] + 0.5 * h * k1[q];
+    rhs(p, t + h / 2, yt, mf_joule_power(d, i, yt[0]), k2);
+    for (int q = 0; q < 2; q++)
+        yt[q] = y[q] + 0.5 * h * k2[q];
+    rhs(p, t + h / 2, yt, mf_joule_power(d, i, yt[0]), k3);
+    for (int q = 0; q < 2; q++)
+        yt[q] = y[q] + h * k3[q];
+    rhs(p, t + h, yt, mf_joule_power(d, i, yt[0]), k4);
+    for (int q = 0; q < 2; q++)
+        y[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
+}
+
+static int simulate(void *ctx, int mech, const double *par, double *out)
+{
+    mf_diag_joule *j = ctx;
+    const mf_joule_drive *d = &j->jr->drive;
+    struct jp p = {par[0], par[1], par[2], par[3], {0}, mech, d->t[0]};
+    if (mech >= 0)
+        for (size_t k = 0; k < registry[mech].nextra; k++)
+            p.e[k] = par[4 + k];
+    if (!(p.C > 0) || !(p.H > 0))
+        return -1;
+    /* linear power in T (constant current, linear R): exact steps */
+    int linear = !d->use_iv && !d->voltage_source && !d->rho && d->has_R;
+    double y[2] = {p.T0, p.T0};
+    out[0] = p.T0;
+    for (size_t i = 0; i + 1 < d->n; i++) {
+        double dt = d->t[i + 1] - d->t[i], I2 = d->I[i] * d->I[i];
+        double a = (I2 * d->dRdT - p.H) / p.C;
+        double b = (I2 * (d->R_ref - d->dRdT * d->T_ref) + p.H * p.Ta) / p.C;
+        if (linear && (mech < 0 || mech == M_LAG)) {
+            double T0 = y[0];
+            y[0] = mf_linode_step(y[0], a, b, dt);
+            if (mech == M_LAG)
+                y[1] = lag_step(y[1], T0, y[0], p.e[0], dt);
+        } else if (linear && mech == M_ENCAP) {
+            double C2 = p.C * p.e[0], G = p.H * p.e[1];
+            const double A[2][2] = {{(I2 * d->dRdT - G) / p.C, G / p.C},
+                                    {G / C2, -(G + p.H) / C2}};
+            double c[2] = {I2 * (d->R_ref - d->dRdT * d->T_ref) / p.C,
+                           p.H * p.Ta / C2};
+            step2(y, A, c, dt);
+        } else {
+            int sub = mech == M_LAG || mech == M_ENCAP ? 16 : 1;
+            double h = dt / sub, t = d->t[i];
+            for (int s = 0; s < sub; s++, t += h)
+                rk4(&p, d, i, y, t, h);
+        }
+        if (!isfinite(y[0]) || !isfinite(y[1]))
+            return -1;
+        out[i + 1] = mech == M_LAG ? y[1] : y[0];
+    }
+    return 0;
+}
+
+int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
+                        int recalibrate, mf_diag_joule **out,
+                        mf_diag_model *model, mf_error *err)
+{
+    mf_diag_joule *j = calloc(1, sizeof *j);
+    if (!j)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    mf_joule_options o;
+    mf_joule_options_default(&o);
+    o.params = params;
+    o.n_starts = 4;
+    int rc = mf_joule_fit(ds, &o, &j->jr, err);
+    if (rc != MF_OK) {
+        free(j);
+        return rc;
+    }
+    mf_joule_result *jr = j->jr;
+    memset(model, 0, sizeof *model);
+    model->n = jr->n;
+    model->t = jr->t;
+    model->y = jr->T;
+    model->unit = "degC";
+    model->nbase = 4;
+    for (int k = 0; k < 4; k++) {
+        model->base[k] = jr->par[k];
+        model->base[k].value = jr->lsq->value[k];
+    }
+    if (params && !recalibrate) {
+        /* the base is the simulation of the parameter file */
+        mf_quantity c, h;
+        if (mf_params_get(params, "specific_heat", &c, err) != MF_OK ||
+            mf_params_get(params, "h", &h, err) != MF_OK) {
+            mf_diag_joule_free(j);
+            return MF_EINPUT;
+        }
+        model->base[0].value = c.value * jr->mass_kg;
+        model->base[1].value = h.value * jr->area_m2;
+        model->base[2].value = jr->ambient_logged;
+        model->base[3].value = jr->T[0];
+        for (int k = 0; k < 4; k++) {
+            model->base[k].fixed = 1;
+            model->base[k].lower = -HUGE_VAL;
+            model->base[k].upper = HUGE_VAL;
+        }
+    }
+    size_t q = 0;
+    while (q < jr->n && jr->I[q] <= 0)
+        q++;
+    model->quiet_end = q;
+    model->nmech = M_COUNT;
+    model->mech = registry;
+    model->simulate = simulate;
+    model->ctx = j;
+    *out = j;
+    return MF_OK;
+}

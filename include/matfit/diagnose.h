@@ -1,0 +1,109 @@
+/* matfit — where a model and a recording differ, and why.
+ *
+ * The pipeline (diagnose/pipeline.c) is general; each kind of recording has
+ * a registry of named mechanisms (diagnose/joule.c), each a physical
+ * extension of the base model with its own parameters, bounds and a
+ * sentence of explanation.
+ *   1. Noise floor from the data alone: robust variances of first and
+ *      second differences give the AR(1) coefficient φ = 3 − V₂/V₁ and the
+ *      noise sd (exact for AR(1) noise on a locally linear signal); the
+ *      quiet stretch before the drive, where there is one, refines both.
+ *   2. Base fit, on residuals whitened by φ (generalised least squares).
+ *   3. Locate: whitened residuals against the floor — runs test,
+ *      Durbin–Watson, windowed RMS — give the regions, in seconds.
+ *   4–5. Every mechanism is fitted (starting from the base solution at the
+ *      mechanism's nested value, so it never fits worse), compared by BIC
+ *      on the whitened residuals; a mechanism needs ΔBIC ≥ 10; within 2 of
+ *      the best, the simplest is preferred.
+ *   6. Verdict: `none` when the base residual is white at the floor; the
+ *      mechanism when it removes at least 90 % of the residual variance
+ *      above the floor; `unexplained` otherwise. */
+#ifndef MATFIT_DIAGNOSE_H
+#define MATFIT_DIAGNOSE_H
+
+#include <stddef.h>
+
+#include "matfit/dataset.h"
+#include "matfit/lsq.h"
+#include "matfit/params.h"
+
+#define MF_DIAG_MAXP 8
+#define MF_DIAG_MAXMECH 8
+#define MF_DIAG_MAXREG 8
+
+/* One named mechanism of a registry. */
+typedef struct mf_mechanism {
+    const char *id;
+    const char *explanation;   /* one sentence, plain words */
+    const char *experiment;    /* what would tell it from the others */
+    size_t nextra;
+    const char *names[3], *units[3];
+    double lo[3], hi[3];
+    double nested[3];          /* the extra parameters' values that give the base */
+    double starts[3][3];       /* further starts of the extra parameters */
+    size_t nstarts;
+} mf_mechanism;
+
+/* What the pipeline needs of a kind of recording. */
+typedef struct mf_diag_model {
+    size_t n;
+    const double *t, *y;       /* time (s) and the recorded quantity */
+    const char *unit;          /* of y */
+    size_t nbase;
+    mf_lsq_param base[MF_DIAG_MAXP]; /* names, units, starts, bounds */
+    size_t nmech;
+    const mf_mechanism *mech;
+    /* model values at t for the base (mech < 0) or a mechanism; p holds the
+     * base parameters then the mechanism's extra ones */
+    int (*simulate)(void *ctx, int mech, const double *p, double *out);
+    void *ctx;
+    size_t quiet_end;          /* rows [0, quiet_end) before the drive */
+} mf_diag_model;
+
+typedef struct mf_diag_candidate {
+    const mf_mechanism *mech;
+    double p[MF_DIAG_MAXP + 3], se[MF_DIAG_MAXP + 3];
+    double rmse, rmse_white, delta_bic, weight, explained;
+    int ok;
+} mf_diag_candidate;
+
+typedef struct mf_diag_result {
+    size_t n;
+    double noise_sd, phi, innov_sd;  /* floor, AR(1), white innovations */
+    double base_p[MF_DIAG_MAXP], base_se[MF_DIAG_MAXP];
+    double rmse_before, rmse_after, white_rms_before;
+    double dw, runs_z;
+    int mismatch;
+    size_t nregions;
+    double region_from[MF_DIAG_MAXREG], region_to[MF_DIAG_MAXREG];
+    size_t ncand;
+    mf_diag_candidate cand[MF_DIAG_MAXMECH];
+    int best;                       /* index into cand, or -1 */
+    int runner_up;
+    int indistinct[MF_DIAG_MAXMECH];/* candidates within ΔBIC 2 of the best */
+    char verdict[32];               /* none | mechanism id | unexplained */
+    double *model_base, *model_best;/* [n] */
+    double explained;               /* of the chosen (or best partial) */
+} mf_diag_result;
+
+int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err);
+void mf_diag_result_free(mf_diag_result *r);
+
+/* The noise floor of y alone: AR(1) φ and the noise sd (see above). */
+void mf_noise_ar1(const double *y, size_t n, double *sd, double *phi);
+
+/* ---- joule (diagnose/joule.c) -------------------------------------- */
+
+typedef struct mf_diag_joule mf_diag_joule;
+
+/* Builds the model of a joule recording: the lumped Eq. (2) and its
+ * registry.  With params (may be NULL) the resistivity law comes from the
+ * file and, unless recalibrate, the base parameters are fixed at the
+ * simulation of the parameter file. */
+int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
+                        int recalibrate, mf_diag_joule **out,
+                        mf_diag_model *model, mf_error *err);
+void mf_diag_joule_free(mf_diag_joule *j);
+const mf_mechanism *mf_joule_registry(size_t *n);
+
+#endif

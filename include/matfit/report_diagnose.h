@@ -1,0 +1,13 @@
+/* matfit — the report of a diagnosis. */
+#ifndef MATFIT_REPORT_DIAGNOSE_H
+#define MATFIT_REPORT_DIAGNOSE_H
+
+#include <jansson.h>
+#include <stdio.h>
+
+#include "matfit/diagnose.h"
+
+void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result *r);
+json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r);
+
+#endif
