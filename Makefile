@@ -13,7 +13,7 @@ OPT     ?= -O2 -g
 SANFLAGS ?=
 PKGS    := gsl nlopt jansson
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
-            gnuplot-nox pkg-config
+            gnuplot-nox pkg-config calculix-ccx
 
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
@@ -114,8 +114,20 @@ check-asan:
 	    $(TEST_SRC:tests/%.c=build/asan/tests/%)
 	@ASAN_OPTIONS=detect_leaks=1 sh tests/cli.sh build/asan/matfit
 
-bench: deps all
+# The benchmarks: their own Python stack from Debian (installed as root).
+BENCH_PKGS := python3-lmfit python3-scipy valgrind
+bench: deps all $(BUILD)/bench/bench
+	@missing=""; for p in $(BENCH_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' \
+	    || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ] && [ "$$(id -u)" = 0 ]; then \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+	    apt-get install -y -qq --no-install-recommends $$missing >&2; fi
 	sh bench/run.sh $(BUILD)/matfit
+
+$(BUILD)/bench/bench: bench/bench.c $(SYNTH_OBJ) $(BUILD)/libmatfit.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Idatasets/gen $< $(SYNTH_OBJ) $(BUILD)/libmatfit.a -o $@ $(LDLIBS_ALL)
 
 FUZZ_TARGETS := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(wildcard tests/fuzz/fuzz_*.c))
 fuzz: $(FUZZ_TARGETS)

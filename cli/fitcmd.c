@@ -7,6 +7,7 @@
 
 struct fit_opts {
     const char *write_params;
+    const char *json_out;
     const char *material, *batch;
     cli_optfn fn;
     void *opts;
@@ -17,6 +18,7 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     struct fit_opts *f = ctx;
     switch (opt) {
     case 'W': f->write_params = arg; return CLI_OK;
+    case 'j': f->json_out = arg; return CLI_OK;
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
     default: return f->fn ? f->fn(opt, arg, f->opts) : CLI_USAGE;
@@ -43,6 +45,7 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         {"write-params", required_argument, NULL, 'W'},
         {"material", required_argument, NULL, 'M'},
         {"batch", required_argument, NULL, 'B'},
+        {"json-out", required_argument, NULL, 'j'},
     };
     size_t ne = 0;
     while (extra && extra[ne].name)
@@ -54,7 +57,7 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
     memcpy(all, base, sizeof base);
     if (ne)
         memcpy(all + nb, extra, ne * sizeof *all);
-    struct fit_opts fo = {NULL, NULL, NULL, fn, opts};
+    struct fit_opts fo = {NULL, NULL, NULL, NULL, fn, opts};
     struct cli_common c;
     int first;
     int rc = cli_parse(k->cmd, argc, argv, all, &c, fit_opt, &fo, &first);
@@ -116,6 +119,21 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
                 fprintf(out.fp, "== %s\n", mf_dataset_path(ds[i]));
                 k->report(out.fp, res[i]);
             }
+        /* --json-out: the JSON document as well as the text (batch) */
+        if (fo.json_out) {
+            mf_error err = {0};
+            mf_atomic a;
+            if (mf_atomic_open(&a, fo.json_out, &err) != MF_OK) {
+                cli_fail(&err);
+                bad = 1;
+            } else {
+                cli_json(a.fp, k->json(res, ds, n, opts));
+                if (mf_atomic_commit(&a, &err) != MF_OK) {
+                    cli_fail(&err);
+                    bad = 1;
+                }
+            }
+        }
         /* The parameter file is written only when every fit is valid. */
         if (fo.write_params) {
             mf_params *P = NULL;

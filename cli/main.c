@@ -21,9 +21,18 @@ COMMAND(modulus)
 COMMAND(ogden)
 COMMAND(predict)
 COMMAND(diagnose)
+COMMAND(batch)
+COMMAND(check)
+COMMAND(export)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
+    {"batch", cmd_batch, "a filament batch end to end: every fit, the "
+     "parameter file, the model, the report", cmd_batch_usage},
+    {"check", cmd_check, "compare a batch's parameters with a reference (CI gate)",
+     cmd_check_usage},
+    {"export", cmd_export, "material cards for CalculiX, Abaqus, ANSYS",
+     cmd_export_usage},
     {"info", cmd_info, "validate raw files and show what they hold",
      cmd_info_usage},
     {"params", cmd_params, "validate and list parameter files",

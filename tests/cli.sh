@@ -214,5 +214,42 @@ expect 0 "diagnose with params" "$M" diagnose --params "$T/p.json" "$R/joule_50m
 expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
 has "$T/err" "takes joule recordings" "diagnose kind message"
 
+# The batch end to end, and its report.
+expect 0 "batch" "$M" batch "$R" -o "$T/batch"
+has "$T/out" "report.html" "batch says where the report is"
+for f in dsc tma resistivity modulus ogden joule diagnose bending; do
+    [ -s "$T/batch/figures/$f.svg" ] && ok || bad "batch figure $f.svg missing or empty"
+    [ -s "$T/batch/figures/$f.gp" ] && ok || bad "batch script $f.gp missing"
+done
+[ -s "$T/batch/report.html" ] && ok || bad "report.html missing"
+for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": {/\1/' | sort -u); do
+    case "$q" in quantities|provenance|function|parameters|settings|metadata|details|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
+    grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"
+done
+grep -c "<svg" "$T/batch/report.html" | grep -q '^8$' && ok || bad "report does not inline 8 figures"
+# a bad file among good ones: reported, the rest still run, exit 1
+mkdir -p "$T/mixed/sub"; cp "$R"/dsc.csv "$R"/tma.csv "$T/mixed/sub/"; cp tests/bad/05_text_number.csv "$T/mixed/"
+expect 1 "batch with a bad file" "$M" batch "$T/mixed" -o "$T/mixedout" --no-report
+has "$T/err" "05_text_number.csv:6" "batch names the bad file"
+[ -s "$T/mixedout/params.json" ] && ok || bad "batch wrote no parameters for the good files"
+expect 2 "batch without -o" "$M" batch "$R"
+
+# matfit check: the same batch passes against itself; a shifted one fails.
+expect 0 "check self" "$M" check "$T/batch/params.json" --against "$T/batch/params.json"
+has "$T/out" "PASS: 0 quantities" "check self table"
+sed 's/"value": 1210/"value": 1400/' "$T/batch/params.json" > "$T/shifted.json"
+expect 1 "check shifted density" "$M" check "$T/shifted.json" --against "$T/batch/params.json"
+has "$T/out" "density .* FAIL" "check names the failing quantity"
+expect 0 "check json" "$M" check --json "$T/batch/params.json" --against "$T/batch/params.json"
+has "$T/out" '"pass": true' "check json"
+expect 2 "check without reference" "$M" check "$T/batch/params.json"
+# export: the three formats, and the cards verified by CalculiX
+for f in calculix abaqus ansys; do
+    expect 0 "export $f" "$M" export --format $f "$T/batch/params.json"
+done
+has "$T/out" "TB,HYPER" "ansys hyperelastic card"
+expect 2 "export bad format" "$M" export --format nastran "$T/batch/params.json"
+if sh tests/ccx.sh "$M" "$T/batch/params.json" "$T/ccx" > "$T/ccx.out" 2>&1; then ok; else bad "CalculiX verification failed"; cat "$T/ccx.out" >&2; fi
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

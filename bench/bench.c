@@ -1,0 +1,293 @@
+/* matfit benchmarks (bench/README.md): each fit's median time over
+ * repeated runs, with its parameters, as JSON lines on stdout for
+ * bench/run.sh to tabulate beside the Python stack. */
+#define _GNU_SOURCE
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "matfit/diagnose.h"
+#include "matfit/forms.h"
+#include "matfit/hyperelastic.h"
+#include "matfit/joule.h"
+#include "matfit/lsq.h"
+#include "matfit/modulus.h"
+#include "matfit/tma.h"
+#include "synth.h"
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static int cmpd(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmpd);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+#define TIME(label, reps, body, params_json)                                   \
+    do {                                                                       \
+        double t_[64];                                                         \
+        for (int r_ = 0; r_ < (reps); r_++) {                                  \
+            double s_ = now();                                                 \
+            body;                                                              \
+            t_[r_] = now() - s_;                                               \
+        }                                                                      \
+        printf("{\"bench\": \"%s\", \"median_s\": %.6g, \"reps\": %d%s}\n",    \
+               label, median(t_, reps), reps, params_json);                    \
+        fflush(stdout);                                                        \
+    } while (0)
+
+static mf_dataset *read_or_die(const char *path)
+{
+    mf_error e = {0};
+    mf_dataset *ds = NULL;
+    if (mf_dataset_read(path, 0, &ds, &e) != MF_OK) {
+        fprintf(stderr, "bench: %s\n", e.msg);
+        exit(1);
+    }
+    return ds;
+}
+
+/* ---- E(T): the 4-parameter log-logistic, plain LM from a fixed start -- */
+struct et {
+    double T[64], E[64];
+    size_t n;
+};
+static int et_resid(const double *p, double *r, void *d)
+{
+    const struct et *e = d;
+    const mf_form *f = mf_form_find("log_logistic");
+    for (size_t i = 0; i < e->n; i++) {
+        double m = f->eval(p, e->T[i]);
+        if (!(m > 0))
+            return -1;
+        r[i] = log(e->E[i]) - log(m);
+    }
+    return 0;
+}
+
+/* ---- TMA: the blended model from a fixed start -------------------------- */
+struct tm {
+    const double *T;
+    double *eps;
+    size_t n;
+};
+static int tma_resid(const double *p, double *r, void *d)
+{
+    const struct tm *t = d;
+    for (size_t i = 0; i < t->n; i++)
+        r[i] = t->eps[i] - mf_tma_model_eval(1, p, t->T[i]);
+    return 0;
+}
+
+static char pbuf[4096];
+static const char *pjson(const char *const *names, const double *v, size_t n)
+{
+    size_t o = (size_t)snprintf(pbuf, sizeof pbuf, ", \"parameters\": {");
+    for (size_t i = 0; i < n; i++)
+        o += (size_t)snprintf(pbuf + o, sizeof pbuf - o, "%s\"%s\": %.17g",
+                              i ? ", " : "", names[i], v[i]);
+    snprintf(pbuf + o, sizeof pbuf - o, "}");
+    return pbuf;
+}
+
+int main(int argc, char **argv)
+{
+    gsl_set_error_handler_off();
+    const char *ref = argc > 1 ? argv[1] : "datasets/cpla-ref";
+    const char *treloar = argc > 2 ? argv[2] : "../shared/external/treloar";
+    char path[1024];
+    int reps = 9;
+
+    /* E(T) on the reference specimens' moduli */
+    {
+        struct et e = {.n = 0};
+        static const int temps[10] = {25, 35, 45, 50, 55, 60, 65, 70, 75, 80};
+        for (int t = 0; t < 10; t++)
+            for (int k = 1; k <= 5; k++) {
+                snprintf(path, sizeof path, "%s/tensile/tensile_%02dC_%d.csv", ref, temps[t], k);
+                mf_dataset *ds = read_or_die(path);
+                mf_specimen sp;
+                mf_specimen_fit(ds, NULL, &sp, NULL);
+                e.T[e.n] = sp.temperature_C;
+                e.E[e.n++] = sp.modulus_Pa;
+                mf_dataset_free(ds);
+            }
+        FILE *f = fopen("build/bench/et.csv", "w");
+        for (size_t i = 0; f && i < e.n; i++)
+            fprintf(f, "%.17g,%.17g\n", e.T[i], e.E[i]);
+        if (f)
+            fclose(f);
+        mf_lsq_param par[4] = {mf_lsq_par("E_glassy", "Pa", 1e9), mf_lsq_par("E_rubbery", "Pa", 1e7),
+                               mf_lsq_par("T_m", "degC", 55), mf_lsq_par("s", "1", 50)};
+        mf_lsq_problem pb = {.n = e.n, .np = 4, .params = par, .f = et_resid, .data = &e};
+        mf_lsq_result *res = mf_lsq_result_alloc(e.n, 4);
+        const char *nm[4] = {"E_glassy", "E_rubbery", "T_m", "s"};
+        TIME("et_logistic", reps, mf_lsq_fit(&pb, NULL, res, NULL), pjson(nm, res->value, 4));
+        mf_lsq_result_free(res);
+    }
+    /* TMA segmented (blended) fit */
+    {
+        snprintf(path, sizeof path, "%s/tma.csv", ref);
+        mf_dataset *ds = read_or_die(path);
+        double L0;
+        mf_dataset_meta_number(ds, "initial_height_mm", &L0, NULL);
+        size_t n = mf_dataset_rows(ds);
+        const double *T = mf_dataset_column(ds, "temperature_C", NULL);
+        const double *dl = mf_dataset_column(ds, "dimension_change_um", NULL);
+        struct tm t = {T, malloc(n * sizeof(double)), n};
+        FILE *f = fopen("build/bench/tma.csv", "w");
+        for (size_t i = 0; i < n; i++) {
+            t.eps[i] = dl[i] * 1e-3 / L0;
+            if (f)
+                fprintf(f, "%.17g,%.17g\n", T[i], t.eps[i]);
+        }
+        if (f)
+            fclose(f);
+        mf_lsq_param par[5] = {mf_lsq_par("eps_break", "1", 0.005), mf_lsq_par("cte_below", "1/K", 1.5e-4),
+                               mf_lsq_par("cte_above", "1/K", 4e-4), mf_lsq_par("T_break", "degC", 52),
+                               mf_lsq_par("width", "K", 1.0)};
+        mf_lsq_problem pb = {.n = n, .np = 5, .params = par, .f = tma_resid, .data = &t};
+        mf_lsq_result *res = mf_lsq_result_alloc(n, 5);
+        const char *nm[5] = {"eps_break", "cte_below", "cte_above", "T_break", "width"};
+        TIME("tma_segmented", reps, mf_lsq_fit(&pb, NULL, res, NULL), pjson(nm, res->value, 5));
+        mf_lsq_result_free(res);
+        free(t.eps);
+        mf_dataset_free(ds);
+    }
+    /* Ogden N = 2 and 3 on Treloar (joint): matfit's own global method */
+    {
+        mf_hyper_data d;
+        mf_hyper_data_init(&d);
+        static const char *files[3] = {"treloar_uniaxial.csv", "treloar_equibiaxial.csv",
+                                       "treloar_planar.csv"};
+        int have = 1;
+        for (int k = 0; k < 3; k++) {
+            snprintf(path, sizeof path, "%s/%s", treloar, files[k]);
+            mf_dataset *ds = NULL;
+            if (mf_dataset_read(path, 0, &ds, NULL) != MF_OK) {
+                have = 0;
+                break;
+            }
+            mf_hyper_data_add(&d, ds, NULL);
+            mf_dataset_free(ds);
+        }
+        for (int N = 2; have && N <= 3; N++) {
+            mf_hyper_options o;
+            mf_hyper_options_default(&o);
+            o.terms = N;
+            mf_hyper_result r;
+            char label[32];
+            snprintf(label, sizeof label, "ogden%d_treloar", N);
+            TIME(label, 5, mf_hyper_fit(&d, &o, &r, NULL), "");
+            double mu[3], al[3];
+            for (int k = 0; k < N; k++) {
+                mu[k] = r.ogden[N - 1].p[2 * k];
+                al[k] = r.ogden[N - 1].p[2 * k + 1];
+            }
+            printf("{\"bench\": \"%s_result\", \"relative_rms\": %.10g, \"mu0_Pa\": %.10g}\n",
+                   label, mf_hyper_rel_rms(&d, N, mu, al, NULL), r.ogden[N - 1].mu0);
+        }
+        mf_hyper_data_free(&d);
+    }
+    /* Joule ODE fit (Eq. 2) */
+    {
+        snprintf(path, sizeof path, "%s/joule_50mA_1.csv", ref);
+        mf_dataset *ds = read_or_die(path);
+        mf_joule_result *r = NULL;
+        mf_joule_options o;
+        mf_joule_options_default(&o);
+        o.n_starts = 1;
+        TIME("joule_fit", reps, (mf_joule_result_free(r), mf_joule_fit(ds, &o, &r, NULL)), "");
+        const char *nm[4] = {"C", "H", "Ta", "T0"};
+        printf("{\"bench\": \"joule_fit_result\"%s}\n", pjson(nm, r->lsq->value, 4));
+        mf_joule_result_free(r);
+        mf_dataset_free(ds);
+    }
+    /* scaling: the Joule fit and the diagnosis on 1x .. 8x the length */
+    for (int mult = 1; mult <= 8; mult *= 2) {
+        struct synth_joule p;
+        synth_joule_default(&p);
+        p.dt = 0.26 / mult; /* ~1000 samples at 1x */
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, 7);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_joule(fp, &p, rng, NULL);
+        fclose(fp);
+        gsl_rng_free(rng);
+        mf_dataset *ds = NULL;
+        mf_dataset_read_mem("scale.csv", buf, len, 0, &ds, NULL);
+        free(buf);
+        size_t n = mf_dataset_rows(ds);
+        char label[64], extra[64];
+        snprintf(extra, sizeof extra, ", \"samples\": %zu", n);
+        snprintf(label, sizeof label, "joule_fit_x%d", mult);
+        mf_joule_options o;
+        mf_joule_options_default(&o);
+        o.n_starts = 1;
+        mf_joule_result *jr = NULL;
+        TIME(label, 3, (mf_joule_result_free(jr), jr = NULL, mf_joule_fit(ds, &o, &jr, NULL)), extra);
+        mf_joule_result_free(jr);
+        snprintf(label, sizeof label, "diagnose_x%d", mult);
+        TIME(label, 3,
+             {
+                 mf_diag_joule *j = NULL;
+                 mf_diag_model m;
+                 mf_diag_result *r = NULL;
+                 mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL);
+                 mf_diagnose(&m, &r, NULL);
+                 mf_diag_result_free(r);
+                 mf_diag_joule_free(j);
+             },
+             extra);
+        mf_dataset_free(ds);
+    }
+    /* scaling: tensile specimens, 10, 100, 1000 */
+    for (int count = 10; count <= 1000; count *= 10) {
+        struct synth_tensile p;
+        synth_tensile_default(&p);
+        p.sample_hz = 100; /* ~5000 rows a specimen */
+        p.strain_end = 0.05;
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, 9);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_tensile(fp, &p, rng);
+        fclose(fp);
+        gsl_rng_free(rng);
+        mf_dataset *ds = NULL;
+        mf_dataset_read_mem("t.csv", buf, len, 0, &ds, NULL);
+        char label[64], extra[64];
+        snprintf(label, sizeof label, "tensile_x%d", count);
+        snprintf(extra, sizeof extra, ", \"rows_each\": %zu", mf_dataset_rows(ds));
+        TIME(label, 3,
+             for (int k = 0; k < count; k++) {
+                 mf_dataset *d2 = NULL;
+                 mf_dataset_read_mem("t.csv", buf, len, 0, &d2, NULL);
+                 mf_specimen sp;
+                 mf_specimen_fit(d2, NULL, &sp, NULL);
+                 mf_dataset_free(d2);
+             },
+             extra);
+        free(buf);
+        mf_dataset_free(ds);
+    }
+    return 0;
+}

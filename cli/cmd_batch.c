@@ -1,0 +1,280 @@
+/* matfit batch DIR -o OUT/: a filament batch end to end. */
+#define _XOPEN_SOURCE 700
+#include "cli.h"
+
+#include <errno.h>
+#include <ftw.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "report_html.h"
+
+const char cmd_batch_usage[] =
+    "Usage: matfit batch [OPTIONS] DIR -o OUT/\n"
+    "Run every fit on a batch's raw files (found by their 'test' key, in any\n"
+    "sub-folder of DIR): DSC, TMA, resistivity, modulus, Ogden, Joule; write\n"
+    "OUT/params.json and a text and JSON report per fit; run the actuator\n"
+    "model on the new parameters (heating, bending, lock) and the diagnosis on\n"
+    "every Joule recording; then the figures (gnuplot SVG, with their data\n"
+    "and scripts in OUT/figures/) and OUT/report.html. A file that fails is\n"
+    "reported and the rest still run; the exit status is then 1.\n"
+    "\n"
+    "  -o, --output OUT      the output folder (created)\n"
+    "  --material M          (default: the files' 'material', else CPLA)\n"
+    "  --batch B             (default: the folder's name)\n"
+    "  --filler-fraction F   for the DSC crystallinity (default 0.2, CPLA)\n"
+    "  --no-report           skip figures and HTML\n"
+    "  -h, --help            this help\n";
+
+int cmd_dsc(int, char **);
+int cmd_tma(int, char **);
+int cmd_resistivity(int, char **);
+int cmd_modulus(int, char **);
+int cmd_ogden(int, char **);
+int cmd_joule(int, char **);
+int cmd_predict(int, char **);
+int cmd_diagnose(int, char **);
+
+#define MAXFILES 4096
+
+static struct {
+    char *path[MAXFILES];
+    char kind[MAXFILES][16];
+    size_t n;
+    int bad;
+} found;
+
+static int visit(const char *path, const struct stat *st, int flag,
+                 struct FTW *f)
+{
+    (void)st;
+    (void)f;
+    size_t l = strlen(path);
+    if (flag != FTW_F || l < 4 || strcmp(path + l - 4, ".csv") != 0)
+        return 0;
+    if (found.n >= MAXFILES)
+        return 1;
+    mf_error err = {0};
+    mf_dataset *ds = NULL;
+    if (mf_dataset_read(path, 0, &ds, &err) != MF_OK) {
+        cli_msg("skipped: %s", err.msg);
+        found.bad = 1;
+        return 0;
+    }
+    found.path[found.n] = strdup(path);
+    snprintf(found.kind[found.n], sizeof found.kind[0], "%s", mf_dataset_kind(ds));
+    found.n++;
+    mf_dataset_free(ds);
+    return 0;
+}
+
+struct batch_opts {
+    const char *material, *batch, *filler;
+    int no_report;
+};
+
+static int bopt(int opt, const char *arg, void *ctx)
+{
+    struct batch_opts *b = ctx;
+    switch (opt) {
+    case 'M': b->material = arg; return CLI_OK;
+    case 'B': b->batch = arg; return CLI_OK;
+    case 'f': b->filler = arg; return CLI_OK;
+    case 'n': b->no_report = 1; return CLI_OK;
+    default: return CLI_USAGE;
+    }
+}
+
+static int cmp_path(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Runs cmd with fixed arguments and the files of one kind. */
+static int run_kind(int (*cmd)(int, char **), const char *name, const char *kind,
+                    const char *out, const char *const *fixed, size_t nfixed)
+{
+    char **argv = calloc(nfixed + found.n + 8, sizeof *argv);
+    char txt[4200], js[4200];
+    snprintf(txt, sizeof txt, "%s/%s.txt", out, name);
+    snprintf(js, sizeof js, "%s/%s.json", out, name);
+    int argc = 0;
+    argv[argc++] = (char *)name;
+    argv[argc++] = "-o";
+    argv[argc++] = txt;
+    argv[argc++] = "--json-out";
+    argv[argc++] = js;
+    for (size_t i = 0; i < nfixed; i++)
+        argv[argc++] = (char *)fixed[i];
+    size_t nf = 0;
+    for (size_t i = 0; i < found.n; i++)
+        if (strcmp(found.kind[i], kind) == 0) {
+            argv[argc++] = found.path[i];
+            nf++;
+        }
+    int rc = CLI_OK;
+    if (nf) {
+        rc = cmd(argc, argv);
+        if (rc != CLI_OK)
+            cli_msg("batch: the %s fit failed (see above); the rest go on", name);
+    }
+    free(argv);
+    return nf ? rc : -1;
+}
+
+static void progress(int k, int total, const char *what)
+{
+    if (isatty(STDERR_FILENO)) {
+        int w = 30, done = w * k / total;
+        fprintf(stderr, "\r[%.*s%*s] %d/%d %-24s", done,
+                "##############################", w - done, "", k, total, what);
+        if (k == total)
+            fputc('\n', stderr);
+    } else {
+        fprintf(stderr, "matfit batch: [%d/%d] %s\n", k, total, what);
+    }
+}
+
+int cmd_batch(int argc, char **argv)
+{
+    static const struct option extra[] = {
+        {"material", required_argument, NULL, 'M'},
+        {"batch", required_argument, NULL, 'B'},
+        {"filler-fraction", required_argument, NULL, 'f'},
+        {"no-report", no_argument, NULL, 'n'},
+        {0, 0, 0, 0}};
+    struct batch_opts bo = {NULL, NULL, "0.2", 0};
+    struct cli_common c;
+    int first;
+    int rc = cli_parse("batch", argc, argv, extra, &c, bopt, &bo, &first);
+    if (rc)
+        return rc < 0 ? CLI_OK : rc;
+    if (first != argc - 1)
+        return cli_usage("batch", "expected one folder DIR");
+    if (!c.output)
+        return cli_usage("batch", "-o OUT/ (the output folder) is required");
+    const char *dir = argv[first], *out = c.output;
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        cli_msg("%s: not a folder", dir);
+        return CLI_INPUT;
+    }
+    if (mkdir(out, 0755) != 0 && errno != EEXIST) {
+        cli_msg("%s: cannot create: %s", out, strerror(errno));
+        return CLI_INPUT;
+    }
+    memset(&found, 0, sizeof found);
+    nftw(dir, visit, 16, FTW_PHYS);
+    /* a stable order, whatever the file system returns */
+    char *tmpk[MAXFILES];
+    for (size_t i = 0; i < found.n; i++) {
+        size_t l = strlen(found.path[i]);
+        tmpk[i] = malloc(l + 20);
+        snprintf(tmpk[i], l + 20, "%s\t%s", found.path[i], found.kind[i]);
+        free(found.path[i]);
+    }
+    qsort(tmpk, found.n, sizeof *tmpk, cmp_path);
+    for (size_t i = 0; i < found.n; i++) {
+        char *tab = strchr(tmpk[i], '\t');
+        *tab = '\0';
+        found.path[i] = tmpk[i];
+        snprintf(found.kind[i], sizeof found.kind[0], "%s", tab + 1);
+    }
+    if (!found.n) {
+        cli_msg("%s: no raw files (FORMATS.md) found", dir);
+        return CLI_INPUT;
+    }
+    char params[4200];
+    snprintf(params, sizeof params, "%s/params.json", out);
+    unlink(params); /* a batch starts its parameter file afresh */
+    const char *base = strrchr(dir, '/');
+    base = base && base[1] ? base + 1 : dir;
+    const char *mat = bo.material ? bo.material : "CPLA";
+    const char *bat = bo.batch ? bo.batch : base;
+    const char *wp[] = {"--write-params", params, "--material", mat, "--batch", bat};
+    const char *dscx[] = {"--write-params", params, "--material", mat, "--batch", bat,
+                          "--filler-fraction", bo.filler};
+    const char *modx[] = {"--write-params", params, "--params", params};
+    int bad = found.bad, step = 0, total = bo.no_report ? 8 : 9;
+    struct {
+        int (*cmd)(int, char **);
+        const char *name, *kind;
+        const char *const *fx;
+        size_t nfx;
+    } jobs[] = {
+        {cmd_dsc, "dsc", "dsc", dscx, 8},
+        {cmd_tma, "tma", "tma", wp, 6},
+        {cmd_resistivity, "resistivity", "resistance", wp, 6},
+        {cmd_modulus, "modulus", "tensile", modx, 4},
+        {cmd_ogden, "ogden", "uniaxial", wp, 6},
+        {cmd_joule, "joule", "joule", wp, 6},
+    };
+    for (size_t k = 0; k < sizeof jobs / sizeof jobs[0]; k++) {
+        progress(++step, total, jobs[k].name);
+        int r = run_kind(jobs[k].cmd, jobs[k].name, jobs[k].kind, out, jobs[k].fx,
+                         jobs[k].nfx);
+        if (r > 0)
+            bad = 1;
+    }
+    /* the actuator model on the new parameters */
+    progress(++step, total, "actuator model");
+    if (access(params, F_OK) == 0) {
+        char p1[4200], p2[4200], p3[4200];
+        snprintf(p1, sizeof p1, "%s/heating.json", out);
+        snprintf(p2, sizeof p2, "%s/bending.json", out);
+        snprintf(p3, sizeof p3, "%s/lock.json", out);
+        char *h[] = {"predict", "heating", "--params", params, "--json", "-o", p1};
+        char *b[] = {"predict", "bending", "--params", params, "--json", "-o", p2};
+        char *l[] = {"predict", "lock", "--params", params, "--json", "-o", p3};
+        int r1 = cmd_predict(7, h), r2 = cmd_predict(7, b), r3 = cmd_predict(7, l);
+        if (r1 || r2 || r3)
+            cli_msg("batch: the actuator model needs E and resistivity; not run "
+                    "in full");
+    }
+    /* the diagnosis of every Joule recording */
+    progress(++step, total, "diagnosis");
+    {
+        char dj[4200], dt[4200];
+        snprintf(dj, sizeof dj, "%s/diagnose.json", out);
+        snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
+        char **a1 = calloc(found.n + 6, sizeof *a1), **a2 = calloc(found.n + 6, sizeof *a2);
+        int n1 = 0, n2 = 0;
+        a1[n1++] = a2[n2++] = "diagnose";
+        a1[n1++] = "--json";
+        a1[n1++] = "-o";
+        a1[n1++] = dj;
+        a2[n2++] = "-o";
+        a2[n2++] = dt;
+        for (size_t i = 0; i < found.n; i++)
+            if (strcmp(found.kind[i], "joule") == 0)
+                a1[n1++] = a2[n2++] = found.path[i];
+        if (n2 > 3 && (cmd_diagnose(n1, a1) || cmd_diagnose(n2, a2)))
+            bad = 1;
+        free(a1);
+        free(a2);
+    }
+    if (!bo.no_report) {
+        progress(++step, total, "figures and report");
+        mf_error err = {0};
+        const char *paths[MAXFILES];
+        const char *kinds[MAXFILES];
+        for (size_t i = 0; i < found.n; i++) {
+            paths[i] = found.path[i];
+            kinds[i] = found.kind[i];
+        }
+        if (mf_html_report(out, paths, kinds, found.n, &err) != MF_OK) {
+            cli_fail(&err);
+            bad = 1;
+        }
+    }
+    for (size_t i = 0; i < found.n; i++)
+        free(found.path[i]);
+    printf("matfit batch: %zu raw files from %s; parameter file %s%s%s\n", found.n, dir,
+           params, bo.no_report ? "" : "; report ", bo.no_report ? "" : out);
+    if (!bo.no_report)
+        printf("matfit batch: open %s/report.html\n", out);
+    return bad ? CLI_INPUT : CLI_OK;
+}
+

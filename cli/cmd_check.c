@@ -1,0 +1,161 @@
+/* matfit check NEW --against REFERENCE: gate a filament batch in CI. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/report.h"
+
+const char cmd_check_usage[] =
+    "Usage: matfit check NEW.json --against REFERENCE.json [--tolerance FILE]\n"
+    "Compare every quantity of a new batch's parameter file with a reference:\n"
+    "scalars directly, functions at five points across the reference's range.\n"
+    "Tolerances per quantity are relative, absolute, or in combined standard\n"
+    "errors (docs/tolerances.json is the default file and documents the\n"
+    "format). Prints quantity, reference, new, difference, limit and\n"
+    "PASS/FAIL; exits 1 when any quantity is out of tolerance or missing.\n"
+    "\n"
+    "  --against FILE    the reference parameter file (required)\n"
+    "  --tolerance FILE  tolerances (default docs/tolerances.json beside the\n"
+    "                    binary's source, else 10 %% relative for everything)\n"
+    "  --json            machine-readable output\n"
+    "  -o FILE           write the output to FILE (atomically)\n"
+    "  -h, --help        this help\n";
+
+struct copts {
+    const char *against, *tol;
+};
+
+static int copt(int opt, const char *arg, void *ctx)
+{
+    struct copts *o = ctx;
+    if (opt == 'a')
+        o->against = arg;
+    else if (opt == 't')
+        o->tol = arg;
+    else
+        return CLI_USAGE;
+    return CLI_OK;
+}
+
+/* The limit for |new − ref| from a tolerance entry. */
+static double limit_of(json_t *t, double ref, double se_ref, double se_new)
+{
+    double lim = 0;
+    json_t *v;
+    if ((v = json_object_get(t, "relative")))
+        lim = fmax(lim, json_number_value(v) * fabs(ref));
+    if ((v = json_object_get(t, "absolute")))
+        lim = fmax(lim, json_number_value(v));
+    if ((v = json_object_get(t, "sigma")) && isfinite(se_ref) && isfinite(se_new))
+        lim = fmax(lim, json_number_value(v) * hypot(se_ref, se_new));
+    return lim;
+}
+
+int cmd_check(int argc, char **argv)
+{
+    static const struct option extra[] = {
+        {"against", required_argument, NULL, 'a'},
+        {"tolerance", required_argument, NULL, 't'},
+        {0, 0, 0, 0}};
+    struct copts o = {0};
+    struct cli_common c;
+    int first;
+    int rc = cli_parse("check", argc, argv, extra, &c, copt, &o, &first);
+    if (rc)
+        return rc < 0 ? CLI_OK : rc;
+    if (first != argc - 1 || !o.against)
+        return cli_usage("check", "expected NEW.json --against REFERENCE.json");
+    mf_error err = {0};
+    mf_params *N = NULL, *R = NULL;
+    if (mf_params_read(argv[first], &N, &err) != MF_OK ||
+        mf_params_read(o.against, &R, &err) != MF_OK) {
+        mf_params_free(N);
+        return cli_fail(&err);
+    }
+    json_t *tol = NULL;
+    json_error_t je;
+    const char *tpath = o.tol ? o.tol : "docs/tolerances.json";
+    tol = json_load_file(tpath, 0, &je);
+    if (!tol && o.tol) {
+        mf_params_free(N);
+        mf_params_free(R);
+        cli_msg("%s:%d:%d: not a tolerance file: %s", tpath, je.line, je.column, je.text);
+        return CLI_INPUT;
+    }
+    json_t *deflt = tol ? json_object_get(tol, "default") : NULL;
+    json_t *fallback = json_pack("{s:f}", "relative", 0.10);
+    struct cli_out out;
+    if ((rc = cli_out_open(&out, c.output)) != CLI_OK)
+        goto done;
+    json_t *rows = json_array();
+    int fails = 0;
+    if (!c.json)
+        fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  %s\n", "quantity", "at",
+                "reference", "new", "difference", "limit", "result");
+    for (size_t k = 0; k < mf_params_count(R); k++) {
+        const char *name = mf_params_name(R, k);
+        mf_quantity qr, qn;
+        mf_params_get(R, name, &qr, NULL);
+        json_t *t = tol ? json_object_get(json_object_get(tol, "quantities"), name) : NULL;
+        if (!t)
+            t = deflt ? deflt : fallback;
+        if (mf_params_get(N, name, &qn, NULL) != MF_OK) {
+            fails++;
+            if (c.json)
+                json_array_append_new(rows, json_pack("{s:s, s:s}", "quantity", name,
+                                                      "result", "MISSING"));
+            else
+                fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  MISSING\n", name, "", "",
+                        "", "", "");
+            continue;
+        }
+        int npts = qr.is_function ? 5 : 1;
+        for (int i = 0; i < npts; i++) {
+            double x = qr.is_function
+                           ? qr.fn.range[0] + (qr.fn.range[1] - qr.fn.range[0]) * i / 4.0
+                           : 0;
+            double vr, vn;
+            if (mf_quantity_eval(&qr, x, &vr, NULL) != MF_OK ||
+                mf_quantity_eval(&qn, x, &vn, NULL) != MF_OK)
+                continue;
+            double lim = limit_of(t, vr, mf_quantity_eval_se(&qr, x),
+                                  mf_quantity_eval_se(&qn, x));
+            int pass = fabs(vn - vr) <= lim;
+            fails += !pass;
+            if (c.json)
+                json_array_append_new(
+                    rows, json_pack("{s:s, s:o, s:f, s:f, s:f, s:f, s:s, s:s}", "quantity",
+                                    name, "at", qr.is_function ? json_real(x) : json_null(),
+                                    "reference", vr, "new", vn, "difference", vn - vr,
+                                    "limit", lim, "unit", qr.unit, "result",
+                                    pass ? "PASS" : "FAIL"));
+            else {
+                char at[24] = "";
+                if (qr.is_function)
+                    snprintf(at, sizeof at, "%.4g", x);
+                fprintf(out.fp, "%-20s %8s %14.6g %14.6g %12.4g %12.4g  %s\n", name, at,
+                        vr, vn, vn - vr, lim, pass ? "PASS" : "FAIL");
+            }
+        }
+    }
+    if (c.json)
+        cli_json(out.fp, json_pack("{s:s, s:s, s:i, s:b, s:o}", "new", argv[first],
+                                   "reference", o.against, "failures", fails, "pass",
+                                   fails == 0, "rows", rows));
+    else {
+        fprintf(out.fp, "%s: %d quantit%s out of tolerance\n", fails ? "FAIL" : "PASS",
+                fails, fails == 1 ? "y" : "ies");
+        json_decref(rows);
+    }
+    rc = cli_out_close(&out, 1);
+    if (rc == CLI_OK && fails)
+        rc = CLI_INPUT;
+done:
+    json_decref(fallback);
+    json_decref(tol);
+    mf_params_free(N);
+    mf_params_free(R);
+    return rc;
+}

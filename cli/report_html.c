@@ -1,0 +1,585 @@
+/* The batch report: figures drawn by gnuplot from data and script files
+ * kept beside them (so users can restyle them), and one self-contained
+ * HTML page.  Built from the batch's own JSON outputs and raw
+ * files; model curves are evaluated with the library's forms. */
+#define _XOPEN_SOURCE 700
+#include "report_html.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "matfit/diagnose.h"
+#include "matfit/forms.h"
+#include "matfit/hyperelastic.h"
+#include "matfit/joule.h"
+#include "matfit/params.h"
+#include "matfit/tma.h"
+
+struct fig {
+    char name[64], title[160];
+};
+
+struct ctx {
+    const char *out;
+    char figdir[4200];
+    struct fig figs[32];
+    int nfig;
+    const char *const *paths, *const *kinds;
+    size_t n;
+};
+
+static FILE *fopen_in(const char *dir, const char *name, const char *mode)
+{
+    char p[4400];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    return fopen(p, mode);
+}
+
+static json_t *load(const struct ctx *c, const char *name)
+{
+    char p[4400];
+    snprintf(p, sizeof p, "%s/%s", c->out, name);
+    return json_load_file(p, 0, NULL);
+}
+
+/* Starts a figure's script: SVG, the title, and a residual pane where
+ * asked (data and fit above, residuals below). */
+static FILE *script(struct ctx *c, const char *name, const char *title)
+{
+    if (c->nfig >= 32)
+        return NULL;
+    FILE *gp = fopen_in(c->figdir, name, "w");
+    if (!gp)
+        return NULL;
+    char base[64];
+    snprintf(base, sizeof base, "%.*s", (int)(strlen(name) - 3), name);
+    fprintf(gp, "# %s (matfit): edit and rerun 'gnuplot %s' to restyle\n"
+                "set terminal svg size 760,520 dynamic font 'sans,11'\n"
+                "set output '%s.svg'\nset title \"%s\" noenhanced\nset grid\n"
+                "set key top left noenhanced\n",
+            title, name, base, title);
+    snprintf(c->figs[c->nfig].name, sizeof c->figs[0].name, "%s", base);
+    snprintf(c->figs[c->nfig].title, sizeof c->figs[0].title, "%s", title);
+    c->nfig++;
+    return gp;
+}
+
+static const char *first_of(const struct ctx *c, const char *kind)
+{
+    for (size_t i = 0; i < c->n; i++)
+        if (strcmp(c->kinds[i], kind) == 0)
+            return c->paths[i];
+    return NULL;
+}
+
+static double line_at(json_t *l, double T)
+{
+    return json_number_value(json_object_get(l, "intercept")) +
+           json_number_value(json_object_get(l, "slope")) * T;
+}
+
+static void fig_dsc(struct ctx *c)
+{
+    json_t *j = load(c, "dsc.json");
+    const char *raw = first_of(c, "dsc");
+    mf_dataset *ds = NULL;
+    if (!j || !raw || mf_dataset_read(raw, 0, &ds, NULL) != MF_OK)
+        goto out;
+    double mass, sgn = 1;
+    mf_dataset_meta_number(ds, "mass_mg", &mass, NULL);
+    const char *exo = mf_dataset_meta_string(ds, "exo");
+    if (exo && strcmp(exo, "down") == 0)
+        sgn = -1;
+    const double *T = mf_dataset_column(ds, "temperature_C", NULL);
+    const double *q = mf_dataset_column(ds, "heat_flow_mW", NULL);
+    FILE *d = fopen_in(c->figdir, "dsc.dat", "w");
+    json_t *con = json_object_get(json_object_get(j, "tg"), "construction");
+    for (size_t i = 0; d && i < mf_dataset_rows(ds); i++) {
+        double t = T[i];
+        fprintf(d, "%g %g", t, sgn * q[i] / mass);
+        if (con)
+            fprintf(d, " %g %g %g", line_at(json_object_get(con, "before"), t),
+                    line_at(json_object_get(con, "after"), t),
+                    line_at(json_object_get(con, "tangent"), t));
+        fputc('\n', d);
+    }
+    if (d)
+        fclose(d);
+    FILE *gp = script(c, "dsc.gp", "DSC: heat flow with the glass transition and events");
+    if (!gp)
+        goto out;
+    fprintf(gp, "set xlabel 'temperature (degC)'\nset ylabel 'heat flow (W/g, exo up)'\n");
+    json_t *tg = json_object_get(j, "tg");
+    if (json_is_object(tg)) {
+        double lo = json_number_value(json_object_get(tg, "onset_C")) - 15;
+        double hi = json_number_value(json_object_get(tg, "end_C")) + 15;
+        fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt 2 lc 'gray'\n",
+                json_number_value(json_object_get(tg, "onset_C")),
+                json_number_value(json_object_get(tg, "onset_C")));
+        fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt 3 lc 'gray'\n",
+                json_number_value(json_object_get(tg, "midpoint_C")),
+                json_number_value(json_object_get(tg, "midpoint_C")));
+        (void)lo;
+        (void)hi;
+    }
+    size_t k;
+    json_t *e;
+    json_array_foreach(json_object_get(j, "events"), k, e)
+    {
+        json_t *lim = json_object_get(e, "limits_C");
+        fprintf(gp, "set object %zu rect from %g, graph 0 to %g, graph 1 fc rgb '%s' "
+                    "fs transparent solid 0.15 noborder\n",
+                k + 1, json_number_value(json_array_get(lim, 0)),
+                json_number_value(json_array_get(lim, 1)),
+                strcmp(json_string_value(json_object_get(e, "kind")), "exotherm") == 0
+                    ? "red" : "blue");
+    }
+    fprintf(gp, "plot 'dsc.dat' u 1:2 w l lw 1.5 t 'heat flow'");
+    if (con)
+        fprintf(gp, ", '' u 1:3 w l dt 2 t 'baseline before Tg', '' u 1:4 w l dt 2 t "
+                    "'baseline after Tg', '' u 1:5 w l dt 4 t 'inflection tangent'");
+    fprintf(gp, "\n");
+    fclose(gp);
+out:
+    mf_dataset_free(ds);
+    json_decref(j);
+}
+
+static void fig_tma(struct ctx *c)
+{
+    json_t *j = load(c, "tma.json");
+    const char *raw = first_of(c, "tma");
+    mf_dataset *ds = NULL;
+    if (!j || !raw || mf_dataset_read(raw, 0, &ds, NULL) != MF_OK)
+        goto out;
+    double L0;
+    mf_dataset_meta_number(ds, "initial_height_mm", &L0, NULL);
+    const double *T = mf_dataset_column(ds, "temperature_C", NULL);
+    const double *dl = mf_dataset_column(ds, "dimension_change_um", NULL);
+    json_t *pp = json_object_get(json_object_get(j, "fit"), "parameters");
+    double p[5];
+    const char *nm[5] = {"eps_break", "cte_below", "cte_above", "T_break", "width"};
+    for (int i = 0; i < 5; i++)
+        p[i] = json_number_value(json_object_get(json_object_get(pp, nm[i]), "value"));
+    FILE *d = fopen_in(c->figdir, "tma.dat", "w");
+    for (size_t i = 0; d && i < mf_dataset_rows(ds); i++) {
+        double eps = dl[i] * 1e-3 / L0, m = mf_tma_model_eval(1, p, T[i]);
+        fprintf(d, "%g %g %g %g %g %g\n", T[i], 1e6 * eps, 1e6 * m, 1e6 * (eps - m),
+                1e6 * (p[0] + p[1] * (T[i] - p[3])), 1e6 * (p[0] + p[2] * (T[i] - p[3])));
+    }
+    if (d)
+        fclose(d);
+    FILE *gp = script(c, "tma.gp", "TMA: strain with the two lines and the break");
+    if (!gp)
+        goto out;
+    fprintf(gp, "set multiplot layout 2,1\nset ylabel 'dL/L0 (um/m)'\nset format x ''\n"
+                "set arrow from %g, graph 0 to %g, graph 1 nohead dt 3\n"
+                "plot 'tma.dat' u 1:2 w p pt 7 ps 0.3 t 'data', '' u 1:3 w l lw 2 t "
+                "'segmented fit', '' u 1:5 w l dt 2 t 'below Tg', '' u 1:6 w l dt 2 t "
+                "'above Tg'\nunset arrow\nset format x '%%g'\nset xlabel "
+                "'temperature (degC)'\nset ylabel 'residual (um/m)'\nset title ''\n"
+                "plot 'tma.dat' u 1:4 w p pt 7 ps 0.3 notitle\nunset multiplot\n",
+            p[3], p[3]);
+    fclose(gp);
+out:
+    mf_dataset_free(ds);
+    json_decref(j);
+}
+
+static void fig_resistivity(struct ctx *c)
+{
+    json_t *j = load(c, "resistivity.json");
+    const char *raw = first_of(c, "resistance");
+    mf_dataset *ds = NULL;
+    if (!j || !raw || mf_dataset_read(raw, 0, &ds, NULL) != MF_OK)
+        goto out;
+    double L, W, t;
+    mf_dataset_meta_number(ds, "length_mm", &L, NULL);
+    mf_dataset_meta_number(ds, "width_mm", &W, NULL);
+    mf_dataset_meta_number(ds, "thickness_mm", &t, NULL);
+    const double *T = mf_dataset_column(ds, "temperature_C", NULL);
+    const double *R = mf_dataset_column(ds, "resistance_ohm", NULL);
+    double r0 = json_number_value(json_object_get(j, "rho_ref_ohm_m"));
+    double k = json_number_value(json_object_get(j, "slope_ohm_m_per_C"));
+    double ref = json_number_value(json_object_get(j, "ref_C"));
+    FILE *d = fopen_in(c->figdir, "resistivity.dat", "w");
+    size_t imax = 0;
+    for (size_t i = 0; i < mf_dataset_rows(ds); i++)
+        if (T[i] > T[imax])
+            imax = i;
+    for (size_t i = 0; d && i < mf_dataset_rows(ds); i++) {
+        if (i == imax + 1)
+            fprintf(d, "\n\n"); /* the cooling branch: a second data block */
+        double rho = R[i] * W * t / L * 1e-3;
+        fprintf(d, "%g %g %g\n", T[i], rho, r0 + k * (T[i] - ref));
+    }
+    if (d)
+        fclose(d);
+    FILE *gp = script(c, "resistivity.gp", "Resistivity: heating and cooling branches");
+    if (gp) {
+        fprintf(gp, "set xlabel 'temperature (degC)'\nset ylabel 'resistivity (ohm m)'\n"
+                    "plot 'resistivity.dat' i 0 u 1:2 w lp pt 7 ps 0.5 t 'heating', '' i 1 "
+                    "u 1:2 w lp pt 5 ps 0.5 t 'cooling', '' i 0:1 u 1:3 w l lw 2 lc 'black' "
+                    "t 'linear approximation'\n");
+        fclose(gp);
+    }
+out:
+    mf_dataset_free(ds);
+    json_decref(j);
+}
+
+static double form_at(json_t *model, double T)
+{
+    const mf_form *f = mf_form_find(json_string_value(json_object_get(model, "name")));
+    if (!f)
+        return NAN;
+    double p[MF_FORM_MAXP];
+    json_t *pars = json_object_get(model, "parameters");
+    for (size_t i = 0; i < f->npar; i++)
+        p[i] = json_number_value(json_object_get(json_object_get(pars, f->par[i]), "value"));
+    return f->eval(p, T);
+}
+
+static void fig_modulus(struct ctx *c)
+{
+    json_t *j = load(c, "modulus.json");
+    if (!j)
+        return;
+    FILE *d = fopen_in(c->figdir, "modulus.dat", "w");
+    size_t k;
+    json_t *s;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    json_array_foreach(json_object_get(j, "specimens"), k, s)
+    {
+        double T = json_number_value(json_object_get(s, "temperature_C"));
+        lo = fmin(lo, T);
+        hi = fmax(hi, T);
+        if (d)
+            fprintf(d, "%g %g\n", T, json_number_value(json_object_get(s, "modulus_Pa")) / 1e6);
+    }
+    if (d) {
+        json_t *m = json_object_get(j, "model");
+        fprintf(d, "\n\n");
+        for (int i = 0; json_is_object(m) && i <= 200; i++) {
+            double T = lo + (hi - lo) * i / 200.0;
+            fprintf(d, "%g %g", T, form_at(m, T) / 1e6);
+            json_t *a;
+            size_t q;
+            json_array_foreach(json_object_get(m, "alternatives"), q, a)
+                fprintf(d, " %g", form_at(a, T) / 1e6);
+            fputc('\n', d);
+        }
+        fclose(d);
+    }
+    FILE *gp = script(c, "modulus.gp", "Young's modulus against temperature (log axis)");
+    if (gp) {
+        json_t *m = json_object_get(j, "model");
+        fprintf(gp, "set logscale y\nset xlabel 'temperature (degC)'\nset ylabel 'E (MPa)'\n"
+                    "set key bottom left\nplot 'modulus.dat' i 0 u 1:2 w p pt 7 ps 0.6 t "
+                    "'specimens', '' i 1 u 1:2 w l lw 2 t '%s (chosen)'",
+                json_is_object(m) ? json_string_value(json_object_get(m, "name")) : "");
+        json_t *a;
+        size_t q;
+        json_array_foreach(json_object_get(m, "alternatives"), q, a)
+            fprintf(gp, ", '' i 1 u 1:%zu w l dt 2 t '%s'", q + 3,
+                    json_string_value(json_object_get(a, "name")));
+        fprintf(gp, "\n");
+        fclose(gp);
+    }
+    json_decref(j);
+}
+
+static void fig_ogden(struct ctx *c)
+{
+    json_t *j = load(c, "ogden.json");
+    if (!j)
+        return;
+    double mu[3], al[3];
+    int N = (int)json_integer_value(json_object_get(j, "terms"));
+    for (int k = 0; k < N && k < 3; k++) {
+        mu[k] = json_number_value(json_array_get(json_object_get(j, "mu_Pa"), (size_t)k));
+        al[k] = json_number_value(json_array_get(json_object_get(j, "alpha"), (size_t)k));
+    }
+    FILE *d = fopen_in(c->figdir, "ogden.dat", "w");
+    int blocks = 0;
+    for (size_t i = 0; d && i < c->n; i++) {
+        if (strcmp(c->kinds[i], "uniaxial") != 0)
+            continue;
+        mf_dataset *ds = NULL;
+        if (mf_dataset_read(c->paths[i], 0, &ds, NULL) != MF_OK)
+            continue;
+        const char *ms = mf_dataset_meta_string(ds, "mode");
+        int mode = ms && !strcmp(ms, "equibiaxial") ? MF_EQUIBIAXIAL
+                   : ms && !strcmp(ms, "planar") ? MF_PLANAR : MF_UNIAXIAL;
+        const double *l = mf_dataset_column(ds, "stretch", NULL);
+        const double *P = mf_dataset_column(ds, "nominal_stress_MPa", NULL);
+        for (size_t r = 0; r < mf_dataset_rows(ds); r++)
+            fprintf(d, "%g %g %g\n", l[r], P[r], mf_ogden_stress(mode, N, mu, al, l[r]) / 1e6);
+        fprintf(d, "\n\n");
+        blocks++;
+        mf_dataset_free(ds);
+    }
+    if (d)
+        fclose(d);
+    FILE *gp = script(c, "ogden.gp", "Silicone: nominal stress, data and Ogden fit");
+    if (gp) {
+        fprintf(gp, "set xlabel 'stretch'\nset ylabel 'nominal stress (MPa)'\nplot ");
+        for (int b = 0; b < blocks; b++)
+            fprintf(gp, "%s'ogden.dat' i %d u 1:2 w p pt 7 ps 0.4 t 'data %d', '' i %d u "
+                        "1:3 w l lw 2 t 'Ogden N=%d'",
+                    b ? ", " : "", b, b + 1, b, N);
+        fprintf(gp, "\n");
+        fclose(gp);
+    }
+    json_decref(j);
+}
+
+/* Joule recordings with the fitted Eq. (2), and the diagnosis. */
+static void fig_joule(struct ctx *c)
+{
+    FILE *d = fopen_in(c->figdir, "joule.dat", "w");
+    FILE *dg = fopen_in(c->figdir, "diagnose.dat", "w");
+    FILE *gr = fopen_in(c->figdir, "diagnose_regions.gp", "w");
+    int blocks = 0, obj = 0;
+    for (size_t i = 0; d && dg && gr && i < c->n; i++) {
+        if (strcmp(c->kinds[i], "joule") != 0)
+            continue;
+        mf_dataset *ds = NULL;
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        mf_diag_result *r = NULL;
+        if (mf_dataset_read(c->paths[i], 0, &ds, NULL) == MF_OK &&
+            mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL) == MF_OK &&
+            mf_diagnose(&m, &r, NULL) == MF_OK) {
+            for (size_t k = 0; k < m.n; k++) {
+                fprintf(d, "%g %g %g\n", m.t[k], m.y[k], r->model_base[k]);
+                fprintf(dg, "%g %g %g %g %g\n", m.t[k], m.y[k], r->model_base[k],
+                        r->model_best[k], m.y[k] - r->model_base[k]);
+            }
+            fprintf(d, "\n\n");
+            fprintf(dg, "\n\n");
+            for (size_t k = 0; k < r->nregions && blocks == 0; k++)
+                fprintf(gr, "set object %d rect from %g, graph 0 to %g, graph 1 fc rgb "
+                            "'orange' fs transparent solid 0.2 noborder\n",
+                        ++obj, r->region_from[k], r->region_to[k]);
+            blocks++;
+        }
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        mf_dataset_free(ds);
+    }
+    if (d)
+        fclose(d);
+    if (dg)
+        fclose(dg);
+    if (gr)
+        fclose(gr);
+    if (!blocks)
+        return;
+    FILE *gp = script(c, "joule.gp", "Joule heating and cooling: recordings and Eq. (2)");
+    if (gp) {
+        fprintf(gp, "set xlabel 'time (s)'\nset ylabel 'temperature (degC)'\nset key top right\nplot ");
+        for (int b = 0; b < blocks; b++)
+            fprintf(gp, "%s'joule.dat' i %d u 1:2 w p pt 7 ps 0.25 t 'recording %d', '' i %d "
+                        "u 1:3 w l lw 1.5 t 'model %d'",
+                    b ? ", " : "", b, b + 1, b, b + 1);
+        fprintf(gp, "\n");
+        fclose(gp);
+    }
+    gp = script(c, "diagnose.gp", "Diagnosis of the first recording: base and improved "
+                                  "model, residual, located regions");
+    if (gp) {
+        fprintf(gp, "load 'diagnose_regions.gp'\nset multiplot layout 2,1\nset ylabel "
+                    "'temperature (degC)'\nset key top right\nplot 'diagnose.dat' i 0 u 1:2 w "
+                    "p pt 7 ps 0.25 t 'recording', '' i 0 u 1:3 w l lw 1.5 t 'base', '' i 0 "
+                    "u 1:4 w l dt 2 lw 1.5 t 'with the mechanism'\nset title ''\nset xlabel "
+                    "'time (s)'\nset ylabel 'residual (K)'\nplot 'diagnose.dat' i 0 u 1:5 w "
+                    "l t 'recording - base'\nunset multiplot\n");
+        fclose(gp);
+    }
+}
+
+static void fig_bending(struct ctx *c)
+{
+    json_t *j = load(c, "bending.json");
+    if (!j)
+        return;
+    FILE *d = fopen_in(c->figdir, "bending.dat", "w");
+    FILE *gp = script(c, "bending.gp", "Actuator: bent shapes (24 psi and below)");
+    size_t k;
+    json_t *row;
+    int b = 0;
+    if (d && gp) {
+        fprintf(gp, "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
+                    "set key outside right\nplot ");
+        json_array_foreach(json_object_get(j, "rows"), k, row)
+        {
+            double p = json_number_value(json_object_get(row, "pressure_psi"));
+            if (p != 8 && p != 16 && p != 24)
+                continue;
+            json_t *sx = json_object_get(row, "shape_x_mm"), *sy = json_object_get(row, "shape_y_mm");
+            for (size_t q = 0; q < json_array_size(sx); q++)
+                fprintf(d, "%g %g\n", json_number_value(json_array_get(sx, q)),
+                        json_number_value(json_array_get(sy, q)));
+            fprintf(d, "\n\n");
+            fprintf(gp, "%s'bending.dat' i %d w l lw 1.5 t '%g psi, hinges %s'", b ? ", " : "",
+                    b, p, json_string_value(json_object_get(row, "active")));
+            b++;
+        }
+        fprintf(gp, "\n");
+    }
+    if (d)
+        fclose(d);
+    if (gp)
+        fclose(gp);
+    json_decref(j);
+}
+
+static void html_escape(FILE *o, const char *s)
+{
+    for (; *s; s++)
+        switch (*s) {
+        case '<': fputs("&lt;", o); break;
+        case '>': fputs("&gt;", o); break;
+        case '&': fputs("&amp;", o); break;
+        default: fputc(*s, o);
+        }
+}
+
+static void embed_file(FILE *o, const char *dir, const char *name, int escape)
+{
+    FILE *f = fopen_in(dir, name, "r");
+    if (!f)
+        return;
+    char buf[8192];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf - 1, f)) > 0) {
+        buf[n] = '\0';
+        if (escape)
+            html_escape(o, buf);
+        else
+            fwrite(buf, 1, n, o);
+    }
+    fclose(f);
+}
+
+int mf_html_report(const char *out, const char *const *paths,
+                   const char *const *kinds, size_t n, mf_error *err)
+{
+    if (system("command -v gnuplot >/dev/null 2>&1") != 0)
+        return mf_fail(err, MF_EIO,
+                       "gnuplot is needed for the figures (make deps installs "
+                       "gnuplot-nox); use --no-report to skip them");
+    struct ctx c = {.out = out, .paths = paths, .kinds = kinds, .n = n};
+    snprintf(c.figdir, sizeof c.figdir, "%s/figures", out);
+    mkdir(c.figdir, 0755);
+    fig_dsc(&c);
+    fig_tma(&c);
+    fig_resistivity(&c);
+    fig_modulus(&c);
+    fig_ogden(&c);
+    fig_joule(&c);
+    fig_bending(&c);
+    for (int k = 0; k < c.nfig; k++) {
+        char cmd[4600];
+        snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s.gp' 2>>gnuplot.log", c.figdir,
+                 c.figs[k].name);
+        if (system(cmd) != 0)
+            return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s.gp (see %s/gnuplot.log)",
+                           c.figdir, c.figs[k].name, c.figdir);
+    }
+    /* the page */
+    char tmp[4400], final[4400];
+    snprintf(final, sizeof final, "%s/report.html", out);
+    snprintf(tmp, sizeof tmp, "%s/report.html.tmp", out);
+    FILE *o = fopen(tmp, "w");
+    if (!o)
+        return mf_fail(err, MF_EIO, "%s: cannot write", tmp);
+    mf_params *P = NULL;
+    char pp[4400];
+    snprintf(pp, sizeof pp, "%s/params.json", out);
+    mf_params_read(pp, &P, NULL);
+    fprintf(o, "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>matfit batch "
+               "report</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:"
+               "auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid "
+               "#ccc;padding:3px 8px;text-align:left}pre{background:#f6f6f6;padding:8px;"
+               "overflow-x:auto;font-size:12px}.warn{background:#fff3cd;padding:8px}"
+               "</style></head><body>\n<h1>matfit batch report</h1>\n");
+    fprintf(o, "<h2>Batch</h2><p>Material <b>%s</b>, batch <b>%s</b>; %zu raw files.</p>\n",
+            P ? mf_params_material(P) : "?", P ? mf_params_batch(P) : "?", n);
+    /* warnings first: every WARNING or note line of the text reports */
+    fprintf(o, "<h2>Warnings</h2><div class='warn'><ul>\n");
+    static const char *reps[] = {"dsc", "tma", "resistivity", "modulus", "ogden", "joule",
+                                 "diagnose"};
+    int nw = 0;
+    for (size_t k = 0; k < sizeof reps / sizeof reps[0]; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "%s.txt", reps[k]);
+        FILE *f = fopen_in(out, name, "r");
+        char line[1024];
+        while (f && fgets(line, sizeof line, f))
+            if (strstr(line, "WARNING") || strstr(line, "not adequate") ||
+                strstr(line, "OUTLIER") || strstr(line, "Verdict: unexplained") ||
+                strstr(line, "Note:")) {
+                fprintf(o, "<li>%s: ", reps[k]);
+                html_escape(o, line);
+                fprintf(o, "</li>\n");
+                nw++;
+            }
+        if (f)
+            fclose(f);
+    }
+    if (!nw)
+        fprintf(o, "<li>none</li>\n");
+    fprintf(o, "</ul></div>\n<h2>Parameters</h2><table><tr><th>quantity</th><th>value</th>"
+               "<th>unit</th><th>std. error</th><th>method</th></tr>\n");
+    for (size_t k = 0; P && k < mf_params_count(P); k++) {
+        mf_quantity q;
+        if (mf_params_get(P, mf_params_name(P, k), &q, NULL) != MF_OK)
+            continue;
+        fprintf(o, "<tr><td>%s</td><td>", q.name);
+        if (q.is_function) {
+            fprintf(o, "%s(%s):", q.fn.form, q.fn.variable);
+            for (size_t j = 0; j < q.fn.npar; j++)
+                fprintf(o, " %s=%.5g", q.fn.names[j], q.fn.value[j]);
+        } else
+            fprintf(o, "%.6g", q.value);
+        fprintf(o, "</td><td>%s</td><td>", q.unit);
+        if (!q.is_function && isfinite(q.se))
+            fprintf(o, "%.3g", q.se);
+        else if (q.is_function) {
+            for (size_t j = 0; j < q.fn.npar; j++)
+                if (isfinite(q.fn.se[j]))
+                    fprintf(o, "%s %.3g ", q.fn.names[j], q.fn.se[j]);
+        }
+        fprintf(o, "</td><td>");
+        html_escape(o, q.method);
+        fprintf(o, "</td></tr>\n");
+    }
+    fprintf(o, "</table>\n");
+    for (int k = 0; k < c.nfig; k++) {
+        fprintf(o, "<h2>%s</h2>\n<figure>", c.figs[k].title);
+        char svg[96];
+        snprintf(svg, sizeof svg, "%s.svg", c.figs[k].name);
+        embed_file(o, c.figdir, svg, 0);
+        fprintf(o, "</figure>\n");
+        char txt[96];
+        const char *rep = strcmp(c.figs[k].name, "bending") == 0 ? NULL : c.figs[k].name;
+        if (rep) {
+            snprintf(txt, sizeof txt, "%s.txt", rep);
+            fprintf(o, "<pre>");
+            embed_file(o, out, txt, 1);
+            fprintf(o, "</pre>\n");
+        }
+    }
+    fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
+               "figures/.</p></body></html>\n");
+    mf_params_free(P);
+    if (fclose(o) != 0 || rename(tmp, final) != 0)
+        return mf_fail(err, MF_EIO, "%s: cannot write", final);
+    return MF_OK;
+}

@@ -1,0 +1,36 @@
+/* matfit — material cards for finite-element solvers from a parameter file.
+ *
+ * CalculiX and Abaqus write the Ogden energy as Σ 2μᵢ/αᵢ² (λ₁^αᵢ + … − 3):
+ * their μᵢ is αᵢμᵢ/2 of Ogden's (docs/PARAMS.md).  ANSYS keeps Ogden's
+ * μᵢ/αᵢ.  Compressibility D₁ = 2/K from a stated bulk modulus (CalculiX
+ * silently replaces D₁ = 0 with K = 20 μ₀).  The CTE is written as the
+ * secant coefficient about the reference temperature ZERO, which is what
+ * *EXPANSION (and ANSYS ALPX with REFT) expect, from the TMA's two tangent
+ * coefficients meeting at the break. */
+#ifndef MATFIT_EXPORT_H
+#define MATFIT_EXPORT_H
+
+#include <stdio.h>
+
+#include "matfit/error.h"
+#include "matfit/params.h"
+
+enum mf_fe_format { MF_FE_CALCULIX = 0, MF_FE_ABAQUS, MF_FE_ANSYS };
+
+typedef struct mf_export_options {
+    int format;
+    double poisson;      /* of the CPLA, default 0.35 */
+    double bulk_factor;  /* silicone K = factor·μ₀, default 1000 */
+    double zero_C;       /* expansion reference, NAN: the TMA's start */
+    int points;          /* temperature table rows, default 12 */
+} mf_export_options;
+void mf_export_options_default(mf_export_options *o);
+
+int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
+                    mf_error *err);
+
+/* The total thermal strain of the TMA's two lines from zero_C to T, and
+ * the secant coefficient the cards carry. */
+double mf_export_thermal_strain(const mf_params *P, double zero_C, double T);
+
+#endif
