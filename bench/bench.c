@@ -81,14 +81,14 @@ static int et_resid(const double *p, double *r, void *d)
 }
 
 /* ---- TMA: the blended model from a fixed start -------------------------- */
-struct tm {
+struct tmadata {
     const double *T;
     double *eps;
     size_t n;
 };
 static int tma_resid(const double *p, double *r, void *d)
 {
-    const struct tm *t = d;
+    const struct tmadata *t = d;
     for (size_t i = 0; i < t->n; i++)
         r[i] = t->eps[i] - mf_tma_model_eval(1, p, t->T[i]);
     return 0;
@@ -149,7 +149,7 @@ int main(int argc, char **argv)
         size_t n = mf_dataset_rows(ds);
         const double *T = mf_dataset_column(ds, "temperature_C", NULL);
         const double *dl = mf_dataset_column(ds, "dimension_change_um", NULL);
-        struct tm t = {T, malloc(n * sizeof(double)), n};
+        struct tmadata t = {T, malloc(n * sizeof(double)), n};
         FILE *f = fopen("build/bench/tma.csv", "w");
         for (size_t i = 0; i < n; i++) {
             t.eps[i] = dl[i] * 1e-3 / L0;
