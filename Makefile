@@ -35,7 +35,7 @@ CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
 .PHONY: all deps demo check check-unit check-cli check-asan bench fuzz \
-        install clean datasets
+        install clean datasets check-browser
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a
 
@@ -136,6 +136,18 @@ build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude $(PKG_CFLAGS) \
 	    -fsanitize=fuzzer,address,undefined $< $(LIB_SRC) -o $@ \
 	    $(PKG_LIBS) -lcsv -lm
+
+# The reference batch's report in headless Chromium, with a screenshot
+# (build/report.png); installs Debian's chromium when run as root.
+check-browser: deps all
+	@command -v chromium >/dev/null 2>&1 || { [ "$$(id -u)" = 0 ] && \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >&2; }
+	$(BUILD)/matfit batch datasets/cpla-ref -o $(BUILD)/browser >/dev/null
+	chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+	    --disable-background-networking --disable-component-update --disable-sync \
+	    --user-data-dir=$$(mktemp -d) --window-size=1100,3000 \
+	    --screenshot=$(BUILD)/report.png file://$$(pwd)/$(BUILD)/browser/report.html
+	@test -s $(BUILD)/report.png && echo "check-browser: screenshot in $(BUILD)/report.png"
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1

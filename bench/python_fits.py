@@ -6,6 +6,7 @@ import json, math, statistics, sys, time
 
 t_import = time.perf_counter()
 import numpy as np
+np.seterr(all="ignore")
 import lmfit
 from scipy.optimize import least_squares, curve_fit
 t_import = time.perf_counter() - t_import
@@ -47,16 +48,104 @@ def read_csv(path):
     return meta, {h: a[:, i] for i, h in enumerate(header)}
 
 
+def loglog(p, T):
+    Eg, Er, Tm, s = p
+    return Er + (Eg - Er) / (1 + ((T + 273.15) / (Tm + 273.15)) ** s)
+
+
+def tma_model(T, e0, b1, b2, Tb, w):
+    x = T - Tb
+    z = np.clip(x / w, -30, 30)
+    sp = np.where(x / w > 30, x, w * np.log1p(np.exp(z)))
+    return e0 + b1 * x + (b2 - b1) * sp
+
+
+def pipeline():
+    """The reference batch in one Python process: reading every file, the
+    tensile chords, E(T), TMA, resistivity, Ogden (20 starts, N = 1..3),
+    the four Joule fits, and a JSON parameter file.  (The DSC analysis,
+    which has no counterpart in lmfit or SciPy, is read but not analysed.)"""
+    import glob, os
+    files = sorted(glob.glob(f"{REF}/**/*.csv", recursive=True))
+    data = {f: read_csv(f) for f in files}
+    out = {}
+    Ts, Es = [], []
+    for f, (meta, c) in data.items():
+        if meta.get("test") != "tensile":
+            continue
+        if "strain" in c:
+            e, s = c["strain"], c["stress_MPa"] * 1e6
+        else:
+            e = c["extension_mm"] / float(meta["gauge_length_mm"])
+            s = c["force_N"] / (float(meta["width_mm"]) * float(meta["thickness_mm"])) * 1e6
+        sel = (e >= 0.0005) & (e <= 0.0025)
+        Ts.append(float(meta["temperature_C"]))
+        Es.append(np.polyfit(e[sel], s[sel], 1)[0])
+    Ts, Es = np.array(Ts), np.array(Es)
+    p, _ = curve_fit(lambda T, a, b, c, d: np.log(loglog([a, b, c, d], T)), Ts, np.log(Es),
+                     p0=[1e9, 1e7, 55, 50], method="lm", maxfev=20000)
+    out["E"] = list(p)
+    for f, (meta, c) in data.items():
+        t = meta.get("test")
+        if t == "tma":
+            eps = c["dimension_change_um"] * 1e-3 / float(meta["initial_height_mm"])
+            q, _ = curve_fit(tma_model, c["temperature_C"], eps,
+                             p0=[0.005, 1.5e-4, 4e-4, 52, 1.0], method="lm", maxfev=20000)
+            out["tma"] = list(q)
+        elif t == "resistance":
+            geo = float(meta["width_mm"]) * float(meta["thickness_mm"]) / float(meta["length_mm"]) * 1e-3
+            out["resistivity"] = list(np.polyfit(c["temperature_C"] - 25, c["resistance_ohm"] * geo, 1))
+        elif t == "uniaxial":
+            lam_, P_ = c["stretch"], c["nominal_stress_MPa"] * 1e6
+            rng = np.random.default_rng(1)
+            best = None
+            for N in (1, 2, 3):
+                for _ in range(20):
+                    x0 = []
+                    for i in range(N):
+                        a = rng.uniform(-8, 8)
+                        x0 += [rng.uniform(0.05e6, 1e6) * np.sign(a), a]
+                    def res(p):
+                        s = np.zeros_like(lam_)
+                        for i in range(N):
+                            s += p[2 * i] * (lam_ ** (p[2 * i + 1] - 1) - lam_ ** (-p[2 * i + 1] / 2 - 1))
+                        return (s - P_) / P_
+                    try:
+                        r = least_squares(res, x0, method="lm", max_nfev=2000)
+                    except Exception:
+                        continue
+                    if best is None or r.cost < best.cost:
+                        best = r
+            out["silicone"] = list(best.x)
+        elif t == "joule":
+            tt, I_, V_, T_ = c["time_s"], c["current_A"], c["voltage_V"], c["temperature_C"]
+            on_ = I_ > 0
+            a1, a0 = np.polyfit(T_[on_], V_[on_] / I_[on_], 1)
+            L_, W_, h_ = (float(meta[k]) * 1e-3 for k in ("length_mm", "width_mm", "thickness_mm"))
+            m_ = float(meta["density_kg_m3"]) * L_ * W_ * h_
+            A_ = 2 * (L_ * W_ + L_ * h_ + W_ * h_)
+            def sim(C, H, Ta, T0):
+                o = np.empty_like(tt); o[0] = T0; Tc = T0
+                for i in range(len(tt) - 1):
+                    a = (I_[i] ** 2 * a1 - H) / C; b = (I_[i] ** 2 * a0 + H * Ta) / C
+                    Tc = -b / a + (Tc + b / a) * math.exp(a * (tt[i + 1] - tt[i])); o[i + 1] = Tc
+                return o
+            q, _ = curve_fit(lambda x, C, H, Ta, T0: sim(C, H, Ta, T0), tt, T_,
+                             p0=[m_ * 1500, A_ * 20, float(meta["ambient_C"]), T_[0]], method="lm")
+            out.setdefault("joule", []).append(list(q))
+    os.makedirs("build/bench", exist_ok=True)
+    json.dump(out, open("build/bench/python_params.json", "w"))
+
+
+if len(sys.argv) > 3 and sys.argv[3] == "--pipeline":
+    pipeline()
+    sys.exit(0)
+
 print(json.dumps({"bench": "python_import", "median_s": t_import, "reps": 1}))
 
 # E(T): the log-logistic in log E, lmfit leastsq from matfit's start
 et = np.loadtxt("build/bench/et.csv", delimiter=",")
 T, E = et[:, 0], et[:, 1]
-
-
-def loglog(p, T):
-    Eg, Er, Tm, s = p
-    return Er + (Eg - Er) / (1 + ((T + 273.15) / (Tm + 273.15)) ** s)
 
 
 def et_fit():
@@ -82,13 +171,6 @@ timed("et_logistic_curve_fit", 9, et_curve_fit)
 # TMA: the softplus-blended segmented model
 tm = np.loadtxt("build/bench/tma.csv", delimiter=",")
 Tt, eps = tm[:, 0], tm[:, 1]
-
-
-def tma_model(T, e0, b1, b2, Tb, w):
-    x = T - Tb
-    z = np.clip(x / w, -30, 30)
-    sp = np.where(x / w > 30, x, w * np.log1p(np.exp(z)))
-    return e0 + b1 * x + (b2 - b1) * sp
 
 
 def tma_fit():

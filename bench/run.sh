@@ -38,6 +38,17 @@ done
 med=$(echo $best | tr ' ' '\n' | sort -g | sed -n 3p)
 rss=$(/usr/bin/time -v "$M" batch --no-report "$REF" -o "$B/batch" 2>&1 >/dev/null | awk -F: '/Maximum resident/ {print $2 + 0}')
 echo "{\"bench\": \"batch_pipeline\", \"median_s\": $med, \"peak_rss_kB\": ${rss:-0}, \"files\": $(find "$REF" -name '*.csv' | wc -l)}" >> "$B/matfit.jsonl"
+# the same stages in one Python process
+if /usr/bin/python3 -c 'import lmfit, scipy' 2>/dev/null; then
+    pt=""
+    for i in 1 2 3; do
+        s=$(date +%s.%N); /usr/bin/python3 bench/python_fits.py "$REF" "$TRE" --pipeline; e=$(date +%s.%N)
+        pt="$pt $(echo "$e $s" | awk '{print $1 - $2}')"
+    done
+    pmed=$(echo $pt | tr ' ' '\n' | sort -g | sed -n 2p)
+    prss=$(/usr/bin/time -v /usr/bin/python3 bench/python_fits.py "$REF" "$TRE" --pipeline 2>&1 >/dev/null | awk -F: '/Maximum resident/ {print $2 + 0}')
+    echo "{\"bench\": \"batch_pipeline\", \"median_s\": $pmed, \"peak_rss_kB\": ${prss:-0}, \"reps\": 3}" >> "$B/python.jsonl"
+fi
 ir=""
 if command -v valgrind >/dev/null 2>&1; then
     valgrind --tool=callgrind --callgrind-out-file="$B/callgrind.out" "$M" batch --no-report "$REF" -o "$B/batch" > /dev/null 2>&1
@@ -79,6 +90,8 @@ for r in mf:
         extra = f"{r['mb'] / r['median_s']:.0f} MB/s; wc -l {r['wc_s']:.3f} s"
     if name == "batch_pipeline":
         extra = f"{r['files']} files, peak RSS {r['peak_rss_kB'] / 1024:.1f} MB"
+        if p:
+            extra += f" (Python {p['peak_rss_kB'] / 1024:.1f} MB; its DSC is read, not analysed)"
     if "samples" in r:
         extra = f"{r['samples']} samples"
     if "rows_each" in r:

@@ -10,12 +10,13 @@
 const char cmd_diagnose_usage[] =
     "Usage: matfit diagnose [OPTIONS] FILE...\n"
     "Compare each joule recording with the lumped model of the paper's\n"
-    "Equation (2): estimate the noise floor from the data alone (with its\n"
-    "AR(1) colour), fit the base model, locate where it and the recording\n"
-    "differ, fit every named mechanism of the registry (sensor_lag,\n"
-    "encapsulation, natural_convection, ambient_drift, heat_capacity_step),\n"
-    "compare them by BIC and give the verdict: none, the mechanism, or\n"
-    "unexplained.\n"
+    "Equation (2), or each tma run with the segmented expansion of ASTM E831:\n"
+    "estimate the noise floor from the data alone (with its AR(1) colour),\n"
+    "fit the base model, locate where it and the recording differ, fit every\n"
+    "named mechanism of the kind's registry (joule: sensor_lag,\n"
+    "encapsulation, natural_convection, ambient_drift, heat_capacity_step;\n"
+    "tma: residual_stress_shrinkage, probe_indentation), compare them by BIC\n"
+    "and give the verdict: none, the mechanism, or unexplained.\n"
     "\n"
     "  --params FILE   simulate the base from the parameter file (its\n"
     "                  resistivity, specific heat and h) instead of fitting it\n"
@@ -80,15 +81,19 @@ int cmd_diagnose(int argc, char **argv)
             bad = 1;
             continue;
         }
-        if (strcmp(mf_dataset_kind(ds), "joule") != 0) {
-            cli_msg("%s: test = %s; 'matfit diagnose' takes joule recordings",
+        int is_tma = strcmp(mf_dataset_kind(ds), "tma") == 0;
+        if (strcmp(mf_dataset_kind(ds), "joule") != 0 && !is_tma) {
+            cli_msg("%s: test = %s; 'matfit diagnose' takes joule recordings and "
+                    "tma runs",
                     argv[i], mf_dataset_kind(ds));
             mf_dataset_free(ds);
             bad = 1;
             continue;
         }
-        if (mf_diag_joule_alloc(ds, d.P, d.recal, &j, &m, &err) != MF_OK ||
-            mf_diagnose(&m, &r, &err) != MF_OK) {
+        mf_diag_tma *tm = NULL;
+        int arc = is_tma ? mf_diag_tma_alloc(ds, &tm, &m, &err)
+                         : mf_diag_joule_alloc(ds, d.P, d.recal, &j, &m, &err);
+        if (arc != MF_OK || mf_diagnose(&m, &r, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
         } else if (c.json) {
@@ -101,6 +106,7 @@ int cmd_diagnose(int argc, char **argv)
         }
         mf_diag_result_free(r);
         mf_diag_joule_free(j);
+        mf_diag_tma_free(tm);
         mf_dataset_free(ds);
     }
     if (c.json && !bad)

@@ -23,7 +23,7 @@ const char cmd_joule_usage[] =
     "  --params FILE         parameter file with 'resistivity' (and 'tg_dsc')\n"
     "  --tg T                Tg in degC (default: tg_dsc of --params, else 55)\n"
     "  --fix-ambient         keep Ta at the recorded ambient_C\n"
-    "  --starts N            multistart starts (default 8)\n"
+    "  --starts N            multistart starts (default 3)\n"
     "  --write-params FILE   add heat_capacity, loss_coefficient,\n"
     "                        specific_heat and h to the parameter file FILE\n"
     "  --material M, --batch B  for a new parameter file\n"

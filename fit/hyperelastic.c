@@ -19,7 +19,7 @@ void mf_hyper_options_default(mf_hyper_options *o)
 {
     o->terms = 0;
     o->weight = MF_WEIGHT_RELATIVE;
-    o->maxeval = 3000;
+    o->maxeval = 1000;
 }
 
 void mf_hyper_data_init(mf_hyper_data *d)

@@ -160,7 +160,7 @@ void mf_joule_options_default(mf_joule_options *o)
 {
     memset(o, 0, sizeof *o);
     o->tg_C = NAN;
-    o->n_starts = 8;
+    o->n_starts = 3;
 }
 
 void mf_joule_result_free(mf_joule_result *r)

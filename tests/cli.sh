@@ -213,6 +213,8 @@ for k in mismatch verdict regions noise_floor rmse_before rmse_after delta_bic c
 expect 0 "diagnose with params" "$M" diagnose --params "$T/p.json" "$R/joule_50mA_2.csv"
 expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
 has "$T/err" "takes joule recordings" "diagnose kind message"
+expect 0 "diagnose tma" "$M" diagnose datasets/concealed/tma_01.csv "$R/tma.csv"
+has "$T/out" "Verdict" "diagnose tma verdict"
 
 # The batch end to end, and its report.
 expect 0 "batch" "$M" batch "$R" -o "$T/batch"

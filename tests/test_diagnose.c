@@ -25,6 +25,8 @@ static void test_concealed(void **s)
     int mech = 0, mech_ok = 0, clean = 0, outside = 0, tight = 0;
     json_object_foreach(files, name, t)
     {
+        if (strncmp(name, "rec_", 4) != 0)
+            continue; /* the joule recordings */
         const char *effect = json_string_value(json_object_get(t, "effect"));
         char path[256];
         snprintf(path, sizeof path, "datasets/concealed/%s", name);
@@ -109,12 +111,55 @@ static void test_noise_floor(void **s)
     }
 }
 
+/* Beyond joule: TMA runs of printed parts (shrinkage, indentation) and
+ * clean runs, from the same generator. */
+static void test_concealed_tma(void **s)
+{
+    (void)s;
+    json_t *truth = json_load_file("datasets/concealed.truth.json", 0, NULL);
+    assert_non_null(truth);
+    const char *name;
+    json_t *t;
+    int mech = 0, ok = 0, clean = 0;
+    json_object_foreach(json_object_get(truth, "files"), name, t)
+    {
+        if (strncmp(name, "tma_", 4) != 0)
+            continue;
+        const char *effect = json_string_value(json_object_get(t, "effect"));
+        char path[256];
+        snprintf(path, sizeof path, "datasets/concealed/%s", name);
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_dataset_read(path, 0, &ds, &err), MF_OK);
+        mf_diag_tma *tm = NULL;
+        mf_diag_model m;
+        assert_int_equal(mf_diag_tma_alloc(ds, &tm, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &r, &err), MF_OK);
+        if (strcmp(effect, "none") == 0) {
+            clean++;
+            assert_string_equal(r->verdict, "none");
+        } else {
+            mech++;
+            ok += strcmp(r->verdict, effect) == 0;
+        }
+        mf_diag_result_free(r);
+        mf_diag_tma_free(tm);
+        mf_dataset_free(ds);
+    }
+    print_message("tma: %d/%d named, %d clean\n", ok, mech, clean);
+    assert_true(mech >= 12 && clean >= 2);
+    assert_true(ok >= 0.9 * mech);
+    json_decref(truth);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_noise_floor),
         cmocka_unit_test(test_concealed),
+        cmocka_unit_test(test_concealed_tma),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);
 }

@@ -200,6 +200,8 @@ static void gen_silicone(void)
                   0.5 * (p.mu[0] * p.alpha[0] + p.mu[1] * p.alpha[1])));
 }
 
+static void gen_concealed_tma(json_t *files);
+
 /* The concealed set for the diagnosis: recordings with physics the
  * registry only approximates, clean ones, and effects outside it; shuffled
  * names, the truth in a separate file. */
@@ -276,12 +278,54 @@ static void gen_concealed(void)
                                       e >= SYN_OUT_OFFSET ? c.event_t : 0.0));
     }
     gsl_rng_free(r);
+    gen_concealed_tma(files);
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/concealed.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",
                             "files", files);
     json_dump_file(doc, tp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_SORT_KEYS);
     json_decref(doc);
+}
+
+/* The concealed TMA runs: shrinkage and indentation of printed parts, and
+ * clean runs, the truth beside the other concealed recordings'. */
+static void gen_concealed_tma(json_t *files)
+{
+    gsl_rng *r = rng_for(801);
+    int effects[14] = {1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 0, 0};
+    for (int i = 13; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
+        int t = effects[i];
+        effects[i] = effects[j];
+        effects[j] = t;
+    }
+    int count[3] = {0};
+    for (int i = 0; i < 14; i++) {
+        struct synth_tma p;
+        synth_tma_default(&p);
+        p.L0_mm = gsl_ran_flat(r, 1, 4);
+        p.cte_below = gsl_ran_flat(r, 60e-6, 200e-6);
+        p.cte_above = p.cte_below * gsl_ran_flat(r, 1.8, 3.5);
+        p.Tg = gsl_ran_flat(r, 45, 65);
+        p.width = gsl_ran_flat(r, 0.5, 2.5);
+        p.T0 = p.Tg - 25;
+        p.T1 = p.Tg + 30;
+        p.noise_um = gsl_ran_flat(r, 0.01, 0.04);
+        int e = effects[i];
+        double k = e ? (double)(count[e]++ % 6) / 5 : 0;
+        /* weak to strong: 6 to 40 times the strain noise */
+        double s = e ? (6 + 34 * k) * p.noise_um / (p.L0_mm * 1e3) : 0;
+        char name[64];
+        snprintf(name, sizeof name, "concealed/tma_%02d.csv", i + 1);
+        FILE *fp = open_rel(name);
+        synth_tma_effect(fp, &p, e, s, r);
+        fclose(fp);
+        static const char *names[3] = {"none", "residual_stress_shrinkage", "probe_indentation"};
+        json_object_set_new(files, name + 10,
+                            json_pack("{s:s, s:f, s:f}", "effect", names[e], "strength", k,
+                                      "parameter", s));
+    }
+    gsl_rng_free(r);
 }
 
 int main(int argc, char **argv)

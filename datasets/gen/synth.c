@@ -357,8 +357,14 @@ void synth_tma_default(struct synth_tma *p)
     p->noise_um = 0.03;
 }
 
-/* A log-cosh knee: the two lines meet at Tg, rounded over ~width. */
 int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng)
+{
+    return synth_tma_effect(fp, p, 0, 0, rng);
+}
+
+/* A log-cosh knee: the two lines meet at Tg, rounded over ~width. */
+int synth_tma_effect(FILE *fp, const struct synth_tma *p, int effect,
+                     double strength, gsl_rng *rng)
 {
     fprintf(fp, "# test = tma\n# initial_height_mm = %.6g\n"
                 "# rate_C_per_min = %.6g\n# sample = synthetic CPLA\n"
@@ -371,6 +377,11 @@ int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng)
     for (int i = 0; i <= n; i++) {
         double T = p->T0 + i * p->dT, x = T - p->Tg;
         double eps = a * x + b * p->width * log(cosh(x / p->width)) - e0;
+        if (effect == 1) /* relaxation of frozen-in orientation, with a tail */
+            eps -= strength * (0.8 * 0.5 * erfc(-(T - p->Tg - 6) / 3.0) +
+                               0.2 * (x > 0 ? 1 - exp(-x / 15) : 0));
+        else if (effect == 2) /* indentation: compliance rising past Tg */
+            eps -= x > 0 ? strength * pow(x / 20, 2.5) : 0;
         double dl = eps * p->L0_mm * 1e3 + gsl_ran_gaussian(rng, p->noise_um);
         fprintf(fp, "%.2f,%.4f,%.5f\n", (T - p->T0) / (p->rate / 60.0), T, dl);
     }

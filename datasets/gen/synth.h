@@ -96,6 +96,11 @@ struct synth_tma {
 };
 void synth_tma_default(struct synth_tma *p);
 int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng);
+/* The same with an effect of printed parts above Tg: 1 shrinkage (an erf
+ * relaxation with a slow tail), 2 probe indentation (growing as the
+ * modulus falls); strength in strain. */
+int synth_tma_effect(FILE *fp, const struct synth_tma *p, int effect,
+                     double strength, gsl_rng *rng);
 
 /* ---- tensile specimen (ASTM D638 Type I) ----------------------------- */
 struct synth_tensile {

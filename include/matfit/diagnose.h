@@ -106,4 +106,15 @@ int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
 void mf_diag_joule_free(mf_diag_joule *j);
 const mf_mechanism *mf_joule_registry(size_t *n);
 
+/* ---- TMA (diagnose/tma.c) ----------------------------------------- */
+
+typedef struct mf_diag_tma mf_diag_tma;
+/* The segmented ASTM E831 expansion as the base; mechanisms of printed
+ * parts above Tg (residual_stress_shrinkage, probe_indentation).  The
+ * independent variable is the temperature. */
+int mf_diag_tma_alloc(mf_dataset *ds, mf_diag_tma **out, mf_diag_model *model,
+                      mf_error *err);
+void mf_diag_tma_free(mf_diag_tma *t);
+const mf_mechanism *mf_tma_registry(size_t *n);
+
 #endif
