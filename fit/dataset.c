@@ -372,6 +372,19 @@ nomem:
     return NULL;
 }
 
+int mf_dataset_check_increasing(const mf_dataset *ds, const char *name,
+                                const double *v, const char *what,
+                                mf_error *err)
+{
+    for (size_t i = 1; i < ds->nrows; i++)
+        if (!(v[i] > v[i - 1]))
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: %s = %g does not increase (previous row %g); "
+                           "expected %s",
+                           ds->path, ds->row_line[i], name, v[i], v[i - 1], what);
+    return MF_OK;
+}
+
 /* ---- reading -------------------------------------------------------- */
 
 struct reader {

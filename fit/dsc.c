@@ -640,12 +640,9 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
     if (!q)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);
-    for (size_t i = 1; i < n; i++)
-        if (!(T[i] > T[i - 1]))
-            return mf_fail(err, MF_EINPUT,
-                           "%s:%ld: temperature_C = %g does not increase; "
-                           "expected a heating scan",
-                           path, mf_dataset_row_line(ds, i), T[i]);
+    if ((rc = mf_dataset_check_increasing(ds, "temperature_C", T, "a heating scan",
+                                          err)))
+        return rc;
     if (n < 50)
         return mf_fail(err, MF_EINPUT,
                        "%s: %zu rows; the DSC analysis needs at least 50",

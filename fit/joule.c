@@ -234,12 +234,9 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     const double *T = I ? mf_dataset_column(ds, "temperature_C", err) : NULL;
     if (!T)
         return MF_EINPUT;
-    for (size_t i = 1; i < n; i++)
-        if (!(t[i] > t[i - 1]))
-            return mf_fail(err, MF_EINPUT,
-                           "%s:%ld: time_s = %g does not increase (previous "
-                           "row %g); expected rows in recording order",
-                           path, mf_dataset_row_line(ds, i), t[i], t[i - 1]);
+    if ((rc = mf_dataset_check_increasing(ds, "time_s", t, "rows in recording order",
+                                          err)))
+        return rc;
     const char *drive = mf_dataset_meta_string(ds, "drive");
     int vsource = drive && strcmp(drive, "voltage") == 0;
 

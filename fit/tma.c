@@ -131,13 +131,9 @@ int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
     if (!dL)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);
-    for (size_t i = 1; i < n; i++)
-        if (!(T[i] > T[i - 1]))
-            return mf_fail(err, MF_EINPUT,
-                           "%s:%ld: temperature_C = %g does not increase; "
-                           "expected a heating scan",
-                           mf_dataset_path(ds), mf_dataset_row_line(ds, i),
-                           T[i]);
+    if ((rc = mf_dataset_check_increasing(ds, "temperature_C", T, "a heating scan",
+                                          err)))
+        return rc;
     mf_tma_result *r = calloc(1, sizeof *r);
     if (!r)
         return mf_fail(err, MF_ENOMEM, "out of memory");

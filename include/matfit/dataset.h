@@ -63,6 +63,13 @@ int mf_dataset_meta_number(const mf_dataset *ds, const char *key, double *out,
 int mf_dataset_meta_number_or(const mf_dataset *ds, const char *key,
                               double dflt, double *out, mf_error *err);
 
+/* MF_EINPUT, naming the file and line, unless column v (named `name`)
+ * strictly increases; `what` says what the rows should be, e.g. "a heating
+ * scan". */
+int mf_dataset_check_increasing(const mf_dataset *ds, const char *name,
+                                const double *v, const char *what,
+                                mf_error *err);
+
 /* The kinds of FORMATS.md v1, for `matfit info` and the batch runner. */
 size_t mf_kind_count(void);
 const char *mf_kind_name(size_t i);
