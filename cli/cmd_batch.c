@@ -26,6 +26,7 @@ const char cmd_batch_usage[] =
     "  --batch B             (default: the folder's name)\n"
     "  --filler-fraction F   for the DSC crystallinity (default 0.2, CPLA)\n"
     "  --no-report           skip figures and HTML\n"
+    "  --png                 figures as PNG as well as SVG\n"
     "  -h, --help            this help\n";
 
 int cmd_dsc(int, char **);
@@ -72,7 +73,7 @@ static int visit(const char *path, const struct stat *st, int flag,
 
 struct batch_opts {
     const char *material, *batch, *filler;
-    int no_report;
+    int no_report, png;
 };
 
 static int bopt(int opt, const char *arg, void *ctx)
@@ -83,6 +84,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'B': b->batch = arg; return CLI_OK;
     case 'f': b->filler = arg; return CLI_OK;
     case 'n': b->no_report = 1; return CLI_OK;
+    case 'p': b->png = 1; return CLI_OK;
     default: return CLI_USAGE;
     }
 }
@@ -144,8 +146,9 @@ int cmd_batch(int argc, char **argv)
         {"batch", required_argument, NULL, 'B'},
         {"filler-fraction", required_argument, NULL, 'f'},
         {"no-report", no_argument, NULL, 'n'},
+        {"png", no_argument, NULL, 'p'},
         {0, 0, 0, 0}};
-    struct batch_opts bo = {NULL, NULL, "0.2", 0};
+    struct batch_opts bo = {NULL, NULL, "0.2", 0, 0};
     struct cli_common c;
     int first;
     int rc = cli_parse("batch", argc, argv, extra, &c, bopt, &bo, &first);
@@ -232,6 +235,17 @@ int cmd_batch(int argc, char **argv)
         if (r1 || r2 || r3)
             cli_msg("batch: the actuator model needs E and resistivity; not run "
                     "in full");
+        /* a bending recording of the actuator: compared with the model */
+        for (size_t i = 0; !r2 && i < found.n; i++)
+            if (strcmp(found.kind[i], "bending") == 0) {
+                char p4[4200];
+                snprintf(p4, sizeof p4, "%s/bending_compare.txt", out);
+                char *cmp[] = {"predict", "bending", "--params", params, "--compare",
+                               found.path[i], "-o", p4};
+                if (cmd_predict(8, cmp) != CLI_OK)
+                    bad = 1;
+                break;
+            }
     }
     /* the diagnosis of every Joule recording */
     progress(++step, total, "diagnosis");
@@ -264,7 +278,7 @@ int cmd_batch(int argc, char **argv)
             paths[i] = found.path[i];
             kinds[i] = found.kind[i];
         }
-        if (mf_html_report(out, paths, kinds, found.n, &err) != MF_OK) {
+        if (mf_html_report(out, paths, kinds, found.n, bo.png, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
         }

@@ -66,6 +66,18 @@ static int ocombine(void *const *res, mf_dataset *const *ds, size_t n,
     if (rc == MF_OK)
         rc = mf_hyper_fit(&d, &oc->o, &oc->res, err);
     mf_hyper_data_free(&d);
+    /* a recording whose strain came from the crosshead (Marechal et al.'s
+     * Dragon Skin 30 curve, for one) overstates the stretch */
+    for (size_t i = 0; rc == MF_OK && i < n; i++) {
+        const char *sm = mf_dataset_meta_string(ds[i], "strain_measurement");
+        if (sm && strcmp(sm, "crosshead") == 0) {
+            size_t l = strlen(oc->res.warnings);
+            snprintf(oc->res.warnings + l, sizeof oc->res.warnings - l,
+                     "%s%s: strain from the crosshead (grips and shoulders "
+                     "included): stretches overstated, moduli understated",
+                     l ? "; " : "", mf_dataset_path(ds[i]));
+        }
+    }
     return rc;
 }
 

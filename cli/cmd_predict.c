@@ -486,7 +486,7 @@ int cmd_predict(int argc, char **argv)
     struct predict_opts o;
     memset(&o, 0, sizeof o);
     o.ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 400, 0.5, 0};
-    o.bo = (mf_bending_options){0, NAN, 12};
+    o.bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0};
     o.unit = 6894.757293168361;
     int lockmode = strcmp(what, "lock") == 0;
     double dp[] = {4, 8, 12, 16, 18, 20, 24};

@@ -468,7 +468,7 @@ static void embed_file(FILE *o, const char *dir, const char *name, int escape)
 }
 
 int mf_html_report(const char *out, const char *const *paths,
-                   const char *const *kinds, size_t n, mf_error *err)
+                   const char *const *kinds, size_t n, int png, mf_error *err)
 {
     if (system("command -v gnuplot >/dev/null 2>&1") != 0)
         return mf_fail(err, MF_EIO,
@@ -491,6 +491,16 @@ int mf_html_report(const char *out, const char *const *paths,
         if (system(cmd) != 0)
             return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s.gp (see %s/gnuplot.log)",
                            c.figdir, c.figs[k].name, c.figdir);
+        if (png) {
+            /* the same script, its terminal and output set to PNG first */
+            snprintf(cmd, sizeof cmd,
+                     "cd '%s' && gnuplot -e \"load '%s.gp'; set terminal png size 760,520; "
+                     "set output '%s.png'; replot\" 2>>gnuplot.log",
+                     c.figdir, c.figs[k].name, c.figs[k].name);
+            if (system(cmd) != 0)
+                return mf_fail(err, MF_EIO, "gnuplot could not write %s/%s.png", c.figdir,
+                               c.figs[k].name);
+        }
     }
     /* the page */
     char tmp[4400], final[4400];

@@ -6,7 +6,8 @@
 
 #include "matfit/error.h"
 
+/* png: each figure also as PNG (gnuplot's png terminal). */
 int mf_html_report(const char *out, const char *const *paths,
-                   const char *const *kinds, size_t n, mf_error *err);
+                   const char *const *kinds, size_t n, int png, mf_error *err);
 
 #endif

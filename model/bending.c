@@ -271,7 +271,10 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
     double kappa[2 * MF_HINGES + 2];
     for (int i = 0; i < ns; i++) {
         int hot = s[i].hinge && (active & (1u << (s[i].hinge - 1)));
-        kappa[i] = curvature(m, a, o, s[i].t_mm, hot ? Th : a->ambient_C, p);
+        double Ti = hot ? Th : a->ambient_C;
+        if (s[i].hinge && o && o->use_each && isfinite(o->hinge_T_each[s[i].hinge - 1]))
+            Ti = o->hinge_T_each[s[i].hinge - 1];
+        kappa[i] = curvature(m, a, o, s[i].t_mm, Ti, p);
         if (!isfinite(kappa[i]))
             return mf_fail(err, MF_EDOMAIN, "bending: E(T) cannot be evaluated");
         if (s[i].hinge)

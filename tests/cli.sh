@@ -238,6 +238,15 @@ expect 1 "batch with a bad file" "$M" batch "$T/mixed" -o "$T/mixedout" --no-rep
 has "$T/err" "05_text_number.csv:6" "batch names the bad file"
 [ -s "$T/mixedout/params.json" ] && ok || bad "batch wrote no parameters for the good files"
 expect 2 "batch without -o" "$M" batch "$R"
+[ -s "$T/batch/bending_compare.txt" ] && ok || bad "batch did not compare the bending recording"
+expect 0 "predict bending compare" "$M" predict bending --params "$T/p.json" --compare "$R/bending.csv"
+has "$T/out" "rms difference" "bending comparison"
+expect 0 "batch png" "$M" batch "$R" -o "$T/batchpng" --png
+[ -s "$T/batchpng/figures/tma.png" ] && ok || bad "batch --png wrote no PNG"
+if [ -d "$SHARED/external/dragonskin30" ]; then
+    expect 0 "ogden dragon skin" "$M" ogden "$SHARED/external/dragonskin30/dragonskin30_uniaxial.csv"
+    has "$T/out" "strain from the crosshead" "crosshead caveat"
+fi
 
 # matfit check: the same batch passes against itself; a shifted one fails.
 expect 0 "check self" "$M" check "$T/batch/params.json" --against "$T/batch/params.json"

@@ -76,7 +76,7 @@ static void test_bending_physics(void **s)
     mf_materials m = mats();
     mf_actuator a;
     mf_actuator_default(&a);
-    mf_bending_options o = {0, 65.0, 12}; /* a hinge heated to 65 °C */
+    mf_bending_options o = {0, 65.0, 12, {NAN, NAN, NAN}, 0}; /* a hinge heated to 65 °C */
     double psi = 6894.757293168361;
     mf_bending_row r0, rh, rn;
     assert_int_equal(mf_bending_predict(&m, &a, &o, 0, 7, &r0, NULL), MF_OK);
@@ -123,7 +123,7 @@ static void test_lock(void **s)
     mf_materials m = mats();
     mf_actuator a;
     mf_actuator_default(&a);
-    mf_bending_options o = {0, 65.0, 12};
+    mf_bending_options o = {0, 65.0, 12, {NAN, NAN, NAN}, 0};
     mf_lock_result r;
     assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &r, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++) {

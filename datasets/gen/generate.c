@@ -18,6 +18,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "matfit/actuator.h"
 #include "synth.h"
 
 static char outdir[4096];
@@ -328,6 +329,69 @@ static void gen_concealed_tma(json_t *files)
     gsl_rng_free(r);
 }
 
+/* The reference actuator's bending recording (FORMATS.md `bending`): the
+ * model of model/bending.c on the batch's true materials, with physics the
+ * model leaves out — the hinge hotter than the heating model says (62 °C,
+ * the CPLA under the surface the paper's IR gun saw at 58 °C), heat
+ * spreading into the neighbouring hinges (+25 % of the rise), and a sag
+ * under gravity (0.4° per hinge) — and 0.5° of reading noise. */
+static void gen_bending(void)
+{
+    mf_actuator a;
+    mf_actuator_default(&a);
+    mf_materials m;
+    memset(&m, 0, sizeof m);
+    m.E.is_function = 1;
+    snprintf(m.E.fn.form, sizeof m.E.fn.form, "log_logistic");
+    m.E.fn.npar = 4;
+    double ep[4] = {1.0e9, 10.0e6, 56.6, 81.7};
+    memcpy(m.E.fn.value, ep, sizeof ep);
+    m.rho.is_function = 1;
+    snprintf(m.rho.fn.form, sizeof m.rho.fn.form, "linear");
+    m.rho.fn.npar = 3;
+    struct synth_resistance sr;
+    synth_resistance_default(&sr);
+    m.rho.fn.value[0] = sr.rho25;
+    m.rho.fn.value[1] = sr.rho25 * sr.alpha;
+    m.rho.fn.value[2] = 25;
+    m.c_cpla = 1800;
+    m.density = 1210;
+    m.h = 45;
+    m.k_cpla = a.cpla_k;
+    m.mu0 = 0.5 * (0.17e6 * 2.4 + 0.0025e6 * 5.5);
+    m.tg_C = 57;
+    gsl_rng *r = rng_for(901);
+    FILE *fp = open_out("bending.csv");
+    fprintf(fp, "# test = bending\n# actuator = the paper's SPA (reference)\n"
+                "# hinges = 3\n# drive = 12 V per activated hinge\n"
+                "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
+    static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
+    static const unsigned sets[4] = {1, 2, 4, 7};
+    static const int names[4] = {1, 2, 3, 123};
+    for (int s = 0; s < 4; s++)
+        for (int k = 0; k < 7; k++) {
+            mf_bending_options o = {0, NAN, 12, {0}, 1};
+            for (int h = 0; h < MF_HINGES; h++) {
+                int hot = sets[s] & (1u << h);
+                int near = (h > 0 && (sets[s] & (1u << (h - 1)))) ||
+                           (h < MF_HINGES - 1 && (sets[s] & (1u << (h + 1))));
+                o.hinge_T_each[h] = hot ? 62.0 : a.ambient_C + (near ? 0.25 * (62.0 - a.ambient_C) : 0);
+            }
+            mf_bending_row row;
+            mf_bending_predict(&m, &a, &o, psi[k] * 6894.757293168361, sets[s], &row, NULL);
+            fprintf(fp, "%g,%d", psi[k], names[s]);
+            for (int h = 0; h < MF_HINGES; h++)
+                fprintf(fp, ",%.2f", row.joint_deg[h] + 0.4 + gsl_ran_gaussian(r, 0.5));
+            fputc('\n', fp);
+        }
+    fclose(fp);
+    gsl_rng_free(r);
+    json_object_set_new(truth, "bending.csv",
+                        json_pack("{s:f, s:f, s:f, s:f}", "hinge_C", 62.0,
+                                  "spreading_fraction", 0.25, "sag_deg", 0.4,
+                                  "noise_deg", 0.5));
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -349,6 +413,7 @@ int main(int argc, char **argv)
     gen_tma();
     gen_tensile();
     gen_silicone();
+    gen_bending();
     gen_concealed();
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
