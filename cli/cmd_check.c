@@ -18,7 +18,7 @@ const char cmd_check_usage[] =
     "\n"
     "  --against FILE    the reference parameter file (required)\n"
     "  --tolerance FILE  tolerances (default docs/tolerances.json beside the\n"
-    "                    binary's source, else 10 %% relative for everything)\n"
+    "                    binary's source, else 10 % relative for everything)\n"
     "  --json            machine-readable output\n"
     "  -o FILE           write the output to FILE (atomically)\n"
     "  -h, --help        this help\n";

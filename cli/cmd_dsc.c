@@ -19,7 +19,7 @@ const char cmd_dsc_usage[] =
     "regions. The heat-flow sign comes from the 'exo' metadata.\n"
     "\n"
     "  --filler-fraction F   filler mass fraction, w = 1 - F (default 0)\n"
-    "  --dh100 H             enthalpy of 100 %% crystalline polymer, J/g\n"
+    "  --dh100 H             enthalpy of 100 % crystalline polymer, J/g\n"
     "                        (default 93, PLA)\n"
     "  --threshold K         event detection threshold in noise sd (default 6)\n"
     "  --tg-before A:B, --tg-after A:B\n"

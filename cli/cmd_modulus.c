@@ -12,7 +12,7 @@ const char cmd_modulus_usage[] =
     "Usage: matfit modulus [OPTIONS] FILE...\n"
     "Young's modulus of tensile specimens (test = tensile), any number at any\n"
     "temperatures: per specimen by the ISO 527-1 chord (least-squares slope\n"
-    "between 0.05 %% and 0.25 %% strain; a chord too noisy to resolve falls\n"
+    "between 0.05 % and 0.25 % strain; a chord too noisy to resolve falls\n"
     "back to the regression over the linear region, and says so), with\n"
     "ASTM D638 toe compensation where the curve starts with slack; grouped by\n"
     "temperature with Grubbs outlier flags; and E(T) through the glass\n"

@@ -1,8 +1,10 @@
 /* matfit params FILE...: validate parameter files and list what they hold. */
 #include "cli.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "matfit/params.h"
 
@@ -10,20 +12,119 @@ const char cmd_params_usage[] =
     "Usage: matfit params [OPTIONS] PARAMS...\n"
     "Validate parameter files (docs/PARAMS.md: schema, version, units) and\n"
     "list their quantities with units, uncertainties and methods.\n"
+    "With --set, add or replace measured quantities no fit here produces (a\n"
+    "datasheet's thermal conductivity, say) in one file, written to -o:\n"
+    "  matfit params p.json --set 'conductivity=0.30+-0.02 W/(m*K)' \\\n"
+    "                --source 'hot-disk, ISO 22007-2' -o p2.json\n"
     "\n"
+    "  --set 'NAME=VALUE[+-SE] UNIT'  a scalar quantity (repeatable); the unit\n"
+    "                must be the quantity's unit (docs/PARAMS.md)\n"
+    "  --source TEXT how the set values were obtained (their method; required\n"
+    "                with --set)\n"
     "  --json        print the validated file(s) as JSON\n"
     "  -o FILE       write the output to FILE (atomically)\n"
     "  -h, --help    this help\n";
 
+struct popts {
+    const char *set[32];
+    int nset;
+    const char *source;
+};
+
+static int popt(int opt, const char *arg, void *ctx)
+{
+    struct popts *o = ctx;
+    if (opt == 's') {
+        if (o->nset >= 32)
+            return cli_usage("params", "at most 32 --set options");
+        o->set[o->nset++] = arg;
+    } else if (opt == 'S')
+        o->source = arg;
+    else
+        return CLI_USAGE;
+    return CLI_OK;
+}
+
+/* Parses NAME=VALUE[+-SE] UNIT into its parts; 0 or a usage error. */
+static int parse_set(const char *arg, char *name, size_t nn, double *v, double *se,
+                     char *unit, size_t nu)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg || (size_t)(eq - arg) >= nn)
+        return cli_usage("params", "--set '%s': expected NAME=VALUE[+-SE] UNIT", arg);
+    snprintf(name, nn, "%.*s", (int)(eq - arg), arg);
+    char *end;
+    errno = 0;
+    *v = strtod(eq + 1, &end);
+    if (end == eq + 1 || errno || !isfinite(*v))
+        return cli_usage("params", "--set '%s': '%s' is not a number", arg, eq + 1);
+    *se = NAN;
+    if (strncmp(end, "+-", 2) == 0) {
+        const char *p = end + 2;
+        *se = strtod(p, &end);
+        if (end == p || !(*se >= 0) || !isfinite(*se))
+            return cli_usage("params", "--set '%s': the standard error after +- is not a "
+                                       "non-negative number", arg);
+    }
+    while (*end == ' ')
+        end++;
+    if (!*end || strlen(end) >= nu)
+        return cli_usage("params", "--set '%s': expected a unit after the value", arg);
+    snprintf(unit, nu, "%s", end);
+    return CLI_OK;
+}
+
+/* --set: one file in, the same with the given quantities, written atomically. */
+static int set_quantities(const char *path, const struct popts *o, const char *dest)
+{
+    if (!dest)
+        return cli_usage("params", "--set needs -o FILE for the new parameter file");
+    if (!o->source || !*o->source)
+        return cli_usage("params", "--set needs --source saying how the values were obtained");
+    mf_error err = {0};
+    mf_params *P = NULL;
+    if (mf_params_read(path, &P, &err) != MF_OK)
+        return cli_fail(&err);
+    mf_prov *prov = mf_prov_alloc();
+    mf_prov_add_setting(prov, "source", o->source);
+    int rc = CLI_OK;
+    for (int k = 0; k < o->nset && rc == CLI_OK; k++) {
+        char name[64], unit[32];
+        double v = NAN, se = NAN;
+        if ((rc = parse_set(o->set[k], name, sizeof name, &v, &se, unit, sizeof unit)))
+            break;
+        char method[300];
+        snprintf(method, sizeof method, "given: %s", o->source);
+        if (mf_params_set_scalar(P, name, name, v, unit, se, method, prov, &err) != MF_OK)
+            rc = cli_fail(&err);
+    }
+    if (rc == CLI_OK && mf_params_write(P, dest, &err) != MF_OK)
+        rc = cli_fail(&err);
+    mf_prov_free(prov);
+    mf_params_free(P);
+    return rc;
+}
+
 int cmd_params(int argc, char **argv)
 {
+    static const struct option extra[] = {{"set", required_argument, NULL, 's'},
+                                          {"source", required_argument, NULL, 'S'},
+                                          {0, 0, 0, 0}};
+    struct popts o = {0};
     struct cli_common c;
     int first;
-    int rc = cli_parse("params", argc, argv, NULL, &c, NULL, NULL, &first);
+    int rc = cli_parse("params", argc, argv, extra, &c, popt, &o, &first);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
     if (first >= argc)
         return cli_usage("params", "no parameter files");
+    if (o.nset) {
+        if (first != argc - 1)
+            return cli_usage("params", "--set takes exactly one parameter file");
+        return set_quantities(argv[first], &o, c.output);
+    }
+    if (o.source)
+        return cli_usage("params", "--source goes with --set");
     struct cli_out out;
     if ((rc = cli_out_open(&out, c.output)) != CLI_OK)
         return rc;

@@ -16,6 +16,7 @@
 #include "matfit/forms.h"
 #include "matfit/hyperelastic.h"
 #include "matfit/joule.h"
+#include "matfit/modulus.h"
 #include "matfit/params.h"
 #include "matfit/tma.h"
 
@@ -57,15 +58,34 @@ static FILE *script(struct ctx *c, const char *name, const char *title)
         return NULL;
     char base[64];
     snprintf(base, sizeof base, "%.*s", (int)(strlen(name) - 3), name);
-    fprintf(gp, "# %s (matfit): edit and rerun 'gnuplot %s' to restyle\n"
-                "set terminal svg size 760,520 dynamic font 'sans,11'\n"
-                "set output '%s.svg'\nset title \"%s\" noenhanced\nset grid\n"
+    fprintf(gp, "# %s (matfit): edit and rerun 'gnuplot %s' to restyle,\n"
+                "# or 'gnuplot -e png=1 %s' for a PNG\n"
+                "if (exists('png')) {\n  set terminal png size 760,520\n  set output '%s.png'\n"
+                "} else {\n  set terminal svg size 760,520 dynamic font 'sans,11'\n"
+                "  set output '%s.svg'\n}\nset title \"%s\" noenhanced\nset grid\n"
                 "set key top left noenhanced\n",
-            title, name, base, title);
+            title, name, name, base, base, title);
     snprintf(c->figs[c->nfig].name, sizeof c->figs[0].name, "%s", base);
     snprintf(c->figs[c->nfig].title, sizeof c->figs[0].title, "%s", title);
     c->nfig++;
     return gp;
+}
+
+/* Two panes, data and fit above, residuals below on the same x axis: the
+ * top one is begun here, the bottom one drawn by residual_pane(). */
+static void top_pane(FILE *gp)
+{
+    fprintf(gp, "set multiplot layout 2,1\nset format x ''\n");
+}
+
+static void residual_pane(FILE *gp, const char *xlabel, const char *ylabel,
+                          const char *plot)
+{
+    fprintf(gp, "unset arrow\nunset logscale y\nset format x '%%g'\n"
+                "set title ''\nset key off\nset xlabel '%s'\nset ylabel '%s'\n"
+                "set arrow from graph 0, first 0 to graph 1, first 0 nohead lc 'gray'\n"
+                "plot %s\nunset multiplot\n",
+            xlabel, ylabel, plot);
 }
 
 static const char *first_of(const struct ctx *c, const char *kind)
@@ -98,47 +118,72 @@ static void fig_dsc(struct ctx *c)
     const double *q = mf_dataset_column(ds, "heat_flow_mW", NULL);
     FILE *d = fopen_in(c->figdir, "dsc.dat", "w");
     json_t *con = json_object_get(json_object_get(j, "tg"), "construction");
+    json_t *tg = json_object_get(j, "tg");
+    /* the inflection tangent is drawn across the step only, lest it set the scale */
+    double tlo = json_number_value(json_object_get(tg, "onset_C")) - 8;
+    double thi = json_number_value(json_object_get(tg, "end_C")) + 8;
     for (size_t i = 0; d && i < mf_dataset_rows(ds); i++) {
         double t = T[i];
         fprintf(d, "%g %g", t, sgn * q[i] / mass);
-        if (con)
+        if (con) {
+            double tan = line_at(json_object_get(con, "tangent"), t);
             fprintf(d, " %g %g %g", line_at(json_object_get(con, "before"), t),
                     line_at(json_object_get(con, "after"), t),
-                    line_at(json_object_get(con, "tangent"), t));
+                    t >= tlo && t <= thi ? tan : NAN);
+        } else
+            fprintf(d, " NaN NaN NaN");
         fputc('\n', d);
     }
     if (d)
         fclose(d);
+    /* one block per thermal event: the curve and the baseline it is
+     * integrated against (ISO 11357-3), so the area, the enthalpy, can be
+     * shaded between them */
+    FILE *ev = fopen_in(c->figdir, "dsc_events.dat", "w");
+    size_t nev = 0;
+    char evplot[2048] = "";
+    size_t k;
+    json_t *e;
+    json_array_foreach(json_object_get(j, "events"), k, e)
+    {
+        json_t *lim = json_object_get(e, "limits_C");
+        double lo = json_number_value(json_array_get(lim, 0));
+        double hi = json_number_value(json_array_get(lim, 1));
+        int exo_ev = strcmp(json_string_value(json_object_get(e, "kind")), "exotherm") == 0;
+        for (size_t i = 0; ev && i < mf_dataset_rows(ds); i++) {
+            double t = T[i];
+            if (t < lo || t > hi)
+                continue;
+            double w = hi > lo ? (t - lo) / (hi - lo) : 0;
+            double bl = (1 - w) * line_at(json_object_get(e, "baseline_before"), t) +
+                        w * line_at(json_object_get(e, "baseline_after"), t);
+            fprintf(ev, "%g %g %g\n", t, sgn * q[i] / mass, bl);
+        }
+        if (ev)
+            fprintf(ev, "\n\n");
+        size_t used = strlen(evplot);
+        snprintf(evplot + used, sizeof evplot - used,
+                 "'dsc_events.dat' i %zu u 1:2:3 w filledcurves fc '%s' fs transparent "
+                 "solid 0.35 noborder t '%s %.1f J/g', ",
+                 nev, exo_ev ? "red" : "blue", exo_ev ? "exotherm" : "endotherm",
+                 json_number_value(json_object_get(e, "enthalpy_J_per_g")));
+        nev++;
+    }
+    if (ev)
+        fclose(ev);
     FILE *gp = script(c, "dsc.gp", "DSC: heat flow with the glass transition and events");
     if (!gp)
         goto out;
     fprintf(gp, "set xlabel 'temperature (degC)'\nset ylabel 'heat flow (W/g, exo up)'\n");
-    json_t *tg = json_object_get(j, "tg");
     if (json_is_object(tg)) {
-        double lo = json_number_value(json_object_get(tg, "onset_C")) - 15;
-        double hi = json_number_value(json_object_get(tg, "end_C")) + 15;
         fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt 2 lc 'gray'\n",
                 json_number_value(json_object_get(tg, "onset_C")),
                 json_number_value(json_object_get(tg, "onset_C")));
         fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt 3 lc 'gray'\n",
                 json_number_value(json_object_get(tg, "midpoint_C")),
                 json_number_value(json_object_get(tg, "midpoint_C")));
-        (void)lo;
-        (void)hi;
     }
-    size_t k;
-    json_t *e;
-    json_array_foreach(json_object_get(j, "events"), k, e)
-    {
-        json_t *lim = json_object_get(e, "limits_C");
-        fprintf(gp, "set object %zu rect from %g, graph 0 to %g, graph 1 fc rgb '%s' "
-                    "fs transparent solid 0.15 noborder\n",
-                k + 1, json_number_value(json_array_get(lim, 0)),
-                json_number_value(json_array_get(lim, 1)),
-                strcmp(json_string_value(json_object_get(e, "kind")), "exotherm") == 0
-                    ? "red" : "blue");
-    }
-    fprintf(gp, "plot 'dsc.dat' u 1:2 w l lw 1.5 t 'heat flow'");
+    fprintf(gp, "plot %s'dsc.dat' u 1:2 w l lw 1.5 lc 'black' t 'heat flow'", evplot);
     if (con)
         fprintf(gp, ", '' u 1:3 w l dt 2 t 'baseline before Tg', '' u 1:4 w l dt 2 t "
                     "'baseline after Tg', '' u 1:5 w l dt 4 t 'inflection tangent'");
@@ -176,14 +221,15 @@ static void fig_tma(struct ctx *c)
     FILE *gp = script(c, "tma.gp", "TMA: strain with the two lines and the break");
     if (!gp)
         goto out;
-    fprintf(gp, "set multiplot layout 2,1\nset ylabel 'dL/L0 (um/m)'\nset format x ''\n"
+    top_pane(gp);
+    fprintf(gp, "set ylabel 'dL/L0 (um/m)'\n"
                 "set arrow from %g, graph 0 to %g, graph 1 nohead dt 3\n"
                 "plot 'tma.dat' u 1:2 w p pt 7 ps 0.3 t 'data', '' u 1:3 w l lw 2 t "
                 "'segmented fit', '' u 1:5 w l dt 2 t 'below Tg', '' u 1:6 w l dt 2 t "
-                "'above Tg'\nunset arrow\nset format x '%%g'\nset xlabel "
-                "'temperature (degC)'\nset ylabel 'residual (um/m)'\nset title ''\n"
-                "plot 'tma.dat' u 1:4 w p pt 7 ps 0.3 notitle\nunset multiplot\n",
+                "'above Tg'\n",
             p[3], p[3]);
+    residual_pane(gp, "temperature (degC)", "residual (um/m)",
+                  "'tma.dat' u 1:4 w p pt 7 ps 0.3");
     fclose(gp);
 out:
     mf_dataset_free(ds);
@@ -221,10 +267,14 @@ static void fig_resistivity(struct ctx *c)
         fclose(d);
     FILE *gp = script(c, "resistivity.gp", "Resistivity: heating and cooling branches");
     if (gp) {
-        fprintf(gp, "set xlabel 'temperature (degC)'\nset ylabel 'resistivity (ohm m)'\n"
+        top_pane(gp);
+        fprintf(gp, "set ylabel 'resistivity (ohm m)'\n"
                     "plot 'resistivity.dat' i 0 u 1:2 w lp pt 7 ps 0.5 t 'heating', '' i 1 "
                     "u 1:2 w lp pt 5 ps 0.5 t 'cooling', '' i 0:1 u 1:3 w l lw 2 lc 'black' "
                     "t 'linear approximation'\n");
+        residual_pane(gp, "temperature (degC)", "data - line (ohm m)",
+                      "'resistivity.dat' i 0 u 1:($2-$3) w lp pt 7 ps 0.5, '' i 1 u "
+                      "1:($2-$3) w lp pt 5 ps 0.5");
         fclose(gp);
     }
 out:
@@ -258,8 +308,11 @@ static void fig_modulus(struct ctx *c)
         double T = json_number_value(json_object_get(s, "temperature_C"));
         lo = fmin(lo, T);
         hi = fmax(hi, T);
+        double E = json_number_value(json_object_get(s, "modulus_Pa"));
+        json_t *m = json_object_get(j, "model");
         if (d)
-            fprintf(d, "%g %g\n", T, json_number_value(json_object_get(s, "modulus_Pa")) / 1e6);
+            fprintf(d, "%g %g %g\n", T, E / 1e6,
+                    json_is_object(m) ? log(E / form_at(m, T)) : NAN);
     }
     if (d) {
         json_t *m = json_object_get(j, "model");
@@ -278,7 +331,8 @@ static void fig_modulus(struct ctx *c)
     FILE *gp = script(c, "modulus.gp", "Young's modulus against temperature (log axis)");
     if (gp) {
         json_t *m = json_object_get(j, "model");
-        fprintf(gp, "set logscale y\nset xlabel 'temperature (degC)'\nset ylabel 'E (MPa)'\n"
+        top_pane(gp);
+        fprintf(gp, "set logscale y\nset ylabel 'E (MPa)'\n"
                     "set key bottom left\nplot 'modulus.dat' i 0 u 1:2 w p pt 7 ps 0.6 t "
                     "'specimens', '' i 1 u 1:2 w l lw 2 t '%s (chosen)'",
                 json_is_object(m) ? json_string_value(json_object_get(m, "name")) : "");
@@ -288,9 +342,88 @@ static void fig_modulus(struct ctx *c)
             fprintf(gp, ", '' i 1 u 1:%zu w l dt 2 t '%s'", q + 3,
                     json_string_value(json_object_get(a, "name")));
         fprintf(gp, "\n");
+        residual_pane(gp, "temperature (degC)", "ln E - ln model",
+                      "'modulus.dat' i 0 u 1:3 w p pt 7 ps 0.6");
         fclose(gp);
     }
     json_decref(j);
+}
+
+/* Stress-strain curves, one specimen per temperature, each with its
+ * modulus line drawn over the strain range it was fitted on (the ISO 527-1
+ * chord, or the regression range where the chord fell back), strains from
+ * the toe-compensated origin (ASTM D638 X1). */
+static void fig_tensile(struct ctx *c)
+{
+    json_t *j = load(c, "modulus.json");
+    if (!j)
+        return;
+    FILE *d = fopen_in(c->figdir, "tensile.dat", "w");
+    size_t k;
+    json_t *s;
+    double lastT = NAN, maxhi = 0;
+    int blocks = 0;
+    char titles[16][48];
+    json_array_foreach(json_object_get(j, "specimens"), k, s)
+    {
+        double T = json_number_value(json_object_get(s, "temperature_C"));
+        if (!d || T == lastT || blocks >= 16)
+            continue;
+        mf_dataset *ds = NULL;
+        double *e = NULL, *sg = NULL;
+        size_t n = 0;
+        json_t *rg = json_object_get(s, "fit_range_strain");
+        double lo = json_number_value(json_array_get(rg, 0));
+        double hi = json_number_value(json_array_get(rg, 1));
+        double E = json_number_value(json_object_get(s, "modulus_Pa"));
+        double a = json_number_value(json_object_get(s, "intercept_Pa"));
+        double toe = json_number_value(json_object_get(s, "toe_strain"));
+        if (mf_dataset_read(json_string_value(json_object_get(s, "file")), 0, &ds, NULL) ==
+                MF_OK &&
+            mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK && json_is_number(json_array_get(rg, 0))) {
+            for (size_t i = 0; i < n; i++) {
+                double x = e[i] - toe, in = x >= lo && x <= hi;
+                fprintf(d, "%g %g", 100 * x, sg[i] / 1e6);
+                if (in)
+                    fprintf(d, " %g %g\n", (a + E * x) / 1e6,
+                            100 * (sg[i] - a - E * x) / (E * (hi - lo)));
+                else
+                    fprintf(d, " NaN NaN\n");
+            }
+            fprintf(d, "\n\n");
+            snprintf(titles[blocks], sizeof titles[0], "%g degC", T);
+            maxhi = fmax(maxhi, hi);
+            blocks++;
+            lastT = T;
+        }
+        free(e);
+        free(sg);
+        mf_dataset_free(ds);
+    }
+    if (d)
+        fclose(d);
+    json_decref(j);
+    if (!blocks)
+        return;
+    FILE *gp = script(c, "tensile.gp", "Tensile: stress-strain curves and the modulus line "
+                                       "over its fitted range");
+    if (!gp)
+        return;
+    top_pane(gp);
+    fprintf(gp, "set ylabel 'stress (MPa)'\nset key top right maxrows 5\nset lmargin 10\n"
+                "plot ");
+    for (int b = 0; b < blocks; b++)
+        fprintf(gp, "%s'tensile.dat' i %d u 1:2 w l lc %d t '%s', '' i %d u 1:3 w l lw 4 "
+                    "lc %d notitle",
+                b ? ", " : "", b, b + 1, titles[b], b, b + 1);
+    fprintf(gp, "\n");
+    /* log strain below, so that a 0.05-0.25 % chord is as legible as a
+     * regression over 5 %; residuals in % of the line's rise over its range */
+    fprintf(gp, "set logscale x\nset xrange [0.01:%g]\n", 150 * maxhi);
+    residual_pane(gp, "strain (%, from the toe-compensated origin; log axis below)",
+                  "residual (% of rise)",
+                  "for [b=0:*] 'tensile.dat' i b u 1:4 w l lc b+1");
+    fclose(gp);
 }
 
 static void fig_ogden(struct ctx *c)
@@ -327,12 +460,15 @@ static void fig_ogden(struct ctx *c)
         fclose(d);
     FILE *gp = script(c, "ogden.gp", "Silicone: nominal stress, data and Ogden fit");
     if (gp) {
-        fprintf(gp, "set xlabel 'stretch'\nset ylabel 'nominal stress (MPa)'\nplot ");
+        top_pane(gp);
+        fprintf(gp, "set ylabel 'nominal stress (MPa)'\nplot ");
         for (int b = 0; b < blocks; b++)
             fprintf(gp, "%s'ogden.dat' i %d u 1:2 w p pt 7 ps 0.4 t 'data %d', '' i %d u "
                         "1:3 w l lw 2 t 'Ogden N=%d'",
                     b ? ", " : "", b, b + 1, b, N);
         fprintf(gp, "\n");
+        residual_pane(gp, "stretch", "data - fit (MPa)",
+                      "for [b=0:*] 'ogden.dat' i b u 1:($2-$3) w p pt 7 ps 0.4");
         fclose(gp);
     }
     json_decref(j);
@@ -382,23 +518,28 @@ static void fig_joule(struct ctx *c)
         return;
     FILE *gp = script(c, "joule.gp", "Joule heating and cooling: recordings and Eq. (2)");
     if (gp) {
-        fprintf(gp, "set xlabel 'time (s)'\nset ylabel 'temperature (degC)'\nset key top right\nplot ");
+        top_pane(gp);
+        fprintf(gp, "set ylabel 'temperature (degC)'\nset key top right\nplot ");
         for (int b = 0; b < blocks; b++)
             fprintf(gp, "%s'joule.dat' i %d u 1:2 w p pt 7 ps 0.25 t 'recording %d', '' i %d "
                         "u 1:3 w l lw 1.5 t 'model %d'",
                     b ? ", " : "", b, b + 1, b, b + 1);
         fprintf(gp, "\n");
+        residual_pane(gp, "time (s)", "recording - model (K)",
+                      "for [b=0:*] 'joule.dat' i b u 1:($2-$3) w l");
         fclose(gp);
     }
     gp = script(c, "diagnose.gp", "Diagnosis of the first recording: base and improved "
                                   "model, residual, located regions");
     if (gp) {
-        fprintf(gp, "load 'diagnose_regions.gp'\nset multiplot layout 2,1\nset ylabel "
+        top_pane(gp);
+        fprintf(gp, "load 'diagnose_regions.gp'\nset ylabel "
                     "'temperature (degC)'\nset key top right\nplot 'diagnose.dat' i 0 u 1:2 w "
                     "p pt 7 ps 0.25 t 'recording', '' i 0 u 1:3 w l lw 1.5 t 'base', '' i 0 "
-                    "u 1:4 w l dt 2 lw 1.5 t 'with the mechanism'\nset title ''\nset xlabel "
-                    "'time (s)'\nset ylabel 'residual (K)'\nplot 'diagnose.dat' i 0 u 1:5 w "
-                    "l t 'recording - base'\nunset multiplot\n");
+                    "u 1:4 w l dt 2 lw 1.5 t 'with the mechanism'\n");
+        /* the located regions stay shaded under the residual */
+        residual_pane(gp, "time (s)", "residual (K): base, improved dashed",
+                      "'diagnose.dat' i 0 u 1:5 w l, '' i 0 u 1:($2-$4) w l dt 2");
         fclose(gp);
     }
 }
@@ -480,6 +621,7 @@ int mf_html_report(const char *out, const char *const *paths,
     fig_dsc(&c);
     fig_tma(&c);
     fig_resistivity(&c);
+    fig_tensile(&c);
     fig_modulus(&c);
     fig_ogden(&c);
     fig_joule(&c);
@@ -492,11 +634,10 @@ int mf_html_report(const char *out, const char *const *paths,
             return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s.gp (see %s/gnuplot.log)",
                            c.figdir, c.figs[k].name, c.figdir);
         if (png) {
-            /* the same script, its terminal and output set to PNG first */
-            snprintf(cmd, sizeof cmd,
-                     "cd '%s' && gnuplot -e \"load '%s.gp'; set terminal png size 760,520; "
-                     "set output '%s.png'; replot\" 2>>gnuplot.log",
-                     c.figdir, c.figs[k].name, c.figs[k].name);
+            /* the same script, which switches to PNG when png is defined
+             * (a replot would redraw only a multiplot's last pane) */
+            snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot -e png=1 '%s.gp' 2>>gnuplot.log",
+                     c.figdir, c.figs[k].name);
             if (system(cmd) != 0)
                 return mf_fail(err, MF_EIO, "gnuplot could not write %s/%s.png", c.figdir,
                                c.figs[k].name);
@@ -578,7 +719,11 @@ int mf_html_report(const char *out, const char *const *paths,
         embed_file(o, c.figdir, svg, 0);
         fprintf(o, "</figure>\n");
         char txt[96];
-        const char *rep = strcmp(c.figs[k].name, "bending") == 0 ? NULL : c.figs[k].name;
+        /* the tensile curves precede the modulus figure, whose report follows it */
+        const char *rep = strcmp(c.figs[k].name, "bending") == 0 ||
+                                  strcmp(c.figs[k].name, "tensile") == 0
+                              ? NULL
+                              : c.figs[k].name;
         if (rep) {
             snprintf(txt, sizeof txt, "%s.txt", rep);
             fprintf(o, "<pre>");

@@ -21,7 +21,8 @@ void mf_specimen_options_default(mf_specimen_options *o)
 
 /* Slope by least squares over the points with x in [lo, hi]. */
 static int slope_in(const double *x, const double *y, size_t n, double lo,
-                    double hi, double *b, double *se, double *r2, size_t *np)
+                    double hi, double *b, double *se, double *r2, size_t *np,
+                    double *a)
 {
     size_t i0 = 0;
     while (i0 < n && x[i0] < lo)
@@ -30,7 +31,7 @@ static int slope_in(const double *x, const double *y, size_t n, double lo,
     while (i1 < n && x[i1] <= hi)
         i1++;
     *np = i1 - i0;
-    return mf_linreg(x + i0, y + i0, i1 - i0, b, se, NULL, r2);
+    return mf_linreg(x + i0, y + i0, i1 - i0, b, se, a, r2);
 }
 
 /* The linear part of the initial loading (ASTM D638 X1): local slopes of
@@ -112,22 +113,14 @@ static void linear_part(const double *e, const double *s, size_t n,
     free(wj);
 }
 
-int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
-                    mf_specimen *sp, mf_error *err)
+/* Strain and engineering stress (Pa) of a tensile recording: given
+ * directly, or from force and extension with the specimen's geometry
+ * (ASTM D638 §11: stress on the original cross-section, strain on the
+ * gauge length).  The caller frees both arrays. */
+int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
+                     size_t *nrows, mf_error *err)
 {
-    mf_specimen_options defo;
-    if (!o) {
-        mf_specimen_options_default(&defo);
-        o = &defo;
-    }
-    const char *path = mf_dataset_path(ds);
-    memset(sp, 0, sizeof *sp);
-    snprintf(sp->file, sizeof sp->file, "%s", path);
-    sp->method = o->method;
     int rc;
-    if ((rc = mf_dataset_meta_number(ds, "temperature_C", &sp->temperature_C,
-                                     err)))
-        return rc;
     size_t n = mf_dataset_rows(ds);
     double *e = malloc(n * sizeof *e), *s = malloc(n * sizeof *s);
     if (!e || !s) {
@@ -153,11 +146,42 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         }
         const double *x = mf_dataset_column(ds, "extension_mm", err);
         const double *F = mf_dataset_column(ds, "force_N", err);
+        if (!x || !F) {
+            free(e);
+            free(s);
+            return MF_EINPUT;
+        }
         for (size_t i = 0; i < n; i++) {
             e[i] = x[i] / L;
             s[i] = F[i] / (W * t) * 1e6; /* N/mm² = MPa */
         }
     }
+    *strain = e;
+    *stress_Pa = s;
+    *nrows = n;
+    return MF_OK;
+}
+
+int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
+                    mf_specimen *sp, mf_error *err)
+{
+    mf_specimen_options defo;
+    if (!o) {
+        mf_specimen_options_default(&defo);
+        o = &defo;
+    }
+    const char *path = mf_dataset_path(ds);
+    memset(sp, 0, sizeof *sp);
+    snprintf(sp->file, sizeof sp->file, "%s", path);
+    sp->method = o->method;
+    int rc;
+    if ((rc = mf_dataset_meta_number(ds, "temperature_C", &sp->temperature_C,
+                                     err)))
+        return rc;
+    size_t n;
+    double *e, *s;
+    if ((rc = mf_tensile_curve(ds, &e, &s, &n, err)))
+        return rc;
     /* the loading branch: up to the maximum stress */
     size_t imax = 0;
     for (size_t i = 0; i < n; i++)
@@ -206,7 +230,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     if (o->toe != 0 && isfinite(kmax)) {
         double k0, se0, r20;
         size_t np0;
-        int have0 = slope_in(e, s, n, e[0], e[0] + win, &k0, &se0, &r20, &np0) == 0;
+        int have0 = slope_in(e, s, n, e[0], e[0] + win, &k0, &se0, &r20, &np0, NULL) == 0;
         int toe = o->toe == 1 ||
                   (have0 && k0 < 0.85 * kmax && origin > e[0] + 0.25 * win);
         if (toe) {
@@ -293,7 +317,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     sp->prop_limit_strain = e[ip];
     sp->prop_limit_MPa = s[ip] / 1e6;
 
-    double b = NAN, se = NAN, r2 = NAN;
+    double b = NAN, se = NAN, r2 = NAN, a = 0;
     size_t np = 0;
     int ok = -1;
     switch (o->method) {
@@ -308,19 +332,20 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                      "chord moved past the toe: %.3g-%.3g %% strain",
                      100 * sp->fit_lo, 100 * sp->fit_hi);
         }
-        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np);
+        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np, &a);
         if (ok == 0 && b > 0 && se / b > 0.01 &&
             0.8 * (sp->prop_limit_strain - start) > 2 * o->chord_hi) {
-            double b2, se2, r22;
+            double b2, se2, r22, a2;
             size_t np2;
             double hi2 = start + 0.8 * (sp->prop_limit_strain - start);
-            if (slope_in(e, s, n, start, hi2, &b2, &se2, &r22, &np2) == 0 &&
+            if (slope_in(e, s, n, start, hi2, &b2, &se2, &r22, &np2, &a2) == 0 &&
                 se2 < se) {
                 snprintf(sp->method_note, sizeof sp->method_note,
                          "chord too noisy (se %.1f %%): regression over the "
                          "linear region",
                          100 * se / b);
                 b = b2;
+                a = a2;
                 se = se2;
                 r2 = r22;
                 np = np2;
@@ -334,7 +359,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         /* the linear region, short of the proportional limit */
         sp->fit_lo = start;
         sp->fit_hi = start + 0.8 * (sp->prop_limit_strain - start);
-        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np);
+        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np, &a);
         break;
     case MF_MODULUS_TANGENT: {
         double k, org;
@@ -347,7 +372,8 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         ok = isfinite(k) ? 0 : -1;
         sp->fit_lo = sp->fit_hi = NAN;
         double dummy;
-        slope_in(e, s, n, 0, sp->prop_limit_strain, &dummy, &se, &r2, &np);
+        slope_in(e, s, n, 0, sp->prop_limit_strain, &dummy, &se, &r2, &np, NULL);
+        a = -k * org; /* the tangent through its own zero-stress strain */
         break;
     }
     default:
@@ -361,6 +387,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                        "%.3g-%.3g %% (%zu points)",
                        path, 100 * sp->fit_lo, 100 * sp->fit_hi, np);
     sp->modulus_Pa = b;
+    sp->intercept_Pa = a;
     sp->se_Pa = se;
     sp->r2 = r2;
     sp->npoints = np;

@@ -101,14 +101,17 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
                 i - r->groups[g].first < 32)
                 outlier = r->groups[g].outlier[i - r->groups[g].first];
         json_array_append_new(
-            sp, json_pack("{s:s, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:s, s:s, s:b}",
+            sp, json_pack("{s:s, s:o, s:o, s:o, s:o, s:o, s:o, s:[o,o], s:o, s:o, s:s, s:s, s:b}",
                           "file", s->file, "temperature_C",
                           mf_json_num(s->temperature_C), "modulus_Pa",
                           mf_json_num(s->modulus_Pa), "modulus_stderr",
                           mf_json_num(s->se_Pa), "proportional_limit_strain",
                           mf_json_num(s->prop_limit_strain),
                           "proportional_limit_MPa", mf_json_num(s->prop_limit_MPa),
-                          "toe_strain", mf_json_num(s->toe_strain), "rsquared",
+                          "toe_strain", mf_json_num(s->toe_strain),
+                          "fit_range_strain", mf_json_num(s->fit_lo),
+                          mf_json_num(s->fit_hi), "intercept_Pa",
+                          mf_json_num(s->intercept_Pa), "rsquared",
                           mf_json_num(s->r2), "method", method_name(s->method),
                           "note", s->method_note, "outlier", outlier));
     }

@@ -219,10 +219,23 @@ has "$T/err" "takes joule recordings" "diagnose kind message"
 expect 0 "diagnose tma" "$M" diagnose datasets/concealed/tma_01.csv "$R/tma.csv"
 has "$T/out" "Verdict" "diagnose tma verdict"
 
+# params --set: a datasheet quantity added, unit checked, nothing half-written
+expect 0 "params set" "$M" params "$T/p.json" --set 'conductivity=0.30+-0.02 W/(m*K)' --source 'datasheet' -o "$T/pk.json"
+expect 0 "params set list" "$M" params "$T/pk.json"
+has "$T/out" "conductivity         W/(m\*K)    0.3 +/- 0.02" "params --set value and error"
+expect 0 "export with conductivity" "$M" export --format abaqus "$T/pk.json"
+grep -A1 '^\*CONDUCTIVITY' "$T/out" | grep -q '^0.3' && ok || bad "export lacks the set conductivity"
+expect 1 "params set wrong unit" "$M" params "$T/p.json" --set 'conductivity=0.3 W/m/K' --source x -o "$T/pbad.json"
+has "$T/err" "unit 'W/m/K'" "params --set names the bad unit"
+[ ! -e "$T/pbad.json" ] && ok || bad "params --set wrote a file on bad input"
+expect 2 "params set not a number" "$M" params "$T/p.json" --set 'conductivity=abc W' --source x -o "$T/pbad.json"
+expect 2 "params set without source" "$M" params "$T/p.json" --set 'conductivity=1 W/(m*K)' -o "$T/pbad.json"
+expect 2 "params set without -o" "$M" params "$T/p.json" --set 'conductivity=1 W/(m*K)' --source x
+
 # The batch end to end, and its report.
 expect 0 "batch" "$M" batch "$R" -o "$T/batch"
 has "$T/out" "report.html" "batch says where the report is"
-for f in dsc tma resistivity modulus ogden joule diagnose bending; do
+for f in dsc tma resistivity tensile modulus ogden joule diagnose bending; do
     [ -s "$T/batch/figures/$f.svg" ] && ok || bad "batch figure $f.svg missing or empty"
     [ -s "$T/batch/figures/$f.gp" ] && ok || bad "batch script $f.gp missing"
 done
@@ -231,7 +244,20 @@ for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": 
     case "$q" in quantities|provenance|function|parameters|settings|metadata|details|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"
 done
-grep -c "<svg" "$T/batch/report.html" | grep -q '^8$' && ok || bad "report does not inline 8 figures"
+grep -c "<svg" "$T/batch/report.html" | grep -q '^9$' && ok || bad "report does not inline 9 figures"
+# every fit's figure has its residual pane below
+for f in tma resistivity tensile modulus ogden joule diagnose; do
+    grep -q "set multiplot layout 2,1" "$T/batch/figures/$f.gp" && ok || bad "$f figure has no residual pane"
+done
+# the DSC figure shades each event's area against its baseline: one block per event
+nev=$(grep -c '^      "kind": "\(exo\|endo\)therm"' "$T/batch/dsc.json" || true)
+nblk=$(awk 'NF==0{if(l)b++;l=0;next}{l=1}END{if(l)b++;print b+0}' "$T/batch/figures/dsc_events.dat")
+[ "$nev" -ge 1 ] && [ "$nev" = "$nblk" ] && ok || bad "dsc figure shades $nblk event areas for $nev events"
+# the stress-strain figure draws each curve's modulus line over its range:
+# a finite line value on some rows of every block, undefined outside it
+awk 'BEGIN{b=0;l=0;u=0;bad=0} NF==0{if(l>0){if(!n||!u)bad=1;b++;n=0;u=0;l=0};next}
+     {l++; if($3=="NaN")u++; else n++} END{if(l>0&&(!n||!u))bad=1; exit !(b>=9&&!bad)}' \
+    "$T/batch/figures/tensile.dat" && ok || bad "tensile figure lacks a per-curve modulus line range"
 # a bad file among good ones: reported, the rest still run, exit 1
 mkdir -p "$T/mixed/sub"; cp "$R"/dsc.csv "$R"/tma.csv "$T/mixed/sub/"; cp tests/bad/05_text_number.csv "$T/mixed/"
 expect 1 "batch with a bad file" "$M" batch "$T/mixed" -o "$T/mixedout" --no-report
@@ -242,7 +268,10 @@ expect 2 "batch without -o" "$M" batch "$R"
 expect 0 "predict bending compare" "$M" predict bending --params "$T/p.json" --compare "$R/bending.csv"
 has "$T/out" "rms difference" "bending comparison"
 expect 0 "batch png" "$M" batch "$R" -o "$T/batchpng" --png
-[ -s "$T/batchpng/figures/tma.png" ] && ok || bad "batch --png wrote no PNG"
+for f in dsc tma resistivity tensile modulus ogden joule diagnose bending; do
+    [ -s "$T/batchpng/figures/$f.png" ] && ok || bad "batch --png wrote no $f.png"
+done
+[ ! -s "$T/batchpng/figures/gnuplot.log" ] && ok || bad "gnuplot complained: $(head -3 "$T/batchpng/figures/gnuplot.log")"
 if [ -d "$SHARED/external/dragonskin30" ]; then
     expect 0 "ogden dragon skin" "$M" ogden "$SHARED/external/dragonskin30/dragonskin30_uniaxial.csv"
     has "$T/out" "strain from the crosshead" "crosshead caveat"

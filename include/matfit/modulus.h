@@ -46,9 +46,16 @@ typedef struct mf_specimen {
     double r2;                 /* of the modulus fit */
     size_t npoints;            /* in the modulus fit */
     double fit_lo, fit_hi;     /* its strain range (after toe correction) */
+    double intercept_Pa;       /* of the fitted line, stress = a + E·strain */
     int method;                /* the method used */
     char method_note[96];      /* why, where the chord fell back */
 } mf_specimen;
+
+/* The loading curve of a tensile recording: strain and engineering stress
+ * (Pa), from strain/stress_MPa or from force/extension and the geometry.
+ * Allocates both arrays; the caller frees them. */
+int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
+                     size_t *n, mf_error *err);
 
 int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                     mf_specimen *out, mf_error *err);
