@@ -61,6 +61,11 @@ int cli_json(FILE *fp, json_t *doc);
  * CLI_OK with *first set to the first operand, CLI_USAGE after printing a
  * usage error, or -1 after printing --help (the command then exits 0). */
 typedef int (*cli_optfn)(int opt, const char *arg, void *ctx);
+/* a's na options followed by b's (ended by a zero entry), zero-terminated;
+ * the caller frees it.  NULL when out of memory. */
+struct option *cli_options_join(const struct option *a, size_t na,
+                                const struct option *b);
+
 int cli_parse(const char *cmd, int argc, char **argv,
               const struct option *extra, struct cli_common *c, cli_optfn fn,
               void *ctx, int *first);

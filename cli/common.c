@@ -103,6 +103,21 @@ int cli_json(FILE *fp, json_t *doc)
     return rc == 0 ? CLI_OK : CLI_INPUT;
 }
 
+struct option *cli_options_join(const struct option *a, size_t na,
+                                const struct option *b)
+{
+    size_t nb = 0;
+    while (b && b[nb].name)
+        nb++;
+    struct option *all = calloc(na + nb + 1, sizeof *all);
+    if (!all)
+        return NULL;
+    memcpy(all, a, na * sizeof *all);
+    if (nb)
+        memcpy(all + na, b, nb * sizeof *all);
+    return all;
+}
+
 int cli_parse(const char *cmd, int argc, char **argv,
               const struct option *extra, struct cli_common *c, cli_optfn fn,
               void *ctx, int *first)
@@ -111,13 +126,10 @@ int cli_parse(const char *cmd, int argc, char **argv,
     size_t ne = 0;
     while (extra && extra[ne].name)
         ne++;
-    size_t nc = sizeof common / sizeof common[0];
-    struct option *opts = calloc(ne + nc + 1, sizeof *opts);
+    struct option *opts =
+        cli_options_join(common, sizeof common / sizeof common[0], extra);
     if (!opts)
         return CLI_INPUT;
-    memcpy(opts, common, sizeof common);
-    if (ne)
-        memcpy(opts + nc, extra, ne * sizeof *opts);
     /* Short options: -o FILE, -h, plus any single-letter extras. */
     char shortopts[64] = ":o:h";
     size_t sl = strlen(shortopts);

@@ -47,16 +47,9 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         {"batch", required_argument, NULL, 'B'},
         {"json-out", required_argument, NULL, 'j'},
     };
-    size_t ne = 0;
-    while (extra && extra[ne].name)
-        ne++;
-    size_t nb = sizeof base / sizeof base[0];
-    struct option *all = calloc(nb + ne + 1, sizeof *all);
+    struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
     if (!all)
         return CLI_INPUT;
-    memcpy(all, base, sizeof base);
-    if (ne)
-        memcpy(all + nb, extra, ne * sizeof *all);
     struct fit_opts fo = {NULL, NULL, NULL, NULL, fn, opts};
     struct cli_common c;
     int first;
