@@ -117,8 +117,8 @@ static void fig_dsc(struct ctx *c)
     const double *T = mf_dataset_column(ds, "temperature_C", NULL);
     const double *q = mf_dataset_column(ds, "heat_flow_mW", NULL);
     FILE *d = fopen_in(c->figdir, "dsc.dat", "w");
-    json_t *con = json_object_get(json_object_get(j, "tg"), "construction");
     json_t *tg = json_object_get(j, "tg");
+    json_t *con = json_object_get(tg, "construction");
     /* the inflection tangent is drawn across the step only, lest it set the scale */
     double tlo = json_number_value(json_object_get(tg, "onset_C")) - 8;
     double thi = json_number_value(json_object_get(tg, "end_C")) + 8;
@@ -136,11 +136,11 @@ static void fig_dsc(struct ctx *c)
     }
     if (d)
         fclose(d);
-    /* one block per thermal event: the curve and the baseline it is
-     * integrated against (ISO 11357-3), so the area, the enthalpy, can be
-     * shaded between them */
+    /* one block per thermal event: the curve and the baseline the fit
+     * integrated it against (ISO 11357-3; dsc.json, row by row), so the
+     * area, the enthalpy, is shaded between them */
+    json_t *base = json_object_get(j, "event_baseline_W_per_g");
     FILE *ev = fopen_in(c->figdir, "dsc_events.dat", "w");
-    size_t nev = 0;
     char evplot[2048] = "";
     size_t k;
     json_t *e;
@@ -151,13 +151,9 @@ static void fig_dsc(struct ctx *c)
         double hi = json_number_value(json_array_get(lim, 1));
         int exo_ev = strcmp(json_string_value(json_object_get(e, "kind")), "exotherm") == 0;
         for (size_t i = 0; ev && i < mf_dataset_rows(ds); i++) {
-            double t = T[i];
-            if (t < lo || t > hi)
-                continue;
-            double w = hi > lo ? (t - lo) / (hi - lo) : 0;
-            double bl = (1 - w) * line_at(json_object_get(e, "baseline_before"), t) +
-                        w * line_at(json_object_get(e, "baseline_after"), t);
-            fprintf(ev, "%g %g %g\n", t, sgn * q[i] / mass, bl);
+            json_t *bl = json_array_get(base, i);
+            if (T[i] >= lo && T[i] <= hi && json_is_number(bl))
+                fprintf(ev, "%g %g %g\n", T[i], sgn * q[i] / mass, json_number_value(bl));
         }
         if (ev)
             fprintf(ev, "\n\n");
@@ -165,9 +161,8 @@ static void fig_dsc(struct ctx *c)
         snprintf(evplot + used, sizeof evplot - used,
                  "'dsc_events.dat' i %zu u 1:2:3 w filledcurves fc '%s' fs transparent "
                  "solid 0.35 noborder t '%s %.1f J/g', ",
-                 nev, exo_ev ? "red" : "blue", exo_ev ? "exotherm" : "endotherm",
+                 k, exo_ev ? "red" : "blue", exo_ev ? "exotherm" : "endotherm",
                  json_number_value(json_object_get(e, "enthalpy_J_per_g")));
-        nev++;
     }
     if (ev)
         fclose(ev);

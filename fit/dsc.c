@@ -31,6 +31,7 @@ void mf_dsc_result_free(mf_dsc_result *r)
     free(r->y);
     free(r->ys);
     free(r->dy);
+    free(r->baseline);
     free(r);
 }
 
@@ -445,6 +446,8 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
     e.sigmoidal = sigmoidal;
     memcpy(e.base_before, L1, sizeof L1);
     memcpy(e.base_after, L2, sizeof L2);
+    for (size_t i = 0; i < m; i++)
+        r->baseline[a + i] = B[i];
     if (np == 1) {
         size_t ip = peaks[0];
         /* peak temperature: vertex of a parabola through the smoothed top */
@@ -659,9 +662,10 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
     r->T = malloc(n * sizeof *r->T);
     r->y = malloc(n * sizeof *r->y);
     r->ys = malloc(n * sizeof *r->ys);
+    r->baseline = malloc(n * sizeof *r->baseline);
     double *d = r->dy = malloc(n * sizeof *d), *bg = malloc(n * sizeof *bg);
     struct region *rg = calloc(MF_DSC_MAX_EVENTS * 2, sizeof *rg);
-    if (!r->T || !r->y || !r->ys || !d || !bg || !rg) {
+    if (!r->T || !r->y || !r->ys || !r->baseline || !d || !bg || !rg) {
         free(bg);
         free(rg);
         mf_dsc_result_free(r);
@@ -671,6 +675,7 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
     for (size_t i = 0; i < n; i++) {
         r->T[i] = T[i];
         r->y[i] = (exo_up ? 1 : -1) * q[i] / mass;
+        r->baseline[i] = NAN;
     }
     r->noise = mf_noise_sd_diff2(r->y, n);
     double dTm = (r->T[n - 1] - r->T[0]) / (double)(n - 1);

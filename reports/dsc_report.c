@@ -89,18 +89,23 @@ json_t *mf_report_dsc_json(const mf_dsc_result *r)
                           line_json(e->base_before), "baseline_after",
                           line_json(e->base_after)));
     }
+    /* per row of the recording, for figures of the integrated areas */
+    json_t *base = json_array();
+    for (size_t i = 0; i < r->n; i++)
+        json_array_append_new(base, mf_json_num(r->baseline[i]));
     json_t *cp = r->has_cp
         ? json_pack("{s:s, s:[f,f,f,f,f,f], s:[f,f], s:s}", "form", "step",
                     "parameters", r->cp_par[0], r->cp_par[1], r->cp_par[2],
                     r->cp_par[3], r->cp_par[4], r->cp_par[5], "range_C",
                     r->cp_range[0], r->cp_range[1], "unit", "J/(kg*K)")
         : json_null();
-    return json_pack("{s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o}, s:o}",
+    return json_pack("{s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o}, s:o, s:o}",
                      "mass_mg", mf_json_num(r->mass_mg), "rate_C_per_min",
                      mf_json_num(r->rate_K_s * 60), "noise_W_per_g",
                      mf_json_num(r->noise), "tg", tg, "events", ev,
                      "crystallinity", "xc", mf_json_num(r->xc), "dhm_J_per_g",
                      mf_json_num(r->dhm), "dhcc_J_per_g", mf_json_num(r->dhcc),
                      "filler_fraction", mf_json_num(r->filler_fraction),
-                     "dh100_J_per_g", mf_json_num(r->dh100), "cp", cp);
+                     "dh100_J_per_g", mf_json_num(r->dh100), "cp", cp,
+                     "event_baseline_W_per_g", base);
 }

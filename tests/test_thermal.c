@@ -131,6 +131,27 @@ static void test_dsc_truth(void **s)
                             p.dT, p.noise, p.rate, e->from, e->to, e->sigmoidal);
             assert_close_abs(e->end, t.p_end[j], 0.5);
             assert_close_rel(e->enthalpy, t.p_enthalpy[j], 0.05);
+            /* the baseline kept for figures is the one integrated: the
+             * area between it and the signal over the limits is ΔH·β */
+            double area = 0;
+            size_t inside = 0;
+            for (size_t i = 1; i < r->n; i++) {
+                if (r->T[i - 1] < e->from || r->T[i] > e->to)
+                    continue;
+                assert_true(isfinite(r->baseline[i]) && isfinite(r->baseline[i - 1]));
+                area += 0.5 * ((r->y[i] - r->baseline[i]) + (r->y[i - 1] - r->baseline[i - 1])) *
+                        (r->T[i] - r->T[i - 1]);
+                inside++;
+            }
+            assert_true(inside > 10);
+            assert_close_rel(fabs(area) / r->rate_K_s, e->enthalpy, 1e-9);
+        }
+        for (size_t i = 0; i < r->n; i++) {
+            int in_event = 0;
+            for (size_t j = 0; j < r->nevents; j++)
+                in_event |= r->T[i] >= r->events[j].from && r->T[i] <= r->events[j].to;
+            if (!in_event)
+                assert_true(isnan(r->baseline[i]));
         }
         mf_dsc_result_free(r);
     }

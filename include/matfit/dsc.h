@@ -57,6 +57,8 @@ typedef struct mf_dsc_event {
 typedef struct mf_dsc_result {
     size_t n;
     double *T, *y, *ys, *dy;  /* °C, W/g exo-up, smoothed, its derivative */
+    double *baseline;         /* W/g: the baseline each event was integrated
+                               * against, NAN outside the events */
     double mass_mg, rate_K_s, noise;
     int exo_up;
     mf_dsc_tg tg;
