@@ -86,7 +86,17 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
     if (mf_params_read(path, &P, &err) != MF_OK)
         return cli_fail(&err);
     mf_prov *prov = mf_prov_alloc();
-    mf_prov_add_setting(prov, "source", o->source);
+    if (!prov) {
+        mf_params_free(P);
+        cli_msg("params: out of memory");
+        return CLI_INPUT;
+    }
+    if (mf_prov_add_setting(prov, "source", o->source) != MF_OK) {
+        /* jansson refuses strings that are not UTF-8 */
+        mf_prov_free(prov);
+        mf_params_free(P);
+        return cli_usage("params", "--source: expected UTF-8 text");
+    }
     int rc = CLI_OK;
     for (int k = 0; k < o->nset && rc == CLI_OK; k++) {
         char name[64], unit[32];

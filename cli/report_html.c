@@ -373,9 +373,10 @@ static void fig_tensile(struct ctx *c)
         double E = json_number_value(json_object_get(s, "modulus_Pa"));
         double a = json_number_value(json_object_get(s, "intercept_Pa"));
         double toe = json_number_value(json_object_get(s, "toe_strain"));
-        if (mf_dataset_read(json_string_value(json_object_get(s, "file")), 0, &ds, NULL) ==
+        if (json_is_number(json_array_get(rg, 0)) &&
+            mf_dataset_read(json_string_value(json_object_get(s, "file")), 0, &ds, NULL) ==
                 MF_OK &&
-            mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK && json_is_number(json_array_get(rg, 0))) {
+            mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK) {
             for (size_t i = 0; i < n; i++) {
                 double x = e[i] - toe, in = x >= lo && x <= hi;
                 fprintf(d, "%g %g", 100 * x, sg[i] / 1e6);

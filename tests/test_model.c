@@ -95,6 +95,18 @@ static void test_bending_physics(void **s)
     assert_int_equal(mf_bending_predict(&m, &a, &o, 24 * psi, 0, &rn, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++)
         assert_true(rn.joint_deg[h] < rh.joint_deg[1]);
+    /* per-hinge temperatures: hinge 2 at the heated temperature and the
+     * others at ambient is the activated set {2}; a warmer neighbour bends
+     * more than a cold one */
+    mf_bending_options each = {0, NAN, 12, {a.ambient_C, 65.0, a.ambient_C}, 1};
+    mf_bending_row re;
+    assert_int_equal(mf_bending_predict(&m, &a, &each, 24 * psi, 0, &re, NULL), MF_OK);
+    for (int h = 0; h < MF_HINGES; h++)
+        assert_close_rel(re.joint_deg[h], rh.joint_deg[h], 1e-12);
+    each.hinge_T_each[0] = 50.0;
+    assert_int_equal(mf_bending_predict(&m, &a, &each, 24 * psi, 0, &re, NULL), MF_OK);
+    assert_true(re.joint_deg[0] > rh.joint_deg[0]);
+    assert_close_rel(re.joint_deg[2], rh.joint_deg[2], 1e-12);
     /* monotone in pressure */
     double prev = -1;
     for (int p = 0; p <= 24; p += 4) {

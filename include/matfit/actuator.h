@@ -125,8 +125,10 @@ typedef struct mf_bending_options {
     int nonlinear;            /* Ogden section balance */
     double hinge_T_C;         /* NAN: from the heating model at 12 V */
     double drive_V;           /* default 12 */
-    /* optional: each hinge's own temperature, heated or not (NAN: the
-     * model's) — for recordings with heat spreading, and the diagnosis */
+    /* optional, with use_each set (a zeroed struct must not mean 0 °C):
+     * each hinge's own temperature, heated or not (NAN: the model's), for
+     * heat spreading into neighbours; the reference batch's bending
+     * recording is generated with it */
     double hinge_T_each[MF_HINGES];
     int use_each;
 } mf_bending_options;
