@@ -18,7 +18,7 @@ const char cmd_predict_usage[] =
     "  within 1 K of ambient; encapsulated in silicone, or a bare sample.\n"
     "  --voltage V | --current A   the drive (default --voltage 12)\n"
     "  --on S                      seconds the drive is on (default 180)\n"
-    "  --duration S, --dt S        length and step of the history (400, 0.5)\n"
+    "  --duration S, --dt S        length and step of the history (1200, 0.5)\n"
     "  --stop-at-tg                switch off when the hinge reaches Tg\n"
     "  --sample LxWxT              a bare sample in mm (e.g. 10x10x2)\n"
     "  --sweep thickness=A:B:S     cooling time from Tg against the sample\n"
@@ -232,11 +232,12 @@ static int heating(struct predict_opts *o, const mf_materials *m,
             json_array_append_new(I, json_real(r->I[k]));
         }
         cli_json(fp, json_pack("{s:s, s:s, s:f, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
-                               "s:o, s:o, s:o}",
+                               "s:o, s:o, s:o, s:o}",
                                "hinge", g.encapsulated ? "encapsulated" : "bare",
                                "drive", o->ho.drive == MF_DRIVE_VOLTAGE ? "voltage" : "current",
                                "drive_value", o->ho.value, "steady_C",
-                               mf_json_num(r->steady_C), "steady_current_A",
+                               mf_json_num(r->steady_C), "surface_C",
+                               mf_json_num(r->steady_surface_C), "steady_current_A",
                                mf_json_num(r->steady_current_A), "steady_power_W",
                                mf_json_num(r->steady_power_W), "time_to_tg_s",
                                mf_json_num(r->time_to_tg_s), "cooling_time_s",
@@ -257,6 +258,10 @@ static int heating(struct predict_opts *o, const mf_materials *m,
                 a->ambient_C);
         fprintf(fp, "    steady state %.2f degC at %.4g A (%.3g W, R %.1f ohm)\n",
                 r->steady_C, r->steady_current_A, r->steady_power_W, r->R_ss);
+        if (g.encapsulated)
+            fprintf(fp, "    the encapsulation's surface over it (an IR thermometer's "
+                        "reading): %.1f degC\n",
+                    r->steady_surface_C);
         if (isfinite(r->time_to_tg_s))
             fprintf(fp, "    time to reach Tg = %.1f degC: %.1f s\n", m->tg_C, r->time_to_tg_s);
         else
@@ -264,6 +269,9 @@ static int heating(struct predict_opts *o, const mf_materials *m,
         if (isfinite(r->cooling_time_s))
             fprintf(fp, "    cooling to within 1 K of ambient after switch-off: %.1f s\n",
                     r->cooling_time_s);
+        else if (isfinite(r->time_to_tg_s))
+            fprintf(fp, "    not back within 1 K of ambient by t = %g s (--duration)\n",
+                    o->ho.t_end);
         fprintf(fp, "    network: C1 %.3g J/K, C2 %.3g J/K, G12 %.3g W/K, H1 %.3g "
                     "W/K, H2 %.3g W/K\n",
                 r->C1, r->C2, r->G12, r->H1, r->H2);
@@ -485,7 +493,7 @@ int cmd_predict(int argc, char **argv)
         {0, 0, 0, 0}};
     struct predict_opts o;
     memset(&o, 0, sizeof o);
-    o.ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 400, 0.5, 0};
+    o.ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
     o.bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0};
     o.unit = 6894.757293168361;
     int lockmode = strcmp(what, "lock") == 0;

@@ -1,10 +1,15 @@
 /* Actuator bending, locking and payload (include/matfit/actuator.h).
  *
  * Section (y upward from the bottom of the encapsulation, m):
- *   silicone sheet [0, b], CPLA [b, b+t], silicone margin [b+t, b+t+m]
- *   (all as wide as the sheet), then the half-disc body of radius R with its
- *   flat side at y₀ = b+t+m, hollowed by a half-disc chamber of radius r
- *   whose flat side sits on a 1 mm bottom wall.
+ *   silicone sheet [0, b]; CPLA [b, b+t], w wide (the neck at a hinge),
+ *   with silicone filling the notches beside it; silicone margin
+ *   [b+t, b+t+m]; the chamber floor, a continuous silicone layer
+ *   [y₀, y₀+f] (y₀ = b+t+m; the paper's thin layer "covering the hollow
+ *   chambers"); then the ribbed half-disc body of radius R, flat side at
+ *   y₀+f, hollowed by the half-disc chamber of radius r.  All layers are as
+ *   wide as the sheet.  The body above the floor is a row of chambers with
+ *   gaps between them (the paper's "topographical features"): only the
+ *   share body_continuity of it carries axial strain along the length.
  * Composite beam: EA = ΣEᵢAᵢ, ES = ΣEᵢAᵢȳᵢ, EI = ΣEᵢ(Iᵢ + Aᵢȳᵢ²);
  * neutral axis y_na = ES/EA, EI_na = EI − EA·y_na².  The pressure p on the
  * chamber's end walls is an axial force F = p·A_ch at the chamber centroid,
@@ -23,48 +28,58 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-#define BOTTOM_WALL 1e-3 /* m, the thin layer over the chambers (assumption) */
+#define FLOOR 1e-3 /* m, the layer covering the chambers (assumption) */
+
+enum { SIL, CPLA, RIBBED };
 
 struct part {
     double A, ybar, Iown; /* area, centroid, own second moment */
-    int cpla;
+    int mat;
 };
 
 /* The parts of the section; returns their count. */
-static int parts(const mf_actuator *a, double t_cpla, struct part *p,
-                 double *y_ch, double *A_ch)
+static int parts(const mf_actuator *a, double w_cpla, double t_cpla,
+                 struct part *p, double *y_ch, double *A_ch)
 {
     double W = a->sheet_width_mm * 1e-3, b = a->encap_below_mm * 1e-3,
-           m = a->encap_above_mm * 1e-3, t = t_cpla * 1e-3,
+           m = a->encap_above_mm * 1e-3, t = t_cpla * 1e-3, w = w_cpla * 1e-3,
            R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3;
     int k = 0;
-    p[k++] = (struct part){W * b, b / 2, W * b * b * b / 12, 0};
-    p[k++] = (struct part){W * t, b + t / 2, W * t * t * t / 12, 1};
-    p[k++] = (struct part){W * m, b + t + m / 2, W * m * m * m / 12, 0};
+    p[k++] = (struct part){W * b, b / 2, W * b * b * b / 12, SIL};
+    p[k++] = (struct part){w * t, b + t / 2, w * t * t * t / 12, CPLA};
+    if (W > w) /* the silicone in the notches */
+        p[k++] = (struct part){(W - w) * t, b + t / 2, (W - w) * t * t * t / 12, SIL};
+    p[k++] = (struct part){W * m, b + t + m / 2, W * m * m * m / 12, SIL};
     double y0 = b + t + m;
-    /* half-disc: area πR²/2, centroid 4R/(3π) above the flat side, own
+    p[k++] = (struct part){W * FLOOR, y0 + FLOOR / 2, W * FLOOR * FLOOR * FLOOR / 12, SIL};
+    /* half-discs: area πR²/2, centroid 4R/(3π) above the flat side, own
      * second moment (π/8 − 8/(9π))R⁴ */
+    double yb = y0 + FLOOR;
     double Ab = M_PI * R * R / 2, cb = 4 * R / (3 * M_PI);
     double Ib = (M_PI / 8 - 8 / (9 * M_PI)) * R * R * R * R;
-    double yc0 = y0 + BOTTOM_WALL;
     double Ac = M_PI * r * r / 2, cc = 4 * r / (3 * M_PI);
     double Ic = (M_PI / 8 - 8 / (9 * M_PI)) * r * r * r * r;
-    p[k++] = (struct part){Ab, y0 + cb, Ib, 0};
-    p[k++] = (struct part){-Ac, yc0 + cc, -Ic, 0}; /* the void */
-    *y_ch = yc0 + cc;
+    p[k++] = (struct part){Ab, yb + cb, Ib, RIBBED};
+    p[k++] = (struct part){-Ac, yb + cc, -Ic, RIBBED}; /* the chamber */
+    *y_ch = yb + cc;
     *A_ch = Ac;
     return k;
 }
 
-void mf_section_props(const mf_actuator *a, double t_cpla_mm, double E_cpla,
-                      double E_sil, mf_section *s)
+static double part_E(const mf_actuator *a, int mat, double E_cpla, double E_sil)
 {
-    struct part p[5];
+    return mat == CPLA ? E_cpla : mat == RIBBED ? a->body_continuity * E_sil : E_sil;
+}
+
+void mf_section_props(const mf_actuator *a, double w_cpla_mm, double t_cpla_mm,
+                      double E_cpla, double E_sil, mf_section *s)
+{
+    struct part p[8];
     double ych, Ach;
-    int k = parts(a, t_cpla_mm, p, &ych, &Ach);
+    int k = parts(a, w_cpla_mm, t_cpla_mm, p, &ych, &Ach);
     memset(s, 0, sizeof *s);
     for (int i = 0; i < k; i++) {
-        double E = p[i].cpla ? E_cpla : E_sil;
+        double E = part_E(a, p[i].mat, E_cpla, E_sil);
         s->EA += E * p[i].A;
         s->ES += E * p[i].A * p[i].ybar;
         s->EI += E * (p[i].Iown + p[i].A * p[i].ybar * p[i].ybar);
@@ -72,10 +87,10 @@ void mf_section_props(const mf_actuator *a, double t_cpla_mm, double E_cpla,
     s->y_na = s->ES / s->EA;
     s->EI_na = s->EI - s->EA * s->y_na * s->y_na;
     for (int i = 0; i < k; i++) {
-        double E = p[i].cpla ? E_cpla : E_sil;
+        double E = part_E(a, p[i].mat, E_cpla, E_sil);
         double d = p[i].ybar - s->y_na;
         double c = E * (p[i].Iown + p[i].A * d * d);
-        if (p[i].cpla)
+        if (p[i].mat == CPLA)
             s->EI_cpla += c;
         else
             s->EI_sil += c;
@@ -86,35 +101,43 @@ void mf_section_props(const mf_actuator *a, double t_cpla_mm, double E_cpla,
 static void pressure_load(const mf_actuator *a, double t_mm, double p,
                           double *F, double *y)
 {
-    struct part parts_[5];
+    struct part parts_[8];
     double A;
-    parts(a, t_mm, parts_, y, &A);
+    parts(a, a->sheet_width_mm, t_mm, parts_, y, &A);
     *F = p * A * a->chamber_fraction;
 }
 
-/* Width of the section at height y (strip integration of the nonlinear
- * balance); *cpla tells which material. */
-static double width_at(const mf_actuator *a, double t_mm, double y, int *cpla)
+/* Widths of CPLA and of (effective) silicone at height y, for the strip
+ * integration of the nonlinear balance: the ribbed body counts with its
+ * continuous share. */
+static void width_at(const mf_actuator *a, double w_mm, double t_mm, double y,
+                     double *w_cpla, double *w_sil)
 {
     double W = a->sheet_width_mm * 1e-3, b = a->encap_below_mm * 1e-3,
-           m = a->encap_above_mm * 1e-3, t = t_mm * 1e-3,
+           m = a->encap_above_mm * 1e-3, t = t_mm * 1e-3, w = w_mm * 1e-3,
            R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3;
-    *cpla = y >= b && y < b + t;
-    if (y < b + t + m)
-        return W;
-    double y0 = b + t + m, yc0 = y0 + BOTTOM_WALL;
-    double u = y - y0;
-    double w = u < R ? 2 * sqrt(R * R - u * u) : 0;
-    double v = y - yc0;
-    if (v >= 0 && v < r)
-        w -= 2 * sqrt(r * r - v * v);
-    return w > 0 ? w : 0;
+    *w_cpla = 0;
+    if (y >= b && y < b + t) {
+        *w_cpla = w;
+        *w_sil = W - w;
+        return;
+    }
+    double yb = b + t + m + FLOOR;
+    if (y < yb) {
+        *w_sil = W;
+        return;
+    }
+    double u = y - yb;
+    double wb = u < R ? 2 * sqrt(R * R - u * u) : 0;
+    if (u < r)
+        wb -= 2 * sqrt(r * r - u * u);
+    *w_sil = wb > 0 ? a->body_continuity * wb : 0;
 }
 
 struct nl {
     const mf_actuator *a;
     const mf_materials *m;
-    double t_mm, Ec, F, yF;
+    double w_mm, t_mm, Ec, F, yF;
 };
 
 /* Axial force and moment (about y = 0) of the strain field ε0 + κy. */
@@ -122,31 +145,30 @@ static void nl_resultants(const struct nl *s, double e0, double k, double *N,
                           double *M)
 {
     double top = (s->a->encap_below_mm + s->t_mm + s->a->encap_above_mm +
-                  s->a->body_radius_mm) * 1e-3;
+                  s->a->body_radius_mm) * 1e-3 + FLOOR;
     int steps = 600;
     double dy = top / steps;
     *N = *M = 0;
     for (int i = 0; i < steps; i++) {
         double y = (i + 0.5) * dy;
-        int cpla;
-        double w = width_at(s->a, s->t_mm, y, &cpla);
+        double wc, ws;
+        width_at(s->a, s->w_mm, s->t_mm, y, &wc, &ws);
         double e = e0 + k * y, sig;
-        if (cpla)
-            sig = s->Ec * e;
-        else if (s->m->ogden_N > 0)
+        if (s->m->ogden_N > 0)
             sig = mf_ogden_stress(MF_UNIAXIAL, s->m->ogden_N, s->m->ogden_mu,
                                   s->m->ogden_alpha, 1 + e);
         else
             sig = 3 * s->m->mu0 * e;
-        *N += sig * w * dy;
-        *M += sig * w * dy * y;
+        double f = (sig * ws + s->Ec * e * wc) * dy;
+        *N += f;
+        *M += f * y;
     }
 }
 
 /* Curvature of one segment. */
 static double curvature(const mf_materials *m, const mf_actuator *a,
-                        const mf_bending_options *o, double t_mm, double T,
-                        double p)
+                        const mf_bending_options *o, double w_mm, double t_mm,
+                        double T, double p)
 {
     double Ec;
     if (mf_quantity_eval(&m->E, T, &Ec, NULL) != MF_OK)
@@ -154,12 +176,12 @@ static double curvature(const mf_materials *m, const mf_actuator *a,
     double F, yF;
     pressure_load(a, t_mm, p, &F, &yF);
     mf_section s;
-    mf_section_props(a, t_mm, Ec, 3 * m->mu0, &s);
+    mf_section_props(a, w_mm, t_mm, Ec, 3 * m->mu0, &s);
     double k_lin = F * (yF - s.y_na) / s.EI_na;
     if (!o || !o->nonlinear || p == 0)
         return k_lin;
     /* Newton on (ε0, κ): N = F, M = F·yF; from the linear solution */
-    struct nl st = {a, m, t_mm, Ec, F, yF};
+    struct nl st = {a, m, w_mm, t_mm, Ec, F, yF};
     double e0 = F / s.EA - k_lin * s.y_na, k = k_lin;
     for (int it = 0; it < 50; it++) {
         double N, M, N1, M1, N2, M2;
@@ -201,7 +223,7 @@ double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
 
 /* Segments along the actuator: rigid stretches and the three hinges. */
 struct seg {
-    double len, t_mm;
+    double len, w_mm, t_mm;
     int hinge; /* 0 for rigid, else 1..3 */
 };
 
@@ -212,12 +234,12 @@ static int segments(const mf_actuator *a, struct seg *s)
     for (int h = 0; h < MF_HINGES; h++) {
         double start = a->hinge_pos_mm[h] - hl / 2;
         if (start > x)
-            s[k++] = (struct seg){start - x, a->sheet_thickness_mm, 0};
-        s[k++] = (struct seg){hl, a->hinge_thickness_mm, h + 1};
+            s[k++] = (struct seg){start - x, a->sheet_width_mm, a->sheet_thickness_mm, 0};
+        s[k++] = (struct seg){hl, a->hinge_width_mm, a->hinge_thickness_mm, h + 1};
         x = start + hl;
     }
     if (a->length_mm > x)
-        s[k++] = (struct seg){a->length_mm - x, a->sheet_thickness_mm, 0};
+        s[k++] = (struct seg){a->length_mm - x, a->sheet_width_mm, a->sheet_thickness_mm, 0};
     return k;
 }
 
@@ -274,7 +296,7 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
         double Ti = hot ? Th : a->ambient_C;
         if (s[i].hinge && o && o->use_each && isfinite(o->hinge_T_each[s[i].hinge - 1]))
             Ti = o->hinge_T_each[s[i].hinge - 1];
-        kappa[i] = curvature(m, a, o, s[i].t_mm, Ti, p);
+        kappa[i] = curvature(m, a, o, s[i].w_mm, s[i].t_mm, Ti, p);
         if (!isfinite(kappa[i]))
             return mf_fail(err, MF_EDOMAIN, "bending: E(T) cannot be evaluated");
         if (s[i].hinge)
@@ -306,7 +328,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     memset(&locked, 0, sizeof locked);
     for (int i = 0; i < ns; i++) {
         mf_section sec;
-        mf_section_props(a, s[i].t_mm, Eg, 3 * m->mu0, &sec);
+        mf_section_props(a, s[i].w_mm, s[i].t_mm, Eg, 3 * m->mu0, &sec);
         double ka = s[i].hinge ? row.joint_deg[s[i].hinge - 1] * M_PI / 180 /
                                      (s[i].len * 1e-3)
                                : 0;

@@ -16,14 +16,22 @@ void mf_actuator_default(mf_actuator *a)
     a->chamber_radius_mm = 7;    /* assumption */
     a->chamber_fraction = 0.8;   /* assumption */
     a->sheet_width_mm = 20;      /* paper */
-    a->sheet_thickness_mm = 3.0; /* assumption (printed sheet) */
-    a->hinge_thickness_mm = 1.3; /* assumption: the indentation; with the */
-    a->hinge_length_mm = 9;      /* length, R ≈ 200 Ω: the paper's 12 V, 60 mA */
+    /* assumptions, chosen together so that the model reproduces the
+     * paper's three observations with the reference batch's materials:
+     * about 60 mA at 12 V (the neck's R ≈ 200 Ω), the encapsulation's
+     * surface near Tg (the paper's IR reading), and an actuator that stays
+     * straight under 24 psi with no hinge heated (docs/ACTUATOR.md) */
+    a->sheet_thickness_mm = 5.0;
+    a->hinge_width_mm = 6.0;     /* the neck between the two notches */
+    a->hinge_thickness_mm = 5.0; /* no groove: the neck is the sheet's thickness */
+    a->hinge_length_mm = 10;
     a->hinge_pos_mm[0] = 30;     /* assumptions: hinge centres from the clamp */
     a->hinge_pos_mm[1] = 70;
     a->hinge_pos_mm[2] = 110;
     a->encap_below_mm = 2;       /* paper: a 2 mm silicone sheet */
     a->encap_above_mm = 2;       /* paper: a 2 mm margin above the sheet */
+    a->body_continuity = 0.1;    /* assumption: the ribbed body */
+    a->encap_top_exposed = 0;    /* paper: bonded to the body */
     a->silicone_density = 1080;  /* Dragon Skin 30 data sheet */
     a->silicone_cp = 1200;       /* assumption (silicone rubber) */
     a->silicone_k = 0.20;        /* assumption (silicone rubber) */
@@ -37,15 +45,22 @@ const char *mf_actuator_assumptions(void)
 {
     return "chamber_radius_mm = 7: the chambers as half-discs of 7 mm radius\n"
            "chamber_fraction = 0.8: chambers over 80 % of the length\n"
-           "sheet_thickness_mm = 3.0: the printed CPLA sheet\n"
-           "hinge_thickness_mm = 1.3 and hinge_length_mm = 9: the CPLA under "
-           "an indentation, chosen so that the hinge's resistance is about "
-           "200 ohm at its working temperature (the paper: 12 V, 60 mA)\n"
+           "sheet_thickness_mm = 5.0: the printed CPLA sheet\n"
+           "hinge_width_mm = 6, hinge_length_mm = 10, hinge_thickness_mm = 5: "
+           "each indentation as two notches leaving a 6 mm neck 10 mm long, "
+           "chosen so that the neck's resistance is about 200 ohm at its "
+           "working temperature (the paper: 12 V, 60 mA) and the surface "
+           "over it near Tg (the paper's IR reading)\n"
+           "body_continuity = 0.1: a tenth of the ribbed body above the "
+           "chamber floor carries strain continuously along the length\n"
+           "encap_top_exposed = 0: the encapsulation's top face is bonded to "
+           "the body and loses no heat to the air\n"
            "hinge_pos_mm = 30, 70, 110: hinge centres from the clamped end\n"
            "silicone_cp = 1200 J/(kg*K), silicone_k = 0.20 W/(m*K)\n"
            "cpla_k = 0.30 W/(m*K) (the paper measured it; the value is not "
            "in its text)\n"
-           "the bottom wall over the chambers: 1 mm\n";
+           "the floor covering the chambers: a continuous 1 mm silicone "
+           "layer as wide as the sheet\n";
 }
 
 int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
@@ -68,8 +83,9 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
 #define K(f) {#f, offsetof(mf_actuator, f)}
         K(length_mm), K(body_radius_mm), K(chamber_radius_mm),
         K(chamber_fraction), K(sheet_width_mm), K(sheet_thickness_mm),
-        K(hinge_thickness_mm), K(hinge_length_mm), K(encap_below_mm),
-        K(encap_above_mm), K(silicone_density), K(silicone_cp), K(silicone_k),
+        K(hinge_width_mm), K(hinge_thickness_mm), K(hinge_length_mm),
+        K(encap_below_mm), K(encap_above_mm), K(body_continuity),
+        K(encap_top_exposed), K(silicone_density), K(silicone_cp), K(silicone_k),
         K(cpla_k), K(ambient_C), K(lock_tolerance_deg),
 #undef K
     };
@@ -98,8 +114,14 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
                          path, key);
             break;
         }
-        if (!json_is_number(v) || !(json_number_value(v) > 0 ||
-                                    strcmp(key, "ambient_C") == 0)) {
+        if (strcmp(key, "encap_top_exposed") == 0) {
+            if (!json_is_number(v) ||
+                (json_number_value(v) != 0 && json_number_value(v) != 1)) {
+                rc = mf_fail(err, MF_EINPUT, "%s: '%s' must be 0 or 1", path, key);
+                break;
+            }
+        } else if (!json_is_number(v) || !(json_number_value(v) > 0 ||
+                                           strcmp(key, "ambient_C") == 0)) {
             rc = mf_fail(err, MF_EINPUT, "%s: '%s' must be a positive number",
                          path, key);
             break;
@@ -113,6 +135,15 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
         rc = mf_fail(err, MF_EINPUT,
                      "%s: chamber_radius_mm must leave at least 1 mm of wall "
                      "inside body_radius_mm",
+                     path);
+    if (rc == MF_OK && a->hinge_width_mm > a->sheet_width_mm)
+        rc = mf_fail(err, MF_EINPUT, "%s: hinge_width_mm must not exceed "
+                                     "sheet_width_mm", path);
+    if (rc == MF_OK && a->hinge_thickness_mm > a->sheet_thickness_mm)
+        rc = mf_fail(err, MF_EINPUT, "%s: hinge_thickness_mm must not exceed "
+                                     "sheet_thickness_mm", path);
+    if (rc == MF_OK && a->body_continuity > 1)
+        rc = mf_fail(err, MF_EINPUT, "%s: body_continuity is a share, at most 1",
                      path);
     return rc;
 }

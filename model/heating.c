@@ -4,9 +4,12 @@
  *   C₁ dT₁/dt = P(T₁) − G₁₂ (T₁ − T₂) − H₁ (T₁ − Tₐ)     (CPLA hinge)
  *   C₂ dT₂/dt = G₁₂ (T₁ − T₂) − H₂ (T₂ − Tₐ)             (silicone around it)
  * P = V²/R(T₁) at constant voltage, I²·R(T₁) at constant current,
- * R = ρ(T)·L/(W·t).  G₁₂ is conduction through half of each silicone layer,
- * H₂ convection from the silicone's outer surface with the fitted h, H₁
- * conduction along the sheet into the unheated CPLA. */
+ * R = ρ(T)·L/(W·t) over the neck L × W × t.  G₁₂ is conduction through half
+ * of each silicone layer over the neck's faces, H₂ convection with the
+ * fitted h from the encapsulation's exposed faces (the bottom and the two
+ * sides; the top too only when encap_top_exposed, for it is bonded to the
+ * body), H₁ conduction along the neck into the unheated CPLA.  The surface
+ * an IR thermometer sees is the silicone node. */
 #include "matfit/actuator.h"
 
 #include <gsl/gsl_errno.h>
@@ -18,7 +21,7 @@
 void mf_hinge_of_actuator(const mf_actuator *a, mf_hinge_geom *g)
 {
     g->L_mm = a->hinge_length_mm;
-    g->W_mm = a->sheet_width_mm;
+    g->W_mm = a->hinge_width_mm;
     g->t_mm = a->hinge_thickness_mm;
     g->encapsulated = 1;
 }
@@ -100,13 +103,15 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
     n.C1 = m->density * L * W * t * m->c_cpla;
     if (g->encapsulated) {
         double b = a->encap_below_mm * 1e-3, mg = a->encap_above_mm * 1e-3;
-        double Wo = W + 2 * mg, to = t + b + mg;
+        /* the encapsulation is as wide as the sheet, with the margin */
+        double Ws = fmax(W, a->sheet_width_mm * 1e-3);
+        double Wo = Ws + 2 * mg, to = t + b + mg;
         n.two = 1;
         n.C2 = a->silicone_density * a->silicone_cp * (L * Wo * to - L * W * t);
         n.G12 = a->silicone_k * L * W * (1.0 / (b / 2) + 1.0 / (mg / 2));
-        n.H2 = m->h * (2 * L * Wo + 2 * L * to);
-        /* conduction along the sheet into the cold CPLA on both sides */
-        n.H1 = 2 * m->k_cpla * W * (a->sheet_thickness_mm * 1e-3) / L;
+        n.H2 = m->h * ((a->encap_top_exposed ? 2 : 1) * L * Wo + 2 * L * to);
+        /* conduction along the neck into the cold CPLA on both sides */
+        n.H1 = 2 * m->k_cpla * W * t / L;
     } else {
         n.H1 = m->h * 2 * (L * W + L * t + W * t);
     }
@@ -135,7 +140,7 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
     double lo = n.Ta, hi = n.Ta + 2000, I;
     double flo = power(&n, lo, &I) - He * (lo - n.Ta);
     double fhi = power(&n, hi, &I) - He * (hi - n.Ta);
-    r->steady_C = NAN;
+    r->steady_C = r->steady_surface_C = NAN;
     if (flo > 0 && fhi < 0) {
         for (int it = 0; it < 200; it++) {
             double mid = 0.5 * (lo + hi);
@@ -148,6 +153,10 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
         r->steady_C = 0.5 * (lo + hi);
         r->steady_power_W = power(&n, r->steady_C, &r->steady_current_A);
         r->R_ss = resistance(&n, r->steady_C);
+        /* the silicone node carries what the sheet does not conduct away */
+        r->steady_surface_C =
+            n.two ? n.Ta + (r->steady_C - n.Ta) / (1.0 / n.G12 + 1.0 / n.H2) / n.H2
+                  : r->steady_C;
     }
     /* the history */
     gsl_odeiv2_system sys = {rhs, NULL, 2, &n};

@@ -189,8 +189,20 @@ expect 0 "eval silicone" "$M" eval "$T/p.json" silicone 1.5 3
 expect 0 "predict heating" "$M" predict heating --params "$T/p.json"
 has "$T/out" "steady state" "heating report"
 expect 0 "predict heating json" "$M" predict heating --json --params "$T/p.json"
-for k in steady_C steady_current_A time_to_tg_s cooling_time_s time_s temperature_C; do
+for k in steady_C surface_C steady_current_A time_to_tg_s cooling_time_s time_s temperature_C; do
     has "$T/out" "\"$k\"" "heating json key $k"; done
+# the paper's operating point from the reference batch: about 60 mA at 12 V,
+# the surface over the hinge near 58 degC, and a cooling time that is a number
+jval() { sed -n "s/^  \"$1\": \([-0-9.e]*\),*$/\1/p" "$T/out"; }
+awk -v i="$(jval steady_current_A)" -v s="$(jval surface_C)" -v c="$(jval cooling_time_s)" \
+    'BEGIN{exit !(i > 0.054 && i < 0.066 && s > 52 && s < 64 && c > 0)}' && ok ||
+    bad "operating point: $(jval steady_current_A) A, surface $(jval surface_C) degC, cooling $(jval cooling_time_s) s"
+# straight when nothing is heated: every joint under 1 degree at 24 psi
+expect 0 "predict bending unheated" "$M" predict bending --csv --params "$T/p.json" --pressure 24 --active none
+awk -F, 'NR==2{exit !($3 > 0 && $3 < 1 && $4 < 1 && $5 < 1)}' "$T/out" && ok || bad "unheated actuator bends: $(sed -n 2p "$T/out")"
+printf '{"hinge_width_mm": 30}\n' > "$T/wide.json"
+expect 1 "predict hinge wider than sheet" "$M" predict bending --params "$T/p.json" --geometry "$T/wide.json"
+has "$T/err" "hinge_width_mm must not exceed" "hinge width message"
 expect 0 "predict heating csv" "$M" predict heating --csv --params "$T/p.json" --duration 10
 has "$T/out" "^time_s,temperature_C" "heating csv"
 expect 0 "predict sweep" "$M" predict heating --params "$T/p.json" --sweep thickness=0.5:3:0.5

@@ -5,6 +5,7 @@
 #include "harness.h"
 
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
 
 #include "matfit/actuator.h"
 #include "matfit/joule.h"
@@ -36,38 +37,72 @@ static mf_materials mats(void)
     return m;
 }
 
-/* With one modulus everywhere the neutral axis is the centroid; with a
- * stiff layer it moves into it. */
+/* The section against a hand computation of the same shapes, over random
+ * geometries: with one modulus everywhere and the body fully continuous
+ * the neutral axis is the centroid; the ribbed body counts with its share;
+ * a stiff layer pulls the neutral axis into it. */
 static void test_section_closed_form(void **s)
 {
     (void)s;
-    mf_actuator a;
-    mf_actuator_default(&a);
-    mf_section sec;
-    mf_section_props(&a, 2.0, 1e6, 1e6, &sec);
-    /* hand computation of the centroid of the same shapes */
-    double W = 20, b = 2, t = 2, m = 2, R = 10, r = 7, y0 = b + t + m;
     double pi = 3.14159265358979323846;
-    double A[5] = {W * b, W * t, W * m, pi * R * R / 2, -pi * r * r / 2};
-    double y[5] = {b / 2, b + t / 2, b + t + m / 2, y0 + 4 * R / (3 * pi),
-                   y0 + 1 + 4 * r / (3 * pi)};
-    double sa = 0, sy = 0;
-    for (int i = 0; i < 5; i++) {
-        sa += A[i];
-        sy += A[i] * y[i];
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 6061);
+    for (int trial = 0; trial < 200; trial++) {
+        mf_actuator a;
+        mf_actuator_default(&a);
+        a.sheet_width_mm = 12 + 16 * gsl_rng_uniform(rng);
+        a.encap_below_mm = 0.5 + 3 * gsl_rng_uniform(rng);
+        a.encap_above_mm = 0.5 + 3 * gsl_rng_uniform(rng);
+        a.body_radius_mm = 6 + 8 * gsl_rng_uniform(rng);
+        a.chamber_radius_mm = (0.3 + 0.6 * gsl_rng_uniform(rng)) * (a.body_radius_mm - 1);
+        a.body_continuity = 0.02 + 0.98 * gsl_rng_uniform(rng);
+        double t = 0.5 + 5 * gsl_rng_uniform(rng);
+        double w = a.sheet_width_mm * (0.1 + 0.9 * gsl_rng_uniform(rng));
+        double W = a.sheet_width_mm, b = a.encap_below_mm, m = a.encap_above_mm,
+               R = a.body_radius_mm, r = a.chamber_radius_mm, f = 1.0;
+        double y0 = b + t + m + f;
+        /* sheet, CPLA + notches (one band), margin, floor, body, chamber */
+        double A[6] = {W * b, W * t, W * m, W * f, pi * R * R / 2, -pi * r * r / 2};
+        double y[6] = {b / 2, b + t / 2, b + t + m / 2, b + t + m + f / 2,
+                       y0 + 4 * R / (3 * pi), y0 + 4 * r / (3 * pi)};
+        double c[6] = {1, 1, 1, 1, a.body_continuity, a.body_continuity};
+        double sa = 0, sy = 0;
+        for (int i = 0; i < 6; i++) {
+            sa += c[i] * A[i];
+            sy += c[i] * A[i] * y[i];
+        }
+        mf_section sec;
+        mf_section_props(&a, w, t, 1e6, 1e6, &sec);
+        assert_close_rel(sec.y_na * 1e3, sy / sa, 1e-9);
+        assert_close_rel(sec.EA, 1e6 * sa * 1e-6, 1e-9);
+        /* the CPLA's share alone: E·w·t³/12 + E·w·t·d² about the axis */
+        double Ec = 1e9 * (0.2 + gsl_rng_uniform(rng)), Es = 0.6e6;
+        mf_section_props(&a, w, t, Ec, Es, &sec);
+        double d = (b + t / 2) * 1e-3 - sec.y_na;
+        assert_close_rel(sec.EI_cpla, Ec * (w * t * t * t / 12 * 1e-12 + w * t * 1e-6 * d * d),
+                         1e-9);
+        /* parallel axis: EI about y = 0 equals EI_na + EA·y_na² */
+        assert_close_rel(sec.EI, sec.EI_na + sec.EA * sec.y_na * sec.y_na, 1e-12);
+        assert_close_rel(sec.EI_na, sec.EI_cpla + sec.EI_sil, 1e-9);
+        /* a softer CPLA: lower rigidity, the neutral axis moves towards
+         * the silicone's own centroid */
+        mf_section soft, sil;
+        mf_section_props(&a, w, t, Ec / 50, Es, &soft);
+        mf_section_props(&a, w, t, 0, Es, &sil);
+        assert_true(soft.EI_na < sec.EI_na);
+        assert_true(fabs(soft.y_na - sil.y_na) < fabs(sec.y_na - sil.y_na));
+        /* a CPLA far stiffer axially than all the silicone pulls the
+         * neutral axis into the sheet */
+        if (Ec * w * t * 1e-6 > 100 * sil.EA)
+            assert_true(sec.y_na > b * 1e-3 && sec.y_na < (b + t) * 1e-3);
+        /* a more continuous body is stiffer */
+        mf_actuator a2 = a;
+        a2.body_continuity = fmin(1, a.body_continuity * 1.5);
+        mf_section stiffer;
+        mf_section_props(&a2, w, t, Ec / 50, Es, &stiffer);
+        assert_true(a2.body_continuity == a.body_continuity || stiffer.EI_na > soft.EI_na);
     }
-    assert_close_rel(sec.y_na * 1e3, sy / sa, 1e-9);
-    assert_close_rel(sec.EA, 1e6 * sa * 1e-6, 1e-9);
-    /* a stiff CPLA pulls the neutral axis into the sheet */
-    mf_section_props(&a, 2.0, 1e9, 0.6e6, &sec);
-    assert_true(sec.y_na > b * 1e-3 && sec.y_na < (b + t) * 1e-3);
-    /* parallel axis: EI about y = 0 equals EI_na + EA·y_na² */
-    assert_close_rel(sec.EI, sec.EI_na + sec.EA * sec.y_na * sec.y_na, 1e-12);
-    assert_close_rel(sec.EI_na, sec.EI_cpla + sec.EI_sil, 1e-9);
-    /* a softer CPLA: lower rigidity, neutral axis moves up */
-    mf_section soft;
-    mf_section_props(&a, 2.0, 1e7, 0.6e6, &soft);
-    assert_true(soft.EI_na < sec.EI_na && soft.y_na > sec.y_na);
+    gsl_rng_free(rng);
 }
 
 static void test_bending_physics(void **s)
@@ -76,29 +111,39 @@ static void test_bending_physics(void **s)
     mf_materials m = mats();
     mf_actuator a;
     mf_actuator_default(&a);
-    mf_bending_options o = {0, 65.0, 12, {NAN, NAN, NAN}, 0}; /* a hinge heated to 65 °C */
+    /* the hinge temperature from the heating model at 12 V */
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0};
+    double Th = mf_hinge_temperature(&m, &a, &o);
+    assert_true(Th > m.tg_C + 10 && Th < 90);
     double psi = 6894.757293168361;
-    mf_bending_row r0, rh, rn;
+    mf_bending_row r0, rh, rn, ra;
     assert_int_equal(mf_bending_predict(&m, &a, &o, 0, 7, &r0, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++)
         assert_close_abs(r0.joint_deg[h], 0, 1e-12); /* no pressure: straight */
     assert_close_abs(r0.tip_y_mm, 0, 1e-9);
     assert_close_rel(r0.tip_x_mm, a.length_mm, 1e-9);
-    /* localised: the heated hinge bends more than its neighbours (only
-     * ~1.4× with the default thin hinge, whose glassy rigidity is already
-     * comparable to the silicone's; see the notes) */
+    /* localised: the heated hinge bends many times more than its glassy
+     * neighbours, which bend alike */
     assert_int_equal(mf_bending_predict(&m, &a, &o, 24 * psi, 2, &rh, NULL), MF_OK);
-    assert_true(rh.joint_deg[1] > 1.3 * rh.joint_deg[0]);
-    assert_true(rh.joint_deg[1] > 1.3 * rh.joint_deg[2]);
+    assert_true(rh.joint_deg[1] > 10 * rh.joint_deg[0]);
+    assert_true(rh.joint_deg[1] > 10 * rh.joint_deg[2]);
     assert_close_rel(rh.joint_deg[0], rh.joint_deg[2], 1e-9);
-    /* nothing heated: less bending than any heated set */
-    assert_int_equal(mf_bending_predict(&m, &a, &o, 24 * psi, 0, &rn, NULL), MF_OK);
-    for (int h = 0; h < MF_HINGES; h++)
-        assert_true(rn.joint_deg[h] < rh.joint_deg[1]);
+    /* straight when nothing is heated, at every pressure of the paper: no
+     * joint turns by 1°, and the tip turns by less than a tenth of what it
+     * does with every hinge heated */
+    static const double ps[7] = {4, 8, 12, 16, 18, 20, 24};
+    for (int k = 0; k < 7; k++) {
+        assert_int_equal(mf_bending_predict(&m, &a, &o, ps[k] * psi, 0, &rn, NULL), MF_OK);
+        assert_int_equal(mf_bending_predict(&m, &a, &o, ps[k] * psi, 7, &ra, NULL), MF_OK);
+        for (int h = 0; h < MF_HINGES; h++)
+            assert_true(rn.joint_deg[h] > 0 && rn.joint_deg[h] < 1.0);
+        assert_true(rn.tip_angle_deg < 0.1 * ra.tip_angle_deg);
+        assert_true(rn.tip_x_mm > 0.99 * a.length_mm);
+    }
     /* per-hinge temperatures: hinge 2 at the heated temperature and the
      * others at ambient is the activated set {2}; a warmer neighbour bends
      * more than a cold one */
-    mf_bending_options each = {0, NAN, 12, {a.ambient_C, 65.0, a.ambient_C}, 1};
+    mf_bending_options each = {0, NAN, 12, {a.ambient_C, Th, a.ambient_C}, 1};
     mf_bending_row re;
     assert_int_equal(mf_bending_predict(&m, &a, &each, 24 * psi, 0, &re, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++)
@@ -107,17 +152,33 @@ static void test_bending_physics(void **s)
     assert_int_equal(mf_bending_predict(&m, &a, &each, 24 * psi, 0, &re, NULL), MF_OK);
     assert_true(re.joint_deg[0] > rh.joint_deg[0]);
     assert_close_rel(re.joint_deg[2], rh.joint_deg[2], 1e-12);
-    /* monotone in pressure */
+    /* monotone in pressure, and (linear model) proportional to it */
     double prev = -1;
+    mf_bending_row r4;
+    assert_int_equal(mf_bending_predict(&m, &a, &o, 4 * psi, 7, &r4, NULL), MF_OK);
     for (int p = 0; p <= 24; p += 4) {
         mf_bending_row r;
         assert_int_equal(mf_bending_predict(&m, &a, &o, p * psi, 7, &r, NULL), MF_OK);
         assert_true(r.joint_deg[0] > prev);
+        assert_close_rel(r.joint_deg[0], r4.joint_deg[0] * p / 4.0, 1e-9);
         prev = r.joint_deg[0];
     }
-    /* moment balance of the linear section: κ·EI_na = F·(y_ch − y_na) is
-     * how the angle came about; the nonlinear balance agrees at small
-     * pressure (where the Ogden silicone is linear) */
+    /* moment balance by hand: κ·EI_na = F·(y_ch − y_na) for the heated
+     * neck, F = p·A_ch·fraction with A_ch = πr²/2 at y_ch, its centroid */
+    {
+        double Ec;
+        assert_int_equal(mf_quantity_eval(&m.E, Th, &Ec, NULL), MF_OK);
+        mf_section sec;
+        mf_section_props(&a, a.hinge_width_mm, a.hinge_thickness_mm, Ec, 3 * m.mu0, &sec);
+        double pi = 3.14159265358979323846, r = a.chamber_radius_mm * 1e-3;
+        double ych = (a.encap_below_mm + a.hinge_thickness_mm + a.encap_above_mm + 1) * 1e-3 +
+                     4 * r / (3 * pi);
+        double F = 24 * psi * pi * r * r / 2 * a.chamber_fraction;
+        double kappa = F * (ych - sec.y_na) / sec.EI_na;
+        assert_close_rel(rh.joint_deg[1], kappa * a.hinge_length_mm * 1e-3 * 180 / pi, 1e-9);
+    }
+    /* the nonlinear balance agrees with the linear one at small pressure
+     * (where the Ogden silicone is linear) */
     mf_bending_options nl = o;
     nl.nonlinear = 1;
     mf_bending_row rl, rnl;
@@ -135,12 +196,14 @@ static void test_lock(void **s)
     mf_materials m = mats();
     mf_actuator a;
     mf_actuator_default(&a);
-    mf_bending_options o = {0, 65.0, 12, {NAN, NAN, NAN}, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0};
     mf_lock_result r;
     assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &r, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++) {
-        /* the glassy CPLA keeps most of the angle: between half and all */
-        assert_true(r.locked_deg[h] > 0.5 * r.active_deg[h]);
+        /* the glassy CPLA keeps nearly all of the angle against the soft
+         * ribbed body (the paper: a small difference in shape between the
+         * active and the passive state) */
+        assert_true(r.locked_deg[h] > 0.9 * r.active_deg[h]);
         assert_true(r.locked_deg[h] <= r.active_deg[h]);
     }
     assert_true(r.max_payload_g > 0 && isfinite(r.max_payload_g));
@@ -187,8 +250,14 @@ static void test_heating_closed_form(void **s)
     assert_close_abs(r->T[r->n - 1], Tv, 0.01);
     /* energy: at steady state the power in equals the loss out */
     assert_close_rel(r->steady_power_W, Heff * (r->steady_C - a.ambient_C), 1e-6);
-    /* the paper's operating point: about 60 mA at 12 V */
+    /* the surface node at the closed form of the series path */
+    assert_close_rel(r->steady_surface_C - a.ambient_C,
+                     (r->steady_C - a.ambient_C) / (1 / r->G12 + 1 / r->H2) / r->H2, 1e-9);
+    /* the paper's operating point: about 60 mA at 12 V, and the surface
+     * over the hinge near the CPLA's Tg (58 °C by the paper's IR gun) */
     assert_close_abs(r->steady_current_A, 0.060, 0.006);
+    assert_close_abs(r->steady_surface_C, 58, 6);
+    assert_true(r->steady_C > r->steady_surface_C + 10);
     mf_heating_result_free(r);
 }
 

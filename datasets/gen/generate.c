@@ -331,10 +331,9 @@ static void gen_concealed_tma(json_t *files)
 
 /* The reference actuator's bending recording (FORMATS.md `bending`): the
  * model of model/bending.c on the batch's true materials, with physics the
- * model leaves out — the hinge hotter than the heating model says (62 °C,
- * the CPLA under the surface the paper's IR gun saw at 58 °C), heat
- * spreading into the neighbouring hinges (+25 % of the rise), and a sag
- * under gravity (0.4° per hinge) — and 0.5° of reading noise. */
+ * model leaves out — heat spreading along the sheet into the neighbouring
+ * hinges (+25 % of the heated hinge's rise), and a sag under gravity
+ * (0.4° per hinge) — and 0.5° of reading noise. */
 static void gen_bending(void)
 {
     mf_actuator a;
@@ -360,6 +359,8 @@ static void gen_bending(void)
     m.k_cpla = a.cpla_k;
     m.mu0 = 0.5 * (0.17e6 * 2.4 + 0.0025e6 * 5.5);
     m.tg_C = 57;
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0};
+    double Th = mf_hinge_temperature(&m, &a, &o0);
     gsl_rng *r = rng_for(901);
     FILE *fp = open_out("bending.csv");
     fprintf(fp, "# test = bending\n# actuator = the paper's SPA (reference)\n"
@@ -375,7 +376,7 @@ static void gen_bending(void)
                 int hot = sets[s] & (1u << h);
                 int near = (h > 0 && (sets[s] & (1u << (h - 1)))) ||
                            (h < MF_HINGES - 1 && (sets[s] & (1u << (h + 1))));
-                o.hinge_T_each[h] = hot ? 62.0 : a.ambient_C + (near ? 0.25 * (62.0 - a.ambient_C) : 0);
+                o.hinge_T_each[h] = hot ? Th : a.ambient_C + (near ? 0.25 * (Th - a.ambient_C) : 0);
             }
             mf_bending_row row;
             mf_bending_predict(&m, &a, &o, psi[k] * 6894.757293168361, sets[s], &row, NULL);
@@ -387,7 +388,7 @@ static void gen_bending(void)
     fclose(fp);
     gsl_rng_free(r);
     json_object_set_new(truth, "bending.csv",
-                        json_pack("{s:f, s:f, s:f, s:f}", "hinge_C", 62.0,
+                        json_pack("{s:f, s:f, s:f, s:f}", "hinge_C", Th,
                                   "spreading_fraction", 0.25, "sag_deg", 0.4,
                                   "noise_deg", 0.5));
 }

@@ -35,10 +35,23 @@ typedef struct mf_actuator {
     double chamber_fraction;      /* assumption: share of the length chambered */
     /* CPLA sheet (paper: 20 × 140 mm), encapsulated in silicone */
     double sheet_width_mm, sheet_thickness_mm;
-    double hinge_thickness_mm;    /* assumption: the indentation */
+    /* the hinge: the paper's "local indentations in the flat sheet
+     * geometry", taken as notches from both edges that leave a neck of
+     * hinge_width_mm (filled by the encapsulating silicone); a groove is
+     * hinge_thickness_mm < sheet_thickness_mm */
+    double hinge_width_mm;        /* assumption */
+    double hinge_thickness_mm;    /* assumption */
     double hinge_length_mm;       /* assumption */
     double hinge_pos_mm[MF_HINGES]; /* assumption: centres from the clamp */
     double encap_below_mm, encap_above_mm; /* paper: 2 mm sheet, 2 mm margin */
+    /* the body above the chamber floor is ribbed (the paper's "topographical
+     * features", chambers separated by gaps): the share of it that carries
+     * axial strain continuously along the length (assumption) */
+    double body_continuity;
+    /* 1: the encapsulation's top face loses heat to the air; 0 (default):
+     * it is bonded to the body (paper: "bonded together using uncured
+     * silicone"), whose air-filled chambers insulate it */
+    double encap_top_exposed;
     /* thermal assumptions where the parameter file has no value */
     double silicone_density, silicone_cp, silicone_k; /* kg/m³, J/(kg·K), W/(m·K) */
     double cpla_k;                /* W/(m·K) */
@@ -75,7 +88,7 @@ int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
 /* ---- heating ------------------------------------------------------- */
 
 typedef struct mf_hinge_geom {
-    double L_mm, W_mm, t_mm;  /* current along L */
+    double L_mm, W_mm, t_mm;  /* the CPLA heated; current along L */
     int encapsulated;
 } mf_hinge_geom;
 
@@ -97,6 +110,8 @@ typedef struct mf_heating_result {
     size_t n;
     double *t, *T, *Ts, *I;   /* hinge, silicone node, current */
     double steady_C, steady_current_A, steady_power_W;
+    double steady_surface_C;  /* the silicone node: what an IR thermometer on
+                                 the encapsulation reads (bare: = steady_C) */
     double time_to_tg_s, cooling_time_s;
     double C1, C2, G12, H1, H2; /* the network (J/K, W/K) */
     double R_ss;
@@ -116,10 +131,11 @@ typedef struct mf_section {
     double EI_cpla, EI_sil;   /* the two materials' shares about it */
 } mf_section;
 
-/* A layered section: rectangles (width, y0, y1, E) and the half-disc body
- * with its chamber; E of the CPLA given. */
-void mf_section_props(const mf_actuator *a, double t_cpla_mm, double E_cpla,
-                      double E_sil, mf_section *s);
+/* A layered section: rectangles (width, y0, y1, E) and the ribbed
+ * half-disc body with its chamber; the CPLA w_cpla_mm wide (the neck at a
+ * hinge, the sheet elsewhere), t_cpla_mm thick, of modulus E_cpla. */
+void mf_section_props(const mf_actuator *a, double w_cpla_mm, double t_cpla_mm,
+                      double E_cpla, double E_sil, mf_section *s);
 
 typedef struct mf_bending_options {
     int nonlinear;            /* Ogden section balance */
