@@ -253,21 +253,19 @@ int cmd_batch(int argc, char **argv)
         char dj[4200], dt[4200];
         snprintf(dj, sizeof dj, "%s/diagnose.json", out);
         snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
-        char **a1 = calloc(found.n + 6, sizeof *a1), **a2 = calloc(found.n + 6, sizeof *a2);
-        int n1 = 0, n2 = 0;
-        a1[n1++] = a2[n2++] = "diagnose";
-        a1[n1++] = "--json";
+        char **a1 = calloc(found.n + 6, sizeof *a1);
+        int n1 = 0;
+        a1[n1++] = "diagnose";
         a1[n1++] = "-o";
+        a1[n1++] = dt;
+        a1[n1++] = "--json-out";
         a1[n1++] = dj;
-        a2[n2++] = "-o";
-        a2[n2++] = dt;
         for (size_t i = 0; i < found.n; i++)
             if (strcmp(found.kind[i], "joule") == 0)
-                a1[n1++] = a2[n2++] = found.path[i];
-        if (n2 > 3 && (cmd_diagnose(n1, a1) || cmd_diagnose(n2, a2)))
+                a1[n1++] = found.path[i];
+        if (n1 > 5 && cmd_diagnose(n1, a1))
             bad = 1;
         free(a1);
-        free(a2);
     }
     if (!bo.no_report) {
         progress(++step, total, "figures and report");

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/atomic.h"
 #include "matfit/report.h"
 #include "matfit/report_diagnose.h"
 
@@ -22,13 +23,14 @@ const char cmd_diagnose_usage[] =
     "                  resistivity, specific heat and h) instead of fitting it\n"
     "  --recalibrate   with --params: refit the base parameters\n"
     "  --json          machine-readable output\n"
+    "  --json-out FILE the JSON document as well, to FILE (atomically)\n"
     "  -o FILE         write the output to FILE (atomically)\n"
     "  -h, --help      this help\n"
     "\n"
     "Exit status: 0 the diagnosis ran (whatever its verdict), 1 bad input.\n";
 
 struct dg {
-    const char *params_path;
+    const char *params_path, *json_out;
     mf_params *P;
     int recal;
 };
@@ -44,6 +46,10 @@ static int dopt(int opt, const char *arg, void *ctx)
         d->recal = 1;
         return CLI_OK;
     }
+    if (opt == 'j') {
+        d->json_out = arg;
+        return CLI_OK;
+    }
     return CLI_USAGE;
 }
 
@@ -52,6 +58,7 @@ int cmd_diagnose(int argc, char **argv)
     static const struct option extra[] = {
         {"params", required_argument, NULL, 'P'},
         {"recalibrate", no_argument, NULL, 'r'},
+        {"json-out", required_argument, NULL, 'j'},
         {0, 0, 0, 0}};
     struct dg d = {0};
     struct cli_common c;
@@ -96,13 +103,16 @@ int cmd_diagnose(int argc, char **argv)
         if (arc != MF_OK || mf_diagnose(&m, &r, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
-        } else if (c.json) {
-            json_t *doc = mf_report_diagnose_json(&m, r);
-            json_object_set_new(doc, "file", json_string(argv[i]));
-            json_array_append_new(all, doc);
         } else {
-            fprintf(out.fp, "== %s\n", argv[i]);
-            mf_report_diagnose(out.fp, &m, r);
+            if (c.json || d.json_out) {
+                json_t *doc = mf_report_diagnose_json(&m, r);
+                json_object_set_new(doc, "file", json_string(argv[i]));
+                json_array_append_new(all, doc);
+            }
+            if (!c.json) {
+                fprintf(out.fp, "== %s\n", argv[i]);
+                mf_report_diagnose(out.fp, &m, r);
+            }
         }
         mf_diag_result_free(r);
         mf_diag_joule_free(j);
@@ -112,6 +122,20 @@ int cmd_diagnose(int argc, char **argv)
     if (c.json && !bad)
         cli_json(out.fp, argc - first == 1 ? json_incref(json_array_get(all, 0))
                                            : json_incref(all));
+    if (d.json_out && !bad) {
+        mf_atomic a;
+        if (mf_atomic_open(&a, d.json_out, &err) != MF_OK) {
+            cli_fail(&err);
+            bad = 1;
+        } else {
+            cli_json(a.fp, argc - first == 1 ? json_incref(json_array_get(all, 0))
+                                             : json_incref(all));
+            if (mf_atomic_commit(&a, &err) != MF_OK) {
+                cli_fail(&err);
+                bad = 1;
+            }
+        }
+    }
     json_decref(all);
     mf_params_free(d.P);
     return cli_out_close(&out, !bad);

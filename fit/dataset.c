@@ -14,6 +14,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -224,8 +225,16 @@ const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key)
 /* A number as the contract writes it: optional sign, digits with '.' as
  * decimal mark, optional exponent.  strtod alone would also take "nan",
  * "inf", hexadecimal and locale forms, which the contract excludes. */
+/* A decimal number, validated by hand (digits with '.' as decimal mark,
+ * optional exponent).  Clinger's fast path converts it exactly when the
+ * significand fits in 53 bits and the power of ten in [−22, 22]: both are
+ * then exact doubles and one IEEE multiplication or division rounds
+ * correctly, which is what strtod returns.  The rest goes to strtod. */
 static int parse_number(const char *s, size_t len, double *out)
 {
+    static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
     while (len && isspace((unsigned char)*s)) {
         s++;
         len--;
@@ -234,38 +243,62 @@ static int parse_number(const char *s, size_t len, double *out)
         len--;
     if (len == 0 || len > 64)
         return -1;
-    char buf[72];
     size_t i = 0, digits = 0;
-    memcpy(buf, s, len);
-    buf[len] = '\0';
-    if (buf[i] == '+' || buf[i] == '-')
-        i++;
-    while (isdigit((unsigned char)buf[i])) {
+    int neg = 0, exact = 1;
+    uint64_t m = 0;
+    long e10 = 0;
+    if (s[i] == '+' || s[i] == '-')
+        neg = s[i++] == '-';
+    while (i < len && isdigit((unsigned char)s[i])) {
+        if (m > (UINT64_C(1) << 53) / 10)
+            exact = 0;
+        m = m * 10 + (uint64_t)(s[i] - '0');
         i++;
         digits++;
     }
-    if (buf[i] == '.') {
+    if (i < len && s[i] == '.') {
         i++;
-        while (isdigit((unsigned char)buf[i])) {
+        while (i < len && isdigit((unsigned char)s[i])) {
+            if (m > (UINT64_C(1) << 53) / 10)
+                exact = 0;
+            m = m * 10 + (uint64_t)(s[i] - '0');
+            e10--;
             i++;
             digits++;
         }
     }
     if (digits == 0)
         return -1;
-    if (buf[i] == 'e' || buf[i] == 'E') {
+    if (i < len && (s[i] == 'e' || s[i] == 'E')) {
         i++;
-        if (buf[i] == '+' || buf[i] == '-')
-            i++;
-        if (!isdigit((unsigned char)buf[i]))
+        int eneg = 0;
+        long ex = 0;
+        if (i < len && (s[i] == '+' || s[i] == '-'))
+            eneg = s[i++] == '-';
+        if (i >= len || !isdigit((unsigned char)s[i]))
             return -1;
-        while (isdigit((unsigned char)buf[i]))
+        while (i < len && isdigit((unsigned char)s[i])) {
+            if (ex < 100000)
+                ex = ex * 10 + (s[i] - '0');
             i++;
+        }
+        e10 += eneg ? -ex : ex;
     }
-    if (buf[i] != '\0')
+    if (i != len)
         return -1;
-    errno = 0;
-    double v = strtod(buf, NULL);
+    double v;
+    if (exact && m <= (UINT64_C(1) << 53) && e10 >= -22 && e10 <= 22) {
+        v = (double)m;
+        v = e10 < 0 ? v / p10[-e10] : v * p10[e10];
+        if (neg)
+            v = -v;
+    } else {
+        char buf[72];
+        memcpy(buf, s, len);
+        buf[len] = '\0';
+        errno = 0;
+        v = strtod(buf, NULL);
+    }
     if (!isfinite(v))
         return -2;
     *out = v;
@@ -855,7 +888,26 @@ static int read_stream(FILE *fp, const char *name, unsigned flags,
             r.field = 0;
         }
         r.row_open = 1;
-        if (csv_parse(&p, s, n, on_field, on_row, &r) != n ||
+        if (have_header && !memchr(s, '"', n) && !memchr(s, '\r', n)) {
+            /* a data row without quotes: its fields are the comma-separated
+             * pieces, as libcsv would give them, without its per-character
+             * machinery (the reader's hot loop) */
+            size_t a = 0;
+            for (;;) {
+                const char *c = memchr(s + a, ',', n - a);
+                size_t b = c ? (size_t)(c - s) : n, e = b;
+                /* libcsv trims spaces and tabs around unquoted fields */
+                while (a < e && (s[a] == ' ' || s[a] == '\t'))
+                    a++;
+                while (e > a && (s[e - 1] == ' ' || s[e - 1] == '\t'))
+                    e--;
+                on_field(s + a, e - a, &r);
+                if (!c)
+                    break;
+                a = b + 1;
+            }
+            on_row(0, &r);
+        } else if (csv_parse(&p, s, n, on_field, on_row, &r) != n ||
             csv_fini(&p, on_field, on_row, &r) != 0) {
             if (!r.failed)
                 mf_fail(err, MF_EINPUT, "%s:%ld: malformed CSV (%s)", name,

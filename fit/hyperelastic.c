@@ -19,7 +19,7 @@ void mf_hyper_options_default(mf_hyper_options *o)
 {
     o->terms = 0;
     o->weight = MF_WEIGHT_RELATIVE;
-    o->maxeval = 1000;
+    o->maxeval = 300;
 }
 
 void mf_hyper_data_init(mf_hyper_data *d)
@@ -88,22 +88,29 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
 
 /* ---- the models ------------------------------------------------------ */
 
-/* Ogden basis: the stress of one term per unit μ. */
-static double ogden_basis(int mode, double a, double l)
+/* Ogden basis: the stress of one term per unit μ,
+ *   uniaxial λ^(α−1) − λ^(−α/2−1), equibiaxial λ^(α−1) − λ^(−2α−1),
+ *   planar λ^(α−1) − λ^(−α−1),
+ * from one exponential e = λ^α = exp(α·ln λ) (ln λ given): the powers are
+ * e/λ and 1/(λ·√e), 1/(λ·e²), 1/(λ·e) — a third of the cost of two pow()
+ * calls, in the fits' innermost loop. */
+static double ogden_basis(int mode, double a, double l, double lnl)
 {
+    double e = exp(a * lnl);
+    double up = e / l;
     switch (mode) {
-    case MF_EQUIBIAXIAL: return pow(l, a - 1) - pow(l, -2 * a - 1);
-    case MF_PLANAR: return pow(l, a - 1) - pow(l, -a - 1);
-    default: return pow(l, a - 1) - pow(l, -a / 2 - 1);
+    case MF_EQUIBIAXIAL: return up - 1.0 / (l * e * e);
+    case MF_PLANAR: return up - 1.0 / (l * e);
+    default: return up - 1.0 / (l * sqrt(e));
     }
 }
 
 double mf_ogden_stress(int mode, int N, const double *mu, const double *alpha,
                        double l)
 {
-    double s = 0;
+    double s = 0, lnl = log(l);
     for (int i = 0; i < N; i++)
-        s += mu[i] * ogden_basis(mode, alpha[i], l);
+        s += mu[i] * ogden_basis(mode, alpha[i], l, lnl);
     return s;
 }
 
@@ -190,7 +197,8 @@ double mf_hyper_rel_rms(const mf_hyper_data *d, int N, const double *mu,
 struct vp {
     const mf_hyper_data *d;
     int N, weight;
-    double *A;      /* n × N design */
+    double *A;      /* n × N design, then the n right-hand sides */
+    double *lnl;    /* ln λ of each point */
     double best_c[3];
 };
 
@@ -281,8 +289,8 @@ static double vp_obj(unsigned N, const double *alpha, double *grad, void *data)
     for (size_t i = 0; i < d->n; i++) {
         double w = weight_of(v, i);
         for (unsigned j = 0; j < N; j++)
-            v->A[i * N + j] = w * ogden_basis(d->mode[i], alpha[j], d->stretch[i]) /
-                              alpha[j];
+            v->A[i * N + j] = w * ogden_basis(d->mode[i], alpha[j], d->stretch[i],
+                                              v->lnl[i]) / alpha[j];
         b[i] = w * d->stress[i];
     }
     double c[3];
@@ -350,9 +358,15 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     snprintf(m->name, sizeof m->name, "ogden%d", N);
     m->N = N;
     m->np = 2 * (size_t)N;
-    struct vp v = {d, N, o->weight, malloc((d->n * N + d->n) * sizeof(double)), {0}};
-    if (!v.A)
+    struct vp v = {d, N, o->weight, malloc((d->n * N + d->n) * sizeof(double)),
+                   malloc(d->n * sizeof(double)), {0}};
+    if (!v.A || !v.lnl) {
+        free(v.A);
+        free(v.lnl);
         return MF_ENOMEM;
+    }
+    for (size_t i = 0; i < d->n; i++)
+        v.lnl[i] = log(d->stretch[i]);
     /* α in [−12, 12]; DIRECT-L over the box, BOBYQA from its best */
     double lb[3], ub[3], x[3];
     for (int j = 0; j < N; j++) {
@@ -403,6 +417,7 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     double c[3];
     memcpy(c, v.best_c, sizeof c);
     free(v.A);
+    free(v.lnl);
     /* joint (c, α) refinement for the covariance; c ≥ 0 keeps μα ≥ 0 */
     mf_lsq_param par[6];
     char names[6][16];

@@ -188,6 +188,60 @@ static int joule_resid(const double *p, double *res, void *data)
     return 0;
 }
 
+/* The Jacobian of the exact steps, by forward sensitivities: with
+ *   T' = Ts + (T − Ts)·E,  E = e^{a·dt},  Ts = −b/a,
+ * for θ ∈ {C, H, Ta}: dT'/dθ = E·dT/dθ + (T − Ts)·E·dt·da/dθ + (1 − E)·dTs/dθ,
+ * dTs/dθ = −(db/dθ + Ts·da/dθ)/a (Ts does not depend on C), and
+ * dT'/dT0 = E·dT/dT0; the residual is the recording minus the model.  One
+ * pass costs about what one simulation does, where central differences
+ * take eight. */
+static int joule_jac(const double *p, double *J, void *data)
+{
+    mf_joule_result *r = data;
+    const mf_joule_drive *d = &r->drive;
+    double C = p[0], H = p[1], Ta = p[2];
+    if (!(C > 0) || !(H >= 0))
+        return -1;
+    double T = p[3], s[4] = {0, 0, 0, 1}; /* dT/d(C, H, Ta, T0) */
+    for (size_t i = 0;; i++) {
+        for (int k = 0; k < 4; k++)
+            J[i * 4 + k] = -s[k];
+        if (i + 1 >= d->n)
+            break;
+        double dt = d->t[i + 1] - d->t[i], a, b, a_H;
+        if (d->use_iv) {
+            a = -H / C;
+            b = (d->I[i] * d->V[i] + H * Ta) / C;
+        } else {
+            double I2 = d->I[i] * d->I[i];
+            a = (I2 * d->dRdT - H) / C;
+            b = (I2 * (d->R_ref - d->dRdT * d->T_ref) + H * Ta) / C;
+        }
+        a_H = -1 / C;
+        /* da/dθ and db/dθ for θ = C, H, Ta */
+        double da[3] = {-a / C, a_H, 0}, db[3] = {-b / C, Ta / C, H / C};
+        if (fabs(a * dt) < 1e-12) {
+            /* the explicit step mf_linode_step takes there */
+            double Tn = T + (a * T + b) * dt;
+            for (int k = 0; k < 3; k++)
+                s[k] = s[k] * (1 + a * dt) + (T * da[k] + db[k]) * dt;
+            s[3] *= 1 + a * dt;
+            T = Tn;
+        } else {
+            double E = exp(a * dt), Ts = -b / a;
+            for (int k = 0; k < 3; k++) {
+                double dTs = k == 0 ? 0 : -(db[k] + Ts * da[k]) / a;
+                s[k] = E * s[k] + (T - Ts) * E * dt * da[k] + (1 - E) * dTs;
+            }
+            s[3] *= E;
+            T = Ts + (T - Ts) * E;
+        }
+        if (!isfinite(T))
+            return -1;
+    }
+    return 0;
+}
+
 static double *copy_col(const double *v, size_t n)
 {
     double *c = malloc(n * sizeof *c);
@@ -351,8 +405,12 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                                    Ta_log + 20);
     r->par[2].fixed = opt->fix_ambient;
     r->par[3] = mf_lsq_par_bounded("T0", "degC", T[0], T[0] - 20, T[0] + 20);
+    /* the exact steps (power linear in T) have an analytic Jacobian */
+    int linear = d->use_iv || (!d->voltage_source && !d->rho && d->has_R);
     mf_lsq_problem pb = {.n = n, .np = 4, .params = r->par, .f = joule_resid,
-                         .data = r, .tss = mf_lsq_tss(T, NULL, n)};
+                         .df = linear && !opt->numeric_jacobian ? joule_jac : NULL,
+                         .data = r,
+                         .tss = mf_lsq_tss(T, NULL, n)};
     mf_lsq_options lo;
     mf_lsq_options_default(&lo);
     lo.global = MF_GLOBAL_MULTISTART;

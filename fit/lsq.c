@@ -265,8 +265,10 @@ static int gsl_f(const gsl_vector *u, void *data, gsl_vector *f)
             gsl_vector_set(f, i, MF_BAD_RESIDUAL);
         return GSL_SUCCESS;
     }
+    double *fv = gsl_vector_ptr(f, 0);
+    size_t stride = f->stride;
     for (size_t i = 0; i < c->n; i++)
-        gsl_vector_set(f, i, robust(c, c->r[i], NULL));
+        fv[i * stride] = robust(c, c->r[i], NULL);
     return GSL_SUCCESS;
 }
 
@@ -336,20 +338,33 @@ static int gsl_df(const gsl_vector *u, void *data, gsl_matrix *J)
     if (!p)
         return GSL_ENOMEM;
     memcpy(p, c->p, c->np * sizeof *p);
-    int bad = eval_raw(c, p, c->r) != 0 || user_jacobian(c, p, c->r) != 0;
+    /* the residuals are needed for a robust loss's weights and for
+     * one-sided differences; an analytic Jacobian with the plain loss does
+     * without them */
+    int need_r = c->opt->loss != MF_LOSS_LINEAR || !c->pb->df;
+    int bad = (need_r && eval_raw(c, p, c->r) != 0) || user_jacobian(c, p, c->r) != 0;
+    /* the chain rule through the bound transforms: one factor per column */
+    double dext[64];
+    double *dx = c->nf <= 64 ? dext : malloc(c->nf * sizeof *dx);
+    if (!dx) {
+        free(p);
+        return GSL_ENOMEM;
+    }
+    for (size_t k = 0; k < c->nf; k++)
+        dx[k] = dext_du(&c->pb->params[c->free_idx[k]], gsl_vector_get(u, k));
     for (size_t i = 0; i < c->n; i++) {
         double dr = 1.0;
-        if (!bad)
+        if (!bad && need_r)
             robust(c, c->r[i], &dr);
+        const double *Ji = c->Jfull + i * c->np;
+        double *row = gsl_matrix_ptr(J, i, 0);
         for (size_t k = 0; k < c->nf; k++) {
-            size_t j = c->free_idx[k];
-            double v = bad ? 0.0
-                           : c->Jfull[i * c->np + j] * dr *
-                                 dext_du(&c->pb->params[j],
-                                         gsl_vector_get(u, k));
-            gsl_matrix_set(J, i, k, isfinite(v) ? v : 0.0);
+            double v = bad ? 0.0 : Ji[c->free_idx[k]] * dr * dx[k];
+            row[k] = isfinite(v) ? v : 0.0;
         }
     }
+    if (dx != dext)
+        free(dx);
     free(p);
     return GSL_SUCCESS;
 }
@@ -582,7 +597,7 @@ static const gsl_multifit_nlinear_trs *ladder(int i, const char **name)
 /* Runs trust-region method `which` from external start p0; on return c->p
  * holds the end point. */
 static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
-                     struct run *out)
+                     int do_polish, struct run *out)
 {
     const char *name = NULL;
     const gsl_multifit_nlinear_trs *trs = ladder(which, &name);
@@ -644,7 +659,8 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
         double chi, gain_se;
         int stationary;
         out->rank = polish(c, &chi, &stationary,
-                           out->converged && c->opt->polish ? 30 : 0, &gain_se);
+                           out->converged && c->opt->polish && do_polish ? 30 : 0,
+                           &gain_se);
         out->chi2 = chi;
         if (!out->converged && (stationary || gain_se <= 1e-2)) {
             out->converged = 1;
@@ -982,22 +998,35 @@ int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
             goto out;
         }
         memcpy(best, p0, c.np * sizeof *p0);
-        for (int s = 0; s < opt_in->n_starts; s++) {
+        /* The starts end unpolished (the local phase below polishes the
+         * best).  They stop early once the best minimum has been reached
+         * from k = n_starts/4 + 1 (at least 2) of them: found again and
+         * again from random starts, a better one is unlikely (the stopping
+         * rule of Rinnooy Kan & Timmer's multistart, in its simplest
+         * form). */
+        int need = opt_in->n_starts / 4 + 1 > 2 ? opt_in->n_starts / 4 + 1 : 2;
+        int hits = 0, used = 0;
+        for (int s = 0; s < opt_in->n_starts && hits < need; s++) {
             memcpy(trial, p0, c.np * sizeof *p0);
             if (s > 0)
                 random_start(&c, rng, trial);
             struct run rr;
-            if (local_run(&c, 0, trial, 200, &rr) != MF_OK)
+            used++;
+            if (local_run(&c, 0, trial, 200, 0, &rr) != MF_OK || !isfinite(rr.chi2))
                 continue;
-            if (rr.chi2 < bestchi) {
+            double tol = 1e-8 * (bestchi < HUGE_VAL ? bestchi : 0) + 1e-300;
+            if (rr.chi2 < bestchi - tol) {
                 bestchi = rr.chi2;
                 memcpy(best, c.p, c.np * sizeof *best);
+                hits = rr.converged;
+            } else if (rr.converged && rr.chi2 <= bestchi + tol) {
+                hits++;
             }
         }
         memcpy(p0, best, c.np * sizeof *p0);
         free(trial);
         gsl_rng_free(rng);
-        res->nstarts = opt_in->n_starts;
+        res->nstarts = used;
         gname = "multistart, then ";
     }
 
@@ -1007,7 +1036,7 @@ int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
     int nmeth = opt_in->methods >= 1 ? opt_in->methods : 4;
     for (int which = 0; which < nmeth && ladder(which, &(const char *){NULL});
          which++) {
-        if ((rc = local_run(&c, which, p0, opt_in->max_iter, &r)) != MF_OK) {
+        if ((rc = local_run(&c, which, p0, opt_in->max_iter, 1, &r)) != MF_OK) {
             mf_fail(err, rc, "least squares: out of memory");
             goto out;
         }

@@ -204,6 +204,61 @@ static void test_any_kind(void **s)
     mf_dataset_free(ds);
 }
 
+/* Every number the reader converts is the double strtod gives, bit for
+ * bit: random decimals of 1–25 digits, leading zeros, signs, exponents
+ * from −340 to 280 (the fast exact path, its strtod fallback, subnormals
+ * and underflow), in
+ * plain and in quoted fields (libcsv's path). */
+static void test_numbers_exact(void **s)
+{
+    (void)s;
+    unsigned long x = 88172645463325252UL; /* xorshift, seeded */
+    size_t n = 4000, cap = n * 96 + 256, len = 0;
+    char *buf = malloc(cap), (*txt)[48] = malloc(n * sizeof *txt);
+    assert_non_null(buf);
+    assert_non_null(txt);
+    len += (size_t)snprintf(buf + len, cap - len, "# test = tensile\n# temperature_C = 25\nstrain,stress_MPa\n");
+    for (size_t i = 0; i < n; i++) {
+        char *t = txt[i];
+        size_t k = 0;
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        if (x % 3 == 0)
+            t[k++] = '-';
+        else if (x % 7 == 0)
+            t[k++] = '+';
+        int nd = 1 + (int)((x >> 8) % 25), dot = (int)((x >> 16) % (unsigned)(nd + 1));
+        int lead0 = (x >> 24) % 4 == 0;
+        for (int d = 0; d < nd; d++) {
+            if (d == dot && d > 0)
+                t[k++] = '.';
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            t[k++] = (char)('0' + ((lead0 && d < 3) ? 0 : (int)(x % 10)));
+        }
+        if ((x >> 32) % 3 == 0)
+            k += (size_t)snprintf(t + k, 48 - k, "e%d", (int)((x >> 40) % 621) - 340);
+        t[k] = '\0';
+        int quote = (x >> 50) % 5 == 0;
+        len += (size_t)snprintf(buf + len, cap - len, quote ? "\"%s\",1\n" : "%s,1\n", t);
+    }
+    mf_error err = {0};
+    mf_dataset *ds = NULL;
+    int rc = mf_dataset_read_mem("num.csv", buf, len, 0, &ds, &err);
+    if (rc != MF_OK)
+        print_error("%s\n", err.msg);
+    assert_int_equal(rc, MF_OK);
+    const double *v = mf_dataset_column(ds, "strain", NULL);
+    for (size_t i = 0; i < n; i++) {
+        double w = strtod(txt[i], NULL);
+        if (memcmp(&w, &v[i], sizeof w) != 0) {
+            print_error("'%s': read %.17g, strtod %.17g\n", txt[i], v[i], w);
+            fail();
+        }
+    }
+    mf_dataset_free(ds);
+    free(buf);
+    free(txt);
+}
+
 static void test_kinds_table(void **s)
 {
     (void)s;
@@ -223,6 +278,7 @@ int main(void)
         cmocka_unit_test(test_long_file),
         cmocka_unit_test(test_any_kind),
         cmocka_unit_test(test_kinds_table),
+        cmocka_unit_test(test_numbers_exact),
     };
     return cmocka_run_group_tests_name("dataset", tests, NULL, NULL);
 }

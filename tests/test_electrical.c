@@ -155,6 +155,19 @@ static void test_joule_truth(void **s)
         assert_close_rel(r->h, tr.h, 0.02);
         assert_close_abs(r->Ta, tr.ambient, 0.3);
         assert_true(r->rmse < 1.3 * p.noise_T);
+        /* the analytic Jacobian of the exact steps gives the fit central
+         * differences give: the same parameters and standard errors */
+        mf_joule_options on;
+        mf_joule_options_default(&on);
+        on.numeric_jacobian = 1;
+        mf_joule_result *rn = NULL;
+        assert_int_equal(mf_joule_fit(ds, &on, &rn, &err), MF_OK);
+        assert_int_equal(rn->status, MF_OK);
+        for (int q = 0; q < 4; q++) {
+            assert_close_rel(r->lsq->value[q], rn->lsq->value[q], 1e-7);
+            assert_close_rel(r->lsq->se[q], rn->lsq->se[q], 1e-4);
+        }
+        mf_joule_result_free(rn);
         mf_joule_result_free(r);
         mf_dataset_free(ds);
     }

@@ -48,7 +48,9 @@ enum mf_hyper_weight { MF_WEIGHT_RELATIVE = 0, MF_WEIGHT_ABSOLUTE };
 typedef struct mf_hyper_options {
     int terms;   /* 1, 2 or 3; 0: the best by AICc */
     int weight;  /* enum mf_hyper_weight */
-    int maxeval; /* of the global search over α, per N (default 3000) */
+    int maxeval; /* of each global search over α (DIRECT-L, then MLSL), per N
+                    (default 300: Treloar and the randomised recoveries need
+                    less than half of it) */
 } mf_hyper_options;
 void mf_hyper_options_default(mf_hyper_options *o);
 

@@ -40,7 +40,9 @@ typedef struct mf_joule_options {
     const mf_params *params; /* resistivity (and tg_dsc) when given */
     double tg_C;             /* NAN: tg_dsc from params, else 55 */
     int fix_ambient;         /* keep Tₐ at the recorded ambient */
-    int n_starts;            /* multistart, default 8 */
+    int n_starts;            /* multistart, default 3 */
+    int numeric_jacobian;    /* central differences instead of the exact
+                                steps' sensitivities (for checking them) */
 } mf_joule_options;
 
 void mf_joule_options_default(mf_joule_options *o);
