@@ -25,34 +25,57 @@ for mb in 1 10 100; do
         print "time_s,current_A,voltage_V,temperature_C"
         n = int(mb * 1048576 / 40)
         for (i = 0; i < n; i++) printf "%.3f,0.05,%.5f,%.4f\n", i * 0.1, 12.5 + (i % 97) / 1000, 22 + (i % 1000) / 10 }' > "$f"
-    s=$(date +%s.%N); "$M" info "$f" > /dev/null; e=$(date +%s.%N)
-    w0=$(date +%s.%N); wc -l "$f" > /dev/null; w1=$(date +%s.%N)
-    echo "{\"bench\": \"reader_${mb}MB\", \"median_s\": $(echo "$e $s" | awk '{print $1 - $2}'), \"wc_s\": $(echo "$w1 $w0" | awk '{print $1 - $2}'), \"mb\": $mb}" >> "$B/matfit.jsonl"
 done
 # the pipeline: the reference batch through every fit to the parameter file
-best=""
-for i in 1 2 3 4 5; do
-    s=$(date +%s.%N); "$M" batch --no-report "$REF" -o "$B/batch" > /dev/null 2>&1; e=$(date +%s.%N)
-    best="$best $(echo "$e $s" | awk '{print $1 - $2}')"
-done
-med=$(echo $best | tr ' ' '\n' | sort -g | sed -n 3p)
-rss=$(/usr/bin/time -v "$M" batch --no-report "$REF" -o "$B/batch" 2>&1 >/dev/null | awk -F: '/Maximum resident/ {print $2 + 0}')
-echo "{\"bench\": \"batch_pipeline\", \"median_s\": $med, \"peak_rss_kB\": ${rss:-0}, \"files\": $(find "$REF" -name '*.csv' | wc -l)}" >> "$B/matfit.jsonl"
-# the same stages in one Python process
-if /usr/bin/python3 -c 'import lmfit, scipy' 2>/dev/null; then
-    pt=""
-    for i in 1 2 3; do
-        s=$(date +%s.%N); /usr/bin/python3 bench/python_fits.py "$REF" "$TRE" --pipeline; e=$(date +%s.%N)
-        pt="$pt $(echo "$e $s" | awk '{print $1 - $2}')"
-    done
-    pmed=$(echo $pt | tr ' ' '\n' | sort -g | sed -n 2p)
-    prss=$(/usr/bin/time -v /usr/bin/python3 bench/python_fits.py "$REF" "$TRE" --pipeline 2>&1 >/dev/null | awk -F: '/Maximum resident/ {print $2 + 0}')
-    echo "{\"bench\": \"batch_pipeline\", \"median_s\": $pmed, \"peak_rss_kB\": ${prss:-0}, \"reps\": 3}" >> "$B/python.jsonl"
-fi
+# (--params-only: the stages of the Python pipeline), and --no-report (with
+# the actuator model and the diagnosis besides); timed around the process by
+# Python's perf_counter (a shell's `date` costs more than the batch), peak
+# memory by wait4, the same way for the Python pipeline
+/usr/bin/python3 - "$M" "$REF" "$TRE" "$B" <<'PY' || { echo "bench: the pipeline timing failed" >&2; exit 1; }
+import json, os, statistics, subprocess, sys, time
+M, REF, TRE, B = sys.argv[1:5]
+def run(cmd, reps):
+    ts, rss = [], 0
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _, status, ru = os.wait4(p.pid, 0)
+        ts.append(time.perf_counter() - t0)
+        rss = max(rss, ru.ru_maxrss)
+        if os.waitstatus_to_exitcode(status) != 0:
+            sys.exit(f"bench: {' '.join(cmd)} failed")
+    return statistics.median(ts), rss
+nfiles = sum(f.endswith(".csv") for _, _, fs in os.walk(REF) for f in fs)
+with open(f"{B}/matfit.jsonl", "a") as out:
+    # the reader on 1, 10 and 100 MB (`matfit info` reads and checks every
+    # row), beside `wc -l` on the same file as the floor
+    for mb in (1, 10, 100):
+        f = f"{B}/reader_{mb}MB.csv"
+        reps = 5 if mb < 100 else 3
+        t, _ = run([M, "info", f], reps)
+        w, _ = run(["wc", "-l", f], reps)
+        out.write(json.dumps({"bench": f"reader_{mb}MB", "median_s": t, "wc_s": w,
+                              "mb": mb}) + "\n")
+    for name, opt in (("batch_pipeline", "--params-only"), ("batch_no_report", "--no-report")):
+        run([M, "batch", opt, REF, "-o", f"{B}/batch"], 3)  # warm the page cache
+        med, rss = run([M, "batch", opt, REF, "-o", f"{B}/batch"], 21)
+        out.write(json.dumps({"bench": name, "median_s": med, "peak_rss_kB": rss,
+                              "files": nfiles}) + "\n")
+try:
+    import lmfit, scipy  # noqa: F401
+except ImportError:
+    sys.exit(0)
+med, rss = run(["/usr/bin/python3", "bench/python_fits.py", REF, TRE, "--pipeline"], 5)
+with open(f"{B}/python.jsonl", "a") as out:
+    out.write(json.dumps({"bench": "batch_pipeline", "median_s": med, "peak_rss_kB": rss,
+                          "reps": 5}) + "\n")
+PY
 ir=""
 if command -v valgrind >/dev/null 2>&1; then
-    valgrind --tool=callgrind --callgrind-out-file="$B/callgrind.out" "$M" batch --no-report "$REF" -o "$B/batch" > /dev/null 2>&1
-    ir=$(awk '/^summary:|^totals:/ {print $2; exit}' "$B/callgrind.out")
+    # the batch forks once: callgrind follows both processes, one file each
+    rm -f "$B"/callgrind.*.out
+    valgrind --tool=callgrind --callgrind-out-file="$B/callgrind.%p.out" "$M" batch --params-only "$REF" -o "$B/batch" > /dev/null 2>&1
+    ir=$(cat "$B"/callgrind.*.out | awk '/^summary:|^totals:/ {s += $2} END {if (s) print s}')
 fi
 /usr/bin/python3 - "$B" "$ir" <<'PY' || awk 'BEGIN{print "bench: python3 is needed to tabulate"}'
 import json, sys, platform, os, subprocess
@@ -89,9 +112,12 @@ for r in mf:
     if name.startswith("reader"):
         extra = f"{r['mb'] / r['median_s']:.0f} MB/s; wc -l {r['wc_s']:.3f} s"
     if name == "batch_pipeline":
-        extra = f"{r['files']} files, peak RSS {r['peak_rss_kB'] / 1024:.1f} MB"
+        extra = (f"`batch --params-only`: {r['files']} files, two processes, peak RSS "
+                 f"{r['peak_rss_kB'] / 1024:.1f} MB")
         if p:
             extra += f" (Python {p['peak_rss_kB'] / 1024:.1f} MB; its DSC is read, not analysed)"
+    if name == "batch_no_report":
+        extra = "`batch --no-report`: also the actuator model and the diagnosis of the 4 Joule recordings"
     if "samples" in r:
         extra = f"{r['samples']} samples"
     if "rows_each" in r:
@@ -109,10 +135,11 @@ md = ["# matfit benchmarks", "",
       f"Machine: {platform.machine()}, {os.cpu_count()} cores, {cpu}; {platform.platform()}.",
       "Produced by `make bench` (bench/run.sh); medians over repeated runs.", "", table, ""]
 if ir:
-    md.append(f"Instruction count of `matfit batch --no-report datasets/cpla-ref` "
-              f"(valgrind --tool=callgrind): {int(ir):,}.")
-md += ["", "Goals (issue): the batch pipeline under 50 ms, each fit at least as fast as "
-       "SciPy's curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points. "
+    md.append(f"Instruction count of `matfit batch --params-only datasets/cpla-ref`, both "
+              f"processes (valgrind --tool=callgrind, which runs the portable SHA-256): {int(ir):,}.")
+md += ["", "Goals (issue): the batch pipeline (reading, every fit, the parameter file) under "
+       "50 ms and at least 20x the Python pipeline, each fit at least as fast as SciPy's "
+       "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points. "
        "The table says where matfit stands."]
 open("bench/RESULTS.md", "w").write("\n".join(md) + "\n")
 PY

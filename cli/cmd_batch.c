@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "report_html.h"
@@ -26,6 +27,9 @@ const char cmd_batch_usage[] =
     "  --batch B             (default: the folder's name)\n"
     "  --filler-fraction F   for the DSC crystallinity (default 0.2, CPLA)\n"
     "  --no-report           skip figures and HTML\n"
+    "  --params-only         reading, every fit and the parameter file (with\n"
+    "                        each fit's text report) and nothing else: no\n"
+    "                        JSON reports, actuator model, diagnosis, figures\n"
     "  --png                 figures as PNG as well as SVG\n"
     "  -h, --help            this help\n";
 
@@ -57,9 +61,11 @@ static int visit(const char *path, const struct stat *st, int flag,
         return 0;
     if (found.n >= MAXFILES)
         return 1;
+    /* what the file is, from its metadata and header; the fit that takes
+     * it reads the rows, and leaves it out if they are bad */
     mf_error err = {0};
     mf_dataset *ds = NULL;
-    if (mf_dataset_read(path, 0, &ds, &err) != MF_OK) {
+    if (mf_dataset_read(path, MF_READ_HEAD, &ds, &err) != MF_OK) {
         cli_msg("skipped: %s", err.msg);
         found.bad = 1;
         return 0;
@@ -73,7 +79,7 @@ static int visit(const char *path, const struct stat *st, int flag,
 
 struct batch_opts {
     const char *material, *batch, *filler;
-    int no_report, png;
+    int no_report, png, params_only;
 };
 
 static int bopt(int opt, const char *arg, void *ctx)
@@ -84,6 +90,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'B': b->batch = arg; return CLI_OK;
     case 'f': b->filler = arg; return CLI_OK;
     case 'n': b->no_report = 1; return CLI_OK;
+    case 'q': b->params_only = b->no_report = 1; return CLI_OK;
     case 'p': b->png = 1; return CLI_OK;
     default: return CLI_USAGE;
     }
@@ -96,7 +103,7 @@ static int cmp_path(const void *a, const void *b)
 
 /* Runs cmd with fixed arguments and the files of one kind. */
 static int run_kind(int (*cmd)(int, char **), const char *name, const char *kind,
-                    const char *out, const char *const *fixed, size_t nfixed)
+                    const char *out, const char *const *fixed, size_t nfixed, int json)
 {
     char **argv = calloc(nfixed + found.n + 8, sizeof *argv);
     char txt[4200], js[4200];
@@ -106,8 +113,11 @@ static int run_kind(int (*cmd)(int, char **), const char *name, const char *kind
     argv[argc++] = (char *)name;
     argv[argc++] = "-o";
     argv[argc++] = txt;
-    argv[argc++] = "--json-out";
-    argv[argc++] = js;
+    if (json) {
+        argv[argc++] = "--json-out";
+        argv[argc++] = js;
+    }
+    argv[argc++] = "--skip-unreadable";
     for (size_t i = 0; i < nfixed; i++)
         argv[argc++] = (char *)fixed[i];
     size_t nf = 0;
@@ -146,9 +156,10 @@ int cmd_batch(int argc, char **argv)
         {"batch", required_argument, NULL, 'B'},
         {"filler-fraction", required_argument, NULL, 'f'},
         {"no-report", no_argument, NULL, 'n'},
+        {"params-only", no_argument, NULL, 'q'},
         {"png", no_argument, NULL, 'p'},
         {0, 0, 0, 0}};
-    struct batch_opts bo = {NULL, NULL, "0.2", 0, 0};
+    struct batch_opts bo = {.filler = "0.2"};
     struct cli_common c;
     int first;
     int rc = cli_parse("batch", argc, argv, extra, &c, bopt, &bo, &first);
@@ -200,7 +211,7 @@ int cmd_batch(int argc, char **argv)
     const char *dscx[] = {"--write-params", params, "--material", mat, "--batch", bat,
                           "--filler-fraction", bo.filler};
     const char *modx[] = {"--write-params", params, "--params", params};
-    int bad = found.bad, step = 0, total = bo.no_report ? 8 : 9;
+    int bad = found.bad, step = 0, total = bo.params_only ? 6 : bo.no_report ? 8 : 9;
     struct {
         int (*cmd)(int, char **);
         const char *name, *kind;
@@ -214,16 +225,68 @@ int cmd_batch(int argc, char **argv)
         {cmd_ogden, "ogden", "uniaxial", wp, 6},
         {cmd_joule, "joule", "joule", wp, 6},
     };
+    /* The fits run in two processes, one per core: DSC then the modulus
+     * (which takes Tg from DSC's quantities) here, the rest and the
+     * diagnosis in a child.  Each adds its quantities to the parameter file
+     * under the file's lock (cli_params_lock); the actuator model runs
+     * when both are done. */
+    /* with the diagnosis in the child, TMA here; without, in the child */
+    int group[] = {0, bo.params_only ? 1 : 0, 1, 0, 1, 1};
+    fflush(stdout);
+    fflush(stderr);
+    pid_t child = fork();
+    if (child < 0)
+        cli_msg("batch: cannot start a second process (%s); the fits run in "
+                "turn", strerror(errno));
     for (size_t k = 0; k < sizeof jobs / sizeof jobs[0]; k++) {
-        progress(++step, total, jobs[k].name);
+        /* no child: every job here; the child: group 1; here: group 0 */
+        if (child >= 0 && group[k] != (child == 0))
+            continue;
+        progress((int)k + 1, total, jobs[k].name);
         int r = run_kind(jobs[k].cmd, jobs[k].name, jobs[k].kind, out, jobs[k].fx,
-                         jobs[k].nfx);
+                         jobs[k].nfx, !bo.params_only);
         if (r > 0)
             bad = 1;
     }
+    step = (int)(sizeof jobs / sizeof jobs[0]);
+    /* the diagnosis of every Joule recording: in the child, after the
+     * Joule fit (or here, without a child) */
+    step++;
+    if (child <= 0 && !bo.params_only) {
+        progress(step, total, "diagnosis");
+        char dj[4200], dt[4200];
+        snprintf(dj, sizeof dj, "%s/diagnose.json", out);
+        snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
+        char **a1 = calloc(found.n + 6, sizeof *a1);
+        int n1 = 0;
+        a1[n1++] = "diagnose";
+        a1[n1++] = "-o";
+        a1[n1++] = dt;
+        a1[n1++] = "--json-out";
+        a1[n1++] = dj;
+        for (size_t i = 0; i < found.n; i++)
+            if (strcmp(found.kind[i], "joule") == 0)
+                a1[n1++] = found.path[i];
+        if (n1 > 5 && cmd_diagnose(n1, a1))
+            bad = 1;
+        free(a1);
+    }
+    if (child == 0) {
+        fflush(stdout);
+        fflush(stderr);
+        _exit(bad ? 1 : 0);
+    }
+    if (child > 0) {
+        int st = 0;
+        while (waitpid(child, &st, 0) < 0 && errno == EINTR)
+            ;
+        if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
+            bad = 1;
+    }
     /* the actuator model on the new parameters */
-    progress(++step, total, "actuator model");
-    if (access(params, F_OK) == 0) {
+    if (!bo.params_only)
+        progress(++step, total, "actuator model");
+    if (!bo.params_only && access(params, F_OK) == 0) {
         char p1[4200], p2[4200], p3[4200];
         snprintf(p1, sizeof p1, "%s/heating.json", out);
         snprintf(p2, sizeof p2, "%s/bending.json", out);
@@ -246,26 +309,6 @@ int cmd_batch(int argc, char **argv)
                     bad = 1;
                 break;
             }
-    }
-    /* the diagnosis of every Joule recording */
-    progress(++step, total, "diagnosis");
-    {
-        char dj[4200], dt[4200];
-        snprintf(dj, sizeof dj, "%s/diagnose.json", out);
-        snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
-        char **a1 = calloc(found.n + 6, sizeof *a1);
-        int n1 = 0;
-        a1[n1++] = "diagnose";
-        a1[n1++] = "-o";
-        a1[n1++] = dt;
-        a1[n1++] = "--json-out";
-        a1[n1++] = dj;
-        for (size_t i = 0; i < found.n; i++)
-            if (strcmp(found.kind[i], "joule") == 0)
-                a1[n1++] = found.path[i];
-        if (n1 > 5 && cmd_diagnose(n1, a1))
-            bad = 1;
-        free(a1);
     }
     if (!bo.no_report) {
         progress(++step, total, "figures and report");

@@ -8,6 +8,7 @@
 struct fit_opts {
     const char *write_params;
     const char *json_out;
+    int skip_unreadable;
     const char *material, *batch;
     cli_optfn fn;
     void *opts;
@@ -19,6 +20,7 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     switch (opt) {
     case 'W': f->write_params = arg; return CLI_OK;
     case 'j': f->json_out = arg; return CLI_OK;
+    case 'U': f->skip_unreadable = 1; return CLI_OK;
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
     default: return f->fn ? f->fn(opt, arg, f->opts) : CLI_USAGE;
@@ -46,11 +48,12 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         {"material", required_argument, NULL, 'M'},
         {"batch", required_argument, NULL, 'B'},
         {"json-out", required_argument, NULL, 'j'},
+        {"skip-unreadable", no_argument, NULL, 'U'},
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
     if (!all)
         return CLI_INPUT;
-    struct fit_opts fo = {NULL, NULL, NULL, NULL, fn, opts};
+    struct fit_opts fo = {.fn = fn, .opts = opts};
     struct cli_common c;
     int first;
     int rc = cli_parse(k->cmd, argc, argv, all, &c, fit_opt, &fo, &first);
@@ -67,15 +70,24 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         free(res);
         return CLI_INPUT;
     }
-    int bad = 0;
-    for (size_t i = 0; i < n; i++) {
-        const char *path = argv[first + (int)i];
+    int bad = 0, skipped = 0;
+    size_t m = 0; /* the files read */
+    for (size_t a = 0; a < n; a++) {
+        const char *path = argv[first + (int)a];
         mf_error err = {0};
+        size_t i = m;
         if (mf_dataset_read(path, 0, &ds[i], &err) != MF_OK) {
+            if (fo.skip_unreadable) {
+                /* left out, said, and the exit status will tell */
+                cli_msg("skipped: %s", err.msg);
+                skipped = 1;
+                continue;
+            }
             cli_fail(&err);
             bad = 1;
             continue;
         }
+        m++;
         if (strcmp(mf_dataset_kind(ds[i]), k->test) != 0) {
             cli_msg("%s: test = %s, but 'matfit %s' needs test = %s", path,
                     mf_dataset_kind(ds[i]), k->cmd, k->test);
@@ -93,6 +105,11 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
             cli_msg("%s: the fit is not valid: %s", path, why);
             bad = 1;
         }
+    }
+    n = m;
+    if (n == 0 && !bad) {
+        cli_msg("%s: none of the input files could be read", k->cmd);
+        bad = 1;
     }
     if (!bad && k->combine) {
         mf_error err = {0};
@@ -136,14 +153,23 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
                                        : mf_dataset_meta_string(ds[0], "batch");
             mf_error err = {0};
             mf_prov *prov = mf_prov_alloc();
-            int prc = cli_params_load(fo.write_params, mat, bat, &P);
+            int prc = CLI_OK;
+            if (!prov) {
+                cli_msg("%s: out of memory", k->cmd);
+                prc = CLI_INPUT;
+            }
             for (size_t i = 0; prc == CLI_OK && i < n; i++)
                 if (mf_prov_add_dataset(prov, ds[i], &err) != MF_OK)
                     prc = cli_fail(&err);
+            /* read, update and replace the file under its lock */
+            int lk = prc == CLI_OK ? cli_params_lock(fo.write_params) : -1;
+            if (prc == CLI_OK)
+                prc = cli_params_load(fo.write_params, mat, bat, &P);
             if (prc == CLI_OK &&
                 (k->to_params(P, res, ds, n, opts, prov, &err) != MF_OK ||
                  mf_params_write(P, fo.write_params, &err) != MF_OK))
                 prc = cli_fail(&err);
+            cli_params_unlock(lk);
             if (prc != CLI_OK)
                 bad = 1;
             mf_prov_free(prov);
@@ -160,5 +186,7 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
     }
     free(ds);
     free(res);
+    if (skipped && rc == CLI_OK)
+        rc = CLI_INPUT;
     return rc;
 }

@@ -15,6 +15,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdint.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -230,16 +231,24 @@ const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key)
  * significand fits in 53 bits and the power of ten in [−22, 22]: both are
  * then exact doubles and one IEEE multiplication or division rounds
  * correctly, which is what strtod returns.  The rest goes to strtod. */
+/* isspace and isdigit of the C locale, without the locale table lookup
+ * (the reader's innermost loop) */
+static int c_space(char c)
+{
+    return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r';
+}
+static int c_digit(char c) { return (unsigned)(c - '0') < 10u; }
+
 static int parse_number(const char *s, size_t len, double *out)
 {
     static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                    1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    while (len && isspace((unsigned char)*s)) {
+    while (len && c_space(*s)) {
         s++;
         len--;
     }
-    while (len && isspace((unsigned char)s[len - 1]))
+    while (len && c_space(s[len - 1]))
         len--;
     if (len == 0 || len > 64)
         return -1;
@@ -249,7 +258,7 @@ static int parse_number(const char *s, size_t len, double *out)
     long e10 = 0;
     if (s[i] == '+' || s[i] == '-')
         neg = s[i++] == '-';
-    while (i < len && isdigit((unsigned char)s[i])) {
+    while (i < len && c_digit(s[i])) {
         if (m > (UINT64_C(1) << 53) / 10)
             exact = 0;
         m = m * 10 + (uint64_t)(s[i] - '0');
@@ -258,7 +267,7 @@ static int parse_number(const char *s, size_t len, double *out)
     }
     if (i < len && s[i] == '.') {
         i++;
-        while (i < len && isdigit((unsigned char)s[i])) {
+        while (i < len && c_digit(s[i])) {
             if (m > (UINT64_C(1) << 53) / 10)
                 exact = 0;
             m = m * 10 + (uint64_t)(s[i] - '0');
@@ -275,9 +284,9 @@ static int parse_number(const char *s, size_t len, double *out)
         long ex = 0;
         if (i < len && (s[i] == '+' || s[i] == '-'))
             eneg = s[i++] == '-';
-        if (i >= len || !isdigit((unsigned char)s[i]))
+        if (i >= len || !c_digit(s[i]))
             return -1;
-        while (i < len && isdigit((unsigned char)s[i])) {
+        while (i < len && c_digit(s[i])) {
             if (ex < 100000)
                 ex = ex * 10 + (s[i] - '0');
             i++;
@@ -457,12 +466,10 @@ static void fail_nomem(struct reader *r)
     r->failed = 1;
 }
 
-static void on_field(void *s, size_t len, void *data)
+static void take_field(struct reader *r, const char *str, size_t len)
 {
-    struct reader *r = data;
     if (r->failed)
         return;
-    const char *str = s ? s : "";
     if (r->in_header) {
         if (r->nhdr == r->caphdr) {
             size_t cap = r->caphdr ? 2 * r->caphdr : 16;
@@ -518,6 +525,12 @@ static void on_field(void *s, size_t len, void *data)
     ds->cols[j].v[ds->nrows] = v;
 }
 
+/* libcsv's field callback */
+static void on_field(void *s, size_t len, void *data)
+{
+    take_field(data, s ? s : "", len);
+}
+
 static void on_row(int c, void *data)
 {
     (void)c;
@@ -525,11 +538,13 @@ static void on_row(int c, void *data)
     r->row_open = 0;
 }
 
-static int grow_rows(mf_dataset *ds)
+/* Room for one more row; the first allocation takes `hint` rows (the
+ * lines left after the header), so a file is not copied as it grows. */
+static int grow_rows(mf_dataset *ds, size_t hint)
 {
     if (ds->nrows < ds->caprows)
         return 0;
-    size_t cap = ds->caprows ? 2 * ds->caprows : 256;
+    size_t cap = ds->caprows ? 2 * ds->caprows : (hint > 256 ? hint : 256);
     long *rl = realloc(ds->row_line, cap * sizeof *rl);
     if (!rl)
         return -1;
@@ -794,8 +809,10 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
     return MF_OK;
 }
 
-static int read_stream(FILE *fp, const char *name, unsigned flags,
-                       mf_dataset **out, mf_error *err)
+/* The reader proper, over the whole file in memory: lines are found with
+ * memchr and parsed in place (no per-line copy). */
+static int read_buf(const char *buf, size_t len, const char *name, unsigned flags,
+                    mf_dataset **out, mf_error *err)
 {
     mf_dataset *ds = calloc(1, sizeof *ds);
     if (!ds || !(ds->path = strdup(name))) {
@@ -808,18 +825,18 @@ static int read_stream(FILE *fp, const char *name, unsigned flags,
         mf_dataset_free(ds);
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     }
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t got;
     int have_header = 0;
     const struct kind_spec *k = NULL;
     long test_line = 1;
     int rc = MF_OK;
+    size_t pos = 0, rows_hint = 0;
 
-    while ((got = getline(&line, &cap, fp)) != -1) {
+    while (pos < len) {
         r.line++;
-        char *s = line;
-        size_t n = (size_t)got;
+        const char *s = buf + pos;
+        const char *nl = memchr(s, '\n', len - pos);
+        size_t n = nl ? (size_t)(nl - s) + 1 : len - pos;
+        pos += n;
         if (r.line == 1 && n >= 3 && (unsigned char)s[0] == 0xEF &&
             (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF) {
             s += 3;
@@ -881,7 +898,7 @@ static int read_stream(FILE *fp, const char *name, unsigned flags,
             }
             r.in_header = 1;
         } else {
-            if (grow_rows(ds) != 0) {
+            if (grow_rows(ds, rows_hint) != 0) {
                 rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
                 goto done;
             }
@@ -901,7 +918,7 @@ static int read_stream(FILE *fp, const char *name, unsigned flags,
                     a++;
                 while (e > a && (s[e - 1] == ' ' || s[e - 1] == '\t'))
                     e--;
-                on_field(s + a, e - a, &r);
+                take_field(&r, s + a, e - a);
                 if (!c)
                     break;
                 a = b + 1;
@@ -930,6 +947,12 @@ static int read_stream(FILE *fp, const char *name, unsigned flags,
                 rc = err ? err->code : MF_EINPUT;
                 goto done;
             }
+            if (flags & MF_READ_HEAD)
+                goto done;
+            for (const char *q = buf + pos; (q = memchr(q, '\n', (size_t)(buf + len - q)));
+                 q++)
+                rows_hint++;
+            rows_hint++;
             continue;
         }
         if (r.field != ds->ncols) {
@@ -941,10 +964,6 @@ static int read_stream(FILE *fp, const char *name, unsigned flags,
             goto done;
         }
         ds->row_line[ds->nrows++] = r.line;
-    }
-    if (ferror(fp)) {
-        rc = mf_fail(err, MF_EIO, "%s: read error", name);
-        goto done;
     }
     if (!have_header) {
         if (!mf_dataset_meta_string(ds, "test"))
@@ -968,7 +987,6 @@ done:
     for (size_t j = 0; j < r.nhdr; j++)
         free(r.hdr[j]);
     free(r.hdr);
-    free(line);
     csv_free(&p);
     if (rc != MF_OK) {
         mf_dataset_free(ds);
@@ -985,20 +1003,41 @@ int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
     if (!fp)
         return mf_fail(err, MF_EIO, "%s: cannot open: %s", path,
                        strerror(errno));
-    int rc = read_stream(fp, path, flags, out, err);
+    /* the whole file at once: its size when it is a regular file, else
+     * (a pipe) growing as it comes */
+    struct stat st;
+    size_t cap = 65536, len = 0;
+    if (fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0)
+        cap = (size_t)st.st_size + 1;
+    char *buf = malloc(cap);
+    int rc = buf ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    while (rc == MF_OK) {
+        if (len == cap) {
+            char *b = realloc(buf, 2 * cap);
+            if (!b) {
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+                break;
+            }
+            buf = b;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - len, fp);
+        len += got;
+        if (got == 0) {
+            if (ferror(fp))
+                rc = mf_fail(err, MF_EIO, "%s: read error", path);
+            break;
+        }
+    }
     fclose(fp);
+    if (rc == MF_OK)
+        rc = read_buf(buf, len, path, flags, out, err);
+    free(buf);
     return rc;
 }
 
 int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
                         unsigned flags, mf_dataset **out, mf_error *err)
 {
-    /* An empty buffer reads as one blank line (fmemopen wants size > 0). */
-    static const char blank[1] = "\n";
-    FILE *fp = fmemopen((void *)(len ? buf : blank), len ? len : 1, "rb");
-    if (!fp)
-        return mf_fail(err, MF_EIO, "%s: cannot open memory buffer", name);
-    int rc = read_stream(fp, name, flags, out, err);
-    fclose(fp);
-    return rc;
+    return read_buf(buf ? buf : "", buf ? len : 0, name, flags, out, err);
 }

@@ -140,6 +140,19 @@ static int step_resid(const double *p, double *r, void *d)
     return 0;
 }
 
+/* J = −∂(step)/∂p from the form's analytic gradient */
+static int step_jac(const double *p, double *J, void *d)
+{
+    const struct step_data *sd = d;
+    const mf_form *f = mf_form_find("step");
+    for (size_t i = 0; i < sd->n; i++) {
+        f->grad(p, sd->T[sd->a + i], J + 6 * i);
+        for (int k = 0; k < 6; k++)
+            J[6 * i + k] = -J[6 * i + k];
+    }
+    return 0;
+}
+
 static size_t index_at(const double *T, size_t n, double t)
 {
     size_t lo = 0, hi = n;
@@ -207,7 +220,7 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
         mf_lsq_par("slope2", "W/(g*K)", L2[1])};
     struct step_data sd = {T, y, ib0, ia1 - ib0 + 1};
     mf_lsq_problem pb = {.n = sd.n, .np = 6, .params = par, .f = step_resid,
-                         .data = &sd};
+                         .df = step_jac, .data = &sd};
     mf_lsq_result *res = mf_lsq_result_alloc(sd.n, 6);
     if (!res)
         return mf_fail(err, MF_ENOMEM, "out of memory");
@@ -572,6 +585,18 @@ static int cp_resid(const double *p, double *r, void *d)
     return 0;
 }
 
+static int cp_jac(const double *p, double *J, void *d)
+{
+    const struct cp_data *c = d;
+    const mf_form *f = mf_form_find("step");
+    for (size_t i = 0; i < c->n; i++) {
+        f->grad(p, c->T[i], J + 6 * i);
+        for (int k = 0; k < 6; k++)
+            J[6 * i + k] = -J[6 * i + k];
+    }
+    return 0;
+}
+
 static void fit_cp(mf_dsc_result *r, const struct region *rg, size_t nr)
 {
     size_t n = r->n, stride = n > 3000 ? n / 3000 : 1, k = 0;
@@ -600,7 +625,7 @@ static void fit_cp(mf_dsc_result *r, const struct region *rg, size_t nr)
                            mf_lsq_par("slope2", "J/(kg*K)", sc * sp[5])};
     struct cp_data cd = {T, cp, k};
     mf_lsq_problem pb = {.n = k, .np = 6, .params = par, .f = cp_resid,
-                         .data = &cd};
+                         .df = cp_jac, .data = &cd};
     mf_lsq_result *res = mf_lsq_result_alloc(k, 6);
     if (res && mf_lsq_fit(&pb, NULL, res, NULL) == MF_OK) {
         memcpy(r->cp_par, res->value, sizeof r->cp_par);

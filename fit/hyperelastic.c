@@ -19,7 +19,7 @@ void mf_hyper_options_default(mf_hyper_options *o)
 {
     o->terms = 0;
     o->weight = MF_WEIGHT_RELATIVE;
-    o->maxeval = 300;
+    o->maxeval = 200;
 }
 
 void mf_hyper_data_init(mf_hyper_data *d)
@@ -213,6 +213,22 @@ static double nnls_small(const double *A, const double *b, size_t n, int N,
 {
     double best = HUGE_VAL;
     double cb[3] = {0};
+    /* the Gram matrix AᵀA, Aᵀb and bᵀb once; each subset's residual from
+     * them (bᵀb − 2cᵀAᵀb + cᵀAᵀAc), the chosen one's again directly */
+    double G[3][3] = {{0}}, g[3] = {0}, bb = 0;
+    for (size_t i = 0; i < n; i++) {
+        const double *ai = A + i * N;
+        for (int p = 0; p < N; p++) {
+            for (int q = p; q < N; q++)
+                G[p][q] += ai[p] * ai[q];
+            g[p] += ai[p] * b[i];
+        }
+        bb += b[i] * b[i];
+    }
+    for (int p = 0; p < N; p++)
+        for (int q = 0; q < p; q++)
+            G[p][q] = G[q][p];
+    int found = 0;
     for (int mask = 1; mask < (1 << N); mask++) {
         int idx[3], k = 0;
         for (int j = 0; j < N; j++)
@@ -220,13 +236,11 @@ static double nnls_small(const double *A, const double *b, size_t n, int N,
                 idx[k++] = j;
         /* normal equations on the subset (k ≤ 3), by Cholesky-free Gauss */
         double M[3][4] = {{0}};
-        for (size_t i = 0; i < n; i++)
-            for (int p = 0; p < k; p++) {
-                double ap = A[i * N + idx[p]];
-                for (int q = 0; q < k; q++)
-                    M[p][q] += ap * A[i * N + idx[q]];
-                M[p][3] += ap * b[i];
-            }
+        for (int p = 0; p < k; p++) {
+            for (int q = 0; q < k; q++)
+                M[p][q] = G[idx[p]][idx[q]];
+            M[p][3] = g[idx[p]];
+        }
         int singular = 0;
         for (int p = 0; p < k && !singular; p++) {
             int piv = p;
@@ -260,20 +274,29 @@ static double nnls_small(const double *A, const double *b, size_t n, int N,
         }
         if (neg)
             continue;
-        double r2 = 0;
-        for (size_t i = 0; i < n; i++) {
-            double m = 0;
-            for (int j = 0; j < N; j++)
-                m += A[i * N + j] * cc[j];
-            r2 += (m - b[i]) * (m - b[i]);
+        double r2 = bb;
+        for (int p = 0; p < N; p++) {
+            r2 -= 2 * cc[p] * g[p];
+            for (int q = 0; q < N; q++)
+                r2 += cc[p] * G[p][q] * cc[q];
         }
         if (r2 < best) {
             best = r2;
             memcpy(cb, cc, sizeof cb);
+            found = 1;
         }
     }
     memcpy(c, cb, (size_t)N * sizeof *c);
-    return best;
+    if (!found)
+        return HUGE_VAL;
+    double r2 = 0;
+    for (size_t i = 0; i < n; i++) {
+        double m = 0;
+        for (int j = 0; j < N; j++)
+            m += A[i * N + j] * cb[j];
+        r2 += (m - b[i]) * (m - b[i]);
+    }
+    return r2;
 }
 
 /* The projected objective: for these α, the best c ≥ 0. */
@@ -418,6 +441,17 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     memcpy(c, v.best_c, sizeof c);
     free(v.A);
     free(v.lnl);
+    /* the terms in a canonical order, α₁ > α₂ > α₃, so that the same
+     * model always reads the same whatever the search found first */
+    for (int a = 1; a < N; a++)
+        for (int b = a; b > 0 && x[b] > x[b - 1]; b--) {
+            double t = x[b];
+            x[b] = x[b - 1];
+            x[b - 1] = t;
+            t = c[b];
+            c[b] = c[b - 1];
+            c[b - 1] = t;
+        }
     /* joint (c, α) refinement for the covariance; c ≥ 0 keeps μα ≥ 0 */
     mf_lsq_param par[6];
     char names[6][16];

@@ -630,8 +630,15 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
     fdf.params = c;
     gsl_multifit_nlinear_init(u, &fdf, w);
     int info = 0;
-    int st = gsl_multifit_nlinear_driver((size_t)max_iter, c->opt->xtol,
-                                         c->opt->gtol, c->opt->ftol, NULL,
+    /* a multistart's start (no polish) only has to find its basin: the
+     * chi-square it ends at is compared with the others to 1e-8 */
+    double xtol = c->opt->xtol, gtol = c->opt->gtol, ftol = c->opt->ftol;
+    if (!do_polish) {
+        xtol = fmax(xtol, 1e-9);
+        gtol = fmax(gtol, 1e-9);
+        ftol = fmax(ftol, 1e-12);
+    }
+    int st = gsl_multifit_nlinear_driver((size_t)max_iter, xtol, gtol, ftol, NULL,
                                          NULL, &info, w);
     size_t niter = gsl_multifit_nlinear_niter(w);
     gsl_vector *x = gsl_multifit_nlinear_position(w);

@@ -432,6 +432,22 @@ static int et_resid(const double *p, double *r, void *d)
     return 0;
 }
 
+/* r = ln E_obs − ln f: ∂r/∂p = −∂f/∂p / f */
+static int et_jac(const double *p, double *J, void *d)
+{
+    const struct et_data *ed = d;
+    size_t np = ed->form->npar;
+    for (size_t i = 0; i < ed->n; i++) {
+        double T = ed->spec[i].temperature_C, m = ed->form->eval(p, T);
+        if (!(m > 0))
+            return -1;
+        ed->form->grad(p, T, J + np * i);
+        for (size_t k = 0; k < np; k++)
+            J[np * i + k] /= -m;
+    }
+    return 0;
+}
+
 struct et_eval {
     const mf_form *form;
     double T;
@@ -544,12 +560,12 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
         for (size_t i = 0; lny && i < n; i++)
             lny[i] = log(r->spec[i].modulus_Pa);
         mf_lsq_problem pb = {.n = n, .np = 4, .params = m->par, .f = et_resid,
-                             .data = &ed, .tss = lny ? mf_lsq_tss(lny, NULL, n) : 0};
+                             .df = et_jac, .data = &ed, .tss = lny ? mf_lsq_tss(lny, NULL, n) : 0};
         free(lny);
         mf_lsq_options o;
         mf_lsq_options_default(&o);
         o.global = MF_GLOBAL_MULTISTART;
-        o.n_starts = 20;
+        o.n_starts = 12;
         m->lsq = mf_lsq_result_alloc(n, 4);
         if (!m->lsq)
             continue;

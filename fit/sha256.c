@@ -20,7 +20,7 @@ static const uint32_t K[64] = {
 
 #define ROR(x, n) (((x) >> (n)) | ((x) << (32 - (n))))
 
-static void block(mf_sha256 *s, const unsigned char *p)
+static void block_portable(uint32_t *hs, const unsigned char *p)
 {
     uint32_t w[64];
     for (int t = 0; t < 16; t++)
@@ -31,8 +31,8 @@ static void block(mf_sha256 *s, const unsigned char *p)
         uint32_t s1 = ROR(w[t - 2], 17) ^ ROR(w[t - 2], 19) ^ (w[t - 2] >> 10);
         w[t] = w[t - 16] + s0 + w[t - 7] + s1;
     }
-    uint32_t a = s->h[0], b = s->h[1], c = s->h[2], d = s->h[3], e = s->h[4],
-             f = s->h[5], g = s->h[6], h = s->h[7];
+    uint32_t a = hs[0], b = hs[1], c = hs[2], d = hs[3], e = hs[4],
+             f = hs[5], g = hs[6], h = hs[7];
     for (int t = 0; t < 64; t++) {
         uint32_t S1 = ROR(e, 6) ^ ROR(e, 11) ^ ROR(e, 25);
         uint32_t ch = (e & f) ^ (~e & g);
@@ -49,14 +49,104 @@ static void block(mf_sha256 *s, const unsigned char *p)
         b = a;
         a = t1 + t2;
     }
-    s->h[0] += a;
-    s->h[1] += b;
-    s->h[2] += c;
-    s->h[3] += d;
-    s->h[4] += e;
-    s->h[5] += f;
-    s->h[6] += g;
-    s->h[7] += h;
+    hs[0] += a;
+    hs[1] += b;
+    hs[2] += c;
+    hs[3] += d;
+    hs[4] += e;
+    hs[5] += f;
+    hs[6] += g;
+    hs[7] += h;
+}
+
+/* The same compression with the x86 SHA extensions (Intel's SHA-NI: two
+ * rounds per sha256rnds2, the schedule by sha256msg1/msg2), where the
+ * processor has them: the provenance hash of every raw file is on the
+ * batch's critical path, and this is several times faster.  The state is
+ * held as the (ABEF, CDGH) pair the instructions use. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <cpuid.h>
+#include <immintrin.h>
+#define HAVE_SHA_NI 1
+
+__attribute__((target("sha,sse4.1"))) static void
+blocks_shani(uint32_t *hs, const unsigned char *p, size_t nblocks)
+{
+    const __m128i MASK = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+    __m128i tmp = _mm_loadu_si128((const __m128i *)&hs[0]);  /* DCBA */
+    __m128i st1 = _mm_loadu_si128((const __m128i *)&hs[4]);  /* HGFE */
+    tmp = _mm_shuffle_epi32(tmp, 0xB1);                      /* CDAB */
+    st1 = _mm_shuffle_epi32(st1, 0x1B);                      /* EFGH */
+    __m128i st0 = _mm_alignr_epi8(tmp, st1, 8);              /* ABEF */
+    st1 = _mm_blend_epi16(st1, tmp, 0xF0);                   /* CDGH */
+    for (; nblocks; nblocks--, p += 64) {
+        __m128i save0 = st0, save1 = st1, w[4], m;
+        for (int g = 0; g < 16; g++) {
+            if (g < 4)
+                w[g] = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(p + 16 * g)), MASK);
+            m = _mm_add_epi32(w[g & 3], _mm_loadu_si128((const __m128i *)&K[4 * g]));
+            st1 = _mm_sha256rnds2_epu32(st1, st0, m);
+            if (g >= 3 && g <= 14) {
+                /* the schedule four words ahead */
+                __m128i t = _mm_alignr_epi8(w[g & 3], w[(g + 3) & 3], 4);
+                w[(g + 1) & 3] = _mm_sha256msg2_epu32(_mm_add_epi32(w[(g + 1) & 3], t),
+                                                     w[g & 3]);
+            }
+            m = _mm_shuffle_epi32(m, 0x0E);
+            st0 = _mm_sha256rnds2_epu32(st0, st1, m);
+            if (g >= 1 && g <= 12)
+                w[(g + 3) & 3] = _mm_sha256msg1_epu32(w[(g + 3) & 3], w[g & 3]);
+        }
+        st0 = _mm_add_epi32(st0, save0);
+        st1 = _mm_add_epi32(st1, save1);
+    }
+    tmp = _mm_shuffle_epi32(st0, 0x1B);                      /* FEBA */
+    st1 = _mm_shuffle_epi32(st1, 0xB1);                      /* DCHG */
+    st0 = _mm_blend_epi16(tmp, st1, 0xF0);                   /* DCBA */
+    st1 = _mm_alignr_epi8(st1, tmp, 8);                      /* HGFE */
+    _mm_storeu_si128((__m128i *)&hs[0], st0);
+    _mm_storeu_si128((__m128i *)&hs[4], st1);
+}
+
+static int cpu_has_sha(void)
+{
+    unsigned a, b, c, d;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & bit_SSE4_1) || !(c & bit_SSSE3))
+        return 0;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d))
+        return 0;
+    return (b >> 29) & 1; /* CPUID.(EAX=7,ECX=0):EBX.SHA[bit 29] */
+}
+#endif
+
+/* −1: not yet probed; 0: portable; 1: SHA-NI */
+static int use_hw = -1;
+
+int mf_sha256_set_hw(int on)
+{
+#ifdef HAVE_SHA_NI
+    int was = use_hw < 0 ? cpu_has_sha() : use_hw;
+    use_hw = on && cpu_has_sha();
+    return was;
+#else
+    (void)on;
+    use_hw = 0;
+    return 0;
+#endif
+}
+
+static void blocks(uint32_t *hs, const unsigned char *p, size_t nblocks)
+{
+#ifdef HAVE_SHA_NI
+    if (use_hw < 0)
+        use_hw = cpu_has_sha();
+    if (use_hw) {
+        blocks_shani(hs, p, nblocks);
+        return;
+    }
+#endif
+    for (; nblocks; nblocks--, p += 64)
+        block_portable(hs, p);
 }
 
 void mf_sha256_init(mf_sha256 *s)
@@ -73,17 +163,25 @@ void mf_sha256_update(mf_sha256 *s, const void *data, size_t n)
 {
     const unsigned char *p = data;
     s->len += n;
-    while (n) {
+    if (s->nbuf) {
         size_t take = 64 - s->nbuf < n ? 64 - s->nbuf : n;
         memcpy(s->buf + s->nbuf, p, take);
         s->nbuf += take;
         p += take;
         n -= take;
-        if (s->nbuf == 64) {
-            block(s, s->buf);
-            s->nbuf = 0;
-        }
+        if (s->nbuf < 64)
+            return;
+        blocks(s->h, s->buf, 1);
+        s->nbuf = 0;
     }
+    /* whole blocks straight from the input */
+    if (n >= 64) {
+        blocks(s->h, p, n / 64);
+        p += n / 64 * 64;
+        n %= 64;
+    }
+    memcpy(s->buf, p, n);
+    s->nbuf = n;
 }
 
 void mf_sha256_final(mf_sha256 *s, char hex[65])

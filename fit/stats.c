@@ -1,8 +1,10 @@
 /* Model-free statistics (include/matfit/stats.h). */
 #include "matfit/stats.h"
 
+#include <gsl/gsl_linalg.h>
 #include <gsl/gsl_multifit.h>
 #include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,8 +17,8 @@ double mf_median(const double *x, size_t n)
     if (!c)
         return NAN;
     memcpy(c, x, n * sizeof *c);
-    gsl_sort(c, 1, n);
-    double m = n % 2 ? c[n / 2] : 0.5 * (c[n / 2 - 1] + c[n / 2]);
+    /* quickselect (GSL), O(n); the mean of the two middle values for even n */
+    double m = gsl_stats_median(c, 1, n);
     free(c);
     return m;
 }
@@ -119,20 +121,45 @@ double mf_polyfit(const double *x, const double *y, size_t n, int deg,
             hi = x[i];
     }
     double xc = 0.5 * (lo + hi), xs = hi > lo ? 0.5 * (hi - lo) : 1.0;
-    gsl_matrix *X = gsl_matrix_alloc(n, p);
+    gsl_matrix *X = gsl_matrix_alloc(n, p), *QR = gsl_matrix_alloc(n, p);
     gsl_vector *Y = gsl_vector_alloc(n), *c = gsl_vector_alloc(p);
-    gsl_matrix *cov = gsl_matrix_alloc(p, p);
-    gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc(n, p);
+    gsl_vector *tau = gsl_vector_alloc(p), *res = gsl_vector_alloc(n);
     double chisq = -1;
-    if (X && Y && c && cov && w) {
+    if (X && QR && Y && c && tau && res) {
         for (size_t i = 0; i < n; i++) {
             double u = (x[i] - xc) / xs, v = 1;
             for (size_t k = 0; k < p; k++, v *= u)
                 gsl_matrix_set(X, i, k, v);
             gsl_vector_set(Y, i, y[i]);
         }
-        if (gsl_multifit_linear(X, Y, c, cov, &chisq, w) != 0)
-            chisq = -1;
+        /* Householder QR (x scaled to [−1, 1] keeps the Vandermonde
+         * columns well conditioned); the SVD only when R is near singular
+         * (all x alike) */
+        int done = 0;
+        gsl_matrix_memcpy(QR, X);
+        if (gsl_linalg_QR_decomp(QR, tau) == 0) {
+            double r0 = fabs(gsl_matrix_get(QR, 0, 0)), rmin = r0;
+            for (size_t k = 1; k < p; k++)
+                rmin = fmin(rmin, fabs(gsl_matrix_get(QR, k, k)));
+            if (r0 > 0 && rmin > 1e-10 * r0 &&
+                gsl_linalg_QR_lssolve(QR, tau, Y, c, res) == 0) {
+                double ss = 0;
+                for (size_t i = 0; i < n; i++)
+                    ss += gsl_vector_get(res, i) * gsl_vector_get(res, i);
+                chisq = ss;
+                done = 1;
+            }
+        }
+        if (!done) {
+            gsl_matrix *cov = gsl_matrix_alloc(p, p);
+            gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc(n, p);
+            if (!cov || !w || gsl_multifit_linear(X, Y, c, cov, &chisq, w) != 0)
+                chisq = -1;
+            if (cov)
+                gsl_matrix_free(cov);
+            if (w)
+                gsl_multifit_linear_free(w);
+        }
         for (size_t k = 0; coef && k < p; k++)
             coef[k] = gsl_vector_get(c, k);
         for (size_t i = 0; yfit && i < n; i++) {
@@ -148,14 +175,16 @@ double mf_polyfit(const double *x, const double *y, size_t n, int deg,
         *xs_out = xs;
     if (X)
         gsl_matrix_free(X);
+    if (QR)
+        gsl_matrix_free(QR);
     if (Y)
         gsl_vector_free(Y);
     if (c)
         gsl_vector_free(c);
-    if (cov)
-        gsl_matrix_free(cov);
-    if (w)
-        gsl_multifit_linear_free(w);
+    if (tau)
+        gsl_vector_free(tau);
+    if (res)
+        gsl_vector_free(res);
     return chisq;
 }
 

@@ -24,6 +24,35 @@ double mf_tma_model_eval(int smooth, const double *p, double T)
     return p[0] + p[1] * x + (p[2] - p[1]) * hinge;
 }
 
+/* ∂/∂(eps_break, cte_below, cte_above, T_break, width), with the hinge's
+ * σ = ∂h/∂x (the logistic of x/w, or the step) and ∂h/∂w = (h − x·σ)/w */
+void mf_tma_model_grad(int smooth, const double *p, double T, double *g)
+{
+    double x = T - p[3], h, sg, hw = 0;
+    if (smooth) {
+        double z = x / p[4];
+        if (z > 30) {
+            h = x;
+            sg = 1;
+        } else if (z < -30) {
+            h = 0;
+            sg = 0;
+        } else {
+            h = p[4] * log1p(exp(z));
+            sg = 1 / (1 + exp(-z));
+            hw = (h - x * sg) / p[4];
+        }
+    } else {
+        h = x > 0 ? x : 0.0;
+        sg = x > 0 ? 1.0 : 0.0;
+    }
+    g[0] = 1;
+    g[1] = x - h;
+    g[2] = h;
+    g[3] = -p[1] - (p[2] - p[1]) * sg;
+    g[4] = (p[2] - p[1]) * hw;
+}
+
 struct tma_data {
     const double *T, *eps;
     size_t n;
@@ -35,6 +64,17 @@ static int tma_resid(const double *p, double *r, void *d)
     const struct tma_data *td = d;
     for (size_t i = 0; i < td->n; i++)
         r[i] = td->eps[i] - mf_tma_model_eval(td->smooth, p, td->T[i]);
+    return 0;
+}
+
+static int tma_jac(const double *p, double *J, void *d)
+{
+    const struct tma_data *td = d;
+    for (size_t i = 0; i < td->n; i++) {
+        mf_tma_model_grad(td->smooth, p, td->T[i], J + 5 * i);
+        for (int k = 0; k < 5; k++)
+            J[5 * i + k] = -J[5 * i + k];
+    }
     return 0;
 }
 
@@ -50,19 +90,46 @@ void mf_tma_result_free(mf_tma_result *r)
 }
 
 /* Start for the break: the temperature that best splits the data into two
- * straight lines (a scan over candidate breaks, each two linear fits). */
+ * straight lines (a scan over candidate breaks, each two linear fits).
+ * Each fit's residual sum of squares comes from running sums,
+ * RSS = Syy − Sxy²/Sxx over the segment's centred sums, in long double
+ * about the first point so the subtraction keeps its digits: O(n) for the
+ * whole scan where a least-squares fit per candidate was O(n²). */
+static long double seg_rss(const long double *S, size_t a, size_t b)
+{
+    /* S holds prefix sums of 1, x, y, x², xy, y² (6 per index) */
+    long double m = S[6 * b] - S[6 * a], sx = S[6 * b + 1] - S[6 * a + 1],
+                sy = S[6 * b + 2] - S[6 * a + 2], sxx = S[6 * b + 3] - S[6 * a + 3],
+                sxy = S[6 * b + 4] - S[6 * a + 4], syy = S[6 * b + 5] - S[6 * a + 5];
+    long double cxx = sxx - sx * sx / m, cxy = sxy - sx * sy / m, cyy = syy - sy * sy / m;
+    if (!(cxx > 0))
+        return -1;
+    long double r = cyy - cxy * cxy / cxx;
+    return r > 0 ? r : 0;
+}
+
 static double scan_break(const double *T, const double *e, size_t n)
 {
     double best = HUGE_VAL, Tb = T[n / 2];
-    size_t step = n > 400 ? n / 200 : 1;
-    for (size_t k = 5; k + 5 < n; k += step) {
-        double rss1 = mf_polyfit(T, e, k, 1, NULL, NULL, NULL, NULL);
-        double rss2 = mf_polyfit(T + k, e + k, n - k, 1, NULL, NULL, NULL, NULL);
-        if (rss1 >= 0 && rss2 >= 0 && rss1 + rss2 < best) {
-            best = rss1 + rss2;
+    long double *S = malloc(6 * (n + 1) * sizeof *S);
+    if (!S)
+        return Tb;
+    for (int q = 0; q < 6; q++)
+        S[q] = 0;
+    for (size_t i = 0; i < n; i++) {
+        long double x = (long double)T[i] - T[0], y = (long double)e[i] - e[0];
+        long double v[6] = {1, x, y, x * x, x * y, y * y};
+        for (int q = 0; q < 6; q++)
+            S[6 * (i + 1) + q] = S[6 * i + q] + v[q];
+    }
+    for (size_t k = 5; k + 5 < n; k++) {
+        long double r1 = seg_rss(S, 0, k), r2 = seg_rss(S, k, n);
+        if (r1 >= 0 && r2 >= 0 && (double)(r1 + r2) < best) {
+            best = (double)(r1 + r2);
             Tb = T[k];
         }
     }
+    free(S);
     return Tb;
 }
 
@@ -96,6 +163,7 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
     m->par[4].fixed = !smooth;
     struct tma_data td = {r->T, r->eps, r->n, smooth};
     mf_lsq_problem pb = {.n = r->n, .np = 5, .params = m->par, .f = tma_resid,
+                         .df = tma_jac,
                          .data = &td, .tss = mf_lsq_tss(r->eps, NULL, r->n)};
     mf_lsq_options o;
     mf_lsq_options_default(&o);

@@ -170,6 +170,7 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
     double t_off = o->t_on;
     r->time_to_tg_s = r->cooling_time_s = NAN;
     int rc = MF_OK;
+    int integ_on = -1; /* the drive state of the last integration */
     for (size_t k = 0;; k++) {
         n.on = time < t_off - 1e-12;
         double Ik;
@@ -203,8 +204,13 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
         if (k + 1 >= cap || time >= o->t_end - 1e-12)
             break;
         double t1 = (floor(time / o->dt + 1e-9) + 1) * o->dt;
-        /* the drive switches on a step boundary */
+        /* the drive switches on a step boundary; the integrator restarts
+         * its step size there (a kink in the solution), and keeps it
+         * across smooth output steps */
         n.on = time < t_off - 1e-12;
+        if (n.on != integ_on)
+            gsl_odeiv2_driver_reset(drv);
+        integ_on = n.on;
         if (gsl_odeiv2_driver_apply(drv, &time, t1, y) != GSL_SUCCESS) {
             rc = mf_fail(err, MF_EDOMAIN,
                          "heating: the model could not be integrated past "
@@ -212,7 +218,6 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
                          time);
             break;
         }
-        gsl_odeiv2_driver_reset(drv);
     }
     gsl_odeiv2_driver_free(drv);
     if (rc != MF_OK) {

@@ -49,9 +49,15 @@ void mf_report_hyper(FILE *out, const mf_hyper_result *r,
                 b->p[2 * k + 1], b->se[2 * k + 1]);
     fprintf(out, "    initial shear modulus mu0 = %.5g +/- %.3g MPa\n",
             b->mu0 / 1e6, b->se_mu0 / 1e6);
-    fprintf(out, "    per mode relative rms: uniaxial %.2f %%, equibiaxial "
-                 "%.2f %%, planar %.2f %%\n",
-            100 * b->mode_rms[0], 100 * b->mode_rms[1], 100 * b->mode_rms[2]);
+    /* only the modes the data hold */
+    fprintf(out, "    per mode relative rms:");
+    for (int md = 0, first = 1; md < MF_NMODES; md++)
+        if (isfinite(b->mode_rms[md])) {
+            fprintf(out, "%s %s %.2f %%", first ? "" : ",", mf_mode_name(md),
+                    100 * b->mode_rms[md]);
+            first = 0;
+        }
+    fputc('\n', out);
     fprintf(out, "    Drucker-stable for stretch %.3g to %.3g%s%s\n", b->stable_lo,
             b->stable_hi, b->note[0] ? "; " : "", b->note);
     fprintf(out, "Ogden N = 1, 2, 3 and the classical models:\n");

@@ -276,6 +276,36 @@ expect 1 "batch with a bad file" "$M" batch "$T/mixed" -o "$T/mixedout" --no-rep
 has "$T/err" "05_text_number.csv:6" "batch names the bad file"
 [ -s "$T/mixedout/params.json" ] && ok || bad "batch wrote no parameters for the good files"
 expect 2 "batch without -o" "$M" batch "$R"
+# a bad file of a kind with good ones: the fit leaves it out, says so, exit 1
+mkdir -p "$T/mixed2"; cp "$R"/tensile/*.csv "$T/mixed2/"; head -30 "$R/tensile/$(ls "$R/tensile" | head -1)" | sed '$s/.*/0.9,abc,1/' > "$T/mixed2/zz_bad.csv"
+expect 1 "modulus skips an unreadable file" "$M" modulus --skip-unreadable -o "$T/m2.txt" "$T"/mixed2/*.csv
+has "$T/err" "skipped: .*zz_bad.csv:" "skipped file named with its line"
+grep -q "E(T)" "$T/m2.txt" && ok || bad "modulus did not fit the readable files"
+expect 1 "modulus without --skip-unreadable" "$M" modulus -o "$T/m3.txt" "$T"/mixed2/*.csv
+[ ! -e "$T/m3.txt" ] && ok || bad "a failed fit left its output file"
+# --params-only: reading, every fit, the parameter file; nothing else
+expect 0 "batch --params-only" "$M" batch --params-only "$R" -o "$T/ponly"
+[ -s "$T/ponly/params.json" ] && [ -s "$T/ponly/modulus.txt" ] && ok || bad "params-only wrote no parameters or reports"
+ls "$T/ponly" | grep -q 'json$' && [ "$(ls "$T/ponly"/*.json)" = "$T/ponly/params.json" ] && ok || bad "params-only wrote more than the parameter file: $(ls "$T/ponly")"
+for q in E tg_dsc cte_below resistivity silicone h; do
+    grep -q "\"$q\": {" "$T/ponly/params.json" && ok || bad "params-only lacks $q"; done
+# the same parameters as the full batch (the fits run in two processes)
+"$M" eval "$T/ponly/params.json" E 25 55 80 > "$T/e1.txt" 2>/dev/null
+"$M" eval "$T/batch/params.json" E 25 55 80 > "$T/e2.txt" 2>/dev/null
+cmp -s "$T/e1.txt" "$T/e2.txt" && ok || bad "params-only and the full batch disagree on E"
+# concurrent writers to one parameter file lose nothing (the file's lock)
+for k in 1 2 3 4 5; do
+    rm -f "$T/conc.json"
+    "$M" tma --write-params "$T/conc.json" -o "$T/c1.txt" "$R/tma.csv" 2>/dev/null &
+    "$M" resistivity --write-params "$T/conc.json" -o "$T/c2.txt" "$R/resistance.csv" 2>/dev/null &
+    "$M" dsc --write-params "$T/conc.json" -o "$T/c3.txt" "$R/dsc.csv" 2>/dev/null &
+    wait
+    for q in cte_below resistivity tg_dsc; do
+        grep -q "\"$q\": {" "$T/conc.json" && ok || bad "concurrent writers lost $q (round $k)"; done
+done
+# diagnose --json-out: text and JSON from one run
+expect 0 "diagnose json-out" "$M" diagnose -o "$T/dg.txt" --json-out "$T/dg.json" "$R/joule_50mA_1.csv"
+grep -q '"verdict"' "$T/dg.json" && grep -q "Verdict" "$T/dg.txt" && ok || bad "diagnose --json-out did not write both"
 [ -s "$T/batch/bending_compare.txt" ] && ok || bad "batch did not compare the bending recording"
 expect 0 "predict bending compare" "$M" predict bending --params "$T/p.json" --compare "$R/bending.csv"
 has "$T/out" "rms difference" "bending comparison"

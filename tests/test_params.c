@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include "matfit/forms.h"
 #include "matfit/params.h"
 #include "matfit/sha256.h"
 
@@ -24,9 +25,8 @@ static int teardown(void **s)
     return system(cmd) == 0 ? 0 : -1;
 }
 
-static void test_sha256_vectors(void **s)
+static void sha256_vectors(void)
 {
-    (void)s;
     /* FIPS 180-4 examples */
     char hex[65];
     mf_sha256 h;
@@ -47,6 +47,43 @@ static void test_sha256_vectors(void **s)
     mf_sha256_final(&h, hex);
     assert_string_equal(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e"
                              "046d39ccc7112cd0");
+}
+
+/* Both implementations on the FIPS vectors, and on each other over random
+ * messages of every length up to 300 bytes fed in random pieces. */
+static void test_sha256_vectors(void **s)
+{
+    (void)s;
+    int hw = mf_sha256_set_hw(0);
+    sha256_vectors();
+    mf_sha256_set_hw(1);
+    sha256_vectors();
+    unsigned long x = 2463534242UL;
+    unsigned char msg[300];
+    for (size_t len = 0; len <= sizeof msg; len++) {
+        for (size_t i = 0; i < len; i++) {
+            x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+            msg[i] = (unsigned char)x;
+        }
+        char h0[65], h1[65];
+        for (int way = 0; way < 2; way++) {
+            mf_sha256_set_hw(way);
+            mf_sha256 h;
+            mf_sha256_init(&h);
+            size_t i = 0;
+            while (i < len) {
+                x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+                size_t piece = 1 + x % 97;
+                if (piece > len - i)
+                    piece = len - i;
+                mf_sha256_update(&h, msg + i, piece);
+                i += piece;
+            }
+            mf_sha256_final(&h, way ? h1 : h0);
+        }
+        assert_string_equal(h0, h1);
+    }
+    mf_sha256_set_hw(hw);
 }
 
 static void write_file(const char *path, const char *text)
@@ -228,10 +265,67 @@ static void test_atomic_no_leftovers(void **s)
     mf_params_free(P);
 }
 
+/* Every form's analytic gradient against central differences, at random
+ * parameters and abscissae over the ranges the fits use. */
+static void test_form_gradients(void **s)
+{
+    (void)s;
+    unsigned long x = 977UL;
+#define U(a, b) (x ^= x << 13, x ^= x >> 7, x ^= x << 17, (a) + ((b) - (a)) * (double)(x % 1000003) / 1000003.0)
+    for (size_t f = 0; f < mf_form_count(); f++) {
+        const mf_form *F = mf_form_at(f);
+        for (int trial = 0; trial < 300; trial++) {
+            double p[MF_FORM_MAXP], xv;
+            const char *n = F->name;
+            if (!strcmp(n, "log_logistic") || !strcmp(n, "weibull") || !strcmp(n, "tanh")) {
+                p[0] = U(0.5e9, 3e9);
+                p[1] = U(1e6, 50e6);
+                p[2] = U(40, 90);
+                p[3] = !strcmp(n, "tanh") ? U(0.02, 0.5) : U(5, 120);
+                xv = U(15, 110);
+            } else if (!strcmp(n, "step")) {
+                for (int k = 0; k < 6; k++)
+                    p[k] = U(-2, 2);
+                p[3] = U(40, 70);
+                p[4] = U(0.2, 5);
+                xv = p[3] + U(-10, 10);
+            } else if (!strncmp(n, "ogden", 5)) {
+                for (size_t k = 0; k < F->npar; k += 2) {
+                    p[k] = U(-1e6, 1e6);
+                    p[k + 1] = U(-8, 8);
+                }
+                xv = U(0.4, 6);
+            } else {
+                for (size_t k = 0; k < F->npar; k++)
+                    p[k] = U(-5, 5);
+                xv = U(-10, 10);
+            }
+            double g[MF_FORM_MAXP];
+            F->grad(p, xv, g);
+            for (size_t k = 0; k < F->npar; k++) {
+                double h = 1e-6 * (fabs(p[k]) > 1e-3 ? fabs(p[k]) : 1e-3), q[MF_FORM_MAXP];
+                memcpy(q, p, sizeof q);
+                q[k] = p[k] + h;
+                double up = F->eval(q, xv);
+                q[k] = p[k] - h;
+                double fd = (up - F->eval(q, xv)) / (2 * h);
+                double scale = fabs(F->eval(p, xv)) / (fabs(p[k]) > 1e-3 ? fabs(p[k]) : 1e-3);
+                if (!(fabs(g[k] - fd) <= 1e-6 * (fabs(fd) + scale) + 1e-12)) {
+                    print_error("%s d/d%s at x = %g: %.10g, differences %.10g\n", n,
+                                F->par[k], xv, g[k], fd);
+                    fail();
+                }
+            }
+        }
+    }
+#undef U
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sha256_vectors),
+        cmocka_unit_test(test_form_gradients),
         cmocka_unit_test(test_roundtrip_exact),
         cmocka_unit_test(test_validation),
         cmocka_unit_test(test_refuses_bad_values),

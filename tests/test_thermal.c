@@ -325,6 +325,40 @@ static void test_tma_truth(void **s)
     gsl_rng_free(rng);
 }
 
+/* The segmented model's gradient against central differences, sharp and
+ * blended, at random parameters on both sides of the break. */
+static void test_tma_gradient(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 831);
+    for (int trial = 0; trial < 2000; trial++) {
+        int smooth = trial % 2;
+        double p[5] = {gsl_ran_flat(rng, -0.01, 0.01), gsl_ran_flat(rng, 0, 3e-4),
+                       gsl_ran_flat(rng, 1e-4, 8e-4), gsl_ran_flat(rng, 40, 80),
+                       gsl_ran_flat(rng, 0.2, 8)};
+        double T = p[3] + gsl_ran_flat(rng, -40, 40), g[5];
+        if (!smooth && fabs(T - p[3]) < 1e-3)
+            continue; /* the kink itself */
+        mf_tma_model_grad(smooth, p, T, g);
+        for (int k = 0; k < 5; k++) {
+            double h = 1e-6 * (fabs(p[k]) > 1e-4 ? fabs(p[k]) : 1e-4), q[5];
+            memcpy(q, p, sizeof q);
+            q[k] = p[k] + h;
+            double up = mf_tma_model_eval(smooth, q, T);
+            q[k] = p[k] - h;
+            double fd = (up - mf_tma_model_eval(smooth, q, T)) / (2 * h);
+            double scale = 1e-6 * (fabs(fd) + 1e-3 / (fabs(p[k]) > 1e-4 ? fabs(p[k]) : 1e-4));
+            if (!(fabs(g[k] - fd) <= scale)) {
+                print_error("%s d/dp%d at T - Tb = %g: %.10g vs %.10g\n",
+                            smooth ? "blended" : "sharp", k, T - p[3], g[k], fd);
+                fail();
+            }
+        }
+    }
+    gsl_rng_free(rng);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -335,6 +369,7 @@ int main(void)
         cmocka_unit_test(test_dsc_reference_shape),
         cmocka_unit_test(test_dsc_sign_convention),
         cmocka_unit_test(test_tma_truth),
+        cmocka_unit_test(test_tma_gradient),
     };
     return cmocka_run_group_tests_name("thermal", tests, NULL, NULL);
 }

@@ -18,6 +18,8 @@ typedef struct mf_form {
     const char *par[MF_FORM_MAXP];
     const char *equation; /* as written in docs/PARAMS.md */
     double (*eval)(const double *p, double x);
+    /* g[k] = ∂y/∂p[k] at x, analytically (for the fits' Jacobians) */
+    void (*grad)(const double *p, double x, double *g);
 } mf_form;
 
 const mf_form *mf_form_find(const char *name);

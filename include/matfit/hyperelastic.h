@@ -49,8 +49,8 @@ typedef struct mf_hyper_options {
     int terms;   /* 1, 2 or 3; 0: the best by AICc */
     int weight;  /* enum mf_hyper_weight */
     int maxeval; /* of each global search over α (DIRECT-L, then MLSL), per N
-                    (default 300: Treloar and the randomised recoveries need
-                    less than half of it) */
+                    (default 200: Treloar and the randomised recoveries reach
+                    the same optimum with 150) */
 } mf_hyper_options;
 void mf_hyper_options_default(mf_hyper_options *o);
 

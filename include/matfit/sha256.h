@@ -19,4 +19,9 @@ void mf_sha256_update(mf_sha256 *s, const void *data, size_t n);
 void mf_sha256_final(mf_sha256 *s, char hex[65]);
 int mf_sha256_file(const char *path, char hex[65], mf_error *err);
 
+/* The x86 SHA extensions are used where the processor has them; 0 forces
+ * the portable code, 1 restores the choice (for tests and benchmarks).
+ * Returns whether they were in use.  Not thread-safe. */
+int mf_sha256_set_hw(int on);
+
 #endif

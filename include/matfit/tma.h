@@ -48,5 +48,7 @@ void mf_tma_result_free(mf_tma_result *r);
 
 /* The segmented model at T (p: eps0, below, above, break, width). */
 double mf_tma_model_eval(int smooth, const double *p, double T);
+/* Its gradient in the five parameters, g[5] (the fit's Jacobian). */
+void mf_tma_model_grad(int smooth, const double *p, double T, double *g);
 
 #endif

@@ -1,0 +1,45 @@
+/* The parameter file's update lock: an exclusive advisory flock on the
+ * directory that holds it, taken while the file is read, updated and
+ * renamed into place.  Concurrent writers — the batch's parallel fits, or
+ * two CI jobs adding to one file — then serialise instead of each writing
+ * back a copy that lacks the other's quantities.  The directory, not the
+ * file, is locked because the file is replaced by rename. */
+#define _DEFAULT_SOURCE
+#include "cli.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+int cli_params_lock(const char *path)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0)
+        return -1; /* the write itself will say what is wrong */
+    while (flock(fd, LOCK_EX) != 0) {
+        if (errno == EINTR)
+            continue;
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+void cli_params_unlock(int fd)
+{
+    if (fd >= 0) {
+        flock(fd, LOCK_UN);
+        close(fd);
+    }
+}
