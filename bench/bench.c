@@ -5,6 +5,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -105,6 +106,69 @@ static const char *pjson(const char *const *names, const double *v, size_t n)
     return pbuf;
 }
 
+/* ---- Ogden by 20 LM starts, as the SciPy side does ------------------- */
+static uint64_t sm_state;
+static double sm_uniform(double a, double b)
+{
+    uint64_t z = (sm_state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return a + (b - a) * (double)(z >> 11) * 0x1.0p-53;
+}
+
+struct ogj {
+    const mf_hyper_data *d;
+    int N;
+};
+
+static int ogj_resid(const double *p, double *r, void *data)
+{
+    const struct ogj *o = data;
+    double mu[3], al[3];
+    for (int k = 0; k < o->N; k++) {
+        mu[k] = p[2 * k];
+        al[k] = p[2 * k + 1];
+    }
+    for (size_t i = 0; i < o->d->n; i++) {
+        double m = mf_ogden_stress(o->d->mode[i], o->N, mu, al, o->d->stretch[i]);
+        r[i] = (m - o->d->stress[i]) / o->d->stress[i];
+    }
+    return 0;
+}
+
+/* Returns the best sum of squares of the 20 runs. */
+static double ogden_lm20(const struct ogj *o)
+{
+    sm_state = 1;
+    int np = 2 * o->N;
+    double best = HUGE_VAL;
+    mf_lsq_result *res = mf_lsq_result_alloc(o->d->n, (size_t)np);
+    for (int s = 0; s < 20; s++) {
+        mf_lsq_param par[6];
+        for (int k = 0; k < o->N; k++) {
+            double a = sm_uniform(-8, 8);
+            double mu = sm_uniform(0.05e6, 1e6) * (a < 0 ? -1 : 1);
+            par[2 * k] = mf_lsq_par("mu", "Pa", mu);
+            par[2 * k + 1] = mf_lsq_par("alpha", "1", a);
+        }
+        mf_lsq_problem pb = {.n = o->d->n, .np = (size_t)np, .params = par,
+                             .f = ogj_resid, .data = (void *)o};
+        mf_lsq_options lo;
+        mf_lsq_options_default(&lo);
+        lo.methods = 1;   /* Levenberg–Marquardt only */
+        lo.polish = 0;
+        /* MINPACK's max_nfev = 2000 with forward differences: 2000/(np+1)
+         * Jacobians; GSL's iterations take one Jacobian each */
+        lo.max_iter = 2000 / (np + 1);
+        mf_lsq_fit(&pb, &lo, res, NULL);
+        if (isfinite(res->chi2) && res->chi2 < best)
+            best = res->chi2;
+    }
+    mf_lsq_result_free(res);
+    return best;
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
@@ -201,6 +265,19 @@ int main(int argc, char **argv)
             }
             printf("{\"bench\": \"%s_result\", \"relative_rms\": %.10g, \"mu0_Pa\": %.10g}\n",
                    label, mf_hyper_rel_rms(&d, N, mu, al, NULL), r.ogden[N - 1].mu0);
+        }
+        /* the same fit the SciPy side makes: 20 Levenberg–Marquardt starts
+         * drawn from one generator both sides implement (splitmix64), the
+         * same local budget (2000 residual evaluations each), relative
+         * residuals, the best cost kept */
+        for (int N = 2; have && N <= 3; N++) {
+            struct ogj oj = {&d, N};
+            char label[40];
+            snprintf(label, sizeof label, "ogden%d_treloar_lm20", N);
+            double best = HUGE_VAL;
+            TIME(label, 3, best = ogden_lm20(&oj), "");
+            printf("{\"bench\": \"%s_result\", \"relative_rms\": %.10g}\n", label,
+                   sqrt(best / (double)d.n));
         }
         mf_hyper_data_free(&d);
     }

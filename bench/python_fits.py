@@ -222,6 +222,39 @@ try:
             return {"relative_rms": math.sqrt(2 * best.cost / len(Pd)), "mu0_Pa": mu0}
 
         timed(f"ogden{N}_treloar", 3, ogden_fit)
+
+    # the same with the starts of matfit's side: one generator (splitmix64)
+    class SplitMix:
+        def __init__(self):
+            self.s = 1
+        def uniform(self, a, b):
+            M = 0xFFFFFFFFFFFFFFFF
+            self.s = (self.s + 0x9E3779B97F4A7C15) & M
+            z = self.s
+            z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M
+            z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M
+            z ^= z >> 31
+            return a + (b - a) * (z >> 11) * 2.0 ** -53
+
+    for N in (2, 3):
+        def ogden_lm20():
+            g = SplitMix()
+            best = None
+            for _ in range(20):
+                x0 = []
+                for i in range(N):
+                    a = g.uniform(-8, 8)
+                    x0 += [g.uniform(0.05e6, 1e6) * (-1 if a < 0 else 1), a]
+                try:
+                    r = least_squares(lambda p: (ogden(p, N) - Pd) / Pd, x0, method="lm",
+                                      max_nfev=2000)
+                except Exception:
+                    continue
+                if best is None or r.cost < best.cost:
+                    best = r
+            return {"relative_rms": math.sqrt(2 * best.cost / len(Pd))}
+
+        timed(f"ogden{N}_treloar_lm20", 3, ogden_lm20)
 except FileNotFoundError:
     pass
 

@@ -649,14 +649,31 @@ int mf_params_parse(const char *name, const char *buf, size_t len,
 
 int mf_params_read(const char *path, mf_params **out, mf_error *err)
 {
-    json_error_t je;
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return mf_fail(err, MF_EIO, "%s: cannot open", path);
-    json_t *root = json_loadf(fp, JSON_REJECT_DUPLICATES, &je);
+    /* the whole file, then one parse from memory (jansson's stream reader
+     * takes a getc per character) */
+    size_t cap = 65536, len = 0, got;
+    char *buf = malloc(cap);
+    int rc = buf ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    while (rc == MF_OK && (got = fread(buf + len, 1, cap - len, fp)) > 0) {
+        len += got;
+        if (len == cap) {
+            char *b = realloc(buf, 2 * cap);
+            if (!b)
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+            else {
+                buf = b;
+                cap *= 2;
+            }
+        }
+    }
+    if (rc == MF_OK && ferror(fp))
+        rc = mf_fail(err, MF_EIO, "%s: read error", path);
     fclose(fp);
-    if (!root)
-        return mf_fail(err, MF_EINPUT, "%s:%d:%d: not valid JSON: %s", path,
-                       je.line, je.column, je.text);
-    return from_root(root, path, out, err);
+    if (rc == MF_OK)
+        rc = mf_params_parse(path, buf, len, out, err);
+    free(buf);
+    return rc;
 }
