@@ -212,70 +212,101 @@ int cmd_batch(int argc, char **argv)
                           "--filler-fraction", bo.filler};
     const char *modx[] = {"--write-params", params, "--params", params};
     int bad = found.bad, step = 0, total = bo.params_only ? 6 : bo.no_report ? 8 : 9;
+    /* The jobs, in the order each process takes its own.  The fits run in
+     * two processes, one per core, each adding its quantities to the
+     * parameter file under the file's lock (cli_params_lock).  The one
+     * dependency, the modulus on DSC's Tg (for E(Tg)/E(room)), is a pipe:
+     * the child writes a byte when DSC is done, and the modulus here waits
+     * for it (or for the child's end).  The groups balance the two: with
+     * --params-only, TMA and the modulus here, DSC, resistivity, Ogden and
+     * the Joule fits in the child; with the diagnosis, the Joule fits move
+     * here.  The actuator model runs when both are done. */
+    enum { FIT, DIAGNOSE };
     struct {
+        int type;
         int (*cmd)(int, char **);
         const char *name, *kind;
         const char *const *fx;
         size_t nfx;
+        int group_fits, group_all; /* 0 here, 1 the child */
     } jobs[] = {
-        {cmd_dsc, "dsc", "dsc", dscx, 8},
-        {cmd_tma, "tma", "tma", wp, 6},
-        {cmd_resistivity, "resistivity", "resistance", wp, 6},
-        {cmd_modulus, "modulus", "tensile", modx, 4},
-        {cmd_ogden, "ogden", "uniaxial", wp, 6},
-        {cmd_joule, "joule", "joule", wp, 6},
+        {FIT, cmd_dsc, "dsc", "dsc", dscx, 8, 1, 1},
+        {FIT, cmd_tma, "tma", "tma", wp, 6, 0, 0},
+        {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 1, 1},
+        {FIT, cmd_modulus, "modulus", "tensile", modx, 4, 0, 0},
+        {FIT, cmd_ogden, "ogden", "uniaxial", wp, 6, 1, 1},
+        {FIT, cmd_joule, "joule", "joule", wp, 6, 1, 0},
+        {DIAGNOSE, cmd_diagnose, "diagnosis", "joule", NULL, 0, 1, 1},
     };
-    /* The fits run in two processes, one per core: DSC then the modulus
-     * (which takes Tg from DSC's quantities) here, the rest and the
-     * diagnosis in a child.  Each adds its quantities to the parameter file
-     * under the file's lock (cli_params_lock); the actuator model runs
-     * when both are done. */
-    /* with the diagnosis in the child, TMA here; without, in the child */
-    int group[] = {0, bo.params_only ? 1 : 0, 1, 0, 1, 1};
+    size_t njobs = sizeof jobs / sizeof jobs[0] - (bo.params_only ? 1 : 0);
+    int dsc_done[2] = {-1, -1};
+    if (pipe(dsc_done) != 0)
+        dsc_done[0] = dsc_done[1] = -1;
     fflush(stdout);
     fflush(stderr);
     pid_t child = fork();
     if (child < 0)
         cli_msg("batch: cannot start a second process (%s); the fits run in "
                 "turn", strerror(errno));
-    for (size_t k = 0; k < sizeof jobs / sizeof jobs[0]; k++) {
+    /* each end keeps its side of the pipe: EOF here when the child ends */
+    if (child != 0 && dsc_done[1] >= 0)
+        close(dsc_done[1]);
+    if (child == 0 && dsc_done[0] >= 0)
+        close(dsc_done[0]);
+    for (size_t k = 0; k < njobs; k++) {
+        int g = bo.params_only ? jobs[k].group_fits : jobs[k].group_all;
         /* no child: every job here; the child: group 1; here: group 0 */
-        if (child >= 0 && group[k] != (child == 0))
+        if (child >= 0 && g != (child == 0))
             continue;
+        if (jobs[k].cmd == cmd_modulus && child > 0 && dsc_done[0] >= 0) {
+            char c;
+            while (read(dsc_done[0], &c, 1) < 0 && errno == EINTR)
+                ;
+        }
         progress((int)k + 1, total, jobs[k].name);
-        int r = run_kind(jobs[k].cmd, jobs[k].name, jobs[k].kind, out, jobs[k].fx,
-                         jobs[k].nfx, !bo.params_only);
-        if (r > 0)
-            bad = 1;
+        if (jobs[k].type == FIT) {
+            if (run_kind(jobs[k].cmd, jobs[k].name, jobs[k].kind, out, jobs[k].fx,
+                         jobs[k].nfx, !bo.params_only) > 0)
+                bad = 1;
+        } else {
+            /* the diagnosis of every Joule recording, text and JSON */
+            char dj[4200], dt[4200];
+            snprintf(dj, sizeof dj, "%s/diagnose.json", out);
+            snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
+            char **a1 = calloc(found.n + 6, sizeof *a1);
+            int n1 = 0;
+            if (a1) {
+                a1[n1++] = "diagnose";
+                a1[n1++] = "-o";
+                a1[n1++] = dt;
+                a1[n1++] = "--json-out";
+                a1[n1++] = dj;
+                for (size_t i = 0; i < found.n; i++)
+                    if (strcmp(found.kind[i], "joule") == 0)
+                        a1[n1++] = found.path[i];
+            }
+            if (!a1 || (n1 > 5 && cmd_diagnose(n1, a1)))
+                bad = 1;
+            free(a1);
+        }
+        if (jobs[k].cmd == cmd_dsc && child == 0 && dsc_done[1] >= 0) {
+            if (write(dsc_done[1], "d", 1) < 0) {
+                /* the parent has gone: nothing waits */
+            }
+            close(dsc_done[1]);
+            dsc_done[1] = -1;
+        }
     }
-    step = (int)(sizeof jobs / sizeof jobs[0]);
-    /* the diagnosis of every Joule recording: in the child, after the
-     * Joule fit (or here, without a child) */
-    step++;
-    if (child <= 0 && !bo.params_only) {
-        progress(step, total, "diagnosis");
-        char dj[4200], dt[4200];
-        snprintf(dj, sizeof dj, "%s/diagnose.json", out);
-        snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
-        char **a1 = calloc(found.n + 6, sizeof *a1);
-        int n1 = 0;
-        a1[n1++] = "diagnose";
-        a1[n1++] = "-o";
-        a1[n1++] = dt;
-        a1[n1++] = "--json-out";
-        a1[n1++] = dj;
-        for (size_t i = 0; i < found.n; i++)
-            if (strcmp(found.kind[i], "joule") == 0)
-                a1[n1++] = found.path[i];
-        if (n1 > 5 && cmd_diagnose(n1, a1))
-            bad = 1;
-        free(a1);
-    }
+    step = (int)njobs;
     if (child == 0) {
         fflush(stdout);
         fflush(stderr);
         _exit(bad ? 1 : 0);
     }
+    if (dsc_done[0] >= 0)
+        close(dsc_done[0]);
+    if (child < 0 && dsc_done[1] >= 0)
+        close(dsc_done[1]);
     if (child > 0) {
         int st = 0;
         while (waitpid(child, &st, 0) < 0 && errno == EINTR)
