@@ -201,25 +201,30 @@ try:
             s += mu * (lam ** (a - 1) - sec)
         return s
 
+    def lm20(N, draw):
+        """20 Levenberg-Marquardt starts (alpha in U(-8, 8), mu of its sign in
+        U(0.05, 1) MPa), 2000 evaluations each, the best kept"""
+        best = None
+        for _ in range(20):
+            x0 = []
+            for i in range(N):
+                a = draw(-8, 8)
+                x0 += [draw(0.05e6, 1e6) * (-1 if a < 0 else 1), a]
+            try:
+                r = least_squares(lambda p: (ogden(p, N) - Pd) / Pd, x0, method="lm",
+                                  max_nfev=2000)
+            except Exception:
+                continue
+            if best is None or r.cost < best.cost:
+                best = r
+        mu0 = sum(best.x[2 * i] * best.x[2 * i + 1] for i in range(N)) / 2
+        return {"relative_rms": math.sqrt(2 * best.cost / len(Pd)), "mu0_Pa": mu0}
+
     for N in (2, 3):
         rng = np.random.default_rng(1)
 
         def ogden_fit():
-            best = None
-            for _ in range(20):
-                x0 = []
-                for i in range(N):
-                    a = rng.uniform(-8, 8)
-                    x0 += [rng.uniform(0.05e6, 1e6) * np.sign(a), a]
-                try:
-                    r = least_squares(lambda p: (ogden(p, N) - Pd) / Pd, x0, method="lm",
-                                      max_nfev=2000)
-                except Exception:
-                    continue
-                if best is None or r.cost < best.cost:
-                    best = r
-            mu0 = sum(best.x[2 * i] * best.x[2 * i + 1] for i in range(N)) / 2
-            return {"relative_rms": math.sqrt(2 * best.cost / len(Pd)), "mu0_Pa": mu0}
+            return lm20(N, rng.uniform)
 
         timed(f"ogden{N}_treloar", 3, ogden_fit)
 
@@ -238,21 +243,7 @@ try:
 
     for N in (2, 3):
         def ogden_lm20():
-            g = SplitMix()
-            best = None
-            for _ in range(20):
-                x0 = []
-                for i in range(N):
-                    a = g.uniform(-8, 8)
-                    x0 += [g.uniform(0.05e6, 1e6) * (-1 if a < 0 else 1), a]
-                try:
-                    r = least_squares(lambda p: (ogden(p, N) - Pd) / Pd, x0, method="lm",
-                                      max_nfev=2000)
-                except Exception:
-                    continue
-                if best is None or r.cost < best.cost:
-                    best = r
-            return {"relative_rms": math.sqrt(2 * best.cost / len(Pd))}
+            return lm20(N, SplitMix().uniform)
 
         timed(f"ogden{N}_treloar_lm20", 3, ogden_lm20)
 except FileNotFoundError:

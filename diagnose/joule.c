@@ -168,9 +168,8 @@ static int simulate(void *ctx, int mech, const double *par, double *out)
     double y[2] = {p.T0, p.T0};
     out[0] = p.T0;
     for (size_t i = 0; i + 1 < d->n; i++) {
-        double dt = d->t[i + 1] - d->t[i], I2 = d->I[i] * d->I[i];
-        double a = (I2 * d->dRdT - p.H) / p.C;
-        double b = (I2 * (d->R_ref - d->dRdT * d->T_ref) + p.H * p.Ta) / p.C;
+        double dt = d->t[i + 1] - d->t[i], I2 = d->I[i] * d->I[i], a, b;
+        mf_joule_step_coef(d, i, p.C, p.H, p.Ta, &a, &b);
         if (linear && (mech < 0 || mech == M_LAG)) {
             double T0 = y[0];
             y[0] = mf_linode_step(y[0], a, b, dt);

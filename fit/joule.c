@@ -19,6 +19,19 @@ double mf_linode_step(double T, double a, double b, double dt)
     return Ts + (T - Ts) * exp(a * dt);
 }
 
+void mf_joule_step_coef(const mf_joule_drive *d, size_t i, double C, double H,
+                        double Ta, double *a, double *b)
+{
+    if (d->use_iv) {
+        *a = -H / C;
+        *b = (d->I[i] * d->V[i] + H * Ta) / C;
+    } else {
+        double I2 = d->I[i] * d->I[i];
+        *a = (I2 * d->dRdT - H) / C;
+        *b = (I2 * (d->R_ref - d->dRdT * d->T_ref) + H * Ta) / C;
+    }
+}
+
 static double resistance(const mf_joule_drive *d, double T)
 {
     if (d->rho) {
@@ -70,14 +83,7 @@ int mf_joule_simulate(const mf_joule_drive *d, double C, double H, double Ta,
         for (size_t i = 0; i + 1 < d->n; i++) {
             double dt = d->t[i + 1] - d->t[i];
             double a, b;
-            if (d->use_iv) {
-                a = -H / C;
-                b = (d->I[i] * d->V[i] + H * Ta) / C;
-            } else {
-                double I2 = d->I[i] * d->I[i];
-                a = (I2 * d->dRdT - H) / C;
-                b = (I2 * (d->R_ref - d->dRdT * d->T_ref) + H * Ta) / C;
-            }
+            mf_joule_step_coef(d, i, C, H, Ta, &a, &b);
             T[i + 1] = mf_linode_step(T[i], a, b, dt);
             if (!isfinite(T[i + 1]))
                 return MF_EDOMAIN;
@@ -208,18 +214,10 @@ static int joule_jac(const double *p, double *J, void *data)
             J[i * 4 + k] = -s[k];
         if (i + 1 >= d->n)
             break;
-        double dt = d->t[i + 1] - d->t[i], a, b, a_H;
-        if (d->use_iv) {
-            a = -H / C;
-            b = (d->I[i] * d->V[i] + H * Ta) / C;
-        } else {
-            double I2 = d->I[i] * d->I[i];
-            a = (I2 * d->dRdT - H) / C;
-            b = (I2 * (d->R_ref - d->dRdT * d->T_ref) + H * Ta) / C;
-        }
-        a_H = -1 / C;
-        /* da/dθ and db/dθ for θ = C, H, Ta */
-        double da[3] = {-a / C, a_H, 0}, db[3] = {-b / C, Ta / C, H / C};
+        double dt = d->t[i + 1] - d->t[i], a, b;
+        mf_joule_step_coef(d, i, C, H, Ta, &a, &b);
+        /* da/dθ and db/dθ for θ = C, H, Ta (a = (·)/C − H/C, b = (·)/C + H·Ta/C) */
+        double da[3] = {-a / C, -1 / C, 0}, db[3] = {-b / C, Ta / C, H / C};
         if (fabs(a * dt) < 1e-12) {
             /* the explicit step mf_linode_step takes there */
             double Tn = T + (a * T + b) * dt;

@@ -28,6 +28,10 @@ typedef struct mf_joule_drive {
 /* Power over interval i (from t[i] to t[i+1]) at sample temperature T. */
 double mf_joule_power(const mf_joule_drive *d, size_t i, double T);
 
+/* The exact step's coefficients over sample i (the power held or linear in
+ * T): dT/dt = a·T + b, for the lumped model C, H, Ta. */
+void mf_joule_step_coef(const mf_joule_drive *d, size_t i, double C, double H,
+                        double Ta, double *a, double *b);
 /* Simulates the lumped model over the recording's time base: T[0] = T0.
  * Returns MF_OK or MF_EDOMAIN where the model cannot be integrated. */
 int mf_joule_simulate(const mf_joule_drive *d, double C, double H, double Ta,
