@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <ftw.h>
 #include <stdlib.h>
 #include <string.h>
@@ -149,6 +150,79 @@ static void progress(int k, int total, const char *what)
     }
 }
 
+/* One byte down a dependency's pipe, once (its write end is then closed). */
+static void signal_done(int *pp)
+{
+    if (pp[1] < 0)
+        return;
+    if (write(pp[1], "d", 1) < 0) {
+        /* nobody waits any more */
+    }
+    close(pp[1]);
+    pp[1] = -1;
+}
+
+/* Waits for that byte, or for the writer's end. */
+static void wait_done(const int *pp)
+{
+    char c;
+    if (pp[0] >= 0)
+        while (read(pp[0], &c, 1) < 0 && errno == EINTR)
+            ;
+}
+
+/* The diagnosis of every Joule recording, text and JSON; non-zero on
+ * failure. */
+static int run_diagnosis(const char *out)
+{
+    char dj[4200], dt[4200];
+    snprintf(dj, sizeof dj, "%s/diagnose.json", out);
+    snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
+    char **a = calloc(found.n + 6, sizeof *a);
+    if (!a)
+        return 1;
+    int n = 0;
+    a[n++] = "diagnose";
+    a[n++] = "-o";
+    a[n++] = dt;
+    a[n++] = "--json-out";
+    a[n++] = dj;
+    for (size_t i = 0; i < found.n; i++)
+        if (strcmp(found.kind[i], "joule") == 0)
+            a[n++] = found.path[i];
+    int bad = n > 5 && cmd_diagnose(n, a) != CLI_OK;
+    free(a);
+    return bad;
+}
+
+/* The actuator model on the new parameters (heating, bending, lock) and
+ * the comparison with a bending recording; non-zero on failure. */
+static int run_actuator(const char *out, char *params)
+{
+    if (access(params, F_OK) != 0)
+        return 0;
+    char p1[4200], p2[4200], p3[4200];
+    snprintf(p1, sizeof p1, "%s/heating.json", out);
+    snprintf(p2, sizeof p2, "%s/bending.json", out);
+    snprintf(p3, sizeof p3, "%s/lock.json", out);
+    char *h[] = {"predict", "heating", "--params", params, "--json", "-o", p1};
+    char *b[] = {"predict", "bending", "--params", params, "--json", "-o", p2};
+    char *l[] = {"predict", "lock", "--params", params, "--json", "-o", p3};
+    int r1 = cmd_predict(7, h), r2 = cmd_predict(7, b), r3 = cmd_predict(7, l);
+    if (r1 || r2 || r3)
+        cli_msg("batch: the actuator model needs E and resistivity; not run "
+                "in full");
+    for (size_t i = 0; !r2 && i < found.n; i++)
+        if (strcmp(found.kind[i], "bending") == 0) {
+            char p4[4200];
+            snprintf(p4, sizeof p4, "%s/bending_compare.txt", out);
+            char *cmp[] = {"predict", "bending", "--params", params, "--compare",
+                           found.path[i], "-o", p4};
+            return cmd_predict(8, cmp) != CLI_OK;
+        }
+    return 0;
+}
+
 int cmd_batch(int argc, char **argv)
 {
     static const struct option extra[] = {
@@ -212,101 +286,89 @@ int cmd_batch(int argc, char **argv)
                           "--filler-fraction", bo.filler};
     const char *modx[] = {"--write-params", params, "--params", params};
     int bad = found.bad, step = 0, total = bo.params_only ? 6 : bo.no_report ? 8 : 9;
-    /* The jobs, in the order each process takes its own.  The fits run in
-     * two processes, one per core, each adding its quantities to the
-     * parameter file under the file's lock (cli_params_lock).  The one
-     * dependency, the modulus on DSC's Tg (for E(Tg)/E(room)), is a pipe:
-     * the child writes a byte when DSC is done, and the modulus here waits
-     * for it (or for the child's end).  The groups balance the two: with
-     * --params-only, TMA and the modulus here, DSC, resistivity, Ogden and
-     * the Joule fits in the child; with the diagnosis, the Joule fits move
-     * here.  The actuator model runs when both are done. */
-    enum { FIT, DIAGNOSE };
+    /* The jobs, in the order each process takes its own.  They run in two
+     * processes, one per core; each fit adds its quantities to the
+     * parameter file under the file's lock (cli_params_lock).  Two
+     * dependencies are pipes the child writes a byte to: DSC done (the
+     * modulus takes Tg from it, for E(Tg)/E(room)), and the child's fits
+     * done (the actuator model needs every quantity); a reader also gets
+     * EOF when the child ends.  So the diagnosis, which needs no
+     * parameters, runs beside the actuator model. */
+    enum { FIT, DIAGNOSE, ACTUATOR };
     struct {
         int type;
         int (*cmd)(int, char **);
         const char *name, *kind;
         const char *const *fx;
         size_t nfx;
-        int group_fits, group_all; /* 0 here, 1 the child */
+        int child; /* 1: the child's, 0: here */
     } jobs[] = {
-        {FIT, cmd_dsc, "dsc", "dsc", dscx, 8, 1, 1},
-        {FIT, cmd_tma, "tma", "tma", wp, 6, 0, 0},
-        {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 1, 1},
-        {FIT, cmd_modulus, "modulus", "tensile", modx, 4, 0, 0},
-        {FIT, cmd_ogden, "ogden", "uniaxial", wp, 6, 1, 1},
-        {FIT, cmd_joule, "joule", "joule", wp, 6, 1, 0},
-        {DIAGNOSE, cmd_diagnose, "diagnosis", "joule", NULL, 0, 1, 1},
+        {FIT, cmd_dsc, "dsc", "dsc", dscx, 8, 1},
+        {FIT, cmd_tma, "tma", "tma", wp, 6, 0},
+        {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 1},
+        {FIT, cmd_modulus, "modulus", "tensile", modx, 4, 0},
+        {FIT, cmd_ogden, "ogden", "uniaxial", wp, 6, 1},
+        {FIT, cmd_joule, "joule", "joule", wp, 6, 1},
+        {DIAGNOSE, cmd_diagnose, "diagnosis", "joule", NULL, 0, 1},
+        {ACTUATOR, cmd_predict, "actuator model", NULL, NULL, 0, 0},
     };
-    size_t njobs = sizeof jobs / sizeof jobs[0] - (bo.params_only ? 1 : 0);
-    int dsc_done[2] = {-1, -1};
+    size_t njobs = bo.params_only ? 6 : sizeof jobs / sizeof jobs[0];
+    int dsc_done[2] = {-1, -1}, fits_done[2] = {-1, -1};
     if (pipe(dsc_done) != 0)
         dsc_done[0] = dsc_done[1] = -1;
+    if (pipe(fits_done) != 0)
+        fits_done[0] = fits_done[1] = -1;
     fflush(stdout);
     fflush(stderr);
     pid_t child = fork();
     if (child < 0)
-        cli_msg("batch: cannot start a second process (%s); the fits run in "
+        cli_msg("batch: cannot start a second process (%s); the jobs run in "
                 "turn", strerror(errno));
-    /* each end keeps its side of the pipe: EOF here when the child ends */
-    if (child != 0 && dsc_done[1] >= 0)
-        close(dsc_done[1]);
-    if (child == 0 && dsc_done[0] >= 0)
-        close(dsc_done[0]);
+    if (child == 0)
+        signal(SIGPIPE, SIG_IGN); /* a byte nobody reads is no error */
+    /* each side keeps its end of the pipes; without a child, none */
+    for (int q = 0; q < 2; q++) {
+        int *pp = q ? fits_done : dsc_done;
+        if (child != 0 && pp[1] >= 0) {
+            close(pp[1]);
+            pp[1] = -1;
+        }
+        if (child <= 0 && pp[0] >= 0) {
+            close(pp[0]);
+            pp[0] = -1;
+        }
+    }
     for (size_t k = 0; k < njobs; k++) {
-        int g = bo.params_only ? jobs[k].group_fits : jobs[k].group_all;
-        /* no child: every job here; the child: group 1; here: group 0 */
-        if (child >= 0 && g != (child == 0))
+        /* no child: every job here; else each its own */
+        if (child >= 0 && jobs[k].child != (child == 0))
             continue;
-        if (jobs[k].cmd == cmd_modulus && child > 0 && dsc_done[0] >= 0) {
-            char c;
-            while (read(dsc_done[0], &c, 1) < 0 && errno == EINTR)
-                ;
-        }
+        if (child == 0 && jobs[k].type != FIT)
+            signal_done(fits_done); /* the child's fits are all before */
+        if (jobs[k].cmd == cmd_modulus)
+            wait_done(dsc_done);
+        if (jobs[k].type == ACTUATOR)
+            wait_done(fits_done);
         progress((int)k + 1, total, jobs[k].name);
-        if (jobs[k].type == FIT) {
-            if (run_kind(jobs[k].cmd, jobs[k].name, jobs[k].kind, out, jobs[k].fx,
-                         jobs[k].nfx, !bo.params_only) > 0)
-                bad = 1;
-        } else {
-            /* the diagnosis of every Joule recording, text and JSON */
-            char dj[4200], dt[4200];
-            snprintf(dj, sizeof dj, "%s/diagnose.json", out);
-            snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
-            char **a1 = calloc(found.n + 6, sizeof *a1);
-            int n1 = 0;
-            if (a1) {
-                a1[n1++] = "diagnose";
-                a1[n1++] = "-o";
-                a1[n1++] = dt;
-                a1[n1++] = "--json-out";
-                a1[n1++] = dj;
-                for (size_t i = 0; i < found.n; i++)
-                    if (strcmp(found.kind[i], "joule") == 0)
-                        a1[n1++] = found.path[i];
-            }
-            if (!a1 || (n1 > 5 && cmd_diagnose(n1, a1)))
-                bad = 1;
-            free(a1);
-        }
-        if (jobs[k].cmd == cmd_dsc && child == 0 && dsc_done[1] >= 0) {
-            if (write(dsc_done[1], "d", 1) < 0) {
-                /* the parent has gone: nothing waits */
-            }
-            close(dsc_done[1]);
-            dsc_done[1] = -1;
-        }
+        int r = 0;
+        if (jobs[k].type == FIT)
+            r = run_kind(jobs[k].cmd, jobs[k].name, jobs[k].kind, out, jobs[k].fx,
+                         jobs[k].nfx, !bo.params_only) > 0;
+        else if (jobs[k].type == DIAGNOSE)
+            r = run_diagnosis(out);
+        else
+            r = run_actuator(out, params);
+        if (r)
+            bad = 1;
+        if (jobs[k].cmd == cmd_dsc && child == 0)
+            signal_done(dsc_done);
     }
     step = (int)njobs;
     if (child == 0) {
+        signal_done(fits_done);
         fflush(stdout);
         fflush(stderr);
         _exit(bad ? 1 : 0);
     }
-    if (dsc_done[0] >= 0)
-        close(dsc_done[0]);
-    if (child < 0 && dsc_done[1] >= 0)
-        close(dsc_done[1]);
     if (child > 0) {
         int st = 0;
         while (waitpid(child, &st, 0) < 0 && errno == EINTR)
@@ -314,32 +376,12 @@ int cmd_batch(int argc, char **argv)
         if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
             bad = 1;
     }
-    /* the actuator model on the new parameters */
-    if (!bo.params_only)
-        progress(++step, total, "actuator model");
-    if (!bo.params_only && access(params, F_OK) == 0) {
-        char p1[4200], p2[4200], p3[4200];
-        snprintf(p1, sizeof p1, "%s/heating.json", out);
-        snprintf(p2, sizeof p2, "%s/bending.json", out);
-        snprintf(p3, sizeof p3, "%s/lock.json", out);
-        char *h[] = {"predict", "heating", "--params", params, "--json", "-o", p1};
-        char *b[] = {"predict", "bending", "--params", params, "--json", "-o", p2};
-        char *l[] = {"predict", "lock", "--params", params, "--json", "-o", p3};
-        int r1 = cmd_predict(7, h), r2 = cmd_predict(7, b), r3 = cmd_predict(7, l);
-        if (r1 || r2 || r3)
-            cli_msg("batch: the actuator model needs E and resistivity; not run "
-                    "in full");
-        /* a bending recording of the actuator: compared with the model */
-        for (size_t i = 0; !r2 && i < found.n; i++)
-            if (strcmp(found.kind[i], "bending") == 0) {
-                char p4[4200];
-                snprintf(p4, sizeof p4, "%s/bending_compare.txt", out);
-                char *cmp[] = {"predict", "bending", "--params", params, "--compare",
-                               found.path[i], "-o", p4};
-                if (cmd_predict(8, cmp) != CLI_OK)
-                    bad = 1;
-                break;
-            }
+    /* the read ends stay open until the child has gone: its last byte
+     * must not meet a closed pipe */
+    for (int q = 0; q < 2; q++) {
+        int *pp = q ? fits_done : dsc_done;
+        if (pp[0] >= 0)
+            close(pp[0]);
     }
     if (!bo.no_report) {
         progress(++step, total, "figures and report");
