@@ -206,9 +206,11 @@ static int run_actuator(const char *out, char *params)
     snprintf(p2, sizeof p2, "%s/bending.json", out);
     snprintf(p3, sizeof p3, "%s/lock.json", out);
     char *h[] = {"predict", "heating", "--params", params, "--json", "-o", p1};
-    char *b[] = {"predict", "bending", "--params", params, "--json", "-o", p2};
+    /* with nothing heated too: the straight actuator under pressure */
+    char *b[] = {"predict", "bending", "--params", params, "--active", "none,1,2,3,123",
+                 "--json", "-o", p2};
     char *l[] = {"predict", "lock", "--params", params, "--json", "-o", p3};
-    int r1 = cmd_predict(7, h), r2 = cmd_predict(7, b), r3 = cmd_predict(7, l);
+    int r1 = cmd_predict(7, h), r2 = cmd_predict(9, b), r3 = cmd_predict(7, l);
     if (r1 || r2 || r3)
         cli_msg("batch: the actuator model needs E and resistivity; not run "
                 "in full");

@@ -546,25 +546,41 @@ static void fig_bending(struct ctx *c)
     if (!j)
         return;
     FILE *d = fopen_in(c->figdir, "bending.dat", "w");
-    FILE *gp = script(c, "bending.gp", "Actuator: bent shapes (24 psi and below)");
+    FILE *gp = script(c, "bending.gp", "Actuator: bent shapes at 12 psi (thin) and 24 psi");
     size_t k;
     json_t *row;
     int b = 0;
     if (d && gp) {
         fprintf(gp, "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
                     "set key outside right\nplot ");
+        /* a colour per activated set (black: none heated); 24 psi bold,
+         * 12 psi thin */
+        const char *sets[8] = {0};
+        int nsets = 0;
         json_array_foreach(json_object_get(j, "rows"), k, row)
         {
             double p = json_number_value(json_object_get(row, "pressure_psi"));
-            if (p != 8 && p != 16 && p != 24)
+            if (p != 12 && p != 24)
                 continue;
+            const char *act = json_string_value(json_object_get(row, "active"));
+            if (!act)
+                continue;
+            int si = 0;
+            while (si < nsets && strcmp(sets[si], act) != 0)
+                si++;
+            if (si == nsets && nsets < 8)
+                sets[nsets++] = act;
+            int none = strcmp(act, "none") == 0;
             json_t *sx = json_object_get(row, "shape_x_mm"), *sy = json_object_get(row, "shape_y_mm");
             for (size_t q = 0; q < json_array_size(sx); q++)
                 fprintf(d, "%g %g\n", json_number_value(json_array_get(sx, q)),
                         json_number_value(json_array_get(sy, q)));
             fprintf(d, "\n\n");
-            fprintf(gp, "%s'bending.dat' i %d w l lw 1.5 t '%g psi, hinges %s'", b ? ", " : "",
-                    b, p, json_string_value(json_object_get(row, "active")));
+            static const char *colour[8] = {"1", "2", "3", "4", "6", "7", "8", "9"};
+            fprintf(gp, "%s'bending.dat' i %d w l lw %s lc %s t '%g psi, %s%s'",
+                    b ? ", " : "", b, p == 24 ? "2.5" : "1",
+                    none ? "rgb 'black'" : colour[si], p, none ? "nothing heated" : "hinges ",
+                    none ? "" : act);
             b++;
         }
         fprintf(gp, "\n");
