@@ -15,6 +15,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdint.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1003,9 +1004,20 @@ int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
     if (!fp)
         return mf_fail(err, MF_EIO, "%s: cannot open: %s", path,
                        strerror(errno));
-    /* the whole file at once: its size when it is a regular file, else
-     * (a pipe) growing as it comes */
+    /* a large regular file is mapped (no copy: faster above a megabyte,
+     * slower below, where setting up the mapping costs more than copying);
+     * the rest is read whole, growing as it comes for a pipe */
     struct stat st;
+    if (fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > (1 << 20)) {
+        size_t sz = (size_t)st.st_size;
+        void *map = mmap(NULL, sz, PROT_READ, MAP_PRIVATE, fileno(fp), 0);
+        if (map != MAP_FAILED) {
+            fclose(fp);
+            int rc = read_buf(map, sz, path, flags, out, err);
+            munmap(map, sz);
+            return rc;
+        }
+    }
     size_t cap = 65536, len = 0;
     if (fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0)
         cap = (size_t)st.st_size + 1;

@@ -1,6 +1,8 @@
 /* The FORMATS.md v1 reader: what it accepts and how it refuses. */
 #include "harness.h"
 
+#include <unistd.h>
+
 #include "matfit/dataset.h"
 
 static mf_dataset *read_ok(const char *text)
@@ -186,6 +188,25 @@ static void test_long_file(void **s)
     assert_close_abs(t[n - 1], (double)(n - 1) + 0.5, 0);
     assert_int_equal(mf_dataset_row_line(ds, n - 1), (long)(n + 7));
     mf_dataset_free(ds);
+    /* the same from a file (over a megabyte: mapped, not copied), and a
+     * file that stops in the middle of its last row */
+    char path[] = "/tmp/mf_long_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(buf, 1, o, fp), o);
+    fclose(fp);
+    assert_int_equal(mf_dataset_read(path, 0, &ds, &err), MF_OK);
+    assert_int_equal(mf_dataset_rows(ds), n);
+    t = mf_dataset_column(ds, "time_s", NULL);
+    assert_close_abs(t[n - 1], (double)(n - 1) + 0.5, 0);
+    mf_dataset_free(ds);
+    assert_int_equal(truncate(path, (off_t)o - 2), 0); /* "…,99.2", no newline */
+    assert_int_equal(mf_dataset_read(path, 0, &ds, &err), MF_OK);
+    assert_close_abs(mf_dataset_column(ds, "temperature_C", NULL)[n - 1], 99.2, 1e-12);
+    mf_dataset_free(ds);
+    unlink(path);
     free(buf);
 }
 
