@@ -139,7 +139,32 @@ if ir:
               f"processes (valgrind --tool=callgrind, which runs the portable SHA-256): {int(ir):,}.")
 md += ["", "Goals (issue): the batch pipeline (reading, every fit, the parameter file) under "
        "50 ms and at least 20x the Python pipeline, each fit at least as fast as SciPy's "
-       "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points. "
-       "The table says where matfit stands."]
+       "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points.", ""]
+# the goals, judged from this run's numbers
+def med(name, side=res):
+    r = side.get(name)
+    return r["median_s"] if r else None
+verdict = []
+bp, pp = med("batch_pipeline"), med("batch_pipeline", py)
+if bp is not None:
+    ok = bp < 0.05 and (pp is None or pp / bp >= 20)
+    verdict.append(f"- pipeline: {bp * 1e3:.1f} ms" + (f", {pp / bp:.1f}x Python" if pp else "")
+                   + (" — met" if ok else " — NOT met"))
+slow = [n for n in ("et_logistic", "tma_segmented", "ogden2_treloar_lm20", "ogden3_treloar_lm20",
+                    "joule_fit") if med(n) and med(n, py) and med(n, py) < med(n)]
+verdict.append("- every fit at least as fast as SciPy: " + ("met" if not slow else "NOT met: " + ", ".join(slow)))
+d1 = med("diagnose_x1")
+if d1 is not None:
+    verdict.append(f"- 1000-sample diagnosis: {d1 * 1e3:.1f} ms" + (" — met" if d1 < 0.5 else " — NOT met"))
+for base in ("joule_fit", "diagnose"):
+    t = [med(f"{base}_x{m}") for m in (1, 2, 4, 8)]
+    if all(t):
+        steps = ", ".join(f"{t[i + 1] / t[i]:.2f}" for i in range(3))
+        verdict.append(f"- {base}: 8x the points, {t[3] / t[0]:.1f}x the time "
+                       f"(each doubling: {steps})")
+a, b = med("tensile_x10"), med("tensile_x1000")
+if a and b:
+    verdict.append(f"- tensile: 100x the specimens, {b / a:.1f}x the time")
+md += verdict
 open("bench/RESULTS.md", "w").write("\n".join(md) + "\n")
 PY

@@ -307,10 +307,12 @@ int cmd_batch(int argc, char **argv)
     } jobs[] = {
         {FIT, cmd_dsc, "dsc", "dsc", dscx, 8, 1},
         {FIT, cmd_tma, "tma", "tma", wp, 6, 0},
+        /* the Joule fits: beside DSC in the child, or here while DSC runs
+         * when the child has the diagnosis too */
+        {FIT, cmd_joule, "joule", "joule", wp, 6, bo.params_only},
         {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 1},
         {FIT, cmd_modulus, "modulus", "tensile", modx, 4, 0},
         {FIT, cmd_ogden, "ogden", "uniaxial", wp, 6, 1},
-        {FIT, cmd_joule, "joule", "joule", wp, 6, 1},
         {DIAGNOSE, cmd_diagnose, "diagnosis", "joule", NULL, 0, 1},
         {ACTUATOR, cmd_predict, "actuator model", NULL, NULL, 0, 0},
     };
