@@ -110,6 +110,12 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
 int cli_params_load(const char *path, const char *material, const char *batch,
                     mf_params **P);
 
+/* Called by a fit command just before it reads a parameter file given
+ * with --params for a quantity another fit provides (NULL: nothing to wait
+ * for).  The batch sets it so that the modulus, which takes Tg from DSC,
+ * waits for DSC only when it needs Tg: after its specimens. */
+extern void (*cli_params_wait)(void);
+
 /* An exclusive lock for updating the parameter file at path (cli/lock.c):
  * the descriptor to give back to cli_params_unlock, or −1 (no lock). */
 int cli_params_lock(const char *path);

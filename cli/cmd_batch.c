@@ -171,6 +171,15 @@ static void wait_done(const int *pp)
             ;
 }
 
+/* The read end of the batch's DSC-done pipe, for the modulus's wait. */
+static int batch_dsc_fd = -1;
+static void wait_dsc(void)
+{
+    int pp[2] = {batch_dsc_fd, -1};
+    wait_done(pp);
+    batch_dsc_fd = -1; /* once */
+}
+
 /* The diagnosis of every Joule recording, text and JSON; non-zero on
  * failure. */
 static int run_diagnosis(const char *out)
@@ -292,10 +301,11 @@ int cmd_batch(int argc, char **argv)
      * processes, one per core; each fit adds its quantities to the
      * parameter file under the file's lock (cli_params_lock).  Two
      * dependencies are pipes the child writes a byte to: DSC done (the
-     * modulus takes Tg from it, for E(Tg)/E(room)), and the child's fits
-     * done (the actuator model needs every quantity); a reader also gets
-     * EOF when the child ends.  So the diagnosis, which needs no
-     * parameters, runs beside the actuator model. */
+     * modulus takes Tg from it, for E(Tg)/E(room), and waits for it
+     * through cli_params_wait only after fitting its specimens), and the
+     * child's fits done (the actuator model needs every quantity); a
+     * reader also gets EOF when the child ends.  So the diagnosis, which
+     * needs no parameters, runs beside the actuator model. */
     enum { FIT, DIAGNOSE, ACTUATOR };
     struct {
         int type;
@@ -306,12 +316,12 @@ int cmd_batch(int argc, char **argv)
         int child; /* 1: the child's, 0: here */
     } jobs[] = {
         {FIT, cmd_dsc, "dsc", "dsc", dscx, 8, 1},
-        {FIT, cmd_tma, "tma", "tma", wp, 6, 0},
-        /* the Joule fits: beside DSC in the child, or here while DSC runs
-         * when the child has the diagnosis too */
-        {FIT, cmd_joule, "joule", "joule", wp, 6, bo.params_only},
-        {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 1},
+        /* the modulus first: it waits for DSC's Tg only after its
+         * specimens (cli_params_wait) */
         {FIT, cmd_modulus, "modulus", "tensile", modx, 4, 0},
+        {FIT, cmd_joule, "joule", "joule", wp, 6, 0},
+        {FIT, cmd_tma, "tma", "tma", wp, 6, 1},
+        {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 0},
         {FIT, cmd_ogden, "ogden", "uniaxial", wp, 6, 1},
         {DIAGNOSE, cmd_diagnose, "diagnosis", "joule", NULL, 0, 1},
         {ACTUATOR, cmd_predict, "actuator model", NULL, NULL, 0, 0},
@@ -342,14 +352,16 @@ int cmd_batch(int argc, char **argv)
             pp[0] = -1;
         }
     }
+    if (child > 0) {
+        batch_dsc_fd = dsc_done[0];
+        cli_params_wait = wait_dsc;
+    }
     for (size_t k = 0; k < njobs; k++) {
         /* no child: every job here; else each its own */
         if (child >= 0 && jobs[k].child != (child == 0))
             continue;
         if (child == 0 && jobs[k].type != FIT)
             signal_done(fits_done); /* the child's fits are all before */
-        if (jobs[k].cmd == cmd_modulus)
-            wait_done(dsc_done);
         if (jobs[k].type == ACTUATOR)
             wait_done(fits_done);
         progress((int)k + 1, total, jobs[k].name);
@@ -373,6 +385,7 @@ int cmd_batch(int argc, char **argv)
         fflush(stderr);
         _exit(bad ? 1 : 0);
     }
+    cli_params_wait = NULL;
     if (child > 0) {
         int st = 0;
         while (waitpid(child, &st, 0) < 0 && errno == EINTR)

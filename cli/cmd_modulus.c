@@ -76,6 +76,8 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
         all[i] = *(const mf_specimen *)res[i];
     double tg = mc->tg;
     if (!isfinite(tg) && mc->params) {
+        if (cli_params_wait)
+            cli_params_wait(); /* tg_dsc may still be on its way (batch) */
         mf_params *P = NULL;
         mf_quantity q;
         if (mf_params_read(mc->params, &P, err) != MF_OK) {

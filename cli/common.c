@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+void (*cli_params_wait)(void) = NULL;
+
 void cli_msg(const char *fmt, ...)
 {
     va_list ap;
