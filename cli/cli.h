@@ -99,6 +99,16 @@ struct fit_kind {
                        size_t n, void *opts);
 };
 
+/* The options every fit command shares, the end of its usage text. */
+#define CLI_FIT_USAGE_TAIL                                                       \
+    "  --material M, --batch B  for a new parameter file\n"                     \
+    "  --json-out FILE       the JSON document as well, to FILE\n"             \
+    "  --skip-unreadable     leave out a file that cannot be read (said;\n"    \
+    "                        exit status 1)\n"                                 \
+    "  --json                machine-readable output\n"                        \
+    "  -o FILE               write the output to FILE (atomically)\n"          \
+    "  -h, --help            this help\n"
+
 /* Runs a fit command: options (common ones, --write-params FILE,
  * --material, --batch, plus `extra` handled by fn), every file, reports,
  * parameter file.  Exit code as the CLI conventions say. */

@@ -25,13 +25,7 @@ const char cmd_dsc_usage[] =
     "  --tg-before A:B, --tg-after A:B\n"
     "                        baseline ranges for the glass transition, degC\n"
     "  --write-params FILE   add tg_dsc, delta_cp, cp and crystallinity to FILE\n"
-    "  --material M, --batch B  for a new parameter file\n"
-    "  --json-out FILE       the JSON document as well, to FILE\n"
-    "  --skip-unreadable     leave out a file that cannot be read (said;\n"
-    "                        exit status 1)\n"
-    "  --json                machine-readable output\n"
-    "  -o FILE               write the output to FILE (atomically)\n"
-    "  -h, --help            this help\n";
+    CLI_FIT_USAGE_TAIL;
 
 static void *dfit(mf_dataset *ds, void *opts, mf_error *err)
 {

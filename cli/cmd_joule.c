@@ -26,13 +26,7 @@ const char cmd_joule_usage[] =
     "  --starts N            multistart starts (default 3)\n"
     "  --write-params FILE   add heat_capacity, loss_coefficient,\n"
     "                        specific_heat and h to the parameter file FILE\n"
-    "  --material M, --batch B  for a new parameter file\n"
-    "  --json-out FILE       the JSON document as well, to FILE\n"
-    "  --skip-unreadable     leave out a file that cannot be read (said;\n"
-    "                        exit status 1)\n"
-    "  --json                machine-readable output\n"
-    "  -o FILE               write the output to FILE (atomically)\n"
-    "  -h, --help            this help\n";
+    CLI_FIT_USAGE_TAIL;
 
 struct joule_cli {
     mf_joule_options o;

@@ -26,13 +26,7 @@ const char cmd_modulus_usage[] =
     "                        else 55)\n"
     "  --params FILE         parameter file to take tg_dsc from\n"
     "  --write-params FILE   add 'E' (the chosen model) to FILE\n"
-    "  --material M, --batch B  for a new parameter file\n"
-    "  --json-out FILE       the JSON document as well, to FILE\n"
-    "  --skip-unreadable     leave out a file that cannot be read (said;\n"
-    "                        exit status 1)\n"
-    "  --json                machine-readable output\n"
-    "  -o FILE               write the output to FILE (atomically)\n"
-    "  -h, --help            this help\n";
+    CLI_FIT_USAGE_TAIL;
 
 struct modulus_cli {
     mf_specimen_options so;

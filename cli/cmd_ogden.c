@@ -23,13 +23,7 @@ const char cmd_ogden_usage[] =
     "  --validate FILE       a recording not fitted, for per-mode errors\n"
     "                        (repeatable); warns when predicted badly\n"
     "  --write-params FILE   add 'silicone' and 'shear_modulus' to FILE\n"
-    "  --material M, --batch B  for a new parameter file\n"
-    "  --json-out FILE       the JSON document as well, to FILE\n"
-    "  --skip-unreadable     leave out a file that cannot be read (said;\n"
-    "                        exit status 1)\n"
-    "  --json                machine-readable output\n"
-    "  -o FILE               write the output to FILE (atomically)\n"
-    "  -h, --help            this help\n";
+    CLI_FIT_USAGE_TAIL;
 
 struct ogden_cli {
     mf_hyper_options o;

@@ -22,13 +22,7 @@ const char cmd_resistivity_usage[] =
     "  --ref T               reference temperature T_ref in degC (default 25)\n"
     "  --write-params FILE   add 'resistivity' and 'resistivity_alpha' to the\n"
     "                        parameter file FILE (created if absent)\n"
-    "  --material M, --batch B  for a new parameter file\n"
-    "  --json-out FILE       the JSON document as well, to FILE\n"
-    "  --skip-unreadable     leave out a file that cannot be read (said;\n"
-    "                        exit status 1)\n"
-    "  --json                machine-readable output\n"
-    "  -o FILE               write the output to FILE (atomically)\n"
-    "  -h, --help            this help\n";
+    CLI_FIT_USAGE_TAIL;
 
 static void *rfit(mf_dataset *ds, void *opts, mf_error *err)
 {

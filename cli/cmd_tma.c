@@ -18,13 +18,7 @@ const char cmd_tma_usage[] =
     "\n"
     "  --break T             start the break search at T degC\n"
     "  --write-params FILE   add cte_below, cte_above and tg_tma to FILE\n"
-    "  --material M, --batch B  for a new parameter file\n"
-    "  --json-out FILE       the JSON document as well, to FILE\n"
-    "  --skip-unreadable     leave out a file that cannot be read (said;\n"
-    "                        exit status 1)\n"
-    "  --json                machine-readable output\n"
-    "  -o FILE               write the output to FILE (atomically)\n"
-    "  -h, --help            this help\n";
+    CLI_FIT_USAGE_TAIL;
 
 static void *tfit(mf_dataset *ds, void *opts, mf_error *err)
 {
