@@ -744,8 +744,9 @@ static void spell_alternatives(const char *spec, char *out, size_t n)
     out[o < n ? o : n - 1] = '\0';
 }
 
+/* The kind's metadata and columns, then (rows) its minimum of rows. */
 static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
-                         long test_line, mf_error *err)
+                         long test_line, int rows, mf_error *err)
 {
     char alts[256];
     for (size_t i = 0; i < 4 && k->req_keys[i]; i++)
@@ -802,7 +803,7 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
                            "header does not name it",
                            ds->path, ds->header_line, alts, k->name);
         }
-    if (ds->nrows < k->min_rows)
+    if (rows && ds->nrows < k->min_rows)
         return mf_fail(err, MF_EINPUT,
                        "%s:%ld: %zu data row%s; test = %s needs at least %zu",
                        ds->path, ds->header_line, ds->nrows,
@@ -948,8 +949,12 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
                 rc = err ? err->code : MF_EINPUT;
                 goto done;
             }
-            if (flags & MF_READ_HEAD)
+            if (flags & MF_READ_HEAD) {
+                /* what the file is: metadata and columns as the kind asks */
+                if (k)
+                    rc = validate_kind(ds, k, test_line, 0, err);
                 goto done;
+            }
             for (const char *q = buf + pos; (q = memchr(q, '\n', (size_t)(buf + len - q)));
                  q++)
                 rows_hint++;
@@ -980,7 +985,7 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
         goto done;
     }
     if (k)
-        rc = validate_kind(ds, k, test_line, err);
+        rc = validate_kind(ds, k, test_line, 1, err);
     else if (ds->nrows < 1)
         rc = mf_fail(err, MF_EINPUT, "%s:%ld: no data rows after the header",
                      name, ds->header_line);

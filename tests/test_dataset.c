@@ -280,6 +280,30 @@ static void test_numbers_exact(void **s)
     free(txt);
 }
 
+/* MF_READ_HEAD: the metadata and the header only, so a file whose rows are
+ * bad still tells what it is; its header is still checked. */
+static void test_read_head(void **s)
+{
+    (void)s;
+    const char *t = "# test = tensile\n# temperature_C = 25\nstrain,stress_MPa\n"
+                    "0,0\n0.001,abc\n";
+    mf_error err = {0};
+    mf_dataset *ds = NULL;
+    assert_int_not_equal(mf_dataset_read_mem("h.csv", t, strlen(t), 0, &ds, &err), MF_OK);
+    assert_int_equal(mf_dataset_read_mem("h.csv", t, strlen(t), MF_READ_HEAD, &ds, &err),
+                     MF_OK);
+    assert_string_equal(mf_dataset_kind(ds), "tensile");
+    assert_int_equal(mf_dataset_rows(ds), 0);
+    assert_int_equal(mf_dataset_header_line(ds), 3);
+    mf_dataset_free(ds);
+    /* a header the kind does not accept is refused even so */
+    const char *bad = "# test = tensile\n# temperature_C = 25\nfoo,bar\n0,0\n";
+    ds = NULL;
+    assert_int_not_equal(mf_dataset_read_mem("h2.csv", bad, strlen(bad), MF_READ_HEAD, &ds, &err),
+                         MF_OK);
+    assert_null(ds);
+}
+
 static void test_kinds_table(void **s)
 {
     (void)s;
@@ -300,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_any_kind),
         cmocka_unit_test(test_kinds_table),
         cmocka_unit_test(test_numbers_exact),
+        cmocka_unit_test(test_read_head),
     };
     return cmocka_run_group_tests_name("dataset", tests, NULL, NULL);
 }

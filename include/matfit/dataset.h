@@ -19,8 +19,9 @@ enum {
     /* Accept a `test` kind the contract does not list (e.g. the NIST StRD
      * files); every column is then read and must be numeric. */
     MF_READ_ANY_KIND = 1u << 0,
-    /* Stop after the header row: the metadata and the column names, no
-     * rows (what a file is, without reading it all). */
+    /* Stop after the header row: the metadata and the column names,
+     * checked as the kind asks, no rows (what a file is, without reading
+     * it all). */
     MF_READ_HEAD = 1u << 1
 };
 
