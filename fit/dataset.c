@@ -20,6 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/slurp.h"
+
 /* ---- the kinds of the contract -------------------------------------- */
 
 /* Entries in `req_keys` and `req_cols` are alternatives separated by '|';
@@ -1013,7 +1015,8 @@ int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
      * slower below, where setting up the mapping costs more than copying);
      * the rest is read whole, growing as it comes for a pipe */
     struct stat st;
-    if (fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > (1 << 20)) {
+    int regular = fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode);
+    if (regular && st.st_size > (1 << 20)) {
         size_t sz = (size_t)st.st_size;
         void *map = mmap(NULL, sz, PROT_READ, MAP_PRIVATE, fileno(fp), 0);
         if (map != MAP_FAILED) {
@@ -1023,29 +1026,9 @@ int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
             return rc;
         }
     }
-    size_t cap = 65536, len = 0;
-    if (fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0)
-        cap = (size_t)st.st_size + 1;
-    char *buf = malloc(cap);
-    int rc = buf ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
-    while (rc == MF_OK) {
-        if (len == cap) {
-            char *b = realloc(buf, 2 * cap);
-            if (!b) {
-                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) {
-            if (ferror(fp))
-                rc = mf_fail(err, MF_EIO, "%s: read error", path);
-            break;
-        }
-    }
+    size_t hint = regular && st.st_size > 0 ? (size_t)st.st_size : 0, len = 0;
+    char *buf = NULL;
+    int rc = mf_slurp(fp, path, hint, &buf, &len, err);
     fclose(fp);
     if (rc == MF_OK)
         rc = read_buf(buf, len, path, flags, out, err);

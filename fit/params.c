@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "matfit/atomic.h"
+#include "matfit/slurp.h"
 #include "matfit/sha256.h"
 #include "matfit/stats.h"
 #include "matfit/version.h"
@@ -654,23 +655,9 @@ int mf_params_read(const char *path, mf_params **out, mf_error *err)
         return mf_fail(err, MF_EIO, "%s: cannot open", path);
     /* the whole file, then one parse from memory (jansson's stream reader
      * takes a getc per character) */
-    size_t cap = 65536, len = 0, got;
-    char *buf = malloc(cap);
-    int rc = buf ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
-    while (rc == MF_OK && (got = fread(buf + len, 1, cap - len, fp)) > 0) {
-        len += got;
-        if (len == cap) {
-            char *b = realloc(buf, 2 * cap);
-            if (!b)
-                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
-            else {
-                buf = b;
-                cap *= 2;
-            }
-        }
-    }
-    if (rc == MF_OK && ferror(fp))
-        rc = mf_fail(err, MF_EIO, "%s: read error", path);
+    char *buf = NULL;
+    size_t len = 0;
+    int rc = mf_slurp(fp, path, 0, &buf, &len, err);
     fclose(fp);
     if (rc == MF_OK)
         rc = mf_params_parse(path, buf, len, out, err);
