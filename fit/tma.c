@@ -30,18 +30,12 @@ void mf_tma_model_grad(int smooth, const double *p, double T, double *g)
 {
     double x = T - p[3], h, sg, hw = 0;
     if (smooth) {
+        /* the hinge as softplus() takes it, flat beyond its cut-offs */
         double z = x / p[4];
-        if (z > 30) {
-            h = x;
-            sg = 1;
-        } else if (z < -30) {
-            h = 0;
-            sg = 0;
-        } else {
-            h = p[4] * log1p(exp(z));
-            sg = 1 / (1 + exp(-z));
+        h = softplus(x, p[4]);
+        sg = z > 30 ? 1.0 : z < -30 ? 0.0 : 1 / (1 + exp(-z));
+        if (fabs(z) <= 30)
             hw = (h - x * sg) / p[4];
-        }
     } else {
         h = x > 0 ? x : 0.0;
         sg = x > 0 ? 1.0 : 0.0;
