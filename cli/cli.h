@@ -53,6 +53,8 @@ int cli_number(const char *cmd, const char *opt, const char *s, double *out);
 
 /* Prints a JSON document followed by a newline. */
 int cli_json(FILE *fp, json_t *doc);
+/* The same into the file at path, atomically (the document is taken). */
+int cli_json_file(const char *path, json_t *doc);
 
 #endif
 

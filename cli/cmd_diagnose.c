@@ -4,7 +4,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "matfit/atomic.h"
 #include "matfit/report.h"
 #include "matfit/report_diagnose.h"
 
@@ -119,23 +118,12 @@ int cmd_diagnose(int argc, char **argv)
         mf_diag_tma_free(tm);
         mf_dataset_free(ds);
     }
+    /* one file: its document; several: the array */
+    json_t *doc = argc - first == 1 ? json_array_get(all, 0) : all;
     if (c.json && !bad)
-        cli_json(out.fp, argc - first == 1 ? json_incref(json_array_get(all, 0))
-                                           : json_incref(all));
-    if (d.json_out && !bad) {
-        mf_atomic a;
-        if (mf_atomic_open(&a, d.json_out, &err) != MF_OK) {
-            cli_fail(&err);
-            bad = 1;
-        } else {
-            cli_json(a.fp, argc - first == 1 ? json_incref(json_array_get(all, 0))
-                                             : json_incref(all));
-            if (mf_atomic_commit(&a, &err) != MF_OK) {
-                cli_fail(&err);
-                bad = 1;
-            }
-        }
-    }
+        cli_json(out.fp, json_incref(doc));
+    if (d.json_out && !bad && cli_json_file(d.json_out, json_incref(doc)) != CLI_OK)
+        bad = 1;
     json_decref(all);
     mf_params_free(d.P);
     return cli_out_close(&out, !bad);

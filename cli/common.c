@@ -105,6 +105,23 @@ int cli_json(FILE *fp, json_t *doc)
     return rc == 0 ? CLI_OK : CLI_INPUT;
 }
 
+int cli_json_file(const char *path, json_t *doc)
+{
+    mf_error err = {0};
+    mf_atomic a;
+    if (mf_atomic_open(&a, path, &err) != MF_OK) {
+        json_decref(doc);
+        return cli_fail(&err);
+    }
+    if (cli_json(a.fp, doc) != CLI_OK) {
+        mf_atomic_abort(&a);
+        return CLI_INPUT;
+    }
+    if (mf_atomic_commit(&a, &err) != MF_OK)
+        return cli_fail(&err);
+    return CLI_OK;
+}
+
 struct option *cli_options_join(const struct option *a, size_t na,
                                 const struct option *b)
 {

@@ -130,20 +130,8 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
                 k->report(out.fp, res[i]);
             }
         /* --json-out: the JSON document as well as the text (batch) */
-        if (fo.json_out) {
-            mf_error err = {0};
-            mf_atomic a;
-            if (mf_atomic_open(&a, fo.json_out, &err) != MF_OK) {
-                cli_fail(&err);
-                bad = 1;
-            } else {
-                cli_json(a.fp, k->json(res, ds, n, opts));
-                if (mf_atomic_commit(&a, &err) != MF_OK) {
-                    cli_fail(&err);
-                    bad = 1;
-                }
-            }
-        }
+        if (fo.json_out && cli_json_file(fo.json_out, k->json(res, ds, n, opts)) != CLI_OK)
+            bad = 1;
         /* The parameter file is written only when every fit is valid. */
         if (fo.write_params) {
             mf_params *P = NULL;
