@@ -150,35 +150,32 @@ static void progress(int k, int total, const char *what)
     }
 }
 
-/* One byte down a dependency's pipe, once (its write end is then closed). */
-static void signal_done(int *pp)
+/* One byte down a dependency's pipe, once: its write end *wfd is then
+ * closed. */
+static void signal_done(int *wfd)
 {
-    if (pp[1] < 0)
+    if (*wfd < 0)
         return;
-    if (write(pp[1], "d", 1) < 0) {
+    if (write(*wfd, "d", 1) < 0) {
         /* nobody waits any more */
     }
-    close(pp[1]);
-    pp[1] = -1;
+    close(*wfd);
+    *wfd = -1;
 }
 
-/* Waits for that byte, or for the writer's end. */
-static void wait_done(const int *pp)
+/* Waits on the read end rfd for that byte, or for the writer's end (EOF:
+ * at once once the byte has been taken, for the writer closed it). */
+static void wait_done(int rfd)
 {
     char c;
-    if (pp[0] >= 0)
-        while (read(pp[0], &c, 1) < 0 && errno == EINTR)
+    if (rfd >= 0)
+        while (read(rfd, &c, 1) < 0 && errno == EINTR)
             ;
 }
 
 /* The read end of the batch's DSC-done pipe, for the modulus's wait. */
 static int batch_dsc_fd = -1;
-static void wait_dsc(void)
-{
-    int pp[2] = {batch_dsc_fd, -1};
-    wait_done(pp);
-    batch_dsc_fd = -1; /* once */
-}
+static void wait_dsc(void) { wait_done(batch_dsc_fd); }
 
 /* The diagnosis of every Joule recording, text and JSON; non-zero on
  * failure. */
@@ -327,14 +324,13 @@ int cmd_batch(int argc, char **argv)
         {ACTUATOR, cmd_predict, "actuator model", NULL, NULL, 0, 0},
     };
     size_t njobs = bo.params_only ? 6 : sizeof jobs / sizeof jobs[0];
+    /* without both pipes the dependencies could not be kept: no child then,
+     * the jobs run in turn (a failed pipe() leaves its pair at −1) */
     int dsc_done[2] = {-1, -1}, fits_done[2] = {-1, -1};
-    if (pipe(dsc_done) != 0)
-        dsc_done[0] = dsc_done[1] = -1;
-    if (pipe(fits_done) != 0)
-        fits_done[0] = fits_done[1] = -1;
+    int piped = pipe(dsc_done) == 0 && pipe(fits_done) == 0;
     fflush(stdout);
     fflush(stderr);
-    pid_t child = fork();
+    pid_t child = piped ? fork() : -1;
     if (child < 0)
         cli_msg("batch: cannot start a second process (%s); the jobs run in "
                 "turn", strerror(errno));
@@ -361,9 +357,9 @@ int cmd_batch(int argc, char **argv)
         if (child >= 0 && jobs[k].child != (child == 0))
             continue;
         if (child == 0 && jobs[k].type != FIT)
-            signal_done(fits_done); /* the child's fits are all before */
+            signal_done(&fits_done[1]); /* the child's fits are all before */
         if (jobs[k].type == ACTUATOR)
-            wait_done(fits_done);
+            wait_done(fits_done[0]);
         progress((int)k + 1, total, jobs[k].name);
         int r = 0;
         if (jobs[k].type == FIT)
@@ -376,11 +372,11 @@ int cmd_batch(int argc, char **argv)
         if (r)
             bad = 1;
         if (jobs[k].cmd == cmd_dsc && child == 0)
-            signal_done(dsc_done);
+            signal_done(&dsc_done[1]);
     }
     step = (int)njobs;
     if (child == 0) {
-        signal_done(fits_done);
+        signal_done(&fits_done[1]);
         fflush(stdout);
         fflush(stderr);
         _exit(bad ? 1 : 0);
