@@ -21,14 +21,14 @@ CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
 CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
-             -Werror=implicit-function-declaration -Iinclude $(PKG_CFLAGS) \
+             -Werror=implicit-function-declaration -Iinclude -Iread $(PKG_CFLAGS) \
              $(OPT) $(SANFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm $(SANFLAGS) $(LDFLAGS)
 
-LIB_SRC := $(wildcard fit/*.c model/*.c diagnose/*.c reports/*.c)
+LIB_SRC := $(wildcard read/*.c fit/*.c model/*.c diagnose/*.c reports/*.c)
 CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
-HDRS := $(wildcard include/matfit/*.h cli/*.h)
+HDRS := $(wildcard include/matfit/*.h cli/*.h read/*.h)
 
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
@@ -133,7 +133,7 @@ FUZZ_TARGETS := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(wildcard tests/fuzz/fuz
 fuzz: $(FUZZ_TARGETS)
 build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(dir $@)
-	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude $(PKG_CFLAGS) \
+	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude -Iread $(PKG_CFLAGS) \
 	    -fsanitize=fuzzer,address,undefined $< $(LIB_SRC) -o $@ \
 	    $(PKG_LIBS) -lcsv -lm
 

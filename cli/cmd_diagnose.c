@@ -23,6 +23,7 @@ const char cmd_diagnose_usage[] =
     "  --recalibrate   with --params: refit the base parameters\n"
     "  --json          machine-readable output\n"
     "  --json-out FILE the JSON document as well, to FILE (atomically)\n"
+    CLI_READ_USAGE
     "  -o FILE         write the output to FILE (atomically)\n"
     "  -h, --help      this help\n"
     "\n"
@@ -49,7 +50,8 @@ static int dopt(int opt, const char *arg, void *ctx)
         d->json_out = arg;
         return CLI_OK;
     }
-    return CLI_USAGE;
+    int h = cli_read_handle("diagnose", opt, arg);
+    return h >= 0 ? h : CLI_USAGE;
 }
 
 int cmd_diagnose(int argc, char **argv)
@@ -58,6 +60,7 @@ int cmd_diagnose(int argc, char **argv)
         {"params", required_argument, NULL, 'P'},
         {"recalibrate", no_argument, NULL, 'r'},
         {"json-out", required_argument, NULL, 'j'},
+        CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
     struct dg d = {0};
     struct cli_common c;
@@ -82,7 +85,7 @@ int cmd_diagnose(int argc, char **argv)
         mf_diag_joule *j = NULL;
         mf_diag_model m;
         mf_diag_result *r = NULL;
-        if (mf_dataset_read(argv[i], 0, &ds, &err) != MF_OK) {
+        if (cli_open(argv[i], 0, &ds, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
             continue;

@@ -152,7 +152,7 @@ static int oopt(int opt, const char *arg, void *ctx)
     case 'V': {
         mf_error err = {0};
         mf_dataset *ds = NULL;
-        if (mf_dataset_read(arg, 0, &ds, &err) != MF_OK ||
+        if (cli_open(arg, 0, &ds, &err) != MF_OK ||
             mf_hyper_data_add(&oc->validate, ds, &err) != MF_OK) {
             cli_fail(&err);
             oc->vbad = 1;

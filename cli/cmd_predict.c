@@ -286,7 +286,7 @@ static int compare(struct predict_opts *o, const mf_materials *m,
 {
     mf_error err = {0};
     mf_dataset *ds = NULL;
-    if (mf_dataset_read(o->compare, 0, &ds, &err) != MF_OK)
+    if (cli_open(o->compare, 0, &ds, &err) != MF_OK)
         return cli_fail(&err);
     if (strcmp(mf_dataset_kind(ds), "bending") != 0) {
         cli_msg("%s: test = %s; --compare needs test = bending", o->compare,

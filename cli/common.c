@@ -163,6 +163,7 @@ int cli_parse(const char *cmd, int argc, char **argv,
             shortopts[sl] = '\0';
         }
     memset(c, 0, sizeof *c);
+    cli_read_free(&cli_read_global);
     optind = 0;
     opterr = 0;
     int opt, rc = CLI_OK;

@@ -12,6 +12,7 @@ struct fit_opts {
     const char *material, *batch;
     cli_optfn fn;
     void *opts;
+    const char *cmd;
 };
 
 static int fit_opt(int opt, const char *arg, void *ctx)
@@ -23,7 +24,12 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     case 'U': f->skip_unreadable = 1; return CLI_OK;
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
-    default: return f->fn ? f->fn(opt, arg, f->opts) : CLI_USAGE;
+    default: {
+        int h = cli_read_handle(f->cmd, opt, arg);
+        if (h >= 0)
+            return h;
+        return f->fn ? f->fn(opt, arg, f->opts) : CLI_USAGE;
+    }
     }
 }
 
@@ -49,11 +55,12 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         {"batch", required_argument, NULL, 'B'},
         {"json-out", required_argument, NULL, 'j'},
         {"skip-unreadable", no_argument, NULL, 'U'},
+        CLI_READ_LONGOPTS,
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
     if (!all)
         return CLI_INPUT;
-    struct fit_opts fo = {.fn = fn, .opts = opts};
+    struct fit_opts fo = {.fn = fn, .opts = opts, .cmd = k->cmd};
     struct cli_common c;
     int first;
     int rc = cli_parse(k->cmd, argc, argv, all, &c, fit_opt, &fo, &first);
@@ -76,7 +83,7 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         const char *path = argv[first + (int)a];
         mf_error err = {0};
         size_t i = m;
-        if (mf_dataset_read(path, 0, &ds[i], &err) != MF_OK) {
+        if (cli_open(path, 0, &ds[i], &err) != MF_OK) {
             if (fo.skip_unreadable) {
                 /* left out, said, and the exit status will tell */
                 cli_msg("skipped: %s", err.msg);

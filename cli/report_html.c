@@ -4,6 +4,7 @@
  * files; model curves are evaluated with the library's forms. */
 #define _XOPEN_SOURCE 700
 #include "report_html.h"
+#include "cli.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -107,7 +108,7 @@ static void fig_dsc(struct ctx *c)
     json_t *j = load(c, "dsc.json");
     const char *raw = first_of(c, "dsc");
     mf_dataset *ds = NULL;
-    if (!j || !raw || mf_dataset_read(raw, 0, &ds, NULL) != MF_OK)
+    if (!j || !raw || cli_open(raw, 0, &ds, NULL) != MF_OK)
         goto out;
     double mass, sgn = 1;
     mf_dataset_meta_number(ds, "mass_mg", &mass, NULL);
@@ -194,7 +195,7 @@ static void fig_tma(struct ctx *c)
     json_t *j = load(c, "tma.json");
     const char *raw = first_of(c, "tma");
     mf_dataset *ds = NULL;
-    if (!j || !raw || mf_dataset_read(raw, 0, &ds, NULL) != MF_OK)
+    if (!j || !raw || cli_open(raw, 0, &ds, NULL) != MF_OK)
         goto out;
     double L0;
     mf_dataset_meta_number(ds, "initial_height_mm", &L0, NULL);
@@ -236,7 +237,7 @@ static void fig_resistivity(struct ctx *c)
     json_t *j = load(c, "resistivity.json");
     const char *raw = first_of(c, "resistance");
     mf_dataset *ds = NULL;
-    if (!j || !raw || mf_dataset_read(raw, 0, &ds, NULL) != MF_OK)
+    if (!j || !raw || cli_open(raw, 0, &ds, NULL) != MF_OK)
         goto out;
     double L, W, t;
     mf_dataset_meta_number(ds, "length_mm", &L, NULL);
@@ -374,7 +375,7 @@ static void fig_tensile(struct ctx *c)
         double a = json_number_value(json_object_get(s, "intercept_Pa"));
         double toe = json_number_value(json_object_get(s, "toe_strain"));
         if (json_is_number(json_array_get(rg, 0)) &&
-            mf_dataset_read(json_string_value(json_object_get(s, "file")), 0, &ds, NULL) ==
+            cli_open(json_string_value(json_object_get(s, "file")), 0, &ds, NULL) ==
                 MF_OK &&
             mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK) {
             for (size_t i = 0; i < n; i++) {
@@ -439,7 +440,7 @@ static void fig_ogden(struct ctx *c)
         if (strcmp(c->kinds[i], "uniaxial") != 0)
             continue;
         mf_dataset *ds = NULL;
-        if (mf_dataset_read(c->paths[i], 0, &ds, NULL) != MF_OK)
+        if (cli_open(c->paths[i], 0, &ds, NULL) != MF_OK)
             continue;
         const char *ms = mf_dataset_meta_string(ds, "mode");
         int mode = ms && !strcmp(ms, "equibiaxial") ? MF_EQUIBIAXIAL
@@ -484,7 +485,7 @@ static void fig_joule(struct ctx *c)
         mf_diag_joule *j = NULL;
         mf_diag_model m;
         mf_diag_result *r = NULL;
-        if (mf_dataset_read(c->paths[i], 0, &ds, NULL) == MF_OK &&
+        if (cli_open(c->paths[i], 0, &ds, NULL) == MF_OK &&
             mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL) == MF_OK &&
             mf_diagnose(&m, &r, NULL) == MF_OK) {
             for (size_t k = 0; k < m.n; k++) {

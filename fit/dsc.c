@@ -668,7 +668,7 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
     if (!q)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);
-    if ((rc = mf_dataset_check_increasing(ds, "temperature_C", T, "a heating scan",
+    if ((rc = mf_dataset_check_rising(ds, "temperature_C", T, "a heating scan",
                                           err)))
         return rc;
     if (n < 50)

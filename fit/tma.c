@@ -193,7 +193,7 @@ int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
     if (!dL)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);
-    if ((rc = mf_dataset_check_increasing(ds, "temperature_C", T, "a heating scan",
+    if ((rc = mf_dataset_check_rising(ds, "temperature_C", T, "a heating scan",
                                           err)))
         return rc;
     mf_tma_result *r = calloc(1, sizeof *r);

@@ -136,7 +136,7 @@ for k in onset_C midpoint_C inflection_C end_C delta_cp_J_per_gK events kind pea
     has "$T/out" "\"$k\"" "dsc json key $k"; done
 has "$T/out" '"kind": "exotherm"' "dsc finds the cold crystallisation"
 expect 1 "tma not a heating scan" "$M" tma -o "$T/nh.txt" tests/data/tma_not_heating.csv
-has "$T/err" "tma_not_heating.csv:7: temperature_C = 21.5 does not increase" "increasing check message"
+has "$T/err" "tma_not_heating.csv:7: temperature_C falls to 21.5" "rising check message"
 [ ! -e "$T/nh.txt" ] && ok || bad "tma left output after failure"
 expect 2 "dsc bad filler" "$M" dsc --filler-fraction 1.5 "$R/dsc.csv"
 expect 2 "dsc bad range" "$M" dsc --tg-before 50 "$R/dsc.csv"

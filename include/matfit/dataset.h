@@ -74,6 +74,15 @@ int mf_dataset_check_increasing(const mf_dataset *ds, const char *name,
                                 const double *v, const char *what,
                                 mf_error *err);
 
+/* MF_EINPUT, naming the file and line, unless column v rises at the scale
+ * of its trend: a fall within six of its own noise standard deviations
+ * or 1e-4 of its span (jitter, quantisation) is allowed, a larger one is a
+ * reversal (a
+ * segment boundary: the message says so); the last row must lie above
+ * the first by more than the noise. */
+int mf_dataset_check_rising(const mf_dataset *ds, const char *name,
+                            const double *v, const char *what, mf_error *err);
+
 /* The kinds of FORMATS.md v1, for `matfit info` and the batch runner. */
 size_t mf_kind_count(void);
 const char *mf_kind_name(size_t i);

@@ -10,6 +10,7 @@
 #include "matfit/dataset.h"
 
 #include <csv.h>
+#include <assert.h>
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -21,6 +22,8 @@
 #include <string.h>
 
 #include "matfit/slurp.h"
+#include "matfit/stats.h"
+#include "internal.h"
 
 /* ---- the kinds of the contract -------------------------------------- */
 
@@ -154,6 +157,7 @@ struct mf_dataset {
     size_t nrows, caprows;
     struct derived *der;
     size_t nder;
+    struct mf_source_owned *src; /* how an export was read, or NULL */
 };
 
 void mf_dataset_free(mf_dataset *ds)
@@ -178,6 +182,7 @@ void mf_dataset_free(mf_dataset *ds)
         free(ds->der[i].v);
     }
     free(ds->der);
+    mf_source_free(ds->src);
     free(ds);
 }
 
@@ -317,6 +322,26 @@ static int parse_number(const char *s, size_t len, double *out)
     return 0;
 }
 
+int mf_number_parse(const char *s, size_t len, double *out)
+{
+    return parse_number(s, len, out);
+}
+
+int mf_number_parse_dec(const char *s, size_t len, char dec, double *out)
+{
+    if (dec != ',')
+        return parse_number(s, len, out);
+    char buf[72];
+    if (len >= sizeof buf)
+        return -1;
+    for (size_t i = 0; i < len; i++) {
+        if (s[i] == '.')
+            return -1; /* a point where the comma is the decimal mark */
+        buf[i] = s[i] == ',' ? '.' : s[i];
+    }
+    return parse_number(buf, len, out);
+}
+
 static int meta_number(const mf_dataset *ds, const struct meta *m, double *out,
                        mf_error *err)
 {
@@ -427,6 +452,68 @@ int mf_dataset_check_increasing(const mf_dataset *ds, const char *name,
                            "%s:%ld: %s = %g does not increase (previous row %g); "
                            "expected %s",
                            ds->path, ds->row_line[i], name, v[i], v[i - 1], what);
+    return MF_OK;
+}
+
+/* A measured channel rises at the scale of its trend: jitter between
+ * samples (a furnace settling before the ramp, a quantised sensor) is not
+ * a reversal.  The tolerance is six noise standard deviations of the
+ * channel itself (second differences, which a ramp does not bias). */
+int mf_dataset_check_rising(const mf_dataset *ds, const char *name,
+                            const double *v, const char *what, mf_error *err)
+{
+    size_t n = ds->nrows;
+    if (n < 2)
+        return MF_OK;
+    double lo = v[0], hi = v[0];
+    for (size_t i = 1; i < n; i++) {
+        lo = v[i] < lo ? v[i] : lo;
+        hi = v[i] > hi ? v[i] : hi;
+    }
+    double sd = n >= 3 ? mf_noise_sd_diff2(v, n) : 0;
+    /* and at least 1e-4 of the span: a controller holding a temperature
+     * (1e-6 K jitter before the ramp) is not a reversal, whatever the
+     * ramp's own smoothness says; a real one (a cooling step) is larger */
+    double tol = fmax(6 * sd, 1e-4 * (hi - lo));
+    /* the trend: a centred moving mean over 2H+1 rows, so that a noise
+     * spike (a thermocouple near ambient) does not set the running
+     * maximum; a reversal is the trend falling below its own maximum */
+    size_t H = n >= 400 ? 8 : n / 50; /* short files: row by row */
+    double *c = malloc((n + 1) * sizeof *c);
+    if (!c)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", ds->path);
+    c[0] = 0;
+    for (size_t i = 0; i < n; i++)
+        c[i + 1] = c[i] + v[i];
+    size_t imax = 0;
+    double smax = -HUGE_VAL;
+    int rc = MF_OK;
+    for (size_t i = 0; i < n; i++) {
+        size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
+        double m = (c[b] - c[a]) / (double)(b - a);
+        if (m >= smax) {
+            smax = m;
+            imax = i;
+        } else if (m < smax - tol) {
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s:%ld: %s falls to %g, %g below its trend's %g on line %ld, "
+                         "more than its noise allows (%.3g); the rows reverse "
+                         "here, expected %s (a file of several segments: "
+                         "'matfit info' lists them, --segment chooses)",
+                         ds->path, ds->row_line[i], name, m, smax - m, smax,
+                         ds->row_line[imax], tol, what);
+            break;
+        }
+    }
+    free(c);
+    if (rc != MF_OK)
+        return rc;
+    if (!(v[n - 1] - v[0] > tol))
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: %s goes from %g to %g (line %ld), within its "
+                       "noise; expected %s",
+                       ds->path, ds->row_line[0], name, v[0], v[n - 1],
+                       ds->row_line[n - 1], what);
     return MF_OK;
 }
 
@@ -1040,4 +1127,161 @@ int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
                         unsigned flags, mf_dataset **out, mf_error *err)
 {
     return read_buf(buf ? buf : "", buf ? len : 0, name, flags, out, err);
+}
+
+/* ---- building a dataset (the importer, read/import.c) --------------- */
+
+mf_dataset *mf_dataset_new(const char *path, const char *kind)
+{
+    mf_dataset *ds = calloc(1, sizeof *ds);
+    if (!ds)
+        return NULL;
+    ds->path = strdup(path);
+    ds->kind = strdup(kind ? kind : "");
+    if (!ds->path || !ds->kind) {
+        mf_dataset_free(ds);
+        return NULL;
+    }
+    return ds;
+}
+
+int mf_dataset_add_meta(mf_dataset *ds, const char *key, const char *value,
+                        long line)
+{
+    if (ds->nmeta == ds->capmeta) {
+        size_t cap = ds->capmeta ? 2 * ds->capmeta : 16;
+        struct meta *m = realloc(ds->meta, cap * sizeof *m);
+        if (!m)
+            return MF_ENOMEM;
+        ds->meta = m;
+        ds->capmeta = cap;
+    }
+    struct meta *m = &ds->meta[ds->nmeta];
+    m->key = strdup(key);
+    m->value = strdup(value);
+    m->line = line;
+    if (!m->key || !m->value) {
+        free(m->key);
+        free(m->value);
+        return MF_ENOMEM;
+    }
+    ds->nmeta++;
+    return MF_OK;
+}
+
+int mf_dataset_set_meta(mf_dataset *ds, const char *key, const char *value,
+                        long line)
+{
+    for (size_t i = 0; i < ds->nmeta; i++)
+        if (strcmp(ds->meta[i].key, key) == 0) {
+            char *v = strdup(value);
+            if (!v)
+                return MF_ENOMEM;
+            free(ds->meta[i].value);
+            ds->meta[i].value = v;
+            ds->meta[i].line = line;
+            return MF_OK;
+        }
+    return mf_dataset_add_meta(ds, key, value, line);
+}
+
+int mf_dataset_add_column(mf_dataset *ds, const char *name, double *v)
+{
+    struct column *c = realloc(ds->cols, (ds->ncols + 1) * sizeof *c);
+    if (!c) {
+        free(v);
+        return MF_ENOMEM;
+    }
+    ds->cols = c;
+    c[ds->ncols].name = strdup(name);
+    c[ds->ncols].read = 1;
+    c[ds->ncols].v = v;
+    if (!c[ds->ncols].name) {
+        free(v);
+        return MF_ENOMEM;
+    }
+    ds->ncols++;
+    return MF_OK;
+}
+
+void mf_dataset_set_rows(mf_dataset *ds, size_t n, long *row_line,
+                         long header_line)
+{
+    free(ds->row_line);
+    ds->row_line = row_line;
+    ds->nrows = ds->caprows = n;
+    ds->header_line = header_line;
+}
+
+void mf_dataset_keep_rows(mf_dataset *ds, size_t a, size_t b)
+{
+    assert(a <= b && b < ds->nrows);
+    size_t m = b - a + 1;
+    memmove(ds->row_line, ds->row_line + a, m * sizeof *ds->row_line);
+    for (size_t j = 0; j < ds->ncols; j++)
+        if (ds->cols[j].read)
+            memmove(ds->cols[j].v, ds->cols[j].v + a, m * sizeof(double));
+    for (size_t i = 0; i < ds->nder; i++)
+        memmove(ds->der[i].v, ds->der[i].v + a, m * sizeof(double));
+    ds->nrows = m;
+}
+
+static void reverse(double *v, size_t n)
+{
+    for (size_t i = 0; i < n / 2; i++) {
+        double t = v[i];
+        v[i] = v[n - 1 - i];
+        v[n - 1 - i] = t;
+    }
+}
+
+void mf_dataset_reverse_rows(mf_dataset *ds)
+{
+    size_t n = ds->nrows;
+    for (size_t i = 0; i < n / 2; i++) {
+        long t = ds->row_line[i];
+        ds->row_line[i] = ds->row_line[n - 1 - i];
+        ds->row_line[n - 1 - i] = t;
+    }
+    for (size_t j = 0; j < ds->ncols; j++)
+        if (ds->cols[j].read)
+            reverse(ds->cols[j].v, n);
+    for (size_t i = 0; i < ds->nder; i++)
+        reverse(ds->der[i].v, n);
+}
+
+int mf_dataset_validate(mf_dataset *ds, mf_error *err)
+{
+    const struct kind_spec *k = find_kind(ds->kind);
+    if (!k)
+        return mf_fail(err, MF_EINPUT,
+                       "%s: test = '%s' is not a kind of the contract; expected "
+                       "one of tensile, dsc, tma, resistance, uniaxial, joule, "
+                       "bending (--kind sets it)",
+                       ds->path, ds->kind);
+    const struct meta *t = find_meta(ds, "test");
+    long tl = t && t->line > 0 ? t->line : ds->header_line > 0 ? ds->header_line : 1;
+    return validate_kind(ds, k, tl, 1, err);
+}
+
+void mf_dataset_set_source(mf_dataset *ds, struct mf_source_owned *src)
+{
+    mf_source_free(ds->src);
+    ds->src = src;
+}
+
+const mf_source *mf_dataset_source(const mf_dataset *ds)
+{
+    return ds->src ? &ds->src->pub : NULL;
+}
+
+int mf_dataset_missing(mf_dataset *ds, mf_error *err)
+{
+    int rc = mf_dataset_validate(ds, err);
+    size_t l = err ? strlen(err->msg) : 0;
+    if (rc != MF_OK && err && ds->src && l + 90 < sizeof err->msg)
+        snprintf(err->msg + l, sizeof err->msg - l,
+                 " (an export: --meta KEY=VALUE, --map NAME=HEADER or a sidecar "
+                 "FILE.meta supplies it)");
+    return rc;
 }

@@ -1,0 +1,94 @@
+/* matfit — reading instrument exports as recorded (docs/FORMATS.md, "Instrument
+ * exports").
+ *
+ * mf_dataset_open reads a file of the contract exactly as mf_dataset_read
+ * does, and any other file by mapping it onto the contract: the encoding
+ * (UTF-8, UTF-16 with BOM, Latin-1/CP1252), the line ends (LF, CRLF, bare CR),
+ * the format (detected by content: TA Instruments, NETZSCH Proteus, Setaram,
+ * Mettler STARe, PerkinElmer Pyris, DIL 805, ZwickRoell testXpert, Instron
+ * Bluehill, MTS TestSuite, generic delimited text), the delimiter and decimal
+ * mark, metadata, columns with their units, and segments.  What an export
+ * lacks comes from the options or from a sidecar FILE.meta beside it.
+ *
+ * The dataset that results is an ordinary mf_dataset: the fits never know
+ * where it came from; mf_dataset_source describes how it was read.
+ */
+#ifndef MATFIT_IMPORT_H
+#define MATFIT_IMPORT_H
+
+#include <stddef.h>
+#include "matfit/dataset.h"
+
+/* What the user supplies (the --kind, --meta, --map, --delimiter, --decimal
+ * and --segment options); every field may be left zero.  The strings are
+ * the caller's and are only read during mf_dataset_open. */
+typedef struct mf_read_opts {
+    const char *kind;          /* test kind where the file does not say */
+    const char *const *meta;   /* "key=value": supplies or overrides */
+    size_t nmeta;
+    const char *const *map;    /* "NAME=HEADER", "NAME=HEADER*F", "NAME=HEADER/F" */
+    size_t nmap;
+    char delimiter;            /* 0: sniffed; ',', ';', '\t' or ' ' (whitespace) */
+    char decimal;              /* 0: sniffed; '.' or ',' */
+    const char *segment;       /* NULL: the kind's default; "N" (1-based),
+                                * "heating", "cooling", "last-heating", "all" */
+    int no_sidecar;            /* do not read FILE.meta */
+} mf_read_opts;
+
+/* Flags beyond those of mf_dataset_read. */
+enum {
+    /* Read and map as far as possible without checking the kind's required
+     * keys and columns (for `matfit info`): mf_dataset_missing then says
+     * what is still missing. */
+    MF_READ_LENIENT = 1u << 8
+};
+
+/* Reads path (a contract file or an instrument export) into *out, owned by
+ * the caller (mf_dataset_free).  opts may be NULL.  On error nothing is
+ * allocated and err names the file, the line and what was expected; an
+ * unrecognised file names the formats tried and the options that would
+ * make it readable. */
+int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
+                    mf_dataset **out, mf_error *err);
+/* The same from memory; name stands for the file (no sidecar is read). */
+int mf_dataset_open_mem(const char *name, const char *buf, size_t len,
+                        const mf_read_opts *opts, unsigned flags,
+                        mf_dataset **out, mf_error *err);
+
+/* How a dataset was read (all strings owned by the dataset). */
+typedef struct mf_source_col {
+    const char *contract;  /* the contract column, e.g. "heat_flow_mW" */
+    const char *header;    /* the export's column as written ("" if derived) */
+    const char *unit;      /* the export's unit ("" if none) */
+    const char *how;       /* the conversion, e.g. "x 1000" or "force/area" */
+} mf_source_col;
+
+typedef struct mf_segment {
+    size_t first, last;    /* rows of the whole file, inclusive, 0-based */
+    long first_line, last_line;
+    const char *type;      /* "heating", "cooling", "isothermal", "block" */
+    double from, to;       /* the temperature (or marker) at its ends */
+} mf_segment;
+
+typedef struct mf_source {
+    const char *format;    /* "contract", "TA Instruments", ... */
+    const char *encoding;  /* "UTF-8", "UTF-16LE", "Latin-1/CP1252" */
+    char delimiter;        /* as found: ',', ';', '\t', ' ' (whitespace) */
+    char decimal;
+    const char *sidecar;   /* the FILE.meta read, or NULL */
+    size_t ncols;
+    const mf_source_col *cols;
+    size_t nsegments;
+    const mf_segment *segments;
+    int segment_used;      /* 0-based index of the one read, -1: all rows */
+    const char *note;      /* what the reader decided, e.g. the segment */
+} mf_source;
+
+/* NULL for a dataset read by mf_dataset_read. */
+const mf_source *mf_dataset_source(const mf_dataset *ds);
+
+/* After MF_READ_LENIENT: MF_OK when the kind's keys and columns are all
+ * there, else MF_EINPUT with what is missing in err. */
+int mf_dataset_missing(mf_dataset *ds, mf_error *err);
+
+#endif

@@ -1,0 +1,331 @@
+/* Generic delimited text: a preamble of key/value lines, a names row (units
+ * in the names or in a row of their own), numeric rows.  The delimiter is
+ * the one that gives the longest run of consistent numeric rows; the
+ * decimal mark is read off the cells (read/table.c).  Most instrument
+ * modules are this layout with a table of their own keys. */
+#define _GNU_SOURCE
+#include "internal.h"
+
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <strings.h>
+#include <string.h>
+
+const struct mf_keymap mf_keys_common[] = {
+    {"specimen thickness*", "thickness_mm"}, {"thickness*", "thickness_mm"},
+    {"specimen width*", "width_mm"},         {"width*", "width_mm"},
+    {"gauge length*", "gauge_length_mm"},    {"specimen length*", "gauge_length_mm"},
+    {"diameter*", "diameter_mm"},            {"speed*", "rate_mm_per_min"},
+    {"sample mass*", "mass_mg"},             {"initial mass*", "mass_mg"},
+    {"sample weight*", "mass_mg"},           {"heating rate*", "rate_C_per_min"},
+    {"material", "material"},                {"standard", "standard"},
+    {"specimen label", "specimen"},          {"specimen", "specimen"},
+    {"sample", "sample"},                    {"instrument", "instrument"},
+    {NULL, NULL}};
+
+/* Fields of line i split by d, in a fresh copy (*buf, freed by caller). */
+static size_t fields_of(const struct mf_text *t, size_t i, char d, char **buf,
+                        char **f, size_t max)
+{
+    *buf = strdup(t->line[i]);
+    if (!*buf)
+        return 0;
+    size_t n = mf_split(*buf, d, f, max);
+    if (n > max)
+        n = max;
+    while (n && f[n - 1][0] == '\0')
+        n--; /* trailing delimiters */
+    return n;
+}
+
+static int blank_line(const struct mf_text *t, size_t i)
+{
+    for (size_t k = 0; k < t->len[i]; k++) {
+        char c = t->line[i][k];
+        if (c != ' ' && c != '\t' && c != ';' && c != ',' && c != '"')
+            return 0;
+    }
+    return 1;
+}
+
+static size_t numeric_width(const struct mf_text *t, size_t i, char d)
+{
+    char *buf, *f[256];
+    size_t n = fields_of(t, i, d, &buf, f, 256);
+    if (!mf_data_fields(f, n))
+        n = 0;
+    free(buf);
+    return n;
+}
+
+char mf_find_data(const struct mf_text *t, size_t from, char d, size_t *a,
+                  size_t *b)
+{
+    static const char cand[] = {'\t', ';', ',', ' '};
+    size_t best = 0;
+    char bestd = 0;
+    for (size_t c = 0; c < sizeof cand; c++) {
+        if (d && cand[c] != d)
+            continue;
+        size_t i = from;
+        /* a long file: look for the first run only in its first lines,
+         * then measure that run to its end */
+        while (i < t->nlines) {
+            size_t w = blank_line(t, i) ? 0 : numeric_width(t, i, cand[c]);
+            if (w < 2) {
+                i++;
+                continue;
+            }
+            size_t s = i, run = 0;
+            while (i < t->nlines) {
+                if (blank_line(t, i)) {
+                    i++;
+                    continue;
+                }
+                if (numeric_width(t, i, cand[c]) != w)
+                    break;
+                run++;
+                i++;
+                if (run > 64)
+                    break; /* long enough to be the data */
+            }
+            if (run > best) {
+                best = run;
+                bestd = cand[c];
+                *a = s;
+                *b = i;
+            }
+            if (run > 64)
+                break;
+        }
+    }
+    return best >= 1 ? bestd : 0;
+}
+
+/* A row of units: every field short and unit-like ("(sec)", "[°C]",
+ * "/mW", "mm", "%", "") or empty. */
+static int units_row(char **f, size_t n)
+{
+    size_t known = 0;
+    for (size_t k = 0; k < n; k++) {
+        const char *s = f[k];
+        size_t l = strlen(s);
+        if (l == 0)
+            continue;
+        if (l > 14)
+            return 0;
+        char u[32];
+        size_t a = 0, e = l;
+        if (s[0] == '(' || s[0] == '[' || s[0] == '/')
+            a = 1;
+        if (e > a && (s[e - 1] == ')' || s[e - 1] == ']'))
+            e--;
+        snprintf(u, sizeof u, "%.*s", (int)(e - a), s + a);
+        if (mf_unit_dimension(u) || a == 1)
+            known++;
+        else
+            return 0;
+    }
+    return known > 0;
+}
+
+/* "key<delim>value<delim>unit" or "key: value" preamble lines. */
+static void preamble(const struct mf_text *t, struct mf_table *tb, size_t a,
+                     size_t b, char d)
+{
+    for (size_t i = a; i < b; i++) {
+        if (blank_line(t, i))
+            continue;
+        char *buf, *f[16];
+        size_t n = fields_of(t, i, d == ' ' ? '\t' : d, &buf, f, 16);
+        if (n >= 2 && f[0][0]) {
+            char val[512] = "";
+            size_t o = 0;
+            for (size_t k = 1; k < n && o < sizeof val - 2; k++)
+                if (f[k][0])
+                    o += (size_t)snprintf(val + o, sizeof val - o, "%s%s", o ? " " : "", f[k]);
+            mf_table_meta(tb, f[0], val, (long)i + 1);
+        } else if (n == 1) {
+            const char *c = strchr(f[0], ':');
+            if (c && c > f[0])
+                mf_table_meta_n(tb, f[0], (size_t)(c - f[0]), c + 1, strlen(c + 1),
+                                (long)i + 1);
+            else if (!mf_table_meta_get(tb, "title"))
+                mf_table_meta(tb, "title", f[0], (long)i + 1);
+        }
+        free(buf);
+    }
+}
+
+/* Translates with the module's table and the common one; a key naming
+ * its unit in brackets ("Specimen Width (mm)") gives the unit. */
+static void translate(struct mf_table *tb, const struct mf_keymap *km)
+{
+    size_t n0 = tb->nmeta;
+    for (size_t i = 0; i < n0; i++) {
+        char *name, *unit;
+        mf_name_unit(tb->meta[i].key, &name, &unit);
+        if (name && unit && unit[0] && mf_unit_dimension(unit) &&
+            strcmp(name, tb->meta[i].key) != 0 &&
+            !strpbrk(tb->meta[i].value, "abcdfghijklnopqrstuvwxyz")) {
+            char v[600];
+            snprintf(v, sizeof v, "%s %s", tb->meta[i].value, unit);
+            free(tb->meta[i].key);
+            tb->meta[i].key = name;
+            free(tb->meta[i].value);
+            tb->meta[i].value = strdup(v);
+            name = NULL;
+        }
+        free(name);
+        free(unit);
+    }
+    if (km)
+        mf_table_translate(tb, km);
+    mf_table_translate(tb, mf_keys_common);
+}
+
+/* Where each blank-separated token of s ends (byte offsets). */
+static size_t token_ends(const char *s, size_t *end, size_t max)
+{
+    size_t n = 0, i = 0;
+    while (s[i] && n < max) {
+        while (s[i] == ' ' || s[i] == '\t')
+            i++;
+        if (!s[i])
+            break;
+        while (s[i] && s[i] != ' ' && s[i] != '\t')
+            i++;
+        end[n++] = i;
+    }
+    return n;
+}
+
+int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
+                     const struct mf_generic_cfg *cfg, mf_error *err)
+{
+    size_t a, b;
+    char d = mf_find_data(t, cfg ? cfg->skip_lines : 0, tb->delimiter, &a, &b);
+    if (!d)
+        return mf_fail(err, MF_EINPUT,
+                       "%s: no rows of numbers found%s%s",
+                       tb->name, tb->delimiter ? " split by the given delimiter" : "",
+                       tb->delimiter ? "" : " (tried tab, ';', ',' and blanks)");
+    tb->delimiter = d;
+    /* the header: the non-blank line(s) above the data */
+    size_t h = a;
+    while (h > 0 && blank_line(t, h - 1))
+        h--;
+    if (h == 0)
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%zu: the numbers start without a row of column "
+                       "names above them; expected a names row",
+                       tb->name, a + 1);
+    char *b1 = NULL, *b2 = NULL, *f1[256], *f2[256];
+    size_t width = numeric_width(t, a, d);
+    size_t n2 = fields_of(t, h - 1, d, &b2, f2, 256);
+    size_t n1 = 0, hline = h - 1, pre_end = h - 1;
+    char **names = f2, **units = NULL;
+    size_t nn = n2;
+    if (units_row(f2, n2) && h >= 2) {
+        size_t h1 = h - 1;
+        while (h1 > 0 && blank_line(t, h1 - 1))
+            h1--;
+        if (h1 > 0) {
+            n1 = fields_of(t, h1 - 1, d, &b1, f1, 256);
+            names = f1;
+            nn = n1;
+            units = f2;
+            hline = h1 - 1;
+            pre_end = h1 - 1;
+        }
+    }
+    int rc = MF_OK;
+    char *pad[256];
+    size_t np = 0;
+    /* a units row may be shorter than the names ("s °C %" under four) */
+    char *u[256];
+    for (size_t k = 0; k < nn && k < 256; k++)
+        u[k] = units && k < n2 && (n2 >= nn || d != ' ') ? units[k] : (char *)"";
+    if (units && d == ' ' && n2 < nn) {
+        /* fixed-width columns with a shorter units row (STARe: no unit
+         * under "Index"): each unit belongs to the name it ends under */
+        size_t en[256], eu[256];
+        size_t kn = token_ends(t->line[hline], en, 256);
+        size_t ku = token_ends(t->line[h - 1], eu, 256);
+        for (size_t k = 0; k < ku && k < n2 && kn == nn; k++) {
+            size_t best = 0;
+            for (size_t j = 1; j < kn; j++)
+                if ((en[j] > eu[k] ? en[j] - eu[k] : eu[k] - en[j]) <
+                    (en[best] > eu[k] ? en[best] - eu[k] : eu[k] - en[best]))
+                    best = j;
+            u[best] = units[k];
+        }
+    }
+    /* a counter column the names row does not name (DIL 805) */
+    if (nn + 1 == width) {
+        memmove(names + 1, names, nn * sizeof *names);
+        memmove(u + 1, u, nn * sizeof *u);
+        names[0] = pad[np++] = strdup("No.");
+        u[0] = (char *)"";
+        nn++;
+    }
+    if (nn < width) {
+        rc = mf_fail(err, MF_EINPUT,
+                     "%s:%zu: the header names %zu column%s but the rows on "
+                     "line %zu hold %zu; expected a name for every column",
+                     tb->name, hline + 1, nn, nn == 1 ? "" : "s", a + 1, width);
+        goto done;
+    }
+    nn = width;
+    if (cfg && cfg->units_default)
+        for (size_t k = 0; k < nn; k++) {
+            if (u[k][0] || strchr(names[k], '(') || strchr(names[k], '['))
+                continue;
+            for (const char *const *p = cfg->units_default; *p; p += 2)
+                if (strcasecmp(p[0], names[k]) == 0)
+                    u[k] = (char *)p[1];
+        }
+    if ((rc = mf_table_columns(tb, nn, names, units || (cfg && cfg->units_default) ? u : NULL,
+                               (long)hline + 1)) != MF_OK) {
+        rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+        goto done;
+    }
+    preamble(t, tb, cfg ? cfg->skip_lines : 0, pre_end, d);
+    translate(tb, cfg ? cfg->keymap : NULL);
+    /* rows, then any further block of the same width */
+    int block = 0;
+    size_t i = a, end;
+    for (;;) {
+        if ((rc = mf_table_rows(tb, t, i, t->nlines, 1, block, &end, err)) != MF_OK)
+            goto done;
+        i = end;
+        while (i < t->nlines && (blank_line(t, i) || numeric_width(t, i, d) != width))
+            i++;
+        if (i >= t->nlines)
+            break;
+        block++;
+    }
+    if (end < t->nlines)
+        snprintf(tb->note, sizeof tb->note, "lines %zu-%zu after the data are not rows",
+                 end + 1, t->nlines);
+done:
+    for (size_t k = 0; k < np; k++)
+        free(pad[k]);
+    free(b1);
+    free(b2);
+    return rc;
+}
+
+static int detect(const struct mf_text *t)
+{
+    (void)t;
+    return 1; /* the fallback */
+}
+
+static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
+{
+    return mf_generic_parse(t, tb, NULL, err);
+}
+
+const struct mf_format mf_fmt_generic = {"generic delimited text", detect, parse};

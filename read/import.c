@@ -1,0 +1,572 @@
+/* mf_dataset_open: a contract file read exactly, any other file detected,
+ * parsed by its format module and mapped onto the contract; then the user's
+ * metadata, the sidecar, the segment. */
+#define _GNU_SOURCE
+#include "internal.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#include "matfit/slurp.h"
+
+int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset *ds,
+                   struct mf_source_owned *src, mf_error *err);
+const char *mf_map_infer_kind(const struct mf_table *tb);
+
+static const struct mf_format *const formats[] = {
+    &mf_fmt_ta,      &mf_fmt_netzsch, &mf_fmt_mettler, &mf_fmt_perkinelmer,
+    &mf_fmt_setaram, &mf_fmt_dil,     &mf_fmt_mts,     &mf_fmt_zwick,
+    &mf_fmt_instron, &mf_fmt_generic};
+#define NFORMATS (sizeof formats / sizeof formats[0])
+
+/* ---- the source description ----------------------------------------- */
+
+const char *mf_source_str(struct mf_source_owned *s, const char *str)
+{
+    char **a = realloc(s->strings, (s->nstrings + 1) * sizeof *a);
+    if (!a)
+        return "";
+    s->strings = a;
+    char *d = strdup(str ? str : "");
+    if (!d)
+        return "";
+    a[s->nstrings++] = d;
+    return d;
+}
+
+void mf_source_free(struct mf_source_owned *s)
+{
+    if (!s)
+        return;
+    for (size_t i = 0; i < s->nstrings; i++)
+        free(s->strings[i]);
+    free(s->strings);
+    free(s->cols);
+    free(s->segs);
+    free(s);
+}
+
+/* ---- the sidecar ------------------------------------------------------- */
+
+/* FILE.meta: "# key = value" (or "key = value") lines, "map NAME = HEADER"
+ * lines, and the reader's settings kind/test, delimiter, decimal, segment.
+ * Its entries are kept in sc (strings owned by sc->buf). */
+struct sidecar {
+    char *path, *buf;
+    const char *kind, *segment;
+    char delimiter, decimal;
+    const char **meta, **map;
+    size_t nmeta, nmap;
+    long *meta_line;
+};
+
+static void sidecar_free(struct sidecar *sc)
+{
+    free(sc->path);
+    free(sc->buf);
+    free(sc->meta);
+    free(sc->map);
+    free(sc->meta_line);
+}
+
+static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
+{
+    memset(sc, 0, sizeof *sc);
+    size_t l = strlen(path);
+    sc->path = malloc(l + 6);
+    if (!sc->path)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    memcpy(sc->path, path, l);
+    memcpy(sc->path + l, ".meta", 6);
+    FILE *fp = fopen(sc->path, "rb");
+    if (!fp) {
+        free(sc->path);
+        sc->path = NULL;
+        return MF_OK;
+    }
+    size_t len;
+    int rc = mf_slurp(fp, sc->path, 0, &sc->buf, &len, err);
+    fclose(fp);
+    if (rc != MF_OK)
+        return rc;
+    size_t nl = 1;
+    for (size_t i = 0; i < len; i++)
+        nl += sc->buf[i] == '\n';
+    sc->meta = calloc(nl, sizeof *sc->meta);
+    sc->map = calloc(nl, sizeof *sc->map);
+    sc->meta_line = calloc(nl, sizeof *sc->meta_line);
+    if (!sc->meta || !sc->map || !sc->meta_line)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", sc->path);
+    long line = 0;
+    for (char *s = sc->buf, *next; s && *s; s = next) {
+        line++;
+        next = strchr(s, '\n');
+        if (next)
+            *next++ = '\0';
+        size_t n = strlen(s);
+        while (n && (s[n - 1] == '\r' || s[n - 1] == ' ' || s[n - 1] == '\t'))
+            s[--n] = '\0';
+        while (*s == ' ' || *s == '\t' || *s == '#')
+            s++;
+        if (!*s)
+            continue;
+        int is_map = strncmp(s, "map ", 4) == 0;
+        if (is_map)
+            s += 4;
+        char *eq = strpbrk(s, "=:");
+        if (!eq)
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: expected 'key = value' or 'map NAME = HEADER'",
+                           sc->path, line);
+        char *ke = eq;
+        while (ke > s && (ke[-1] == ' ' || ke[-1] == '\t'))
+            ke--;
+        char *v = eq + 1;
+        while (*v == ' ' || *v == '\t')
+            v++;
+        /* rewritten in place as "key=value" */
+        size_t kl = (size_t)(ke - s);
+        memmove(s + kl + 1, v, strlen(v) + 1);
+        s[kl] = '=';
+        char *val = s + kl + 1;
+        if (is_map) {
+            sc->map[sc->nmap++] = s;
+        } else if (strncmp(s, "kind=", 5) == 0 || strncmp(s, "test=", 5) == 0) {
+            sc->kind = val;
+        } else if (strncmp(s, "segment=", 8) == 0) {
+            sc->segment = val;
+        } else if (strncmp(s, "delimiter=", 10) == 0) {
+            sc->delimiter = strcmp(val, "tab") == 0 || strcmp(val, "\\t") == 0 ? '\t'
+                            : strcmp(val, "space") == 0                        ? ' '
+                                                                               : val[0];
+        } else if (strncmp(s, "decimal=", 8) == 0) {
+            sc->decimal = val[0];
+        } else {
+            sc->meta_line[sc->nmeta] = line;
+            sc->meta[sc->nmeta++] = s;
+        }
+    }
+    return MF_OK;
+}
+
+/* ---- options ------------------------------------------------------------ */
+
+/* The user's --meta and the sidecar's entries onto the dataset: the
+ * sidecar first, the command line over it. */
+static int apply_meta(mf_dataset *ds, const struct sidecar *sc, const mf_read_opts *o,
+                      mf_error *err)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        size_t n = pass == 0 ? sc->nmeta : (o ? o->nmeta : 0);
+        for (size_t i = 0; i < n; i++) {
+            const char *e = pass == 0 ? sc->meta[i] : o->meta[i];
+            const char *eq = strchr(e, '=');
+            if (!eq || eq == e)
+                return mf_fail(err, MF_EINVAL, "%s%s%ld: '%s': expected KEY=VALUE",
+                               pass ? "--meta" : sc->path, pass ? "" : ":",
+                               pass ? 0L : sc->meta_line[i], e);
+            char key[128];
+            snprintf(key, sizeof key, "%.*s", (int)(eq - e), e);
+            if (mf_dataset_set_meta(ds, key, eq + 1, pass ? 0 : sc->meta_line[i]) != MF_OK)
+                return mf_fail(err, MF_ENOMEM, "out of memory");
+        }
+    }
+    return MF_OK;
+}
+
+/* ---- segments ----------------------------------------------------------- */
+
+/* Finds the segments of the dataset's rows and keeps the one asked for
+ * (or the kind's default: DSC and TMA the last heating, ISO 11357-1's
+ * second heating erasing the thermal history; the rest every row). */
+static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
+                          struct mf_source_owned *src, mf_error *err)
+{
+    const char *kind = mf_dataset_kind(ds);
+    size_t n = mf_dataset_rows(ds);
+    const double *T = mf_dataset_has(ds, "temperature_C")
+                          ? mf_dataset_column(ds, "temperature_C", NULL) : NULL;
+    const double *x = mf_dataset_has(ds, "time_s") ? mf_dataset_column(ds, "time_s", NULL)
+                                                   : NULL;
+    int thermal = strcmp(kind, "dsc") == 0 || strcmp(kind, "tma") == 0 ||
+                  strcmp(kind, "tga") == 0;
+    if (!thermal && !marker && !want)
+        return MF_OK;
+    if (n < 2)
+        return MF_OK;
+    long *lines = malloc(n * sizeof *lines);
+    if (!lines)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    for (size_t i = 0; i < n; i++)
+        lines[i] = mf_dataset_row_line(ds, i);
+    mf_segment *seg;
+    size_t ns;
+    int rc = mf_segments_find(thermal ? T : NULL, thermal ? x : NULL, marker, lines, n,
+                              &seg, &ns);
+    free(lines);
+    if (rc != MF_OK)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    src->segs = seg;
+    src->pub.segments = seg;
+    src->pub.nsegments = ns;
+    src->pub.segment_used = -1;
+    long pick = -1;
+    char note[320] = "";
+    if (want && strcmp(want, "all") == 0) {
+        snprintf(note, sizeof note, "all rows (--segment all)");
+    } else if (want) {
+        char *end;
+        long k = strtol(want, &end, 10);
+        if (*end == '\0' && end != want) {
+            if (k < 1 || (size_t)k > ns)
+                return mf_fail(err, MF_EINVAL,
+                               "%s: --segment %s: the file has %zu segment%s "
+                               "('matfit info' lists them)",
+                               mf_dataset_path(ds), want, ns, ns == 1 ? "" : "s");
+            pick = k - 1;
+        } else if (strcmp(want, "heating") == 0 || strcmp(want, "cooling") == 0 ||
+                   strcmp(want, "last-heating") == 0) {
+            int last = strcmp(want, "last-heating") == 0;
+            const char *type = last ? "heating" : want;
+            for (size_t i = 0; i < ns; i++)
+                if (strcmp(seg[i].type, type) == 0) {
+                    pick = (long)i;
+                    if (!last)
+                        break;
+                }
+            if (pick < 0)
+                return mf_fail(err, MF_EINPUT,
+                               "%s: --segment %s: no %s segment among the file's %zu "
+                               "('matfit info' lists them)",
+                               mf_dataset_path(ds), want, type, ns);
+        } else {
+            return mf_fail(err, MF_EINVAL,
+                           "--segment '%s': expected a number, heating, cooling, "
+                           "last-heating or all",
+                           want);
+        }
+        snprintf(note, sizeof note, "segment %ld (%s, --segment %s)", pick + 1,
+                 seg[pick].type, want);
+    } else if (thermal && ns > 1 && strcmp(kind, "tga") != 0) {
+        for (size_t i = 0; i < ns; i++)
+            if (strcmp(seg[i].type, "heating") == 0)
+                pick = (long)i;
+        if (pick < 0)
+            return mf_fail(err, MF_EINPUT,
+                           "%s: %zu segments and none of them heating; a %s fit "
+                           "reads a heating scan by default: --segment N chooses "
+                           "one ('matfit info' lists them)",
+                           mf_dataset_path(ds), ns, kind);
+        snprintf(note, sizeof note, "segment %ld of %zu: the last heating (the default "
+                 "for %s; --segment chooses)", pick + 1, ns, kind);
+    }
+    if (pick >= 0) {
+        src->pub.segment_used = (int)pick;
+        mf_dataset_keep_rows(ds, seg[pick].first, seg[pick].last);
+    }
+    /* a cooling scan is analysed from low to high temperature (DSC: the
+     * crystallisation exotherm and Tg on cooling; TMA: the CTEs); the
+     * rows are then in reverse recording order */
+    n = mf_dataset_rows(ds);
+    if ((strcmp(kind, "dsc") == 0 || strcmp(kind, "tma") == 0) && T && n > 1 &&
+        (pick >= 0 ? strcmp(seg[pick].type, "cooling") == 0
+                   : ns == 1 && strcmp(seg[0].type, "cooling") == 0)) {
+        mf_dataset_reverse_rows(ds);
+        size_t l = strlen(note);
+        snprintf(note + l, sizeof note - l, "%sa cooling scan, read from low to high "
+                 "temperature", l ? "; " : "");
+    }
+    if (note[0])
+        src->pub.note = mf_source_str(src, note);
+    return MF_OK;
+}
+
+/* A DSC export without a programmed rate: the rate of the segment read,
+ * from a least-squares line of temperature against time. */
+static int derive_rate(mf_dataset *ds, struct mf_source_owned *src)
+{
+    if (strcmp(mf_dataset_kind(ds), "dsc") != 0 || mf_dataset_meta_string(ds, "rate_C_per_min") ||
+        !mf_dataset_has(ds, "time_s") || !mf_dataset_has(ds, "temperature_C"))
+        return MF_OK;
+    const double *t = mf_dataset_column(ds, "time_s", NULL);
+    const double *T = mf_dataset_column(ds, "temperature_C", NULL);
+    size_t n = mf_dataset_rows(ds);
+    double st = 0, sT = 0, stt = 0, stT = 0;
+    for (size_t i = 0; i < n; i++) {
+        st += t[i];
+        sT += T[i];
+    }
+    st /= (double)n;
+    sT /= (double)n;
+    for (size_t i = 0; i < n; i++) {
+        stt += (t[i] - st) * (t[i] - st);
+        stT += (t[i] - st) * (T[i] - sT);
+    }
+    if (!(stt > 0))
+        return MF_OK;
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.6g", fabs(stT / stt) * 60);
+    (void)src;
+    if (mf_dataset_set_meta(ds, "rate_C_per_min", buf, 0) != MF_OK ||
+        mf_dataset_set_meta(ds, "rate_source", "the temperature against time of the "
+                            "segment read (the export does not state it)", 0) != MF_OK)
+        return MF_ENOMEM;
+    return MF_OK;
+}
+
+/* ---- the two paths -------------------------------------------------------- */
+
+static int is_contract(const char *buf, size_t len)
+{
+    size_t i = 0;
+    if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB &&
+        (unsigned char)buf[2] == 0xBF)
+        i = 3;
+    while (i < len) {
+        while (i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r' || buf[i] == '\n'))
+            i++;
+        if (i >= len || buf[i] != '#')
+            return 0;
+        i++;
+        while (i < len && (buf[i] == ' ' || buf[i] == '\t'))
+            i++;
+        if (len - i >= 4 && strncmp(buf + i, "test", 4) == 0) {
+            size_t k = i + 4;
+            while (k < len && (buf[k] == ' ' || buf[k] == '\t'))
+                k++;
+            if (k < len && (buf[k] == '=' || buf[k] == ':'))
+                return 1;
+        }
+        const char *nl = memchr(buf + i, '\n', len - i);
+        if (!nl)
+            return 0;
+        i = (size_t)(nl - buf) + 1;
+    }
+    return 0;
+}
+
+static int import_export(const char *name, const char *buf, size_t len,
+                         const mf_read_opts *o, const struct sidecar *sc, unsigned flags,
+                         mf_dataset **out, struct mf_source_owned *src, mf_error *err)
+{
+    struct mf_text t;
+    int rc = mf_text_decode(name, buf, len, &t, err);
+    if (rc != MF_OK)
+        return rc;
+    struct mf_table tb = {.name = name};
+    size_t nonblank = 0;
+    for (size_t i = 0; i < t.nlines && !nonblank; i++)
+        for (size_t k = 0; k < t.len[i]; k++)
+            if (t.line[i][k] != ' ' && t.line[i][k] != '\t')
+                nonblank = 1;
+    if (!nonblank) {
+        mf_text_free(&t);
+        return mf_fail(err, MF_EINPUT,
+                       "%s:1: the file is empty; expected a FORMATS.md file ('# test = "
+                       "KIND', a header row, data rows) or an instrument export",
+                       name);
+    }
+    const struct mf_format *f = &mf_fmt_generic;
+    int best = 0;
+    for (size_t i = 0; i < NFORMATS; i++) {
+        int s = formats[i]->detect(&t);
+        if (s > best) {
+            best = s;
+            f = formats[i];
+        }
+    }
+    tb.format = f->name;
+    tb.delimiter = o && o->delimiter ? o->delimiter : sc->delimiter;
+    tb.decimal = o && o->decimal ? o->decimal : sc->decimal;
+    mf_dataset *ds = NULL;
+    rc = f->parse(&t, &tb, err);
+    if (rc != MF_OK) {
+        if (f == &mf_fmt_generic) {
+            char why[1024];
+            snprintf(why, sizeof why, "%s", err ? err->msg : "");
+            mf_fail(err, rc,
+                    "%s: neither a FORMATS.md file (no '# test = KIND' line) nor an "
+                    "export matfit recognises (tried TA Instruments, NETZSCH Proteus, "
+                    "Mettler STARe, PerkinElmer Pyris, Setaram, DIL 805, MTS, "
+                    "ZwickRoell testXpert, Instron Bluehill, generic delimited text: %s); "
+                    "--delimiter, --decimal, --kind, --map NAME=HEADER and --meta "
+                    "KEY=VALUE (or a sidecar %s.meta) make delimited text readable",
+                    name, why, name);
+        }
+        goto done;
+    }
+    const char *kind = o && o->kind ? o->kind : sc->kind;
+    if (!kind)
+        kind = tb.kind;
+    if (!kind)
+        kind = mf_map_infer_kind(&tb);
+    if (!kind) {
+        rc = mf_fail(err, MF_EINPUT,
+                     "%s: read as %s (header on line %ld), but the test kind cannot "
+                     "be told from it; --kind tensile|dsc|tma|resistance|uniaxial|joule|"
+                     "bending sets it",
+                     name, f->name, tb.header_line);
+        goto done;
+    }
+    if (!(ds = mf_dataset_new(name, kind))) {
+        rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        goto done;
+    }
+    /* the export's own metadata, then the test kind */
+    for (size_t i = 0; i < tb.nmeta; i++)
+        if (mf_dataset_add_meta(ds, tb.meta[i].key, tb.meta[i].value, tb.meta[i].line) != MF_OK) {
+            rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+            goto done;
+        }
+    if (mf_dataset_set_meta(ds, "test", kind, 0) != MF_OK ||
+        (rc = apply_meta(ds, sc, o, err)) != MF_OK) {
+        rc = rc ? rc : MF_ENOMEM;
+        goto done;
+    }
+    long *rl = malloc((tb.nrows ? tb.nrows : 1) * sizeof *rl);
+    if (!rl) {
+        rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        goto done;
+    }
+    memcpy(rl, tb.row_line, tb.nrows * sizeof *rl);
+    mf_dataset_set_rows(ds, tb.nrows, rl, tb.header_line);
+    src->pub.format = f->name;
+    src->pub.delimiter = tb.delimiter;
+    src->pub.decimal = tb.decimal;
+    src->pub.encoding = t.encoding;
+    if (strcmp(kind, "tga") == 0 || strcmp(kind, "dma") == 0) {
+        /* a container matfit has no fit for: described, not fitted */
+        if (!(flags & (MF_READ_LENIENT | MF_READ_ANY_KIND))) {
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s: a %s export of a %s run; matfit has no %s fit (its "
+                         "tests are tensile, dsc, tma, resistance, uniaxial, joule, "
+                         "bending)",
+                         name, f->name, kind, kind);
+            goto done;
+        }
+    }
+    if ((rc = mf_map_columns(&tb, o, ds, src, err)) != MF_OK)
+        goto done;
+    src->pub.cols = src->cols;
+    {
+        int marked = 0;
+        for (size_t i = 1; i < tb.nrows; i++)
+            if (tb.marker[i] != tb.marker[0])
+                marked = 1;
+        rc = choose_segment(ds, marked ? tb.marker : NULL,
+                            o && o->segment ? o->segment : sc->segment, src, err);
+        if (rc != MF_OK)
+            goto done;
+    }
+    if (derive_rate(ds, src) != MF_OK) {
+        rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        goto done;
+    }
+    if (tb.note[0] && !src->pub.note)
+        src->pub.note = mf_source_str(src, tb.note);
+    else if (tb.note[0]) {
+        char both[512];
+        snprintf(both, sizeof both, "%s; %s", src->pub.note, tb.note);
+        src->pub.note = mf_source_str(src, both);
+    }
+    if (!(flags & MF_READ_LENIENT) && strcmp(kind, "tga") != 0 && strcmp(kind, "dma") != 0 &&
+        (rc = mf_dataset_validate(ds, err)) != MF_OK) {
+        size_t l = strlen(err ? err->msg : "");
+        if (err && l + 80 < sizeof err->msg)
+            snprintf(err->msg + l, sizeof err->msg - l,
+                     " (an export: --meta KEY=VALUE, --map NAME=HEADER or a "
+                     "sidecar FILE.meta supplies it)");
+        goto done;
+    }
+done:
+    mf_table_free(&tb);
+    mf_text_free(&t);
+    if (rc != MF_OK) {
+        mf_dataset_free(ds);
+        return rc;
+    }
+    *out = ds;
+    return MF_OK;
+}
+
+static int open_buf(const char *name, const char *buf, size_t len, const mf_read_opts *o,
+                    const struct sidecar *sc, unsigned flags, mf_dataset **out,
+                    mf_error *err)
+{
+    struct mf_source_owned *src = calloc(1, sizeof *src);
+    if (!src)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    src->pub.segment_used = -1;
+    src->pub.sidecar = sc->path ? mf_source_str(src, sc->path) : NULL;
+    mf_dataset *ds = NULL;
+    int rc;
+    if (is_contract(buf, len)) {
+        rc = mf_dataset_read_mem(name, buf, len, flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
+        if (rc == MF_OK) {
+            src->pub.format = "contract (FORMATS.md v1)";
+            src->pub.encoding = "UTF-8";
+            src->pub.delimiter = ',';
+            src->pub.decimal = '.';
+            if ((rc = apply_meta(ds, sc, o, err)) == MF_OK && !(flags & MF_READ_HEAD))
+                rc = choose_segment(ds, NULL, o && o->segment ? o->segment : sc->segment,
+                                    src, err);
+        }
+    } else {
+        rc = import_export(name, buf, len, o, sc, flags, &ds, src, err);
+    }
+    if (rc != MF_OK) {
+        mf_dataset_free(ds);
+        mf_source_free(src);
+        return rc;
+    }
+    mf_dataset_set_source(ds, src);
+    *out = ds;
+    return MF_OK;
+}
+
+int mf_dataset_open_mem(const char *name, const char *buf, size_t len,
+                        const mf_read_opts *opts, unsigned flags, mf_dataset **out,
+                        mf_error *err)
+{
+    struct sidecar sc;
+    memset(&sc, 0, sizeof sc);
+    return open_buf(name, buf ? buf : "", buf ? len : 0, opts, &sc, flags, out, err);
+}
+
+int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
+                    mf_dataset **out, mf_error *err)
+{
+    struct sidecar sc;
+    memset(&sc, 0, sizeof sc);
+    int rc;
+    if (!(opts && opts->no_sidecar) && (rc = sidecar_read(path, &sc, err)) != MF_OK) {
+        sidecar_free(&sc);
+        return rc;
+    }
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        sidecar_free(&sc);
+        return mf_fail(err, MF_EIO, "%s: cannot open: %s", path, strerror(errno));
+    }
+    struct stat st;
+    if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(fp);
+        sidecar_free(&sc);
+        return mf_fail(err, MF_EIO, "%s: is a directory; expected a file", path);
+    }
+    size_t hint = fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size : 0;
+    char *buf = NULL;
+    size_t len = 0;
+    rc = mf_slurp(fp, path, hint, &buf, &len, err);
+    fclose(fp);
+    if (rc == MF_OK)
+        rc = open_buf(path, buf, len, opts, &sc, flags, out, err);
+    free(buf);
+    sidecar_free(&sc);
+    return rc;
+}

@@ -1,0 +1,208 @@
+/* The reader layer's private interface: decoded text, the table an export
+ * parses into, the format modules, and the hooks by which the importer
+ * builds a dataset.  Nothing outside read/ includes this. */
+#ifndef MATFIT_READ_INTERNAL_H
+#define MATFIT_READ_INTERNAL_H
+
+#include <stddef.h>
+
+#include "matfit/dataset.h"
+#include "matfit/error.h"
+#include "matfit/import.h"
+
+/* ---- numbers (read/dataset.c) -------------------------------------- */
+
+/* A decimal number as the contract writes it (digits, '.', exponent);
+ * 0, -1 not a number, -2 not finite.  Leading and trailing blanks allowed. */
+int mf_number_parse(const char *s, size_t len, double *out);
+/* The same with `dec` as the decimal mark ('.' or ','). */
+int mf_number_parse_dec(const char *s, size_t len, char dec, double *out);
+
+/* ---- decoded text (read/text.c) ------------------------------------- */
+
+/* A file decoded to UTF-8 and split into lines.  Every LF, CRLF or bare CR
+ * ends one line, so line i (0-based) is the file's line i + 1 whatever its
+ * line ends. */
+struct mf_text {
+    char *buf;            /* the decoded text, lines NUL-terminated in place */
+    size_t nlines;
+    char **line;          /* nlines pointers into buf */
+    size_t *len;          /* their lengths */
+    const char *encoding; /* static string */
+};
+/* Decodes len bytes; MF_OK or MF_ENOMEM/MF_EINPUT (a NUL in 8-bit text). */
+int mf_text_decode(const char *name, const char *bytes, size_t len,
+                   struct mf_text *t, mf_error *err);
+void mf_text_free(struct mf_text *t);
+
+/* ---- the table an export parses into (read/table.c) ------------------ */
+
+struct mf_tmeta {
+    char *key, *value;
+    long line;
+};
+struct mf_tcol {
+    char *name, *unit;  /* as written, unit "" when none */
+    double *v;          /* NAN where a cell is empty or not a number */
+    long bad_line;      /* the first line whose cell is not a number, or 0 */
+    char *bad_text;     /* that cell */
+};
+struct mf_table {
+    const char *name;        /* the file, for messages */
+    const char *format;      /* static: the module's name */
+    const char *kind;        /* static or NULL: the kind the format says */
+    char delimiter, decimal;
+    struct mf_tmeta *meta;
+    size_t nmeta, capmeta;
+    struct mf_tcol *cols;
+    size_t ncols;
+    size_t nrows, caprows;
+    long *row_line;
+    int *marker;             /* per row: a block or segment id, or NULL */
+    long header_line;
+    char note[256];          /* what the module noticed, for `info` */
+};
+
+void mf_table_free(struct mf_table *tb);
+/* Adds metadata (copied); a key already present is kept, not replaced. */
+int mf_table_meta(struct mf_table *tb, const char *key, const char *value,
+                  long line);
+int mf_table_meta_n(struct mf_table *tb, const char *key, size_t klen,
+                    const char *value, size_t vlen, long line);
+const char *mf_table_meta_get(const struct mf_table *tb, const char *key);
+/* Sets the columns from names (and units, NULL or "" for none); a name of
+ * the form "Name (unit)", "Name [unit]" or "Name/unit" is split unless a
+ * unit is given. */
+int mf_table_columns(struct mf_table *tb, size_t n, char *const *names,
+                     char *const *units, long header_line);
+
+/* Fields of a line split by delim (' ' for runs of blanks); quotes "..."
+ * group a field and are removed.  At most max fields; returns the count
+ * (more than max when the line has more: then only max are stored).  The
+ * line is modified in place (fields are NUL-terminated within it). */
+size_t mf_split(char *line, char delim, char **field, size_t max);
+/* The delimiter that splits lines [a, b) into the most consistent, widest
+ * rows: tab, ';', ',', or ' ' for blanks. */
+char mf_sniff_delimiter(const struct mf_text *t, size_t a, size_t b);
+/* Non-zero when fields f[0..n) make a data row: at least two numbers
+ * (either decimal mark), and numbers in at least half of them (a time
+ * stamp or a label column may stand beside them). */
+int mf_data_fields(char *const *f, size_t n);
+/* Non-zero when the line splits into at least min fields that are all
+ * numbers with decimal mark dec (dec 0: either). */
+int mf_line_numeric(const char *line, char delim, char dec, size_t min);
+
+/* The shared row loop: lines [a, b) become rows of the table's columns,
+ * split by tb->delimiter with decimal mark tb->decimal (0: decided here
+ * from the cells, or an error saying --decimal decides).  A blank line is
+ * skipped; a line that does not start with a number ends the rows when
+ * stop_at_text is set (its index in *end), otherwise it is an error;
+ * marker, when non-negative, is stored for every row.  A row with fewer
+ * fields than columns is a located error. */
+int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
+                  size_t b, int stop_at_text, int marker, size_t *end,
+                  mf_error *err);
+/* Splits "Name (unit)" etc. into fresh strings. */
+void mf_name_unit(const char *s, char **name, char **unit);
+
+/* ---- the format modules (read/fmt_*.c) ------------------------------ */
+
+struct mf_format {
+    const char *name;
+    /* How sure the module is that this is its format, 0 (not) to 100. */
+    int (*detect)(const struct mf_text *t);
+    /* Fills tb (name, format already set) from t; MF_OK or a located
+     * error.  tb->delimiter/decimal hold the user's choice on entry. */
+    int (*parse)(const struct mf_text *t, struct mf_table *tb, mf_error *err);
+};
+extern const struct mf_format mf_fmt_ta, mf_fmt_netzsch, mf_fmt_setaram,
+    mf_fmt_mettler, mf_fmt_perkinelmer, mf_fmt_dil, mf_fmt_zwick,
+    mf_fmt_instron, mf_fmt_mts, mf_fmt_generic;
+
+struct mf_keymap {
+    const char *src, *dst;
+};
+
+/* The generic layout, which most modules reuse: a preamble of "key value"
+ * or "key: value" lines, a names row (with units, or a units row after
+ * it), then numeric rows (several blocks of the same width become marked
+ * blocks); trailer lines after the data are left.  keymap translates the
+ * preamble's keys (NULL: the generic English table only); units_default,
+ * NULL-terminated pairs {name, unit}, gives units the header leaves out. */
+struct mf_generic_cfg {
+    const struct mf_keymap *keymap;
+    const char *const *units_default;
+    size_t skip_lines;      /* lines at the top that are not key/value */
+};
+int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
+                     const struct mf_generic_cfg *cfg, mf_error *err);
+/* The longest run of numeric lines [*a, *b) by delimiter d (0: the best
+ * delimiter, returned); 0 when none has two fields. */
+char mf_find_data(const struct mf_text *t, size_t from, char d, size_t *a,
+                  size_t *b);
+/* The generic English key table (thickness, width, mass, ...). */
+extern const struct mf_keymap mf_keys_common[];
+
+/* Translation of an export's header keys onto the contract's metadata:
+ * src is matched case-insensitively (a trailing '*' matches any tail);
+ * dst a contract key; a number with a unit in the value, or the entry's
+ * unit, is converted to the unit dst names (mf_unit_factor). */
+/* Applies map to every table metadata entry, adding the contract keys. */
+void mf_table_translate(struct mf_table *tb, const struct mf_keymap *map);
+
+/* ---- units (read/units.c) -------------------------------------------- */
+
+/* scale and offset that turn a value in `unit` into the unit of the
+ * contract name `canon` (e.g. "temperature_C", "mass_mg"); 0 on success,
+ * -1 when the units are not of one dimension, +1 when the conversion needs
+ * a quantity the caller must supply (per mass, relative length). */
+int mf_unit_factor(const char *unit, const char *canon, double *scale,
+                   double *offset);
+/* The dimension a unit names: "temperature", "time", "power", "specific
+ * power", "length", "relative", "force", "stress", "resistance", "current",
+ * "voltage", "mass", "rate", "pressure", "angle", or NULL. */
+const char *mf_unit_dimension(const char *unit);
+
+/* ---- segments (read/segment.c) --------------------------------------- */
+
+/* Segments of the rows: runs of equal marker where given, else heating,
+ * cooling and isothermal runs of T (x: time, or NULL for the row index),
+ * judged against the channel's own noise.  *seg is allocated. */
+int mf_segments_find(const double *T, const double *x, const int *marker,
+                     const long *row_line, size_t n, mf_segment **seg,
+                     size_t *nseg);
+
+/* ---- the dataset's builder hooks (read/dataset.c) ------------------- */
+
+mf_dataset *mf_dataset_new(const char *path, const char *kind);
+int mf_dataset_add_meta(mf_dataset *ds, const char *key, const char *value,
+                        long line);
+/* Replaces the value of key if present, else adds it. */
+int mf_dataset_set_meta(mf_dataset *ds, const char *key, const char *value,
+                        long line);
+/* Takes v (nrows values, malloc'd) as a column read by the kind. */
+int mf_dataset_add_column(mf_dataset *ds, const char *name, double *v);
+/* Takes row_line (n entries, malloc'd); header_line for messages. */
+void mf_dataset_set_rows(mf_dataset *ds, size_t n, long *row_line,
+                         long header_line);
+/* Reverses the order of the rows. */
+void mf_dataset_reverse_rows(mf_dataset *ds);
+/* Keeps rows [a, b] only. */
+void mf_dataset_keep_rows(mf_dataset *ds, size_t a, size_t b);
+/* The kind's checks (keys, columns, rows) as the contract reader does. */
+int mf_dataset_validate(mf_dataset *ds, mf_error *err);
+/* The source description: taken by the dataset. */
+struct mf_source_owned;
+void mf_dataset_set_source(mf_dataset *ds, struct mf_source_owned *src);
+const char *mf_source_str(struct mf_source_owned *s, const char *str);
+
+struct mf_source_owned {
+    mf_source pub;
+    mf_source_col *cols;
+    mf_segment *segs;
+    char **strings;   /* everything the description points at */
+    size_t nstrings;
+};
+void mf_source_free(struct mf_source_owned *s);
+
+#endif

@@ -1,0 +1,169 @@
+/* Segments of a recording: heat–cool–heat, isothermal holds, marked blocks.
+ *
+ * Where the export marks its segments (a NETZSCH `Segment` column, TA or
+ * PerkinElmer stage blocks, a Bluehill cycle count) the runs of equal
+ * marker are the segments.  Otherwise the temperature decides: its local
+ * rate, a least-squares slope over a window of rows (so that jitter between
+ * samples does not count), is compared with a threshold set by the
+ * channel's own noise (the standard error of that slope for white noise of
+ * the second-difference noise level) and by the scan itself (5 % of the
+ * fastest sustained rate, so that a hold is not a slow ramp).  Runs shorter
+ * than the window are absorbed by their neighbours.  ISO 11357-1 numbers
+ * the heating and cooling runs of a programme as its segments.
+ */
+#include "internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/stats.h"
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Appends segment [a, b] to *seg. */
+static int push(mf_segment **seg, size_t *nseg, size_t *cap, size_t a, size_t b,
+                const double *T, const long *row_line, const char *type)
+{
+    if (*nseg == *cap) {
+        size_t c = *cap ? 2 * *cap : 8;
+        mf_segment *s = realloc(*seg, c * sizeof *s);
+        if (!s)
+            return MF_ENOMEM;
+        *seg = s;
+        *cap = c;
+    }
+    (*seg)[(*nseg)++] = (mf_segment){a, b, row_line[a], row_line[b], type,
+                                     T ? T[a] : NAN, T ? T[b] : NAN};
+    return MF_OK;
+}
+
+/* Heating, cooling and isothermal runs of rows [0, n) of T (x: time or
+ * NULL), appended to *seg with row numbers offset by off. */
+static int by_temperature(const double *T, const double *x, const long *row_line,
+                          size_t off, size_t n, mf_segment **seg, size_t *nseg,
+                          size_t *cap)
+{
+    double sd = n >= 3 ? mf_noise_sd_diff2(T, n) : 0;
+    if (n < 3)
+        return push(seg, nseg, cap, off, off + n - 1, T - off, row_line, "isothermal");
+    /* the local rate by a windowed least-squares slope (prefix sums) */
+    size_t w = n / 100 > 5 ? n / 100 : 5;
+    if (w > 500)
+        w = 500;
+    double *S = malloc(4 * (n + 1) * sizeof *S);
+    double *r = malloc(n * sizeof *r), *ar = malloc(n * sizeof *ar);
+    int *cls = malloc(n * sizeof *cls);
+    if (!S || !r || !ar || !cls) {
+        free(S);
+        free(r);
+        free(ar);
+        free(cls);
+        return MF_ENOMEM;
+    }
+    double *Sx = S, *St = S + (n + 1), *Sxx = S + 2 * (n + 1), *Sxt = S + 3 * (n + 1);
+    Sx[0] = St[0] = Sxx[0] = Sxt[0] = 0;
+    double x0 = x ? x[0] : 0;
+    for (size_t i = 0; i < n; i++) {
+        double xi = (x ? x[i] : (double)i) - x0, ti = T[i] - T[0];
+        Sx[i + 1] = Sx[i] + xi;
+        St[i + 1] = St[i] + ti;
+        Sxx[i + 1] = Sxx[i] + xi * xi;
+        Sxt[i + 1] = Sxt[i] + xi * ti;
+    }
+    double dxm = x && n > 1 ? fabs(x[n - 1] - x[0]) / (double)(n - 1) : 1;
+    if (!(dxm > 0))
+        dxm = 1;
+    for (size_t i = 0; i < n; i++) {
+        size_t a = i > w ? i - w : 0, b = i + w < n ? i + w + 1 : n;
+        double m = (double)(b - a);
+        double sx = Sx[b] - Sx[a], st = St[b] - St[a];
+        double sxx = Sxx[b] - Sxx[a], sxt = Sxt[b] - Sxt[a];
+        double den = sxx - sx * sx / m;
+        r[i] = den > 0 ? (sxt - sx * st / m) / den : 0;
+        ar[i] = fabs(r[i]);
+    }
+    qsort(ar, n, sizeof *ar, cmp_double);
+    double p95 = ar[(size_t)(0.95 * (double)(n - 1))];
+    double m = (double)(2 * w + 1);
+    double se = sd * sqrt(12.0 / (m * m * m)) / dxm;
+    /* a programme's slowest ramp is ~0.01 K/min (micro-DSC 0.1 K/min and
+     * up): below 0.02 K/min = 3.3e-4 K/s a run is a hold */
+    double floor_rate = x ? 0.02 / 60 : 0;
+    double th = fmax(fmax(5 * se, 0.05 * p95), floor_rate);
+    for (size_t i = 0; i < n; i++)
+        cls[i] = r[i] > th ? 1 : r[i] < -th ? -1 : 0;
+    /* absorb runs shorter than the window into the run before them (the
+     * first run into the one after it), until none is left */
+    for (int pass = 0; pass < 8; pass++) {
+        int changed = 0;
+        size_t a = 0;
+        for (size_t i = 1; i <= n; i++) {
+            if (i < n && cls[i] == cls[a])
+                continue;
+            if (i - a < w && !(a == 0 && i == n)) {
+                int to = a > 0 ? cls[a - 1] : cls[i];
+                for (size_t k = a; k < i; k++)
+                    cls[k] = to;
+                changed = 1;
+            }
+            a = i;
+        }
+        if (!changed)
+            break;
+    }
+    /* a ramp of under 1 K is a controller settling, not a segment */
+    for (size_t a = 0, i = 1; i <= n; i++)
+        if (i == n || cls[i] != cls[a]) {
+            if (cls[a] != 0 && fabs(T[i - 1] - T[a]) < 1.0)
+                for (size_t k = a; k < i; k++)
+                    cls[k] = 0;
+            a = i;
+        }
+    int rc = MF_OK;
+    size_t a = 0;
+    for (size_t i = 1; i <= n && rc == MF_OK; i++)
+        if (i == n || cls[i] != cls[a]) {
+            const char *type = cls[a] > 0 ? "heating" : cls[a] < 0 ? "cooling" : "isothermal";
+            rc = push(seg, nseg, cap, off + a, off + i - 1, T - off, row_line, type);
+            a = i;
+        }
+    free(S);
+    free(r);
+    free(ar);
+    free(cls);
+    return rc;
+}
+
+int mf_segments_find(const double *T, const double *x, const int *marker,
+                     const long *row_line, size_t n, mf_segment **seg,
+                     size_t *nseg)
+{
+    *seg = NULL;
+    *nseg = 0;
+    size_t cap = 0;
+    if (n == 0)
+        return MF_OK;
+    int marked = 0;
+    for (size_t i = 0; marker && i < n; i++)
+        if (marker[i] != marker[0])
+            marked = 1;
+    if (!marked && T)
+        return by_temperature(T, x, row_line, 0, n, seg, nseg, &cap);
+    /* marked blocks, each divided by its temperature where there is one */
+    size_t a = 0;
+    for (size_t i = 1; i <= n; i++)
+        if (i == n || (marker && marker[i] != marker[a])) {
+            int rc = T ? by_temperature(T + a, x ? x + a : NULL, row_line, a, i - a, seg,
+                                        nseg, &cap)
+                       : push(seg, nseg, &cap, a, i - 1, NULL, row_line, "block");
+            if (rc != MF_OK)
+                return MF_ENOMEM;
+            a = i;
+        }
+    return MF_OK;
+}

@@ -1,0 +1,532 @@
+/* The table an export parses into, and the pieces every format module
+ * shares: field splitting, delimiter and decimal-mark sniffing, "Name
+ * (unit)" headers, header-key translation and the one row loop. */
+#define _GNU_SOURCE /* strdup, strndup, strncasecmp */
+#include "internal.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+void mf_table_free(struct mf_table *tb)
+{
+    for (size_t i = 0; i < tb->nmeta; i++) {
+        free(tb->meta[i].key);
+        free(tb->meta[i].value);
+    }
+    free(tb->meta);
+    for (size_t j = 0; j < tb->ncols; j++) {
+        free(tb->cols[j].name);
+        free(tb->cols[j].unit);
+        free(tb->cols[j].v);
+        free(tb->cols[j].bad_text);
+    }
+    free(tb->cols);
+    free(tb->row_line);
+    free(tb->marker);
+    tb->meta = NULL;
+    tb->cols = NULL;
+    tb->row_line = NULL;
+    tb->marker = NULL;
+    tb->nmeta = tb->ncols = tb->nrows = 0;
+}
+
+static char *trim_n(const char *s, size_t n)
+{
+    while (n && (isspace((unsigned char)*s) || *s == '"')) {
+        s++;
+        n--;
+    }
+    while (n && (isspace((unsigned char)s[n - 1]) || s[n - 1] == '"'))
+        n--;
+    return strndup(s, n);
+}
+
+const char *mf_table_meta_get(const struct mf_table *tb, const char *key)
+{
+    for (size_t i = 0; i < tb->nmeta; i++)
+        if (strcmp(tb->meta[i].key, key) == 0)
+            return tb->meta[i].value;
+    return NULL;
+}
+
+int mf_table_meta_n(struct mf_table *tb, const char *key, size_t klen,
+                    const char *value, size_t vlen, long line)
+{
+    char *k = trim_n(key, klen), *v = trim_n(value, vlen);
+    if (!k || !v || !*k || mf_table_meta_get(tb, k)) {
+        int rc = (!k || !v) ? MF_ENOMEM : MF_OK;
+        free(k);
+        free(v);
+        return rc;
+    }
+    if (tb->nmeta == tb->capmeta) {
+        size_t cap = tb->capmeta ? 2 * tb->capmeta : 16;
+        struct mf_tmeta *m = realloc(tb->meta, cap * sizeof *m);
+        if (!m) {
+            free(k);
+            free(v);
+            return MF_ENOMEM;
+        }
+        tb->meta = m;
+        tb->capmeta = cap;
+    }
+    tb->meta[tb->nmeta++] = (struct mf_tmeta){k, v, line};
+    return MF_OK;
+}
+
+int mf_table_meta(struct mf_table *tb, const char *key, const char *value,
+                  long line)
+{
+    return mf_table_meta_n(tb, key, strlen(key), value, strlen(value), line);
+}
+
+/* "Temperature [°C]", "Time (min)", "temp(°C)", "Temp./°C", "Mass/%":
+ * the name and the unit.  A '/' separates a unit only when what follows
+ * is short and has no blank-separated words (NETZSCH writes
+ * "Gas Flow(purge2)/(ml/min)"). */
+void mf_name_unit(const char *s, char **name, char **unit)
+{
+    size_t n = strlen(s);
+    while (n && isspace((unsigned char)s[n - 1]))
+        n--;
+    const char *u = NULL;
+    size_t un = 0, nn = n;
+    if (n && (s[n - 1] == ')' || s[n - 1] == ']')) {
+        char open = s[n - 1] == ')' ? '(' : '[';
+        int depth = 0;
+        for (size_t i = n; i-- > 0;) {
+            if (s[i] == s[n - 1])
+                depth++;
+            else if (s[i] == open && --depth == 0) {
+                u = s + i + 1;
+                un = n - 1 - (i + 1);
+                nn = i;
+                break;
+            }
+        }
+        /* "Gas Flow(purge2)/(ml/min)": the unit follows a '/' */
+        if (u && nn && s[nn - 1] == '/')
+            nn--;
+    }
+    if (!u) {
+        const char *sl = strrchr(s, '/');
+        if (sl && sl > s && (size_t)(s + n - sl) <= 12 && !memchr(sl, ' ', (size_t)(s + n - sl))) {
+            u = sl + 1;
+            un = (size_t)(s + n - u);
+            nn = (size_t)(sl - s);
+        }
+    }
+    *name = trim_n(s, nn);
+    *unit = u ? trim_n(u, un) : strdup("");
+}
+
+int mf_table_columns(struct mf_table *tb, size_t n, char *const *names,
+                     char *const *units, long header_line)
+{
+    tb->cols = calloc(n ? n : 1, sizeof *tb->cols);
+    if (!tb->cols)
+        return MF_ENOMEM;
+    tb->ncols = n;
+    for (size_t j = 0; j < n; j++) {
+        struct mf_tcol *c = &tb->cols[j];
+        if (units && units[j] && units[j][0]) {
+            char *u = trim_n(units[j], strlen(units[j]));
+            /* a units row writes "(sec)", "[°C]", "/°C" */
+            if (u && (u[0] == '(' || u[0] == '[' || u[0] == '/')) {
+                size_t l = strlen(u);
+                memmove(u, u + 1, l);
+                if (l > 1 && (u[l - 2] == ')' || u[l - 2] == ']'))
+                    u[l - 2] = '\0';
+            }
+            c->name = trim_n(names[j], strlen(names[j]));
+            c->unit = u;
+        } else {
+            mf_name_unit(names[j] ? names[j] : "", &c->name, &c->unit);
+        }
+        if (!c->name || !c->unit)
+            return MF_ENOMEM;
+    }
+    tb->header_line = header_line;
+    return MF_OK;
+}
+
+size_t mf_split(char *line, char delim, char **field, size_t max)
+{
+    size_t nf = 0;
+    char *p = line;
+    if (delim == ' ') {
+        for (;;) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (!*p)
+                break;
+            char *a = p;
+            if (*p == '"') {
+                a = ++p;
+                while (*p && *p != '"')
+                    p++;
+                if (*p)
+                    *p++ = '\0';
+            }
+            while (*p && *p != ' ' && *p != '\t')
+                p++;
+            if (*p)
+                *p++ = '\0';
+            if (nf < max)
+                field[nf] = a;
+            nf++;
+        }
+        return nf;
+    }
+    for (;;) {
+        while (*p == ' ' || (*p == '\t' && delim != '\t'))
+            p++;
+        char *a = p, *e;
+        if (*p == '"') {
+            a = ++p;
+            while (*p && !(*p == '"' && p[1] != '"'))
+                p += *p == '"' ? 2 : 1;
+            e = p;
+            if (*p)
+                p++;
+            while (*p && *p != delim)
+                p++;
+        } else {
+            while (*p && *p != delim)
+                p++;
+            e = p;
+            while (e > a && (e[-1] == ' ' || (e[-1] == '\t' && delim != '\t')))
+                e--;
+        }
+        int more = *p == delim;
+        *e = '\0';
+        if (nf < max)
+            field[nf] = a;
+        nf++;
+        if (!more)
+            break;
+        p++;
+    }
+    return nf;
+}
+
+/* How many fields line s splits into by d (a copy is split). */
+static size_t count_fields(const char *s, size_t n, char d)
+{
+    size_t nf = 0;
+    int inq = 0, any = 0;
+    if (d == ' ') {
+        int in = 0;
+        for (size_t i = 0; i < n; i++) {
+            int blank = s[i] == ' ' || s[i] == '\t';
+            if (!blank && !in)
+                nf++;
+            in = !blank;
+        }
+        return nf;
+    }
+    for (size_t i = 0; i < n; i++) {
+        any = 1;
+        if (s[i] == '"')
+            inq = !inq;
+        else if (s[i] == d && !inq)
+            nf++;
+    }
+    return any ? nf + 1 : 0;
+}
+
+char mf_sniff_delimiter(const struct mf_text *t, size_t a, size_t b)
+{
+    static const char cand[] = {'\t', ';', ',', ' '};
+    char best = ',';
+    double bestscore = -1;
+    for (size_t c = 0; c < sizeof cand; c++) {
+        size_t mode = 0, nmode = 0, lines = 0;
+        size_t counts[64] = {0};
+        for (size_t i = a; i < b && lines < 200; i++) {
+            if (t->len[i] == 0)
+                continue;
+            size_t k = count_fields(t->line[i], t->len[i], cand[c]);
+            lines++;
+            counts[k < 63 ? k : 63]++;
+        }
+        for (size_t k = 2; k < 64; k++)
+            if (counts[k] > nmode) {
+                nmode = counts[k];
+                mode = k;
+            }
+        /* consistent rows of several fields; tabs and semicolons beat
+         * blanks, which also sit inside names */
+        double score = lines ? (double)nmode / (double)lines * (double)(mode > 1) : 0;
+        score += cand[c] == ' ' ? -0.05 : 0;
+        score += (double)mode * 1e-4;
+        if (score > bestscore + 1e-9) {
+            bestscore = score;
+            best = cand[c];
+        }
+    }
+    return best;
+}
+
+int mf_data_fields(char *const *f, size_t n)
+{
+    size_t num = 0;
+    double v;
+    for (size_t k = 0; k < n; k++) {
+        size_t l = strlen(f[k]);
+        if (mf_number_parse(f[k], l, &v) == 0 || mf_number_parse_dec(f[k], l, ',', &v) == 0)
+            num++;
+    }
+    return num >= 2 && 2 * num >= n;
+}
+
+static int is_num_dec(const char *s, size_t n, char dec)
+{
+    double v;
+    if (dec)
+        return mf_number_parse_dec(s, n, dec, &v) == 0;
+    return mf_number_parse(s, n, &v) == 0 || mf_number_parse_dec(s, n, ',', &v) == 0;
+}
+
+int mf_line_numeric(const char *line, char delim, char dec, size_t min)
+{
+    char tmp[4096];
+    size_t n = strlen(line);
+    if (n >= sizeof tmp)
+        n = sizeof tmp - 1;
+    memcpy(tmp, line, n);
+    tmp[n] = '\0';
+    char *f[256];
+    size_t nf = mf_split(tmp, delim, f, 256);
+    if (nf > 256)
+        nf = 256;
+    size_t good = 0;
+    for (size_t i = 0; i < nf; i++) {
+        size_t l = strlen(f[i]);
+        if (l == 0 && i + 1 == nf)
+            continue; /* a trailing delimiter */
+        if (!is_num_dec(f[i], l, dec))
+            return 0;
+        good++;
+    }
+    return good >= min;
+}
+
+/* The decimal mark, from the cells of lines [a, b): a comma is a decimal
+ * mark when some cell reads "0,5" or has other than three digits after
+ * it (a thousands separator groups three); 0 when the cells cannot tell. */
+static char sniff_decimal(const struct mf_text *t, size_t a, size_t b, char delim,
+                          int *ambiguous)
+{
+    int point = 0, comma = 0, group = 0;
+    size_t seen = 0;
+    *ambiguous = 0;
+    if (delim == ',')
+        return '.';
+    for (size_t i = a; i < b && seen < 400; i++) {
+        const char *s = t->line[i];
+        size_t n = t->len[i];
+        if (!n)
+            continue;
+        seen++;
+        for (size_t k = 0; k < n; k++) {
+            if (s[k] == '.' && k + 1 < n && isdigit((unsigned char)s[k + 1]))
+                point = 1;
+            if (s[k] == ',' && k > 0 && isdigit((unsigned char)s[k - 1]) && k + 1 < n &&
+                isdigit((unsigned char)s[k + 1])) {
+                size_t d = 0;
+                while (k + 1 + d < n && isdigit((unsigned char)s[k + 1 + d]))
+                    d++;
+                size_t st = k;
+                while (st > 0 && isdigit((unsigned char)s[st - 1]))
+                    st--;
+                int lead0 = s[st] == '0' && k - st == 1;
+                if (d != 3 || lead0)
+                    comma = 1;
+                else
+                    group = 1;
+            }
+        }
+    }
+    if (comma && !point)
+        return ',';
+    if (point && !comma && !group)
+        return '.';
+    if (point && group && !comma)
+        *ambiguous = 1; /* "1,234.5": grouping with a point */
+    if (!point && !comma && group)
+        *ambiguous = 1; /* "1,234" alone */
+    if (point && comma)
+        *ambiguous = 1;
+    return *ambiguous ? 0 : '.';
+}
+
+static int grow(struct mf_table *tb)
+{
+    if (tb->nrows < tb->caprows)
+        return MF_OK;
+    size_t cap = tb->caprows ? 2 * tb->caprows : 1024;
+    long *rl = realloc(tb->row_line, cap * sizeof *rl);
+    if (!rl)
+        return MF_ENOMEM;
+    tb->row_line = rl;
+    int *mk = realloc(tb->marker, cap * sizeof *mk);
+    if (!mk)
+        return MF_ENOMEM;
+    tb->marker = mk;
+    for (size_t j = 0; j < tb->ncols; j++) {
+        double *v = realloc(tb->cols[j].v, cap * sizeof *v);
+        if (!v)
+            return MF_ENOMEM;
+        tb->cols[j].v = v;
+    }
+    tb->caprows = cap;
+    return MF_OK;
+}
+
+int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
+                  size_t b, int stop_at_text, int marker, size_t *end,
+                  mf_error *err)
+{
+    if (!tb->delimiter)
+        tb->delimiter = mf_sniff_delimiter(t, a, b);
+    if (!tb->decimal) {
+        int amb;
+        tb->decimal = sniff_decimal(t, a, b, tb->delimiter, &amb);
+        if (amb)
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%zu: the decimal mark cannot be told from the "
+                           "numbers (a comma with three digits after it may "
+                           "group thousands); --decimal , or --decimal . decides",
+                           tb->name, a + 1);
+    }
+    size_t maxf = tb->ncols + 8;
+    char **f = malloc(maxf * sizeof *f);
+    size_t cap = 256;
+    char *tmp = malloc(cap);
+    if (!f || !tmp) {
+        free(f);
+        free(tmp);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+    }
+    int rc = MF_OK;
+    size_t i;
+    for (i = a; i < b; i++) {
+        size_t n = t->len[i];
+        const char *s = t->line[i];
+        size_t lead = 0;
+        while (lead < n && (s[lead] == ' ' || s[lead] == '\t'))
+            lead++;
+        if (lead == n)
+            continue;
+        if (n + 1 > cap) {
+            cap = 2 * (n + 1);
+            char *nt = realloc(tmp, cap);
+            if (!nt) {
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+                break;
+            }
+            tmp = nt;
+        }
+        memcpy(tmp, s, n + 1);
+        size_t nf = mf_split(tmp, tb->delimiter, f, maxf);
+        size_t stored = nf < maxf ? nf : maxf;
+        /* a trailing delimiter gives one empty field more */
+        while (stored > tb->ncols && stored && f[stored - 1][0] == '\0')
+            stored--;
+        if (stop_at_text && !mf_data_fields(f, stored))
+            break;
+        if (stored < tb->ncols) {
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s:%zu: row has %zu field%s; expected %zu as in the "
+                         "header on line %ld",
+                         tb->name, i + 1, stored, stored == 1 ? "" : "s",
+                         tb->ncols, tb->header_line);
+            break;
+        }
+        if ((rc = grow(tb)) != MF_OK) {
+            rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+            break;
+        }
+        for (size_t j = 0; j < tb->ncols; j++) {
+            struct mf_tcol *c = &tb->cols[j];
+            double v;
+            int pr = mf_number_parse_dec(f[j], strlen(f[j]), tb->decimal, &v);
+            if (pr != 0) {
+                v = NAN;
+                if (!c->bad_line) {
+                    c->bad_line = (long)i + 1;
+                    c->bad_text = strndup(f[j], 40);
+                }
+            }
+            c->v[tb->nrows] = v;
+        }
+        tb->row_line[tb->nrows] = (long)i + 1;
+        tb->marker[tb->nrows] = marker;
+        tb->nrows++;
+    }
+    free(f);
+    free(tmp);
+    if (end)
+        *end = i;
+    return rc;
+}
+
+static int key_matches(const char *pat, const char *key)
+{
+    size_t pl = strlen(pat);
+    if (pl && pat[pl - 1] == '*')
+        return strncasecmp(pat, key, pl - 1) == 0;
+    return strcasecmp(pat, key) == 0;
+}
+
+void mf_table_translate(struct mf_table *tb, const struct mf_keymap *map)
+{
+    size_t n0 = tb->nmeta;
+    for (size_t i = 0; i < n0; i++)
+        for (const struct mf_keymap *m = map; m->src; m++) {
+            if (!key_matches(m->src, tb->meta[i].key))
+                continue;
+            const char *val = tb->meta[i].value;
+            const char *us = strrchr(m->dst, '_');
+            double x, sc, of;
+            char num[64], unit[32] = "";
+            /* "20.8210 mg", "15,0(K/min)", "4.28": a number, then a unit */
+            size_t k = 0;
+            while (val[k] && (isdigit((unsigned char)val[k]) || val[k] == '.' ||
+                              val[k] == ',' || val[k] == '-' || val[k] == '+' ||
+                              val[k] == 'e' || val[k] == 'E') && k < sizeof num - 1) {
+                num[k] = val[k];
+                k++;
+            }
+            num[k] = '\0';
+            while (k && (num[k - 1] == 'e' || num[k - 1] == 'E' || num[k - 1] == ','))
+                num[--k] = '\0';
+            const char *rest = val + k;
+            while (*rest == ' ' || *rest == '(' || *rest == '[')
+                rest++;
+            size_t ul = strcspn(rest, ")] \t");
+            if (ul >= sizeof unit)
+                ul = sizeof unit - 1;
+            memcpy(unit, rest, ul);
+            unit[ul] = '\0';
+            if (!us || strcmp(m->dst, "exo") == 0 || strcmp(m->dst, "specimen") == 0 ||
+                strcmp(m->dst, "sample") == 0 || strcmp(m->dst, "material") == 0 ||
+                strcmp(m->dst, "standard") == 0 || strcmp(m->dst, "instrument") == 0) {
+                mf_table_meta(tb, m->dst, val, tb->meta[i].line);
+                break;
+            }
+            if (mf_number_parse_dec(num, strlen(num), strchr(num, ',') ? ',' : '.', &x) != 0)
+                break; /* "nicht bekannt": not a value */
+            if (unit[0] && mf_unit_factor(unit, m->dst, &sc, &of) == 0)
+                x = sc * x + of;
+            char buf[64];
+            snprintf(buf, sizeof buf, "%.10g", x);
+            mf_table_meta(tb, m->dst, buf, tb->meta[i].line);
+            break;
+        }
+}

@@ -1,0 +1,201 @@
+/* Decoding an export to UTF-8 lines.
+ *
+ * Instruments write UTF-16LE with a BOM (TA Universal Analysis, Setaram
+ * Calisto), UTF-8, or an 8-bit Windows code page (Latin-1/CP1252: the degree
+ * sign 0xB0, German umlauts).  NETZSCH Proteus writes its degree sign as
+ * 0x9B (the CP437 cent sign; '›' in CP1252): in 8-bit text that byte is read
+ * as '°', the one meaning it has in these files.  Text that is valid UTF-8
+ * (including an already mangled U+FFFD) is kept as it is.  Lines end in LF,
+ * CRLF or a bare CR (old Mac exports, mixed in some files); each counts as
+ * one line so that messages name the line an editor shows.
+ */
+#include "internal.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* CP1252's 0x80-0x9F as Unicode; 0 where undefined (then U+FFFD), and
+ * 0x9B as the degree sign (NETZSCH, see above). */
+static const uint16_t cp1252_hi[32] = {
+    0x20AC, 0, 0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021,
+    0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0, 0x017D, 0,
+    0, 0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014,
+    0x02DC, 0x2122, 0x0161, 0x00B0, 0x0153, 0, 0x017E, 0x0178};
+
+static size_t put_utf8(char *o, uint32_t c)
+{
+    if (c < 0x80) {
+        o[0] = (char)c;
+        return 1;
+    }
+    if (c < 0x800) {
+        o[0] = (char)(0xC0 | (c >> 6));
+        o[1] = (char)(0x80 | (c & 0x3F));
+        return 2;
+    }
+    if (c < 0x10000) {
+        o[0] = (char)(0xE0 | (c >> 12));
+        o[1] = (char)(0x80 | ((c >> 6) & 0x3F));
+        o[2] = (char)(0x80 | (c & 0x3F));
+        return 3;
+    }
+    o[0] = (char)(0xF0 | (c >> 18));
+    o[1] = (char)(0x80 | ((c >> 12) & 0x3F));
+    o[2] = (char)(0x80 | ((c >> 6) & 0x3F));
+    o[3] = (char)(0x80 | (c & 0x3F));
+    return 4;
+}
+
+static int valid_utf8(const unsigned char *s, size_t n)
+{
+    size_t i = 0;
+    while (i < n) {
+        unsigned char c = s[i];
+        size_t k;
+        if (c < 0x80) {
+            i++;
+            continue;
+        }
+        if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+            k = 1;
+        else if ((c & 0xF0) == 0xE0)
+            k = 2;
+        else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+            k = 3;
+        else
+            return 0;
+        if (i + k >= n)
+            return 0;
+        for (size_t j = 1; j <= k; j++)
+            if ((s[i + j] & 0xC0) != 0x80)
+                return 0;
+        i += k + 1;
+    }
+    return 1;
+}
+
+/* UTF-16 (le: little-endian) to UTF-8; unpaired surrogates become U+FFFD. */
+static char *from_utf16(const unsigned char *s, size_t n, int le, size_t *olen)
+{
+    char *o = malloc(n / 2 * 3 + 4), *p = o;
+    if (!o)
+        return NULL;
+    for (size_t i = 0; i + 1 < n; i += 2) {
+        uint32_t c = le ? (uint32_t)(s[i] | s[i + 1] << 8)
+                        : (uint32_t)(s[i] << 8 | s[i + 1]);
+        if (c >= 0xD800 && c < 0xDC00 && i + 3 < n) {
+            uint32_t d = le ? (uint32_t)(s[i + 2] | s[i + 3] << 8)
+                            : (uint32_t)(s[i + 2] << 8 | s[i + 3]);
+            if (d >= 0xDC00 && d < 0xE000) {
+                c = 0x10000 + ((c - 0xD800) << 10) + (d - 0xDC00);
+                i += 2;
+            } else {
+                c = 0xFFFD;
+            }
+        } else if (c >= 0xD800 && c < 0xE000) {
+            c = 0xFFFD;
+        }
+        p += put_utf8(p, c);
+    }
+    *olen = (size_t)(p - o);
+    return o;
+}
+
+static char *from_cp1252(const unsigned char *s, size_t n, size_t *olen)
+{
+    char *o = malloc(n * 3 + 1), *p = o;
+    if (!o)
+        return NULL;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t c = s[i];
+        if (c >= 0x80 && c < 0xA0)
+            c = cp1252_hi[c - 0x80] ? cp1252_hi[c - 0x80] : 0xFFFD;
+        p += put_utf8(p, c);
+    }
+    *olen = (size_t)(p - o);
+    return o;
+}
+
+void mf_text_free(struct mf_text *t)
+{
+    free(t->buf);
+    free(t->line);
+    free(t->len);
+    memset(t, 0, sizeof *t);
+}
+
+int mf_text_decode(const char *name, const char *bytes, size_t len,
+                   struct mf_text *t, mf_error *err)
+{
+    memset(t, 0, sizeof *t);
+    const unsigned char *b = (const unsigned char *)bytes;
+    size_t n = 0;
+    char *d;
+    if (len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) {
+        int le = b[0] == 0xFF;
+        t->encoding = le ? "UTF-16LE" : "UTF-16BE";
+        d = from_utf16(b + 2, len - 2, le, &n);
+    } else {
+        size_t skip = len >= 3 && b[0] == 0xEF && b[1] == 0xBB && b[2] == 0xBF ? 3 : 0;
+        if (memchr(b, '\0', len))
+            return mf_fail(err, MF_EINPUT,
+                           "%s: the file holds NUL bytes and no UTF-16 byte-order "
+                           "mark; expected text (a binary instrument file must "
+                           "be exported as text first)",
+                           name);
+        if (valid_utf8(b + skip, len - skip)) {
+            t->encoding = "UTF-8";
+            n = len - skip;
+            d = malloc(n + 1);
+            if (d)
+                memcpy(d, b + skip, n);
+        } else {
+            t->encoding = "Latin-1/CP1252";
+            d = from_cp1252(b, len, &n);
+        }
+    }
+    if (!d)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    d[n] = '\0';
+    t->buf = d;
+    size_t cap = 64;
+    t->line = malloc(cap * sizeof *t->line);
+    t->len = malloc(cap * sizeof *t->len);
+    if (!t->line || !t->len)
+        goto nomem;
+    size_t i = 0;
+    while (i < n) {
+        size_t a = i;
+        while (i < n && d[i] != '\n' && d[i] != '\r')
+            i++;
+        if (t->nlines == cap) {
+            cap *= 2;
+            char **l = realloc(t->line, cap * sizeof *l);
+            if (!l)
+                goto nomem;
+            t->line = l;
+            size_t *m = realloc(t->len, cap * sizeof *m);
+            if (!m)
+                goto nomem;
+            t->len = m;
+        }
+        t->line[t->nlines] = d + a;
+        t->len[t->nlines] = i - a;
+        t->nlines++;
+        if (i < n && d[i] == '\r' && i + 1 < n && d[i + 1] == '\n')
+            d[i++] = '\0';
+        if (i < n)
+            d[i++] = '\0';
+    }
+    for (size_t k = 0; k < t->nlines; k++)
+        if (memchr(t->line[k], '\0', t->len[k])) {
+            mf_text_free(t);
+            return mf_fail(err, MF_EINPUT, "%s:%zu: line holds a NUL character",
+                           name, k + 1);
+        }
+    return MF_OK;
+nomem:
+    mf_text_free(t);
+    return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+}
