@@ -32,6 +32,11 @@ const char cmd_batch_usage[] =
     "                        each fit's text report) and nothing else: no\n"
     "                        JSON reports, actuator model, diagnosis, figures\n"
     "  --png                 figures as PNG as well as SVG\n"
+    "Every file of DIR is read (a FORMATS.md file, or an instrument export\n"
+    "with what it lacks in a sidecar FILE.meta beside it); *.meta, *.md,\n"
+    "*.json and hidden files are not. The reading options below apply to\n"
+    "every file:\n"
+    CLI_READ_USAGE
     "  -h, --help            this help\n";
 
 int cmd_dsc(int, char **);
@@ -52,13 +57,32 @@ static struct {
     int bad;
 } found;
 
+/* Every file of the folder is a raw file (a FORMATS.md file or an export,
+ * whatever its name) except a sidecar (FILE.meta), a hidden file, and the
+ * documents and outputs that sit beside data (README.md, *.json, figures). */
+static int raw_candidate(const char *path)
+{
+    static const char *const skip[] = {".meta", ".md", ".json", ".html", ".svg",
+                                       ".png", ".pdf", ".gp", ".pc", NULL};
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    if (base[0] == '.')
+        return 0;
+    size_t l = strlen(base);
+    for (const char *const *e = skip; *e; e++) {
+        size_t el = strlen(*e);
+        if (l > el && strcmp(base + l - el, *e) == 0)
+            return 0;
+    }
+    return 1;
+}
+
 static int visit(const char *path, const struct stat *st, int flag,
                  struct FTW *f)
 {
     (void)st;
     (void)f;
-    size_t l = strlen(path);
-    if (flag != FTW_F || l < 4 || strcmp(path + l - 4, ".csv") != 0)
+    if (flag != FTW_F || !raw_candidate(path))
         return 0;
     if (found.n >= MAXFILES)
         return 1;
@@ -66,7 +90,7 @@ static int visit(const char *path, const struct stat *st, int flag,
      * it reads the rows, and leaves it out if they are bad */
     mf_error err = {0};
     mf_dataset *ds = NULL;
-    if (mf_dataset_read(path, MF_READ_HEAD, &ds, &err) != MF_OK) {
+    if (cli_open(path, MF_READ_HEAD, &ds, &err) != MF_OK) {
         cli_msg("skipped: %s", err.msg);
         found.bad = 1;
         return 0;
@@ -93,7 +117,10 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'n': b->no_report = 1; return CLI_OK;
     case 'q': b->params_only = b->no_report = 1; return CLI_OK;
     case 'p': b->png = 1; return CLI_OK;
-    default: return CLI_USAGE;
+    default: {
+        int h = cli_read_handle("batch", opt, arg);
+        return h >= 0 ? h : CLI_USAGE;
+    }
     }
 }
 
@@ -106,7 +133,9 @@ static int cmp_path(const void *a, const void *b)
 static int run_kind(int (*cmd)(int, char **), const char *name, const char *kind,
                     const char *out, const char *const *fixed, size_t nfixed, int json)
 {
-    char **argv = calloc(nfixed + found.n + 8, sizeof *argv);
+    /* the reading options passed on: two words each */
+    size_t nread = 2 * (cli_read_global.o.nmeta + cli_read_global.o.nmap) + 12;
+    char **argv = calloc(nfixed + found.n + 8 + nread, sizeof *argv);
     char txt[4200], js[4200];
     snprintf(txt, sizeof txt, "%s/%s.txt", out, name);
     snprintf(js, sizeof js, "%s/%s.json", out, name);
@@ -119,6 +148,7 @@ static int run_kind(int (*cmd)(int, char **), const char *name, const char *kind
         argv[argc++] = js;
     }
     argv[argc++] = "--skip-unreadable";
+    cli_read_argv(&cli_read_global, argv, &argc, argc + (int)nread);
     for (size_t i = 0; i < nfixed; i++)
         argv[argc++] = (char *)fixed[i];
     size_t nf = 0;
@@ -240,6 +270,7 @@ int cmd_batch(int argc, char **argv)
         {"no-report", no_argument, NULL, 'n'},
         {"params-only", no_argument, NULL, 'q'},
         {"png", no_argument, NULL, 'p'},
+        CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
     struct batch_opts bo = {.filler = "0.2"};
     struct cli_common c;
@@ -262,7 +293,7 @@ int cmd_batch(int argc, char **argv)
         return CLI_INPUT;
     }
     memset(&found, 0, sizeof found);
-    nftw(dir, visit, 16, FTW_PHYS);
+    nftw(dir, visit, 16, 0); /* symlinks followed (glibc visits each object once) */
     /* a stable order, whatever the file system returns */
     char *tmpk[MAXFILES];
     for (size_t i = 0; i < found.n; i++) {

@@ -1,6 +1,8 @@
 /* matfit modulus FILE...: Young's modulus of tensile specimens and E(T). */
 #include "cli.h"
 
+#include <unistd.h>
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,7 +71,8 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
     for (size_t i = 0; i < n; i++)
         all[i] = *(const mf_specimen *)res[i];
     double tg = mc->tg;
-    if (!isfinite(tg) && mc->params) {
+    /* a batch without DSC has no parameter file yet: no tg_dsc to take */
+    if (!isfinite(tg) && mc->params && access(mc->params, F_OK) == 0) {
         if (cli_params_wait)
             cli_params_wait(); /* tg_dsc may still be on its way (batch) */
         mf_params *P = NULL;

@@ -50,7 +50,7 @@ static size_t split_names(char *s, char **out, size_t max)
 static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
 {
     size_t a, b;
-    char d = mf_find_data(t, 0, tb->delimiter ? tb->delimiter : ' ', &a, &b);
+    char d = mf_find_data(t, 0, tb->delimiter ? tb->delimiter : ' ', tb->decimal, &a, &b);
     if (!d)
         return mf_fail(err, MF_EINPUT, "%s: a dilatometer export without rows of "
                        "numbers", tb->name);

@@ -59,15 +59,15 @@ static size_t numeric_width(const struct mf_text *t, size_t i, char d)
     return n;
 }
 
-char mf_find_data(const struct mf_text *t, size_t from, char d, size_t *a,
+char mf_find_data(const struct mf_text *t, size_t from, char d, char dec, size_t *a,
                   size_t *b)
 {
     static const char cand[] = {'\t', ';', ',', ' '};
     size_t best = 0;
     char bestd = 0;
     for (size_t c = 0; c < sizeof cand; c++) {
-        if (d && cand[c] != d)
-            continue;
+        if ((d && cand[c] != d) || (!d && dec == ',' && cand[c] == ','))
+            continue; /* a comma decimal mark is not the delimiter too */
         size_t i = from;
         /* a long file: look for the first run only in its first lines,
          * then measure that run to its end */
@@ -185,6 +185,58 @@ static void translate(struct mf_table *tb, const struct mf_keymap *km)
     mf_table_translate(tb, mf_keys_common);
 }
 
+/* A names row of blank-separated columns: names may hold single blanks
+ * ("Heat Flow [mW]"), so columns are split at runs of two or more blanks
+ * or tabs where that gives the rows' width; otherwise at every blank, a
+ * "(unit)" or "[unit]" token joining the name before it. */
+static size_t blank_names(const struct mf_text *t, size_t i, size_t width, char **buf,
+                          char **f, size_t max)
+{
+    *buf = strdup(t->line[i]);
+    if (!*buf)
+        return 0;
+    char *p = *buf;
+    size_t n = 0;
+    while (*p && n < max) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (!*p)
+            break;
+        f[n++] = p;
+        while (*p && *p != '\t' && !(p[0] == ' ' && (p[1] == ' ' || p[1] == '\t' || !p[1])))
+            p++;
+        if (*p)
+            *p++ = '\0';
+    }
+    if (n == width)
+        return n;
+    /* every blank, then with "(unit)" tokens joined to their names */
+    char *b2 = strdup(t->line[i]), *g[256];
+    if (!b2)
+        return n;
+    size_t m = mf_split(b2, ' ', g, 256);
+    m = m > 256 ? 256 : m;
+    size_t k = m;
+    if (m != width) {
+        k = 0;
+        for (size_t j = 0; j < m; j++) {
+            if (k && (g[j][0] == '(' || g[j][0] == '[')) {
+                g[j][-1] = ' '; /* rejoin: the split wrote a NUL there */
+                continue;
+            }
+            g[k++] = g[j];
+        }
+    }
+    if (k != width || k > max) {
+        free(b2);
+        return n; /* the two-blank split, the most faithful */
+    }
+    free(*buf);
+    *buf = b2;
+    memcpy(f, g, k * sizeof *f);
+    return k;
+}
+
 /* Where each blank-separated token of s ends (byte offsets). */
 static size_t token_ends(const char *s, size_t *end, size_t max)
 {
@@ -205,7 +257,7 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                      const struct mf_generic_cfg *cfg, mf_error *err)
 {
     size_t a, b;
-    char d = mf_find_data(t, cfg ? cfg->skip_lines : 0, tb->delimiter, &a, &b);
+    char d = mf_find_data(t, cfg ? cfg->skip_lines : 0, tb->delimiter, tb->decimal, &a, &b);
     if (!d)
         return mf_fail(err, MF_EINPUT,
                        "%s: no rows of numbers found%s%s",
@@ -223,7 +275,8 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                        tb->name, a + 1);
     char *b1 = NULL, *b2 = NULL, *f1[256], *f2[256];
     size_t width = numeric_width(t, a, d);
-    size_t n2 = fields_of(t, h - 1, d, &b2, f2, 256);
+    size_t n2 = d == ' ' ? blank_names(t, h - 1, width, &b2, f2, 256)
+                         : fields_of(t, h - 1, d, &b2, f2, 256);
     size_t n1 = 0, hline = h - 1, pre_end = h - 1;
     char **names = f2, **units = NULL;
     size_t nn = n2;
@@ -232,7 +285,8 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
         while (h1 > 0 && blank_line(t, h1 - 1))
             h1--;
         if (h1 > 0) {
-            n1 = fields_of(t, h1 - 1, d, &b1, f1, 256);
+            n1 = d == ' ' ? blank_names(t, h1 - 1, width, &b1, f1, 256)
+                          : fields_of(t, h1 - 1, d, &b1, f1, 256);
             names = f1;
             nn = n1;
             units = f2;

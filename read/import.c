@@ -90,10 +90,22 @@ static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
         return MF_OK;
     }
     size_t len;
-    int rc = mf_slurp(fp, sc->path, 0, &sc->buf, &len, err);
+    char *raw = NULL;
+    int rc = mf_slurp(fp, sc->path, 0, &raw, &len, err);
     fclose(fp);
     if (rc != MF_OK)
         return rc;
+    /* a NUL-terminated copy: the lines are cut in place */
+    sc->buf = malloc(len + 1);
+    if (!sc->buf) {
+        free(raw);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", sc->path);
+    }
+    memcpy(sc->buf, raw, len);
+    sc->buf[len] = '\0';
+    free(raw);
+    if (memchr(sc->buf, '\0', len))
+        return mf_fail(err, MF_EINPUT, "%s: holds a NUL byte; expected text", sc->path);
     size_t nl = 1;
     for (size_t i = 0; i < len; i++)
         nl += sc->buf[i] == '\n';
@@ -111,10 +123,11 @@ static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
         size_t n = strlen(s);
         while (n && (s[n - 1] == '\r' || s[n - 1] == ' ' || s[n - 1] == '\t'))
             s[--n] = '\0';
+        int hash = 0;
         while (*s == ' ' || *s == '\t' || *s == '#')
-            s++;
-        if (!*s)
-            continue;
+            hash |= *s++ == '#';
+        if (!*s || (hash && !strpbrk(s, "=:")))
+            continue; /* blank, or a comment */
         int is_map = strncmp(s, "map ", 4) == 0;
         if (is_map)
             s += 4;
@@ -310,7 +323,7 @@ static int derive_rate(mf_dataset *ds, struct mf_source_owned *src)
     if (!(stt > 0))
         return MF_OK;
     char buf[64];
-    snprintf(buf, sizeof buf, "%.6g", fabs(stT / stt) * 60);
+    snprintf(buf, sizeof buf, "%.10g", fabs(stT / stt) * 60);
     (void)src;
     if (mf_dataset_set_meta(ds, "rate_C_per_min", buf, 0) != MF_OK ||
         mf_dataset_set_meta(ds, "rate_source", "the temperature against time of the "
@@ -503,6 +516,25 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     src->pub.segment_used = -1;
     src->pub.sidecar = sc->path ? mf_source_str(src, sc->path) : NULL;
+    /* the command line's maps first (the first match binds), then the
+     * sidecar's */
+    mf_read_opts merged = o ? *o : (mf_read_opts){0};
+    const char **maps = NULL;
+    if (sc->nmap) {
+        size_t nm = (o ? o->nmap : 0) + sc->nmap;
+        maps = malloc(nm * sizeof *maps);
+        if (!maps) {
+            mf_source_free(src);
+            return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        }
+        for (size_t i = 0; o && i < o->nmap; i++)
+            maps[i] = o->map[i];
+        for (size_t i = 0; i < sc->nmap; i++)
+            maps[(o ? o->nmap : 0) + i] = sc->map[i];
+        merged.map = maps;
+        merged.nmap = nm;
+    }
+    o = &merged;
     mf_dataset *ds = NULL;
     int rc;
     if (is_contract(buf, len)) {
@@ -519,6 +551,7 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
     } else {
         rc = import_export(name, buf, len, o, sc, flags, &ds, src, err);
     }
+    free(maps);
     if (rc != MF_OK) {
         mf_dataset_free(ds);
         mf_source_free(src);

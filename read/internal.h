@@ -85,8 +85,8 @@ size_t mf_split(char *line, char delim, char **field, size_t max);
  * rows: tab, ';', ',', or ' ' for blanks. */
 char mf_sniff_delimiter(const struct mf_text *t, size_t a, size_t b);
 /* Non-zero when fields f[0..n) make a data row: at least two numbers
- * (either decimal mark), and numbers in at least half of them (a time
- * stamp or a label column may stand beside them). */
+ * (either decimal mark), and numbers in at least two thirds of them (a
+ * time stamp or a label column may stand beside them). */
 int mf_data_fields(char *const *f, size_t n);
 /* Non-zero when the line splits into at least min fields that are all
  * numbers with decimal mark dec (dec 0: either). */
@@ -137,8 +137,9 @@ struct mf_generic_cfg {
 int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                      const struct mf_generic_cfg *cfg, mf_error *err);
 /* The longest run of numeric lines [*a, *b) by delimiter d (0: the best
- * delimiter, returned); 0 when none has two fields. */
-char mf_find_data(const struct mf_text *t, size_t from, char d, size_t *a,
+ * delimiter, returned; never ',' when dec is ','); 0 when none has two
+ * fields. */
+char mf_find_data(const struct mf_text *t, size_t from, char d, char dec, size_t *a,
                   size_t *b);
 /* The generic English key table (thickness, width, mass, ...). */
 extern const struct mf_keymap mf_keys_common[];

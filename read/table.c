@@ -281,7 +281,7 @@ int mf_data_fields(char *const *f, size_t n)
         if (mf_number_parse(f[k], l, &v) == 0 || mf_number_parse_dec(f[k], l, ',', &v) == 0)
             num++;
     }
-    return num >= 2 && 2 * num >= n;
+    return num >= 2 && 3 * num >= 2 * n;
 }
 
 static int is_num_dec(const char *s, size_t n, char dec)
