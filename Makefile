@@ -134,7 +134,7 @@ fuzz: $(FUZZ_TARGETS)
 build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(dir $@)
 	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude -Iread $(PKG_CFLAGS) \
-	    -fsanitize=fuzzer,address,undefined $< $(LIB_SRC) -o $@ \
+	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $< $(LIB_SRC) -o $@ \
 	    $(PKG_LIBS) -lcsv -lm
 
 # The reference batch's report in headless Chromium, with a screenshot

@@ -47,7 +47,7 @@ static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
             mf_table_meta_n(tb, t->line[i], (size_t)(c - t->line[i]), c + 1,
                             strlen(c + 1), (long)i + 1);
     }
-    if (blk == (size_t)-1)
+    if (blk == (size_t)-1 || blk + 2 >= t->nlines)
         return mf_fail(err, MF_EINPUT, "%s: an MTS export without a data block "
                        "('Datenerfassung' and its names and units rows)", tb->name);
     /* the operator block's numbers carry the descriptor's decimal mark */

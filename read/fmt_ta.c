@@ -92,7 +92,6 @@ static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
             rc = mf_fail(err, MF_EINPUT, "%s: signal Sig%zu is not named in the "
                          "header; expected a line 'Sig%zu<TAB>Name (unit)'",
                          tb->name, j + 1, j + 1);
-            nsig = j;
             goto done;
         }
     if (nsig == 0) {

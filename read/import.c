@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 
 #include "matfit/slurp.h"
@@ -446,7 +447,8 @@ static int import_export(const char *name, const char *buf, size_t len,
         rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         goto done;
     }
-    memcpy(rl, tb.row_line, tb.nrows * sizeof *rl);
+    if (tb.nrows)
+        memcpy(rl, tb.row_line, tb.nrows * sizeof *rl);
     mf_dataset_set_rows(ds, tb.nrows, rl, tb.header_line);
     src->pub.format = f->name;
     src->pub.delimiter = tb.delimiter;
@@ -593,6 +595,18 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
         return mf_fail(err, MF_EIO, "%s: is a directory; expected a file", path);
     }
     size_t hint = fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size : 0;
+    /* a large regular file is mapped, not copied (as mf_dataset_read does:
+     * faster above a megabyte) */
+    if (hint > (1u << 20)) {
+        void *map = mmap(NULL, hint, PROT_READ, MAP_PRIVATE, fileno(fp), 0);
+        if (map != MAP_FAILED) {
+            fclose(fp);
+            rc = open_buf(path, map, hint, opts, &sc, flags, out, err);
+            munmap(map, hint);
+            sidecar_free(&sc);
+            return rc;
+        }
+    }
     char *buf = NULL;
     size_t len = 0;
     rc = mf_slurp(fp, path, hint, &buf, &len, err);

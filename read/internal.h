@@ -105,6 +105,12 @@ int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
 /* Splits "Name (unit)" etc. into fresh strings. */
 void mf_name_unit(const char *s, char **name, char **unit);
 
+/* A segment number from a column's value (-1 where it is not one). */
+static inline int mf_marker_of(double v)
+{
+    return v == v && v > -1e9 && v < 1e9 ? (int)v : -1;
+}
+
 /* ---- the format modules (read/fmt_*.c) ------------------------------ */
 
 struct mf_format {

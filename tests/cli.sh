@@ -92,7 +92,85 @@ if [ -x build/gen_reference ] || make -s build/gen_reference >/dev/null 2>&1; th
     n_gen=$(ls "$T/gen/cpla-ref" | wc -l); n_ds=$(ls datasets/cpla-ref | wc -l)
     [ "$n_gen" -eq "$n_ds" ] && ok || bad "datasets/cpla-ref has $n_ds files, the generator writes $n_gen"
 fi
-cmp -s docs/FORMATS.md "$SHARED/FORMATS.md" && ok || bad "docs/FORMATS.md is not in step with $SHARED/FORMATS.md"
+# docs/FORMATS.md holds the shared contract (every line of it but the old
+# --col sentence, which --map replaced) and the exports section after it
+grep -v -- '--col' "$SHARED/FORMATS.md" > "$T/contract.md"
+missing_lines=0
+while IFS= read -r line; do
+    grep -qxF -- "$line" docs/FORMATS.md || { missing_lines=$((missing_lines + 1)); echo "docs/FORMATS.md lacks: $line" >&2; }
+done < "$T/contract.md"
+[ "$missing_lines" -eq 0 ] && ok || bad "docs/FORMATS.md is not in step with $SHARED/FORMATS.md"
+grep -q -- '--col' docs/FORMATS.md && bad "docs/FORMATS.md still names --col" || ok
+has docs/FORMATS.md "## Instrument exports" "FORMATS.md documents the exports"
+
+# Instrument exports, read in place from ../shared/real/ as recorded.
+RD="$SHARED/real"
+if [ -d "$RD" ]; then
+    expect 0 "info TA container" "$M" info "$RD/tga/TAInstruments_example_file.txt"
+    has "$T/out" "format: TA Instruments" "TA format named"
+    has "$T/out" "encoding UTF-16LE" "TA encoding named"
+    has "$T/out" "marker rows" "TA marker rows said"
+    has "$T/out" "not a matfit test kind" "tga read, not fitted"
+    expect 0 "info NETZSCH" "$M" info "$RD/tga/netzsch_example3.txt"
+    has "$T/out" "delimiter ';'" "NETZSCH delimiter"
+    has "$T/out" "temperature_C          <- 'Temp.' in °C" "NETZSCH mapping with the 0x9B degree sign"
+    expect 0 "info Mettler" "$M" info "$RD/tga/MT_example_file.txt"
+    expect 0 "info PerkinElmer" "$M" info "$RD/tga/PerkinElmer_example_file.txt"
+    has "$T/out" "segments: " "PerkinElmer stages listed"
+    expect 0 "info Setaram" "$M" info "$RD/dsc/sample_dsc_setaram.txt"
+    has "$T/out" "the last heating" "DSC default segment said"
+    has "$T/out" "heat_flow_mW           <- 'HeatFlow' in mW" "Setaram default units"
+    # what an export lacks: said, exit 1; supplied, exit 0
+    expect 1 "info P85 without its mass" "$M" info "$RD/dsc/P85_4"
+    has "$T/err" "P85_4:2: metadata 'mass_mg' is required" "missing mass located"
+    has "$T/err" "--meta KEY=VALUE" "missing mass: the option named"
+    expect 0 "info P85 with --meta" "$M" info --meta mass_mg=45.1 "$RD/dsc/P85_4"
+    expect 0 "dsc P85" "$M" dsc --meta mass_mg=45.1 "$RD/dsc/P85_4"
+    has "$T/out" "peak   27" "P85 peak at 27 degC"
+    expect 0 "modulus testXpert" "$M" modulus --meta temperature_C=23 "$RD/tensile/example.csv"
+    has "$T/out" "1127" "testXpert E-Modul 1127 MPa"
+    expect 0 "tma DIL 805" "$M" tma --meta initial_height_mm=10 "$RD/dilatometry/dilation_file_example.asc"
+    has "$T/out" "CTE below  14.9" "DIL 805 CTE 1.5e-5 1/K"
+    expect 0 "tma DIL 805 cooling" "$M" tma "$RD/dilatometry/ejemplo_enfriamiento.asc"
+    expect 1 "tma DIL 805 no heating segment" "$M" tma --segment heating "$RD/dilatometry/ejemplo_enfriamiento.asc"
+    has "$T/err" "no heating segment" "no heating segment said"
+    expect 0 "ogden Ecoflex" "$M" ogden "$RD/hyperelastic/Ecoflex 00-30.csv"
+    expect 1 "resistance log without --map" "$M" resistivity --kind resistance "$RD/resistance/"*.dsv
+    has "$T/err" "is required for test = resistance" "what the log lacks named"
+    expect 0 "resistance log with --map" "$M" resistivity --kind resistance --map resistance_ohm=val4 \
+        --map temperature_C=dut_temp --meta length_mm=1 --meta width_mm=1 --meta thickness_mm=1 "$RD/resistance/"*.dsv
+    expect 1 "--map to a column that is not there" "$M" resistivity --kind resistance --map resistance_ohm=nope "$RD/resistance/"*.dsv
+    has "$T/err" "no column 'nope'" "bad --map named"
+    expect 0 "info --json export" "$M" info --json --meta temperature_C=20 "$RD/tensile/example4.csv"
+    has "$T/out" '"format": "MTS TestSuite (MPT export)"' "info json format"
+    has "$T/out" '"conversion": "kN x 1000' "info json conversion"
+    # a folder of exports, each with a sidecar for what it lacks: the batch
+    # runs unattended (links, not copies: the files are read in place)
+    mkdir "$T/exports"
+    ln -s "$(cd "$RD" && pwd)/tensile/example.csv" "$T/exports/film17.csv"
+    printf 'temperature_C = 23\n' > "$T/exports/film17.csv.meta"
+    ln -s "$(cd "$RD" && pwd)/dilatometry/dilation_file_example.asc" "$T/exports/sa540.asc"
+    printf '# DIL 805 specimen\ninitial_height_mm = 10\n' > "$T/exports/sa540.asc.meta"
+    ln -s "$(cd "$RD" && pwd)/resistance/mi6010rfm_rs_t5685_10r_rx_xg9330_100_tcr_3458a_sr1010_r2_jan2025.dsv" "$T/exports/tcr.dsv"
+    printf 'kind = resistance\nmap resistance_ohm = val4\nmap temperature_C = dut_temp\nlength_mm = 1\nwidth_mm = 1\nthickness_mm = 1\n' > "$T/exports/tcr.dsv.meta"
+    ln -s "$(cd "$RD" && pwd)/hyperelastic/Ecoflex 00-30.csv" "$T/exports/ecoflex.csv"
+    "$M" batch --params-only "$T/exports" -o "$T/exports-out" >"$T/out" 2>"$T/err"
+    "$M" params "$T/exports-out/params.json" > "$T/exports-params" 2>&1
+    for q in cte_below resistivity_alpha silicone; do
+        has "$T/exports-params" "$q" "batch of exports: $q in params.json"
+    done
+    cat "$T/out" "$T/err" > "$T/both"
+    has "$T/both" "4 raw files" "batch of exports found every export"
+else
+    echo "SKIPPED: $RD is absent (CI always has it)" >&2
+fi
+
+# the reading options: bad values are usage errors
+expect 2 "--decimal x" "$M" info --decimal x tests/data/good_tensile.csv
+expect 2 "--kind nonsense" "$M" dsc --kind nonsense tests/data/good_tensile.csv
+expect 2 "--meta without =" "$M" tma --meta novalue tests/data/good_tensile.csv
+expect 2 "--delimiter xy" "$M" info --delimiter xy tests/data/good_tensile.csv
+expect 2 "--kind on params" "$M" params --kind dsc tests/data/sample_params.json
 
 # Fits on the reference batch: exit codes, JSON keys, parameter file.
 R=datasets/cpla-ref

@@ -1,0 +1,49 @@
+/* libFuzzer target for the instrument-export reader: any byte string, with
+ * any of the reading options, must be read or refused with a message, never
+ * crash, leak or overrun.  The first byte chooses the options (kind, decimal
+ * mark, delimiter, segment, a --map); the rest is the file.
+ * Build: make fuzz; run: build/fuzz/fuzz_import tests/fuzz/corpus_import */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "matfit/import.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (size == 0)
+        return 0;
+    static const char *const kinds[] = {NULL, "dsc", "tma", "tensile", "resistance",
+                                        "uniaxial", "joule", "bending"};
+    static const char *const segs[] = {NULL, "1", "heating", "cooling", "last-heating",
+                                       "all", "2", "9"};
+    static const char *const maps[] = {"heat_flow_mW=Value*0.001", "temperature_C=T"};
+    static const char *const meta[] = {"mass_mg=5", "rate_C_per_min=10",
+                                       "initial_height_mm=1", "temperature_C=23",
+                                       "width_mm=1", "thickness_mm=1", "length_mm=1"};
+    uint8_t c = data[0];
+    mf_read_opts o = {0};
+    o.kind = kinds[c & 7];
+    o.decimal = (c >> 3 & 3) == 1 ? ',' : (c >> 3 & 3) == 2 ? '.' : 0;
+    o.delimiter = (c >> 5 & 1) ? ';' : 0;
+    o.segment = segs[(c >> 6 & 3) * 2 % 8];
+    o.map = maps;
+    o.nmap = c & 0x80 ? 2 : 0;
+    o.meta = meta;
+    o.nmeta = c & 0x40 ? 7 : 0;
+    for (unsigned flags = 0; flags < 2; flags++) {
+        mf_error err = {0};
+        mf_dataset *ds = NULL;
+        unsigned fl = flags ? MF_READ_LENIENT | MF_READ_ANY_KIND : 0;
+        if (mf_dataset_open_mem("fuzz.txt", (const char *)data + 1, size - 1, &o, fl, &ds,
+                                &err) == MF_OK) {
+            const mf_source *s = mf_dataset_source(ds);
+            for (size_t k = 0; s && k < s->nsegments; k++)
+                (void)s->segments[k].type;
+            for (size_t j = 0; j < mf_dataset_ncols(ds); j++)
+                (void)mf_dataset_column(ds, mf_dataset_colname(ds, j), NULL);
+            (void)mf_dataset_missing(ds, &err);
+            mf_dataset_free(ds);
+        }
+    }
+    return 0;
+}
