@@ -81,7 +81,13 @@ int cli_parse(const char *cmd, int argc, char **argv,
 struct cli_read {
     mf_read_opts o;
     const char **meta, **map; /* grown as options come (freed by cli_read_free) */
+    char **owned;             /* "key=value" strings made by cli_read_add_meta */
+    size_t nowned;
 };
+/* Adds metadata key=value (copied) to the global reading options, as a
+ * --meta would: for a command's own options that are metadata (modulus
+ * --machine-stiffness).  CLI_OK or CLI_USAGE (printed) when out of memory. */
+int cli_read_add_meta(const char *cmd, const char *key, const char *value);
 #define CLI_READ_LONGOPTS                                                      \
     {"kind", required_argument, NULL, 0x101},                                  \
         {"meta", required_argument, NULL, 0x102},                              \

@@ -28,6 +28,16 @@ const char cmd_modulus_usage[] =
     "                        else 55)\n"
     "  --params FILE         parameter file to take tg_dsc from\n"
     "  --write-params FILE   add 'E' (the chosen model) to FILE\n"
+    "  --machine-stiffness K the machine's stiffness in N/mm: a crosshead\n"
+    "                        extension is corrected by F/K (also the metadata\n"
+    "                        machine_stiffness_N_per_mm, e.g. in a sidecar)\n"
+    "  --machine-compliance FILE  a table of force and machine displacement\n"
+    "                        (any delimited text; metadata machine_compliance)\n"
+    "Each specimen's strength (the maximum stress) and strain there are\n"
+    "reported. A recording that unloads is read to the end of its first\n"
+    "loading, one whose extensometer comes off to the row before, and jitter\n"
+    "in the strain (an extensometer, a corrected crosshead) is not an\n"
+    "unloading; the report says what was used.\n"
     CLI_FIT_USAGE_TAIL;
 
 struct modulus_cli {
@@ -180,6 +190,15 @@ static int mopt(int opt, const char *arg, void *ctx)
     case 'r': return cli_number("modulus", "--room", arg, &mc->room);
     case 'g': return cli_number("modulus", "--tg", arg, &mc->tg);
     case 'P': mc->params = arg; return CLI_OK;
+    case 'K': {
+        double k;
+        if (cli_number("modulus", "--machine-stiffness", arg, &k))
+            return CLI_USAGE;
+        if (!(k > 0))
+            return cli_usage("modulus", "--machine-stiffness takes a positive N/mm");
+        return cli_read_add_meta("modulus", "machine_stiffness_N_per_mm", arg);
+    }
+    case 'C': return cli_read_add_meta("modulus", "machine_compliance", arg);
     default: return CLI_USAGE;
     }
 }
@@ -195,6 +214,8 @@ int cmd_modulus(int argc, char **argv)
         {"room", required_argument, NULL, 'r'},
         {"tg", required_argument, NULL, 'g'},
         {"params", required_argument, NULL, 'P'},
+        {"machine-stiffness", required_argument, NULL, 'K'},
+        {"machine-compliance", required_argument, NULL, 'C'},
         {0, 0, 0, 0}};
     struct modulus_cli mc = {.room = 25, .tg = NAN};
     mf_specimen_options_default(&mc.so);

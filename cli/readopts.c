@@ -1,6 +1,7 @@
 /* The reading options every command that reads raw files shares. */
 #include "cli.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -72,8 +73,28 @@ int cli_read_opt(struct cli_read *r, const char *cmd, int opt, const char *arg)
     }
 }
 
+int cli_read_add_meta(const char *cmd, const char *key, const char *value)
+{
+    struct cli_read *r = &cli_read_global;
+    size_t l = strlen(key) + strlen(value) + 2;
+    char *kv = malloc(l), **o = realloc(r->owned, (r->nowned + 1) * sizeof *o);
+    if (o)
+        r->owned = o;
+    if (!kv || !o || push(&r->meta, &r->o.nmeta, kv)) {
+        free(kv);
+        return cli_usage(cmd, "out of memory");
+    }
+    snprintf(kv, l, "%s=%s", key, value);
+    r->owned[r->nowned++] = kv;
+    r->o.meta = r->meta;
+    return CLI_OK;
+}
+
 void cli_read_free(struct cli_read *r)
 {
+    for (size_t i = 0; i < r->nowned; i++)
+        free(r->owned[i]);
+    free(r->owned);
     free(r->meta);
     free(r->map);
     memset(r, 0, sizeof *r);

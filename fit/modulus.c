@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "matfit/forms.h"
+#include "matfit/import.h"
 #include "matfit/stats.h"
 
 void mf_specimen_options_default(mf_specimen_options *o)
@@ -117,18 +118,91 @@ static void linear_part(const double *e, const double *s, size_t n,
  * directly, or from force and extension with the specimen's geometry
  * (ASTM D638 §11: stress on the original cross-section, strain on the
  * gauge length).  The caller frees both arrays. */
+/* The machine's displacement at each force, from its compliance table
+ * (force, displacement), interpolated linearly and extended beyond the
+ * table by its end segments.  disp[i] for F[i]. */
+static int compliance_table(mf_dataset *ds, const char *file, const double *F,
+                            size_t n, double *disp, mf_error *err)
+{
+    char path[1024];
+    const char *raw = mf_dataset_path(ds), *slash = strrchr(raw, '/');
+    if (file[0] != '/' && slash)
+        snprintf(path, sizeof path, "%.*s/%s", (int)(slash - raw), raw, file);
+    else
+        snprintf(path, sizeof path, "%s", file);
+    mf_read_opts o = {0};
+    o.kind = "tensile";
+    o.no_sidecar = 1;
+    mf_dataset *t = NULL;
+    int rc = mf_dataset_open(path, &o, MF_READ_LENIENT, &t, err);
+    if (rc != MF_OK)
+        return rc;
+    const double *tf = mf_dataset_has(t, "force_N") ? mf_dataset_column(t, "force_N", NULL) : NULL;
+    const double *tx = mf_dataset_has(t, "extension_mm")
+                           ? mf_dataset_column(t, "extension_mm", NULL) : NULL;
+    size_t m = mf_dataset_rows(t);
+    if (!tf || !tx || m < 2) {
+        mf_dataset_free(t);
+        return mf_fail(err, MF_EINPUT,
+                       "%s: a machine compliance table needs a force and a "
+                       "displacement column and two rows at least (for %s)",
+                       path, raw);
+    }
+    for (size_t k = 1; k < m; k++)
+        if (!(tf[k] > tf[k - 1])) {
+            long line = mf_dataset_row_line(t, k);
+            mf_dataset_free(t);
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: the compliance table's force does not increase; "
+                           "expected rows in increasing force",
+                           path, line);
+        }
+    for (size_t i = 0; i < n; i++) {
+        size_t k = 1;
+        while (k + 1 < m && tf[k] < F[i])
+            k++;
+        double w = (F[i] - tf[k - 1]) / (tf[k] - tf[k - 1]);
+        disp[i] = tx[k - 1] + w * (tx[k] - tx[k - 1]);
+    }
+    mf_dataset_free(t);
+    return MF_OK;
+}
+
 int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
                      size_t *nrows, mf_error *err)
 {
     int rc;
     size_t n = mf_dataset_rows(ds);
-    double *e = malloc(n * sizeof *e), *s = malloc(n * sizeof *s);
+    double *e = malloc((n ? n : 1) * sizeof *e), *s = malloc((n ? n : 1) * sizeof *s);
     if (!e || !s) {
         free(e);
         free(s);
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
-    if (mf_dataset_has(ds, "strain") && mf_dataset_has(ds, "stress_MPa")) {
+    double K;
+    const char *table = mf_dataset_meta_string(ds, "machine_compliance");
+    int stiff = mf_dataset_meta_string(ds, "machine_stiffness_N_per_mm") != NULL;
+    if (stiff && (rc = mf_dataset_meta_number(ds, "machine_stiffness_N_per_mm", &K, err))) {
+        free(e);
+        free(s);
+        return rc;
+    }
+    if (stiff && !(K > 0)) {
+        free(e);
+        free(s);
+        return mf_fail(err, MF_EINPUT, "%s: machine_stiffness_N_per_mm = %g; expected a "
+                       "positive stiffness", mf_dataset_path(ds), K);
+    }
+    int machine = stiff || table;
+    if (machine && !(mf_dataset_has(ds, "extension_mm") && mf_dataset_has(ds, "force_N"))) {
+        free(e);
+        free(s);
+        return mf_fail(err, MF_EINPUT,
+                       "%s: a machine compliance correction applies to a crosshead "
+                       "extension, and the file has no extension_mm and force_N",
+                       mf_dataset_path(ds));
+    }
+    if (!machine && mf_dataset_has(ds, "strain") && mf_dataset_has(ds, "stress_MPa")) {
         const double *ce = mf_dataset_column(ds, "strain", err);
         const double *cs = mf_dataset_column(ds, "stress_MPa", err);
         for (size_t i = 0; i < n; i++) {
@@ -151,8 +225,19 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
             free(s);
             return MF_EINPUT;
         }
+        /* the crosshead moves by the specimen's extension plus the
+         * machine's own deflection (ASTM D638 §A: compliance) */
+        if (table && (rc = compliance_table(ds, table, F, n, e, err)) != MF_OK) {
+            free(e);
+            free(s);
+            return rc;
+        }
+        /* extension from the first row: an export's crosshead position is
+         * not zeroed at the start of the test */
+        double x0 = n ? x[0] - (table ? e[0] : stiff ? F[0] / K : 0) : 0;
         for (size_t i = 0; i < n; i++) {
-            e[i] = x[i] / L;
+            double xm = table ? e[i] : stiff ? F[i] / K : 0;
+            e[i] = (x[i] - xm - x0) / L;
             s[i] = F[i] / (W * t) * 1e6; /* N/mm² = MPa */
         }
     }
@@ -160,6 +245,65 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
     *stress_Pa = s;
     *nrows = n;
     return MF_OK;
+}
+
+/* The first loading of a recording, at the scale of the strain's trend:
+ * jitter between samples (an extensometer, a compliance-corrected
+ * crosshead) is not an unloading; a fall of the trend (a moving mean of
+ * 2H+1 rows) below its running maximum by more than six noise sd (or 1e-4
+ * of the span) is.  Returns the rows of the first loading. */
+static size_t first_loading(const double *e, size_t n)
+{
+    if (n < 3)
+        return n;
+    double lo = e[0], hi = e[0];
+    for (size_t i = 1; i < n; i++) {
+        lo = fmin(lo, e[i]);
+        hi = fmax(hi, e[i]);
+    }
+    double tol = fmax(6 * mf_noise_sd_diff2(e, n), 1e-4 * (hi - lo));
+    size_t H = n >= 400 ? 8 : n / 50;
+    double *c = malloc((n + 1) * sizeof *c);
+    if (!c)
+        return n;
+    c[0] = 0;
+    for (size_t i = 0; i < n; i++)
+        c[i + 1] = c[i] + e[i];
+    double smax = -HUGE_VAL;
+    size_t at = n;
+    for (size_t i = 0; i < n; i++) {
+        size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
+        double m = (c[b] - c[a]) / (double)(b - a);
+        if (m > smax)
+            smax = m;
+        else if (m < smax - tol) {
+            at = i;
+            break;
+        }
+    }
+    free(c);
+    return at;
+}
+
+/* Where an extensometer came off: its strain frozen (unchanged) for 20
+ * rows or more while the stress over that run still rises by more than
+ * ten noise sd; n if never. */
+static size_t extensometer_off(const double *e, const double *s, size_t n, double noise)
+{
+    for (size_t i = 1; i < n;) {
+        size_t j = i;
+        while (j < n && e[j] == e[i - 1])
+            j++;
+        if (j - i >= 20) {
+            double top = s[i - 1];
+            for (size_t k = i; k < j; k++)
+                top = fmax(top, s[k]);
+            if (top - s[i - 1] > 10 * noise)
+                return i - 1;
+        }
+        i = j > i ? j : i + 1;
+    }
+    return n;
 }
 
 int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
@@ -182,21 +326,38 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     double *e, *s;
     if ((rc = mf_tensile_curve(ds, &e, &s, &n, err)))
         return rc;
-    /* the loading branch: up to the maximum stress */
+    /* strength: the maximum stress of the whole recording (ISO 527-1 σm) */
     size_t imax = 0;
     for (size_t i = 0; i < n; i++)
         if (s[i] > s[imax])
             imax = i;
-    n = imax + 1;
-    for (size_t i = 1; i < n; i++)
-        if (e[i] < e[i - 1]) {
-            free(e);
-            free(s);
-            return mf_fail(err, MF_EINPUT,
-                           "%s:%ld: strain decreases before the maximum "
-                           "stress; expected a monotonic tensile loading",
-                           path, mf_dataset_row_line(ds, i));
-        }
+    sp->strength_Pa = n ? s[imax] : NAN;
+    sp->strain_at_strength = n ? e[imax] : NAN;
+    if (mf_dataset_meta_string(ds, "machine_stiffness_N_per_mm") ||
+        mf_dataset_meta_string(ds, "machine_compliance"))
+        snprintf(sp->loading_note, sizeof sp->loading_note,
+                 "crosshead extension corrected for the machine's compliance");
+    /* the loading branch: the first loading, up to its maximum stress,
+     * before any extensometer removal */
+    size_t nl = first_loading(e, imax + 1);
+    size_t off = extensometer_off(e, s, n, n >= 3 ? mf_noise_sd_diff2(s, n) : 0);
+    if (off < nl) {
+        size_t l = strlen(sp->loading_note);
+        snprintf(sp->loading_note + l, sizeof sp->loading_note - l,
+                 "%sthe strain freezes from line %ld (an extensometer removed): "
+                 "the part before it", l ? "; " : "", mf_dataset_row_line(ds, off));
+        nl = off;
+    } else if (nl < imax + 1) {
+        size_t l = strlen(sp->loading_note);
+        snprintf(sp->loading_note + l, sizeof sp->loading_note - l,
+                 "%sthe first loading, to line %ld (the strain reverses there: "
+                 "an unloading)", l ? "; " : "", mf_dataset_row_line(ds, nl));
+    }
+    imax = 0;
+    for (size_t i = 0; i < nl; i++)
+        if (s[i] > s[imax])
+            imax = i;
+    n = nl ? imax + 1 : 0;
     if (n < 20) {
         free(e);
         free(s);

@@ -15,16 +15,18 @@ static const char *method_name(int m)
 void mf_report_modulus(FILE *out, const mf_modulus_result *r)
 {
     fprintf(out, "Specimens (%zu):\n", r->n);
-    fprintf(out, "    %-32s %7s %12s %9s %8s %8s %9s  %s\n", "file", "T degC",
-            "E MPa", "+/- MPa", "PL %", "toe %", "R2", "method");
+    fprintf(out, "    %-32s %7s %12s %9s %8s %8s %9s %10s %9s  %s\n", "file", "T degC",
+            "E MPa", "+/- MPa", "PL %", "toe %", "R2", "sigma_m MPa", "e_m %", "method");
     for (size_t i = 0; i < r->n; i++) {
         const mf_specimen *s = &r->spec[i];
         const char *f = strrchr(s->file, '/');
-        fprintf(out, "    %-32.32s %7.1f %12.2f %9.2f %8.3f %8.3f %9.6f  %s%s%s\n",
+        fprintf(out, "    %-32.32s %7.1f %12.2f %9.2f %8.3f %8.3f %9.6f %10.4g %9.4g  %s%s%s\n",
                 f ? f + 1 : s->file, s->temperature_C, s->modulus_Pa / 1e6,
                 s->se_Pa / 1e6, 100 * s->prop_limit_strain, 100 * s->toe_strain,
-                s->r2, method_name(s->method), s->method_note[0] ? ": " : "",
-                s->method_note);
+                s->r2, s->strength_Pa / 1e6, 100 * s->strain_at_strength,
+                method_name(s->method), s->method_note[0] ? ": " : "", s->method_note);
+        if (s->loading_note[0])
+            fprintf(out, "        %s\n", s->loading_note);
     }
     fprintf(out, "By temperature (outliers: Grubbs, two-sided, alpha = 0.05; "
                  "flagged, not dropped):\n");
@@ -114,6 +116,10 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
                           mf_json_num(s->intercept_Pa), "rsquared",
                           mf_json_num(s->r2), "method", method_name(s->method),
                           "note", s->method_note, "outlier", outlier));
+        json_t *last = json_array_get(sp, json_array_size(sp) - 1);
+        json_object_set_new(last, "strength_Pa", mf_json_num(s->strength_Pa));
+        json_object_set_new(last, "strain_at_strength", mf_json_num(s->strain_at_strength));
+        json_object_set_new(last, "loading", json_string(s->loading_note));
     }
     for (size_t g = 0; g < r->ngroups; g++) {
         const mf_temp_group *G = &r->groups[g];

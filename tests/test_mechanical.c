@@ -7,6 +7,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
 
+#include "matfit/import.h"
 #include "matfit/modulus.h"
 #include "synth.h"
 
@@ -97,6 +98,130 @@ static void test_specimen_truth(void **s)
             assert_close_abs(sp.toe_strain, p.toe / 2, 0.3 * fmax(p.toe, 0.001));
         if (p.toe >= 0.003)
             assert_true(sp.toe_strain > 0);
+    }
+    gsl_rng_free(rng);
+}
+
+/* The artefacts of real recordings, randomised: extensometer jitter that
+ * makes the strain go backwards between samples (1–30 % of the rows), a
+ * crosshead softened by the machine's compliance (corrected from its
+ * stiffness), a load–unload–reload cycle, an extensometer removed after
+ * the linear region.  The modulus comes back at the clean tolerances (2 %,
+ * 1.5 % below Tg), plus for the jitter the errors-in-variables attenuation
+ * σ²/var(strain over the chord) that any least-squares slope has (≤ 1 %
+ * here); the compliance left uncorrected gives the series-spring modulus
+ * E/(1 + EA/(L·K)) (46–65 % of E for a glassy bar on a soft frame). */
+static void test_specimen_artefacts(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 527);
+    for (int k = 0; k < 80; k++) {
+        struct synth_tensile p;
+        synth_tensile_default(&p);
+        int glassy = k % 2 == 0, kind = (k / 2) % 4;
+        p.temperature_C = glassy ? gsl_ran_flat(rng, 20, 50) : gsl_ran_flat(rng, 60, 90);
+        p.E = glassy ? exp(gsl_ran_flat(rng, log(3e8), log(4e9)))
+                     : exp(gsl_ran_flat(rng, log(5e6), log(8e7)));
+        p.prop_limit = glassy ? gsl_ran_flat(rng, 0.006, 0.02) : gsl_ran_flat(rng, 0.03, 0.1);
+        p.sigma_u = p.E * p.prop_limit * gsl_ran_flat(rng, 1.3, 2.5);
+        p.strain_end = p.prop_limit * 2 + 0.01;
+        p.sample_hz = gsl_ran_flat(rng, 10, 50);
+        p.noise_N = gsl_ran_flat(rng, 0.01, 0.08);
+        p.width_mm = gsl_ran_flat(rng, 10, 13);
+        p.thickness_mm = gsl_ran_flat(rng, 1.5, 4);
+        double de = p.rate_mm_min / 60.0 / p.sample_hz / p.gauge_mm, K = 0, tol;
+        double chord_sd = (0.0025 - 0.0005) / sqrt(12.0);
+        switch (kind) {
+        case 0: /* jitter */
+            p.strain_noise = gsl_ran_flat(rng, 0.3, 1.2) * de;
+            p.force_extension = gsl_rng_uniform(rng) < 0.5;
+            break;
+        case 1: /* compliance */
+            K = gsl_ran_flat(rng, 500, 5000);
+            p.machine_K = K;
+            p.force_extension = 1;
+            break;
+        case 2: /* a cycle inside the linear region */
+            p.unload_at = gsl_ran_flat(rng, 0.5, 0.8) * p.prop_limit;
+            p.unload_to = gsl_ran_flat(rng, 0.1, 0.4) * p.unload_at;
+            break;
+        default: /* the extensometer comes off past the linear region */
+            p.extenso_off_at = gsl_ran_flat(rng, 1.2, 1.8) * p.prop_limit;
+            break;
+        }
+        tol = (glassy ? 0.015 : 0.02) +
+              (kind == 0 ? pow(p.strain_noise / chord_sd, 2) + 0.005 : 0);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_tensile(fp, &p, rng);
+        fclose(fp);
+        char *copy = malloc(len + 1); /* read_buf takes buf */
+        memcpy(copy, buf, len);
+        mf_dataset *ds = read_buf(buf, len);
+        char ks[64];
+        snprintf(ks, sizeof ks, "%.10g", K);
+        mf_specimen sp;
+        mf_error e = {0};
+        char table[64] = "";
+        if (kind == 1) {
+            /* uncorrected: the machine's deflection counts as strain, the
+             * specimen (EA/L) and the machine (K) as springs in series */
+            assert_int_equal(mf_specimen_fit(ds, NULL, &sp, &e), MF_OK);
+            double kspec = p.E * 1e-6 * p.width_mm * p.thickness_mm / p.gauge_mm;
+            assert_close_rel(sp.modulus_Pa, p.E / (1 + kspec / K), tol + 0.01);
+            mf_dataset *d2 = NULL;
+            char meta[96];
+            snprintf(meta, sizeof meta, "machine_stiffness_N_per_mm=%s", ks);
+            if (k % 4 == 2) {
+                snprintf(table, sizeof table, "/tmp/mf_compliance_XXXXXX");
+                /* the same machine as a measured table (force, displacement),
+                 * 11 rows, interpolated */
+                int fd = mkstemp(table);
+                FILE *tf = fdopen(fd, "w");
+                fprintf(tf, "Force (N),Displacement (mm)\n");
+                for (int r = 0; r <= 10; r++)
+                    fprintf(tf, "%.6g,%.9g\n", 100.0 * r, 100.0 * r / K);
+                fclose(tf);
+                snprintf(meta, sizeof meta, "machine_compliance=%s", table);
+            }
+            const char *mm[] = {meta};
+            mf_read_opts o = {0};
+            o.meta = mm;
+            o.nmeta = 1;
+            assert_int_equal(mf_dataset_open_mem("synth.csv", copy, len, &o, 0, &d2, &e), MF_OK);
+            mf_dataset_free(ds);
+            ds = d2;
+
+        }
+        int rc = mf_specimen_fit(ds, NULL, &sp, &e);
+        if (table[0])
+            remove(table);
+        if (rc != MF_OK)
+            print_error("case %d (kind %d): %s\n", k, kind, e.msg);
+        assert_int_equal(rc, MF_OK);
+        if (fabs(sp.modulus_Pa - p.E) > tol * p.E)
+            print_error("case %d (kind %d, %s): E %.4g vs %.4g, note '%s' / '%s'\n", k, kind,
+                        glassy ? "glassy" : "rubbery", sp.modulus_Pa, p.E, sp.method_note,
+                        sp.loading_note);
+        assert_close_rel(sp.modulus_Pa, p.E, tol);
+        if (kind == 1)
+            assert_non_null(strstr(sp.loading_note, "compliance"));
+        if (kind == 2)
+            assert_non_null(strstr(sp.loading_note, "first loading"));
+        /* said where the stress still rises after the extensometer came off
+         * (where it does not, the recording simply ends there) */
+        double snoise = p.noise_N / (p.width_mm * p.thickness_mm) * 1e6;
+        if (kind == 3 && synth_tensile_stress(&p, p.strain_end) -
+                                 synth_tensile_stress(&p, p.extenso_off_at) > 20 * snoise)
+            assert_non_null(strstr(sp.loading_note, "extensometer"));
+        if (kind == 0)
+            assert_string_equal(sp.loading_note, "");
+        /* strength: the envelope's maximum, to the load noise */
+        assert_true(sp.strength_Pa > 0);
+        mf_dataset_free(ds);
+        free(copy);
     }
     gsl_rng_free(rng);
 }
@@ -221,6 +346,7 @@ int main(void)
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_specimen_truth),
+        cmocka_unit_test(test_specimen_artefacts),
         cmocka_unit_test(test_methods),
         cmocka_unit_test(test_grubbs),
         cmocka_unit_test(test_et_coverage),

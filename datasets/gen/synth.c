@@ -444,14 +444,43 @@ int synth_tensile(FILE *fp, const struct synth_tensile *p, gsl_rng *rng)
                                    : "time_s,strain,stress_MPa\n");
     double de = p->rate_mm_min / 60.0 / p->sample_hz / p->gauge_mm;
     int n = (int)ceil(p->strain_end / de);
-    for (int i = 0; i <= n; i++) {
-        double e = i * de;
-        double F = synth_tensile_stress(p, e) * 1e-6 * A + gsl_ran_gaussian(rng, p->noise_N);
+    /* a load–unload–reload cycle: the strain path goes up to unload_at,
+     * back to unload_to and up again; the stress follows the elastic line
+     * below the curve's envelope */
+    int cycle = p->unload_at > 0 && p->unload_to < p->unload_at;
+    int extra = cycle ? 2 * (int)ceil((p->unload_at - p->unload_to) / de) : 0;
+    double su = cycle ? synth_tensile_stress(p, p->unload_at) : 0;
+    double frozen = NAN;
+    for (int i = 0; i <= n + extra; i++) {
+        double e = i * de, s;
+        if (cycle && e > p->unload_at) {
+            double back = e - p->unload_at, span = p->unload_at - p->unload_to;
+            if (back <= 2 * span) { /* down, then up to unload_at again */
+                double ec = back <= span ? p->unload_at - back : p->unload_to + (back - span);
+                e = ec;
+                s = fmax(0, su - p->E * (p->unload_at - ec));
+            } else {
+                e -= 2 * span;
+                s = synth_tensile_stress(p, e);
+            }
+        } else {
+            s = synth_tensile_stress(p, e);
+        }
+        double F = s * 1e-6 * A + gsl_ran_gaussian(rng, p->noise_N);
         double t = i / p->sample_hz;
+        double em = e;
+        if (p->strain_noise > 0)
+            em += gsl_ran_gaussian(rng, p->strain_noise);
+        if (p->extenso_off_at > 0 && e >= p->extenso_off_at) {
+            if (isnan(frozen))
+                frozen = em;
+            em = frozen;
+        }
         if (p->force_extension)
-            fprintf(fp, "%.3f,%.7f,%.5f\n", t, e * p->gauge_mm, F);
+            fprintf(fp, "%.3f,%.7f,%.5f\n", t,
+                    em * p->gauge_mm + (p->machine_K > 0 ? F / p->machine_K : 0), F);
         else
-            fprintf(fp, "%.3f,%.8f,%.7f\n", t, e, F / A);
+            fprintf(fp, "%.3f,%.8f,%.7f\n", t, em, F / A);
     }
     return 0;
 }

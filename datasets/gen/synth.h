@@ -114,6 +114,14 @@ struct synth_tensile {
     double noise_N;      /* load-cell noise */
     int force_extension; /* write extension_mm,force_N instead of strain,stress */
     char specimen[32];
+    /* the artefacts of real recordings (0: none) */
+    double strain_noise;   /* extensometer jitter, sd in strain (reversals) */
+    double machine_K;      /* N/mm: the crosshead also measures the machine's
+                            * deflection F/K (force_extension only) */
+    double unload_at;      /* strain where a load–unload–reload cycle starts */
+    double unload_to;      /* the strain the unloading returns to */
+    double extenso_off_at; /* strain where the extensometer comes off: the
+                            * strain signal freezes there while force rises */
 };
 void synth_tensile_default(struct synth_tensile *p);
 int synth_tensile(FILE *fp, const struct synth_tensile *p, gsl_rng *rng);

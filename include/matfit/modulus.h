@@ -49,11 +49,22 @@ typedef struct mf_specimen {
     double intercept_Pa;       /* of the fitted line, stress = a + E·strain */
     int method;                /* the method used */
     char method_note[96];      /* why, where the chord fell back */
+    double strength_Pa;        /* tensile strength: the maximum stress */
+    double strain_at_strength; /* engineering strain there */
+    char loading_note[160];    /* what of the recording the modulus used:
+                                * the first loading, the part before the
+                                * extensometer came off, the compliance
+                                * correction ("" when all of it, as given) */
 } mf_specimen;
 
 /* The loading curve of a tensile recording: strain and engineering stress
  * (Pa), from strain/stress_MPa or from force/extension and the geometry.
- * Allocates both arrays; the caller frees them. */
+ * A crosshead extension is corrected for the machine's compliance when the
+ * metadata give machine_stiffness_N_per_mm (x − F/K) or machine_compliance
+ * (a file of force and machine displacement, read like any export,
+ * interpolated; a relative path is taken from the recording's folder).
+ * Allocates both arrays; the caller frees them; MF_EINPUT with a located
+ * message on a bad compliance table. */
 int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
                      size_t *n, mf_error *err);
 
