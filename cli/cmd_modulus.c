@@ -124,41 +124,7 @@ static int mparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     (void)res;
     (void)ds;
     (void)n;
-    const mf_modulus_result *r = ((struct modulus_cli *)opts)->res;
-    if (!r->fitted)
-        return mf_fail(err, MF_EINPUT,
-                       "E(T) was not fitted (fewer than 5 test temperatures, "
-                       "or no model converged): nothing to write");
-    const mf_et_model *m = &r->models[r->best];
-    mf_function fn = {.npar = 4, .has_cov = 1};
-    snprintf(fn.form, sizeof fn.form, "%s", m->name);
-    snprintf(fn.variable, sizeof fn.variable, "temperature_C");
-    for (int j = 0; j < 4; j++) {
-        fn.value[j] = m->lsq->value[j];
-        fn.se[j] = m->lsq->estimated[j] ? m->lsq->se[j] : NAN;
-        snprintf(fn.units[j], sizeof fn.units[j], "%s",
-                 strcmp(m->par[j].unit, "1/K") == 0 ? "1/K" : m->par[j].unit);
-    }
-    memcpy(fn.cov, m->lsq->cov, 16 * sizeof *fn.cov);
-    fn.range[0] = r->spec[0].temperature_C;
-    fn.range[1] = r->spec[r->n - 1].temperature_C;
-    char meth[200];
-    snprintf(meth, sizeof meth,
-             "%s of the ISO 527-1 moduli of %zu specimens, fitted in log E; "
-             "chosen by AICc (weight %.3f)",
-             m->name, r->n, m->weight);
-    int rc = mf_params_set_function(P, "E", "Young's modulus", "Pa", &fn, meth,
-                                    prov, err);
-    if (rc)
-        return rc;
-    char details[512];
-    snprintf(details, sizeof details,
-             "{\"E_room_Pa\": %.8g, \"room_C\": %.6g, \"reduction_to_T_max\": "
-             "%.6g, \"T_max_C\": %.6g, \"E_tg_over_E_room\": %.6g, \"tg_C\": "
-             "%.6g, \"onset_C\": %.6g}",
-             r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C,
-             r->onset_C);
-    return mf_params_set_details(P, "E", details, err);
+    return mf_modulus_to_params(((struct modulus_cli *)opts)->res, P, prov, err);
 }
 
 static int mopt(int opt, const char *arg, void *ctx)

@@ -10,6 +10,7 @@
 
 #include "matfit/forms.h"
 #include "matfit/import.h"
+#include "matfit/params.h"
 #include "matfit/stats.h"
 
 void mf_specimen_options_default(mf_specimen_options *o)
@@ -317,6 +318,10 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     const char *path = mf_dataset_path(ds);
     memset(sp, 0, sizeof *sp);
     snprintf(sp->file, sizeof sp->file, "%s", path);
+    const char *mat = mf_dataset_meta_string(ds, "material");
+    const char *grp = mf_dataset_meta_string(ds, "group");
+    snprintf(sp->material, sizeof sp->material, "%s%s%s", mat ? mat : "", grp ? "/" : "",
+             grp ? grp : "");
     sp->method = o->method;
     int rc;
     if ((rc = mf_dataset_meta_number(ds, "temperature_C", &sp->temperature_C,
@@ -566,9 +571,13 @@ double mf_grubbs_critical(size_t n, double alpha)
     return (N - 1) / sqrt(N) * sqrt(t * t / (N - 2 + t * t));
 }
 
+/* by material, then temperature */
 static int cmp_spec(const void *a, const void *b)
 {
     const mf_specimen *x = a, *y = b;
+    int c = strcmp(x->material, y->material);
+    if (c)
+        return c;
     return (x->temperature_C > y->temperature_C) -
            (x->temperature_C < y->temperature_C);
 }
@@ -652,12 +661,18 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
     }
     memcpy(r->spec, spec, n * sizeof *spec);
     qsort(r->spec, n, sizeof *r->spec, cmp_spec);
-    /* groups: temperatures within 0.5 °C are one test temperature */
+    /* groups: one material, temperatures within 0.5 °C (one test
+     * temperature); three materials are never pooled into one mean */
+    r->nmaterials = 1;
+    for (size_t i = 1; i < n; i++)
+        r->nmaterials += strcmp(r->spec[i].material, r->spec[i - 1].material) != 0;
     for (size_t i = 0; i < n;) {
         mf_temp_group *g = &r->groups[r->ngroups++];
+        snprintf(g->material, sizeof g->material, "%s", r->spec[i].material);
         size_t j = i;
         double sum = 0;
-        while (j < n && r->spec[j].temperature_C - r->spec[i].temperature_C <= 0.5)
+        while (j < n && strcmp(r->spec[j].material, r->spec[i].material) == 0 &&
+               r->spec[j].temperature_C - r->spec[i].temperature_C <= 0.5)
             sum += r->spec[j++].temperature_C;
         g->first = i;
         g->n = j - i;
@@ -688,7 +703,7 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
     }
     r->room_C = room_C;
     r->tg_C = isfinite(tg_C) ? tg_C : 55.0;
-    if (r->ngroups < 5) {
+    if (r->ngroups < 5 || r->nmaterials > 1) {
         *out = r; /* grouped statistics only */
         return MF_OK;
     }
@@ -780,4 +795,98 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
     r->onset_C = fabs(m1 - m2) > 0 ? (b2 - b1) / (m1 - m2) : NAN;
     *out = r;
     return MF_OK;
+}
+
+/* ---- into the parameter file (docs/PARAMS.md) ----------------------- */
+
+/* E(T) where it was fitted; a series at one temperature: E constant there,
+ * its standard error the between-specimen scatter over √n (GUM Type A;
+ * null for one specimen); two to four temperatures: E_<T>C per temperature
+ * (an E(T) needs five).  Specimens of several materials are refused: one
+ * parameter file holds one material. */
+int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                         mf_error *err)
+{
+    if (r->nmaterials > 1) {
+        char list[400] = "";
+        size_t o = 0;
+        for (size_t g = 0; g < r->ngroups && o + 70 < sizeof list; g++)
+            if (g == 0 || strcmp(r->groups[g].material, r->groups[g - 1].material) != 0)
+                o += (size_t)snprintf(list + o, sizeof list - o, "%s'%s'", o ? ", " : "",
+                                      r->groups[g].material);
+        return mf_fail(err, MF_EINPUT,
+                       "the specimens are of %zu materials (%s): a parameter file holds "
+                       "one; write each material's from its own files",
+                       r->nmaterials, list);
+    }
+    if (!r->fitted && r->ngroups >= 5)
+        return mf_fail(err, MF_ENOCONV,
+                       "E(T) was not fitted: no model converged on %zu temperatures; "
+                       "nothing to write",
+                       r->ngroups);
+    if (!r->fitted) {
+        int rc = MF_OK;
+        for (size_t g = 0; g < r->ngroups && rc == MF_OK; g++) {
+            const mf_temp_group *G = &r->groups[g];
+            double se = G->n > 1 && isfinite(G->sd_Pa) ? G->sd_Pa / sqrt((double)G->n) : NAN;
+            char meth[240], name[48], details[200];
+            snprintf(meth, sizeof meth,
+                     "mean of the ISO 527-1 moduli of %zu specimen%s at %.4g degC; its "
+                     "uncertainty the between-specimen scatter over sqrt(n) (GUM Type A)",
+                     G->n, G->n == 1 ? "" : "s", G->temperature_C);
+            snprintf(details, sizeof details,
+                     "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %s}",
+                     G->temperature_C, G->n, "null");
+            if (isfinite(G->sd_Pa))
+                snprintf(details, sizeof details,
+                         "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %.8g}",
+                         G->temperature_C, G->n, G->sd_Pa);
+            if (r->ngroups == 1) {
+                mf_function fn = {.npar = 1};
+                snprintf(fn.form, sizeof fn.form, "constant");
+                snprintf(fn.variable, sizeof fn.variable, "temperature_C");
+                fn.value[0] = G->mean_Pa;
+                fn.se[0] = se;
+                snprintf(fn.units[0], sizeof fn.units[0], "Pa");
+                fn.range[0] = fn.range[1] = G->temperature_C;
+                snprintf(name, sizeof name, "E");
+                rc = mf_params_set_function(P, name, "Young's modulus (one test "
+                                            "temperature)", "Pa", &fn, meth, prov, err);
+            } else {
+                snprintf(name, sizeof name, "E_%.0fC", G->temperature_C);
+                rc = mf_params_set_scalar(P, name, "Young's modulus at one test temperature",
+                                          G->mean_Pa, "Pa", se, meth, prov, err);
+            }
+            if (rc == MF_OK)
+                rc = mf_params_set_details(P, name, details, err);
+        }
+        return rc;
+    }
+    const mf_et_model *m = &r->models[r->best];
+    mf_function fn = {.npar = 4, .has_cov = 1};
+    snprintf(fn.form, sizeof fn.form, "%s", m->name);
+    snprintf(fn.variable, sizeof fn.variable, "temperature_C");
+    for (int j = 0; j < 4; j++) {
+        fn.value[j] = m->lsq->value[j];
+        fn.se[j] = m->lsq->estimated[j] ? m->lsq->se[j] : NAN;
+        snprintf(fn.units[j], sizeof fn.units[j], "%s", m->par[j].unit);
+    }
+    memcpy(fn.cov, m->lsq->cov, 16 * sizeof *fn.cov);
+    fn.range[0] = r->spec[0].temperature_C;
+    fn.range[1] = r->spec[r->n - 1].temperature_C;
+    char meth[200];
+    snprintf(meth, sizeof meth,
+             "%s of the ISO 527-1 moduli of %zu specimens, fitted in log E; "
+             "chosen by AICc (weight %.3f)",
+             m->name, r->n, m->weight);
+    int rc = mf_params_set_function(P, "E", "Young's modulus", "Pa", &fn, meth, prov, err);
+    if (rc)
+        return rc;
+    char details[512];
+    snprintf(details, sizeof details,
+             "{\"E_room_Pa\": %.8g, \"room_C\": %.6g, \"reduction_to_T_max\": "
+             "%.6g, \"T_max_C\": %.6g, \"E_tg_over_E_room\": %.6g, \"tg_C\": "
+             "%.6g, \"onset_C\": %.6g}",
+             r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C, r->onset_C);
+    return mf_params_set_details(P, "E", details, err);
 }

@@ -32,8 +32,14 @@ void mf_report_modulus(FILE *out, const mf_modulus_result *r)
                  "flagged, not dropped):\n");
     for (size_t g = 0; g < r->ngroups; g++) {
         const mf_temp_group *G = &r->groups[g];
-        fprintf(out, "    %6.1f degC  n %zu  mean %10.2f MPa  sd %8.2f MPa", G->temperature_C,
-                G->n, G->mean_Pa / 1e6, isfinite(G->sd_Pa) ? G->sd_Pa / 1e6 : 0.0);
+        if (r->nmaterials > 1 || G->material[0])
+            fprintf(out, "    %-16.16s", G->material[0] ? G->material : "(no material)");
+        fprintf(out, "    %6.1f degC  n %zu  mean %10.2f MPa  sd ", G->temperature_C, G->n,
+                G->mean_Pa / 1e6);
+        if (isfinite(G->sd_Pa))
+            fprintf(out, "%8.2f MPa", G->sd_Pa / 1e6);
+        else
+            fprintf(out, "%8s    ", "-");
         for (size_t k = 0; k < G->n && k < 32; k++)
             if (G->outlier[k])
                 fprintf(out, "  OUTLIER %s (G %.2f > %.2f)",
@@ -44,8 +50,12 @@ void mf_report_modulus(FILE *out, const mf_modulus_result *r)
         fputc('\n', out);
     }
     if (!r->fitted) {
-        fprintf(out, "E(T) not fitted: it needs at least 5 test temperatures "
-                     "and a converged model.\n");
+        if (r->nmaterials > 1)
+            fprintf(out, "E(T) not fitted: the specimens are of %zu materials (each "
+                         "needs its own E(T)).\n", r->nmaterials);
+        else
+            fprintf(out, "E(T) not fitted: it needs at least 5 test temperatures "
+                         "and a converged model.\n");
         return;
     }
     fprintf(out, "E(T) in log E, models by AICc:\n");
@@ -124,7 +134,8 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
     for (size_t g = 0; g < r->ngroups; g++) {
         const mf_temp_group *G = &r->groups[g];
         json_array_append_new(
-            bt, json_pack("{s:o, s:o, s:o, s:I, s:o, s:o}", "temperature_C",
+            bt, json_pack("{s:s, s:o, s:o, s:o, s:I, s:o, s:o}", "material", G->material,
+                          "temperature_C",
                           mf_json_num(G->temperature_C), "mean_Pa",
                           mf_json_num(G->mean_Pa), "sd_Pa", mf_json_num(G->sd_Pa),
                           "n", (json_int_t)G->n, "grubbs_G", mf_json_num(G->grubbs_G),

@@ -243,8 +243,17 @@ for k in specimens file temperature_C modulus_Pa by_temperature mean_Pa sd_Pa '"
 expect 0 "eval E" "$M" eval "$T/p.json" E 25 55 80
 has "$T/out" "^25	" "eval E rows"
 expect 2 "modulus bad method" "$M" modulus --method secant "$R"/tensile/tensile_25C_1.csv
-expect 1 "modulus: too few temperatures for params" "$M" modulus --write-params "$T/p2.json" "$R"/tensile/tensile_25C_*.csv
-[ ! -e "$T/p2.json" ] && ok || bad "modulus wrote a parameter file without E(T)"
+# one test temperature: E constant there, with its between-specimen scatter
+expect 0 "modulus: one temperature writes E" "$M" modulus --write-params "$T/p2.json" "$R"/tensile/tensile_25C_*.csv
+"$M" params "$T/p2.json" > "$T/p2.txt" 2>&1
+has "$T/p2.txt" "constant(temperature_C) on \[25, 25\]" "E constant at one temperature"
+# two materials: refused with the list, nothing written
+for f in "$R"/tensile/tensile_25C_1.csv "$R"/tensile/tensile_25C_2.csv; do
+    sed 's/^# test = tensile/# test = tensile\n# material = PETG/' "$f" > "$T/petg_$(basename "$f")"
+done
+expect 1 "modulus: two materials refused" "$M" modulus --write-params "$T/p3.json" "$R"/tensile/tensile_25C_3.csv "$T"/petg_*.csv
+has "$T/err" "materials" "two materials named"
+[ ! -e "$T/p3.json" ] && ok || bad "modulus wrote a parameter file for two materials"
 
 # Hyperelastic: the silicone of the batch, and Treloar with validation.
 expect 0 "ogden" "$M" ogden --write-params "$T/p.json" "$R/silicone_uniaxial.csv"

@@ -9,6 +9,7 @@
 
 #include "matfit/import.h"
 #include "matfit/modulus.h"
+#include "matfit/params.h"
 #include "synth.h"
 
 static mf_dataset *read_buf(char *buf, size_t len)
@@ -226,6 +227,79 @@ static void test_specimen_artefacts(void **s)
     gsl_rng_free(rng);
 }
 
+/* Specimens group by material and temperature: three materials at the
+ * same temperatures are three sets of means, never one pooled mean; their
+ * E(T) is not fitted and a parameter file refuses them, naming each.  A
+ * room-temperature series of one material writes E constant there, its
+ * uncertainty the scatter over √n; two to four temperatures E_<T>C. */
+static void test_grouping(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 17);
+    const char *mats[] = {"CPLA", "PETG", "TPU"};
+    double Em[] = {1.0e9, 2.0e9, 3.0e7};
+    mf_specimen sp[36];
+    size_t n = 0;
+    for (int m = 0; m < 3; m++)
+        for (int t = 0; t < 3; t++)
+            for (int r = 0; r < 4; r++) {
+                struct synth_tensile p;
+                synth_tensile_default(&p);
+                p.temperature_C = 23 + 10 * t;
+                p.E = Em[m] * gsl_ran_flat(rng, 0.97, 1.03);
+                p.prop_limit = Em[m] < 1e8 ? 0.05 : 0.01;
+                p.sigma_u = p.E * p.prop_limit * 2;
+                p.strain_end = 2 * p.prop_limit + 0.01;
+                char *buf;
+                size_t len;
+                FILE *fp = open_memstream(&buf, &len);
+                fprintf(fp, "# material = %s\n", mats[m]);
+                synth_tensile(fp, &p, rng);
+                fclose(fp);
+                mf_dataset *ds = read_buf(buf, len);
+                mf_error e = {0};
+                assert_int_equal(mf_specimen_fit(ds, NULL, &sp[n++], &e), MF_OK);
+                mf_dataset_free(ds);
+            }
+    mf_modulus_result *r = NULL;
+    mf_error e = {0};
+    assert_int_equal(mf_modulus_fit(sp, n, 25, NAN, &r, &e), MF_OK);
+    assert_int_equal(r->nmaterials, 3);
+    assert_int_equal(r->ngroups, 9);
+    assert_false(r->fitted);
+    for (size_t g = 0; g < r->ngroups; g++) {
+        int m = strcmp(r->groups[g].material, "CPLA") == 0 ? 0
+                : strcmp(r->groups[g].material, "PETG") == 0 ? 1 : 2;
+        assert_int_equal(r->groups[g].n, 4);
+        assert_close_rel(r->groups[g].mean_Pa, Em[m], 0.04);
+    }
+    mf_params *P = mf_params_alloc("", "");
+    assert_int_equal(mf_modulus_to_params(r, P, NULL, &e), MF_EINPUT);
+    assert_non_null(strstr(e.msg, "'PETG'"));
+    assert_int_equal(mf_params_count(P), 0);
+    mf_modulus_result_free(r);
+    /* one material at one temperature: E constant, se = sd/√n */
+    assert_int_equal(mf_modulus_fit(sp, 4, 25, NAN, &r, &e), MF_OK);
+    assert_int_equal(mf_modulus_to_params(r, P, NULL, &e), MF_OK);
+    mf_quantity q;
+    assert_int_equal(mf_params_get(P, "E", &q, &e), MF_OK);
+    assert_close_rel(q.fn.value[0], r->groups[0].mean_Pa, 1e-12);
+    assert_close_rel(q.fn.se[0], r->groups[0].sd_Pa / 2, 1e-12);
+    mf_modulus_result_free(r);
+    /* three temperatures: one E_<T>C each */
+    mf_params_free(P);
+    P = mf_params_alloc("", "");
+    assert_int_equal(mf_modulus_fit(sp, 12, 25, NAN, &r, &e), MF_OK);
+    assert_int_equal(mf_modulus_to_params(r, P, NULL, &e), MF_OK);
+    assert_true(mf_params_has(P, "E_23C") && mf_params_has(P, "E_33C") &&
+                mf_params_has(P, "E_43C"));
+    assert_false(mf_params_has(P, "E"));
+    mf_modulus_result_free(r);
+    mf_params_free(P);
+    gsl_rng_free(rng);
+}
+
 static void test_methods(void **s)
 {
     (void)s;
@@ -347,6 +421,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_specimen_truth),
         cmocka_unit_test(test_specimen_artefacts),
+        cmocka_unit_test(test_grouping),
         cmocka_unit_test(test_methods),
         cmocka_unit_test(test_grubbs),
         cmocka_unit_test(test_et_coverage),

@@ -49,6 +49,8 @@ typedef struct mf_specimen {
     double intercept_Pa;       /* of the fitted line, stress = a + E·strain */
     int method;                /* the method used */
     char method_note[96];      /* why, where the chord fell back */
+    char material[64];         /* metadata material (and /group), "" if none:
+                                * specimens group by it and by temperature */
     double strength_Pa;        /* tensile strength: the maximum stress */
     double strain_at_strength; /* engineering strain there */
     char loading_note[160];    /* what of the recording the modulus used:
@@ -72,6 +74,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                     mf_specimen *out, mf_error *err);
 
 typedef struct mf_temp_group {
+    char material[64];    /* of its specimens */
     double temperature_C;
     size_t n;
     double mean_Pa, sd_Pa;
@@ -95,7 +98,9 @@ typedef struct mf_modulus_result {
     mf_specimen *spec;         /* sorted by temperature */
     size_t ngroups;
     mf_temp_group *groups;
-    int fitted;                /* E(T) fitted (needs >= 5 temperatures) */
+    size_t nmaterials;         /* distinct materials among the specimens */
+    int fitted;                /* E(T) fitted (needs >= 5 temperatures of
+                                * one material) */
     mf_et_model models[MF_ET_MODELS];
     int best;                  /* index by AICc */
     double room_C, tg_C;
@@ -111,5 +116,15 @@ void mf_modulus_result_free(mf_modulus_result *r);
 
 /* Grubbs' critical value for n values at two-sided α. */
 double mf_grubbs_critical(size_t n, double alpha);
+
+/* Adds the modulus quantities to P (docs/PARAMS.md): E(T) where it was
+ * fitted; one test temperature: E constant there with its between-specimen
+ * scatter; two to four: E_<T>C per temperature.  P is the caller's; on
+ * error (specimens of several materials, no converged E(T)) P is left as it
+ * was and err says why. */
+struct mf_params;
+struct mf_prov;
+int mf_modulus_to_params(const mf_modulus_result *r, struct mf_params *P,
+                         const struct mf_prov *prov, mf_error *err);
 
 #endif
