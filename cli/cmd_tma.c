@@ -79,7 +79,6 @@ static int tparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                    mf_error *err)
 {
     (void)opts;
-    (void)ds;
     double m[3], se[3];
     combine(res, n, m, se);
     const mf_tma_result *r = res[0];
@@ -89,6 +88,17 @@ static int tparams(mf_params *P, void *const *res, mf_dataset *const *ds,
              "BIC",
              r->best->smooth ? "smoothly blended" : "sharp");
     int rc;
+    for (size_t i = 0; i < n; i++)
+        if (((const mf_tma_result *)res[i])->transformation) {
+            /* below the transformation the run is an expansion (its first
+             * linear region); what lies above is not the CTE above Tg */
+            const mf_tma_result *t = res[i];
+            return mf_fail(err, MF_EINPUT,
+                           "%s: the strain falls as the temperature rises between %.1f and %.1f degC "
+                           "(a transformation, not a glass transition): no cte_above or "
+                           "tg_tma to write; the linear regions are in the report",
+                           mf_dataset_path(ds[i]), t->contraction[0], t->contraction[1]);
+        }
     if ((rc = mf_params_set_scalar(P, "cte_below",
                                    "linear thermal expansion below Tg", m[0],
                                    "1/K", se[0], meth, prov, err)) ||

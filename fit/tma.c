@@ -144,8 +144,10 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
     m->par[0] = mf_lsq_par("eps_break", "1", e0);
     m->par[1] = mf_lsq_par("cte_below", "1/K", s1);
     m->par[2] = mf_lsq_par("cte_above", "1/K", s2);
-    m->par[3] = mf_lsq_par_bounded("T_break", "degC", Tb0, Tlo + 0.02 * span,
-                                   Thi - 0.02 * span);
+    /* the start inside its bounds whatever the break scan found (on pure
+     * noise it can find the very first point) */
+    double blo = Tlo + 0.02 * span, bhi = Thi - 0.02 * span;
+    m->par[3] = mf_lsq_par_bounded("T_break", "degC", fmin(fmax(Tb0, blo), bhi), blo, bhi);
     /* "Sharp" is sharp at the data's resolution: the blend with its width
      * fixed at two sampling intervals, so that the residuals stay smooth in
      * T_break (a true kink makes chi-square rugged from sample to sample
@@ -171,6 +173,112 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
         return rc;
     m->bic = m->lsq->bic;
     return MF_OK;
+}
+
+/* A line fit of rows [a, b): slope and its standard error. */
+static int line_of(const double *T, const double *y, size_t a, size_t b, double *slope,
+                   double *se)
+{
+    if (b - a < 4)
+        return -1;
+    double c[2], xc, xs;
+    double rss = mf_polyfit(T + a, y + a, b - a, 1, NULL, c, &xc, &xs);
+    double mean = 0, sxx = 0;
+    for (size_t i = a; i < b; i++)
+        mean += T[i];
+    mean /= (double)(b - a);
+    for (size_t i = a; i < b; i++)
+        sxx += (T[i] - mean) * (T[i] - mean);
+    *slope = c[1] / xs;
+    *se = sxx > 0 ? sqrt(rss / (double)(b - a - 2) / sxx) : NAN;
+    return 0;
+}
+
+/* What the data support.  A break is a result only when it beats one
+ * straight line by ΔBIC ≥ 10 (Kass & Raftery: "very strong"); a run whose
+ * strain falls on heating — a windowed slope below zero by more than four
+ * of its standard errors over at least 3 % of the span — holds a
+ * transformation, not a glass transition (ASTM E831 measures expansion):
+ * the run is divided there and each linear region's CTE reported. */
+static void honesty(mf_tma_result *r)
+{
+    size_t n = r->n;
+    double slope, se;
+    if (line_of(r->T, r->eps, 0, n, &slope, &se) == 0) {
+        double c[2], xc, xs;
+        double rss = mf_polyfit(r->T, r->eps, n, 1, NULL, c, &xc, &xs);
+        r->cte_line = slope;
+        r->bic_line = (double)n * log(rss / (double)n) + 2 * log((double)n);
+    } else {
+        r->cte_line = r->bic_line = NAN;
+    }
+    /* windowed slopes: 4 % of the span, 8 rows at least; each run of
+     * falling windows over 3 % of the span is a candidate, and the first
+     * whose fall is well above the noise — ten noise sd of the strain, its
+     * own slope below zero by six standard errors — is the contraction */
+    double span = r->T[n - 1] - r->T[0], sd = mf_noise_sd_diff2(r->eps, n);
+    size_t w = 8;
+    while (w < n / 4 && r->T[w] - r->T[0] < 0.04 * span)
+        w++;
+    size_t step = w / 2 ? w / 2 : 1, run_a = (size_t)-1;
+    for (size_t i = 0; i + w <= n + step && !r->transformation; i += step) {
+        double k, ks;
+        int falls = i + w <= n && line_of(r->T, r->eps, i, i + w, &k, &ks) == 0 && k < 0 &&
+                    -k > 4 * ks;
+        if (falls && run_a == (size_t)-1)
+            run_a = i;
+        if (falls || run_a == (size_t)-1)
+            continue;
+        size_t run_b = i + w / 2 < n ? i + w / 2 : n - 1;
+        double lo = r->T[run_a], hi = r->T[run_b];
+        run_a = (size_t)-1;
+        if (hi - lo < 0.03 * span)
+            continue;
+        size_t i0 = 0, i1;
+        while (i0 < n && r->T[i0] < lo)
+            i0++;
+        i1 = i0;
+        while (i1 < n && r->T[i1] <= hi)
+            i1++;
+        if (line_of(r->T, r->eps, i0, i1, &k, &ks) == 0 && k < -6 * ks &&
+            -k * (hi - lo) > 10 * sd) {
+            r->transformation = 1;
+            r->contraction[0] = lo;
+            r->contraction[1] = hi;
+        }
+    }
+    if (r->transformation) {
+        double edges[3] = {r->T[0], r->contraction[0], r->contraction[1]};
+        for (int k = 0; k < 3; k++) {
+            double lo = edges[k], hi = k < 2 ? edges[k + 1] : r->T[n - 1];
+            size_t i0 = 0, i1;
+            while (i0 < n && r->T[i0] < lo)
+                i0++;
+            i1 = i0;
+            while (i1 < n && r->T[i1] <= hi)
+                i1++;
+            double cte, cse;
+            if (hi > lo && line_of(r->T, r->eps, i0, i1, &cte, &cse) == 0) {
+                if (r->nregions < MF_TMA_MAX_REGIONS)
+                    r->regions[r->nregions++] = (struct mf_tma_region){lo, hi, cte, cse};
+                else
+                    r->regions_left_out++;
+            }
+        }
+        snprintf(r->reason + strlen(r->reason), sizeof r->reason - strlen(r->reason),
+                 "; the strain falls as the temperature rises between %.1f and %.1f degC: a "
+                 "transformation (phase change, shrinkage), not a glass transition",
+                 r->contraction[0], r->contraction[1]);
+        return;
+    }
+    if (r->status == MF_OK && isfinite(r->bic_line) && !(r->best->bic < r->bic_line - 10)) {
+        r->status = MF_EINPUT;
+        snprintf(r->reason, sizeof r->reason,
+                 "one straight line explains the data as well (BIC %.1f against %.1f "
+                 "for the break, less than 10 better): no transition; the line's CTE "
+                 "is %.4g 1/K",
+                 r->bic_line, r->best->bic, r->cte_line);
+    }
 }
 
 int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
@@ -280,6 +388,7 @@ int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
             *se[b] = sqrt(rss / (double)(i1 - i0 - 2) / sxx);
         }
     }
+    honesty(r);
     *out = r;
     return MF_OK;
 }

@@ -156,10 +156,14 @@ if [ -d "$RD" ]; then
     ln -s "$(cd "$RD" && pwd)/hyperelastic/Ecoflex 00-30.csv" "$T/exports/ecoflex.csv"
     "$M" batch --params-only "$T/exports" -o "$T/exports-out" >"$T/out" 2>"$T/err"
     "$M" params "$T/exports-out/params.json" > "$T/exports-params" 2>&1
-    for q in cte_below resistivity_alpha silicone; do
+    for q in resistivity_alpha silicone; do
         has "$T/exports-params" "$q" "batch of exports: $q in params.json"
     done
     cat "$T/out" "$T/err" > "$T/both"
+    # the steel's austenite transformation is no glass transition: said,
+    # and no tg_tma written
+    has "$T/both" "a transformation, not a glass transition" "batch of exports: the steel's transformation said"
+    grep -q tg_tma "$T/exports-params" && bad "batch of exports wrote a tg_tma for steel" || ok
     has "$T/both" "4 raw files" "batch of exports found every export"
 else
     echo "SKIPPED: $RD is absent (CI always has it)" >&2

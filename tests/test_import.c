@@ -163,6 +163,11 @@ static void dil_steel(void **state)
     mf_error err = {0};
     assert_int_equal(mf_tma_fit(ds, NULL, &r, &err), MF_OK);
     assert_close_abs(r->cte_below, 1.5e-5, 0.1e-5);
+    /* the steel contracts where it turns austenitic: a transformation,
+     * not a glass transition; the ferrite's CTE is the first region's */
+    assert_int_equal(r->transformation, 1);
+    assert_close_abs(r->regions[0].cte, 1.5e-5, 0.1e-5);
+    assert_true(r->contraction[0] > 600 && r->contraction[1] < 820);
     mf_tma_result_free(r);
     mf_dataset_free(ds);
 }
@@ -188,6 +193,10 @@ static void dil_zircaloy(void **state)
     mf_tma_result *r = NULL;
     assert_int_equal(mf_tma_fit(ds, NULL, &r, &err), MF_OK);
     assert_true(r->cte_below > 5e-6 && r->cte_below < 7e-6);
+    /* α ⇄ β of Zry-4: roughly 800–980 °C (literature), a contraction on
+     * the way up */
+    assert_int_equal(r->transformation, 1);
+    assert_true(r->contraction[0] > 750 && r->contraction[1] < 1000);
     mf_tma_result_free(r);
     mf_dataset_free(ds);
 }

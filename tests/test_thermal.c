@@ -310,6 +310,7 @@ static void test_tma_truth(void **s)
                         r->reason, r->sharp.lsq->reason, r->blended.lsq->reason,
                         p.width);
         assert_int_equal(r->status, MF_OK);
+        assert_int_equal(r->transformation, 0); /* silent on a glass transition */
         assert_close_rel(r->cte_below, p.cte_below, 0.02);
         assert_close_rel(r->cte_above, p.cte_above, 0.02);
         assert_close_abs(r->break_C, p.Tg, 1.0);
@@ -319,6 +320,89 @@ static void test_tma_truth(void **s)
         /* a rounded knee is recognised as one when it is wide enough */
         if (p.width > 2.5)
             assert_int_equal(r->best->smooth, 1);
+        mf_tma_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
+/* A run written here: strain = f(T) + noise (µm over L0 mm). */
+static mf_dataset *tma_run(double L0, double T0, double T1, double dT, double noise_um,
+                           double (*f)(double, const double *), const double *p,
+                           gsl_rng *rng)
+{
+    char *buf;
+    size_t len;
+    FILE *fp = open_memstream(&buf, &len);
+    fprintf(fp, "# test = tma\n# initial_height_mm = %.6g\ntemperature_C,dimension_change_um\n",
+            L0);
+    for (double T = T0; T <= T1; T += dT)
+        fprintf(fp, "%.4f,%.6f\n", T, f(T, p) * L0 * 1e3 + gsl_ran_gaussian(rng, noise_um));
+    fclose(fp);
+    return read_synth(buf, len);
+}
+
+static double f_line(double T, const double *p) { return p[0] * (T - 20); }
+
+/* expansion at p[0], a contraction of p[1] (strain) spread over [p[2], p[3]],
+ * expansion at p[4] above */
+static double f_phase(double T, const double *p)
+{
+    double e = p[0] * (fmin(T, p[2]) - 20);
+    if (T > p[2])
+        e -= p[1] * (fmin(T, p[3]) - p[2]) / (p[3] - p[2]);
+    if (T > p[3])
+        e += p[4] * (T - p[3]);
+    return e;
+}
+
+/* What the data cannot support is not a result: one straight line, or pure
+ * noise, has no transition (ΔBIC < 10 against the line); a contraction on
+ * heating (a metal's phase change) is a transformation, located, with each
+ * linear region's CTE, never "Tg by TMA". Randomised. */
+static void test_tma_honesty(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 1356);
+    for (int k = 0; k < 20; k++) {
+        double L0 = gsl_ran_flat(rng, 1, 10), noise = gsl_ran_flat(rng, 0.01, 0.1);
+        double p[5] = {gsl_ran_flat(rng, 10e-6, 200e-6)};
+        mf_dataset *ds = tma_run(L0, 20, 120, 0.2, noise, f_line, p, rng);
+        mf_tma_result *r = NULL;
+        mf_error e = {0};
+        int rc = mf_tma_fit(ds, NULL, &r, &e);
+        if (rc)
+            print_error("%s\n", e.msg);
+        assert_int_equal(rc, MF_OK);
+        assert_int_not_equal(r->status, MF_OK);
+        assert_non_null(strstr(r->reason, "one straight line"));
+        assert_close_rel(r->cte_line, p[0], 0.02);
+        mf_tma_result_free(r);
+        mf_dataset_free(ds);
+        /* pure noise */
+        p[0] = 0;
+        ds = tma_run(L0, 20, 120, 0.2, noise, f_line, p, rng);
+        assert_int_equal(mf_tma_fit(ds, NULL, &r, &e), MF_OK);
+        if (r->status == MF_OK)
+            print_error("noise %d: transformation %d, bic line %g best %g: %s\n", k,
+                        r->transformation, r->bic_line, r->best->bic, r->reason);
+        assert_int_not_equal(r->status, MF_OK);
+        mf_tma_result_free(r);
+        mf_dataset_free(ds);
+        /* a phase change: expand, contract, expand */
+        double Ta = gsl_ran_flat(rng, 500, 700), Tb = Ta + gsl_ran_flat(rng, 40, 120);
+        double q[5] = {gsl_ran_flat(rng, 10e-6, 20e-6), gsl_ran_flat(rng, 1e-3, 4e-3), Ta, Tb,
+                       gsl_ran_flat(rng, 15e-6, 30e-6)};
+        ds = tma_run(10, 25, Tb + 100, 0.1, gsl_ran_flat(rng, 0.02, 0.2), f_phase, q, rng);
+        assert_int_equal(mf_tma_fit(ds, NULL, &r, &e), MF_OK);
+        assert_int_equal(r->transformation, 1);
+        assert_close_abs(r->contraction[0], Ta, 0.05 * (Tb - Ta) + 0.04 * (Tb + 75));
+        assert_close_abs(r->contraction[1], Tb, 0.05 * (Tb - Ta) + 0.04 * (Tb + 75));
+        assert_int_equal(r->nregions, 3);
+        assert_close_rel(r->regions[0].cte, q[0], 0.03);
+        assert_true(r->regions[1].cte < 0);
+        assert_close_rel(r->regions[2].cte, q[4], 0.1);
         mf_tma_result_free(r);
         mf_dataset_free(ds);
     }
@@ -370,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_dsc_sign_convention),
         cmocka_unit_test(test_tma_truth),
         cmocka_unit_test(test_tma_gradient),
+        cmocka_unit_test(test_tma_honesty),
     };
     return cmocka_run_group_tests_name("thermal", tests, NULL, NULL);
 }

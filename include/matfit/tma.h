@@ -13,6 +13,9 @@
 #include "matfit/dataset.h"
 #include "matfit/lsq.h"
 
+/* The linear regions a transformation divides a run into, at most. */
+#define MF_TMA_MAX_REGIONS 8
+
 typedef struct mf_tma_options {
     double break_guess_C; /* NAN: found from the data */
 } mf_tma_options;
@@ -38,8 +41,21 @@ typedef struct mf_tma_result {
     double e831_below, e831_above;                    /* mean CTEs over them */
     double e831_se_below, e831_se_above;
     double rmse_um;
+    /* a single straight line, the simpler model the break must beat by
+     * ΔBIC ≥ 10 to be a result */
+    double bic_line, cte_line;
+    /* a contraction on heating (a phase change, shrinkage of residual
+     * stress) is not a glass transition: where the strain falls beyond its
+     * noise, and the CTE of each linear region around it */
+    int transformation;
+    double contraction[2];            /* °C, the first contracting run */
+    size_t nregions;
+    struct mf_tma_region {
+        double from, to, cte, se;     /* °C, 1/K */
+    } regions[MF_TMA_MAX_REGIONS];
+    size_t regions_left_out;          /* beyond MF_TMA_MAX_REGIONS: said */
     int status;
-    char reason[160];
+    char reason[240];
 } mf_tma_result;
 
 int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
