@@ -62,7 +62,6 @@ static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                    mf_error *err)
 {
     (void)opts;
-    (void)ds;
     double *x = calloc(2 * n, sizeof *x), *s = calloc(2 * n, sizeof *s);
     size_t k = 0;
     const mf_dsc_result *first = NULL;
@@ -120,7 +119,7 @@ static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     }
     {
         const mf_dsc_result *r = res[0];
-        if (r->nevents && isfinite(r->xc)) {
+        if (r->nevents && isfinite(r->xc) && !r->xc_invalid) {
             char m[160];
             snprintf(m, sizeof m,
                      "Xc = (dHm - dHcc)/(w*dH100), w = %.4g, dH100 = %.4g J/g",
@@ -128,6 +127,14 @@ static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
             rc = mf_params_set_scalar(P, "crystallinity",
                                       "crystallinity of the scanned sample",
                                       r->xc, "1", NAN, m, prov, err);
+        } else if (!k) {
+            /* nothing the data support: said, not an empty success */
+            rc = mf_fail(err, MF_EINPUT,
+                         "%s: no glass transition%s: nothing to write to the parameter "
+                         "file",
+                         mf_dataset_path(ds[0]),
+                         r->xc_invalid ? " and a crystallinity outside [0, 1]"
+                                       : " and no thermal event");
         }
     }
 out:
@@ -162,6 +169,7 @@ static int dopt(int opt, const char *arg, void *ctx)
     case 'H':
         if (cli_number("dsc", "--dh100", arg, &o->dh100) || !(o->dh100 > 0))
             return cli_usage("dsc", "--dh100 takes a positive number");
+        o->dh100_set = 1;
         return CLI_OK;
     case 'k':
         if (cli_number("dsc", "--threshold", arg, &o->threshold) ||

@@ -3,6 +3,7 @@
 #include "matfit/dsc.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +19,7 @@ void mf_dsc_options_default(mf_dsc_options *o)
 {
     o->filler_fraction = 0.0;
     o->dh100 = 93.0;
+    o->dh100_set = 0;
     o->threshold = 6.0;
     o->tg_before[0] = o->tg_before[1] = NAN;
     o->tg_after[0] = o->tg_after[1] = NAN;
@@ -323,6 +325,37 @@ static int add_event(mf_dsc_result *r, const mf_dsc_event *e)
 }
 
 /* One region [a, b] of one sign s (+1 exotherm). */
+/* The part of an enthalpy's uncertainty the integration limits make (ISO
+ * 11357-3 leaves them to the operator): the event integrated over a linear
+ * baseline between limits moved by ±10 % of its width, half the spread of
+ * those areas. */
+static double limits_spread(const double *T, const double *y, const double *ys, size_t n,
+                            size_t a, size_t b)
+{
+    size_t d = (b - a) / 10;
+    if (a < d)
+        d = a;
+    if (b + d >= n)
+        d = n - 1 - b;
+    if (d == 0)
+        return 0;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int ia = -1; ia <= 1; ia++)
+        for (int ib = -1; ib <= 1; ib++) {
+            size_t a2 = (size_t)((long)a + ia * (long)d), b2 = (size_t)((long)b + ib * (long)d);
+            double area = 0;
+            for (size_t i = a2 + 1; i <= b2; i++) {
+                /* the baseline through the smoothed signal at the limits */
+                double B0 = ys[a2] + (ys[b2] - ys[a2]) * (T[i - 1] - T[a2]) / (T[b2] - T[a2]);
+                double B1 = ys[a2] + (ys[b2] - ys[a2]) * (T[i] - T[a2]) / (T[b2] - T[a2]);
+                area += 0.5 * ((y[i] - B1) + (y[i - 1] - B0)) * (T[i] - T[i - 1]);
+            }
+            lo = fmin(lo, fabs(area));
+            hi = fmax(hi, fabs(area));
+        }
+    return 0.5 * (hi - lo);
+}
+
 static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
                           double hi_lim, double thr)
 {
@@ -505,8 +538,9 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
         double s_noise = r->noise * dT * sqrt((double)m);
         double s_base = r->noise / sqrt(fmax(1.0, (double)(a - qa0))) * (Tb - Ta);
         double s_choice = 0.5 * fabs(fabs(area) - fabs(area_linear));
+        double s_limits = limits_spread(T, y, r->ys, n, a, b);
         e.se_enthalpy = sqrt(s_noise * s_noise + s_base * s_base +
-                             s_choice * s_choice) / beta;
+                             s_choice * s_choice + s_limits * s_limits) / beta;
         add_event(r, &e);
         goto out;
     }
@@ -642,6 +676,21 @@ out:
 
 /* ---- the whole analysis --------------------------------------------- */
 
+/* Appends a warning to r->warnings ("; "-separated). */
+static void warn(mf_dsc_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void warn(mf_dsc_result *r, const char *fmt, ...)
+{
+    size_t l = strlen(r->warnings);
+    if (l + 4 >= sizeof r->warnings)
+        return;
+    if (l)
+        l += (size_t)snprintf(r->warnings + l, sizeof r->warnings - l, "; ");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->warnings + l, sizeof r->warnings - l, fmt, ap);
+    va_end(ap);
+}
+
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err)
 {
@@ -703,6 +752,17 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
         r->baseline[i] = NAN;
     }
     r->noise = mf_noise_sd_diff2(r->y, n);
+    if (!(r->noise > 0)) {
+        /* a quantised heat flow (steps of q) whose second differences are
+         * mostly zero: its noise is at least the rounding's, q/√12 */
+        double q = HUGE_VAL;
+        for (size_t i = 1; i < n; i++) {
+            double d = fabs(r->y[i] - r->y[i - 1]);
+            if (d > 0 && d < q)
+                q = d;
+        }
+        r->noise = isfinite(q) ? q / sqrt(12.0) : 0;
+    }
     double dTm = (r->T[n - 1] - r->T[0]) / (double)(n - 1);
     size_t hw = (size_t)fmax(3, floor(0.75 / dTm + 0.5));
     for (size_t i = 0; i < n; i++)
@@ -823,6 +883,21 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
     double w = 1.0 - opt->filler_fraction;
     r->xc = (w > 0 && opt->dh100 > 0) ? (r->dhm - r->dhcc) / (w * opt->dh100)
                                       : NAN;
+    /* Xc = (ΔHm − ΔHcc)/(w·ΔH°) is a fraction; outside [0, 1] the sample
+     * is not what ΔH° and w describe.  ΔH° defaults to PLA's 93 J/g. */
+    const char *mat = mf_dataset_meta_string(ds, "material");
+    int pla = mat && (strstr(mat, "PLA") || strstr(mat, "pla"));
+    if (r->nevents && isfinite(r->xc) && (r->xc < 0 || r->xc > 1)) {
+        r->xc_invalid = 1;
+        warn(r, "crystallinity %.3g is outside [0, 1]: dH100 = %g J/g%s or the filler "
+                "fraction %g does not describe this sample (--dh100, --filler-fraction set "
+                "them); not written to a parameter file",
+             r->xc, opt->dh100, opt->dh100_set ? "" : " (PLA's, the default)",
+             opt->filler_fraction);
+    }
+    if (r->nevents && !opt->dh100_set && mat && !pla)
+        warn(r, "dH100 defaulted to PLA's 93 J/g for material '%s': --dh100 sets the "
+                "sample's own", mat);
     if (r->tg.found)
         fit_cp(r, rg, nr);
     free(bg);

@@ -228,6 +228,8 @@ static void setaram_p85(void **state)
     assert_int_equal(big->exo, 0); /* micellisation takes heat */
     assert_close_abs(big->peak, 27.0, 0.5);
     assert_close_rel(big->enthalpy, 2.04e5 / 4600, 0.15);
+    /* a heat flow written to 0.01 mW: its uncertainty is never zero */
+    assert_true(big->se_enthalpy > 0);
     mf_dsc_result_free(r);
     mf_dataset_free(ds);
 }

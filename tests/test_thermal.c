@@ -223,6 +223,57 @@ static void test_dsc_no_spurious(void **s)
     gsl_rng_free(rng);
 }
 
+/* Warnings that what the data say does not fit the assumptions: a
+ * crystallinity outside [0, 1] (a ΔH100 too small for the sample), PLA's
+ * ΔH100 defaulted for a material that is not PLA; silent on the reference
+ * CPLA scan with its own ΔH100 and on PLA.  And an enthalpy's uncertainty
+ * is never zero: it includes the integration limits' spread. */
+static void test_dsc_warnings(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 113573);
+    for (int k = 0; k < 12; k++) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        random_instrument(&p, rng);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        const char *mat = k % 3 == 0 ? "CPLA" : k % 3 == 1 ? "PETG" : NULL;
+        if (mat)
+            fprintf(fp, "# material = %s\n", mat);
+        synth_dsc(fp, &p, rng, NULL);
+        fclose(fp);
+        mf_dataset *ds = read_synth(buf, len);
+        mf_dsc_options o;
+        mf_dsc_options_default(&o);
+        mf_dsc_result *r = NULL;
+        mf_error e = {0};
+        assert_int_equal(mf_dsc_fit(ds, &o, &r, &e), MF_OK);
+        assert_true(r->nevents > 0);
+        for (size_t i = 0; i < r->nevents; i++)
+            assert_true(r->events[i].se_enthalpy > 0);
+        if (k % 3 == 1)
+            assert_non_null(strstr(r->warnings, "material 'PETG'"));
+        else
+            assert_string_equal(r->warnings, "");
+        assert_false(r->xc_invalid);
+        mf_dsc_result_free(r);
+        /* a ΔH100 far too small: Xc beyond 1 */
+        o.dh100 = 1e-3;
+        o.dh100_set = 1;
+        assert_int_equal(mf_dsc_fit(ds, &o, &r, &e), MF_OK);
+        if (fabs(r->dhm - r->dhcc) > 1e-2) {
+            assert_true(r->xc_invalid);
+            assert_non_null(strstr(r->warnings, "outside [0, 1]"));
+        }
+        mf_dsc_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
 /* The paper's scan: Tg near 55 °C, two melting peaks at 124.4 and 154 °C,
  * cold crystallisation near 100 °C; crystallinity from its enthalpies. */
 static void test_dsc_reference_shape(void **s)
@@ -451,6 +502,7 @@ int main(void)
         cmocka_unit_test(test_dsc_overlap),
         cmocka_unit_test(test_dsc_no_spurious),
         cmocka_unit_test(test_dsc_reference_shape),
+        cmocka_unit_test(test_dsc_warnings),
         cmocka_unit_test(test_dsc_sign_convention),
         cmocka_unit_test(test_tma_truth),
         cmocka_unit_test(test_tma_gradient),

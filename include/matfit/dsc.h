@@ -27,6 +27,7 @@
 typedef struct mf_dsc_options {
     double filler_fraction; /* mass fraction of filler (carbon), default 0 */
     double dh100;           /* J/g of 100 % crystalline polymer, default 93 */
+    int dh100_set;          /* dh100 given (not PLA's default): no warning */
     double threshold;       /* detection threshold in noise sd, default 6 */
     double tg_before[2];    /* baseline ranges for Tg (NAN: from the data) */
     double tg_after[2];
@@ -70,6 +71,8 @@ typedef struct mf_dsc_result {
     double cp_par[6], cp_se[6], cp_range[2];
     int has_cp;
     char notes[256];
+    int xc_invalid;           /* crystallinity outside [0, 1]: not a result */
+    char warnings[768];       /* what the data do not support, "; "-separated */
 } mf_dsc_result;
 
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
