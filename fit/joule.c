@@ -24,7 +24,7 @@ void mf_joule_step_coef(const mf_joule_drive *d, size_t i, double C, double H,
 {
     if (d->use_iv) {
         *a = -H / C;
-        *b = (d->I[i] * d->V[i] + H * Ta) / C;
+        *b = ((d->P ? d->P[i] : d->I[i] * d->V[i]) + H * Ta) / C;
     } else {
         double I2 = d->I[i] * d->I[i];
         *a = (I2 * d->dRdT - H) / C;
@@ -46,7 +46,7 @@ static double resistance(const mf_joule_drive *d, double T)
 double mf_joule_power(const mf_joule_drive *d, size_t i, double T)
 {
     if (d->use_iv)
-        return d->I[i] * d->V[i];
+        return d->P ? d->P[i] : d->I[i] * d->V[i];
     if (d->voltage_source) {
         double R = resistance(d, T);
         return d->V[i] * d->V[i] / R;
@@ -248,6 +248,45 @@ static double *copy_col(const double *v, size_t n)
     return c;
 }
 
+/* What the recording can support.  With Ta free, one current step shows
+ * only the steady rise P/H above Ta and the time constant C/H: H and Ta
+ * are then one pair (the covariance singular), which only fixing Ta or a
+ * second step (a different P) separates.  A parameter at its bound is no
+ * estimate.  A fit far above the noise floor (rmse over three times the
+ * second-difference noise) is valid but misses physics: said, with the
+ * command that locates it. */
+static void judge(mf_joule_result *r, const mf_joule_options *opt, const char *path)
+{
+    static const char *const name[4] = {"C", "H", "Ta", "T0"};
+    if (r->status == MF_ESINGULAR && !opt->fix_ambient) {
+        snprintf(r->reason, sizeof r->reason,
+                 "Ta and H cannot both be estimated from this recording (the "
+                 "covariance is singular): one drive level shows only Ta + P/H; "
+                 "--fix-ambient holds Ta at the logged ambient_C (%.4g degC), or a "
+                 "second current step separates them",
+                 r->ambient_logged);
+        return;
+    }
+    if (r->status == MF_OK)
+        for (int j = 0; j < 4; j++)
+            if (!r->par[j].fixed && r->lsq->at_bound[j]) {
+                r->status = MF_EDOMAIN;
+                snprintf(r->reason, sizeof r->reason,
+                         "%s = %.4g is at its bound: not an estimate (the recording "
+                         "does not constrain it%s)",
+                         name[j], r->lsq->value[j],
+                         j < 2 ? "; does the temperature move with the drive?" : "");
+                return;
+            }
+    r->floor_ratio = r->noise_sd > 0 ? r->rmse / r->noise_sd : NAN;
+    if (r->status == MF_OK && r->floor_ratio > 3)
+        snprintf(r->warnings, sizeof r->warnings,
+                 "rmse %.3g K is %.1f times the noise floor (%.3g K): the lumped model "
+                 "misses something; 'matfit diagnose %s' locates it and names the "
+                 "physics",
+                 r->rmse, r->floor_ratio, r->noise_sd, path);
+}
+
 int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                  mf_joule_result **out, mf_error *err)
 {
@@ -282,7 +321,10 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                        path);
     size_t n = mf_dataset_rows(ds);
     const double *t = mf_dataset_column(ds, "time_s", err);
-    const double *I = t ? mf_dataset_column(ds, "current_A", err) : NULL;
+    /* a logged heater power (a PWM heater) stands for I and V */
+    int logged_P = !mf_dataset_has(ds, "current_A") && mf_dataset_has(ds, "power_W");
+    const double *I = t ? mf_dataset_column(ds, logged_P ? "power_W" : "current_A", err)
+                        : NULL;
     const double *T = I ? mf_dataset_column(ds, "temperature_C", err) : NULL;
     if (!T)
         return MF_EINPUT;
@@ -313,8 +355,9 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     mf_joule_drive *d = &r->drive;
     d->n = n;
     d->t = r->t;
-    d->I = r->I;
+    d->I = r->I; /* with a logged power, the power (positive while on) */
     d->V = r->V;
+    d->P = logged_P ? r->I : NULL;
     d->voltage_source = vsource;
     d->geo = L / (W * th);
     d->T_ref = 25.0;
@@ -346,7 +389,13 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
             d->dRdT = (r1 - r0) * d->geo;
         }
     }
-    if (r->V) {
+    if (logged_P) {
+        /* the logged power held between samples: no R(T), no closed forms
+         * in current or voltage */
+        d->use_iv = 1;
+        snprintf(r->power_source, sizeof r->power_source,
+                 "P logged (power_W, held between samples)");
+    } else if (r->V) {
         /* V is measured at the samples while only the drive is held
          * between them: P = I·V at each sample, and between samples
          * V/I = R(T) by its law fitted on the recording itself (linear in
@@ -440,6 +489,7 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     r->se_h = r->se_H / r->area_m2;
     r->rmse = sqrt(r->lsq->chi2 / (double)n);
     r->noise_sd = mf_noise_sd_diff2(T, n);
+    judge(r, opt, path);
 
     /* Closed forms for the recorded drive (constant current while on). */
     double sumI = 0, sumV = 0;
@@ -450,7 +500,7 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
             sumV += r->V ? r->V[i] : 0;
             kon++;
         }
-    r->drive_current = kon ? sumI / kon : 0;
+    r->drive_current = logged_P ? NAN : kon ? sumI / kon : 0;
     r->drive_voltage = kon && r->V ? sumV / kon : NAN;
     double tg = opt->tg_C;
     if (!isfinite(tg)) {

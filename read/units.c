@@ -88,7 +88,8 @@ static const struct unit *canon_unit(const char *canon, const char **dim)
         double scale, offset;
     } suf[] = {
         {"_C", "temperature", 1, 0},     {"_s", "time", 1, 0},
-        {"_mW", "power", 1, 0},          {"_um", "length", 1e-3, 0},
+        {"_mW", "power", 1, 0},          {"_W", "power", 1e3, 0},
+        {"_um", "length", 1e-3, 0},
         {"_mm", "length", 1, 0},         {"_N", "force", 1, 0},
         {"_MPa", "stress", 1, 0},        {"_ohm", "resistance", 1, 0},
         {"_A", "current", 1, 0},         {"_V", "voltage", 1, 0},

@@ -149,6 +149,7 @@ static void test_joule_truth(void **s)
             print_error("case %d: %s (C %g/%g H %g/%g)\n", k, r->reason, r->C,
                         tr.C, r->H, tr.H);
         assert_int_equal(r->status, MF_OK);
+        assert_string_equal(r->warnings, ""); /* silent at the noise floor */
         assert_close_rel(r->C, tr.C, 0.02);
         assert_close_rel(r->H, tr.H, 0.02);
         assert_close_rel(r->c, tr.c, 0.02);
@@ -175,6 +176,111 @@ static void test_joule_truth(void **s)
 }
 
 /* Without voltage_V the power is I²R(T) from the parameter file. */
+/* A recording rewritten with the columns given, from the dataset ds:
+ * power_W = I·V (a logger's heater power), and the temperature plus
+ * amp·sin(2πt/60 s) (an air conditioner's cycle, physics the lumped model
+ * lacks). */
+static mf_dataset *rewrite_joule(mf_dataset *ds, int power, double amp)
+{
+    char *buf;
+    size_t len;
+    FILE *fp = open_memstream(&buf, &len);
+    for (size_t i = 0; i < mf_dataset_nmeta(ds); i++)
+        fprintf(fp, "# %s = %s\n", mf_dataset_meta_key(ds, i), mf_dataset_meta_value(ds, i));
+    const double *t = mf_dataset_column(ds, "time_s", NULL);
+    const double *I = mf_dataset_column(ds, "current_A", NULL);
+    const double *V = mf_dataset_column(ds, "voltage_V", NULL);
+    const double *T = mf_dataset_column(ds, "temperature_C", NULL);
+    fprintf(fp, power ? "time_s,power_W,temperature_C\n"
+                      : "time_s,current_A,voltage_V,temperature_C\n");
+    for (size_t i = 0; i < mf_dataset_rows(ds); i++) {
+        if (power)
+            fprintf(fp, "%.6f,%.10g,%.6f\n", t[i], I[i] * V[i],
+                    T[i] + amp * sin(2 * M_PI * t[i] / 60));
+        else
+            fprintf(fp, "%.6f,%.10g,%.10g,%.6f\n", t[i], I[i], V[i],
+                    T[i] + amp * sin(2 * M_PI * t[i] / 60));
+    }
+    fclose(fp);
+    mf_dataset *out = NULL;
+    mf_error e = {0};
+    if (mf_dataset_read_mem("rewritten.csv", buf, len, 0, &out, &e) != MF_OK)
+        print_error("%s\n", e.msg);
+    free(buf);
+    return out;
+}
+
+/* Recordings that test what the fit can support, randomised:
+ *  - a logged heater power instead of I and V gives the same C and H;
+ *  - a fit far above the noise floor (an ambient that oscillates, which the
+ *    lumped model cannot follow) is valid but says so and points to
+ *    matfit diagnose;
+ *  - a recording that starts under drive and never cools has only
+ *    Ta + P/H: the reason names Ta and H and --fix-ambient, which then
+ *    recovers C and H from the logged ambient. */
+static void test_joule_support(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 1802);
+    for (int k = 0; k < 12; k++) {
+        struct synth_joule p;
+        synth_joule_default(&p);
+        p.h = gsl_ran_flat(rng, 10, 40);
+        p.noise_T = gsl_ran_flat(rng, 0.02, 0.1);
+        p.ambient = gsl_ran_flat(rng, 18, 26);
+        p.ambient_logged = p.ambient;
+        p.log_voltage = 1;
+        struct synth_joule_truth tr;
+        mf_dataset *ds = NULL;
+        SYNTH_READ(synth_joule(fp_, &p, rng, &tr), ds);
+        mf_dataset *pw = rewrite_joule(ds, 1, 0);
+        assert_non_null(pw);
+        mf_joule_result *r = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_joule_fit(pw, NULL, &r, &err), MF_OK);
+        assert_int_equal(r->status, MF_OK);
+        assert_close_rel(r->C, tr.C, 0.02);
+        assert_close_rel(r->H, tr.H, 0.02);
+        assert_non_null(strstr(r->power_source, "power_W"));
+        mf_joule_result_free(r);
+        mf_dataset_free(pw);
+        /* an oscillating ambient, 10-20 noise sd */
+        mf_dataset *dr = rewrite_joule(ds, 0, gsl_ran_flat(rng, 10, 20) * p.noise_T);
+        assert_int_equal(mf_joule_fit(dr, NULL, &r, &err), MF_OK);
+        if (r->status == MF_OK) {
+            if (!(r->floor_ratio > 3))
+                print_error("case %d: floor ratio %g\n", k, r->floor_ratio);
+            assert_true(r->floor_ratio > 3);
+            assert_non_null(strstr(r->warnings, "matfit diagnose"));
+        }
+        mf_joule_result_free(r);
+        mf_dataset_free(dr);
+        mf_dataset_free(ds);
+        /* one drive level, never switched off, from the start */
+        p.t_on = 0;
+        p.tg = 1e3;
+        p.t_end = 400;
+        SYNTH_READ(synth_joule(fp_, &p, rng, &tr), ds);
+        assert_int_equal(mf_joule_fit(ds, NULL, &r, &err), MF_OK);
+        if (r->status == MF_OK)
+            print_error("case %d: one level fitted: Ta %g H %g (truth %g)\n", k, r->Ta, r->H,
+                        tr.H);
+        assert_int_not_equal(r->status, MF_OK);
+        assert_true(strstr(r->reason, "Ta and H") || strstr(r->reason, "at its bound"));
+        mf_joule_result_free(r);
+        mf_joule_options o;
+        mf_joule_options_default(&o);
+        o.fix_ambient = 1;
+        assert_int_equal(mf_joule_fit(ds, &o, &r, &err), MF_OK);
+        assert_int_equal(r->status, MF_OK);
+        assert_close_rel(r->H, tr.H, 0.05);
+        mf_joule_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
 static void test_joule_params_resistivity(void **s)
 {
     (void)s;
@@ -254,6 +360,7 @@ int main(void)
         cmocka_unit_test(test_resistivity_adequacy),
         cmocka_unit_test(test_joule_truth),
         cmocka_unit_test(test_joule_params_resistivity),
+        cmocka_unit_test(test_joule_support),
         cmocka_unit_test(test_closed_forms),
     };
     return cmocka_run_group_tests_name("electrical", tests, NULL, NULL);

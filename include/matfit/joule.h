@@ -16,7 +16,9 @@
 typedef struct mf_joule_drive {
     size_t n;
     const double *t, *I, *V; /* V: NULL when not recorded */
-    int use_iv;              /* P = I·V */
+    const double *P;         /* a logged heater power (W) instead of I and V,
+                              * or NULL (a PWM heater, a teaching kit) */
+    int use_iv;              /* P = I·V (or the logged P) */
     int voltage_source;      /* drive = voltage: V is the set-point */
     /* R(T) = R_ref + dRdT·(T − T_ref): from the parameter file or from V/I */
     int has_R;
@@ -67,8 +69,11 @@ typedef struct mf_joule_result {
         runaway_current_A;
     char power_source[64];
     char notes[512];
+    /* what the data do not support: a fit far above the noise floor */
+    double floor_ratio;      /* rmse / noise floor */
+    char warnings[320];
     int status;
-    char reason[160];
+    char reason[400];
 } mf_joule_result;
 
 int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
