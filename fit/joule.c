@@ -279,12 +279,15 @@ static void judge(mf_joule_result *r, const mf_joule_options *opt, const char *p
                 return;
             }
     r->floor_ratio = r->noise_sd > 0 ? r->rmse / r->noise_sd : NAN;
+    mf_lack_of_fit lof;
+    mf_lack_of_fit_eval(r->lsq->resid, r->n, r->noise_sd, &lof);
     if (r->status == MF_OK && r->floor_ratio > 3)
         snprintf(r->warnings, sizeof r->warnings,
-                 "rmse %.3g K is %.1f times the noise floor (%.3g K): the lumped model "
-                 "misses something; 'matfit diagnose %s' locates it and names the "
-                 "physics",
-                 r->rmse, r->floor_ratio, r->noise_sd, path);
+                 "rmse %.3g K is %.1f times the noise floor (%.3g K), worst between t = "
+                 "%.4g and %.4g s: the lumped model misses something; 'matfit diagnose "
+                 "%s' locates it and names the physics",
+                 r->rmse, r->floor_ratio, r->noise_sd, r->t[lof.worst_a], r->t[lof.worst_b],
+                 path);
 }
 
 int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,

@@ -367,9 +367,11 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         free(e);
         free(s);
         return mf_fail(err, MF_EINPUT,
-                       "%s: only %zu points up to the maximum stress; the "
+                       "%s: only %zu points up to the maximum stress%s%s%s; the "
                        "modulus needs at least 20",
-                       path, n);
+                       path, n, sp->loading_note[0] ? " (" : "", sp->loading_note,
+                       sp->loading_note[0] ? "; a strain channel that moves with the "
+                                             "specimen can be bound with --map)" : "");
     }
     double smax = s[n - 1];
     double noise = mf_noise_sd_diff2(s, n);

@@ -281,3 +281,37 @@ double mf_delta_se(const double *p, const double *cov, size_t np,
             v += grad[a] * grad[b] * cov[a * np + b];
     return v >= 0 ? sqrt(v) : NAN;
 }
+
+void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
+                         mf_lack_of_fit *out)
+{
+    out->ratio = out->runs_z = out->score = NAN;
+    out->systematic = 0;
+    out->worst_a = out->worst_b = 0;
+    if (n < 10 || !(noise_sd > 0))
+        return;
+    double ss = 0;
+    for (size_t i = 0; i < n; i++)
+        ss += resid[i] * resid[i];
+    out->ratio = sqrt(ss / (double)n) / noise_sd;
+    out->runs_z = mf_runs_z(resid, n);
+    out->systematic = out->ratio > 2 && out->runs_z < -3;
+    size_t w = n / 20 > 10 ? n / 20 : 10;
+    if (w > n)
+        w = n;
+    double sum = 0, best = -1;
+    for (size_t i = 0; i < n; i++) {
+        sum += resid[i];
+        if (i >= w)
+            sum -= resid[i - w];
+        if (i + 1 >= w) {
+            double sc = fabs(sum / (double)w) / (noise_sd / sqrt((double)w));
+            if (sc > best) {
+                best = sc;
+                out->worst_a = i + 1 - w;
+                out->worst_b = i;
+            }
+        }
+    }
+    out->score = best;
+}

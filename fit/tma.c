@@ -271,6 +271,17 @@ static void honesty(mf_tma_result *r)
                  r->contraction[0], r->contraction[1]);
         return;
     }
+    /* lack of fit of the chosen model: residuals structured above the noise */
+    mf_lack_of_fit lof;
+    mf_lack_of_fit_eval(r->best->lsq->resid, n, sd, &lof);
+    r->lof_ratio = lof.ratio;
+    r->lof_runs_z = lof.runs_z;
+    if (r->status == MF_OK && lof.systematic)
+        snprintf(r->warnings, sizeof r->warnings,
+                 "lack of fit: residuals %.1f times the noise floor, structured (runs z "
+                 "%.1f), worst between %.1f and %.1f degC: the two-line model misses "
+                 "something there ('matfit diagnose' names TMA mechanisms)",
+                 lof.ratio, lof.runs_z, r->T[lof.worst_a], r->T[lof.worst_b]);
     if (r->status == MF_OK && isfinite(r->bic_line) && !(r->best->bic < r->bic_line - 10)) {
         r->status = MF_EINPUT;
         snprintf(r->reason, sizeof r->reason,

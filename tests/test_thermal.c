@@ -362,6 +362,9 @@ static void test_tma_truth(void **s)
                         p.width);
         assert_int_equal(r->status, MF_OK);
         assert_int_equal(r->transformation, 0); /* silent on a glass transition */
+        if (r->warnings[0])
+            print_error("case %d: %s\n", k, r->warnings);
+        assert_string_equal(r->warnings, "");
         assert_close_rel(r->cte_below, p.cte_below, 0.02);
         assert_close_rel(r->cte_above, p.cte_above, 0.02);
         assert_close_abs(r->break_C, p.Tg, 1.0);
@@ -460,6 +463,42 @@ static void test_tma_honesty(void **s)
     gsl_rng_free(rng);
 }
 
+/* Physics the two-line model lacks (the probe indenting the softened
+ * sample above Tg, at strengths well above the noise): lack of fit said,
+ * located above Tg. */
+static void test_tma_lack_of_fit(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 2831);
+    int said = 0;
+    for (int k = 0; k < 10; k++) {
+        struct synth_tma p;
+        synth_tma_default(&p);
+        p.noise_um = gsl_ran_flat(rng, 0.005, 0.02);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_tma_effect(fp, &p, 2, gsl_ran_flat(rng, 2e-3, 5e-3), rng);
+        fclose(fp);
+        mf_dataset *ds = read_synth(buf, len);
+        mf_tma_result *r = NULL;
+        mf_error e = {0};
+        assert_int_equal(mf_tma_fit(ds, NULL, &r, &e), MF_OK);
+        if (r->status == MF_OK && !r->transformation) {
+            if (!r->warnings[0])
+                print_error("case %d: ratio %g runs %g, no warning\n", k, r->lof_ratio,
+                            r->lof_runs_z);
+            assert_non_null(strstr(r->warnings, "lack of fit"));
+            said++;
+        }
+        mf_tma_result_free(r);
+        mf_dataset_free(ds);
+    }
+    assert_true(said > 0);
+    gsl_rng_free(rng);
+}
+
 /* The segmented model's gradient against central differences, sharp and
  * blended, at random parameters on both sides of the break. */
 static void test_tma_gradient(void **s)
@@ -507,6 +546,7 @@ int main(void)
         cmocka_unit_test(test_tma_truth),
         cmocka_unit_test(test_tma_gradient),
         cmocka_unit_test(test_tma_honesty),
+        cmocka_unit_test(test_tma_lack_of_fit),
     };
     return cmocka_run_group_tests_name("thermal", tests, NULL, NULL);
 }

@@ -26,6 +26,20 @@ double mf_durbin_watson(const double *e, size_t n);
  * runs (negative: fewer runs than chance, i.e. structure). */
 double mf_runs_z(const double *e, size_t n);
 
+/* Lack of fit (ISO 11095 spirit, as `matfit diagnose` judges): residuals
+ * systematically above the noise floor.  ratio = rms residual / noise;
+ * runs_z the runs test of their signs; systematic when ratio > 2 and
+ * runs_z < −3 (structure, not noise).  worst_a..worst_b (indices,
+ * inclusive) is the window of n/20 rows (10 at least) whose mean residual
+ * is largest in noise units (score). */
+typedef struct mf_lack_of_fit {
+    double ratio, runs_z, score;
+    int systematic;
+    size_t worst_a, worst_b;
+} mf_lack_of_fit;
+void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
+                         mf_lack_of_fit *out);
+
 /* Least-squares polynomial of degree deg (≤ 5) in x (centred and scaled
  * internally); writes the fitted values into yfit (may be NULL) and the
  * coefficients of the scaled variable into coef (may be NULL); returns

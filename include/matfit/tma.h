@@ -54,6 +54,8 @@ typedef struct mf_tma_result {
         double from, to, cte, se;     /* °C, 1/K */
     } regions[MF_TMA_MAX_REGIONS];
     size_t regions_left_out;          /* beyond MF_TMA_MAX_REGIONS: said */
+    double lof_ratio, lof_runs_z;     /* lack of fit (mf_lack_of_fit_eval) */
+    char warnings[320];
     int status;
     char reason[240];
 } mf_tma_result;
