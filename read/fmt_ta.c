@@ -129,8 +129,9 @@ static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
             k++;
         }
         tb->nrows = k;
-        snprintf(tb->note, sizeof tb->note, "%d marker row%s (negative time) left out",
-                 dropped, dropped == 1 ? "" : "s");
+        if (dropped)
+            snprintf(tb->note, sizeof tb->note, "%d marker row%s (negative time) left out",
+                     dropped, dropped == 1 ? "" : "s");
     }
 done:
     for (size_t j = 0; j < nsig; j++)

@@ -102,15 +102,35 @@ static char *from_utf16(const unsigned char *s, size_t n, int le, size_t *olen)
     return o;
 }
 
+/* DOS-era exports (TA Universal Analysis under CP437) write the degree
+ * sign as 0xF8 and µ as 0xE6: in a file with no Latin-1 degree sign (0xB0)
+ * where 0xF8 stands before C, F or K, those two bytes are read as CP437. */
+static int cp437_signs(const unsigned char *s, size_t n)
+{
+    int f8 = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (s[i] == 0xB0)
+            return 0;
+        if (s[i] == 0xF8 && i + 1 < n && (s[i + 1] == 'C' || s[i + 1] == 'F' || s[i + 1] == 'K'))
+            f8 = 1;
+    }
+    return f8;
+}
+
 static char *from_cp1252(const unsigned char *s, size_t n, size_t *olen)
 {
     char *o = malloc(n * 3 + 1), *p = o;
     if (!o)
         return NULL;
+    int dos = cp437_signs(s, n);
     for (size_t i = 0; i < n; i++) {
         uint32_t c = s[i];
         if (c >= 0x80 && c < 0xA0)
             c = cp1252_hi[c - 0x80] ? cp1252_hi[c - 0x80] : 0xFFFD;
+        else if (dos && c == 0xF8)
+            c = 0x00B0;
+        else if (dos && c == 0xE6)
+            c = 0x00B5;
         p += put_utf8(p, c);
     }
     *olen = (size_t)(p - o);
@@ -151,7 +171,8 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
             if (d)
                 memcpy(d, b + skip, n);
         } else {
-            t->encoding = "Latin-1/CP1252";
+            t->encoding = cp437_signs(b, len) ? "CP437 (DOS degree and micro signs)"
+                                              : "Latin-1/CP1252";
             d = from_cp1252(b, len, &n);
         }
     }

@@ -624,6 +624,53 @@ static void segments_heat_cool_heat(void **state)
     }
 }
 
+/* A TA Universal Analysis DSC export as a DOS machine writes it: CP437
+ * degree signs (0xF8), "Exotherm Down", marker rows between segments;
+ * randomised mass, rate and signal. */
+static void ta_dsc_cp437(void **state)
+{
+    (void)state;
+    rng_state = 437;
+    for (int trial = 0; trial < 20; trial++) {
+        double mass = 2 + 10 * urand(), rate = 2 + 18 * urand();
+        char *buf = malloc(200000);
+        size_t o = (size_t)sprintf(buf,
+                                   "Instrument\tDSC Q2000 V24.11\r\nModule\tDSC Standard Cell RC\r\n"
+                                   "Sample\tpla %d\r\nSize\t%.4f\tmg\r\nExotherm Down\r\n"
+                                   "OrgMethod\t1: Ramp %.2f \xf8" "C/min to 200.00 \xf8" "C\r\n"
+                                   "Nsig\t3\r\nSig1\tTime (min)\r\nSig2\tTemperature (\xf8" "C)\r\n"
+                                   "Sig3\tHeat Flow (mW)\r\nStartOfData\r\n-3.0\t1.0\t0\r\n",
+                                   trial, mass, rate);
+        for (int i = 0; i < 300; i++) {
+            if (i == 150)
+                o += (size_t)sprintf(buf + o, "-2.0\t1.0\t0\r\n");
+            o += (size_t)sprintf(buf + o, "%.6f\t%.4f\t%.5f\r\n", i / 60.0, 25 + rate * i / 60.0,
+                                 -1 - 0.002 * i + 0.01 * urand());
+        }
+        o += (size_t)sprintf(buf + o, "-1.0\t1.0\t0\r\n");
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        int rc = mf_dataset_open_mem("ta.txt", buf, o, NULL, MF_READ_LENIENT, &ds, &err);
+        if (rc)
+            print_error("%s\n", err.msg);
+        assert_int_equal(rc, MF_OK);
+        const mf_source *s = mf_dataset_source(ds);
+        assert_non_null(strstr(s->encoding, "CP437"));
+        assert_string_equal(mf_dataset_kind(ds), "dsc");
+        assert_string_equal(mf_dataset_meta_string(ds, "exo"), "down");
+        assert_close_rel(meta_d(ds, "mass_mg"), mass, 1e-4);
+        assert_close_rel(meta_d(ds, "rate_C_per_min"), rate, 1e-3);
+        assert_non_null(strstr(s->note, "3 marker rows"));
+        /* the two marked blocks are one heating each: the last is read */
+        assert_int_equal(s->nsegments, 2);
+        assert_int_equal(mf_dataset_rows(ds), 150);
+        const double *T = mf_dataset_column(ds, "temperature_C", &err);
+        assert_close_abs(T[0], 25 + rate * 150 / 60.0, 1e-3);
+        mf_dataset_free(ds);
+        free(buf);
+    }
+}
+
 /* A sidecar supplies what an export lacks; the command line overrides it. */
 static void sidecar(void **state)
 {
@@ -679,6 +726,7 @@ int main(void)
         cmocka_unit_test(tga_containers),    cmocka_unit_test(synthetic_layouts),
         cmocka_unit_test(ambiguous_decimal), cmocka_unit_test(unrecognised),
         cmocka_unit_test(segments_heat_cool_heat), cmocka_unit_test(sidecar),
+        cmocka_unit_test(ta_dsc_cp437),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
