@@ -175,6 +175,19 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
     return MF_OK;
 }
 
+/* The rows [*i0, *i1) whose temperatures lie in [lo, hi] (T rising). */
+static void rows_in(const double *T, size_t n, double lo, double hi, size_t *i0, size_t *i1)
+{
+    size_t a = 0;
+    while (a < n && T[a] < lo)
+        a++;
+    size_t b = a;
+    while (b < n && T[b] <= hi)
+        b++;
+    *i0 = a;
+    *i1 = b;
+}
+
 /* A line fit of rows [a, b): slope and its standard error. */
 static int line_of(const double *T, const double *y, size_t a, size_t b, double *slope,
                    double *se)
@@ -234,12 +247,8 @@ static void honesty(mf_tma_result *r)
         run_a = (size_t)-1;
         if (hi - lo < 0.03 * span)
             continue;
-        size_t i0 = 0, i1;
-        while (i0 < n && r->T[i0] < lo)
-            i0++;
-        i1 = i0;
-        while (i1 < n && r->T[i1] <= hi)
-            i1++;
+        size_t i0, i1;
+        rows_in(r->T, n, lo, hi, &i0, &i1);
         if (line_of(r->T, r->eps, i0, i1, &k, &ks) == 0 && k < -6 * ks &&
             -k * (hi - lo) > 10 * sd) {
             r->transformation = 1;
@@ -251,12 +260,8 @@ static void honesty(mf_tma_result *r)
         double edges[3] = {r->T[0], r->contraction[0], r->contraction[1]};
         for (int k = 0; k < 3; k++) {
             double lo = edges[k], hi = k < 2 ? edges[k + 1] : r->T[n - 1];
-            size_t i0 = 0, i1;
-            while (i0 < n && r->T[i0] < lo)
-                i0++;
-            i1 = i0;
-            while (i1 < n && r->T[i1] <= hi)
-                i1++;
+            size_t i0, i1;
+            rows_in(r->T, n, lo, hi, &i0, &i1);
             double cte, cse;
             if (hi > lo && line_of(r->T, r->eps, i0, i1, &cte, &cse) == 0) {
                 if (r->nregions < MF_TMA_MAX_REGIONS)
@@ -378,12 +383,8 @@ int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
     double *se[2] = {&r->e831_se_below, &r->e831_se_above};
     for (int b = 0; b < 2; b++) {
         const double *rg = b ? r->above_range : r->below_range;
-        size_t i0 = 0, i1;
-        while (i0 < n && r->T[i0] < rg[0])
-            i0++;
-        i1 = i0;
-        while (i1 < n && r->T[i1] <= rg[1])
-            i1++;
+        size_t i0, i1;
+        rows_in(r->T, n, rg[0], rg[1], &i0, &i1);
         *sl[b] = *se[b] = NAN;
         if (i1 - i0 >= 4) {
             double c[2], xc, xs;

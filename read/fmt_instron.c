@@ -40,10 +40,7 @@ static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
     if (rc != MF_OK)
         return rc;
     tb->kind = "tensile";
-    for (size_t j = 0; j < tb->ncols; j++)
-        if (strcasecmp(tb->cols[j].name, "Total Cycle Count") == 0)
-            for (size_t i = 0; i < tb->nrows; i++)
-                tb->marker[i] = mf_marker_of(tb->cols[j].v[i]);
+    mf_table_markers_from(tb, "Total Cycle Count");
     return MF_OK;
 }
 

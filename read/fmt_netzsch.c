@@ -89,10 +89,7 @@ static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
     size_t end;
     if ((rc = mf_table_rows(tb, t, hdr + 1, t->nlines, 0, 0, &end, err)) != MF_OK)
         return rc;
-    for (size_t j = 0; j < tb->ncols; j++)
-        if (strcasecmp(tb->cols[j].name, "Segment") == 0)
-            for (size_t i = 0; i < tb->nrows; i++)
-                tb->marker[i] = mf_marker_of(tb->cols[j].v[i]);
+    mf_table_markers_from(tb, "Segment");
     return MF_OK;
 }
 

@@ -111,6 +111,10 @@ static inline int mf_marker_of(double v)
     return v == v && v > -1e9 && v < 1e9 ? (int)v : -1;
 }
 
+/* Segment markers from the values of the named column (a NETZSCH
+ * Segment, a Bluehill Total Cycle Count), where the table has it. */
+void mf_table_markers_from(struct mf_table *tb, const char *column);
+
 /* ---- the format modules (read/fmt_*.c) ------------------------------ */
 
 struct mf_format {

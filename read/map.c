@@ -227,6 +227,24 @@ static double meta_num(mf_dataset *ds, const char *key)
     return s && mf_number_parse(s, strlen(s), &v) == 0 ? v : NAN;
 }
 
+/* A column derived from another: name = factor × from. */
+static int derive(mf_dataset *ds, const char *name, const char *from, double factor,
+                  const char *file, mf_error *err)
+{
+    size_t n = mf_dataset_rows(ds);
+    const double *x = mf_dataset_column(ds, from, NULL);
+    double *v = malloc((n ? n : 1) * sizeof *v);
+    if (!v || !x) {
+        free(v);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", file);
+    }
+    for (size_t i = 0; i < n; i++)
+        v[i] = factor * x[i];
+    if (mf_dataset_add_column(ds, name, v) != MF_OK)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", file);
+    return MF_OK;
+}
+
 int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset *ds,
                    struct mf_source_owned *src, mf_error *err);
 int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset *ds,
@@ -357,30 +375,12 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         int have_strain = mf_dataset_has(ds, "strain");
         double L = meta_num(ds, "gauge_length_mm");
         if (area > 0 && (have_strain || (dia > 0 && L > 0))) {
-            const double *F = mf_dataset_column(ds, "force_N", NULL);
-            double *s = malloc((n ? n : 1) * sizeof *s);
-            if (!s || !F) {
-                free(s);
-                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
-                goto done;
-            }
-            for (size_t i = 0; i < n; i++)
-                s[i] = F[i] / area;
-            if ((rc = mf_dataset_add_column(ds, "stress_MPa", s)) != MF_OK)
+            if ((rc = derive(ds, "stress_MPa", "force_N", 1 / area, tb->name, err)) != MF_OK)
                 goto done;
             src->cols[src->pub.ncols++] =
                 (mf_source_col){"stress_MPa", "", "", mf_source_str(src, how)};
             if (!have_strain && mf_dataset_has(ds, "extension_mm")) {
-                const double *X = mf_dataset_column(ds, "extension_mm", NULL);
-                double *e = malloc((n ? n : 1) * sizeof *e);
-                if (!e || !X) {
-                    free(e);
-                    rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
-                    goto done;
-                }
-                for (size_t i = 0; i < n; i++)
-                    e[i] = X[i] / L;
-                if ((rc = mf_dataset_add_column(ds, "strain", e)) != MF_OK)
+                if ((rc = derive(ds, "strain", "extension_mm", 1 / L, tb->name, err)) != MF_OK)
                     goto done;
                 src->cols[src->pub.ncols++] =
                     (mf_source_col){"strain", "", "", "extension_mm / gauge_length_mm"};

@@ -530,3 +530,11 @@ void mf_table_translate(struct mf_table *tb, const struct mf_keymap *map)
             break;
         }
 }
+
+void mf_table_markers_from(struct mf_table *tb, const char *column)
+{
+    for (size_t j = 0; j < tb->ncols; j++)
+        if (strcasecmp(tb->cols[j].name, column) == 0)
+            for (size_t i = 0; i < tb->nrows; i++)
+                tb->marker[i] = mf_marker_of(tb->cols[j].v[i]);
+}
