@@ -32,6 +32,8 @@ const char cmd_batch_usage[] =
     "                        each fit's text report) and nothing else: no\n"
     "                        JSON reports, actuator model, diagnosis, figures\n"
     "  --png                 figures as PNG as well as SVG\n"
+    "  --only-material M     only the files of material M (a folder of several\n"
+    "                        materials runs once per material, into OUT/M/)\n"
     "Every file of DIR is read (a FORMATS.md file, or an instrument export\n"
     "with what it lacks in a sidecar FILE.meta beside it); *.meta, *.md,\n"
     "*.json and hidden files are not. The reading options below apply to\n"
@@ -47,12 +49,14 @@ int cmd_ogden(int, char **);
 int cmd_joule(int, char **);
 int cmd_predict(int, char **);
 int cmd_diagnose(int, char **);
+int cmd_batch(int, char **);
 
 #define MAXFILES 4096
 
 static struct {
     char *path[MAXFILES];
     char kind[MAXFILES][16];
+    char material[MAXFILES][64]; /* the file's 'material', "" when none */
     size_t n;
     int bad;
 } found;
@@ -77,6 +81,10 @@ static int raw_candidate(const char *path)
     return 1;
 }
 
+/* The output folder, resolved, when it lies inside the batch's folder: its
+ * reports are not raw files. */
+static char out_real[4096], parent_out_real[4096];
+
 static int visit(const char *path, const struct stat *st, int flag,
                  struct FTW *f)
 {
@@ -84,6 +92,18 @@ static int visit(const char *path, const struct stat *st, int flag,
     (void)f;
     if (flag != FTW_F || !raw_candidate(path))
         return 0;
+    if (out_real[0]) {
+        char rp[4096];
+        size_t ol = strlen(out_real);
+        if (realpath(path, rp) && strncmp(rp, out_real, ol) == 0 && rp[ol] == '/')
+            return 0;
+    }
+    if (parent_out_real[0]) { /* a per-material run: the whole batch's output */
+        char rp[4096];
+        size_t ol = strlen(parent_out_real);
+        if (realpath(path, rp) && strncmp(rp, parent_out_real, ol) == 0 && rp[ol] == '/')
+            return 0;
+    }
     if (found.n >= MAXFILES)
         return 1;
     /* what the file is, from its metadata and header; the fit that takes
@@ -97,13 +117,15 @@ static int visit(const char *path, const struct stat *st, int flag,
     }
     found.path[found.n] = strdup(path);
     snprintf(found.kind[found.n], sizeof found.kind[0], "%s", mf_dataset_kind(ds));
+    const char *m = mf_dataset_meta_string(ds, "material");
+    snprintf(found.material[found.n], sizeof found.material[0], "%s", m ? m : "");
     found.n++;
     mf_dataset_free(ds);
     return 0;
 }
 
 struct batch_opts {
-    const char *material, *batch, *filler;
+    const char *material, *batch, *filler, *only;
     int no_report, png, params_only;
 };
 
@@ -113,6 +135,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     switch (opt) {
     case 'M': b->material = arg; return CLI_OK;
     case 'B': b->batch = arg; return CLI_OK;
+    case 'O': b->only = arg; return CLI_OK;
     case 'f': b->filler = arg; return CLI_OK;
     case 'n': b->no_report = 1; return CLI_OK;
     case 'q': b->params_only = b->no_report = 1; return CLI_OK;
@@ -261,6 +284,57 @@ static int run_actuator(const char *out, char *params)
     return 0;
 }
 
+/* The kinds whose recordings every material's run takes. */
+static int shared_kind(const char *kind)
+{
+    return strcmp(kind, "uniaxial") == 0 || strcmp(kind, "bending") == 0;
+}
+
+/* A folder of several materials: the batch once per material, into
+ * OUT/<material>/, with the caller's options. */
+static int batch_materials(int argc, char **argv, int first, const struct batch_opts *bo,
+                           const char *out, char mats[][64], size_t nm)
+{
+    int rc = CLI_OK;
+    for (size_t i = 0; i < found.n; i++)
+        free(found.path[i]);
+    cli_msg("batch: %zu materials (%s%s%s%s): one run and parameter file each", nm, mats[0],
+            nm > 1 ? ", " : "", nm > 1 ? mats[1] : "", nm > 2 ? ", ..." : "");
+    if (!realpath(out, parent_out_real))
+        parent_out_real[0] = '\0';
+    for (size_t k = 0; k < nm; k++) {
+        char sub[4300];
+        /* a folder name from the material: no path separators */
+        char safe[64];
+        snprintf(safe, sizeof safe, "%s", mats[k]);
+        for (char *p = safe; *p; p++)
+            if (*p == '/' || *p == ' ')
+                *p = '_';
+        snprintf(sub, sizeof sub, "%s/%s", out, safe);
+        /* the caller's arguments, then the material's: the last -o and
+         * --material win in getopt's order */
+        char **av = calloc((size_t)argc + 8, sizeof *av);
+        if (!av)
+            return CLI_INPUT;
+        int ac = 0;
+        for (int a = 0; a < first; a++)
+            av[ac++] = argv[a];
+        av[ac++] = "--only-material";
+        av[ac++] = mats[k];
+        av[ac++] = "-o";
+        av[ac++] = sub;
+        for (int a = first; a < argc; a++)
+            av[ac++] = argv[a];
+        (void)bo;
+        int r = cmd_batch(ac, av);
+        free(av);
+        if (r != CLI_OK)
+            rc = r;
+    }
+    parent_out_real[0] = '\0';
+    return rc;
+}
+
 int cmd_batch(int argc, char **argv)
 {
     static const struct option extra[] = {
@@ -270,6 +344,7 @@ int cmd_batch(int argc, char **argv)
         {"no-report", no_argument, NULL, 'n'},
         {"params-only", no_argument, NULL, 'q'},
         {"png", no_argument, NULL, 'p'},
+        {"only-material", required_argument, NULL, 'O'},
         CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
     struct batch_opts bo = {.filler = "0.2"};
@@ -293,37 +368,91 @@ int cmd_batch(int argc, char **argv)
         return CLI_INPUT;
     }
     memset(&found, 0, sizeof found);
+    if (!realpath(out, out_real))
+        out_real[0] = '\0';
     nftw(dir, visit, 16, 0); /* symlinks followed (glibc visits each object once) */
     /* a stable order, whatever the file system returns */
     char *tmpk[MAXFILES];
     for (size_t i = 0; i < found.n; i++) {
-        size_t l = strlen(found.path[i]);
-        tmpk[i] = malloc(l + 20);
-        snprintf(tmpk[i], l + 20, "%s\t%s", found.path[i], found.kind[i]);
+        size_t l = strlen(found.path[i]) + strlen(found.material[i]);
+        tmpk[i] = malloc(l + 24);
+        snprintf(tmpk[i], l + 24, "%s\t%s\t%s", found.path[i], found.kind[i],
+                 found.material[i]);
         free(found.path[i]);
     }
     qsort(tmpk, found.n, sizeof *tmpk, cmp_path);
     for (size_t i = 0; i < found.n; i++) {
-        char *tab = strchr(tmpk[i], '\t');
-        *tab = '\0';
+        char *tab = strchr(tmpk[i], '\t'), *tab2 = strchr(tab + 1, '\t');
+        *tab = *tab2 = '\0';
         found.path[i] = tmpk[i];
         snprintf(found.kind[i], sizeof found.kind[0], "%s", tab + 1);
+        snprintf(found.material[i], sizeof found.material[0], "%s", tab2 + 1);
     }
     if (!found.n) {
         cli_msg("%s: no raw files (FORMATS.md) found", dir);
         return CLI_INPUT;
+    }
+    /* Several materials are never pooled: each gets its own run, its own
+     * folder OUT/<material>/ and parameter file (a file without a
+     * 'material' belongs to the batch's --material, CPLA by default).  The
+     * silicone's (uniaxial) and the actuator's (bending) recordings belong
+     * to every run: they are the actuator's, whatever its hinges are. */
+    const char *dflt = bo.material ? bo.material : "CPLA";
+    if (bo.only) {
+        size_t k = 0;
+        for (size_t i = 0; i < found.n; i++) {
+            const char *m = found.material[i][0] ? found.material[i] : dflt;
+            if (strcmp(m, bo.only) == 0 || shared_kind(found.kind[i])) {
+                found.path[k] = found.path[i];
+                memcpy(found.kind[k], found.kind[i], sizeof found.kind[0]);
+                memcpy(found.material[k], found.material[i], sizeof found.material[0]);
+                k++;
+            } else {
+                free(found.path[i]);
+            }
+        }
+        found.n = k;
+        if (!k) {
+            cli_msg("%s: no raw files of material '%s'", dir, bo.only);
+            return CLI_INPUT;
+        }
+    } else {
+        char mats[16][64];
+        size_t nm = 0;
+        int too_many = 0;
+        for (size_t i = 0; i < found.n; i++) {
+            const char *m = found.material[i][0] ? found.material[i] : dflt;
+            if (shared_kind(found.kind[i]))
+                continue;
+            size_t j = 0;
+            while (j < nm && strcmp(mats[j], m) != 0)
+                j++;
+            if (j == nm && nm < 16)
+                snprintf(mats[nm++], sizeof mats[0], "%s", m);
+            else if (j == nm)
+                too_many = 1;
+        }
+        if (too_many) {
+            cli_msg("%s: more than 16 materials in one folder; run 'matfit batch "
+                    "--only-material M' for each", dir);
+            return CLI_INPUT;
+        }
+        if (nm > 1)
+            return batch_materials(argc, argv, first, &bo, out, mats, nm);
     }
     char params[4200];
     snprintf(params, sizeof params, "%s/params.json", out);
     unlink(params); /* a batch starts its parameter file afresh */
     const char *base = strrchr(dir, '/');
     base = base && base[1] ? base + 1 : dir;
-    const char *mat = bo.material ? bo.material : "CPLA";
+    /* the parameter file's material: the one this run is for */
+    const char *mat = bo.only ? bo.only : dflt;
     const char *bat = bo.batch ? bo.batch : base;
     const char *wp[] = {"--write-params", params, "--material", mat, "--batch", bat};
     const char *dscx[] = {"--write-params", params, "--material", mat, "--batch", bat,
                           "--filler-fraction", bo.filler};
-    const char *modx[] = {"--write-params", params, "--params", params};
+    const char *modx[] = {"--write-params", params, "--params", params,
+                          "--material", mat, "--batch", bat};
     int bad = found.bad, step = 0, total = bo.params_only ? 6 : bo.no_report ? 8 : 9;
     /* The jobs, in the order each process takes its own.  They run in two
      * processes, one per core; each fit adds its quantities to the
@@ -346,7 +475,7 @@ int cmd_batch(int argc, char **argv)
         {FIT, cmd_dsc, "dsc", "dsc", dscx, 8, 1},
         /* the modulus first: it waits for DSC's Tg only after its
          * specimens (cli_params_wait) */
-        {FIT, cmd_modulus, "modulus", "tensile", modx, 4, 0},
+        {FIT, cmd_modulus, "modulus", "tensile", modx, 8, 0},
         {FIT, cmd_joule, "joule", "joule", wp, 6, 0},
         {FIT, cmd_tma, "tma", "tma", wp, 6, 1},
         {FIT, cmd_resistivity, "resistivity", "resistance", wp, 6, 0},

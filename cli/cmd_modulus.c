@@ -81,10 +81,10 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
     for (size_t i = 0; i < n; i++)
         all[i] = *(const mf_specimen *)res[i];
     double tg = mc->tg;
+    if (!isfinite(tg) && mc->params && cli_params_wait)
+        cli_params_wait(); /* tg_dsc may still be on its way (batch) */
     /* a batch without DSC has no parameter file yet: no tg_dsc to take */
     if (!isfinite(tg) && mc->params && access(mc->params, F_OK) == 0) {
-        if (cli_params_wait)
-            cli_params_wait(); /* tg_dsc may still be on its way (batch) */
         mf_params *P = NULL;
         mf_quantity q;
         if (mf_params_read(mc->params, &P, err) != MF_OK) {

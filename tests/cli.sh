@@ -410,6 +410,22 @@ if [ -d "$SHARED/external/dragonskin30" ]; then
     has "$T/out" "strain from the crosshead" "crosshead caveat"
 fi
 
+# A folder of two materials: never pooled, one run and parameter file each
+mkdir "$T/twomat"
+cp "$R"/tensile/tensile_25C_1.csv "$R"/tensile/tensile_25C_2.csv "$R"/dsc.csv "$R"/silicone_uniaxial.csv "$T/twomat/"
+for f in "$R"/tensile/tensile_25C_3.csv "$R"/tensile/tensile_25C_4.csv; do
+    sed 's/^# test = tensile/# test = tensile\n# material = PETG/' "$f" > "$T/twomat/petg_$(basename "$f")"
+done
+expect 0 "batch of two materials" "$M" batch --params-only "$T/twomat" -o "$T/twomat/out"
+has "$T/err" "2 materials (CPLA, PETG)" "batch names the materials"
+"$M" params "$T/twomat/out/PETG/params.json" > "$T/petg.txt" 2>&1
+"$M" params "$T/twomat/out/CPLA/params.json" > "$T/cpla.txt" 2>&1
+has "$T/petg.txt" "material 'PETG'" "PETG parameter file"
+has "$T/cpla.txt" "material 'CPLA'" "CPLA parameter file"
+has "$T/petg.txt" "silicone" "the silicone in every material's file"
+has "$T/cpla.txt" "tg_dsc" "CPLA's DSC in its own file"
+grep -q tg_dsc "$T/petg.txt" && bad "the CPLA DSC went into PETG's file" || ok
+
 # matfit check: the same batch passes against itself; a shifted one fails.
 expect 0 "check self" "$M" check "$T/batch/params.json" --against "$T/batch/params.json"
 has "$T/out" "PASS: 0 quantities" "check self table"
