@@ -192,6 +192,52 @@ double mf_hyper_rel_rms(const mf_hyper_data *d, int N, const double *mu,
     return d->n ? sqrt(s / d->n) : NAN;
 }
 
+/* Lack of fit of the chosen model, mode by mode: its residuals against the
+ * data's own noise (second differences of the stress in recorded order;
+ * sparse, strongly curved data such as Treloar's overstate that noise and
+ * are then never flagged).  Said in the warnings, with the stretch range
+ * where the model departs most. */
+static void lack_of_fit(const mf_hyper_data *d, mf_hyper_result *r)
+{
+    const mf_hyper_model *m = &r->ogden[r->best];
+    double mu[3], al[3];
+    for (int k = 0; k < m->N; k++) {
+        mu[k] = m->p[2 * k];
+        al[k] = m->p[2 * k + 1];
+    }
+    for (int mode = 0; mode < MF_NMODES; mode++) {
+        size_t c = 0;
+        double *res = malloc(d->n * sizeof *res), *y = malloc(d->n * sizeof *y);
+        size_t *at = malloc(d->n * sizeof *at);
+        if (!res || !y || !at) {
+            free(res);
+            free(y);
+            free(at);
+            return;
+        }
+        for (size_t i = 0; i < d->n; i++)
+            if (d->mode[i] == mode) {
+                y[c] = d->stress[i];
+                res[c] = d->stress[i] - mf_ogden_stress(mode, m->N, mu, al, d->stretch[i]);
+                at[c++] = i;
+            }
+        mf_lack_of_fit lof;
+        mf_lack_of_fit_eval(res, c, c >= 10 ? mf_noise_sd_diff2(y, c) : 0, &lof);
+        if (lof.systematic) {
+            size_t l = strlen(r->warnings);
+            snprintf(r->warnings + l, sizeof r->warnings - l,
+                     "%slack of fit (%s): residuals %.1f times the noise, structured (runs "
+                     "z %.1f), worst at stretch %.3g-%.3g: Ogden N = %d does not follow "
+                     "these data to their noise",
+                     l ? "; " : "", mf_mode_name(mode), lof.ratio, lof.runs_z,
+                     d->stretch[at[lof.worst_a]], d->stretch[at[lof.worst_b]], m->N);
+        }
+        free(res);
+        free(y);
+        free(at);
+    }
+}
+
 /* ---- variable projection ------------------------------------------- */
 
 struct vp {
@@ -635,5 +681,6 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
                  "the data do not constrain (check them with --validate)",
                  mf_mode_name(m));
     }
+    lack_of_fit(d, r);
     return MF_OK;
 }

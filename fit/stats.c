@@ -295,7 +295,7 @@ void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
         ss += resid[i] * resid[i];
     out->ratio = sqrt(ss / (double)n) / noise_sd;
     out->runs_z = mf_runs_z(resid, n);
-    out->systematic = out->ratio > 2 && out->runs_z < -3;
+
     size_t w = n / 20 > 10 ? n / 20 : 10;
     if (w > n)
         w = n;
@@ -314,4 +314,5 @@ void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
         }
     }
     out->score = best;
+    out->systematic = out->ratio > 2 && out->runs_z < -3;
 }

@@ -43,6 +43,7 @@ static void test_truth(void **s)
     (void)s;
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, 1972);
+    int provoked = 0;
     for (int k = 0; k < 20; k++) {
         struct synth_hyper p;
         synth_hyper_default(&p);
@@ -81,8 +82,22 @@ static void test_truth(void **s)
         assert_close_rel(m->mu0, mu0, 0.03);
         /* μᵢαᵢ > 0 is enforced */
         assert_true(m->p[0] * m->p[1] >= 0 && m->p[2] * m->p[3] >= 0);
+        /* the right model at the data's noise: no lack of fit said */
+        if (r.best == 1)
+            assert_null(strstr(r.warnings, "lack of fit"));
+        /* one term where two are needed (the stiffening term large): said,
+         * located at the stretches where it departs */
+        if (!joint && p.mu[1] * p.alpha[1] > 0.05 * p.mu[0] * p.alpha[0]) {
+            o.terms = 1;
+            assert_int_equal(mf_hyper_fit(&d, &o, &r, &e), MF_OK);
+            if (r.best == 0 && r.ogden[0].rel_rms > 10 * p.noise_rel) {
+                assert_non_null(strstr(r.warnings, "lack of fit"));
+                provoked++;
+            }
+        }
         mf_hyper_data_free(&d);
     }
+    assert_true(provoked > 0); /* the warning was provoked, not only allowed */
     gsl_rng_free(rng);
 }
 

@@ -274,6 +274,36 @@ static void test_dsc_warnings(void **s)
     gsl_rng_free(rng);
 }
 
+/* An enthalpic-relaxation overshoot on the glass transition (a small
+ * endotherm riding the step, as on an aged glass, 0.5–2 J/g): found as an
+ * event of its own beside the Tg, never folded silently into the step. */
+static void test_dsc_tg_overshoot(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 11357);
+    for (int k = 0; k < 12; k++) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        random_instrument(&p, rng);
+        p.npeaks = 1;
+        p.peaks[0] = (struct synth_dsc_peak){p.tg_mid + gsl_ran_flat(rng, 0.5, 1.5) * p.tg_sigma,
+                                             gsl_ran_flat(rng, 0.4, 0.8) * p.tg_sigma,
+                                             gsl_ran_flat(rng, 0.3, 0.6) * p.tg_sigma,
+                                             gsl_ran_flat(rng, 0.5, 2.0), 0, 0};
+        mf_dsc_result *r = run_dsc(&p, rng, NULL);
+        int near = 0;
+        for (size_t i = 0; i < r->nevents; i++)
+            near |= !r->events[i].exo && fabs(r->events[i].peak - p.peaks[0].center) < 3 * p.tg_sigma;
+        if (!near)
+            print_error("case %d: the overshoot at %.1f degC was not found\n", k,
+                        p.peaks[0].center);
+        assert_true(near);
+        mf_dsc_result_free(r);
+    }
+    gsl_rng_free(rng);
+}
+
 /* The paper's scan: Tg near 55 °C, two melting peaks at 124.4 and 154 °C,
  * cold crystallisation near 100 °C; crystallinity from its enthalpies. */
 static void test_dsc_reference_shape(void **s)
@@ -542,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_dsc_no_spurious),
         cmocka_unit_test(test_dsc_reference_shape),
         cmocka_unit_test(test_dsc_warnings),
+        cmocka_unit_test(test_dsc_tg_overshoot),
         cmocka_unit_test(test_dsc_sign_convention),
         cmocka_unit_test(test_tma_truth),
         cmocka_unit_test(test_tma_gradient),

@@ -28,10 +28,10 @@ double mf_runs_z(const double *e, size_t n);
 
 /* Lack of fit (ISO 11095 spirit, as `matfit diagnose` judges): residuals
  * systematically above the noise floor.  ratio = rms residual / noise;
- * runs_z the runs test of their signs; systematic when ratio > 2 and
- * runs_z < −3 (structure, not noise).  worst_a..worst_b (indices,
+ * runs_z the runs test of their signs.  worst_a..worst_b (indices,
  * inclusive) is the window of n/20 rows (10 at least) whose mean residual
- * is largest in noise units (score). */
+ * is largest in its standard errors (score).  Systematic when the
+ * residuals are structured (runs_z < −3) and above the noise (ratio > 2). */
 typedef struct mf_lack_of_fit {
     double ratio, runs_z, score;
     int systematic;
