@@ -15,6 +15,8 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+static void warn(mf_dsc_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
 void mf_dsc_options_default(mf_dsc_options *o)
 {
     o->filler_fraction = 0.0;
@@ -230,6 +232,18 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
     if (rc != MF_OK) {
         mf_lsq_result_free(res);
         return MF_ENOCONV;
+    }
+    /* the step model against the data's noise (ISO 11357-2 assumes one
+     * step: two overlapping ones, a blend, are not one) */
+    {
+        mf_lack_of_fit lof;
+        mf_lack_of_fit_eval(res->resid, sd.n, r->noise, &lof);
+        if (lof.systematic)
+            warn(r, "lack of fit at the glass transition: the step model's residuals "
+                    "are %.1f times the noise, structured (runs z %.1f), worst at "
+                    "%.1f-%.1f degC (two overlapping steps, or an event inside the "
+                    "window: --tg-before/--tg-after set the baselines)",
+                 lof.ratio, lof.runs_z, T[ib0 + lof.worst_a], T[ib0 + lof.worst_b]);
     }
     const mf_form *f = mf_form_find("step");
     const double *p = res->value;
@@ -677,7 +691,6 @@ out:
 /* ---- the whole analysis --------------------------------------------- */
 
 /* Appends a warning to r->warnings ("; "-separated). */
-static void warn(mf_dsc_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void warn(mf_dsc_result *r, const char *fmt, ...)
 {
     size_t l = strlen(r->warnings);

@@ -304,6 +304,35 @@ static void test_dsc_tg_overshoot(void **s)
     gsl_rng_free(rng);
 }
 
+/* Two glass transitions that overlap (a blend): the one-step model of ISO
+ * 11357-2 cannot follow them and says so (lack of fit, located). */
+static void test_dsc_two_steps(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 2002);
+    int said = 0, ran = 0;
+    for (int k = 0; k < 12; k++) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        random_instrument(&p, rng);
+        p.noise *= 0.3;
+        p.npeaks = 1;
+        double sep = gsl_ran_flat(rng, 2.5, 4) * p.tg_sigma;
+        p.peaks[0] = (struct synth_dsc_peak){p.tg_mid + sep, p.tg_sigma, p.tg_sigma, 1e-4, 0,
+                                             gsl_ran_flat(rng, 0.6, 1.0) * p.dcp_tg};
+        mf_dsc_result *r = run_dsc(&p, rng, NULL);
+        if (r->tg.found) {
+            ran++;
+            said += strstr(r->warnings, "lack of fit at the glass transition") != NULL;
+        }
+        mf_dsc_result_free(r);
+    }
+    fprintf(stderr, "two steps: lack of fit said in %d of %d\n", said, ran);
+    assert_true(said > 0);
+    gsl_rng_free(rng);
+}
+
 /* The paper's scan: Tg near 55 °C, two melting peaks at 124.4 and 154 °C,
  * cold crystallisation near 100 °C; crystallinity from its enthalpies. */
 static void test_dsc_reference_shape(void **s)
@@ -573,6 +602,7 @@ int main(void)
         cmocka_unit_test(test_dsc_reference_shape),
         cmocka_unit_test(test_dsc_warnings),
         cmocka_unit_test(test_dsc_tg_overshoot),
+        cmocka_unit_test(test_dsc_two_steps),
         cmocka_unit_test(test_dsc_sign_convention),
         cmocka_unit_test(test_tma_truth),
         cmocka_unit_test(test_tma_gradient),
