@@ -646,6 +646,53 @@ static double lnE(const mf_form *f, const double *p, double T)
     return log(f->eval(p, T));
 }
 
+/* Lack of fit of E(T): at each test temperature with replicates, the
+ * model's miss of the mean ln E in units of that mean's standard error —
+ * the between-specimen scatter in ln E pooled over the temperatures (one
+ * group's five specimens estimate it too poorly) over √n; their mean square
+ * over the groups, beyond the four parameters, above 9 (three standard
+ * errors on average) says the model misses the data, at the worst
+ * temperature. */
+static void et_lack_of_fit(mf_modulus_result *r, const mf_form *f, const double *p)
+{
+    double ss = 0, chi2 = 0, worst = 0, Tw = NAN;
+    size_t dof = 0, g_used = 0;
+    double *mean = calloc(r->ngroups ? r->ngroups : 1, sizeof *mean);
+    if (!mean)
+        return;
+    for (size_t g = 0; g < r->ngroups; g++) {
+        const mf_temp_group *G = &r->groups[g];
+        for (size_t k = 0; k < G->n; k++)
+            mean[g] += log(r->spec[G->first + k].modulus_Pa);
+        mean[g] /= (double)G->n;
+        for (size_t k = 0; k < G->n; k++) {
+            double d = log(r->spec[G->first + k].modulus_Pa) - mean[g];
+            ss += d * d;
+        }
+        dof += G->n - 1;
+    }
+    double s = dof ? sqrt(ss / (double)dof) : NAN;
+    for (size_t g = 0; s > 0 && g < r->ngroups; g++) {
+        const mf_temp_group *G = &r->groups[g];
+        double z = (mean[g] - lnE(f, p, G->temperature_C)) / (s / sqrt((double)G->n));
+        chi2 += z * z;
+        g_used++;
+        if (fabs(z) > fabs(worst)) {
+            worst = z;
+            Tw = G->temperature_C;
+        }
+    }
+    free(mean);
+    r->et_chi2_red = g_used > 4 ? chi2 / (double)(g_used - 4) : NAN;
+    if (r->et_chi2_red > 9)
+        snprintf(r->warnings, sizeof r->warnings,
+                 "lack of fit of E(T): the %s model misses the test temperatures' mean "
+                 "moduli by %.1f of their standard errors on average (reduced chi-square "
+                 "%.3g), worst at %.4g degC (%.1f): the data hold more than one "
+                 "transition, or the model's shape is wrong there",
+                 r->models[r->best].name, sqrt(r->et_chi2_red), r->et_chi2_red, Tw, worst);
+}
+
 int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
                    double tg_C, mf_modulus_result **out, mf_error *err)
 {
@@ -795,6 +842,7 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
     }
     double m2 = -steep, b2 = lnE(f, p, Ti) - m2 * Ti;
     r->onset_C = fabs(m1 - m2) > 0 ? (b2 - b1) / (m1 - m2) : NAN;
+    et_lack_of_fit(r, f, p);
     *out = r;
     return MF_OK;
 }

@@ -58,6 +58,8 @@ void mf_report_modulus(FILE *out, const mf_modulus_result *r)
                          "and a converged model.\n");
         return;
     }
+    if (r->warnings[0])
+        fprintf(out, "WARNING: %s\n", r->warnings);
     fprintf(out, "E(T) in log E, models by AICc:\n");
     for (int k = 0; k < MF_ET_MODELS; k++) {
         const mf_et_model *m = &r->models[k];
@@ -152,8 +154,12 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
                 json_array_append_new(alt, model_json(&r->models[k]));
         json_object_set_new(model, "alternatives", alt);
     }
-    return json_pack("{s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
+    json_t *warnings = json_array();
+    if (r->warnings[0])
+        json_array_append_new(warnings, json_string(r->warnings));
+    return json_pack("{s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
                      "s:o}}",
+                     "warnings", warnings,
                      "specimens", sp, "by_temperature", bt, "model", model,
                      "summary", "room_C", mf_json_num(r->room_C), "E_room_Pa",
                      mf_json_num(r->E_room), "E_room_stderr",

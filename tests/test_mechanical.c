@@ -300,6 +300,39 @@ static void test_grouping(void **s)
     gsl_rng_free(rng);
 }
 
+/* Two transitions in E(T) (a blend, or a second relaxation) that one
+ * log-logistic drop cannot follow: lack of fit said, at a test
+ * temperature between them; randomised. */
+static void test_et_two_drops(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 4065);
+    static const double temps[12] = {20, 28, 36, 44, 52, 60, 68, 76, 84, 92, 100, 108};
+    for (int k = 0; k < 10; k++) {
+        double Eg = exp(gsl_ran_flat(rng, log(5e8), log(3e9)));
+        double T1 = gsl_ran_flat(rng, 40, 50), T2 = T1 + gsl_ran_flat(rng, 35, 45);
+        mf_specimen sp[60];
+        for (int i = 0; i < 60; i++) {
+            double T = temps[i / 5], Tk = T + 273.15;
+            double d1 = 1 / (1 + pow(Tk / (T1 + 273.15), 80));
+            double d2 = 1 / (1 + pow(Tk / (T2 + 273.15), 80));
+            double E = Eg * (0.05 + 0.95 * (0.5 * d1 + 0.5 * d2));
+            sp[i] = (mf_specimen){.temperature_C = T,
+                                  .modulus_Pa = E * exp(gsl_ran_gaussian(rng, 0.03))};
+        }
+        mf_modulus_result *r = NULL;
+        assert_int_equal(mf_modulus_fit(sp, 60, 25, 55, &r, NULL), MF_OK);
+        if (r->fitted) {
+            if (!r->warnings[0])
+                print_error("case %d: chi2 %g\n", k, r->et_chi2_red);
+            assert_non_null(strstr(r->warnings, "lack of fit of E(T)"));
+        }
+        mf_modulus_result_free(r);
+    }
+    gsl_rng_free(rng);
+}
+
 static void test_methods(void **s)
 {
     (void)s;
@@ -369,6 +402,9 @@ static void test_et_coverage(void **s)
         mf_modulus_result *r = NULL;
         assert_int_equal(mf_modulus_fit(sp, 50, 25, 55, &r, NULL), MF_OK);
         assert_true(r->fitted);
+        if (r->warnings[0])
+            print_error("case %d: %s\n", k, r->warnings);
+        assert_string_equal(r->warnings, ""); /* silent on its own family */
         const mf_et_model *m = &r->models[0];
         assert_string_equal(m->name, "log_logistic");
         assert_true(m->ok);
@@ -425,6 +461,7 @@ int main(void)
         cmocka_unit_test(test_methods),
         cmocka_unit_test(test_grubbs),
         cmocka_unit_test(test_et_coverage),
+        cmocka_unit_test(test_et_two_drops),
         cmocka_unit_test(test_et_paper),
     };
     return cmocka_run_group_tests_name("mechanical", tests, NULL, NULL);

@@ -107,6 +107,9 @@ typedef struct mf_modulus_result {
     double E_room, se_E_room, E_max_T, T_max, reduction;
     double ratio_tg;           /* E(Tg)/E(room) */
     double onset_C;            /* E1640-style onset of the drop */
+    double et_chi2_red;        /* the E(T) model's misses at the test
+                                * temperatures over their own scatter */
+    char warnings[320];        /* what the data do not support */
 } mf_modulus_result;
 
 /* Fits E(T) to the specimens (copied); tg_C may be NAN (then 55). */
