@@ -209,6 +209,12 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
                                                    : NULL;
     int thermal = strcmp(kind, "dsc") == 0 || strcmp(kind, "tma") == 0 ||
                   strcmp(kind, "tga") == 0;
+    /* a tensile recording's cycles: loading and unloading by its strain */
+    int tensile = strcmp(kind, "tensile") == 0;
+    const double *S = !tensile ? NULL
+                      : mf_dataset_has(ds, "strain") ? mf_dataset_column(ds, "strain", NULL)
+                      : mf_dataset_has(ds, "extension_mm")
+                          ? mf_dataset_column(ds, "extension_mm", NULL) : NULL;
     if (!thermal && !marker && !want)
         return MF_OK;
     if (n < 2)
@@ -220,8 +226,8 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
         lines[i] = mf_dataset_row_line(ds, i);
     mf_segment *seg;
     size_t ns;
-    int rc = mf_segments_find(thermal ? T : NULL, thermal ? x : NULL, marker, lines, n,
-                              &seg, &ns);
+    int rc = mf_segments_find(thermal ? T : S, thermal || S ? x : NULL, marker, lines, n,
+                              S != NULL, &seg, &ns);
     free(lines);
     if (rc != MF_OK)
         return mf_fail(err, MF_ENOMEM, "out of memory");
@@ -282,6 +288,16 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
     if (pick >= 0) {
         src->pub.segment_used = (int)pick;
         mf_dataset_keep_rows(ds, seg[pick].first, seg[pick].last);
+        if (tensile && pick > 0 && mf_dataset_has(ds, "strain")) {
+            /* a later loading's strain from its own start (the extension is
+             * counted from the first row by the modulus fit) */
+            double *e = (double *)mf_dataset_column(ds, "strain", NULL);
+            double e0 = e[0];
+            for (size_t i = 0; i < mf_dataset_rows(ds); i++)
+                e[i] -= e0;
+            size_t l = strlen(note);
+            snprintf(note + l, sizeof note - l, "; strain counted from the segment's start");
+        }
     }
     /* a cooling scan is analysed from low to high temperature (DSC: the
      * crystallisation exotherm and Tg on cooling; TMA: the CTEs); the

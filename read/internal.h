@@ -176,11 +176,13 @@ const char *mf_unit_dimension(const char *unit);
 
 /* ---- segments (read/segment.c) --------------------------------------- */
 
-/* Segments of the rows: runs of equal marker where given, else heating,
- * cooling and isothermal runs of T (x: time, or NULL for the row index),
- * judged against the channel's own noise.  *seg is allocated. */
+/* Segments of the rows: runs of equal marker where given, each divided by
+ * the channel T where there is one: heating, cooling and isothermal runs
+ * of a temperature, or (strain set) loading, unloading and hold runs of a
+ * strain or extension (x: time, or NULL for the row index), judged
+ * against the channel's own noise.  *seg is allocated. */
 int mf_segments_find(const double *T, const double *x, const int *marker,
-                     const long *row_line, size_t n, mf_segment **seg,
+                     const long *row_line, size_t n, int strain, mf_segment **seg,
                      size_t *nseg);
 
 /* ---- the dataset's builder hooks (read/dataset.c) ------------------- */

@@ -44,13 +44,22 @@ static int push(mf_segment **seg, size_t *nseg, size_t *cap, size_t a, size_t b,
 
 /* Heating, cooling and isothermal runs of rows [0, n) of T (x: time or
  * NULL), appended to *seg with row numbers offset by off. */
+/* The channel's scale: the smallest run that is a ramp, the slowest rate
+ * that is one (per unit of x), and the names of rising, falling and held
+ * runs. */
+struct channel {
+    double min_span, floor_rate;
+    const char *up, *down, *hold;
+};
+static const struct channel temperature = {1.0, 0.02 / 60, "heating", "cooling", "isothermal"};
+
 static int by_temperature(const double *T, const double *x, const long *row_line,
                           size_t off, size_t n, mf_segment **seg, size_t *nseg,
-                          size_t *cap)
+                          size_t *cap, const struct channel *ch)
 {
     double sd = n >= 3 ? mf_noise_sd_diff2(T, n) : 0;
     if (n < 3)
-        return push(seg, nseg, cap, off, off + n - 1, T - off, row_line, "isothermal");
+        return push(seg, nseg, cap, off, off + n - 1, T - off, row_line, ch->hold);
     /* the local rate by a windowed least-squares slope (prefix sums) */
     size_t w = n / 100 > 5 ? n / 100 : 5;
     if (w > 500)
@@ -93,7 +102,7 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     double se = sd * sqrt(12.0 / (m * m * m)) / dxm;
     /* a programme's slowest ramp is ~0.01 K/min (micro-DSC 0.1 K/min and
      * up): below 0.02 K/min = 3.3e-4 K/s a run is a hold */
-    double floor_rate = x ? 0.02 / 60 : 0;
+    double floor_rate = x ? ch->floor_rate : 0;
     double th = fmax(fmax(5 * se, 0.05 * p95), floor_rate);
     for (size_t i = 0; i < n; i++)
         cls[i] = r[i] > th ? 1 : r[i] < -th ? -1 : 0;
@@ -119,7 +128,7 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     /* a ramp of under 1 K is a controller settling, not a segment */
     for (size_t a = 0, i = 1; i <= n; i++)
         if (i == n || cls[i] != cls[a]) {
-            if (cls[a] != 0 && fabs(T[i - 1] - T[a]) < 1.0)
+            if (cls[a] != 0 && fabs(T[i - 1] - T[a]) < ch->min_span)
                 for (size_t k = a; k < i; k++)
                     cls[k] = 0;
             a = i;
@@ -128,7 +137,7 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     size_t a = 0;
     for (size_t i = 1; i <= n && rc == MF_OK; i++)
         if (i == n || cls[i] != cls[a]) {
-            const char *type = cls[a] > 0 ? "heating" : cls[a] < 0 ? "cooling" : "isothermal";
+            const char *type = cls[a] > 0 ? ch->up : cls[a] < 0 ? ch->down : ch->hold;
             rc = push(seg, nseg, cap, off + a, off + i - 1, T - off, row_line, type);
             a = i;
         }
@@ -140,9 +149,21 @@ static int by_temperature(const double *T, const double *x, const long *row_line
 }
 
 int mf_segments_find(const double *T, const double *x, const int *marker,
-                     const long *row_line, size_t n, mf_segment **seg,
+                     const long *row_line, size_t n, int strain, mf_segment **seg,
                      size_t *nseg)
 {
+    /* a strain channel: ramps of 2 % of its span or more, any rate */
+    struct channel sc = {0, 0, "loading", "unloading", "hold"};
+    const struct channel *ch = &temperature;
+    if (strain && T && n) {
+        double lo = T[0], hi = T[0];
+        for (size_t i = 1; i < n; i++) {
+            lo = T[i] < lo ? T[i] : lo;
+            hi = T[i] > hi ? T[i] : hi;
+        }
+        sc.min_span = 0.02 * (hi - lo);
+        ch = &sc;
+    }
     *seg = NULL;
     *nseg = 0;
     size_t cap = 0;
@@ -153,13 +174,13 @@ int mf_segments_find(const double *T, const double *x, const int *marker,
         if (marker[i] != marker[0])
             marked = 1;
     if (!marked && T)
-        return by_temperature(T, x, row_line, 0, n, seg, nseg, &cap);
+        return by_temperature(T, x, row_line, 0, n, seg, nseg, &cap, ch);
     /* marked blocks, each divided by its temperature where there is one */
     size_t a = 0;
     for (size_t i = 1; i <= n; i++)
         if (i == n || (marker && marker[i] != marker[a])) {
             int rc = T ? by_temperature(T + a, x ? x + a : NULL, row_line, a, i - a, seg,
-                                        nseg, &cap)
+                                        nseg, &cap, ch)
                        : push(seg, nseg, &cap, a, i - 1, NULL, row_line, "block");
             if (rc != MF_OK)
                 return MF_ENOMEM;

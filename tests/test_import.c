@@ -131,7 +131,13 @@ static void instron_cyclic(void **state)
     const mf_source *s = mf_dataset_source(ds);
     assert_non_null(strstr(s->format, "Bluehill"));
     assert_string_equal(mf_dataset_meta_string(ds, "Specimen label"), "22L.3");
-    assert_int_equal(s->nsegments, 3);
+    /* three cycles (Total Cycle Count), each loaded and unloaded */
+    size_t up = 0, down = 0;
+    for (size_t k = 0; k < s->nsegments; k++) {
+        up += strcmp(s->segments[k].type, "loading") == 0;
+        down += strcmp(s->segments[k].type, "unloading") == 0;
+    }
+    assert_true(up >= 3 && down >= 3);
     mf_error err = {0};
     const double *F = mf_dataset_column(ds, "force_N", &err);
     const double *t = mf_dataset_column(ds, "time_s", &err);

@@ -209,8 +209,26 @@ static void test_specimen_artefacts(void **s)
         assert_close_rel(sp.modulus_Pa, p.E, tol);
         if (kind == 1)
             assert_non_null(strstr(sp.loading_note, "compliance"));
-        if (kind == 2)
+        if (kind == 2) {
             assert_non_null(strstr(sp.loading_note, "first loading"));
+            /* the reload, chosen: loading, unloading, reloading found by
+             * the strain, and the reload's modulus is the same material's */
+            mf_read_opts so = {0};
+            so.segment = "3";
+            mf_dataset *d3 = NULL;
+            int r3 = mf_dataset_open_mem("synth.csv", copy, len, &so, 0, &d3, &e);
+            if (r3)
+                print_error("case %d: %s\n", k, e.msg);
+            assert_int_equal(r3, MF_OK);
+            const mf_source *src = mf_dataset_source(d3);
+            assert_string_equal(src->segments[0].type, "loading");
+            assert_string_equal(src->segments[1].type, "unloading");
+            assert_string_equal(src->segments[2].type, "loading");
+            mf_specimen s3;
+            assert_int_equal(mf_specimen_fit(d3, NULL, &s3, &e), MF_OK);
+            assert_close_rel(s3.modulus_Pa, p.E, tol + 0.01);
+            mf_dataset_free(d3);
+        }
         /* said where the stress still rises after the extensometer came off
          * (where it does not, the recording simply ends there) */
         double snoise = p.noise_N / (p.width_mm * p.thickness_mm) * 1e6;
