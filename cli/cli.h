@@ -95,8 +95,9 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
         {"delimiter", required_argument, NULL, 0x104},                         \
         {"decimal", required_argument, NULL, 0x105},                           \
         {"segment", required_argument, NULL, 0x106},                           \
-        {"no-sidecar", no_argument, NULL, 0x107}
-#define CLI_READ_NOPTS 7
+        {"no-sidecar", no_argument, NULL, 0x107},                              \
+        {"max-bytes", required_argument, NULL, 0x108}
+#define CLI_READ_NOPTS 8
 /* The usage lines of those options. */
 #define CLI_READ_USAGE                                                           \
     "  --kind KIND           the test kind where an export does not say it\n"  \
@@ -108,7 +109,8 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
     "  --segment N|heating|cooling|last-heating|all\n"                         \
     "                        which segment of the file (DSC, TMA: the last\n"  \
     "                        heating by default)\n"                             \
-    "  --no-sidecar          do not read FILE.meta beside a file\n"
+    "  --no-sidecar          do not read FILE.meta beside a file\n"            \
+    "  --max-bytes N         read files up to N bytes (default 1 GiB)\n"
 /* Handles a reading option: 1 handled, 0 not one of them, CLI_USAGE (after
  * printing) for a bad value. */
 int cli_read_opt(struct cli_read *r, const char *cmd, int opt, const char *arg);

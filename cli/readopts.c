@@ -1,6 +1,7 @@
 /* The reading options every command that reads raw files shares. */
 #include "cli.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,6 +69,15 @@ int cli_read_opt(struct cli_read *r, const char *cmd, int opt, const char *arg)
     case 0x107:
         r->o.no_sidecar = 1;
         return 1;
+    case 0x108: {
+        char *end;
+        errno = 0;
+        unsigned long long v = strtoull(arg, &end, 10);
+        if (errno || end == arg || *end || v == 0 || arg[0] == '-')
+            return cli_usage(cmd, "--max-bytes '%s': expected a positive number of bytes", arg);
+        r->o.max_bytes = (size_t)v;
+        return 1;
+    }
     default:
         return 0;
     }
@@ -130,5 +140,10 @@ void cli_read_argv(const struct cli_read *r, char **argv, int *argc, int max)
         ADD("--segment", r->o.segment);
     if (r->o.no_sidecar && *argc < max)
         argv[(*argc)++] = "--no-sidecar";
+    static char mb[32];
+    if (r->o.max_bytes) {
+        snprintf(mb, sizeof mb, "%zu", r->o.max_bytes);
+        ADD("--max-bytes", mb);
+    }
 #undef ADD
 }

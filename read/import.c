@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -84,7 +85,10 @@ static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
     memcpy(sc->path, path, l);
     memcpy(sc->path + l, ".meta", 6);
-    FILE *fp = fopen(sc->path, "rb");
+    struct stat st;
+    FILE *fp = stat(sc->path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size < (1 << 20)
+                   ? fopen(sc->path, "rb")
+                   : NULL;
     if (!fp) {
         free(sc->path);
         sc->path = NULL;
@@ -595,6 +599,19 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
     int rc;
+    /* only regular files: opening a FIFO blocks, a device never ends */
+    struct stat pst;
+    if (stat(path, &pst) != 0)
+        return mf_fail(err, MF_EIO, "%s: cannot open: %s", path, strerror(errno));
+    if (S_ISDIR(pst.st_mode))
+        return mf_fail(err, MF_EIO, "%s: is a directory; expected a file", path);
+    if (!S_ISREG(pst.st_mode))
+        return mf_fail(err, MF_EIO, "%s: not a regular file (a FIFO, socket or device); "
+                       "expected a file", path);
+    size_t limit = opts && opts->max_bytes ? opts->max_bytes : MF_READ_MAX_BYTES;
+    if ((uintmax_t)pst.st_size > (uintmax_t)limit)
+        return mf_fail(err, MF_EINPUT, "%s: %jd bytes, over the limit of %zu; --max-bytes "
+                       "raises it", path, (intmax_t)pst.st_size, limit);
     if (!(opts && opts->no_sidecar) && (rc = sidecar_read(path, &sc, err)) != MF_OK) {
         sidecar_free(&sc);
         return rc;

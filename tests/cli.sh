@@ -169,6 +169,18 @@ else
     echo "SKIPPED: $RD is absent (CI always has it)" >&2
 fi
 
+# only regular files, up to a limit: a FIFO is refused before it is opened
+# (opening one would block), a device too, a file over --max-bytes said
+mkfifo "$T/fifo.csv"
+expect 1 "FIFO refused" timeout 10 "$M" info "$T/fifo.csv"
+has "$T/err" "not a regular file" "FIFO named as not a regular file"
+expect 1 "device refused" timeout 10 "$M" info /dev/zero
+expect 1 "over --max-bytes" "$M" info --max-bytes 100 tests/data/good_tensile.csv
+has "$T/err" "over the limit of 100; --max-bytes raises it" "limit named"
+expect 0 "under --max-bytes" "$M" info --max-bytes 100000 tests/data/good_tensile.csv
+expect 2 "--max-bytes 0" "$M" info --max-bytes 0 tests/data/good_tensile.csv
+rm -f "$T/fifo.csv"
+
 # the reading options: bad values are usage errors
 expect 2 "--decimal x" "$M" info --decimal x tests/data/good_tensile.csv
 expect 2 "--kind nonsense" "$M" dsc --kind nonsense tests/data/good_tensile.csv

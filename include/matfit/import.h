@@ -33,7 +33,13 @@ typedef struct mf_read_opts {
     const char *segment;       /* NULL: the kind's default; "N" (1-based),
                                 * "heating", "cooling", "last-heating", "all" */
     int no_sidecar;            /* do not read FILE.meta */
+    size_t max_bytes;          /* 0: MF_READ_MAX_BYTES; a larger file is refused */
 } mf_read_opts;
+
+/* The largest raw file read unless mf_read_opts.max_bytes says otherwise
+ * (--max-bytes): a runaway file (a device, a log left running) is refused,
+ * not read until memory runs out. */
+#define MF_READ_MAX_BYTES ((size_t)1 << 30)
 
 /* Flags beyond those of mf_dataset_read. */
 enum {
@@ -43,7 +49,8 @@ enum {
     MF_READ_LENIENT = 1u << 8
 };
 
-/* Reads path (a contract file or an instrument export) into *out, owned by
+/* Reads path (a contract file or an instrument export; a regular file: a
+ * FIFO or a device is refused before it is opened) into *out, owned by
  * the caller (mf_dataset_free).  opts may be NULL.  On error nothing is
  * allocated and err names the file, the line and what was expected; an
  * unrecognised file names the formats tried and the options that would
