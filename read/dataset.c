@@ -158,6 +158,8 @@ struct mf_dataset {
     struct derived *der;
     size_t nder;
     struct mf_source_owned *src; /* how an export was read, or NULL */
+    int reversed;                /* rows in reverse recording order (a cooling
+                                  * scan read low to high) */
 };
 
 void mf_dataset_free(mf_dataset *ds)
@@ -892,6 +894,15 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
                            "header does not name it",
                            ds->path, ds->header_line, alts, k->name);
         }
+    /* rows are in the order they were recorded (FORMATS.md): a time that
+     * goes backwards is a shuffled or spliced file */
+    const struct column *tc = rows ? find_col(ds, "time_s") : NULL;
+    for (size_t i = 1; tc && i < ds->nrows; i++)
+        if (ds->reversed ? tc->v[i] > tc->v[i - 1] : tc->v[i] < tc->v[i - 1])
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: time_s = %g goes backwards (previous row %g); expected "
+                           "the rows in the order they were recorded",
+                           ds->path, ds->row_line[i], tc->v[i], tc->v[i - 1]);
     if (rows && ds->nrows < k->min_rows)
         return mf_fail(err, MF_EINPUT,
                        "%s:%ld: %zu data row%s; test = %s needs at least %zu",
@@ -1238,6 +1249,7 @@ static void reverse(double *v, size_t n)
 void mf_dataset_reverse_rows(mf_dataset *ds)
 {
     size_t n = ds->nrows;
+    ds->reversed = !ds->reversed;
     for (size_t i = 0; i < n / 2; i++) {
         long t = ds->row_line[i];
         ds->row_line[i] = ds->row_line[n - 1 - i];
