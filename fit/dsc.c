@@ -41,6 +41,9 @@ void mf_dsc_result_free(mf_dsc_result *r)
 
 /* ---- smoothing ------------------------------------------------------- */
 
+/* Rows each side of the smoothing window's centre used at most. */
+#define MF_DSC_SMOOTH_ROWS 64
+
 /* Local quadratic least squares around point i over [i−hw, i+hw]: the
  * smoothed value and first derivative (a Savitzky–Golay filter on an
  * uneven grid). */
@@ -49,7 +52,12 @@ static void local_quad(const double *T, const double *y, size_t n, size_t i,
 {
     size_t a = i > hw ? i - hw : 0, b = i + hw < n ? i + hw : n - 1;
     double S[5] = {0}, R[3] = {0};
-    for (size_t j = a; j <= b; j++) {
+    /* the window keeps its width in kelvin (0.75 K), so its rows grow with
+     * the sampling density: beyond MF_DSC_SMOOTH_ROWS each side, every
+     * step-th row is taken, a least-squares fit on evenly thinned rows,
+     * which keeps the filter linear in the number of rows */
+    size_t step = hw > MF_DSC_SMOOTH_ROWS ? hw / MF_DSC_SMOOTH_ROWS : 1;
+    for (size_t j = a; j <= b; j += step) {
         double u = T[j] - T[i], p = 1;
         for (int k = 0; k < 5; k++, p *= u)
             S[k] += p;
