@@ -493,6 +493,17 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     r->rmse = sqrt(r->lsq->chi2 / (double)n);
     r->noise_sd = mf_noise_sd_diff2(T, n);
     judge(r, opt, path);
+    if (isfinite(mass_g) && isfinite(dens)) {
+        /* both given: mass_g is used; a contradiction is said */
+        double mv = dens * L * W * th * 1e3;
+        if (fabs(mv - mass_g) > 0.05 * mass_g) {
+            size_t l = strlen(r->warnings);
+            snprintf(r->warnings + l, sizeof r->warnings - l,
+                     "%smass_g = %.4g g and density_kg_m3 x volume = %.4g g disagree by %.0f %%: "
+                     "mass_g is used",
+                     l ? "; " : "", mass_g, mv, 100 * fabs(mv - mass_g) / mass_g);
+        }
+    }
 
     /* Closed forms for the recorded drive (constant current while on). */
     double sumI = 0, sumV = 0;

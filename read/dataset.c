@@ -836,9 +836,66 @@ static void spell_alternatives(const char *spec, char *out, size_t n)
 }
 
 /* The kind's metadata and columns, then (rows) its minimum of rows. */
+/* Values outside any physical range: a temperature below absolute zero, a
+ * non-positive mass or dimension, a bending row whose active hinges are
+ * not hinges of the actuator, and magnitudes no instrument of the kind
+ * records (a heat flow over 1 kW, a force over 100 MN, a resistance over
+ * 1e15 ohm) — typed values, not measurements. */
+static int physical_range(mf_dataset *ds, mf_error *err)
+{
+    static const char *const positive[] = {"mass_mg", "mass_g", "length_mm", "width_mm",
+                                           "thickness_mm", "initial_height_mm",
+                                           "gauge_length_mm", "density_kg_m3", "diameter_mm",
+                                           "rate_C_per_min", NULL};
+    for (const char *const *k = positive; *k; k++) {
+        const struct meta *m = find_meta(ds, *k);
+        double v;
+        if (m && parse_number(m->value, strlen(m->value), &v) == 0 && !(v > 0))
+            return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a positive value",
+                           ds->path, m->line, *k, v);
+    }
+    static const struct {
+        const char *col;
+        double lo, hi;
+        const char *what;
+    } lim[] = {{"temperature_C", -273.15, 1e5, "a temperature at or above absolute zero"},
+               {"heat_flow_mW", -1e6, 1e6, "a heat flow an instrument records (under 1 kW)"},
+               {"force_N", -1e8, 1e8, "a force a testing machine records (under 100 MN)"},
+               {"resistance_ohm", -1e15, 1e15, "a resistance under 1e15 ohm"},
+               {"current_A", -1e4, 1e4, "a current under 10 kA"}};
+    for (size_t q = 0; q < sizeof lim / sizeof lim[0]; q++) {
+        const struct column *c = find_col(ds, lim[q].col);
+        for (size_t i = 0; c && i < ds->nrows; i++)
+            if (c->v[i] < lim[q].lo || c->v[i] > lim[q].hi)
+                return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected %s",
+                               ds->path, ds->row_line[i], lim[q].col, c->v[i], lim[q].what);
+    }
+    const struct column *act = find_col(ds, "active");
+    if (act) {
+        double h = 3;
+        const struct meta *m = find_meta(ds, "hinges");
+        if (m && (parse_number(m->value, strlen(m->value), &h) != 0 || !(h >= 1 && h <= 9)))
+            return mf_fail(err, MF_EINPUT, "%s:%ld: hinges = %s; expected a count of 1 to 9",
+                           ds->path, m->line, m->value);
+        for (size_t i = 0; i < ds->nrows; i++) {
+            double a = act->v[i];
+            if (a < 0 || a != floor(a) || a > 987654321)
+                return mf_fail(err, MF_EINPUT, "%s:%ld: active = %g; expected the activated "
+                               "hinges as digits (0 for none)", ds->path, ds->row_line[i], a);
+            for (long d = (long)a; d > 0; d /= 10)
+                if (d % 10 > (long)h)
+                    return mf_fail(err, MF_EINPUT, "%s:%ld: active = %g names hinge %ld; the "
+                                   "actuator has %g (metadata hinges)", ds->path,
+                                   ds->row_line[i], a, d % 10, h);
+        }
+    }
+    return MF_OK;
+}
+
 static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
                          long test_line, int rows, mf_error *err)
 {
+    int rc_range;
     char alts[256];
     for (size_t i = 0; i < 4 && k->req_keys[i]; i++)
         if (!alt_satisfied(k->req_keys[i], has_key, ds)) {
@@ -894,6 +951,9 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
                            "header does not name it",
                            ds->path, ds->header_line, alts, k->name);
         }
+    /* what no instrument records: refused at reading, at its line */
+    if (rows && (rc_range = physical_range(ds, err)) != MF_OK)
+        return rc_range;
     /* rows are in the order they were recorded (FORMATS.md): a time that
      * goes backwards is a shuffled or spliced file */
     const struct column *tc = rows ? find_col(ds, "time_s") : NULL;

@@ -559,11 +559,17 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
     o = &merged;
     mf_dataset *ds = NULL;
     int rc;
-    if (is_contract(buf, len)) {
-        rc = mf_dataset_read_mem(name, buf, len, flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
+    /* a contract file written in Latin-1 or UTF-16 (a Windows editor): its
+     * metadata kept whole, as UTF-8, for the provenance */
+    size_t ulen = 0;
+    const char *uenc = "UTF-8";
+    char *u = mf_text_to_utf8(buf, len, &ulen, &uenc);
+    if (is_contract(u ? u : buf, u ? ulen : len)) {
+        rc = mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len,
+                                 flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
         if (rc == MF_OK) {
             src->pub.format = "contract (FORMATS.md v1)";
-            src->pub.encoding = "UTF-8";
+            src->pub.encoding = uenc;
             src->pub.delimiter = ',';
             src->pub.decimal = '.';
             if ((rc = apply_meta(ds, sc, o, err)) == MF_OK && !(flags & MF_READ_HEAD))
@@ -574,6 +580,7 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
         rc = import_export(name, buf, len, o, sc, flags, &ds, src, err);
     }
     free(maps);
+    free(u);
     if (rc != MF_OK) {
         mf_dataset_free(ds);
         mf_source_free(src);

@@ -220,3 +220,16 @@ nomem:
     mf_text_free(t);
     return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
 }
+
+char *mf_text_to_utf8(const char *bytes, size_t len, size_t *olen, const char **encoding)
+{
+    const unsigned char *b = (const unsigned char *)bytes;
+    if (len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) {
+        *encoding = b[0] == 0xFF ? "UTF-16LE" : "UTF-16BE";
+        return from_utf16(b + 2, len - 2, b[0] == 0xFF, olen);
+    }
+    if (memchr(b, '\0', len) || valid_utf8(b, len))
+        return NULL; /* UTF-8 already (or binary: the reader says so) */
+    *encoding = cp437_signs(b, len) ? "CP437 (DOS degree and micro signs)" : "Latin-1/CP1252";
+    return from_cp1252(b, len, olen);
+}

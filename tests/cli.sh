@@ -181,6 +181,22 @@ expect 0 "under --max-bytes" "$M" info --max-bytes 100000 tests/data/good_tensil
 expect 2 "--max-bytes 0" "$M" info --max-bytes 0 tests/data/good_tensile.csv
 rm -f "$T/fifo.csv"
 
+# a contract file written in Latin-1 (a Windows editor): its metadata kept,
+# as UTF-8, in info and in the provenance
+printf '# test = tma\n# initial_height_mm = 1.5\n# operator = J\374rgen M\374ller\ntemperature_C,dimension_change_um\n' > "$T/latin1.csv"
+awk 'BEGIN { srand(3); for (i = 0; i <= 60; i++) printf "%d,%.4f\n", 20 + i, (i < 30 ? 0.3 * i : 9 + 0.9 * (i - 30)) + 0.01 * (rand() - 0.5) }' >> "$T/latin1.csv"
+expect 0 "info Latin-1 contract" "$M" info --json "$T/latin1.csv"
+has "$T/out" '"operator": "Jürgen Müller"' "Latin-1 metadata kept as UTF-8"
+expect 0 "tma Latin-1 contract" "$M" tma --write-params "$T/latin1.json" "$T/latin1.csv"
+has "$T/latin1.json" "Jürgen Müller" "Latin-1 metadata in the provenance"
+
+# two quantities for one input: the one used is said with both values
+sed 's/^# density_kg_m3 = .*/&\n# mass_g = 0.30/' "$R/joule_50mA_1.csv" > "$T/joule_mass.csv"
+"$M" joule "$T/joule_mass.csv" > "$T/out" 2>&1
+has "$T/out" "mass_g = 0.3 g and density_kg_m3 x volume" "mass against density said"
+"$M" joule "$R/joule_50mA_1.csv" > "$T/out" 2>&1
+grep -q "WARNING" "$T/out" && bad "a clean Joule recording warned" || ok
+
 # the reading options: bad values are usage errors
 expect 2 "--decimal x" "$M" info --decimal x tests/data/good_tensile.csv
 expect 2 "--kind nonsense" "$M" dsc --kind nonsense tests/data/good_tensile.csv
