@@ -191,10 +191,10 @@ expect 0 "tma Latin-1 contract" "$M" tma --write-params "$T/latin1.json" "$T/lat
 has "$T/latin1.json" "Jürgen Müller" "Latin-1 metadata in the provenance"
 
 # two quantities for one input: the one used is said with both values
-sed 's/^# density_kg_m3 = .*/&\n# mass_g = 0.30/' "$R/joule_50mA_1.csv" > "$T/joule_mass.csv"
+sed 's/^# density_kg_m3 = .*/&\n# mass_g = 0.30/' datasets/cpla-ref/joule_50mA_1.csv > "$T/joule_mass.csv"
 "$M" joule "$T/joule_mass.csv" > "$T/out" 2>&1
 has "$T/out" "mass_g = 0.3 g and density_kg_m3 x volume" "mass against density said"
-"$M" joule "$R/joule_50mA_1.csv" > "$T/out" 2>&1
+"$M" joule datasets/cpla-ref/joule_50mA_1.csv > "$T/out" 2>&1
 grep -q "WARNING" "$T/out" && bad "a clean Joule recording warned" || ok
 
 # the reading options: bad values are usage errors
