@@ -262,7 +262,9 @@ static size_t first_loading(const double *e, size_t n)
         lo = fmin(lo, e[i]);
         hi = fmax(hi, e[i]);
     }
-    double tol = fmax(6 * mf_noise_sd_diff2(e, n), 1e-4 * (hi - lo));
+    /* the tolerance needs the strain's noise only where the trend falls at
+     * all: computed then, once */
+    double tol = -1;
     size_t H = n >= 400 ? 8 : n / 50;
     double *c = malloc((n + 1) * sizeof *c);
     if (!c)
@@ -275,9 +277,13 @@ static size_t first_loading(const double *e, size_t n)
     for (size_t i = 0; i < n; i++) {
         size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
         double m = (c[b] - c[a]) / (double)(b - a);
-        if (m > smax)
+        if (m > smax) {
             smax = m;
-        else if (m < smax - tol) {
+            continue;
+        }
+        if (tol < 0)
+            tol = fmax(6 * mf_noise_sd_diff2(e, n), 1e-4 * (hi - lo));
+        if (m < smax - tol) {
             at = i;
             break;
         }
@@ -289,8 +295,9 @@ static size_t first_loading(const double *e, size_t n)
 /* Where an extensometer came off: its strain frozen (unchanged) for 20
  * rows or more while the stress over that run still rises by more than
  * ten noise sd; n if never. */
-static size_t extensometer_off(const double *e, const double *s, size_t n, double noise)
+static size_t extensometer_off(const double *e, const double *s, size_t n)
 {
+    double noise = -1; /* the stress noise, when a frozen run is found */
     for (size_t i = 1; i < n;) {
         size_t j = i;
         while (j < n && e[j] == e[i - 1])
@@ -299,6 +306,8 @@ static size_t extensometer_off(const double *e, const double *s, size_t n, doubl
             double top = s[i - 1];
             for (size_t k = i; k < j; k++)
                 top = fmax(top, s[k]);
+            if (noise < 0)
+                noise = n >= 3 ? mf_noise_sd_diff2(s, n) : 0;
             if (top - s[i - 1] > 10 * noise)
                 return i - 1;
         }
@@ -345,7 +354,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     /* the loading branch: the first loading, up to its maximum stress,
      * before any extensometer removal */
     size_t nl = first_loading(e, imax + 1);
-    size_t off = extensometer_off(e, s, n, n >= 3 ? mf_noise_sd_diff2(s, n) : 0);
+    size_t off = extensometer_off(e, s, n);
     if (off < nl) {
         size_t l = strlen(sp->loading_note);
         snprintf(sp->loading_note + l, sizeof sp->loading_note - l,

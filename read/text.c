@@ -50,6 +50,15 @@ static size_t put_utf8(char *o, uint32_t c)
 static int valid_utf8(const unsigned char *s, size_t n)
 {
     size_t i = 0;
+    /* ASCII, eight bytes at a time: most files are, and are read on every
+     * command (the byte loop below starts at the first byte over 0x7F) */
+    while (i + 8 <= n) {
+        uint64_t w;
+        memcpy(&w, s + i, 8);
+        if (w & UINT64_C(0x8080808080808080))
+            break;
+        i += 8;
+    }
     while (i < n) {
         unsigned char c = s[i];
         size_t k;
