@@ -1,12 +1,15 @@
-/* The raw-data reader: docs/FORMATS.md, contract v1.
+/* The contract reader: docs/FORMATS.md, contract v1, and the dataset every
+ * reader builds.
  *
- * The file is read a line at a time (so a file of any length streams), the
- * metadata block by hand, the header and data rows through libcsv.  Only the
+ * The whole file is in memory (mapped above a megabyte); lines are found
+ * with memchr and parsed in place, the metadata block by hand, quoted rows
+ * through libcsv and plain rows by a comma split (the hot loop).  Only the
  * columns the kind knows are stored; extra columns are ignored as the
  * contract says.  Each data row keeps its source line so that a fit can name
- * the line of a bad value long after reading.
+ * the line of a bad value long after reading.  The importer (read/import.c)
+ * builds datasets from exports through the hooks at the end of this file.
  */
-#define _GNU_SOURCE /* getline, fmemopen, strdup */
+#define _GNU_SOURCE /* strdup, strncasecmp */
 #include "matfit/dataset.h"
 
 #include <csv.h>
