@@ -139,8 +139,9 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         /* --json-out: the JSON document as well as the text (batch) */
         if (fo.json_out && cli_json_file(fo.json_out, k->json(res, ds, n, opts)) != CLI_OK)
             bad = 1;
-        /* The parameter file is written only when every fit is valid. */
-        if (fo.write_params) {
+        /* The parameter file is written only when every fit is valid and
+         * every other output of the run was written: all or nothing. */
+        if (fo.write_params && !bad) {
             mf_params *P = NULL;
             const char *mat = fo.material ? fo.material
                                           : mf_dataset_meta_string(ds[0], "material");

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err)
@@ -26,6 +27,24 @@ int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err)
         mf_atomic_abort(a);
         return mf_fail(err, MF_EIO, "%s: cannot create: %s", path,
                        strerror(e));
+    }
+    /* the mode a plain create would give (0666 less the umask), or the
+     * mode of the file it replaces: mkstemp's 0600 is for the temporary
+     * name only */
+    struct stat st;
+    mode_t mode;
+    if (stat(path, &st) == 0)
+        mode = st.st_mode & 07777;
+    else {
+        mode_t um = umask(0);
+        umask(um);
+        mode = 0666 & ~um;
+    }
+    if (fchmod(fd, mode) != 0) {
+        int e = errno;
+        close(fd);
+        mf_atomic_abort(a);
+        return mf_fail(err, MF_EIO, "%s: cannot set its mode: %s", path, strerror(e));
     }
     a->fp = fdopen(fd, "w");
     if (!a->fp) {

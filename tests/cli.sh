@@ -197,6 +197,18 @@ has "$T/out" "mass_g = 0.3 g and density_kg_m3 x volume" "mass against density s
 "$M" joule datasets/cpla-ref/joule_50mA_1.csv > "$T/out" 2>&1
 grep -q "WARNING" "$T/out" && bad "a clean Joule recording warned" || ok
 
+# outputs take the mode a plain create would (the umask's), and keep the
+# mode of a file they replace
+(umask 022; "$M" info -o "$T/mode.txt" tests/data/good_tensile.csv)
+[ "$(stat -c %a "$T/mode.txt")" = 644 ] && ok || bad "output mode $(stat -c %a "$T/mode.txt"), expected 644 under umask 022"
+chmod 640 "$T/mode.txt"
+"$M" info -o "$T/mode.txt" tests/data/good_tensile.csv
+[ "$(stat -c %a "$T/mode.txt")" = 640 ] && ok || bad "a replaced output lost its mode 640"
+# a run that fails commits none of its outputs: the parameter file unchanged
+cp tests/data/sample_params.json "$T/keep.json"
+expect 1 "failed --json-out" "$M" tma --json-out "$T/no/such/dir/f.json" --write-params "$T/keep.json" datasets/cpla-ref/tma.csv
+cmp -s "$T/keep.json" tests/data/sample_params.json && ok || bad "a failed run changed the parameter file"
+
 # the reading options: bad values are usage errors
 expect 2 "--decimal x" "$M" info --decimal x tests/data/good_tensile.csv
 expect 2 "--kind nonsense" "$M" dsc --kind nonsense tests/data/good_tensile.csv
