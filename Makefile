@@ -153,6 +153,8 @@ install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 755 $(BUILD)/matfit $(DESTDIR)$(PREFIX)/bin/matfit
 	install -m 644 docs/matfit.1 $(DESTDIR)$(PREFIX)/share/man/man1/matfit.1
+	install -d $(DESTDIR)$(PREFIX)/share/matfit
+	install -m 644 docs/tolerances.json $(DESTDIR)$(PREFIX)/share/matfit/tolerances.json
 
 clean:
 	rm -rf build

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "matfit/report.h"
 
@@ -17,8 +18,13 @@ const char cmd_check_usage[] =
     "PASS/FAIL; exits 1 when any quantity is out of tolerance or missing.\n"
     "\n"
     "  --against FILE    the reference parameter file (required)\n"
-    "  --tolerance FILE  tolerances (default docs/tolerances.json beside the\n"
-    "                    binary's source, else 10 % relative for everything)\n"
+    "  --tolerance FILE, --tolerances FILE\n"
+    "                    tolerances (default: docs/tolerances.json of the\n"
+    "                    checkout the binary was built in, or the installed\n"
+    "                    PREFIX/share/matfit/tolerances.json; none found is an\n"
+    "                    error, never a silent default)\n"
+    "The two files must be of one material; a quantity missing on either side,\n"
+    "or one that cannot be evaluated, fails; an empty reference fails.\n"
     "  --json            machine-readable output\n"
     "  -o FILE           write the output to FILE (atomically)\n"
     "  -h, --help        this help\n";
@@ -53,11 +59,37 @@ static double limit_of(json_t *t, double ref, double se_ref, double se_new)
     return lim;
 }
 
+/* The tolerance file when none is given: beside the binary (its checkout's
+ * docs/, build/matfit → docs/tolerances.json) or installed with it
+ * (PREFIX/bin/matfit → PREFIX/share/matfit/tolerances.json); never the
+ * working directory's, which would make the gate depend on where it runs. */
+static int default_tolerances(char *out, size_t n)
+{
+    char exe[4096];
+    ssize_t l = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (l <= 0)
+        return -1;
+    exe[l] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (!slash)
+        return -1;
+    *slash = '\0'; /* the binary's folder */
+    static const char *const rel[] = {"/../docs/tolerances.json",
+                                      "/../share/matfit/tolerances.json"};
+    for (size_t k = 0; k < 2; k++) {
+        snprintf(out, n, "%s%s", exe, rel[k]);
+        if (access(out, R_OK) == 0)
+            return 0;
+    }
+    return -1;
+}
+
 int cmd_check(int argc, char **argv)
 {
     static const struct option extra[] = {
         {"against", required_argument, NULL, 'a'},
         {"tolerance", required_argument, NULL, 't'},
+        {"tolerances", required_argument, NULL, 't'},
         {0, 0, 0, 0}};
     struct copts o = {0};
     struct cli_common c;
@@ -76,15 +108,25 @@ int cmd_check(int argc, char **argv)
     }
     json_t *tol = NULL;
     json_error_t je;
-    const char *tpath = o.tol ? o.tol : "docs/tolerances.json";
+    char found[4200];
+    const char *tpath = o.tol;
+    if (!tpath && default_tolerances(found, sizeof found) == 0)
+        tpath = found;
+    if (!tpath) {
+        mf_params_free(N);
+        mf_params_free(R);
+        cli_msg("check: no tolerance file beside the binary or installed with it; "
+                "--tolerances FILE gives one (docs/tolerances.json documents the format)");
+        return CLI_INPUT;
+    }
     tol = json_load_file(tpath, 0, &je);
-    if (!tol && o.tol) {
+    if (!tol) {
         mf_params_free(N);
         mf_params_free(R);
         cli_msg("%s:%d:%d: not a tolerance file: %s", tpath, je.line, je.column, je.text);
         return CLI_INPUT;
     }
-    json_t *deflt = tol ? json_object_get(tol, "default") : NULL;
+    json_t *deflt = json_object_get(tol, "default");
     json_t *fallback = json_pack("{s:f}", "relative", 0.10);
     struct cli_out out;
     if ((rc = cli_out_open(&out, c.output)) != CLI_OK)
@@ -94,6 +136,40 @@ int cmd_check(int argc, char **argv)
     if (!c.json)
         fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  %s\n", "quantity", "at",
                 "reference", "new", "difference", "limit", "result");
+    /* one material, and something to compare */
+    const char *mn = mf_params_material(N), *mr = mf_params_material(R);
+    if (strcmp(mn ? mn : "", mr ? mr : "") != 0) {
+        fails++;
+        if (c.json)
+            json_array_append_new(rows, json_pack("{s:s, s:s, s:s, s:s}", "quantity",
+                                                  "material", "reference", mr ? mr : "",
+                                                  "new", mn ? mn : "", "result",
+                                                  "DIFFERENT MATERIAL"));
+        else
+            fprintf(out.fp, "%-20s %8s %14.14s %14.14s %12s %12s  DIFFERENT MATERIAL\n",
+                    "material", "", mr ? mr : "", mn ? mn : "", "", "");
+    }
+    if (mf_params_count(R) == 0) {
+        fails++;
+        if (c.json)
+            json_array_append_new(rows, json_pack("{s:s, s:s}", "quantity", "(all)",
+                                                  "result", "EMPTY REFERENCE"));
+        else
+            fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  EMPTY REFERENCE\n", "(all)", "",
+                    "", "", "", "");
+    }
+    for (size_t k = 0; k < mf_params_count(N); k++) {
+        const char *name = mf_params_name(N, k);
+        if (mf_params_has(R, name))
+            continue;
+        fails++;
+        if (c.json)
+            json_array_append_new(rows, json_pack("{s:s, s:s}", "quantity", name, "result",
+                                                  "NOT IN REFERENCE"));
+        else
+            fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  NOT IN REFERENCE\n", name, "",
+                    "", "", "", "");
+    }
     for (size_t k = 0; k < mf_params_count(R); k++) {
         const char *name = mf_params_name(R, k);
         mf_quantity qr, qn;
@@ -118,8 +194,20 @@ int cmd_check(int argc, char **argv)
                            : 0;
             double vr, vn;
             if (mf_quantity_eval(&qr, x, &vr, NULL) != MF_OK ||
-                mf_quantity_eval(&qn, x, &vn, NULL) != MF_OK)
+                mf_quantity_eval(&qn, x, &vn, NULL) != MF_OK || !isfinite(vr) ||
+                !isfinite(vn)) {
+                /* what cannot be evaluated cannot pass */
+                fails++;
+                if (c.json)
+                    json_array_append_new(rows, json_pack("{s:s, s:o, s:s}", "quantity", name,
+                                                          "at", qr.is_function ? json_real(x)
+                                                                               : json_null(),
+                                                          "result", "NOT EVALUABLE"));
+                else
+                    fprintf(out.fp, "%-20s %8.4g %14s %14s %12s %12s  NOT EVALUABLE\n", name,
+                            qr.is_function ? x : 0.0, "", "", "", "");
                 continue;
+            }
             double lim = limit_of(t, vr, mf_quantity_eval_se(&qr, x),
                                   mf_quantity_eval_se(&qn, x));
             int pass = fabs(vn - vr) <= lim;

@@ -475,6 +475,18 @@ has "$T/out" "density .* FAIL" "check names the failing quantity"
 expect 0 "check json" "$M" check --json "$T/batch/params.json" --against "$T/batch/params.json"
 has "$T/out" '"pass": true' "check json"
 expect 2 "check without reference" "$M" check "$T/batch/params.json"
+# the gate: another material fails, an empty reference fails, a quantity the
+# reference lacks fails, and the tolerances are the binary's wherever it runs
+sed 's/"material": "[^"]*"/"material": "PETG"/' "$T/batch/params.json" > "$T/petg_params.json"
+expect 1 "check another material" "$M" check "$T/petg_params.json" --against "$T/batch/params.json"
+has "$T/out" "DIFFERENT MATERIAL" "check names the material"
+"$M" params "$T/batch/params.json" --set 'conductivity=0.3+-0.02 W/(m*K)' --source test -o "$T/extra.json" >/dev/null 2>&1
+expect 1 "check a quantity the reference lacks" "$M" check "$T/extra.json" --against "$T/batch/params.json"
+has "$T/out" "conductivity .*NOT IN REFERENCE" "check names the extra quantity"
+MABS=$(cd "$(dirname "$M")" && pwd)/$(basename "$M")
+sed 's/"value": 1210/"value": 1400/' "$T/batch/params.json" > "$T/shift2.json"
+(cd /tmp && "$MABS" check "$T/shift2.json" --against "$T/batch/params.json" >/dev/null 2>&1); got=$?
+[ "$got" -eq 1 ] && ok || bad "check from /tmp: exit $got, expected 1 (the binary's tolerances)"
 # export: the three formats, and the cards verified by CalculiX
 for f in calculix abaqus ansys; do
     expect 0 "export $f" "$M" export --format $f "$T/batch/params.json"
