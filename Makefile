@@ -104,15 +104,18 @@ check-unit: $(TESTS)
 check-cli: $(BUILD)/matfit $(BUILD)/gen_reference
 	@sh tests/cli.sh $(BUILD)/matfit
 
-# The unit and CLI suites again, built with AddressSanitizer and UBSan.
+# The unit and CLI suites again, built with AddressSanitizer and UBSan; a
+# sanitizer report exits 99 (not matfit's 1 for bad input) and the CLI
+# suite fails on any report in a command's stderr (MATFIT_SANITIZED).
 check-asan:
 	$(MAKE) BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SANFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all" \
 	    build/asan/matfit $(TEST_SRC:tests/%.c=build/asan/tests/%)
-	@ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	@ASAN_OPTIONS=detect_leaks=1:exitcode=99 UBSAN_OPTIONS=print_stacktrace=1:exitcode=99 \
 	    MATFIT_SANITIZED=1 sh tests/run_unit.sh \
 	    $(TEST_SRC:tests/%.c=build/asan/tests/%)
-	@ASAN_OPTIONS=detect_leaks=1 sh tests/cli.sh build/asan/matfit
+	@ASAN_OPTIONS=detect_leaks=1:exitcode=99 UBSAN_OPTIONS=print_stacktrace=1:exitcode=99 \
+	    MATFIT_SANITIZED=1 sh tests/cli.sh build/asan/matfit
 
 # The benchmarks: their own Python stack from Debian (installed as root).
 BENCH_PKGS := python3-lmfit python3-scipy valgrind

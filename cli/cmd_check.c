@@ -60,7 +60,8 @@ static double limit_of(json_t *t, double ref, double se_ref, double se_new)
 }
 
 /* The tolerance file when none is given: beside the binary (its checkout's
- * docs/, build/matfit → docs/tolerances.json) or installed with it
+ * docs/: build/matfit or build/asan/matfit → docs/tolerances.json) or
+ * installed with it
  * (PREFIX/bin/matfit → PREFIX/share/matfit/tolerances.json); never the
  * working directory's, which would make the gate depend on where it runs. */
 static int default_tolerances(char *out, size_t n)
@@ -74,9 +75,11 @@ static int default_tolerances(char *out, size_t n)
     if (!slash)
         return -1;
     *slash = '\0'; /* the binary's folder */
+    /* build/matfit, build/asan/matfit (the sanitizer build), PREFIX/bin */
     static const char *const rel[] = {"/../docs/tolerances.json",
+                                      "/../../docs/tolerances.json",
                                       "/../share/matfit/tolerances.json"};
-    for (size_t k = 0; k < 2; k++) {
+    for (size_t k = 0; k < 3; k++) {
         snprintf(out, n, "%s%s", exe, rel[k]);
         if (access(out, R_OK) == 0)
             return 0;

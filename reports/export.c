@@ -44,6 +44,38 @@ int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
     mf_quantity E, rho, d, k, c, cp, ogden, tg;
     if (!get(P, "E", &E))
         return mf_fail(err, MF_EINPUT, "the parameter file has no 'E' (matfit modulus)");
+    /* every value a card will hold, checked before a line is written: a
+     * modulus, density, resistivity or specific heat that cannot be
+     * evaluated, or is not positive, is no material card */
+    {
+        double lo0 = E.fn.range[0], hi0 = E.fn.range[1];
+        int np0 = o->points > 1 ? o->points : 2;
+        const char *names[] = {"E", "resistivity", "cp"};
+        for (int q = 0; q < 3; q++) {
+            mf_quantity Q;
+            if (q == 0)
+                Q = E;
+            else if (!get(P, names[q], &Q) || !Q.is_function)
+                continue;
+            for (int i = 0; i < np0; i++) {
+                double T = lo0 + (hi0 - lo0) * i / (np0 - 1), v = NAN;
+                if (mf_quantity_eval(&Q, T, &v, NULL) != MF_OK || !isfinite(v) || !(v > 0))
+                    return mf_fail(err, MF_EINPUT,
+                                   "'%s' at %.4g degC is %g: not a value for a material "
+                                   "card (expected a finite, positive %s)",
+                                   names[q], T, v, names[q]);
+            }
+        }
+        static const char *const scalars[] = {"density", "conductivity", "specific_heat"};
+        for (int q = 0; q < 3; q++) {
+            mf_quantity Q;
+            if (get(P, scalars[q], &Q) && !(isfinite(Q.value) && Q.value > 0))
+                return mf_fail(err, MF_EINPUT,
+                               "'%s' = %g: not a value for a material card (expected a "
+                               "finite, positive value)",
+                               scalars[q], Q.value);
+        }
+    }
     int ans = o->format == MF_FE_ANSYS;
     const char *cm = ans ? "!" : "**";
     const char *fmt = o->format == MF_FE_ABAQUS ? "Abaqus" : ans ? "ANSYS" : "CalculiX";

@@ -16,6 +16,15 @@ expect() {
     "$@" >"$T/out" 2>"$T/err"; got=$?
     if [ "$got" -eq "$want" ]; then ok; else
         bad "$desc: exit $got, expected $want"; cat "$T/err" >&2; fi
+    sanitized "$desc"
+}
+# Under the sanitizers (make check-asan) a report fails the check whatever
+# the exit status: a command expected to fail must fail cleanly.
+sanitized() {
+    [ -n "$MATFIT_SANITIZED" ] || return 0
+    if grep -qE 'AddressSanitizer|LeakSanitizer|runtime error:' "$T/err"; then
+        bad "$1: a sanitizer report"; head -20 "$T/err" >&2
+    fi
 }
 has() { # has FILE TEXT DESCRIPTION
     if grep -q -- "$2" "$1"; then ok; else bad "$3: '$2' not in $1"; fi
@@ -67,6 +76,7 @@ while IFS='|' read -r f line frag; do
     case "$f" in ''|\#*) continue ;; esac
     n=$((n + 1))
     "$M" info -o "$T/bad-out.txt" "tests/bad/$f" >"$T/out" 2>"$T/err"; got=$?
+    sanitized "bad input $f"
     [ "$got" -eq 1 ] && ok || bad "$f: exit $got, expected 1"
     grep -q "tests/bad/$f$line" "$T/err" && ok || { bad "$f: message does not name tests/bad/$f$line"; cat "$T/err" >&2; }
     [ -z "$frag" ] || { grep -q -- "$frag" "$T/err" && ok || bad "$f: message lacks '$frag'"; }
