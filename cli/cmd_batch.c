@@ -90,6 +90,18 @@ static int visit(const char *path, const struct stat *st, int flag,
 {
     (void)st;
     (void)f;
+    if (flag == FTW_DNR || flag == FTW_NS) {
+        /* a folder that cannot be read, a file that cannot be examined:
+         * named, and the batch's exit status says so */
+        cli_msg("skipped: %s: cannot read: %s", path, strerror(errno ? errno : EACCES));
+        found.bad = 1;
+        return 0;
+    }
+    if (flag == FTW_SLN) {
+        cli_msg("skipped: %s: a symbolic link to nothing", path);
+        found.bad = 1;
+        return 0;
+    }
     if (flag != FTW_F || !raw_candidate(path))
         return 0;
     if (out_real[0]) {
@@ -104,8 +116,13 @@ static int visit(const char *path, const struct stat *st, int flag,
         if (realpath(path, rp) && strncmp(rp, parent_out_real, ol) == 0 && rp[ol] == '/')
             return 0;
     }
-    if (found.n >= MAXFILES)
+    if (found.n >= MAXFILES) {
+        /* a named limit, never a silent truncation */
+        cli_msg("%s: more than %d raw files in one batch (the limit); run the batch on "
+                "sub-folders", path, MAXFILES);
+        found.bad = 1;
         return 1;
+    }
     /* what the file is, from its metadata and header; the fit that takes
      * it reads the rows, and leaves it out if they are bad */
     mf_error err = {0};

@@ -460,6 +460,12 @@ if [ -d "$SHARED/external/dragonskin30" ]; then
     has "$T/out" "strain from the crosshead" "crosshead caveat"
 fi
 
+# a link to nothing in a batch folder: named, exit 1, the rest still run
+mkdir "$T/dangle"; cp "$R"/dsc.csv "$T/dangle/"; ln -s "$T/dangle/nothing.csv" "$T/dangle/gone.csv"
+expect 1 "batch with a dangling link" "$M" batch --params-only "$T/dangle" -o "$T/dangle-out"
+has "$T/err" "gone.csv: a symbolic link to nothing" "dangling link named"
+[ -s "$T/dangle-out/params.json" ] && ok || bad "batch wrote nothing beside a dangling link"
+
 # A folder of two materials: never pooled, one run and parameter file each
 mkdir "$T/twomat"
 cp "$R"/tensile/tensile_25C_1.csv "$R"/tensile/tensile_25C_2.csv "$R"/dsc.csv "$R"/silicone_uniaxial.csv "$T/twomat/"
