@@ -7,6 +7,7 @@
 #include <ftw.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -457,8 +458,13 @@ int cmd_batch(int argc, char **argv)
         if (nm > 1)
             return batch_materials(argc, argv, first, &bo, out, mats, nm);
     }
-    char params[4200];
-    snprintf(params, sizeof params, "%s/params.json", out);
+    /* The fits write a working parameter file; it replaces OUT/params.json
+     * by one rename when they are all done, so a batch killed at any
+     * moment leaves the previous params.json whole (and a stray working
+     * file), never a partial or missing one. */
+    char params[4200], final_params[4200];
+    snprintf(params, sizeof params, "%s/.params.json.partial", out);
+    snprintf(final_params, sizeof final_params, "%s/params.json", out);
     unlink(params); /* a batch starts its parameter file afresh */
     const char *base = strrchr(dir, '/');
     base = base && base[1] ? base + 1 : dir;
@@ -511,8 +517,13 @@ int cmd_batch(int argc, char **argv)
     if (child < 0)
         cli_msg("batch: cannot start a second process (%s); the jobs run in "
                 "turn", strerror(errno));
-    if (child == 0)
+    if (child == 0) {
         signal(SIGPIPE, SIG_IGN); /* a byte nobody reads is no error */
+        /* the child's work dies with its parent (kill -9 of the batch) */
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() == 1)
+            _exit(1);
+    }
     /* each side keeps its end of the pipes; without a child, none */
     for (int q = 0; q < 2; q++) {
         int *pp = q ? fits_done : dsc_done;
@@ -573,6 +584,18 @@ int cmd_batch(int argc, char **argv)
         if (pp[0] >= 0)
             close(pp[0]);
     }
+    /* the parameter file, whole, in one rename; none written is said (and
+     * an older one does not stand for this run) */
+    int have_params = access(params, F_OK) == 0;
+    if (have_params && rename(params, final_params) != 0) {
+        cli_msg("%s: cannot write: %s", final_params, strerror(errno));
+        bad = 1;
+        have_params = 0;
+    } else if (!have_params) {
+        unlink(final_params);
+        cli_msg("batch: no quantity could be fitted: no parameter file written");
+        bad = 1;
+    }
     if (!bo.no_report) {
         progress(++step, total, "figures and report");
         mf_error err = {0};
@@ -590,7 +613,8 @@ int cmd_batch(int argc, char **argv)
     for (size_t i = 0; i < found.n; i++)
         free(found.path[i]);
     printf("matfit batch: %zu raw files from %s; parameter file %s%s%s\n", found.n, dir,
-           params, bo.no_report ? "" : "; report ", bo.no_report ? "" : out);
+           have_params ? final_params : "(none)", bo.no_report ? "" : "; report ",
+           bo.no_report ? "" : out);
     if (!bo.no_report)
         printf("matfit batch: open %s/report.html\n", out);
     return bad ? CLI_INPUT : CLI_OK;

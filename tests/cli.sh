@@ -466,6 +466,21 @@ expect 1 "batch with a dangling link" "$M" batch --params-only "$T/dangle" -o "$
 has "$T/err" "gone.csv: a symbolic link to nothing" "dangling link named"
 [ -s "$T/dangle-out/params.json" ] && ok || bad "batch wrote nothing beside a dangling link"
 
+# kill -9 at a random moment: the previous params.json stays whole (the new
+# one replaces it by one rename at the end), and no child goes on writing
+"$M" batch --no-report "$R" -o "$T/killed" >/dev/null 2>&1
+"$M" params "$T/killed/params.json" > "$T/killed.ref" 2>&1
+nq=$(head -1 "$T/killed.ref" | sed 's/.*, \([0-9]*\) quantities/\1/')
+for delay in 0.01 0.03 0.05 0.08 0.12; do
+    setsid "$M" batch --no-report "$R" -o "$T/killed" >/dev/null 2>&1 &
+    sleep "$delay"; kill -9 -- -$! 2>/dev/null; wait $! 2>/dev/null
+    sleep 0.1
+    "$M" params "$T/killed/params.json" > "$T/killed.now" 2>&1
+    n2=$(head -1 "$T/killed.now" | sed 's/.*, \([0-9]*\) quantities/\1/')
+    [ "$n2" = "$nq" ] && ok || bad "kill -9 after ${delay}s left params.json with '$n2' quantities, expected $nq"
+done
+pgrep -f "batch --no-report $R -o $T/killed" >/dev/null && bad "a batch process outlived the kill" || ok
+
 # A folder of two materials: never pooled, one run and parameter file each
 mkdir "$T/twomat"
 cp "$R"/tensile/tensile_25C_1.csv "$R"/tensile/tensile_25C_2.csv "$R"/dsc.csv "$R"/silicone_uniaxial.csv "$T/twomat/"
