@@ -649,8 +649,16 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
                        "hyperelastic fit: %zu points off the undeformed state; "
                        "at least 4 are needed",
                        d->n);
-    for (int m = 0; m < MF_NMODES; m++)
+    for (int m = 0; m < MF_NMODES; m++) {
         r->modes_present += d->count[m] > 0;
+        /* a constant stretch (a stuck extensometer, a file of one point
+         * repeated) determines no model: the curve needs a range */
+        if (d->count[m] && d->hi[m] - d->lo[m] < 0.01)
+            return mf_fail(err, MF_EINPUT,
+                           "hyperelastic fit: the %s stretch spans only %.4g to %.4g; "
+                           "expected a loading over a range of stretches",
+                           mf_mode_name(m), d->lo[m], d->hi[m]);
+    }
     double best = HUGE_VAL;
     r->best = -1;
     for (int N = 1; N <= 3; N++) {

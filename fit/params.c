@@ -90,6 +90,13 @@ static json_t *num_or_null(double v)
     return isfinite(v) ? json_real(v) : json_null();
 }
 
+/* A standard error of exactly 0 is one that could not be estimated (a
+ * fixed parameter, a singular fit), never a perfect measurement: null. */
+static json_t *se_or_null(double se)
+{
+    return isfinite(se) && se > 0 ? json_real(se) : json_null();
+}
+
 /* ---- provenance ------------------------------------------------------ */
 
 mf_prov *mf_prov_alloc(void)
@@ -230,7 +237,7 @@ int mf_params_set_scalar(mf_params *P, const char *name,
     json_t *q = json_pack("{s:s, s:o, s:s, s:o, s:s, s:o}", "description",
                           description ? description : "", "value",
                           json_real(value), "unit", unit, "stderr",
-                          num_or_null(se), "method", method ? method : "",
+                          se_or_null(se), "method", method ? method : "",
                           "provenance", prov_json(prov));
     if (!q || json_object_set_new(quantities(P), name, q) != 0)
         return mf_fail(err, MF_ENOMEM, "out of memory");
@@ -270,7 +277,7 @@ int mf_params_set_function(mf_params *P, const char *name,
                             json_pack("{s:o, s:s, s:o}", "value",
                                       json_real(fn->value[j]), "unit",
                                       fn->units[j], "stderr",
-                                      num_or_null(fn->se[j])));
+                                      se_or_null(fn->se[j])));
     }
     json_t *cov = json_null();
     if (fn->has_cov) {

@@ -219,6 +219,13 @@ cp tests/data/sample_params.json "$T/keep.json"
 expect 1 "failed --json-out" "$M" tma --json-out "$T/no/such/dir/f.json" --write-params "$T/keep.json" datasets/cpla-ref/tma.csv
 cmp -s "$T/keep.json" tests/data/sample_params.json && ok || bad "a failed run changed the parameter file"
 
+# results the data cannot support: a constant stretch has no Ogden model
+printf '# test = uniaxial\nstretch,nominal_stress_MPa\n' > "$T/flat.csv"
+for i in 1 2 3 4 5 6 7 8 9 10 11 12; do echo "1.5,0.$((10 + i))" >> "$T/flat.csv"; done
+expect 1 "ogden on a constant stretch" "$M" ogden --write-params "$T/flat.json" "$T/flat.csv"
+has "$T/err" "stretch spans only 1.5 to 1.5" "constant stretch said"
+[ ! -e "$T/flat.json" ] && ok || bad "a constant stretch wrote a parameter file"
+
 # the reading options: bad values are usage errors
 expect 2 "--decimal x" "$M" info --decimal x tests/data/good_tensile.csv
 expect 2 "--kind nonsense" "$M" dsc --kind nonsense tests/data/good_tensile.csv
