@@ -30,6 +30,7 @@ struct ogden_cli {
     mf_hyper_data validate;
     int vbad;
     mf_hyper_result res;
+    double data_lo, data_hi; /* the fitted data's stretch range */
 };
 
 /* Per file: the dataset itself is the result (the fit is joint). */
@@ -62,6 +63,12 @@ static int ocombine(void *const *res, mf_dataset *const *ds, size_t n,
         rc = mf_hyper_data_add(&d, ds[i], err);
     if (rc == MF_OK)
         rc = mf_hyper_fit(&d, &oc->o, &oc->res, err);
+    oc->data_lo = HUGE_VAL;
+    oc->data_hi = -HUGE_VAL;
+    for (size_t i = 0; i < d.n; i++) {
+        oc->data_lo = fmin(oc->data_lo, d.stretch[i]);
+        oc->data_hi = fmax(oc->data_hi, d.stretch[i]);
+    }
     mf_hyper_data_free(&d);
     /* a recording whose strain came from the crosshead (Marechal et al.'s
      * Dragon Skin 30 curve, for one) overstates the stretch */
@@ -114,8 +121,10 @@ static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
         fn.se[k] = b->se[k];
         snprintf(fn.units[k], sizeof fn.units[k], "%s", k % 2 ? "1" : "Pa");
     }
-    fn.range[0] = b->stable_lo;
-    fn.range[1] = b->stable_hi;
+    /* the range the data cover (what `check` compares and `eval` warns
+     * beyond); the wider Drucker-stable range is in the details */
+    fn.range[0] = oc->data_lo;
+    fn.range[1] = oc->data_hi;
     char meth[200];
     snprintf(meth, sizeof meth,
              "incompressible Ogden N = %d (Ogden's convention), %s residuals, "
@@ -125,6 +134,11 @@ static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                                     "(uniaxial nominal stress)", "Pa", &fn, meth,
                                     prov, err);
     if (rc)
+        return rc;
+    char details[160];
+    snprintf(details, sizeof details, "{\"stable_range\": [%.6g, %.6g]}", b->stable_lo,
+             b->stable_hi);
+    if ((rc = mf_params_set_details(P, "silicone", details, err)) != MF_OK)
         return rc;
     return mf_params_set_scalar(P, "shear_modulus",
                                 "initial shear modulus of the silicone",
