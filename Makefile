@@ -13,7 +13,7 @@ OPT     ?= -O2 -g
 SANFLAGS ?=
 PKGS    := gsl nlopt jansson
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
-            gnuplot-nox pkg-config calculix-ccx
+            gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev
 
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
@@ -34,7 +34,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-unit check-cli check-asan bench fuzz \
+.PHONY: all deps demo check check-unit check-cli check-asan check-fuzz bench fuzz \
         install clean datasets check-browser
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a
@@ -96,6 +96,7 @@ check: deps
 	$(MAKE) all
 	$(MAKE) check-unit check-cli
 	$(MAKE) check-asan
+	$(MAKE) check-fuzz
 	@echo "make check: all suites passed"
 
 check-unit: $(TESTS)
@@ -134,6 +135,13 @@ $(BUILD)/bench/bench: bench/bench.c $(SYNTH_OBJ) $(BUILD)/libmatfit.a
 
 FUZZ_TARGETS := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(wildcard tests/fuzz/fuzz_*.c))
 fuzz: $(FUZZ_TARGETS)
+
+# A short smoke run of every fuzz target (the long runs are `make fuzz`
+# and by hand): each on a scratch copy of its seed corpus, 10 s, any crash,
+# leak, overrun or hang fails the check.
+FUZZ_SMOKE_S ?= 10
+check-fuzz: $(FUZZ_TARGETS)
+	@sh tests/fuzz/smoke.sh $(FUZZ_SMOKE_S) $(FUZZ_TARGETS)
 build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(dir $@)
 	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude -Iread $(PKG_CFLAGS) \
