@@ -34,7 +34,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-unit check-cli check-asan check-fuzz bench fuzz \
+.PHONY: all deps demo check check-unit check-cli check-asan check-fuzz check-oom bench fuzz \
         install clean datasets check-browser
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a
@@ -97,6 +97,7 @@ check: deps
 	$(MAKE) check-unit check-cli
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
+	$(MAKE) check-oom
 	@echo "make check: all suites passed"
 
 check-unit: $(TESTS)
@@ -135,6 +136,14 @@ $(BUILD)/bench/bench: bench/bench.c $(SYNTH_OBJ) $(BUILD)/libmatfit.a
 
 FUZZ_TARGETS := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(wildcard tests/fuzz/fuzz_*.c))
 fuzz: $(FUZZ_TARGETS)
+
+# The allocation-failure harness: every allocation of each command in
+# tests/oom.sh made to fail in turn (a preloaded shim); no crash, a message.
+$(BUILD)/failmalloc.so: tests/oom/failmalloc.c
+	@mkdir -p $(dir $@)
+	$(CC) -shared -fPIC -O1 -o $@ $< -ldl
+check-oom: $(BUILD)/matfit $(BUILD)/failmalloc.so
+	@sh tests/oom.sh $(BUILD)/matfit $(BUILD)/failmalloc.so
 
 # A short smoke run of every fuzz target (the long runs are `make fuzz`
 # and by hand): each on a scratch copy of its seed corpus, 10 s, any crash,

@@ -147,8 +147,10 @@ int cli_parse(const char *cmd, int argc, char **argv,
         ne++;
     struct option *opts =
         cli_options_join(common, sizeof common / sizeof common[0], extra);
-    if (!opts)
+    if (!opts) {
+        cli_msg("%s: out of memory", cmd);
         return CLI_INPUT;
+    }
     /* Short options: -o FILE, -h, plus any single-letter extras. */
     char shortopts[64] = ":o:h";
     size_t sl = strlen(shortopts);

@@ -58,8 +58,10 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
         CLI_READ_LONGOPTS,
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
-    if (!all)
+    if (!all) {
+        cli_msg("%s: out of memory", k->cmd);
         return CLI_INPUT;
+    }
     struct fit_opts fo = {.fn = fn, .opts = opts, .cmd = k->cmd};
     struct cli_common c;
     int first;
@@ -75,6 +77,7 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
     if (!ds || !res) {
         free(ds);
         free(res);
+        cli_msg("%s: out of memory", k->cmd);
         return CLI_INPUT;
     }
     int bad = 0, skipped = 0;

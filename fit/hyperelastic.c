@@ -447,6 +447,8 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     /* global: DIRECT-L, then MLSL from low-discrepancy (Sobol) starts with
      * BOBYQA as the local solver; both deterministic */
     nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)N);
+    if (!g)
+        goto nomem;
     nlopt_set_lower_bounds(g, lb);
     nlopt_set_upper_bounds(g, ub);
     nlopt_set_min_objective(g, vp_obj, &v);
@@ -459,6 +461,11 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
         double f2 = HUGE_VAL;
         nlopt_opt ml = nlopt_create(NLOPT_G_MLSL_LDS, (unsigned)N);
         nlopt_opt loc = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+        if (!ml || !loc) {
+            nlopt_destroy(ml);
+            nlopt_destroy(loc);
+            goto nomem;
+        }
         nlopt_set_xtol_rel(loc, 1e-6);
         nlopt_set_maxeval(loc, 300);
         nlopt_set_local_optimizer(ml, loc);
@@ -475,6 +482,8 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
         }
     }
     nlopt_opt l = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+    if (!l)
+        goto nomem;
     nlopt_set_lower_bounds(l, lb);
     nlopt_set_upper_bounds(l, ub);
     nlopt_set_min_objective(l, vp_obj, &v);
@@ -558,6 +567,10 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     finish_model(d, m);
     m->ok = 1;
     return MF_OK;
+nomem:
+    free(v.A);
+    free(v.lnl);
+    return MF_ENOMEM;
 }
 
 /* The comparison models are linear in their constants. */

@@ -452,13 +452,12 @@ static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
         colscale[q] = nrm > 0 ? nrm : 1.0;
         gsl_vector_scale(&col.vector, 1.0 / colscale[q]);
     }
-    gsl_vector *work = gsl_vector_alloc(m);
-    if (!work || gsl_linalg_SV_decomp(A, V, S, work) != GSL_SUCCESS) {
-        if (work)
-            gsl_vector_free(work);
+    /* one-sided Jacobi: accurate for the few columns of a fit, and it
+     * allocates nothing (GSL 2.7's Golub–Kahan path allocates inside
+     * gsl_linalg_bidiag_decomp and dereferences the result unchecked, so
+     * an allocation failure there crashes the host program) */
+    if (gsl_linalg_SV_decomp_jacobi(A, V, S) != GSL_SUCCESS)
         return 0;
-    }
-    gsl_vector_free(work);
     double tol = gsl_vector_get(S, 0) * rel_tol;
     size_t rank = 0;
     for (size_t q = 0; q < m; q++)

@@ -736,7 +736,11 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
         g->n = j - i;
         g->temperature_C = sum / (double)g->n;
         double *x = malloc(g->n * sizeof *x);
-        for (size_t k = 0; x && k < g->n; k++)
+        if (!x) {
+            mf_modulus_result_free(r);
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        }
+        for (size_t k = 0; k < g->n; k++)
             x[k] = r->spec[i + k].modulus_Pa;
         double m = 0;
         for (size_t k = 0; k < g->n; k++)

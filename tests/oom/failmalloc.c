@@ -1,0 +1,28 @@
+/* The allocation-failure shim of tests/oom.sh: preloaded, it fails the
+ * FAIL_AT-th malloc/calloc/realloc of the process (counting from the first
+ * after it is loaded); COUNT_ALLOC prints how many there were, FAIL_BT a backtrace of the
+ * failing call.  Allocations before the real functions are found come from
+ * a static buffer. */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <stdlib.h>
+#include <stdio.h>
+#include <string.h>
+static long n_alloc, fail_at = -1, inited;
+static void *(*real_malloc)(size_t);
+static void *(*real_calloc)(size_t, size_t);
+static void *(*real_realloc)(void *, size_t);
+static char boot[1 << 16]; static size_t boot_used;
+static void init(void) {
+    if (inited) return; inited = 2;
+    real_malloc = dlsym(RTLD_NEXT, "malloc"); real_calloc = dlsym(RTLD_NEXT, "calloc");
+    real_realloc = dlsym(RTLD_NEXT, "realloc");
+    const char *e = getenv("FAIL_AT"); fail_at = e ? atol(e) : -1; inited = 1;
+}
+#include <execinfo.h>
+static int should_fail(void) { if (inited != 1) return 0; n_alloc++; if (n_alloc == fail_at && getenv("FAIL_BT")) { void *b[12]; int k = backtrace(b, 12); backtrace_symbols_fd(b, k, 2); } return n_alloc == fail_at; }
+void *malloc(size_t n) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (n + 15) & ~15UL; return p; } if (should_fail()) return NULL; return real_malloc(n); }
+void *calloc(size_t a, size_t b) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (a*b + 15) & ~15UL; memset(p,0,a*b); return p; } if (should_fail()) return NULL; return real_calloc(a, b); }
+void *realloc(void *p, size_t n) { if (!inited) init(); if (should_fail()) return NULL; return real_realloc(p, n); }
+void free(void *p) { static void (*rf)(void *); if ((char *)p >= boot && (char *)p < boot + sizeof boot) return; if (!rf) rf = dlsym(RTLD_NEXT, "free"); rf(p); }
+__attribute__((destructor)) static void report(void) { const char *e = getenv("COUNT_ALLOC"); if (e) fprintf(stderr, "ALLOCS %ld\n", n_alloc); }
