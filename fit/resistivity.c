@@ -160,6 +160,54 @@ int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
         if (T[i] > T[imax])
             imax = i;
     }
+    /* The branches come from the order of the rows, so the rows must be in
+     * recording order: a temperature that turns back and forth at the scale
+     * of its trend (a moving mean against six noise sd) more than a heat–
+     * cool run with a few controller overshoots would is a shuffled or
+     * spliced file, whose "hysteresis" would be an artefact. */
+    {
+        size_t turns = 0, H = n >= 400 ? 8 : n / 50;
+        double lo = T[0], hi = T[0];
+        for (size_t i = 1; i < n; i++) {
+            lo = fmin(lo, T[i]);
+            hi = fmax(hi, T[i]);
+        }
+        /* 2 % of the span: the noise of a shuffled file is no guide */
+        double tol = 0.02 * (hi - lo);
+        double ext = NAN;
+        int dir = 0;
+        long first_turn = 0;
+        for (size_t i = 0; i < n; i++) {
+            size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
+            double m = 0;
+            for (size_t k = a; k < b; k++)
+                m += T[k];
+            m /= (double)(b - a);
+            if (isnan(ext)) {
+                ext = m;
+                continue;
+            }
+            if (dir >= 0 && m > ext)
+                ext = m, dir = dir ? dir : (m > T[0] + tol ? 1 : 0);
+            else if (dir <= 0 && m < ext)
+                ext = m, dir = dir ? dir : (m < T[0] - tol ? -1 : 0);
+            if ((dir > 0 && m < ext - tol) || (dir < 0 && m > ext + tol)) {
+                if (!turns)
+                    first_turn = mf_dataset_row_line(ds, i);
+                turns++;
+                dir = -dir;
+                ext = m;
+            }
+        }
+        if (turns > 10) {
+            mf_resistivity_result_free(r);
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%ld: the temperature turns back %zu times (first here): the "
+                           "heating and cooling branches follow from the order of the rows, "
+                           "so expected them in recording order (a heating, then a cooling)",
+                           mf_dataset_path(ds), first_turn, turns);
+        }
+    }
     /* Branches from the order of the rows: heating up to the hottest row,
      * cooling after it. */
     r->heat.from = 0;

@@ -850,12 +850,18 @@ static int physical_range(mf_dataset *ds, mf_error *err)
                                            "thickness_mm", "initial_height_mm",
                                            "gauge_length_mm", "density_kg_m3", "diameter_mm",
                                            "rate_C_per_min", NULL};
-    for (const char *const *k = positive; *k; k++) {
-        const struct meta *m = find_meta(ds, *k);
+    /* and below what a laboratory specimen can be: 10 kg, 100 m, 1e5 K/min */
+    static const double upper[] = {1e7, 1e4, 1e5, 1e5, 1e5, 1e5, 1e5, 1e5, 1e5, 1e5};
+    for (size_t q = 0; positive[q]; q++) {
+        const struct meta *m = find_meta(ds, positive[q]);
         double v;
         if (m && parse_number(m->value, strlen(m->value), &v) == 0 && !(v > 0))
             return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a positive value",
-                           ds->path, m->line, *k, v);
+                           ds->path, m->line, positive[q], v);
+        if (m && parse_number(m->value, strlen(m->value), &v) == 0 && v > upper[q])
+            return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a laboratory "
+                           "specimen's (at most %g)", ds->path, m->line, positive[q], v,
+                           upper[q]);
     }
     static const struct {
         const char *col;

@@ -219,6 +219,15 @@ cp tests/data/sample_params.json "$T/keep.json"
 expect 1 "failed --json-out" "$M" tma --json-out "$T/no/such/dir/f.json" --write-params "$T/keep.json" datasets/cpla-ref/tma.csv
 cmp -s "$T/keep.json" tests/data/sample_params.json && ok || bad "a failed run changed the parameter file"
 
+# resistance rows out of recording order (no time column to tell): their
+# branches would be an artefact, so they are refused
+{ grep '^#' datasets/cpla-ref/resistance.csv; echo "temperature_C,resistance_ohm"
+  grep -v '^#' datasets/cpla-ref/resistance.csv | tail -n +2 | cut -d, -f2- |
+      awk '{ print (NR * 7919) % 101, $0 }' | sort -n | cut -d' ' -f2-; } > "$T/shuffled.csv"
+expect 1 "resistivity on shuffled rows" "$M" resistivity "$T/shuffled.csv"
+has "$T/err" "the temperature turns back" "shuffled rows said"
+expect 0 "resistivity in recording order" "$M" resistivity datasets/cpla-ref/resistance.csv
+
 # results the data cannot support: a constant stretch has no Ogden model
 printf '# test = uniaxial\nstretch,nominal_stress_MPa\n' > "$T/flat.csv"
 for i in 1 2 3 4 5 6 7 8 9 10 11 12; do echo "1.5,0.$((10 + i))" >> "$T/flat.csv"; done
