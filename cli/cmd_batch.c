@@ -134,6 +134,12 @@ static int visit(const char *path, const struct stat *st, int flag,
         return 0;
     }
     found.path[found.n] = strdup(path);
+    if (!found.path[found.n]) {
+        cli_msg("batch: out of memory");
+        mf_dataset_free(ds);
+        found.bad = 1;
+        return 1; /* stop the walk */
+    }
     snprintf(found.kind[found.n], sizeof found.kind[0], "%s", mf_dataset_kind(ds));
     const char *m = mf_dataset_meta_string(ds, "material");
     snprintf(found.material[found.n], sizeof found.material[0], "%s", m ? m : "");
@@ -394,6 +400,14 @@ int cmd_batch(int argc, char **argv)
     for (size_t i = 0; i < found.n; i++) {
         size_t l = strlen(found.path[i]) + strlen(found.material[i]);
         tmpk[i] = malloc(l + 24);
+        if (!tmpk[i]) {
+            for (size_t k = 0; k < i; k++)
+                free(tmpk[k]);
+            for (size_t k = i; k < found.n; k++)
+                free(found.path[k]);
+            cli_msg("batch: out of memory");
+            return CLI_INPUT;
+        }
         snprintf(tmpk[i], l + 24, "%s\t%s\t%s", found.path[i], found.kind[i],
                  found.material[i]);
         free(found.path[i]);

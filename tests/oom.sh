@@ -37,6 +37,7 @@ run_all joule "$R/joule_50mA_1.csv"
 # a crash inside the library that no caller can prevent)
 run_all diagnose "$R/joule_50mA_1.csv"
 run_all tma --write-params "$T/p.json" "$R/tma.csv"
+run_all batch --params-only "$R" -o "$T/batch"
 if [ -d "${MATFIT_SHARED:-../shared}/real" ]; then
     run_all info "${MATFIT_SHARED:-../shared}/real/tga/TAInstruments_example_file.txt"
     run_all info "${MATFIT_SHARED:-../shared}/real/tga/netzsch_example3.txt"
