@@ -1,10 +1,15 @@
 /* libFuzzer target for the instrument-export reader: any byte string, with
  * any of the reading options, must be read or refused with a message, never
  * crash, leak or overrun.  The first byte chooses the options (kind, decimal
- * mark, delimiter, segment, a --map); the rest is the file.
+ * mark, delimiter, segment, a --map); the rest is the file, read from memory
+ * and through the file path, its last quarter also written as the sidecar
+ * FILE.meta (the path's own checks, the sidecar's parser).
  * Build: make fuzz; run: build/fuzz/fuzz_import tests/fuzz/corpus_import */
 #include <stddef.h>
 #include <stdint.h>
+
+#include <stdio.h>
+#include <unistd.h>
 
 #include "matfit/import.h"
 
@@ -45,5 +50,30 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             mf_dataset_free(ds);
         }
     }
+    /* through the path, with a sidecar */
+    static char path[64], sidecar[72];
+    if (!path[0]) {
+        snprintf(path, sizeof path, "/tmp/mf_fuzz_import_%d.txt", (int)getpid());
+        snprintf(sidecar, sizeof sidecar, "%s.meta", path);
+    }
+    size_t body = size - 1, side = body / 4;
+    FILE *fp = fopen(path, "wb"), *mp = fopen(sidecar, "wb");
+    if (fp && mp) {
+        fwrite(data + 1, 1, body - side, fp);
+        fwrite(data + 1 + body - side, 1, side, mp);
+        fclose(fp);
+        fclose(mp);
+        mf_error err = {0};
+        mf_dataset *ds = NULL;
+        if (mf_dataset_open(path, &o, 0, &ds, &err) == MF_OK)
+            mf_dataset_free(ds);
+    } else {
+        if (fp)
+            fclose(fp);
+        if (mp)
+            fclose(mp);
+    }
+    remove(path);
+    remove(sidecar);
     return 0;
 }
