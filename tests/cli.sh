@@ -530,6 +530,9 @@ has "$T/out" "DIFFERENT MATERIAL" "check names the material"
 "$M" params "$T/batch/params.json" --set 'conductivity=0.3+-0.02 W/(m*K)' --source test -o "$T/extra.json" >/dev/null 2>&1
 expect 1 "check a quantity the reference lacks" "$M" check "$T/extra.json" --against "$T/batch/params.json"
 has "$T/out" "conductivity .*NOT IN REFERENCE" "check names the extra quantity"
+expect 1 "check against an empty reference" "$M" check tests/data/sample_params.json --against tests/data/empty_params.json
+has "$T/out" "EMPTY REFERENCE" "check names the empty reference"
+expect 1 "check an empty file against an empty reference" "$M" check tests/data/empty_params.json --against tests/data/empty_params.json
 MABS=$(cd "$(dirname "$M")" && pwd)/$(basename "$M")
 sed 's/"value": 1210/"value": 1400/' "$T/batch/params.json" > "$T/shift2.json"
 (cd /tmp && "$MABS" check "$T/shift2.json" --against "$T/batch/params.json" >/dev/null 2>&1); got=$?
