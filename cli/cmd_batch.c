@@ -86,6 +86,13 @@ static int raw_candidate(const char *path)
  * reports are not raw files. */
 static char out_real[4096], parent_out_real[4096];
 
+/* Non-zero when the resolved path lies inside the folder root ("" never). */
+static int inside(const char *path, const char *root)
+{
+    size_t l = strlen(root);
+    return l && strncmp(path, root, l) == 0 && path[l] == '/';
+}
+
 static int visit(const char *path, const struct stat *st, int flag,
                  struct FTW *f)
 {
@@ -105,18 +112,12 @@ static int visit(const char *path, const struct stat *st, int flag,
     }
     if (flag != FTW_F || !raw_candidate(path))
         return 0;
-    if (out_real[0]) {
-        char rp[4096];
-        size_t ol = strlen(out_real);
-        if (realpath(path, rp) && strncmp(rp, out_real, ol) == 0 && rp[ol] == '/')
-            return 0;
-    }
-    if (parent_out_real[0]) { /* a per-material run: the whole batch's output */
-        char rp[4096];
-        size_t ol = strlen(parent_out_real);
-        if (realpath(path, rp) && strncmp(rp, parent_out_real, ol) == 0 && rp[ol] == '/')
-            return 0;
-    }
+    /* not the outputs: this run's, and in a per-material run the whole
+     * batch's */
+    char rp[4096];
+    if ((out_real[0] || parent_out_real[0]) && realpath(path, rp) &&
+        (inside(rp, out_real) || inside(rp, parent_out_real)))
+        return 0;
     if (found.n >= MAXFILES) {
         /* a named limit, never a silent truncation */
         cli_msg("%s: more than %d raw files in one batch (the limit); run the batch on "

@@ -188,9 +188,10 @@ static void rows_in(const double *T, size_t n, double lo, double hi, size_t *i0,
     *i1 = b;
 }
 
-/* A line fit of rows [a, b): slope and its standard error. */
+/* A line fit of rows [a, b): slope, its standard error, and (rss not
+ * NULL) the residual sum of squares. */
 static int line_of(const double *T, const double *y, size_t a, size_t b, double *slope,
-                   double *se)
+                   double *se, double *rss_out)
 {
     if (b - a < 4)
         return -1;
@@ -204,6 +205,8 @@ static int line_of(const double *T, const double *y, size_t a, size_t b, double 
         sxx += (T[i] - mean) * (T[i] - mean);
     *slope = c[1] / xs;
     *se = sxx > 0 ? sqrt(rss / (double)(b - a - 2) / sxx) : NAN;
+    if (rss_out)
+        *rss_out = rss;
     return 0;
 }
 
@@ -217,9 +220,8 @@ static void honesty(mf_tma_result *r)
 {
     size_t n = r->n;
     double slope, se;
-    if (line_of(r->T, r->eps, 0, n, &slope, &se) == 0) {
-        double c[2], xc, xs;
-        double rss = mf_polyfit(r->T, r->eps, n, 1, NULL, c, &xc, &xs);
+    double rss;
+    if (line_of(r->T, r->eps, 0, n, &slope, &se, &rss) == 0) {
         r->cte_line = slope;
         r->bic_line = (double)n * log(rss / (double)n) + 2 * log((double)n);
     } else {
@@ -236,7 +238,7 @@ static void honesty(mf_tma_result *r)
     size_t step = w / 2 ? w / 2 : 1, run_a = (size_t)-1;
     for (size_t i = 0; i + w <= n + step && !r->transformation; i += step) {
         double k, ks;
-        int falls = i + w <= n && line_of(r->T, r->eps, i, i + w, &k, &ks) == 0 && k < 0 &&
+        int falls = i + w <= n && line_of(r->T, r->eps, i, i + w, &k, &ks, NULL) == 0 && k < 0 &&
                     -k > 4 * ks;
         if (falls && run_a == (size_t)-1)
             run_a = i;
@@ -249,7 +251,7 @@ static void honesty(mf_tma_result *r)
             continue;
         size_t i0, i1;
         rows_in(r->T, n, lo, hi, &i0, &i1);
-        if (line_of(r->T, r->eps, i0, i1, &k, &ks) == 0 && k < -6 * ks &&
+        if (line_of(r->T, r->eps, i0, i1, &k, &ks, NULL) == 0 && k < -6 * ks &&
             -k * (hi - lo) > 10 * sd) {
             r->transformation = 1;
             r->contraction[0] = lo;
@@ -263,7 +265,7 @@ static void honesty(mf_tma_result *r)
             size_t i0, i1;
             rows_in(r->T, n, lo, hi, &i0, &i1);
             double cte, cse;
-            if (hi > lo && line_of(r->T, r->eps, i0, i1, &cte, &cse) == 0) {
+            if (hi > lo && line_of(r->T, r->eps, i0, i1, &cte, &cse, NULL) == 0) {
                 if (r->nregions < MF_TMA_MAX_REGIONS)
                     r->regions[r->nregions++] = (struct mf_tma_region){lo, hi, cte, cse};
                 else
@@ -386,19 +388,7 @@ int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
         size_t i0, i1;
         rows_in(r->T, n, rg[0], rg[1], &i0, &i1);
         *sl[b] = *se[b] = NAN;
-        if (i1 - i0 >= 4) {
-            double c[2], xc, xs;
-            double rss = mf_polyfit(r->T + i0, r->eps + i0, i1 - i0, 1, NULL,
-                                    c, &xc, &xs);
-            double sxx = 0, mean = 0;
-            for (size_t i = i0; i < i1; i++)
-                mean += r->T[i];
-            mean /= (double)(i1 - i0);
-            for (size_t i = i0; i < i1; i++)
-                sxx += (r->T[i] - mean) * (r->T[i] - mean);
-            *sl[b] = c[1] / xs;
-            *se[b] = sqrt(rss / (double)(i1 - i0 - 2) / sxx);
-        }
+        line_of(r->T, r->eps, i0, i1, sl[b], se[b], NULL);
     }
     honesty(r);
     *out = r;

@@ -855,10 +855,12 @@ static int physical_range(mf_dataset *ds, mf_error *err)
     for (size_t q = 0; positive[q]; q++) {
         const struct meta *m = find_meta(ds, positive[q]);
         double v;
-        if (m && parse_number(m->value, strlen(m->value), &v) == 0 && !(v > 0))
+        if (!m || parse_number(m->value, strlen(m->value), &v) != 0)
+            continue; /* absent, or not a number: the kind's checks say so */
+        if (!(v > 0))
             return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a positive value",
                            ds->path, m->line, positive[q], v);
-        if (m && parse_number(m->value, strlen(m->value), &v) == 0 && v > upper[q])
+        if (v > upper[q])
             return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a laboratory "
                            "specimen's (at most %g)", ds->path, m->line, positive[q], v,
                            upper[q]);

@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 
 #include "matfit/slurp.h"
+#include "matfit/stats.h"
 
 int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset *ds,
                    struct mf_source_owned *src, mf_error *err);
@@ -322,30 +323,18 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
 
 /* A DSC export without a programmed rate: the rate of the segment read,
  * from a least-squares line of temperature against time. */
-static int derive_rate(mf_dataset *ds, struct mf_source_owned *src)
+static int derive_rate(mf_dataset *ds)
 {
     if (strcmp(mf_dataset_kind(ds), "dsc") != 0 || mf_dataset_meta_string(ds, "rate_C_per_min") ||
         !mf_dataset_has(ds, "time_s") || !mf_dataset_has(ds, "temperature_C"))
         return MF_OK;
     const double *t = mf_dataset_column(ds, "time_s", NULL);
     const double *T = mf_dataset_column(ds, "temperature_C", NULL);
-    size_t n = mf_dataset_rows(ds);
-    double st = 0, sT = 0, stt = 0, stT = 0;
-    for (size_t i = 0; i < n; i++) {
-        st += t[i];
-        sT += T[i];
-    }
-    st /= (double)n;
-    sT /= (double)n;
-    for (size_t i = 0; i < n; i++) {
-        stt += (t[i] - st) * (t[i] - st);
-        stT += (t[i] - st) * (T[i] - sT);
-    }
-    if (!(stt > 0))
+    double slope;
+    if (mf_linreg(t, T, mf_dataset_rows(ds), &slope, NULL, NULL, NULL) != 0)
         return MF_OK;
     char buf[64];
-    snprintf(buf, sizeof buf, "%.10g", fabs(stT / stt) * 60);
-    (void)src;
+    snprintf(buf, sizeof buf, "%.10g", fabs(slope) * 60);
     if (mf_dataset_set_meta(ds, "rate_C_per_min", buf, 0) != MF_OK ||
         mf_dataset_set_meta(ds, "rate_source", "the temperature against time of the "
                             "segment read (the export does not state it)", 0) != MF_OK)
@@ -498,7 +487,7 @@ static int import_export(const char *name, const char *buf, size_t len,
         if (rc != MF_OK)
             goto done;
     }
-    if (derive_rate(ds, src) != MF_OK) {
+    if (derive_rate(ds) != MF_OK) {
         rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         goto done;
     }

@@ -85,9 +85,6 @@ int mf_table_columns(struct mf_table *tb, size_t n, char *const *names,
  * (more than max when the line has more: then only max are stored).  The
  * line is modified in place (fields are NUL-terminated within it). */
 size_t mf_split(char *line, char delim, char **field, size_t max);
-/* The delimiter that splits lines [a, b) into the most consistent, widest
- * rows: tab, ';', ',', or ' ' for blanks. */
-char mf_sniff_delimiter(const struct mf_text *t, size_t a, size_t b);
 /* Non-zero when fields f[0..n) make a data row: at least two numbers
  * (either decimal mark), and numbers in at least two thirds of them (a
  * time stamp or a label column may stand beside them). */
@@ -97,7 +94,8 @@ int mf_data_fields(char *const *f, size_t n);
 int mf_line_numeric(const char *line, char delim, char dec, size_t min);
 
 /* The shared row loop: lines [a, b) become rows of the table's columns,
- * split by tb->delimiter with decimal mark tb->decimal (0: decided here
+ * split by tb->delimiter (set by the module) with decimal mark tb->decimal
+ * (0: decided here
  * from the cells, or an error saying --decimal decides).  A blank line is
  * skipped; a line that does not start with a number ends the rows when
  * stop_at_text is set (its index in *end), otherwise it is an error;

@@ -114,14 +114,15 @@ static int dim_ok(const char *want, const char *unit)
     return 0;
 }
 
-/* The table column automatic mapping gives canon, or -1. */
+/* The table column automatic mapping gives canon, or -1 (taken: columns
+ * already bound, or NULL for none). */
 static long find_auto(const struct mf_table *tb, size_t s, const int *taken)
 {
     for (size_t k = 0; synonyms[s].names[k]; k++) {
         const char *want = synonyms[s].names[k];
         int contains = want[0] == '~';
         for (size_t j = 0; j < tb->ncols; j++) {
-            if (taken[j])
+            if (taken && taken[j])
                 continue;
             char nm[128];
             normalise(tb->cols[j].name, nm, sizeof nm);
@@ -205,9 +206,6 @@ const char *mf_map_infer_kind(const struct mf_table *tb)
     const char *std = mf_table_meta_get(tb, "standard");
     if (std && (strstr(std, "D412") || strstr(std, "ISO 37")))
         return "uniaxial"; /* rubber in tension */
-    int taken[512] = {0};
-    if (tb->ncols > 512)
-        return NULL;
     struct {
         const char *kind, *canon;
     } by[] = {{"dsc", "heat_flow_mW"},         {"tma", "dimension_change_um"},
@@ -215,16 +213,17 @@ const char *mf_map_infer_kind(const struct mf_table *tb)
               {"tensile", "stress_MPa"},        {"joule", "current_A"}};
     for (size_t b = 0; b < sizeof by / sizeof by[0]; b++)
         for (size_t s = 0; s < NSYN; s++)
-            if (strcmp(synonyms[s].canon, by[b].canon) == 0 && find_auto(tb, s, taken) >= 0)
+            if (strcmp(synonyms[s].canon, by[b].canon) == 0 && find_auto(tb, s, NULL) >= 0)
                 return by[b].kind;
     return NULL;
 }
 
+/* A metadata number, NAN when absent or not a number. */
 static double meta_num(mf_dataset *ds, const char *key)
 {
-    double v;
-    const char *s = mf_dataset_meta_string(ds, key);
-    return s && mf_number_parse(s, strlen(s), &v) == 0 ? v : NAN;
+    double v = NAN;
+    mf_dataset_meta_number_or(ds, key, NAN, &v, NULL);
+    return v;
 }
 
 /* A column derived from another: name = factor × from. */

@@ -4,6 +4,7 @@
 #define _GNU_SOURCE /* strdup, strndup, strncasecmp */
 #include "internal.h"
 
+#include <assert.h>
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -214,64 +215,6 @@ size_t mf_split(char *line, char delim, char **field, size_t max)
     return nf;
 }
 
-/* How many fields line s splits into by d (a copy is split). */
-static size_t count_fields(const char *s, size_t n, char d)
-{
-    size_t nf = 0;
-    int inq = 0, any = 0;
-    if (d == ' ') {
-        int in = 0;
-        for (size_t i = 0; i < n; i++) {
-            int blank = s[i] == ' ' || s[i] == '\t';
-            if (!blank && !in)
-                nf++;
-            in = !blank;
-        }
-        return nf;
-    }
-    for (size_t i = 0; i < n; i++) {
-        any = 1;
-        if (s[i] == '"')
-            inq = !inq;
-        else if (s[i] == d && !inq)
-            nf++;
-    }
-    return any ? nf + 1 : 0;
-}
-
-char mf_sniff_delimiter(const struct mf_text *t, size_t a, size_t b)
-{
-    static const char cand[] = {'\t', ';', ',', ' '};
-    char best = ',';
-    double bestscore = -1;
-    for (size_t c = 0; c < sizeof cand; c++) {
-        size_t mode = 0, nmode = 0, lines = 0;
-        size_t counts[64] = {0};
-        for (size_t i = a; i < b && lines < 200; i++) {
-            if (t->len[i] == 0)
-                continue;
-            size_t k = count_fields(t->line[i], t->len[i], cand[c]);
-            lines++;
-            counts[k < 63 ? k : 63]++;
-        }
-        for (size_t k = 2; k < 64; k++)
-            if (counts[k] > nmode) {
-                nmode = counts[k];
-                mode = k;
-            }
-        /* consistent rows of several fields; tabs and semicolons beat
-         * blanks, which also sit inside names */
-        double score = lines ? (double)nmode / (double)lines * (double)(mode > 1) : 0;
-        score += cand[c] == ' ' ? -0.05 : 0;
-        score += (double)mode * 1e-4;
-        if (score > bestscore + 1e-9) {
-            bestscore = score;
-            best = cand[c];
-        }
-    }
-    return best;
-}
-
 int mf_data_fields(char *const *f, size_t n)
 {
     size_t num = 0;
@@ -392,8 +335,9 @@ int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
                   size_t b, int stop_at_text, int marker, size_t *end,
                   mf_error *err)
 {
-    if (!tb->delimiter)
-        tb->delimiter = mf_sniff_delimiter(t, a, b);
+    /* every module decides the delimiter before its rows (the generic one
+     * by the longest run of numeric rows, mf_find_data) */
+    assert(tb->delimiter);
     if (!tb->decimal) {
         int amb;
         tb->decimal = sniff_decimal(t, a, b, tb->delimiter, &amb);
