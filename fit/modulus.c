@@ -255,41 +255,10 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
  * of the span) is.  Returns the rows of the first loading. */
 static size_t first_loading(const double *e, size_t n)
 {
-    if (n < 3)
+    mf_trend_fall f;
+    if (n < 3 || mf_trend_first_fall(e, n, &f) != 0)
         return n;
-    double lo = e[0], hi = e[0];
-    for (size_t i = 1; i < n; i++) {
-        lo = fmin(lo, e[i]);
-        hi = fmax(hi, e[i]);
-    }
-    /* the tolerance needs the strain's noise only where the trend falls at
-     * all: computed then, once */
-    double tol = -1;
-    size_t H = n >= 400 ? 8 : n / 50;
-    double *c = malloc((n + 1) * sizeof *c);
-    if (!c)
-        return n;
-    c[0] = 0;
-    for (size_t i = 0; i < n; i++)
-        c[i + 1] = c[i] + e[i];
-    double smax = -HUGE_VAL;
-    size_t at = n;
-    for (size_t i = 0; i < n; i++) {
-        size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
-        double m = (c[b] - c[a]) / (double)(b - a);
-        if (m > smax) {
-            smax = m;
-            continue;
-        }
-        if (tol < 0)
-            tol = fmax(6 * mf_noise_sd_diff2(e, n), 1e-4 * (hi - lo));
-        if (m < smax - tol) {
-            at = i;
-            break;
-        }
-    }
-    free(c);
-    return at;
+    return f.at;
 }
 
 /* Where an extensometer came off: its strain frozen (unchanged) for 20

@@ -316,3 +316,52 @@ void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
     out->score = best;
     out->systematic = out->ratio > 2 && out->runs_z < -3;
 }
+
+double mf_trend_tolerance(const double *v, size_t n)
+{
+    if (n == 0)
+        return 0;
+    double lo = v[0], hi = v[0];
+    for (size_t i = 1; i < n; i++) {
+        lo = fmin(lo, v[i]);
+        hi = fmax(hi, v[i]);
+    }
+    double sd = n >= 3 ? mf_noise_sd_diff2(v, n) : 0;
+    return fmax(6 * sd, 1e-4 * (hi - lo));
+}
+
+int mf_trend_first_fall(const double *v, size_t n, mf_trend_fall *out)
+{
+    out->at = n;
+    out->imax = 0;
+    out->trend = out->max = out->tol = NAN;
+    if (n == 0)
+        return 0;
+    size_t H = n >= 400 ? 8 : n / 50;
+    double *c = malloc((n + 1) * sizeof *c);
+    if (!c)
+        return -1;
+    c[0] = 0;
+    for (size_t i = 0; i < n; i++)
+        c[i + 1] = c[i] + v[i];
+    double smax = -HUGE_VAL, tol = -1;
+    for (size_t i = 0; i < n; i++) {
+        size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
+        double m = (c[b] - c[a]) / (double)(b - a);
+        if (m >= smax) {
+            smax = m;
+            out->imax = i;
+            continue;
+        }
+        if (tol < 0)
+            tol = out->tol = mf_trend_tolerance(v, n);
+        if (m < smax - tol) {
+            out->at = i;
+            out->trend = m;
+            break;
+        }
+    }
+    out->max = smax;
+    free(c);
+    return 0;
+}

@@ -470,49 +470,20 @@ int mf_dataset_check_rising(const mf_dataset *ds, const char *name,
     size_t n = ds->nrows;
     if (n < 2)
         return MF_OK;
-    double lo = v[0], hi = v[0];
-    for (size_t i = 1; i < n; i++) {
-        lo = v[i] < lo ? v[i] : lo;
-        hi = v[i] > hi ? v[i] : hi;
-    }
-    double sd = n >= 3 ? mf_noise_sd_diff2(v, n) : 0;
-    /* and at least 1e-4 of the span: a controller holding a temperature
-     * (1e-6 K jitter before the ramp) is not a reversal, whatever the
-     * ramp's own smoothness says; a real one (a cooling step) is larger */
-    double tol = fmax(6 * sd, 1e-4 * (hi - lo));
-    /* the trend: a centred moving mean over 2H+1 rows, so that a noise
-     * spike (a thermocouple near ambient) does not set the running
-     * maximum; a reversal is the trend falling below its own maximum */
-    size_t H = n >= 400 ? 8 : n / 50; /* short files: row by row */
-    double *c = malloc((n + 1) * sizeof *c);
-    if (!c)
+    /* a reversal is the trend (a moving mean: a noise spike near ambient
+     * does not set the maximum) falling below its own maximum */
+    mf_trend_fall f;
+    if (mf_trend_first_fall(v, n, &f) != 0)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", ds->path);
-    c[0] = 0;
-    for (size_t i = 0; i < n; i++)
-        c[i + 1] = c[i] + v[i];
-    size_t imax = 0;
-    double smax = -HUGE_VAL;
-    int rc = MF_OK;
-    for (size_t i = 0; i < n; i++) {
-        size_t a = i > H ? i - H : 0, b = i + H + 1 < n ? i + H + 1 : n;
-        double m = (c[b] - c[a]) / (double)(b - a);
-        if (m >= smax) {
-            smax = m;
-            imax = i;
-        } else if (m < smax - tol) {
-            rc = mf_fail(err, MF_EINPUT,
-                         "%s:%ld: %s falls to %g, %g below its trend's %g on line %ld, "
-                         "more than its noise allows (%.3g); the rows reverse "
-                         "here, expected %s (a file of several segments: "
-                         "'matfit info' lists them, --segment chooses)",
-                         ds->path, ds->row_line[i], name, m, smax - m, smax,
-                         ds->row_line[imax], tol, what);
-            break;
-        }
-    }
-    free(c);
-    if (rc != MF_OK)
-        return rc;
+    if (f.at < n)
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: %s falls to %g, %g below its trend's %g on line %ld, "
+                       "more than its noise allows (%.3g); the rows reverse "
+                       "here, expected %s (a file of several segments: "
+                       "'matfit info' lists them, --segment chooses)",
+                       ds->path, ds->row_line[f.at], name, f.trend, f.max - f.trend, f.max,
+                       ds->row_line[f.imax], f.tol, what);
+    double tol = isnan(f.tol) ? mf_trend_tolerance(v, n) : f.tol;
     if (!(v[n - 1] - v[0] > tol))
         return mf_fail(err, MF_EINPUT,
                        "%s:%ld: %s goes from %g to %g (line %ld), within its "

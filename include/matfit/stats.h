@@ -26,6 +26,25 @@ double mf_durbin_watson(const double *e, size_t n);
  * runs (negative: fewer runs than chance, i.e. structure). */
 double mf_runs_z(const double *e, size_t n);
 
+/* Where a series stops rising at the scale of its trend (a heating scan, a
+ * tensile loading): the trend is a centred moving mean over 2H+1 rows (H =
+ * 8; n/50 below 400 rows, row by row for short series), and it falls when
+ * it drops below its running maximum by more than the tolerance
+ * mf_trend_tolerance gives, so that jitter between samples or a
+ * controller's hold is no fall.  The noise behind the tolerance is computed
+ * only once the trend dips at all.  out->at is n when it never falls.
+ * Returns 0, or -1 when out of memory. */
+typedef struct mf_trend_fall {
+    size_t at, imax;   /* the first falling row (n: none); the maximum's row */
+    double trend, max; /* the trend at the fall, its maximum before it */
+    double tol;        /* the tolerance used (NAN when never needed) */
+} mf_trend_fall;
+int mf_trend_first_fall(const double *v, size_t n, mf_trend_fall *out);
+/* The tolerance of a fall: six noise sd of v (second differences), and at
+ * least 1e-4 of its span (a temperature held to 1e-6 K before a ramp is
+ * not a reversal, whatever the ramp's own smoothness says). */
+double mf_trend_tolerance(const double *v, size_t n);
+
 /* Lack of fit (ISO 11095 spirit, as `matfit diagnose` judges): residuals
  * systematically above the noise floor.  ratio = rms residual / noise;
  * runs_z the runs test of their signs.  worst_a..worst_b (indices,
