@@ -373,7 +373,9 @@ static int is_contract(const char *buf, size_t len)
     return 0;
 }
 
-static int import_export(const char *name, const char *buf, size_t len,
+/* buf is UTF-8 already (open_buf converted it); enc names what the file
+ * was written in. */
+static int import_export(const char *name, const char *buf, size_t len, const char *enc,
                          const mf_read_opts *o, const struct sidecar *sc, unsigned flags,
                          mf_dataset **out, struct mf_source_owned *src, mf_error *err)
 {
@@ -462,7 +464,7 @@ static int import_export(const char *name, const char *buf, size_t len,
     src->pub.format = f->name;
     src->pub.delimiter = tb.delimiter;
     src->pub.decimal = tb.decimal;
-    src->pub.encoding = t.encoding;
+    src->pub.encoding = enc;
     if (strcmp(kind, "tga") == 0 || strcmp(kind, "dma") == 0) {
         /* a container matfit has no fit for: described, not fitted */
         if (!(flags & (MF_READ_LENIENT | MF_READ_ANY_KIND))) {
@@ -552,7 +554,12 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
      * metadata kept whole, as UTF-8, for the provenance */
     size_t ulen = 0;
     const char *uenc = "UTF-8";
-    char *u = mf_text_to_utf8(buf, len, &ulen, &uenc);
+    char *u = NULL;
+    if (mf_text_to_utf8(buf, len, &u, &ulen, &uenc) != MF_OK) {
+        free(maps);
+        mf_source_free(src);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
     if (is_contract(u ? u : buf, u ? ulen : len)) {
         rc = mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len,
                                  flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
@@ -566,7 +573,8 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
                                     src, err);
         }
     } else {
-        rc = import_export(name, buf, len, o, sc, flags, &ds, src, err);
+        rc = import_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc, flags, &ds, src,
+                           err);
     }
     free(maps);
     free(u);

@@ -34,10 +34,12 @@ struct mf_text {
 int mf_text_decode(const char *name, const char *bytes, size_t len,
                    struct mf_text *t, mf_error *err);
 void mf_text_free(struct mf_text *t);
-/* The bytes as one UTF-8 buffer (line ends kept) when they are UTF-16 or
- * 8-bit text, *encoding naming what they were; NULL when they are UTF-8
- * already (or hold NUL bytes) or on out of memory.  The caller frees. */
-char *mf_text_to_utf8(const char *bytes, size_t len, size_t *olen, const char **encoding);
+/* The bytes as one UTF-8 buffer (line ends kept) in *out, freed by the
+ * caller, when they are UTF-16 or 8-bit text, *encoding naming what they
+ * were; *out NULL when they are UTF-8 already (or hold NUL bytes, which
+ * mf_text_decode refuses).  MF_OK or MF_ENOMEM. */
+int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,
+                    const char **encoding);
 
 /* ---- the table an export parses into (read/table.c) ------------------ */
 

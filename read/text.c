@@ -154,39 +154,59 @@ void mf_text_free(struct mf_text *t)
     memset(t, 0, sizeof *t);
 }
 
+/* The one choice of encoding: UTF-16 by its byte-order mark (converted),
+ * UTF-8 as it is (*out NULL, *skip its BOM), NUL bytes without a BOM
+ * (*out NULL, *nul set), else 8-bit CP1252/CP437 (converted).  MF_OK or
+ * MF_ENOMEM. */
+static int convert(const unsigned char *b, size_t len, char **out, size_t *n,
+                   size_t *skip, const char **enc, int *nul)
+{
+    *out = NULL;
+    *n = *skip = 0;
+    *nul = 0;
+    if (len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) {
+        int le = b[0] == 0xFF;
+        *enc = le ? "UTF-16LE" : "UTF-16BE";
+        *out = from_utf16(b + 2, len - 2, le, n);
+        return *out ? MF_OK : MF_ENOMEM;
+    }
+    *skip = len >= 3 && b[0] == 0xEF && b[1] == 0xBB && b[2] == 0xBF ? 3 : 0;
+    *enc = "UTF-8";
+    if (memchr(b, '\0', len)) {
+        *nul = 1;
+        return MF_OK;
+    }
+    if (valid_utf8(b + *skip, len - *skip))
+        return MF_OK;
+    *skip = 0;
+    *enc = cp437_signs(b, len) ? "CP437 (DOS degree and micro signs)" : "Latin-1/CP1252";
+    *out = from_cp1252(b, len, n);
+    return *out ? MF_OK : MF_ENOMEM;
+}
+
 int mf_text_decode(const char *name, const char *bytes, size_t len,
                    struct mf_text *t, mf_error *err)
 {
     memset(t, 0, sizeof *t);
     const unsigned char *b = (const unsigned char *)bytes;
-    size_t n = 0;
+    size_t n, skip;
     char *d;
-    if (len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) {
-        int le = b[0] == 0xFF;
-        t->encoding = le ? "UTF-16LE" : "UTF-16BE";
-        d = from_utf16(b + 2, len - 2, le, &n);
-    } else {
-        size_t skip = len >= 3 && b[0] == 0xEF && b[1] == 0xBB && b[2] == 0xBF ? 3 : 0;
-        if (memchr(b, '\0', len))
-            return mf_fail(err, MF_EINPUT,
-                           "%s: the file holds NUL bytes and no UTF-16 byte-order "
-                           "mark; expected text (a binary instrument file must "
-                           "be exported as text first)",
-                           name);
-        if (valid_utf8(b + skip, len - skip)) {
-            t->encoding = "UTF-8";
-            n = len - skip;
-            d = malloc(n + 1);
-            if (d)
-                memcpy(d, b + skip, n);
-        } else {
-            t->encoding = cp437_signs(b, len) ? "CP437 (DOS degree and micro signs)"
-                                              : "Latin-1/CP1252";
-            d = from_cp1252(b, len, &n);
-        }
-    }
-    if (!d)
+    int nul;
+    if (convert(b, len, &d, &n, &skip, &t->encoding, &nul) != MF_OK)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    if (nul)
+        return mf_fail(err, MF_EINPUT,
+                       "%s: the file holds NUL bytes and no UTF-16 byte-order "
+                       "mark; expected text (a binary instrument file must "
+                       "be exported as text first)",
+                       name);
+    if (!d) { /* UTF-8 already: a copy to cut into lines */
+        n = len - skip;
+        d = malloc(n + 1);
+        if (!d)
+            return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        memcpy(d, b + skip, n);
+    }
     d[n] = '\0';
     t->buf = d;
     size_t cap = 64;
@@ -230,15 +250,10 @@ nomem:
     return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
 }
 
-char *mf_text_to_utf8(const char *bytes, size_t len, size_t *olen, const char **encoding)
+int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,
+                    const char **encoding)
 {
-    const unsigned char *b = (const unsigned char *)bytes;
-    if (len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) {
-        *encoding = b[0] == 0xFF ? "UTF-16LE" : "UTF-16BE";
-        return from_utf16(b + 2, len - 2, b[0] == 0xFF, olen);
-    }
-    if (memchr(b, '\0', len) || valid_utf8(b, len))
-        return NULL; /* UTF-8 already (or binary: the reader says so) */
-    *encoding = cp437_signs(b, len) ? "CP437 (DOS degree and micro signs)" : "Latin-1/CP1252";
-    return from_cp1252(b, len, olen);
+    size_t skip;
+    int nul;
+    return convert((const unsigned char *)bytes, len, out, olen, &skip, encoding, &nul);
 }
