@@ -12,6 +12,8 @@
 #include <time.h>
 
 #include "matfit/diagnose.h"
+#include "matfit/dsc.h"
+#include "matfit/resistivity.h"
 #include "matfit/forms.h"
 #include "matfit/hyperelastic.h"
 #include "matfit/joule.h"
@@ -169,9 +171,147 @@ static double ogden_lm20(const struct ogj *o)
     return best;
 }
 
+
+/* ---- scaling in rows: every fit on one recording of 10^4 .. 5x10^6 rows --
+ * The recording is generated at the density that gives the row count (the
+ * same physics, finer sampling), read from memory, and fitted once (twice
+ * below 10^6 rows); the time is the fit's alone.  The issue's goal: every
+ * fit linear or n log n in rows. */
+static mf_dataset *gen_rows(const char *kind, size_t rows, gsl_rng *rng)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    double n = (double)rows;
+    if (strcmp(kind, "dsc") == 0) {
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        p.dT = (p.T1 - p.T0) / n;
+        synth_dsc(fp, &p, rng, NULL);
+    } else if (strcmp(kind, "tma") == 0) {
+        struct synth_tma p;
+        synth_tma_default(&p);
+        p.dT = (p.T1 - p.T0) / n;
+        synth_tma(fp, &p, rng);
+    } else if (strcmp(kind, "resistivity") == 0) {
+        struct synth_resistance p;
+        synth_resistance_default(&p);
+        p.step = 2 * (p.Tmax - p.Tmin) / n; /* heating and cooling */
+        synth_resistance(fp, &p, rng, NULL);
+    } else if (strcmp(kind, "joule") == 0) {
+        struct synth_joule p;
+        synth_joule_default(&p);
+        p.dt = p.t_end / n;
+        synth_joule(fp, &p, rng, NULL);
+    } else if (strcmp(kind, "tensile") == 0) {
+        struct synth_tensile p;
+        synth_tensile_default(&p);
+        p.strain_end = 0.05;
+        /* rows = strain_end / (rate/gauge/60) * hz */
+        p.sample_hz = n * (p.rate_mm_min / p.gauge_mm / 60) / p.strain_end;
+        synth_tensile(fp, &p, rng);
+    } else if (strcmp(kind, "ogden") == 0) {
+        struct synth_hyper p;
+        synth_hyper_default(&p);
+        p.npoints = (int)rows;
+        synth_hyper(fp, &p, rng);
+    }
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error e = {0};
+    if (mf_dataset_read_mem(kind, buf, len, 0, &ds, &e) != MF_OK) {
+        fprintf(stderr, "bench: %s rows %zu: %s\n", kind, rows, e.msg);
+        exit(1);
+    }
+    free(buf);
+    return ds;
+}
+
+/* One fit of the kind on ds; non-zero when it did not succeed. */
+static int fit_rows(const char *kind, mf_dataset *ds)
+{
+    mf_error e = {0};
+    int rc = MF_OK;
+    if (strcmp(kind, "dsc") == 0) {
+        mf_dsc_options o;
+        mf_dsc_options_default(&o);
+        mf_dsc_result *r = NULL;
+        rc = mf_dsc_fit(ds, &o, &r, &e);
+        mf_dsc_result_free(r);
+    } else if (strcmp(kind, "tma") == 0) {
+        mf_tma_options o;
+        mf_tma_options_default(&o);
+        mf_tma_result *r = NULL;
+        rc = mf_tma_fit(ds, &o, &r, &e);
+        mf_tma_result_free(r);
+    } else if (strcmp(kind, "resistivity") == 0) {
+        mf_resistivity_options o;
+        mf_resistivity_options_default(&o);
+        mf_resistivity_result *r = NULL;
+        rc = mf_resistivity_fit(ds, &o, &r, &e);
+        mf_resistivity_result_free(r);
+    } else if (strcmp(kind, "joule") == 0) {
+        mf_joule_options o;
+        mf_joule_options_default(&o);
+        o.n_starts = 1;
+        mf_joule_result *r = NULL;
+        rc = mf_joule_fit(ds, &o, &r, &e);
+        mf_joule_result_free(r);
+    } else if (strcmp(kind, "tensile") == 0) {
+        mf_specimen sp;
+        rc = mf_specimen_fit(ds, NULL, &sp, &e);
+    } else if (strcmp(kind, "ogden") == 0) {
+        mf_hyper_data d;
+        mf_hyper_data_init(&d);
+        mf_hyper_options o;
+        mf_hyper_options_default(&o);
+        o.terms = 2;
+        mf_hyper_result r;
+        rc = mf_hyper_data_add(&d, ds, &e);
+        if (rc == MF_OK)
+            rc = mf_hyper_fit(&d, &o, &r, &e);
+        mf_hyper_data_free(&d);
+    }
+    if (rc != MF_OK)
+        fprintf(stderr, "bench: %s on %zu rows: %s\n", kind, mf_dataset_rows(ds), e.msg);
+    return rc != MF_OK;
+}
+
+static void rows_scaling(size_t max_rows, const char *only)
+{
+    static const char *const kinds[] = {"dsc", "tma", "resistivity", "joule", "tensile",
+                                        "ogden"};
+    for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
+        if (only && strcmp(only, kinds[k]) != 0)
+            continue;
+        /* 10^4, 10^5, ... and max_rows last */
+        for (size_t rows = 10000; rows <= max_rows;
+             rows = rows < max_rows && rows * 10 > max_rows ? max_rows : rows * 10) {
+            gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+            gsl_rng_set(rng, 11);
+            mf_dataset *ds = gen_rows(kinds[k], rows, rng);
+            gsl_rng_free(rng);
+            char label[64], extra[96];
+            snprintf(label, sizeof label, "rows_%s_%zu", kinds[k], rows);
+            int failed = 0;
+            snprintf(extra, sizeof extra, ", \"rows\": %zu", mf_dataset_rows(ds));
+            TIME(label, rows < 1000000 ? 2 : 1, failed |= fit_rows(kinds[k], ds), extra);
+            if (failed)
+                printf("{\"bench\": \"%s_failed\"}\n", label);
+            mf_dataset_free(ds);
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    if (argc > 1 && strcmp(argv[1], "rows") == 0) {
+        /* bench rows [MAX [KIND]]: only the scaling in rows (default 5e6) */
+        rows_scaling(argc > 2 ? (size_t)strtod(argv[2], NULL) : 5000000,
+                     argc > 3 ? argv[3] : NULL);
+        return 0;
+    }
     const char *ref = argc > 1 ? argv[1] : "datasets/cpla-ref";
     const char *treloar = argc > 2 ? argv[2] : "../shared/external/treloar";
     char path[1024];

@@ -9,6 +9,9 @@ mkdir -p "$B"
 REF=datasets/cpla-ref
 TRE=${MATFIT_SHARED:-../shared}/external/treloar
 "$B/bench" "$REF" "$TRE" > "$B/matfit.jsonl" || { echo "bench: the C benchmarks failed" >&2; exit 1; }
+# every fit on one recording of 10^4, 10^5, 10^6 and 5x10^6 rows
+# (BENCH_ROWS lowers the top for a quick look)
+"$B/bench" rows "${BENCH_ROWS:-5000000}" >> "$B/matfit.jsonl" || { echo "bench: the rows scaling failed" >&2; exit 1; }
 if /usr/bin/python3 -c 'import lmfit, scipy' 2>/dev/null; then
     /usr/bin/python3 bench/python_fits.py "$REF" "$TRE" > "$B/python.jsonl" 2> "$B/python.err" ||
         echo "bench: the Python side failed (see $B/python.err)" >&2
@@ -120,6 +123,10 @@ for r in mf:
         extra = "`batch --no-report`: also the actuator model and the diagnosis of the 4 Joule recordings"
     if "samples" in r:
         extra = f"{r['samples']} samples"
+    if name.startswith("rows_"):
+        extra = f"{r['rows']} rows"
+    if name.endswith("_failed"):
+        continue
     if "rows_each" in r:
         extra = f"{r['rows_each']} rows each"
     ratio = f"{p['median_s'] / r['median_s']:.1f}x" if p else ""
@@ -139,7 +146,8 @@ if ir:
               f"processes (valgrind --tool=callgrind, which runs the portable SHA-256): {int(ir):,}.")
 md += ["", "Goals (issue): the batch pipeline (reading, every fit, the parameter file) under "
        "50 ms and at least 20x the Python pipeline, each fit at least as fast as SciPy's "
-       "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points.", ""]
+       "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points, every "
+       "fit linear or n log n in rows up to 5 M rows.", ""]
 # the goals, judged from this run's numbers
 def med(name, side=res):
     r = side.get(name)
@@ -162,6 +170,22 @@ for base in ("joule_fit", "diagnose"):
         steps = ", ".join(f"{t[i + 1] / t[i]:.2f}" for i in range(3))
         verdict.append(f"- {base}: 8x the points, {t[3] / t[0]:.1f}x the time "
                        f"(each doubling: {steps})")
+# every fit in rows: the time per row from 10^5 rows up, against 10^4..10^5
+for kind in ("dsc", "tma", "resistivity", "joule", "tensile", "ogden"):
+    pts = sorted((r["rows"], r["median_s"]) for r in mf
+                 if r["bench"].startswith(f"rows_{kind}_") and "rows" in r)
+    if len(pts) < 3:
+        continue
+    failed = [r for r in mf if r["bench"].startswith(f"rows_{kind}_") and r["bench"].endswith("_failed")]
+    steps = ", ".join(f"{pts[i + 1][1] / pts[i][1]:.1f}x for {pts[i + 1][0] / pts[i][0]:.0f}x"
+                      for i in range(len(pts) - 1))
+    # linear: the cost per row at the top within 3x of that at 10^5 rows
+    # (a quadratic step shows as 10x per 10x on top of it)
+    per = [t / n for n, t in pts]
+    lin = per[-1] <= 3 * per[1]
+    verdict.append(f"- {kind}: {pts[0][0]:,} to {pts[-1][0]:,} rows, {pts[-1][1]:.3g} s at the top "
+                   f"({steps}) — " + ("linear" if lin and not failed else "NOT linear" if not failed
+                                     else "a fit FAILED"))
 a, b = med("tensile_x10"), med("tensile_x1000")
 if a and b:
     verdict.append(f"- tensile: 100x the specimens, {b / a:.1f}x the time")

@@ -489,7 +489,7 @@ int cmd_batch(int argc, char **argv)
     const char *wp[] = {"--write-params", params, "--material", mat, "--batch", bat};
     const char *dscx[] = {"--write-params", params, "--material", mat, "--batch", bat,
                           "--filler-fraction", bo.filler};
-    const char *modx[] = {"--write-params", params, "--params", params,
+    const char *modx[] = {"--write-params", params, "--params-if-present", params,
                           "--material", mat, "--batch", bat};
     int bad = found.bad, step = 0, total = bo.params_only ? 6 : bo.no_report ? 8 : 9;
     /* The jobs, in the order each process takes its own.  They run in two

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +28,7 @@ const char cmd_modulus_usage[] =
     "  --tg T                Tg for E(Tg)/E(room) (default: tg_dsc of --params,\n"
     "                        else 55)\n"
     "  --params FILE         parameter file to take tg_dsc from\n"
+    "  --params-if-present FILE  the same, when FILE exists (batch)\n"
     "  --write-params FILE   add 'E' (the chosen model) to FILE\n"
     "  --machine-stiffness K the machine's stiffness in N/mm: a crosshead\n"
     "                        extension is corrected by F/K (also the metadata\n"
@@ -44,6 +46,7 @@ struct modulus_cli {
     mf_specimen_options so;
     double room, tg;
     const char *params;
+    int params_optional; /* --params-if-present */
     mf_modulus_result *res;
 };
 
@@ -83,7 +86,14 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
     double tg = mc->tg;
     if (!isfinite(tg) && mc->params && cli_params_wait)
         cli_params_wait(); /* tg_dsc may still be on its way (batch) */
-    /* a batch without DSC has no parameter file yet: no tg_dsc to take */
+    /* a batch without DSC has no parameter file yet: no tg_dsc to take
+     * (--params-if-present); a file the user named must be there */
+    if (!isfinite(tg) && mc->params && !mc->params_optional &&
+        access(mc->params, F_OK) != 0) {
+        free(all);
+        return mf_fail(err, MF_EIO, "%s: cannot open: %s (--params: the parameter file "
+                       "to take tg_dsc from)", mc->params, strerror(errno));
+    }
     if (!isfinite(tg) && mc->params && access(mc->params, F_OK) == 0) {
         mf_params *P = NULL;
         mf_quantity q;
@@ -156,6 +166,7 @@ static int mopt(int opt, const char *arg, void *ctx)
     case 'r': return cli_number("modulus", "--room", arg, &mc->room);
     case 'g': return cli_number("modulus", "--tg", arg, &mc->tg);
     case 'P': mc->params = arg; return CLI_OK;
+    case 'Q': mc->params = arg; mc->params_optional = 1; return CLI_OK;
     case 'K': {
         double k;
         if (cli_number("modulus", "--machine-stiffness", arg, &k))
@@ -180,6 +191,7 @@ int cmd_modulus(int argc, char **argv)
         {"room", required_argument, NULL, 'r'},
         {"tg", required_argument, NULL, 'g'},
         {"params", required_argument, NULL, 'P'},
+        {"params-if-present", required_argument, NULL, 'Q'},
         {"machine-stiffness", required_argument, NULL, 'K'},
         {"machine-compliance", required_argument, NULL, 'C'},
         {0, 0, 0, 0}};

@@ -10,7 +10,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 #include "matfit/diagnose.h"
@@ -662,7 +664,7 @@ int mf_html_report(const char *out, const char *const *paths,
     snprintf(tmp, sizeof tmp, "%s/report.html.tmp", out);
     FILE *o = fopen(tmp, "w");
     if (!o)
-        return mf_fail(err, MF_EIO, "%s: cannot write", tmp);
+        return mf_fail(err, MF_EIO, "%s: cannot write: %s", tmp, strerror(errno));
     mf_params *P = NULL;
     char pp[4400];
     snprintf(pp, sizeof pp, "%s/params.json", out);
@@ -747,7 +749,10 @@ int mf_html_report(const char *out, const char *const *paths,
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
                "figures/.</p></body></html>\n");
     mf_params_free(P);
-    if (fclose(o) != 0 || rename(tmp, final) != 0)
-        return mf_fail(err, MF_EIO, "%s: cannot write", final);
+    if (fclose(o) != 0 || rename(tmp, final) != 0) {
+        int e = errno;
+        unlink(tmp);
+        return mf_fail(err, MF_EIO, "%s: cannot write: %s", final, strerror(e));
+    }
     return MF_OK;
 }

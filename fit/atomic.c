@@ -50,7 +50,8 @@ int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err)
     if (!a->fp) {
         close(fd);
         mf_atomic_abort(a);
-        return mf_fail(err, MF_EIO, "%s: cannot open for writing", path);
+        int e = errno;
+        return mf_fail(err, MF_EIO, "%s: cannot open for writing: %s", path, strerror(e));
     }
     return MF_OK;
 }

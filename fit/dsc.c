@@ -480,15 +480,33 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
     size_t hw = 1;
     while (hw < m / 40)
         hw++;
+    /* A maximum is the first row of its ±hw window to reach the window's
+     * largest value (a quantised plateau has one maximum): the window's
+     * right part [i, i+hw] is at most v, its left part [i−hw, i) below v.
+     * Both by sliding-window maxima, so the scan is linear in the event's
+     * rows whatever its width (the direct check was quadratic). */
+    double *sv = NULL, *right = NULL, *left = NULL;
+    if (m > 2 * hw) { /* else no row has a whole window */
+        sv = malloc(m * sizeof *sv);
+        right = malloc(m * sizeof *right);
+        left = malloc(m * sizeof *left);
+        if (sv && right && left)
+            for (size_t i = 0; i < m; i++)
+                sv[i] = s * zs[a + i];
+        if (!sv || !right || !left || mf_window_max(sv, m, hw + 1, right) ||
+            mf_window_max(sv, m, hw, left)) {
+            free(sv);
+            free(right);
+            free(left);
+            goto out;
+        }
+    }
     for (size_t i = a + hw; i + hw <= b && np < 8; i++) {
         double v = s * zs[i];
         if (v < thr * r->noise)
             continue;
-        int is_max = 1;
-        for (size_t j = i - hw; j <= i + hw; j++)
-            if (s * zs[j] > v || (s * zs[j] == v && j < i))
-                is_max = 0;
-        if (!is_max)
+        /* right[k] = max sv[k .. k+hw], left[k] = max sv[k .. k+hw−1] */
+        if (right[i - a] > v || left[i - a - hw] >= v)
             continue;
         /* prominence: the dip to the previous maximum */
         if (np) {
@@ -504,6 +522,9 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
         }
         peaks[np++] = i;
     }
+    free(sv);
+    free(right);
+    free(left);
     if (np == 0)
         goto out;
     double beta = r->rate_K_s;
@@ -712,8 +733,8 @@ static void warn(mf_dsc_result *r, const char *fmt, ...)
     va_end(ap);
 }
 
-int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
-               mf_error *err)
+static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
+                   mf_error *err)
 {
     mf_dsc_options defo;
     if (!opt) {
@@ -925,4 +946,14 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
     free(rg);
     *out = r;
     return MF_OK;
+}
+
+/* Every failure names the file (and its line where the message has one). */
+int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
+               mf_error *err)
+{
+    int rc = dsc_fit(ds, opt, out, err);
+    if (rc != MF_OK)
+        mf_error_at(err, mf_dataset_path(ds));
+    return rc;
 }

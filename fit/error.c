@@ -4,17 +4,33 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 int mf_fail(mf_error *err, int code, const char *fmt, ...)
 {
     if (err) {
+        /* formatted apart: an argument may be err->msg itself */
+        char buf[sizeof err->msg];
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+        vsnprintf(buf, sizeof buf, fmt, ap);
         va_end(ap);
+        memcpy(err->msg, buf, sizeof buf);
         err->code = code;
     }
     return code;
+}
+
+int mf_error_at(mf_error *err, const char *where)
+{
+    if (!err)
+        return MF_OK;
+    if (err->code == MF_OK || !where || !where[0])
+        return err->code;
+    if (strstr(err->msg, where))
+        return err->code; /* it names it already (with its line) */
+    return mf_fail(err, err->code, "%s: %s", where,
+                   err->msg[0] ? err->msg : mf_strstatus(err->code));
 }
 
 void mf_error_clear(mf_error *err)

@@ -36,7 +36,26 @@ void mf_hyper_data_free(mf_hyper_data *d)
     free(d->stretch);
     free(d->stress);
     free(d->mode);
+    for (int m = 0; m < MF_NMODES; m++)
+        free(d->first_file[m]);
     mf_hyper_data_init(d);
+}
+
+/* "FILE" or "FILE and N more" for mode m (every mode when m < 0), into buf. */
+static const char *files_of(const mf_hyper_data *d, int m, char *buf, size_t n)
+{
+    size_t o = 0, more = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < MF_NMODES; k++) {
+        if ((m >= 0 && k != m) || !d->files[k])
+            continue;
+        if (!o && d->first_file[k])
+            o = (size_t)snprintf(buf, n, "%s", d->first_file[k]);
+        more += d->files[k];
+    }
+    if (more > 1 && o < n)
+        snprintf(buf + o, n - o, " and %zu more", more - 1);
+    return buf[0] ? buf : "hyperelastic data";
 }
 
 int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
@@ -50,7 +69,10 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
     const double *l = mf_dataset_column(ds, "stretch", err);
     const double *P = l ? mf_dataset_column(ds, "nominal_stress_MPa", err) : NULL;
     if (!P)
-        return MF_EINPUT;
+        return mf_error_at(err, mf_dataset_path(ds));
+    if (!d->first_file[mode] && !(d->first_file[mode] = strdup(mf_dataset_path(ds))))
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
+    d->files[mode]++;
     size_t n = mf_dataset_rows(ds);
     if (d->n + n > d->cap) {
         size_t cap = (d->n + n) * 2;
@@ -64,7 +86,7 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
         if (c)
             d->mode = c;
         if (!a || !b || !c)
-            return mf_fail(err, MF_ENOMEM, "out of memory");
+            return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
         d->cap = cap;
     }
     for (size_t i = 0; i < n; i++) {
@@ -420,6 +442,119 @@ static void finish_model(const mf_hyper_data *d, mf_hyper_model *m)
     m->aicc = mf_aicc(m->chi2 > 0 ? m->chi2 : 1e-300, d->n, k);
 }
 
+/* The projection's workspace over data d (freed by vp_free). */
+static int vp_init(struct vp *v, const mf_hyper_data *d, int N, int weight)
+{
+    *v = (struct vp){d, N, weight, malloc((d->n * N + d->n) * sizeof(double)),
+                     malloc(d->n * sizeof(double)), {0}};
+    if (!v->A || !v->lnl) {
+        free(v->A);
+        free(v->lnl);
+        return MF_ENOMEM;
+    }
+    for (size_t i = 0; i < d->n; i++)
+        v->lnl[i] = log(d->stretch[i]);
+    return MF_OK;
+}
+static void vp_free(struct vp *v)
+{
+    free(v->A);
+    free(v->lnl);
+}
+
+/* Every stride-th point of d into s (arrays owned by s, freed with
+ * mf_hyper_data_free); MF_ENOMEM. */
+static int hyper_subset(const mf_hyper_data *d, size_t stride, mf_hyper_data *s)
+{
+    mf_hyper_data_init(s);
+    size_t n = (d->n + stride - 1) / stride;
+    s->stretch = malloc(n * sizeof *s->stretch);
+    s->stress = malloc(n * sizeof *s->stress);
+    s->mode = malloc(n * sizeof *s->mode);
+    if (!s->stretch || !s->stress || !s->mode) {
+        mf_hyper_data_free(s);
+        return MF_ENOMEM;
+    }
+    for (size_t i = 0; i < n; i++) {
+        s->stretch[i] = d->stretch[i * stride];
+        s->stress[i] = d->stress[i * stride];
+        s->mode[i] = d->mode[i * stride];
+    }
+    s->n = s->cap = n;
+    return MF_OK;
+}
+
+/* BOBYQA from x (the optimum there on return) in the box [−12, 12]^N;
+ * the objective at it, HUGE_VAL when NLopt cannot start. */
+static double polish_alpha(struct vp *v, int N, double *x)
+{
+    double lb[3] = {-12, -12, -12}, ub[3] = {12, 12, 12}, f = HUGE_VAL;
+    nlopt_opt l = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+    if (!l)
+        return HUGE_VAL;
+    nlopt_set_lower_bounds(l, lb);
+    nlopt_set_upper_bounds(l, ub);
+    nlopt_set_min_objective(l, vp_obj, v);
+    nlopt_set_xtol_rel(l, 1e-10);
+    nlopt_set_maxeval(l, 4000);
+    nlopt_optimize(l, x, &f);
+    nlopt_destroy(l);
+    return f;
+}
+
+/* The search over α: DIRECT-L over the box and MLSL from low-discrepancy
+ * (Sobol) starts with BOBYQA, both deterministic; each one's best and the
+ * start x polished by BOBYQA, the lowest kept (the two global searches
+ * can each stop in a narrow valley of a degenerate pair of terms, e.g. a
+ * large negative exponent standing in for a stiffening term).  x holds the
+ * start and the optimum.  MF_OK or MF_ENOMEM. */
+static int search_alpha(struct vp *v, int N, int maxeval, double *x)
+{
+    double lb[3], ub[3], cand[3][3], f = HUGE_VAL;
+    for (int j = 0; j < N; j++) {
+        lb[j] = -12;
+        ub[j] = 12;
+    }
+    for (int c = 0; c < 3; c++)
+        memcpy(cand[c], x, sizeof cand[c]);
+    nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)N);
+    if (!g)
+        return MF_ENOMEM;
+    nlopt_set_lower_bounds(g, lb);
+    nlopt_set_upper_bounds(g, ub);
+    nlopt_set_min_objective(g, vp_obj, v);
+    nlopt_set_maxeval(g, maxeval * N);
+    nlopt_optimize(g, cand[0], &f);
+    nlopt_destroy(g);
+    nlopt_opt ml = nlopt_create(NLOPT_G_MLSL_LDS, (unsigned)N);
+    nlopt_opt loc = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+    if (!ml || !loc) {
+        nlopt_destroy(ml);
+        nlopt_destroy(loc);
+        return MF_ENOMEM;
+    }
+    nlopt_set_xtol_rel(loc, 1e-6);
+    nlopt_set_maxeval(loc, 300);
+    nlopt_set_local_optimizer(ml, loc);
+    nlopt_set_lower_bounds(ml, lb);
+    nlopt_set_upper_bounds(ml, ub);
+    nlopt_set_min_objective(ml, vp_obj, v);
+    nlopt_set_maxeval(ml, maxeval * N);
+    memcpy(cand[1], cand[0], sizeof cand[1]);
+    nlopt_optimize(ml, cand[1], &f);
+    nlopt_destroy(loc);
+    nlopt_destroy(ml);
+    double best = HUGE_VAL;
+    for (int c = 0; c < 3; c++) {
+        double fc = polish_alpha(v, N, cand[c]);
+        if (fc < best) {
+            best = fc;
+            memcpy(x, cand[c], sizeof cand[c]);
+        }
+    }
+    return best < HUGE_VAL ? MF_OK : MF_ENOMEM;
+}
+
 static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
                      mf_hyper_model *m)
 {
@@ -427,75 +562,40 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     snprintf(m->name, sizeof m->name, "ogden%d", N);
     m->N = N;
     m->np = 2 * (size_t)N;
-    struct vp v = {d, N, o->weight, malloc((d->n * N + d->n) * sizeof(double)),
-                   malloc(d->n * sizeof(double)), {0}};
-    if (!v.A || !v.lnl) {
-        free(v.A);
-        free(v.lnl);
-        return MF_ENOMEM;
-    }
-    for (size_t i = 0; i < d->n; i++)
-        v.lnl[i] = log(d->stretch[i]);
-    /* α in [−12, 12]; DIRECT-L over the box, BOBYQA from its best */
-    double lb[3], ub[3], x[3];
-    for (int j = 0; j < N; j++) {
-        lb[j] = -12;
-        ub[j] = 12;
+    double x[3];
+    for (int j = 0; j < N; j++)
         x[j] = j == 0 ? 2.0 : (j == 1 ? 5.0 : -2.0);
-    }
-    double fmin = HUGE_VAL;
-    /* global: DIRECT-L, then MLSL from low-discrepancy (Sobol) starts with
-     * BOBYQA as the local solver; both deterministic */
-    nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)N);
-    if (!g)
-        goto nomem;
-    nlopt_set_lower_bounds(g, lb);
-    nlopt_set_upper_bounds(g, ub);
-    nlopt_set_min_objective(g, vp_obj, &v);
-    nlopt_set_maxeval(g, o->maxeval * N);
-    nlopt_optimize(g, x, &fmin);
-    nlopt_destroy(g);
-    {
-        double x2[3];
-        memcpy(x2, x, sizeof x2);
-        double f2 = HUGE_VAL;
-        nlopt_opt ml = nlopt_create(NLOPT_G_MLSL_LDS, (unsigned)N);
-        nlopt_opt loc = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
-        if (!ml || !loc) {
-            nlopt_destroy(ml);
-            nlopt_destroy(loc);
-            goto nomem;
+    /* The search over α on every k-th point of a long recording (at most
+     * MF_HYPER_SEARCH_POINTS), the projection and the joint refinement on
+     * every point: linear cost in points with a small constant. */
+    struct vp v;
+    int rc;
+    if (d->n > MF_HYPER_SEARCH_POINTS) {
+        mf_hyper_data sub;
+        if (hyper_subset(d, (d->n + MF_HYPER_SEARCH_POINTS - 1) / MF_HYPER_SEARCH_POINTS,
+                         &sub) != MF_OK)
+            return MF_ENOMEM;
+        if ((rc = vp_init(&v, &sub, N, o->weight)) == MF_OK) {
+            rc = search_alpha(&v, N, o->maxeval, x);
+            vp_free(&v);
         }
-        nlopt_set_xtol_rel(loc, 1e-6);
-        nlopt_set_maxeval(loc, 300);
-        nlopt_set_local_optimizer(ml, loc);
-        nlopt_set_lower_bounds(ml, lb);
-        nlopt_set_upper_bounds(ml, ub);
-        nlopt_set_min_objective(ml, vp_obj, &v);
-        nlopt_set_maxeval(ml, o->maxeval * N);
-        nlopt_optimize(ml, x2, &f2);
-        nlopt_destroy(loc);
-        nlopt_destroy(ml);
-        if (f2 < fmin) {
-            fmin = f2;
-            memcpy(x, x2, sizeof x2);
+        mf_hyper_data_free(&sub);
+        if (rc != MF_OK)
+            return rc;
+        if (vp_init(&v, d, N, o->weight) != MF_OK)
+            return MF_ENOMEM;
+    } else {
+        if (vp_init(&v, d, N, o->weight) != MF_OK)
+            return MF_ENOMEM;
+        if ((rc = search_alpha(&v, N, o->maxeval, x)) != MF_OK) {
+            vp_free(&v);
+            return rc;
         }
     }
-    nlopt_opt l = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
-    if (!l)
-        goto nomem;
-    nlopt_set_lower_bounds(l, lb);
-    nlopt_set_upper_bounds(l, ub);
-    nlopt_set_min_objective(l, vp_obj, &v);
-    nlopt_set_xtol_rel(l, 1e-10);
-    nlopt_set_maxeval(l, 4000);
-    nlopt_optimize(l, x, &fmin);
-    nlopt_destroy(l);
-    vp_obj((unsigned)N, x, NULL, &v);
+    double fmin = vp_obj((unsigned)N, x, NULL, &v);
     double c[3];
     memcpy(c, v.best_c, sizeof c);
-    free(v.A);
-    free(v.lnl);
+    vp_free(&v);
     /* the terms in a canonical order, α₁ > α₂ > α₃, so that the same
      * model always reads the same whatever the search found first */
     for (int a = 1; a < N; a++)
@@ -522,7 +622,11 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     mf_lsq_result *res = mf_lsq_result_alloc(d->n, 2 * (size_t)N);
     if (!res)
         return MF_ENOMEM;
-    int rc = mf_lsq_fit(&pb, NULL, res, NULL);
+    /* a refinement that cannot run or does not improve leaves the
+     * projected optimum, which stands on its own: its error is not the
+     * fit's (below), so it is kept here, not passed up */
+    mf_error lerr = {0};
+    rc = mf_lsq_fit(&pb, NULL, res, &lerr);
     double *p = res->value;
     /* keep the projected optimum if the refinement did not improve it */
     if (!(rc == MF_OK || rc == MF_ESINGULAR) || !(res->chi2 <= fmin * (1 + 1e-9))) {
@@ -567,29 +671,34 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     finish_model(d, m);
     m->ok = 1;
     return MF_OK;
-nomem:
-    free(v.A);
-    free(v.lnl);
-    return MF_ENOMEM;
 }
 
-/* The comparison models are linear in their constants. */
+/* The comparison models are linear in their constants: the weighted basis
+ * B (n × k) and the weighted stresses b are computed once, r = B·p − b and
+ * the Jacobian is B itself. */
 struct lin {
-    const mf_hyper_data *d;
-    int model, weight;
+    size_t n;
+    int k;
+    double *B, *b;
 };
 
 static int lin_resid(const double *p, double *r, void *data)
 {
     const struct lin *L = data;
-    int k = L->model == 0 ? 1 : (L->model == 1 ? 2 : 3);
-    for (size_t i = 0; i < L->d->n; i++) {
+    for (size_t i = 0; i < L->n; i++) {
         double m = 0;
-        for (int j = 0; j < k; j++)
-            m += p[j] * inv_basis(L->model, j, L->d->mode[i], L->d->stretch[i]);
-        double w = L->weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(L->d->stress[i]) : 1e-6;
-        r[i] = w * (m - L->d->stress[i]);
+        for (int j = 0; j < L->k; j++)
+            m += p[j] * L->B[i * L->k + j];
+        r[i] = m - L->b[i];
     }
+    return 0;
+}
+
+static int lin_jac(const double *p, double *J, void *data)
+{
+    (void)p;
+    const struct lin *L = data;
+    memcpy(J, L->B, L->n * (size_t)L->k * sizeof *J);
     return 0;
 }
 
@@ -611,13 +720,30 @@ static void fit_comparison(const mf_hyper_data *d, int model, int weight,
     mf_lsq_param par[3];
     for (int j = 0; j < k; j++)
         par[j] = mf_lsq_par(pn[model][j], "Pa", j == 0 ? guess : 0.0);
-    struct lin L = {d, model, weight};
-    mf_lsq_problem pb = {.n = d->n, .np = (size_t)k, .params = par,
-                         .f = lin_resid, .data = &L};
+    struct lin L = {d->n, k, malloc(d->n * (size_t)k * sizeof(double)),
+                    malloc(d->n * sizeof(double))};
     mf_lsq_result *res = mf_lsq_result_alloc(d->n, (size_t)k);
-    if (!res)
+    if (!res || !L.B || !L.b) {
+        /* not fitted: m->ok stays 0, and the comparison says so */
+        free(L.B);
+        free(L.b);
+        mf_lsq_result_free(res);
         return;
-    int rc = mf_lsq_fit(&pb, NULL, res, NULL);
+    }
+    for (size_t i = 0; i < d->n; i++) {
+        double w = weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(d->stress[i]) : 1e-6;
+        for (int j = 0; j < k; j++)
+            L.B[i * k + j] = w * inv_basis(model, j, d->mode[i], d->stretch[i]);
+        L.b[i] = w * d->stress[i];
+    }
+    mf_lsq_problem pb = {.n = d->n, .np = (size_t)k, .params = par,
+                         .f = lin_resid, .df = lin_jac, .data = &L};
+    /* a comparison that fails is reported as not fitted (m->ok), which is
+     * all its error would say */
+    mf_error lerr = {0};
+    int rc = mf_lsq_fit(&pb, NULL, res, &lerr);
+    free(L.B);
+    free(L.b);
     m->ok = rc == MF_OK;
     for (int j = 0; j < k; j++) {
         m->p[j] = res->value[j];
@@ -657,20 +783,22 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
     }
     memset(r, 0, sizeof *r);
     r->weight = o->weight;
+    char fb[1200];
     if (d->n < 4)
         return mf_fail(err, MF_EINPUT,
-                       "hyperelastic fit: %zu points off the undeformed state; "
-                       "at least 4 are needed",
-                       d->n);
+                       "%s: %zu points off the undeformed state; "
+                       "at least 4 are needed for a hyperelastic fit",
+                       files_of(d, -1, fb, sizeof fb), d->n);
     for (int m = 0; m < MF_NMODES; m++) {
         r->modes_present += d->count[m] > 0;
         /* a constant stretch (a stuck extensometer, a file of one point
          * repeated) determines no model: the curve needs a range */
         if (d->count[m] && d->hi[m] - d->lo[m] < 0.01)
             return mf_fail(err, MF_EINPUT,
-                           "hyperelastic fit: the %s stretch spans only %.4g to %.4g; "
+                           "%s: the %s stretch spans only %.4g to %.4g; "
                            "expected a loading over a range of stretches",
-                           mf_mode_name(m), d->lo[m], d->hi[m]);
+                           files_of(d, m, fb, sizeof fb), mf_mode_name(m), d->lo[m],
+                           d->hi[m]);
     }
     double best = HUGE_VAL;
     r->best = -1;
@@ -680,7 +808,8 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
         if ((size_t)(2 * N + 1) >= d->n)
             continue;
         if (fit_ogden(d, o, N, &r->ogden[N - 1]) != MF_OK)
-            return mf_fail(err, MF_ENOMEM, "out of memory");
+            return mf_fail(err, MF_ENOMEM, "%s: out of memory",
+                           files_of(d, -1, fb, sizeof fb));
         const mf_hyper_model *m = &r->ogden[N - 1];
         if (!m->unstable_in_data && m->aicc < best) {
             best = m->aicc;
@@ -691,8 +820,9 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
         fit_comparison(d, k, o->weight, &r->cmp[k]);
     if (r->best < 0)
         return mf_fail(err, MF_ENOCONV,
-                       "no Ogden model is stable over the data (Drucker): the "
-                       "fit is rejected");
+                       "%s: no Ogden model is stable over the data (Drucker): the "
+                       "fit is rejected",
+                       files_of(d, -1, fb, sizeof fb));
     if (r->modes_present == 1) {
         int m = d->count[MF_UNIAXIAL] ? MF_UNIAXIAL
                                       : (d->count[MF_EQUIBIAXIAL] ? MF_EQUIBIAXIAL

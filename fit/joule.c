@@ -290,8 +290,8 @@ static void judge(mf_joule_result *r, const mf_joule_options *opt, const char *p
                  path);
 }
 
-int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
-                 mf_joule_result **out, mf_error *err)
+static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
+                     mf_joule_result **out, mf_error *err)
 {
     mf_joule_options defo;
     if (!opt) {
@@ -550,4 +550,14 @@ int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                                        : NAN;
     *out = r;
     return MF_OK;
+}
+
+/* Every failure names the file (and its line where the message has one). */
+int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
+                 mf_joule_result **out, mf_error *err)
+{
+    int rc = joule_fit(ds, opt, out, err);
+    if (rc != MF_OK)
+        mf_error_at(err, mf_dataset_path(ds));
+    return rc;
 }

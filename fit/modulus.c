@@ -285,8 +285,8 @@ static size_t extensometer_off(const double *e, const double *s, size_t n)
     return n;
 }
 
-int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
-                    mf_specimen *sp, mf_error *err)
+static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
+                        mf_specimen *sp, mf_error *err)
 {
     mf_specimen_options defo;
     if (!o) {
@@ -344,10 +344,16 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     if (n < 20) {
         free(e);
         free(s);
+        /* the cause, not only the count: a stress that never rises is a
+         * recording without a loading */
         return mf_fail(err, MF_EINPUT,
-                       "%s: only %zu points up to the maximum stress%s%s%s; the "
+                       "%s: only %zu point%s up to the maximum stress (line %ld)%s%s%s%s; the "
                        "modulus needs at least 20",
-                       path, n, sp->loading_note[0] ? " (" : "", sp->loading_note,
+                       path, n, n == 1 ? "" : "s", nl ? mf_dataset_row_line(ds, imax) : 0L,
+                       n <= 2 ? ": the stress does not rise from its first value (a load "
+                                "channel that records nothing?)"
+                              : "",
+                       sp->loading_note[0] ? " (" : "", sp->loading_note,
                        sp->loading_note[0] ? "; a strain channel that moves with the "
                                              "specimen can be bound with --map)" : "");
     }
@@ -921,4 +927,14 @@ int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov
              "%.6g, \"onset_C\": %.6g}",
              r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C, r->onset_C);
     return mf_params_set_details(P, "E", details, err);
+}
+
+/* Every failure names the file (and its line where the message has one). */
+int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
+                    mf_specimen *sp, mf_error *err)
+{
+    int rc = specimen_fit(ds, o, sp, err);
+    if (rc != MF_OK)
+        mf_error_at(err, mf_dataset_path(ds));
+    return rc;
 }

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 #include <time.h>
 
@@ -471,8 +472,10 @@ int mf_params_write(const mf_params *P, const char *path, mf_error *err)
     if (rc)
         return rc;
     if (json_dumpf(P->root, a.fp, DUMP_FLAGS) != 0 || fputc('\n', a.fp) == EOF) {
+        int e = errno;
         mf_atomic_abort(&a);
-        return mf_fail(err, MF_EIO, "%s: cannot write", path);
+        return mf_fail(err, MF_EIO, "%s: cannot write: %s", path,
+                       e ? strerror(e) : "out of memory or a write error");
     }
     return mf_atomic_commit(&a, err);
 }
@@ -659,7 +662,7 @@ int mf_params_read(const char *path, mf_params **out, mf_error *err)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
-        return mf_fail(err, MF_EIO, "%s: cannot open", path);
+        return mf_fail(err, MF_EIO, "%s: cannot open: %s", path, strerror(errno));
     /* the whole file, then one parse from memory (jansson's stream reader
      * takes a getc per character) */
     char *buf = NULL;

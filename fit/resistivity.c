@@ -109,8 +109,8 @@ void mf_resistivity_result_free(mf_resistivity_result *r)
     free(r);
 }
 
-int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
-                       mf_resistivity_result **out, mf_error *err)
+static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
+                           mf_resistivity_result **out, mf_error *err)
 {
     mf_resistivity_options defo;
     if (!opt) {
@@ -307,4 +307,14 @@ int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                            "noise; use the branch fits)");
     *out = r;
     return MF_OK;
+}
+
+/* Every failure names the file (and its line where the message has one). */
+int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
+                       mf_resistivity_result **out, mf_error *err)
+{
+    int rc = resistivity_fit(ds, opt, out, err);
+    if (rc != MF_OK)
+        mf_error_at(err, mf_dataset_path(ds));
+    return rc;
 }

@@ -1,6 +1,8 @@
 /* Model-free statistics (include/matfit/stats.h). */
 #include "matfit/stats.h"
 
+#include <assert.h>
+
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_multifit.h>
 #include <gsl/gsl_sort.h>
@@ -363,5 +365,28 @@ int mf_trend_first_fall(const double *v, size_t n, mf_trend_fall *out)
     }
     out->max = smax;
     free(c);
+    return 0;
+}
+
+int mf_window_max(const double *x, size_t n, size_t w, double *out)
+{
+    assert(w >= 1 && w <= n);
+    /* g: maximum from each block's start (blocks of w), h: to each block's
+     * end; a window [k, k+w−1] spans at most two blocks, so its maximum is
+     * max(h[k], g[k+w−1]) */
+    double *g = malloc(n * sizeof *g), *h = malloc(n * sizeof *h);
+    if (!g || !h) {
+        free(g);
+        free(h);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++)
+        g[i] = i % w == 0 ? x[i] : fmax(g[i - 1], x[i]);
+    for (size_t i = n; i-- > 0;)
+        h[i] = (i + 1) % w == 0 || i + 1 == n ? x[i] : fmax(h[i + 1], x[i]);
+    for (size_t k = 0; k + w <= n; k++)
+        out[k] = fmax(h[k], g[k + w - 1]);
+    free(g);
+    free(h);
     return 0;
 }

@@ -47,9 +47,10 @@ void mf_tma_model_grad(int smooth, const double *p, double T, double *g)
     g[4] = (p[2] - p[1]) * hw;
 }
 
+/* The rows fitted: every stride-th of T and eps, n of them. */
 struct tma_data {
     const double *T, *eps;
-    size_t n;
+    size_t n, stride;
     int smooth;
 };
 
@@ -57,7 +58,7 @@ static int tma_resid(const double *p, double *r, void *d)
 {
     const struct tma_data *td = d;
     for (size_t i = 0; i < td->n; i++)
-        r[i] = td->eps[i] - mf_tma_model_eval(td->smooth, p, td->T[i]);
+        r[i] = td->eps[i * td->stride] - mf_tma_model_eval(td->smooth, p, td->T[i * td->stride]);
     return 0;
 }
 
@@ -65,7 +66,7 @@ static int tma_jac(const double *p, double *J, void *d)
 {
     const struct tma_data *td = d;
     for (size_t i = 0; i < td->n; i++) {
-        mf_tma_model_grad(td->smooth, p, td->T[i], J + 5 * i);
+        mf_tma_model_grad(td->smooth, p, td->T[i * td->stride], J + 5 * i);
         for (int k = 0; k < 5; k++)
             J[5 * i + k] = -J[5 * i + k];
     }
@@ -157,14 +158,35 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
                                             2 * dTs, 0.3 * span)
                        : mf_lsq_par("width", "K", 2 * dTs);
     m->par[4].fixed = !smooth;
-    struct tma_data td = {r->T, r->eps, r->n, smooth};
-    mf_lsq_problem pb = {.n = r->n, .np = 5, .params = m->par, .f = tma_resid,
-                         .df = tma_jac,
-                         .data = &td, .tss = mf_lsq_tss(r->eps, NULL, r->n)};
     mf_lsq_options o;
     mf_lsq_options_default(&o);
     o.global = MF_GLOBAL_MULTISTART;
     o.n_starts = 6;
+    /* A long recording: the multistart search on every k-th row (at most
+     * MF_TMA_SEARCH_ROWS of them, the whole curve's shape), then one local
+     * fit on every row from its optimum, so the cost stays linear in rows
+     * with a small constant.  The result is the fit to all the data. */
+    if (r->n > MF_TMA_SEARCH_ROWS) {
+        size_t stride = (r->n + MF_TMA_SEARCH_ROWS - 1) / MF_TMA_SEARCH_ROWS;
+        struct tma_data ts = {r->T, r->eps, (r->n + stride - 1) / stride, stride, smooth};
+        mf_lsq_problem ps = {.n = ts.n, .np = 5, .params = m->par, .f = tma_resid,
+                             .df = tma_jac, .data = &ts};
+        mf_lsq_result *rs = mf_lsq_result_alloc(ts.n, 5);
+        if (!rs)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        int rc = mf_lsq_fit(&ps, &o, rs, err);
+        if (rc == MF_OK || rc == MF_ENOCONV || rc == MF_ESINGULAR)
+            for (int k = 0; k < 5; k++)
+                m->par[k].value = rs->value[k];
+        mf_lsq_result_free(rs);
+        if (rc != MF_OK && rc != MF_ENOCONV && rc != MF_ESINGULAR)
+            return rc;
+        o.global = MF_GLOBAL_NONE;
+    }
+    struct tma_data td = {r->T, r->eps, r->n, 1, smooth};
+    mf_lsq_problem pb = {.n = r->n, .np = 5, .params = m->par, .f = tma_resid,
+                         .df = tma_jac,
+                         .data = &td, .tss = mf_lsq_tss(r->eps, NULL, r->n)};
     m->lsq = mf_lsq_result_alloc(r->n, 5);
     if (!m->lsq)
         return mf_fail(err, MF_ENOMEM, "out of memory");
@@ -299,8 +321,8 @@ static void honesty(mf_tma_result *r)
     }
 }
 
-int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
-               mf_error *err)
+static int tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
+                   mf_error *err)
 {
     mf_tma_options defo;
     if (!opt) {
@@ -393,4 +415,14 @@ int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
     honesty(r);
     *out = r;
     return MF_OK;
+}
+
+/* Every failure names the file (and its line where the message has one). */
+int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
+               mf_error *err)
+{
+    int rc = tma_fit(ds, opt, out, err);
+    if (rc != MF_OK)
+        mf_error_at(err, mf_dataset_path(ds));
+    return rc;
 }

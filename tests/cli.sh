@@ -234,6 +234,24 @@ for i in 1 2 3 4 5 6 7 8 9 10 11 12; do echo "1.5,0.$((10 + i))" >> "$T/flat.csv
 expect 1 "ogden on a constant stretch" "$M" ogden --write-params "$T/flat.json" "$T/flat.csv"
 has "$T/err" "stretch spans only 1.5 to 1.5" "constant stretch said"
 [ ! -e "$T/flat.json" ] && ok || bad "a constant stretch wrote a parameter file"
+has "$T/err" "$T/flat.csv: " "the constant-stretch message names the file"
+
+# every failure names its file and the real cause: a fit's own errors
+# (the fit's path prefixed where its message lacked it), a parameter file
+# that is not there, an output that cannot be written (with the reason)
+awk -F, 'BEGIN{OFS=","} /^#/{print;next} !h{print;h=1;next} {$NF="1.0"; print}' \
+    datasets/cpla-ref/tensile/tensile_25C_1.csv > "$T/stress_flat.csv"
+expect 1 "modulus on a stress that never rises" "$M" modulus "$T/stress_flat.csv"
+has "$T/err" "$T/stress_flat.csv: only 1 point up to" "no loading: the file named"
+has "$T/err" "the stress does not rise" "no loading: the cause said"
+expect 1 "modulus --params missing" "$M" modulus --params "$T/none.json" \
+    datasets/cpla-ref/tensile/tensile_25C_1.csv
+has "$T/err" "$T/none.json: cannot open: No such file" "a missing --params named"
+expect 0 "modulus --params-if-present missing" "$M" modulus --params-if-present "$T/none.json" \
+    datasets/cpla-ref/tensile/tensile_25C_1.csv
+expect 1 "params to a missing folder" "$M" resistivity --write-params "$T/no/dir/p.json" \
+    datasets/cpla-ref/resistance.csv
+has "$T/err" "$T/no/dir/p.json: cannot create: No such file" "cannot write: the reason"
 
 # the reading options: bad values are usage errors
 expect 2 "--decimal x" "$M" info --decimal x tests/data/good_tensile.csv

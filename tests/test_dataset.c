@@ -312,6 +312,25 @@ static void test_kinds_table(void **s)
     assert_false(mf_kind_known("jouleX"));
 }
 
+/* A message given context keeps its cause (mf_fail may take err->msg as
+ * an argument), and mf_error_at names the file once. */
+static void test_error_context(void **s)
+{
+    (void)s;
+    mf_error e = {0};
+    mf_fail(&e, MF_EINPUT, "line 3: expected a number");
+    assert_int_equal(mf_fail(&e, e.code, "the actuator model: %s", e.msg), MF_EINPUT);
+    assert_string_equal(e.msg, "the actuator model: line 3: expected a number");
+    assert_int_equal(mf_error_at(&e, "a.csv"), MF_EINPUT);
+    assert_string_equal(e.msg, "a.csv: the actuator model: line 3: expected a number");
+    mf_error_at(&e, "a.csv"); /* named already: unchanged */
+    assert_string_equal(e.msg, "a.csv: the actuator model: line 3: expected a number");
+    mf_error ok = {0};
+    assert_int_equal(mf_error_at(&ok, "a.csv"), MF_OK); /* nothing to name */
+    assert_string_equal(ok.msg, "");
+    assert_int_equal(mf_error_at(NULL, "a.csv"), MF_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +344,7 @@ int main(void)
         cmocka_unit_test(test_kinds_table),
         cmocka_unit_test(test_numbers_exact),
         cmocka_unit_test(test_read_head),
+        cmocka_unit_test(test_error_context),
     };
     return cmocka_run_group_tests_name("dataset", tests, NULL, NULL);
 }

@@ -53,7 +53,9 @@ static void test_truth(void **s)
         p.alpha[1] = gsl_ran_flat(rng, 4.0, 8.0);
         p.mu[1] = p.mu[0] * gsl_ran_flat(rng, 0.002, 0.03);
         p.noise_rel = gsl_ran_flat(rng, 0.001, 0.004);
-        p.npoints = 60;
+        /* every fourth case a long recording: the exponent search then runs
+         * on a strided subset (MF_HYPER_SEARCH_POINTS), the fit on all */
+        p.npoints = k % 4 == 3 ? 3 * MF_HYPER_SEARCH_POINTS : 60;
         mf_hyper_data d;
         mf_hyper_data_init(&d);
         int joint = k % 2;

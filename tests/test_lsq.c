@@ -8,6 +8,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "matfit/lsq.h"
+#include "matfit/stats.h"
 
 /* y = a·exp(−x/τ) + c with Gaussian noise of known sigma. */
 struct expdata {
@@ -327,6 +328,34 @@ static void test_domain(void **s)
     mf_lsq_result_free(res);
 }
 
+/* The sliding-window maximum against the direct scan, over random
+ * lengths, windows and values (with ties: a quantised signal). */
+static void test_window_max(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 40);
+    for (int c = 0; c < 300; c++) {
+        size_t n = 1 + gsl_rng_uniform_int(rng, 400);
+        size_t w = 1 + gsl_rng_uniform_int(rng, n);
+        double *x = malloc(n * sizeof *x), *out = malloc(n * sizeof *out);
+        assert_non_null(x);
+        assert_non_null(out);
+        for (size_t i = 0; i < n; i++)
+            x[i] = c % 2 ? floor(gsl_ran_gaussian(rng, 3)) : gsl_ran_gaussian(rng, 1);
+        assert_int_equal(mf_window_max(x, n, w, out), 0);
+        for (size_t k = 0; k + w <= n; k++) {
+            double m = -HUGE_VAL;
+            for (size_t j = k; j < k + w; j++)
+                m = fmax(m, x[j]);
+            assert_true(out[k] == m);
+        }
+        free(x);
+        free(out);
+    }
+    gsl_rng_free(rng);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -338,6 +367,7 @@ int main(void)
         cmocka_unit_test(test_global),
         cmocka_unit_test(test_failures),
         cmocka_unit_test(test_domain),
+        cmocka_unit_test(test_window_max),
     };
     return cmocka_run_group_tests_name("lsq", tests, NULL, NULL);
 }

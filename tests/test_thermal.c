@@ -405,7 +405,9 @@ static void test_tma_truth(void **s)
         p.noise_um = gsl_ran_flat(rng, 0.005, 0.05);
         p.T0 = p.Tg - gsl_ran_flat(rng, 20, 35);
         p.T1 = p.Tg + gsl_ran_flat(rng, 18, 30);
-        p.dT = gsl_ran_flat(rng, 0.05, 0.25);
+        /* every fifth case a long recording (> MF_TMA_SEARCH_ROWS rows): the
+         * multistart search on a strided subset, the fit on all rows */
+        p.dT = k % 5 == 0 ? gsl_ran_flat(rng, 0.004, 0.008) : gsl_ran_flat(rng, 0.05, 0.25);
         char *buf;
         size_t len;
         FILE *fp = open_memstream(&buf, &len);

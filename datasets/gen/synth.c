@@ -157,11 +157,13 @@ int synth_joule(FILE *fp, const struct synth_joule *p, gsl_rng *rng,
         I = on ? p->current : 0.0;
         double R = s.R25 + s.dRdT * (T - 25);
         double Tm = T + gsl_ran_gaussian(rng, p->noise_T);
+        /* milliseconds, or as many digits as a finer sampling needs */
+        int td = p->dt >= 1e-3 ? 3 : 3 + (int)ceil(-log10(p->dt) - 3 + 1e-9);
         if (p->log_voltage) {
             double V = I * R * (1 + gsl_ran_gaussian(rng, p->noise_V));
-            fprintf(fp, "%.3f,%.6g,%.6g,%.4f\n", time, I, V, Tm);
+            fprintf(fp, "%.*f,%.6g,%.6g,%.4f\n", td, time, I, V, Tm);
         } else {
-            fprintf(fp, "%.3f,%.6g,%.4f\n", time, I, Tm);
+            fprintf(fp, "%.*f,%.6g,%.4f\n", td, time, I, Tm);
         }
         double h = p->dt / 20;
         for (int j = 0; j < 20; j++) {

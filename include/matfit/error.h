@@ -25,9 +25,16 @@ typedef struct mf_error {
     char msg[1024];
 } mf_error;
 
-/* Sets err (if non-NULL) and returns code, so callers can `return mf_fail(...)`. */
+/* Sets err (if non-NULL) and returns code, so callers can `return mf_fail(...)`.
+ * The arguments may include err->msg itself (the message is formatted apart,
+ * then copied): a caller adds context to a cause it received. */
 int mf_fail(mf_error *err, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+
+/* Names where a failure happened: prefixes err's message with "where: "
+ * unless it already names it (a fit's dataset path, the parameter file
+ * being written).  Returns err->code (MF_OK when err is NULL or clear). */
+int mf_error_at(mf_error *err, const char *where);
 
 void mf_error_clear(mf_error *err);
 

@@ -23,12 +23,21 @@
 enum mf_mode { MF_UNIAXIAL = 0, MF_EQUIBIAXIAL, MF_PLANAR, MF_NMODES };
 const char *mf_mode_name(int mode);
 
+/* Above this many points the Ogden fit's search over the exponents runs on
+ * an evenly strided subset of this size; the coefficients and the joint
+ * refinement use every point (linear cost in points). */
+#define MF_HYPER_SEARCH_POINTS 2000
+
 typedef struct mf_hyper_data {
     size_t n, cap;
     double *stretch, *stress; /* stress in Pa, nominal */
     int *mode;
     double lo[MF_NMODES], hi[MF_NMODES]; /* stretch range per mode */
     size_t count[MF_NMODES];
+    /* the files behind each mode, for the messages: the first one's path
+     * (owned) and how many */
+    char *first_file[MF_NMODES];
+    size_t files[MF_NMODES];
 } mf_hyper_data;
 
 void mf_hyper_data_init(mf_hyper_data *d);

@@ -45,6 +45,12 @@ int mf_trend_first_fall(const double *v, size_t n, mf_trend_fall *out);
  * not a reversal, whatever the ramp's own smoothness says). */
 double mf_trend_tolerance(const double *v, size_t n);
 
+/* Sliding-window maximum: out[k] = max(x[k .. k+w-1]) for k ≤ n − w, in
+ * O(n) whatever w (van Herk / Gil–Werman: block prefix and suffix maxima).
+ * out has n − w + 1 entries, caller-owned; w ≥ 1, w ≤ n.  Returns 0, or −1
+ * when out of memory (out untouched). */
+int mf_window_max(const double *x, size_t n, size_t w, double *out);
+
 /* Lack of fit (ISO 11095 spirit, as `matfit diagnose` judges): residuals
  * systematically above the noise floor.  ratio = rms residual / noise;
  * runs_z the runs test of their signs.  worst_a..worst_b (indices,

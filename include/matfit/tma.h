@@ -15,6 +15,10 @@
 
 /* The linear regions a transformation divides a run into, at most. */
 #define MF_TMA_MAX_REGIONS 8
+/* Above this many rows the segmented fit's multistart search runs on an
+ * evenly strided subset of this size, and one local fit on all rows
+ * finishes it (linear cost in rows). */
+#define MF_TMA_SEARCH_ROWS 4000
 
 typedef struct mf_tma_options {
     double break_guess_C; /* NAN: found from the data */
