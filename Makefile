@@ -23,9 +23,9 @@ CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
              -Werror=implicit-function-declaration -Iinclude -Iread $(PKG_CFLAGS) \
              $(OPT) $(SANFLAGS) $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm $(SANFLAGS) $(LDFLAGS)
+LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm -pthread $(SANFLAGS) $(LDFLAGS)
 
-LIB_SRC := $(wildcard read/*.c fit/*.c model/*.c diagnose/*.c reports/*.c)
+LIB_SRC := $(wildcard read/*.c fit/*.c model/*.c diagnose/*.c reports/*.c pipeline/*.c)
 CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 HDRS := $(wildcard include/matfit/*.h cli/*.h read/*.h)
@@ -155,7 +155,7 @@ build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(dir $@)
 	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude -Iread $(PKG_CFLAGS) \
 	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $< $(LIB_SRC) -o $@ \
-	    $(PKG_LIBS) -lcsv -lm
+	    $(PKG_LIBS) -lcsv -lm -pthread
 
 # The reference batch's report in headless Chromium, with a screenshot
 # (build/report.png); installs Debian's chromium when run as root.

@@ -129,32 +129,8 @@ int cli_read_handle(const char *cmd, int opt, const char *arg);
 
 /* ---- the shared driver of every fit command ------------------------ */
 #include "matfit/dataset.h"
+#include "matfit/fitkind.h"
 #include "matfit/params.h"
-
-struct fit_kind {
-    const char *cmd;  /* the command, e.g. "resistivity" */
-    const char *test; /* the raw-file kind it takes, e.g. "resistance" */
-    /* Fits one file; returns the result or NULL with err set. */
-    void *(*fit)(mf_dataset *ds, void *opts, mf_error *err);
-    void (*free)(void *res);
-    /* MF_OK when the result may be reported as valid. */
-    int (*status)(const void *res, char *why, size_t n);
-    /* The text report of one file (NULL when report_all is given). */
-    void (*report)(FILE *fp, const void *res);
-    /* The JSON document for all files (combined values at the top). */
-    json_t *(*json)(void *const *res, mf_dataset *const *ds, size_t n,
-                    void *opts);
-    /* Adds the fitted quantities to P (combined over the files). */
-    int (*to_params)(mf_params *P, void *const *res, mf_dataset *const *ds,
-                     size_t n, void *opts, const mf_prov *prov, mf_error *err);
-    /* Optional: a fit across all files (kept in opts), run after the
-     * per-file fits; MF_OK or an error that fails the command. */
-    int (*combine)(void *const *res, mf_dataset *const *ds, size_t n,
-                   void *opts, mf_error *err);
-    /* Optional: one text report for all files. */
-    void (*report_all)(FILE *fp, void *const *res, mf_dataset *const *ds,
-                       size_t n, void *opts);
-};
 
 /* The options every fit command shares, the end of its usage text. */
 #define CLI_FIT_USAGE_TAIL                                                       \
@@ -170,7 +146,7 @@ struct fit_kind {
 /* Runs a fit command: options (common ones, --write-params FILE,
  * --material, --batch, plus `extra` handled by fn), every file, reports,
  * parameter file.  Exit code as the CLI conventions say. */
-int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
+int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
                  const struct option *extra, cli_optfn fn, void *opts);
 
 /* Opens the parameter file to update (or a new one) and writes it back
@@ -178,11 +154,6 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
 int cli_params_load(const char *path, const char *material, const char *batch,
                     mf_params **P);
 
-/* Called by a fit command just before it reads a parameter file given
- * with --params for a quantity another fit provides (NULL: nothing to wait
- * for).  The batch sets it so that the modulus, which takes Tg from DSC,
- * waits for DSC only when it needs Tg: after its specimens. */
-extern void (*cli_params_wait)(void);
 
 /* An exclusive lock for updating the parameter file at path (cli/lock.c):
  * the descriptor to give back to cli_params_unlock, or −1 (no lock). */

@@ -42,99 +42,36 @@ const char cmd_modulus_usage[] =
     "unloading; the report says what was used.\n"
     CLI_FIT_USAGE_TAIL;
 
+/* The library's options first (the kind casts opts to them), then where
+ * the Tg for E(Tg)/E(room) may come from. */
 struct modulus_cli {
-    mf_specimen_options so;
-    double room, tg;
+    mf_modulus_kind_opts k;
     const char *params;
     int params_optional; /* --params-if-present */
-    mf_modulus_result *res;
 };
 
-static void *mfit(mf_dataset *ds, void *opts, mf_error *err)
+/* Before the library's E(T): Tg from the parameter file --params names,
+ * where --tg did not give it. */
+static int mcombine(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                    mf_error *err)
 {
     struct modulus_cli *mc = opts;
-    mf_specimen *sp = malloc(sizeof *sp);
-    if (!sp) {
-        mf_fail(err, MF_ENOMEM, "out of memory");
-        return NULL;
-    }
-    if (mf_specimen_fit(ds, &mc->so, sp, err) != MF_OK) {
-        free(sp);
-        return NULL;
-    }
-    return sp;
-}
-static void mfree(void *r) { free(r); }
-static int mstatus(const void *r, char *why, size_t n)
-{
-    (void)r;
-    (void)why;
-    (void)n;
-    return MF_OK;
-}
-
-static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
-                    void *opts, mf_error *err)
-{
-    (void)ds;
-    struct modulus_cli *mc = opts;
-    mf_specimen *all = malloc(n * sizeof *all);
-    if (!all)
-        return mf_fail(err, MF_ENOMEM, "out of memory");
-    for (size_t i = 0; i < n; i++)
-        all[i] = *(const mf_specimen *)res[i];
-    double tg = mc->tg;
-    if (!isfinite(tg) && mc->params && cli_params_wait)
-        cli_params_wait(); /* tg_dsc may still be on its way (batch) */
     /* a batch without DSC has no parameter file yet: no tg_dsc to take
      * (--params-if-present); a file the user named must be there */
-    if (!isfinite(tg) && mc->params && !mc->params_optional &&
-        access(mc->params, F_OK) != 0) {
-        free(all);
+    if (!isfinite(mc->k.tg_C) && mc->params && !mc->params_optional &&
+        access(mc->params, F_OK) != 0)
         return mf_fail(err, MF_EIO, "%s: cannot open: %s (--params: the parameter file "
                        "to take tg_dsc from)", mc->params, strerror(errno));
-    }
-    if (!isfinite(tg) && mc->params && access(mc->params, F_OK) == 0) {
+    if (!isfinite(mc->k.tg_C) && mc->params && access(mc->params, F_OK) == 0) {
         mf_params *P = NULL;
         mf_quantity q;
-        if (mf_params_read(mc->params, &P, err) != MF_OK) {
-            free(all);
+        if (mf_params_read(mc->params, &P, err) != MF_OK)
             return MF_EINPUT;
-        }
         if (mf_params_get(P, "tg_dsc", &q, NULL) == MF_OK)
-            tg = q.value;
+            mc->k.tg_C = q.value;
         mf_params_free(P);
     }
-    int rc = mf_modulus_fit(all, n, mc->room, tg, &mc->res, err);
-    free(all);
-    return rc;
-}
-
-static void mreport_all(FILE *fp, void *const *res, mf_dataset *const *ds,
-                        size_t n, void *opts)
-{
-    (void)res;
-    (void)ds;
-    (void)n;
-    mf_report_modulus(fp, ((struct modulus_cli *)opts)->res);
-}
-
-static json_t *mjson(void *const *res, mf_dataset *const *ds, size_t n,
-                     void *opts)
-{
-    (void)res;
-    (void)ds;
-    (void)n;
-    return mf_report_modulus_json(((struct modulus_cli *)opts)->res);
-}
-
-static int mparams(mf_params *P, void *const *res, mf_dataset *const *ds,
-                   size_t n, void *opts, const mf_prov *prov, mf_error *err)
-{
-    (void)res;
-    (void)ds;
-    (void)n;
-    return mf_modulus_to_params(((struct modulus_cli *)opts)->res, P, prov, err);
+    return mf_fitkind_modulus.combine(res, ds, n, &mc->k, err);
 }
 
 static int mopt(int opt, const char *arg, void *ctx)
@@ -143,11 +80,11 @@ static int mopt(int opt, const char *arg, void *ctx)
     switch (opt) {
     case 'm':
         if (strcmp(arg, "chord") == 0)
-            mc->so.method = MF_MODULUS_CHORD;
+            mc->k.spec.method = MF_MODULUS_CHORD;
         else if (strcmp(arg, "regression") == 0)
-            mc->so.method = MF_MODULUS_REGRESSION;
+            mc->k.spec.method = MF_MODULUS_REGRESSION;
         else if (strcmp(arg, "tangent") == 0)
-            mc->so.method = MF_MODULUS_TANGENT;
+            mc->k.spec.method = MF_MODULUS_TANGENT;
         else
             return cli_usage("modulus", "--method takes chord, regression or "
                                         "tangent, not '%s'",
@@ -155,16 +92,16 @@ static int mopt(int opt, const char *arg, void *ctx)
         return CLI_OK;
     case 't':
         if (strcmp(arg, "auto") == 0)
-            mc->so.toe = -1;
+            mc->k.spec.toe = -1;
         else if (strcmp(arg, "on") == 0)
-            mc->so.toe = 1;
+            mc->k.spec.toe = 1;
         else if (strcmp(arg, "off") == 0)
-            mc->so.toe = 0;
+            mc->k.spec.toe = 0;
         else
             return cli_usage("modulus", "--toe takes auto, on or off");
         return CLI_OK;
-    case 'r': return cli_number("modulus", "--room", arg, &mc->room);
-    case 'g': return cli_number("modulus", "--tg", arg, &mc->tg);
+    case 'r': return cli_number("modulus", "--room", arg, &mc->k.room_C);
+    case 'g': return cli_number("modulus", "--tg", arg, &mc->k.tg_C);
     case 'P': mc->params = arg; return CLI_OK;
     case 'Q': mc->params = arg; mc->params_optional = 1; return CLI_OK;
     case 'K': {
@@ -182,9 +119,8 @@ static int mopt(int opt, const char *arg, void *ctx)
 
 int cmd_modulus(int argc, char **argv)
 {
-    static const struct fit_kind kind = {
-        "modulus", "tensile", mfit, mfree, mstatus, NULL, mjson, mparams,
-        mcombine, mreport_all};
+    mf_fitkind kind = mf_fitkind_modulus;
+    kind.combine = mcombine;
     static const struct option extra[] = {
         {"method", required_argument, NULL, 'm'},
         {"toe", required_argument, NULL, 't'},
@@ -195,9 +131,9 @@ int cmd_modulus(int argc, char **argv)
         {"machine-stiffness", required_argument, NULL, 'K'},
         {"machine-compliance", required_argument, NULL, 'C'},
         {0, 0, 0, 0}};
-    struct modulus_cli mc = {.room = 25, .tg = NAN};
-    mf_specimen_options_default(&mc.so);
+    struct modulus_cli mc = {.params = NULL};
+    mf_fitkind_modulus.opts_default(&mc.k);
     int rc = cli_run_fits(&kind, argc, argv, extra, mopt, &mc);
-    mf_modulus_result_free(mc.res);
+    mf_fitkind_modulus.opts_clear(&mc.k);
     return rc;
 }

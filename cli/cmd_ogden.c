@@ -25,129 +25,9 @@ const char cmd_ogden_usage[] =
     "  --write-params FILE   add 'silicone' and 'shear_modulus' to FILE\n"
     CLI_FIT_USAGE_TAIL;
 
-struct ogden_cli {
-    mf_hyper_options o;
-    mf_hyper_data validate;
-    int vbad;
-    mf_hyper_result res;
-    double data_lo, data_hi; /* the fitted data's stretch range */
-};
-
-/* Per file: the dataset itself is the result (the fit is joint). */
-static void *ofit(mf_dataset *ds, void *opts, mf_error *err)
-{
-    (void)opts;
-    (void)err;
-    return ds;
-}
-static void ofree(void *r) { (void)r; }
-static int ostatus(const void *r, char *why, size_t n)
-{
-    (void)r;
-    (void)why;
-    (void)n;
-    return MF_OK;
-}
-
-static int ocombine(void *const *res, mf_dataset *const *ds, size_t n,
-                    void *opts, mf_error *err)
-{
-    (void)res;
-    struct ogden_cli *oc = opts;
-    if (oc->vbad)
-        return mf_fail(err, MF_EINPUT, "a --validate file could not be read");
-    mf_hyper_data d;
-    mf_hyper_data_init(&d);
-    int rc = MF_OK;
-    for (size_t i = 0; i < n && rc == MF_OK; i++)
-        rc = mf_hyper_data_add(&d, ds[i], err);
-    if (rc == MF_OK)
-        rc = mf_hyper_fit(&d, &oc->o, &oc->res, err);
-    oc->data_lo = HUGE_VAL;
-    oc->data_hi = -HUGE_VAL;
-    for (size_t i = 0; i < d.n; i++) {
-        oc->data_lo = fmin(oc->data_lo, d.stretch[i]);
-        oc->data_hi = fmax(oc->data_hi, d.stretch[i]);
-    }
-    mf_hyper_data_free(&d);
-    /* a recording whose strain came from the crosshead (Marechal et al.'s
-     * Dragon Skin 30 curve, for one) overstates the stretch */
-    for (size_t i = 0; rc == MF_OK && i < n; i++) {
-        const char *sm = mf_dataset_meta_string(ds[i], "strain_measurement");
-        if (sm && strcmp(sm, "crosshead") == 0) {
-            size_t l = strlen(oc->res.warnings);
-            snprintf(oc->res.warnings + l, sizeof oc->res.warnings - l,
-                     "%s%s: strain from the crosshead (grips and shoulders "
-                     "included): stretches overstated, moduli understated",
-                     l ? "; " : "", mf_dataset_path(ds[i]));
-        }
-    }
-    return rc;
-}
-
-static void oreport(FILE *fp, void *const *res, mf_dataset *const *ds, size_t n,
-                    void *opts)
-{
-    (void)res;
-    (void)ds;
-    (void)n;
-    struct ogden_cli *oc = opts;
-    mf_report_hyper(fp, &oc->res, &oc->validate);
-}
-
-static json_t *ojson(void *const *res, mf_dataset *const *ds, size_t n,
-                     void *opts)
-{
-    (void)res;
-    (void)ds;
-    (void)n;
-    struct ogden_cli *oc = opts;
-    return mf_report_hyper_json(&oc->res, &oc->validate);
-}
-
-static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
-                   size_t n, void *opts, const mf_prov *prov, mf_error *err)
-{
-    (void)res;
-    (void)ds;
-    (void)n;
-    struct ogden_cli *oc = opts;
-    const mf_hyper_model *b = &oc->res.ogden[oc->res.best];
-    mf_function fn = {.npar = (size_t)(2 * b->N), .range = {1, 1}};
-    snprintf(fn.form, sizeof fn.form, "ogden%d", b->N);
-    snprintf(fn.variable, sizeof fn.variable, "stretch");
-    for (int k = 0; k < 2 * b->N; k++) {
-        fn.value[k] = b->p[k];
-        fn.se[k] = b->se[k];
-        snprintf(fn.units[k], sizeof fn.units[k], "%s", k % 2 ? "1" : "Pa");
-    }
-    /* the range the data cover (what `check` compares and `eval` warns
-     * beyond); the wider Drucker-stable range is in the details */
-    fn.range[0] = oc->data_lo;
-    fn.range[1] = oc->data_hi;
-    char meth[200];
-    snprintf(meth, sizeof meth,
-             "incompressible Ogden N = %d (Ogden's convention), %s residuals, "
-             "variable projection with NNLS on mu*alpha",
-             b->N, oc->res.weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute");
-    int rc = mf_params_set_function(P, "silicone", "silicone hyperelastic model "
-                                    "(uniaxial nominal stress)", "Pa", &fn, meth,
-                                    prov, err);
-    if (rc)
-        return rc;
-    char details[160];
-    snprintf(details, sizeof details, "{\"stable_range\": [%.6g, %.6g]}", b->stable_lo,
-             b->stable_hi);
-    if ((rc = mf_params_set_details(P, "silicone", details, err)) != MF_OK)
-        return rc;
-    return mf_params_set_scalar(P, "shear_modulus",
-                                "initial shear modulus of the silicone",
-                                b->mu0, "Pa", b->se_mu0, meth, prov, err);
-}
-
 static int oopt(int opt, const char *arg, void *ctx)
 {
-    struct ogden_cli *oc = ctx;
+    mf_ogden_kind_opts *oc = ctx;
     double v;
     switch (opt) {
     case 'n':
@@ -180,19 +60,15 @@ static int oopt(int opt, const char *arg, void *ctx)
 
 int cmd_ogden(int argc, char **argv)
 {
-    static const struct fit_kind kind = {"ogden", "uniaxial", ofit, ofree,
-                                         ostatus, NULL, ojson, oparams,
-                                         ocombine, oreport};
     static const struct option extra[] = {
         {"terms", required_argument, NULL, 'n'},
         {"weight", required_argument, NULL, 'w'},
         {"validate", required_argument, NULL, 'V'},
         {0, 0, 0, 0}};
-    struct ogden_cli oc;
+    mf_ogden_kind_opts oc;
     memset(&oc, 0, sizeof oc);
-    mf_hyper_options_default(&oc.o);
-    mf_hyper_data_init(&oc.validate);
-    int rc = cli_run_fits(&kind, argc, argv, extra, oopt, &oc);
-    mf_hyper_data_free(&oc.validate);
+    mf_fitkind_ogden.opts_default(&oc);
+    int rc = cli_run_fits(&mf_fitkind_ogden, argc, argv, extra, oopt, &oc);
+    mf_fitkind_ogden.opts_clear(&oc);
     return rc;
 }

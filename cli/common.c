@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-void (*cli_params_wait)(void) = NULL;
 
 void cli_msg(const char *fmt, ...)
 {

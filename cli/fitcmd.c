@@ -1,4 +1,5 @@
-/* The driver every fit command shares (cli/cli.h: struct fit_kind). */
+/* The driver every fit command shares: options, then the library's fit set
+ * (matfit/fitkind.h), its reports and the parameter file. */
 #include "cli.h"
 
 #include <stdlib.h>
@@ -46,7 +47,7 @@ int cli_params_load(const char *path, const char *material, const char *batch,
     return *P ? CLI_OK : CLI_INPUT;
 }
 
-int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
+int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
                  const struct option *extra, cli_optfn fn, void *opts)
 {
     static const struct option base[] = {
@@ -59,88 +60,47 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
     if (!all) {
-        cli_msg("%s: out of memory", k->cmd);
+        cli_msg("%s: out of memory", k->name);
         return CLI_INPUT;
     }
-    struct fit_opts fo = {.fn = fn, .opts = opts, .cmd = k->cmd};
+    struct fit_opts fo = {.fn = fn, .opts = opts, .cmd = k->name};
     struct cli_common c;
     int first;
-    int rc = cli_parse(k->cmd, argc, argv, all, &c, fit_opt, &fo, &first);
+    int rc = cli_parse(k->name, argc, argv, all, &c, fit_opt, &fo, &first);
     free(all);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
     if (first >= argc)
-        return cli_usage(k->cmd, "no input files");
+        return cli_usage(k->name, "no input files");
     size_t n = (size_t)(argc - first);
-    mf_dataset **ds = calloc(n, sizeof *ds);
-    void **res = calloc(n, sizeof *res);
-    if (!ds || !res) {
-        free(ds);
-        free(res);
-        cli_msg("%s: out of memory", k->cmd);
-        return CLI_INPUT;
+    /* the library reads, fits and judges every file (matfit/fitkind.h);
+     * here only what it found is said */
+    mf_fitset *set = NULL;
+    mf_error serr = {0};
+    if (mf_fitset_run(k, opts, (const char *const *)argv + first, n, &cli_read_global.o,
+                      fo.skip_unreadable ? MF_FITSET_SKIP_UNREADABLE : 0, &set,
+                      &serr) == MF_ENOMEM && !set)
+        return cli_fail(&serr);
+    for (size_t i = 0; i < set->n; i++) {
+        const mf_fitset_file *f = &set->file[i];
+        if (f->skipped)
+            cli_msg("skipped: %s", f->msg);
+        else if (!f->ok)
+            cli_msg("%s", f->msg);
     }
-    int bad = 0, skipped = 0;
-    size_t m = 0; /* the files read */
-    for (size_t a = 0; a < n; a++) {
-        const char *path = argv[first + (int)a];
-        mf_error err = {0};
-        size_t i = m;
-        if (cli_open(path, 0, &ds[i], &err) != MF_OK) {
-            if (fo.skip_unreadable) {
-                /* left out, said, and the exit status will tell */
-                cli_msg("skipped: %s", err.msg);
-                skipped = 1;
-                continue;
-            }
-            cli_fail(&err);
-            bad = 1;
-            continue;
-        }
-        m++;
-        if (strcmp(mf_dataset_kind(ds[i]), k->test) != 0) {
-            cli_msg("%s: test = %s, but 'matfit %s' needs test = %s", path,
-                    mf_dataset_kind(ds[i]), k->cmd, k->test);
-            bad = 1;
-            continue;
-        }
-        res[i] = k->fit(ds[i], opts, &err);
-        if (!res[i]) {
-            cli_fail(&err);
-            bad = 1;
-            continue;
-        }
-        char why[256] = "";
-        if (k->status(res[i], why, sizeof why) != MF_OK) {
-            cli_msg("%s: the fit is not valid: %s", path, why);
-            bad = 1;
-        }
-    }
-    n = m;
-    if (n == 0 && !bad) {
-        cli_msg("%s: none of the input files could be read", k->cmd);
-        bad = 1;
-    }
-    if (!bad && k->combine) {
-        mf_error err = {0};
-        if (k->combine(res, ds, n, opts, &err) != MF_OK) {
-            cli_fail(&err);
-            bad = 1;
-        }
-    }
+    if (set->msg[0])
+        cli_msg("%s", set->msg);
+    int bad = set->bad, skipped = set->skipped;
+    mf_dataset *const *ds = set->ds;
+    n = set->nread;
     struct cli_out out;
     if (!bad && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
         if (c.json)
-            cli_json(out.fp, k->json(res, ds, n, opts));
-        else if (k->report_all)
-            k->report_all(out.fp, res, ds, n, opts);
+            cli_json(out.fp, mf_fitset_json(set));
         else
-            for (size_t i = 0; i < n; i++) {
-                fprintf(out.fp, "== %s\n", mf_dataset_path(ds[i]));
-                k->report(out.fp, res[i]);
-            }
-        /* --json-out: the JSON document as well as the text (batch) */
-        if (fo.json_out && cli_json_file(fo.json_out, k->json(res, ds, n, opts)) != CLI_OK)
+            mf_fitset_report(set, out.fp);
+        /* --json-out: the JSON document as well as the text */
+        if (fo.json_out && cli_json_file(fo.json_out, mf_fitset_json(set)) != CLI_OK)
             bad = 1;
         /* The parameter file is written only when every fit is valid and
          * every other output of the run was written: all or nothing. */
@@ -151,40 +111,22 @@ int cli_run_fits(const struct fit_kind *k, int argc, char **argv,
             const char *bat = fo.batch ? fo.batch
                                        : mf_dataset_meta_string(ds[0], "batch");
             mf_error err = {0};
-            mf_prov *prov = mf_prov_alloc();
-            int prc = CLI_OK;
-            if (!prov) {
-                cli_msg("%s: out of memory", k->cmd);
-                prc = CLI_INPUT;
-            }
-            for (size_t i = 0; prc == CLI_OK && i < n; i++)
-                if (mf_prov_add_dataset(prov, ds[i], &err) != MF_OK)
-                    prc = cli_fail(&err);
             /* read, update and replace the file under its lock */
-            int lk = prc == CLI_OK ? cli_params_lock(fo.write_params) : -1;
-            if (prc == CLI_OK)
-                prc = cli_params_load(fo.write_params, mat, bat, &P);
-            if (prc == CLI_OK &&
-                (k->to_params(P, res, ds, n, opts, prov, &err) != MF_OK ||
-                 mf_params_write(P, fo.write_params, &err) != MF_OK))
+            int lk = cli_params_lock(fo.write_params);
+            int prc = cli_params_load(fo.write_params, mat, bat, &P);
+            if (prc == CLI_OK && (mf_fitset_to_params(set, P, &err) != MF_OK ||
+                                  mf_params_write(P, fo.write_params, &err) != MF_OK))
                 prc = cli_fail(&err);
             cli_params_unlock(lk);
             if (prc != CLI_OK)
                 bad = 1;
-            mf_prov_free(prov);
             mf_params_free(P);
         }
         rc = cli_out_close(&out, !bad);
     } else if (bad) {
         rc = CLI_INPUT;
     }
-    for (size_t i = 0; i < n; i++) {
-        if (res[i])
-            k->free(res[i]);
-        mf_dataset_free(ds[i]);
-    }
-    free(ds);
-    free(res);
+    mf_fitset_free(set);
     if (skipped && rc == CLI_OK)
         rc = CLI_INPUT;
     return rc;

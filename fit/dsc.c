@@ -3,6 +3,8 @@
 #include "matfit/dsc.h"
 
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -948,11 +950,14 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     return MF_OK;
 }
 
-/* Every failure names the file (and its line where the message has one). */
+/* Every failure names the file (and its line where the message has one);
+ * GSL's handler is off inside (matfit/guard.h). */
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err)
 {
+    MF_GUARD_BEGIN;
     int rc = dsc_fit(ds, opt, out, err);
+    MF_GUARD_END;
     if (rc != MF_OK)
         mf_error_at(err, mf_dataset_path(ds));
     return rc;

@@ -2,6 +2,8 @@
 #include "matfit/hyperelastic.h"
 
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <nlopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -773,7 +775,7 @@ static void fit_comparison(const mf_hyper_data *d, int model, int weight,
     mf_lsq_result_free(res);
 }
 
-int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
+static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
                  mf_hyper_result *r, mf_error *err)
 {
     mf_hyper_options defo;
@@ -834,4 +836,14 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
     }
     lack_of_fit(d, r);
     return MF_OK;
+}
+
+/* GSL's handler is off inside (matfit/guard.h). */
+int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
+                 mf_hyper_result *r, mf_error *err)
+{
+    MF_GUARD_BEGIN;
+    int rc = hyper_fit_run(d, o, r, err);
+    MF_GUARD_END;
+    return rc;
 }

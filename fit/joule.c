@@ -5,6 +5,8 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -552,11 +554,14 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     return MF_OK;
 }
 
-/* Every failure names the file (and its line where the message has one). */
+/* Every failure names the file (and its line where the message has one);
+ * GSL's handler is off inside (matfit/guard.h). */
 int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                  mf_joule_result **out, mf_error *err)
 {
+    MF_GUARD_BEGIN;
     int rc = joule_fit(ds, opt, out, err);
+    MF_GUARD_END;
     if (rc != MF_OK)
         mf_error_at(err, mf_dataset_path(ds));
     return rc;

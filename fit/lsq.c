@@ -20,6 +20,8 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <nlopt.h>
 #include <stdlib.h>
 #include <string.h>
@@ -909,7 +911,7 @@ static const char *info_reason(int info)
     }
 }
 
-int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
+static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
                mf_lsq_result *res, mf_error *err)
 {
     mf_lsq_options defopt;
@@ -1100,4 +1102,14 @@ out:
     free(p0);
     free(best);
     return rc != MF_OK ? rc : res->status;
+}
+
+/* GSL's handler is off inside (matfit/guard.h). */
+int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
+               mf_lsq_result *res, mf_error *err)
+{
+    MF_GUARD_BEGIN;
+    int rc = lsq_fit_run(pb, opt_in, res, err);
+    MF_GUARD_END;
+    return rc;
 }

@@ -4,6 +4,8 @@
 
 #include <gsl/gsl_cdf.h>
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -677,7 +679,7 @@ static void et_lack_of_fit(mf_modulus_result *r, const mf_form *f, const double 
                  r->models[r->best].name, sqrt(r->et_chi2_red), r->et_chi2_red, Tw, worst);
 }
 
-int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
+static int modulus_fit_run(const mf_specimen *spec, size_t n, double room_C,
                    double tg_C, mf_modulus_result **out, mf_error *err)
 {
     if (n == 0)
@@ -929,12 +931,25 @@ int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov
     return mf_params_set_details(P, "E", details, err);
 }
 
-/* Every failure names the file (and its line where the message has one). */
+/* Every failure names the file (and its line where the message has one);
+ * GSL's handler is off inside (matfit/guard.h). */
 int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                     mf_specimen *sp, mf_error *err)
 {
+    MF_GUARD_BEGIN;
     int rc = specimen_fit(ds, o, sp, err);
+    MF_GUARD_END;
     if (rc != MF_OK)
         mf_error_at(err, mf_dataset_path(ds));
+    return rc;
+}
+
+/* GSL's handler is off inside (matfit/guard.h). */
+int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
+                   double tg_C, mf_modulus_result **out, mf_error *err)
+{
+    MF_GUARD_BEGIN;
+    int rc = modulus_fit_run(spec, n, room_C, tg_C, out, err);
+    MF_GUARD_END;
     return rc;
 }

@@ -4,6 +4,8 @@
 #include "matfit/resistivity.h"
 
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -309,11 +311,14 @@ static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
     return MF_OK;
 }
 
-/* Every failure names the file (and its line where the message has one). */
+/* Every failure names the file (and its line where the message has one);
+ * GSL's handler is off inside (matfit/guard.h). */
 int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                        mf_resistivity_result **out, mf_error *err)
 {
+    MF_GUARD_BEGIN;
     int rc = resistivity_fit(ds, opt, out, err);
+    MF_GUARD_END;
     if (rc != MF_OK)
         mf_error_at(err, mf_dataset_path(ds));
     return rc;

@@ -2,6 +2,8 @@
 #include "matfit/tma.h"
 
 #include <math.h>
+
+#include "matfit/guard.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -417,11 +419,14 @@ static int tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **ou
     return MF_OK;
 }
 
-/* Every failure names the file (and its line where the message has one). */
+/* Every failure names the file (and its line where the message has one);
+ * GSL's handler is off inside (matfit/guard.h). */
 int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
                mf_error *err)
 {
+    MF_GUARD_BEGIN;
     int rc = tma_fit(ds, opt, out, err);
+    MF_GUARD_END;
     if (rc != MF_OK)
         mf_error_at(err, mf_dataset_path(ds));
     return rc;

@@ -1,0 +1,104 @@
+/* matfit — a filament batch as a library pipeline.
+ *
+ * mf_batch_discover finds a folder's raw files (every file of any
+ * sub-folder except sidecars, documents, figures, hidden files and the
+ * output folder; symlinks followed) and what each is (its test kind and
+ * material, from its head).  mf_batch_run fits one material's files with
+ * every fit kind (matfit/fitkind.h) and builds the parameter file:
+ *
+ *     DSC ──Tg──> modulus (E(Tg)/E(room))
+ *     TMA, resistivity, Joule, Ogden: independent
+ *     all fits ──> parameter file (one write, by rename)
+ *
+ * The independent fits run in parallel threads (opts.threads); the
+ * modulus's E(T) step waits for DSC's Tg, passed in memory.  The
+ * parameter file's quantities come in a fixed order whatever finished
+ * first.  The result holds every job's set (status and messages per file),
+ * for the caller to report; nothing prints.
+ */
+#ifndef MATFIT_BATCH_H
+#define MATFIT_BATCH_H
+
+#include <stddef.h>
+
+#include "matfit/error.h"
+#include "matfit/fitkind.h"
+#include "matfit/import.h"
+#include "matfit/params.h"
+
+typedef struct mf_batch_file {
+    char *path;     /* owned */
+    char kind[16];  /* the file's test kind */
+    char *material; /* owned; "" when the file names none */
+} mf_batch_file;
+
+typedef struct mf_batch_files {
+    size_t n;
+    mf_batch_file *file;  /* [n], sorted by path */
+    size_t nproblems;
+    char **problem;       /* [nproblems] a file or folder that could not be
+                           * read, each message naming it (owned) */
+} mf_batch_files;
+
+/* Finds the raw files under dir (out, when inside dir, and skip_out, an
+ * enclosing run's output folder, are not walked; either may be NULL).
+ * *files is allocated (mf_batch_files_free) even when some files could not
+ * be read (their messages in problem[]).  MF_OK, or MF_EIO/MF_ENOMEM with
+ * err set and *files NULL. */
+int mf_batch_discover(const char *dir, const char *out, const char *skip_out,
+                      const mf_read_opts *ro, mf_batch_files **files, mf_error *err);
+void mf_batch_files_free(mf_batch_files *f);
+
+/* The materials the files belong to (a file without 'material' belongs to
+ * dflt; the silicone's 'uniaxial' and the actuator's 'bending' recordings
+ * belong to every material): up to max names into names[] (pointers into
+ * files or dflt); returns how many there are (more than max: the caller's
+ * limit). */
+size_t mf_batch_materials(const mf_batch_files *f, const char *dflt, const char **names,
+                          size_t max);
+/* Non-zero for the kinds whose recordings every material's run takes. */
+int mf_batch_shared_kind(const char *kind);
+
+typedef struct mf_batch_options {
+    const char *out;      /* the output folder (exists) */
+    const char *material; /* the parameter file's material */
+    const char *batch;    /* its batch name */
+    const char *only;     /* only files of this material (and shared kinds); NULL: all */
+    const char *dflt;     /* the material of a file that names none */
+    double filler_fraction; /* DSC crystallinity (default 0.2, CPLA) */
+    const mf_read_opts *read; /* for every file; NULL: none */
+    int reports;          /* OUT/<kind>.txt per fit */
+    int json;             /* OUT/<kind>.json per fit as well */
+    int threads;          /* workers for the independent fits (1 or 2; 0: 2) */
+} mf_batch_options;
+void mf_batch_options_default(mf_batch_options *o);
+
+typedef struct mf_batch_job {
+    const mf_fitkind *kind;
+    void *opts;       /* the kind's options (owned) */
+    mf_fitset *set;   /* NULL when the batch has no files of its kind */
+    int status;       /* MF_OK, or why the job failed */
+    char msg[1100];   /* the job's own failure (a report or the
+                       * parameter quantities), "" when none */
+} mf_batch_job;
+
+typedef struct mf_batch_result {
+    size_t njobs;
+    mf_batch_job *job;     /* [njobs], in mf_fitkinds order */
+    mf_params *params;     /* the quantities written, NULL when none */
+    char params_path[4200];/* OUT/params.json, "" when not written */
+    int bad;               /* some job failed, or no parameter file */
+    char msg[1100];        /* the batch's own failure, "" when none */
+} mf_batch_result;
+
+/* Runs every fit kind on files (those of opts->only), writes OUT/params.json
+ * once by rename (the previous file stays whole until then) and, as asked,
+ * each fit's reports.  *out is the result (mf_batch_result_free) whatever
+ * the jobs did; returns MF_OK when all succeeded, MF_EINPUT when some
+ * failed (said in the result), MF_ENOMEM with err set and *out NULL when
+ * the batch cannot start. */
+int mf_batch_run(const mf_batch_files *files, const mf_batch_options *opts,
+                 mf_batch_result **out, mf_error *err);
+void mf_batch_result_free(mf_batch_result *r);
+
+#endif

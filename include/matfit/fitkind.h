@@ -1,0 +1,147 @@
+/* matfit — the fit kinds as data, and one driver for all of them.
+ *
+ * Each fit kind (DSC, TMA, modulus, Ogden, resistivity, Joule) is an
+ * mf_fitkind: what raw files it takes, its options, how it fits one file,
+ * whether a result may be reported, its JSON document, and the one function
+ * that turns its results (one file or many) into parameter-file quantities.
+ * mf_fitset_run reads and fits a list of files with a kind; the parameter
+ * file, the text and JSON reports and the batch (matfit/batch.h) are built
+ * from the set, so a C program does what `matfit dsc ... --write-params`
+ * does without the front end.
+ *
+ * Nothing here prints or exits: per-file problems are kept in the set
+ * (mf_fitset_file.msg) for the caller to show.
+ */
+#ifndef MATFIT_FITKIND_H
+#define MATFIT_FITKIND_H
+
+#include <jansson.h>
+#include <stdio.h>
+
+#include "matfit/dataset.h"
+#include "matfit/error.h"
+#include "matfit/import.h"
+#include "matfit/params.h"
+
+typedef struct mf_fitkind {
+    const char *name; /* the command, e.g. "resistivity" */
+    const char *test; /* the raw-file kind it takes, e.g. "resistance" */
+    size_t opts_size; /* of the kind's options (mf_fitkind_opts_alloc) */
+    void (*opts_default)(void *opts);
+    /* Frees what the options own (a combined result); NULL: nothing. */
+    void (*opts_clear)(void *opts);
+    /* Fits one file: the result, or NULL with err set (naming the file). */
+    void *(*fit)(mf_dataset *ds, void *opts, mf_error *err);
+    void (*free)(void *res);
+    /* MF_OK when the result may be reported as valid; else why. */
+    int (*status)(const void *res, char *why, size_t n);
+    /* The text report of one file (NULL when report_all is given). */
+    void (*report)(FILE *fp, const void *res);
+    /* The JSON document for all files (combined values at the top); a new
+     * reference, NULL when out of memory. */
+    json_t *(*json)(void *const *res, mf_dataset *const *ds, size_t n, void *opts);
+    /* Adds the kind's quantities, combined over the files, to P. */
+    int (*to_params)(mf_params *P, void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts, const mf_prov *prov, mf_error *err);
+    /* Optional: a fit across all files (kept in opts), after the per-file
+     * fits; MF_OK or an error that fails the set. */
+    int (*combine)(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                   mf_error *err);
+    /* Optional: one text report for all files. */
+    void (*report_all)(FILE *fp, void *const *res, mf_dataset *const *ds, size_t n,
+                       void *opts);
+} mf_fitkind;
+
+/* The kinds, in the batch's order; NULL-terminated. */
+extern const mf_fitkind *const mf_fitkinds[];
+/* The kind of that name ("dsc", "tma", "modulus", "ogden", "resistivity",
+ * "joule"), or NULL. */
+const mf_fitkind *mf_fitkind_find(const char *name);
+
+/* A kind's options with their defaults (zeroed, then opts_default); the
+ * caller frees them with mf_fitkind_opts_free.  NULL when out of memory. */
+void *mf_fitkind_opts_alloc(const mf_fitkind *k);
+void mf_fitkind_opts_free(const mf_fitkind *k, void *opts);
+
+/* ---- the options the kinds take beyond their fit's own --------------- */
+
+#include "matfit/dsc.h"
+#include "matfit/hyperelastic.h"
+#include "matfit/joule.h"
+#include "matfit/modulus.h"
+#include "matfit/resistivity.h"
+#include "matfit/tma.h"
+
+/* modulus: the specimen fits, then E(T) over them (mf_modulus_fit) */
+typedef struct mf_modulus_kind_opts {
+    mf_specimen_options spec;
+    double room_C; /* E(room) (default 25) */
+    double tg_C;   /* for E(Tg)/E(room); NAN: the fit's default (a batch
+                    * passes DSC's tg_dsc) */
+    mf_modulus_result *res; /* set by combine; freed by opts_clear */
+} mf_modulus_kind_opts;
+
+/* ogden: the files pooled and fitted once (combine); validate holds
+ * recordings not fitted, for per-mode errors (filled by the caller with
+ * mf_hyper_data_add; vbad when one could not be read: the fit fails) */
+typedef struct mf_ogden_kind_opts {
+    mf_hyper_options o;
+    mf_hyper_data validate;  /* owned: freed by opts_clear */
+    int vbad;
+    mf_hyper_result res;     /* set by combine */
+    double data_lo, data_hi; /* the fitted data's stretch range */
+} mf_ogden_kind_opts;
+
+/* dsc: mf_dsc_options; tma: mf_tma_options; resistivity:
+ * mf_resistivity_options; joule: mf_joule_options (its params, not owned,
+ * may give Tg and R(T) where a recording lacks them). */
+extern const mf_fitkind mf_fitkind_dsc, mf_fitkind_tma, mf_fitkind_modulus,
+    mf_fitkind_ogden, mf_fitkind_resistivity, mf_fitkind_joule;
+
+/* ---- a kind over a list of files -------------------------------------- */
+
+typedef struct mf_fitset_file {
+    const char *path; /* the caller's string */
+    mf_dataset *ds;   /* NULL when it could not be read */
+    void *res;        /* NULL when not read or the fit failed */
+    int ok;           /* read, fitted, and valid */
+    int skipped;      /* left out: could not be read (MF_FITSET_SKIP_UNREADABLE) */
+    char msg[1100];   /* what went wrong, naming the file; "" when ok */
+} mf_fitset_file;
+
+typedef struct mf_fitset {
+    const mf_fitkind *kind;
+    void *opts;              /* the caller's, not owned */
+    size_t n;                /* files given */
+    mf_fitset_file *file;    /* [n] */
+    size_t nread;            /* files read (ds, res of those in order below) */
+    mf_dataset **ds;         /* [nread] the files read, in order */
+    void **res;              /* [nread] their results (NULL where failed) */
+    int bad;                 /* some file failed, or the combine did */
+    int skipped;             /* some file was left out unread */
+    char msg[1100];          /* the combine's or the set's failure */
+} mf_fitset;
+
+enum {
+    MF_FITSET_SKIP_UNREADABLE = 1 /* a file that cannot be read is left out */
+};
+
+/* Reads each path with ro (mf_dataset_open), checks its test kind, fits it,
+ * checks the result, then the kind's combine when every file succeeded.
+ * *out is the set (free with mf_fitset_free) whatever happened to the
+ * files; returns MF_OK when every file and the combine succeeded, MF_EINPUT
+ * when any failed (their messages in the set), MF_ENOMEM with err set and
+ * *out NULL when the set itself cannot be made. */
+int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
+                  const mf_read_opts *ro, unsigned flags, mf_fitset **out, mf_error *err);
+
+/* The set's JSON document (a new reference; NULL when out of memory). */
+json_t *mf_fitset_json(const mf_fitset *s);
+/* The set's text report to fp (each file's, or the kind's report_all). */
+void mf_fitset_report(const mf_fitset *s, FILE *fp);
+/* Adds the set's quantities to P, with the files' provenance.  Only for a
+ * set without failures (MF_EINVAL otherwise). */
+int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err);
+void mf_fitset_free(mf_fitset *s);
+
+#endif

@@ -1,0 +1,164 @@
+/* One driver for every fit kind (include/matfit/fitkind.h): read each
+ * file, fit it, judge it, combine, and from the set the reports and the
+ * parameter quantities. */
+#include "matfit/fitkind.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/guard.h"
+
+const mf_fitkind *mf_fitkind_find(const char *name)
+{
+    for (const mf_fitkind *const *k = mf_fitkinds; *k; k++)
+        if (strcmp((*k)->name, name) == 0)
+            return *k;
+    return NULL;
+}
+
+void *mf_fitkind_opts_alloc(const mf_fitkind *k)
+{
+    void *o = calloc(1, k->opts_size);
+    if (o && k->opts_default)
+        k->opts_default(o);
+    return o;
+}
+
+void mf_fitkind_opts_free(const mf_fitkind *k, void *opts)
+{
+    if (!opts)
+        return;
+    if (k->opts_clear)
+        k->opts_clear(opts);
+    free(opts);
+}
+
+/* One file: read, kind checked, fitted, judged; f->ok when all held. */
+static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
+                     const mf_read_opts *ro)
+{
+    mf_error err = {0};
+    if (mf_dataset_open(f->path, ro, 0, &f->ds, &err) != MF_OK) {
+        snprintf(f->msg, sizeof f->msg, "%s", err.msg);
+        return;
+    }
+    if (strcmp(mf_dataset_kind(f->ds), k->test) != 0) {
+        snprintf(f->msg, sizeof f->msg, "%s: test = %s, but the %s fit needs test = %s",
+                 f->path, mf_dataset_kind(f->ds), k->name, k->test);
+        return;
+    }
+    f->res = k->fit(f->ds, opts, &err);
+    if (!f->res) {
+        mf_error_at(&err, f->path);
+        snprintf(f->msg, sizeof f->msg, "%s", err.msg);
+        return;
+    }
+    char why[512] = "";
+    if (k->status(f->res, why, sizeof why) != MF_OK) {
+        snprintf(f->msg, sizeof f->msg, "%s: the fit is not valid: %s", f->path, why);
+        return;
+    }
+    f->ok = 1;
+}
+
+int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
+                  const mf_read_opts *ro, unsigned flags, mf_fitset **out, mf_error *err)
+{
+    MF_GUARD_BEGIN;
+    *out = NULL;
+    mf_fitset *s = calloc(1, sizeof *s);
+    if (s) {
+        s->file = calloc(n ? n : 1, sizeof *s->file);
+        s->ds = calloc(n ? n : 1, sizeof *s->ds);
+        s->res = calloc(n ? n : 1, sizeof *s->res);
+    }
+    if (!s || !s->file || !s->ds || !s->res) {
+        mf_fitset_free(s);
+        MF_GUARD_END;
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", k->name);
+    }
+    s->kind = k;
+    s->opts = opts;
+    s->n = n;
+    for (size_t i = 0; i < n; i++) {
+        mf_fitset_file *f = &s->file[i];
+        f->path = paths[i];
+        run_file(k, opts, f, ro);
+        if (!f->ds && (flags & MF_FITSET_SKIP_UNREADABLE)) {
+            f->skipped = 1; /* left out, said, and the status tells */
+            s->skipped = 1;
+            continue;
+        }
+        if (!f->ok)
+            s->bad = 1;
+        if (f->ds) {
+            s->ds[s->nread] = f->ds;
+            s->res[s->nread] = f->res;
+            s->nread++;
+        }
+    }
+    if (s->nread == 0 && !s->bad) {
+        snprintf(s->msg, sizeof s->msg, "%s: none of the input files could be read",
+                 k->name);
+        s->bad = 1;
+    }
+    if (!s->bad && k->combine) {
+        mf_error e = {0};
+        if (k->combine(s->res, s->ds, s->nread, opts, &e) != MF_OK) {
+            snprintf(s->msg, sizeof s->msg, "%s", e.msg);
+            s->bad = 1;
+        }
+    }
+    *out = s;
+    MF_GUARD_END;
+    return s->bad || s->skipped ? MF_EINPUT : MF_OK;
+}
+
+json_t *mf_fitset_json(const mf_fitset *s)
+{
+    return s->kind->json(s->res, s->ds, s->nread, s->opts);
+}
+
+void mf_fitset_report(const mf_fitset *s, FILE *fp)
+{
+    if (s->kind->report_all) {
+        s->kind->report_all(fp, s->res, s->ds, s->nread, s->opts);
+        return;
+    }
+    for (size_t i = 0; i < s->nread; i++) {
+        fprintf(fp, "== %s\n", mf_dataset_path(s->ds[i]));
+        s->kind->report(fp, s->res[i]);
+    }
+}
+
+int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err)
+{
+    if (s->bad || !s->nread)
+        return mf_fail(err, MF_EINVAL, "%s: a set with failures has no parameter "
+                       "quantities", s->kind->name);
+    MF_GUARD_BEGIN;
+    mf_prov *prov = mf_prov_alloc();
+    int rc = prov ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", s->kind->name);
+    for (size_t i = 0; rc == MF_OK && i < s->nread; i++)
+        rc = mf_prov_add_dataset(prov, s->ds[i], err);
+    if (rc == MF_OK)
+        rc = s->kind->to_params(P, s->res, s->ds, s->nread, s->opts, prov, err);
+    mf_prov_free(prov);
+    MF_GUARD_END;
+    return rc;
+}
+
+void mf_fitset_free(mf_fitset *s)
+{
+    if (!s)
+        return;
+    for (size_t i = 0; s->file && i < s->n; i++) {
+        if (s->file[i].res)
+            s->kind->free(s->file[i].res);
+        mf_dataset_free(s->file[i].ds);
+    }
+    free(s->file);
+    free(s->ds);
+    free(s->res);
+    free(s);
+}

@@ -1,0 +1,131 @@
+/* Resistivity as a fit kind (matfit/fitkind.h): rho(T_ref) and its slope,
+ * combined over the sweeps by inverse-variance weights. */
+#include "matfit/fitkind.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/report.h"
+#include "matfit/report_electrical.h"
+#include "matfit/stats.h"
+
+static void *rfit(mf_dataset *ds, void *opts, mf_error *err)
+{
+    mf_resistivity_result *r = NULL;
+    return mf_resistivity_fit(ds, opts, &r, err) == MF_OK ? r : NULL;
+}
+static void rfree(void *r) { mf_resistivity_result_free(r); }
+static int rstatus(const void *res, char *why, size_t n)
+{
+    const mf_resistivity_result *r = res;
+    snprintf(why, n, "%s", r->lin->reason);
+    return r->lin->status;
+}
+static void rreport(FILE *fp, const void *r) { mf_report_resistivity(fp, r); }
+
+static void combine(void *const *res, size_t n, double *rho, double *se_rho,
+                    double *k, double *se_k)
+{
+    double *x = malloc(2 * n * sizeof *x), *s = malloc(2 * n * sizeof *s);
+    for (size_t i = 0; x && s && i < n; i++) {
+        const mf_resistivity_result *r = res[i];
+        x[i] = r->rho_ref;
+        s[i] = r->se_rho_ref;
+        x[n + i] = r->slope;
+        s[n + i] = r->se_slope;
+    }
+    mf_weighted_mean(x, s, n, rho, se_rho);
+    mf_weighted_mean(x + n, s + n, n, k, se_k);
+    free(x);
+    free(s);
+}
+
+static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
+{
+    (void)opts;
+    json_t *doc = n == 1 ? mf_report_resistivity_json(res[0]) : json_object();
+    json_t *files = json_array();
+    for (size_t i = 0; i < n; i++) {
+        json_t *f = mf_report_resistivity_json(res[i]);
+        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
+        json_array_append_new(files, f);
+    }
+    if (n > 1) {
+        double rho, se_rho, k, se_k;
+        combine(res, n, &rho, &se_rho, &k, &se_k);
+        json_object_set_new(doc, "rho_ref_ohm_m", mf_json_num(rho));
+        json_object_set_new(doc, "rho_ref_stderr", mf_json_num(se_rho));
+        json_object_set_new(doc, "slope_ohm_m_per_C", mf_json_num(k));
+        json_object_set_new(doc, "slope_stderr", mf_json_num(se_k));
+        json_object_set_new(doc, "alpha_per_C", mf_json_num(k / rho));
+        json_object_set_new(
+            doc, "ref_C",
+            mf_json_num(((const mf_resistivity_result *)res[0])->ref_C));
+        json_object_set_new(doc, "combined", json_string("weighted mean"));
+    }
+    json_object_set_new(doc, "files", files);
+    return doc;
+}
+
+static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
+                   size_t n, void *opts, const mf_prov *prov,
+                   mf_error *err)
+{
+    (void)opts;
+    (void)ds;
+    const mf_resistivity_result *r0 = res[0];
+    double rho, se_rho, k, se_k;
+    combine(res, n, &rho, &se_rho, &k, &se_k);
+    mf_function fn = {.form = "linear", .variable = "temperature_C",
+                      .npar = 3, .units = {"ohm*m", "ohm*m/K", "degC"},
+                      .value = {rho, k, r0->ref_C},
+                      .se = {se_rho, se_k, NAN}, .has_cov = 1};
+    fn.cov[0] = se_rho * se_rho;
+    fn.cov[4] = se_k * se_k;
+    if (n == 1)
+        fn.cov[1] = fn.cov[3] = r0->lin->cov[1];
+    fn.range[0] = HUGE_VAL;
+    fn.range[1] = -HUGE_VAL;
+    for (size_t i = 0; i < n; i++) {
+        const mf_resistivity_result *r = res[i];
+        for (size_t j = 0; j < r->n; j++) {
+            fn.range[0] = fmin(fn.range[0], r->T[j]);
+            fn.range[1] = fmax(fn.range[1], r->T[j]);
+        }
+    }
+    int rc = mf_params_set_function(
+        P, "resistivity", "electrical resistivity (linear approximation)",
+        "ohm*m", &fn,
+        "rho = R*W*t/L; least squares over both branches (paper's linear "
+        "approximation)",
+        prov, err);
+    if (rc)
+        return rc;
+    double alpha = k / rho;
+    double se_a = fabs(alpha) * sqrt(pow(se_k / k, 2) + pow(se_rho / rho, 2));
+    rc = mf_params_set_scalar(P, "resistivity_alpha",
+                              "temperature coefficient k/rho_ref", alpha, "1/K",
+                              n == 1 ? r0->se_alpha : se_a,
+                              "k/rho_ref of the resistivity fit", prov, err);
+    if (rc)
+        return rc;
+    char details[512];
+    snprintf(details, sizeof details,
+             "{\"hysteresis_max_fraction\": %.6g, \"hysteresis_at_C\": %.6g, "
+             "\"loop_area_ohm_m_K\": %.6g, \"linear_adequate\": %s}",
+             isfinite(r0->max_fraction) ? r0->max_fraction : 0.0,
+             isfinite(r0->at_C) ? r0->at_C : 0.0,
+             isfinite(r0->loop_area) ? r0->loop_area : 0.0,
+             r0->adequate ? "true" : "false");
+    return mf_params_set_details(P, "resistivity", details, err);
+}
+
+static void ropts(void *o) { mf_resistivity_options_default(o); }
+
+const mf_fitkind mf_fitkind_resistivity = {
+    .name = "resistivity", .test = "resistance",
+    .opts_size = sizeof(mf_resistivity_options), .opts_default = ropts, .fit = rfit,
+    .free = rfree, .status = rstatus, .report = rreport, .json = rjson,
+    .to_params = rparams};

@@ -1,0 +1,113 @@
+/* TMA as a fit kind (matfit/fitkind.h): the CTEs and the break, combined
+ * over the runs by inverse-variance weights. */
+#include "matfit/fitkind.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/report.h"
+#include "matfit/report_thermal.h"
+#include "matfit/stats.h"
+
+static void *tfit(mf_dataset *ds, void *opts, mf_error *err)
+{
+    mf_tma_result *r = NULL;
+    return mf_tma_fit(ds, opts, &r, err) == MF_OK ? r : NULL;
+}
+static void tfree(void *r) { mf_tma_result_free(r); }
+static int tstatus(const void *res, char *why, size_t n)
+{
+    const mf_tma_result *r = res;
+    snprintf(why, n, "%s", r->reason);
+    return r->status;
+}
+static void treport(FILE *fp, const void *r) { mf_report_tma(fp, r); }
+
+static void combine(void *const *res, size_t n, double m[3], double se[3])
+{
+    double *x = malloc(n * sizeof *x), *s = malloc(n * sizeof *s);
+    for (int q = 0; x && s && q < 3; q++) {
+        for (size_t i = 0; i < n; i++) {
+            const mf_tma_result *r = res[i];
+            x[i] = q == 0 ? r->cte_below : q == 1 ? r->cte_above : r->break_C;
+            s[i] = q == 0 ? r->se_below : q == 1 ? r->se_above : r->se_break;
+        }
+        mf_weighted_mean(x, s, n, &m[q], &se[q]);
+    }
+    free(x);
+    free(s);
+}
+
+static json_t *tjson(void *const *res, mf_dataset *const *ds, size_t n,
+                     void *opts)
+{
+    (void)opts;
+    json_t *doc = n == 1 ? mf_report_tma_json(res[0]) : json_object();
+    json_t *files = json_array();
+    for (size_t i = 0; i < n; i++) {
+        json_t *f = mf_report_tma_json(res[i]);
+        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
+        json_array_append_new(files, f);
+    }
+    if (n > 1) {
+        double m[3], se[3];
+        combine(res, n, m, se);
+        json_object_set_new(doc, "cte_below_per_C", mf_json_num(m[0]));
+        json_object_set_new(doc, "cte_below_stderr", mf_json_num(se[0]));
+        json_object_set_new(doc, "cte_above_per_C", mf_json_num(m[1]));
+        json_object_set_new(doc, "cte_above_stderr", mf_json_num(se[1]));
+        json_object_set_new(doc, "break_C", mf_json_num(m[2]));
+        json_object_set_new(doc, "break_stderr", mf_json_num(se[2]));
+    }
+    json_object_set_new(doc, "files", files);
+    return doc;
+}
+
+static int tparams(mf_params *P, void *const *res, mf_dataset *const *ds,
+                   size_t n, void *opts, const mf_prov *prov,
+                   mf_error *err)
+{
+    (void)opts;
+    double m[3], se[3];
+    combine(res, n, m, se);
+    const mf_tma_result *r = res[0];
+    char meth[200];
+    snprintf(meth, sizeof meth,
+             "ASTM E831: slope of dL/L0 from a segmented (%s) fit, chosen by "
+             "BIC",
+             r->best->smooth ? "smoothly blended" : "sharp");
+    int rc;
+    for (size_t i = 0; i < n; i++)
+        if (((const mf_tma_result *)res[i])->transformation) {
+            /* below the transformation the run is an expansion (its first
+             * linear region); what lies above is not the CTE above Tg */
+            const mf_tma_result *t = res[i];
+            return mf_fail(err, MF_EINPUT,
+                           "%s: the strain falls as the temperature rises between %.1f and %.1f degC "
+                           "(a transformation, not a glass transition): no cte_above or "
+                           "tg_tma to write; the linear regions are in the report",
+                           mf_dataset_path(ds[i]), t->contraction[0], t->contraction[1]);
+        }
+    if ((rc = mf_params_set_scalar(P, "cte_below",
+                                   "linear thermal expansion below Tg", m[0],
+                                   "1/K", se[0], meth, prov, err)) ||
+        (rc = mf_params_set_scalar(P, "cte_above",
+                                   "linear thermal expansion above Tg", m[1],
+                                   "1/K", se[1], meth, prov, err)) ||
+        (rc = mf_params_set_scalar(P, "tg_tma",
+                                   "glass transition by TMA (intersection)",
+                                   m[2], "degC", se[2], meth, prov, err)))
+        return rc;
+    /* the reference temperature of the expansion: the start of the run */
+    char details[160];
+    snprintf(details, sizeof details, "{\"reference_C\": %.6g}", r->T[0]);
+    return mf_params_set_details(P, "cte_below", details, err);
+}
+
+static void topts(void *o) { mf_tma_options_default(o); }
+
+const mf_fitkind mf_fitkind_tma = {
+    .name = "tma", .test = "tma", .opts_size = sizeof(mf_tma_options),
+    .opts_default = topts, .fit = tfit, .free = tfree, .status = tstatus,
+    .report = treport, .json = tjson, .to_params = tparams};
