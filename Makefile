@@ -20,7 +20,11 @@ PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
-CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
+# The library's version and the shared library's soname (major version).
+VERSION := $(shell sed -n 's/^\#define MF_VERSION "\(.*\)"/\1/p' include/matfit/version.h)
+SOMAJOR := $(firstword $(subst ., ,$(VERSION)))
+
+CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -fPIC \
              -Werror=implicit-function-declaration -Iinclude -Iread $(PKG_CFLAGS) \
              $(OPT) $(SANFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm -pthread $(SANFLAGS) $(LDFLAGS)
@@ -34,18 +38,33 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-unit check-cli check-asan check-fuzz check-oom bench fuzz \
+.PHONY: all deps demo check check-unit check-cli check-asan check-fuzz check-oom bench fuzz check-examples \
         install clean datasets check-browser
 
-all: $(BUILD)/matfit $(BUILD)/libmatfit.a
+all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
 
-$(BUILD)/obj/%.o: %.c $(HDRS)
+$(BUILD)/obj/%.o: %.c $(HDRS) Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
 $(BUILD)/libmatfit.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
+
+# The shared library, versioned: libmatfit.so.X.Y.Z with soname libmatfit.so.X.
+$(BUILD)/libmatfit.so.$(VERSION): $(LIB_OBJ)
+	$(CC) -shared -Wl,-soname,libmatfit.so.$(SOMAJOR) $^ -o $@ $(LDLIBS_ALL)
+	ln -sf libmatfit.so.$(VERSION) $(BUILD)/libmatfit.so.$(SOMAJOR)
+	ln -sf libmatfit.so.$(SOMAJOR) $(BUILD)/libmatfit.so
+
+# pkg-config's description of the installed library (PREFIX as installed).
+$(BUILD)/matfit.pc: Makefile include/matfit/version.h
+	@mkdir -p $(dir $@)
+	printf '%s\n' 'prefix=$(PREFIX)' 'includedir=$${prefix}/include' 'libdir=$${prefix}/lib' '' \
+	    'Name: matfit' 'Description: material-test recordings to fitted material parameters' \
+	    'Version: $(VERSION)' 'Requires: gsl jansson' 'Requires.private: nlopt' \
+	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lmatfit' \
+	    'Libs.private: -lcsv -lm -pthread' > $@
 
 $(BUILD)/matfit: $(CLI_OBJ) $(BUILD)/libmatfit.a
 	$(CC) $(CLI_OBJ) $(BUILD)/libmatfit.a -o $@ $(LDLIBS_ALL)
@@ -92,13 +111,19 @@ demo: deps
 	$(MAKE) all
 	sh datasets/demo.sh $(BUILD)/matfit
 
-check: deps
+check:
 	$(MAKE) all
-	$(MAKE) check-unit check-cli
+	$(MAKE) check-unit check-cli check-examples
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
 	@echo "make check: all suites passed"
+
+# The installed library as a C user has it: `make install` into a scratch
+# prefix, examples/batch_params.c built with pkg-config alone, run on the
+# reference batch; its parameter file equals the CLI's but for the times.
+check-examples: all
+	@sh tests/examples.sh $(BUILD)
 
 check-unit: $(TESTS)
 	@sh tests/run_unit.sh $(TESTS)
@@ -170,7 +195,14 @@ check-browser: deps all
 	@test -s $(BUILD)/report.png && echo "check-browser: screenshot in $(BUILD)/report.png"
 
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 \
+	    $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/matfit
+	install -m 644 include/matfit/*.h $(DESTDIR)$(PREFIX)/include/matfit/
+	install -m 644 $(BUILD)/libmatfit.a $(DESTDIR)$(PREFIX)/lib/libmatfit.a
+	install -m 755 $(BUILD)/libmatfit.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf libmatfit.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libmatfit.so.$(SOMAJOR)
+	ln -sf libmatfit.so.$(SOMAJOR) $(DESTDIR)$(PREFIX)/lib/libmatfit.so
+	sed 's|^prefix=.*|prefix=$(PREFIX)|' $(BUILD)/matfit.pc > $(DESTDIR)$(PREFIX)/lib/pkgconfig/matfit.pc
 	install -m 755 $(BUILD)/matfit $(DESTDIR)$(PREFIX)/bin/matfit
 	install -m 644 docs/matfit.1 $(DESTDIR)$(PREFIX)/share/man/man1/matfit.1
 	install -d $(DESTDIR)$(PREFIX)/share/matfit
