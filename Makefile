@@ -29,7 +29,8 @@ CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -fPIC \
              $(OPT) $(SANFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm -pthread $(SANFLAGS) $(LDFLAGS)
 
-LIB_SRC := $(wildcard read/*.c fit/*.c model/*.c diagnose/*.c reports/*.c pipeline/*.c)
+LIB_SRC := $(wildcard core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c \
+                      reports/*.c pipeline/*.c)
 CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 HDRS := $(wildcard include/matfit/*.h cli/*.h read/*.h)

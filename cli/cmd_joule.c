@@ -34,6 +34,7 @@ struct joule_cli {
     mf_joule_options o;
     const char *params_path;
     mf_params *P;
+    mf_quantity rho; /* R(T) of P, which the options point to */
 };
 
 static void *jfit(mf_dataset *ds, void *opts, mf_error *err)
@@ -42,7 +43,7 @@ static void *jfit(mf_dataset *ds, void *opts, mf_error *err)
     if (jc->params_path && !jc->P) {
         if (mf_params_read(jc->params_path, &jc->P, err) != MF_OK)
             return NULL;
-        jc->o.params = jc->P;
+        mf_joule_options_from_params(&jc->o, jc->P, &jc->rho);
     }
     return mf_fitkind_joule.fit(ds, &jc->o, err);
 }

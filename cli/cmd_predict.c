@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "matfit/actuator.h"
+#include "matfit/constants.h"
 #include "matfit/report.h"
 
 const char cmd_predict_usage[] =
@@ -159,7 +160,7 @@ static int popt(int opt, const char *arg, void *ctx)
         return CLI_OK;
     case 'u':
         if (strcmp(arg, "psi") == 0)
-            o->unit = 6894.757293168361;
+            o->unit = MF_PA_PER_PSI;
         else if (strcmp(arg, "kPa") == 0)
             o->unit = 1000;
         else
@@ -314,7 +315,7 @@ static int compare(struct predict_opts *o, const mf_materials *m,
             if (v % 10 >= 1 && v % 10 <= MF_HINGES)
                 mask |= 1u << (v % 10 - 1);
         mf_bending_row row;
-        if (mf_bending_predict(m, a, &o->bo, p[i] * 6894.757293168361, mask, &row,
+        if (mf_bending_predict(m, a, &o->bo, p[i] * MF_PA_PER_PSI, mask, &row,
                                &err) != MF_OK) {
             mf_dataset_free(ds);
             json_decref(rows);
@@ -384,7 +385,7 @@ static int bending(struct predict_opts *o, const mf_materials *m,
             }
             char an[8];
             active_name(o->active[ia], an);
-            double psi = pPa / 6894.757293168361;
+            double psi = pPa / MF_PA_PER_PSI;
             if (json) {
                 json_t *sx = json_array(), *sy = json_array();
                 for (size_t k = 0; k < row.nshape; k++) {
@@ -439,7 +440,7 @@ static int lock(struct predict_opts *o, const mf_materials *m,
     active_name(o->active[0], an);
     if (json)
         cli_json(fp, json_pack("{s:f, s:s, s:[f,f,f], s:[f,f,f], s:f, s:i, s:f, s:i}",
-                               "pressure_psi", p / 6894.757293168361, "active", an,
+                               "pressure_psi", p / MF_PA_PER_PSI, "active", an,
                                "active_joint_deg", r.active_deg[0], r.active_deg[1],
                                r.active_deg[2], "locked_joint_deg", r.locked_deg[0],
                                r.locked_deg[1], r.locked_deg[2], "max_payload_g",
@@ -451,7 +452,7 @@ static int lock(struct predict_opts *o, const mf_materials *m,
                     "%.2f %.2f %.2f deg after pressure off\n    largest tip payload "
                     "before a hinge turns by %g deg: %.0f g (hinge %d); the paper "
                     "held 800 g without dropping it\n",
-                p / 6894.757293168361, an, r.active_deg[0], r.active_deg[1],
+                p / MF_PA_PER_PSI, an, r.active_deg[0], r.active_deg[1],
                 r.active_deg[2], r.locked_deg[0], r.locked_deg[1], r.locked_deg[2],
                 a.lock_tolerance_deg, r.max_payload_g, r.limiting_hinge);
     return CLI_OK;
@@ -495,7 +496,7 @@ int cmd_predict(int argc, char **argv)
     memset(&o, 0, sizeof o);
     o.ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
     o.bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0};
-    o.unit = 6894.757293168361;
+    o.unit = MF_PA_PER_PSI;
     int lockmode = strcmp(what, "lock") == 0;
     double dp[] = {4, 8, 12, 16, 18, 20, 24};
     if (lockmode) {

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/fitkind.h"
 #include "matfit/joule.h"
 
 enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_COUNT };
@@ -204,7 +205,8 @@ int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
         return mf_fail(err, MF_ENOMEM, "out of memory");
     mf_joule_options o;
     mf_joule_options_default(&o);
-    o.params = params;
+    mf_quantity rho;
+    mf_joule_options_from_params(&o, params, &rho);
     o.n_starts = 4;
     int rc = mf_joule_fit(ds, &o, &j->jr, err);
     if (rc != MF_OK) {

@@ -1,6 +1,7 @@
 /* Joule heating and cooling (include/matfit/joule.h): the paper's
  * Equation (2), its closed forms, and the fit of C, H and Tₐ. */
 #include "matfit/joule.h"
+#include "matfit/constants.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -369,10 +370,9 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
 
     /* The resistance law: from the parameter file where given, else from
      * the recording's own V/I against temperature (for the closed forms). */
-    mf_quantity rq;
-    int have_params_rho = opt->params && mf_params_has(opt->params, "resistivity") &&
-                          mf_params_get(opt->params, "resistivity", &rq, NULL) == MF_OK;
+    int have_params_rho = opt->resistivity != NULL;
     if (have_params_rho) {
+        const mf_quantity rq = *opt->resistivity;
         if (rq.is_function && strcmp(rq.fn.form, "linear") == 0) {
             d->has_R = 1;
             d->T_ref = rq.fn.value[2];
@@ -473,7 +473,7 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
     rc = mf_lsq_fit(&pb, &lo, r->lsq, err);
-    if (rc != MF_OK && rc != MF_ENOCONV && rc != MF_ESINGULAR) {
+    if (!mf_lsq_ran(rc)) {
         mf_joule_result_free(r);
         return rc;
     }
@@ -518,13 +518,7 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
         }
     r->drive_current = logged_P ? NAN : kon ? sumI / kon : 0;
     r->drive_voltage = kon && r->V ? sumV / kon : NAN;
-    double tg = opt->tg_C;
-    if (!isfinite(tg)) {
-        mf_quantity q;
-        tg = (opt->params && mf_params_get(opt->params, "tg_dsc", &q, NULL) == MF_OK)
-                 ? q.value
-                 : 55.0;
-    }
+    double tg = isfinite(opt->tg_C) ? opt->tg_C : MF_TG_DEFAULT_C;
     r->tg_C = tg;
     r->steady_C = r->time_to_tg_s = r->runaway_current_A = NAN;
     r->steady_current_A = r->drive_current;

@@ -924,7 +924,7 @@ static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
         return mf_fail(err, MF_EINVAL, "least squares: invalid problem");
     struct ctx c = {.pb = pb, .opt = opt_in, .n = pb->n, .np = pb->np};
     res->params = pb->params;
-    res->nfev = res->njev = 0;
+    res->nfev = res->njev = res->niter = 0; /* a reused result starts afresh */
     res->nstarts = 1;
     res->status = MF_OK;
     res->reason[0] = '\0';
@@ -1112,4 +1112,9 @@ int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
     int rc = lsq_fit_run(pb, opt_in, res, err);
     MF_GUARD_END;
     return rc;
+}
+
+int mf_lsq_ran(int rc)
+{
+    return rc == MF_OK || rc == MF_ENOCONV || rc == MF_ESINGULAR;
 }

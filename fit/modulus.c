@@ -1,6 +1,7 @@
 /* Young's modulus per specimen (ISO 527-1, ASTM D638) and E(T) through the
  * glass transition (include/matfit/modulus.h). */
 #include "matfit/modulus.h"
+#include "matfit/constants.h"
 
 #include <gsl/gsl_cdf.h>
 #include <math.h>
@@ -728,20 +729,21 @@ static int modulus_fit_run(const mf_specimen *spec, size_t n, double room_C,
          * two-sided critical value at α = 0.05 */
         g->grubbs_crit = mf_grubbs_critical(g->n, 0.05);
         g->grubbs_G = 0;
+        g->outlier = MF_NO_OUTLIER;
         if (g->n >= 3 && g->sd_Pa > 0) {
             size_t kx = 0;
             for (size_t k = 0; k < g->n; k++)
                 if (fabs(x[k] - g->mean_Pa) > fabs(x[kx] - g->mean_Pa))
                     kx = k;
             g->grubbs_G = fabs(x[kx] - g->mean_Pa) / g->sd_Pa;
-            if (g->grubbs_G > g->grubbs_crit && kx < 32)
-                g->outlier[kx] = 1;
+            if (g->grubbs_G > g->grubbs_crit)
+                g->outlier = kx;
         }
         free(x);
         i = j;
     }
     r->room_C = room_C;
-    r->tg_C = isfinite(tg_C) ? tg_C : 55.0;
+    r->tg_C = isfinite(tg_C) ? tg_C : MF_TG_DEFAULT_C;
     if (r->ngroups < 5 || r->nmaterials > 1) {
         *out = r; /* grouped statistics only */
         return MF_OK;
@@ -782,9 +784,14 @@ static int modulus_fit_run(const mf_specimen *spec, size_t n, double room_C,
         o.global = MF_GLOBAL_MULTISTART;
         o.n_starts = 12;
         m->lsq = mf_lsq_result_alloc(n, 4);
-        if (!m->lsq)
-            continue;
-        int rc = mf_lsq_fit(&pb, &o, m->lsq, NULL);
+        if (!m->lsq) {
+            mf_modulus_result_free(r);
+            return mf_fail(err, MF_ENOMEM, "E(T): out of memory");
+        }
+        /* a model that cannot be fitted is not chosen (m->ok); that is
+         * all its error would say, beside the comparison's report */
+        mf_error lerr = {0};
+        int rc = mf_lsq_fit(&pb, &o, m->lsq, &lerr);
         m->ok = rc == MF_OK;
         m->aicc = m->lsq->aicc;
         m->rmse_log = sqrt(m->lsq->chi2 / (double)n);

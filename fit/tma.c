@@ -177,11 +177,11 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
         if (!rs)
             return mf_fail(err, MF_ENOMEM, "out of memory");
         int rc = mf_lsq_fit(&ps, &o, rs, err);
-        if (rc == MF_OK || rc == MF_ENOCONV || rc == MF_ESINGULAR)
+        if (mf_lsq_ran(rc))
             for (int k = 0; k < 5; k++)
                 m->par[k].value = rs->value[k];
         mf_lsq_result_free(rs);
-        if (rc != MF_OK && rc != MF_ENOCONV && rc != MF_ESINGULAR)
+        if (!mf_lsq_ran(rc))
             return rc;
         o.global = MF_GLOBAL_NONE;
     }
@@ -193,7 +193,7 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
     if (!m->lsq)
         return mf_fail(err, MF_ENOMEM, "out of memory");
     int rc = mf_lsq_fit(&pb, &o, m->lsq, err);
-    if (rc != MF_OK && rc != MF_ENOCONV && rc != MF_ESINGULAR)
+    if (!mf_lsq_ran(rc))
         return rc;
     m->bic = m->lsq->bic;
     return MF_OK;

@@ -22,13 +22,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "matfit/hyperelastic.h"
+#include "matfit/ogden.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 
-#define FLOOR 1e-3 /* m, the layer covering the chambers (assumption) */
 
 enum { SIL, CPLA, RIBBED };
 
@@ -43,7 +42,8 @@ static int parts(const mf_actuator *a, double w_cpla, double t_cpla,
 {
     double W = a->sheet_width_mm * 1e-3, b = a->encap_below_mm * 1e-3,
            m = a->encap_above_mm * 1e-3, t = t_cpla * 1e-3, w = w_cpla * 1e-3,
-           R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3;
+           R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3,
+           floor_m = a->chamber_floor_mm * 1e-3;
     int k = 0;
     p[k++] = (struct part){W * b, b / 2, W * b * b * b / 12, SIL};
     p[k++] = (struct part){w * t, b + t / 2, w * t * t * t / 12, CPLA};
@@ -51,10 +51,10 @@ static int parts(const mf_actuator *a, double w_cpla, double t_cpla,
         p[k++] = (struct part){(W - w) * t, b + t / 2, (W - w) * t * t * t / 12, SIL};
     p[k++] = (struct part){W * m, b + t + m / 2, W * m * m * m / 12, SIL};
     double y0 = b + t + m;
-    p[k++] = (struct part){W * FLOOR, y0 + FLOOR / 2, W * FLOOR * FLOOR * FLOOR / 12, SIL};
+    p[k++] = (struct part){W * floor_m, y0 + floor_m / 2, W * floor_m * floor_m * floor_m / 12, SIL};
     /* half-discs: area πR²/2, centroid 4R/(3π) above the flat side, own
      * second moment (π/8 − 8/(9π))R⁴ */
-    double yb = y0 + FLOOR;
+    double yb = y0 + floor_m;
     double Ab = M_PI * R * R / 2, cb = 4 * R / (3 * M_PI);
     double Ib = (M_PI / 8 - 8 / (9 * M_PI)) * R * R * R * R;
     double Ac = M_PI * r * r / 2, cc = 4 * r / (3 * M_PI);
@@ -115,14 +115,15 @@ static void width_at(const mf_actuator *a, double w_mm, double t_mm, double y,
 {
     double W = a->sheet_width_mm * 1e-3, b = a->encap_below_mm * 1e-3,
            m = a->encap_above_mm * 1e-3, t = t_mm * 1e-3, w = w_mm * 1e-3,
-           R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3;
+           R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3,
+           floor_m = a->chamber_floor_mm * 1e-3;
     *w_cpla = 0;
     if (y >= b && y < b + t) {
         *w_cpla = w;
         *w_sil = W - w;
         return;
     }
-    double yb = b + t + m + FLOOR;
+    double yb = b + t + m + floor_m;
     if (y < yb) {
         *w_sil = W;
         return;
@@ -145,7 +146,7 @@ static void nl_resultants(const struct nl *s, double e0, double k, double *N,
                           double *M)
 {
     double top = (s->a->encap_below_mm + s->t_mm + s->a->encap_above_mm +
-                  s->a->body_radius_mm) * 1e-3 + FLOOR;
+                  s->a->body_radius_mm + s->a->chamber_floor_mm) * 1e-3;
     int steps = 600;
     double dy = top / steps;
     *N = *M = 0;

@@ -2,6 +2,7 @@
  * docs/ACTUATOR.md).  Every dimension the paper does not give is an
  * assumption, listed by mf_actuator_assumptions(). */
 #include "matfit/actuator.h"
+#include "matfit/constants.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -15,6 +16,7 @@ void mf_actuator_default(mf_actuator *a)
     a->body_radius_mm = 10;      /* paper */
     a->chamber_radius_mm = 7;    /* assumption */
     a->chamber_fraction = 0.8;   /* assumption */
+    a->chamber_floor_mm = 1.0;   /* assumption */
     a->sheet_width_mm = 20;      /* paper */
     /* assumptions, chosen together so that the model reproduces the
      * paper's three observations with the reference batch's materials:
@@ -59,8 +61,8 @@ const char *mf_actuator_assumptions(void)
            "silicone_cp = 1200 J/(kg*K), silicone_k = 0.20 W/(m*K)\n"
            "cpla_k = 0.30 W/(m*K) (the paper measured it; the value is not "
            "in its text)\n"
-           "the floor covering the chambers: a continuous 1 mm silicone "
-           "layer as wide as the sheet\n";
+           "chamber_floor_mm = 1: the floor covering the chambers, a "
+           "continuous silicone layer as wide as the sheet\n";
 }
 
 int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
@@ -82,7 +84,7 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
     } keys[] = {
 #define K(f) {#f, offsetof(mf_actuator, f)}
         K(length_mm), K(body_radius_mm), K(chamber_radius_mm),
-        K(chamber_fraction), K(sheet_width_mm), K(sheet_thickness_mm),
+        K(chamber_fraction), K(chamber_floor_mm), K(sheet_width_mm), K(sheet_thickness_mm),
         K(hinge_width_mm), K(hinge_thickness_mm), K(hinge_length_mm),
         K(encap_below_mm), K(encap_above_mm), K(body_continuity),
         K(encap_top_exposed), K(silicone_density), K(silicone_cp), K(silicone_k),
@@ -177,7 +179,7 @@ int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
     OR("density", density, 1210.0);
     OR("h", h, 20.0);
     OR("conductivity", k_cpla, a->cpla_k);
-    OR("tg_dsc", tg_C, 55.0);
+    OR("tg_dsc", tg_C, MF_TG_DEFAULT_C);
 #undef OR
     if (mf_params_get(P, "silicone", &q, NULL) == MF_OK && q.is_function &&
         strncmp(q.fn.form, "ogden", 5) == 0) {

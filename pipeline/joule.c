@@ -114,3 +114,14 @@ const mf_fitkind mf_fitkind_joule = {
     .name = "joule", .test = "joule", .opts_size = sizeof(mf_joule_options),
     .opts_default = jopts, .fit = jfit, .free = jfree, .status = jstatus,
     .report = jreport, .json = jjson, .to_params = jparams};
+
+void mf_joule_options_from_params(mf_joule_options *o, const mf_params *P, mf_quantity *rho)
+{
+    mf_quantity q;
+    if (!P)
+        return;
+    if (mf_params_get(P, "resistivity", rho, NULL) == MF_OK)
+        o->resistivity = rho;
+    if (!isfinite(o->tg_C) && mf_params_get(P, "tg_dsc", &q, NULL) == MF_OK)
+        o->tg_C = q.value;
+}

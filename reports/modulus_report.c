@@ -40,8 +40,8 @@ void mf_report_modulus(FILE *out, const mf_modulus_result *r)
             fprintf(out, "%8.2f MPa", G->sd_Pa / 1e6);
         else
             fprintf(out, "%8s    ", "-");
-        for (size_t k = 0; k < G->n && k < 32; k++)
-            if (G->outlier[k])
+        for (size_t k = 0; k < G->n; k++)
+            if (G->outlier == k)
                 fprintf(out, "  OUTLIER %s (G %.2f > %.2f)",
                         strrchr(r->spec[G->first + k].file, '/')
                             ? strrchr(r->spec[G->first + k].file, '/') + 1
@@ -111,9 +111,8 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
         const mf_specimen *s = &r->spec[i];
         int outlier = 0;
         for (size_t g = 0; g < r->ngroups; g++)
-            if (i >= r->groups[g].first && i < r->groups[g].first + r->groups[g].n &&
-                i - r->groups[g].first < 32)
-                outlier = r->groups[g].outlier[i - r->groups[g].first];
+            if (i >= r->groups[g].first && i < r->groups[g].first + r->groups[g].n)
+                outlier = r->groups[g].outlier == i - r->groups[g].first;
         json_array_append_new(
             sp, json_pack("{s:s, s:o, s:o, s:o, s:o, s:o, s:o, s:[o,o], s:o, s:o, s:s, s:s, s:b}",
                           "file", s->file, "temperature_C",

@@ -7,6 +7,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
 
+#include "matfit/fitkind.h"
 #include "matfit/joule.h"
 #include "matfit/resistivity.h"
 #include "synth.h"
@@ -306,7 +307,8 @@ static void test_joule_params_resistivity(void **s)
                      MF_OK);
     mf_joule_options o;
     mf_joule_options_default(&o);
-    o.params = P;
+    mf_quantity rho;
+    mf_joule_options_from_params(&o, P, &rho);
     assert_int_equal(mf_joule_fit(ds, &o, &r, &err), MF_OK);
     assert_close_rel(r->C, tr.C, 0.02);
     assert_close_rel(r->H, tr.H, 0.02);

@@ -386,12 +386,20 @@ static void test_grubbs(void **s)
     assert_int_equal(mf_modulus_fit(sp, 6, 25, 55, &r, NULL), MF_OK);
     assert_int_equal(r->ngroups, 1);
     assert_int_equal(r->groups[0].n, 6);
-    int flagged = 0;
-    for (int k = 0; k < 6; k++)
-        flagged += r->groups[0].outlier[k];
-    assert_int_equal(flagged, 1);
-    assert_int_equal(r->groups[0].outlier[5], 1);
+    assert_int_equal(r->groups[0].outlier, 5); /* the one flagged */
     assert_false(r->fitted); /* one temperature: no E(T) */
+    mf_modulus_result_free(r);
+    /* a group larger than any fixed table: its 40th member still flagged */
+    mf_specimen big[40];
+    memset(big, 0, sizeof big);
+    for (int k = 0; k < 40; k++) {
+        big[k].temperature_C = 25;
+        big[k].modulus_Pa = 1e9 * (1 + 0.01 * ((k % 5) - 2));
+    }
+    big[39].modulus_Pa = 1.4e9;
+    assert_int_equal(mf_modulus_fit(big, 40, 25, 55, &r, NULL), MF_OK);
+    assert_true(r->groups[0].outlier != MF_NO_OUTLIER);
+    assert_true(r->spec[r->groups[0].first + r->groups[0].outlier].modulus_Pa == 1.4e9);
     mf_modulus_result_free(r);
 }
 

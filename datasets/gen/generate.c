@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 
 #include "matfit/actuator.h"
+#include "matfit/constants.h"
 #include "synth.h"
 
 static char outdir[4096];
@@ -379,7 +380,7 @@ static void gen_bending(void)
                 o.hinge_T_each[h] = hot ? Th : a.ambient_C + (near ? 0.25 * (Th - a.ambient_C) : 0);
             }
             mf_bending_row row;
-            mf_bending_predict(&m, &a, &o, psi[k] * 6894.757293168361, sets[s], &row, NULL);
+            mf_bending_predict(&m, &a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
             fprintf(fp, "%g,%d", psi[k], names[s]);
             for (int h = 0; h < MF_HINGES; h++)
                 fprintf(fp, ",%.2f", row.joint_deg[h] + 0.4 + gsl_ran_gaussian(r, 0.5));

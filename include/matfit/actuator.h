@@ -33,6 +33,8 @@ typedef struct mf_actuator {
     double length_mm, body_radius_mm;
     double chamber_radius_mm;     /* assumption: half-disc chamber */
     double chamber_fraction;      /* assumption: share of the length chambered */
+    double chamber_floor_mm;      /* assumption: the silicone layer covering the
+                                   * chambers, as wide as the sheet */
     /* CPLA sheet (paper: 20 × 140 mm), encapsulated in silicone */
     double sheet_width_mm, sheet_thickness_mm;
     /* the hinge: the paper's "local indentations in the flat sheet

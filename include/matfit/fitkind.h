@@ -92,6 +92,11 @@ typedef struct mf_ogden_kind_opts {
     double data_lo, data_hi; /* the fitted data's stretch range */
 } mf_ogden_kind_opts;
 
+/* The Joule fit's inputs from a parameter file: o->resistivity = R(T)
+ * copied into *rho when P has 'resistivity', o->tg_C = tg_dsc when it was
+ * NAN and P has one.  P and rho are the caller's (rho must outlive o). */
+void mf_joule_options_from_params(mf_joule_options *o, const mf_params *P, mf_quantity *rho);
+
 /* dsc: mf_dsc_options; tma: mf_tma_options; resistivity:
  * mf_resistivity_options; joule: mf_joule_options (its params, not owned,
  * may give Tg and R(T) where a recording lacks them). */

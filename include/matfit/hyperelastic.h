@@ -20,8 +20,7 @@
 #include "matfit/dataset.h"
 #include "matfit/lsq.h"
 
-enum mf_mode { MF_UNIAXIAL = 0, MF_EQUIBIAXIAL, MF_PLANAR, MF_NMODES };
-const char *mf_mode_name(int mode);
+#include "matfit/ogden.h"
 
 /* Above this many points the Ogden fit's search over the exponents runs on
  * an evenly strided subset of this size; the coefficients and the joint
@@ -45,12 +44,6 @@ void mf_hyper_data_free(mf_hyper_data *d);
 /* Adds a `uniaxial`-kind file (its `mode` metadata). */
 int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err);
 
-/* Nominal stress of an Ogden model of N terms. */
-double mf_ogden_stress(int mode, int N, const double *mu, const double *alpha,
-                       double lambda);
-/* Stable range: the widest [lo, hi] around 1 where Drucker holds. */
-void mf_ogden_stable_range(int N, const double *mu, const double *alpha,
-                           double *lo, double *hi);
 
 enum mf_hyper_weight { MF_WEIGHT_RELATIVE = 0, MF_WEIGHT_ABSOLUTE };
 

@@ -43,8 +43,11 @@ int mf_joule_simulate(const mf_joule_drive *d, double C, double H, double Ta,
 double mf_linode_step(double T, double a, double b, double dt);
 
 typedef struct mf_joule_options {
-    const mf_params *params; /* resistivity (and tg_dsc) when given */
-    double tg_C;             /* NAN: tg_dsc from params, else 55 */
+    /* R(T) where given (not owned; NULL: the recording's own V/I), the
+     * switch-off temperature (NAN: MF_TG_DEFAULT_C): passed in, the fit
+     * reads no parameter file (mf_joule_options_from_params does) */
+    const mf_quantity *resistivity;
+    double tg_C;
     int fix_ambient;         /* keep Tₐ at the recorded ambient */
     int n_starts;            /* multistart, default 3 */
     int numeric_jacobian;    /* central differences instead of the exact

@@ -94,9 +94,15 @@ mf_lsq_result *mf_lsq_result_alloc(size_t n, size_t np);
 void mf_lsq_result_free(mf_lsq_result *res);
 
 /* Returns res->status, or MF_EINVAL / MF_EDOMAIN / MF_ENOMEM with a message
- * when the problem cannot be started. */
+ * when the problem cannot be started.  The caller owns pb and res; res holds
+ * the outcome whenever mf_lsq_ran(rc). */
 int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt,
                mf_lsq_result *res, mf_error *err);
+/* Non-zero when mf_lsq_fit's return says the fit ran (res holds its
+ * outcome: converged, or flagged MF_ENOCONV / MF_ESINGULAR), zero when it
+ * could not run (the error says why).  The one place that tells the two
+ * apart, so that callers do not list codes. */
+int mf_lsq_ran(int rc);
 
 /* Information criteria from chi-square, n points and k free parameters
  * (lmfit's definitions: AIC = n ln(chi2/n) + 2k, BIC = n ln(chi2/n) + k ln n,

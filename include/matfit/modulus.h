@@ -73,13 +73,16 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
 int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                     mf_specimen *out, mf_error *err);
 
+#define MF_NO_OUTLIER ((size_t)-1)
+
 typedef struct mf_temp_group {
     char material[64];    /* of its specimens */
     double temperature_C;
     size_t n;
     double mean_Pa, sd_Pa;
     size_t first;         /* index of its first specimen (sorted by T) */
-    int outlier[32];      /* Grubbs flags, per member */
+    size_t outlier;       /* the member Grubbs flags (index in the group;
+                           * one at most), MF_NO_OUTLIER when none */
     double grubbs_G, grubbs_crit;
 } mf_temp_group;
 

@@ -3,6 +3,7 @@
  * absolute temperature, Mahieux–Reifsnider's Weibull form (Compos. A 2001)
  * and Gibson's tanh form (Gibson et al., J. Compos. Mater. 2006). */
 #include "matfit/forms.h"
+#include "matfit/ogden.h"
 
 #include <math.h>
 #include <string.h>
@@ -120,12 +121,13 @@ static void g_step(const double *p, double x, double *g)
     g[5] = d * s;
 }
 
-/* Ogden, uniaxial nominal stress at stretch x (Ogden's convention). */
+/* Ogden, uniaxial nominal stress at stretch x (Ogden's convention; the
+ * parameters interleaved μ₁, α₁, μ₂, α₂, ...): the physics of ogden.c. */
 static double ogden_uni(const double *p, int N, double x)
 {
-    double s = 0;
+    double s = 0, lx = log(x);
     for (int i = 0; i < N; i++)
-        s += p[2 * i] * (pow(x, p[2 * i + 1] - 1) - pow(x, -p[2 * i + 1] / 2 - 1));
+        s += p[2 * i] * mf_ogden_basis(MF_UNIAXIAL, p[2 * i + 1], x, lx);
     return s;
 }
 /* ∂/∂μᵢ = x^(αᵢ−1) − x^(−αᵢ/2−1), ∂/∂αᵢ = μᵢ·ln x·(x^(αᵢ−1) + x^(−αᵢ/2−1)/2) */

@@ -1,0 +1,15 @@
+/* matfit — one home for each default and conversion factor that more than
+ * one module uses. */
+#ifndef MATFIT_CONSTANTS_H
+#define MATFIT_CONSTANTS_H
+
+/* Pa per psi (the paper's pressures): 1 lbf/in² = 4.4482216152605 N /
+ * (0.0254 m)² exactly. */
+#define MF_PA_PER_PSI 6894.757293168361
+
+/* The glass transition assumed where neither an option nor the parameter
+ * file (tg_dsc) gives one, °C: the paper's CPLA softens from about 55 °C
+ * (its Figure 8: E falls to 60 % at 55 °C). */
+#define MF_TG_DEFAULT_C 55.0
+
+#endif
