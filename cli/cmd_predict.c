@@ -83,19 +83,9 @@ static int parse_active(const char *arg, unsigned *v, int max)
     const char *p = arg;
     while (*p && n < max) {
         size_t len = strcspn(p, ",");
-        if (len == 4 && strncmp(p, "none", 4) == 0)
-            v[n++] = 0;
-        else {
-            unsigned m = 0;
-            for (size_t i = 0; i < len; i++) {
-                if (p[i] < '1' || p[i] > '0' + MF_HINGES)
-                    return -1;
-                m |= 1u << (p[i] - '1');
-            }
-            if (!len)
-                return -1;
-            v[n++] = m;
-        }
+        if (mf_hinge_set_parse(p, len, &v[n]) != MF_OK)
+            return -1;
+        n++;
         p += len;
         if (*p == ',')
             p++;
@@ -103,18 +93,7 @@ static int parse_active(const char *arg, unsigned *v, int max)
     return n;
 }
 
-static void active_name(unsigned a, char *buf)
-{
-    if (!a) {
-        strcpy(buf, "none");
-        return;
-    }
-    size_t k = 0;
-    for (int h = 0; h < MF_HINGES; h++)
-        if (a & (1u << h))
-            buf[k++] = (char)('1' + h);
-    buf[k] = '\0';
-}
+static void active_name(unsigned a, char *buf) { mf_hinge_set_name(a, buf); }
 
 static int popt(int opt, const char *arg, void *ctx)
 {
@@ -281,7 +260,7 @@ static int heating(struct predict_opts *o, const mf_materials *m,
     return CLI_OK;
 }
 
-/* The bending recording to compare with: rows of pressure, active, angles. */
+/* The comparison with a bending recording (mf_bending_compare), said. */
 static int compare(struct predict_opts *o, const mf_materials *m,
                    const mf_actuator *a, FILE *fp, json_t *doc)
 {
@@ -289,74 +268,47 @@ static int compare(struct predict_opts *o, const mf_materials *m,
     mf_dataset *ds = NULL;
     if (cli_open(o->compare, 0, &ds, &err) != MF_OK)
         return cli_fail(&err);
-    if (strcmp(mf_dataset_kind(ds), "bending") != 0) {
-        cli_msg("%s: test = %s; --compare needs test = bending", o->compare,
-                mf_dataset_kind(ds));
-        mf_dataset_free(ds);
-        return CLI_INPUT;
-    }
-    const double *p = mf_dataset_column(ds, "pressure_psi", &err);
-    const double *act = mf_dataset_column(ds, "active", &err);
-    const double *j[MF_HINGES];
-    for (int h = 0; h < MF_HINGES; h++) {
-        char name[16];
-        snprintf(name, sizeof name, "joint%d_deg", (h + 1) % 10);
-        j[h] = mf_dataset_has(ds, name) ? mf_dataset_column(ds, name, NULL) : NULL;
-    }
-    double ss = 0;
-    size_t cnt = 0;
+    mf_bending_comparison *c = NULL;
+    int rc = mf_bending_compare(m, a, &o->bo, ds, &c, &err);
+    mf_dataset_free(ds);
+    if (rc != MF_OK)
+        return cli_fail(&err);
     json_t *rows = json_array();
     if (fp)
         fprintf(fp, "Comparison with %s:\n    %6s %6s  %-21s  %-21s\n", o->compare,
                 "psi", "active", "recorded (deg)", "predicted (deg)");
-    for (size_t i = 0; i < mf_dataset_rows(ds); i++) {
-        unsigned mask = 0;
-        for (long v = (long)act[i]; v > 0; v /= 10)
-            if (v % 10 >= 1 && v % 10 <= MF_HINGES)
-                mask |= 1u << (v % 10 - 1);
-        mf_bending_row row;
-        if (mf_bending_predict(m, a, &o->bo, p[i] * MF_PA_PER_PSI, mask, &row,
-                               &err) != MF_OK) {
-            mf_dataset_free(ds);
-            json_decref(rows);
-            return cli_fail(&err);
-        }
-        char an[8];
-        active_name(mask, an);
+    for (size_t i = 0; i < c->n; i++) {
+        const mf_bending_compare_row *r = &c->row[i];
+        char an[MF_HINGES + 2];
+        active_name(r->active, an);
         if (fp)
-            fprintf(fp, "    %6.1f %6s ", p[i], an);
+            fprintf(fp, "    %6.1f %6s ", r->pressure_psi, an);
         json_t *rec = json_array(), *pre = json_array();
         for (int h = 0; h < MF_HINGES; h++) {
-            double r = j[h] ? j[h][i] : NAN;
             if (fp)
-                fprintf(fp, " %6.1f", r);
-            json_array_append_new(rec, mf_json_num(r));
-            json_array_append_new(pre, json_real(row.joint_deg[h]));
-            if (isfinite(r)) {
-                ss += (r - row.joint_deg[h]) * (r - row.joint_deg[h]);
-                cnt++;
-            }
+                fprintf(fp, " %6.1f", r->recorded_deg[h]);
+            json_array_append_new(rec, mf_json_num(r->recorded_deg[h]));
+            json_array_append_new(pre, json_real(r->predicted_deg[h]));
         }
         if (fp) {
             fprintf(fp, "  ");
             for (int h = 0; h < MF_HINGES; h++)
-                fprintf(fp, " %6.1f", row.joint_deg[h]);
+                fprintf(fp, " %6.1f", r->predicted_deg[h]);
             fputc('\n', fp);
         }
         json_array_append_new(rows, json_pack("{s:f, s:s, s:o, s:o}", "pressure_psi",
-                                              p[i], "active", an, "recorded_deg",
+                                              r->pressure_psi, "active", an, "recorded_deg",
                                               rec, "predicted_deg", pre));
     }
-    double rms = cnt ? sqrt(ss / cnt) : NAN;
     if (fp)
-        fprintf(fp, "    rms difference %.2f deg over %zu angles\n", rms, cnt);
+        fprintf(fp, "    rms difference %.2f deg over %zu angles\n", c->rms_deg, c->nangles);
     if (doc)
         json_object_set_new(doc, "comparison",
                             json_pack("{s:s, s:o, s:o}", "file", o->compare,
-                                      "rms_deg", mf_json_num(rms), "rows", rows));
+                                      "rms_deg", mf_json_num(c->rms_deg), "rows", rows));
     else
         json_decref(rows);
-    mf_dataset_free(ds);
+    mf_bending_comparison_free(c);
     return CLI_OK;
 }
 

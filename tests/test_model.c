@@ -284,6 +284,31 @@ static void test_cooling_vs_thickness(void **s)
     }
 }
 
+/* Hinge sets as options and recordings write them, both ways. */
+static void test_hinge_sets(void **s)
+{
+    (void)s;
+    unsigned m = 99;
+    assert_int_equal(mf_hinge_set_parse("13", 2, &m), MF_OK);
+    assert_int_equal(m, 5u);
+    assert_int_equal(mf_hinge_set_parse("none", 4, &m), MF_OK);
+    assert_int_equal(m, 0u);
+    assert_int_equal(mf_hinge_set_parse("14", 2, &m), MF_EINPUT); /* no hinge 4 */
+    assert_int_equal(mf_hinge_set_parse("", 0, &m), MF_EINPUT);
+    assert_int_equal(mf_hinge_set_from_number(123, &m), MF_OK);
+    assert_int_equal(m, 7u);
+    assert_int_equal(mf_hinge_set_from_number(0, &m), MF_OK);
+    assert_int_equal(m, 0u);
+    assert_int_equal(mf_hinge_set_from_number(4, &m), MF_EINPUT);
+    assert_int_equal(mf_hinge_set_from_number(1.5, &m), MF_EINPUT);
+    assert_int_equal(mf_hinge_set_from_number(-1, &m), MF_EINPUT);
+    char b[MF_HINGES + 2];
+    mf_hinge_set_name(6u, b);
+    assert_string_equal(b, "23");
+    mf_hinge_set_name(0, b);
+    assert_string_equal(b, "none");
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -293,6 +318,7 @@ int main(void)
         cmocka_unit_test(test_lock),
         cmocka_unit_test(test_heating_closed_form),
         cmocka_unit_test(test_cooling_vs_thickness),
+        cmocka_unit_test(test_hinge_sets),
     };
     return cmocka_run_group_tests_name("model", tests, NULL, NULL);
 }

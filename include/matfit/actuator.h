@@ -174,6 +174,38 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double pressure_Pa,
                     unsigned active, mf_lock_result *r, mf_error *err);
 
+/* ---- hinge sets and the comparison with a bending recording (compare.c) */
+
+/* A hinge set as the options write it: "none" or digits ("13": hinges 1
+ * and 3) in s[0..len); MF_EINPUT for another character. */
+int mf_hinge_set_parse(const char *s, size_t len, unsigned *mask);
+/* The same as a recording's numeric column has it (13; 0: none). */
+int mf_hinge_set_from_number(double v, unsigned *mask);
+/* "none" or the digits, into buf. */
+void mf_hinge_set_name(unsigned mask, char buf[MF_HINGES + 2]);
+
+typedef struct mf_bending_compare_row {
+    double pressure_psi;
+    unsigned active;
+    double recorded_deg[MF_HINGES];  /* NAN where the recording has none */
+    double predicted_deg[MF_HINGES];
+} mf_bending_compare_row;
+
+typedef struct mf_bending_comparison {
+    size_t n;
+    mf_bending_compare_row *row; /* [n] (owned) */
+    double rms_deg;              /* over the recorded angles; NAN: none */
+    size_t nangles;
+} mf_bending_comparison;
+
+/* The model at every row of a `bending` recording ds against its angles.
+ * *out is the caller's (mf_bending_comparison_free); on error it is NULL
+ * and err names the file (and line). */
+int mf_bending_compare(const mf_materials *m, const mf_actuator *a,
+                       const mf_bending_options *o, mf_dataset *ds,
+                       mf_bending_comparison **out, mf_error *err);
+void mf_bending_comparison_free(mf_bending_comparison *c);
+
 /* The hinge temperature under the bending options (heating model). */
 double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
                             const mf_bending_options *o);
