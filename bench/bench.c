@@ -266,10 +266,11 @@ static int fit_rows(const char *kind, mf_dataset *ds)
         mf_hyper_options o;
         mf_hyper_options_default(&o);
         o.terms = 2;
-        mf_hyper_result r;
+        mf_hyper_result r = {0};
         rc = mf_hyper_data_add(&d, ds, &e);
         if (rc == MF_OK)
             rc = mf_hyper_fit(&d, &o, &r, &e);
+        mf_hyper_result_clear(&r);
         mf_hyper_data_free(&d);
     }
     if (rc != MF_OK)
@@ -394,10 +395,10 @@ int main(int argc, char **argv)
             mf_hyper_options o;
             mf_hyper_options_default(&o);
             o.terms = N;
-            mf_hyper_result r;
+            mf_hyper_result r = {0};
             char label[32];
             snprintf(label, sizeof label, "ogden%d_treloar", N);
-            TIME(label, 5, mf_hyper_fit(&d, &o, &r, NULL), "");
+            TIME(label, 5, (mf_hyper_result_clear(&r), mf_hyper_fit(&d, &o, &r, NULL)), "");
             double mu[3], al[3];
             for (int k = 0; k < N; k++) {
                 mu[k] = r.ogden[N - 1].p[2 * k];

@@ -44,7 +44,6 @@ const char cmd_batch_usage[] =
     "  -h, --help            this help\n";
 
 int cmd_predict(int, char **);
-int cmd_diagnose(int, char **);
 int cmd_batch(int, char **);
 
 struct batch_opts {
@@ -81,43 +80,6 @@ static void progress(int k, int total, const char *what)
     } else {
         fprintf(stderr, "matfit batch: [%d/%d] %s\n", k, total, what);
     }
-}
-
-/* The files of a kind in this run (the shared kinds always). */
-static size_t run_files(const mf_batch_files *f, const char *kind, const char *only,
-                        const char *dflt, char **argv)
-{
-    size_t k = 0;
-    for (size_t i = 0; i < f->n; i++) {
-        const char *m = f->file[i].material[0] ? f->file[i].material : dflt;
-        if (strcmp(f->file[i].kind, kind) == 0 &&
-            (!only || strcmp(m, only) == 0 || mf_batch_shared_kind(kind)))
-            argv[k++] = f->file[i].path;
-    }
-    return k;
-}
-
-/* The diagnosis of every Joule recording, text and JSON; non-zero on
- * failure. */
-static int run_diagnosis(const mf_batch_files *f, const char *out, const char *only,
-                         const char *dflt)
-{
-    char dj[4200], dt[4200];
-    snprintf(dj, sizeof dj, "%s/diagnose.json", out);
-    snprintf(dt, sizeof dt, "%s/diagnose.txt", out);
-    char **a = calloc(f->n + 6, sizeof *a);
-    if (!a)
-        return 1;
-    int n = 0;
-    a[n++] = "diagnose";
-    a[n++] = "-o";
-    a[n++] = dt;
-    a[n++] = "--json-out";
-    a[n++] = dj;
-    n += (int)run_files(f, "joule", only, dflt, a + n);
-    int bad = n > 5 && cmd_diagnose(n, a) != CLI_OK;
-    free(a);
-    return bad;
 }
 
 /* The actuator model on the new parameters (heating, bending, lock) and
@@ -170,6 +132,9 @@ static int say_jobs(const mf_batch_result *r)
         if (j->msg[0])
             cli_msg("%s", j->msg);
     }
+    for (size_t i = 0; i < r->ndiag; i++)
+        if (r->diag[i].msg[0])
+            cli_msg("%s", r->diag[i].msg);
     if (r->msg[0])
         cli_msg("%s", r->msg);
     return r->bad;
@@ -192,8 +157,10 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     o.filler_fraction = strtod(bo->filler, NULL);
     o.read = &cli_read_global.o;
     o.json = !bo->params_only;
-    int total = bo->params_only ? 1 : bo->no_report ? 3 : 4, step = 0;
-    progress(++step, total, "fits and parameter file");
+    o.diagnose = !bo->params_only;
+    int total = bo->params_only ? 1 : bo->no_report ? 2 : 3, step = 0;
+    progress(++step, total, bo->params_only ? "fits and parameter file"
+                                            : "fits, parameter file and diagnosis");
     mf_batch_result *r = NULL;
     mf_error err = {0};
     if (mf_batch_run(files, &o, &r, &err) == MF_ENOMEM && !r)
@@ -204,8 +171,6 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     snprintf(params, sizeof params, "%s", r->params_path);
     mf_batch_result_free(r);
     if (!bo->params_only) {
-        progress(++step, total, "diagnosis");
-        bad |= run_diagnosis(files, out, only, dflt);
         progress(++step, total, "actuator model");
         if (have_params)
             bad |= run_actuator(files, out, params);

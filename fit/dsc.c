@@ -17,7 +17,6 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static void warn(mf_dsc_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 void mf_dsc_options_default(mf_dsc_options *o)
 {
@@ -33,6 +32,7 @@ void mf_dsc_result_free(mf_dsc_result *r)
 {
     if (!r)
         return;
+    mf_warnings_free(&r->warnings);
     free(r->T);
     free(r->y);
     free(r->ys);
@@ -249,7 +249,7 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
         mf_lack_of_fit lof;
         mf_lack_of_fit_eval(res->resid, sd.n, r->noise, &lof);
         if (lof.systematic)
-            warn(r, "lack of fit at the glass transition: the step model's residuals "
+            mf_warn(&r->warnings, MF_SEV_WARNING, "tg_dsc", "lack of fit at the glass transition: the step model's residuals "
                     "are %.1f times the noise, structured (runs z %.1f), worst at "
                     "%.1f-%.1f degC (two overlapping steps, or an event inside the "
                     "window: --tg-before/--tg-after set the baselines)",
@@ -721,20 +721,6 @@ out:
 
 /* ---- the whole analysis --------------------------------------------- */
 
-/* Appends a warning to r->warnings ("; "-separated). */
-static void warn(mf_dsc_result *r, const char *fmt, ...)
-{
-    size_t l = strlen(r->warnings);
-    if (l + 4 >= sizeof r->warnings)
-        return;
-    if (l)
-        l += (size_t)snprintf(r->warnings + l, sizeof r->warnings - l, "; ");
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(r->warnings + l, sizeof r->warnings - l, fmt, ap);
-    va_end(ap);
-}
-
 static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                    mf_error *err)
 {
@@ -933,14 +919,14 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     int pla = mat && (strstr(mat, "PLA") || strstr(mat, "pla"));
     if (r->nevents && isfinite(r->xc) && (r->xc < 0 || r->xc > 1)) {
         r->xc_invalid = 1;
-        warn(r, "crystallinity %.3g is outside [0, 1]: dH100 = %g J/g%s or the filler "
+        mf_warn(&r->warnings, MF_SEV_WARNING, "crystallinity", "crystallinity %.3g is outside [0, 1]: dH100 = %g J/g%s or the filler "
                 "fraction %g does not describe this sample (--dh100, --filler-fraction set "
                 "them); not written to a parameter file",
              r->xc, opt->dh100, opt->dh100_set ? "" : " (PLA's, the default)",
              opt->filler_fraction);
     }
     if (r->nevents && !opt->dh100_set && mat && !pla)
-        warn(r, "dH100 defaulted to PLA's 93 J/g for material '%s': --dh100 sets the "
+        mf_warn(&r->warnings, MF_SEV_NOTE, "crystallinity", "dH100 defaulted to PLA's 93 J/g for material '%s': --dh100 sets the "
                 "sample's own", mat);
     if (r->tg.found)
         fit_cp(r, rg, nr);

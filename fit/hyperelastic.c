@@ -183,12 +183,11 @@ static void lack_of_fit(const mf_hyper_data *d, mf_hyper_result *r)
         mf_lack_of_fit lof;
         mf_lack_of_fit_eval(res, c, c >= 10 ? mf_noise_sd_diff2(y, c) : 0, &lof);
         if (lof.systematic) {
-            size_t l = strlen(r->warnings);
-            snprintf(r->warnings + l, sizeof r->warnings - l,
-                     "%slack of fit (%s): residuals %.1f times the noise, structured (runs "
-                     "z %.1f), worst at stretch %.3g-%.3g: Ogden N = %d does not follow "
-                     "these data to their noise",
-                     l ? "; " : "", mf_mode_name(mode), lof.ratio, lof.runs_z,
+            mf_warn(&r->warnings, MF_SEV_WARNING, "silicone",
+                    "lack of fit (%s): residuals %.1f times the noise, structured (runs "
+                    "z %.1f), worst at stretch %.3g-%.3g: Ogden N = %d does not follow "
+                    "these data to their noise",
+                    mf_mode_name(mode), lof.ratio, lof.runs_z,
                      d->stretch[at[lof.worst_a]], d->stretch[at[lof.worst_b]], m->N);
         }
         free(res);
@@ -718,7 +717,7 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
         mf_hyper_options_default(&defo);
         o = &defo;
     }
-    memset(r, 0, sizeof *r);
+    memset(r, 0, sizeof *r); /* the caller clears a used one first */
     r->weight = o->weight;
     char fb[1200];
     if (d->n < 4)
@@ -764,7 +763,7 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
         int m = d->count[MF_UNIAXIAL] ? MF_UNIAXIAL
                                       : (d->count[MF_EQUIBIAXIAL] ? MF_EQUIBIAXIAL
                                                                   : MF_PLANAR);
-        snprintf(r->warnings, sizeof r->warnings,
+        mf_warn(&r->warnings, MF_SEV_NOTE, "silicone",
                  "fitted to %s data only: the other modes are extrapolations "
                  "the data do not constrain (check them with --validate)",
                  mf_mode_name(m));
@@ -781,4 +780,9 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
     int rc = hyper_fit_run(d, o, r, err);
     MF_GUARD_END;
     return rc;
+}
+
+void mf_hyper_result_clear(mf_hyper_result *r)
+{
+    mf_warnings_free(&r->warnings);
 }

@@ -176,6 +176,7 @@ void mf_joule_result_free(mf_joule_result *r)
 {
     if (!r)
         return;
+    mf_warnings_free(&r->warnings);
     free(r->t);
     free(r->T);
     free(r->Tmodel);
@@ -285,7 +286,7 @@ static void judge(mf_joule_result *r, const mf_joule_options *opt, const char *p
     mf_lack_of_fit lof;
     mf_lack_of_fit_eval(r->lsq->resid, r->n, r->noise_sd, &lof);
     if (r->status == MF_OK && r->floor_ratio > 3)
-        snprintf(r->warnings, sizeof r->warnings,
+        mf_warn(&r->warnings, MF_SEV_WARNING, "heat_capacity",
                  "rmse %.3g K is %.1f times the noise floor (%.3g K), worst between t = "
                  "%.4g and %.4g s: the lumped model misses something; 'matfit diagnose "
                  "%s' locates it and names the physics",
@@ -499,11 +500,10 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
         /* both given: mass_g is used; a contradiction is said */
         double mv = dens * L * W * th * 1e3;
         if (fabs(mv - mass_g) > 0.05 * mass_g) {
-            size_t l = strlen(r->warnings);
-            snprintf(r->warnings + l, sizeof r->warnings - l,
-                     "%smass_g = %.4g g and density_kg_m3 x volume = %.4g g disagree by %.0f %%: "
-                     "mass_g is used",
-                     l ? "; " : "", mass_g, mv, 100 * fabs(mv - mass_g) / mass_g);
+            mf_warn(&r->warnings, MF_SEV_WARNING, "specific_heat",
+                    "mass_g = %.4g g and density_kg_m3 x volume = %.4g g disagree by %.0f %%: "
+                    "mass_g is used",
+                    mass_g, mv, 100 * fabs(mv - mass_g) / mass_g);
         }
     }
 

@@ -621,6 +621,7 @@ void mf_modulus_result_free(mf_modulus_result *r)
 {
     if (!r)
         return;
+    mf_warnings_free(&r->warnings);
     free(r->spec);
     free(r->groups);
     for (int k = 0; k < MF_ET_MODELS; k++)
@@ -672,7 +673,7 @@ static void et_lack_of_fit(mf_modulus_result *r, const mf_form *f, const double 
     free(mean);
     r->et_chi2_red = g_used > 4 ? chi2 / (double)(g_used - 4) : NAN;
     if (r->et_chi2_red > 9)
-        snprintf(r->warnings, sizeof r->warnings,
+        mf_warn(&r->warnings, MF_SEV_WARNING, "E",
                  "lack of fit of E(T): the %s model misses the test temperatures' mean "
                  "moduli by %.1f of their standard errors on average (reduced chi-square "
                  "%.3g), worst at %.4g degC (%.1f): the data hold more than one "

@@ -79,6 +79,7 @@ void mf_tma_result_free(mf_tma_result *r)
 {
     if (!r)
         return;
+    mf_warnings_free(&r->warnings);
     free(r->T);
     free(r->eps);
     mf_lsq_result_free(r->sharp.lsq);
@@ -308,7 +309,7 @@ static void honesty(mf_tma_result *r)
     r->lof_ratio = lof.ratio;
     r->lof_runs_z = lof.runs_z;
     if (r->status == MF_OK && lof.systematic)
-        snprintf(r->warnings, sizeof r->warnings,
+        mf_warn(&r->warnings, MF_SEV_WARNING, "cte_above",
                  "lack of fit: residuals %.1f times the noise floor, structured (runs z "
                  "%.1f), worst between %.1f and %.1f degC: the two-line model misses "
                  "something there ('matfit diagnose' names TMA mechanisms)",

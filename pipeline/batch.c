@@ -17,6 +17,7 @@
 
 #include "matfit/atomic.h"
 #include "matfit/guard.h"
+#include "matfit/report_diagnose.h"
 
 /* ---- discovery ---------------------------------------------------------- */
 
@@ -275,6 +276,7 @@ void mf_batch_options_default(mf_batch_options *o)
     o->filler_fraction = 0.2;
     o->reports = 1;
     o->json = 1;
+    o->diagnose = 1;
 }
 
 struct run {
@@ -319,6 +321,32 @@ static void run_job(struct run *u, mf_batch_job *j, const char **paths)
         j->set->kind = j->kind; /* the real kind, for the reports */
 }
 
+/* The diagnosis of every Joule recording (the batch's own reading, no
+ * parameter file: the recording's own calibration). */
+static void run_diagnoses(struct run *u, const char **paths)
+{
+    size_t n = files_of(u, "joule", paths);
+    mf_batch_result *r = u->r;
+    if (!n || !(r->diag = calloc(n, sizeof *r->diag)))
+        return; /* none, or said below (ndiag 0 with Joule files: out of memory) */
+    r->ndiag = n;
+    for (size_t i = 0; i < n; i++) {
+        mf_batch_diagnosis *d = &r->diag[i];
+        mf_error err = {0};
+        d->path = paths[i];
+        if (mf_dataset_open(d->path, u->o->read, 0, &d->ds, &err) != MF_OK ||
+            mf_diag_joule_alloc(d->ds, NULL, 0, &d->joule, &d->m, &err) != MF_OK ||
+            mf_diagnose(&d->m, &d->r, &err) != MF_OK) {
+            mf_error_at(&err, d->path);
+            snprintf(d->msg, sizeof d->msg, "%s", err.msg);
+            d->r = NULL;
+        }
+    }
+}
+
+/* The job index of the diagnosis in the workers' lists (after the fits). */
+enum { DIAGNOSIS = 100 };
+
 struct worker {
     struct run *u;
     const int *mine; /* job indices, −1 ended */
@@ -329,8 +357,30 @@ static void *work(void *arg)
 {
     struct worker *w = arg;
     for (const int *i = w->mine; *i >= 0; i++)
-        run_job(w->u, &w->u->r->job[*i], w->paths);
+        if (*i == DIAGNOSIS)
+            run_diagnoses(w->u, w->paths);
+        else
+            run_job(w->u, &w->u->r->job[*i], w->paths);
     return NULL;
+}
+
+/* A JSON document (taken) to path, atomically; MF_OK or the error. */
+static int write_json(const char *path, json_t *doc, mf_error *err)
+{
+    mf_atomic a;
+    int rc = doc ? mf_atomic_open(&a, path, err)
+                 : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    if (rc == MF_OK) {
+        if (json_dumpf(doc, a.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0 ||
+            fputc('\n', a.fp) == EOF) {
+            mf_atomic_abort(&a);
+            rc = mf_fail(err, MF_EIO, "%s: cannot write", path);
+        } else {
+            rc = mf_atomic_commit(&a, err);
+        }
+    }
+    json_decref(doc);
+    return rc;
 }
 
 /* OUT/<kind>.txt and .json of one job; MF_OK or MF_EIO with j->msg. */
@@ -353,26 +403,55 @@ static int write_reports(const struct run *u, mf_batch_job *j)
     }
     if (u->o->json) {
         snprintf(path, sizeof path, "%s/%s.json", u->o->out, j->kind->name);
-        json_t *doc = mf_fitset_json(j->set);
-        mf_atomic a;
-        int rc = doc ? mf_atomic_open(&a, path, &err)
-                     : mf_fail(&err, MF_ENOMEM, "%s: out of memory", path);
-        if (rc == MF_OK) {
-            if (json_dumpf(doc, a.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0 ||
-                fputc('\n', a.fp) == EOF) {
-                mf_atomic_abort(&a);
-                rc = mf_fail(&err, MF_EIO, "%s: cannot write", path);
-            } else {
-                rc = mf_atomic_commit(&a, &err);
-            }
-        }
-        json_decref(doc);
+        int rc = write_json(path, mf_fitset_json(j->set), &err);
         if (rc != MF_OK) {
             snprintf(j->msg, sizeof j->msg, "%s", err.msg);
             return rc;
         }
     }
     return MF_OK;
+}
+
+/* OUT/diagnose.txt (each recording's) and OUT/diagnose.json (one
+ * recording: its document; several: the array), as `matfit diagnose`
+ * writes them; MF_OK or the error in msg. */
+static int write_diagnoses(const struct run *u, char *msg, size_t nmsg)
+{
+    const mf_batch_result *r = u->r;
+    char path[4300];
+    mf_error err = {0};
+    int rc = MF_OK;
+    if (u->o->reports) {
+        snprintf(path, sizeof path, "%s/diagnose.txt", u->o->out);
+        mf_atomic a;
+        if ((rc = mf_atomic_open(&a, path, &err)) == MF_OK) {
+            for (size_t i = 0; i < r->ndiag; i++) {
+                if (!r->diag[i].r)
+                    continue; /* said by the caller (diag[i].msg) */
+                fprintf(a.fp, "== %s\n", r->diag[i].path);
+                mf_report_diagnose(a.fp, &r->diag[i].m, r->diag[i].r);
+            }
+            rc = mf_atomic_commit(&a, &err);
+        }
+    }
+    if (rc == MF_OK && u->o->json) {
+        snprintf(path, sizeof path, "%s/diagnose.json", u->o->out);
+        json_t *all = json_array();
+        for (size_t i = 0; all && i < r->ndiag; i++) {
+            if (!r->diag[i].r)
+                continue;
+            json_t *doc = mf_report_diagnose_json(&r->diag[i].m, r->diag[i].r);
+            json_object_set_new(doc, "file", json_string(r->diag[i].path));
+            json_array_append_new(all, doc);
+        }
+        json_t *doc = json_array_size(all) == 1 ? json_incref(json_array_get(all, 0))
+                                                : json_incref(all);
+        json_decref(all);
+        rc = write_json(path, doc, &err);
+    }
+    if (rc != MF_OK)
+        snprintf(msg, nmsg, "%s", err.msg);
+    return rc;
 }
 
 static mf_batch_job *job_of(mf_batch_result *r, const mf_fitkind *k)
@@ -416,18 +495,22 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
     /* Two workers, each a fixed list: DSC, TMA, Ogden on one (DSC first,
      * so its Tg is ready early); the specimens, Joule, resistivity on the
      * other.  One worker: all of them in turn. */
-    static const int w0[] = {0, 3, 5, -1}, w1[] = {1, 2, 4, -1}, all[] = {0, 1, 2, 3, 4, 5, -1};
+    /* the diagnosis (the longest job after the specimens) beside them */
+    static const int w0[] = {0, 3, 5, DIAGNOSIS, -1}, w1[] = {1, 2, 4, -1},
+                     all[] = {0, 1, 2, 3, 4, 5, DIAGNOSIS, -1},
+                     w0_fits[] = {0, 3, 5, -1}, all_fits[] = {0, 1, 2, 3, 4, 5, -1};
     /* the lists name mf_fitkinds' order */
     assert(nk == 6 && mf_fitkinds[0] == &mf_fitkind_dsc && mf_fitkinds[1] == &mf_fitkind_modulus &&
            mf_fitkinds[2] == &mf_fitkind_joule && mf_fitkinds[3] == &mf_fitkind_tma &&
            mf_fitkinds[4] == &mf_fitkind_resistivity && mf_fitkinds[5] == &mf_fitkind_ogden);
     int threads = o->threads == 1 ? 1 : 2;
     pthread_t th;
-    struct worker wa = {&u, threads == 2 ? w0 : all, paths},
+    const int *one = o->diagnose ? all : all_fits, *first = o->diagnose ? w0 : w0_fits;
+    struct worker wa = {&u, threads == 2 ? first : one, paths},
                   wb = {&u, w1, paths + (files->n ? files->n : 1)};
     int started = threads == 2 && pthread_create(&th, NULL, work, &wb) == 0;
     if (threads == 2 && !started)
-        wa.mine = all; /* no second thread: every job here */
+        wa.mine = one; /* no second thread: every job here */
     work(&wa);
     if (started)
         pthread_join(th, NULL);
@@ -460,6 +543,20 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
             jm->set->bad = 1;
             jm->status = MF_EINPUT;
         }
+    }
+    /* the diagnoses: each said where it failed, then their reports */
+    if (o->diagnose) {
+        size_t njoule = files_of(&u, "joule", paths);
+        if (njoule && !r->ndiag) {
+            snprintf(r->msg, sizeof r->msg, "batch: the diagnosis: out of memory");
+            r->bad = 1;
+        }
+        for (size_t i = 0; i < r->ndiag; i++)
+            if (!r->diag[i].r)
+                r->bad = 1;
+        if (r->ndiag && (o->reports || o->json) &&
+            write_diagnoses(&u, r->msg, sizeof r->msg) != MF_OK)
+            r->bad = 1;
     }
     /* reports, then the quantities in the fixed order */
     int nq = 0;
@@ -521,6 +618,12 @@ void mf_batch_result_free(mf_batch_result *r)
         mf_fitkind_opts_free(r->job[i].kind, r->job[i].opts);
     }
     free(r->job);
+    for (size_t i = 0; i < r->ndiag; i++) {
+        mf_diag_result_free(r->diag[i].r);
+        mf_diag_joule_free(r->diag[i].joule);
+        mf_dataset_free(r->diag[i].ds);
+    }
+    free(r->diag);
     mf_params_free(r->params);
     free(r);
 }

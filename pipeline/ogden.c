@@ -51,11 +51,10 @@ static int ocombine(void *const *res, mf_dataset *const *ds, size_t n,
     for (size_t i = 0; rc == MF_OK && i < n; i++) {
         const char *sm = mf_dataset_meta_string(ds[i], "strain_measurement");
         if (sm && strcmp(sm, "crosshead") == 0) {
-            size_t l = strlen(oc->res.warnings);
-            snprintf(oc->res.warnings + l, sizeof oc->res.warnings - l,
-                     "%s%s: strain from the crosshead (grips and shoulders "
-                     "included): stretches overstated, moduli understated",
-                     l ? "; " : "", mf_dataset_path(ds[i]));
+            mf_warn(&oc->res.warnings, MF_SEV_WARNING, "silicone",
+                    "%s: strain from the crosshead (grips and shoulders "
+                    "included): stretches overstated, moduli understated",
+                    mf_dataset_path(ds[i]));
         }
     }
     return rc;
@@ -131,6 +130,7 @@ static void oclear(void *opts)
 {
     mf_ogden_kind_opts *o = opts;
     mf_hyper_data_free(&o->validate);
+    mf_hyper_result_clear(&o->res);
 }
 
 const mf_fitkind mf_fitkind_ogden = {

@@ -44,8 +44,7 @@ void mf_report_dsc(FILE *out, const mf_dsc_result *r)
                 r->cp_par[0], r->cp_par[2]);
     if (r->notes[0])
         fprintf(out, "Note: %s\n", r->notes);
-    if (r->warnings[0])
-        fprintf(out, "WARNING: %s\n", r->warnings);
+    mf_report_warnings(out, &r->warnings);
 }
 
 static json_t *line_json(const double *l)
@@ -102,13 +101,7 @@ json_t *mf_report_dsc_json(const mf_dsc_result *r)
                     r->cp_par[3], r->cp_par[4], r->cp_par[5], "range_C",
                     r->cp_range[0], r->cp_range[1], "unit", "J/(kg*K)")
         : json_null();
-    json_t *warnings = json_array();
-    for (const char *p = r->warnings; *p;) {
-        const char *e = strstr(p, "; ");
-        size_t l = e ? (size_t)(e - p) : strlen(p);
-        json_array_append_new(warnings, json_stringn(p, l));
-        p += l + (e ? 2 : 0);
-    }
+    json_t *warnings = mf_report_warnings_json(&r->warnings);
     return json_pack("{s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o, s:b}, s:o, s:o, s:o}",
                      "mass_mg", mf_json_num(r->mass_mg), "rate_C_per_min",
                      mf_json_num(r->rate_K_s * 60), "noise_W_per_g",

@@ -39,8 +39,7 @@ void mf_report_hyper(FILE *out, const mf_hyper_result *r,
     fprintf(out, "Incompressible hyperelastic fit, %s residuals; convention: "
                  "%s\n",
             r->weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute", convention);
-    if (r->warnings[0])
-        fprintf(out, "WARNING: %s\n", r->warnings);
+    mf_report_warnings(out, &r->warnings);
     const mf_hyper_model *b = &r->ogden[r->best];
     fprintf(out, "Chosen: Ogden N = %d\n", b->N);
     for (int k = 0; k < b->N; k++)
@@ -120,7 +119,7 @@ json_t *mf_report_hyper_json(const mf_hyper_result *r, const mf_hyper_data *vali
             json_array_append_new(alts, model_json(&r->cmp[k]));
     json_t *doc = json_pack(
         "{s:s, s:i, s:s, s:o, s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o}, s:o, "
-        "s:o, s:s}",
+        "s:o, s:o}",
         "convention", convention, "terms", b->N, "weight",
         r->weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute", "mu_Pa", mu,
         "mu_stderr", smu, "alpha", al, "alpha_stderr", sal,
@@ -128,7 +127,7 @@ json_t *mf_report_hyper_json(const mf_hyper_result *r, const mf_hyper_data *vali
         "initial_shear_modulus_stderr", mf_json_num(b->se_mu0), "stable_range",
         "stretch_min", mf_json_num(b->stable_lo), "stretch_max",
         mf_json_num(b->stable_hi), "mode_relative_rms", modes, "models", alts,
-        "warnings", r->warnings);
+        "warnings", mf_report_warnings_json(&r->warnings));
     if (validate && validate->n) {
         double e[MF_NMODES];
         validation(b, validate, e);

@@ -16,8 +16,7 @@ void mf_report_joule(FILE *out, const mf_joule_result *r)
     fprintf(out, "    time constant C/H = %.4g s\n", r->C / r->H);
     fprintf(out, "    rmse %.4g degC against a noise floor of %.4g degC\n",
             r->rmse, r->noise_sd);
-    if (r->warnings[0])
-        fprintf(out, "WARNING: %s\n", r->warnings);
+    mf_report_warnings(out, &r->warnings);
     fprintf(out, "Closed forms for the recorded drive (%.4g A):\n",
             r->drive_current);
     if (isfinite(r->steady_C))
@@ -62,10 +61,7 @@ json_t *mf_report_joule_json(const mf_joule_result *r)
                                        : json_null(),
         "mass_kg", mf_json_num(r->mass_kg), "power", r->power_source, "fit",
         mf_report_lsq_json(r->lsq));
-    json_t *w = json_array();
-    if (r->warnings[0])
-        json_array_append_new(w, json_string(r->warnings));
-    json_object_set_new(doc, "warnings", w);
+    json_object_set_new(doc, "warnings", mf_report_warnings_json(&r->warnings));
     json_object_set_new(doc, "floor_ratio", mf_json_num(r->floor_ratio));
     return doc;
 }

@@ -58,8 +58,7 @@ void mf_report_modulus(FILE *out, const mf_modulus_result *r)
                          "and a converged model.\n");
         return;
     }
-    if (r->warnings[0])
-        fprintf(out, "WARNING: %s\n", r->warnings);
+    mf_report_warnings(out, &r->warnings);
     fprintf(out, "E(T) in log E, models by AICc:\n");
     for (int k = 0; k < MF_ET_MODELS; k++) {
         const mf_et_model *m = &r->models[k];
@@ -153,9 +152,7 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
                 json_array_append_new(alt, model_json(&r->models[k]));
         json_object_set_new(model, "alternatives", alt);
     }
-    json_t *warnings = json_array();
-    if (r->warnings[0])
-        json_array_append_new(warnings, json_string(r->warnings));
+    json_t *warnings = mf_report_warnings_json(&r->warnings);
     return json_pack("{s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
                      "s:o}}",
                      "warnings", warnings,

@@ -35,8 +35,7 @@ void mf_report_tma(FILE *out, const mf_tma_result *r)
             r->below_range[0], r->below_range[1], r->above_range[0],
             r->above_range[1], r->e831_below * 1e6, r->e831_above * 1e6);
     fprintf(out, "    rmse %.3g um; %s\n", r->rmse_um, r->reason);
-    if (r->warnings[0])
-        fprintf(out, "WARNING: %s\n", r->warnings);
+    mf_report_warnings(out, &r->warnings);
 }
 
 static json_t *checks_json(const mf_tma_result *r);
@@ -59,10 +58,7 @@ json_t *mf_report_tma_json(const mf_tma_result *r)
         "bic", "sharp", mf_json_num(r->sharp.bic), "blended",
         mf_json_num(r->blended.bic), "fit", mf_report_lsq_json(r->best->lsq));
     json_object_set_new(doc, "checks", checks_json(r));
-    json_t *w = json_array();
-    if (r->warnings[0])
-        json_array_append_new(w, json_string(r->warnings));
-    json_object_set_new(doc, "warnings", w);
+    json_object_set_new(doc, "warnings", mf_report_warnings_json(&r->warnings));
     return doc;
 }
 

@@ -354,7 +354,7 @@ expect 1 "ogden on a tensile file" "$M" ogden "$R/tensile/tensile_25C_1.csv"
 if [ -d "$SHARED/external/treloar" ]; then
     TR="$SHARED/external/treloar"
     expect 0 "ogden treloar uniaxial only, validated" "$M" ogden "$TR/treloar_uniaxial.csv" --validate "$TR/treloar_equibiaxial.csv" --validate "$TR/treloar_planar.csv"
-    has "$T/out" "WARNING: fitted to uniaxial data only" "uniaxial-only warning"
+    has "$T/out" "Note: fitted to uniaxial data only" "uniaxial-only warning"
     has "$T/out" "predicted badly" "uniaxial-only fit predicts other modes badly"
     expect 0 "ogden treloar joint" "$M" ogden --terms 3 "$TR"/treloar_*.csv
 fi

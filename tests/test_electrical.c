@@ -150,7 +150,7 @@ static void test_joule_truth(void **s)
             print_error("case %d: %s (C %g/%g H %g/%g)\n", k, r->reason, r->C,
                         tr.C, r->H, tr.H);
         assert_int_equal(r->status, MF_OK);
-        assert_string_equal(r->warnings, ""); /* silent at the noise floor */
+        assert_string_equal(mf_warnings_str(&r->warnings), ""); /* silent at the noise floor */
         assert_close_rel(r->C, tr.C, 0.02);
         assert_close_rel(r->H, tr.H, 0.02);
         assert_close_rel(r->c, tr.c, 0.02);
@@ -253,7 +253,7 @@ static void test_joule_support(void **s)
             if (!(r->floor_ratio > 3))
                 print_error("case %d: floor ratio %g\n", k, r->floor_ratio);
             assert_true(r->floor_ratio > 3);
-            assert_non_null(strstr(r->warnings, "matfit diagnose"));
+            assert_non_null(strstr(mf_warnings_str(&r->warnings), "matfit diagnose"));
         }
         mf_joule_result_free(r);
         mf_dataset_free(dr);

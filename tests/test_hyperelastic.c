@@ -67,7 +67,7 @@ static void test_truth(void **s)
         mf_hyper_options o;
         mf_hyper_options_default(&o);
         o.terms = 2;
-        mf_hyper_result r;
+        mf_hyper_result r = {0};
         mf_error e = {0};
         assert_int_equal(mf_hyper_fit(&d, &o, &r, &e), MF_OK);
         const mf_hyper_model *m = &r.ogden[1];
@@ -86,17 +86,19 @@ static void test_truth(void **s)
         assert_true(m->p[0] * m->p[1] >= 0 && m->p[2] * m->p[3] >= 0);
         /* the right model at the data's noise: no lack of fit said */
         if (r.best == 1)
-            assert_null(strstr(r.warnings, "lack of fit"));
+            assert_null(strstr(mf_warnings_str(&r.warnings), "lack of fit"));
         /* one term where two are needed (the stiffening term large): said,
          * located at the stretches where it departs */
         if (!joint && p.mu[1] * p.alpha[1] > 0.05 * p.mu[0] * p.alpha[0]) {
             o.terms = 1;
+            mf_hyper_result_clear(&r);
             assert_int_equal(mf_hyper_fit(&d, &o, &r, &e), MF_OK);
             if (r.best == 0 && r.ogden[0].rel_rms > 10 * p.noise_rel) {
-                assert_non_null(strstr(r.warnings, "lack of fit"));
+                assert_non_null(strstr(mf_warnings_str(&r.warnings), "lack of fit"));
                 provoked++;
             }
         }
+        mf_hyper_result_clear(&r);
         mf_hyper_data_free(&d);
     }
     assert_true(provoked > 0); /* the warning was provoked, not only allowed */
@@ -122,7 +124,7 @@ static void test_treloar(void **s)
     mf_hyper_options o;
     mf_hyper_options_default(&o);
     o.terms = 3;
-    mf_hyper_result r;
+    mf_hyper_result r = {0};
     assert_int_equal(mf_hyper_fit(&d, &o, &r, NULL), MF_OK);
     const mf_hyper_model *m = &r.ogden[2];
     /* Ogden (1972): μ = 0.61782, 0.0011768, −0.0098067 MPa; α = 1.3, 5, −2 */
@@ -142,7 +144,7 @@ static void test_treloar(void **s)
     /* relative against absolute weighting moves μ₀ (by some 15 % on
      * Treloar, as the issue says): both are reported, and differ */
     o.weight = MF_WEIGHT_ABSOLUTE;
-    mf_hyper_result ra;
+    mf_hyper_result ra = {0};
     assert_int_equal(mf_hyper_fit(&d, &o, &ra, NULL), MF_OK);
     double shift = fabs(ra.ogden[2].mu0 - m->mu0) / m->mu0;
     print_message("mu0 relative %.4g, absolute %.4g (%.1f %%)\n", m->mu0,
@@ -157,9 +159,10 @@ static void test_treloar(void **s)
     snprintf(path, sizeof path, "%s/%s", dir, files[0]);
     add_file(&u, path);
     mf_hyper_options_default(&o);
-    mf_hyper_result ru;
+    mf_hyper_result ru = {0};
     assert_int_equal(mf_hyper_fit(&u, &o, &ru, NULL), MF_OK);
-    assert_non_null(strstr(ru.warnings, "uniaxial data only"));
+    assert_non_null(strstr(mf_warnings_str(&ru.warnings), "uniaxial data only"));
+    mf_hyper_result_clear(&ru);
     mf_hyper_data_free(&u);
 }
 
@@ -173,7 +176,7 @@ static void test_dragonskin(void **s)
     mf_hyper_data d;
     mf_hyper_data_init(&d);
     add_file(&d, path);
-    mf_hyper_result r;
+    mf_hyper_result r = {0};
     assert_int_equal(mf_hyper_fit(&d, NULL, &r, NULL), MF_OK);
     const mf_hyper_model *m = &r.ogden[r.best];
     /* sensible: a shear modulus of a Shore 30A silicone (0.1–0.4 MPa; the

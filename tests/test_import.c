@@ -307,7 +307,7 @@ static void ecoflex(void **state)
     mf_hyper_data d;
     mf_hyper_data_init(&d);
     assert_int_equal(mf_hyper_data_add(&d, ds, &err), MF_OK);
-    mf_hyper_result r;
+    mf_hyper_result r = {0};
     assert_int_equal(mf_hyper_fit(&d, NULL, &r, &err), MF_OK);
     const mf_hyper_model *m = &r.ogden[r.best];
     double P = 0, lam = 2;

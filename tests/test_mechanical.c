@@ -342,9 +342,9 @@ static void test_et_two_drops(void **s)
         mf_modulus_result *r = NULL;
         assert_int_equal(mf_modulus_fit(sp, 60, 25, 55, &r, NULL), MF_OK);
         if (r->fitted) {
-            if (!r->warnings[0])
+            if (!r->warnings.n)
                 print_error("case %d: chi2 %g\n", k, r->et_chi2_red);
-            assert_non_null(strstr(r->warnings, "lack of fit of E(T)"));
+            assert_non_null(strstr(mf_warnings_str(&r->warnings), "lack of fit of E(T)"));
         }
         mf_modulus_result_free(r);
     }
@@ -428,9 +428,9 @@ static void test_et_coverage(void **s)
         mf_modulus_result *r = NULL;
         assert_int_equal(mf_modulus_fit(sp, 50, 25, 55, &r, NULL), MF_OK);
         assert_true(r->fitted);
-        if (r->warnings[0])
-            print_error("case %d: %s\n", k, r->warnings);
-        assert_string_equal(r->warnings, ""); /* silent on its own family */
+        if (r->warnings.n)
+            print_error("case %d: %s\n", k, mf_warnings_str(&r->warnings));
+        assert_string_equal(mf_warnings_str(&r->warnings), ""); /* silent on its own family */
         const mf_et_model *m = &r->models[0];
         assert_string_equal(m->name, "log_logistic");
         assert_true(m->ok);

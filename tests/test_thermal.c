@@ -255,9 +255,9 @@ static void test_dsc_warnings(void **s)
         for (size_t i = 0; i < r->nevents; i++)
             assert_true(r->events[i].se_enthalpy > 0);
         if (k % 3 == 1)
-            assert_non_null(strstr(r->warnings, "material 'PETG'"));
+            assert_non_null(strstr(mf_warnings_str(&r->warnings), "material 'PETG'"));
         else
-            assert_string_equal(r->warnings, "");
+            assert_string_equal(mf_warnings_str(&r->warnings), "");
         assert_false(r->xc_invalid);
         mf_dsc_result_free(r);
         /* a ΔH100 far too small: Xc beyond 1 */
@@ -266,7 +266,7 @@ static void test_dsc_warnings(void **s)
         assert_int_equal(mf_dsc_fit(ds, &o, &r, &e), MF_OK);
         if (fabs(r->dhm - r->dhcc) > 1e-2) {
             assert_true(r->xc_invalid);
-            assert_non_null(strstr(r->warnings, "outside [0, 1]"));
+            assert_non_null(strstr(mf_warnings_str(&r->warnings), "outside [0, 1]"));
         }
         mf_dsc_result_free(r);
         mf_dataset_free(ds);
@@ -324,7 +324,7 @@ static void test_dsc_two_steps(void **s)
         mf_dsc_result *r = run_dsc(&p, rng, NULL);
         if (r->tg.found) {
             ran++;
-            said += strstr(r->warnings, "lack of fit at the glass transition") != NULL;
+            said += strstr(mf_warnings_str(&r->warnings), "lack of fit at the glass transition") != NULL;
         }
         mf_dsc_result_free(r);
     }
@@ -423,9 +423,9 @@ static void test_tma_truth(void **s)
                         p.width);
         assert_int_equal(r->status, MF_OK);
         assert_int_equal(r->transformation, 0); /* silent on a glass transition */
-        if (r->warnings[0])
-            print_error("case %d: %s\n", k, r->warnings);
-        assert_string_equal(r->warnings, "");
+        if (r->warnings.n)
+            print_error("case %d: %s\n", k, mf_warnings_str(&r->warnings));
+        assert_string_equal(mf_warnings_str(&r->warnings), "");
         assert_close_rel(r->cte_below, p.cte_below, 0.02);
         assert_close_rel(r->cte_above, p.cte_above, 0.02);
         assert_close_abs(r->break_C, p.Tg, 1.0);
@@ -547,10 +547,10 @@ static void test_tma_lack_of_fit(void **s)
         mf_error e = {0};
         assert_int_equal(mf_tma_fit(ds, NULL, &r, &e), MF_OK);
         if (r->status == MF_OK && !r->transformation) {
-            if (!r->warnings[0])
+            if (!r->warnings.n)
                 print_error("case %d: ratio %g runs %g, no warning\n", k, r->lof_ratio,
                             r->lof_runs_z);
-            assert_non_null(strstr(r->warnings, "lack of fit"));
+            assert_non_null(strstr(mf_warnings_str(&r->warnings), "lack of fit"));
             said++;
         }
         mf_tma_result_free(r);

@@ -9,6 +9,7 @@
  *     DSC ──Tg──> modulus (E(Tg)/E(room))
  *     TMA, resistivity, Joule, Ogden: independent
  *     all fits ──> parameter file (one write, by rename)
+ *     each Joule recording ──> its diagnosis (matfit/diagnose.h)
  *
  * The independent fits run in parallel threads (opts.threads); the
  * modulus's E(T) step waits for DSC's Tg, passed in memory.  The
@@ -21,6 +22,7 @@
 
 #include <stddef.h>
 
+#include "matfit/diagnose.h"
 #include "matfit/error.h"
 #include "matfit/fitkind.h"
 #include "matfit/import.h"
@@ -70,6 +72,7 @@ typedef struct mf_batch_options {
     int reports;          /* OUT/<kind>.txt per fit */
     int json;             /* OUT/<kind>.json per fit as well */
     int threads;          /* workers for the independent fits (1 or 2; 0: 2) */
+    int diagnose;         /* the diagnosis of every Joule recording (1) */
 } mf_batch_options;
 void mf_batch_options_default(mf_batch_options *o);
 
@@ -82,9 +85,21 @@ typedef struct mf_batch_job {
                        * parameter quantities), "" when none */
 } mf_batch_job;
 
+/* The diagnosis of one Joule recording against the lumped Eq. (2). */
+typedef struct mf_batch_diagnosis {
+    const char *path;      /* the recording (the batch files' string) */
+    mf_dataset *ds;        /* owned */
+    mf_diag_joule *joule;  /* owned: the model behind m */
+    mf_diag_model m;
+    mf_diag_result *r;     /* NULL when it could not run (msg says why) */
+    char msg[1100];
+} mf_batch_diagnosis;
+
 typedef struct mf_batch_result {
     size_t njobs;
     mf_batch_job *job;     /* [njobs], in mf_fitkinds order */
+    size_t ndiag;
+    mf_batch_diagnosis *diag; /* [ndiag] (opts.diagnose) */
     mf_params *params;     /* the quantities written, NULL when none */
     char params_path[4200];/* OUT/params.json, "" when not written */
     int bad;               /* some job failed, or no parameter file */

@@ -20,6 +20,7 @@
 #define MATFIT_DSC_H
 
 #include "matfit/dataset.h"
+#include "matfit/warning.h"
 #include "matfit/lsq.h"
 
 #define MF_DSC_MAX_EVENTS 16
@@ -72,7 +73,7 @@ typedef struct mf_dsc_result {
     int has_cp;
     char notes[256];
     int xc_invalid;           /* crystallinity outside [0, 1]: not a result */
-    char warnings[768];       /* what the data do not support, "; "-separated */
+    mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_dsc_result;
 
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,

@@ -18,6 +18,7 @@
 #define MATFIT_HYPERELASTIC_H
 
 #include "matfit/dataset.h"
+#include "matfit/warning.h"
 #include "matfit/lsq.h"
 
 #include "matfit/ogden.h"
@@ -75,9 +76,12 @@ typedef struct mf_hyper_result {
     int best;                 /* index into ogden[] */
     int weight;
     int modes_present;
-    char warnings[512];
+    mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_hyper_result;
 
+/* Releases what a result owns (its warnings); a zeroed or cleared result
+ * may be fitted into again. */
+void mf_hyper_result_clear(mf_hyper_result *r);
 int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
                  mf_hyper_result *r, mf_error *err);
 

@@ -9,6 +9,7 @@
 #define MATFIT_JOULE_H
 
 #include "matfit/dataset.h"
+#include "matfit/warning.h"
 #include "matfit/lsq.h"
 #include "matfit/params.h"
 
@@ -74,7 +75,7 @@ typedef struct mf_joule_result {
     char notes[512];
     /* what the data do not support: a fit far above the noise floor */
     double floor_ratio;      /* rmse / noise floor */
-    char warnings[320];
+    mf_warnings warnings;     /* what the data do not support (warning.h) */
     int status;
     char reason[400];
 } mf_joule_result;

@@ -21,6 +21,7 @@
 #define MATFIT_MODULUS_H
 
 #include "matfit/dataset.h"
+#include "matfit/warning.h"
 #include "matfit/lsq.h"
 
 enum mf_modulus_method {
@@ -112,7 +113,7 @@ typedef struct mf_modulus_result {
     double onset_C;            /* E1640-style onset of the drop */
     double et_chi2_red;        /* the E(T) model's misses at the test
                                 * temperatures over their own scatter */
-    char warnings[320];        /* what the data do not support */
+    mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_modulus_result;
 
 /* Fits E(T) to the specimens (copied); tg_C may be NAN (then 55). */

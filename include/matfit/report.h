@@ -7,6 +7,7 @@
 #include <jansson.h>
 #include <stdio.h>
 #include "matfit/lsq.h"
+#include "matfit/warning.h"
 
 /* [[Fit Statistics]], [[Variables]] (value +/- stderr (rel%) unit),
  * [[Correlations]] above min_corr, and warnings. */
@@ -19,5 +20,11 @@ json_t *mf_report_lsq_json(const mf_lsq_result *res);
 
 /* A number for JSON: a real, or null where not finite. */
 json_t *mf_json_num(double v);
+
+/* A fit's warnings, one per line ("WARNING: ..." or "Note: ..."). */
+void mf_report_warnings(FILE *out, const mf_warnings *w);
+/* The same as a JSON array of {severity, quantity, message} (a new
+ * reference). */
+json_t *mf_report_warnings_json(const mf_warnings *w);
 
 #endif

@@ -11,6 +11,7 @@
 #define MATFIT_TMA_H
 
 #include "matfit/dataset.h"
+#include "matfit/warning.h"
 #include "matfit/lsq.h"
 
 /* The linear regions a transformation divides a run into, at most. */
@@ -59,7 +60,7 @@ typedef struct mf_tma_result {
     } regions[MF_TMA_MAX_REGIONS];
     size_t regions_left_out;          /* beyond MF_TMA_MAX_REGIONS: said */
     double lof_ratio, lof_runs_z;     /* lack of fit (mf_lack_of_fit_eval) */
-    char warnings[320];
+    mf_warnings warnings;     /* what the data do not support (warning.h) */
     int status;
     char reason[240];
 } mf_tma_result;

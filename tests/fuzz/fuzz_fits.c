@@ -49,9 +49,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         mf_hyper_options ho;
         mf_hyper_options_default(&ho);
         ho.terms = 1; /* one model: the fuzzer's time goes to inputs */
-        mf_hyper_result hr;
+        mf_hyper_result hr = {0};
         if (mf_hyper_data_add(&d, ds, &err) == MF_OK)
             (void)mf_hyper_fit(&d, &ho, &hr, &err);
+        mf_hyper_result_clear(&hr);
         mf_hyper_data_free(&d);
     } else if (k[0] == 'j') {
         mf_joule_options jo;
