@@ -13,7 +13,6 @@
 #include <unistd.h>
 
 #include "matfit/batch.h"
-#include "report_html.h"
 
 const char cmd_batch_usage[] =
     "Usage: matfit batch [OPTIONS] DIR -o OUT/\n"
@@ -169,7 +168,6 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     int have_params = r->params_path[0] != '\0';
     char params[4200];
     snprintf(params, sizeof params, "%s", r->params_path);
-    mf_batch_result_free(r);
     if (!bo->params_only) {
         progress(++step, total, "actuator model");
         if (have_params)
@@ -177,26 +175,12 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     }
     if (!bo->no_report) {
         progress(++step, total, "figures and report");
-        const char **paths = calloc(files->n + 1, sizeof *paths);
-        const char **kinds = calloc(files->n + 1, sizeof *kinds);
-        size_t n = 0;
-        for (size_t i = 0; paths && kinds && i < files->n; i++) {
-            const char *m = files->file[i].material[0] ? files->file[i].material : dflt;
-            if (only && strcmp(m, only) != 0 && !mf_batch_shared_kind(files->file[i].kind))
-                continue;
-            paths[n] = files->file[i].path;
-            kinds[n++] = files->file[i].kind;
-        }
-        if (!paths || !kinds) {
-            cli_msg("batch: out of memory");
-            bad = 1;
-        } else if (mf_html_report(out, paths, kinds, n, bo->png, &err) != MF_OK) {
+        if (mf_batch_html(out, r, files->n, bo->png, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
         }
-        free(paths);
-        free(kinds);
     }
+    mf_batch_result_free(r);
     printf("matfit batch: %zu raw files from %s; parameter file %s%s%s\n", files->n, dir,
            have_params ? params : "(none)", bo->no_report ? "" : "; report ",
            bo->no_report ? "" : out);

@@ -609,6 +609,19 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
     return r->bad ? MF_EINPUT : MF_OK;
 }
 
+void mf_batch_warnings(const mf_batch_result *r, mf_warnings *out)
+{
+    for (size_t i = 0; i < r->njobs; i++)
+        if (r->job[i].set)
+            mf_fitset_warnings(r->job[i].set, out);
+    for (size_t i = 0; i < r->ndiag; i++) {
+        const mf_batch_diagnosis *d = &r->diag[i];
+        if (d->r && strcmp(d->r->verdict, "unexplained") == 0)
+            mf_warn(out, MF_SEV_WARNING, "", "%s: the diagnosis finds a mismatch no "
+                    "mechanism of its registry explains (diagnose.txt)", d->path);
+    }
+}
+
 void mf_batch_result_free(mf_batch_result *r)
 {
     if (!r)

@@ -1,6 +1,6 @@
 /* The DSC as a fit kind (matfit/fitkind.h): one analysis per scan; Tg and
  * delta cp combined over the scans by inverse-variance weights. */
-#include "matfit/fitkind.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -128,7 +128,16 @@ out:
 
 static void dopts(void *o) { mf_dsc_options_default(o); }
 
+static void dwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                      mf_warnings *out)
+{
+    (void)opts;
+    for (size_t i = 0; i < n; i++)
+        mf_fitset_file_warnings(out, ds[i], &((const mf_dsc_result *)res[i])->warnings);
+}
+
 const mf_fitkind mf_fitkind_dsc = {
+    .warnings = dwarnings,
     .name = "dsc", .test = "dsc", .opts_size = sizeof(mf_dsc_options),
     .opts_default = dopts, .fit = dfit, .free = dfree, .status = dstatus,
     .report = dreport, .json = djson, .to_params = dparams};

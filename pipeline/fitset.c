@@ -148,6 +148,22 @@ int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err)
     return rc;
 }
 
+void mf_fitset_warnings(const mf_fitset *s, mf_warnings *out)
+{
+    if (s->kind->warnings && !s->bad && s->nread)
+        s->kind->warnings(s->res, s->ds, s->nread, s->opts, out);
+}
+
+/* Each file's warnings, prefixed with its path (the per-file kinds). */
+void mf_fitset_file_warnings(mf_warnings *out, mf_dataset *ds, const mf_warnings *w)
+{
+    for (size_t i = 0; i < w->n; i++)
+        mf_warn(out, w->w[i].severity, w->w[i].quantity, "%s: %s", mf_dataset_path(ds),
+                w->w[i].message);
+    if (w->nomem)
+        out->nomem = 1;
+}
+
 void mf_fitset_free(mf_fitset *s)
 {
     if (!s)

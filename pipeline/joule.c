@@ -1,7 +1,7 @@
 /* Joule heating as a fit kind (matfit/fitkind.h): C and H of Eq. 2 per
  * recording, combined by inverse-variance weights.  Tg and R(T) where a
  * recording lacks them come from mf_joule_options.params, in memory. */
-#include "matfit/fitkind.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -110,7 +110,16 @@ static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
 
 static void jopts(void *o) { mf_joule_options_default(o); }
 
+static void jwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                      mf_warnings *out)
+{
+    (void)opts;
+    for (size_t i = 0; i < n; i++)
+        mf_fitset_file_warnings(out, ds[i], &((const mf_joule_result *)res[i])->warnings);
+}
+
 const mf_fitkind mf_fitkind_joule = {
+    .warnings = jwarnings,
     .name = "joule", .test = "joule", .opts_size = sizeof(mf_joule_options),
     .opts_default = jopts, .fit = jfit, .free = jfree, .status = jstatus,
     .report = jreport, .json = jjson, .to_params = jparams};

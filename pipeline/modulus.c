@@ -90,7 +90,29 @@ static void mclear(void *opts)
     o->res = NULL;
 }
 
+/* E(T)'s warnings and every Grubbs outlier (a note: it is kept, flagged). */
+static void mwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                      mf_warnings *out)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    const mf_modulus_result *r = ((mf_modulus_kind_opts *)opts)->res;
+    if (!r)
+        return;
+    mf_warnings_append(out, &r->warnings);
+    for (size_t g = 0; g < r->ngroups; g++) {
+        const mf_temp_group *G = &r->groups[g];
+        if (G->outlier != MF_NO_OUTLIER)
+            mf_warn(out, MF_SEV_NOTE, "E",
+                    "%s: an outlier of the %.4g degC specimens (Grubbs G %.2f > %.2f)",
+                    r->spec[G->first + G->outlier].file, G->temperature_C, G->grubbs_G,
+                    G->grubbs_crit);
+    }
+}
+
 const mf_fitkind mf_fitkind_modulus = {
+    .warnings = mwarnings,
     .name = "modulus", .test = "tensile", .opts_size = sizeof(mf_modulus_kind_opts),
     .opts_default = mopts, .opts_clear = mclear, .fit = mfit, .free = mfree,
     .status = mstatus, .json = mjson, .to_params = mparams, .combine = mcombine,

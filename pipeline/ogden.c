@@ -133,7 +133,17 @@ static void oclear(void *opts)
     mf_hyper_result_clear(&o->res);
 }
 
+static void owarnings(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                      mf_warnings *out)
+{
+    (void)res;
+    (void)ds;
+    (void)n;
+    mf_warnings_append(out, &((mf_ogden_kind_opts *)opts)->res.warnings);
+}
+
 const mf_fitkind mf_fitkind_ogden = {
+    .warnings = owarnings,
     .name = "ogden", .test = "uniaxial", .opts_size = sizeof(mf_ogden_kind_opts),
     .opts_default = oopts, .opts_clear = oclear, .fit = ofit, .free = ofree,
     .status = ostatus, .json = ojson, .to_params = oparams, .combine = ocombine,

@@ -124,7 +124,21 @@ static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
 
 static void ropts(void *o) { mf_resistivity_options_default(o); }
 
+/* The paper's linear approximation where the data say it is not enough. */
+static void rwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                      mf_warnings *out)
+{
+    (void)opts;
+    for (size_t i = 0; i < n; i++) {
+        const mf_resistivity_result *r = res[i];
+        if (!r->adequate)
+            mf_warn(out, MF_SEV_WARNING, "resistivity", "%s: %s",
+                    mf_dataset_path(ds[i]), r->verdict);
+    }
+}
+
 const mf_fitkind mf_fitkind_resistivity = {
+    .warnings = rwarnings,
     .name = "resistivity", .test = "resistance",
     .opts_size = sizeof(mf_resistivity_options), .opts_default = ropts, .fit = rfit,
     .free = rfree, .status = rstatus, .report = rreport, .json = rjson,

@@ -1,6 +1,6 @@
 /* TMA as a fit kind (matfit/fitkind.h): the CTEs and the break, combined
  * over the runs by inverse-variance weights. */
-#include "matfit/fitkind.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -107,7 +107,16 @@ static int tparams(mf_params *P, void *const *res, mf_dataset *const *ds,
 
 static void topts(void *o) { mf_tma_options_default(o); }
 
+static void twarnings(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                      mf_warnings *out)
+{
+    (void)opts;
+    for (size_t i = 0; i < n; i++)
+        mf_fitset_file_warnings(out, ds[i], &((const mf_tma_result *)res[i])->warnings);
+}
+
 const mf_fitkind mf_fitkind_tma = {
+    .warnings = twarnings,
     .name = "tma", .test = "tma", .opts_size = sizeof(mf_tma_options),
     .opts_default = topts, .fit = tfit, .free = tfree, .status = tstatus,
     .report = treport, .json = tjson, .to_params = tparams};

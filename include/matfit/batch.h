@@ -114,6 +114,17 @@ typedef struct mf_batch_result {
  * the batch cannot start. */
 int mf_batch_run(const mf_batch_files *files, const mf_batch_options *opts,
                  mf_batch_result **out, mf_error *err);
+/* Every fit's warnings and every diagnosis without an explanation, in the
+ * jobs' order, appended to out (the HTML report's and a caller's list). */
+void mf_batch_warnings(const mf_batch_result *r, mf_warnings *out);
+/* OUT/report.html and OUT/figures/ (gnuplot SVG, with their data and
+ * scripts; png: PNG as well) from the batch's results; the actuator
+ * figure from OUT/bending.json where the caller wrote one (matfit batch
+ * does).  nfiles: the raw files the batch read, for the page.  MF_OK, or
+ * MF_EIO (gnuplot missing or failing: named) / MF_ENOMEM; the page is
+ * written atomically or not at all. */
+int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int png,
+                  mf_error *err);
 void mf_batch_result_free(mf_batch_result *r);
 
 #endif

@@ -22,6 +22,7 @@
 #include "matfit/error.h"
 #include "matfit/import.h"
 #include "matfit/params.h"
+#include "matfit/warning.h"
 
 typedef struct mf_fitkind {
     const char *name; /* the command, e.g. "resistivity" */
@@ -50,6 +51,10 @@ typedef struct mf_fitkind {
     /* Optional: one text report for all files. */
     void (*report_all)(FILE *fp, void *const *res, mf_dataset *const *ds, size_t n,
                        void *opts);
+    /* Appends what the data do not support, over all files (each message
+     * naming its file where the fit is per file), to out. */
+    void (*warnings)(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
+                     mf_warnings *out);
 } mf_fitkind;
 
 /* The kinds, in the batch's order; NULL-terminated. */
@@ -147,6 +152,8 @@ void mf_fitset_report(const mf_fitset *s, FILE *fp);
 /* Adds the set's quantities to P, with the files' provenance.  Only for a
  * set without failures (MF_EINVAL otherwise). */
 int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err);
+/* Appends the set's warnings to out (the kind's warnings callback). */
+void mf_fitset_warnings(const mf_fitset *s, mf_warnings *out);
 void mf_fitset_free(mf_fitset *s);
 
 #endif

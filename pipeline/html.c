@@ -1,10 +1,12 @@
-/* The batch report: figures drawn by gnuplot from data and script files
- * kept beside them (so users can restyle them), and one self-contained
- * HTML page.  Built from the batch's own JSON outputs and raw
- * files; model curves are evaluated with the library's forms. */
+/* The batch's HTML report (include/matfit/batch.h: mf_batch_html):
+ * figures drawn by gnuplot from data and script files kept beside them (so
+ * users can restyle them), and one self-contained HTML page, written
+ * atomically.  Drawn from what the batch holds: each fit's datasets and
+ * results (no raw file is read again), the fit's own model curves (the
+ * Joule curve is the fit whose C and H went into the parameter file), the
+ * diagnoses, and the warnings as data (mf_batch_warnings). */
 #define _XOPEN_SOURCE 700
-#include "report_html.h"
-#include "cli.h"
+#include "matfit/batch.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -15,6 +17,7 @@
 #include <unistd.h>
 #include <sys/stat.h>
 
+#include "matfit/atomic.h"
 #include "matfit/diagnose.h"
 #include "matfit/forms.h"
 #include "matfit/hyperelastic.h"
@@ -30,11 +33,43 @@ struct fig {
 struct ctx {
     const char *out;
     char figdir[4200];
-    struct fig figs[32];
-    int nfig;
-    const char *const *paths, *const *kinds;
-    size_t n;
+    struct fig *figs; /* [nfig], grown (no cap) */
+    int nfig, figcap, nomem;
+    const mf_batch_result *r;
 };
+
+/* The kind's set when its fits all succeeded, else NULL. */
+static const mf_fitset *set_of(const struct ctx *c, const mf_fitkind *k)
+{
+    for (size_t i = 0; i < c->r->njobs; i++)
+        if (c->r->job[i].kind == k && c->r->job[i].set && !c->r->job[i].set->bad &&
+            c->r->job[i].set->nread)
+            return c->r->job[i].set;
+    return NULL;
+}
+
+/* The kind's JSON document, from its results (a new reference), or NULL. */
+static json_t *load_kind(const struct ctx *c, const mf_fitkind *k)
+{
+    const mf_fitset *s = set_of(c, k);
+    return s ? mf_fitset_json(s) : NULL;
+}
+
+/* The kind's first dataset, or NULL (owned by the set). */
+static mf_dataset *first_ds(const struct ctx *c, const mf_fitkind *k)
+{
+    const mf_fitset *s = set_of(c, k);
+    return s ? s->ds[0] : NULL;
+}
+
+/* The dataset the set read from path, or NULL (owned by the set). */
+static mf_dataset *ds_of(const mf_fitset *s, const char *path)
+{
+    for (size_t i = 0; s && path && i < s->nread; i++)
+        if (strcmp(mf_dataset_path(s->ds[i]), path) == 0)
+            return s->ds[i];
+    return NULL;
+}
 
 static FILE *fopen_in(const char *dir, const char *name, const char *mode)
 {
@@ -54,8 +89,16 @@ static json_t *load(const struct ctx *c, const char *name)
  * asked (data and fit above, residuals below). */
 static FILE *script(struct ctx *c, const char *name, const char *title)
 {
-    if (c->nfig >= 32)
-        return NULL;
+    if (c->nfig == c->figcap) {
+        int cap = c->figcap ? 2 * c->figcap : 16;
+        struct fig *f = realloc(c->figs, (size_t)cap * sizeof *f);
+        if (!f) {
+            c->nomem = 1;
+            return NULL;
+        }
+        c->figs = f;
+        c->figcap = cap;
+    }
     FILE *gp = fopen_in(c->figdir, name, "w");
     if (!gp)
         return NULL;
@@ -91,14 +134,6 @@ static void residual_pane(FILE *gp, const char *xlabel, const char *ylabel,
             xlabel, ylabel, plot);
 }
 
-static const char *first_of(const struct ctx *c, const char *kind)
-{
-    for (size_t i = 0; i < c->n; i++)
-        if (strcmp(c->kinds[i], kind) == 0)
-            return c->paths[i];
-    return NULL;
-}
-
 static double line_at(json_t *l, double T)
 {
     return json_number_value(json_object_get(l, "intercept")) +
@@ -107,10 +142,9 @@ static double line_at(json_t *l, double T)
 
 static void fig_dsc(struct ctx *c)
 {
-    json_t *j = load(c, "dsc.json");
-    const char *raw = first_of(c, "dsc");
-    mf_dataset *ds = NULL;
-    if (!j || !raw || cli_open(raw, 0, &ds, NULL) != MF_OK)
+    json_t *j = load_kind(c, &mf_fitkind_dsc);
+    mf_dataset *ds = first_ds(c, &mf_fitkind_dsc);
+    if (!j || !ds)
         goto out;
     double mass, sgn = 1;
     mf_dataset_meta_number(ds, "mass_mg", &mass, NULL);
@@ -188,16 +222,14 @@ static void fig_dsc(struct ctx *c)
     fprintf(gp, "\n");
     fclose(gp);
 out:
-    mf_dataset_free(ds);
     json_decref(j);
 }
 
 static void fig_tma(struct ctx *c)
 {
-    json_t *j = load(c, "tma.json");
-    const char *raw = first_of(c, "tma");
-    mf_dataset *ds = NULL;
-    if (!j || !raw || cli_open(raw, 0, &ds, NULL) != MF_OK)
+    json_t *j = load_kind(c, &mf_fitkind_tma);
+    mf_dataset *ds = first_ds(c, &mf_fitkind_tma);
+    if (!j || !ds)
         goto out;
     double L0;
     mf_dataset_meta_number(ds, "initial_height_mm", &L0, NULL);
@@ -230,16 +262,14 @@ static void fig_tma(struct ctx *c)
                   "'tma.dat' u 1:4 w p pt 7 ps 0.3");
     fclose(gp);
 out:
-    mf_dataset_free(ds);
     json_decref(j);
 }
 
 static void fig_resistivity(struct ctx *c)
 {
-    json_t *j = load(c, "resistivity.json");
-    const char *raw = first_of(c, "resistance");
-    mf_dataset *ds = NULL;
-    if (!j || !raw || cli_open(raw, 0, &ds, NULL) != MF_OK)
+    json_t *j = load_kind(c, &mf_fitkind_resistivity);
+    mf_dataset *ds = first_ds(c, &mf_fitkind_resistivity);
+    if (!j || !ds)
         goto out;
     double L, W, t;
     mf_dataset_meta_number(ds, "length_mm", &L, NULL);
@@ -276,7 +306,6 @@ static void fig_resistivity(struct ctx *c)
         fclose(gp);
     }
 out:
-    mf_dataset_free(ds);
     json_decref(j);
 }
 
@@ -294,7 +323,7 @@ static double form_at(json_t *model, double T)
 
 static void fig_modulus(struct ctx *c)
 {
-    json_t *j = load(c, "modulus.json");
+    json_t *j = load_kind(c, &mf_fitkind_modulus);
     if (!j)
         return;
     FILE *d = fopen_in(c->figdir, "modulus.dat", "w");
@@ -353,7 +382,8 @@ static void fig_modulus(struct ctx *c)
  * the toe-compensated origin (ASTM D638 X1). */
 static void fig_tensile(struct ctx *c)
 {
-    json_t *j = load(c, "modulus.json");
+    const mf_fitset *set = set_of(c, &mf_fitkind_modulus);
+    json_t *j = load_kind(c, &mf_fitkind_modulus);
     if (!j)
         return;
     FILE *d = fopen_in(c->figdir, "tensile.dat", "w");
@@ -367,7 +397,7 @@ static void fig_tensile(struct ctx *c)
         double T = json_number_value(json_object_get(s, "temperature_C"));
         if (!d || T == lastT || blocks >= 16)
             continue;
-        mf_dataset *ds = NULL;
+        mf_dataset *ds = ds_of(set, json_string_value(json_object_get(s, "file")));
         double *e = NULL, *sg = NULL;
         size_t n = 0;
         json_t *rg = json_object_get(s, "fit_range_strain");
@@ -376,9 +406,7 @@ static void fig_tensile(struct ctx *c)
         double E = json_number_value(json_object_get(s, "modulus_Pa"));
         double a = json_number_value(json_object_get(s, "intercept_Pa"));
         double toe = json_number_value(json_object_get(s, "toe_strain"));
-        if (json_is_number(json_array_get(rg, 0)) &&
-            cli_open(json_string_value(json_object_get(s, "file")), 0, &ds, NULL) ==
-                MF_OK &&
+        if (json_is_number(json_array_get(rg, 0)) && ds &&
             mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK) {
             for (size_t i = 0; i < n; i++) {
                 double x = e[i] - toe, in = x >= lo && x <= hi;
@@ -397,7 +425,6 @@ static void fig_tensile(struct ctx *c)
         }
         free(e);
         free(sg);
-        mf_dataset_free(ds);
     }
     if (d)
         fclose(d);
@@ -427,7 +454,8 @@ static void fig_tensile(struct ctx *c)
 
 static void fig_ogden(struct ctx *c)
 {
-    json_t *j = load(c, "ogden.json");
+    const mf_fitset *set = set_of(c, &mf_fitkind_ogden);
+    json_t *j = load_kind(c, &mf_fitkind_ogden);
     if (!j)
         return;
     double mu[3], al[3];
@@ -438,12 +466,8 @@ static void fig_ogden(struct ctx *c)
     }
     FILE *d = fopen_in(c->figdir, "ogden.dat", "w");
     int blocks = 0;
-    for (size_t i = 0; d && i < c->n; i++) {
-        if (strcmp(c->kinds[i], "uniaxial") != 0)
-            continue;
-        mf_dataset *ds = NULL;
-        if (cli_open(c->paths[i], 0, &ds, NULL) != MF_OK)
-            continue;
+    for (size_t i = 0; d && set && i < set->nread; i++) {
+        mf_dataset *ds = set->ds[i];
         const char *ms = mf_dataset_meta_string(ds, "mode");
         int mode = ms && !strcmp(ms, "equibiaxial") ? MF_EQUIBIAXIAL
                    : ms && !strcmp(ms, "planar") ? MF_PLANAR : MF_UNIAXIAL;
@@ -453,7 +477,6 @@ static void fig_ogden(struct ctx *c)
             fprintf(d, "%g %g %g\n", l[r], P[r], mf_ogden_stress(mode, N, mu, al, l[r]) / 1e6);
         fprintf(d, "\n\n");
         blocks++;
-        mf_dataset_free(ds);
     }
     if (d)
         fclose(d);
@@ -473,39 +496,35 @@ static void fig_ogden(struct ctx *c)
     json_decref(j);
 }
 
-/* Joule recordings with the fitted Eq. (2), and the diagnosis. */
+/* Joule recordings with the fitted Eq. (2) (the fit whose C and H went
+ * into the parameter file), and the first recording's diagnosis. */
 static void fig_joule(struct ctx *c)
 {
+    const mf_fitset *set = set_of(c, &mf_fitkind_joule);
     FILE *d = fopen_in(c->figdir, "joule.dat", "w");
     FILE *dg = fopen_in(c->figdir, "diagnose.dat", "w");
     FILE *gr = fopen_in(c->figdir, "diagnose_regions.gp", "w");
-    int blocks = 0, obj = 0;
-    for (size_t i = 0; d && dg && gr && i < c->n; i++) {
-        if (strcmp(c->kinds[i], "joule") != 0)
+    int blocks = 0, obj = 0, dblocks = 0;
+    for (size_t i = 0; d && set && i < set->nread; i++) {
+        const mf_joule_result *jr = set->res[i];
+        for (size_t k = 0; k < jr->n; k++)
+            fprintf(d, "%g %g %g\n", jr->t[k], jr->T[k], jr->Tmodel[k]);
+        fprintf(d, "\n\n");
+        blocks++;
+    }
+    for (size_t i = 0; dg && gr && i < c->r->ndiag; i++) {
+        const mf_batch_diagnosis *x = &c->r->diag[i];
+        if (!x->r)
             continue;
-        mf_dataset *ds = NULL;
-        mf_diag_joule *j = NULL;
-        mf_diag_model m;
-        mf_diag_result *r = NULL;
-        if (cli_open(c->paths[i], 0, &ds, NULL) == MF_OK &&
-            mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL) == MF_OK &&
-            mf_diagnose(&m, &r, NULL) == MF_OK) {
-            for (size_t k = 0; k < m.n; k++) {
-                fprintf(d, "%g %g %g\n", m.t[k], m.y[k], r->model_base[k]);
-                fprintf(dg, "%g %g %g %g %g\n", m.t[k], m.y[k], r->model_base[k],
-                        r->model_best[k], m.y[k] - r->model_base[k]);
-            }
-            fprintf(d, "\n\n");
-            fprintf(dg, "\n\n");
-            for (size_t k = 0; k < r->nregions && blocks == 0; k++)
-                fprintf(gr, "set object %d rect from %g, graph 0 to %g, graph 1 fc rgb "
-                            "'orange' fs transparent solid 0.2 noborder\n",
-                        ++obj, r->region_from[k], r->region_to[k]);
-            blocks++;
-        }
-        mf_diag_result_free(r);
-        mf_diag_joule_free(j);
-        mf_dataset_free(ds);
+        for (size_t k = 0; k < x->m.n; k++)
+            fprintf(dg, "%g %g %g %g %g\n", x->m.t[k], x->m.y[k], x->r->model_base[k],
+                    x->r->model_best[k], x->m.y[k] - x->r->model_base[k]);
+        fprintf(dg, "\n\n");
+        for (size_t k = 0; k < x->r->nregions && dblocks == 0; k++)
+            fprintf(gr, "set object %d rect from %g, graph 0 to %g, graph 1 fc rgb "
+                        "'orange' fs transparent solid 0.2 noborder\n",
+                    ++obj, x->r->region_from[k], x->r->region_to[k]);
+        dblocks++;
     }
     if (d)
         fclose(d);
@@ -513,9 +532,11 @@ static void fig_joule(struct ctx *c)
         fclose(dg);
     if (gr)
         fclose(gr);
-    if (!blocks)
+    if (!blocks && !dblocks)
         return;
-    FILE *gp = script(c, "joule.gp", "Joule heating and cooling: recordings and Eq. (2)");
+    FILE *gp = blocks ? script(c, "joule.gp", "Joule heating and cooling: recordings and "
+                                             "Eq. (2)")
+                      : NULL;
     if (gp) {
         top_pane(gp);
         fprintf(gp, "set ylabel 'temperature (degC)'\nset key top right\nplot ");
@@ -528,8 +549,9 @@ static void fig_joule(struct ctx *c)
                       "for [b=0:*] 'joule.dat' i b u 1:($2-$3) w l");
         fclose(gp);
     }
-    gp = script(c, "diagnose.gp", "Diagnosis of the first recording: base and improved "
-                                  "model, residual, located regions");
+    gp = dblocks ? script(c, "diagnose.gp", "Diagnosis of the first recording: base and "
+                                            "improved model, residual, located regions")
+                 : NULL;
     if (gp) {
         top_pane(gp);
         fprintf(gp, "load 'diagnose_regions.gp'\nset ylabel "
@@ -623,14 +645,14 @@ static void embed_file(FILE *o, const char *dir, const char *name, int escape)
     fclose(f);
 }
 
-int mf_html_report(const char *out, const char *const *paths,
-                   const char *const *kinds, size_t n, int png, mf_error *err)
+int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int png,
+                  mf_error *err)
 {
     if (system("command -v gnuplot >/dev/null 2>&1") != 0)
         return mf_fail(err, MF_EIO,
                        "gnuplot is needed for the figures (make deps installs "
                        "gnuplot-nox); use --no-report to skip them");
-    struct ctx c = {.out = out, .paths = paths, .kinds = kinds, .n = n};
+    struct ctx c = {.out = out, .r = r};
     snprintf(c.figdir, sizeof c.figdir, "%s/figures", out);
     mkdir(c.figdir, 0755);
     fig_dsc(&c);
@@ -645,30 +667,37 @@ int mf_html_report(const char *out, const char *const *paths,
         char cmd[4600];
         snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s.gp' 2>>gnuplot.log", c.figdir,
                  c.figs[k].name);
-        if (system(cmd) != 0)
+        if (system(cmd) != 0) {
+            free(c.figs);
             return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s.gp (see %s/gnuplot.log)",
                            c.figdir, c.figs[k].name, c.figdir);
+        }
         if (png) {
             /* the same script, which switches to PNG when png is defined
              * (a replot would redraw only a multiplot's last pane) */
             snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot -e png=1 '%s.gp' 2>>gnuplot.log",
                      c.figdir, c.figs[k].name);
-            if (system(cmd) != 0)
+            if (system(cmd) != 0) {
+                free(c.figs);
                 return mf_fail(err, MF_EIO, "gnuplot could not write %s/%s.png", c.figdir,
                                c.figs[k].name);
+            }
         }
     }
-    /* the page */
-    char tmp[4400], final[4400];
+    /* the page, atomically */
+    char final[4400];
     snprintf(final, sizeof final, "%s/report.html", out);
-    snprintf(tmp, sizeof tmp, "%s/report.html.tmp", out);
-    FILE *o = fopen(tmp, "w");
-    if (!o)
-        return mf_fail(err, MF_EIO, "%s: cannot write: %s", tmp, strerror(errno));
-    mf_params *P = NULL;
-    char pp[4400];
-    snprintf(pp, sizeof pp, "%s/params.json", out);
-    mf_params_read(pp, &P, NULL);
+    mf_atomic a;
+    if (c.nomem) {
+        free(c.figs);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", final);
+    }
+    if (mf_atomic_open(&a, final, err) != MF_OK) {
+        free(c.figs);
+        return err ? err->code : MF_EIO;
+    }
+    FILE *o = a.fp;
+    const mf_params *P = r->params;
     fprintf(o, "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>matfit batch "
                "report</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:"
                "auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid "
@@ -676,29 +705,23 @@ int mf_html_report(const char *out, const char *const *paths,
                "overflow-x:auto;font-size:12px}.warn{background:#fff3cd;padding:8px}"
                "</style></head><body>\n<h1>matfit batch report</h1>\n");
     fprintf(o, "<h2>Batch</h2><p>Material <b>%s</b>, batch <b>%s</b>; %zu raw files.</p>\n",
-            P ? mf_params_material(P) : "?", P ? mf_params_batch(P) : "?", n);
-    /* warnings first: every WARNING or note line of the text reports */
+            P ? mf_params_material(P) : "?", P ? mf_params_batch(P) : "?", nfiles);
+    /* warnings first: every fit's and diagnosis's, as data */
     fprintf(o, "<h2>Warnings</h2><div class='warn'><ul>\n");
-    static const char *reps[] = {"dsc", "tma", "resistivity", "modulus", "ogden", "joule",
-                                 "diagnose"};
+    mf_warnings w = {0};
+    mf_batch_warnings(r, &w);
     int nw = 0;
-    for (size_t k = 0; k < sizeof reps / sizeof reps[0]; k++) {
-        char name[64];
-        snprintf(name, sizeof name, "%s.txt", reps[k]);
-        FILE *f = fopen_in(out, name, "r");
-        char line[1024];
-        while (f && fgets(line, sizeof line, f))
-            if (strstr(line, "WARNING") || strstr(line, "not adequate") ||
-                strstr(line, "OUTLIER") || strstr(line, "Verdict: unexplained") ||
-                strstr(line, "Note:")) {
-                fprintf(o, "<li>%s: ", reps[k]);
-                html_escape(o, line);
-                fprintf(o, "</li>\n");
-                nw++;
-            }
-        if (f)
-            fclose(f);
+    for (size_t k = 0; k < w.n; k++, nw++) {
+        fprintf(o, "<li>%s%s%s: ", w.w[k].severity == MF_SEV_NOTE ? "note" : "warning",
+                w.w[k].quantity[0] ? ", " : "", w.w[k].quantity);
+        html_escape(o, w.w[k].message);
+        fprintf(o, "</li>\n");
     }
+    if (w.nomem) {
+        fprintf(o, "<li>warning: a warning was lost (out of memory)</li>\n");
+        nw++;
+    }
+    mf_warnings_free(&w);
     if (!nw)
         fprintf(o, "<li>none</li>\n");
     fprintf(o, "</ul></div>\n<h2>Parameters</h2><table><tr><th>quantity</th><th>value</th>"
@@ -748,11 +771,6 @@ int mf_html_report(const char *out, const char *const *paths,
     }
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
                "figures/.</p></body></html>\n");
-    mf_params_free(P);
-    if (fclose(o) != 0 || rename(tmp, final) != 0) {
-        int e = errno;
-        unlink(tmp);
-        return mf_fail(err, MF_EIO, "%s: cannot write: %s", final, strerror(e));
-    }
-    return MF_OK;
+    free(c.figs);
+    return mf_atomic_commit(&a, err);
 }
