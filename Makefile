@@ -147,7 +147,7 @@ check-asan:
 
 # The benchmarks: their own Python stack from Debian (installed as root).
 BENCH_PKGS := python3-lmfit python3-scipy valgrind
-bench: deps all $(BUILD)/bench/bench
+bench: deps all $(BUILD)/bench/bench $(BUILD)/gen_reference
 	@missing=""; for p in $(BENCH_PKGS); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' \
 	    || missing="$$missing $$p"; done; \

@@ -7,6 +7,13 @@ M=${1:-build/matfit}
 B=build/bench
 mkdir -p "$B"
 REF=datasets/cpla-ref
+# The batch of the pipeline benchmark: the reference batch's files, its 50
+# tensile specimens sampled to ~5,000 rows each (about 245,000 tensile
+# rows, the shape of a real batch), made by the same generator.
+SHAPE="$B/shape"
+GEN=$(dirname "$M")/gen_reference
+"$GEN" "$SHAPE" --tensile-hz 74 || { echo "bench: cannot make the benchmark batch" >&2; exit 1; }
+SREF="$SHAPE/cpla-ref"
 TRE=${MATFIT_SHARED:-../shared}/external/treloar
 "$B/bench" "$REF" "$TRE" > "$B/matfit.jsonl" || { echo "bench: the C benchmarks failed" >&2; exit 1; }
 # every fit on one recording of 10^4, 10^5, 10^6 and 5x10^6 rows
@@ -34,7 +41,7 @@ done
 # the actuator model and the diagnosis besides); timed around the process by
 # Python's perf_counter (a shell's `date` costs more than the batch), peak
 # memory by wait4, the same way for the Python pipeline
-/usr/bin/python3 - "$M" "$REF" "$TRE" "$B" <<'PY' || { echo "bench: the pipeline timing failed" >&2; exit 1; }
+/usr/bin/python3 - "$M" "$SREF" "$TRE" "$B" <<'PY' || { echo "bench: the pipeline timing failed" >&2; exit 1; }
 import json, os, statistics, subprocess, sys, time
 M, REF, TRE, B = sys.argv[1:5]
 def run(cmd, reps):
@@ -49,6 +56,11 @@ def run(cmd, reps):
             sys.exit(f"bench: {' '.join(cmd)} failed")
     return statistics.median(ts), rss
 nfiles = sum(f.endswith(".csv") for _, _, fs in os.walk(REF) for f in fs)
+# the tensile rows of the batch (its shape: ~5,000 per specimen)
+trows = 0
+for f in os.listdir(os.path.join(REF, "tensile")):
+    with open(os.path.join(REF, "tensile", f)) as fh:
+        trows += sum(1 for l in fh if l[:1].isdigit() or l[:1] == "-")
 with open(f"{B}/matfit.jsonl", "a") as out:
     # the reader on 1, 10 and 100 MB (`matfit info` reads and checks every
     # row), beside `wc -l` on the same file as the floor
@@ -63,7 +75,7 @@ with open(f"{B}/matfit.jsonl", "a") as out:
         run([M, "batch", opt, REF, "-o", f"{B}/batch"], 3)  # warm the page cache
         med, rss = run([M, "batch", opt, REF, "-o", f"{B}/batch"], 21)
         out.write(json.dumps({"bench": name, "median_s": med, "peak_rss_kB": rss,
-                              "files": nfiles}) + "\n")
+                              "files": nfiles, "tensile_rows": trows}) + "\n")
 try:
     import lmfit, scipy  # noqa: F401
 except ImportError:
@@ -75,9 +87,9 @@ with open(f"{B}/python.jsonl", "a") as out:
 PY
 ir=""
 if command -v valgrind >/dev/null 2>&1; then
-    # the batch forks once: callgrind follows both processes, one file each
+    # the benchmark batch, both threads counted (one process)
     rm -f "$B"/callgrind.*.out
-    valgrind --tool=callgrind --callgrind-out-file="$B/callgrind.%p.out" "$M" batch --params-only "$REF" -o "$B/batch" > /dev/null 2>&1
+    valgrind --tool=callgrind --callgrind-out-file="$B/callgrind.%p.out" "$M" batch --params-only "$SREF" -o "$B/batch" > /dev/null 2>&1
     ir=$(cat "$B"/callgrind.*.out | awk '/^summary:|^totals:/ {s += $2} END {if (s) print s}')
 fi
 /usr/bin/python3 - "$B" "$ir" <<'PY' || awk 'BEGIN{print "bench: python3 is needed to tabulate"}'
@@ -115,12 +127,15 @@ for r in mf:
     if name.startswith("reader"):
         extra = f"{r['mb'] / r['median_s']:.0f} MB/s; wc -l {r['wc_s']:.3f} s"
     if name == "batch_pipeline":
-        extra = (f"`batch --params-only`: {r['files']} files, two processes, peak RSS "
+        extra = (f"`batch --params-only` on the benchmark batch: {r['files']} files, "
+                 f"{r.get('tensile_rows', 0):,} tensile rows, two threads, peak RSS "
                  f"{r['peak_rss_kB'] / 1024:.1f} MB")
         if p:
             extra += f" (Python {p['peak_rss_kB'] / 1024:.1f} MB; its DSC is read, not analysed)"
     if name == "batch_no_report":
         extra = "`batch --no-report`: also the actuator model and the diagnosis of the 4 Joule recordings"
+        if p:
+            extra += f"; {p['median_s'] / r['median_s']:.1f}x the Python pipeline"
     if "samples" in r:
         extra = f"{r['samples']} samples"
     if name.startswith("rows_"):
@@ -142,10 +157,12 @@ md = ["# matfit benchmarks", "",
       f"Machine: {platform.machine()}, {os.cpu_count()} cores, {cpu}; {platform.platform()}.",
       "Produced by `make bench` (bench/run.sh); medians over repeated runs.", "", table, ""]
 if ir:
-    md.append(f"Instruction count of `matfit batch --params-only datasets/cpla-ref`, both "
-              f"processes (valgrind --tool=callgrind, which runs the portable SHA-256): {int(ir):,}.")
-md += ["", "Goals (issue): the batch pipeline (reading, every fit, the parameter file) under "
-       "50 ms and at least 20x the Python pipeline, each fit at least as fast as SciPy's "
+    md.append(f"Instruction count of `matfit batch --params-only` on the benchmark batch "
+              f"(valgrind --tool=callgrind, both threads, the portable SHA-256): {int(ir):,}.")
+md += ["", "Goals (issues): the batch pipeline (reading, every fit, the parameter file) on the "
+       "benchmark batch (the reference batch with ~5,000 rows per tensile specimen) at least 20x "
+       "the Python pipeline, and with the actuator model and the diagnosis (--no-report) at "
+       "least 15x, each fit at least as fast as SciPy's "
        "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points, every "
        "fit linear or n log n in rows up to 5 M rows.", ""]
 # the goals, judged from this run's numbers
@@ -155,9 +172,13 @@ def med(name, side=res):
 verdict = []
 bp, pp = med("batch_pipeline"), med("batch_pipeline", py)
 if bp is not None:
-    ok = bp < 0.05 and (pp is None or pp / bp >= 20)
+    ok = pp is not None and pp / bp >= 20
     verdict.append(f"- pipeline: {bp * 1e3:.1f} ms" + (f", {pp / bp:.1f}x Python" if pp else "")
                    + (" — met" if ok else " — NOT met"))
+bn = med("batch_no_report")
+if bn is not None and pp:
+    verdict.append(f"- with the actuator model and the diagnosis: {bn * 1e3:.1f} ms, "
+                   f"{pp / bn:.1f}x Python" + (" — met" if pp / bn >= 15 else " — NOT met"))
 slow = [n for n in ("et_logistic", "tma_segmented", "ogden2_treloar_lm20", "ogden3_treloar_lm20",
                     "joule_fit") if med(n) and med(n, py) and med(n, py) < med(n)]
 verdict.append("- every fit at least as fast as SciPy: " + ("met" if not slow else "NOT met: " + ", ".join(slow)))

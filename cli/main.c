@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <gsl/gsl_errno.h>
+#include <malloc.h>
 #include <string.h>
 
 #include "matfit/version.h"
@@ -88,6 +89,12 @@ int main(int argc, char **argv)
 {
     /* Numerics report errors by return code; GSL must never abort. */
     gsl_set_error_handler_off();
+    /* A run allocates and frees many column-sized arrays: glibc would map
+     * each one above 128 kB afresh and fault its pages in every time (an
+     * eighth of a batch's time).  Kept in the heap instead, and the heap
+     * not trimmed back between them: a short-lived process's choice. */
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     if (argc < 2) {
         usage(stderr);
         return CLI_USAGE;

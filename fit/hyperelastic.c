@@ -420,9 +420,10 @@ static int hyper_subset(const mf_hyper_data *d, size_t stride, mf_hyper_data *s)
     return MF_OK;
 }
 
-/* BOBYQA from x (the optimum there on return) in the box [−12, 12]^N;
- * the objective at it, HUGE_VAL when NLopt cannot start. */
-static double polish_alpha(struct vp *v, int N, double *x)
+/* BOBYQA from x (the optimum there on return) in the box [−12, 12]^N, to
+ * a relative step xtol within maxeval evaluations; the objective at it,
+ * HUGE_VAL when NLopt cannot start. */
+static double polish_alpha(struct vp *v, int N, double *x, double xtol, int maxeval)
 {
     double lb[3] = {-12, -12, -12}, ub[3] = {12, 12, 12}, f = HUGE_VAL;
     nlopt_opt l = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
@@ -431,8 +432,8 @@ static double polish_alpha(struct vp *v, int N, double *x)
     nlopt_set_lower_bounds(l, lb);
     nlopt_set_upper_bounds(l, ub);
     nlopt_set_min_objective(l, vp_obj, v);
-    nlopt_set_xtol_rel(l, 1e-10);
-    nlopt_set_maxeval(l, 4000);
+    nlopt_set_xtol_rel(l, xtol);
+    nlopt_set_maxeval(l, maxeval);
     nlopt_optimize(l, x, &f);
     nlopt_destroy(l);
     return f;
@@ -480,13 +481,26 @@ static int search_alpha(struct vp *v, int N, int maxeval, double *x)
     nlopt_optimize(ml, cand[1], &f);
     nlopt_destroy(loc);
     nlopt_destroy(ml);
+    /* the two global candidates polished (the second only where it is not
+     * the first's point); the start first roughly, and fully only where it
+     * leads lower */
     double best = HUGE_VAL;
-    for (int c = 0; c < 3; c++) {
-        double fc = polish_alpha(v, N, cand[c]);
+    for (int c = 0; c < 2; c++) {
+        int same = c == 1;
+        for (int k = 0; same && k < N; k++)
+            same = fabs(cand[1][k] - cand[0][k]) <= 1e-6 * (1 + fabs(cand[0][k]));
+        if (same)
+            continue;
+        double fc = polish_alpha(v, N, cand[c], 1e-10, 4000);
         if (fc < best) {
             best = fc;
             memcpy(x, cand[c], sizeof cand[c]);
         }
+    }
+    double fs = polish_alpha(v, N, cand[2], 1e-5, 300);
+    if (fs < best && (fs = polish_alpha(v, N, cand[2], 1e-10, 4000)) < best) {
+        best = fs;
+        memcpy(x, cand[2], sizeof cand[2]);
     }
     return best < HUGE_VAL ? MF_OK : MF_ENOMEM;
 }

@@ -11,6 +11,60 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The k-th smallest of a[0..n) (0-based), rearranging a so that a[i] ≤
+ * a[k] for i < k: Hoare's quickselect with a median-of-three pivot, O(n)
+ * expected. */
+static double select_k(double *a, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    while (hi > lo) {
+        size_t mid = lo + (hi - lo) / 2;
+        /* median of three into a[mid] */
+        if (a[mid] < a[lo]) { double t = a[mid]; a[mid] = a[lo]; a[lo] = t; }
+        if (a[hi] < a[lo]) { double t = a[hi]; a[hi] = a[lo]; a[lo] = t; }
+        if (a[hi] < a[mid]) { double t = a[hi]; a[hi] = a[mid]; a[mid] = t; }
+        double p = a[mid];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < p)
+                i++;
+            while (a[j] > p)
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i] = a[j];
+                a[j] = t;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break; /* a[j+1 .. i-1] all equal p */
+    }
+    return a[k];
+}
+
+/* The median of a[0..n), rearranging a: the middle value, or for even n the
+ * mean of the two middle values (the upper one selected, the lower the
+ * largest below it). */
+static double median_inplace(double *a, size_t n)
+{
+    size_t k = n / 2;
+    double hi = select_k(a, n, k);
+    if (n % 2)
+        return hi;
+    double lo = a[0];
+    for (size_t i = 1; i < k; i++)
+        lo = fmax(lo, a[i]);
+    return (lo + hi) / 2;
+}
+
 double mf_median(const double *x, size_t n)
 {
     if (n == 0)
@@ -19,8 +73,11 @@ double mf_median(const double *x, size_t n)
     if (!c)
         return NAN;
     memcpy(c, x, n * sizeof *c);
-    /* quickselect (GSL), O(n); the mean of the two middle values for even n */
-    double m = gsl_stats_median(c, 1, n);
+    /* NaN has no rank: GSL's ordering of it is left to GSL */
+    int nan = 0;
+    for (size_t i = 0; i < n && !nan; i++)
+        nan = isnan(c[i]);
+    double m = nan ? gsl_stats_median(c, 1, n) : median_inplace(c, n);
     free(c);
     return m;
 }
@@ -46,13 +103,21 @@ double mf_noise_sd_diff2(const double *y, size_t n)
     double *d = malloc(m * sizeof *d);
     if (!d)
         return NAN;
-    for (size_t i = 0; i < m; i++)
+    int nan = 0;
+    for (size_t i = 0; i < m; i++) {
         d[i] = y[i] - 2 * y[i + 1] + y[i + 2];
-    double med = mf_median(d, m);
+        nan |= isnan(d[i]);
+    }
+    if (nan) {
+        free(d);
+        return NAN;
+    }
+    /* the medians in place: d is scratch, its order free */
+    double med = median_inplace(d, m);
     for (size_t i = 0; i < m; i++)
         d[i] = fabs(d[i] - med);
     /* 1.4826·MAD estimates the sd of d, which is √6 σ for white noise */
-    double s = 1.482602218505602 * mf_median(d, m) / sqrt(6.0);
+    double s = 1.482602218505602 * median_inplace(d, m) / sqrt(6.0);
     free(d);
     return s;
 }

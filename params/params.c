@@ -126,7 +126,7 @@ void mf_prov_free(mf_prov *p)
 int mf_prov_add_dataset(mf_prov *p, const mf_dataset *ds, mf_error *err)
 {
     char hex[65];
-    int rc = mf_sha256_file(mf_dataset_path(ds), hex, err);
+    int rc = mf_dataset_sha256(ds, hex, err);
     if (rc != MF_OK)
         return rc;
     json_t *meta = json_object();

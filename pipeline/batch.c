@@ -78,40 +78,102 @@ static int inside(const char *path, const char *root)
     return l && strncmp(path, root, l) == 0 && (path[l] == '/' || path[l] == '\0');
 }
 
+/* A candidate raw file, by path; what it is comes later (classify). */
 static void add_file(struct walk *w, const char *path)
 {
-    mf_error err = {0};
-    mf_dataset *ds = NULL;
-    /* what the file is, from its metadata and header; the fit that takes
-     * it reads the rows, and leaves it out if they are bad */
-    if (mf_dataset_open(path, w->ro, MF_READ_HEAD, &ds, &err) != MF_OK) {
-        problem(w, "skipped: %s%s", "", err.msg);
-        return;
-    }
     if (w->f->n == w->cap) {
         size_t c = w->cap ? 2 * w->cap : 64;
         mf_batch_file *nf = realloc(w->f->file, c * sizeof *nf);
         if (!nf) {
             w->nomem = 1;
-            mf_dataset_free(ds);
             return;
         }
         w->f->file = nf;
         w->cap = c;
     }
     mf_batch_file *b = &w->f->file[w->f->n];
-    const char *m = mf_dataset_meta_string(ds, "material");
-    b->path = strdup(path);
-    b->material = strdup(m ? m : "");
-    snprintf(b->kind, sizeof b->kind, "%s", mf_dataset_kind(ds));
-    mf_dataset_free(ds);
-    if (!b->path || !b->material) {
-        free(b->path);
-        free(b->material);
+    memset(b, 0, sizeof *b);
+    if (!(b->path = strdup(path))) {
         w->nomem = 1;
         return;
     }
     w->f->n++;
+}
+
+/* What each file is, from its metadata and header (the fit that takes it
+ * reads the rows, and leaves it out if they are bad): files k, k+step, ...
+ * of the list; a file that cannot be read keeps its message in why[i]. */
+struct classify {
+    mf_batch_file *file;
+    size_t n, k, step;
+    const mf_read_opts *ro;
+    char **why;
+};
+
+/* why[i] for a file whose classification ran out of memory (not freed). */
+static char oom_mark[] = "out of memory";
+
+static void *classify(void *arg)
+{
+    struct classify *c = arg;
+    MF_GUARD_BEGIN;
+    for (size_t i = c->k; i < c->n; i += c->step) {
+        mf_error err = {0};
+        mf_dataset *ds = NULL;
+        mf_batch_file *b = &c->file[i];
+        if (mf_dataset_open(b->path, c->ro, MF_READ_HEAD, &ds, &err) != MF_OK) {
+            c->why[i] = strdup(err.msg[0] ? err.msg : "cannot be read");
+            if (!c->why[i])
+                c->why[i] = oom_mark;
+            continue;
+        }
+        const char *m = mf_dataset_meta_string(ds, "material");
+        b->material = strdup(m ? m : "");
+        snprintf(b->kind, sizeof b->kind, "%s", mf_dataset_kind(ds));
+        mf_dataset_free(ds);
+        if (!b->material)
+            c->why[i] = oom_mark;
+    }
+    MF_GUARD_END;
+    return NULL;
+}
+
+/* Classifies every candidate in two threads, then keeps the readable ones
+ * (in order) and says the others; 0, or −1 when out of memory. */
+static int classify_all(struct walk *w)
+{
+    mf_batch_files *f = w->f;
+    char **why = calloc(f->n ? f->n : 1, sizeof *why);
+    if (!why)
+        return -1;
+    struct classify a = {f->file, f->n, 0, 2, w->ro, why}, b = a;
+    b.k = 1;
+    pthread_t th;
+    int started = f->n > 1 && pthread_create(&th, NULL, classify, &b) == 0;
+    if (!started)
+        a.step = 1;
+    classify(&a);
+    if (started)
+        pthread_join(th, NULL);
+    int nomem = 0;
+    size_t k = 0;
+    for (size_t i = 0; i < f->n; i++) {
+        if (!why[i]) {
+            f->file[k++] = f->file[i];
+            continue;
+        }
+        if (why[i] == oom_mark) {
+            nomem = 1;
+        } else {
+            problem(w, "skipped: %s%s", "", why[i]);
+            free(why[i]);
+        }
+        free(f->file[i].path);
+        free(f->file[i].material);
+    }
+    f->n = k;
+    free(why);
+    return nomem || w->nomem ? -1 : 0;
 }
 
 static void walk_dir(struct walk *w, const char *dir)
@@ -212,7 +274,7 @@ int mf_batch_discover(const char *dir, const char *out, const char *skip_out,
         w.nomem = 1;
     }
     free(w.seen);
-    if (w.nomem) {
+    if (w.nomem || classify_all(&w) != 0) {
         mf_batch_files_free(w.f);
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", dir);
     }
@@ -302,65 +364,11 @@ static size_t files_of(const struct run *u, const char *test, const char **paths
     return k;
 }
 
-/* One job's fits (no combine for the modulus: that waits for DSC's Tg). */
-static void run_job(struct run *u, mf_batch_job *j, const char **paths)
+static mf_batch_job *job_of(mf_batch_result *r, const mf_fitkind *k)
 {
-    size_t n = files_of(u, j->kind->test, paths);
-    if (!n)
-        return;
-    mf_error err = {0};
-    /* the modulus's E(T) needs Tg: its combine runs after the join */
-    mf_fitkind k = *j->kind;
-    if (j->kind == &mf_fitkind_modulus)
-        k.combine = NULL;
-    j->status = mf_fitset_run(&k, j->opts, paths, n, u->o->read,
-                              MF_FITSET_SKIP_UNREADABLE, &j->set, &err);
-    if (!j->set)
-        snprintf(j->msg, sizeof j->msg, "%s", err.msg);
-    else
-        j->set->kind = j->kind; /* the real kind, for the reports */
-}
-
-/* The diagnosis of every Joule recording (the batch's own reading, no
- * parameter file: the recording's own calibration). */
-static void run_diagnoses(struct run *u, const char **paths)
-{
-    size_t n = files_of(u, "joule", paths);
-    mf_batch_result *r = u->r;
-    if (!n || !(r->diag = calloc(n, sizeof *r->diag)))
-        return; /* none, or said below (ndiag 0 with Joule files: out of memory) */
-    r->ndiag = n;
-    for (size_t i = 0; i < n; i++) {
-        mf_batch_diagnosis *d = &r->diag[i];
-        mf_error err = {0};
-        d->path = paths[i];
-        if (mf_dataset_open(d->path, u->o->read, 0, &d->ds, &err) != MF_OK ||
-            mf_diag_joule_alloc(d->ds, NULL, 0, &d->joule, &d->m, &err) != MF_OK ||
-            mf_diagnose(&d->m, &d->r, &err) != MF_OK) {
-            mf_error_at(&err, d->path);
-            snprintf(d->msg, sizeof d->msg, "%s", err.msg);
-            d->r = NULL;
-        }
-    }
-}
-
-/* The job index of the diagnosis in the workers' lists (after the fits). */
-enum { DIAGNOSIS = 100 };
-
-struct worker {
-    struct run *u;
-    const int *mine; /* job indices, −1 ended */
-    const char **paths;
-};
-
-static void *work(void *arg)
-{
-    struct worker *w = arg;
-    for (const int *i = w->mine; *i >= 0; i++)
-        if (*i == DIAGNOSIS)
-            run_diagnoses(w->u, w->paths);
-        else
-            run_job(w->u, &w->u->r->job[*i], w->paths);
+    for (size_t i = 0; i < r->njobs; i++)
+        if (r->job[i].kind == k)
+            return &r->job[i];
     return NULL;
 }
 
@@ -412,6 +420,199 @@ static int write_reports(const struct run *u, mf_batch_job *j)
     return MF_OK;
 }
 
+/* ---- the graph: units of work and the threads that take them ----------
+ *
+ * Every file of every fit is a unit (its reading and its fit); each job's
+ * gather (its files in order, and the kind's combine: the Ogden fit over
+ * the pooled files, the modulus's E(T)) is a unit that waits for its files
+ * — the modulus's also for DSC's, whose Tg it takes; every Joule
+ * recording's diagnosis is a unit.  The workers take the first ready unit
+ * in the array's order, which puts the long Ogden combine early and the
+ * many specimens last, so both cores stay busy to the end. */
+
+enum { U_FILE, U_GATHER, U_DIAG };
+
+struct unit {
+    int type;
+    mf_batch_job *job; /* U_FILE, U_GATHER */
+    size_t i;          /* the file (U_FILE) or the diagnosis (U_DIAG) */
+    int taken;
+};
+
+struct sched {
+    struct run *u;
+    struct unit *unit;
+    size_t n, ndone;
+    size_t *left;      /* [njobs] files not yet done per job */
+    int *gathered;     /* [njobs] */
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+};
+
+static size_t job_index(const struct run *u, const mf_batch_job *j)
+{
+    return (size_t)(j - u->r->job);
+}
+
+/* Non-zero when unit x may run now (under the lock). */
+static int ready(const struct sched *s, const struct unit *x)
+{
+    if (x->type != U_GATHER)
+        return 1;
+    size_t k = job_index(s->u, x->job);
+    if (s->left[k])
+        return 0;
+    if (x->job->kind == &mf_fitkind_modulus) {
+        const mf_batch_job *d = job_of(s->u->r, &mf_fitkind_dsc);
+        if (d->set && !s->gathered[job_index(s->u, d)])
+            return 0;
+    }
+    return 1;
+}
+
+/* The diagnosis of Joule recording i (the batch's own reading, no
+ * parameter file: the recording's own calibration). */
+static void run_diagnosis(struct run *u, size_t i)
+{
+    mf_batch_diagnosis *d = &u->r->diag[i];
+    mf_error err = {0};
+    MF_GUARD_BEGIN;
+    if (mf_dataset_open(d->path, u->o->read, 0, &d->ds, &err) != MF_OK ||
+        mf_diag_joule_alloc(d->ds, NULL, 0, &d->joule, &d->m, &err) != MF_OK ||
+        mf_diagnose(&d->m, &d->r, &err) != MF_OK) {
+        mf_error_at(&err, d->path);
+        snprintf(d->msg, sizeof d->msg, "%s", err.msg);
+        d->r = NULL;
+    }
+    MF_GUARD_END;
+}
+
+/* A job's gather: its files in order, then its combine; the modulus's
+ * E(T) with DSC's Tg (the weighted mean the parameter file gets). */
+static void gather(struct run *u, mf_batch_job *j)
+{
+    mf_fitset_finish(j->set, MF_FITSET_SKIP_UNREADABLE, 0);
+    if (j->kind == &mf_fitkind_modulus && !j->set->bad) {
+        const mf_batch_job *jd = job_of(u->r, &mf_fitkind_dsc);
+        if (jd->set && !jd->set->bad) {
+            mf_params *T = mf_params_alloc("", "");
+            mf_quantity q;
+            mf_error e = {0};
+            if (T && mf_fitset_to_params(jd->set, T, &e) == MF_OK &&
+                mf_params_get(T, "tg_dsc", &q, NULL) == MF_OK)
+                ((mf_modulus_kind_opts *)j->opts)->tg_C = q.value;
+            mf_params_free(T);
+        }
+    }
+    mf_fitset_combine(j->set);
+    j->status = j->set->bad || j->set->skipped ? MF_EINPUT : MF_OK;
+    /* its reports here, in parallel with the other jobs */
+    if (!j->set->bad && write_reports(u, j) != MF_OK)
+        j->status = MF_EIO;
+}
+
+static void *work(void *arg)
+{
+    struct sched *s = arg;
+    pthread_mutex_lock(&s->mu);
+    while (s->ndone < s->n) {
+        struct unit *x = NULL;
+        for (size_t k = 0; k < s->n && !x; k++)
+            if (!s->unit[k].taken && ready(s, &s->unit[k]))
+                x = &s->unit[k];
+        if (!x) {
+            int waiting = 0; /* anything left to take at all? */
+            for (size_t k = 0; k < s->n; k++)
+                waiting |= !s->unit[k].taken;
+            if (!waiting)
+                break; /* the rest are running elsewhere */
+            pthread_cond_wait(&s->cv, &s->mu);
+            continue;
+        }
+        x->taken = 1;
+        pthread_mutex_unlock(&s->mu);
+        if (x->type == U_FILE) {
+            mf_fitset_run_file(x->job->set, x->i, s->u->o->read);
+            /* the provenance's hash here, in parallel, not at the end */
+            const mf_dataset *ds = x->job->set->file[x->i].ds;
+            char hex[65];
+            if (ds)
+                mf_dataset_sha256(ds, hex, NULL);
+        }
+        else if (x->type == U_GATHER)
+            gather(s->u, x->job);
+        else
+            run_diagnosis(s->u, x->i);
+        pthread_mutex_lock(&s->mu);
+        if (x->type == U_FILE)
+            s->left[job_index(s->u, x->job)]--;
+        else if (x->type == U_GATHER)
+            s->gathered[job_index(s->u, x->job)] = 1;
+        s->ndone++;
+        pthread_cond_broadcast(&s->cv);
+    }
+    pthread_mutex_unlock(&s->mu);
+    return NULL;
+}
+
+static void sched_free(struct sched *s)
+{
+    free(s->unit);
+    free(s->left);
+    free(s->gathered);
+}
+
+/* The units of the run, in priority order, and the sets they fill;
+ * MF_ENOMEM with err set (what was made is freed with the result). */
+static int plan_sets(struct run *u, struct sched *s, mf_error *err)
+{
+    mf_batch_result *r = u->r;
+    /* the jobs in the order their units are offered */
+    static const mf_fitkind *const order[] = {&mf_fitkind_ogden, &mf_fitkind_dsc,
+                                              &mf_fitkind_tma, &mf_fitkind_joule,
+                                              &mf_fitkind_resistivity, &mf_fitkind_modulus};
+    size_t cap = 2 * u->files->n + r->njobs + 1, n = 0;
+    s->unit = calloc(cap, sizeof *s->unit);
+    s->left = calloc(r->njobs, sizeof *s->left);
+    s->gathered = calloc(r->njobs, sizeof *s->gathered);
+    if (!s->unit || !s->left || !s->gathered)
+        return mf_fail(err, MF_ENOMEM, "batch: out of memory");
+    size_t nj = 0;
+    const char **jp = u->paths;
+    if (u->o->diagnose) {
+        size_t nd = files_of(u, "joule", jp);
+        if (nd && !(r->diag = calloc(nd, sizeof *r->diag)))
+            return mf_fail(err, MF_ENOMEM, "batch: out of memory");
+        r->ndiag = nd;
+        for (size_t i = 0; i < nd; i++)
+            r->diag[i].path = jp[i];
+    }
+    for (size_t o = 0; o < sizeof order / sizeof order[0]; o++) {
+        mf_batch_job *j = job_of(r, order[o]);
+        size_t nf = files_of(u, j->kind->test, jp);
+        if (!nf)
+            continue;
+        if (mf_fitset_alloc(j->kind, j->opts, jp, nf, &j->set, err) != MF_OK)
+            return MF_ENOMEM;
+        s->left[job_index(u, j)] = nf;
+        for (size_t i = 0; i < nf; i++)
+            s->unit[n++] = (struct unit){U_FILE, j, i, 0};
+        s->unit[n++] = (struct unit){U_GATHER, j, 0, 0};
+        /* the diagnoses after the thermal fits, before the many specimens */
+        if (order[o] == &mf_fitkind_tma || (order[o] == &mf_fitkind_dsc && nj == 0))
+            for (size_t d = 0; d < r->ndiag && order[o] == &mf_fitkind_tma; d++)
+                s->unit[n++] = (struct unit){U_DIAG, NULL, d, 0};
+        nj++;
+    }
+    /* no TMA file: the diagnoses were not placed yet */
+    if (!job_of(r, &mf_fitkind_tma)->set)
+        for (size_t d = 0; d < r->ndiag; d++)
+            s->unit[n++] = (struct unit){U_DIAG, NULL, d, 0};
+    assert(n <= cap);
+    s->n = n;
+    return MF_OK;
+}
+
 /* OUT/diagnose.txt (each recording's) and OUT/diagnose.json (one
  * recording: its document; several: the array), as `matfit diagnose`
  * writes them; MF_OK or the error in msg. */
@@ -454,13 +655,6 @@ static int write_diagnoses(const struct run *u, char *msg, size_t nmsg)
     return rc;
 }
 
-static mf_batch_job *job_of(mf_batch_result *r, const mf_fitkind *k)
-{
-    for (size_t i = 0; i < r->njobs; i++)
-        if (r->job[i].kind == k)
-            return &r->job[i];
-    return NULL;
-}
 
 int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
                  mf_batch_result **out, mf_error *err)
@@ -470,7 +664,7 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
     size_t nk = 0;
     while (mf_fitkinds[nk])
         nk++;
-    const char **paths = malloc(2 * (files->n ? files->n : 1) * sizeof *paths);
+    const char **paths = malloc((files->n ? files->n : 1) * sizeof *paths);
     if (r)
         r->job = calloc(nk, sizeof *r->job);
     if (!r || !r->job || !paths) {
@@ -492,58 +686,33 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
      * only save and restore "off" (matfit/guard.h). */
     MF_GUARD_BEGIN;
     struct run u = {files, o, r, paths};
-    /* Two workers, each a fixed list: DSC, TMA, Ogden on one (DSC first,
-     * so its Tg is ready early); the specimens, Joule, resistivity on the
-     * other.  One worker: all of them in turn. */
-    /* the diagnosis (the longest job after the specimens) beside them */
-    static const int w0[] = {0, 3, 5, DIAGNOSIS, -1}, w1[] = {1, 2, 4, -1},
-                     all[] = {0, 1, 2, 3, 4, 5, DIAGNOSIS, -1},
-                     w0_fits[] = {0, 3, 5, -1}, all_fits[] = {0, 1, 2, 3, 4, 5, -1};
-    /* the lists name mf_fitkinds' order */
-    assert(nk == 6 && mf_fitkinds[0] == &mf_fitkind_dsc && mf_fitkinds[1] == &mf_fitkind_modulus &&
-           mf_fitkinds[2] == &mf_fitkind_joule && mf_fitkinds[3] == &mf_fitkind_tma &&
-           mf_fitkinds[4] == &mf_fitkind_resistivity && mf_fitkinds[5] == &mf_fitkind_ogden);
-    int threads = o->threads == 1 ? 1 : 2;
+    /* paths is scratch: the sets and diagnoses keep the files' own strings */
+    struct sched s = {.u = &u};
+    mf_params *P = NULL;
+    int rc = MF_OK;
+    if ((rc = plan_sets(&u, &s, err)) != MF_OK ||
+        !(P = mf_params_alloc(o->material ? o->material : o->dflt, o->batch ? o->batch : ""))) {
+        if (rc == MF_OK)
+            mf_fail(err, MF_ENOMEM, "batch: out of memory");
+        MF_GUARD_END;
+        sched_free(&s);
+        free(paths);
+        mf_params_free(P);
+        mf_batch_result_free(r);
+        return MF_ENOMEM;
+    }
+    pthread_mutex_init(&s.mu, NULL);
+    pthread_cond_init(&s.cv, NULL);
+    /* two workers (one with opts.threads = 1, or when a thread cannot
+     * start): this one and a second */
     pthread_t th;
-    const int *one = o->diagnose ? all : all_fits, *first = o->diagnose ? w0 : w0_fits;
-    struct worker wa = {&u, threads == 2 ? first : one, paths},
-                  wb = {&u, w1, paths + (files->n ? files->n : 1)};
-    int started = threads == 2 && pthread_create(&th, NULL, work, &wb) == 0;
-    if (threads == 2 && !started)
-        wa.mine = one; /* no second thread: every job here */
-    work(&wa);
+    int started = o->threads != 1 && pthread_create(&th, NULL, work, &s) == 0;
+    work(&s);
     if (started)
         pthread_join(th, NULL);
-    /* the one dependency: the modulus's E(T) with DSC's Tg (the weighted
-     * mean the parameter file gets) */
-    mf_batch_job *jd = job_of(r, &mf_fitkind_dsc), *jm = job_of(r, &mf_fitkind_modulus);
-    mf_params *P = mf_params_alloc(o->material ? o->material : o->dflt,
-                                   o->batch ? o->batch : "");
-    if (!P) {
-        MF_GUARD_END;
-        free(paths);
-        mf_batch_result_free(r);
-        return mf_fail(err, MF_ENOMEM, "batch: out of memory");
-    }
-    if (jm->set && !jm->set->bad) {
-        mf_modulus_kind_opts *mo = jm->opts;
-        if (jd->set && !jd->set->bad) {
-            mf_params *T = mf_params_alloc("", "");
-            mf_quantity q;
-            mf_error e = {0};
-            if (T && mf_fitset_to_params(jd->set, T, &e) == MF_OK &&
-                mf_params_get(T, "tg_dsc", &q, NULL) == MF_OK)
-                mo->tg_C = q.value;
-            mf_params_free(T);
-        }
-        mf_error e = {0};
-        if (mf_fitkind_modulus.combine(jm->set->res, jm->set->ds, jm->set->nread, mo, &e) !=
-            MF_OK) {
-            snprintf(jm->set->msg, sizeof jm->set->msg, "%s", e.msg);
-            jm->set->bad = 1;
-            jm->status = MF_EINPUT;
-        }
-    }
+    pthread_mutex_destroy(&s.mu);
+    pthread_cond_destroy(&s.cv);
+    sched_free(&s);
     /* the diagnoses: each said where it failed, then their reports */
     if (o->diagnose) {
         size_t njoule = files_of(&u, "joule", paths);
@@ -568,8 +737,7 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
             r->bad = 1;
         if (j->set->bad)
             continue;
-        if (write_reports(&u, j) != MF_OK) {
-            j->status = MF_EIO;
+        if (j->status == MF_EIO) { /* a report could not be written (j->msg) */
             r->bad = 1;
             continue;
         }

@@ -3,6 +3,7 @@
  * parameter quantities. */
 #include "matfit/fitkind.h"
 
+#include <assert.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,10 +62,9 @@ static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
     f->ok = 1;
 }
 
-int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
-                  const mf_read_opts *ro, unsigned flags, mf_fitset **out, mf_error *err)
+int mf_fitset_alloc(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
+                    mf_fitset **out, mf_error *err)
 {
-    MF_GUARD_BEGIN;
     *out = NULL;
     mf_fitset *s = calloc(1, sizeof *s);
     if (s) {
@@ -74,16 +74,32 @@ int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, siz
     }
     if (!s || !s->file || !s->ds || !s->res) {
         mf_fitset_free(s);
-        MF_GUARD_END;
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", k->name);
     }
     s->kind = k;
     s->opts = opts;
     s->n = n;
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < n; i++)
+        s->file[i].path = paths[i];
+    *out = s;
+    return MF_OK;
+}
+
+void mf_fitset_run_file(mf_fitset *s, size_t i, const mf_read_opts *ro)
+{
+    MF_GUARD_BEGIN;
+    assert(i < s->n);
+    run_file(s->kind, s->opts, &s->file[i], ro);
+    MF_GUARD_END;
+}
+
+int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine)
+{
+    MF_GUARD_BEGIN;
+    const mf_fitkind *k = s->kind;
+    s->nread = 0;
+    for (size_t i = 0; i < s->n; i++) {
         mf_fitset_file *f = &s->file[i];
-        f->path = paths[i];
-        run_file(k, opts, f, ro);
         if (!f->ds && (flags & MF_FITSET_SKIP_UNREADABLE)) {
             f->skipped = 1; /* left out, said, and the status tells */
             s->skipped = 1;
@@ -102,16 +118,35 @@ int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, siz
                  k->name);
         s->bad = 1;
     }
-    if (!s->bad && k->combine) {
-        mf_error e = {0};
-        if (k->combine(s->res, s->ds, s->nread, opts, &e) != MF_OK) {
-            snprintf(s->msg, sizeof s->msg, "%s", e.msg);
-            s->bad = 1;
-        }
-    }
-    *out = s;
+    if (combine)
+        mf_fitset_combine(s);
     MF_GUARD_END;
     return s->bad || s->skipped ? MF_EINPUT : MF_OK;
+}
+
+int mf_fitset_combine(mf_fitset *s)
+{
+    if (s->bad || !s->kind->combine)
+        return s->bad ? MF_EINPUT : MF_OK;
+    MF_GUARD_BEGIN;
+    mf_error e = {0};
+    if (s->kind->combine(s->res, s->ds, s->nread, s->opts, &e) != MF_OK) {
+        snprintf(s->msg, sizeof s->msg, "%s", e.msg);
+        s->bad = 1;
+    }
+    MF_GUARD_END;
+    return s->bad ? MF_EINPUT : MF_OK;
+}
+
+int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
+                  const mf_read_opts *ro, unsigned flags, mf_fitset **out, mf_error *err)
+{
+    int rc = mf_fitset_alloc(k, opts, paths, n, out, err);
+    if (rc != MF_OK)
+        return rc;
+    for (size_t i = 0; i < n; i++)
+        mf_fitset_run_file(*out, i, ro);
+    return mf_fitset_finish(*out, flags, 1);
 }
 
 json_t *mf_fitset_json(const mf_fitset *s)

@@ -11,6 +11,7 @@
  */
 #define _GNU_SOURCE /* strdup, strncasecmp */
 #include "matfit/dataset.h"
+#include "matfit/sha256.h"
 
 #include <csv.h>
 #include <assert.h>
@@ -150,6 +151,7 @@ struct derived {
 
 struct mf_dataset {
     char *path;
+    char sha256[65]; /* of the file, once asked (mf_dataset_sha256), else "" */
     char *kind;
     struct meta *meta;
     size_t nmeta, capmeta;
@@ -1338,4 +1340,20 @@ int mf_dataset_missing(mf_dataset *ds, mf_error *err)
                  " (an export: --meta KEY=VALUE, --map NAME=HEADER or a sidecar "
                  "FILE.meta supplies it)");
     return rc;
+}
+
+int mf_dataset_sha256(const mf_dataset *ds, char hex[65], mf_error *err)
+{
+    /* computed once and kept: the cache is the dataset's, which one thread
+     * uses at a time */
+    mf_dataset *m = (mf_dataset *)ds;
+    if (!m->sha256[0]) {
+        int rc = mf_sha256_file(ds->path, m->sha256, err);
+        if (rc != MF_OK) {
+            m->sha256[0] = '\0';
+            return rc;
+        }
+    }
+    memcpy(hex, m->sha256, 65);
+    return MF_OK;
 }

@@ -344,6 +344,9 @@ static int derive_rate(mf_dataset *ds)
 
 /* ---- the two paths -------------------------------------------------------- */
 
+/* The bytes a head-only read of a contract file takes first. */
+#define MF_HEAD_PREFIX ((size_t)64 << 10)
+
 static int is_contract(const char *buf, size_t len)
 {
     size_t i = 0;
@@ -632,6 +635,25 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
         return mf_fail(err, MF_EIO, "%s: is a directory; expected a file", path);
     }
     size_t hint = fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size : 0;
+    /* What a contract file is (MF_READ_HEAD: metadata and header) is in its
+     * first lines: a long one is read only to MF_HEAD_PREFIX bytes (to the
+     * last whole line), and whole only when the header runs past them or
+     * the file is not a contract file (an export is detected whole). */
+    if ((flags & MF_READ_HEAD) && hint > MF_HEAD_PREFIX) {
+        char *pre = malloc(MF_HEAD_PREFIX);
+        size_t got = pre ? fread(pre, 1, MF_HEAD_PREFIX, fp) : 0;
+        while (got && pre[got - 1] != '\n')
+            got--;
+        if (got && is_contract(pre, got) &&
+            open_buf(path, pre, got, opts, &sc, flags, out, NULL) == MF_OK) {
+            free(pre);
+            fclose(fp);
+            sidecar_free(&sc);
+            return MF_OK;
+        }
+        free(pre);
+        rewind(fp);
+    }
     /* a large regular file is mapped, not copied (as mf_dataset_read does:
      * faster above a megabyte) */
     if (hint > (1u << 20)) {

@@ -163,6 +163,8 @@ static void test_treloar(void **s)
     assert_int_equal(mf_hyper_fit(&u, &o, &ru, NULL), MF_OK);
     assert_non_null(strstr(mf_warnings_str(&ru.warnings), "uniaxial data only"));
     mf_hyper_result_clear(&ru);
+    mf_hyper_result_clear(&r);
+    mf_hyper_result_clear(&ra);
     mf_hyper_data_free(&u);
 }
 
@@ -185,6 +187,7 @@ static void test_dragonskin(void **s)
     assert_true(m->mu0 > 0.1e6 && m->mu0 < 0.4e6);
     assert_true(m->rel_rms < 0.10);
     assert_false(m->unstable_in_data);
+    mf_hyper_result_clear(&r);
     mf_hyper_data_free(&d);
 }
 

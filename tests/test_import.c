@@ -314,6 +314,7 @@ static void ecoflex(void **state)
     for (int k = 0; k < m->N; k++)
         P += m->p[2 * k] * (pow(lam, m->p[2 * k + 1] - 1) - pow(lam, -m->p[2 * k + 1] / 2 - 1));
     assert_close_rel(P / 1e6, 0.030, 0.15);
+    mf_hyper_result_clear(&r);
     mf_hyper_data_free(&d);
     mf_dataset_free(ds);
 }

@@ -147,6 +147,10 @@ static void gen_tma(void)
 
 /* ASTM D638 Type I at 25–80 °C, five each (the paper); each specimen's
  * modulus scatters 2 % about E(T). */
+/* The tensile sampling rate (Hz): the reference batch's 20, or a denser
+ * one for the benchmark's batch (gen_reference DIR --tensile-hz HZ). */
+static double tensile_hz = 20;
+
 static void gen_tensile(void)
 {
     static const double temps[10] = {25, 35, 45, 50, 55, 60, 65, 70, 75, 80};
@@ -165,7 +169,7 @@ static void gen_tensile(void)
             p.sigma_u = p.E * p.prop_limit * 1.6;
             p.strain_end = 2 * p.prop_limit + 0.01;
             p.toe = k == 4 ? 0.002 : 0.0; /* one specimen per temperature starts slack */
-            p.sample_hz = 20;
+            p.sample_hz = tensile_hz;
             p.force_extension = k % 2;
             snprintf(p.specimen, sizeof p.specimen, "T%02d-%d", (int)T, k + 1);
             char name[64];
@@ -396,8 +400,15 @@ static void gen_bending(void)
 
 int main(int argc, char **argv)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: gen_reference DIR\n");
+    if (argc == 4 && strcmp(argv[2], "--tensile-hz") == 0) {
+        char *end;
+        tensile_hz = strtod(argv[3], &end);
+        if (end == argv[3] || *end || !(tensile_hz > 0)) {
+            fprintf(stderr, "gen_reference: --tensile-hz takes a positive rate\n");
+            return 2;
+        }
+    } else if (argc != 2) {
+        fprintf(stderr, "usage: gen_reference DIR [--tensile-hz HZ]\n");
         return 2;
     }
     snprintf(outdir, sizeof outdir, "%s", argv[1]);

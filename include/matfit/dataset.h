@@ -33,6 +33,9 @@ int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
 void mf_dataset_free(mf_dataset *ds);
 
 const char *mf_dataset_path(const mf_dataset *ds);
+/* The SHA-256 of the file the dataset was read from, in hex: computed on
+ * the first call (reading the file again) and kept.  MF_OK or MF_EIO. */
+int mf_dataset_sha256(const mf_dataset *ds, char hex[65], mf_error *err);
 const char *mf_dataset_kind(const mf_dataset *ds);
 size_t mf_dataset_rows(const mf_dataset *ds);
 /* Source line of data row i (1-based line numbers), for messages from fits. */

@@ -145,6 +145,19 @@ enum {
 int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
                   const mf_read_opts *ro, unsigned flags, mf_fitset **out, mf_error *err);
 
+/* The same in stages, for a caller that schedules the files itself (the
+ * batch's threads): mf_fitset_alloc makes the set (paths are the caller's);
+ * mf_fitset_run_file reads and fits file i — calls for different i may run
+ * in parallel threads, opts being only read by the per-file fits;
+ * mf_fitset_finish gathers the files in order (and, when combine, runs the
+ * kind's combine); mf_fitset_combine runs it later (the modulus's E(T)
+ * once Tg is known).  finish and combine return as mf_fitset_run does. */
+int mf_fitset_alloc(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
+                    mf_fitset **out, mf_error *err);
+void mf_fitset_run_file(mf_fitset *s, size_t i, const mf_read_opts *ro);
+int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine);
+int mf_fitset_combine(mf_fitset *s);
+
 /* The set's JSON document (a new reference; NULL when out of memory). */
 json_t *mf_fitset_json(const mf_fitset *s);
 /* The set's text report to fp (each file's, or the kind's report_all). */
