@@ -42,7 +42,6 @@ const char cmd_batch_usage[] =
     CLI_READ_USAGE
     "  -h, --help            this help\n";
 
-int cmd_predict(int, char **);
 int cmd_batch(int, char **);
 
 struct batch_opts {
@@ -81,34 +80,6 @@ static void progress(int k, int total, const char *what)
     }
 }
 
-/* The actuator model on the new parameters (heating, bending, lock) and
- * the comparison with a bending recording; non-zero on failure. */
-static int run_actuator(const mf_batch_files *f, const char *out, char *params)
-{
-    char p1[4200], p2[4200], p3[4200];
-    snprintf(p1, sizeof p1, "%s/heating.json", out);
-    snprintf(p2, sizeof p2, "%s/bending.json", out);
-    snprintf(p3, sizeof p3, "%s/lock.json", out);
-    char *h[] = {"predict", "heating", "--params", params, "--json", "-o", p1};
-    /* with nothing heated too: the straight actuator under pressure */
-    char *b[] = {"predict", "bending", "--params", params, "--active", "none,1,2,3,123",
-                 "--json", "-o", p2};
-    char *l[] = {"predict", "lock", "--params", params, "--json", "-o", p3};
-    int r1 = cmd_predict(7, h), r2 = cmd_predict(9, b), r3 = cmd_predict(7, l);
-    if (r1 || r2 || r3)
-        cli_msg("batch: the actuator model needs E and resistivity; not run "
-                "in full");
-    for (size_t i = 0; !r2 && i < f->n; i++)
-        if (strcmp(f->file[i].kind, "bending") == 0) {
-            char p4[4200];
-            snprintf(p4, sizeof p4, "%s/bending_compare.txt", out);
-            char *cmp[] = {"predict", "bending", "--params", params, "--compare",
-                           f->file[i].path, "-o", p4};
-            return cmd_predict(8, cmp) != CLI_OK;
-        }
-    return 0;
-}
-
 /* What the library's run found, said: each job's files that failed, its
  * own failure; non-zero when anything failed. */
 static int say_jobs(const mf_batch_result *r)
@@ -136,6 +107,8 @@ static int say_jobs(const mf_batch_result *r)
             cli_msg("%s", r->diag[i].msg);
     if (r->msg[0])
         cli_msg("%s", r->msg);
+    if (r->actuator_note[0])
+        cli_msg("note: %s", r->actuator_note);
     return r->bad;
 }
 
@@ -156,10 +129,10 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     o.filler_fraction = strtod(bo->filler, NULL);
     o.read = &cli_read_global.o;
     o.json = !bo->params_only;
-    o.diagnose = !bo->params_only;
-    int total = bo->params_only ? 1 : bo->no_report ? 2 : 3, step = 0;
+    o.diagnose = o.actuator = !bo->params_only;
+    int total = bo->no_report ? 1 : 2, step = 0;
     progress(++step, total, bo->params_only ? "fits and parameter file"
-                                            : "fits, parameter file and diagnosis");
+                                            : "fits, parameter file, diagnosis, actuator model");
     mf_batch_result *r = NULL;
     mf_error err = {0};
     if (mf_batch_run(files, &o, &r, &err) == MF_ENOMEM && !r)
@@ -168,11 +141,6 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     int have_params = r->params_path[0] != '\0';
     char params[4200];
     snprintf(params, sizeof params, "%s", r->params_path);
-    if (!bo->params_only) {
-        progress(++step, total, "actuator model");
-        if (have_params)
-            bad |= run_actuator(files, out, params);
-    }
     if (!bo->no_report) {
         progress(++step, total, "figures and report");
         if (mf_batch_html(out, r, files->n, bo->png, &err) != MF_OK) {

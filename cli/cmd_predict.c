@@ -8,6 +8,7 @@
 
 #include "matfit/actuator.h"
 #include "matfit/constants.h"
+#include "matfit/report_actuator.h"
 #include "matfit/report.h"
 
 const char cmd_predict_usage[] =
@@ -204,26 +205,7 @@ static int heating(struct predict_opts *o, const mf_materials *m,
     if (mf_heating_run(m, a, &g, &o->ho, &r, &err) != MF_OK)
         return cli_fail(&err);
     if (json) {
-        json_t *t = json_array(), *T = json_array(), *Ts = json_array(), *I = json_array();
-        for (size_t k = 0; k < r->n; k++) {
-            json_array_append_new(t, json_real(r->t[k]));
-            json_array_append_new(T, json_real(r->T[k]));
-            json_array_append_new(Ts, json_real(r->Ts[k]));
-            json_array_append_new(I, json_real(r->I[k]));
-        }
-        cli_json(fp, json_pack("{s:s, s:s, s:f, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
-                               "s:o, s:o, s:o, s:o}",
-                               "hinge", g.encapsulated ? "encapsulated" : "bare",
-                               "drive", o->ho.drive == MF_DRIVE_VOLTAGE ? "voltage" : "current",
-                               "drive_value", o->ho.value, "steady_C",
-                               mf_json_num(r->steady_C), "surface_C",
-                               mf_json_num(r->steady_surface_C), "steady_current_A",
-                               mf_json_num(r->steady_current_A), "steady_power_W",
-                               mf_json_num(r->steady_power_W), "time_to_tg_s",
-                               mf_json_num(r->time_to_tg_s), "cooling_time_s",
-                               mf_json_num(r->cooling_time_s), "tg_C",
-                               mf_json_num(m->tg_C), "time_s", t, "temperature_C", T,
-                               "silicone_C", Ts, "current_A", I));
+        cli_json(fp, mf_report_heating_json(r, m, &g, &o->ho));
     } else if (o->csv) {
         fprintf(fp, "time_s,temperature_C,silicone_C,current_A\n");
         for (size_t k = 0; k < r->n; k++)
@@ -273,41 +255,10 @@ static int compare(struct predict_opts *o, const mf_materials *m,
     mf_dataset_free(ds);
     if (rc != MF_OK)
         return cli_fail(&err);
-    json_t *rows = json_array();
     if (fp)
-        fprintf(fp, "Comparison with %s:\n    %6s %6s  %-21s  %-21s\n", o->compare,
-                "psi", "active", "recorded (deg)", "predicted (deg)");
-    for (size_t i = 0; i < c->n; i++) {
-        const mf_bending_compare_row *r = &c->row[i];
-        char an[MF_HINGES + 2];
-        active_name(r->active, an);
-        if (fp)
-            fprintf(fp, "    %6.1f %6s ", r->pressure_psi, an);
-        json_t *rec = json_array(), *pre = json_array();
-        for (int h = 0; h < MF_HINGES; h++) {
-            if (fp)
-                fprintf(fp, " %6.1f", r->recorded_deg[h]);
-            json_array_append_new(rec, mf_json_num(r->recorded_deg[h]));
-            json_array_append_new(pre, json_real(r->predicted_deg[h]));
-        }
-        if (fp) {
-            fprintf(fp, "  ");
-            for (int h = 0; h < MF_HINGES; h++)
-                fprintf(fp, " %6.1f", r->predicted_deg[h]);
-            fputc('\n', fp);
-        }
-        json_array_append_new(rows, json_pack("{s:f, s:s, s:o, s:o}", "pressure_psi",
-                                              r->pressure_psi, "active", an, "recorded_deg",
-                                              rec, "predicted_deg", pre));
-    }
-    if (fp)
-        fprintf(fp, "    rms difference %.2f deg over %zu angles\n", c->rms_deg, c->nangles);
+        mf_report_comparison(fp, c, o->compare);
     if (doc)
-        json_object_set_new(doc, "comparison",
-                            json_pack("{s:s, s:o, s:o}", "file", o->compare,
-                                      "rms_deg", mf_json_num(c->rms_deg), "rows", rows));
-    else
-        json_decref(rows);
+        json_object_set_new(doc, "comparison", mf_report_comparison_json(c, o->compare));
     mf_bending_comparison_free(c);
     return CLI_OK;
 }
@@ -338,20 +289,9 @@ static int bending(struct predict_opts *o, const mf_materials *m,
             char an[8];
             active_name(o->active[ia], an);
             double psi = pPa / MF_PA_PER_PSI;
-            if (json) {
-                json_t *sx = json_array(), *sy = json_array();
-                for (size_t k = 0; k < row.nshape; k++) {
-                    json_array_append_new(sx, json_real(row.shape_x[k]));
-                    json_array_append_new(sy, json_real(row.shape_y[k]));
-                }
-                json_array_append_new(
-                    rows, json_pack("{s:f, s:s, s:[f,f,f], s:f, s:f, s:f, s:o, s:o}",
-                                    "pressure_psi", psi, "active", an, "joint_deg",
-                                    row.joint_deg[0], row.joint_deg[1], row.joint_deg[2],
-                                    "tip_x_mm", row.tip_x_mm, "tip_y_mm", row.tip_y_mm,
-                                    "tip_angle_deg", row.tip_angle_deg, "shape_x_mm", sx,
-                                    "shape_y_mm", sy));
-            } else if (o->csv)
+            if (json)
+                json_array_append_new(rows, mf_report_bending_row_json(&row, o->active[ia]));
+            else if (o->csv)
                 fprintf(fp, "%g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", psi, an,
                         row.joint_deg[0], row.joint_deg[1], row.joint_deg[2],
                         row.tip_x_mm, row.tip_y_mm, row.tip_angle_deg);
@@ -361,9 +301,7 @@ static int bending(struct predict_opts *o, const mf_materials *m,
                         row.joint_deg[2], row.tip_x_mm, row.tip_y_mm, row.tip_angle_deg);
         }
     if (json) {
-        json_t *doc = json_pack("{s:f, s:s, s:o}", "hinge_temperature_C", Th,
-                                "silicone", o->bo.nonlinear ? "ogden" : "linearised",
-                                "rows", rows);
+        json_t *doc = mf_report_bending_json(Th, o->bo.nonlinear, rows);
         if (o->compare && compare(o, m, a, NULL, doc) != CLI_OK) {
             json_decref(doc);
             return CLI_INPUT;
@@ -391,14 +329,7 @@ static int lock(struct predict_opts *o, const mf_materials *m,
     char an[8];
     active_name(o->active[0], an);
     if (json)
-        cli_json(fp, json_pack("{s:f, s:s, s:[f,f,f], s:[f,f,f], s:f, s:i, s:f, s:i}",
-                               "pressure_psi", p / MF_PA_PER_PSI, "active", an,
-                               "active_joint_deg", r.active_deg[0], r.active_deg[1],
-                               r.active_deg[2], "locked_joint_deg", r.locked_deg[0],
-                               r.locked_deg[1], r.locked_deg[2], "max_payload_g",
-                               r.max_payload_g, "limiting_hinge", r.limiting_hinge,
-                               "tolerance_deg", a.lock_tolerance_deg, "paper_payload_g",
-                               800));
+        cli_json(fp, mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg));
     else
         fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked "
                     "%.2f %.2f %.2f deg after pressure off\n    largest tip payload "

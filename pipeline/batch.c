@@ -17,6 +17,8 @@
 
 #include "matfit/atomic.h"
 #include "matfit/guard.h"
+#include "matfit/constants.h"
+#include "matfit/report_actuator.h"
 #include "matfit/report_diagnose.h"
 
 /* ---- discovery ---------------------------------------------------------- */
@@ -149,12 +151,14 @@ static int classify_all(struct walk *w)
     struct classify a = {f->file, f->n, 0, 2, w->ro, why}, b = a;
     b.k = 1;
     pthread_t th;
+    MF_GUARD_BEGIN; /* the outer bracket around the threads' (guard.h) */
     int started = f->n > 1 && pthread_create(&th, NULL, classify, &b) == 0;
     if (!started)
         a.step = 1;
     classify(&a);
     if (started)
         pthread_join(th, NULL);
+    MF_GUARD_END;
     int nomem = 0;
     size_t k = 0;
     for (size_t i = 0; i < f->n; i++) {
@@ -339,6 +343,7 @@ void mf_batch_options_default(mf_batch_options *o)
     o->reports = 1;
     o->json = 1;
     o->diagnose = 1;
+    o->actuator = 1;
 }
 
 struct run {
@@ -346,6 +351,10 @@ struct run {
     const mf_batch_options *o;
     mf_batch_result *r;
     const char **paths; /* scratch per job: [files->n] */
+    /* the actuator model's inputs and each output's failure ("" when ok) */
+    mf_materials mat;
+    mf_actuator act;
+    char actmsg[4][1100];
 };
 
 /* The files of kind test that belong to this run, into paths. */
@@ -430,7 +439,7 @@ static int write_reports(const struct run *u, mf_batch_job *j)
  * in the array's order, which puts the long Ogden combine early and the
  * many specimens last, so both cores stay busy to the end. */
 
-enum { U_FILE, U_GATHER, U_DIAG };
+enum { U_FILE, U_GATHER, U_DIAG, U_HEATING, U_BENDING, U_LOCK, U_COMPARE };
 
 struct unit {
     int type;
@@ -511,6 +520,77 @@ static void gather(struct run *u, mf_batch_job *j)
         j->status = MF_EIO;
 }
 
+/* One of the actuator model's outputs (the `matfit predict` defaults:
+ * 12 V for 180 s; bending at 4-24 psi with nothing, each hinge and all
+ * three heated; locking at 24 psi with all three), written to OUT. */
+static void run_actuator(struct run *u, int type)
+{
+    const mf_materials *m = &u->mat;
+    const mf_actuator *a = &u->act;
+    mf_bending_options bo = {0, NAN, 12, {NAN, NAN, NAN}, 0};
+    char path[4300];
+    mf_error err = {0};
+    int rc = MF_OK, k = type - U_HEATING;
+    MF_GUARD_BEGIN;
+    if (type == U_HEATING) {
+        mf_hinge_geom g;
+        mf_hinge_of_actuator(a, &g);
+        mf_heating_options ho = {MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
+        mf_heating_result *h = NULL;
+        snprintf(path, sizeof path, "%s/heating.json", u->o->out);
+        if ((rc = mf_heating_run(m, a, &g, &ho, &h, &err)) == MF_OK)
+            rc = write_json(path, mf_report_heating_json(h, m, &g, &ho), &err);
+        mf_heating_result_free(h);
+    } else if (type == U_BENDING) {
+        static const unsigned sets[] = {0, 1, 2, 4, 7};
+        static const double psi[] = {4, 8, 12, 16, 18, 20, 24};
+        json_t *rows = json_array();
+        for (size_t i = 0; rc == MF_OK && i < sizeof sets / sizeof sets[0]; i++)
+            for (size_t q = 0; rc == MF_OK && q < sizeof psi / sizeof psi[0]; q++) {
+                mf_bending_row row;
+                if ((rc = mf_bending_predict(m, a, &bo, psi[q] * MF_PA_PER_PSI, sets[i], &row,
+                                             &err)) == MF_OK)
+                    json_array_append_new(rows, mf_report_bending_row_json(&row, sets[i]));
+            }
+        snprintf(path, sizeof path, "%s/bending.json", u->o->out);
+        if (rc == MF_OK)
+            rc = write_json(path,
+                            mf_report_bending_json(mf_hinge_temperature(m, a, &bo), 0, rows),
+                            &err);
+        else
+            json_decref(rows);
+    } else if (type == U_LOCK) {
+        mf_lock_result lr;
+        snprintf(path, sizeof path, "%s/lock.json", u->o->out);
+        if ((rc = mf_lock_predict(m, a, &bo, 24 * MF_PA_PER_PSI, 7, &lr, &err)) == MF_OK)
+            rc = write_json(path, mf_report_lock_json(&lr, 24 * MF_PA_PER_PSI, 7,
+                                                      a->lock_tolerance_deg),
+                            &err);
+    } else {
+        /* the first bending recording of the run */
+        const char *rec = NULL;
+        for (size_t i = 0; i < u->files->n && !rec; i++)
+            if (strcmp(u->files->file[i].kind, "bending") == 0)
+                rec = u->files->file[i].path; /* a shared kind: every run's */
+        mf_dataset *ds = NULL;
+        mf_bending_comparison *c = NULL;
+        snprintf(path, sizeof path, "%s/bending_compare.txt", u->o->out);
+        if (rec && (rc = mf_dataset_open(rec, u->o->read, 0, &ds, &err)) == MF_OK &&
+            (rc = mf_bending_compare(m, a, &bo, ds, &c, &err)) == MF_OK) {
+            mf_atomic at;
+            if ((rc = mf_atomic_open(&at, path, &err)) == MF_OK) {
+                mf_report_comparison(at.fp, c, rec);
+                rc = mf_atomic_commit(&at, &err);
+            }
+        }
+        mf_bending_comparison_free(c);
+        mf_dataset_free(ds);
+    }
+    MF_GUARD_END;
+    if (rc != MF_OK)
+        snprintf(u->actmsg[k], sizeof u->actmsg[k], "%s", err.msg[0] ? err.msg : "failed");
+}
+
 static void *work(void *arg)
 {
     struct sched *s = arg;
@@ -541,8 +621,10 @@ static void *work(void *arg)
         }
         else if (x->type == U_GATHER)
             gather(s->u, x->job);
-        else
+        else if (x->type == U_DIAG)
             run_diagnosis(s->u, x->i);
+        else
+            run_actuator(s->u, x->type);
         pthread_mutex_lock(&s->mu);
         if (x->type == U_FILE)
             s->left[job_index(s->u, x->job)]--;
@@ -553,6 +635,49 @@ static void *work(void *arg)
     }
     pthread_mutex_unlock(&s->mu);
     return NULL;
+}
+
+/* The actuator model's units (after the parameter file), in two threads. */
+static void actuator_phase(struct run *u)
+{
+    mf_batch_result *r = u->r;
+    mf_error err = {0};
+    mf_actuator_default(&u->act);
+    if (mf_materials_from_params(r->params, &u->act, &u->mat, &err) != MF_OK) {
+        /* the model needs E and resistivity: said, not a failure of the fits */
+        snprintf(r->actuator_note, sizeof r->actuator_note,
+                 "the actuator model was not run: %s", err.msg);
+        return;
+    }
+    if (u->mat.assumed[0])
+        snprintf(r->actuator_note, sizeof r->actuator_note,
+                 "the actuator model: not in the parameter file, assumed: %s",
+                 u->mat.assumed);
+    int have_rec = files_of(u, "bending", u->paths) > 0;
+    struct unit units[4] = {{U_HEATING, NULL, 0, 0}, {U_BENDING, NULL, 0, 0},
+                            {U_LOCK, NULL, 0, 0}, {U_COMPARE, NULL, 0, 0}};
+    struct sched s = {.u = u, .unit = units, .n = have_rec ? 4 : 3};
+    pthread_mutex_init(&s.mu, NULL);
+    pthread_cond_init(&s.cv, NULL);
+    pthread_t th;
+    int started = u->o->threads != 1 && pthread_create(&th, NULL, work, &s) == 0;
+    work(&s);
+    if (started)
+        pthread_join(th, NULL);
+    pthread_mutex_destroy(&s.mu);
+    pthread_cond_destroy(&s.cv);
+    r->actuator_ran = 1;
+    for (int k = 0; k < 4; k++)
+        if (u->actmsg[k][0]) {
+            size_t l = strlen(r->actuator_note);
+            snprintf(r->actuator_note + l, sizeof r->actuator_note - l, "%s%s",
+                     l ? "; " : "", u->actmsg[k]);
+            /* a comparison that fails is the batch's failure (a bad
+             * recording); the predictions' are notes */
+            if (k == 3)
+                r->bad = 1;
+            r->actuator_ran = 0;
+        }
 }
 
 static void sched_free(struct sched *s)
@@ -685,7 +810,7 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
     /* Outermost bracket of GSL's handler: the threads' own brackets then
      * only save and restore "off" (matfit/guard.h). */
     MF_GUARD_BEGIN;
-    struct run u = {files, o, r, paths};
+    struct run u = {.files = files, .o = o, .r = r, .paths = paths};
     /* paths is scratch: the sets and diagnoses keep the files' own strings */
     struct sched s = {.u = &u};
     mf_params *P = NULL;
@@ -751,7 +876,6 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
         nq++;
     }
     MF_GUARD_END;
-    free(paths);
     /* the parameter file, whole, in one rename; none written is said (and
      * an older one does not stand for this run) */
     char final[4200];
@@ -773,6 +897,13 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
         r->bad = 1;
         mf_params_free(P);
     }
+    /* the actuator model on the new parameters, its outputs in parallel */
+    if (o->actuator && r->params) {
+        MF_GUARD_BEGIN; /* the outer bracket around its threads (guard.h) */
+        actuator_phase(&u);
+        MF_GUARD_END;
+    }
+    free(paths);
     *out = r;
     return r->bad ? MF_EINPUT : MF_OK;
 }

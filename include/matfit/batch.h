@@ -10,6 +10,8 @@
  *     TMA, resistivity, Joule, Ogden: independent
  *     all fits ──> parameter file (one write, by rename)
  *     each Joule recording ──> its diagnosis (matfit/diagnose.h)
+ *     parameter file ──> actuator model: heating, bending (and the
+ *                        comparison with a bending recording), lock
  *
  * The independent fits run in parallel threads (opts.threads); the
  * modulus's E(T) step waits for DSC's Tg, passed in memory.  The
@@ -73,6 +75,9 @@ typedef struct mf_batch_options {
     int json;             /* OUT/<kind>.json per fit as well */
     int threads;          /* workers for the independent fits (1 or 2; 0: 2) */
     int diagnose;         /* the diagnosis of every Joule recording (1) */
+    int actuator;         /* the actuator model on the new parameters (1):
+                           * OUT/heating.json, bending.json, lock.json and,
+                           * with a bending recording, bending_compare.txt */
 } mf_batch_options;
 void mf_batch_options_default(mf_batch_options *o);
 
@@ -103,6 +108,8 @@ typedef struct mf_batch_result {
     mf_params *params;     /* the quantities written, NULL when none */
     char params_path[4200];/* OUT/params.json, "" when not written */
     int bad;               /* some job failed, or no parameter file */
+    int actuator_ran;      /* the actuator model's outputs were written */
+    char actuator_note[1400]; /* what it assumed, or why it did not run */
     char msg[1100];        /* the batch's own failure, "" when none */
 } mf_batch_result;
 

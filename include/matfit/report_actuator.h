@@ -1,0 +1,25 @@
+/* matfit — the actuator model's predictions as JSON documents and text
+ * (the documents `matfit predict --json` prints and the batch writes). */
+#ifndef MATFIT_REPORT_ACTUATOR_H
+#define MATFIT_REPORT_ACTUATOR_H
+
+#include <jansson.h>
+#include <stdio.h>
+
+#include "matfit/actuator.h"
+
+/* The heating run's document: drive, steady state, times, the series. */
+json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m,
+                               const mf_hinge_geom *g, const mf_heating_options *ho);
+/* One bending row: pressure, active set, joints, tip, shape. */
+json_t *mf_report_bending_row_json(const mf_bending_row *row, unsigned active);
+/* The bending document around its rows (taken). */
+json_t *mf_report_bending_json(double hinge_T_C, int nonlinear, json_t *rows);
+/* The lock document. */
+json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigned active,
+                            double tolerance_deg);
+/* The comparison with a bending recording: text (to fp) and JSON. */
+void mf_report_comparison(FILE *fp, const mf_bending_comparison *c, const char *file);
+json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *file);
+
+#endif

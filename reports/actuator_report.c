@@ -1,0 +1,105 @@
+/* The actuator model's documents (include/matfit/report_actuator.h). */
+#include "matfit/report_actuator.h"
+
+#include <math.h>
+
+#include "matfit/constants.h"
+#include "matfit/report.h"
+
+json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m,
+                               const mf_hinge_geom *g, const mf_heating_options *ho)
+{
+    json_t *t = json_array(), *T = json_array(), *Ts = json_array(), *I = json_array();
+    for (size_t k = 0; k < r->n; k++) {
+        json_array_append_new(t, json_real(r->t[k]));
+        json_array_append_new(T, json_real(r->T[k]));
+        json_array_append_new(Ts, json_real(r->Ts[k]));
+        json_array_append_new(I, json_real(r->I[k]));
+    }
+    return json_pack("{s:s, s:s, s:f, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
+                     "s:o, s:o, s:o, s:o}",
+                     "hinge", g->encapsulated ? "encapsulated" : "bare", "drive",
+                     ho->drive == MF_DRIVE_VOLTAGE ? "voltage" : "current", "drive_value",
+                     ho->value, "steady_C", mf_json_num(r->steady_C), "surface_C",
+                     mf_json_num(r->steady_surface_C), "steady_current_A",
+                     mf_json_num(r->steady_current_A), "steady_power_W",
+                     mf_json_num(r->steady_power_W), "time_to_tg_s",
+                     mf_json_num(r->time_to_tg_s), "cooling_time_s",
+                     mf_json_num(r->cooling_time_s), "tg_C", mf_json_num(m->tg_C), "time_s",
+                     t, "temperature_C", T, "silicone_C", Ts, "current_A", I);
+}
+
+json_t *mf_report_bending_row_json(const mf_bending_row *row, unsigned active)
+{
+    char an[MF_HINGES + 2];
+    mf_hinge_set_name(active, an);
+    json_t *sx = json_array(), *sy = json_array();
+    for (size_t k = 0; k < row->nshape; k++) {
+        json_array_append_new(sx, json_real(row->shape_x[k]));
+        json_array_append_new(sy, json_real(row->shape_y[k]));
+    }
+    return json_pack("{s:f, s:s, s:[f,f,f], s:f, s:f, s:f, s:o, s:o}", "pressure_psi",
+                     row->pressure_Pa / MF_PA_PER_PSI, "active", an, "joint_deg",
+                     row->joint_deg[0], row->joint_deg[1], row->joint_deg[2], "tip_x_mm",
+                     row->tip_x_mm, "tip_y_mm", row->tip_y_mm, "tip_angle_deg",
+                     row->tip_angle_deg, "shape_x_mm", sx, "shape_y_mm", sy);
+}
+
+json_t *mf_report_bending_json(double hinge_T_C, int nonlinear, json_t *rows)
+{
+    return json_pack("{s:f, s:s, s:o}", "hinge_temperature_C", hinge_T_C, "silicone",
+                     nonlinear ? "ogden" : "linearised", "rows", rows);
+}
+
+json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigned active,
+                            double tolerance_deg)
+{
+    char an[MF_HINGES + 2];
+    mf_hinge_set_name(active, an);
+    return json_pack("{s:f, s:s, s:[f,f,f], s:[f,f,f], s:f, s:i, s:f, s:i}", "pressure_psi",
+                     pressure_Pa / MF_PA_PER_PSI, "active", an, "active_joint_deg",
+                     r->active_deg[0], r->active_deg[1], r->active_deg[2],
+                     "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
+                     r->locked_deg[2], "max_payload_g", r->max_payload_g, "limiting_hinge",
+                     r->limiting_hinge, "tolerance_deg", tolerance_deg, "paper_payload_g",
+                     800);
+}
+
+void mf_report_comparison(FILE *fp, const mf_bending_comparison *c, const char *file)
+{
+    fprintf(fp, "Comparison with %s:\n    %6s %6s  %-21s  %-21s\n", file, "psi", "active",
+            "recorded (deg)", "predicted (deg)");
+    for (size_t i = 0; i < c->n; i++) {
+        const mf_bending_compare_row *r = &c->row[i];
+        char an[MF_HINGES + 2];
+        mf_hinge_set_name(r->active, an);
+        fprintf(fp, "    %6.1f %6s ", r->pressure_psi, an);
+        for (int h = 0; h < MF_HINGES; h++)
+            fprintf(fp, " %6.1f", r->recorded_deg[h]);
+        fprintf(fp, "  ");
+        for (int h = 0; h < MF_HINGES; h++)
+            fprintf(fp, " %6.1f", r->predicted_deg[h]);
+        fputc('\n', fp);
+    }
+    fprintf(fp, "    rms difference %.2f deg over %zu angles\n", c->rms_deg, c->nangles);
+}
+
+json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *file)
+{
+    json_t *rows = json_array();
+    for (size_t i = 0; i < c->n; i++) {
+        const mf_bending_compare_row *r = &c->row[i];
+        char an[MF_HINGES + 2];
+        mf_hinge_set_name(r->active, an);
+        json_t *rec = json_array(), *pre = json_array();
+        for (int h = 0; h < MF_HINGES; h++) {
+            json_array_append_new(rec, mf_json_num(r->recorded_deg[h]));
+            json_array_append_new(pre, json_real(r->predicted_deg[h]));
+        }
+        json_array_append_new(rows, json_pack("{s:f, s:s, s:o, s:o}", "pressure_psi",
+                                              r->pressure_psi, "active", an, "recorded_deg",
+                                              rec, "predicted_deg", pre));
+    }
+    return json_pack("{s:s, s:o, s:o}", "file", file, "rms_deg", mf_json_num(c->rms_deg),
+                     "rows", rows);
+}
