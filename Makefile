@@ -179,7 +179,8 @@ check-fuzz: $(FUZZ_TARGETS)
 	@sh tests/fuzz/smoke.sh $(FUZZ_SMOKE_S) $(FUZZ_TARGETS)
 build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(dir $@)
-	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude -Iread $(PKG_CFLAGS) \
+	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Werror=implicit-function-declaration \
+	    -Iinclude -Iread $(PKG_CFLAGS) \
 	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $< $(LIB_SRC) -o $@ \
 	    $(PKG_LIBS) -lcsv -lm -pthread
 

@@ -56,8 +56,6 @@ int cli_json(FILE *fp, json_t *doc);
 /* The same into the file at path, atomically (the document is taken). */
 int cli_json_file(const char *path, json_t *doc);
 
-#endif
-
 /* The option loop every command shares.  `extra` lists the command's own
  * long options (terminated by a zero entry), handled by fn.  Returns
  * CLI_OK with *first set to the first operand, CLI_USAGE after printing a
@@ -159,3 +157,5 @@ int cli_params_load(const char *path, const char *material, const char *batch,
  * the descriptor to give back to cli_params_unlock, or −1 (no lock). */
 int cli_params_lock(const char *path);
 void cli_params_unlock(int fd);
+
+#endif

@@ -184,9 +184,11 @@ static void fit_one(const mf_diag_model *m, int mech, double phi,
         mf_lsq_result *res = mf_lsq_result_alloc(m->n, np);
         if (!res)
             return;
-        int rc = mf_lsq_fit(&pb, &o, res, NULL);
-        if ((rc == MF_OK || rc == MF_ESINGULAR || rc == MF_ENOCONV) &&
-            res->chi2 < out->chi2) {
+        /* a start that cannot run is not a candidate (out->ok stays as it
+         * was): its message would add nothing to the diagnosis */
+        mf_error lerr = {0};
+        int rc = mf_lsq_fit(&pb, &o, res, &lerr);
+        if (mf_lsq_ran(rc) && res->chi2 < out->chi2) {
             out->chi2 = res->chi2;
             memcpy(out->p, res->value, np * sizeof *out->p);
             memcpy(out->se, res->se, np * sizeof *out->se);

@@ -238,7 +238,11 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
     mf_lsq_result *res = mf_lsq_result_alloc(sd.n, 6);
     if (!res)
         return mf_fail(err, MF_ENOMEM, "out of memory");
-    int rc = mf_lsq_fit(&pb, NULL, res, NULL);
+    /* a step that does not fit is no glass transition in this region (the
+     * caller goes on to the next; the report says when none was found), so
+     * its error is not the analysis's */
+    mf_error lerr = {0};
+    int rc = mf_lsq_fit(&pb, NULL, res, &lerr);
     if (rc != MF_OK) {
         mf_lsq_result_free(res);
         return MF_ENOCONV;
@@ -621,7 +625,10 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
         mf_lsq_problem pb = {.n = m, .np = 4 * k, .params = par,
                              .f = deconv_resid, .data = &dc};
         mf_lsq_result *res = mf_lsq_result_alloc(m, 4 * k);
-        if (res && mf_lsq_fit(&pb, NULL, res, NULL) == MF_OK) {
+        /* overlapping peaks that cannot be separated stay one event (their
+         * error is not the analysis's) */
+        mf_error lerr = {0};
+        if (res && mf_lsq_fit(&pb, NULL, res, &lerr) == MF_OK) {
             for (size_t j = 0; j < k; j++) {
                 const double *q = res->value + 4 * j;
                 e.component = (int)j + 1;
@@ -706,7 +713,9 @@ static void fit_cp(mf_dsc_result *r, const struct region *rg, size_t nr)
     mf_lsq_problem pb = {.n = k, .np = 6, .params = par, .f = cp_resid,
                          .df = cp_jac, .data = &cd};
     mf_lsq_result *res = mf_lsq_result_alloc(k, 6);
-    if (res && mf_lsq_fit(&pb, NULL, res, NULL) == MF_OK) {
+    /* no cp(T) where its fit fails (has_cp stays 0): reported as absent */
+    mf_error lerr = {0};
+    if (res && mf_lsq_fit(&pb, NULL, res, &lerr) == MF_OK) {
         memcpy(r->cp_par, res->value, sizeof r->cp_par);
         memcpy(r->cp_se, res->se, sizeof r->cp_se);
         r->cp_range[0] = r->T[0];

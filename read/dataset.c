@@ -238,9 +238,6 @@ const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key)
     return m ? m->value : NULL;
 }
 
-/* A number as the contract writes it: optional sign, digits with '.' as
- * decimal mark, optional exponent.  strtod alone would also take "nan",
- * "inf", hexadecimal and locale forms, which the contract excludes. */
 /* A decimal number, validated by hand (digits with '.' as decimal mark,
  * optional exponent).  Clinger's fast path converts it exactly when the
  * significand fits in 53 bits and the power of ten in [−22, 22]: both are
