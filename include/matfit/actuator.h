@@ -64,6 +64,8 @@ typedef struct mf_actuator {
     char source[256];
 } mf_actuator;
 
+/* Fills *a with the paper's actuator (the assumptions listed by
+ * mf_actuator_assumptions); nothing is allocated. */
 void mf_actuator_default(mf_actuator *a);
 /* Reads a JSON object whose keys override the defaults (docs/ACTUATOR.md). */
 int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err);
@@ -119,6 +121,8 @@ typedef struct mf_heating_result {
     double R_ss;
 } mf_heating_result;
 
+/* Runs the hinge's heating and cooling; *out is the caller's
+ * (mf_heating_result_free), NULL on error with err set. */
 int mf_heating_run(const mf_materials *m, const mf_actuator *a,
                    const mf_hinge_geom *g, const mf_heating_options *o,
                    mf_heating_result **out, mf_error *err);
@@ -160,6 +164,8 @@ typedef struct mf_bending_row {
     size_t nshape;
 } mf_bending_row;
 
+/* The bent shape at pressure_Pa with the hinges of active heated, into
+ * the caller's *row; MF_OK or an error naming the cause. */
 int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
                        const mf_bending_options *o, double pressure_Pa,
                        unsigned active, mf_bending_row *row, mf_error *err);

@@ -13,6 +13,8 @@ typedef struct mf_atomic {
     char *tmp;
 } mf_atomic;
 
+/* Opens a temporary file beside path for a->fp (the caller's a); commit
+ * renames it over path, abort removes it; on error nothing is created. */
 int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err);
 /* Flushes, syncs and renames; on failure removes the temporary file. */
 int mf_atomic_commit(mf_atomic *a, mf_error *err);

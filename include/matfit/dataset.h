@@ -25,11 +25,15 @@ enum {
     MF_READ_HEAD = 1u << 1
 };
 
+/* Reads a FORMATS.md contract file into *out, owned by the caller
+ * (mf_dataset_free); on error *out is untouched and err names the file,
+ * the line and the expectation. */
 int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
                     mf_error *err);
 /* The same, from memory; `name` stands for the file name in messages. */
 int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
                         unsigned flags, mf_dataset **out, mf_error *err);
+/* Frees ds and everything it owns; NULL is allowed. */
 void mf_dataset_free(mf_dataset *ds);
 
 const char *mf_dataset_path(const mf_dataset *ds);
@@ -37,6 +41,7 @@ const char *mf_dataset_path(const mf_dataset *ds);
  * the first call (reading the file again) and kept.  MF_OK or MF_EIO. */
 int mf_dataset_sha256(const mf_dataset *ds, char hex[65], mf_error *err);
 const char *mf_dataset_kind(const mf_dataset *ds);
+/* The data rows read (0 for a head-only read). */
 size_t mf_dataset_rows(const mf_dataset *ds);
 /* Source line of data row i (1-based line numbers), for messages from fits. */
 long mf_dataset_row_line(const mf_dataset *ds, size_t i);

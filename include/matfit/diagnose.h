@@ -87,6 +87,7 @@ typedef struct mf_diag_result {
 } mf_diag_result;
 
 int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err);
+/* Frees a result of mf_diagnose; NULL is allowed. */
 void mf_diag_result_free(mf_diag_result *r);
 
 /* The noise floor of y alone: AR(1) φ and the noise sd (see above). */

@@ -33,6 +33,7 @@ typedef struct mf_dsc_options {
     double tg_before[2];    /* baseline ranges for Tg (NAN: from the data) */
     double tg_after[2];
 } mf_dsc_options;
+/* Fills *o with the defaults (no filler, PLA's dH100, threshold 6). */
 void mf_dsc_options_default(mf_dsc_options *o);
 
 typedef struct mf_dsc_tg {
@@ -78,6 +79,7 @@ typedef struct mf_dsc_result {
 
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err);
+/* Frees a result of mf_dsc_fit and what it owns; NULL is allowed. */
 void mf_dsc_result_free(mf_dsc_result *r);
 
 #endif

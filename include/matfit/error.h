@@ -38,6 +38,7 @@ int mf_error_at(mf_error *err, const char *where);
 
 void mf_error_clear(mf_error *err);
 
+/* A static phrase for a status code (never NULL). */
 const char *mf_strstatus(int code);
 
 #endif

@@ -26,6 +26,8 @@ typedef struct mf_export_options {
 } mf_export_options;
 void mf_export_options_default(mf_export_options *o);
 
+/* Writes the material cards of P to out; refuses (MF_EINPUT, nothing
+ * written) a quantity that cannot be evaluated or is not positive. */
 int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
                     mf_error *err);
 

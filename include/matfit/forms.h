@@ -22,6 +22,7 @@ typedef struct mf_form {
     void (*grad)(const double *p, double x, double *g);
 } mf_form;
 
+/* The form of that name (a static table: never freed), or NULL. */
 const mf_form *mf_form_find(const char *name);
 size_t mf_form_count(void);
 const mf_form *mf_form_at(size_t i);

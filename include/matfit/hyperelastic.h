@@ -40,6 +40,8 @@ typedef struct mf_hyper_data {
     size_t files[MF_NMODES];
 } mf_hyper_data;
 
+/* An empty pooled data set; mf_hyper_data_free releases what
+ * mf_hyper_data_add allocated (and leaves it empty). */
 void mf_hyper_data_init(mf_hyper_data *d);
 void mf_hyper_data_free(mf_hyper_data *d);
 /* Adds a `uniaxial`-kind file (its `mode` metadata). */

@@ -80,6 +80,8 @@ typedef struct mf_joule_result {
     char reason[400];
 } mf_joule_result;
 
+/* Fits Eq. (2) to a joule recording; *out is the caller's
+ * (mf_joule_result_free), NULL on error with err naming the file. */
 int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                  mf_joule_result **out, mf_error *err);
 void mf_joule_result_free(mf_joule_result *r);

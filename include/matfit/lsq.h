@@ -90,6 +90,8 @@ typedef struct mf_lsq_result {
     char reason[160];
 } mf_lsq_result;
 
+/* A result for n residuals and np parameters, owned by the caller
+ * (mf_lsq_result_free); NULL when out of memory. */
 mf_lsq_result *mf_lsq_result_alloc(size_t n, size_t np);
 void mf_lsq_result_free(mf_lsq_result *res);
 

@@ -71,6 +71,8 @@ typedef struct mf_specimen {
 int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
                      size_t *n, mf_error *err);
 
+/* One specimen's modulus, strength and strain at maximum into the
+ * caller's *out (nothing allocated); on error err names the file. */
 int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                     mf_specimen *out, mf_error *err);
 
@@ -131,6 +133,8 @@ double mf_grubbs_critical(size_t n, double alpha);
  * was and err says why. */
 struct mf_params;
 struct mf_prov;
+/* Adds E (a function of T, constant, or E_<T>C) to P; MF_EINPUT when r
+ * holds nothing the data support; P is unchanged then. */
 int mf_modulus_to_params(const mf_modulus_result *r, struct mf_params *P,
                          const struct mf_prov *prov, mf_error *err);
 

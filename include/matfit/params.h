@@ -55,10 +55,14 @@ typedef struct mf_quantity {
 } mf_quantity;
 
 mf_params *mf_params_alloc(const char *material, const char *batch);
+/* Frees P; NULL is allowed. */
 void mf_params_free(mf_params *P);
 const char *mf_params_material(const mf_params *P);
 const char *mf_params_batch(const mf_params *P);
 
+/* Sets (or replaces) a quantity in P, copying every string; se NAN
+ * where not estimated (written null); MF_EINVAL for a non-finite value,
+ * P then unchanged. */
 int mf_params_set_scalar(mf_params *P, const char *name,
                          const char *description, double value,
                          const char *unit, double se, const char *method,
@@ -72,6 +76,7 @@ int mf_params_set_function(mf_params *P, const char *name,
 int mf_params_set_details(mf_params *P, const char *name, const char *json,
                           mf_error *err);
 
+/* The quantities of P, by index (names owned by P). */
 size_t mf_params_count(const mf_params *P);
 const char *mf_params_name(const mf_params *P, size_t i);
 int mf_params_has(const mf_params *P, const char *name);
@@ -91,6 +96,7 @@ int mf_params_write(const mf_params *P, const char *path, mf_error *err);
 /* Serialised text (caller frees). */
 char *mf_params_dumps(const mf_params *P);
 int mf_params_read(const char *path, mf_params **out, mf_error *err);
+/* The same from memory (name stands for the file in messages). */
 int mf_params_parse(const char *name, const char *buf, size_t len,
                     mf_params **out, mf_error *err);
 

@@ -43,6 +43,8 @@ typedef struct mf_resistivity_result {
     char verdict[256];
 } mf_resistivity_result;
 
+/* Fits rho(T) with its hysteresis; *out is the caller's
+ * (mf_resistivity_result_free), NULL on error with err naming the file. */
 int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                        mf_resistivity_result **out, mf_error *err);
 void mf_resistivity_result_free(mf_resistivity_result *r);

@@ -13,6 +13,7 @@ typedef struct mf_sha256 {
     size_t nbuf;
 } mf_sha256;
 
+/* Incremental hashing into the caller's state: init, update, final. */
 void mf_sha256_init(mf_sha256 *s);
 void mf_sha256_update(mf_sha256 *s, const void *data, size_t n);
 /* Writes 64 lower-case hex digits and a NUL into hex[65]. */

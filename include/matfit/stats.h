@@ -62,6 +62,8 @@ typedef struct mf_lack_of_fit {
     int systematic;
     size_t worst_a, worst_b;
 } mf_lack_of_fit;
+/* Fills the caller's *out from residuals and their noise; no allocation
+ * beyond scratch, nothing on failure but NAN ratios. */
 void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
                          mf_lack_of_fit *out);
 

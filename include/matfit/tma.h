@@ -65,6 +65,8 @@ typedef struct mf_tma_result {
     char reason[240];
 } mf_tma_result;
 
+/* Fits a TMA heating run (ASTM E831); *out is the caller's
+ * (mf_tma_result_free), NULL on error with err naming the file. */
 int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
                mf_error *err);
 void mf_tma_result_free(mf_tma_result *r);
