@@ -112,8 +112,9 @@ demo: deps
 	$(MAKE) all
 	sh datasets/demo.sh $(BUILD)/matfit
 
+# The builds run on both cores; the suites one after another.
 check:
-	$(MAKE) all
+	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
 	$(MAKE) check-unit check-cli check-examples
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
@@ -136,7 +137,7 @@ check-cli: $(BUILD)/matfit $(BUILD)/gen_reference
 # sanitizer report exits 99 (not matfit's 1 for bad input) and the CLI
 # suite fails on any report in a command's stderr (MATFIT_SANITIZED).
 check-asan:
-	$(MAKE) BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \
+	$(MAKE) -j2 BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SANFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all" \
 	    build/asan/matfit $(TEST_SRC:tests/%.c=build/asan/tests/%)
 	@ASAN_OPTIONS=detect_leaks=1:exitcode=99 UBSAN_OPTIONS=print_stacktrace=1:exitcode=99 \
@@ -175,13 +176,22 @@ check-oom: $(BUILD)/matfit $(BUILD)/failmalloc.so
 # and by hand): each on a scratch copy of its seed corpus, 10 s, any crash,
 # leak, overrun or hang fails the check.
 FUZZ_SMOKE_S ?= 10
-check-fuzz: $(FUZZ_TARGETS)
+check-fuzz:
+	$(MAKE) -j2 $(FUZZ_TARGETS)
 	@sh tests/fuzz/smoke.sh $(FUZZ_SMOKE_S) $(FUZZ_TARGETS)
-build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
+# The library once for every target: instrumented for libFuzzer, ASan and
+# UBSan (fuzzer-no-link), each target then linked against it.
+FUZZ_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Werror=implicit-function-declaration \
+              -Iinclude -Iread $(PKG_CFLAGS) -fno-sanitize-recover=all
+FUZZ_OBJ := $(LIB_SRC:%.c=build/fuzz/obj/%.o)
+build/fuzz/obj/%.o: %.c $(HDRS) Makefile
 	@mkdir -p $(dir $@)
-	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Werror=implicit-function-declaration \
-	    -Iinclude -Iread $(PKG_CFLAGS) \
-	    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $< $(LIB_SRC) -o $@ \
+	clang $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+build/fuzz/libmatfit.a: $(FUZZ_OBJ)
+	rm -f $@ && ar rcs $@ $^
+build/fuzz/%: tests/fuzz/%.c build/fuzz/libmatfit.a
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_CFLAGS) -fsanitize=fuzzer,address,undefined $< build/fuzz/libmatfit.a -o $@ \
 	    $(PKG_LIBS) -lcsv -lm -pthread
 
 # The reference batch's report in headless Chromium, with a screenshot
