@@ -25,12 +25,16 @@ const char cmd_check_usage[] =
     "                    error, never a silent default)\n"
     "The two files must be of one material; a quantity missing on either side,\n"
     "or one that cannot be evaluated, fails; an empty reference fails.\n"
+    "The warnings the new file carries (what its fits' data do not support)\n"
+    "are listed after the table.\n"
+    "  --fail-on-warning  fail as well when the new file carries a warning\n"
     "  --json            machine-readable output\n"
     "  -o FILE           write the output to FILE (atomically)\n"
     "  -h, --help        this help\n";
 
 struct copts {
     const char *against, *tol;
+    int fail_on_warning;
 };
 
 static int copt(int opt, const char *arg, void *ctx)
@@ -40,6 +44,8 @@ static int copt(int opt, const char *arg, void *ctx)
         o->against = arg;
     else if (opt == 't')
         o->tol = arg;
+    else if (opt == 'w')
+        o->fail_on_warning = 1;
     else
         return CLI_USAGE;
     return CLI_OK;
@@ -93,6 +99,7 @@ int cmd_check(int argc, char **argv)
         {"against", required_argument, NULL, 'a'},
         {"tolerance", required_argument, NULL, 't'},
         {"tolerances", required_argument, NULL, 't'},
+        {"fail-on-warning", no_argument, NULL, 'w'},
         {0, 0, 0, 0}};
     struct copts o = {0};
     struct cli_common c;
@@ -231,15 +238,44 @@ int cmd_check(int argc, char **argv)
             }
         }
     }
-    if (c.json)
-        cli_json(out.fp, json_pack("{s:s, s:s, s:i, s:b, s:o}", "new", argv[first],
-                                   "reference", o.against, "failures", fails, "pass",
-                                   fails == 0, "rows", rows));
-    else {
-        fprintf(out.fp, "%s: %d quantit%s out of tolerance\n", fails ? "FAIL" : "PASS",
-                fails, fails == 1 ? "y" : "ies");
-        json_decref(rows);
+    /* the warnings the new file carries, as its fits gave them */
+    json_t *warns = json_array();
+    int nwarn = 0;
+    for (size_t k = 0; k < mf_params_count(N); k++) {
+        const char *qn = mf_params_name(N, k);
+        for (size_t i = 0; i < mf_params_warnings(N, qn); i++) {
+            int sev;
+            const char *msg = mf_params_warning(N, qn, i, &sev);
+            nwarn += sev == MF_SEV_WARNING;
+            json_array_append_new(warns, json_pack("{s:s, s:s, s:s}", "quantity", qn,
+                                                   "severity",
+                                                   sev == MF_SEV_NOTE ? "note" : "warning",
+                                                   "message", msg ? msg : ""));
+        }
     }
+    int wfail = o.fail_on_warning && nwarn > 0;
+    if (c.json)
+        cli_json(out.fp, json_pack("{s:s, s:s, s:i, s:b, s:o, s:o}", "new", argv[first],
+                                   "reference", o.against, "failures", fails, "pass",
+                                   fails == 0 && !wfail, "rows", rows, "warnings", warns));
+    else {
+        for (size_t i = 0; i < json_array_size(warns); i++) {
+            json_t *w = json_array_get(warns, i);
+            fprintf(out.fp, "%s %s: %s\n",
+                    strcmp(json_string_value(json_object_get(w, "severity")), "note") == 0
+                        ? "Note"
+                        : "WARNING",
+                    json_string_value(json_object_get(w, "quantity")),
+                    json_string_value(json_object_get(w, "message")));
+        }
+        fprintf(out.fp, "%s: %d quantit%s out of tolerance%s\n",
+                fails || wfail ? "FAIL" : "PASS", fails, fails == 1 ? "y" : "ies",
+                wfail ? "; warnings present (--fail-on-warning)" : "");
+        json_decref(rows);
+        json_decref(warns);
+    }
+    if (wfail && !fails)
+        fails = 1; /* the exit status below */
     rc = cli_out_close(&out, 1);
     if (rc == CLI_OK && fails)
         rc = CLI_INPUT;

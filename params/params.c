@@ -15,6 +15,7 @@
 #include "matfit/atomic.h"
 #include "matfit/slurp.h"
 #include "matfit/sha256.h"
+#include "matfit/warning.h"
 #include "matfit/stats.h"
 #include "matfit/version.h"
 
@@ -322,6 +323,40 @@ int mf_params_set_details(mf_params *P, const char *name, const char *json,
     return MF_OK;
 }
 
+int mf_params_add_warning(mf_params *P, const char *name, int severity, const char *message,
+                          mf_error *err)
+{
+    json_t *q = json_object_get(quantities(P), name);
+    if (!q)
+        return mf_fail(err, MF_EINVAL, "quantity '%s' is not in the file", name);
+    json_t *w = json_object_get(q, "warnings");
+    if (!w) {
+        w = json_array();
+        if (!w || json_object_set_new(q, "warnings", w) != 0)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    json_t *x = json_pack("{s:s, s:s}", "severity",
+                          severity == MF_SEV_NOTE ? "note" : "warning", "message", message);
+    if (!x || json_array_append_new(w, x) != 0)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    return MF_OK;
+}
+
+size_t mf_params_warnings(const mf_params *P, const char *name)
+{
+    return json_array_size(json_object_get(json_object_get(quantities(P), name), "warnings"));
+}
+
+const char *mf_params_warning(const mf_params *P, const char *name, size_t i, int *severity)
+{
+    json_t *x = json_array_get(
+        json_object_get(json_object_get(quantities(P), name), "warnings"), i);
+    const char *sev = json_string_value(json_object_get(x, "severity"));
+    if (severity)
+        *severity = sev && strcmp(sev, "note") == 0 ? MF_SEV_NOTE : MF_SEV_WARNING;
+    return json_string_value(json_object_get(x, "message"));
+}
+
 size_t mf_params_count(const mf_params *P)
 {
     return json_object_size(quantities(P));
@@ -558,6 +593,18 @@ static int validate(const json_t *root, const char *file, mf_error *err)
                 return bad(err, file, where,
                            "each provenance file needs a 'path' and a "
                            "64-digit hex 'sha256'");
+        }
+        const json_t *wa = json_object_get(q, "warnings"), *wx;
+        if (wa && !json_is_array(wa))
+            return bad(err, file, where, "'warnings' must be an array");
+        json_array_foreach(wa, idx, wx)
+        {
+            const char *sev = json_string_value(json_object_get(wx, "severity"));
+            if (!sev || (strcmp(sev, "note") && strcmp(sev, "warning")) ||
+                !json_is_string(json_object_get(wx, "message")))
+                return bad(err, file, where,
+                           "each warning needs a 'severity' (note or warning) and a "
+                           "'message'");
         }
         const json_t *f = json_object_get(q, "function");
         const json_t *v = json_object_get(q, "value");

@@ -178,6 +178,18 @@ int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err)
         rc = mf_prov_add_dataset(prov, s->ds[i], err);
     if (rc == MF_OK)
         rc = s->kind->to_params(P, s->res, s->ds, s->nread, s->opts, prov, err);
+    /* the set's warnings go with the quantities they concern (those the
+     * set wrote; a warning about one it could not write stays in the
+     * reports) */
+    if (rc == MF_OK) {
+        mf_warnings w = {0};
+        mf_fitset_warnings(s, &w);
+        for (size_t i = 0; rc == MF_OK && i < w.n; i++)
+            if (w.w[i].quantity[0] && mf_params_has(P, w.w[i].quantity))
+                rc = mf_params_add_warning(P, w.w[i].quantity, w.w[i].severity,
+                                           w.w[i].message, err);
+        mf_warnings_free(&w);
+    }
     mf_prov_free(prov);
     MF_GUARD_END;
     return rc;

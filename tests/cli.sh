@@ -534,6 +534,16 @@ grep -q tg_dsc "$T/petg.txt" && bad "the CPLA DSC went into PETG's file" || ok
 # matfit check: the same batch passes against itself; a shifted one fails.
 expect 0 "check self" "$M" check "$T/batch/params.json" --against "$T/batch/params.json"
 has "$T/out" "PASS: 0 quantities" "check self table"
+# warnings travel as data: in the parameter file beside their quantity,
+# listed by check, failing it with --fail-on-warning
+has "$T/batch/params.json" '"severity": "warning"' "params.json carries the fits' warnings"
+has "$T/out" "WARNING resistivity: .*not adequate" "check lists the new file's warnings"
+expect 1 "check --fail-on-warning" "$M" check "$T/batch/params.json" --against \
+    "$T/batch/params.json" --fail-on-warning
+has "$T/out" "warnings present (--fail-on-warning)" "--fail-on-warning says why"
+sed 's/"severity": "warning"/"severity": "grave"/' "$T/batch/params.json" > "$T/badwarn.json"
+expect 1 "a parameter file with a malformed warning" "$M" params "$T/badwarn.json"
+has "$T/err" "each warning needs a 'severity'" "the malformed warning named"
 sed 's/"value": 1210/"value": 1400/' "$T/batch/params.json" > "$T/shifted.json"
 expect 1 "check shifted density" "$M" check "$T/shifted.json" --against "$T/batch/params.json"
 has "$T/out" "density .* FAIL" "check names the failing quantity"

@@ -71,6 +71,15 @@ int mf_params_set_function(mf_params *P, const char *name,
                            const char *description, const char *unit,
                            const mf_function *fn, const char *method,
                            const mf_prov *prov, mf_error *err);
+/* Appends a warning to the quantity's "warnings" ({severity, message}: what
+ * its data do not support, as the fit said it; replaced with the quantity).
+ * MF_EINVAL when the quantity is not in P. */
+int mf_params_add_warning(mf_params *P, const char *name, int severity, const char *message,
+                          mf_error *err);
+/* The quantity's warnings: how many, and the i-th's severity and message
+ * (owned by P); 0 when none or no such quantity. */
+size_t mf_params_warnings(const mf_params *P, const char *name);
+const char *mf_params_warning(const mf_params *P, const char *name, size_t i, int *severity);
 /* Attaches a JSON text as the quantity's "details" (fit-specific extras:
  * events, alternatives); it must parse as a JSON object. */
 int mf_params_set_details(mf_params *P, const char *name, const char *json,
