@@ -384,33 +384,43 @@ static double limits_spread(const double *T, const double *y, const double *ys, 
     return 0.5 * (hi - lo);
 }
 
-static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
-                          double hi_lim, double thr)
+/* The quiet lines beside an event [a, b] (ISO 11357-3 baselines): each side
+ * a straight line over up to 6 °C of quiet data within [lo_lim, hi_lim]; a
+ * side with less than 3 °C only sets the level, with the other's slope. */
+struct event_lines {
+    double L1[2], L2[2];  /* before and after: intercept, slope */
+    double se1, se2;      /* each line's standard error at the centre */
+    int have1, have2;     /* each a fitted line (not a level) */
+    size_t qa0, qb1;      /* the quiet stretches: [qa0, a) and (b, qb1) */
+};
+
+static void quiet_lines(const mf_dsc_result *r, size_t a, size_t b, double lo_lim,
+                        double hi_lim, struct event_lines *q)
 {
     const double *T = r->T, *y = r->y;
     size_t n = r->n;
-    double Ta = T[a], Tb = T[b];
-    /* baselines: straight lines over the quiet stretches beside the event */
-    size_t qa0 = index_at(T, n, fmax(lo_lim, Ta - 6)), qb1 = index_at(T, n, fmin(hi_lim, Tb + 6));
-    /* A line needs 3 °C of quiet data; a shorter stretch only sets the
-     * level, with the slope of the other side. */
-    double L1[2] = {r->ys[a], 0}, L2[2] = {r->ys[b], 0};
-    double se1 = HUGE_VAL, se2 = HUGE_VAL; /* of each line at the centre */
-    double Tc = 0.5 * (Ta + Tb);
-    int have1 = a > qa0 + 8 && Ta - T[qa0] >= 3.0;
-    int have2 = qb1 > b + 8 && T[qb1] - Tb >= 3.0;
-    if (have1)
-        line_fit(T, y, qa0, a, L1);
-    if (have2)
-        line_fit(T, y, b + 1, qb1, L2);
+    double Ta = T[a], Tb = T[b], Tc = 0.5 * (Ta + Tb);
+    q->qa0 = index_at(T, n, fmax(lo_lim, Ta - 6));
+    q->qb1 = index_at(T, n, fmin(hi_lim, Tb + 6));
+    q->L1[0] = r->ys[a];
+    q->L1[1] = 0;
+    q->L2[0] = r->ys[b];
+    q->L2[1] = 0;
+    q->se1 = q->se2 = HUGE_VAL;
+    q->have1 = a > q->qa0 + 8 && Ta - T[q->qa0] >= 3.0;
+    q->have2 = q->qb1 > b + 8 && T[q->qb1] - Tb >= 3.0;
+    if (q->have1)
+        line_fit(T, y, q->qa0, a, q->L1);
+    if (q->have2)
+        line_fit(T, y, b + 1, q->qb1, q->L2);
     for (int side = 0; side < 2; side++) {
-        size_t i0 = side ? b + 1 : qa0, i1 = side ? qb1 : a;
-        double *Lx = side ? L2 : L1, *sx = side ? &se2 : &se1;
-        int have = side ? have2 : have1;
+        size_t i0 = side ? b + 1 : q->qa0, i1 = side ? q->qb1 : a;
+        double *Lx = side ? q->L2 : q->L1, *sx = side ? &q->se2 : &q->se1;
+        int have = side ? q->have2 : q->have1;
         if (i1 <= i0 + 2)
             continue;
         if (!have) { /* level only */
-            Lx[1] = side ? (have1 ? L1[1] : 0) : (have2 ? L2[1] : 0);
+            Lx[1] = side ? (q->have1 ? q->L1[1] : 0) : (q->have2 ? q->L2[1] : 0);
             double mean = 0, tm = 0;
             for (size_t i = i0; i < i1; i++) {
                 mean += y[i];
@@ -434,26 +444,33 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
         double s2 = rss / (double)(i1 - i0 - 2);
         *sx = sqrt(s2 * (1.0 / (double)(i1 - i0) + (Tc - tm) * (Tc - tm) / sxx));
     }
+}
+
+/* The event's baseline B[0..m) under [a, b]: the straight line between the
+ * quiet lines' ends, and where the heat capacity differs across the event
+ * (the lines disagree where they meet) the sigmoidal baseline of ISO
+ * 11357-3, B = L1·(1 − F) + L2·F with F the partial area, iterated.  The
+ * area against the straight line in *area_linear; returns whether it is
+ * sigmoidal. */
+static int event_baseline(const mf_dsc_result *r, size_t a, size_t b,
+                          const struct event_lines *q, double *B, double *area_linear)
+{
+    const double *T = r->T, *y = r->y;
+    const double *L1 = q->L1, *L2 = q->L2;
+    double Ta = T[a], Tb = T[b], Tc = 0.5 * (Ta + Tb);
     double z0 = L1[0] + L1[1] * Ta, z1 = L2[0] + L2[1] * Tb;
     size_t m = b - a + 1;
-    double *B = malloc(m * sizeof *B), *z = malloc(n * sizeof *z),
-           *zs = malloc(n * sizeof *zs);
-    double area_linear = 0;
-    if (!B || !z || !zs)
-        goto out;
+    *area_linear = 0;
     for (size_t i = 0; i < m; i++)
         B[i] = z0 + (z1 - z0) * (T[a + i] - Ta) / (Tb - Ta);
     for (size_t i = 1; i < m; i++)
-        area_linear += 0.5 * ((y[a + i] - B[i]) + (y[a + i - 1] - B[i - 1])) *
-                       (T[a + i] - T[a + i - 1]);
-    /* The heat capacity differs across the event when the two quiet lines
-     * disagree where they meet: then the sigmoidal baseline of ISO 11357-3,
-     * B = L1·(1 − F) + L2·F with F the partial area, iterated. */
+        *area_linear += 0.5 * ((y[a + i] - B[i]) + (y[a + i - 1] - B[i - 1])) *
+                        (T[a + i] - T[a + i - 1]);
     double gap = (L2[0] + L2[1] * Tc) - (L1[0] + L1[1] * Tc);
     double zmax = 0;
     for (size_t i = 0; i < m; i++)
         zmax = fmax(zmax, fabs(r->ys[a + i] - B[i]));
-    int sigmoidal = have1 && have2 && fabs(gap) > 5 * hypot(se1, se2) &&
+    int sigmoidal = q->have1 && q->have2 && fabs(gap) > 5 * hypot(q->se1, q->se2) &&
                     fabs(gap) > 0.03 * zmax;
     for (int it = 0; sigmoidal && it < 4; it++) {
         double tot = 0, cum = 0;
@@ -472,44 +489,39 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
             B[i] = (L1[0] + L1[1] * t) * (1 - F) + (L2[0] + L2[1] * t) * F;
         }
     }
-    for (size_t i = 0; i < m; i++) {
-        z[a + i] = y[a + i] - B[i];
-        zs[a + i] = r->ys[a + i] - B[i];
-    }
-    /* sign of the event, and its maxima (of s·zs) */
-    double ext = 0;
-    for (size_t i = a; i <= b; i++)
-        if (fabs(zs[i]) > fabs(ext))
-            ext = zs[i];
-    int s = ext > 0 ? 1 : -1;
-    size_t peaks[8], np = 0;
-    size_t hw = 1;
+    return sigmoidal;
+}
+
+/* The maxima of s·zs over [a, b] above thr (at most MF_DSC_MAX_COMPONENTS,
+ * each prominent over the previous one) into peaks; their count, or −1
+ * when out of memory.  A maximum is the first row of its ±hw window to
+ * reach the window's largest value (a quantised plateau has one maximum):
+ * the window's right part [i, i+hw] is at most v, its left part [i−hw, i)
+ * below v.  Both by sliding-window maxima, so the scan is linear in the
+ * event's rows whatever its width (the direct check was quadratic). */
+static int event_maxima(const double *zs, size_t a, size_t b, int s, double thr,
+                        size_t *peaks)
+{
+    size_t m = b - a + 1, np = 0, hw = 1;
     while (hw < m / 40)
         hw++;
-    /* A maximum is the first row of its ±hw window to reach the window's
-     * largest value (a quantised plateau has one maximum): the window's
-     * right part [i, i+hw] is at most v, its left part [i−hw, i) below v.
-     * Both by sliding-window maxima, so the scan is linear in the event's
-     * rows whatever its width (the direct check was quadratic). */
-    double *sv = NULL, *right = NULL, *left = NULL;
-    if (m > 2 * hw) { /* else no row has a whole window */
-        sv = malloc(m * sizeof *sv);
-        right = malloc(m * sizeof *right);
-        left = malloc(m * sizeof *left);
-        if (sv && right && left)
-            for (size_t i = 0; i < m; i++)
-                sv[i] = s * zs[a + i];
-        if (!sv || !right || !left || mf_window_max(sv, m, hw + 1, right) ||
-            mf_window_max(sv, m, hw, left)) {
-            free(sv);
-            free(right);
-            free(left);
-            goto out;
-        }
+    if (m <= 2 * hw)
+        return 0; /* no row has a whole window */
+    double *sv = malloc(m * sizeof *sv), *right = malloc(m * sizeof *right),
+           *left = malloc(m * sizeof *left);
+    if (sv && right && left)
+        for (size_t i = 0; i < m; i++)
+            sv[i] = s * zs[a + i];
+    if (!sv || !right || !left || mf_window_max(sv, m, hw + 1, right) ||
+        mf_window_max(sv, m, hw, left)) {
+        free(sv);
+        free(right);
+        free(left);
+        return -1;
     }
-    for (size_t i = a + hw; i + hw <= b && np < 8; i++) {
+    for (size_t i = a + hw; i + hw <= b && np < MF_DSC_MAX_COMPONENTS; i++) {
         double v = s * zs[i];
-        if (v < thr * r->noise)
+        if (v < thr)
             continue;
         /* right[k] = max sv[k .. k+hw], left[k] = max sv[k .. k+hw−1] */
         if (right[i - a] > v || left[i - a - hw] >= v)
@@ -531,128 +543,179 @@ static void analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
     free(sv);
     free(right);
     free(left);
-    if (np == 0)
-        goto out;
-    double beta = r->rate_K_s;
-    mf_dsc_event e = {0};
-    e.exo = s > 0;
-    e.from = Ta;
-    e.to = Tb;
-    e.sigmoidal = sigmoidal;
-    memcpy(e.base_before, L1, sizeof L1);
-    memcpy(e.base_after, L2, sizeof L2);
-    for (size_t i = 0; i < m; i++)
-        r->baseline[a + i] = B[i];
-    if (np == 1) {
-        size_t ip = peaks[0];
-        /* peak temperature: vertex of a parabola through the smoothed top */
-        double tp = T[ip];
-        if (ip > a && ip < b) {
-            double y0 = zs[ip - 1], y1 = zs[ip], y2 = zs[ip + 1];
-            double den = y0 - 2 * y1 + y2;
-            if (den != 0)
-                tp = T[ip] + 0.5 * (y0 - y2) / den * 0.5 * (T[ip + 1] - T[ip - 1]);
-        }
-        /* onset and end: tangents at the steepest points of the edges, the
-         * slope from the local regression (the maximum of a difference
-         * quotient would be biased steep by the noise) */
-        size_t il = a, ir = b;
-        double gl = 0, gr = 0;
-        for (size_t i = a + 1; i < ip; i++) {
-            double Bp = (B[i - a + 1] - B[i - a - 1]) / (T[i + 1] - T[i - 1]);
-            double g = s * (r->dy[i] - Bp);
-            if (g > gl) {
-                gl = g;
-                il = i;
-            }
-        }
-        for (size_t i = ip + 1; i < b; i++) {
-            double Bp = (B[i - a + 1] - B[i - a - 1]) / (T[i + 1] - T[i - 1]);
-            double g = -s * (r->dy[i] - Bp);
-            if (g > gr) {
-                gr = g;
-                ir = i;
-            }
-        }
-        e.peak = tp;
-        e.onset = gl > 0 ? T[il] - s * zs[il] / gl : Ta;
-        e.end = gr > 0 ? T[ir] + s * zs[ir] / gr : Tb;
-        double area = 0;
-        for (size_t i = a + 1; i <= b; i++)
-            area += 0.5 * (z[i] + z[i - 1]) * (T[i] - T[i - 1]);
-        e.enthalpy = fabs(area) / beta;
-        /* noise over the integral, the baseline level at both ends, and
-         * half the difference the choice of baseline makes */
-        double dT = (Tb - Ta) / (double)(m - 1);
-        double s_noise = r->noise * dT * sqrt((double)m);
-        double s_base = r->noise / sqrt(fmax(1.0, (double)(a - qa0))) * (Tb - Ta);
-        double s_choice = 0.5 * fabs(fabs(area) - fabs(area_linear));
-        double s_limits = limits_spread(T, y, r->ys, n, a, b);
-        e.se_enthalpy = sqrt(s_noise * s_noise + s_base * s_base +
-                             s_choice * s_choice + s_limits * s_limits) / beta;
-        add_event(r, &e);
-        goto out;
+    return (int)np;
+}
+
+/* One peak: its temperature (the vertex of a parabola through the smoothed
+ * top), onset and end by the tangents at the edges' steepest points (the
+ * slope from the local regression: the maximum of a difference quotient
+ * would be biased steep by the noise), its enthalpy and the uncertainty
+ * of it (the noise over the integral, the baseline level at both ends,
+ * half the difference the choice of baseline makes, the limits). */
+static void single_event(mf_dsc_result *r, size_t a, size_t b, size_t ip, int s,
+                         const double *B, const double *z, const double *zs,
+                         const struct event_lines *q, double area_linear, mf_dsc_event *e)
+{
+    const double *T = r->T;
+    double Ta = T[a], Tb = T[b];
+    size_t m = b - a + 1;
+    double tp = T[ip];
+    if (ip > a && ip < b) {
+        double y0 = zs[ip - 1], y1 = zs[ip], y2 = zs[ip + 1];
+        double den = y0 - 2 * y1 + y2;
+        if (den != 0)
+            tp = T[ip] + 0.5 * (y0 - y2) / den * 0.5 * (T[ip + 1] - T[ip - 1]);
     }
-    /* Overlapping peaks: a sum of bi-Gaussian components. */
-    {
-        size_t k = np;
-        mf_lsq_param *par = calloc(4 * k, sizeof *par);
-        char (*names)[16] = calloc(4 * k, sizeof *names);
-        if (!par || !names) {
-            free(par);
-            free(names);
-            goto out;
+    size_t il = a, ir = b;
+    double gl = 0, gr = 0;
+    for (size_t i = a + 1; i < ip; i++) {
+        double Bp = (B[i - a + 1] - B[i - a - 1]) / (T[i + 1] - T[i - 1]);
+        double g = s * (r->dy[i] - Bp);
+        if (g > gl) {
+            gl = g;
+            il = i;
         }
-        for (size_t j = 0; j < k; j++) {
-            double left = j ? 0.5 * (T[peaks[j]] - T[peaks[j - 1]]) : T[peaks[j]] - Ta;
-            double right = j + 1 < k ? 0.5 * (T[peaks[j + 1]] - T[peaks[j]]) : Tb - T[peaks[j]];
-            double wl = fmax(left / 2.5, 0.05), wr = fmax(right / 2.5, 0.05);
-            double h = zs[peaks[j]];
-            double A0 = h * sqrt(2 * M_PI) * 0.5 * (wl + wr);
-            snprintf(names[4 * j], 16, "area%d", (int)(j + 1) % 10);
-            snprintf(names[4 * j + 1], 16, "center%d", (int)(j + 1) % 10);
-            snprintf(names[4 * j + 2], 16, "wleft%d", (int)(j + 1) % 10);
-            snprintf(names[4 * j + 3], 16, "wright%d", (int)(j + 1) % 10);
-            par[4 * j] = mf_lsq_par(names[4 * j], "W*K/g", A0);
-            par[4 * j + 1] = mf_lsq_par_bounded(names[4 * j + 1], "degC",
-                                                T[peaks[j]], Ta, Tb);
-            par[4 * j + 2] = mf_lsq_par_bounded(names[4 * j + 2], "K", wl,
-                                                0.01, Tb - Ta);
-            par[4 * j + 3] = mf_lsq_par_bounded(names[4 * j + 3], "K", wr,
-                                                0.01, Tb - Ta);
+    }
+    for (size_t i = ip + 1; i < b; i++) {
+        double Bp = (B[i - a + 1] - B[i - a - 1]) / (T[i + 1] - T[i - 1]);
+        double g = -s * (r->dy[i] - Bp);
+        if (g > gr) {
+            gr = g;
+            ir = i;
         }
-        struct deconv dc = {T, z, a, m, k};
-        mf_lsq_problem pb = {.n = m, .np = 4 * k, .params = par,
-                             .f = deconv_resid, .data = &dc};
-        mf_lsq_result *res = mf_lsq_result_alloc(m, 4 * k);
-        /* overlapping peaks that cannot be separated stay one event (their
-         * error is not the analysis's) */
-        mf_error lerr = {0};
-        if (res && mf_lsq_fit(&pb, NULL, res, &lerr) == MF_OK) {
-            for (size_t j = 0; j < k; j++) {
-                const double *q = res->value + 4 * j;
-                e.component = (int)j + 1;
-                e.peak = q[1];
-                e.onset = q[1] - 2 * q[2];
-                e.end = q[1] + 2 * q[3];
-                e.enthalpy = fabs(q[0]) / beta;
-                e.se_enthalpy = res->se[4 * j] / beta;
-                add_event(r, &e);
-            }
-        } else {
-            snprintf(r->notes, sizeof r->notes,
-                     "overlapping peaks between %.1f and %.1f degC could not "
-                     "be separated",
-                     Ta, Tb);
-        }
-        mf_lsq_result_free(res);
+    }
+    e->peak = tp;
+    e->onset = gl > 0 ? T[il] - s * zs[il] / gl : Ta;
+    e->end = gr > 0 ? T[ir] + s * zs[ir] / gr : Tb;
+    double area = 0;
+    for (size_t i = a + 1; i <= b; i++)
+        area += 0.5 * (z[i] + z[i - 1]) * (T[i] - T[i - 1]);
+    double beta = r->rate_K_s;
+    e->enthalpy = fabs(area) / beta;
+    double dT = (Tb - Ta) / (double)(m - 1);
+    double s_noise = r->noise * dT * sqrt((double)m);
+    double s_base = r->noise / sqrt(fmax(1.0, (double)(a - q->qa0))) * (Tb - Ta);
+    double s_choice = 0.5 * fabs(fabs(area) - fabs(area_linear));
+    double s_limits = limits_spread(T, r->y, r->ys, r->n, a, b);
+    e->se_enthalpy = sqrt(s_noise * s_noise + s_base * s_base + s_choice * s_choice +
+                          s_limits * s_limits) /
+                     beta;
+    add_event(r, e);
+}
+
+/* Overlapping peaks: a sum of bi-Gaussian components, one event each; when
+ * they cannot be separated, said in the notes (the fit's error is not the
+ * analysis's).  MF_ENOMEM or MF_OK. */
+static int overlapping_events(mf_dsc_result *r, size_t a, size_t b, const size_t *peaks,
+                              size_t k, const double *z, const double *zs, mf_dsc_event *e)
+{
+    const double *T = r->T;
+    double Ta = T[a], Tb = T[b], beta = r->rate_K_s;
+    size_t m = b - a + 1;
+    mf_lsq_param *par = calloc(4 * k, sizeof *par);
+    char (*names)[16] = calloc(4 * k, sizeof *names);
+    if (!par || !names) {
         free(par);
         free(names);
+        return MF_ENOMEM;
     }
+    for (size_t j = 0; j < k; j++) {
+        double left = j ? 0.5 * (T[peaks[j]] - T[peaks[j - 1]]) : T[peaks[j]] - Ta;
+        double right = j + 1 < k ? 0.5 * (T[peaks[j + 1]] - T[peaks[j]]) : Tb - T[peaks[j]];
+        double wl = fmax(left / 2.5, 0.05), wr = fmax(right / 2.5, 0.05);
+        double h = zs[peaks[j]];
+        double A0 = h * sqrt(2 * M_PI) * 0.5 * (wl + wr);
+        snprintf(names[4 * j], 16, "area%d", (int)(j + 1) % 10);
+        snprintf(names[4 * j + 1], 16, "center%d", (int)(j + 1) % 10);
+        snprintf(names[4 * j + 2], 16, "wleft%d", (int)(j + 1) % 10);
+        snprintf(names[4 * j + 3], 16, "wright%d", (int)(j + 1) % 10);
+        par[4 * j] = mf_lsq_par(names[4 * j], "W*K/g", A0);
+        par[4 * j + 1] = mf_lsq_par_bounded(names[4 * j + 1], "degC", T[peaks[j]], Ta, Tb);
+        par[4 * j + 2] = mf_lsq_par_bounded(names[4 * j + 2], "K", wl, 0.01, Tb - Ta);
+        par[4 * j + 3] = mf_lsq_par_bounded(names[4 * j + 3], "K", wr, 0.01, Tb - Ta);
+    }
+    struct deconv dc = {T, z, a, m, k};
+    mf_lsq_problem pb = {.n = m, .np = 4 * k, .params = par, .f = deconv_resid, .data = &dc};
+    mf_lsq_result *res = mf_lsq_result_alloc(m, 4 * k);
+    mf_error lerr = {0};
+    int rc = res ? MF_OK : MF_ENOMEM;
+    if (res && mf_lsq_fit(&pb, NULL, res, &lerr) == MF_OK) {
+        for (size_t j = 0; j < k; j++) {
+            const double *q = res->value + 4 * j;
+            e->component = (int)j + 1;
+            e->peak = q[1];
+            e->onset = q[1] - 2 * q[2];
+            e->end = q[1] + 2 * q[3];
+            e->enthalpy = fabs(q[0]) / beta;
+            e->se_enthalpy = res->se[4 * j] / beta;
+            add_event(r, e);
+        }
+    } else if (res) {
+        snprintf(r->notes, sizeof r->notes,
+                 "overlapping peaks between %.1f and %.1f degC could not "
+                 "be separated",
+                 Ta, Tb);
+    }
+    mf_lsq_result_free(res);
+    free(par);
+    free(names);
+    return rc;
+}
+
+/* One thermal event over [a, b] (ISO 11357-3): its quiet lines, baseline,
+ * maxima, then one peak's construction or the overlapping peaks' fit.
+ * MF_OK, or MF_ENOMEM (the analysis then fails: out of memory must not
+ * silently drop an event). */
+static int analyse_peaks(mf_dsc_result *r, size_t a, size_t b, double lo_lim,
+                         double hi_lim, double thr)
+{
+    const double *T = r->T, *y = r->y;
+    size_t n = r->n, m = b - a + 1;
+    struct event_lines q;
+    quiet_lines(r, a, b, lo_lim, hi_lim, &q);
+    double *B = malloc(m * sizeof *B), *z = malloc(n * sizeof *z),
+           *zs = malloc(n * sizeof *zs);
+    int rc = MF_OK;
+    if (!B || !z || !zs) {
+        rc = MF_ENOMEM;
+        goto out;
+    }
+    double area_linear;
+    int sigmoidal = event_baseline(r, a, b, &q, B, &area_linear);
+    for (size_t i = 0; i < m; i++) {
+        z[a + i] = y[a + i] - B[i];
+        zs[a + i] = r->ys[a + i] - B[i];
+    }
+    /* the sign of the event, and its maxima (of s·zs) */
+    double ext = 0;
+    for (size_t i = a; i <= b; i++)
+        if (fabs(zs[i]) > fabs(ext))
+            ext = zs[i];
+    int s = ext > 0 ? 1 : -1;
+    size_t peaks[MF_DSC_MAX_COMPONENTS];
+    int np = event_maxima(zs, a, b, s, thr * r->noise, peaks);
+    if (np <= 0) {
+        rc = np < 0 ? MF_ENOMEM : MF_OK;
+        goto out;
+    }
+    mf_dsc_event e = {0};
+    e.exo = s > 0;
+    e.from = T[a];
+    e.to = T[b];
+    e.sigmoidal = sigmoidal;
+    memcpy(e.base_before, q.L1, sizeof q.L1);
+    memcpy(e.base_after, q.L2, sizeof q.L2);
+    for (size_t i = 0; i < m; i++)
+        r->baseline[a + i] = B[i];
+    if (np == 1)
+        single_event(r, a, b, peaks[0], s, B, z, zs, &q, area_linear, &e);
+    else
+        rc = overlapping_events(r, a, b, peaks, (size_t)np, z, zs, &e);
 out:
     free(B);
     free(z);
     free(zs);
+    return rc;
 }
 
 /* ---- cp(T) ------------------------------------------------------------ */
@@ -905,10 +968,11 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
                     cut = i;
                 }
             }
-            analyse_peaks(r, a, cut, lo, r->T[cut], thr);
-            analyse_peaks(r, cut, b, r->T[cut], hi, thr);
-        } else {
-            analyse_peaks(r, a, b, lo, hi, thr);
+            if (analyse_peaks(r, a, cut, lo, r->T[cut], thr) != MF_OK ||
+                analyse_peaks(r, cut, b, r->T[cut], hi, thr) != MF_OK)
+                goto nomem;
+        } else if (analyse_peaks(r, a, b, lo, hi, thr) != MF_OK) {
+            goto nomem;
         }
     }
     /* crystallinity: melting above Tg against cold crystallisation */
@@ -943,6 +1007,11 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     free(rg);
     *out = r;
     return MF_OK;
+nomem:
+    free(bg);
+    free(rg);
+    mf_dsc_result_free(r);
+    return mf_fail(err, MF_ENOMEM, "out of memory");
 }
 
 /* Every failure names the file (and its line where the message has one);

@@ -24,6 +24,8 @@
 #include "matfit/lsq.h"
 
 #define MF_DSC_MAX_EVENTS 16
+/* The overlapping peaks one event is separated into, at most. */
+#define MF_DSC_MAX_COMPONENTS 8
 
 typedef struct mf_dsc_options {
     double filler_fraction; /* mass fraction of filler (carbon), default 0 */
