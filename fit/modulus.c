@@ -288,43 +288,18 @@ static size_t extensometer_off(const double *e, const double *s, size_t n)
     return n;
 }
 
-static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
-                        mf_specimen *sp, mf_error *err)
+/* The loading branch of a tensile curve (e, s: n rows): the first loading,
+ * up to its maximum stress, before any extensometer removal; said in
+ * sp->loading_note.  *nout the rows used; MF_EINPUT (fewer than 20, the
+ * cause named) leaves the caller to free the curve. */
+static int loading_branch(mf_dataset *ds, const double *e, const double *s, size_t n,
+                          size_t imax, mf_specimen *sp, size_t *nout, mf_error *err)
 {
-    mf_specimen_options defo;
-    if (!o) {
-        mf_specimen_options_default(&defo);
-        o = &defo;
-    }
     const char *path = mf_dataset_path(ds);
-    memset(sp, 0, sizeof *sp);
-    snprintf(sp->file, sizeof sp->file, "%s", path);
-    const char *mat = mf_dataset_meta_string(ds, "material");
-    const char *grp = mf_dataset_meta_string(ds, "group");
-    snprintf(sp->material, sizeof sp->material, "%s%s%s", mat ? mat : "", grp ? "/" : "",
-             grp ? grp : "");
-    sp->method = o->method;
-    int rc;
-    if ((rc = mf_dataset_meta_number(ds, "temperature_C", &sp->temperature_C,
-                                     err)))
-        return rc;
-    size_t n;
-    double *e, *s;
-    if ((rc = mf_tensile_curve(ds, &e, &s, &n, err)))
-        return rc;
-    /* strength: the maximum stress of the whole recording (ISO 527-1 σm) */
-    size_t imax = 0;
-    for (size_t i = 0; i < n; i++)
-        if (s[i] > s[imax])
-            imax = i;
-    sp->strength_Pa = n ? s[imax] : NAN;
-    sp->strain_at_strength = n ? e[imax] : NAN;
     if (mf_dataset_meta_string(ds, "machine_stiffness_N_per_mm") ||
         mf_dataset_meta_string(ds, "machine_compliance"))
         snprintf(sp->loading_note, sizeof sp->loading_note,
                  "crosshead extension corrected for the machine's compliance");
-    /* the loading branch: the first loading, up to its maximum stress,
-     * before any extensometer removal */
     size_t nl = first_loading(e, imax + 1);
     size_t off = extensometer_off(e, s, n);
     if (off < nl) {
@@ -344,9 +319,8 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         if (s[i] > s[imax])
             imax = i;
     n = nl ? imax + 1 : 0;
-    if (n < 20) {
-        free(e);
-        free(s);
+    *nout = n;
+    if (n < 20)
         /* the cause, not only the count: a stress that never rises is a
          * recording without a loading */
         return mf_fail(err, MF_EINPUT,
@@ -359,64 +333,81 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                        sp->loading_note[0] ? " (" : "", sp->loading_note,
                        sp->loading_note[0] ? "; a strain channel that moves with the "
                                              "specimen can be bound with --map)" : "");
-    }
-    double smax = s[n - 1];
-    double noise = mf_noise_sd_diff2(s, n);
+    return MF_OK;
+}
 
-    /* Windows for local slopes: at least the chord's width, and wide
-     * enough that a window's slope is resolved to ~1 % against the noise
-     * (se/k = σ·√12·√Δε / (k·w^1.5)), from a crude slope of the lower
-     * third of the curve. */
+/* The strain window of the local slopes: at least the chord's width, and
+ * wide enough that a window's slope is resolved to ~1 % against the noise
+ * (se/k = σ·√12·√Δε / (k·w^1.5)), from a crude slope of the lower third of
+ * the curve. */
+static double slope_window(const mf_specimen_options *o, const double *e, const double *s,
+                           size_t n, double smax, double noise)
+{
     double de = (e[n - 1] - e[0]) / (double)(n - 1);
     double win = fmax(o->chord_hi - o->chord_lo, 10 * de);
-    {
-        size_t m = 0;
-        while (m < n && s[m] < 0.3 * smax)
-            m++;
-        double kc;
-        if (m >= 5 && mf_linreg(e, s, m, &kc, NULL, NULL, NULL) == 0 && kc > 0) {
-            double w1 = pow(noise * sqrt(12.0 * de) / (0.01 * kc), 2.0 / 3.0);
-            win = fmax(win, fmin(w1, 0.5 * (e[m - 1] - e[0])));
-        }
+    size_t m = 0;
+    while (m < n && s[m] < 0.3 * smax)
+        m++;
+    double kc;
+    if (m >= 5 && mf_linreg(e, s, m, &kc, NULL, NULL, NULL) == 0 && kc > 0) {
+        double w1 = pow(noise * sqrt(12.0 * de) / (0.01 * kc), 2.0 / 3.0);
+        win = fmax(win, fmin(w1, 0.5 * (e[m - 1] - e[0])));
     }
-    /* Toe: the start is markedly less steep than the steepest part. */
+    return win;
+}
+
+/* ASTM D638 X1 toe compensation: where the start is markedly less steep
+ * than the steepest part (or o->toe = 1), strains are shifted to the
+ * compensated origin (sp->toe_strain) and the take-up's end returned (0
+ * without a toe). */
+static double toe_compensation(const mf_specimen_options *o, double *e, const double *s,
+                               size_t n, double smax, double win, double noise,
+                               mf_specimen *sp)
+{
     double kmax, origin, lin_lo, lin_hi0, toe_end = 0;
     linear_part(e, s, n, smax, win, &kmax, &origin, &lin_lo, &lin_hi0);
-    if (o->toe != 0 && isfinite(kmax)) {
-        double k0, se0, r20;
-        size_t np0;
-        int have0 = slope_in(e, s, n, e[0], e[0] + win, &k0, &se0, &r20, &np0, NULL) == 0;
-        int toe = o->toe == 1 ||
-                  (have0 && k0 < 0.85 * kmax && origin > e[0] + 0.25 * win);
-        if (toe) {
-            /* strains from the compensated origin; the take-up ends where
-             * the linear part begins */
-            sp->toe_strain = origin;
-            for (size_t i = 0; i < n; i++)
-                e[i] -= origin;
-            /* the take-up ends where the data meet the line (to the noise,
-             * or 0.2 %) and stay on it for 10 points */
-            size_t run = 0;
-            toe_end = lin_lo - origin > 0 ? lin_lo - origin : 0;
-            for (size_t i = 0; i < n && e[i] < lin_hi0 - origin; i++) {
-                if (e[i] <= 0)
-                    continue;
-                double dev = kmax * e[i] - s[i];
-                run = fabs(dev) < fmax(2 * noise, 0.002 * s[i]) ? run + 1 : 0;
-                if (run >= 10) {
-                    toe_end = e[i - 9];
-                    break;
-                }
-            }
-        } else {
-            sp->toe_strain = 0;
+    if (o->toe == 0 || !isfinite(kmax))
+        return 0;
+    double k0, se0, r20;
+    size_t np0;
+    int have0 = slope_in(e, s, n, e[0], e[0] + win, &k0, &se0, &r20, &np0, NULL) == 0;
+    int toe = o->toe == 1 || (have0 && k0 < 0.85 * kmax && origin > e[0] + 0.25 * win);
+    if (!toe) {
+        sp->toe_strain = 0;
+        return 0;
+    }
+    /* strains from the compensated origin; the take-up ends where the
+     * data meet the line (to the noise, or 0.2 %) and stay on it for 10
+     * points */
+    sp->toe_strain = origin;
+    for (size_t i = 0; i < n; i++)
+        e[i] -= origin;
+    size_t run = 0;
+    toe_end = lin_lo - origin > 0 ? lin_lo - origin : 0;
+    for (size_t i = 0; i < n && e[i] < lin_hi0 - origin; i++) {
+        if (e[i] <= 0)
+            continue;
+        double dev = kmax * e[i] - s[i];
+        run = fabs(dev) < fmax(2 * noise, 0.002 * s[i]) ? run + 1 : 0;
+        if (run >= 10) {
+            toe_end = e[i - 9];
+            break;
         }
     }
-    /* Proportional limit: the first strain past which the data fall below
-     * the line of the initial region by more than the noise allows, for
-     * good (10 consecutive points). */
+    return toe_end;
+}
+
+/* The proportional limit (sp->prop_limit_*): the first strain past which
+ * the data fall below the line of the initial region by more than the
+ * noise allows, for good (10 consecutive points), the reference line
+ * refitted over half the linear region found so far (the first 0.25 %
+ * alone is noisy on soft specimens).  MF_EINPUT when the initial region
+ * has too few points. */
+static int proportional_limit(const mf_specimen_options *o, const double *e, const double *s,
+                              size_t n, double start, double win, double noise,
+                              mf_specimen *sp, const char *path, mf_error *err)
+{
     double b0, a0;
-    double start = toe_end; /* the linear part begins after any take-up */
     {
         double hi = start + fmax(o->chord_hi, 2 * win);
         size_t i0 = 0;
@@ -425,18 +416,12 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         size_t i1 = i0;
         while (i1 < n && e[i1] <= hi)
             i1++;
-        if (mf_linreg(e + i0, s + i0, i1 - i0, &b0, NULL, &a0, NULL) != 0) {
-            free(e);
-            free(s);
+        if (mf_linreg(e + i0, s + i0, i1 - i0, &b0, NULL, &a0, NULL) != 0)
             return mf_fail(err, MF_EINPUT,
                            "%s: too few points below %.3g %% strain for a "
                            "modulus",
                            path, 100 * hi);
-        }
     }
-    /* ... iterated: the reference line refitted over half the linear
-     * region found so far, since the first 0.25 % alone is noisy on soft
-     * specimens. */
     double tol = 4 * noise;
     double lin_hi = start + fmax(o->chord_hi, 2 * win);
     size_t ip = n - 1;
@@ -471,9 +456,18 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     }
     sp->prop_limit_strain = e[ip];
     sp->prop_limit_MPa = s[ip] / 1e6;
+    return MF_OK;
+}
 
-    double b = NAN, se = NAN, r2 = NAN, a = 0;
-    size_t np = 0;
+/* The modulus by the method asked (ISO 527-1 chord, falling back to the
+ * regression where the chord is too noisy; the regression over the linear
+ * region; the tangent): slope b, its se, r2, points np, intercept a and
+ * the range in sp.  0, or −1 when it could not be computed. */
+static int modulus_by_method(const mf_specimen_options *o, const double *e, const double *s,
+                             size_t n, double start, double toe_end, double smax, double win,
+                             mf_specimen *sp, double *b, double *se, double *r2, size_t *np,
+                             double *a)
+{
     int ok = -1;
     switch (o->method) {
     case MF_MODULUS_CHORD:
@@ -487,23 +481,23 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                      "chord moved past the toe: %.3g-%.3g %% strain",
                      100 * sp->fit_lo, 100 * sp->fit_hi);
         }
-        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np, &a);
-        if (ok == 0 && b > 0 && se / b > 0.01 &&
+        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, b, se, r2, np, a);
+        if (ok == 0 && *b > 0 && *se / *b > 0.01 &&
             0.8 * (sp->prop_limit_strain - start) > 2 * o->chord_hi) {
             double b2, se2, r22, a2;
             size_t np2;
             double hi2 = start + 0.8 * (sp->prop_limit_strain - start);
             if (slope_in(e, s, n, start, hi2, &b2, &se2, &r22, &np2, &a2) == 0 &&
-                se2 < se) {
+                se2 < *se) {
                 snprintf(sp->method_note, sizeof sp->method_note,
                          "chord too noisy (se %.1f %%): regression over the "
                          "linear region",
-                         100 * se / b);
-                b = b2;
-                a = a2;
-                se = se2;
-                r2 = r22;
-                np = np2;
+                         100 * *se / *b);
+                *b = b2;
+                *a = a2;
+                *se = se2;
+                *r2 = r22;
+                *np = np2;
                 sp->method = MF_MODULUS_REGRESSION;
                 sp->fit_lo = start;
                 sp->fit_hi = hi2;
@@ -514,7 +508,7 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
         /* the linear region, short of the proportional limit */
         sp->fit_lo = start;
         sp->fit_hi = start + 0.8 * (sp->prop_limit_strain - start);
-        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, &b, &se, &r2, &np, &a);
+        ok = slope_in(e, s, n, sp->fit_lo, sp->fit_hi, b, se, r2, np, a);
         break;
     case MF_MODULUS_TANGENT: {
         double k, org;
@@ -523,17 +517,71 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
             m++;
         double l0, l1;
         linear_part(e, s, m, smax, win, &k, &org, &l0, &l1);
-        b = k;
+        *b = k;
         ok = isfinite(k) ? 0 : -1;
         sp->fit_lo = sp->fit_hi = NAN;
         double dummy;
-        slope_in(e, s, n, 0, sp->prop_limit_strain, &dummy, &se, &r2, &np, NULL);
-        a = -k * org; /* the tangent through its own zero-stress strain */
+        slope_in(e, s, n, 0, sp->prop_limit_strain, &dummy, se, r2, np, NULL);
+        *a = -k * org; /* the tangent through its own zero-stress strain */
         break;
     }
     default:
         break;
     }
+    return ok;
+}
+
+/* One specimen: strength, the loading branch, the slope window, the toe,
+ * the proportional limit, the modulus. */
+static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
+                        mf_specimen *sp, mf_error *err)
+{
+    mf_specimen_options defo;
+    if (!o) {
+        mf_specimen_options_default(&defo);
+        o = &defo;
+    }
+    const char *path = mf_dataset_path(ds);
+    memset(sp, 0, sizeof *sp);
+    snprintf(sp->file, sizeof sp->file, "%s", path);
+    const char *mat = mf_dataset_meta_string(ds, "material");
+    const char *grp = mf_dataset_meta_string(ds, "group");
+    snprintf(sp->material, sizeof sp->material, "%s%s%s", mat ? mat : "", grp ? "/" : "",
+             grp ? grp : "");
+    sp->method = o->method;
+    int rc;
+    if ((rc = mf_dataset_meta_number(ds, "temperature_C", &sp->temperature_C,
+                                     err)))
+        return rc;
+    size_t n;
+    double *e, *s;
+    if ((rc = mf_tensile_curve(ds, &e, &s, &n, err)))
+        return rc;
+    /* strength: the maximum stress of the whole recording (ISO 527-1 σm) */
+    size_t imax = 0;
+    for (size_t i = 0; i < n; i++)
+        if (s[i] > s[imax])
+            imax = i;
+    sp->strength_Pa = n ? s[imax] : NAN;
+    sp->strain_at_strength = n ? e[imax] : NAN;
+    if ((rc = loading_branch(ds, e, s, n, imax, sp, &n, err)) != MF_OK) {
+        free(e);
+        free(s);
+        return rc;
+    }
+    double smax = s[n - 1];
+    double noise = mf_noise_sd_diff2(s, n);
+    double win = slope_window(o, e, s, n, smax, noise);
+    double toe_end = toe_compensation(o, e, s, n, smax, win, noise, sp);
+    double start = toe_end; /* the linear part begins after any take-up */
+    if ((rc = proportional_limit(o, e, s, n, start, win, noise, sp, path, err)) != MF_OK) {
+        free(e);
+        free(s);
+        return rc;
+    }
+    double b = NAN, se = NAN, r2 = NAN, a = 0;
+    size_t np = 0;
+    int ok = modulus_by_method(o, e, s, n, start, toe_end, smax, win, sp, &b, &se, &r2, &np, &a);
     free(e);
     free(s);
     if (ok != 0 || !(b > 0))
