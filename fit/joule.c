@@ -294,6 +294,153 @@ static void judge(mf_joule_result *r, const mf_joule_options *opt, const char *p
                  path);
 }
 
+/* The resistance law R(T) of the drive: from the resistivity passed in
+ * (opt->resistivity) through the sample's geometry; none otherwise (the
+ * recording's own V/I gives it in power_source).  MF_ENOMEM frees r. */
+static int resistance_law(mf_joule_result *r, const mf_joule_options *opt, mf_error *err)
+{
+    mf_joule_drive *d = &r->drive;
+    int have_params_rho = opt->resistivity != NULL;
+    if (have_params_rho) {
+        const mf_quantity rq = *opt->resistivity;
+        if (rq.is_function && strcmp(rq.fn.form, "linear") == 0) {
+            d->has_R = 1;
+            d->T_ref = rq.fn.value[2];
+            d->R_ref = rq.fn.value[0] * d->geo;
+            d->dRdT = rq.fn.value[1] * d->geo;
+        } else {
+            mf_quantity *q = malloc(sizeof *q);
+            if (!q) {
+                mf_joule_result_free(r);
+                return mf_fail(err, MF_ENOMEM, "out of memory");
+            }
+            *q = rq;
+            d->rho = q;
+            d->has_R = 1;
+            double r0, r1;
+            mf_quantity_eval(q, 25.0, &r0, NULL);
+            mf_quantity_eval(q, 26.0, &r1, NULL);
+            d->R_ref = r0 * d->geo;
+            d->dRdT = (r1 - r0) * d->geo;
+        }
+    }
+    return MF_OK;
+}
+
+/* What heats the sample, and how the fit computes its power (the
+ * recording's P, I·V with R(T) from its own V/I, or I²R(T) / V²/R(T) by the
+ * law passed in); said in r->power_source.  MF_EINPUT (naming the file and
+ * what is missing) frees r. */
+static int power_source(mf_joule_result *r, mf_dataset *ds, const double *I, const double *T,
+                        int logged_P, int vsource, mf_error *err)
+{
+    mf_joule_drive *d = &r->drive;
+    const char *path = mf_dataset_path(ds);
+    size_t n = r->n;
+    if (logged_P) {
+        /* the logged power held between samples: no R(T), no closed forms
+         * in current or voltage */
+        d->use_iv = 1;
+        snprintf(r->power_source, sizeof r->power_source,
+                 "P logged (power_W, held between samples)");
+    } else if (r->V) {
+        /* V is measured at the samples while only the drive is held
+         * between them: P = I·V at each sample, and between samples
+         * V/I = R(T) by its law fitted on the recording itself (linear in
+         * T), so the power follows the temperature as it does physically. */
+        size_t k = 0;
+        double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+        for (size_t i = 0; x && y && i < n; i++)
+            if (I[i] > 0 && r->V[i] > 0) {
+                x[k] = T[i];
+                y[k++] = r->V[i] / I[i];
+            }
+        double coef[2], xc, xs;
+        int ok = x && y && k >= 4 &&
+                 mf_polyfit(x, y, k, 1, NULL, coef, &xc, &xs) >= 0;
+        free(x);
+        free(y);
+        if (ok) {
+            free((void *)d->rho);
+            d->rho = NULL;
+            d->has_R = 1;
+            d->dRdT = coef[1] / xs;
+            d->R_ref = coef[0] + d->dRdT * (d->T_ref - xc);
+            snprintf(r->power_source, sizeof r->power_source,
+                     "P = I*V, V/I = R(T) linear from the recording");
+        } else {
+            d->use_iv = 1;
+            snprintf(r->power_source, sizeof r->power_source,
+                     "P = I*V (held between samples)");
+        }
+    } else if (d->has_R) {
+        snprintf(r->power_source, sizeof r->power_source,
+                 vsource ? "P = V^2/R(T) (resistivity from --params)"
+                         : "P = I^2*R(T) (resistivity from --params)");
+        if (vsource) {
+            mf_joule_result_free(r);
+            return mf_fail(err, MF_EINPUT,
+                           "%s: drive = voltage needs the voltage_V column "
+                           "(the set-point)",
+                           path);
+        }
+    } else {
+        mf_joule_result_free(r);
+        return mf_fail(err, MF_EINPUT,
+                       "%s:%ld: no voltage_V column, so the power needs R(T): "
+                       "give a parameter file with 'resistivity' (--params)",
+                       path, mf_dataset_header_line(ds));
+    }
+
+    return MF_OK;
+}
+
+/* The closed forms (the paper's Eq. 2 solved) for the recorded drive
+ * (constant current while on): steady state, time to Tg, the runaway
+ * current, the cooling time. */
+static void closed_forms(mf_joule_result *r, const mf_joule_options *opt, const double *I,
+                         int logged_P, int vsource)
+{
+    const mf_joule_drive *d = &r->drive;
+    size_t n = r->n;
+    double sumI = 0, sumV = 0;
+    size_t kon = 0;
+    for (size_t i = 0; i < n; i++)
+        if (I[i] > 0) {
+            sumI += I[i];
+            sumV += r->V ? r->V[i] : 0;
+            kon++;
+        }
+    r->drive_current = logged_P ? NAN : kon ? sumI / kon : 0;
+    r->drive_voltage = kon && r->V ? sumV / kon : NAN;
+    double tg = isfinite(opt->tg_C) ? opt->tg_C : MF_TG_DEFAULT_C;
+    r->tg_C = tg;
+    r->steady_C = r->time_to_tg_s = r->runaway_current_A = NAN;
+    r->steady_current_A = r->drive_current;
+    if (d->has_R && r->drive_current > 0) {
+        if (vsource && isfinite(r->drive_voltage)) {
+            r->steady_C = mf_joule_steady_voltage(r->drive_voltage, d->R_ref,
+                                                  d->dRdT, d->T_ref, r->H, r->Ta);
+            double Rss = d->R_ref + d->dRdT * (r->steady_C - d->T_ref);
+            r->steady_current_A = r->drive_voltage / Rss;
+        } else {
+            r->steady_C = mf_joule_steady_current(r->drive_current, d->R_ref,
+                                                  d->dRdT, d->T_ref, r->H, r->Ta);
+        }
+        r->time_to_tg_s = mf_joule_time_to(r->drive_current, d->R_ref, d->dRdT,
+                                           d->T_ref, r->C, r->H, r->Ta, r->Ta,
+                                           tg);
+        r->runaway_current_A = mf_joule_runaway_current(d->dRdT, r->H);
+        if (!isfinite(r->steady_C))
+            snprintf(r->notes, sizeof r->notes,
+                     "%.4g A is above the runaway current %.4g A: no steady "
+                     "state exists",
+                     r->drive_current, r->runaway_current_A);
+    }
+    r->cooling_time_s = tg - r->Ta > 1 ? r->C / r->H * log((tg - r->Ta) / 1.0)
+                                       : NAN;
+}
+
 static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                      mf_joule_result **out, mf_error *err)
 {
@@ -369,86 +516,10 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     d->geo = L / (W * th);
     d->T_ref = 25.0;
 
-    /* The resistance law: from the parameter file where given, else from
-     * the recording's own V/I against temperature (for the closed forms). */
-    int have_params_rho = opt->resistivity != NULL;
-    if (have_params_rho) {
-        const mf_quantity rq = *opt->resistivity;
-        if (rq.is_function && strcmp(rq.fn.form, "linear") == 0) {
-            d->has_R = 1;
-            d->T_ref = rq.fn.value[2];
-            d->R_ref = rq.fn.value[0] * d->geo;
-            d->dRdT = rq.fn.value[1] * d->geo;
-        } else {
-            mf_quantity *q = malloc(sizeof *q);
-            if (!q) {
-                mf_joule_result_free(r);
-                return mf_fail(err, MF_ENOMEM, "out of memory");
-            }
-            *q = rq;
-            d->rho = q;
-            d->has_R = 1;
-            double r0, r1;
-            mf_quantity_eval(q, 25.0, &r0, NULL);
-            mf_quantity_eval(q, 26.0, &r1, NULL);
-            d->R_ref = r0 * d->geo;
-            d->dRdT = (r1 - r0) * d->geo;
-        }
-    }
-    if (logged_P) {
-        /* the logged power held between samples: no R(T), no closed forms
-         * in current or voltage */
-        d->use_iv = 1;
-        snprintf(r->power_source, sizeof r->power_source,
-                 "P logged (power_W, held between samples)");
-    } else if (r->V) {
-        /* V is measured at the samples while only the drive is held
-         * between them: P = I·V at each sample, and between samples
-         * V/I = R(T) by its law fitted on the recording itself (linear in
-         * T), so the power follows the temperature as it does physically. */
-        size_t k = 0;
-        double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
-        for (size_t i = 0; x && y && i < n; i++)
-            if (I[i] > 0 && r->V[i] > 0) {
-                x[k] = T[i];
-                y[k++] = r->V[i] / I[i];
-            }
-        double coef[2], xc, xs;
-        int ok = x && y && k >= 4 &&
-                 mf_polyfit(x, y, k, 1, NULL, coef, &xc, &xs) >= 0;
-        free(x);
-        free(y);
-        if (ok) {
-            free((void *)d->rho);
-            d->rho = NULL;
-            d->has_R = 1;
-            d->dRdT = coef[1] / xs;
-            d->R_ref = coef[0] + d->dRdT * (d->T_ref - xc);
-            snprintf(r->power_source, sizeof r->power_source,
-                     "P = I*V, V/I = R(T) linear from the recording");
-        } else {
-            d->use_iv = 1;
-            snprintf(r->power_source, sizeof r->power_source,
-                     "P = I*V (held between samples)");
-        }
-    } else if (d->has_R) {
-        snprintf(r->power_source, sizeof r->power_source,
-                 vsource ? "P = V^2/R(T) (resistivity from --params)"
-                         : "P = I^2*R(T) (resistivity from --params)");
-        if (vsource) {
-            mf_joule_result_free(r);
-            return mf_fail(err, MF_EINPUT,
-                           "%s: drive = voltage needs the voltage_V column "
-                           "(the set-point)",
-                           path);
-        }
-    } else {
-        mf_joule_result_free(r);
-        return mf_fail(err, MF_EINPUT,
-                       "%s:%ld: no voltage_V column, so the power needs R(T): "
-                       "give a parameter file with 'resistivity' (--params)",
-                       path, mf_dataset_header_line(ds));
-    }
+    if ((rc = resistance_law(r, opt, err)) != MF_OK)
+        return rc;
+    if ((rc = power_source(r, ds, I, T, logged_P, vsource, err)) != MF_OK)
+        return rc;
 
     /* Starting values: c of a polymer, h of natural convection. */
     double C0 = m * 1500, H0 = r->area_m2 * 20;
@@ -507,43 +578,7 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
         }
     }
 
-    /* Closed forms for the recorded drive (constant current while on). */
-    double sumI = 0, sumV = 0;
-    size_t kon = 0;
-    for (size_t i = 0; i < n; i++)
-        if (I[i] > 0) {
-            sumI += I[i];
-            sumV += r->V ? r->V[i] : 0;
-            kon++;
-        }
-    r->drive_current = logged_P ? NAN : kon ? sumI / kon : 0;
-    r->drive_voltage = kon && r->V ? sumV / kon : NAN;
-    double tg = isfinite(opt->tg_C) ? opt->tg_C : MF_TG_DEFAULT_C;
-    r->tg_C = tg;
-    r->steady_C = r->time_to_tg_s = r->runaway_current_A = NAN;
-    r->steady_current_A = r->drive_current;
-    if (d->has_R && r->drive_current > 0) {
-        if (vsource && isfinite(r->drive_voltage)) {
-            r->steady_C = mf_joule_steady_voltage(r->drive_voltage, d->R_ref,
-                                                  d->dRdT, d->T_ref, r->H, r->Ta);
-            double Rss = d->R_ref + d->dRdT * (r->steady_C - d->T_ref);
-            r->steady_current_A = r->drive_voltage / Rss;
-        } else {
-            r->steady_C = mf_joule_steady_current(r->drive_current, d->R_ref,
-                                                  d->dRdT, d->T_ref, r->H, r->Ta);
-        }
-        r->time_to_tg_s = mf_joule_time_to(r->drive_current, d->R_ref, d->dRdT,
-                                           d->T_ref, r->C, r->H, r->Ta, r->Ta,
-                                           tg);
-        r->runaway_current_A = mf_joule_runaway_current(d->dRdT, r->H);
-        if (!isfinite(r->steady_C))
-            snprintf(r->notes, sizeof r->notes,
-                     "%.4g A is above the runaway current %.4g A: no steady "
-                     "state exists",
-                     r->drive_current, r->runaway_current_A);
-    }
-    r->cooling_time_s = tg - r->Ta > 1 ? r->C / r->H * log((tg - r->Ta) / 1.0)
-                                       : NAN;
+    closed_forms(r, opt, I, logged_P, vsource);
     *out = r;
     return MF_OK;
 }
