@@ -205,32 +205,11 @@ static double bic(double chi2, size_t n, size_t k)
 
 /* ---- the pipeline --------------------------------------------------- */
 
-int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
+/* 1. The noise floor, from the data alone: AR(1) of the whole record,
+ * pooled with the quiet stretch before the drive where there is one. */
+static void noise_floor(const mf_diag_model *m, mf_diag_result *r)
 {
     size_t n = m->n;
-    if (n < 30)
-        return mf_fail(err, MF_EINPUT,
-                       "diagnosis needs at least 30 samples, the recording has "
-                       "%zu",
-                       n);
-    mf_diag_result *r = calloc(1, sizeof *r);
-    double *work = malloc(n * sizeof *work), *u = malloc(n * sizeof *u);
-    if (!r || !work || !u) {
-        free(r);
-        free(work);
-        free(u);
-        return mf_fail(err, MF_ENOMEM, "out of memory");
-    }
-    r->n = n;
-    r->model_base = malloc(n * sizeof *r->model_base);
-    r->model_best = malloc(n * sizeof *r->model_best);
-    if (!r->model_base || !r->model_best) {
-        free(work);
-        free(u);
-        mf_diag_result_free(r);
-        return mf_fail(err, MF_ENOMEM, "out of memory");
-    }
-    /* 1. the noise floor, from the data alone */
     mf_noise_ar1(m->y, n, &r->noise_sd, &r->phi);
     if (m->quiet_end >= 30) {
         /* the quiet stretch before the drive: a flat record of the noise */
@@ -254,20 +233,23 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
     }
     r->innov_sd = r->noise_sd * sqrt(1 - r->phi * r->phi);
 
-    /* 2. the base fit, whitened */
+}
+
+/* 2. The base fit, whitened by the AR(1) noise, into base and
+ * r->model_base; work holds the raw and u the whitened residuals.
+ * MF_ENOCONV when the base model cannot be fitted. */
+static int base_fit(const mf_diag_model *m, mf_diag_result *r, double *work, double *u,
+                    struct fit_out *base, mf_error *err)
+{
+    size_t n = m->n;
     double start[MF_DIAG_MAXP + 3];
     for (size_t j = 0; j < m->nbase; j++)
         start[j] = m->base[j].value;
-    struct fit_out base;
-    fit_one(m, -1, r->phi, start, r->model_base, 0, &base);
-    if (!base.ok) {
-        free(work);
-        free(u);
-        mf_diag_result_free(r);
+    fit_one(m, -1, r->phi, start, r->model_base, 0, base);
+    if (!base->ok)
         return mf_fail(err, MF_ENOCONV,
                        "diagnosis: the base model could not be fitted to the "
                        "recording");
-    }
     /* A second estimate of φ: the base residuals' lag-1 autocorrelation
      * (accurate on a clean record, inflated by a mismatch, never deflated
      * by one).  Where it is the smaller, the difference-based value was
@@ -276,8 +258,8 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
     /* (from an ordinary fit: whitening with an overestimated φ would let
      * the fit follow the noise's slow part and bias the residuals' φ low) */
     struct fit_out ols;
-    fit_one(m, -1, 0.0, base.p, r->model_base, 0, &ols);
-    m->simulate(m->ctx, -1, ols.ok ? ols.p : base.p, r->model_base);
+    fit_one(m, -1, 0.0, base->p, r->model_base, 0, &ols);
+    m->simulate(m->ctx, -1, ols.ok ? ols.p : base->p, r->model_base);
     for (size_t i = 0; i < n; i++)
         work[i] = m->y[i] - r->model_base[i];
     double phi_res = mf_acf1(work, n);
@@ -285,11 +267,11 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
         r->phi = phi_res;
         r->noise_sd = sd_given_phi(m->y, n, r->phi);
         r->innov_sd = r->noise_sd * sqrt(1 - r->phi * r->phi);
-        fit_one(m, -1, r->phi, base.p, r->model_base, 0, &base);
+        fit_one(m, -1, r->phi, base->p, r->model_base, 0, base);
     }
-    memcpy(r->base_p, base.p, m->nbase * sizeof *r->base_p);
-    memcpy(r->base_se, base.se, m->nbase * sizeof *r->base_se);
-    m->simulate(m->ctx, -1, base.p, r->model_base);
+    memcpy(r->base_p, base->p, m->nbase * sizeof *r->base_p);
+    memcpy(r->base_se, base->se, m->nbase * sizeof *r->base_se);
+    m->simulate(m->ctx, -1, base->p, r->model_base);
     double ss = 0;
     for (size_t i = 0; i < n; i++) {
         work[i] = m->y[i] - r->model_base[i];
@@ -297,9 +279,17 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
         u[i] = i ? work[i] - r->phi * work[i - 1] : work[i] * sqrt(1 - r->phi * r->phi);
     }
     r->rmse_before = sqrt(ss / n);
-    r->white_rms_before = sqrt(base.chi2 / n);
+    r->white_rms_before = sqrt(base->chi2 / n);
 
-    /* 3. locate: white at the floor, or not */
+    return MF_OK;
+}
+
+/* 3. Locate: white at the floor, or not; the windows whose whitened RMS or
+ * raw-residual mean is beyond the noise, merged into regions. */
+static void locate(const mf_diag_model *m, mf_diag_result *r, const double *work,
+                   const double *u)
+{
+    size_t n = m->n;
     r->dw = mf_durbin_watson(u, n);
     r->runs_z = mf_runs_z(u, n);
     double ratio = r->white_rms_before / r->innov_sd;
@@ -336,34 +326,31 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
     free(flag);
     if (r->nregions)
         r->mismatch = 1;
-    if (!r->mismatch) {
-        snprintf(r->verdict, sizeof r->verdict, "none");
-        r->best = r->runner_up = -1;
-        r->rmse_after = r->rmse_before;
-        memcpy(r->model_best, r->model_base, n * sizeof *r->model_best);
-        free(work);
-        free(u);
-        *out = r;
-        return MF_OK;
-    }
+}
 
-    /* 4–5. every mechanism, from the base solution */
-    double bic_base = bic(base.chi2, n, m->nbase);
+/* 4–5. Every mechanism of the registry, fitted from the base solution,
+ * never worse than the base it extends; the best by ΔBIC.  Returns the
+ * best ΔBIC. */
+static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
+                             const struct fit_out *base, double *work)
+{
+    size_t n = m->n;
+    double best_d = -HUGE_VAL;
+    double bic_base = bic(base->chi2, n, m->nbase);
     double excess0 = r->rmse_before * r->rmse_before - r->noise_sd * r->noise_sd;
     r->best = r->runner_up = -1;
-    double best_d = -HUGE_VAL;
     for (size_t k = 0; k < m->nmech && k < MF_DIAG_MAXMECH; k++) {
         mf_diag_candidate *c = &r->cand[r->ncand++];
         c->mech = &m->mech[k];
         struct fit_out f;
-        fit_one(m, (int)k, r->phi, base.p, work, r->innov_sd * r->innov_sd, &f);
-        if (!f.ok || f.chi2 > base.chi2) {
+        fit_one(m, (int)k, r->phi, base->p, work, r->innov_sd * r->innov_sd, &f);
+        if (!f.ok || f.chi2 > base->chi2) {
             /* never worse than the base it extends */
-            memcpy(f.p, base.p, m->nbase * sizeof *f.p);
+            memcpy(f.p, base->p, m->nbase * sizeof *f.p);
             for (size_t j = 0; j < c->mech->nextra; j++)
                 f.p[m->nbase + j] = c->mech->nested[j];
             memset(f.se, 0, sizeof f.se);
-            f.chi2 = base.chi2;
+            f.chi2 = base->chi2;
         }
         memcpy(c->p, f.p, sizeof c->p);
         memcpy(c->se, f.se, sizeof c->se);
@@ -383,7 +370,13 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
             r->best = (int)r->ncand - 1;
         }
     }
-    /* prefer the simplest of those the data cannot tell from the best */
+    return best_d;
+}
+
+/* Of the mechanisms the data cannot tell from the best, the simplest; the
+ * BIC weights; the runner-up. */
+static void choose(mf_diag_result *r, double best_d)
+{
     if (r->best >= 0) {
         const mf_diag_candidate *b = &r->cand[r->best];
         for (size_t k = 0; k < r->ncand; k++) {
@@ -410,7 +403,13 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
             }
         r->indistinct[r->best] = 0;
     }
-    /* 6. the verdict */
+}
+
+/* 6. The verdict: the best mechanism when it gains ΔBIC ≥ 10 and explains
+ * ≥ 90 % of the excess variance, `unexplained` otherwise. */
+static void verdict(const mf_diag_model *m, mf_diag_result *r)
+{
+    size_t n = m->n;
     const mf_diag_candidate *b = r->best >= 0 ? &r->cand[r->best] : NULL;
     if (b && b->delta_bic >= 10 && b->explained >= 0.90)
         snprintf(r->verdict, sizeof r->verdict, "%s", b->mech->id);
@@ -423,6 +422,52 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
     } else {
         memcpy(r->model_best, r->model_base, n * sizeof *r->model_best);
         r->rmse_after = r->rmse_before;
+    }
+}
+
+int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
+{
+    size_t n = m->n;
+    if (n < 30)
+        return mf_fail(err, MF_EINPUT,
+                       "diagnosis needs at least 30 samples, the recording has "
+                       "%zu",
+                       n);
+    mf_diag_result *r = calloc(1, sizeof *r);
+    double *work = malloc(n * sizeof *work), *u = malloc(n * sizeof *u);
+    if (!r || !work || !u) {
+        free(r);
+        free(work);
+        free(u);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    r->n = n;
+    r->model_base = malloc(n * sizeof *r->model_base);
+    r->model_best = malloc(n * sizeof *r->model_best);
+    if (!r->model_base || !r->model_best) {
+        free(work);
+        free(u);
+        mf_diag_result_free(r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    noise_floor(m, r);
+    struct fit_out base;
+    int rc = base_fit(m, r, work, u, &base, err);
+    if (rc != MF_OK) {
+        free(work);
+        free(u);
+        mf_diag_result_free(r);
+        return rc;
+    }
+    locate(m, r, work, u);
+    if (!r->mismatch) {
+        snprintf(r->verdict, sizeof r->verdict, "none");
+        r->best = r->runner_up = -1;
+        r->rmse_after = r->rmse_before;
+        memcpy(r->model_best, r->model_base, n * sizeof *r->model_best);
+    } else {
+        choose(r, try_mechanisms(m, r, &base, work));
+        verdict(m, r);
     }
     free(work);
     free(u);
