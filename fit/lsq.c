@@ -911,6 +911,109 @@ static const char *info_reason(int info)
     }
 }
 
+/* Seeded multistart (opt->n_starts random starts inside the bounds, the
+ * given start first): the best end point into p0 (best is scratch).  The
+ * starts end unpolished (the local phase polishes the best), and stop
+ * early once the best minimum has been reached from k = n_starts/4 + 1
+ * (at least 2) of them: found again and again from random starts, a better
+ * one is unlikely (the stopping rule of Rinnooy Kan & Timmer's multistart,
+ * in its simplest form).  MF_OK or MF_ENOMEM. */
+static int multistart(struct ctx *c, const mf_lsq_options *opt_in, double *p0, double *best,
+                      mf_lsq_result *res, mf_error *err)
+{
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!rng)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    gsl_rng_set(rng, opt_in->seed);
+    double bestchi = HUGE_VAL;
+    double *trial = malloc(c->np * sizeof *trial);
+    if (!trial) {
+        gsl_rng_free(rng);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    memcpy(best, p0, c->np * sizeof *p0);
+    int need = opt_in->n_starts / 4 + 1 > 2 ? opt_in->n_starts / 4 + 1 : 2;
+    int hits = 0, used = 0;
+    for (int s = 0; s < opt_in->n_starts && hits < need; s++) {
+        memcpy(trial, p0, c->np * sizeof *p0);
+        if (s > 0)
+            random_start(c, rng, trial);
+        struct run rr;
+        used++;
+        if (local_run(c, 0, trial, 200, 0, &rr) != MF_OK || !isfinite(rr.chi2))
+            continue;
+        double tol = 1e-8 * (bestchi < HUGE_VAL ? bestchi : 0) + 1e-300;
+        if (rr.chi2 < bestchi - tol) {
+            bestchi = rr.chi2;
+            memcpy(best, c->p, c->np * sizeof *best);
+            hits = rr.converged;
+        } else if (rr.converged && rr.chi2 <= bestchi + tol) {
+            hits++;
+        }
+    }
+    memcpy(p0, best, c->np * sizeof *p0);
+    free(trial);
+    gsl_rng_free(rng);
+    res->nstarts = used;
+    return MF_OK;
+}
+
+/* The local phase along the ladder of trust-region methods, from p0: the
+ * best end point (converged beats not, full rank beats degenerate, then
+ * the lower chi-square) into c->p, the method and the reason into res.
+ * MF_OK, MF_ENOMEM, or MF_EDOMAIN when no step could be evaluated. */
+static int local_phase(struct ctx *c, const mf_lsq_options *opt_in, double *p0, double *best,
+                       const char *gname, mf_lsq_result *res, mf_error *err)
+{
+    int rc;
+    struct run r, bestrun = {.chi2 = HUGE_VAL};
+    int found = 0;
+    int nmeth = opt_in->methods >= 1 ? opt_in->methods : 4;
+    for (int which = 0; which < nmeth && ladder(which, &(const char *){NULL});
+         which++) {
+        if ((rc = local_run(c, which, p0, opt_in->max_iter, 1, &r)) != MF_OK) {
+            mf_fail(err, rc, "least squares: out of memory");
+            return rc;
+        }
+        res->niter += (int)r.niter;
+        /* Better: converged beats not, full rank beats degenerate (a
+         * plateau such as BoxBOD's b2 -> infinity), then lower chi-square. */
+        int rgood = r.converged && r.rank == c->nf;
+        int bgood = bestrun.converged && bestrun.rank == c->nf;
+        if (!found || rgood > bgood ||
+            (rgood == bgood && (r.converged > bestrun.converged ||
+                                (r.converged == bestrun.converged &&
+                                 r.chi2 < bestrun.chi2)))) {
+            bestrun = r;
+            memcpy(best, c->p, c->np * sizeof *best);
+            found = 1;
+        }
+        if (rgood)
+            break;
+    }
+    if (!found)
+        return mf_fail(err, MF_EDOMAIN, "least squares: no step could be evaluated");
+    memcpy(c->p, best, c->np * sizeof *best);
+    snprintf(res->method, sizeof res->method, "%sGSL trust region (%s)", gname,
+             bestrun.trs);
+    if (bestrun.converged) {
+        res->status = MF_OK;
+        snprintf(res->reason, sizeof res->reason, "%s",
+                 info_reason(bestrun.info));
+    } else {
+        res->status = MF_ENOCONV;
+        if (bestrun.gsl_status == GSL_EMAXITER)
+            snprintf(res->reason, sizeof res->reason,
+                     "did not converge: iteration limit (%d) reached",
+                     opt_in->max_iter);
+        else
+            snprintf(res->reason, sizeof res->reason,
+                     "did not converge: %s",
+                     gsl_strerror(bestrun.gsl_status));
+    }
+    return MF_OK;
+}
+
 static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
                mf_lsq_result *res, mf_error *err)
 {
@@ -992,101 +1095,13 @@ static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
             goto out;
         gname = "DIRECT-L (NLopt), then ";
     } else if (opt_in->global == MF_GLOBAL_MULTISTART && opt_in->n_starts > 1) {
-        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-        if (!rng) {
-            rc = mf_fail(err, MF_ENOMEM, "out of memory");
+        if ((rc = multistart(&c, opt_in, p0, best, res, err)) != MF_OK)
             goto out;
-        }
-        gsl_rng_set(rng, opt_in->seed);
-        double bestchi = HUGE_VAL;
-        double *trial = malloc(c.np * sizeof *trial);
-        if (!trial) {
-            gsl_rng_free(rng);
-            rc = mf_fail(err, MF_ENOMEM, "out of memory");
-            goto out;
-        }
-        memcpy(best, p0, c.np * sizeof *p0);
-        /* The starts end unpolished (the local phase below polishes the
-         * best).  They stop early once the best minimum has been reached
-         * from k = n_starts/4 + 1 (at least 2) of them: found again and
-         * again from random starts, a better one is unlikely (the stopping
-         * rule of Rinnooy Kan & Timmer's multistart, in its simplest
-         * form). */
-        int need = opt_in->n_starts / 4 + 1 > 2 ? opt_in->n_starts / 4 + 1 : 2;
-        int hits = 0, used = 0;
-        for (int s = 0; s < opt_in->n_starts && hits < need; s++) {
-            memcpy(trial, p0, c.np * sizeof *p0);
-            if (s > 0)
-                random_start(&c, rng, trial);
-            struct run rr;
-            used++;
-            if (local_run(&c, 0, trial, 200, 0, &rr) != MF_OK || !isfinite(rr.chi2))
-                continue;
-            double tol = 1e-8 * (bestchi < HUGE_VAL ? bestchi : 0) + 1e-300;
-            if (rr.chi2 < bestchi - tol) {
-                bestchi = rr.chi2;
-                memcpy(best, c.p, c.np * sizeof *best);
-                hits = rr.converged;
-            } else if (rr.converged && rr.chi2 <= bestchi + tol) {
-                hits++;
-            }
-        }
-        memcpy(p0, best, c.np * sizeof *p0);
-        free(trial);
-        gsl_rng_free(rng);
-        res->nstarts = used;
         gname = "multistart, then ";
     }
 
-    /* Local phase along the ladder; the best end point is kept. */
-    struct run r, bestrun = {.chi2 = HUGE_VAL};
-    int found = 0;
-    int nmeth = opt_in->methods >= 1 ? opt_in->methods : 4;
-    for (int which = 0; which < nmeth && ladder(which, &(const char *){NULL});
-         which++) {
-        if ((rc = local_run(&c, which, p0, opt_in->max_iter, 1, &r)) != MF_OK) {
-            mf_fail(err, rc, "least squares: out of memory");
-            goto out;
-        }
-        res->niter += (int)r.niter;
-        /* Better: converged beats not, full rank beats degenerate (a
-         * plateau such as BoxBOD's b2 -> infinity), then lower chi-square. */
-        int rgood = r.converged && r.rank == c.nf;
-        int bgood = bestrun.converged && bestrun.rank == c.nf;
-        if (!found || rgood > bgood ||
-            (rgood == bgood && (r.converged > bestrun.converged ||
-                                (r.converged == bestrun.converged &&
-                                 r.chi2 < bestrun.chi2)))) {
-            bestrun = r;
-            memcpy(best, c.p, c.np * sizeof *best);
-            found = 1;
-        }
-        if (rgood)
-            break;
-    }
-    if (!found) {
-        rc = mf_fail(err, MF_EDOMAIN,
-                     "least squares: no step could be evaluated");
+    if ((rc = local_phase(&c, opt_in, p0, best, gname, res, err)) != MF_OK)
         goto out;
-    }
-    memcpy(c.p, best, c.np * sizeof *best);
-    snprintf(res->method, sizeof res->method, "%sGSL trust region (%s)", gname,
-             bestrun.trs);
-    if (bestrun.converged) {
-        res->status = MF_OK;
-        snprintf(res->reason, sizeof res->reason, "%s",
-                 info_reason(bestrun.info));
-    } else {
-        res->status = MF_ENOCONV;
-        if (bestrun.gsl_status == GSL_EMAXITER)
-            snprintf(res->reason, sizeof res->reason,
-                     "did not converge: iteration limit (%d) reached",
-                     opt_in->max_iter);
-        else
-            snprintf(res->reason, sizeof res->reason,
-                     "did not converge: %s",
-                     gsl_strerror(bestrun.gsl_status));
-    }
     finish_stats(&c, res);
 out:
     res->nfev = c.nfev;
