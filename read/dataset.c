@@ -954,6 +954,58 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
 
 /* The reader proper, over the whole file in memory: lines are found with
  * memchr and parsed in place (no per-line copy). */
+/* The line after the metadata is the header: the kind it announces (# test
+ * = KIND, on *test_line), known unless MF_READ_ANY_KIND, into *k and the
+ * dataset; MF_EINPUT naming the line otherwise. */
+static int begin_header(struct reader *r, const char *name, unsigned flags,
+                        const struct kind_spec **k, long *test_line)
+{
+    mf_dataset *ds = r->ds;
+    const char *kind = mf_dataset_meta_string(ds, "test");
+    if (!kind)
+        return mf_fail(r->err, MF_EINPUT,
+                       "%s:%ld: metadata '# test = KIND' is missing "
+                       "before the header; expected one of tensile, "
+                       "dsc, tma, resistance, uniaxial, joule, bending",
+                       name, r->line);
+    for (size_t i = 0; i < ds->nmeta; i++)
+        if (strcmp(ds->meta[i].key, "test") == 0)
+            *test_line = ds->meta[i].line;
+    *k = find_kind(kind);
+    if (!*k && !(flags & MF_READ_ANY_KIND))
+        return mf_fail(r->err, MF_EINPUT,
+                       "%s:%ld: test = '%s' is not a kind of the "
+                       "contract; expected one of tensile, dsc, tma, "
+                       "resistance, uniaxial, joule, bending",
+                       name, *test_line, kind);
+    if (!(ds->kind = strdup(kind)))
+        return mf_fail(r->err, MF_ENOMEM, "%s: out of memory", name);
+    r->in_header = 1;
+    return MF_OK;
+}
+
+/* A data row without quotes: its fields are the comma-separated pieces, as
+ * libcsv would give them, without its per-character machinery (the
+ * reader's hot loop). */
+static inline void plain_row(struct reader *r, const char *s, size_t n)
+{
+    size_t a = 0;
+    for (;;) {
+        const char *c = memchr(s + a, ',', n - a);
+        size_t b = c ? (size_t)(c - s) : n, e = b;
+        /* libcsv trims spaces and tabs around unquoted fields */
+        while (a < e && (s[a] == ' ' || s[a] == '\t'))
+            a++;
+        while (e > a && (s[e - 1] == ' ' || s[e - 1] == '\t'))
+            e--;
+        take_field(r, s + a, e - a);
+        if (!c)
+            break;
+        a = b + 1;
+    }
+    on_row(0, r);
+}
+
 static int read_buf(const char *buf, size_t len, const char *name, unsigned flags,
                     mf_dataset **out, mf_error *err)
 {
@@ -1014,32 +1066,8 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
             continue;
         }
         if (!have_header) {
-            const char *kind = mf_dataset_meta_string(ds, "test");
-            if (!kind) {
-                rc = mf_fail(err, MF_EINPUT,
-                             "%s:%ld: metadata '# test = KIND' is missing "
-                             "before the header; expected one of tensile, "
-                             "dsc, tma, resistance, uniaxial, joule, bending",
-                             name, r.line);
+            if ((rc = begin_header(&r, name, flags, &k, &test_line)) != MF_OK)
                 goto done;
-            }
-            for (size_t i = 0; i < ds->nmeta; i++)
-                if (strcmp(ds->meta[i].key, "test") == 0)
-                    test_line = ds->meta[i].line;
-            k = find_kind(kind);
-            if (!k && !(flags & MF_READ_ANY_KIND)) {
-                rc = mf_fail(err, MF_EINPUT,
-                             "%s:%ld: test = '%s' is not a kind of the "
-                             "contract; expected one of tensile, dsc, tma, "
-                             "resistance, uniaxial, joule, bending",
-                             name, test_line, kind);
-                goto done;
-            }
-            if (!(ds->kind = strdup(kind))) {
-                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
-                goto done;
-            }
-            r.in_header = 1;
         } else {
             if (grow_rows(ds, rows_hint) != 0) {
                 rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
@@ -1049,24 +1077,7 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
         }
         r.row_open = 1;
         if (have_header && !memchr(s, '"', n) && !memchr(s, '\r', n)) {
-            /* a data row without quotes: its fields are the comma-separated
-             * pieces, as libcsv would give them, without its per-character
-             * machinery (the reader's hot loop) */
-            size_t a = 0;
-            for (;;) {
-                const char *c = memchr(s + a, ',', n - a);
-                size_t b = c ? (size_t)(c - s) : n, e = b;
-                /* libcsv trims spaces and tabs around unquoted fields */
-                while (a < e && (s[a] == ' ' || s[a] == '\t'))
-                    a++;
-                while (e > a && (s[e - 1] == ' ' || s[e - 1] == '\t'))
-                    e--;
-                take_field(&r, s + a, e - a);
-                if (!c)
-                    break;
-                a = b + 1;
-            }
-            on_row(0, &r);
+            plain_row(&r, s, n);
         } else if (csv_parse(&p, s, n, on_field, on_row, &r) != n ||
             csv_fini(&p, on_field, on_row, &r) != 0) {
             if (!r.failed)
