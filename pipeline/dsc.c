@@ -25,19 +25,12 @@ static int dstatus(const void *res, char *why, size_t n)
 }
 static void dreport(FILE *fp, const void *r) { mf_report_dsc(fp, r); }
 
+static json_t *done_json(const void *r) { return mf_report_dsc_json(r); }
 static json_t *djson(void *const *res, mf_dataset *const *ds, size_t n,
                      void *opts)
 {
     (void)opts;
-    json_t *doc = n == 1 ? mf_report_dsc_json(res[0]) : json_object();
-    json_t *files = json_array();
-    for (size_t i = 0; i < n; i++) {
-        json_t *f = mf_report_dsc_json(res[i]);
-        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
-        json_array_append_new(files, f);
-    }
-    json_object_set_new(doc, "files", files);
-    return doc;
+    return mf_kind_files_json(res, ds, n, done_json);
 }
 
 static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,

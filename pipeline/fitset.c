@@ -8,6 +8,10 @@
 #include <string.h>
 
 #include "matfit/guard.h"
+#include "matfit/stats.h"
+#include "kind.h"
+
+#include <math.h>
 
 const mf_fitkind *mf_fitkind_find(const char *name)
 {
@@ -223,5 +227,51 @@ void mf_fitset_free(mf_fitset *s)
     free(s->file);
     free(s->ds);
     free(s->res);
+    free(s);
+}
+
+json_t *mf_kind_files_json(void *const *res, mf_dataset *const *ds, size_t n,
+                           json_t *(*one)(const void *res))
+{
+    json_t *doc = n == 1 ? one(res[0]) : json_object();
+    json_t *files = json_array();
+    if (!doc || !files) {
+        json_decref(doc);
+        json_decref(files);
+        return NULL;
+    }
+    for (size_t i = 0; i < n; i++) {
+        json_t *f = one(res[i]);
+        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
+        json_array_append_new(files, f);
+    }
+    json_object_set_new(doc, "files", files);
+    return doc;
+}
+
+void mf_kind_means(void *const *res, size_t n, size_t nq,
+                   void (*get)(const void *res, double *v, double *se), double *m,
+                   double *sem)
+{
+    double *x = malloc((n ? n : 1) * nq * sizeof *x), *s = malloc((n ? n : 1) * nq * sizeof *s);
+    for (size_t q = 0; q < nq; q++)
+        m[q] = sem[q] = NAN;
+    if (x && s) {
+        /* x[q*n + i]: quantity q of result i */
+        double *v = malloc(nq * sizeof *v), *e = malloc(nq * sizeof *e);
+        for (size_t i = 0; v && e && i < n; i++) {
+            get(res[i], v, e);
+            for (size_t q = 0; q < nq; q++) {
+                x[q * n + i] = v[q];
+                s[q * n + i] = e[q];
+            }
+        }
+        if (v && e)
+            for (size_t q = 0; q < nq; q++)
+                mf_weighted_mean(x + q * n, s + q * n, n, &m[q], &sem[q]);
+        free(v);
+        free(e);
+    }
+    free(x);
     free(s);
 }

@@ -25,38 +25,29 @@ static int jstatus(const void *res, char *why, size_t n)
 }
 static void jreport(FILE *fp, const void *r) { mf_report_joule(fp, r); }
 
-/* Weighted means over the recordings of C, H, c, h (in that order). */
-static void combine(void *const *res, size_t n, double m[4], double se[4])
+/* C, H, c, h of one recording (the order of the combined means). */
+static void jget(const void *res, double *v, double *se)
 {
-    double *x = malloc(n * sizeof *x), *s = malloc(n * sizeof *s);
-    for (int q = 0; x && s && q < 4; q++) {
-        for (size_t i = 0; i < n; i++) {
-            const mf_joule_result *r = res[i];
-            const double v[4] = {r->C, r->H, r->c, r->h};
-            const double e[4] = {r->se_C, r->se_H, r->se_c, r->se_h};
-            x[i] = v[q];
-            s[i] = e[q];
-        }
-        mf_weighted_mean(x, s, n, &m[q], &se[q]);
-    }
-    free(x);
-    free(s);
+    const mf_joule_result *r = res;
+    v[0] = r->C;
+    v[1] = r->H;
+    v[2] = r->c;
+    v[3] = r->h;
+    se[0] = r->se_C;
+    se[1] = r->se_H;
+    se[2] = r->se_c;
+    se[3] = r->se_h;
 }
+static json_t *jone(const void *r) { return mf_report_joule_json(r); }
 
 static json_t *jjson(void *const *res, mf_dataset *const *ds, size_t n,
                      void *opts)
 {
     (void)opts;
-    json_t *doc = n == 1 ? mf_report_joule_json(res[0]) : json_object();
-    json_t *files = json_array();
-    for (size_t i = 0; i < n; i++) {
-        json_t *f = mf_report_joule_json(res[i]);
-        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
-        json_array_append_new(files, f);
-    }
-    if (n > 1) {
+    json_t *doc = mf_kind_files_json(res, ds, n, jone);
+    if (doc && n > 1) {
         double m[4], se[4];
-        combine(res, n, m, se);
+        mf_kind_means(res, n, 4, jget, m, se);
         const char *k[4] = {"heat_capacity_J_per_K", "loss_W_per_K",
                             "specific_heat_J_per_kgK", "h_W_per_m2K"};
         const char *ks[4] = {"heat_capacity_stderr", "loss_stderr",
@@ -67,7 +58,6 @@ static json_t *jjson(void *const *res, mf_dataset *const *ds, size_t n,
         }
         json_object_set_new(doc, "combined", json_string("weighted mean"));
     }
-    json_object_set_new(doc, "files", files);
     return doc;
 }
 
@@ -78,7 +68,7 @@ static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     (void)opts;
     (void)ds;
     double m[4], se[4];
-    combine(res, n, m, se);
+    mf_kind_means(res, n, 4, jget, m, se);
     const char *meth = "least squares of the lumped model (paper, Eq. 2) to "
                        "the recorded temperature";
     int rc;

@@ -1,6 +1,6 @@
 /* Resistivity as a fit kind (matfit/fitkind.h): rho(T_ref) and its slope,
  * combined over the sweeps by inverse-variance weights. */
-#include "matfit/fitkind.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -24,37 +24,26 @@ static int rstatus(const void *res, char *why, size_t n)
 }
 static void rreport(FILE *fp, const void *r) { mf_report_resistivity(fp, r); }
 
-static void combine(void *const *res, size_t n, double *rho, double *se_rho,
-                    double *k, double *se_k)
+/* rho(T_ref) and the slope of one sweep. */
+static void rget(const void *res, double *v, double *se)
 {
-    double *x = malloc(2 * n * sizeof *x), *s = malloc(2 * n * sizeof *s);
-    for (size_t i = 0; x && s && i < n; i++) {
-        const mf_resistivity_result *r = res[i];
-        x[i] = r->rho_ref;
-        s[i] = r->se_rho_ref;
-        x[n + i] = r->slope;
-        s[n + i] = r->se_slope;
-    }
-    mf_weighted_mean(x, s, n, rho, se_rho);
-    mf_weighted_mean(x + n, s + n, n, k, se_k);
-    free(x);
-    free(s);
+    const mf_resistivity_result *r = res;
+    v[0] = r->rho_ref;
+    v[1] = r->slope;
+    se[0] = r->se_rho_ref;
+    se[1] = r->se_slope;
 }
+static json_t *rone(const void *r) { return mf_report_resistivity_json(r); }
 
 static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n,
                      void *opts)
 {
     (void)opts;
-    json_t *doc = n == 1 ? mf_report_resistivity_json(res[0]) : json_object();
-    json_t *files = json_array();
-    for (size_t i = 0; i < n; i++) {
-        json_t *f = mf_report_resistivity_json(res[i]);
-        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
-        json_array_append_new(files, f);
-    }
-    if (n > 1) {
-        double rho, se_rho, k, se_k;
-        combine(res, n, &rho, &se_rho, &k, &se_k);
+    json_t *doc = mf_kind_files_json(res, ds, n, rone);
+    if (doc && n > 1) {
+        double m[2], se[2];
+        mf_kind_means(res, n, 2, rget, m, se);
+        double rho = m[0], se_rho = se[0], k = m[1], se_k = se[1];
         json_object_set_new(doc, "rho_ref_ohm_m", mf_json_num(rho));
         json_object_set_new(doc, "rho_ref_stderr", mf_json_num(se_rho));
         json_object_set_new(doc, "slope_ohm_m_per_C", mf_json_num(k));
@@ -65,7 +54,6 @@ static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n,
             mf_json_num(((const mf_resistivity_result *)res[0])->ref_C));
         json_object_set_new(doc, "combined", json_string("weighted mean"));
     }
-    json_object_set_new(doc, "files", files);
     return doc;
 }
 
@@ -76,8 +64,9 @@ static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     (void)opts;
     (void)ds;
     const mf_resistivity_result *r0 = res[0];
-    double rho, se_rho, k, se_k;
-    combine(res, n, &rho, &se_rho, &k, &se_k);
+    double m[2], se[2];
+    mf_kind_means(res, n, 2, rget, m, se);
+    double rho = m[0], se_rho = se[0], k = m[1], se_k = se[1];
     mf_function fn = {.form = "linear", .variable = "temperature_C",
                       .npar = 3, .units = {"ohm*m", "ohm*m/K", "degC"},
                       .value = {rho, k, r0->ref_C},

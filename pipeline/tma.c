@@ -24,35 +24,27 @@ static int tstatus(const void *res, char *why, size_t n)
 }
 static void treport(FILE *fp, const void *r) { mf_report_tma(fp, r); }
 
-static void combine(void *const *res, size_t n, double m[3], double se[3])
+/* The CTEs below and above and the break of one run. */
+static void tget(const void *res, double *v, double *se)
 {
-    double *x = malloc(n * sizeof *x), *s = malloc(n * sizeof *s);
-    for (int q = 0; x && s && q < 3; q++) {
-        for (size_t i = 0; i < n; i++) {
-            const mf_tma_result *r = res[i];
-            x[i] = q == 0 ? r->cte_below : q == 1 ? r->cte_above : r->break_C;
-            s[i] = q == 0 ? r->se_below : q == 1 ? r->se_above : r->se_break;
-        }
-        mf_weighted_mean(x, s, n, &m[q], &se[q]);
-    }
-    free(x);
-    free(s);
+    const mf_tma_result *r = res;
+    v[0] = r->cte_below;
+    v[1] = r->cte_above;
+    v[2] = r->break_C;
+    se[0] = r->se_below;
+    se[1] = r->se_above;
+    se[2] = r->se_break;
 }
+static json_t *tone(const void *r) { return mf_report_tma_json(r); }
 
 static json_t *tjson(void *const *res, mf_dataset *const *ds, size_t n,
                      void *opts)
 {
     (void)opts;
-    json_t *doc = n == 1 ? mf_report_tma_json(res[0]) : json_object();
-    json_t *files = json_array();
-    for (size_t i = 0; i < n; i++) {
-        json_t *f = mf_report_tma_json(res[i]);
-        json_object_set_new(f, "file", json_string(mf_dataset_path(ds[i])));
-        json_array_append_new(files, f);
-    }
-    if (n > 1) {
+    json_t *doc = mf_kind_files_json(res, ds, n, tone);
+    if (doc && n > 1) {
         double m[3], se[3];
-        combine(res, n, m, se);
+        mf_kind_means(res, n, 3, tget, m, se);
         json_object_set_new(doc, "cte_below_per_C", mf_json_num(m[0]));
         json_object_set_new(doc, "cte_below_stderr", mf_json_num(se[0]));
         json_object_set_new(doc, "cte_above_per_C", mf_json_num(m[1]));
@@ -60,7 +52,6 @@ static json_t *tjson(void *const *res, mf_dataset *const *ds, size_t n,
         json_object_set_new(doc, "break_C", mf_json_num(m[2]));
         json_object_set_new(doc, "break_stderr", mf_json_num(se[2]));
     }
-    json_object_set_new(doc, "files", files);
     return doc;
 }
 
@@ -70,7 +61,7 @@ static int tparams(mf_params *P, void *const *res, mf_dataset *const *ds,
 {
     (void)opts;
     double m[3], se[3];
-    combine(res, n, m, se);
+    mf_kind_means(res, n, 3, tget, m, se);
     const mf_tma_result *r = res[0];
     char meth[200];
     snprintf(meth, sizeof meth,
