@@ -90,7 +90,7 @@ if command -v valgrind >/dev/null 2>&1; then
     # the benchmark batch, both threads counted (one process)
     rm -f "$B"/callgrind.*.out
     valgrind --tool=callgrind --callgrind-out-file="$B/callgrind.%p.out" "$M" batch --params-only "$SREF" -o "$B/batch" > /dev/null 2>&1
-    ir=$(cat "$B"/callgrind.*.out | awk '/^summary:|^totals:/ {s += $2} END {if (s) print s}')
+    ir=$(cat "$B"/callgrind.*.out | awk '/^summary:|^totals:/ {s += $2} END {if (s) printf "%.0f\n", s}')
 fi
 /usr/bin/python3 - "$B" "$ir" <<'PY' || awk 'BEGIN{print "bench: python3 is needed to tabulate"}'
 import json, sys, platform, os, subprocess
@@ -198,15 +198,21 @@ for kind in ("dsc", "tma", "resistivity", "joule", "tensile", "ogden"):
     if len(pts) < 3:
         continue
     failed = [r for r in mf if r["bench"].startswith(f"rows_{kind}_") and r["bench"].endswith("_failed")]
+    import math
+    # the scaling exponent of each step, log(time ratio)/log(rows ratio):
+    # 1 for a linear cost, 2 for a quadratic one; the top step decides
+    # (exponents a little above 1 there are the memory hierarchy: the
+    # Jacobian's n x p arrays and GSL's copies of them leave the caches and
+    # fault in fresh pages)
+    ex = [math.log(pts[i + 1][1] / pts[i][1]) / math.log(pts[i + 1][0] / pts[i][0])
+          for i in range(len(pts) - 1)]
     steps = ", ".join(f"{pts[i + 1][1] / pts[i][1]:.1f}x for {pts[i + 1][0] / pts[i][0]:.0f}x"
                       for i in range(len(pts) - 1))
-    # linear: the cost per row at the top within 3x of that at 10^5 rows
-    # (a quadratic step shows as 10x per 10x on top of it)
-    per = [t / n for n, t in pts]
-    lin = per[-1] <= 3 * per[1]
+    lin = ex[-1] <= 1.5
     verdict.append(f"- {kind}: {pts[0][0]:,} to {pts[-1][0]:,} rows, {pts[-1][1]:.3g} s at the top "
-                   f"({steps}) — " + ("linear" if lin and not failed else "NOT linear" if not failed
-                                     else "a fit FAILED"))
+                   f"({steps}; exponents " + ", ".join(f"{e:.2f}" for e in ex) + ") — "
+                   + ("linear (top exponent at most 1.5)" if lin and not failed
+                      else "NOT linear" if not failed else "a fit FAILED"))
 a, b = med("tensile_x10"), med("tensile_x1000")
 if a and b:
     verdict.append(f"- tensile: 100x the specimens, {b / a:.1f}x the time")

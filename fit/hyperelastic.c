@@ -352,6 +352,28 @@ static int joint_resid(const double *p, double *r, void *data)
     return 0;
 }
 
+/* J[i][2k] = ∂r/∂c_k = w·B_k/α_k, J[i][2k+1] = ∂r/∂α_k = w·c_k·(∂B_k/∂α −
+ * B_k/α_k)/α_k, with μ_k = c_k/α_k (Ogden's convention). */
+static int joint_jac(const double *p, double *J, void *data)
+{
+    const struct joint *j = data;
+    size_t np = 2 * (size_t)j->N;
+    for (int k = 0; k < j->N; k++)
+        if (fabs(p[2 * k + 1]) < 1e-9)
+            return -1;
+    for (size_t i = 0; i < j->d->n; i++) {
+        double l = j->d->stretch[i], lnl = log(l);
+        double w = j->weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(j->d->stress[i]) : 1e-6;
+        for (int k = 0; k < j->N; k++) {
+            double c = p[2 * k], a = p[2 * k + 1], dB;
+            double B = mf_ogden_basis_d(j->d->mode[i], a, l, lnl, &dB);
+            J[i * np + 2 * k] = w * B / a;
+            J[i * np + 2 * k + 1] = w * c * (dB - B / a) / a;
+        }
+    }
+    return 0;
+}
+
 struct mu0_of {
     int N;
 };
@@ -568,7 +590,7 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
     }
     struct joint jd = {d, N, o->weight};
     mf_lsq_problem pb = {.n = d->n, .np = 2 * (size_t)N, .params = par,
-                         .f = joint_resid, .data = &jd};
+                         .f = joint_resid, .df = joint_jac, .data = &jd};
     mf_lsq_result *res = mf_lsq_result_alloc(d->n, 2 * (size_t)N);
     if (!res)
         return MF_ENOMEM;
@@ -576,7 +598,14 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
      * projected optimum, which stands on its own: its error is not the
      * fit's (below), so it is kept here, not passed up */
     mf_error lerr = {0};
-    rc = mf_lsq_fit(&pb, NULL, res, &lerr);
+    /* it starts at the projection's optimum: one trust-region method and a
+     * bounded number of steps polish it (on millions of points the ladder
+     * of methods would otherwise run each to its iteration limit) */
+    mf_lsq_options lo;
+    mf_lsq_options_default(&lo);
+    lo.methods = 1;
+    lo.max_iter = 200;
+    rc = mf_lsq_fit(&pb, &lo, res, &lerr);
     double *p = res->value;
     /* keep the projected optimum if the refinement did not improve it */
     if (!(rc == MF_OK || rc == MF_ESINGULAR) || !(res->chi2 <= fmin * (1 + 1e-9))) {

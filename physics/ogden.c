@@ -70,3 +70,28 @@ void mf_ogden_stable_range(int N, const double *mu, const double *alpha,
     }
 }
 
+
+double mf_ogden_basis_d(int mode, double a, double l, double lnl, double *dalpha)
+{
+    /* B = λ^(α−1) − λ^(−kα−1) with k = ½ (uniaxial), 2 (equibiaxial), 1
+     * (planar): ∂B/∂α = ln λ·(λ^(α−1) + k·λ^(−kα−1)) */
+    double e = exp(a * lnl);
+    double up = e / l;
+    double k, dn;
+    switch (mode) {
+    case MF_EQUIBIAXIAL:
+        k = 2;
+        dn = 1.0 / (l * e * e);
+        break;
+    case MF_PLANAR:
+        k = 1;
+        dn = 1.0 / (l * e);
+        break;
+    default:
+        k = 0.5;
+        dn = 1.0 / (l * sqrt(e));
+        break;
+    }
+    *dalpha = lnl * (up + k * dn);
+    return up - dn;
+}

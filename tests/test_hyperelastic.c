@@ -191,8 +191,10 @@ static void test_dragonskin(void **s)
     mf_hyper_data_free(&d);
 }
 
-/* Drucker: a model with a negative-stiffness term is found unstable where
- * it is, and a fit on data there is rejected. */
+/* Drucker: a model with a negative-stiffness term is stable only up to a
+ * stretch, past which some mode loses d(λP)/dλ > 0; a one-term model with
+ * μα > 0 is stable over the whole 0.05–20 scan.  (The rejection of a fit
+ * unstable inside its data is the Treloar test's unstable_in_data.) */
 static void test_drucker(void **s)
 {
     (void)s;

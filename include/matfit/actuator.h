@@ -86,6 +86,9 @@ typedef struct mf_materials {
     char assumed[256];        /* quantities taken from assumptions */
 } mf_materials;
 
+/* The model's materials from P (E, resistivity, silicone, Tg, ...), the
+ * assumptions it had to make listed in m->assumed; MF_EINPUT naming the
+ * quantity the model needs when P lacks it.  Nothing is allocated. */
 int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
                              mf_materials *m, mf_error *err);
 
@@ -176,6 +179,8 @@ typedef struct mf_lock_result {
     int limiting_hinge;       /* 1-based */
 } mf_lock_result;
 
+/* Locking at pressure_Pa with the hinges of active heated, into the
+ * caller's *r; MF_OK or an error naming the cause. */
 int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double pressure_Pa,
                     unsigned active, mf_lock_result *r, mf_error *err);

@@ -79,6 +79,7 @@ typedef struct mf_batch_options {
                            * OUT/heating.json, bending.json, lock.json and,
                            * with a bending recording, bending_compare.txt */
 } mf_batch_options;
+/* Fills *o with the batch's defaults (reports, JSON, diagnosis, actuator model). */
 void mf_batch_options_default(mf_batch_options *o);
 
 typedef struct mf_batch_job {

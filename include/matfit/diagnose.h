@@ -86,6 +86,8 @@ typedef struct mf_diag_result {
     double explained;               /* of the chosen (or best partial) */
 } mf_diag_result;
 
+/* Diagnoses a model against its recording; *out is the caller's
+ * (mf_diag_result_free), NULL on error (too short, base not fittable). */
 int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err);
 /* Frees a result of mf_diagnose; NULL is allowed. */
 void mf_diag_result_free(mf_diag_result *r);

@@ -79,6 +79,8 @@ typedef struct mf_dsc_result {
     mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_dsc_result;
 
+/* Analyses a DSC heating scan; *out is the caller's (mf_dsc_result_free),
+ * NULL on error with err naming the file. */
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err);
 /* Frees a result of mf_dsc_fit and what it owns; NULL is allowed. */

@@ -24,6 +24,7 @@ typedef struct mf_export_options {
     double zero_C;       /* expansion reference, NAN: the TMA's start */
     int points;          /* temperature table rows, default 12 */
 } mf_export_options;
+/* Fills *o with the defaults. */
 void mf_export_options_default(mf_export_options *o);
 
 /* Writes the material cards of P to out; refuses (MF_EINPUT, nothing

@@ -57,6 +57,7 @@ typedef struct mf_hyper_options {
                     (default 200: Treloar and the randomised recoveries reach
                     the same optimum with 150) */
 } mf_hyper_options;
+/* Fills *o with the defaults (N by AICc, relative residuals). */
 void mf_hyper_options_default(mf_hyper_options *o);
 
 typedef struct mf_hyper_model {

@@ -55,6 +55,7 @@ typedef struct mf_joule_options {
                                 steps' sensitivities (for checking them) */
 } mf_joule_options;
 
+/* Fills *o with the defaults (3 starts, Tg from MF_TG_DEFAULT_C). */
 void mf_joule_options_default(mf_joule_options *o);
 
 typedef struct mf_joule_result {

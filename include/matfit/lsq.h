@@ -71,6 +71,7 @@ typedef struct mf_lsq_options {
     int methods;           /* trust-region methods to try in turn (1–4, 4) */
 } mf_lsq_options;
 
+/* Fills *o with the defaults (1000 iterations, 20 starts, every method). */
 void mf_lsq_options_default(mf_lsq_options *opt);
 
 typedef struct mf_lsq_result {

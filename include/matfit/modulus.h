@@ -35,6 +35,7 @@ typedef struct mf_specimen_options {
     double chord_lo, chord_hi; /* strain, default 0.0005 and 0.0025 */
     int toe;                   /* -1 auto (default), 0 off, 1 on */
 } mf_specimen_options;
+/* Fills *o with the defaults (ISO 527-1 chord 0.05-0.25 %, toe auto). */
 void mf_specimen_options_default(mf_specimen_options *o);
 
 typedef struct mf_specimen {

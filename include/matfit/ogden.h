@@ -11,6 +11,8 @@ const char *mf_mode_name(int mode);
 
 /* One term's nominal stress per unit μ at stretch l (ln l given). */
 double mf_ogden_basis(int mode, double alpha, double l, double lnl);
+/* The same and its derivative in α (for the fits' analytic Jacobian). */
+double mf_ogden_basis_d(int mode, double alpha, double l, double lnl, double *dalpha);
 /* Nominal stress of an Ogden model of N terms. */
 double mf_ogden_stress(int mode, int N, const double *mu, const double *alpha,
                        double lambda);

@@ -54,6 +54,8 @@ typedef struct mf_quantity {
     mf_function fn; /* function */
 } mf_quantity;
 
+/* An empty parameter file of that material and batch (strings copied),
+ * the caller's (mf_params_free); NULL when out of memory. */
 mf_params *mf_params_alloc(const char *material, const char *batch);
 /* Frees P; NULL is allowed. */
 void mf_params_free(mf_params *P);

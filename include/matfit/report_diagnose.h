@@ -7,6 +7,8 @@
 
 #include "matfit/diagnose.h"
 
+/* Each fit's text report to out, and its JSON document: a new reference
+ * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result *r);
 json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r);
 

@@ -8,6 +8,8 @@
 #include "matfit/joule.h"
 #include "matfit/resistivity.h"
 
+/* Each fit's text report to out, and its JSON document: a new reference
+ * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_resistivity(FILE *out, const mf_resistivity_result *r);
 json_t *mf_report_resistivity_json(const mf_resistivity_result *r);
 

@@ -8,6 +8,8 @@
 #include "matfit/hyperelastic.h"
 #include "matfit/modulus.h"
 
+/* Each fit's text report to out, and its JSON document: a new reference
+ * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_modulus(FILE *out, const mf_modulus_result *r);
 json_t *mf_report_modulus_json(const mf_modulus_result *r);
 

@@ -8,6 +8,8 @@
 #include "matfit/dsc.h"
 #include "matfit/tma.h"
 
+/* Each fit's text report to out, and its JSON document: a new reference
+ * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_dsc(FILE *out, const mf_dsc_result *r);
 json_t *mf_report_dsc_json(const mf_dsc_result *r);
 

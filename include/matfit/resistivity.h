@@ -16,6 +16,7 @@ typedef struct mf_resistivity_options {
     double ref_C; /* T_ref, default 25 */
 } mf_resistivity_options;
 
+/* Fills *o with the defaults (T_ref 25 degC). */
 void mf_resistivity_options_default(mf_resistivity_options *o);
 
 typedef struct mf_branch_fit {

@@ -24,6 +24,7 @@
 typedef struct mf_tma_options {
     double break_guess_C; /* NAN: found from the data */
 } mf_tma_options;
+/* Fills *o with the defaults (break search from the data). */
 void mf_tma_options_default(mf_tma_options *o);
 
 typedef struct mf_tma_model {
