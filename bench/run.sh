@@ -71,19 +71,39 @@ with open(f"{B}/matfit.jsonl", "a") as out:
         w, _ = run(["wc", "-l", f], reps)
         out.write(json.dumps({"bench": f"reader_{mb}MB", "median_s": t, "wc_s": w,
                               "mb": mb}) + "\n")
-    for name, opt in (("batch_pipeline", "--params-only"), ("batch_no_report", "--no-report")):
-        run([M, "batch", opt, REF, "-o", f"{B}/batch"], 3)  # warm the page cache
-        med, rss = run([M, "batch", opt, REF, "-o", f"{B}/batch"], 21)
-        out.write(json.dumps({"bench": name, "median_s": med, "peak_rss_kB": rss,
-                              "files": nfiles, "tensile_rows": trows}) + "\n")
-try:
-    import lmfit, scipy  # noqa: F401
-except ImportError:
+    # the pipeline and the Python pipeline interleaved, round by round, so
+    # that a machine whose speed drifts (a shared VM) weighs on both alike
+    try:
+        import lmfit, scipy  # noqa: F401
+        have_py = True
+    except ImportError:
+        have_py = False
+    cmds = {"batch_pipeline": [M, "batch", "--params-only", REF, "-o", f"{B}/batch"],
+            "batch_no_report": [M, "batch", "--no-report", REF, "-o", f"{B}/batch"]}
+    pycmd = ["/usr/bin/python3", "bench/python_fits.py", REF, TRE, "--pipeline"]
+    for c in cmds.values():
+        run(c, 3)  # warm the page cache
+    ts = {k: [] for k in cmds}
+    rss = {k: 0 for k in cmds}
+    pts, prss = [], 0
+    for _ in range(7):
+        for k, c in cmds.items():
+            t, r = run(c, 3)
+            ts[k].append(t)
+            rss[k] = max(rss[k], r)
+        if have_py:
+            t, r = run(pycmd, 1)
+            pts.append(t)
+            prss = max(prss, r)
+    for k in cmds:
+        out.write(json.dumps({"bench": k, "median_s": statistics.median(ts[k]),
+                              "peak_rss_kB": rss[k], "files": nfiles,
+                              "tensile_rows": trows}) + "\n")
+if not have_py:
     sys.exit(0)
-med, rss = run(["/usr/bin/python3", "bench/python_fits.py", REF, TRE, "--pipeline"], 5)
 with open(f"{B}/python.jsonl", "a") as out:
-    out.write(json.dumps({"bench": "batch_pipeline", "median_s": med, "peak_rss_kB": rss,
-                          "reps": 5}) + "\n")
+    out.write(json.dumps({"bench": "batch_pipeline", "median_s": statistics.median(pts),
+                          "peak_rss_kB": prss, "reps": len(pts)}) + "\n")
 PY
 ir=""
 if command -v valgrind >/dev/null 2>&1; then

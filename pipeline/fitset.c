@@ -43,7 +43,8 @@ static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
                      const mf_read_opts *ro)
 {
     mf_error err = {0};
-    if (mf_dataset_open(f->path, ro, 0, &f->ds, &err) != MF_OK) {
+    /* the file's hash as it is read: the parameter file's provenance */
+    if (mf_dataset_open(f->path, ro, MF_READ_SHA256, &f->ds, &err) != MF_OK) {
         snprintf(f->msg, sizeof f->msg, "%s", err.msg);
         return;
     }

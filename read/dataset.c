@@ -1365,3 +1365,8 @@ int mf_dataset_sha256(const mf_dataset *ds, char hex[65], mf_error *err)
     memcpy(hex, m->sha256, 65);
     return MF_OK;
 }
+
+void mf_dataset_set_sha256(mf_dataset *ds, const char hex[65])
+{
+    memcpy(ds->sha256, hex, 65);
+}

@@ -3,6 +3,7 @@
  * metadata, the sidecar, the segment. */
 #define _GNU_SOURCE
 #include "internal.h"
+#include "matfit/sha256.h"
 
 #include <errno.h>
 #include <math.h>
@@ -600,6 +601,17 @@ int mf_dataset_open_mem(const char *name, const char *buf, size_t len,
     return open_buf(name, buf ? buf : "", buf ? len : 0, opts, &sc, flags, out, err);
 }
 
+/* The provenance's hash of the bytes just read, kept in the dataset. */
+static void hash_into(mf_dataset *ds, const char *buf, size_t len)
+{
+    mf_sha256 h;
+    char hex[65];
+    mf_sha256_init(&h);
+    mf_sha256_update(&h, buf, len);
+    mf_sha256_final(&h, hex);
+    mf_dataset_set_sha256(ds, hex);
+}
+
 int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
                     mf_dataset **out, mf_error *err)
 {
@@ -661,6 +673,8 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
         if (map != MAP_FAILED) {
             fclose(fp);
             rc = open_buf(path, map, hint, opts, &sc, flags, out, err);
+            if (rc == MF_OK && (flags & MF_READ_SHA256))
+                hash_into(*out, map, hint);
             munmap(map, hint);
             sidecar_free(&sc);
             return rc;
@@ -672,6 +686,8 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
     fclose(fp);
     if (rc == MF_OK)
         rc = open_buf(path, buf, len, opts, &sc, flags, out, err);
+    if (rc == MF_OK && (flags & MF_READ_SHA256))
+        hash_into(*out, buf, len);
     free(buf);
     sidecar_free(&sc);
     return rc;

@@ -209,6 +209,8 @@ void mf_dataset_keep_rows(mf_dataset *ds, size_t a, size_t b);
 /* The kind's checks (keys, columns, rows) as the contract reader does. */
 int mf_dataset_validate(mf_dataset *ds, mf_error *err);
 /* The source description: taken by the dataset. */
+/* The SHA-256 of the bytes the dataset was read from (hex, 64 digits). */
+void mf_dataset_set_sha256(mf_dataset *ds, const char hex[65]);
 struct mf_source_owned;
 void mf_dataset_set_source(mf_dataset *ds, struct mf_source_owned *src);
 const char *mf_source_str(struct mf_source_owned *s, const char *str);

@@ -46,7 +46,10 @@ enum {
     /* Read and map as far as possible without checking the kind's required
      * keys and columns (for `matfit info`): mf_dataset_missing then says
      * what is still missing. */
-    MF_READ_LENIENT = 1u << 8
+    MF_READ_LENIENT = 1u << 8,
+    /* hash the file's bytes as they are read (mf_dataset_sha256 then needs
+     * no second reading: the parameter file's provenance) */
+    MF_READ_SHA256 = 1u << 9
 };
 
 /* Reads path (a contract file or an instrument export; a regular file: a
