@@ -32,9 +32,11 @@ run_all dsc "$R/dsc.csv"
 run_all modulus "$R/tensile/tensile_25C_1.csv" "$R/tensile/tensile_55C_1.csv"
 run_all resistivity "$R/resistance.csv"
 run_all joule "$R/joule_50mA_1.csv"
-# (not ogden: NLopt 2.7's nlopt_set_local_optimizer copies the local
-# optimizer with nlopt_copy, which dereferences its own failed allocation —
-# a crash inside the library that no caller can prevent)
+# (NLopt 2.7's nlopt_set_local_optimizer copies the local optimizer with
+# nlopt_copy, which dereferences its own failed allocation — a crash inside
+# the library that no caller can prevent: the shim never fails an
+# allocation NLopt makes, and fails the next one instead)
+run_all ogden "$R/silicone_uniaxial.csv"
 run_all diagnose "$R/joule_50mA_1.csv"
 run_all tma --write-params "$T/p.json" "$R/tma.csv"
 run_all batch --params-only "$R" -o "$T/batch"

@@ -2,7 +2,9 @@
  * FAIL_AT-th malloc/calloc/realloc of the process (counting from the first
  * after it is loaded); COUNT_ALLOC prints how many there were, FAIL_BT a backtrace of the
  * failing call.  Allocations before the real functions are found come from
- * a static buffer. */
+ * a static buffer.  An allocation NLopt makes is never the one failed (the
+ * next one is): NLopt 2.7's nlopt_copy dereferences its own failed
+ * allocation, a crash in the library, not in matfit. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <stdlib.h>
@@ -20,9 +22,17 @@ static void init(void) {
     const char *e = getenv("FAIL_AT"); fail_at = e ? atol(e) : -1; inited = 1;
 }
 #include <execinfo.h>
-static int should_fail(void) { if (inited != 1) return 0; n_alloc++; if (n_alloc == fail_at && getenv("FAIL_BT")) { void *b[12]; int k = backtrace(b, 12); backtrace_symbols_fd(b, k, 2); } return n_alloc == fail_at; }
-void *malloc(size_t n) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (n + 15) & ~15UL; return p; } if (should_fail()) return NULL; return real_malloc(n); }
-void *calloc(size_t a, size_t b) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (a*b + 15) & ~15UL; memset(p,0,a*b); return p; } if (should_fail()) return NULL; return real_calloc(a, b); }
-void *realloc(void *p, size_t n) { if (!inited) init(); if (should_fail()) return NULL; return real_realloc(p, n); }
+static int from_nlopt(void *caller) { Dl_info d; return caller && dladdr(caller, &d) && d.dli_fname && strstr(d.dli_fname, "libnlopt"); }
+static int should_fail(void *caller) {
+    if (inited != 1) return 0;
+    long k = __atomic_add_fetch(&n_alloc, 1, __ATOMIC_RELAXED); /* the batch's threads */
+    if (k != fail_at) return 0;
+    if (from_nlopt(caller)) { __atomic_store_n(&fail_at, k + 1, __ATOMIC_RELAXED); return 0; }
+    if (getenv("FAIL_BT")) { void *b[12]; int m = backtrace(b, 12); backtrace_symbols_fd(b, m, 2); }
+    return 1;
+}
+void *malloc(size_t n) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (n + 15) & ~15UL; return p; } if (should_fail(__builtin_return_address(0))) return NULL; return real_malloc(n); }
+void *calloc(size_t a, size_t b) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (a*b + 15) & ~15UL; memset(p,0,a*b); return p; } if (should_fail(__builtin_return_address(0))) return NULL; return real_calloc(a, b); }
+void *realloc(void *p, size_t n) { if (!inited) init(); if (should_fail(__builtin_return_address(0))) return NULL; return real_realloc(p, n); }
 void free(void *p) { static void (*rf)(void *); if ((char *)p >= boot && (char *)p < boot + sizeof boot) return; if (!rf) rf = dlsym(RTLD_NEXT, "free"); rf(p); }
 __attribute__((destructor)) static void report(void) { const char *e = getenv("COUNT_ALLOC"); if (e) fprintf(stderr, "ALLOCS %ld\n", n_alloc); }
