@@ -138,9 +138,6 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     if (mf_batch_run(files, &o, &r, &err) == MF_ENOMEM && !r)
         return cli_fail(&err);
     int bad = say_jobs(r);
-    int have_params = r->params_path[0] != '\0';
-    char params[4200];
-    snprintf(params, sizeof params, "%s", r->params_path);
     if (!bo->no_report) {
         progress(++step, total, "figures and report");
         if (mf_batch_html(out, r, files->n, bo->png, &err) != MF_OK) {
@@ -148,10 +145,10 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
             bad = 1;
         }
     }
-    mf_batch_result_free(r);
     printf("matfit batch: %zu raw files from %s; parameter file %s%s%s\n", files->n, dir,
-           have_params ? params : "(none)", bo->no_report ? "" : "; report ",
+           r->params_path[0] ? r->params_path : "(none)", bo->no_report ? "" : "; report ",
            bo->no_report ? "" : out);
+    mf_batch_result_free(r);
     if (!bo->no_report)
         printf("matfit batch: open %s/report.html\n", out);
     return bad ? CLI_INPUT : CLI_OK;

@@ -75,14 +75,6 @@ const char *mf_warnings_str(mf_warnings *w)
     return w->joined;
 }
 
-const mf_warning *mf_warnings_find(const mf_warnings *w, const char *text)
-{
-    for (size_t i = 0; i < w->n; i++)
-        if (strstr(w->w[i].message, text))
-            return &w->w[i];
-    return NULL;
-}
-
 int mf_warnings_append(mf_warnings *dst, const mf_warnings *src)
 {
     for (size_t i = 0; i < src->n; i++) {

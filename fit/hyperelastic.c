@@ -445,17 +445,29 @@ static int hyper_subset(const mf_hyper_data *d, size_t stride, mf_hyper_data *s)
 /* BOBYQA from x (the optimum there on return) in the box [−12, 12]^N, to
  * a relative step xtol within maxeval evaluations; the objective at it,
  * HUGE_VAL when NLopt cannot start. */
+/* An NLopt optimiser of the projected objective over α in the box
+ * [−12, 12]^N, stopping after maxeval evaluations; NULL when out of
+ * memory. */
+static nlopt_opt alpha_opt(nlopt_algorithm alg, int N, struct vp *v, int maxeval)
+{
+    static const double lb[3] = {-12, -12, -12}, ub[3] = {12, 12, 12};
+    nlopt_opt o = nlopt_create(alg, (unsigned)N);
+    if (o) {
+        nlopt_set_lower_bounds(o, lb);
+        nlopt_set_upper_bounds(o, ub);
+        nlopt_set_min_objective(o, vp_obj, v);
+        nlopt_set_maxeval(o, maxeval);
+    }
+    return o;
+}
+
 static double polish_alpha(struct vp *v, int N, double *x, double xtol, int maxeval)
 {
-    double lb[3] = {-12, -12, -12}, ub[3] = {12, 12, 12}, f = HUGE_VAL;
-    nlopt_opt l = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
+    double f = HUGE_VAL;
+    nlopt_opt l = alpha_opt(NLOPT_LN_BOBYQA, N, v, maxeval);
     if (!l)
         return HUGE_VAL;
-    nlopt_set_lower_bounds(l, lb);
-    nlopt_set_upper_bounds(l, ub);
-    nlopt_set_min_objective(l, vp_obj, v);
     nlopt_set_xtol_rel(l, xtol);
-    nlopt_set_maxeval(l, maxeval);
     nlopt_optimize(l, x, &f);
     nlopt_destroy(l);
     return f;
@@ -469,23 +481,15 @@ static double polish_alpha(struct vp *v, int N, double *x, double xtol, int maxe
  * start and the optimum.  MF_OK or MF_ENOMEM. */
 static int search_alpha(struct vp *v, int N, int maxeval, double *x)
 {
-    double lb[3], ub[3], cand[3][3], f = HUGE_VAL;
-    for (int j = 0; j < N; j++) {
-        lb[j] = -12;
-        ub[j] = 12;
-    }
+    double cand[3][3], f = HUGE_VAL;
     for (int c = 0; c < 3; c++)
         memcpy(cand[c], x, sizeof cand[c]);
-    nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)N);
+    nlopt_opt g = alpha_opt(NLOPT_GN_DIRECT_L, N, v, maxeval * N);
     if (!g)
         return MF_ENOMEM;
-    nlopt_set_lower_bounds(g, lb);
-    nlopt_set_upper_bounds(g, ub);
-    nlopt_set_min_objective(g, vp_obj, v);
-    nlopt_set_maxeval(g, maxeval * N);
     nlopt_optimize(g, cand[0], &f);
     nlopt_destroy(g);
-    nlopt_opt ml = nlopt_create(NLOPT_G_MLSL_LDS, (unsigned)N);
+    nlopt_opt ml = alpha_opt(NLOPT_G_MLSL_LDS, N, v, maxeval * N);
     nlopt_opt loc = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)N);
     if (!ml || !loc) {
         nlopt_destroy(ml);
@@ -495,10 +499,6 @@ static int search_alpha(struct vp *v, int N, int maxeval, double *x)
     nlopt_set_xtol_rel(loc, 1e-6);
     nlopt_set_maxeval(loc, 300);
     nlopt_set_local_optimizer(ml, loc);
-    nlopt_set_lower_bounds(ml, lb);
-    nlopt_set_upper_bounds(ml, ub);
-    nlopt_set_min_objective(ml, vp_obj, v);
-    nlopt_set_maxeval(ml, maxeval * N);
     memcpy(cand[1], cand[0], sizeof cand[1]);
     nlopt_optimize(ml, cand[1], &f);
     nlopt_destroy(loc);

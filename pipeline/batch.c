@@ -611,14 +611,8 @@ static void *work(void *arg)
         }
         x->taken = 1;
         pthread_mutex_unlock(&s->mu);
-        if (x->type == U_FILE) {
+        if (x->type == U_FILE)
             mf_fitset_run_file(x->job->set, x->i, s->u->o->read);
-            /* the provenance's hash here, in parallel, not at the end */
-            const mf_dataset *ds = x->job->set->file[x->i].ds;
-            char hex[65];
-            if (ds)
-                mf_dataset_sha256(ds, hex, NULL);
-        }
         else if (x->type == U_GATHER)
             gather(s->u, x->job);
         else if (x->type == U_DIAG)
@@ -635,6 +629,21 @@ static void *work(void *arg)
     }
     pthread_mutex_unlock(&s->mu);
     return NULL;
+}
+
+/* Runs the schedule's units in two threads (this one and a second; one
+ * when opts.threads is 1 or a thread cannot start). */
+static void run_units(struct sched *s)
+{
+    pthread_mutex_init(&s->mu, NULL);
+    pthread_cond_init(&s->cv, NULL);
+    pthread_t th;
+    int started = s->u->o->threads != 1 && pthread_create(&th, NULL, work, s) == 0;
+    work(s);
+    if (started)
+        pthread_join(th, NULL);
+    pthread_mutex_destroy(&s->mu);
+    pthread_cond_destroy(&s->cv);
 }
 
 /* The actuator model's units (after the parameter file), in two threads. */
@@ -657,15 +666,7 @@ static void actuator_phase(struct run *u)
     struct unit units[4] = {{U_HEATING, NULL, 0, 0}, {U_BENDING, NULL, 0, 0},
                             {U_LOCK, NULL, 0, 0}, {U_COMPARE, NULL, 0, 0}};
     struct sched s = {.u = u, .unit = units, .n = have_rec ? 4 : 3};
-    pthread_mutex_init(&s.mu, NULL);
-    pthread_cond_init(&s.cv, NULL);
-    pthread_t th;
-    int started = u->o->threads != 1 && pthread_create(&th, NULL, work, &s) == 0;
-    work(&s);
-    if (started)
-        pthread_join(th, NULL);
-    pthread_mutex_destroy(&s.mu);
-    pthread_cond_destroy(&s.cv);
+    run_units(&s);
     r->actuator_ran = 1;
     for (int k = 0; k < 4; k++)
         if (u->actmsg[k][0]) {
@@ -702,7 +703,6 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
     s->gathered = calloc(r->njobs, sizeof *s->gathered);
     if (!s->unit || !s->left || !s->gathered)
         return mf_fail(err, MF_ENOMEM, "batch: out of memory");
-    size_t nj = 0;
     const char **jp = u->paths;
     if (u->o->diagnose) {
         size_t nd = files_of(u, "joule", jp);
@@ -715,24 +715,19 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
     for (size_t o = 0; o < sizeof order / sizeof order[0]; o++) {
         mf_batch_job *j = job_of(r, order[o]);
         size_t nf = files_of(u, j->kind->test, jp);
-        if (!nf)
-            continue;
-        if (mf_fitset_alloc(j->kind, j->opts, jp, nf, &j->set, err) != MF_OK)
-            return MF_ENOMEM;
-        s->left[job_index(u, j)] = nf;
-        for (size_t i = 0; i < nf; i++)
-            s->unit[n++] = (struct unit){U_FILE, j, i, 0};
-        s->unit[n++] = (struct unit){U_GATHER, j, 0, 0};
+        if (nf) {
+            if (mf_fitset_alloc(j->kind, j->opts, jp, nf, &j->set, err) != MF_OK)
+                return MF_ENOMEM;
+            s->left[job_index(u, j)] = nf;
+            for (size_t i = 0; i < nf; i++)
+                s->unit[n++] = (struct unit){U_FILE, j, i, 0};
+            s->unit[n++] = (struct unit){U_GATHER, j, 0, 0};
+        }
         /* the diagnoses after the thermal fits, before the many specimens */
-        if (order[o] == &mf_fitkind_tma || (order[o] == &mf_fitkind_dsc && nj == 0))
-            for (size_t d = 0; d < r->ndiag && order[o] == &mf_fitkind_tma; d++)
+        if (order[o] == &mf_fitkind_tma)
+            for (size_t d = 0; d < r->ndiag; d++)
                 s->unit[n++] = (struct unit){U_DIAG, NULL, d, 0};
-        nj++;
     }
-    /* no TMA file: the diagnoses were not placed yet */
-    if (!job_of(r, &mf_fitkind_tma)->set)
-        for (size_t d = 0; d < r->ndiag; d++)
-            s->unit[n++] = (struct unit){U_DIAG, NULL, d, 0};
     assert(n <= cap);
     s->n = n;
     return MF_OK;
@@ -826,17 +821,7 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
         mf_batch_result_free(r);
         return MF_ENOMEM;
     }
-    pthread_mutex_init(&s.mu, NULL);
-    pthread_cond_init(&s.cv, NULL);
-    /* two workers (one with opts.threads = 1, or when a thread cannot
-     * start): this one and a second */
-    pthread_t th;
-    int started = o->threads != 1 && pthread_create(&th, NULL, work, &s) == 0;
-    work(&s);
-    if (started)
-        pthread_join(th, NULL);
-    pthread_mutex_destroy(&s.mu);
-    pthread_cond_destroy(&s.cv);
+    run_units(&s);
     sched_free(&s);
     /* the diagnoses: each said where it failed, then their reports */
     if (o->diagnose) {

@@ -37,8 +37,6 @@ int mf_warn(mf_warnings *w, int severity, const char *quantity, const char *fmt,
 /* Every message, "; "-separated ("" when none); owned by the list, valid
  * until it changes. */
 const char *mf_warnings_str(mf_warnings *w);
-/* The first warning whose message contains text, or NULL. */
-const mf_warning *mf_warnings_find(const mf_warnings *w, const char *text);
 /* Copies src's warnings onto the end of dst; 0 or −1 (out of memory). */
 int mf_warnings_append(mf_warnings *dst, const mf_warnings *src);
 
