@@ -13,7 +13,11 @@ OPT     ?= -O2 -g
 SANFLAGS ?=
 PKGS    := gsl nlopt jansson
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
-            gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev
+            gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev \
+            python3 python3-numpy python3-pytest python3-pip python3-setuptools
+# The Python package's interpreter: Debian's (its numpy and pytest come
+# from make deps), whatever python3 comes first on PATH.
+PYTHON  ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
@@ -40,7 +44,7 @@ CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
 .PHONY: all deps demo check check-unit check-cli check-asan check-fuzz check-oom bench fuzz check-examples \
-        install clean datasets check-browser
+        install clean datasets check-browser python check-python
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
 
@@ -115,7 +119,7 @@ demo: deps
 # The builds run on both cores; the suites one after another.
 check:
 	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
-	$(MAKE) check-unit check-cli check-examples
+	$(MAKE) check-unit check-cli check-examples check-python
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
@@ -126,6 +130,26 @@ check:
 # reference batch; its parameter file equals the CLI's but for the times.
 check-examples: all
 	@sh tests/examples.sh $(BUILD)
+
+# The Python package (python/): staged in build/python with the shared
+# library inside it, installed into $(PYTHON) offline (Debian's pip; the
+# package's one dependency, numpy, is Debian's).
+python: all
+	@sh python/stage.sh $(BUILD) $(VERSION)
+	$(PYTHON) -m pip install --no-deps --no-build-isolation --no-index --no-cache-dir \
+	    --break-system-packages --root-user-action=ignore --quiet $(BUILD)/python
+	@cd / && $(PYTHON) -c 'import matfit; print("make python: matfit", matfit.__version__, \
+	    "installed for", __import__("sys").executable)'
+
+# pytest against the CLI on the reference batch and ../shared/real/, then
+# the staged package installed into a scratch folder and used from there
+# (its own copy of the library, nothing from the checkout).
+check-python: all
+	@MATFIT_LIBRARY=$(BUILD)/libmatfit.so.$(SOMAJOR) MATFIT_CLI=$(BUILD)/matfit \
+	    PYTHONPATH=python PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -q -p no:cacheprovider \
+	    python/tests
+	@sh python/stage.sh $(BUILD) $(VERSION)
+	@sh python/check_install.sh $(PYTHON) $(BUILD)
 
 check-unit: $(TESTS)
 	@sh tests/run_unit.sh $(TESTS)

@@ -12,6 +12,9 @@
 #include <time.h>
 
 #include "matfit/diagnose.h"
+#include "matfit/fitkind.h"
+#include "matfit/import.h"
+#include "matfit/json.h"
 #include "matfit/dsc.h"
 #include "matfit/resistivity.h"
 #include "matfit/forms.h"
@@ -304,9 +307,66 @@ static void rows_scaling(size_t max_rows, const char *only)
     }
 }
 
+/* What the Python package does for one fit, in C: the kind's options, the
+ * set of one file (read from path, or made from the file's columns in
+ * memory), the JSON document and the warnings as text, freed -- the floor
+ * under matfit.<kind>(...) (bench/python_api.py times the same calls). */
+static double api_once(const mf_fitkind *k, const char *path, mf_dataset *from)
+{
+    void *o = mf_fitkind_opts_alloc(k);
+    mf_fitset *s = NULL;
+    mf_fitset_alloc(k, o, &path, 1, &s, NULL);
+    if (from) {
+        size_t nc = 0, nm = mf_dataset_nmeta(from), rows = mf_dataset_rows(from);
+        const char *names[16];
+        const double *cols[16];
+        char *meta[64];
+        for (size_t j = 0; j < mf_dataset_ncols(from) && nc < 16; j++)
+            if (mf_dataset_col_is_read(from, j)) {
+                names[nc] = mf_dataset_colname(from, j);
+                cols[nc] = mf_dataset_column(from, names[nc], NULL);
+                nc++;
+            }
+        for (size_t i = 0; i < nm && i < 64; i++) {
+            size_t l = strlen(mf_dataset_meta_key(from, i)) + strlen(mf_dataset_meta_value(from, i)) + 2;
+            meta[i] = malloc(l);
+            snprintf(meta[i], l, "%s=%s", mf_dataset_meta_key(from, i), mf_dataset_meta_value(from, i));
+        }
+        mf_dataset *ds = NULL;
+        mf_dataset_from_arrays("<arrays>", mf_dataset_kind(from), (const char *const *)meta,
+                               nm < 64 ? nm : 64, names, cols, nc, rows, &ds, NULL);
+        for (size_t i = 0; i < nm && i < 64; i++)
+            free(meta[i]);
+        mf_fitset_fit_dataset(s, 0, ds);
+    } else
+        mf_fitset_run_file(s, 0, NULL);
+    int rc = mf_fitset_finish(s, 0, 1);
+    free(mf_json_text(mf_fitset_json(s)));
+    free(mf_json_text(mf_fitset_warnings_json(s)));
+    mf_fitset_free(s);
+    mf_fitkind_opts_free(k, o);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    if (argc > 3 && strcmp(argv[1], "api") == 0) {
+        /* bench api FILE KIND: one fit through the calls the Python
+         * package makes, from the file and from its columns in memory */
+        const mf_fitkind *k = mf_fitkind_find(argv[3]);
+        mf_dataset *from = read_or_die(argv[2]);
+        char label[64];
+        int bad = 0;
+        for (int w = 0; w < 5; w++)
+            bad |= api_once(k, argv[2], NULL) != MF_OK;
+        snprintf(label, sizeof label, "api_%s_c_path", argv[3]);
+        TIME(label, 51, bad |= api_once(k, argv[2], NULL) != MF_OK, "");
+        snprintf(label, sizeof label, "api_%s_c_arrays", argv[3]);
+        TIME(label, 51, bad |= api_once(k, argv[2], from) != MF_OK, "");
+        mf_dataset_free(from);
+        return bad;
+    }
     if (argc > 1 && strcmp(argv[1], "rows") == 0) {
         /* bench rows [MAX [KIND]]: only the scaling in rows (default 5e6) */
         rows_scaling(argc > 2 ? (size_t)strtod(argv[2], NULL) : 5000000,

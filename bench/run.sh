@@ -19,6 +19,16 @@ TRE=${MATFIT_SHARED:-../shared}/external/treloar
 # every fit on one recording of 10^4, 10^5, 10^6 and 5x10^6 rows
 # (BENCH_ROWS lowers the top for a quick look)
 "$B/bench" rows "${BENCH_ROWS:-5000000}" >> "$B/matfit.jsonl" || { echo "bench: the rows scaling failed" >&2; exit 1; }
+# the Python package's cost over the library: one fit of 1000 points (the
+# cheapest, a resistance sweep) through the package and through the same
+# library calls in C
+API="$B/api_resistance_1000.csv"
+if /usr/bin/python3 -c 'import numpy' 2>/dev/null; then
+    /usr/bin/python3 bench/python_api.py make "$API" &&
+    "$B/bench" api "$API" resistivity >> "$B/matfit.jsonl" &&
+    MATFIT_LIBRARY="$(dirname "$M")/libmatfit.so.0" /usr/bin/python3 bench/python_api.py "$API" \
+        resistivity >> "$B/matfit.jsonl" || echo "bench: the Python API timing failed" >&2
+fi
 if /usr/bin/python3 -c 'import lmfit, scipy' 2>/dev/null; then
     /usr/bin/python3 bench/python_fits.py "$REF" "$TRE" > "$B/python.jsonl" 2> "$B/python.err" ||
         echo "bench: the Python side failed (see $B/python.err)" >&2
@@ -182,7 +192,8 @@ if ir:
 md += ["", "Goals (issues): the batch pipeline (reading, every fit, the parameter file) on the "
        "benchmark batch (the reference batch with ~5,000 rows per tensile specimen) at least 20x "
        "the Python pipeline, and with the actuator model and the diagnosis (--no-report) at "
-       "least 15x, each fit at least as fast as SciPy's "
+       "least 15x, the Python package's overhead over the C library under 1 ms for a fit on 1000 "
+       "points, each fit at least as fast as SciPy's "
        "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points, every "
        "fit linear or n log n in rows up to 5 M rows.", ""]
 # the goals, judged from this run's numbers
@@ -233,6 +244,14 @@ for kind in ("dsc", "tma", "resistivity", "joule", "tensile", "ogden"):
                    f"({steps}; exponents " + ", ".join(f"{e:.2f}" for e in ex) + ") — "
                    + ("linear (top exponent at most 1.5)" if lin and not failed
                       else "NOT linear" if not failed else "a fit FAILED"))
+for how in ("path", "arrays"):
+    c, p = med(f"api_resistivity_c_{how}"), med(f"api_resistivity_py_{how}")
+    if c and p:
+        over = p - c
+        verdict.append(f"- the Python package, a fit of 1000 points from {how}: {p * 1e3:.3f} ms "
+                       f"against {c * 1e3:.3f} ms for the same library calls in C, an overhead of "
+                       f"{over * 1e3:.3f} ms" + (" — met (under 1 ms)" if over < 1e-3 else
+                                                " — NOT met"))
 a, b = med("tensile_x10"), med("tensile_x1000")
 if a and b:
     verdict.append(f"- tensile: 100x the specimens, {b / a:.1f}x the time")

@@ -9,6 +9,7 @@
 
 #include "matfit/atomic.h"
 #include "matfit/error.h"
+#include "matfit/json.h"
 
 enum { CLI_OK = 0, CLI_INPUT = 1, CLI_USAGE = 2 };
 
@@ -77,10 +78,8 @@ int cli_parse(const char *cmd, int argc, char **argv,
 /* --kind, --meta, --map, --delimiter, --decimal, --segment, --no-sidecar:
  * what an export lacks (docs/FORMATS.md).  The strings are argv's. */
 struct cli_read {
-    mf_read_opts o;
-    const char **meta, **map; /* grown as options come (freed by cli_read_free) */
-    char **owned;             /* "key=value" strings made by cli_read_add_meta */
-    size_t nowned;
+    mf_read_opts o;        /* a copy of cfg's, refreshed after each option */
+    mf_read_config *cfg;   /* the library's, owning the strings */
 };
 /* Adds metadata key=value (copied) to the global reading options, as a
  * --meta would: for a command's own options that are metadata (modulus

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "matfit/report.h"
+#include "matfit/diagnosis.h"
 #include "matfit/report_diagnose.h"
 
 const char cmd_diagnose_usage[] =
@@ -82,43 +83,23 @@ int cmd_diagnose(int argc, char **argv)
     int bad = 0;
     for (int i = first; i < argc; i++) {
         mf_dataset *ds = NULL;
-        mf_diag_joule *j = NULL;
-        mf_diag_model m;
-        mf_diag_result *r = NULL;
-        if (cli_open(argv[i], 0, &ds, &err) != MF_OK) {
-            cli_fail(&err);
-            bad = 1;
-            continue;
-        }
-        int is_tma = strcmp(mf_dataset_kind(ds), "tma") == 0;
-        if (strcmp(mf_dataset_kind(ds), "joule") != 0 && !is_tma) {
-            cli_msg("%s: test = %s; 'matfit diagnose' takes joule recordings and "
-                    "tma runs",
-                    argv[i], mf_dataset_kind(ds));
-            mf_dataset_free(ds);
-            bad = 1;
-            continue;
-        }
-        mf_diag_tma *tm = NULL;
-        int arc = is_tma ? mf_diag_tma_alloc(ds, &tm, &m, &err)
-                         : mf_diag_joule_alloc(ds, d.P, d.recal, &j, &m, &err);
-        if (arc != MF_OK || mf_diagnose(&m, &r, &err) != MF_OK) {
+        mf_diagnosis *dg = NULL;
+        if (cli_open(argv[i], 0, &ds, &err) != MF_OK ||
+            mf_diagnosis_run(ds, d.P, d.recal, &dg, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
         } else {
             if (c.json || d.json_out) {
-                json_t *doc = mf_report_diagnose_json(&m, r);
+                json_t *doc = mf_diagnosis_json(dg, ds);
                 json_object_set_new(doc, "file", json_string(argv[i]));
                 json_array_append_new(all, doc);
             }
             if (!c.json) {
                 fprintf(out.fp, "== %s\n", argv[i]);
-                mf_report_diagnose(out.fp, &m, r);
+                mf_report_diagnose(out.fp, &dg->m, dg->r);
             }
         }
-        mf_diag_result_free(r);
-        mf_diag_joule_free(j);
-        mf_diag_tma_free(tm);
+        mf_diagnosis_free(dg);
         mf_dataset_free(ds);
     }
     /* one file: its document; several: the array */

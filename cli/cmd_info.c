@@ -25,65 +25,20 @@ const char cmd_info_usage[] =
     "\n"
     "Exit status: 0 all files valid, 1 any file invalid, 2 bad usage.\n";
 
-static json_t *describe_json(const mf_dataset *ds)
-{
-    json_t *meta = json_object(), *cols = json_array();
-    for (size_t i = 0; i < mf_dataset_nmeta(ds); i++)
-        json_object_set_new(meta, mf_dataset_meta_key(ds, i),
-                            json_string(mf_dataset_meta_value(ds, i)));
-    for (size_t j = 0; j < mf_dataset_ncols(ds); j++) {
-        json_t *c = json_pack("{s:s, s:b}", "name", mf_dataset_colname(ds, j),
-                              "read", mf_dataset_col_is_read(ds, j));
-        json_array_append_new(cols, c);
-    }
-    return json_pack("{s:s, s:s, s:I, s:I, s:o, s:o}", "file",
-                     mf_dataset_path(ds), "test", mf_dataset_kind(ds), "rows",
-                     (json_int_t)mf_dataset_rows(ds), "header_line",
-                     (json_int_t)mf_dataset_header_line(ds), "metadata", meta,
-                     "columns", cols);
-}
-
 static const char *delim_name(char d)
 {
     return d == '\t' ? "tab" : d == ' ' ? "blanks" : d == ';' ? "';'" : d == ',' ? "','" : "'|'";
 }
 
-/* How an export was read: format, encoding, mapping, segments. */
-static void describe_source(const mf_dataset *ds, json_t *doc, FILE *fp, int json)
+/* How an export was read (format, encoding, mapping, segments), said. */
+static void say_source(const mf_dataset *ds, FILE *fp)
 {
     const mf_source *s = mf_dataset_source(ds);
     if (!s)
         return;
-    char dec[2] = {s->decimal ? s->decimal : '.', 0};
-    json_t *src = json_pack("{s:s, s:s, s:s, s:s}", "format", s->format, "encoding",
-                            s->encoding ? s->encoding : "", "delimiter",
-                            delim_name(s->delimiter), "decimal", dec);
-    if (s->sidecar)
-        json_object_set_new(src, "sidecar", json_string(s->sidecar));
-    if (s->note)
-        json_object_set_new(src, "note", json_string(s->note));
-    json_t *map = json_array(), *segs = json_array();
-    for (size_t k = 0; k < s->ncols; k++)
-        json_array_append_new(map, json_pack("{s:s, s:s, s:s, s:s}", "column",
-                                             s->cols[k].contract, "from", s->cols[k].header,
-                                             "unit", s->cols[k].unit, "conversion",
-                                             s->cols[k].how));
-    for (size_t k = 0; k < s->nsegments; k++) {
-        const mf_segment *g = &s->segments[k];
-        json_array_append_new(segs, json_pack("{s:I, s:s, s:I, s:I, s:o, s:o, s:b}", "segment",
-                                              (json_int_t)k + 1, "type", g->type,
-                                              "first_line", (json_int_t)g->first_line,
-                                              "last_line", (json_int_t)g->last_line, "from",
-                                              mf_json_num(g->from), "to", mf_json_num(g->to),
-                                              "used", s->segment_used == (int)k));
-    }
-    json_object_set_new(src, "mapping", map);
-    json_object_set_new(src, "segments", segs);
-    json_object_set_new(doc, "source", src);
-    if (json)
-        return;
-    fprintf(fp, "  format: %s; encoding %s; delimiter %s; decimal mark '%s'\n", s->format,
-            s->encoding ? s->encoding : "?", delim_name(s->delimiter), dec);
+    fprintf(fp, "  format: %s; encoding %s; delimiter %s; decimal mark '%c'\n", s->format,
+            s->encoding ? s->encoding : "?", delim_name(s->delimiter),
+            s->decimal ? s->decimal : '.');
     if (s->sidecar)
         fprintf(fp, "  sidecar: %s\n", s->sidecar);
     for (size_t k = 0; k < s->ncols; k++)
@@ -106,31 +61,20 @@ static void describe_source(const mf_dataset *ds, json_t *doc, FILE *fp, int jso
         fprintf(fp, "  read: %s\n", s->note);
 }
 
-static void add_ranges(mf_dataset *ds, json_t *doc, FILE *fp, int json)
+/* Each column's range, from the library's description d. */
+static void say_ranges(const mf_dataset *ds, json_t *d, FILE *fp)
 {
-    json_t *cols = json_object_get(doc, "columns");
-    size_t n = mf_dataset_rows(ds);
-    for (size_t j = 0; j < mf_dataset_ncols(ds); j++) {
-        const char *name = mf_dataset_colname(ds, j);
-        if (!mf_dataset_col_is_read(ds, j)) {
-            if (!json)
-                fprintf(fp, "  %-22s (not used by test = %s)\n", name,
-                        mf_dataset_kind(ds));
-            continue;
-        }
-        const double *v = mf_dataset_column(ds, name, NULL);
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (size_t i = 0; i < n; i++) {
-            if (v[i] < lo)
-                lo = v[i];
-            if (v[i] > hi)
-                hi = v[i];
-        }
-        json_t *c = json_array_get(cols, j);
-        json_object_set_new(c, "min", mf_json_num(lo));
-        json_object_set_new(c, "max", mf_json_num(hi));
-        if (!json)
-            fprintf(fp, "  %-22s %.6g .. %.6g\n", name, lo, hi);
+    size_t j;
+    json_t *c;
+    json_array_foreach(json_object_get(d, "columns"), j, c)
+    {
+        const char *name = json_string_value(json_object_get(c, "name"));
+        if (!json_is_true(json_object_get(c, "read")))
+            fprintf(fp, "  %-22s (not used by test = %s)\n", name, mf_dataset_kind(ds));
+        else
+            fprintf(fp, "  %-22s %.6g .. %.6g\n", name,
+                    json_number_value(json_object_get(c, "min")),
+                    json_number_value(json_object_get(c, "max")));
     }
 }
 
@@ -164,7 +108,13 @@ int cmd_info(int argc, char **argv)
             bad = 1;
             continue;
         }
-        json_t *d = describe_json(ds);
+        json_t *d = mf_dataset_describe(ds);
+        if (!d) {
+            cli_msg("%s: out of memory", argv[i]);
+            mf_dataset_free(ds);
+            bad = 1;
+            continue;
+        }
         mf_error miss = {0};
         int missing = mf_dataset_source(ds) && mf_kind_known(mf_dataset_kind(ds)) &&
                       mf_dataset_missing(ds, &miss) != MF_OK;
@@ -176,8 +126,10 @@ int cmd_info(int argc, char **argv)
                 fprintf(out.fp, "  # %s = %s\n", mf_dataset_meta_key(ds, k),
                         mf_dataset_meta_value(ds, k));
         }
-        describe_source(ds, d, out.fp, c.json);
-        add_ranges(ds, d, out.fp, c.json);
+        if (!c.json) {
+            say_source(ds, out.fp);
+            say_ranges(ds, d, out.fp);
+        }
         if (!mf_kind_known(mf_dataset_kind(ds))) {
             if (!c.json)
                 fprintf(out.fp, "  test = %s is not a matfit test kind: read, not fitted\n",

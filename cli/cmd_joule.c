@@ -50,16 +50,8 @@ static void *jfit(mf_dataset *ds, void *opts, mf_error *err)
 static int jopt(int opt, const char *arg, void *ctx)
 {
     struct joule_cli *jc = ctx;
-    double v;
     switch (opt) {
     case 'P': jc->params_path = arg; return CLI_OK;
-    case 'g': return cli_number("joule", "--tg", arg, &jc->o.tg_C);
-    case 'f': jc->o.fix_ambient = 1; return CLI_OK;
-    case 's':
-        if (cli_number("joule", "--starts", arg, &v) || v < 1 || v > 1000)
-            return cli_usage("joule", "--starts takes 1 to 1000");
-        jc->o.n_starts = (int)v;
-        return CLI_OK;
     default: return CLI_USAGE;
     }
 }

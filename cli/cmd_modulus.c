@@ -78,30 +78,6 @@ static int mopt(int opt, const char *arg, void *ctx)
 {
     struct modulus_cli *mc = ctx;
     switch (opt) {
-    case 'm':
-        if (strcmp(arg, "chord") == 0)
-            mc->k.spec.method = MF_MODULUS_CHORD;
-        else if (strcmp(arg, "regression") == 0)
-            mc->k.spec.method = MF_MODULUS_REGRESSION;
-        else if (strcmp(arg, "tangent") == 0)
-            mc->k.spec.method = MF_MODULUS_TANGENT;
-        else
-            return cli_usage("modulus", "--method takes chord, regression or "
-                                        "tangent, not '%s'",
-                             arg);
-        return CLI_OK;
-    case 't':
-        if (strcmp(arg, "auto") == 0)
-            mc->k.spec.toe = -1;
-        else if (strcmp(arg, "on") == 0)
-            mc->k.spec.toe = 1;
-        else if (strcmp(arg, "off") == 0)
-            mc->k.spec.toe = 0;
-        else
-            return cli_usage("modulus", "--toe takes auto, on or off");
-        return CLI_OK;
-    case 'r': return cli_number("modulus", "--room", arg, &mc->k.room_C);
-    case 'g': return cli_number("modulus", "--tg", arg, &mc->k.tg_C);
     case 'P': mc->params = arg; return CLI_OK;
     case 'Q': mc->params = arg; mc->params_optional = 1; return CLI_OK;
     case 'K': {

@@ -28,21 +28,7 @@ const char cmd_ogden_usage[] =
 static int oopt(int opt, const char *arg, void *ctx)
 {
     mf_ogden_kind_opts *oc = ctx;
-    double v;
     switch (opt) {
-    case 'n':
-        if (cli_number("ogden", "--terms", arg, &v) || (v != 1 && v != 2 && v != 3))
-            return cli_usage("ogden", "--terms takes 1, 2 or 3");
-        oc->o.terms = (int)v;
-        return CLI_OK;
-    case 'w':
-        if (strcmp(arg, "relative") == 0)
-            oc->o.weight = MF_WEIGHT_RELATIVE;
-        else if (strcmp(arg, "absolute") == 0)
-            oc->o.weight = MF_WEIGHT_ABSOLUTE;
-        else
-            return cli_usage("ogden", "--weight takes relative or absolute");
-        return CLI_OK;
     case 'V': {
         mf_error err = {0};
         mf_dataset *ds = NULL;

@@ -24,19 +24,11 @@ const char cmd_resistivity_usage[] =
     "                        parameter file FILE (created if absent)\n"
     CLI_FIT_USAGE_TAIL;
 
-static int ropt(int opt, const char *arg, void *ctx)
-{
-    mf_resistivity_options *o = ctx;
-    if (opt == 'r')
-        return cli_number("resistivity", "--ref", arg, &o->ref_C);
-    return CLI_USAGE;
-}
-
 int cmd_resistivity(int argc, char **argv)
 {
     static const struct option extra[] = {
         {"ref", required_argument, NULL, 'r'}, {0, 0, 0, 0}};
     mf_resistivity_options o;
     mf_resistivity_options_default(&o);
-    return cli_run_fits(&mf_fitkind_resistivity, argc, argv, extra, ropt, &o);
+    return cli_run_fits(&mf_fitkind_resistivity, argc, argv, extra, NULL, &o);
 }

@@ -20,19 +20,11 @@ const char cmd_tma_usage[] =
     "  --write-params FILE   add cte_below, cte_above and tg_tma to FILE\n"
     CLI_FIT_USAGE_TAIL;
 
-static int topt(int opt, const char *arg, void *ctx)
-{
-    mf_tma_options *o = ctx;
-    if (opt == 'b')
-        return cli_number("tma", "--break", arg, &o->break_guess_C);
-    return CLI_USAGE;
-}
-
 int cmd_tma(int argc, char **argv)
 {
     static const struct option extra[] = {
         {"break", required_argument, NULL, 'b'}, {0, 0, 0, 0}};
     mf_tma_options o;
     mf_tma_options_default(&o);
-    return cli_run_fits(&mf_fitkind_tma, argc, argv, extra, topt, &o);
+    return cli_run_fits(&mf_fitkind_tma, argc, argv, extra, NULL, &o);
 }

@@ -98,7 +98,7 @@ int cli_json(FILE *fp, json_t *doc)
         cli_msg("internal error: the JSON document could not be built");
         return CLI_INPUT;
     }
-    int rc = json_dumpf(doc, fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+    int rc = json_dumpf(doc, fp, MF_JSON_FLAGS);
     fputc('\n', fp);
     json_decref(doc);
     return rc == 0 ? CLI_OK : CLI_INPUT;

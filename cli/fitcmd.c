@@ -13,8 +13,28 @@ struct fit_opts {
     const char *material, *batch;
     cli_optfn fn;
     void *opts;
-    const char *cmd;
+    const mf_fitkind *kind;
+    const struct option *extra;
 };
+
+/* The kind's own option (the library's setter, matfit/fitkind.h: one
+ * wording for the CLI and a binding), or -1 when opt is not one. */
+static int kind_opt(struct fit_opts *f, int opt, const char *arg)
+{
+    for (const struct option *o = f->extra; o && o->name; o++) {
+        if (o->val != opt)
+            continue;
+        const char *w = strstr(f->kind->options ? f->kind->options : "", o->name);
+        size_t len = strlen(o->name);
+        if (!w || (w[len] && w[len] != ' '))
+            return -1;
+        mf_error err = {0};
+        if (mf_fitkind_opts_set(f->kind, f->opts, o->name, arg, &err) != MF_OK)
+            return cli_usage(f->kind->name, "%s", err.msg);
+        return CLI_OK;
+    }
+    return -1;
+}
 
 static int fit_opt(int opt, const char *arg, void *ctx)
 {
@@ -26,7 +46,9 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
     default: {
-        int h = cli_read_handle(f->cmd, opt, arg);
+        int h = cli_read_handle(f->kind->name, opt, arg);
+        if (h < 0)
+            h = kind_opt(f, opt, arg);
         if (h >= 0)
             return h;
         return f->fn ? f->fn(opt, arg, f->opts) : CLI_USAGE;
@@ -63,7 +85,7 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         cli_msg("%s: out of memory", k->name);
         return CLI_INPUT;
     }
-    struct fit_opts fo = {.fn = fn, .opts = opts, .cmd = k->name};
+    struct fit_opts fo = {.fn = fn, .opts = opts, .kind = k, .extra = extra};
     struct cli_common c;
     int first;
     int rc = cli_parse(k->name, argc, argv, all, &c, fit_opt, &fo, &first);

@@ -19,94 +19,48 @@ int cli_read_handle(const char *cmd, int opt, const char *arg)
     return h == 1 ? CLI_OK : h == 0 ? -1 : h;
 }
 
-static int push(const char ***arr, size_t *n, const char *s)
+/* The option's name from its getopt code (CLI_READ_LONGOPTS). */
+static const char *read_opt_name(int opt)
 {
-    const char **a = realloc(*arr, (*n + 1) * sizeof *a);
-    if (!a)
-        return -1;
-    a[(*n)++] = s;
-    *arr = a;
-    return 0;
+    static const struct option o[] = {CLI_READ_LONGOPTS, {0, 0, 0, 0}};
+    for (const struct option *p = o; p->name; p++)
+        if (p->val == opt)
+            return p->name;
+    return NULL;
+}
+
+static int set(struct cli_read *r, const char *cmd, const char *name, const char *arg)
+{
+    mf_error err = {0};
+    if (!r->cfg && !(r->cfg = mf_read_config_alloc()))
+        return cli_usage(cmd, "out of memory");
+    if (mf_read_config_set(r->cfg, name, arg, &err) != MF_OK)
+        return cli_usage(cmd, "%s", err.msg);
+    r->o = *mf_read_config_opts(r->cfg);
+    return 1;
 }
 
 int cli_read_opt(struct cli_read *r, const char *cmd, int opt, const char *arg)
 {
-    switch (opt) {
-    case 0x101:
-        if (!mf_kind_known(arg))
-            return cli_usage(cmd, "--kind '%s': expected tensile, dsc, tma, resistance, "
-                             "uniaxial, joule or bending", arg);
-        r->o.kind = arg;
-        return 1;
-    case 0x102:
-    case 0x103:
-        if (!strchr(arg, '=') || arg[0] == '=')
-            return cli_usage(cmd, "--%s '%s': expected %s", opt == 0x102 ? "meta" : "map",
-                             arg, opt == 0x102 ? "KEY=VALUE" : "NAME=HEADER");
-        if (opt == 0x102 ? push(&r->meta, &r->o.nmeta, arg) : push(&r->map, &r->o.nmap, arg))
-            return cli_usage(cmd, "out of memory");
-        r->o.meta = r->meta;
-        r->o.map = r->map;
-        return 1;
-    case 0x104:
-        if (strcmp(arg, "tab") == 0 || strcmp(arg, "\\t") == 0)
-            r->o.delimiter = '\t';
-        else if (strcmp(arg, "space") == 0 || strcmp(arg, " ") == 0)
-            r->o.delimiter = ' ';
-        else if (strlen(arg) == 1 && strchr(",;\t|", arg[0]))
-            r->o.delimiter = arg[0];
-        else
-            return cli_usage(cmd, "--delimiter '%s': expected , ; | tab or space", arg);
-        return 1;
-    case 0x105:
-        if (strcmp(arg, ",") != 0 && strcmp(arg, ".") != 0)
-            return cli_usage(cmd, "--decimal '%s': expected , or .", arg);
-        r->o.decimal = arg[0];
-        return 1;
-    case 0x106:
-        r->o.segment = arg;
-        return 1;
-    case 0x107:
-        r->o.no_sidecar = 1;
-        return 1;
-    case 0x108: {
-        char *end;
-        errno = 0;
-        unsigned long long v = strtoull(arg, &end, 10);
-        if (errno || end == arg || *end || v == 0 || arg[0] == '-')
-            return cli_usage(cmd, "--max-bytes '%s': expected a positive number of bytes", arg);
-        r->o.max_bytes = (size_t)v;
-        return 1;
-    }
-    default:
-        return 0;
-    }
+    const char *name = read_opt_name(opt);
+    return name ? set(r, cmd, name, arg) : 0;
 }
 
 int cli_read_add_meta(const char *cmd, const char *key, const char *value)
 {
-    struct cli_read *r = &cli_read_global;
     size_t l = strlen(key) + strlen(value) + 2;
-    char *kv = malloc(l), **o = realloc(r->owned, (r->nowned + 1) * sizeof *o);
-    if (o)
-        r->owned = o;
-    if (!kv || !o || push(&r->meta, &r->o.nmeta, kv)) {
-        free(kv);
+    char *kv = malloc(l);
+    if (!kv)
         return cli_usage(cmd, "out of memory");
-    }
     snprintf(kv, l, "%s=%s", key, value);
-    r->owned[r->nowned++] = kv;
-    r->o.meta = r->meta;
-    return CLI_OK;
+    int rc = set(&cli_read_global, cmd, "meta", kv);
+    free(kv);
+    return rc == 1 ? CLI_OK : rc;
 }
 
 void cli_read_free(struct cli_read *r)
 {
-    for (size_t i = 0; i < r->nowned; i++)
-        free(r->owned[i]);
-    free(r->owned);
-    free(r->meta);
-    free(r->map);
+    mf_read_config_free(r->cfg);
     memset(r, 0, sizeof *r);
 }
 

@@ -3,6 +3,7 @@
  * writing round-trip exactly (JSON_REAL_PRECISION(17)). */
 #define _GNU_SOURCE
 #include "matfit/params.h"
+#include "matfit/json.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -493,11 +494,28 @@ double mf_quantity_eval_se(const mf_quantity *q, double x)
     return mf_delta_se(fn->value, fn->cov, fn->npar, form_at_x, &fa);
 }
 
-#define DUMP_FLAGS (JSON_INDENT(2) | JSON_REAL_PRECISION(17))
+#define DUMP_FLAGS MF_JSON_FLAGS
 
 char *mf_params_dumps(const mf_params *P)
 {
     return json_dumps(P->root, DUMP_FLAGS);
+}
+
+int mf_params_eval(const mf_params *P, const char *name, double x, double *y, double *se,
+                   int *outside, mf_error *err)
+{
+    mf_quantity q;
+    int rc = mf_params_get(P, name, &q, err);
+    if (rc != MF_OK)
+        return rc;
+    if ((rc = mf_quantity_eval(&q, x, y, err)) != MF_OK)
+        return rc;
+    if (se)
+        *se = q.is_function ? mf_quantity_eval_se(&q, x) : q.se;
+    if (outside)
+        *outside = q.is_function && isfinite(q.fn.range[0]) && isfinite(q.fn.range[1]) &&
+                   (x < q.fn.range[0] || x > q.fn.range[1]);
+    return MF_OK;
 }
 
 int mf_params_write(const mf_params *P, const char *path, mf_error *err)

@@ -17,7 +17,9 @@
 
 #include "matfit/atomic.h"
 #include "matfit/guard.h"
+#include "matfit/json.h"
 #include "matfit/constants.h"
+#include "matfit/predict.h"
 #include "matfit/report_actuator.h"
 #include "matfit/report_diagnose.h"
 
@@ -388,7 +390,7 @@ static int write_json(const char *path, json_t *doc, mf_error *err)
     int rc = doc ? mf_atomic_open(&a, path, err)
                  : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
     if (rc == MF_OK) {
-        if (json_dumpf(doc, a.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0 ||
+        if (json_dumpf(doc, a.fp, MF_JSON_FLAGS) != 0 ||
             fputc('\n', a.fp) == EOF) {
             mf_atomic_abort(&a);
             rc = mf_fail(err, MF_EIO, "%s: cannot write", path);
@@ -532,40 +534,19 @@ static void run_actuator(struct run *u, int type)
     mf_error err = {0};
     int rc = MF_OK, k = type - U_HEATING;
     MF_GUARD_BEGIN;
-    if (type == U_HEATING) {
-        mf_hinge_geom g;
-        mf_hinge_of_actuator(a, &g);
-        mf_heating_options ho = {MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
-        mf_heating_result *h = NULL;
-        snprintf(path, sizeof path, "%s/heating.json", u->o->out);
-        if ((rc = mf_heating_run(m, a, &g, &ho, &h, &err)) == MF_OK)
-            rc = write_json(path, mf_report_heating_json(h, m, &g, &ho), &err);
-        mf_heating_result_free(h);
-    } else if (type == U_BENDING) {
-        static const unsigned sets[] = {0, 1, 2, 4, 7};
-        static const double psi[] = {4, 8, 12, 16, 18, 20, 24};
-        json_t *rows = json_array();
-        for (size_t i = 0; rc == MF_OK && i < sizeof sets / sizeof sets[0]; i++)
-            for (size_t q = 0; rc == MF_OK && q < sizeof psi / sizeof psi[0]; q++) {
-                mf_bending_row row;
-                if ((rc = mf_bending_predict(m, a, &bo, psi[q] * MF_PA_PER_PSI, sets[i], &row,
-                                             &err)) == MF_OK)
-                    json_array_append_new(rows, mf_report_bending_row_json(&row, sets[i]));
-            }
-        snprintf(path, sizeof path, "%s/bending.json", u->o->out);
-        if (rc == MF_OK)
-            rc = write_json(path,
-                            mf_report_bending_json(mf_hinge_temperature(m, a, &bo), 0, rows),
-                            &err);
-        else
-            json_decref(rows);
-    } else if (type == U_LOCK) {
-        mf_lock_result lr;
-        snprintf(path, sizeof path, "%s/lock.json", u->o->out);
-        if ((rc = mf_lock_predict(m, a, &bo, 24 * MF_PA_PER_PSI, 7, &lr, &err)) == MF_OK)
-            rc = write_json(path, mf_report_lock_json(&lr, 24 * MF_PA_PER_PSI, 7,
-                                                      a->lock_tolerance_deg),
-                            &err);
+    if (type != U_COMPARE) {
+        static const char *const what[] = {"heating", "bending", "lock"};
+        mf_predict_options po;
+        json_t *doc = NULL;
+        snprintf(path, sizeof path, "%s/%s.json", u->o->out, what[k]);
+        /* the batch's bending table has the cold actuator beside the
+         * heated sets */
+        if ((rc = mf_predict_options_init(&po, what[k], &err)) == MF_OK &&
+            (type != U_BENDING || (rc = mf_predict_set(&po, "active", "none,1,2,3,123",
+                                                       &err)) == MF_OK) &&
+            (rc = mf_predict_json(m, a, &po, u->o->read, &doc, &err)) == MF_OK)
+            rc = write_json(path, doc, &err);
+        mf_predict_options_clear(&po);
     } else {
         /* the first bending recording of the run */
         const char *rec = NULL;

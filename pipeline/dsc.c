@@ -129,8 +129,68 @@ static void dwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
         mf_fitset_file_warnings(out, ds[i], &((const mf_dsc_result *)res[i])->warnings);
 }
 
+#define DSC_OPTIONS "filler-fraction dh100 threshold tg-before tg-after"
+static int dset(void *opts, const char *name, const char *value, mf_error *err)
+{
+    mf_dsc_options *o = opts;
+    double v, r[2];
+    if (strcmp(name, "filler-fraction") == 0) {
+        /* w = 1 - F must stay positive: the crystallinity divides by it */
+        if (mf_opt_number(name, value, 0, 1, &v, err) != MF_OK || v == 1)
+            return mf_fail(err, MF_EINVAL, "option '%s' takes a number in [0, 1), not '%s'",
+                           name, value ? value : "");
+        o->filler_fraction = v;
+    } else if (strcmp(name, "dh100") == 0 || strcmp(name, "threshold") == 0) {
+        if (mf_opt_number(name, value, 1, 0, &v, err) != MF_OK || !(v > 0))
+            return mf_fail(err, MF_EINVAL, "option '%s' takes a positive number, not '%s'",
+                           name, value ? value : "");
+        if (name[0] == 'd') {
+            o->dh100 = v;
+            o->dh100_set = 1;
+        } else
+            o->threshold = v;
+    } else if (strcmp(name, "tg-before") == 0 || strcmp(name, "tg-after") == 0) {
+        if (mf_opt_range(name, value, r, err) != MF_OK)
+            return MF_EINVAL;
+        memcpy(name[3] == 'b' ? o->tg_before : o->tg_after, r, sizeof r);
+    } else
+        return mf_opt_unknown("dsc", name, DSC_OPTIONS, err);
+    return MF_OK;
+}
+
+/* The scan in W/g (exo up) with the glass transition's two baselines. */
+static json_t *dfigure(void *const *res, mf_dataset *const *ds, size_t n, size_t i, void *opts)
+{
+    (void)ds, (void)n, (void)opts;
+    const mf_dsc_result *r = res[i];
+    json_t *f = mf_fig_new("DSC: heat flow with the glass transition", "temperature (degC)",
+                           "heat flow (W/g, exo up)", 0);
+    double *b = malloc(2 * (r->n ? r->n : 1) * sizeof *b);
+    mf_fig_add(f, "heat flow", "line", r->T, r->y, r->n, 1, 1);
+    if (b && r->tg.found) {
+        for (size_t k = 0; k < r->n; k++) {
+            b[k] = r->tg.before[0] + r->tg.before[1] * r->T[k];
+            b[r->n + k] = r->tg.after[0] + r->tg.after[1] * r->T[k];
+        }
+        mf_fig_add(f, "baseline before Tg", "line", r->T, b, r->n, 1, 1);
+        mf_fig_add(f, "baseline after Tg", "line", r->T, b + r->n, r->n, 1, 1);
+    }
+    if (b && r->nevents) {
+        mf_fig_add(f, "event baselines", "line", r->T, r->baseline, r->n, 1, 1);
+        for (size_t k = 0; k < r->n; k++)
+            b[k] = isfinite(r->baseline[k]) ? r->y[k] - r->baseline[k] : NAN;
+        mf_fig_residual(f, "heat flow - event baseline (W/g)", "events", r->T, b, r->n, 1, 1);
+    }
+    free(b);
+    if (!b) {
+        json_decref(f);
+        return NULL;
+    }
+    return f;
+}
 const mf_fitkind mf_fitkind_dsc = {
     .warnings = dwarnings,
     .name = "dsc", .test = "dsc", .opts_size = sizeof(mf_dsc_options),
     .opts_default = dopts, .fit = dfit, .free = dfree, .status = dstatus,
-    .report = dreport, .json = djson, .to_params = dparams};
+    .report = dreport, .json = djson, .to_params = dparams,
+    .set = dset, .options = DSC_OPTIONS, .figure = dfigure};

@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "matfit/guard.h"
+#include "matfit/memtext.h"
+#include "matfit/report.h"
 #include "matfit/stats.h"
 #include "kind.h"
 
@@ -38,16 +40,11 @@ void mf_fitkind_opts_free(const mf_fitkind *k, void *opts)
     free(opts);
 }
 
-/* One file: read, kind checked, fitted, judged; f->ok when all held. */
-static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
-                     const mf_read_opts *ro)
+/* A dataset of the set (f->ds, owned): kind checked, fitted, judged;
+ * f->ok when all held. */
+static void fit_loaded(const mf_fitkind *k, void *opts, mf_fitset_file *f)
 {
     mf_error err = {0};
-    /* the file's hash as it is read: the parameter file's provenance */
-    if (mf_dataset_open(f->path, ro, MF_READ_SHA256, &f->ds, &err) != MF_OK) {
-        snprintf(f->msg, sizeof f->msg, "%s", err.msg);
-        return;
-    }
     if (strcmp(mf_dataset_kind(f->ds), k->test) != 0) {
         snprintf(f->msg, sizeof f->msg, "%s: test = %s, but the %s fit needs test = %s",
                  f->path, mf_dataset_kind(f->ds), k->name, k->test);
@@ -65,6 +62,19 @@ static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
         return;
     }
     f->ok = 1;
+}
+
+/* One file: read (its hash as it is read: the parameter file's
+ * provenance), then fit_loaded. */
+static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
+                     const mf_read_opts *ro)
+{
+    mf_error err = {0};
+    if (mf_dataset_open(f->path, ro, MF_READ_SHA256, &f->ds, &err) != MF_OK) {
+        snprintf(f->msg, sizeof f->msg, "%s", err.msg);
+        return;
+    }
+    fit_loaded(k, opts, f);
 }
 
 int mf_fitset_alloc(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
@@ -95,6 +105,15 @@ void mf_fitset_run_file(mf_fitset *s, size_t i, const mf_read_opts *ro)
     MF_GUARD_BEGIN;
     assert(i < s->n);
     run_file(s->kind, s->opts, &s->file[i], ro);
+    MF_GUARD_END;
+}
+
+void mf_fitset_fit_dataset(mf_fitset *s, size_t i, mf_dataset *ds)
+{
+    MF_GUARD_BEGIN;
+    assert(i < s->n && !s->file[i].ds);
+    s->file[i].ds = ds;
+    fit_loaded(s->kind, s->opts, &s->file[i]);
     MF_GUARD_END;
 }
 
@@ -275,4 +294,51 @@ void mf_kind_means(void *const *res, size_t n, size_t nq,
     }
     free(x);
     free(s);
+}
+
+int mf_fitkind_opts_set(const mf_fitkind *k, void *opts, const char *name, const char *value,
+                        mf_error *err)
+{
+    if (!k->set)
+        return mf_opt_unknown(k->name, name, "", err);
+    return k->set(opts, name, value, err);
+}
+
+int mf_fitkind_opts_params(const mf_fitkind *k, void *opts, const mf_params *P,
+                           mf_error *err)
+{
+    return k->from_params && P ? k->from_params(opts, P, err) : MF_OK;
+}
+
+static void write_report(FILE *fp, const void *s) { mf_fitset_report(s, fp); }
+
+char *mf_fitset_report_text(const mf_fitset *s) { return mf_memtext(write_report, s); }
+
+json_t *mf_fitset_figure(const mf_fitset *s, size_t i)
+{
+    if (!s->kind->figure || i >= s->nread || !s->res[i])
+        return NULL;
+    return s->kind->figure(s->res, s->ds, s->nread, i, s->opts);
+}
+
+json_t *mf_fitset_status_json(const mf_fitset *s)
+{
+    json_t *files = json_array();
+    for (size_t k = 0; files && k < s->n; k++) {
+        const mf_fitset_file *f = &s->file[k];
+        json_array_append_new(files, json_pack("{s:s, s:b, s:b, s:s}", "path", f->path, "ok",
+                                               f->ok, "skipped", f->skipped, "message",
+                                               f->msg));
+    }
+    return json_pack("{s:b, s:s, s:o}", "ok", !s->bad && !s->skipped, "message", s->msg,
+                     "files", files);
+}
+
+json_t *mf_fitset_warnings_json(const mf_fitset *s)
+{
+    mf_warnings w = {0};
+    mf_fitset_warnings(s, &w);
+    json_t *doc = mf_report_warnings_json(&w);
+    mf_warnings_free(&w);
+    return doc;
 }

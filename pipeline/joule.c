@@ -108,11 +108,69 @@ static void jwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
         mf_fitset_file_warnings(out, ds[i], &((const mf_joule_result *)res[i])->warnings);
 }
 
+#define JOULE_OPTIONS "tg fix-ambient starts"
+static int jset(void *opts, const char *name, const char *value, mf_error *err)
+{
+    mf_joule_options *o = opts;
+    double v;
+    if (strcmp(name, "tg") == 0)
+        return mf_opt_number(name, value, 1, 0, &o->tg_C, err);
+    if (strcmp(name, "fix-ambient") == 0) {
+        int on = 1;
+        if (value && mf_opt_word(name, value, "0|1", &on, err) != MF_OK)
+            return MF_EINVAL;
+        o->fix_ambient = on;
+        return MF_OK;
+    }
+    if (strcmp(name, "starts") == 0) {
+        if (mf_opt_number(name, value, 1, 1000, &v, err) != MF_OK || v != floor(v))
+            return mf_fail(err, MF_EINVAL, "option '%s' takes a whole number from 1 to 1000, "
+                           "not '%s'", name, value ? value : "");
+        o->n_starts = (int)v;
+        return MF_OK;
+    }
+    return mf_opt_unknown("joule", name, JOULE_OPTIONS, err);
+}
+
+/* The recording with the fitted Eq. (2), residuals in K. */
+static json_t *jfigure(void *const *res, mf_dataset *const *ds, size_t n, size_t i, void *opts)
+{
+    (void)ds, (void)n, (void)opts;
+    const mf_joule_result *r = res[i];
+    double *d = malloc((r->n ? r->n : 1) * sizeof *d);
+    if (!d)
+        return NULL;
+    for (size_t k = 0; k < r->n; k++)
+        d[k] = r->T[k] - r->Tmodel[k];
+    json_t *f = mf_fig_new("Joule heating and cooling: the recording and Eq. (2)", "time (s)",
+                           "temperature (degC)", 0);
+    mf_fig_add(f, "recording", "points", r->t, r->T, r->n, 1, 1);
+    mf_fig_add(f, "Eq. (2)", "line", r->t, r->Tmodel, r->n, 1, 1);
+    mf_fig_residual(f, "recording - model (K)", "residual", r->t, d, r->n, 1, 1);
+    free(d);
+    return f;
+}
+/* The options as mf_fitkind_opts_alloc makes them: the fit's first (the
+ * kind's callbacks take them as mf_joule_options), then the storage of
+ * the parameter file's R(T) they may point to. */
+struct joule_kind_opts {
+    mf_joule_options o;
+    mf_quantity rho;
+};
+static int jfrom_params(void *opts, const mf_params *P, mf_error *err)
+{
+    (void)err;
+    struct joule_kind_opts *jk = opts;
+    mf_joule_options_from_params(&jk->o, P, &jk->rho);
+    return MF_OK;
+}
+
 const mf_fitkind mf_fitkind_joule = {
-    .warnings = jwarnings,
-    .name = "joule", .test = "joule", .opts_size = sizeof(mf_joule_options),
+    .warnings = jwarnings, .from_params = jfrom_params,
+    .name = "joule", .test = "joule", .opts_size = sizeof(struct joule_kind_opts),
     .opts_default = jopts, .fit = jfit, .free = jfree, .status = jstatus,
-    .report = jreport, .json = jjson, .to_params = jparams};
+    .report = jreport, .json = jjson, .to_params = jparams,
+    .set = jset, .options = JOULE_OPTIONS, .figure = jfigure};
 
 void mf_joule_options_from_params(mf_joule_options *o, const mf_params *P, mf_quantity *rho)
 {

@@ -20,4 +20,29 @@ void mf_kind_means(void *const *res, size_t n, size_t nq,
                    void (*get)(const void *res, double *v, double *se), double *m,
                    double *sem);
 
+/* A kind option's value: a finite number (in [lo, hi] when lo <= hi), a
+ * word among words ("a|b|c": its index), a range "A:B" with A < B.
+ * MF_EINVAL with a message naming the option and what it takes. */
+int mf_opt_number(const char *name, const char *value, double lo, double hi, double *out,
+                  mf_error *err);
+int mf_opt_word(const char *name, const char *value, const char *words, int *out,
+                mf_error *err);
+int mf_opt_range(const char *name, const char *value, double out[2], mf_error *err);
+/* MF_EINVAL: the kind has no option of that name (listing those it has). */
+int mf_opt_unknown(const char *kind, const char *name, const char *names, mf_error *err);
+
+/* ---- figures (pipeline/figure.c) ----------------------------------- */
+
+#define MF_FIG_MAX_POINTS 2000
+
+/* An empty figure document (mf_fitset_figure), NULL when out of memory. */
+json_t *mf_fig_new(const char *title, const char *xlabel, const char *ylabel, int ylog);
+/* Adds a series of n points (kind "points" or "line"), x and y scaled;
+ * NAN is drawn as a gap (null).  fig may be NULL (nothing happens). */
+void mf_fig_add(json_t *fig, const char *name, const char *kind, const double *x,
+                const double *y, size_t n, double xscale, double yscale);
+/* Adds a residual series (the pane below, labelled label). */
+void mf_fig_residual(json_t *fig, const char *label, const char *name, const double *x,
+                     const double *r, size_t n, double xscale, double rscale);
+
 #endif

@@ -1,6 +1,6 @@
 /* The tensile modulus as a fit kind (matfit/fitkind.h): each specimen's
  * modulus and strength, then E(T) over them (the combine). */
-#include "matfit/fitkind.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -111,9 +111,81 @@ static void mwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
     }
 }
 
+#define MODULUS_OPTIONS "method toe room tg"
+static int mset(void *opts, const char *name, const char *value, mf_error *err)
+{
+    mf_modulus_kind_opts *o = opts;
+    int w;
+    if (strcmp(name, "method") == 0) {
+        if (mf_opt_word(name, value, "chord|regression|tangent", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->spec.method = w == 0 ? MF_MODULUS_CHORD
+                         : w == 1 ? MF_MODULUS_REGRESSION : MF_MODULUS_TANGENT;
+        return MF_OK;
+    }
+    if (strcmp(name, "toe") == 0) {
+        if (mf_opt_word(name, value, "auto|on|off", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->spec.toe = w == 0 ? -1 : w == 1 ? 1 : 0;
+        return MF_OK;
+    }
+    if (strcmp(name, "room") == 0)
+        return mf_opt_number(name, value, 1, 0, &o->room_C, err);
+    if (strcmp(name, "tg") == 0)
+        return mf_opt_number(name, value, 1, 0, &o->tg_C, err);
+    return mf_opt_unknown("modulus", name, MODULUS_OPTIONS, err);
+}
+
+/* A specimen's stress-strain curve with its modulus line over the strain
+ * range it was fitted on (ISO 527-1 chord or the regression range), strain
+ * from the toe-compensated origin (ASTM D638 X1). */
+static json_t *mfigure(void *const *res, mf_dataset *const *ds, size_t n, size_t i,
+                       void *opts)
+{
+    (void)n, (void)opts;
+    const mf_specimen *sp = res[i];
+    double *e = NULL, *sg = NULL;
+    size_t m = 0;
+    if (mf_tensile_curve(ds[i], &e, &sg, &m, NULL) != MF_OK)
+        return NULL;
+    double *line = malloc(2 * (m ? m : 1) * sizeof *line);
+    json_t *f = NULL;
+    if (line) {
+        for (size_t k = 0; k < m; k++) {
+            e[k] -= sp->toe_strain;
+            int in = e[k] >= sp->fit_lo && e[k] <= sp->fit_hi;
+            line[k] = in ? sp->intercept_Pa + sp->modulus_Pa * e[k] : NAN;
+            line[m + k] = in ? sg[k] - line[k] : NAN;
+        }
+        char title[160];
+        snprintf(title, sizeof title, "Tensile at %g degC: E = %.4g MPa", sp->temperature_C,
+                 sp->modulus_Pa / 1e6);
+        f = mf_fig_new(title, "strain (%, from the toe-compensated origin)", "stress (MPa)", 0);
+        mf_fig_add(f, "stress-strain", "line", e, sg, m, 100, 1e-6);
+        mf_fig_add(f, "modulus line", "line", e, line, m, 100, 1e-6);
+        mf_fig_residual(f, "data - line (MPa)", "over the fitted range", e, line + m, m, 100,
+                        1e-6);
+    }
+    free(line);
+    free(e);
+    free(sg);
+    return f;
+}
+/* Tg for E(Tg)/E(room) from the parameter file's DSC, where not given. */
+static int mfrom_params(void *opts, const mf_params *P, mf_error *err)
+{
+    (void)err;
+    mf_modulus_kind_opts *o = opts;
+    mf_quantity q;
+    if (!isfinite(o->tg_C) && mf_params_get(P, "tg_dsc", &q, NULL) == MF_OK)
+        o->tg_C = q.value;
+    return MF_OK;
+}
+
 const mf_fitkind mf_fitkind_modulus = {
-    .warnings = mwarnings,
+    .warnings = mwarnings, .from_params = mfrom_params,
     .name = "modulus", .test = "tensile", .opts_size = sizeof(mf_modulus_kind_opts),
     .opts_default = mopts, .opts_clear = mclear, .fit = mfit, .free = mfree,
     .status = mstatus, .json = mjson, .to_params = mparams, .combine = mcombine,
-    .report_all = mreport_all};
+    .report_all = mreport_all,
+    .set = mset, .options = MODULUS_OPTIONS, .figure = mfigure};

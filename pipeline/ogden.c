@@ -1,6 +1,6 @@
 /* The silicone's hyperelastic model as a fit kind (matfit/fitkind.h): the
  * files pooled and fitted jointly (the combine). */
-#include "matfit/fitkind.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -142,9 +142,80 @@ static void owarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
     mf_warnings_append(out, &((mf_ogden_kind_opts *)opts)->res.warnings);
 }
 
+#define OGDEN_OPTIONS "terms weight validate"
+static int oset(void *opts, const char *name, const char *value, mf_error *err)
+{
+    mf_ogden_kind_opts *o = opts;
+    int w;
+    if (strcmp(name, "terms") == 0) {
+        if (mf_opt_word(name, value, "1|2|3", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->o.terms = w + 1;
+        return MF_OK;
+    }
+    if (strcmp(name, "weight") == 0) {
+        if (mf_opt_word(name, value, "relative|absolute", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->o.weight = w == 0 ? MF_WEIGHT_RELATIVE : MF_WEIGHT_ABSOLUTE;
+        return MF_OK;
+    }
+    if (strcmp(name, "validate") == 0) {
+        /* a recording not fitted, read as it is (a contract file or an
+         * export matfit recognises), for per-mode errors */
+        mf_dataset *ds = NULL;
+        int rc = mf_dataset_open(value ? value : "", NULL, 0, &ds, err);
+        if (rc == MF_OK)
+            rc = mf_hyper_data_add(&o->validate, ds, err);
+        mf_dataset_free(ds);
+        return rc == MF_OK ? MF_OK : MF_EINVAL;
+    }
+    return mf_opt_unknown("ogden", name, OGDEN_OPTIONS, err);
+}
+
+/* One recording's nominal stress with the chosen Ogden model of the joint
+ * fit, residuals in MPa. */
+static json_t *ofigure(void *const *res, mf_dataset *const *ds, size_t n, size_t i,
+                       void *opts)
+{
+    (void)res, (void)n;
+    const mf_ogden_kind_opts *oc = opts;
+    const mf_hyper_model *b = &oc->res.ogden[oc->res.best];
+    if (!b->ok)
+        return NULL;
+    mf_dataset *d = ds[i];
+    const char *ms = mf_dataset_meta_string(d, "mode");
+    int mode = ms && !strcmp(ms, "equibiaxial") ? MF_EQUIBIAXIAL
+               : ms && !strcmp(ms, "planar")    ? MF_PLANAR
+                                                : MF_UNIAXIAL;
+    const double *l = mf_dataset_column(d, "stretch", NULL);
+    const double *P = mf_dataset_column(d, "nominal_stress_MPa", NULL);
+    size_t m = mf_dataset_rows(d);
+    double mu[3], al[3], *y = l && P ? malloc(2 * (m ? m : 1) * sizeof *y) : NULL;
+    if (!y)
+        return NULL;
+    for (int k = 0; k < b->N; k++) {
+        mu[k] = b->p[2 * k];
+        al[k] = b->p[2 * k + 1];
+    }
+    for (size_t k = 0; k < m; k++) {
+        y[k] = mf_ogden_stress(mode, b->N, mu, al, l[k]) / 1e6;
+        y[m + k] = P[k] - y[k];
+    }
+    char title[160], name[32];
+    snprintf(title, sizeof title, "Silicone (%s): nominal stress and the Ogden fit",
+             ms ? ms : "uniaxial");
+    snprintf(name, sizeof name, "Ogden N=%d", b->N);
+    json_t *f = mf_fig_new(title, "stretch", "nominal stress (MPa)", 0);
+    mf_fig_add(f, "data", "points", l, P, m, 1, 1);
+    mf_fig_add(f, name, "line", l, y, m, 1, 1);
+    mf_fig_residual(f, "data - fit (MPa)", "residual", l, y + m, m, 1, 1);
+    free(y);
+    return f;
+}
 const mf_fitkind mf_fitkind_ogden = {
     .warnings = owarnings,
     .name = "ogden", .test = "uniaxial", .opts_size = sizeof(mf_ogden_kind_opts),
     .opts_default = oopts, .opts_clear = oclear, .fit = ofit, .free = ofree,
     .status = ostatus, .json = ojson, .to_params = oparams, .combine = ocombine,
-    .report_all = oreport};
+    .report_all = oreport,
+    .set = oset, .options = OGDEN_OPTIONS, .figure = ofigure};

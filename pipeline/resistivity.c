@@ -126,9 +126,38 @@ static void rwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
     }
 }
 
+static int rset(void *opts, const char *name, const char *value, mf_error *err)
+{
+    if (strcmp(name, "ref") != 0)
+        return mf_opt_unknown("resistivity", name, "ref", err);
+    return mf_opt_number(name, value, 1, 0, &((mf_resistivity_options *)opts)->ref_C, err);
+}
+
+/* Resistivity against temperature with the linear approximation. */
+static json_t *rfigure(void *const *res, mf_dataset *const *ds, size_t n, size_t i,
+                       void *opts)
+{
+    (void)ds, (void)n, (void)opts;
+    const mf_resistivity_result *r = res[i];
+    double *m = malloc(2 * (r->n ? r->n : 1) * sizeof *m);
+    if (!m)
+        return NULL;
+    for (size_t k = 0; k < r->n; k++) {
+        m[k] = r->rho_ref + r->slope * (r->T[k] - r->ref_C);
+        m[r->n + k] = r->rho[k] - m[k];
+    }
+    json_t *f = mf_fig_new("Resistivity: the sweep and the linear approximation",
+                           "temperature (degC)", "resistivity (ohm m)", 0);
+    mf_fig_add(f, "data", "points", r->T, r->rho, r->n, 1, 1);
+    mf_fig_add(f, "linear approximation", "line", r->T, m, r->n, 1, 1);
+    mf_fig_residual(f, "data - line (ohm m)", "data - line", r->T, m + r->n, r->n, 1, 1);
+    free(m);
+    return f;
+}
 const mf_fitkind mf_fitkind_resistivity = {
     .warnings = rwarnings,
     .name = "resistivity", .test = "resistance",
     .opts_size = sizeof(mf_resistivity_options), .opts_default = ropts, .fit = rfit,
     .free = rfree, .status = rstatus, .report = rreport, .json = rjson,
-    .to_params = rparams};
+    .to_params = rparams,
+    .set = rset, .options = "ref", .figure = rfigure};

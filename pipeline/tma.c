@@ -106,8 +106,39 @@ static void twarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
         mf_fitset_file_warnings(out, ds[i], &((const mf_tma_result *)res[i])->warnings);
 }
 
+static int tset(void *opts, const char *name, const char *value, mf_error *err)
+{
+    if (strcmp(name, "break") != 0)
+        return mf_opt_unknown("tma", name, "break", err);
+    return mf_opt_number(name, value, 1, 0, &((mf_tma_options *)opts)->break_guess_C, err);
+}
+
+/* Strain with the chosen segmented fit, residuals in um/m (ASTM E831). */
+static json_t *tfigure(void *const *res, mf_dataset *const *ds, size_t n, size_t i, void *opts)
+{
+    (void)ds, (void)n, (void)opts;
+    const mf_tma_result *r = res[i];
+    if (!r->best || !r->best->lsq)
+        return NULL;
+    double *m = malloc(2 * (r->n ? r->n : 1) * sizeof *m);
+    if (!m)
+        return NULL;
+    for (size_t k = 0; k < r->n; k++) {
+        m[k] = mf_tma_model_eval(r->best->smooth, r->best->lsq->value, r->T[k]);
+        m[r->n + k] = r->eps[k] - m[k];
+    }
+    json_t *f = mf_fig_new("TMA: strain with the two lines and the break",
+                           "temperature (degC)", "dL/L0 (um/m)", 0);
+    mf_fig_add(f, "data", "points", r->T, r->eps, r->n, 1, 1e6);
+    mf_fig_add(f, r->best->smooth ? "blended fit" : "segmented fit", "line", r->T, m, r->n, 1,
+               1e6);
+    mf_fig_residual(f, "residual (um/m)", "data - fit", r->T, m + r->n, r->n, 1, 1e6);
+    free(m);
+    return f;
+}
 const mf_fitkind mf_fitkind_tma = {
     .warnings = twarnings,
     .name = "tma", .test = "tma", .opts_size = sizeof(mf_tma_options),
     .opts_default = topts, .fit = tfit, .free = tfree, .status = tstatus,
-    .report = treport, .json = tjson, .to_params = tparams};
+    .report = treport, .json = tjson, .to_params = tparams,
+    .set = tset, .options = "break", .figure = tfigure};

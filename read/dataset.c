@@ -1370,3 +1370,83 @@ void mf_dataset_set_sha256(mf_dataset *ds, const char hex[65])
 {
     memcpy(ds->sha256, hex, 65);
 }
+
+int mf_dataset_from_arrays(const char *name, const char *kind, const char *const *meta,
+                           size_t nmeta, const char *const *names,
+                           const double *const *cols, size_t ncols, size_t nrows,
+                           mf_dataset **out, mf_error *err)
+{
+    if (!name || !kind || (nmeta && !meta) || (ncols && (!names || !cols)))
+        return mf_fail(err, MF_EINVAL, "mf_dataset_from_arrays: NULL argument");
+    if (!find_kind(kind))
+        return mf_fail(err, MF_EINPUT,
+                       "%s: test = '%s' is not a kind of the contract; expected one of "
+                       "tensile, dsc, tma, resistance, uniaxial, joule, bending",
+                       name, kind);
+    mf_dataset *ds = mf_dataset_new(name, kind);
+    long *rl = ds ? malloc((nrows ? nrows : 1) * sizeof *rl) : NULL;
+    if (!rl) {
+        mf_dataset_free(ds);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
+    for (size_t i = 0; i < nrows; i++)
+        rl[i] = (long)i + 1;
+    mf_dataset_set_rows(ds, nrows, rl, 0);
+    int rc = mf_dataset_set_meta(ds, "test", kind, 0);
+    for (size_t i = 0; rc == MF_OK && i < nmeta; i++) {
+        const char *eq = meta[i] ? strchr(meta[i], '=') : NULL;
+        if (!eq || eq == meta[i]) {
+            mf_dataset_free(ds);
+            return mf_fail(err, MF_EINPUT, "%s: metadata '%s': expected key=value", name,
+                           meta[i] ? meta[i] : "(null)");
+        }
+        char key[256];
+        snprintf(key, sizeof key, "%.*s", (int)(eq - meta[i]), meta[i]);
+        rc = strcmp(key, "test") == 0 ? MF_OK : mf_dataset_set_meta(ds, key, eq + 1, 0);
+    }
+    for (size_t j = 0; rc == MF_OK && j < ncols; j++) {
+        for (size_t k = 0; k < j; k++)
+            if (strcmp(names[k], names[j]) == 0) {
+                mf_dataset_free(ds);
+                return mf_fail(err, MF_EINPUT, "%s: column '%s' given twice", name, names[j]);
+            }
+        double *v = malloc((nrows ? nrows : 1) * sizeof *v);
+        if (!v) {
+            rc = MF_ENOMEM;
+            break;
+        }
+        for (size_t i = 0; i < nrows; i++)
+            if (!isfinite(v[i] = cols[j][i])) {
+                free(v);
+                mf_dataset_free(ds);
+                return mf_fail(err, MF_EINPUT, "%s:%zu: column '%s' is not a finite number "
+                               "(row %zu); expected a number in every row",
+                               name, i + 1, names[j], i + 1);
+            }
+        rc = mf_dataset_add_column(ds, names[j], v);
+    }
+    if (rc == MF_ENOMEM) {
+        mf_dataset_free(ds);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
+    if ((rc = mf_dataset_validate(ds, err)) != MF_OK) {
+        mf_dataset_free(ds);
+        return rc;
+    }
+    /* the provenance's hash: of the kind, the metadata, the column names
+     * and the values' bytes, in order (the same arrays give the same hash) */
+    mf_sha256 h;
+    char hex[65];
+    mf_sha256_init(&h);
+    mf_sha256_update(&h, kind, strlen(kind) + 1);
+    for (size_t i = 0; i < nmeta; i++)
+        mf_sha256_update(&h, meta[i], strlen(meta[i]) + 1);
+    for (size_t j = 0; j < ncols; j++) {
+        mf_sha256_update(&h, names[j], strlen(names[j]) + 1);
+        mf_sha256_update(&h, cols[j], nrows * sizeof(double));
+    }
+    mf_sha256_final(&h, hex);
+    mf_dataset_set_sha256(ds, hex);
+    *out = ds;
+    return MF_OK;
+}

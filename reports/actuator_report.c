@@ -16,7 +16,7 @@ json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m
         json_array_append_new(Ts, json_real(r->Ts[k]));
         json_array_append_new(I, json_real(r->I[k]));
     }
-    return json_pack("{s:s, s:s, s:f, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
+    json_t *doc = json_pack("{s:s, s:s, s:f, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
                      "s:o, s:o, s:o, s:o}",
                      "hinge", g->encapsulated ? "encapsulated" : "bare", "drive",
                      ho->drive == MF_DRIVE_VOLTAGE ? "voltage" : "current", "drive_value",
@@ -27,6 +27,16 @@ json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m
                      mf_json_num(r->time_to_tg_s), "cooling_time_s",
                      mf_json_num(r->cooling_time_s), "tg_C", mf_json_num(m->tg_C), "time_s",
                      t, "temperature_C", T, "silicone_C", Ts, "current_A", I);
+    /* the two-node network behind it (docs/ACTUATOR.md) and R at steady state */
+    if (doc) {
+        json_object_set_new(doc, "steady_resistance_ohm", mf_json_num(r->R_ss));
+        json_object_set_new(doc, "network",
+                            json_pack("{s:o, s:o, s:o, s:o, s:o}", "C1_J_per_K",
+                                      mf_json_num(r->C1), "C2_J_per_K", mf_json_num(r->C2),
+                                      "G12_W_per_K", mf_json_num(r->G12), "H1_W_per_K",
+                                      mf_json_num(r->H1), "H2_W_per_K", mf_json_num(r->H2)));
+    }
+    return doc;
 }
 
 json_t *mf_report_bending_row_json(const mf_bending_row *row, unsigned active)

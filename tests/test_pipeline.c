@@ -14,7 +14,11 @@
 
 #include "matfit/batch.h"
 #include "matfit/fitkind.h"
+#include "matfit/diagnosis.h"
 #include "matfit/forms.h"
+#include "matfit/import.h"
+#include "matfit/json.h"
+#include "matfit/predict.h"
 
 static double truth_num(json_t *t, const char *file, const char *a, const char *b)
 {
@@ -174,9 +178,131 @@ static void test_fitset_messages(void **s)
     assert_true(mf_fitkind_find("ogden") == &mf_fitkind_ogden);
 }
 
+/* The API a binding uses: a dataset from arrays fits as its file does,
+ * options by name (and what a bad one says), the predictions and the
+ * diagnosis as documents, reading options by name. */
+static void test_binding_api(void **s)
+{
+    (void)s;
+    mf_error e = {0};
+    mf_dataset *file = NULL, *arr = NULL;
+    assert_int_equal(mf_dataset_open("datasets/cpla-ref/tma.csv", NULL, 0, &file, &e), MF_OK);
+    const char *names[3];
+    const double *cols[3];
+    size_t nc = 0;
+    for (size_t j = 0; j < mf_dataset_ncols(file); j++)
+        if (mf_dataset_col_is_read(file, j)) {
+            names[nc] = mf_dataset_colname(file, j);
+            cols[nc] = mf_dataset_column(file, names[nc], &e);
+            nc++;
+        }
+    const char *meta[] = {"initial_height_mm=1.7", "rate_C_per_min=5"};
+    assert_int_equal(mf_dataset_from_arrays("<arrays>", "tma", meta, 2, names, cols, nc,
+                                            mf_dataset_rows(file), &arr, &e),
+                     MF_OK);
+    char h1[65];
+    assert_int_equal(mf_dataset_sha256(arr, h1, &e), MF_OK); /* of the arrays, not a file */
+    void *o = mf_fitkind_opts_alloc(&mf_fitkind_tma);
+    const char *path = "<arrays>";
+    mf_fitset *set = NULL;
+    assert_int_equal(mf_fitset_alloc(&mf_fitkind_tma, o, &path, 1, &set, &e), MF_OK);
+    mf_fitset_fit_dataset(set, 0, arr);
+    assert_int_equal(mf_fitset_finish(set, 0, 1), MF_OK);
+    json_t *a = mf_fitset_json(set);
+    mf_fitset *fs = NULL;
+    const char *fp = "datasets/cpla-ref/tma.csv";
+    assert_int_equal(mf_fitset_run(&mf_fitkind_tma, o, &fp, 1, NULL, 0, &fs, &e), MF_OK);
+    json_t *b = mf_fitset_json(fs);
+    assert_true(json_equal(json_object_get(a, "cte_below_per_C"),
+                           json_object_get(b, "cte_below_per_C")));
+    json_t *fig = mf_fitset_figure(set, 0);
+    assert_non_null(fig);
+    assert_int_equal(json_array_size(json_object_get(fig, "series")), 2);
+    assert_int_equal(json_array_size(json_object_get(json_array_get(json_object_get(fig, "series"), 0), "x")),
+                     mf_dataset_rows(file));
+    json_decref(fig);
+    char *txt = mf_fitset_report_text(set);
+    assert_non_null(strstr(txt, "CTE"));
+    mf_free(txt);
+    json_decref(a);
+    json_decref(b);
+    mf_fitset_free(fs);
+    mf_fitset_free(set);
+    /* a bad row of arrays: located by its row */
+    double bad[3] = {30, NAN, 32};
+    const double *bc[1] = {bad};
+    const char *bn[1] = {"temperature_C"};
+    assert_int_equal(mf_dataset_from_arrays("<a>", "tma", meta, 2, bn, bc, 1, 3, &arr, &e),
+                     MF_EINPUT);
+    assert_non_null(strstr(e.msg, "<a>:2:"));
+    assert_int_equal(mf_dataset_from_arrays("<a>", "nonesuch", NULL, 0, bn, bc, 1, 3, &arr, &e),
+                     MF_EINPUT);
+    /* options by name */
+    assert_int_equal(mf_fitkind_opts_set(&mf_fitkind_tma, o, "break", "50", &e), MF_OK);
+    assert_true(((mf_tma_options *)o)->break_guess_C == 50);
+    assert_int_equal(mf_fitkind_opts_set(&mf_fitkind_tma, o, "break", "5x", &e), MF_EINVAL);
+    assert_non_null(strstr(e.msg, "option 'break' takes a number"));
+    assert_int_equal(mf_fitkind_opts_set(&mf_fitkind_tma, o, "nope", "1", &e), MF_EINVAL);
+    assert_non_null(strstr(e.msg, "tma has no option 'nope' (it takes: break)"));
+    mf_fitkind_opts_free(&mf_fitkind_tma, o);
+    void *d = mf_fitkind_opts_alloc(&mf_fitkind_dsc);
+    assert_int_equal(mf_fitkind_opts_set(&mf_fitkind_dsc, d, "tg-before", "40:50", &e), MF_OK);
+    assert_true(((mf_dsc_options *)d)->tg_before[1] == 50);
+    assert_int_equal(mf_fitkind_opts_set(&mf_fitkind_dsc, d, "tg-before", "50:40", &e),
+                     MF_EINVAL);
+    assert_int_equal(mf_fitkind_opts_set(&mf_fitkind_dsc, d, "filler-fraction", "1", &e),
+                     MF_EINVAL);
+    mf_fitkind_opts_free(&mf_fitkind_dsc, d);
+    /* reading options by name */
+    mf_read_config *rc = mf_read_config_alloc();
+    assert_int_equal(mf_read_config_set(rc, "meta", "mass_mg=8", &e), MF_OK);
+    assert_int_equal(mf_read_config_set(rc, "meta", "rate_C_per_min=10", &e), MF_OK);
+    assert_int_equal(mf_read_config_opts(rc)->nmeta, 2);
+    assert_int_equal(mf_read_config_set(rc, "delimiter", "xx", &e), MF_EINVAL);
+    assert_int_equal(mf_read_config_set(rc, "kind", "dsc", &e), MF_OK);
+    assert_string_equal(mf_read_config_opts(rc)->kind, "dsc");
+    mf_read_config_free(rc);
+    /* predictions: lists without a cap, a bad one refused whole */
+    mf_predict_options *po = mf_predict_options_alloc("bending", &e);
+    assert_non_null(po);
+    assert_int_equal(mf_predict_set(po, "pressure", "1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,"
+                                                    "17,18,19,20,21,22,23,24,25,26,27,28,29,30,"
+                                                    "31,32,33,34,35", &e),
+                     MF_OK);
+    assert_int_equal(po->np, 35);
+    assert_int_equal(mf_predict_set(po, "active", "none,13", &e), MF_OK);
+    assert_int_equal(po->na, 2);
+    assert_int_equal(po->active[1], 5);
+    assert_int_equal(mf_predict_set(po, "active", "4", &e), MF_EINVAL);
+    assert_int_equal(po->na, 2);
+    assert_int_equal(mf_predict_set(po, "pressure", "1,,2", &e), MF_EINVAL);
+    assert_int_equal(po->np, 35);
+    mf_predict_options_free(po);
+    assert_null(mf_predict_options_alloc("wobble", &e));
+    assert_non_null(strstr(e.msg, "unknown model 'wobble'"));
+    /* the diagnosis of a Joule recording, its document and figure */
+    mf_dataset *j = NULL;
+    mf_diagnosis *dg = NULL;
+    assert_int_equal(mf_dataset_open("datasets/cpla-ref/joule_50mA_1.csv", NULL, 0, &j, &e),
+                     MF_OK);
+    assert_int_equal(mf_diagnosis_run(j, NULL, 0, &dg, &e), MF_OK);
+    json_t *dj = mf_diagnosis_json(dg, j);
+    assert_string_equal(json_string_value(json_object_get(dj, "verdict")), "none");
+    json_decref(dj);
+    json_t *df = mf_diagnosis_figure(dg);
+    assert_non_null(json_object_get(df, "regions"));
+    json_decref(df);
+    mf_diagnosis_free(dg);
+    assert_int_equal(mf_diagnosis_run(file, NULL, 0, &dg, &e), MF_OK); /* a TMA run */
+    mf_diagnosis_free(dg);
+    mf_dataset_free(j);
+    mf_dataset_free(file);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_binding_api),
         cmocka_unit_test(test_reference_batch_truth),
         cmocka_unit_test(test_fitset_messages),
     };

@@ -135,4 +135,28 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
                   mf_error *err);
 void mf_batch_result_free(mf_batch_result *r);
 
+/* ---- for a program that does not share these structs (a binding) ----- */
+
+/* Options with the batch's defaults (mf_batch_options_free); NULL when out
+ * of memory. */
+mf_batch_options *mf_batch_options_alloc(void);
+void mf_batch_options_free(mf_batch_options *o);
+/* Sets an option by name: "out", "material", "batch", "only",
+ * "default-material" (the strings are the caller's, read by mf_batch_run,
+ * not copied), "filler-fraction", "threads" (0, 1 or 2), and the flags
+ * "reports", "json", "diagnose", "actuator" ("0" or "1").  MF_EINVAL with
+ * err naming the option. */
+int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
+                         mf_error *err);
+/* The reading options of every file (the caller's, e.g. an
+ * mf_read_config's; NULL: none). */
+void mf_batch_options_set_read(mf_batch_options *o, const mf_read_opts *ro);
+/* The parameter file the run built (owned by r), NULL when none. */
+const mf_params *mf_batch_result_params(const mf_batch_result *r);
+/* {ok, params_path, jobs: [{kind, ran, ok, status, message, files: [{path,
+ * ok, skipped, message}]}], diagnoses: [{path, verdict, message}],
+ * actuator_ran, actuator_note, message}: a new reference, NULL when out
+ * of memory. */
+json_t *mf_batch_result_json(const mf_batch_result *r);
+
 #endif

@@ -91,6 +91,27 @@ int mf_dataset_check_increasing(const mf_dataset *ds, const char *name,
 int mf_dataset_check_rising(const mf_dataset *ds, const char *name,
                             const double *v, const char *what, mf_error *err);
 
+/* ---- datasets made and described by a program ---------------------- */
+
+/* A dataset from columns in memory, as if read from a contract file of
+ * that test kind: meta[0..nmeta) are "key=value" strings (the file's
+ * '# key = value' lines), cols[j] the nrows values of the column named
+ * names[j] (canonical, e.g. "temperature_C"; copied).  The kind's checks
+ * of the contract reader apply; a message names `name` and, for a row,
+ * its 1-based row number as the line.  *out is the caller's
+ * (mf_dataset_free); on error it is untouched. */
+int mf_dataset_from_arrays(const char *name, const char *kind, const char *const *meta,
+                           size_t nmeta, const char *const *names,
+                           const double *const *cols, size_t ncols, size_t nrows,
+                           mf_dataset **out, mf_error *err);
+
+/* What ds is: {file, test, rows, header_line, metadata, columns: [{name,
+ * read, min, max}], source (an export's format, encoding, mapping and
+ * segments)} -- `matfit info --json`.  A new reference (json_t from
+ * <jansson.h>), NULL when out of memory. */
+struct json_t;
+struct json_t *mf_dataset_describe(mf_dataset *ds);
+
 /* The kinds of FORMATS.md v1, for `matfit info` and the batch runner. */
 size_t mf_kind_count(void);
 const char *mf_kind_name(size_t i);

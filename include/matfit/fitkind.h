@@ -55,6 +55,20 @@ typedef struct mf_fitkind {
      * naming its file where the fit is per file), to out. */
     void (*warnings)(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
                      mf_warnings *out);
+    /* Sets the option of that name (the CLI's long option without "--",
+     * e.g. "filler-fraction") from its text; a flag takes NULL or "1".
+     * MF_OK, or MF_EINVAL with a message naming the option. */
+    int (*set)(void *opts, const char *name, const char *value, mf_error *err);
+    /* The names set takes, separated by spaces. */
+    const char *options;
+    /* Optional: the figure of file i of the set (its data, the fitted
+     * curve over it and the residuals) as a JSON document (see
+     * mf_fitset_figure). */
+    json_t *(*figure)(void *const *res, mf_dataset *const *ds, size_t n, size_t i,
+                      void *opts);
+    /* Optional: what the kind takes from a parameter file (Joule: R(T) and
+     * Tg; modulus: Tg), into options made by mf_fitkind_opts_alloc. */
+    int (*from_params)(void *opts, const mf_params *P, mf_error *err);
 } mf_fitkind;
 
 /* The kinds, in the batch's order; NULL-terminated. */
@@ -67,6 +81,15 @@ const mf_fitkind *mf_fitkind_find(const char *name);
  * caller frees them with mf_fitkind_opts_free.  NULL when out of memory. */
 void *mf_fitkind_opts_alloc(const mf_fitkind *k);
 void mf_fitkind_opts_free(const mf_fitkind *k, void *opts);
+/* What the kind takes from the parameter file P (k->from_params; P is
+ * the caller's and must outlive opts), into opts from mf_fitkind_opts_alloc;
+ * MF_OK where the kind takes nothing. */
+int mf_fitkind_opts_params(const mf_fitkind *k, void *opts, const mf_params *P,
+                           mf_error *err);
+/* Sets a kind's option by its CLI name (k->set); MF_EINVAL with err set
+ * for an unknown name or a value it does not take, opts then unchanged. */
+int mf_fitkind_opts_set(const mf_fitkind *k, void *opts, const char *name, const char *value,
+                        mf_error *err);
 
 /* ---- the options the kinds take beyond their fit's own --------------- */
 
@@ -155,6 +178,9 @@ int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, siz
 int mf_fitset_alloc(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
                     mf_fitset **out, mf_error *err);
 void mf_fitset_run_file(mf_fitset *s, size_t i, const mf_read_opts *ro);
+/* Instead of reading file i: fits ds (made by the caller, e.g.
+ * mf_dataset_from_arrays; the set takes it and frees it). */
+void mf_fitset_fit_dataset(mf_fitset *s, size_t i, mf_dataset *ds);
 int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine);
 int mf_fitset_combine(mf_fitset *s);
 
@@ -162,11 +188,25 @@ int mf_fitset_combine(mf_fitset *s);
 json_t *mf_fitset_json(const mf_fitset *s);
 /* The set's text report to fp (each file's, or the kind's report_all). */
 void mf_fitset_report(const mf_fitset *s, FILE *fp);
+/* The same as text, malloc'd, the caller's (mf_free); NULL out of memory. */
+char *mf_fitset_report_text(const mf_fitset *s);
+/* The figure of the set's file i (0 <= i < nread): {"title", "x": {label},
+ * "y": {label, log}, "series": [{name, kind: "points"|"line", x: [..],
+ * y: [..]}], "residual": {label, series: [..]}} -- what the data were
+ * and what the fit made of them, for a plot.  A new reference; NULL when
+ * the kind draws none, i has no result, or out of memory. */
+json_t *mf_fitset_figure(const mf_fitset *s, size_t i);
 /* Adds the set's quantities to P, with the files' provenance.  Only for a
  * set without failures (MF_EINVAL otherwise). */
 int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err);
 /* Appends the set's warnings to out (the kind's warnings callback). */
 void mf_fitset_warnings(const mf_fitset *s, mf_warnings *out);
+/* The same as a JSON array of {severity, quantity, message}. */
+json_t *mf_fitset_warnings_json(const mf_fitset *s);
+/* What happened to each file: {ok, message (the set's own failure, "" when
+ * none), files: [{path, ok, skipped, message}]} -- a new reference, NULL
+ * when out of memory. */
+json_t *mf_fitset_status_json(const mf_fitset *s);
 void mf_fitset_free(mf_fitset *s);
 
 #endif

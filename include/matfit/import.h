@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 #include "matfit/dataset.h"
+#include "matfit/error.h"
 
 /* What the user supplies (the --kind, --meta, --map, --delimiter, --decimal
  * and --segment options); every field may be left zero.  The strings are
@@ -35,6 +36,20 @@ typedef struct mf_read_opts {
     int no_sidecar;            /* do not read FILE.meta */
     size_t max_bytes;          /* 0: MF_READ_MAX_BYTES; a larger file is refused */
 } mf_read_opts;
+
+/* Reading options that own their strings, set by the CLI's option names
+ * (without "--"): "kind", "meta" and "map" (repeatable: each call adds
+ * one), "delimiter", "decimal", "segment", "no-sidecar" (a flag: NULL or
+ * "1"), "max-bytes".  mf_read_config_alloc: NULL when out of memory;
+ * mf_read_config_set: MF_OK, or MF_EINVAL with the option and what it
+ * takes in err (c unchanged); mf_read_config_opts: the options, valid
+ * until c is changed or freed. */
+typedef struct mf_read_config mf_read_config;
+#define MF_READ_OPTIONS "kind meta map delimiter decimal segment no-sidecar max-bytes"
+mf_read_config *mf_read_config_alloc(void);
+void mf_read_config_free(mf_read_config *c);
+int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err);
+const mf_read_opts *mf_read_config_opts(const mf_read_config *c);
 
 /* The largest raw file read unless mf_read_opts.max_bytes says otherwise
  * (--max-bytes): a runaway file (a device, a log left running) is refused,

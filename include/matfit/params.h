@@ -103,6 +103,15 @@ int mf_quantity_eval(const mf_quantity *q, double x, double *y, mf_error *err);
  * no covariance is stored). */
 double mf_quantity_eval_se(const mf_quantity *q, double x);
 
+/* The quantity `name` of P at x: *y its value, *se (may be NULL) its
+ * standard error (NAN where not estimated), *outside (may be NULL) set
+ * when x lies beyond the range the function was fitted on.  MF_EINPUT
+ * when P has no such quantity (err names it), or mf_quantity_eval's. */
+int mf_params_eval(const mf_params *P, const char *name, double x, double *y, double *se,
+                   int *outside, mf_error *err);
+
+/* Writes P to path atomically (a temporary file renamed): the previous
+ * file stays whole on error; MF_EIO with err naming the path. */
 int mf_params_write(const mf_params *P, const char *path, mf_error *err);
 /* Serialised text (caller frees). */
 char *mf_params_dumps(const mf_params *P);

@@ -1,0 +1,39 @@
+/* matfit — the diagnosis of one recording, whatever its kind: a Joule
+ * heating recording against the lumped Eq. (2), a TMA run against its
+ * segmented fit (matfit/diagnose.h has the machinery), with its document
+ * and its figure, for the CLI, the batch and a binding alike. */
+#ifndef MATFIT_DIAGNOSIS_H
+#define MATFIT_DIAGNOSIS_H
+
+#include <jansson.h>
+
+#include "matfit/dataset.h"
+#include "matfit/diagnose.h"
+#include "matfit/params.h"
+
+typedef struct mf_diagnosis {
+    mf_diag_model m;        /* the base model behind the verdict */
+    mf_diag_result *r;      /* the verdict, regions, candidates (owned) */
+    mf_diag_joule *joule;   /* owned; NULL for a TMA run */
+    mf_diag_tma *tma;       /* owned; NULL for a Joule recording */
+} mf_diagnosis;
+
+/* Diagnoses ds (test = joule or tma; ds must outlive *out): with P (may
+ * be NULL) a Joule recording's R(T) comes from the parameter file and,
+ * unless recalibrate, the base parameters are its simulation.  *out is the
+ * caller's (mf_diagnosis_free); on error NULL and err names the file. */
+int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate, mf_diagnosis **out,
+                     mf_error *err);
+void mf_diagnosis_free(mf_diagnosis *d);
+
+/* `matfit diagnose --json`'s document of d, "file" set to ds's path; a new
+ * reference, NULL when out of memory. */
+json_t *mf_diagnosis_json(const mf_diagnosis *d, const mf_dataset *ds);
+/* Its text report, malloc'd (mf_free); NULL when out of memory. */
+char *mf_diagnosis_text(const mf_diagnosis *d);
+/* Its figure (the mf_fitset_figure document): the recording, the base
+ * model and the model with the mechanism, the base residual below, the
+ * located regions in "regions": [[from, to], ...]. */
+json_t *mf_diagnosis_figure(const mf_diagnosis *d);
+
+#endif

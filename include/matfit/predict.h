@@ -1,0 +1,73 @@
+/* matfit — the actuator model's predictions as documents: what
+ * `matfit predict heating|bending|lock --json` prints, for the CLI, the
+ * batch and a binding alike (the model itself: matfit/actuator.h).
+ *
+ * Options are set by the CLI's names (mf_predict_set), so a program and
+ * the command line say the same thing the same way.  Nothing prints.
+ */
+#ifndef MATFIT_PREDICT_H
+#define MATFIT_PREDICT_H
+
+#include <jansson.h>
+#include <stddef.h>
+
+#include "matfit/actuator.h"
+#include "matfit/error.h"
+#include "matfit/import.h"
+#include "matfit/params.h"
+
+enum { MF_PREDICT_HEATING = 0, MF_PREDICT_BENDING, MF_PREDICT_LOCK };
+
+typedef struct mf_predict_options {
+    int what;                  /* MF_PREDICT_* */
+    mf_heating_options ho;     /* heating: drive, times */
+    int bare;                  /* heating: a bare sample of sample_mm */
+    double sample_mm[3];       /* L, W, t */
+    int sweep;                 /* heating: cooling time against thickness */
+    double sweep_mm[3];        /* from, to, step */
+    size_t np;
+    double *pressure;          /* [np] in the unit below (owned) */
+    double unit_Pa;            /* Pa per pressure unit (psi by default) */
+    size_t na;
+    unsigned *active;          /* [na] hinge sets (bit i: hinge i+1; owned) */
+    mf_bending_options bo;
+    double tolerance_deg;      /* lock: NAN: the geometry's */
+    char *compare;             /* bending: a recording to compare with (owned) */
+} mf_predict_options;
+
+/* The names mf_predict_set takes, separated by spaces. */
+#define MF_PREDICT_OPTIONS                                                                 \
+    "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
+    "nonlinear hinge-temperature tolerance compare"
+
+/* The defaults of `matfit predict what` ("heating", "bending" or "lock");
+ * MF_EINVAL for another word, MF_ENOMEM.  Clear with mf_predict_options_clear. */
+int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *err);
+void mf_predict_options_clear(mf_predict_options *o);
+/* The same on the heap, for a program that does not share the struct:
+ * NULL with err set (unknown what, out of memory); freed (and cleared)
+ * by mf_predict_options_free (NULL is allowed). */
+mf_predict_options *mf_predict_options_alloc(const char *what, mf_error *err);
+void mf_predict_options_free(mf_predict_options *o);
+/* Sets an option by its CLI name from its text (a flag takes NULL or "1");
+ * MF_EINVAL with err naming the option, o then unchanged. */
+int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
+                   mf_error *err);
+
+/* The model on m and a as o asks, as a document: heating {steady_C, ...,
+ * time_s, temperature_C, silicone_C, current_A} (or a thickness sweep),
+ * bending {hinge_temperature_C, silicone, rows[], comparison}, lock {...}.
+ * ro reads the comparison's recording (may be NULL).  *doc is a new
+ * reference; on error NULL and err names the cause. */
+int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predict_options *o,
+                    const mf_read_opts *ro, json_t **doc, mf_error *err);
+
+/* The same from a parameter file: P's materials for the actuator of
+ * geometry (a JSON file, docs/ACTUATOR.md; NULL: the paper's), the
+ * quantities P lacks and the model assumed named in assumed[nassumed]
+ * ("" when none; may be NULL). */
+int mf_predict_params_json(const mf_params *P, const char *geometry,
+                           const mf_predict_options *o, const mf_read_opts *ro,
+                           json_t **doc, char *assumed, size_t nassumed, mf_error *err);
+
+#endif

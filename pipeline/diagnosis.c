@@ -1,0 +1,90 @@
+/* The diagnosis of one recording (include/matfit/diagnosis.h): the model
+ * its kind calls for, the verdict, its document, text and figure. */
+#include "matfit/diagnosis.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/memtext.h"
+#include "matfit/report_diagnose.h"
+#include "kind.h"
+
+int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate, mf_diagnosis **out,
+                     mf_error *err)
+{
+    *out = NULL;
+    const char *kind = mf_dataset_kind(ds);
+    int tma = strcmp(kind, "tma") == 0;
+    if (!tma && strcmp(kind, "joule") != 0)
+        return mf_fail(err, MF_EINPUT, "%s: test = %s; a diagnosis takes joule recordings and "
+                       "tma runs", mf_dataset_path(ds), kind);
+    mf_diagnosis *d = calloc(1, sizeof *d);
+    if (!d)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
+    int rc = tma ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
+                 : mf_diag_joule_alloc(ds, P, recalibrate, &d->joule, &d->m, err);
+    if (rc == MF_OK)
+        rc = mf_diagnose(&d->m, &d->r, err);
+    if (rc != MF_OK) {
+        mf_diagnosis_free(d);
+        return mf_error_at(err, mf_dataset_path(ds));
+    }
+    *out = d;
+    return MF_OK;
+}
+
+void mf_diagnosis_free(mf_diagnosis *d)
+{
+    if (!d)
+        return;
+    mf_diag_result_free(d->r);
+    mf_diag_joule_free(d->joule);
+    mf_diag_tma_free(d->tma);
+    free(d);
+}
+
+json_t *mf_diagnosis_json(const mf_diagnosis *d, const mf_dataset *ds)
+{
+    json_t *doc = mf_report_diagnose_json(&d->m, d->r);
+    if (doc)
+        json_object_set_new(doc, "file", json_string(mf_dataset_path(ds)));
+    return doc;
+}
+
+static void write_report(FILE *fp, const void *ctx)
+{
+    const mf_diagnosis *d = ctx;
+    mf_report_diagnose(fp, &d->m, d->r);
+}
+
+char *mf_diagnosis_text(const mf_diagnosis *d) { return mf_memtext(write_report, d); }
+
+json_t *mf_diagnosis_figure(const mf_diagnosis *d)
+{
+    const mf_diag_result *r = d->r;
+    size_t n = d->m.n;
+    double *res = malloc((n ? n : 1) * sizeof *res);
+    if (!res)
+        return NULL;
+    for (size_t k = 0; k < n; k++)
+        res[k] = d->m.y[k] - r->model_base[k];
+    char title[160], ylabel[64];
+    snprintf(title, sizeof title, "Diagnosis: %s", r->verdict);
+    snprintf(ylabel, sizeof ylabel, "recorded (%s)", d->m.unit ? d->m.unit : "");
+    json_t *f = mf_fig_new(title, d->tma ? "temperature (degC)" : "time (s)", ylabel, 0);
+    mf_fig_add(f, "recording", "points", d->m.t, d->m.y, n, 1, 1);
+    mf_fig_add(f, "base model", "line", d->m.t, r->model_base, n, 1, 1);
+    if (r->best >= 0)
+        mf_fig_add(f, "with the mechanism", "line", d->m.t, r->model_best, n, 1, 1);
+    mf_fig_residual(f, "recording - base model", "residual", d->m.t, res, n, 1, 1);
+    free(res);
+    json_t *reg = json_array();
+    for (size_t k = 0; reg && k < r->nregions; k++)
+        json_array_append_new(reg, json_pack("[f, f]", r->region_from[k], r->region_to[k]));
+    if (f)
+        json_object_set_new(f, "regions", reg);
+    else
+        json_decref(reg);
+    return f;
+}

@@ -1,0 +1,323 @@
+/* The actuator model's predictions as documents (include/matfit/predict.h):
+ * the options by their CLI names, the runs, the JSON of `matfit predict`. */
+#include "matfit/predict.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/constants.h"
+#include "matfit/guard.h"
+#include "matfit/report.h"
+#include "matfit/report_actuator.h"
+#include "kind.h"
+
+int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *err)
+{
+    memset(o, 0, sizeof *o);
+    /* `matfit predict`'s defaults: 12 V for 180 s of a 1200 s history;
+     * bending at 4-24 psi with each hinge and all three heated; locking at
+     * 24 psi with all three */
+    o->ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
+    o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0};
+    o->unit_Pa = MF_PA_PER_PSI;
+    o->tolerance_deg = NAN;
+    static const double psi[] = {4, 8, 12, 16, 18, 20, 24};
+    static const unsigned sets[] = {1, 2, 4, 7};
+    if (!what || (strcmp(what, "heating") && strcmp(what, "bending") && strcmp(what, "lock")))
+        return mf_fail(err, MF_EINVAL, "unknown model '%s'; expected heating, bending or lock",
+                       what ? what : "");
+    o->what = what[0] == 'h' ? MF_PREDICT_HEATING
+              : what[0] == 'b' ? MF_PREDICT_BENDING : MF_PREDICT_LOCK;
+    int lock = o->what == MF_PREDICT_LOCK;
+    o->np = lock ? 1 : sizeof psi / sizeof psi[0];
+    o->na = lock ? 1 : sizeof sets / sizeof sets[0];
+    o->pressure = malloc(o->np * sizeof *o->pressure);
+    o->active = malloc(o->na * sizeof *o->active);
+    if (!o->pressure || !o->active) {
+        mf_predict_options_clear(o);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    if (lock) {
+        o->pressure[0] = 24;
+        o->active[0] = 7;
+    } else {
+        memcpy(o->pressure, psi, sizeof psi);
+        memcpy(o->active, sets, sizeof sets);
+    }
+    return MF_OK;
+}
+
+void mf_predict_options_clear(mf_predict_options *o)
+{
+    free(o->pressure);
+    free(o->active);
+    free(o->compare);
+    o->pressure = NULL;
+    o->active = NULL;
+    o->compare = NULL;
+    o->np = o->na = 0;
+}
+
+mf_predict_options *mf_predict_options_alloc(const char *what, mf_error *err)
+{
+    mf_predict_options *o = malloc(sizeof *o);
+    if (!o) {
+        mf_fail(err, MF_ENOMEM, "out of memory");
+        return NULL;
+    }
+    if (mf_predict_options_init(o, what, err) != MF_OK) {
+        free(o);
+        return NULL;
+    }
+    return o;
+}
+
+void mf_predict_options_free(mf_predict_options *o)
+{
+    if (!o)
+        return;
+    mf_predict_options_clear(o);
+    free(o);
+}
+
+/* "a,b,c" into a new array of numbers (or hinge sets); -1 when malformed. */
+static long parse_list(const char *s, int sets, void **out)
+{
+    size_t n = 1, k = 0;
+    for (const char *p = s; *p; p++)
+        n += *p == ',';
+    double *v = sets ? NULL : malloc(n * sizeof *v);
+    unsigned *a = sets ? malloc(n * sizeof *a) : NULL;
+    if (!v && !a)
+        return -2;
+    for (const char *p = s;; k++) {
+        size_t len = strcspn(p, ",");
+        char *end;
+        if (len == 0 || (sets ? mf_hinge_set_parse(p, len, &a[k]) != MF_OK
+                              : ((v[k] = strtod(p, &end)), end != p + len || !isfinite(v[k])))) {
+            free(v);
+            free(a);
+            return -1;
+        }
+        p += len;
+        if (!*p++)
+            break;
+    }
+    *out = sets ? (void *)a : (void *)v;
+    return (long)n;
+}
+
+static int positive(const char *name, const char *value, double *out, mf_error *err)
+{
+    double v;
+    if (mf_opt_number(name, value, 1, 0, &v, err) != MF_OK || !(v > 0))
+        return mf_fail(err, MF_EINVAL, "option '%s' takes a positive number, not '%s'", name,
+                       value ? value : "");
+    *out = v;
+    return MF_OK;
+}
+
+int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
+                   mf_error *err)
+{
+    const char *v = value ? value : "";
+    double x[3];
+    int w;
+    if (strcmp(name, "voltage") == 0 || strcmp(name, "current") == 0) {
+        if (positive(name, value, &x[0], err) != MF_OK)
+            return MF_EINVAL;
+        o->ho.drive = name[0] == 'v' ? MF_DRIVE_VOLTAGE : MF_DRIVE_CURRENT;
+        o->ho.value = x[0];
+        if (name[0] == 'v')
+            o->bo.drive_V = x[0];
+    } else if (strcmp(name, "on") == 0) {
+        if (mf_opt_number(name, value, 0, HUGE_VAL, &o->ho.t_on, err) != MF_OK)
+            return MF_EINVAL;
+    } else if (strcmp(name, "duration") == 0) {
+        return positive(name, value, &o->ho.t_end, err);
+    } else if (strcmp(name, "dt") == 0) {
+        return positive(name, value, &o->ho.dt, err);
+    } else if (strcmp(name, "stop-at-tg") == 0 || strcmp(name, "nonlinear") == 0) {
+        w = 1;
+        if (value && mf_opt_word(name, value, "0|1", &w, err) != MF_OK)
+            return MF_EINVAL;
+        *(name[0] == 's' ? &o->ho.stop_at_tg : &o->bo.nonlinear) = w;
+    } else if (strcmp(name, "sample") == 0) {
+        if (sscanf(v, "%lfx%lfx%lf", &x[0], &x[1], &x[2]) != 3 ||
+            !(x[0] > 0 && x[1] > 0 && x[2] > 0))
+            return mf_fail(err, MF_EINVAL, "option 'sample' takes LxWxT in mm, e.g. 10x10x2, "
+                           "not '%s'", v);
+        memcpy(o->sample_mm, x, sizeof x);
+        o->bare = 1;
+    } else if (strcmp(name, "sweep") == 0) {
+        if (sscanf(v, "thickness=%lf:%lf:%lf", &x[0], &x[1], &x[2]) != 3 ||
+            !(x[0] > 0 && x[1] >= x[0] && x[2] > 0))
+            return mf_fail(err, MF_EINVAL, "option 'sweep' takes thickness=A:B:STEP in mm, "
+                           "not '%s'", v);
+        memcpy(o->sweep_mm, x, sizeof x);
+        o->sweep = 1;
+    } else if (strcmp(name, "pressure") == 0 || strcmp(name, "active") == 0) {
+        int sets = name[0] == 'a';
+        void *arr = NULL;
+        long n = parse_list(v, sets, &arr);
+        if (n == -2)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        if (n < 1)
+            return sets ? mf_fail(err, MF_EINVAL, "option 'active' takes hinge digits 1-%d or "
+                                  "none, separated by commas, not '%s'", MF_HINGES, v)
+                        : mf_fail(err, MF_EINVAL, "option 'pressure' takes numbers separated "
+                                  "by commas, not '%s'", v);
+        if (sets) {
+            free(o->active);
+            o->active = arr;
+            o->na = (size_t)n;
+        } else {
+            free(o->pressure);
+            o->pressure = arr;
+            o->np = (size_t)n;
+        }
+    } else if (strcmp(name, "unit") == 0) {
+        if (mf_opt_word(name, value, "psi|kPa", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->unit_Pa = w == 0 ? MF_PA_PER_PSI : 1000;
+    } else if (strcmp(name, "hinge-temperature") == 0) {
+        return mf_opt_number(name, value, 1, 0, &o->bo.hinge_T_C, err);
+    } else if (strcmp(name, "tolerance") == 0) {
+        return positive(name, value, &o->tolerance_deg, err);
+    } else if (strcmp(name, "compare") == 0) {
+        char *c = strdup(v);
+        if (!c)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        free(o->compare);
+        o->compare = c;
+    } else
+        return mf_opt_unknown("predict", name, MF_PREDICT_OPTIONS, err);
+    return MF_OK;
+}
+
+/* Cooling from Tg against the bare sample's thickness (the paper's
+ * Figure 11): heated to Tg at a current that gets there, then cooled. */
+static json_t *sweep_json(const mf_materials *m, const mf_actuator *a,
+                          const mf_predict_options *o, mf_error *err)
+{
+    mf_hinge_geom g = {10, 10, 2, 0};
+    if (o->bare)
+        g = (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0};
+    json_t *rows = json_array();
+    for (double t = o->sweep_mm[0]; rows && t <= o->sweep_mm[1] + 1e-9; t += o->sweep_mm[2]) {
+        g.t_mm = t;
+        mf_heating_options ho = {MF_DRIVE_CURRENT, 0.2, 1e6, 5000, 0.25, 1};
+        mf_heating_result *r = NULL;
+        if (mf_heating_run(m, a, &g, &ho, &r, err) != MF_OK) {
+            json_decref(rows);
+            return NULL;
+        }
+        json_array_append_new(rows, json_pack("{s:f, s:o}", "thickness_mm", t,
+                                              "cooling_time_s",
+                                              mf_json_num(r->cooling_time_s)));
+        mf_heating_result_free(r);
+    }
+    return rows ? json_pack("{s:s, s:o}", "sweep", "thickness", "rows", rows) : NULL;
+}
+
+static json_t *heating_json(const mf_materials *m, const mf_actuator *a,
+                            const mf_predict_options *o, mf_error *err)
+{
+    if (o->sweep)
+        return sweep_json(m, a, o, err);
+    mf_hinge_geom g;
+    mf_hinge_of_actuator(a, &g);
+    if (o->bare)
+        g = (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0};
+    mf_heating_result *r = NULL;
+    if (mf_heating_run(m, a, &g, &o->ho, &r, err) != MF_OK)
+        return NULL;
+    json_t *doc = mf_report_heating_json(r, m, &g, &o->ho);
+    mf_heating_result_free(r);
+    return doc;
+}
+
+static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
+                            const mf_predict_options *o, const mf_read_opts *ro,
+                            mf_error *err)
+{
+    json_t *rows = json_array();
+    for (size_t i = 0; rows && i < o->na; i++)
+        for (size_t q = 0; q < o->np; q++) {
+            mf_bending_row row;
+            if (mf_bending_predict(m, a, &o->bo, o->pressure[q] * o->unit_Pa, o->active[i],
+                                   &row, err) != MF_OK) {
+                json_decref(rows);
+                return NULL;
+            }
+            json_array_append_new(rows, mf_report_bending_row_json(&row, o->active[i]));
+        }
+    json_t *doc = rows ? mf_report_bending_json(mf_hinge_temperature(m, a, &o->bo),
+                                                o->bo.nonlinear, rows)
+                       : NULL;
+    if (doc && o->compare) {
+        mf_dataset *ds = NULL;
+        mf_bending_comparison *c = NULL;
+        int rc = mf_dataset_open(o->compare, ro, 0, &ds, err);
+        if (rc == MF_OK && (rc = mf_bending_compare(m, a, &o->bo, ds, &c, err)) == MF_OK)
+            json_object_set_new(doc, "comparison", mf_report_comparison_json(c, o->compare));
+        mf_bending_comparison_free(c);
+        mf_dataset_free(ds);
+        if (rc != MF_OK) {
+            json_decref(doc);
+            return NULL;
+        }
+    }
+    return doc;
+}
+
+static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
+                         const mf_predict_options *o, mf_error *err)
+{
+    mf_actuator a = *a0;
+    if (isfinite(o->tolerance_deg))
+        a.lock_tolerance_deg = o->tolerance_deg;
+    double p = o->pressure[0] * o->unit_Pa;
+    mf_lock_result r;
+    if (mf_lock_predict(m, &a, &o->bo, p, o->active[0], &r, err) != MF_OK)
+        return NULL;
+    return mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg);
+}
+
+int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predict_options *o,
+                    const mf_read_opts *ro, json_t **doc, mf_error *err)
+{
+    mf_error e = {0};
+    json_t *d = NULL;
+    *doc = NULL;
+    if (!o->np || !o->na)
+        return mf_fail(err, MF_EINVAL, "predict: no pressure or no hinge set given");
+    MF_GUARD_BEGIN;
+    d = o->what == MF_PREDICT_HEATING ? heating_json(m, a, o, &e)
+        : o->what == MF_PREDICT_BENDING ? bending_json(m, a, o, ro, &e)
+                                        : lock_json(m, a, o, &e);
+    MF_GUARD_END;
+    if (!d)
+        return mf_fail(err, e.code ? e.code : MF_ENOMEM, "%s",
+                       e.msg[0] ? e.msg : "predict: out of memory");
+    *doc = d;
+    return MF_OK;
+}
+
+int mf_predict_params_json(const mf_params *P, const char *geometry,
+                           const mf_predict_options *o, const mf_read_opts *ro,
+                           json_t **doc, char *assumed, size_t nassumed, mf_error *err)
+{
+    mf_actuator a;
+    mf_materials m;
+    *doc = NULL;
+    mf_actuator_default(&a);
+    if ((geometry && mf_actuator_load(geometry, &a, err) != MF_OK) ||
+        mf_materials_from_params(P, &a, &m, err) != MF_OK)
+        return err ? err->code : MF_EINPUT;
+    if (assumed && nassumed)
+        snprintf(assumed, nassumed, "%s", m.assumed);
+    return mf_predict_json(&m, &a, o, ro, doc, err);
+}

@@ -1,0 +1,27 @@
+"""matfit for Python: the C library in-process (ctypes over libmatfit.so),
+numpy in and out.
+
+    import matfit
+    r = matfit.dsc("dsc.csv")             # or arrays: matfit.dsc({...}, meta={...})
+    r.tg["midpoint_C"], r.params["tg_dsc"], r.to_dict()   # == matfit dsc --json
+    b = matfit.batch("datasets/cpla-ref"); b.save("params.json")
+    h = matfit.predict.heating(b.params, voltage=12); h.temperature_C
+
+Errors are exceptions carrying the file, the line and the library's
+message (InputError is a ValueError); nothing prints.
+"""
+from . import _lib
+from .errors import MatfitError, InputError, MatfitIOError, ConvergenceError
+from .dataset import Dataset, read, dataset
+from .params import Param, ParamSet, load_params
+from .fits import FitResult, fit, dsc, tma, modulus, ogden, resistivity, joule
+from .batch import Batch, batch
+from .diagnose import Diagnosis, diagnose
+from . import predict
+
+__version__ = _lib.lib.mf_version().decode()
+
+__all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Dataset",
+           "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
+           "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
+           "diagnose", "predict", "__version__"]

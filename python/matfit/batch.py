@@ -1,0 +1,105 @@
+"""A filament batch end to end: matfit.batch(folder)."""
+import ctypes
+import os
+import tempfile
+
+from . import _lib, options as _opt
+from ._doc import Document
+from ._lib import lib
+from .dataset import ReadConfig
+from .params import ParamSet
+
+
+class Batch(Document):
+    """.params (the ParamSet the run built; .save(path) writes params.json
+    byte for byte), .ok, .jobs (each fit kind: ran, ok, status, message,
+    files), .diagnoses, .out (the folder written), .to_dict()."""
+
+    def __init__(self, doc, params, out):
+        self._doc = doc
+        self.params = params
+        self.out = out
+        self.ok = doc["ok"]
+        self.jobs = doc["jobs"]
+        self.diagnoses = doc["diagnoses"]
+        self.params_path = doc["params_path"] or None
+
+    def save(self, path):
+        if self.params is None:
+            raise _lib.errors.InputError("batch: no parameter file was built")
+        self.params.save(path)
+
+    def __repr__(self):
+        return "<matfit.Batch %s: %s, %d quantities>" % (
+            self.out, "ok" if self.ok else "with failures",
+            len(self.params) if self.params is not None else 0)
+
+    def _repr_html_(self):
+        from . import svg
+        jobs = "".join("<tr><td>%s</td><td>%s</td><td>%s</td></tr>"
+                       % (svg.esc(j["kind"]), "ok" if j["ok"] else
+                          ("-" if not j["ran"] else "failed"), svg.esc(j["message"]))
+                       for j in self.jobs)
+        return ("<div><table><tr><th>fit</th><th>status</th><th></th></tr>%s</table>%s</div>"
+                % (jobs, self.params._repr_html_() if self.params is not None else ""))
+
+
+def batch(folder, out=None, material=None, batch=None, filler_fraction=0.2, only=None,
+          reports=False, json=False, diagnose=True, actuator=True, report=False, png=False,
+          threads=0, read=None):
+    """Fits every raw file under folder (each fit kind, DSC's Tg handed to
+    the modulus, the parameter file written once), then, as asked, the
+    diagnosis of the Joule recordings and the actuator model; out= the
+    output folder (a temporary one when None: the parameter file is in
+    .params either way); report=True writes OUT/report.html as well.
+    Per-fit failures are in .jobs (and .ok False); the call raises only
+    when the batch cannot run at all."""
+    folder = os.fspath(folder)
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="matfit-batch-")
+        out = tmp.name
+    out = os.fspath(out)
+    os.makedirs(out, exist_ok=True)
+    cfg = ReadConfig(**(read or {}))
+    err = _lib.Error()
+    files = ctypes.c_void_p()
+    _lib.check(lib.mf_batch_discover(_lib.b(folder), _lib.b(out), None, cfg.opts,
+                                     ctypes.byref(files), ctypes.byref(err)), err, folder)
+    o = lib.mf_batch_options_alloc()
+    r = ctypes.c_void_p()
+    base = os.path.basename(os.path.normpath(folder))
+    keep = {"out": out, "material": material or only or "CPLA", "batch": batch or base,
+            "only": only}
+    kept = []
+    try:
+        for k, v in keep.items():
+            if v is not None:
+                bv = _lib.b(v)
+                kept.append(bv)
+                _lib.check(lib.mf_batch_options_set(o, k.encode(), bv, ctypes.byref(err)), err)
+        for k, v in (("filler-fraction", filler_fraction), ("threads", threads),
+                     ("reports", reports), ("json", json), ("diagnose", diagnose),
+                     ("actuator", actuator)):
+            _lib.check(lib.mf_batch_options_set(o, k.encode(), _lib.b(_opt.text(v)),
+                                                ctypes.byref(err)), err)
+        lib.mf_batch_options_set_read(o, cfg.opts)
+        rc = lib.mf_batch_run(files, o, ctypes.byref(r), ctypes.byref(err))
+        if not r:
+            _lib.check(rc or 3, err)
+        doc = _lib.take_json(lib.mf_batch_result_json(r))
+        P = lib.mf_batch_result_params(r)
+        params = ParamSet._parse(_lib.take_text(lib.mf_params_dumps(P))) if P else None
+        if report:
+            nfiles = len([f for j in doc["jobs"] for f in j["files"]])
+            _lib.check(lib.mf_batch_html(_lib.b(out), r, nfiles, int(bool(png)),
+                                         ctypes.byref(err)), err, out)
+    finally:
+        if r:
+            lib.mf_batch_result_free(r)
+        lib.mf_batch_options_free(o)
+        lib.mf_batch_files_free(files)
+    res = Batch(doc, params, None if tmp else out)
+    res._tmp = tmp
+    return res
+

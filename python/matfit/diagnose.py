@@ -1,0 +1,61 @@
+"""Where a model and a recording differ, and why: matfit.diagnose."""
+import ctypes
+import os
+
+from . import _lib
+from ._doc import Document
+from ._lib import lib
+from .dataset import Dataset, read
+from .params import as_params
+
+
+class Diagnosis(Document):
+    """.verdict ("none", a mechanism id or "unexplained"), .regions (where
+    the residual is structured), .candidates (each mechanism with its
+    parameters and ΔBIC), .to_dict() (the CLI's --json document), .report()
+    (its text), .figure() (recording, base model, the model with the
+    mechanism, residual, regions)."""
+
+    def __init__(self, handle, ds):
+        self._h = handle
+        self._ds = ds  # the diagnosis points into its columns
+        self._doc = _lib.take_json(lib.mf_diagnosis_json(handle, ds._h))
+        self.verdict = self._doc.get("verdict")
+        self.regions = self._doc.get("regions", [])
+        self.candidates = self._doc.get("candidates", [])
+
+    def report(self):
+        return _lib.take_text(lib.mf_diagnosis_text(self._h))
+
+    def __str__(self):
+        return self.report()
+
+    def figure(self):
+        return _lib.take_json(lib.mf_diagnosis_figure(self._h))
+
+    def __repr__(self):
+        return "<matfit.Diagnosis %s: %s>" % (self._ds.path, self.verdict)
+
+    def _repr_html_(self):
+        from . import svg
+        return "<div>%s<pre>%s</pre></div>" % (svg.figure(self.figure()), svg.esc(self.report()))
+
+    def __del__(self):
+        h, self._h = getattr(self, "_h", None), None
+        if h:
+            lib.mf_diagnosis_free(h)
+
+
+def diagnose(source, params=None, recalibrate=False, **read_options):
+    """Diagnoses a Joule recording (against Eq. (2); with params= its R(T)
+    and, unless recalibrate, its simulation) or a TMA run.  source: a path
+    or a Dataset."""
+    ds = source if isinstance(source, Dataset) else read(source, **read_options)
+    ps = as_params(params) if params is not None else None
+    h = ctypes.c_void_p()
+    err = _lib.Error()
+    _lib.check(lib.mf_diagnosis_run(ds._h, ps._h if ps else None, int(bool(recalibrate)),
+                                    ctypes.byref(h), ctypes.byref(err)), err, ds.path)
+    d = Diagnosis(h, ds)
+    d._params = ps
+    return d

@@ -1,0 +1,12 @@
+#!/bin/sh
+# Stages the Python package in BUILD/python: its sources, its version (the
+# library's) and the shared library itself (not a link: the package
+# carries it), ready for pip.
+set -e
+B=$1 V=$2
+rm -rf "$B/python"
+mkdir -p "$B/python/matfit"
+cp python/pyproject.toml "$B/python/"
+cp python/matfit/*.py "$B/python/matfit/"
+printf '%s\n' "$V" > "$B/python/VERSION"
+cp -L "$B/libmatfit.so.${V%%.*}" "$B/python/matfit/libmatfit.so.0"

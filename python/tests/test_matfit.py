@@ -1,0 +1,297 @@
+"""The Python package against the CLI: every API on the reference batch
+and on real instrument exports, arrays round-tripped, located exceptions,
+no leak across 1000 calls."""
+import glob
+import json
+import os
+import tempfile
+
+import numpy as np
+import pytest
+
+import matfit
+from conftest import CLI, REF, cli, cli_json, same
+
+TENSILE = sorted(glob.glob(os.path.join(REF, "tensile", "*.csv")))
+JOULE = sorted(glob.glob(os.path.join(REF, "joule_*.csv")))
+FILES = {
+    "dsc": [os.path.join(REF, "dsc.csv")],
+    "tma": [os.path.join(REF, "tma.csv")],
+    "resistivity": [os.path.join(REF, "resistance.csv")],
+    "ogden": [os.path.join(REF, "silicone_uniaxial.csv")],
+    "modulus": TENSILE,
+    "joule": JOULE,
+}
+
+
+@pytest.fixture(scope="module")
+def batch_params(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli-batch")
+    cli("batch", "--params-only", REF, "-o", out)
+    return str(out / "params.json")
+
+
+@pytest.mark.parametrize("kind", sorted(FILES))
+def test_fit_equals_cli_json(kind):
+    r = getattr(matfit, kind)(FILES[kind])
+    same(r.to_dict(), cli_json(kind, *FILES[kind]))
+    assert r.files == FILES[kind]
+    assert len(r.params) > 0
+    for name in r.params:
+        q = r.params[name]
+        assert q.unit is not None
+        assert q.stderr is None or q.stderr >= 0
+
+
+@pytest.mark.parametrize("kind", sorted(FILES))
+def test_params_equal_write_params(kind, tmp_path):
+    """.params holds what --write-params adds (but for the time written)."""
+    p = tmp_path / "p.json"
+    cli(kind, *FILES[kind], "--write-params", p)
+    want = json.load(open(p))["quantities"]
+    got = getattr(matfit, kind)(FILES[kind]).params.to_dict()["quantities"]
+    same(got, want)
+
+
+def test_options_as_the_cli(tmp_path):
+    r = matfit.dsc(FILES["dsc"], filler_fraction=0.2, tg_before=(40, 50), tg_after=(62, 72),
+                   threshold=8)
+    want = cli_json("dsc", "--filler-fraction", "0.2", "--tg-before", "40:50", "--tg-after",
+                    "62:72", "--threshold", "8", FILES["dsc"][0])
+    assert r.to_dict() == want
+    assert matfit.modulus(TENSILE, method="regression", toe="off").to_dict() == cli_json(
+        "modulus", "--method", "regression", "--toe", "off", *TENSILE)
+    assert matfit.joule(JOULE[0], fix_ambient=True, starts=2).to_dict() == cli_json(
+        "joule", "--fix-ambient", "--starts", "2", JOULE[0])
+    assert matfit.resistivity(FILES["resistivity"], ref=40).ref_C == 40
+
+
+def test_params_option(batch_params):
+    got = matfit.joule(JOULE[0], params=batch_params).to_dict()
+    assert got == cli_json("joule", "--params", batch_params, JOULE[0])
+    ps = matfit.load_params(batch_params)
+    assert matfit.modulus(TENSILE, params=ps).to_dict() == cli_json(
+        "modulus", "--params", batch_params, *TENSILE)
+
+
+def test_option_errors_are_value_errors():
+    with pytest.raises(ValueError, match="option 'threshold' takes a positive number"):
+        matfit.dsc(FILES["dsc"], threshold=-1)
+    with pytest.raises(matfit.InputError, match="dsc has no option 'nonsense'"):
+        matfit.dsc(FILES["dsc"], nonsense=1)
+    with pytest.raises(matfit.InputError, match="takes auto|on|off"):
+        matfit.modulus(TENSILE, toe="sideways")
+
+
+def test_read_equals_info_json():
+    ds = matfit.read(FILES["dsc"][0])
+    info = cli_json("info", FILES["dsc"][0])[0]
+    assert ds.info == info
+    assert ds.kind == "dsc" and ds.rows == info["rows"]
+    assert ds.metadata["mass_mg"] == "8"
+    assert set(ds.columns) == {"time_s", "temperature_C", "heat_flow_mW"}
+    assert ds["temperature_C"].dtype == np.float64 and len(ds["temperature_C"]) == ds.rows
+
+
+def test_arrays_round_trip():
+    """A file's columns and metadata made into a dataset give the same
+    arrays back, and the same fit."""
+    for kind, files in FILES.items():
+        ds = matfit.read(files[0])
+        again = matfit.dataset(ds.kind, ds.columns, ds.metadata)
+        assert set(again.columns) == set(ds.columns)
+        for c in ds.columns:
+            assert np.array_equal(again[c], ds[c])
+        if kind in ("ogden", "modulus"):
+            continue  # their documents name the file
+        a = getattr(matfit, kind)(ds.columns, meta=ds.metadata).to_dict()
+        b = getattr(matfit, kind)(files[0]).to_dict()
+        for doc in (a, b):
+            for f in doc.get("files", []):
+                f.pop("file", None)
+        same(a, b)
+
+
+def test_arrays_fit_recovers_truth():
+    """A synthetic TMA run drawn from a random truth, fitted from arrays."""
+    rng = np.random.default_rng(20261215)
+    for _ in range(5):
+        lo, hi = rng.uniform(4e-5, 2e-4), rng.uniform(3e-4, 8e-4)
+        tb = rng.uniform(45, 70)
+        T = np.linspace(20, 100, 600)
+        L0 = 2.0
+        eps = np.where(T < tb, lo * (T - tb), hi * (T - tb))
+        eps += rng.normal(0, 2e-7, T.size)
+        r = matfit.tma({"temperature_C": T, "dimension_change_um": eps * L0 * 1e3},
+                       meta={"initial_height_mm": L0, "rate_C_per_min": 5})
+        assert abs(r.cte_below_per_C - lo) < 5 * r.cte_below_stderr + 1e-7
+        assert abs(r.cte_above_per_C - hi) < 5 * r.cte_above_stderr + 1e-7
+        assert abs(r.break_C - tb) < 1.0
+
+
+def test_errors_carry_file_and_line(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("# test = dsc\n# mass_mg = 8\n# rate_C_per_min = 10\n# exo = up\n"
+                   "time_s,temperature_C,heat_flow_mW\n0,30,1\n1,x,1\n")
+    with pytest.raises(matfit.InputError) as e:
+        matfit.read(bad)
+    assert e.value.file == str(bad) and e.value.line == 7
+    assert isinstance(e.value, ValueError)
+    p = cli("info", bad, ok=False)
+    assert p.returncode == 1 and e.value.message in p.stderr
+    with pytest.raises(matfit.InputError) as e:
+        matfit.dsc(FILES["tma"])
+    assert e.value.file == FILES["tma"][0] and "needs test = dsc" in e.value.message
+    with pytest.raises(matfit.MatfitIOError) as e:
+        matfit.read(tmp_path / "absent.csv")
+    assert isinstance(e.value, OSError) and "cannot open" in e.value.message
+    with pytest.raises(matfit.InputError) as e:
+        matfit.dataset("dsc", {"temperature_C": [30, 31, float("nan")]},
+                       meta={"mass_mg": 8, "rate_C_per_min": 10})
+    assert e.value.file == "<arrays>" and e.value.line == 3
+
+
+def test_nothing_prints(capfd):
+    matfit.dsc(FILES["dsc"])
+    with pytest.raises(matfit.InputError):
+        matfit.dsc(FILES["tma"])
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_batch_params_byte_compatible(tmp_path, batch_params):
+    b = matfit.batch(REF, json=False, diagnose=False, actuator=False)
+    assert b.ok and b.params is not None
+    want = json.load(open(batch_params))
+    got = b.params.to_dict()
+    same(got, want)
+    # the writer is the CLI's: a file read and saved is the same bytes
+    p = tmp_path / "again.json"
+    matfit.load_params(batch_params).save(p)
+    assert open(p, "rb").read() == open(batch_params, "rb").read()
+    b.save(tmp_path / "b.json")
+    assert open(tmp_path / "b.json").read() == b.params.dumps() + "\n"
+    assert [j["kind"] for j in b.jobs] == ["dsc", "modulus", "joule", "tma", "resistivity",
+                                          "ogden"]
+    assert all(j["ok"] for j in b.jobs)
+
+
+def test_batch_with_outputs(tmp_path):
+    b = matfit.batch(REF, out=tmp_path / "out", report=False)
+    assert b.ok and os.path.exists(tmp_path / "out" / "params.json")
+    assert os.path.exists(tmp_path / "out" / "heating.json")
+    assert [d["verdict"] for d in b.diagnoses] == ["none"] * len(JOULE)
+
+
+def test_params_eval(batch_params):
+    ps = matfit.load_params(batch_params)
+    y, se = ps.eval("E", np.array([25.0, 60.0]))
+    want = cli_json("eval", batch_params, "E", "25", "60")["values"]
+    assert list(y) == [v["value"] for v in want] and list(se) == [v["stderr"] for v in want]
+    assert ps["E"](25.0) == y[0]
+    assert ps["tg_dsc"].value == json.load(open(batch_params))["quantities"]["tg_dsc"]["value"]
+    with pytest.raises(matfit.InputError, match="no quantity 'nope'"):
+        ps.eval("nope", 1)
+
+
+@pytest.mark.parametrize("what,args,kw", [
+    ("heating", [], {}),
+    ("heating", ["--current", "0.05", "--sample", "10x10x2"], {"current": 0.05,
+                                                                "sample": (10, 10, 2)}),
+    ("heating", ["--sweep", "thickness=1:3:1"], {"sweep": (1, 3, 1)}),
+    ("bending", [], {}),
+    ("bending", ["--pressure", "12,24", "--active", "none,13", "--nonlinear"],
+     {"pressure": [12, 24], "active": ["none", 13], "nonlinear": True}),
+    ("lock", ["--tolerance", "2"], {"tolerance": 2}),
+])
+def test_predict_equals_cli(what, args, kw, batch_params):
+    p = getattr(matfit.predict, what)(batch_params, **kw)
+    assert p.to_dict() == cli_json("predict", what, "--params", batch_params, *args)
+
+
+def test_predict_arrays(batch_params):
+    h = matfit.predict.heating(batch_params, voltage=12)
+    assert isinstance(h.temperature_C, np.ndarray) and h.temperature_C.shape == h.time_s.shape
+    assert h.temperature_C[0] < h.temperature_C.max() <= h.steady_C + 1e-9
+    assert h.current_A.shape == h.time_s.shape
+    b = matfit.predict.bending(batch_params, pressure=[12, 24], active=[1, 123])
+    assert b.joint_deg.shape == (4, 3) and list(b.pressure_psi) == [12, 24, 12, 24]
+    assert b.joint_deg[3, 2] > b.joint_deg[2, 2] > 0
+
+
+def test_diagnose_equals_cli():
+    conc = sorted(glob.glob(os.path.join(REF, os.pardir, "concealed", "*.csv")))[:3]
+    for f in JOULE[:1] + conc:
+        d = matfit.diagnose(f)
+        want = cli_json("diagnose", f)
+        assert d.to_dict() == want
+        assert d.verdict == want["verdict"]
+        assert "Verdict:" in d.report()
+        fig = d.figure()
+        assert fig["series"][0]["name"] == "recording" and "regions" in fig
+
+
+def test_repr_html():
+    r = matfit.tma(FILES["tma"])
+    h = r._repr_html_()
+    assert "<svg" in h and "cte_below" in h and "<table>" in h
+    assert "<svg" in matfit.diagnose(JOULE[0])._repr_html_()
+    assert "<table>" in matfit.read(FILES["dsc"][0])._repr_html_()
+    for kind in FILES:
+        fig = getattr(matfit, kind)(FILES[kind]).figure(0)
+        assert fig and fig["series"] and len(fig["series"][0]["x"]) == len(fig["series"][0]["y"])
+
+
+def rss_kb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
+
+
+def test_no_leak_across_1000_calls():
+    T = np.linspace(20, 100, 300)
+    cols = {"temperature_C": T, "dimension_change_um": np.where(T < 55, 0.3, 0.8) * (T - 55)}
+    meta = {"initial_height_mm": 2, "rate_C_per_min": 5}
+
+    def burst(n):
+        for _ in range(n):
+            r = matfit.tma(cols, meta=meta)
+            r.params
+            r.to_dict()
+            try:
+                matfit.dsc(FILES["tma"])
+            except matfit.InputError:
+                pass
+    burst(200)
+    before = rss_kb()
+    burst(1000)
+    grown = rss_kb() - before
+    assert grown < 2048, "RSS grew by %d kB over 1000 calls" % grown
+
+
+def test_real_exports(real):
+    """Real instrument exports read in place, as the CLI reads them."""
+    setaram = os.path.join(real, "dsc", "sample_dsc_setaram.txt")
+    ds = matfit.read(setaram)
+    assert ds.info == cli_json("info", setaram)[0]
+    assert "Setaram" in ds.format and ds.segments
+    p85 = os.path.join(real, "dsc", "P85_4")
+    with pytest.raises(matfit.InputError) as e:
+        matfit.read(p85)
+    assert e.value.line == 2 and "mass_mg" in e.value.message
+    r = matfit.dsc(p85, read={"meta": {"mass_mg": 45.1}})
+    assert r.to_dict() == cli_json("dsc", "--meta", "mass_mg=45.1", p85)
+    zwick = os.path.join(real, "tensile", "example.csv")
+    m = matfit.modulus(zwick, read={"meta": {"temperature_C": 23}})
+    assert m.to_dict() == cli_json("modulus", "--meta", "temperature_C=23", zwick)
+    dil = os.path.join(real, "dilatometry", "dilation_file_example.asc")
+    t = matfit.tma(dil, read={"meta": {"initial_height_mm": 10}})
+    assert t.to_dict() == cli_json("tma", "--meta", "initial_height_mm=10", dil)
+    eco = os.path.join(real, "hyperelastic", "Ecoflex 00-30.csv")
+    assert matfit.ogden(eco).to_dict() == cli_json("ogden", eco)
+    tcr = glob.glob(os.path.join(real, "resistance", "*.dsv"))[0]
+    opts = {"kind": "resistance", "map": {"resistance_ohm": "val4", "temperature_C": "dut_temp"},
+            "meta": {"length_mm": 1, "width_mm": 1, "thickness_mm": 1}}
+    got = matfit.resistivity(tcr, read=opts).to_dict()
+    assert got == cli_json("resistivity", "--kind", "resistance", "--map", "resistance_ohm=val4",
+                           "--map", "temperature_C=dut_temp", "--meta", "length_mm=1", "--meta",
+                           "width_mm=1", "--meta", "thickness_mm=1", tcr)

@@ -1,0 +1,116 @@
+/* Reading options by name (include/matfit/import.h: mf_read_config): the
+ * --kind, --meta, --map, ... of every command, for the CLI and a binding
+ * alike; the configuration owns its strings. */
+#include "matfit/import.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct mf_read_config {
+    mf_read_opts o;   /* pointers into what follows */
+    char **meta, **map;
+    size_t cap_meta, cap_map;
+    char *kind, *segment;
+};
+
+mf_read_config *mf_read_config_alloc(void) { return calloc(1, sizeof(mf_read_config)); }
+
+void mf_read_config_free(mf_read_config *c)
+{
+    if (!c)
+        return;
+    for (size_t i = 0; i < c->o.nmeta; i++)
+        free(c->meta[i]);
+    for (size_t i = 0; i < c->o.nmap; i++)
+        free(c->map[i]);
+    free(c->meta);
+    free(c->map);
+    free(c->kind);
+    free(c->segment);
+    free(c);
+}
+
+const mf_read_opts *mf_read_config_opts(const mf_read_config *c) { return &c->o; }
+
+/* Appends a copy of s to *arr (grown by doubling: no cap). */
+static int push(char ***arr, size_t *n, size_t *cap, const char *s)
+{
+    if (*n == *cap) {
+        size_t nc = *cap ? 2 * *cap : 8;
+        char **a = realloc(*arr, nc * sizeof *a);
+        if (!a)
+            return MF_ENOMEM;
+        *arr = a;
+        *cap = nc;
+    }
+    if (!((*arr)[*n] = strdup(s)))
+        return MF_ENOMEM;
+    (*n)++;
+    return MF_OK;
+}
+
+static int replace(char **slot, const char *s)
+{
+    char *d = strdup(s);
+    if (!d)
+        return MF_ENOMEM;
+    free(*slot);
+    *slot = d;
+    return MF_OK;
+}
+
+int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err)
+{
+    const char *v = value ? value : "";
+    int rc = MF_OK;
+    if (strcmp(name, "kind") == 0) {
+        if (!mf_kind_known(v))
+            return mf_fail(err, MF_EINVAL, "--kind '%s': expected tensile, dsc, tma, "
+                           "resistance, uniaxial, joule or bending", v);
+        if ((rc = replace(&c->kind, v)) == MF_OK)
+            c->o.kind = c->kind;
+    } else if (strcmp(name, "meta") == 0 || strcmp(name, "map") == 0) {
+        int meta = name[1] == 'e';
+        if (!strchr(v, '=') || v[0] == '=')
+            return mf_fail(err, MF_EINVAL, "--%s '%s': expected %s", name, v,
+                           meta ? "KEY=VALUE" : "NAME=HEADER");
+        rc = meta ? push(&c->meta, &c->o.nmeta, &c->cap_meta, v)
+                  : push(&c->map, &c->o.nmap, &c->cap_map, v);
+        c->o.meta = (const char *const *)c->meta;
+        c->o.map = (const char *const *)c->map;
+    } else if (strcmp(name, "delimiter") == 0) {
+        if (strcmp(v, "tab") == 0 || strcmp(v, "\\t") == 0)
+            c->o.delimiter = '\t';
+        else if (strcmp(v, "space") == 0 || strcmp(v, " ") == 0)
+            c->o.delimiter = ' ';
+        else if (strlen(v) == 1 && strchr(",;\t|", v[0]))
+            c->o.delimiter = v[0];
+        else
+            return mf_fail(err, MF_EINVAL, "--delimiter '%s': expected , ; | tab or space", v);
+    } else if (strcmp(name, "decimal") == 0) {
+        if (strcmp(v, ",") != 0 && strcmp(v, ".") != 0)
+            return mf_fail(err, MF_EINVAL, "--decimal '%s': expected , or .", v);
+        c->o.decimal = v[0];
+    } else if (strcmp(name, "segment") == 0) {
+        if ((rc = replace(&c->segment, v)) == MF_OK)
+            c->o.segment = c->segment;
+    } else if (strcmp(name, "no-sidecar") == 0) {
+        if (value && strcmp(v, "0") && strcmp(v, "1"))
+            return mf_fail(err, MF_EINVAL, "--no-sidecar takes no value (or 0 or 1), not '%s'",
+                           v);
+        c->o.no_sidecar = !value || strcmp(v, "1") == 0;
+    } else if (strcmp(name, "max-bytes") == 0) {
+        char *end;
+        errno = 0;
+        unsigned long long n = strtoull(v, &end, 10);
+        if (errno || end == v || *end || n == 0 || v[0] == '-')
+            return mf_fail(err, MF_EINVAL, "--max-bytes '%s': expected a positive number of "
+                           "bytes", v);
+        c->o.max_bytes = (size_t)n;
+    } else
+        return mf_fail(err, MF_EINVAL, "no reading option '%s' (there are: %s)", name,
+                       MF_READ_OPTIONS);
+    return rc == MF_OK ? MF_OK : mf_fail(err, MF_ENOMEM, "out of memory");
+}
