@@ -182,9 +182,26 @@ def tma(*sources, **options):
     return fit("tma", *sources, **options)
 
 
-def modulus(*sources, **options):
+def modulus(*sources, machine_stiffness=None, machine_compliance=None, **options):
     """Young's modulus per specimen (ISO 527-1 chord, ASTM D638 toe) and
-    E(T).  Options: method, toe, room, tg, params (Tg from tg_dsc)."""
+    E(T).  Options: method, toe, room, tg, params (Tg from tg_dsc), and as
+    the CLI has them, machine_stiffness (N/mm) and machine_compliance (a
+    table's path): the metadata every recording is read with."""
+    meta = {}
+    if machine_stiffness is not None:
+        if not float(machine_stiffness) > 0:
+            raise errors.InputError("modulus: machine_stiffness takes a positive N/mm, not %r"
+                                    % (machine_stiffness,))
+        meta["machine_stiffness_N_per_mm"] = machine_stiffness
+    if machine_compliance is not None:
+        meta["machine_compliance"] = os.fspath(machine_compliance)
+    if meta:
+        read = dict(options.pop("read", None) or {})
+        given = read.get("meta") or {}
+        if not isinstance(given, dict):
+            given = dict(m.split("=", 1) for m in ([given] if isinstance(given, str) else given))
+        read["meta"] = {**given, **meta}
+        options["read"] = read
     return fit("modulus", *sources, **options)
 
 

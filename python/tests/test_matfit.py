@@ -283,6 +283,14 @@ def test_real_exports(real):
     zwick = os.path.join(real, "tensile", "example.csv")
     m = matfit.modulus(zwick, read={"meta": {"temperature_C": 23}})
     assert m.to_dict() == cli_json("modulus", "--meta", "temperature_C=23", zwick)
+    with pytest.raises(matfit.InputError, match="machine compliance correction applies"):
+        matfit.modulus(TENSILE[0], machine_stiffness=5000)
+    # the crosshead of the testXpert export corrected for a stiff machine,
+    # its gauge length supplied (the export's strain is the crosshead's)
+    meta = ["temperature_C=23", "gauge_length_mm=50"]
+    same(matfit.modulus(zwick, machine_stiffness=5000, read={"meta": meta}).to_dict(),
+         cli_json("modulus", "--meta", meta[0], "--meta", meta[1], "--machine-stiffness",
+                  "5000", zwick))
     dil = os.path.join(real, "dilatometry", "dilation_file_example.asc")
     t = matfit.tma(dil, read={"meta": {"initial_height_mm": 10}})
     assert t.to_dict() == cli_json("tma", "--meta", "initial_height_mm=10", dil)
