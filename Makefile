@@ -71,8 +71,18 @@ $(BUILD)/matfit.pc: Makefile include/matfit/version.h
 	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lmatfit' \
 	    'Libs.private: -lcsv -lm -pthread' > $@
 
+# The command links GSL, jansson and libcsv statically where their archives
+# are installed (Debian's -dev packages ship them; NLopt's ships none):
+# the dynamic loader's mapping and relocation of libgsl is ~1.5 ms of every
+# run, a fortieth of a whole batch.  Sanitizer builds link as the library does.
+CLI_STATIC := $(and $(wildcard /usr/lib/*/libgsl.a),$(wildcard /usr/lib/*/libgslcblas.a),\
+                    $(wildcard /usr/lib/*/libjansson.a),$(wildcard /usr/lib/*/libcsv.a))
+CLI_LDLIBS = $(if $(CLI_STATIC),$(if $(SANFLAGS),$(LDLIBS_ALL),\
+                 -Wl,-Bstatic -lgsl -lgslcblas -ljansson -lcsv -Wl,-Bdynamic -lnlopt -lm \
+                 -pthread $(LDFLAGS)),$(LDLIBS_ALL))
+
 $(BUILD)/matfit: $(CLI_OBJ) $(BUILD)/libmatfit.a
-	$(CC) $(CLI_OBJ) $(BUILD)/libmatfit.a -o $@ $(LDLIBS_ALL)
+	$(CC) $(CLI_OBJ) $(BUILD)/libmatfit.a -o $@ $(CLI_LDLIBS)
 
 # The synthetic-data generators (datasets/gen/): test support, not library.
 SYNTH_SRC := $(wildcard datasets/gen/synth*.c)

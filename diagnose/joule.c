@@ -55,15 +55,15 @@ const mf_mechanism *mf_joule_registry(size_t *n)
 
 struct mf_diag_joule {
     mf_joule_result *jr; /* the drive and the Eq. (2) fit */
-    double *Tcopy;
+    int borrowed;        /* jr is the caller's (mf_diag_joule_from_fit) */
 };
 
 void mf_diag_joule_free(mf_diag_joule *j)
 {
     if (!j)
         return;
-    mf_joule_result_free(j->jr);
-    free(j->Tcopy);
+    if (!j->borrowed)
+        mf_joule_result_free(j->jr);
     free(j);
 }
 
@@ -196,6 +196,11 @@ static int simulate(void *ctx, int mech, const double *par, double *out)
     return 0;
 }
 
+/* The model of j->jr (set): the base parameters from the fit, or the
+ * parameter file's simulation; the registry.  On error j is freed. */
+static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
+                 mf_diag_joule **out, mf_diag_model *model, mf_error *err);
+
 int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
                         int recalibrate, mf_diag_joule **out,
                         mf_diag_model *model, mf_error *err)
@@ -203,16 +208,35 @@ int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
     mf_diag_joule *j = calloc(1, sizeof *j);
     if (!j)
         return mf_fail(err, MF_ENOMEM, "out of memory");
+    /* the Joule kind's own fit (matfit joule's defaults), so that a
+     * batch's diagnosis, which takes the batch's fit, is this one */
     mf_joule_options o;
     mf_joule_options_default(&o);
     mf_quantity rho;
     mf_joule_options_from_params(&o, params, &rho);
-    o.n_starts = 4;
     int rc = mf_joule_fit(ds, &o, &j->jr, err);
     if (rc != MF_OK) {
         free(j);
         return rc;
     }
+    return setup(j, params, recalibrate, out, model, err);
+}
+
+int mf_diag_joule_from_fit(const mf_joule_result *jr, const mf_params *params,
+                           int recalibrate, mf_diag_joule **out, mf_diag_model *model,
+                           mf_error *err)
+{
+    mf_diag_joule *j = calloc(1, sizeof *j);
+    if (!j)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    j->jr = (mf_joule_result *)jr; /* read only: borrowed */
+    j->borrowed = 1;
+    return setup(j, params, recalibrate, out, model, err);
+}
+
+static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
+                 mf_diag_joule **out, mf_diag_model *model, mf_error *err)
+{
     mf_joule_result *jr = j->jr;
     memset(model, 0, sizeof *model);
     model->n = jr->n;

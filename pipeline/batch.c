@@ -356,7 +356,9 @@ struct run {
     /* the actuator model's inputs and each output's failure ("" when ok) */
     mf_materials mat;
     mf_actuator act;
+    int act_ok;          /* the parameter file has what the model needs */
     char actmsg[4][1100];
+    mf_params *P;        /* the quantities, filled by the parameter unit */
 };
 
 /* The files of kind test that belong to this run, into paths. */
@@ -441,7 +443,7 @@ static int write_reports(const struct run *u, mf_batch_job *j)
  * in the array's order, which puts the long Ogden combine early and the
  * many specimens last, so both cores stay busy to the end. */
 
-enum { U_FILE, U_GATHER, U_DIAG, U_HEATING, U_BENDING, U_LOCK, U_COMPARE };
+enum { U_FILE, U_GATHER, U_DIAG, U_HEATING, U_BENDING, U_LOCK, U_COMPARE, U_PARAMS };
 
 struct unit {
     int type;
@@ -455,6 +457,9 @@ struct sched {
     struct unit *unit;
     size_t n, ndone;
     size_t *left;      /* [njobs] files not yet done per job */
+    int *jdone;        /* [ndiag] the Joule job's file i is fitted */
+    size_t gathers;    /* gathers not yet done */
+    int params_done;   /* the parameter unit has run */
     int *gathered;     /* [njobs] */
     pthread_mutex_t mu;
     pthread_cond_t cv;
@@ -468,6 +473,12 @@ static size_t job_index(const struct run *u, const mf_batch_job *j)
 /* Non-zero when unit x may run now (under the lock). */
 static int ready(const struct sched *s, const struct unit *x)
 {
+    if (x->type == U_DIAG)
+        return s->jdone[x->i];
+    if (x->type == U_PARAMS)
+        return s->gathers == 0;
+    if (x->type >= U_HEATING && x->type <= U_COMPARE)
+        return s->params_done;
     if (x->type != U_GATHER)
         return 1;
     size_t k = job_index(s->u, x->job);
@@ -481,15 +492,25 @@ static int ready(const struct sched *s, const struct unit *x)
     return 1;
 }
 
-/* The diagnosis of Joule recording i (the batch's own reading, no
- * parameter file: the recording's own calibration). */
+/* The diagnosis of Joule recording i from the Joule job's reading and fit
+ * of it (no parameter file: the recording's own calibration), once that
+ * file's unit is done. */
 static void run_diagnosis(struct run *u, size_t i)
 {
     mf_batch_diagnosis *d = &u->r->diag[i];
+    const mf_fitset *js = job_of(u->r, &mf_fitkind_joule)->set;
+    const mf_fitset_file *f = &js->file[i];
+    assert(strcmp(f->path, d->path) == 0);
     mf_error err = {0};
+    d->ds = f->ds;
+    if (!f->res) {
+        /* the Joule job says why (a file it could not read or fit) */
+        snprintf(d->msg, sizeof d->msg, "%.500s: not diagnosed: %.560s", d->path,
+                 f->msg[0] ? f->msg : "the Joule fit failed");
+        return;
+    }
     MF_GUARD_BEGIN;
-    if (mf_dataset_open(d->path, u->o->read, 0, &d->ds, &err) != MF_OK ||
-        mf_diag_joule_alloc(d->ds, NULL, 0, &d->joule, &d->m, &err) != MF_OK ||
+    if (mf_diag_joule_from_fit(f->res, NULL, 0, &d->joule, &d->m, &err) != MF_OK ||
         mf_diagnose(&d->m, &d->r, &err) != MF_OK) {
         mf_error_at(&err, d->path);
         snprintf(d->msg, sizeof d->msg, "%s", err.msg);
@@ -572,6 +593,8 @@ static void run_actuator(struct run *u, int type)
         snprintf(u->actmsg[k], sizeof u->actmsg[k], "%s", err.msg[0] ? err.msg : "failed");
 }
 
+static void run_params(struct run *u);
+
 static void *work(void *arg)
 {
     struct sched *s = arg;
@@ -598,13 +621,21 @@ static void *work(void *arg)
             gather(s->u, x->job);
         else if (x->type == U_DIAG)
             run_diagnosis(s->u, x->i);
-        else
+        else if (x->type == U_PARAMS)
+            run_params(s->u);
+        else if (s->u->act_ok)
             run_actuator(s->u, x->type);
         pthread_mutex_lock(&s->mu);
-        if (x->type == U_FILE)
+        if (x->type == U_FILE) {
             s->left[job_index(s->u, x->job)]--;
-        else if (x->type == U_GATHER)
+            if (x->job->kind == &mf_fitkind_joule && s->jdone)
+                s->jdone[x->i] = 1;
+        }
+        else if (x->type == U_GATHER) {
             s->gathered[job_index(s->u, x->job)] = 1;
+            s->gathers--;
+        } else if (x->type == U_PARAMS)
+            s->params_done = 1;
         s->ndone++;
         pthread_cond_broadcast(&s->cv);
     }
@@ -627,10 +658,61 @@ static void run_units(struct sched *s)
     pthread_cond_destroy(&s->cv);
 }
 
-/* The actuator model's units (after the parameter file), in two threads. */
-static void actuator_phase(struct run *u)
+/* The parameter unit, once every gather is done: the sets' quantities
+ * in the fixed order, the file in one rename (none written is said, and an
+ * older one does not stand for this run), then what the actuator model
+ * takes from it.  Runs alone: the jobs are all done. */
+static void run_params(struct run *u)
 {
     mf_batch_result *r = u->r;
+    const mf_batch_options *o = u->o;
+    mf_params *P = u->P;
+    int nq = 0;
+    MF_GUARD_BEGIN;
+    for (size_t i = 0; i < r->njobs; i++) {
+        mf_batch_job *j = &r->job[i];
+        if (!j->set)
+            continue;
+        if (j->set->bad || j->set->skipped)
+            r->bad = 1;
+        if (j->set->bad)
+            continue;
+        if (j->status == MF_EIO) { /* a report could not be written (j->msg) */
+            r->bad = 1;
+            continue;
+        }
+        mf_error e = {0};
+        if (mf_fitset_to_params(j->set, P, &e) != MF_OK) {
+            snprintf(j->msg, sizeof j->msg, "%s", e.msg);
+            j->status = MF_EINPUT;
+            r->bad = 1;
+            continue;
+        }
+        nq++;
+    }
+    MF_GUARD_END;
+    char final[4200];
+    snprintf(final, sizeof final, "%s/params.json", o->out);
+    u->P = NULL;
+    if (nq) {
+        mf_error e = {0};
+        if (mf_params_write(P, final, &e) != MF_OK) {
+            snprintf(r->msg, sizeof r->msg, "%s", e.msg);
+            r->bad = 1;
+            mf_params_free(P);
+        } else {
+            r->params = P;
+            snprintf(r->params_path, sizeof r->params_path, "%s", final);
+        }
+    } else {
+        unlink(final);
+        snprintf(r->msg, sizeof r->msg,
+                 "batch: no quantity could be fitted: no parameter file written");
+        r->bad = 1;
+        mf_params_free(P);
+    }
+    if (!o->actuator || !r->params)
+        return;
     mf_error err = {0};
     mf_actuator_default(&u->act);
     if (mf_materials_from_params(r->params, &u->act, &u->mat, &err) != MF_OK) {
@@ -643,11 +725,15 @@ static void actuator_phase(struct run *u)
         snprintf(r->actuator_note, sizeof r->actuator_note,
                  "the actuator model: not in the parameter file, assumed: %s",
                  u->mat.assumed);
-    int have_rec = files_of(u, "bending", u->paths) > 0;
-    struct unit units[4] = {{U_HEATING, NULL, 0, 0}, {U_BENDING, NULL, 0, 0},
-                            {U_LOCK, NULL, 0, 0}, {U_COMPARE, NULL, 0, 0}};
-    struct sched s = {.u = u, .unit = units, .n = have_rec ? 4 : 3};
-    run_units(&s);
+    u->act_ok = 1;
+}
+
+/* After the schedule: the actuator model's outcome said in the note. */
+static void actuator_notes(struct run *u)
+{
+    mf_batch_result *r = u->r;
+    if (!u->act_ok)
+        return;
     r->actuator_ran = 1;
     for (int k = 0; k < 4; k++)
         if (u->actmsg[k][0]) {
@@ -667,6 +753,7 @@ static void sched_free(struct sched *s)
     free(s->unit);
     free(s->left);
     free(s->gathered);
+    free(s->jdone);
 }
 
 /* The units of the run, in priority order, and the sets they fill;
@@ -678,7 +765,8 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
     static const mf_fitkind *const order[] = {&mf_fitkind_ogden, &mf_fitkind_dsc,
                                               &mf_fitkind_tma, &mf_fitkind_joule,
                                               &mf_fitkind_resistivity, &mf_fitkind_modulus};
-    size_t cap = 2 * u->files->n + r->njobs + 1, n = 0;
+    /* files, gathers, the parameter unit, four actuator units, diagnoses */
+    size_t cap = 2 * u->files->n + r->njobs + 6, n = 0;
     s->unit = calloc(cap, sizeof *s->unit);
     s->left = calloc(r->njobs, sizeof *s->left);
     s->gathered = calloc(r->njobs, sizeof *s->gathered);
@@ -687,7 +775,8 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
     const char **jp = u->paths;
     if (u->o->diagnose) {
         size_t nd = files_of(u, "joule", jp);
-        if (nd && !(r->diag = calloc(nd, sizeof *r->diag)))
+        if (nd && (!(r->diag = calloc(nd, sizeof *r->diag)) ||
+                   !(s->jdone = calloc(nd, sizeof *s->jdone))))
             return mf_fail(err, MF_ENOMEM, "batch: out of memory");
         r->ndiag = nd;
         for (size_t i = 0; i < nd; i++)
@@ -703,12 +792,20 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
             for (size_t i = 0; i < nf; i++)
                 s->unit[n++] = (struct unit){U_FILE, j, i, 0};
             s->unit[n++] = (struct unit){U_GATHER, j, 0, 0};
+            s->gathers++;
         }
-        /* the diagnoses after the thermal fits, before the many specimens */
-        if (order[o] == &mf_fitkind_tma)
-            for (size_t d = 0; d < r->ndiag; d++)
-                s->unit[n++] = (struct unit){U_DIAG, NULL, d, 0};
     }
+    /* the parameter file once every gather is done, the actuator model on
+     * it; the diagnoses last, filling the cores while the modulus's E(T),
+     * the parameter file and the model run (they need none of them) */
+    s->unit[n++] = (struct unit){U_PARAMS, NULL, 0, 0};
+    if (u->o->actuator) {
+        int have_rec = files_of(u, "bending", jp) > 0;
+        for (int t = U_HEATING; t <= (have_rec ? U_COMPARE : U_LOCK); t++)
+            s->unit[n++] = (struct unit){t, NULL, 0, 0};
+    }
+    for (size_t d = 0; d < r->ndiag; d++)
+        s->unit[n++] = (struct unit){U_DIAG, NULL, d, 0};
     assert(n <= cap);
     s->n = n;
     return MF_OK;
@@ -802,8 +899,10 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
         mf_batch_result_free(r);
         return MF_ENOMEM;
     }
+    u.P = P;
     run_units(&s);
     sched_free(&s);
+    actuator_notes(&u);
     /* the diagnoses: each said where it failed, then their reports */
     if (o->diagnose) {
         size_t njoule = files_of(&u, "joule", paths);
@@ -818,57 +917,7 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
             write_diagnoses(&u, r->msg, sizeof r->msg) != MF_OK)
             r->bad = 1;
     }
-    /* reports, then the quantities in the fixed order */
-    int nq = 0;
-    for (size_t i = 0; i < nk; i++) {
-        mf_batch_job *j = &r->job[i];
-        if (!j->set)
-            continue;
-        if (j->set->bad || j->set->skipped)
-            r->bad = 1;
-        if (j->set->bad)
-            continue;
-        if (j->status == MF_EIO) { /* a report could not be written (j->msg) */
-            r->bad = 1;
-            continue;
-        }
-        mf_error e = {0};
-        if (mf_fitset_to_params(j->set, P, &e) != MF_OK) {
-            snprintf(j->msg, sizeof j->msg, "%s", e.msg);
-            j->status = MF_EINPUT;
-            r->bad = 1;
-            continue;
-        }
-        nq++;
-    }
     MF_GUARD_END;
-    /* the parameter file, whole, in one rename; none written is said (and
-     * an older one does not stand for this run) */
-    char final[4200];
-    snprintf(final, sizeof final, "%s/params.json", o->out);
-    if (nq) {
-        mf_error e = {0};
-        if (mf_params_write(P, final, &e) != MF_OK) {
-            snprintf(r->msg, sizeof r->msg, "%s", e.msg);
-            r->bad = 1;
-            mf_params_free(P);
-        } else {
-            r->params = P;
-            snprintf(r->params_path, sizeof r->params_path, "%s", final);
-        }
-    } else {
-        unlink(final);
-        snprintf(r->msg, sizeof r->msg,
-                 "batch: no quantity could be fitted: no parameter file written");
-        r->bad = 1;
-        mf_params_free(P);
-    }
-    /* the actuator model on the new parameters, its outputs in parallel */
-    if (o->actuator && r->params) {
-        MF_GUARD_BEGIN; /* the outer bracket around its threads (guard.h) */
-        actuator_phase(&u);
-        MF_GUARD_END;
-    }
     free(paths);
     *out = r;
     return r->bad ? MF_EINPUT : MF_OK;
@@ -899,7 +948,6 @@ void mf_batch_result_free(mf_batch_result *r)
     for (size_t i = 0; i < r->ndiag; i++) {
         mf_diag_result_free(r->diag[i].r);
         mf_diag_joule_free(r->diag[i].joule);
-        mf_dataset_free(r->diag[i].ds);
     }
     free(r->diag);
     mf_params_free(r->params);

@@ -94,8 +94,8 @@ typedef struct mf_batch_job {
 /* The diagnosis of one Joule recording against the lumped Eq. (2). */
 typedef struct mf_batch_diagnosis {
     const char *path;      /* the recording (the batch files' string) */
-    mf_dataset *ds;        /* owned */
-    mf_diag_joule *joule;  /* owned: the model behind m */
+    mf_dataset *ds;        /* the Joule job's reading of it (owned by its set) */
+    mf_diag_joule *joule;  /* owned: the model behind m (on the Joule job's fit) */
     mf_diag_model m;
     mf_diag_result *r;     /* NULL when it could not run (msg says why) */
     char msg[1100];

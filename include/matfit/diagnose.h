@@ -24,6 +24,7 @@
 #include <stddef.h>
 
 #include "matfit/dataset.h"
+#include "matfit/joule.h"
 #include "matfit/lsq.h"
 #include "matfit/params.h"
 
@@ -106,6 +107,12 @@ typedef struct mf_diag_joule mf_diag_joule;
 int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
                         int recalibrate, mf_diag_joule **out,
                         mf_diag_model *model, mf_error *err);
+/* The same from a Joule fit already made (mf_joule_fit with its default
+ * options, as mf_diag_joule_alloc makes it: a batch's); jr is the
+ * caller's and must outlive *out. */
+int mf_diag_joule_from_fit(const mf_joule_result *jr, const mf_params *params,
+                           int recalibrate, mf_diag_joule **out, mf_diag_model *model,
+                           mf_error *err);
 void mf_diag_joule_free(mf_diag_joule *j);
 const mf_mechanism *mf_joule_registry(size_t *n);
 
