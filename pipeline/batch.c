@@ -763,8 +763,8 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
     mf_batch_result *r = u->r;
     /* the jobs in the order their units are offered */
     static const mf_fitkind *const order[] = {&mf_fitkind_ogden, &mf_fitkind_dsc,
-                                              &mf_fitkind_tma, &mf_fitkind_joule,
-                                              &mf_fitkind_resistivity, &mf_fitkind_modulus};
+                                              &mf_fitkind_tma, &mf_fitkind_modulus,
+                                              &mf_fitkind_joule, &mf_fitkind_resistivity};
     /* files, gathers, the parameter unit, four actuator units, diagnoses */
     size_t cap = 2 * u->files->n + r->njobs + 6, n = 0;
     s->unit = calloc(cap, sizeof *s->unit);
