@@ -44,7 +44,7 @@ CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
 .PHONY: all deps demo check check-unit check-cli check-asan check-fuzz check-oom bench fuzz check-examples \
-        install clean datasets check-browser python check-python
+        install clean datasets check-browser python check-python check-coverage
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
 
@@ -129,7 +129,7 @@ demo: deps
 # The builds run on both cores; the suites one after another.
 check:
 	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
-	$(MAKE) check-unit check-cli check-examples check-python
+	$(MAKE) check-unit check-cli check-examples check-python check-coverage
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
@@ -160,6 +160,11 @@ check-python: all
 	    python/tests
 	@sh python/stage.sh $(BUILD) $(VERSION)
 	@sh python/check_install.sh $(PYTHON) $(BUILD)
+
+# The predictions' intervals against the scatter of 40 replicate batches
+# drawn from one truth (docs/ACTUATOR.md, "Uncertainty").
+check-coverage: $(BUILD)/matfit $(BUILD)/gen_reference
+	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 40
 
 check-unit: $(TESTS)
 	@sh tests/run_unit.sh $(TESTS)

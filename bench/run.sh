@@ -105,6 +105,13 @@ with open(f"{B}/matfit.jsonl", "a") as out:
             t, r = run(pycmd, 1)
             pts.append(t)
             prss = max(prss, r)
+    # the bending chain's Monte Carlo: 10^4 draws of one configuration
+    # (heating to the hinge temperature, the section, the joints) with
+    # every parameter's covariance, on the parameter file just made
+    mc = [M, "predict", "bending", "--params", f"{B}/batch/params.json", "--pressure", "24",
+          "--active", "123", "--uncertainty", "mc", "--draws", "10000", "--json"]
+    t, _ = run(mc, 5)
+    out.write(json.dumps({"bench": "predict_bending_mc_10k", "median_s": t}) + "\n")
     for k in cmds:
         out.write(json.dumps({"bench": k, "median_s": statistics.median(ts[k]),
                               "peak_rss_kB": rss[k], "files": nfiles,
@@ -193,7 +200,8 @@ md += ["", "Goals (issues): the batch pipeline (reading, every fit, the paramete
        "benchmark batch (the reference batch with ~5,000 rows per tensile specimen) at least 20x "
        "the Python pipeline, and with the actuator model and the diagnosis (--no-report) at "
        "least 15x, the Python package's overhead over the C library under 1 ms for a fit on 1000 "
-       "points, each fit at least as fast as SciPy's "
+       "points, Monte Carlo intervals of 10^4 draws of the bending chain under 1 s, each fit "
+       "at least as fast as SciPy's "
        "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points, every "
        "fit linear or n log n in rows up to 5 M rows.", ""]
 # the goals, judged from this run's numbers
@@ -244,6 +252,10 @@ for kind in ("dsc", "tma", "resistivity", "joule", "tensile", "ogden"):
                    f"({steps}; exponents " + ", ".join(f"{e:.2f}" for e in ex) + ") — "
                    + ("linear (top exponent at most 1.5)" if lin and not failed
                       else "NOT linear" if not failed else "a fit FAILED"))
+mc = med("predict_bending_mc_10k")
+if mc is not None:
+    verdict.append(f"- Monte Carlo intervals, 10^4 draws of the bending chain: {mc:.3f} s "
+                   "(the whole process)" + (" — met (under 1 s)" if mc < 1 else " — NOT met"))
 for how in ("path", "arrays"):
     c, p = med(f"api_resistivity_c_{how}"), med(f"api_resistivity_py_{how}")
     if c and p:

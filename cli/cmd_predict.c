@@ -38,6 +38,11 @@ const char cmd_predict_usage[] =
     "  largest tip payload before a hinge turns by --tolerance degrees.\n"
     "  --pressure P --active SET   one of each (default 24 psi, 123)\n"
     "  --tolerance DEG             (default 1)\n"
+    "Uncertainty: every output's 95 % interval from the parameter file's\n"
+    "  covariances and standard errors (JSON: <key>_ci95; text: the interval\n"
+    "  after the value; docs/ACTUATOR.md):\n"
+    "  --uncertainty linear|mc|none  linearisation (default), Monte Carlo, none\n"
+    "  --draws N --seed S            Monte Carlo draws (1000) and seed (1)\n"
     "Common: --params FILE (required), --geometry FILE, --csv, --json,\n"
     "  -o FILE, -h.\n";
 
@@ -67,6 +72,21 @@ static int popt(int opt, const char *arg, void *ctx)
     }
 }
 
+/* " +/- h" (half the 95 % interval the library put beside key), or "". */
+static const char *pm(json_t *obj, const char *key, size_t i, char *buf, size_t n)
+{
+    char k[64];
+    snprintf(k, sizeof k, "%s_ci95", key);
+    json_t *ci = json_object_get(obj, k);
+    if (json_is_array(ci) && json_is_array(json_array_get(ci, 0)))
+        ci = json_array_get(ci, i); /* one pair per joint */
+    buf[0] = '\0';
+    if (json_is_array(ci) && json_array_size(ci) == 2)
+        snprintf(buf, n, " +/- %.2g", 0.5 * (json_number_value(json_array_get(ci, 1)) -
+                                            json_number_value(json_array_get(ci, 0))));
+    return buf;
+}
+
 /* The heating history or the thickness sweep, as text or CSV, from the
  * library's document. */
 static void heating_text(const mf_predict_options *o, const mf_materials *m,
@@ -87,10 +107,12 @@ static void heating_text(const mf_predict_options *o, const mf_materials *m,
             double t = json_number_value(json_object_get(row, "thickness_mm"));
             json_t *ct = json_object_get(row, "cooling_time_s");
             double c = json_is_number(ct) ? json_number_value(ct) : NAN;
+            char b[48];
             if (csv)
                 fprintf(fp, "%g,%.4g\n", t, c);
             else
-                fprintf(fp, "    thickness %5.2f mm: %7.1f s\n", t, c);
+                fprintf(fp, "    thickness %5.2f mm: %7.1f s%s\n", t, c,
+                        pm(row, "cooling_time_s", 0, b, sizeof b));
         }
         return;
     }
@@ -116,20 +138,23 @@ static void heating_text(const mf_predict_options *o, const mf_materials *m,
             g.t_mm, volt ? "constant voltage" : "constant current", o->ho.value,
             volt ? "V" : "A", o->ho.t_on, a->ambient_C);
     double P = NUM("steady_power_W"), Iss = NUM("steady_current_A");
-    (void)Iss;
-    fprintf(fp, "    steady state %.2f degC at %.4g A (%.3g W, R %.1f ohm)\n", NUM("steady_C"),
-            Iss, P, NUM("steady_resistance_ohm"));
+    char b1[48], b2[48], b3[48];
+    fprintf(fp, "    steady state %.2f%s degC at %.4g%s A (%.3g%s W, R %.1f ohm)\n",
+            NUM("steady_C"), pm(d, "steady_C", 0, b1, sizeof b1), Iss,
+            pm(d, "steady_current_A", 0, b2, sizeof b2), P,
+            pm(d, "steady_power_W", 0, b3, sizeof b3), NUM("steady_resistance_ohm"));
     if (g.encapsulated)
         fprintf(fp, "    the encapsulation's surface over it (an IR thermometer's reading): "
-                    "%.1f degC\n",
-                NUM("surface_C"));
+                    "%.1f%s degC\n",
+                NUM("surface_C"), pm(d, "surface_C", 0, b1, sizeof b1));
     if (isfinite(NUM("time_to_tg_s")))
-        fprintf(fp, "    time to reach Tg = %.1f degC: %.1f s\n", m->tg_C, NUM("time_to_tg_s"));
+        fprintf(fp, "    time to reach Tg = %.1f degC: %.1f%s s\n", m->tg_C, NUM("time_to_tg_s"),
+                pm(d, "time_to_tg_s", 0, b1, sizeof b1));
     else
         fprintf(fp, "    Tg = %.1f degC is not reached\n", m->tg_C);
     if (isfinite(NUM("cooling_time_s")))
-        fprintf(fp, "    cooling to within 1 K of ambient after switch-off: %.1f s\n",
-                NUM("cooling_time_s"));
+        fprintf(fp, "    cooling to within 1 K of ambient after switch-off: %.1f%s s\n",
+                NUM("cooling_time_s"), pm(d, "cooling_time_s", 0, b1, sizeof b1));
     else if (isfinite(NUM("time_to_tg_s")))
         fprintf(fp, "    not back within 1 K of ambient by t = %g s (--duration)\n",
                 o->ho.t_end);
@@ -151,11 +176,11 @@ static void bending_text(const mf_predict_options *o, const mf_actuator *a, json
                     "tip_y_mm,tip_angle_deg\n");
     else
         fprintf(fp, "Bending (%s silicone; activated hinges at %.1f degC, the others at "
-                    "%.1f degC)\n    %8s %6s %8s %8s %8s   %s\n",
+                    "%.1f degC)\n    %8s %6s %8s%-12s %8s%-12s %8s%-12s   %s\n",
                 o->bo.nonlinear ? "Ogden" : "linearised",
                 json_number_value(json_object_get(d, "hinge_temperature_C")), a->ambient_C,
-                o->unit_Pa == 1000 ? "kPa" : "psi", "active", "joint1", "joint2", "joint3",
-                "tip x, y (mm), angle (deg)");
+                o->unit_Pa == 1000 ? "kPa" : "psi", "active", "joint1", "", "joint2", "",
+                "joint3", "", "tip x, y (mm), angle (deg)");
     size_t k;
     json_t *row;
     json_array_foreach(json_object_get(d, "rows"), k, row)
@@ -172,9 +197,13 @@ static void bending_text(const mf_predict_options *o, const mf_actuator *a, json
         if (csv)
             fprintf(fp, "%g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", psi, an, j0, j1, j2, tx, ty,
                     ta);
-        else
-            fprintf(fp, "    %8g %6s %8.2f %8.2f %8.2f   %.1f, %.1f, %.1f\n",
-                    o->pressure[k % o->np], an, j0, j1, j2, tx, ty, ta);
+        else {
+            char b[3][48];
+            fprintf(fp, "    %8g %6s %8.2f%-12s %8.2f%-12s %8.2f%-12s   %.1f, %.1f, %.1f\n",
+                    o->pressure[k % o->np], an, j0, pm(row, "joint_deg", 0, b[0], 48), j1,
+                    pm(row, "joint_deg", 1, b[1], 48), j2, pm(row, "joint_deg", 2, b[2], 48),
+                    tx, ty, ta);
+        }
     }
 }
 
@@ -182,14 +211,16 @@ static void lock_text(json_t *d, FILE *fp)
 {
     json_t *ad = json_object_get(d, "active_joint_deg"), *ld = json_object_get(d, "locked_joint_deg");
 #define AT(a, i) json_number_value(json_array_get(a, i))
+    char b[48];
     fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked %.2f %.2f "
                 "%.2f deg after pressure off\n    largest tip payload before a hinge turns "
-                "by %g deg: %.0f g (hinge %d); the paper held 800 g without dropping it\n",
+                "by %g deg: %.0f%s g (hinge %d); the paper held 800 g without dropping it\n",
             json_number_value(json_object_get(d, "pressure_psi")),
             json_string_value(json_object_get(d, "active")), AT(ad, 0), AT(ad, 1), AT(ad, 2),
             AT(ld, 0), AT(ld, 1), AT(ld, 2),
             json_number_value(json_object_get(d, "tolerance_deg")),
             json_number_value(json_object_get(d, "max_payload_g")),
+            pm(d, "max_payload_g", 0, b, sizeof b),
             (int)json_integer_value(json_object_get(d, "limiting_hinge")));
 #undef AT
 }
@@ -240,6 +271,9 @@ int cmd_predict(int argc, char **argv)
         {"nonlinear", no_argument, NULL, 'N'},
         {"hinge-temperature", required_argument, NULL, 'T'},
         {"tolerance", required_argument, NULL, 'L'},
+        {"uncertainty", required_argument, NULL, 'U'},
+        {"draws", required_argument, NULL, 'D'},
+        {"seed", required_argument, NULL, 'e'},
         {0, 0, 0, 0}};
     struct predict_cli pc = {.longopts = extra};
     mf_error err = {0};
@@ -277,7 +311,8 @@ int cmd_predict(int argc, char **argv)
     char *compare = pc.o.compare;
     if (!c.json)
         pc.o.compare = NULL;
-    rc = mf_predict_json(&m, &a, &pc.o, &cli_read_global.o, &doc, &err) == MF_OK
+    rc = mf_predict_json(&m, &a, &pc.o, &cli_read_global.o, &doc, &err) == MF_OK &&
+                 mf_predict_intervals(P, &m, &a, &pc.o, doc, &err) == MF_OK
              ? CLI_OK
              : cli_fail(&err);
     pc.o.compare = compare;

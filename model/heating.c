@@ -198,9 +198,15 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
                 gsl_odeiv2_driver_reset(drv);
             }
         }
+        /* the crossing of ambient + 1 K, linearly within its output step
+         * as the time to Tg is (not the step's end: a cooling time on the
+         * output grid would move by dt at once) */
         if (!isnan(r->time_to_tg_s) && isnan(r->cooling_time_s) && time > t_off &&
-            y[0] <= n.Ta + 1.0)
-            r->cooling_time_s = time - t_off;
+            y[0] <= n.Ta + 1.0) {
+            double t0 = k > 0 ? r->t[k - 1] : time, T0 = k > 0 ? r->T[k - 1] : y[0];
+            double f = T0 > y[0] && T0 > n.Ta + 1.0 ? (T0 - (n.Ta + 1.0)) / (T0 - y[0]) : 1.0;
+            r->cooling_time_s = fmax(t0, t_off) + f * (time - fmax(t0, t_off)) - t_off;
+        }
         if (k + 1 >= cap || time >= o->t_end - 1e-12)
             break;
         double t1 = (floor(time / o->dt + 1e-9) + 1) * o->dt;

@@ -23,6 +23,9 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
     o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0};
     o->unit_Pa = MF_PA_PER_PSI;
     o->tolerance_deg = NAN;
+    o->uncertainty = MF_UNC_LINEAR;
+    o->draws = 1000;
+    o->seed = 1;
     static const double psi[] = {4, 8, 12, 16, 18, 20, 24};
     static const unsigned sets[] = {1, 2, 4, 7};
     if (!what || (strcmp(what, "heating") && strcmp(what, "bending") && strcmp(what, "lock")))
@@ -186,6 +189,20 @@ int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
         return mf_opt_number(name, value, 1, 0, &o->bo.hinge_T_C, err);
     } else if (strcmp(name, "tolerance") == 0) {
         return positive(name, value, &o->tolerance_deg, err);
+    } else if (strcmp(name, "uncertainty") == 0) {
+        if (mf_opt_word(name, value, "none|linear|mc", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->uncertainty = w == 0 ? MF_UNC_NONE : w == 1 ? MF_UNC_LINEAR : MF_UNC_MC;
+    } else if (strcmp(name, "draws") == 0 || strcmp(name, "seed") == 0) {
+        double lim = name[0] == 'd' ? 1e7 : 4294967295.0;
+        if (mf_opt_number(name, value, name[0] == 'd' ? 2 : 0, lim, &x[0], err) != MF_OK ||
+            x[0] != floor(x[0]))
+            return mf_fail(err, MF_EINVAL, "option '%s' takes a whole number from %d to %.0f, "
+                           "not '%s'", name, name[0] == 'd' ? 2 : 0, lim, v);
+        if (name[0] == 'd')
+            o->draws = (size_t)x[0];
+        else
+            o->seed = (unsigned long)x[0];
     } else if (strcmp(name, "compare") == 0) {
         char *c = strdup(v);
         if (!c)
@@ -319,5 +336,10 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
         return err ? err->code : MF_EINPUT;
     if (assumed && nassumed)
         snprintf(assumed, nassumed, "%s", m.assumed);
-    return mf_predict_json(&m, &a, o, ro, doc, err);
+    int rc = mf_predict_json(&m, &a, o, ro, doc, err);
+    if (rc == MF_OK && (rc = mf_predict_intervals(P, &m, &a, o, *doc, err)) != MF_OK) {
+        json_decref(*doc);
+        *doc = NULL;
+    }
+    return rc;
 }

@@ -55,10 +55,15 @@ static void mkdir_sub(const char *name)
     }
 }
 
+/* --replicate K: every file's noise from other seeds (K = 0: the
+ * reference batch's), the same truth: replicate batches for the tests of
+ * the predictions' intervals. */
+static unsigned long replicate;
+
 static gsl_rng *rng_for(unsigned long seed)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(r, seed);
+    gsl_rng_set(r, seed + 1000003UL * replicate);
     return r;
 }
 
@@ -400,16 +405,24 @@ static void gen_bending(void)
 
 int main(int argc, char **argv)
 {
-    if (argc == 4 && strcmp(argv[2], "--tensile-hz") == 0) {
+    if (argc < 2 || argc % 2) {
+        fprintf(stderr, "usage: gen_reference DIR [--tensile-hz HZ] [--replicate K]\n");
+        return 2;
+    }
+    for (int i = 2; i + 1 < argc; i += 2) {
         char *end;
-        tensile_hz = strtod(argv[3], &end);
-        if (end == argv[3] || *end || !(tensile_hz > 0)) {
-            fprintf(stderr, "gen_reference: --tensile-hz takes a positive rate\n");
+        double v = strtod(argv[i + 1], &end);
+        if (strcmp(argv[i], "--tensile-hz") == 0 && end != argv[i + 1] && !*end && v > 0) {
+            tensile_hz = v;
+        } else if (strcmp(argv[i], "--replicate") == 0 && end != argv[i + 1] && !*end &&
+                   v >= 0 && v == floor(v) && v < 1e6) {
+            replicate = (unsigned long)v;
+        } else {
+            fprintf(stderr, "gen_reference: %s takes %s, not '%s'\n", argv[i],
+                    strcmp(argv[i], "--replicate") == 0 ? "a whole number" : "a positive rate",
+                    argv[i + 1]);
             return 2;
         }
-    } else if (argc != 2) {
-        fprintf(stderr, "usage: gen_reference DIR [--tensile-hz HZ]\n");
-        return 2;
     }
     snprintf(outdir, sizeof outdir, "%s", argv[1]);
     char sub[4200];
@@ -427,7 +440,8 @@ int main(int argc, char **argv)
     gen_tensile();
     gen_silicone();
     gen_bending();
-    gen_concealed();
+    if (!replicate)
+        gen_concealed(); /* the diagnosis's held-out set: the reference's only */
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",

@@ -17,6 +17,8 @@
 #include "matfit/params.h"
 
 enum { MF_PREDICT_HEATING = 0, MF_PREDICT_BENDING, MF_PREDICT_LOCK };
+/* How intervals are made (mf_predict_intervals). */
+enum { MF_UNC_NONE = 0, MF_UNC_LINEAR, MF_UNC_MC };
 
 typedef struct mf_predict_options {
     int what;                  /* MF_PREDICT_* */
@@ -33,12 +35,15 @@ typedef struct mf_predict_options {
     mf_bending_options bo;
     double tolerance_deg;      /* lock: NAN: the geometry's */
     char *compare;             /* bending: a recording to compare with (owned) */
+    int uncertainty;           /* MF_UNC_*: linearisation by default */
+    size_t draws;              /* Monte Carlo draws (default 1000) */
+    unsigned long seed;        /* of the draws (default 1): reproducible */
 } mf_predict_options;
 
 /* The names mf_predict_set takes, separated by spaces. */
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
-    "nonlinear hinge-temperature tolerance compare"
+    "nonlinear hinge-temperature tolerance compare uncertainty draws seed"
 
 /* The defaults of `matfit predict what` ("heating", "bending" or "lock");
  * MF_EINVAL for another word, MF_ENOMEM.  Clear with mf_predict_options_clear. */
@@ -62,10 +67,24 @@ int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
 int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predict_options *o,
                     const mf_read_opts *ro, json_t **doc, mf_error *err);
 
-/* The same from a parameter file: P's materials for the actuator of
- * geometry (a JSON file, docs/ACTUATOR.md; NULL: the paper's), the
- * quantities P lacks and the model assumed named in assumed[nassumed]
- * ("" when none; may be NULL). */
+/* Adds to doc (mf_predict_json's for m, a and o) 95 % intervals from
+ * the parameter file P's uncertainties (each fitted function's
+ * covariance, each scalar's standard error; m's inputs P does not give
+ * with one are held), as o->uncertainty asks: by linearisation or by
+ * Monte Carlo (o->draws from o->seed).  Keys: <key>_ci95 [lo, hi] beside
+ * each scalar output (steady_C_ci95, time_to_tg_s_ci95, max_payload_g_ci95,
+ * hinge_temperature_C_ci95, a bending row's joint_deg_ci95 as one pair per
+ * joint, ...; null where the output is undefined), and "uncertainty":
+ * {method, inputs, draws, seed, draws_undefined}.  MF_OK (nothing done for
+ * MF_UNC_NONE) or MF_ENOMEM. */
+int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_actuator *a,
+                         const mf_predict_options *o, json_t *doc, mf_error *err);
+
+/* mf_predict_json from a parameter file, with its intervals
+ * (mf_predict_intervals): P's materials for the actuator of geometry (a
+ * JSON file, docs/ACTUATOR.md; NULL: the paper's), the quantities P lacks
+ * and the model assumed named in assumed[nassumed] ("" when none; may be
+ * NULL). */
 int mf_predict_params_json(const mf_params *P, const char *geometry,
                            const mf_predict_options *o, const mf_read_opts *ro,
                            json_t **doc, char *assumed, size_t nassumed, mf_error *err);

@@ -203,10 +203,28 @@ def test_params_eval(batch_params):
     ("bending", ["--pressure", "12,24", "--active", "none,13", "--nonlinear"],
      {"pressure": [12, 24], "active": ["none", 13], "nonlinear": True}),
     ("lock", ["--tolerance", "2"], {"tolerance": 2}),
+    ("lock", ["--uncertainty", "mc", "--draws", "300", "--seed", "7"],
+     {"uncertainty": "mc", "draws": 300, "seed": 7}),
+    ("bending", ["--uncertainty", "none"], {"uncertainty": "none"}),
 ])
 def test_predict_equals_cli(what, args, kw, batch_params):
     p = getattr(matfit.predict, what)(batch_params, **kw)
     assert p.to_dict() == cli_json("predict", what, "--params", batch_params, *args)
+
+
+def test_predict_intervals(batch_params):
+    h = matfit.predict.heating(batch_params)
+    lo, hi = h.steady_C_ci95
+    assert lo < h.steady_C < hi and h.uncertainty["method"].startswith("linearisation")
+    m = matfit.predict.heating(batch_params, uncertainty="mc", draws=400, seed=2)
+    # the two methods agree to within the Monte Carlo's own scatter
+    assert abs((m.steady_C_ci95[1] - m.steady_C_ci95[0]) - (hi - lo)) < 0.25 * (hi - lo)
+    again = matfit.predict.heating(batch_params, uncertainty="mc", draws=400, seed=2)
+    assert list(again.steady_C_ci95) == list(m.steady_C_ci95)  # reproducible
+    b = matfit.predict.bending(batch_params, pressure=[24], active=[123])
+    assert len(b.rows[0]["joint_deg_ci95"]) == 3
+    with pytest.raises(matfit.InputError, match="option 'uncertainty' takes none|linear|mc"):
+        matfit.predict.lock(batch_params, uncertainty="exact")
 
 
 def test_predict_arrays(batch_params):

@@ -1,0 +1,481 @@
+/* 95 % intervals of the actuator model's predictions from the parameter
+ * file's uncertainties (include/matfit/predict.h: mf_predict_intervals).
+ *
+ * The model's uncertain inputs are blocks: each fitted function's
+ * parameters with their covariance (E(T), resistivity(T), the silicone's
+ * Ogden terms), each scalar with its standard error (c, h, Tg, the shear
+ * modulus, the conductivity where fitted); inputs without one (assumed,
+ * or a density given as a constant) are held.  A block's covariance C is
+ * factored as C = L Lᵀ by its eigenvectors (L = V √Λ, negative eigenvalues
+ * of a nearly singular covariance clipped to zero), so that correlated
+ * parameters move together:
+ *   - linearisation (GUM, JCGM 100:2008 §5): every output's variance is
+ *     Σ_k ((f(θ + L_k) − f(θ − L_k)) / 2)², a central difference one
+ *     standard deviation wide along each column L_k (a secant, so that an
+ *     output on an output grid, the time to Tg, is not differentiated
+ *     below its resolution); interval ±1.96 σ;
+ *   - Monte Carlo (JCGM 101:2008): θ = θ̂ + L z, z ~ N(0, I) from a seeded
+ *     generator, the model run per draw, the 2.5 and 97.5 percentiles.
+ * Blocks are independent of each other (different tests). */
+#include "matfit/predict.h"
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/guard.h"
+
+/* The most parameters one block has (a form's, MF_FORM_MAXP). */
+#define MAXB MF_FORM_MAXP
+#define MAXBLOCKS 8
+
+struct block {
+    const char *name;      /* the parameter file's quantity */
+    size_t n;
+    double *x[MAXB];       /* into the working materials */
+    double x0[MAXB];
+    double L[MAXB * MAXB]; /* columns: C = L Lᵀ */
+};
+
+struct inputs {
+    mf_materials m;        /* the working copy the blocks point into */
+    size_t nb;
+    struct block b[MAXBLOCKS];
+    int ogden;             /* mu0 follows the Ogden terms */
+};
+
+/* L of a covariance (n × n, row-major) by its eigenvectors; MF_ENOMEM. */
+static int factor(const double *C, size_t n, double *L)
+{
+    gsl_matrix *A = gsl_matrix_alloc(n, n), *V = gsl_matrix_alloc(n, n);
+    gsl_vector *ev = gsl_vector_alloc(n);
+    gsl_eigen_symmv_workspace *w = gsl_eigen_symmv_alloc(n);
+    int rc = A && V && ev && w ? MF_OK : MF_ENOMEM;
+    if (rc == MF_OK) {
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = 0; j < n; j++)
+                gsl_matrix_set(A, i, j, 0.5 * (C[i * n + j] + C[j * n + i]));
+        if (gsl_eigen_symmv(A, ev, V, w) != GSL_SUCCESS)
+            rc = MF_EINPUT;
+        for (size_t k = 0; rc == MF_OK && k < n; k++) {
+            double s = sqrt(fmax(gsl_vector_get(ev, k), 0));
+            for (size_t i = 0; i < n; i++)
+                L[i * n + k] = gsl_matrix_get(V, i, k) * s;
+        }
+    }
+    gsl_eigen_symmv_free(w);
+    gsl_vector_free(ev);
+    gsl_matrix_free(V);
+    gsl_matrix_free(A);
+    return rc;
+}
+
+/* A function quantity's parameters as a block (its covariance, or its
+ * standard errors where the file holds none). */
+static int add_function(struct inputs *in, const char *name, mf_function *fn)
+{
+    if (in->nb == MAXBLOCKS || fn->npar == 0 || fn->npar > MAXB)
+        return MF_OK;
+    struct block *b = &in->b[in->nb];
+    double C[MAXB * MAXB] = {0};
+    int any = 0;
+    for (size_t i = 0; i < fn->npar; i++)
+        for (size_t j = 0; j < fn->npar; j++) {
+            double c = fn->has_cov ? fn->cov[i * fn->npar + j]
+                       : i == j    ? fn->se[i] * fn->se[i]
+                                   : 0;
+            C[i * fn->npar + j] = isfinite(c) ? c : 0;
+            any |= i == j && C[i * fn->npar + j] > 0;
+        }
+    if (!any)
+        return MF_OK;
+    b->name = name;
+    b->n = fn->npar;
+    for (size_t i = 0; i < fn->npar; i++) {
+        b->x[i] = &fn->value[i];
+        b->x0[i] = fn->value[i];
+    }
+    int rc = factor(C, b->n, b->L);
+    if (rc == MF_OK)
+        in->nb++;
+    return rc == MF_EINPUT ? MF_OK : rc;
+}
+
+static void add_scalar(struct inputs *in, const mf_params *P, const char *name, double *x)
+{
+    mf_quantity q;
+    if (in->nb == MAXBLOCKS || mf_params_get(P, name, &q, NULL) != MF_OK || q.is_function ||
+        !(q.se > 0) || !isfinite(q.se))
+        return;
+    struct block *b = &in->b[in->nb++];
+    b->name = name;
+    b->n = 1;
+    b->x[0] = x;
+    b->x0[0] = *x;
+    b->L[0] = q.se;
+}
+
+/* The model's uncertain inputs from P, pointing into in->m (a copy of m);
+ * the silicone as the model uses it: the Ogden terms for the nonlinear
+ * section balance, the initial shear modulus (its own quantity and
+ * standard error) for the linearised one. */
+static int gather_inputs(const mf_params *P, const mf_materials *m, int nonlinear,
+                         struct inputs *in)
+{
+    memset(in, 0, sizeof *in);
+    in->m = *m;
+    int rc;
+    if ((rc = add_function(in, "E", &in->m.E.fn)) != MF_OK ||
+        (rc = add_function(in, "resistivity", &in->m.rho.fn)) != MF_OK)
+        return rc;
+    add_scalar(in, P, "specific_heat", &in->m.c_cpla);
+    add_scalar(in, P, "h", &in->m.h);
+    add_scalar(in, P, "tg_dsc", &in->m.tg_C);
+    add_scalar(in, P, "conductivity", &in->m.k_cpla);
+    /* the silicone: the Ogden terms (μ₁, α₁, μ₂, α₂, ...) as the model
+     * holds them, or the shear modulus */
+    mf_quantity q;
+    if (nonlinear && in->m.ogden_N > 0 && mf_params_get(P, "silicone", &q, NULL) == MF_OK &&
+        q.is_function && q.fn.npar == 2 * (size_t)in->m.ogden_N && in->nb < MAXBLOCKS) {
+        size_t before = in->nb;
+        /* the block is made from the file's function (its covariance),
+         * then pointed at the model's own terms */
+        if ((rc = add_function(in, "silicone", &q.fn)) != MF_OK)
+            return rc;
+        if (in->nb > before) {
+            struct block *b = &in->b[in->nb - 1];
+            for (int k = 0; k < in->m.ogden_N; k++) {
+                b->x[2 * k] = &in->m.ogden_mu[k];
+                b->x[2 * k + 1] = &in->m.ogden_alpha[k];
+            }
+            in->ogden = 1;
+        }
+    } else {
+        add_scalar(in, P, "shear_modulus", &in->m.mu0);
+    }
+    return MF_OK;
+}
+
+/* Sets the inputs to θ̂ + Σ_k s_k L_k within block bi (s[bi][k]); all
+ * other blocks at θ̂. */
+static void set_inputs(struct inputs *in, size_t bi, const double *s)
+{
+    for (size_t j = 0; j < in->nb; j++) {
+        struct block *b = &in->b[j];
+        for (size_t i = 0; i < b->n; i++) {
+            double v = b->x0[i];
+            if (j == bi && s)
+                for (size_t k = 0; k < b->n; k++)
+                    v += b->L[i * b->n + k] * s[k];
+            *b->x[i] = v;
+        }
+    }
+    if (in->ogden) {
+        in->m.mu0 = 0;
+        for (int k = 0; k < in->m.ogden_N; k++)
+            in->m.mu0 += 0.5 * in->m.ogden_mu[k] * in->m.ogden_alpha[k];
+    }
+}
+
+/* ---- the outputs of a prediction, as numbers ---------------------------
+ * heating: steady_C, surface_C, steady_current_A, steady_power_W,
+ *          time_to_tg_s, cooling_time_s (a sweep: each row's cooling time);
+ * bending: hinge_temperature_C, then per row the three joints, tip x, y,
+ *          angle; lock: the active and locked joints, max_payload_g. */
+
+static size_t count_outputs(const mf_predict_options *o)
+{
+    if (o->what == MF_PREDICT_HEATING) {
+        if (!o->sweep)
+            return 6;
+        size_t n = 0;
+        for (double t = o->sweep_mm[0]; t <= o->sweep_mm[1] + 1e-9; t += o->sweep_mm[2])
+            n++;
+        return n;
+    }
+    if (o->what == MF_PREDICT_BENDING)
+        return 1 + 6 * o->na * o->np;
+    return 2 * MF_HINGES + 1;
+}
+
+/* Runs the model at in->m into y (NAN where an output is not defined or
+ * the model fails at these inputs). */
+static void run_outputs(const struct inputs *in, const mf_actuator *a0,
+                        const mf_predict_options *o, double *y, size_t ny)
+{
+    const mf_materials *m = &in->m;
+    for (size_t i = 0; i < ny; i++)
+        y[i] = NAN;
+    if (o->what == MF_PREDICT_HEATING) {
+        mf_hinge_geom g;
+        mf_hinge_of_actuator(a0, &g);
+        if (o->bare || o->sweep)
+            g = o->bare ? (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0}
+                        : (mf_hinge_geom){10, 10, 2, 0};
+        if (o->sweep) {
+            size_t k = 0;
+            for (double t = o->sweep_mm[0]; k < ny && t <= o->sweep_mm[1] + 1e-9;
+                 t += o->sweep_mm[2], k++) {
+                g.t_mm = t;
+                mf_heating_options ho = {MF_DRIVE_CURRENT, 0.2, 1e6, 5000, 0.25, 1};
+                mf_heating_result *r = NULL;
+                if (mf_heating_run(m, a0, &g, &ho, &r, NULL) == MF_OK)
+                    y[k] = r->cooling_time_s;
+                mf_heating_result_free(r);
+            }
+            return;
+        }
+        mf_heating_result *r = NULL;
+        if (mf_heating_run(m, a0, &g, &o->ho, &r, NULL) == MF_OK) {
+            double v[6] = {r->steady_C,       r->steady_surface_C, r->steady_current_A,
+                           r->steady_power_W, r->time_to_tg_s,     r->cooling_time_s};
+            memcpy(y, v, sizeof v);
+        }
+        mf_heating_result_free(r);
+        return;
+    }
+    if (o->what == MF_PREDICT_BENDING) {
+        y[0] = mf_hinge_temperature(m, a0, &o->bo);
+        mf_bending_options bo = o->bo;
+        bo.hinge_T_C = y[0]; /* the heating model once per draw, not per row */
+        size_t k = 1;
+        for (size_t i = 0; i < o->na; i++)
+            for (size_t q = 0; q < o->np; q++, k += 6) {
+                mf_bending_row row;
+                if (isfinite(y[0]) &&
+                    mf_bending_predict(m, a0, &bo, o->pressure[q] * o->unit_Pa, o->active[i],
+                                       &row, NULL) == MF_OK) {
+                    for (int j = 0; j < MF_HINGES; j++)
+                        y[k + (size_t)j] = row.joint_deg[j];
+                    y[k + 3] = row.tip_x_mm;
+                    y[k + 4] = row.tip_y_mm;
+                    y[k + 5] = row.tip_angle_deg;
+                }
+            }
+        return;
+    }
+    mf_actuator a = *a0;
+    if (isfinite(o->tolerance_deg))
+        a.lock_tolerance_deg = o->tolerance_deg;
+    mf_lock_result r;
+    if (mf_lock_predict(m, &a, &o->bo, o->pressure[0] * o->unit_Pa, o->active[0], &r, NULL) ==
+        MF_OK) {
+        for (int j = 0; j < MF_HINGES; j++) {
+            y[j] = r.active_deg[j];
+            y[MF_HINGES + j] = r.locked_deg[j];
+        }
+        y[2 * MF_HINGES] = r.max_payload_g;
+    }
+}
+
+/* ---- the intervals into the document ---------------------------------- */
+
+static json_t *pair(double lo, double hi)
+{
+    if (!isfinite(lo) || !isfinite(hi))
+        return json_null();
+    return json_pack("[f, f]", lo, hi);
+}
+
+static void put(json_t *obj, const char *key, const double *lo, const double *hi, size_t i)
+{
+    char k[64];
+    snprintf(k, sizeof k, "%s_ci95", key);
+    json_object_set_new(obj, k, pair(lo[i], hi[i]));
+}
+
+static void put_array(json_t *obj, const char *key, const double *lo, const double *hi,
+                      size_t i, size_t n)
+{
+    char k[64];
+    snprintf(k, sizeof k, "%s_ci95", key);
+    json_t *a = json_array();
+    for (size_t j = 0; j < n; j++)
+        json_array_append_new(a, pair(lo[i + j], hi[i + j]));
+    json_object_set_new(obj, k, a);
+}
+
+static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
+                     const double *hi)
+{
+    if (o->what == MF_PREDICT_HEATING && o->sweep) {
+        size_t i;
+        json_t *row;
+        json_array_foreach(json_object_get(doc, "rows"), i, row)
+            put(row, "cooling_time_s", lo, hi, i);
+        return;
+    }
+    if (o->what == MF_PREDICT_HEATING) {
+        static const char *const keys[6] = {"steady_C",       "surface_C",
+                                            "steady_current_A", "steady_power_W",
+                                            "time_to_tg_s",   "cooling_time_s"};
+        for (size_t i = 0; i < 6; i++)
+            put(doc, keys[i], lo, hi, i);
+        return;
+    }
+    if (o->what == MF_PREDICT_BENDING) {
+        put(doc, "hinge_temperature_C", lo, hi, 0);
+        size_t i;
+        json_t *row;
+        json_array_foreach(json_object_get(doc, "rows"), i, row)
+        {
+            size_t k = 1 + 6 * i;
+            put_array(row, "joint_deg", lo, hi, k, MF_HINGES);
+            put(row, "tip_x_mm", lo, hi, k + 3);
+            put(row, "tip_y_mm", lo, hi, k + 4);
+            put(row, "tip_angle_deg", lo, hi, k + 5);
+        }
+        return;
+    }
+    put_array(doc, "active_joint_deg", lo, hi, 0, MF_HINGES);
+    put_array(doc, "locked_joint_deg", lo, hi, MF_HINGES, MF_HINGES);
+    put(doc, "max_payload_g", lo, hi, 2 * MF_HINGES);
+}
+
+/* Linearisation: var_i = Σ over every block column of the half
+ * difference squared; lo/hi = y ± 1.96 σ (NAN where an output is
+ * undefined at the estimate or at a step). */
+static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
+                  size_t ny, double *lo, double *hi)
+{
+    double *y0 = malloc(3 * ny * sizeof *y0), *yp = y0 + ny, *ym = y0 + 2 * ny;
+    double *var = calloc(ny, sizeof *var);
+    if (!y0 || !var) {
+        free(y0);
+        free(var);
+        return MF_ENOMEM;
+    }
+    set_inputs(in, 0, NULL);
+    run_outputs(in, a, o, y0, ny);
+    for (size_t b = 0; b < in->nb; b++)
+        for (size_t k = 0; k < in->b[b].n; k++) {
+            double s[MAXB] = {0};
+            s[k] = 1;
+            set_inputs(in, b, s);
+            run_outputs(in, a, o, yp, ny);
+            s[k] = -1;
+            set_inputs(in, b, s);
+            run_outputs(in, a, o, ym, ny);
+            for (size_t i = 0; i < ny; i++) {
+                double d = 0.5 * (yp[i] - ym[i]);
+                var[i] += d * d; /* NAN stays NAN */
+            }
+        }
+    for (size_t i = 0; i < ny; i++) {
+        double sd = sqrt(var[i]);
+        lo[i] = y0[i] - 1.959963984540054 * sd;
+        hi[i] = y0[i] + 1.959963984540054 * sd;
+    }
+    set_inputs(in, 0, NULL);
+    free(y0);
+    free(var);
+    return MF_OK;
+}
+
+/* Monte Carlo: the percentiles of each output over the draws where it is
+ * defined; undefined (NAN) where fewer than 95 % of the draws define it. */
+static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
+                       size_t ny, double *lo, double *hi, size_t *failed)
+{
+    size_t nd = o->draws ? o->draws : 1000;
+    double *Y = malloc(nd * ny * sizeof *Y), *y = malloc(ny * sizeof *y),
+           *col = malloc(nd * sizeof *col);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!Y || !y || !col || !rng) {
+        free(Y);
+        free(y);
+        free(col);
+        gsl_rng_free(rng);
+        return MF_ENOMEM;
+    }
+    gsl_rng_set(rng, o->seed);
+    *failed = 0;
+    for (size_t d = 0; d < nd; d++) {
+        /* every block drawn at once: set_inputs takes one block, so the
+         * others' offsets are applied to their x0 in turn */
+        for (size_t j = 0; j < in->nb; j++) {
+            struct block *b = &in->b[j];
+            double z[MAXB];
+            for (size_t k = 0; k < b->n; k++)
+                z[k] = gsl_ran_ugaussian(rng);
+            for (size_t i = 0; i < b->n; i++) {
+                double v = b->x0[i];
+                for (size_t k = 0; k < b->n; k++)
+                    v += b->L[i * b->n + k] * z[k];
+                *b->x[i] = v;
+            }
+        }
+        if (in->ogden) {
+            in->m.mu0 = 0;
+            for (int k = 0; k < in->m.ogden_N; k++)
+                in->m.mu0 += 0.5 * in->m.ogden_mu[k] * in->m.ogden_alpha[k];
+        }
+        run_outputs(in, a, o, y, ny);
+        int bad = 0;
+        for (size_t i = 0; i < ny; i++) {
+            Y[d * ny + i] = y[i];
+            bad |= !isfinite(y[i]);
+        }
+        *failed += bad;
+    }
+    for (size_t i = 0; i < ny; i++) {
+        size_t m = 0;
+        for (size_t d = 0; d < nd; d++)
+            if (isfinite(Y[d * ny + i]))
+                col[m++] = Y[d * ny + i];
+        lo[i] = hi[i] = NAN;
+        if (m >= 2 && (double)m >= 0.95 * (double)nd) {
+            gsl_sort(col, 1, m);
+            lo[i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.025);
+            hi[i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.975);
+        }
+    }
+    set_inputs(in, 0, NULL);
+    free(Y);
+    free(y);
+    free(col);
+    gsl_rng_free(rng);
+    return MF_OK;
+}
+
+int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_actuator *a,
+                         const mf_predict_options *o, json_t *doc, mf_error *err)
+{
+    if (o->uncertainty == MF_UNC_NONE)
+        return MF_OK;
+    struct inputs *in = malloc(sizeof *in);
+    size_t ny = count_outputs(o), failed = 0;
+    double *lo = malloc(2 * (ny ? ny : 1) * sizeof *lo), *hi = lo ? lo + ny : NULL;
+    int rc = in && lo ? MF_OK : MF_ENOMEM;
+    MF_GUARD_BEGIN;
+    if (rc == MF_OK)
+        rc = gather_inputs(P, m, o->what != MF_PREDICT_HEATING && o->bo.nonlinear, in);
+    if (rc == MF_OK)
+        rc = o->uncertainty == MF_UNC_MC ? monte_carlo(in, a, o, ny, lo, hi, &failed)
+                                         : linear(in, a, o, ny, lo, hi);
+    MF_GUARD_END;
+    if (rc == MF_OK) {
+        annotate(doc, o, lo, hi);
+        json_t *used = json_array();
+        for (size_t b = 0; b < in->nb; b++)
+            json_array_append_new(used, json_string(in->b[b].name));
+        json_t *u = json_pack("{s:s, s:o}", "method",
+                              o->uncertainty == MF_UNC_MC ? "monte carlo (JCGM 101)"
+                                                          : "linearisation (GUM)",
+                              "inputs", used);
+        if (u && o->uncertainty == MF_UNC_MC) {
+            json_object_set_new(u, "draws", json_integer((json_int_t)(o->draws ? o->draws : 1000)));
+            json_object_set_new(u, "seed", json_integer((json_int_t)o->seed));
+            json_object_set_new(u, "draws_undefined", json_integer((json_int_t)failed));
+        }
+        json_object_set_new(doc, "uncertainty", u);
+    }
+    free(in);
+    free(lo);
+    return rc == MF_OK ? MF_OK : mf_fail(err, rc, "predict: intervals: out of memory");
+}
