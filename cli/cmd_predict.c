@@ -44,7 +44,12 @@ const char cmd_predict_usage[] =
     "  --uncertainty linear|mc|none  linearisation (default), Monte Carlo, none\n"
     "  --draws N --seed S            Monte Carlo draws (1000) and seed (1)\n"
     "Common: --params FILE (required), --geometry FILE, --csv, --json,\n"
-    "  -o FILE, -h.\n";
+    "  -o FILE, -h.\n"
+    "An option the model does not use is refused (exit 2), as are options\n"
+    "that contradict each other; --voltage and --current heat the hinges of\n"
+    "bending and lock as they do heating's. Where E or the resistivity is\n"
+    "evaluated beyond the range it was fitted on, a warning says so (stderr\n"
+    "and the JSON's \"warnings\"), as matfit eval does.\n";
 
 struct predict_cli {
     mf_predict_options o;      /* the library's, set by its option names */
@@ -285,6 +290,11 @@ int cmd_predict(int argc, char **argv)
     struct cli_common c;
     int first;
     rc = cli_parse("predict", argc - 1, argv + 1, extra, &c, popt, &pc, &first);
+    if (!rc && pc.csv && pc.o.compare)
+        rc = cli_usage("predict", "--compare prints its table as text: it does not apply "
+                                  "with --csv");
+    if (!rc && mf_predict_check(&pc.o, &err) != MF_OK)
+        rc = cli_usage("predict", "%s", err.msg);
     if (rc || first < argc - 1 || !pc.params) {
         if (!rc)
             rc = first < argc - 1
@@ -316,6 +326,13 @@ int cmd_predict(int argc, char **argv)
              ? CLI_OK
              : cli_fail(&err);
     pc.o.compare = compare;
+    /* what the model evaluated beyond its data, and which of two inputs it
+     * took: said as `matfit eval` says it (and in the JSON's warnings) */
+    size_t wi;
+    json_t *wv;
+    json_array_foreach(json_object_get(doc, "warnings"), wi, wv)
+        cli_msg("%s: %s", json_string_value(json_object_get(wv, "severity")),
+                json_string_value(json_object_get(wv, "message")));
     struct cli_out out;
     if (rc == CLI_OK && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
         if (c.json)

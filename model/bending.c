@@ -214,6 +214,10 @@ double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
     mf_hinge_of_actuator(a, &g);
     mf_heating_options ho = {MF_DRIVE_VOLTAGE, o && o->drive_V > 0 ? o->drive_V : 12.0,
                              1.0, 1.0, 1.0, 0};
+    if (o && o->drive_A > 0) {
+        ho.drive = MF_DRIVE_CURRENT;
+        ho.value = o->drive_A;
+    }
     mf_heating_result *hr = NULL;
     if (mf_heating_run(m, a, &g, &ho, &hr, NULL) != MF_OK)
         return NAN;

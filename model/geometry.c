@@ -190,6 +190,14 @@ int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
             m->ogden_alpha[k] = q.fn.value[2 * k + 1];
             m->mu0 += 0.5 * m->ogden_mu[k] * m->ogden_alpha[k];
         }
+        /* the file's shear_modulus could feed the same input: said */
+        mf_quantity s;
+        if (mf_params_get(P, "shear_modulus", &s, NULL) == MF_OK && !s.is_function &&
+            fabs(s.value - m->mu0) > 1e-9 * fabs(m->mu0))
+            snprintf(m->chosen, sizeof m->chosen,
+                     "the silicone's initial shear modulus %.4g Pa from 'silicone' (%s), "
+                     "not 'shear_modulus' (%.4g Pa)",
+                     m->mu0, q.fn.form, s.value);
     } else if (mf_params_get(P, "shear_modulus", &q, NULL) == MF_OK) {
         m->mu0 = q.value;
     } else {

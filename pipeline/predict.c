@@ -20,7 +20,7 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
      * bending at 4-24 psi with each hinge and all three heated; locking at
      * 24 psi with all three */
     o->ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
-    o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0};
+    o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
     o->unit_Pa = MF_PA_PER_PSI;
     o->tolerance_deg = NAN;
     o->uncertainty = MF_UNC_LINEAR;
@@ -122,7 +122,43 @@ static int positive(const char *name, const char *value, double *out, mf_error *
     return MF_OK;
 }
 
+/* The options each model uses, by index into MF_PREDICT_OPTIONS. */
+static const char *const names[] = {"voltage", "current", "on", "duration", "dt",
+                                    "stop-at-tg", "sample", "sweep", "pressure", "unit",
+                                    "active", "nonlinear", "hinge-temperature", "tolerance",
+                                    "compare", "uncertainty", "draws", "seed"};
+#define BIT(k) (1u << (k))
+#define OPT_DRIVE (BIT(0) | BIT(1))
+#define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
+#define OPT_UNC (BIT(15) | BIT(16) | BIT(17))
+#define OPT_BEND (BIT(8) | BIT(9) | BIT(10) | BIT(11) | BIT(12))
+static const unsigned uses[3] = {
+    OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC,  /* heating */
+    OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC,          /* bending */
+    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC};         /* lock */
+static const char *const model_name[3] = {"heating", "bending", "lock"};
+
+static int set_one(mf_predict_options *o, const char *name, const char *value,
+                   mf_error *err);
+
 int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
+                   mf_error *err)
+{
+    size_t k = 0;
+    while (k < sizeof names / sizeof names[0] && strcmp(names[k], name) != 0)
+        k++;
+    if (k == sizeof names / sizeof names[0])
+        return mf_opt_unknown("predict", name, MF_PREDICT_OPTIONS, err);
+    if (!(uses[o->what] & BIT(k)))
+        return mf_fail(err, MF_EINVAL, "option '%s' does not apply to predict %s", name,
+                       model_name[o->what]);
+    int rc = set_one(o, name, value, err);
+    if (rc == MF_OK)
+        o->given |= BIT(k);
+    return rc;
+}
+
+static int set_one(mf_predict_options *o, const char *name, const char *value,
                    mf_error *err)
 {
     const char *v = value ? value : "";
@@ -133,8 +169,12 @@ int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
             return MF_EINVAL;
         o->ho.drive = name[0] == 'v' ? MF_DRIVE_VOLTAGE : MF_DRIVE_CURRENT;
         o->ho.value = x[0];
-        if (name[0] == 'v')
+        /* the hinges of bending and lock are heated the same way */
+        if (name[0] == 'v') {
             o->bo.drive_V = x[0];
+            o->bo.drive_A = 0;
+        } else
+            o->bo.drive_A = x[0];
     } else if (strcmp(name, "on") == 0) {
         if (mf_opt_number(name, value, 0, HUGE_VAL, &o->ho.t_on, err) != MF_OK)
             return MF_EINVAL;
@@ -209,8 +249,7 @@ int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
             return mf_fail(err, MF_ENOMEM, "out of memory");
         free(o->compare);
         o->compare = c;
-    } else
-        return mf_opt_unknown("predict", name, MF_PREDICT_OPTIONS, err);
+    }
     return MF_OK;
 }
 
@@ -303,14 +342,63 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     return mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg);
 }
 
+/* A fitted function evaluated at T beyond its fitted range: said as
+ * `matfit eval` says it. */
+static void beyond(json_t *w, const mf_quantity *q, double T)
+{
+    if (!q->is_function || !isfinite(T) || (T >= q->fn.range[0] && T <= q->fn.range[1]))
+        return;
+    char msg[256];
+    snprintf(msg, sizeof msg, "%s at %.4g degC lies outside the fitted range [%g, %g]", q->name,
+             T, q->fn.range[0], q->fn.range[1]);
+    json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "warning", "quantity",
+                                       q->name, "message", msg));
+}
+
+/* The temperatures the model evaluated E and the resistivity at (the
+ * hinge's range over the history; the heated and the cold hinges), each
+ * against its fitted range, and the choice between two inputs. */
+static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
+                     const mf_predict_options *o)
+{
+    json_t *w = json_array();
+    if (!w)
+        return;
+    if (o->what == MF_PREDICT_HEATING) {
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        size_t i;
+        json_t *v;
+        json_array_foreach(json_object_get(doc, "temperature_C"), i, v)
+        {
+            lo = fmin(lo, json_number_value(v));
+            hi = fmax(hi, json_number_value(v));
+        }
+        if (!o->sweep) {
+            beyond(w, &m->rho, lo);
+            beyond(w, &m->rho, hi);
+        }
+    } else {
+        double Th = mf_hinge_temperature(m, a, &o->bo);
+        if (!(o->given & BIT(12))) /* the heating model's: R(T) up to it */
+            beyond(w, &m->rho, Th);
+        beyond(w, &m->E, Th);
+        beyond(w, &m->E, a->ambient_C);
+    }
+    if (m->chosen[0])
+        json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
+                                           "shear_modulus", "message", m->chosen));
+    json_object_set_new(doc, "warnings", w);
+}
+
 int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predict_options *o,
                     const mf_read_opts *ro, json_t **doc, mf_error *err)
 {
     mf_error e = {0};
     json_t *d = NULL;
     *doc = NULL;
-    if (!o->np || !o->na)
-        return mf_fail(err, MF_EINVAL, "predict: no pressure or no hinge set given");
+    int rc = mf_predict_check(o, err);
+    if (rc != MF_OK)
+        return rc;
     MF_GUARD_BEGIN;
     d = o->what == MF_PREDICT_HEATING ? heating_json(m, a, o, &e)
         : o->what == MF_PREDICT_BENDING ? bending_json(m, a, o, ro, &e)
@@ -319,7 +407,26 @@ int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predic
     if (!d)
         return mf_fail(err, e.code ? e.code : MF_ENOMEM, "%s",
                        e.msg[0] ? e.msg : "predict: out of memory");
+    warnings(d, m, a, o);
     *doc = d;
+    return MF_OK;
+}
+
+int mf_predict_check(const mf_predict_options *o, mf_error *err)
+{
+    if (!o->np || !o->na)
+        return mf_fail(err, MF_EINVAL, "predict: no pressure or no hinge set given");
+    if (o->what == MF_PREDICT_HEATING && o->sweep && (o->given & (OPT_DRIVE | OPT_TIME)))
+        return mf_fail(err, MF_EINVAL, "predict heating --sweep heats each sample to Tg at "
+                       "0.2 A and lets it cool: --voltage, --current, --on, --duration, --dt "
+                       "and --stop-at-tg do not apply to it");
+    if (o->what != MF_PREDICT_HEATING && (o->given & BIT(12)) && (o->given & OPT_DRIVE))
+        return mf_fail(err, MF_EINVAL, "predict %s: --hinge-temperature replaces the heating "
+                       "model: --voltage and --current do not apply with it",
+                       model_name[o->what]);
+    if (o->what == MF_PREDICT_LOCK && (o->np > 1 || o->na > 1))
+        return mf_fail(err, MF_EINVAL, "predict lock takes one pressure and one hinge set "
+                       "(%zu and %zu given)", o->np, o->na);
     return MF_OK;
 }
 

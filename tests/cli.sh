@@ -393,6 +393,40 @@ expect 2 "predict bad active" "$M" predict bending --params "$T/p.json" --active
 expect 1 "predict bad geometry" "$M" predict heating --params "$T/p.json" --geometry tests/data/sample_params.json
 has "$T/err" "unknown geometry key" "geometry key message"
 expect 1 "predict without E" "$M" predict heating --params tests/data/sample_params.json
+# intervals (linearisation by default, Monte Carlo reproducible by seed)
+expect 0 "predict heating intervals" "$M" predict heating --json --params "$T/p.json"
+for k in steady_C_ci95 surface_C_ci95 steady_current_A_ci95 time_to_tg_s_ci95 cooling_time_s_ci95 uncertainty; do
+    has "$T/out" "\"$k\"" "heating interval $k"; done
+expect 0 "predict heating text interval" "$M" predict heating --params "$T/p.json"
+has "$T/out" "steady state [0-9.]* +/- " "heating text +/-"
+expect 0 "predict lock mc" "$M" predict lock --json --params "$T/p.json" --uncertainty mc --draws 200 --seed 5
+cp "$T/out" "$T/mc1.json"
+"$M" predict lock --json --params "$T/p.json" --uncertainty mc --draws 200 --seed 5 > "$T/mc2.json" 2>/dev/null
+cmp -s "$T/mc1.json" "$T/mc2.json" && ok || bad "Monte Carlo not reproducible by seed"
+has "$T/mc1.json" '"max_payload_g_ci95"' "lock payload interval"
+expect 2 "predict bad uncertainty" "$M" predict lock --params "$T/p.json" --uncertainty exact
+# no silent input: an option a model does not use is refused, contradictions too
+expect 2 "predict bending --sweep" "$M" predict bending --params "$T/p.json" --sweep thickness=1:2:1
+has "$T/err" "option 'sweep' does not apply to predict bending" "sweep refused for bending"
+expect 2 "predict heating --tolerance" "$M" predict heating --params "$T/p.json" --tolerance 2
+expect 2 "predict sweep with a drive" "$M" predict heating --params "$T/p.json" --sweep thickness=1:2:1 --voltage 6
+expect 2 "predict lock of two pressures" "$M" predict lock --params "$T/p.json" --pressure 12,24
+expect 2 "predict hinge temperature with a drive" "$M" predict bending --params "$T/p.json" --hinge-temperature 70 --voltage 6
+expect 2 "predict compare with csv" "$M" predict bending --params "$T/p.json" --compare "$R/bending.csv" --csv
+# --current heats the hinges of bending and lock (it was ignored)
+"$M" predict bending --json --params "$T/p.json" --pressure 24 --active 1 --current 0.04 > "$T/bi.json" 2>/dev/null
+"$M" predict bending --json --params "$T/p.json" --pressure 24 --active 1 --current 0.07 > "$T/bj.json" 2>/dev/null
+ti=$(sed -n 's/^  "hinge_temperature_C": \([0-9.]*\),*$/\1/p' "$T/bi.json")
+tj=$(sed -n 's/^  "hinge_temperature_C": \([0-9.]*\),*$/\1/p' "$T/bj.json")
+awk -v a="$ti" -v b="$tj" 'BEGIN{exit !(a > 22 && b > a + 5)}' && ok || bad "--current does not set the hinge temperature: $ti, $tj"
+# an evaluation beyond a fitted range is warned, in text and JSON
+expect 0 "predict heating beyond the resistivity's range" "$M" predict heating --json --params "$T/p.json"
+has "$T/err" "warning: resistivity at .* lies outside the fitted range" "resistivity extrapolation warned"
+has "$T/out" '"warnings"' "warnings in the prediction's JSON"
+# two quantities for one input: the one used is said
+"$M" params "$T/p.json" --set 'shear_modulus=150000 Pa' --source 'datasheet' -o "$T/p2.json" >/dev/null 2>&1
+expect 0 "predict bending with both silicone and shear_modulus" "$M" predict bending --params "$T/p2.json" --pressure 24 --active 1
+has "$T/err" "from 'silicone' (ogden[0-9]), not 'shear_modulus'" "the silicone's choice said"
 
 # Diagnosis: a clean reference recording, a concealed effect, bad input.
 expect 0 "diagnose clean" "$M" diagnose "$R/joule_50mA_1.csv"

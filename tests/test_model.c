@@ -112,7 +112,7 @@ static void test_bending_physics(void **s)
     mf_actuator a;
     mf_actuator_default(&a);
     /* the hinge temperature from the heating model at 12 V */
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o);
     assert_true(Th > m.tg_C + 10 && Th < 90);
     double psi = 6894.757293168361;
@@ -143,7 +143,7 @@ static void test_bending_physics(void **s)
     /* per-hinge temperatures: hinge 2 at the heated temperature and the
      * others at ambient is the activated set {2}; a warmer neighbour bends
      * more than a cold one */
-    mf_bending_options each = {0, NAN, 12, {a.ambient_C, Th, a.ambient_C}, 1};
+    mf_bending_options each = {0, NAN, 12, {a.ambient_C, Th, a.ambient_C}, 1, 0};
     mf_bending_row re;
     assert_int_equal(mf_bending_predict(&m, &a, &each, 24 * psi, 0, &re, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++)
@@ -196,7 +196,7 @@ static void test_lock(void **s)
     mf_materials m = mats();
     mf_actuator a;
     mf_actuator_default(&a);
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
     mf_lock_result r;
     assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &r, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++) {

@@ -84,6 +84,8 @@ typedef struct mf_materials {
     double ogden_mu[3], ogden_alpha[3];
     double tg_C;
     char assumed[256];        /* quantities taken from assumptions */
+    char chosen[256];         /* where two quantities could feed one input,
+                               * the one used ("" when none) */
 } mf_materials;
 
 /* The model's materials from P (E, resistivity, silicone, Tg, ...), the
@@ -156,6 +158,8 @@ typedef struct mf_bending_options {
      * recording is generated with it */
     double hinge_T_each[MF_HINGES];
     int use_each;
+    double drive_A;           /* > 0: the hinges heated at this constant
+                               * current instead of drive_V */
 } mf_bending_options;
 
 typedef struct mf_bending_row {

@@ -38,6 +38,8 @@ typedef struct mf_predict_options {
     int uncertainty;           /* MF_UNC_*: linearisation by default */
     size_t draws;              /* Monte Carlo draws (default 1000) */
     unsigned long seed;        /* of the draws (default 1): reproducible */
+    unsigned given;            /* the options set (mf_predict_set): bit k for
+                                * the k-th name of MF_PREDICT_OPTIONS */
 } mf_predict_options;
 
 /* The names mf_predict_set takes, separated by spaces. */
@@ -55,11 +57,23 @@ void mf_predict_options_clear(mf_predict_options *o);
 mf_predict_options *mf_predict_options_alloc(const char *what, mf_error *err);
 void mf_predict_options_free(mf_predict_options *o);
 /* Sets an option by its CLI name from its text (a flag takes NULL or "1");
- * MF_EINVAL with err naming the option, o then unchanged. */
+ * MF_EINVAL with err naming the option, o then unchanged, also for an
+ * option the model does not use (--sweep for bending, --tolerance for
+ * heating, ...): no option is silently ignored. */
 int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
                    mf_error *err);
 
+/* MF_OK when o's options go together, else MF_EINVAL saying which do not
+ * (mf_predict_json checks it first; a front end may check before it loads
+ * anything). */
+int mf_predict_check(const mf_predict_options *o, mf_error *err);
+
 /* The model on m and a as o asks, as a document: heating {steady_C, ...,
+ * with "warnings" [{severity, quantity, message}] where a fitted function
+ * (E, resistivity) is evaluated beyond the range it was fitted on, or one
+ * of two quantities that could feed an input was used (m->chosen); MF_EINVAL
+ * for options that contradict each other (a sweep's own drive and
+ * --voltage, --hinge-temperature and a drive, a lock of several pressures).
  * time_s, temperature_C, silicone_C, current_A} (or a thickness sweep),
  * bending {hinge_temperature_C, silicone, rows[], comparison}, lock {...}.
  * ro reads the comparison's recording (may be NULL).  *doc is a new
