@@ -227,6 +227,27 @@ static void lock_text(json_t *d, FILE *fp)
             json_number_value(json_object_get(d, "max_payload_g")),
             pm(d, "max_payload_g", 0, b, sizeof b),
             (int)json_integer_value(json_object_get(d, "limiting_hinge")));
+    size_t k;
+    json_t *h;
+    json_array_foreach(json_object_get(d, "hinges"), k, h)
+        fprintf(fp, "    hinge %d: bent at %.1f degC, fixity %.3f: %.2f deg fixed, %.2f locked, "
+                    "%.2f recovered\n",
+                (int)json_integer_value(json_object_get(h, "hinge")),
+                json_number_value(json_object_get(h, "temperature_C")),
+                json_number_value(json_object_get(h, "fixity")),
+                json_number_value(json_object_get(h, "fixed_deg")),
+                json_number_value(json_object_get(h, "locked_deg")),
+                json_number_value(json_object_get(h, "recovered_deg")));
+    json_t *t = json_object_get(d, "time_to_lock_s");
+    if (json_is_number(t))
+        fprintf(fp, "    time to lock after switch-off: %.1f s (cooled to %.1f degC, E back to "
+                    "90 %% of its ambient value)\n",
+                json_number_value(t),
+                json_number_value(json_object_get(d, "lock_temperature_C")));
+    else
+        fprintf(fp, "    time to lock: none (%s)\n",
+                json_string_value(json_object_get(json_object_get(d, "locking"),
+                                                  "time_to_lock")));
 #undef AT
 }
 

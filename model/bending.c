@@ -331,21 +331,41 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     double kappa_l[2 * MF_HINGES + 2], EIh[MF_HINGES] = {0};
     mf_bending_row locked;
     memset(&locked, 0, sizeof locked);
+    double Th = mf_hinge_temperature(m, a, o);
     for (int i = 0; i < ns; i++) {
         mf_section sec;
         mf_section_props(a, s[i].w_mm, s[i].t_mm, Eg, 3 * m->mu0, &sec);
         double ka = s[i].hinge ? row.joint_deg[s[i].hinge - 1] * M_PI / 180 /
                                      (s[i].len * 1e-3)
                                : 0;
-        if (!s[i].hinge) {
-            /* a rigid stretch bent slightly under the pressure, the same */
-            ka = 0;
-        }
-        kappa_l[i] = sec.EI_cpla * ka / (sec.EI_cpla + sec.EI_sil);
+        /* Shape fixity (the two-phase shape-memory model, Liu et al. 2006):
+         * bent at T, the CPLA carries the curvature with E(T); the glass
+         * that forms as it cools under the pressure holds the share
+         * 1 − E(T)/E(ambient) of it stress-free.  A hinge bent glassy
+         * (f ≈ 0) springs back, one bent rubbery (f ≈ 1) keeps its shape;
+         * with the pressure off the fixed curvature κ₀ = f·κ_a balances
+         * the silicone: EI_c(κ − κ₀) + EI_s·κ = 0.  A rigid stretch: 0. */
+        double f = 0;
         if (s[i].hinge) {
-            r->active_deg[s[i].hinge - 1] = row.joint_deg[s[i].hinge - 1];
-            r->locked_deg[s[i].hinge - 1] = kappa_l[i] * s[i].len * 1e-3 * 180 / M_PI;
-            EIh[s[i].hinge - 1] = sec.EI_na;
+            int h = s[i].hinge - 1;
+            int hot = active & (1u << h);
+            double Ti = hot ? Th : a->ambient_C, Ei;
+            if (o && o->use_each && isfinite(o->hinge_T_each[h]))
+                Ti = o->hinge_T_each[h];
+            if (mf_quantity_eval(&m->E, Ti, &Ei, err) != MF_OK)
+                return MF_EDOMAIN;
+            f = fmin(1, fmax(0, 1 - Ei / Eg));
+            r->temperature_C[h] = Ti;
+            r->fixity[h] = f;
+        }
+        kappa_l[i] = sec.EI_cpla * f * ka / (sec.EI_cpla + sec.EI_sil);
+        if (s[i].hinge) {
+            int h = s[i].hinge - 1;
+            r->active_deg[h] = row.joint_deg[h];
+            r->fixed_deg[h] = f * row.joint_deg[h];
+            r->locked_deg[h] = kappa_l[i] * s[i].len * 1e-3 * 180 / M_PI;
+            r->recovered_deg[h] = r->active_deg[h] - r->locked_deg[h];
+            EIh[h] = sec.EI_na;
         }
     }
     shape(s, ns, kappa_l, &locked);
@@ -375,5 +395,56 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
         x += s[i].len;
     }
     r->max_payload_g = wmax / 9.80665 * 1e3;
+    return MF_OK;
+}
+
+int mf_lock_time(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,
+                 double *seconds, double *T90, mf_error *err)
+{
+    double Ea, Eh, Th = mf_hinge_temperature(m, a, o);
+    if (!isfinite(Th) || mf_quantity_eval(&m->E, a->ambient_C, &Ea, err) != MF_OK ||
+        mf_quantity_eval(&m->E, Th, &Eh, err) != MF_OK)
+        return mf_fail(err, MF_EDOMAIN, "lock: no hinge temperature or E(T) there");
+    /* the temperature where E(T) is 90 % of E(ambient), by bisection
+     * between the ambient and the hinge (E falls with T through Tg) */
+    double lo = a->ambient_C, hi = Th, target = 0.9 * Ea;
+    if (!(Eh < target))
+        return mf_fail(err, MF_EDOMAIN, "lock: the hinge at %.1f degC keeps E above 90 %% of "
+                       "its ambient value: it never softens, so it does not lock", Th);
+    for (int k = 0; k < 60; k++) {
+        double mid = 0.5 * (lo + hi), Em;
+        if (mf_quantity_eval(&m->E, mid, &Em, err) != MF_OK)
+            return MF_EDOMAIN;
+        if (Em >= target)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double Tl = 0.5 * (lo + hi);
+    /* heated to its steady state, then off: the hinge's cooling history */
+    mf_hinge_geom g;
+    mf_hinge_of_actuator(a, &g);
+    mf_heating_options ho = {o && o->drive_A > 0 ? MF_DRIVE_CURRENT : MF_DRIVE_VOLTAGE,
+                             o && o->drive_A > 0 ? o->drive_A
+                             : o && o->drive_V > 0 ? o->drive_V
+                                                   : 12.0,
+                             1800, 3600, 0.5, 0};
+    mf_heating_result *hr = NULL;
+    if (mf_heating_run(m, a, &g, &ho, &hr, err) != MF_OK)
+        return MF_EDOMAIN;
+    double t = NAN;
+    for (size_t k = 1; k < hr->n; k++)
+        if (hr->t[k] > ho.t_on && hr->T[k - 1] > Tl && hr->T[k] <= Tl) {
+            double f = (hr->T[k - 1] - Tl) / (hr->T[k - 1] - hr->T[k]);
+            t = hr->t[k - 1] + f * (hr->t[k] - hr->t[k - 1]) - ho.t_on;
+            break;
+        }
+    mf_heating_result_free(hr);
+    if (!isfinite(t))
+        return mf_fail(err, MF_EDOMAIN, "lock: the hinge does not cool to %.1f degC within "
+                       "%g s of switch-off", Tl, ho.t_end - ho.t_on);
+    *seconds = t;
+    if (T90)
+        *T90 = Tl;
     return MF_OK;
 }

@@ -339,7 +339,31 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     mf_lock_result r;
     if (mf_lock_predict(m, &a, &o->bo, p, o->active[0], &r, err) != MF_OK)
         return NULL;
-    return mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg);
+    json_t *doc = mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg);
+    /* the time to lock: the heated hinges' cooling from the drive's
+     * steady state (none heated, or a given temperature with no history
+     * to cool along: null, and why) */
+    double t = NAN, T90 = NAN;
+    mf_error le = {0};
+    const char *why = NULL;
+    if (!(o->active[0] & ((1u << MF_HINGES) - 1)))
+        why = "no hinge is heated: none locks";
+    else if (isfinite(o->bo.hinge_T_C))
+        why = "--hinge-temperature gives no heating history to cool along";
+    else if (mf_lock_time(m, &a, &o->bo, &t, &T90, &le) != MF_OK)
+        why = le.msg;
+    if (doc) {
+        json_object_set_new(doc, "time_to_lock_s", mf_json_num(t));
+        json_object_set_new(doc, "lock_temperature_C", mf_json_num(T90));
+        json_object_set_new(doc, "locking",
+                            json_pack("{s:s, s:s}", "criterion",
+                                      "fixity 1 - E(T)/E(ambient) per hinge (the glass formed "
+                                      "on cooling under load holds that share of its "
+                                      "curvature); locked once E is back to 90 % of "
+                                      "E(ambient)",
+                                      "time_to_lock", why ? why : "computed"));
+    }
+    return doc;
 }
 
 /* A fitted function evaluated at T beyond its fitted range: said as

@@ -405,6 +405,17 @@ cp "$T/out" "$T/mc1.json"
 cmp -s "$T/mc1.json" "$T/mc2.json" && ok || bad "Monte Carlo not reproducible by seed"
 has "$T/mc1.json" '"max_payload_g_ci95"' "lock payload interval"
 expect 2 "predict bad uncertainty" "$M" predict lock --params "$T/p.json" --uncertainty exact
+# locking by physics: heated hinges keep their shape and lock in a time;
+# a hinge that never softened (6 V) springs back and does not lock
+expect 0 "predict lock hinges" "$M" predict lock --json --params "$T/p.json"
+for k in hinges fixity fixed_deg recovered_deg time_to_lock_s lock_temperature_C; do
+    has "$T/out" "\"$k\"" "lock json key $k"; done
+expect 0 "predict lock at 6 V" "$M" predict lock --json --params "$T/p.json" --voltage 6
+has "$T/out" '"time_to_lock_s": null' "a glassy hinge does not lock"
+awk '/"locked_joint_deg"/{getline; v=$1+0; exit !(v < 0.2)}' "$T/out" && ok || bad "a glassy hinge kept its angle"
+expect 0 "predict lock text" "$M" predict lock --params "$T/p.json"
+has "$T/out" "hinge 1: bent at .* degC, fixity " "lock text per hinge"
+has "$T/out" "time to lock after switch-off" "lock text time to lock"
 # no silent input: an option a model does not use is refused, contradictions too
 expect 2 "predict bending --sweep" "$M" predict bending --params "$T/p.json" --sweep thickness=1:2:1
 has "$T/err" "option 'sweep' does not apply to predict bending" "sweep refused for bending"

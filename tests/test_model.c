@@ -214,6 +214,51 @@ static void test_lock(void **s)
     assert_close_rel(r2.max_payload_g, 2 * r.max_payload_g, 1e-9);
 }
 
+/* Locking by physics: the share a hinge holds is the fixity
+ * 1 - E(T)/E(ambient) of the temperature it was bent at; a hinge that
+ * never softened springs back; the fixity rises with the temperature;
+ * the time to lock is the cooling to where E is back to 90 %. */
+static void test_lock_physics(void **s)
+{
+    (void)s;
+    mf_materials m = mats();
+    mf_actuator a;
+    mf_actuator_default(&a);
+    double Ea, prev = -1;
+    assert_int_equal(mf_quantity_eval(&m.E, a.ambient_C, &Ea, NULL), MF_OK);
+    /* hinge 1 heated to T, the others cold, T from glassy to rubbery */
+    for (double T = a.ambient_C; T <= 90; T += 8) {
+        mf_bending_options o = {0, T, 12, {NAN, NAN, NAN}, 0, 0};
+        mf_lock_result r;
+        assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 1, &r, NULL), MF_OK);
+        double ET;
+        assert_int_equal(mf_quantity_eval(&m.E, T, &ET, NULL), MF_OK);
+        assert_close_abs(r.fixity[0], 1 - ET / Ea, 1e-12);
+        assert_close_abs(r.temperature_C[0], T, 1e-12);
+        assert_true(r.fixity[0] >= prev - 1e-12);
+        prev = r.fixity[0];
+        assert_close_abs(r.fixed_deg[0], r.fixity[0] * r.active_deg[0], 1e-12);
+        assert_true(r.locked_deg[0] <= r.fixed_deg[0] + 1e-12);
+        assert_close_abs(r.recovered_deg[0], r.active_deg[0] - r.locked_deg[0], 1e-12);
+        /* the cold hinges were bent glassy: they spring back entirely */
+        assert_close_abs(r.fixity[1], 0, 1e-12);
+        assert_close_abs(r.locked_deg[1], 0, 1e-12);
+    }
+    assert_true(prev > 0.9); /* bent rubbery, it keeps its shape */
+    /* the time to lock: after a steady state at 12 V, until E(T) = 0.9 E(ambient) */
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    double t, T90, E90;
+    assert_int_equal(mf_lock_time(&m, &a, &o, &t, &T90, NULL), MF_OK);
+    assert_int_equal(mf_quantity_eval(&m.E, T90, &E90, NULL), MF_OK);
+    assert_close_rel(E90, 0.9 * Ea, 1e-9);
+    assert_true(t > 0 && t < 1800);
+    /* a lower drive that never softens the hinge does not lock it */
+    mf_bending_options weak = {0, NAN, 3, {NAN, NAN, NAN}, 0, 0};
+    mf_error e = {0};
+    assert_int_equal(mf_lock_time(&m, &a, &weak, &t, &T90, &e), MF_EDOMAIN);
+    assert_non_null(strstr(e.msg, "never softens"));
+}
+
 /* The heating model's steady state equals the closed forms of Eq. (2). */
 static void test_heating_closed_form(void **s)
 {
@@ -316,6 +361,7 @@ int main(void)
         cmocka_unit_test(test_section_closed_form),
         cmocka_unit_test(test_bending_physics),
         cmocka_unit_test(test_lock),
+        cmocka_unit_test(test_lock_physics),
         cmocka_unit_test(test_heating_closed_form),
         cmocka_unit_test(test_cooling_vs_thickness),
         cmocka_unit_test(test_hinge_sets),

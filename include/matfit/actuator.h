@@ -181,13 +181,31 @@ typedef struct mf_lock_result {
     double active_deg[MF_HINGES], locked_deg[MF_HINGES];
     double max_payload_g;
     int limiting_hinge;       /* 1-based */
+    /* per hinge: the temperature it was bent at, the shape fixity
+     * 1 − E(T)/E(ambient) (the share of its curvature the glass that forms
+     * on cooling under load holds), the curvature so fixed as an angle,
+     * and what it recovered after the pressure went off */
+    double temperature_C[MF_HINGES], fixity[MF_HINGES];
+    double fixed_deg[MF_HINGES], recovered_deg[MF_HINGES];
 } mf_lock_result;
 
 /* Locking at pressure_Pa with the hinges of active heated, into the
- * caller's *r; MF_OK or an error naming the cause. */
+ * caller's *r: each hinge bent at its temperature, cooled under the
+ * pressure (a hinge holds the share fixity of its curvature: a glassy one
+ * springs back), then the pressure off against the silicone; MF_OK or an
+ * error naming the cause. */
 int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double pressure_Pa,
                     unsigned active, mf_lock_result *r, mf_error *err);
+
+/* The time a heated hinge takes to lock after its drive goes off: from
+ * the switch-off after the steady state under o's drive until the hinge
+ * has cooled to where E(T) is back to 90 % of E(ambient) (the glass holds
+ * the shape).  *T90 (may be NULL) that temperature.  MF_OK; MF_EDOMAIN
+ * when E(T) never recovers to it between the hinge's and the ambient
+ * temperature, or the heating model cannot run. */
+int mf_lock_time(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,
+                 double *seconds, double *T90, mf_error *err);
 
 /* ---- hinge sets and the comparison with a bending recording (compare.c) */
 
