@@ -13,7 +13,7 @@
 #include "matfit/report.h"
 
 const char cmd_predict_usage[] =
-    "Usage: matfit predict heating|bending|lock --params FILE [OPTIONS]\n"
+    "Usage: matfit predict heating|bending|lock|transient --params FILE [OPTIONS]\n"
     "Run the bundled actuator model (docs/ACTUATOR.md) on a parameter file.\n"
     "\n"
     "heating: the hinge's temperature history under a drive, its steady\n"
@@ -38,6 +38,13 @@ const char cmd_predict_usage[] =
     "  largest tip payload before a hinge turns by --tolerance degrees.\n"
     "  --pressure P --active SET   one of each (default 24 psi, 123)\n"
     "  --tolerance DEG             (default 1)\n"
+    "transient: the activation and locking protocol as one run: the pressure\n"
+    "  held, the drive on, cooling, the release; per step the current, the\n"
+    "  heated hinges' temperature and E, the pressure and the joints.\n"
+    "  --pressure P --active SET   one of each (default 24 psi, 123)\n"
+    "  --voltage V | --current A, --on S   the drive (default 12 V for 180 s)\n"
+    "  --release S                 the pressure off (default 600 s)\n"
+    "  --duration S, --dt S        (default 900 s, 1 s)\n"
     "Uncertainty: every output's 95 % interval from the parameter file's\n"
     "  covariances and standard errors (JSON: <key>_ci95; text: the interval\n"
     "  after the value; docs/ACTUATOR.md):\n"
@@ -212,6 +219,47 @@ static void bending_text(const mf_predict_options *o, const mf_actuator *a, json
     }
 }
 
+/* The protocol in time: CSV per step, or what it reached and ended at. */
+static void transient_text(json_t *d, FILE *fp, int csv)
+{
+    static const char *const cols[] = {"time_s",       "current_A",  "hinge_C",
+                                       "E_hinge_Pa",   "pressure_psi", "joint1_deg",
+                                       "joint2_deg",   "joint3_deg"};
+    size_t nc = sizeof cols / sizeof cols[0], n = json_array_size(json_object_get(d, "time_s"));
+    if (csv) {
+        for (size_t c = 0; c < nc; c++)
+            fprintf(fp, "%s%s", c ? "," : "", cols[c]);
+        fputc('\n', fp);
+        for (size_t k = 0; k < n; k++)
+            for (size_t c = 0; c < nc; c++)
+                fprintf(fp, "%.6g%s",
+                        json_number_value(json_array_get(json_object_get(d, cols[c]), k)),
+                        c + 1 < nc ? "," : "\n");
+        return;
+    }
+    json_t *p = json_object_get(d, "protocol");
+    json_t *L = json_object_get(d, "locked_joint_deg");
+    double jmax[3] = {0, 0, 0};
+    for (int j = 0; j < 3; j++)
+        for (size_t k = 0; k < n; k++)
+            jmax[j] = fmax(jmax[j], json_number_value(json_array_get(
+                                        json_object_get(d, cols[5 + j]), k)));
+    fprintf(fp, "Protocol: %g psi held to %g s, hinges %s heated at %g %s for %g s\n",
+            json_number_value(json_object_get(p, "pressure_psi")),
+            json_number_value(json_object_get(p, "release_s")),
+            json_string_value(json_object_get(p, "active")),
+            json_number_value(json_object_get(p, "drive_value")),
+            strcmp(json_string_value(json_object_get(p, "drive")), "voltage") ? "A" : "V",
+            json_number_value(json_object_get(p, "on_s")));
+    fprintf(fp, "    hinge up to %.1f degC (Tg reached at %.1f s); joints up to %.2f %.2f %.2f "
+                "deg under the pressure\n    after the release, at %g s: %.2f %.2f %.2f deg\n",
+            json_number_value(json_object_get(d, "max_hinge_C")),
+            json_number_value(json_object_get(d, "time_to_tg_s")), jmax[0], jmax[1], jmax[2],
+            json_number_value(json_array_get(json_object_get(d, "time_s"), n ? n - 1 : 0)),
+            json_number_value(json_array_get(L, 0)), json_number_value(json_array_get(L, 1)),
+            json_number_value(json_array_get(L, 2)));
+}
+
 static void lock_text(json_t *d, FILE *fp)
 {
     json_t *ad = json_object_get(d, "active_joint_deg"), *ld = json_object_get(d, "locked_joint_deg");
@@ -276,7 +324,7 @@ int cmd_predict(int argc, char **argv)
             fputs(cmd_predict_usage, stdout);
             return CLI_OK;
         }
-        return cli_usage("predict", "expected heating, bending or lock");
+        return cli_usage("predict", "expected heating, bending, lock or transient");
     }
     static const struct option extra[] = {
         {"params", required_argument, NULL, 'P'},
@@ -300,6 +348,7 @@ int cmd_predict(int argc, char **argv)
         {"uncertainty", required_argument, NULL, 'U'},
         {"draws", required_argument, NULL, 'D'},
         {"seed", required_argument, NULL, 'e'},
+        {"release", required_argument, NULL, 'R'},
         {0, 0, 0, 0}};
     struct predict_cli pc = {.longopts = extra};
     mf_error err = {0};
@@ -364,8 +413,10 @@ int cmd_predict(int argc, char **argv)
             bending_text(&pc.o, &a, doc, out.fp, pc.csv);
             if (pc.o.compare && !pc.csv)
                 rc = compare_text(&pc.o, &m, &a, out.fp);
-        } else
+        } else if (pc.o.what == MF_PREDICT_LOCK)
             lock_text(doc, out.fp);
+        else
+            transient_text(doc, out.fp, pc.csv);
         int orc = cli_out_close(&out, rc == CLI_OK);
         rc = rc == CLI_OK ? orc : rc;
     }

@@ -28,12 +28,22 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
     o->seed = 1;
     static const double psi[] = {4, 8, 12, 16, 18, 20, 24};
     static const unsigned sets[] = {1, 2, 4, 7};
-    if (!what || (strcmp(what, "heating") && strcmp(what, "bending") && strcmp(what, "lock")))
-        return mf_fail(err, MF_EINVAL, "unknown model '%s'; expected heating, bending or lock",
-                       what ? what : "");
+    if (!what || (strcmp(what, "heating") && strcmp(what, "bending") && strcmp(what, "lock") &&
+                  strcmp(what, "transient")))
+        return mf_fail(err, MF_EINVAL, "unknown model '%s'; expected heating, bending, lock or "
+                       "transient", what ? what : "");
     o->what = what[0] == 'h' ? MF_PREDICT_HEATING
-              : what[0] == 'b' ? MF_PREDICT_BENDING : MF_PREDICT_LOCK;
-    int lock = o->what == MF_PREDICT_LOCK;
+              : what[0] == 'b' ? MF_PREDICT_BENDING
+              : what[0] == 'l' ? MF_PREDICT_LOCK
+                               : MF_PREDICT_TRANSIENT;
+    int lock = o->what == MF_PREDICT_LOCK || o->what == MF_PREDICT_TRANSIENT;
+    o->release_s = 600;
+    if (o->what == MF_PREDICT_TRANSIENT) {
+        /* the paper's protocol: on for over 2 min to the steady current,
+         * cooled under the pressure, released once locked */
+        o->ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 900, 1, 0};
+        o->uncertainty = MF_UNC_NONE;
+    }
     o->np = lock ? 1 : sizeof psi / sizeof psi[0];
     o->na = lock ? 1 : sizeof sets / sizeof sets[0];
     o->pressure = malloc(o->np * sizeof *o->pressure);
@@ -126,17 +136,19 @@ static int positive(const char *name, const char *value, double *out, mf_error *
 static const char *const names[] = {"voltage", "current", "on", "duration", "dt",
                                     "stop-at-tg", "sample", "sweep", "pressure", "unit",
                                     "active", "nonlinear", "hinge-temperature", "tolerance",
-                                    "compare", "uncertainty", "draws", "seed"};
+                                    "compare", "uncertainty", "draws", "seed", "release"};
 #define BIT(k) (1u << (k))
 #define OPT_DRIVE (BIT(0) | BIT(1))
 #define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
 #define OPT_UNC (BIT(15) | BIT(16) | BIT(17))
 #define OPT_BEND (BIT(8) | BIT(9) | BIT(10) | BIT(11) | BIT(12))
-static const unsigned uses[3] = {
+static const unsigned uses[4] = {
     OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC,  /* heating */
     OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC,          /* bending */
-    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC};         /* lock */
-static const char *const model_name[3] = {"heating", "bending", "lock"};
+    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC,          /* lock */
+    OPT_DRIVE | BIT(2) | BIT(3) | BIT(4) | BIT(8) | BIT(9) | BIT(10) | BIT(11) |
+        BIT(18)};                                      /* transient */
+static const char *const model_name[4] = {"heating", "bending", "lock", "transient"};
 
 static int set_one(mf_predict_options *o, const char *name, const char *value,
                    mf_error *err);
@@ -243,6 +255,9 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
             o->draws = (size_t)x[0];
         else
             o->seed = (unsigned long)x[0];
+    } else if (strcmp(name, "release") == 0) {
+        if (mf_opt_number(name, value, 0, HUGE_VAL, &o->release_s, err) != MF_OK)
+            return MF_EINVAL;
     } else if (strcmp(name, "compare") == 0) {
         char *c = strdup(v);
         if (!c)
@@ -366,6 +381,41 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     return doc;
 }
 
+/* The protocol in time: arrays per step and what it ends at. */
+static json_t *transient_json(const mf_materials *m, const mf_actuator *a,
+                              const mf_predict_options *o, mf_error *err)
+{
+    mf_transient_options to = {o->ho, o->pressure[0] * o->unit_Pa, o->active[0], o->release_s};
+    mf_transient_result *r = NULL;
+    if (mf_transient_run(m, a, &o->bo, &to, &r, err) != MF_OK)
+        return NULL;
+    json_t *cols[5 + MF_HINGES];
+    const double *src[5 + MF_HINGES] = {r->t, r->I, r->T, r->E, r->p};
+    for (int j = 0; j < MF_HINGES; j++)
+        src[5 + j] = r->joint[j];
+    for (int c = 0; c < 5 + MF_HINGES; c++) {
+        cols[c] = json_array();
+        for (size_t k = 0; cols[c] && k < r->n; k++)
+            json_array_append_new(cols[c], mf_json_num(c == 4 ? src[c][k] / MF_PA_PER_PSI
+                                                              : src[c][k]));
+    }
+    char an[MF_HINGES + 2];
+    mf_hinge_set_name(o->active[0], an);
+    json_t *doc = json_pack(
+        "{s:{s:s, s:f, s:f, s:f, s:f, s:s, s:f}, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
+        "s:o, s:[f,f,f]}",
+        "protocol", "drive", o->ho.drive == MF_DRIVE_VOLTAGE ? "voltage" : "current",
+        "drive_value", o->ho.value, "on_s", o->ho.t_on, "pressure_psi",
+        to.pressure_Pa / MF_PA_PER_PSI, "release_s", o->release_s, "active", an, "dt_s",
+        o->ho.dt, "time_s", cols[0], "current_A", cols[1], "hinge_C", cols[2], "E_hinge_Pa",
+        cols[3], "pressure_psi", cols[4], "joint1_deg", cols[5], "joint2_deg", cols[6],
+        "joint3_deg", cols[7], "max_hinge_C", mf_json_num(r->max_T), "time_to_tg_s",
+        mf_json_num(r->time_to_tg_s), "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
+        r->locked_deg[2]);
+    mf_transient_result_free(r);
+    return doc;
+}
+
 /* A fitted function evaluated at T beyond its fitted range: said as
  * `matfit eval` says it. */
 static void beyond(json_t *w, const mf_quantity *q, double T)
@@ -388,11 +438,12 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
     json_t *w = json_array();
     if (!w)
         return;
-    if (o->what == MF_PREDICT_HEATING) {
+    if (o->what == MF_PREDICT_HEATING || o->what == MF_PREDICT_TRANSIENT) {
         double lo = HUGE_VAL, hi = -HUGE_VAL;
         size_t i;
         json_t *v;
-        json_array_foreach(json_object_get(doc, "temperature_C"), i, v)
+        int tr = o->what == MF_PREDICT_TRANSIENT;
+        json_array_foreach(json_object_get(doc, tr ? "hinge_C" : "temperature_C"), i, v)
         {
             lo = fmin(lo, json_number_value(v));
             hi = fmax(hi, json_number_value(v));
@@ -400,6 +451,10 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
         if (!o->sweep) {
             beyond(w, &m->rho, lo);
             beyond(w, &m->rho, hi);
+        }
+        if (tr) {
+            beyond(w, &m->E, lo);
+            beyond(w, &m->E, hi);
         }
     } else {
         double Th = mf_hinge_temperature(m, a, &o->bo);
@@ -424,9 +479,10 @@ int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predic
     if (rc != MF_OK)
         return rc;
     MF_GUARD_BEGIN;
-    d = o->what == MF_PREDICT_HEATING ? heating_json(m, a, o, &e)
+    d = o->what == MF_PREDICT_HEATING   ? heating_json(m, a, o, &e)
         : o->what == MF_PREDICT_BENDING ? bending_json(m, a, o, ro, &e)
-                                        : lock_json(m, a, o, &e);
+        : o->what == MF_PREDICT_LOCK    ? lock_json(m, a, o, &e)
+                                        : transient_json(m, a, o, &e);
     MF_GUARD_END;
     if (!d)
         return mf_fail(err, e.code ? e.code : MF_ENOMEM, "%s",
@@ -448,9 +504,12 @@ int mf_predict_check(const mf_predict_options *o, mf_error *err)
         return mf_fail(err, MF_EINVAL, "predict %s: --hinge-temperature replaces the heating "
                        "model: --voltage and --current do not apply with it",
                        model_name[o->what]);
-    if (o->what == MF_PREDICT_LOCK && (o->np > 1 || o->na > 1))
-        return mf_fail(err, MF_EINVAL, "predict lock takes one pressure and one hinge set "
-                       "(%zu and %zu given)", o->np, o->na);
+    if ((o->what == MF_PREDICT_LOCK || o->what == MF_PREDICT_TRANSIENT) &&
+        (o->np > 1 || o->na > 1))
+        return mf_fail(err, MF_EINVAL, "predict %s takes one pressure and one hinge set "
+                       "(%zu and %zu given)", model_name[o->what], o->np, o->na);
+    if (o->what == MF_PREDICT_TRANSIENT && !(o->ho.dt > 0 && o->ho.t_end > o->ho.dt))
+        return mf_fail(err, MF_EINVAL, "predict transient: --duration must exceed --dt");
     return MF_OK;
 }
 

@@ -416,6 +416,17 @@ awk '/"locked_joint_deg"/{getline; v=$1+0; exit !(v < 0.2)}' "$T/out" && ok || b
 expect 0 "predict lock text" "$M" predict lock --params "$T/p.json"
 has "$T/out" "hinge 1: bent at .* degC, fixity " "lock text per hinge"
 has "$T/out" "time to lock after switch-off" "lock text time to lock"
+# the protocol in time: joints rise while the hinges warm under the
+# pressure, are held while they cool, and keep most of it after release
+expect 0 "predict transient" "$M" predict transient --csv --params "$T/p.json" --dt 10
+has "$T/out" "^time_s,current_A,hinge_C,E_hinge_Pa,pressure_psi,joint1_deg" "transient csv header"
+awk -F, 'NR>1 && $1==170 {a=$6} NR>1 && $1==590 {b=$6} NR>1 && $1==890 {c=$6; p=$5}
+    END {exit !(a > 2 && b >= a - 1e-9 && c < b && c > 0.8 * b && p == 0)}' "$T/out" && ok ||
+    bad "transient: held under pressure, kept after release: $(sed -n '19p;60p;90p' "$T/out")"
+expect 0 "predict transient json" "$M" predict transient --json --params "$T/p.json" --dt 10
+for k in protocol time_s hinge_C E_hinge_Pa joint1_deg locked_joint_deg max_hinge_C; do
+    has "$T/out" "\"$k\"" "transient json key $k"; done
+expect 2 "predict transient with intervals" "$M" predict transient --params "$T/p.json" --uncertainty mc
 # no silent input: an option a model does not use is refused, contradictions too
 expect 2 "predict bending --sweep" "$M" predict bending --params "$T/p.json" --sweep thickness=1:2:1
 has "$T/err" "option 'sweep' does not apply to predict bending" "sweep refused for bending"

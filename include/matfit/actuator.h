@@ -207,6 +207,39 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
 int mf_lock_time(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,
                  double *seconds, double *T90, mf_error *err);
 
+/* ---- the protocol in time (transient.c) ------------------------------- */
+
+/* The paper's activation and locking protocol as one run: the pressure
+ * held from t = 0 to release_s, the drive (ho: voltage or current, on for
+ * ho.t_on s, a history to ho.t_end in steps of ho.dt) heating the hinges
+ * of active, then cooling; the joints quasi-static at every step. */
+typedef struct mf_transient_options {
+    mf_heating_options ho;
+    double pressure_Pa;
+    unsigned active;
+    double release_s;
+} mf_transient_options;
+
+typedef struct mf_transient_result {
+    size_t n;
+    double *t, *I, *T, *E;     /* s, A, the heated hinges' degC, E(T) in Pa */
+    double *p;                 /* Pa */
+    double *joint[MF_HINGES];  /* deg */
+    double max_T, time_to_tg_s;
+    double locked_deg[MF_HINGES]; /* at the end */
+} mf_transient_result;
+
+/* Runs the protocol: the heating model's history of the hinge; under the
+ * pressure, while a hinge warms it bends elastically at its temperature,
+ * while it cools its shape is held (the glass that forms is stress-free
+ * in it); after the release each joint is the lock model's (mf_lock_predict)
+ * for a hinge bent at its highest temperature and cooled to the present
+ * one.  *out is the caller's (mf_transient_result_free), NULL on error. */
+int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,
+                     const mf_transient_options *to, mf_transient_result **out,
+                     mf_error *err);
+void mf_transient_result_free(mf_transient_result *r);
+
 /* ---- hinge sets and the comparison with a bending recording (compare.c) */
 
 /* A hinge set as the options write it: "none" or digits ("13": hinges 1

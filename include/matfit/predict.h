@@ -16,7 +16,7 @@
 #include "matfit/import.h"
 #include "matfit/params.h"
 
-enum { MF_PREDICT_HEATING = 0, MF_PREDICT_BENDING, MF_PREDICT_LOCK };
+enum { MF_PREDICT_HEATING = 0, MF_PREDICT_BENDING, MF_PREDICT_LOCK, MF_PREDICT_TRANSIENT };
 /* How intervals are made (mf_predict_intervals). */
 enum { MF_UNC_NONE = 0, MF_UNC_LINEAR, MF_UNC_MC };
 
@@ -38,6 +38,7 @@ typedef struct mf_predict_options {
     int uncertainty;           /* MF_UNC_*: linearisation by default */
     size_t draws;              /* Monte Carlo draws (default 1000) */
     unsigned long seed;        /* of the draws (default 1): reproducible */
+    double release_s;          /* transient: the pressure off (default 600 s) */
     unsigned given;            /* the options set (mf_predict_set): bit k for
                                 * the k-th name of MF_PREDICT_OPTIONS */
 } mf_predict_options;
@@ -45,9 +46,12 @@ typedef struct mf_predict_options {
 /* The names mf_predict_set takes, separated by spaces. */
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
-    "nonlinear hinge-temperature tolerance compare uncertainty draws seed"
+    "nonlinear hinge-temperature tolerance compare uncertainty draws seed release"
 
-/* The defaults of `matfit predict what` ("heating", "bending" or "lock");
+/* The defaults of `matfit predict what` ("heating", "bending", "lock" or
+ * "transient": the activation and locking protocol in time, 24 psi held
+ * from 0 to 600 s, 12 V on for 180 s, to 900 s in steps of 1 s, all
+ * three hinges; no intervals);
  * MF_EINVAL for another word, MF_ENOMEM.  Clear with mf_predict_options_clear. */
 int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *err);
 void mf_predict_options_clear(mf_predict_options *o);

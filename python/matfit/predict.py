@@ -123,3 +123,11 @@ def lock(params, geometry=None, **options):
     """Locked angles after pressure off and the tip payload: pressure=,
     active=, tolerance=."""
     return _run("lock", params, geometry, **options)
+
+
+def transient(params, geometry=None, **options):
+    """The activation and locking protocol as one run: pressure= held to
+    release= s, the drive (voltage= or current=, on= s), duration=, dt=,
+    active=.  Arrays: .time_s, .current_A, .hinge_C, .E_hinge_Pa,
+    .pressure_psi, .joint1_deg, .joint2_deg, .joint3_deg; .locked_joint_deg."""
+    return _run("transient", params, geometry, **options)

@@ -206,6 +206,7 @@ def test_params_eval(batch_params):
     ("lock", ["--uncertainty", "mc", "--draws", "300", "--seed", "7"],
      {"uncertainty": "mc", "draws": 300, "seed": 7}),
     ("bending", ["--uncertainty", "none"], {"uncertainty": "none"}),
+    ("transient", ["--dt", "5", "--release", "400"], {"dt": 5, "release": 400}),
 ])
 def test_predict_equals_cli(what, args, kw, batch_params):
     p = getattr(matfit.predict, what)(batch_params, **kw)
