@@ -38,6 +38,8 @@ const char cmd_predict_usage[] =
     "  largest tip payload before a hinge turns by --tolerance degrees.\n"
     "  --pressure P --active SET   one of each (default 24 psi, 123)\n"
     "  --tolerance DEG             (default 1)\n"
+    "  --state passive|active      the payload's state: locked, pressure off\n"
+    "                              (default), or pressure on, hinges heated\n"
     "transient: the activation and locking protocol as one run: the pressure\n"
     "  held, the drive on, cooling, the release; per step the current, the\n"
     "  heated hinges' temperature and E, the pressure and the joints.\n"
@@ -266,17 +268,31 @@ static void lock_text(json_t *d, FILE *fp)
 #define AT(a, i) json_number_value(json_array_get(a, i))
     char b[48];
     fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked %.2f %.2f "
-                "%.2f deg after pressure off\n    largest tip payload before a hinge turns "
-                "by %g deg: %.0f%s g (hinge %d); the paper held 800 g without dropping it\n",
+                "%.2f deg after pressure off\n    tip payload (%s state, a hinge turning by "
+                "%g deg or reaching its strength): %.0f%s g, hinge %d; the paper held 800 g "
+                "without dropping it\n",
             json_number_value(json_object_get(d, "pressure_psi")),
             json_string_value(json_object_get(d, "active")), AT(ad, 0), AT(ad, 1), AT(ad, 2),
             AT(ld, 0), AT(ld, 1), AT(ld, 2),
+            json_string_value(json_object_get(d, "payload_state")),
             json_number_value(json_object_get(d, "tolerance_deg")),
             json_number_value(json_object_get(d, "max_payload_g")),
             pm(d, "max_payload_g", 0, b, sizeof b),
             (int)json_integer_value(json_object_get(d, "limiting_hinge")));
     size_t k;
     json_t *h;
+    json_array_foreach(json_object_get(d, "payload_limits"), k, h)
+    {
+        json_t *l = json_object_get(h, "load_g");
+        if (json_is_number(l))
+            fprintf(fp, "        %-18s %8.0f g (hinge %d)\n",
+                    json_string_value(json_object_get(h, "criterion")), json_number_value(l),
+                    (int)json_integer_value(json_object_get(h, "hinge")));
+        else
+            fprintf(fp, "        %-18s %8s   %s\n",
+                    json_string_value(json_object_get(h, "criterion")), "-",
+                    json_string_value(json_object_get(h, "text")));
+    }
     json_array_foreach(json_object_get(d, "hinges"), k, h)
         fprintf(fp, "    hinge %d: bent at %.1f degC, fixity %.3f: %.2f deg fixed, %.2f locked, "
                     "%.2f recovered\n",
@@ -349,6 +365,7 @@ int cmd_predict(int argc, char **argv)
         {"draws", required_argument, NULL, 'D'},
         {"seed", required_argument, NULL, 'e'},
         {"release", required_argument, NULL, 'R'},
+        {"state", required_argument, NULL, 'Z'},
         {0, 0, 0, 0}};
     struct predict_cli pc = {.longopts = extra};
     mf_error err = {0};

@@ -900,8 +900,12 @@ static int modulus_fit_run(const mf_specimen *spec, size_t n, double room_C,
  * null for one specimen); two to four temperatures: E_<T>C per temperature
  * (an E(T) needs five).  Specimens of several materials are refused: one
  * parameter file holds one material. */
-int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
-                         mf_error *err)
+/* The quantity `name` (E, or the strength) of a fit over the specimens'
+ * values (their moduli, or their strengths in the moduli's place: what
+ * names them in the method). */
+static int et_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                        const char *name, const char *desc, const char *values,
+                        mf_error *err)
 {
     if (r->nmaterials > 1) {
         char list[400] = "";
@@ -917,19 +921,19 @@ int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov
     }
     if (!r->fitted && r->ngroups >= 5)
         return mf_fail(err, MF_ENOCONV,
-                       "E(T) was not fitted: no model converged on %zu temperatures; "
+                       "%s(T) was not fitted: no model converged on %zu temperatures; "
                        "nothing to write",
-                       r->ngroups);
+                       name, r->ngroups);
     if (!r->fitted) {
         int rc = MF_OK;
         for (size_t g = 0; g < r->ngroups && rc == MF_OK; g++) {
             const mf_temp_group *G = &r->groups[g];
             double se = G->n > 1 && isfinite(G->sd_Pa) ? G->sd_Pa / sqrt((double)G->n) : NAN;
-            char meth[240], name[48], details[200];
+            char meth[240], qname[48], details[200];
             snprintf(meth, sizeof meth,
-                     "mean of the ISO 527-1 moduli of %zu specimen%s at %.4g degC; its "
+                     "mean of the %s of %zu specimen%s at %.4g degC; its "
                      "uncertainty the between-specimen scatter over sqrt(n) (GUM Type A)",
-                     G->n, G->n == 1 ? "" : "s", G->temperature_C);
+                     values, G->n, G->n == 1 ? "" : "s", G->temperature_C);
             snprintf(details, sizeof details,
                      "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %s}",
                      G->temperature_C, G->n, "null");
@@ -945,16 +949,18 @@ int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov
                 fn.se[0] = se;
                 snprintf(fn.units[0], sizeof fn.units[0], "Pa");
                 fn.range[0] = fn.range[1] = G->temperature_C;
-                snprintf(name, sizeof name, "E");
-                rc = mf_params_set_function(P, name, "Young's modulus (one test "
-                                            "temperature)", "Pa", &fn, meth, prov, err);
+                char d[160];
+                snprintf(qname, sizeof qname, "%s", name);
+                snprintf(d, sizeof d, "%s (one test temperature)", desc);
+                rc = mf_params_set_function(P, qname, d, "Pa", &fn, meth, prov, err);
             } else {
-                snprintf(name, sizeof name, "E_%.0fC", G->temperature_C);
-                rc = mf_params_set_scalar(P, name, "Young's modulus at one test temperature",
-                                          G->mean_Pa, "Pa", se, meth, prov, err);
+                char d[160];
+                snprintf(qname, sizeof qname, "%s_%.0fC", name, G->temperature_C);
+                snprintf(d, sizeof d, "%s at one test temperature", desc);
+                rc = mf_params_set_scalar(P, qname, d, G->mean_Pa, "Pa", se, meth, prov, err);
             }
             if (rc == MF_OK)
-                rc = mf_params_set_details(P, name, details, err);
+                rc = mf_params_set_details(P, qname, details, err);
         }
         return rc;
     }
@@ -972,11 +978,10 @@ int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov
     fn.range[1] = r->spec[r->n - 1].temperature_C;
     char meth[200];
     snprintf(meth, sizeof meth,
-             "%s of the ISO 527-1 moduli of %zu specimens, fitted in log E; "
-             "chosen by AICc (weight %.3f)",
-             m->name, r->n, m->weight);
-    int rc = mf_params_set_function(P, "E", "Young's modulus", "Pa", &fn, meth, prov, err);
-    if (rc)
+             "%s of the %s of %zu specimens, fitted in log; chosen by AICc (weight %.3f)",
+             m->name, values, r->n, m->weight);
+    int rc = mf_params_set_function(P, name, desc, "Pa", &fn, meth, prov, err);
+    if (rc || strcmp(name, "E") != 0)
         return rc;
     char details[512];
     snprintf(details, sizeof details,
@@ -985,6 +990,19 @@ int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov
              "%.6g, \"onset_C\": %.6g}",
              r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C, r->onset_C);
     return mf_params_set_details(P, "E", details, err);
+}
+
+int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                         mf_error *err)
+{
+    return et_to_params(r, P, prov, "E", "Young's modulus", "ISO 527-1 moduli", err);
+}
+
+int mf_strength_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                          mf_error *err)
+{
+    return et_to_params(r, P, prov, "strength", "tensile strength (the maximum stress)",
+                        "strengths (ISO 527-1 maximum stresses)", err);
 }
 
 /* Every failure names the file (and its line where the message has one);

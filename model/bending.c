@@ -90,9 +90,12 @@ void mf_section_props(const mf_actuator *a, double w_cpla_mm, double t_cpla_mm,
         double E = part_E(a, p[i].mat, E_cpla, E_sil);
         double d = p[i].ybar - s->y_na;
         double c = E * (p[i].Iown + p[i].A * d * d);
-        if (p[i].mat == CPLA)
+        if (p[i].mat == CPLA) {
             s->EI_cpla += c;
-        else
+            /* its farthest fibre: the part is a rectangle, t² = 12·I/A */
+            double h = sqrt(12 * p[i].Iown / p[i].A);
+            s->c_cpla = fmax(s->c_cpla, fabs(d) + h / 2);
+        } else
             s->EI_sil += c;
     }
 }
@@ -328,7 +331,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     /* Cooled under pressure, the glassy CPLA is stress-free in the bent
      * shape; with the pressure off it balances the silicone's restoring
      * moment: EI_c(κ − κ_a) + EI_s·κ = 0. */
-    double kappa_l[2 * MF_HINGES + 2], EIh[MF_HINGES] = {0};
+    double kappa_l[2 * MF_HINGES + 2];
     mf_bending_row locked;
     memset(&locked, 0, sizeof locked);
     double Th = mf_hinge_temperature(m, a, o);
@@ -365,37 +368,79 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             r->fixed_deg[h] = f * row.joint_deg[h];
             r->locked_deg[h] = kappa_l[i] * s[i].len * 1e-3 * 180 / M_PI;
             r->recovered_deg[h] = r->active_deg[h] - r->locked_deg[h];
-            EIh[h] = sec.EI_na;
         }
     }
     shape(s, ns, kappa_l, &locked);
-    /* Payload at the tip: a hinge turns by Δθ = W·arm·L_h/EI; the largest
-     * W keeping every Δθ below the tolerance.  arm: the horizontal distance
-     * from the hinge centre to the tip in the locked shape. */
-    double tol = a->lock_tolerance_deg * M_PI / 180, wmax = HUGE_VAL;
-    double x = 0;
-    int h = 0;
-    for (int i = 0; i < ns; i++) {
-        if (s[i].hinge) {
-            /* hinge centre position along the locked shape: approximate by
-             * the shape point nearest its arc length */
-            double sc = x + s[i].len / 2;
-            size_t idx = (size_t)fmin((double)locked.nshape - 1,
-                                      floor(sc / a->length_mm * (locked.nshape - 1) + 0.5));
-            double arm = fabs(locked.tip_x_mm - locked.shape_x[idx]) * 1e-3;
-            if (arm < 1e-6)
-                arm = 1e-6;
-            double W = tol * EIh[h] / (arm * s[i].len * 1e-3);
-            if (W < wmax) {
-                wmax = W;
-                r->limiting_hinge = s[i].hinge;
+    /* Payload at the tip, in the passive locked state (the locked shape,
+     * E at ambient) and the active one (the bent shape, E at each hinge's
+     * temperature), by two criteria:
+     *   rotation: a hinge turns by Δθ = W·arm·L_h/EI_na; the largest W
+     *   keeping every Δθ below the tolerance (the finger opens enough to
+     *   drop the object);
+     *   strength: the CPLA's farthest fibre reaches strength(T): its stress
+     *   E_c(T)·c·(κ_pre + W·arm/EI_na) with κ_pre the curvature it already
+     *   carries elastically (locked: κ − f·κ_a; active: κ_a from flat),
+     *   for a glassy hinge only.
+     * arm: the horizontal distance from the hinge centre to the tip. */
+    double tol = a->lock_tolerance_deg * M_PI / 180;
+    for (int st = 0; st < 2; st++) {
+        const mf_bending_row *sh = st == 0 ? &locked : &row;
+        r->rotation_g[st] = r->strength_g[st] = HUGE_VAL;
+        r->rotation_hinge[st] = r->strength_hinge[st] = 0;
+        double x = 0;
+        for (int i = 0; i < ns; i++) {
+            if (s[i].hinge) {
+                int h = s[i].hinge - 1;
+                double T = st == 0 ? a->ambient_C : r->temperature_C[h], Ec;
+                if (mf_quantity_eval(&m->E, T, &Ec, err) != MF_OK)
+                    return MF_EDOMAIN;
+                mf_section sec;
+                mf_section_props(a, s[i].w_mm, s[i].t_mm, Ec, 3 * m->mu0, &sec);
+                double sc = x + s[i].len / 2, L = s[i].len * 1e-3;
+                size_t idx = (size_t)fmin((double)sh->nshape - 1,
+                                          floor(sc / a->length_mm * (sh->nshape - 1) + 0.5));
+                double arm = fmax(fabs(sh->tip_x_mm - sh->shape_x[idx]) * 1e-3, 1e-6);
+                double W = tol * sec.EI_na / (arm * L);
+                if (W < r->rotation_g[st]) {
+                    r->rotation_g[st] = W;
+                    r->rotation_hinge[st] = s[i].hinge;
+                }
+                double ka = row.joint_deg[h] * M_PI / 180 / L;
+                double kpre = st == 0 ? fabs(kappa_l[i] - r->fixity[h] * ka) : fabs(ka);
+                /* only a glassy hinge (E at least 90 % of E(ambient)): a
+                 * rubbery one reaches its strength at large strains, beyond
+                 * the linear section */
+                double sig;
+                if (m->has_strength && Ec >= 0.9 * Eg &&
+                    mf_quantity_eval(&m->strength, T, &sig, NULL) == MF_OK) {
+                    double Ws = fmax(0, (sig / (Ec * sec.c_cpla) - kpre) * sec.EI_na / arm);
+                    if (Ws < r->strength_g[st]) {
+                        r->strength_g[st] = Ws;
+                        r->strength_hinge[st] = s[i].hinge;
+                    }
+                }
             }
-            h++;
+            x += s[i].len;
         }
-        x += s[i].len;
+        r->rotation_g[st] *= 1e3 / 9.80665;
+        r->strength_g[st] = m->has_strength && r->strength_g[st] < HUGE_VAL
+                                ? r->strength_g[st] * 1e3 / 9.80665
+                                : NAN;
     }
-    r->max_payload_g = wmax / 9.80665 * 1e3;
+    r->max_payload_g = r->rotation_g[0];
+    r->limiting_hinge = r->rotation_hinge[0];
     return MF_OK;
+}
+
+double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion)
+{
+    int st = state ? 1 : 0;
+    int by_strength = isfinite(r->strength_g[st]) && r->strength_g[st] < r->rotation_g[st];
+    if (hinge)
+        *hinge = by_strength ? r->strength_hinge[st] : r->rotation_hinge[st];
+    if (criterion)
+        *criterion = by_strength ? "hinge_strength" : "hinge_rotation";
+    return by_strength ? r->strength_g[st] : r->rotation_g[st];
 }
 
 int mf_lock_time(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,

@@ -181,6 +181,9 @@ int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
     OR("conductivity", k_cpla, a->cpla_k);
     OR("tg_dsc", tg_C, MF_TG_DEFAULT_C);
 #undef OR
+    /* the CPLA's strength(T), optional: the payload's strength criterion */
+    m->has_strength = mf_params_get(P, "strength", &m->strength, NULL) == MF_OK &&
+                      m->strength.is_function;
     if (mf_params_get(P, "silicone", &q, NULL) == MF_OK && q.is_function &&
         strncmp(q.fn.form, "ogden", 5) == 0) {
         m->ogden_N = (int)q.fn.npar / 2;

@@ -269,7 +269,7 @@ static void run_outputs(const struct inputs *in, const mf_actuator *a0,
             y[j] = r.active_deg[j];
             y[MF_HINGES + j] = r.locked_deg[j];
         }
-        y[2 * MF_HINGES] = r.max_payload_g;
+        y[2 * MF_HINGES] = mf_lock_payload(&r, o->active_state, NULL, NULL);
     }
 }
 

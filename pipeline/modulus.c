@@ -37,7 +37,7 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
 {
     (void)ds;
     mf_modulus_kind_opts *mc = opts;
-    mf_specimen *all = malloc(n * sizeof *all);
+    mf_specimen *all = calloc(n ? n : 1, sizeof *all);
     if (!all)
         return mf_fail(err, MF_ENOMEM, "out of memory");
     for (size_t i = 0; i < n; i++)
@@ -45,6 +45,20 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
     /* Tg comes in with the options (a batch passes DSC's): the fit
      * layer reads no parameter file */
     int rc = mf_modulus_fit(all, n, mc->room_C, mc->tg_C, &mc->res, err);
+    /* the strength against temperature by the same forms (their maximum
+     * stresses in the moduli's place); where they do not fit, no strength
+     * is a result, and E stands */
+    size_t k = 0;
+    for (size_t i = 0; rc == MF_OK && i < n; i++)
+        if (isfinite(all[i].strength_Pa) && all[i].strength_Pa > 0) {
+            all[k] = all[i];
+            all[k++].modulus_Pa = all[i].strength_Pa;
+        }
+    mf_modulus_result_free(mc->strength);
+    mc->strength = NULL;
+    if (rc == MF_OK && k == n &&
+        mf_modulus_fit(all, k, mc->room_C, mc->tg_C, &mc->strength, NULL) != MF_OK)
+        mc->strength = NULL;
     free(all);
     return rc;
 }
@@ -64,7 +78,14 @@ static json_t *mjson(void *const *res, mf_dataset *const *ds, size_t n,
     (void)res;
     (void)ds;
     (void)n;
-    return mf_report_modulus_json(((mf_modulus_kind_opts *)opts)->res);
+    const mf_modulus_kind_opts *mc = opts;
+    json_t *doc = mf_report_modulus_json(mc->res);
+    if (doc && mc->strength) {
+        json_t *sd = mf_report_modulus_json(mc->strength);
+        json_object_set(doc, "strength_model", json_object_get(sd, "model"));
+        json_decref(sd);
+    }
+    return doc;
 }
 
 static int mparams(mf_params *P, void *const *res, mf_dataset *const *ds,
@@ -73,7 +94,12 @@ static int mparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     (void)res;
     (void)ds;
     (void)n;
-    return mf_modulus_to_params(((mf_modulus_kind_opts *)opts)->res, P, prov, err);
+    const mf_modulus_kind_opts *mc = opts;
+    int rc = mf_modulus_to_params(mc->res, P, prov, err);
+    /* the strength where the data support it (a payload's criterion) */
+    if (rc == MF_OK && mc->strength && mf_strength_to_params(mc->strength, P, prov, NULL) != MF_OK)
+        mf_error_clear(err);
+    return rc;
 }
 
 static void mopts(void *opts)
@@ -87,7 +113,8 @@ static void mclear(void *opts)
 {
     mf_modulus_kind_opts *o = opts;
     mf_modulus_result_free(o->res);
-    o->res = NULL;
+    mf_modulus_result_free(o->strength);
+    o->res = o->strength = NULL;
 }
 
 /* E(T)'s warnings and every Grubbs outlier (a note: it is kept, flagged). */

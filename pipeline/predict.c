@@ -136,7 +136,8 @@ static int positive(const char *name, const char *value, double *out, mf_error *
 static const char *const names[] = {"voltage", "current", "on", "duration", "dt",
                                     "stop-at-tg", "sample", "sweep", "pressure", "unit",
                                     "active", "nonlinear", "hinge-temperature", "tolerance",
-                                    "compare", "uncertainty", "draws", "seed", "release"};
+                                    "compare", "uncertainty", "draws", "seed", "release",
+                                    "state"};
 #define BIT(k) (1u << (k))
 #define OPT_DRIVE (BIT(0) | BIT(1))
 #define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
@@ -145,7 +146,7 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
 static const unsigned uses[4] = {
     OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC,  /* heating */
     OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC,          /* bending */
-    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC,          /* lock */
+    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19), /* lock */
     OPT_DRIVE | BIT(2) | BIT(3) | BIT(4) | BIT(8) | BIT(9) | BIT(10) | BIT(11) |
         BIT(18)};                                      /* transient */
 static const char *const model_name[4] = {"heating", "bending", "lock", "transient"};
@@ -255,6 +256,10 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
             o->draws = (size_t)x[0];
         else
             o->seed = (unsigned long)x[0];
+    } else if (strcmp(name, "state") == 0) {
+        if (mf_opt_word(name, value, "passive|active", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->active_state = w;
     } else if (strcmp(name, "release") == 0) {
         if (mf_opt_number(name, value, 0, HUGE_VAL, &o->release_s, err) != MF_OK)
             return MF_EINVAL;
@@ -355,6 +360,41 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     if (mf_lock_predict(m, &a, &o->bo, p, o->active[0], &r, err) != MF_OK)
         return NULL;
     json_t *doc = mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg);
+    /* the payload by every criterion in the state asked for, and the one
+     * that governs (docs/ACTUATOR.md, "Lock and payload") */
+    int st = o->active_state, gh;
+    const char *gc;
+    double gw = mf_lock_payload(&r, st, &gh, &gc);
+    json_t *lim = json_array();
+    json_array_append_new(
+        lim, json_pack("{s:s, s:o, s:i, s:s}", "criterion", "hinge_rotation", "load_g",
+                       mf_json_num(r.rotation_g[st]), "hinge", r.rotation_hinge[st], "text",
+                       "a hinge turns by the tolerance: the finger opens enough to drop the "
+                       "object"));
+    json_array_append_new(
+        lim, json_pack("{s:s, s:o, s:i, s:s}", "criterion", "hinge_strength", "load_g",
+                       mf_json_num(r.strength_g[st]), "hinge", r.strength_hinge[st], "text",
+                       !m->has_strength ? "not evaluated: the parameter file has no "
+                                          "'strength' (matfit modulus writes it)"
+                       : isfinite(r.strength_g[st])
+                           ? "the CPLA's farthest fibre of a glassy hinge reaches "
+                             "strength(T), with the stress it already carries"
+                           : "not evaluated: every hinge is rubbery here (its strength is "
+                             "reached at strains beyond the linear section)"));
+    json_array_append_new(
+        lim, json_pack("{s:s, s:n, s:s}", "criterion", "silicone_body", "load_g", "text",
+                       "not evaluated: the silicone's strength is not in the parameter file"));
+    json_array_append_new(
+        lim, json_pack("{s:s, s:n, s:s}", "criterion", "cpla_silicone_bond", "load_g", "text",
+                       "not evaluated: the CPLA-silicone bond's strength is not measured"));
+    if (doc) {
+        json_object_set_new(doc, "payload_state", json_string(st ? "active" : "passive"));
+        json_object_set_new(doc, "payload_limits", lim);
+        json_object_set_new(doc, "payload_governing", json_string(gc));
+        json_object_set_new(doc, "max_payload_g", mf_json_num(gw));
+        json_object_set_new(doc, "limiting_hinge", json_integer(gh));
+    } else
+        json_decref(lim);
     /* the time to lock: the heated hinges' cooling from the drive's
      * steady state (none heated, or a given temperature with no history
      * to cool along: null, and why) */

@@ -413,6 +413,14 @@ for k in hinges fixity fixed_deg recovered_deg time_to_lock_s lock_temperature_C
 expect 0 "predict lock at 6 V" "$M" predict lock --json --params "$T/p.json" --voltage 6
 has "$T/out" '"time_to_lock_s": null' "a glassy hinge does not lock"
 awk '/"locked_joint_deg"/{getline; v=$1+0; exit !(v < 0.2)}' "$T/out" && ok || bad "a glassy hinge kept its angle"
+# the payload by each criterion, the governing one, in either state
+expect 0 "predict lock payload" "$M" predict lock --json --params "$T/p.json"
+for k in payload_state payload_limits payload_governing hinge_rotation hinge_strength silicone_body cpla_silicone_bond; do
+    has "$T/out" "$k" "lock payload key $k"; done
+has "$T/out" '"payload_state": "passive"' "passive by default"
+expect 0 "predict lock active state" "$M" predict lock --json --params "$T/p.json" --state active
+has "$T/out" '"payload_state": "active"' "active state"
+expect 2 "predict bending --state" "$M" predict bending --params "$T/p.json" --state active
 expect 0 "predict lock text" "$M" predict lock --params "$T/p.json"
 has "$T/out" "hinge 1: bent at .* degC, fixity " "lock text per hinge"
 has "$T/out" "time to lock after switch-off" "lock text time to lock"

@@ -212,6 +212,27 @@ static void test_lock(void **s)
     a.lock_tolerance_deg = 2;
     assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &r2, NULL), MF_OK);
     assert_close_rel(r2.max_payload_g, 2 * r.max_payload_g, 1e-9);
+    /* without a strength in the file, no strength criterion */
+    assert_true(isnan(r.strength_g[0]) && isnan(r.strength_g[1]));
+    /* with one: evaluated for the glassy (passive) hinges, not the heated
+     * (active, rubbery) ones; its load grows faster than the strength (the
+     * stress a hinge already carries is taken off first) */
+    m.has_strength = 1;
+    m.strength = m.E;
+    m.strength.fn = (mf_function){.form = "constant", .npar = 1, .value = {20e6},
+                                  .range = {20, 90}};
+    mf_lock_result rs, rs2;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &rs, NULL), MF_OK);
+    assert_true(rs.strength_g[0] > 0 && isfinite(rs.strength_g[0]));
+    assert_true(isnan(rs.strength_g[1]));
+    m.strength.fn.value[0] = 40e6;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &rs2, NULL), MF_OK);
+    assert_true(rs2.strength_g[0] >= 2 * rs.strength_g[0] - 1e-9);
+    const char *crit;
+    double g = mf_lock_payload(&rs, 0, NULL, &crit);
+    assert_true(g == fmin(rs.rotation_g[0], rs.strength_g[0]));
+    assert_string_equal(crit, rs.strength_g[0] < rs.rotation_g[0] ? "hinge_strength"
+                                                                  : "hinge_rotation");
 }
 
 /* Locking by physics: the share a hinge holds is the fixity

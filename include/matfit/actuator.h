@@ -86,6 +86,8 @@ typedef struct mf_materials {
     char assumed[256];        /* quantities taken from assumptions */
     char chosen[256];         /* where two quantities could feed one input,
                                * the one used ("" when none) */
+    mf_quantity strength;     /* CPLA tensile strength(T), Pa, where the file */
+    int has_strength;         /* has one (the payload's strength criterion) */
 } mf_materials;
 
 /* The model's materials from P (E, resistivity, silicone, Tg, ...), the
@@ -140,6 +142,7 @@ typedef struct mf_section {
     double y_na;              /* neutral axis, m */
     double EI_na;             /* flexural rigidity about it */
     double EI_cpla, EI_sil;   /* the two materials' shares about it */
+    double c_cpla;            /* the CPLA's farthest fibre from it, m */
 } mf_section;
 
 /* A layered section: rectangles (width, y0, y1, E) and the ribbed
@@ -187,6 +190,15 @@ typedef struct mf_lock_result {
      * and what it recovered after the pressure went off */
     double temperature_C[MF_HINGES], fixity[MF_HINGES];
     double fixed_deg[MF_HINGES], recovered_deg[MF_HINGES];
+    /* the payload at the tip by each criterion, [0] the passive locked
+     * state (pressure off, cooled), [1] the active one (pressure on,
+     * hinges heated): a hinge turning by the tolerance (the finger opening
+     * enough to drop the object), and the CPLA of a hinge reaching its
+     * strength (NAN without 'strength' in the file); the hinge that
+     * limits each.  max_payload_g and limiting_hinge: the passive state's
+     * rotation criterion. */
+    double rotation_g[2], strength_g[2];
+    int rotation_hinge[2], strength_hinge[2];
 } mf_lock_result;
 
 /* Locking at pressure_Pa with the hinges of active heated, into the
@@ -197,6 +209,12 @@ typedef struct mf_lock_result {
 int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double pressure_Pa,
                     unsigned active, mf_lock_result *r, mf_error *err);
+
+/* The governing payload of r in a state (0 passive, 1 active): the lower
+ * of the rotation and the strength criteria (the strength's where the file
+ * has one), its hinge and the criterion's name ("hinge_rotation",
+ * "hinge_strength") into *hinge and *criterion (either may be NULL). */
+double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion);
 
 /* The time a heated hinge takes to lock after its drive goes off: from
  * the switch-off after the steady state under o's drive until the hinge

@@ -107,6 +107,8 @@ typedef struct mf_modulus_kind_opts {
     double tg_C;   /* for E(Tg)/E(room); NAN: the fit's default (a batch
                     * passes DSC's tg_dsc) */
     mf_modulus_result *res; /* set by combine; freed by opts_clear */
+    mf_modulus_result *strength; /* the same forms over the specimens'
+                                  * strengths (NULL where not fitted) */
 } mf_modulus_kind_opts;
 
 /* ogden: the files pooled and fitted once (combine); validate holds

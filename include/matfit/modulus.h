@@ -138,5 +138,11 @@ struct mf_prov;
  * holds nothing the data support; P is unchanged then. */
 int mf_modulus_to_params(const mf_modulus_result *r, struct mf_params *P,
                          const struct mf_prov *prov, mf_error *err);
+/* The same for a fit of the specimens' strengths (mf_modulus_fit on
+ * specimens whose modulus_Pa holds their strength_Pa): 'strength' (the
+ * maximum stress against temperature, the E(T) forms in log), or
+ * strength_<T>C per temperature. */
+int mf_strength_to_params(const mf_modulus_result *r, struct mf_params *P,
+                          const struct mf_prov *prov, mf_error *err);
 
 #endif

@@ -39,6 +39,9 @@ typedef struct mf_predict_options {
     size_t draws;              /* Monte Carlo draws (default 1000) */
     unsigned long seed;        /* of the draws (default 1): reproducible */
     double release_s;          /* transient: the pressure off (default 600 s) */
+    int active_state;          /* lock: the payload of the active state
+                                * (pressure on, hinges heated), not the
+                                * passive locked one */
     unsigned given;            /* the options set (mf_predict_set): bit k for
                                 * the k-th name of MF_PREDICT_OPTIONS */
 } mf_predict_options;
@@ -46,7 +49,7 @@ typedef struct mf_predict_options {
 /* The names mf_predict_set takes, separated by spaces. */
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
-    "nonlinear hinge-temperature tolerance compare uncertainty draws seed release"
+    "nonlinear hinge-temperature tolerance compare uncertainty draws seed release state"
 
 /* The defaults of `matfit predict what` ("heating", "bending", "lock" or
  * "transient": the activation and locking protocol in time, 24 psi held
