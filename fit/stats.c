@@ -263,8 +263,8 @@ double mf_polyval(const double *coef, int deg, double xc, double xs, double x)
     return s;
 }
 
-void mf_weighted_mean(const double *x, const double *se, size_t n,
-                      double *mean, double *se_mean)
+void mf_weighted_mean_parts(const double *x, const double *se, size_t n, double *mean,
+                            double *internal, double *external)
 {
     double sw = 0, swx = 0;
     int weighted = 1;
@@ -278,8 +278,10 @@ void mf_weighted_mean(const double *x, const double *se, size_t n,
     }
     double m = swx / sw;
     *mean = m;
+    *internal = weighted ? sqrt(1.0 / sw) : NAN;
     if (n == 1) {
-        *se_mean = se[0];
+        *internal = se[0];
+        *external = NAN;
         return;
     }
     double chi2 = 0;
@@ -287,9 +289,17 @@ void mf_weighted_mean(const double *x, const double *se, size_t n,
         double w = weighted ? 1.0 / (se[i] * se[i]) : 1.0;
         chi2 += w * (x[i] - m) * (x[i] - m);
     }
-    double internal = weighted ? sqrt(1.0 / sw) : NAN;
-    double external = sqrt(chi2 / ((double)(n - 1) * sw));
-    *se_mean = weighted ? fmax(internal, external) : external;
+    *external = sqrt(chi2 / ((double)(n - 1) * sw));
+}
+
+void mf_weighted_mean(const double *x, const double *se, size_t n,
+                      double *mean, double *se_mean)
+{
+    double in, ex;
+    mf_weighted_mean_parts(x, se, n, mean, &in, &ex);
+    /* the larger of the files' own errors and their scatter (Birge): a
+     * scatter beyond what the fits say is an uncertainty they missed */
+    *se_mean = n == 1 ? in : isfinite(in) ? fmax(in, ex) : ex;
 }
 
 int mf_linreg(const double *x, const double *y, size_t n, double *slope,

@@ -273,6 +273,28 @@ void mf_kind_means(void *const *res, size_t n, size_t nq,
                    void (*get)(const void *res, double *v, double *se), double *m,
                    double *sem)
 {
+    mf_kind_means_parts(res, n, nq, get, m, sem, NULL, NULL);
+}
+
+int mf_kind_uncertainty_details(mf_params *P, const char *name, size_t n, double internal,
+                                double external, mf_error *err)
+{
+    if (n < 2)
+        return MF_OK;
+    char d[320], a[40], b[40];
+    snprintf(a, sizeof a, isfinite(internal) ? "%.10g" : "null", internal);
+    snprintf(b, sizeof b, isfinite(external) ? "%.10g" : "null", external);
+    snprintf(d, sizeof d,
+             "{\"files\": %zu, \"fit_stderr\": %s, \"scatter_stderr\": %s, \"stderr_is\": "
+             "\"the larger of the two (GUM Type A)\"}",
+             n, a, b);
+    return mf_params_set_details(P, name, d, err);
+}
+
+void mf_kind_means_parts(void *const *res, size_t n, size_t nq,
+                         void (*get)(const void *res, double *v, double *se), double *m,
+                         double *sem, double *internal, double *external)
+{
     double *x = malloc((n ? n : 1) * nq * sizeof *x), *s = malloc((n ? n : 1) * nq * sizeof *s);
     for (size_t q = 0; q < nq; q++)
         m[q] = sem[q] = NAN;
@@ -287,8 +309,15 @@ void mf_kind_means(void *const *res, size_t n, size_t nq,
             }
         }
         if (v && e)
-            for (size_t q = 0; q < nq; q++)
-                mf_weighted_mean(x + q * n, s + q * n, n, &m[q], &sem[q]);
+            for (size_t q = 0; q < nq; q++) {
+                double in, ex;
+                mf_weighted_mean_parts(x + q * n, s + q * n, n, &m[q], &in, &ex);
+                sem[q] = n == 1 ? in : isfinite(in) ? fmax(in, ex) : ex;
+                if (internal)
+                    internal[q] = in;
+                if (external)
+                    external[q] = ex;
+            }
         free(v);
         free(e);
     }

@@ -67,8 +67,8 @@ static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
 {
     (void)opts;
     (void)ds;
-    double m[4], se[4];
-    mf_kind_means(res, n, 4, jget, m, se);
+    double m[4], se[4], in[4], ex[4];
+    mf_kind_means_parts(res, n, 4, jget, m, se, in, ex);
     const char *meth = "least squares of the lumped model (paper, Eq. 2) to "
                        "the recorded temperature";
     int rc;
@@ -87,6 +87,12 @@ static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                                    "(whole surface)",
                                    m[3], "W/(m^2*K)", se[3], meth, prov, err)))
         return rc;
+    /* over several recordings, both parts of each uncertainty */
+    static const char *const names[4] = {"heat_capacity", "loss_coefficient", "specific_heat",
+                                         "h"};
+    for (int q = 0; q < 4; q++)
+        if ((rc = mf_kind_uncertainty_details(P, names[q], n, in[q], ex[q], err)) != MF_OK)
+            return rc;
     /* The density the fit used, where the recording gave it. */
     double dens;
     if (mf_dataset_meta_number_or(ds[0], "density_kg_m3", NAN, &dens, NULL) ==

@@ -20,6 +20,17 @@ void mf_kind_means(void *const *res, size_t n, size_t nq,
                    void (*get)(const void *res, double *v, double *se), double *m,
                    double *sem);
 
+/* mf_kind_means with each quantity's two errors over the files
+ * (mf_weighted_mean_parts) into internal[nq], external[nq] (either may
+ * be NULL). */
+void mf_kind_means_parts(void *const *res, size_t n, size_t nq,
+                         void (*get)(const void *res, double *v, double *se), double *m,
+                         double *sem, double *internal, double *external);
+/* For a quantity combined over n >= 2 files: its details say both the
+ * files' fit error and their scatter (docs/PARAMS.md); nothing for one. */
+int mf_kind_uncertainty_details(mf_params *P, const char *name, size_t n, double internal,
+                                double external, mf_error *err);
+
 /* A kind option's value: a finite number (in [lo, hi] when lo <= hi), a
  * word among words ("a|b|c": its index), a range "A:B" with A < B.
  * MF_EINVAL with a message naming the option and what it takes. */

@@ -526,8 +526,11 @@ expect 1 "modulus without --skip-unreadable" "$M" modulus -o "$T/m3.txt" "$T"/mi
 expect 0 "batch --params-only" "$M" batch --params-only "$R" -o "$T/ponly"
 [ -s "$T/ponly/params.json" ] && [ -s "$T/ponly/modulus.txt" ] && ok || bad "params-only wrote no parameters or reports"
 ls "$T/ponly" | grep -q 'json$' && [ "$(ls "$T/ponly"/*.json)" = "$T/ponly/params.json" ] && ok || bad "params-only wrote more than the parameter file: $(ls "$T/ponly")"
-for q in E tg_dsc cte_below resistivity silicone h; do
+for q in E tg_dsc cte_below resistivity silicone h strength; do
     grep -q "\"$q\": {" "$T/ponly/params.json" && ok || bad "params-only lacks $q"; done
+# a quantity over several recordings says both parts of its uncertainty
+/usr/bin/python3 -c 'import json,sys; q=json.load(open(sys.argv[1]))["quantities"]["h"]; d=q["details"]
+assert d["files"] == 4 and q["stderr"] == max(d["fit_stderr"], d["scatter_stderr"]) or abs(q["stderr"] - max(d["fit_stderr"], d["scatter_stderr"])) < 1e-9 * q["stderr"]' "$T/ponly/params.json" && ok || bad "h lacks its uncertainty parts"
 # the same parameters as the full batch (the fits run in two processes)
 "$M" eval "$T/ponly/params.json" E 25 55 80 > "$T/e1.txt" 2>/dev/null
 "$M" eval "$T/batch/params.json" E 25 55 80 > "$T/e2.txt" 2>/dev/null
