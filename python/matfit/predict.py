@@ -30,6 +30,38 @@ class Prediction(Document):
     def __repr__(self):
         return "<matfit.Prediction %s: %s>" % (self.what, ", ".join(self._doc))
 
+    def figure(self):
+        """The prediction's history as a figure document (heating: the
+        hinge, the silicone over it and the current; transient: the joints
+        and the hinge), or None where it has none (bending, lock, sweep)."""
+        d = self._doc
+        if "time_s" not in d:
+            return None
+        t = d["time_s"]
+        if self.what == "transient":
+            series = [{"name": "joint %d (deg)" % j, "kind": "line", "x": t,
+                       "y": d["joint%d_deg" % j]} for j in (1, 2, 3)]
+            res = [{"name": "hinge (degC)", "kind": "points", "x": t, "y": d["hinge_C"]}]
+            return {"title": "The protocol in time: joints under the pressure, then released",
+                    "x": {"label": "time (s)"}, "y": {"label": "joint angle (deg)", "log": False},
+                    "series": series, "residual": {"label": "hinge (degC)", "series": res}}
+        series = [{"name": "hinge", "kind": "line", "x": t, "y": d["temperature_C"]},
+                  {"name": "silicone over it", "kind": "line", "x": t, "y": d["silicone_C"]}]
+        res = [{"name": "current (A)", "kind": "points", "x": t, "y": d["current_A"]}]
+        return {"title": "Hinge heating and cooling (steady %.1f degC)" % d["steady_C"],
+                "x": {"label": "time (s)"}, "y": {"label": "temperature (degC)", "log": False},
+                "series": series, "residual": {"label": "current (A)", "series": res}}
+
+    def _repr_html_(self):
+        from . import svg
+        scalars = "".join("<tr><td>%s</td><td>%s</td><td>%s</td></tr>"
+                          % (svg.esc(k), svg.esc("%.6g" % v),
+                             svg.esc(self._doc.get(k + "_ci95") or ""))
+                          for k, v in self._doc.items()
+                          if isinstance(v, (int, float)) and not isinstance(v, bool))
+        return "<div>%s<table><tr><th>output</th><th>value</th><th>95 %% interval</th></tr>" \
+               "%s</table></div>" % (svg.figure(self.figure()), scalars)
+
 
 class Bending(Prediction):
     """Bending rows: .pressure_psi, .active (hinge sets), .joint_deg (rows x

@@ -228,6 +228,16 @@ def test_predict_intervals(batch_params):
         matfit.predict.lock(batch_params, uncertainty="exact")
 
 
+def test_predict_figures(batch_params):
+    h = matfit.predict.heating(batch_params)
+    assert "<svg" in h._repr_html_() and "steady_C" in h._repr_html_()
+    t = matfit.predict.transient(batch_params, dt=10)
+    f = t.figure()
+    assert len(f["series"]) == 3 and len(f["series"][0]["x"]) == len(t.time_s)
+    assert "<svg" in t._repr_html_()
+    assert matfit.predict.lock(batch_params).figure() is None
+
+
 def test_predict_arrays(batch_params):
     h = matfit.predict.heating(batch_params, voltage=12)
     assert isinstance(h.temperature_C, np.ndarray) and h.temperature_C.shape == h.time_s.shape
