@@ -100,6 +100,20 @@ static int tma_resid(const double *p, double *r, void *d)
     return 0;
 }
 
+/* Its Jacobian as the library's TMA fit has it (fit/tma.c: analytic, by
+ * mf_tma_model_grad): what matfit's fit costs, not a finite-difference
+ * stand-in for it. */
+static int tma_jac(const double *p, double *J, void *d)
+{
+    const struct tmadata *t = d;
+    for (size_t i = 0; i < t->n; i++) {
+        mf_tma_model_grad(1, p, t->T[i], J + 5 * i);
+        for (int k = 0; k < 5; k++)
+            J[5 * i + k] = -J[5 * i + k];
+    }
+    return 0;
+}
+
 static char pbuf[4096];
 static const char *pjson(const char *const *names, const double *v, size_t n)
 {
@@ -426,7 +440,8 @@ int main(int argc, char **argv)
         mf_lsq_param par[5] = {mf_lsq_par("eps_break", "1", 0.005), mf_lsq_par("cte_below", "1/K", 1.5e-4),
                                mf_lsq_par("cte_above", "1/K", 4e-4), mf_lsq_par("T_break", "degC", 52),
                                mf_lsq_par("width", "K", 1.0)};
-        mf_lsq_problem pb = {.n = n, .np = 5, .params = par, .f = tma_resid, .data = &t};
+        mf_lsq_problem pb = {.n = n, .np = 5, .params = par, .f = tma_resid, .df = tma_jac,
+                             .data = &t};
         mf_lsq_result *res = mf_lsq_result_alloc(n, 5);
         const char *nm[5] = {"eps_break", "cte_below", "cte_above", "T_break", "width"};
         TIME("tma_segmented", reps, mf_lsq_fit(&pb, NULL, res, NULL), pjson(nm, res->value, 5));
