@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "matfit/batch.h"
+#include "matfit/consistency.h"
 
 const char cmd_batch_usage[] =
     "Usage: matfit batch [OPTIONS] DIR -o OUT/\n"
@@ -138,6 +139,14 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     if (mf_batch_run(files, &o, &r, &err) == MF_ENOMEM && !r)
         return cli_fail(&err);
     int bad = say_jobs(r);
+    /* whether the tests agree: said, not a failure (check --consistency
+     * gates it) */
+    size_t nbad = 0;
+    json_t *cons = r->params ? mf_consistency_json(r->params, &nbad) : NULL;
+    if (cons && nbad)
+        cli_msg("note: %zu pair%s of the batch's tests disagree (matfit check --consistency "
+                "%s says which)", nbad, nbad == 1 ? "" : "s", r->params_path);
+    json_decref(cons);
     if (!bo->no_report) {
         progress(++step, total, "figures and report");
         if (mf_batch_html(out, r, files->n, bo->png, &err) != MF_OK) {

@@ -6,10 +6,12 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "matfit/consistency.h"
 #include "matfit/report.h"
 
 const char cmd_check_usage[] =
     "Usage: matfit check NEW.json --against REFERENCE.json [--tolerance FILE]\n"
+    "       matfit check --consistency NEW.json\n"
     "Compare every quantity of a new batch's parameter file with a reference:\n"
     "scalars directly, functions at five points across the reference's range.\n"
     "Tolerances per quantity are relative, absolute, or in combined standard\n"
@@ -28,13 +30,19 @@ const char cmd_check_usage[] =
     "The warnings the new file carries (what its fits' data do not support)\n"
     "are listed after the table.\n"
     "  --fail-on-warning  fail as well when the new file carries a warning\n"
+    "  --consistency     whether the batch's tests agree with each other: Tg by\n"
+    "                    DSC, TMA and the E(T) transition, the Joule c against\n"
+    "                    the DSC's cp over the same temperatures, the\n"
+    "                    resistivity against the Joule recordings' V/I; each\n"
+    "                    pair's difference, combined uncertainty, allowance and\n"
+    "                    verdict; exits 1 when a pair disagrees (docs/PARAMS.md)\n"
     "  --json            machine-readable output\n"
     "  -o FILE           write the output to FILE (atomically)\n"
     "  -h, --help        this help\n";
 
 struct copts {
     const char *against, *tol;
-    int fail_on_warning;
+    int fail_on_warning, consistency;
 };
 
 static int copt(int opt, const char *arg, void *ctx)
@@ -46,6 +54,8 @@ static int copt(int opt, const char *arg, void *ctx)
         o->tol = arg;
     else if (opt == 'w')
         o->fail_on_warning = 1;
+    else if (opt == 'c')
+        o->consistency = 1;
     else
         return CLI_USAGE;
     return CLI_OK;
@@ -93,6 +103,57 @@ static int default_tolerances(char *out, size_t n)
     return -1;
 }
 
+/* check --consistency FILE: the pairs of matfit/consistency.h, said. */
+static int check_consistency(const char *path, const struct cli_common *c)
+{
+    mf_error err = {0};
+    mf_params *P = NULL;
+    if (mf_params_read(path, &P, &err) != MF_OK)
+        return cli_fail(&err);
+    size_t bad = 0;
+    json_t *pairs = mf_consistency_json(P, &bad);
+    mf_params_free(P);
+    if (!pairs) {
+        cli_msg("check: out of memory");
+        return CLI_INPUT;
+    }
+    struct cli_out out;
+    int rc = cli_out_open(&out, c->output);
+    if (rc != CLI_OK) {
+        json_decref(pairs);
+        return rc;
+    }
+    if (c->json) {
+        rc = cli_json(out.fp, json_pack("{s:O, s:I}", "consistency", pairs, "disagree",
+                                        (json_int_t)bad));
+    } else {
+        size_t k;
+        json_t *p;
+        fprintf(out.fp, "Consistency of %s (agree: |difference| <= 2 u_c + allowance)\n", path);
+        json_array_foreach(pairs, k, p)
+        {
+            fprintf(out.fp, "  %-24s %-30s %-38s %12.6g %12.6g  diff %10.4g  u_c %9.3g  "
+                            "allow %8.3g  %s\n",
+                    json_string_value(json_object_get(p, "property")),
+                    json_string_value(json_object_get(p, "a")),
+                    json_string_value(json_object_get(p, "b")),
+                    json_number_value(json_object_get(p, "value_a")),
+                    json_number_value(json_object_get(p, "value_b")),
+                    json_number_value(json_object_get(p, "difference")),
+                    json_number_value(json_object_get(p, "u_combined")),
+                    json_number_value(json_object_get(p, "allowance")),
+                    json_is_true(json_object_get(p, "agree")) ? "agree" : "DISAGREE");
+        }
+        if (!json_array_size(pairs))
+            fprintf(out.fp, "  no pair of tests of one property in the file\n");
+    }
+    json_decref(pairs);
+    int orc = cli_out_close(&out, rc == CLI_OK);
+    if (rc == CLI_OK && orc == CLI_OK && bad)
+        cli_msg("check: %zu pair%s of tests disagree", bad, bad == 1 ? "" : "s");
+    return rc != CLI_OK ? rc : orc != CLI_OK ? orc : bad ? CLI_INPUT : CLI_OK;
+}
+
 int cmd_check(int argc, char **argv)
 {
     static const struct option extra[] = {
@@ -100,6 +161,7 @@ int cmd_check(int argc, char **argv)
         {"tolerance", required_argument, NULL, 't'},
         {"tolerances", required_argument, NULL, 't'},
         {"fail-on-warning", no_argument, NULL, 'w'},
+        {"consistency", no_argument, NULL, 'c'},
         {0, 0, 0, 0}};
     struct copts o = {0};
     struct cli_common c;
@@ -107,8 +169,13 @@ int cmd_check(int argc, char **argv)
     int rc = cli_parse("check", argc, argv, extra, &c, copt, &o, &first);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
+    if (first == argc - 1 && o.consistency && !o.against)
+        return check_consistency(argv[first], &c);
     if (first != argc - 1 || !o.against)
-        return cli_usage("check", "expected NEW.json --against REFERENCE.json");
+        return cli_usage("check", "expected NEW.json --against REFERENCE.json, or "
+                                  "--consistency NEW.json");
+    if (o.consistency)
+        return cli_usage("check", "--consistency takes the one file alone");
     mf_error err = {0};
     mf_params *N = NULL, *R = NULL;
     if (mf_params_read(argv[first], &N, &err) != MF_OK ||

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "kind.h"
+#include "matfit/consistency.h"
 
 mf_batch_options *mf_batch_options_alloc(void)
 {
@@ -89,7 +90,12 @@ json_t *mf_batch_result_json(const mf_batch_result *r)
         json_array_append_new(diag, json_pack("{s:s, s:s, s:s}", "path", d->path, "verdict",
                                               d->r ? d->r->verdict : "", "message", d->msg));
     }
-    return json_pack("{s:b, s:s, s:o, s:o, s:b, s:s, s:s}", "ok", !r->bad, "params_path",
-                     r->params_path, "jobs", jobs, "diagnoses", diag, "actuator_ran",
-                     r->actuator_ran, "actuator_note", r->actuator_note, "message", r->msg);
+    json_t *doc = json_pack("{s:b, s:s, s:o, s:o, s:b, s:s, s:s}", "ok", !r->bad,
+                            "params_path", r->params_path, "jobs", jobs, "diagnoses", diag,
+                            "actuator_ran", r->actuator_ran, "actuator_note",
+                            r->actuator_note, "message", r->msg);
+    /* whether the batch's tests agree (matfit/consistency.h) */
+    if (doc && r->params)
+        json_object_set_new(doc, "consistency", mf_consistency_json(r->params, NULL));
+    return doc;
 }

@@ -277,17 +277,20 @@ void mf_kind_means(void *const *res, size_t n, size_t nq,
 }
 
 int mf_kind_uncertainty_details(mf_params *P, const char *name, size_t n, double internal,
-                                double external, mf_error *err)
+                                double external, const char *extra, mf_error *err)
 {
-    if (n < 2)
+    if (n < 2 && !extra)
         return MF_OK;
-    char d[320], a[40], b[40];
+    char d[640], a[40], b[40];
     snprintf(a, sizeof a, isfinite(internal) ? "%.10g" : "null", internal);
     snprintf(b, sizeof b, isfinite(external) ? "%.10g" : "null", external);
-    snprintf(d, sizeof d,
-             "{\"files\": %zu, \"fit_stderr\": %s, \"scatter_stderr\": %s, \"stderr_is\": "
-             "\"the larger of the two (GUM Type A)\"}",
-             n, a, b);
+    if (n < 2)
+        snprintf(d, sizeof d, "{%s}", extra);
+    else
+        snprintf(d, sizeof d,
+                 "{\"files\": %zu, \"fit_stderr\": %s, \"scatter_stderr\": %s, \"stderr_is\": "
+                 "\"the larger of the two (GUM Type A)\"%s%s}",
+                 n, a, b, extra ? ", " : "", extra ? extra : "");
     return mf_params_set_details(P, name, d, err);
 }
 

@@ -18,6 +18,7 @@
 #include <sys/stat.h>
 
 #include "matfit/atomic.h"
+#include "matfit/consistency.h"
 #include "matfit/diagnose.h"
 #include "matfit/forms.h"
 #include "matfit/hyperelastic.h"
@@ -750,6 +751,39 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         fprintf(o, "</td></tr>\n");
     }
     fprintf(o, "</table>\n");
+    /* whether the tests agree with each other (matfit/consistency.h) */
+    size_t nbad = 0;
+    json_t *cons = P ? mf_consistency_json(P, &nbad) : NULL;
+    if (cons && json_array_size(cons)) {
+        fprintf(o, "<h2>Consistency</h2><p>One property by two tests: agree when the "
+                   "difference is within twice the combined standard uncertainty plus the "
+                   "allowance for what the methods measure differently (%zu disagree).</p>"
+                   "<table><tr><th>property</th><th>a</th><th>b</th><th>a</th><th>b</th>"
+                   "<th>difference</th><th>u_c</th><th>allowance</th><th>verdict</th></tr>\n",
+                nbad);
+        size_t k;
+        json_t *pr;
+        json_array_foreach(cons, k, pr)
+        {
+            fprintf(o, "<tr><td>");
+            html_escape(o, json_string_value(json_object_get(pr, "property")));
+            fprintf(o, "</td><td>");
+            html_escape(o, json_string_value(json_object_get(pr, "a")));
+            fprintf(o, "</td><td>");
+            html_escape(o, json_string_value(json_object_get(pr, "b")));
+            fprintf(o, "</td><td>%.6g</td><td>%.6g</td><td>%.4g %s</td><td>%.3g</td><td>%.3g"
+                       "</td><td>%s</td></tr>\n",
+                    json_number_value(json_object_get(pr, "value_a")),
+                    json_number_value(json_object_get(pr, "value_b")),
+                    json_number_value(json_object_get(pr, "difference")),
+                    json_string_value(json_object_get(pr, "unit")),
+                    json_number_value(json_object_get(pr, "u_combined")),
+                    json_number_value(json_object_get(pr, "allowance")),
+                    json_is_true(json_object_get(pr, "agree")) ? "agree" : "<b>disagree</b>");
+        }
+        fprintf(o, "</table>\n");
+    }
+    json_decref(cons);
     for (int k = 0; k < c.nfig; k++) {
         fprintf(o, "<h2>%s</h2>\n<figure>", c.figs[k].title);
         char svg[96];

@@ -87,12 +87,48 @@ static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                                    "(whole surface)",
                                    m[3], "W/(m^2*K)", se[3], meth, prov, err)))
         return rc;
-    /* over several recordings, both parts of each uncertainty */
+    /* over several recordings, both parts of each uncertainty; c with the
+     * temperatures it is an average over (the consistency check compares
+     * it with the DSC's cp there) */
+    double Tlo = HUGE_VAL, Thi = -HUGE_VAL;
+    for (size_t i = 0; i < n; i++) {
+        const mf_joule_result *r = res[i];
+        for (size_t k = 0; k < r->n; k++) {
+            Tlo = fmin(Tlo, r->T[k]);
+            Thi = fmax(Thi, r->T[k]);
+        }
+    }
+    char range[96];
+    snprintf(range, sizeof range, "\"temperature_range_C\": [%.6g, %.6g]", Tlo, Thi);
     static const char *const names[4] = {"heat_capacity", "loss_coefficient", "specific_heat",
                                          "h"};
     for (int q = 0; q < 4; q++)
-        if ((rc = mf_kind_uncertainty_details(P, names[q], n, in[q], ex[q], err)) != MF_OK)
+        if ((rc = mf_kind_uncertainty_details(P, names[q], n, in[q], ex[q],
+                                              q == 2 ? range : NULL, err)) != MF_OK)
             return rc;
+    /* the resistivity the recordings' own V/I gave (every recording with
+     * its voltage): at 25 degC, their mean, its scatter as the error */
+    double rv[64], sum = 0;
+    size_t nv = 0;
+    for (size_t i = 0; i < n && nv < sizeof rv / sizeof rv[0]; i++) {
+        const mf_joule_result *r = res[i];
+        if (!strstr(r->power_source, "V/I") || !(r->drive.geo > 0))
+            continue;
+        rv[nv] = (r->drive.R_ref + r->drive.dRdT * (25.0 - r->drive.T_ref)) / r->drive.geo;
+        sum += rv[nv++];
+    }
+    if (nv && nv == n) {
+        double mean = sum / (double)nv, ss = 0;
+        for (size_t i = 0; i < nv; i++)
+            ss += (rv[i] - mean) * (rv[i] - mean);
+        double se = nv > 1 ? sqrt(ss / (double)(nv - 1) / (double)nv) : NAN;
+        rc = mf_params_set_scalar(P, "resistivity_vi",
+                                  "resistivity at 25 degC from the Joule recordings' V/I",
+                                  mean, "ohm*m", se,
+                                  "V/I of each recording, linear in T, at 25 degC over L/(W*t); "
+                                  "the recordings' mean, its error their scatter over sqrt(n)",
+                                  prov, err);
+    }
     /* The density the fit used, where the recording gave it. */
     double dens;
     if (mf_dataset_meta_number_or(ds[0], "density_kg_m3", NAN, &dens, NULL) ==

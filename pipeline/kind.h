@@ -27,9 +27,11 @@ void mf_kind_means_parts(void *const *res, size_t n, size_t nq,
                          void (*get)(const void *res, double *v, double *se), double *m,
                          double *sem, double *internal, double *external);
 /* For a quantity combined over n >= 2 files: its details say both the
- * files' fit error and their scatter (docs/PARAMS.md); nothing for one. */
+ * files' fit error and their scatter (docs/PARAMS.md); nothing for one.
+ * extra (may be NULL): more members, "\"key\": value, ...", written
+ * whatever n is. */
 int mf_kind_uncertainty_details(mf_params *P, const char *name, size_t n, double internal,
-                                double external, mf_error *err);
+                                double external, const char *extra, mf_error *err);
 
 /* A kind option's value: a finite number (in [lo, hi] when lo <= hi), a
  * word among words ("a|b|c": its index), a range "A:B" with A < B.

@@ -528,6 +528,18 @@ expect 0 "batch --params-only" "$M" batch --params-only "$R" -o "$T/ponly"
 ls "$T/ponly" | grep -q 'json$' && [ "$(ls "$T/ponly"/*.json)" = "$T/ponly/params.json" ] && ok || bad "params-only wrote more than the parameter file: $(ls "$T/ponly")"
 for q in E tg_dsc cte_below resistivity silicone h strength; do
     grep -q "\"$q\": {" "$T/ponly/params.json" && ok || bad "params-only lacks $q"; done
+# do the batch's tests agree? Tg three ways, c against cp, rho against V/I
+expect 1 "check --consistency of the reference batch" "$M" check --consistency "$T/ponly/params.json"
+has "$T/out" "glass transition *tg_dsc *tg_tma .* agree" "Tg by DSC and TMA agree"
+has "$T/out" "resistivity at 25 degC .* agree" "resistivity and V/I agree"
+has "$T/out" "specific heat .* DISAGREE" "the lumped c is not the DSC's cp"
+has "$T/err" "1 pair of tests disagree" "disagreement counted"
+expect 1 "check --consistency json" "$M" check --consistency --json "$T/ponly/params.json"
+has "$T/out" '"disagree": 1' "consistency json count"
+"$M" params "$T/ponly/params.json" --set 'tg_tma=40+-0.1 degC' --source 'a bad run' -o "$T/pc.json" >/dev/null 2>&1
+expect 1 "check --consistency with a wrong TMA Tg" "$M" check --consistency "$T/pc.json"
+has "$T/out" "glass transition *tg_dsc *tg_tma .* DISAGREE" "a Tg 17 K off disagrees"
+expect 2 "check --consistency with --against" "$M" check --consistency "$T/ponly/params.json" --against "$T/ponly/params.json"
 # a quantity over several recordings says both parts of its uncertainty
 /usr/bin/python3 -c 'import json,sys; q=json.load(open(sys.argv[1]))["quantities"]["h"]; d=q["details"]
 assert d["files"] == 4 and q["stderr"] == max(d["fit_stderr"], d["scatter_stderr"]) or abs(q["stderr"] - max(d["fit_stderr"], d["scatter_stderr"])) < 1e-9 * q["stderr"]' "$T/ponly/params.json" && ok || bad "h lacks its uncertainty parts"

@@ -155,8 +155,8 @@ void mf_batch_options_set_read(mf_batch_options *o, const mf_read_opts *ro);
 const mf_params *mf_batch_result_params(const mf_batch_result *r);
 /* {ok, params_path, jobs: [{kind, ran, ok, status, message, files: [{path,
  * ok, skipped, message}]}], diagnoses: [{path, verdict, message}],
- * actuator_ran, actuator_note, message}: a new reference, NULL when out
- * of memory. */
+ * actuator_ran, actuator_note, message, consistency (matfit/consistency.h)}:
+ * a new reference, NULL when out of memory. */
 json_t *mf_batch_result_json(const mf_batch_result *r);
 
 #endif

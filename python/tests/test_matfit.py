@@ -174,6 +174,10 @@ def test_batch_params_byte_compatible(tmp_path, batch_params):
     assert [j["kind"] for j in b.jobs] == ["dsc", "modulus", "joule", "tma", "resistivity",
                                           "ogden"]
     assert all(j["ok"] for j in b.jobs)
+    cons = b.to_dict()["consistency"]
+    assert {c["property"] for c in cons} >= {"glass transition", "specific heat"}
+    p = cli("check", "--consistency", "--json", batch_params, ok=False)
+    assert json.loads(p.stdout)["consistency"] == cons and p.returncode == 1
 
 
 def test_batch_with_outputs(tmp_path):
