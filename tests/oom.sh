@@ -40,6 +40,12 @@ run_all ogden "$R/silicone_uniaxial.csv"
 run_all diagnose "$R/joule_50mA_1.csv"
 run_all tma --write-params "$T/p.json" "$R/tma.csv"
 run_all batch --params-only "$R" -o "$T/batch"
+# the actuator model with its intervals, the protocol in time, the
+# consistency check, on the parameter file the batch wrote
+"$M" batch --params-only "$R" -o "$T/pbatch" >/dev/null 2>&1
+run_all predict lock --json --params "$T/pbatch/params.json"
+run_all predict transient --json --dt 60 --params "$T/pbatch/params.json"
+run_all check --consistency "$T/pbatch/params.json"
 if [ -d "${MATFIT_SHARED:-../shared}/real" ]; then
     run_all info "${MATFIT_SHARED:-../shared}/real/tga/TAInstruments_example_file.txt"
     run_all info "${MATFIT_SHARED:-../shared}/real/tga/netzsch_example3.txt"
