@@ -98,6 +98,24 @@ class Bending(Prediction):
     def tip_angle_deg(self):
         return self._col("tip_angle_deg")
 
+    def figure(self):
+        """Joint 1 against the pressure for each hinge set, with its 95 %
+        band (the interval's two edges as dashed lines) where the rows carry
+        one."""
+        series = []
+        for act in dict.fromkeys(r["active"] for r in self.rows):
+            rows = [r for r in self.rows if r["active"] == act]
+            x = [r["pressure_psi"] for r in rows]
+            series.append({"name": "joint 1, hinges %s" % act, "kind": "line", "x": x,
+                           "y": [r["joint_deg"][0] for r in rows]})
+            ci = [r.get("joint_deg_ci95") for r in rows]
+            if all(c and c[0] for c in ci):
+                series.append({"name": "  95 % band", "kind": "band", "x": x,
+                               "y": [c[0][0] for c in ci], "y2": [c[0][1] for c in ci]})
+        return {"title": "Bending: joint 1 against the pressure",
+                "x": {"label": "pressure (psi)"}, "y": {"label": "joint 1 (deg)", "log": False},
+                "series": series, "residual": {"label": "", "series": []}}
+
 
 def _set(o, key, value, err):
     if value is None or value is False and key not in ("stop_at_tg", "nonlinear"):

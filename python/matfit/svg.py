@@ -35,7 +35,7 @@ def _ticks(lo, hi, n=5):
 def _pane(series, x0, x1, top, height, ylabel, xlabel, ylog, legend):
     ys = []
     for s in series:
-        ys += _finite(s["y"])
+        ys += _finite(s["y"]) + _finite(s.get("y2", []))
     if ylog:
         ys = [math.log10(v) for v in ys if v > 0]
     if not ys:
@@ -75,7 +75,14 @@ def _pane(series, x0, x1, top, height, ylabel, xlabel, ylog, legend):
         pts = [(X(x), Y(y)) for x, y in zip(s["x"], s["y"])
                if x is not None and y is not None and math.isfinite(x) and math.isfinite(y)]
         pts = [(a, b) for a, b in pts if b is not None]
-        if s.get("kind") == "points":
+        if s.get("kind") == "band":
+            # an interval's two edges, the area between them shaded
+            lo = [(X(x), Y(y)) for x, y in zip(s["x"], s["y"]) if y is not None]
+            hi = [(X(x), Y(y)) for x, y in zip(s["x"], s["y2"]) if y is not None]
+            pts = " ".join("%.1f,%.1f" % p for p in lo + hi[::-1] if p[1] is not None)
+            out.append('<polygon points="%s" fill="%s" opacity="0.2" stroke="none"/>'
+                       % (pts, COLOURS[(i - 1) % len(COLOURS)]))
+        elif s.get("kind") == "points":
             out += ['<circle cx="%.1f" cy="%.1f" r="1.3" fill="%s"/>' % (a, b_, c)
                     for a, b_ in pts]
         else:
@@ -94,6 +101,8 @@ def _pane(series, x0, x1, top, height, ylabel, xlabel, ylog, legend):
             out += ['<polyline fill="none" stroke="%s" stroke-width="1.6" points="%s"/>'
                     % (c, " ".join(sg)) for sg in segs]
         if legend:
+            if s.get("kind") == "band":
+                c = COLOURS[(i - 1) % len(COLOURS)]  # its line's colour
             ly = top + 12 + 14 * i
             out.append('<rect x="%d" y="%d" width="10" height="3" fill="%s"/>'
                        '<text x="%d" y="%d" font-size="10">%s</text>'

@@ -240,6 +240,10 @@ def test_predict_figures(batch_params):
     assert len(f["series"]) == 3 and len(f["series"][0]["x"]) == len(t.time_s)
     assert "<svg" in t._repr_html_()
     assert matfit.predict.lock(batch_params).figure() is None
+    b = matfit.predict.bending(batch_params, pressure=[4, 12, 24], active=[1, 123])
+    f = b.figure()
+    assert [s["name"] for s in f["series"]].count("  95 % band") == 2
+    assert "<svg" in b._repr_html_()
 
 
 def test_predict_arrays(batch_params):
