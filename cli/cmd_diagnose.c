@@ -22,6 +22,12 @@ const char cmd_diagnose_usage[] =
     "  --params FILE   simulate the base from the parameter file (its\n"
     "                  resistivity, specific heat and h) instead of fitting it\n"
     "  --recalibrate   with --params: refit the base parameters\n"
+    "                  With --params holding the DSC's tg_dsc and delta_cp, the\n"
+    "                  heat-capacity step is tried as well at the DSC's Tg and\n"
+    "                  height (delta cp times the sample's mass over C), beside\n"
+    "                  the free step, by BIC; the text and the JSON's evidence\n"
+    "                  say what was used and whether the recording agrees\n"
+    "                  (within 10 of the free step's delta BIC).\n"
     "  --json          machine-readable output\n"
     "  --json-out FILE the JSON document as well, to FILE (atomically)\n"
     CLI_READ_USAGE

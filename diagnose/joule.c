@@ -266,6 +266,20 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
             model->base[k].upper = HUGE_VAL;
         }
     }
+    /* evidence from the batch's DSC: the heat-capacity step at its Tg,
+     * its height the DSC's delta cp times the sample's mass over the
+     * lumped C (docs: the evidence is tried beside the free step) */
+    mf_quantity tg, dcp;
+    if (params && mf_params_get(params, "tg_dsc", &tg, NULL) == MF_OK && !tg.is_function &&
+        mf_params_get(params, "delta_cp", &dcp, NULL) == MF_OK && !dcp.is_function &&
+        jr->mass_kg > 0 && model->base[0].value > 0) {
+        model->has_evidence = 1;
+        model->evid_mech = M_CSTEP;
+        model->evid_value[0] = dcp.value * 1000.0 * jr->mass_kg / model->base[0].value;
+        model->evid_value[1] = tg.value;
+        model->evid_quantity[0] = "delta_cp";
+        model->evid_quantity[1] = "tg_dsc";
+    }
     size_t q = 0;
     while (q < jr->n && jr->I[q] <= 0)
         q++;

@@ -149,7 +149,7 @@ struct fit_out {
 
 static void fit_one(const mf_diag_model *m, int mech, double phi,
                     const double *start, double *model, double stop_chi2,
-                    struct fit_out *out)
+                    const double *fix, struct fit_out *out)
 {
     size_t nb = m->nbase, ne = mech >= 0 ? m->mech[mech].nextra : 0;
     size_t np = nb + ne;
@@ -169,7 +169,7 @@ static void fit_one(const mf_diag_model *m, int mech, double phi,
     out->chi2 = HUGE_VAL;
     /* starts: the nested value (the base solution itself), then the
      * registry's further starts */
-    size_t ns = me ? 1 + me->nstarts : 1;
+    size_t ns = me && !fix ? 1 + me->nstarts : 1;
     for (size_t s = 0; s < ns; s++) {
         /* further starts only while the fit is still far from the floor */
         if (s > 0 && out->ok && out->chi2 < 1.05 * (double)m->n * stop_chi2)
@@ -178,6 +178,11 @@ static void fit_one(const mf_diag_model *m, int mech, double phi,
             double v = s == 0 ? me->nested[j] : me->starts[s - 1][j];
             par[nb + j] = mf_lsq_par_bounded(me->names[j], me->units[j], v,
                                              me->lo[j], me->hi[j]);
+            if (fix) {
+                /* the evidence's value, held (a parameter at it, not fitted) */
+                par[nb + j] = mf_lsq_par(me->names[j], me->units[j], fix[j]);
+                par[nb + j].fixed = 1;
+            }
         }
         mf_lsq_problem pb = {.n = m->n, .np = np, .params = par,
                              .f = white_resid, .data = &f};
@@ -245,7 +250,7 @@ static int base_fit(const mf_diag_model *m, mf_diag_result *r, double *work, dou
     double start[MF_DIAG_MAXP + 3];
     for (size_t j = 0; j < m->nbase; j++)
         start[j] = m->base[j].value;
-    fit_one(m, -1, r->phi, start, r->model_base, 0, base);
+    fit_one(m, -1, r->phi, start, r->model_base, 0, NULL, base);
     if (!base->ok)
         return mf_fail(err, MF_ENOCONV,
                        "diagnosis: the base model could not be fitted to the "
@@ -258,7 +263,7 @@ static int base_fit(const mf_diag_model *m, mf_diag_result *r, double *work, dou
     /* (from an ordinary fit: whitening with an overestimated φ would let
      * the fit follow the noise's slow part and bias the residuals' φ low) */
     struct fit_out ols;
-    fit_one(m, -1, 0.0, base->p, r->model_base, 0, &ols);
+    fit_one(m, -1, 0.0, base->p, r->model_base, 0, NULL, &ols);
     m->simulate(m->ctx, -1, ols.ok ? ols.p : base->p, r->model_base);
     for (size_t i = 0; i < n; i++)
         work[i] = m->y[i] - r->model_base[i];
@@ -267,7 +272,7 @@ static int base_fit(const mf_diag_model *m, mf_diag_result *r, double *work, dou
         r->phi = phi_res;
         r->noise_sd = sd_given_phi(m->y, n, r->phi);
         r->innov_sd = r->noise_sd * sqrt(1 - r->phi * r->phi);
-        fit_one(m, -1, r->phi, base->p, r->model_base, 0, base);
+        fit_one(m, -1, r->phi, base->p, r->model_base, 0, NULL, base);
     }
     memcpy(r->base_p, base->p, m->nbase * sizeof *r->base_p);
     memcpy(r->base_se, base->se, m->nbase * sizeof *r->base_se);
@@ -343,7 +348,7 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
         mf_diag_candidate *c = &r->cand[r->ncand++];
         c->mech = &m->mech[k];
         struct fit_out f;
-        fit_one(m, (int)k, r->phi, base->p, work, r->innov_sd * r->innov_sd, &f);
+        fit_one(m, (int)k, r->phi, base->p, work, r->innov_sd * r->innov_sd, NULL, &f);
         if (!f.ok || f.chi2 > base->chi2) {
             /* never worse than the base it extends */
             memcpy(f.p, base->p, m->nbase * sizeof *f.p);
@@ -370,6 +375,44 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
             r->best = (int)r->ncand - 1;
         }
     }
+    /* the evidence's variant of its mechanism: no extra parameter fitted
+     * (BIC counts none), beside the free one */
+    r->evid_cand = -1;
+    if (m->has_evidence && m->evid_mech >= 0 && (size_t)m->evid_mech < m->nmech &&
+        r->ncand < MF_DIAG_MAXMECH) {
+        int k = m->evid_mech;
+        const mf_mechanism *me = &m->mech[k];
+        struct fit_out f;
+        fit_one(m, k, r->phi, base->p, work, r->innov_sd * r->innov_sd, m->evid_value, &f);
+        if (f.ok) {
+            mf_diag_candidate *c = &r->cand[r->ncand++];
+            c->mech = me;
+            c->evidence = 1;
+            memcpy(c->p, f.p, sizeof c->p);
+            memcpy(c->se, f.se, sizeof c->se);
+            c->ok = 1;
+            c->rmse_white = sqrt(f.chi2 / n);
+            m->simulate(m->ctx, k, f.p, work);
+            double s2 = 0;
+            for (size_t i = 0; i < n; i++)
+                s2 += (m->y[i] - work[i]) * (m->y[i] - work[i]);
+            c->rmse = sqrt(s2 / n);
+            c->delta_bic = bic_base - bic(f.chi2, n, m->nbase);
+            double excess = c->rmse * c->rmse - r->noise_sd * r->noise_sd;
+            c->explained = excess0 > 0 ? fmax(0, 1 - fmax(excess, 0) / excess0) : 0;
+            r->evid_cand = (int)r->ncand - 1;
+            /* the free variant of the same mechanism */
+            double free_d = -HUGE_VAL;
+            for (size_t j = 0; j + 1 < r->ncand; j++)
+                if (r->cand[j].mech == me && !r->cand[j].evidence)
+                    free_d = r->cand[j].delta_bic;
+            r->evid_agrees = c->delta_bic >= free_d - 10;
+            if (c->delta_bic > best_d) {
+                best_d = c->delta_bic;
+                r->best = r->evid_cand;
+            }
+        }
+    }
     return best_d;
 }
 
@@ -381,7 +424,9 @@ static void choose(mf_diag_result *r, double best_d)
         const mf_diag_candidate *b = &r->cand[r->best];
         for (size_t k = 0; k < r->ncand; k++) {
             const mf_diag_candidate *c = &r->cand[k];
-            if ((int)k != r->best && c->delta_bic >= b->delta_bic - 2 &&
+            /* another mechanism (the evidence's variant of the same one is
+             * not a rival: its agreement is said apart) */
+            if ((int)k != r->best && c->mech != b->mech && c->delta_bic >= b->delta_bic - 2 &&
                 c->delta_bic >= 10)
                 r->indistinct[k] = 1;
         }
@@ -417,7 +462,7 @@ static void verdict(const mf_diag_model *m, mf_diag_result *r)
         snprintf(r->verdict, sizeof r->verdict, "unexplained");
     r->explained = b ? b->explained : 0;
     if (b) {
-        m->simulate(m->ctx, r->best, b->p, r->model_best);
+        m->simulate(m->ctx, (int)(b->mech - m->mech), b->p, r->model_best); /* its mechanism */
         r->rmse_after = b->rmse;
     } else {
         memcpy(r->model_best, r->model_base, n * sizeof *r->model_best);
@@ -441,6 +486,7 @@ int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err)
         free(u);
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
+    r->evid_cand = -1;
     r->n = n;
     r->model_base = malloc(n * sizeof *r->model_base);
     r->model_best = malloc(n * sizeof *r->model_best);

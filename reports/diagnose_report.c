@@ -36,9 +36,20 @@ void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result 
     for (size_t k = 0; k < r->ncand; k++) {
         const mf_diag_candidate *c = &r->cand[k];
         fprintf(out, "    %-20s delta BIC %8.1f  weight %.3f  explains %5.1f %%  "
-                     "rmse %.4g%s\n",
+                     "rmse %.4g%s%s\n",
                 c->mech->id, c->delta_bic, c->weight, 100 * c->explained, c->rmse,
+                c->evidence ? "  (the batch's evidence)" : "",
                 (int)k == r->best ? "   <- best" : "");
+    }
+    if (m->has_evidence && r->evid_cand >= 0) {
+        const mf_diag_candidate *e = &r->cand[r->evid_cand];
+        fprintf(out, "Evidence from the batch's other tests (%s):", e->mech->id);
+        for (size_t j = 0; j < e->mech->nextra; j++)
+            if (m->evid_quantity[j])
+                fprintf(out, " %s = %.4g (from %s);", e->mech->names[j], m->evid_value[j],
+                        m->evid_quantity[j]);
+        fprintf(out, " the recording %s with it\n",
+                r->evid_agrees ? "agrees" : "does not agree");
     }
     const mf_diag_candidate *b = chosen(r);
     if (strcmp(r->verdict, "unexplained") == 0) {
@@ -100,6 +111,21 @@ json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r)
                             "explained", mf_json_num(c->explained), "parameters", p,
                             "explanation", c->mech->explanation, "experiment",
                             c->mech->experiment, "indistinct", r->indistinct[k]));
+        if (c->evidence)
+            json_object_set_new(json_array_get(cand, json_array_size(cand) - 1), "evidence",
+                                json_true());
+    }
+    /* what the batch's other tests said, and whether the recording agrees */
+    json_t *ev = json_array();
+    if (m->has_evidence && r->evid_cand >= 0) {
+        const mf_diag_candidate *e = &r->cand[r->evid_cand];
+        for (size_t j = 0; j < e->mech->nextra; j++)
+            if (m->evid_quantity[j])
+                json_array_append_new(
+                    ev, json_pack("{s:s, s:s, s:o, s:b, s:b}", "quantity", m->evid_quantity[j],
+                                  "parameter", e->mech->names[j], "value",
+                                  mf_json_num(m->evid_value[j]), "used", 1, "agrees",
+                                  r->evid_agrees));
     }
     json_t *base = json_object();
     for (size_t j = 0; j < m->nbase; j++)
@@ -108,7 +134,7 @@ json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r)
                                       "stderr", mf_json_num(r->base_se[j]), "unit",
                                       m->base[j].unit));
     const mf_diag_candidate *b = chosen(r);
-    return json_pack("{s:b, s:s, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:s}",
+    json_t *doc = json_pack("{s:b, s:s, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:s}",
                      "mismatch", r->mismatch, "verdict", r->verdict, "regions", reg,
                      "noise_floor", mf_json_num(r->noise_sd), "noise_phi",
                      mf_json_num(r->phi), "rmse_before", mf_json_num(r->rmse_before),
@@ -117,4 +143,9 @@ json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r)
                      mf_json_num(r->explained), "durbin_watson", mf_json_num(r->dw),
                      "runs_z", isfinite(r->runs_z) ? json_real(r->runs_z) : json_null(),
                      "base", base, "candidates", cand, "unit", m->unit);
+    if (doc)
+        json_object_set_new(doc, "evidence", ev);
+    else
+        json_decref(ev);
+    return doc;
 }

@@ -458,6 +458,41 @@ has "$T/out" '"warnings"' "warnings in the prediction's JSON"
 expect 0 "predict bending with both silicone and shear_modulus" "$M" predict bending --params "$T/p2.json" --pressure 24 --active 1
 has "$T/err" "from 'silicone' (ogden[0-9]), not 'shear_modulus'" "the silicone's choice said"
 
+# Evidence from the batch's other tests: a concealed heat-capacity step
+# tried with the DSC's Tg and delta cp; the reference batch's DSC does not
+# match this recording's step, a parameter file that carries the step's own
+# Tg and delta cp does
+"$M" batch --params-only "$R" -o "$T/evb" >/dev/null 2>&1
+expect 0 "diagnose with evidence" "$M" diagnose --params "$T/evb/params.json" --recalibrate --json datasets/concealed/rec_10.csv
+has "$T/out" '"quantity": "tg_dsc"' "evidence: tg_dsc consulted"
+has "$T/out" '"agrees": false' "the reference DSC's step is not this recording's"
+has "$T/out" '"evidence": true' "the evidence's candidate listed"
+"$M" diagnose --recalibrate --json datasets/concealed/rec_10.csv > "$T/free.json" 2>/dev/null
+ev=$(/usr/bin/python3 - datasets/concealed/rec_10.csv "$T/free.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[2]))
+c = [c for c in d["candidates"] if c["mechanism"] == "heat_capacity_step"][0]["parameters"]
+meta = {}
+for l in open(sys.argv[1]):
+    if l.startswith("# ") and " = " in l:
+        k, v = l[2:].split(" = ", 1)
+        try:
+            meta[k] = float(v)
+        except ValueError:
+            pass
+m = meta["density_kg_m3"] * meta["length_mm"] * meta["width_mm"] * meta["thickness_mm"] * 1e-9
+print(c["T_step"]["value"], c["dC_over_C"]["value"] * d["base"]["C"]["value"] / (1000 * m))
+PY
+)
+ev_tg=${ev% *} ev_dcp=${ev#* }
+"$M" params "$T/evb/params.json" --set "tg_dsc=$ev_tg+-0.1 degC" --source 'the step itself' -o "$T/ev1.json" >/dev/null 2>&1
+"$M" params "$T/ev1.json" --set "delta_cp=$ev_dcp+-0.01 J/(g*K)" --source 'the step itself' -o "$T/ev2.json" >/dev/null 2>&1
+expect 0 "diagnose with agreeing evidence" "$M" diagnose --params "$T/ev2.json" --recalibrate datasets/concealed/rec_10.csv
+has "$T/out" "Evidence from the batch's other tests .* the recording agrees with it" "matching evidence agrees"
+has "$T/out" "Verdict: heat_capacity_step" "the verdict stands with the evidence"
+expect 0 "diagnose without evidence" "$M" diagnose --json datasets/concealed/rec_10.csv
+has "$T/out" '"evidence": \[\]' "no parameter file: no evidence"
+
 # Diagnosis: a clean reference recording, a concealed effect, bad input.
 expect 0 "diagnose clean" "$M" diagnose "$R/joule_50mA_1.csv"
 has "$T/out" "Verdict: none" "diagnose clean verdict"

@@ -59,6 +59,12 @@ typedef struct mf_diag_model {
     int (*simulate)(void *ctx, int mech, const double *p, double *out);
     void *ctx;
     size_t quiet_end;          /* rows [0, quiet_end) before the drive */
+    /* evidence from the batch's other tests (a parameter file): mechanism
+     * evid_mech with its extra parameters at evid_value, tried beside the
+     * free fit and compared by BIC (has_evidence 0: none) */
+    int has_evidence, evid_mech;
+    double evid_value[3];
+    const char *evid_quantity[3]; /* the parameter file's quantity behind each */
 } mf_diag_model;
 
 typedef struct mf_diag_candidate {
@@ -66,6 +72,7 @@ typedef struct mf_diag_candidate {
     double p[MF_DIAG_MAXP + 3], se[MF_DIAG_MAXP + 3];
     double rmse, rmse_white, delta_bic, weight, explained;
     int ok;
+    int evidence;              /* its extra parameters were the evidence's */
 } mf_diag_candidate;
 
 typedef struct mf_diag_result {
@@ -84,6 +91,9 @@ typedef struct mf_diag_result {
     int indistinct[MF_DIAG_MAXMECH];/* candidates within ΔBIC 2 of the best */
     char verdict[32];               /* none | mechanism id | unexplained */
     double *model_base, *model_best;/* [n] */
+    /* with evidence: its candidate (index, −1: none) and whether the
+     * recording agrees with it (its ΔBIC within 10 of the free fit's) */
+    int evid_cand, evid_agrees;
     double explained;               /* of the chosen (or best partial) */
 } mf_diag_result;
 
