@@ -97,7 +97,6 @@ int cmd_diagnose(int argc, char **argv)
         } else {
             if (c.json || d.json_out) {
                 json_t *doc = mf_diagnosis_json(dg, ds);
-                json_object_set_new(doc, "file", json_string(argv[i]));
                 json_array_append_new(all, doc);
             }
             if (!c.json) {

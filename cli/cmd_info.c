@@ -25,40 +25,46 @@ const char cmd_info_usage[] =
     "\n"
     "Exit status: 0 all files valid, 1 any file invalid, 2 bad usage.\n";
 
-static const char *delim_name(char d)
+/* How an export was read (format, encoding, mapping, segments), said from
+ * the library's description's "source". */
+static void say_source(json_t *d, FILE *fp)
 {
-    return d == '\t' ? "tab" : d == ' ' ? "blanks" : d == ';' ? "';'" : d == ',' ? "','" : "'|'";
-}
-
-/* How an export was read (format, encoding, mapping, segments), said. */
-static void say_source(const mf_dataset *ds, FILE *fp)
-{
-    const mf_source *s = mf_dataset_source(ds);
+    json_t *s = json_object_get(d, "source");
     if (!s)
         return;
-    fprintf(fp, "  format: %s; encoding %s; delimiter %s; decimal mark '%c'\n", s->format,
-            s->encoding ? s->encoding : "?", delim_name(s->delimiter),
-            s->decimal ? s->decimal : '.');
-    if (s->sidecar)
-        fprintf(fp, "  sidecar: %s\n", s->sidecar);
-    for (size_t k = 0; k < s->ncols; k++)
-        fprintf(fp, "  %-22s <- %s%s%s%s%s%s%s\n", s->cols[k].contract,
-                s->cols[k].header[0] ? "'" : "", s->cols[k].header[0] ? s->cols[k].header : "(derived)",
-                s->cols[k].header[0] ? "'" : "", s->cols[k].unit[0] ? " in " : "",
-                s->cols[k].unit, s->cols[k].how[0] ? ", " : "", s->cols[k].how);
-    if (s->nsegments > 1) {
-        fprintf(fp, "  segments: %zu\n", s->nsegments);
-        for (size_t k = 0; k < s->nsegments; k++) {
-            const mf_segment *g = &s->segments[k];
-            fprintf(fp, "  %c%3zu %-10s lines %ld-%ld", s->segment_used == (int)k ? '*' : ' ',
-                    k + 1, g->type, g->first_line, g->last_line);
-            if (g->from == g->from)
-                fprintf(fp, ", %.4g -> %.4g", g->from, g->to);
+#define STR(o, k) json_string_value(json_object_get(o, k))
+    const char *enc = STR(s, "encoding");
+    fprintf(fp, "  format: %s; encoding %s; delimiter %s; decimal mark '%s'\n", STR(s, "format"),
+            enc && *enc ? enc : "?", STR(s, "delimiter"), STR(s, "decimal"));
+    if (STR(s, "sidecar"))
+        fprintf(fp, "  sidecar: %s\n", STR(s, "sidecar"));
+    size_t k;
+    json_t *c;
+    json_array_foreach(json_object_get(s, "mapping"), k, c)
+    {
+        const char *h = STR(c, "from"), *u = STR(c, "unit"), *how = STR(c, "conversion");
+        fprintf(fp, "  %-22s <- %s%s%s%s%s%s%s\n", STR(c, "column"), h[0] ? "'" : "",
+                h[0] ? h : "(derived)", h[0] ? "'" : "", u[0] ? " in " : "", u,
+                how[0] ? ", " : "", how);
+    }
+    json_t *segs = json_object_get(s, "segments");
+    if (json_array_size(segs) > 1) {
+        fprintf(fp, "  segments: %zu\n", json_array_size(segs));
+        json_array_foreach(segs, k, c)
+        {
+            fprintf(fp, "  %c%3zu %-10s lines %" JSON_INTEGER_FORMAT "-%" JSON_INTEGER_FORMAT,
+                    json_is_true(json_object_get(c, "used")) ? '*' : ' ', k + 1,
+                    STR(c, "type"), json_integer_value(json_object_get(c, "first_line")),
+                    json_integer_value(json_object_get(c, "last_line")));
+            if (json_is_number(json_object_get(c, "from")))
+                fprintf(fp, ", %.4g -> %.4g", json_number_value(json_object_get(c, "from")),
+                        json_number_value(json_object_get(c, "to")));
             fputc('\n', fp);
         }
     }
-    if (s->note)
-        fprintf(fp, "  read: %s\n", s->note);
+    if (STR(s, "note"))
+        fprintf(fp, "  read: %s\n", STR(s, "note"));
+#undef STR
 }
 
 /* Each column's range, from the library's description d. */
@@ -127,7 +133,7 @@ int cmd_info(int argc, char **argv)
                         mf_dataset_meta_value(ds, k));
         }
         if (!c.json) {
-            say_source(ds, out.fp);
+            say_source(d, out.fp);
             say_ranges(ds, d, out.fp);
         }
         if (!mf_kind_known(mf_dataset_kind(ds))) {

@@ -2,7 +2,6 @@
 #include "matfit/consistency.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "matfit/report.h"
@@ -95,20 +94,15 @@ json_t *mf_consistency_json(const mf_params *P, size_t *disagree)
     /* c over the recordings' temperatures */
     mf_quantity sh;
     if (mf_params_get(P, "specific_heat", &sh, NULL) == MF_OK && !sh.is_function) {
-        char *text = mf_params_dumps(P);
-        json_t *doc = text ? json_loads(text, 0, NULL) : NULL;
-        free(text);
-        json_t *rg = json_object_get(json_object_get(json_object_get(
-                                         json_object_get(doc, "quantities"), "specific_heat"),
-                                         "details"),
-                                     "temperature_range_C");
+        json_t *det = mf_params_details(P, "specific_heat");
+        json_t *rg = json_object_get(det, "temperature_range_C");
         double lo = json_number_value(json_array_get(rg, 0)),
                hi = json_number_value(json_array_get(rg, 1));
         if (json_is_array(rg) && cp_over(P, lo, hi, &b, &ub))
             pair(out, disagree, "specific heat", "specific_heat (Joule, lumped)",
                  "cp (DSC, over the same temperatures)", sh.value, sh.se, b, ub, "J/(kg*K)",
                  0.10 * fabs(b));
-        json_decref(doc);
+        json_decref(det);
     }
     /* the resistivity at 25 degC, two ways */
     mf_quantity rq;

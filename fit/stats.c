@@ -264,7 +264,7 @@ double mf_polyval(const double *coef, int deg, double xc, double xs, double x)
 }
 
 void mf_weighted_mean_parts(const double *x, const double *se, size_t n, double *mean,
-                            double *internal, double *external)
+                            double *se_mean, double *internal, double *external)
 {
     double sw = 0, swx = 0;
     int weighted = 1;
@@ -276,30 +276,32 @@ void mf_weighted_mean_parts(const double *x, const double *se, size_t n, double 
         sw += w;
         swx += w * x[i];
     }
-    double m = swx / sw;
+    double m = swx / sw, in = weighted ? sqrt(1.0 / sw) : NAN, ex = NAN;
     *mean = m;
-    *internal = weighted ? sqrt(1.0 / sw) : NAN;
     if (n == 1) {
-        *internal = se[0];
-        *external = NAN;
-        return;
+        in = se[0];
+    } else {
+        double chi2 = 0;
+        for (size_t i = 0; i < n; i++) {
+            double w = weighted ? 1.0 / (se[i] * se[i]) : 1.0;
+            chi2 += w * (x[i] - m) * (x[i] - m);
+        }
+        ex = sqrt(chi2 / ((double)(n - 1) * sw));
     }
-    double chi2 = 0;
-    for (size_t i = 0; i < n; i++) {
-        double w = weighted ? 1.0 / (se[i] * se[i]) : 1.0;
-        chi2 += w * (x[i] - m) * (x[i] - m);
-    }
-    *external = sqrt(chi2 / ((double)(n - 1) * sw));
+    /* the larger of the values' own errors and their scatter (Birge): a
+     * scatter beyond what the fits say is an uncertainty they missed */
+    if (se_mean)
+        *se_mean = n == 1 ? in : isfinite(in) ? fmax(in, ex) : ex;
+    if (internal)
+        *internal = in;
+    if (external)
+        *external = ex;
 }
 
 void mf_weighted_mean(const double *x, const double *se, size_t n,
                       double *mean, double *se_mean)
 {
-    double in, ex;
-    mf_weighted_mean_parts(x, se, n, mean, &in, &ex);
-    /* the larger of the files' own errors and their scatter (Birge): a
-     * scatter beyond what the fits say is an uncertainty they missed */
-    *se_mean = n == 1 ? in : isfinite(in) ? fmax(in, ex) : ex;
+    mf_weighted_mean_parts(x, se, n, mean, se_mean, NULL, NULL);
 }
 
 int mf_linreg(const double *x, const double *y, size_t n, double *slope,

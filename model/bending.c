@@ -319,8 +319,15 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     mf_lock_result *r, mf_error *err)
 {
     memset(r, 0, sizeof *r);
+    /* the hinge temperature once: the bending and the fixity both take it */
+    double Th = mf_hinge_temperature(m, a, o);
+    mf_bending_options oh;
+    if (o) {
+        oh = *o;
+        oh.hinge_T_C = Th;
+    }
     mf_bending_row row;
-    int rc = mf_bending_predict(m, a, o, p, active, &row, err);
+    int rc = mf_bending_predict(m, a, o ? &oh : NULL, p, active, &row, err);
     if (rc)
         return rc;
     double Eg;
@@ -334,7 +341,6 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     double kappa_l[2 * MF_HINGES + 2];
     mf_bending_row locked;
     memset(&locked, 0, sizeof locked);
-    double Th = mf_hinge_temperature(m, a, o);
     for (int i = 0; i < ns; i++) {
         mf_section sec;
         mf_section_props(a, s[i].w_mm, s[i].t_mm, Eg, 3 * m->mu0, &sec);

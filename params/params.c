@@ -403,6 +403,12 @@ static void copy_str(char *dst, size_t n, const char *s)
     snprintf(dst, n, "%s", s ? s : "");
 }
 
+json_t *mf_params_details(const mf_params *P, const char *name)
+{
+    json_t *d = json_object_get(json_object_get(quantities(P), name), "details");
+    return d ? json_deep_copy(d) : NULL;
+}
+
 int mf_params_get(const mf_params *P, const char *name, mf_quantity *q,
                   mf_error *err)
 {

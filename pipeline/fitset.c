@@ -312,15 +312,10 @@ void mf_kind_means_parts(void *const *res, size_t n, size_t nq,
             }
         }
         if (v && e)
-            for (size_t q = 0; q < nq; q++) {
-                double in, ex;
-                mf_weighted_mean_parts(x + q * n, s + q * n, n, &m[q], &in, &ex);
-                sem[q] = n == 1 ? in : isfinite(in) ? fmax(in, ex) : ex;
-                if (internal)
-                    internal[q] = in;
-                if (external)
-                    external[q] = ex;
-            }
+            for (size_t q = 0; q < nq; q++)
+                mf_weighted_mean_parts(x + q * n, s + q * n, n, &m[q], &sem[q],
+                                       internal ? &internal[q] : NULL,
+                                       external ? &external[q] : NULL);
         free(v);
         free(e);
     }

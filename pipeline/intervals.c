@@ -29,6 +29,7 @@
 #include <string.h>
 
 #include "matfit/guard.h"
+#include "kind.h"
 
 /* The most parameters one block has (a form's, MF_FORM_MAXP). */
 #define MAXB MF_FORM_MAXP
@@ -161,17 +162,16 @@ static int gather_inputs(const mf_params *P, const mf_materials *m, int nonlinea
     return MF_OK;
 }
 
-/* Sets the inputs to θ̂ + Σ_k s_k L_k within block bi (s[bi][k]); all
- * other blocks at θ̂. */
-static void set_inputs(struct inputs *in, size_t bi, const double *s)
+/* Sets every block's inputs to θ̂ + Σ_k s[b][k] L_k (s NULL: the
+ * estimate θ̂), and the shear modulus that follows the Ogden terms. */
+static void set_inputs(struct inputs *in, double (*s)[MAXB])
 {
     for (size_t j = 0; j < in->nb; j++) {
         struct block *b = &in->b[j];
         for (size_t i = 0; i < b->n; i++) {
             double v = b->x0[i];
-            if (j == bi && s)
-                for (size_t k = 0; k < b->n; k++)
-                    v += b->L[i * b->n + k] * s[k];
+            for (size_t k = 0; s && k < b->n; k++)
+                v += b->L[i * b->n + k] * s[j][k];
             *b->x[i] = v;
         }
     }
@@ -213,18 +213,14 @@ static void run_outputs(const struct inputs *in, const mf_actuator *a0,
         y[i] = NAN;
     if (o->what == MF_PREDICT_HEATING) {
         mf_hinge_geom g;
-        mf_hinge_of_actuator(a0, &g);
-        if (o->bare || o->sweep)
-            g = o->bare ? (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0}
-                        : (mf_hinge_geom){10, 10, 2, 0};
+        mf_predict_geometry(a0, o, &g);
         if (o->sweep) {
             size_t k = 0;
             for (double t = o->sweep_mm[0]; k < ny && t <= o->sweep_mm[1] + 1e-9;
                  t += o->sweep_mm[2], k++) {
                 g.t_mm = t;
-                mf_heating_options ho = {MF_DRIVE_CURRENT, 0.2, 1e6, 5000, 0.25, 1};
                 mf_heating_result *r = NULL;
-                if (mf_heating_run(m, a0, &g, &ho, &r, NULL) == MF_OK)
+                if (mf_heating_run(m, a0, &g, &mf_predict_sweep_drive, &r, NULL) == MF_OK)
                     y[k] = r->cooling_time_s;
                 mf_heating_result_free(r);
             }
@@ -259,9 +255,8 @@ static void run_outputs(const struct inputs *in, const mf_actuator *a0,
             }
         return;
     }
-    mf_actuator a = *a0;
-    if (isfinite(o->tolerance_deg))
-        a.lock_tolerance_deg = o->tolerance_deg;
+    mf_actuator a;
+    mf_predict_lock_actuator(a0, o, &a);
     mf_lock_result r;
     if (mf_lock_predict(m, &a, &o->bo, o->pressure[0] * o->unit_Pa, o->active[0], &r, NULL) ==
         MF_OK) {
@@ -350,16 +345,16 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
         free(var);
         return MF_ENOMEM;
     }
-    set_inputs(in, 0, NULL);
+    set_inputs(in, NULL);
     run_outputs(in, a, o, y0, ny);
     for (size_t b = 0; b < in->nb; b++)
         for (size_t k = 0; k < in->b[b].n; k++) {
-            double s[MAXB] = {0};
-            s[k] = 1;
-            set_inputs(in, b, s);
+            double s[MAXBLOCKS][MAXB] = {{0}};
+            s[b][k] = 1;
+            set_inputs(in, s);
             run_outputs(in, a, o, yp, ny);
-            s[k] = -1;
-            set_inputs(in, b, s);
+            s[b][k] = -1;
+            set_inputs(in, s);
             run_outputs(in, a, o, ym, ny);
             for (size_t i = 0; i < ny; i++) {
                 double d = 0.5 * (yp[i] - ym[i]);
@@ -371,7 +366,7 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
         lo[i] = y0[i] - 1.959963984540054 * sd;
         hi[i] = y0[i] + 1.959963984540054 * sd;
     }
-    set_inputs(in, 0, NULL);
+    set_inputs(in, NULL);
     free(y0);
     free(var);
     return MF_OK;
@@ -396,25 +391,12 @@ static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict
     gsl_rng_set(rng, o->seed);
     *failed = 0;
     for (size_t d = 0; d < nd; d++) {
-        /* every block drawn at once: set_inputs takes one block, so the
-         * others' offsets are applied to their x0 in turn */
-        for (size_t j = 0; j < in->nb; j++) {
-            struct block *b = &in->b[j];
-            double z[MAXB];
-            for (size_t k = 0; k < b->n; k++)
-                z[k] = gsl_ran_ugaussian(rng);
-            for (size_t i = 0; i < b->n; i++) {
-                double v = b->x0[i];
-                for (size_t k = 0; k < b->n; k++)
-                    v += b->L[i * b->n + k] * z[k];
-                *b->x[i] = v;
-            }
-        }
-        if (in->ogden) {
-            in->m.mu0 = 0;
-            for (int k = 0; k < in->m.ogden_N; k++)
-                in->m.mu0 += 0.5 * in->m.ogden_mu[k] * in->m.ogden_alpha[k];
-        }
+        /* every block drawn at once, z ~ N(0, I) */
+        double z[MAXBLOCKS][MAXB];
+        for (size_t j = 0; j < in->nb; j++)
+            for (size_t k = 0; k < in->b[j].n; k++)
+                z[j][k] = gsl_ran_ugaussian(rng);
+        set_inputs(in, z);
         run_outputs(in, a, o, y, ny);
         int bad = 0;
         for (size_t i = 0; i < ny; i++) {
@@ -435,7 +417,7 @@ static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict
             hi[i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.975);
         }
     }
-    set_inputs(in, 0, NULL);
+    set_inputs(in, NULL);
     free(Y);
     free(y);
     free(col);

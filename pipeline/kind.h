@@ -3,6 +3,7 @@
 #define MATFIT_PIPELINE_KIND_H
 
 #include "matfit/fitkind.h"
+#include "matfit/predict.h"
 
 /* Appends w's warnings to out, each message prefixed with ds's path. */
 void mf_fitset_file_warnings(mf_warnings *out, mf_dataset *ds, const mf_warnings *w);
@@ -43,6 +44,18 @@ int mf_opt_word(const char *name, const char *value, const char *words, int *out
 int mf_opt_range(const char *name, const char *value, double out[2], mf_error *err);
 /* MF_EINVAL: the kind has no option of that name (listing those it has). */
 int mf_opt_unknown(const char *kind, const char *name, const char *names, mf_error *err);
+
+/* ---- what a prediction runs on (pipeline/predict.c), for its document
+ * and its intervals (pipeline/intervals.c) alike ------------------------ */
+
+/* The hinge a heating prediction heats: a bare sample (o->bare), the
+ * sweep's 10 x 10 mm sample, or the actuator's encapsulated hinge. */
+void mf_predict_geometry(const mf_actuator *a, const mf_predict_options *o, mf_hinge_geom *g);
+/* The sweep's drive: heated to Tg at 0.2 A, switched off there. */
+extern const mf_heating_options mf_predict_sweep_drive;
+/* The actuator a lock runs on: a0 with o's tolerance where given. */
+void mf_predict_lock_actuator(const mf_actuator *a0, const mf_predict_options *o,
+                              mf_actuator *a);
 
 /* ---- figures (pipeline/figure.c) ----------------------------------- */
 

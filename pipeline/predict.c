@@ -273,20 +273,39 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
     return MF_OK;
 }
 
+/* Heated to Tg at a current that gets there, then cooled. */
+const mf_heating_options mf_predict_sweep_drive = {MF_DRIVE_CURRENT, 0.2, 1e6, 5000, 0.25, 1};
+
+void mf_predict_geometry(const mf_actuator *a, const mf_predict_options *o, mf_hinge_geom *g)
+{
+    if (o->bare)
+        *g = (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0};
+    else if (o->sweep)
+        *g = (mf_hinge_geom){10, 10, 2, 0};
+    else
+        mf_hinge_of_actuator(a, g);
+}
+
+void mf_predict_lock_actuator(const mf_actuator *a0, const mf_predict_options *o,
+                              mf_actuator *a)
+{
+    *a = *a0;
+    if (isfinite(o->tolerance_deg))
+        a->lock_tolerance_deg = o->tolerance_deg;
+}
+
 /* Cooling from Tg against the bare sample's thickness (the paper's
- * Figure 11): heated to Tg at a current that gets there, then cooled. */
+ * Figure 11). */
 static json_t *sweep_json(const mf_materials *m, const mf_actuator *a,
                           const mf_predict_options *o, mf_error *err)
 {
-    mf_hinge_geom g = {10, 10, 2, 0};
-    if (o->bare)
-        g = (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0};
+    mf_hinge_geom g;
+    mf_predict_geometry(a, o, &g);
     json_t *rows = json_array();
     for (double t = o->sweep_mm[0]; rows && t <= o->sweep_mm[1] + 1e-9; t += o->sweep_mm[2]) {
         g.t_mm = t;
-        mf_heating_options ho = {MF_DRIVE_CURRENT, 0.2, 1e6, 5000, 0.25, 1};
         mf_heating_result *r = NULL;
-        if (mf_heating_run(m, a, &g, &ho, &r, err) != MF_OK) {
+        if (mf_heating_run(m, a, &g, &mf_predict_sweep_drive, &r, err) != MF_OK) {
             json_decref(rows);
             return NULL;
         }
@@ -304,9 +323,7 @@ static json_t *heating_json(const mf_materials *m, const mf_actuator *a,
     if (o->sweep)
         return sweep_json(m, a, o, err);
     mf_hinge_geom g;
-    mf_hinge_of_actuator(a, &g);
-    if (o->bare)
-        g = (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0};
+    mf_predict_geometry(a, o, &g);
     mf_heating_result *r = NULL;
     if (mf_heating_run(m, a, &g, &o->ho, &r, err) != MF_OK)
         return NULL;
@@ -352,9 +369,8 @@ static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
 static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                          const mf_predict_options *o, mf_error *err)
 {
-    mf_actuator a = *a0;
-    if (isfinite(o->tolerance_deg))
-        a.lock_tolerance_deg = o->tolerance_deg;
+    mf_actuator a;
+    mf_predict_lock_actuator(a0, o, &a);
     double p = o->pressure[0] * o->unit_Pa;
     mf_lock_result r;
     if (mf_lock_predict(m, &a, &o->bo, p, o->active[0], &r, err) != MF_OK)

@@ -369,7 +369,7 @@ static void gen_bending(void)
     m.k_cpla = a.cpla_k;
     m.mu0 = 0.5 * (0.17e6 * 2.4 + 0.0025e6 * 5.5);
     m.tg_C = 57;
-    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0};
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o0);
     gsl_rng *r = rng_for(901);
     FILE *fp = open_out("bending.csv");
@@ -381,7 +381,7 @@ static void gen_bending(void)
     static const int names[4] = {1, 2, 3, 123};
     for (int s = 0; s < 4; s++)
         for (int k = 0; k < 7; k++) {
-            mf_bending_options o = {0, NAN, 12, {0}, 1};
+            mf_bending_options o = {0, NAN, 12, {0}, 1, 0};
             for (int h = 0; h < MF_HINGES; h++) {
                 int hot = sets[s] & (1u << h);
                 int near = (h > 0 && (sets[s] & (1u << (h - 1)))) ||

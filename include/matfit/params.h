@@ -87,6 +87,11 @@ const char *mf_params_warning(const mf_params *P, const char *name, size_t i, in
 int mf_params_set_details(mf_params *P, const char *name, const char *json,
                           mf_error *err);
 
+/* The quantity's "details" (a new reference, json_t of <jansson.h>), or
+ * NULL when it has none (or out of memory). */
+struct json_t;
+struct json_t *mf_params_details(const mf_params *P, const char *name);
+
 /* The quantities of P, by index (names owned by P). */
 size_t mf_params_count(const mf_params *P);
 const char *mf_params_name(const mf_params *P, size_t i);

@@ -81,12 +81,14 @@ double mf_polyval(const double *coef, int deg, double xc, double xs, double x);
  * returned standard error is the larger of the internal one and the
  * external one from the scatter (Birge ratio), so disagreeing specimens
  * widen it.  With one estimate, its own. */
-/* The weighted mean's two errors: internal, from the values' own standard
- * errors (1/sqrt(sum w)); external, from their scatter about the mean
- * (the Birge ratio times the internal one; NAN for one value).  Values
- * without a standard error are weighted equally (internal NAN). */
+/* The weighted mean with its standard error (*se_mean: as
+ * mf_weighted_mean gives it) and its two parts: internal, from the values'
+ * own standard errors (1/sqrt(sum w)); external, from their scatter about
+ * the mean (the Birge ratio times the internal one; NAN for one value).
+ * Values without a standard error are weighted equally (internal NAN).
+ * Any output but mean may be NULL. */
 void mf_weighted_mean_parts(const double *x, const double *se, size_t n, double *mean,
-                            double *internal, double *external);
+                            double *se_mean, double *internal, double *external);
 void mf_weighted_mean(const double *x, const double *se, size_t n,
                       double *mean, double *se_mean);
 /* Least-squares line y = a + b·x: slope, its standard error, intercept and
