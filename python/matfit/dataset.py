@@ -131,11 +131,14 @@ class Dataset:
                                            svg.esc(self.format), rows, cols))
 
     def _new_handle(self):
-        """A fresh mf_dataset of the same data, for a fit set to own."""
+        """A fresh mf_dataset of the same data, for a fit set to own: the
+        arrays again, or the file read again with the options it was read
+        with (hashed as read, for the provenance)."""
         if self._origin[0] == "arrays":
             _, kind, cols, meta, name = self._origin
             return _arrays(kind, cols, meta, name)
-        return None
+        _, path, options = self._origin
+        return _open(path, options, READ_SHA256)
 
     def __del__(self):
         h, self._h = getattr(self, "_h", None), None
@@ -143,18 +146,27 @@ class Dataset:
             lib.mf_dataset_free(h)
 
 
+# mf_dataset_open's flag (include/matfit/import.h: MF_READ_SHA256)
+READ_SHA256 = 1 << 9
+
+
+def _open(path, options, flags=0):
+    """A new mf_dataset handle (the caller's) of the file."""
+    cfg = ReadConfig(**options)
+    h = ctypes.c_void_p()
+    err = _lib.Error()
+    _lib.check(lib.mf_dataset_open(_lib.b(path), cfg.opts, flags, ctypes.byref(h),
+                                   ctypes.byref(err)), err, path)
+    return h
+
+
 def read(path, **options):
     """Reads a raw file: a FORMATS.md contract file exactly, an instrument
     export by mapping it onto the contract.  options: kind, meta, map,
     delimiter, decimal, segment, no_sidecar, max_bytes (the CLI's reading
     options).  Raises InputError (file, line, message) or MatfitIOError."""
-    cfg = ReadConfig(**options)
-    h = ctypes.c_void_p()
-    err = _lib.Error()
     p = os.fspath(path)
-    _lib.check(lib.mf_dataset_open(_lib.b(p), cfg.opts, 0, ctypes.byref(h), ctypes.byref(err)),
-               err, p)
-    return Dataset(h, ("path", p, options))
+    return Dataset(_open(p, options), ("path", p, options))
 
 
 def dataset(kind, columns, meta=None, name="<arrays>"):

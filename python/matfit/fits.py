@@ -130,9 +130,8 @@ def fit(kind, *sources, params=None, meta=None, read=None, validate=None, **opti
                 names.append(os.fspath(s))
                 handles.append(None)
             elif isinstance(s, Dataset):
-                h = s._new_handle()
-                names.append(s.path)
-                handles.append(h)
+                names.append(s.path)  # read again with its own options
+                handles.append(s._new_handle())
             elif isinstance(s, Mapping) or hasattr(s, "columns"):
                 name = "<arrays %d>" % (i + 1) if len(srcs) > 1 else "<arrays>"
                 names.append(name)

@@ -317,6 +317,12 @@ def test_real_exports(real):
     assert e.value.line == 2 and "mass_mg" in e.value.message
     r = matfit.dsc(p85, read={"meta": {"mass_mg": 45.1}})
     assert r.to_dict() == cli_json("dsc", "--meta", "mass_mg=45.1", p85)
+    # a dataset read with options fits with them
+    ds = matfit.read(p85, meta={"mass_mg": 45.1})
+    assert matfit.dsc(ds).to_dict() == r.to_dict()
+    prov = [list(f.params.to_dict()["quantities"].values())[0]["provenance"]["files"][0]
+            for f in (matfit.dsc(ds), r)]
+    assert prov[0]["sha256"] == prov[1]["sha256"] and len(prov[0]["sha256"]) == 64
     zwick = os.path.join(real, "tensile", "example.csv")
     m = matfit.modulus(zwick, read={"meta": {"temperature_C": 23}})
     assert m.to_dict() == cli_json("modulus", "--meta", "temperature_C=23", zwick)
