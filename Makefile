@@ -208,8 +208,12 @@ fuzz: $(FUZZ_TARGETS)
 $(BUILD)/failmalloc.so: tests/oom/failmalloc.c
 	@mkdir -p $(dir $@)
 	$(CC) -shared -fPIC -O1 -o $@ $< -ldl
-check-oom: $(BUILD)/matfit $(BUILD)/failmalloc.so
-	@sh tests/oom.sh $(BUILD)/matfit $(BUILD)/failmalloc.so
+# The command as the library links (GSL and jansson shared): the shim tells
+# the libraries' own allocation bugs by the library a caller lies in.
+$(BUILD)/matfit-shared: $(CLI_OBJ) $(BUILD)/libmatfit.a
+	$(CC) $(CLI_OBJ) $(BUILD)/libmatfit.a -o $@ $(LDLIBS_ALL)
+check-oom: $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
+	@sh tests/oom.sh $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 
 # A short smoke run of every fuzz target (the long runs are `make fuzz`
 # and by hand): each on a scratch copy of its seed corpus, 10 s, any crash,

@@ -4,9 +4,14 @@
  * failing call.  Allocations before the real functions are found come from
  * a static buffer.  An allocation NLopt makes is never the one failed (the
  * next one is): NLopt 2.7's nlopt_copy dereferences its own failed
- * allocation, a crash in the library, not in matfit. */
+ * allocation, a crash in the library, not in matfit.  Nor one of GSL's
+ * gsl_odeiv2_control_alloc: GSL 2.7's gsl_odeiv2_control_standard_new
+ * initialises the control it failed to allocate (under the handler
+ * matfit turns off).  Both are told by the library the caller lies in, so
+ * the harness runs a matfit linked against them dynamically. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <execinfo.h>
 #include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
@@ -21,13 +26,22 @@ static void init(void) {
     real_realloc = dlsym(RTLD_NEXT, "realloc");
     const char *e = getenv("FAIL_AT"); fail_at = e ? atol(e) : -1; inited = 1;
 }
-#include <execinfo.h>
-static int from_nlopt(void *caller) { Dl_info d; return caller && dladdr(caller, &d) && d.dli_fname && strstr(d.dli_fname, "libnlopt"); }
+static int exempt(void *caller) {
+    Dl_info d;
+    if (caller && dladdr(caller, &d) && d.dli_fname && strstr(d.dli_fname, "libnlopt")) return 1;
+    /* GSL's control allocates through a helper of its own: look up the stack */
+    void *b[8];
+    int m = backtrace(b, 8);
+    for (int i = 1; i < m; i++)
+        if (dladdr(b[i], &d) && d.dli_sname && !strcmp(d.dli_sname, "gsl_odeiv2_control_alloc"))
+            return 1;
+    return 0;
+}
 static int should_fail(void *caller) {
     if (inited != 1) return 0;
     long k = __atomic_add_fetch(&n_alloc, 1, __ATOMIC_RELAXED); /* the batch's threads */
     if (k != fail_at) return 0;
-    if (from_nlopt(caller)) { __atomic_store_n(&fail_at, k + 1, __ATOMIC_RELAXED); return 0; }
+    if (exempt(caller)) { __atomic_store_n(&fail_at, k + 1, __ATOMIC_RELAXED); return 0; }
     if (getenv("FAIL_BT")) { void *b[12]; int m = backtrace(b, 12); backtrace_symbols_fd(b, m, 2); }
     return 1;
 }
