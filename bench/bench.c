@@ -362,6 +362,62 @@ static double api_once(const mf_fitkind *k, const char *path, mf_dataset *from)
     return rc;
 }
 
+static void diagnose_full(void)
+{
+    /* the whole diagnosis of a 1000-sample recording with a mismatch: two
+     * effects at once (a two-pole probe and a heat-capacity step, physics the
+     * registry only approximates), the second-mechanism search and the
+     * detection limits (the defaults); and of a clean one */
+    for (int pair = 0; pair <= 1; pair++) {
+        struct synth_concealed c;
+        memset(&c, 0, sizeof c);
+        synth_joule_default(&c.base);
+        c.base.dt = 0.26;
+        if (pair) {
+            c.effect = SYN_LAG;
+            c.strength = 0.9;
+            c.effect2 = SYN_CSTEP;
+            c.strength2 = 0.8;
+        }
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, 11);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_concealed(fp, &c, rng, NULL, NULL);
+        fclose(fp);
+        gsl_rng_free(rng);
+        mf_dataset *ds = NULL;
+        mf_dataset_read_mem("full.csv", buf, len, 0, &ds, NULL);
+        free(buf);
+        char extra[160];
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        mf_diag_result *r = NULL;
+        mf_diag_options all;
+        mf_diag_options_default(&all);
+        all.threads = 2; /* as matfit diagnose runs it */
+        mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL);
+        mf_diagnose(&m, &all, &r, NULL);
+        snprintf(extra, sizeof extra, ", \"samples\": %zu, \"verdict\": \"%s\"",
+                 mf_dataset_rows(ds), r ? r->verdict : "failed");
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        TIME(pair ? "diagnose_full_pair" : "diagnose_full_clean", 3,
+             {
+                 mf_diag_joule *j2 = NULL;
+                 mf_diag_model m2;
+                 mf_diag_result *r2 = NULL;
+                 mf_diag_joule_alloc(ds, NULL, 0, &j2, &m2, NULL);
+                 mf_diagnose(&m2, &all, &r2, NULL);
+                 mf_diag_result_free(r2);
+                 mf_diag_joule_free(j2);
+             },
+             extra);
+        mf_dataset_free(ds);
+    }
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
@@ -380,6 +436,11 @@ int main(int argc, char **argv)
         TIME(label, 51, bad |= api_once(k, argv[2], from) != MF_OK, "");
         mf_dataset_free(from);
         return bad;
+    }
+    if (argc > 1 && strcmp(argv[1], "diagnose") == 0) {
+        /* bench diagnose: only the whole diagnosis of 1000 samples */
+        diagnose_full();
+        return 0;
     }
     if (argc > 1 && strcmp(argv[1], "rows") == 0) {
         /* bench rows [MAX [KIND]]: only the scaling in rows (default 5e6) */
@@ -511,7 +572,10 @@ int main(int argc, char **argv)
         mf_joule_result_free(r);
         mf_dataset_free(ds);
     }
-    /* scaling: the Joule fit and the diagnosis on 1x .. 8x the length */
+    /* scaling: the Joule fit and the diagnosis on 1x .. 8x the length (the
+     * verdict's steps; the detection limits are timed apart) */
+    static const mf_diag_options bo_nolim = {
+        .pairs = 1, .empirical = 1, .limits = 0, .replicates = 32, .seed = 1, .threads = 1};
     for (int mult = 1; mult <= 8; mult *= 2) {
         struct synth_joule p;
         synth_joule_default(&p);
@@ -544,13 +608,14 @@ int main(int argc, char **argv)
                  mf_diag_model m;
                  mf_diag_result *r = NULL;
                  mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL);
-                 mf_diagnose(&m, &r, NULL);
+                 mf_diagnose(&m, &bo_nolim, &r, NULL);
                  mf_diag_result_free(r);
                  mf_diag_joule_free(j);
              },
              extra);
         mf_dataset_free(ds);
     }
+    diagnose_full();
     /* scaling: tensile specimens, 10, 100, 1000 */
     for (int count = 10; count <= 1000; count *= 10) {
         struct synth_tensile p;

@@ -202,7 +202,8 @@ md += ["", "Goals (issues): the batch pipeline (reading, every fit, the paramete
        "least 15x, the Python package's overhead over the C library under 1 ms for a fit on 1000 "
        "points, Monte Carlo intervals of 10^4 draws of the bending chain under 1 s, each fit "
        "at least as fast as SciPy's "
-       "curve_fit, a 1000-sample diagnosis under 0.5 s, cost linear in the points, every "
+       "curve_fit, a 1000-sample diagnosis under 0.5 s, and with the second-mechanism search "
+       "and the detection limits still under 0.5 s, cost linear in the points, every "
        "fit linear or n log n in rows up to 5 M rows.", ""]
 # the goals, judged from this run's numbers
 def med(name, side=res):
@@ -224,6 +225,13 @@ verdict.append("- every fit at least as fast as SciPy: " + ("met" if not slow el
 d1 = med("diagnose_x1")
 if d1 is not None:
     verdict.append(f"- 1000-sample diagnosis: {d1 * 1e3:.1f} ms" + (" — met" if d1 < 0.5 else " — NOT met"))
+for name, what in (("diagnose_full_pair", "two effects at once, named as the pair"),
+                   ("diagnose_full_clean", "a clean recording")):
+    d = med(name)
+    if d is not None:
+        verdict.append(f"- 1000-sample diagnosis with the second-mechanism search and the "
+                       f"detection limits, {what} (verdict {res[name].get('verdict')}): "
+                       f"{d * 1e3:.1f} ms" + (" — met" if d < 0.5 else " — NOT met"))
 for base in ("joule_fit", "diagnose"):
     t = [med(f"{base}_x{m}") for m in (1, 2, 4, 8)]
     if all(t):

@@ -34,6 +34,9 @@ const char cmd_batch_usage[] =
     "                        each fit's text report) and nothing else: no\n"
     "                        JSON reports, actuator model, diagnosis, figures\n"
     "  --png                 figures as PNG as well as SVG\n"
+    "  --detection-limits    each diagnosis with its detection limits (the\n"
+    "                        smallest effect of each mechanism the recording\n"
+    "                        would show; about 0.2 s per recording)\n"
     "  --only-material M     only the files of material M (a folder of several\n"
     "                        materials runs once per material, into OUT/M/)\n"
     "Every file of DIR is read (a FORMATS.md file, or an instrument export\n"
@@ -47,7 +50,7 @@ int cmd_batch(int, char **);
 
 struct batch_opts {
     const char *material, *batch, *filler, *only;
-    int no_report, png, params_only;
+    int no_report, png, params_only, limits;
 };
 
 static int bopt(int opt, const char *arg, void *ctx)
@@ -61,6 +64,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'n': b->no_report = 1; return CLI_OK;
     case 'q': b->params_only = b->no_report = 1; return CLI_OK;
     case 'p': b->png = 1; return CLI_OK;
+    case 'L': b->limits = 1; return CLI_OK;
     default: {
         int h = cli_read_handle("batch", opt, arg);
         return h >= 0 ? h : CLI_USAGE;
@@ -131,6 +135,7 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     o.read = &cli_read_global.o;
     o.json = !bo->params_only;
     o.diagnose = o.actuator = !bo->params_only;
+    o.detection_limits = bo->limits;
     int total = bo->no_report ? 1 : 2, step = 0;
     progress(++step, total, bo->params_only ? "fits and parameter file"
                                             : "fits, parameter file, diagnosis, actuator model");
@@ -175,6 +180,7 @@ int cmd_batch(int argc, char **argv)
         {"no-report", no_argument, NULL, 'n'},
         {"params-only", no_argument, NULL, 'q'},
         {"png", no_argument, NULL, 'p'},
+        {"detection-limits", no_argument, NULL, 'L'},
         {"only-material", required_argument, NULL, 'O'},
         CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};

@@ -17,7 +17,15 @@ const char cmd_diagnose_usage[] =
     "named mechanism of the kind's registry (joule: sensor_lag,\n"
     "encapsulation, natural_convection, ambient_drift, heat_capacity_step;\n"
     "tma: residual_stress_shrinkage, probe_indentation), compare them by BIC\n"
-    "and give the verdict: none, the mechanism, or unexplained.\n"
+    "and give the verdict: none, the mechanism, or unexplained. After the\n"
+    "best mechanism a second is added when the pair gains delta BIC >= 10\n"
+    "and explains >= 90 %% of the excess where the one did not (verdict\n"
+    "a+b). An unexplained mismatch gets an empirical block: the best generic\n"
+    "form (offset_step, input_dropout, transient_loss, periodic_ambient,\n"
+    "smooth_basis) within the located regions, not physics we know. The\n"
+    "detection limits say, per mechanism, the smallest strength this\n"
+    "recording's noise and protocol would show (50 %% detection over noise\n"
+    "realisations injected into the base fit), with protocol advice.\n"
     "\n"
     "  --params FILE   simulate the base from the parameter file (its\n"
     "                  resistivity, specific heat and h) instead of fitting it\n"
@@ -28,6 +36,11 @@ const char cmd_diagnose_usage[] =
     "                  the free step, by BIC; the text and the JSON's evidence\n"
     "                  say what was used and whether the recording agrees\n"
     "                  (within 10 of the free step's delta BIC).\n"
+    "  --no-limits     skip the detection limits (the slow part)\n"
+    "  --replicates N  noise realisations per detection limit (default 32)\n"
+    "  --seed S        of those realisations (default 1): reproducible\n"
+    "  --threads N     fit the mechanisms on N threads, 1 or 2 (default 2;\n"
+    "                  the verdict is the same)\n"
     "  --json          machine-readable output\n"
     "  --json-out FILE the JSON document as well, to FILE (atomically)\n"
     CLI_READ_USAGE
@@ -40,6 +53,7 @@ struct dg {
     const char *params_path, *json_out;
     mf_params *P;
     int recal;
+    mf_diag_options o;
 };
 
 static int dopt(int opt, const char *arg, void *ctx)
@@ -57,6 +71,14 @@ static int dopt(int opt, const char *arg, void *ctx)
         d->json_out = arg;
         return CLI_OK;
     }
+    if (opt == 'L' || opt == 'R' || opt == 'S' || opt == 'T') {
+        const char *name = opt == 'L' ? "limits" : opt == 'R' ? "replicates"
+                           : opt == 'S' ? "seed" : "threads";
+        mf_error err = {0};
+        if (mf_diag_options_set(&d->o, name, opt == 'L' ? "0" : arg, &err) != MF_OK)
+            return cli_usage("diagnose", "--%s: %s", opt == 'L' ? "no-limits" : name, err.msg);
+        return CLI_OK;
+    }
     int h = cli_read_handle("diagnose", opt, arg);
     return h >= 0 ? h : CLI_USAGE;
 }
@@ -67,9 +89,15 @@ int cmd_diagnose(int argc, char **argv)
         {"params", required_argument, NULL, 'P'},
         {"recalibrate", no_argument, NULL, 'r'},
         {"json-out", required_argument, NULL, 'j'},
+        {"no-limits", no_argument, NULL, 'L'},
+        {"replicates", required_argument, NULL, 'R'},
+        {"seed", required_argument, NULL, 'S'},
+        {"threads", required_argument, NULL, 'T'},
         CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
     struct dg d = {0};
+    mf_diag_options_default(&d.o);
+    d.o.threads = 2;
     struct cli_common c;
     int first;
     int rc = cli_parse("diagnose", argc, argv, extra, &c, dopt, &d, &first);
@@ -91,7 +119,7 @@ int cmd_diagnose(int argc, char **argv)
         mf_dataset *ds = NULL;
         mf_diagnosis *dg = NULL;
         if (cli_open(argv[i], 0, &ds, &err) != MF_OK ||
-            mf_diagnosis_run(ds, d.P, d.recal, &dg, &err) != MF_OK) {
+            mf_diagnosis_run(ds, d.P, d.recal, &d.o, &dg, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
         } else {

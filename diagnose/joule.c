@@ -18,7 +18,10 @@ static const mf_mechanism registry[M_COUNT] = {
      "trails the sample on every change of the drive",
      "record with a second, faster probe (a fine thermocouple) or change the "
      "drive in steps and compare the first seconds",
-     1, {"tau_sensor"}, {"s"}, {1e-3}, {120}, {1e-3}, {{3}, {15}}, 2},
+     1, {"tau_sensor"}, {"s"}, {1e-3}, {120}, {1e-3}, {{3}, {15}}, 2, 0,
+     0, {0}, 1, 1.0,
+     "sample faster (several samples per second of the probe's lag) and switch "
+     "the drive in one sharp step"},
     {"encapsulation",
      "a second thermal mass (silicone, holder) is coupled to the sample and "
      "the loss to ambient goes through it, giving a fast and a slow time "
@@ -26,25 +29,37 @@ static const mf_mechanism registry[M_COUNT] = {
      "record long enough to see the slow tail, or measure the holder's "
      "temperature",
      2, {"C2_over_C", "G_over_H"}, {"1", "1"}, {1e-3, 0.05}, {20, 200},
-     {1e-3, 100}, {{0.5, 3}, {3, 0.8}}, 2},
+     {1e-3, 100}, {{0.5, 3}, {3, 0.8}}, 2, 0,
+     0, {0, 1.5}, 1, 0.3,
+     "record a longer cooling tail, at least five time constants after the "
+     "drive goes off"},
     {"natural_convection",
      "the loss is not linear in T - Ta: the convection coefficient grows with "
      "the temperature difference (a power law)",
      "hold the sample at two or more steady temperatures and compare the "
      "losses per kelvin",
-     1, {"n_convection"}, {"1"}, {-0.5}, {1.5}, {0}, {{0.4}, {1.0}}, 2},
+     1, {"n_convection"}, {"1"}, {-0.5}, {1.5}, {0}, {{0.4}, {1.0}}, 2, 0,
+     0, {0}, 1, 0.25,
+     "add a second current step to another steady temperature: two steady "
+     "states separate a power-law loss from a linear H"},
     {"ambient_drift",
      "the ambient temperature drifts during the record, so the sample cools "
      "towards a moving target",
      "log the ambient with a second probe through the whole recording",
-     1, {"drift"}, {"K/s"}, {-0.05}, {0.05}, {0}, {{0.005}, {-0.005}}, 2},
+     1, {"drift"}, {"K/s"}, {-0.05}, {0.05}, {0}, {{0.005}, {-0.005}}, 2, 0,
+     0, {0}, 1, 1e-3,
+     "record a longer quiet stretch before the drive and after the cooling, "
+     "or log the ambient with a second probe"},
     {"heat_capacity_step",
      "the specific heat rises through the glass transition (a sigmoidal step "
      "at Tg, as DSC shows), slowing the heating above it",
      "compare with the DSC heat-capacity step, or heat through Tg at two "
      "currents",
      2, {"dC_over_C", "T_step"}, {"1", "degC"}, {-0.6, 20}, {3, 120},
-     {0, 55}, {{0.5, 40}, {0.5, 55}, {0.5, 70}}, 3},
+     {0, 55}, {{0.5, 40}, {0.5, 55}, {0.5, 70}}, 3, 1,
+     0, {0, NAN}, 1, 0.2,
+     "heat further past Tg, or more slowly, so that the recording spends "
+     "longer above the transition"},
 };
 
 const mf_mechanism *mf_joule_registry(size_t *n)
@@ -56,7 +71,17 @@ const mf_mechanism *mf_joule_registry(size_t *n)
 struct mf_diag_joule {
     mf_joule_result *jr; /* the drive and the Eq. (2) fit */
     int borrowed;        /* jr is the caller's (mf_diag_joule_from_fit) */
+    double dC_abs;       /* the DSC's step: delta cp × the sample's mass, J/K */
 };
+
+/* The DSC's step is an absolute height, delta cp × m: over the heat
+ * capacity C the fit finds, not the base's (which absorbed the step). */
+static void evid_update(void *ctx, const double *p, double *ev)
+{
+    const mf_diag_joule *j = ctx;
+    if (p[0] > 0)
+        ev[0] = j->dC_abs / p[0];
+}
 
 void mf_diag_joule_free(mf_diag_joule *j)
 {
@@ -67,39 +92,44 @@ void mf_diag_joule_free(mf_diag_joule *j)
     free(j);
 }
 
-/* State: y[0] the sample, y[1] the probe or the second node. */
+/* State: y[0] the sample, y[1] the second node (encapsulation); the probe
+ * (sensor lag) filters y[0] exactly over each step, whatever integrates
+ * the nodes.  The mechanisms of mask compose: the drift moves the ambient,
+ * convection bends the loss of whichever node meets the air, the step
+ * raises the sample's heat capacity, the lag filters what is read. */
 struct jp {
-    double C, H, Ta, T0, e[3];
-    int mech;
+    double C, H, Ta, T0;
+    double e[M_COUNT][3];
+    unsigned mask;
     double t0;
 };
 
-static void rhs(const struct jp *p, double t, const double *y, double P,
-                double *f)
+#define HAS(p, k) ((p)->mask & (1u << (k)))
+
+static void rhs(const struct jp *p, double t, const double *y, double P, double *f)
 {
-    double T = y[0], Ta = p->Ta;
-    if (p->mech == M_DRIFT)
-        Ta += p->e[0] * (t - p->t0);
-    double loss = p->H * (T - Ta), C = p->C;
-    switch (p->mech) {
-    case M_CONV: {
-        double d = fabs(T - Ta) / 10.0;
-        loss *= d > 0 ? pow(d, p->e[0]) : 0;
-        break;
+    double T = y[0], Ta = p->Ta, C = p->C;
+    if (HAS(p, M_DRIFT))
+        Ta += p->e[M_DRIFT][0] * (t - p->t0);
+    if (HAS(p, M_CSTEP))
+        /* a logistic of 1 K scale: 10–90 % over 4.4 K, as a DSC's glass
+         * step (ISO 11357-2's onset to endset); a wider one biases the
+         * height a DSC's delta cp is compared with */
+        C *= 1 + p->e[M_CSTEP][0] / (1 + exp(-(T - p->e[M_CSTEP][1]) / 1.0));
+    double Tout = HAS(p, M_ENCAP) ? y[1] : T; /* the node that meets the air */
+    double loss = p->H * (Tout - Ta);
+    if (HAS(p, M_CONV)) {
+        double d = fabs(Tout - Ta) / 10.0;
+        loss *= d > 0 ? pow(d, p->e[M_CONV][0]) : 0;
     }
-    case M_CSTEP:
-        C *= 1 + p->e[0] / (1 + exp(-(T - p->e[1]) / 2.0));
-        break;
-    default: break;
+    if (HAS(p, M_ENCAP)) {
+        double C2 = p->C * p->e[M_ENCAP][0], G = p->H * p->e[M_ENCAP][1];
+        f[0] = (P - G * (T - y[1])) / C;
+        f[1] = (G * (T - y[1]) - loss) / C2;
+    } else {
+        f[0] = (P - loss) / C;
+        f[1] = 0;
     }
-    if (p->mech == M_ENCAP) {
-        double C2 = p->C * p->e[0], G = p->H * p->e[1];
-        f[0] = (P - G * (T - y[1])) / p->C;
-        f[1] = (G * (T - y[1]) - p->H * (y[1] - Ta)) / C2;
-        return;
-    }
-    f[0] = (P - loss) / C;
-    f[1] = p->mech == M_LAG ? (T - y[1]) / p->e[0] : 0;
 }
 
 /* x' = (T − x)/τ over h with T rising linearly from Ta to Tb: exact. */
@@ -154,44 +184,79 @@ static void rk4(const struct jp *p, const mf_joule_drive *d, size_t i,
         y[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
 }
 
-static int simulate(void *ctx, int mech, const double *par, double *out)
+static double t_of(const mf_joule_drive *d, size_t i) { return d->t[i]; }
+
+/* One exponential Rosenbrock–Euler step of the two nodes: the right-hand
+ * side linearised about y (its Jacobian by differences), y' = A·y + c
+ * solved exactly over h (step2). */
+static void exp_step(const struct jp *p, const mf_joule_drive *d, size_t i, double *y,
+                     double t, double h)
+{
+    double f[2], fd[2], yd[2], A[2][2], c[2];
+    rhs(p, t, y, mf_joule_power(d, i, y[0]), f);
+    for (int j = 0; j < 2; j++) {
+        const double dy = 1e-4;
+        yd[0] = y[0];
+        yd[1] = y[1];
+        yd[j] += dy;
+        rhs(p, t, yd, mf_joule_power(d, i, yd[0]), fd);
+        A[0][j] = (fd[0] - f[0]) / dy;
+        A[1][j] = (fd[1] - f[1]) / dy;
+    }
+    c[0] = f[0] - A[0][0] * y[0] - A[0][1] * y[1];
+    c[1] = f[1] - A[1][0] * y[0] - A[1][1] * y[1];
+    step2(y, (const double(*)[2])A, c, h);
+}
+
+static int simulate(void *ctx, unsigned mask, const double *par, double *out)
 {
     mf_diag_joule *j = ctx;
     const mf_joule_drive *d = &j->jr->drive;
-    struct jp p = {par[0], par[1], par[2], par[3], {0}, mech, d->t[0]};
-    if (mech >= 0)
-        for (size_t k = 0; k < registry[mech].nextra; k++)
-            p.e[k] = par[4 + k];
+    struct jp p = {par[0], par[1], par[2], par[3], {{0}}, mask, d->t[0]};
+    size_t off = 4;
+    for (size_t k = 0; k < M_COUNT; k++)
+        if (HAS(&p, k))
+            for (size_t q = 0; q < registry[k].nextra; q++)
+                p.e[k][q] = par[off++];
     if (!(p.C > 0) || !(p.H > 0))
         return -1;
-    /* linear power in T (constant current, linear R): exact steps */
+    /* linear power in T (constant current, linear R): exact steps for the
+     * base and the encapsulation; the probe's lag exact over each step */
     int linear = !d->use_iv && !d->voltage_source && !d->rho && d->has_R;
-    double y[2] = {p.T0, p.T0};
+    unsigned nodes = mask & ~(1u << M_LAG);
+    int lag = HAS(&p, M_LAG);
+    double y[2] = {p.T0, p.T0}, probe = p.T0;
     out[0] = p.T0;
     for (size_t i = 0; i + 1 < d->n; i++) {
         double dt = d->t[i + 1] - d->t[i], I2 = d->I[i] * d->I[i], a, b;
-        mf_joule_step_coef(d, i, p.C, p.H, p.Ta, &a, &b);
-        if (linear && (mech < 0 || mech == M_LAG)) {
-            double T0 = y[0];
+        double T0 = y[0];
+        if (linear && nodes == 0) {
+            mf_joule_step_coef(d, i, p.C, p.H, p.Ta, &a, &b);
             y[0] = mf_linode_step(y[0], a, b, dt);
-            if (mech == M_LAG)
-                y[1] = lag_step(y[1], T0, y[0], p.e[0], dt);
-        } else if (linear && mech == M_ENCAP) {
-            double C2 = p.C * p.e[0], G = p.H * p.e[1];
+        } else if (linear && nodes == (1u << M_ENCAP)) {
+            double C2 = p.C * p.e[M_ENCAP][0], G = p.H * p.e[M_ENCAP][1];
             const double A[2][2] = {{(I2 * d->dRdT - G) / p.C, G / p.C},
                                     {G / C2, -(G + p.H) / C2}};
             double c[2] = {I2 * (d->R_ref - d->dRdT * d->T_ref) / p.C,
                            p.H * p.Ta / C2};
             step2(y, A, c, dt);
         } else {
-            int sub = mech == M_LAG || mech == M_ENCAP ? 16 : 1;
-            double h = dt / sub, t = d->t[i];
-            for (int s = 0; s < sub; s++, t += h)
-                rk4(&p, d, i, y, t, h);
+            if (HAS(&p, M_ENCAP)) {
+                /* the second node can be fast (a small C2): stiff.
+                 * Exponential Rosenbrock–Euler steps, exact for the
+                 * linearised network, stable at any step */
+                double h = dt / 4, t = d->t[i];
+                for (int s = 0; s < 4; s++, t += h)
+                    exp_step(&p, d, i, y, t, h);
+            } else {
+                rk4(&p, d, i, y, t_of(d, i), dt);
+            }
         }
-        if (!isfinite(y[0]) || !isfinite(y[1]))
+        if (lag)
+            probe = lag_step(probe, T0, y[0], p.e[M_LAG][0], dt);
+        if (!isfinite(y[0]) || !isfinite(y[1]) || !isfinite(probe))
             return -1;
-        out[i + 1] = mech == M_LAG ? y[1] : y[0];
+        out[i + 1] = lag ? probe : y[0];
     }
     return 0;
 }
@@ -275,8 +340,12 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
         jr->mass_kg > 0 && model->base[0].value > 0) {
         model->has_evidence = 1;
         model->evid_mech = M_CSTEP;
-        model->evid_value[0] = dcp.value * 1000.0 * jr->mass_kg / model->base[0].value;
+        j->dC_abs = dcp.value * 1000.0 * jr->mass_kg;
+        model->evid_update = evid_update;
+        model->evid_value[0] = j->dC_abs / model->base[0].value;
         model->evid_value[1] = tg.value;
+        model->evid_se[0] = model->evid_value[0] * dcp.se / dcp.value;
+        model->evid_se[1] = tg.se;
         model->evid_quantity[0] = "delta_cp";
         model->evid_quantity[1] = "tg_dsc";
     }

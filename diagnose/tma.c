@@ -18,12 +18,17 @@ static const mf_mechanism registry[T_COUNT] = {
      "anneal the specimen above Tg and repeat the run: an annealed part does "
      "not shrink again",
      2, {"shrinkage", "T_shrink"}, {"1", "degC"}, {-0.02, 20}, {0.02, 150},
-     {0, 60}, {{-1e-3, 60}, {-3e-3, 70}, {-1e-3, 50}}, 3},
+     {0, 60}, {{-1e-3, 60}, {-3e-3, 70}, {-1e-3, 50}}, 3, 1,
+     0, {0, INFINITY}, -1, 1e-3,
+     "run further above Tg, where the relaxation completes"},
     {"probe_indentation",
      "the probe's load indents the softened specimen above Tg, a contraction "
      "growing with the temperature past the transition",
      "repeat the run with a smaller probe force, or a wider probe",
-     1, {"indentation"}, {"1/K^2"}, {-1e-4}, {1e-4}, {0}, {{-1e-6}, {-1e-5}}, 2},
+     1, {"indentation"}, {"1/K^2"}, {-1e-4}, {1e-4}, {0}, {{-1e-6}, {-1e-5}}, 2, 0,
+     0, {0}, -1, 1e-7,
+     "run further above Tg, or with a larger probe force, to make the "
+     "indentation grow"},
 };
 
 struct tma_ctx {
@@ -31,16 +36,19 @@ struct tma_ctx {
     double *yus;      /* strain in µm/m, the recorded quantity */
 };
 
-static int simulate(void *ctx, int mech, const double *p, double *out)
+static int simulate(void *ctx, unsigned mask, const double *p, double *out)
 {
     struct tma_ctx *c = ctx;
     const mf_tma_result *r = c->r;
     for (size_t i = 0; i < r->n; i++) {
         double T = r->T[i], e = mf_tma_model_eval(1, p, T);
-        if (mech == T_SHRINK)
-            e += p[5] / (1 + exp(-(T - p[6]) / 2.0));
-        else if (mech == T_INDENT && T > p[3])
-            e += p[5] * (T - p[3]) * (T - p[3]);
+        size_t q = 5; /* the extras, in registry order */
+        if (mask & (1u << T_SHRINK)) {
+            e += p[q] / (1 + exp(-(T - p[q + 1]) / 2.0));
+            q += 2;
+        }
+        if ((mask & (1u << T_INDENT)) && T > p[3])
+            e += p[q] * (T - p[3]) * (T - p[3]);
         out[i] = 1e6 * e;
     }
     return 0;
@@ -74,6 +82,7 @@ int mf_diag_tma_alloc(mf_dataset *ds, mf_diag_tma **out, mf_diag_model *model,
     model->t = r->T;
     model->y = t->c.yus;
     model->unit = "um/m";
+    model->t_unit = "degC";
     model->nbase = 5;
     /* the base: the blended segmented model, from its own fit */
     for (int k = 0; k < 5; k++) {

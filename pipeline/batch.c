@@ -509,9 +509,12 @@ static void run_diagnosis(struct run *u, size_t i)
                  f->msg[0] ? f->msg : "the Joule fit failed");
         return;
     }
+    mf_diag_options o;
+    mf_diag_options_default(&o);
+    o.limits = u->o->detection_limits;
     MF_GUARD_BEGIN;
     if (mf_diag_joule_from_fit(f->res, NULL, 0, &d->joule, &d->m, &err) != MF_OK ||
-        mf_diagnose(&d->m, &d->r, &err) != MF_OK) {
+        mf_diagnose(&d->m, &o, &d->r, &err) != MF_OK) {
         mf_error_at(&err, d->path);
         snprintf(d->msg, sizeof d->msg, "%s", err.msg);
         d->r = NULL;

@@ -2,6 +2,7 @@
  * its kind calls for, the verdict, its document, text and figure. */
 #include "matfit/diagnosis.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,8 +11,58 @@
 #include "matfit/report_diagnose.h"
 #include "kind.h"
 
-int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate, mf_diagnosis **out,
-                     mf_error *err)
+#define DIAG_OPTIONS "pairs empirical limits replicates seed threads"
+
+mf_diag_options *mf_diag_options_alloc(void)
+{
+    mf_diag_options *o = malloc(sizeof *o);
+    if (o)
+        mf_diag_options_default(o);
+    return o;
+}
+
+void mf_diag_options_free(mf_diag_options *o) { free(o); }
+
+int mf_diag_options_set(mf_diag_options *o, const char *name, const char *value,
+                        mf_error *err)
+{
+    static const char *const flags[] = {"pairs", "empirical", "limits"};
+    int *slot[] = {&o->pairs, &o->empirical, &o->limits};
+    for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++)
+        if (name && strcmp(name, flags[i]) == 0) {
+            int w = 1;
+            if (value && mf_opt_word(name, value, "0|1", &w, err) != MF_OK)
+                return MF_EINVAL;
+            *slot[i] = w;
+            return MF_OK;
+        }
+    double v;
+    if (name && strcmp(name, "replicates") == 0) {
+        if (mf_opt_number(name, value, 3, 1000, &v, err) != MF_OK || v != floor(v))
+            return mf_fail(err, MF_EINVAL, "option 'replicates' takes a whole number in "
+                           "[3, 1000], not '%s'", value ? value : "");
+        o->replicates = (unsigned)v;
+        return MF_OK;
+    }
+    if (name && strcmp(name, "seed") == 0) {
+        if (mf_opt_number(name, value, 0, 4294967295.0, &v, err) != MF_OK || v != floor(v))
+            return mf_fail(err, MF_EINVAL, "option 'seed' takes a whole number, not '%s'",
+                           value ? value : "");
+        o->seed = (unsigned long)v;
+        return MF_OK;
+    }
+    if (name && strcmp(name, "threads") == 0) {
+        int w;
+        if (mf_opt_word(name, value, "0|1|2", &w, err) != MF_OK)
+            return MF_EINVAL;
+        o->threads = w ? w : 2;
+        return MF_OK;
+    }
+    return mf_opt_unknown("diagnose", name, DIAG_OPTIONS, err);
+}
+
+int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
+                     const mf_diag_options *o, mf_diagnosis **out, mf_error *err)
 {
     *out = NULL;
     const char *kind = mf_dataset_kind(ds);
@@ -25,7 +76,7 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate, mf_dia
     int rc = tma ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
                  : mf_diag_joule_alloc(ds, P, recalibrate, &d->joule, &d->m, err);
     if (rc == MF_OK)
-        rc = mf_diagnose(&d->m, &d->r, err);
+        rc = mf_diagnose(&d->m, o, &d->r, err);
     if (rc != MF_OK) {
         mf_diagnosis_free(d);
         return mf_error_at(err, mf_dataset_path(ds));
@@ -75,8 +126,14 @@ json_t *mf_diagnosis_figure(const mf_diagnosis *d)
     json_t *f = mf_fig_new(title, d->tma ? "temperature (degC)" : "time (s)", ylabel, 0);
     mf_fig_add(f, "recording", "points", d->m.t, d->m.y, n, 1, 1);
     mf_fig_add(f, "base model", "line", d->m.t, r->model_base, n, 1, 1);
-    if (r->best >= 0)
-        mf_fig_add(f, "with the mechanism", "line", d->m.t, r->model_best, n, 1, 1);
+    if (r->best >= 0 && strcmp(r->verdict, "unexplained") != 0)
+        mf_fig_add(f, r->cand[r->best].mech2 ? "with the two mechanisms" : "with the mechanism",
+                   "line", d->m.t, r->model_best, n, 1, 1);
+    if (r->empirical.ok) {
+        char label[96];
+        snprintf(label, sizeof label, "empirical: %s", r->empirical.form);
+        mf_fig_add(f, label, "line", d->m.t, r->empirical.model, n, 1, 1);
+    }
     mf_fig_residual(f, "recording - base model", "residual", d->m.t, res, n, 1, 1);
     free(res);
     json_t *reg = json_array();

@@ -481,7 +481,8 @@ for l in open(sys.argv[1]):
         except ValueError:
             pass
 m = meta["density_kg_m3"] * meta["length_mm"] * meta["width_mm"] * meta["thickness_mm"] * 1e-9
-print(c["T_step"]["value"], c["dC_over_C"]["value"] * d["base"]["C"]["value"] / (1000 * m))
+# the step's absolute height: its dC/C times the C fitted with it
+print(c["T_step"]["value"], c["dC_over_C"]["value"] * c["C"]["value"] / (1000 * m))
 PY
 )
 ev_tg=${ev% *} ev_dcp=${ev#* }
@@ -504,6 +505,64 @@ expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
 has "$T/err" "takes joule recordings" "diagnose kind message"
 expect 0 "diagnose tma" "$M" diagnose datasets/concealed/tma_01.csv "$R/tma.csv"
 has "$T/out" "Verdict" "diagnose tma verdict"
+
+# The second generation (#18): two mechanisms at once, the empirical block
+# of an unexplained mismatch, detection limits with protocol advice, the
+# cross-test cases with the DSC's own Tg and delta cp as evidence
+CT=datasets/concealed.truth.json
+pair=$(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']; print(next(k for k in ('rec_53.csv','rec_54.csv','rec_58.csv') if '+' in t[k]['effect']))")
+pair_want=$(/usr/bin/python3 -c "import json; print(json.load(open('$CT'))['files']['$pair']['effect'])")
+expect 0 "diagnose a pair" "$M" diagnose --no-limits datasets/concealed/$pair
+has "$T/out" "Verdict: $pair_want - two mechanisms at once" "the pair named ($pair)"
+has "$T/out" "the pair gains delta BIC" "the pair's gain over one said"
+expect 0 "diagnose a pair, json" "$M" diagnose --no-limits --json datasets/concealed/$pair
+/usr/bin/python3 - "$T/out" "$pair_want" <<'PY' && ok || bad "diagnose pair JSON: mechanisms and both parameter sets"
+import json, sys
+d = json.load(open(sys.argv[1]))
+a, b = sys.argv[2].split("+")
+assert d["verdict"] == sys.argv[2] and d["mechanisms"] == [a, b], d["mechanisms"]
+c = [c for c in d["candidates"] if c["mechanism"] == sys.argv[2]][0]
+assert c["mechanisms"] == [a, b] and c["delta_bic_over_single"] >= 10
+assert "detection_limits" not in d and d["empirical"] is None
+PY
+off=$(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']; print(next(k for k in sorted(t) if t[k]['effect']=='outside:offset_jump'))")
+expect 0 "diagnose an offset outside the registry" "$M" diagnose --json datasets/concealed/$off
+/usr/bin/python3 - "$T/out" "$CT" "$off" <<'PY' && ok || bad "the empirical block of an offset step"
+import json, sys
+d = json.load(open(sys.argv[1]))
+t = json.load(open(sys.argv[2]))["files"][sys.argv[3]]
+e = d["empirical"]
+assert d["verdict"] == "unexplained" and e["form"] == "offset_step", e
+assert abs(e["parameters"]["t_event"]["value"] - t["event_s"]) < 2.0
+assert abs(e["parameters"]["offset"]["value"] - t["parameter"]) < 0.3 * t["parameter"]
+assert e["explains"] >= 0.8 and e["rmse_after"] < d["rmse_before"]
+lim = d["detection_limits"]
+assert set(lim) == {"sensor_lag", "encapsulation", "natural_convection", "ambient_drift",
+                    "heat_capacity_step"}
+assert lim["sensor_lag"]["parameter"] == "tau_sensor" and lim["sensor_lag"]["unit"] == "s"
+assert all(v["value"] is None or v["value"] > 0 for v in lim.values())
+assert isinstance(d["advice"], list)
+PY
+expect 0 "diagnose text: empirical and limits" "$M" diagnose datasets/concealed/$off
+has "$T/out" "Empirical block (not physics we know): offset_step" "the empirical block in the text"
+has "$T/out" "would not be seen here" "the detection limits in the text"
+expect 0 "diagnose limits reproducible" "$M" diagnose --json --seed 7 --replicates 8 datasets/concealed/$off
+cp "$T/out" "$T/lim1.json"
+expect 0 "diagnose limits again" "$M" diagnose --json --seed 7 --replicates 8 --threads 1 datasets/concealed/$off
+cmp -s "$T/out" "$T/lim1.json" && ok || bad "the same seed gave different limits (or threads changed the verdict)"
+expect 2 "diagnose --replicates 2" "$M" diagnose --replicates 2 datasets/concealed/$off
+has "$T/err" "replicates" "the bad replicates named"
+expect 2 "diagnose --threads 3" "$M" diagnose --threads 3 datasets/concealed/$off
+expect 2 "diagnose --seed -1" "$M" diagnose --seed -1 datasets/concealed/$off
+# cross-test: the step's true Tg and delta cp, as the DSC would give them
+for f in $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']; print(' '.join(k for k in sorted(t) if t[k].get('cross_test')))"); do
+    set -- $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']['$f']; print(t['tg_dsc'], t['delta_cp'])")
+    "$M" params "$T/evb/params.json" --set "tg_dsc=$1+-0.5 degC" --source 'the DSC' -o "$T/x1.json" >/dev/null 2>&1
+    "$M" params "$T/x1.json" --set "delta_cp=$2+-0.02 J/(g*K)" --source 'the DSC' -o "$T/x2.json" >/dev/null 2>&1
+    expect 0 "diagnose cross-test $f" "$M" diagnose --no-limits --params "$T/x2.json" --recalibrate datasets/concealed/$f
+    has "$T/out" "Verdict: heat_capacity_step" "cross-test $f: the step named"
+    has "$T/out" "the recording agrees with it" "cross-test $f: the DSC's evidence agrees"
+done
 
 # params --set: a datasheet quantity added, unit checked, nothing half-written
 expect 0 "params set" "$M" params "$T/p.json" --set 'conductivity=0.30+-0.02 W/(m*K)' --source 'datasheet' -o "$T/pk.json"

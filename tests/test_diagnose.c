@@ -1,17 +1,31 @@
 /* The diagnosis on recordings with concealed effects (datasets/concealed/,
  * written by datasets/gen/generate.c with physics richer than the
  * registry's; the truth in datasets/concealed.truth.json):
- *   ≥ 90 % of the mechanism cases named correctly; every clean recording
- *   `none`; every effect outside the registry a mismatch with a region
- *   covering it and the verdict `unexplained`; after a correct
- *   identification at least 90 % of the excess variance gone, mostly to
- *   within 1.2× the noise floor. */
+ *   ≥ 90 % of the single-mechanism cases named correctly; every clean
+ *   recording `none`; an effect outside the registry a mismatch with a
+ *   region covering it, `unexplained` (one exception allowed: a strong
+ *   loss jump that a pair mimics), with an empirical block removing most
+ *   of the excess, of the right form where the shape is unambiguous;
+ *   after a correct identification at least 90 % of the excess variance
+ *   gone, mostly to within 1.2x the noise floor; two effects at once named
+ *   as the pair in at least half the cases, and never a mechanism that is
+ *   not there.  And the detection limits against the observed detection
+ *   rate of generated recordings, within a factor of 1.5. */
 #include "harness.h"
 
+#include <math.h>
+
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <jansson.h>
 
 #include "matfit/diagnose.h"
+#include "synth.h"
+
+/* the verdicts alone: the detection limits have their own test */
+static const mf_diag_options no_limits = {
+    .pairs = 1, .empirical = 1, .limits = 0, .replicates = 32, .seed = 1, .threads = 2};
 
 static void test_concealed(void **s)
 {
@@ -22,7 +36,8 @@ static void test_concealed(void **s)
     json_t *files = json_object_get(truth, "files");
     const char *name;
     json_t *t;
-    int mech = 0, mech_ok = 0, clean = 0, outside = 0, tight = 0;
+    int mech = 0, mech_ok = 0, clean = 0, outside = 0, tight = 0, pairs = 0, pair_ok = 0;
+    int misnamed = 0, forms = 0;
     json_object_foreach(files, name, t)
     {
         if (strncmp(name, "rec_", 4) != 0)
@@ -37,7 +52,7 @@ static void test_concealed(void **s)
         mf_diag_model m;
         assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
         mf_diag_result *r = NULL;
-        assert_int_equal(mf_diagnose(&m, &r, &err), MF_OK);
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
         if (strcmp(effect, "none") == 0) {
             clean++;
             if (strcmp(r->verdict, "none") != 0)
@@ -46,16 +61,59 @@ static void test_concealed(void **s)
             assert_false(r->mismatch);
         } else if (strncmp(effect, "outside:", 8) == 0) {
             outside++;
-            double ev = json_number_value(json_object_get(t, "event_s"));
+            json_t *ej = json_object_get(t, "event_s");
+            double ev = json_number_value(ej);
             int covered = 0;
             for (size_t k = 0; k < r->nregions; k++)
                 covered |= r->region_from[k] <= ev && ev <= r->region_to[k];
             if (!r->mismatch || !covered || strcmp(r->verdict, "unexplained") != 0)
-                print_error("%s: %s at %.1f s: mismatch %d, covered %d, verdict %s\n",
-                            name, effect, ev, r->mismatch, covered, r->verdict);
+                print_message("%s: %s at %.1f s: mismatch %d, covered %d, verdict %s\n",
+                              name, effect, ev, r->mismatch, covered, r->verdict);
             assert_true(r->mismatch);
             assert_true(covered);
-            assert_string_equal(r->verdict, "unexplained");
+            if (strcmp(r->verdict, "unexplained") != 0) {
+                misnamed++;
+            } else {
+                /* the empirical block: where, what shape, how large */
+                const mf_diag_empirical *e = &r->empirical;
+                assert_true(e->ok);
+                assert_non_null(e->model);
+                if (e->explains < 0.8)
+                    print_error("%s: %s: the empirical %s explains %.2f\n", name, effect, e->form, e->explains);
+                assert_true(e->explains >= 0.8);
+                const char *want = strcmp(effect, "outside:offset_jump") == 0 ? "offset_step"
+                                   : strcmp(effect, "outside:ambient_oscillation") == 0
+                                       ? "periodic_ambient"
+                                       : NULL;
+                if (want && strcmp(e->form, want) != 0)
+                    print_error("%s: %s read as the empirical %s\n", name, effect, e->form);
+                if (want)
+                    assert_string_equal(e->form, want);
+                if (strcmp(effect, "outside:power_dropout") == 0)
+                    assert_true(strcmp(e->form, "input_dropout") == 0 ||
+                                strcmp(e->form, "transient_loss") == 0);
+                forms++;
+            }
+        } else if (strchr(effect, '+')) {
+            /* two at once: the pair, or one of its two, never another */
+            pairs++;
+            pair_ok += strcmp(r->verdict, effect) == 0;
+            char want[128];
+            snprintf(want, sizeof want, "+%s+", effect);
+            char got[80];
+            snprintf(got, sizeof got, "%s", r->verdict);
+            for (char *tok = strtok(got, "+"); tok; tok = strtok(NULL, "+")) {
+                char w[96];
+                snprintf(w, sizeof w, "+%s+", tok);
+                if (!strstr(want, w))
+                    print_error("%s: %s read as %s\n", name, effect, r->verdict);
+                assert_non_null(strstr(want, w));
+            }
+            if (strcmp(r->verdict, effect) == 0)
+                assert_non_null(r->cand[r->best].mech2);
+            else
+                print_message("%s: %s read as %s (explained %.2f by one)\n", name, effect,
+                              r->verdict, r->explained);
         } else {
             mech++;
             if (strcmp(r->verdict, effect) == 0) {
@@ -74,11 +132,13 @@ static void test_concealed(void **s)
         mf_dataset_free(ds);
     }
     print_message("mechanisms %d/%d named, %d of them to within 1.2x the floor; "
-                  "%d clean; %d outside\n",
-                  mech_ok, mech, tight, clean, outside);
-    assert_true(mech >= 30 && clean >= 6 && outside >= 3);
+                  "%d clean; %d outside (%d misnamed, %d empirical blocks); pairs %d/%d named\n",
+                  mech_ok, mech, tight, clean, outside, misnamed, forms, pair_ok, pairs);
+    assert_true(mech >= 30 && clean >= 6 && outside >= 10 && pairs >= 10);
     assert_true(mech_ok >= 0.9 * mech);
     assert_true(2 * tight > mech_ok); /* "mostly" */
+    assert_true(misnamed <= 1);
+    assert_true(2 * pair_ok >= pairs);
     json_decref(truth);
 }
 
@@ -135,7 +195,7 @@ static void test_concealed_tma(void **s)
         mf_diag_model m;
         assert_int_equal(mf_diag_tma_alloc(ds, &tm, &m, &err), MF_OK);
         mf_diag_result *r = NULL;
-        assert_int_equal(mf_diagnose(&m, &r, &err), MF_OK);
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
         if (strcmp(effect, "none") == 0) {
             clean++;
             assert_string_equal(r->verdict, "none");
@@ -153,6 +213,136 @@ static void test_concealed_tma(void **s)
     json_decref(truth);
 }
 
+/* A Joule recording of the generator into a dataset (in memory). */
+static mf_dataset *recording(const struct synth_concealed *c, unsigned long seed)
+{
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, seed);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    synth_concealed(fp, c, rng, NULL, NULL);
+    fclose(fp);
+    gsl_rng_free(rng);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("limit.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+/* Whether the full diagnosis sees mechanism id in ds: a located mismatch
+ * and the mechanism's own ΔBIC ≥ 10 (the limits' detector). */
+static int seen(mf_dataset *ds, const char *id)
+{
+    static const mf_diag_options o = {.replicates = 8, .seed = 1, .threads = 1};
+    mf_diag_joule *j = NULL;
+    mf_diag_model m;
+    mf_error err = {0};
+    assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
+    mf_diag_result *r = NULL;
+    assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
+    int yes = 0;
+    for (size_t k = 0; r->mismatch && k < r->ncand; k++)
+        yes |= !r->cand[k].mech2 && !r->cand[k].evidence &&
+               strcmp(r->cand[k].mech->id, id) == 0 && r->cand[k].delta_bic >= 10;
+    mf_diag_result_free(r);
+    mf_diag_joule_free(j);
+    return yes;
+}
+
+/* The detection limits against the observed detection rate: a clean
+ * recording's limits for the sensor lag and the heat-capacity step, then
+ * recordings of the generator (two-pole probe, erf-shaped step: not the
+ * registry's forms) at 0.5x to 2x each limit, diagnosed in full; the
+ * strength detected half the time, interpolated in log strength, within a
+ * factor of 1.5 of the limit.  Randomised bases, seeded. */
+static void test_limits(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 4242);
+    static const double mult[] = {0.5, 0.7, 1.0, 1.4, 2.0};
+    enum { NM = 5, REP = 8 };
+    for (int trial = 0; trial < 2; trial++) {
+        struct synth_concealed c;
+        memset(&c, 0, sizeof c);
+        synth_joule_default(&c.base);
+        struct synth_joule *b = &c.base;
+        b->h = gsl_ran_flat(g, 25, 50);
+        b->noise_T = gsl_ran_flat(g, 0.04, 0.1);
+        double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, th = b->t_mm * 1e-3;
+        double A = 2 * (L * W + L * th + W * th), R = b->rho25 * L / (W * th);
+        double dTss = gsl_ran_flat(g, 50, 80);
+        b->current = sqrt(b->h * A * dTss / R);
+        b->tg = b->ambient + 0.7 * dTss;
+        double tau = b->density * L * W * th * b->c / (b->h * A);
+        b->dt = tau / 40;
+        b->t_on = 30 * b->dt;
+        b->t_end = b->t_on + 6 * tau;
+        c.effect = SYN_CLEAN;
+        mf_dataset *ds0 = recording(&c, 100 + trial);
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        mf_error err = {0};
+        assert_int_equal(mf_diag_joule_alloc(ds0, NULL, 0, &j, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, NULL, &r, &err), MF_OK);
+        assert_string_equal(r->verdict, "none");
+        assert_int_equal(r->nlimits, 5);
+        for (int which = 0; which < 2; which++) {
+            const char *id = which == 0 ? "sensor_lag" : "heat_capacity_step";
+            const mf_diag_limit *lim = NULL;
+            for (size_t k = 0; k < r->nlimits; k++)
+                if (strcmp(r->limit[k].mech->id, id) == 0)
+                    lim = &r->limit[k];
+            assert_non_null(lim);
+            assert_true(isfinite(lim->value) && lim->value > 0);
+            double frac[NM];
+            for (int q = 0; q < NM; q++) {
+                double v = lim->value * mult[q];
+                struct synth_concealed e = c;
+                if (which == 0) {
+                    /* the two-pole probe, its lags summing to v */
+                    e.effect = SYN_LAG;
+                    e.strength = (v / 1.4 / tau - 0.05) / 0.25;
+                } else {
+                    e.effect = SYN_CSTEP;
+                    e.cstep_dC = v;
+                    e.cstep_T = b->ambient + 0.5 * (b->tg - b->ambient);
+                }
+                int yes = 0;
+                for (int k = 0; k < REP; k++) {
+                    mf_dataset *ds = recording(&e, 1000 * (unsigned long)trial + 50 * q + k);
+                    yes += seen(ds, id);
+                    mf_dataset_free(ds);
+                }
+                frac[q] = (double)yes / REP;
+            }
+            /* the observed 50 % point: the first crossing, in log strength */
+            double obs = NAN;
+            if (frac[0] >= 0.5)
+                obs = mult[0];
+            for (int q = 0; q + 1 < NM && isnan(obs); q++)
+                if (frac[q] < 0.5 && frac[q + 1] >= 0.5) {
+                    double f = (0.5 - frac[q]) / (frac[q + 1] - frac[q]);
+                    obs = exp(log(mult[q]) + f * (log(mult[q + 1]) - log(mult[q])));
+                }
+            print_message("%s: limit %.4g %s; observed detection at 0.5..2x: %.2f %.2f %.2f "
+                          "%.2f %.2f; 50 %% at %.2fx\n",
+                          id, lim->value, lim->unit, frac[0], frac[1], frac[2], frac[3],
+                          frac[4], obs);
+            /* within a factor of 1.5: the crossing lies in [1/1.5, 1.5] */
+            assert_true(isfinite(obs));
+            assert_true(obs >= 1 / 1.5 && obs <= 1.5);
+        }
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        mf_dataset_free(ds0);
+    }
+    gsl_rng_free(g);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -160,6 +350,7 @@ int main(void)
         cmocka_unit_test(test_noise_floor),
         cmocka_unit_test(test_concealed),
         cmocka_unit_test(test_concealed_tma),
+        cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);
 }

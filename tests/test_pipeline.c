@@ -285,7 +285,7 @@ static void test_binding_api(void **s)
     mf_diagnosis *dg = NULL;
     assert_int_equal(mf_dataset_open("datasets/cpla-ref/joule_50mA_1.csv", NULL, 0, &j, &e),
                      MF_OK);
-    assert_int_equal(mf_diagnosis_run(j, NULL, 0, &dg, &e), MF_OK);
+    assert_int_equal(mf_diagnosis_run(j, NULL, 0, NULL, &dg, &e), MF_OK);
     json_t *dj = mf_diagnosis_json(dg, j);
     assert_string_equal(json_string_value(json_object_get(dj, "verdict")), "none");
     json_decref(dj);
@@ -293,7 +293,7 @@ static void test_binding_api(void **s)
     assert_non_null(json_object_get(df, "regions"));
     json_decref(df);
     mf_diagnosis_free(dg);
-    assert_int_equal(mf_diagnosis_run(file, NULL, 0, &dg, &e), MF_OK); /* a TMA run */
+    assert_int_equal(mf_diagnosis_run(file, NULL, 0, NULL, &dg, &e), MF_OK); /* a TMA run */
     mf_diagnosis_free(dg);
     mf_dataset_free(j);
     mf_dataset_free(file);

@@ -212,6 +212,41 @@ static void gen_silicone(void)
 }
 
 static void gen_concealed_tma(json_t *files);
+static void gen_concealed_more(json_t *files);
+
+/* A Joule recording's sample, drive and timing drawn over wide ranges:
+ * 45-90 K of steady rise, the drive off at a Tg 50-75 % of the way up,
+ * 40-150 samples per time constant, 7 time constants long. */
+static void random_joule(struct synth_joule *b, gsl_rng *r)
+{
+    b->L_mm = gsl_ran_flat(r, 6, 25);
+    b->W_mm = gsl_ran_flat(r, 5, 15);
+    b->t_mm = gsl_ran_flat(r, 0.8, 3);
+    b->c = gsl_ran_flat(r, 1300, 2300);
+    b->h = gsl_ran_flat(r, 10, 60);
+    b->ambient = gsl_ran_flat(r, 18, 28);
+    b->ambient_logged = b->ambient + gsl_ran_flat(r, -0.5, 0.5);
+    b->rho25 = exp(gsl_ran_flat(r, log(0.1), log(1.5)));
+    b->alpha = gsl_ran_flat(r, 0.0, 0.005);
+    b->noise_T = gsl_ran_flat(r, 0.03, 0.12);
+    double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, t = b->t_mm * 1e-3;
+    double A = 2 * (L * W + L * t + W * t), R = b->rho25 * L / (W * t);
+    double dTss = gsl_ran_flat(r, 45, 90);
+    b->current = sqrt(b->h * A * dTss / R);
+    b->tg = b->ambient + gsl_ran_flat(r, 0.5, 0.75) * dTss;
+    double tau = b->density * L * W * t * b->c / (b->h * A);
+    b->dt = tau / gsl_ran_flat(r, 40, 150);
+    b->t_on = 30 * b->dt;
+    b->t_end = b->t_on + 7 * tau;
+}
+
+/* The lumped time constant C/H of a Joule recording's sample, s. */
+static double joule_tau(const struct synth_joule *b)
+{
+    double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, t = b->t_mm * 1e-3;
+    return b->density * L * W * t * b->c / (b->h * 2 * (L * W + L * t + W * t));
+}
+
 
 /* The concealed set for the diagnosis: recordings with physics the
  * registry only approximates, clean ones, and effects outside it; shuffled
@@ -243,26 +278,9 @@ static void gen_concealed(void)
         struct synth_concealed c;
         memset(&c, 0, sizeof c);
         synth_joule_default(&c.base);
-        struct synth_joule *b = &c.base;
-        b->L_mm = gsl_ran_flat(r, 6, 25);
-        b->W_mm = gsl_ran_flat(r, 5, 15);
-        b->t_mm = gsl_ran_flat(r, 0.8, 3);
-        b->c = gsl_ran_flat(r, 1300, 2300);
-        b->h = gsl_ran_flat(r, 10, 60);
-        b->ambient = gsl_ran_flat(r, 18, 28);
-        b->ambient_logged = b->ambient + gsl_ran_flat(r, -0.5, 0.5);
-        b->rho25 = exp(gsl_ran_flat(r, log(0.1), log(1.5)));
-        b->alpha = gsl_ran_flat(r, 0.0, 0.005);
-        b->noise_T = gsl_ran_flat(r, 0.03, 0.12);
-        double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, t = b->t_mm * 1e-3;
-        double A = 2 * (L * W + L * t + W * t), R = b->rho25 * L / (W * t);
-        double dTss = gsl_ran_flat(r, 45, 90);
-        b->current = sqrt(b->h * A * dTss / R);
-        b->tg = b->ambient + gsl_ran_flat(r, 0.5, 0.75) * dTss;
-        double tau = b->density * L * W * t * b->c / (b->h * A);
-        b->dt = tau / gsl_ran_flat(r, 40, 150);
-        b->t_on = 30 * b->dt;
-        b->t_end = b->t_on + 7 * tau;
+        random_joule(&c.base, r);
+        const struct synth_joule *b = &c.base;
+        double tau = joule_tau(b);
         c.effect = effects[i];
         int e = c.effect;
         c.strength = e == SYN_CLEAN ? 0
@@ -279,7 +297,7 @@ static void gen_concealed(void)
         snprintf(name, sizeof name, "concealed/rec_%02d.csv", i + 1);
         FILE *fp = open_rel(name);
         double prm = 0;
-        synth_concealed(fp, &c, r, &prm);
+        synth_concealed(fp, &c, r, &prm, NULL);
         fclose(fp);
         json_object_set_new(files, name + 10,
                             json_pack("{s:s, s:f, s:f, s:f, s:f, s:f}", "effect",
@@ -290,12 +308,93 @@ static void gen_concealed(void)
     }
     gsl_rng_free(r);
     gen_concealed_tma(files);
+    gen_concealed_more(files);
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/concealed.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",
                             "files", files);
     json_dump_file(doc, tp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_SORT_KEYS);
     json_decref(doc);
+}
+
+/* More of the concealed set (rec_50 on, shuffled): two effects at once
+ * (the verdict a+b in registry order), an effect outside the registry
+ * (the loss jumping at an instant, a draught starting), and cross-test
+ * cases: a heat-capacity step whose temperature and height are a DSC's,
+ * given in the truth as tg_dsc (degC) and delta_cp (J/(g*K)). */
+static void gen_concealed_more(json_t *files)
+{
+    enum { NPAIR = 10, NOUT = 4, NCROSS = 4, N = NPAIR + NOUT + NCROSS };
+    static const int pairs[NPAIR][2] = {
+        {SYN_LAG, SYN_DRIFT},   {SYN_LAG, SYN_CSTEP},   {SYN_CONV, SYN_DRIFT},
+        {SYN_DRIFT, SYN_CSTEP}, {SYN_ENCAP, SYN_DRIFT}, {SYN_LAG, SYN_CONV},
+        {SYN_CONV, SYN_CSTEP},  {SYN_ENCAP, SYN_CSTEP}, {SYN_LAG, SYN_DRIFT},
+        {SYN_DRIFT, SYN_CSTEP}};
+    gsl_rng *r = rng_for(901);
+    int order[N];
+    for (int i = 0; i < N; i++)
+        order[i] = i;
+    for (int i = N - 1; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
+        int t = order[i];
+        order[i] = order[j];
+        order[j] = t;
+    }
+    for (int i = 0; i < N; i++) {
+        int which = order[i];
+        struct synth_concealed c;
+        memset(&c, 0, sizeof c);
+        synth_joule_default(&c.base);
+        random_joule(&c.base, r);
+        const struct synth_joule *b = &c.base;
+        double tau = joule_tau(b);
+        c.phi = gsl_rng_uniform(r) < 0.5 ? 0 : gsl_ran_flat(r, 0.3, 0.75);
+        char effect[96];
+        json_t *t = json_object();
+        if (which < NPAIR) {
+            c.effect = pairs[which][0];
+            c.effect2 = pairs[which][1];
+            c.strength = gsl_ran_flat(r, 0.6, 1.0);
+            c.strength2 = gsl_ran_flat(r, 0.6, 1.0);
+            snprintf(effect, sizeof effect, "%s+%s", synth_effect_name(c.effect),
+                     synth_effect_name(c.effect2));
+            json_object_set_new(t, "effects", json_pack("[s,s]", synth_effect_name(c.effect),
+                                                        synth_effect_name(c.effect2)));
+            json_object_set_new(t, "strength2", json_real(c.strength2));
+        } else if (which < NPAIR + NOUT) {
+            c.effect = SYN_OUT_HSTEP;
+            c.strength = (double)(which - NPAIR) / (NOUT - 1);
+            c.event_t = b->t_on + gsl_ran_flat(r, 0.5, 2.5) * tau;
+            snprintf(effect, sizeof effect, "%s", synth_effect_name(c.effect));
+            json_object_set_new(t, "event_s", json_real(c.event_t));
+        } else {
+            /* the step at the DSC's Tg, its height the DSC's delta cp */
+            c.effect = SYN_CSTEP;
+            c.strength = 0.5;
+            c.cstep_dC = gsl_ran_flat(r, 0.3, 0.9);
+            c.cstep_T = b->ambient + gsl_ran_flat(r, 0.35, 0.6) * (b->tg - b->ambient);
+            snprintf(effect, sizeof effect, "%s", synth_effect_name(c.effect));
+            json_object_set_new(t, "tg_dsc", json_real(c.cstep_T));
+            json_object_set_new(t, "delta_cp", json_real(c.cstep_dC * b->c / 1000));
+            json_object_set_new(t, "cross_test", json_true());
+        }
+        char name[64];
+        snprintf(name, sizeof name, "concealed/rec_%02d.csv", 50 + i);
+        FILE *fp = open_rel(name);
+        double prm = 0, prm2 = 0;
+        synth_concealed(fp, &c, r, &prm, &prm2);
+        fclose(fp);
+        json_object_set_new(t, "effect", json_string(effect));
+        json_object_set_new(t, "strength", json_real(c.strength));
+        json_object_set_new(t, "parameter", json_real(prm));
+        if (which < NPAIR)
+            json_object_set_new(t, "parameter2", json_real(prm2));
+        json_object_set_new(t, "noise_phi", json_real(c.phi));
+        json_object_set_new(t, "noise_sd", json_real(b->noise_T));
+        (void)tau;
+        json_object_set_new(files, name + 10, t);
+    }
+    gsl_rng_free(r);
 }
 
 /* The concealed TMA runs: shrinkage and indentation of printed parts, and

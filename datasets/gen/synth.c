@@ -543,93 +543,120 @@ const char *synth_effect_name(int e)
     static const char *names[SYN_NEFFECTS] = {
         "none", "sensor_lag", "encapsulation", "natural_convection",
         "ambient_drift", "heat_capacity_step", "outside:offset_jump",
-        "outside:power_dropout", "outside:ambient_oscillation"};
+        "outside:power_dropout", "outside:ambient_oscillation", "outside:loss_jump"};
     return e >= 0 && e < SYN_NEFFECTS ? names[e] : "?";
 }
 
 struct cstate {
     const struct synth_concealed *p;
     double C, H, A, R25, dRdT;
-    double prm[4];
+    double prm[SYN_NEFFECTS][4]; /* each effect's own parameters */
 };
 
-/* Richer physics than the registry's formulas, on purpose. */
+/* Whether the recording has effect e (first or second). */
+static int has(const struct cstate *s, int e)
+{
+    return s->p->effect == e || (s->p->effect2 == e && e != SYN_CLEAN);
+}
+
+/* Richer physics than the registry's formulas, on purpose; two effects
+ * compose as two mechanisms would. */
 static void c_rhs(const struct cstate *s, double t, const double *y, double I,
                   double *f)
 {
     const struct synth_joule *b = &s->p->base;
     double Ta = b->ambient, T = y[0];
-    switch (s->p->effect) {
-    case SYN_DRIFT: /* a drift that is not quite linear: accelerating */
-        Ta += s->prm[0] * t * (1 + 0.3 * t / b->t_end);
-        break;
-    case SYN_OUT_HVAC:
-        Ta += s->prm[0] * sin(2 * M_PI * t / s->prm[1]);
-        break;
-    default: break;
-    }
+    if (has(s, SYN_DRIFT)) /* a drift that is not quite linear: accelerating */
+        Ta += s->prm[SYN_DRIFT][0] * t * (1 + 0.3 * t / b->t_end);
+    if (has(s, SYN_OUT_HVAC))
+        Ta += s->prm[SYN_OUT_HVAC][0] * sin(2 * M_PI * t / s->prm[SYN_OUT_HVAC][1]);
     double on = 1;
-    if (s->p->effect == SYN_OUT_DROPOUT && t >= s->p->event_t &&
-        t < s->p->event_t + s->prm[0])
+    if (has(s, SYN_OUT_DROPOUT) && t >= s->p->event_t &&
+        t < s->p->event_t + s->prm[SYN_OUT_DROPOUT][0])
         on = 0;
     double P = on * I * I * (s->R25 + s->dRdT * (T - 25));
-    double loss = s->H * (T - Ta), C = s->C;
-    if (s->p->effect == SYN_CONV) {
+    double C = s->C;
+    if (has(s, SYN_CSTEP))
+        C *= 1 + s->prm[SYN_CSTEP][0] * 0.5 *
+                     erfc(-(T - s->prm[SYN_CSTEP][1]) / (1.5 * sqrt(2.0)));
+    /* the loss from the node that meets the air */
+    double Tout = has(s, SYN_ENCAP) ? y[2] : T;
+    double Hs = s->H;
+    if (has(s, SYN_OUT_HSTEP) && t >= s->p->event_t)
+        Hs *= s->prm[SYN_OUT_HSTEP][0];
+    double loss = Hs * (Tout - Ta);
+    if (has(s, SYN_CONV)) {
         /* h ∝ ΔT^n with a floor, plus radiation εσA(T⁴ − Ta⁴) */
-        double d = fabs(T - Ta) + 1e-9;
-        loss = s->H * (T - Ta) * pow(d / 15.0, s->prm[0]) +
-               0.9 * 5.670374e-8 * s->A * (pow(T + 273.15, 4) - pow(Ta + 273.15, 4));
+        double d = fabs(Tout - Ta) + 1e-9;
+        loss = Hs * (Tout - Ta) * pow(d / 15.0, s->prm[SYN_CONV][0]) +
+               0.9 * 5.670374e-8 * s->A * (pow(Tout + 273.15, 4) - pow(Ta + 273.15, 4));
     }
-    if (s->p->effect == SYN_CSTEP)
-        C *= 1 + s->prm[0] * 0.5 * erfc(-(T - s->prm[1]) / (1.5 * sqrt(2.0)));
-    if (s->p->effect == SYN_ENCAP) {
+    if (has(s, SYN_ENCAP)) {
         /* sample ↔ silicone ↔ holder → ambient, and a little directly */
-        double C2 = s->C * s->prm[0], C3 = s->C * s->prm[1];
-        double G12 = s->H * s->prm[2], G23 = s->H * 3, H3 = s->H, H1 = 0.1 * s->H;
-        f[0] = (P - G12 * (T - y[1]) - H1 * (T - Ta)) / s->C;
+        const double *q = s->prm[SYN_ENCAP];
+        double C2 = s->C * q[0], C3 = s->C * q[1];
+        double G12 = s->H * q[2], G23 = s->H * 3, H1 = 0.1 * s->H;
+        f[0] = (P - G12 * (T - y[1]) - H1 * (T - Ta)) / C;
         f[1] = (G12 * (T - y[1]) - G23 * (y[1] - y[2])) / C2;
-        f[2] = (G23 * (y[1] - y[2]) - H3 * (y[2] - Ta)) / C3;
-        f[3] = 0;
-        return;
-    }
-    f[0] = (P - loss) / C;
-    if (s->p->effect == SYN_LAG) { /* two cascaded lags */
-        f[1] = (T - y[1]) / s->prm[0];
-        f[2] = (y[1] - y[2]) / s->prm[1];
+        f[2] = (G23 * (y[1] - y[2]) - loss) / C3;
     } else {
+        f[0] = (P - loss) / C;
         f[1] = f[2] = 0;
     }
-    f[3] = 0;
+    /* the probe: two cascaded lags behind the sample */
+    if (has(s, SYN_LAG)) {
+        f[3] = (T - y[3]) / s->prm[SYN_LAG][0];
+        f[4] = (y[3] - y[4]) / s->prm[SYN_LAG][1];
+    } else {
+        f[3] = f[4] = 0;
+    }
+}
+
+/* Effect e's parameters at strength k (0..1, weak to strong). */
+static void effect_params(struct cstate *s, int e, double k, double tau, gsl_rng *rng)
+{
+    const struct synth_joule *b = &s->p->base;
+    double *q = s->prm[e];
+    switch (e) {
+    case SYN_LAG: q[0] = tau * (0.05 + 0.25 * k); q[1] = 0.4 * q[0]; break;
+    case SYN_ENCAP: q[0] = 0.6 + 2.5 * k; q[1] = 1.5 + 3 * k; q[2] = 3.0 - 2.0 * k; break;
+    case SYN_CONV: q[0] = 0.2 + 0.5 * k; break;
+    case SYN_DRIFT: q[0] = (0.003 + 0.012 * k) * (gsl_rng_uniform(rng) < 0.5 ? -1 : 1); break;
+    case SYN_CSTEP:
+        /* cross-test cases give the step's temperature and height */
+        q[0] = s->p->cstep_dC > 0 ? s->p->cstep_dC : 0.25 + 0.8 * k;
+        q[1] = s->p->cstep_T > 0 ? s->p->cstep_T : b->ambient + 0.5 * (b->tg - b->ambient);
+        break;
+    case SYN_OUT_OFFSET: q[0] = (8 + 7 * k) * b->noise_T; break;
+    case SYN_OUT_DROPOUT: q[0] = (0.05 + 0.1 * k) * tau; break;
+    case SYN_OUT_HVAC: q[0] = 0.5 + 1.0 * k; q[1] = (1.5 + 1.5 * k) * tau; break;
+    case SYN_OUT_HSTEP: q[0] = 1.15 + 0.35 * k; break;
+    default: break;
+    }
 }
 
 int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
-                    double *param)
+                    double *param, double *param2)
 {
     const struct synth_joule *b = &p->base;
     double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, th = b->t_mm * 1e-3;
     double m = b->density * L * W * th, A = 2 * (L * W + L * th + W * th);
     struct cstate s = {p, m * b->c, b->h * A, A, b->rho25 * L / (W * th),
-                       b->rho25 * b->alpha * L / (W * th), {0}};
-    double k = p->strength, tau = s.C / s.H;
-    switch (p->effect) {
-    case SYN_LAG: s.prm[0] = tau * (0.05 + 0.25 * k); s.prm[1] = 0.4 * s.prm[0]; break;
-    case SYN_ENCAP: s.prm[0] = 0.6 + 2.5 * k; s.prm[1] = 1.5 + 3 * k; s.prm[2] = 3.0 - 2.0 * k; break;
-    case SYN_CONV: s.prm[0] = 0.2 + 0.5 * k; break;
-    case SYN_DRIFT: s.prm[0] = (0.003 + 0.012 * k) * (gsl_rng_uniform(rng) < 0.5 ? -1 : 1); break;
-    case SYN_CSTEP: s.prm[0] = 0.25 + 0.8 * k; s.prm[1] = b->ambient + 0.5 * (b->tg - b->ambient); break;
-    case SYN_OUT_OFFSET: s.prm[0] = (8 + 7 * k) * b->noise_T; break;
-    case SYN_OUT_DROPOUT: s.prm[0] = (0.05 + 0.1 * k) * tau; break;
-    case SYN_OUT_HVAC: s.prm[0] = 0.5 + 1.0 * k; s.prm[1] = (1.5 + 1.5 * k) * tau; break;
-    default: break;
-    }
+                       b->rho25 * b->alpha * L / (W * th), {{0}}};
+    double tau = s.C / s.H;
+    effect_params(&s, p->effect, p->strength, tau, rng);
+    if (p->effect2 != SYN_CLEAN)
+        effect_params(&s, p->effect2, p->strength2, tau, rng);
     if (param)
-        *param = s.prm[0];
+        *param = s.prm[p->effect][0];
+    if (param2)
+        *param2 = p->effect2 != SYN_CLEAN ? s.prm[p->effect2][0] : 0;
     fprintf(fp, "# test = joule\n# length_mm = %.6g\n# width_mm = %.6g\n"
                 "# thickness_mm = %.6g\n# density_kg_m3 = %.6g\n"
                 "# ambient_C = %.4g\n# drive = current\n",
             b->L_mm, b->W_mm, b->t_mm, b->density, b->ambient_logged);
     fprintf(fp, "time_s,current_A,voltage_V,temperature_C\n");
-    double y[4] = {b->ambient, b->ambient, b->ambient, 0};
+    double y[5] = {b->ambient, b->ambient, b->ambient, b->ambient, b->ambient};
     double noise = 0;
     int on = 0, done = 0;
     int nsteps = (int)floor(b->t_end / b->dt + 0.5);
@@ -642,9 +669,9 @@ int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
             done = 1;
         }
         double I = on ? b->current : 0.0;
-        double Tm = p->effect == SYN_LAG ? y[2] : y[0];
-        if (p->effect == SYN_OUT_OFFSET && time >= p->event_t)
-            Tm += s.prm[0];
+        double Tm = has(&s, SYN_LAG) ? y[4] : y[0];
+        if (has(&s, SYN_OUT_OFFSET) && time >= p->event_t)
+            Tm += s.prm[SYN_OUT_OFFSET][0];
         /* AR(1) noise of sd noise_T */
         double e = gsl_ran_gaussian(rng, b->noise_T * sqrt(1 - p->phi * p->phi));
         noise = i ? p->phi * noise + e : gsl_ran_gaussian(rng, b->noise_T);
@@ -654,18 +681,18 @@ int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
         int sub = 40;
         double h = b->dt / sub;
         for (int j = 0; j < sub; j++) {
-            double t = time + j * h, k1[4], k2[4], k3[4], k4[4], yt[4];
+            double t = time + j * h, k1[5], k2[5], k3[5], k4[5], yt[5];
             c_rhs(&s, t, y, I, k1);
-            for (int q = 0; q < 4; q++)
+            for (int q = 0; q < 5; q++)
                 yt[q] = y[q] + 0.5 * h * k1[q];
             c_rhs(&s, t + h / 2, yt, I, k2);
-            for (int q = 0; q < 4; q++)
+            for (int q = 0; q < 5; q++)
                 yt[q] = y[q] + 0.5 * h * k2[q];
             c_rhs(&s, t + h / 2, yt, I, k3);
-            for (int q = 0; q < 4; q++)
+            for (int q = 0; q < 5; q++)
                 yt[q] = y[q] + h * k3[q];
             c_rhs(&s, t + h, yt, I, k4);
-            for (int q = 0; q < 4; q++)
+            for (int q = 0; q < 5; q++)
                 y[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
         }
     }

@@ -158,6 +158,7 @@ enum synth_effect {
     SYN_OUT_OFFSET, /* outside: the probe's offset jumps once */
     SYN_OUT_DROPOUT,/* outside: the power drops out, not logged */
     SYN_OUT_HVAC,   /* outside: the ambient oscillates */
+    SYN_OUT_HSTEP,  /* outside: the loss jumps at an instant (a draught) */
     SYN_NEFFECTS
 };
 const char *synth_effect_name(int e);
@@ -165,11 +166,17 @@ struct synth_concealed {
     struct synth_joule base;
     int effect;
     double strength;  /* 0..1, weak to strong */
+    int effect2;      /* a second effect at once (SYN_CLEAN: none) */
+    double strength2;
+    /* a heat-capacity step's height (ΔC/C) and temperature given, as a
+     * cross-test case's DSC would (0: from the strength and the Tg) */
+    double cstep_dC, cstep_T;
     double phi;       /* AR(1) of the noise, 0 white */
     double event_t;   /* outside effects: when */
 };
-/* Writes the recording; returns the effect's main parameter in *param. */
+/* Writes the recording; returns each effect's main parameter in *param
+ * and *param2 (either may be NULL). */
 int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
-                    double *param);
+                    double *param, double *param2);
 
 #endif

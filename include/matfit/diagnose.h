@@ -15,9 +15,16 @@
  *      mechanism's nested value, so it never fits worse), compared by BIC
  *      on the whitened residuals; a mechanism needs ΔBIC ≥ 10; within 2 of
  *      the best, the simplest is preferred.
- *   6. Verdict: `none` when the base residual is white at the floor; the
- *      mechanism when it removes at least 90 % of the residual variance
- *      above the floor; `unexplained` otherwise. */
+ *   6. Forward selection: after the best mechanism, a second one is
+ *      added when the pair gains ΔBIC ≥ 10 over the single one and explains
+ *      ≥ 90 % of the excess variance where the single one did not.
+ *   7. Verdict: `none` when the base residual is white at the floor; the
+ *      mechanism (or the pair, `a+b` in registry order) when it removes at
+ *      least 90 % of the residual variance above the floor; `unexplained`
+ *      otherwise, with the empirical block (diagnose/empirical.c): the best
+ *      generic form localised to the regions, "not physics we know".
+ *   8. Detection limits (diagnose/limits.c): per mechanism, the smallest
+ *      strength this recording's noise and protocol would show. */
 #ifndef MATFIT_DIAGNOSE_H
 #define MATFIT_DIAGNOSE_H
 
@@ -28,9 +35,13 @@
 #include "matfit/lsq.h"
 #include "matfit/params.h"
 
-#define MF_DIAG_MAXP 8
-#define MF_DIAG_MAXMECH 8
-#define MF_DIAG_MAXREG 8
+#define MF_DIAG_MAXP 8     /* base parameters */
+#define MF_DIAG_MAXMECH 8  /* mechanisms of a registry */
+#define MF_DIAG_MAXX 6     /* extra parameters of two mechanisms */
+#define MF_DIAG_MAXREG 8   /* located regions (the first 8; the text says so) */
+/* candidates: every mechanism, the evidence's variant, the pairs with the best */
+#define MF_DIAG_MAXCAND (2 * MF_DIAG_MAXMECH + 1)
+#define MF_DIAG_MAXEMP 8   /* parameters of an empirical form */
 
 /* One named mechanism of a registry. */
 typedef struct mf_mechanism {
@@ -43,6 +54,19 @@ typedef struct mf_mechanism {
     double nested[3];          /* the extra parameters' values that give the base */
     double starts[3][3];       /* further starts of the extra parameters */
     size_t nstarts;
+    /* 1: the nested value is a degenerate start (a parameter without
+     * gradient there, as a step's temperature at zero height): the fit
+     * begins at the further starts */
+    int skip_nested;
+    /* detection limits: the parameter whose size is the strength, the
+     * other parameters' values while it is probed (NAN: the middle of the
+     * recorded y range, as for a step's temperature; INFINITY: the middle
+     * of the t range), and the direction the strength grows from nested */
+    size_t strength;
+    double probe[3];
+    double sign;
+    double typical;            /* a strength such effects commonly have */
+    const char *advice;        /* the protocol change that would show it */
 } mf_mechanism;
 
 /* What the pipeline needs of a kind of recording. */
@@ -50,13 +74,16 @@ typedef struct mf_diag_model {
     size_t n;
     const double *t, *y;       /* time (s) and the recorded quantity */
     const char *unit;          /* of y */
+    const char *t_unit;        /* of t (NULL: "s") */
     size_t nbase;
     mf_lsq_param base[MF_DIAG_MAXP]; /* names, units, starts, bounds */
     size_t nmech;
     const mf_mechanism *mech;
-    /* model values at t for the base (mech < 0) or a mechanism; p holds the
-     * base parameters then the mechanism's extra ones */
-    int (*simulate)(void *ctx, int mech, const double *p, double *out);
+    /* model values at t for the base (mask 0) or the mechanisms of mask
+     * (bit k: mechanism k); p holds the base parameters, then the extra
+     * ones of each mechanism of mask in registry order; nonzero when the
+     * parameters cannot be simulated */
+    int (*simulate)(void *ctx, unsigned mask, const double *p, double *out);
     void *ctx;
     size_t quiet_end;          /* rows [0, quiet_end) before the drive */
     /* evidence from the batch's other tests (a parameter file): mechanism
@@ -64,47 +91,119 @@ typedef struct mf_diag_model {
      * free fit and compared by BIC (has_evidence 0: none) */
     int has_evidence, evid_mech;
     double evid_value[3];
+    double evid_se[3];         /* their standard errors (NAN: none given) */
     const char *evid_quantity[3]; /* the parameter file's quantity behind each */
+    /* optional: the evidence's values given the fitted parameters p (a
+     * step's height over the fitted heat capacity), iterated to a fixed
+     * point; NULL: the values are fixed */
+    void (*evid_update)(void *ctx, const double *p, double *evid_value);
 } mf_diag_model;
 
 typedef struct mf_diag_candidate {
-    const mf_mechanism *mech;
-    double p[MF_DIAG_MAXP + 3], se[MF_DIAG_MAXP + 3];
+    const mf_mechanism *mech;  /* the first (or only) mechanism */
+    const mf_mechanism *mech2; /* the second of a pair; NULL */
+    unsigned mask;             /* bit k: mechanism k of the registry */
+    char id[64];               /* "a" or "a+b" (registry order) */
+    double p[MF_DIAG_MAXP + MF_DIAG_MAXX], se[MF_DIAG_MAXP + MF_DIAG_MAXX];
     double rmse, rmse_white, delta_bic, weight, explained;
+    /* a pair: its ΔBIC over its better single mechanism */
+    double delta_bic_pair;
     int ok;
     int evidence;              /* its extra parameters were the evidence's */
 } mf_diag_candidate;
+
+/* The empirical block: the best generic form for a mismatch the registry
+ * does not explain, added to the base model within the located regions. */
+typedef struct mf_diag_empirical {
+    int ok;
+    const char *form;          /* offset_step | transient_loss | input_dropout |
+                                * periodic_ambient | smooth_basis */
+    const char *description;   /* what the form is, in words */
+    size_t np;
+    const char *names[MF_DIAG_MAXEMP], *units[MF_DIAG_MAXEMP];
+    double value[MF_DIAG_MAXEMP];
+    double explains;           /* of the excess variance above the floor */
+    double rmse_after, delta_bic;
+    double *model;             /* [n] the base model with the form */
+} mf_diag_empirical;
+
+/* The smallest strength of a mechanism this recording would show. */
+typedef struct mf_diag_limit {
+    const mf_mechanism *mech;
+    const char *parameter, *unit;
+    double value;              /* NAN: not detected even at the largest tried */
+    double largest;            /* the largest strength tried */
+    int advise;                /* the limit exceeds the mechanism's typical size */
+} mf_diag_limit;
+
+typedef struct mf_diag_options {
+    int pairs;                 /* forward selection of a second mechanism */
+    int empirical;             /* the empirical block for `unexplained` */
+    int limits;                /* detection limits */
+    unsigned replicates;       /* noise realisations per limit (≥ 3) */
+    unsigned long seed;        /* of the injected noise: reproducible */
+    int threads;               /* the mechanisms' fits on 1 or 2 threads (the
+                                * verdict is the same either way) */
+} mf_diag_options;
+
+/* Every step on, detection limits by 32 realisations, seed 1, one thread. */
+void mf_diag_options_default(mf_diag_options *o);
 
 typedef struct mf_diag_result {
     size_t n;
     double noise_sd, phi, innov_sd;  /* floor, AR(1), white innovations */
     double base_p[MF_DIAG_MAXP], base_se[MF_DIAG_MAXP];
+    double base_corr[MF_DIAG_MAXP * MF_DIAG_MAXP]; /* [nbase·nbase] */
     double rmse_before, rmse_after, white_rms_before;
     double dw, runs_z;
     int mismatch;
     size_t nregions;
     double region_from[MF_DIAG_MAXREG], region_to[MF_DIAG_MAXREG];
+    size_t nregions_found;          /* may exceed MF_DIAG_MAXREG */
     size_t ncand;
-    mf_diag_candidate cand[MF_DIAG_MAXMECH];
+    mf_diag_candidate cand[MF_DIAG_MAXCAND];
     int best;                       /* index into cand, or -1 */
     int runner_up;
-    int indistinct[MF_DIAG_MAXMECH];/* candidates within ΔBIC 2 of the best */
-    char verdict[32];               /* none | mechanism id | unexplained */
+    int indistinct[MF_DIAG_MAXCAND];/* candidates within ΔBIC 2 of the best */
+    char verdict[64];               /* none | id | a+b | unexplained */
+    mf_diag_empirical empirical;    /* with `unexplained` (ok 0: none) */
+    size_t nlimits;                 /* 0 when not asked for */
+    mf_diag_limit limit[MF_DIAG_MAXMECH];
     double *model_base, *model_best;/* [n] */
     /* with evidence: its candidate (index, −1: none) and whether the
-     * recording agrees with it (its ΔBIC within 10 of the free fit's) */
+     * recording agrees with it: the free fit's value of each parameter
+     * within 2 combined standard errors of the evidence's (z), or, where
+     * neither has one, the evidence's ΔBIC within 10 of the free fit's */
     int evid_cand, evid_agrees;
+    double evid_value[3], evid_se[3]; /* the evidence's values as used */
+    double evid_free[3], evid_z[3];   /* the free fit's values; the z of each */
     double explained;               /* of the chosen (or best partial) */
 } mf_diag_result;
 
-/* Diagnoses a model against its recording; *out is the caller's
- * (mf_diag_result_free), NULL on error (too short, base not fittable). */
-int mf_diagnose(const mf_diag_model *m, mf_diag_result **out, mf_error *err);
+/* Diagnoses a model against its recording with options o (NULL: the
+ * defaults); *out is the caller's (mf_diag_result_free), NULL on error
+ * (too short, base not fittable). */
+int mf_diagnose(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result **out,
+                mf_error *err);
 /* Frees a result of mf_diagnose; NULL is allowed. */
 void mf_diag_result_free(mf_diag_result *r);
 
 /* The noise floor of y alone: AR(1) φ and the noise sd (see above). */
 void mf_noise_ar1(const double *y, size_t n, double *sd, double *phi);
+
+/* The empirical block of r (diagnose/empirical.c): fills r->empirical
+ * (its model malloc'd, freed with r); MF_ENOMEM, or MF_OK with ok 0 when
+ * no form removes anything. */
+int mf_diag_empirical_fit(const mf_diag_model *m, mf_diag_result *r, mf_error *err);
+
+/* The detection limits of every mechanism of m's registry for r's base
+ * fit and noise (diagnose/limits.c): injects each mechanism at growing
+ * strength into the base model, adds AR(1) noise of r's floor (o's
+ * replicates and seed), runs the detector (a located mismatch and the
+ * mechanism's ΔBIC ≥ 10) and takes the median of the realisations'
+ * thresholds, the 50 % detection point.  Fills r->limit; MF_ENOMEM. */
+int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result *r,
+                   mf_error *err);
 
 /* ---- joule (diagnose/joule.c) -------------------------------------- */
 

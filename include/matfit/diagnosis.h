@@ -18,12 +18,23 @@ typedef struct mf_diagnosis {
     mf_diag_tma *tma;       /* owned; NULL for a Joule recording */
 } mf_diagnosis;
 
-/* Diagnoses ds (test = joule or tma; ds must outlive *out): with P (may
- * be NULL) a Joule recording's R(T) comes from the parameter file and,
+/* The pipeline's options (mf_diag_options_default) for a binding:
+ * mf_diag_options_free; NULL when out of memory. */
+mf_diag_options *mf_diag_options_alloc(void);
+void mf_diag_options_free(mf_diag_options *o);
+/* Sets an option by name: the flags "pairs", "empirical", "limits" ("0"
+ * or "1"; NULL: "1"), "replicates" (3–1000), "seed", "threads" (1 or 2;
+ * 0: 2).  MF_EINVAL with err naming the option and what it takes. */
+int mf_diag_options_set(mf_diag_options *o, const char *name, const char *value,
+                        mf_error *err);
+
+/* Diagnoses ds (test = joule or tma; ds must outlive *out) with the
+ * pipeline's options o (NULL: mf_diag_options_default): with P (may be
+ * NULL) a Joule recording's R(T) comes from the parameter file and,
  * unless recalibrate, the base parameters are its simulation.  *out is the
  * caller's (mf_diagnosis_free); on error NULL and err names the file. */
-int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate, mf_diagnosis **out,
-                     mf_error *err);
+int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
+                     const mf_diag_options *o, mf_diagnosis **out, mf_error *err);
 void mf_diagnosis_free(mf_diagnosis *d);
 
 /* `matfit diagnose --json`'s document of d, "file" set to ds's path; a new

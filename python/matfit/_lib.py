@@ -125,7 +125,10 @@ for _n, _r, _a in [
     ("mf_predict_set", I, [P, S, S, E]),
     ("mf_predict_params_json", I, [P, S, P, P, ctypes.POINTER(P), ctypes.c_char_p, Z, E]),
     # diagnosis
-    ("mf_diagnosis_run", I, [P, P, I, ctypes.POINTER(P), E]),
+    ("mf_diag_options_alloc", P, []),
+    ("mf_diag_options_free", None, [P]),
+    ("mf_diag_options_set", I, [P, S, S, E]),
+    ("mf_diagnosis_run", I, [P, P, I, P, ctypes.POINTER(P), E]),
     ("mf_diagnosis_free", None, [P]),
     ("mf_diagnosis_json", P, [P, P]),
     ("mf_diagnosis_text", P, [P]),

@@ -3,6 +3,7 @@ import ctypes
 import os
 
 from . import _lib
+from . import options as _opt
 from ._doc import Document
 from ._lib import lib
 from .dataset import Dataset, read
@@ -10,11 +11,15 @@ from .params import as_params
 
 
 class Diagnosis(Document):
-    """.verdict ("none", a mechanism id or "unexplained"), .regions (where
-    the residual is structured), .candidates (each mechanism with its
-    parameters and ΔBIC), .to_dict() (the CLI's --json document), .report()
-    (its text), .figure() (recording, base model, the model with the
-    mechanism, residual, regions)."""
+    """.verdict ("none", a mechanism id, "a+b" for two at once, or
+    "unexplained"), .mechanisms (the ids the verdict names), .regions (where
+    the residual is structured), .candidates (each mechanism or pair with
+    its parameters and ΔBIC), .empirical (for an unexplained mismatch: the
+    generic form, its parameters, the share of the excess it removes; None
+    otherwise), .detection_limits ({id: {parameter, value, unit, ...}}),
+    .advice, .to_dict() (the CLI's --json document), .report() (its text),
+    .figure() (recording, base model, the model with the mechanisms or the
+    empirical form, residual, regions)."""
 
     def __init__(self, handle, ds):
         self._h = handle
@@ -23,6 +28,10 @@ class Diagnosis(Document):
         self.verdict = self._doc.get("verdict")
         self.regions = self._doc.get("regions", [])
         self.candidates = self._doc.get("candidates", [])
+        self.mechanisms = self._doc.get("mechanisms", [])
+        self.empirical = self._doc.get("empirical")
+        self.detection_limits = self._doc.get("detection_limits", {})
+        self.advice = self._doc.get("advice", [])
 
     def report(self):
         return _lib.take_text(lib.mf_diagnosis_text(self._h))
@@ -46,16 +55,30 @@ class Diagnosis(Document):
             lib.mf_diagnosis_free(h)
 
 
-def diagnose(source, params=None, recalibrate=False, **read_options):
+def diagnose(source, params=None, recalibrate=False, limits=True, pairs=True, empirical=True,
+             replicates=32, seed=1, threads=2, **read_options):
     """Diagnoses a Joule recording (against Eq. (2); with params= its R(T)
     and, unless recalibrate, its simulation) or a TMA run.  source: a path
-    or a Dataset."""
+    or a Dataset.  limits: the detection limits (replicates noise
+    realisations, seeded); pairs: the second-mechanism search; empirical:
+    the empirical block of an unexplained mismatch; threads: 1 or 2 for the
+    mechanisms' fits.  As `matfit diagnose`."""
     ds = source if isinstance(source, Dataset) else read(source, **read_options)
     ps = as_params(params) if params is not None else None
     h = ctypes.c_void_p()
     err = _lib.Error()
-    _lib.check(lib.mf_diagnosis_run(ds._h, ps._h if ps else None, int(bool(recalibrate)),
-                                    ctypes.byref(h), ctypes.byref(err)), err, ds.path)
+    o = lib.mf_diag_options_alloc()
+    if not o:
+        raise MemoryError("out of memory")
+    try:
+        for k, v in (("limits", limits), ("pairs", pairs), ("empirical", empirical),
+                     ("replicates", replicates), ("seed", seed), ("threads", threads)):
+            _lib.check(lib.mf_diag_options_set(o, k.encode(), _lib.b(_opt.text(v)),
+                                               ctypes.byref(err)), err)
+        _lib.check(lib.mf_diagnosis_run(ds._h, ps._h if ps else None, int(bool(recalibrate)), o,
+                                        ctypes.byref(h), ctypes.byref(err)), err, ds.path)
+    finally:
+        lib.mf_diag_options_free(o)
     d = Diagnosis(h, ds)
     d._params = ps
     return d

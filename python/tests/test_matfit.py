@@ -268,6 +268,29 @@ def test_diagnose_equals_cli():
         assert fig["series"][0]["name"] == "recording" and "regions" in fig
 
 
+def test_diagnose_second_generation():
+    """A pair, an out-of-registry effect with its empirical block, the
+    detection limits and the options, each equal to the CLI's."""
+    conc = os.path.join(REF, os.pardir, "concealed")
+    truth = json.load(open(os.path.join(conc, os.pardir, "concealed.truth.json")))["files"]
+    pair = next(k for k, v in sorted(truth.items())
+                if "+" in v["effect"] and k in ("rec_53.csv", "rec_54.csv", "rec_58.csv"))
+    out = next(k for k, v in sorted(truth.items()) if v["effect"] == "outside:offset_jump")
+    d = matfit.diagnose(os.path.join(conc, pair), limits=False)
+    assert d.to_dict() == cli_json("diagnose", "--no-limits", os.path.join(conc, pair))
+    assert d.verdict == truth[pair]["effect"] and len(d.mechanisms) == 2
+    assert "detection_limits" not in d.to_dict()
+    e = matfit.diagnose(os.path.join(conc, out), replicates=8, seed=3)
+    assert e.to_dict() == cli_json("diagnose", "--replicates", "8", "--seed", "3",
+                                   os.path.join(conc, out))
+    assert e.verdict == "unexplained" and e.empirical["form"] == "offset_step"
+    assert set(e.detection_limits) == {"sensor_lag", "encapsulation", "natural_convection",
+                                       "ambient_drift", "heat_capacity_step"}
+    assert any(s["name"].startswith("empirical") for s in e.figure()["series"])
+    with pytest.raises(matfit.InputError, match="replicates"):
+        matfit.diagnose(os.path.join(conc, out), replicates=2)
+
+
 def test_repr_html():
     r = matfit.tma(FILES["tma"])
     h = r._repr_html_()
