@@ -11,7 +11,10 @@
 const char cmd_diagnose_usage[] =
     "Usage: matfit diagnose [OPTIONS] FILE...\n"
     "Compare each joule recording with the lumped model of the paper's\n"
-    "Equation (2), or each tma run with the segmented expansion of ASTM E831:\n"
+    "Equation (2), each tma run with the segmented expansion of ASTM E831,\n"
+    "or an actuator's bending recording with the bundled actuator model on\n"
+    "the parameter file (--params, required; heat_spreading,\n"
+    "through_thickness_gradient, gravity_sag, strain_stiffening, creep):\n"
     "estimate the noise floor from the data alone (with its AR(1) colour),\n"
     "fit the base model, locate where it and the recording differ, fit every\n"
     "named mechanism of the kind's registry (joule: sensor_lag,\n"
@@ -30,6 +33,8 @@ const char cmd_diagnose_usage[] =
     "  --params FILE   simulate the base from the parameter file (its\n"
     "                  resistivity, specific heat and h) instead of fitting it\n"
     "  --recalibrate   with --params: refit the base parameters\n"
+    "  --geometry FILE a bending recording's actuator (docs/ACTUATOR.md;\n"
+    "                  default: the paper's)\n"
     "                  With --params holding the DSC's tg_dsc and delta_cp, the\n"
     "                  heat-capacity step is tried as well at the DSC's Tg and\n"
     "                  height (delta cp times the sample's mass over C), beside\n"
@@ -71,9 +76,12 @@ static int dopt(int opt, const char *arg, void *ctx)
         d->json_out = arg;
         return CLI_OK;
     }
-    if (opt == 'L' || opt == 'R' || opt == 'S' || opt == 'T') {
-        const char *name = opt == 'L' ? "limits" : opt == 'R' ? "replicates"
-                           : opt == 'S' ? "seed" : "threads";
+    if (opt == 'L' || opt == 'R' || opt == 'S' || opt == 'T' || opt == 'G') {
+        const char *name = opt == 'L'   ? "limits"
+                           : opt == 'R' ? "replicates"
+                           : opt == 'S' ? "seed"
+                           : opt == 'G' ? "geometry"
+                                        : "threads";
         mf_error err = {0};
         if (mf_diag_options_set(&d->o, name, opt == 'L' ? "0" : arg, &err) != MF_OK)
             return cli_usage("diagnose", "--%s: %s", opt == 'L' ? "no-limits" : name, err.msg);
@@ -93,6 +101,7 @@ int cmd_diagnose(int argc, char **argv)
         {"replicates", required_argument, NULL, 'R'},
         {"seed", required_argument, NULL, 'S'},
         {"threads", required_argument, NULL, 'T'},
+        {"geometry", required_argument, NULL, 'G'},
         CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
     struct dg d = {0};

@@ -12,6 +12,7 @@ struct mf_diag_fit {
     double corr[MF_DIAG_MAXP * MF_DIAG_MAXP]; /* of the base parameters */
     double chi2;
     int ok;
+    int oom;          /* a fit could not run for want of memory */
 };
 
 /* The number of parameters of mask (base and extras) and where mechanism
@@ -24,7 +25,7 @@ size_t mf_diag_offset(const mf_diag_model *m, unsigned mask, size_t k);
  * add (−1: none) is also tried from its registry's further starts while
  * the fit is far from stop_chi2 per sample; fix (may be NULL): add's
  * extras held at these values.  model is [n] scratch.  out->ok 0 when no
- * start ran. */
+ * start ran; out->oom 1 when that was for want of memory. */
 void mf_diag_fit_mask(const mf_diag_model *m, unsigned mask, int add, double phi,
                       const double *start, double *model, double stop_chi2,
                       const double *fix, struct mf_diag_fit *out);

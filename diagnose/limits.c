@@ -136,13 +136,20 @@ static int detect(struct lim *L, size_t q)
     const double *e_q = L->noise + q * n;
     for (size_t i = 0; i < n; i++)
         L->y[i] = L->mu[i] + e_q[i];
-    double sd, phi, isd;
-    mf_diag_floor(L->y, n, m->quiet_end, &sd, &phi, &isd);
-    /* the ordinary fit's residual refines the floor */
-    for (size_t i = 0; i < n; i++)
-        L->e[i] = L->delta[i] + e_q[i];
-    mf_diag_project_out(L->Qraw, L->rank_raw, L->e, n);
-    mf_diag_refine_floor(L->y, L->e, n, &sd, &phi, &isd);
+    double sd, phi = 0, isd;
+    if (m->floor) {
+        /* the kind's own (white) floor */
+        if (m->floor(m->ctx, L->y, n, &sd) != 0 || !(sd > 0))
+            return 0;
+        isd = sd;
+    } else {
+        mf_diag_floor(L->y, n, m->quiet_end, &sd, &phi, &isd);
+        /* the ordinary fit's residual refines the floor */
+        for (size_t i = 0; i < n; i++)
+            L->e[i] = L->delta[i] + e_q[i];
+        mf_diag_project_out(L->Qraw, L->rank_raw, L->e, n);
+        mf_diag_refine_floor(L->y, L->e, n, &sd, &phi, &isd);
+    }
     /* the whitened base fit's residual, and its raw form */
     size_t rank = add_columns(L->J, L->nj, phi, L->Q, 0, n, 1);
     for (size_t i = 0; i < n; i++)

@@ -154,6 +154,7 @@ void mf_diag_result_free(mf_diag_result *r)
 
 void mf_diag_options_default(mf_diag_options *o)
 {
+    memset(o, 0, sizeof *o);
     o->pairs = 1;
     o->empirical = 1;
     o->limits = 1;
@@ -292,6 +293,7 @@ void mf_diag_fit_mask(const mf_diag_model *m, unsigned mask, int add, double phi
         o.methods = 1;
     }
     out->ok = 0;
+    out->oom = 0;
     out->chi2 = HUGE_VAL;
     /* starts: the given one (the nested value: the base solution itself),
      * then the added mechanism's further starts */
@@ -325,8 +327,10 @@ void mf_diag_fit_mask(const mf_diag_model *m, unsigned mask, int add, double phi
         mf_lsq_problem pb = {.n = m->n, .np = np, .params = par, .f = white_resid,
                              .df = last_r && rp ? white_jac : NULL, .data = &f};
         mf_lsq_result *res = mf_lsq_result_alloc(m->n, np);
-        if (!res)
+        if (!res) {
+            out->oom = 1;
             break;
+        }
         /* a start that cannot run is not a candidate (out->ok stays as it
          * was): its message would add nothing to the diagnosis */
         mf_error lerr = {0};
@@ -504,18 +508,24 @@ static int base_fit(const mf_diag_model *m, mf_diag_result *r, double *work, dou
     for (size_t j = 0; j < m->nbase; j++)
         start[j] = m->base[j].value;
     mf_diag_fit_mask(m, 0, -1, r->phi, start, r->model_base, 0, NULL, base);
+    if (!base->ok && base->oom)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
     if (!base->ok)
         return mf_fail(err, MF_ENOCONV,
                        "diagnosis: the base model could not be fitted to the "
                        "recording");
-    /* the floor refined from an ordinary fit's residuals */
+    /* the floor refined from an ordinary fit's residuals (the AR(1) floor
+     * only: a kind's own floor is white) */
     struct mf_diag_fit ols;
+    if (m->floor)
+        goto fitted;
     mf_diag_fit_mask(m, 0, -1, 0.0, base->p, r->model_base, 0, NULL, &ols);
     m->simulate(m->ctx, 0, ols.ok ? ols.p : base->p, r->model_base);
     for (size_t i = 0; i < n; i++)
         work[i] = m->y[i] - r->model_base[i];
     if (mf_diag_refine_floor(m->y, work, n, &r->noise_sd, &r->phi, &r->innov_sd))
         mf_diag_fit_mask(m, 0, -1, r->phi, base->p, r->model_base, 0, NULL, base);
+fitted:
     memcpy(r->base_p, base->p, m->nbase * sizeof *r->base_p);
     memcpy(r->base_se, base->se, m->nbase * sizeof *r->base_se);
     memcpy(r->base_corr, base->corr, sizeof r->base_corr);
@@ -669,6 +679,7 @@ static void *fit_worker(void *arg)
         struct fit_job *j = &pl->jobs[i];
         if (!model && !(model = malloc(j->m->n * sizeof *model))) {
             j->out.ok = 0;
+            j->out.oom = 1;
             continue; /* out of memory: the fit did not run */
         }
         mf_diag_fit_mask(j->m, j->mask, j->add, j->phi, j->start, model, j->stop, NULL,
@@ -692,7 +703,8 @@ static void run_fits(struct fit_job *jobs, size_t njobs, int threads)
  * never worse than the base it extends; the best by ΔBIC.  Returns the
  * best ΔBIC. */
 static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
-                             const struct mf_diag_fit *base, double *work, int threads)
+                             const struct mf_diag_fit *base, double *work, int threads,
+                             int *oom)
 {
     size_t n = m->n;
     double best_d = -HUGE_VAL;
@@ -711,6 +723,8 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
         start_of(m, 1u << k, base->p, NULL, jobs[k].start);
     }
     run_fits(jobs, nj, threads);
+    for (size_t k = 0; k < nj; k++)
+        *oom |= jobs[k].out.oom;
     for (size_t k = 0; k < nj; k++) {
         mf_diag_candidate *c = &r->cand[r->ncand++];
         unsigned mask = 1u << k;
@@ -743,6 +757,7 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
         for (int it = 0; it < 5; it++) {
             mf_diag_fit_mask(m, mask, k, r->phi, start, work, r->innov_sd * r->innov_sd, ev,
                              &f);
+            *oom |= f.oom;
             if (!f.ok || !m->evid_update)
                 break;
             double nv[3];
@@ -798,7 +813,7 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
  * than the registry's, and was left out.)  Returns the best ΔBIC. */
 static double try_pairs(const mf_diag_model *m, mf_diag_result *r,
                         const struct mf_diag_fit *base, double best_d, double *work,
-                        int threads)
+                        int threads, int *oom)
 {
     if (r->best < 0)
         return best_d;
@@ -821,6 +836,8 @@ static double try_pairs(const mf_diag_model *m, mf_diag_result *r,
         nj++;
     }
     run_fits(jobs, nj, threads);
+    for (size_t q = 0; q < nj; q++)
+        *oom |= jobs[q].out.oom;
     for (size_t q = 0; q < nj; q++) {
         const struct mf_diag_fit *f = &jobs[q].out;
         if (!f->ok)
@@ -934,7 +951,19 @@ int mf_diagnose(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result
         mf_diag_result_free(r);
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
-    mf_diag_floor(m->y, n, m->quiet_end, &r->noise_sd, &r->phi, &r->innov_sd);
+    if (m->floor) {
+        r->phi = 0;
+        if (m->floor(m->ctx, m->y, n, &r->noise_sd) != 0 || !(r->noise_sd > 0)) {
+            free(work);
+            free(u);
+            mf_diag_result_free(r);
+            return mf_fail(err, MF_EINPUT, "diagnosis: the recording's noise cannot be "
+                                           "estimated (too few repeated points)");
+        }
+        r->innov_sd = r->noise_sd;
+    } else {
+        mf_diag_floor(m->y, n, m->quiet_end, &r->noise_sd, &r->phi, &r->innov_sd);
+    }
     struct mf_diag_fit base;
     int rc = base_fit(m, r, work, u, &base, err);
     if (rc != MF_OK) {
@@ -952,13 +981,15 @@ int mf_diagnose(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result
         r->rmse_after = r->rmse_before;
         memcpy(r->model_best, r->model_base, n * sizeof *r->model_best);
     } else {
-        int threads = o->threads > 1 ? 2 : 1;
-        double best_d = try_mechanisms(m, r, &base, work, threads);
-        if (o->pairs)
-            best_d = try_pairs(m, r, &base, best_d, work, threads);
+        int threads = o->threads > 1 ? 2 : 1, oom = 0;
+        double best_d = try_mechanisms(m, r, &base, work, threads, &oom);
+        if (o->pairs && !oom)
+            best_d = try_pairs(m, r, &base, best_d, work, threads, &oom);
+        if (oom)
+            rc = mf_fail(err, MF_ENOMEM, "out of memory");
         choose(r, best_d);
         verdict(m, r);
-        if (o->empirical && strcmp(r->verdict, "unexplained") == 0)
+        if (rc == MF_OK && o->empirical && strcmp(r->verdict, "unexplained") == 0)
             rc = mf_diag_empirical_fit(m, r, err);
     }
     free(work);

@@ -546,6 +546,43 @@ static void gather(struct run *u, mf_batch_job *j)
         j->status = MF_EIO;
 }
 
+/* The bending recording rec (its reading *ds, taken over) against the
+ * actuator model on the batch's new parameters (matfit/diagnose.h):
+ * OUT/bending_diagnose.txt and .json, the verdict in the result. */
+static int diagnose_bending(struct run *u, const char *rec, mf_dataset **ds, mf_error *err)
+{
+    mf_batch_diagnosis *d = &u->r->bending_diag;
+    mf_diag_options o;
+    mf_diag_options_default(&o);
+    o.limits = u->o->detection_limits;
+    d->path = rec;
+    d->ds = *ds;
+    *ds = NULL;
+    int rc = mf_diag_bending_alloc(d->ds, u->r->params, &u->act, &d->bending, &d->m, err);
+    if (rc == MF_OK)
+        rc = mf_diagnose(&d->m, &o, &d->r, err);
+    if (rc != MF_OK) {
+        mf_error_at(err, rec);
+        snprintf(d->msg, sizeof d->msg, "%s", err->msg);
+        return MF_OK; /* said in the result, as a Joule recording's is */
+    }
+    char path[4300];
+    snprintf(path, sizeof path, "%s/bending_diagnose.txt", u->o->out);
+    mf_atomic at;
+    if ((rc = mf_atomic_open(&at, path, err)) != MF_OK)
+        return rc;
+    fprintf(at.fp, "== %s\n", rec);
+    mf_report_diagnose(at.fp, &d->m, d->r);
+    if ((rc = mf_atomic_commit(&at, err)) != MF_OK)
+        return rc;
+    json_t *doc = mf_report_diagnose_json(&d->m, d->r);
+    if (!doc)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    json_object_set_new(doc, "file", json_string(rec));
+    snprintf(path, sizeof path, "%s/bending_diagnose.json", u->o->out);
+    return write_json(path, doc, err);
+}
+
 /* One of the actuator model's outputs (the `matfit predict` defaults:
  * 12 V for 180 s; bending at 4-24 psi with nothing, each hinge and all
  * three heated; locking at 24 psi with all three), written to OUT. */
@@ -589,6 +626,8 @@ static void run_actuator(struct run *u, int type)
             }
         }
         mf_bending_comparison_free(c);
+        if (rc == MF_OK && rec && u->o->diagnose)
+            rc = diagnose_bending(u, rec, &ds, &err);
         mf_dataset_free(ds);
     }
     MF_GUARD_END;
@@ -953,6 +992,9 @@ void mf_batch_result_free(mf_batch_result *r)
         mf_diag_joule_free(r->diag[i].joule);
     }
     free(r->diag);
+    mf_diag_result_free(r->bending_diag.r);
+    mf_diag_bending_free(r->bending_diag.bending);
+    mf_dataset_free(r->bending_diag.ds);
     mf_params_free(r->params);
     free(r);
 }

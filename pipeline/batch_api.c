@@ -86,10 +86,13 @@ json_t *mf_batch_result_json(const mf_batch_result *r)
     json_t *jobs = json_array(), *diag = json_array();
     for (size_t i = 0; i < r->njobs; i++)
         json_array_append_new(jobs, job_json(&r->job[i]));
-    for (size_t i = 0; i < r->ndiag; i++) {
-        const mf_batch_diagnosis *d = &r->diag[i];
-        json_array_append_new(diag, json_pack("{s:s, s:s, s:s}", "path", d->path, "verdict",
-                                              d->r ? d->r->verdict : "", "message", d->msg));
+    for (size_t i = 0; i <= r->ndiag; i++) {
+        /* the Joule recordings', then the bending recording's */
+        const mf_batch_diagnosis *d = i < r->ndiag ? &r->diag[i] : &r->bending_diag;
+        if (d->path)
+            json_array_append_new(diag, json_pack("{s:s, s:s, s:s}", "path", d->path,
+                                                  "verdict", d->r ? d->r->verdict : "",
+                                                  "message", d->msg));
     }
     json_t *doc = json_pack("{s:b, s:s, s:o, s:o, s:b, s:s, s:s}", "ok", !r->bad,
                             "params_path", r->params_path, "jobs", jobs, "diagnoses", diag,

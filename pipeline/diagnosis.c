@@ -11,7 +11,7 @@
 #include "matfit/report_diagnose.h"
 #include "kind.h"
 
-#define DIAG_OPTIONS "pairs empirical limits replicates seed threads"
+#define DIAG_OPTIONS "pairs empirical limits replicates seed threads geometry"
 
 mf_diag_options *mf_diag_options_alloc(void)
 {
@@ -51,6 +51,10 @@ int mf_diag_options_set(mf_diag_options *o, const char *name, const char *value,
         o->seed = (unsigned long)v;
         return MF_OK;
     }
+    if (name && strcmp(name, "geometry") == 0) {
+        o->geometry = value && *value ? value : NULL;
+        return MF_OK;
+    }
     if (name && strcmp(name, "threads") == 0) {
         int w;
         if (mf_opt_word(name, value, "0|1|2", &w, err) != MF_OK)
@@ -66,15 +70,28 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
 {
     *out = NULL;
     const char *kind = mf_dataset_kind(ds);
-    int tma = strcmp(kind, "tma") == 0;
-    if (!tma && strcmp(kind, "joule") != 0)
-        return mf_fail(err, MF_EINPUT, "%s: test = %s; a diagnosis takes joule recordings and "
-                       "tma runs", mf_dataset_path(ds), kind);
+    int tma = strcmp(kind, "tma") == 0, bending = strcmp(kind, "bending") == 0;
+    if (!tma && !bending && strcmp(kind, "joule") != 0)
+        return mf_fail(err, MF_EINPUT, "%s: test = %s; a diagnosis takes joule recordings, "
+                       "tma runs and bending recordings", mf_dataset_path(ds), kind);
     mf_diagnosis *d = calloc(1, sizeof *d);
     if (!d)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
-    int rc = tma ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
+    int rc;
+    if (bending) {
+        mf_actuator geom;
+        mf_actuator_default(&geom);
+        rc = o && o->geometry ? mf_actuator_load(o->geometry, &geom, err) : MF_OK;
+        if (rc == MF_OK)
+            rc = mf_diag_bending_alloc(ds, P, &geom, &d->bending, &d->m, err);
+        if (rc != MF_OK) {
+            mf_diagnosis_free(d);
+            return rc; /* the message names its file */
+        }
+    } else {
+        rc = tma ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
                  : mf_diag_joule_alloc(ds, P, recalibrate, &d->joule, &d->m, err);
+    }
     if (rc == MF_OK)
         rc = mf_diagnose(&d->m, o, &d->r, err);
     if (rc != MF_OK) {
@@ -92,6 +109,7 @@ void mf_diagnosis_free(mf_diagnosis *d)
     mf_diag_result_free(d->r);
     mf_diag_joule_free(d->joule);
     mf_diag_tma_free(d->tma);
+    mf_diag_bending_free(d->bending);
     free(d);
 }
 
@@ -123,7 +141,11 @@ json_t *mf_diagnosis_figure(const mf_diagnosis *d)
     char title[160], ylabel[64];
     snprintf(title, sizeof title, "Diagnosis: %s", r->verdict);
     snprintf(ylabel, sizeof ylabel, "recorded (%s)", d->m.unit ? d->m.unit : "");
-    json_t *f = mf_fig_new(title, d->tma ? "temperature (degC)" : "time (s)", ylabel, 0);
+    json_t *f = mf_fig_new(title,
+                           d->tma       ? "temperature (degC)"
+                           : d->bending ? "row + joint/4 (the recording's order)"
+                                        : "time (s)",
+                           ylabel, 0);
     mf_fig_add(f, "recording", "points", d->m.t, d->m.y, n, 1, 1);
     mf_fig_add(f, "base model", "line", d->m.t, r->model_base, n, 1, 1);
     if (r->best >= 0 && strcmp(r->verdict, "unexplained") != 0)

@@ -554,6 +554,48 @@ expect 2 "diagnose --replicates 2" "$M" diagnose --replicates 2 datasets/conceal
 has "$T/err" "replicates" "the bad replicates named"
 expect 2 "diagnose --threads 3" "$M" diagnose --threads 3 datasets/concealed/$off
 expect 2 "diagnose --seed -1" "$M" diagnose --seed -1 datasets/concealed/$off
+# an actuator's bending recording against the actuator model on the batch's
+# parameter file: the reference's sag is seen, its heat spreading (a quarter
+# of the rise) is under the recording's detection limit; the concealed
+# bending set scored; a bending recording needs the parameter file
+expect 1 "diagnose bending without params" "$M" diagnose datasets/cpla-ref/bending.csv
+has "$T/err" "needs a parameter file" "the bending diagnosis asks for --params"
+expect 0 "diagnose the reference bending" "$M" diagnose --json --params "$T/evb/params.json" datasets/cpla-ref/bending.csv
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the reference bending recording: gravity_sag, spreading under its limit"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["verdict"] == "gravity_sag", d["verdict"]
+sag = [c for c in d["candidates"] if c["mechanism"] == "gravity_sag"][0]["parameters"]["sag_deg"]
+assert abs(sag["value"] - 0.4) < 3 * sag["stderr"] + 0.1, sag
+assert d["detection_limits"]["heat_spreading"]["value"] > 0.25
+assert d["unit"] == "deg"
+PY
+/usr/bin/python3 - "$M" "$T/evb/params.json" "$CT" <<'PY' && ok || bad "the concealed bending recordings"
+import json, subprocess, sys
+m, params, truth = sys.argv[1], sys.argv[2], json.load(open(sys.argv[3]))["files"]
+single = named = clean = 0
+for k in sorted(truth):
+    if not k.startswith("bend_"):
+        continue
+    want = truth[k]["effect"]
+    out = subprocess.run([m, "diagnose", "--no-limits", "--json", "--params", params,
+                          "datasets/concealed/" + k], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    got = json.loads(out.stdout)["verdict"]
+    if want == "none":
+        assert got == "none", (k, got)  # no false alarm
+        clean += 1
+    elif "+" in want:
+        assert got != "none" and all(g in want.split("+") for g in got.split("+")), (k, got)
+    else:
+        single += 1
+        named += got == want
+        # a wrong name is never given: a miss is none
+        assert got in (want, "none"), (k, want, got)
+print("bending: %d/%d single mechanisms named, %d clean" % (named, single, clean))
+assert clean >= 3 and single >= 10 and named >= 0.8 * single
+PY
+
 # cross-test: the step's true Tg and delta cp, as the DSC would give them
 for f in $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']; print(' '.join(k for k in sorted(t) if t[k].get('cross_test')))"); do
     set -- $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']['$f']; print(t['tg_dsc'], t['delta_cp'])")
@@ -585,6 +627,9 @@ for f in dsc tma resistivity tensile modulus ogden joule diagnose bending; do
     [ -s "$T/batch/figures/$f.gp" ] && ok || bad "batch script $f.gp missing"
 done
 [ -s "$T/batch/report.html" ] && ok || bad "report.html missing"
+# the bending recording diagnosed on the batch's own parameters
+grep -q '"verdict": "gravity_sag"' "$T/batch/bending_diagnose.json" && ok || bad "batch: bending_diagnose.json lacks the sag"
+grep -q "Verdict: gravity_sag" "$T/batch/bending_diagnose.txt" && ok || bad "batch: bending_diagnose.txt lacks the verdict"
 for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": {/\1/' | sort -u); do
     case "$q" in quantities|provenance|function|parameters|settings|metadata|details|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"

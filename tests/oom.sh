@@ -38,6 +38,9 @@ run_all joule "$R/joule_50mA_1.csv"
 # allocation NLopt makes, and fails the next one instead)
 run_all ogden "$R/silicone_uniaxial.csv"
 run_all diagnose "$R/joule_50mA_1.csv"
+# the bending recording against the actuator model on a parameter file
+"$M" batch --params-only "$R" -o "$T/p" >/dev/null 2>&1
+run_all diagnose --no-limits --params "$T/p/params.json" "$R/bending.csv"
 run_all tma --write-params "$T/p.json" "$R/tma.csv"
 run_all batch --params-only "$R" -o "$T/batch"
 # the actuator model with its intervals, the protocol in time, the

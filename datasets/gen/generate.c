@@ -213,6 +213,8 @@ static void gen_silicone(void)
 
 static void gen_concealed_tma(json_t *files);
 static void gen_concealed_more(json_t *files);
+static void gen_concealed_bending(json_t *files);
+static void true_materials(mf_materials *m, const mf_actuator *a);
 
 /* A Joule recording's sample, drive and timing drawn over wide ranges:
  * 45-90 K of steady rise, the drive off at a Tg 50-75 % of the way up,
@@ -309,6 +311,7 @@ static void gen_concealed(void)
     gsl_rng_free(r);
     gen_concealed_tma(files);
     gen_concealed_more(files);
+    gen_concealed_bending(files);
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/concealed.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",
@@ -397,6 +400,126 @@ static void gen_concealed_more(json_t *files)
     gsl_rng_free(r);
 }
 
+/* The temperature at which E(T) equals the mean of E over a parabolic
+ * profile through the hinge's thickness, the core at T, the faces g of
+ * the rise below it (Simpson over 9 points): a sheet hotter inside than
+ * at its faces, richer than the registry's single temperature shift. */
+static double layered_temperature(const mf_materials *m, double Ta, double T, double g)
+{
+    double Eavg = 0, wsum = 0;
+    for (int k = 0; k <= 8; k++) {
+        double z = -1 + k / 4.0, w = k == 0 || k == 8 ? 1 : k % 2 ? 4 : 2, E;
+        mf_quantity_eval(&m->E, Ta + (T - Ta) * (1 - g * z * z), &E, NULL);
+        Eavg += w * E;
+        wsum += w;
+    }
+    Eavg /= wsum;
+    double lo = Ta, hi = T;
+    for (int it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi), E;
+        mf_quantity_eval(&m->E, mid, &E, NULL);
+        if (E > Eavg)
+            lo = mid; /* still too stiff: hotter */
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* Concealed bending recordings (bend_NN.csv, shuffled): the reference
+ * actuator on the batch's true materials, the joints at the reference's
+ * pressures and hinge sets, with physics richer than the bending
+ * registry's: heat spreading that reaches the second neighbour (f²), a
+ * through-thickness profile averaged in E, a sag that is larger at a
+ * softened joint, the Ogden section's own stiffening (the model's
+ * nonlinear balance), a creep that saturates; two at once; clean ones. */
+static void gen_concealed_bending(json_t *files)
+{
+    enum { N = 14 };
+    static const char *const eff[N] = {
+        "none", "none", "none", "heat_spreading", "heat_spreading",
+        "through_thickness_gradient", "through_thickness_gradient", "gravity_sag",
+        "gravity_sag", "strain_stiffening", "strain_stiffening", "creep", "creep",
+        "heat_spreading+gravity_sag"};
+    static const double strength[N] = {0, 0, 0, 0.6, 0.85, 0.35, 0.55, 1.0, 1.8,
+                                       1, 1, 0.15, 0.3, 0.8};
+    mf_actuator a;
+    mf_actuator_default(&a);
+    mf_materials m, ms;
+    true_materials(&m, &a);
+    /* the stiffening cases' silicone: a second Ogden term that stiffens
+     * hard at large stretch (the model's nonlinear balance carries it) */
+    ms = m;
+    ms.ogden_mu[1] = 0.001e6;
+    ms.ogden_alpha[1] = 16;
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    double Th = mf_hinge_temperature(&m, &a, &o0), Ta = a.ambient_C;
+    gsl_rng *r = rng_for(1001);
+    int order[N];
+    for (int i = 0; i < N; i++)
+        order[i] = i;
+    for (int i = N - 1; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
+        int t = order[i];
+        order[i] = order[j];
+        order[j] = t;
+    }
+    static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
+    static const unsigned sets[4] = {1, 2, 4, 7};
+    static const int names[4] = {1, 2, 3, 123};
+    for (int i = 0; i < N; i++) {
+        const char *e = eff[order[i]];
+        double k = strength[order[i]], noise = gsl_ran_flat(r, 0.2, 0.4);
+        int spread = strstr(e, "heat_spreading") != NULL, grad = strstr(e, "gradient") != NULL;
+        int sag = strstr(e, "gravity_sag") != NULL, stiff = strstr(e, "stiffening") != NULL;
+        int creep = strstr(e, "creep") != NULL;
+        double s0 = sag ? (spread ? 1.2 : k) : 0;
+        char name[64];
+        snprintf(name, sizeof name, "concealed/bend_%02d.csv", i + 1);
+        FILE *fp = open_rel(name);
+        fprintf(fp, "# test = bending\n# actuator = the paper's SPA (concealed)\n"
+                    "# hinges = 3\n# drive = 12 V per activated hinge\n"
+                    "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
+        for (int s = 0; s < 4; s++)
+            for (int q = 0; q < 7; q++) {
+                mf_bending_options o = {stiff, Th, 12, {0}, 1, 0};
+                for (int h = 0; h < MF_HINGES; h++) {
+                    int hot = sets[s] & (1u << h);
+                    int d = 9; /* the distance to the nearest heated hinge */
+                    for (int g = 0; g < MF_HINGES; g++)
+                        if (sets[s] & (1u << g))
+                            d = abs(g - h) < d ? abs(g - h) : d;
+                    double T = Ta;
+                    if (hot)
+                        T = grad ? layered_temperature(&m, Ta, Th, k) : Th;
+                    if (hot && spread) /* the heat that spreads leaves the hinge */
+                        T -= 0.1 * k * (Th - Ta);
+                    else if (spread)
+                        T = Ta + pow(k, d) * (Th - Ta);
+                    o.hinge_T_each[h] = T;
+                }
+                mf_bending_row row;
+                mf_bending_predict(stiff ? &ms : &m, &a, &o, psi[q] * MF_PA_PER_PSI, sets[s],
+                                   &row, NULL);
+                fprintf(fp, "%g,%d", psi[q], names[s]);
+                for (int h = 0; h < MF_HINGES; h++) {
+                    double v = row.joint_deg[h];
+                    if (creep)
+                        v *= 1 + k * (1 - exp(-q / 3.0));
+                    if (sag)
+                        v += s0 * (sets[s] & (1u << h) ? 1.5 : 1.0);
+                    fprintf(fp, ",%.3f", v + gsl_ran_gaussian(r, noise));
+                }
+                fputc('\n', fp);
+            }
+        fclose(fp);
+        json_object_set_new(files, name + 10,
+                            json_pack("{s:s, s:f, s:f}", "effect", e, "strength", k,
+                                      "noise_deg", noise));
+    }
+    gsl_rng_free(r);
+}
+
 /* The concealed TMA runs: shrinkage and indentation of printed parts, and
  * clean runs, the truth beside the other concealed recordings'. */
 static void gen_concealed_tma(json_t *files)
@@ -443,31 +566,43 @@ static void gen_concealed_tma(json_t *files)
  * model leaves out — heat spreading along the sheet into the neighbouring
  * hinges (+25 % of the heated hinge's rise), and a sag under gravity
  * (0.4° per hinge) — and 0.5° of reading noise. */
+/* The reference batch's true materials, as the actuator model takes them
+ * (the generators' own values: E(T), R(T), the silicone). */
+static void true_materials(mf_materials *m, const mf_actuator *a)
+{
+    memset(m, 0, sizeof *m);
+    m->E.is_function = 1;
+    snprintf(m->E.fn.form, sizeof m->E.fn.form, "log_logistic");
+    m->E.fn.npar = 4;
+    double ep[4] = {1.0e9, 10.0e6, 56.6, 81.7};
+    memcpy(m->E.fn.value, ep, sizeof ep);
+    m->rho.is_function = 1;
+    snprintf(m->rho.fn.form, sizeof m->rho.fn.form, "linear");
+    m->rho.fn.npar = 3;
+    struct synth_resistance sr;
+    synth_resistance_default(&sr);
+    m->rho.fn.value[0] = sr.rho25;
+    m->rho.fn.value[1] = sr.rho25 * sr.alpha;
+    m->rho.fn.value[2] = 25;
+    m->c_cpla = 1800;
+    m->density = 1210;
+    m->h = 45;
+    m->k_cpla = a->cpla_k;
+    m->mu0 = 0.5 * (0.17e6 * 2.4 + 0.0025e6 * 5.5);
+    m->ogden_N = 2;
+    m->ogden_mu[0] = 0.17e6;
+    m->ogden_mu[1] = 0.0025e6;
+    m->ogden_alpha[0] = 2.4;
+    m->ogden_alpha[1] = 5.5;
+    m->tg_C = 57;
+}
+
 static void gen_bending(void)
 {
     mf_actuator a;
     mf_actuator_default(&a);
     mf_materials m;
-    memset(&m, 0, sizeof m);
-    m.E.is_function = 1;
-    snprintf(m.E.fn.form, sizeof m.E.fn.form, "log_logistic");
-    m.E.fn.npar = 4;
-    double ep[4] = {1.0e9, 10.0e6, 56.6, 81.7};
-    memcpy(m.E.fn.value, ep, sizeof ep);
-    m.rho.is_function = 1;
-    snprintf(m.rho.fn.form, sizeof m.rho.fn.form, "linear");
-    m.rho.fn.npar = 3;
-    struct synth_resistance sr;
-    synth_resistance_default(&sr);
-    m.rho.fn.value[0] = sr.rho25;
-    m.rho.fn.value[1] = sr.rho25 * sr.alpha;
-    m.rho.fn.value[2] = 25;
-    m.c_cpla = 1800;
-    m.density = 1210;
-    m.h = 45;
-    m.k_cpla = a.cpla_k;
-    m.mu0 = 0.5 * (0.17e6 * 2.4 + 0.0025e6 * 5.5);
-    m.tg_C = 57;
+    true_materials(&m, &a);
     mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o0);
     gsl_rng *r = rng_for(901);

@@ -95,8 +95,10 @@ typedef struct mf_batch_job {
 /* The diagnosis of one Joule recording against the lumped Eq. (2). */
 typedef struct mf_batch_diagnosis {
     const char *path;      /* the recording (the batch files' string) */
-    mf_dataset *ds;        /* the Joule job's reading of it (owned by its set) */
+    mf_dataset *ds;        /* the Joule job's reading of it (owned by its set;
+                            * a bending recording's: owned here) */
     mf_diag_joule *joule;  /* owned: the model behind m (on the Joule job's fit) */
+    mf_diag_bending *bending; /* owned: a bending recording's model */
     mf_diag_model m;
     mf_diag_result *r;     /* NULL when it could not run (msg says why) */
     char msg[1100];
@@ -107,6 +109,10 @@ typedef struct mf_batch_result {
     mf_batch_job *job;     /* [njobs], in mf_fitkinds order */
     size_t ndiag;
     mf_batch_diagnosis *diag; /* [ndiag] (opts.diagnose) */
+    /* the first bending recording against the actuator model on the new
+     * parameters (opts.diagnose and opts.actuator; path NULL: none):
+     * OUT/bending_diagnose.txt and .json */
+    mf_batch_diagnosis bending_diag;
     mf_params *params;     /* the quantities written, NULL when none */
     char params_path[4200];/* OUT/params.json, "" when not written */
     int bad;               /* some job failed, or no parameter file */

@@ -86,6 +86,11 @@ typedef struct mf_diag_model {
     int (*simulate)(void *ctx, unsigned mask, const double *p, double *out);
     void *ctx;
     size_t quiet_end;          /* rows [0, quiet_end) before the drive */
+    /* optional: the noise sd of y from the data by the kind's own rule
+     * (white noise, φ = 0), where the differences of a time series do not
+     * apply (a bending recording's angles jump between hinge sets);
+     * nonzero when it cannot be estimated.  NULL: the AR(1) floor. */
+    int (*floor)(void *ctx, const double *y, size_t n, double *sd);
     /* evidence from the batch's other tests (a parameter file): mechanism
      * evid_mech with its extra parameters at evid_value, tried beside the
      * free fit and compared by BIC (has_evidence 0: none) */
@@ -144,6 +149,9 @@ typedef struct mf_diag_options {
     unsigned long seed;        /* of the injected noise: reproducible */
     int threads;               /* the mechanisms' fits on 1 or 2 threads (the
                                 * verdict is the same either way) */
+    const char *geometry;      /* a bending recording's actuator: a geometry
+                                * file (docs/ACTUATOR.md; the caller's
+                                * string); NULL: the paper's */
 } mf_diag_options;
 
 /* Every step on, detection limits by 32 realisations, seed 1, one thread. */
@@ -224,6 +232,22 @@ int mf_diag_joule_from_fit(const mf_joule_result *jr, const mf_params *params,
                            mf_error *err);
 void mf_diag_joule_free(mf_diag_joule *j);
 const mf_mechanism *mf_joule_registry(size_t *n);
+
+/* ---- an actuator's bending recording (diagnose/bending.c) ---------- */
+
+#include "matfit/actuator.h"
+
+typedef struct mf_diag_bending mf_diag_bending;
+/* The bundled actuator model (geometry geom, NULL: the paper's) with the
+ * materials of params (required) as the base, one free scale of the
+ * angles; mechanisms of a real actuator the model leaves out
+ * (heat_spreading, through_thickness_gradient, gravity_sag,
+ * strain_stiffening, creep).  The recorded quantity: every joint angle in
+ * row order, t = row + joint/4. */
+int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actuator *geom,
+                          mf_diag_bending **out, mf_diag_model *model, mf_error *err);
+void mf_diag_bending_free(mf_diag_bending *b);
+const mf_mechanism *mf_bending_registry(size_t *n);
 
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 

@@ -16,6 +16,7 @@ typedef struct mf_diagnosis {
     mf_diag_result *r;      /* the verdict, regions, candidates (owned) */
     mf_diag_joule *joule;   /* owned; NULL for a TMA run */
     mf_diag_tma *tma;       /* owned; NULL for a Joule recording */
+    mf_diag_bending *bending; /* owned; for an actuator's bending recording */
 } mf_diagnosis;
 
 /* The pipeline's options (mf_diag_options_default) for a binding:
@@ -24,14 +25,17 @@ mf_diag_options *mf_diag_options_alloc(void);
 void mf_diag_options_free(mf_diag_options *o);
 /* Sets an option by name: the flags "pairs", "empirical", "limits" ("0"
  * or "1"; NULL: "1"), "replicates" (3–1000), "seed", "threads" (1 or 2;
- * 0: 2).  MF_EINVAL with err naming the option and what it takes. */
+ * 0: 2), "geometry" (a path, the caller's string, read by the run).
+ * MF_EINVAL with err naming the option and what it takes. */
 int mf_diag_options_set(mf_diag_options *o, const char *name, const char *value,
                         mf_error *err);
 
-/* Diagnoses ds (test = joule or tma; ds must outlive *out) with the
- * pipeline's options o (NULL: mf_diag_options_default): with P (may be
- * NULL) a Joule recording's R(T) comes from the parameter file and,
- * unless recalibrate, the base parameters are its simulation.  *out is the
+/* Diagnoses ds (test = joule, tma or bending; ds must outlive *out) with
+ * the pipeline's options o (NULL: mf_diag_options_default): with P (may
+ * be NULL) a Joule recording's R(T) comes from the parameter file and,
+ * unless recalibrate, the base parameters are its simulation; a bending
+ * recording needs P (the actuator model's materials) and takes o's
+ * geometry.  *out is the
  * caller's (mf_diagnosis_free); on error NULL and err names the file. */
 int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
                      const mf_diag_options *o, mf_diagnosis **out, mf_error *err);

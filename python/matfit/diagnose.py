@@ -56,13 +56,15 @@ class Diagnosis(Document):
 
 
 def diagnose(source, params=None, recalibrate=False, limits=True, pairs=True, empirical=True,
-             replicates=32, seed=1, threads=2, **read_options):
+             replicates=32, seed=1, threads=2, geometry=None, **read_options):
     """Diagnoses a Joule recording (against Eq. (2); with params= its R(T)
     and, unless recalibrate, its simulation) or a TMA run.  source: a path
     or a Dataset.  limits: the detection limits (replicates noise
     realisations, seeded); pairs: the second-mechanism search; empirical:
     the empirical block of an unexplained mismatch; threads: 1 or 2 for the
-    mechanisms' fits.  As `matfit diagnose`."""
+    mechanisms' fits; geometry: a bending recording's actuator (a JSON file
+    of docs/ACTUATOR.md; params= is required for a bending recording).  As
+    `matfit diagnose`."""
     ds = source if isinstance(source, Dataset) else read(source, **read_options)
     ps = as_params(params) if params is not None else None
     h = ctypes.c_void_p()
@@ -71,10 +73,13 @@ def diagnose(source, params=None, recalibrate=False, limits=True, pairs=True, em
     if not o:
         raise MemoryError("out of memory")
     try:
+        geo = _lib.b(_opt.text(geometry)) if geometry is not None else None
         for k, v in (("limits", limits), ("pairs", pairs), ("empirical", empirical),
                      ("replicates", replicates), ("seed", seed), ("threads", threads)):
             _lib.check(lib.mf_diag_options_set(o, k.encode(), _lib.b(_opt.text(v)),
                                                ctypes.byref(err)), err)
+        if geo is not None:  # the library reads the path during the run: kept alive here
+            _lib.check(lib.mf_diag_options_set(o, b"geometry", geo, ctypes.byref(err)), err)
         _lib.check(lib.mf_diagnosis_run(ds._h, ps._h if ps else None, int(bool(recalibrate)), o,
                                         ctypes.byref(h), ctypes.byref(err)), err, ds.path)
     finally:

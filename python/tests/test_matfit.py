@@ -184,7 +184,12 @@ def test_batch_with_outputs(tmp_path):
     b = matfit.batch(REF, out=tmp_path / "out", report=False)
     assert b.ok and os.path.exists(tmp_path / "out" / "params.json")
     assert os.path.exists(tmp_path / "out" / "heating.json")
-    assert [d["verdict"] for d in b.diagnoses] == ["none"] * len(JOULE)
+    # the Joule recordings, then the bending recording against the actuator
+    # model on the new parameters: the generator's sag is seen, its heat
+    # spreading (a quarter of the rise) is under this recording's limit
+    assert [d["verdict"] for d in b.diagnoses] == ["none"] * len(JOULE) + ["gravity_sag"]
+    assert b.diagnoses[-1]["path"].endswith("bending.csv")
+    assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
 def test_params_eval(batch_params):
@@ -257,7 +262,7 @@ def test_predict_arrays(batch_params):
 
 
 def test_diagnose_equals_cli():
-    conc = sorted(glob.glob(os.path.join(REF, os.pardir, "concealed", "*.csv")))[:3]
+    conc = sorted(glob.glob(os.path.join(REF, os.pardir, "concealed", "rec_*.csv")))[:3]
     for f in JOULE[:1] + conc:
         d = matfit.diagnose(f)
         want = cli_json("diagnose", f)
@@ -289,6 +294,17 @@ def test_diagnose_second_generation():
     assert any(s["name"].startswith("empirical") for s in e.figure()["series"])
     with pytest.raises(matfit.InputError, match="replicates"):
         matfit.diagnose(os.path.join(conc, out), replicates=2)
+
+
+def test_diagnose_bending(batch_params):
+    """A bending recording against the actuator model on a parameter file,
+    as the CLI's; without one, the error says so."""
+    rec = os.path.join(REF, "bending.csv")
+    d = matfit.diagnose(rec, params=batch_params)
+    assert d.to_dict() == cli_json("diagnose", "--params", batch_params, rec)
+    assert d.verdict == "gravity_sag" and d.to_dict()["unit"] == "deg"
+    with pytest.raises(matfit.InputError, match="parameter file"):
+        matfit.diagnose(rec)
 
 
 def test_repr_html():

@@ -1,0 +1,313 @@
+/* The registry of an actuator's bending recording (FORMATS.md `bending`):
+ * the bundled actuator model (model/bending.c) with the batch's parameter
+ * file as the base, and the physics it leaves out, one entry each
+ * (include/matfit/diagnose.h).  The recorded quantity is every joint
+ * angle in row order (row i, joint j at t = i + j/4, in rows); the floor
+ * is the scatter of each hinge set's joints about a quadratic in the
+ * pressure. */
+#include "matfit/diagnose.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/actuator.h"
+#include "matfit/constants.h"
+
+enum { B_SPREAD, B_GRADIENT, B_SAG, B_STIFFEN, B_CREEP, B_COUNT };
+
+static const mf_mechanism registry[B_COUNT] = {
+    {"heat_spreading",
+     "heat spreads along the sheet from a heated hinge into its neighbours "
+     "(a share spread of its rise at the next hinge, spread^2 at the one "
+     "after), which soften and bend although they are not driven",
+     "record the neighbouring hinges' temperatures (an IR camera) while one "
+     "hinge is driven",
+     1, {"spread"}, {"1"}, {0}, {0.9}, {0}, {{0.2}, {0.5}}, 2, 0,
+     0, {0}, 1, 0.1,
+     "drive each hinge alone and record all three joints"},
+    {"through_thickness_gradient",
+     "the heated hinge is cooler at its faces than at its core, so the "
+     "sheet softens less than its core temperature says and bends less",
+     "compare the IR surface reading with the temperature from the "
+     "resistance (the current at the voltage), or embed a thermocouple",
+     1, {"gradient"}, {"1"}, {0}, {0.8}, {0}, {{0.15}, {0.4}}, 2, 0,
+     0, {0}, 1, 0.1,
+     "record the joints at more pressures between 0 and the largest"},
+    {"gravity_sag",
+     "the actuator's own weight bends every joint by about the same angle, "
+     "heated or not",
+     "record with the actuator hanging vertically, or turned over",
+     1, {"sag_deg"}, {"deg"}, {-10}, {10}, {0}, {{0.5}, {-0.5}}, 2, 0,
+     0, {0}, 1, 0.5,
+     "record the joints at zero pressure as well"},
+    {"strain_stiffening",
+     "the silicone stiffens at large strains (its Ogden curve beyond the "
+     "linearised chamber), so the joints bend less than linearly at high "
+     "pressure",
+     "record more pressures towards the largest, or run the nonlinear "
+     "section (predict bending --nonlinear)",
+     1, {"beta"}, {"1"}, {0}, {3}, {0}, {{0.2}, {0.8}}, 2, 0,
+     0, {0}, 1, 0.1,
+     "record more pressures towards the largest"},
+    {"creep",
+     "the joints creep during each hold, so a joint bends further the "
+     "longer the set has been under pressure (rows in recorded order)",
+     "hold one pressure and record the joints over time",
+     1, {"creep_per_step"}, {"1"}, {0}, {0.5}, {0}, {{0.02}, {0.08}}, 2, 0,
+     0, {0}, 1, 0.02,
+     "record each pressure after the same hold, and one pressure over time"},
+};
+
+const mf_mechanism *mf_bending_registry(size_t *n)
+{
+    *n = B_COUNT;
+    return registry;
+}
+
+struct mf_diag_bending {
+    mf_materials mat;
+    mf_actuator act;
+    double Th;                 /* the heated hinge's steady temperature */
+    size_t rows;
+    double *p_psi;             /* [rows] */
+    unsigned *active;          /* [rows] */
+    int *step;                 /* [rows] the row's place in its hinge set */
+    double p_max;
+    double *t, *y;             /* [3·rows] */
+};
+
+void mf_diag_bending_free(mf_diag_bending *b)
+{
+    if (!b)
+        return;
+    free(b->p_psi);
+    free(b->active);
+    free(b->step);
+    free(b->t);
+    free(b->y);
+    free(b);
+}
+
+/* The joints of every row under the mechanisms of mask: p[0] the base's
+ * scale of the angles, then the mechanisms' extras in registry order. */
+static int simulate(void *ctx, unsigned mask, const double *p, double *out)
+{
+    const mf_diag_bending *b = ctx;
+    double e[B_COUNT] = {0};
+    size_t q = 1;
+    for (size_t k = 0; k < B_COUNT; k++)
+        if (mask & (1u << k))
+            e[k] = p[q++];
+    double Ta = b->act.ambient_C, rise = b->Th - Ta;
+    for (size_t i = 0; i < b->rows; i++) {
+        mf_bending_options o = {0, b->Th, 12, {0}, 1, 0};
+        unsigned act = b->active[i];
+        for (int h = 0; h < MF_HINGES; h++) {
+            /* the distance to the nearest heated hinge: the spread's rise
+             * decays as spread^d along the sheet */
+            int d = MF_HINGES;
+            for (int g = 0; g < MF_HINGES; g++)
+                if (act & (1u << g))
+                    d = abs(g - h) < d ? abs(g - h) : d;
+            double T = Ta;
+            if (d == 0)
+                T = Ta + (1 - e[B_GRADIENT]) * rise;
+            else if (d < MF_HINGES && e[B_SPREAD] > 0)
+                T = Ta + pow(e[B_SPREAD], d) * rise;
+            o.hinge_T_each[h] = T;
+        }
+        mf_bending_row row;
+        if (mf_bending_predict(&b->mat, &b->act, &o, b->p_psi[i] * MF_PA_PER_PSI, act, &row,
+                               NULL) != MF_OK)
+            return -1;
+        double x = b->p_psi[i] / b->p_max;
+        double f = p[0] / (1 + e[B_STIFFEN] * x * x) * (1 + e[B_CREEP] * b->step[i]);
+        for (int h = 0; h < MF_HINGES; h++)
+            out[3 * i + h] = f * row.joint_deg[h] + e[B_SAG];
+    }
+    return 0;
+}
+
+/* The floor: each hinge set's joints about a quadratic in the pressure
+ * (the model-free shape of a joint's curve), pooled with their degrees of
+ * freedom; a set with fewer than 4 pressures is left out. */
+static int floor_of(void *ctx, const double *y, size_t n, double *sd)
+{
+    const mf_diag_bending *b = ctx;
+    (void)n;
+    double ss = 0, dof = 0;
+    for (size_t i = 0; i < b->rows; i++) {
+        int first = 1;
+        for (size_t k = 0; k < i; k++)
+            first &= b->active[k] != b->active[i];
+        if (!first)
+            continue;
+        size_t idx[256], m = 0;
+        for (size_t k = i; k < b->rows && m < 256; k++)
+            if (b->active[k] == b->active[i])
+                idx[m++] = k;
+        if (m < 4)
+            continue;
+        for (int h = 0; h < MF_HINGES; h++) {
+            /* least squares of a + b·p + c·p² by the normal equations */
+            double S[3][4] = {{0}};
+            for (size_t r = 0; r < m; r++) {
+                double pp = b->p_psi[idx[r]] / b->p_max, v = y[3 * idx[r] + h];
+                double g[3] = {1, pp, pp * pp};
+                for (int a = 0; a < 3; a++) {
+                    for (int c = 0; c < 3; c++)
+                        S[a][c] += g[a] * g[c];
+                    S[a][3] += g[a] * v;
+                }
+            }
+            for (int c = 0; c < 3; c++) {
+                int piv = c;
+                for (int a = c + 1; a < 3; a++)
+                    if (fabs(S[a][c]) > fabs(S[piv][c]))
+                        piv = a;
+                if (!(fabs(S[piv][c]) > 0))
+                    goto next;
+                for (int j = 0; j < 4; j++) {
+                    double t = S[c][j];
+                    S[c][j] = S[piv][j];
+                    S[piv][j] = t;
+                }
+                for (int a = 0; a < 3; a++)
+                    if (a != c) {
+                        double fct = S[a][c] / S[c][c];
+                        for (int j = c; j < 4; j++)
+                            S[a][j] -= fct * S[c][j];
+                    }
+            }
+            for (size_t r = 0; r < m; r++) {
+                double pp = b->p_psi[idx[r]] / b->p_max;
+                double fit = S[0][3] / S[0][0] + S[1][3] / S[1][1] * pp +
+                             S[2][3] / S[2][2] * pp * pp;
+                double d = y[3 * idx[r] + h] - fit;
+                ss += d * d;
+            }
+            dof += (double)m - 3;
+        next:;
+        }
+    }
+    if (!(dof > 0))
+        return -1;
+    *sd = sqrt(ss / dof);
+    return 0;
+}
+
+/* The recording's drive: `drive = 12 V ...` or `drive = 50 mA ...` (its
+ * leading number and unit); 12 V when it says neither. */
+static void drive_of(mf_dataset *ds, mf_bending_options *o)
+{
+    const char *d = mf_dataset_meta_string(ds, "drive");
+    if (!d)
+        return;
+    char *end;
+    double v = strtod(d, &end);
+    while (*end == ' ')
+        end++;
+    if (!(v > 0))
+        return;
+    if (strncmp(end, "mA", 2) == 0)
+        o->drive_A = v * 1e-3;
+    else if (*end == 'A')
+        o->drive_A = v;
+    else if (*end == 'V')
+        o->drive_V = v;
+}
+
+int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actuator *geom,
+                          mf_diag_bending **out, mf_diag_model *model, mf_error *err)
+{
+    *out = NULL;
+    const char *path = mf_dataset_path(ds);
+    if (!params)
+        return mf_fail(err, MF_EINPUT, "%s: a bending recording is diagnosed against the "
+                                       "actuator model, which needs a parameter file "
+                                       "(--params)", path);
+    mf_diag_bending *b = calloc(1, sizeof *b);
+    if (!b)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    if (geom)
+        b->act = *geom;
+    else
+        mf_actuator_default(&b->act);
+    int rc = mf_materials_from_params(params, &b->act, &b->mat, err);
+    if (rc != MF_OK) {
+        mf_diag_bending_free(b);
+        return mf_error_at(err, path);
+    }
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    drive_of(ds, &o);
+    b->Th = mf_hinge_temperature(&b->mat, &b->act, &o);
+    if (!isfinite(b->Th)) {
+        mf_diag_bending_free(b);
+        return mf_fail(err, MF_EDOMAIN, "%s: the actuator model has no steady hinge "
+                                        "temperature under the recording's drive", path);
+    }
+    /* the rows, as the comparison reads them (columns, hinge sets) */
+    mf_bending_comparison *c = NULL;
+    o.hinge_T_C = b->Th;
+    rc = mf_bending_compare(&b->mat, &b->act, &o, ds, &c, err);
+    if (rc != MF_OK) {
+        mf_diag_bending_free(b);
+        return rc;
+    }
+    size_t n = c->n;
+    b->rows = n;
+    b->p_psi = malloc((n ? n : 1) * sizeof *b->p_psi);
+    b->active = malloc((n ? n : 1) * sizeof *b->active);
+    b->step = malloc((n ? n : 1) * sizeof *b->step);
+    b->t = malloc((n ? 3 * n : 1) * sizeof *b->t);
+    b->y = malloc((n ? 3 * n : 1) * sizeof *b->y);
+    if (!b->p_psi || !b->active || !b->step || !b->t || !b->y) {
+        mf_bending_comparison_free(c);
+        mf_diag_bending_free(b);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    }
+    for (size_t i = 0; i < n; i++) {
+        b->p_psi[i] = c->row[i].pressure_psi;
+        b->active[i] = c->row[i].active;
+        b->p_max = fmax(b->p_max, b->p_psi[i]);
+        int k = 0;
+        for (size_t j = 0; j < i; j++)
+            k += b->active[j] == b->active[i];
+        b->step[i] = k;
+        for (int h = 0; h < MF_HINGES; h++) {
+            if (!isfinite(c->row[i].recorded_deg[h])) {
+                long line = mf_dataset_row_line(ds, i);
+                mf_bending_comparison_free(c);
+                mf_diag_bending_free(b);
+                return mf_fail(err, MF_EINPUT, "%s:%ld: a diagnosis needs every joint "
+                                               "angle (joint1_deg .. joint%d_deg)",
+                               path, line, MF_HINGES);
+            }
+            b->t[3 * i + h] = (double)i + 0.25 * h;
+            b->y[3 * i + h] = c->row[i].recorded_deg[h];
+        }
+    }
+    mf_bending_comparison_free(c);
+    if (!(b->p_max > 0)) {
+        mf_diag_bending_free(b);
+        return mf_fail(err, MF_EINPUT, "%s: no row has a pressure above zero", path);
+    }
+    memset(model, 0, sizeof *model);
+    model->n = 3 * n;
+    model->t = b->t;
+    model->y = b->y;
+    model->unit = "deg";
+    model->t_unit = "row";
+    model->nbase = 1;
+    /* the base: the model's angles, one scale for what the parameter file
+     * and geometry do not fix (the ribbed body's share of the strain) */
+    model->base[0] = mf_lsq_par_bounded("scale", "1", 1.0, 0.05, 20);
+    model->nmech = B_COUNT;
+    model->mech = registry;
+    model->simulate = simulate;
+    model->floor = floor_of;
+    model->ctx = b;
+    *out = b;
+    return MF_OK;
+}
