@@ -8,6 +8,7 @@
 
 #include "matfit/actuator.h"
 #include "matfit/constants.h"
+#include "matfit/calibrate.h"
 #include "matfit/predict.h"
 #include "matfit/report_actuator.h"
 #include "matfit/report.h"
@@ -395,13 +396,18 @@ int cmd_predict(int argc, char **argv)
     mf_actuator_default(&a);
     mf_materials m;
     json_t *doc = NULL;
+    char applied[160] = "";
     if (mf_params_read(pc.params, &P, &err) != MF_OK ||
         (pc.geometry && mf_actuator_load(pc.geometry, &a, &err) != MF_OK) ||
-        mf_materials_from_params(P, &a, &m, &err) != MF_OK) {
+        (mf_actuator_from_params(P, &a, applied, sizeof applied),
+         mf_materials_from_params(P, &a, &m, &err)) != MF_OK) {
         mf_params_free(P);
         mf_predict_options_clear(&pc.o);
         return cli_fail(&err);
     }
+    if (applied[0])
+        fprintf(stderr, "matfit: note: the geometry as calibrated in the parameter file: %s\n",
+                applied);
     if (m.assumed[0])
         cli_msg("note: not in %s, assumed: %s", pc.params, m.assumed);
     /* the comparison is text of its own after the table, unless JSON */

@@ -22,6 +22,7 @@ COMMAND(modulus)
 COMMAND(ogden)
 COMMAND(predict)
 COMMAND(diagnose)
+COMMAND(calibrate)
 COMMAND(batch)
 COMMAND(check)
 COMMAND(export)
@@ -56,6 +57,8 @@ static const struct cli_command commands[] = {
      cmd_predict_usage},
     {"diagnose", cmd_diagnose, "locate and explain model-recording mismatch",
      cmd_diagnose_usage},
+    {"calibrate", cmd_calibrate, "the actuator's unknown constants from its recordings",
+     cmd_calibrate_usage},
     {"strd", cmd_strd, "check the fitter on NIST StRD problems",
      cmd_strd_usage},
 };

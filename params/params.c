@@ -57,6 +57,8 @@ static const struct {
     {"h", "W/(m^2*K)"},
     {"density", "kg/m^3"},
     {"conductivity", "W/(m*K)"},
+    {"actuator_hinge_width", "mm"},
+    {"actuator_body_continuity", "1"},
     {"shear_modulus", "Pa"},
     {"crystallinity", "1"},
 };

@@ -3,6 +3,7 @@
  * (DSC's Tg into the modulus's E(T)), the parameter file written once. */
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
+#include "matfit/calibrate.h"
 
 #include <assert.h>
 #include <dirent.h>
@@ -308,7 +309,8 @@ void mf_batch_files_free(mf_batch_files *f)
 
 int mf_batch_shared_kind(const char *kind)
 {
-    return strcmp(kind, "uniaxial") == 0 || strcmp(kind, "bending") == 0;
+    return strcmp(kind, "uniaxial") == 0 || strcmp(kind, "bending") == 0 ||
+           strcmp(kind, "actuator_heating") == 0;
 }
 
 size_t mf_batch_materials(const mf_batch_files *f, const char *dflt, const char **names,
@@ -757,6 +759,7 @@ static void run_params(struct run *u)
         return;
     mf_error err = {0};
     mf_actuator_default(&u->act);
+    mf_actuator_from_params(r->params, &u->act, NULL, 0); /* a calibration carried over */
     if (mf_materials_from_params(r->params, &u->act, &u->mat, &err) != MF_OK) {
         /* the model needs E and resistivity: said, not a failure of the fits */
         snprintf(r->actuator_note, sizeof r->actuator_note,

@@ -1,5 +1,6 @@
 /* The diagnosis of one recording (include/matfit/diagnosis.h): the model
  * its kind calls for, the verdict, its document, text and figure. */
+#include "matfit/calibrate.h"
 #include "matfit/diagnosis.h"
 
 #include <math.h>
@@ -82,6 +83,8 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
         mf_actuator geom;
         mf_actuator_default(&geom);
         rc = o && o->geometry ? mf_actuator_load(o->geometry, &geom, err) : MF_OK;
+        if (rc == MF_OK)
+            mf_actuator_from_params(P, &geom, NULL, 0); /* a calibration the file carries */
         if (rc == MF_OK)
             rc = mf_diag_bending_alloc(ds, P, &geom, &d->bending, &d->m, err);
         if (rc != MF_OK) {

@@ -1,5 +1,6 @@
 /* The actuator model's predictions as documents (include/matfit/predict.h):
  * the options by their CLI names, the runs, the JSON of `matfit predict`. */
+#include "matfit/calibrate.h"
 #include "matfit/predict.h"
 
 #include <math.h>
@@ -577,8 +578,10 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
     mf_materials m;
     *doc = NULL;
     mf_actuator_default(&a);
-    if ((geometry && mf_actuator_load(geometry, &a, err) != MF_OK) ||
-        mf_materials_from_params(P, &a, &m, err) != MF_OK)
+    if (geometry && mf_actuator_load(geometry, &a, err) != MF_OK)
+        return err ? err->code : MF_EINPUT;
+    mf_actuator_from_params(P, &a, NULL, 0); /* a calibration the file carries */
+    if (mf_materials_from_params(P, &a, &m, err) != MF_OK)
         return err ? err->code : MF_EINPUT;
     if (assumed && nassumed)
         snprintf(assumed, nassumed, "%s", m.assumed);

@@ -96,6 +96,15 @@ static const struct kind_spec kinds[] = {
       "joint1_deg"},
      {"joint2_deg", "joint3_deg"},
      1},
+    /* an actuator's hinge under a voltage step: the IR reading of its
+     * encapsulation and the current (docs/FORMATS.md; matfit calibrate) */
+    {"actuator_heating",
+     {"ambient_C"},
+     {"ambient_C", "hinge"},
+     {"drive=voltage"},
+     {"time_s", "voltage_V", "current_A"},
+     {"temperature_C"},
+     10},
 };
 #define NKINDS (sizeof kinds / sizeof kinds[0])
 

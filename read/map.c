@@ -74,6 +74,7 @@ static const char *const kind_cols[][8] = {
     {"bending", "pressure_psi", "pressure_kPa", "active", "joint1_deg", "joint2_deg",
      "joint3_deg", NULL},
     {"tga", "temperature_C", "time_s", NULL},
+    {"actuator_heating", "time_s", "voltage_V", "current_A", "temperature_C", NULL},
 };
 
 static void normalise(const char *s, char *o, size_t n)

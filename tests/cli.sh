@@ -95,7 +95,8 @@ fi
 # The reference batch is exactly the generator's output (never edited by hand).
 if [ -x build/gen_reference ] || make -s build/gen_reference >/dev/null 2>&1; then
     build/gen_reference "$T/gen" && ok || bad "gen_reference failed"
-    for f in datasets/cpla-ref/*.csv datasets/cpla-ref.truth.json; do
+    for f in datasets/cpla-ref/*.csv datasets/cpla-ref.truth.json datasets/concealed/*.csv \
+             datasets/concealed.truth.json datasets/actuator/*.csv datasets/actuator.truth.json; do
         g="$T/gen/${f#datasets/}"
         cmp -s "$f" "$g" && ok || bad "$f differs from the generator's output"
     done
@@ -595,6 +596,58 @@ for k in sorted(truth):
 print("bending: %d/%d single mechanisms named, %d clean" % (named, single, clean))
 assert clean >= 3 and single >= 10 and named >= 0.8 * single
 PY
+
+# matfit calibrate (#17): the actuator's unknowns from its own recordings
+# (datasets/actuator/, generated with physics the model lacks), apart from
+# prediction; the other hinge sets predicted as validation
+AT=datasets/actuator.truth.json
+expect 2 "calibrate without params" "$M" calibrate --bending datasets/actuator/bending.csv -o "$T/c.json"
+expect 2 "calibrate without recordings" "$M" calibrate --params "$T/evb/params.json" -o "$T/c.json"
+expect 2 "calibrate without -o" "$M" calibrate --params "$T/evb/params.json" --bending datasets/actuator/bending.csv
+expect 2 "calibrate --set 4" "$M" calibrate --params "$T/evb/params.json" --bending datasets/actuator/bending.csv --set 4 -o "$T/c.json"
+expect 2 "calibrate --set without bending" "$M" calibrate --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --set 1 -o "$T/c.json"
+expect 1 "calibrate a joule file as heating" "$M" calibrate --params "$T/evb/params.json" --heating "$R/joule_50mA_1.csv" -o "$T/c.json"
+has "$T/err" "joule_50mA_1.csv: test = joule; the heating calibration takes test = actuator_heating" "calibrate names the wrong kind"
+[ ! -e "$T/c.json" ] && ok || bad "a failed calibration wrote its parameter file"
+# a set the recording lacks: nothing written
+awk -F, 'NR <= 5 || $2 != 2' datasets/actuator/bending.csv > "$T/no2.csv"
+expect 1 "calibrate on an absent set" "$M" calibrate --params "$T/evb/params.json" --bending "$T/no2.csv" --set 2 -o "$T/c.json"
+has "$T/err" "hinge set 2 has fewer than 2 rows" "the absent set said"
+[ ! -e "$T/c.json" ] && ok || bad "a failed calibration wrote its parameter file"
+# the bending alone: the body's continuity recovered, the other sets better
+expect 0 "calibrate on bending set 1" "$M" calibrate --json --params "$T/evb/params.json" --bending datasets/actuator/bending.csv --set 1 -o "$T/cb.json"
+/usr/bin/python3 - "$T/out" "$AT" "$T/cb.json" <<'PY' && ok || bad "calibrate on bending: body_continuity, validation, the parameter file"
+import json, sys
+d, t, p = (json.load(open(f)) for f in sys.argv[1:])
+bc = d["calibrated"]["body_continuity"]
+assert abs(bc["value"] - t["geometry"]["body_continuity"]) < 0.1 * t["geometry"]["body_continuity"], bc
+assert bc["stderr"] > 0 and bc["quantity"] == "actuator_body_continuity"
+v = d["validation"]
+assert len(v) == 5 and all(s["rms_deg"] < s["rms_deg_default"] for s in v), v
+assert d["bending"]["calibration_set"] == "1"
+q = p["quantities"]["actuator_body_continuity"]
+assert q["value"] == bc["value"] and q["stderr"] == bc["stderr"]
+prov = json.dumps(q)
+assert "bending.csv" in prov and "sha256" in prov and "calibrated_on_hinge_set" in prov
+PY
+# heating and bending: the neck's width from the current, a warning where
+# the model lacks the recording's physics (the sheet beside the neck, the
+# IR on the encapsulation's face)
+expect 0 "calibrate on heating and bending" "$M" calibrate --json --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --bending datasets/actuator/bending.csv --set 123 -o "$T/cal.json"
+/usr/bin/python3 - "$T/out" "$AT" <<'PY' && ok || bad "calibrate on heating: the width, the warning, the validation"
+import json, sys
+d, t = (json.load(open(f)) for f in sys.argv[1:])
+w = d["calibrated"]["hinge_width_mm"]
+assert abs(w["value"] - t["geometry"]["hinge_width_mm"]) < 0.02 * t["geometry"]["hinge_width_mm"], w
+assert "conductivity" in d["calibrated"]["cpla_k"]["quantity"]
+assert d["warnings"] and "lacks physics" in d["warnings"][0]
+assert all(s["rms_deg"] < s["rms_deg_default"] for s in d["validation"])
+PY
+expect 0 "predict with the calibrated file" "$M" predict heating --params "$T/cal.json"
+has "$T/err" "calibrated in the parameter file: actuator_hinge_width" "predict says it uses the calibration"
+has "$T/out" "10x6.6" "predict's hinge is the calibrated neck"
+expect 0 "calibrate text" "$M" calibrate --params "$T/evb/params.json" --bending datasets/actuator/bending.csv -o "$T/cb2.json"
+has "$T/out" "Validation (the other hinge sets, predicted, not fitted)" "calibrate's validation in the text"
 
 # cross-test: the step's true Tg and delta cp, as the DSC would give them
 for f in $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']; print(' '.join(k for k in sorted(t) if t[k].get('cross_test')))"); do

@@ -307,8 +307,10 @@ static void test_read_head(void **s)
 static void test_kinds_table(void **s)
 {
     (void)s;
-    assert_int_equal(mf_kind_count(), 7);
+    /* the contract's seven, and the actuator's heating recording */
+    assert_int_equal(mf_kind_count(), 8);
     assert_true(mf_kind_known("joule"));
+    assert_true(mf_kind_known("actuator_heating"));
     assert_false(mf_kind_known("jouleX"));
 }
 

@@ -7,8 +7,13 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_rng.h>
 
+#include <gsl/gsl_randist.h>
+
 #include "matfit/actuator.h"
+#include "matfit/calibrate.h"
+#include "matfit/constants.h"
 #include "matfit/joule.h"
+#include "synth.h"
 
 static mf_materials mats(void)
 {
@@ -375,6 +380,104 @@ static void test_hinge_sets(void **s)
     assert_string_equal(b, "none");
 }
 
+/* A dataset from text written by fill (in memory). */
+static mf_dataset *written(void (*fill)(FILE *, void *), void *ctx)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    fill(fp, ctx);
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("cal.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+struct cal_truth {
+    mf_actuator a;
+    mf_materials m;
+    gsl_rng *r;
+};
+
+static void fill_heating(FILE *fp, void *ctx)
+{
+    struct cal_truth *t = ctx;
+    /* the bundled model's own network: no sheet node, the IR on the node */
+    synth_actuator_heating(fp, &t->a, &t->m, 12.0, 0, 1.0, 0.1, 1e-4, t->r);
+}
+
+static void fill_bending(FILE *fp, void *ctx)
+{
+    struct cal_truth *t = ctx;
+    fprintf(fp, "# test = bending\n# drive = 12 V\n"
+                "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
+    static const unsigned sets[3] = {1, 2, 7};
+    static const int names[3] = {1, 2, 123};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    o.hinge_T_C = mf_hinge_temperature(&t->m, &t->a, &o);
+    for (int s = 0; s < 3; s++)
+        for (int k = 1; k <= 6; k++) {
+            mf_bending_row row;
+            assert_int_equal(mf_bending_predict(&t->m, &t->a, &o, 4.0 * k * MF_PA_PER_PSI,
+                                                sets[s], &row, NULL),
+                             MF_OK);
+            fprintf(fp, "%d,%d", 4 * k, names[s]);
+            for (int h = 0; h < MF_HINGES; h++)
+                fprintf(fp, ",%.4f", row.joint_deg[h] + gsl_ran_gaussian(t->r, 0.2));
+            fputc('\n', fp);
+        }
+}
+
+/* matfit calibrate's fits recover what made the recordings, over random
+ * actuators, where the recordings are the bundled model's own physics (the
+ * concealed physics of datasets/actuator/ is what validation is for): the
+ * neck's width and the CPLA's conductivity from the heating within 3
+ * standard errors (or 1 %), the body's continuity from one hinge set, and
+ * the other sets then predicted to the recording's noise. */
+static void test_calibrate_recovers(void **s)
+{
+    (void)s;
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 31337);
+    for (int trial = 0; trial < 4; trial++) {
+        struct cal_truth t = {.m = mats(), .r = r};
+        mf_actuator_default(&t.a);
+        t.a.hinge_width_mm = gsl_ran_flat(r, 4, 9);
+        t.m.k_cpla = t.a.cpla_k = gsl_ran_flat(r, 0.2, 0.9);
+        t.a.body_continuity = gsl_ran_flat(r, 0.05, 0.4);
+        mf_dataset *hd = written(fill_heating, &t), *bd = written(fill_bending, &t);
+        mf_actuator a;
+        mf_actuator_default(&a);
+        mf_materials m = mats(); /* the conductivity starts at 0.3 */
+        mf_calibration c;
+        mf_error err = {0};
+        int rc = mf_calibrate(&m, 1, &a, hd, bd, 1, &c, &err);
+        if (rc != MF_OK)
+            print_error("trial %d: %s\n", trial, err.msg);
+        assert_int_equal(rc, MF_OK);
+        assert_int_equal(c.npar, 3);
+        const double truth[3] = {t.a.hinge_width_mm, t.a.cpla_k, t.a.body_continuity};
+        for (int j = 0; j < 3; j++) {
+            print_message("trial %d: %s %.4g +/- %.2g (truth %.4g)\n", trial, c.par[j].key,
+                          c.par[j].value, c.par[j].se, truth[j]);
+            assert_true(c.par[j].se > 0);
+            assert_true(fabs(c.par[j].value - truth[j]) <=
+                        fmax(3 * c.par[j].se, 0.01 * truth[j]));
+        }
+        assert_close_rel(a.hinge_width_mm, truth[0], 0.01);
+        assert_true(c.heat_rms_C < 1.5 * c.heat_noise_C);
+        assert_true(c.warn[0] == '\0'); /* the model's own physics: no lack of fit */
+        assert_int_equal(c.nval, 2);
+        for (size_t k = 0; k < c.nval; k++)
+            assert_true(c.val[k].rms_deg < 0.3); /* the 0.2 deg noise */
+        mf_dataset_free(hd);
+        mf_dataset_free(bd);
+    }
+    gsl_rng_free(r);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -386,6 +489,7 @@ int main(void)
         cmocka_unit_test(test_heating_closed_form),
         cmocka_unit_test(test_cooling_vs_thickness),
         cmocka_unit_test(test_hinge_sets),
+        cmocka_unit_test(test_calibrate_recovers),
     };
     return cmocka_run_group_tests_name("model", tests, NULL, NULL);
 }

@@ -215,6 +215,7 @@ static void gen_concealed_tma(json_t *files);
 static void gen_concealed_more(json_t *files);
 static void gen_concealed_bending(json_t *files);
 static void true_materials(mf_materials *m, const mf_actuator *a);
+static void gen_actuator(void);
 
 /* A Joule recording's sample, drive and timing drawn over wide ranges:
  * 45-90 K of steady rise, the drive off at a Tg 50-75 % of the way up,
@@ -520,6 +521,75 @@ static void gen_concealed_bending(json_t *files)
     gsl_rng_free(r);
 }
 
+/* The actuator's own recordings for `matfit calibrate` (datasets/actuator/,
+ * the truth in datasets/actuator.truth.json): the reference actuator with
+ * a neck 6.6 mm wide, a CPLA conducting 0.45 W/(m*K) and a ribbed body
+ * whose share 0.14 carries strain (the geometry's defaults: 6, 0.30, 0.1),
+ * and physics the bundled model lacks:
+ *   heating_hinge1.csv — 12 V on hinge 1 (synth_actuator_heating: the
+ *     sheet beside the neck warming as a node of its own, the IR reading
+ *     the encapsulation's face at 92 % of its rise);
+ *   bending.csv — six hinge sets at 4-24 psi: heat spreading into the
+ *     neighbours (a quarter of the rise) and a 0.4 deg sag under gravity. */
+static void gen_actuator(void)
+{
+    mf_actuator a;
+    mf_actuator_default(&a);
+    a.hinge_width_mm = 6.6;
+    a.cpla_k = 0.45;
+    a.body_continuity = 0.14;
+    mf_materials m;
+    true_materials(&m, &a);
+    m.k_cpla = a.cpla_k;
+    char sub[4200];
+    snprintf(sub, sizeof sub, "%s/actuator", outdir);
+    if (mkdir(sub, 0755) != 0 && errno != EEXIST) {
+        fprintf(stderr, "gen_reference: %s: %s\n", sub, strerror(errno));
+        exit(1);
+    }
+    gsl_rng *r = rng_for(1101);
+    FILE *fp = open_rel("actuator/heating_hinge1.csv");
+    synth_actuator_heating(fp, &a, &m, 12.0, 1, 0.92, 0.15, 2e-4, r);
+    fclose(fp);
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    double Th = mf_hinge_temperature(&m, &a, &o0), Ta = a.ambient_C;
+    fp = open_rel("actuator/bending.csv");
+    fprintf(fp, "# test = bending\n# actuator = the paper's SPA (calibration)\n"
+                "# hinges = 3\n# drive = 12 V per activated hinge\n"
+                "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
+    static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
+    static const unsigned sets[6] = {1, 2, 4, 3, 6, 7};
+    static const int names[6] = {1, 2, 3, 12, 23, 123};
+    for (int s = 0; s < 6; s++)
+        for (int k = 0; k < 7; k++) {
+            mf_bending_options o = {0, Th, 12, {0}, 1, 0};
+            for (int h = 0; h < MF_HINGES; h++) {
+                int hot = sets[s] & (1u << h);
+                int near = (h > 0 && (sets[s] & (1u << (h - 1)))) ||
+                           (h < MF_HINGES - 1 && (sets[s] & (1u << (h + 1))));
+                o.hinge_T_each[h] = hot ? Th : Ta + (near ? 0.25 * (Th - Ta) : 0);
+            }
+            mf_bending_row row;
+            mf_bending_predict(&m, &a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
+            fprintf(fp, "%g,%d", psi[k], names[s]);
+            for (int h = 0; h < MF_HINGES; h++)
+                fprintf(fp, ",%.2f", row.joint_deg[h] + 0.4 + gsl_ran_gaussian(r, 0.3));
+            fputc('\n', fp);
+        }
+    fclose(fp);
+    gsl_rng_free(r);
+    char tp[4300];
+    snprintf(tp, sizeof tp, "%s/actuator.truth.json", outdir);
+    json_t *doc = json_pack("{s:s, s:{s:f, s:f, s:f}, s:{s:f, s:f, s:f, s:f}}", "generator",
+                            "datasets/gen/generate.c", "geometry", "hinge_width_mm",
+                            a.hinge_width_mm, "cpla_k", a.cpla_k, "body_continuity",
+                            a.body_continuity, "unmodelled", "hinge_temperature_C", Th,
+                            "ir_face_fraction", 0.92, "spreading_fraction", 0.25, "sag_deg",
+                            0.4);
+    json_dump_file(doc, tp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_SORT_KEYS);
+    json_decref(doc);
+}
+
 /* The concealed TMA runs: shrinkage and indentation of printed parts, and
  * clean runs, the truth beside the other concealed recordings'. */
 static void gen_concealed_tma(json_t *files)
@@ -674,8 +744,10 @@ int main(int argc, char **argv)
     gen_tensile();
     gen_silicone();
     gen_bending();
-    if (!replicate)
+    if (!replicate) {
         gen_concealed(); /* the diagnosis's held-out set: the reference's only */
+        gen_actuator();  /* the actuator's own recordings, for matfit calibrate */
+    }
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
     json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",

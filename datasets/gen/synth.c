@@ -698,3 +698,60 @@ int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
     }
     return 0;
 }
+
+/* R of the neck at T (linear resistivity). */
+static double neck_R(const mf_materials *m, double geo, double T)
+{
+    return (m->rho.fn.value[0] + m->rho.fn.value[1] * (T - m->rho.fn.value[2])) * geo;
+}
+
+int synth_actuator_heating(FILE *fp, const mf_actuator *a, const mf_materials *m, double V,
+                           int sheet, double face_fraction, double sd_T, double sd_I,
+                           gsl_rng *rng)
+{
+    /* the network's constants from the model's own geometry */
+    mf_hinge_geom g;
+    mf_hinge_of_actuator(a, &g);
+    mf_heating_options ho = {MF_DRIVE_VOLTAGE, V, 1, 1, 1, 0};
+    mf_heating_result *hr = NULL;
+    if (mf_heating_run(m, a, &g, &ho, &hr, NULL) != MF_OK)
+        return -1;
+    double C1 = hr->C1, C2 = hr->C2, G12 = hr->G12, H2 = hr->H2, G13 = hr->H1;
+    mf_heating_result_free(hr);
+    /* the sheet beside the neck: 15 mm each side, losing through the
+     * silicone to the air */
+    double Ls = 15e-3, ts = a->sheet_thickness_mm * 1e-3, Ws = a->sheet_width_mm * 1e-3;
+    double C3 = m->density * m->c_cpla * 2 * Ls * Ws * ts, H3 = 0.3 * m->h * 2 * Ls * Ws;
+    double geo = g.L_mm / (g.W_mm * g.t_mm) * 1e3, Ta = a->ambient_C;
+    fprintf(fp, "# test = actuator_heating\n# actuator = the paper's SPA\n"
+                "# hinge = 1\n# ambient_C = %.2f\n# drive = voltage\n"
+                "time_s,voltage_V,current_A,temperature_C\n", Ta);
+    double y[3] = {Ta, Ta, Ta}, dt = 0.5;
+    for (int k = 0; k <= 800; k++) {
+        double time = k * dt, v = time >= 10 && time < 250 ? V : 0.0;
+        double I = v / neck_R(m, geo, y[0]);
+        double face = Ta + face_fraction * (y[1] - Ta);
+        fprintf(fp, "%.1f,%.3f,%.6f,%.3f\n", time, v, I + gsl_ran_gaussian(rng, sd_I),
+                face + gsl_ran_gaussian(rng, sd_T));
+        const int sub = 50;
+        double h = dt / sub;
+        for (int s = 0; s < sub; s++) {
+            double kk[4][3], yt[3] = {y[0], y[1], y[2]};
+            for (int st = 0; st < 4; st++) {
+                double P = v * v / neck_R(m, geo, yt[0]);
+                /* the neck's conduction into the sheet node, or (the
+                 * model's own) into a sink at ambient */
+                double sink = sheet ? yt[2] : Ta;
+                kk[st][0] = (P - G12 * (yt[0] - yt[1]) - G13 * (yt[0] - sink)) / C1;
+                kk[st][1] = (G12 * (yt[0] - yt[1]) - H2 * (yt[1] - Ta)) / C2;
+                kk[st][2] = sheet ? (G13 * (yt[0] - yt[2]) - H3 * (yt[2] - Ta)) / C3 : 0;
+                double f = st < 2 ? 0.5 : 1.0;
+                for (int q = 0; q < 3; q++)
+                    yt[q] = y[q] + f * h * kk[st][q];
+            }
+            for (int q = 0; q < 3; q++)
+                y[q] += h / 6 * (kk[0][q] + 2 * kk[1][q] + 2 * kk[2][q] + kk[3][q]);
+        }
+    }
+    return 0;
+}

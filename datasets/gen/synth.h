@@ -179,4 +179,18 @@ struct synth_concealed {
 int synth_concealed(FILE *fp, const struct synth_concealed *p, gsl_rng *rng,
                     double *param, double *param2);
 
+/* ---- an actuator's hinge heating (matfit calibrate) ------------------ */
+#include "matfit/actuator.h"
+/* Writes an `actuator_heating` recording of hinge 1 of actuator a on
+ * materials m: V volts from 10 s to 250 s, 400 s in 0.5 s steps; with
+ * sheet, physics the bundled model lacks: the neck's conduction warms the
+ * sheet beside it (a third node of its own heat capacity losing to the
+ * air through the silicone) instead of a sink at ambient; the IR reads
+ * the encapsulation's face, face_fraction of the silicone node's rise
+ * (1: the node itself); noise sd_T (degC) and sd_I (A).  Without sheet
+ * and with face_fraction 1 it is the bundled model's own network. */
+int synth_actuator_heating(FILE *fp, const mf_actuator *a, const mf_materials *m, double V,
+                           int sheet, double face_fraction, double sd_T, double sd_I,
+                           gsl_rng *rng);
+
 #endif

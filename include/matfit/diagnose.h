@@ -33,6 +33,7 @@
 #include "matfit/dataset.h"
 #include "matfit/joule.h"
 #include "matfit/lsq.h"
+#include "matfit/noise.h" /* mf_noise_ar1: the floor */
 #include "matfit/params.h"
 
 #define MF_DIAG_MAXP 8     /* base parameters */
@@ -196,8 +197,6 @@ int mf_diagnose(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result
 /* Frees a result of mf_diagnose; NULL is allowed. */
 void mf_diag_result_free(mf_diag_result *r);
 
-/* The noise floor of y alone: AR(1) φ and the noise sd (see above). */
-void mf_noise_ar1(const double *y, size_t n, double *sd, double *phi);
 
 /* The empirical block of r (diagnose/empirical.c): fills r->empirical
  * (its model malloc'd, freed with r); MF_ENOMEM, or MF_OK with ok 0 when

@@ -17,6 +17,7 @@ from .params import Param, ParamSet, load_params
 from .fits import FitResult, fit, dsc, tma, modulus, ogden, resistivity, joule
 from .batch import Batch, batch
 from .diagnose import Diagnosis, diagnose
+from .calibrate import Calibration, calibrate
 from . import predict
 
 __version__ = _lib.lib.mf_version().decode()
@@ -24,4 +25,4 @@ __version__ = _lib.lib.mf_version().decode()
 __all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Dataset",
            "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
            "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
-           "diagnose", "predict", "__version__"]
+           "diagnose", "Calibration", "calibrate", "predict", "__version__"]

@@ -125,6 +125,8 @@ for _n, _r, _a in [
     ("mf_predict_set", I, [P, S, S, E]),
     ("mf_predict_params_json", I, [P, S, P, P, ctypes.POINTER(P), ctypes.c_char_p, Z, E]),
     # diagnosis
+    ("mf_calibrate_params", I, [P, S, P, P, S, ctypes.POINTER(P), ctypes.POINTER(P),
+                                ctypes.POINTER(P), E]),
     ("mf_diag_options_alloc", P, []),
     ("mf_diag_options_free", None, [P]),
     ("mf_diag_options_set", I, [P, S, S, E]),

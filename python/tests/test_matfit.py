@@ -385,3 +385,24 @@ def test_real_exports(real):
     assert got == cli_json("resistivity", "--kind", "resistance", "--map", "resistance_ohm=val4",
                            "--map", "temperature_C=dut_temp", "--meta", "length_mm=1", "--meta",
                            "width_mm=1", "--meta", "thickness_mm=1", tcr)
+
+
+def test_calibrate_equals_cli(batch_params, tmp_path):
+    """matfit.calibrate: the document, the text and the new parameter file
+    are the CLI's; a bad set is an InputError."""
+    act = os.path.join(REF, os.pardir, "actuator")
+    heat, bend = os.path.join(act, "heating_hinge1.csv"), os.path.join(act, "bending.csv")
+    c = matfit.calibrate(batch_params, heating=heat, bending=bend, set="1")
+    out = tmp_path / "cli.json"
+    want = cli_json("calibrate", "--params", batch_params, "--heating", heat, "--bending", bend,
+                    "--set", "1", "-o", str(out))
+    want.pop("params_path")
+    assert c.to_dict() == want
+    assert set(c.calibrated) == {"hinge_width_mm", "cpla_k", "body_continuity"}
+    assert all(v["rms_deg"] < v["rms_deg_default"] for v in c.validation)
+    c.save(tmp_path / "py.json")
+    assert open(tmp_path / "py.json", "rb").read() == open(out, "rb").read()
+    assert c.params["actuator_hinge_width"].value == c.calibrated["hinge_width_mm"]["value"]
+    assert "Validation" in c.report()
+    with pytest.raises(matfit.InputError, match="hinge set"):
+        matfit.calibrate(batch_params, bending=bend, set="9")
