@@ -30,7 +30,8 @@ const char cmd_batch_usage[] =
     "  --material M          (default: the files' 'material', else CPLA)\n"
     "  --batch B             (default: the folder's name)\n"
     "  --filler-fraction F   for the DSC crystallinity (default 0.2, CPLA)\n"
-    "  --no-report           skip figures and HTML\n"
+    "  --no-report           skip figures and HTML (and the actuator model's\n"
+    "                        95 % intervals, which only the figures' bands use)\n"
     "  --params-only         reading, every fit and the parameter file (with\n"
     "                        each fit's text report) and nothing else: no\n"
     "                        JSON reports, actuator model, diagnosis, figures\n"
@@ -137,6 +138,9 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     o.json = !bo->params_only;
     o.diagnose = o.actuator = !bo->params_only;
     o.detection_limits = bo->limits;
+    /* the predictions' intervals are for the report's bands: --no-report
+     * keeps its time */
+    o.intervals = !bo->no_report;
     int total = bo->no_report ? 1 : 2, step = 0;
     progress(++step, total, bo->params_only ? "fits and parameter file"
                                             : "fits, parameter file, diagnosis, actuator model");

@@ -8,6 +8,7 @@
 
 #include "matfit/actuator.h"
 #include "matfit/constants.h"
+#include "matfit/atomic.h"
 #include "matfit/calibrate.h"
 #include "matfit/predict.h"
 #include "matfit/report_actuator.h"
@@ -54,6 +55,9 @@ const char cmd_predict_usage[] =
     "  --uncertainty linear|mc|none  linearisation (default), Monte Carlo, none\n"
     "  --draws N --seed S            Monte Carlo draws (1000) and seed (1)\n"
     "Common: --params FILE (required), --geometry FILE, --csv, --json,\n"
+    "--figure FILE.svg (heating, transient: the history; bending: joint 1\n"
+    "against the pressure per hinge set with its 95 % band; written\n"
+    "atomically, as a self-contained SVG),\n"
     "  -o FILE, -h.\n"
     "An option the model does not use is refused (exit 2), as are options\n"
     "that contradict each other; --voltage and --current heat the hinges of\n"
@@ -63,7 +67,7 @@ const char cmd_predict_usage[] =
 
 struct predict_cli {
     mf_predict_options o;      /* the library's, set by its option names */
-    const char *params, *geometry;
+    const char *params, *geometry, *figure;
     int csv;
     const struct option *longopts;
 };
@@ -75,6 +79,7 @@ static int popt(int opt, const char *arg, void *ctx)
     case 'P': c->params = arg; return CLI_OK;
     case 'G': c->geometry = arg; return CLI_OK;
     case 'c': c->csv = 1; return CLI_OK;
+    case 'F': c->figure = arg; return CLI_OK;
     default:
         for (const struct option *o = c->longopts; o->name; o++)
             if (o->val == opt) {
@@ -334,6 +339,25 @@ static int compare_text(const mf_predict_options *o, const mf_materials *m,
     return CLI_OK;
 }
 
+/* --figure FILE: the prediction's figure as SVG, atomically. */
+static int write_figure(const json_t *doc, const struct predict_cli *pc)
+{
+    static const char *const what[] = {"heating", "bending", "lock", "transient"};
+    json_t *f = pc->o.sweep ? NULL : mf_predict_figure(doc, what[pc->o.what]);
+    if (!f)
+        return cli_usage("predict", "--figure: %s has no figure (heating, bending and "
+                         "transient have)", pc->o.sweep ? "a sweep" : what[pc->o.what]);
+    mf_error err = {0};
+    mf_atomic at;
+    int rc = mf_atomic_open(&at, pc->figure, &err);
+    if (rc == MF_OK) {
+        mf_svg_figure(at.fp, f);
+        rc = mf_atomic_commit(&at, &err);
+    }
+    json_decref(f);
+    return rc == MF_OK ? CLI_OK : cli_fail(&err);
+}
+
 int cmd_predict(int argc, char **argv)
 {
     if (argc < 2 || argv[1][0] == '-') {
@@ -348,6 +372,7 @@ int cmd_predict(int argc, char **argv)
         {"geometry", required_argument, NULL, 'G'},
         {"compare", required_argument, NULL, 'C'},
         {"csv", no_argument, NULL, 'c'},
+        {"figure", required_argument, NULL, 'F'},
         {"voltage", required_argument, NULL, 'V'},
         {"current", required_argument, NULL, 'I'},
         {"on", required_argument, NULL, 'n'},
@@ -426,6 +451,8 @@ int cmd_predict(int argc, char **argv)
     json_array_foreach(json_object_get(doc, "warnings"), wi, wv)
         cli_msg("%s: %s", json_string_value(json_object_get(wv, "severity")),
                 json_string_value(json_object_get(wv, "message")));
+    if (rc == CLI_OK && pc.figure)
+        rc = write_figure(doc, &pc);
     struct cli_out out;
     if (rc == CLI_OK && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
         if (c.json)

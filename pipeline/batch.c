@@ -348,6 +348,7 @@ void mf_batch_options_default(mf_batch_options *o)
     o->json = 1;
     o->diagnose = 1;
     o->actuator = 1;
+    o->intervals = 1;
 }
 
 struct run {
@@ -607,8 +608,12 @@ static void run_actuator(struct run *u, int type)
         if ((rc = mf_predict_options_init(&po, what[k], &err)) == MF_OK &&
             (type != U_BENDING || (rc = mf_predict_set(&po, "active", "none,1,2,3,123",
                                                        &err)) == MF_OK) &&
-            (rc = mf_predict_json(m, a, &po, u->o->read, &doc, &err)) == MF_OK)
+            (rc = mf_predict_json(m, a, &po, u->o->read, &doc, &err)) == MF_OK &&
+            (!u->o->intervals ||
+             (rc = mf_predict_intervals(u->r->params, m, a, &po, doc, &err)) == MF_OK))
             rc = write_json(path, doc, &err);
+        else
+            json_decref(doc);
         mf_predict_options_clear(&po);
     } else {
         /* the first bending recording of the run */

@@ -21,7 +21,7 @@ void mf_batch_options_free(mf_batch_options *o) { free(o); }
 
 #define BATCH_OPTIONS                                                                      \
     "out material batch only default-material filler-fraction threads reports json "      \
-    "diagnose detection-limits actuator"
+    "diagnose detection-limits intervals actuator"
 
 int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
                          mf_error *err)
@@ -50,8 +50,9 @@ int mf_batch_options_set(mf_batch_options *o, const char *name, const char *valu
         return MF_OK;
     }
     static const char *const flags[] = {"reports", "json", "diagnose", "detection-limits",
-                                        "actuator"};
-    int *fslot[] = {&o->reports, &o->json, &o->diagnose, &o->detection_limits, &o->actuator};
+                                        "intervals", "actuator"};
+    int *fslot[] = {&o->reports, &o->json, &o->diagnose, &o->detection_limits, &o->intervals,
+                    &o->actuator};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++)
         if (strcmp(name, flags[i]) == 0) {
             w = 1;

@@ -26,9 +26,12 @@
 #include "matfit/modulus.h"
 #include "matfit/params.h"
 #include "matfit/tma.h"
+#include "matfit/report.h"
+#include "matfit/predict.h"
 
 struct fig {
     char name[64], title[160];
+    int own; /* drawn here (mf_svg_figure), not by a gnuplot script */
 };
 
 struct ctx {
@@ -88,18 +91,26 @@ static json_t *load(const struct ctx *c, const char *name)
 
 /* Starts a figure's script: SVG, the title, and a residual pane where
  * asked (data and fit above, residuals below). */
-static FILE *script(struct ctx *c, const char *name, const char *title)
+/* Room for one more figure; 0 when out of memory (said by c->nomem). */
+static int room(struct ctx *c)
 {
     if (c->nfig == c->figcap) {
         int cap = c->figcap ? 2 * c->figcap : 16;
         struct fig *f = realloc(c->figs, (size_t)cap * sizeof *f);
         if (!f) {
             c->nomem = 1;
-            return NULL;
+            return 0;
         }
         c->figs = f;
         c->figcap = cap;
     }
+    return 1;
+}
+
+static FILE *script(struct ctx *c, const char *name, const char *title)
+{
+    if (!room(c))
+        return NULL;
     FILE *gp = fopen_in(c->figdir, name, "w");
     if (!gp)
         return NULL;
@@ -114,6 +125,7 @@ static FILE *script(struct ctx *c, const char *name, const char *title)
             title, name, name, base, base, title);
     snprintf(c->figs[c->nfig].name, sizeof c->figs[0].name, "%s", base);
     snprintf(c->figs[c->nfig].title, sizeof c->figs[0].title, "%s", title);
+    c->figs[c->nfig].own = 0;
     c->nfig++;
     return gp;
 }
@@ -618,6 +630,29 @@ static void fig_bending(struct ctx *c)
     json_decref(j);
 }
 
+/* The joints against the pressure with their 95 % bands (the
+ * prediction's own figure, pipeline/predict_figure.c), from
+ * OUT/bending.json as the batch wrote it with its intervals. */
+static void fig_bending_joints(struct ctx *c)
+{
+    json_t *j = load(c, "bending.json");
+    json_t *f = j ? mf_predict_figure(j, "bending") : NULL;
+    json_decref(j);
+    if (!f)
+        return;
+    FILE *o = room(c) ? fopen_in(c->figdir, "bending_joints.svg", "w") : NULL;
+    if (o) {
+        mf_svg_figure(o, f);
+        fclose(o);
+        struct fig *g = &c->figs[c->nfig++];
+        snprintf(g->name, sizeof g->name, "bending_joints");
+        snprintf(g->title, sizeof g->title, "Actuator: joint 1 against the pressure, with its "
+                                            "95 %% band");
+        g->own = 1;
+    }
+    json_decref(f);
+}
+
 static void html_escape(FILE *o, const char *s)
 {
     for (; *s; s++)
@@ -664,7 +699,10 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     fig_ogden(&c);
     fig_joule(&c);
     fig_bending(&c);
+    fig_bending_joints(&c);
     for (int k = 0; k < c.nfig; k++) {
+        if (c.figs[k].own)
+            continue; /* drawn already */
         char cmd[4600];
         snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s.gp' 2>>gnuplot.log", c.figdir,
                  c.figs[k].name);
@@ -793,6 +831,7 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         char txt[96];
         /* the tensile curves precede the modulus figure, whose report follows it */
         const char *rep = strcmp(c.figs[k].name, "bending") == 0 ||
+                                  strcmp(c.figs[k].name, "bending_joints") == 0 ||
                                   strcmp(c.figs[k].name, "tensile") == 0
                               ? NULL
                               : c.figs[k].name;
@@ -804,7 +843,7 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         }
     }
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
-               "figures/.</p></body></html>\n");
+               "figures/ (the joints' bands by matfit itself).</p></body></html>\n");
     free(c.figs);
     return mf_atomic_commit(&a, err);
 }

@@ -597,6 +597,17 @@ print("bending: %d/%d single mechanisms named, %d clean" % (named, single, clean
 assert clean >= 3 and single >= 10 and named >= 0.8 * single
 PY
 
+# predict --figure: the prediction's own figure as SVG (atomically); lock
+# has none
+expect 0 "predict transient --figure" "$M" predict transient --params "$T/evb/params.json" --figure "$T/tr.svg"
+grep -q "The protocol in time" "$T/tr.svg" && grep -q "<polyline" "$T/tr.svg" && ok || bad "the transient figure"
+expect 0 "predict bending --figure" "$M" predict bending --params "$T/evb/params.json" --active 1,123 --figure "$T/bd.svg"
+[ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/bd.svg")" -eq 2 ] && ok || bad "the bending figure's two bands"
+expect 0 "predict heating --figure" "$M" predict heating --params "$T/evb/params.json" --figure "$T/ht.svg"
+grep -q "Hinge heating and cooling" "$T/ht.svg" && ok || bad "the heating figure"
+expect 2 "predict lock --figure" "$M" predict lock --params "$T/evb/params.json" --figure "$T/lk.svg"
+[ ! -e "$T/lk.svg" ] && ok || bad "predict lock --figure wrote a file"
+
 # matfit calibrate (#17): the actuator's unknowns from its own recordings
 # (datasets/actuator/, generated with physics the model lacks), apart from
 # prediction; the other hinge sets predicted as validation
@@ -687,7 +698,11 @@ for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": 
     case "$q" in quantities|provenance|function|parameters|settings|metadata|details|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"
 done
-grep -c "<svg" "$T/batch/report.html" | grep -q '^9$' && ok || bad "report does not inline 9 figures"
+grep -c "<svg" "$T/batch/report.html" | grep -q '^10$' && ok || bad "report does not inline 10 figures"
+# the joints with their 95 % bands, drawn by matfit from the intervals the
+# batch computed for the report (--no-report skips them)
+grep -q "fill-opacity='0.2'" "$T/batch/figures/bending_joints.svg" && ok || bad "the bending figure has no band"
+grep -q '"joint_deg_ci95"' "$T/batch/bending.json" && ok || bad "the batch's bending.json lacks the intervals"
 # every fit's figure has its residual pane below
 for f in tma resistivity tensile modulus ogden joule diagnose; do
     grep -q "set multiplot layout 2,1" "$T/batch/figures/$f.gp" && ok || bad "$f figure has no residual pane"

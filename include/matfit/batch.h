@@ -76,6 +76,8 @@ typedef struct mf_batch_options {
     int threads;          /* workers for the independent fits (1 or 2; 0: 2) */
     int diagnose;         /* the diagnosis of every Joule recording (1) */
     int detection_limits; /* each diagnosis with its detection limits (0) */
+    int intervals;        /* the actuator model's outputs with their 95 %
+                           * intervals (1; the report's bands) */
     int actuator;         /* the actuator model on the new parameters (1):
                            * OUT/heating.json, bending.json, lock.json and,
                            * with a bending recording, bending_compare.txt */
@@ -151,8 +153,8 @@ void mf_batch_options_free(mf_batch_options *o);
 /* Sets an option by name: "out", "material", "batch", "only",
  * "default-material" (the strings are the caller's, read by mf_batch_run,
  * not copied), "filler-fraction", "threads" (0, 1 or 2), and the flags
- * "reports", "json", "diagnose", "detection-limits", "actuator" ("0" or
- * "1").  MF_EINVAL with
+ * "reports", "json", "diagnose", "detection-limits", "intervals",
+ * "actuator" ("0" or "1").  MF_EINVAL with
  * err naming the option. */
 int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
                          mf_error *err);

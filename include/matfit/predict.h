@@ -110,4 +110,15 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
                            const mf_predict_options *o, const mf_read_opts *ro,
                            json_t **doc, char *assumed, size_t nassumed, mf_error *err);
 
+/* A prediction's figure (pipeline/predict_figure.c) from its document
+ * (mf_predict_json's, with intervals where computed): heating and
+ * transient, the history (temperatures, the joints; the current or the
+ * hinge below); bending, joint 1 against the pressure per hinge set with
+ * its 95 % band where the rows carry one.  A new reference; NULL for a
+ * prediction without one (lock, a sweep) or when out of memory. */
+json_t *mf_predict_figure(const json_t *doc, const char *what);
+/* The same from the document's JSON text, as JSON text (mf_free); NULL
+ * as above or for text that is not JSON. */
+char *mf_predict_figure_text(const char *doc_json, const char *what);
+
 #endif

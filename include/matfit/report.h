@@ -27,4 +27,9 @@ void mf_report_warnings(FILE *out, const mf_warnings *w);
  * reference). */
 json_t *mf_report_warnings_json(const mf_warnings *w);
 
+/* Writes a figure document (pipeline/figure.c's shape: title, x and y
+ * labels, series of lines, points and bands {x, y, y2}, a residual pane)
+ * to o as a self-contained SVG (reports/svg.c); nothing is allocated. */
+void mf_svg_figure(FILE *o, const json_t *fig);
+
 #endif

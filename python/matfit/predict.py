@@ -1,6 +1,7 @@
 """The bundled actuator model on a parameter file: heating, bending and
 locking, with the options of `matfit predict` and arrays out."""
 import ctypes
+import json
 import os
 
 import numpy as np
@@ -31,26 +32,12 @@ class Prediction(Document):
         return "<matfit.Prediction %s: %s>" % (self.what, ", ".join(self._doc))
 
     def figure(self):
-        """The prediction's history as a figure document (heating: the
-        hinge, the silicone over it and the current; transient: the joints
-        and the hinge), or None where it has none (bending, lock, sweep)."""
-        d = self._doc
-        if "time_s" not in d:
-            return None
-        t = d["time_s"]
-        if self.what == "transient":
-            series = [{"name": "joint %d (deg)" % j, "kind": "line", "x": t,
-                       "y": d["joint%d_deg" % j]} for j in (1, 2, 3)]
-            res = [{"name": "hinge (degC)", "kind": "points", "x": t, "y": d["hinge_C"]}]
-            return {"title": "The protocol in time: joints under the pressure, then released",
-                    "x": {"label": "time (s)"}, "y": {"label": "joint angle (deg)", "log": False},
-                    "series": series, "residual": {"label": "hinge (degC)", "series": res}}
-        series = [{"name": "hinge", "kind": "line", "x": t, "y": d["temperature_C"]},
-                  {"name": "silicone over it", "kind": "line", "x": t, "y": d["silicone_C"]}]
-        res = [{"name": "current (A)", "kind": "points", "x": t, "y": d["current_A"]}]
-        return {"title": "Hinge heating and cooling (steady %.1f degC)" % d["steady_C"],
-                "x": {"label": "time (s)"}, "y": {"label": "temperature (degC)", "log": False},
-                "series": series, "residual": {"label": "current (A)", "series": res}}
+        """The library's figure of the prediction (mf_predict_figure): the
+        history of a heating run or of the protocol in time, or joint 1
+        against the pressure per hinge set with its 95 % band; None for a
+        prediction without one (lock, a sweep)."""
+        p = lib.mf_predict_figure_text(json.dumps(self._doc).encode(), self.what.encode())
+        return json.loads(_lib.take_text(p)) if p else None
 
     def _repr_html_(self):
         from . import svg
@@ -97,24 +84,6 @@ class Bending(Prediction):
     @property
     def tip_angle_deg(self):
         return self._col("tip_angle_deg")
-
-    def figure(self):
-        """Joint 1 against the pressure for each hinge set, with its 95 %
-        band (the interval's two edges as dashed lines) where the rows carry
-        one."""
-        series = []
-        for act in dict.fromkeys(r["active"] for r in self.rows):
-            rows = [r for r in self.rows if r["active"] == act]
-            x = [r["pressure_psi"] for r in rows]
-            series.append({"name": "joint 1, hinges %s" % act, "kind": "line", "x": x,
-                           "y": [r["joint_deg"][0] for r in rows]})
-            ci = [r.get("joint_deg_ci95") for r in rows]
-            if all(c and c[0] for c in ci):
-                series.append({"name": "  95 % band", "kind": "band", "x": x,
-                               "y": [c[0][0] for c in ci], "y2": [c[0][1] for c in ci]})
-        return {"title": "Bending: joint 1 against the pressure",
-                "x": {"label": "pressure (psi)"}, "y": {"label": "joint 1 (deg)", "log": False},
-                "series": series, "residual": {"label": "", "series": []}}
 
 
 def _set(o, key, value, err):

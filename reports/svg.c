@@ -1,0 +1,236 @@
+/* A figure document (the mf_fig_* shape of pipeline/figure.c: title, x and
+ * y labels, series of lines, points and bands, a residual pane) as a
+ * self-contained SVG: for the CLI and the report where gnuplot is not
+ * wanted (include/matfit/report.h). */
+#include <math.h>
+#include <string.h>
+
+#include "matfit/report.h"
+
+#define W 760.0
+#define H_MAIN 380.0
+#define H_RES 130.0
+#define L_MARGIN 70.0
+#define R_MARGIN 200.0  /* the legend */
+#define T_MARGIN 40.0
+#define GAP 45.0
+
+static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                     "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+#define NCOLOUR (sizeof colour / sizeof colour[0])
+
+static void esc(FILE *o, const char *s)
+{
+    for (; s && *s; s++)
+        switch (*s) {
+        case '<': fputs("&lt;", o); break;
+        case '>': fputs("&gt;", o); break;
+        case '&': fputs("&amp;", o); break;
+        case '"': fputs("&quot;", o); break;
+        default: fputc(*s, o);
+        }
+}
+
+struct range {
+    double lo, hi;
+};
+
+static void extend(struct range *r, const json_t *a)
+{
+    size_t i;
+    json_t *v;
+    json_array_foreach(a, i, v)
+    {
+        double d = json_number_value(v);
+        if (json_is_number(v) && isfinite(d)) {
+            r->lo = fmin(r->lo, d);
+            r->hi = fmax(r->hi, d);
+        }
+    }
+}
+
+/* A tick step of 1, 2 or 5 × 10^k giving about 5 ticks over r. */
+static double tick_step(struct range r)
+{
+    double span = r.hi - r.lo, raw = span / 5, p = pow(10, floor(log10(raw)));
+    double m = raw / p;
+    return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+}
+
+static void pad(struct range *r)
+{
+    if (!(r->hi > r->lo)) {
+        double c = isfinite(r->lo) ? r->lo : 0;
+        r->lo = c - 1;
+        r->hi = c + 1;
+    }
+    double s = tick_step(*r);
+    r->lo = floor(r->lo / s) * s;
+    r->hi = ceil(r->hi / s) * s;
+}
+
+struct pane {
+    double x0, y0, w, h;
+    struct range xr, yr;
+};
+
+static double px(const struct pane *p, double x)
+{
+    return p->x0 + (x - p->xr.lo) / (p->xr.hi - p->xr.lo) * p->w;
+}
+
+static double py(const struct pane *p, double y)
+{
+    return p->y0 + p->h - (y - p->yr.lo) / (p->yr.hi - p->yr.lo) * p->h;
+}
+
+static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *ylabel)
+{
+    fprintf(o, "<rect x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='none' "
+               "stroke='#333'/>\n",
+            p->x0, p->y0, p->w, p->h);
+    double sx = tick_step(p->xr), sy = tick_step(p->yr);
+    for (double x = p->xr.lo; x <= p->xr.hi + 1e-9 * sx; x += sx)
+        fprintf(o, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ddd'/>"
+                   "<text x='%.1f' y='%.1f' font-size='11' text-anchor='middle'>%g</text>\n",
+                px(p, x), p->y0, px(p, x), p->y0 + p->h, px(p, x), p->y0 + p->h + 14,
+                fabs(x) < 1e-12 * sx ? 0.0 : x);
+    for (double y = p->yr.lo; y <= p->yr.hi + 1e-9 * sy; y += sy)
+        fprintf(o, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ddd'/>"
+                   "<text x='%.1f' y='%.1f' font-size='11' text-anchor='end'>%g</text>\n",
+                p->x0, py(p, y), p->x0 + p->w, py(p, y), p->x0 - 5, py(p, y) + 4,
+                fabs(y) < 1e-12 * sy ? 0.0 : y);
+    fprintf(o, "<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle'>", p->x0 + p->w / 2,
+            p->y0 + p->h + 32);
+    esc(o, xlabel);
+    fprintf(o, "</text>\n<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle' "
+               "transform='rotate(-90 %.1f %.1f)'>",
+            p->x0 - 50, p->y0 + p->h / 2, p->x0 - 50, p->y0 + p->h / 2);
+    esc(o, ylabel);
+    fputs("</text>\n", o);
+}
+
+/* One series: a line (broken at a missing value), points, or a band
+ * between y and y2. */
+static void series(FILE *o, const struct pane *p, const json_t *s, const char *c)
+{
+    const char *kind = json_string_value(json_object_get(s, "kind"));
+    const json_t *x = json_object_get(s, "x"), *y = json_object_get(s, "y");
+    size_t n = json_array_size(x) < json_array_size(y) ? json_array_size(x)
+                                                      : json_array_size(y);
+    if (kind && strcmp(kind, "band") == 0) {
+        const json_t *y2 = json_object_get(s, "y2");
+        if (json_array_size(y2) < n)
+            return;
+        fprintf(o, "<polygon fill='%s' fill-opacity='0.2' stroke='none' points='", c);
+        for (size_t i = 0; i < n; i++)
+            fprintf(o, "%.1f,%.1f ", px(p, json_number_value(json_array_get(x, i))),
+                    py(p, json_number_value(json_array_get(y, i))));
+        for (size_t i = n; i-- > 0;)
+            fprintf(o, "%.1f,%.1f ", px(p, json_number_value(json_array_get(x, i))),
+                    py(p, json_number_value(json_array_get(y2, i))));
+        fputs("'/>\n", o);
+        return;
+    }
+    int points = kind && strcmp(kind, "points") == 0, open = 0;
+    for (size_t i = 0; i < n; i++) {
+        const json_t *xv = json_array_get(x, i), *yv = json_array_get(y, i);
+        int ok = json_is_number(xv) && json_is_number(yv);
+        double X = px(p, json_number_value(xv)), Y = py(p, json_number_value(yv));
+        if (points) {
+            if (ok)
+                fprintf(o, "<circle cx='%.1f' cy='%.1f' r='1.6' fill='%s'/>\n", X, Y, c);
+            continue;
+        }
+        if (!ok) {
+            if (open)
+                fputs("'/>\n", o);
+            open = 0;
+            continue;
+        }
+        if (!open)
+            fprintf(o, "<polyline fill='none' stroke='%s' stroke-width='1.6' points='", c);
+        fprintf(o, "%.1f,%.1f ", X, Y);
+        open = 1;
+    }
+    if (open)
+        fputs("'/>\n", o);
+}
+
+/* A series' colour: its own, or for a band its line's (the series before
+ * it). */
+static size_t colour_of(const json_t *all, size_t i)
+{
+    size_t c = 0;
+    for (size_t k = 0; k <= i; k++) {
+        const char *kind = json_string_value(json_object_get(json_array_get(all, k), "kind"));
+        int band = kind && strcmp(kind, "band") == 0;
+        if (k == i)
+            return band && c ? c - 1 : c;
+        c += !band;
+    }
+    return c;
+}
+
+static void legend(FILE *o, const json_t *all, double x, double y)
+{
+    size_t i;
+    json_t *s;
+    json_array_foreach(all, i, s)
+    {
+        const char *kind = json_string_value(json_object_get(s, "kind"));
+        const char *c = colour[colour_of(all, i) % NCOLOUR];
+        if (kind && strcmp(kind, "band") == 0)
+            fprintf(o, "<rect x='%.1f' y='%.1f' width='18' height='8' fill='%s' "
+                       "fill-opacity='0.2'/>",
+                    x, y + 16 * (double)i - 7, c);
+        else
+            fprintf(o, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='%s' "
+                       "stroke-width='2'/>",
+                    x, y + 16 * (double)i - 3, x + 18, y + 16 * (double)i - 3, c);
+        fprintf(o, "<text x='%.1f' y='%.1f' font-size='11'>", x + 24, y + 16 * (double)i);
+        esc(o, json_string_value(json_object_get(s, "name")));
+        fputs("</text>\n", o);
+    }
+}
+
+void mf_svg_figure(FILE *o, const json_t *fig)
+{
+    const json_t *all = json_object_get(fig, "series");
+    const json_t *res = json_object_get(fig, "residual");
+    const json_t *rs = json_object_get(res, "series");
+    int has_res = json_array_size(rs) > 0;
+    struct pane main = {L_MARGIN, T_MARGIN, W - L_MARGIN - R_MARGIN, H_MAIN - T_MARGIN - GAP,
+                        {HUGE_VAL, -HUGE_VAL}, {HUGE_VAL, -HUGE_VAL}};
+    size_t i;
+    json_t *s;
+    json_array_foreach(all, i, s)
+    {
+        extend(&main.xr, json_object_get(s, "x"));
+        extend(&main.yr, json_object_get(s, "y"));
+        extend(&main.yr, json_object_get(s, "y2"));
+    }
+    pad(&main.xr);
+    pad(&main.yr);
+    double height = H_MAIN + (has_res ? H_RES : 0);
+    fprintf(o, "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' "
+               "viewBox='0 0 %.0f %.0f' font-family='sans-serif'>\n"
+               "<rect width='100%%' height='100%%' fill='white'/>\n"
+               "<text x='%.1f' y='22' font-size='14' text-anchor='middle'>",
+            W, height, W, height, W / 2);
+    esc(o, json_string_value(json_object_get(fig, "title")));
+    fputs("</text>\n", o);
+    axes(o, &main, json_string_value(json_object_get(json_object_get(fig, "x"), "label")),
+         json_string_value(json_object_get(json_object_get(fig, "y"), "label")));
+    json_array_foreach(all, i, s) series(o, &main, s, colour[colour_of(all, i) % NCOLOUR]);
+    legend(o, all, W - R_MARGIN + 15, T_MARGIN + 10);
+    if (has_res) {
+        struct pane rp = {L_MARGIN, H_MAIN, main.w, H_RES - GAP, main.xr,
+                          {HUGE_VAL, -HUGE_VAL}};
+        json_array_foreach(rs, i, s) extend(&rp.yr, json_object_get(s, "y"));
+        pad(&rp.yr);
+        axes(o, &rp, "", json_string_value(json_object_get(res, "label")));
+        json_array_foreach(rs, i, s) series(o, &rp, s, colour[(i + 4) % NCOLOUR]);
+    }
+    fputs("</svg>\n", o);
+}
