@@ -72,21 +72,24 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
     *out = NULL;
     const char *kind = mf_dataset_kind(ds);
     int tma = strcmp(kind, "tma") == 0, bending = strcmp(kind, "bending") == 0;
-    if (!tma && !bending && strcmp(kind, "joule") != 0)
+    int aheat = strcmp(kind, "actuator_heating") == 0;
+    if (!tma && !bending && !aheat && strcmp(kind, "joule") != 0)
         return mf_fail(err, MF_EINPUT, "%s: test = %s; a diagnosis takes joule recordings, "
-                       "tma runs and bending recordings", mf_dataset_path(ds), kind);
+                       "tma runs, bending and actuator_heating recordings",
+                       mf_dataset_path(ds), kind);
     mf_diagnosis *d = calloc(1, sizeof *d);
     if (!d)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
     int rc;
-    if (bending) {
+    if (bending || aheat) {
         mf_actuator geom;
         mf_actuator_default(&geom);
         rc = o && o->geometry ? mf_actuator_load(o->geometry, &geom, err) : MF_OK;
         if (rc == MF_OK)
             mf_actuator_from_params(P, &geom, NULL, 0); /* a calibration the file carries */
         if (rc == MF_OK)
-            rc = mf_diag_bending_alloc(ds, P, &geom, &d->bending, &d->m, err);
+            rc = bending ? mf_diag_bending_alloc(ds, P, &geom, &d->bending, &d->m, err)
+                         : mf_diag_actuator_heating_alloc(ds, P, &geom, &d->aheat, &d->m, err);
         if (rc != MF_OK) {
             mf_diagnosis_free(d);
             return rc; /* the message names its file */
@@ -113,6 +116,7 @@ void mf_diagnosis_free(mf_diagnosis *d)
     mf_diag_joule_free(d->joule);
     mf_diag_tma_free(d->tma);
     mf_diag_bending_free(d->bending);
+    mf_diag_actuator_heating_free(d->aheat);
     free(d);
 }
 

@@ -660,6 +660,23 @@ has "$T/out" "10x6.6" "predict's hinge is the calibrated neck"
 expect 0 "calibrate text" "$M" calibrate --params "$T/evb/params.json" --bending datasets/actuator/bending.csv -o "$T/cb2.json"
 has "$T/out" "Validation (the other hinge sets, predicted, not fitted)" "calibrate's validation in the text"
 
+# a hinge's heating recording against the actuator's heating model: the IR
+# and the current in units of their noise; the recording (generated with
+# the IR on the encapsulation's face and the sheet beside the neck as a
+# node) is a mismatch whose best mechanism is the face's gradient
+expect 1 "diagnose actuator_heating without params" "$M" diagnose datasets/actuator/heating_hinge1.csv
+has "$T/err" "needs a parameter file" "the heating diagnosis asks for --params"
+expect 0 "diagnose actuator_heating" "$M" diagnose --json --params "$T/evb/params.json" datasets/actuator/heating_hinge1.csv
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the actuator heating diagnosis"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["mismatch"] and d["verdict"] != "none"
+single = [c for c in d["candidates"] if len(c["mechanisms"]) == 1]
+best = max(single, key=lambda c: c["delta_bic"])
+assert best["mechanism"] == "through_thickness_gradient", best["mechanism"]
+assert set(d["detection_limits"]) == {"heat_spreading", "through_thickness_gradient", "sensor_lag"}
+PY
+
 # cross-test: the step's true Tg and delta cp, as the DSC would give them
 for f in $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']; print(' '.join(k for k in sorted(t) if t[k].get('cross_test')))"); do
     set -- $(/usr/bin/python3 -c "import json; t=json.load(open('$CT'))['files']['$f']; print(t['tg_dsc'], t['delta_cp'])")

@@ -248,6 +248,22 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
 void mf_diag_bending_free(mf_diag_bending *b);
 const mf_mechanism *mf_bending_registry(size_t *n);
 
+/* ---- an actuator hinge's heating recording (diagnose/actuator_heating.c) */
+
+typedef struct mf_diag_actuator_heating mf_diag_actuator_heating;
+/* The bundled heating model (the hinge and the silicone over it) of the
+ * geometry geom (required: the caller applies a calibration) on the
+ * materials of params (required) as the base, two free scales (the
+ * neck's resistance, the encapsulation's loss); mechanisms a real
+ * actuator adds (heat_spreading into the sheet beside the neck,
+ * through_thickness_gradient of the IR's face, sensor_lag).  The recorded
+ * quantity: the IR reading (temperature_C). */
+int mf_diag_actuator_heating_alloc(mf_dataset *ds, const mf_params *params,
+                                   const mf_actuator *geom, mf_diag_actuator_heating **out,
+                                   mf_diag_model *model, mf_error *err);
+void mf_diag_actuator_heating_free(mf_diag_actuator_heating *h);
+const mf_mechanism *mf_actuator_heating_registry(size_t *n);
+
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 
 typedef struct mf_diag_tma mf_diag_tma;

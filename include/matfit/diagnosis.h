@@ -17,6 +17,7 @@ typedef struct mf_diagnosis {
     mf_diag_joule *joule;   /* owned; NULL for a TMA run */
     mf_diag_tma *tma;       /* owned; NULL for a Joule recording */
     mf_diag_bending *bending; /* owned; for an actuator's bending recording */
+    mf_diag_actuator_heating *aheat; /* owned; for an actuator hinge's heating */
 } mf_diagnosis;
 
 /* The pipeline's options (mf_diag_options_default) for a binding:
@@ -30,12 +31,12 @@ void mf_diag_options_free(mf_diag_options *o);
 int mf_diag_options_set(mf_diag_options *o, const char *name, const char *value,
                         mf_error *err);
 
-/* Diagnoses ds (test = joule, tma or bending; ds must outlive *out) with
+/* Diagnoses ds (test = joule, tma, bending or actuator_heating; ds must outlive *out) with
  * the pipeline's options o (NULL: mf_diag_options_default): with P (may
  * be NULL) a Joule recording's R(T) comes from the parameter file and,
  * unless recalibrate, the base parameters are its simulation; a bending
- * recording needs P (the actuator model's materials) and takes o's
- * geometry.  *out is the
+ * or actuator_heating recording needs P (the actuator model's materials)
+ * and takes o's geometry, with P's calibration applied.  *out is the
  * caller's (mf_diagnosis_free); on error NULL and err names the file. */
 int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
                      const mf_diag_options *o, mf_diagnosis **out, mf_error *err);
