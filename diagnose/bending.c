@@ -13,6 +13,7 @@
 
 #include "matfit/actuator.h"
 #include "matfit/constants.h"
+#include "internal.h"
 
 enum { B_SPREAD, B_GRADIENT, B_SAG, B_STIFFEN, B_CREEP, B_COUNT };
 
@@ -101,7 +102,7 @@ static int simulate(void *ctx, unsigned mask, const double *p, double *out)
             e[k] = p[q++];
     double Ta = b->act.ambient_C, rise = b->Th - Ta;
     for (size_t i = 0; i < b->rows; i++) {
-        mf_bending_options o = {0, b->Th, 12, {0}, 1, 0};
+        mf_bending_options o = {0, b->Th, 12, {0}, 1, 0, 1}; /* the joints only */
         unsigned act = b->active[i];
         for (int h = 0; h < MF_HINGES; h++) {
             /* the distance to the nearest heated hinge: the spread's rise
@@ -151,44 +152,24 @@ static int floor_of(void *ctx, const double *y, size_t n, double *sd)
             continue;
         for (int h = 0; h < MF_HINGES; h++) {
             /* least squares of a + b·p + c·p² by the normal equations */
-            double S[3][4] = {{0}};
+            double S[3][4] = {{0}}, c[3];
             for (size_t r = 0; r < m; r++) {
                 double pp = b->p_psi[idx[r]] / b->p_max, v = y[3 * idx[r] + h];
                 double g[3] = {1, pp, pp * pp};
                 for (int a = 0; a < 3; a++) {
-                    for (int c = 0; c < 3; c++)
-                        S[a][c] += g[a] * g[c];
+                    for (int k = 0; k < 3; k++)
+                        S[a][k] += g[a] * g[k];
                     S[a][3] += g[a] * v;
                 }
             }
-            for (int c = 0; c < 3; c++) {
-                int piv = c;
-                for (int a = c + 1; a < 3; a++)
-                    if (fabs(S[a][c]) > fabs(S[piv][c]))
-                        piv = a;
-                if (!(fabs(S[piv][c]) > 0))
-                    goto next;
-                for (int j = 0; j < 4; j++) {
-                    double t = S[c][j];
-                    S[c][j] = S[piv][j];
-                    S[piv][j] = t;
-                }
-                for (int a = 0; a < 3; a++)
-                    if (a != c) {
-                        double fct = S[a][c] / S[c][c];
-                        for (int j = c; j < 4; j++)
-                            S[a][j] -= fct * S[c][j];
-                    }
-            }
+            if (mf_diag_solve(&S[0][0], 4, 3, c) != 0)
+                continue;
             for (size_t r = 0; r < m; r++) {
                 double pp = b->p_psi[idx[r]] / b->p_max;
-                double fit = S[0][3] / S[0][0] + S[1][3] / S[1][1] * pp +
-                             S[2][3] / S[2][2] * pp * pp;
-                double d = y[3 * idx[r] + h] - fit;
+                double d = y[3 * idx[r] + h] - (c[0] + c[1] * pp + c[2] * pp * pp);
                 ss += d * d;
             }
             dof += (double)m - 3;
-        next:;
         }
     }
     if (!(dof > 0))
@@ -239,7 +220,7 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
         mf_diag_bending_free(b);
         return mf_error_at(err, path);
     }
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     drive_of(ds, &o);
     b->Th = mf_hinge_temperature(&b->mat, &b->act, &o);
     if (!isfinite(b->Th)) {

@@ -45,6 +45,18 @@ int mf_diag_refine_floor(const double *y, const double *e, size_t n, double *sd,
 void mf_diag_whiten(const double *e, double *u, size_t n, double phi);
 void mf_diag_unwhiten(const double *u, double *e, size_t n, double phi);
 
+/* The raw Jacobian columns of mask at p for the parameters [from, to)
+ * (fixed base parameters left out), by forward differences against the
+ * model mu at p, into out ([cols·n]); their count, (size_t)-1 when p
+ * cannot be simulated. */
+size_t mf_diag_jacobian(const mf_diag_model *m, unsigned mask, const double *p, size_t from,
+                        size_t to, const double *mu, double *out);
+/* Columns A[0..na) ([na·n]), whitened by φ when whiten, orthonormalised
+ * (modified Gram–Schmidt, twice) after the rank columns already in Q;
+ * a column with no new direction is dropped.  Returns the new rank. */
+size_t mf_diag_orthonormal(const double *A, size_t na, double phi, int whiten, double *Q,
+                           size_t rank, size_t n);
+
 /* The whitened Jacobian of the mechanisms of mask at p, by forward
  * differences, for the parameters from `from` to `to` (exclusive) of p,
  * fixed base parameters left out, orthonormalised (modified Gram–Schmidt)

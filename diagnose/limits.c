@@ -73,57 +73,6 @@ static void params_at(const struct lim *L, double s, double *p)
     p[L->nb + me->strength] = me->nested[me->strength] + me->sign * s;
 }
 
-/* Raw Jacobian columns of mask at p for parameters [from, to) (fixed base
- * parameters left out) into out; their count, (size_t)-1 on failure. */
-static size_t raw_jacobian(const struct lim *L, unsigned mask, const double *p, size_t from,
-                           size_t to, const double *mu, double *out)
-{
-    const mf_diag_model *m = L->m;
-    double q[MF_DIAG_NP];
-    size_t c = 0;
-    for (size_t j = from; j < to; j++) {
-        if (j < m->nbase && m->base[j].fixed)
-            continue;
-        memcpy(q, p, mf_diag_np(m, mask) * sizeof *q);
-        double h = 1e-6 * fmax(fabs(p[j]), 1e-3);
-        q[j] += h;
-        double *col = out + c * L->n;
-        if (m->simulate(m->ctx, mask, q, col) != 0)
-            return (size_t)-1;
-        for (size_t i = 0; i < L->n; i++)
-            col[i] = (col[i] - mu[i]) / h;
-        c++;
-    }
-    return c;
-}
-
-/* Columns A[0..na) whitened by φ and orthonormalised after the rank
- * columns already in Q; the new rank. */
-static size_t add_columns(const double *A, size_t na, double phi, double *Q, size_t rank,
-                          size_t n, int whiten)
-{
-    for (size_t c = 0; c < na; c++) {
-        double *col = Q + rank * n, n0 = 0, nn = 0;
-        if (whiten)
-            mf_diag_whiten(A + c * n, col, n, phi);
-        else
-            memcpy(col, A + c * n, n * sizeof *col);
-        for (size_t i = 0; i < n; i++)
-            n0 += col[i] * col[i];
-        mf_diag_project_out(Q, rank, col, n);
-        mf_diag_project_out(Q, rank, col, n);
-        for (size_t i = 0; i < n; i++)
-            nn += col[i] * col[i];
-        if (!(nn > 1e-12 * n0))
-            continue;
-        nn = sqrt(nn);
-        for (size_t i = 0; i < n; i++)
-            col[i] /= nn;
-        rank++;
-    }
-    return rank;
-}
-
 /* The detector on realisation q at strength s (the injected curve less
  * its base fit in L->delta, the mechanism's Jacobian in L->T): the floor
  * estimated from the data as the pipeline estimates it, the base fit and
@@ -151,7 +100,7 @@ static int detect(struct lim *L, size_t q)
         mf_diag_refine_floor(L->y, L->e, n, &sd, &phi, &isd);
     }
     /* the whitened base fit's residual, and its raw form */
-    size_t rank = add_columns(L->J, L->nj, phi, L->Q, 0, n, 1);
+    size_t rank = mf_diag_orthonormal(L->J, L->nj, phi, 1, L->Q, 0, n);
     for (size_t i = 0; i < n; i++)
         L->work[i] = L->delta[i] + e_q[i];
     mf_diag_whiten(L->work, L->u, n, phi);
@@ -166,7 +115,7 @@ static int detect(struct lim *L, size_t q)
         return 0;
     /* the mechanism's fit: the noise less its projection on the joint
      * Jacobian */
-    size_t rank_m = add_columns(L->T, L->nt, phi, L->Q, rank, n, 1);
+    size_t rank_m = mf_diag_orthonormal(L->T, L->nt, phi, 1, L->Q, rank, n);
     mf_diag_whiten(e_q, L->u, n, phi);
     mf_diag_project_out(L->Q, rank_m, L->u, n);
     double chi2_m = 0;
@@ -243,7 +192,7 @@ static int seen(struct lim *L, double s)
      * base's own parameters), then linearised about that */
     if (absorb(L) != 0)
         return -1;
-    L->nt = raw_jacobian(L, mask, p, nb, nb + me->nextra, L->mu, L->T);
+    L->nt = mf_diag_jacobian(L->m, mask, p, nb, nb + me->nextra, L->mu, L->T);
     if (L->nt == (size_t)-1)
         return -1;
     unsigned yes = 0, no = 0;
@@ -322,10 +271,10 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
     }
     if (m->simulate(m->ctx, 0, r->base_p, L.mu0) != 0)
         goto done; /* the base cannot be simulated: no limits */
-    L.nj = raw_jacobian(&L, 0, r->base_p, 0, nb, L.mu0, L.J);
+    L.nj = mf_diag_jacobian(L.m, 0, r->base_p, 0, nb, L.mu0, L.J);
     if (L.nj == (size_t)-1)
         goto done;
-    L.rank_raw = add_columns(L.J, L.nj, 0, L.Qraw, 0, n, 0);
+    L.rank_raw = mf_diag_orthonormal(L.J, L.nj, 0, 0, L.Qraw, 0, n);
     /* the noise realisations, common to every strength and mechanism:
      * AR(1) of the recording's own floor */
     uint64_t x = 0x6d61746669740000ULL ^ (uint64_t)o->seed;

@@ -282,11 +282,10 @@ double mf_diag_project_out(const double *Q, size_t rank, double *u, size_t n)
     return removed;
 }
 
-size_t mf_diag_basis(const mf_diag_model *m, unsigned mask, const double *p, size_t from,
-                     size_t to, double phi, const double *mu, double *work, double *Q,
-                     size_t rank)
+size_t mf_diag_jacobian(const mf_diag_model *m, unsigned mask, const double *p, size_t from,
+                        size_t to, const double *mu, double *out)
 {
-    size_t n = m->n;
+    size_t n = m->n, c = 0;
     double q[MF_DIAG_NP];
     for (size_t j = from; j < to; j++) {
         if (j < m->nbase && m->base[j].fixed)
@@ -294,13 +293,25 @@ size_t mf_diag_basis(const mf_diag_model *m, unsigned mask, const double *p, siz
         memcpy(q, p, mf_diag_np(m, mask) * sizeof *q);
         double h = 1e-6 * fmax(fabs(p[j]), 1e-3);
         q[j] += h;
-        if (m->simulate(m->ctx, mask, q, work) != 0)
+        double *col = out + c * n;
+        if (m->simulate(m->ctx, mask, q, col) != 0)
             return (size_t)-1;
         for (size_t i = 0; i < n; i++)
-            work[i] = (work[i] - mu[i]) / h;
-        double *col = Q + rank * n;
-        mf_diag_whiten(work, col, n, phi);
-        double n0 = 0, nn = 0;
+            col[i] = (col[i] - mu[i]) / h;
+        c++;
+    }
+    return c;
+}
+
+size_t mf_diag_orthonormal(const double *A, size_t na, double phi, int whiten, double *Q,
+                           size_t rank, size_t n)
+{
+    for (size_t c = 0; c < na; c++) {
+        double *col = Q + rank * n, n0 = 0, nn = 0;
+        if (whiten)
+            mf_diag_whiten(A + c * n, col, n, phi);
+        else
+            memmove(col, A + c * n, n * sizeof *col);
         for (size_t i = 0; i < n; i++)
             n0 += col[i] * col[i];
         /* twice, for orthogonality to rounding */
@@ -314,6 +325,20 @@ size_t mf_diag_basis(const mf_diag_model *m, unsigned mask, const double *p, siz
         for (size_t i = 0; i < n; i++)
             col[i] /= nn;
         rank++;
+    }
+    return rank;
+}
+
+size_t mf_diag_basis(const mf_diag_model *m, unsigned mask, const double *p, size_t from,
+                     size_t to, double phi, const double *mu, double *work, double *Q,
+                     size_t rank)
+{
+    /* one column at a time through work (the caller's [n]) */
+    for (size_t j = from; j < to; j++) {
+        size_t c = mf_diag_jacobian(m, mask, p, j, j + 1, mu, work);
+        if (c == (size_t)-1)
+            return c;
+        rank = mf_diag_orthonormal(work, c, phi, 1, Q, rank, m->n);
     }
     return rank;
 }

@@ -1,42 +1,10 @@
 /* The noise floor of a recording from the data alone
  * (include/matfit/noise.h): robust variances of third differences. */
 #include "matfit/noise.h"
+#include "matfit/stats.h"
 
 #include <math.h>
 #include <stdlib.h>
-
-/* The k-th smallest of c[0..n) (0-based), partially reordering c:
- * Hoare's selection, O(n) on average. */
-static double select_kth(double *c, size_t n, size_t k)
-{
-    size_t lo = 0, hi = n - 1;
-    while (lo < hi) {
-        double pivot = c[lo + (hi - lo) / 2];
-        size_t i = lo, j = hi;
-        while (i <= j) {
-            while (c[i] < pivot)
-                i++;
-            while (c[j] > pivot)
-                j--;
-            if (i <= j) {
-                double t = c[i];
-                c[i] = c[j];
-                c[j] = t;
-                i++;
-                if (j == 0)
-                    break;
-                j--;
-            }
-        }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            return c[k];
-    }
-    return c[k];
-}
 
 /* Robust and efficient variance of zero-mean x: the mean of the smallest
  * 98 % of the squares, divided by its value for a normal variable
@@ -53,7 +21,7 @@ static double robust_var(const double *x, size_t n)
     if (m < 1)
         m = 1;
     /* the m smallest: every value below the m-th, and enough ties of it */
-    double q = select_kth(c, n, m - 1), s = 0;
+    double q = mf_select(c, n, m - 1), s = 0;
     size_t below = 0;
     for (size_t i = 0; i < n; i++)
         if (c[i] < q) {

@@ -14,7 +14,7 @@
 /* The k-th smallest of a[0..n) (0-based), rearranging a so that a[i] ≤
  * a[k] for i < k: Hoare's quickselect with a median-of-three pivot, O(n)
  * expected. */
-static double select_k(double *a, size_t n, size_t k)
+double mf_select(double *a, size_t n, size_t k)
 {
     size_t lo = 0, hi = n - 1;
     while (hi > lo) {
@@ -56,7 +56,7 @@ static double select_k(double *a, size_t n, size_t k)
 static double median_inplace(double *a, size_t n)
 {
     size_t k = n / 2;
-    double hi = select_k(a, n, k);
+    double hi = mf_select(a, n, k);
     if (n % 2)
         return hi;
     double lo = a[0];

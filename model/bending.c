@@ -310,7 +310,8 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
         if (s[i].hinge)
             row->joint_deg[s[i].hinge - 1] = kappa[i] * s[i].len * 1e-3 * 180 / M_PI;
     }
-    shape(s, ns, kappa, row);
+    if (!o || !o->joints_only)
+        shape(s, ns, kappa, row);
     return MF_OK;
 }
 

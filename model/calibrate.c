@@ -248,7 +248,7 @@ static int calibrate_bending(const mf_actuator *a0, mf_actuator *a, const mf_mat
                              mf_calibration *c, mf_error *err)
 {
     const char *path = mf_dataset_path(ds);
-    struct bend b = {.a = *a, .m = m, .bo = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0}};
+    struct bend b = {.a = *a, .m = m, .bo = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0}};
     const char *drive = mf_dataset_meta_string(ds, "drive");
     if (drive) {
         char *end;
@@ -262,6 +262,7 @@ static int calibrate_bending(const mf_actuator *a0, mf_actuator *a, const mf_mat
     }
     mf_bending_options bo0 = b.bo;
     b.bo.hinge_T_C = mf_hinge_temperature(m, a, &b.bo);
+    b.bo.joints_only = bo0.joints_only = 1; /* residuals need no shape */
     bo0.hinge_T_C = mf_hinge_temperature(m0, a0, &bo0);
     if (!isfinite(b.bo.hinge_T_C) || !isfinite(bo0.hinge_T_C))
         return mf_fail(err, MF_EDOMAIN, "%s: the heating model has no steady hinge "

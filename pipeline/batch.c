@@ -593,7 +593,7 @@ static void run_actuator(struct run *u, int type)
 {
     const mf_materials *m = &u->mat;
     const mf_actuator *a = &u->act;
-    mf_bending_options bo = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options bo = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     char path[4300];
     mf_error err = {0};
     int rc = MF_OK, k = type - U_HEATING;

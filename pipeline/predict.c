@@ -21,7 +21,7 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
      * bending at 4-24 psi with each hinge and all three heated; locking at
      * 24 psi with all three */
     o->ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
-    o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     o->unit_Pa = MF_PA_PER_PSI;
     o->tolerance_deg = NAN;
     o->uncertainty = MF_UNC_LINEAR;

@@ -117,7 +117,7 @@ static void test_bending_physics(void **s)
     mf_actuator a;
     mf_actuator_default(&a);
     /* the hinge temperature from the heating model at 12 V */
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o);
     assert_true(Th > m.tg_C + 10 && Th < 90);
     double psi = 6894.757293168361;
@@ -148,7 +148,7 @@ static void test_bending_physics(void **s)
     /* per-hinge temperatures: hinge 2 at the heated temperature and the
      * others at ambient is the activated set {2}; a warmer neighbour bends
      * more than a cold one */
-    mf_bending_options each = {0, NAN, 12, {a.ambient_C, Th, a.ambient_C}, 1, 0};
+    mf_bending_options each = {0, NAN, 12, {a.ambient_C, Th, a.ambient_C}, 1, 0, 0};
     mf_bending_row re;
     assert_int_equal(mf_bending_predict(&m, &a, &each, 24 * psi, 0, &re, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++)
@@ -201,7 +201,7 @@ static void test_lock(void **s)
     mf_materials m = mats();
     mf_actuator a;
     mf_actuator_default(&a);
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     mf_lock_result r;
     assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &r, NULL), MF_OK);
     for (int h = 0; h < MF_HINGES; h++) {
@@ -254,7 +254,7 @@ static void test_lock_physics(void **s)
     assert_int_equal(mf_quantity_eval(&m.E, a.ambient_C, &Ea, NULL), MF_OK);
     /* hinge 1 heated to T, the others cold, T from glassy to rubbery */
     for (double T = a.ambient_C; T <= 90; T += 8) {
-        mf_bending_options o = {0, T, 12, {NAN, NAN, NAN}, 0, 0};
+        mf_bending_options o = {0, T, 12, {NAN, NAN, NAN}, 0, 0, 0};
         mf_lock_result r;
         assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 1, &r, NULL), MF_OK);
         double ET;
@@ -272,14 +272,14 @@ static void test_lock_physics(void **s)
     }
     assert_true(prev > 0.9); /* bent rubbery, it keeps its shape */
     /* the time to lock: after a steady state at 12 V, until E(T) = 0.9 E(ambient) */
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     double t, T90, E90;
     assert_int_equal(mf_lock_time(&m, &a, &o, &t, &T90, NULL), MF_OK);
     assert_int_equal(mf_quantity_eval(&m.E, T90, &E90, NULL), MF_OK);
     assert_close_rel(E90, 0.9 * Ea, 1e-9);
     assert_true(t > 0 && t < 1800);
     /* a lower drive that never softens the hinge does not lock it */
-    mf_bending_options weak = {0, NAN, 3, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options weak = {0, NAN, 3, {NAN, NAN, NAN}, 0, 0, 0};
     mf_error e = {0};
     assert_int_equal(mf_lock_time(&m, &a, &weak, &t, &T90, &e), MF_EDOMAIN);
     assert_non_null(strstr(e.msg, "never softens"));
@@ -415,7 +415,7 @@ static void fill_bending(FILE *fp, void *ctx)
                 "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
     static const unsigned sets[3] = {1, 2, 7};
     static const int names[3] = {1, 2, 123};
-    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     o.hinge_T_C = mf_hinge_temperature(&t->m, &t->a, &o);
     for (int s = 0; s < 3; s++)
         for (int k = 1; k <= 6; k++) {

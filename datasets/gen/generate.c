@@ -216,6 +216,8 @@ static void gen_concealed_more(json_t *files);
 static void gen_concealed_bending(json_t *files);
 static void true_materials(mf_materials *m, const mf_actuator *a);
 static void gen_actuator(void);
+static void set_temperatures(unsigned set, double Th, double Ta, double fraction, int decay,
+                             double *T);
 
 /* A Joule recording's sample, drive and timing drawn over wide ranges:
  * 45-90 K of steady rise, the drive off at a Tg 50-75 % of the way up,
@@ -453,7 +455,7 @@ static void gen_concealed_bending(json_t *files)
     ms = m;
     ms.ogden_mu[1] = 0.001e6;
     ms.ogden_alpha[1] = 16;
-    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o0), Ta = a.ambient_C;
     gsl_rng *r = rng_for(1001);
     int order[N];
@@ -483,20 +485,15 @@ static void gen_concealed_bending(json_t *files)
                     "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
         for (int s = 0; s < 4; s++)
             for (int q = 0; q < 7; q++) {
-                mf_bending_options o = {stiff, Th, 12, {0}, 1, 0};
+                mf_bending_options o = {stiff, Th, 12, {0}, 1, 0, 0};
+                /* spreading decays as k^d along the sheet */
+                set_temperatures(sets[s], Th, Ta, spread ? k : 0, 1, o.hinge_T_each);
                 for (int h = 0; h < MF_HINGES; h++) {
-                    int hot = sets[s] & (1u << h);
-                    int d = 9; /* the distance to the nearest heated hinge */
-                    for (int g = 0; g < MF_HINGES; g++)
-                        if (sets[s] & (1u << g))
-                            d = abs(g - h) < d ? abs(g - h) : d;
-                    double T = Ta;
-                    if (hot)
-                        T = grad ? layered_temperature(&m, Ta, Th, k) : Th;
-                    if (hot && spread) /* the heat that spreads leaves the hinge */
+                    if (!(sets[s] & (1u << h)))
+                        continue;
+                    double T = grad ? layered_temperature(&m, Ta, Th, k) : Th;
+                    if (spread) /* the heat that spreads leaves the hinge */
                         T -= 0.1 * k * (Th - Ta);
-                    else if (spread)
-                        T = Ta + pow(k, d) * (Th - Ta);
                     o.hinge_T_each[h] = T;
                 }
                 mf_bending_row row;
@@ -551,7 +548,7 @@ static void gen_actuator(void)
     FILE *fp = open_rel("actuator/heating_hinge1.csv");
     synth_actuator_heating(fp, &a, &m, 12.0, 1, 0.92, 0.15, 2e-4, r);
     fclose(fp);
-    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o0), Ta = a.ambient_C;
     fp = open_rel("actuator/bending.csv");
     fprintf(fp, "# test = bending\n# actuator = the paper's SPA (calibration)\n"
@@ -562,13 +559,8 @@ static void gen_actuator(void)
     static const int names[6] = {1, 2, 3, 12, 23, 123};
     for (int s = 0; s < 6; s++)
         for (int k = 0; k < 7; k++) {
-            mf_bending_options o = {0, Th, 12, {0}, 1, 0};
-            for (int h = 0; h < MF_HINGES; h++) {
-                int hot = sets[s] & (1u << h);
-                int near = (h > 0 && (sets[s] & (1u << (h - 1)))) ||
-                           (h < MF_HINGES - 1 && (sets[s] & (1u << (h + 1))));
-                o.hinge_T_each[h] = hot ? Th : Ta + (near ? 0.25 * (Th - Ta) : 0);
-            }
+            mf_bending_options o = {0, Th, 12, {0}, 1, 0, 0};
+            set_temperatures(sets[s], Th, Ta, 0.25, 0, o.hinge_T_each);
             mf_bending_row row;
             mf_bending_predict(&m, &a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
             fprintf(fp, "%g,%d", psi[k], names[s]);
@@ -658,13 +650,37 @@ static void true_materials(mf_materials *m, const mf_actuator *a)
     m->density = 1210;
     m->h = 45;
     m->k_cpla = a->cpla_k;
-    m->mu0 = 0.5 * (0.17e6 * 2.4 + 0.0025e6 * 5.5);
-    m->ogden_N = 2;
-    m->ogden_mu[0] = 0.17e6;
-    m->ogden_mu[1] = 0.0025e6;
-    m->ogden_alpha[0] = 2.4;
-    m->ogden_alpha[1] = 5.5;
+    /* the silicone the uniaxial recording was generated from */
+    struct synth_hyper hy;
+    synth_hyper_default(&hy);
+    m->ogden_N = hy.N;
+    m->mu0 = 0;
+    for (int k = 0; k < hy.N; k++) {
+        m->ogden_mu[k] = hy.mu[k];
+        m->ogden_alpha[k] = hy.alpha[k];
+        m->mu0 += 0.5 * hy.mu[k] * hy.alpha[k];
+    }
     m->tg_C = 57;
+}
+
+/* Each hinge's temperature in a heated set: Th at the heated ones, the
+ * rest warmed by fraction^d of the rise at d hinges from the nearest
+ * heated one (decay 0: only the next one, by fraction). */
+static void set_temperatures(unsigned set, double Th, double Ta, double fraction, int decay,
+                             double *T)
+{
+    for (int h = 0; h < MF_HINGES; h++) {
+        int d = MF_HINGES;
+        for (int g = 0; g < MF_HINGES; g++)
+            if (set & (1u << g))
+                d = abs(g - h) < d ? abs(g - h) : d;
+        if (d == 0)
+            T[h] = Th;
+        else if (d < MF_HINGES && (decay || d == 1))
+            T[h] = Ta + pow(fraction, decay ? d : 1) * (Th - Ta);
+        else
+            T[h] = Ta;
+    }
 }
 
 static void gen_bending(void)
@@ -673,7 +689,7 @@ static void gen_bending(void)
     mf_actuator_default(&a);
     mf_materials m;
     true_materials(&m, &a);
-    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0};
+    mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     double Th = mf_hinge_temperature(&m, &a, &o0);
     gsl_rng *r = rng_for(901);
     FILE *fp = open_out("bending.csv");
@@ -685,13 +701,8 @@ static void gen_bending(void)
     static const int names[4] = {1, 2, 3, 123};
     for (int s = 0; s < 4; s++)
         for (int k = 0; k < 7; k++) {
-            mf_bending_options o = {0, NAN, 12, {0}, 1, 0};
-            for (int h = 0; h < MF_HINGES; h++) {
-                int hot = sets[s] & (1u << h);
-                int near = (h > 0 && (sets[s] & (1u << (h - 1)))) ||
-                           (h < MF_HINGES - 1 && (sets[s] & (1u << (h + 1))));
-                o.hinge_T_each[h] = hot ? Th : a.ambient_C + (near ? 0.25 * (Th - a.ambient_C) : 0);
-            }
+            mf_bending_options o = {0, NAN, 12, {0}, 1, 0, 0};
+            set_temperatures(sets[s], Th, a.ambient_C, 0.25, 0, o.hinge_T_each);
             mf_bending_row row;
             mf_bending_predict(&m, &a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
             fprintf(fp, "%g,%d", psi[k], names[s]);

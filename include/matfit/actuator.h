@@ -163,6 +163,9 @@ typedef struct mf_bending_options {
     int use_each;
     double drive_A;           /* > 0: the hinges heated at this constant
                                * current instead of drive_V */
+    int joints_only;          /* 1: the joint angles only, no shape or tip
+                               * (a fit's residuals: the shape's sines and
+                               * cosines are most of a row's cost) */
 } mf_bending_options;
 
 typedef struct mf_bending_row {

@@ -101,4 +101,8 @@ int mf_linreg(const double *x, const double *y, size_t n, double *slope,
 double mf_delta_se(const double *p, const double *cov, size_t np,
                    double (*g)(const double *p, void *d), void *d);
 
+/* The k-th smallest of a[0..n) (0-based, n ≥ 1, k < n), rearranging a
+ * so that a[i] ≤ a[k] for i < k: quickselect, O(n) expected. */
+double mf_select(double *a, size_t n, size_t k);
+
 #endif
