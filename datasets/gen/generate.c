@@ -219,6 +219,17 @@ static void gen_actuator(void);
 static void set_temperatures(unsigned set, double Th, double Ta, double fraction, int decay,
                              double *T);
 
+/* Fisher–Yates over a[0..n) with r, so that names say nothing. */
+static void shuffle(int *a, int n, gsl_rng *r)
+{
+    for (int i = n - 1; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
+        int t = a[i];
+        a[i] = a[j];
+        a[j] = t;
+    }
+}
+
 /* A Joule recording's sample, drive and timing drawn over wide ranges:
  * 45-90 K of steady rise, the drive off at a Tg 50-75 % of the way up,
  * 40-150 samples per time constant, 7 time constants long. */
@@ -270,12 +281,7 @@ static void gen_concealed(void)
             effects[ne++] = e;
     gsl_rng *r = rng_for(701);
     /* shuffle, so that names say nothing */
-    for (int i = ne - 1; i > 0; i--) {
-        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
-        int t = effects[i];
-        effects[i] = effects[j];
-        effects[j] = t;
-    }
+    shuffle(effects, ne, r);
     mkdir_sub("concealed");
     json_t *files = json_object();
     int count[SYN_NEFFECTS] = {0};
@@ -340,12 +346,7 @@ static void gen_concealed_more(json_t *files)
     int order[N];
     for (int i = 0; i < N; i++)
         order[i] = i;
-    for (int i = N - 1; i > 0; i--) {
-        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
-        int t = order[i];
-        order[i] = order[j];
-        order[j] = t;
-    }
+    shuffle(order, N, r);
     for (int i = 0; i < N; i++) {
         int which = order[i];
         struct synth_concealed c;
@@ -461,12 +462,7 @@ static void gen_concealed_bending(json_t *files)
     int order[N];
     for (int i = 0; i < N; i++)
         order[i] = i;
-    for (int i = N - 1; i > 0; i--) {
-        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
-        int t = order[i];
-        order[i] = order[j];
-        order[j] = t;
-    }
+    shuffle(order, N, r);
     static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
     static const unsigned sets[4] = {1, 2, 4, 7};
     static const int names[4] = {1, 2, 3, 123};
@@ -588,12 +584,7 @@ static void gen_concealed_tma(json_t *files)
 {
     gsl_rng *r = rng_for(801);
     int effects[14] = {1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 0, 0};
-    for (int i = 13; i > 0; i--) {
-        int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1);
-        int t = effects[i];
-        effects[i] = effects[j];
-        effects[j] = t;
-    }
+    shuffle(effects, 14, r);
     int count[3] = {0};
     for (int i = 0; i < 14; i++) {
         struct synth_tma p;
