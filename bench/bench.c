@@ -362,6 +362,21 @@ static double api_once(const mf_fitkind *k, const char *path, mf_dataset *from)
     return rc;
 }
 
+/* One diagnosis of the Joule recording ds with options o, its verdict
+ * into verdict (may be NULL). */
+static void diagnose_once(mf_dataset *ds, const mf_diag_options *o, char *verdict, size_t n)
+{
+    mf_diag_joule *j = NULL;
+    mf_diag_model m;
+    mf_diag_result *r = NULL;
+    mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL);
+    mf_diagnose(&m, o, &r, NULL);
+    if (verdict)
+        snprintf(verdict, n, "%s", r ? r->verdict : "failed");
+    mf_diag_result_free(r);
+    mf_diag_joule_free(j);
+}
+
 static void diagnose_full(void)
 {
     /* the whole diagnosis of a 1000-sample recording with a mismatch: two
@@ -390,30 +405,15 @@ static void diagnose_full(void)
         mf_dataset *ds = NULL;
         mf_dataset_read_mem("full.csv", buf, len, 0, &ds, NULL);
         free(buf);
-        char extra[160];
-        mf_diag_joule *j = NULL;
-        mf_diag_model m;
-        mf_diag_result *r = NULL;
+        char extra[160], verdict[80];
         mf_diag_options all;
         mf_diag_options_default(&all);
         all.threads = 2; /* as matfit diagnose runs it */
-        mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL);
-        mf_diagnose(&m, &all, &r, NULL);
+        diagnose_once(ds, &all, verdict, sizeof verdict);
         snprintf(extra, sizeof extra, ", \"samples\": %zu, \"verdict\": \"%s\"",
-                 mf_dataset_rows(ds), r ? r->verdict : "failed");
-        mf_diag_result_free(r);
-        mf_diag_joule_free(j);
+                 mf_dataset_rows(ds), verdict);
         TIME(pair ? "diagnose_full_pair" : "diagnose_full_clean", 3,
-             {
-                 mf_diag_joule *j2 = NULL;
-                 mf_diag_model m2;
-                 mf_diag_result *r2 = NULL;
-                 mf_diag_joule_alloc(ds, NULL, 0, &j2, &m2, NULL);
-                 mf_diagnose(&m2, &all, &r2, NULL);
-                 mf_diag_result_free(r2);
-                 mf_diag_joule_free(j2);
-             },
-             extra);
+             diagnose_once(ds, &all, NULL, 0), extra);
         mf_dataset_free(ds);
     }
 }
@@ -602,17 +602,7 @@ int main(int argc, char **argv)
         TIME(label, 3, (mf_joule_result_free(jr), jr = NULL, mf_joule_fit(ds, &o, &jr, NULL)), extra);
         mf_joule_result_free(jr);
         snprintf(label, sizeof label, "diagnose_x%d", mult);
-        TIME(label, 3,
-             {
-                 mf_diag_joule *j = NULL;
-                 mf_diag_model m;
-                 mf_diag_result *r = NULL;
-                 mf_diag_joule_alloc(ds, NULL, 0, &j, &m, NULL);
-                 mf_diagnose(&m, &bo_nolim, &r, NULL);
-                 mf_diag_result_free(r);
-                 mf_diag_joule_free(j);
-             },
-             extra);
+        TIME(label, 3, diagnose_once(ds, &bo_nolim, NULL, 0), extra);
         mf_dataset_free(ds);
     }
     diagnose_full();

@@ -38,9 +38,7 @@ struct emp {
     /* the best so far */
     double chi2, bic;
     int have;
-    mf_diag_empirical best;
     double amp[NLIN];
-    size_t namp;
     double shape[4];
     int form;
 };
@@ -173,7 +171,6 @@ static void try_shape(struct emp *E, int f, const double *s)
         E->bic = b;
         E->chi2 = chi2;
         E->form = f;
-        E->namp = k;
         memcpy(E->amp, a, k * sizeof *a);
         memcpy(E->shape, s, sizeof E->shape);
     }

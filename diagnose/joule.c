@@ -184,8 +184,6 @@ static void rk4(const struct jp *p, const mf_joule_drive *d, size_t i,
         y[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
 }
 
-static double t_of(const mf_joule_drive *d, size_t i) { return d->t[i]; }
-
 /* One exponential Rosenbrock–Euler step of the two nodes: the right-hand
  * side linearised about y (its Jacobian by differences), y' = A·y + c
  * solved exactly over h (step2). */
@@ -249,7 +247,7 @@ static int simulate(void *ctx, unsigned mask, const double *par, double *out)
                 for (int s = 0; s < 4; s++, t += h)
                     exp_step(&p, d, i, y, t, h);
             } else {
-                rk4(&p, d, i, y, t_of(d, i), dt);
+                rk4(&p, d, i, y, d->t[i], dt);
             }
         }
         if (lag)

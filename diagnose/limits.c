@@ -56,6 +56,8 @@ struct lim {
     double *noise;            /* [R·n] raw AR(1) noise realisations */
     double *J;                /* [nb·n] the base's raw Jacobian at the base fit */
     size_t nj;                /* its columns (the free parameters) */
+    double *Jw;               /* [nb·n] J whitened by the recording's φ */
+    double JtJ[MF_DIAG_MAXP][MF_DIAG_MAXP]; /* Jwᵀ·Jw: the chord steps' matrix */
     double *T;                /* [3·n] the mechanism's raw Jacobian at s */
     size_t nt;
     double *Q;                /* [(nb + 3)·n] orthonormal, whitened: scratch */
@@ -128,18 +130,16 @@ static int detect(struct lim *L, size_t q)
 
 /* The base fit to the noise-free injected curve L->mu, whitened by the
  * recording's φ: chord Gauss–Newton steps with the base's Jacobian at the
- * base fit (L->J), each one simulation, from the base fit; what it cannot
- * absorb into L->delta.  Nonzero when the base cannot be simulated. */
+ * base fit (L->Jw, its normal matrix L->JtJ, both fixed), each one
+ * simulation, from the base fit; what it cannot absorb into L->delta.
+ * Nonzero when the base cannot be simulated. */
 static int absorb(struct lim *L)
 {
     const mf_diag_model *m = L->m;
     size_t n = L->n, nj = L->nj;
     double p[MF_DIAG_NP], A[MF_DIAG_MAXP][MF_DIAG_MAXP + 1];
     memcpy(p, L->r->base_p, L->nb * sizeof *p);
-    /* the whitened Jacobian's columns (once per call: φ is the record's) */
-    double *Jw = L->Q; /* scratch, [nj·n] */
-    for (size_t c = 0; c < nj; c++)
-        mf_diag_whiten(L->J + c * n, Jw + c * n, n, L->r->phi);
+    const double *Jw = L->Jw;
     double prev = HUGE_VAL;
     for (int it = 0; it < 6; it++) {
         if (m->simulate(m->ctx, 0, p, L->work) != 0)
@@ -154,12 +154,7 @@ static int absorb(struct lim *L)
             break; /* no longer improving */
         prev = ss;
         for (size_t a = 0; a < nj; a++) {
-            for (size_t b = a; b < nj; b++) {
-                double d = 0;
-                for (size_t i = 0; i < n; i++)
-                    d += Jw[a * n + i] * Jw[b * n + i];
-                A[a][b] = A[b][a] = d;
-            }
+            memcpy(A[a], L->JtJ[a], nj * sizeof A[a][0]);
             double d = 0;
             for (size_t i = 0; i < n; i++)
                 d += Jw[a * n + i] * L->u[i];
@@ -205,8 +200,6 @@ static int seen(struct lim *L, double s)
     return 2 * yes >= L->R;
 }
 
-static double rate(struct lim *L, double s) { return seen(L, s) == 1 ? 1.0 : 0.0; }
-
 static void one_limit(struct lim *L, mf_diag_limit *out)
 {
     const mf_mechanism *me = &L->m->mech[L->k];
@@ -223,25 +216,25 @@ static void one_limit(struct lim *L, mf_diag_limit *out)
      * bound: a detection need not be monotone at large strengths (an
      * encapsulation whose mass dwarfs the sample's looks lumped again) */
     double lo = fmin(me->typical / 27, top), hi = lo;
-    if (rate(L, lo) >= 0.5) {
+    if (seen(L, lo) == 1) {
         int steps = 0;
         do {
             hi = lo;
             lo /= 3;
             if (++steps > 12)
                 return; /* seen at any strength: the detector is not working */
-        } while (rate(L, lo) >= 0.5);
+        } while (seen(L, lo) == 1);
     } else {
         do {
             if (hi >= top)
                 return; /* not seen up to the largest: no limit (NAN) */
             lo = hi;
             hi = fmin(3 * hi, top);
-        } while (!(rate(L, hi) >= 0.5));
+        } while (seen(L, hi) != 1);
     }
     while (hi / lo > 1.05) {
         double mid = sqrt(lo * hi);
-        if (rate(L, mid) >= 0.5)
+        if (seen(L, mid) == 1)
             hi = mid;
         else
             lo = mid;
@@ -261,11 +254,12 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
         oom |= !(*bufs[i] = malloc(n * sizeof **bufs[i]));
     L.noise = malloc((size_t)R * n * sizeof *L.noise);
     L.J = malloc((nb ? nb : 1) * n * sizeof *L.J);
+    L.Jw = malloc((nb ? nb : 1) * n * sizeof *L.Jw);
     L.T = malloc(3 * n * sizeof *L.T);
     L.Q = malloc((nb + 3) * n * sizeof *L.Q);
     L.Qraw = malloc((nb ? nb : 1) * n * sizeof *L.Qraw);
     r->nlimits = 0;
-    if (oom || !L.noise || !L.J || !L.T || !L.Q || !L.Qraw) {
+    if (oom || !L.noise || !L.J || !L.Jw || !L.T || !L.Q || !L.Qraw) {
         rc = mf_fail(err, MF_ENOMEM, "out of memory");
         goto done;
     }
@@ -275,6 +269,16 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
     if (L.nj == (size_t)-1)
         goto done;
     L.rank_raw = mf_diag_orthonormal(L.J, L.nj, 0, 0, L.Qraw, 0, n);
+    /* the chord steps' Jacobian and normal matrix, fixed for the record */
+    for (size_t c = 0; c < L.nj; c++)
+        mf_diag_whiten(L.J + c * n, L.Jw + c * n, n, r->phi);
+    for (size_t a = 0; a < L.nj; a++)
+        for (size_t b = a; b < L.nj; b++) {
+            double d = 0;
+            for (size_t i = 0; i < n; i++)
+                d += L.Jw[a * n + i] * L.Jw[b * n + i];
+            L.JtJ[a][b] = L.JtJ[b][a] = d;
+        }
     /* the noise realisations, common to every strength and mechanism:
      * AR(1) of the recording's own floor */
     uint64_t x = 0x6d61746669740000ULL ^ (uint64_t)o->seed;
@@ -309,6 +313,7 @@ done:
         free(*bufs[i]);
     free(L.noise);
     free(L.J);
+    free(L.Jw);
     free(L.T);
     free(L.Q);
     free(L.Qraw);

@@ -145,15 +145,13 @@ static int calibrate_heating(int fit_k, mf_actuator *a, mf_materials *m, mf_data
         return mf_fail(err, MF_ENOMEM, "out of memory");
     rc = fit_ok(mf_lsq_fit(&pb, &o, res, err), res, par, np, "heating", path, err);
     if (rc == MF_OK) {
+        /* the channels' residuals at the solution, as the fit left them */
         double ssT = 0, ssI = 0;
-        double *r = malloc(nr * sizeof *r);
-        if (!r || heat_resid(res->value, r, &h) != 0)
-            rc = mf_fail(err, MF_ENOMEM, "out of memory");
-        for (size_t q = 0; rc == MF_OK && q < nr / 2; q++) {
+        const double *r = res->resid;
+        for (size_t q = 0; q < nr / 2; q++) {
             ssT += r[2 * q] * r[2 * q];
             ssI += r[2 * q + 1] * r[2 * q + 1];
         }
-        free(r);
         c->heat_rms_C = sqrt(ssT / (double)(nr / 2)) * h.sdT;
         c->heat_rms_A = sqrt(ssI / (double)(nr / 2)) * h.sdI;
         c->heat_noise_C = h.sdT;

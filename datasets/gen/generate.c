@@ -218,6 +218,9 @@ static void true_materials(mf_materials *m, const mf_actuator *a);
 static void gen_actuator(void);
 static void set_temperatures(unsigned set, double Th, double Ta, double fraction, int decay,
                              double *T);
+static void write_bending(FILE *fp, const char *actuator, const mf_materials *m,
+                          const mf_actuator *a, double Th, const unsigned *sets,
+                          const int *names, int nsets, double noise_deg, gsl_rng *r);
 
 /* Fisher–Yates over a[0..n) with r, so that names say nothing. */
 static void shuffle(int *a, int n, gsl_rng *r)
@@ -545,25 +548,11 @@ static void gen_actuator(void)
     synth_actuator_heating(fp, &a, &m, 12.0, 1, 0.92, 0.15, 2e-4, r);
     fclose(fp);
     mf_bending_options o0 = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
-    double Th = mf_hinge_temperature(&m, &a, &o0), Ta = a.ambient_C;
+    double Th = mf_hinge_temperature(&m, &a, &o0);
     fp = open_rel("actuator/bending.csv");
-    fprintf(fp, "# test = bending\n# actuator = the paper's SPA (calibration)\n"
-                "# hinges = 3\n# drive = 12 V per activated hinge\n"
-                "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
-    static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
     static const unsigned sets[6] = {1, 2, 4, 3, 6, 7};
     static const int names[6] = {1, 2, 3, 12, 23, 123};
-    for (int s = 0; s < 6; s++)
-        for (int k = 0; k < 7; k++) {
-            mf_bending_options o = {0, Th, 12, {0}, 1, 0, 0};
-            set_temperatures(sets[s], Th, Ta, 0.25, 0, o.hinge_T_each);
-            mf_bending_row row;
-            mf_bending_predict(&m, &a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
-            fprintf(fp, "%g,%d", psi[k], names[s]);
-            for (int h = 0; h < MF_HINGES; h++)
-                fprintf(fp, ",%.2f", row.joint_deg[h] + 0.4 + gsl_ran_gaussian(r, 0.3));
-            fputc('\n', fp);
-        }
+    write_bending(fp, "the paper's SPA (calibration)", &m, &a, Th, sets, names, 6, 0.3, r);
     fclose(fp);
     gsl_rng_free(r);
     char tp[4300];
@@ -674,6 +663,31 @@ static void set_temperatures(unsigned set, double Th, double Ta, double fraction
     }
 }
 
+/* A `bending` recording of actuator a on materials m, the hinges of each
+ * set heated to Th with a quarter of the rise spreading into the next
+ * hinge, a 0.4 deg sag under gravity and noise_deg of reading noise, at
+ * the pressures 4-24 psi (rows in the order written). */
+static void write_bending(FILE *fp, const char *actuator, const mf_materials *m,
+                          const mf_actuator *a, double Th, const unsigned *sets,
+                          const int *names, int nsets, double noise_deg, gsl_rng *r)
+{
+    fprintf(fp, "# test = bending\n# actuator = %s\n"
+                "# hinges = 3\n# drive = 12 V per activated hinge\n"
+                "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n", actuator);
+    static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
+    for (int s = 0; s < nsets; s++)
+        for (int k = 0; k < 7; k++) {
+            mf_bending_options o = {0, Th, 12, {0}, 1, 0, 0};
+            set_temperatures(sets[s], Th, a->ambient_C, 0.25, 0, o.hinge_T_each);
+            mf_bending_row row;
+            mf_bending_predict(m, a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
+            fprintf(fp, "%g,%d", psi[k], names[s]);
+            for (int h = 0; h < MF_HINGES; h++)
+                fprintf(fp, ",%.2f", row.joint_deg[h] + 0.4 + gsl_ran_gaussian(r, noise_deg));
+            fputc('\n', fp);
+        }
+}
+
 static void gen_bending(void)
 {
     mf_actuator a;
@@ -684,23 +698,9 @@ static void gen_bending(void)
     double Th = mf_hinge_temperature(&m, &a, &o0);
     gsl_rng *r = rng_for(901);
     FILE *fp = open_out("bending.csv");
-    fprintf(fp, "# test = bending\n# actuator = the paper's SPA (reference)\n"
-                "# hinges = 3\n# drive = 12 V per activated hinge\n"
-                "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg\n");
-    static const double psi[7] = {4, 8, 12, 16, 18, 20, 24};
     static const unsigned sets[4] = {1, 2, 4, 7};
     static const int names[4] = {1, 2, 3, 123};
-    for (int s = 0; s < 4; s++)
-        for (int k = 0; k < 7; k++) {
-            mf_bending_options o = {0, NAN, 12, {0}, 1, 0, 0};
-            set_temperatures(sets[s], Th, a.ambient_C, 0.25, 0, o.hinge_T_each);
-            mf_bending_row row;
-            mf_bending_predict(&m, &a, &o, psi[k] * MF_PA_PER_PSI, sets[s], &row, NULL);
-            fprintf(fp, "%g,%d", psi[k], names[s]);
-            for (int h = 0; h < MF_HINGES; h++)
-                fprintf(fp, ",%.2f", row.joint_deg[h] + 0.4 + gsl_ran_gaussian(r, 0.5));
-            fputc('\n', fp);
-        }
+    write_bending(fp, "the paper's SPA (reference)", &m, &a, Th, sets, names, 4, 0.5, r);
     fclose(fp);
     gsl_rng_free(r);
     json_object_set_new(truth, "bending.csv",
