@@ -595,9 +595,8 @@ static void run_fits(struct fit_job *jobs, size_t njobs, int threads)
 }
 
 /* 4–5. Every mechanism of the registry, fitted from the base solution,
- * never worse than the base it extends; the best by ΔBIC.  Returns the
- * best ΔBIC. */
-static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
+ * never worse than the base it extends; the best by ΔBIC into r->best. */
+static void try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
                              const struct mf_diag_fit *base, double *work, int threads,
                              int *oom)
 {
@@ -697,7 +696,6 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
             }
         }
     }
-    return best_d;
 }
 
 /* 6. Forward selection: the best single mechanism with each other one;
@@ -705,16 +703,15 @@ static double try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
  * of the excess where the single one did not.  (Relaxing the last —
  * trying a pair wherever the single one's residual is still a located
  * mismatch — named false pairs on single effects whose physics is richer
- * than the registry's, and was left out.)  Returns the best ΔBIC. */
-static double try_pairs(const mf_diag_model *m, mf_diag_result *r,
-                        const struct mf_diag_fit *base, double best_d, double *work,
-                        int threads, int *oom)
+ * than the registry's, and was left out.)  r->best becomes the pair. */
+static void try_pairs(const mf_diag_model *m, mf_diag_result *r,
+                      const struct mf_diag_fit *base, double *work, int threads, int *oom)
 {
     if (r->best < 0)
-        return best_d;
+        return;
     const mf_diag_candidate *b0 = &r->cand[r->best];
     if (b0->explained >= 0.90 || b0->delta_bic < 10)
-        return best_d; /* explained by one, or by none */
+        return; /* explained by one, or by none */
     size_t n = m->n, single = (size_t)r->best;
     double bic_base = mf_diag_bic(base->chi2, n, m->nbase);
     int pair = -1;
@@ -746,16 +743,13 @@ static double try_pairs(const mf_diag_model *m, mf_diag_result *r,
             (pair < 0 || c->delta_bic > r->cand[pair].delta_bic))
             pair = (int)r->ncand - 1;
     }
-    if (pair >= 0) {
+    if (pair >= 0)
         r->best = pair;
-        return r->cand[pair].delta_bic;
-    }
-    return best_d;
 }
 
 /* Of the mechanisms the data cannot tell from the best, the simplest; the
  * BIC weights; the runner-up. */
-static void choose(mf_diag_result *r, double best_d)
+static void choose(mf_diag_result *r)
 {
     if (r->best < 0)
         return;
@@ -778,11 +772,16 @@ static void choose(mf_diag_result *r, double best_d)
             nb = nc;
         }
     }
-    double wsum = 0;
+    /* the weights against the largest ΔBIC of all the candidates (a pair
+     * that was not chosen can exceed the chosen one's: against that one,
+     * exp overflows and the weights are inf/inf) */
+    double top = -HUGE_VAL, wsum = 0;
     for (size_t k = 0; k < r->ncand; k++)
-        wsum += exp(0.5 * (r->cand[k].delta_bic - best_d));
+        top = fmax(top, r->cand[k].delta_bic);
     for (size_t k = 0; k < r->ncand; k++)
-        r->cand[k].weight = exp(0.5 * (r->cand[k].delta_bic - best_d)) / wsum;
+        wsum += exp(0.5 * (r->cand[k].delta_bic - top));
+    for (size_t k = 0; k < r->ncand; k++)
+        r->cand[k].weight = exp(0.5 * (r->cand[k].delta_bic - top)) / wsum;
     double second = -HUGE_VAL;
     for (size_t k = 0; k < r->ncand; k++)
         if ((int)k != r->best && r->cand[k].mask != b->mask && r->cand[k].delta_bic > second) {
@@ -877,12 +876,12 @@ int mf_diagnose(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result
         memcpy(r->model_best, r->model_base, n * sizeof *r->model_best);
     } else {
         int threads = o->threads > 1 ? 2 : 1, oom = 0;
-        double best_d = try_mechanisms(m, r, &base, work, threads, &oom);
+        try_mechanisms(m, r, &base, work, threads, &oom);
         if (o->pairs && !oom)
-            best_d = try_pairs(m, r, &base, best_d, work, threads, &oom);
+            try_pairs(m, r, &base, work, threads, &oom);
         if (oom)
             rc = mf_fail(err, MF_ENOMEM, "out of memory");
-        choose(r, best_d);
+        choose(r);
         verdict(m, r);
         if (rc == MF_OK && o->empirical && strcmp(r->verdict, "unexplained") == 0)
             rc = mf_diag_empirical_fit(m, r, err);

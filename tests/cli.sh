@@ -143,6 +143,17 @@ if [ -d "$RD" ]; then
     expect 0 "tma DIL 805" "$M" tma --meta initial_height_mm=10 "$RD/dilatometry/dilation_file_example.asc"
     has "$T/out" "CTE below  14.9" "DIL 805 CTE 1.5e-5 1/K"
     expect 0 "tma DIL 805 cooling" "$M" tma "$RD/dilatometry/ejemplo_enfriamiento.asc"
+    # the diagnosis of a real dilatometer run (steel's phase change: physics
+    # outside the TMA registry): a pair fitted but not chosen out-weighs the
+    # best single mechanism, and the weights stay finite and sum to one
+    expect 0 "diagnose DIL 805" "$M" diagnose --no-limits --json --meta initial_height_mm=10 "$RD/dilatometry/dilation_file_example.asc"
+    /usr/bin/python3 - "$T/out" <<'PY' && ok || bad "diagnose DIL 805: the Akaike weights"
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+w = [c["akaike_weight"] for c in d["candidates"]]
+assert all(isinstance(x, float) and math.isfinite(x) for x in w), w
+assert abs(sum(w) - 1) < 1e-9 and d["verdict"] == "unexplained" and d["empirical"]
+PY
     expect 1 "tma DIL 805 no heating segment" "$M" tma --segment heating "$RD/dilatometry/ejemplo_enfriamiento.asc"
     has "$T/err" "no heating segment" "no heating segment said"
     expect 0 "ogden Ecoflex" "$M" ogden "$RD/hyperelastic/Ecoflex 00-30.csv"
