@@ -164,7 +164,7 @@ check-python: all
 # The predictions' intervals against the scatter of 40 replicate batches
 # drawn from one truth (docs/ACTUATOR.md, "Uncertainty").
 check-coverage: $(BUILD)/matfit $(BUILD)/gen_reference
-	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 40
+	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 100
 
 check-unit: $(TESTS)
 	@sh tests/run_unit.sh $(TESTS)

@@ -225,16 +225,7 @@ static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
     }
     r->rho_ref = r->lin->value[0];
     r->slope = r->lin->value[1];
-    r->se_rho_ref = r->lin->se[0];
-    r->se_slope = r->lin->se[1];
     r->alpha = r->slope / r->rho_ref;
-    /* δα by the delta method on α = k/ρ_ref */
-    double c01 = r->lin->cov[1];
-    double va = r->alpha * r->alpha *
-                (r->se_slope * r->se_slope / (r->slope * r->slope) +
-                 r->se_rho_ref * r->se_rho_ref / (r->rho_ref * r->rho_ref) -
-                 2 * c01 / (r->slope * r->rho_ref));
-    r->se_alpha = va > 0 ? sqrt(va) : 0;
 
     mf_branch_fit *br[2] = {&r->heat, &r->cool};
     double rss_s = 0, dof_s = 0;
@@ -268,6 +259,27 @@ static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
     r->linear_rms = sqrt(r->lin->chi2 / (double)(n > 2 ? n - 2 : 1));
     r->ratio = r->linear_rms / r->noise_sd;
     r->adequate = r->ratio < 1.5;
+    /* The line's standard errors from the measurement noise, not from its
+     * residuals: the residuals also hold the curvature and the hysteresis
+     * the line leaves out, the same in every repeat of the test — a bias
+     * of the approximation (stated by ratio and max_deviation), not a
+     * scatter of the estimate.  For a model linear in its parameters the
+     * estimate's covariance is σ²(JᵀJ)⁻¹ whatever the model misses (its
+     * expectation is the best line through the true curve), so the
+     * residual-based covariance is scaled by (σ_noise/rms)².  The
+     * residual-based errors stay beside them (se_*_lof). */
+    double s = isfinite(r->ratio) && r->ratio > 1 ? 1 / r->ratio : 1;
+    r->se_rho_ref_lof = r->lin->se[0];
+    r->se_slope_lof = r->lin->se[1];
+    r->se_rho_ref = s * r->se_rho_ref_lof;
+    r->se_slope = s * r->se_slope_lof;
+    r->cov_rs = s * s * r->lin->cov[1];
+    /* δα by the delta method on α = k/ρ_ref */
+    double va = r->alpha * r->alpha *
+                (r->se_slope * r->se_slope / (r->slope * r->slope) +
+                 r->se_rho_ref * r->se_rho_ref / (r->rho_ref * r->rho_ref) -
+                 2 * r->cov_rs / (r->slope * r->rho_ref));
+    r->se_alpha = va > 0 ? sqrt(va) : NAN;
 
     if (r->has_cooling) {
         double lo = fmax(r->heat.Tlo, r->cool.Tlo);

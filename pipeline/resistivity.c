@@ -74,7 +74,7 @@ static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     fn.cov[0] = se_rho * se_rho;
     fn.cov[4] = se_k * se_k;
     if (n == 1)
-        fn.cov[1] = fn.cov[3] = r0->lin->cov[1];
+        fn.cov[1] = fn.cov[3] = r0->cov_rs;
     fn.range[0] = HUGE_VAL;
     fn.range[1] = -HUGE_VAL;
     for (size_t i = 0; i < n; i++) {
@@ -100,14 +100,22 @@ static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                               "k/rho_ref of the resistivity fit", prov, err);
     if (rc)
         return rc;
-    char details[512];
+    /* the errors' two parts: the noise's (stderr, the covariance: what a
+     * repeat of the test would scatter by) and the residuals' (with the
+     * line's lack of fit, a bias of the approximation) */
+    char details[768];
     snprintf(details, sizeof details,
              "{\"hysteresis_max_fraction\": %.6g, \"hysteresis_at_C\": %.6g, "
-             "\"loop_area_ohm_m_K\": %.6g, \"linear_adequate\": %s}",
+             "\"loop_area_ohm_m_K\": %.6g, \"linear_adequate\": %s, "
+             "\"lack_of_fit_ratio\": %.6g, \"max_deviation_fraction\": %.6g, "
+             "\"stderr_is\": \"the measurement noise's part (the smooth branch fits' "
+             "residuals); the line's lack of fit is a bias, not in it\", "
+             "\"stderr_with_lack_of_fit\": {\"value\": %.6g, \"slope\": %.6g}}",
              isfinite(r0->max_fraction) ? r0->max_fraction : 0.0,
              isfinite(r0->at_C) ? r0->at_C : 0.0,
              isfinite(r0->loop_area) ? r0->loop_area : 0.0,
-             r0->adequate ? "true" : "false");
+             r0->adequate ? "true" : "false", isfinite(r0->ratio) ? r0->ratio : 0.0,
+             r0->max_deviation, r0->se_rho_ref_lof, r0->se_slope_lof);
     return mf_params_set_details(P, "resistivity", details, err);
 }
 

@@ -10,6 +10,10 @@ void mf_report_resistivity(FILE *out, const mf_resistivity_result *r)
                  "(%zu points)\n", r->ref_C, r->n);
     fprintf(out, "    rho_ref = %.6g +/- %.3g ohm*m\n", r->rho_ref, r->se_rho_ref);
     fprintf(out, "    k       = %.6g +/- %.3g ohm*m/K\n", r->slope, r->se_slope);
+    if (r->se_rho_ref < r->se_rho_ref_lof)
+        fprintf(out, "    (errors from the measurement noise; from the line's residuals, "
+                     "which hold its lack of fit: +/- %.3g and +/- %.3g)\n",
+                r->se_rho_ref_lof, r->se_slope_lof);
     fprintf(out, "    alpha   = k/rho_ref = %.6g +/- %.3g 1/K\n", r->alpha,
             r->se_alpha);
     fprintf(out, "    R-squared = %.6f\n", r->lin->r2);
@@ -51,10 +55,13 @@ json_t *mf_report_resistivity_json(const mf_resistivity_result *r)
     if (r->has_cooling)
         json_object_set_new(branches, "cooling", branch_json(&r->cool));
     return json_pack(
-        "{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, "
-        "s:s}, s:{s:o, s:o, s:o, s:o, s:b, s:s}}",
+        "{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, "
+        "s:o, s:s}, s:{s:o, s:o, s:o, s:o, s:b, s:s}}",
         "rho_ref_ohm_m", mf_json_num(r->rho_ref), "rho_ref_stderr",
-        mf_json_num(r->se_rho_ref), "ref_C", mf_json_num(r->ref_C),
+        mf_json_num(r->se_rho_ref), "rho_ref_stderr_with_lack_of_fit",
+        mf_json_num(r->se_rho_ref_lof), "slope_stderr_with_lack_of_fit",
+        mf_json_num(r->se_slope_lof), "rho_slope_covariance", mf_json_num(r->cov_rs),
+        "ref_C", mf_json_num(r->ref_C),
         "slope_ohm_m_per_C", mf_json_num(r->slope), "slope_stderr",
         mf_json_num(r->se_slope), "alpha_per_C", mf_json_num(r->alpha),
         "alpha_stderr", mf_json_num(r->se_alpha), "rsquared",

@@ -723,7 +723,7 @@ done
 grep -q '"verdict": "gravity_sag"' "$T/batch/bending_diagnose.json" && ok || bad "batch: bending_diagnose.json lacks the sag"
 grep -q "Verdict: gravity_sag" "$T/batch/bending_diagnose.txt" && ok || bad "batch: bending_diagnose.txt lacks the verdict"
 for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": {/\1/' | sort -u); do
-    case "$q" in quantities|provenance|function|parameters|settings|metadata|details|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
+    case "$q" in quantities|provenance|function|parameters|settings|metadata|details|stderr_with_lack_of_fit|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"
 done
 grep -c "<svg" "$T/batch/report.html" | grep -q '^10$' && ok || bad "report does not inline 10 figures"

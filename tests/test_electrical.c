@@ -6,6 +6,8 @@
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include "matfit/fitkind.h"
 #include "matfit/joule.h"
@@ -76,6 +78,58 @@ static void test_resistivity_truth(void **s)
             assert_close_abs(r->at_C, t.at_C, 0.25 * (p.Tmax - p.Tmin));
         mf_resistivity_result_free(r);
         mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
+/* The line's standard errors are its estimate's scatter over repeats of
+ * the test (the same specimen, other noise), whatever curvature and
+ * hysteresis the line leaves out: over random truths, the sd of rho_ref
+ * and of the slope across 60 repeats within 0.75-1.33 of the median
+ * reported error; the residuals' errors (with the lack of fit) are the
+ * larger where the loop is strong. */
+static void test_resistivity_stderr(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 7207);
+    enum { REPEATS = 60 };
+    for (int k = 0; k < 10; k++) {
+        struct synth_resistance p;
+        synth_resistance_default(&p);
+        p.rho25 = exp(gsl_ran_flat(rng, log(0.01), log(5)));
+        p.alpha = gsl_ran_flat(rng, 0.001, 0.01);
+        p.curv = gsl_ran_flat(rng, -2e-5, 2e-5);
+        p.hyst = k % 2 ? gsl_ran_flat(rng, 0.01, 0.04) : 0;
+        p.Tmax = gsl_ran_flat(rng, 50, 80);
+        p.step = gsl_ran_flat(rng, 0.5, 2);
+        p.noise_rel = gsl_ran_flat(rng, 0.0005, 0.004);
+        double v[2][REPEATS], se[2][REPEATS], lof = 0;
+        for (int j = 0; j < REPEATS; j++) {
+            mf_dataset *ds = NULL;
+            SYNTH_READ(synth_resistance(fp_, &p, rng, NULL), ds);
+            mf_resistivity_result *r = NULL;
+            assert_int_equal(mf_resistivity_fit(ds, NULL, &r, NULL), MF_OK);
+            v[0][j] = r->rho_ref;
+            v[1][j] = r->slope;
+            se[0][j] = r->se_rho_ref;
+            se[1][j] = r->se_slope;
+            assert_true(r->se_slope <= r->se_slope_lof * (1 + 1e-12));
+            lof += r->se_slope_lof / r->se_slope / REPEATS;
+            mf_resistivity_result_free(r);
+            mf_dataset_free(ds);
+        }
+        for (int q = 0; q < 2; q++) {
+            gsl_sort(se[q], 1, REPEATS);
+            double ratio = gsl_stats_sd(v[q], 1, REPEATS) /
+                           gsl_stats_median_from_sorted_data(se[q], 1, REPEATS);
+            if (ratio < 0.75 || ratio > 1.33)
+                print_error("case %d (hyst %.3g, curv %.3g): %s scatter / stderr %.3f\n", k,
+                            p.hyst, p.curv, q ? "slope" : "rho_ref", ratio);
+            assert_true(ratio >= 0.75 && ratio <= 1.33);
+        }
+        if (p.hyst > 0.02)
+            assert_true(lof > 1.5);
     }
     gsl_rng_free(rng);
 }
@@ -359,6 +413,7 @@ int main(void)
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resistivity_truth),
+        cmocka_unit_test(test_resistivity_stderr),
         cmocka_unit_test(test_resistivity_adequacy),
         cmocka_unit_test(test_joule_truth),
         cmocka_unit_test(test_joule_params_resistivity),

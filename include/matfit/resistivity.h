@@ -32,7 +32,11 @@ typedef struct mf_resistivity_result {
     double *T, *rho;    /* data, ρ in Ω·m */
     double ref_C;
     mf_lsq_result *lin; /* both branches: rho_ref, slope */
-    double rho_ref, slope, alpha, se_rho_ref, se_slope, se_alpha;
+    /* the standard errors and the covariance of rho_ref and slope from the
+     * measurement noise (noise_sd); se_*_lof: from the line's residuals,
+     * which hold its lack of fit as well (lin->se) */
+    double rho_ref, slope, alpha, se_rho_ref, se_slope, se_alpha, cov_rs;
+    double se_rho_ref_lof, se_slope_lof;
     int has_cooling;
     mf_branch_fit heat, cool;
     /* hysteresis (where both branches exist) */

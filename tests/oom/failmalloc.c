@@ -8,9 +8,12 @@
  * gsl_odeiv2_control_alloc: GSL 2.7's gsl_odeiv2_control_standard_new
  * initialises the control it failed to allocate (under the handler
  * matfit turns off).  Both are told by the library the caller lies in, so
- * the harness runs a matfit linked against them dynamically. */
+ * the harness runs a matfit linked against them dynamically.  A failed
+ * allocation sets errno to ENOMEM, as malloc does (glibc's pthread_create
+ * asserts it). */
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <errno.h>
 #include <execinfo.h>
 #include <stdlib.h>
 #include <stdio.h>
@@ -45,8 +48,8 @@ static int should_fail(void *caller) {
     if (getenv("FAIL_BT")) { void *b[12]; int m = backtrace(b, 12); backtrace_symbols_fd(b, m, 2); }
     return 1;
 }
-void *malloc(size_t n) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (n + 15) & ~15UL; return p; } if (should_fail(__builtin_return_address(0))) return NULL; return real_malloc(n); }
-void *calloc(size_t a, size_t b) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (a*b + 15) & ~15UL; memset(p,0,a*b); return p; } if (should_fail(__builtin_return_address(0))) return NULL; return real_calloc(a, b); }
-void *realloc(void *p, size_t n) { if (!inited) init(); if (should_fail(__builtin_return_address(0))) return NULL; return real_realloc(p, n); }
+void *malloc(size_t n) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (n + 15) & ~15UL; return p; } if (should_fail(__builtin_return_address(0))) { errno = ENOMEM; return NULL; } return real_malloc(n); }
+void *calloc(size_t a, size_t b) { if (!inited) init(); if (inited == 2) { void *p = boot + boot_used; boot_used += (a*b + 15) & ~15UL; memset(p,0,a*b); return p; } if (should_fail(__builtin_return_address(0))) { errno = ENOMEM; return NULL; } return real_calloc(a, b); }
+void *realloc(void *p, size_t n) { if (!inited) init(); if (should_fail(__builtin_return_address(0))) { errno = ENOMEM; return NULL; } return real_realloc(p, n); }
 void free(void *p) { static void (*rf)(void *); if ((char *)p >= boot && (char *)p < boot + sizeof boot) return; if (!rf) rf = dlsym(RTLD_NEXT, "free"); rf(p); }
 __attribute__((destructor)) static void report(void) { const char *e = getenv("COUNT_ALLOC"); if (e) fprintf(stderr, "ALLOCS %ld\n", n_alloc); }
