@@ -2,6 +2,7 @@
  * file. */
 #include "cli.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,6 +50,7 @@ const char cmd_predict_usage[] =
     "  --voltage V | --current A, --on S   the drive (default 12 V for 180 s)\n"
     "  --release S                 the pressure off (default 600 s)\n"
     "  --duration S, --dt S        (default 900 s, 1 s)\n"
+    "  Intervals for every step's values too (heating's history as well).\n"
     "Uncertainty: every output's 95 % interval from the parameter file's\n"
     "  covariances and standard errors (JSON: <key>_ci95; text: the interval\n"
     "  after the value; docs/ACTUATOR.md):\n"
@@ -107,6 +109,40 @@ static const char *pm(json_t *obj, const char *key, size_t i, char *buf, size_t 
     return buf;
 }
 
+/* A history as CSV: a column per series, and beside each that carries
+ * its interval (<key>_ci95, one pair per step) its bounds, <key>_lo and
+ * <key>_hi (empty where undefined). */
+static void csv_history(FILE *fp, json_t *d, const char *const *cols, size_t nc)
+{
+    json_t *ci[16];
+    assert(nc <= sizeof ci / sizeof ci[0]);
+    size_t n = json_array_size(json_object_get(d, cols[0]));
+    for (size_t c = 0; c < nc; c++) {
+        char k[64];
+        snprintf(k, sizeof k, "%s_ci95", cols[c]);
+        ci[c] = json_object_get(d, k);
+        fprintf(fp, "%s%s", c ? "," : "", cols[c]);
+        if (json_is_array(ci[c]))
+            fprintf(fp, ",%s_lo,%s_hi", cols[c], cols[c]);
+    }
+    fputc('\n', fp);
+    for (size_t k = 0; k < n; k++)
+        for (size_t c = 0; c < nc; c++) {
+            fprintf(fp, "%s%.6g", c ? "," : "",
+                    json_number_value(json_array_get(json_object_get(d, cols[c]), k)));
+            if (json_is_array(ci[c])) {
+                json_t *pr = json_array_get(ci[c], k);
+                if (json_array_size(pr) == 2)
+                    fprintf(fp, ",%.6g,%.6g", json_number_value(json_array_get(pr, 0)),
+                            json_number_value(json_array_get(pr, 1)));
+                else
+                    fputs(",,", fp);
+            }
+            if (c + 1 == nc)
+                fputc('\n', fp);
+        }
+}
+
 /* The heating history or the thickness sweep, as text or CSV, from the
  * library's document. */
 static void heating_text(const mf_predict_options *o, const mf_materials *m,
@@ -137,15 +173,10 @@ static void heating_text(const mf_predict_options *o, const mf_materials *m,
         return;
     }
 #define NUM(key) (json_is_number(json_object_get(d, key)) ? json_number_value(json_object_get(d, key)) : NAN)
-    json_t *t = json_object_get(d, "time_s"), *T = json_object_get(d, "temperature_C"),
-           *Ts = json_object_get(d, "silicone_C"), *I = json_object_get(d, "current_A");
     if (csv) {
-        fprintf(fp, "time_s,temperature_C,silicone_C,current_A\n");
-        for (k = 0; k < json_array_size(t); k++)
-            fprintf(fp, "%g,%.5g,%.5g,%.5g\n", json_number_value(json_array_get(t, k)),
-                    json_number_value(json_array_get(T, k)),
-                    json_number_value(json_array_get(Ts, k)),
-                    json_number_value(json_array_get(I, k)));
+        static const char *const cols[] = {"time_s", "temperature_C", "silicone_C",
+                                           "current_A"};
+        csv_history(fp, d, cols, sizeof cols / sizeof cols[0]);
         return;
     }
     mf_hinge_geom g;
@@ -235,14 +266,7 @@ static void transient_text(json_t *d, FILE *fp, int csv)
                                        "joint2_deg",   "joint3_deg"};
     size_t nc = sizeof cols / sizeof cols[0], n = json_array_size(json_object_get(d, "time_s"));
     if (csv) {
-        for (size_t c = 0; c < nc; c++)
-            fprintf(fp, "%s%s", c ? "," : "", cols[c]);
-        fputc('\n', fp);
-        for (size_t k = 0; k < n; k++)
-            for (size_t c = 0; c < nc; c++)
-                fprintf(fp, "%.6g%s",
-                        json_number_value(json_array_get(json_object_get(d, cols[c]), k)),
-                        c + 1 < nc ? "," : "\n");
+        csv_history(fp, d, cols, nc);
         return;
     }
     json_t *p = json_object_get(d, "protocol");
@@ -259,13 +283,18 @@ static void transient_text(json_t *d, FILE *fp, int csv)
             json_number_value(json_object_get(p, "drive_value")),
             strcmp(json_string_value(json_object_get(p, "drive")), "voltage") ? "A" : "V",
             json_number_value(json_object_get(p, "on_s")));
-    fprintf(fp, "    hinge up to %.1f degC (Tg reached at %.1f s); joints up to %.2f %.2f %.2f "
-                "deg under the pressure\n    after the release, at %g s: %.2f %.2f %.2f deg\n",
+    char b[5][48];
+    fprintf(fp, "    hinge up to %.1f%s degC (Tg reached at %.1f%s s); joints up to %.2f %.2f "
+                "%.2f deg under the pressure\n    after the release, at %g s: %.2f%s %.2f%s "
+                "%.2f%s deg\n",
             json_number_value(json_object_get(d, "max_hinge_C")),
-            json_number_value(json_object_get(d, "time_to_tg_s")), jmax[0], jmax[1], jmax[2],
+            pm(d, "max_hinge_C", 0, b[0], sizeof b[0]),
+            json_number_value(json_object_get(d, "time_to_tg_s")),
+            pm(d, "time_to_tg_s", 0, b[1], sizeof b[1]), jmax[0], jmax[1], jmax[2],
             json_number_value(json_array_get(json_object_get(d, "time_s"), n ? n - 1 : 0)),
-            json_number_value(json_array_get(L, 0)), json_number_value(json_array_get(L, 1)),
-            json_number_value(json_array_get(L, 2)));
+            json_number_value(json_array_get(L, 0)), pm(d, "locked_joint_deg", 0, b[2], sizeof b[2]),
+            json_number_value(json_array_get(L, 1)), pm(d, "locked_joint_deg", 1, b[3], sizeof b[3]),
+            json_number_value(json_array_get(L, 2)), pm(d, "locked_joint_deg", 2, b[4], sizeof b[4]));
 }
 
 static void lock_text(json_t *d, FILE *fp)

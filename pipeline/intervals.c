@@ -184,15 +184,27 @@ static void set_inputs(struct inputs *in, double (*s)[MAXB])
 
 /* ---- the outputs of a prediction, as numbers ---------------------------
  * heating: steady_C, surface_C, steady_current_A, steady_power_W,
- *          time_to_tg_s, cooling_time_s (a sweep: each row's cooling time);
+ *          time_to_tg_s, cooling_time_s, then per step of its history
+ *          each of heating_series (a sweep: each row's cooling time);
  * bending: hinge_temperature_C, then per row the three joints, tip x, y,
- *          angle; lock: the active and locked joints, max_payload_g. */
+ *          angle; lock: the active and locked joints, max_payload_g;
+ * transient: max_hinge_C, time_to_tg_s, the three locked joints, then per
+ *          step each of transient_series.
+ * nt: the steps of the estimate's history (its document's time_s); a run
+ * at other inputs that ends sooner (--stop-at-tg) leaves the rest NAN. */
 
-static size_t count_outputs(const mf_predict_options *o)
+static const char *const heating_series[] = {"temperature_C", "silicone_C", "current_A"};
+#define HEATING_SERIES (sizeof heating_series / sizeof heating_series[0])
+static const char *const transient_series[] = {"current_A",  "hinge_C",    "E_hinge_Pa",
+                                               "joint1_deg", "joint2_deg", "joint3_deg"};
+#define TRANSIENT_SERIES (sizeof transient_series / sizeof transient_series[0])
+#define TRANSIENT_SCALARS (2 + MF_HINGES)
+
+static size_t count_outputs(const mf_predict_options *o, size_t nt)
 {
     if (o->what == MF_PREDICT_HEATING) {
         if (!o->sweep)
-            return 6;
+            return 6 + HEATING_SERIES * nt;
         size_t n = 0;
         for (double t = o->sweep_mm[0]; t <= o->sweep_mm[1] + 1e-9; t += o->sweep_mm[2])
             n++;
@@ -200,13 +212,22 @@ static size_t count_outputs(const mf_predict_options *o)
     }
     if (o->what == MF_PREDICT_BENDING)
         return 1 + 6 * o->na * o->np;
+    if (o->what == MF_PREDICT_TRANSIENT)
+        return TRANSIENT_SCALARS + TRANSIENT_SERIES * nt;
     return 2 * MF_HINGES + 1;
+}
+
+/* Copies up to nt steps of each history into y (series after series). */
+static void histories(double *y, size_t nt, const double *const *src, size_t ns, size_t n)
+{
+    for (size_t s = 0; s < ns; s++)
+        memcpy(y + s * nt, src[s], (n < nt ? n : nt) * sizeof *y);
 }
 
 /* Runs the model at in->m into y (NAN where an output is not defined or
  * the model fails at these inputs). */
 static void run_outputs(const struct inputs *in, const mf_actuator *a0,
-                        const mf_predict_options *o, double *y, size_t ny)
+                        const mf_predict_options *o, double *y, size_t ny, size_t nt)
 {
     const mf_materials *m = &in->m;
     for (size_t i = 0; i < ny; i++)
@@ -231,6 +252,8 @@ static void run_outputs(const struct inputs *in, const mf_actuator *a0,
             double v[6] = {r->steady_C,       r->steady_surface_C, r->steady_current_A,
                            r->steady_power_W, r->time_to_tg_s,     r->cooling_time_s};
             memcpy(y, v, sizeof v);
+            const double *src[HEATING_SERIES] = {r->T, r->Ts, r->I};
+            histories(y + 6, nt, src, HEATING_SERIES, r->n);
         }
         mf_heating_result_free(r);
         return;
@@ -253,6 +276,21 @@ static void run_outputs(const struct inputs *in, const mf_actuator *a0,
                     y[k + 5] = row.tip_angle_deg;
                 }
             }
+        return;
+    }
+    if (o->what == MF_PREDICT_TRANSIENT) {
+        mf_transient_options to = {o->ho, o->pressure[0] * o->unit_Pa, o->active[0],
+                                   o->release_s};
+        mf_transient_result *r = NULL;
+        if (mf_transient_run(m, a0, &o->bo, &to, &r, NULL) == MF_OK) {
+            y[0] = r->max_T;
+            y[1] = r->time_to_tg_s;
+            memcpy(y + 2, r->locked_deg, MF_HINGES * sizeof *y);
+            const double *src[TRANSIENT_SERIES] = {r->I, r->T, r->E, r->joint[0], r->joint[1],
+                                                   r->joint[2]};
+            histories(y + TRANSIENT_SCALARS, nt, src, TRANSIENT_SERIES, r->n);
+        }
+        mf_transient_result_free(r);
         return;
     }
     mf_actuator a;
@@ -296,7 +334,7 @@ static void put_array(json_t *obj, const char *key, const double *lo, const doub
 }
 
 static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
-                     const double *hi)
+                     const double *hi, size_t nt)
 {
     if (o->what == MF_PREDICT_HEATING && o->sweep) {
         size_t i;
@@ -311,6 +349,16 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
                                             "time_to_tg_s",   "cooling_time_s"};
         for (size_t i = 0; i < 6; i++)
             put(doc, keys[i], lo, hi, i);
+        for (size_t s = 0; s < HEATING_SERIES; s++)
+            put_array(doc, heating_series[s], lo, hi, 6 + s * nt, nt);
+        return;
+    }
+    if (o->what == MF_PREDICT_TRANSIENT) {
+        put(doc, "max_hinge_C", lo, hi, 0);
+        put(doc, "time_to_tg_s", lo, hi, 1);
+        put_array(doc, "locked_joint_deg", lo, hi, 2, MF_HINGES);
+        for (size_t s = 0; s < TRANSIENT_SERIES; s++)
+            put_array(doc, transient_series[s], lo, hi, TRANSIENT_SCALARS + s * nt, nt);
         return;
     }
     if (o->what == MF_PREDICT_BENDING) {
@@ -336,7 +384,7 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
  * difference squared; lo/hi = y ± 1.96 σ (NAN where an output is
  * undefined at the estimate or at a step). */
 static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
-                  size_t ny, double *lo, double *hi)
+                  size_t ny, size_t nt, double *lo, double *hi)
 {
     double *y0 = malloc(3 * ny * sizeof *y0), *yp = y0 + ny, *ym = y0 + 2 * ny;
     double *var = calloc(ny, sizeof *var);
@@ -346,16 +394,16 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
         return MF_ENOMEM;
     }
     set_inputs(in, NULL);
-    run_outputs(in, a, o, y0, ny);
+    run_outputs(in, a, o, y0, ny, nt);
     for (size_t b = 0; b < in->nb; b++)
         for (size_t k = 0; k < in->b[b].n; k++) {
             double s[MAXBLOCKS][MAXB] = {{0}};
             s[b][k] = 1;
             set_inputs(in, s);
-            run_outputs(in, a, o, yp, ny);
+            run_outputs(in, a, o, yp, ny, nt);
             s[b][k] = -1;
             set_inputs(in, s);
-            run_outputs(in, a, o, ym, ny);
+            run_outputs(in, a, o, ym, ny, nt);
             for (size_t i = 0; i < ny; i++) {
                 double d = 0.5 * (yp[i] - ym[i]);
                 var[i] += d * d; /* NAN stays NAN */
@@ -372,13 +420,21 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
     return MF_OK;
 }
 
+/* The most draws x outputs held at once (64 MB of doubles): a history's
+ * outputs beyond it are taken in chunks, the same draws (the generator
+ * reseeded) run again for each. */
+#define MC_STORE ((size_t)1 << 23)
+
 /* Monte Carlo: the percentiles of each output over the draws where it is
  * defined; undefined (NAN) where fewer than 95 % of the draws define it. */
 static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
-                       size_t ny, double *lo, double *hi, size_t *failed)
+                       size_t ny, size_t nt, double *lo, double *hi, size_t *failed)
 {
     size_t nd = o->draws ? o->draws : 1000;
-    double *Y = malloc(nd * ny * sizeof *Y), *y = malloc(ny * sizeof *y),
+    size_t chunk = MC_STORE / nd ? MC_STORE / nd : 1;
+    if (chunk > ny)
+        chunk = ny;
+    double *Y = malloc(nd * (chunk ? chunk : 1) * sizeof *Y), *y = malloc(ny * sizeof *y),
            *col = malloc(nd * sizeof *col);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!Y || !y || !col || !rng) {
@@ -388,33 +444,35 @@ static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict
         gsl_rng_free(rng);
         return MF_ENOMEM;
     }
-    gsl_rng_set(rng, o->seed);
     *failed = 0;
-    for (size_t d = 0; d < nd; d++) {
-        /* every block drawn at once, z ~ N(0, I) */
-        double z[MAXBLOCKS][MAXB];
-        for (size_t j = 0; j < in->nb; j++)
-            for (size_t k = 0; k < in->b[j].n; k++)
-                z[j][k] = gsl_ran_ugaussian(rng);
-        set_inputs(in, z);
-        run_outputs(in, a, o, y, ny);
-        int bad = 0;
-        for (size_t i = 0; i < ny; i++) {
-            Y[d * ny + i] = y[i];
-            bad |= !isfinite(y[i]);
+    for (size_t c0 = 0; c0 < ny; c0 += chunk) {
+        size_t nc = ny - c0 < chunk ? ny - c0 : chunk;
+        gsl_rng_set(rng, o->seed);
+        for (size_t d = 0; d < nd; d++) {
+            /* every block drawn at once, z ~ N(0, I) */
+            double z[MAXBLOCKS][MAXB];
+            for (size_t j = 0; j < in->nb; j++)
+                for (size_t k = 0; k < in->b[j].n; k++)
+                    z[j][k] = gsl_ran_ugaussian(rng);
+            set_inputs(in, z);
+            run_outputs(in, a, o, y, ny, nt);
+            int bad = 0;
+            for (size_t i = 0; i < ny; i++)
+                bad |= !isfinite(y[i]);
+            *failed += c0 == 0 && bad;
+            memcpy(Y + d * nc, y + c0, nc * sizeof *Y);
         }
-        *failed += bad;
-    }
-    for (size_t i = 0; i < ny; i++) {
-        size_t m = 0;
-        for (size_t d = 0; d < nd; d++)
-            if (isfinite(Y[d * ny + i]))
-                col[m++] = Y[d * ny + i];
-        lo[i] = hi[i] = NAN;
-        if (m >= 2 && (double)m >= 0.95 * (double)nd) {
-            gsl_sort(col, 1, m);
-            lo[i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.025);
-            hi[i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.975);
+        for (size_t i = 0; i < nc; i++) {
+            size_t m = 0;
+            for (size_t d = 0; d < nd; d++)
+                if (isfinite(Y[d * nc + i]))
+                    col[m++] = Y[d * nc + i];
+            lo[c0 + i] = hi[c0 + i] = NAN;
+            if (m >= 2 && (double)m >= 0.95 * (double)nd) {
+                gsl_sort(col, 1, m);
+                lo[c0 + i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.025);
+                hi[c0 + i] = gsl_stats_quantile_from_sorted_data(col, 1, m, 0.975);
+            }
         }
     }
     set_inputs(in, NULL);
@@ -431,18 +489,19 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
     if (o->uncertainty == MF_UNC_NONE)
         return MF_OK;
     struct inputs *in = malloc(sizeof *in);
-    size_t ny = count_outputs(o), failed = 0;
+    size_t nt = json_array_size(json_object_get(doc, "time_s"));
+    size_t ny = count_outputs(o, nt), failed = 0;
     double *lo = malloc(2 * (ny ? ny : 1) * sizeof *lo), *hi = lo ? lo + ny : NULL;
     int rc = in && lo ? MF_OK : MF_ENOMEM;
     MF_GUARD_BEGIN;
     if (rc == MF_OK)
         rc = gather_inputs(P, m, o->what != MF_PREDICT_HEATING && o->bo.nonlinear, in);
     if (rc == MF_OK)
-        rc = o->uncertainty == MF_UNC_MC ? monte_carlo(in, a, o, ny, lo, hi, &failed)
-                                         : linear(in, a, o, ny, lo, hi);
+        rc = o->uncertainty == MF_UNC_MC ? monte_carlo(in, a, o, ny, nt, lo, hi, &failed)
+                                         : linear(in, a, o, ny, nt, lo, hi);
     MF_GUARD_END;
     if (rc == MF_OK) {
-        annotate(doc, o, lo, hi);
+        annotate(doc, o, lo, hi, nt);
         json_t *used = json_array();
         for (size_t b = 0; b < in->nb; b++)
             json_array_append_new(used, json_string(in->b[b].name));

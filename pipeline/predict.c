@@ -43,7 +43,6 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
         /* the paper's protocol: on for over 2 min to the steady current,
          * cooled under the pressure, released once locked */
         o->ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 900, 1, 0};
-        o->uncertainty = MF_UNC_NONE;
     }
     o->np = lock ? 1 : sizeof psi / sizeof psi[0];
     o->na = lock ? 1 : sizeof sets / sizeof sets[0];
@@ -149,7 +148,7 @@ static const unsigned uses[4] = {
     OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC,          /* bending */
     OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19), /* lock */
     OPT_DRIVE | BIT(2) | BIT(3) | BIT(4) | BIT(8) | BIT(9) | BIT(10) | BIT(11) |
-        BIT(18)};                                      /* transient */
+        OPT_UNC | BIT(18)};                            /* transient */
 static const char *const model_name[4] = {"heating", "bending", "lock", "transient"};
 
 static int set_one(mf_predict_options *o, const char *name, const char *value,

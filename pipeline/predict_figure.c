@@ -23,6 +23,37 @@ static json_t *figure(const char *title, const char *xl, const char *yl, const c
                      rl, "series");
 }
 
+/* The 95 % band of a history where the document carries one (key_ci95,
+ * a pair per step): appended to list after its line; none where a step's
+ * interval is undefined. */
+static void band_of(json_t *list, const json_t *d, const char *key, json_t *t)
+{
+    char k[64];
+    snprintf(k, sizeof k, "%s_ci95", key);
+    json_t *ci = json_object_get(d, k);
+    if (!json_is_array(ci) || json_array_size(ci) != json_array_size(t) || !list)
+        return;
+    json_t *lo = json_array(), *hi = json_array();
+    size_t i;
+    json_t *pr;
+    int whole = lo && hi;
+    json_array_foreach(ci, i, pr)
+    {
+        whole &= json_array_size(pr) == 2;
+        if (!whole)
+            break;
+        json_array_append(lo, json_array_get(pr, 0));
+        json_array_append(hi, json_array_get(pr, 1));
+    }
+    if (whole) {
+        json_t *b = series("  95 % band", "band", t, lo);
+        json_object_set(b, "y2", hi);
+        json_array_append_new(list, b);
+    }
+    json_decref(lo);
+    json_decref(hi);
+}
+
 static json_t *history(const json_t *d, const char *what)
 {
     json_t *t = json_object_get(d, "time_s");
@@ -38,6 +69,7 @@ static json_t *history(const json_t *d, const char *what)
             snprintf(name, sizeof name, "joint %d (deg)", j);
             json_array_append_new(json_object_get(f, "series"),
                                   series(name, "line", t, json_object_get(d, key)));
+            band_of(json_object_get(f, "series"), d, key, t);
         }
         if (f)
             json_array_append_new(json_object_get(json_object_get(f, "residual"), "series"),
@@ -53,8 +85,10 @@ static json_t *history(const json_t *d, const char *what)
         return NULL;
     json_t *s = json_object_get(f, "series");
     json_array_append_new(s, series("hinge", "line", t, json_object_get(d, "temperature_C")));
+    band_of(s, d, "temperature_C", t);
     json_array_append_new(s, series("silicone over it", "line", t,
                                     json_object_get(d, "silicone_C")));
+    band_of(s, d, "silicone_C", t);
     json_array_append_new(json_object_get(json_object_get(f, "residual"), "series"),
                           series("current (A)", "points", t, json_object_get(d, "current_A")));
     return f;

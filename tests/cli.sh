@@ -439,14 +439,41 @@ has "$T/out" "time to lock after switch-off" "lock text time to lock"
 # the protocol in time: joints rise while the hinges warm under the
 # pressure, are held while they cool, and keep most of it after release
 expect 0 "predict transient" "$M" predict transient --csv --params "$T/p.json" --dt 10
-has "$T/out" "^time_s,current_A,hinge_C,E_hinge_Pa,pressure_psi,joint1_deg" "transient csv header"
-awk -F, 'NR>1 && $1==170 {a=$6} NR>1 && $1==590 {b=$6} NR>1 && $1==890 {c=$6; p=$5}
-    END {exit !(a > 2 && b >= a - 1e-9 && c < b && c > 0.8 * b && p == 0)}' "$T/out" && ok ||
-    bad "transient: held under pressure, kept after release: $(sed -n '19p;60p;90p' "$T/out")"
+has "$T/out" "^time_s,current_A,current_A_lo,current_A_hi,hinge_C,hinge_C_lo,hinge_C_hi,E_hinge_Pa,.*,pressure_psi,joint1_deg,joint1_deg_lo,joint1_deg_hi" "transient csv header, with each step's interval"
+# columns by name: the joint held, kept; its interval about it, not empty
+awk -F, 'NR==1 {for (i = 1; i <= NF; i++) c[$i] = i; next}
+    {j = $c["joint1_deg"]; lo = $c["joint1_deg_lo"]; hi = $c["joint1_deg_hi"]
+     if (!(lo < j && j < hi)) w++}
+    $1==170 {a=j} $1==590 {b=j} $1==890 {e=j; p=$c["pressure_psi"]}
+    END {exit !(a > 2 && b >= a - 1e-9 && e < b && e > 0.8 * b && p == 0 && !w)}' "$T/out" && ok ||
+    bad "transient: held under pressure, kept after release, within its interval: $(sed -n '19p;60p;90p' "$T/out")"
 expect 0 "predict transient json" "$M" predict transient --json --params "$T/p.json" --dt 10
-for k in protocol time_s hinge_C E_hinge_Pa joint1_deg locked_joint_deg max_hinge_C; do
+for k in protocol time_s hinge_C E_hinge_Pa joint1_deg locked_joint_deg max_hinge_C max_hinge_C_ci95 \
+    time_to_tg_s_ci95 locked_joint_deg_ci95 current_A_ci95 hinge_C_ci95 E_hinge_Pa_ci95 joint1_deg_ci95; do
     has "$T/out" "\"$k\"" "transient json key $k"; done
-expect 2 "predict transient with intervals" "$M" predict transient --params "$T/p.json" --uncertainty mc
+# the transient's intervals: linearisation and Monte Carlo agree, MC is
+# reproducible by its seed, --uncertainty none drops them
+mv "$T/out" "$T/tr_lin.json"
+expect 0 "predict transient mc" "$M" predict transient --json --params "$T/p.json" --dt 10 --uncertainty mc --draws 400 --seed 3
+cp "$T/out" "$T/tr_mc.json"
+expect 0 "predict transient mc again" "$M" predict transient --json --params "$T/p.json" --dt 10 --uncertainty mc --draws 400 --seed 3
+cmp -s "$T/out" "$T/tr_mc.json" && ok || bad "transient mc not reproducible by its seed"
+/usr/bin/python3 - "$T/tr_lin.json" "$T/tr_mc.json" <<'PY' && ok || bad "transient: linear and mc intervals disagree"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+def w(d, k, i=None):
+    c = d[k + "_ci95"] if i is None else d[k + "_ci95"][i]
+    return c[1] - c[0]
+for k in ("max_hinge_C", "time_to_tg_s"):
+    assert 0.7 < w(a, k) / w(b, k) < 1.4, k
+for k in ("joint1_deg", "hinge_C"):
+    i = len(a["time_s"]) // 3
+    assert 0.7 < w(a, k, i) / w(b, k, i) < 1.4, (k, i)
+    assert a[k + "_ci95"][i][0] < a[k][i] < a[k + "_ci95"][i][1]
+assert 0.7 < w(a, "locked_joint_deg", 0) / w(b, "locked_joint_deg", 0) < 1.4
+PY
+expect 0 "predict transient without intervals" "$M" predict transient --json --params "$T/p.json" --dt 10 --uncertainty none
+grep -q "_ci95" "$T/out" && bad "transient --uncertainty none still has intervals" || ok
 # no silent input: an option a model does not use is refused, contradictions too
 expect 2 "predict bending --sweep" "$M" predict bending --params "$T/p.json" --sweep thickness=1:2:1
 has "$T/err" "option 'sweep' does not apply to predict bending" "sweep refused for bending"
@@ -612,10 +639,12 @@ PY
 # has none
 expect 0 "predict transient --figure" "$M" predict transient --params "$T/evb/params.json" --figure "$T/tr.svg"
 grep -q "The protocol in time" "$T/tr.svg" && grep -q "<polyline" "$T/tr.svg" && ok || bad "the transient figure"
+[ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/tr.svg")" -eq 3 ] && ok || bad "the transient figure's three joint bands"
 expect 0 "predict bending --figure" "$M" predict bending --params "$T/evb/params.json" --active 1,123 --figure "$T/bd.svg"
 [ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/bd.svg")" -eq 2 ] && ok || bad "the bending figure's two bands"
 expect 0 "predict heating --figure" "$M" predict heating --params "$T/evb/params.json" --figure "$T/ht.svg"
 grep -q "Hinge heating and cooling" "$T/ht.svg" && ok || bad "the heating figure"
+[ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/ht.svg")" -eq 2 ] && ok || bad "the heating figure's bands (hinge, silicone)"
 expect 2 "predict lock --figure" "$M" predict lock --params "$T/evb/params.json" --figure "$T/lk.svg"
 [ ! -e "$T/lk.svg" ] && ok || bad "predict lock --figure wrote a file"
 

@@ -233,6 +233,12 @@ def test_predict_intervals(batch_params):
     assert list(again.steady_C_ci95) == list(m.steady_C_ci95)  # reproducible
     b = matfit.predict.bending(batch_params, pressure=[24], active=[123])
     assert len(b.rows[0]["joint_deg_ci95"]) == 3
+    # the protocol in time: an interval per step, about the step's value
+    t = matfit.predict.transient(batch_params, dt=10)
+    ci = np.array(t.joint1_deg_ci95, dtype=float)
+    assert ci.shape == (len(t.time_s), 2)
+    assert np.all(ci[:, 0] <= t.joint1_deg) and np.all(t.joint1_deg <= ci[:, 1])
+    assert ci[30, 1] > ci[30, 0]
     with pytest.raises(matfit.InputError, match="option 'uncertainty' takes none|linear|mc"):
         matfit.predict.lock(batch_params, uncertainty="exact")
 
@@ -242,7 +248,9 @@ def test_predict_figures(batch_params):
     assert "<svg" in h._repr_html_() and "steady_C" in h._repr_html_()
     t = matfit.predict.transient(batch_params, dt=10)
     f = t.figure()
-    assert len(f["series"]) == 3 and len(f["series"][0]["x"]) == len(t.time_s)
+    # three joints, each with its 95 % band
+    assert len(f["series"]) == 6 and len(f["series"][0]["x"]) == len(t.time_s)
+    assert [s["kind"] for s in f["series"]].count("band") == 3
     assert "<svg" in t._repr_html_()
     assert matfit.predict.lock(batch_params).figure() is None
     b = matfit.predict.bending(batch_params, pressure=[4, 12, 24], active=[1, 123])
