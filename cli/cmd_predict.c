@@ -302,10 +302,14 @@ static void lock_text(json_t *d, FILE *fp)
     json_t *ad = json_object_get(d, "active_joint_deg"), *ld = json_object_get(d, "locked_joint_deg");
 #define AT(a, i) json_number_value(json_array_get(a, i))
     char b[48];
+    int lh = (int)json_integer_value(json_object_get(d, "limiting_hinge"));
+    char where[32] = "between hinges";
+    if (lh)
+        snprintf(where, sizeof where, "hinge %d", lh);
     fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked %.2f %.2f "
-                "%.2f deg after pressure off\n    tip payload (%s state, a hinge turning by "
-                "%g deg or reaching its strength): %.0f%s g, hinge %d; the paper held 800 g "
-                "without dropping it\n",
+                "%.2f deg after pressure off\n    tip payload (%s state; the first of the "
+                "criteria below, a hinge turning by %g deg among them): %.0f%s g by %s, %s; "
+                "the paper held 800 g without dropping it\n",
             json_number_value(json_object_get(d, "pressure_psi")),
             json_string_value(json_object_get(d, "active")), AT(ad, 0), AT(ad, 1), AT(ad, 2),
             AT(ld, 0), AT(ld, 1), AT(ld, 2),
@@ -313,16 +317,20 @@ static void lock_text(json_t *d, FILE *fp)
             json_number_value(json_object_get(d, "tolerance_deg")),
             json_number_value(json_object_get(d, "max_payload_g")),
             pm(d, "max_payload_g", 0, b, sizeof b),
-            (int)json_integer_value(json_object_get(d, "limiting_hinge")));
+            json_string_value(json_object_get(d, "payload_governing")), where);
     size_t k;
     json_t *h;
     json_array_foreach(json_object_get(d, "payload_limits"), k, h)
     {
         json_t *l = json_object_get(h, "load_g");
-        if (json_is_number(l))
+        int hn = (int)json_integer_value(json_object_get(h, "hinge"));
+        if (json_is_number(l) && hn)
             fprintf(fp, "        %-18s %8.0f g (hinge %d)\n",
+                    json_string_value(json_object_get(h, "criterion")), json_number_value(l), hn);
+        else if (json_is_number(l))
+            fprintf(fp, "        %-18s %8.0f g (the stretch from %.0f mm)\n",
                     json_string_value(json_object_get(h, "criterion")), json_number_value(l),
-                    (int)json_integer_value(json_object_get(h, "hinge")));
+                    json_number_value(json_object_get(h, "at_mm")));
         else
             fprintf(fp, "        %-18s %8s   %s\n",
                     json_string_value(json_object_get(h, "criterion")), "-",

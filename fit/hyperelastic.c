@@ -104,6 +104,32 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
     return MF_OK;
 }
 
+int mf_hyper_break(mf_dataset *ds, double *strength_Pa, double *stretch, int *found,
+                   mf_error *err)
+{
+    const char *tb = mf_dataset_meta_string(ds, "to_break");
+    const char *ms = mf_dataset_meta_string(ds, "mode");
+    *found = 0;
+    *strength_Pa = *stretch = NAN;
+    if (!tb || strcmp(tb, "yes") != 0 || (ms && strcmp(ms, "uniaxial") != 0))
+        return MF_OK;
+    const double *l = mf_dataset_column(ds, "stretch", err);
+    const double *P = l ? mf_dataset_column(ds, "nominal_stress_MPa", err) : NULL;
+    if (!P)
+        return mf_error_at(err, mf_dataset_path(ds));
+    size_t n = mf_dataset_rows(ds), im = 0;
+    for (size_t i = 1; i < n; i++)
+        if (P[i] > P[im])
+            im = i;
+    if (!n || !(P[im] > 0))
+        return mf_fail(err, MF_EINPUT, "%s: pulled to break (to_break = yes), yet no positive "
+                       "stress: expected the curve to its break", mf_dataset_path(ds));
+    *strength_Pa = P[im] * 1e6;
+    *stretch = l[im];
+    *found = 1;
+    return MF_OK;
+}
+
 /* ---- the models ------------------------------------------------------ */
 
 /* Invariant models: stress = Σ C_k · basis_k(mode, λ). */

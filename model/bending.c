@@ -18,6 +18,7 @@
  * (nonlinear).  A joint's angle is κ over the hinge length. */
 #include "matfit/actuator.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,6 +35,7 @@ enum { SIL, CPLA, RIBBED };
 struct part {
     double A, ybar, Iown; /* area, centroid, own second moment */
     int mat;
+    double y0, y1;        /* its extent, bottom to top */
 };
 
 /* The parts of the section; returns their count. */
@@ -45,13 +47,14 @@ static int parts(const mf_actuator *a, double w_cpla, double t_cpla,
            R = a->body_radius_mm * 1e-3, r = a->chamber_radius_mm * 1e-3,
            floor_m = a->chamber_floor_mm * 1e-3;
     int k = 0;
-    p[k++] = (struct part){W * b, b / 2, W * b * b * b / 12, SIL};
-    p[k++] = (struct part){w * t, b + t / 2, w * t * t * t / 12, CPLA};
+    p[k++] = (struct part){W * b, b / 2, W * b * b * b / 12, SIL, 0, b};
+    p[k++] = (struct part){w * t, b + t / 2, w * t * t * t / 12, CPLA, b, b + t};
     if (W > w) /* the silicone in the notches */
-        p[k++] = (struct part){(W - w) * t, b + t / 2, (W - w) * t * t * t / 12, SIL};
-    p[k++] = (struct part){W * m, b + t + m / 2, W * m * m * m / 12, SIL};
+        p[k++] = (struct part){(W - w) * t, b + t / 2, (W - w) * t * t * t / 12, SIL, b, b + t};
+    p[k++] = (struct part){W * m, b + t + m / 2, W * m * m * m / 12, SIL, b + t, b + t + m};
     double y0 = b + t + m;
-    p[k++] = (struct part){W * floor_m, y0 + floor_m / 2, W * floor_m * floor_m * floor_m / 12, SIL};
+    p[k++] = (struct part){W * floor_m, y0 + floor_m / 2, W * floor_m * floor_m * floor_m / 12,
+                           SIL, y0, y0 + floor_m};
     /* half-discs: area πR²/2, centroid 4R/(3π) above the flat side, own
      * second moment (π/8 − 8/(9π))R⁴ */
     double yb = y0 + floor_m;
@@ -59,8 +62,8 @@ static int parts(const mf_actuator *a, double w_cpla, double t_cpla,
     double Ib = (M_PI / 8 - 8 / (9 * M_PI)) * R * R * R * R;
     double Ac = M_PI * r * r / 2, cc = 4 * r / (3 * M_PI);
     double Ic = (M_PI / 8 - 8 / (9 * M_PI)) * r * r * r * r;
-    p[k++] = (struct part){Ab, yb + cb, Ib, RIBBED};
-    p[k++] = (struct part){-Ac, yb + cc, -Ic, RIBBED}; /* the chamber */
+    p[k++] = (struct part){Ab, yb + cb, Ib, RIBBED, yb, yb + R};
+    p[k++] = (struct part){-Ac, yb + cc, -Ic, RIBBED, yb, yb + r}; /* the chamber */
     *y_ch = yb + cc;
     *A_ch = Ac;
     return k;
@@ -86,6 +89,8 @@ void mf_section_props(const mf_actuator *a, double w_cpla_mm, double t_cpla_mm,
     }
     s->y_na = s->ES / s->EA;
     s->EI_na = s->EI - s->EA * s->y_na * s->y_na;
+    double Qb = 0, Qa = 0, yc0 = p[1].y0, yc1 = p[1].y1;
+    assert(p[1].mat == CPLA);
     for (int i = 0; i < k; i++) {
         double E = part_E(a, p[i].mat, E_cpla, E_sil);
         double d = p[i].ybar - s->y_na;
@@ -95,9 +100,21 @@ void mf_section_props(const mf_actuator *a, double w_cpla_mm, double t_cpla_mm,
             /* its farthest fibre: the part is a rectangle, t² = 12·I/A */
             double h = sqrt(12 * p[i].Iown / p[i].A);
             s->c_cpla = fmax(s->c_cpla, fabs(d) + h / 2);
-        } else
+        } else {
             s->EI_sil += c;
+            if (p[i].A > 0) /* a solid part (the chamber is a hole in one) */
+                s->c_sil = fmax(s->c_sil, fmax(fabs(p[i].y0 - s->y_na),
+                                               fabs(p[i].y1 - s->y_na)));
+        }
+        /* the first moment, about the neutral axis, of what lies beyond
+         * each face of the CPLA (Jourawski's shear flow at the bond) */
+        if (p[i].y1 <= yc0 + 1e-15)
+            Qb += E * p[i].A * d;
+        else if (p[i].y0 >= yc1 - 1e-15)
+            Qa += E * p[i].A * d;
     }
+    s->Q_bond = fmax(fabs(Qb), fabs(Qa));
+    s->w_bond = w_cpla_mm * 1e-3;
 }
 
 /* The pressure's force and its line of action. */
@@ -380,30 +397,96 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     shape(s, ns, kappa_l, &locked);
     /* Payload at the tip, in the passive locked state (the locked shape,
      * E at ambient) and the active one (the bent shape, E at each hinge's
-     * temperature), by two criteria:
+     * temperature, the pressure on), by four criteria:
      *   rotation: a hinge turns by Δθ = W·arm·L_h/EI_na; the largest W
      *   keeping every Δθ below the tolerance (the finger opens enough to
      *   drop the object);
      *   strength: the CPLA's farthest fibre reaches strength(T): its stress
      *   E_c(T)·c·(κ_pre + W·arm/EI_na) with κ_pre the curvature it already
      *   carries elastically (locked: κ − f·κ_a; active: κ_a from flat),
-     *   for a glassy hinge only.
-     * arm: the horizontal distance from the hinge centre to the tip. */
+     *   for a glassy hinge only;
+     *   silicone body: its farthest fibre reaches the silicone's strain at
+     *   break (a kinematic strain, ε = ε₀ + κ·d, against the uniaxial
+     *   test's: the stretch at break, or where the Ogden curve reaches the
+     *   strength), |ε₀| + c_s·(|κ| + W·arm/EI_na) with κ the curvature the
+     *   silicone carries from flat and ε₀ = F/EA the pressure's stretch;
+     *   bond: the shear stress at a face of the CPLA, Jourawski's
+     *   τ = V·Q/(EI_na·w) for the composite section (V = W, the tip load's
+     *   shear, the same along the finger), reaches the bond's shear
+     *   strength (peel at the ends and the pressure's load transfer are
+     *   not in it).
+     * arm: the horizontal distance to the tip from a hinge's centre
+     * (rotation, strength), from a segment's base end (silicone: the
+     * largest moment along it); silicone and bond on every segment. */
     double tol = a->lock_tolerance_deg * M_PI / 180;
+    double eps_b = NAN;
+    /* (a zeroed or NAN strength: none given) */
+    if (m->sil_break_stretch > 1)
+        eps_b = m->sil_break_stretch - 1;
+    else if (m->sil_strength > 0 && m->ogden_N > 0) {
+        /* the uniaxial Ogden curve up to the strength, by bisection */
+        double lo = 1, hi = 50;
+        if (mf_ogden_stress(MF_UNIAXIAL, m->ogden_N, m->ogden_mu, m->ogden_alpha, hi) >=
+            m->sil_strength) {
+            for (int it = 0; it < 100; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (mf_ogden_stress(MF_UNIAXIAL, m->ogden_N, m->ogden_mu, m->ogden_alpha, mid) <
+                    m->sil_strength)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            eps_b = 0.5 * (lo + hi) - 1;
+        }
+    } else if (m->sil_strength > 0 && m->mu0 > 0)
+        eps_b = m->sil_strength / (3 * m->mu0);
     for (int st = 0; st < 2; st++) {
         const mf_bending_row *sh = st == 0 ? &locked : &row;
-        r->rotation_g[st] = r->strength_g[st] = HUGE_VAL;
-        r->rotation_hinge[st] = r->strength_hinge[st] = 0;
+        r->rotation_g[st] = r->strength_g[st] = r->silicone_g[st] = r->bond_g[st] = HUGE_VAL;
+        r->rotation_hinge[st] = r->strength_hinge[st] = r->silicone_hinge[st] =
+            r->bond_hinge[st] = 0;
+        r->silicone_at_mm[st] = r->bond_at_mm[st] = NAN;
         double x = 0;
         for (int i = 0; i < ns; i++) {
+            int h = s[i].hinge - 1;
+            double T = st == 0 || !s[i].hinge ? a->ambient_C : r->temperature_C[h], Ec;
+            if (mf_quantity_eval(&m->E, T, &Ec, err) != MF_OK)
+                return MF_EDOMAIN;
+            mf_section sec;
+            mf_section_props(a, s[i].w_mm, s[i].t_mm, Ec, 3 * m->mu0, &sec);
+            double L = s[i].len * 1e-3;
+            size_t i0 = (size_t)fmin((double)sh->nshape - 1,
+                                     floor(x / a->length_mm * (sh->nshape - 1) + 0.5));
+            double arm0 = fmax(fabs(sh->tip_x_mm - sh->shape_x[i0]) * 1e-3, 1e-6);
+            /* the curvature the section carries from flat: locked, the
+             * locked shape's; active, the bent one's */
+            double ka = s[i].hinge ? row.joint_deg[h] * M_PI / 180 / L : 0;
+            double kflat = st == 0 ? kappa_l[i] : ka;
+            if (isfinite(eps_b)) {
+                double e0 = 0;
+                if (st == 1) {
+                    double F, yF;
+                    pressure_load(a, s[i].t_mm, p, &F, &yF);
+                    e0 = F / sec.EA;
+                }
+                double Wsil =
+                    fmax(0, ((eps_b - fabs(e0)) / sec.c_sil - fabs(kflat)) * sec.EI_na / arm0);
+                if (Wsil < r->silicone_g[st]) {
+                    r->silicone_g[st] = Wsil;
+                    r->silicone_hinge[st] = s[i].hinge;
+                    r->silicone_at_mm[st] = x;
+                }
+            }
+            if (m->bond_strength > 0 && sec.Q_bond > 0) {
+                double Wb = m->bond_strength * sec.EI_na * sec.w_bond / sec.Q_bond;
+                if (Wb < r->bond_g[st]) {
+                    r->bond_g[st] = Wb;
+                    r->bond_hinge[st] = s[i].hinge;
+                    r->bond_at_mm[st] = x;
+                }
+            }
             if (s[i].hinge) {
-                int h = s[i].hinge - 1;
-                double T = st == 0 ? a->ambient_C : r->temperature_C[h], Ec;
-                if (mf_quantity_eval(&m->E, T, &Ec, err) != MF_OK)
-                    return MF_EDOMAIN;
-                mf_section sec;
-                mf_section_props(a, s[i].w_mm, s[i].t_mm, Ec, 3 * m->mu0, &sec);
-                double sc = x + s[i].len / 2, L = s[i].len * 1e-3;
+                double sc = x + s[i].len / 2;
                 size_t idx = (size_t)fmin((double)sh->nshape - 1,
                                           floor(sc / a->length_mm * (sh->nshape - 1) + 0.5));
                 double arm = fmax(fabs(sh->tip_x_mm - sh->shape_x[idx]) * 1e-3, 1e-6);
@@ -412,7 +495,6 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     r->rotation_g[st] = W;
                     r->rotation_hinge[st] = s[i].hinge;
                 }
-                double ka = row.joint_deg[h] * M_PI / 180 / L;
                 double kpre = st == 0 ? fabs(kappa_l[i] - r->fixity[h] * ka) : fabs(ka);
                 /* only a glassy hinge (E at least 90 % of E(ambient)): a
                  * rubbery one reaches its strength at large strains, beyond
@@ -429,10 +511,13 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             }
             x += s[i].len;
         }
-        r->rotation_g[st] *= 1e3 / 9.80665;
+        const double g_per_N = 1e3 / 9.80665;
+        r->rotation_g[st] *= g_per_N;
         r->strength_g[st] = m->has_strength && r->strength_g[st] < HUGE_VAL
-                                ? r->strength_g[st] * 1e3 / 9.80665
+                                ? r->strength_g[st] * g_per_N
                                 : NAN;
+        r->silicone_g[st] = r->silicone_g[st] < HUGE_VAL ? r->silicone_g[st] * g_per_N : NAN;
+        r->bond_g[st] = r->bond_g[st] < HUGE_VAL ? r->bond_g[st] * g_per_N : NAN;
     }
     r->max_payload_g = r->rotation_g[0];
     r->limiting_hinge = r->rotation_hinge[0];
@@ -442,12 +527,22 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
 double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion)
 {
     int st = state ? 1 : 0;
-    int by_strength = isfinite(r->strength_g[st]) && r->strength_g[st] < r->rotation_g[st];
+    /* the criteria in the order they are reported; the lowest load governs
+     * (the rotation's is always defined) */
+    const double w[4] = {r->rotation_g[st], r->strength_g[st], r->silicone_g[st], r->bond_g[st]};
+    const int hg[4] = {r->rotation_hinge[st], r->strength_hinge[st], r->silicone_hinge[st],
+                       r->bond_hinge[st]};
+    static const char *const name[4] = {"hinge_rotation", "hinge_strength", "silicone_body",
+                                        "cpla_silicone_bond"};
+    int k = 0;
+    for (int c = 1; c < 4; c++)
+        if (isfinite(w[c]) && w[c] < w[k])
+            k = c;
     if (hinge)
-        *hinge = by_strength ? r->strength_hinge[st] : r->rotation_hinge[st];
+        *hinge = hg[k];
     if (criterion)
-        *criterion = by_strength ? "hinge_strength" : "hinge_rotation";
-    return by_strength ? r->strength_g[st] : r->rotation_g[st];
+        *criterion = name[k];
+    return w[k];
 }
 
 int mf_lock_time(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,

@@ -184,6 +184,15 @@ int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
     /* the CPLA's strength(T), optional: the payload's strength criterion */
     m->has_strength = mf_params_get(P, "strength", &m->strength, NULL) == MF_OK &&
                       m->strength.is_function;
+    /* the silicone's and the bond's strengths, optional: their criteria */
+    static const char *const opt[3] = {"silicone_strength", "silicone_break_stretch",
+                                       "bond_strength"};
+    double *dst[3] = {&m->sil_strength, &m->sil_break_stretch, &m->bond_strength};
+    for (int k = 0; k < 3; k++)
+        *dst[k] = mf_params_get(P, opt[k], &q, NULL) == MF_OK && !q.is_function &&
+                          q.value > (k == 1 ? 1 : 0)
+                      ? q.value
+                      : NAN;
     if (mf_params_get(P, "silicone", &q, NULL) == MF_OK && q.is_function &&
         strncmp(q.fn.form, "ogden", 5) == 0) {
         m->ogden_N = (int)q.fn.npar / 2;

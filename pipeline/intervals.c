@@ -24,6 +24,7 @@
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,7 +34,10 @@
 
 /* The most parameters one block has (a form's, MF_FORM_MAXP). */
 #define MAXB MF_FORM_MAXP
-#define MAXBLOCKS 8
+/* The most blocks: E, resistivity, c, h, Tg, the conductivity, the
+ * silicone (or its shear modulus), its strength and stretch at break, the
+ * bond's strength: 10; gather_inputs asserts it holds. */
+#define MAXBLOCKS 12
 
 struct block {
     const char *name;      /* the parameter file's quantity */
@@ -138,6 +142,10 @@ static int gather_inputs(const mf_params *P, const mf_materials *m, int nonlinea
     add_scalar(in, P, "h", &in->m.h);
     add_scalar(in, P, "tg_dsc", &in->m.tg_C);
     add_scalar(in, P, "conductivity", &in->m.k_cpla);
+    /* the payload's silicone and bond criteria, where the file has them */
+    add_scalar(in, P, "silicone_strength", &in->m.sil_strength);
+    add_scalar(in, P, "silicone_break_stretch", &in->m.sil_break_stretch);
+    add_scalar(in, P, "bond_strength", &in->m.bond_strength);
     /* the silicone: the Ogden terms (μ₁, α₁, μ₂, α₂, ...) as the model
      * holds them, or the shear modulus */
     mf_quantity q;
@@ -159,6 +167,7 @@ static int gather_inputs(const mf_params *P, const mf_materials *m, int nonlinea
     } else {
         add_scalar(in, P, "shear_modulus", &in->m.mu0);
     }
+    assert(in->nb < MAXBLOCKS); /* every input found room */
     return MF_OK;
 }
 

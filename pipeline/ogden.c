@@ -8,6 +8,7 @@
 
 #include "matfit/report.h"
 #include "matfit/report_mechanical.h"
+#include "matfit/stats.h"
 
 /* Per file: the dataset itself is the result (the fit is joint). */
 static void *ofit(mf_dataset *ds, void *opts, mf_error *err)
@@ -46,6 +47,32 @@ static int ocombine(void *const *res, mf_dataset *const *ds, size_t n,
         oc->data_hi = fmax(oc->data_hi, d.stretch[i]);
     }
     mf_hyper_data_free(&d);
+    /* the tensile strength where recordings were pulled to break (ASTM
+     * D412: the stress at break, the curve's largest): their mean, the
+     * between-specimen scatter over sqrt(n) its standard error */
+    double *sv = malloc(2 * (n ? n : 1) * sizeof *sv), *lv = sv ? sv + n : NULL;
+    oc->breaks = 0;
+    oc->strength_Pa = oc->strength_se = oc->break_stretch = oc->break_stretch_se = NAN;
+    if (rc == MF_OK && !sv)
+        rc = mf_fail(err, MF_ENOMEM, "out of memory");
+    for (size_t i = 0; rc == MF_OK && i < n; i++) {
+        int found;
+        rc = mf_hyper_break(ds[i], &sv[oc->breaks], &lv[oc->breaks], &found, err);
+        oc->breaks += rc == MF_OK && found;
+    }
+    if (rc == MF_OK && oc->breaks) {
+        double k = (double)oc->breaks;
+        oc->strength_Pa = oc->break_stretch = 0;
+        for (size_t i = 0; i < oc->breaks; i++) {
+            oc->strength_Pa += sv[i] / k;
+            oc->break_stretch += lv[i] / k;
+        }
+        if (oc->breaks > 1) {
+            oc->strength_se = mf_sd(sv, oc->breaks) / sqrt(k);
+            oc->break_stretch_se = mf_sd(lv, oc->breaks) / sqrt(k);
+        }
+    }
+    free(sv);
     /* a recording whose strain came from the crosshead (Marechal et al.'s
      * Dragon Skin 30 curve, for one) overstates the stretch */
     for (size_t i = 0; rc == MF_OK && i < n; i++) {
@@ -68,6 +95,8 @@ static void oreport(FILE *fp, void *const *res, mf_dataset *const *ds, size_t n,
     (void)n;
     mf_ogden_kind_opts *oc = opts;
     mf_report_hyper(fp, &oc->res, &oc->validate);
+    mf_report_hyper_strength(fp, oc->breaks, oc->strength_Pa, oc->strength_se,
+                             oc->break_stretch, oc->break_stretch_se);
 }
 
 static json_t *ojson(void *const *res, mf_dataset *const *ds, size_t n,
@@ -77,7 +106,13 @@ static json_t *ojson(void *const *res, mf_dataset *const *ds, size_t n,
     (void)ds;
     (void)n;
     mf_ogden_kind_opts *oc = opts;
-    return mf_report_hyper_json(&oc->res, &oc->validate);
+    json_t *doc = mf_report_hyper_json(&oc->res, &oc->validate);
+    if (doc && oc->breaks)
+        json_object_set_new(doc, "tensile_strength",
+                            mf_report_hyper_strength_json(oc->breaks, oc->strength_Pa,
+                                                          oc->strength_se, oc->break_stretch,
+                                                          oc->break_stretch_se));
+    return doc;
 }
 
 static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
@@ -115,9 +150,21 @@ static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
              b->stable_hi);
     if ((rc = mf_params_set_details(P, "silicone", details, err)) != MF_OK)
         return rc;
-    return mf_params_set_scalar(P, "shear_modulus",
-                                "initial shear modulus of the silicone",
-                                b->mu0, "Pa", b->se_mu0, meth, prov, err);
+    if ((rc = mf_params_set_scalar(P, "shear_modulus", "initial shear modulus of the silicone",
+                                   b->mu0, "Pa", b->se_mu0, meth, prov, err)) != MF_OK ||
+        !oc->breaks)
+        return rc;
+    /* the silicone body's payload criterion (docs/ACTUATOR.md) */
+    static const char bm[] = "ASTM D412: the largest nominal stress of each recording "
+                             "pulled to break (to_break = yes), their mean; the standard "
+                             "error their scatter over sqrt(n), null for one";
+    if ((rc = mf_params_set_scalar(P, "silicone_strength",
+                                   "silicone tensile strength (nominal stress at break)",
+                                   oc->strength_Pa, "Pa", oc->strength_se, bm, prov, err)) !=
+        MF_OK)
+        return rc;
+    return mf_params_set_scalar(P, "silicone_break_stretch", "silicone stretch at break",
+                                oc->break_stretch, "1", oc->break_stretch_se, bm, prov, err);
 }
 
 static void oopts(void *opts)

@@ -398,11 +398,23 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                            : "not evaluated: every hinge is rubbery here (its strength is "
                              "reached at strains beyond the linear section)"));
     json_array_append_new(
-        lim, json_pack("{s:s, s:n, s:s}", "criterion", "silicone_body", "load_g", "text",
-                       "not evaluated: the silicone's strength is not in the parameter file"));
+        lim, json_pack("{s:s, s:o, s:i, s:o, s:s}", "criterion", "silicone_body", "load_g",
+                       mf_json_num(r.silicone_g[st]), "hinge", r.silicone_hinge[st], "at_mm",
+                       mf_json_num(r.silicone_at_mm[st]), "text",
+                       isfinite(r.silicone_g[st])
+                           ? "the silicone's farthest fibre reaches its strain at break (the "
+                             "uniaxial test's), with the strain it already carries"
+                           : "not evaluated: the parameter file has no 'silicone_strength' "
+                             "(a silicone recording pulled to break gives it; or params --set)"));
     json_array_append_new(
-        lim, json_pack("{s:s, s:n, s:s}", "criterion", "cpla_silicone_bond", "load_g", "text",
-                       "not evaluated: the CPLA-silicone bond's strength is not measured"));
+        lim, json_pack("{s:s, s:o, s:i, s:o, s:s}", "criterion", "cpla_silicone_bond", "load_g",
+                       mf_json_num(r.bond_g[st]), "hinge", r.bond_hinge[st], "at_mm",
+                       mf_json_num(r.bond_at_mm[st]), "text",
+                       isfinite(r.bond_g[st])
+                           ? "the shear stress at a face of the CPLA (Jourawski, the composite "
+                             "section) reaches the bond's shear strength"
+                           : "not evaluated: the parameter file has no 'bond_strength' (a lap "
+                             "shear test of the CPLA-silicone bond; params --set)"));
     if (doc) {
         json_object_set_new(doc, "payload_state", json_string(st ? "active" : "passive"));
         json_object_set_new(doc, "payload_limits", lim);
@@ -522,6 +534,28 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
     if (m->chosen[0])
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
                                            "shear_modulus", "message", m->chosen));
+    /* the silicone's strain at break: which quantity gave it */
+    if (o->what == MF_PREDICT_LOCK && (m->sil_break_stretch > 1 || m->sil_strength > 0)) {
+        char msg[256];
+        if (m->sil_break_stretch > 1 && m->sil_strength > 0)
+            snprintf(msg, sizeof msg, "the silicone's strain at break from "
+                     "silicone_break_stretch (%.4g); silicone_strength (%.4g MPa) is not used",
+                     m->sil_break_stretch, m->sil_strength * 1e-6);
+        else if (m->sil_break_stretch > 1)
+            snprintf(msg, sizeof msg, "the silicone's strain at break from "
+                     "silicone_break_stretch (%.4g)", m->sil_break_stretch);
+        else if (m->ogden_N > 0)
+            snprintf(msg, sizeof msg, "the silicone's strain at break where its Ogden curve "
+                     "reaches silicone_strength (%.4g MPa)", m->sil_strength * 1e-6);
+        else
+            snprintf(msg, sizeof msg, "the silicone's strain at break as silicone_strength "
+                     "(%.4g MPa) over 3 times its shear modulus (no Ogden terms: linear)",
+                     m->sil_strength * 1e-6);
+        json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
+                                           m->sil_break_stretch > 1 ? "silicone_break_stretch"
+                                                                    : "silicone_strength",
+                                           "message", msg));
+    }
     json_object_set_new(doc, "warnings", w);
 }
 

@@ -76,7 +76,7 @@ static const struct kind_spec kinds[] = {
     {"uniaxial",
      {NULL},
      {NULL},
-     {"mode=uniaxial|equibiaxial|planar"},
+     {"mode=uniaxial|equibiaxial|planar", "to_break=yes|no"},
      {"stretch+nominal_stress_MPa|strain+stress_MPa"},
      {NULL},
      3},

@@ -22,7 +22,7 @@ const struct mf_keymap mf_keys_common[] = {
     {"material", "material"},                {"standard", "standard"},
     {"specimen label", "specimen"},          {"specimen", "specimen"},
     {"sample", "sample"},                    {"instrument", "instrument"},
-    {NULL, NULL}};
+    {"type of test*", "to_break"},           {NULL, NULL}};
 
 /* Fields of line i split by d, in a fresh copy (*buf, freed by caller). */
 static size_t fields_of(const struct mf_text *t, size_t i, char d, char **buf,

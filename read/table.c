@@ -458,6 +458,15 @@ void mf_table_translate(struct mf_table *tb, const struct mf_keymap *map)
                 ul = sizeof unit - 1;
             memcpy(unit, rest, ul);
             unit[ul] = '\0';
+            if (strcmp(m->dst, "to_break") == 0) {
+                /* "Pull-to-failure", "tensile to break": the recording's
+                 * end is the specimen's break (its maximum, ASTM D412's
+                 * tensile strength) */
+                int brk = strcasestr(val, "failure") || strcasestr(val, "break") ||
+                          strcasestr(val, "rupture");
+                mf_table_meta(tb, m->dst, brk ? "yes" : "no", tb->meta[i].line);
+                break;
+            }
             if (!us || strcmp(m->dst, "exo") == 0 || strcmp(m->dst, "specimen") == 0 ||
                 strcmp(m->dst, "sample") == 0 || strcmp(m->dst, "material") == 0 ||
                 strcmp(m->dst, "standard") == 0 || strcmp(m->dst, "instrument") == 0) {

@@ -139,3 +139,26 @@ json_t *mf_report_hyper_json(const mf_hyper_result *r, const mf_hyper_data *vali
     }
     return doc;
 }
+
+void mf_report_hyper_strength(FILE *out, size_t n, double strength_Pa, double se,
+                              double stretch, double stretch_se)
+{
+    if (!n)
+        return;
+    fprintf(out, "Tensile strength (ASTM D412, %zu recording%s pulled to break): %.4g", n,
+            n > 1 ? "s" : "", strength_Pa * 1e-6);
+    if (isfinite(se))
+        fprintf(out, " +/- %.2g", se * 1e-6);
+    fprintf(out, " MPa at stretch %.4g", stretch);
+    if (isfinite(stretch_se))
+        fprintf(out, " +/- %.2g", stretch_se);
+    fprintf(out, "%s\n", n > 1 ? "" : " (one recording: no scatter, no standard error)");
+}
+
+json_t *mf_report_hyper_strength_json(size_t n, double strength_Pa, double se, double stretch,
+                                      double stretch_se)
+{
+    return json_pack("{s:I, s:o, s:o, s:o, s:o}", "files", (json_int_t)n, "strength_Pa",
+                     mf_json_num(strength_Pa), "stderr", mf_json_num(se), "break_stretch",
+                     mf_json_num(stretch), "break_stretch_stderr", mf_json_num(stretch_se));
+}

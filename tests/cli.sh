@@ -157,6 +157,18 @@ PY
     expect 1 "tma DIL 805 no heating segment" "$M" tma --segment heating "$RD/dilatometry/ejemplo_enfriamiento.asc"
     has "$T/err" "no heating segment" "no heating segment said"
     expect 0 "ogden Ecoflex" "$M" ogden "$RD/hyperelastic/Ecoflex 00-30.csv"
+    # pulled to failure ("Type of test = Pull-to-failure"): its tensile
+    # strength, the curve's largest nominal stress (the README: 1.36 MPa at
+    # strain 16), one recording: no standard error
+    has "$T/out" "Tensile strength (ASTM D412, 1 recording pulled to break): 1.359 MPa at stretch 17.07" "Ecoflex tensile strength"
+    expect 0 "ogden Ecoflex params" "$M" ogden "$RD/hyperelastic/Ecoflex 00-30.csv" --write-params "$T/eco.json"
+    /usr/bin/python3 - "$T/eco.json" <<'PY' && ok || bad "Ecoflex: silicone_strength and its stretch at break in the parameter file"
+import json, sys
+q = json.load(open(sys.argv[1]))["quantities"]
+s, l = q["silicone_strength"], q["silicone_break_stretch"]
+assert abs(s["value"] - 1.35949e6) < 1 and s["unit"] == "Pa" and s["stderr"] is None, s
+assert abs(l["value"] - 17.06818) < 1e-6 and l["stderr"] is None, l
+PY
     expect 1 "resistance log without --map" "$M" resistivity --kind resistance "$RD/resistance/"*.dsv
     has "$T/err" "is required for test = resistance" "what the log lacks named"
     expect 0 "resistance log with --map" "$M" resistivity --kind resistance --map resistance_ohm=val4 \
@@ -433,6 +445,30 @@ has "$T/out" '"payload_state": "passive"' "passive by default"
 expect 0 "predict lock active state" "$M" predict lock --json --params "$T/p.json" --state active
 has "$T/out" '"payload_state": "active"' "active state"
 expect 2 "predict bending --state" "$M" predict bending --params "$T/p.json" --state active
+# the silicone's and the bond's criteria once the file has their strengths
+# (the real Ecoflex export's, pulled to break; a bond strength set by hand)
+# and the governing criterion the lowest load, in the active state the
+# silicone before the bond
+expect 0 "params set bond strength" "$M" params "$T/p.json" --set 'bond_strength=0.3e6 Pa' \
+    --source 'lap shear, assumed' -o "$T/pb.json"
+expect 0 "params set silicone strength" "$M" params "$T/pb.json" --set 'silicone_strength=1.36e6 Pa' \
+    --source 'Ecoflex 00-30, pulled to failure' -o "$T/pbs.json"
+expect 0 "predict lock active, every criterion" "$M" predict lock --json --params "$T/pbs.json" --state active
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "lock: the silicone's and the bond's criteria"
+import json, sys
+d = json.load(open(sys.argv[1]))
+lim = {l["criterion"]: l for l in d["payload_limits"]}
+s, b, r = lim["silicone_body"]["load_g"], lim["cpla_silicone_bond"]["load_g"], lim["hinge_rotation"]["load_g"]
+assert s and b and 0 < r < s < b, lim
+loads = [l["load_g"] for l in d["payload_limits"] if l["load_g"] is not None]
+assert d["max_payload_g"] == min(loads) and d["payload_governing"] == "hinge_rotation"
+lo, hi = d["max_payload_g_ci95"]
+assert lo < d["max_payload_g"] < hi
+PY
+expect 0 "predict lock text, every criterion" "$M" predict lock --params "$T/pbs.json" --state active
+has "$T/out" "silicone_body  *[0-9]* g (hinge" "the silicone's load in the text"
+has "$T/out" "cpla_silicone_bond  *[0-9]* g (hinge" "the bond's load in the text"
+has "$T/err" "strain at break where its Ogden curve reaches silicone_strength" "which quantity gave the silicone's break strain"
 expect 0 "predict lock text" "$M" predict lock --params "$T/p.json"
 has "$T/out" "hinge 1: bent at .* degC, fixity " "lock text per hinge"
 has "$T/out" "time to lock after switch-off" "lock text time to lock"

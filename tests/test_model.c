@@ -13,6 +13,7 @@
 #include "matfit/calibrate.h"
 #include "matfit/constants.h"
 #include "matfit/joule.h"
+#include "matfit/ogden.h"
 #include "synth.h"
 
 static mf_materials mats(void)
@@ -86,6 +87,20 @@ static void test_section_closed_form(void **s)
         double d = (b + t / 2) * 1e-3 - sec.y_na;
         assert_close_rel(sec.EI_cpla, Ec * (w * t * t * t / 12 * 1e-12 + w * t * 1e-6 * d * d),
                          1e-9);
+        /* the bond's shear flow: the first moment about the axis of what
+         * lies below the CPLA (the sheet) and above it (margin, floor,
+         * body less its chamber), the larger of the two; with the CPLA's
+         * band they sum to zero (the axis is the section's centroid in E) */
+        double ym = sec.y_na * 1e3, Qb = Es * A[0] * (y[0] - ym), Qa = 0;
+        for (int i = 2; i < 6; i++)
+            Qa += Es * c[i] * A[i] * (y[i] - ym);
+        double Qc = (Ec * w + Es * (W - w)) * t * (y[1] - ym);
+        assert_close_rel(sec.Q_bond, fmax(fabs(Qb), fabs(Qa)) * 1e-9, 1e-9);
+        assert_true(fabs(Qb + Qa + Qc) < 1e-9 * (fabs(Qb) + fabs(Qa) + fabs(Qc)));
+        assert_close_rel(sec.w_bond, w * 1e-3, 1e-12);
+        /* the silicone's farthest fibre: the sheet's bottom or the body's
+         * crest */
+        assert_close_rel(sec.c_sil * 1e3, fmax(ym, y0 + R - ym), 1e-9);
         /* parallel axis: EI about y = 0 equals EI_na + EA·y_na² */
         assert_close_rel(sec.EI, sec.EI_na + sec.EA * sec.y_na * sec.y_na, 1e-12);
         assert_close_rel(sec.EI_na, sec.EI_cpla + sec.EI_sil, 1e-9);
@@ -238,6 +253,67 @@ static void test_lock(void **s)
     assert_true(g == fmin(rs.rotation_g[0], rs.strength_g[0]));
     assert_string_equal(crit, rs.strength_g[0] < rs.rotation_g[0] ? "hinge_strength"
                                                                   : "hinge_rotation");
+}
+
+/* The payload's silicone and bond criteria: not evaluated without their
+ * strengths; the bond's load proportional to its strength and, the tip
+ * load's shear being the same along the finger, the same at any pressure
+ * in the passive state; the silicone's falls with its stretch at break,
+ * to zero where the strain it already carries reaches it, and the stretch
+ * the Ogden curve reaches the strength at gives the load the strength
+ * gives; the governing load is the lowest of the four. */
+static void test_lock_silicone_bond(void **s)
+{
+    (void)s;
+    mf_materials m = mats();
+    m.ogden_N = 1;
+    m.ogden_mu[0] = 2 * m.mu0 / 2.5;
+    m.ogden_alpha[0] = 2.5;
+    mf_actuator a;
+    mf_actuator_default(&a);
+    mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
+    double p = 24 * 6894.757;
+    mf_lock_result r0, r1, r2;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &r0, NULL), MF_OK);
+    for (int st = 0; st < 2; st++)
+        assert_true(isnan(r0.silicone_g[st]) && isnan(r0.bond_g[st]));
+    m.bond_strength = 0.3e6;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &r1, NULL), MF_OK);
+    m.bond_strength = 0.6e6;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &r2, NULL), MF_OK);
+    for (int st = 0; st < 2; st++) {
+        assert_true(r1.bond_g[st] > 0 && isfinite(r1.bond_g[st]));
+        assert_close_rel(r2.bond_g[st], 2 * r1.bond_g[st], 1e-12);
+    }
+    mf_lock_result r12;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p / 2, 7, &r12, NULL), MF_OK);
+    assert_close_rel(r12.bond_g[0], r2.bond_g[0], 1e-12);
+    /* the silicone: by its stretch at break */
+    double prev = HUGE_VAL;
+    for (double lb = 8; lb > 1.0001; lb = 1 + (lb - 1) / 2) {
+        m.sil_break_stretch = lb;
+        mf_lock_result rs;
+        assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &rs, NULL), MF_OK);
+        assert_true(rs.silicone_g[1] <= prev);
+        assert_true(rs.silicone_g[1] >= 0);
+        prev = rs.silicone_g[1];
+        const char *crit;
+        double g = mf_lock_payload(&rs, 1, NULL, &crit);
+        double lowest = fmin(fmin(rs.rotation_g[1], rs.silicone_g[1]), rs.bond_g[1]);
+        if (isfinite(rs.strength_g[1]))
+            lowest = fmin(lowest, rs.strength_g[1]);
+        assert_true(g == lowest);
+    }
+    assert_true(prev == 0); /* a break strain under what it carries already */
+    /* by its strength through the Ogden curve: the same as its stretch */
+    m.sil_break_stretch = NAN;
+    m.sil_strength = mf_ogden_stress(MF_UNIAXIAL, 1, m.ogden_mu, m.ogden_alpha, 3.2);
+    mf_lock_result rsig, rlam;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &rsig, NULL), MF_OK);
+    m.sil_break_stretch = 3.2;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &rlam, NULL), MF_OK);
+    for (int st = 0; st < 2; st++)
+        assert_close_rel(rsig.silicone_g[st], rlam.silicone_g[st], 1e-9);
 }
 
 /* Locking by physics: the share a hinge holds is the fixity
@@ -485,6 +561,7 @@ int main(void)
         cmocka_unit_test(test_section_closed_form),
         cmocka_unit_test(test_bending_physics),
         cmocka_unit_test(test_lock),
+        cmocka_unit_test(test_lock_silicone_bond),
         cmocka_unit_test(test_lock_physics),
         cmocka_unit_test(test_heating_closed_form),
         cmocka_unit_test(test_cooling_vs_thickness),

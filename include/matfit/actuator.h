@@ -88,6 +88,11 @@ typedef struct mf_materials {
                                * the one used ("" when none) */
     mf_quantity strength;     /* CPLA tensile strength(T), Pa, where the file */
     int has_strength;         /* has one (the payload's strength criterion) */
+    /* the payload's silicone and bond criteria, NAN (or 0) where the file
+     * has none: the silicone's tensile strength and stretch at break (Pa, 1;
+     * silicone_strength, silicone_break_stretch) and the CPLA-silicone
+     * bond's shear strength (Pa; bond_strength) */
+    double sil_strength, sil_break_stretch, bond_strength;
 } mf_materials;
 
 /* The model's materials from P (E, resistivity, silicone, Tg, ...), the
@@ -143,6 +148,10 @@ typedef struct mf_section {
     double EI_na;             /* flexural rigidity about it */
     double EI_cpla, EI_sil;   /* the two materials' shares about it */
     double c_cpla;            /* the CPLA's farthest fibre from it, m */
+    double c_sil;             /* the silicone's farthest fibre from it, m */
+    double Q_bond;            /* the larger first moment E·A·d (N·m) of what
+                                 lies beyond either face of the CPLA */
+    double w_bond;            /* the CPLA's width, the bond's, m */
 } mf_section;
 
 /* A layered section: rectangles (width, y0, y1, E) and the ribbed
@@ -202,6 +211,13 @@ typedef struct mf_lock_result {
      * rotation criterion. */
     double rotation_g[2], strength_g[2];
     int rotation_hinge[2], strength_hinge[2];
+    /* the silicone body reaching its break strain at its farthest fibre,
+     * and the bond's shear stress its strength (NAN without them in the
+     * file); where: the hinge, or 0 for a stretch between hinges (its
+     * segment's base end: segment_mm from the base) */
+    double silicone_g[2], bond_g[2];
+    int silicone_hinge[2], bond_hinge[2];
+    double silicone_at_mm[2], bond_at_mm[2];
 } mf_lock_result;
 
 /* Locking at pressure_Pa with the hinges of active heated, into the
@@ -213,10 +229,12 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double pressure_Pa,
                     unsigned active, mf_lock_result *r, mf_error *err);
 
-/* The governing payload of r in a state (0 passive, 1 active): the lower
- * of the rotation and the strength criteria (the strength's where the file
- * has one), its hinge and the criterion's name ("hinge_rotation",
- * "hinge_strength") into *hinge and *criterion (either may be NULL). */
+/* The governing payload of r in a state (0 passive, 1 active): the lowest
+ * of the criteria evaluated (rotation always; the CPLA's strength, the
+ * silicone's and the bond's where the file has them), its hinge (0: a
+ * stretch between hinges) and the criterion's name ("hinge_rotation",
+ * "hinge_strength", "silicone_body", "cpla_silicone_bond") into *hinge and
+ * *criterion (either may be NULL). */
 double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion);
 
 /* The time a heated hinge takes to lock after its drive goes off: from

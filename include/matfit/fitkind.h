@@ -120,6 +120,11 @@ typedef struct mf_ogden_kind_opts {
     int vbad;
     mf_hyper_result res;     /* set by combine */
     double data_lo, data_hi; /* the fitted data's stretch range */
+    /* the recordings pulled to break (mf_hyper_break): how many, the mean
+     * strength (Pa) and stretch at break, their scatter over sqrt(n)
+     * (NAN for one) */
+    size_t breaks;
+    double strength_Pa, strength_se, break_stretch, break_stretch_se;
 } mf_ogden_kind_opts;
 
 /* The Joule fit's inputs from a parameter file: o->resistivity = R(T)

@@ -47,6 +47,14 @@ void mf_hyper_data_free(mf_hyper_data *d);
 /* Adds a `uniaxial`-kind file (its `mode` metadata). */
 int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err);
 
+/* The tensile strength of a uniaxial recording pulled to break (its
+ * metadata to_break = yes; an export's "Type of test = Pull-to-failure"):
+ * its largest nominal stress (ASTM D412's tensile strength) into
+ * *strength_Pa and the stretch there into *stretch; *found 0 (and MF_OK)
+ * where the recording does not say it broke or is not uniaxial.  Errors
+ * name the file; nothing is allocated. */
+int mf_hyper_break(mf_dataset *ds, double *strength_Pa, double *stretch, int *found,
+                   mf_error *err);
 
 enum mf_hyper_weight { MF_WEIGHT_RELATIVE = 0, MF_WEIGHT_ABSOLUTE };
 

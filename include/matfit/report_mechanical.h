@@ -19,5 +19,12 @@ void mf_report_hyper(FILE *out, const mf_hyper_result *r,
                      const mf_hyper_data *validate);
 json_t *mf_report_hyper_json(const mf_hyper_result *r,
                              const mf_hyper_data *validate);
+/* The tensile strength of the n recordings pulled to break (nothing for
+ * none), and its JSON object {files, strength_Pa, stderr, break_stretch,
+ * break_stretch_stderr}. */
+void mf_report_hyper_strength(FILE *out, size_t n, double strength_Pa, double se,
+                              double stretch, double stretch_se);
+json_t *mf_report_hyper_strength_json(size_t n, double strength_Pa, double se, double stretch,
+                                      double stretch_se);
 
 #endif
