@@ -41,6 +41,8 @@ const char cmd_predict_usage[] =
     "  largest tip payload before a hinge turns by --tolerance degrees.\n"
     "  --pressure P --active SET   one of each (default 24 psi, 123)\n"
     "  --tolerance DEG             (default 1)\n"
+    "  --object MM                 the held object's diameter: it drops when the\n"
+    "                              tip moves by its radius (default: none stated)\n"
     "  --state passive|active      the payload's state: locked, pressure off\n"
     "                              (default), or pressure on, hinges heated\n"
     "transient: the activation and locking protocol as one run: the pressure\n"
@@ -303,28 +305,40 @@ static void lock_text(json_t *d, FILE *fp)
 #define AT(a, i) json_number_value(json_array_get(a, i))
     char b[48];
     int lh = (int)json_integer_value(json_object_get(d, "limiting_hinge"));
+    char open[64];
+    json_t *obj = json_object_get(d, "object_mm");
+    if (json_is_number(obj))
+        snprintf(open, sizeof open, "a %g mm object dropped", json_number_value(obj));
+    else
+        snprintf(open, sizeof open, "a hinge turning by %g deg",
+                 json_number_value(json_object_get(d, "tolerance_deg")));
+    const char *gov = json_string_value(json_object_get(d, "payload_governing"));
     char where[32] = "between hinges";
-    if (lh)
+    if (gov && strcmp(gov, "object_drop") == 0)
+        snprintf(where, sizeof where, "the finger as a whole");
+    else if (lh)
         snprintf(where, sizeof where, "hinge %d", lh);
     fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked %.2f %.2f "
-                "%.2f deg after pressure off\n    tip payload (%s state; the first of the "
-                "criteria below, a hinge turning by %g deg among them): %.0f%s g by %s, %s; "
-                "the paper held 800 g without dropping it\n",
+                "%.2f deg after pressure off\n    tip payload (%s state; the first failure "
+                "below, or the opening: %s): %.0f%s g by %s, %s; the paper held 800 g without "
+                "dropping it\n",
             json_number_value(json_object_get(d, "pressure_psi")),
             json_string_value(json_object_get(d, "active")), AT(ad, 0), AT(ad, 1), AT(ad, 2),
             AT(ld, 0), AT(ld, 1), AT(ld, 2),
-            json_string_value(json_object_get(d, "payload_state")),
-            json_number_value(json_object_get(d, "tolerance_deg")),
+            json_string_value(json_object_get(d, "payload_state")), open,
             json_number_value(json_object_get(d, "max_payload_g")),
-            pm(d, "max_payload_g", 0, b, sizeof b),
-            json_string_value(json_object_get(d, "payload_governing")), where);
+            pm(d, "max_payload_g", 0, b, sizeof b), gov ? gov : "?", where);
     size_t k;
     json_t *h;
     json_array_foreach(json_object_get(d, "payload_limits"), k, h)
     {
         json_t *l = json_object_get(h, "load_g");
         int hn = (int)json_integer_value(json_object_get(h, "hinge"));
-        if (json_is_number(l) && hn)
+        if (json_is_number(l) && !json_object_get(h, "hinge"))
+            fprintf(fp, "        %-18s %8.0f g (a %g mm object)\n",
+                    json_string_value(json_object_get(h, "criterion")), json_number_value(l),
+                    json_number_value(json_object_get(h, "object_mm")));
+        else if (json_is_number(l) && hn)
             fprintf(fp, "        %-18s %8.0f g (hinge %d)\n",
                     json_string_value(json_object_get(h, "criterion")), json_number_value(l), hn);
         else if (json_is_number(l))
@@ -424,6 +438,7 @@ int cmd_predict(int argc, char **argv)
         {"nonlinear", no_argument, NULL, 'N'},
         {"hinge-temperature", required_argument, NULL, 'T'},
         {"tolerance", required_argument, NULL, 'L'},
+        {"object", required_argument, NULL, 'O'},
         {"uncertainty", required_argument, NULL, 'U'},
         {"draws", required_argument, NULL, 'D'},
         {"seed", required_argument, NULL, 'e'},

@@ -247,6 +247,12 @@ double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
 }
 
 /* Segments along the actuator: rigid stretches and the three hinges. */
+/* The steps a segment's arc is integrated in, and the shape's points it
+ * keeps of them (one at the base, then SHAPE_PTS per segment: every other
+ * step). */
+#define SHAPE_SUB 8
+#define SHAPE_PTS (SHAPE_SUB / 2)
+
 struct seg {
     double len, w_mm, t_mm;
     int hinge; /* 0 for rigid, else 1..3 */
@@ -277,7 +283,7 @@ static void shape(const struct seg *s, int ns, const double *kappa,
     row->shape_x[np] = 0;
     row->shape_y[np++] = 0;
     for (int i = 0; i < ns; i++) {
-        int sub = 8;
+        int sub = SHAPE_SUB;
         double ds = s[i].len * 1e-3 / sub;
         for (int j = 0; j < sub; j++) {
             double dth = kappa[i] * ds;
@@ -290,7 +296,8 @@ static void shape(const struct seg *s, int ns, const double *kappa,
                 y -= ds * sin(th);
             }
             th += dth;
-            if (np < 64 && (j == sub - 1 || j % 2 == 1)) {
+            assert(np < sizeof row->shape_x / sizeof row->shape_x[0]);
+            if (j % (SHAPE_SUB / SHAPE_PTS) == SHAPE_SUB / SHAPE_PTS - 1) {
                 row->shape_x[np] = x * 1e3;
                 row->shape_y[np++] = y * 1e3;
             }
@@ -415,9 +422,13 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
      *   shear, the same along the finger), reaches the bond's shear
      *   strength (peel at the ends and the pressure's load transfer are
      *   not in it).
+     *   object drop: the tip moves by the stated object's radius; each
+     *   segment turns by Δθ = W·arm·L/EI_na about its centre c, the tip by
+     *   Σ Δθ·perp(tip − c) (the finger's whole compliance, hinges and the
+     *   stretches between them).
      * arm: the horizontal distance to the tip from a hinge's centre
-     * (rotation, strength), from a segment's base end (silicone: the
-     * largest moment along it); silicone and bond on every segment. */
+     * (rotation, strength, drop), from a segment's base end (silicone: the
+     * largest moment along it); silicone, bond and drop on every segment. */
     double tol = a->lock_tolerance_deg * M_PI / 180;
     double eps_b = NAN;
     /* (a zeroed or NAN strength: none given) */
@@ -446,7 +457,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
         r->rotation_hinge[st] = r->strength_hinge[st] = r->silicone_hinge[st] =
             r->bond_hinge[st] = 0;
         r->silicone_at_mm[st] = r->bond_at_mm[st] = NAN;
-        double x = 0;
+        double x = 0, dx = 0, dy = 0; /* the tip's move per newton */
         for (int i = 0; i < ns; i++) {
             int h = s[i].hinge - 1;
             double T = st == 0 || !s[i].hinge ? a->ambient_C : r->temperature_C[h], Ec;
@@ -476,6 +487,18 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     r->silicone_hinge[st] = s[i].hinge;
                     r->silicone_at_mm[st] = x;
                 }
+            }
+            /* the drop's compliance over the shape's points along the
+             * segment (SHAPE_PTS steps, from its point SHAPE_PTS·i), each
+             * step turning by |arm|·ds/EI about its midpoint */
+            for (int j = 0; j < SHAPE_PTS && (size_t)(SHAPE_PTS * i + j + 1) < sh->nshape; j++) {
+                size_t k = (size_t)(SHAPE_PTS * i + j);
+                double cx = 0.5 * (sh->shape_x[k] + sh->shape_x[k + 1]),
+                       cy = 0.5 * (sh->shape_y[k] + sh->shape_y[k + 1]);
+                double rx = (sh->tip_x_mm - cx) * 1e-3, ry = (sh->tip_y_mm - cy) * 1e-3;
+                double dth = fabs(rx) * (L / SHAPE_PTS) / sec.EI_na;
+                dx += -dth * ry;
+                dy += dth * rx;
             }
             if (m->bond_strength > 0 && sec.Q_bond > 0) {
                 double Wb = m->bond_strength * sec.EI_na * sec.w_bond / sec.Q_bond;
@@ -518,6 +541,9 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                                 : NAN;
         r->silicone_g[st] = r->silicone_g[st] < HUGE_VAL ? r->silicone_g[st] * g_per_N : NAN;
         r->bond_g[st] = r->bond_g[st] < HUGE_VAL ? r->bond_g[st] * g_per_N : NAN;
+        double per_N = hypot(dx, dy);
+        r->drop_g[st] = a->object_mm > 0 && per_N > 0 ? 0.5 * a->object_mm * 1e-3 / per_N * g_per_N
+                                                     : NAN;
     }
     r->max_payload_g = r->rotation_g[0];
     r->limiting_hinge = r->rotation_hinge[0];
@@ -527,14 +553,17 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
 double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion)
 {
     int st = state ? 1 : 0;
-    /* the criteria in the order they are reported; the lowest load governs
-     * (the rotation's is always defined) */
-    const double w[4] = {r->rotation_g[st], r->strength_g[st], r->silicone_g[st], r->bond_g[st]};
-    const int hg[4] = {r->rotation_hinge[st], r->strength_hinge[st], r->silicone_hinge[st],
-                       r->bond_hinge[st]};
-    static const char *const name[4] = {"hinge_rotation", "hinge_strength", "silicone_body",
-                                        "cpla_silicone_bond"};
-    int k = 0;
+    /* the criteria in the order they are reported; the lowest governs of
+     * the failures and one opening criterion: the object's drop where one
+     * is stated, else a hinge's rotation by the tolerance (the drop's
+     * stand-in; always defined) */
+    const double w[5] = {r->rotation_g[st], r->strength_g[st], r->silicone_g[st], r->bond_g[st],
+                         r->drop_g[st]};
+    const int hg[5] = {r->rotation_hinge[st], r->strength_hinge[st], r->silicone_hinge[st],
+                       r->bond_hinge[st], 0};
+    static const char *const name[5] = {"hinge_rotation", "hinge_strength", "silicone_body",
+                                        "cpla_silicone_bond", "object_drop"};
+    int k = isfinite(w[4]) ? 4 : 0;
     for (int c = 1; c < 4; c++)
         if (isfinite(w[c]) && w[c] < w[k])
             k = c;

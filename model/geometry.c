@@ -40,6 +40,7 @@ void mf_actuator_default(mf_actuator *a)
     a->cpla_k = 0.30;            /* assumption (carbon-filled PLA) */
     a->ambient_C = 22;
     a->lock_tolerance_deg = 1.0;
+    a->object_mm = 0;            /* no object stated */
     snprintf(a->source, sizeof a->source, "the paper's actuator (defaults)");
 }
 
@@ -88,7 +89,7 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
         K(hinge_width_mm), K(hinge_thickness_mm), K(hinge_length_mm),
         K(encap_below_mm), K(encap_above_mm), K(body_continuity),
         K(encap_top_exposed), K(silicone_density), K(silicone_cp), K(silicone_k),
-        K(cpla_k), K(ambient_C), K(lock_tolerance_deg),
+        K(cpla_k), K(ambient_C), K(lock_tolerance_deg), K(object_mm),
 #undef K
     };
     const char *key;

@@ -24,6 +24,7 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
     o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     o->unit_Pa = MF_PA_PER_PSI;
     o->tolerance_deg = NAN;
+    o->object_mm = NAN;
     o->uncertainty = MF_UNC_LINEAR;
     o->draws = 1000;
     o->seed = 1;
@@ -137,7 +138,7 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
                                     "stop-at-tg", "sample", "sweep", "pressure", "unit",
                                     "active", "nonlinear", "hinge-temperature", "tolerance",
                                     "compare", "uncertainty", "draws", "seed", "release",
-                                    "state"};
+                                    "state", "object"};
 #define BIT(k) (1u << (k))
 #define OPT_DRIVE (BIT(0) | BIT(1))
 #define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
@@ -146,7 +147,7 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
 static const unsigned uses[4] = {
     OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC,  /* heating */
     OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC,          /* bending */
-    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19), /* lock */
+    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19) | BIT(20), /* lock */
     OPT_DRIVE | BIT(2) | BIT(3) | BIT(4) | BIT(8) | BIT(9) | BIT(10) | BIT(11) |
         OPT_UNC | BIT(18)};                            /* transient */
 static const char *const model_name[4] = {"heating", "bending", "lock", "transient"};
@@ -242,6 +243,8 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
         return mf_opt_number(name, value, 1, 0, &o->bo.hinge_T_C, err);
     } else if (strcmp(name, "tolerance") == 0) {
         return positive(name, value, &o->tolerance_deg, err);
+    } else if (strcmp(name, "object") == 0) {
+        return positive(name, value, &o->object_mm, err);
     } else if (strcmp(name, "uncertainty") == 0) {
         if (mf_opt_word(name, value, "none|linear|mc", &w, err) != MF_OK)
             return MF_EINVAL;
@@ -292,6 +295,8 @@ void mf_predict_lock_actuator(const mf_actuator *a0, const mf_predict_options *o
     *a = *a0;
     if (isfinite(o->tolerance_deg))
         a->lock_tolerance_deg = o->tolerance_deg;
+    if (isfinite(o->object_mm))
+        a->object_mm = o->object_mm;
 }
 
 /* Cooling from Tg against the bare sample's thickness (the paper's
@@ -385,8 +390,10 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     json_array_append_new(
         lim, json_pack("{s:s, s:o, s:i, s:s}", "criterion", "hinge_rotation", "load_g",
                        mf_json_num(r.rotation_g[st]), "hinge", r.rotation_hinge[st], "text",
-                       "a hinge turns by the tolerance: the finger opens enough to drop the "
-                       "object"));
+                       a.object_mm > 0 ? "a hinge turns by the tolerance (not governing: the "
+                                         "object's drop is the opening criterion)"
+                                       : "a hinge turns by the tolerance: the finger opens "
+                                         "enough to drop the object (no object stated)"));
     json_array_append_new(
         lim, json_pack("{s:s, s:o, s:i, s:s}", "criterion", "hinge_strength", "load_g",
                        mf_json_num(r.strength_g[st]), "hinge", r.strength_hinge[st], "text",
@@ -415,8 +422,18 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                              "section) reaches the bond's shear strength"
                            : "not evaluated: the parameter file has no 'bond_strength' (a lap "
                              "shear test of the CPLA-silicone bond; params --set)"));
+    json_array_append_new(
+        lim, json_pack("{s:s, s:o, s:o, s:s}", "criterion", "object_drop", "load_g",
+                       mf_json_num(r.drop_g[st]), "object_mm",
+                       a.object_mm > 0 ? mf_json_num(a.object_mm) : json_null(), "text",
+                       isfinite(r.drop_g[st])
+                           ? "the tip moves by the object's radius: the finger opens enough to "
+                             "drop it (every segment's compliance)"
+                           : "not evaluated: no object stated (--object MM, its diameter)"));
     if (doc) {
         json_object_set_new(doc, "payload_state", json_string(st ? "active" : "passive"));
+        json_object_set_new(doc, "object_mm",
+                            a.object_mm > 0 ? mf_json_num(a.object_mm) : json_null());
         json_object_set_new(doc, "payload_limits", lim);
         json_object_set_new(doc, "payload_governing", json_string(gc));
         json_object_set_new(doc, "max_payload_g", mf_json_num(gw));

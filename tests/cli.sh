@@ -469,6 +469,26 @@ expect 0 "predict lock text, every criterion" "$M" predict lock --params "$T/pbs
 has "$T/out" "silicone_body  *[0-9]* g (hinge" "the silicone's load in the text"
 has "$T/out" "cpla_silicone_bond  *[0-9]* g (hinge" "the bond's load in the text"
 has "$T/err" "strain at break where its Ogden curve reaches silicone_strength" "which quantity gave the silicone's break strain"
+# a stated object: its drop is the opening criterion in the rotation's
+# place, proportional to its size; bending has no payload
+expect 0 "predict lock --object" "$M" predict lock --json --params "$T/pbs.json" --object 20
+cp "$T/out" "$T/obj20.json"
+expect 0 "predict lock --object 40" "$M" predict lock --json --params "$T/pbs.json" --object 40
+/usr/bin/python3 - "$T/obj20.json" "$T/out" <<'PY' && ok || bad "lock --object: the drop criterion"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+la, lb = ({l["criterion"]: l for l in d["payload_limits"]} for d in (a, b))
+assert abs(lb["object_drop"]["load_g"] / la["object_drop"]["load_g"] - 2) < 1e-9
+assert a["object_mm"] == 20 and la["object_drop"]["object_mm"] == 20
+fails = [la[k]["load_g"] for k in ("hinge_strength", "silicone_body", "cpla_silicone_bond") if la[k]["load_g"]]
+assert a["max_payload_g"] == min(fails + [la["object_drop"]["load_g"]])
+assert a["payload_governing"] != "hinge_rotation"
+PY
+expect 0 "predict lock without an object" "$M" predict lock --json --params "$T/pbs.json"
+has "$T/out" '"object_mm": null' "no object stated"
+has "$T/out" "no object stated (--object MM" "the drop not evaluated without an object"
+expect 2 "predict bending --object" "$M" predict bending --params "$T/pbs.json" --object 40
+has "$T/err" "option 'object' does not apply to predict bending" "--object refused for bending"
 expect 0 "predict lock text" "$M" predict lock --params "$T/p.json"
 has "$T/out" "hinge 1: bent at .* degC, fixity " "lock text per hinge"
 has "$T/out" "time to lock after switch-off" "lock text time to lock"

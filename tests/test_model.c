@@ -314,6 +314,53 @@ static void test_lock_silicone_bond(void **s)
     assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &rlam, NULL), MF_OK);
     for (int st = 0; st < 2; st++)
         assert_close_rel(rsig.silicone_g[st], rlam.silicone_g[st], 1e-9);
+    /* the object's drop: none stated, none evaluated, the rotation the
+     * opening criterion; stated, its load proportional to the object's
+     * size (the finger linear), lower for the soft active finger, and the
+     * opening criterion in the rotation's place */
+    assert_true(isnan(rlam.drop_g[0]) && isnan(rlam.drop_g[1]));
+    mf_lock_result d1, d2;
+    a.object_mm = 20;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &d1, NULL), MF_OK);
+    a.object_mm = 60;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, p, 7, &d2, NULL), MF_OK);
+    for (int st = 0; st < 2; st++) {
+        assert_true(d1.drop_g[st] > 0 && isfinite(d1.drop_g[st]));
+        assert_close_rel(d2.drop_g[st], 3 * d1.drop_g[st], 1e-12);
+    }
+    assert_true(d1.drop_g[1] < d1.drop_g[0]);
+    /* a straight finger (no pressure, no hinge heated): the tip's move is
+     * the cantilever's, ∫(L − x)²/EI dx over the segments, within the
+     * midpoint rule's error */
+    mf_lock_result dz;
+    a.object_mm = 30;
+    assert_int_equal(mf_lock_predict(&m, &a, &o, 0, 0, &dz, NULL), MF_OK);
+    double Eg, L = a.length_mm * 1e-3, comp = 0, x0 = 0;
+    assert_int_equal(mf_quantity_eval(&m.E, a.ambient_C, &Eg, NULL), MF_OK);
+    for (int h = 0; h <= MF_HINGES; h++) {
+        double hs = h < MF_HINGES ? (a.hinge_pos_mm[h] - a.hinge_length_mm / 2) * 1e-3 : L;
+        mf_section sec;
+        mf_section_props(&a, a.sheet_width_mm, a.sheet_thickness_mm, Eg, 3 * m.mu0, &sec);
+        comp += (pow(L - x0, 3) - pow(L - hs, 3)) / 3 / sec.EI_na; /* the stretch */
+        if (h == MF_HINGES)
+            break;
+        double he = hs + a.hinge_length_mm * 1e-3;
+        mf_section_props(&a, a.hinge_width_mm, a.hinge_thickness_mm, Eg, 3 * m.mu0, &sec);
+        comp += (pow(L - hs, 3) - pow(L - he, 3)) / 3 / sec.EI_na; /* the hinge */
+        x0 = he;
+    }
+    assert_close_rel(dz.drop_g[0], 15e-3 / comp * 1e3 / 9.80665, 0.005);
+    const char *crit;
+    for (int st = 0; st < 2; st++) {
+        double g = mf_lock_payload(&d2, st, NULL, &crit);
+        double want = d2.drop_g[st];
+        const double f[3] = {d2.strength_g[st], d2.silicone_g[st], d2.bond_g[st]};
+        for (int c = 0; c < 3; c++)
+            if (isfinite(f[c]))
+                want = fmin(want, f[c]);
+        assert_true(g == want);
+        assert_true(strcmp(crit, "hinge_rotation") != 0);
+    }
 }
 
 /* Locking by physics: the share a hinge holds is the fixity

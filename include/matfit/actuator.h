@@ -58,8 +58,10 @@ typedef struct mf_actuator {
     double silicone_density, silicone_cp, silicone_k; /* kg/m³, J/(kg·K), W/(m·K) */
     double cpla_k;                /* W/(m·K) */
     double ambient_C;
-    /* payload: tolerance of a hinge's angle change */
-    double lock_tolerance_deg;
+    /* payload: tolerance of a hinge's angle change; the diameter of the
+     * object held at the tip (0: none stated), dropped when the tip moves
+     * by its radius */
+    double lock_tolerance_deg, object_mm;
     /* the names of the fields that are assumptions, for the report */
     char source[256];
 } mf_actuator;
@@ -218,6 +220,9 @@ typedef struct mf_lock_result {
     double silicone_g[2], bond_g[2];
     int silicone_hinge[2], bond_hinge[2];
     double silicone_at_mm[2], bond_at_mm[2];
+    /* the object of the actuator's object_mm dropped: the tip moved by its
+     * radius (NAN where none is stated) */
+    double drop_g[2];
 } mf_lock_result;
 
 /* Locking at pressure_Pa with the hinges of active heated, into the
@@ -230,11 +235,13 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     unsigned active, mf_lock_result *r, mf_error *err);
 
 /* The governing payload of r in a state (0 passive, 1 active): the lowest
- * of the criteria evaluated (rotation always; the CPLA's strength, the
- * silicone's and the bond's where the file has them), its hinge (0: a
- * stretch between hinges) and the criterion's name ("hinge_rotation",
- * "hinge_strength", "silicone_body", "cpla_silicone_bond") into *hinge and
- * *criterion (either may be NULL). */
+ * of the failures evaluated (the CPLA's strength, the silicone's and the
+ * bond's where the file has them) and of one opening criterion (the
+ * object's drop where one is stated, else a hinge's rotation by the
+ * tolerance), its hinge (0: a stretch between hinges, or the
+ * whole finger for the drop) and the criterion's name ("hinge_rotation",
+ * "hinge_strength", "silicone_body", "cpla_silicone_bond", "object_drop")
+ * into *hinge and *criterion (either may be NULL). */
 double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion);
 
 /* The time a heated hinge takes to lock after its drive goes off: from

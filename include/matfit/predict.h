@@ -34,6 +34,7 @@ typedef struct mf_predict_options {
     unsigned *active;          /* [na] hinge sets (bit i: hinge i+1; owned) */
     mf_bending_options bo;
     double tolerance_deg;      /* lock: NAN: the geometry's */
+    double object_mm;          /* lock: the held object's diameter; NAN: the geometry's */
     char *compare;             /* bending: a recording to compare with (owned) */
     int uncertainty;           /* MF_UNC_*: linearisation by default */
     size_t draws;              /* Monte Carlo draws (default 1000) */
@@ -49,7 +50,8 @@ typedef struct mf_predict_options {
 /* The names mf_predict_set takes, separated by spaces. */
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
-    "nonlinear hinge-temperature tolerance compare uncertainty draws seed release state"
+    "nonlinear hinge-temperature tolerance compare uncertainty draws seed release state "      \
+    "object"
 
 /* The defaults of `matfit predict what` ("heating", "bending", "lock" or
  * "transient": the activation and locking protocol in time, 24 psi held
