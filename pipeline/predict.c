@@ -371,6 +371,16 @@ static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
     return doc;
 }
 
+/* A payload limit reached at a place along the finger: its load (null and
+ * why where it is not evaluated), the hinge (0: a stretch), at_mm. */
+static json_t *located(const char *criterion, double load_g, int hinge, double at_mm,
+                       const char *what, const char *why_not)
+{
+    return json_pack("{s:s, s:o, s:i, s:o, s:s}", "criterion", criterion, "load_g",
+                     mf_json_num(load_g), "hinge", hinge, "at_mm", mf_json_num(at_mm), "text",
+                     isfinite(load_g) ? what : why_not);
+}
+
 static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                          const mf_predict_options *o, mf_error *err)
 {
@@ -405,23 +415,18 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                            : "not evaluated: every hinge is rubbery here (its strength is "
                              "reached at strains beyond the linear section)"));
     json_array_append_new(
-        lim, json_pack("{s:s, s:o, s:i, s:o, s:s}", "criterion", "silicone_body", "load_g",
-                       mf_json_num(r.silicone_g[st]), "hinge", r.silicone_hinge[st], "at_mm",
-                       mf_json_num(r.silicone_at_mm[st]), "text",
-                       isfinite(r.silicone_g[st])
-                           ? "the silicone's farthest fibre reaches its strain at break (the "
-                             "uniaxial test's), with the strain it already carries"
-                           : "not evaluated: the parameter file has no 'silicone_strength' "
-                             "(a silicone recording pulled to break gives it; or params --set)"));
+        lim, located("silicone_body", r.silicone_g[st], r.silicone_hinge[st],
+                     r.silicone_at_mm[st],
+                     "the silicone's farthest fibre reaches its strain at break (the uniaxial "
+                     "test's), with the strain it already carries",
+                     "not evaluated: the parameter file has no 'silicone_strength' (a silicone "
+                     "recording pulled to break gives it; or params --set)"));
     json_array_append_new(
-        lim, json_pack("{s:s, s:o, s:i, s:o, s:s}", "criterion", "cpla_silicone_bond", "load_g",
-                       mf_json_num(r.bond_g[st]), "hinge", r.bond_hinge[st], "at_mm",
-                       mf_json_num(r.bond_at_mm[st]), "text",
-                       isfinite(r.bond_g[st])
-                           ? "the shear stress at a face of the CPLA (Jourawski, the composite "
-                             "section) reaches the bond's shear strength"
-                           : "not evaluated: the parameter file has no 'bond_strength' (a lap "
-                             "shear test of the CPLA-silicone bond; params --set)"));
+        lim, located("cpla_silicone_bond", r.bond_g[st], r.bond_hinge[st], r.bond_at_mm[st],
+                     "the shear stress at a face of the CPLA (Jourawski, the composite "
+                     "section) reaches the bond's shear strength",
+                     "not evaluated: the parameter file has no 'bond_strength' (a lap shear "
+                     "test of the CPLA-silicone bond; params --set)"));
     json_array_append_new(
         lim, json_pack("{s:s, s:o, s:o, s:s}", "criterion", "object_drop", "load_g",
                        mf_json_num(r.drop_g[st]), "object_mm",

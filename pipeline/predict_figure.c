@@ -23,6 +23,14 @@ static json_t *figure(const char *title, const char *xl, const char *yl, const c
                      rl, "series");
 }
 
+/* A band series over x between lo and hi (borrowed). */
+static json_t *band_series(json_t *x, json_t *lo, json_t *hi)
+{
+    json_t *b = series("  95 % band", "band", x, lo);
+    json_object_set(b, "y2", hi);
+    return b;
+}
+
 /* The 95 % band of a history where the document carries one (key_ci95,
  * a pair per step): appended to list after its line; none where a step's
  * interval is undefined. */
@@ -45,11 +53,8 @@ static void band_of(json_t *list, const json_t *d, const char *key, json_t *t)
         json_array_append(lo, json_array_get(pr, 0));
         json_array_append(hi, json_array_get(pr, 1));
     }
-    if (whole) {
-        json_t *b = series("  95 % band", "band", t, lo);
-        json_object_set(b, "y2", hi);
-        json_array_append_new(list, b);
-    }
+    if (whole)
+        json_array_append_new(list, band_series(t, lo, hi));
     json_decref(lo);
     json_decref(hi);
 }
@@ -138,11 +143,8 @@ static json_t *bending(const json_t *d)
         char name[64];
         snprintf(name, sizeof name, "joint 1, hinges %s", act);
         json_array_append_new(all, series(name, "line", x, y));
-        if (band) {
-            json_t *b = series("  95 % band", "band", x, lo);
-            json_object_set(b, "y2", hi);
-            json_array_append_new(all, b);
-        }
+        if (band)
+            json_array_append_new(all, band_series(x, lo, hi));
         json_decref(x);
         json_decref(y);
         json_decref(lo);
