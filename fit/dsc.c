@@ -781,6 +781,7 @@ static void fit_cp(mf_dsc_result *r, const struct region *rg, size_t nr)
     if (res && mf_lsq_fit(&pb, NULL, res, &lerr) == MF_OK) {
         memcpy(r->cp_par, res->value, sizeof r->cp_par);
         memcpy(r->cp_se, res->se, sizeof r->cp_se);
+        memcpy(r->cp_cov, res->cov, sizeof r->cp_cov);
         r->cp_range[0] = r->T[0];
         r->cp_range[1] = r->T[n - 1];
         r->has_cp = 1;

@@ -640,8 +640,11 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
             p[2 * k + 1] = x[k];
         }
         res->chi2 = fmin;
-        memset(res->cov, 0, 4 * N * N * sizeof *res->cov);
-        memset(res->se, 0, 2 * N * sizeof *res->se);
+        /* no covariance there: the errors are not estimated (null) */
+        for (int j = 0; j < 4 * N * N; j++)
+            res->cov[j] = NAN;
+        for (int j = 0; j < 2 * N; j++)
+            res->se[j] = NAN;
     }
     m->chi2 = res->chi2;
     double mu[3], al[3];
@@ -654,6 +657,25 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
         m->se[2 * k] = mf_delta_se(p, res->cov, 2 * (size_t)N, mu_g, &mk);
         m->se[2 * k + 1] = res->se[2 * k + 1];
     }
+    /* the covariance of (μ, α) from that of (c, α), c = μα: J C Jᵀ with
+     * ∂μ/∂c = 1/α, ∂μ/∂α = −c/α² */
+    size_t np = 2 * (size_t)N;
+    double J[36] = {0};
+    for (int k = 0; k < N; k++) {
+        J[(2 * k) * np + 2 * k] = 1 / p[2 * k + 1];
+        J[(2 * k) * np + 2 * k + 1] = -p[2 * k] / (p[2 * k + 1] * p[2 * k + 1]);
+        J[(2 * k + 1) * np + 2 * k + 1] = 1;
+    }
+    m->has_cov = 1;
+    for (size_t i = 0; i < np; i++)
+        for (size_t j = 0; j < np; j++) {
+            double v = 0;
+            for (size_t a = 0; a < np; a++)
+                for (size_t b = 0; b < np; b++)
+                    v += J[i * np + a] * res->cov[a * np + b] * J[j * np + b];
+            m->cov[i * np + j] = v;
+            m->has_cov &= isfinite(v);
+        }
     struct mu0_of mo = {N};
     m->mu0 = mu0_g(p, &mo);
     m->se_mu0 = mf_delta_se(p, res->cov, 2 * (size_t)N, mu0_g, &mo);

@@ -76,10 +76,14 @@ static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                               .npar = 6,
                               .units = {"J/(kg*K)", "J/(kg*K)", "J/(kg*K)",
                                         "degC", "K", "J/(kg*K)"}};
+            int finite = 1;
             for (int j = 0; j < 6; j++) {
                 fn.value[j] = first->cp_par[j];
                 fn.se[j] = first->cp_se[j];
             }
+            for (int j = 0; j < 36; j++)
+                finite &= isfinite(fn.cov[j] = first->cp_cov[j]);
+            fn.has_cov = finite; /* the covariance, as every fitted function's */
             /* the slopes are per kelvin: their unit is J/(kg*K) per K,
              * spelled as the parameter's own unit in docs/PARAMS.md */
             fn.range[0] = first->cp_range[0];

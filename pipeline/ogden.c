@@ -131,6 +131,10 @@ static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
         fn.se[k] = b->se[k];
         snprintf(fn.units[k], sizeof fn.units[k], "%s", k % 2 ? "1" : "Pa");
     }
+    /* the covariance, as every fitted function's (the terms are strongly
+     * correlated: their standard errors alone overstate a prediction's) */
+    fn.has_cov = b->has_cov;
+    memcpy(fn.cov, b->cov, fn.npar * fn.npar * sizeof *fn.cov);
     /* the range the data cover (what `check` compares and `eval` warns
      * beyond); the wider Drucker-stable range is in the details */
     fn.range[0] = oc->data_lo;

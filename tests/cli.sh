@@ -798,6 +798,21 @@ expect 2 "params set without -o" "$M" params "$T/p.json" --set 'conductivity=1 W
 
 # The batch end to end, and its report.
 expect 0 "batch" "$M" batch "$R" -o "$T/batch"
+# every fitted function carries its parameters' covariance (the issue: not
+# only their standard errors), its diagonal their standard errors
+/usr/bin/python3 - "$T/batch/params.json" <<'PY' && ok || bad "a fitted function without its covariance"
+import json, math, sys
+q = json.load(open(sys.argv[1]))["quantities"]
+fns = {k: v["function"] for k, v in q.items() if "function" in v}
+assert {"E", "strength", "resistivity", "cp", "silicone"} <= set(fns), sorted(fns)
+for k, f in fns.items():
+    c, ps = f["covariance"], list(f["parameters"].values())
+    assert c and len(c) == len(ps), k
+    for i, p in enumerate(ps):
+        if p["stderr"] is not None:
+            assert abs(math.sqrt(c[i][i]) / p["stderr"] - 1) < 1e-6, (k, i)
+        assert all(abs(c[i][j] - c[j][i]) <= 1e-12 * (abs(c[i][j]) + 1e-300) for j in range(len(ps))), k
+PY
 has "$T/out" "report.html" "batch says where the report is"
 for f in dsc tma resistivity tensile modulus ogden joule diagnose bending; do
     [ -s "$T/batch/figures/$f.svg" ] && ok || bad "batch figure $f.svg missing or empty"

@@ -4,7 +4,8 @@
 # replicates"): N replicate batches drawn from one truth (gen_reference
 # --replicate K: the same truth, other noise), each fitted (batch
 # --params-only) and run through the actuator model with its intervals
-# (linearisation, the default; bending and lock also by Monte Carlo); for
+# (linearisation, the default; bending and lock also by Monte Carlo,
+# bending also with the silicone's Ogden terms); for
 # each output, the share of the replicates whose interval holds the mean
 # prediction over all of them, held within 85-99 %: an interval is neither
 # narrower than the scatter nor wider.  (The mean, not the truth's own
@@ -27,7 +28,8 @@ while [ "$k" -le "$N" ]; do
       "$M" predict lock --params "$P" --json &&
       "$M" predict bending --params "$P" --pressure 24 --active 1,123 --json \
           --uncertainty mc --draws 2000 --seed "$k" &&
-      "$M" predict lock --params "$P" --json --uncertainty mc --draws 2000 --seed "$k"; } \
+      "$M" predict lock --params "$P" --json --uncertainty mc --draws 2000 --seed "$k" &&
+      "$M" predict bending --params "$P" --pressure 24 --active 1,123 --json --nonlinear; } \
         > "$T/p$k.json" 2>/dev/null ||
         { echo "coverage: replicate $k: predict failed" >&2; exit 1; }
     rm -rf "$T/r$k" "$T/o$k"
@@ -48,7 +50,7 @@ def docs(path):
     return out
 samples = {}
 for k in range(1, N + 1):
-    heat, bend, lock, bend_mc, lock_mc = docs(f"{T}/p{k}.json")
+    heat, bend, lock, bend_mc, lock_mc, bend_nl = docs(f"{T}/p{k}.json")
     out = {}
     for key in ("steady_C", "surface_C", "steady_current_A", "time_to_tg_s", "cooling_time_s"):
         out["heating " + key] = (heat[key], heat[key + "_ci95"])
@@ -59,6 +61,9 @@ for k in range(1, N + 1):
             out[f"bending {r['active']} tip_angle{how}"] = (r["tip_angle_deg"], r["tip_angle_deg_ci95"])
         out["lock locked joint1" + how] = (l["locked_joint_deg"][0], l["locked_joint_deg_ci95"][0])
         out["lock max_payload_g" + how] = (l["max_payload_g"], l["max_payload_g_ci95"])
+    # the Ogden section balance: the silicone's terms with their covariance
+    for r in bend_nl["rows"]:
+        out[f"bending {r['active']} joint1 (ogden)"] = (r["joint_deg"][0], r["joint_deg_ci95"][0])
     for name, v in out.items():
         samples.setdefault(name, []).append(v)
 bad = 0

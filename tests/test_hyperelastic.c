@@ -5,6 +5,10 @@
 #define _GNU_SOURCE
 #include "harness.h"
 
+#include <gsl/gsl_statistics_double.h>
+
+#include <gsl/gsl_sort.h>
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
 
@@ -102,6 +106,72 @@ static void test_truth(void **s)
         mf_hyper_data_free(&d);
     }
     assert_true(provoked > 0); /* the warning was provoked, not only allowed */
+    gsl_rng_free(rng);
+}
+
+/* The Ogden terms' covariance is their estimates' scatter over repeats
+ * of the test (one truth, other noise): over random truths, the sd of μ₁
+ * and α₁ across 40 repeats within 0.6-1.6 of the covariance's median (a
+ * linearisation of a model nonlinear in α: where the two exponents lie
+ * close it underestimates by up to half), and their correlation (strong:
+ * the terms trade off; what the standard errors alone lose) within 0.05
+ * of it. */
+static void test_covariance(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 4242);
+    enum { REPEATS = 40 };
+    for (int k = 0; k < 4; k++) {
+        struct synth_hyper p;
+        synth_hyper_default(&p);
+        p.N = 2;
+        p.mu[0] = exp(gsl_ran_flat(rng, log(0.05e6), log(1e6)));
+        p.alpha[0] = gsl_ran_flat(rng, 1.0, 3.0);
+        p.alpha[1] = gsl_ran_flat(rng, 4.0, 8.0);
+        p.mu[1] = p.mu[0] * gsl_ran_flat(rng, 0.005, 0.03);
+        p.noise_rel = gsl_ran_flat(rng, 0.001, 0.004);
+        p.lmax = 3.5;
+        double v[2][REPEATS], sd[2][REPEATS], rho[REPEATS];
+        for (int j = 0; j < REPEATS; j++) {
+            mf_hyper_data d;
+            mf_hyper_data_init(&d);
+            add_synth(&d, &p, rng);
+            mf_hyper_options o;
+            mf_hyper_options_default(&o);
+            o.terms = 2;
+            mf_hyper_result r = {0};
+            assert_int_equal(mf_hyper_fit(&d, &o, &r, NULL), MF_OK);
+            const mf_hyper_model *m = &r.ogden[1];
+            assert_true(m->has_cov);
+            /* the two terms in the truth's order (the larger μα first) */
+            int t = fabs(m->p[0] * m->p[1]) >= fabs(m->p[2] * m->p[3]) ? 0 : 2;
+            v[0][j] = m->p[t];
+            v[1][j] = m->p[t + 1];
+            sd[0][j] = sqrt(m->cov[t * 4 + t]);
+            sd[1][j] = sqrt(m->cov[(t + 1) * 4 + t + 1]);
+            assert_close_rel(sd[0][j], m->se[t], 1e-6);
+            rho[j] = m->cov[t * 4 + t + 1] / (sd[0][j] * sd[1][j]);
+            mf_hyper_result_clear(&r);
+            mf_hyper_data_free(&d);
+        }
+        for (int q = 0; q < 2; q++) {
+            gsl_sort(sd[q], 1, REPEATS);
+            double ratio = gsl_stats_sd(v[q], 1, REPEATS) /
+                           gsl_stats_median_from_sorted_data(sd[q], 1, REPEATS);
+            if (ratio < 0.6 || ratio > 1.6 || getenv("MF_COV_DEBUG"))
+                print_error("case %d: %s scatter / covariance %.3f (mu %g %g alpha %g %g noise %g)\n", k, q ? "alpha1" : "mu1",
+                            ratio, p.mu[0], p.mu[1], p.alpha[0], p.alpha[1], p.noise_rel);
+            assert_true(ratio >= 0.6 && ratio <= 1.6);
+        }
+        double r_obs = gsl_stats_correlation(v[0], 1, v[1], 1, REPEATS);
+        gsl_sort(rho, 1, REPEATS);
+        double r_cov = gsl_stats_median_from_sorted_data(rho, 1, REPEATS);
+        if (fabs(r_obs - r_cov) > 0.05 || getenv("MF_COV_DEBUG"))
+            print_error("case %d: correlation %.3f observed, %.3f by the covariance\n", k, r_obs,
+                        r_cov);
+        assert_true(fabs(r_obs - r_cov) <= 0.05);
+    }
     gsl_rng_free(rng);
 }
 
@@ -221,6 +291,7 @@ int main(void)
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_truth),
+        cmocka_unit_test(test_covariance),
         cmocka_unit_test(test_treloar),
         cmocka_unit_test(test_dragonskin),
         cmocka_unit_test(test_drucker),

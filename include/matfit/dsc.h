@@ -73,6 +73,7 @@ typedef struct mf_dsc_result {
     double dhm, dhcc, xc, filler_fraction, dh100;
     /* cp(T) in J/(kg·K): form "step" over the baseline regions */
     double cp_par[6], cp_se[6], cp_range[2];
+    double cp_cov[36];        /* the parameters' covariance, row-major */
     int has_cp;
     char notes[256];
     int xc_invalid;           /* crystallinity outside [0, 1]: not a result */

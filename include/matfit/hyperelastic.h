@@ -73,6 +73,8 @@ typedef struct mf_hyper_model {
     int N;                 /* Ogden terms, 0 for the comparison models */
     size_t np;
     double p[6], se[6];    /* Ogden: μ₁, α₁, μ₂, α₂, ...; others: C's in Pa */
+    double cov[36];        /* Ogden: their covariance (np × np, row-major) */
+    int has_cov;           /* 0 where it could not be estimated */
     double mu0, se_mu0;    /* initial shear modulus */
     double chi2, aicc, rel_rms, mode_rms[MF_NMODES];
     double stable_lo, stable_hi;
