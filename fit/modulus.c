@@ -929,18 +929,27 @@ static int et_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov 
         for (size_t g = 0; g < r->ngroups && rc == MF_OK; g++) {
             const mf_temp_group *G = &r->groups[g];
             double se = G->n > 1 && isfinite(G->sd_Pa) ? G->sd_Pa / sqrt((double)G->n) : NAN;
-            char meth[240], qname[48], details[200];
+            char meth[240], qname[48], details[400], sd[32], fse[32], sse[32];
             snprintf(meth, sizeof meth,
                      "mean of the %s of %zu specimen%s at %.4g degC; its "
                      "uncertainty the between-specimen scatter over sqrt(n) (GUM Type A)",
                      values, G->n, G->n == 1 ? "" : "s", G->temperature_C);
+            /* both parts (GUM Type A): the specimens' own fit errors
+             * combined, sqrt(sum se^2)/n (null where a value has none: a
+             * strength), and their scatter, the one the file uses (the
+             * specimens differ more than their fits say) */
+            double ss = 0;
+            for (size_t k = 0; k < G->n; k++)
+                ss += r->spec[G->first + k].se_Pa * r->spec[G->first + k].se_Pa;
+            double fit_se = sqrt(ss) / (double)G->n;
+            snprintf(sd, sizeof sd, isfinite(G->sd_Pa) ? "%.8g" : "null", G->sd_Pa);
+            snprintf(fse, sizeof fse, isfinite(fit_se) ? "%.8g" : "null", fit_se);
+            snprintf(sse, sizeof sse, isfinite(se) ? "%.8g" : "null", se);
             snprintf(details, sizeof details,
-                     "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %s}",
-                     G->temperature_C, G->n, "null");
-            if (isfinite(G->sd_Pa))
-                snprintf(details, sizeof details,
-                         "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %.8g}",
-                         G->temperature_C, G->n, G->sd_Pa);
+                     "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %s, "
+                     "\"fit_stderr\": %s, \"scatter_stderr\": %s, \"stderr_is\": "
+                     "\"the between-specimen scatter (GUM Type A)\"}",
+                     G->temperature_C, G->n, sd, fse, sse);
             if (r->ngroups == 1) {
                 mf_function fn = {.npar = 1};
                 snprintf(fn.form, sizeof fn.form, "constant");

@@ -52,6 +52,7 @@ static int mcombine(void *const *res, mf_dataset *const *ds, size_t n,
     for (size_t i = 0; rc == MF_OK && i < n; i++)
         if (isfinite(all[i].strength_Pa) && all[i].strength_Pa > 0) {
             all[k] = all[i];
+            all[k].se_Pa = NAN; /* a maximum has no fit error */
             all[k++].modulus_Pa = all[i].strength_Pa;
         }
     mf_modulus_result_free(mc->strength);

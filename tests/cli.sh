@@ -359,6 +359,18 @@ expect 2 "modulus bad method" "$M" modulus --method secant "$R"/tensile/tensile_
 expect 0 "modulus: one temperature writes E" "$M" modulus --write-params "$T/p2.json" "$R"/tensile/tensile_25C_*.csv
 "$M" params "$T/p2.json" > "$T/p2.txt" 2>&1
 has "$T/p2.txt" "constant(temperature_C) on \[25, 25\]" "E constant at one temperature"
+# both Type A parts beside it: the specimens' fit errors combined and their
+# scatter (the one used); a strength has no fit error
+/usr/bin/python3 - "$T/p2.json" <<'PY' && ok || bad "one temperature: the fit's and the scatter's standard errors"
+import json, math, sys
+q = json.load(open(sys.argv[1]))["quantities"]
+e, s = q["E"], q["strength"]
+d = e["details"]
+assert d["n"] == 5 and 0 < d["fit_stderr"] < d["scatter_stderr"]
+assert abs(d["scatter_stderr"] - d["sd_Pa"] / math.sqrt(5)) < 1e-6 * d["scatter_stderr"]
+assert abs(e["function"]["parameters"]["value"]["stderr"] / d["scatter_stderr"] - 1) < 1e-6
+assert s["details"]["fit_stderr"] is None and s["details"]["scatter_stderr"] > 0
+PY
 # two materials: refused with the list, nothing written
 for f in "$R"/tensile/tensile_25C_1.csv "$R"/tensile/tensile_25C_2.csv; do
     sed 's/^# test = tensile/# test = tensile\n# material = PETG/' "$f" > "$T/petg_$(basename "$f")"
