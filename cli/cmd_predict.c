@@ -372,9 +372,15 @@ static void lock_text(json_t *d, FILE *fp)
 #undef AT
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 /* The comparison with a bending recording, said (mf_bending_compare). */
 static int compare_text(const mf_predict_options *o, const mf_materials *m,
-                        const mf_actuator *a, FILE *fp)
+                        const mf_actuator *a, json_t *doc, FILE *fp)
 {
     mf_error err = {0};
     mf_dataset *ds = NULL;
@@ -387,6 +393,30 @@ static int compare_text(const mf_predict_options *o, const mf_materials *m,
         return cli_fail(&err);
     mf_report_comparison(fp, c, o->compare);
     mf_bending_comparison_free(c);
+    /* the predictions' intervals (the document's predicted_deg_ci95), in
+     * one line: their half-widths' median and largest */
+    double hw[3 * 256], big = 0;
+    size_t n = 0, i;
+    json_t *row;
+    json_array_foreach(json_object_get(json_object_get(doc, "comparison"), "rows"), i, row)
+    {
+        json_t *ci = json_object_get(row, "predicted_deg_ci95");
+        for (size_t h = 0; h < json_array_size(ci); h++) {
+            json_t *pr = json_array_get(ci, h);
+            if (json_array_size(pr) != 2)
+                continue;
+            double w = 0.5 * (json_number_value(json_array_get(pr, 1)) -
+                              json_number_value(json_array_get(pr, 0)));
+            big = fmax(big, w);
+            if (n < sizeof hw / sizeof hw[0]) /* the median of the first 768 */
+                hw[n++] = w;
+        }
+    }
+    if (n) {
+        qsort(hw, n, sizeof hw[0], cmp_double);
+        fprintf(fp, "    the predictions' 95 %% intervals: +/- %.2g deg (median), up to +/- "
+                    "%.2g\n", hw[n / 2], big);
+    }
     return CLI_OK;
 }
 
@@ -487,15 +517,12 @@ int cmd_predict(int argc, char **argv)
                 applied);
     if (m.assumed[0])
         cli_msg("note: not in %s, assumed: %s", pc.params, m.assumed);
-    /* the comparison is text of its own after the table, unless JSON */
-    char *compare = pc.o.compare;
-    if (!c.json)
-        pc.o.compare = NULL;
+    /* (the comparison is in the document with its intervals; the text
+     * says it as a table of its own after the rows) */
     rc = mf_predict_json(&m, &a, &pc.o, &cli_read_global.o, &doc, &err) == MF_OK &&
                  mf_predict_intervals(P, &m, &a, &pc.o, doc, &err) == MF_OK
              ? CLI_OK
              : cli_fail(&err);
-    pc.o.compare = compare;
     /* what the model evaluated beyond its data, and which of two inputs it
      * took: said as `matfit eval` says it (and in the JSON's warnings) */
     size_t wi;
@@ -514,7 +541,7 @@ int cmd_predict(int argc, char **argv)
         else if (pc.o.what == MF_PREDICT_BENDING) {
             bending_text(&pc.o, &a, doc, out.fp, pc.csv);
             if (pc.o.compare && !pc.csv)
-                rc = compare_text(&pc.o, &m, &a, out.fp);
+                rc = compare_text(&pc.o, &m, &a, doc, out.fp);
         } else if (pc.o.what == MF_PREDICT_LOCK)
             lock_text(doc, out.fp);
         else

@@ -29,6 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/constants.h"
 #include "matfit/guard.h"
 #include "kind.h"
 
@@ -199,8 +200,18 @@ static void set_inputs(struct inputs *in, double (*s)[MAXB])
  *          angle; lock: the active and locked joints, max_payload_g;
  * transient: max_hinge_C, time_to_tg_s, the three locked joints, then per
  *          step each of transient_series.
- * nt: the steps of the estimate's history (its document's time_s); a run
- * at other inputs that ends sooner (--stop-at-tg) leaves the rest NAN. */
+ * bending with --compare: then per row of the comparison its three
+ * predicted joints.
+ * The layout's nt: the steps of the estimate's history (its document's
+ * time_s); a run at other inputs that ends sooner (--stop-at-tg) leaves
+ * the rest NAN; nc: the comparison's rows, their pressure and hinge set
+ * (from the document). */
+
+struct layout {
+    size_t nt, nc;
+    double *cmp_Pa;
+    unsigned *cmp_set;
+};
 
 static const char *const heating_series[] = {"temperature_C", "silicone_C", "current_A"};
 #define HEATING_SERIES (sizeof heating_series / sizeof heating_series[0])
@@ -209,8 +220,9 @@ static const char *const transient_series[] = {"current_A",  "hinge_C",    "E_hi
 #define TRANSIENT_SERIES (sizeof transient_series / sizeof transient_series[0])
 #define TRANSIENT_SCALARS (2 + MF_HINGES)
 
-static size_t count_outputs(const mf_predict_options *o, size_t nt)
+static size_t count_outputs(const mf_predict_options *o, const struct layout *L)
 {
+    size_t nt = L->nt;
     if (o->what == MF_PREDICT_HEATING) {
         if (!o->sweep)
             return 6 + HEATING_SERIES * nt;
@@ -220,7 +232,7 @@ static size_t count_outputs(const mf_predict_options *o, size_t nt)
         return n;
     }
     if (o->what == MF_PREDICT_BENDING)
-        return 1 + 6 * o->na * o->np;
+        return 1 + 6 * o->na * o->np + MF_HINGES * L->nc;
     if (o->what == MF_PREDICT_TRANSIENT)
         return TRANSIENT_SCALARS + TRANSIENT_SERIES * nt;
     return 2 * MF_HINGES + 1;
@@ -236,8 +248,10 @@ static void histories(double *y, size_t nt, const double *const *src, size_t ns,
 /* Runs the model at in->m into y (NAN where an output is not defined or
  * the model fails at these inputs). */
 static void run_outputs(const struct inputs *in, const mf_actuator *a0,
-                        const mf_predict_options *o, double *y, size_t ny, size_t nt)
+                        const mf_predict_options *o, double *y, size_t ny,
+                        const struct layout *Lo)
 {
+    size_t nt = Lo->nt;
     const mf_materials *m = &in->m;
     for (size_t i = 0; i < ny; i++)
         y[i] = NAN;
@@ -285,6 +299,12 @@ static void run_outputs(const struct inputs *in, const mf_actuator *a0,
                     y[k + 5] = row.tip_angle_deg;
                 }
             }
+        for (size_t c = 0; c < Lo->nc; c++, k += MF_HINGES) {
+            mf_bending_row row;
+            if (isfinite(y[0]) && mf_bending_predict(m, a0, &bo, Lo->cmp_Pa[c], Lo->cmp_set[c],
+                                                     &row, NULL) == MF_OK)
+                memcpy(y + k, row.joint_deg, MF_HINGES * sizeof *y);
+        }
         return;
     }
     if (o->what == MF_PREDICT_TRANSIENT) {
@@ -343,8 +363,9 @@ static void put_array(json_t *obj, const char *key, const double *lo, const doub
 }
 
 static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
-                     const double *hi, size_t nt)
+                     const double *hi, const struct layout *L)
 {
+    size_t nt = L->nt;
     if (o->what == MF_PREDICT_HEATING && o->sweep) {
         size_t i;
         json_t *row;
@@ -382,6 +403,12 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
             put(row, "tip_y_mm", lo, hi, k + 4);
             put(row, "tip_angle_deg", lo, hi, k + 5);
         }
+        size_t k = 1 + 6 * o->na * o->np;
+        json_array_foreach(json_object_get(json_object_get(doc, "comparison"), "rows"), i, row)
+        {
+            if (i < L->nc)
+                put_array(row, "predicted_deg", lo, hi, k + MF_HINGES * i, MF_HINGES);
+        }
         return;
     }
     put_array(doc, "active_joint_deg", lo, hi, 0, MF_HINGES);
@@ -393,7 +420,7 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
  * difference squared; lo/hi = y ± 1.96 σ (NAN where an output is
  * undefined at the estimate or at a step). */
 static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
-                  size_t ny, size_t nt, double *lo, double *hi)
+                  size_t ny, const struct layout *Lo, double *lo, double *hi)
 {
     double *y0 = malloc(3 * ny * sizeof *y0), *yp = y0 + ny, *ym = y0 + 2 * ny;
     double *var = calloc(ny, sizeof *var);
@@ -403,16 +430,16 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
         return MF_ENOMEM;
     }
     set_inputs(in, NULL);
-    run_outputs(in, a, o, y0, ny, nt);
+    run_outputs(in, a, o, y0, ny, Lo);
     for (size_t b = 0; b < in->nb; b++)
         for (size_t k = 0; k < in->b[b].n; k++) {
             double s[MAXBLOCKS][MAXB] = {{0}};
             s[b][k] = 1;
             set_inputs(in, s);
-            run_outputs(in, a, o, yp, ny, nt);
+            run_outputs(in, a, o, yp, ny, Lo);
             s[b][k] = -1;
             set_inputs(in, s);
-            run_outputs(in, a, o, ym, ny, nt);
+            run_outputs(in, a, o, ym, ny, Lo);
             for (size_t i = 0; i < ny; i++) {
                 double d = 0.5 * (yp[i] - ym[i]);
                 var[i] += d * d; /* NAN stays NAN */
@@ -437,7 +464,8 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
 /* Monte Carlo: the percentiles of each output over the draws where it is
  * defined; undefined (NAN) where fewer than 95 % of the draws define it. */
 static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
-                       size_t ny, size_t nt, double *lo, double *hi, size_t *failed)
+                       size_t ny, const struct layout *Lo, double *lo, double *hi,
+                       size_t *failed)
 {
     size_t nd = o->draws ? o->draws : 1000;
     size_t chunk = MC_STORE / nd ? MC_STORE / nd : 1;
@@ -464,7 +492,7 @@ static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict
                 for (size_t k = 0; k < in->b[j].n; k++)
                     z[j][k] = gsl_ran_ugaussian(rng);
             set_inputs(in, z);
-            run_outputs(in, a, o, y, ny, nt);
+            run_outputs(in, a, o, y, ny, Lo);
             int bad = 0;
             for (size_t i = 0; i < ny; i++)
                 bad |= !isfinite(y[i]);
@@ -498,19 +526,32 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
     if (o->uncertainty == MF_UNC_NONE)
         return MF_OK;
     struct inputs *in = malloc(sizeof *in);
-    size_t nt = json_array_size(json_object_get(doc, "time_s"));
-    size_t ny = count_outputs(o, nt), failed = 0;
+    /* the layout from the estimate's document: its history's steps, the
+     * comparison's rows */
+    json_t *crow = json_object_get(json_object_get(doc, "comparison"), "rows");
+    struct layout L = {json_array_size(json_object_get(doc, "time_s")), json_array_size(crow),
+                       NULL, NULL};
+    L.cmp_Pa = malloc((L.nc ? L.nc : 1) * sizeof *L.cmp_Pa);
+    L.cmp_set = malloc((L.nc ? L.nc : 1) * sizeof *L.cmp_set);
+    for (size_t c = 0; L.cmp_Pa && L.cmp_set && c < L.nc; c++) {
+        json_t *r = json_array_get(crow, c);
+        const char *act = json_string_value(json_object_get(r, "active"));
+        L.cmp_Pa[c] = json_number_value(json_object_get(r, "pressure_psi")) * MF_PA_PER_PSI;
+        if (!act || mf_hinge_set_parse(act, strlen(act), &L.cmp_set[c]) != MF_OK)
+            L.cmp_set[c] = 0, L.cmp_Pa[c] = NAN; /* not the library's document */
+    }
+    size_t ny = count_outputs(o, &L), failed = 0;
     double *lo = malloc(2 * (ny ? ny : 1) * sizeof *lo), *hi = lo ? lo + ny : NULL;
-    int rc = in && lo ? MF_OK : MF_ENOMEM;
+    int rc = in && lo && L.cmp_Pa && L.cmp_set ? MF_OK : MF_ENOMEM;
     MF_GUARD_BEGIN;
     if (rc == MF_OK)
         rc = gather_inputs(P, m, o->what != MF_PREDICT_HEATING && o->bo.nonlinear, in);
     if (rc == MF_OK)
-        rc = o->uncertainty == MF_UNC_MC ? monte_carlo(in, a, o, ny, nt, lo, hi, &failed)
-                                         : linear(in, a, o, ny, nt, lo, hi);
+        rc = o->uncertainty == MF_UNC_MC ? monte_carlo(in, a, o, ny, &L, lo, hi, &failed)
+                                         : linear(in, a, o, ny, &L, lo, hi);
     MF_GUARD_END;
     if (rc == MF_OK) {
-        annotate(doc, o, lo, hi, nt);
+        annotate(doc, o, lo, hi, &L);
         json_t *used = json_array();
         for (size_t b = 0; b < in->nb; b++)
             json_array_append_new(used, json_string(in->b[b].name));
@@ -527,5 +568,7 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
     }
     free(in);
     free(lo);
+    free(L.cmp_Pa);
+    free(L.cmp_set);
     return rc == MF_OK ? MF_OK : mf_fail(err, rc, "predict: intervals: out of memory");
 }

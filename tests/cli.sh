@@ -910,6 +910,16 @@ grep -q '"verdict"' "$T/dg.json" && grep -q "Verdict" "$T/dg.txt" && ok || bad "
 [ -s "$T/batch/bending_compare.txt" ] && ok || bad "batch did not compare the bending recording"
 expect 0 "predict bending compare" "$M" predict bending --params "$T/p.json" --compare "$R/bending.csv"
 has "$T/out" "rms difference" "bending comparison"
+has "$T/out" "the predictions' 95 % intervals: +/- " "the comparison's intervals said"
+expect 0 "predict bending compare json" "$M" predict bending --params "$T/p.json" --compare "$R/bending.csv" --json
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the comparison's predictions without their intervals"
+import json, sys
+rows = json.load(open(sys.argv[1]))["comparison"]["rows"]
+assert rows
+for r in rows:
+    ci = r["predicted_deg_ci95"]
+    assert len(ci) == 3 and all(lo < p < hi for (lo, hi), p in zip(ci, r["predicted_deg"])), r
+PY
 expect 0 "batch png" "$M" batch "$R" -o "$T/batchpng" --png
 for f in dsc tma resistivity tensile modulus ogden joule diagnose bending; do
     [ -s "$T/batchpng/figures/$f.png" ] && ok || bad "batch --png wrote no $f.png"

@@ -42,6 +42,19 @@ static void add_synth(mf_hyper_data *d, const struct synth_hyper *p, gsl_rng *rn
     free(buf);
 }
 
+/* A random two-term silicone: a soft term and a stiffening one (its μ a
+ * share from mu2_lo to 3 % of the first's), 0.1-0.4 % relative noise. */
+static void random_ogden2(gsl_rng *rng, double mu2_lo, struct synth_hyper *p)
+{
+    synth_hyper_default(p);
+    p->N = 2;
+    p->mu[0] = exp(gsl_ran_flat(rng, log(0.05e6), log(1e6)));
+    p->alpha[0] = gsl_ran_flat(rng, 1.0, 3.0);
+    p->alpha[1] = gsl_ran_flat(rng, 4.0, 8.0);
+    p->mu[1] = p->mu[0] * gsl_ran_flat(rng, mu2_lo, 0.03);
+    p->noise_rel = gsl_ran_flat(rng, 0.001, 0.004);
+}
+
 static void test_truth(void **s)
 {
     (void)s;
@@ -50,13 +63,7 @@ static void test_truth(void **s)
     int provoked = 0;
     for (int k = 0; k < 20; k++) {
         struct synth_hyper p;
-        synth_hyper_default(&p);
-        p.N = 2;
-        p.mu[0] = exp(gsl_ran_flat(rng, log(0.05e6), log(1e6)));
-        p.alpha[0] = gsl_ran_flat(rng, 1.0, 3.0);
-        p.alpha[1] = gsl_ran_flat(rng, 4.0, 8.0);
-        p.mu[1] = p.mu[0] * gsl_ran_flat(rng, 0.002, 0.03);
-        p.noise_rel = gsl_ran_flat(rng, 0.001, 0.004);
+        random_ogden2(rng, 0.002, &p);
         /* every fourth case a long recording: the exponent search then runs
          * on a strided subset (MF_HYPER_SEARCH_POINTS), the fit on all */
         p.npoints = k % 4 == 3 ? 3 * MF_HYPER_SEARCH_POINTS : 60;
@@ -124,13 +131,7 @@ static void test_covariance(void **s)
     enum { REPEATS = 40 };
     for (int k = 0; k < 4; k++) {
         struct synth_hyper p;
-        synth_hyper_default(&p);
-        p.N = 2;
-        p.mu[0] = exp(gsl_ran_flat(rng, log(0.05e6), log(1e6)));
-        p.alpha[0] = gsl_ran_flat(rng, 1.0, 3.0);
-        p.alpha[1] = gsl_ran_flat(rng, 4.0, 8.0);
-        p.mu[1] = p.mu[0] * gsl_ran_flat(rng, 0.005, 0.03);
-        p.noise_rel = gsl_ran_flat(rng, 0.001, 0.004);
+        random_ogden2(rng, 0.005, &p);
         p.lmax = 3.5;
         double v[2][REPEATS], sd[2][REPEATS], rho[REPEATS];
         for (int j = 0; j < REPEATS; j++) {
