@@ -372,54 +372,6 @@ static void lock_text(json_t *d, FILE *fp)
 #undef AT
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* The comparison with a bending recording, said (mf_bending_compare). */
-static int compare_text(const mf_predict_options *o, const mf_materials *m,
-                        const mf_actuator *a, json_t *doc, FILE *fp)
-{
-    mf_error err = {0};
-    mf_dataset *ds = NULL;
-    if (cli_open(o->compare, 0, &ds, &err) != MF_OK)
-        return cli_fail(&err);
-    mf_bending_comparison *c = NULL;
-    int rc = mf_bending_compare(m, a, &o->bo, ds, &c, &err);
-    mf_dataset_free(ds);
-    if (rc != MF_OK)
-        return cli_fail(&err);
-    mf_report_comparison(fp, c, o->compare);
-    mf_bending_comparison_free(c);
-    /* the predictions' intervals (the document's predicted_deg_ci95), in
-     * one line: their half-widths' median and largest */
-    double hw[3 * 256], big = 0;
-    size_t n = 0, i;
-    json_t *row;
-    json_array_foreach(json_object_get(json_object_get(doc, "comparison"), "rows"), i, row)
-    {
-        json_t *ci = json_object_get(row, "predicted_deg_ci95");
-        for (size_t h = 0; h < json_array_size(ci); h++) {
-            json_t *pr = json_array_get(ci, h);
-            if (json_array_size(pr) != 2)
-                continue;
-            double w = 0.5 * (json_number_value(json_array_get(pr, 1)) -
-                              json_number_value(json_array_get(pr, 0)));
-            big = fmax(big, w);
-            if (n < sizeof hw / sizeof hw[0]) /* the median of the first 768 */
-                hw[n++] = w;
-        }
-    }
-    if (n) {
-        qsort(hw, n, sizeof hw[0], cmp_double);
-        fprintf(fp, "    the predictions' 95 %% intervals: +/- %.2g deg (median), up to +/- "
-                    "%.2g\n", hw[n / 2], big);
-    }
-    return CLI_OK;
-}
-
 /* --figure FILE: the prediction's figure as SVG, atomically. */
 static int write_figure(const json_t *doc, const struct predict_cli *pc)
 {
@@ -540,8 +492,8 @@ int cmd_predict(int argc, char **argv)
             heating_text(&pc.o, &m, &a, doc, out.fp, pc.csv);
         else if (pc.o.what == MF_PREDICT_BENDING) {
             bending_text(&pc.o, &a, doc, out.fp, pc.csv);
-            if (pc.o.compare && !pc.csv)
-                rc = compare_text(&pc.o, &m, &a, doc, out.fp);
+            if (!pc.csv) /* the comparison (--compare), from the document */
+                mf_report_comparison_doc(out.fp, json_object_get(doc, "comparison"));
         } else if (pc.o.what == MF_PREDICT_LOCK)
             lock_text(doc, out.fp);
         else

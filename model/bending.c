@@ -350,6 +350,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     if (o) {
         oh = *o;
         oh.hinge_T_C = Th;
+        oh.joints_only = 0; /* the payload's arms are taken along the shape */
     }
     mf_bending_row row;
     int rc = mf_bending_predict(m, a, o ? &oh : NULL, p, active, &row, err);
@@ -423,34 +424,16 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
      *   strength (peel at the ends and the pressure's load transfer are
      *   not in it).
      *   object drop: the tip moves by the stated object's radius; each
-     *   segment turns by Δθ = W·arm·L/EI_na about its centre c, the tip by
-     *   Σ Δθ·perp(tip − c) (the finger's whole compliance, hinges and the
-     *   stretches between them).
+     *   step of the shape turns by Δθ = W·arm·ds/EI_na about its midpoint
+     *   c, the tip by Σ Δθ·perp(tip − c) (the finger's whole compliance,
+     *   hinges and the stretches between them).
      * arm: the horizontal distance to the tip from a hinge's centre
-     * (rotation, strength, drop), from a segment's base end (silicone: the
-     * largest moment along it); silicone, bond and drop on every segment. */
+     * (rotation, strength), from a segment's base end (silicone: the
+     * largest moment along it), from a step's midpoint (drop); silicone,
+     * bond and drop on every segment.  A segment's points in the shape are
+     * SHAPE_PTS·i (its base) to SHAPE_PTS·(i + 1), its centre between. */
     double tol = a->lock_tolerance_deg * M_PI / 180;
-    double eps_b = NAN;
-    /* (a zeroed or NAN strength: none given) */
-    if (m->sil_break_stretch > 1)
-        eps_b = m->sil_break_stretch - 1;
-    else if (m->sil_strength > 0 && m->ogden_N > 0) {
-        /* the uniaxial Ogden curve up to the strength, by bisection */
-        double lo = 1, hi = 50;
-        if (mf_ogden_stress(MF_UNIAXIAL, m->ogden_N, m->ogden_mu, m->ogden_alpha, hi) >=
-            m->sil_strength) {
-            for (int it = 0; it < 100; it++) {
-                double mid = 0.5 * (lo + hi);
-                if (mf_ogden_stress(MF_UNIAXIAL, m->ogden_N, m->ogden_mu, m->ogden_alpha, mid) <
-                    m->sil_strength)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            eps_b = 0.5 * (lo + hi) - 1;
-        }
-    } else if (m->sil_strength > 0 && m->mu0 > 0)
-        eps_b = m->sil_strength / (3 * m->mu0);
+    double eps_b = mf_silicone_break_strain(m, NULL);
     for (int st = 0; st < 2; st++) {
         const mf_bending_row *sh = st == 0 ? &locked : &row;
         r->rotation_g[st] = r->strength_g[st] = r->silicone_g[st] = r->bond_g[st] = HUGE_VAL;
@@ -466,8 +449,8 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             mf_section sec;
             mf_section_props(a, s[i].w_mm, s[i].t_mm, Ec, 3 * m->mu0, &sec);
             double L = s[i].len * 1e-3;
-            size_t i0 = (size_t)fmin((double)sh->nshape - 1,
-                                     floor(x / a->length_mm * (sh->nshape - 1) + 0.5));
+            size_t i0 = (size_t)(SHAPE_PTS * i);
+            assert(i0 + SHAPE_PTS < sh->nshape);
             double arm0 = fmax(fabs(sh->tip_x_mm - sh->shape_x[i0]) * 1e-3, 1e-6);
             /* the curvature the section carries from flat: locked, the
              * locked shape's; active, the bent one's */
@@ -491,8 +474,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             /* the drop's compliance over the shape's points along the
              * segment (SHAPE_PTS steps, from its point SHAPE_PTS·i), each
              * step turning by |arm|·ds/EI about its midpoint */
-            for (int j = 0; j < SHAPE_PTS && (size_t)(SHAPE_PTS * i + j + 1) < sh->nshape; j++) {
-                size_t k = (size_t)(SHAPE_PTS * i + j);
+            for (size_t k = i0; k < i0 + SHAPE_PTS; k++) {
                 double cx = 0.5 * (sh->shape_x[k] + sh->shape_x[k + 1]),
                        cy = 0.5 * (sh->shape_y[k] + sh->shape_y[k + 1]);
                 double rx = (sh->tip_x_mm - cx) * 1e-3, ry = (sh->tip_y_mm - cy) * 1e-3;
@@ -509,10 +491,8 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                 }
             }
             if (s[i].hinge) {
-                double sc = x + s[i].len / 2;
-                size_t idx = (size_t)fmin((double)sh->nshape - 1,
-                                          floor(sc / a->length_mm * (sh->nshape - 1) + 0.5));
-                double arm = fmax(fabs(sh->tip_x_mm - sh->shape_x[idx]) * 1e-3, 1e-6);
+                double arm =
+                    fmax(fabs(sh->tip_x_mm - sh->shape_x[i0 + SHAPE_PTS / 2]) * 1e-3, 1e-6);
                 double W = tol * sec.EI_na / (arm * L);
                 if (W < r->rotation_g[st]) {
                     r->rotation_g[st] = W;
@@ -548,6 +528,40 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     r->max_payload_g = r->rotation_g[0];
     r->limiting_hinge = r->rotation_hinge[0];
     return MF_OK;
+}
+
+double mf_silicone_break_strain(const mf_materials *m, enum mf_break_source *source)
+{
+    enum mf_break_source how = MF_BREAK_NONE;
+    double eps = NAN;
+    /* (a zeroed or NAN strength: none given) */
+    if (m->sil_break_stretch > 1) {
+        how = MF_BREAK_STRETCH;
+        eps = m->sil_break_stretch - 1;
+    } else if (m->sil_strength > 0 && m->ogden_N > 0) {
+        /* the uniaxial Ogden curve up to the strength, by bisection */
+        double lo = 1, hi = MF_BREAK_MAX_STRETCH;
+        how = MF_BREAK_UNREACHED;
+        if (mf_ogden_stress(MF_UNIAXIAL, m->ogden_N, m->ogden_mu, m->ogden_alpha, hi) >=
+            m->sil_strength) {
+            for (int it = 0; it < 100; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (mf_ogden_stress(MF_UNIAXIAL, m->ogden_N, m->ogden_mu, m->ogden_alpha, mid) <
+                    m->sil_strength)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            how = MF_BREAK_OGDEN;
+            eps = 0.5 * (lo + hi) - 1;
+        }
+    } else if (m->sil_strength > 0 && m->mu0 > 0) {
+        how = MF_BREAK_LINEAR;
+        eps = m->sil_strength / (3 * m->mu0);
+    }
+    if (source)
+        *source = how;
+    return eps;
 }
 
 double mf_lock_payload(const mf_lock_result *r, int state, int *hinge, const char **criterion)

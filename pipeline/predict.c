@@ -556,26 +556,30 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
     if (m->chosen[0])
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
                                            "shear_modulus", "message", m->chosen));
-    /* the silicone's strain at break: which quantity gave it */
-    if (o->what == MF_PREDICT_LOCK && (m->sil_break_stretch > 1 || m->sil_strength > 0)) {
+    /* the silicone's strain at break: which quantity gave it (the model's
+     * own choice, mf_silicone_break_strain) */
+    enum mf_break_source how;
+    mf_silicone_break_strain(m, &how);
+    if (o->what == MF_PREDICT_LOCK && how != MF_BREAK_NONE) {
         char msg[256];
-        if (m->sil_break_stretch > 1 && m->sil_strength > 0)
+        double s = m->sil_strength * 1e-6;
+        if (how == MF_BREAK_STRETCH)
             snprintf(msg, sizeof msg, "the silicone's strain at break from "
-                     "silicone_break_stretch (%.4g); silicone_strength (%.4g MPa) is not used",
-                     m->sil_break_stretch, m->sil_strength * 1e-6);
-        else if (m->sil_break_stretch > 1)
-            snprintf(msg, sizeof msg, "the silicone's strain at break from "
-                     "silicone_break_stretch (%.4g)", m->sil_break_stretch);
-        else if (m->ogden_N > 0)
+                     "silicone_break_stretch (%.4g)%s", m->sil_break_stretch,
+                     m->sil_strength > 0 ? "; silicone_strength is not used" : "");
+        else if (how == MF_BREAK_OGDEN)
             snprintf(msg, sizeof msg, "the silicone's strain at break where its Ogden curve "
-                     "reaches silicone_strength (%.4g MPa)", m->sil_strength * 1e-6);
-        else
+                     "reaches silicone_strength (%.4g MPa)", s);
+        else if (how == MF_BREAK_LINEAR)
             snprintf(msg, sizeof msg, "the silicone's strain at break as silicone_strength "
-                     "(%.4g MPa) over 3 times its shear modulus (no Ogden terms: linear)",
-                     m->sil_strength * 1e-6);
+                     "(%.4g MPa) over 3 times its shear modulus (no Ogden terms: linear)", s);
+        else
+            snprintf(msg, sizeof msg, "the silicone's Ogden curve stays under "
+                     "silicone_strength (%.4g MPa) to a stretch of %g: its criterion is not "
+                     "evaluated", s, MF_BREAK_MAX_STRETCH);
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
-                                           m->sil_break_stretch > 1 ? "silicone_break_stretch"
-                                                                    : "silicone_strength",
+                                           how == MF_BREAK_STRETCH ? "silicone_break_stretch"
+                                                                   : "silicone_strength",
                                            "message", msg));
     }
     json_object_set_new(doc, "warnings", w);

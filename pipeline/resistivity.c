@@ -103,18 +103,19 @@ static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     /* the errors' two parts: the noise's (stderr, the covariance: what a
      * repeat of the test would scatter by) and the residuals' (with the
      * line's lack of fit, a bias of the approximation) */
-    char details[768];
+    char details[768], ratio[32];
+    snprintf(ratio, sizeof ratio, isfinite(r0->ratio) ? "%.6g" : "null", r0->ratio);
     snprintf(details, sizeof details,
              "{\"hysteresis_max_fraction\": %.6g, \"hysteresis_at_C\": %.6g, "
              "\"loop_area_ohm_m_K\": %.6g, \"linear_adequate\": %s, "
-             "\"lack_of_fit_ratio\": %.6g, \"max_deviation_fraction\": %.6g, "
+             "\"lack_of_fit_ratio\": %s, \"max_deviation_fraction\": %.6g, "
              "\"stderr_is\": \"the measurement noise's part (the smooth branch fits' "
              "residuals); the line's lack of fit is a bias, not in it\", "
              "\"stderr_with_lack_of_fit\": {\"value\": %.6g, \"slope\": %.6g}}",
              isfinite(r0->max_fraction) ? r0->max_fraction : 0.0,
              isfinite(r0->at_C) ? r0->at_C : 0.0,
              isfinite(r0->loop_area) ? r0->loop_area : 0.0,
-             r0->adequate ? "true" : "false", isfinite(r0->ratio) ? r0->ratio : 0.0,
+             r0->adequate ? "true" : "false", ratio,
              r0->max_deviation, r0->se_rho_ref_lof, r0->se_slope_lof);
     return mf_params_set_details(P, "resistivity", details, err);
 }

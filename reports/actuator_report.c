@@ -2,9 +2,11 @@
 #include "matfit/report_actuator.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 #include "matfit/constants.h"
 #include "matfit/report.h"
+#include "matfit/stats.h"
 
 json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m,
                                const mf_hinge_geom *g, const mf_heating_options *ho)
@@ -91,21 +93,54 @@ json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigne
 
 void mf_report_comparison(FILE *fp, const mf_bending_comparison *c, const char *file)
 {
-    fprintf(fp, "Comparison with %s:\n    %6s %6s  %-21s  %-21s\n", file, "psi", "active",
-            "recorded (deg)", "predicted (deg)");
-    for (size_t i = 0; i < c->n; i++) {
-        const mf_bending_compare_row *r = &c->row[i];
-        char an[MF_HINGES + 2];
-        mf_hinge_set_name(r->active, an);
-        fprintf(fp, "    %6.1f %6s ", r->pressure_psi, an);
+    json_t *doc = mf_report_comparison_json(c, file);
+    mf_report_comparison_doc(fp, doc);
+    json_decref(doc);
+}
+
+/* A document's number, NAN for null (an angle the recording lacks). */
+static double num(const json_t *v)
+{
+    return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+void mf_report_comparison_doc(FILE *fp, const json_t *cmp)
+{
+    if (!cmp)
+        return;
+    json_t *rows = json_object_get(cmp, "rows");
+    fprintf(fp, "Comparison with %s:\n    %6s %6s  %-21s  %-21s\n",
+            json_string_value(json_object_get(cmp, "file")), "psi", "active", "recorded (deg)",
+            "predicted (deg)");
+    size_t i, nw = 0;
+    json_t *r;
+    double *hw = malloc((3 * json_array_size(rows) + 1) * sizeof *hw), big = 0;
+    json_array_foreach(rows, i, r)
+    {
+        json_t *rec = json_object_get(r, "recorded_deg"), *pre = json_object_get(r, "predicted_deg"),
+               *ci = json_object_get(r, "predicted_deg_ci95");
+        fprintf(fp, "    %6.1f %6s ", num(json_object_get(r, "pressure_psi")),
+                json_string_value(json_object_get(r, "active")));
         for (int h = 0; h < MF_HINGES; h++)
-            fprintf(fp, " %6.1f", r->recorded_deg[h]);
+            fprintf(fp, " %6.1f", num(json_array_get(rec, (size_t)h)));
         fprintf(fp, "  ");
-        for (int h = 0; h < MF_HINGES; h++)
-            fprintf(fp, " %6.1f", r->predicted_deg[h]);
+        for (int h = 0; h < MF_HINGES; h++) {
+            fprintf(fp, " %6.1f", num(json_array_get(pre, (size_t)h)));
+            json_t *pr = json_array_get(ci, (size_t)h);
+            double w = 0.5 * (num(json_array_get(pr, 1)) - num(json_array_get(pr, 0)));
+            if (hw && isfinite(w)) {
+                hw[nw++] = w;
+                big = fmax(big, w);
+            }
+        }
         fputc('\n', fp);
     }
-    fprintf(fp, "    rms difference %.2f deg over %zu angles\n", c->rms_deg, c->nangles);
+    fprintf(fp, "    rms difference %.2f deg over %.0f angles\n",
+            num(json_object_get(cmp, "rms_deg")), num(json_object_get(cmp, "angles")));
+    if (nw)
+        fprintf(fp, "    the predictions' 95 %% intervals: +/- %.2g deg (median), up to +/- "
+                    "%.2g\n", mf_median(hw, nw), big);
+    free(hw);
 }
 
 json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *file)
@@ -124,6 +159,6 @@ json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *fi
                                               r->pressure_psi, "active", an, "recorded_deg",
                                               rec, "predicted_deg", pre));
     }
-    return json_pack("{s:s, s:o, s:o}", "file", file, "rms_deg", mf_json_num(c->rms_deg),
-                     "rows", rows);
+    return json_pack("{s:s, s:o, s:I, s:o}", "file", file, "rms_deg", mf_json_num(c->rms_deg),
+                     "angles", (json_int_t)c->nangles, "rows", rows);
 }

@@ -234,6 +234,23 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double pressure_Pa,
                     unsigned active, mf_lock_result *r, mf_error *err);
 
+/* Where the payload's silicone criterion takes the silicone's strain at
+ * break from (mf_silicone_break_strain). */
+enum mf_break_source {
+    MF_BREAK_NONE = 0,   /* no strength nor stretch at break in m */
+    MF_BREAK_STRETCH,    /* sil_break_stretch − 1 */
+    MF_BREAK_OGDEN,      /* where the Ogden curve reaches sil_strength */
+    MF_BREAK_LINEAR,     /* sil_strength / (3 μ₀), no Ogden terms */
+    MF_BREAK_UNREACHED   /* the Ogden curve stays under sil_strength to a
+                            stretch of MF_BREAK_MAX_STRETCH: not evaluated */
+};
+#define MF_BREAK_MAX_STRETCH 50.0
+
+/* The silicone's strain at break from m (NAN for MF_BREAK_NONE and
+ * MF_BREAK_UNREACHED); *source (may be NULL) says from what.  Allocates
+ * nothing, cannot fail. */
+double mf_silicone_break_strain(const mf_materials *m, enum mf_break_source *source);
+
 /* The governing payload of r in a state (0 passive, 1 active): the lowest
  * of the failures evaluated (the CPLA's strength, the silicone's and the
  * bond's where the file has them) and of one opening criterion (the

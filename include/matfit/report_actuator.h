@@ -21,5 +21,10 @@ json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigne
 /* The comparison with a bending recording: text (to fp) and JSON. */
 void mf_report_comparison(FILE *fp, const mf_bending_comparison *c, const char *file);
 json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *file);
+/* The same text from the comparison's document (a prediction's
+ * "comparison", mf_report_comparison_json's), and where its rows carry
+ * predicted_deg_ci95 a line of their half-widths' median and largest;
+ * nothing for NULL. */
+void mf_report_comparison_doc(FILE *fp, const json_t *cmp);
 
 #endif
