@@ -152,16 +152,12 @@ int mf_diag_actuator_heating_alloc(mf_dataset *ds, const mf_params *params,
     if (!h)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
     mf_actuator a = *geom;
-    int rc = mf_materials_from_params(params, &a, &h->m, err);
-    double amb;
-    if (rc == MF_OK && (rc = mf_dataset_meta_number(ds, "ambient_C", &amb, err)) == MF_OK)
-        a.ambient_C = amb;
+    const double *T = NULL, *I = NULL;
     h->n = mf_dataset_rows(ds);
-    h->t = rc == MF_OK ? mf_dataset_column(ds, "time_s", err) : NULL;
-    h->V = h->t ? mf_dataset_column(ds, "voltage_V", err) : NULL;
-    const double *T = h->V ? mf_dataset_column(ds, "temperature_C", err) : NULL;
-    const double *I = T ? mf_dataset_column(ds, "current_A", err) : NULL;
-    if (!I) {
+    int rc = mf_materials_from_params(params, &a, &h->m, err);
+    if (rc == MF_OK)
+        rc = mf_heating_recording_of(ds, &h->t, &h->V, &I, &T, &a.ambient_C, err);
+    if (rc != MF_OK) {
         mf_diag_actuator_heating_free(h);
         return mf_error_at(err, path);
     }

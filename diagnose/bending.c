@@ -182,27 +182,6 @@ static int floor_of(void *ctx, const double *y, size_t n, double *sd)
     return 0;
 }
 
-/* The recording's drive: `drive = 12 V ...` or `drive = 50 mA ...` (its
- * leading number and unit); 12 V when it says neither. */
-static void drive_of(mf_dataset *ds, mf_bending_options *o)
-{
-    const char *d = mf_dataset_meta_string(ds, "drive");
-    if (!d)
-        return;
-    char *end;
-    double v = strtod(d, &end);
-    while (*end == ' ')
-        end++;
-    if (!(v > 0))
-        return;
-    if (strncmp(end, "mA", 2) == 0)
-        o->drive_A = v * 1e-3;
-    else if (*end == 'A')
-        o->drive_A = v;
-    else if (*end == 'V')
-        o->drive_V = v;
-}
-
 int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actuator *geom,
                           mf_diag_bending **out, mf_diag_model *model, mf_error *err)
 {
@@ -225,7 +204,7 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
         return mf_error_at(err, path);
     }
     mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
-    drive_of(ds, &o);
+    mf_bending_drive_of(ds, &o);
     b->Th = mf_hinge_temperature(&b->mat, &b->act, &o);
     if (!isfinite(b->Th)) {
         mf_diag_bending_free(b);

@@ -350,7 +350,6 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     if (o) {
         oh = *o;
         oh.hinge_T_C = Th;
-        oh.joints_only = 0; /* the payload's arms are taken along the shape */
     }
     mf_bending_row row;
     int rc = mf_bending_predict(m, a, o ? &oh : NULL, p, active, &row, err);
@@ -401,6 +400,14 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             r->locked_deg[h] = kappa_l[i] * s[i].len * 1e-3 * 180 / M_PI;
             r->recovered_deg[h] = r->active_deg[h] - r->locked_deg[h];
         }
+    }
+    if (o && o->joints_only) {
+        /* the locked joints only (a history's step): no shapes, so no
+         * payload, whose arms are taken along them */
+        for (int st = 0; st < 2; st++)
+            r->rotation_g[st] = r->strength_g[st] = r->silicone_g[st] = r->bond_g[st] =
+                r->drop_g[st] = NAN;
+        return MF_OK;
     }
     shape(s, ns, kappa_l, &locked);
     /* Payload at the tip, in the passive locked state (the locked shape,
@@ -525,8 +532,6 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
         r->drop_g[st] = a->object_mm > 0 && per_N > 0 ? 0.5 * a->object_mm * 1e-3 / per_N * g_per_N
                                                      : NAN;
     }
-    r->max_payload_g = r->rotation_g[0];
-    r->limiting_hinge = r->rotation_hinge[0];
     return MF_OK;
 }
 

@@ -111,17 +111,10 @@ static int calibrate_heating(int fit_k, mf_actuator *a, mf_materials *m, mf_data
         return mf_fail(err, MF_EINPUT, "%s: test = %s; the heating calibration takes "
                                        "test = actuator_heating", path, mf_dataset_kind(ds));
     struct heat h = {.a = *a, .m = *m, .n = mf_dataset_rows(ds)};
-    h.t = mf_dataset_column(ds, "time_s", err);
-    h.V = h.t ? mf_dataset_column(ds, "voltage_V", err) : NULL;
-    h.I = h.V ? mf_dataset_column(ds, "current_A", err) : NULL;
-    h.T = h.I ? mf_dataset_column(ds, "temperature_C", err) : NULL;
-    if (!h.T)
-        return mf_error_at(err, path);
-    double amb;
-    if (mf_dataset_meta_number(ds, "ambient_C", &amb, err) != MF_OK)
-        return mf_error_at(err, path);
-    h.a.ambient_C = amb;
-    int rc = step_of(&h, path, err);
+    int rc = mf_heating_recording_of(ds, &h.t, &h.V, &h.I, &h.T, &h.a.ambient_C, err);
+    if (rc != MF_OK)
+        return rc;
+    rc = step_of(&h, path, err);
     if (rc != MF_OK)
         return rc;
     double phi;
@@ -247,17 +240,7 @@ static int calibrate_bending(const mf_actuator *a0, mf_actuator *a, const mf_mat
 {
     const char *path = mf_dataset_path(ds);
     struct bend b = {.a = *a, .m = m, .bo = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0}};
-    const char *drive = mf_dataset_meta_string(ds, "drive");
-    if (drive) {
-        char *end;
-        double v = strtod(drive, &end);
-        while (*end == ' ')
-            end++;
-        if (v > 0 && *end == 'V')
-            b.bo.drive_V = v;
-        else if (v > 0 && strncmp(end, "mA", 2) == 0)
-            b.bo.drive_A = v * 1e-3;
-    }
+    mf_bending_drive_of(ds, &b.bo);
     mf_bending_options bo0 = b.bo;
     b.bo.hinge_T_C = mf_hinge_temperature(m, a, &b.bo);
     b.bo.joints_only = bo0.joints_only = 1; /* residuals need no shape */

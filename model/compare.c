@@ -123,3 +123,36 @@ int mf_bending_compare(const mf_materials *m, const mf_actuator *a,
     *out = c;
     return MF_OK;
 }
+
+void mf_bending_drive_of(mf_dataset *ds, mf_bending_options *o)
+{
+    const char *d = mf_dataset_meta_string(ds, "drive");
+    if (!d)
+        return;
+    char *end;
+    double v = strtod(d, &end);
+    while (*end == ' ')
+        end++;
+    if (!(v > 0))
+        return;
+    if (strncmp(end, "mA", 2) == 0)
+        o->drive_A = v * 1e-3;
+    else if (*end == 'A')
+        o->drive_A = v;
+    else if (*end == 'V')
+        o->drive_V = v;
+}
+
+int mf_heating_recording_of(mf_dataset *ds, const double **t, const double **V,
+                            const double **I, const double **T, double *ambient_C,
+                            mf_error *err)
+{
+    const char *path = mf_dataset_path(ds);
+    *t = mf_dataset_column(ds, "time_s", err);
+    *V = *t ? mf_dataset_column(ds, "voltage_V", err) : NULL;
+    *I = *V ? mf_dataset_column(ds, "current_A", err) : NULL;
+    *T = *I ? mf_dataset_column(ds, "temperature_C", err) : NULL;
+    if (!*T || mf_dataset_meta_number(ds, "ambient_C", ambient_C, err) != MF_OK)
+        return mf_error_at(err, path);
+    return MF_OK;
+}

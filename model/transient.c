@@ -85,6 +85,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
             mf_actuator ak = *a;
             ak.ambient_C = T;
             bo.hinge_T_C = r->max_T > -HUGE_VAL ? r->max_T : T;
+            bo.joints_only = 1; /* the locked joints; no payload at each step */
             mf_lock_result lr;
             if ((rc = mf_lock_predict(m, &ak, &bo, to->pressure_Pa, to->active, &lr, err)) !=
                 MF_OK)

@@ -68,13 +68,12 @@ json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigne
 {
     char an[MF_HINGES + 2];
     mf_hinge_set_name(active, an);
-    json_t *doc = json_pack("{s:f, s:s, s:[f,f,f], s:[f,f,f], s:f, s:i, s:f, s:i}",
-                            "pressure_psi", pressure_Pa / MF_PA_PER_PSI, "active", an,
-                            "active_joint_deg", r->active_deg[0], r->active_deg[1],
-                            r->active_deg[2], "locked_joint_deg", r->locked_deg[0],
-                            r->locked_deg[1], r->locked_deg[2], "max_payload_g",
-                            r->max_payload_g, "limiting_hinge", r->limiting_hinge,
-                            "tolerance_deg", tolerance_deg, "paper_payload_g", 800);
+    json_t *doc = json_pack("{s:f, s:s, s:[f,f,f], s:[f,f,f], s:f, s:i}", "pressure_psi",
+                            pressure_Pa / MF_PA_PER_PSI, "active", an, "active_joint_deg",
+                            r->active_deg[0], r->active_deg[1], r->active_deg[2],
+                            "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
+                            r->locked_deg[2], "tolerance_deg", tolerance_deg,
+                            "paper_payload_g", 800);
     /* each hinge: bent at what temperature, how much of it the glass held */
     json_t *h = json_array();
     for (int k = 0; h && k < MF_HINGES; k++)

@@ -271,12 +271,10 @@ static void test_limits(void **s)
         struct synth_joule *b = &c.base;
         b->h = gsl_ran_flat(g, 25, 50);
         b->noise_T = gsl_ran_flat(g, 0.04, 0.1);
-        double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, th = b->t_mm * 1e-3;
-        double A = 2 * (L * W + L * th + W * th), R = b->rho25 * L / (W * th);
         double dTss = gsl_ran_flat(g, 50, 80);
-        b->current = sqrt(b->h * A * dTss / R);
+        b->current = synth_joule_current_for(b, dTss);
         b->tg = b->ambient + 0.7 * dTss;
-        double tau = b->density * L * W * th * b->c / (b->h * A);
+        double tau = synth_joule_tau(b);
         b->dt = tau / 40;
         b->t_on = 30 * b->dt;
         b->t_end = b->t_on + 6 * tau;

@@ -182,12 +182,10 @@ static void test_joule_truth(void **s)
         p.dt = gsl_ran_flat(rng, 0.1, 2.0);
         p.noise_T = gsl_ran_flat(rng, 0.02, 0.2);
         /* a current that heats by 40–90 K at steady state */
-        double L = p.L_mm * 1e-3, W = p.W_mm * 1e-3, t = p.t_mm * 1e-3;
-        double A = 2 * (L * W + L * t + W * t), R = p.rho25 * L / (W * t);
         double dTss = gsl_ran_flat(rng, 40, 90);
-        p.current = sqrt(p.h * A * dTss / R);
+        p.current = synth_joule_current_for(&p, dTss);
         p.tg = p.ambient + gsl_ran_flat(rng, 0.4, 0.8) * dTss * 0.6;
-        double tau = p.density * L * W * t * p.c / (p.h * A);
+        double tau = synth_joule_tau(&p);
         p.t_on = 5 * p.dt;
         p.t_end = p.t_on + 8 * tau;
         p.log_voltage = 1;

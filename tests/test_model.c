@@ -226,12 +226,12 @@ static void test_lock(void **s)
         assert_true(r.locked_deg[h] > 0.9 * r.active_deg[h]);
         assert_true(r.locked_deg[h] <= r.active_deg[h]);
     }
-    assert_true(r.max_payload_g > 0 && isfinite(r.max_payload_g));
+    assert_true(r.rotation_g[0] > 0 && isfinite(r.rotation_g[0]));
     /* a larger tolerance holds a proportionally larger payload */
     mf_lock_result r2;
     a.lock_tolerance_deg = 2;
     assert_int_equal(mf_lock_predict(&m, &a, &o, 24 * 6894.757, 7, &r2, NULL), MF_OK);
-    assert_close_rel(r2.max_payload_g, 2 * r.max_payload_g, 1e-9);
+    assert_close_rel(r2.rotation_g[0], 2 * r.rotation_g[0], 1e-9);
     /* without a strength in the file, no strength criterion */
     assert_true(isnan(r.strength_g[0]) && isnan(r.strength_g[1]));
     /* with one: evaluated for the glassy (passive) hinges, not the heated

@@ -248,23 +248,15 @@ static void random_joule(struct synth_joule *b, gsl_rng *r)
     b->rho25 = exp(gsl_ran_flat(r, log(0.1), log(1.5)));
     b->alpha = gsl_ran_flat(r, 0.0, 0.005);
     b->noise_T = gsl_ran_flat(r, 0.03, 0.12);
-    double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, t = b->t_mm * 1e-3;
-    double A = 2 * (L * W + L * t + W * t), R = b->rho25 * L / (W * t);
     double dTss = gsl_ran_flat(r, 45, 90);
-    b->current = sqrt(b->h * A * dTss / R);
+    b->current = synth_joule_current_for(b, dTss);
     b->tg = b->ambient + gsl_ran_flat(r, 0.5, 0.75) * dTss;
-    double tau = b->density * L * W * t * b->c / (b->h * A);
+    double tau = synth_joule_tau(b);
     b->dt = tau / gsl_ran_flat(r, 40, 150);
     b->t_on = 30 * b->dt;
     b->t_end = b->t_on + 7 * tau;
 }
 
-/* The lumped time constant C/H of a Joule recording's sample, s. */
-static double joule_tau(const struct synth_joule *b)
-{
-    double L = b->L_mm * 1e-3, W = b->W_mm * 1e-3, t = b->t_mm * 1e-3;
-    return b->density * L * W * t * b->c / (b->h * 2 * (L * W + L * t + W * t));
-}
 
 
 /* The concealed set for the diagnosis: recordings with physics the
@@ -294,7 +286,7 @@ static void gen_concealed(void)
         synth_joule_default(&c.base);
         random_joule(&c.base, r);
         const struct synth_joule *b = &c.base;
-        double tau = joule_tau(b);
+        double tau = synth_joule_tau(b);
         c.effect = effects[i];
         int e = c.effect;
         c.strength = e == SYN_CLEAN ? 0
@@ -357,7 +349,7 @@ static void gen_concealed_more(json_t *files)
         synth_joule_default(&c.base);
         random_joule(&c.base, r);
         const struct synth_joule *b = &c.base;
-        double tau = joule_tau(b);
+        double tau = synth_joule_tau(b);
         c.phi = gsl_rng_uniform(r) < 0.5 ? 0 : gsl_ran_flat(r, 0.3, 0.75);
         char effect[96];
         json_t *t = json_object();

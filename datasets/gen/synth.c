@@ -126,6 +126,24 @@ static double joule_rhs(const struct joule_state *s, double T, double I)
     return (I * I * R - s->H * (T - s->p->ambient)) / s->C;
 }
 
+double synth_joule_area(const struct synth_joule *p)
+{
+    double L = p->L_mm * 1e-3, W = p->W_mm * 1e-3, t = p->t_mm * 1e-3;
+    return 2 * (L * W + L * t + W * t);
+}
+
+double synth_joule_tau(const struct synth_joule *p)
+{
+    double L = p->L_mm * 1e-3, W = p->W_mm * 1e-3, t = p->t_mm * 1e-3;
+    return p->density * L * W * t * p->c / (p->h * synth_joule_area(p));
+}
+
+double synth_joule_current_for(const struct synth_joule *p, double dTss)
+{
+    double L = p->L_mm * 1e-3, W = p->W_mm * 1e-3, t = p->t_mm * 1e-3;
+    return sqrt(p->h * synth_joule_area(p) * dTss / (p->rho25 * L / (W * t)));
+}
+
 int synth_joule(FILE *fp, const struct synth_joule *p, gsl_rng *rng,
                 struct synth_joule_truth *t)
 {

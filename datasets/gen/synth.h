@@ -50,6 +50,11 @@ struct synth_joule_truth {
     double C, H, c, h, ambient, t_off;
 };
 void synth_joule_default(struct synth_joule *p);
+/* The sample's surface A (m²), its lumped time constant C/H (s) and the
+ * current that heats it by dTss K at steady state (A), at rho25. */
+double synth_joule_area(const struct synth_joule *p);
+double synth_joule_tau(const struct synth_joule *p);
+double synth_joule_current_for(const struct synth_joule *p, double dTss);
 int synth_joule(FILE *fp, const struct synth_joule *p, gsl_rng *rng,
                 struct synth_joule_truth *t);
 

@@ -176,7 +176,8 @@ typedef struct mf_bending_options {
                                * current instead of drive_V */
     int joints_only;          /* 1: the joint angles only, no shape or tip
                                * (a fit's residuals: the shape's sines and
-                               * cosines are most of a row's cost) */
+                               * cosines are most of a row's cost); a lock:
+                               * its joints only, no payload */
 } mf_bending_options;
 
 typedef struct mf_bending_row {
@@ -196,8 +197,6 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
 
 typedef struct mf_lock_result {
     double active_deg[MF_HINGES], locked_deg[MF_HINGES];
-    double max_payload_g;
-    int limiting_hinge;       /* 1-based */
     /* per hinge: the temperature it was bent at, the shape fixity
      * 1 − E(T)/E(ambient) (the share of its curvature the glass that forms
      * on cooling under load holds), the curvature so fixed as an angle,
@@ -209,8 +208,8 @@ typedef struct mf_lock_result {
      * hinges heated): a hinge turning by the tolerance (the finger opening
      * enough to drop the object), and the CPLA of a hinge reaching its
      * strength (NAN without 'strength' in the file); the hinge that
-     * limits each.  max_payload_g and limiting_hinge: the passive state's
-     * rotation criterion. */
+     * limits each (1-based).  The governing one: mf_lock_payload.  With
+     * the options' joints_only every payload is NAN (not computed). */
     double rotation_g[2], strength_g[2];
     int rotation_hinge[2], strength_hinge[2];
     /* the silicone body reaching its break strain at its farthest fibre,
@@ -334,6 +333,17 @@ int mf_bending_compare(const mf_materials *m, const mf_actuator *a,
                        const mf_bending_options *o, mf_dataset *ds,
                        mf_bending_comparison **out, mf_error *err);
 void mf_bending_comparison_free(mf_bending_comparison *c);
+/* The columns of an `actuator_heating` recording (time_s, voltage_V,
+ * current_A, temperature_C: borrowed from ds, valid while it lives) and
+ * its ambient_C; an error naming the file where ds lacks one of them (its
+ * kind is the caller's to check). */
+int mf_heating_recording_of(mf_dataset *ds, const double **t, const double **V,
+                            const double **I, const double **T, double *ambient_C,
+                            mf_error *err);
+/* The drive a bending recording says it was heated by (`drive = 12 V`,
+ * `drive = 50 mA`, `drive = 0.05 A`: its leading number and unit) into
+ * o->drive_V or o->drive_A; o unchanged where ds says none or neither. */
+void mf_bending_drive_of(mf_dataset *ds, mf_bending_options *o);
 
 /* The hinge temperature under the bending options (heating model). */
 double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
