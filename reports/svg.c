@@ -1,8 +1,11 @@
 /* A figure document (the mf_fig_* shape of pipeline/figure.c: title, x and
- * y labels, series of lines, points and bands, a residual pane) as a
- * self-contained SVG: for the CLI and the report where gnuplot is not
- * wanted (include/matfit/report.h). */
+ * y labels, a logarithmic y where it says so, series of lines, points and
+ * bands, shaded x regions, a residual pane) as a self-contained SVG: for
+ * the CLI, the report where gnuplot is not wanted and the Python package's
+ * notebook views (include/matfit/report.h). */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "matfit/report.h"
@@ -35,13 +38,19 @@ struct range {
     double lo, hi;
 };
 
-static void extend(struct range *r, const json_t *a)
+/* A value on an axis: its log10 on a logarithmic one (NAN for v <= 0). */
+static double on_axis(double v, int lg)
+{
+    return !lg ? v : v > 0 ? log10(v) : NAN;
+}
+
+static void extend(struct range *r, const json_t *a, int lg)
 {
     size_t i;
     json_t *v;
     json_array_foreach(a, i, v)
     {
-        double d = json_number_value(v);
+        double d = on_axis(json_number_value(v), lg);
         if (json_is_number(v) && isfinite(d)) {
             r->lo = fmin(r->lo, d);
             r->hi = fmax(r->hi, d);
@@ -71,7 +80,8 @@ static void pad(struct range *r)
 
 struct pane {
     double x0, y0, w, h;
-    struct range xr, yr;
+    struct range xr, yr;  /* yr in log10 where ylog */
+    int ylog;
 };
 
 static double px(const struct pane *p, double x)
@@ -79,9 +89,15 @@ static double px(const struct pane *p, double x)
     return p->x0 + (x - p->xr.lo) / (p->xr.hi - p->xr.lo) * p->w;
 }
 
+/* The pixel of a data value (ya: already on the axis's scale). */
+static double py_axis(const struct pane *p, double ya)
+{
+    return p->y0 + p->h - (ya - p->yr.lo) / (p->yr.hi - p->yr.lo) * p->h;
+}
+
 static double py(const struct pane *p, double y)
 {
-    return p->y0 + p->h - (y - p->yr.lo) / (p->yr.hi - p->yr.lo) * p->h;
+    return py_axis(p, on_axis(y, p->ylog));
 }
 
 static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *ylabel)
@@ -97,9 +113,9 @@ static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *
                 fabs(x) < 1e-12 * sx ? 0.0 : x);
     for (double y = p->yr.lo; y <= p->yr.hi + 1e-9 * sy; y += sy)
         fprintf(o, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ddd'/>"
-                   "<text x='%.1f' y='%.1f' font-size='11' text-anchor='end'>%g</text>\n",
-                p->x0, py(p, y), p->x0 + p->w, py(p, y), p->x0 - 5, py(p, y) + 4,
-                fabs(y) < 1e-12 * sy ? 0.0 : y);
+                   "<text x='%.1f' y='%.1f' font-size='11' text-anchor='end'>%.*g</text>\n",
+                p->x0, py_axis(p, y), p->x0 + p->w, py_axis(p, y), p->x0 - 5, py_axis(p, y) + 4,
+                p->ylog ? 3 : 6, p->ylog ? pow(10, y) : fabs(y) < 1e-12 * sy ? 0.0 : y);
     fprintf(o, "<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle'>", p->x0 + p->w / 2,
             p->y0 + p->h + 32);
     esc(o, xlabel);
@@ -135,8 +151,8 @@ static void series(FILE *o, const struct pane *p, const json_t *s, const char *c
     int points = kind && strcmp(kind, "points") == 0, open = 0;
     for (size_t i = 0; i < n; i++) {
         const json_t *xv = json_array_get(x, i), *yv = json_array_get(y, i);
-        int ok = json_is_number(xv) && json_is_number(yv);
         double X = px(p, json_number_value(xv)), Y = py(p, json_number_value(yv));
+        int ok = json_is_number(xv) && json_is_number(yv) && isfinite(Y);
         if (points) {
             if (ok)
                 fprintf(o, "<circle cx='%.1f' cy='%.1f' r='1.6' fill='%s'/>\n", X, Y, c);
@@ -200,16 +216,18 @@ void mf_svg_figure(FILE *o, const json_t *fig)
     const json_t *res = json_object_get(fig, "residual");
     const json_t *rs = json_object_get(res, "series");
     int has_res = json_array_size(rs) > 0;
+    int ylog = json_is_true(json_object_get(json_object_get(fig, "y"), "log"));
     struct pane main = {L_MARGIN, T_MARGIN, W - L_MARGIN - R_MARGIN, H_MAIN - T_MARGIN - GAP,
-                        {HUGE_VAL, -HUGE_VAL}, {HUGE_VAL, -HUGE_VAL}};
+                        {HUGE_VAL, -HUGE_VAL}, {HUGE_VAL, -HUGE_VAL}, ylog};
     size_t i;
     json_t *s;
     json_array_foreach(all, i, s)
     {
-        extend(&main.xr, json_object_get(s, "x"));
-        extend(&main.yr, json_object_get(s, "y"));
-        extend(&main.yr, json_object_get(s, "y2"));
+        extend(&main.xr, json_object_get(s, "x"), 0);
+        extend(&main.yr, json_object_get(s, "y"), ylog);
+        extend(&main.yr, json_object_get(s, "y2"), ylog);
     }
+    json_array_foreach(rs, i, s) extend(&main.xr, json_object_get(s, "x"), 0);
     pad(&main.xr);
     pad(&main.yr);
     double height = H_MAIN + (has_res ? H_RES : 0);
@@ -222,15 +240,41 @@ void mf_svg_figure(FILE *o, const json_t *fig)
     fputs("</text>\n", o);
     axes(o, &main, json_string_value(json_object_get(json_object_get(fig, "x"), "label")),
          json_string_value(json_object_get(json_object_get(fig, "y"), "label")));
+    /* the regions the figure marks (a diagnosis's located mismatch) */
+    json_array_foreach(json_object_get(fig, "regions"), i, s)
+    {
+        double a = px(&main, json_number_value(json_array_get(s, 0))),
+               b = px(&main, json_number_value(json_array_get(s, 1)));
+        fprintf(o, "<rect x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='orange' "
+                   "fill-opacity='0.2'/>\n",
+                fmax(main.x0, fmin(a, b)), main.y0, fmax(fabs(b - a), 1), main.h);
+    }
     json_array_foreach(all, i, s) series(o, &main, s, colour[colour_of(all, i) % NCOLOUR]);
     legend(o, all, W - R_MARGIN + 15, T_MARGIN + 10);
     if (has_res) {
         struct pane rp = {L_MARGIN, H_MAIN, main.w, H_RES - GAP, main.xr,
-                          {HUGE_VAL, -HUGE_VAL}};
-        json_array_foreach(rs, i, s) extend(&rp.yr, json_object_get(s, "y"));
+                          {HUGE_VAL, -HUGE_VAL}, 0};
+        json_array_foreach(rs, i, s) extend(&rp.yr, json_object_get(s, "y"), 0);
         pad(&rp.yr);
         axes(o, &rp, "", json_string_value(json_object_get(res, "label")));
         json_array_foreach(rs, i, s) series(o, &rp, s, colour[(i + 4) % NCOLOUR]);
     }
     fputs("</svg>\n", o);
+}
+
+char *mf_svg_figure_text(const char *fig_json)
+{
+    json_t *fig = fig_json ? json_loads(fig_json, 0, NULL) : NULL;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *o = fig ? open_memstream(&buf, &len) : NULL;
+    if (o) {
+        mf_svg_figure(o, fig);
+        if (fclose(o) != 0) {
+            free(buf);
+            buf = NULL;
+        }
+    }
+    json_decref(fig);
+    return buf;
 }

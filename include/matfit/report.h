@@ -31,5 +31,8 @@ json_t *mf_report_warnings_json(const mf_warnings *w);
  * labels, series of lines, points and bands {x, y, y2}, a residual pane)
  * to o as a self-contained SVG (reports/svg.c); nothing is allocated. */
 void mf_svg_figure(FILE *o, const json_t *fig);
+/* The same from the figure's JSON text, as text (mf_free); NULL for text
+ * that is not JSON or when out of memory. */
+char *mf_svg_figure_text(const char *fig_json);
 
 #endif

@@ -260,6 +260,16 @@ def test_predict_figures(batch_params):
     assert "<svg" in b._repr_html_()
 
 
+def test_figure_drawn_by_the_library(batch_params, tmp_path):
+    # one renderer: the notebook's SVG is the CLI's --figure file, byte for byte
+    from matfit import svg
+    b = matfit.predict.bending(batch_params, pressure=[4, 12, 24], active=[1, 123])
+    out = tmp_path / "b.svg"
+    cli("predict", "bending", "--params", batch_params, "--pressure", "4,12,24",
+        "--active", "1,123", "--figure", out)
+    assert svg.figure(b.figure()) == out.read_text()
+
+
 def test_predict_arrays(batch_params):
     h = matfit.predict.heating(batch_params, voltage=12)
     assert isinstance(h.temperature_C, np.ndarray) and h.temperature_C.shape == h.time_s.shape
