@@ -134,6 +134,8 @@ int cli_read_handle(const char *cmd, int opt, const char *arg);
     CLI_READ_USAGE                                                              \
     "  --material M, --batch B  for a new parameter file\n"                     \
     "  --json-out FILE       the JSON document as well, to FILE\n"             \
+    "  --strict              a warning (an implausible value, a lack of fit)\n" \
+    "                        fails the fit: exit 1, nothing written\n"         \
     "  --skip-unreadable     leave out a file that cannot be read (said;\n"    \
     "                        exit status 1)\n"                                 \
     "  --json                machine-readable output\n"                        \

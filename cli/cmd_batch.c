@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <ftw.h>
 #include <stdlib.h>
@@ -29,7 +30,8 @@ const char cmd_batch_usage[] =
     "  -o, --output OUT      the output folder (created)\n"
     "  --material M          (default: the files' 'material', else CPLA)\n"
     "  --batch B             (default: the folder's name)\n"
-    "  --filler-fraction F   for the DSC crystallinity (default 0.2, CPLA)\n"
+    "  --filler-fraction F   for the DSC crystallinity (default: each DSC file's\n"
+    "                        filler_fraction metadata, else 0, said)\n"
     "  --no-report           skip figures and HTML (and the actuator model's\n"
     "                        95 % intervals, which only the figures' bands use)\n"
     "  --params-only         reading, every fit and the parameter file (with\n"
@@ -39,6 +41,8 @@ const char cmd_batch_usage[] =
     "  --detection-limits    each diagnosis with its detection limits (the\n"
     "                        smallest effect of each mechanism the recording\n"
     "                        would show; about 0.2 s per recording)\n"
+    "  --strict              a fit's warning (an implausible value, a lack of\n"
+    "                        fit) fails it: exit 1, no parameter file\n"
     "  --only-material M     only the files of material M (a folder of several\n"
     "                        materials runs once per material, into OUT/M/)\n"
     "Every file of DIR is read (a FORMATS.md file, or an instrument export\n"
@@ -52,7 +56,7 @@ int cmd_batch(int, char **);
 
 struct batch_opts {
     const char *material, *batch, *filler, *only;
-    int no_report, png, params_only, limits;
+    int no_report, png, params_only, limits, strict;
 };
 
 static int bopt(int opt, const char *arg, void *ctx)
@@ -67,6 +71,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'q': b->params_only = b->no_report = 1; return CLI_OK;
     case 'p': b->png = 1; return CLI_OK;
     case 'L': b->limits = 1; return CLI_OK;
+    case 'S': b->strict = 1; return CLI_OK;
     default: {
         int h = cli_read_handle("batch", opt, arg);
         return h >= 0 ? h : CLI_USAGE;
@@ -133,11 +138,12 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     o.batch = bo->batch ? bo->batch : base;
     o.only = only;
     o.dflt = dflt;
-    o.filler_fraction = strtod(bo->filler, NULL);
+    o.filler_fraction = bo->filler ? strtod(bo->filler, NULL) : NAN;
     o.read = &cli_read_global.o;
     o.json = !bo->params_only;
     o.diagnose = o.actuator = !bo->params_only;
     o.detection_limits = bo->limits;
+    o.strict = bo->strict;
     /* the predictions' intervals are for the report's bands: --no-report
      * keeps its time */
     o.intervals = !bo->no_report;
@@ -186,10 +192,11 @@ int cmd_batch(int argc, char **argv)
         {"params-only", no_argument, NULL, 'q'},
         {"png", no_argument, NULL, 'p'},
         {"detection-limits", no_argument, NULL, 'L'},
+        {"strict", no_argument, NULL, 'S'},
         {"only-material", required_argument, NULL, 'O'},
         CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
-    struct batch_opts bo = {.filler = "0.2"};
+    struct batch_opts bo = {.filler = NULL};
     struct cli_common c;
     int first;
     int rc = cli_parse("batch", argc, argv, extra, &c, bopt, &bo, &first);
@@ -201,8 +208,8 @@ int cmd_batch(int argc, char **argv)
         return cli_usage("batch", "-o OUT/ (the output folder) is required");
     const char *dir = argv[first], *out = c.output;
     char *end;
-    double ff = strtod(bo.filler, &end);
-    if (end == bo.filler || *end || !(ff >= 0 && ff < 1))
+    double ff = bo.filler ? strtod(bo.filler, &end) : 0;
+    if (bo.filler && (end == bo.filler || *end || !(ff >= 0 && ff < 1)))
         return cli_usage("batch", "--filler-fraction must be in [0, 1)");
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {

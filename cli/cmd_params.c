@@ -112,8 +112,14 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
             break;
         char method[300];
         snprintf(method, sizeof method, "given: %s", o->source);
-        if (mf_params_set_scalar(P, name, name, v, unit, se, method, prov, &err) != MF_OK)
+        /* converted to the file's unit, refused in another dimension or
+         * beyond what a material can have (the library's decision) */
+        if (mf_params_set_measured(P, name, v, unit, se, method, prov, &err) != MF_OK) {
+            mf_error_at(&err, o->set[k]);
             rc = cli_fail(&err);
+        }
+        for (size_t i = 0; rc == CLI_OK && i < mf_params_warnings(P, name); i++)
+            cli_msg("warning: %s: %s", o->set[k], mf_params_warning(P, name, i, NULL));
     }
     if (rc == CLI_OK && mf_params_write(P, dest, &err) != MF_OK)
         rc = cli_fail(&err);

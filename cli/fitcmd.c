@@ -9,7 +9,7 @@
 struct fit_opts {
     const char *write_params;
     const char *json_out;
-    int skip_unreadable;
+    int skip_unreadable, strict;
     const char *material, *batch;
     cli_optfn fn;
     void *opts;
@@ -43,6 +43,7 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     case 'W': f->write_params = arg; return CLI_OK;
     case 'j': f->json_out = arg; return CLI_OK;
     case 'U': f->skip_unreadable = 1; return CLI_OK;
+    case 'S': f->strict = 1; return CLI_OK;
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
     default: {
@@ -78,6 +79,7 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         {"batch", required_argument, NULL, 'B'},
         {"json-out", required_argument, NULL, 'j'},
         {"skip-unreadable", no_argument, NULL, 'U'},
+        {"strict", no_argument, NULL, 'S'},
         CLI_READ_LONGOPTS,
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
@@ -100,7 +102,8 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     mf_fitset *set = NULL;
     mf_error serr = {0};
     if (mf_fitset_run(k, opts, (const char *const *)argv + first, n, &cli_read_global.o,
-                      fo.skip_unreadable ? MF_FITSET_SKIP_UNREADABLE : 0, &set,
+                      (fo.skip_unreadable ? MF_FITSET_SKIP_UNREADABLE : 0) |
+                          (fo.strict ? MF_FITSET_STRICT : 0), &set,
                       &serr) == MF_ENOMEM && !set)
         return cli_fail(&serr);
     for (size_t i = 0; i < set->n; i++) {

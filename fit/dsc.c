@@ -1,6 +1,7 @@
 /* DSC of a heating scan: glass transition by ASTM E1356 / ISO 11357-2,
  * peaks by ISO 11357-3, crystallinity, cp(T) (include/matfit/dsc.h). */
 #include "matfit/dsc.h"
+#include "matfit/plausible.h"
 
 #include <math.h>
 
@@ -20,7 +21,7 @@
 
 void mf_dsc_options_default(mf_dsc_options *o)
 {
-    o->filler_fraction = 0.0;
+    o->filler_fraction = NAN;
     o->dh100 = 93.0;
     o->dh100_set = 0;
     o->threshold = 6.0;
@@ -827,6 +828,24 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
         return mf_fail(err, MF_EINPUT,
                        "%s: %zu rows; the DSC analysis needs at least 50",
                        path, n);
+    /* the filler fraction is the sample's: the option, else the file's
+     * metadata, else unfilled — one rule for `dsc`, `batch` and a binding,
+     * and the choice is said (the crystallinity's w = 1 - F) */
+    double ff = opt->filler_fraction;
+    const char *fsrc = "--filler-fraction";
+    if (!isfinite(ff)) {
+        ff = 0;
+        fsrc = "not stated: unfilled assumed (--filler-fraction or metadata "
+                           "filler_fraction sets it)";
+        if (mf_dataset_meta_string(ds, "filler_fraction")) {
+            if ((rc = mf_dataset_meta_number_or(ds, "filler_fraction", 0, &ff, err)) != MF_OK)
+                return rc;
+            if (!(ff >= 0 && ff < 1))
+                return mf_fail(err, MF_EINPUT, "%s: metadata filler_fraction = %g; expected a "
+                               "mass fraction in [0, 1)", path, ff);
+            fsrc = "metadata filler_fraction";
+        }
+    }
     mf_dsc_result *r = calloc(1, sizeof *r);
     if (!r)
         return mf_fail(err, MF_ENOMEM, "out of memory");
@@ -834,7 +853,8 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     r->mass_mg = mass;
     r->rate_K_s = rate / 60.0;
     r->exo_up = exo_up;
-    r->filler_fraction = opt->filler_fraction;
+    r->filler_fraction = ff;
+    r->filler_source = fsrc;
     r->dh100 = opt->dh100;
     r->T = malloc(n * sizeof *r->T);
     r->y = malloc(n * sizeof *r->y);
@@ -984,7 +1004,7 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
         else if (!r->tg.found || e->peak > r->tg.midpoint)
             r->dhm += e->enthalpy;
     }
-    double w = 1.0 - opt->filler_fraction;
+    double w = 1.0 - r->filler_fraction;
     r->xc = (w > 0 && opt->dh100 > 0) ? (r->dhm - r->dhcc) / (w * opt->dh100)
                                       : NAN;
     /* Xc = (ΔHm − ΔHcc)/(w·ΔH°) is a fraction; outside [0, 1] the sample
@@ -997,11 +1017,26 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
                 "fraction %g does not describe this sample (--dh100, --filler-fraction set "
                 "them); not written to a parameter file",
              r->xc, opt->dh100, opt->dh100_set ? "" : " (PLA's, the default)",
-             opt->filler_fraction);
+             r->filler_fraction);
     }
     if (r->nevents && !opt->dh100_set && mat && !pla)
         mf_warn(&r->warnings, MF_SEV_NOTE, "crystallinity", "dH100 defaulted to PLA's 93 J/g for material '%s': --dh100 sets the "
                 "sample's own", mat);
+    /* each event's enthalpy per gram against what any material (and
+     * the sample's class) can give (matfit/plausible.h): 52,527 J/g is a
+     * heat flow read in the wrong unit, not a melting */
+    int cls = mf_class_of_files(&ds, 1, NAN, NULL, 0);
+    for (size_t k = 0; k < r->nevents; k++) {
+        const mf_dsc_event *e = &r->events[k];
+        char what[96];
+        snprintf(what, sizeof what, "the %s peaking at %.1f degC: ",
+                 e->exo ? "exotherm" : "endotherm", e->peak);
+        size_t before = r->warnings.n;
+        if (mf_plausible_judge("enthalpy", cls, e->enthalpy, what, &ds, 1, "", &r->warnings) ==
+                MF_IMPOSSIBLE && !r->impossible[0] && r->warnings.n > before)
+            snprintf(r->impossible, sizeof r->impossible, "%s",
+                     r->warnings.w[r->warnings.n - 1].message);
+    }
     if (r->tg.found)
         fit_cp(r, rg, nr);
     free(bg);

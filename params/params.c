@@ -4,6 +4,9 @@
 #define _GNU_SOURCE
 #include "matfit/params.h"
 #include "matfit/json.h"
+#include "matfit/import.h"
+#include "matfit/plausible.h"
+#include "matfit/warning.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -61,6 +64,10 @@ static const struct {
     {"actuator_body_continuity", "1"},
     {"shear_modulus", "Pa"},
     {"crystallinity", "1"},
+    {"bond_strength", "Pa"},
+    {"silicone_strength", "Pa"},
+    {"silicone_break_stretch", "1"},
+    {"strength", "Pa"},
 };
 
 int mf_unit_known(const char *u)
@@ -140,6 +147,18 @@ int mf_prov_add_dataset(mf_prov *p, const mf_dataset *ds, mf_error *err)
     json_t *f = json_pack("{s:s, s:s, s:I, s:o}", "path", mf_dataset_path(ds),
                           "sha256", hex, "rows",
                           (json_int_t)mf_dataset_rows(ds), "metadata", meta);
+    /* a column read with an assumed unit: said where the numbers go */
+    const mf_source *src = mf_dataset_source(ds);
+    json_t *assumed = NULL;
+    for (size_t k = 0; f && src && k < src->ncols; k++) {
+        if (!src->cols[k].assumed)
+            continue;
+        if (!assumed)
+            json_object_set_new(f, "assumed_units", assumed = json_object());
+        json_object_set_new(assumed, src->cols[k].contract,
+                            json_pack("{s:s, s:s}", "column", src->cols[k].header, "unit",
+                                      src->cols[k].assumed));
+    }
     if (!f || json_array_append_new(p->files, f) != 0)
         return mf_fail(err, MF_ENOMEM, "out of memory");
     return MF_OK;
@@ -226,6 +245,37 @@ static int check_unit(const char *name, const char *unit, mf_error *err)
                        "quantity '%s': unit '%s' where '%s' is expected", name,
                        unit, fu);
     return MF_OK;
+}
+
+int mf_params_set_measured(mf_params *P, const char *name, double value, const char *unit,
+                           double se, const char *method, const mf_prov *prov, mf_error *err)
+{
+    const mf_plausible_range *row = mf_plausible_find(name);
+    const char *to = fixed_unit(name) ? fixed_unit(name) : row ? row->unit : unit;
+    double v = value, s = se;
+    if (!(isfinite(v) && (isnan(s) || (s >= 0 && isfinite(s)))))
+        return mf_fail(err, MF_EINVAL, "quantity '%s': %g +- %g is not a value with a "
+                       "standard error", name, value, se);
+    if (strcmp(unit, to) != 0 && mf_params_unit_convert(unit, to, &v, &s, err) != MF_OK) {
+        char m[sizeof err->msg];
+        snprintf(m, sizeof m, "%s", err->msg);
+        return mf_fail(err, MF_EINVAL, "quantity '%s' (kept in %s): %s", name, to, m);
+    }
+    /* what no material can have is refused; what this one is unlikely to
+     * have is kept with the warning (matfit/plausible.h) */
+    mf_warnings w = {0};
+    int verdict = mf_plausible_check(name, mf_class_of_name(mf_params_material(P)), v, NULL,
+                                     "the value or its unit as given", NULL, &w);
+    int rc = MF_OK;
+    if (verdict == MF_IMPOSSIBLE)
+        rc = mf_fail(err, MF_EINVAL, "quantity '%s' = %g %s: %s", name, value, unit,
+                     w.n ? w.w[0].message : "physically impossible");
+    if (rc == MF_OK)
+        rc = mf_params_set_scalar(P, name, name, v, to, s, method, prov, err);
+    if (rc == MF_OK && verdict == MF_IMPLAUSIBLE && w.n)
+        rc = mf_params_add_warning(P, name, MF_SEV_WARNING, w.w[0].message, err);
+    mf_warnings_free(&w);
+    return rc;
 }
 
 int mf_params_set_scalar(mf_params *P, const char *name,

@@ -343,7 +343,7 @@ void mf_batch_options_default(mf_batch_options *o)
 {
     memset(o, 0, sizeof *o);
     o->dflt = "CPLA";
-    o->filler_fraction = 0.2;
+    o->filler_fraction = NAN; /* the files' own, else unfilled (fit/dsc.c) */
     o->reports = 1;
     o->json = 1;
     o->diagnose = 1;
@@ -529,7 +529,8 @@ static void run_diagnosis(struct run *u, size_t i)
  * E(T) with DSC's Tg (the weighted mean the parameter file gets). */
 static void gather(struct run *u, mf_batch_job *j)
 {
-    mf_fitset_finish(j->set, MF_FITSET_SKIP_UNREADABLE, 0);
+    mf_fitset_finish(j->set, MF_FITSET_SKIP_UNREADABLE |
+                                 (u->o->strict ? MF_FITSET_STRICT : 0), 0);
     if (j->kind == &mf_fitkind_modulus && !j->set->bad) {
         const mf_batch_job *jd = job_of(u->r, &mf_fitkind_dsc);
         if (jd->set && !jd->set->bad) {

@@ -21,7 +21,7 @@ void mf_batch_options_free(mf_batch_options *o) { free(o); }
 
 #define BATCH_OPTIONS                                                                      \
     "out material batch only default-material filler-fraction threads reports json "      \
-    "diagnose detection-limits intervals actuator"
+    "diagnose detection-limits intervals actuator strict"
 
 int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
                          mf_error *err)
@@ -49,10 +49,10 @@ int mf_batch_options_set(mf_batch_options *o, const char *name, const char *valu
         o->threads = w;
         return MF_OK;
     }
-    static const char *const flags[] = {"reports", "json", "diagnose", "detection-limits",
-                                        "intervals", "actuator"};
-    int *fslot[] = {&o->reports, &o->json, &o->diagnose, &o->detection_limits, &o->intervals,
-                    &o->actuator};
+    static const char *const flags[] = {"reports",   "json",     "diagnose", "detection-limits",
+                                        "intervals", "actuator", "strict"};
+    int *fslot[] = {&o->reports,   &o->json,     &o->diagnose, &o->detection_limits,
+                    &o->intervals, &o->actuator, &o->strict};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++)
         if (strcmp(name, flags[i]) == 0) {
             w = 1;

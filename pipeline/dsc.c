@@ -18,9 +18,11 @@ static void *dfit(mf_dataset *ds, void *opts, mf_error *err)
 static void dfree(void *r) { mf_dsc_result_free(r); }
 static int dstatus(const void *res, char *why, size_t n)
 {
-    (void)res;
-    (void)why;
-    (void)n;
+    const mf_dsc_result *r = res;
+    if (r->impossible[0]) {
+        snprintf(why, n, "%s", r->impossible);
+        return MF_EINPUT;
+    }
     return MF_OK; /* an analysis without a glass transition is still valid */
 }
 static void dreport(FILE *fp, const void *r) { mf_report_dsc(fp, r); }
@@ -100,10 +102,11 @@ static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     {
         const mf_dsc_result *r = res[0];
         if (r->nevents && isfinite(r->xc) && !r->xc_invalid) {
-            char m[160];
+            char m[256];
             snprintf(m, sizeof m,
-                     "Xc = (dHm - dHcc)/(w*dH100), w = %.4g, dH100 = %.4g J/g",
-                     1 - r->filler_fraction, r->dh100);
+                     "Xc = (dHm - dHcc)/(w*dH100), w = %.4g (filler fraction: %.60s), "
+                     "dH100 = %.4g J/g",
+                     1 - r->filler_fraction, r->filler_source, r->dh100);
             rc = mf_params_set_scalar(P, "crystallinity",
                                       "crystallinity of the scanned sample",
                                       r->xc, "1", NAN, m, prov, err);

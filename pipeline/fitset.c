@@ -9,6 +9,7 @@
 
 #include "matfit/guard.h"
 #include "matfit/memtext.h"
+#include "matfit/plausible.h"
 #include "matfit/report.h"
 #include "matfit/stats.h"
 #include "kind.h"
@@ -121,6 +122,7 @@ int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine)
 {
     MF_GUARD_BEGIN;
     const mf_fitkind *k = s->kind;
+    s->flags = flags;
     s->nread = 0;
     for (size_t i = 0; i < s->n; i++) {
         mf_fitset_file *f = &s->file[i];
@@ -148,15 +150,70 @@ int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine)
     return s->bad || s->skipped ? MF_EINPUT : MF_OK;
 }
 
+/* The set's quantities (as the parameter file would get them) against the
+ * plausibility table for the files' material class: implausible ones are
+ * warned of, an impossible one fails the set with the reason.  A set whose
+ * quantities cannot be made is left to mf_fitset_to_params to say so. */
+static void judge(mf_fitset *s)
+{
+    if (s->judged || s->bad || !s->nread)
+        return;
+    s->judged = 1;
+    mf_params *P = mf_params_alloc("", "");
+    mf_prov *prov = mf_prov_alloc();
+    mf_error e = {0};
+    if (P && prov && s->kind->to_params(P, s->res, s->ds, s->nread, s->opts, prov, &e) == MF_OK) {
+        double E = NAN;
+        mf_params_eval(P, "E", 25, &E, NULL, NULL, NULL);
+        s->cls = mf_class_of_files(s->ds, s->nread, E, s->cls_how, sizeof s->cls_how);
+        size_t before = s->plausibility.n;
+        int v = mf_params_plausibility(P, s->cls, s->ds, s->nread, &s->plausibility);
+        if (s->plausibility.n > before)
+            mf_warn(&s->plausibility, MF_SEV_NOTE, "",
+                    "plausible ranges taken for material class %s (%s; docs/PLAUSIBILITY.md)",
+                    mf_class_name(s->cls), s->cls_how);
+        if (v == MF_IMPOSSIBLE) {
+            const char *why = "";
+            for (size_t i = before; i < s->plausibility.n; i++)
+                if (strstr(s->plausibility.w[i].message, "physically impossible")) {
+                    why = s->plausibility.w[i].message;
+                    break;
+                }
+            snprintf(s->msg, sizeof s->msg, "%s: not a result: %s", s->kind->name, why);
+            s->bad = 1;
+        }
+    }
+    mf_prov_free(prov);
+    mf_params_free(P);
+}
+
 int mf_fitset_combine(mf_fitset *s)
 {
-    if (s->bad || !s->kind->combine)
-        return s->bad ? MF_EINPUT : MF_OK;
+    if (s->bad)
+        return MF_EINPUT;
     MF_GUARD_BEGIN;
     mf_error e = {0};
-    if (s->kind->combine(s->res, s->ds, s->nread, s->opts, &e) != MF_OK) {
+    if (s->kind->combine && s->kind->combine(s->res, s->ds, s->nread, s->opts, &e) != MF_OK) {
         snprintf(s->msg, sizeof s->msg, "%s", e.msg);
         s->bad = 1;
+    }
+    judge(s);
+    if (!s->bad && (s->flags & MF_FITSET_STRICT)) {
+        mf_warnings w = {0};
+        mf_fitset_warnings(s, &w);
+        size_t nw = 0, first = 0;
+        for (size_t i = w.n; i-- > 0;)
+            if (w.w[i].severity == MF_SEV_WARNING) {
+                nw++;
+                first = i;
+            }
+        if (nw || w.nomem) {
+            snprintf(s->msg, sizeof s->msg, "%s: --strict: %zu warning%s, the first: %s",
+                     s->kind->name, nw, nw == 1 ? "" : "s",
+                     nw ? w.w[first].message : "(lost: out of memory)");
+            s->bad = 1;
+        }
+        mf_warnings_free(&w);
     }
     MF_GUARD_END;
     return s->bad ? MF_EINPUT : MF_OK;
@@ -175,19 +232,24 @@ int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, siz
 
 json_t *mf_fitset_json(const mf_fitset *s)
 {
-    return s->kind->json(s->res, s->ds, s->nread, s->opts);
+    json_t *doc = s->kind->json(s->res, s->ds, s->nread, s->opts);
+    /* the set's plausibility warnings, beside the kind's own ("warnings") */
+    if (doc && s->plausibility.n)
+        json_object_set_new(doc, "plausibility", mf_report_warnings_json(&s->plausibility));
+    return doc;
 }
 
 void mf_fitset_report(const mf_fitset *s, FILE *fp)
 {
     if (s->kind->report_all) {
         s->kind->report_all(fp, s->res, s->ds, s->nread, s->opts);
-        return;
+    } else {
+        for (size_t i = 0; i < s->nread; i++) {
+            fprintf(fp, "== %s\n", mf_dataset_path(s->ds[i]));
+            s->kind->report(fp, s->res[i]);
+        }
     }
-    for (size_t i = 0; i < s->nread; i++) {
-        fprintf(fp, "== %s\n", mf_dataset_path(s->ds[i]));
-        s->kind->report(fp, s->res[i]);
-    }
+    mf_report_warnings(fp, &s->plausibility);
 }
 
 int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err)
@@ -223,6 +285,8 @@ void mf_fitset_warnings(const mf_fitset *s, mf_warnings *out)
 {
     if (s->kind->warnings && !s->bad && s->nread)
         s->kind->warnings(s->res, s->ds, s->nread, s->opts, out);
+    if (!s->bad)
+        mf_warnings_append(out, &s->plausibility);
 }
 
 /* Each file's warnings, prefixed with its path (the per-file kinds). */
@@ -244,6 +308,7 @@ void mf_fitset_free(mf_fitset *s)
             s->kind->free(s->file[i].res);
         mf_dataset_free(s->file[i].ds);
     }
+    mf_warnings_free(&s->plausibility);
     free(s->file);
     free(s->ds);
     free(s->res);

@@ -825,24 +825,48 @@ static void spell_alternatives(const char *spec, char *out, size_t n)
  * 1e15 ohm) — typed values, not measurements. */
 static int physical_range(mf_dataset *ds, mf_error *err)
 {
-    static const char *const positive[] = {"mass_mg", "mass_g", "length_mm", "width_mm",
-                                           "thickness_mm", "initial_height_mm",
-                                           "gauge_length_mm", "density_kg_m3", "diameter_mm",
-                                           "rate_C_per_min", NULL};
-    /* and below what a laboratory specimen can be: 10 kg, 100 m, 1e5 K/min */
-    static const double upper[] = {1e7, 1e4, 1e5, 1e5, 1e5, 1e5, 1e5, 1e5, 1e5, 1e5};
-    for (size_t q = 0; positive[q]; q++) {
-        const struct meta *m = find_meta(ds, positive[q]);
+    /* Positive metadata, below what a laboratory specimen can be (10 kg,
+     * 100 m) and, for a scanning rate, within what any calorimeter or
+     * dilatometer runs: 1e-5 K/min (0.6 mK/h, below a micro-DSC's slowest)
+     * to 1e8 K/min (fast-scanning chip calorimetry, ~1e6 K/s). */
+    static const struct {
+        const char *key;
+        double lo, hi; /* lo: exclusive when 0 (positive), inclusive otherwise */
+        const char *what;
+    } pos[] = {{"mass_mg", 0, 1e7, "a laboratory specimen's"},
+               {"mass_g", 0, 1e4, "a laboratory specimen's"},
+               {"length_mm", 0, 1e5, "a laboratory specimen's"},
+               {"width_mm", 0, 1e5, "a laboratory specimen's"},
+               {"thickness_mm", 0, 1e5, "a laboratory specimen's"},
+               {"initial_height_mm", 0, 1e5, "a laboratory specimen's"},
+               {"gauge_length_mm", 0, 1e5, "a laboratory specimen's"},
+               {"density_kg_m3", 0, 1e5, "a material's (at most 1e5 kg/m^3)"},
+               {"diameter_mm", 0, 1e5, "a laboratory specimen's"},
+               {"rate_C_per_min", 1e-5, 1e8, "a scanning rate an instrument runs"},
+               {"rate_mm_per_min", 0, 1e8, "a crosshead speed a machine runs"}};
+    for (size_t q = 0; q < sizeof pos / sizeof pos[0]; q++) {
+        const struct meta *m = find_meta(ds, pos[q].key);
         double v;
         if (!m || parse_number(m->value, strlen(m->value), &v) != 0)
             continue; /* absent, or not a number: the kind's checks say so */
         if (!(v > 0))
             return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a positive value",
-                           ds->path, m->line, positive[q], v);
-        if (v > upper[q])
-            return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a laboratory "
-                           "specimen's (at most %g)", ds->path, m->line, positive[q], v,
-                           upper[q]);
+                           ds->path, m->line, pos[q].key, v);
+        if (v < pos[q].lo || v > pos[q].hi)
+            return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected %s (%g to %g)",
+                           ds->path, m->line, pos[q].key, v, pos[q].what,
+                           pos[q].lo, pos[q].hi);
+    }
+    /* a temperature stated in the header: a test's, the room's, a Tg */
+    static const char *const temps[] = {"temperature_C", "ambient_C", "tg_C", NULL};
+    for (size_t q = 0; temps[q]; q++) {
+        const struct meta *m = find_meta(ds, temps[q]);
+        double v;
+        if (m && parse_number(m->value, strlen(m->value), &v) == 0 &&
+            !(v >= -273.15 && v <= 1e4))
+            return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a temperature at or "
+                           "above absolute zero (-273.15 degC) and below 1e4 degC",
+                           ds->path, m->line, temps[q], v);
     }
     static const struct {
         const char *col;
@@ -852,7 +876,18 @@ static int physical_range(mf_dataset *ds, mf_error *err)
                {"heat_flow_mW", -1e6, 1e6, "a heat flow an instrument records (under 1 kW)"},
                {"force_N", -1e8, 1e8, "a force a testing machine records (under 100 MN)"},
                {"resistance_ohm", -1e15, 1e15, "a resistance under 1e15 ohm"},
-               {"current_A", -1e4, 1e4, "a current under 10 kA"}};
+               {"current_A", -1e4, 1e4, "a current under 10 kA"},
+               /* 100 GPa: above the ideal strength of any solid (diamond's
+                * is ~90 GPa), so no recorded stress exceeds it */
+               {"stress_MPa", -1e5, 1e5, "a stress under 100 GPa (any solid's ideal strength)"},
+               {"nominal_stress_MPa", -1e5, 1e5,
+                "a stress under 100 GPa (any solid's ideal strength)"},
+               {"joint1_deg", -360, 360, "a joint's rotation within one turn"},
+               {"joint2_deg", -360, 360, "a joint's rotation within one turn"},
+               {"joint3_deg", -360, 360, "a joint's rotation within one turn"},
+               {"voltage_V", -1e5, 1e5, "a voltage under 100 kV"},
+               {"pressure_psi", -1e5, 1e5, "a pressure under 1e5 psi"},
+               {"pressure_kPa", -7e5, 7e5, "a pressure under 700 MPa"}};
     for (size_t q = 0; q < sizeof lim / sizeof lim[0]; q++) {
         const struct column *c = find_col(ds, lim[q].col);
         for (size_t i = 0; c && i < ds->nrows; i++)
@@ -861,12 +896,25 @@ static int physical_range(mf_dataset *ds, mf_error *err)
                                ds->path, ds->row_line[i], lim[q].col, c->v[i], lim[q].what);
     }
     const struct column *act = find_col(ds, "active");
-    if (act) {
-        double h = 3;
+    const struct meta *heated = find_meta(ds, "hinge");
+    if (act || heated) {
+        double h = 3; /* the paper's actuator where the file does not say */
         const struct meta *m = find_meta(ds, "hinges");
         if (m && (parse_number(m->value, strlen(m->value), &h) != 0 || !(h >= 1 && h <= 9)))
             return mf_fail(err, MF_EINPUT, "%s:%ld: hinges = %s; expected a count of 1 to 9",
                            ds->path, m->line, m->value);
+        double hv;
+        if (heated && (parse_number(heated->value, strlen(heated->value), &hv) != 0 ||
+                       hv != floor(hv) || hv < 1 || hv > h))
+            return mf_fail(err, MF_EINPUT, "%s:%ld: hinge = %s; expected the heated hinge's "
+                           "number, 1 to %g (metadata hinges%s)", ds->path, heated->line,
+                           heated->value, h, m ? "" : ", 3 where not stated");
+    }
+    if (act) {
+        double h = 3;
+        const struct meta *m = find_meta(ds, "hinges");
+        if (m)
+            parse_number(m->value, strlen(m->value), &h);
         for (size_t i = 0; i < ds->nrows; i++) {
             double a = act->v[i];
             if (a < 0 || a != floor(a) || a > 987654321)
@@ -1346,6 +1394,15 @@ void mf_dataset_set_source(mf_dataset *ds, struct mf_source_owned *src)
 const mf_source *mf_dataset_source(const mf_dataset *ds)
 {
     return ds->src ? &ds->src->pub : NULL;
+}
+
+const mf_source_col *mf_dataset_assumed_unit(const mf_dataset *ds, const char *col)
+{
+    const mf_source *s = mf_dataset_source(ds);
+    for (size_t k = 0; s && k < s->ncols; k++)
+        if (s->cols[k].assumed && strcmp(s->cols[k].contract, col) == 0)
+            return &s->cols[k];
+    return NULL;
 }
 
 int mf_dataset_missing(mf_dataset *ds, mf_error *err)

@@ -27,11 +27,14 @@ static json_t *source_json(const mf_source *s)
     if (s->note)
         json_object_set_new(src, "note", json_string(s->note));
     json_t *map = json_array(), *segs = json_array();
-    for (size_t k = 0; k < s->ncols; k++)
-        json_array_append_new(map, json_pack("{s:s, s:s, s:s, s:s}", "column",
-                                             s->cols[k].contract, "from", s->cols[k].header,
-                                             "unit", s->cols[k].unit, "conversion",
-                                             s->cols[k].how));
+    for (size_t k = 0; k < s->ncols; k++) {
+        json_t *m = json_pack("{s:s, s:s, s:s, s:s}", "column", s->cols[k].contract, "from",
+                              s->cols[k].header, "unit", s->cols[k].unit, "conversion",
+                              s->cols[k].how);
+        if (m && s->cols[k].assumed)
+            json_object_set_new(m, "assumed_unit", json_string(s->cols[k].assumed));
+        json_array_append_new(map, m);
+    }
     for (size_t k = 0; k < s->nsegments; k++) {
         const mf_segment *g = &s->segments[k];
         json_array_append_new(segs, json_pack("{s:I, s:s, s:I, s:I, s:o, s:o, s:b}", "segment",

@@ -142,8 +142,30 @@ struct mapped {
     long col;         /* table column, -1 for derived */
     double scale, offset;
     int per_mass, relative;
-    char how[64];
+    char how[192];
+    const char *assumed; /* the contract's unit, taken for a column with none */
 };
+
+/* The unit a contract column's name carries (FORMATS.md), taken for an
+ * export's column that states none; NULL where the column has no unit
+ * (active). */
+static const char *contract_unit(const char *canon)
+{
+    static const struct {
+        const char *suffix, *unit;
+    } u[] = {{"_mW", "mW"}, {"_MPa", "MPa"}, {"_C", "degC"}, {"_s", "s"}, {"_um", "um"},
+             {"_N", "N"},   {"_mm", "mm"},   {"_ohm", "ohm"}, {"_A", "A"}, {"_V", "V"},
+             {"_W", "W"},   {"_psi", "psi"}, {"_kPa", "kPa"}, {"_deg", "deg"}};
+    size_t n = strlen(canon);
+    for (size_t i = 0; i < sizeof u / sizeof u[0]; i++) {
+        size_t k = strlen(u[i].suffix);
+        if (n > k && strcmp(canon + n - k, u[i].suffix) == 0)
+            return u[i].unit;
+    }
+    if (strcmp(canon, "strain") == 0 || strcmp(canon, "stretch") == 0)
+        return "1 (not %)";
+    return NULL;
+}
 
 /* A --map entry for canon: "NAME=HEADER[*F|/F]". */
 static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char *canon,
@@ -262,7 +284,7 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
     int rc = MF_OK;
     for (size_t w = 0; want[w] && nm < 12; w++) {
-        struct mapped x = {want[w], -1, 1, 0, 0, 0, ""};
+        struct mapped x = {want[w], -1, 1, 0, 0, 0, "", NULL};
         int u = user_map(tb, o, want[w], &x, err);
         if (u < 0) {
             rc = MF_EINPUT;
@@ -277,6 +299,11 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         }
         taken[x.col] = 1;
         const struct mf_tcol *c = &tb->cols[x.col];
+        /* no unit and no factor: the contract's unit is taken, and said
+         * (matfit info, the fit's notes, the parameter file's provenance) */
+        if (!x.how[0] && !c->unit[0] && (x.assumed = contract_unit(want[w])))
+            snprintf(x.how, sizeof x.how, "no unit stated: taken as %s (--map %s=%.60s*F "
+                     "converts another)", x.assumed, want[w], c->name);
         if (!x.how[0] && c->unit[0]) {
             int f = mf_unit_factor(c->unit, want[w], &x.scale, &x.offset);
             if (f < 0) {
@@ -358,7 +385,8 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         src->cols[k] = (mf_source_col){mf_source_str(src, m[k].canon),
                                        mf_source_str(src, c->name),
                                        mf_source_str(src, c->unit),
-                                       mf_source_str(src, m[k].how)};
+                                       mf_source_str(src, m[k].how),
+                                       m[k].assumed};
     }
     src->pub.ncols = nm;
     /* stress from force over the cross-section where the export gives
@@ -378,12 +406,13 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
             if ((rc = derive(ds, "stress_MPa", "force_N", 1 / area, tb->name, err)) != MF_OK)
                 goto done;
             src->cols[src->pub.ncols++] =
-                (mf_source_col){"stress_MPa", "", "", mf_source_str(src, how)};
+                (mf_source_col){"stress_MPa", "", "", mf_source_str(src, how), NULL};
             if (!have_strain && mf_dataset_has(ds, "extension_mm")) {
                 if ((rc = derive(ds, "strain", "extension_mm", 1 / L, tb->name, err)) != MF_OK)
                     goto done;
                 src->cols[src->pub.ncols++] =
-                    (mf_source_col){"strain", "", "", "extension_mm / gauge_length_mm"};
+                    (mf_source_col){"strain", "", "", "extension_mm / gauge_length_mm",
+                                    NULL};
             }
         }
     }

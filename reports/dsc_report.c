@@ -35,8 +35,9 @@ void mf_report_dsc(FILE *out, const mf_dsc_result *r)
                 e->component ? " from an overlap" : "");
     }
     fprintf(out, "Crystallinity Xc = (dHm - dHcc)/(w*dH100) = (%.3f - %.3f)/"
-                 "(%.3f*%.4g) = %.4f\n",
-            r->dhm, r->dhcc, 1 - r->filler_fraction, r->dh100, r->xc);
+                 "(%.3f*%.4g) = %.4f (filler fraction %g: %s)\n",
+            r->dhm, r->dhcc, 1 - r->filler_fraction, r->dh100, r->xc, r->filler_fraction,
+            r->filler_source ? r->filler_source : "given");
     if (r->has_cp)
         fprintf(out, "cp(T) over the baseline regions: %.4g J/(kg*K) at Tg "
                      "below, step %.4g (assumes the heat flow is "
@@ -102,13 +103,15 @@ json_t *mf_report_dsc_json(const mf_dsc_result *r)
                     r->cp_range[0], r->cp_range[1], "unit", "J/(kg*K)")
         : json_null();
     json_t *warnings = mf_report_warnings_json(&r->warnings);
-    return json_pack("{s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:o, s:b}, s:o, s:o, s:o}",
+    return json_pack("{s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:s, s:o, s:b}, s:o, s:o, "
+                     "s:o}",
                      "mass_mg", mf_json_num(r->mass_mg), "rate_C_per_min",
                      mf_json_num(r->rate_K_s * 60), "noise_W_per_g",
                      mf_json_num(r->noise), "tg", tg, "events", ev,
                      "crystallinity", "xc", mf_json_num(r->xc), "dhm_J_per_g",
                      mf_json_num(r->dhm), "dhcc_J_per_g", mf_json_num(r->dhcc),
                      "filler_fraction", mf_json_num(r->filler_fraction),
+                     "filler_fraction_source", r->filler_source ? r->filler_source : "given",
                      "dh100_J_per_g", mf_json_num(r->dh100), "valid", !r->xc_invalid,
                      "cp", cp, "event_baseline_W_per_g", base, "warnings", warnings);
 }

@@ -115,6 +115,7 @@ static void gen_dsc(void)
     struct synth_dsc p;
     struct synth_dsc_truth t;
     synth_dsc_default(&p);
+    p.filler_fraction = 0.2; /* the CPLA's carbon black (the paper's filament) */
     gsl_rng *r = rng_for(301);
     FILE *fp = open_out("dsc.csv");
     synth_dsc(fp, &p, r, &t);

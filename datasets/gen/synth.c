@@ -275,9 +275,12 @@ int synth_dsc(FILE *fp, const struct synth_dsc *p, gsl_rng *rng,
               struct synth_dsc_truth *t)
 {
     fprintf(fp, "# test = dsc\n# mass_mg = %.6g\n# rate_C_per_min = %.6g\n"
-                "# exo = %s\n# instrument = synthetic (datasets/gen/synth.c)\n"
-                "time_s,temperature_C,heat_flow_mW\n",
+                "# exo = %s\n",
             p->mass_mg, p->rate, p->exo_up ? "up" : "down");
+    if (p->filler_fraction > 0)
+        fprintf(fp, "# filler_fraction = %.6g\n", p->filler_fraction);
+    fprintf(fp, "# instrument = synthetic (datasets/gen/synth.c)\n"
+                "time_s,temperature_C,heat_flow_mW\n");
     int n = (int)floor((p->T1 - p->T0) / p->dT + 0.5);
     for (int i = 0; i <= n; i++) {
         double T = p->T0 + i * p->dT;

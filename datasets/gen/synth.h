@@ -79,6 +79,7 @@ struct synth_dsc {
     double noise;           /* mW */
     int exo_up;
     int no_tg;              /* baseline or noise only */
+    double filler_fraction; /* written as metadata when > 0 (CPLA's carbon) */
 };
 struct synth_dsc_truth {
     double onset, midpoint, inflection, end, delta_cp;

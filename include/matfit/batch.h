@@ -69,7 +69,8 @@ typedef struct mf_batch_options {
     const char *batch;    /* its batch name */
     const char *only;     /* only files of this material (and shared kinds); NULL: all */
     const char *dflt;     /* the material of a file that names none */
-    double filler_fraction; /* DSC crystallinity (default 0.2, CPLA) */
+    double filler_fraction; /* DSC crystallinity; NAN (default): each file's
+                             * 'filler_fraction' metadata, else 0 */
     const mf_read_opts *read; /* for every file; NULL: none */
     int reports;          /* OUT/<kind>.txt per fit */
     int json;             /* OUT/<kind>.json per fit as well */
@@ -78,6 +79,7 @@ typedef struct mf_batch_options {
     int detection_limits; /* each diagnosis with its detection limits (0) */
     int intervals;        /* the actuator model's outputs with their 95 %
                            * intervals (1; the report's bands) */
+    int strict;           /* a fit's warning fails its job (0; --strict) */
     int actuator;         /* the actuator model on the new parameters (1):
                            * OUT/heating.json, bending.json, lock.json and,
                            * with a bending recording, bending_compare.txt */

@@ -28,14 +28,17 @@
 #define MF_DSC_MAX_COMPONENTS 8
 
 typedef struct mf_dsc_options {
-    double filler_fraction; /* mass fraction of filler (carbon), default 0 */
+    double filler_fraction; /* mass fraction of filler (carbon); NAN (the
+                             * default): the file's 'filler_fraction'
+                             * metadata, else 0 (unfilled), said */
     double dh100;           /* J/g of 100 % crystalline polymer, default 93 */
     int dh100_set;          /* dh100 given (not PLA's default): no warning */
     double threshold;       /* detection threshold in noise sd, default 6 */
     double tg_before[2];    /* baseline ranges for Tg (NAN: from the data) */
     double tg_after[2];
 } mf_dsc_options;
-/* Fills *o with the defaults (no filler, PLA's dH100, threshold 6). */
+/* Fills *o with the defaults (the file's filler fraction, PLA's dH100,
+ * threshold 6). */
 void mf_dsc_options_default(mf_dsc_options *o);
 
 typedef struct mf_dsc_tg {
@@ -71,12 +74,18 @@ typedef struct mf_dsc_result {
     mf_dsc_event events[MF_DSC_MAX_EVENTS];
     /* crystallinity */
     double dhm, dhcc, xc, filler_fraction, dh100;
+    const char *filler_source; /* "--filler-fraction", "metadata
+                                * filler_fraction" or "not stated: unfilled
+                                * assumed" (static) */
     /* cp(T) in J/(kg·K): form "step" over the baseline regions */
     double cp_par[6], cp_se[6], cp_range[2];
     double cp_cov[36];        /* the parameters' covariance, row-major */
     int has_cp;
     char notes[256];
     int xc_invalid;           /* crystallinity outside [0, 1]: not a result */
+    char impossible[640];     /* a value no material gives (an event's
+                               * enthalpy per gram): the analysis is not a
+                               * result, and this says why; "" otherwise */
     mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_dsc_result;
 

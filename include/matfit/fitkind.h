@@ -160,10 +160,22 @@ typedef struct mf_fitset {
     int bad;                 /* some file failed, or the combine did */
     int skipped;             /* some file was left out unread */
     char msg[1100];          /* the combine's or the set's failure */
+    /* the set's quantities against the plausibility table
+     * (matfit/plausible.h), judged once the set is combined: the material
+     * class they were judged for and how it was told, the warnings (part
+     * of mf_fitset_warnings); an impossible quantity fails the set */
+    int cls;
+    char cls_how[160];
+    mf_warnings plausibility;
+    int judged;
+    unsigned flags;          /* mf_fitset_finish's */
 } mf_fitset;
 
 enum {
-    MF_FITSET_SKIP_UNREADABLE = 1 /* a file that cannot be read is left out */
+    MF_FITSET_SKIP_UNREADABLE = 1, /* a file that cannot be read is left out */
+    /* --strict: a warning (MF_SEV_WARNING, not a note) fails the set, so
+     * an implausible result is not written */
+    MF_FITSET_STRICT = 2
 };
 
 /* Reads each path with ro (mf_dataset_open), checks its test kind, fits it,

@@ -86,6 +86,8 @@ typedef struct mf_source_col {
     const char *header;    /* the export's column as written ("" if derived) */
     const char *unit;      /* the export's unit ("" if none) */
     const char *how;       /* the conversion, e.g. "x 1000" or "force/area" */
+    const char *assumed;   /* the unit taken where the export states none
+                            * (the contract's, e.g. "mW"), else NULL */
 } mf_source_col;
 
 typedef struct mf_segment {
@@ -111,6 +113,11 @@ typedef struct mf_source {
 
 /* NULL for a dataset read by mf_dataset_read. */
 const mf_source *mf_dataset_source(const mf_dataset *ds);
+
+/* The mapping of contract column col where its unit was assumed (the
+ * export states none and no --map factor was given), else NULL; owned by
+ * the dataset. */
+const mf_source_col *mf_dataset_assumed_unit(const mf_dataset *ds, const char *col);
 
 /* After MF_READ_LENIENT: MF_OK when the kind's keys and columns are all
  * there, else MF_EINPUT with what is missing in err. */

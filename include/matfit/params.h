@@ -115,6 +115,32 @@ double mf_quantity_eval_se(const mf_quantity *q, double x);
 int mf_params_eval(const mf_params *P, const char *name, double x, double *y, double *se,
                    int *outside, mf_error *err);
 
+/* A measured scalar given in any unit of its dimension (0.3 MPa, 300 kPa,
+ * 43.5 psi) stored in the unit the file keeps it in (docs/PARAMS.md: Pa
+ * for a strength), se converted alike; MF_EINVAL, P unchanged, for a unit
+ * of another dimension (naming the units it takes), or a value no
+ * material can have (matfit/plausible.h); an implausible one is kept with
+ * a warning on the quantity. */
+int mf_params_set_measured(mf_params *P, const char *name, double value, const char *unit,
+                           double se, const char *method, const mf_prov *prov, mf_error *err);
+/* A unit's dimension ("stress", "length", ...), NULL when not one of
+ * docs/PARAMS.md's; and the conversion of *v (and *se, may be NULL) from
+ * one unit to another of its dimension (MF_EINVAL, unchanged, otherwise). */
+const char *mf_params_unit_dimension(const char *unit);
+int mf_params_unit_convert(const char *from, const char *to, double *v, double *se,
+                           mf_error *err);
+
+/* Every quantity of P judged against the plausibility table
+ * (matfit/plausible.h) for the material class cls: a scalar by its value,
+ * a function over the range it was fitted on (its ends and middle; the
+ * worst point is said).  Warnings are appended to w (ds[nds], may be NULL:
+ * the files the quantities came from, for the assumed units they were read
+ * with).  Returns the worst verdict (MF_PLAUSIBLE, MF_IMPLAUSIBLE,
+ * MF_IMPOSSIBLE); P is not changed. */
+struct mf_warnings;
+int mf_params_plausibility(const mf_params *P, int cls, struct mf_dataset *const *ds,
+                           size_t nds, struct mf_warnings *w);
+
 /* Writes P to path atomically (a temporary file renamed): the previous
  * file stays whole on error; MF_EIO with err naming the path. */
 int mf_params_write(const mf_params *P, const char *path, mf_error *err);

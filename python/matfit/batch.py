@@ -44,14 +44,16 @@ class Batch(Document):
                 % (jobs, self.params._repr_html_() if self.params is not None else ""))
 
 
-def batch(folder, out=None, material=None, batch=None, filler_fraction=0.2, only=None,
+def batch(folder, out=None, material=None, batch=None, filler_fraction=None, only=None,
           reports=False, json=False, diagnose=True, actuator=True, report=False, png=False,
-          threads=0, read=None):
+          threads=0, read=None, strict=False):
     """Fits every raw file under folder (each fit kind, DSC's Tg handed to
     the modulus, the parameter file written once), then, as asked, the
     diagnosis of the Joule recordings and the actuator model; out= the
     output folder (a temporary one when None: the parameter file is in
     .params either way); report=True writes OUT/report.html as well.
+    filler_fraction=None takes each DSC file's filler_fraction metadata
+    (else 0, said); strict=True fails a fit that warns.
     Per-fit failures are in .jobs (and .ok False); the call raises only
     when the batch cannot run at all."""
     folder = os.fspath(folder)
@@ -80,7 +82,9 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=0.2, only
                 _lib.check(lib.mf_batch_options_set(o, k.encode(), bv, ctypes.byref(err)), err)
         for k, v in (("filler-fraction", filler_fraction), ("threads", threads),
                      ("reports", reports), ("json", json), ("diagnose", diagnose),
-                     ("actuator", actuator)):
+                     ("actuator", actuator), ("strict", strict)):
+            if v is None:
+                continue
             _lib.check(lib.mf_batch_options_set(o, k.encode(), _lib.b(_opt.text(v)),
                                                 ctypes.byref(err)), err)
         lib.mf_batch_options_set_read(o, cfg.opts)

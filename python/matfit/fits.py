@@ -88,13 +88,15 @@ def _sources(args):
     return out
 
 
-def fit(kind, *sources, params=None, meta=None, read=None, validate=None, **options):
+def fit(kind, *sources, params=None, meta=None, read=None, validate=None, strict=False,
+        **options):
     """Fits files (paths), datasets (matfit.read / matfit.dataset) or
     arrays (a mapping of canonical column names to arrays, with meta=
     its metadata) with one kind; options are the CLI's (filler_fraction=,
     tg_before=(40, 50), method="chord", ...), params= a ParamSet or path
     (Joule: R(T) and Tg; modulus: Tg), read= reading options for the
-    paths (kind, meta, map, ...).  Raises InputError naming the file and
+    paths (kind, meta, map, ...); strict=True fails a fit that warns (an
+    implausible value, a lack of fit), as --strict.  Raises InputError naming the file and
     line of the first failure; a fit that did not converge raises
     ConvergenceError."""
     k = lib.mf_fitkind_find(kind.encode())
@@ -149,7 +151,7 @@ def fit(kind, *sources, params=None, meta=None, read=None, validate=None, **opti
                 lib.mf_fitset_run_file(sh, i, cfg.opts)
             else:
                 lib.mf_fitset_fit_dataset(sh, i, h)
-        rc = lib.mf_fitset_finish(sh, 0, 1)
+        rc = lib.mf_fitset_finish(sh, 2 if strict else 0, 1)  # MF_FITSET_STRICT
         if rc != 0:
             st = _lib.take_json(lib.mf_fitset_status_json(sh))
             lib.mf_fitset_free(sh)
