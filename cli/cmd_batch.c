@@ -43,6 +43,9 @@ const char cmd_batch_usage[] =
     "                        would show; about 0.2 s per recording)\n"
     "  --strict              a fit's warning (an implausible value, a lack of\n"
     "                        fit) fails it: exit 1, no parameter file\n"
+    "  --follow-links        follow a symbolic link that leaves DIR (by default\n"
+    "                        it is left out and said); a file reached twice\n"
+    "                        (a link, a copy) is counted once either way\n"
     "  --only-material M     only the files of material M (a folder of several\n"
     "                        materials runs once per material, into OUT/M/)\n"
     "Every file of DIR is read (a FORMATS.md file, or an instrument export\n"
@@ -56,7 +59,7 @@ int cmd_batch(int, char **);
 
 struct batch_opts {
     const char *material, *batch, *filler, *only;
-    int no_report, png, params_only, limits, strict;
+    int no_report, png, params_only, limits, strict, follow_links;
 };
 
 static int bopt(int opt, const char *arg, void *ctx)
@@ -72,6 +75,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'p': b->png = 1; return CLI_OK;
     case 'L': b->limits = 1; return CLI_OK;
     case 'S': b->strict = 1; return CLI_OK;
+    case 'F': b->follow_links = 1; return CLI_OK;
     default: {
         int h = cli_read_handle("batch", opt, arg);
         return h >= 0 ? h : CLI_USAGE;
@@ -193,6 +197,7 @@ int cmd_batch(int argc, char **argv)
         {"png", no_argument, NULL, 'p'},
         {"detection-limits", no_argument, NULL, 'L'},
         {"strict", no_argument, NULL, 'S'},
+        {"follow-links", no_argument, NULL, 'F'},
         {"only-material", required_argument, NULL, 'O'},
         CLI_READ_LONGOPTS,
         {0, 0, 0, 0}};
@@ -222,11 +227,14 @@ int cmd_batch(int argc, char **argv)
     }
     mf_batch_files *files = NULL;
     mf_error err = {0};
-    if (mf_batch_discover(dir, out, NULL, &cli_read_global.o, &files, &err) != MF_OK)
+    if (mf_batch_discover(dir, out, NULL, &cli_read_global.o,
+                          bo.follow_links ? MF_BATCH_FOLLOW_LINKS : 0, &files, &err) != MF_OK)
         return cli_fail(&err);
     int bad = files->nproblems > 0;
     for (size_t i = 0; i < files->nproblems; i++)
         cli_msg("%s", files->problem[i]);
+    for (size_t i = 0; i < files->nnotes; i++)
+        cli_msg("note: %s", files->note[i]);
     if (!files->n) {
         cli_msg("%s: no raw files (FORMATS.md) found", dir);
         mf_batch_files_free(files);

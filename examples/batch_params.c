@@ -26,7 +26,7 @@ int main(int argc, char **argv)
     }
     mf_error err = {0};
     mf_batch_files *files = NULL;
-    if (mf_batch_discover(dir, out, NULL, NULL, &files, &err) != MF_OK) {
+    if (mf_batch_discover(dir, out, NULL, NULL, 0, &files, &err) != MF_OK) {
         fprintf(stderr, "%s\n", err.msg);
         return 1;
     }

@@ -817,7 +817,7 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     const char *exo = mf_dataset_meta_string(ds, "exo");
     int exo_up = !exo || strcmp(exo, "down") != 0;
     const double *T = mf_dataset_column(ds, "temperature_C", err);
-    const double *q = T ? mf_dataset_column(ds, "heat_flow_mW", err) : NULL;
+    const double *q = T ? mf_dataset_response(ds, "heat_flow_mW", err) : NULL;
     if (!q)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);

@@ -1,6 +1,8 @@
 /* Incompressible hyperelastic fits (include/matfit/hyperelastic.h). */
 #include "matfit/hyperelastic.h"
+#include "matfit/import.h"
 
+#include <gsl/gsl_linalg.h>
 #include <math.h>
 
 #include "matfit/guard.h"
@@ -14,13 +16,14 @@
 void mf_hyper_options_default(mf_hyper_options *o)
 {
     o->terms = 0;
-    o->weight = MF_WEIGHT_RELATIVE;
+    o->weight = MF_WEIGHT_AUTO;
     o->maxeval = 200;
 }
 
 void mf_hyper_data_init(mf_hyper_data *d)
 {
     memset(d, 0, sizeof *d);
+    d->hysteresis = NAN;
     for (int m = 0; m < MF_NMODES; m++) {
         d->lo[m] = HUGE_VAL;
         d->hi[m] = -HUGE_VAL;
@@ -34,7 +37,61 @@ void mf_hyper_data_free(mf_hyper_data *d)
     free(d->mode);
     for (int m = 0; m < MF_NMODES; m++)
         free(d->first_file[m]);
+    mf_warnings_free(&d->notes);
     mf_hyper_data_init(d);
+}
+
+/* The work of the nominal stress over rows [a, b] of a branch, over the
+ * stretches at or above lo (trapezoids; a falling branch gives a negative
+ * work, its magnitude is returned). */
+static double branch_work(const double *l, const double *P, size_t a, size_t b, double lo)
+{
+    double w = 0;
+    for (size_t i = a; i < b; i++)
+        if (l[i] >= lo && l[i + 1] >= lo)
+            w += 0.5 * (P[i] + P[i + 1]) * (l[i + 1] - l[i]);
+    return fabs(w);
+}
+
+/* The rows of a recording fitted: its first loading, to the largest
+ * stretch before the stretch falls (a Mullins cycle or a load-unload
+ * test: the later branches are softer, and fitting them together gives a
+ * modulus of neither), said in d->notes with the hysteresis of the
+ * unloading that follows (1 - W_unload/W_load over the stretches both
+ * cover: the Mullins and viscoelastic loss).  Every row when the user
+ * chose what to read (--segment N: a branch; --segment all). */
+static size_t first_branch(mf_hyper_data *d, mf_dataset *ds, const double *l,
+                           const double *P, size_t n)
+{
+    const mf_source *src = mf_dataset_source(ds);
+    mf_trend_fall f;
+    if ((src && src->segment_chosen) || n < 3 || mf_trend_first_fall(l, n, &f) != 0 ||
+        f.at >= n)
+        return n;
+    size_t top = f.imax, end = n - 1;
+    /* the unloading: from the top to where the stretch rises again */
+    double tol = isfinite(f.tol) ? f.tol : 0, lo = l[top];
+    for (size_t i = top + 1; i < n; i++) {
+        if (l[i] > lo + tol) {
+            end = i - 1;
+            break;
+        }
+        lo = fmin(lo, l[i]);
+    }
+    double wl = branch_work(l, P, 0, top, lo), wu = branch_work(l, P, top, end, lo);
+    double loss = wl > 0 ? 1 - wu / wl : NAN;
+    if (isfinite(loss) && !(d->hysteresis >= loss))
+        d->hysteresis = loss;
+    mf_warn(&d->notes, MF_SEV_NOTE, "silicone",
+            "%s: the stretch falls from line %ld (stretch %.4g): the first loading "
+            "(lines %ld-%ld) is fitted, the %zu rows after it are not (a Mullins or "
+            "load-unload cycle: --segment N fits another branch, 'matfit info --segment "
+            "all' lists them); hysteresis: the unloading returns %.3g %% of the loading's "
+            "work over stretch %.4g-%.4g (a loss of %.3g %%)",
+            mf_dataset_path(ds), mf_dataset_row_line(ds, top), l[top],
+            mf_dataset_row_line(ds, 0), mf_dataset_row_line(ds, top), n - top - 1,
+            wl > 0 ? 100 * wu / wl : NAN, lo, l[top], 100 * loss);
+    return top + 1;
 }
 
 /* "FILE" or "FILE and N more" for mode m (every mode when m < 0), into buf. */
@@ -63,13 +120,13 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
     else if (ms && strcmp(ms, "planar") == 0)
         mode = MF_PLANAR;
     const double *l = mf_dataset_column(ds, "stretch", err);
-    const double *P = l ? mf_dataset_column(ds, "nominal_stress_MPa", err) : NULL;
+    const double *P = l ? mf_dataset_response(ds, "nominal_stress_MPa", err) : NULL;
     if (!P)
         return mf_error_at(err, mf_dataset_path(ds));
     if (!d->first_file[mode] && !(d->first_file[mode] = strdup(mf_dataset_path(ds))))
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
     d->files[mode]++;
-    size_t n = mf_dataset_rows(ds);
+    size_t n = first_branch(d, ds, l, P, mf_dataset_rows(ds));
     if (d->n + n > d->cap) {
         size_t cap = (d->n + n) * 2;
         double *a = realloc(d->stretch, cap * sizeof *a);
@@ -114,7 +171,7 @@ int mf_hyper_break(mf_dataset *ds, double *strength_Pa, double *stretch, int *fo
     if (!tb || strcmp(tb, "yes") != 0 || (ms && strcmp(ms, "uniaxial") != 0))
         return MF_OK;
     const double *l = mf_dataset_column(ds, "stretch", err);
-    const double *P = l ? mf_dataset_column(ds, "nominal_stress_MPa", err) : NULL;
+    const double *P = l ? mf_dataset_response(ds, "nominal_stress_MPa", err) : NULL;
     if (!P)
         return mf_error_at(err, mf_dataset_path(ds));
     size_t n = mf_dataset_rows(ds), im = 0;
@@ -800,6 +857,213 @@ static void fit_comparison(const mf_hyper_data *d, int model, int weight,
     mf_lsq_result_free(res);
 }
 
+/* -2 ln L of model m's residuals under a variance model, its sd profiled
+ * out: constant (absolute) or proportional to the stress (relative, whose
+ * Jacobian adds 2 sum ln|P|) — the two noise models compared on one scale
+ * (a Box-Cox-like choice of the variance function). */
+static double noise_model_n2ll(const mf_hyper_data *d, const mf_hyper_model *m, int rel)
+{
+    double mu[3], al[3], rss = 0, slog = 0;
+    for (int k = 0; k < m->N; k++) {
+        mu[k] = m->p[2 * k];
+        al[k] = m->p[2 * k + 1];
+    }
+    for (size_t i = 0; i < d->n; i++) {
+        double P = fabs(d->stress[i]) > 0 ? fabs(d->stress[i]) : 1e-300;
+        double e = mf_ogden_stress(d->mode[i], m->N, mu, al, d->stretch[i]) - d->stress[i];
+        rss += rel ? (e / P) * (e / P) : e * e;
+        slog += rel ? log(P) : 0;
+    }
+    double n = (double)d->n;
+    return n * log(fmax(rss, 1e-300) / n) + 2 * slog;
+}
+
+/* The weighting: as given, or (AUTO) the noise model of the data, by the
+ * likelihood of a two-term fit under each (one term for few points). */
+static int choose_weight(const mf_hyper_data *d, const mf_hyper_options *o,
+                         mf_hyper_result *r)
+{
+    if (o->weight != MF_WEIGHT_AUTO) {
+        r->weight = o->weight;
+        snprintf(r->weight_note, sizeof r->weight_note, "%s (as given)",
+                 o->weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute");
+        return MF_OK;
+    }
+    int N = d->n > 5 ? 2 : 1;
+    mf_hyper_options t = *o;
+    mf_hyper_model mr, ma;
+    t.weight = MF_WEIGHT_RELATIVE;
+    if (fit_ogden(d, &t, N, &mr) != MF_OK)
+        return MF_ENOMEM;
+    t.weight = MF_WEIGHT_ABSOLUTE;
+    if (fit_ogden(d, &t, N, &ma) != MF_OK)
+        return MF_ENOMEM;
+    double lr = noise_model_n2ll(d, &mr, 1), la = noise_model_n2ll(d, &ma, 0);
+    r->weight = lr <= la ? MF_WEIGHT_RELATIVE : MF_WEIGHT_ABSOLUTE;
+    snprintf(r->weight_note, sizeof r->weight_note,
+             "%s (estimated: the scatter is %s the stress, -2 ln L %.4g against %.4g for "
+             "%s weights; --weight states it)",
+             lr <= la ? "relative" : "absolute",
+             lr <= la ? "proportional to" : "independent of", fmin(lr, la), fmax(lr, la),
+             lr <= la ? "absolute" : "relative");
+    return MF_OK;
+}
+
+/* The data without point i (for the refit that tells an influential
+ * point's effect exactly). */
+static int hyper_without(const mf_hyper_data *d, size_t skip, mf_hyper_data *s)
+{
+    mf_hyper_data_init(s);
+    s->stretch = malloc(d->n * sizeof *s->stretch);
+    s->stress = malloc(d->n * sizeof *s->stress);
+    s->mode = malloc(d->n * sizeof *s->mode);
+    if (!s->stretch || !s->stress || !s->mode) {
+        mf_hyper_data_free(s);
+        return MF_ENOMEM;
+    }
+    for (size_t i = 0; i < d->n; i++) {
+        if (i == skip)
+            continue;
+        s->stretch[s->n] = d->stretch[i];
+        s->stress[s->n] = d->stress[i];
+        s->mode[s->n] = d->mode[i];
+        s->count[d->mode[i]]++;
+        s->lo[d->mode[i]] = fmin(s->lo[d->mode[i]], d->stretch[i]);
+        s->hi[d->mode[i]] = fmax(s->hi[d->mode[i]], d->stretch[i]);
+        s->n++;
+    }
+    s->cap = d->n;
+    return MF_OK;
+}
+
+/* The point that moves the chosen model's mu0 most (Belsley, Kuh & Welsch's
+ * DFBETA on the weighted joint problem: without point i the parameters
+ * move by -(J'J)^-1 J_i' r_i / (1 - h_ii)), then an exact refit without it
+ * when that linearised change exceeds mu0's 95 % interval: one point may
+ * not decide a fit unseen. */
+static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper_result *r)
+{
+    const mf_hyper_model *b = &r->ogden[r->best];
+    mf_hyper_influence *f = &r->influence;
+    *f = (mf_hyper_influence){0, NAN, NAN, 0, NAN, NAN, NAN, NAN, 0};
+    size_t np = b->np, n = d->n;
+    if (n <= np + 1)
+        return MF_OK;
+    double p[6];
+    for (int k = 0; k < b->N; k++) {
+        p[2 * k] = b->p[2 * k] * b->p[2 * k + 1]; /* c = mu * alpha */
+        p[2 * k + 1] = b->p[2 * k + 1];
+    }
+    struct joint jd = {d, b->N, r->weight};
+    double *J = malloc(n * np * sizeof *J), *res = malloc(n * sizeof *res);
+    gsl_matrix *A = gsl_matrix_alloc(np, np);
+    gsl_permutation *perm = gsl_permutation_alloc(np);
+    gsl_matrix *Ai = gsl_matrix_alloc(np, np);
+    int rc = J && res && A && perm && Ai ? MF_OK : MF_ENOMEM, sg;
+    if (rc == MF_OK && (joint_jac(p, J, &jd) != 0 || joint_resid(p, res, &jd) != 0))
+        rc = -1;
+    if (rc == MF_OK) {
+        for (size_t a = 0; a < np; a++)
+            for (size_t c = 0; c < np; c++) {
+                double v = 0;
+                for (size_t i = 0; i < n; i++)
+                    v += J[i * np + a] * J[i * np + c];
+                gsl_matrix_set(A, a, c, v);
+            }
+        if (gsl_linalg_LU_decomp(A, perm, &sg) != 0 || gsl_linalg_LU_invert(A, perm, Ai) != 0)
+            rc = -1;
+    }
+    double worst = -1;
+    for (size_t i = 0; rc == MF_OK && i < n; i++) {
+        double u[6], h = 0, dmu0 = 0;
+        for (size_t a = 0; a < np; a++) {
+            u[a] = 0;
+            for (size_t c = 0; c < np; c++)
+                u[a] += gsl_matrix_get(Ai, a, c) * J[i * np + c];
+            h += J[i * np + a] * u[a];
+        }
+        if (!(h < 1 - 1e-9))
+            continue;
+        for (int k = 0; k < b->N; k++)
+            dmu0 -= 0.5 * u[2 * k] * res[i] / (1 - h);
+        if (isfinite(dmu0) && fabs(dmu0) > worst) {
+            worst = fabs(dmu0);
+            *f = (mf_hyper_influence){i, d->stretch[i], d->stress[i], d->mode[i], h, dmu0,
+                                      NAN, NAN, 0};
+        }
+    }
+    free(J);
+    free(res);
+    gsl_matrix_free(A);
+    gsl_matrix_free(Ai);
+    gsl_permutation_free(perm);
+    if (rc != MF_OK)
+        return rc == MF_ENOMEM ? rc : MF_OK; /* a singular J'J: no influence to tell */
+    if (!(worst > 1.96 * b->se_mu0))
+        return MF_OK;
+    mf_hyper_data w;
+    mf_hyper_model m;
+    mf_hyper_options t = *o;
+    t.weight = r->weight;
+    if (hyper_without(d, f->index, &w) != MF_OK)
+        return MF_ENOMEM;
+    rc = fit_ogden(&w, &t, b->N, &m);
+    mf_hyper_data_free(&w);
+    if (rc != MF_OK)
+        return rc;
+    f->mu0_without = m.mu0;
+    f->se_mu0_without = m.se_mu0;
+    f->dominates = fabs(m.mu0 - b->mu0) > 1.96 * b->se_mu0;
+    if (f->dominates)
+        mf_warn(&r->warnings, MF_SEV_WARNING, "silicone",
+                "one point decides the fit: without the %s point at stretch %.4g (%.4g MPa, "
+                "leverage %.2f) mu0 = %.4g +/- %.2g MPa instead of %.4g +/- %.2g MPa, beyond "
+                "its 95 %% interval (a misread or digitised point, or the weighting: %s)",
+                mf_mode_name(f->mode), f->stretch, f->stress_Pa * 1e-6, f->leverage,
+                m.mu0 * 1e-6, m.se_mu0 * 1e-6, b->mu0 * 1e-6, b->se_mu0 * 1e-6,
+                r->weight_note);
+    return MF_OK;
+}
+
+/* The data's own small-strain shear modulus: the neo-Hookean stress
+ * P = mu (lambda - lambda^-k) (k = 2, 5, 3 uniaxial, equibiaxial, planar),
+ * whose slope at lambda = 1 is every model's 3 mu (or 6 mu, 4 mu), through
+ * the points below stretch 1.1 by least squares, with the 5 % the
+ * neo-Hookean form can miss over that range added to its error; the
+ * chosen model's mu0 is flagged when it disagrees beyond both errors. */
+static void initial_slope(const mf_hyper_data *d, mf_hyper_result *r)
+{
+    static const double kexp[MF_NMODES] = {2, 5, 3};
+    double sxx = 0, sxy = 0;
+    size_t m = 0;
+    for (size_t i = 0; i < d->n; i++)
+        if (d->stretch[i] > 1 && d->stretch[i] <= 1.1) {
+            double x = d->stretch[i] - pow(d->stretch[i], -kexp[d->mode[i]]);
+            sxx += x * x;
+            sxy += x * d->stress[i];
+            m++;
+        }
+    r->mu_initial = r->se_mu_initial = NAN;
+    if (m < 3 || !(sxx > 0))
+        return;
+    double mu = sxy / sxx, rss = 0;
+    for (size_t i = 0; i < d->n; i++)
+        if (d->stretch[i] > 1 && d->stretch[i] <= 1.1) {
+            double x = d->stretch[i] - pow(d->stretch[i], -kexp[d->mode[i]]);
+            rss += (d->stress[i] - mu * x) * (d->stress[i] - mu * x);
+        }
+    r->mu_initial = mu;
+    r->se_mu_initial = sqrt(rss / (double)(m - 1) / sxx + 0.05 * mu * 0.05 * mu);
+    const mf_hyper_model *b = &r->ogden[r->best];
+    double tol = 2 * hypot(r->se_mu_initial, isfinite(b->se_mu0) ? b->se_mu0 : 0);
+    if (fabs(b->mu0 - mu) > tol)
+        mf_warn(&r->warnings, MF_SEV_WARNING, "silicone",
+                "mu0 = %.4g MPa disagrees with the data's own initial slope, mu = %.4g +/- "
+                "%.2g MPa (neo-Hookean through the %zu points below stretch 1.1): the model "
+                "misses small strains (one point deciding the fit, the weighting, or a toe: "
+                "%s)", b->mu0 * 1e-6, mu * 1e-6, r->se_mu_initial * 1e-6, m, r->weight_note);
+}
+
 static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
                  mf_hyper_result *r, mf_error *err)
 {
@@ -809,7 +1073,8 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
         o = &defo;
     }
     memset(r, 0, sizeof *r); /* the caller clears a used one first */
-    r->weight = o->weight;
+    r->influence.index = 0;
+    r->mu_initial = r->se_mu_initial = NAN;
     char fb[1200];
     if (d->n < 4)
         return mf_fail(err, MF_EINPUT,
@@ -827,6 +1092,11 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
                            files_of(d, m, fb, sizeof fb), mf_mode_name(m), d->lo[m],
                            d->hi[m]);
     }
+    if (choose_weight(d, o, r) != MF_OK)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", files_of(d, -1, fb, sizeof fb));
+    mf_hyper_options ow = *o;
+    ow.weight = r->weight;
+    o = &ow;
     double best = HUGE_VAL;
     r->best = -1;
     for (int N = 1; N <= 3; N++) {
@@ -859,6 +1129,10 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
                  "the data do not constrain (check them with --validate)",
                  mf_mode_name(m));
     }
+    mf_warnings_append(&r->warnings, &d->notes);
+    if (influence(d, o, r) == MF_ENOMEM)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", files_of(d, -1, fb, sizeof fb));
+    initial_slope(d, r);
     lack_of_fit(d, r);
     return MF_OK;
 }

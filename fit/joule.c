@@ -479,7 +479,7 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
     int logged_P = !mf_dataset_has(ds, "current_A") && mf_dataset_has(ds, "power_W");
     const double *I = t ? mf_dataset_column(ds, logged_P ? "power_W" : "current_A", err)
                         : NULL;
-    const double *T = I ? mf_dataset_column(ds, "temperature_C", err) : NULL;
+    const double *T = I ? mf_dataset_response(ds, "temperature_C", err) : NULL;
     if (!T)
         return MF_EINPUT;
     if ((rc = mf_dataset_check_increasing(ds, "time_s", t, "rows in recording order",

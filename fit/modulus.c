@@ -208,7 +208,7 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
     }
     if (!machine && mf_dataset_has(ds, "strain") && mf_dataset_has(ds, "stress_MPa")) {
         const double *ce = mf_dataset_column(ds, "strain", err);
-        const double *cs = mf_dataset_column(ds, "stress_MPa", err);
+        const double *cs = mf_dataset_response(ds, "stress_MPa", err);
         for (size_t i = 0; i < n; i++) {
             e[i] = ce[i];
             s[i] = cs[i] * 1e6;
@@ -223,7 +223,7 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
             return rc;
         }
         const double *x = mf_dataset_column(ds, "extension_mm", err);
-        const double *F = mf_dataset_column(ds, "force_N", err);
+        const double *F = mf_dataset_response(ds, "force_N", err);
         if (!x || !F) {
             free(e);
             free(s);
@@ -286,6 +286,41 @@ static size_t extensometer_off(const double *e, const double *s, size_t n)
         i = j > i ? j : i + 1;
     }
     return n;
+}
+
+/* Where a recording's strain comes from (ASTM D638 sec. 5.2: the modulus
+ * needs an extensometer; a crosshead also measures the machine, grips and
+ * load train): sp->strain_source said, sp->crosshead_uncorrected set when
+ * the crosshead is all there is and no compliance is given.  A strain
+ * column is a crosshead's when the reader derived it from the extension
+ * or the metadata says so (strain_source = crosshead). */
+static void strain_source(mf_dataset *ds, mf_specimen *sp)
+{
+    int machine = mf_dataset_meta_string(ds, "machine_stiffness_N_per_mm") ||
+                  mf_dataset_meta_string(ds, "machine_compliance");
+    int crosshead = !(mf_dataset_has(ds, "strain") && mf_dataset_has(ds, "stress_MPa")) ||
+                    machine;
+    const mf_source *src = mf_dataset_source(ds);
+    for (size_t k = 0; src && k < src->ncols; k++)
+        if (strcmp(src->cols[k].contract, "strain") == 0 && !src->cols[k].header[0] &&
+            strstr(src->cols[k].how, "extension_mm"))
+            crosshead = 1;
+    const char *stated = mf_dataset_meta_string(ds, "strain_source");
+    if (stated && (strstr(stated, "crosshead") || strstr(stated, "position")))
+        crosshead = 1;
+    sp->crosshead_uncorrected = crosshead && !machine;
+    snprintf(sp->strain_source, sizeof sp->strain_source, "%s",
+             !crosshead ? "the file's strain column (an extensometer's, as taken)"
+             : machine  ? "the crosshead, corrected for the machine's compliance"
+                        : "the crosshead over the gauge length, no machine compliance "
+                          "given");
+    sp->gauge_length_mm = sp->area_mm2 = NAN;
+    double L, W, t;
+    if (mf_dataset_meta_number_or(ds, "gauge_length_mm", NAN, &L, NULL) == MF_OK)
+        sp->gauge_length_mm = L;
+    if (mf_dataset_meta_number_or(ds, "width_mm", NAN, &W, NULL) == MF_OK &&
+        mf_dataset_meta_number_or(ds, "thickness_mm", NAN, &t, NULL) == MF_OK)
+        sp->area_mm2 = W * t;
 }
 
 /* The loading branch of a tensile curve (e, s: n rows): the first loading,
@@ -557,6 +592,7 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     double *e, *s;
     if ((rc = mf_tensile_curve(ds, &e, &s, &n, err)))
         return rc;
+    strain_source(ds, sp);
     /* strength: the maximum stress of the whole recording (ISO 527-1 σm) */
     size_t imax = 0;
     for (size_t i = 0; i < n; i++)
@@ -1035,4 +1071,53 @@ int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
     int rc = modulus_fit_run(spec, n, room_C, tg_C, out, err);
     MF_GUARD_END;
     return rc;
+}
+
+int mf_machine_compliance_estimate(const mf_specimen *spec, size_t n, double *C,
+                                   double *se_C, double *E_Pa, double *T_C)
+{
+    /* the temperature with the most crosshead specimens */
+    double T = NAN;
+    size_t best = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t c = 0;
+        for (size_t j = 0; j < n; j++)
+            c += spec[j].crosshead_uncorrected && spec[j].temperature_C == spec[i].temperature_C;
+        if (spec[i].crosshead_uncorrected && c > best) {
+            best = c;
+            T = spec[i].temperature_C;
+        }
+    }
+    if (best < 3)
+        return MF_EINPUT;
+    double *x = malloc(best * sizeof *x), *y = malloc(best * sizeof *y);
+    size_t m = 0;
+    for (size_t i = 0; x && y && i < n; i++) {
+        const mf_specimen *p = &spec[i];
+        if (!p->crosshead_uncorrected || p->temperature_C != T || !(p->modulus_Pa > 0) ||
+            !(p->gauge_length_mm > 0) || !(p->area_mm2 > 0))
+            continue;
+        x[m] = p->gauge_length_mm / p->area_mm2;            /* 1/mm */
+        y[m] = x[m] / (p->modulus_Pa * 1e-6);                /* mm/N */
+        m++;
+    }
+    double slope = NAN, se_slope, icpt, r2;
+    int ok = x && y && m >= 3 && mf_linreg(x, y, m, &slope, &se_slope, &icpt, &r2) == 0 &&
+             slope > 0;
+    if (ok) {
+        /* the intercept's error: s·sqrt(1/m + xbar²/Sxx), from the slope's */
+        double xbar = 0, sxx = 0;
+        for (size_t i = 0; i < m; i++)
+            xbar += x[i] / (double)m;
+        for (size_t i = 0; i < m; i++)
+            sxx += (x[i] - xbar) * (x[i] - xbar);
+        double s_res = se_slope * sqrt(sxx);
+        *C = icpt;
+        *se_C = s_res * sqrt(1.0 / (double)m + xbar * xbar / sxx);
+        *E_Pa = 1e6 / slope;
+        *T_C = T;
+    }
+    free(x);
+    free(y);
+    return ok ? MF_OK : MF_EINPUT;
 }

@@ -131,7 +131,7 @@ static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                        "positive",
                        mf_dataset_path(ds));
     const double *T = mf_dataset_column(ds, "temperature_C", err);
-    const double *R = mf_dataset_column(ds, "resistance_ohm", err);
+    const double *R = mf_dataset_response(ds, "resistance_ohm", err);
     if (!T || !R)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);

@@ -340,7 +340,7 @@ static int tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **ou
         return mf_fail(err, MF_EINPUT, "%s: initial_height_mm must be positive",
                        mf_dataset_path(ds));
     const double *T = mf_dataset_column(ds, "temperature_C", err);
-    const double *dL = T ? mf_dataset_column(ds, "dimension_change_um", err) : NULL;
+    const double *dL = T ? mf_dataset_response(ds, "dimension_change_um", err) : NULL;
     if (!dL)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);

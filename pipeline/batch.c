@@ -3,6 +3,7 @@
  * (DSC's Tg into the modulus's E(T)), the parameter file written once. */
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
+#include "matfit/sha256.h"
 #include "matfit/calibrate.h"
 
 #include <assert.h>
@@ -49,6 +50,9 @@ struct walk {
     size_t cap, pcap;
     const mf_read_opts *ro;
     char out_real[4096], skip_real[4096]; /* "" when none */
+    char root_real[4096];                 /* the batch folder, resolved */
+    unsigned flags;                       /* MF_BATCH_FOLLOW_LINKS */
+    size_t ncap;                          /* of f->note */
     struct { dev_t dev; ino_t ino; } *seen; /* the folders on the path (loops) */
     size_t nseen, seencap;
     int nomem;
@@ -76,6 +80,29 @@ static void problem(struct walk *w, const char *fmt, const char *path, const cha
     w->f->problem[w->f->nproblems++] = m;
 }
 
+/* Appends a note (what discovery decided), formatted as problem's. */
+static void note(struct walk *w, const char *fmt, const char *a, const char *b)
+{
+    if (w->f->nnotes == w->ncap) {
+        size_t c = w->ncap ? 2 * w->ncap : 8;
+        char **p = realloc(w->f->note, c * sizeof *p);
+        if (!p) {
+            w->nomem = 1;
+            return;
+        }
+        w->f->note = p;
+        w->ncap = c;
+    }
+    size_t l = strlen(fmt) + strlen(a) + strlen(b) + 1;
+    char *m = malloc(l);
+    if (!m) {
+        w->nomem = 1;
+        return;
+    }
+    snprintf(m, l, fmt, a, b);
+    w->f->note[w->f->nnotes++] = m;
+}
+
 /* Non-zero when the resolved path lies inside the folder root ("" never). */
 static int inside(const char *path, const char *root)
 {
@@ -84,7 +111,7 @@ static int inside(const char *path, const char *root)
 }
 
 /* A candidate raw file, by path; what it is comes later (classify). */
-static void add_file(struct walk *w, const char *path)
+static void add_file(struct walk *w, const char *path, const struct stat *st)
 {
     if (w->f->n == w->cap) {
         size_t c = w->cap ? 2 * w->cap : 64;
@@ -102,7 +129,80 @@ static void add_file(struct walk *w, const char *path)
         w->nomem = 1;
         return;
     }
+    b->dev = (unsigned long long)st->st_dev;
+    b->ino = (unsigned long long)st->st_ino;
+    b->size = (unsigned long long)st->st_size;
+    struct stat ls;
+    b->link = lstat(path, &ls) == 0 && S_ISLNK(ls.st_mode);
     w->f->n++;
+}
+
+/* Orders candidates by what they are (size, device, inode), then path. */
+static int cmp_identity(const void *pa, const void *pb)
+{
+    const mf_batch_file *a = pa, *b = pb;
+    if (a->size != b->size)
+        return a->size < b->size ? -1 : 1;
+    if (a->dev != b->dev)
+        return a->dev < b->dev ? -1 : 1;
+    if (a->ino != b->ino)
+        return a->ino < b->ino ? -1 : 1;
+    if (a->link != b->link)
+        return a->link - b->link; /* the file's own name before a link's */
+    return strcmp(a->path, b->path);
+}
+
+/* Counts each raw file once: a second name of one file (a hard or
+ * symbolic link) and a second file of the same bytes are dropped, the
+ * first path kept (a file's own name before a link's, then in byte order)
+ * and the rest said.  Only files that
+ * share a size are hashed, so a batch of distinct files reads nothing
+ * here.  Pooling one recording twice would shrink every uncertainty. */
+static void dedup(struct walk *w)
+{
+    mf_batch_files *f = w->f;
+    if (f->n < 2)
+        return;
+    qsort(f->file, f->n, sizeof *f->file, cmp_identity);
+    char (*hex)[65] = calloc(f->n, sizeof *hex);
+    if (!hex) {
+        w->nomem = 1;
+        return;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < f->n; i++) {
+        mf_batch_file *b = &f->file[i];
+        long dup = -1;
+        /* earlier kept files of the same size: the same inode, or the
+         * same content */
+        for (size_t j = k; j-- > 0 && f->file[j].size == b->size && dup < 0;) {
+            if (f->file[j].dev == b->dev && f->file[j].ino == b->ino) {
+                dup = (long)j;
+                break;
+            }
+            mf_error e = {0};
+            if (!hex[j][0] && mf_sha256_file(f->file[j].path, hex[j], &e) != MF_OK)
+                continue; /* unreadable: the fit that reads it says so */
+            if (!hex[i][0] && mf_sha256_file(b->path, hex[i], &e) != MF_OK)
+                break;
+            if (strcmp(hex[i], hex[j]) == 0)
+                dup = (long)j;
+        }
+        if (dup < 0) {
+            memcpy(hex[k], hex[i], sizeof hex[k]);
+            f->file[k++] = *b;
+            continue;
+        }
+        const mf_batch_file *keep = &f->file[dup];
+        note(w, keep->ino == b->ino && keep->dev == b->dev
+                    ? "%s: counted once: it is %s through another name"
+                    : "%s: counted once: the same content (SHA-256) as %s",
+             b->path, keep->path);
+        free(b->path);
+        free(b->material);
+    }
+    f->n = k;
+    free(hex);
 }
 
 /* What each file is, from its metadata and header (the fit that takes it
@@ -201,7 +301,17 @@ static void walk_dir(struct walk *w, const char *dir)
             break;
         }
         snprintf(p, l, "%s/%s", dir, e->d_name);
-        struct stat st;
+        struct stat st, lst;
+        /* a link that leaves the batch folder: not the batch's, unless
+         * asked (a link to /dev/zero, to another lab's share) */
+        char lrp[4096];
+        if (!(w->flags & MF_BATCH_FOLLOW_LINKS) && lstat(p, &lst) == 0 &&
+            S_ISLNK(lst.st_mode) && realpath(p, lrp) && !inside(lrp, w->root_real)) {
+            problem(w, "skipped: %s: a symbolic link leaving the batch folder (to %s; "
+                       "--follow-links follows it)", p, lrp);
+            free(p);
+            continue;
+        }
         if (stat(p, &st) != 0) { /* follows symlinks */
             struct stat ls;
             if (lstat(p, &ls) == 0 && S_ISLNK(ls.st_mode))
@@ -245,7 +355,12 @@ static void walk_dir(struct walk *w, const char *dir)
                 w->nseen--;
             }
         } else if (S_ISREG(st.st_mode) && raw_candidate(e->d_name)) {
-            add_file(w, p);
+            add_file(w, p, &st);
+        } else if (!S_ISREG(st.st_mode) && e->d_name[0] != '.') {
+            problem(w, "skipped: %s: %s", p,
+                    S_ISFIFO(st.st_mode)  ? "a FIFO, not a regular file"
+                    : S_ISSOCK(st.st_mode) ? "a socket, not a regular file"
+                                           : "a device, not a regular file");
         }
         free(p);
     }
@@ -258,13 +373,16 @@ static int cmp_file(const void *a, const void *b)
 }
 
 int mf_batch_discover(const char *dir, const char *out, const char *skip_out,
-                      const mf_read_opts *ro, mf_batch_files **files, mf_error *err)
+                      const mf_read_opts *ro, unsigned flags, mf_batch_files **files,
+                      mf_error *err)
 {
     *files = NULL;
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
         return mf_fail(err, MF_EIO, "%s: not a folder", dir);
-    struct walk w = {.ro = ro};
+    struct walk w = {.ro = ro, .flags = flags};
+    if (!realpath(dir, w.root_real))
+        return mf_fail(err, MF_EIO, "%s: cannot resolve: %s", dir, strerror(errno));
     w.f = calloc(1, sizeof *w.f);
     if (!w.f)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", dir);
@@ -281,6 +399,8 @@ int mf_batch_discover(const char *dir, const char *out, const char *skip_out,
         w.nomem = 1;
     }
     free(w.seen);
+    if (!w.nomem)
+        dedup(&w);
     if (w.nomem || classify_all(&w) != 0) {
         mf_batch_files_free(w.f);
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", dir);
@@ -302,8 +422,11 @@ void mf_batch_files_free(mf_batch_files *f)
     }
     for (size_t i = 0; i < f->nproblems; i++)
         free(f->problem[i]);
+    for (size_t i = 0; i < f->nnotes; i++)
+        free(f->note[i]);
     free(f->file);
     free(f->problem);
+    free(f->note);
     free(f);
 }
 

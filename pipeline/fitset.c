@@ -159,6 +159,17 @@ static void judge(mf_fitset *s)
     if (s->judged || s->bad || !s->nread)
         return;
     s->judged = 1;
+    /* an assumption made at reading is said where the numbers are */
+    for (size_t i = 0; i < s->nread; i++) {
+        const mf_source *src = mf_dataset_source(s->ds[i]);
+        for (size_t k = 0; src && k < src->ncols; k++)
+            if (src->cols[k].assumed)
+                mf_warn(&s->plausibility, MF_SEV_NOTE, "",
+                        "%s: column '%s' states no unit: taken as %s, the unit of %s "
+                        "(--map %s='%s*F' converts another)",
+                        mf_dataset_path(s->ds[i]), src->cols[k].header, src->cols[k].assumed,
+                        src->cols[k].contract, src->cols[k].contract, src->cols[k].header);
+    }
     mf_params *P = mf_params_alloc("", "");
     mf_prov *prov = mf_prov_alloc();
     mf_error e = {0};

@@ -129,6 +129,31 @@ static void mwarnings(void *const *res, mf_dataset *const *ds, size_t n, void *o
     if (!r)
         return;
     mf_warnings_append(out, &r->warnings);
+    /* a strain from the crosshead measures the machine too: said once for
+     * the set, with the machine's compliance where a gauge-length series
+     * lets the data tell it */
+    size_t nc = 0, first = 0;
+    for (size_t i = r->n; i-- > 0;)
+        if (r->spec[i].crosshead_uncorrected) {
+            nc++;
+            first = i;
+        }
+    if (nc) {
+        double C, se, E, T;
+        char est[320] = "";
+        if (mf_machine_compliance_estimate(r->spec, r->n, &C, &se, &E, &T) == MF_OK)
+            snprintf(est, sizeof est,
+                     "; the specimens' gauge lengths at %.4g degC tell the machine's "
+                     "compliance: %.3g +/- %.2g mm/N (a stiffness of %.4g N/mm), with it E = "
+                     "%.4g MPa", T, C, se, C > 0 ? 1 / C : NAN, E * 1e-6);
+        mf_warn(out, MF_SEV_WARNING, "E",
+                "%zu of %zu specimens (the first %s) take their strain from the crosshead "
+                "and no machine compliance is given: E includes the deflection of the "
+                "machine, grips and load train and reads low (ASTM D638 measures the "
+                "modulus with an extensometer); --machine-stiffness N/mm, "
+                "--machine-compliance FILE or metadata machine_stiffness_N_per_mm corrects it%s",
+                nc, r->n, r->spec[first].file, est);
+    }
     for (size_t g = 0; g < r->ngroups; g++) {
         const mf_temp_group *G = &r->groups[g];
         if (G->outlier != MF_NO_OUTLIER)

@@ -141,9 +141,10 @@ static int oparams(mf_params *P, void *const *res, mf_dataset *const *ds,
     fn.range[1] = oc->data_hi;
     char meth[200];
     snprintf(meth, sizeof meth,
-             "incompressible Ogden N = %d (Ogden's convention), %s residuals, "
+             "incompressible Ogden N = %d (Ogden's convention), %s residuals (%.80s), "
              "variable projection with NNLS on mu*alpha",
-             b->N, oc->res.weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute");
+             b->N, oc->res.weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute",
+             oc->res.weight_note[0] ? oc->res.weight_note : "as given");
     int rc = mf_params_set_function(P, "silicone", "silicone hyperelastic model "
                                     "(uniaxial nominal stress)", "Pa", &fn, meth,
                                     prov, err);
@@ -205,9 +206,9 @@ static int oset(void *opts, const char *name, const char *value, mf_error *err)
         return MF_OK;
     }
     if (strcmp(name, "weight") == 0) {
-        if (mf_opt_word(name, value, "relative|absolute", &w, err) != MF_OK)
+        if (mf_opt_word(name, value, "relative|absolute|auto", &w, err) != MF_OK)
             return MF_EINVAL;
-        o->o.weight = w == 0 ? MF_WEIGHT_RELATIVE : MF_WEIGHT_ABSOLUTE;
+        o->o.weight = w == 0 ? MF_WEIGHT_RELATIVE : w == 1 ? MF_WEIGHT_ABSOLUTE : MF_WEIGHT_AUTO;
         return MF_OK;
     }
     if (strcmp(name, "validate") == 0) {

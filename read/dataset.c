@@ -17,6 +17,7 @@
 #include <assert.h>
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -412,6 +413,32 @@ int mf_dataset_has(const mf_dataset *ds, const char *canonical)
             find_col(ds, aliases[a].alternative))
             return 1;
     return 0;
+}
+
+const double *mf_dataset_response(mf_dataset *ds, const char *canonical, mf_error *err)
+{
+    const double *v = mf_dataset_column(ds, canonical, err);
+    if (!v || !ds->nrows)
+        return v;
+    double lo = v[0], hi = v[0];
+    for (size_t i = 0; i < ds->nrows; i++) {
+        if (v[i] != 0 && fabs(v[i]) < DBL_MIN) {
+            mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g is subnormal (below %g): not "
+                    "representable to double precision; expected the column in a unit "
+                    "that keeps it normal (--map %s=HEADER*F rescales it)", ds->path,
+                    ds->row_line[i], canonical, v[i], DBL_MIN, canonical);
+            return NULL;
+        }
+        lo = fmin(lo, v[i]);
+        hi = fmax(hi, v[i]);
+    }
+    if (hi - lo <= 1e-12 * fmax(fabs(lo), fabs(hi))) {
+        mf_fail(err, MF_EINPUT, "%s:%ld: %s is %g on every row; expected a response that "
+                "varies (a constant has no parameter to estimate)", ds->path,
+                ds->header_line, canonical, lo);
+        return NULL;
+    }
+    return v;
 }
 
 const double *mf_dataset_column(mf_dataset *ds, const char *canonical,

@@ -215,9 +215,12 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
                                                    : NULL;
     int thermal = strcmp(kind, "dsc") == 0 || strcmp(kind, "tma") == 0 ||
                   strcmp(kind, "tga") == 0;
-    /* a tensile recording's cycles: loading and unloading by its strain */
-    int tensile = strcmp(kind, "tensile") == 0;
-    const double *S = !tensile ? NULL
+    /* a tensile or uniaxial recording's cycles: loading and unloading by
+     * its strain (a uniaxial one's stretch) */
+    int tensile = strcmp(kind, "tensile") == 0, uniaxial = strcmp(kind, "uniaxial") == 0;
+    const double *S = uniaxial ? (mf_dataset_has(ds, "stretch")
+                                      ? mf_dataset_column(ds, "stretch", NULL) : NULL)
+                      : !tensile ? NULL
                       : mf_dataset_has(ds, "strain") ? mf_dataset_column(ds, "strain", NULL)
                       : mf_dataset_has(ds, "extension_mm")
                           ? mf_dataset_column(ds, "extension_mm", NULL) : NULL;
@@ -243,6 +246,7 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
     src->pub.segment_used = -1;
     long pick = -1;
     char note[320] = "";
+    src->pub.segment_chosen = want != NULL;
     if (want && strcmp(want, "all") == 0) {
         snprintf(note, sizeof note, "all rows (--segment all)");
     } else if (want) {

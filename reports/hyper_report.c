@@ -39,6 +39,8 @@ void mf_report_hyper(FILE *out, const mf_hyper_result *r,
     fprintf(out, "Incompressible hyperelastic fit, %s residuals; convention: "
                  "%s\n",
             r->weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute", convention);
+    if (r->weight_note[0])
+        fprintf(out, "Weights: %s\n", r->weight_note);
     mf_report_warnings(out, &r->warnings);
     const mf_hyper_model *b = &r->ogden[r->best];
     fprintf(out, "Chosen: Ogden N = %d\n", b->N);
@@ -128,6 +130,34 @@ json_t *mf_report_hyper_json(const mf_hyper_result *r, const mf_hyper_data *vali
         "stretch_min", mf_json_num(b->stable_lo), "stretch_max",
         mf_json_num(b->stable_hi), "mode_relative_rms", modes, "models", alts,
         "warnings", mf_report_warnings_json(&r->warnings));
+    json_object_set_new(doc, "weight_note", json_string(r->weight_note));
+    json_object_set_new(doc, "initial_slope_shear_modulus_Pa", mf_json_num(r->mu_initial));
+    json_object_set_new(doc, "initial_slope_shear_modulus_stderr",
+                        mf_json_num(r->se_mu_initial));
+    const mf_hyper_influence *inf = &r->influence;
+    if (isfinite(inf->dmu0_linear))
+        json_object_set_new(
+            doc, "most_influential_point",
+            json_pack("{s:o, s:o, s:s, s:o, s:o, s:o, s:o, s:b}", "stretch",
+                      mf_json_num(inf->stretch), "stress_Pa", mf_json_num(inf->stress_Pa), "mode",
+                      mf_mode_name(inf->mode), "leverage", mf_json_num(inf->leverage),
+                      "mu0_change_linear_Pa", mf_json_num(inf->dmu0_linear), "mu0_without_Pa",
+                      mf_json_num(inf->mu0_without), "mu0_without_stderr",
+                      mf_json_num(inf->se_mu0_without), "dominates", inf->dominates));
+    json_object_set_new(doc, "weight_note", json_string(r->weight_note));
+    json_object_set_new(doc, "initial_slope_shear_modulus_Pa", mf_json_num(r->mu_initial));
+    json_object_set_new(doc, "initial_slope_shear_modulus_stderr",
+                        mf_json_num(r->se_mu_initial));
+    const mf_hyper_influence *f = &r->influence;
+    if (isfinite(f->dmu0_linear))
+        json_object_set_new(
+            doc, "most_influential_point",
+            json_pack("{s:o, s:o, s:s, s:o, s:o, s:o, s:o, s:b}", "stretch",
+                      mf_json_num(f->stretch), "stress_Pa", mf_json_num(f->stress_Pa), "mode",
+                      mf_mode_name(f->mode), "leverage", mf_json_num(f->leverage),
+                      "mu0_change_linear_Pa", mf_json_num(f->dmu0_linear), "mu0_without_Pa",
+                      mf_json_num(f->mu0_without), "mu0_without_stderr",
+                      mf_json_num(f->se_mu0_without), "dominates", f->dominates));
     if (validate && validate->n) {
         double e[MF_NMODES];
         validation(b, validate, e);

@@ -59,7 +59,7 @@ static void test_reference_batch_truth(void **s)
     assert_non_null(mkdtemp(out));
     mf_batch_files *f = NULL;
     mf_error e = {0};
-    assert_int_equal(mf_batch_discover("datasets/cpla-ref", out, NULL, NULL, &f, &e), MF_OK);
+    assert_int_equal(mf_batch_discover("datasets/cpla-ref", out, NULL, NULL, 0, &f, &e), MF_OK);
     assert_int_equal(f->nproblems, 0);
     assert_int_equal(f->n, 59);
     const char *mats[4];

@@ -34,6 +34,10 @@ typedef struct mf_batch_file {
     char *path;     /* owned */
     char kind[16];  /* the file's test kind */
     char *material; /* owned; "" when the file names none */
+    unsigned long long dev, ino, size; /* what the path names (one file
+                                        * through two names is one) */
+    int link;       /* the path is a symbolic link (its target's name is
+                     * the one kept of the two) */
 } mf_batch_file;
 
 typedef struct mf_batch_files {
@@ -41,16 +45,31 @@ typedef struct mf_batch_files {
     mf_batch_file *file;  /* [n], sorted by path */
     size_t nproblems;
     char **problem;       /* [nproblems] a file or folder that could not be
-                           * read, each message naming it (owned) */
+                           * read or was left out (a FIFO, a link leaving
+                           * the folder), each message naming it (owned) */
+    size_t nnotes;
+    char **note;          /* [nnotes] what discovery decided that the user
+                           * should know: a file reached twice (a link, a
+                           * copy with the same content) counted once */
 } mf_batch_files;
+
+enum {
+    /* follow a symbolic link that leaves the batch folder (by default it
+     * is left out and said: a batch is what its folder holds) */
+    MF_BATCH_FOLLOW_LINKS = 1
+};
 
 /* Finds the raw files under dir (out, when inside dir, and skip_out, an
  * enclosing run's output folder, are not walked; either may be NULL).
- * *files is allocated (mf_batch_files_free) even when some files could not
- * be read (their messages in problem[]).  MF_OK, or MF_EIO/MF_ENOMEM with
- * err set and *files NULL. */
+ * Each file is counted once: two names of one file, or two files of the
+ * same content (SHA-256), are one raw file (the first path kept, the rest
+ * in note[]), so a recording is never pooled twice.  *files is allocated
+ * (mf_batch_files_free) even when some files could not be read (their
+ * messages in problem[]).  MF_OK, or MF_EIO/MF_ENOMEM with err set and
+ * *files NULL. */
 int mf_batch_discover(const char *dir, const char *out, const char *skip_out,
-                      const mf_read_opts *ro, mf_batch_files **files, mf_error *err);
+                      const mf_read_opts *ro, unsigned flags, mf_batch_files **files,
+                      mf_error *err);
 void mf_batch_files_free(mf_batch_files *f);
 
 /* The materials the files belong to (a file without 'material' belongs to

@@ -59,6 +59,11 @@ int mf_dataset_has(const mf_dataset *ds, const char *canonical);
  * contract allows), or NULL with a located message.  Owned by the dataset. */
 const double *mf_dataset_column(mf_dataset *ds, const char *canonical,
                                 mf_error *err);
+/* mf_dataset_column for a fit's response: NULL with err naming the file
+ * and the column when its values are all equal (to 12 digits: the fit has
+ * no parameter to estimate) or a nonzero value is subnormal (below
+ * DBL_MIN: not representable to double precision; --map rescales it). */
+const double *mf_dataset_response(mf_dataset *ds, const char *canonical, mf_error *err);
 
 /* Metadata, in file order. */
 size_t mf_dataset_nmeta(const mf_dataset *ds);

@@ -38,13 +38,23 @@ typedef struct mf_hyper_data {
      * (owned) and how many */
     char *first_file[MF_NMODES];
     size_t files[MF_NMODES];
+    /* what was read of each recording, said: a loading and unloading
+     * recording gives its first loading (the branch and its hysteresis
+     * noted here), unless a segment was chosen (--segment) */
+    mf_warnings notes;
+    double hysteresis;        /* the largest share of a loading's work the
+                               * unloading does not return (NAN: none) */
 } mf_hyper_data;
 
 /* An empty pooled data set; mf_hyper_data_free releases what
  * mf_hyper_data_add allocated (and leaves it empty). */
 void mf_hyper_data_init(mf_hyper_data *d);
 void mf_hyper_data_free(mf_hyper_data *d);
-/* Adds a `uniaxial`-kind file (its `mode` metadata). */
+/* Adds a `uniaxial`-kind file (its `mode` metadata): its first loading,
+ * up to the largest stretch before the stretch falls (a Mullins cycle, a
+ * load-unload test), the branch said in d->notes with the hysteresis of
+ * the unloading after it; every row where the user chose what to read
+ * (--segment N: a branch; --segment all). */
 int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err);
 
 /* The tensile strength of a uniaxial recording pulled to break (its
@@ -56,16 +66,21 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err);
 int mf_hyper_break(mf_dataset *ds, double *strength_Pa, double *stretch, int *found,
                    mf_error *err);
 
-enum mf_hyper_weight { MF_WEIGHT_RELATIVE = 0, MF_WEIGHT_ABSOLUTE };
+/* The residuals' weights follow the data's noise model: relative for a
+ * scatter proportional to the stress (a load cell's percentage of
+ * reading), absolute for a constant one (a digitised curve, a load cell's
+ * resolution); AUTO (the default) chooses by the likelihood of the two
+ * variance models on a two-term fit, and says so. */
+enum mf_hyper_weight { MF_WEIGHT_RELATIVE = 0, MF_WEIGHT_ABSOLUTE, MF_WEIGHT_AUTO };
 
 typedef struct mf_hyper_options {
     int terms;   /* 1, 2 or 3; 0: the best by AICc */
-    int weight;  /* enum mf_hyper_weight */
+    int weight;  /* enum mf_hyper_weight (default MF_WEIGHT_AUTO) */
     int maxeval; /* of each global search over α (DIRECT-L, then MLSL), per N
                     (default 200: Treloar and the randomised recoveries reach
                     the same optimum with 150) */
 } mf_hyper_options;
-/* Fills *o with the defaults (N by AICc, relative residuals). */
+/* Fills *o with the defaults (N by AICc, weights by the noise model). */
 void mf_hyper_options_default(mf_hyper_options *o);
 
 typedef struct mf_hyper_model {
@@ -83,11 +98,30 @@ typedef struct mf_hyper_model {
     char note[200];
 } mf_hyper_model;
 
+/* The one point that moves the chosen model's mu0 most (DFBETA, the
+ * linearised change without it, then an exact refit when that change
+ * exceeds the 95 % interval). */
+typedef struct mf_hyper_influence {
+    size_t index;             /* into the pooled data */
+    double stretch, stress_Pa;
+    int mode;
+    double leverage;          /* h_ii of the weighted fit */
+    double dmu0_linear;       /* Pa: mu0 without it minus mu0, linearised */
+    double mu0_without, se_mu0_without; /* the refit's (NAN: not refitted) */
+    int dominates;            /* the refit moves mu0 beyond its interval */
+} mf_hyper_influence;
+
 typedef struct mf_hyper_result {
     mf_hyper_model ogden[3];  /* N = 1, 2, 3 */
     mf_hyper_model cmp[3];    /* neo-Hookean, Mooney–Rivlin, Yeoh */
     int best;                 /* index into ogden[] */
-    int weight;
+    int weight;               /* the weighting used (never AUTO) */
+    char weight_note[200];    /* why: given, or the noise model estimated */
+    mf_hyper_influence influence;
+    double mu_initial, se_mu_initial; /* the data's own small-strain shear
+                                       * modulus (neo-Hookean through the
+                                       * points below stretch 1.1; NAN when
+                                       * fewer than 3) */
     int modes_present;
     mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_hyper_result;

@@ -108,6 +108,8 @@ typedef struct mf_source {
     size_t nsegments;
     const mf_segment *segments;
     int segment_used;      /* 0-based index of the one read, -1: all rows */
+    int segment_chosen;    /* the user chose it (--segment), not the kind's
+                            * default: a uniaxial fit then takes it whole */
     const char *note;      /* what the reader decided, e.g. the segment */
 } mf_source;
 

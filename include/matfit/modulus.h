@@ -59,6 +59,13 @@ typedef struct mf_specimen {
                                 * the first loading, the part before the
                                 * extensometer came off, the compliance
                                 * correction ("" when all of it, as given) */
+    char strain_source[128];   /* where the strain came from: the file's
+                                * strain column, or the crosshead (with or
+                                * without the machine's compliance) */
+    int crosshead_uncorrected; /* strain from the crosshead and no machine
+                                * compliance given: E is low by the
+                                * machine's share of the deflection */
+    double gauge_length_mm, area_mm2; /* NAN where the file has none */
 } mf_specimen;
 
 /* The loading curve of a tensile recording: strain and engineering stress
@@ -123,6 +130,17 @@ typedef struct mf_modulus_result {
 int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
                    double tg_C, mf_modulus_result **out, mf_error *err);
 void mf_modulus_result_free(mf_modulus_result *r);
+
+/* The machine's compliance from a gauge-length series (ASTM D638's
+ * compliance note; ISO 527-1 sec. 5.1.5): for specimens whose strain came
+ * from an uncorrected crosshead, at the one temperature with the most of
+ * them, the apparent compliance L/(A*E_app) = L/(A*E) + C is a line in
+ * L/A whose intercept is the machine's C (mm/N) and whose slope is 1/E.
+ * MF_OK with *C, *se_C (mm/N), *E_Pa, *T_C (the temperature used); MF_EINPUT
+ * when fewer than three such specimens or fewer than two gauge lengths
+ * (or cross-sections) allow it. */
+int mf_machine_compliance_estimate(const mf_specimen *spec, size_t n, double *C,
+                                   double *se_C, double *E_Pa, double *T_C);
 
 /* Grubbs' critical value for n values at two-sided α. */
 double mf_grubbs_critical(size_t n, double alpha);

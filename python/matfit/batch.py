@@ -46,14 +46,15 @@ class Batch(Document):
 
 def batch(folder, out=None, material=None, batch=None, filler_fraction=None, only=None,
           reports=False, json=False, diagnose=True, actuator=True, report=False, png=False,
-          threads=0, read=None, strict=False):
+          threads=0, read=None, strict=False, follow_links=False):
     """Fits every raw file under folder (each fit kind, DSC's Tg handed to
     the modulus, the parameter file written once), then, as asked, the
     diagnosis of the Joule recordings and the actuator model; out= the
     output folder (a temporary one when None: the parameter file is in
     .params either way); report=True writes OUT/report.html as well.
     filler_fraction=None takes each DSC file's filler_fraction metadata
-    (else 0, said); strict=True fails a fit that warns.
+    (else 0, said); strict=True fails a fit that warns; follow_links=True
+    follows a symbolic link that leaves the folder (by default left out).
     Per-fit failures are in .jobs (and .ok False); the call raises only
     when the batch cannot run at all."""
     folder = os.fspath(folder)
@@ -66,7 +67,8 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
     cfg = ReadConfig(**(read or {}))
     err = _lib.Error()
     files = ctypes.c_void_p()
-    _lib.check(lib.mf_batch_discover(_lib.b(folder), _lib.b(out), None, cfg.opts,
+    follow = 1 if follow_links else 0  # MF_BATCH_FOLLOW_LINKS
+    _lib.check(lib.mf_batch_discover(_lib.b(folder), _lib.b(out), None, cfg.opts, follow,
                                      ctypes.byref(files), ctypes.byref(err)), err, folder)
     o = lib.mf_batch_options_alloc()
     r = ctypes.c_void_p()

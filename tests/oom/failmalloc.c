@@ -7,7 +7,10 @@
  * allocation, a crash in the library, not in matfit.  Nor one of GSL's
  * gsl_odeiv2_control_alloc: GSL 2.7's gsl_odeiv2_control_standard_new
  * initialises the control it failed to allocate (under the handler
- * matfit turns off).  Both are told by the library the caller lies in, so
+ * matfit turns off).  Nor one under jansson 2.14's json_loads, which
+ * crashes on a failed allocation of its own (a five-line program that
+ * only parses an object with the shim preloaded dies at its 15th).  All
+ * are told by the library the caller lies in, so
  * the harness runs a matfit linked against them dynamically.  A failed
  * allocation sets errno to ENOMEM, as malloc does (glibc's pthread_create
  * asserts it). */
@@ -32,11 +35,13 @@ static void init(void) {
 static int exempt(void *caller) {
     Dl_info d;
     if (caller && dladdr(caller, &d) && d.dli_fname && strstr(d.dli_fname, "libnlopt")) return 1;
-    /* GSL's control allocates through a helper of its own: look up the stack */
-    void *b[8];
-    int m = backtrace(b, 8);
+    /* GSL's control allocates through a helper of its own, jansson's
+     * parser through its lexer: look up the stack */
+    void *b[16];
+    int m = backtrace(b, 16);
     for (int i = 1; i < m; i++)
-        if (dladdr(b[i], &d) && d.dli_sname && !strcmp(d.dli_sname, "gsl_odeiv2_control_alloc"))
+        if (dladdr(b[i], &d) && d.dli_sname &&
+            (!strcmp(d.dli_sname, "gsl_odeiv2_control_alloc") || !strcmp(d.dli_sname, "json_loads")))
             return 1;
     return 0;
 }
