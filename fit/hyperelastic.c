@@ -857,6 +857,29 @@ static void fit_comparison(const mf_hyper_data *d, int model, int weight,
     mf_lsq_result_free(res);
 }
 
+/* Ogden N = 1..3 (o->terms: that one), the best by AICc among those
+ * Drucker-stable over the data into *best (-1: none); MF_ENOMEM. */
+static int select_ogden(const mf_hyper_data *d, const mf_hyper_options *o,
+                        mf_hyper_model models[3], int *best)
+{
+    double aicc = HUGE_VAL;
+    *best = -1;
+    for (int N = 1; N <= 3; N++) {
+        if (o->terms && N != o->terms)
+            continue;
+        if ((size_t)(2 * N + 1) >= d->n)
+            continue;
+        if (fit_ogden(d, o, N, &models[N - 1]) != MF_OK)
+            return MF_ENOMEM;
+        const mf_hyper_model *m = &models[N - 1];
+        if (!m->unstable_in_data && m->aicc < aicc) {
+            aicc = m->aicc;
+            *best = N - 1;
+        }
+    }
+    return MF_OK;
+}
+
 /* -2 ln L of model m's residuals under a variance model, its sd profiled
  * out: constant (absolute) or proportional to the stress (relative, whose
  * Jacobian adds 2 sum ln|P|) — the two noise models compared on one scale
@@ -878,7 +901,67 @@ static double noise_model_n2ll(const mf_hyper_data *d, const mf_hyper_model *m, 
     return n * log(fmax(rss, 1e-300) / n) + 2 * slog;
 }
 
-/* The weighting: as given, or (AUTO) the noise model of the data, by the
+/* The exponent g of the noise's growth with the stress, sd ~ P^g, from the
+ * data alone (a dense recording): each point's departure from the chord
+ * of its neighbours (which a smooth curve at this sampling leaves near
+ * zero), their median absolute size in the lower and the upper half of the
+ * stresses against the halves' median stresses.  NAN where the stresses
+ * span less than a factor of three or the halves hold fewer than 20. */
+static double noise_growth(const mf_hyper_data *d)
+{
+    size_t n = d->n;
+    double *e = malloc(n * sizeof *e), *p = malloc(n * sizeof *p), g = NAN;
+    size_t m = 0;
+    for (size_t i = 1; e && p && i + 1 < n; i++) {
+        if (d->mode[i - 1] != d->mode[i] || d->mode[i + 1] != d->mode[i])
+            continue;
+        double l0 = d->stretch[i - 1], l1 = d->stretch[i], l2 = d->stretch[i + 1];
+        if (!(l0 < l1 && l1 < l2))
+            continue;
+        double w = (l1 - l0) / (l2 - l0);
+        /* the chord's residual has variance sd^2 (1 + w^2 + (1-w)^2) */
+        e[m] = fabs(d->stress[i] - ((1 - w) * d->stress[i - 1] + w * d->stress[i + 1])) /
+               sqrt(1 + w * w + (1 - w) * (1 - w));
+        p[m++] = fabs(d->stress[i]);
+    }
+    if (m >= 40) {
+        double *ps = malloc(m * sizeof *ps), *lo = malloc(m * sizeof *lo),
+               *hi = malloc(m * sizeof *hi), *plo = malloc(m * sizeof *plo),
+               *phi = malloc(m * sizeof *phi);
+        if (ps && lo && hi && plo && phi) {
+            memcpy(ps, p, m * sizeof *ps);
+            double med = mf_select(ps, m, m / 2);
+            size_t a = 0, b = 0;
+            for (size_t i = 0; i < m; i++) {
+                if (p[i] < med) {
+                    lo[a] = e[i];
+                    plo[a++] = p[i];
+                } else {
+                    hi[b] = e[i];
+                    phi[b++] = p[i];
+                }
+            }
+            if (a >= 20 && b >= 20) {
+                double slo = mf_select(lo, a, a / 2), shi = mf_select(hi, b, b / 2);
+                double mlo = mf_select(plo, a, a / 2), mhi = mf_select(phi, b, b / 2);
+                if (mhi > 3 * mlo && slo > 0 && shi > 0)
+                    g = log(shi / slo) / log(mhi / mlo);
+            }
+        }
+        free(ps);
+        free(lo);
+        free(hi);
+        free(plo);
+        free(phi);
+    }
+    free(e);
+    free(p);
+    return g;
+}
+
+/* The weighting: as given, or (AUTO) the noise model of the data — from
+ * the data alone where they are dense (noise_growth: relative when the
+ * scatter grows at least as the square root of the stress), else by the
  * likelihood of a two-term fit under each (one term for few points). */
 static int choose_weight(const mf_hyper_data *d, const mf_hyper_options *o,
                          mf_hyper_result *r)
@@ -887,6 +970,14 @@ static int choose_weight(const mf_hyper_data *d, const mf_hyper_options *o,
         r->weight = o->weight;
         snprintf(r->weight_note, sizeof r->weight_note, "%s (as given)",
                  o->weight == MF_WEIGHT_RELATIVE ? "relative" : "absolute");
+        return MF_OK;
+    }
+    double g = noise_growth(d);
+    if (isfinite(g)) {
+        r->weight = g >= 0.5 ? MF_WEIGHT_RELATIVE : MF_WEIGHT_ABSOLUTE;
+        snprintf(r->weight_note, sizeof r->weight_note,
+                 "%s (estimated: the point-to-point scatter grows as the stress to the "
+                 "power %.2f; --weight states it)", g >= 0.5 ? "relative" : "absolute", g);
         return MF_OK;
     }
     int N = d->n > 5 ? 2 : 1;
@@ -1001,16 +1092,23 @@ static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper
         return rc == MF_ENOMEM ? rc : MF_OK; /* a singular J'J: no influence to tell */
     if (!(worst > 1.96 * b->se_mu0))
         return MF_OK;
+    /* the refit chooses its model again: a point that decides the fit
+     * may have decided its number of terms too */
     mf_hyper_data w;
-    mf_hyper_model m;
+    mf_hyper_model ms[3];
+    memset(ms, 0, sizeof ms);
     mf_hyper_options t = *o;
     t.weight = r->weight;
+    int wb;
     if (hyper_without(d, f->index, &w) != MF_OK)
         return MF_ENOMEM;
-    rc = fit_ogden(&w, &t, b->N, &m);
+    rc = select_ogden(&w, &t, ms, &wb);
     mf_hyper_data_free(&w);
     if (rc != MF_OK)
         return rc;
+    if (wb < 0)
+        return MF_OK; /* no stable model without it: nothing to compare */
+    const mf_hyper_model m = ms[wb];
     f->mu0_without = m.mu0;
     f->se_mu0_without = m.se_mu0;
     f->dominates = fabs(m.mu0 - b->mu0) > 1.96 * b->se_mu0;
@@ -1097,22 +1195,8 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
     mf_hyper_options ow = *o;
     ow.weight = r->weight;
     o = &ow;
-    double best = HUGE_VAL;
-    r->best = -1;
-    for (int N = 1; N <= 3; N++) {
-        if (o->terms && N != o->terms)
-            continue;
-        if ((size_t)(2 * N + 1) >= d->n)
-            continue;
-        if (fit_ogden(d, o, N, &r->ogden[N - 1]) != MF_OK)
-            return mf_fail(err, MF_ENOMEM, "%s: out of memory",
-                           files_of(d, -1, fb, sizeof fb));
-        const mf_hyper_model *m = &r->ogden[N - 1];
-        if (!m->unstable_in_data && m->aicc < best) {
-            best = m->aicc;
-            r->best = N - 1;
-        }
-    }
+    if (select_ogden(d, o, r->ogden, &r->best) != MF_OK)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", files_of(d, -1, fb, sizeof fb));
     for (int k = 0; k < 3; k++)
         fit_comparison(d, k, o->weight, &r->cmp[k]);
     if (r->best < 0)

@@ -189,18 +189,29 @@ static const struct {
     {"concrete", MF_CLASS_OTHER},     {"other", MF_CLASS_OTHER},
 };
 
-/* The whole word w in s (case-insensitive): short words ("pe", "pp", "abs")
- * must stand alone or end a word ("CPLA", "HDPE"), long ones may sit
- * anywhere ("polymer" in "a polymer film"). */
+static int is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+
+/* w in s (case-insensitive): a long word anywhere ("polymer" in "a polymer
+ * film", "alumin" in "aluminium"); a short one ("pe", "pp", "abs") as a
+ * whole word, or ending an abbreviation in capitals ("CPLA", "HDPE"), never
+ * inside an ordinary word ("tape", "supply"). */
 static int has_word(const char *s, const char *w)
 {
     size_t n = strlen(w);
     for (const char *p = s; *p; p++) {
         if (strncasecmp(p, w, n) != 0)
             continue;
-        int after = p[n] == '\0' || !((p[n] >= 'a' && p[n] <= 'z') ||
-                                      (p[n] >= 'A' && p[n] <= 'Z'));
-        if (n >= 5 || after)
+        if (n >= 5)
+            return 1;
+        if (is_letter(p[n]))
+            continue;
+        const char *b = p; /* the word's start */
+        while (b > s && is_letter(b[-1]))
+            b--;
+        int caps = 1;
+        for (const char *q = b; q < p + n; q++)
+            caps &= !(*q >= 'a' && *q <= 'z');
+        if (b == p || caps)
             return 1;
     }
     return 0;

@@ -253,10 +253,29 @@ static void test_dragonskin(void **s)
     assert_int_equal(mf_hyper_fit(&d, NULL, &r, NULL), MF_OK);
     const mf_hyper_model *m = &r.ogden[r.best];
     /* sensible: a shear modulus of a Shore 30A silicone (0.1–0.4 MPa; the
-     * crosshead strain makes it low), within 10 % over the curve, stable
-     * over the data */
+     * crosshead strain makes it low), within 4 % of the largest stress over
+     * the curve in the metric of the weights the data's noise chose (a load
+     * cell's constant scatter: absolute; relative residuals would give the
+     * small stresses the weight), stable over the data */
     assert_true(m->mu0 > 0.1e6 && m->mu0 < 0.4e6);
-    assert_true(m->rel_rms < 0.10);
+    assert_int_equal(r.weight, MF_WEIGHT_ABSOLUTE);
+    assert_non_null(strstr(r.weight_note, "estimated"));
+    double ss = 0, top = 0, mu[3], al[3];
+    for (int k = 0; k < m->N; k++) {
+        mu[k] = m->p[2 * k];
+        al[k] = m->p[2 * k + 1];
+    }
+    for (size_t i = 0; i < d.n; i++) {
+        double e = mf_ogden_stress(d.mode[i], m->N, mu, al, d.stretch[i]) - d.stress[i];
+        ss += e * e;
+        top = fmax(top, d.stress[i]);
+    }
+    assert_true(sqrt(ss / (double)d.n) < 0.04 * top);
+    /* the toe of its crosshead strain is said: the initial slope disagrees */
+    int toe = 0;
+    for (size_t i = 0; i < r.warnings.n; i++)
+        toe |= strstr(r.warnings.w[i].message, "initial slope") != NULL;
+    assert_true(toe);
     assert_false(m->unstable_in_data);
     mf_hyper_result_clear(&r);
     mf_hyper_data_free(&d);
