@@ -1009,7 +1009,13 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
                                       : NAN;
     /* Xc = (ΔHm − ΔHcc)/(w·ΔH°) is a fraction; outside [0, 1] the sample
      * is not what ΔH° and w describe.  ΔH° defaults to PLA's 93 J/g. */
+    /* the sample's name, as the file gives it: its material, else its
+     * sample or title line */
     const char *mat = mf_dataset_meta_string(ds, "material");
+    if (!mat)
+        mat = mf_dataset_meta_string(ds, "sample");
+    if (!mat)
+        mat = mf_dataset_meta_string(ds, "title");
     int pla = mat && (strstr(mat, "PLA") || strstr(mat, "pla"));
     if (r->nevents && isfinite(r->xc) && (r->xc < 0 || r->xc > 1)) {
         r->xc_invalid = 1;
@@ -1020,8 +1026,9 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
              r->filler_fraction);
     }
     if (r->nevents && !opt->dh100_set && mat && !pla)
-        mf_warn(&r->warnings, MF_SEV_NOTE, "crystallinity", "dH100 defaulted to PLA's 93 J/g for material '%s': --dh100 sets the "
-                "sample's own", mat);
+        mf_warn(&r->warnings, MF_SEV_WARNING, "crystallinity",
+                "dH100 defaulted to PLA's 93 J/g for a sample named '%s', not a PLA: the "
+                "crystallinity assumes a PLA (--dh100 sets the sample's own)", mat);
     /* each event's enthalpy per gram against what any material (and
      * the sample's class) can give (matfit/plausible.h): 52,527 J/g is a
      * heat flow read in the wrong unit, not a melting */

@@ -208,7 +208,12 @@ int mf_tensile_curve(mf_dataset *ds, double **strain, double **stress_Pa,
     }
     if (!machine && mf_dataset_has(ds, "strain") && mf_dataset_has(ds, "stress_MPa")) {
         const double *ce = mf_dataset_column(ds, "strain", err);
-        const double *cs = mf_dataset_response(ds, "stress_MPa", err);
+        const double *cs = ce ? mf_dataset_response(ds, "stress_MPa", err) : NULL;
+        if (!cs) {
+            free(e);
+            free(s);
+            return MF_EINPUT;
+        }
         for (size_t i = 0; i < n; i++) {
             e[i] = ce[i];
             s[i] = cs[i] * 1e6;

@@ -179,7 +179,8 @@ PY
     has "$T/out" '"format": "MTS TestSuite (MPT export)"' "info json format"
     has "$T/out" '"conversion": "kN x 1000' "info json conversion"
     # a folder of exports, each with a sidecar for what it lacks: the batch
-    # runs unattended (links, not copies: the files are read in place)
+    # runs unattended (links, not copies: the files are read in place, so
+    # the links that leave the folder are followed as asked)
     mkdir "$T/exports"
     ln -s "$(cd "$RD" && pwd)/tensile/example.csv" "$T/exports/film17.csv"
     printf 'temperature_C = 23\n' > "$T/exports/film17.csv.meta"
@@ -188,7 +189,7 @@ PY
     ln -s "$(cd "$RD" && pwd)/resistance/mi6010rfm_rs_t5685_10r_rx_xg9330_100_tcr_3458a_sr1010_r2_jan2025.dsv" "$T/exports/tcr.dsv"
     printf 'kind = resistance\nmap resistance_ohm = val4\nmap temperature_C = dut_temp\nlength_mm = 1\nwidth_mm = 1\nthickness_mm = 1\n' > "$T/exports/tcr.dsv.meta"
     ln -s "$(cd "$RD" && pwd)/hyperelastic/Ecoflex 00-30.csv" "$T/exports/ecoflex.csv"
-    "$M" batch --params-only "$T/exports" -o "$T/exports-out" >"$T/out" 2>"$T/err"
+    "$M" batch --params-only --follow-links "$T/exports" -o "$T/exports-out" >"$T/out" 2>"$T/err"
     "$M" params "$T/exports-out/params.json" > "$T/exports-params" 2>&1
     for q in resistivity_alpha silicone; do
         has "$T/exports-params" "$q" "batch of exports: $q in params.json"
@@ -266,8 +267,8 @@ has "$T/err" "$T/flat.csv: " "the constant-stretch message names the file"
 awk -F, 'BEGIN{OFS=","} /^#/{print;next} !h{print;h=1;next} {$NF="1.0"; print}' \
     datasets/cpla-ref/tensile/tensile_25C_1.csv > "$T/stress_flat.csv"
 expect 1 "modulus on a stress that never rises" "$M" modulus "$T/stress_flat.csv"
-has "$T/err" "$T/stress_flat.csv: only 1 point up to" "no loading: the file named"
-has "$T/err" "the stress does not rise" "no loading: the cause said"
+has "$T/err" "$T/stress_flat.csv:" "no loading: the file named"
+has "$T/err" "stress_MPa is 1 on every row" "no loading: the cause said"
 expect 1 "modulus --params missing" "$M" modulus --params "$T/none.json" \
     datasets/cpla-ref/tensile/tensile_25C_1.csv
 has "$T/err" "$T/none.json: cannot open: No such file" "a missing --params named"
@@ -1008,6 +1009,52 @@ done
 has "$T/out" "TB,HYPER" "ansys hyperelastic card"
 expect 2 "export bad format" "$M" export --format nastran "$T/batch/params.json"
 if sh tests/ccx.sh "$M" "$T/batch/params.json" "$T/ccx" > "$T/ccx.out" 2>&1; then ok; else bad "CalculiX verification failed"; cat "$T/ccx.out" >&2; fi
+
+# Right or flagged (#26): a unit-less heat flow refused naming the unit,
+# its stated twin fitted; --strict writes nothing; params --set converts;
+# the batch counts a file once and leaves out a link leaving its folder
+if [ -d "$SHARED/real/dsc" ]; then
+    NANO="$SHARED/real/dsc/decanoic_acid_run4.txt"
+    expect 0 "info says the assumed unit" "$M" info --meta mass_mg=5 "$NANO"
+    has "$T/out" "no unit stated: taken as mW" "info names the assumed unit"
+    expect 1 "a unit-less uW heat flow refused" "$M" dsc --meta mass_mg=5 --write-params "$T/nano.json" "$NANO"
+    has "$T/err" "physically impossible" "the impossible enthalpy named"
+    has "$T/err" "heat_flow_mW='power\*0.001'" "the likely unit named with its --map"
+    [ ! -e "$T/nano.json" ] && ok || bad "a refused fit wrote its parameter file"
+    expect 0 "the stated unit fits" "$M" dsc --json --meta mass_mg=5 --map 'heat_flow_mW=power*0.001' "$NANO"
+    python3 -c "
+import json, sys
+d = json.load(open('$T/out'))
+peaks = [e for e in d['events'] if 30 < e['peak_C'] < 31.5]
+sys.exit(0 if peaks and all(e['enthalpy_J_per_g'] < 350 for e in d['events']) else 1)" && ok || bad "the melting peak near 30.7 degC with a possible enthalpy"
+    expect 1 "--strict on a warning" "$M" dsc --strict --meta mass_mg=5 --map 'heat_flow_mW=power*0.001' --write-params "$T/strict.json" "$NANO"
+    has "$T/err" "\-\-strict: " "--strict says why"
+    [ ! -e "$T/strict.json" ] && ok || bad "--strict wrote its parameter file"
+else
+    echo "SKIPPED: $SHARED/real is absent (CI always has it)" >&2
+fi
+expect 0 "--strict on a clean fit" "$M" tma --strict datasets/cpla-ref/tma.csv
+expect 0 "params --set in MPa" "$M" params "$T/batch/params.json" --set 'bond_strength=0.3 MPa' --source lap-shear -o "$T/bond.json"
+expect 0 "eval the converted strength" "$M" eval "$T/bond.json" bond_strength
+has "$T/out" "300000 Pa" "0.3 MPa kept as 300000 Pa"
+expect 1 "params --set another dimension" "$M" params "$T/batch/params.json" --set 'bond_strength=0.3 W/K' --source x -o "$T/bond2.json"
+has "$T/err" "not of stress" "the dimension named"
+expect 1 "params --set a negative strength" "$M" params "$T/batch/params.json" --set 'bond_strength=-5 Pa' --source x -o "$T/bond3.json"
+[ ! -e "$T/bond2.json" ] && [ ! -e "$T/bond3.json" ] && ok || bad "a refused --set wrote a file"
+mkdir -p "$T/once"
+cp datasets/cpla-ref/joule_50mA_1.csv datasets/cpla-ref/joule_50mA_2.csv "$T/once/"
+cp datasets/cpla-ref/joule_50mA_2.csv "$T/once/copy.csv"
+ln -s joule_50mA_1.csv "$T/once/alias.csv"
+ln -s "$(pwd)/datasets/cpla-ref/dsc.csv" "$T/once/outside.csv"
+expect 1 "a batch with a link leaving it" "$M" batch --params-only "$T/once" -o "$T/once_out"
+has "$T/err" "a symbolic link leaving the batch folder" "the outside link named"
+has "$T/err" "counted once" "the file reached twice said"
+python3 -c "
+import json, sys
+d = json.load(open('$T/once_out/params.json'))
+files = [f['path'] for f in d['quantities']['heat_capacity']['provenance']['files']]
+sys.exit(0 if len(files) == 2 else 1)" && ok || bad "the Joule fit pooled a file twice"
+expect 0 "--follow-links" "$M" batch --params-only --follow-links "$T/once" -o "$T/once_out2"
 
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -94,6 +94,35 @@ static void test_table(void **s)
     gsl_rng_free(rng);
 }
 
+/* docs/PLAUSIBILITY.md holds every row of the table as the code has it. */
+static void plaus_row(char *buf, size_t n, const mf_plausible_range *r)
+{
+    snprintf(buf, n, "| `%s` | %s | %g to %g | %g to %g | %g to %g | %g to %g | %g to %g |",
+             r->quantity, r->unit, r->possible[0], r->possible[1], r->plausible[1][0],
+             r->plausible[1][1], r->plausible[2][0], r->plausible[2][1], r->plausible[3][0],
+             r->plausible[3][1], r->plausible[4][0], r->plausible[4][1]);
+}
+
+static void test_docs_table(void **s)
+{
+    (void)s;
+    FILE *fp = fopen("docs/PLAUSIBILITY.md", "rb");
+    assert_non_null(fp);
+    char *doc = malloc(1 << 20);
+    size_t len = fread(doc, 1, (1 << 20) - 1, fp);
+    doc[len] = '\0';
+    fclose(fp);
+    for (size_t i = 0; i < mf_plausible_count(); i++) {
+        char row[1024];
+        plaus_row(row, sizeof row, mf_plausible_at(i));
+        if (!strstr(doc, row)) {
+            print_error("docs/PLAUSIBILITY.md lacks the row\n%s\n", row);
+            fail();
+        }
+    }
+    free(doc);
+}
+
 /* A DSC export whose heat flow column states no unit, written in uW: read
  * as the contract's mW its melting peaks are thousands of J/g, and the fit
  * refuses, naming the column and the unit that makes them plausible; with
@@ -643,7 +672,8 @@ static void test_strict(void **s)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_table),           cmocka_unit_test(test_dsc_unit),
+        cmocka_unit_test(test_table),           cmocka_unit_test(test_docs_table),
+        cmocka_unit_test(test_dsc_unit),
         cmocka_unit_test(test_constant_response), cmocka_unit_test(test_crosshead),
         cmocka_unit_test(test_set_units),       cmocka_unit_test(test_ogden_branch),
         cmocka_unit_test(test_ogden_weights),   cmocka_unit_test(test_batch_once),
