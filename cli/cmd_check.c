@@ -1,6 +1,8 @@
 /* matfit check NEW --against REFERENCE: gate a filament batch in CI. */
 #include "cli.h"
 
+#include "matfit/slurp.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,7 +198,16 @@ int cmd_check(int argc, char **argv)
                 "--tolerances FILE gives one (docs/tolerances.json documents the format)");
         return CLI_INPUT;
     }
-    tol = json_load_file(tpath, 0, &je);
+    char *tbuf = NULL;
+    size_t tlen = 0;
+    mf_error terr = {0};
+    if (mf_slurp_path(tpath, 0, &tbuf, &tlen, &terr) != MF_OK) {
+        mf_params_free(N);
+        mf_params_free(R);
+        return cli_fail(&terr);
+    }
+    tol = json_loadb(tbuf, tlen, 0, &je);
+    free(tbuf);
     if (!tol) {
         mf_params_free(N);
         mf_params_free(R);

@@ -2,10 +2,12 @@
  * docs/ACTUATOR.md).  Every dimension the paper does not give is an
  * assumption, listed by mf_actuator_assumptions(). */
 #include "matfit/actuator.h"
+#include "matfit/slurp.h"
 #include "matfit/constants.h"
 
 #include <jansson.h>
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -69,7 +71,15 @@ const char *mf_actuator_assumptions(void)
 int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
 {
     json_error_t je;
-    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
+    char *buf = NULL;
+    size_t len = 0;
+    /* a regular file of bounded size (a FIFO would block, /dev/zero never
+     * end), then one parse */
+    int rc = mf_slurp_path(path, 0, &buf, &len, err);
+    if (rc != MF_OK)
+        return rc;
+    json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES, &je);
+    free(buf);
     if (!root)
         return mf_fail(err, MF_EINPUT, "%s:%d:%d: not valid JSON: %s", path,
                        je.line, je.column, je.text);
@@ -94,7 +104,7 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
     };
     const char *key;
     json_t *v;
-    int rc = MF_OK;
+    rc = MF_OK;
     json_object_foreach(root, key, v)
     {
         if (strcmp(key, "hinge_pos_mm") == 0) {

@@ -783,15 +783,12 @@ int mf_params_parse(const char *name, const char *buf, size_t len,
 
 int mf_params_read(const char *path, mf_params **out, mf_error *err)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return mf_fail(err, MF_EIO, "%s: cannot open: %s", path, strerror(errno));
     /* the whole file, then one parse from memory (jansson's stream reader
-     * takes a getc per character) */
+     * takes a getc per character); a FIFO, a device or a runaway file is
+     * refused before it is read */
     char *buf = NULL;
     size_t len = 0;
-    int rc = mf_slurp(fp, path, 0, &buf, &len, err);
-    fclose(fp);
+    int rc = mf_slurp_path(path, 0, &buf, &len, err);
     if (rc == MF_OK)
         rc = mf_params_parse(path, buf, len, out, err);
     free(buf);

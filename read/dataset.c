@@ -21,7 +21,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdint.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1245,21 +1244,11 @@ int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
     if (!fp)
         return mf_fail(err, MF_EIO, "%s: cannot open: %s", path,
                        strerror(errno));
-    /* a large regular file is mapped (no copy: faster above a megabyte,
-     * slower below, where setting up the mapping costs more than copying);
-     * the rest is read whole, growing as it comes for a pipe */
+    /* read whole, not mapped: a mapped file that an instrument truncates
+     * while it is parsed kills the process with SIGBUS; a read one whose
+     * size changes is an error naming it (mf_slurp) */
     struct stat st;
     int regular = fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode);
-    if (regular && st.st_size > (1 << 20)) {
-        size_t sz = (size_t)st.st_size;
-        void *map = mmap(NULL, sz, PROT_READ, MAP_PRIVATE, fileno(fp), 0);
-        if (map != MAP_FAILED) {
-            fclose(fp);
-            int rc = read_buf(map, sz, path, flags, out, err);
-            munmap(map, sz);
-            return rc;
-        }
-    }
     size_t hint = regular && st.st_size > 0 ? (size_t)st.st_size : 0, len = 0;
     char *buf = NULL;
     int rc = mf_slurp(fp, path, hint, &buf, &len, err);

@@ -12,7 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 
 #include "matfit/slurp.h"
@@ -670,20 +669,9 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
         free(pre);
         rewind(fp);
     }
-    /* a large regular file is mapped, not copied (as mf_dataset_read does:
-     * faster above a megabyte) */
-    if (hint > (1u << 20)) {
-        void *map = mmap(NULL, hint, PROT_READ, MAP_PRIVATE, fileno(fp), 0);
-        if (map != MAP_FAILED) {
-            fclose(fp);
-            rc = open_buf(path, map, hint, opts, &sc, flags, out, err);
-            if (rc == MF_OK && (flags & MF_READ_SHA256))
-                hash_into(*out, map, hint);
-            munmap(map, hint);
-            sidecar_free(&sc);
-            return rc;
-        }
-    }
+    /* read whole, never mapped: a mapped file truncated while it is parsed
+     * (an instrument rewriting its export) is a SIGBUS; a read one that
+     * changes size is an error naming it (mf_slurp) */
     char *buf = NULL;
     size_t len = 0;
     rc = mf_slurp(fp, path, hint, &buf, &len, err);

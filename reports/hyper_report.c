@@ -61,6 +61,15 @@ void mf_report_hyper(FILE *out, const mf_hyper_result *r,
     fputc('\n', out);
     fprintf(out, "    Drucker-stable for stretch %.3g to %.3g%s%s\n", b->stable_lo,
             b->stable_hi, b->note[0] ? "; " : "", b->note);
+    const mf_hyper_influence *inf = &r->influence;
+    if (isfinite(inf->dmu0_linear))
+        fprintf(out, "    most influential point: %s stretch %.4g (leverage %.2f): without it "
+                     "mu0 would move by %.3g MPa (linearised)%s\n",
+                mf_mode_name(inf->mode), inf->stretch, inf->leverage, inf->dmu0_linear * 1e-6,
+                isfinite(inf->mu0_without) ? ", refitted" : "");
+    if (isfinite(r->mu_initial))
+        fprintf(out, "    the data's initial slope: mu = %.5g +/- %.2g MPa (neo-Hookean below "
+                     "stretch 1.1)\n", r->mu_initial * 1e-6, r->se_mu_initial * 1e-6);
     fprintf(out, "Ogden N = 1, 2, 3 and the classical models:\n");
     for (int k = 0; k < 3; k++)
         if (r->ogden[k].ok)

@@ -255,7 +255,7 @@ static void test_dsc_warnings(void **s)
         for (size_t i = 0; i < r->nevents; i++)
             assert_true(r->events[i].se_enthalpy > 0);
         if (k % 3 == 1)
-            assert_non_null(strstr(mf_warnings_str(&r->warnings), "material 'PETG'"));
+            assert_non_null(strstr(mf_warnings_str(&r->warnings), "named 'PETG', not a PLA"));
         else
             assert_string_equal(mf_warnings_str(&r->warnings), "");
         assert_false(r->xc_invalid);

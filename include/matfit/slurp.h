@@ -14,4 +14,21 @@
 int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *len,
              mf_error *err);
 
+/* The largest JSON input (a parameter file, a geometry, a tolerance file)
+ * read unless the caller says otherwise (MATFIT_MAX_BYTES in the
+ * environment raises it). */
+#define MF_JSON_MAX_BYTES ((size_t)64 << 20)
+
+/* A whole regular file: refused before it is opened when it is a folder, a
+ * FIFO, a socket or a device (a FIFO would block, /dev/zero never end), or
+ * larger than max_bytes (0: MF_JSON_MAX_BYTES; the message says how to
+ * raise it); a file whose size changes while it is read (an instrument
+ * rewriting it) is an error naming it, never a partial read.  *buf (the
+ * caller frees it) holds *len bytes and a NUL after them. */
+int mf_slurp_path(const char *path, size_t max_bytes, char **buf, size_t *len, mf_error *err);
+
+/* max_bytes as given, else MATFIT_MAX_BYTES from the environment, else
+ * dflt. */
+size_t mf_slurp_limit(size_t max_bytes, size_t dflt);
+
 #endif
