@@ -43,7 +43,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-unit check-cli check-asan check-fuzz check-oom bench fuzz check-examples \
+.PHONY: all deps demo check check-unit check-cli check-fullfs check-asan check-fuzz check-oom bench fuzz check-examples \
         install clean datasets check-browser python check-python check-coverage
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
@@ -129,7 +129,7 @@ demo: deps
 # The builds run on both cores; the suites one after another.
 check:
 	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
-	$(MAKE) check-unit check-cli check-examples check-python check-coverage
+	$(MAKE) check-unit check-cli check-fullfs check-examples check-python check-coverage
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
@@ -171,6 +171,11 @@ check-unit: $(TESTS)
 
 check-cli: $(BUILD)/matfit $(BUILD)/gen_reference
 	@sh tests/cli.sh $(BUILD)/matfit
+
+# A disk that fills up and a file-size limit, for real: a small tmpfs in a
+# private mount namespace (tests/fullfs.sh).
+check-fullfs: $(BUILD)/matfit
+	@sh tests/fullfs.sh $(BUILD)/matfit
 
 # The unit and CLI suites again, built with AddressSanitizer and UBSan; a
 # sanitizer report exits 99 (not matfit's 1 for bad input) and the CLI

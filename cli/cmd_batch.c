@@ -156,8 +156,8 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
                                             : "fits, parameter file, diagnosis, actuator model");
     mf_batch_result *r = NULL;
     mf_error err = {0};
-    if (mf_batch_run(files, &o, &r, &err) == MF_ENOMEM && !r)
-        return cli_fail(&err);
+    if (mf_batch_run(files, &o, &r, &err) != MF_OK && !r)
+        return cli_fail(&err); /* it could not start: out of memory, the folder */
     int bad = say_jobs(r);
     /* whether the tests agree: said, not a failure (check --consistency
      * gates it) */
@@ -167,18 +167,20 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
         cli_msg("note: %zu pair%s of the batch's tests disagree (matfit check --consistency "
                 "%s says which)", nbad, nbad == 1 ? "" : "s", r->params_path);
     json_decref(cons);
-    if (!bo->no_report) {
+    int report = !bo->no_report;
+    if (report) {
         progress(++step, total, "figures and report");
         if (mf_batch_html(out, r, files->n, bo->png, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
+            report = 0; /* no page to open */
         }
     }
     printf("matfit batch: %zu raw files from %s; parameter file %s%s%s\n", files->n, dir,
-           r->params_path[0] ? r->params_path : "(none)", bo->no_report ? "" : "; report ",
-           bo->no_report ? "" : out);
+           r->params_path[0] ? r->params_path : "(none)", report ? "; report " : "",
+           report ? out : "");
     mf_batch_result_free(r);
-    if (!bo->no_report)
+    if (report)
         printf("matfit batch: open %s/report.html\n", out);
     return bad ? CLI_INPUT : CLI_OK;
 }

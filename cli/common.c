@@ -1,6 +1,8 @@
 /* Shared front-end helpers: output files, messages, common options. */
 #include "cli.h"
 
+#include <errno.h>
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -98,10 +100,17 @@ int cli_json(FILE *fp, json_t *doc)
         cli_msg("internal error: the JSON document could not be built");
         return CLI_INPUT;
     }
+    errno = 0;
     int rc = json_dumpf(doc, fp, MF_JSON_FLAGS);
     fputc('\n', fp);
     json_decref(doc);
-    return rc == 0 ? CLI_OK : CLI_INPUT;
+    if (rc != 0 || ferror(fp)) {
+        /* a full disk, a closed pipe: said, never a silent exit 1 */
+        cli_msg("%s: cannot write: %s", fp == stdout ? "standard output" : "the JSON output",
+                strerror(errno ? errno : EIO));
+        return CLI_INPUT;
+    }
+    return CLI_OK;
 }
 
 int cli_json_file(const char *path, json_t *doc)

@@ -118,36 +118,67 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     int bad = set->bad, skipped = set->skipped;
     mf_dataset *const *ds = set->ds;
     n = set->nread;
+    /* Every output of the run (-o, --json-out, the parameter file) is
+     * written to its temporary file first and committed together only when
+     * all were written: a full disk, a file-size limit or a failed fit
+     * leaves the previous files as they were, never a mix of two runs. */
     struct cli_out out;
+    mf_atomic staged[3];
+    memset(staged, 0, sizeof staged);
+    mf_error werr = {0};
+    int lk = -1;
+    mf_params *P = NULL;
     if (!bad && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
         if (c.json)
-            cli_json(out.fp, mf_fitset_json(set));
+            bad |= cli_json(out.fp, mf_fitset_json(set)) != CLI_OK;
         else
             mf_fitset_report(set, out.fp);
-        /* --json-out: the JSON document as well as the text */
-        if (fo.json_out && cli_json_file(fo.json_out, mf_fitset_json(set)) != CLI_OK)
-            bad = 1;
-        /* The parameter file is written only when every fit is valid and
-         * every other output of the run was written: all or nothing. */
+        if (out.to_file) {
+            staged[0] = out.a; /* committed with the others below */
+            out.to_file = 0;
+        }
+        if (!bad && fo.json_out) {
+            if (mf_atomic_open(&staged[1], fo.json_out, &werr) != MF_OK)
+                bad = cli_fail(&werr) != CLI_OK;
+            else if (cli_json(staged[1].fp, mf_fitset_json(set)) != CLI_OK)
+                bad = 1;
+        }
+        /* The parameter file: read, updated and staged under its lock,
+         * written only when every fit is valid. */
         if (fo.write_params && !bad) {
-            mf_params *P = NULL;
             const char *mat = fo.material ? fo.material
                                           : mf_dataset_meta_string(ds[0], "material");
             const char *bat = fo.batch ? fo.batch
                                        : mf_dataset_meta_string(ds[0], "batch");
-            mf_error err = {0};
-            /* read, update and replace the file under its lock */
-            int lk = cli_params_lock(fo.write_params);
+            lk = cli_params_lock(fo.write_params);
             int prc = cli_params_load(fo.write_params, mat, bat, &P);
-            if (prc == CLI_OK && (mf_fitset_to_params(set, P, &err) != MF_OK ||
-                                  mf_params_write(P, fo.write_params, &err) != MF_OK))
-                prc = cli_fail(&err);
-            cli_params_unlock(lk);
+            char *text = NULL;
+            if (prc == CLI_OK && mf_fitset_to_params(set, P, &werr) != MF_OK)
+                prc = cli_fail(&werr);
+            if (prc == CLI_OK && !(text = mf_params_dumps(P))) {
+                cli_msg("%s: out of memory", fo.write_params);
+                prc = CLI_INPUT;
+            }
+            if (prc == CLI_OK && mf_atomic_open(&staged[2], fo.write_params, &werr) != MF_OK)
+                prc = cli_fail(&werr);
+            if (prc == CLI_OK && fputs(text, staged[2].fp) < 0)
+                prc = CLI_INPUT; /* the commit below says why */
+            free(text);
             if (prc != CLI_OK)
                 bad = 1;
-            mf_params_free(P);
         }
-        rc = cli_out_close(&out, !bad);
+        if (bad) {
+            for (int k = 0; k < 3; k++)
+                if (staged[k].fp)
+                    mf_atomic_abort(&staged[k]);
+            rc = CLI_INPUT;
+        } else if (mf_atomic_commit_all(staged, 3, &werr) != MF_OK) {
+            rc = cli_fail(&werr);
+        } else {
+            rc = cli_out_close(&out, 1); /* standard output's flush */
+        }
+        cli_params_unlock(lk);
+        mf_params_free(P);
     } else if (bad) {
         rc = CLI_INPUT;
     }

@@ -3,6 +3,7 @@
 
 #include <gsl/gsl_errno.h>
 #include <malloc.h>
+#include <signal.h>
 #include <string.h>
 
 #include "matfit/version.h"
@@ -98,6 +99,9 @@ int main(int argc, char **argv)
      * not trimmed back between them: a short-lived process's choice. */
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    /* a file-size limit (ulimit -f) is a write error with its message and
+     * the temporary files removed, not a kill that leaves them */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return CLI_USAGE;

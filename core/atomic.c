@@ -11,14 +11,31 @@
 int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err)
 {
     memset(a, 0, sizeof *a);
+    const char *orig = path;
+    /* a symbolic link is written through: the temporary file beside its
+     * target and renamed over the target, so the link stays a link (a
+     * rename over the link itself would replace it with a regular file
+     * and leave the target as it was) */
+    struct stat ls;
+    char *target = NULL;
+    if (lstat(path, &ls) == 0 && S_ISLNK(ls.st_mode)) {
+        target = realpath(path, NULL);
+        if (!target)
+            return mf_fail(err, MF_EIO, "%s: a symbolic link to nothing (%s); expected a "
+                           "link to a file, or a plain path", path, strerror(errno));
+        path = target;
+    }
     size_t n = strlen(path);
     a->path = strdup(path);
+    free(target);
+    /* messages name the file as the caller gave it, which outlives a */
+    path = orig;
     a->tmp = malloc(n + 16);
     if (!a->path || !a->tmp) {
         mf_atomic_abort(a);
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
-    snprintf(a->tmp, n + 16, "%s.tmp.XXXXXX", path);
+    snprintf(a->tmp, n + 16, "%s.tmp.XXXXXX", a->path);
     int fd = mkstemp(a->tmp);
     if (fd < 0) {
         int e = errno;
@@ -87,4 +104,31 @@ void mf_atomic_abort(mf_atomic *a)
     free(a->tmp);
     free(a->path);
     memset(a, 0, sizeof *a);
+}
+
+int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err)
+{
+    size_t bad = n;
+    int e = 0;
+    for (size_t i = 0; i < n && bad == n; i++) {
+        if (!a[i].fp)
+            continue;
+        errno = 0;
+        if (fflush(a[i].fp) != 0 || ferror(a[i].fp) || fsync(fileno(a[i].fp)) != 0) {
+            bad = i;
+            e = errno ? errno : EIO;
+        }
+    }
+    if (bad < n) {
+        int rc = mf_fail(err, MF_EIO, "%s: cannot write: %s", a[bad].path, strerror(e));
+        for (size_t i = 0; i < n; i++)
+            if (a[i].fp)
+                mf_atomic_abort(&a[i]);
+        return rc;
+    }
+    int rc = MF_OK;
+    for (size_t i = 0; i < n; i++)
+        if (a[i].fp && mf_atomic_commit(&a[i], rc == MF_OK ? err : NULL) != MF_OK)
+            rc = MF_EIO;
+    return rc;
 }

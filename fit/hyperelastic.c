@@ -2,7 +2,7 @@
 #include "matfit/hyperelastic.h"
 #include "matfit/import.h"
 
-#include <gsl/gsl_linalg.h>
+#include <assert.h>
 #include <math.h>
 
 #include "matfit/guard.h"
@@ -1027,6 +1027,51 @@ static int hyper_without(const mf_hyper_data *d, size_t skip, mf_hyper_data *s)
     return MF_OK;
 }
 
+/* out = a^-1 for an m x m matrix (m <= 6; Gauss-Jordan with partial
+ * pivoting, no allocation: it runs inside a fit that may be short of
+ * memory); -1 when singular to working precision.  a is overwritten. */
+static int invert_small(double *a, double *out, size_t m)
+{
+    assert(m <= 6);
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++)
+            out[i * m + j] = i == j;
+    double scale = 0;
+    for (size_t i = 0; i < m * m; i++)
+        scale = fmax(scale, fabs(a[i]));
+    for (size_t c = 0; c < m; c++) {
+        size_t piv = c;
+        for (size_t r = c + 1; r < m; r++)
+            if (fabs(a[r * m + c]) > fabs(a[piv * m + c]))
+                piv = r;
+        if (!(fabs(a[piv * m + c]) > 1e-14 * scale))
+            return -1;
+        for (size_t j = 0; j < m; j++) {
+            double t = a[c * m + j];
+            a[c * m + j] = a[piv * m + j];
+            a[piv * m + j] = t;
+            t = out[c * m + j];
+            out[c * m + j] = out[piv * m + j];
+            out[piv * m + j] = t;
+        }
+        double d = a[c * m + c];
+        for (size_t j = 0; j < m; j++) {
+            a[c * m + j] /= d;
+            out[c * m + j] /= d;
+        }
+        for (size_t r = 0; r < m; r++) {
+            if (r == c)
+                continue;
+            double f = a[r * m + c];
+            for (size_t j = 0; j < m; j++) {
+                a[r * m + j] -= f * a[c * m + j];
+                out[r * m + j] -= f * out[c * m + j];
+            }
+        }
+    }
+    return 0;
+}
+
 /* The point that moves the chosen model's mu0 most (Belsley, Kuh & Welsch's
  * DFBETA on the weighted joint problem: without point i the parameters
  * move by -(J'J)^-1 J_i' r_i / (1 - h_ii)), then an exact refit without it
@@ -1047,10 +1092,8 @@ static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper
     }
     struct joint jd = {d, b->N, r->weight};
     double *J = malloc(n * np * sizeof *J), *res = malloc(n * sizeof *res);
-    gsl_matrix *A = gsl_matrix_alloc(np, np);
-    gsl_permutation *perm = gsl_permutation_alloc(np);
-    gsl_matrix *Ai = gsl_matrix_alloc(np, np);
-    int rc = J && res && A && perm && Ai ? MF_OK : MF_ENOMEM, sg;
+    double A[36], Ai[36];
+    int rc = J && res ? MF_OK : MF_ENOMEM;
     if (rc == MF_OK && (joint_jac(p, J, &jd) != 0 || joint_resid(p, res, &jd) != 0))
         rc = -1;
     if (rc == MF_OK) {
@@ -1059,9 +1102,9 @@ static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper
                 double v = 0;
                 for (size_t i = 0; i < n; i++)
                     v += J[i * np + a] * J[i * np + c];
-                gsl_matrix_set(A, a, c, v);
+                A[a * np + c] = v;
             }
-        if (gsl_linalg_LU_decomp(A, perm, &sg) != 0 || gsl_linalg_LU_invert(A, perm, Ai) != 0)
+        if (invert_small(A, Ai, np) != 0)
             rc = -1;
     }
     double worst = -1;
@@ -1070,7 +1113,7 @@ static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper
         for (size_t a = 0; a < np; a++) {
             u[a] = 0;
             for (size_t c = 0; c < np; c++)
-                u[a] += gsl_matrix_get(Ai, a, c) * J[i * np + c];
+                u[a] += Ai[a * np + c] * J[i * np + c];
             h += J[i * np + a] * u[a];
         }
         if (!(h < 1 - 1e-9))
@@ -1085,9 +1128,6 @@ static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper
     }
     free(J);
     free(res);
-    gsl_matrix_free(A);
-    gsl_matrix_free(Ai);
-    gsl_permutation_free(perm);
     if (rc != MF_OK)
         return rc == MF_ENOMEM ? rc : MF_OK; /* a singular J'J: no influence to tell */
     if (!(worst > 1.96 * b->se_mu0))

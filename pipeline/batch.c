@@ -14,6 +14,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -878,9 +880,17 @@ static void run_params(struct run *u)
             snprintf(r->params_path, sizeof r->params_path, "%s", final);
         }
     } else {
-        unlink(final);
-        snprintf(r->msg, sizeof r->msg,
-                 "batch: no quantity could be fitted: no parameter file written");
+        /* the last good parameter file survives any run that cannot write
+         * a new one; the reason is the first failure, not a guess */
+        const char *why = NULL;
+        for (size_t i = 0; i < r->njobs && !why; i++)
+            if (r->job[i].set && r->job[i].status == MF_EIO && r->job[i].msg[0])
+                why = r->job[i].msg;
+        struct stat st;
+        int kept = stat(final, &st) == 0;
+        snprintf(r->msg, sizeof r->msg, "batch: no parameter file written: %.800s%s%.200s",
+                 why ? why : "no quantity could be fitted",
+                 kept ? "; the previous one is kept: " : "", kept ? final : "");
         r->bad = 1;
         mf_params_free(P);
     }
@@ -1033,6 +1043,8 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
 {
     *out = NULL;
     mf_batch_result *r = calloc(1, sizeof *r);
+    if (r)
+        r->lock_fd = -1;
     size_t nk = 0;
     while (mf_fitkinds[nk])
         nk++;
@@ -1045,6 +1057,24 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
         return mf_fail(err, MF_ENOMEM, "batch: out of memory");
     }
     r->njobs = nk;
+    r->lock_fd = -1;
+    /* one run writes a folder at a time: two batches into one -o would
+     * leave a report of one beside the parameter file of the other; and a
+     * folder that cannot be written fails before any fit runs */
+    char lock[4300];
+    snprintf(lock, sizeof lock, "%s/.matfit.lock", o->out ? o->out : ".");
+    r->lock_fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (r->lock_fd < 0 || flock(r->lock_fd, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        free(paths);
+        mf_batch_result_free(r);
+        return e == EWOULDBLOCK
+                   ? mf_fail(err, MF_EIO, "%s: another matfit run is writing this folder; "
+                             "expected a folder no other run writes (wait for it, or -o "
+                             "another)", o->out ? o->out : ".")
+                   : mf_fail(err, MF_EIO, "%s: cannot write: %s", o->out ? o->out : ".",
+                             strerror(e));
+    }
     for (size_t i = 0; i < nk; i++) {
         r->job[i].kind = mf_fitkinds[i];
         if (!(r->job[i].opts = mf_fitkind_opts_alloc(mf_fitkinds[i]))) {
@@ -1114,6 +1144,8 @@ void mf_batch_result_free(mf_batch_result *r)
 {
     if (!r)
         return;
+    if (r->lock_fd >= 0)
+        close(r->lock_fd); /* releases the folder's lock */
     for (size_t i = 0; r->job && i < r->njobs; i++) {
         mf_fitset_free(r->job[i].set);
         mf_fitkind_opts_free(r->job[i].kind, r->job[i].opts);

@@ -6,6 +6,7 @@
  * Joule curve is the fit whose C and H went into the parameter file), the
  * diagnoses, and the warnings as data (mf_batch_warnings). */
 #define _XOPEN_SOURCE 700
+#define _GNU_SOURCE /* posix_spawn_file_actions_addchdir_np */
 #include "matfit/batch.h"
 
 #include <jansson.h>
@@ -14,6 +15,9 @@
 #include <stdlib.h>
 #include <errno.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <spawn.h>
+#include <fcntl.h>
 #include <unistd.h>
 #include <sys/stat.h>
 
@@ -40,6 +44,7 @@ struct ctx {
     struct fig *figs; /* [nfig], grown (no cap) */
     int nfig, figcap, nomem;
     const mf_batch_result *r;
+    mf_error fail; /* a figure that could not be written (fail.code) */
 };
 
 /* The kind's set when its fits all succeeded, else NULL. */
@@ -118,9 +123,11 @@ static FILE *script(struct ctx *c, const char *name, const char *title)
     snprintf(base, sizeof base, "%.*s", (int)(strlen(name) - 3), name);
     fprintf(gp, "# %s (matfit): edit and rerun 'gnuplot %s' to restyle,\n"
                 "# or 'gnuplot -e png=1 %s' for a PNG\n"
-                "if (exists('png')) {\n  set terminal png size 760,520\n  set output '%s.png'\n"
+                "if (exists('png')) {\n  set terminal png size 760,520\n"
+                "  set output (exists('outfile') ? outfile : '%s.png')\n"
                 "} else {\n  set terminal svg size 760,520 dynamic font 'sans,11'\n"
-                "  set output '%s.svg'\n}\nset title \"%s\" noenhanced\nset grid\n"
+                "  set output (exists('outfile') ? outfile : '%s.svg')\n}\n"
+                "set title \"%s\" noenhanced\nset grid\n"
                 "set key top left noenhanced\n",
             title, name, name, base, base, title);
     snprintf(c->figs[c->nfig].name, sizeof c->figs[0].name, "%s", base);
@@ -640,10 +647,16 @@ static void fig_bending_joints(struct ctx *c)
     json_decref(j);
     if (!f)
         return;
-    FILE *o = room(c) ? fopen_in(c->figdir, "bending_joints.svg", "w") : NULL;
-    if (o) {
-        mf_svg_figure(o, f);
-        fclose(o);
+    /* atomically, as gnuplot's figures are (draw) */
+    char path[4400];
+    snprintf(path, sizeof path, "%s/bending_joints.svg", c->figdir);
+    mf_atomic a;
+    if (room(c) && mf_atomic_open(&a, path, &c->fail) == MF_OK) {
+        mf_svg_figure(a.fp, f);
+        if (mf_atomic_commit(&a, &c->fail) != MF_OK) {
+            json_decref(f);
+            return;
+        }
         struct fig *g = &c->figs[c->nfig++];
         snprintf(g->name, sizeof g->name, "bending_joints");
         snprintf(g->title, sizeof g->title, "Actuator: joint 1 against the pressure, with its "
@@ -653,13 +666,17 @@ static void fig_bending_joints(struct ctx *c)
     json_decref(f);
 }
 
+/* Text as HTML: the markup characters and both quotes (an attribute's
+ * value too); NULL writes nothing. */
 static void html_escape(FILE *o, const char *s)
 {
-    for (; *s; s++)
+    for (; s && *s; s++)
         switch (*s) {
         case '<': fputs("&lt;", o); break;
         case '>': fputs("&gt;", o); break;
         case '&': fputs("&amp;", o); break;
+        case '"': fputs("&quot;", o); break;
+        case '\'': fputs("&#39;", o); break;
         default: fputc(*s, o);
         }
 }
@@ -681,13 +698,57 @@ static void embed_file(FILE *o, const char *dir, const char *name, int escape)
     fclose(f);
 }
 
+/* Draws figure name (its script name.gp in dir) as ext ("svg" or "png")
+ * by gnuplot, run with an argument vector, never through a shell (a folder
+ * named "it's here" is a folder), its errors appended to dir/gnuplot.log;
+ * the figure is written to a temporary name and renamed when gnuplot
+ * succeeded, so a killed run leaves no truncated figure.  MF_OK, or
+ * MF_EIO with err saying what failed (gnuplot missing: how to get it). */
+static int draw(const char *dir, const char *name, const char *ext, mf_error *err)
+{
+    char gp[128], tmp[160], set_out[200], fin[4500], tpath[4500];
+    snprintf(gp, sizeof gp, "%s.gp", name);
+    snprintf(tmp, sizeof tmp, "%s.%s.tmp%ld", name, ext, (long)getpid());
+    snprintf(set_out, sizeof set_out, "%soutfile='%s'", strcmp(ext, "png") == 0 ? "png=1; " : "",
+             tmp);
+    snprintf(fin, sizeof fin, "%s/%s.%s", dir, name, ext);
+    snprintf(tpath, sizeof tpath, "%s/%s", dir, tmp);
+    char *argv[] = {"gnuplot", "-e", set_out, gp, NULL};
+    posix_spawn_file_actions_t fa;
+    if (posix_spawn_file_actions_init(&fa) != 0)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", fin);
+    char log[4500];
+    snprintf(log, sizeof log, "%s/gnuplot.log", dir);
+    int rc = posix_spawn_file_actions_addchdir_np(&fa, dir) ||
+             posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0) ||
+             posix_spawn_file_actions_addopen(&fa, 2, log, O_WRONLY | O_CREAT | O_APPEND, 0644);
+    pid_t pid;
+    extern char **environ;
+    int e = rc ? rc : posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (e == ENOENT)
+        return mf_fail(err, MF_EIO, "gnuplot is needed for the figures (make deps installs "
+                       "gnuplot-nox); use --no-report to skip them");
+    if (e)
+        return mf_fail(err, MF_EIO, "%s: cannot run gnuplot: %s", fin, strerror(e));
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        unlink(tpath);
+        return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s (see %s)", dir, gp, log);
+    }
+    if (rename(tpath, fin) != 0) {
+        int re = errno;
+        unlink(tpath);
+        return mf_fail(err, MF_EIO, "%s: cannot write: %s", fin, strerror(re));
+    }
+    return MF_OK;
+}
+
 int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int png,
                   mf_error *err)
 {
-    if (system("command -v gnuplot >/dev/null 2>&1") != 0)
-        return mf_fail(err, MF_EIO,
-                       "gnuplot is needed for the figures (make deps installs "
-                       "gnuplot-nox); use --no-report to skip them");
     struct ctx c = {.out = out, .r = r};
     snprintf(c.figdir, sizeof c.figdir, "%s/figures", out);
     mkdir(c.figdir, 0755);
@@ -700,27 +761,21 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     fig_joule(&c);
     fig_bending(&c);
     fig_bending_joints(&c);
+    if (c.fail.code) {
+        free(c.figs);
+        if (err)
+            *err = c.fail;
+        return MF_EIO;
+    }
     for (int k = 0; k < c.nfig; k++) {
         if (c.figs[k].own)
             continue; /* drawn already */
-        char cmd[4600];
-        snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s.gp' 2>>gnuplot.log", c.figdir,
-                 c.figs[k].name);
-        if (system(cmd) != 0) {
+        /* the PNG from the same script, which switches to PNG when png is
+         * defined (a replot would redraw only a multiplot's last pane) */
+        if (draw(c.figdir, c.figs[k].name, "svg", err) != MF_OK ||
+            (png && draw(c.figdir, c.figs[k].name, "png", err) != MF_OK)) {
             free(c.figs);
-            return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s.gp (see %s/gnuplot.log)",
-                           c.figdir, c.figs[k].name, c.figdir);
-        }
-        if (png) {
-            /* the same script, which switches to PNG when png is defined
-             * (a replot would redraw only a multiplot's last pane) */
-            snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot -e png=1 '%s.gp' 2>>gnuplot.log",
-                     c.figdir, c.figs[k].name);
-            if (system(cmd) != 0) {
-                free(c.figs);
-                return mf_fail(err, MF_EIO, "gnuplot could not write %s/%s.png", c.figdir,
-                               c.figs[k].name);
-            }
+            return MF_EIO;
         }
     }
     /* the page, atomically */
@@ -743,16 +798,23 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
                "#ccc;padding:3px 8px;text-align:left}pre{background:#f6f6f6;padding:8px;"
                "overflow-x:auto;font-size:12px}.warn{background:#fff3cd;padding:8px}"
                "</style></head><body>\n<h1>matfit batch report</h1>\n");
-    fprintf(o, "<h2>Batch</h2><p>Material <b>%s</b>, batch <b>%s</b>; %zu raw files.</p>\n",
-            P ? mf_params_material(P) : "?", P ? mf_params_batch(P) : "?", nfiles);
+    /* everything written into the page is escaped: a folder's name (the
+     * batch's by default) or --material with markup must not inject */
+    fprintf(o, "<h2>Batch</h2><p>Material <b>");
+    html_escape(o, P ? mf_params_material(P) : "?");
+    fprintf(o, "</b>, batch <b>");
+    html_escape(o, P ? mf_params_batch(P) : "?");
+    fprintf(o, "</b>; %zu raw files.</p>\n", nfiles);
     /* warnings first: every fit's and diagnosis's, as data */
     fprintf(o, "<h2>Warnings</h2><div class='warn'><ul>\n");
     mf_warnings w = {0};
     mf_batch_warnings(r, &w);
     int nw = 0;
     for (size_t k = 0; k < w.n; k++, nw++) {
-        fprintf(o, "<li>%s%s%s: ", w.w[k].severity == MF_SEV_NOTE ? "note" : "warning",
-                w.w[k].quantity[0] ? ", " : "", w.w[k].quantity);
+        fprintf(o, "<li>%s%s", w.w[k].severity == MF_SEV_NOTE ? "note" : "warning",
+                w.w[k].quantity[0] ? ", " : "");
+        html_escape(o, w.w[k].quantity);
+        fprintf(o, ": ");
         html_escape(o, w.w[k].message);
         fprintf(o, "</li>\n");
     }
@@ -769,20 +831,32 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         mf_quantity q;
         if (mf_params_get(P, mf_params_name(P, k), &q, NULL) != MF_OK)
             continue;
-        fprintf(o, "<tr><td>%s</td><td>", q.name);
+        fprintf(o, "<tr><td>");
+        html_escape(o, q.name);
+        fprintf(o, "</td><td>");
         if (q.is_function) {
-            fprintf(o, "%s(%s):", q.fn.form, q.fn.variable);
-            for (size_t j = 0; j < q.fn.npar; j++)
-                fprintf(o, " %s=%.5g", q.fn.names[j], q.fn.value[j]);
+            html_escape(o, q.fn.form);
+            fprintf(o, "(");
+            html_escape(o, q.fn.variable);
+            fprintf(o, "):");
+            for (size_t j = 0; j < q.fn.npar; j++) {
+                fprintf(o, " ");
+                html_escape(o, q.fn.names[j]);
+                fprintf(o, "=%.5g", q.fn.value[j]);
+            }
         } else
             fprintf(o, "%.6g", q.value);
-        fprintf(o, "</td><td>%s</td><td>", q.unit);
+        fprintf(o, "</td><td>");
+        html_escape(o, q.unit);
+        fprintf(o, "</td><td>");
         if (!q.is_function && isfinite(q.se))
             fprintf(o, "%.3g", q.se);
         else if (q.is_function) {
             for (size_t j = 0; j < q.fn.npar; j++)
-                if (isfinite(q.fn.se[j]))
-                    fprintf(o, "%s %.3g ", q.fn.names[j], q.fn.se[j]);
+                if (isfinite(q.fn.se[j])) {
+                    html_escape(o, q.fn.names[j]);
+                    fprintf(o, " %.3g ", q.fn.se[j]);
+                }
         }
         fprintf(o, "</td><td>");
         html_escape(o, q.method);
@@ -809,12 +883,12 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
             html_escape(o, json_string_value(json_object_get(pr, "a")));
             fprintf(o, "</td><td>");
             html_escape(o, json_string_value(json_object_get(pr, "b")));
-            fprintf(o, "</td><td>%.6g</td><td>%.6g</td><td>%.4g %s</td><td>%.3g</td><td>%.3g"
-                       "</td><td>%s</td></tr>\n",
+            fprintf(o, "</td><td>%.6g</td><td>%.6g</td><td>%.4g ",
                     json_number_value(json_object_get(pr, "value_a")),
                     json_number_value(json_object_get(pr, "value_b")),
-                    json_number_value(json_object_get(pr, "difference")),
-                    json_string_value(json_object_get(pr, "unit")),
+                    json_number_value(json_object_get(pr, "difference")));
+            html_escape(o, json_string_value(json_object_get(pr, "unit")));
+            fprintf(o, "</td><td>%.3g</td><td>%.3g</td><td>%s</td></tr>\n",
                     json_number_value(json_object_get(pr, "u_combined")),
                     json_number_value(json_object_get(pr, "allowance")),
                     json_is_true(json_object_get(pr, "agree")) ? "agree" : "<b>disagree</b>");
@@ -823,7 +897,9 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     }
     json_decref(cons);
     for (int k = 0; k < c.nfig; k++) {
-        fprintf(o, "<h2>%s</h2>\n<figure>", c.figs[k].title);
+        fprintf(o, "<h2>");
+        html_escape(o, c.figs[k].title);
+        fprintf(o, "</h2>\n<figure>");
         char svg[96];
         snprintf(svg, sizeof svg, "%s.svg", c.figs[k].name);
         embed_file(o, c.figdir, svg, 0);

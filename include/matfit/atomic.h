@@ -20,5 +20,10 @@ int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err);
 int mf_atomic_commit(mf_atomic *a, mf_error *err);
 /* Discards the temporary file. */
 void mf_atomic_abort(mf_atomic *a);
+/* Commits n files together: every one flushed and synced first, then
+ * renamed one after another (a failure before the first rename commits
+ * none and removes every temporary file); entries whose fp is NULL are
+ * skipped.  MF_OK, or MF_EIO with err naming the file that failed. */
+int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err);
 
 #endif

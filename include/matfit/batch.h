@@ -142,11 +142,17 @@ typedef struct mf_batch_result {
     int actuator_ran;      /* the actuator model's outputs were written */
     char actuator_note[1400]; /* what it assumed, or why it did not run */
     char msg[1100];        /* the batch's own failure, "" when none */
+    int lock_fd;           /* OUT/.matfit.lock, held (flock) until the
+                            * result is freed: one run writes a folder at a
+                            * time (-1: none) */
 } mf_batch_result;
 
 /* Runs every fit kind on files (those of opts->only), writes OUT/params.json
- * once by rename (the previous file stays whole until then) and, as asked,
- * each fit's reports.  *out is the result (mf_batch_result_free) whatever
+ * once by rename (the previous file stays whole until then, and after any
+ * failure to write the new one) and, as asked, each fit's reports.  The
+ * output folder is locked first (OUT/.matfit.lock, until
+ * mf_batch_result_free): a folder another run is writing, or one that
+ * cannot be written, fails at once with MF_EIO and *out NULL.  *out is the result (mf_batch_result_free) whatever
  * the jobs did; returns MF_OK when all succeeded, MF_EINPUT when some
  * failed (said in the result), MF_ENOMEM with err set and *out NULL when
  * the batch cannot start. */
