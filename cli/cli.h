@@ -93,8 +93,9 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
         {"decimal", required_argument, NULL, 0x105},                           \
         {"segment", required_argument, NULL, 0x106},                           \
         {"no-sidecar", no_argument, NULL, 0x107},                              \
-        {"max-bytes", required_argument, NULL, 0x108}
-#define CLI_READ_NOPTS 8
+        {"max-bytes", required_argument, NULL, 0x108},                         \
+        {"skip-bad-rows", no_argument, NULL, 0x109}
+#define CLI_READ_NOPTS 9
 /* The usage lines of those options. */
 #define CLI_READ_USAGE                                                           \
     "  --kind KIND           the test kind where an export does not say it\n"  \
@@ -107,6 +108,8 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
     "                        which segment of the file (DSC, TMA: the last\n"  \
     "                        heating by default)\n"                             \
     "  --no-sidecar          do not read FILE.meta beside a file\n"            \
+    "  --skip-bad-rows       leave out (and say) a line inside a table that is\n" \
+    "                        not a row, instead of refusing the file\n"        \
     "  --max-bytes N         read files up to N bytes (default 1 GiB)\n"
 /* Handles a reading option: 1 handled, 0 not one of them, CLI_USAGE (after
  * printing) for a bad value. */

@@ -104,6 +104,10 @@ int cmd_calibrate(int argc, char **argv)
         (c.heating && cli_open(c.heating, 0, &hd, &err) != MF_OK) ||
         (c.bending && cli_open(c.bending, 0, &bd, &err) != MF_OK) ||
         mf_calibrate_params(P, c.geometry, hd, bd, c.set, &N, &doc, &text, &err) != MF_OK) {
+        /* a recording's own error names it; otherwise it is the parameter
+         * file's (what it lacks) */
+        if (!(c.heating && strstr(err.msg, c.heating)) && !(c.bending && strstr(err.msg, c.bending)))
+            mf_error_at(&err, c.params);
         cli_fail(&err);
         goto done;
     }

@@ -45,6 +45,7 @@ int cmd_eval(int argc, char **argv)
         mf_params_get(P, argv[first + 1], &q, &err) != MF_OK) {
         mf_params_free(P);
         free(xs);
+        mf_error_at(&err, argv[first]);
         return cli_fail(&err);
     }
     if (q.is_function && nx == 0) {
@@ -69,6 +70,7 @@ int cmd_eval(int argc, char **argv)
     for (int i = 0; i < n && ok; i++) {
         double y;
         if (mf_quantity_eval(&q, xs[i], &y, &err) != MF_OK) {
+            mf_error_at(&err, argv[first]);
             cli_fail(&err);
             ok = 0;
             break;

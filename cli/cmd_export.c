@@ -46,7 +46,11 @@ static int eopt(int opt, const char *arg, void *ctx)
         if (cli_number("export", "--bulk-factor", arg, &o->bulk_factor) || !(o->bulk_factor > 0))
             return cli_usage("export", "--bulk-factor takes a positive number");
         return CLI_OK;
-    case 'z': return cli_number("export", "--zero", arg, &o->zero_C);
+    case 'z':
+        if (cli_number("export", "--zero", arg, &o->zero_C) ||
+            !(o->zero_C >= -273.15 && o->zero_C <= 1e4))
+            return cli_usage("export", "--zero takes a temperature from -273.15 to 1e4 degC");
+        return CLI_OK;
     case 'n':
         if (cli_number("export", "--points", arg, &v) || v < 2 || v > 1000)
             return cli_usage("export", "--points takes 2 to 1000");
@@ -84,8 +88,10 @@ int cmd_export(int argc, char **argv)
         return rc;
     }
     int ok = mf_export_cards(out.fp, P, &o, &err) == MF_OK;
-    if (!ok)
+    if (!ok) {
+        mf_error_at(&err, argv[first]); /* the parameter file the value came from */
         cli_fail(&err);
+    }
     mf_params_free(P);
     return cli_out_close(&out, ok);
 }

@@ -462,6 +462,7 @@ int cmd_predict(int argc, char **argv)
          mf_materials_from_params(P, &a, &m, &err)) != MF_OK) {
         mf_params_free(P);
         mf_predict_options_clear(&pc.o);
+        mf_error_at(&err, pc.params); /* what the parameter file lacks names it */
         return cli_fail(&err);
     }
     if (applied[0])

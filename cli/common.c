@@ -9,14 +9,33 @@
 #include <string.h>
 
 
+/* s to fp with its control characters escaped (a newline in a file's
+ * name printed raw would forge a line of the diagnostics). */
+static void put_escaped(FILE *fp, const char *s)
+{
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '\n')
+            fputs("\\n", fp);
+        else if (c == '\r')
+            fputs("\\r", fp);
+        else if (c < 0x20 && c != '\t')
+            fprintf(fp, "\\x%02x", c);
+        else
+            fputc(c, fp);
+    }
+}
+
 void cli_msg(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("matfit: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    char buf[4096];
+    vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    fputs("matfit: ", stderr);
+    put_escaped(stderr, buf);
+    fputc('\n', stderr);
 }
 
 int cli_usage(const char *cmd, const char *fmt, ...)

@@ -94,6 +94,8 @@ void cli_read_argv(const struct cli_read *r, char **argv, int *argc, int max)
         ADD("--segment", r->o.segment);
     if (r->o.no_sidecar && *argc < max)
         argv[(*argc)++] = "--no-sidecar";
+    if (r->o.skip_bad_rows && *argc < max)
+        argv[(*argc)++] = "--skip-bad-rows";
     static char mb[32];
     if (r->o.max_bytes) {
         snprintf(mb, sizeof mb, "%zu", r->o.max_bytes);

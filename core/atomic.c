@@ -2,7 +2,9 @@
 #define _GNU_SOURCE
 #include "matfit/atomic.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -30,12 +32,15 @@ int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err)
     free(target);
     /* messages name the file as the caller gave it, which outlives a */
     path = orig;
-    a->tmp = malloc(n + 16);
+    a->tmp = malloc(n + 40);
     if (!a->path || !a->tmp) {
         mf_atomic_abort(a);
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
-    snprintf(a->tmp, n + 16, "%s.tmp.XXXXXX", a->path);
+    /* the temporaries of runs that were killed (kill -9 leaves them) go
+     * first; this run's carries its pid for the next one to tell */
+    mf_atomic_sweep(a->path);
+    snprintf(a->tmp, n + 40, "%s.tmp.%ld.XXXXXX", a->path, (long)getpid());
     int fd = mkstemp(a->tmp);
     if (fd < 0) {
         int e = errno;
@@ -131,4 +136,37 @@ int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err)
         if (a[i].fp && mf_atomic_commit(&a[i], rc == MF_OK ? err : NULL) != MF_OK)
             rc = MF_EIO;
     return rc;
+}
+
+void mf_atomic_sweep(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    const char *base = slash ? slash + 1 : path;
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    DIR *d = opendir(dir);
+    if (!d)
+        return;
+    size_t bl = strlen(base);
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        const char *nm = e->d_name;
+        if (strncmp(nm, base, bl) != 0 || strncmp(nm + bl, ".tmp.", 5) != 0)
+            continue;
+        char *end;
+        long pid = strtol(nm + bl + 5, &end, 10);
+        if (end == nm + bl + 5 || *end != '.' || pid <= 0)
+            continue; /* not one of ours (or of an older matfit's naming) */
+        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue; /* its run is alive (or not ours to tell) */
+        char p[4400];
+        snprintf(p, sizeof p, "%s/%s", dir, nm);
+        unlink(p);
+    }
+    closedir(d);
 }

@@ -70,7 +70,6 @@ const char *mf_actuator_assumptions(void)
 
 int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
 {
-    json_error_t je;
     char *buf = NULL;
     size_t len = 0;
     /* a regular file of bounded size (a FIFO would block, /dev/zero never
@@ -78,8 +77,17 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
     int rc = mf_slurp_path(path, 0, &buf, &len, err);
     if (rc != MF_OK)
         return rc;
-    json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES, &je);
+    rc = mf_actuator_parse(path, buf, len, a, err);
     free(buf);
+    return rc;
+}
+
+int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator *a,
+                      mf_error *err)
+{
+    json_error_t je;
+    int rc;
+    json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES, &je);
     if (!root)
         return mf_fail(err, MF_EINPUT, "%s:%d:%d: not valid JSON: %s", path,
                        je.line, je.column, je.text);

@@ -610,6 +610,50 @@ static int validate_unc(const json_t *o, const char *file, const char *where,
     return MF_OK;
 }
 
+/* Why an npar x npar covariance (numbers, checked) cannot be one, or NULL:
+ * every entry finite, the matrix symmetric (to 1e-9 of its scale) and
+ * positive semi-definite (a Cholesky factorisation with a tolerance of
+ * 1e-10 of the largest variance; a fixed parameter's zero row is allowed).
+ * An asymmetric or indefinite one would make every 95 % interval computed
+ * from it meaningless, or NaN. */
+static const char *cov_invalid(const json_t *cov, size_t n)
+{
+    double c[MF_FORM_MAXP * MF_FORM_MAXP], big = 0;
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = 0; b < n; b++) {
+            c[a * n + b] = json_number_value(json_array_get(json_array_get(cov, a), b));
+            if (!isfinite(c[a * n + b]))
+                return "'function.covariance' entries must be finite";
+            big = fmax(big, fabs(c[a * n + b]));
+        }
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = 0; b < a; b++)
+            if (fabs(c[a * n + b] - c[b * n + a]) > 1e-9 * big)
+                return "'function.covariance' must be symmetric";
+    /* Cholesky, in place on the lower triangle */
+    double tol = 1e-10 * big;
+    for (size_t j = 0; j < n; j++) {
+        double d = c[j * n + j];
+        for (size_t k = 0; k < j; k++)
+            d -= c[j * n + k] * c[j * n + k];
+        if (d < -tol)
+            return "'function.covariance' must be positive semi-definite (a variance "
+                   "below zero, or correlations beyond one)";
+        double l = d > tol ? sqrt(d) : 0;
+        c[j * n + j] = l;
+        for (size_t i = j + 1; i < n; i++) {
+            double v = c[i * n + j];
+            for (size_t k = 0; k < j; k++)
+                v -= c[i * n + k] * c[j * n + k];
+            if (l == 0 && fabs(v) > sqrt(tol) * sqrt(big))
+                return "'function.covariance' must be positive semi-definite (a "
+                       "parameter without variance that correlates)";
+            c[i * n + j] = l > 0 ? v / l : 0;
+        }
+    }
+    return NULL;
+}
+
 static int validate(const json_t *root, const char *file, mf_error *err)
 {
     char where[160];
@@ -741,6 +785,9 @@ static int validate(const json_t *root, const char *file, mf_error *err)
                                    "'function.covariance' entries must be "
                                    "numbers");
             }
+            const char *why = cov_invalid(cov, form->npar);
+            if (why)
+                return bad(err, file, where, why);
         }
         const json_t *range = json_object_get(f, "range");
         if (!json_is_array(range) || json_array_size(range) != 2 ||

@@ -708,11 +708,12 @@ static int draw(const char *dir, const char *name, const char *ext, mf_error *er
 {
     char gp[128], tmp[160], set_out[200], fin[4500], tpath[4500];
     snprintf(gp, sizeof gp, "%s.gp", name);
-    snprintf(tmp, sizeof tmp, "%s.%s.tmp%ld", name, ext, (long)getpid());
+    snprintf(tmp, sizeof tmp, "%s.%s.tmp.%ld.gnuplot", name, ext, (long)getpid());
     snprintf(set_out, sizeof set_out, "%soutfile='%s'", strcmp(ext, "png") == 0 ? "png=1; " : "",
              tmp);
     snprintf(fin, sizeof fin, "%s/%s.%s", dir, name, ext);
     snprintf(tpath, sizeof tpath, "%s/%s", dir, tmp);
+    mf_atomic_sweep(fin); /* what a killed run's gnuplot left */
     char *argv[] = {"gnuplot", "-e", set_out, gp, NULL};
     posix_spawn_file_actions_t fa;
     if (posix_spawn_file_actions_init(&fa) != 0)

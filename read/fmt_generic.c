@@ -49,6 +49,21 @@ static int blank_line(const struct mf_text *t, size_t i)
     return 1;
 }
 
+/* A names row of width fields: none of them a number (a header repeated
+ * before a block). */
+static int names_row(const struct mf_text *t, size_t i, char d, size_t width)
+{
+    char *buf, *f[256];
+    size_t n = fields_of(t, i, d, &buf, f, 256);
+    int names = n == width;
+    for (size_t k = 0; names && k < n; k++) {
+        double v;
+        names = mf_number_parse(f[k], strlen(f[k]), &v) != 0;
+    }
+    free(buf);
+    return names;
+}
+
 static size_t numeric_width(const struct mf_text *t, size_t i, char d)
 {
     char *buf, *f[256];
@@ -347,22 +362,49 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
     }
     preamble(t, tb, cfg ? cfg->skip_lines : 0, pre_end, d);
     translate(tb, cfg ? cfg->keymap : NULL);
-    /* rows, then any further block of the same width */
+    /* rows, then any further block of the same width: a new block where a
+     * names row (a repeated header) or a blank line marks it, else the
+     * lines between are rows that cannot be read inside one table (a
+     * stray text line in a ramp, a logger's error), refused with their
+     * line unless the user allows leaving them out */
     int block = 0;
-    size_t i = a, end;
+    size_t i = a, end, skipped = 0, first_skip = 0;
     for (;;) {
         if ((rc = mf_table_rows(tb, t, i, t->nlines, 1, block, &end, err)) != MF_OK)
             goto done;
         i = end;
-        while (i < t->nlines && (blank_line(t, i) || numeric_width(t, i, d) != width))
+        int marked = 0;
+        while (i < t->nlines && (blank_line(t, i) || numeric_width(t, i, d) != width)) {
+            marked |= blank_line(t, i) || names_row(t, i, d, width);
             i++;
+        }
         if (i >= t->nlines)
             break;
+        if (!marked) {
+            if (!tb->skip_bad_rows) {
+                rc = mf_fail(err, MF_EINPUT,
+                             "%s:%zu: '%.60s' is not a row of the table (lines %zu and %zu "
+                             "around it are); expected %zu numbers: --skip-bad-rows leaves "
+                             "such lines out", tb->name, end + 1, t->line[end], a + 1, i + 1,
+                             width);
+                goto done;
+            }
+            if (!skipped++)
+                first_skip = end + 1;
+            continue; /* the same block goes on */
+        }
         block++;
     }
-    if (end < t->nlines)
-        snprintf(tb->note, sizeof tb->note, "lines %zu-%zu after the data are not rows",
-                 end + 1, t->nlines);
+    if (skipped)
+        snprintf(tb->note, sizeof tb->note, "%zu line%s inside the table that %s left out "
+                 "(--skip-bad-rows), the first line %zu", skipped,
+                 skipped == 1 ? "" : "s", skipped == 1 ? "is not a row" : "are not rows",
+                 first_skip);
+    if (end < t->nlines) {
+        size_t l = strlen(tb->note);
+        snprintf(tb->note + l, sizeof tb->note - l, "%slines %zu-%zu after the data are not rows",
+                 l ? "; " : "", end + 1, t->nlines);
+    }
 done:
     for (size_t k = 0; k < np; k++)
         free(pad[k]);

@@ -86,15 +86,39 @@ static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
     memcpy(sc->path, path, l);
     memcpy(sc->path + l, ".meta", 6);
-    struct stat st;
-    FILE *fp = stat(sc->path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size < (1 << 20)
-                   ? fopen(sc->path, "rb")
-                   : NULL;
-    if (!fp) {
+    /* no sidecar: nothing to read; one that is there is read or refused,
+     * never skipped (the fit would run on the export's own values) */
+    struct stat st, ls;
+    if (lstat(sc->path, &ls) != 0) {
         free(sc->path);
         sc->path = NULL;
         return MF_OK;
     }
+    if (stat(sc->path, &st) != 0)
+        return mf_fail(err, MF_EINPUT, "%s: a symbolic link to nothing; expected the sidecar "
+                       "of %s (or --no-sidecar)", sc->path, path);
+    if (!S_ISREG(st.st_mode))
+        return mf_fail(err, MF_EINPUT, "%s: not a regular file (a folder, a FIFO or a device); "
+                       "expected the sidecar of %s as text (or --no-sidecar)", sc->path, path);
+    if (st.st_size >= (1 << 20))
+        return mf_fail(err, MF_EINPUT, "%s: %lld bytes; a sidecar holds key = value lines, at "
+                       "most 1 MiB (or --no-sidecar)", sc->path, (long long)st.st_size);
+    if (S_ISLNK(ls.st_mode)) {
+        /* a link to another sidecar is one, a link to any other file
+         * (its lines would be copied into the parameter file's provenance)
+         * is not */
+        char *t = realpath(sc->path, NULL);
+        size_t tl = t ? strlen(t) : 0;
+        int meta = tl > 5 && strcmp(t + tl - 5, ".meta") == 0;
+        free(t);
+        if (!meta)
+            return mf_fail(err, MF_EINPUT, "%s: a symbolic link to a file that is not a "
+                           ".meta sidecar; expected a sidecar (or --no-sidecar)", sc->path);
+    }
+    FILE *fp = fopen(sc->path, "rb");
+    if (!fp)
+        return mf_fail(err, MF_EIO, "%s: cannot read: %s (or --no-sidecar)", sc->path,
+                       strerror(errno));
     size_t len;
     char *raw = NULL;
     int rc = mf_slurp(fp, sc->path, 0, &raw, &len, err);
@@ -166,6 +190,12 @@ static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
         } else if (strncmp(s, "decimal=", 8) == 0) {
             sc->decimal = val[0];
         } else {
+            /* a key given twice is an error, not the last one winning */
+            for (size_t j = 0; j < sc->nmeta; j++)
+                if (strncmp(sc->meta[j], s, kl + 1) == 0)
+                    return mf_fail(err, MF_EINPUT, "%s:%ld: '%.*s' is given twice (also line "
+                                   "%ld); expected each key once", sc->path, line, (int)kl, s,
+                                   sc->meta_line[j]);
             sc->meta_line[sc->nmeta] = line;
             sc->meta[sc->nmeta++] = s;
         }
@@ -415,6 +445,7 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     tb.format = f->name;
     tb.delimiter = o && o->delimiter ? o->delimiter : sc->delimiter;
     tb.decimal = o && o->decimal ? o->decimal : sc->decimal;
+    tb.skip_bad_rows = o && o->skip_bad_rows;
     mf_dataset *ds = NULL;
     rc = f->parse(&t, &tb, err);
     if (rc != MF_OK) {
@@ -547,12 +578,21 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
             mf_source_free(src);
             return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         }
+        size_t k = 0;
         for (size_t i = 0; o && i < o->nmap; i++)
-            maps[i] = o->map[i];
-        for (size_t i = 0; i < sc->nmap; i++)
-            maps[(o ? o->nmap : 0) + i] = sc->map[i];
+            maps[k++] = o->map[i];
+        /* the command line's binding of a column overrides the sidecar's */
+        for (size_t i = 0; i < sc->nmap; i++) {
+            const char *eq = strchr(sc->map[i], '=');
+            size_t nl = eq ? (size_t)(eq - sc->map[i]) : strlen(sc->map[i]);
+            int over = 0;
+            for (size_t j = 0; o && j < o->nmap; j++)
+                over |= strncmp(o->map[j], sc->map[i], nl) == 0 && o->map[j][nl] == '=';
+            if (!over)
+                maps[k++] = sc->map[i];
+        }
         merged.map = maps;
-        merged.nmap = nm;
+        merged.nmap = k;
     }
     o = &merged;
     mf_dataset *ds = NULL;
@@ -562,10 +602,12 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
     size_t ulen = 0;
     const char *uenc = "UTF-8";
     char *u = NULL;
-    if (mf_text_to_utf8(buf, len, &u, &ulen, &uenc) != MF_OK) {
+    int trc = mf_text_to_utf8(buf, len, &u, &ulen, &uenc);
+    if (trc != MF_OK) {
         free(maps);
         mf_source_free(src);
-        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        return trc == MF_EINPUT ? mf_text_damaged(name, len, err)
+                                : mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     }
     if (is_contract(u ? u : buf, u ? ulen : len)) {
         rc = mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len,

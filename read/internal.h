@@ -38,6 +38,10 @@ void mf_text_free(struct mf_text *t);
  * caller, when they are UTF-16 or 8-bit text, *encoding naming what they
  * were; *out NULL when they are UTF-8 already (or hold NUL bytes, which
  * mf_text_decode refuses).  MF_OK or MF_ENOMEM. */
+/* The message of a UTF-16 file that lost a byte (mf_text_to_utf8's
+ * MF_EINPUT); returns MF_EINPUT. */
+int mf_text_damaged(const char *name, size_t len, mf_error *err);
+/* MF_OK, MF_ENOMEM, or MF_EINPUT for UTF-16 of an odd length. */
 int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,
                     const char **encoding);
 
@@ -67,6 +71,8 @@ struct mf_table {
     int *marker;             /* per row: a block or segment id, or NULL */
     long header_line;
     char note[256];          /* what the module noticed, for `info` */
+    int skip_bad_rows;       /* the reading option: a line inside the
+                              * table that is not a row is left out */
 };
 
 void mf_table_free(struct mf_table *tb);

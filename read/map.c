@@ -7,6 +7,7 @@
 #include "internal.h"
 
 #include <ctype.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -182,9 +183,20 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
         char *dv = strrchr(hdr, '/');
         char *use = op && (!dv || op > dv) ? op : dv;
         if (use) {
-            double f;
-            if (mf_number_parse(use + 1, strlen(use + 1), &f) == 0 && f != 0) {
-                factor = *use == '*' ? f : 1 / f;
+            double f = NAN;
+            if (mf_number_parse(use + 1, strlen(use + 1), &f) == 0 ||
+                strspn(use + 1, "0123456789.+-eE") == strlen(use + 1)) {
+                /* a factor: it must scale, and stay a normal double both
+                 * ways (1/1e-320 overflows, *1e-320 gives subnormals) */
+                double g = *use == '*' ? f : 1 / f;
+                if (!(isfinite(f) && fabs(f) >= DBL_MIN && isfinite(g) && fabs(g) >= DBL_MIN)) {
+                    mf_fail(err, MF_EINVAL,
+                            "--map %s: the factor '%s' is not a finite, non-zero, normal "
+                            "number; expected HEADER*F or HEADER/F with F such a number",
+                            e, use + 1);
+                    return -1;
+                }
+                factor = g;
                 *use = '\0';
             }
         }
@@ -277,6 +289,29 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
     if (!want)
         return mf_fail(err, MF_EINPUT, "%s: test kind '%s' has no columns matfit reads",
                        tb->name, kind);
+    /* every --map names a column of the kind, once: an unknown target
+     * (heat_flow_mw) or a second binding would otherwise be ignored */
+    for (size_t i = 0; o && i < o->nmap; i++) {
+        const char *e = o->map[i], *eq = strchr(e, '=');
+        size_t nl = eq ? (size_t)(eq - e) : strlen(e);
+        int known = 0;
+        for (size_t w = 0; want[w]; w++)
+            known |= strlen(want[w]) == nl && strncmp(want[w], e, nl) == 0;
+        if (!known) {
+            char names[256] = "";
+            size_t l = 0;
+            for (size_t w = 0; want[w] && l + 32 < sizeof names; w++)
+                l += (size_t)snprintf(names + l, sizeof names - l, "%s%s", w ? ", " : "",
+                                      want[w]);
+            return mf_fail(err, MF_EINVAL, "--map %s: test = %s has no column '%.*s'; expected "
+                           "one of %s", e, kind, (int)nl, e, names);
+        }
+        for (size_t j = 0; j < i; j++)
+            if (strncmp(o->map[j], e, nl) == 0 && o->map[j][nl] == '=')
+                return mf_fail(err, MF_EINVAL, "--map %s: column '%.*s' is bound twice (also "
+                               "--map %s); expected one binding per column", e, (int)nl, e,
+                               o->map[j]);
+    }
     int *taken = calloc(tb->ncols + 1, sizeof *taken);
     struct mapped m[12];
     size_t nm = 0;

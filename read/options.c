@@ -96,11 +96,12 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
     } else if (strcmp(name, "segment") == 0) {
         if ((rc = replace(&c->segment, v)) == MF_OK)
             c->o.segment = c->segment;
-    } else if (strcmp(name, "no-sidecar") == 0) {
+    } else if (strcmp(name, "no-sidecar") == 0 || strcmp(name, "skip-bad-rows") == 0) {
         if (value && strcmp(v, "0") && strcmp(v, "1"))
-            return mf_fail(err, MF_EINVAL, "--no-sidecar takes no value (or 0 or 1), not '%s'",
+            return mf_fail(err, MF_EINVAL, "--%s takes no value (or 0 or 1), not '%s'", name,
                            v);
-        c->o.no_sidecar = !value || strcmp(v, "1") == 0;
+        *(name[0] == 'n' ? &c->o.no_sidecar : &c->o.skip_bad_rows) =
+            !value || strcmp(v, "1") == 0;
     } else if (strcmp(name, "max-bytes") == 0) {
         char *end;
         errno = 0;

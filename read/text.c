@@ -167,6 +167,11 @@ static int convert(const unsigned char *b, size_t len, char **out, size_t *n,
     if (len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) {
         int le = b[0] == 0xFF;
         *enc = le ? "UTF-16LE" : "UTF-16BE";
+        /* UTF-16 comes in whole two-byte units: an odd count is a file
+         * that lost a byte, and every character after the loss decodes as
+         * another (the rows turn to CJK and the table silently ends) */
+        if ((len - 2) % 2)
+            return MF_EINPUT;
         *out = from_utf16(b + 2, len - 2, le, n);
         return *out ? MF_OK : MF_ENOMEM;
     }
@@ -192,7 +197,10 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
     size_t n, skip;
     char *d;
     int nul;
-    if (convert(b, len, &d, &n, &skip, &t->encoding, &nul) != MF_OK)
+    int crc = convert(b, len, &d, &n, &skip, &t->encoding, &nul);
+    if (crc == MF_EINPUT)
+        return mf_text_damaged(name, len, err);
+    if (crc != MF_OK)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     if (nul)
         return mf_fail(err, MF_EINPUT,
@@ -200,6 +208,7 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
                        "mark; expected text (a binary instrument file must "
                        "be exported as text first)",
                        name);
+
     if (!d) { /* UTF-8 already: a copy to cut into lines */
         n = len - skip;
         d = malloc(n + 1);
@@ -248,6 +257,13 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
 nomem:
     mf_text_free(t);
     return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+}
+
+int mf_text_damaged(const char *name, size_t len, mf_error *err)
+{
+    return mf_fail(err, MF_EINPUT, "%s: UTF-16 text of an odd number of bytes (%zu): a byte "
+                   "is missing, the file is damaged; expected whole two-byte characters "
+                   "(export it again)", name, len);
 }
 
 int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,

@@ -2,6 +2,8 @@
 #include "matfit/export.h"
 
 #include <math.h>
+
+#include "matfit/plausible.h"
 #include <string.h>
 
 void mf_export_options_default(mf_export_options *o)
@@ -59,20 +61,27 @@ int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
                 continue;
             for (int i = 0; i < np0; i++) {
                 double T = lo0 + (hi0 - lo0) * i / (np0 - 1), v = NAN;
-                if (mf_quantity_eval(&Q, T, &v, NULL) != MF_OK || !isfinite(v) || !(v > 0))
+                if (mf_quantity_eval(&Q, T, &v, NULL) != MF_OK || !isfinite(v) || !(v > 0) ||
+                    mf_plausible_check(names[q], MF_CLASS_UNKNOWN, v, NULL, NULL, NULL,
+                                       NULL) == MF_IMPOSSIBLE)
                     return mf_fail(err, MF_EINPUT,
                                    "'%s' at %.4g degC is %g: not a value for a material "
-                                   "card (expected a finite, positive %s)",
+                                   "card (expected a finite, positive %s any material can "
+                                   "have, docs/PLAUSIBILITY.md)",
                                    names[q], T, v, names[q]);
             }
         }
         static const char *const scalars[] = {"density", "conductivity", "specific_heat"};
         for (int q = 0; q < 3; q++) {
             mf_quantity Q;
-            if (get(P, scalars[q], &Q) && !(isfinite(Q.value) && Q.value > 0))
+            if (get(P, scalars[q], &Q) &&
+                (!(isfinite(Q.value) && Q.value > 0) ||
+                 mf_plausible_check(scalars[q], MF_CLASS_UNKNOWN, Q.value, NULL, NULL, NULL,
+                                    NULL) == MF_IMPOSSIBLE))
                 return mf_fail(err, MF_EINPUT,
                                "'%s' = %g: not a value for a material card (expected a "
-                               "finite, positive value)",
+                               "finite, positive value any material can have, "
+                               "docs/PLAUSIBILITY.md)",
                                scalars[q], Q.value);
         }
     }

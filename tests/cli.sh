@@ -1056,5 +1056,135 @@ files = [f['path'] for f in d['quantities']['heat_capacity']['provenance']['file
 sys.exit(0 if len(files) == 2 else 1)" && ok || bad "the Joule fit pooled a file twice"
 expect 0 "--follow-links" "$M" batch --params-only --follow-links "$T/once" -o "$T/once_out2"
 
+# kill -9 at random moments of a fit writing three outputs, alternating two
+# inputs: whatever survives is one run's (the -o text, --json-out and the
+# parameter file agree on the break), and a clean run afterwards leaves no
+# temporary file (a killed run's are swept)
+mkdir -p "$T/kill"
+awk -F, 'BEGIN{OFS=","} /^#/||/^time/{print;next}{$2=$2+7; print}' datasets/cpla-ref/tma.csv > "$T/kill/tma7.csv"
+i=0; mixed=0
+while [ $i -lt 24 ]; do
+    in=datasets/cpla-ref/tma.csv; [ $((i % 2)) -eq 1 ] && in="$T/kill/tma7.csv"
+    "$M" tma --write-params "$T/kill/p.json" --json-out "$T/kill/j.json" -o "$T/kill/o.txt" "$in" >/dev/null 2>&1 &
+    pid=$!
+    sleep "0.0$(( (i * 7) % 10 ))"
+    kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+    if [ -s "$T/kill/p.json" ] && [ -s "$T/kill/j.json" ] && [ -s "$T/kill/o.txt" ]; then
+        python3 - "$T/kill" <<'PY' || mixed=$((mixed + 1))
+import json, sys, re
+d = sys.argv[1]
+j = json.load(open(d + "/j.json"))["break_C"]
+p = json.load(open(d + "/p.json"))["quantities"]["tg_tma"]["value"]
+sys.exit(0 if abs(j - p) < 1e-6 else 1)
+PY
+    fi
+    i=$((i + 1))
+done
+[ "$mixed" -eq 0 ] && ok || bad "kill -9: outputs of different runs side by side ($mixed times)"
+"$M" tma --write-params "$T/kill/p.json" --json-out "$T/kill/j.json" -o "$T/kill/o.txt" datasets/cpla-ref/tma.csv >/dev/null 2>&1
+ls "$T/kill" | grep -q '\.tmp\.' && bad "temporaries of killed runs left: $(ls "$T/kill" | grep '\.tmp\.' | head -3)" || ok
+
+# Reliability, round three (#32): hostile JSON inputs, folders and names;
+# rows that are not rows; --map factors; sidecars; covariances
+mkfifo "$T/fifo.json"
+expect 1 "params on a FIFO" timeout 10 "$M" params "$T/fifo.json"
+has "$T/err" "not a regular file" "a FIFO parameter file refused"
+expect 1 "eval on /dev/zero" timeout 10 "$M" eval /dev/zero E 25
+expect 1 "--geometry a FIFO" timeout 10 "$M" predict heating --params "$T/batch/params.json" --geometry "$T/fifo.json"
+expect 1 "--against /dev/urandom" timeout 10 "$M" check "$T/batch/params.json" --against /dev/urandom
+expect 1 "--tolerances a FIFO" timeout 10 "$M" check "$T/batch/params.json" --against "$T/batch/params.json" --tolerances "$T/fifo.json"
+head -c 70000000 /dev/zero | tr '\0' ' ' > "$T/huge.json"
+expect 1 "a parameter file over the limit" "$M" params "$T/huge.json"
+has "$T/err" "MATFIT_MAX_BYTES" "the limit and how to raise it said"
+rm -f "$T/huge.json"
+# a batch folder named with markup, and --material: escaped in report.html
+mkdir -p "$T/<b>lot</b>"
+cp datasets/cpla-ref/tma.csv datasets/cpla-ref/dsc.csv "$T/<b>lot</b>/"
+expect 0 "batch of a folder named with markup" "$M" batch --material '<script>x</script>' "$T/<b>lot</b>" -o "$T/markup"
+if [ -f "$T/markup/report.html" ]; then
+    grep -q '<script>x' "$T/markup/report.html" && bad "--material written unescaped into report.html" || ok
+    grep -q '<b>lot</b>' "$T/markup/report.html" && bad "the folder's name written unescaped" || ok
+    has "$T/markup/report.html" '&lt;script&gt;' "--material escaped"
+else bad "batch of a folder named with markup wrote no report"; fi
+# a second run into a folder another run holds: refused at once
+python3 - "$M" "$T" <<'PY' && ok || bad "a second batch into a locked folder was not refused"
+import fcntl, os, subprocess, sys
+m, t = sys.argv[1], sys.argv[2]
+os.makedirs(t + "/locked", exist_ok=True)
+f = open(t + "/locked/.matfit.lock", "w"); fcntl.flock(f, fcntl.LOCK_EX)
+r = subprocess.run([m, "batch", "--params-only", "datasets/cpla-ref", "-o", t + "/locked"],
+                   capture_output=True, text=True)
+sys.exit(0 if r.returncode == 1 and "another matfit run" in r.stderr and
+         not os.path.exists(t + "/locked/params.json") else 1)
+PY
+# --write-params through a symbolic link writes its target
+cp "$T/batch/params.json" "$T/target.json"; ln -s target.json "$T/link.json"
+expect 0 "--write-params through a link" "$M" tma --write-params "$T/link.json" datasets/cpla-ref/tma.csv
+[ -L "$T/link.json" ] && ok || bad "--write-params replaced the link by a file"
+# a text line inside a ramp of a generic export: refused, or left out as asked
+python3 - "$T/ramp.txt" <<'PY'
+import math, sys
+with open(sys.argv[1], "w") as f:
+    f.write("Time (s)\tTemperature (°C)\tHeat Flow (mW)\n")
+    for i in range(2001):
+        T = 30 + 0.05 * i
+        f.write("%.2f\t%.3f\t%.5f\n" % (0.3 * i, T, -1 - 0.3 / (1 + math.exp(-(T - 60) / 1.5))))
+        if i == 1000:
+            f.write("Error: buffer overrun\n")
+PY
+expect 1 "a stray line inside a ramp" "$M" dsc --kind dsc --meta mass_mg=8 --meta rate_C_per_min=10 "$T/ramp.txt"
+has "$T/err" "ramp.txt:1003: 'Error: buffer overrun' is not a row" "the stray line named"
+expect 0 "--skip-bad-rows" "$M" dsc --skip-bad-rows --kind dsc --meta mass_mg=8 --meta rate_C_per_min=10 "$T/ramp.txt"
+has "$T/out" "midpoint      60.0" "the whole ramp read past the stray line"
+# UTF-16 that lost a byte
+printf '\377\376' > "$T/u16.txt"; printf 'Time (s)\tTemperature (C)\tHeat Flow (mW)\n0\t30\t-1\n1\t31\t-1.1\n' | iconv -f UTF-8 -t UTF-16LE >> "$T/u16.txt"
+head -c 41 "$T/u16.txt" > "$T/u16cut.txt"; tail -c +43 "$T/u16.txt" >> "$T/u16cut.txt"
+expect 1 "UTF-16 missing a byte" "$M" info --kind dsc "$T/u16cut.txt"
+has "$T/err" "odd number of bytes" "the lost byte said"
+# --map: factors that are not numbers to scale by, unknown and repeated targets
+for m in 'heat_flow_mW=Heat Flow/1e-320' 'heat_flow_mW=Heat Flow*0' 'heat_flow_mW=Heat Flow*1e309'; do
+    expect 1 "--map $m" "$M" info --skip-bad-rows --kind dsc --meta mass_mg=8 --map "$m" "$T/ramp.txt"
+    has "$T/err" "is not a finite, non-zero, normal number" "--map $m: the reason"
+done
+expect 1 "--map an unknown column" "$M" info --skip-bad-rows --kind dsc --meta mass_mg=8 --map 'heat_flow_mw=Heat Flow' "$T/ramp.txt"
+has "$T/err" "has no column 'heat_flow_mw'" "the unknown target named"
+expect 1 "--map twice" "$M" info --skip-bad-rows --kind dsc --meta mass_mg=8 --map 'heat_flow_mW=Heat Flow' --map 'heat_flow_mW=Time' "$T/ramp.txt"
+has "$T/err" "bound twice" "the second binding refused"
+# sidecars: a repeated key, a FIFO, a link to a file that is not one
+cp datasets/cpla-ref/tma.csv "$T/side.csv"
+printf 'initial_height_mm = 1\ninitial_height_mm = 2\n' > "$T/side.csv.meta"
+expect 1 "a sidecar key given twice" "$M" info "$T/side.csv"
+has "$T/err" "side.csv.meta:2: 'initial_height_mm' is given twice" "the repeated key named"
+rm "$T/side.csv.meta"; mkfifo "$T/side.csv.meta"
+expect 1 "a FIFO sidecar" timeout 10 "$M" info "$T/side.csv"
+rm "$T/side.csv.meta"; ln -s /etc/hostname "$T/side.csv.meta"
+expect 1 "a sidecar linked to another file" "$M" info "$T/side.csv"
+rm "$T/side.csv.meta"
+# a covariance that is not one
+python3 - "$T/batch/params.json" "$T/asym.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["quantities"]["E"]["function"]["covariance"]
+c[0][1] = c[0][1] * 3 + abs(c[0][0])
+json.dump(d, open(sys.argv[2], "w"))
+PY
+expect 1 "an asymmetric covariance" "$M" params "$T/asym.json"
+has "$T/err" "must be symmetric" "the covariance refused"
+# export: a reference temperature below absolute zero, a density of 1e308
+expect 2 "export --zero -300" "$M" export --zero -300 "$T/batch/params.json"
+python3 -c "
+import json, sys
+d = json.load(open('$T/batch/params.json')); d['quantities']['density']['value'] = 1e308
+json.dump(d, open('$T/dense.json', 'w'))"
+expect 1 "export a density of 1e308" "$M" export "$T/dense.json"
+has "$T/err" "dense.json: 'density' = 1e+308" "the file and the value named"
+# a newline in a file's name is escaped in the diagnostics
+nl="$T/a
+b.csv"
+sed 's/initial_height_mm = 1.7/initial_height_mm = -1/' datasets/cpla-ref/tma.csv > "$nl"
+expect 1 "a file name with a newline" "$M" tma "$nl"
+has "$T/err" 'a\\nb.csv:2' "the newline escaped"
+[ "$(wc -l < "$T/err")" -eq 1 ] && ok || bad "a newline in a name forged a line of the diagnostics"
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

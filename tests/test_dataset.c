@@ -1,9 +1,12 @@
 /* The FORMATS.md v1 reader: what it accepts and how it refuses. */
 #include "harness.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "matfit/dataset.h"
+#include "matfit/import.h"
+#include "matfit/slurp.h"
 
 static mf_dataset *read_ok(const char *text)
 {
@@ -333,6 +336,56 @@ static void test_error_context(void **s)
     assert_int_equal(mf_error_at(NULL, "a.csv"), MF_OK);
 }
 
+/* A file that changes under the reader: a size other than the one it had
+ * when opened is an error naming it (no partial read, no SIGBUS); a file
+ * truncated while another process rewrites it, read over and over, gives
+ * whole datasets or that error, never a signal. */
+static void test_file_changing(void **s)
+{
+    (void)s;
+    char path[] = "/tmp/mf_changing_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    fprintf(fp, "# test = tma\n# initial_height_mm = 2\n# rate_C_per_min = 3\n"
+                "time_s,temperature_C,dimension_change_um\n");
+    for (int i = 0; i < 60000; i++)
+        fprintf(fp, "%d,%.3f,%.5f\n", i, 25 + 0.001 * i, 0.1 * i);
+    fclose(fp);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    FILE *in = fopen(path, "rb");
+    char *buf = NULL;
+    size_t len = 0;
+    mf_error e = {0};
+    assert_int_equal(mf_slurp(in, path, (size_t)st.st_size + 4096, &buf, &len, &e), MF_EIO);
+    assert_non_null(strstr(e.msg, "changed while it was read"));
+    assert_non_null(strstr(e.msg, path));
+    fclose(in);
+    pid_t child = fork();
+    if (child == 0) { /* the instrument: truncate and rewrite, 200 times */
+        for (int k = 0; k < 200; k++) {
+            FILE *w = fopen(path, "r+");
+            if (w) {
+                int wfd = fileno(w);
+                if (ftruncate(wfd, st.st_size / 2) != 0 || ftruncate(wfd, st.st_size) != 0)
+                    _exit(1);
+                fclose(w);
+            }
+        }
+        _exit(0);
+    }
+    for (int k = 0; k < 30; k++) {
+        mf_dataset *ds = NULL;
+        int rc = mf_dataset_open(path, NULL, 0, &ds, &e);
+        assert_true(rc == MF_OK || rc == MF_EIO || rc == MF_EINPUT);
+        mf_dataset_free(ds);
+    }
+    int status;
+    waitpid(child, &status, 0);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -347,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_numbers_exact),
         cmocka_unit_test(test_read_head),
         cmocka_unit_test(test_error_context),
+        cmocka_unit_test(test_file_changing),
     };
     return cmocka_run_group_tests_name("dataset", tests, NULL, NULL);
 }

@@ -69,8 +69,13 @@ typedef struct mf_actuator {
 /* Fills *a with the paper's actuator (the assumptions listed by
  * mf_actuator_assumptions); nothing is allocated. */
 void mf_actuator_default(mf_actuator *a);
-/* Reads a JSON object whose keys override the defaults (docs/ACTUATOR.md). */
+/* Reads a JSON object whose keys override the defaults (docs/ACTUATOR.md):
+ * a regular file of bounded size (matfit/slurp.h); MF_EINPUT/MF_EIO with
+ * err naming the file (and the key) on error. */
 int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err);
+/* The same from memory (path names it in messages). */
+int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator *a,
+                      mf_error *err);
 /* The assumption list of the default geometry, one per line. */
 const char *mf_actuator_assumptions(void);
 

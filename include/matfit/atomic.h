@@ -20,6 +20,10 @@ int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err);
 int mf_atomic_commit(mf_atomic *a, mf_error *err);
 /* Discards the temporary file. */
 void mf_atomic_abort(mf_atomic *a);
+/* Removes the temporary files beside path that runs killed before their
+ * commit left behind (path.tmp.PID.*, PID no longer running); what is
+ * not such a file is never touched. */
+void mf_atomic_sweep(const char *path);
 /* Commits n files together: every one flushed and synced first, then
  * renamed one after another (a failure before the first rename commits
  * none and removes every temporary file); entries whose fp is NULL are

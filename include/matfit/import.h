@@ -34,6 +34,8 @@ typedef struct mf_read_opts {
     const char *segment;       /* NULL: the kind's default; "N" (1-based),
                                 * "heating", "cooling", "last-heating", "all" */
     int no_sidecar;            /* do not read FILE.meta */
+    int skip_bad_rows;         /* a line inside a table that is not a row is
+                                * left out and said, not an error */
     size_t max_bytes;          /* 0: MF_READ_MAX_BYTES; a larger file is refused */
 } mf_read_opts;
 
@@ -45,7 +47,8 @@ typedef struct mf_read_opts {
  * takes in err (c unchanged); mf_read_config_opts: the options, valid
  * until c is changed or freed. */
 typedef struct mf_read_config mf_read_config;
-#define MF_READ_OPTIONS "kind meta map delimiter decimal segment no-sidecar max-bytes"
+#define MF_READ_OPTIONS                                                                   \
+    "kind meta map delimiter decimal segment no-sidecar skip-bad-rows max-bytes"
 mf_read_config *mf_read_config_alloc(void);
 void mf_read_config_free(mf_read_config *c);
 int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err);

@@ -10,13 +10,14 @@ from . import _lib, options as _opt
 from ._lib import lib
 
 READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "segment", "no_sidecar",
+                "skip_bad_rows",
                 "max_bytes")
 
 
 class ReadConfig:
     """An mf_read_config from read(**options): kind, meta (a dict or a list
     of "key=value"), map (a dict NAME: HEADER or a list), delimiter,
-    decimal, segment, no_sidecar, max_bytes."""
+    decimal, segment, no_sidecar, skip_bad_rows, max_bytes."""
 
     def __init__(self, **options):
         self._h = lib.mf_read_config_alloc()
@@ -37,7 +38,7 @@ class ReadConfig:
             else:
                 values = [value]
             for v in values:
-                if key == "no_sidecar" and v is False:
+                if key in ("no_sidecar", "skip_bad_rows") and v is False:
                     continue
                 err = _lib.Error()
                 _lib.check(lib.mf_read_config_set(self._h, _lib.b(_opt.name(key)),
@@ -54,14 +55,35 @@ class ReadConfig:
             lib.mf_read_config_free(h)
 
 
+def _column(name, key, values):
+    """One column as a 1-D float64 array, refused (TypeError, naming it) when
+    it is not one: a 2-D array (flattened, an (n, 2) array would double the
+    rows), a masked array (its mask would be dropped), complex values (their
+    imaginary parts would be dropped)."""
+    if np.ma.isMaskedArray(values) and np.ma.getmaskarray(values).any():
+        raise TypeError("matfit: %s: column '%s' is a masked array with masked values; "
+                        "expected plain values (drop the masked rows, or fill them, first)"
+                        % (name, key))
+    a = np.asarray(np.ma.getdata(values) if np.ma.isMaskedArray(values) else values)
+    if np.iscomplexobj(a):
+        raise TypeError("matfit: %s: column '%s' holds complex numbers; expected real "
+                        "values" % (name, key))
+    if a.ndim != 1:
+        raise TypeError("matfit: %s: column '%s' has shape %s; expected one value per row "
+                        "(a 1-D array)" % (name, key, a.shape))
+    try:
+        return np.ascontiguousarray(a, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise TypeError("matfit: %s: column '%s' is not numbers: %s" % (name, key, e))
+
+
 def _arrays(kind, columns, meta, name):
     """A new mf_dataset handle (the caller's) from columns and metadata."""
     if not isinstance(columns, Mapping) and not hasattr(columns, "keys"):
         raise TypeError("matfit: columns must be a mapping of name to array (a dict, a "
                         "DataFrame)")
     names = [str(k) for k in columns.keys()]
-    arrays = [np.ascontiguousarray(np.asarray(columns[k], dtype=float)).ravel()
-              for k in columns.keys()]
+    arrays = [_column(name, str(k), columns[k]) for k in columns.keys()]
     n = len(arrays[0]) if arrays else 0
     for k, a in zip(names, arrays):
         if len(a) != n:

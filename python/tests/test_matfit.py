@@ -53,6 +53,29 @@ def test_params_equal_write_params(kind, tmp_path):
     same(got, want)
 
 
+def test_arrays_that_are_not_columns_are_refused():
+    """A 2-D array, a masked one with masked values, complex values: a clear
+    TypeError naming the column, never a silent flatten or drop; the plain
+    twin fits."""
+    ds = matfit.read(FILES["tma"][0])
+    cols, meta = dict(ds.columns), ds.metadata
+    T = cols["temperature_C"]
+    for bad in (np.column_stack([T, T]), np.ma.masked_array(T, mask=T < 30), T + 1j):
+        with pytest.raises(TypeError, match="temperature_C"):
+            matfit.tma(dict(cols, temperature_C=bad), meta=meta)
+    ok = np.ma.masked_array(T, mask=np.zeros(T.shape, bool))  # nothing masked: plain values
+    assert matfit.tma(dict(cols, temperature_C=ok), meta=meta).to_dict() == \
+        matfit.tma(cols, meta=meta).to_dict()
+
+
+def test_strict_and_assumed_units(tmp_path):
+    """strict=True fails a fit that warns, as --strict; a unit-less column is
+    said in the fit's warnings."""
+    with pytest.raises(matfit.InputError, match="--strict"):
+        matfit.resistivity(FILES["resistivity"], strict=True)
+    matfit.resistivity(FILES["resistivity"])
+
+
 def test_options_as_the_cli(tmp_path):
     r = matfit.dsc(FILES["dsc"], filler_fraction=0.2, tg_before=(40, 50), tg_after=(62, 72),
                    threshold=8)

@@ -12,6 +12,7 @@ for t in "$@"; do
         fuzz_dataset|fuzz_fits) seeds="tests/fuzz/corpus_dataset tests/fuzz/corpus_import" ;;
         fuzz_import) seeds="tests/fuzz/corpus_import" ;;
         fuzz_params) seeds="tests/fuzz/corpus_params tests/data" ;;
+        fuzz_json) seeds="tests/fuzz/corpus_json" ;;
         *) seeds="" ;;
     esac
     mkdir -p "$T/$name"
