@@ -289,6 +289,13 @@ int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err)
     }
     mf_prov_free(prov);
     MF_GUARD_END;
+    /* a quantity the files cannot give names the files it came from */
+    if (rc != MF_OK && rc != MF_ENOMEM && err) {
+        char where[1200];
+        snprintf(where, sizeof where, "%s%s", mf_dataset_path(s->ds[0]),
+                 s->nread > 1 ? " and the set's other files" : "");
+        mf_error_at(err, where);
+    }
     return rc;
 }
 
