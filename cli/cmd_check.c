@@ -1,7 +1,7 @@
 /* matfit check NEW --against REFERENCE: gate a filament batch in CI. */
 #include "cli.h"
 
-#include "matfit/slurp.h"
+#include "matfit/check.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -61,20 +61,6 @@ static int copt(int opt, const char *arg, void *ctx)
     else
         return CLI_USAGE;
     return CLI_OK;
-}
-
-/* The limit for |new − ref| from a tolerance entry. */
-static double limit_of(json_t *t, double ref, double se_ref, double se_new)
-{
-    double lim = 0;
-    json_t *v;
-    if ((v = json_object_get(t, "relative")))
-        lim = fmax(lim, json_number_value(v) * fabs(ref));
-    if ((v = json_object_get(t, "absolute")))
-        lim = fmax(lim, json_number_value(v));
-    if ((v = json_object_get(t, "sigma")) && isfinite(se_ref) && isfinite(se_new))
-        lim = fmax(lim, json_number_value(v) * hypot(se_ref, se_new));
-    return lim;
 }
 
 /* The tolerance file when none is given: beside the binary (its checkout's
@@ -185,180 +171,33 @@ int cmd_check(int argc, char **argv)
         mf_params_free(N);
         return cli_fail(&err);
     }
-    json_t *tol = NULL;
-    json_error_t je;
     char found[4200];
     const char *tpath = o.tol;
     if (!tpath && default_tolerances(found, sizeof found) == 0)
         tpath = found;
+    json_t *tol = NULL, *doc = NULL;
     if (!tpath) {
-        mf_params_free(N);
-        mf_params_free(R);
         cli_msg("check: no tolerance file beside the binary or installed with it; "
                 "--tolerances FILE gives one (docs/tolerances.json documents the format)");
-        return CLI_INPUT;
-    }
-    char *tbuf = NULL;
-    size_t tlen = 0;
-    mf_error terr = {0};
-    if (mf_slurp_path(tpath, 0, &tbuf, &tlen, &terr) != MF_OK) {
-        mf_params_free(N);
-        mf_params_free(R);
-        return cli_fail(&terr);
-    }
-    tol = json_loadb(tbuf, tlen, 0, &je);
-    free(tbuf);
-    if (!tol) {
-        mf_params_free(N);
-        mf_params_free(R);
-        cli_msg("%s:%d:%d: not a tolerance file: %s", tpath, je.line, je.column, je.text);
-        return CLI_INPUT;
-    }
-    json_t *deflt = json_object_get(tol, "default");
-    json_t *fallback = json_pack("{s:f}", "relative", 0.10);
-    struct cli_out out;
-    if ((rc = cli_out_open(&out, c.output)) != CLI_OK)
-        goto done;
-    json_t *rows = json_array();
-    int fails = 0;
-    if (!c.json)
-        fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  %s\n", "quantity", "at",
-                "reference", "new", "difference", "limit", "result");
-    /* one material, and something to compare */
-    const char *mn = mf_params_material(N), *mr = mf_params_material(R);
-    if (strcmp(mn ? mn : "", mr ? mr : "") != 0) {
-        fails++;
-        if (c.json)
-            json_array_append_new(rows, json_pack("{s:s, s:s, s:s, s:s}", "quantity",
-                                                  "material", "reference", mr ? mr : "",
-                                                  "new", mn ? mn : "", "result",
-                                                  "DIFFERENT MATERIAL"));
-        else
-            fprintf(out.fp, "%-20s %8s %14.14s %14.14s %12s %12s  DIFFERENT MATERIAL\n",
-                    "material", "", mr ? mr : "", mn ? mn : "", "", "");
-    }
-    if (mf_params_count(R) == 0) {
-        fails++;
-        if (c.json)
-            json_array_append_new(rows, json_pack("{s:s, s:s}", "quantity", "(all)",
-                                                  "result", "EMPTY REFERENCE"));
-        else
-            fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  EMPTY REFERENCE\n", "(all)", "",
-                    "", "", "", "");
-    }
-    for (size_t k = 0; k < mf_params_count(N); k++) {
-        const char *name = mf_params_name(N, k);
-        if (mf_params_has(R, name))
-            continue;
-        fails++;
-        if (c.json)
-            json_array_append_new(rows, json_pack("{s:s, s:s}", "quantity", name, "result",
-                                                  "NOT IN REFERENCE"));
-        else
-            fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  NOT IN REFERENCE\n", name, "",
-                    "", "", "", "");
-    }
-    for (size_t k = 0; k < mf_params_count(R); k++) {
-        const char *name = mf_params_name(R, k);
-        mf_quantity qr, qn;
-        mf_params_get(R, name, &qr, NULL);
-        json_t *t = tol ? json_object_get(json_object_get(tol, "quantities"), name) : NULL;
-        if (!t)
-            t = deflt ? deflt : fallback;
-        if (mf_params_get(N, name, &qn, NULL) != MF_OK) {
-            fails++;
-            if (c.json)
-                json_array_append_new(rows, json_pack("{s:s, s:s}", "quantity", name,
-                                                      "result", "MISSING"));
-            else
-                fprintf(out.fp, "%-20s %8s %14s %14s %12s %12s  MISSING\n", name, "", "",
-                        "", "", "");
-            continue;
-        }
-        int npts = qr.is_function ? 5 : 1;
-        for (int i = 0; i < npts; i++) {
-            double x = qr.is_function
-                           ? qr.fn.range[0] + (qr.fn.range[1] - qr.fn.range[0]) * i / 4.0
-                           : 0;
-            double vr, vn;
-            if (mf_quantity_eval(&qr, x, &vr, NULL) != MF_OK ||
-                mf_quantity_eval(&qn, x, &vn, NULL) != MF_OK || !isfinite(vr) ||
-                !isfinite(vn)) {
-                /* what cannot be evaluated cannot pass */
-                fails++;
-                if (c.json)
-                    json_array_append_new(rows, json_pack("{s:s, s:o, s:s}", "quantity", name,
-                                                          "at", qr.is_function ? json_real(x)
-                                                                               : json_null(),
-                                                          "result", "NOT EVALUABLE"));
-                else
-                    fprintf(out.fp, "%-20s %8.4g %14s %14s %12s %12s  NOT EVALUABLE\n", name,
-                            qr.is_function ? x : 0.0, "", "", "", "");
-                continue;
-            }
-            double lim = limit_of(t, vr, mf_quantity_eval_se(&qr, x),
-                                  mf_quantity_eval_se(&qn, x));
-            int pass = fabs(vn - vr) <= lim;
-            fails += !pass;
-            if (c.json)
-                json_array_append_new(
-                    rows, json_pack("{s:s, s:o, s:f, s:f, s:f, s:f, s:s, s:s}", "quantity",
-                                    name, "at", qr.is_function ? json_real(x) : json_null(),
-                                    "reference", vr, "new", vn, "difference", vn - vr,
-                                    "limit", lim, "unit", qr.unit, "result",
-                                    pass ? "PASS" : "FAIL"));
-            else {
-                char at[24] = "";
-                if (qr.is_function)
-                    snprintf(at, sizeof at, "%.4g", x);
-                fprintf(out.fp, "%-20s %8s %14.6g %14.6g %12.4g %12.4g  %s\n", name, at,
-                        vr, vn, vn - vr, lim, pass ? "PASS" : "FAIL");
-            }
-        }
-    }
-    /* the warnings the new file carries, as its fits gave them */
-    json_t *warns = json_array();
-    int nwarn = 0;
-    for (size_t k = 0; k < mf_params_count(N); k++) {
-        const char *qn = mf_params_name(N, k);
-        for (size_t i = 0; i < mf_params_warnings(N, qn); i++) {
-            int sev;
-            const char *msg = mf_params_warning(N, qn, i, &sev);
-            nwarn += sev == MF_SEV_WARNING;
-            json_array_append_new(warns, json_pack("{s:s, s:s, s:s}", "quantity", qn,
-                                                   "severity",
-                                                   sev == MF_SEV_NOTE ? "note" : "warning",
-                                                   "message", msg ? msg : ""));
-        }
-    }
-    int wfail = o.fail_on_warning && nwarn > 0;
-    if (c.json)
-        cli_json(out.fp, json_pack("{s:s, s:s, s:i, s:b, s:o, s:o}", "new", argv[first],
-                                   "reference", o.against, "failures", fails, "pass",
-                                   fails == 0 && !wfail, "rows", rows, "warnings", warns));
-    else {
-        for (size_t i = 0; i < json_array_size(warns); i++) {
-            json_t *w = json_array_get(warns, i);
-            fprintf(out.fp, "%s %s: %s\n",
-                    strcmp(json_string_value(json_object_get(w, "severity")), "note") == 0
-                        ? "Note"
-                        : "WARNING",
-                    json_string_value(json_object_get(w, "quantity")),
-                    json_string_value(json_object_get(w, "message")));
-        }
-        fprintf(out.fp, "%s: %d quantit%s out of tolerance%s\n",
-                fails || wfail ? "FAIL" : "PASS", fails, fails == 1 ? "y" : "ies",
-                wfail ? "; warnings present (--fail-on-warning)" : "");
-        json_decref(rows);
-        json_decref(warns);
-    }
-    if (wfail && !fails)
-        fails = 1; /* the exit status below */
-    rc = cli_out_close(&out, 1);
-    if (rc == CLI_OK && fails)
         rc = CLI_INPUT;
-done:
-    json_decref(fallback);
+    } else if (mf_tolerances_read(tpath, &tol, &err) != MF_OK) {
+        rc = cli_fail(&err);
+    } else if (!(doc = mf_check_json(N, R, tol, o.fail_on_warning, argv[first], o.against))) {
+        cli_msg("check: out of memory");
+        rc = CLI_INPUT;
+    }
+    /* the library decided; here it is only said */
+    struct cli_out out;
+    if (doc && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
+        int pass = json_is_true(json_object_get(doc, "pass"));
+        if (c.json)
+            rc = cli_json(out.fp, json_incref(doc));
+        else
+            mf_report_check(out.fp, doc);
+        int orc = cli_out_close(&out, rc == CLI_OK);
+        rc = rc != CLI_OK ? rc : orc != CLI_OK ? orc : pass ? CLI_OK : CLI_INPUT;
+    }
+    json_decref(doc);
     json_decref(tol);
     mf_params_free(N);
     mf_params_free(R);

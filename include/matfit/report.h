@@ -21,6 +21,11 @@ json_t *mf_report_lsq_json(const mf_lsq_result *res);
 /* A number for JSON: a real, or null where not finite. */
 json_t *mf_json_num(double v);
 
+/* The CI gate's document (mf_check_json, matfit/check.h) as the table
+ * `matfit check` prints: quantity, at, reference, new, difference, limit
+ * and result, the new file's warnings, and the verdict line. */
+void mf_report_check(FILE *out, const json_t *doc);
+
 /* A fit's warnings, one per line ("WARNING: ..." or "Note: ..."). */
 void mf_report_warnings(FILE *out, const mf_warnings *w);
 /* The same as a JSON array of {severity, quantity, message} (a new

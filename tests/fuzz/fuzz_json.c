@@ -2,7 +2,9 @@
  * the first byte chooses the input, the rest is its text —
  *   0: an actuator geometry (--geometry, mf_actuator_parse);
  *   1: a sidecar FILE.meta beside a small export, read as `batch` reads
- *      it (mf_dataset_open; the files in a scratch folder of the run).
+ *      it (mf_dataset_open; the files in a scratch folder of the run);
+ *   2: a tolerance file (mf_tolerances_parse), then the gate with it on
+ *      tests/data/sample_params.json against itself (mf_check_json).
  * (The parameter file has its own target, fuzz_params.)
  * Build: make fuzz; run: build/fuzz/fuzz_json tests/fuzz/corpus_json */
 #include <stddef.h>
@@ -13,6 +15,7 @@
 #include <unistd.h>
 
 #include "matfit/actuator.h"
+#include "matfit/check.h"
 #include "matfit/import.h"
 
 static char dir[] = "/tmp/mf_fuzz_json_XXXXXX", export_path[64], meta_path[80];
@@ -45,7 +48,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (size < 1)
         return 0;
     mf_error err = {0};
-    if (data[0] % 2 == 0) {
+    if (data[0] % 3 == 2) {
+        static mf_params *P;
+        if (!P && mf_params_read("tests/data/sample_params.json", &P, &err) != MF_OK)
+            return 0;
+        json_t *tol = NULL;
+        if (mf_tolerances_parse("fuzz.json", (const char *)data + 1, size - 1, &tol, &err) ==
+            MF_OK) {
+            json_decref(mf_check_json(P, P, tol, 1, "new", "ref"));
+            json_decref(tol);
+        }
+        return 0;
+    }
+    if (data[0] % 3 == 0) {
         mf_actuator a;
         mf_actuator_default(&a);
         (void)mf_actuator_parse("fuzz.json", (const char *)data + 1, size - 1, &a, &err);
