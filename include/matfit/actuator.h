@@ -26,6 +26,10 @@
 #include "matfit/error.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_HINGES 3
 
 typedef struct mf_actuator {
@@ -353,5 +357,9 @@ void mf_bending_drive_of(mf_dataset *ds, mf_bending_options *o);
 /* The hinge temperature under the bending options (heating model). */
 double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
                             const mf_bending_options *o);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -7,6 +7,10 @@
 #include <stdio.h>
 #include "matfit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_atomic {
     FILE *fp;
     char *path;
@@ -29,5 +33,9 @@ void mf_atomic_sweep(const char *path);
  * none and removes every temporary file); entries whose fp is NULL are
  * skipped.  MF_OK, or MF_EIO with err naming the file that failed. */
 int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

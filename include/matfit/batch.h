@@ -30,6 +30,10 @@
 #include "matfit/import.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_batch_file {
     char *path;     /* owned */
     char kind[16];  /* the file's test kind */
@@ -195,5 +199,9 @@ const mf_params *mf_batch_result_params(const mf_batch_result *r);
  * actuator_ran, actuator_note, message, consistency (matfit/consistency.h)}:
  * a new reference, NULL when out of memory. */
 json_t *mf_batch_result_json(const mf_batch_result *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -28,6 +28,10 @@
 #include "matfit/dataset.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_CAL_MAXPAR 3
 #define MF_CAL_MAXSETS 8  /* hinge sets validated (the first 8 of a recording) */
 
@@ -102,5 +106,9 @@ int mf_calibrate_params(const mf_params *P, const char *geometry, mf_dataset *he
  * NULL when out of memory). */
 void mf_report_calibration(FILE *out, const mf_calibration *c);
 json_t *mf_calibration_json(const mf_calibration *c);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -22,9 +22,17 @@
 
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The pairs P allows: [{property, a, b, value_a, value_b, unit, difference,
  * u_combined, allowance, agree}] (a new reference; NULL when out of
  * memory); *disagree (may be NULL) the pairs that do not agree. */
 json_t *mf_consistency_json(const mf_params *P, size_t *disagree);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -3,6 +3,10 @@
 #ifndef MATFIT_CONSTANTS_H
 #define MATFIT_CONSTANTS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Pa per psi (the paper's pressures): 1 lbf/in² = 4.4482216152605 N /
  * (0.0254 m)² exactly. */
 #define MF_PA_PER_PSI 6894.757293168361
@@ -11,5 +15,9 @@
  * file (tg_dsc) gives one, °C: the paper's CPLA softens from about 55 °C
  * (its Figure 8: E falls to 60 % at 55 °C). */
 #define MF_TG_DEFAULT_C 55.0
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

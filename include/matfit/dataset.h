@@ -12,6 +12,10 @@
 #include <stddef.h>
 #include "matfit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_dataset mf_dataset;
 
 /* Flags for mf_dataset_read. */
@@ -121,5 +125,9 @@ struct json_t *mf_dataset_describe(mf_dataset *ds);
 size_t mf_kind_count(void);
 const char *mf_kind_name(size_t i);
 int mf_kind_known(const char *kind);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -36,6 +36,10 @@
 #include "matfit/noise.h" /* mf_noise_ar1: the floor */
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_DIAG_MAXP 8     /* base parameters */
 #define MF_DIAG_MAXMECH 8  /* mechanisms of a registry */
 #define MF_DIAG_MAXX 6     /* extra parameters of two mechanisms */
@@ -274,5 +278,9 @@ int mf_diag_tma_alloc(mf_dataset *ds, mf_diag_tma **out, mf_diag_model *model,
                       mf_error *err);
 void mf_diag_tma_free(mf_diag_tma *t);
 const mf_mechanism *mf_tma_registry(size_t *n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 #include "matfit/diagnose.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_diagnosis {
     mf_diag_model m;        /* the base model behind the verdict */
     mf_diag_result *r;      /* the verdict, regions, candidates (owned) */
@@ -51,5 +55,9 @@ char *mf_diagnosis_text(const mf_diagnosis *d);
  * model and the model with the mechanism, the base residual below, the
  * located regions in "regions": [[from, to], ...]. */
 json_t *mf_diagnosis_figure(const mf_diagnosis *d);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -23,6 +23,10 @@
 #include "matfit/warning.h"
 #include "matfit/lsq.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_DSC_MAX_EVENTS 16
 /* The overlapping peaks one event is separated into, at most. */
 #define MF_DSC_MAX_COMPONENTS 8
@@ -95,5 +99,9 @@ int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err);
 /* Frees a result of mf_dsc_fit and what it owns; NULL is allowed. */
 void mf_dsc_result_free(mf_dsc_result *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -9,6 +9,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum mf_status {
     MF_OK = 0,
     MF_EINPUT = 1,    /* malformed input file or value */
@@ -40,5 +44,9 @@ void mf_error_clear(mf_error *err);
 
 /* A static phrase for a status code (never NULL). */
 const char *mf_strstatus(int code);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

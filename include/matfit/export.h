@@ -15,6 +15,10 @@
 #include "matfit/error.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum mf_fe_format { MF_FE_CALCULIX = 0, MF_FE_ABAQUS, MF_FE_ANSYS };
 
 typedef struct mf_export_options {
@@ -35,5 +39,9 @@ int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
 /* The total thermal strain of the TMA's two lines from zero_C to T, and
  * the secant coefficient the cards carry. */
 double mf_export_thermal_strain(const mf_params *P, double zero_C, double T);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

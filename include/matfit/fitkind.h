@@ -24,6 +24,10 @@
 #include "matfit/params.h"
 #include "matfit/warning.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_fitkind {
     const char *name; /* the command, e.g. "resistivity" */
     const char *test; /* the raw-file kind it takes, e.g. "resistance" */
@@ -227,5 +231,9 @@ json_t *mf_fitset_warnings_json(const mf_fitset *s);
  * when out of memory. */
 json_t *mf_fitset_status_json(const mf_fitset *s);
 void mf_fitset_free(mf_fitset *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -10,6 +10,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_FORM_MAXP 10
 
 typedef struct mf_form {
@@ -26,5 +30,9 @@ typedef struct mf_form {
 const mf_form *mf_form_find(const char *name);
 size_t mf_form_count(void);
 const mf_form *mf_form_at(size_t i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -16,7 +16,15 @@
 
 #include <gsl/gsl_errno.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_GUARD_BEGIN gsl_error_handler_t *mf_guard_old_ = gsl_set_error_handler_off()
 #define MF_GUARD_END gsl_set_error_handler(mf_guard_old_)
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

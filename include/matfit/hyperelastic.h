@@ -23,6 +23,10 @@
 
 #include "matfit/ogden.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Above this many points the Ogden fit's search over the exponents runs on
  * an evenly strided subset of this size; the coefficients and the joint
  * refinement use every point (linear cost in points). */
@@ -135,5 +139,9 @@ int mf_hyper_fit(const mf_hyper_data *d, const mf_hyper_options *o,
 /* Relative RMS error of a model over data (all points, and per mode). */
 double mf_hyper_rel_rms(const mf_hyper_data *d, int N, const double *mu,
                         const double *alpha, double mode_rms[MF_NMODES]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -20,6 +20,10 @@
 #include "matfit/dataset.h"
 #include "matfit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What the user supplies (the --kind, --meta, --map, --delimiter, --decimal
  * and --segment options); every field may be left zero.  The strings are
  * the caller's and are only read during mf_dataset_open. */
@@ -127,5 +131,9 @@ const mf_source_col *mf_dataset_assumed_unit(const mf_dataset *ds, const char *c
 /* After MF_READ_LENIENT: MF_OK when the kind's keys and columns are all
  * there, else MF_EINPUT with what is missing in err. */
 int mf_dataset_missing(mf_dataset *ds, mf_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

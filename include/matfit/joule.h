@@ -13,6 +13,10 @@
 #include "matfit/lsq.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* How the recorded drive becomes power. */
 typedef struct mf_joule_drive {
     size_t n;
@@ -99,5 +103,9 @@ double mf_joule_time_to(double I, double R_ref, double dRdT, double T_ref,
                         double C, double H, double Ta, double T0, double T1);
 /* Current above which no steady state exists (dRdT > 0), else INFINITY. */
 double mf_joule_runaway_current(double dRdT, double H);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,10 @@
 
 #include <jansson.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Two-space indentation, doubles to 17 significant digits (round-trip). */
 #define MF_JSON_FLAGS (JSON_INDENT(2) | JSON_REAL_PRECISION(17))
 
@@ -17,5 +21,9 @@ char *mf_json_text(json_t *doc);
 /* Frees what the library returned as malloc'd memory (a binding that does
  * not share the C runtime's allocator calls this, not free()). */
 void mf_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

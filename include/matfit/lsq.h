@@ -21,6 +21,10 @@
 #include <stddef.h>
 #include "matfit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* r[i], i < n.  Non-zero return: p is outside the model's domain. */
 typedef int (*mf_lsq_residual_fn)(const double *p, double *r, void *data);
 /* J[i*np + k] = d r[i] / d p[k] for every parameter, fixed ones included. */
@@ -116,5 +120,9 @@ double mf_bic(double chi2, size_t n, size_t k);
 
 /* Sum of squares of y (weights w or NULL) about its (weighted) mean. */
 double mf_lsq_tss(const double *y, const double *w, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

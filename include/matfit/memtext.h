@@ -6,8 +6,16 @@
 
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What write(fp, ctx) writes, as a malloc'd string (mf_free); NULL when
  * out of memory. */
 char *mf_memtext(void (*write)(FILE *fp, const void *ctx), const void *ctx);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -24,6 +24,10 @@
 #include "matfit/warning.h"
 #include "matfit/lsq.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum mf_modulus_method {
     MF_MODULUS_CHORD = 0,
     MF_MODULUS_REGRESSION,
@@ -162,5 +166,9 @@ int mf_modulus_to_params(const mf_modulus_result *r, struct mf_params *P,
  * strength_<T>C per temperature. */
 int mf_strength_to_params(const mf_modulus_result *r, struct mf_params *P,
                           const struct mf_prov *prov, mf_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -12,11 +12,19 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The noise sd and AR(1) φ of y[0..n) (φ in [−0.5, 0.95]); *sd NAN and
  * *phi 0 when n < 12 or out of memory.  Nothing is kept. */
 void mf_noise_ar1(const double *y, size_t n, double *sd, double *phi);
 /* The noise sd of y given φ (third differences at lag 1); NAN when
  * n < 12 or out of memory. */
 double mf_noise_sd_given_phi(const double *y, size_t n, double phi);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -5,6 +5,10 @@
 #ifndef MATFIT_OGDEN_H
 #define MATFIT_OGDEN_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum mf_mode { MF_UNIAXIAL = 0, MF_EQUIBIAXIAL, MF_PLANAR, MF_NMODES };
 /* "uniaxial", "equibiaxial", "planar" ("?" for another value). */
 const char *mf_mode_name(int mode);
@@ -19,5 +23,9 @@ double mf_ogden_stress(int mode, int N, const double *mu, const double *alpha,
 /* Stable range: the widest [lo, hi] around 1 where Drucker holds. */
 void mf_ogden_stable_range(int N, const double *mu, const double *alpha,
                            double *lo, double *hi);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -16,6 +16,10 @@
 #include "matfit/error.h"
 #include "matfit/forms.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_PARAMS_SCHEMA "matfit.params"
 #define MF_PARAMS_SCHEMA_VERSION 1
 
@@ -153,5 +157,9 @@ int mf_params_parse(const char *name, const char *buf, size_t len,
 
 /* The units a parameter file may use. */
 int mf_unit_known(const char *unit);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -16,6 +16,10 @@
 #include "matfit/import.h"
 #include "matfit/params.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum { MF_PREDICT_HEATING = 0, MF_PREDICT_BENDING, MF_PREDICT_LOCK, MF_PREDICT_TRANSIENT };
 /* How intervals are made (mf_predict_intervals). */
 enum { MF_UNC_NONE = 0, MF_UNC_LINEAR, MF_UNC_MC };
@@ -122,5 +126,9 @@ json_t *mf_predict_figure(const json_t *doc, const char *what);
 /* The same from the document's JSON text, as JSON text (mf_free); NULL
  * as above or for text that is not JSON. */
 char *mf_predict_figure_text(const char *doc_json, const char *what);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -9,6 +9,10 @@
 #include "matfit/lsq.h"
 #include "matfit/warning.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* [[Fit Statistics]], [[Variables]] (value +/- stderr (rel%) unit),
  * [[Correlations]] above min_corr, and warnings. */
 void mf_report_lsq(FILE *out, const mf_lsq_result *res, double min_corr);
@@ -39,5 +43,9 @@ void mf_svg_figure(FILE *o, const json_t *fig);
 /* The same from the figure's JSON text, as text (mf_free); NULL for text
  * that is not JSON or when out of memory. */
 char *mf_svg_figure_text(const char *fig_json);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,6 +8,10 @@
 
 #include "matfit/actuator.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The heating run's document: drive, steady state, times, the series. */
 json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m,
                                const mf_hinge_geom *g, const mf_heating_options *ho);
@@ -26,5 +30,9 @@ json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *fi
  * predicted_deg_ci95 a line of their half-widths' median and largest;
  * nothing for NULL. */
 void mf_report_comparison_doc(FILE *fp, const json_t *cmp);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -7,9 +7,17 @@
 
 #include "matfit/diagnose.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Each fit's text report to out, and its JSON document: a new reference
  * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result *r);
 json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,6 +8,10 @@
 #include "matfit/hyperelastic.h"
 #include "matfit/modulus.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Each fit's text report to out, and its JSON document: a new reference
  * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_modulus(FILE *out, const mf_modulus_result *r);
@@ -26,5 +30,9 @@ void mf_report_hyper_strength(FILE *out, size_t n, double strength_Pa, double se
                               double stretch, double stretch_se);
 json_t *mf_report_hyper_strength_json(size_t n, double strength_Pa, double se, double stretch,
                                       double stretch_se);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

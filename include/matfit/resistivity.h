@@ -12,6 +12,10 @@
 #include "matfit/dataset.h"
 #include "matfit/lsq.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_resistivity_options {
     double ref_C; /* T_ref, default 25 */
 } mf_resistivity_options;
@@ -53,5 +57,9 @@ typedef struct mf_resistivity_result {
 int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                        mf_resistivity_result **out, mf_error *err);
 void mf_resistivity_result_free(mf_resistivity_result *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

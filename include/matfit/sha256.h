@@ -6,6 +6,10 @@
 #include <stdint.h>
 #include "matfit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct mf_sha256 {
     uint32_t h[8];
     uint64_t len;
@@ -24,5 +28,9 @@ int mf_sha256_file(const char *path, char hex[65], mf_error *err);
  * the portable code, 1 restores the choice (for tests and benchmarks).
  * Returns whether they were in use.  Not thread-safe. */
 int mf_sha256_set_hw(int on);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -7,6 +7,10 @@
 #include <stdio.h>
 #include "matfit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Reads fp to its end into a new buffer (*buf, freed by the caller), *len
  * bytes.  size_hint: the file's size when known (0: unknown, e.g. a pipe;
  * the buffer then grows as the data come).  path names the file in
@@ -30,5 +34,9 @@ int mf_slurp_path(const char *path, size_t max_bytes, char **buf, size_t *len, m
 /* max_bytes as given, else MATFIT_MAX_BYTES from the environment, else
  * dflt. */
 size_t mf_slurp_limit(size_t max_bytes, size_t dflt);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

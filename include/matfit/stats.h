@@ -6,6 +6,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Noise standard deviation from the data alone: the robust (MAD) scale of
  * second differences, d_i = y_{i-1} − 2y_i + y_{i+1}, divided by √6 — exact
  * for white noise on any curve that is locally linear over three samples. */
@@ -104,5 +108,9 @@ double mf_delta_se(const double *p, const double *cov, size_t np,
 /* The k-th smallest of a[0..n) (0-based, n ≥ 1, k < n), rearranging a
  * so that a[i] ≤ a[k] for i < k: quickselect, O(n) expected. */
 double mf_select(double *a, size_t n, size_t k);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

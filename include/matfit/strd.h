@@ -12,6 +12,10 @@
 #include "matfit/dataset.h"
 #include "matfit/lsq.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MF_STRD_MAXP 9
 
 typedef struct mf_strd {
@@ -42,5 +46,9 @@ int mf_strd_fit(mf_strd *pb, int start, const mf_lsq_options *opt,
 /* Number of significant digits to which a agrees with the certified b
  * (the log relative error, as NIST's LRE; 11 for exact agreement). */
 double mf_lre(double a, double b);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

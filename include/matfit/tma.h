@@ -14,6 +14,10 @@
 #include "matfit/warning.h"
 #include "matfit/lsq.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The linear regions a transformation divides a run into, at most. */
 #define MF_TMA_MAX_REGIONS 8
 /* Above this many rows the segmented fit's multistart search runs on an
@@ -76,5 +80,9 @@ void mf_tma_result_free(mf_tma_result *r);
 double mf_tma_model_eval(int smooth, const double *p, double T);
 /* Its gradient in the five parameters, g[5] (the fit's Jacobian). */
 void mf_tma_model_grad(int smooth, const double *p, double T, double *g);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -9,6 +9,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum mf_severity {
     MF_SEV_NOTE = 0,    /* worth knowing, the result stands */
     MF_SEV_WARNING = 1  /* the data do not support all of the result */
@@ -39,5 +43,9 @@ int mf_warn(mf_warnings *w, int severity, const char *quantity, const char *fmt,
 const char *mf_warnings_str(mf_warnings *w);
 /* Copies src's warnings onto the end of dst; 0 or −1 (out of memory). */
 int mf_warnings_append(mf_warnings *dst, const mf_warnings *src);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
