@@ -157,9 +157,6 @@ int cli_params_load(const char *path, const char *material, const char *batch,
                     mf_params **P);
 
 
-/* An exclusive lock for updating the parameter file at path (cli/lock.c):
- * the descriptor to give back to cli_params_unlock, or −1 (no lock). */
-int cli_params_lock(const char *path);
-void cli_params_unlock(int fd);
+
 
 #endif

@@ -85,15 +85,15 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
     mf_params *P = NULL;
     /* read, update and replace under the file's lock, as the fits do, so
      * that a fit writing the same file beside it loses no update */
-    int lk = cli_params_lock(dest);
+    int lk = mf_params_lock(dest);
     if (mf_params_read(path, &P, &err) != MF_OK) {
-        cli_params_unlock(lk);
+        mf_params_unlock(lk);
         return cli_fail(&err);
     }
     mf_prov *prov = mf_prov_alloc();
     if (!prov) {
         mf_params_free(P);
-        cli_params_unlock(lk);
+        mf_params_unlock(lk);
         cli_msg("params: out of memory");
         return CLI_INPUT;
     }
@@ -101,7 +101,7 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
         /* jansson refuses strings that are not UTF-8 */
         mf_prov_free(prov);
         mf_params_free(P);
-        cli_params_unlock(lk);
+        mf_params_unlock(lk);
         return cli_usage("params", "--source: expected UTF-8 text");
     }
     int rc = CLI_OK;
@@ -123,7 +123,7 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
     }
     if (rc == CLI_OK && mf_params_write(P, dest, &err) != MF_OK)
         rc = cli_fail(&err);
-    cli_params_unlock(lk);
+    mf_params_unlock(lk);
     mf_prov_free(prov);
     mf_params_free(P);
     return rc;

@@ -150,7 +150,7 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
                                           : mf_dataset_meta_string(ds[0], "material");
             const char *bat = fo.batch ? fo.batch
                                        : mf_dataset_meta_string(ds[0], "batch");
-            lk = cli_params_lock(fo.write_params);
+            lk = mf_params_lock(fo.write_params);
             int prc = cli_params_load(fo.write_params, mat, bat, &P);
             char *text = NULL;
             if (prc == CLI_OK && mf_fitset_to_params(set, P, &werr) != MF_OK)
@@ -177,7 +177,7 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         } else {
             rc = cli_out_close(&out, 1); /* standard output's flush */
         }
-        cli_params_unlock(lk);
+        mf_params_unlock(lk);
         mf_params_free(P);
     } else if (bad) {
         rc = CLI_INPUT;

@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <stdio.h>
+#include <stdatomic.h>
 #include <string.h>
 
 static const uint32_t K[64] = {
@@ -119,18 +120,22 @@ static int cpu_has_sha(void)
 }
 #endif
 
-/* −1: not yet probed; 0: portable; 1: SHA-NI */
-static int use_hw = -1;
+/* −1: not yet probed; 0: portable; 1: SHA-NI.  Read and probed by the
+ * batch's two threads at once: an atomic int (every thread that probes
+ * finds the same answer, so a race between probes is harmless, but the
+ * accesses themselves must not be a data race). */
+static _Atomic int use_hw = -1;
 
 int mf_sha256_set_hw(int on)
 {
 #ifdef HAVE_SHA_NI
-    int was = use_hw < 0 ? cpu_has_sha() : use_hw;
-    use_hw = on && cpu_has_sha();
+    int cur = atomic_load(&use_hw);
+    int was = cur < 0 ? cpu_has_sha() : cur;
+    atomic_store(&use_hw, on && cpu_has_sha());
     return was;
 #else
     (void)on;
-    use_hw = 0;
+    atomic_store(&use_hw, 0);
     return 0;
 #endif
 }
@@ -138,9 +143,12 @@ int mf_sha256_set_hw(int on)
 static void blocks(uint32_t *hs, const unsigned char *p, size_t nblocks)
 {
 #ifdef HAVE_SHA_NI
-    if (use_hw < 0)
-        use_hw = cpu_has_sha();
-    if (use_hw) {
+    int hw = atomic_load_explicit(&use_hw, memory_order_relaxed);
+    if (hw < 0) {
+        hw = cpu_has_sha();
+        atomic_store_explicit(&use_hw, hw, memory_order_relaxed);
+    }
+    if (hw) {
         blocks_shani(hs, p, nblocks);
         return;
     }

@@ -145,6 +145,14 @@ struct mf_warnings;
 int mf_params_plausibility(const mf_params *P, int cls, struct mf_dataset *const *ds,
                            size_t nds, struct mf_warnings *w);
 
+/* The update lock of the parameter file at path (an exclusive flock on
+ * its directory, which a rename does not replace), for a read, update and
+ * write that other writers must not interleave: the descriptor to give
+ * back to mf_params_unlock, or -1 when no lock could be taken (the write
+ * then says what is wrong).  Blocks while another process holds it. */
+int mf_params_lock(const char *path);
+void mf_params_unlock(int fd);
+
 /* Writes P to path atomically (a temporary file renamed): the previous
  * file stays whole on error; MF_EIO with err naming the path. */
 int mf_params_write(const mf_params *P, const char *path, mf_error *err);

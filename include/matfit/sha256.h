@@ -26,7 +26,8 @@ int mf_sha256_file(const char *path, char hex[65], mf_error *err);
 
 /* The x86 SHA extensions are used where the processor has them; 0 forces
  * the portable code, 1 restores the choice (for tests and benchmarks).
- * Returns whether they were in use.  Not thread-safe. */
+ * Returns whether they were in use.  The choice is an atomic: hashing in
+ * other threads meanwhile uses one or the other, both give the same digest. */
 int mf_sha256_set_hw(int on);
 
 #ifdef __cplusplus

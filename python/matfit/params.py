@@ -1,5 +1,6 @@
 """Parameter files: every quantity with its unit, uncertainty and
 provenance (docs/PARAMS.md), read, evaluated and written by the library."""
+import contextlib
 import ctypes
 import json
 import math
@@ -128,6 +129,18 @@ class ParamSet:
         if np.ndim(x) == 0:
             return float(y[0]), (None if math.isnan(se[0]) else float(se[0]))
         return y, se
+
+    @staticmethod
+    @contextlib.contextmanager
+    def locked(path):
+        """The parameter file's update lock, as the CLI takes it for
+        --write-params and params --set: with ParamSet.locked(path): read,
+        add, save — another writer (a CLI run, another process) waits."""
+        fd = lib.mf_params_lock(_lib.b(os.fspath(path)))
+        try:
+            yield
+        finally:
+            lib.mf_params_unlock(fd)
 
     def save(self, path):
         """Writes the file (a temporary file renamed: never half-written)."""

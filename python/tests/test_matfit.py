@@ -215,6 +215,23 @@ def test_batch_with_outputs(tmp_path):
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
+def test_params_lock_is_the_clis(tmp_path, batch_params):
+    """ParamSet.locked takes the lock the CLI's read-modify-write takes: a
+    `params --set` into the same file waits until it is released."""
+    import shutil
+    import subprocess
+    import time
+    path = tmp_path / "p.json"
+    shutil.copy(batch_params, path)
+    with matfit.ParamSet.locked(path):
+        proc = subprocess.Popen([CLI, "params", str(path), "--set", "bond_strength=0.3 MPa",
+                                 "--source", "test", "-o", str(path)])
+        time.sleep(0.5)
+        assert proc.poll() is None  # waiting for the lock
+    assert proc.wait(timeout=30) == 0
+    assert matfit.load_params(path).eval("bond_strength", 0)[0] == 300000
+
+
 def test_params_eval(batch_params):
     ps = matfit.load_params(batch_params)
     y, se = ps.eval("E", np.array([25.0, 60.0]))

@@ -3,9 +3,10 @@
  * renamed into place.  Concurrent writers — the batch's parallel fits, or
  * two CI jobs adding to one file — then serialise instead of each writing
  * back a copy that lacks the other's quantities.  The directory, not the
- * file, is locked because the file is replaced by rename. */
+ * file, is locked because the file is replaced by rename.  In the library,
+ * so that a C or Python read-modify-write is serialised with the CLI's. */
 #define _DEFAULT_SOURCE
-#include "cli.h"
+#include "matfit/params.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -14,7 +15,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-int cli_params_lock(const char *path)
+int mf_params_lock(const char *path)
 {
     char dir[4096];
     const char *slash = strrchr(path, '/');
@@ -36,7 +37,7 @@ int cli_params_lock(const char *path)
     return fd;
 }
 
-void cli_params_unlock(int fd)
+void mf_params_unlock(int fd)
 {
     if (fd >= 0) {
         flock(fd, LOCK_UN);
