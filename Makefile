@@ -43,7 +43,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-unit check-cli check-fullfs check-cxx check-asan check-fuzz check-oom bench fuzz check-examples \
+.PHONY: all deps demo check check-unit check-cli check-fullfs check-cxx check-rooms check-asan check-fuzz check-oom bench fuzz check-examples \
         install clean datasets check-browser python check-python check-coverage
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
@@ -129,7 +129,8 @@ demo: deps
 # The builds run on both cores; the suites one after another.
 check:
 	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
-	$(MAKE) check-unit check-cli check-fullfs check-cxx check-examples check-python check-coverage
+	$(MAKE) check-unit check-cli check-fullfs check-cxx check-rooms check-examples check-python \
+	    check-coverage
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
@@ -175,9 +176,15 @@ check-cli: $(BUILD)/matfit $(BUILD)/gen_reference
 # Every public header from C++ (g++ -Wall -Werror), linked and run.
 check-cxx: $(BUILD)/libmatfit.a
 	@mkdir -p $(BUILD)/tests
-	g++ -std=c++17 -Wall -Wextra -Werror -Iinclude $(PKG_CFLAGS) tests/cxx/headers.cpp \
-	    $(BUILD)/libmatfit.a -o $(BUILD)/tests/cxx_headers $(LDLIBS_ALL)
+	@for h in include/matfit/*.h; do echo "#include \"matfit/$${h##*/}\""; done \
+	    > $(BUILD)/tests/all_headers.h
+	g++ -std=c++17 -Wall -Wextra -Werror -Iinclude -I$(BUILD)/tests $(PKG_CFLAGS) \
+	    tests/cxx/headers.cpp $(BUILD)/libmatfit.a -o $(BUILD)/tests/cxx_headers $(LDLIBS_ALL)
 	@$(BUILD)/tests/cxx_headers
+
+# The house's one-way rule: no source includes a later room's header.
+check-rooms:
+	@sh tests/rooms.sh
 
 # A disk that fills up and a file-size limit, for real: a small tmpfs in a
 # private mount namespace (tests/fullfs.sh).

@@ -1,6 +1,8 @@
 /* JSON documents as text (include/matfit/json.h). */
 #include "matfit/json.h"
 
+#include <math.h>
+
 #include <stdlib.h>
 
 char *mf_json_text(json_t *doc)
@@ -13,3 +15,5 @@ char *mf_json_text(json_t *doc)
 }
 
 void mf_free(void *p) { free(p); }
+
+json_t *mf_json_num(double v) { return isfinite(v) ? json_real(v) : json_null(); }

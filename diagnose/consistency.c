@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "matfit/report.h"
+#include "matfit/json.h"
 
 static json_t *num(double v) { return mf_json_num(v); }
 

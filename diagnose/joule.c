@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "matfit/fitkind.h"
+#include "matfit/fit_inputs.h"
 #include "matfit/joule.h"
 
 enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_COUNT };

@@ -96,11 +96,6 @@ static void iso_now(char *buf, size_t n)
     strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
-/* json_real refuses NaN: absent uncertainties are null. */
-static json_t *num_or_null(double v)
-{
-    return isfinite(v) ? json_real(v) : json_null();
-}
 
 /* A standard error of exactly 0 is one that could not be estimated (a
  * fixed parameter, a singular fit), never a perfect measurement: null. */
@@ -341,7 +336,7 @@ int mf_params_set_function(mf_params *P, const char *name,
             json_t *row = json_array();
             for (size_t b = 0; b < fn->npar; b++)
                 json_array_append_new(
-                    row, num_or_null(fn->cov[a * fn->npar + b]));
+                    row, mf_json_num(fn->cov[a * fn->npar + b]));
             json_array_append_new(cov, row);
         }
     }

@@ -214,13 +214,3 @@ const mf_fitkind mf_fitkind_joule = {
     .report = jreport, .json = jjson, .to_params = jparams,
     .set = jset, .options = JOULE_OPTIONS, .figure = jfigure};
 
-void mf_joule_options_from_params(mf_joule_options *o, const mf_params *P, mf_quantity *rho)
-{
-    mf_quantity q;
-    if (!P)
-        return;
-    if (mf_params_get(P, "resistivity", rho, NULL) == MF_OK)
-        o->resistivity = rho;
-    if (!isfinite(o->tg_C) && mf_params_get(P, "tg_dsc", &q, NULL) == MF_OK)
-        o->tg_C = q.value;
-}

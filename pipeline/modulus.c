@@ -1,6 +1,7 @@
 /* The tensile modulus as a fit kind (matfit/fitkind.h): each specimen's
  * modulus and strength, then E(T) over them (the combine). */
 #include "kind.h"
+#include <stdio.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -8,6 +9,127 @@
 
 #include "matfit/report.h"
 #include "matfit/report_mechanical.h"
+
+/* ---- E(T) and the strength into the parameter file (docs/PARAMS.md) -- */
+
+/* E(T) where it was fitted; a series at one temperature: E constant there,
+ * its standard error the between-specimen scatter over √n (GUM Type A;
+ * null for one specimen); two to four temperatures: E_<T>C per temperature
+ * (an E(T) needs five).  Specimens of several materials are refused: one
+ * parameter file holds one material. */
+/* The quantity `name` (E, or the strength) of a fit over the specimens'
+ * values (their moduli, or their strengths in the moduli's place: what
+ * names them in the method). */
+static int et_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                        const char *name, const char *desc, const char *values,
+                        mf_error *err)
+{
+    if (r->nmaterials > 1) {
+        char list[400] = "";
+        size_t o = 0;
+        for (size_t g = 0; g < r->ngroups && o + 70 < sizeof list; g++)
+            if (g == 0 || strcmp(r->groups[g].material, r->groups[g - 1].material) != 0)
+                o += (size_t)snprintf(list + o, sizeof list - o, "%s'%s'", o ? ", " : "",
+                                      r->groups[g].material);
+        return mf_fail(err, MF_EINPUT,
+                       "the specimens are of %zu materials (%s): a parameter file holds "
+                       "one; write each material's from its own files",
+                       r->nmaterials, list);
+    }
+    if (!r->fitted && r->ngroups >= 5)
+        return mf_fail(err, MF_ENOCONV,
+                       "%s(T) was not fitted: no model converged on %zu temperatures; "
+                       "nothing to write",
+                       name, r->ngroups);
+    if (!r->fitted) {
+        int rc = MF_OK;
+        for (size_t g = 0; g < r->ngroups && rc == MF_OK; g++) {
+            const mf_temp_group *G = &r->groups[g];
+            double se = G->n > 1 && isfinite(G->sd_Pa) ? G->sd_Pa / sqrt((double)G->n) : NAN;
+            char meth[240], qname[48], details[400], sd[32], fse[32], sse[32];
+            snprintf(meth, sizeof meth,
+                     "mean of the %s of %zu specimen%s at %.4g degC; its "
+                     "uncertainty the between-specimen scatter over sqrt(n) (GUM Type A)",
+                     values, G->n, G->n == 1 ? "" : "s", G->temperature_C);
+            /* both parts (GUM Type A): the specimens' own fit errors
+             * combined, sqrt(sum se^2)/n (null where a value has none: a
+             * strength), and their scatter, the one the file uses (the
+             * specimens differ more than their fits say) */
+            double ss = 0;
+            for (size_t k = 0; k < G->n; k++)
+                ss += r->spec[G->first + k].se_Pa * r->spec[G->first + k].se_Pa;
+            double fit_se = sqrt(ss) / (double)G->n;
+            snprintf(sd, sizeof sd, isfinite(G->sd_Pa) ? "%.8g" : "null", G->sd_Pa);
+            snprintf(fse, sizeof fse, isfinite(fit_se) ? "%.8g" : "null", fit_se);
+            snprintf(sse, sizeof sse, isfinite(se) ? "%.8g" : "null", se);
+            snprintf(details, sizeof details,
+                     "{\"temperature_C\": %.6g, \"n\": %zu, \"sd_Pa\": %s, "
+                     "\"fit_stderr\": %s, \"scatter_stderr\": %s, \"stderr_is\": "
+                     "\"the between-specimen scatter (GUM Type A)\"}",
+                     G->temperature_C, G->n, sd, fse, sse);
+            if (r->ngroups == 1) {
+                mf_function fn = {.npar = 1};
+                snprintf(fn.form, sizeof fn.form, "constant");
+                snprintf(fn.variable, sizeof fn.variable, "temperature_C");
+                fn.value[0] = G->mean_Pa;
+                fn.se[0] = se;
+                snprintf(fn.units[0], sizeof fn.units[0], "Pa");
+                fn.range[0] = fn.range[1] = G->temperature_C;
+                char d[160];
+                snprintf(qname, sizeof qname, "%s", name);
+                snprintf(d, sizeof d, "%s (one test temperature)", desc);
+                rc = mf_params_set_function(P, qname, d, "Pa", &fn, meth, prov, err);
+            } else {
+                char d[160];
+                snprintf(qname, sizeof qname, "%s_%.0fC", name, G->temperature_C);
+                snprintf(d, sizeof d, "%s at one test temperature", desc);
+                rc = mf_params_set_scalar(P, qname, d, G->mean_Pa, "Pa", se, meth, prov, err);
+            }
+            if (rc == MF_OK)
+                rc = mf_params_set_details(P, qname, details, err);
+        }
+        return rc;
+    }
+    const mf_et_model *m = &r->models[r->best];
+    mf_function fn = {.npar = 4, .has_cov = 1};
+    snprintf(fn.form, sizeof fn.form, "%s", m->name);
+    snprintf(fn.variable, sizeof fn.variable, "temperature_C");
+    for (int j = 0; j < 4; j++) {
+        fn.value[j] = m->lsq->value[j];
+        fn.se[j] = m->lsq->estimated[j] ? m->lsq->se[j] : NAN;
+        snprintf(fn.units[j], sizeof fn.units[j], "%s", m->par[j].unit);
+    }
+    memcpy(fn.cov, m->lsq->cov, 16 * sizeof *fn.cov);
+    fn.range[0] = r->spec[0].temperature_C;
+    fn.range[1] = r->spec[r->n - 1].temperature_C;
+    char meth[200];
+    snprintf(meth, sizeof meth,
+             "%s of the %s of %zu specimens, fitted in log; chosen by AICc (weight %.3f)",
+             m->name, values, r->n, m->weight);
+    int rc = mf_params_set_function(P, name, desc, "Pa", &fn, meth, prov, err);
+    if (rc || strcmp(name, "E") != 0)
+        return rc;
+    char details[512];
+    snprintf(details, sizeof details,
+             "{\"E_room_Pa\": %.8g, \"room_C\": %.6g, \"reduction_to_T_max\": "
+             "%.6g, \"T_max_C\": %.6g, \"E_tg_over_E_room\": %.6g, \"tg_C\": "
+             "%.6g, \"onset_C\": %.6g}",
+             r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C, r->onset_C);
+    return mf_params_set_details(P, "E", details, err);
+}
+
+int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                         mf_error *err)
+{
+    return et_to_params(r, P, prov, "E", "Young's modulus", "ISO 527-1 moduli", err);
+}
+
+int mf_strength_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
+                          mf_error *err)
+{
+    return et_to_params(r, P, prov, "strength", "tensile strength (the maximum stress)",
+                        "strengths (ISO 527-1 maximum stresses)", err);
+}
 
 static void *mfit(mf_dataset *ds, void *opts, mf_error *err)
 {

@@ -6,7 +6,7 @@
 #include <math.h>
 
 #include "matfit/import.h"
-#include "matfit/report.h"
+#include "matfit/json.h"
 
 static const char *delim_name(char d)
 {

@@ -4,7 +4,6 @@
 #include <math.h>
 #include <string.h>
 
-json_t *mf_json_num(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
 void mf_report_lsq(FILE *out, const mf_lsq_result *r, double min_corr)
 {

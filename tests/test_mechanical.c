@@ -8,6 +8,7 @@
 #include <gsl/gsl_randist.h>
 
 #include "matfit/import.h"
+#include "matfit/fitkind.h" /* mf_modulus_to_params */
 #include "matfit/modulus.h"
 #include "matfit/params.h"
 #include "synth.h"

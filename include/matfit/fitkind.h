@@ -98,6 +98,7 @@ int mf_fitkind_opts_set(const mf_fitkind *k, void *opts, const char *name, const
 /* ---- the options the kinds take beyond their fit's own --------------- */
 
 #include "matfit/dsc.h"
+#include "matfit/fit_inputs.h"
 #include "matfit/hyperelastic.h"
 #include "matfit/joule.h"
 #include "matfit/modulus.h"
@@ -115,6 +116,22 @@ typedef struct mf_modulus_kind_opts {
                                   * strengths (NULL where not fitted) */
 } mf_modulus_kind_opts;
 
+/* Adds the modulus quantities to P (docs/PARAMS.md): E(T) where it was
+ * fitted; one test temperature: E constant there with its between-specimen
+ * scatter; two to four: E_<T>C per temperature.  P is the caller's; on
+ * error (specimens of several materials, no converged E(T)) P is left as it
+ * was and err says why. */
+/* Adds E (a function of T, constant, or E_<T>C) to P; MF_EINPUT when r
+ * holds nothing the data support; P is unchanged then. */
+int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P,
+                         const mf_prov *prov, mf_error *err);
+/* The same for a fit of the specimens' strengths (mf_modulus_fit on
+ * specimens whose modulus_Pa holds their strength_Pa): 'strength' (the
+ * maximum stress against temperature, the E(T) forms in log), or
+ * strength_<T>C per temperature. */
+int mf_strength_to_params(const mf_modulus_result *r, mf_params *P,
+                          const mf_prov *prov, mf_error *err);
+
 /* ogden: the files pooled and fitted once (combine); validate holds
  * recordings not fitted, for per-mode errors (filled by the caller with
  * mf_hyper_data_add; vbad when one could not be read: the fit fails) */
@@ -131,10 +148,7 @@ typedef struct mf_ogden_kind_opts {
     double strength_Pa, strength_se, break_stretch, break_stretch_se;
 } mf_ogden_kind_opts;
 
-/* The Joule fit's inputs from a parameter file: o->resistivity = R(T)
- * copied into *rho when P has 'resistivity', o->tg_C = tg_dsc when it was
- * NAN and P has one.  P and rho are the caller's (rho must outlive o). */
-void mf_joule_options_from_params(mf_joule_options *o, const mf_params *P, mf_quantity *rho);
+/* (a Joule fit's inputs from a parameter file: matfit/fit_inputs.h) */
 
 /* dsc: mf_dsc_options; tma: mf_tma_options; resistivity:
  * mf_resistivity_options; joule: mf_joule_options (its params, not owned,

@@ -18,6 +18,11 @@ extern "C" {
  * of memory. */
 char *mf_json_text(json_t *doc);
 
+/* A number for JSON: a real, or null where not finite (JSON has no NaN;
+ * an estimate that could not be made is null, never 0).  A new reference,
+ * NULL when out of memory. */
+json_t *mf_json_num(double v);
+
 /* Frees what the library returned as malloc'd memory (a binding that does
  * not share the C runtime's allocator calls this, not free()). */
 void mf_free(void *p);

@@ -149,23 +149,7 @@ int mf_machine_compliance_estimate(const mf_specimen *spec, size_t n, double *C,
 /* Grubbs' critical value for n values at two-sided α. */
 double mf_grubbs_critical(size_t n, double alpha);
 
-/* Adds the modulus quantities to P (docs/PARAMS.md): E(T) where it was
- * fitted; one test temperature: E constant there with its between-specimen
- * scatter; two to four: E_<T>C per temperature.  P is the caller's; on
- * error (specimens of several materials, no converged E(T)) P is left as it
- * was and err says why. */
-struct mf_params;
-struct mf_prov;
-/* Adds E (a function of T, constant, or E_<T>C) to P; MF_EINPUT when r
- * holds nothing the data support; P is unchanged then. */
-int mf_modulus_to_params(const mf_modulus_result *r, struct mf_params *P,
-                         const struct mf_prov *prov, mf_error *err);
-/* The same for a fit of the specimens' strengths (mf_modulus_fit on
- * specimens whose modulus_Pa holds their strength_Pa): 'strength' (the
- * maximum stress against temperature, the E(T) forms in log), or
- * strength_<T>C per temperature. */
-int mf_strength_to_params(const mf_modulus_result *r, struct mf_params *P,
-                          const struct mf_prov *prov, mf_error *err);
+
 
 #ifdef __cplusplus
 }

@@ -6,6 +6,7 @@
 
 #include <jansson.h>
 #include <stdio.h>
+#include "matfit/json.h" /* mf_json_num */
 #include "matfit/lsq.h"
 #include "matfit/warning.h"
 
@@ -22,8 +23,6 @@ void mf_report_lsq(FILE *out, const mf_lsq_result *res, double min_corr);
  *  stderr, unit, fixed, at_bound}}, "correlations": {...}} */
 json_t *mf_report_lsq_json(const mf_lsq_result *res);
 
-/* A number for JSON: a real, or null where not finite. */
-json_t *mf_json_num(double v);
 
 /* The CI gate's document (mf_check_json, matfit/check.h) as the table
  * `matfit check` prints: quantity, at, reference, new, difference, limit
