@@ -56,9 +56,22 @@ $(BUILD)/libmatfit.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
+# The public API: every header but the library's internal ones (installed,
+# and the only names the shared library exports).
+INTERNAL_HDRS := $(addprefix include/matfit/,guard.h slurp.h sha256.h memtext.h stats.h)
+PUBLIC_HDRS := $(filter-out $(INTERNAL_HDRS),$(wildcard include/matfit/*.h))
+
+# The shared library exports what the public headers declare and nothing
+# else (a version script made from them: every mf_ name they mention).
+$(BUILD)/libmatfit.map: $(PUBLIC_HDRS) Makefile
+	@mkdir -p $(dir $@)
+	@{ echo '{ global:'; grep -ohE '\bmf_[a-z0-9_]+\b' $(PUBLIC_HDRS) | sort -u | sed 's/$$/;/'; \
+	   echo 'local: *; };'; } > $@
+
 # The shared library, versioned: libmatfit.so.X.Y.Z with soname libmatfit.so.X.
-$(BUILD)/libmatfit.so.$(VERSION): $(LIB_OBJ)
-	$(CC) -shared -Wl,-soname,libmatfit.so.$(SOMAJOR) $^ -o $@ $(LDLIBS_ALL)
+$(BUILD)/libmatfit.so.$(VERSION): $(LIB_OBJ) $(BUILD)/libmatfit.map
+	$(CC) -shared -Wl,-soname,libmatfit.so.$(SOMAJOR) -Wl,--version-script=$(BUILD)/libmatfit.map \
+	    $(LIB_OBJ) -o $@ $(LDLIBS_ALL)
 	ln -sf libmatfit.so.$(VERSION) $(BUILD)/libmatfit.so.$(SOMAJOR)
 	ln -sf libmatfit.so.$(SOMAJOR) $(BUILD)/libmatfit.so
 
@@ -182,9 +195,12 @@ check-cxx: $(BUILD)/libmatfit.a
 	    tests/cxx/headers.cpp $(BUILD)/libmatfit.a -o $(BUILD)/tests/cxx_headers $(LDLIBS_ALL)
 	@$(BUILD)/tests/cxx_headers
 
-# The house's one-way rule: no source includes a later room's header.
-check-rooms:
+# The house's one-way rule: no source includes a later room's header; and
+# the shared library exports its public API only, every name of it
+# declared in an installed header.
+check-rooms: $(BUILD)/libmatfit.so.$(VERSION)
 	@sh tests/rooms.sh
+	@sh tests/abi.sh $(BUILD)/libmatfit.so.$(VERSION) $(PUBLIC_HDRS)
 
 # A disk that fills up and a file-size limit, for real: a small tmpfs in a
 # private mount namespace (tests/fullfs.sh).
@@ -271,7 +287,7 @@ check-browser: deps all
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 \
 	    $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/matfit
-	install -m 644 include/matfit/*.h $(DESTDIR)$(PREFIX)/include/matfit/
+	install -m 644 $(PUBLIC_HDRS) $(DESTDIR)$(PREFIX)/include/matfit/
 	install -m 644 $(BUILD)/libmatfit.a $(DESTDIR)$(PREFIX)/lib/libmatfit.a
 	install -m 755 $(BUILD)/libmatfit.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf libmatfit.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libmatfit.so.$(SOMAJOR)
