@@ -14,7 +14,7 @@ SANFLAGS ?=
 PKGS    := gsl nlopt jansson
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
             gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev \
-            python3 python3-numpy python3-pytest python3-pip python3-setuptools
+            python3 python3-numpy python3-pytest python3-pip python3-setuptools g++ locales
 # The Python package's interpreter: Debian's (its numpy and pytest come
 # from make deps), whatever python3 comes first on PATH.
 PYTHON  ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
@@ -48,9 +48,13 @@ TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
 
-$(BUILD)/obj/%.o: %.c $(HDRS) Makefile
+# The library's sources see core/clocale.h first: their printf and strtod
+# family run in the C locale whatever the host program set (the CLI's and
+# the tests' sources do not need it).
+LIB_CFLAGS = $(if $(filter $(LIB_SRC),$<),-include core/clocale.h)
+$(BUILD)/obj/%.o: %.c $(HDRS) core/clocale.h Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(LIB_CFLAGS) -c $< -o $@
 
 $(BUILD)/libmatfit.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -262,9 +266,10 @@ check-fuzz:
 FUZZ_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Werror=implicit-function-declaration \
               -Iinclude -Iread $(PKG_CFLAGS) -fno-sanitize-recover=all
 FUZZ_OBJ := $(LIB_SRC:%.c=build/fuzz/obj/%.o)
-build/fuzz/obj/%.o: %.c $(HDRS) Makefile
+build/fuzz/obj/%.o: %.c $(HDRS) core/clocale.h Makefile
 	@mkdir -p $(dir $@)
-	clang $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+	clang $(FUZZ_CFLAGS) -include core/clocale.h -fsanitize=fuzzer-no-link,address,undefined \
+	    -c $< -o $@
 build/fuzz/libmatfit.a: $(FUZZ_OBJ)
 	rm -f $@ && ar rcs $@ $^
 build/fuzz/%: tests/fuzz/%.c build/fuzz/libmatfit.a

@@ -32,9 +32,9 @@ int cli_out_open(struct cli_out *o, const char *path);
 /* Commits when ok (returns CLI_OK or CLI_INPUT), discards otherwise. */
 int cli_out_close(struct cli_out *o, int ok);
 
-void cli_msg(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void cli_msg(const char *fmt, ...) __attribute__((format(__printf__, 1, 2)));
 int cli_usage(const char *cmd, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
+    __attribute__((format(__printf__, 2, 3)));
 int cli_fail(const mf_error *err);
 void cli_help(const char *cmd, FILE *fp);
 

@@ -172,6 +172,22 @@ int mf_predict_set(mf_predict_options *o, const char *name, const char *value,
     return rc;
 }
 
+
+/* "AsBsC" with the separators a and b: three numbers by strtod (the C
+ * locale's, core/clocale.h), x[3]; 0, or -1 when v is not that. */
+static int three_numbers(const char *v, char a, char b, double x[3])
+{
+    const char *p = v;
+    char *end;
+    for (int k = 0; k < 3; k++) {
+        x[k] = strtod(p, &end);
+        if (end == p || (k < 2 && *end != (k == 0 ? a : b)) || (k == 2 && *end))
+            return -1;
+        p = end + 1;
+    }
+    return 0;
+}
+
 static int set_one(mf_predict_options *o, const char *name, const char *value,
                    mf_error *err)
 {
@@ -202,14 +218,14 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
             return MF_EINVAL;
         *(name[0] == 's' ? &o->ho.stop_at_tg : &o->bo.nonlinear) = w;
     } else if (strcmp(name, "sample") == 0) {
-        if (sscanf(v, "%lfx%lfx%lf", &x[0], &x[1], &x[2]) != 3 ||
+        if (three_numbers(v, 'x', 'x', x) != 0 ||
             !(x[0] > 0 && x[1] > 0 && x[2] > 0))
             return mf_fail(err, MF_EINVAL, "option 'sample' takes LxWxT in mm, e.g. 10x10x2, "
                            "not '%s'", v);
         memcpy(o->sample_mm, x, sizeof x);
         o->bare = 1;
     } else if (strcmp(name, "sweep") == 0) {
-        if (sscanf(v, "thickness=%lf:%lf:%lf", &x[0], &x[1], &x[2]) != 3 ||
+        if (strncmp(v, "thickness=", 10) != 0 || three_numbers(v + 10, ':', ':', x) != 0 ||
             !(x[0] > 0 && x[1] >= x[0] && x[2] > 0))
             return mf_fail(err, MF_EINVAL, "option 'sweep' takes thickness=A:B:STEP in mm, "
                            "not '%s'", v);

@@ -33,7 +33,7 @@ typedef struct mf_error {
  * The arguments may include err->msg itself (the message is formatted apart,
  * then copied): a caller adds context to a cause it received. */
 int mf_fail(mf_error *err, int code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
+    __attribute__((format(__printf__, 3, 4)));
 
 /* Names where a failure happened: prefixes err's message with "where: "
  * unless it already names it (a fit's dataset path, the parameter file

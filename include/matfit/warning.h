@@ -37,7 +37,7 @@ void mf_warnings_free(mf_warnings *w);
 /* Appends a warning (the message formatted); 0, or −1 when out of memory
  * (then nomem is set and the list is otherwise unchanged). */
 int mf_warn(mf_warnings *w, int severity, const char *quantity, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
+    __attribute__((format(__printf__, 4, 5)));
 /* Every message, "; "-separated ("" when none); owned by the list, valid
  * until it changes. */
 const char *mf_warnings_str(mf_warnings *w);

@@ -215,6 +215,43 @@ def test_batch_with_outputs(tmp_path):
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
+def test_comma_locale(tmp_path):
+    """Nothing the library reads or writes depends on the host's locale: a
+    process that sets LC_NUMERIC to a comma locale (de_DE, made here by
+    localedef) gets the same documents and text as one that does not, real
+    exports included."""
+    import shutil
+    import subprocess
+    import sys
+    if not shutil.which("localedef"):
+        pytest.skip("localedef is absent: no comma locale to test with")
+    loc = tmp_path / "loc"
+    loc.mkdir()
+    r = subprocess.run(["localedef", "-i", "de_DE", "-f", "UTF-8", str(loc / "de_DE.UTF-8")],
+                       capture_output=True)
+    if r.returncode not in (0, 1) or not (loc / "de_DE.UTF-8").exists():
+        pytest.skip("localedef could not make de_DE.UTF-8: %s" % r.stderr.decode()[-200:])
+    code = """
+import locale, sys, matfit
+def run():
+    d = matfit.dsc("datasets/cpla-ref/dsc.csv")
+    z = matfit.modulus(sys.argv[1], read={"meta": {"temperature_C": 23}})
+    return d.to_dict(), str(d), z.to_dict()
+a = run()
+locale.setlocale(locale.LC_NUMERIC, "de_DE.UTF-8")
+assert locale.format_string("%.1f", 1.5) == "1,5"
+assert run() == a
+"""
+    env = dict(os.environ, LOCPATH=str(loc))
+    real = os.path.join(os.environ.get("MATFIT_SHARED", "../shared"), "real", "tensile",
+                        "example.csv")
+    if not os.path.exists(real):
+        real = "datasets/cpla-ref/tensile/tensile_25C_1.csv"
+    r = subprocess.run([sys.executable, "-c", code, real], env=env, capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+
+
 def test_params_lock_is_the_clis(tmp_path, batch_params):
     """ParamSet.locked takes the lock the CLI's read-modify-write takes: a
     `params --set` into the same file waits until it is released."""
