@@ -8,13 +8,14 @@ import numpy as np
 
 from . import _lib, options as _opt
 from ._lib import lib
+from ._handle import Rebuilt
 
 READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "segment", "no_sidecar",
                 "skip_bad_rows",
                 "max_bytes")
 
 
-class ReadConfig:
+class ReadConfig(Rebuilt):
     """An mf_read_config from read(**options): kind, meta (a dict or a list
     of "key=value"), map (a dict NAME: HEADER or a list), delimiter,
     decimal, segment, no_sidecar, skip_bad_rows, max_bytes."""
@@ -101,7 +102,7 @@ def _arrays(kind, columns, meta, name):
     return h
 
 
-class Dataset:
+class Dataset(Rebuilt):
     """One raw file (or arrays) as the contract has it.
 
     .path, .kind, .rows, .metadata (dict of strings), .columns (dict of
@@ -188,7 +189,9 @@ def read(path, **options):
     delimiter, decimal, segment, no_sidecar, max_bytes (the CLI's reading
     options).  Raises InputError (file, line, message) or MatfitIOError."""
     p = os.fspath(path)
-    return Dataset(_open(p, options), ("path", p, options))
+    ds = Dataset(_open(p, options), ("path", p, options))
+    ds._recipe = (read, (p,), options)
+    return ds
 
 
 def dataset(kind, columns, meta=None, name="<arrays>"):
@@ -199,4 +202,6 @@ def dataset(kind, columns, meta=None, name="<arrays>"):
     cols = {str(k): np.array(columns[k], dtype=float) for k in columns.keys()}
     meta = dict(meta or {})
     h = _arrays(kind, cols, meta, name)
-    return Dataset(h, ("arrays", kind, cols, meta, name))
+    ds = Dataset(h, ("arrays", kind, cols, meta, name))
+    ds._recipe = (dataset, (kind, cols, meta, name), {})
+    return ds

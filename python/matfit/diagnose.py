@@ -5,12 +5,13 @@ import os
 from . import _lib
 from . import options as _opt
 from ._doc import Document
+from ._handle import Rebuilt
 from ._lib import lib
 from .dataset import Dataset, read
 from .params import as_params
 
 
-class Diagnosis(Document):
+class Diagnosis(Rebuilt, Document):
     """.verdict ("none", a mechanism id, "a+b" for two at once, or
     "unexplained"), .mechanisms (the ids the verdict names), .regions (where
     the residual is structured), .candidates (each mechanism or pair with
@@ -86,4 +87,8 @@ def diagnose(source, params=None, recalibrate=False, limits=True, pairs=True, em
         lib.mf_diag_options_free(o)
     d = Diagnosis(h, ds)
     d._params = ps
+    d._recipe = (diagnose, (ds, ps), dict(read_options, recalibrate=recalibrate, limits=limits,
+                                          pairs=pairs, empirical=empirical,
+                                          replicates=replicates, seed=seed, threads=threads,
+                                          geometry=geometry))
     return d

@@ -7,6 +7,7 @@ from collections.abc import Mapping
 
 from . import _lib, errors, options as _opt
 from ._doc import Document
+from ._handle import Rebuilt
 from ._lib import lib
 from .dataset import Dataset, ReadConfig, READ_OPTIONS, _arrays
 from .params import ParamSet, as_params
@@ -16,7 +17,7 @@ TEST = {"dsc": "dsc", "tma": "tma", "modulus": "tensile", "ogden": "uniaxial",
         "resistivity": "resistance", "joule": "joule"}
 
 
-class FitResult(Document):
+class FitResult(Rebuilt, Document):
     """A fit over one or more files.
 
     .kind; .to_dict() (the CLI's --json document, the combined values at
@@ -95,7 +96,8 @@ def fit(kind, *sources, params=None, meta=None, read=None, validate=None, strict
     its metadata) with one kind; options are the CLI's (filler_fraction=,
     tg_before=(40, 50), method="chord", ...), params= a ParamSet or path
     (Joule: R(T) and Tg; modulus: Tg), read= reading options for the
-    paths (kind, meta, map, ...); strict=True fails a fit that warns (an
+    paths (kind, meta, map, ...); meta= applies to paths (as --meta) and
+    arrays alike; strict=True fails a fit that warns (an
     implausible value, a lack of fit), as --strict.  Raises InputError naming the file and
     line of the first failure; a fit that did not converge raises
     ConvergenceError."""
@@ -124,7 +126,16 @@ def fit(kind, *sources, params=None, meta=None, read=None, validate=None, strict
             ps = as_params(params)
             keep.append(ps)
             _lib.check(lib.mf_fitkind_opts_params(k, opts, ps._h, ctypes.byref(err)), err)
-        cfg = ReadConfig(**(read or {}))
+        # meta= is the metadata of every source: arrays take it as theirs,
+        # paths as --meta (never ignored for one kind of source)
+        rd = dict(read or {})
+        if meta and any(isinstance(x, (str, os.PathLike)) for x in srcs):
+            given = rd.get("meta") or {}
+            if not isinstance(given, Mapping):
+                given = dict(str(g).split("=", 1) for g in
+                             ([given] if isinstance(given, str) else given))
+            rd["meta"] = dict(given, **meta)
+        cfg = ReadConfig(**rd)
         keep.append(cfg)
         names, handles = [], []
         for i, s in enumerate(srcs):
@@ -166,7 +177,11 @@ def fit(kind, *sources, params=None, meta=None, read=None, validate=None, strict
     except BaseException:
         lib.mf_fitkind_opts_free(k, opts)
         raise
-    return FitResult(kind, sh, opts, keep, names)
+    r = FitResult(kind, sh, opts, keep, names)
+    # copied and pickled by fitting again (matfit/_handle.py)
+    r._recipe = (fit, (kind,) + tuple(srcs), dict(options, params=params, meta=meta, read=read,
+                                                   validate=validate, strict=strict))
+    return r
 
 
 def dsc(*sources, **options):

@@ -79,6 +79,16 @@ class ParamSet:
     def dumps(self):
         return _lib.take_text(lib.mf_params_dumps(self._h))
 
+    # copied and pickled as its text (it is a document; matfit/_handle.py)
+    def __reduce__(self):
+        return (ParamSet._parse, (self.dumps(),))
+
+    def __copy__(self):
+        return ParamSet._parse(self.dumps())
+
+    def __deepcopy__(self, memo):
+        return self.__copy__()
+
     def to_dict(self):
         return json.loads(self.dumps())
 

@@ -215,6 +215,41 @@ def test_batch_with_outputs(tmp_path):
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
+def test_meta_for_paths_and_arrays():
+    """meta= is the sources' metadata whether they are paths or arrays: a
+    path's fit takes it as --meta does (never silently ignored)."""
+    plain = matfit.modulus(TENSILE[0])
+    hot = matfit.modulus(TENSILE[0], meta={"temperature_C": 99})
+    assert hot.to_dict() == cli_json("modulus", "--meta", "temperature_C=99", TENSILE[0])
+    assert hot.to_dict() != plain.to_dict()
+
+
+def test_copy_and_pickle():
+    """copy.copy, copy.deepcopy and pickle of a result, a dataset, a
+    parameter file and a diagnosis give equal objects (the call repeated),
+    never a double free; an object that owns a handle and cannot be made
+    again raises TypeError."""
+    import copy
+    import pickle
+    ds = matfit.read(FILES["tma"][0])
+    r = matfit.tma(FILES["tma"][0])
+    ra = matfit.tma(ds.columns, meta=ds.metadata)
+    for obj in (r, ra, matfit.tma(ds)):
+        for c in (copy.copy(obj), copy.deepcopy(obj), pickle.loads(pickle.dumps(obj))):
+            assert c.to_dict() == obj.to_dict() and c is not obj
+    for c in (copy.copy(ds), pickle.loads(pickle.dumps(ds))):
+        assert c.metadata == ds.metadata and all(np.array_equal(c[k], ds[k]) for k in ds.keys())
+    p = r.params
+    assert pickle.loads(pickle.dumps(p)).to_dict() == p.to_dict()
+    assert copy.deepcopy(p).to_dict() == p.to_dict()
+    d = matfit.diagnose(JOULE[0], limits=False)
+    assert pickle.loads(pickle.dumps(d)).to_dict() == d.to_dict()
+    from matfit.dataset import ReadConfig
+    with pytest.raises(TypeError, match="cannot be copied or pickled"):
+        copy.copy(ReadConfig(kind="dsc"))
+    del r, ra, ds, d  # freed once each
+
+
 def test_comma_locale(tmp_path):
     """Nothing the library reads or writes depends on the host's locale: a
     process that sets LC_NUMERIC to a comma locale (de_DE, made here by
