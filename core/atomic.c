@@ -138,17 +138,22 @@ int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err)
     return rc;
 }
 
-void mf_atomic_sweep(const char *path)
+const char *mf_path_dir(const char *path, char *dir, size_t n)
 {
     const char *slash = strrchr(path, '/');
-    char dir[4096];
-    const char *base = slash ? slash + 1 : path;
     if (!slash)
-        snprintf(dir, sizeof dir, ".");
+        snprintf(dir, n, ".");
     else if (slash == path)
-        snprintf(dir, sizeof dir, "/");
+        snprintf(dir, n, "/");
     else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+        snprintf(dir, n, "%.*s", (int)(slash - path), path);
+    return slash ? slash + 1 : path;
+}
+
+void mf_atomic_sweep(const char *path)
+{
+    char dir[4096];
+    const char *base = mf_path_dir(path, dir, sizeof dir);
     DIR *d = opendir(dir);
     if (!d)
         return;

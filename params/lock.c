@@ -7,6 +7,7 @@
  * so that a C or Python read-modify-write is serialised with the CLI's. */
 #define _DEFAULT_SOURCE
 #include "matfit/params.h"
+#include "matfit/atomic.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -18,13 +19,7 @@
 int mf_params_lock(const char *path)
 {
     char dir[4096];
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == path)
-        snprintf(dir, sizeof dir, "/");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    mf_path_dir(path, dir, sizeof dir);
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0)
         return -1; /* the write itself will say what is wrong */

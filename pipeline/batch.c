@@ -60,40 +60,20 @@ struct walk {
     int nomem;
 };
 
-static void problem(struct walk *w, const char *fmt, const char *path, const char *why)
+/* Appends fmt with its two strings to a list of messages (*list, n, cap;
+ * grown by doubling: no cap); out of memory is remembered in w. */
+static void push_msg(struct walk *w, char ***list, size_t *n, size_t *cap, const char *fmt,
+                     const char *a, const char *b)
 {
-    if (w->f->nproblems == w->pcap) {
-        size_t c = w->pcap ? 2 * w->pcap : 8;
-        char **p = realloc(w->f->problem, c * sizeof *p);
+    if (*n == *cap) {
+        size_t c = *cap ? 2 * *cap : 8;
+        char **p = realloc(*list, c * sizeof *p);
         if (!p) {
             w->nomem = 1;
             return;
         }
-        w->f->problem = p;
-        w->pcap = c;
-    }
-    size_t l = strlen(fmt) + strlen(path) + strlen(why) + 1;
-    char *m = malloc(l);
-    if (!m) {
-        w->nomem = 1;
-        return;
-    }
-    snprintf(m, l, fmt, path, why);
-    w->f->problem[w->f->nproblems++] = m;
-}
-
-/* Appends a note (what discovery decided), formatted as problem's. */
-static void note(struct walk *w, const char *fmt, const char *a, const char *b)
-{
-    if (w->f->nnotes == w->ncap) {
-        size_t c = w->ncap ? 2 * w->ncap : 8;
-        char **p = realloc(w->f->note, c * sizeof *p);
-        if (!p) {
-            w->nomem = 1;
-            return;
-        }
-        w->f->note = p;
-        w->ncap = c;
+        *list = p;
+        *cap = c;
     }
     size_t l = strlen(fmt) + strlen(a) + strlen(b) + 1;
     char *m = malloc(l);
@@ -102,7 +82,19 @@ static void note(struct walk *w, const char *fmt, const char *a, const char *b)
         return;
     }
     snprintf(m, l, fmt, a, b);
-    w->f->note[w->f->nnotes++] = m;
+    (*list)[(*n)++] = m;
+}
+
+/* A file or folder left out (the exit status says so). */
+static void problem(struct walk *w, const char *fmt, const char *path, const char *why)
+{
+    push_msg(w, &w->f->problem, &w->f->nproblems, &w->pcap, fmt, path, why);
+}
+
+/* What discovery decided that the user should know. */
+static void note(struct walk *w, const char *fmt, const char *a, const char *b)
+{
+    push_msg(w, &w->f->note, &w->f->nnotes, &w->ncap, fmt, a, b);
 }
 
 /* Non-zero when the resolved path lies inside the folder root ("" never). */

@@ -153,20 +153,6 @@ json_t *mf_report_hyper_json(const mf_hyper_result *r, const mf_hyper_data *vali
                       "mu0_change_linear_Pa", mf_json_num(inf->dmu0_linear), "mu0_without_Pa",
                       mf_json_num(inf->mu0_without), "mu0_without_stderr",
                       mf_json_num(inf->se_mu0_without), "dominates", inf->dominates));
-    json_object_set_new(doc, "weight_note", json_string(r->weight_note));
-    json_object_set_new(doc, "initial_slope_shear_modulus_Pa", mf_json_num(r->mu_initial));
-    json_object_set_new(doc, "initial_slope_shear_modulus_stderr",
-                        mf_json_num(r->se_mu_initial));
-    const mf_hyper_influence *f = &r->influence;
-    if (isfinite(f->dmu0_linear))
-        json_object_set_new(
-            doc, "most_influential_point",
-            json_pack("{s:o, s:o, s:s, s:o, s:o, s:o, s:o, s:b}", "stretch",
-                      mf_json_num(f->stretch), "stress_Pa", mf_json_num(f->stress_Pa), "mode",
-                      mf_mode_name(f->mode), "leverage", mf_json_num(f->leverage),
-                      "mu0_change_linear_Pa", mf_json_num(f->dmu0_linear), "mu0_without_Pa",
-                      mf_json_num(f->mu0_without), "mu0_without_stderr",
-                      mf_json_num(f->se_mu0_without), "dominates", f->dominates));
     if (validate && validate->n) {
         double e[MF_NMODES];
         validation(b, validate, e);

@@ -371,6 +371,21 @@ static void test_set_units(void **s)
     gsl_rng_free(rng);
 }
 
+/* A random two-term Ogden silicone: alpha1 in [a_lo, a_hi], alpha2 in
+ * [4, 6], mu0 in [mu0_lo, mu0_hi] of which the second term carries the
+ * share `stiff`; returns mu0 (Pa), mu[2] and alpha[2] in Ogden's
+ * convention (mu0 = sum mu*alpha/2). */
+static double random_ogden2(gsl_rng *rng, double a_lo, double a_hi, double mu0_lo,
+                            double mu0_hi, double stiff, double mu[2], double alpha[2])
+{
+    alpha[0] = gsl_ran_flat(rng, a_lo, a_hi);
+    alpha[1] = gsl_ran_flat(rng, 4, 6);
+    double mu0 = gsl_ran_flat(rng, mu0_lo, mu0_hi);
+    mu[1] = stiff * mu0 * 2 / alpha[1];
+    mu[0] = (2 * mu0 - mu[1] * alpha[1]) / alpha[0];
+    return mu0;
+}
+
 /* An Ogden recording of random truth: loading, a softer unloading (the
  * Mullins effect, a random share), and a reloading.  The default fit takes
  * the first loading and gets mu0 back, saying the branch and the
@@ -404,11 +419,7 @@ static void test_ogden_branch(void **s)
     for (int k = 0; k < 8; k++) {
         struct cycled c = {{0}, {0}, gsl_ran_flat(rng, 0.5, 0.85), gsl_ran_flat(rng, 2.5, 4),
                            k % 4 != 3, rng};
-        c.alpha[0] = gsl_ran_flat(rng, 1.3, 2.5);
-        c.alpha[1] = gsl_ran_flat(rng, 4, 6);
-        double mu0 = gsl_ran_flat(rng, 0.05e6, 0.5e6);
-        c.mu[1] = 0.05 * mu0 * 2 / c.alpha[1];
-        c.mu[0] = (2 * mu0 - c.mu[1] * c.alpha[1]) / c.alpha[0];
+        double mu0 = random_ogden2(rng, 1.3, 2.5, 0.05e6, 0.5e6, 0.05, c.mu, c.alpha);
         size_t len;
         char *txt = text_of(write_cycled, &c, &len);
         mf_error e = {0};
@@ -479,11 +490,7 @@ static void test_ogden_weights(void **s)
     gsl_rng_set(rng, 1944);
     for (int k = 0; k < 12; k++) {
         struct digitised x = {{0}, {0}, k % 2, k % 4 >= 2, rng};
-        x.alpha[0] = gsl_ran_flat(rng, 1.2, 2.2);
-        x.alpha[1] = gsl_ran_flat(rng, 4, 6);
-        double mu0 = gsl_ran_flat(rng, 0.3e6, 0.6e6);
-        x.mu[1] = 0.02 * mu0 * 2 / x.alpha[1];
-        x.mu[0] = (2 * mu0 - x.mu[1] * x.alpha[1]) / x.alpha[0];
+        double mu0 = random_ogden2(rng, 1.2, 2.2, 0.3e6, 0.6e6, 0.02, x.mu, x.alpha);
         size_t len;
         char *txt = text_of(write_digitised, &x, &len);
         mf_error e = {0};

@@ -24,6 +24,9 @@ int mf_atomic_open(mf_atomic *a, const char *path, mf_error *err);
 int mf_atomic_commit(mf_atomic *a, mf_error *err);
 /* Discards the temporary file. */
 void mf_atomic_abort(mf_atomic *a);
+/* The folder of path into dir (n bytes): "." for a bare name, "/" for a
+ * file in the root; returns the name within it (a pointer into path). */
+const char *mf_path_dir(const char *path, char *dir, size_t n);
 /* Removes the temporary files beside path that runs killed before their
  * commit left behind (path.tmp.PID.*, PID no longer running); what is
  * not such a file is never touched. */
