@@ -43,7 +43,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-unit check-cli check-fullfs check-cxx check-rooms check-asan check-fuzz check-oom bench fuzz check-examples \
+.PHONY: all deps demo check check-full check-unit check-cli check-fullfs check-cxx check-rooms check-asan check-fuzz check-oom bench fuzz check-examples \
         install clean datasets check-browser python check-python check-coverage
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
@@ -139,9 +139,21 @@ deps:
 	  fi; \
 	fi
 
+# Built on both cores and quietly (the compiler's lines go to
+# $(BUILD)/demo-build.log, shown only when the build fails): the result first.
 demo: deps
-	$(MAKE) all
-	sh datasets/demo.sh $(BUILD)/matfit
+	@mkdir -p $(BUILD)
+	@echo "make demo: building (both cores; the log in $(BUILD)/demo-build.log)"
+	@$(MAKE) -j2 all > $(BUILD)/demo-build.log 2>&1 || { tail -40 $(BUILD)/demo-build.log; exit 1; }
+	@sh datasets/demo.sh $(BUILD)/matfit
+
+# The statistical suites at full size (make check runs them sized for CI's
+# budget): the coverage over 400 replicate batches, each fuzz target for
+# ten minutes, the allocation-failure harness at every allocation.
+check-full: all $(BUILD)/gen_reference $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
+	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 400
+	$(MAKE) check-fuzz FUZZ_SMOKE_S=600
+	@OOM_ALL=1 sh tests/oom.sh $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 
 # The builds run on both cores; the suites one after another.
 check:

@@ -8,6 +8,13 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 "$PY" -m pip install --no-deps --no-build-isolation --no-index --no-cache-dir --quiet \
     --target "$T/site" "$B/python" >"$T/pip.log" 2>&1 || { cat "$T/pip.log" >&2; exit 1; }
+# the wheel is tagged for its platform (it carries an x86_64 library)
+"$PY" -m pip wheel --no-deps --no-build-isolation --no-index --no-cache-dir --quiet \
+    -w "$T/wheel" "$B/python" >"$T/wheel.log" 2>&1 || { cat "$T/wheel.log" >&2; exit 1; }
+whl=$(ls "$T/wheel"/*.whl)
+case $whl in
+    *-none-any.whl) echo "check-python: the wheel $whl is not tagged for its platform" >&2; exit 1 ;;
+esac
 "$B/matfit" dsc --json datasets/cpla-ref/dsc.csv > "$T/cli.json"
 D=$(pwd)
 cd "$T"
@@ -17,6 +24,7 @@ import matfit
 here = os.path.dirname(matfit.__file__)
 assert here.startswith(os.environ["PYTHONPATH"]), here
 assert os.path.exists(os.path.join(here, "libmatfit.so.0"))
+assert os.path.exists(os.path.join(here, "py.typed"))  # typed (PEP 561)
 r = matfit.dsc(sys.argv[1])
 cli = json.load(open(sys.argv[2]))
 assert r.to_dict()["tg"] == cli["tg"], "the installed package differs from the CLI"

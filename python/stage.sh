@@ -6,7 +6,7 @@ set -e
 B=$1 V=$2
 rm -rf "$B/python"
 mkdir -p "$B/python/matfit"
-cp python/pyproject.toml "$B/python/"
-cp python/matfit/*.py "$B/python/matfit/"
+cp python/pyproject.toml python/setup.py "$B/python/"
+cp python/matfit/*.py python/matfit/py.typed "$B/python/matfit/"
 printf '%s\n' "$V" > "$B/python/VERSION"
 cp -L "$B/libmatfit.so.${V%%.*}" "$B/python/matfit/libmatfit.so.0"

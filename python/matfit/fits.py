@@ -3,7 +3,8 @@ arrays in, a result object out (attributes, .params, .warnings,
 .to_dict() equal to the CLI's --json)."""
 import ctypes
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from typing import Any, Dict, Optional, Tuple, Union
 
 from . import _lib, errors, options as _opt
 from ._doc import Document
@@ -184,55 +185,105 @@ def fit(kind, *sources, params=None, meta=None, read=None, validate=None, strict
     return r
 
 
-def dsc(*sources, **options):
+# The sources a fit takes: paths, datasets (matfit.read), or mappings of
+# canonical column names to arrays (with meta= their metadata).
+Source = Union[str, "os.PathLike[str]", Dataset, Mapping[str, Any]]
+Params = Union[ParamSet, str, "os.PathLike[str]", None]
+Range = Optional[Tuple[float, float]]
+
+
+def _common(params: Params, meta: Optional[Mapping[str, Any]],
+            read: Optional[Mapping[str, Any]], strict: bool) -> Dict[str, Any]:
+    return {"params": params, "meta": meta, "read": read, "strict": strict}
+
+
+def dsc(*sources: Source, filler_fraction: Optional[float] = None,
+        dh100: Optional[float] = None, threshold: Optional[float] = None,
+        tg_before: Range = None, tg_after: Range = None, params: Params = None,
+        meta: Optional[Mapping[str, Any]] = None, read: Optional[Mapping[str, Any]] = None,
+        strict: bool = False) -> "FitResult":
     """Glass transition (ASTM E1356 / ISO 11357-2), thermal events and
-    crystallinity (ISO 11357-3), cp(T).  Options: filler_fraction, dh100,
-    threshold, tg_before=(A, B), tg_after=(A, B)."""
-    return fit("dsc", *sources, **options)
+    crystallinity (ISO 11357-3), cp(T), as `matfit dsc`.
+
+    filler_fraction: w = 1 - F in the crystallinity (default: the file's
+    filler_fraction metadata, else 0, said); dh100: J/g of the 100 %
+    crystalline polymer (default PLA's 93, warned for another material);
+    threshold: event detection in noise sd (6); tg_before, tg_after: the
+    baseline ranges (degC) for Tg; params: a parameter file; meta: the
+    sources' metadata (paths: as --meta); read: reading options (kind, map,
+    delimiter, decimal, segment, skip_bad_rows, ...); strict: a warning
+    fails the fit."""
+    return fit("dsc", *sources, filler_fraction=filler_fraction, dh100=dh100,
+               threshold=threshold, tg_before=tg_before, tg_after=tg_after,
+               **_common(params, meta, read, strict))
 
 
-def tma(*sources, **options):
-    """CTE below and above Tg, Tg by TMA (ASTM E831).  Options: break_."""
-    if "break_" in options:
-        options["break"] = options.pop("break_")
-    return fit("tma", *sources, **options)
+def tma(*sources: Source, break_: Optional[float] = None, params: Params = None,
+        meta: Optional[Mapping[str, Any]] = None, read: Optional[Mapping[str, Any]] = None,
+        strict: bool = False) -> "FitResult":
+    """CTE below and above Tg and Tg by TMA (ASTM E831), as `matfit tma`;
+    break_: the break temperature fixed (degC) instead of fitted; the rest
+    as dsc()."""
+    return fit("tma", *sources, **{"break": break_}, **_common(params, meta, read, strict))
 
 
-def modulus(*sources, machine_stiffness=None, machine_compliance=None, **options):
+def modulus(*sources: Source, method: Optional[str] = None, toe: Optional[str] = None,
+            room: Optional[float] = None, tg: Optional[float] = None,
+            machine_stiffness: Optional[float] = None,
+            machine_compliance: Union[str, "os.PathLike[str]", None] = None,
+            params: Params = None, meta: Optional[Mapping[str, Any]] = None,
+            read: Optional[Mapping[str, Any]] = None, strict: bool = False) -> "FitResult":
     """Young's modulus per specimen (ISO 527-1 chord, ASTM D638 toe) and
-    E(T).  Options: method, toe, room, tg, params (Tg from tg_dsc), and as
-    the CLI has them, machine_stiffness (N/mm) and machine_compliance (a
-    table's path): the metadata every recording is read with."""
-    meta = {}
+    E(T), as `matfit modulus`.  method: chord, regression, ...; toe: the
+    toe compensation; room: E(room) at this degC (25); tg: for E(Tg)/E(room)
+    (params gives tg_dsc); machine_stiffness (N/mm) and machine_compliance
+    (a table's path): the metadata every recording is read with; the rest
+    as dsc()."""
+    extra = {}
     if machine_stiffness is not None:
         if not float(machine_stiffness) > 0:
             raise errors.InputError("modulus: machine_stiffness takes a positive N/mm, not %r"
                                     % (machine_stiffness,))
-        meta["machine_stiffness_N_per_mm"] = machine_stiffness
+        extra["machine_stiffness_N_per_mm"] = machine_stiffness
     if machine_compliance is not None:
-        meta["machine_compliance"] = os.fspath(machine_compliance)
-    if meta:
-        read = dict(options.pop("read", None) or {})
+        extra["machine_compliance"] = os.fspath(machine_compliance)
+    if extra:
+        read = dict(read or {})
         given = read.get("meta") or {}
         if not isinstance(given, dict):
             given = dict(m.split("=", 1) for m in ([given] if isinstance(given, str) else given))
-        read["meta"] = {**given, **meta}
-        options["read"] = read
-    return fit("modulus", *sources, **options)
+        read["meta"] = {**given, **extra}
+    return fit("modulus", *sources, method=method, toe=toe, room=room, tg=tg,
+               **_common(params, meta, read, strict))
 
 
-def ogden(*sources, **options):
-    """Ogden hyperelastic parameters of the silicone, jointly over modes.
-    Options: terms, weight, validate=[paths]."""
-    return fit("ogden", *sources, **options)
+def ogden(*sources: Source, terms: Optional[int] = None, weight: Optional[str] = None,
+          validate: Union[str, "os.PathLike[str]", Sequence[str], None] = None,
+          params: Params = None, meta: Optional[Mapping[str, Any]] = None,
+          read: Optional[Mapping[str, Any]] = None, strict: bool = False) -> "FitResult":
+    """The silicone's Ogden model jointly over modes, as `matfit ogden`.
+    terms: 1, 2 or 3 (default by AICc); weight: relative, absolute or auto
+    (default: the data's noise model, said); validate: recordings not
+    fitted, for per-mode errors; the rest as dsc()."""
+    return fit("ogden", *sources, terms=terms, weight=weight, validate=validate,
+               **_common(params, meta, read, strict))
 
 
-def resistivity(*sources, **options):
-    """Linear rho(T) with hysteresis.  Options: ref."""
-    return fit("resistivity", *sources, **options)
+def resistivity(*sources: Source, ref: Optional[float] = None, params: Params = None,
+                meta: Optional[Mapping[str, Any]] = None,
+                read: Optional[Mapping[str, Any]] = None, strict: bool = False) -> "FitResult":
+    """Linear rho(T) with its hysteresis, as `matfit resistivity`; ref: the
+    reference temperature (degC, 25); the rest as dsc()."""
+    return fit("resistivity", *sources, ref=ref, **_common(params, meta, read, strict))
 
 
-def joule(*sources, **options):
-    """C and H of the paper's Eq. (2) from heating and cooling recordings.
-    Options: params (R(T), Tg), tg, fix_ambient, starts."""
-    return fit("joule", *sources, **options)
+def joule(*sources: Source, tg: Optional[float] = None, fix_ambient: Optional[bool] = None,
+          starts: Optional[int] = None, params: Params = None,
+          meta: Optional[Mapping[str, Any]] = None, read: Optional[Mapping[str, Any]] = None,
+          strict: bool = False) -> "FitResult":
+    """C and H of the paper's Eq. (2) from heating and cooling recordings,
+    as `matfit joule`; params gives R(T) and Tg; tg: Tg (degC) where it does
+    not; fix_ambient: hold the ambient at the recording's; starts: the
+    multistart's count; the rest as dsc()."""
+    return fit("joule", *sources, tg=tg, fix_ambient=fix_ambient, starts=starts,
+               **_common(params, meta, read, strict))

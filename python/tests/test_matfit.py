@@ -100,8 +100,12 @@ def test_params_option(batch_params):
 def test_option_errors_are_value_errors():
     with pytest.raises(ValueError, match="option 'threshold' takes a positive number"):
         matfit.dsc(FILES["dsc"], threshold=-1)
-    with pytest.raises(matfit.InputError, match="dsc has no option 'nonsense'"):
+    # the kinds' functions name their options: an unknown one is Python's
+    # TypeError; through the generic fit() it is the library's refusal
+    with pytest.raises(TypeError, match="nonsense"):
         matfit.dsc(FILES["dsc"], nonsense=1)
+    with pytest.raises(matfit.InputError, match="dsc has no option 'nonsense'"):
+        matfit.fit("dsc", FILES["dsc"], nonsense=1)
     with pytest.raises(matfit.InputError, match="takes auto|on|off"):
         matfit.modulus(TENSILE, toe="sideways")
 
