@@ -2,6 +2,8 @@
 arrays in, a result object out (attributes, .params, .warnings,
 .to_dict() equal to the CLI's --json)."""
 import ctypes
+
+import numpy as np
 import os
 from collections.abc import Mapping, Sequence
 from typing import Any, Dict, Optional, Tuple, Union
@@ -46,6 +48,77 @@ class FitResult(Rebuilt, Document):
             _lib.check(lib.mf_fitset_to_params(self._set, ps._h, ctypes.byref(err)), err)
             self._params = ps
         return self._params
+
+    # the fit kind's fitted function in its parameter file: what eval()
+    # evaluates unless a quantity is named
+    _FUNCTION = {"dsc": "cp", "modulus": "E", "ogden": "silicone", "resistivity": "resistivity"}
+
+    def _function(self, quantity):
+        name = quantity or self._FUNCTION.get(self.kind)
+        if name is None or name not in self.params or not self.params[name].is_function:
+            raise ValueError("matfit: the %s fit has no fitted function%s; its parameter "
+                             "quantities are %s" % (self.kind, " '%s'" % quantity if quantity
+                                                    else "", ", ".join(self.params.keys())))
+        return name
+
+    def eval(self, x, quantity: Optional[str] = None):
+        """The fitted function at x (a number or an array), as lmfit's
+        ModelResult.eval: the kind's own (DSC cp(T), modulus E(T), Ogden's
+        silicone(stretch), resistivity rho(T)) or the quantity named."""
+        return self.params.eval(self._function(quantity), x)[0]
+
+    def eval_uncertainty(self, x, sigma: float = 1, quantity: Optional[str] = None):
+        """The fitted function's standard error at x times sigma (the
+        delta method over the parameters' covariance; NaN where none was
+        estimated), as lmfit's ModelResult.eval_uncertainty."""
+        se = self.params.eval(self._function(quantity), x)[1]
+        return None if se is None else np.asarray(se, dtype=float) * sigma
+
+    def to_pandas(self):
+        """The parameter quantities as a pandas DataFrame (name, value,
+        stderr, unit; a function's parameters one row each), when pandas is
+        installed."""
+        try:
+            import pandas as pd
+        except ImportError as e:
+            raise ImportError("matfit: to_pandas() needs pandas (python3-pandas)") from e
+        rows = []
+        for name in self.params:
+            q = self.params[name]
+            if q.is_function:
+                for pn, pv in (q.parameters or {}).items():
+                    rows.append({"quantity": name, "parameter": pn, "value": pv.get("value"),
+                                 "stderr": pv.get("stderr"), "unit": pv.get("unit", "")})
+            else:
+                rows.append({"quantity": name, "parameter": "", "value": q.value,
+                             "stderr": q.stderr, "unit": q.unit})
+        return pd.DataFrame(rows)
+
+    def plot(self, i: int = 0, ax=None):
+        """The figure of file i (data, fitted curve, residuals: the
+        library's figure document, the report's) drawn with matplotlib,
+        when it is installed; returns the axes."""
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError as e:
+            raise ImportError("matfit: plot() needs matplotlib (python3-matplotlib)") from e
+        fig = self.figure(i)
+        if fig is None:
+            raise ValueError("matfit: the %s fit draws no figure" % self.kind)
+        if ax is None:
+            _, ax = plt.subplots()
+        for s in fig.get("series", []):
+            x = [np.nan if v is None else v for v in s.get("x", [])]
+            y = [np.nan if v is None else v for v in s.get("y", [])]
+            if s.get("kind") == "points":
+                ax.plot(x, y, ".", label=s.get("name"), markersize=3)
+            else:
+                ax.plot(x, y, "-", label=s.get("name"))
+        ax.set_title(fig.get("title", ""))
+        ax.set_xlabel((fig.get("x") or {}).get("label", ""))
+        ax.set_ylabel((fig.get("y") or {}).get("label", ""))
+        ax.legend()
+        return ax
 
     def report(self):
         return _lib.take_text(lib.mf_fitset_report_text(self._set))

@@ -219,6 +219,30 @@ def test_batch_with_outputs(tmp_path):
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
+def test_eval_like_lmfit(tmp_path):
+    """result.eval(x) and eval_uncertainty(x) on the fitted function equal
+    `matfit eval` of the parameter file the fit writes; plot() and
+    to_pandas() say what they need where matplotlib or pandas is absent."""
+    r = matfit.modulus(*TENSILE)
+    T = [25.0, 55.0, 80.0]
+    r.params.save(tmp_path / "p.json")
+    want = cli_json("eval", tmp_path / "p.json", "E", *map(str, T))["values"]
+    assert np.allclose(r.eval(np.array(T)), [v["value"] for v in want], rtol=1e-12)
+    assert np.allclose(r.eval_uncertainty(np.array(T), sigma=2),
+                       [2 * v["stderr"] for v in want], rtol=1e-9)
+    with pytest.raises(ValueError, match="no fitted function"):
+        matfit.tma(FILES["tma"]).eval(25)
+    for method, mod in (("plot", "matplotlib"), ("to_pandas", "pandas")):
+        try:
+            __import__(mod)
+        except ImportError:
+            with pytest.raises(ImportError, match=mod):
+                getattr(r, method)()
+        else:
+            out = getattr(r, method)()
+            assert out is not None
+
+
 def test_meta_for_paths_and_arrays():
     """meta= is the sources' metadata whether they are paths or arrays: a
     path's fit takes it as --meta does (never silently ignored)."""
