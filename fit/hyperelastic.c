@@ -713,6 +713,20 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
         struct mu_of mk = {k};
         m->se[2 * k] = mf_delta_se(p, res->cov, 2 * (size_t)N, mu_g, &mk);
         m->se[2 * k + 1] = res->se[2 * k + 1];
+        /* a parameter at a bound has no error the data give: null, never
+         * 0; an exponent there is a model the data do not determine */
+        int cb = fabs(p[2 * k]) <= 1e-12 * (fabs(p[2 * k]) + 1), ab = fabs(fabs(al[k]) - 12) < 1e-6;
+        if (cb || ab) {
+            m->se[2 * k] = m->se[2 * k + 1] = NAN;
+            for (size_t j = 0; j < 2 * (size_t)N; j++)
+                res->cov[(2 * k) * 2 * N + j] = res->cov[j * 2 * N + 2 * k] =
+                    res->cov[(2 * k + 1) * 2 * N + j] = res->cov[j * 2 * N + 2 * k + 1] = NAN;
+        }
+        if (ab && !m->at_bound) {
+            m->at_bound = 1;
+            snprintf(m->note, sizeof m->note, "alpha%d at the search's bound (%+g): not "
+                     "determined by the data: rejected", k + 1, al[k]);
+        }
     }
     /* the covariance of (μ, α) from that of (c, α), c = μα: J C Jᵀ with
      * ∂μ/∂c = 1/α, ∂μ/∂α = −c/α² */
@@ -747,7 +761,7 @@ static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
                      "stretch %.3g-%.3g): rejected",
                      mf_mode_name(md), m->stable_lo, m->stable_hi);
         }
-    if (!m->unstable_in_data && (m->stable_lo > 0.051 || m->stable_hi < 19.9))
+    if (!m->unstable_in_data && !m->at_bound && (m->stable_lo > 0.051 || m->stable_hi < 19.9))
         snprintf(m->note, sizeof m->note,
                  "stable for stretch %.3g-%.3g; unstable beyond (outside the "
                  "data)",
@@ -872,7 +886,7 @@ static int select_ogden(const mf_hyper_data *d, const mf_hyper_options *o,
         if (fit_ogden(d, o, N, &models[N - 1]) != MF_OK)
             return MF_ENOMEM;
         const mf_hyper_model *m = &models[N - 1];
-        if (!m->unstable_in_data && m->aicc < aicc) {
+        if (!m->unstable_in_data && !m->at_bound && m->aicc < aicc) {
             aicc = m->aicc;
             *best = N - 1;
         }
@@ -1241,8 +1255,8 @@ static int hyper_fit_run(const mf_hyper_data *d, const mf_hyper_options *o,
         fit_comparison(d, k, o->weight, &r->cmp[k]);
     if (r->best < 0)
         return mf_fail(err, MF_ENOCONV,
-                       "%s: no Ogden model is stable over the data (Drucker): the "
-                       "fit is rejected",
+                       "%s: no Ogden model is stable over the data (Drucker) with its "
+                       "exponents inside the search's bounds: the fit is rejected",
                        files_of(d, -1, fb, sizeof fb));
     if (r->modes_present == 1) {
         int m = d->count[MF_UNIAXIAL] ? MF_UNIAXIAL

@@ -78,7 +78,7 @@ void mf_report_hyper(FILE *out, const mf_hyper_result *r,
         if (r->cmp[k].ok)
             model_line(out, &r->cmp[k], 0);
     for (int k = 0; k < 3; k++)
-        if (r->ogden[k].unstable_in_data)
+        if (r->ogden[k].unstable_in_data || r->ogden[k].at_bound)
             fprintf(out, "    %s: %s\n", r->ogden[k].name, r->ogden[k].note);
     if (validate && validate->n) {
         double e[MF_NMODES];
@@ -106,6 +106,11 @@ static json_t *model_json(const mf_hyper_model *m)
                           mf_json_num(m->rel_rms), "mode_relative_rms", modes,
                           "initial_shear_modulus_Pa", mf_json_num(m->mu0),
                           "stable_in_data", !m->unstable_in_data);
+    if (o && m->N) {
+        json_object_set_new(o, "exponent_at_bound", json_boolean(m->at_bound));
+        if (m->note[0])
+            json_object_set_new(o, "note", json_string(m->note));
+    }
     return o;
 }
 

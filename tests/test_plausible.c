@@ -526,6 +526,41 @@ static void test_ogden_weights(void **s)
     gsl_rng_free(rng);
 }
 
+/* A parameter at a bound is no estimate: on Treloar's uniaxial curve
+ * alone the three-term Ogden fit drives an exponent to the search's bound
+ * (+-12); that model is rejected (said), the chosen one has every
+ * exponent inside and no error that is exactly 0. */
+static void test_ogden_bound(void **s)
+{
+    (void)s;
+    char path[600];
+    snprintf(path, sizeof path, "%s/external/treloar/treloar_uniaxial.csv", mf_test_shared());
+    char dir[600];
+    snprintf(dir, sizeof dir, "%s/external/treloar", mf_test_shared());
+    MF_REQUIRE_EXTERNAL(dir);
+    mf_error e = {0};
+    mf_dataset *ds = NULL;
+    assert_int_equal(mf_dataset_open(path, NULL, 0, &ds, &e), MF_OK);
+    mf_hyper_data d;
+    mf_hyper_data_init(&d);
+    assert_int_equal(mf_hyper_data_add(&d, ds, &e), MF_OK);
+    mf_hyper_result r;
+    assert_int_equal(mf_hyper_fit(&d, NULL, &r, &e), MF_OK);
+    int rejected = 0;
+    for (int k = 0; k < 3; k++)
+        rejected |= r.ogden[k].ok && r.ogden[k].at_bound;
+    assert_true(rejected);
+    const mf_hyper_model *b = &r.ogden[r.best];
+    assert_false(b->at_bound);
+    for (size_t j = 0; j < b->np; j++) {
+        assert_true(fabs(b->p[2 * (j / 2) + 1]) < 12 - 1e-6);
+        assert_true(!(b->se[j] == 0));
+    }
+    mf_hyper_result_clear(&r);
+    mf_hyper_data_free(&d);
+    mf_dataset_free(ds);
+}
+
 /* A batch folder holding two recordings, a symbolic link to one, a copy
  * of the other, a FIFO, and a link leaving the folder: two raw files,
  * each counted once (two notes), two problems; with links followed, the
@@ -683,7 +718,8 @@ int main(void)
         cmocka_unit_test(test_dsc_unit),
         cmocka_unit_test(test_constant_response), cmocka_unit_test(test_crosshead),
         cmocka_unit_test(test_set_units),       cmocka_unit_test(test_ogden_branch),
-        cmocka_unit_test(test_ogden_weights),   cmocka_unit_test(test_batch_once),
+        cmocka_unit_test(test_ogden_weights),   cmocka_unit_test(test_ogden_bound),
+        cmocka_unit_test(test_batch_once),
         cmocka_unit_test(test_impossible_reading), cmocka_unit_test(test_filler_rule),
         cmocka_unit_test(test_strict),
     };

@@ -98,6 +98,9 @@ typedef struct mf_hyper_model {
     double chi2, aicc, rel_rms, mode_rms[MF_NMODES];
     double stable_lo, stable_hi;
     int unstable_in_data;  /* rejected */
+    int at_bound;          /* an exponent at the search's bound (+-12): not
+                            * determined by the data, rejected; a term's
+                            * weight at zero: its errors are null */
     int ok;
     char note[200];
 } mf_hyper_model;
