@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "matfit/report.h"
-#include "matfit/strd.h"
+#include "matfit/selfcheck.h"
 
 const char cmd_strd_usage[] =
     "Usage: matfit strd [OPTIONS] FILE...\n"
@@ -63,64 +63,21 @@ int cmd_strd(int argc, char **argv)
         return rc;
     json_t *all = json_array();
     int bad = 0;
-    for (int i = first; i < argc; i++) {
+    /* the library fits and judges; here it is only said */
+    for (int i = first; i < argc && all; i++) {
         mf_error err = {0};
-        mf_dataset *ds = NULL;
-        mf_strd pb;
-        if (mf_dataset_read(argv[i], MF_READ_ANY_KIND, &ds, &err) != MF_OK ||
-            mf_strd_load(ds, &pb, &err) != MF_OK) {
+        json_t *doc = NULL;
+        int ok = 0;
+        if (mf_strd_check(argv[i], so.start, so.min_digits, &doc, &ok, &err) != MF_OK) {
             cli_fail(&err);
-            mf_dataset_free(ds);
             bad = 1;
             continue;
         }
-        for (int s = 1; s <= 2; s++) {
-            if (so.start && s != so.start)
-                continue;
-            mf_lsq_result *res = mf_lsq_result_alloc(pb.n, pb.np);
-            if (!res)
-                break;
-            int frc = mf_strd_fit(&pb, s, NULL, res, &err);
-            double minv = 11, mins = 11;
-            for (size_t j = 0; j < pb.np && frc == MF_OK; j++) {
-                double lv = mf_lre(res->value[j], pb.certified[j]);
-                double ls = mf_lre(res->se[j], pb.certified_sd[j]);
-                if (lv < minv)
-                    minv = lv;
-                if (ls < mins)
-                    mins = ls;
-            }
-            double lrss = mf_lre(res->chi2, pb.certified_rss);
-            int ok = frc == MF_OK && minv >= so.min_digits;
-            if (!ok)
-                bad = 1;
-            if (c.json) {
-                json_t *fit = frc == MF_OK || frc == MF_ENOCONV ||
-                                      frc == MF_ESINGULAR
-                                  ? mf_report_lsq_json(res)
-                                  : json_null();
-                json_array_append_new(
-                    all, json_pack("{s:s, s:s, s:i, s:b, s:f, s:f, s:f, s:o}",
-                                   "problem", pb.name, "difficulty",
-                                   pb.difficulty, "start", s, "ok", ok,
-                                   "lre_parameters", minv, "lre_stderr", mins,
-                                   "lre_rss", lrss, "fit", fit));
-            } else {
-                fprintf(out.fp,
-                        "%-9s %-7s start %d: %s  digits: parameters %4.1f, "
-                        "std. dev. %4.1f, RSS %4.1f  (%d evals)\n",
-                        pb.name, pb.difficulty, s,
-                        frc == MF_OK ? (ok ? "ok  " : "LOW ")
-                                     : "FAIL",
-                        minv, mins, lrss, res->nfev);
-                if (frc != MF_OK)
-                    fprintf(out.fp, "    %s\n",
-                            res->reason[0] ? res->reason : err.msg);
-            }
-            mf_lsq_result_free(res);
-        }
-        mf_strd_release(&pb);
-        mf_dataset_free(ds);
+        bad |= !ok;
+        if (!c.json)
+            mf_report_strd(out.fp, doc);
+        json_array_extend(all, doc);
+        json_decref(doc);
     }
     if (c.json)
         cli_json(out.fp, json_incref(all));

@@ -29,6 +29,10 @@ json_t *mf_report_lsq_json(const mf_lsq_result *res);
  * and result, the new file's warnings, and the verdict line. */
 void mf_report_check(FILE *out, const json_t *doc);
 
+/* The StRD self-check's verdict (mf_strd_check, matfit/selfcheck.h), one
+ * line per problem and start. */
+void mf_report_strd(FILE *out, const json_t *doc);
+
 /* A fit's warnings, one per line ("WARNING: ..." or "Note: ..."). */
 void mf_report_warnings(FILE *out, const mf_warnings *w);
 /* The same as a JSON array of {severity, quantity, message} (a new
