@@ -28,47 +28,21 @@ const char cmd_joule_usage[] =
     "                        specific_heat and h to the parameter file FILE\n"
     CLI_FIT_USAGE_TAIL;
 
-/* The library's options first (the kind casts opts to them), then the
- * parameter file --params names, read when the first file is fitted. */
-struct joule_cli {
-    mf_joule_options o;
-    const char *params_path;
-    mf_params *P;
-    mf_quantity rho; /* R(T) of P, which the options point to */
-};
-
-static void *jfit(mf_dataset *ds, void *opts, mf_error *err)
-{
-    struct joule_cli *jc = opts;
-    if (jc->params_path && !jc->P) {
-        if (mf_params_read(jc->params_path, &jc->P, err) != MF_OK)
-            return NULL;
-        mf_joule_options_from_params(&jc->o, jc->P, &jc->rho);
-    }
-    return mf_fitkind_joule.fit(ds, &jc->o, err);
-}
-static int jopt(int opt, const char *arg, void *ctx)
-{
-    struct joule_cli *jc = ctx;
-    switch (opt) {
-    case 'P': jc->params_path = arg; return CLI_OK;
-    default: return CLI_USAGE;
-    }
-}
-
 int cmd_joule(int argc, char **argv)
 {
-    mf_fitkind kind = mf_fitkind_joule;
-    kind.fit = jfit;
     static const struct option extra[] = {
-        {"params", required_argument, NULL, 'P'},
         {"tg", required_argument, NULL, 'g'},
         {"fix-ambient", no_argument, NULL, 'f'},
         {"starts", required_argument, NULL, 's'},
         {0, 0, 0, 0}};
-    struct joule_cli jc = {.params_path = NULL, .P = NULL};
-    mf_joule_options_default(&jc.o);
-    int rc = cli_run_fits(&kind, argc, argv, extra, jopt, &jc);
-    mf_params_free(jc.P);
+    /* the library's kind as it is (R(T) and Tg from --params through its
+     * from_params, in the fit driver) */
+    void *o = mf_fitkind_opts_alloc(&mf_fitkind_joule);
+    if (!o) {
+        cli_msg("joule: out of memory");
+        return CLI_INPUT;
+    }
+    int rc = cli_run_fits(&mf_fitkind_joule, argc, argv, extra, NULL, o);
+    mf_fitkind_opts_free(&mf_fitkind_joule, o);
     return rc;
 }

@@ -42,44 +42,11 @@ const char cmd_modulus_usage[] =
     "unloading; the report says what was used.\n"
     CLI_FIT_USAGE_TAIL;
 
-/* The library's options first (the kind casts opts to them), then where
- * the Tg for E(Tg)/E(room) may come from. */
-struct modulus_cli {
-    mf_modulus_kind_opts k;
-    const char *params;
-    int params_optional; /* --params-if-present */
-};
-
-/* Before the library's E(T): Tg from the parameter file --params names,
- * where --tg did not give it. */
-static int mcombine(void *const *res, mf_dataset *const *ds, size_t n, void *opts,
-                    mf_error *err)
-{
-    struct modulus_cli *mc = opts;
-    /* a batch without DSC has no parameter file yet: no tg_dsc to take
-     * (--params-if-present); a file the user named must be there */
-    if (!isfinite(mc->k.tg_C) && mc->params && !mc->params_optional &&
-        access(mc->params, F_OK) != 0)
-        return mf_fail(err, MF_EIO, "%s: cannot open: %s (--params: the parameter file "
-                       "to take tg_dsc from)", mc->params, strerror(errno));
-    if (!isfinite(mc->k.tg_C) && mc->params && access(mc->params, F_OK) == 0) {
-        mf_params *P = NULL;
-        mf_quantity q;
-        if (mf_params_read(mc->params, &P, err) != MF_OK)
-            return MF_EINPUT;
-        if (mf_params_get(P, "tg_dsc", &q, NULL) == MF_OK)
-            mc->k.tg_C = q.value;
-        mf_params_free(P);
-    }
-    return mf_fitkind_modulus.combine(res, ds, n, &mc->k, err);
-}
-
+/* The machine's compliance: metadata every recording is read with. */
 static int mopt(int opt, const char *arg, void *ctx)
 {
-    struct modulus_cli *mc = ctx;
+    (void)ctx;
     switch (opt) {
-    case 'P': mc->params = arg; return CLI_OK;
-    case 'Q': mc->params = arg; mc->params_optional = 1; return CLI_OK;
     case 'K': {
         double k;
         if (cli_number("modulus", "--machine-stiffness", arg, &k))
@@ -95,21 +62,22 @@ static int mopt(int opt, const char *arg, void *ctx)
 
 int cmd_modulus(int argc, char **argv)
 {
-    mf_fitkind kind = mf_fitkind_modulus;
-    kind.combine = mcombine;
     static const struct option extra[] = {
         {"method", required_argument, NULL, 'm'},
         {"toe", required_argument, NULL, 't'},
         {"room", required_argument, NULL, 'r'},
         {"tg", required_argument, NULL, 'g'},
-        {"params", required_argument, NULL, 'P'},
-        {"params-if-present", required_argument, NULL, 'Q'},
         {"machine-stiffness", required_argument, NULL, 'K'},
         {"machine-compliance", required_argument, NULL, 'C'},
         {0, 0, 0, 0}};
-    struct modulus_cli mc = {.params = NULL};
-    mf_fitkind_modulus.opts_default(&mc.k);
-    int rc = cli_run_fits(&kind, argc, argv, extra, mopt, &mc);
-    mf_fitkind_modulus.opts_clear(&mc.k);
+    /* the library's kind as it is, its options its own (Tg from --params
+     * through the kind's from_params, in the fit driver) */
+    void *o = mf_fitkind_opts_alloc(&mf_fitkind_modulus);
+    if (!o) {
+        cli_msg("modulus: out of memory");
+        return CLI_INPUT;
+    }
+    int rc = cli_run_fits(&mf_fitkind_modulus, argc, argv, extra, mopt, o);
+    mf_fitkind_opts_free(&mf_fitkind_modulus, o);
     return rc;
 }

@@ -8,6 +8,8 @@
 
 struct fit_opts {
     const char *write_params;
+    const char *params;  /* --params, --params-if-present: what the kind takes */
+    int params_optional;
     const char *json_out;
     int skip_unreadable, strict;
     const char *material, *batch;
@@ -44,6 +46,8 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     case 'j': f->json_out = arg; return CLI_OK;
     case 'U': f->skip_unreadable = 1; return CLI_OK;
     case 'S': f->strict = 1; return CLI_OK;
+    case 'p': f->params = arg; f->params_optional = 0; return CLI_OK;
+    case 'q': f->params = arg; f->params_optional = 1; return CLI_OK;
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
     default: {
@@ -80,6 +84,8 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         {"json-out", required_argument, NULL, 'j'},
         {"skip-unreadable", no_argument, NULL, 'U'},
         {"strict", no_argument, NULL, 'S'},
+        {"params", required_argument, NULL, 'p'},
+        {"params-if-present", required_argument, NULL, 'q'},
         CLI_READ_LONGOPTS,
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);
@@ -97,6 +103,22 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     if (first >= argc)
         return cli_usage(k->name, "no input files");
     size_t n = (size_t)(argc - first);
+    /* what the kind takes from a parameter file (the library's hook: the
+     * modulus its Tg, a Joule fit R(T) and Tg); a kind that takes nothing
+     * refuses the option rather than ignore it.  P outlives the set. */
+    mf_params *PP = NULL;
+    if (fo.params) {
+        mf_error perr = {0};
+        if (!k->from_params)
+            return cli_usage(k->name, "--params: the %s fit takes nothing from a parameter "
+                             "file", k->name);
+        if (!(fo.params_optional && access(fo.params, F_OK) != 0) &&
+            (mf_params_read(fo.params, &PP, &perr) != MF_OK ||
+             mf_fitkind_opts_params(k, opts, PP, &perr) != MF_OK)) {
+            mf_params_free(PP);
+            return cli_fail(&perr);
+        }
+    }
     /* the library reads, fits and judges every file (matfit/fitkind.h);
      * here only what it found is said */
     mf_fitset *set = NULL;
@@ -104,8 +126,10 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     if (mf_fitset_run(k, opts, (const char *const *)argv + first, n, &cli_read_global.o,
                       (fo.skip_unreadable ? MF_FITSET_SKIP_UNREADABLE : 0) |
                           (fo.strict ? MF_FITSET_STRICT : 0), &set,
-                      &serr) == MF_ENOMEM && !set)
+                      &serr) == MF_ENOMEM && !set) {
+        mf_params_free(PP);
         return cli_fail(&serr);
+    }
     for (size_t i = 0; i < set->n; i++) {
         const mf_fitset_file *f = &set->file[i];
         if (f->skipped)
@@ -183,6 +207,7 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         rc = CLI_INPUT;
     }
     mf_fitset_free(set);
+    mf_params_free(PP);
     if (skipped && rc == CLI_OK)
         rc = CLI_INPUT;
     return rc;

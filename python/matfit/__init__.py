@@ -18,6 +18,7 @@ from .fits import FitResult, fit, dsc, tma, modulus, ogden, resistivity, joule
 from .batch import Batch, batch
 from .diagnose import Diagnosis, diagnose
 from .calibrate import Calibration, calibrate
+from .check import check
 from . import predict
 
 __version__ = _lib.lib.mf_version().decode()
@@ -25,4 +26,4 @@ __version__ = _lib.lib.mf_version().decode()
 __all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Dataset",
            "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
            "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
-           "diagnose", "Calibration", "calibrate", "predict", "__version__"]
+           "diagnose", "Calibration", "calibrate", "check", "predict", "__version__"]

@@ -106,6 +106,8 @@ for _n, _r, _a in [
     ("mf_params_parse", I, [S, S, Z, ctypes.POINTER(P), E]),
     ("mf_params_write", I, [P, S, E]),
     ("mf_params_lock", I, [S]),
+    ("mf_tolerances_read", I, [S, ctypes.POINTER(P), E]),
+    ("mf_check_json", P, [P, P, P, I, S, S]),
     ("mf_params_unlock", None, [I]),
     ("mf_params_dumps", P, [P]),
     ("mf_params_eval", I, [P, S, D, DP, DP, ctypes.POINTER(I), E]),

@@ -219,6 +219,22 @@ def test_batch_with_outputs(tmp_path):
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
+def test_check_equals_cli(tmp_path, batch_params):
+    """matfit.check is the library's gate: the same document as `matfit
+    check --json` (a pass against itself, a failure on a shifted density)."""
+    want = cli_json("check", batch_params, "--against", batch_params)
+    got = matfit.check(batch_params, batch_params)
+    assert got == want and got["pass"]
+    d = json.load(open(batch_params))
+    d["quantities"]["density"]["value"] *= 1.5
+    shifted = tmp_path / "shifted.json"
+    json.dump(d, open(shifted, "w"))
+    got = matfit.check(shifted, batch_params)
+    want = json.loads(cli("check", "--json", shifted, "--against", batch_params,
+                          ok=False).stdout)
+    assert got == want and not got["pass"]
+
+
 def test_eval_like_lmfit(tmp_path):
     """result.eval(x) and eval_uncertainty(x) on the fitted function equal
     `matfit eval` of the parameter file the fit writes; plot() and
