@@ -67,7 +67,10 @@ const char cmd_predict_usage[] =
     "that contradict each other; --voltage and --current heat the hinges of\n"
     "bending and lock as they do heating's. Where E or the resistivity is\n"
     "evaluated beyond the range it was fitted on, a warning says so (stderr\n"
-    "and the JSON's \"warnings\"), as matfit eval does.\n";
+    "and the JSON's \"warnings\"), as matfit eval does. A hinge past the CPLA's\n"
+    "melting onset or the silicone's service limit is a failure of the design\n"
+    "(\"failure\" in the warnings; --strict exits 1 on it); a current above the\n"
+    "thermal runaway's is refused, naming it.\n";
 
 struct predict_cli {
     mf_predict_options o;      /* the library's, set by its option names */
@@ -426,6 +429,7 @@ int cmd_predict(int argc, char **argv)
         {"seed", required_argument, NULL, 'e'},
         {"release", required_argument, NULL, 'R'},
         {"state", required_argument, NULL, 'Z'},
+        {"strict", no_argument, NULL, 'X'},
         {0, 0, 0, 0}};
     struct predict_cli pc = {.longopts = extra};
     mf_error err = {0};

@@ -200,6 +200,15 @@ int mf_materials_from_params(const mf_params *P, const mf_actuator *a,
     OR("conductivity", k_cpla, a->cpla_k);
     OR("tg_dsc", tg_C, MF_TG_DEFAULT_C);
 #undef OR
+    /* the temperatures a hinge must stay below: the file's, else the
+     * stated defaults (matfit/constants.h) */
+    m->melt_C = mf_params_get(P, "cpla_melt_onset", &q, NULL) == MF_OK && !q.is_function
+                    ? q.value
+                    : MF_CPLA_MELT_ONSET_C;
+    m->silicone_max_C =
+        mf_params_get(P, "silicone_max_temperature", &q, NULL) == MF_OK && !q.is_function
+            ? q.value
+            : MF_SILICONE_MAX_C;
     /* the CPLA's strength(T), optional: the payload's strength criterion */
     m->has_strength = mf_params_get(P, "strength", &m->strength, NULL) == MF_OK &&
                       m->strength.is_function;

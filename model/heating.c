@@ -158,6 +158,21 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
             n.two ? n.Ta + (r->steady_C - n.Ta) / (1.0 / n.G12 + 1.0 / n.H2) / n.H2
                   : r->steady_C;
     }
+    /* no steady state under a current: I^2 R(T) outgrows the losses where
+     * I^2 dR/dT > H_eff, a thermal runaway, not a temperature (the history
+     * would climb to thousands of degrees, or NaN): refused, naming the
+     * current above which it runs away.  A drive switched off at Tg
+     * (stop_at_tg) ends before it. */
+    if (!isfinite(r->steady_C) && o->drive == MF_DRIVE_CURRENT && !o->stop_at_tg) {
+        double dR = (resistance(&n, n.Ta + 100) - resistance(&n, n.Ta)) / 100;
+        double Istar = dR > 0 ? sqrt(He / dR) : NAN;
+        mf_heating_result_free(r);
+        return mf_fail(err, MF_EDOMAIN,
+                       "heating: no steady state at %g A: a thermal runaway above %.4g A (the "
+                       "hinge's resistance rises with its temperature faster than it loses "
+                       "heat); expected a current below it, or a voltage drive",
+                       o->value, Istar);
+    }
     /* the history */
     gsl_odeiv2_system sys = {rhs, NULL, 2, &n};
     gsl_odeiv2_driver *drv =

@@ -138,18 +138,18 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
                                     "stop-at-tg", "sample", "sweep", "pressure", "unit",
                                     "active", "nonlinear", "hinge-temperature", "tolerance",
                                     "compare", "uncertainty", "draws", "seed", "release",
-                                    "state", "object"};
+                                    "state", "object", "strict"};
 #define BIT(k) (1u << (k))
 #define OPT_DRIVE (BIT(0) | BIT(1))
 #define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
 #define OPT_UNC (BIT(15) | BIT(16) | BIT(17))
 #define OPT_BEND (BIT(8) | BIT(9) | BIT(10) | BIT(11) | BIT(12))
 static const unsigned uses[4] = {
-    OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC,  /* heating */
-    OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC,          /* bending */
-    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19) | BIT(20), /* lock */
+    OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC | BIT(21),  /* heating */
+    OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC | BIT(21),          /* bending */
+    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19) | BIT(20) | BIT(21), /* lock */
     OPT_DRIVE | BIT(2) | BIT(3) | BIT(4) | BIT(8) | BIT(9) | BIT(10) | BIT(11) |
-        OPT_UNC | BIT(18)};                            /* transient */
+        OPT_UNC | BIT(18) | BIT(21)};                  /* transient */
 static const char *const model_name[4] = {"heating", "bending", "lock", "transient"};
 
 static int set_one(mf_predict_options *o, const char *name, const char *value,
@@ -212,11 +212,14 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
         return positive(name, value, &o->ho.t_end, err);
     } else if (strcmp(name, "dt") == 0) {
         return positive(name, value, &o->ho.dt, err);
-    } else if (strcmp(name, "stop-at-tg") == 0 || strcmp(name, "nonlinear") == 0) {
+    } else if (strcmp(name, "stop-at-tg") == 0 || strcmp(name, "nonlinear") == 0 ||
+               strcmp(name, "strict") == 0) {
         w = 1;
         if (value && mf_opt_word(name, value, "0|1", &w, err) != MF_OK)
             return MF_EINVAL;
-        *(name[0] == 's' ? &o->ho.stop_at_tg : &o->bo.nonlinear) = w;
+        *(strcmp(name, "strict") == 0 ? &o->strict
+          : name[0] == 's'            ? &o->ho.stop_at_tg
+                                      : &o->bo.nonlinear) = w;
     } else if (strcmp(name, "sample") == 0) {
         if (three_numbers(v, 'x', 'x', x) != 0 ||
             !(x[0] > 0 && x[1] > 0 && x[2] > 0))
@@ -535,6 +538,32 @@ static void beyond(json_t *w, const mf_quantity *q, double T)
                                        q->name, "message", msg));
 }
 
+/* A hinge hotter than the CPLA's melting onset or the silicone's service
+ * limit is a failure of the design, not a bending angle: said as a
+ * "failure" (predict --strict exits 1 on it) with the temperature, the
+ * limit and where the limit comes from. */
+static void limits(json_t *w, const mf_materials *m, double T)
+{
+    static const char *const what[2] = {"the CPLA's melting onset", "the silicone's service "
+                                                                    "limit"};
+    double lim[2] = {m->melt_C, m->silicone_max_C};
+    for (int k = 0; k < 2; k++) {
+        if (!(isfinite(T) && isfinite(lim[k]) && T >= lim[k]))
+            continue;
+        char msg[320];
+        snprintf(msg, sizeof msg, "the hinge reaches %.1f degC, above %s (%.0f degC%s): the "
+                 "design fails there (the hinge would %s); lower the drive", T, what[k],
+                 lim[k], k == 0 ? (m->melt_C == MF_CPLA_MELT_ONSET_C ? ", the paper's DSC"
+                                                                      : ", cpla_melt_onset")
+                                : (m->silicone_max_C == MF_SILICONE_MAX_C
+                                       ? ", Smooth-On's data sheets"
+                                       : ", silicone_max_temperature"),
+                 k == 0 ? "melt" : "degrade its encapsulation");
+        json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "failure", "quantity",
+                                           "temperature", "message", msg));
+    }
+}
+
 /* The temperatures the model evaluated E and the resistivity at (the
  * hinge's range over the history; the heated and the cold hinges), each
  * against its fitted range, and the choice between two inputs. */
@@ -562,12 +591,14 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
             beyond(w, &m->E, lo);
             beyond(w, &m->E, hi);
         }
+        limits(w, m, hi);
     } else {
         double Th = mf_hinge_temperature(m, a, &o->bo);
         if (!(o->given & BIT(12))) /* the heating model's: R(T) up to it */
             beyond(w, &m->rho, Th);
         beyond(w, &m->E, Th);
         beyond(w, &m->E, a->ambient_C);
+        limits(w, m, Th);
     }
     if (m->chosen[0])
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
@@ -620,6 +651,16 @@ int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predic
         return mf_fail(err, e.code ? e.code : MF_ENOMEM, "%s",
                        e.msg[0] ? e.msg : "predict: out of memory");
     warnings(d, m, a, o);
+    /* --strict: a failure of the design is no prediction */
+    size_t i;
+    json_t *wv;
+    json_array_foreach(json_object_get(d, "warnings"), i, wv)
+        if (o->strict && strcmp(json_string_value(json_object_get(wv, "severity")), "failure") == 0) {
+            rc = mf_fail(err, MF_EINPUT, "predict %s --strict: %s", model_name[o->what],
+                         json_string_value(json_object_get(wv, "message")));
+            json_decref(d);
+            return rc;
+        }
     *doc = d;
     return MF_OK;
 }
@@ -628,6 +669,13 @@ int mf_predict_check(const mf_predict_options *o, mf_error *err)
 {
     if (!o->np || !o->na)
         return mf_fail(err, MF_EINVAL, "predict: no pressure or no hinge set given");
+    if ((o->given & OPT_DRIVE) == OPT_DRIVE)
+        return mf_fail(err, MF_EINVAL, "predict %s: --voltage and --current are two drives; "
+                       "expected one of them", model_name[o->what]);
+    for (size_t k = 0; k < o->np; k++)
+        if (!(o->pressure[k] >= 0) || !isfinite(o->pressure[k]))
+            return mf_fail(err, MF_EINVAL, "predict %s: pressure %g; expected a gauge "
+                           "pressure of zero or more", model_name[o->what], o->pressure[k]);
     if (o->what == MF_PREDICT_HEATING && o->sweep && (o->given & (OPT_DRIVE | OPT_TIME)))
         return mf_fail(err, MF_EINVAL, "predict heating --sweep heats each sample to Tg at "
                        "0.2 A and lets it cool: --voltage, --current, --on, --duration, --dt "

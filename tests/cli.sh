@@ -1186,5 +1186,24 @@ expect 1 "a file name with a newline" "$M" tma "$nl"
 has "$T/err" 'a\\nb.csv:2' "the newline escaped"
 [ "$(wc -l < "$T/err")" -eq 1 ] && ok || bad "a newline in a name forged a line of the diagnostics"
 
+# the actuator within its physical limits: a hinge past the CPLA's melting
+# onset is a failure (exit 1 under --strict, nothing written), a current
+# above the thermal runaway's refused naming it, a negative pressure and
+# two drives refused
+P="$T/batch/params.json"
+expect 0 "predict heating at 24 V" "$M" predict heating --params "$P" --voltage 24 --json
+has "$T/out" '"severity": "failure"' "the melting hinge a failure in the JSON"
+has "$T/err" "above the CPLA's melting onset" "the melting hinge said"
+expect 1 "predict heating at 24 V --strict" "$M" predict heating --params "$P" --voltage 24 --strict -o "$T/melt.txt"
+[ ! -e "$T/melt.txt" ] && ok || bad "predict --strict wrote its output"
+expect 0 "predict heating at 12 V --strict" "$M" predict heating --params "$P" --voltage 12 --strict
+for w in heating transient; do
+    expect 1 "predict $w past the runaway" "$M" predict $w --params "$P" --current 0.2
+    has "$T/err" "thermal runaway above 0.1" "predict $w: the runaway current named"
+    grep -qi "nan" "$T/out" && bad "predict $w printed NaN" || ok
+done
+expect 2 "predict bending at a negative pressure" "$M" predict bending --params "$P" --pressure -5
+expect 2 "predict heating with two drives" "$M" predict heating --params "$P" --voltage 12 --current 0.06
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

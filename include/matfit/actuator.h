@@ -104,6 +104,11 @@ typedef struct mf_materials {
      * silicone_strength, silicone_break_stretch) and the CPLA-silicone
      * bond's shear strength (Pa; bond_strength) */
     double sil_strength, sil_break_stretch, bond_strength;
+    /* the temperatures a hinge must stay below (degC): the CPLA's melting
+     * onset and the silicone's service limit, from the parameter file
+     * (cpla_melt_onset, silicone_max_temperature) or the stated defaults
+     * (MF_CPLA_MELT_ONSET_C, MF_SILICONE_MAX_C) */
+    double melt_C, silicone_max_C;
 } mf_materials;
 
 /* The model's materials from P (E, resistivity, silicone, Tg, ...), the

@@ -16,6 +16,15 @@ extern "C" {
  * (its Figure 8: E falls to 60 % at 55 °C). */
 #define MF_TG_DEFAULT_C 55.0
 
+/* The temperatures a hinge must stay below where the parameter file does
+ * not state them, degC: the CPLA's melting onset (the paper's DSC of the
+ * filament melts with its peak at 154 degC; the reference batch's
+ * endotherm starts at ~148 degC) and the silicone's service limit
+ * (Smooth-On's useful temperature range of Ecoflex and Dragon Skin reaches
+ * 450 degF, 232 degC). */
+#define MF_CPLA_MELT_ONSET_C 148.0
+#define MF_SILICONE_MAX_C 232.0
+
 #ifdef __cplusplus
 }
 #endif

@@ -47,6 +47,9 @@ typedef struct mf_predict_options {
     int active_state;          /* lock: the payload of the active state
                                 * (pressure on, hinges heated), not the
                                 * passive locked one */
+    int strict;                /* a failure of the design (a hinge past the
+                                * CPLA's melting onset or the silicone's
+                                * limit) fails the prediction */
     unsigned given;            /* the options set (mf_predict_set): bit k for
                                 * the k-th name of MF_PREDICT_OPTIONS */
 } mf_predict_options;
@@ -55,7 +58,7 @@ typedef struct mf_predict_options {
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
     "nonlinear hinge-temperature tolerance compare uncertainty draws seed release state "      \
-    "object"
+    "object strict"
 
 /* The defaults of `matfit predict what` ("heating", "bending", "lock" or
  * "transient": the activation and locking protocol in time, 24 psi held
