@@ -313,6 +313,45 @@ static void test_crosshead(void **s)
         }
         double C, se, Ehat, T;
         assert_int_equal(mf_machine_compliance_estimate(sp, 5, &C, &se, &Ehat, &T), MF_OK);
+        if (k == 0) {
+            /* the set says it, with the machine's compliance (and its
+             * extensometer twin says nothing of the crosshead) */
+            for (int extenso = 0; extenso < 2; extenso++) {
+                void *opts = mf_fitkind_opts_alloc(&mf_fitkind_modulus);
+                const char *paths[5] = {"g1", "g2", "g3", "g4", "g5"};
+                mf_fitset *set = NULL;
+                mf_error e = {0};
+                assert_int_equal(mf_fitset_alloc(&mf_fitkind_modulus, opts, paths, 5, &set, &e),
+                                 MF_OK);
+                for (int g = 0; g < 5; g++) {
+                    struct synth_tensile p;
+                    synth_tensile_default(&p);
+                    p.E = E;
+                    p.temperature_C = 23;
+                    p.gauge_mm = gauge[g];
+                    p.prop_limit = 0.012;
+                    p.sigma_u = E * 0.02;
+                    p.strain_end = 0.03;
+                    p.force_extension = !extenso;
+                    p.machine_K = extenso ? 0 : K;
+                    char *buf;
+                    size_t len;
+                    FILE *fp = open_memstream(&buf, &len);
+                    synth_tensile(fp, &p, rng);
+                    fclose(fp);
+                    mf_fitset_fit_dataset(set, (size_t)g, open_text(paths[g], buf, len, NULL, &e));
+                    free(buf);
+                }
+                assert_int_equal(mf_fitset_finish(set, 0, 1), MF_OK);
+                mf_warnings w = {0};
+                mf_fitset_warnings(set, &w);
+                assert_int_equal(has_warning(&w, "take their strain from the crosshead"), !extenso);
+                assert_int_equal(has_warning(&w, "the machine's compliance:"), !extenso);
+                mf_warnings_free(&w);
+                mf_fitset_free(set);
+                mf_fitkind_opts_free(&mf_fitkind_modulus, opts);
+            }
+        }
         assert_true(fabs(C - 1 / K) < 3 * se + 0.05 / K);
         assert_close_rel(Ehat, E, 0.05);
         assert_int_equal(mf_machine_compliance_estimate(ext, 5, &C, &se, &Ehat, &T), MF_EINPUT);
@@ -526,6 +565,52 @@ static void test_ogden_weights(void **s)
     gsl_rng_free(rng);
 }
 
+/* A recording with slack at the start (a toe: no stress until the grips
+ * take up 3-8 % stretch, random) gives a mu0 that disagrees with the
+ * data's own initial slope, flagged; its twin without slack is silent. */
+struct toe {
+    double mu[2], alpha[2], slack;
+    gsl_rng *rng;
+};
+static void write_toe(FILE *fp, void *arg)
+{
+    struct toe *t = arg;
+    fprintf(fp, "# test = uniaxial\n# mode = uniaxial\nstretch,nominal_stress_MPa\n");
+    for (int i = 1; i <= 120; i++) {
+        double l = 1 + 2.0 * i / 120, le = l / (1 + t->slack);
+        double P = le > 1 ? synth_ogden_stress(0, 2, t->mu, t->alpha, le) : 0;
+        fprintf(fp, "%.5f,%.7g\n", l,
+                (P * (1 + 0.003 * gsl_ran_gaussian(t->rng, 1)) +
+                 200 * gsl_ran_gaussian(t->rng, 1)) * 1e-6);
+    }
+}
+
+static void test_ogden_initial_slope(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 412412);
+    for (int k = 0; k < 8; k++) {
+        struct toe t = {{0}, {0}, k % 2 ? gsl_ran_flat(rng, 0.03, 0.08) : 0, rng};
+        random_ogden2(rng, 1.5, 2.2, 0.1e6, 0.4e6, 0.05, t.mu, t.alpha);
+        size_t len;
+        char *txt = text_of(write_toe, &t, &len);
+        mf_error e = {0};
+        mf_dataset *ds = open_text("toe.csv", txt, len, NULL, &e);
+        mf_hyper_data d;
+        mf_hyper_data_init(&d);
+        assert_int_equal(mf_hyper_data_add(&d, ds, &e), MF_OK);
+        mf_hyper_result r;
+        assert_int_equal(mf_hyper_fit(&d, NULL, &r, &e), MF_OK);
+        assert_int_equal(has_warning(&r.warnings, "initial slope"), t.slack > 0);
+        mf_hyper_result_clear(&r);
+        mf_hyper_data_free(&d);
+        mf_dataset_free(ds);
+        free(txt);
+    }
+    gsl_rng_free(rng);
+}
+
 /* A parameter at a bound is no estimate: on Treloar's uniaxial curve
  * alone the three-term Ogden fit drives an exponent to the search's bound
  * (+-12); that model is rejected (said), the chosen one has every
@@ -657,6 +742,32 @@ static void test_impossible_reading(void **s)
         }
         mf_dataset_free(ds);
     }
+    /* the same limits at random values on either side of them */
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 27315);
+    for (int k = 0; k < 40; k++) {
+        int over = k % 2;
+        double T = over ? -273.15 - exp(gsl_ran_flat(rng, log(0.01), log(1e4)))
+                        : gsl_ran_flat(rng, -273.0, 3000);
+        double S = over ? exp(gsl_ran_flat(rng, log(1.01e5), log(1e300))) : gsl_ran_flat(rng, 0, 5e3);
+        double J = over ? gsl_ran_flat(rng, 361, 1e6) : gsl_ran_flat(rng, -359, 359);
+        char buf[600];
+        snprintf(buf, sizeof buf, "# test = tensile\n# temperature_C = %.6g\n# width_mm = 10\n"
+                 "# thickness_mm = 2\n# gauge_length_mm = 50\nstrain,stress_MPa\n0,0\n"
+                 "0.01,%.6g\n", T, S);
+        mf_dataset *d2 = NULL;
+        mf_error e2 = {0};
+        int rc = mf_dataset_read_mem("r.csv", buf, strlen(buf), 0, &d2, &e2);
+        assert_int_equal(rc != MF_OK && !strstr(e2.msg, "needs at least"), over);
+        mf_dataset_free(d2);
+        snprintf(buf, sizeof buf, "# test = bending\n# hinges = 3\npressure_psi,active,"
+                 "joint1_deg\n4,1,%.6g\n", J);
+        d2 = NULL;
+        rc = mf_dataset_read_mem("b.csv", buf, strlen(buf), 0, &d2, &e2);
+        assert_int_equal(rc != MF_OK, over);
+        mf_dataset_free(d2);
+    }
+    gsl_rng_free(rng);
     /* a DSC rate no calorimeter runs */
     const char *dsc = "# test = dsc\n# mass_mg = 8\n# rate_C_per_min = 1e-30\n"
                       "time_s,temperature_C,heat_flow_mW\n0,25,1\n";
@@ -719,6 +830,7 @@ int main(void)
         cmocka_unit_test(test_constant_response), cmocka_unit_test(test_crosshead),
         cmocka_unit_test(test_set_units),       cmocka_unit_test(test_ogden_branch),
         cmocka_unit_test(test_ogden_weights),   cmocka_unit_test(test_ogden_bound),
+        cmocka_unit_test(test_ogden_initial_slope),
         cmocka_unit_test(test_batch_once),
         cmocka_unit_test(test_impossible_reading), cmocka_unit_test(test_filler_rule),
         cmocka_unit_test(test_strict),
