@@ -199,7 +199,9 @@ def dataset(kind, columns, meta=None, name="<arrays>"):
     `kind`: columns maps canonical names (temperature_C, heat_flow_mW, ...)
     to arrays, meta the file's '# key = value' metadata (mass_mg, ...).
     The contract's checks apply; a message names `name` and the row."""
-    cols = {str(k): np.array(columns[k], dtype=float) for k in columns.keys()}
+    # _column refuses what a float cast would drop (a mask, imaginary parts)
+    # or reshape; the copy is ours, so the caller's array may change after.
+    cols = {str(k): _column(name, str(k), columns[k]).copy() for k in columns.keys()}
     meta = dict(meta or {})
     h = _arrays(kind, cols, meta, name)
     ds = Dataset(h, ("arrays", kind, cols, meta, name))

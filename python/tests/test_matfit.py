@@ -63,9 +63,12 @@ def test_arrays_that_are_not_columns_are_refused():
     for bad in (np.column_stack([T, T]), np.ma.masked_array(T, mask=T < 30), T + 1j):
         with pytest.raises(TypeError, match="temperature_C"):
             matfit.tma(dict(cols, temperature_C=bad), meta=meta)
+        with pytest.raises(TypeError, match="temperature_C"):
+            matfit.dataset("tma", dict(cols, temperature_C=bad), meta=meta)
     ok = np.ma.masked_array(T, mask=np.zeros(T.shape, bool))  # nothing masked: plain values
     assert matfit.tma(dict(cols, temperature_C=ok), meta=meta).to_dict() == \
         matfit.tma(cols, meta=meta).to_dict()
+    assert matfit.dataset("tma", dict(cols, temperature_C=ok), meta=meta).rows == ds.rows
 
 
 def test_strict_and_assumed_units(tmp_path):
