@@ -15,9 +15,12 @@ PKGS    := gsl nlopt jansson
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
             gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev \
             python3 python3-numpy python3-pytest python3-pip python3-setuptools g++ locales
-# The Python package's interpreter: Debian's (its numpy and pytest come
-# from make deps), whatever python3 comes first on PATH.
+# The test suite's interpreter: Debian's (its numpy and pytest come from
+# make deps), whatever python3 comes first on PATH.  `make python` installs
+# for the python3 the user has (first on PATH: a pyenv or venv one too);
+# the package needs no numpy (python/matfit/_arr.py).
 PYTHON  ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
+PYTHON_USER ?= python3
 
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
@@ -172,13 +175,12 @@ check-examples: all
 	@sh tests/examples.sh $(BUILD)
 
 # The Python package (python/): staged in build/python with the shared
-# library inside it, installed into $(PYTHON) offline (Debian's pip; the
-# package's one dependency, numpy, is Debian's).
+# library inside it, installed for $(PYTHON_USER) (the python3 on PATH)
+# offline by python/install.py, which needs no pip, wheel or numpy.
 python: all
 	@sh python/stage.sh $(BUILD) $(VERSION)
-	$(PYTHON) -m pip install --no-deps --no-build-isolation --no-index --no-cache-dir \
-	    --break-system-packages --root-user-action=ignore --quiet $(BUILD)/python
-	@cd / && $(PYTHON) -c 'import matfit; print("make python: matfit", matfit.__version__, \
+	@$(PYTHON_USER) python/install.py $(BUILD)/python
+	@cd / && $(PYTHON_USER) -c 'import matfit; print("make python: matfit", matfit.__version__, \
 	    "installed for", __import__("sys").executable)'
 
 # pytest against the CLI on the reference batch and ../shared/real/, then
@@ -188,6 +190,7 @@ check-python: all
 	@MATFIT_LIBRARY=$(BUILD)/libmatfit.so.$(SOMAJOR) MATFIT_CLI=$(BUILD)/matfit \
 	    PYTHONPATH=python PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -q -p no:cacheprovider \
 	    python/tests
+	@sh python/plain.sh $(BUILD) $(PYTHON) $(PYTHON_USER) $(BUILD)/libmatfit.so.$(SOMAJOR)
 	@sh python/stage.sh $(BUILD) $(VERSION)
 	@sh python/check_install.sh $(PYTHON) $(BUILD)
 

@@ -15,6 +15,12 @@ whl=$(ls "$T/wheel"/*.whl)
 case $whl in
     *-none-any.whl) echo "check-python: the wheel $whl is not tagged for its platform" >&2; exit 1 ;;
 esac
+# make python's installer: a wheel's layout (pip lists the install)
+PYTHONUSERBASE="$T/user" "$PY" python/install.py "$B/python" --user > "$T/inst.log"
+PYTHONUSERBASE="$T/user" "$PY" -m pip show matfit 2>/dev/null | grep -q '^Location: '"$T/user" ||
+    { echo "check-python: pip does not see what install.py installed" >&2; exit 1; }
+(cd / && PYTHONUSERBASE="$T/user" "$PY" -c 'import matfit, sys; assert matfit.__file__.startswith(sys.argv[1]), matfit.__file__' "$T/user") ||
+    { echo "check-python: install.py's package is not the one imported" >&2; exit 1; }
 "$B/matfit" dsc --json datasets/cpla-ref/dsc.csv > "$T/cli.json"
 D=$(pwd)
 cd "$T"

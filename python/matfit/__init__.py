@@ -1,5 +1,5 @@
 """matfit for Python: the C library in-process (ctypes over libmatfit.so),
-numpy in and out.
+numpy in and out when it is installed (lists without it).
 
     import matfit
     r = matfit.dsc("dsc.csv")             # or arrays: matfit.dsc({...}, meta={...})

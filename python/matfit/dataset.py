@@ -4,9 +4,7 @@ import ctypes
 import os
 from collections.abc import Mapping
 
-import numpy as np
-
-from . import _lib, options as _opt
+from . import _arr, _lib, options as _opt
 from ._lib import lib
 from ._handle import Rebuilt
 
@@ -57,25 +55,11 @@ class ReadConfig(Rebuilt):
 
 
 def _column(name, key, values):
-    """One column as a 1-D float64 array, refused (TypeError, naming it) when
+    """One column as contiguous doubles, refused (TypeError, naming it) when
     it is not one: a 2-D array (flattened, an (n, 2) array would double the
     rows), a masked array (its mask would be dropped), complex values (their
-    imaginary parts would be dropped)."""
-    if np.ma.isMaskedArray(values) and np.ma.getmaskarray(values).any():
-        raise TypeError("matfit: %s: column '%s' is a masked array with masked values; "
-                        "expected plain values (drop the masked rows, or fill them, first)"
-                        % (name, key))
-    a = np.asarray(np.ma.getdata(values) if np.ma.isMaskedArray(values) else values)
-    if np.iscomplexobj(a):
-        raise TypeError("matfit: %s: column '%s' holds complex numbers; expected real "
-                        "values" % (name, key))
-    if a.ndim != 1:
-        raise TypeError("matfit: %s: column '%s' has shape %s; expected one value per row "
-                        "(a 1-D array)" % (name, key, a.shape))
-    try:
-        return np.ascontiguousarray(a, dtype=float)
-    except (TypeError, ValueError) as e:
-        raise TypeError("matfit: %s: column '%s' is not numbers: %s" % (name, key, e))
+    imaginary parts would be dropped).  The copy is the caller's."""
+    return _arr.column(name, key, values)
 
 
 def _arrays(kind, columns, meta, name):
@@ -93,7 +77,7 @@ def _arrays(kind, columns, meta, name):
     metas = ["%s=%s" % (k, _opt.text(v)) for k, v in (meta or {}).items()]
     cm = (ctypes.c_char_p * max(len(metas), 1))(*[m.encode() for m in metas])
     cn = (ctypes.c_char_p * max(len(names), 1))(*[x.encode() for x in names])
-    cc = (_lib.DP * max(len(arrays), 1))(*[a.ctypes.data_as(_lib.DP) for a in arrays])
+    cc = (_lib.DP * max(len(arrays), 1))(*[_arr.pointer(a) for a in arrays])
     h = ctypes.c_void_p()
     err = _lib.Error()
     _lib.check(lib.mf_dataset_from_arrays(_lib.b(name), _lib.b(kind), cm, len(metas), cn, cc,
@@ -106,7 +90,7 @@ class Dataset(Rebuilt):
     """One raw file (or arrays) as the contract has it.
 
     .path, .kind, .rows, .metadata (dict of strings), .columns (dict of
-    numpy arrays, canonical names and units: temperature_C, heat_flow_mW,
+    numpy arrays, or array.array('d') without numpy; canonical names and units: temperature_C, heat_flow_mW,
     ...), .format and .segments (how an export was read), .info (the
     whole of `matfit info --json`).  ds["temperature_C"] is a column."""
 
@@ -128,7 +112,7 @@ class Dataset(Rebuilt):
                 continue
             p = lib.mf_dataset_column(handle, c["name"].encode(), ctypes.byref(err))
             if p:
-                self.columns[c["name"]] = np.ctypeslib.as_array(p, (self.rows,)).copy()
+                self.columns[c["name"]] = _arr.from_pointer(p, self.rows)
 
     def __getitem__(self, name):
         return self.columns[name]
@@ -201,7 +185,7 @@ def dataset(kind, columns, meta=None, name="<arrays>"):
     The contract's checks apply; a message names `name` and the row."""
     # _column refuses what a float cast would drop (a mask, imaginary parts)
     # or reshape; the copy is ours, so the caller's array may change after.
-    cols = {str(k): _column(name, str(k), columns[k]).copy() for k in columns.keys()}
+    cols = {str(k): _column(name, str(k), columns[k]) for k in columns.keys()}
     meta = dict(meta or {})
     h = _arrays(kind, cols, meta, name)
     ds = Dataset(h, ("arrays", kind, cols, meta, name))

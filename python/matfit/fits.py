@@ -3,12 +3,11 @@ arrays in, a result object out (attributes, .params, .warnings,
 .to_dict() equal to the CLI's --json)."""
 import ctypes
 
-import numpy as np
 import os
 from collections.abc import Mapping, Sequence
 from typing import Any, Dict, Optional, Tuple, Union
 
-from . import _lib, errors, options as _opt
+from . import _arr, _lib, errors, options as _opt
 from ._doc import Document
 from ._handle import Rebuilt
 from ._lib import lib
@@ -72,7 +71,9 @@ class FitResult(Rebuilt, Document):
         delta method over the parameters' covariance; NaN where none was
         estimated), as lmfit's ModelResult.eval_uncertainty."""
         se = self.params.eval(self._function(quantity), x)[1]
-        return None if se is None else np.asarray(se, dtype=float) * sigma
+        if se is None or isinstance(se, float):
+            return None if se is None else se * sigma
+        return _arr.scaled(list(se), sigma)
 
     def to_pandas(self):
         """The parameter quantities as a pandas DataFrame (name, value,
@@ -108,8 +109,8 @@ class FitResult(Rebuilt, Document):
         if ax is None:
             _, ax = plt.subplots()
         for s in fig.get("series", []):
-            x = [np.nan if v is None else v for v in s.get("x", [])]
-            y = [np.nan if v is None else v for v in s.get("y", [])]
+            x = _arr.floats(s.get("x", []))
+            y = _arr.floats(s.get("y", []))
             if s.get("kind") == "points":
                 ax.plot(x, y, ".", label=s.get("name"), markersize=3)
             else:

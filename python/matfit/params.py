@@ -6,9 +6,7 @@ import json
 import math
 import os
 
-import numpy as np
-
-from . import _lib
+from . import _arr, _lib
 from ._lib import lib
 
 
@@ -119,26 +117,25 @@ class ParamSet:
     def eval(self, name, x):
         """The quantity at x (number or array): (values, standard errors);
         warns (UserWarning) where x lies beyond the fitted range."""
-        xs = np.atleast_1d(np.asarray(x, dtype=float))
-        y = np.empty_like(xs)
-        se = np.empty_like(xs)
+        xs, one = _arr.scalar_or_vector(x)
+        y, se = [], []
         out = ctypes.c_int(0)
         beyond = False
         err = _lib.Error()
-        for i, v in enumerate(xs):
+        for v in xs:
             yy, ss = ctypes.c_double(), ctypes.c_double()
-            _lib.check(lib.mf_params_eval(self._h, _lib.b(name), float(v), ctypes.byref(yy),
+            _lib.check(lib.mf_params_eval(self._h, _lib.b(name), v, ctypes.byref(yy),
                                           ctypes.byref(ss), ctypes.byref(out),
                                           ctypes.byref(err)), err)
-            y[i], se[i] = yy.value, ss.value
+            y.append(yy.value)
+            se.append(ss.value if math.isfinite(ss.value) else None)
             beyond |= bool(out.value)
         if beyond:
             import warnings
             warnings.warn("matfit: %s evaluated beyond the range it was fitted on" % name)
-        se = np.where(np.isfinite(se), se, np.nan)
-        if np.ndim(x) == 0:
-            return float(y[0]), (None if math.isnan(se[0]) else float(se[0]))
-        return y, se
+        if one:
+            return y[0], se[0]
+        return _arr.floats(y), _arr.floats(se)
 
     @staticmethod
     @contextlib.contextmanager

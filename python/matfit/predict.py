@@ -4,9 +4,8 @@ import ctypes
 import json
 import os
 
-import numpy as np
 
-from . import _lib, options as _opt
+from . import _arr, _lib, options as _opt
 from ._doc import Document
 from ._lib import lib
 from .params import as_params
@@ -14,7 +13,7 @@ from .params import as_params
 
 class Prediction(Document):
     """A prediction: .to_dict() (the CLI's --json document), its keys as
-    attributes (lists of numbers as numpy arrays), .assumed (what the
+    attributes (lists of numbers as numpy arrays, lists without numpy), .assumed (what the
     parameter file lacked and the model assumed)."""
 
     def __init__(self, what, doc, assumed):
@@ -25,7 +24,7 @@ class Prediction(Document):
     def _value(self, v):
         if isinstance(v, list) and v and all(isinstance(x, (int, float)) or x is None
                                              for x in v):
-            return np.array([np.nan if x is None else x for x in v], dtype=float)
+            return _arr.floats(v)
         return v
 
     def __repr__(self):
@@ -59,7 +58,7 @@ class Bending(Prediction):
         return self._doc["rows"]
 
     def _col(self, key):
-        return np.array([r[key] for r in self.rows], dtype=float)
+        return _arr.floats([r[key] for r in self.rows])
 
     @property
     def pressure_psi(self):
@@ -71,7 +70,8 @@ class Bending(Prediction):
 
     @property
     def joint_deg(self):
-        return np.array([r["joint_deg"] for r in self.rows], dtype=float).reshape(-1, 3)
+        rows = [_arr.floats(r["joint_deg"]) for r in self.rows]
+        return _arr.np.array(rows, dtype=float).reshape(-1, 3) if _arr.np is not None else rows
 
     @property
     def tip_x_mm(self):
