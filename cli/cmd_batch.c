@@ -128,36 +128,17 @@ static int say_jobs(const mf_batch_result *r)
     return r->bad;
 }
 
-/* One material's run into out: the library's fits and parameter file,
- * then the actuator model, the diagnosis and the report. */
-static int run_one(const mf_batch_files *files, const struct batch_opts *bo, const char *dir,
-                   const char *out, const char *only, const char *dflt)
+/* One material's run, said: its jobs, the consistency note, its report
+ * (figures and page: the library's, into the run's folder).  Non-zero
+ * when anything failed. */
+static int say_run(const mf_batch_material_run *run, const struct batch_opts *bo,
+                   const char *dir, size_t nfiles, size_t nruns)
 {
-    const char *base = strrchr(dir, '/');
-    base = base && base[1] ? base + 1 : dir;
-    mf_batch_options o;
-    mf_batch_options_default(&o);
-    o.out = out;
-    o.material = only ? only : dflt;
-    o.batch = bo->batch ? bo->batch : base;
-    o.only = only;
-    o.dflt = dflt;
-    o.filler_fraction = bo->filler ? strtod(bo->filler, NULL) : NAN;
-    o.read = &cli_read_global.o;
-    o.json = !bo->params_only;
-    o.diagnose = o.actuator = !bo->params_only;
-    o.detection_limits = bo->limits;
-    o.strict = bo->strict;
-    /* the predictions' intervals are for the report's bands: --no-report
-     * keeps its time */
-    o.intervals = !bo->no_report;
-    int total = bo->no_report ? 1 : 2, step = 0;
-    progress(++step, total, bo->params_only ? "fits and parameter file"
-                                            : "fits, parameter file, diagnosis, actuator model");
-    mf_batch_result *r = NULL;
-    mf_error err = {0};
-    if (mf_batch_run(files, &o, &r, &err) != MF_OK && !r)
-        return cli_fail(&err); /* it could not start: out of memory, the folder */
+    if (!run->result) {
+        cli_msg("%s%s%s", nruns > 1 ? run->material : "", nruns > 1 ? ": " : "", run->msg);
+        return 1;
+    }
+    const mf_batch_result *r = run->result;
     int bad = say_jobs(r);
     /* whether the tests agree: said, not a failure (check --consistency
      * gates it) */
@@ -169,24 +150,21 @@ static int run_one(const mf_batch_files *files, const struct batch_opts *bo, con
     json_decref(cons);
     int report = !bo->no_report;
     if (report) {
-        progress(++step, total, "figures and report");
-        if (mf_batch_html(out, r, files->n, bo->png, &err) != MF_OK) {
+        mf_error err = {0};
+        if (mf_batch_html(run->out, r, nfiles, bo->png, &err) != MF_OK) {
             cli_fail(&err);
             bad = 1;
             report = 0; /* no page to open */
         }
     }
-    printf("matfit batch: %zu raw files from %s; parameter file %s%s%s\n", files->n, dir,
+    printf("matfit batch: %zu raw files from %s%s%s; parameter file %s%s%s\n", nfiles, dir,
+           nruns > 1 ? ", material " : "", nruns > 1 ? run->material : "",
            r->params_path[0] ? r->params_path : "(none)", report ? "; report " : "",
-           report ? out : "");
-    mf_batch_result_free(r);
+           report ? run->out : "");
     if (report)
-        printf("matfit batch: open %s/report.html\n", out);
-    return bad ? CLI_INPUT : CLI_OK;
+        printf("matfit batch: open %s/report.html\n", run->out);
+    return bad;
 }
-
-/* The largest number of materials one folder may hold (each a run). */
-#define BATCH_MAX_MATERIALS 64
 
 int cmd_batch(int argc, char **argv)
 {
@@ -242,52 +220,43 @@ int cmd_batch(int argc, char **argv)
         mf_batch_files_free(files);
         return CLI_INPUT;
     }
-    /* Several materials are never pooled: each gets its own run, its own
-     * folder OUT/<material>/ and parameter file (a file without a
-     * 'material' belongs to the batch's --material, CPLA by default).  The
-     * silicone's (uniaxial) and the actuator's (bending) recordings belong
-     * to every run: they are the actuator's, whatever its hinges are. */
-    const char *dflt = bo.material ? bo.material : "CPLA";
-    const char *mats[BATCH_MAX_MATERIALS];
-    size_t nm = mf_batch_materials(files, dflt, mats, BATCH_MAX_MATERIALS);
-    if (bo.only) {
-        int any = 0;
-        for (size_t i = 0; i < nm && i < BATCH_MAX_MATERIALS; i++)
-            any |= strcmp(mats[i], bo.only) == 0;
-        if (!any) {
-            cli_msg("%s: no raw files of material '%s'", dir, bo.only);
-            mf_batch_files_free(files);
-            return CLI_INPUT;
-        }
-        rc = run_one(files, &bo, dir, out, bo.only, dflt);
-    } else if (nm > BATCH_MAX_MATERIALS) {
-        cli_msg("%s: %zu materials in one folder, more than %d (the limit); run 'matfit "
-                "batch --only-material M' for each",
-                dir, nm, BATCH_MAX_MATERIALS);
-        rc = CLI_INPUT;
-    } else if (nm > 1) {
-        cli_msg("batch: %zu materials (%s, %s%s): one run and parameter file each", nm, mats[0],
-                mats[1], nm > 2 ? ", ..." : "");
-        rc = CLI_OK;
-        for (size_t k = 0; k < nm; k++) {
-            /* a folder name from the material: no path separators */
-            char safe[256], sub[4400];
-            snprintf(safe, sizeof safe, "%s", mats[k]);
-            for (char *p = safe; *p; p++)
-                if (*p == '/' || *p == ' ')
-                    *p = '_';
-            snprintf(sub, sizeof sub, "%s/%s", out, safe);
-            if (mkdir(sub, 0755) != 0 && errno != EEXIST) {
-                cli_msg("%s: cannot create: %s", sub, strerror(errno));
-                rc = CLI_INPUT;
-                continue;
-            }
-            if (run_one(files, &bo, dir, sub, mats[k], dflt) != CLI_OK)
-                rc = CLI_INPUT;
-        }
-    } else {
-        rc = run_one(files, &bo, dir, out, NULL, dflt);
+    /* Several materials are never pooled: the library runs each into its
+     * own folder OUT/<material>/ with its own parameter file. */
+    const char *base = strrchr(dir, '/');
+    base = base && base[1] ? base + 1 : dir;
+    mf_batch_options o;
+    mf_batch_options_default(&o);
+    o.out = out;
+    o.material = bo.material;
+    o.batch = bo.batch ? bo.batch : base;
+    o.only = bo.only;
+    o.filler_fraction = bo.filler ? ff : NAN;
+    o.read = &cli_read_global.o;
+    o.json = !bo.params_only;
+    o.diagnose = o.actuator = !bo.params_only;
+    o.detection_limits = bo.limits;
+    o.strict = bo.strict;
+    /* the predictions' intervals are for the report's bands: --no-report
+     * keeps its time */
+    o.intervals = !bo.no_report;
+    progress(1, bo.no_report ? 1 : 2,
+             bo.params_only ? "fits and parameter file"
+                            : "fits, parameter file, diagnosis, actuator model");
+    mf_batch_runs *runs = NULL;
+    if (mf_batch_run_materials(files, &o, &runs, &err) != MF_OK && !runs) {
+        mf_batch_files_free(files);
+        return cli_fail(&err); /* it could not start: out of memory, --only-material */
     }
+    if (runs->n > 1)
+        cli_msg("batch: %zu materials (%s, %s%s): one run and parameter file each", runs->n,
+                runs->run[0].material, runs->run[1].material, runs->n > 2 ? ", ..." : "");
+    if (!bo.no_report)
+        progress(2, 2, "figures and report");
+    rc = CLI_OK;
+    for (size_t k = 0; k < runs->n; k++)
+        if (say_run(&runs->run[k], &bo, dir, files->n, runs->n))
+            rc = CLI_INPUT;
+    mf_batch_runs_free(runs);
     mf_batch_files_free(files);
     return bad ? CLI_INPUT : rc;
 }

@@ -967,6 +967,27 @@ has "$T/cpla.txt" "material 'CPLA'" "CPLA parameter file"
 has "$T/petg.txt" "silicone" "the silicone in every material's file"
 has "$T/cpla.txt" "tg_dsc" "CPLA's DSC in its own file"
 grep -q tg_dsc "$T/petg.txt" && bad "the CPLA DSC went into PETG's file" || ok
+# one material named by the files: the parameter file names it (it said
+# CPLA, the default for a file naming none); no limit on the materials
+# (65, over the old 64), each in its own folder; a material name never
+# leaves OUT (a '/' or a leading '.' becomes '_')
+mkdir "$T/onemat"
+cp "$T"/twomat/petg_* "$T/onemat/"
+expect 0 "batch of one named material" "$M" batch --params-only "$T/onemat" -o "$T/onemat_out"
+"$M" params "$T/onemat_out/params.json" > "$T/one.txt" 2>&1
+has "$T/one.txt" "material 'PETG'" "the files' material named"
+mkdir "$T/manymat"
+n=0
+while [ $n -lt 65 ]; do
+    n=$((n + 1))
+    sed "s/^# test = tensile/# test = tensile\n# material = M$n/" "$R"/tensile/tensile_25C_1.csv > "$T/manymat/m$n.csv"
+done
+sed 's|^# test = tensile|# test = tensile\n# material = ../evil|' "$R"/tensile/tensile_25C_2.csv > "$T/manymat/evil.csv"
+expect 0 "batch of 66 materials" "$M" batch --params-only "$T/manymat" -o "$T/manymat_out"
+[ "$(ls "$T/manymat_out" | wc -l)" -eq 66 ] && ok || bad "66 materials did not give 66 folders"
+"$M" params "$T/manymat_out/M65/params.json" > "$T/m65.txt" 2>&1
+has "$T/m65.txt" "material 'M65'" "the 65th material's own file"
+[ -f "$T/manymat_out/_._evil/params.json" ] && [ ! -e "$T/evil" ] && ok || bad "a material named ../evil left the output folder"
 
 # matfit check: the same batch passes against itself; a shifted one fails.
 expect 0 "check self" "$M" check "$T/batch/params.json" --against "$T/batch/params.json"

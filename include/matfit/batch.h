@@ -175,6 +175,52 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
                   mf_error *err);
 void mf_batch_result_free(mf_batch_result *r);
 
+/* ---- a folder of several materials --------------------------------- */
+
+/* The material of a file that names none, when the options name none. */
+#define MF_BATCH_DEFAULT_MATERIAL "CPLA"
+
+/* One material's run of a folder. */
+typedef struct mf_batch_material_run {
+    char *material;          /* owned */
+    char *out;               /* its output folder (owned): OUT, or
+                              * OUT/<material> when the folder holds several */
+    mf_batch_result *result; /* NULL when the run could not start (msg) */
+    int rc;                  /* mf_batch_run's, or the reason it did not start */
+    char msg[1100];          /* why it could not start, "" when it ran */
+} mf_batch_material_run;
+
+typedef struct mf_batch_runs {
+    size_t n;
+    mf_batch_material_run *run; /* [n], in the order of the files' materials */
+} mf_batch_runs;
+
+/* Runs a folder's files once per material: several materials are never
+ * pooled.  A file without a 'material' belongs to opts->material, else
+ * opts->dflt, else MF_BATCH_DEFAULT_MATERIAL; the silicone's and the
+ * actuator's recordings belong to every run.  One material (or
+ * opts->only): one run into opts->out, its parameter file naming
+ * opts->material, else that material.  Several: one run each into
+ * opts->out/<material>/ (created; '/', spaces, control characters and a
+ * leading '.' in the name become '_'), each naming its material.  No limit
+ * on the number of materials.  *out (mf_batch_runs_free) holds every run
+ * whatever it did; returns MF_OK when every run succeeded, else the first
+ * failure's code (each run says its own).  opts->only naming no file's
+ * material: MF_EINPUT with err saying so and *out NULL; MF_ENOMEM
+ * likewise. */
+int mf_batch_run_materials(const mf_batch_files *files, const mf_batch_options *opts,
+                           mf_batch_runs **out, mf_error *err);
+void mf_batch_runs_free(mf_batch_runs *r);
+/* For a binding: the runs' count, and run i's material, output folder,
+ * result (NULL when it did not start), return code and message (owned by
+ * r; NULL for i out of range). */
+size_t mf_batch_runs_count(const mf_batch_runs *r);
+const char *mf_batch_runs_material(const mf_batch_runs *r, size_t i);
+const char *mf_batch_runs_out(const mf_batch_runs *r, size_t i);
+const mf_batch_result *mf_batch_runs_result(const mf_batch_runs *r, size_t i);
+int mf_batch_runs_rc(const mf_batch_runs *r, size_t i);
+const char *mf_batch_runs_message(const mf_batch_runs *r, size_t i);
+
 /* ---- for a program that does not share these structs (a binding) ----- */
 
 /* Options with the batch's defaults (mf_batch_options_free); NULL when out

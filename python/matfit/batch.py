@@ -13,10 +13,12 @@ from .params import ParamSet
 class Batch(Document):
     """.params (the ParamSet the run built; .save(path) writes params.json
     byte for byte), .ok, .jobs (each fit kind: ran, ok, status, message,
-    files), .diagnoses, .out (the folder written), .to_dict()."""
+    files), .diagnoses, .out (the folder written), .material (the run's),
+    .to_dict()."""
 
-    def __init__(self, doc, params, out):
+    def __init__(self, doc, params, out, material=None):
         self._doc = doc
+        self.material = material
         self.params = params
         self.out = out
         self.ok = doc["ok"]
@@ -56,7 +58,10 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
     (else 0, said); strict=True fails a fit that warns; follow_links=True
     follows a symbolic link that leaves the folder (by default left out).
     Per-fit failures are in .jobs (and .ok False); the call raises only
-    when the batch cannot run at all."""
+    when the batch cannot run at all.  A folder of several materials is
+    never pooled: it gives a list of Batch, one per material (.material),
+    each written into OUT/<material>/ as matfit batch does; only= runs one
+    of them."""
     folder = os.fspath(folder)
     tmp = None
     if out is None:
@@ -71,11 +76,11 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
     _lib.check(lib.mf_batch_discover(_lib.b(folder), _lib.b(out), None, cfg.opts, follow,
                                      ctypes.byref(files), ctypes.byref(err)), err, folder)
     o = lib.mf_batch_options_alloc()
-    r = ctypes.c_void_p()
+    runs = ctypes.c_void_p()
     base = os.path.basename(os.path.normpath(folder))
-    keep = {"out": out, "material": material or only or "CPLA", "batch": batch or base,
-            "only": only}
+    keep = {"out": out, "material": material, "batch": batch or base, "only": only}
     kept = []
+    results = []
     try:
         for k, v in keep.items():
             if v is not None:
@@ -90,22 +95,32 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
             _lib.check(lib.mf_batch_options_set(o, k.encode(), _lib.b(_opt.text(v)),
                                                 ctypes.byref(err)), err)
         lib.mf_batch_options_set_read(o, cfg.opts)
-        rc = lib.mf_batch_run(files, o, ctypes.byref(r), ctypes.byref(err))
-        if not r:
-            _lib.check(rc or 3, err)
-        doc = _lib.take_json(lib.mf_batch_result_json(r))
-        P = lib.mf_batch_result_params(r)
-        params = ParamSet._parse(_lib.take_text(lib.mf_params_dumps(P))) if P else None
-        if report:
-            nfiles = len([f for j in doc["jobs"] for f in j["files"]])
-            _lib.check(lib.mf_batch_html(_lib.b(out), r, nfiles, int(bool(png)),
-                                         ctypes.byref(err)), err, out)
+        # the library splits the folder by material (mf_batch_run_materials)
+        rc = lib.mf_batch_run_materials(files, o, ctypes.byref(runs), ctypes.byref(err))
+        if not runs:
+            _lib.check(rc or 3, err, folder)
+        for i in range(lib.mf_batch_runs_count(runs)):
+            mat = lib.mf_batch_runs_material(runs, i).decode("utf-8", "replace")
+            rout = lib.mf_batch_runs_out(runs, i).decode("utf-8", "replace")
+            r = lib.mf_batch_runs_result(runs, i)
+            if not r:
+                raise _lib.errors.from_code(lib.mf_batch_runs_rc(runs, i),
+                                            lib.mf_batch_runs_message(runs, i).decode(
+                                                "utf-8", "replace"), rout)
+            doc = _lib.take_json(lib.mf_batch_result_json(r))
+            P = lib.mf_batch_result_params(r)
+            params = ParamSet._parse(_lib.take_text(lib.mf_params_dumps(P))) if P else None
+            if report:
+                nfiles = len([f for j in doc["jobs"] for f in j["files"]])
+                _lib.check(lib.mf_batch_html(_lib.b(rout), r, nfiles, int(bool(png)),
+                                             ctypes.byref(err)), err, rout)
+            res = Batch(doc, params, None if tmp else rout, mat)
+            res._tmp = tmp
+            results.append(res)
     finally:
-        if r:
-            lib.mf_batch_result_free(r)
+        if runs:
+            lib.mf_batch_runs_free(runs)
         lib.mf_batch_options_free(o)
         lib.mf_batch_files_free(files)
-    res = Batch(doc, params, None if tmp else out)
-    res._tmp = tmp
-    return res
+    return results[0] if len(results) == 1 else results
 

@@ -222,6 +222,38 @@ def test_batch_with_outputs(tmp_path):
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
 
 
+def _two_materials(folder):
+    """The reference batch's CPLA tensile and DSC files and two tensile
+    files relabelled PETG, with the silicone's recording (every run's)."""
+    os.makedirs(folder)
+    for f in TENSILE[:2] + FILES["dsc"] + FILES["ogden"]:
+        open(os.path.join(folder, os.path.basename(f)), "w").write(open(f).read())
+    for f in TENSILE[2:4]:
+        text = open(f).read().replace("# test = tensile\n", "# test = tensile\n# material = PETG\n")
+        open(os.path.join(folder, "petg_" + os.path.basename(f)), "w").write(text)
+
+
+def test_batch_splits_materials_as_the_cli(tmp_path):
+    """Several materials are never pooled, in Python as in the CLI: one Batch
+    per material, each its own parameter file in OUT/<material>/, equal to
+    the CLI's; only= runs one; a material no file has is an InputError."""
+    d = str(tmp_path / "two")
+    _two_materials(d)
+    bs = matfit.batch(d, out=tmp_path / "py", json=False, diagnose=False, actuator=False)
+    assert isinstance(bs, list) and [b.material for b in bs] == ["CPLA", "PETG"]
+    cli("batch", "--params-only", d, "-o", tmp_path / "cli")
+    for b in bs:
+        assert b.out == str(tmp_path / "py" / b.material)
+        assert b.params.to_dict()["material"] == b.material
+        same(b.params.to_dict(), json.load(open(tmp_path / "cli" / b.material / "params.json")))
+    assert "tg_dsc" in bs[0].params and "tg_dsc" not in bs[1].params
+    assert "silicone" in bs[0].params and "silicone" in bs[1].params
+    one = matfit.batch(d, only="PETG", json=False, diagnose=False, actuator=False)
+    assert not isinstance(one, list) and one.params.to_dict()["material"] == "PETG"
+    with pytest.raises(matfit.InputError, match="no raw files of material 'PEEK'"):
+        matfit.batch(d, only="PEEK", json=False, diagnose=False, actuator=False)
+
+
 def test_check_equals_cli(tmp_path, batch_params):
     """matfit.check is the library's gate: the same document as `matfit
     check --json` (a pass against itself, a failure on a shifted density)."""
