@@ -459,7 +459,7 @@ size_t mf_batch_materials(const mf_batch_files *f, const char *dflt, const char 
 void mf_batch_options_default(mf_batch_options *o)
 {
     memset(o, 0, sizeof *o);
-    o->dflt = "CPLA";
+    o->dflt = MF_BATCH_DEFAULT_MATERIAL;
     o->filler_fraction = NAN; /* the files' own, else unfilled (fit/dsc.c) */
     o->reports = 1;
     o->json = 1;
