@@ -632,6 +632,34 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
     json_object_set_new(doc, "warnings", w);
 }
 
+/* What the prediction was asked and ran on, for a reader of the document
+ * alone (reports/predict_report.c renders from it): the ambient, Tg, the
+ * hinge's (or the bare sample's) size, the drive and its times, the
+ * pressures as given and their unit.  NULL when out of memory. */
+static json_t *setting_json(const mf_materials *m, const mf_actuator *a,
+                            const mf_predict_options *o)
+{
+    mf_hinge_geom g;
+    mf_hinge_of_actuator(a, &g);
+    if (o->bare)
+        g = (mf_hinge_geom){o->sample_mm[0], o->sample_mm[1], o->sample_mm[2], 0};
+    json_t *given = json_array();
+    for (size_t k = 0; given && k < o->np; k++)
+        json_array_append_new(given, json_real(o->pressure[k]));
+    return given ? json_pack("{s:o, s:o, s:[f, f, f], s:b, s:b, s:s, s:f, s:f, s:f, s:[f, f], "
+                             "s:s, s:o, s:b}",
+                             "ambient_C", mf_json_num(a->ambient_C), "tg_C", mf_json_num(m->tg_C),
+                             "hinge_mm", g.L_mm, g.W_mm, g.t_mm, "encapsulated", g.encapsulated,
+                             "bare", o->bare, "drive",
+                             o->ho.drive == MF_DRIVE_VOLTAGE ? "voltage" : "current",
+                             "drive_value", o->ho.value, "on_s", o->ho.t_on, "duration_s",
+                             o->ho.t_end, "sample_mm", o->bare ? o->sample_mm[0] : 10.0,
+                             o->bare ? o->sample_mm[1] : 10.0, "pressure_unit",
+                             o->unit_Pa == 1000 ? "kPa" : "psi", "pressure_given", given,
+                             "nonlinear", o->bo.nonlinear)
+                 : NULL;
+}
+
 int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predict_options *o,
                     const mf_read_opts *ro, json_t **doc, mf_error *err)
 {
@@ -650,6 +678,11 @@ int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predic
     if (!d)
         return mf_fail(err, e.code ? e.code : MF_ENOMEM, "%s",
                        e.msg[0] ? e.msg : "predict: out of memory");
+    json_t *set = setting_json(m, a, o);
+    if (!set || json_object_set_new(d, "setting", set) != 0) {
+        json_decref(d);
+        return mf_fail(err, MF_ENOMEM, "predict: out of memory");
+    }
     warnings(d, m, a, o);
     /* --strict: a failure of the design is no prediction */
     size_t i;
@@ -703,13 +736,26 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
     mf_actuator_default(&a);
     if (geometry && mf_actuator_load(geometry, &a, err) != MF_OK)
         return err ? err->code : MF_EINPUT;
-    mf_actuator_from_params(P, &a, NULL, 0); /* a calibration the file carries */
+    char applied[160] = "";
+    mf_actuator_from_params(P, &a, applied, sizeof applied); /* a calibration the file carries */
     if (mf_materials_from_params(P, &a, &m, err) != MF_OK)
         return err ? err->code : MF_EINPUT;
     if (assumed && nassumed)
         snprintf(assumed, nassumed, "%s", m.assumed);
     int rc = mf_predict_json(&m, &a, o, ro, doc, err);
-    if (rc == MF_OK && (rc = mf_predict_intervals(P, &m, &a, o, *doc, err)) != MF_OK) {
+    /* said where it is made: the geometry the file's calibration set, and
+     * what the model assumed for what the file lacks */
+    if (rc == MF_OK && applied[0] &&
+        json_object_set_new(json_object_get(*doc, "setting"), "geometry_calibrated",
+                            json_string(applied)) != 0)
+        rc = mf_fail(err, MF_ENOMEM, "predict: out of memory");
+    if (rc == MF_OK && m.assumed[0] &&
+        json_object_set_new(json_object_get(*doc, "setting"), "assumed",
+                            json_string(m.assumed)) != 0)
+        rc = mf_fail(err, MF_ENOMEM, "predict: out of memory");
+    if (rc == MF_OK)
+        rc = mf_predict_intervals(P, &m, &a, o, *doc, err);
+    if (rc != MF_OK) {
         json_decref(*doc);
         *doc = NULL;
     }

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "matfit/actuator.h"
+#include "matfit/error.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +31,16 @@ json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *fi
  * predicted_deg_ci95 a line of their half-widths' median and largest;
  * nothing for NULL. */
 void mf_report_comparison_doc(FILE *fp, const json_t *cmp);
+/* A prediction's text (csv: its history or rows as CSV, for heating,
+ * bending and transient) from its document alone (mf_predict_json's, with
+ * its "setting"); what is "heating", "bending", "lock" or "transient".
+ * MF_OK; MF_EINVAL for a document without a setting or an unknown what;
+ * MF_EIO when fp failed.  Writes to fp only. */
+int mf_report_predict(FILE *fp, const json_t *doc, const char *what, int csv);
+/* The same from the document's JSON text (a binding's), malloc'd, the
+ * caller's (mf_free); NULL for text that is not such a document, an
+ * unknown what, or out of memory. */
+char *mf_report_predict_text(const char *doc_json, const char *what, int csv);
 
 #ifdef __cplusplus
 }

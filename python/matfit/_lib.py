@@ -140,6 +140,7 @@ for _n, _r, _a in [
     ("mf_calibrate_params", I, [P, S, P, P, S, ctypes.POINTER(P), ctypes.POINTER(P),
                                 ctypes.POINTER(P), E]),
     ("mf_predict_figure_text", P, [S, S]),
+    ("mf_report_predict_text", P, [S, S, I]),
     ("mf_svg_figure_text", P, [S]),
     ("mf_diag_options_alloc", P, []),
     ("mf_diag_options_free", None, [P]),

@@ -38,6 +38,19 @@ class Prediction(Document):
         p = lib.mf_predict_figure_text(json.dumps(self._doc).encode(), self.what.encode())
         return json.loads(_lib.take_text(p)) if p else None
 
+    def text(self, csv: bool = False) -> str:
+        """The prediction as matfit predict prints it (csv=True: its history
+        or rows as CSV, as --csv), rendered by the library from the
+        document."""
+        p = lib.mf_report_predict_text(json.dumps(self._doc).encode(), self.what.encode(),
+                                       int(bool(csv)))
+        if not p:
+            raise ValueError("matfit: the %s prediction has no text" % self.what)
+        return _lib.take_text(p)
+
+    def __str__(self):
+        return self.text()
+
     def _repr_html_(self):
         from . import svg
         scalars = "".join("<tr><td>%s</td><td>%s</td><td>%s</td></tr>"

@@ -412,6 +412,11 @@ def test_params_eval(batch_params):
 def test_predict_equals_cli(what, args, kw, batch_params):
     p = getattr(matfit.predict, what)(batch_params, **kw)
     assert p.to_dict() == cli_json("predict", what, "--params", batch_params, *args)
+    # the text is the library's renderer, the CLI's to the byte
+    assert p.text() == cli("predict", what, "--params", batch_params, *args).stdout
+    if what != "lock":
+        assert p.text(csv=True) == cli("predict", what, "--params", batch_params, "--csv",
+                                       *args).stdout
 
 
 def test_predict_intervals(batch_params):

@@ -1,0 +1,340 @@
+/* A prediction's text and CSV (matfit predict's), from its document alone
+ * (pipeline/predict.c's mf_predict_json, with its "setting"): what a C,
+ * C++ or Python caller renders is the CLI's. */
+#include "matfit/report_actuator.h"
+
+#include <assert.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "matfit/memtext.h"
+
+/* A number of the setting (NAN when absent), and element i of one of its
+ * arrays. */
+#define SNUM(s, key)                                                                       \
+    (json_is_number(json_object_get(s, key)) ? json_number_value(json_object_get(s, key)) \
+                                             : NAN)
+#define SAT(s, key, i) json_number_value(json_array_get(json_object_get(s, key), i))
+
+/* " +/- h" (half the 95 % interval the library put beside key), or "". */
+static const char *pm(const json_t *obj, const char *key, size_t i, char *buf, size_t n)
+{
+    char k[64];
+    snprintf(k, sizeof k, "%s_ci95", key);
+    json_t *ci = json_object_get(obj, k);
+    if (json_is_array(ci) && json_is_array(json_array_get(ci, 0)))
+        ci = json_array_get(ci, i); /* one pair per joint */
+    buf[0] = '\0';
+    if (json_is_array(ci) && json_array_size(ci) == 2)
+        snprintf(buf, n, " +/- %.2g", 0.5 * (json_number_value(json_array_get(ci, 1)) -
+                                            json_number_value(json_array_get(ci, 0))));
+    return buf;
+}
+
+/* A history as CSV: a column per series, and beside each that carries
+ * its interval (<key>_ci95, one pair per step) its bounds, <key>_lo and
+ * <key>_hi (empty where undefined). */
+static void csv_history(FILE *fp, const json_t *d, const char *const *cols, size_t nc)
+{
+    json_t *ci[16];
+    assert(nc <= sizeof ci / sizeof ci[0]);
+    size_t n = json_array_size(json_object_get(d, cols[0]));
+    for (size_t c = 0; c < nc; c++) {
+        char k[64];
+        snprintf(k, sizeof k, "%s_ci95", cols[c]);
+        ci[c] = json_object_get(d, k);
+        fprintf(fp, "%s%s", c ? "," : "", cols[c]);
+        if (json_is_array(ci[c]))
+            fprintf(fp, ",%s_lo,%s_hi", cols[c], cols[c]);
+    }
+    fputc('\n', fp);
+    for (size_t k = 0; k < n; k++)
+        for (size_t c = 0; c < nc; c++) {
+            fprintf(fp, "%s%.6g", c ? "," : "",
+                    json_number_value(json_array_get(json_object_get(d, cols[c]), k)));
+            if (json_is_array(ci[c])) {
+                json_t *pr = json_array_get(ci[c], k);
+                if (json_array_size(pr) == 2)
+                    fprintf(fp, ",%.6g,%.6g", json_number_value(json_array_get(pr, 0)),
+                            json_number_value(json_array_get(pr, 1)));
+                else
+                    fputs(",,", fp);
+            }
+            if (c + 1 == nc)
+                fputc('\n', fp);
+        }
+}
+
+/* The heating history or the thickness sweep, as text or CSV, from the
+ * library's document. */
+static void heating_text(const json_t *d, FILE *fp, int csv)
+{
+    size_t k;
+    json_t *row;
+    const json_t *s = json_object_get(d, "setting");
+    double tg_C = SNUM(s, "tg_C"), ambient_C = SNUM(s, "ambient_C");
+    if (json_object_get(d, "sweep")) {
+        if (csv)
+            fprintf(fp, "thickness_mm,cooling_time_s\n");
+        else
+            fprintf(fp, "Cooling from Tg = %.1f degC to %.1f degC (+1 K), bare %gx%g mm "
+                        "sample:\n",
+                    tg_C, ambient_C + 1, SAT(s, "sample_mm", 0), SAT(s, "sample_mm", 1));
+        json_array_foreach(json_object_get(d, "rows"), k, row)
+        {
+            double t = json_number_value(json_object_get(row, "thickness_mm"));
+            json_t *ct = json_object_get(row, "cooling_time_s");
+            double c = json_is_number(ct) ? json_number_value(ct) : NAN;
+            char b[48];
+            if (csv)
+                fprintf(fp, "%g,%.4g\n", t, c);
+            else
+                fprintf(fp, "    thickness %5.2f mm: %7.1f s%s\n", t, c,
+                        pm(row, "cooling_time_s", 0, b, sizeof b));
+        }
+        return;
+    }
+#define NUM(key) (json_is_number(json_object_get(d, key)) ? json_number_value(json_object_get(d, key)) : NAN)
+    if (csv) {
+        static const char *const cols[] = {"time_s", "temperature_C", "silicone_C",
+                                           "current_A"};
+        csv_history(fp, d, cols, sizeof cols / sizeof cols[0]);
+        return;
+    }
+    int volt = strcmp(json_string_value(json_object_get(s, "drive")), "voltage") == 0;
+    int encapsulated = json_is_true(json_object_get(s, "encapsulated"));
+    fprintf(fp, "Hinge heating (%s, %gx%gx%g mm), %s %g %s for %g s, ambient %g degC\n",
+            encapsulated ? "encapsulated in silicone" : "bare sample", SAT(s, "hinge_mm", 0),
+            SAT(s, "hinge_mm", 1), SAT(s, "hinge_mm", 2),
+            volt ? "constant voltage" : "constant current", SNUM(s, "drive_value"),
+            volt ? "V" : "A", SNUM(s, "on_s"), ambient_C);
+    double P = NUM("steady_power_W"), Iss = NUM("steady_current_A");
+    char b1[48], b2[48], b3[48];
+    fprintf(fp, "    steady state %.2f%s degC at %.4g%s A (%.3g%s W, R %.1f ohm)\n",
+            NUM("steady_C"), pm(d, "steady_C", 0, b1, sizeof b1), Iss,
+            pm(d, "steady_current_A", 0, b2, sizeof b2), P,
+            pm(d, "steady_power_W", 0, b3, sizeof b3), NUM("steady_resistance_ohm"));
+    if (encapsulated)
+        fprintf(fp, "    the encapsulation's surface over it (an IR thermometer's reading): "
+                    "%.1f%s degC\n",
+                NUM("surface_C"), pm(d, "surface_C", 0, b1, sizeof b1));
+    if (isfinite(NUM("time_to_tg_s")))
+        fprintf(fp, "    time to reach Tg = %.1f degC: %.1f%s s\n", tg_C, NUM("time_to_tg_s"),
+                pm(d, "time_to_tg_s", 0, b1, sizeof b1));
+    else
+        fprintf(fp, "    Tg = %.1f degC is not reached\n", tg_C);
+    if (isfinite(NUM("cooling_time_s")))
+        fprintf(fp, "    cooling to within 1 K of ambient after switch-off: %.1f%s s\n",
+                NUM("cooling_time_s"), pm(d, "cooling_time_s", 0, b1, sizeof b1));
+    else if (isfinite(NUM("time_to_tg_s")))
+        fprintf(fp, "    not back within 1 K of ambient by t = %g s (--duration)\n",
+                SNUM(s, "duration_s"));
+    json_t *net = json_object_get(d, "network");
+    fprintf(fp, "    network: C1 %.3g J/K, C2 %.3g J/K, G12 %.3g W/K, H1 %.3g W/K, H2 %.3g W/K\n",
+            json_number_value(json_object_get(net, "C1_J_per_K")),
+            json_number_value(json_object_get(net, "C2_J_per_K")),
+            json_number_value(json_object_get(net, "G12_W_per_K")),
+            json_number_value(json_object_get(net, "H1_W_per_K")),
+            json_number_value(json_object_get(net, "H2_W_per_K")));
+#undef NUM
+}
+
+static void bending_text(const json_t *d, FILE *fp, int csv)
+{
+    const json_t *s = json_object_get(d, "setting");
+    const json_t *given = json_object_get(s, "pressure_given");
+    size_t np = json_array_size(given);
+    if (csv)
+        fprintf(fp, "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg,tip_x_mm,"
+                    "tip_y_mm,tip_angle_deg\n");
+    else
+        fprintf(fp, "Bending (%s silicone; activated hinges at %.1f degC, the others at "
+                    "%.1f degC)\n    %8s %6s %8s%-12s %8s%-12s %8s%-12s   %s\n",
+                json_is_true(json_object_get(s, "nonlinear")) ? "Ogden" : "linearised",
+                json_number_value(json_object_get(d, "hinge_temperature_C")),
+                SNUM(s, "ambient_C"), json_string_value(json_object_get(s, "pressure_unit")),
+                "active", "joint1", "", "joint2", "",
+                "joint3", "", "tip x, y (mm), angle (deg)");
+    size_t k;
+    json_t *row;
+    json_array_foreach(json_object_get(d, "rows"), k, row)
+    {
+        json_t *j = json_object_get(row, "joint_deg");
+        double psi = json_number_value(json_object_get(row, "pressure_psi"));
+        const char *an = json_string_value(json_object_get(row, "active"));
+        double j0 = json_number_value(json_array_get(j, 0)),
+               j1 = json_number_value(json_array_get(j, 1)),
+               j2 = json_number_value(json_array_get(j, 2));
+        double tx = json_number_value(json_object_get(row, "tip_x_mm")),
+               ty = json_number_value(json_object_get(row, "tip_y_mm")),
+               ta = json_number_value(json_object_get(row, "tip_angle_deg"));
+        if (csv)
+            fprintf(fp, "%g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", psi, an, j0, j1, j2, tx, ty,
+                    ta);
+        else {
+            char b[3][48];
+            fprintf(fp, "    %8g %6s %8.2f%-12s %8.2f%-12s %8.2f%-12s   %.1f, %.1f, %.1f\n",
+                    np ? SAT(s, "pressure_given", k % np) : psi, an, j0, pm(row, "joint_deg", 0, b[0], 48), j1,
+                    pm(row, "joint_deg", 1, b[1], 48), j2, pm(row, "joint_deg", 2, b[2], 48),
+                    tx, ty, ta);
+        }
+    }
+}
+
+/* The protocol in time: CSV per step, or what it reached and ended at. */
+static void transient_text(const json_t *d, FILE *fp, int csv)
+{
+    static const char *const cols[] = {"time_s",       "current_A",  "hinge_C",
+                                       "E_hinge_Pa",   "pressure_psi", "joint1_deg",
+                                       "joint2_deg",   "joint3_deg"};
+    size_t nc = sizeof cols / sizeof cols[0], n = json_array_size(json_object_get(d, "time_s"));
+    if (csv) {
+        csv_history(fp, d, cols, nc);
+        return;
+    }
+    json_t *p = json_object_get(d, "protocol");
+    json_t *L = json_object_get(d, "locked_joint_deg");
+    double jmax[3] = {0, 0, 0};
+    for (int j = 0; j < 3; j++)
+        for (size_t k = 0; k < n; k++)
+            jmax[j] = fmax(jmax[j], json_number_value(json_array_get(
+                                        json_object_get(d, cols[5 + j]), k)));
+    fprintf(fp, "Protocol: %g psi held to %g s, hinges %s heated at %g %s for %g s\n",
+            json_number_value(json_object_get(p, "pressure_psi")),
+            json_number_value(json_object_get(p, "release_s")),
+            json_string_value(json_object_get(p, "active")),
+            json_number_value(json_object_get(p, "drive_value")),
+            strcmp(json_string_value(json_object_get(p, "drive")), "voltage") ? "A" : "V",
+            json_number_value(json_object_get(p, "on_s")));
+    char b[5][48];
+    fprintf(fp, "    hinge up to %.1f%s degC (Tg reached at %.1f%s s); joints up to %.2f %.2f "
+                "%.2f deg under the pressure\n    after the release, at %g s: %.2f%s %.2f%s "
+                "%.2f%s deg\n",
+            json_number_value(json_object_get(d, "max_hinge_C")),
+            pm(d, "max_hinge_C", 0, b[0], sizeof b[0]),
+            json_number_value(json_object_get(d, "time_to_tg_s")),
+            pm(d, "time_to_tg_s", 0, b[1], sizeof b[1]), jmax[0], jmax[1], jmax[2],
+            json_number_value(json_array_get(json_object_get(d, "time_s"), n ? n - 1 : 0)),
+            json_number_value(json_array_get(L, 0)), pm(d, "locked_joint_deg", 0, b[2], sizeof b[2]),
+            json_number_value(json_array_get(L, 1)), pm(d, "locked_joint_deg", 1, b[3], sizeof b[3]),
+            json_number_value(json_array_get(L, 2)), pm(d, "locked_joint_deg", 2, b[4], sizeof b[4]));
+}
+
+static void lock_text(const json_t *d, FILE *fp)
+{
+    json_t *ad = json_object_get(d, "active_joint_deg"), *ld = json_object_get(d, "locked_joint_deg");
+#define AT(a, i) json_number_value(json_array_get(a, i))
+    char b[48];
+    int lh = (int)json_integer_value(json_object_get(d, "limiting_hinge"));
+    char open[64];
+    json_t *obj = json_object_get(d, "object_mm");
+    if (json_is_number(obj))
+        snprintf(open, sizeof open, "a %g mm object dropped", json_number_value(obj));
+    else
+        snprintf(open, sizeof open, "a hinge turning by %g deg",
+                 json_number_value(json_object_get(d, "tolerance_deg")));
+    const char *gov = json_string_value(json_object_get(d, "payload_governing"));
+    char where[32] = "between hinges";
+    if (gov && strcmp(gov, "object_drop") == 0)
+        snprintf(where, sizeof where, "the finger as a whole");
+    else if (lh)
+        snprintf(where, sizeof where, "hinge %d", lh);
+    fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked %.2f %.2f "
+                "%.2f deg after pressure off\n    tip payload (%s state; the first failure "
+                "below, or the opening: %s): %.0f%s g by %s, %s; the paper held 800 g without "
+                "dropping it\n",
+            json_number_value(json_object_get(d, "pressure_psi")),
+            json_string_value(json_object_get(d, "active")), AT(ad, 0), AT(ad, 1), AT(ad, 2),
+            AT(ld, 0), AT(ld, 1), AT(ld, 2),
+            json_string_value(json_object_get(d, "payload_state")), open,
+            json_number_value(json_object_get(d, "max_payload_g")),
+            pm(d, "max_payload_g", 0, b, sizeof b), gov ? gov : "?", where);
+    size_t k;
+    json_t *h;
+    json_array_foreach(json_object_get(d, "payload_limits"), k, h)
+    {
+        json_t *l = json_object_get(h, "load_g");
+        int hn = (int)json_integer_value(json_object_get(h, "hinge"));
+        if (json_is_number(l) && !json_object_get(h, "hinge"))
+            fprintf(fp, "        %-18s %8.0f g (a %g mm object)\n",
+                    json_string_value(json_object_get(h, "criterion")), json_number_value(l),
+                    json_number_value(json_object_get(h, "object_mm")));
+        else if (json_is_number(l) && hn)
+            fprintf(fp, "        %-18s %8.0f g (hinge %d)\n",
+                    json_string_value(json_object_get(h, "criterion")), json_number_value(l), hn);
+        else if (json_is_number(l))
+            fprintf(fp, "        %-18s %8.0f g (the stretch from %.0f mm)\n",
+                    json_string_value(json_object_get(h, "criterion")), json_number_value(l),
+                    json_number_value(json_object_get(h, "at_mm")));
+        else
+            fprintf(fp, "        %-18s %8s   %s\n",
+                    json_string_value(json_object_get(h, "criterion")), "-",
+                    json_string_value(json_object_get(h, "text")));
+    }
+    json_array_foreach(json_object_get(d, "hinges"), k, h)
+        fprintf(fp, "    hinge %d: bent at %.1f degC, fixity %.3f: %.2f deg fixed, %.2f locked, "
+                    "%.2f recovered\n",
+                (int)json_integer_value(json_object_get(h, "hinge")),
+                json_number_value(json_object_get(h, "temperature_C")),
+                json_number_value(json_object_get(h, "fixity")),
+                json_number_value(json_object_get(h, "fixed_deg")),
+                json_number_value(json_object_get(h, "locked_deg")),
+                json_number_value(json_object_get(h, "recovered_deg")));
+    json_t *t = json_object_get(d, "time_to_lock_s");
+    if (json_is_number(t))
+        fprintf(fp, "    time to lock after switch-off: %.1f s (cooled to %.1f degC, E back to "
+                    "90 %% of its ambient value)\n",
+                json_number_value(t),
+                json_number_value(json_object_get(d, "lock_temperature_C")));
+    else
+        fprintf(fp, "    time to lock: none (%s)\n",
+                json_string_value(json_object_get(json_object_get(d, "locking"),
+                                                  "time_to_lock")));
+#undef AT
+}
+
+int mf_report_predict(FILE *fp, const json_t *doc, const char *what, int csv)
+{
+    if (!fp || !json_is_object(doc) || !json_is_object(json_object_get(doc, "setting")) ||
+        !what)
+        return MF_EINVAL;
+    if (strcmp(what, "heating") == 0)
+        heating_text(doc, fp, csv);
+    else if (strcmp(what, "bending") == 0) {
+        bending_text(doc, fp, csv);
+        if (!csv) /* the comparison (--compare), from the document */
+            mf_report_comparison_doc(fp, json_object_get(doc, "comparison"));
+    } else if (strcmp(what, "lock") == 0)
+        lock_text(doc, fp);
+    else if (strcmp(what, "transient") == 0)
+        transient_text(doc, fp, csv);
+    else
+        return MF_EINVAL;
+    return ferror(fp) ? MF_EIO : MF_OK;
+}
+
+struct text_ctx {
+    const json_t *doc;
+    const char *what;
+    int csv, rc;
+};
+
+static void write_text(FILE *fp, const void *ctx)
+{
+    struct text_ctx *t = (struct text_ctx *)ctx;
+    t->rc = mf_report_predict(fp, t->doc, t->what, t->csv);
+}
+
+char *mf_report_predict_text(const char *doc_json, const char *what, int csv)
+{
+    json_t *doc = doc_json ? json_loads(doc_json, 0, NULL) : NULL;
+    struct text_ctx t = {doc, what, csv, MF_EINVAL};
+    char *s = doc ? mf_memtext(write_text, &t) : NULL;
+    json_decref(doc);
+    if (s && t.rc != MF_OK) {
+        free(s);
+        s = NULL;
+    }
+    return s;
+}
