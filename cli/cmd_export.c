@@ -1,8 +1,6 @@
 /* matfit export --format calculix|abaqus|ansys PARAMS: material cards. */
 #include "cli.h"
 
-#include <math.h>
-#include <string.h>
 
 #include "matfit/export.h"
 
@@ -25,39 +23,19 @@ const char cmd_export_usage[] =
 
 static int eopt(int opt, const char *arg, void *ctx)
 {
-    mf_export_options *o = ctx;
-    double v;
-    switch (opt) {
-    case 'f':
-        if (!strcmp(arg, "calculix"))
-            o->format = MF_FE_CALCULIX;
-        else if (!strcmp(arg, "abaqus"))
-            o->format = MF_FE_ABAQUS;
-        else if (!strcmp(arg, "ansys"))
-            o->format = MF_FE_ANSYS;
-        else
-            return cli_usage("export", "--format takes calculix, abaqus or ansys");
-        return CLI_OK;
-    case 'p':
-        if (cli_number("export", "--poisson", arg, &o->poisson) || !(o->poisson > -1 && o->poisson < 0.5))
-            return cli_usage("export", "--poisson takes a value in (-1, 0.5)");
-        return CLI_OK;
-    case 'k':
-        if (cli_number("export", "--bulk-factor", arg, &o->bulk_factor) || !(o->bulk_factor > 0))
-            return cli_usage("export", "--bulk-factor takes a positive number");
-        return CLI_OK;
-    case 'z':
-        if (cli_number("export", "--zero", arg, &o->zero_C) ||
-            !(o->zero_C >= -273.15 && o->zero_C <= 1e4))
-            return cli_usage("export", "--zero takes a temperature from -273.15 to 1e4 degC");
-        return CLI_OK;
-    case 'n':
-        if (cli_number("export", "--points", arg, &v) || v < 2 || v > 1000)
-            return cli_usage("export", "--points takes 2 to 1000");
-        o->points = (int)v;
-        return CLI_OK;
-    default: return CLI_USAGE;
-    }
+    const char *name = opt == 'f'   ? "format"
+                       : opt == 'p' ? "poisson"
+                       : opt == 'k' ? "bulk-factor"
+                       : opt == 'z' ? "zero"
+                       : opt == 'n' ? "points"
+                                    : NULL;
+    if (!name)
+        return CLI_USAGE;
+    mf_error err = {0};
+    /* the library checks each value (Python's matfit.export the same) */
+    if (mf_export_options_set(ctx, name, arg, &err) != MF_OK)
+        return cli_usage("export", "%s", err.msg);
+    return CLI_OK;
 }
 
 int cmd_export(int argc, char **argv)

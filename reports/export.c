@@ -1,7 +1,9 @@
 /* Material cards for CalculiX, Abaqus and ANSYS (include/matfit/export.h). */
 #include "matfit/export.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdlib.h>
 
 #include "matfit/plausible.h"
 #include <string.h>
@@ -13,6 +15,61 @@ void mf_export_options_default(mf_export_options *o)
     o->bulk_factor = 1000;
     o->zero_C = NAN;
     o->points = 12;
+}
+
+mf_export_options *mf_export_options_alloc(void)
+{
+    mf_export_options *o = malloc(sizeof *o);
+    if (o)
+        mf_export_options_default(o);
+    return o;
+}
+
+void mf_export_options_free(mf_export_options *o) { free(o); }
+
+/* A whole number-like text as a finite double, or 0. */
+static int number(const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = s ? strtod(s, &end) : NAN;
+    return s && end != s && !*end && errno != ERANGE && isfinite(*v);
+}
+
+int mf_export_options_set(mf_export_options *o, const char *name, const char *value,
+                          mf_error *err)
+{
+    double v;
+    if (strcmp(name, "format") == 0) {
+        static const char *const fmt[] = {"calculix", "abaqus", "ansys"};
+        for (int i = 0; i < 3; i++)
+            if (value && strcmp(value, fmt[i]) == 0) {
+                o->format = i; /* enum mf_fe_format's order */
+                return MF_OK;
+            }
+        return mf_fail(err, MF_EINVAL, "--format takes calculix, abaqus or ansys");
+    }
+    if (strcmp(name, "poisson") == 0) {
+        if (!number(value, &v) || !(v > -1 && v < 0.5))
+            return mf_fail(err, MF_EINVAL, "--poisson takes a value in (-1, 0.5)");
+        o->poisson = v;
+    } else if (strcmp(name, "bulk-factor") == 0) {
+        if (!number(value, &v) || !(v > 0))
+            return mf_fail(err, MF_EINVAL, "--bulk-factor takes a positive number");
+        o->bulk_factor = v;
+    } else if (strcmp(name, "zero") == 0) {
+        if (!number(value, &v) || !(v >= -273.15 && v <= 1e4))
+            return mf_fail(err, MF_EINVAL, "--zero takes a temperature from -273.15 to 1e4 degC");
+        o->zero_C = v;
+    } else if (strcmp(name, "points") == 0) {
+        if (!number(value, &v) || v < 2 || v > 1000 || v != floor(v))
+            return mf_fail(err, MF_EINVAL, "--points takes a whole number from 2 to 1000");
+        o->points = (int)v;
+    } else {
+        return mf_fail(err, MF_EINVAL, "export: no option '%s' (format, poisson, "
+                       "bulk-factor, zero, points)", name);
+    }
+    return MF_OK;
 }
 
 static int get(const mf_params *P, const char *name, mf_quantity *q)
@@ -217,5 +274,25 @@ int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
                 fprintf(out, "%.10g%s", vals[i], i == nv - 1 ? "\n" : (i % 8 == 7 ? "\n" : ", "));
         }
     }
+    return MF_OK;
+}
+
+int mf_export_cards_text(const mf_params *P, const mf_export_options *o, char **text,
+                         mf_error *err)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    *text = NULL;
+    FILE *fp = open_memstream(&buf, &len);
+    if (!fp)
+        return mf_fail(err, MF_ENOMEM, "export: out of memory");
+    int rc = mf_export_cards(fp, P, o, err);
+    if (fclose(fp) != 0 && rc == MF_OK)
+        rc = mf_fail(err, MF_ENOMEM, "export: out of memory");
+    if (rc != MF_OK) {
+        free(buf);
+        return rc;
+    }
+    *text = buf;
     return MF_OK;
 }

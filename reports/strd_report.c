@@ -2,6 +2,8 @@
  * from the verdict the library made (matfit/selfcheck.h). */
 #include "matfit/report.h"
 
+#include "matfit/memtext.h"
+
 void mf_report_strd(FILE *out, const json_t *doc)
 {
     size_t k;
@@ -23,3 +25,7 @@ void mf_report_strd(FILE *out, const json_t *doc)
             fprintf(out, "    %s\n", json_string_value(json_object_get(r, "reason")));
     }
 }
+
+static void write_strd(FILE *fp, const void *doc) { mf_report_strd(fp, doc); }
+
+char *mf_report_strd_text(const json_t *doc) { return mf_memtext(write_strd, doc); }

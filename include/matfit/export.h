@@ -30,11 +30,25 @@ typedef struct mf_export_options {
 } mf_export_options;
 /* Fills *o with the defaults. */
 void mf_export_options_default(mf_export_options *o);
+/* Sets an option by its name on the command line: "format" (calculix,
+ * abaqus, ansys), "poisson" (in (-1, 0.5)), "bulk-factor" (> 0), "zero"
+ * (-273.15 to 1e4 degC), "points" (2 to 1000).  MF_EINVAL with err saying
+ * what the option takes, *o unchanged. */
+int mf_export_options_set(mf_export_options *o, const char *name, const char *value,
+                          mf_error *err);
+/* For a binding: options with the defaults (mf_export_options_free; NULL
+ * when out of memory). */
+mf_export_options *mf_export_options_alloc(void);
+void mf_export_options_free(mf_export_options *o);
 
 /* Writes the material cards of P to out; refuses (MF_EINPUT, nothing
  * written) a quantity that cannot be evaluated or is not positive. */
 int mf_export_cards(FILE *out, const mf_params *P, const mf_export_options *o,
                     mf_error *err);
+/* The same as text, malloc'd, the caller's (mf_free) in *text; on failure
+ * *text NULL and err set as mf_export_cards's. */
+int mf_export_cards_text(const mf_params *P, const mf_export_options *o, char **text,
+                         mf_error *err);
 
 /* The total thermal strain of the TMA's two lines from zero_C to T, and
  * the secant coefficient the cards carry. */

@@ -32,6 +32,9 @@ void mf_report_check(FILE *out, const json_t *doc);
 /* The StRD self-check's verdict (mf_strd_check, matfit/selfcheck.h), one
  * line per problem and start. */
 void mf_report_strd(FILE *out, const json_t *doc);
+/* The same as text, malloc'd, the caller's (mf_free); NULL when out of
+ * memory. */
+char *mf_report_strd_text(const json_t *doc);
 
 /* A fit's warnings, one per line ("WARNING: ..." or "Note: ..."). */
 void mf_report_warnings(FILE *out, const mf_warnings *w);

@@ -19,6 +19,7 @@ from .batch import Batch, batch
 from .diagnose import Diagnosis, diagnose
 from .calibrate import Calibration, calibrate
 from .check import check
+from .selfcheck import StrdCheck, export, strd
 from . import predict
 
 __version__ = _lib.lib.mf_version().decode()
@@ -26,4 +27,5 @@ __version__ = _lib.lib.mf_version().decode()
 __all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Dataset",
            "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
            "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
-           "diagnose", "Calibration", "calibrate", "check", "predict", "__version__"]
+           "diagnose", "Calibration", "calibrate", "check", "export", "strd", "StrdCheck", "predict",
+           "__version__"]

@@ -141,6 +141,13 @@ for _n, _r, _a in [
                                 ctypes.POINTER(P), E]),
     ("mf_predict_figure_text", P, [S, S]),
     ("mf_report_predict_text", P, [S, S, I]),
+    # export and the StRD self-check
+    ("mf_export_options_alloc", P, []),
+    ("mf_export_options_free", None, [P]),
+    ("mf_export_options_set", I, [P, S, S, E]),
+    ("mf_export_cards_text", I, [P, P, ctypes.POINTER(P), E]),
+    ("mf_strd_check", I, [S, I, D, ctypes.POINTER(P), ctypes.POINTER(I), E]),
+    ("mf_report_strd_text", P, [P]),
     ("mf_svg_figure_text", P, [S]),
     ("mf_diag_options_alloc", P, []),
     ("mf_diag_options_free", None, [P]),

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import matfit
-from conftest import CLI, REF, cli, cli_json, same
+from conftest import CLI, REF, SHARED, cli, cli_json, same
 
 TENSILE = sorted(glob.glob(os.path.join(REF, "tensile", "*.csv")))
 JOULE = sorted(glob.glob(os.path.join(REF, "joule_*.csv")))
@@ -621,3 +621,39 @@ def test_calibrate_equals_cli(batch_params, tmp_path):
     assert "Validation" in c.report()
     with pytest.raises(matfit.InputError, match="hinge set"):
         matfit.calibrate(batch_params, bending=bend, set="9")
+
+
+@pytest.mark.parametrize("fmt,args,kw", [
+    ("calculix", [], {}),
+    ("abaqus", ["--poisson", "0.3", "--points", "5"], {"poisson": 0.3, "points": 5}),
+    ("ansys", ["--zero", "25", "--bulk-factor", "500"], {"zero": 25, "bulk_factor": 500}),
+])
+def test_export_equals_cli(fmt, args, kw, batch_params):
+    """matfit.export is matfit export's text, its options checked alike."""
+    want = cli("export", "--format", fmt, *args, batch_params).stdout
+    assert matfit.export(batch_params, format=fmt, **kw) == want
+    assert matfit.export(matfit.load_params(batch_params), format=fmt, **kw) == want
+
+
+def test_export_refuses_what_the_cli_refuses(batch_params):
+    for kw, said in (({"poisson": 0.7}, "--poisson takes"), ({"zero": 1e308}, "--zero takes"),
+                     ({"format": "nastran"}, "--format takes"), ({"points": 2.5}, "--points")):
+        with pytest.raises(matfit.InputError, match=said):
+            matfit.export(batch_params, **kw)
+        opt = "--" + next(iter(kw)).replace("_", "-")
+        p = cli("export", opt, str(next(iter(kw.values()))), batch_params, ok=False)
+        assert p.returncode == 2 and said in p.stderr
+
+
+def test_strd_equals_cli():
+    """matfit.strd is matfit strd: the same verdicts (JSON) and lines."""
+    nist = os.path.join(SHARED, "external", "nist")
+    if not os.path.isdir(nist):
+        pytest.skip("skipped only because %s is absent (CI always has it)" % nist)
+    files = [os.path.join(nist, n) for n in ("Misra1a.csv", "BoxBOD.csv")]
+    got = matfit.strd(*files, start=1)
+    assert list(got) == cli_json("strd", "--start", "1", *files)
+    assert got.text() == cli("strd", "--start", "1", *files).stdout
+    assert got.ok == (cli("strd", "--start", "1", *files, ok=False).returncode == 0)
+    with pytest.raises(matfit.MatfitIOError, match="nope.csv"):
+        matfit.strd(os.path.join(nist, "nope.csv"))
