@@ -45,35 +45,6 @@ static int popt(int opt, const char *arg, void *ctx)
     return CLI_OK;
 }
 
-/* Parses NAME=VALUE[+-SE] UNIT into its parts; 0 or a usage error. */
-static int parse_set(const char *arg, char *name, size_t nn, double *v, double *se,
-                     char *unit, size_t nu)
-{
-    const char *eq = strchr(arg, '=');
-    if (!eq || eq == arg || (size_t)(eq - arg) >= nn)
-        return cli_usage("params", "--set '%s': expected NAME=VALUE[+-SE] UNIT", arg);
-    snprintf(name, nn, "%.*s", (int)(eq - arg), arg);
-    char *end;
-    errno = 0;
-    *v = strtod(eq + 1, &end);
-    if (end == eq + 1 || errno || !isfinite(*v))
-        return cli_usage("params", "--set '%s': '%s' is not a number", arg, eq + 1);
-    *se = NAN;
-    if (strncmp(end, "+-", 2) == 0) {
-        const char *p = end + 2;
-        *se = strtod(p, &end);
-        if (end == p || !(*se >= 0) || !isfinite(*se))
-            return cli_usage("params", "--set '%s': the standard error after +- is not a "
-                                       "non-negative number", arg);
-    }
-    while (*end == ' ')
-        end++;
-    if (!*end || strlen(end) >= nu)
-        return cli_usage("params", "--set '%s': expected a unit after the value", arg);
-    snprintf(unit, nu, "%s", end);
-    return CLI_OK;
-}
-
 /* --set: one file in, the same with the given quantities, written atomically. */
 static int set_quantities(const char *path, const struct popts *o, const char *dest)
 {
@@ -90,41 +61,24 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
         mf_params_unlock(lk);
         return cli_fail(&err);
     }
-    mf_prov *prov = mf_prov_alloc();
-    if (!prov) {
-        mf_params_free(P);
-        mf_params_unlock(lk);
-        cli_msg("params: out of memory");
-        return CLI_INPUT;
-    }
-    if (mf_prov_add_setting(prov, "source", o->source) != MF_OK) {
-        /* jansson refuses strings that are not UTF-8 */
-        mf_prov_free(prov);
-        mf_params_free(P);
-        mf_params_unlock(lk);
-        return cli_usage("params", "--source: expected UTF-8 text");
-    }
     int rc = CLI_OK;
     for (int k = 0; k < o->nset && rc == CLI_OK; k++) {
-        char name[64], unit[32];
-        double v = NAN, se = NAN;
-        if ((rc = parse_set(o->set[k], name, sizeof name, &v, &se, unit, sizeof unit)))
-            break;
-        char method[300];
-        snprintf(method, sizeof method, "given: %s", o->source);
-        /* converted to the file's unit, refused in another dimension or
-         * beyond what a material can have (the library's decision) */
-        if (mf_params_set_measured(P, name, v, unit, se, method, prov, &err) != MF_OK) {
-            mf_error_at(&err, o->set[k]);
+        /* parsed, converted to the file's unit and judged by the library */
+        int st = mf_params_set_text(P, o->set[k], o->source, &err);
+        if (st == MF_EINVAL)
+            rc = cli_usage("params", "%s", err.msg);
+        else if (st != MF_OK)
             rc = cli_fail(&err);
-        }
-        for (size_t i = 0; rc == CLI_OK && i < mf_params_warnings(P, name); i++)
-            cli_msg("warning: %s: %s", o->set[k], mf_params_warning(P, name, i, NULL));
+        const char *name = strchr(o->set[k], '=') ? o->set[k] : NULL;
+        char qn[64];
+        snprintf(qn, sizeof qn, "%.*s", name ? (int)(strchr(name, '=') - name) : 0,
+                 name ? name : "");
+        for (size_t i = 0; rc == CLI_OK && i < mf_params_warnings(P, qn); i++)
+            cli_msg("warning: %s: %s", o->set[k], mf_params_warning(P, qn, i, NULL));
     }
     if (rc == CLI_OK && mf_params_write(P, dest, &err) != MF_OK)
         rc = cli_fail(&err);
     mf_params_unlock(lk);
-    mf_prov_free(prov);
     mf_params_free(P);
     return rc;
 }

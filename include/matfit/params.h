@@ -127,6 +127,13 @@ int mf_params_eval(const mf_params *P, const char *name, double x, double *y, do
  * a warning on the quantity. */
 int mf_params_set_measured(mf_params *P, const char *name, double value, const char *unit,
                            double se, const char *method, const mf_prov *prov, mf_error *err);
+/* The same from text, "NAME=VALUE[+-SE] UNIT" ("bond_strength=0.3 MPa",
+ * "k=0.21+-0.01 W/(m*K)"), its method and provenance "given: source".
+ * MF_EINVAL (err saying what was expected) for text that is not such an
+ * assignment or an empty source; MF_EINPUT for a value refused as
+ * mf_params_set_measured refuses it (err names the assignment); P unchanged
+ * on failure. */
+int mf_params_set_text(mf_params *P, const char *assignment, const char *source, mf_error *err);
 /* A unit's dimension ("stress", "length", ...), NULL when not one of
  * docs/PARAMS.md's; and the conversion of *v (and *se, may be NULL) from
  * one unit to another of its dimension (MF_EINVAL, unchanged, otherwise). */

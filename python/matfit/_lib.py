@@ -111,6 +111,7 @@ for _n, _r, _a in [
     ("mf_params_unlock", None, [I]),
     ("mf_params_dumps", P, [P]),
     ("mf_params_eval", I, [P, S, D, DP, DP, ctypes.POINTER(I), E]),
+    ("mf_params_set_text", I, [P, S, S, E]),
     # batch
     ("mf_batch_discover", I, [S, S, S, P, ctypes.c_uint, ctypes.POINTER(P), E]),
     ("mf_batch_files_free", None, [P]),

@@ -90,6 +90,21 @@ class ParamSet:
     def to_dict(self):
         return json.loads(self.dumps())
 
+    def set(self, *assignments: str, source: str) -> "ParamSet":
+        """A new ParamSet with measured values given as `matfit params --set`
+        takes them ("bond_strength=0.3 MPa", "k=0.21+-0.01 W/(m*K)"), each
+        converted to the unit the file keeps it in, with its method and
+        provenance "given: source"; this one is unchanged.  InputError for
+        a malformed assignment, a unit of another dimension or an
+        impossible value; an implausible one is kept, with its warning on
+        the quantity (.warnings)."""
+        new = ParamSet._parse(self.dumps())
+        err = _lib.Error()
+        for a in assignments:
+            _lib.check(lib.mf_params_set_text(new._h, _lib.b(a), _lib.b(source),
+                                              ctypes.byref(err)), err)
+        return new
+
     def _quantities(self):
         return self.to_dict().get("quantities", {})
 

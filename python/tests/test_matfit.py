@@ -657,3 +657,20 @@ def test_strd_equals_cli():
     assert got.ok == (cli("strd", "--start", "1", *files, ok=False).returncode == 0)
     with pytest.raises(matfit.MatfitIOError, match="nope.csv"):
         matfit.strd(os.path.join(nist, "nope.csv"))
+
+
+def test_params_set_equals_cli(tmp_path, batch_params):
+    """ParamSet.set is matfit params --set: the same file but for the times;
+    the same refusals."""
+    sets = ["bond_strength=0.3 MPa", "silicone_strength=2+-0.1 MPa"]
+    args = [a for s in sets for a in ("--set", s)]
+    cli("params", batch_params, *args, "--source", "lap shear", "-o", tmp_path / "cli.json")
+    ps = matfit.load_params(batch_params)
+    got = ps.set(*sets, source="lap shear")
+    same(got.to_dict(), json.load(open(tmp_path / "cli.json")))
+    assert got["bond_strength"].value == 300000 and "bond_strength" not in ps
+    for bad, said in (("bond_strength=0.3 W/K", "not of stress"),
+                      ("bond_strength=-5 Pa", "impossible"),
+                      ("bond_strength", "expected NAME=VALUE")):
+        with pytest.raises(matfit.InputError, match=said):
+            ps.set(bad, source="x")
