@@ -261,7 +261,15 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
     } else if (strcmp(name, "hinge-temperature") == 0) {
         return mf_opt_number(name, value, 1, 0, &o->bo.hinge_T_C, err);
     } else if (strcmp(name, "tolerance") == 0) {
-        return positive(name, value, &o->tolerance_deg, err);
+        /* a hinge turning by more than a quarter turn has folded: no
+         * opening criterion (MF_JOINT_MAX_DEG) */
+        if (positive(name, value, &x[0], err) != MF_OK)
+            return MF_EINVAL;
+        if (x[0] > MF_JOINT_MAX_DEG)
+            return mf_fail(err, MF_EINVAL, "option 'tolerance' takes a rotation up to %g deg "
+                           "(a hinge turning further has folded), not %g", MF_JOINT_MAX_DEG,
+                           x[0]);
+        o->tolerance_deg = x[0];
     } else if (strcmp(name, "object") == 0) {
         return positive(name, value, &o->object_mm, err);
     } else if (strcmp(name, "uncertainty") == 0) {
@@ -564,6 +572,43 @@ static void limits(json_t *w, const mf_materials *m, double T)
     }
 }
 
+/* The largest joint rotation of a document's angles (its rows' joint_deg,
+ * the lock's active and locked angles, the transient's joint series). */
+static double largest_joint(const json_t *doc)
+{
+    double big = 0;
+    size_t i, k;
+    json_t *row, *v;
+    json_array_foreach(json_object_get(doc, "rows"), i, row)
+        json_array_foreach(json_object_get(row, "joint_deg"), k, v)
+            big = fmax(big, fabs(json_number_value(v)));
+    static const char *const keys[] = {"active_joint_deg", "locked_joint_deg", "joint1_deg",
+                                       "joint2_deg", "joint3_deg"};
+    for (size_t j = 0; j < sizeof keys / sizeof keys[0]; j++)
+        json_array_foreach(json_object_get(doc, keys[j]), k, v)
+            big = fmax(big, fabs(json_number_value(v)));
+    return big;
+}
+
+/* A joint past the bending model's validity (MF_JOINT_MAX_DEG) is no
+ * prediction: a failure with the angle and the pressure's regime named
+ * (1e6 psi gave 768,442 deg per joint as if it were one). */
+static void joints_valid(json_t *w, const json_t *doc, const mf_predict_options *o)
+{
+    if (o->what == MF_PREDICT_HEATING)
+        return;
+    double big = largest_joint(doc);
+    if (!(big > MF_JOINT_MAX_DEG))
+        return;
+    char msg[320];
+    snprintf(msg, sizeof msg, "a joint turns by %.4g deg, beyond the %g deg the bending model "
+             "describes (small rotations of beam-like joints): these angles are no "
+             "prediction; the pressure is past the model's range (or the silicone's)", big,
+             MF_JOINT_MAX_DEG);
+    json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "failure", "quantity",
+                                       "joint_deg", "message", msg));
+}
+
 /* The temperatures the model evaluated E and the resistivity at (the
  * hinge's range over the history; the heated and the cold hinges), each
  * against its fitted range, and the choice between two inputs. */
@@ -600,6 +645,7 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
         beyond(w, &m->E, a->ambient_C);
         limits(w, m, Th);
     }
+    joints_valid(w, doc, o);
     if (m->chosen[0])
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
                                            "shear_modulus", "message", m->chosen));
@@ -669,6 +715,11 @@ int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predic
     int rc = mf_predict_check(o, err);
     if (rc != MF_OK)
         return rc;
+    /* an object larger than the finger is not one it can hold */
+    if (o->what == MF_PREDICT_LOCK && isfinite(o->object_mm) && o->object_mm > a->length_mm)
+        return mf_fail(err, MF_EINVAL, "predict lock: an object of %g mm is larger than the "
+                       "finger that is to hold it (%g mm long); expected at most its length",
+                       o->object_mm, a->length_mm);
     MF_GUARD_BEGIN;
     d = o->what == MF_PREDICT_HEATING   ? heating_json(m, a, o, &e)
         : o->what == MF_PREDICT_BENDING ? bending_json(m, a, o, ro, &e)
@@ -723,6 +774,12 @@ int mf_predict_check(const mf_predict_options *o, mf_error *err)
                        "(%zu and %zu given)", model_name[o->what], o->np, o->na);
     if (o->what == MF_PREDICT_TRANSIENT && !(o->ho.dt > 0 && o->ho.t_end > o->ho.dt))
         return mf_fail(err, MF_EINVAL, "predict transient: --duration must exceed --dt");
+    if ((o->what == MF_PREDICT_TRANSIENT || (o->what == MF_PREDICT_HEATING && !o->sweep)) &&
+        o->ho.t_end / o->ho.dt > MF_PREDICT_MAX_STEPS)
+        return mf_fail(err, MF_EINVAL, "predict %s: --duration %g s at --dt %g s is %.3g steps, "
+                       "more than a history may hold (%d, MF_PREDICT_MAX_STEPS): a larger "
+                       "--dt, or a shorter --duration", model_name[o->what], o->ho.t_end,
+                       o->ho.dt, o->ho.t_end / o->ho.dt, MF_PREDICT_MAX_STEPS);
     return MF_OK;
 }
 

@@ -208,13 +208,21 @@ static void transient_text(const json_t *d, FILE *fp, int csv)
             strcmp(json_string_value(json_object_get(p, "drive")), "voltage") ? "A" : "V",
             json_number_value(json_object_get(p, "on_s")));
     char b[5][48];
-    fprintf(fp, "    hinge up to %.1f%s degC (Tg reached at %.1f%s s); joints up to %.2f %.2f "
+    /* a hinge that never reaches Tg has no time to it (null in the
+     * document): said, never "at 0.0 s" */
+    char tg[96];
+    if (json_is_number(json_object_get(d, "time_to_tg_s")))
+        snprintf(tg, sizeof tg, "Tg reached at %.1f%s s",
+                 json_number_value(json_object_get(d, "time_to_tg_s")),
+                 pm(d, "time_to_tg_s", 0, b[1], sizeof b[1]));
+    else
+        snprintf(tg, sizeof tg, "Tg = %.1f degC not reached",
+                 SNUM(json_object_get(d, "setting"), "tg_C"));
+    fprintf(fp, "    hinge up to %.1f%s degC (%s); joints up to %.2f %.2f "
                 "%.2f deg under the pressure\n    after the release, at %g s: %.2f%s %.2f%s "
                 "%.2f%s deg\n",
             json_number_value(json_object_get(d, "max_hinge_C")),
-            pm(d, "max_hinge_C", 0, b[0], sizeof b[0]),
-            json_number_value(json_object_get(d, "time_to_tg_s")),
-            pm(d, "time_to_tg_s", 0, b[1], sizeof b[1]), jmax[0], jmax[1], jmax[2],
+            pm(d, "max_hinge_C", 0, b[0], sizeof b[0]), tg, jmax[0], jmax[1], jmax[2],
             json_number_value(json_array_get(json_object_get(d, "time_s"), n ? n - 1 : 0)),
             json_number_value(json_array_get(L, 0)), pm(d, "locked_joint_deg", 0, b[2], sizeof b[2]),
             json_number_value(json_array_get(L, 1)), pm(d, "locked_joint_deg", 1, b[3], sizeof b[3]),

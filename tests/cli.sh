@@ -1225,6 +1225,25 @@ for w in heating transient; do
 done
 expect 2 "predict bending at a negative pressure" "$M" predict bending --params "$P" --pressure -5
 expect 2 "predict heating with two drives" "$M" predict heating --params "$P" --voltage 12 --current 0.06
+# past the model's validity: a joint beyond a quarter turn is a failure
+# (random pressures far past the range; the paper's 24 psi silent), a
+# history too long to hold refused naming its limit, an object larger than
+# the finger and a tolerance past folding refused; a hinge that never
+# reaches Tg says so (it said "Tg reached at 0.0 s")
+far=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.0f", 10 ^ (4 + 2 * rand()) }')
+expect 0 "predict bending at $far psi" "$M" predict bending --params "$P" --pressure "$far" --json
+has "$T/err" "beyond the 90 deg the bending model describes" "a joint past the model's range said"
+expect 1 "predict bending at $far psi --strict" "$M" predict bending --params "$P" --pressure "$far" --strict
+expect 0 "predict bending at 24 psi" "$M" predict bending --params "$P" --pressure 24 --strict
+grep -q "bending model describes" "$T/err" && bad "the paper's pressure flagged past the model" || ok
+expect 2 "predict a history of 1e9 steps" "$M" predict heating --params "$P" --duration 1e7 --dt 0.01
+has "$T/err" "MF_PREDICT_MAX_STEPS" "the history's limit named"
+expect 1 "predict lock with an object larger than the finger" "$M" predict lock --params "$P" --object 1e6
+has "$T/err" "larger than the finger" "the object's bound said"
+expect 2 "predict lock with a tolerance of 1000 deg" "$M" predict lock --params "$P" --tolerance 1000
+expect 0 "predict transient at 9 V" "$M" predict transient --params "$P" --voltage 9
+has "$T/out" "not reached" "Tg not reached said"
+grep -q "reached at 0.0 s" "$T/out" && bad "a Tg never reached printed at 0.0 s" || ok
 
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -25,6 +25,16 @@ extern "C" {
 #define MF_CPLA_MELT_ONSET_C 148.0
 #define MF_SILICONE_MAX_C 232.0
 
+/* The largest rotation of one joint the bending model describes, deg: its
+ * joints are beams bent at small rotation (the paper's reach 20-30 deg);
+ * past a quarter turn a hinge has folded onto its neighbour and the
+ * kinematics no longer hold, so a larger angle is no prediction. */
+#define MF_JOINT_MAX_DEG 90.0
+
+/* The most steps a predicted history may take (--duration / --dt): its
+ * document holds every step of each series (about 25 MB at this bound). */
+#define MF_PREDICT_MAX_STEPS 100000
+
 #ifdef __cplusplus
 }
 #endif
