@@ -122,8 +122,19 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
                              path, MF_HINGES);
                 break;
             }
-            for (size_t i = 0; i < MF_HINGES; i++)
-                a->hinge_pos_mm[i] = json_number_value(json_array_get(v, i));
+            size_t i;
+            for (i = 0; i < MF_HINGES; i++) {
+                json_t *x = json_array_get(v, i);
+                if (!json_is_number(x) || !isfinite(json_number_value(x)))
+                    break;
+                a->hinge_pos_mm[i] = json_number_value(x);
+            }
+            if (i < MF_HINGES) {
+                /* ["a", 70, 110] put a hinge at 0 mm */
+                rc = mf_fail(err, MF_EINPUT, "%s: 'hinge_pos_mm' entry %zu is not a number",
+                             path, i + 1);
+                break;
+            }
             continue;
         }
         size_t k = 0;
@@ -166,6 +177,26 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
     if (rc == MF_OK && a->body_continuity > 1)
         rc = mf_fail(err, MF_EINPUT, "%s: body_continuity is a share, at most 1",
                      path);
+    if (rc == MF_OK && a->chamber_fraction > 1)
+        rc = mf_fail(err, MF_EINPUT, "%s: chamber_fraction is a share of the length, at most 1",
+                     path);
+    if (rc == MF_OK && !(a->ambient_C > -273.15 && a->ambient_C < MF_CPLA_MELT_ONSET_C))
+        rc = mf_fail(err, MF_EINPUT, "%s: ambient_C = %g: expected a temperature above "
+                     "absolute zero (-273.15 degC) and below the CPLA's melting onset (%g degC)",
+                     path, a->ambient_C, MF_CPLA_MELT_ONSET_C);
+    /* each hinge inside the finger, none overlapping the next: a hinge at
+     * 500 mm on a 140 mm finger gave a 460 mm tip */
+    for (size_t i = 0; rc == MF_OK && i < MF_HINGES; i++) {
+        double x = a->hinge_pos_mm[i], half = 0.5 * a->hinge_length_mm;
+        if (!(x - half >= 0 && x + half <= a->length_mm))
+            rc = mf_fail(err, MF_EINPUT, "%s: hinge %zu at %g mm (%g mm long) is not inside "
+                         "the finger (0 to %g mm)", path, i + 1, x, a->hinge_length_mm,
+                         a->length_mm);
+        else if (i > 0 && !(x - half >= a->hinge_pos_mm[i - 1] + half))
+            rc = mf_fail(err, MF_EINPUT, "%s: hinges %zu and %zu (at %g and %g mm, %g mm long) "
+                         "overlap or are out of order", path, i, i + 1, a->hinge_pos_mm[i - 1],
+                         x, a->hinge_length_mm);
+    }
     return rc;
 }
 

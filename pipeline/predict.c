@@ -10,6 +10,8 @@
 
 #include "matfit/constants.h"
 #include "matfit/guard.h"
+#include "matfit/plausible.h"
+#include "matfit/warning.h"
 #include "matfit/report.h"
 #include "matfit/report_actuator.h"
 #include "kind.h"
@@ -793,6 +795,21 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
     mf_actuator_default(&a);
     if (geometry && mf_actuator_load(geometry, &a, err) != MF_OK)
         return err ? err->code : MF_EINPUT;
+    /* a value no material can have (a negative specific heat, h of 1e308)
+     * is refused naming it, before the model fails on it as a "runaway" */
+    mf_warnings w = {0};
+    if (mf_params_plausibility(P, MF_CLASS_UNKNOWN, NULL, 0, &w) == MF_IMPOSSIBLE) {
+        const char *why = "a quantity no material can have";
+        for (size_t i = 0; i < w.n; i++)
+            if (strstr(w.w[i].message, "impossible")) {
+                why = w.w[i].message;
+                break;
+            }
+        int rc = mf_fail(err, MF_EINPUT, "%s", why);
+        mf_warnings_free(&w);
+        return rc;
+    }
+    mf_warnings_free(&w);
     char applied[160] = "";
     mf_actuator_from_params(P, &a, applied, sizeof applied); /* a calibration the file carries */
     if (mf_materials_from_params(P, &a, &m, err) != MF_OK)

@@ -1244,6 +1244,31 @@ expect 2 "predict lock with a tolerance of 1000 deg" "$M" predict lock --params 
 expect 0 "predict transient at 9 V" "$M" predict transient --params "$P" --voltage 9
 has "$T/out" "not reached" "Tg not reached said"
 grep -q "reached at 0.0 s" "$T/out" && bad "a Tg never reached printed at 0.0 s" || ok
+# inputs no actuator can have are refused naming them, before the model
+# fails on them as a "runaway": a hinge outside the finger (at a random
+# place past its end), overlapping hinges, a text position, a chamber
+# fraction over 1, an ambient below absolute zero; a parameter file with a
+# random negative specific heat or an h of 1e308
+past=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.1f", 141 + 1000 * rand() }')
+for g in "{\"hinge_pos_mm\": [30, 70, $past]}|not inside the finger" \
+         '{"hinge_pos_mm": [30, 32, 110]}|overlap' '{"hinge_pos_mm": ["a", 70, 110]}|not a number' \
+         '{"chamber_fraction": 5}|at most 1' '{"ambient_C": -500}|absolute zero'; do
+    printf '%s\n' "${g%|*}" > "$T/geo_bad.json"
+    expect 1 "predict with geometry ${g%|*}" "$M" predict bending --params "$P" --geometry "$T/geo_bad.json"
+    has "$T/err" "${g#*|}" "the geometry's fault named (${g#*|})"
+done
+echo '{"hinge_pos_mm": [30, 70, 110]}' > "$T/geo_ok.json"
+expect 0 "predict with a valid geometry" "$M" predict bending --params "$P" --geometry "$T/geo_ok.json"
+cp_bad=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.1f", -1 - 5000 * rand() }')
+for q in "specific_heat=$cp_bad" "h=1e308"; do
+    python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1])); k, v = sys.argv[2].split('=')
+d['quantities'][k]['value'] = float(v); json.dump(d, open(sys.argv[3], 'w'))" "$P" "$q" "$T/imp.json"
+    expect 1 "predict on a parameter file with $q" "$M" predict heating --params "$T/imp.json"
+    has "$T/err" "${q%%=*} = .* is physically impossible" "the impossible ${q%%=*} named"
+    grep -q "runaway" "$T/err" && bad "an impossible ${q%%=*} said as a runaway" || ok
+done
 
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]
