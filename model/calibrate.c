@@ -378,10 +378,11 @@ int mf_calibration_to_params(const mf_calibration *c, mf_dataset *heating, mf_da
 void mf_actuator_from_params(const mf_params *P, mf_actuator *a, char *applied, size_t n)
 {
     static const struct {
-        const char *quantity;
+        const char *quantity, *key; /* the parameter file's, the geometry file's */
         size_t off;
-    } keys[] = {{"actuator_hinge_width", offsetof(mf_actuator, hinge_width_mm)},
-                {"actuator_body_continuity", offsetof(mf_actuator, body_continuity)}};
+    } keys[] = {{"actuator_hinge_width", "hinge_width_mm", offsetof(mf_actuator, hinge_width_mm)},
+                {"actuator_body_continuity", "body_continuity",
+                 offsetof(mf_actuator, body_continuity)}};
     if (applied && n)
         applied[0] = '\0';
     for (size_t k = 0; P && k < sizeof keys / sizeof keys[0]; k++) {
@@ -389,10 +390,31 @@ void mf_actuator_from_params(const mf_params *P, mf_actuator *a, char *applied, 
         if (mf_params_get(P, keys[k].quantity, &q, NULL) != MF_OK || q.is_function ||
             !(q.value > 0))
             continue;
-        *(double *)((char *)a + keys[k].off) = q.value;
+        double *field = (double *)((char *)a + keys[k].off);
+        char word[64];
+        snprintf(word, sizeof word, " %s ", keys[k].key);
+        /* the user's explicit geometry wins over a calibration, and the
+         * conflict is said (the calibrated value won without a word) */
+        int explicit = strstr(a->stated, word) != NULL;
+        /* a calibrated neck wider than this geometry's sheet, or a share
+         * past 1, is no geometry: left out and said */
+        int fits = field == &a->hinge_width_mm ? q.value <= a->sheet_width_mm : q.value <= 1;
+        if (!explicit && fits)
+            *field = q.value;
         if (applied && n) {
             size_t l = strlen(applied);
-            snprintf(applied + l, n - l, "%s%s", l ? ", " : "", keys[k].quantity);
+            if (!fits && field == &a->hinge_width_mm)
+                snprintf(applied + l, n - l, "%snot %s = %g (wider than the sheet, "
+                         "sheet_width_mm = %g)", l ? ", " : "", keys[k].quantity, q.value,
+                         a->sheet_width_mm);
+            else if (!fits)
+                snprintf(applied + l, n - l, "%snot %s = %g (a share, at most 1)",
+                         l ? ", " : "", keys[k].quantity, q.value);
+            else if (explicit)
+                snprintf(applied + l, n - l, "%snot %s = %g (the geometry file's %s = %g "
+                         "wins)", l ? ", " : "", keys[k].quantity, q.value, keys[k].key, *field);
+            else
+                snprintf(applied + l, n - l, "%s%s", l ? ", " : "", keys[k].quantity);
         }
     }
 }

@@ -5,6 +5,7 @@
 #include "matfit/slurp.h"
 #include "matfit/constants.h"
 
+#include <assert.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
@@ -159,6 +160,10 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
             break;
         }
         *(double *)((char *)a + keys[k].off) = json_number_value(v);
+        size_t l = strlen(a->stated);
+        /* the table's keys are short: every one fits (asserted) */
+        assert(l + strlen(key) + 2 < sizeof a->stated);
+        snprintf(a->stated + l, sizeof a->stated - l, "%s%s ", l ? "" : " ", key);
     }
     json_decref(root);
     if (rc == MF_OK)

@@ -151,6 +151,18 @@ static const mf_plausible_range table[] = {
      {{0}, {1, 20}, {1, 20}, {1, 2}, {1, 20}},
      "", "a crosshead strain including the grips' slack",
      "silicones break at 300-1000 % elongation (stretch 4-11; Smooth-On data sheets)"},
+    /* the actuator's calibrated geometry (matfit calibrate): not a material's,
+     * the same for every class; a value past the finger's own size is no
+     * calibration */
+    {"actuator_hinge_width", "mm", {0, 140},
+     {{0}, {0.5, 20}, {0.5, 20}, {0.5, 20}, {0.5, 20}},
+     "", "a calibration that compensated another error (the hinge's resistivity or h)",
+     "the paper's neck is 6 mm in a 20 mm sheet on a 140 mm finger"},
+    {"actuator_body_continuity", "1", {0, 1},
+     {{0}, {0.05, 1}, {0.05, 1}, {0.05, 1}, {0.05, 1}},
+     "", "a calibration that compensated another error (the silicone's modulus)",
+     "a share of the body's bending stiffness carried across a hinge, 0 to 1 by "
+     "definition (docs/ACTUATOR.md)"},
 };
 #define NROWS (sizeof table / sizeof table[0])
 

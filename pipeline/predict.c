@@ -810,7 +810,7 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
         return rc;
     }
     mf_warnings_free(&w);
-    char applied[160] = "";
+    char applied[512] = "";
     mf_actuator_from_params(P, &a, applied, sizeof applied); /* a calibration the file carries */
     if (mf_materials_from_params(P, &a, &m, err) != MF_OK)
         return err ? err->code : MF_EINPUT;

@@ -1269,6 +1269,25 @@ d['quantities'][k]['value'] = float(v); json.dump(d, open(sys.argv[3], 'w'))" "$
     has "$T/err" "${q%%=*} = .* is physically impossible" "the impossible ${q%%=*} named"
     grep -q "runaway" "$T/err" && bad "an impossible ${q%%=*} said as a runaway" || ok
 done
+# a calibrated geometry and an explicit --geometry: the explicit one wins,
+# the conflict said (the calibrated one won silently); params --set of an
+# actuator quantity judged (a continuity of 50, a neck of 300 mm refused);
+# a calibrated neck wider than the sheet left out and said
+expect 0 "params --set a calibrated neck" "$M" params "$P" --set 'actuator_hinge_width=4 mm' --source test -o "$T/cal4.json"
+echo '{"hinge_width_mm": 5}' > "$T/geo_w5.json"
+expect 0 "predict with both" "$M" predict heating --params "$T/cal4.json" --geometry "$T/geo_w5.json" --json
+has "$T/err" "not actuator_hinge_width = 4 (the geometry file's hinge_width_mm = 5 wins)" "the conflict said"
+cp "$T/out" "$T/both.json"
+"$M" predict heating --params "$P" --geometry "$T/geo_w5.json" --json > "$T/w5.json" 2>/dev/null
+python3 -c "
+import json, sys
+a, b = (json.load(open(f))['steady_C'] for f in sys.argv[1:])
+sys.exit(0 if a == b else 1)" "$T/both.json" "$T/w5.json" && ok || bad "the explicit geometry did not win over the calibration"
+expect 1 "params --set a continuity of 50" "$M" params "$P" --set 'actuator_body_continuity=50 1' --source t -o "$T/c50.json"
+expect 1 "params --set a neck of 300 mm" "$M" params "$P" --set 'actuator_hinge_width=300 mm' --source t -o "$T/w300.json"
+expect 0 "params --set a neck of 25 mm" "$M" params "$P" --set 'actuator_hinge_width=25 mm' --source t -o "$T/w25.json"
+expect 0 "predict with a neck wider than the sheet" "$M" predict heating --params "$T/w25.json"
+has "$T/err" "wider than the sheet" "a neck wider than the sheet left out, said"
 
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

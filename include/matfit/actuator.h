@@ -68,6 +68,10 @@ typedef struct mf_actuator {
     double lock_tolerance_deg, object_mm;
     /* the names of the fields that are assumptions, for the report */
     char source[256];
+    /* the keys a geometry file stated, each between spaces (" ambient_C
+     * hinge_width_mm "; "" for none): what the user said explicitly, which
+     * a calibration carried in a parameter file does not override */
+    char stated[512];
 } mf_actuator;
 
 /* Fills *a with the paper's actuator (the assumptions listed by
