@@ -388,8 +388,32 @@ static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
         mf_dataset *ds = NULL;
         mf_bending_comparison *c = NULL;
         int rc = mf_dataset_open(o->compare, ro, 0, &ds, err);
-        if (rc == MF_OK && (rc = mf_bending_compare(m, a, &o->bo, ds, &c, err)) == MF_OK)
-            json_object_set_new(doc, "comparison", mf_report_comparison_json(c, o->compare));
+        /* the recording's own drive ('drive = 9 V') unless one is given:
+         * the comparison used 12 V whatever the recording said */
+        mf_bending_options bo = o->bo, rec = o->bo;
+        char said[256] = "";
+        if (rc == MF_OK) {
+            mf_bending_drive_of(ds, &rec);
+            int differs = rec.drive_V != bo.drive_V || rec.drive_A != bo.drive_A;
+            if (!(o->given & OPT_DRIVE))
+                bo = rec;
+            if (differs && (o->given & OPT_DRIVE))
+                snprintf(said, sizeof said, "the comparison's hinges at the drive given (%g %s), "
+                         "not the recording's own ('drive' metadata: %g %s)",
+                         bo.drive_A > 0 ? bo.drive_A : bo.drive_V, bo.drive_A > 0 ? "A" : "V",
+                         rec.drive_A > 0 ? rec.drive_A : rec.drive_V,
+                         rec.drive_A > 0 ? "A" : "V");
+            else if (differs)
+                snprintf(said, sizeof said, "the comparison's hinges at the recording's own "
+                         "drive, %g %s ('drive' metadata; --voltage or --current overrides it)",
+                         bo.drive_A > 0 ? bo.drive_A : bo.drive_V, bo.drive_A > 0 ? "A" : "V");
+        }
+        if (rc == MF_OK && (rc = mf_bending_compare(m, a, &bo, ds, &c, err)) == MF_OK) {
+            json_t *cj = mf_report_comparison_json(c, o->compare);
+            if (cj && said[0])
+                json_object_set_new(cj, "drive_note", json_string(said));
+            json_object_set_new(doc, "comparison", cj);
+        }
         mf_bending_comparison_free(c);
         mf_dataset_free(ds);
         if (rc != MF_OK) {
@@ -648,6 +672,11 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
         limits(w, m, Th);
     }
     joints_valid(w, doc, o);
+    const char *dn = json_string_value(json_object_get(json_object_get(doc, "comparison"),
+                                                       "drive_note"));
+    if (dn)
+        json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
+                                           "drive", "message", dn));
     if (m->chosen[0])
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
                                            "shear_modulus", "message", m->chosen));

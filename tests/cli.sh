@@ -1288,6 +1288,23 @@ expect 1 "params --set a neck of 300 mm" "$M" params "$P" --set 'actuator_hinge_
 expect 0 "params --set a neck of 25 mm" "$M" params "$P" --set 'actuator_hinge_width=25 mm' --source t -o "$T/w25.json"
 expect 0 "predict with a neck wider than the sheet" "$M" predict heating --params "$T/w25.json"
 has "$T/err" "wider than the sheet" "a neck wider than the sheet left out, said"
+# --compare at the recording's own drive (a random one), said; an explicit
+# drive wins and the difference is said; the reference's 12 V silent
+dv=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.1f", 6 + 5 * rand() }')
+sed "s/^# drive = 12 V per activated hinge/# drive = $dv V per activated hinge/" "$R/bending.csv" > "$T/bend_dv.csv"
+expect 0 "compare with a recording at $dv V" "$M" predict bending --params "$P" --compare "$T/bend_dv.csv" --json
+has "$T/err" "recording's own drive, $dv V" "the recording's drive said"
+python3 -c "
+import json, sys
+print(json.load(open(sys.argv[1]))['comparison']['rms_deg'])" "$T/out" > "$T/rms_own" 2>/dev/null
+expect 0 "compare at an explicit 12 V" "$M" predict bending --params "$P" --compare "$T/bend_dv.csv" --voltage 12 --json
+has "$T/err" "not the recording's own" "the explicit drive's conflict said"
+python3 -c "
+import json, sys
+print(json.load(open(sys.argv[1]))['comparison']['rms_deg'])" "$T/out" > "$T/rms_12" 2>/dev/null
+[ -s "$T/rms_own" ] && ! cmp -s "$T/rms_own" "$T/rms_12" && ok || bad "the recording's drive did not change the comparison"
+expect 0 "compare with the reference recording" "$M" predict bending --params "$P" --compare "$R/bending.csv"
+grep -q "drive" "$T/err" && bad "the reference's 12 V drive said as a difference" || ok
 
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]
