@@ -3,6 +3,7 @@
 #include "matfit/atomic.h"
 
 #include <dirent.h>
+#include <assert.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -113,28 +114,54 @@ void mf_atomic_abort(mf_atomic *a)
 
 int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err)
 {
+    /* Everything that can take time or fail first (flush, fsync, close),
+     * then the renames back to back: a kill between two renames is the one
+     * way to leave outputs of two runs side by side, and POSIX has no
+     * rename of several paths at once, so that window is kept to
+     * consecutive system calls. */
     size_t bad = n;
     int e = 0;
-    for (size_t i = 0; i < n && bad == n; i++) {
+    for (size_t i = 0; i < n; i++) {
+        /* open sets both, commit and abort clear both: an entry without
+         * its stream has no temporary file either (skipped) */
+        assert(a[i].fp || !a[i].tmp);
         if (!a[i].fp)
             continue;
         errno = 0;
-        if (fflush(a[i].fp) != 0 || ferror(a[i].fp) || fsync(fileno(a[i].fp)) != 0) {
+        int fail = fflush(a[i].fp) != 0 || ferror(a[i].fp) || fsync(fileno(a[i].fp)) != 0;
+        if (fail && bad == n) {
             bad = i;
             e = errno ? errno : EIO;
         }
+        if (fclose(a[i].fp) != 0 && bad == n) {
+            bad = i;
+            e = errno ? errno : EIO;
+        }
+        a[i].fp = NULL;
     }
     if (bad < n) {
         int rc = mf_fail(err, MF_EIO, "%s: cannot write: %s", a[bad].path, strerror(e));
         for (size_t i = 0; i < n; i++)
-            if (a[i].fp)
-                mf_atomic_abort(&a[i]);
+            mf_atomic_abort(&a[i]);
         return rc;
     }
     int rc = MF_OK;
-    for (size_t i = 0; i < n; i++)
-        if (a[i].fp && mf_atomic_commit(&a[i], rc == MF_OK ? err : NULL) != MF_OK)
-            rc = MF_EIO;
+    for (size_t i = 0; i < n; i++) {
+        if (!a[i].tmp)
+            continue;
+        if (rc == MF_OK && rename(a[i].tmp, a[i].path) != 0) {
+            rc = mf_fail(err, MF_EIO, "%s: cannot write: %s", a[i].path, strerror(errno));
+            mf_atomic_abort(&a[i]);
+            continue;
+        }
+        if (rc != MF_OK) {
+            mf_atomic_abort(&a[i]);
+            continue;
+        }
+        free(a[i].tmp);
+        free(a[i].path);
+        a[i].tmp = a[i].path = NULL;
+    }
     return rc;
 }
 

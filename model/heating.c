@@ -86,6 +86,41 @@ static int rhs(double t, const double y[], double f[], void *p)
 }
 
 /* The effective loss H of the network at steady state. */
+/* Where the hinge's temperature crosses level within an output step [t0,
+ * t1], from the state y0 at t0 under the drive n->on says: bisection on
+ * fresh integrations to 1e-6 of the time, so the time to Tg and the
+ * cooling time do not depend on the output step (--dt moved the time to
+ * Tg from 74.9 to 90 s at --dt 100 with a crossing interpolated linearly).
+ * The state at the crossing into y (may be NULL).  t1 when the integrator
+ * fails (the caller's step succeeded, so it does not). */
+static double crossing(gsl_odeiv2_system *sys, const double y0[2], double t0, double t1,
+                       double level, int rising, double *y)
+{
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-10, 1e-10);
+    double lo = t0, hi = t1, at[2] = {y0[0], y0[1]};
+    for (int it = 0; d && it < 80 && hi - lo > 1e-6; it++) {
+        double mid = 0.5 * (lo + hi), t = t0, z[2] = {y0[0], y0[1]};
+        gsl_odeiv2_driver_reset(d);
+        if (gsl_odeiv2_driver_apply(d, &t, mid, z) != GSL_SUCCESS)
+            break;
+        if ((z[0] >= level) == rising) {
+            hi = mid;
+            at[0] = z[0];
+            at[1] = z[1];
+        } else {
+            lo = mid;
+        }
+    }
+    if (d)
+        gsl_odeiv2_driver_free(d);
+    if (y) {
+        y[0] = at[0];
+        y[1] = at[1];
+    }
+    return hi;
+}
+
 static double h_eff(const struct net *n)
 {
     return n->two ? n->H1 + 1.0 / (1.0 / n->G12 + 1.0 / n->H2) : n->H1;
@@ -118,7 +153,8 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
     mf_heating_result *r = calloc(1, sizeof *r);
     if (!r)
         return mf_fail(err, MF_ENOMEM, "out of memory");
-    size_t cap = (size_t)ceil(o->t_end / o->dt) + 2;
+    /* the output grid, the switch-off off it, and the ends */
+    size_t cap = (size_t)ceil(o->t_end / o->dt) + 3;
     r->t = malloc(cap * sizeof *r->t);
     r->T = malloc(cap * sizeof *r->T);
     r->Ts = malloc(cap * sizeof *r->Ts);
@@ -196,16 +232,18 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
         r->I[k] = Ik;
         r->n = k + 1;
         if (k > 0 && isnan(r->time_to_tg_s) && y[0] >= m->tg_C && r->T[k - 1] < m->tg_C) {
-            double f = (m->tg_C - r->T[k - 1]) / (y[0] - r->T[k - 1]);
-            r->time_to_tg_s = r->t[k - 1] + f * o->dt;
+            /* the crossing within the step, under the step's drive */
+            double y0[2] = {r->T[k - 1], r->Ts[k - 1]}, yc[2];
+            n.on = r->t[k - 1] < t_off - 1e-12;
+            r->time_to_tg_s = crossing(&sys, y0, r->t[k - 1], time, m->tg_C, 1, yc);
+            n.on = time < t_off - 1e-12;
             if (o->stop_at_tg && time < t_off + 1e-12) {
-                /* switch off at the crossing itself: back to it, linearly
-                 * within the step, and on from there without the drive */
+                /* switch off at the crossing itself: back to it, and on
+                 * from there without the drive */
                 t_off = time = r->time_to_tg_s;
-                y[1] = r->Ts[k - 1] + f * ((n.two ? y[1] : y[0]) - r->Ts[k - 1]);
-                y[0] = m->tg_C;
-                if (!n.two)
-                    y[1] = y[0];
+                y[0] = yc[0];
+                y[1] = n.two ? yc[1] : yc[0];
+                n.on = 0;
                 r->t[k] = time;
                 r->T[k] = y[0];
                 r->Ts[k] = y[1];
@@ -219,12 +257,27 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
         if (!isnan(r->time_to_tg_s) && isnan(r->cooling_time_s) && time > t_off &&
             y[0] <= n.Ta + 1.0) {
             double t0 = k > 0 ? r->t[k - 1] : time, T0 = k > 0 ? r->T[k - 1] : y[0];
-            double f = T0 > y[0] && T0 > n.Ta + 1.0 ? (T0 - (n.Ta + 1.0)) / (T0 - y[0]) : 1.0;
-            r->cooling_time_s = fmax(t0, t_off) + f * (time - fmax(t0, t_off)) - t_off;
+            if (T0 > n.Ta + 1.0 && t0 >= t_off - 1e-12) {
+                /* within the step (the drive off: the switch-off is a
+                 * sample), found as the time to Tg is */
+                double y0[2] = {T0, r->Ts[k - 1]};
+                n.on = 0;
+                r->cooling_time_s = crossing(&sys, y0, t0, time, n.Ta + 1.0, 0, NULL) - t_off;
+            } else {
+                double f = T0 > y[0] && T0 > n.Ta + 1.0 ? (T0 - (n.Ta + 1.0)) / (T0 - y[0])
+                                                        : 1.0;
+                r->cooling_time_s = fmax(t0, t_off) + f * (time - fmax(t0, t_off)) - t_off;
+            }
         }
         if (k + 1 >= cap || time >= o->t_end - 1e-12)
             break;
         double t1 = (floor(time / o->dt + 1e-9) + 1) * o->dt;
+        /* the switch-off is a sample of its own where it falls between
+         * output steps: the drive holds on over a whole step otherwise (at
+         * --dt 100 the hinge heated until 200 s for --on 180) */
+        if (time < t_off - 1e-12 && t1 > t_off + 1e-12)
+            t1 = t_off;
+        t1 = fmin(t1, o->t_end);
         /* the drive switches on a step boundary; the integrator restarts
          * its step size there (a kink in the solution), and keeps it
          * across smooth output steps */

@@ -1305,6 +1305,27 @@ print(json.load(open(sys.argv[1]))['comparison']['rms_deg'])" "$T/out" > "$T/rms
 [ -s "$T/rms_own" ] && ! cmp -s "$T/rms_own" "$T/rms_12" && ok || bad "the recording's drive did not change the comparison"
 expect 0 "compare with the reference recording" "$M" predict bending --params "$P" --compare "$R/bending.csv"
 grep -q "drive" "$T/err" && bad "the reference's 12 V drive said as a difference" || ok
+# the times do not depend on the output step: at a random coarse --dt and a
+# random --on off its grid, the time to Tg, the cooling time and the
+# transient's locked angle equal the fine step's (to 0.05 s and 1e-3 deg;
+# --dt 100 moved the time to Tg from 74.9 to 90 s, and the drive held on to
+# the next step past --on)
+read cdt con <<EOF2
+$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.1f %.1f", 10 + 90 * rand(), 101 + 150 * rand() }')
+EOF2
+for w in heating transient; do
+    "$M" predict $w --params "$P" --on "$con" --dt 0.5 --json > "$T/fine.json" 2>/dev/null
+    expect 0 "predict $w --dt $cdt --on $con" "$M" predict $w --params "$P" --on "$con" --dt "$cdt" --json
+    python3 -c "
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+ok = abs(a['time_to_tg_s'] - b['time_to_tg_s']) < 0.05
+if sys.argv[3] == 'heating':
+    ok = ok and abs(a['cooling_time_s'] - b['cooling_time_s']) < 0.05
+else:
+    ok = ok and all(abs(x - y) < 1e-3 for x, y in zip(a['locked_joint_deg'], b['locked_joint_deg']))
+sys.exit(0 if ok else 1)" "$T/fine.json" "$T/out" $w && ok || bad "predict $w at --dt $cdt --on $con differs from --dt 0.5"
+done
 
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -31,10 +31,13 @@ const char *mf_path_dir(const char *path, char *dir, size_t n);
  * commit left behind (path.tmp.PID.*, PID no longer running); what is
  * not such a file is never touched. */
 void mf_atomic_sweep(const char *path);
-/* Commits n files together: every one flushed and synced first, then
- * renamed one after another (a failure before the first rename commits
- * none and removes every temporary file); entries whose fp is NULL are
- * skipped.  MF_OK, or MF_EIO with err naming the file that failed. */
+/* Commits n files together: every one flushed, synced and closed first,
+ * then renamed back to back (a failure before the first rename commits
+ * none and removes every temporary file; one at a rename commits none
+ * after it); entries whose fp is NULL are skipped.  A kill -9 between two
+ * renames is the one way to leave two runs' outputs side by side: POSIX
+ * renames one path at a time, so the window is kept to consecutive system
+ * calls.  MF_OK, or MF_EIO with err naming the file that failed. */
 int mf_atomic_commit_all(mf_atomic *a, size_t n, mf_error *err);
 
 #ifdef __cplusplus
