@@ -720,13 +720,17 @@ static int draw(const char *dir, const char *name, const char *ext, mf_error *er
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", fin);
     char log[4500];
     snprintf(log, sizeof log, "%s/gnuplot.log", dir);
-    int rc = posix_spawn_file_actions_addchdir_np(&fa, dir) ||
-             posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0) ||
-             posix_spawn_file_actions_addopen(&fa, 2, log, O_WRONLY | O_CREAT | O_APPEND, 0644);
+    /* the actions run in order: the log (a path from here, perhaps
+     * relative) opened before the child changes into the folder */
+    int rc = posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0) ||
+             posix_spawn_file_actions_addopen(&fa, 2, log, O_WRONLY | O_CREAT | O_APPEND, 0644) ||
+             posix_spawn_file_actions_addchdir_np(&fa, dir);
     pid_t pid;
     extern char **environ;
     int e = rc ? rc : posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
+    if (e == ENOENT && access(dir, X_OK) != 0)
+        return mf_fail(err, MF_EIO, "%s: cannot run gnuplot in it: %s", dir, strerror(errno));
     if (e == ENOENT)
         return mf_fail(err, MF_EIO, "gnuplot is needed for the figures (make deps installs "
                        "gnuplot-nox); use --no-report to skip them");

@@ -1327,5 +1327,19 @@ else:
 sys.exit(0 if ok else 1)" "$T/fine.json" "$T/out" $w && ok || bad "predict $w at --dt $cdt --on $con differs from --dt 0.5"
 done
 
+# the report into a relative output folder (make demo's build/demo): the
+# figures' log was opened after gnuplot's chdir, so every figure failed as
+# "gnuplot is needed"
+Mabs=$(cd "$(dirname "$M")" && pwd)/$(basename "$M")
+ROOTD=$(pwd)
+if command -v gnuplot >/dev/null 2>&1; then
+    (cd "$T" && "$Mabs" batch "$ROOTD/datasets/cpla-ref" -o relout > rel.out 2> rel.err)
+    rc=$?
+    [ $rc -eq 0 ] && [ -s "$T/relout/report.html" ] && [ -s "$T/relout/figures/dsc.svg" ] && ok ||
+        { bad "a batch report into a relative folder failed ($rc)"; cat "$T/rel.err" >&2; }
+else
+    echo "SKIPPED: gnuplot is absent (make deps installs it; CI has it)" >&2
+fi
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]
