@@ -17,6 +17,7 @@
  * the section's force and moment balance with the silicone's Ogden stress
  * (nonlinear).  A joint's angle is κ over the hinge length. */
 #include "matfit/actuator.h"
+#include "matfit/constants.h"
 
 #include <assert.h>
 #include <math.h>
@@ -187,24 +188,34 @@ static void nl_resultants(const struct nl *s, double e0, double k, double *N,
 }
 
 /* Curvature of one segment. */
-static double curvature(const mf_materials *m, const mf_actuator *a,
-                        const mf_bending_options *o, double w_mm, double t_mm,
-                        double T, double p)
+/* Why a segment's curvature could not be found (curvature's return). */
+enum { CURV_OK = 0, CURV_E, CURV_NONLINEAR };
+
+/* A segment's curvature into *kappa under the pressure p: CURV_OK;
+ * CURV_E when E(T) cannot be evaluated at T; CURV_NONLINEAR when the
+ * section's Ogden equilibrium (--nonlinear) is not found (Newton did not
+ * converge, or left finite numbers): never a curvature that did not
+ * converge, which was returned as if it had. */
+static int curvature(const mf_materials *m, const mf_actuator *a,
+                     const mf_bending_options *o, double w_mm, double t_mm, double T, double p,
+                     double *kappa)
 {
     double Ec;
-    if (mf_quantity_eval(&m->E, T, &Ec, NULL) != MF_OK)
-        return NAN;
+    if (mf_quantity_eval(&m->E, T, &Ec, NULL) != MF_OK || !isfinite(Ec))
+        return CURV_E;
     double F, yF;
     pressure_load(a, t_mm, p, &F, &yF);
     mf_section s;
     mf_section_props(a, w_mm, t_mm, Ec, 3 * m->mu0, &s);
     double k_lin = F * (yF - s.y_na) / s.EI_na;
+    *kappa = k_lin;
     if (!o || !o->nonlinear || p == 0)
-        return k_lin;
+        return isfinite(k_lin) ? CURV_OK : CURV_E;
     /* Newton on (ε0, κ): N = F, M = F·yF; from the linear solution */
     struct nl st = {a, m, w_mm, t_mm, Ec, F, yF};
     double e0 = F / s.EA - k_lin * s.y_na, k = k_lin;
-    for (int it = 0; it < 50; it++) {
+    int converged = 0;
+    for (int it = 0; it < 50 && !converged; it++) {
         double N, M, N1, M1, N2, M2;
         nl_resultants(&st, e0, k, &N, &M);
         double fN = N - F, fM = M - F * yF;
@@ -214,15 +225,19 @@ static double curvature(const mf_materials *m, const mf_actuator *a,
         double a11 = (N1 - N) / he, a12 = (N2 - N) / hk;
         double a21 = (M1 - M) / he, a22 = (M2 - M) / hk;
         double det = a11 * a22 - a12 * a21;
-        if (det == 0)
+        if (det == 0 || !isfinite(det))
             break;
         double de = (fN * a22 - fM * a12) / det, dk = (a11 * fM - a21 * fN) / det;
         e0 -= de;
         k -= dk;
-        if (fabs(dk) < 1e-10 * (fabs(k) + 1e-6) && fabs(de) < 1e-12)
+        if (!isfinite(k) || !isfinite(e0))
             break;
+        converged = fabs(dk) < 1e-10 * (fabs(k) + 1e-6) && fabs(de) < 1e-12;
     }
-    return k;
+    if (!converged)
+        return CURV_NONLINEAR;
+    *kappa = k;
+    return CURV_OK;
 }
 
 double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
@@ -328,9 +343,17 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
         double Ti = hot ? Th : a->ambient_C;
         if (s[i].hinge && o && o->use_each && isfinite(o->hinge_T_each[s[i].hinge - 1]))
             Ti = o->hinge_T_each[s[i].hinge - 1];
-        kappa[i] = curvature(m, a, o, s[i].w_mm, s[i].t_mm, Ti, p);
-        if (!isfinite(kappa[i]))
-            return mf_fail(err, MF_EDOMAIN, "bending: E(T) cannot be evaluated");
+        int cs = curvature(m, a, o, s[i].w_mm, s[i].t_mm, Ti, p, &kappa[i]);
+        if (cs == CURV_E)
+            return mf_fail(err, MF_EDOMAIN, "bending: E at %g degC cannot be evaluated (the "
+                           "parameter file's E(T))", Ti);
+        if (cs == CURV_NONLINEAR)
+            return mf_fail(err, MF_EDOMAIN, "bending --nonlinear: no equilibrium of the "
+                           "silicone's Ogden section at %g psi (%s %d): the pressure is past "
+                           "the range where the section carries it (the silicone stretched "
+                           "beyond its Ogden curve, or unstable); a lower pressure, or the "
+                           "linearised model", p / MF_PA_PER_PSI,
+                           s[i].hinge ? "hinge" : "segment", s[i].hinge ? s[i].hinge : i + 1);
         if (s[i].hinge)
             row->joint_deg[s[i].hinge - 1] = kappa[i] * s[i].len * 1e-3 * 180 / M_PI;
     }

@@ -1327,6 +1327,14 @@ else:
 sys.exit(0 if ok else 1)" "$T/fine.json" "$T/out" $w && ok || bad "predict $w at --dt $cdt --on $con differs from --dt 0.5"
 done
 
+# --nonlinear past the section's range says why (it said "E(T) cannot be
+# evaluated"), at a random pressure; its twin at the paper's pressures runs
+hp=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.0f", 300 + 3000 * rand() }')
+expect 1 "predict bending --nonlinear at $hp psi" "$M" predict bending --params "$P" --nonlinear --pressure "$hp"
+has "$T/err" "no equilibrium of the silicone's Ogden section" "the nonlinear limit named"
+grep -q "E(T) cannot" "$T/err" && bad "the nonlinear limit said as E(T)" || ok
+expect 0 "predict bending --nonlinear at the paper's pressures" "$M" predict bending --params "$P" --nonlinear
+
 # the report into a relative output folder (make demo's build/demo): the
 # figures' log was opened after gnuplot's chdir, so every figure failed as
 # "gnuplot is needed"
