@@ -1293,7 +1293,7 @@ has "$T/err" "wider than the sheet" "a neck wider than the sheet left out, said"
 dv=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.1f", 6 + 5 * rand() }')
 sed "s/^# drive = 12 V per activated hinge/# drive = $dv V per activated hinge/" "$R/bending.csv" > "$T/bend_dv.csv"
 expect 0 "compare with a recording at $dv V" "$M" predict bending --params "$P" --compare "$T/bend_dv.csv" --json
-has "$T/err" "recording's own drive, $dv V" "the recording's drive said"
+has "$T/err" "recording's own drive, $(printf %g "$dv") V" "the recording's drive said"
 python3 -c "
 import json, sys
 print(json.load(open(sys.argv[1]))['comparison']['rms_deg'])" "$T/out" > "$T/rms_own" 2>/dev/null
