@@ -270,6 +270,34 @@ static void test_constant_response(void **s)
     gsl_rng_free(rng);
 }
 
+/* A generated bar pulled to 3 % at 23 degC: strain from the crosshead of a
+ * machine of stiffness K (N/mm) or, extenso, from an extensometer; noise_N
+ * NAN for the generator's default.  The dataset is the caller's. */
+static mf_dataset *crosshead_bar(const char *name, double E, double gauge_mm, double K,
+                                 int extenso, double noise_N, gsl_rng *rng, mf_error *e)
+{
+    struct synth_tensile p;
+    synth_tensile_default(&p);
+    p.E = E;
+    p.temperature_C = 23;
+    p.gauge_mm = gauge_mm;
+    p.prop_limit = 0.012;
+    p.sigma_u = E * 0.02;
+    p.strain_end = 0.03;
+    if (!isnan(noise_N))
+        p.noise_N = noise_N;
+    p.force_extension = !extenso;
+    p.machine_K = extenso ? 0 : K;
+    char *buf;
+    size_t len;
+    FILE *fp = open_memstream(&buf, &len);
+    synth_tensile(fp, &p, rng);
+    fclose(fp);
+    mf_dataset *ds = open_text(name, buf, len, NULL, e);
+    free(buf);
+    return ds;
+}
+
 /* A crosshead strain on a compliant machine (random stiffness 500-5000
  * N/mm, random true E): every specimen says it, and three gauge lengths
  * tell the machine's compliance and the specimen's E back within their
@@ -285,30 +313,13 @@ static void test_crosshead(void **s)
         mf_specimen sp[5], ext[5];
         for (int g = 0; g < 5; g++) {
             for (int extenso = 0; extenso < 2; extenso++) {
-                struct synth_tensile p;
-                synth_tensile_default(&p);
-                p.E = E;
-                p.temperature_C = 23;
-                p.gauge_mm = gauge[g];
-                p.prop_limit = 0.012;
-                p.sigma_u = E * 0.02;
-                p.strain_end = 0.03;
-                p.noise_N = 0.02;
-                p.force_extension = !extenso;
-                p.machine_K = extenso ? 0 : K;
-                char *buf;
-                size_t len;
-                FILE *fp = open_memstream(&buf, &len);
-                synth_tensile(fp, &p, rng);
-                fclose(fp);
                 mf_error e = {0};
-                mf_dataset *ds = open_text("bar.csv", buf, len, NULL, &e);
+                mf_dataset *ds = crosshead_bar("bar.csv", E, gauge[g], K, extenso, 0.02, rng, &e);
                 assert_non_null(ds);
                 mf_specimen *out = extenso ? &ext[g] : &sp[g];
                 assert_int_equal(mf_specimen_fit(ds, NULL, out, &e), MF_OK);
                 assert_int_equal(out->crosshead_uncorrected, !extenso);
                 mf_dataset_free(ds);
-                free(buf);
             }
         }
         double C, se, Ehat, T;
@@ -323,25 +334,9 @@ static void test_crosshead(void **s)
                 mf_error e = {0};
                 assert_int_equal(mf_fitset_alloc(&mf_fitkind_modulus, opts, paths, 5, &set, &e),
                                  MF_OK);
-                for (int g = 0; g < 5; g++) {
-                    struct synth_tensile p;
-                    synth_tensile_default(&p);
-                    p.E = E;
-                    p.temperature_C = 23;
-                    p.gauge_mm = gauge[g];
-                    p.prop_limit = 0.012;
-                    p.sigma_u = E * 0.02;
-                    p.strain_end = 0.03;
-                    p.force_extension = !extenso;
-                    p.machine_K = extenso ? 0 : K;
-                    char *buf;
-                    size_t len;
-                    FILE *fp = open_memstream(&buf, &len);
-                    synth_tensile(fp, &p, rng);
-                    fclose(fp);
-                    mf_fitset_fit_dataset(set, (size_t)g, open_text(paths[g], buf, len, NULL, &e));
-                    free(buf);
-                }
+                for (int g = 0; g < 5; g++)
+                    mf_fitset_fit_dataset(set, (size_t)g, crosshead_bar(paths[g], E, gauge[g], K,
+                                                                       extenso, NAN, rng, &e));
                 assert_int_equal(mf_fitset_finish(set, 0, 1), MF_OK);
                 mf_warnings w = {0};
                 mf_fitset_warnings(set, &w);
