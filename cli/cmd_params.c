@@ -62,18 +62,17 @@ static int set_quantities(const char *path, const struct popts *o, const char *d
         return cli_fail(&err);
     }
     int rc = CLI_OK;
-    for (int k = 0; k < o->nset && rc == CLI_OK; k++) {
+    for (int k = 0; k < o->nset; k++) {
         /* parsed, converted to the file's unit and judged by the library */
         int st = mf_params_set_text(P, o->set[k], o->source, &err);
-        if (st == MF_EINVAL)
-            rc = cli_usage("params", "%s", err.msg);
-        else if (st != MF_OK)
-            rc = cli_fail(&err);
-        const char *name = strchr(o->set[k], '=') ? o->set[k] : NULL;
+        if (st != MF_OK) {
+            rc = st == MF_EINVAL ? cli_usage("params", "%s", err.msg) : cli_fail(&err);
+            break;
+        }
+        /* a value set is NAME=...: its warnings under NAME */
         char qn[64];
-        snprintf(qn, sizeof qn, "%.*s", name ? (int)(strchr(name, '=') - name) : 0,
-                 name ? name : "");
-        for (size_t i = 0; rc == CLI_OK && i < mf_params_warnings(P, qn); i++)
+        snprintf(qn, sizeof qn, "%.*s", (int)strcspn(o->set[k], "="), o->set[k]);
+        for (size_t i = 0; i < mf_params_warnings(P, qn); i++)
             cli_msg("warning: %s: %s", o->set[k], mf_params_warning(P, qn, i, NULL));
     }
     if (rc == CLI_OK && mf_params_write(P, dest, &err) != MF_OK)
