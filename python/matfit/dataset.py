@@ -54,21 +54,14 @@ class ReadConfig(Rebuilt):
             lib.mf_read_config_free(h)
 
 
-def _column(name, key, values):
-    """One column as contiguous doubles, refused (TypeError, naming it) when
-    it is not one: a 2-D array (flattened, an (n, 2) array would double the
-    rows), a masked array (its mask would be dropped), complex values (their
-    imaginary parts would be dropped).  The copy is the caller's."""
-    return _arr.column(name, key, values)
-
-
 def _arrays(kind, columns, meta, name):
     """A new mf_dataset handle (the caller's) from columns and metadata."""
     if not isinstance(columns, Mapping) and not hasattr(columns, "keys"):
         raise TypeError("matfit: columns must be a mapping of name to array (a dict, a "
                         "DataFrame)")
     names = [str(k) for k in columns.keys()]
-    arrays = [_column(name, str(k), columns[k]) for k in columns.keys()]
+    # one column of real numbers each, refused (TypeError naming it) when not
+    arrays = [_arr.column(name, str(k), columns[k]) for k in columns.keys()]
     n = len(arrays[0]) if arrays else 0
     for k, a in zip(names, arrays):
         if len(a) != n:
@@ -183,9 +176,9 @@ def dataset(kind, columns, meta=None, name="<arrays>"):
     `kind`: columns maps canonical names (temperature_C, heat_flow_mW, ...)
     to arrays, meta the file's '# key = value' metadata (mass_mg, ...).
     The contract's checks apply; a message names `name` and the row."""
-    # _column refuses what a float cast would drop (a mask, imaginary parts)
+    # _arr.column refuses what a float cast would drop (a mask, imaginary parts)
     # or reshape; the copy is ours, so the caller's array may change after.
-    cols = {str(k): _column(name, str(k), columns[k]) for k in columns.keys()}
+    cols = {str(k): _arr.column(name, str(k), columns[k]) for k in columns.keys()}
     meta = dict(meta or {})
     h = _arrays(kind, cols, meta, name)
     ds = Dataset(h, ("arrays", kind, cols, meta, name))
