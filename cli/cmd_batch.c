@@ -14,7 +14,6 @@
 #include <unistd.h>
 
 #include "matfit/batch.h"
-#include "matfit/consistency.h"
 
 const char cmd_batch_usage[] =
     "Usage: matfit batch [OPTIONS] DIR -o OUT/\n"
@@ -128,11 +127,10 @@ static int say_jobs(const mf_batch_result *r)
     return r->bad;
 }
 
-/* One material's run, said: its jobs, the consistency note, its report
- * (figures and page: the library's, into the run's folder).  Non-zero
- * when anything failed. */
-static int say_run(const mf_batch_material_run *run, const struct batch_opts *bo,
-                   const char *dir, size_t nfiles, size_t nruns)
+/* One material's run, said: its jobs, the consistency note, where its
+ * report is.  Non-zero when anything failed. */
+static int say_run(const mf_batch_material_run *run, const char *dir, size_t nfiles,
+                   size_t nruns)
 {
     if (!run->result) {
         cli_msg("%s%s%s", nruns > 1 ? run->material : "", nruns > 1 ? ": " : "", run->msg);
@@ -140,28 +138,16 @@ static int say_run(const mf_batch_material_run *run, const struct batch_opts *bo
     }
     const mf_batch_result *r = run->result;
     int bad = say_jobs(r);
-    /* whether the tests agree: said, not a failure (check --consistency
-     * gates it) */
-    size_t nbad = 0;
-    json_t *cons = r->params ? mf_consistency_json(r->params, &nbad) : NULL;
-    if (cons && nbad)
+    if (r->disagree)
         cli_msg("note: %zu pair%s of the batch's tests disagree (matfit check --consistency "
-                "%s says which)", nbad, nbad == 1 ? "" : "s", r->params_path);
-    json_decref(cons);
-    int report = !bo->no_report;
-    if (report) {
-        mf_error err = {0};
-        if (mf_batch_html(run->out, r, nfiles, bo->png, &err) != MF_OK) {
-            cli_fail(&err);
-            bad = 1;
-            report = 0; /* no page to open */
-        }
-    }
+                "%s says which)", r->disagree, r->disagree == 1 ? "" : "s", r->params_path);
+    if (r->report_msg[0])
+        cli_msg("%s", r->report_msg);
     printf("matfit batch: %zu raw files from %s%s%s; parameter file %s%s%s\n", nfiles, dir,
            nruns > 1 ? ", material " : "", nruns > 1 ? run->material : "",
-           r->params_path[0] ? r->params_path : "(none)", report ? "; report " : "",
-           report ? run->out : "");
-    if (report)
+           r->params_path[0] ? r->params_path : "(none)", r->report_written ? "; report " : "",
+           r->report_written ? run->out : "");
+    if (r->report_written)
         printf("matfit batch: open %s/report.html\n", run->out);
     return bad;
 }
@@ -239,9 +225,12 @@ int cmd_batch(int argc, char **argv)
     /* the predictions' intervals are for the report's bands: --no-report
      * keeps its time */
     o.intervals = !bo.no_report;
-    progress(1, bo.no_report ? 1 : 2,
-             bo.params_only ? "fits and parameter file"
-                            : "fits, parameter file, diagnosis, actuator model");
+    o.report = !bo.no_report;
+    o.png = bo.png;
+    progress(1, 1,
+             bo.params_only  ? "fits and parameter file"
+             : bo.no_report ? "fits, parameter file, diagnosis, actuator model"
+                            : "fits, parameters, diagnosis, actuator, report");
     mf_batch_runs *runs = NULL;
     if (mf_batch_run_materials(files, &o, &runs, &err) != MF_OK && !runs) {
         mf_batch_files_free(files);
@@ -250,11 +239,9 @@ int cmd_batch(int argc, char **argv)
     if (runs->n > 1)
         cli_msg("batch: %zu materials (%s, %s%s): one run and parameter file each", runs->n,
                 runs->run[0].material, runs->run[1].material, runs->n > 2 ? ", ..." : "");
-    if (!bo.no_report)
-        progress(2, 2, "figures and report");
     rc = CLI_OK;
     for (size_t k = 0; k < runs->n; k++)
-        if (say_run(&runs->run[k], &bo, dir, files->n, runs->n))
+        if (say_run(&runs->run[k], dir, files->n, runs->n))
             rc = CLI_INPUT;
     mf_batch_runs_free(runs);
     mf_batch_files_free(files);

@@ -3,6 +3,7 @@
  * (DSC's Tg into the modulus's E(T)), the parameter file written once. */
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
+#include "matfit/consistency.h"
 #include "matfit/sha256.h"
 #include "matfit/calibrate.h"
 
@@ -1115,6 +1116,20 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
     }
     MF_GUARD_END;
     free(paths);
+    for (size_t i = 0; i < r->njobs; i++)
+        r->nfiles += r->job[i].set ? r->job[i].set->n : 0;
+    /* whether the tests agree: counted, said by the caller, not a failure
+     * (matfit check --consistency gates it) */
+    json_decref(r->params ? mf_consistency_json(r->params, &r->disagree) : NULL);
+    if (o->report) {
+        mf_error e = {0};
+        if (mf_batch_html(o->out ? o->out : ".", r, r->nfiles, o->png, &e) == MF_OK) {
+            r->report_written = 1;
+        } else {
+            snprintf(r->report_msg, sizeof r->report_msg, "%s", e.msg);
+            r->bad = 1;
+        }
+    }
     *out = r;
     return r->bad ? MF_EINPUT : MF_OK;
 }

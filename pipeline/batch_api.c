@@ -21,7 +21,7 @@ void mf_batch_options_free(mf_batch_options *o) { free(o); }
 
 #define BATCH_OPTIONS                                                                      \
     "out material batch only default-material filler-fraction threads reports json "      \
-    "diagnose detection-limits intervals actuator strict"
+    "diagnose detection-limits intervals actuator strict report png"
 
 int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
                          mf_error *err)
@@ -50,9 +50,9 @@ int mf_batch_options_set(mf_batch_options *o, const char *name, const char *valu
         return MF_OK;
     }
     static const char *const flags[] = {"reports",   "json",     "diagnose", "detection-limits",
-                                        "intervals", "actuator", "strict"};
+                                        "intervals", "actuator", "strict",    "report", "png"};
     int *fslot[] = {&o->reports,   &o->json,     &o->diagnose, &o->detection_limits,
-                    &o->intervals, &o->actuator, &o->strict};
+                    &o->intervals, &o->actuator, &o->strict,   &o->report, &o->png};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++)
         if (strcmp(name, flags[i]) == 0) {
             w = 1;
@@ -95,10 +95,12 @@ json_t *mf_batch_result_json(const mf_batch_result *r)
                                                   "verdict", d->r ? d->r->verdict : "",
                                                   "message", d->msg));
     }
-    json_t *doc = json_pack("{s:b, s:s, s:o, s:o, s:b, s:s, s:s}", "ok", !r->bad,
-                            "params_path", r->params_path, "jobs", jobs, "diagnoses", diag,
-                            "actuator_ran", r->actuator_ran, "actuator_note",
-                            r->actuator_note, "message", r->msg);
+    json_t *doc = json_pack("{s:b, s:s, s:o, s:o, s:b, s:s, s:s, s:I, s:b, s:s}", "ok",
+                            !r->bad, "params_path", r->params_path, "jobs", jobs,
+                            "diagnoses", diag, "actuator_ran", r->actuator_ran,
+                            "actuator_note", r->actuator_note, "message", r->msg, "nfiles",
+                            (json_int_t)r->nfiles, "report_written", r->report_written,
+                            "report_message", r->report_msg);
     /* whether the batch's tests agree (matfit/consistency.h) */
     if (doc && r->params)
         json_object_set_new(doc, "consistency", mf_consistency_json(r->params, NULL));

@@ -106,6 +106,9 @@ typedef struct mf_batch_options {
     int actuator;         /* the actuator model on the new parameters (1):
                            * OUT/heating.json, bending.json, lock.json and,
                            * with a bending recording, bending_compare.txt */
+    int report;           /* OUT/report.html and OUT/figures/ (mf_batch_html)
+                           * once the run is done (0) */
+    int png;              /* the figures as PNG as well (0) */
 } mf_batch_options;
 /* Fills *o with the batch's defaults (reports, JSON, diagnosis, actuator model). */
 void mf_batch_options_default(mf_batch_options *o);
@@ -146,6 +149,11 @@ typedef struct mf_batch_result {
     int actuator_ran;      /* the actuator model's outputs were written */
     char actuator_note[1400]; /* what it assumed, or why it did not run */
     char msg[1100];        /* the batch's own failure, "" when none */
+    size_t disagree;       /* pairs of the batch's tests that disagree
+                            * (matfit/consistency.h): said, not a failure */
+    size_t nfiles;         /* the raw files the run's fits read */
+    int report_written;    /* opts.report: OUT/report.html was written */
+    char report_msg[1100]; /* opts.report: why it was not, "" when it was */
     int lock_fd;           /* OUT/.matfit.lock, held (flock) until the
                             * result is freed: one run writes a folder at a
                             * time (-1: none) */
@@ -153,7 +161,8 @@ typedef struct mf_batch_result {
 
 /* Runs every fit kind on files (those of opts->only), writes OUT/params.json
  * once by rename (the previous file stays whole until then, and after any
- * failure to write the new one) and, as asked, each fit's reports.  The
+ * failure to write the new one) and, as asked, each fit's reports and
+ * (opts.report) the HTML report, whose failure is the run's (bad).  The
  * output folder is locked first (OUT/.matfit.lock, until
  * mf_batch_result_free): a folder another run is writing, or one that
  * cannot be written, fails at once with MF_EIO and *out NULL.  *out is the result (mf_batch_result_free) whatever
@@ -231,7 +240,7 @@ void mf_batch_options_free(mf_batch_options *o);
  * "default-material" (the strings are the caller's, read by mf_batch_run,
  * not copied), "filler-fraction", "threads" (0, 1 or 2), and the flags
  * "reports", "json", "diagnose", "detection-limits", "intervals",
- * "actuator" ("0" or "1").  MF_EINVAL with
+ * "actuator", "strict", "report", "png" ("0" or "1").  MF_EINVAL with
  * err naming the option. */
 int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
                          mf_error *err);

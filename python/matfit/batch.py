@@ -14,7 +14,7 @@ class Batch(Document):
     """.params (the ParamSet the run built; .save(path) writes params.json
     byte for byte), .ok, .jobs (each fit kind: ran, ok, status, message,
     files), .diagnoses, .out (the folder written), .material (the run's),
-    .to_dict()."""
+    .report_written and .report_message (report=True), .to_dict()."""
 
     def __init__(self, doc, params, out, material=None):
         self._doc = doc
@@ -25,6 +25,8 @@ class Batch(Document):
         self.jobs = doc["jobs"]
         self.diagnoses = doc["diagnoses"]
         self.params_path = doc["params_path"] or None
+        self.report_written = doc["report_written"]
+        self.report_message = doc["report_message"] or None
 
     def save(self, path):
         if self.params is None:
@@ -53,7 +55,9 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
     the modulus, the parameter file written once), then, as asked, the
     diagnosis of the Joule recordings and the actuator model; out= the
     output folder (a temporary one when None: the parameter file is in
-    .params either way); report=True writes OUT/report.html as well.
+    .params either way); report=True writes OUT/report.html as well (png=True: the figures as PNG
+    too); a report that could not be written is in .report_message and
+    makes .ok False.
     filler_fraction=None takes each DSC file's filler_fraction metadata
     (else 0, said); strict=True fails a fit that warns; follow_links=True
     follows a symbolic link that leaves the folder (by default left out).
@@ -89,7 +93,8 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
                 _lib.check(lib.mf_batch_options_set(o, k.encode(), bv, ctypes.byref(err)), err)
         for k, v in (("filler-fraction", filler_fraction), ("threads", threads),
                      ("reports", reports), ("json", json), ("diagnose", diagnose),
-                     ("actuator", actuator), ("strict", strict)):
+                     ("actuator", actuator), ("strict", strict), ("report", report),
+                     ("png", png)):
             if v is None:
                 continue
             _lib.check(lib.mf_batch_options_set(o, k.encode(), _lib.b(_opt.text(v)),
@@ -110,10 +115,6 @@ def batch(folder, out=None, material=None, batch=None, filler_fraction=None, onl
             doc = _lib.take_json(lib.mf_batch_result_json(r))
             P = lib.mf_batch_result_params(r)
             params = ParamSet._parse(_lib.take_text(lib.mf_params_dumps(P))) if P else None
-            if report:
-                nfiles = len([f for j in doc["jobs"] for f in j["files"]])
-                _lib.check(lib.mf_batch_html(_lib.b(rout), r, nfiles, int(bool(png)),
-                                             ctypes.byref(err)), err, rout)
             res = Batch(doc, params, None if tmp else rout, mat)
             res._tmp = tmp
             results.append(res)

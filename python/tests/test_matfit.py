@@ -4,6 +4,9 @@ no leak across 1000 calls."""
 import glob
 import json
 import os
+import re
+import subprocess
+import sys
 import tempfile
 
 import numpy as np
@@ -220,6 +223,25 @@ def test_batch_with_outputs(tmp_path):
     assert [d["verdict"] for d in b.diagnoses] == ["none"] * len(JOULE) + ["gravity_sag"]
     assert b.diagnoses[-1]["path"].endswith("bending.csv")
     assert os.path.exists(tmp_path / "out" / "bending_diagnose.json")
+    assert not b.report_written and not os.path.exists(tmp_path / "out" / "report.html")
+
+
+def test_batch_report_is_the_clis(tmp_path):
+    """report=True is the library's page, as matfit batch writes it: the
+    same raw-file count and figures; without gnuplot, said and not ok."""
+    b = matfit.batch(REF, out=tmp_path / "py", report=True)
+    cli("batch", REF, "-o", tmp_path / "cli")
+    page = [open(tmp_path / d / "report.html").read() for d in ("py", "cli")]
+    assert b.ok and b.report_written and b.report_message is None
+    count = [re.search(r"; (\d+) raw files", p).group(1) for p in page]
+    assert count[0] == count[1] and page[0].count("<svg") == page[1].count("<svg") > 0
+    env = dict(os.environ, PATH="/nonexistent")
+    code = ("import matfit, sys; b = matfit.batch(sys.argv[1], out=sys.argv[2], "
+            "report=True, diagnose=False, actuator=False); "
+            "print(b.ok, b.report_written, b.report_message)")
+    r = subprocess.run([sys.executable, "-c", code, REF, str(tmp_path / "nognuplot")], env=env,
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.startswith("False False ") and "gnuplot" in r.stdout
 
 
 def _two_materials(folder):
