@@ -268,6 +268,7 @@ int mf_diag_joule_alloc(mf_dataset *ds, const mf_params *params,
                         int recalibrate, mf_diag_joule **out,
                         mf_diag_model *model, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     mf_diag_joule *j = calloc(1, sizeof *j);
     if (!j)
         return mf_fail(err, MF_ENOMEM, "out of memory");
@@ -289,6 +290,7 @@ int mf_diag_joule_from_fit(const mf_joule_result *jr, const mf_params *params,
                            int recalibrate, mf_diag_joule **out, mf_diag_model *model,
                            mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     mf_diag_joule *j = calloc(1, sizeof *j);
     if (!j)
         return mf_fail(err, MF_ENOMEM, "out of memory");

@@ -61,6 +61,7 @@ struct mf_diag_tma {
 int mf_diag_tma_alloc(mf_dataset *ds, mf_diag_tma **out, mf_diag_model *model,
                       mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     mf_diag_tma *t = calloc(1, sizeof *t);
     if (!t)
         return mf_fail(err, MF_ENOMEM, "out of memory");

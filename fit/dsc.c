@@ -1062,6 +1062,7 @@ nomem:
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     MF_GUARD_BEGIN;
     int rc = dsc_fit(ds, opt, out, err);
     MF_GUARD_END;

@@ -588,6 +588,7 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
 int mf_joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                  mf_joule_result **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     MF_GUARD_BEGIN;
     int rc = joule_fit(ds, opt, out, err);
     MF_GUARD_END;

@@ -952,6 +952,7 @@ int mf_specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
 int mf_modulus_fit(const mf_specimen *spec, size_t n, double room_C,
                    double tg_C, mf_modulus_result **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     MF_GUARD_BEGIN;
     int rc = modulus_fit_run(spec, n, room_C, tg_C, out, err);
     MF_GUARD_END;

@@ -328,6 +328,7 @@ static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
 int mf_resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                        mf_resistivity_result **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     MF_GUARD_BEGIN;
     int rc = resistivity_fit(ds, opt, out, err);
     MF_GUARD_END;

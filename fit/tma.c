@@ -425,6 +425,7 @@ static int tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **ou
 int mf_tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
                mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     MF_GUARD_BEGIN;
     int rc = tma_fit(ds, opt, out, err);
     MF_GUARD_END;

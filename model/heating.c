@@ -130,6 +130,7 @@ int mf_heating_run(const mf_materials *m, const mf_actuator *a,
                    const mf_hinge_geom *g, const mf_heating_options *o,
                    mf_heating_result **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     double L = g->L_mm * 1e-3, W = g->W_mm * 1e-3, t = g->t_mm * 1e-3;
     if (!(L > 0 && W > 0 && t > 0) || !(o->dt > 0) || !(o->t_end > 0))
         return mf_fail(err, MF_EINVAL, "heating: dimensions and times must be "

@@ -815,6 +815,7 @@ static int from_root(json_t *root, const char *name, mf_params **out,
 int mf_params_parse(const char *name, const char *buf, size_t len,
                     mf_params **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     json_error_t je;
     json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES, &je);
     if (!root)
@@ -825,6 +826,7 @@ int mf_params_parse(const char *name, const char *buf, size_t len,
 
 int mf_params_read(const char *path, mf_params **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     /* the whole file, then one parse from memory (jansson's stream reader
      * takes a getc per character); a FIFO, a device or a runaway file is
      * refused before it is read */

@@ -233,6 +233,7 @@ int mf_fitset_combine(mf_fitset *s)
 int mf_fitset_run(const mf_fitkind *k, void *opts, const char *const *paths, size_t n,
                   const mf_read_opts *ro, unsigned flags, mf_fitset **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     int rc = mf_fitset_alloc(k, opts, paths, n, out, err);
     if (rc != MF_OK)
         return rc;

@@ -1240,6 +1240,7 @@ done:
 int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
                     mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return mf_fail(err, MF_EIO, "%s: cannot open: %s", path,
@@ -1262,6 +1263,7 @@ int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
 int mf_dataset_read_mem(const char *name, const char *buf, size_t len,
                         unsigned flags, mf_dataset **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     return read_buf(buf ? buf : "", buf ? len : 0, name, flags, out, err);
 }
 
@@ -1458,6 +1460,7 @@ int mf_dataset_from_arrays(const char *name, const char *kind, const char *const
                            const double *const *cols, size_t ncols, size_t nrows,
                            mf_dataset **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     if (!name || !kind || (nmeta && !meta) || (ncols && (!names || !cols)))
         return mf_fail(err, MF_EINVAL, "mf_dataset_from_arrays: NULL argument");
     if (!find_kind(kind))

@@ -641,6 +641,7 @@ int mf_dataset_open_mem(const char *name, const char *buf, size_t len,
                         const mf_read_opts *opts, unsigned flags, mf_dataset **out,
                         mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
     return open_buf(name, buf ? buf : "", buf ? len : 0, opts, &sc, flags, out, err);
@@ -660,6 +661,7 @@ static void hash_into(mf_dataset *ds, const char *buf, size_t len)
 int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
                     mf_dataset **out, mf_error *err)
 {
+    *out = NULL; /* on any failure too */
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
     int rc;

@@ -9,6 +9,7 @@
 int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *len,
              mf_error *err)
 {
+    *buf = NULL; /* on any failure too */
     /* one byte beyond a known size, so the end is seen without a regrow */
     size_t cap = size_hint ? size_hint + 1 : 65536, n = 0;
     char *b = malloc(cap);
@@ -59,6 +60,7 @@ size_t mf_slurp_limit(size_t max_bytes, size_t dflt)
 
 int mf_slurp_path(const char *path, size_t max_bytes, char **buf, size_t *len, mf_error *err)
 {
+    *buf = NULL; /* on any failure too */
     size_t max = mf_slurp_limit(max_bytes, MF_JSON_MAX_BYTES);
     struct stat st;
     if (stat(path, &st) != 0)

@@ -269,6 +269,7 @@ int mf_text_damaged(const char *name, size_t len, mf_error *err)
 int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,
                     const char **encoding)
 {
+    *out = NULL; /* on any failure too */
     size_t skip;
     int nul;
     return convert((const unsigned char *)bytes, len, out, olen, &skip, encoding, &nul);

@@ -19,6 +19,12 @@
 #include "matfit/import.h"
 #include "matfit/json.h"
 #include "matfit/predict.h"
+#include "matfit/dsc.h"
+#include "matfit/joule.h"
+#include "matfit/modulus.h"
+#include "matfit/params.h"
+#include "matfit/resistivity.h"
+#include "matfit/tma.h"
 
 static double truth_num(json_t *t, const char *file, const char *a, const char *b)
 {
@@ -299,10 +305,63 @@ static void test_binding_api(void **s)
     mf_dataset_free(file);
 }
 
+/* Every function that makes an object into *out sets it NULL when it
+ * fails, whatever the caller left there (include/matfit: "NULL on
+ * error"); a caller that frees *out after a failure frees nothing. */
+static void test_out_null_on_failure(void **s)
+{
+    (void)s;
+    static int sentinel;
+    void *const poison = &sentinel;
+    mf_error err = {0};
+    const char *tensile = "# test = tensile\n# temperature_C = 25\nstrain,stress_MPa\n0,0\n"
+                          "0.001,1\n0.002,2\n0.003,3\n0.004,4\n";
+    mf_dataset *ds = NULL;
+    assert_int_equal(mf_dataset_read_mem("t.csv", tensile, strlen(tensile), 0, &ds, &err),
+                     MF_OK);
+    /* a tensile reading handed to every fit that takes another kind */
+    mf_dsc_result *d = poison;
+    assert_int_not_equal(mf_dsc_fit(ds, NULL, &d, &err), MF_OK);
+    assert_null(d);
+    mf_tma_result *t = poison;
+    assert_int_not_equal(mf_tma_fit(ds, NULL, &t, &err), MF_OK);
+    assert_null(t);
+    mf_resistivity_result *r = poison;
+    assert_int_not_equal(mf_resistivity_fit(ds, NULL, &r, &err), MF_OK);
+    assert_null(r);
+    mf_joule_result *j = poison;
+    assert_int_not_equal(mf_joule_fit(ds, NULL, &j, &err), MF_OK);
+    assert_null(j);
+    mf_modulus_result *m = poison;
+    assert_int_not_equal(mf_modulus_fit(NULL, 0, 25, NAN, &m, &err), MF_OK);
+    assert_null(m);
+    mf_dataset_free(ds);
+    /* the readers, on what they refuse */
+    ds = poison;
+    assert_int_not_equal(mf_dataset_read_mem("b.csv", "x", 1, 0, &ds, &err), MF_OK);
+    assert_null(ds);
+    ds = poison;
+    assert_int_not_equal(mf_dataset_read("/nonexistent/b.csv", 0, &ds, &err), MF_OK);
+    assert_null(ds);
+    ds = poison;
+    assert_int_not_equal(mf_dataset_open("/nonexistent/b.csv", NULL, 0, &ds, &err), MF_OK);
+    assert_null(ds);
+    ds = poison;
+    assert_int_not_equal(mf_dataset_open_mem("b.txt", "\x01\x02", 2, NULL, 0, &ds, &err), MF_OK);
+    assert_null(ds);
+    mf_params *P = poison;
+    assert_int_not_equal(mf_params_parse("p.json", "{", 1, &P, &err), MF_OK);
+    assert_null(P);
+    P = poison;
+    assert_int_not_equal(mf_params_read("/nonexistent/p.json", &P, &err), MF_OK);
+    assert_null(P);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_binding_api),
+        cmocka_unit_test(test_out_null_on_failure),
         cmocka_unit_test(test_reference_batch_truth),
         cmocka_unit_test(test_fitset_messages),
     };
