@@ -216,9 +216,11 @@ check-cxx: $(BUILD)/libmatfit.a
 
 # The house's one-way rule: no source includes a later room's header; and
 # the shared library exports its public API only, every name of it
-# declared in an installed header.
+# declared in an installed header; and every long static function with its
+# Inputs/Returns block.
 check-rooms: $(BUILD)/libmatfit.so.$(VERSION)
 	@sh tests/rooms.sh
+	@sh tests/style.sh
 	@sh tests/abi.sh $(BUILD)/libmatfit.so.$(VERSION) $(PUBLIC_HDRS)
 
 # A disk that fills up and a file-size limit, for real: a small tmpfs in a

@@ -176,7 +176,10 @@ static void try_shape(struct emp *E, int f, const double *s)
     }
 }
 
-/* The grid of form f over the span, then a finer grid about its best. */
+/* The grid of form f over the span, then a finer grid about its best.
+ * Inputs:  f the form (F_*)
+ * Outputs: E's best shape, amplitudes and BIC where the grid improves it
+ * Returns: nothing. */
 static void search(struct emp *E, int f)
 {
     double span = E->t_hi - E->t_lo, len = E->m->t[E->n - 1] - E->m->t[0];

@@ -299,6 +299,10 @@ int mf_diag_joule_from_fit(const mf_joule_result *jr, const mf_params *params,
     return setup(j, params, recalibrate, out, model, err);
 }
 
+/* Inputs:  j the model so far (owned: freed on failure); params the
+ *          parameter file or NULL; recalibrate
+ * Returns: MF_OK with *out = j and *model its model; else err set, j
+ *          freed, *out NULL. */
 static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
                  mf_diag_joule **out, mf_diag_model *model, mf_error *err)
 {

@@ -595,7 +595,12 @@ static void run_fits(struct fit_job *jobs, size_t njobs, int threads)
 }
 
 /* 4–5. Every mechanism of the registry, fitted from the base solution,
- * never worse than the base it extends; the best by ΔBIC into r->best. */
+ * never worse than the base it extends; the best by ΔBIC into r->best.
+ * Inputs:  m the model and registry; base the base fit; work scratch;
+ *          threads 1 or 2
+ * Outputs: r->cand, r->best
+ * Returns: nothing; *oom set when a candidate could not be fitted for
+ *          want of memory. */
 static void try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
                              const struct mf_diag_fit *base, double *work, int threads,
                              int *oom)

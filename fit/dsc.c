@@ -200,6 +200,12 @@ static double form_slope(const mf_form *f, const double *p, double T)
     return (f->eval(p, T + h) - f->eval(p, T - h)) / (2 * h);
 }
 
+/* ASTM E1356 / ISO 11357-2 on one step region: baselines before and
+ * after, the midpoint, onset and end by tangents.
+ * Inputs:  rg the step's region; lo_lim, hi_lim the baselines' limits
+ * Outputs: r->tg
+ * Returns: MF_OK; MF_EINPUT (baselines of fewer than five points),
+ *          MF_ENOCONV, MF_ENOMEM with r->tg not set. */
 static int analyse_tg(mf_dsc_result *r, const struct region *rg,
                       double lo_lim, double hi_lim, const mf_dsc_options *o,
                       mf_error *err)
@@ -795,6 +801,13 @@ out:
 
 /* ---- the whole analysis --------------------------------------------- */
 
+/* The analysis behind mf_dsc_fit (ISO 11357-1/-2, ASTM E1356): regions,
+ * the glass transition, the events, cp.
+ * Inputs:  ds   a heating scan (test = dsc): read, never changed
+ *          opt  the options (NULL: mf_dsc_options_default)
+ * Returns: MF_OK with *out the result (the caller's); MF_EINPUT (a file
+ *          the analysis cannot take, err says why) or MF_ENOMEM with *out
+ *          untouched (mf_dsc_fit has set it NULL). */
 static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                    mf_error *err)
 {

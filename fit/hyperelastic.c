@@ -294,7 +294,11 @@ static double weight_of(const struct vp *v, size_t i)
     return v->weight == MF_WEIGHT_RELATIVE ? 1.0 / fabs(v->d->stress[i]) : 1e-6;
 }
 
-/* Non-negative least squares for N ≤ 3, exactly: every active set. */
+/* Non-negative least squares for N ≤ 3, exactly: every active set.
+ * Inputs:  A (n x N, row-major), b; N <= 3
+ * Outputs: c the coefficients, each >= 0
+ * Returns: the residual sum of squares (HUGE_VAL when no active set
+ *          solves). */
 static double nnls_small(const double *A, const double *b, size_t n, int N,
                          double *c)
 {
@@ -610,6 +614,11 @@ static int search_alpha(struct vp *v, int N, int maxeval, double *x)
     return best < HUGE_VAL ? MF_OK : MF_ENOMEM;
 }
 
+/* The N-term Ogden fit: a search over the alphas, the mu's by
+ * non-negative least squares for each, then the joint refinement.
+ * Inputs:  d  the joint data (every mode), o the options, N in 1..3
+ * Outputs: *m the model (cleared first; m->lsq owned by it)
+ * Returns: MF_OK, the least-squares status, or MF_ENOMEM. */
 static int fit_ogden(const mf_hyper_data *d, const mf_hyper_options *o, int N,
                      mf_hyper_model *m)
 {
@@ -800,6 +809,11 @@ static int lin_jac(const double *p, double *J, void *data)
     return 0;
 }
 
+/* A comparison model (neo-Hookean, Mooney-Rivlin, Yeoh), linear in its
+ * parameters.
+ * Inputs:  d the joint data; model 0..2; weight MF_WEIGHT_*
+ * Outputs: *m (cleared first; m->ok 0 when the fit failed)
+ * Returns: nothing. */
 static void fit_comparison(const mf_hyper_data *d, int model, int weight,
                            mf_hyper_model *m)
 {
@@ -1090,7 +1104,8 @@ static int invert_small(double *a, double *out, size_t m)
  * DFBETA on the weighted joint problem: without point i the parameters
  * move by -(J'J)^-1 J_i' r_i / (1 - h_ii)), then an exact refit without it
  * when that linearised change exceeds mu0's 95 % interval: one point may
- * not decide a fit unseen. */
+ * not decide a fit unseen.
+ * Returns: MF_OK (r->influence set) or MF_ENOMEM. */
 static int influence(const mf_hyper_data *d, const mf_hyper_options *o, mf_hyper_result *r)
 {
     const mf_hyper_model *b = &r->ogden[r->best];

@@ -330,7 +330,9 @@ static int resistance_law(mf_joule_result *r, const mf_joule_options *opt, mf_er
 /* What heats the sample, and how the fit computes its power (the
  * recording's P, I·V with R(T) from its own V/I, or I²R(T) / V²/R(T) by the
  * law passed in); said in r->power_source.  MF_EINPUT (naming the file and
- * what is missing) frees r. */
+ * what is missing) frees r.
+ * Inputs:  I, T the current and temperature; logged_P 1 when the
+ *          recording has P; vsource 1 for a voltage source */
 static int power_source(mf_joule_result *r, mf_dataset *ds, const double *I, const double *T,
                         int logged_P, int vsource, mf_error *err)
 {
@@ -441,6 +443,12 @@ static void closed_forms(mf_joule_result *r, const mf_joule_options *opt, const 
                                        : NAN;
 }
 
+/* The fit behind mf_joule_fit: Eq. (2) on the heating and cooling
+ * recording, with the power as the recording gives it.
+ * Inputs:  ds   a Joule recording: read, never changed
+ *          opt  the options (NULL: the defaults)
+ * Returns: MF_OK with *out the result; MF_EINPUT / MF_ENOMEM / the fit's
+ *          status with err set and *out untouched. */
 static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
                      mf_joule_result **out, mf_error *err)
 {

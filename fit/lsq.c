@@ -596,7 +596,10 @@ static const gsl_multifit_nlinear_trs *ladder(int i, const char **name)
 }
 
 /* Runs trust-region method `which` from external start p0; on return c->p
- * holds the end point. */
+ * holds the end point.
+ * Inputs:  which the method; p0 the start; max_iter; do_polish
+ * Outputs: c->p the end point; out its chi-square and status
+ * Returns: MF_OK or MF_ENOMEM. */
 static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
                      int do_polish, struct run *out)
 {
@@ -764,6 +767,13 @@ out:
 
 /* ---- statistics at the solution ------------------------------------- */
 
+/* Inputs:  c    the solved problem (c->p the solution)
+ * Outputs: res  values, residuals, chi-square, AIC/BIC, R^2, the
+ *               covariance, standard errors and correlations; a parameter
+ *               at a bound, or all of them where the covariance is
+ *               singular, has estimated[j] 0 (written null, never 0)
+ * Returns: nothing; res->status becomes MF_ESINGULAR for a singular
+ *          covariance, MF_ENOMEM when memory ran out while estimating it. */
 static void finish_stats(struct ctx *c, mf_lsq_result *res)
 {
     const mf_lsq_problem *pb = c->pb;
@@ -797,19 +807,21 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
     memset(res->cov, 0, np * np * sizeof *res->cov);
     memset(res->corr, 0, np * np * sizeof *res->corr);
     memset(res->se, 0, np * sizeof *res->se);
-    int singular = 0;
+    int singular = 0, oom = 0;
     if (!est || ne == 0 || n < ne) {
-        singular = ne > 0;
+        oom = !est;
+        singular = ne > 0 || oom;
         goto done;
     }
     double *pcopy = malloc(np * sizeof *pcopy);
     if (!pcopy) {
-        singular = 1;
+        singular = oom = 1;
         goto done;
     }
     memcpy(pcopy, c->p, np * sizeof *pcopy);
     double *r0 = malloc(n * sizeof *r0);
     if (!r0 || eval_raw(c, pcopy, c->r) != 0) {
+        oom = !r0;
         free(r0);
         free(pcopy);
         singular = 1;
@@ -830,7 +842,7 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
     gsl_matrix *V = gsl_matrix_alloc(ne, ne);
     gsl_vector *S = gsl_vector_alloc(ne);
     if (!J || !V || !S) {
-        singular = 1;
+        singular = oom = 1;
     } else {
         for (size_t i = 0; i < n; i++) {
             double dr;
@@ -844,6 +856,7 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
         if (!colscale ||
             scaled_svd(J, V, S, colscale, rank_tol(c)) < ne) {
             singular = 1;
+            oom |= !colscale;
         } else {
             if (!singular) {
                 double scale = pb->absolute_sigma ? 1.0 : res->redchi;
@@ -891,7 +904,11 @@ done:
         memset(res->cov, 0, np * np * sizeof *res->cov);
         memset(res->se, 0, np * sizeof *res->se);
         memset(res->estimated, 0, np * sizeof *res->estimated);
-        if (res->status == MF_OK) {
+        if (oom && (res->status == MF_OK || res->status == MF_ESINGULAR)) {
+            res->status = MF_ENOMEM; /* not the data's fault: never "singular" */
+            snprintf(res->reason, sizeof res->reason,
+                     "converged, but out of memory while estimating the covariance");
+        } else if (res->status == MF_OK) {
             res->status = MF_ESINGULAR;
             snprintf(res->reason, sizeof res->reason,
                      "converged, but the covariance is singular: some "
@@ -1014,6 +1031,12 @@ static int local_phase(struct ctx *c, const mf_lsq_options *opt_in, double *p0, 
     return MF_OK;
 }
 
+/* The fit behind mf_lsq_fit: the starts, the trust-region ladder,
+ * polish, statistics.
+ * Inputs:  pb the problem; opt_in the options (NULL: the defaults)
+ * Outputs: res (allocated for pb's sizes) the solution and statistics
+ * Returns: MF_OK; MF_EINVAL (a problem res does not fit); MF_ENOCONV
+ *          (res->status, the message in err) when no start converged. */
 static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
                mf_lsq_result *res, mf_error *err)
 {

@@ -43,7 +43,10 @@ static int slope_in(const double *x, const double *y, size_t n, double lo,
  * 10 % of the steepest (the maximum alone is picked by the noise); the
  * linear part runs over the contiguous windows that agree with it, and one
  * regression over all of it gives the line whose zero-stress strain is the
- * toe-compensated origin. */
+ * toe-compensated origin.
+ * Inputs:  e, s[n] strain and stress; smax the strength; win the window
+ * Outputs: *slope, *origin, the range [*lo, *hi] (NAN when none)
+ * Returns: nothing. */
 static void linear_part(const double *e, const double *s, size_t n,
                         double smax, double win, double *slope,
                         double *origin, double *lo, double *hi)
@@ -501,7 +504,9 @@ static int proportional_limit(const mf_specimen_options *o, const double *e, con
 /* The modulus by the method asked (ISO 527-1 chord, falling back to the
  * regression where the chord is too noisy; the regression over the linear
  * region; the tangent): slope b, its se, r2, points np, intercept a and
- * the range in sp.  0, or −1 when it could not be computed. */
+ * the range in sp.  0, or −1 when it could not be computed.
+ * Inputs:  o the method; e, s[n]; start, toe_end, smax, win from the
+ *          specimen's analysis */
 static int modulus_by_method(const mf_specimen_options *o, const double *e, const double *s,
                              size_t n, double start, double toe_end, double smax, double win,
                              mf_specimen *sp, double *b, double *se, double *r2, size_t *np,
@@ -571,7 +576,10 @@ static int modulus_by_method(const mf_specimen_options *o, const double *e, cons
 }
 
 /* One specimen: strength, the loading branch, the slope window, the toe,
- * the proportional limit, the modulus. */
+ * the proportional limit, the modulus.
+ * Inputs:  ds a tensile curve; o the options
+ * Outputs: *sp
+ * Returns: MF_OK; MF_EINPUT with err naming the file, *sp not a result. */
 static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
                         mf_specimen *sp, mf_error *err)
 {
@@ -769,6 +777,13 @@ static void et_lack_of_fit(mf_modulus_result *r, const mf_form *f, const double 
                  r->models[r->best].name, sqrt(r->et_chi2_red), r->et_chi2_red, Tw, worst);
 }
 
+/* The fit behind mf_modulus_fit: the specimens grouped by temperature,
+ * then every E(T) form, the best by BIC.
+ * Inputs:  spec, n  the specimens (mf_specimen_fit's), read only
+ *          room_C   room temperature (degC); tg_C the DSC's Tg or NAN
+ * Returns: MF_OK with *out the result (grouped statistics only when too
+ *          few temperatures); MF_EINVAL (no specimens) or MF_ENOMEM with
+ *          err set and *out untouched. */
 static int modulus_fit_run(const mf_specimen *spec, size_t n, double room_C,
                    double tg_C, mf_modulus_result **out, mf_error *err)
 {

@@ -111,6 +111,12 @@ void mf_resistivity_result_free(mf_resistivity_result *r)
     free(r);
 }
 
+/* The fit behind mf_resistivity_fit: rho(T) by branch, the linear law
+ * and its hysteresis.
+ * Inputs:  ds   a resistivity recording: read, never changed
+ *          opt  the options (NULL: the defaults)
+ * Returns: MF_OK with *out the result; MF_EINPUT / MF_ENOMEM with err set
+ *          and *out untouched (NULL from mf_resistivity_fit). */
 static int resistivity_fit(mf_dataset *ds, const mf_resistivity_options *opt,
                            mf_resistivity_result **out, mf_error *err)
 {

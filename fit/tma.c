@@ -131,6 +131,10 @@ static double scan_break(const double *T, const double *e, size_t n)
     return Tb;
 }
 
+/* Inputs:  smooth 1 for the smoothed break; Tb0 the break's guess; s1, s2
+ *          the slopes' guesses
+ * Outputs: *m the fitted model (m->lsq owned by it)
+ * Returns: MF_OK or the least-squares status with err set. */
 static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
                      double s1, double s2, mf_error *err)
 {
@@ -240,7 +244,9 @@ static int line_of(const double *T, const double *y, size_t a, size_t b, double 
  * strain falls on heating — a windowed slope below zero by more than four
  * of its standard errors over at least 3 % of the span — holds a
  * transformation, not a glass transition (ASTM E831 measures expansion):
- * the run is divided there and each linear region's CTE reported. */
+ * the run is divided there and each linear region's CTE reported.
+ * Outputs: r's warnings and, for a transformation, its regions' CTEs
+ * Returns: nothing. */
 static void honesty(mf_tma_result *r)
 {
     size_t n = r->n;
@@ -324,6 +330,12 @@ static void honesty(mf_tma_result *r)
     }
 }
 
+/* The fit behind mf_tma_fit (ASTM E831): the expansion's two lines and
+ * their break, the smoothed form, the honesty checks.
+ * Inputs:  ds   a TMA heating run: read, never changed
+ *          opt  the options (NULL: the defaults)
+ * Returns: MF_OK with *out the result; MF_EINPUT / MF_ENOMEM with err set
+ *          and *out untouched. */
 static int tma_fit(mf_dataset *ds, const mf_tma_options *opt, mf_tma_result **out,
                    mf_error *err)
 {

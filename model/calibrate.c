@@ -103,6 +103,11 @@ static int fit_ok(int rc, const mf_lsq_result *res, const mf_lsq_param *par, siz
     return MF_OK;
 }
 
+/* Inputs:  fit_k the heating parameter fitted; a, m the model; ds a
+ *          test = actuator_heating recording
+ * Outputs: a, m calibrated; c's rows
+ * Returns: MF_OK; MF_EINPUT / MF_ENOCONV with err naming the recording,
+ *          a and m unchanged. */
 static int calibrate_heating(int fit_k, mf_actuator *a, mf_materials *m, mf_dataset *ds,
                              mf_calibration *c, mf_error *err)
 {
@@ -234,6 +239,11 @@ static double set_rms(const mf_materials *m, const mf_actuator *a,
     return k ? sqrt(ss / (double)k) : NAN;
 }
 
+/* Inputs:  a0, m0 the uncalibrated model; a, m the model so far; ds a
+ *          bending recording; cal_set the MF_CAL_* asked for
+ * Outputs: a's calibrated geometry, c's rows
+ * Returns: MF_OK; MF_EDOMAIN / MF_EINPUT / MF_ENOCONV with err naming the
+ *          recording, a and c unchanged. */
 static int calibrate_bending(const mf_actuator *a0, mf_actuator *a, const mf_materials *m,
                              const mf_materials *m0, mf_dataset *ds, unsigned cal_set,
                              mf_calibration *c, mf_error *err)

@@ -649,6 +649,10 @@ static const char *cov_invalid(const json_t *cov, size_t n)
     return NULL;
 }
 
+/* The parameter file's schema (docs/PARAMS.md): every key, type, unit
+ * and uncertainty.
+ * Inputs:  root  the parsed document; file for messages
+ * Returns: MF_OK, or MF_EINPUT with err naming the file and the quantity. */
 static int validate(const json_t *root, const char *file, mf_error *err)
 {
     char where[160];

@@ -278,6 +278,9 @@ static int classify_all(struct walk *w)
     return nomem || w->nomem ? -1 : 0;
 }
 
+/* Inputs:  dir a folder under the batch's
+ * Outputs: w's files, problems and notes; w->nomem on an allocation failure
+ * Returns: nothing. */
 static void walk_dir(struct walk *w, const char *dir)
 {
     DIR *d = opendir(dir);
@@ -829,7 +832,8 @@ static void run_units(struct sched *s)
 /* The parameter unit, once every gather is done: the sets' quantities
  * in the fixed order, the file in one rename (none written is said, and an
  * older one does not stand for this run), then what the actuator model
- * takes from it.  Runs alone: the jobs are all done. */
+ * takes from it.  Runs alone: the jobs are all done.
+ * Returns: nothing; what failed is in u->r. */
 static void run_params(struct run *u)
 {
     mf_batch_result *r = u->r;

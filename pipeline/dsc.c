@@ -35,6 +35,7 @@ static json_t *djson(void *const *res, mf_dataset *const *ds, size_t n,
     return mf_kind_files_json(res, ds, n, done_json);
 }
 
+/* Inputs/Returns: as mf_fitkind's to_params (include/matfit/fitkind.h). */
 static int dparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                    size_t n, void *opts, const mf_prov *prov,
                    mf_error *err)

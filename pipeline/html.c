@@ -160,6 +160,9 @@ static double line_at(json_t *l, double T)
            json_number_value(json_object_get(l, "slope")) * T;
 }
 
+/* Inputs:  c the report's context (the batch's results)
+ * Outputs: figures/dsc.* appended to c->figs; a failure in c->fail
+ * Returns: nothing. */
 static void fig_dsc(struct ctx *c)
 {
     json_t *j = load_kind(c, &mf_fitkind_dsc);
@@ -399,7 +402,8 @@ static void fig_modulus(struct ctx *c)
 /* Stress-strain curves, one specimen per temperature, each with its
  * modulus line drawn over the strain range it was fitted on (the ISO 527-1
  * chord, or the regression range where the chord fell back), strains from
- * the toe-compensated origin (ASTM D638 X1). */
+ * the toe-compensated origin (ASTM D638 X1).
+ * Inputs/Outputs/Returns: as fig_dsc. */
 static void fig_tensile(struct ctx *c)
 {
     const mf_fitset *set = set_of(c, &mf_fitkind_modulus);
@@ -517,7 +521,8 @@ static void fig_ogden(struct ctx *c)
 }
 
 /* Joule recordings with the fitted Eq. (2) (the fit whose C and H went
- * into the parameter file), and the first recording's diagnosis. */
+ * into the parameter file), and the first recording's diagnosis.
+ * Inputs/Outputs/Returns: as fig_dsc. */
 static void fig_joule(struct ctx *c)
 {
     const mf_fitset *set = set_of(c, &mf_fitkind_joule);

@@ -246,7 +246,10 @@ static void histories(double *y, size_t nt, const double *const *src, size_t ns,
 }
 
 /* Runs the model at in->m into y (NAN where an output is not defined or
- * the model fails at these inputs). */
+ * the model fails at these inputs).
+ * Inputs:  in the sampled inputs; a0 the actuator; Lo the outputs' layout
+ * Outputs: y[ny]
+ * Returns: nothing. */
 static void run_outputs(const struct inputs *in, const mf_actuator *a0,
                         const mf_predict_options *o, double *y, size_t ny,
                         const struct layout *Lo)

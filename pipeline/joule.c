@@ -61,6 +61,7 @@ static json_t *jjson(void *const *res, mf_dataset *const *ds, size_t n,
     return doc;
 }
 
+/* Inputs/Returns: as mf_fitkind's to_params (include/matfit/fitkind.h). */
 static int jparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                    size_t n, void *opts, const mf_prov *prov,
                    mf_error *err)

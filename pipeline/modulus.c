@@ -19,7 +19,9 @@
  * parameter file holds one material. */
 /* The quantity `name` (E, or the strength) of a fit over the specimens'
  * values (their moduli, or their strengths in the moduli's place: what
- * names them in the method). */
+ * names them in the method).
+ * Returns: MF_OK with the quantity and its details in P; else err says
+ *          why (P keeps what it had). */
 static int et_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,
                         const char *name, const char *desc, const char *values,
                         mf_error *err)

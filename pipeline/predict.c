@@ -190,6 +190,9 @@ static int three_numbers(const char *v, char a, char b, double x[3])
     return 0;
 }
 
+/* Inputs:  name, value  one option (already known to apply to o->what)
+ * Returns: MF_OK with o changed; MF_EINVAL with err naming the option and
+ *          what it takes, o unchanged. */
 static int set_one(mf_predict_options *o, const char *name, const char *value,
                    mf_error *err)
 {
@@ -434,6 +437,8 @@ static json_t *located(const char *criterion, double load_g, int hinge, double a
                      isfinite(load_g) ? what : why_not);
 }
 
+/* Inputs:  m, a0 the materials and the actuator; o the options
+ * Returns: the lock document (a new reference), or NULL with err set. */
 static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                          const mf_predict_options *o, mf_error *err)
 {
@@ -637,7 +642,9 @@ static void joints_valid(json_t *w, const json_t *doc, const mf_predict_options 
 
 /* The temperatures the model evaluated E and the resistivity at (the
  * hinge's range over the history; the heated and the cold hinges), each
- * against its fitted range, and the choice between two inputs. */
+ * against its fitted range, and the choice between two inputs.
+ * Outputs: doc's "warnings" array appended to
+ * Returns: nothing. */
 static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
                      const mf_predict_options *o)
 {

@@ -57,6 +57,7 @@ static json_t *rjson(void *const *res, mf_dataset *const *ds, size_t n,
     return doc;
 }
 
+/* Inputs/Returns: as mf_fitkind's to_params (include/matfit/fitkind.h). */
 static int rparams(mf_params *P, void *const *res, mf_dataset *const *ds,
                    size_t n, void *opts, const mf_prov *prov,
                    mf_error *err)

@@ -260,6 +260,9 @@ static int c_space(char c)
 }
 static int c_digit(char c) { return (unsigned)(c - '0') < 10u; }
 
+/* A decimal number in the C locale (the host's LC_NUMERIC never
+ * matters), exactly rounded where the mantissa fits 53 bits.
+ * Returns: 0 with *out set, or -1 (not a number; *out unchanged). */
 static int parse_number(const char *s, size_t len, double *out)
 {
     static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
@@ -848,7 +851,8 @@ static void spell_alternatives(const char *spec, char *out, size_t n)
  * non-positive mass or dimension, a bending row whose active hinges are
  * not hinges of the actuator, and magnitudes no instrument of the kind
  * records (a heat flow over 1 kW, a force over 100 MN, a resistance over
- * 1e15 ohm) — typed values, not measurements. */
+ * 1e15 ohm) — typed values, not measurements.
+ * Returns: MF_OK, or MF_EINPUT with err naming the file, line and value. */
 static int physical_range(mf_dataset *ds, mf_error *err)
 {
     /* Positive metadata, below what a laboratory specimen can be (10 kg,
@@ -956,6 +960,9 @@ static int physical_range(mf_dataset *ds, mf_error *err)
     return MF_OK;
 }
 
+/* Inputs:  k the kind's table; test_line the 'test' line; rows the count
+ * Returns: MF_OK, or MF_EINPUT with err naming the line and what the kind
+ *          needs. */
 static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
                          long test_line, int rows, mf_error *err)
 {
@@ -1089,6 +1096,12 @@ static inline void plain_row(struct reader *r, const char *s, size_t n)
     on_row(0, r);
 }
 
+/* A FORMATS.md file from memory, line by line: metadata, header, rows,
+ * then the kind's requirements and the physical ranges.
+ * Inputs:  buf, len  the file's bytes (not NUL-terminated); name for
+ *                    messages; flags MF_READ_*
+ * Returns: MF_OK with *out the dataset (mf_dataset_free); else err names
+ *          the file and line, and *out is untouched. */
 static int read_buf(const char *buf, size_t len, const char *name, unsigned flags,
                     mf_dataset **out, mf_error *err)
 {

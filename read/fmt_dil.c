@@ -47,6 +47,7 @@ static size_t split_names(char *s, char **out, size_t max)
     return n;
 }
 
+/* Inputs/Returns: as struct mf_format's parse (read/internal.h). */
 static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
 {
     size_t a, b;

@@ -21,6 +21,7 @@ static int detect(const struct mf_text *t)
     return t->nlines && strncmp(t->line[0], "MTS", 3) == 0 && strchr(t->line[0], '|') ? 95 : 0;
 }
 
+/* Inputs/Returns: as struct mf_format's parse (read/internal.h). */
 static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
 {
     char *d = strdup(t->line[0]), *f[16];

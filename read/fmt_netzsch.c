@@ -25,6 +25,7 @@ static int detect(const struct mf_text *t)
     return 0;
 }
 
+/* Inputs/Returns: as struct mf_format's parse (read/internal.h). */
 static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
 {
     size_t hdr = (size_t)-1;

@@ -45,6 +45,7 @@ static const char *kind_of(const char *s)
     return strstr(s, "DSC") ? "dsc" : strstr(s, "TGA") ? "tga" : strstr(s, "TMA") ? "tma" : NULL;
 }
 
+/* Inputs/Returns: as struct mf_format's parse (read/internal.h). */
 static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
 {
     size_t first = (size_t)-1;

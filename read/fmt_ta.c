@@ -35,6 +35,7 @@ static int detect(const struct mf_text *t)
     return 60;
 }
 
+/* Inputs/Returns: as struct mf_format's parse (read/internal.h). */
 static int parse(const struct mf_text *t, struct mf_table *tb, mf_error *err)
 {
     size_t sod = start_of_data(t);

@@ -77,6 +77,10 @@ static void sidecar_free(struct sidecar *sc)
     free(sc->meta_line);
 }
 
+/* Inputs:  path  the export (its sidecar is path.meta)
+ * Outputs: *sc  the sidecar's metadata and maps (cleared first; sidecar_free)
+ * Returns: MF_OK (also when there is none: sc->path NULL); MF_EINPUT for
+ *          a sidecar that is there but cannot be read, MF_ENOMEM. */
 static int sidecar_read(const char *path, struct sidecar *sc, mf_error *err)
 {
     memset(sc, 0, sizeof *sc);
@@ -232,7 +236,12 @@ static int apply_meta(mf_dataset *ds, const struct sidecar *sc, const mf_read_op
 
 /* Finds the segments of the dataset's rows and keeps the one asked for
  * (or the kind's default: DSC and TMA the last heating, ISO 11357-1's
- * second heating erasing the thermal history; the rest every row). */
+ * second heating erasing the thermal history; the rest every row).
+ * Inputs:  marker  the export's segment numbers per row (NULL: none);
+ *          want    the segment asked for (NULL: the kind's default)
+ * Outputs: ds's rows cut to the segment; src says which and why
+ * Returns: MF_OK, MF_EINPUT (the segment asked for is not there: named),
+ *          MF_ENOMEM; on failure the rows are unchanged. */
 static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
                           struct mf_source_owned *src, mf_error *err)
 {
@@ -411,7 +420,12 @@ static int is_contract(const char *buf, size_t len)
 }
 
 /* buf is UTF-8 already (open_buf converted it); enc names what the file
- * was written in. */
+ * was written in.
+ * Inputs:  name, buf, len  the export; enc its original encoding; o the
+ *          reading options (maps, units); sc its sidecar; flags MF_READ_*
+ * Outputs: src the provenance (format, maps, units said)
+ * Returns: MF_OK with *out the dataset; else err names the file and line
+ *          and *out is untouched (src is freed by the caller). */
 static int import_export(const char *name, const char *buf, size_t len, const char *enc,
                          const mf_read_opts *o, const struct sidecar *sc, unsigned flags,
                          mf_dataset **out, struct mf_source_owned *src, mf_error *err)
@@ -558,6 +572,10 @@ done:
     return MF_OK;
 }
 
+/* Inputs:  name, buf, len the file; o the reading options; sc its
+ *          sidecar; flags MF_READ_*
+ * Returns: MF_OK with *out the dataset; else err names the file and line,
+ *          and *out is untouched. */
 static int open_buf(const char *name, const char *buf, size_t len, const mf_read_opts *o,
                     const struct sidecar *sc, unsigned flags, mf_dataset **out,
                     mf_error *err)

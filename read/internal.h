@@ -131,8 +131,11 @@ struct mf_format {
     const char *name;
     /* How sure the module is that this is its format, 0 (not) to 100. */
     int (*detect)(const struct mf_text *t);
-    /* Fills tb (name, format already set) from t; MF_OK or a located
-     * error.  tb->delimiter/decimal hold the user's choice on entry. */
+    /* Fills tb (name, format already set) from t.
+     * Inputs:  t the export's lines (UTF-8); tb->delimiter/decimal the
+     *          user's choice on entry
+     * Returns: MF_OK; MF_EINPUT with err naming the file and line (the
+     *          caller frees tb either way), MF_ENOMEM. */
     int (*parse)(const struct mf_text *t, struct mf_table *tb, mf_error *err);
 };
 extern const struct mf_format mf_fmt_ta, mf_fmt_netzsch, mf_fmt_setaram,

@@ -53,6 +53,11 @@ struct channel {
 };
 static const struct channel temperature = {1.0, 0.02 / 60, "heating", "cooling", "isothermal"};
 
+/* The rows off..off+n-1 split where the temperature's rate changes sign
+ * (heating, cooling, isothermal).
+ * Inputs:  T, x the channels; row_line each row's line; ch the rates
+ * Outputs: segments appended to *seg (*nseg, *cap grown)
+ * Returns: MF_OK or MF_ENOMEM (the segments so far kept). */
 static int by_temperature(const double *T, const double *x, const long *row_line,
                           size_t off, size_t n, mf_segment **seg, size_t *nseg,
                           size_t *cap, const struct channel *ch)

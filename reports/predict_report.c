@@ -67,7 +67,9 @@ static void csv_history(FILE *fp, const json_t *d, const char *const *cols, size
 }
 
 /* The heating history or the thickness sweep, as text or CSV, from the
- * library's document. */
+ * library's document.
+ * Inputs:  d the heating document; fp the stream; csv 1 for CSV
+ * Returns: nothing (the caller checks fp's error state). */
 static void heating_text(const json_t *d, FILE *fp, int csv)
 {
     size_t k;
@@ -229,6 +231,8 @@ static void transient_text(const json_t *d, FILE *fp, int csv)
             json_number_value(json_array_get(L, 2)), pm(d, "locked_joint_deg", 2, b[4], sizeof b[4]));
 }
 
+/* Inputs:  d the lock document; fp the stream
+ * Returns: nothing (the caller checks fp's error state). */
 static void lock_text(const json_t *d, FILE *fp)
 {
     json_t *ad = json_object_get(d, "active_joint_deg"), *ld = json_object_get(d, "locked_joint_deg");

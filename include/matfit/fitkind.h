@@ -45,7 +45,13 @@ typedef struct mf_fitkind {
     /* The JSON document for all files (combined values at the top); a new
      * reference, NULL when out of memory. */
     json_t *(*json)(void *const *res, mf_dataset *const *ds, size_t n, void *opts);
-    /* Adds the kind's quantities, combined over the files, to P. */
+    /* Adds the kind's quantities, combined over the files, to P.
+     * Inputs:  res, ds[n] the files' results and readings; opts the
+     *          kind's options; prov the provenance every quantity takes
+     * Returns: MF_OK; else err says why (MF_EINPUT: a value the data
+     *          cannot support, MF_ENOMEM), and P may hold some of the
+     *          kind's quantities: the caller discards it (mf_batch_run
+     *          writes no parameter file then). */
     int (*to_params)(mf_params *P, void *const *res, mf_dataset *const *ds, size_t n,
                      void *opts, const mf_prov *prov, mf_error *err);
     /* Optional: a fit across all files (kept in opts), after the per-file
