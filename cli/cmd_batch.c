@@ -1,6 +1,6 @@
 /* matfit batch DIR -o OUT/: a filament batch end to end. */
 #define _XOPEN_SOURCE 700
-#include "cli.h"
+#include "cli_read.h"
 
 #include <errno.h>
 #include <math.h>

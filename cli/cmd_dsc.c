@@ -1,5 +1,5 @@
 /* matfit dsc FILE...: glass transition and thermal events by DSC. */
-#include "cli.h"
+#include "cli_fit.h"
 
 
 const char cmd_dsc_usage[] =

@@ -1,5 +1,5 @@
 /* matfit export --format calculix|abaqus|ansys PARAMS: material cards. */
-#include "cli.h"
+#include "cli_fit.h"
 
 
 #include "matfit/export.h"

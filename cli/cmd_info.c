@@ -1,6 +1,6 @@
 /* matfit info FILE...: validate raw files against FORMATS.md and say what
  * they hold. */
-#include "cli.h"
+#include "cli_read.h"
 
 #include <math.h>
 

@@ -1,5 +1,5 @@
 /* matfit joule FILE...: C and H of Joule heating and cooling (Eq. 2). */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <math.h>
 #include <stdlib.h>

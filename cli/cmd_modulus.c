@@ -1,5 +1,5 @@
 /* matfit modulus FILE...: Young's modulus of tensile specimens and E(T). */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <unistd.h>
 

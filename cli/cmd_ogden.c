@@ -1,5 +1,5 @@
 /* matfit ogden FILE...: the silicone's hyperelastic model. */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,6 +1,6 @@
 /* matfit predict heating|bending|lock: the actuator model on a parameter
  * file. */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <stdlib.h>
 #include <string.h>

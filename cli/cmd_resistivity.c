@@ -1,5 +1,5 @@
 /* matfit resistivity FILE...: ρ(T) with hysteresis. */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,5 +1,5 @@
 /* matfit tma FILE...: thermal expansion below and above Tg (ASTM E831). */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,5 +1,5 @@
 /* Shared front-end helpers: output files, messages, common options. */
-#include "cli.h"
+#include "cli_read.h"
 
 #include <errno.h>
 

@@ -1,6 +1,6 @@
 /* The driver every fit command shares: options, then the library's fit set
  * (matfit/fitkind.h), its reports and the parameter file. */
-#include "cli.h"
+#include "cli_fit.h"
 
 #include <stdlib.h>
 #include <string.h>

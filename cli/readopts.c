@@ -1,5 +1,5 @@
 /* The reading options every command that reads raw files shares. */
-#include "cli.h"
+#include "cli_read.h"
 
 #include <errno.h>
 #include <stdio.h>
