@@ -38,6 +38,10 @@ const char cmd_predict_usage[] =
     "  --tolerance DEG             (default 1)\n"
     "  --object MM                 the held object's diameter: it drops when the\n"
     "                              tip moves by its radius (default: none stated)\n"
+    "  --mount DEG                 the finger's base axis below the horizontal:\n"
+    "                              0 (default) across the load, the longest arms;\n"
+    "                              90 pointing down, as a gripper holds a hanging\n"
+    "                              load (the paper's 800 g test)\n"
     "  --state passive|active      the payload's state: locked, pressure off\n"
     "                              (default), or pressure on, hinges heated\n"
     "transient: the activation and locking protocol as one run: the pressure\n"
@@ -146,6 +150,7 @@ int cmd_predict(int argc, char **argv)
         {"hinge-temperature", required_argument, NULL, 'T'},
         {"tolerance", required_argument, NULL, 'L'},
         {"object", required_argument, NULL, 'O'},
+        {"mount", required_argument, NULL, 'm'},
         {"uncertainty", required_argument, NULL, 'U'},
         {"draws", required_argument, NULL, 'D'},
         {"seed", required_argument, NULL, 'e'},

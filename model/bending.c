@@ -361,6 +361,19 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
         shape(s, ns, kappa, row);
     return MF_OK;
 }
+/* The arm about shape point k of a vertical load at the tip (m), the
+ * finger's base axis mount_deg below the horizontal: the tip's offset
+ * across gravity, |rx·cos m + ry·sin m| in the finger's frame (x along
+ * the base, y the shape's; the finger curls to -y).  Horizontal (0): the
+ * distance along the base axis, the longest; pointing down (90): the
+ * curl's sideways offset. */
+static double load_arm(const mf_actuator *a, const mf_bending_row *sh, size_t k)
+{
+    double m = a->mount_deg * M_PI / 180;
+    double rx = (sh->tip_x_mm - sh->shape_x[k]) * 1e-3, ry = (sh->tip_y_mm - sh->shape_y[k]) * 1e-3;
+    return fmax(fabs(rx * cos(m) + ry * sin(m)), 1e-6);
+}
+
 
 int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     const mf_bending_options *o, double p, unsigned active,
@@ -457,12 +470,15 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
      *   step of the shape turns by Δθ = W·arm·ds/EI_na about its midpoint
      *   c, the tip by Σ Δθ·perp(tip − c) (the finger's whole compliance,
      *   hinges and the stretches between them).
-     * arm: the horizontal distance to the tip from a hinge's centre
+     * arm: the horizontal distance to the tip (load_arm: the tip load
+     * hangs vertically, the base axis mount_deg below the horizontal) from
+     * a hinge's centre
      * (rotation, strength), from a segment's base end (silicone: the
      * largest moment along it), from a step's midpoint (drop); silicone,
      * bond and drop on every segment.  A segment's points in the shape are
      * SHAPE_PTS·i (its base) to SHAPE_PTS·(i + 1), its centre between. */
     double tol = a->lock_tolerance_deg * M_PI / 180;
+    double cm = cos(a->mount_deg * M_PI / 180), sm = sin(a->mount_deg * M_PI / 180);
     double eps_b = mf_silicone_break_strain(m, NULL);
     for (int st = 0; st < 2; st++) {
         const mf_bending_row *sh = st == 0 ? &locked : &row;
@@ -481,7 +497,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             double L = s[i].len * 1e-3;
             size_t i0 = (size_t)(SHAPE_PTS * i);
             assert(i0 + SHAPE_PTS < sh->nshape);
-            double arm0 = fmax(fabs(sh->tip_x_mm - sh->shape_x[i0]) * 1e-3, 1e-6);
+            double arm0 = load_arm(a, sh, i0);
             /* the curvature the section carries from flat: locked, the
              * locked shape's; active, the bent one's */
             double ka = s[i].hinge ? row.joint_deg[h] * M_PI / 180 / L : 0;
@@ -508,7 +524,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                 double cx = 0.5 * (sh->shape_x[k] + sh->shape_x[k + 1]),
                        cy = 0.5 * (sh->shape_y[k] + sh->shape_y[k + 1]);
                 double rx = (sh->tip_x_mm - cx) * 1e-3, ry = (sh->tip_y_mm - cy) * 1e-3;
-                double dth = fabs(rx) * (L / SHAPE_PTS) / sec.EI_na;
+                double dth = fabs(rx * cm + ry * sm) * (L / SHAPE_PTS) / sec.EI_na;
                 dx += -dth * ry;
                 dy += dth * rx;
             }
@@ -521,8 +537,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                 }
             }
             if (s[i].hinge) {
-                double arm =
-                    fmax(fabs(sh->tip_x_mm - sh->shape_x[i0 + SHAPE_PTS / 2]) * 1e-3, 1e-6);
+                double arm = load_arm(a, sh, i0 + SHAPE_PTS / 2);
                 double W = tol * sec.EI_na / (arm * L);
                 if (W < r->rotation_g[st]) {
                     r->rotation_g[st] = W;

@@ -44,6 +44,7 @@ void mf_actuator_default(mf_actuator *a)
     a->ambient_C = 22;
     a->lock_tolerance_deg = 1.0;
     a->object_mm = 0;            /* no object stated */
+    a->mount_deg = 0;            /* assumption: base horizontal (the worst case) */
     snprintf(a->source, sizeof a->source, "the paper's actuator (defaults)");
 }
 
@@ -109,6 +110,7 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
         K(encap_below_mm), K(encap_above_mm), K(body_continuity),
         K(encap_top_exposed), K(silicone_density), K(silicone_cp), K(silicone_k),
         K(cpla_k), K(ambient_C), K(lock_tolerance_deg), K(object_mm),
+        K(mount_deg),
 #undef K
     };
     const char *key;
@@ -154,7 +156,8 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
                 break;
             }
         } else if (!json_is_number(v) || !(json_number_value(v) > 0 ||
-                                           strcmp(key, "ambient_C") == 0)) {
+                                           strcmp(key, "ambient_C") == 0 ||
+                                           strcmp(key, "mount_deg") == 0)) {
             rc = mf_fail(err, MF_EINPUT, "%s: '%s' must be a positive number",
                          path, key);
             break;
@@ -182,6 +185,10 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
     if (rc == MF_OK && a->body_continuity > 1)
         rc = mf_fail(err, MF_EINPUT, "%s: body_continuity is a share, at most 1",
                      path);
+    if (rc == MF_OK && !(a->mount_deg >= 0 && a->mount_deg <= 90))
+        rc = mf_fail(err, MF_EINPUT, "%s: mount_deg = %g: expected the finger's base axis "
+                     "below the horizontal, 0 (across the load) to 90 (pointing down)", path,
+                     a->mount_deg);
     if (rc == MF_OK && a->chamber_fraction > 1)
         rc = mf_fail(err, MF_EINPUT, "%s: chamber_fraction is a share of the length, at most 1",
                      path);

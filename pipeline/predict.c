@@ -27,6 +27,7 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
     o->unit_Pa = MF_PA_PER_PSI;
     o->tolerance_deg = NAN;
     o->object_mm = NAN;
+    o->mount_deg = NAN;
     o->uncertainty = MF_UNC_LINEAR;
     o->draws = 1000;
     o->seed = 1;
@@ -140,7 +141,7 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
                                     "stop-at-tg", "sample", "sweep", "pressure", "unit",
                                     "active", "nonlinear", "hinge-temperature", "tolerance",
                                     "compare", "uncertainty", "draws", "seed", "release",
-                                    "state", "object", "strict"};
+                                    "state", "object", "strict", "mount"};
 #define BIT(k) (1u << (k))
 #define OPT_DRIVE (BIT(0) | BIT(1))
 #define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
@@ -149,7 +150,7 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
 static const unsigned uses[4] = {
     OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC | BIT(21),  /* heating */
     OPT_DRIVE | OPT_BEND | BIT(14) | OPT_UNC | BIT(21),          /* bending */
-    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19) | BIT(20) | BIT(21), /* lock */
+    OPT_DRIVE | OPT_BEND | BIT(13) | OPT_UNC | BIT(19) | BIT(20) | BIT(21) | BIT(22), /* lock */
     OPT_DRIVE | BIT(2) | BIT(3) | BIT(4) | BIT(8) | BIT(9) | BIT(10) | BIT(11) |
         OPT_UNC | BIT(18) | BIT(21)};                  /* transient */
 static const char *const model_name[4] = {"heating", "bending", "lock", "transient"};
@@ -277,6 +278,10 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
         o->tolerance_deg = x[0];
     } else if (strcmp(name, "object") == 0) {
         return positive(name, value, &o->object_mm, err);
+    } else if (strcmp(name, "mount") == 0) {
+        if (mf_opt_number(name, value, 0, 90, &o->mount_deg, err) != MF_OK)
+            return mf_fail(err, MF_EINVAL, "option 'mount' takes the base axis's angle below "
+                           "the horizontal, 0 to 90 deg, not '%s'", value ? value : "");
     } else if (strcmp(name, "uncertainty") == 0) {
         if (mf_opt_word(name, value, "none|linear|mc", &w, err) != MF_OK)
             return MF_EINVAL;
@@ -329,6 +334,8 @@ void mf_predict_lock_actuator(const mf_actuator *a0, const mf_predict_options *o
         a->lock_tolerance_deg = o->tolerance_deg;
     if (isfinite(o->object_mm))
         a->object_mm = o->object_mm;
+    if (isfinite(o->mount_deg))
+        a->mount_deg = o->mount_deg;
 }
 
 /* Cooling from Tg against the bare sample's thickness (the paper's
@@ -437,6 +444,62 @@ static json_t *located(const char *criterion, double load_g, int hinge, double a
                      isfinite(load_g) ? what : why_not);
 }
 
+/* The failures predicted below the load the paper's finger held without
+ * failure (MF_PAPER_PAYLOAD_G), each with the assumptions it rests on:
+ * the load's arm (the mount; the same failure with the finger pointing
+ * down, as a gripper holds a hanging load, computed), the hinge's section
+ * where the geometry file did not state it, and the strength behind the
+ * criterion.  {held_g, below: [{criterion, load_g, hinge, assumptions,
+ * load_g_pointing_down}]}: a new reference. */
+static json_t *paper_payload(const mf_materials *m, const mf_actuator *a,
+                             const mf_predict_options *o, const mf_lock_result *r, double p)
+{
+    int st = o->active_state;
+    const char *name[3] = {"hinge_strength", "silicone_body", "cpla_silicone_bond"};
+    const double load[3] = {r->strength_g[st], r->silicone_g[st], r->bond_g[st]};
+    const int hinge[3] = {r->strength_hinge[st], r->silicone_hinge[st], r->bond_hinge[st]};
+    json_t *below = json_array();
+    mf_lock_result down;
+    int have_down = -1; /* not computed yet */
+    for (int c = 0; c < 3; c++) {
+        if (!(isfinite(load[c]) && load[c] < MF_PAPER_PAYLOAD_G))
+            continue;
+        if (have_down < 0) {
+            mf_actuator ad = *a;
+            ad.mount_deg = 90;
+            have_down = a->mount_deg != 90 &&
+                        mf_lock_predict(m, &ad, &o->bo, p, o->active[0], &down, NULL) == MF_OK;
+        }
+        double ld = !have_down ? NAN
+                    : c == 0   ? down.strength_g[st]
+                    : c == 1   ? down.silicone_g[st]
+                               : down.bond_g[st];
+        char why[900];
+        int n = snprintf(why, sizeof why, "the load's arm: the finger's base %g deg below the "
+                         "horizontal (mount_deg; 0, the default, puts the load across the "
+                         "finger, the longest arms)", a->mount_deg);
+        if (c == 0 && !strstr(a->stated, " hinge_width_mm ") &&
+            !strstr(a->stated, " hinge_thickness_mm "))
+            n += snprintf(why + n, sizeof why - (size_t)n, "; the hinge's neck, %g x %g mm, "
+                          "an assumption (the paper gives no neck dimensions)",
+                          a->hinge_width_mm, a->hinge_thickness_mm);
+        if (c == 0 && n < (int)sizeof why)
+            n += snprintf(why + n, sizeof why - (size_t)n, "; the CPLA's strength at %g degC "
+                          "from the tensile fits' maximum stress", a->ambient_C);
+        if (c == 1 && n < (int)sizeof why)
+            n += snprintf(why + n, sizeof why - (size_t)n, "; the silicone's strain at break "
+                          "from the parameter file's silicone (the paper's body is Dragon "
+                          "Skin 30)");
+        if (c == 2 && n < (int)sizeof why)
+            snprintf(why + n, sizeof why - (size_t)n, "; bond_strength as given");
+        json_array_append_new(below, json_pack("{s:s, s:o, s:i, s:s, s:o}", "criterion",
+                                               name[c], "load_g", mf_json_num(load[c]),
+                                               "hinge", hinge[c], "assumptions", why,
+                                               "load_g_pointing_down", mf_json_num(ld)));
+    }
+    return json_pack("{s:o, s:o}", "held_g", mf_json_num(MF_PAPER_PAYLOAD_G), "below", below);
+}
+
 /* Inputs:  m, a0 the materials and the actuator; o the options
  * Returns: the lock document (a new reference), or NULL with err set. */
 static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
@@ -501,6 +564,7 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
         json_object_set_new(doc, "payload_governing", json_string(gc));
         json_object_set_new(doc, "max_payload_g", mf_json_num(gw));
         json_object_set_new(doc, "limiting_hinge", json_integer(gh));
+        json_object_set_new(doc, "paper_payload", paper_payload(m, &a, o, &r, p));
     } else
         json_decref(lim);
     /* the time to lock: the heated hinges' cooling from the drive's
@@ -711,6 +775,24 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
         json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
                                            how == MF_BREAK_STRETCH ? "silicone_break_stretch"
                                                                    : "silicone_strength",
+                                           "message", msg));
+    }
+    size_t k;
+    json_t *b;
+    json_array_foreach(json_object_get(json_object_get(doc, "paper_payload"), "below"), k, b)
+    {
+        char msg[1400];
+        double down = json_number_value(json_object_get(b, "load_g_pointing_down"));
+        int n = snprintf(msg, sizeof msg, "%s at %.0f g is below the %.0f g the paper's finger "
+                         "held without failure: it rests on %s",
+                         json_string_value(json_object_get(b, "criterion")),
+                         json_number_value(json_object_get(b, "load_g")), MF_PAPER_PAYLOAD_G,
+                         json_string_value(json_object_get(b, "assumptions")));
+        if (json_is_number(json_object_get(b, "load_g_pointing_down")) && n < (int)sizeof msg)
+            snprintf(msg + n, sizeof msg - (size_t)n, "; with the finger pointing down "
+                     "(--mount 90) it is %.0f g", down);
+        json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "note", "quantity",
+                                           json_string_value(json_object_get(b, "criterion")),
                                            "message", msg));
     }
     json_object_set_new(doc, "warnings", w);

@@ -284,6 +284,20 @@ static void lock_text(const json_t *d, FILE *fp)
                     json_string_value(json_object_get(h, "criterion")), "-",
                     json_string_value(json_object_get(h, "text")));
     }
+    /* a failure below the paper's demonstration, flagged where it is
+     * printed (the assumptions in full: the document's note) */
+    json_array_foreach(json_object_get(json_object_get(d, "paper_payload"), "below"), k, h)
+    {
+        json_t *dn = json_object_get(h, "load_g_pointing_down");
+        fprintf(fp, "        ! %s at %.0f g: below the %.0f g the paper's finger held without "
+                    "failure: it rests on assumptions (the note names them)\n",
+                json_string_value(json_object_get(h, "criterion")),
+                json_number_value(json_object_get(h, "load_g")),
+                json_number_value(json_object_get(json_object_get(d, "paper_payload"), "held_g")));
+        if (json_is_number(dn))
+            fprintf(fp, "          the same with the finger pointing down (--mount 90): %.0f g\n",
+                    json_number_value(dn));
+    }
     json_array_foreach(json_object_get(d, "hinges"), k, h)
         fprintf(fp, "    hinge %d: bent at %.1f degC, fixity %.3f: %.2f deg fixed, %.2f locked, "
                     "%.2f recovered\n",

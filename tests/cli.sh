@@ -1241,6 +1241,58 @@ has "$T/err" "MF_PREDICT_MAX_STEPS" "the history's limit named"
 expect 1 "predict lock with an object larger than the finger" "$M" predict lock --params "$P" --object 1e6
 has "$T/err" "larger than the finger" "the object's bound said"
 expect 2 "predict lock with a tolerance of 1000 deg" "$M" predict lock --params "$P" --tolerance 1000
+# the paper's payload (800 g held without failure): with the paper's own
+# silicone (Dragon Skin 30, pulled to break) a failure below it is named
+# with the assumptions it rests on; the finger pointing down as the
+# gripper holds a hanging load lifts it above; the mount moves the
+# payload only, never the joints
+if [ -d "$SHARED/external/dragonskin30" ]; then
+    cp "$P" "$T/pds.json"
+    expect 0 "ogden dragon skin into the batch's file" "$M" ogden --meta to_break=yes \
+        "$SHARED/external/dragonskin30/dragonskin30_uniaxial.csv" --write-params "$T/pds.json"
+    expect 0 "predict lock, the paper's silicone" "$M" predict lock --params "$T/pds.json"
+    has "$T/out" "! hinge_strength at [0-9]* g: below the 800 g the paper's finger held" \
+        "a failure below the paper's 800 g flagged in the text"
+    has "$T/err" "note: hinge_strength at [0-9]* g is below the 800 g.*mount_deg.*neck" \
+        "the assumptions the failure rests on named"
+    expect 0 "predict lock, horizontal, json" "$M" predict lock --json --params "$T/pds.json"
+    cp "$T/out" "$T/m0.json"
+    expect 0 "predict lock, pointing down, json" "$M" predict lock --json --params "$T/pds.json" --mount 90
+    cp "$T/out" "$T/m90.json"
+    expect 0 "predict lock active at 22 psi, the paper's silicone" "$M" predict lock --json \
+        --params "$T/pds.json" --state active --pressure 22
+    /usr/bin/python3 - "$T/m0.json" "$T/m90.json" "$T/out" <<'PY' && ok || bad "lock: the paper's payload and the mount"
+import json, sys
+h, d, act = (json.load(open(f)) for f in sys.argv[1:4])
+lim = lambda x: {l["criterion"]: l["load_g"] for l in x["payload_limits"]}
+below = h["paper_payload"]["below"]
+assert h["paper_payload"]["held_g"] == 800 and [b["criterion"] for b in below] == ["hinge_strength"]
+assert abs(below[0]["load_g"] - lim(h)["hinge_strength"]) < 1e-9 < lim(h)["hinge_strength"] < 800
+# pointing down: the same failure as the horizontal run computed it, above the paper's load
+assert abs(below[0]["load_g_pointing_down"] - lim(d)["hinge_strength"]) < 1e-6
+assert lim(d)["hinge_strength"] >= 800 and d["paper_payload"]["below"] == []
+assert lim(d)["hinge_rotation"] > lim(h)["hinge_rotation"]
+assert h["locked_joint_deg"] == d["locked_joint_deg"] and h["active_joint_deg"] == d["active_joint_deg"]
+# active, the paper's 22 psi: Dragon Skin 30 holds past 800 g (Ecoflex's
+# strength would not: the silicone's source is the assumption)
+assert lim(act)["silicone_body"] > 800 and act["paper_payload"]["below"] == [], act["paper_payload"]
+PY
+    expect 0 "predict lock, pointing down" "$M" predict lock --params "$T/pds.json" --mount 90
+    grep -q "^ *! " "$T/out" && bad "a payload above the paper's flagged" || ok
+fi
+expect 2 "predict lock --mount 120" "$M" predict lock --params "$P" --mount 120
+has "$T/err" "option 'mount' takes" "the mount's range said"
+expect 2 "predict bending --mount" "$M" predict bending --params "$P" --mount 90
+printf '{"mount_deg": 90}\n' > "$T/mount.json"
+expect 0 "predict lock, mount from the geometry" "$M" predict lock --json --params "$P" --geometry "$T/mount.json"
+cp "$T/out" "$T/mg.json"
+expect 0 "predict lock --mount 90" "$M" predict lock --json --params "$P" --mount 90
+cmp -s "$T/out" "$T/mg.json" && ok || bad "the geometry's mount_deg and --mount differ"
+printf '{"mount_deg": 0}\n' > "$T/mount.json"
+expect 0 "predict lock, mount 0 from the geometry" "$M" predict lock --params "$P" --geometry "$T/mount.json"
+printf '{"mount_deg": -10}\n' > "$T/mount.json"
+expect 1 "predict lock, a mount of -10 deg" "$M" predict lock --params "$P" --geometry "$T/mount.json"
+has "$T/err" "mount_deg = -10: expected" "the geometry's mount range said"
 expect 0 "predict transient at 9 V" "$M" predict transient --params "$P" --voltage 9
 has "$T/out" "not reached" "Tg not reached said"
 grep -q "reached at 0.0 s" "$T/out" && bad "a Tg never reached printed at 0.0 s" || ok

@@ -66,6 +66,11 @@ typedef struct mf_actuator {
      * object held at the tip (0: none stated), dropped when the tip moves
      * by its radius */
     double lock_tolerance_deg, object_mm;
+    /* payload: how the finger is mounted, the angle of its base axis below
+     * the horizontal (0: horizontal, the load across the finger and its
+     * arms the longest; 90: pointing down, as a gripper's finger holds a
+     * hanging load); the tip load acts vertically */
+    double mount_deg;
     /* the names of the fields that are assumptions, for the report */
     char source[256];
     /* the keys a geometry file stated, each between spaces (" ambient_C

@@ -31,6 +31,14 @@ extern "C" {
  * kinematics no longer hold, so a larger angle is no prediction. */
 #define MF_JOINT_MAX_DEG 90.0
 
+/* The tip load the paper's finger held, active (22 psi, hinges at 12 V)
+ * and passive (locked after 24 psi, pressure off), "without causing any
+ * device failure or dropping the weights", g: a failure the lock model
+ * predicts below it contradicts that demonstration, and the prediction
+ * names the assumption it rests on (docs/ACTUATOR.md, "The paper's
+ * payload"). */
+#define MF_PAPER_PAYLOAD_G 800.0
+
 /* The most steps a predicted history may take (--duration / --dt): its
  * document holds every step of each series (about 25 MB at this bound). */
 #define MF_PREDICT_MAX_STEPS 100000

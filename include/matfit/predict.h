@@ -39,6 +39,8 @@ typedef struct mf_predict_options {
     mf_bending_options bo;
     double tolerance_deg;      /* lock: NAN: the geometry's */
     double object_mm;          /* lock: the held object's diameter; NAN: the geometry's */
+    double mount_deg;          /* lock: the base axis below the horizontal; NAN: the
+                                * geometry's (mf_actuator.mount_deg) */
     char *compare;             /* bending: a recording to compare with (owned) */
     int uncertainty;           /* MF_UNC_*: linearisation by default */
     size_t draws;              /* Monte Carlo draws (default 1000) */
@@ -58,7 +60,7 @@ typedef struct mf_predict_options {
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
     "nonlinear hinge-temperature tolerance compare uncertainty draws seed release state "      \
-    "object strict"
+    "object strict mount"
 
 /* The defaults of `matfit predict what` ("heating", "bending", "lock" or
  * "transient": the activation and locking protocol in time, 24 psi held

@@ -153,7 +153,8 @@ def bending(params, geometry=None, **options):
 
 def lock(params, geometry=None, **options):
     """Locked angles after pressure off and the tip payload: pressure=,
-    active=, tolerance=."""
+    active=, tolerance=, object= (mm), state= ("passive" or "active"),
+    mount= (the base axis below the horizontal, deg: 90 pointing down)."""
     return _run("lock", params, geometry, **options)
 
 

@@ -425,6 +425,7 @@ def test_params_eval(batch_params):
     ("bending", ["--pressure", "12,24", "--active", "none,13", "--nonlinear"],
      {"pressure": [12, 24], "active": ["none", 13], "nonlinear": True}),
     ("lock", ["--tolerance", "2"], {"tolerance": 2}),
+    ("lock", ["--mount", "90"], {"mount": 90}),
     ("lock", ["--object", "40", "--state", "active"], {"object": 40, "state": "active"}),
     ("lock", ["--uncertainty", "mc", "--draws", "300", "--seed", "7"],
      {"uncertainty": "mc", "draws": 300, "seed": 7}),
