@@ -55,6 +55,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
     r->time_to_tg_s = h->time_to_tg_s;
     r->max_T = -HUGE_VAL;
     double held[MF_HINGES] = {0};
+    int released = 0; /* a step after the release has been computed */
     for (size_t k = 0; k < n && rc == MF_OK; k++) {
         double T = h->T[k];
         int on = h->t[k] < to->release_s;
@@ -80,8 +81,14 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
             for (int j = 0; j < MF_HINGES; j++)
                 r->joint[j][k] = held[j];
         } else {
-            /* released: bent at its highest temperature, cooled to this one
-             * (the lock model with the present temperature as its cold one) */
+            /* released: the lock model for a hinge bent at its highest
+             * temperature and cooled under the pressure to this one (its
+             * cold one).  Only the glass formed under the pressure holds
+             * the bend: released hot, before any formed, the hinge springs
+             * back.  Cooling further unloaded, the new glass forms
+             * stress-free in the released shape and holds it (the joint
+             * never regrows); reheated, the glass that held it softens
+             * and the joint relaxes: the least value so far stands. */
             mf_actuator ak = *a;
             ak.ambient_C = T;
             bo.hinge_T_C = r->max_T > -HUGE_VAL ? r->max_T : T;
@@ -90,8 +97,13 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
             if ((rc = mf_lock_predict(m, &ak, &bo, to->pressure_Pa, to->active, &lr, err)) !=
                 MF_OK)
                 break;
-            for (int j = 0; j < MF_HINGES; j++)
-                r->joint[j][k] = (to->active & (1u << j)) ? lr.locked_deg[j] : 0;
+            for (int j = 0; j < MF_HINGES; j++) {
+                double v = (to->active & (1u << j)) ? fmax(0, lr.locked_deg[j]) : 0;
+                if (released)
+                    v = fmin(v, r->joint[j][k - 1]);
+                r->joint[j][k] = v;
+            }
+            released = 1;
         }
     }
     mf_heating_result_free(h);

@@ -1293,6 +1293,27 @@ expect 0 "predict lock, mount 0 from the geometry" "$M" predict lock --params "$
 printf '{"mount_deg": -10}\n' > "$T/mount.json"
 expect 1 "predict lock, a mount of -10 deg" "$M" predict lock --params "$P" --geometry "$T/mount.json"
 has "$T/err" "mount_deg = -10: expected" "the geometry's mount range said"
+# a release while the hinges are hot: no glass formed under the pressure,
+# the joints spring back and stay back as the unloaded hinges cool (they
+# never regrow); released while cooling, the share formed so far holds,
+# constant afterwards
+for rel in 150 220 600; do
+    expect 0 "predict transient released at $rel s" "$M" predict transient --csv --params "$P" --dt 10 --release $rel
+    cp "$T/out" "$T/rel$rel.csv"
+done
+/usr/bin/python3 - "$T/rel150.csv" "$T/rel220.csv" "$T/rel600.csv" <<'PY' && ok || bad "transient: the joints after a release"
+import csv, sys
+runs = [list(csv.DictReader(open(f))) for f in sys.argv[1:4]]
+after = []
+for rows, rel in zip(runs, (150, 220, 600)):
+    j = [float(r["joint1_deg"]) for r in rows if float(r["time_s"]) >= rel]
+    assert all(b <= a + 1e-12 for a, b in zip(j, j[1:])), (rel, j[:8])  # never regrows
+    before = max(float(r["joint1_deg"]) for r in rows if float(r["time_s"]) < rel)
+    after.append((j[0], before))
+# released hot (the drive still on): nothing held; later, more of the bend
+assert after[0][0] < 0.01 * after[0][1], after
+assert after[0][0] < after[1][0] <= after[2][0] < after[2][1], after
+PY
 expect 0 "predict transient at 9 V" "$M" predict transient --params "$P" --voltage 9
 has "$T/out" "not reached" "Tg not reached said"
 grep -q "reached at 0.0 s" "$T/out" && bad "a Tg never reached printed at 0.0 s" || ok
