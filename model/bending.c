@@ -128,6 +128,15 @@ static void pressure_load(const mf_actuator *a, double t_mm, double p,
     *F = p * A * a->chamber_fraction;
 }
 
+/* The axial strain the pressure's resultant gives the section, ε₀ = F/EA
+ * (the silicone's farthest fibre carries it beside its bending strain). */
+static double pressure_strain(const mf_actuator *a, double t_mm, double p, const mf_section *sec)
+{
+    double F, yF;
+    pressure_load(a, t_mm, p, &F, &yF);
+    return F / sec->EA;
+}
+
 /* Widths of CPLA and of (effective) silicone at height y, for the strip
  * integration of the nonlinear balance: the ribbed body counts with its
  * continuous share. */
@@ -356,11 +365,25 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
                            s[i].hinge ? "hinge" : "segment", s[i].hinge ? s[i].hinge : i + 1);
         if (s[i].hinge)
             row->joint_deg[s[i].hinge - 1] = kappa[i] * s[i].len * 1e-3 * 180 / M_PI;
+        /* the silicone's farthest fibre: |ε₀| + c_s·|κ| (linear section),
+         * its largest stretch over the finger (the Drucker and burst
+         * checks of the prediction) */
+        double Ec;
+        mf_section sec;
+        if (mf_quantity_eval(&m->E, Ti, &Ec, NULL) == MF_OK) {
+            mf_section_props(a, s[i].w_mm, s[i].t_mm, Ec, 3 * m->mu0, &sec);
+            double l = 1 + fabs(pressure_strain(a, s[i].t_mm, p, &sec)) + sec.c_sil * fabs(kappa[i]);
+            if (l > row->silicone_stretch) {
+                row->silicone_stretch = l;
+                row->silicone_hinge = s[i].hinge;
+            }
+        }
     }
     if (!o || !o->joints_only)
         shape(s, ns, kappa, row);
     return MF_OK;
 }
+
 /* The arm about shape point k of a vertical load at the tip (m), the
  * finger's base axis mount_deg below the horizontal: the tip's offset
  * across gravity, |rx·cos m + ry·sin m| in the finger's frame (x along
@@ -391,6 +414,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     int rc = mf_bending_predict(m, a, o ? &oh : NULL, p, active, &row, err);
     if (rc)
         return rc;
+    r->silicone_stretch = row.silicone_stretch;
     double Eg;
     if (mf_quantity_eval(&m->E, a->ambient_C, &Eg, err) != MF_OK)
         return MF_EDOMAIN;
@@ -504,11 +528,8 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
             double kflat = st == 0 ? kappa_l[i] : ka;
             if (isfinite(eps_b)) {
                 double e0 = 0;
-                if (st == 1) {
-                    double F, yF;
-                    pressure_load(a, s[i].t_mm, p, &F, &yF);
-                    e0 = F / sec.EA;
-                }
+                if (st == 1)
+                    e0 = pressure_strain(a, s[i].t_mm, p, &sec);
                 double Wsil =
                     fmax(0, ((eps_b - fabs(e0)) / sec.c_sil - fabs(kflat)) * sec.EI_na / arm0);
                 if (Wsil < r->silicone_g[st]) {

@@ -54,6 +54,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
     }
     r->time_to_tg_s = h->time_to_tg_s;
     r->max_T = -HUGE_VAL;
+    r->silicone_stretch = 1;
     double held[MF_HINGES] = {0};
     int released = 0; /* a step after the release has been computed */
     for (size_t k = 0; k < n && rc == MF_OK; k++) {
@@ -76,6 +77,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
                                              err)) != MF_OK)
                     break;
                 memcpy(held, row.joint_deg, sizeof held);
+                r->silicone_stretch = fmax(r->silicone_stretch, row.silicone_stretch);
             }
             /* cooling under it: the shape is held by the glass that forms */
             for (int j = 0; j < MF_HINGES; j++)

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "matfit/constants.h"
+#include "matfit/ogden.h"
 #include "matfit/guard.h"
 #include "matfit/plausible.h"
 #include "matfit/warning.h"
@@ -624,6 +625,8 @@ static json_t *transient_json(const mf_materials *m, const mf_actuator *a,
         "joint3_deg", cols[7], "max_hinge_C", mf_json_num(r->max_T), "time_to_tg_s",
         mf_json_num(r->time_to_tg_s), "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
         r->locked_deg[2]);
+    if (doc)
+        json_object_set_new(doc, "silicone_stretch", json_real(r->silicone_stretch));
     mf_transient_result_free(r);
     return doc;
 }
@@ -704,6 +707,54 @@ static void joints_valid(json_t *w, const json_t *doc, const mf_predict_options 
                                        "joint_deg", "message", msg));
 }
 
+/* The silicone's largest stretch (the bent state's farthest fibre, every
+ * row) against the silicone's own limits: past its stretch at break the
+ * body bursts; past the Drucker-stable range of its Ogden terms the
+ * fitted model has no physical stress there (docs/ACTUATOR.md, "Validity").
+ * Either is a failure of the prediction, said with the stretch, the limit
+ * and where. */
+static void silicone_valid(json_t *w, const json_t *doc, const mf_materials *m,
+                           const mf_predict_options *o)
+{
+    if (o->what == MF_PREDICT_HEATING)
+        return;
+    double big = json_number_value(json_object_get(doc, "silicone_stretch"));
+    int where = -1;
+    size_t i;
+    json_t *row;
+    json_array_foreach(json_object_get(doc, "rows"), i, row)
+    {
+        double l = json_number_value(json_object_get(row, "silicone_stretch"));
+        if (l > big) {
+            big = l;
+            where = (int)json_integer_value(json_object_get(row, "silicone_hinge"));
+        }
+    }
+    if (!(big > 1))
+        return;
+    char at[64] = "";
+    if (where > 0)
+        snprintf(at, sizeof at, " at hinge %d", where);
+    else if (where == 0)
+        snprintf(at, sizeof at, " between hinges");
+    double eb = mf_silicone_break_strain(m, NULL);
+    double lo = NAN, hi = NAN;
+    if (m->ogden_N > 0)
+        mf_ogden_stable_range(m->ogden_N, m->ogden_mu, m->ogden_alpha, &lo, &hi);
+    char msg[400];
+    if (isfinite(eb) && big >= 1 + eb)
+        snprintf(msg, sizeof msg, "the silicone stretches to %.3g%s, past its stretch at break "
+                 "(%.3g): the body bursts at this pressure; no prediction", big, at, 1 + eb);
+    else if (isfinite(hi) && big > hi)
+        snprintf(msg, sizeof msg, "the silicone stretches to %.3g%s, past the Drucker-stable "
+                 "range of its Ogden terms (up to %.3g): the fitted model has no physical "
+                 "stress there; no prediction", big, at, hi);
+    else
+        return;
+    json_array_append_new(w, json_pack("{s:s, s:s, s:s}", "severity", "failure", "quantity",
+                                       "silicone", "message", msg));
+}
+
 /* The temperatures the model evaluated E and the resistivity at (the
  * hinge's range over the history; the heated and the cold hinges), each
  * against its fitted range, and the choice between two inputs.
@@ -742,6 +793,9 @@ static void warnings(json_t *doc, const mf_materials *m, const mf_actuator *a,
         beyond(w, &m->E, a->ambient_C);
         limits(w, m, Th);
     }
+    /* the silicone's limits first: a burst body is the cause of the
+     * runaway joints, and --strict says the first failure */
+    silicone_valid(w, doc, m, o);
     joints_valid(w, doc, o);
     const char *dn = json_string_value(json_object_get(json_object_get(doc, "comparison"),
                                                        "drive_note"));

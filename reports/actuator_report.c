@@ -50,11 +50,13 @@ json_t *mf_report_bending_row_json(const mf_bending_row *row, unsigned active)
         json_array_append_new(sx, json_real(row->shape_x[k]));
         json_array_append_new(sy, json_real(row->shape_y[k]));
     }
-    return json_pack("{s:f, s:s, s:[f,f,f], s:f, s:f, s:f, s:o, s:o}", "pressure_psi",
-                     row->pressure_Pa / MF_PA_PER_PSI, "active", an, "joint_deg",
-                     row->joint_deg[0], row->joint_deg[1], row->joint_deg[2], "tip_x_mm",
-                     row->tip_x_mm, "tip_y_mm", row->tip_y_mm, "tip_angle_deg",
-                     row->tip_angle_deg, "shape_x_mm", sx, "shape_y_mm", sy);
+    return json_pack("{s:f, s:s, s:[f,f,f], s:f, s:f, s:f, s:o, s:o, s:f, s:i}",
+                     "pressure_psi", row->pressure_Pa / MF_PA_PER_PSI, "active", an,
+                     "joint_deg", row->joint_deg[0], row->joint_deg[1], row->joint_deg[2],
+                     "tip_x_mm", row->tip_x_mm, "tip_y_mm", row->tip_y_mm, "tip_angle_deg",
+                     row->tip_angle_deg, "shape_x_mm", sx, "shape_y_mm", sy,
+                     "silicone_stretch", row->silicone_stretch, "silicone_hinge",
+                     row->silicone_hinge);
 }
 
 json_t *mf_report_bending_json(double hinge_T_C, int nonlinear, json_t *rows)
@@ -73,7 +75,9 @@ json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigne
                             r->active_deg[0], r->active_deg[1], r->active_deg[2],
                             "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
                             r->locked_deg[2], "tolerance_deg", tolerance_deg,
-                            "paper_payload_g", 800);
+                            "paper_payload_g", (int)MF_PAPER_PAYLOAD_G);
+    if (doc)
+        json_object_set_new(doc, "silicone_stretch", json_real(r->silicone_stretch));
     /* each hinge: bent at what temperature, how much of it the glass held */
     json_t *h = json_array();
     for (int k = 0; h && k < MF_HINGES; k++)

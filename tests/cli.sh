@@ -1279,7 +1279,31 @@ assert lim(act)["silicone_body"] > 800 and act["paper_payload"]["below"] == [], 
 PY
     expect 0 "predict lock, pointing down" "$M" predict lock --params "$T/pds.json" --mount 90
     grep -q "^ *! " "$T/out" && bad "a payload above the paper's flagged" || ok
+    # the silicone's own limits: at the paper's 24 psi within them; at
+    # 1000 psi past Dragon Skin 30's stretch at break (8.07): the body
+    # bursts, a failure (exit 1 under --strict), never angles as if whole
+    expect 0 "predict bending at 24 psi, the paper's silicone" "$M" predict bending --params "$T/pds.json" --pressure 24 --strict
+    grep -q "stretches to" "$T/err" && bad "the paper's pressure flagged past the silicone's limits" || ok
+    expect 1 "predict bending at 1000 psi --strict" "$M" predict bending --params "$T/pds.json" --pressure 1000 --strict
+    has "$T/err" "the silicone stretches to [0-9.]* at hinge [123], past its stretch at break (8.07): the body bursts" \
+        "the burst named with the stretch and the limit"
+    expect 1 "predict transient at 1000 psi --strict" "$M" predict transient --params "$T/pds.json" --pressure 1000 --dt 20 --strict
+    has "$T/err" "past its stretch at break" "the transient's burst named"
 fi
+# an Ogden pair whose Drucker range ends at a stretch of 1.40 (mu 0.5 and
+# -0.05 MPa, alpha 2 and 6): within it at 4 psi, past it at 60 psi
+/usr/bin/python3 - "$P" "$T/unstable.json" <<'PY' && ok || bad "the unstable silicone's file"
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["quantities"]["silicone"]["function"] = {"form": "ogden2", "variable": "stretch", "equation": "", "range": [1, 7],
+    "parameters": {"mu1": {"value": 0.5e6, "unit": "Pa", "stderr": None}, "alpha1": {"value": 2.0, "unit": "1", "stderr": None},
+                   "mu2": {"value": -0.05e6, "unit": "Pa", "stderr": None}, "alpha2": {"value": 6.0, "unit": "1", "stderr": None}}}
+d["quantities"]["silicone"].pop("details", None)
+json.dump(d, open(sys.argv[2], "w"))
+PY
+expect 0 "predict bending at 4 psi, an unstable silicone" "$M" predict bending --params "$T/unstable.json" --pressure 4 --strict
+expect 1 "predict bending at 60 psi, an unstable silicone" "$M" predict bending --params "$T/unstable.json" --pressure 60 --strict
+has "$T/err" "past the Drucker-stable range of its Ogden terms (up to 1.4)" "the Drucker range named"
 expect 2 "predict lock --mount 120" "$M" predict lock --params "$P" --mount 120
 has "$T/err" "option 'mount' takes" "the mount's range said"
 expect 2 "predict bending --mount" "$M" predict bending --params "$P" --mount 90

@@ -210,6 +210,11 @@ typedef struct mf_bending_row {
     double tip_x_mm, tip_y_mm, tip_angle_deg;
     double shape_x[64], shape_y[64];
     size_t nshape;
+    /* the silicone's largest stretch, its farthest fibre 1 + |ε₀| + c_s·|κ|
+     * (the linear section's kinematic strain), and the hinge of the
+     * segment where it is (0: a stretch between hinges) */
+    double silicone_stretch;
+    int silicone_hinge;
 } mf_bending_row;
 
 /* The bent shape at pressure_Pa with the hinges of active heated, into
@@ -245,6 +250,7 @@ typedef struct mf_lock_result {
     /* the object of the actuator's object_mm dropped: the tip moved by its
      * radius (NAN where none is stated) */
     double drop_g[2];
+    double silicone_stretch;  /* the active (bent) state's, as mf_bending_row's */
 } mf_lock_result;
 
 /* Locking at pressure_Pa with the hinges of active heated, into the
@@ -312,14 +318,17 @@ typedef struct mf_transient_result {
     double *joint[MF_HINGES];  /* deg */
     double max_T, time_to_tg_s;
     double locked_deg[MF_HINGES]; /* at the end */
+    double silicone_stretch;   /* the silicone's largest stretch under the
+                                * pressure (mf_bending_row's), 1 without */
 } mf_transient_result;
 
 /* Runs the protocol: the heating model's history of the hinge; under the
  * pressure, while a hinge warms it bends elastically at its temperature,
  * while it cools its shape is held (the glass that forms is stress-free
- * in it); after the release each joint is the lock model's (mf_lock_predict)
- * for a hinge bent at its highest temperature and cooled to the present
- * one.  *out is the caller's (mf_transient_result_free), NULL on error. */
+ * in it); at the release each joint is the lock model's (mf_lock_predict)
+ * for a hinge bent at its highest temperature and cooled under the
+ * pressure to the release's, and after it never grows (the glass formed
+ * unloaded holds the released shape; a reheated hinge relaxes).  *out is the caller's (mf_transient_result_free), NULL on error. */
 int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,
                      const mf_transient_options *to, mf_transient_result **out,
                      mf_error *err);
