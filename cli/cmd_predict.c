@@ -57,6 +57,10 @@ const char cmd_predict_usage[] =
     "  after the value; docs/ACTUATOR.md):\n"
     "  --uncertainty linear|mc|none  linearisation (default), Monte Carlo, none\n"
     "  --draws N --seed S            Monte Carlo draws (1000) and seed (1)\n"
+    "  --sensitivity                 each uncertain input's share of each\n"
+    "                                output's variance (linearised), ranked;\n"
+    "                                with --figure, the headline output's\n"
+    "                                tornado (lock: the payload)\n"
     "Common: --params FILE (required), --geometry FILE, --csv, --json,\n"
     "--figure FILE.svg (heating, transient: the history; bending: joint 1\n"
     "against the pressure per hinge set with its 95 % band; written\n"
@@ -105,7 +109,9 @@ static const char *const what[] = {"heating", "bending", "lock", "transient"};
 /* --figure FILE: the prediction's figure as SVG, atomically. */
 static int write_figure(const json_t *doc, const struct predict_cli *pc)
 {
-    json_t *f = pc->o.sweep ? NULL : mf_predict_figure(doc, what[pc->o.what]);
+    json_t *f = pc->o.sensitivity ? mf_predict_figure(doc, "sensitivity")
+                : pc->o.sweep     ? NULL
+                                  : mf_predict_figure(doc, what[pc->o.what]);
     if (!f)
         return cli_usage("predict", "--figure: %s has no figure (heating, bending and "
                          "transient have)", pc->o.sweep ? "a sweep" : what[pc->o.what]);
@@ -151,6 +157,7 @@ int cmd_predict(int argc, char **argv)
         {"tolerance", required_argument, NULL, 'L'},
         {"object", required_argument, NULL, 'O'},
         {"mount", required_argument, NULL, 'm'},
+        {"sensitivity", no_argument, NULL, 'y'},
         {"uncertainty", required_argument, NULL, 'U'},
         {"draws", required_argument, NULL, 'D'},
         {"seed", required_argument, NULL, 'e'},

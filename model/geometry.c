@@ -12,6 +12,41 @@
 #include <stdio.h>
 #include <string.h>
 
+/* The made dimensions with a standard error: the printed CPLA sheet's
+ * (its neck, its length and thickness, the sheet's), then the poured
+ * silicone's (the sheet below from stock, the margin above poured). */
+static const struct {
+    const char *key;
+    size_t off;
+    double se;
+} uncertain[MF_ACTUATOR_NSE] = {
+    {"hinge_width_mm", offsetof(mf_actuator, hinge_width_mm), MF_PRINT_SE_MM},
+    {"hinge_thickness_mm", offsetof(mf_actuator, hinge_thickness_mm), MF_PRINT_SE_MM},
+    {"hinge_length_mm", offsetof(mf_actuator, hinge_length_mm), MF_PRINT_SE_MM},
+    {"sheet_thickness_mm", offsetof(mf_actuator, sheet_thickness_mm), MF_PRINT_SE_MM},
+    {"sheet_width_mm", offsetof(mf_actuator, sheet_width_mm), MF_PRINT_SE_MM},
+    {"encap_below_mm", offsetof(mf_actuator, encap_below_mm), MF_PRINT_SE_MM},
+    {"encap_above_mm", offsetof(mf_actuator, encap_above_mm), MF_POUR_SE_MM},
+};
+
+int mf_actuator_uncertain(size_t k, const char **name, size_t *offset)
+{
+    if (k >= MF_ACTUATOR_NSE)
+        return MF_EINVAL;
+    *name = uncertain[k].key;
+    *offset = uncertain[k].off;
+    return MF_OK;
+}
+
+/* The index of key among the uncertain dimensions, or -1. */
+static int uncertain_index(const char *key)
+{
+    for (int k = 0; k < MF_ACTUATOR_NSE; k++)
+        if (strcmp(uncertain[k].key, key) == 0)
+            return k;
+    return -1;
+}
+
 void mf_actuator_default(mf_actuator *a)
 {
     memset(a, 0, sizeof *a);
@@ -45,6 +80,9 @@ void mf_actuator_default(mf_actuator *a)
     a->lock_tolerance_deg = 1.0;
     a->object_mm = 0;            /* no object stated */
     a->mount_deg = 0;            /* assumption: base horizontal (the worst case) */
+    for (int k = 0; k < MF_ACTUATOR_NSE; k++)
+        a->se[k] = uncertain[k].se;
+
     snprintf(a->source, sizeof a->source, "the paper's actuator (defaults)");
 }
 
@@ -148,6 +186,26 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
                          "%s: unknown geometry key '%s' (docs/ACTUATOR.md)",
                          path, key);
             break;
+        }
+        /* {"value": v, "se": s}: a made dimension with its own standard
+         * error (0: exact) */
+        if (json_is_object(v)) {
+            int u = uncertain_index(key);
+            json_t *val = json_object_get(v, "value"), *se = json_object_get(v, "se");
+            if (u < 0) {
+                rc = mf_fail(err, MF_EINPUT, "%s: '%s' takes a number (only a made dimension "
+                             "takes {\"value\", \"se\"}: %s, ...)", path, key, uncertain[0].key);
+                break;
+            }
+            if (!json_is_number(val) || !json_is_number(se) || json_object_size(v) != 2 ||
+                !(json_number_value(se) >= 0) || !isfinite(json_number_value(se)) ||
+                !(json_number_value(se) < 0.5 * json_number_value(val))) {
+                rc = mf_fail(err, MF_EINPUT, "%s: '%s' must be a number or {\"value\": V, "
+                             "\"se\": S} with 0 <= S < V/2 (a standard error in mm)", path, key);
+                break;
+            }
+            a->se[u] = json_number_value(se);
+            v = val;
         }
         if (strcmp(key, "encap_top_exposed") == 0) {
             if (!json_is_number(v) ||

@@ -5,7 +5,8 @@
  * parameters with their covariance (E(T), resistivity(T), the silicone's
  * Ogden terms), each scalar with its standard error (c, h, Tg, the shear
  * modulus, the conductivity where fitted); inputs without one (assumed,
- * or a density given as a constant) are held.  A block's covariance C is
+ * or a density given as a constant) are held; so are the made dimensions
+ * the geometry holds exact (se 0), the others are one block each.  A block's covariance C is
  * factored as C = L Lᵀ by its eigenvectors (L = V √Λ, negative eigenvalues
  * of a nearly singular covariance clipped to zero), so that correlated
  * parameters move together:
@@ -37,8 +38,9 @@
 #define MAXB MF_FORM_MAXP
 /* The most blocks: E, resistivity, c, h, Tg, the conductivity, the
  * silicone (or its shear modulus), its strength and stretch at break, the
- * bond's strength: 10; gather_inputs asserts it holds. */
-#define MAXBLOCKS 12
+ * bond's strength: 10; then the made dimensions with a standard error
+ * (mf_actuator_uncertain); gather_inputs asserts it holds. */
+#define MAXBLOCKS (12 + MF_ACTUATOR_NSE)
 
 struct block {
     const char *name;      /* the parameter file's quantity */
@@ -49,7 +51,8 @@ struct block {
 };
 
 struct inputs {
-    mf_materials m;        /* the working copy the blocks point into */
+    mf_materials m;        /* the working copies the blocks point into */
+    mf_actuator act;
     size_t nb;
     struct block b[MAXBLOCKS];
     int ogden;             /* mu0 follows the Ogden terms */
@@ -130,11 +133,12 @@ static void add_scalar(struct inputs *in, const mf_params *P, const char *name, 
  * the silicone as the model uses it: the Ogden terms for the nonlinear
  * section balance, the initial shear modulus (its own quantity and
  * standard error) for the linearised one. */
-static int gather_inputs(const mf_params *P, const mf_materials *m, int nonlinear,
-                         struct inputs *in)
+static int gather_inputs(const mf_params *P, const mf_materials *m, const mf_actuator *a,
+                         int nonlinear, struct inputs *in)
 {
     memset(in, 0, sizeof *in);
     in->m = *m;
+    in->act = *a;
     int rc;
     if ((rc = add_function(in, "E", &in->m.E.fn)) != MF_OK ||
         (rc = add_function(in, "resistivity", &in->m.rho.fn)) != MF_OK)
@@ -168,7 +172,20 @@ static int gather_inputs(const mf_params *P, const mf_materials *m, int nonlinea
     } else {
         add_scalar(in, P, "shear_modulus", &in->m.mu0);
     }
-    assert(in->nb < MAXBLOCKS); /* every input found room */
+    /* the made dimensions: printed, poured (docs/ACTUATOR.md, "Uncertainty") */
+    for (size_t k = 0; k < MF_ACTUATOR_NSE; k++) {
+        const char *name;
+        size_t off;
+        if (mf_actuator_uncertain(k, &name, &off) != MF_OK || !(a->se[k] > 0))
+            continue;
+        struct block *b = &in->b[in->nb++];
+        b->name = name;
+        b->n = 1;
+        b->x[0] = (double *)((char *)&in->act + off);
+        b->x0[0] = *b->x[0];
+        b->L[0] = a->se[k];
+    }
+    assert(in->nb <= MAXBLOCKS); /* every input found room */
     return MF_OK;
 }
 
@@ -250,10 +267,10 @@ static void histories(double *y, size_t nt, const double *const *src, size_t ns,
  * Inputs:  in the sampled inputs; a0 the actuator; Lo the outputs' layout
  * Outputs: y[ny]
  * Returns: nothing. */
-static void run_outputs(const struct inputs *in, const mf_actuator *a0,
-                        const mf_predict_options *o, double *y, size_t ny,
-                        const struct layout *Lo)
+static void run_outputs(const struct inputs *in, const mf_predict_options *o, double *y,
+                        size_t ny, const struct layout *Lo)
 {
+    const mf_actuator *a0 = &in->act; /* the sampled dimensions */
     size_t nt = Lo->nt;
     const mf_materials *m = &in->m;
     for (size_t i = 0; i < ny; i++)
@@ -421,9 +438,10 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
 
 /* Linearisation: var_i = Σ over every block column of the half
  * difference squared; lo/hi = y ± 1.96 σ (NAN where an output is
- * undefined at the estimate or at a step). */
-static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
-                  size_t ny, const struct layout *Lo, double *lo, double *hi)
+ * undefined at the estimate or at a step); contrib (NULL: not wanted,
+ * else [nb × ny], zeroed by the caller) each block's part of var_i. */
+static int linear(struct inputs *in, const mf_predict_options *o, size_t ny,
+                  const struct layout *Lo, double *lo, double *hi, double *contrib)
 {
     double *y0 = malloc(3 * ny * sizeof *y0), *yp = y0 + ny, *ym = y0 + 2 * ny;
     double *var = calloc(ny, sizeof *var);
@@ -433,19 +451,21 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
         return MF_ENOMEM;
     }
     set_inputs(in, NULL);
-    run_outputs(in, a, o, y0, ny, Lo);
+    run_outputs(in, o, y0, ny, Lo);
     for (size_t b = 0; b < in->nb; b++)
         for (size_t k = 0; k < in->b[b].n; k++) {
             double s[MAXBLOCKS][MAXB] = {{0}};
             s[b][k] = 1;
             set_inputs(in, s);
-            run_outputs(in, a, o, yp, ny, Lo);
+            run_outputs(in, o, yp, ny, Lo);
             s[b][k] = -1;
             set_inputs(in, s);
-            run_outputs(in, a, o, ym, ny, Lo);
+            run_outputs(in, o, ym, ny, Lo);
             for (size_t i = 0; i < ny; i++) {
                 double d = 0.5 * (yp[i] - ym[i]);
                 var[i] += d * d; /* NAN stays NAN */
+                if (contrib)
+                    contrib[b * ny + i] += d * d;
             }
         }
     for (size_t i = 0; i < ny; i++) {
@@ -466,7 +486,7 @@ static int linear(struct inputs *in, const mf_actuator *a, const mf_predict_opti
 
 /* Monte Carlo: the percentiles of each output over the draws where it is
  * defined; undefined (NAN) where fewer than 95 % of the draws define it. */
-static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict_options *o,
+static int monte_carlo(struct inputs *in, const mf_predict_options *o,
                        size_t ny, const struct layout *Lo, double *lo, double *hi,
                        size_t *failed)
 {
@@ -495,7 +515,7 @@ static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict
                 for (size_t k = 0; k < in->b[j].n; k++)
                     z[j][k] = gsl_ran_ugaussian(rng);
             set_inputs(in, z);
-            run_outputs(in, a, o, y, ny, Lo);
+            run_outputs(in, o, y, ny, Lo);
             int bad = 0;
             for (size_t i = 0; i < ny; i++)
                 bad |= !isfinite(y[i]);
@@ -523,10 +543,121 @@ static int monte_carlo(struct inputs *in, const mf_actuator *a, const mf_predict
     return MF_OK;
 }
 
+/* The scalar outputs' names (histories and shapes are not ranked):
+ * their indices into the outputs in idx[], their names in name[]; the
+ * count. */
+static size_t scalar_outputs(const mf_predict_options *o, const json_t *doc,
+                             const struct layout *L, size_t *idx, char (*name)[96],
+                             size_t max)
+{
+    size_t n = 0;
+#define ADD(i, ...)                                                                        \
+    do {                                                                                   \
+        if (n < max) {                                                                     \
+            idx[n] = (i);                                                                  \
+            snprintf(name[n++], sizeof name[0], __VA_ARGS__);                              \
+        }                                                                                  \
+    } while (0)
+    (void)L;
+    size_t i;
+    json_t *row;
+    if (o->what == MF_PREDICT_HEATING && o->sweep) {
+        json_array_foreach(json_object_get(doc, "rows"), i, row)
+            ADD(i, "cooling_time_s at %g mm",
+                json_number_value(json_object_get(row, "thickness_mm")));
+    } else if (o->what == MF_PREDICT_HEATING) {
+        static const char *const keys[6] = {"steady_C",       "surface_C",
+                                            "steady_current_A", "steady_power_W",
+                                            "time_to_tg_s",   "cooling_time_s"};
+        for (size_t k = 0; k < 6; k++)
+            ADD(k, "%s", keys[k]);
+    } else if (o->what == MF_PREDICT_TRANSIENT) {
+        ADD(0, "max_hinge_C");
+        ADD(1, "time_to_tg_s");
+        for (size_t j = 0; j < MF_HINGES; j++)
+            ADD(2 + j, "locked_joint%zu_deg", j + 1);
+    } else if (o->what == MF_PREDICT_BENDING) {
+        ADD(0, "hinge_temperature_C");
+        json_array_foreach(json_object_get(doc, "rows"), i, row)
+        {
+            const char *act = json_string_value(json_object_get(row, "active"));
+            double psi = json_number_value(json_object_get(row, "pressure_psi"));
+            for (size_t j = 0; j < MF_HINGES; j++)
+                ADD(1 + 6 * i + j, "joint%zu_deg at %g psi, hinges %s", j + 1, psi,
+                    act ? act : "?");
+            ADD(1 + 6 * i + 5, "tip_angle_deg at %g psi, hinges %s", psi, act ? act : "?");
+        }
+    } else {
+        for (size_t j = 0; j < MF_HINGES; j++)
+            ADD(j, "active_joint%zu_deg", j + 1);
+        for (size_t j = 0; j < MF_HINGES; j++)
+            ADD(MF_HINGES + j, "locked_joint%zu_deg", j + 1);
+        ADD(2 * MF_HINGES, "max_payload_g");
+    }
+#undef ADD
+    return n;
+}
+
+/* The sensitivity document: per scalar output its value's standard
+ * deviation and each input's share of its variance, largest first
+ * (inputs with none left out): [{output, sd, inputs: [{input, share,
+ * sd}]}]; an output undefined at the estimate, or with no variance, has
+ * sd null and no inputs.  A new reference, NULL when out of memory. */
+static json_t *sensitivity_json(const struct inputs *in, const mf_predict_options *o,
+                                const json_t *doc, const struct layout *L, size_t ny,
+                                const double *contrib)
+{
+    size_t max = ny + 8; /* at most one name per output */
+    size_t *idx = malloc(max * sizeof *idx), *order = malloc((in->nb ? in->nb : 1) * sizeof *order);
+    char(*name)[96] = malloc(max * sizeof *name);
+    json_t *all = json_array();
+    if (!idx || !order || !name || !all) {
+        free(idx);
+        free(order);
+        free(name);
+        json_decref(all);
+        return NULL;
+    }
+    size_t n = scalar_outputs(o, doc, L, idx, name, max);
+    for (size_t q = 0; q < n; q++) {
+        size_t i = idx[q];
+        assert(i < ny);
+        double var = 0;
+        for (size_t b = 0; b < in->nb; b++)
+            var += contrib[b * ny + i];
+        json_t *list = json_array();
+        for (size_t b = 0; b < in->nb; b++)
+            order[b] = b;
+        /* largest share first (insertion: a dozen inputs) */
+        for (size_t b = 1; b < in->nb; b++)
+            for (size_t c = b; c > 0 && contrib[order[c] * ny + i] > contrib[order[c - 1] * ny + i];
+                 c--) {
+                size_t t = order[c];
+                order[c] = order[c - 1];
+                order[c - 1] = t;
+            }
+        int defined = isfinite(var) && var > 0;
+        for (size_t k = 0; defined && k < in->nb; k++) {
+            double v = contrib[order[k] * ny + i];
+            if (v > 0)
+                json_array_append_new(list, json_pack("{s:s, s:f, s:f}", "input",
+                                                      in->b[order[k]].name, "share", v / var,
+                                                      "sd", sqrt(v)));
+        }
+        json_array_append_new(all, json_pack("{s:s, s:o, s:o}", "output", name[q], "sd",
+                                             defined ? json_real(sqrt(var)) : json_null(),
+                                             "inputs", list));
+    }
+    free(idx);
+    free(order);
+    free(name);
+    return all;
+}
+
 int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_actuator *a,
                          const mf_predict_options *o, json_t *doc, mf_error *err)
 {
-    if (o->uncertainty == MF_UNC_NONE)
+    if (o->uncertainty == MF_UNC_NONE && !o->sensitivity)
         return MF_OK;
     struct inputs *in = malloc(sizeof *in);
     /* the layout from the estimate's document: its history's steps, the
@@ -548,12 +679,26 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
     int rc = in && lo && L.cmp_Pa && L.cmp_set ? MF_OK : MF_ENOMEM;
     MF_GUARD_BEGIN;
     if (rc == MF_OK)
-        rc = gather_inputs(P, m, o->what != MF_PREDICT_HEATING && o->bo.nonlinear, in);
-    if (rc == MF_OK)
-        rc = o->uncertainty == MF_UNC_MC ? monte_carlo(in, a, o, ny, &L, lo, hi, &failed)
-                                         : linear(in, a, o, ny, &L, lo, hi);
+        rc = gather_inputs(P, m, a, o->what != MF_PREDICT_HEATING && o->bo.nonlinear, in);
+    /* the sensitivity by linearisation whatever the intervals' method */
+    double *contrib = NULL;
+    if (rc == MF_OK && o->sensitivity &&
+        !(contrib = calloc((in->nb ? in->nb : 1) * (ny ? ny : 1), sizeof *contrib)))
+        rc = MF_ENOMEM;
+    if (rc == MF_OK && (o->uncertainty == MF_UNC_LINEAR || o->sensitivity))
+        rc = linear(in, o, ny, &L, lo, hi, contrib);
+    if (rc == MF_OK && o->uncertainty == MF_UNC_MC)
+        rc = monte_carlo(in, o, ny, &L, lo, hi, &failed);
     MF_GUARD_END;
-    if (rc == MF_OK) {
+    if (rc == MF_OK && contrib) {
+        json_t *sj = sensitivity_json(in, o, doc, &L, ny, contrib);
+        if (!sj)
+            rc = MF_ENOMEM;
+        else
+            json_object_set_new(doc, "sensitivity", sj);
+    }
+    free(contrib);
+    if (rc == MF_OK && o->uncertainty != MF_UNC_NONE) {
         annotate(doc, o, lo, hi, &L);
         json_t *used = json_array();
         for (size_t b = 0; b < in->nb; b++)

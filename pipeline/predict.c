@@ -142,11 +142,11 @@ static const char *const names[] = {"voltage", "current", "on", "duration", "dt"
                                     "stop-at-tg", "sample", "sweep", "pressure", "unit",
                                     "active", "nonlinear", "hinge-temperature", "tolerance",
                                     "compare", "uncertainty", "draws", "seed", "release",
-                                    "state", "object", "strict", "mount"};
+                                    "state", "object", "strict", "mount", "sensitivity"};
 #define BIT(k) (1u << (k))
 #define OPT_DRIVE (BIT(0) | BIT(1))
 #define OPT_TIME (BIT(2) | BIT(3) | BIT(4) | BIT(5))
-#define OPT_UNC (BIT(15) | BIT(16) | BIT(17))
+#define OPT_UNC (BIT(15) | BIT(16) | BIT(17) | BIT(23))
 #define OPT_BEND (BIT(8) | BIT(9) | BIT(10) | BIT(11) | BIT(12))
 static const unsigned uses[4] = {
     OPT_DRIVE | OPT_TIME | BIT(6) | BIT(7) | OPT_UNC | BIT(21),  /* heating */
@@ -220,11 +220,12 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
     } else if (strcmp(name, "dt") == 0) {
         return positive(name, value, &o->ho.dt, err);
     } else if (strcmp(name, "stop-at-tg") == 0 || strcmp(name, "nonlinear") == 0 ||
-               strcmp(name, "strict") == 0) {
+               strcmp(name, "strict") == 0 || strcmp(name, "sensitivity") == 0) {
         w = 1;
         if (value && mf_opt_word(name, value, "0|1", &w, err) != MF_OK)
             return MF_EINVAL;
-        *(strcmp(name, "strict") == 0 ? &o->strict
+        *(strcmp(name, "strict") == 0        ? &o->strict
+          : strcmp(name, "sensitivity") == 0 ? &o->sensitivity
           : name[0] == 's'            ? &o->ho.stop_at_tg
                                       : &o->bo.nonlinear) = w;
     } else if (strcmp(name, "sample") == 0) {

@@ -153,10 +153,55 @@ static json_t *bending(const json_t *d)
     return f;
 }
 
+/* The tornado of the headline output's sensitivity (the payload for a
+ * lock, the first row's joint 1 for bending, else the first output):
+ * one bar per input, its share of the variance, the largest at the top;
+ * NULL without a sensitivity. */
+static json_t *tornado(const json_t *doc)
+{
+    const json_t *all = json_object_get(doc, "sensitivity");
+    size_t n = json_array_size(all), pick = 0;
+    if (!n)
+        return NULL;
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(json_string_value(json_object_get(json_array_get(all, i), "output")),
+                   "max_payload_g") == 0)
+            pick = i + 1;
+    pick = pick ? pick - 1
+           : strncmp(json_string_value(json_object_get(json_array_get(all, 0), "output")),
+                     "hinge_temperature_C", 19) == 0 && n > 1
+               ? 1
+               : 0;
+    const json_t *s = json_array_get(all, pick);
+    char title[160];
+    snprintf(title, sizeof title, "What %s depends on", json_string_value(json_object_get(s, "output")));
+    json_t *f = figure(title, "share of the variance", "inputs, the largest at the top", "");
+    json_t *list = json_object_get(f, "series");
+    const json_t *in = json_object_get(s, "inputs");
+    size_t k;
+    json_t *e;
+    json_array_foreach(in, k, e)
+    {
+        /* a bar: a band from 0 to the share, rank k + 1 from the top */
+        double sh = json_number_value(json_object_get(e, "share"));
+        double y = (double)(json_array_size(in) - k);
+        char name[96];
+        snprintf(name, sizeof name, "%zu %s %.0f %%", k + 1,
+                 json_string_value(json_object_get(e, "input")), 100 * sh);
+        json_t *b = json_pack("{s:s, s:s, s:[f,f], s:[f,f], s:[f,f]}", "name", name, "kind",
+                              "band", "x", 0.0, sh, "y", y - 0.35, y - 0.35, "y2", y + 0.35,
+                              y + 0.35);
+        json_array_append_new(list, b);
+    }
+    return f;
+}
+
 json_t *mf_predict_figure(const json_t *doc, const char *what)
 {
     if (!doc || !what)
         return NULL;
+    if (strcmp(what, "sensitivity") == 0)
+        return tornado(doc);
     if (strcmp(what, "bending") == 0)
         return bending(doc);
     if (strcmp(what, "heating") == 0 || strcmp(what, "transient") == 0)

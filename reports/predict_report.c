@@ -320,6 +320,45 @@ static void lock_text(const json_t *d, FILE *fp)
 #undef AT
 }
 
+/* The sensitivity (--sensitivity), after the prediction's text: per
+ * scalar output its standard deviation and the inputs by their share of
+ * its variance, largest first, those under 1 % summed. */
+static void sensitivity_text(const json_t *d, FILE *fp)
+{
+    const json_t *all = json_object_get(d, "sensitivity");
+    if (!json_is_array(all))
+        return;
+    fputs("Sensitivity (linearised, GUM: each input's share of the output's variance)\n", fp);
+    size_t i, k;
+    json_t *s, *in;
+    json_array_foreach(all, i, s)
+    {
+        json_t *sd = json_object_get(s, "sd");
+        fprintf(fp, "    %s", json_string_value(json_object_get(s, "output")));
+        if (!json_is_number(sd)) {
+            fputs(": no variance (not defined here, or every input held exact)\n", fp);
+            continue;
+        }
+        fprintf(fp, " (sd %.3g):", json_number_value(sd));
+        double rest = 0;
+        int first = 1;
+        json_array_foreach(json_object_get(s, "inputs"), k, in)
+        {
+            double sh = json_number_value(json_object_get(in, "share"));
+            if (sh >= 0.01) {
+                fprintf(fp, "%s %s %.0f %%", first ? "" : ",",
+                        json_string_value(json_object_get(in, "input")), 100 * sh);
+                first = 0;
+            } else {
+                rest += sh;
+            }
+        }
+        if (rest > 0)
+            fprintf(fp, ", the rest %.1f %%", 100 * rest);
+        fputc('\n', fp);
+    }
+}
+
 int mf_report_predict(FILE *fp, const json_t *doc, const char *what, int csv)
 {
     if (!fp || !json_is_object(doc) || !json_is_object(json_object_get(doc, "setting")) ||
@@ -337,6 +376,8 @@ int mf_report_predict(FILE *fp, const json_t *doc, const char *what, int csv)
         transient_text(doc, fp, csv);
     else
         return MF_EINVAL;
+    if (!csv)
+        sensitivity_text(doc, fp);
     return ferror(fp) ? MF_EIO : MF_OK;
 }
 

@@ -1304,6 +1304,61 @@ PY
 expect 0 "predict bending at 4 psi, an unstable silicone" "$M" predict bending --params "$T/unstable.json" --pressure 4 --strict
 expect 1 "predict bending at 60 psi, an unstable silicone" "$M" predict bending --params "$T/unstable.json" --pressure 60 --strict
 has "$T/err" "past the Drucker-stable range of its Ogden terms (up to 1.4)" "the Drucker range named"
+# the made dimensions' standard errors (a printer's tolerance by default)
+# in the intervals, and --sensitivity: each input's share of each output's
+# variance; a share is the squared half difference over +/- one standard
+# error of that input alone over the variance, checked here by running
+# the model at the two dimensions by hand
+expect 0 "predict lock --sensitivity" "$M" predict lock --json --params "$P" --sensitivity
+cp "$T/out" "$T/sens.json"
+for d in 5.885 6.115; do
+    printf '{"hinge_width_mm": %s}\n' $d > "$T/ht.json"
+    expect 0 "predict lock at a neck $d mm wide" "$M" predict lock --json --params "$P" \
+        --geometry "$T/ht.json" --uncertainty none
+    cp "$T/out" "$T/ht$d.json"
+done
+printf '{"hinge_thickness_mm": {"value": 5, "se": 0}}\n' > "$T/ht.json"
+expect 0 "predict lock, the neck's thickness exact" "$M" predict lock --json --params "$P" \
+    --geometry "$T/ht.json" --sensitivity
+cp "$T/out" "$T/htx.json"
+/usr/bin/python3 - "$T/sens.json" "$T/ht5.885.json" "$T/ht6.115.json" "$T/htx.json" <<'PY' && ok || bad "predict --sensitivity: the shares"
+import json, sys
+s, lo, hi, x = (json.load(open(f)) for f in sys.argv[1:5])
+out = {e["output"]: e for e in s["sensitivity"]}
+assert set(out) >= {"max_payload_g", "locked_joint1_deg", "active_joint1_deg"}
+for e in s["sensitivity"]:
+    if e["sd"] is not None:
+        assert abs(sum(i["share"] for i in e["inputs"]) - 1) < 1e-9, e
+        shares = [i["share"] for i in e["inputs"]]
+        assert shares == sorted(shares, reverse=True)
+p = out["max_payload_g"]
+share = {i["input"]: i["share"] for i in p["inputs"]}
+d = 0.5 * (hi["max_payload_g"] - lo["max_payload_g"])
+assert abs(d * d / p["sd"] ** 2 - share["hinge_width_mm"]) < 1e-6, (d, p)
+# the interval's half width is 1.96 sd
+ci = s["max_payload_g_ci95"]
+assert abs((ci[1] - ci[0]) / 3.919927969 - p["sd"]) < 1e-6 * p["sd"]
+# the geometry's inputs in the document, the exact one left out
+assert "hinge_thickness_mm" in s["uncertainty"]["inputs"] and "hinge_width_mm" in s["uncertainty"]["inputs"]
+assert "hinge_thickness_mm" not in x["uncertainty"]["inputs"]
+xs = {e["output"]: e for e in x["sensitivity"]}["max_payload_g"]
+assert "hinge_thickness_mm" not in [i["input"] for i in xs["inputs"]] and xs["sd"] < p["sd"]
+PY
+expect 0 "predict heating --sensitivity, text" "$M" predict heating --params "$P" --sensitivity
+has "$T/out" "^Sensitivity (linearised" "the sensitivity's text"
+has "$T/out" "steady_current_A (sd [0-9.e-]*): hinge_[a-z]*_mm [0-9]* %" "a dimension leads the current's variance"
+expect 0 "predict lock --sensitivity --figure" "$M" predict lock --params "$P" --sensitivity --figure "$T/tornado.svg"
+has "$T/tornado.svg" "What max_payload_g depends on" "the tornado's title"
+has "$T/tornado.svg" "1 hinge_thickness_mm [0-9]* %" "the tornado's largest bar first"
+expect 0 "predict bending --sensitivity --uncertainty mc" "$M" predict bending --json --params "$P" \
+    --sensitivity --uncertainty mc --draws 50
+has "$T/out" '"sensitivity"' "the sensitivity beside Monte Carlo intervals"
+for g in '{"hinge_width_mm": {"value": 6, "se": -1}}' '{"hinge_width_mm": {"value": 6, "se": 4}}' \
+         '{"chamber_fraction": {"value": 0.8, "se": 0.1}}' '{"hinge_width_mm": {"value": 6}}'; do
+    printf '%s\n' "$g" > "$T/bad_se.json"
+    expect 1 "predict heating, geometry $g" "$M" predict heating --params "$P" --geometry "$T/bad_se.json"
+    has "$T/err" "bad_se.json: '" "the geometry's bad standard error named"
+done
 expect 2 "predict lock --mount 120" "$M" predict lock --params "$P" --mount 120
 has "$T/err" "option 'mount' takes" "the mount's range said"
 expect 2 "predict bending --mount" "$M" predict bending --params "$P" --mount 90

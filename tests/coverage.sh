@@ -17,19 +17,28 @@
 M=$1 G=$2 N=${3:-60}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+# the replicates differ in their materials only: the made dimensions are
+# held exact (their default standard errors, a printer's tolerance, would
+# widen every interval by a scatter these replicates do not have)
+cat > "$T/exact.json" <<'EOF'
+{"hinge_width_mm": {"value": 6, "se": 0}, "hinge_thickness_mm": {"value": 5, "se": 0},
+ "hinge_length_mm": {"value": 10, "se": 0}, "sheet_thickness_mm": {"value": 5, "se": 0},
+ "sheet_width_mm": {"value": 20, "se": 0}, "encap_below_mm": {"value": 2, "se": 0},
+ "encap_above_mm": {"value": 2, "se": 0}}
+EOF
 k=1
 while [ "$k" -le "$N" ]; do
     "$G" "$T/r$k" --replicate "$k" >/dev/null || { echo "coverage: gen_reference failed" >&2; exit 1; }
     "$M" batch --params-only "$T/r$k/cpla-ref" -o "$T/o$k" >/dev/null 2>&1 ||
         { echo "coverage: replicate $k: batch failed" >&2; exit 1; }
     P="$T/o$k/params.json"
-    { "$M" predict heating --params "$P" --json &&
-      "$M" predict bending --params "$P" --pressure 24 --active 1,123 --json &&
-      "$M" predict lock --params "$P" --json &&
-      "$M" predict bending --params "$P" --pressure 24 --active 1,123 --json \
+    { "$M" predict heating --params "$P" --geometry "$T/exact.json" --json &&
+      "$M" predict bending --params "$P" --geometry "$T/exact.json" --pressure 24 --active 1,123 --json &&
+      "$M" predict lock --params "$P" --geometry "$T/exact.json" --json &&
+      "$M" predict bending --params "$P" --geometry "$T/exact.json" --pressure 24 --active 1,123 --json \
           --uncertainty mc --draws 2000 --seed "$k" &&
-      "$M" predict lock --params "$P" --json --uncertainty mc --draws 2000 --seed "$k" &&
-      "$M" predict bending --params "$P" --pressure 24 --active 1,123 --json --nonlinear; } \
+      "$M" predict lock --params "$P" --geometry "$T/exact.json" --json --uncertainty mc --draws 2000 --seed "$k" &&
+      "$M" predict bending --params "$P" --geometry "$T/exact.json" --pressure 24 --active 1,123 --json --nonlinear; } \
         > "$T/p$k.json" 2>/dev/null ||
         { echo "coverage: replicate $k: predict failed" >&2; exit 1; }
     rm -rf "$T/r$k" "$T/o$k"

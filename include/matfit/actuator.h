@@ -32,6 +32,16 @@ extern "C" {
 
 #define MF_HINGES 3
 
+/* The made dimensions that carry a standard error (mf_actuator.se). */
+#define MF_ACTUATOR_NSE 7
+/* A printed dimension's standard error, mm: an FDM print's tolerance of
+ * +/-0.2 mm (half a 0.4 mm nozzle's line) as a rectangular distribution,
+ * 0.2/sqrt(3) (GUM, JCGM 100:2008 4.3.7). */
+#define MF_PRINT_SE_MM 0.115
+/* A poured silicone layer's, mm: its margin poured by eye, +/-0.5 mm
+ * rectangular, 0.5/sqrt(3). */
+#define MF_POUR_SE_MM 0.29
+
 typedef struct mf_actuator {
     /* body (paper: round profile of 10 mm radius, 140 mm long) */
     double length_mm, body_radius_mm;
@@ -71,6 +81,11 @@ typedef struct mf_actuator {
      * arms the longest; 90: pointing down, as a gripper's finger holds a
      * hanging load); the tip load acts vertically */
     double mount_deg;
+    /* the standard errors of the made dimensions (mm, 0: exact), in the
+     * order of mf_actuator_uncertain: by default a printer's and a
+     * pourer's tolerance (MF_PRINT_SE_MM, MF_POUR_SE_MM); a geometry
+     * entry {"value": v, "se": s} states its own */
+    double se[MF_ACTUATOR_NSE];
     /* the names of the fields that are assumptions, for the report */
     char source[256];
     /* the keys a geometry file stated, each between spaces (" ambient_C
@@ -119,6 +134,11 @@ typedef struct mf_materials {
      * (MF_CPLA_MELT_ONSET_C, MF_SILICONE_MAX_C) */
     double melt_C, silicone_max_C;
 } mf_materials;
+
+/* The k-th made dimension with a standard error (k < MF_ACTUATOR_NSE):
+ * its geometry key into *name and its offset in mf_actuator into *offset;
+ * MF_EINVAL for k out of range (nothing set). */
+int mf_actuator_uncertain(size_t k, const char **name, size_t *offset);
 
 /* The model's materials from P (E, resistivity, silicone, Tg, ...), the
  * assumptions it had to make listed in m->assumed; MF_EINPUT naming the

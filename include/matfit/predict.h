@@ -49,6 +49,9 @@ typedef struct mf_predict_options {
     int active_state;          /* lock: the payload of the active state
                                 * (pressure on, hinges heated), not the
                                 * passive locked one */
+    int sensitivity;           /* each uncertain input's share of each scalar
+                                * output's variance, linearised (JSON
+                                * "sensitivity"; mf_predict_intervals) */
     int strict;                /* a failure of the design (a hinge past the
                                 * CPLA's melting onset or the silicone's
                                 * limit) fails the prediction */
@@ -60,7 +63,7 @@ typedef struct mf_predict_options {
 #define MF_PREDICT_OPTIONS                                                                 \
     "voltage current on duration dt stop-at-tg sample sweep pressure unit active "        \
     "nonlinear hinge-temperature tolerance compare uncertainty draws seed release state "      \
-    "object strict mount"
+    "object strict mount sensitivity"
 
 /* The defaults of `matfit predict what` ("heating", "bending", "lock" or
  * "transient": the activation and locking protocol in time, 24 psi held
@@ -125,8 +128,12 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
  * (mf_predict_json's, with intervals where computed): heating and
  * transient, the history (temperatures, the joints; the current or the
  * hinge below); bending, joint 1 against the pressure per hinge set with
- * its 95 % band where the rows carry one.  A new reference; NULL for a
- * prediction without one (lock, a sweep) or when out of memory. */
+ * its 95 % band where the rows carry one; "sensitivity" (any prediction
+ * made with the sensitivity option), the tornado of its headline output
+ * (lock: the payload; bending: the first row's joint 1; else the first):
+ * each input's share of the variance, the largest at the top.  A new
+ * reference; NULL for a prediction without one (lock, a sweep, no
+ * sensitivity) or when out of memory. */
 json_t *mf_predict_figure(const json_t *doc, const char *what);
 /* The same from the document's JSON text, as JSON text (mf_free); NULL
  * as above or for text that is not JSON. */
