@@ -155,6 +155,7 @@ demo: deps
 # ten minutes, the allocation-failure harness at every allocation.
 check-full: all $(BUILD)/gen_reference $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 400
+	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 400 other
 	$(MAKE) check-fuzz FUZZ_SMOKE_S=600
 	@OOM_ALL=1 sh tests/oom.sh $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 
@@ -194,10 +195,12 @@ check-python: all
 	@sh python/stage.sh $(BUILD) $(VERSION)
 	@sh python/check_install.sh $(PYTHON) $(BUILD)
 
-# The predictions' intervals against the scatter of 40 replicate batches
-# drawn from one truth (docs/ACTUATOR.md, "Uncertainty").
+# The predictions' intervals against the scatter of 100 replicate batches
+# drawn from each of two truths, the reference's and another material's
+# (docs/ACTUATOR.md, "Uncertainty").
 check-coverage: $(BUILD)/matfit $(BUILD)/gen_reference
 	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 100
+	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 100 other
 
 check-unit: $(TESTS)
 	@sh tests/run_unit.sh $(TESTS)

@@ -50,12 +50,26 @@ struct block {
     double L[MAXB * MAXB]; /* columns: C = L Lᵀ */
 };
 
+/* E(T)'s other forms (the modulus fit's details.forms): their Akaike
+ * weights and values; the model-selection part of the uncertainty. */
+#define MAXFORMS 4
+struct form {
+    char name[32];
+    double weight, value[MF_FORM_MAXP];
+    double L[MAXB * MAXB]; /* its own covariance's factor (zero: none) */
+    size_t npar;
+};
+
 struct inputs {
     mf_materials m;        /* the working copies the blocks point into */
     mf_actuator act;
     size_t nb;
     struct block b[MAXBLOCKS];
     int ogden;             /* mu0 follows the Ogden terms */
+    size_t nforms;         /* E(T)'s forms other than the file's, weight > 0 */
+    size_t e_block;        /* E's block (nb: none): its draws move a form too */
+    struct form forms[MAXFORMS];
+    double best_weight;    /* the file's form's */
 };
 
 /* L of a covariance (n × n, row-major) by its eigenvectors; MF_ENOMEM. */
@@ -172,6 +186,45 @@ static int gather_inputs(const mf_params *P, const mf_materials *m, const mf_act
     } else {
         add_scalar(in, P, "shear_modulus", &in->m.mu0);
     }
+    /* E(T)'s other forms with their weights (model selection) */
+    in->e_block = in->nb;
+    for (size_t b = 0; b < in->nb; b++)
+        if (strcmp(in->b[b].name, "E") == 0)
+            in->e_block = b;
+    json_t *det = mf_params_details(P, "E");
+    size_t i;
+    json_t *f;
+    json_array_foreach(json_object_get(det, "forms"), i, f)
+    {
+        const char *nm = json_string_value(json_object_get(f, "form"));
+        double w = json_number_value(json_object_get(f, "weight"));
+        json_t *vals = json_object_get(f, "values");
+        if (!nm || !(w > 0) || json_array_size(vals) != in->m.E.fn.npar)
+            continue;
+        if (strcmp(nm, in->m.E.fn.form) == 0) {
+            in->best_weight = w;
+            continue;
+        }
+        if (in->nforms == MAXFORMS || w < 1e-6) /* a form the data rule out adds nothing */
+            continue;
+        struct form *F = &in->forms[in->nforms++];
+        snprintf(F->name, sizeof F->name, "%s", nm);
+        F->weight = w;
+        F->npar = json_array_size(vals);
+        for (size_t k = 0; k < F->npar; k++)
+            F->value[k] = json_number_value(json_array_get(vals, k));
+        json_t *cov = json_object_get(f, "cov");
+        double C[MAXB * MAXB] = {0};
+        if (json_array_size(cov) == F->npar * F->npar) {
+            for (size_t k = 0; k < F->npar * F->npar; k++)
+                C[k] = json_number_value(json_array_get(cov, k));
+            if (factor(C, F->npar, F->L) != MF_OK)
+                memset(F->L, 0, sizeof F->L);
+        }
+    }
+    json_decref(det);
+    if (!(in->best_weight > 0)) /* a file without its own form's weight: none */
+        in->nforms = 0;
     /* the made dimensions: printed, poured (docs/ACTUATOR.md, "Uncertainty") */
     for (size_t k = 0; k < MF_ACTUATOR_NSE; k++) {
         const char *name;
@@ -436,10 +489,34 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
     put(doc, "max_payload_g", lo, hi, 2 * MF_HINGES);
 }
 
+/* E(T) as another form, at its estimate moved by its own covariance's
+ * factor along z (NULL: at its estimate). */
+static void other_form(struct inputs *in, const struct form *F, const double *z)
+{
+    mf_function *fn = &in->m.E.fn;
+    snprintf(fn->form, sizeof fn->form, "%s", F->name);
+    for (size_t i = 0; i < F->npar; i++) {
+        double v = F->value[i];
+        for (size_t k = 0; z && k < F->npar; k++)
+            v += F->L[i * F->npar + k] * z[k];
+        fn->value[i] = v;
+    }
+}
+
+/* The other forms' weights together. */
+static double total_weight(const struct inputs *in)
+{
+    double w = 0;
+    for (size_t f = 0; f < in->nforms; f++)
+        w += in->forms[f].weight;
+    return w;
+}
+
 /* Linearisation: var_i = Σ over every block column of the half
  * difference squared; lo/hi = y ± 1.96 σ (NAN where an output is
  * undefined at the estimate or at a step); contrib (NULL: not wanted,
- * else [nb × ny], zeroed by the caller) each block's part of var_i. */
+ * else [(nb + 1) × ny], zeroed by the caller) each block's part of var_i,
+ * the last row E(T)'s other forms'. */
 static int linear(struct inputs *in, const mf_predict_options *o, size_t ny,
                   const struct layout *Lo, double *lo, double *hi, double *contrib)
 {
@@ -468,6 +545,24 @@ static int linear(struct inputs *in, const mf_predict_options *o, size_t ny,
                     contrib[b * ny + i] += d * d;
             }
         }
+    /* model selection (Burnham & Anderson 2002, 4.3): each other form of
+     * E(T), weighted by its Akaike weight, adds w_f (y_f - y)^2, its
+     * prediction's distance from the file's form's; an output a form
+     * does not define adds nothing (its interval stays the form's) */
+    for (size_t f = 0; f < in->nforms; f++) {
+        mf_function keep = in->m.E.fn;
+        other_form(in, &in->forms[f], NULL);
+        run_outputs(in, o, yp, ny, Lo);
+        in->m.E.fn = keep;
+        for (size_t i = 0; i < ny; i++) {
+            double d = yp[i] - y0[i], v = in->forms[f].weight * d * d;
+            if (!isfinite(v))
+                continue;
+            var[i] += v;
+            if (contrib)
+                contrib[in->nb * ny + i] += v;
+        }
+    }
     for (size_t i = 0; i < ny; i++) {
         double sd = sqrt(var[i]);
         lo[i] = y0[i] - 1.959963984540054 * sd;
@@ -515,7 +610,21 @@ static int monte_carlo(struct inputs *in, const mf_predict_options *o,
                 for (size_t k = 0; k < in->b[j].n; k++)
                     z[j][k] = gsl_ran_ugaussian(rng);
             set_inputs(in, z);
+            /* the draw's E(T) form by the Akaike weights: another form at
+             * its own estimate (its parameters' spread is its own fit's,
+             * not the file's covariance) */
+            mf_function keep = in->m.E.fn;
+            if (in->nforms) {
+                double u = gsl_rng_uniform(rng) * (in->best_weight + total_weight(in)),
+                       c = in->best_weight;
+                for (size_t f = 0; f < in->nforms && u >= c; f++) {
+                    c += in->forms[f].weight;
+                    if (u < c)
+                        other_form(in, &in->forms[f], in->e_block < in->nb ? z[in->e_block] : NULL);
+                }
+            }
             run_outputs(in, o, y, ny, Lo);
+            in->m.E.fn = keep;
             int bad = 0;
             for (size_t i = 0; i < ny; i++)
                 bad |= !isfinite(y[i]);
@@ -608,7 +717,8 @@ static json_t *sensitivity_json(const struct inputs *in, const mf_predict_option
                                 const double *contrib)
 {
     size_t max = ny + 8; /* at most one name per output */
-    size_t *idx = malloc(max * sizeof *idx), *order = malloc((in->nb ? in->nb : 1) * sizeof *order);
+    size_t nrow = in->nb + 1; /* the blocks, then E(T)'s form */
+    size_t *idx = malloc(max * sizeof *idx), *order = malloc(nrow * sizeof *order);
     char(*name)[96] = malloc(max * sizeof *name);
     json_t *all = json_array();
     if (!idx || !order || !name || !all) {
@@ -623,13 +733,13 @@ static json_t *sensitivity_json(const struct inputs *in, const mf_predict_option
         size_t i = idx[q];
         assert(i < ny);
         double var = 0;
-        for (size_t b = 0; b < in->nb; b++)
+        for (size_t b = 0; b < nrow; b++)
             var += contrib[b * ny + i];
         json_t *list = json_array();
-        for (size_t b = 0; b < in->nb; b++)
+        for (size_t b = 0; b < nrow; b++)
             order[b] = b;
         /* largest share first (insertion: a dozen inputs) */
-        for (size_t b = 1; b < in->nb; b++)
+        for (size_t b = 1; b < nrow; b++)
             for (size_t c = b; c > 0 && contrib[order[c] * ny + i] > contrib[order[c - 1] * ny + i];
                  c--) {
                 size_t t = order[c];
@@ -637,12 +747,13 @@ static json_t *sensitivity_json(const struct inputs *in, const mf_predict_option
                 order[c - 1] = t;
             }
         int defined = isfinite(var) && var > 0;
-        for (size_t k = 0; defined && k < in->nb; k++) {
+        for (size_t k = 0; defined && k < nrow; k++) {
             double v = contrib[order[k] * ny + i];
             if (v > 0)
                 json_array_append_new(list, json_pack("{s:s, s:f, s:f}", "input",
-                                                      in->b[order[k]].name, "share", v / var,
-                                                      "sd", sqrt(v)));
+                                                      order[k] < in->nb ? in->b[order[k]].name
+                                                                        : "E (its form)",
+                                                      "share", v / var, "sd", sqrt(v)));
         }
         json_array_append_new(all, json_pack("{s:s, s:o, s:o}", "output", name[q], "sd",
                                              defined ? json_real(sqrt(var)) : json_null(),
@@ -683,7 +794,7 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
     /* the sensitivity by linearisation whatever the intervals' method */
     double *contrib = NULL;
     if (rc == MF_OK && o->sensitivity &&
-        !(contrib = calloc((in->nb ? in->nb : 1) * (ny ? ny : 1), sizeof *contrib)))
+        !(contrib = calloc((in->nb + 1) * (ny ? ny : 1), sizeof *contrib)))
         rc = MF_ENOMEM;
     if (rc == MF_OK && (o->uncertainty == MF_UNC_LINEAR || o->sensitivity))
         rc = linear(in, o, ny, &L, lo, hi, contrib);
@@ -703,6 +814,8 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
         json_t *used = json_array();
         for (size_t b = 0; b < in->nb; b++)
             json_array_append_new(used, json_string(in->b[b].name));
+        if (in->nforms)
+            json_array_append_new(used, json_string("E (its form)"));
         json_t *u = json_pack("{s:s, s:o}", "method",
                               o->uncertainty == MF_UNC_MC ? "monte carlo (JCGM 101)"
                                                           : "linearisation (GUM)",

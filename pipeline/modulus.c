@@ -3,6 +3,7 @@
 #include "kind.h"
 #include <stdio.h>
 
+#include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,13 +112,35 @@ static int et_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov 
     int rc = mf_params_set_function(P, name, desc, "Pa", &fn, meth, prov, err);
     if (rc || strcmp(name, "E") != 0)
         return rc;
-    char details[512];
-    snprintf(details, sizeof details,
-             "{\"E_room_Pa\": %.8g, \"room_C\": %.6g, \"reduction_to_T_max\": "
-             "%.6g, \"T_max_C\": %.6g, \"E_tg_over_E_room\": %.6g, \"tg_C\": "
-             "%.6g, \"onset_C\": %.6g}",
-             r->E_room, r->room_C, r->reduction, r->T_max, r->ratio_tg, r->tg_C, r->onset_C);
-    return mf_params_set_details(P, "E", details, err);
+    /* every form that converged with its Akaike weight and values: the
+     * predictions' intervals add the spread between the forms (model
+     * selection is uncertain where the weights are shared: a replicate
+     * batch may choose another form, which extrapolates differently) */
+    json_t *forms = json_array();
+    for (int k = 0; forms && k < MF_ET_MODELS; k++) {
+        const mf_et_model *f = &r->models[k];
+        if (!(f->ok && f->lsq && isfinite(f->weight)))
+            continue;
+        json_t *cov = json_array();
+        for (int j = 0; cov && j < 16; j++)
+            json_array_append_new(cov, json_real(isfinite(f->lsq->cov[j]) ? f->lsq->cov[j] : 0));
+        json_array_append_new(forms, json_pack("{s:s, s:f, s:[f,f,f,f], s:o}", "form", f->name,
+                                               "weight", f->weight, "values", f->lsq->value[0],
+                                               f->lsq->value[1], f->lsq->value[2],
+                                               f->lsq->value[3], "cov",
+                                               cov ? cov : json_array()));
+    }
+    json_t *d = json_pack("{s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:o}", "E_room_Pa", r->E_room,
+                          "room_C", r->room_C, "reduction_to_T_max", r->reduction, "T_max_C",
+                          r->T_max, "E_tg_over_E_room", r->ratio_tg, "tg_C", r->tg_C,
+                          "onset_C", r->onset_C, "forms", forms ? forms : json_array());
+    char *text = d ? json_dumps(d, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
+    json_decref(d);
+    if (!text)
+        return mf_fail(err, MF_ENOMEM, "E: out of memory");
+    rc = mf_params_set_details(P, "E", text, err);
+    free(text);
+    return rc;
 }
 
 int mf_modulus_to_params(const mf_modulus_result *r, mf_params *P, const mf_prov *prov,

@@ -7,14 +7,19 @@
 # (linearisation, the default; bending and lock also by Monte Carlo,
 # bending also with the silicone's Ogden terms); for
 # each output, the share of the replicates whose interval holds the mean
-# prediction over all of them, held within 85-99 %: an interval is neither
-# narrower than the scatter nor wider.  (The mean, not the truth's own
+# prediction over all of them, held within 85-99 %, and the interval's
+# standard deviation (its median half width over 1.96) within 0.67-1.5
+# times the replicates' scatter: an interval is neither narrower than the
+# scatter nor wider.  (The mean, not the truth's own
 # prediction: the fits' models are the paper's — the linear resistivity,
 # the E(T) forms — and miss the generator's curvature and hysteresis by a
 # bias, the same in every replicate, that the intervals do not claim to
 # hold: docs/ACTUATOR.md, "Uncertainty".)
-# usage: tests/coverage.sh build/matfit build/gen_reference [N]
-M=$1 G=$2 N=${3:-60}
+# A second truth (gen_reference --truth other: a filament whose hinge runs
+# near 110 degC, its Tg 8 K higher) holds the same bounds: the intervals
+# are not tuned to the reference's values.
+# usage: tests/coverage.sh build/matfit build/gen_reference [N [reference|other]]
+M=$1 G=$2 N=${3:-60} TRUTH=${4:-reference}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # the replicates differ in their materials only: the made dimensions are
@@ -28,7 +33,7 @@ cat > "$T/exact.json" <<'EOF'
 EOF
 k=1
 while [ "$k" -le "$N" ]; do
-    "$G" "$T/r$k" --replicate "$k" >/dev/null || { echo "coverage: gen_reference failed" >&2; exit 1; }
+    "$G" "$T/r$k" --replicate "$k" --truth "$TRUTH" >/dev/null || { echo "coverage: gen_reference failed" >&2; exit 1; }
     "$M" batch --params-only "$T/r$k/cpla-ref" -o "$T/o$k" >/dev/null 2>&1 ||
         { echo "coverage: replicate $k: batch failed" >&2; exit 1; }
     P="$T/o$k/params.json"
@@ -79,12 +84,15 @@ bad = 0
 for name, vs in samples.items():
     mean = sum(v for v, _ in vs) / len(vs)
     cover = sum(1 for _, ci in vs if ci and ci[0] <= mean <= ci[1]) / len(vs)
-    ok = 0.85 <= cover <= 0.99
     sd = statistics.pstdev([v for v, _ in vs])
     hw = statistics.median([(ci[1] - ci[0]) / 3.92 for _, ci in vs if ci])
+    # and the interval's width against the scatter: 0.67-1.5 times it
+    ratio = hw / sd if sd > 0 else float("nan")
+    ok = 0.85 <= cover <= 0.99 and 0.67 <= ratio <= 1.5
     print(f"coverage: {name:36s} {100 * cover:5.1f} % of {len(vs)} (scatter sd {sd:.3g}, "
           f"interval sd {hw:.3g})" + ("" if cover >= 0.85 else "  UNDER 85 %: narrower than the scatter")
-          + ("" if cover <= 0.99 else "  OVER 99 %: wider than the scatter"))
+          + ("" if cover <= 0.99 else "  OVER 99 %: wider than the scatter")
+          + ("" if 0.67 <= ratio <= 1.5 else f"  WIDTH {ratio:.2f} x the scatter"))
     bad += not ok
 sys.exit(1 if bad else 0)
 PY

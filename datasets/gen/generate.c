@@ -60,6 +60,18 @@ static void mkdir_sub(const char *name)
  * the predictions' intervals. */
 static unsigned long replicate;
 
+/* --truth other: a second material for the held-out checks of the
+ * predictions' intervals (tests/coverage.sh): a filament whose hinge runs
+ * hotter (its resistivity 0.6 times the reference's, rising faster), with
+ * a glass transition 8 K higher, a stiffer glass, a softer losses'
+ * coefficient and a stiffer silicone; every recording as the reference
+ * batch's otherwise.  The truth file says which. */
+static int other_truth;
+/* E(T) of the truth: {E_glassy, E_rubbery, T_m, s} (PARAMS.md's
+ * log-logistic) */
+static const double E_reference[4] = {1.0e9, 10.0e6, 56.6, 81.7};
+static const double E_other[4] = {1.3e9, 13.0e6, 64.6, 81.7};
+
 static gsl_rng *rng_for(unsigned long seed)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
@@ -72,6 +84,10 @@ static void gen_resistance(void)
     struct synth_resistance p;
     struct synth_resistance_truth t;
     synth_resistance_default(&p);
+    if (other_truth) {
+        p.rho25 *= 0.6;
+        p.alpha *= 1.4;
+    }
     gsl_rng *r = rng_for(101);
     FILE *fp = open_out("resistance.csv");
     synth_resistance(fp, &p, r, &t);
@@ -92,6 +108,12 @@ static void gen_joule(void)
         struct synth_joule p;
         struct synth_joule_truth t;
         synth_joule_default(&p);
+        if (other_truth) {
+            p.rho25 *= 0.6;
+            p.alpha *= 1.4;
+            p.c = 1500;
+            p.h = 35;
+        }
         p.ambient = 22.0 + 0.3 * k;
         p.ambient_logged = 22.0;
         gsl_rng *r = rng_for(201 + (unsigned long)k);
@@ -116,6 +138,8 @@ static void gen_dsc(void)
     struct synth_dsc_truth t;
     synth_dsc_default(&p);
     p.filler_fraction = 0.2; /* the CPLA's carbon black (the paper's filament) */
+    if (other_truth)
+        p.tg_mid += 8;
     gsl_rng *r = rng_for(301);
     FILE *fp = open_out("dsc.csv");
     synth_dsc(fp, &p, r, &t);
@@ -140,6 +164,11 @@ static void gen_tma(void)
 {
     struct synth_tma p;
     synth_tma_default(&p);
+    if (other_truth) {
+        p.Tg += 8;
+        p.cte_below *= 1.2;
+        p.cte_above *= 1.3;
+    }
     gsl_rng *r = rng_for(401);
     FILE *fp = open_out("tma.csv");
     synth_tma(fp, &p, r);
@@ -167,11 +196,13 @@ static void gen_tensile(void)
         for (int k = 0; k < 5; k++) {
             struct synth_tensile p;
             synth_tensile_default(&p);
-            double T = temps[t], E = synth_cpla_modulus(T) * exp(0.02 * gsl_ran_gaussian(r, 1));
+            const double *Et = other_truth ? E_other : E_reference;
+            double T = temps[t], E = synth_loglogistic(T, Et) * exp(0.02 * gsl_ran_gaussian(r, 1));
             p.temperature_C = T;
             p.E = E;
             /* glassy: yield near 1.5 % strain; rubbery: long linear part */
-            p.prop_limit = T < 55 ? 0.012 : (T < 65 ? 0.02 : 0.05);
+            double Ts = T - (Et[2] - E_reference[2]);
+            p.prop_limit = Ts < 55 ? 0.012 : (Ts < 65 ? 0.02 : 0.05);
             p.sigma_u = p.E * p.prop_limit * 1.6;
             p.strain_end = 2 * p.prop_limit + 0.01;
             p.toe = k == 4 ? 0.002 : 0.0; /* one specimen per temperature starts slack */
@@ -189,8 +220,11 @@ static void gen_tensile(void)
     gsl_rng_free(r);
     json_object_set_new(truth, "tensile",
                         json_pack("{s:s, s:{s:f, s:f, s:f, s:f}, s:o}", "E_T_form",
-                                  "log_logistic", "E_T_parameters", "E_glassy", 1.0e9,
-                                  "E_rubbery", 10.0e6, "T_m", 56.6, "s", 81.7,
+                                  "log_logistic", "E_T_parameters", "E_glassy",
+                                  other_truth ? E_other[0] : E_reference[0], "E_rubbery",
+                                  other_truth ? E_other[1] : E_reference[1], "T_m",
+                                  other_truth ? E_other[2] : E_reference[2], "s",
+                                  other_truth ? E_other[3] : E_reference[3],
                                   "specimens", sp));
 }
 
@@ -199,6 +233,10 @@ static void gen_silicone(void)
 {
     struct synth_hyper p;
     synth_hyper_default(&p);
+    if (other_truth) {
+        p.mu[0] *= 1.4;
+        p.mu[1] *= 1.4;
+    }
     gsl_rng *r = rng_for(601);
     FILE *fp = open_out("silicone_uniaxial.csv");
     synth_hyper(fp, &p, r);
@@ -705,11 +743,21 @@ static void gen_bending(void)
 int main(int argc, char **argv)
 {
     if (argc < 2 || argc % 2) {
-        fprintf(stderr, "usage: gen_reference DIR [--tensile-hz HZ] [--replicate K]\n");
+        fprintf(stderr, "usage: gen_reference DIR [--tensile-hz HZ] [--replicate K] "
+                        "[--truth reference|other]\n");
         return 2;
     }
     for (int i = 2; i + 1 < argc; i += 2) {
         char *end;
+        if (strcmp(argv[i], "--truth") == 0) {
+            if (strcmp(argv[i + 1], "other") != 0 && strcmp(argv[i + 1], "reference") != 0) {
+                fprintf(stderr, "gen_reference: --truth takes reference or other, not '%s'\n",
+                        argv[i + 1]);
+                return 2;
+            }
+            other_truth = strcmp(argv[i + 1], "other") == 0;
+            continue;
+        }
         double v = strtod(argv[i + 1], &end);
         if (strcmp(argv[i], "--tensile-hz") == 0 && end != argv[i + 1] && !*end && v > 0) {
             tensile_hz = v;
@@ -739,14 +787,14 @@ int main(int argc, char **argv)
     gen_tensile();
     gen_silicone();
     gen_bending();
-    if (!replicate) {
+    if (!replicate && !other_truth) {
         gen_concealed(); /* the diagnosis's held-out set: the reference's only */
         gen_actuator();  /* the actuator's own recordings, for matfit calibrate */
     }
     char tp[4200];
     snprintf(tp, sizeof tp, "%s/cpla-ref.truth.json", outdir);
-    json_t *doc = json_pack("{s:s, s:o}", "generator", "datasets/gen/generate.c",
-                            "files", truth);
+    json_t *doc = json_pack("{s:s, s:s, s:o}", "generator", "datasets/gen/generate.c",
+                            "truth", other_truth ? "other" : "reference", "files", truth);
     if (json_dump_file(doc, tp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) |
                                     JSON_SORT_KEYS) != 0) {
         fprintf(stderr, "gen_reference: cannot write %s\n", tp);

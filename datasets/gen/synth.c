@@ -432,10 +432,15 @@ void synth_tensile_default(struct synth_tensile *p)
     snprintf(p->specimen, sizeof p->specimen, "S1");
 }
 
+double synth_loglogistic(double T, const double p[4])
+{
+    return p[1] + (p[0] - p[1]) / (1 + pow((T + 273.15) / (p[2] + 273.15), p[3]));
+}
+
 double synth_cpla_modulus(double T)
 {
-    const double Eg = 1.0e9, Er = 10.0e6, Tm = 56.6, s = 81.7;
-    return Er + (Eg - Er) / (1 + pow((T + 273.15) / (Tm + 273.15), s));
+    static const double p[4] = {1.0e9, 10.0e6, 56.6, 81.7};
+    return synth_loglogistic(T, p);
 }
 
 /* Slack taken up quadratically over `toe`, linear to the proportional

@@ -136,6 +136,8 @@ double synth_tensile_stress(const struct synth_tensile *p, double e);
 /* E(T) of the reference material: the paper's 1 GPa at 25 °C, 60 % at
  * 55 °C, 13.6 MPa at 80 °C, as a log-logistic curve (PARAMS.md). */
 double synth_cpla_modulus(double T);
+/* The log-logistic E(T) of PARAMS.md: p = {E_glassy, E_rubbery, T_m, s}. */
+double synth_loglogistic(double T, const double p[4]);
 
 /* ---- hyperelastic recording --------------------------------------- */
 struct synth_hyper {
