@@ -198,6 +198,11 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
         b->act = *geom;
     else
         mf_actuator_default(&b->act);
+    if (b->act.nhinges != MF_HINGES) {
+        mf_diag_bending_free(b);
+        return mf_fail(err, MF_EINPUT, "%s: a bending recording holds the joints of %d hinges; "
+                       "the geometry has %d", path, MF_HINGES, b->act.nhinges);
+    }
     int rc = mf_materials_from_params(params, &b->act, &b->mat, err);
     if (rc != MF_OK) {
         mf_diag_bending_free(b);

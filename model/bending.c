@@ -279,14 +279,15 @@ double mf_hinge_temperature(const mf_materials *m, const mf_actuator *a,
 
 struct seg {
     double len, w_mm, t_mm;
-    int hinge; /* 0 for rigid, else 1..3 */
+    int hinge; /* 0 for rigid, else 1..nhinges */
 };
 
 static int segments(const mf_actuator *a, struct seg *s)
 {
     int k = 0;
     double x = 0, hl = a->hinge_length_mm;
-    for (int h = 0; h < MF_HINGES; h++) {
+    assert(a->nhinges >= 1 && a->nhinges <= MF_HINGES_MAX);
+    for (int h = 0; h < a->nhinges; h++) {
         double start = a->hinge_pos_mm[h] - hl / 2;
         if (start > x)
             s[k++] = (struct seg){start - x, a->sheet_width_mm, a->sheet_thickness_mm, 0};
@@ -338,15 +339,16 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
                        mf_bending_row *row, mf_error *err)
 {
     memset(row, 0, sizeof *row);
+    row->nhinges = a->nhinges;
     row->pressure_Pa = p;
     row->active = active;
     double Th = mf_hinge_temperature(m, a, o);
     if (!isfinite(Th))
         return mf_fail(err, MF_EDOMAIN,
                        "bending: no steady hinge temperature under the drive");
-    struct seg s[2 * MF_HINGES + 2];
+    struct seg s[2 * MF_HINGES_MAX + 2];
     int ns = segments(a, s);
-    double kappa[2 * MF_HINGES + 2];
+    double kappa[2 * MF_HINGES_MAX + 2];
     for (int i = 0; i < ns; i++) {
         int hot = s[i].hinge && (active & (1u << (s[i].hinge - 1)));
         double Ti = hot ? Th : a->ambient_C;
@@ -403,6 +405,7 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
                     mf_lock_result *r, mf_error *err)
 {
     memset(r, 0, sizeof *r);
+    r->nhinges = a->nhinges;
     /* the hinge temperature once: the bending and the fixity both take it */
     double Th = mf_hinge_temperature(m, a, o);
     mf_bending_options oh;
@@ -418,12 +421,12 @@ int mf_lock_predict(const mf_materials *m, const mf_actuator *a,
     double Eg;
     if (mf_quantity_eval(&m->E, a->ambient_C, &Eg, err) != MF_OK)
         return MF_EDOMAIN;
-    struct seg s[2 * MF_HINGES + 2];
+    struct seg s[2 * MF_HINGES_MAX + 2];
     int ns = segments(a, s);
     /* Cooled under pressure, the glassy CPLA is stress-free in the bent
      * shape; with the pressure off it balances the silicone's restoring
      * moment: EI_c(κ − κ_a) + EI_s·κ = 0. */
-    double kappa_l[2 * MF_HINGES + 2];
+    double kappa_l[2 * MF_HINGES_MAX + 2];
     mf_bending_row locked;
     memset(&locked, 0, sizeof locked);
     for (int i = 0; i < ns; i++) {

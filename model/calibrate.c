@@ -277,7 +277,7 @@ static int calibrate_bending(const mf_actuator *a0, mf_actuator *a, const mf_mat
             }
         nr += MF_HINGES;
     }
-    char name[MF_HINGES + 2];
+    char name[MF_HINGES_MAX + 2];
     mf_hinge_set_name(b.set, name);
     if (nr < 2 * MF_HINGES) {
         mf_bending_comparison_free(rows);
@@ -362,7 +362,7 @@ int mf_calibration_to_params(const mf_calibration *c, mf_dataset *heating, mf_da
         int rc = ds ? mf_prov_add_dataset(pv, ds, err) : MF_OK;
         char setting[64];
         if (rc == MF_OK && ds == bending) {
-            char name[MF_HINGES + 2];
+            char name[MF_HINGES_MAX + 2];
             mf_hinge_set_name(c->cal_set, name);
             snprintf(setting, sizeof setting, "%s", name);
             rc = mf_prov_add_setting(pv, "calibrated_on_hinge_set", setting) == 0

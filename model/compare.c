@@ -19,7 +19,7 @@ int mf_hinge_set_parse(const char *s, size_t len, unsigned *mask)
     for (size_t i = 0; i < len; i++) {
         if (s[i] == '0' && len == 1)
             break; /* "0": none, as a recording's numeric column has it */
-        if (s[i] < '1' || s[i] > '0' + MF_HINGES)
+        if (s[i] < '1' || s[i] > '0' + MF_HINGES_MAX)
             return MF_EINPUT;
         m |= 1u << (s[i] - '1');
     }
@@ -35,7 +35,7 @@ int mf_hinge_set_from_number(double v, unsigned *mask)
         return MF_EINPUT;
     unsigned m = 0;
     for (long d = (long)v; d > 0; d /= 10) {
-        if (d % 10 < 1 || d % 10 > MF_HINGES)
+        if (d % 10 < 1 || d % 10 > MF_HINGES_MAX)
             return MF_EINPUT;
         m |= 1u << (d % 10 - 1);
     }
@@ -43,14 +43,14 @@ int mf_hinge_set_from_number(double v, unsigned *mask)
     return MF_OK;
 }
 
-void mf_hinge_set_name(unsigned mask, char buf[MF_HINGES + 2])
+void mf_hinge_set_name(unsigned mask, char buf[MF_HINGES_MAX + 2])
 {
     if (!mask) {
         strcpy(buf, "none");
         return;
     }
     size_t k = 0;
-    for (int h = 0; h < MF_HINGES; h++)
+    for (int h = 0; h < MF_HINGES_MAX; h++)
         if (mask & (1u << h))
             buf[k++] = (char)('1' + h);
     buf[k] = '\0';
@@ -73,6 +73,12 @@ int mf_bending_compare(const mf_materials *m, const mf_actuator *a,
     if (strcmp(mf_dataset_kind(ds), "bending") != 0)
         return mf_fail(err, MF_EINPUT, "%s: test = %s; a comparison needs test = bending",
                        path, mf_dataset_kind(ds));
+    /* a recording's joints are the paper's three hinges' (FORMATS.md) */
+    if (a->nhinges != MF_HINGES)
+        return mf_fail(err, MF_EINPUT, "%s: a bending recording holds the joints of %d hinges "
+                       "(joint1_deg to joint%d_deg); the geometry has %d: compare it with an "
+                       "actuator of %d hinges", path, MF_HINGES, MF_HINGES, a->nhinges,
+                       MF_HINGES);
     const double *p = mf_dataset_column(ds, "pressure_psi", err);
     const double *act = p ? mf_dataset_column(ds, "active", err) : NULL;
     if (!act)
@@ -95,7 +101,8 @@ int mf_bending_compare(const mf_materials *m, const mf_actuator *a,
     for (size_t i = 0; i < n; i++) {
         mf_bending_compare_row *r = &c->row[i];
         r->pressure_psi = p[i];
-        if (mf_hinge_set_from_number(act[i], &r->active) != MF_OK) {
+        if (mf_hinge_set_from_number(act[i], &r->active) != MF_OK ||
+            (r->active >> MF_HINGES)) {
             mf_bending_comparison_free(c);
             return mf_fail(err, MF_EINPUT,
                            "%s:%ld: active = %g; expected the heated hinges as digits 1-%d "

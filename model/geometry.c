@@ -65,6 +65,7 @@ void mf_actuator_default(mf_actuator *a)
     a->hinge_width_mm = 6.0;     /* the neck between the two notches */
     a->hinge_thickness_mm = 5.0; /* no groove: the neck is the sheet's thickness */
     a->hinge_length_mm = 10;
+    a->nhinges = MF_HINGES;      /* paper: three hinges */
     a->hinge_pos_mm[0] = 30;     /* assumptions: hinge centres from the clamp */
     a->hinge_pos_mm[1] = 70;
     a->hinge_pos_mm[2] = 110;
@@ -157,20 +158,26 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
     json_object_foreach(root, key, v)
     {
         if (strcmp(key, "hinge_pos_mm") == 0) {
-            if (!json_is_array(v) || json_array_size(v) != MF_HINGES) {
+            /* any number of hinges, 1 to MF_HINGES_MAX (a hinge set
+             * names each by one digit) */
+            size_t nh = json_is_array(v) ? json_array_size(v) : 0;
+            if (nh < 1 || nh > MF_HINGES_MAX) {
                 rc = mf_fail(err, MF_EINPUT,
-                             "%s: 'hinge_pos_mm' must be an array of %d numbers",
-                             path, MF_HINGES);
+                             "%s: 'hinge_pos_mm' must be an array of 1 to %d numbers (the "
+                             "hinges' centres from the clamp)",
+                             path, MF_HINGES_MAX);
                 break;
             }
             size_t i;
-            for (i = 0; i < MF_HINGES; i++) {
+            for (i = 0; i < nh; i++) {
                 json_t *x = json_array_get(v, i);
                 if (!json_is_number(x) || !isfinite(json_number_value(x)))
                     break;
                 a->hinge_pos_mm[i] = json_number_value(x);
             }
-            if (i < MF_HINGES) {
+            if (i == nh)
+                a->nhinges = (int)nh;
+            if (i < nh) {
                 /* ["a", 70, 110] put a hinge at 0 mm */
                 rc = mf_fail(err, MF_EINPUT, "%s: 'hinge_pos_mm' entry %zu is not a number",
                              path, i + 1);
@@ -256,7 +263,7 @@ int mf_actuator_parse(const char *path, const char *buf, size_t len, mf_actuator
                      path, a->ambient_C, MF_CPLA_MELT_ONSET_C);
     /* each hinge inside the finger, none overlapping the next: a hinge at
      * 500 mm on a 140 mm finger gave a 460 mm tip */
-    for (size_t i = 0; rc == MF_OK && i < MF_HINGES; i++) {
+    for (size_t i = 0; rc == MF_OK && i < (size_t)a->nhinges; i++) {
         double x = a->hinge_pos_mm[i], half = 0.5 * a->hinge_length_mm;
         if (!(x - half >= 0 && x + half <= a->length_mm))
             rc = mf_fail(err, MF_EINPUT, "%s: hinge %zu at %g mm (%g mm long) is not inside "

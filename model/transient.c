@@ -16,7 +16,7 @@ void mf_transient_result_free(mf_transient_result *r)
     free(r->T);
     free(r->E);
     free(r->p);
-    for (int j = 0; j < MF_HINGES; j++)
+    for (int j = 0; j < MF_HINGES_MAX; j++)
         free(r->joint[j]);
     free(r);
 }
@@ -41,11 +41,12 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
         r->T = malloc(n * sizeof *r->T);
         r->E = malloc(n * sizeof *r->E);
         r->p = malloc(n * sizeof *r->p);
-        for (int j = 0; j < MF_HINGES; j++)
+        r->nhinges = a->nhinges;
+        for (int j = 0; j < a->nhinges; j++)
             r->joint[j] = malloc(n * sizeof *r->joint[j]);
     }
     int nomem = !r || !r->t || !r->I || !r->T || !r->E || !r->p;
-    for (int j = 0; r && j < MF_HINGES; j++)
+    for (int j = 0; r && j < a->nhinges; j++)
         nomem |= !r->joint[j];
     if (nomem) {
         mf_heating_result_free(h);
@@ -55,7 +56,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
     r->time_to_tg_s = h->time_to_tg_s;
     r->max_T = -HUGE_VAL;
     r->silicone_stretch = 1;
-    double held[MF_HINGES] = {0};
+    double held[MF_HINGES_MAX] = {0};
     int released = 0; /* a step after the release has been computed */
     for (size_t k = 0; k < n && rc == MF_OK; k++) {
         double T = h->T[k];
@@ -80,7 +81,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
                 r->silicone_stretch = fmax(r->silicone_stretch, row.silicone_stretch);
             }
             /* cooling under it: the shape is held by the glass that forms */
-            for (int j = 0; j < MF_HINGES; j++)
+            for (int j = 0; j < a->nhinges; j++)
                 r->joint[j][k] = held[j];
         } else {
             /* released: the lock model for a hinge bent at its highest
@@ -99,7 +100,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
             if ((rc = mf_lock_predict(m, &ak, &bo, to->pressure_Pa, to->active, &lr, err)) !=
                 MF_OK)
                 break;
-            for (int j = 0; j < MF_HINGES; j++) {
+            for (int j = 0; j < a->nhinges; j++) {
                 double v = (to->active & (1u << j)) ? fmax(0, lr.locked_deg[j]) : 0;
                 if (released)
                     v = fmin(v, r->joint[j][k - 1]);
@@ -113,7 +114,7 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
         mf_transient_result_free(r);
         return rc;
     }
-    for (int j = 0; j < MF_HINGES; j++)
+    for (int j = 0; j < a->nhinges; j++)
         r->locked_deg[j] = r->joint[j][n - 1];
     *out = r;
     return MF_OK;

@@ -27,6 +27,11 @@ int mf_calibrate_params(const mf_params *P, const char *geometry, mf_dataset *he
     mf_actuator_default(&a);
     if (geometry && mf_actuator_load(geometry, &a, err) != MF_OK)
         return MF_EINPUT;
+    /* the recordings hold the joints of the paper's three hinges */
+    if (a.nhinges != MF_HINGES)
+        return mf_fail(err, MF_EINPUT, "%s: %d hinges; a calibration takes the recordings of an "
+                       "actuator of %d (their joint1_deg to joint%d_deg)", geometry, a.nhinges,
+                       MF_HINGES, MF_HINGES);
     /* a calibration already in the file is where this one starts */
     mf_actuator_from_params(P, &a, NULL, 0);
     mf_materials m;

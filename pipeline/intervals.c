@@ -266,12 +266,14 @@ static void set_inputs(struct inputs *in, double (*s)[MAXB])
  * heating: steady_C, surface_C, steady_current_A, steady_power_W,
  *          time_to_tg_s, cooling_time_s, then per step of its history
  *          each of heating_series (a sweep: each row's cooling time);
- * bending: hinge_temperature_C, then per row the three joints, tip x, y,
- *          angle; lock: the active and locked joints, max_payload_g;
- * transient: max_hinge_C, time_to_tg_s, the three locked joints, then per
- *          step each of transient_series.
+ * bending: hinge_temperature_C, then per row the nh joints, tip x, y,
+ *          angle (ROW(L) each); lock: the active and locked joints,
+ *          max_payload_g;
+ * transient: max_hinge_C, time_to_tg_s, the nh locked joints, then per
+ *          step each of transient_series and each joint's.
  * bending with --compare: then per row of the comparison its three
- * predicted joints.
+ * predicted joints (a recording's, MF_HINGES).
+ * The layout's nh: the actuator's hinges.
  * The layout's nt: the steps of the estimate's history (its document's
  * time_s); a run at other inputs that ends sooner (--stop-at-tg) leaves
  * the rest NAN; nc: the comparison's rows, their pressure and hinge set
@@ -281,14 +283,17 @@ struct layout {
     size_t nt, nc;
     double *cmp_Pa;
     unsigned *cmp_set;
+    size_t nh;
 };
+#define ROW(L) ((L)->nh + 3)
 
 static const char *const heating_series[] = {"temperature_C", "silicone_C", "current_A"};
 #define HEATING_SERIES (sizeof heating_series / sizeof heating_series[0])
-static const char *const transient_series[] = {"current_A",  "hinge_C",    "E_hinge_Pa",
-                                               "joint1_deg", "joint2_deg", "joint3_deg"};
-#define TRANSIENT_SERIES (sizeof transient_series / sizeof transient_series[0])
-#define TRANSIENT_SCALARS (2 + MF_HINGES)
+static const char *const transient_series[] = {"current_A", "hinge_C", "E_hinge_Pa"};
+/* the fixed series, then each joint's (jointK_deg) */
+#define TRANSIENT_FIXED (sizeof transient_series / sizeof transient_series[0])
+#define TRANSIENT_SERIES(L) (TRANSIENT_FIXED + (L)->nh)
+#define TRANSIENT_SCALARS(L) (2 + (L)->nh)
 
 static size_t count_outputs(const mf_predict_options *o, const struct layout *L)
 {
@@ -302,10 +307,10 @@ static size_t count_outputs(const mf_predict_options *o, const struct layout *L)
         return n;
     }
     if (o->what == MF_PREDICT_BENDING)
-        return 1 + 6 * o->na * o->np + MF_HINGES * L->nc;
+        return 1 + ROW(L) * o->na * o->np + MF_HINGES * L->nc;
     if (o->what == MF_PREDICT_TRANSIENT)
-        return TRANSIENT_SCALARS + TRANSIENT_SERIES * nt;
-    return 2 * MF_HINGES + 1;
+        return TRANSIENT_SCALARS(L) + TRANSIENT_SERIES(L) * nt;
+    return 2 * L->nh + 1;
 }
 
 /* Copies up to nt steps of each history into y (series after series). */
@@ -355,21 +360,23 @@ static void run_outputs(const struct inputs *in, const mf_predict_options *o, do
         return;
     }
     if (o->what == MF_PREDICT_BENDING) {
+        mf_bending_options bo;
+        if (mf_predict_hinge_drives(m, a0, o, &bo, NULL) != MF_OK)
+            return; /* a drive per hinge with no steady state at these inputs */
         y[0] = mf_hinge_temperature(m, a0, &o->bo);
-        mf_bending_options bo = o->bo;
         bo.hinge_T_C = y[0]; /* the heating model once per draw, not per row */
         size_t k = 1;
         for (size_t i = 0; i < o->na; i++)
-            for (size_t q = 0; q < o->np; q++, k += 6) {
+            for (size_t q = 0; q < o->np; q++, k += ROW(Lo)) {
                 mf_bending_row row;
                 if (isfinite(y[0]) &&
                     mf_bending_predict(m, a0, &bo, o->pressure[q] * o->unit_Pa, o->active[i],
                                        &row, NULL) == MF_OK) {
-                    for (int j = 0; j < MF_HINGES; j++)
-                        y[k + (size_t)j] = row.joint_deg[j];
-                    y[k + 3] = row.tip_x_mm;
-                    y[k + 4] = row.tip_y_mm;
-                    y[k + 5] = row.tip_angle_deg;
+                    for (size_t j = 0; j < Lo->nh; j++)
+                        y[k + j] = row.joint_deg[j];
+                    y[k + Lo->nh] = row.tip_x_mm;
+                    y[k + Lo->nh + 1] = row.tip_y_mm;
+                    y[k + Lo->nh + 2] = row.tip_angle_deg;
                 }
             }
         for (size_t c = 0; c < Lo->nc; c++, k += MF_HINGES) {
@@ -387,10 +394,11 @@ static void run_outputs(const struct inputs *in, const mf_predict_options *o, do
         if (mf_transient_run(m, a0, &o->bo, &to, &r, NULL) == MF_OK) {
             y[0] = r->max_T;
             y[1] = r->time_to_tg_s;
-            memcpy(y + 2, r->locked_deg, MF_HINGES * sizeof *y);
-            const double *src[TRANSIENT_SERIES] = {r->I, r->T, r->E, r->joint[0], r->joint[1],
-                                                   r->joint[2]};
-            histories(y + TRANSIENT_SCALARS, nt, src, TRANSIENT_SERIES, r->n);
+            memcpy(y + 2, r->locked_deg, Lo->nh * sizeof *y);
+            const double *src[TRANSIENT_FIXED + MF_HINGES_MAX] = {r->I, r->T, r->E};
+            for (size_t j = 0; j < Lo->nh; j++)
+                src[TRANSIENT_FIXED + j] = r->joint[j];
+            histories(y + TRANSIENT_SCALARS(Lo), nt, src, TRANSIENT_SERIES(Lo), r->n);
         }
         mf_transient_result_free(r);
         return;
@@ -398,13 +406,15 @@ static void run_outputs(const struct inputs *in, const mf_predict_options *o, do
     mf_actuator a;
     mf_predict_lock_actuator(a0, o, &a);
     mf_lock_result r;
-    if (mf_lock_predict(m, &a, &o->bo, o->pressure[0] * o->unit_Pa, o->active[0], &r, NULL) ==
+    mf_bending_options hb;
+    if (mf_predict_hinge_drives(m, &a, o, &hb, NULL) == MF_OK &&
+        mf_lock_predict(m, &a, &hb, o->pressure[0] * o->unit_Pa, o->active[0], &r, NULL) ==
         MF_OK) {
-        for (int j = 0; j < MF_HINGES; j++) {
+        for (size_t j = 0; j < Lo->nh; j++) {
             y[j] = r.active_deg[j];
-            y[MF_HINGES + j] = r.locked_deg[j];
+            y[Lo->nh + j] = r.locked_deg[j];
         }
-        y[2 * MF_HINGES] = mf_lock_payload(&r, o->active_state, NULL, NULL);
+        y[2 * Lo->nh] = mf_lock_payload(&r, o->active_state, NULL, NULL);
     }
 }
 
@@ -459,9 +469,15 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
     if (o->what == MF_PREDICT_TRANSIENT) {
         put(doc, "max_hinge_C", lo, hi, 0);
         put(doc, "time_to_tg_s", lo, hi, 1);
-        put_array(doc, "locked_joint_deg", lo, hi, 2, MF_HINGES);
-        for (size_t s = 0; s < TRANSIENT_SERIES; s++)
-            put_array(doc, transient_series[s], lo, hi, TRANSIENT_SCALARS + s * nt, nt);
+        put_array(doc, "locked_joint_deg", lo, hi, 2, L->nh);
+        for (size_t s = 0; s < TRANSIENT_SERIES(L); s++) {
+            char key[32];
+            if (s < TRANSIENT_FIXED)
+                snprintf(key, sizeof key, "%s", transient_series[s]);
+            else
+                snprintf(key, sizeof key, "joint%zu_deg", s - TRANSIENT_FIXED + 1);
+            put_array(doc, key, lo, hi, TRANSIENT_SCALARS(L) + s * nt, nt);
+        }
         return;
     }
     if (o->what == MF_PREDICT_BENDING) {
@@ -470,13 +486,13 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
         json_t *row;
         json_array_foreach(json_object_get(doc, "rows"), i, row)
         {
-            size_t k = 1 + 6 * i;
-            put_array(row, "joint_deg", lo, hi, k, MF_HINGES);
-            put(row, "tip_x_mm", lo, hi, k + 3);
-            put(row, "tip_y_mm", lo, hi, k + 4);
-            put(row, "tip_angle_deg", lo, hi, k + 5);
+            size_t k = 1 + ROW(L) * i;
+            put_array(row, "joint_deg", lo, hi, k, L->nh);
+            put(row, "tip_x_mm", lo, hi, k + L->nh);
+            put(row, "tip_y_mm", lo, hi, k + L->nh + 1);
+            put(row, "tip_angle_deg", lo, hi, k + L->nh + 2);
         }
-        size_t k = 1 + 6 * o->na * o->np;
+        size_t k = 1 + ROW(L) * o->na * o->np;
         json_array_foreach(json_object_get(json_object_get(doc, "comparison"), "rows"), i, row)
         {
             if (i < L->nc)
@@ -484,9 +500,9 @@ static void annotate(json_t *doc, const mf_predict_options *o, const double *lo,
         }
         return;
     }
-    put_array(doc, "active_joint_deg", lo, hi, 0, MF_HINGES);
-    put_array(doc, "locked_joint_deg", lo, hi, MF_HINGES, MF_HINGES);
-    put(doc, "max_payload_g", lo, hi, 2 * MF_HINGES);
+    put_array(doc, "active_joint_deg", lo, hi, 0, L->nh);
+    put_array(doc, "locked_joint_deg", lo, hi, L->nh, L->nh);
+    put(doc, "max_payload_g", lo, hi, 2 * L->nh);
 }
 
 /* E(T) as another form, at its estimate moved by its own covariance's
@@ -667,7 +683,6 @@ static size_t scalar_outputs(const mf_predict_options *o, const json_t *doc,
             snprintf(name[n++], sizeof name[0], __VA_ARGS__);                              \
         }                                                                                  \
     } while (0)
-    (void)L;
     size_t i;
     json_t *row;
     if (o->what == MF_PREDICT_HEATING && o->sweep) {
@@ -683,7 +698,7 @@ static size_t scalar_outputs(const mf_predict_options *o, const json_t *doc,
     } else if (o->what == MF_PREDICT_TRANSIENT) {
         ADD(0, "max_hinge_C");
         ADD(1, "time_to_tg_s");
-        for (size_t j = 0; j < MF_HINGES; j++)
+        for (size_t j = 0; j < L->nh; j++)
             ADD(2 + j, "locked_joint%zu_deg", j + 1);
     } else if (o->what == MF_PREDICT_BENDING) {
         ADD(0, "hinge_temperature_C");
@@ -691,17 +706,17 @@ static size_t scalar_outputs(const mf_predict_options *o, const json_t *doc,
         {
             const char *act = json_string_value(json_object_get(row, "active"));
             double psi = json_number_value(json_object_get(row, "pressure_psi"));
-            for (size_t j = 0; j < MF_HINGES; j++)
-                ADD(1 + 6 * i + j, "joint%zu_deg at %g psi, hinges %s", j + 1, psi,
+            for (size_t j = 0; j < L->nh; j++)
+                ADD(1 + ROW(L) * i + j, "joint%zu_deg at %g psi, hinges %s", j + 1, psi,
                     act ? act : "?");
-            ADD(1 + 6 * i + 5, "tip_angle_deg at %g psi, hinges %s", psi, act ? act : "?");
+            ADD(1 + ROW(L) * i + L->nh + 2, "tip_angle_deg at %g psi, hinges %s", psi, act ? act : "?");
         }
     } else {
-        for (size_t j = 0; j < MF_HINGES; j++)
+        for (size_t j = 0; j < L->nh; j++)
             ADD(j, "active_joint%zu_deg", j + 1);
-        for (size_t j = 0; j < MF_HINGES; j++)
-            ADD(MF_HINGES + j, "locked_joint%zu_deg", j + 1);
-        ADD(2 * MF_HINGES, "max_payload_g");
+        for (size_t j = 0; j < L->nh; j++)
+            ADD(L->nh + j, "locked_joint%zu_deg", j + 1);
+        ADD(2 * L->nh, "max_payload_g");
     }
 #undef ADD
     return n;
@@ -775,7 +790,7 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
      * comparison's rows */
     json_t *crow = json_object_get(json_object_get(doc, "comparison"), "rows");
     struct layout L = {json_array_size(json_object_get(doc, "time_s")), json_array_size(crow),
-                       NULL, NULL};
+                       NULL, NULL, (size_t)a->nhinges};
     L.cmp_Pa = malloc((L.nc ? L.nc : 1) * sizeof *L.cmp_Pa);
     L.cmp_set = malloc((L.nc ? L.nc : 1) * sizeof *L.cmp_set);
     for (size_t c = 0; L.cmp_Pa && L.cmp_set && c < L.nc; c++) {

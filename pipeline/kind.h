@@ -48,6 +48,15 @@ int mf_opt_unknown(const char *kind, const char *name, const char *names, mf_err
 /* ---- what a prediction runs on (pipeline/predict.c), for its document
  * and its intervals (pipeline/intervals.c) alike ------------------------ */
 
+/* The hinges' temperatures under o's drives: o->bo, and with per-hinge
+ * drives (o->ndrive) each driven hinge's steady temperature under its own
+ * drive in bo->hinge_T_each (use_each).  MF_EINVAL when the drives are not
+ * one per hinge of a, MF_EDOMAIN naming a hinge with no steady state (a
+ * thermal runaway); *bo is o->bo then. */
+int mf_predict_hinge_drives(const mf_materials *m, const mf_actuator *a,
+                            const mf_predict_options *o, mf_bending_options *bo,
+                            mf_error *err);
+
 /* The hinge a heating prediction heats: a bare sample (o->bare), the
  * sweep's 10 x 10 mm sample, or the actuator's encapsulated hinge. */
 void mf_predict_geometry(const mf_actuator *a, const mf_predict_options *o, mf_hinge_geom *g);

@@ -24,7 +24,9 @@ int mf_predict_options_init(mf_predict_options *o, const char *what, mf_error *e
      * bending at 4-24 psi with each hinge and all three heated; locking at
      * 24 psi with all three */
     o->ho = (mf_heating_options){MF_DRIVE_VOLTAGE, 12, 180, 1200, 0.5, 0};
-    o->bo = (mf_bending_options){0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
+    o->bo = (mf_bending_options){0, NAN, 12, {0}, 0, 0, 0};
+    for (int h = 0; h < MF_HINGES_MAX; h++)
+        o->bo.hinge_T_each[h] = NAN;
     o->unit_Pa = MF_PA_PER_PSI;
     o->tolerance_deg = NAN;
     o->object_mm = NAN;
@@ -201,9 +203,49 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
     const char *v = value ? value : "";
     double x[3];
     int w;
-    if (strcmp(name, "voltage") == 0 || strcmp(name, "current") == 0) {
+    if ((strcmp(name, "voltage") == 0 || strcmp(name, "current") == 0) && strchr(v, ',')) {
+        /* one drive per hinge (0: not driven): the hinge set is the driven
+         * hinges */
+        double d[MF_HINGES_MAX];
+        size_t n = 0;
+        unsigned mask = 0;
+        double big = 0;
+        for (const char *p = v;; n++) {
+            char *end;
+            double x1 = strtod(p, &end);
+            if (n == MF_HINGES_MAX || end == p || !(x1 >= 0) || !isfinite(x1) ||
+                (*end && *end != ','))
+                return mf_fail(err, MF_EINVAL, "option '%s' takes one value, or one per hinge "
+                               "separated by commas (0: not driven; at most %d), not '%s'",
+                               name, MF_HINGES_MAX, v);
+            d[n] = x1;
+            if (x1 > 0)
+                mask |= 1u << n;
+            big = fmax(big, x1);
+            if (!*end)
+                break;
+            p = end + 1;
+        }
+        n++;
+        if (!mask)
+            return mf_fail(err, MF_EINVAL, "option '%s' drives no hinge: '%s'", name, v);
+        unsigned *act = malloc(sizeof *act);
+        if (!act)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        *act = mask;
+        free(o->active);
+        o->active = act;
+        o->na = 1;
+        o->ndrive = n;
+        memcpy(o->drive_each, d, n * sizeof *d);
+        o->ho.drive = name[0] == 'v' ? MF_DRIVE_VOLTAGE : MF_DRIVE_CURRENT;
+        o->ho.value = big;
+        o->bo.drive_V = name[0] == 'v' ? big : o->bo.drive_V;
+        o->bo.drive_A = name[0] == 'v' ? 0 : big;
+    } else if (strcmp(name, "voltage") == 0 || strcmp(name, "current") == 0) {
         if (positive(name, value, &x[0], err) != MF_OK)
             return MF_EINVAL;
+        o->ndrive = 0;
         o->ho.drive = name[0] == 'v' ? MF_DRIVE_VOLTAGE : MF_DRIVE_CURRENT;
         o->ho.value = x[0];
         /* the hinges of bending and lock are heated the same way */
@@ -250,7 +292,7 @@ static int set_one(mf_predict_options *o, const char *name, const char *value,
             return mf_fail(err, MF_ENOMEM, "out of memory");
         if (n < 1)
             return sets ? mf_fail(err, MF_EINVAL, "option 'active' takes hinge digits 1-%d or "
-                                  "none, separated by commas, not '%s'", MF_HINGES, v)
+                                  "none, separated by commas, not '%s'", MF_HINGES_MAX, v)
                         : mf_fail(err, MF_EINVAL, "option 'pressure' takes numbers separated "
                                   "by commas, not '%s'", v);
         if (sets) {
@@ -340,6 +382,21 @@ void mf_predict_lock_actuator(const mf_actuator *a0, const mf_predict_options *o
         a->mount_deg = o->mount_deg;
 }
 
+/* The per-hinge drives and each driven hinge's steady temperature:
+ * {drive, value: [per hinge, 0 not driven], hinge_temperature_C: [per
+ * hinge, null not driven]} (a new reference). */
+static json_t *drives_json(const mf_predict_options *o, const mf_bending_options *hb)
+{
+    json_t *v = json_array(), *T = json_array();
+    for (size_t h = 0; h < o->ndrive; h++) {
+        json_array_append_new(v, json_real(o->drive_each[h]));
+        json_array_append_new(T, mf_json_num(hb->hinge_T_each[h]));
+    }
+    return json_pack("{s:s, s:o, s:o}", "drive",
+                     o->ho.drive == MF_DRIVE_VOLTAGE ? "voltage" : "current", "value", v,
+                     "hinge_temperature_C", T);
+}
+
 /* Cooling from Tg against the bare sample's thickness (the paper's
  * Figure 11). */
 static json_t *sweep_json(const mf_materials *m, const mf_actuator *a,
@@ -382,11 +439,14 @@ static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
                             const mf_predict_options *o, const mf_read_opts *ro,
                             mf_error *err)
 {
+    mf_bending_options hb;
+    if (mf_predict_hinge_drives(m, a, o, &hb, err) != MF_OK)
+        return NULL;
     json_t *rows = json_array();
     for (size_t i = 0; rows && i < o->na; i++)
         for (size_t q = 0; q < o->np; q++) {
             mf_bending_row row;
-            if (mf_bending_predict(m, a, &o->bo, o->pressure[q] * o->unit_Pa, o->active[i],
+            if (mf_bending_predict(m, a, &hb, o->pressure[q] * o->unit_Pa, o->active[i],
                                    &row, err) != MF_OK) {
                 json_decref(rows);
                 return NULL;
@@ -396,13 +456,15 @@ static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
     json_t *doc = rows ? mf_report_bending_json(mf_hinge_temperature(m, a, &o->bo),
                                                 o->bo.nonlinear, rows)
                        : NULL;
+    if (doc && o->ndrive)
+        json_object_set_new(doc, "drives", drives_json(o, &hb));
     if (doc && o->compare) {
         mf_dataset *ds = NULL;
         mf_bending_comparison *c = NULL;
         int rc = mf_dataset_open(o->compare, ro, 0, &ds, err);
         /* the recording's own drive ('drive = 9 V') unless one is given:
          * the comparison used 12 V whatever the recording said */
-        mf_bending_options bo = o->bo, rec = o->bo;
+        mf_bending_options bo = hb, rec = o->bo;
         char said[256] = "";
         if (rc == MF_OK) {
             mf_bending_drive_of(ds, &rec);
@@ -454,7 +516,8 @@ static json_t *located(const char *criterion, double load_g, int hinge, double a
  * criterion.  {held_g, below: [{criterion, load_g, hinge, assumptions,
  * load_g_pointing_down}]}: a new reference. */
 static json_t *paper_payload(const mf_materials *m, const mf_actuator *a,
-                             const mf_predict_options *o, const mf_lock_result *r, double p)
+                             const mf_predict_options *o, const mf_bending_options *bo,
+                             const mf_lock_result *r, double p)
 {
     int st = o->active_state;
     const char *name[3] = {"hinge_strength", "silicone_body", "cpla_silicone_bond"};
@@ -470,7 +533,7 @@ static json_t *paper_payload(const mf_materials *m, const mf_actuator *a,
             mf_actuator ad = *a;
             ad.mount_deg = 90;
             have_down = a->mount_deg != 90 &&
-                        mf_lock_predict(m, &ad, &o->bo, p, o->active[0], &down, NULL) == MF_OK;
+                        mf_lock_predict(m, &ad, bo, p, o->active[0], &down, NULL) == MF_OK;
         }
         double ld = !have_down ? NAN
                     : c == 0   ? down.strength_g[st]
@@ -511,7 +574,9 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     mf_predict_lock_actuator(a0, o, &a);
     double p = o->pressure[0] * o->unit_Pa;
     mf_lock_result r;
-    if (mf_lock_predict(m, &a, &o->bo, p, o->active[0], &r, err) != MF_OK)
+    mf_bending_options hb;
+    if (mf_predict_hinge_drives(m, &a, o, &hb, err) != MF_OK ||
+        mf_lock_predict(m, &a, &hb, p, o->active[0], &r, err) != MF_OK)
         return NULL;
     json_t *doc = mf_report_lock_json(&r, p, o->active[0], a.lock_tolerance_deg);
     /* the payload by every criterion in the state asked for, and the one
@@ -566,7 +631,9 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
         json_object_set_new(doc, "payload_governing", json_string(gc));
         json_object_set_new(doc, "max_payload_g", mf_json_num(gw));
         json_object_set_new(doc, "limiting_hinge", json_integer(gh));
-        json_object_set_new(doc, "paper_payload", paper_payload(m, &a, o, &r, p));
+        json_object_set_new(doc, "paper_payload", paper_payload(m, &a, o, &hb, &r, p));
+        if (o->ndrive)
+            json_object_set_new(doc, "drives", drives_json(o, &hb));
     } else
         json_decref(lim);
     /* the time to lock: the heated hinges' cooling from the drive's
@@ -575,7 +642,7 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     double t = NAN, T90 = NAN;
     mf_error le = {0};
     const char *why = NULL;
-    if (!(o->active[0] & ((1u << MF_HINGES) - 1)))
+    if (!(o->active[0] & ((1u << a.nhinges) - 1)))
         why = "no hinge is heated: none locks";
     else if (isfinite(o->bo.hinge_T_C))
         why = "--hinge-temperature gives no heating history to cool along";
@@ -590,7 +657,11 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
                                       "on cooling under load holds that share of its "
                                       "curvature); locked once E is back to 90 % of "
                                       "E(ambient)",
-                                      "time_to_lock", why ? why : "computed"));
+                                      "time_to_lock",
+                                      why        ? why
+                                      : o->ndrive ? "computed for the hottest hinge (the "
+                                                    "largest drive): the last to lock"
+                                                  : "computed"));
     }
     return doc;
 }
@@ -603,29 +674,39 @@ static json_t *transient_json(const mf_materials *m, const mf_actuator *a,
     mf_transient_result *r = NULL;
     if (mf_transient_run(m, a, &o->bo, &to, &r, err) != MF_OK)
         return NULL;
-    json_t *cols[5 + MF_HINGES];
-    const double *src[5 + MF_HINGES] = {r->t, r->I, r->T, r->E, r->p};
-    for (int j = 0; j < MF_HINGES; j++)
+    int nh = r->nhinges, nc = 5 + nh;
+    json_t *cols[5 + MF_HINGES_MAX];
+    const double *src[5 + MF_HINGES_MAX] = {r->t, r->I, r->T, r->E, r->p};
+    for (int j = 0; j < nh; j++)
         src[5 + j] = r->joint[j];
-    for (int c = 0; c < 5 + MF_HINGES; c++) {
+    for (int c = 0; c < nc; c++) {
         cols[c] = json_array();
         for (size_t k = 0; cols[c] && k < r->n; k++)
             json_array_append_new(cols[c], mf_json_num(c == 4 ? src[c][k] / MF_PA_PER_PSI
                                                               : src[c][k]));
     }
-    char an[MF_HINGES + 2];
+    char an[MF_HINGES_MAX + 2];
     mf_hinge_set_name(o->active[0], an);
+    json_t *locked = json_array();
+    for (int j = 0; locked && j < nh; j++)
+        json_array_append_new(locked, json_real(r->locked_deg[j]));
     json_t *doc = json_pack(
-        "{s:{s:s, s:f, s:f, s:f, s:f, s:s, s:f}, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
-        "s:o, s:[f,f,f]}",
+        "{s:{s:s, s:f, s:f, s:f, s:f, s:s, s:f}, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o}",
         "protocol", "drive", o->ho.drive == MF_DRIVE_VOLTAGE ? "voltage" : "current",
         "drive_value", o->ho.value, "on_s", o->ho.t_on, "pressure_psi",
         to.pressure_Pa / MF_PA_PER_PSI, "release_s", o->release_s, "active", an, "dt_s",
         o->ho.dt, "time_s", cols[0], "current_A", cols[1], "hinge_C", cols[2], "E_hinge_Pa",
-        cols[3], "pressure_psi", cols[4], "joint1_deg", cols[5], "joint2_deg", cols[6],
-        "joint3_deg", cols[7], "max_hinge_C", mf_json_num(r->max_T), "time_to_tg_s",
-        mf_json_num(r->time_to_tg_s), "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
-        r->locked_deg[2]);
+        cols[3], "pressure_psi", cols[4], "max_hinge_C", mf_json_num(r->max_T),
+        "time_to_tg_s", mf_json_num(r->time_to_tg_s), "locked_joint_deg", locked);
+    /* a column per joint: joint1_deg, joint2_deg, ... */
+    for (int j = 0; j < nh; j++) {
+        char key[32];
+        snprintf(key, sizeof key, "joint%d_deg", j + 1);
+        if (doc)
+            json_object_set_new(doc, key, cols[5 + j]);
+        else
+            json_decref(cols[5 + j]);
+    }
     if (doc)
         json_object_set_new(doc, "silicone_stretch", json_real(r->silicone_stretch));
     mf_transient_result_free(r);
@@ -681,11 +762,17 @@ static double largest_joint(const json_t *doc)
     json_array_foreach(json_object_get(doc, "rows"), i, row)
         json_array_foreach(json_object_get(row, "joint_deg"), k, v)
             big = fmax(big, fabs(json_number_value(v)));
-    static const char *const keys[] = {"active_joint_deg", "locked_joint_deg", "joint1_deg",
-                                       "joint2_deg", "joint3_deg"};
+    static const char *const keys[] = {"active_joint_deg", "locked_joint_deg"};
     for (size_t j = 0; j < sizeof keys / sizeof keys[0]; j++)
         json_array_foreach(json_object_get(doc, keys[j]), k, v)
             big = fmax(big, fabs(json_number_value(v)));
+    /* a history's joints, joint1_deg ... (as many as the actuator's) */
+    for (int h = 1; h <= MF_HINGES_MAX; h++) {
+        char key[16];
+        snprintf(key, sizeof key, "joint%d_deg", h);
+        json_array_foreach(json_object_get(doc, key), k, v)
+            big = fmax(big, fabs(json_number_value(v)));
+    }
     return big;
 }
 
@@ -881,15 +968,48 @@ static json_t *setting_json(const mf_materials *m, const mf_actuator *a,
                  : NULL;
 }
 
+/* The default hinge sets for an actuator of other than the paper's three
+ * hinges (none given): bending each hinge alone and all of them, lock and
+ * transient all of them; into *oo (a copy of o pointing at sets[]), and
+ * o itself otherwise. */
+static const mf_predict_options *hinge_defaults(const mf_predict_options *o,
+                                                const mf_actuator *a, mf_predict_options *oo,
+                                                unsigned sets[MF_HINGES_MAX + 1])
+{
+    if ((o->given & BIT(10)) || o->ndrive || a->nhinges == MF_HINGES)
+        return o;
+    size_t k = 0;
+    if (o->what == MF_PREDICT_BENDING && a->nhinges > 1)
+        for (int h = 0; h < a->nhinges; h++)
+            sets[k++] = 1u << h;
+    sets[k++] = (1u << a->nhinges) - 1; /* all of them (one hinge: itself) */
+    *oo = *o;
+    oo->active = sets;
+    oo->na = k;
+    return oo;
+}
+
 int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predict_options *o,
                     const mf_read_opts *ro, json_t **doc, mf_error *err)
 {
     mf_error e = {0};
     json_t *d = NULL;
     *doc = NULL;
+    mf_predict_options oo;
+    unsigned sets[MF_HINGES_MAX + 1];
+    o = hinge_defaults(o, a, &oo, sets);
     int rc = mf_predict_check(o, err);
     if (rc != MF_OK)
         return rc;
+    /* a hinge set names hinges of this actuator */
+    for (size_t i = 0; i < o->na; i++)
+        if (o->active[i] >> a->nhinges) {
+            char an[MF_HINGES_MAX + 2];
+            mf_hinge_set_name(o->active[i], an);
+            return mf_fail(err, MF_EINVAL, "option 'active': hinge set %s names a hinge this "
+                           "actuator does not have (its geometry has %d: 1-%d)", an,
+                           a->nhinges, a->nhinges);
+        }
     /* an object larger than the finger is not one it can hold */
     if (o->what == MF_PREDICT_LOCK && isfinite(o->object_mm) && o->object_mm > a->length_mm)
         return mf_fail(err, MF_EINVAL, "predict lock: an object of %g mm is larger than the "
@@ -924,6 +1044,38 @@ int mf_predict_json(const mf_materials *m, const mf_actuator *a, const mf_predic
     return MF_OK;
 }
 
+int mf_predict_hinge_drives(const mf_materials *m, const mf_actuator *a,
+                            const mf_predict_options *o, mf_bending_options *bo,
+                            mf_error *err)
+{
+    *bo = o->bo;
+    if (!o->ndrive)
+        return MF_OK;
+    if (o->ndrive != (size_t)a->nhinges)
+        return mf_fail(err, MF_EINVAL, "predict %s: %zu drives, one per hinge, for an actuator "
+                       "of %d hinges", model_name[o->what], o->ndrive, a->nhinges);
+    int volt = o->ho.drive == MF_DRIVE_VOLTAGE;
+    for (size_t h = 0; h < o->ndrive; h++) {
+        bo->hinge_T_each[h] = NAN;
+        if (!(o->drive_each[h] > 0))
+            continue;
+        mf_bending_options one = o->bo;
+        one.drive_V = volt ? o->drive_each[h] : 0;
+        one.drive_A = volt ? 0 : o->drive_each[h];
+        double T = mf_hinge_temperature(m, a, &one);
+        if (!isfinite(T)) {
+            *bo = o->bo;
+            return mf_fail(err, MF_EDOMAIN, "predict %s: hinge %zu at %g %s has no steady "
+                           "state (a thermal runaway: its resistance rising faster than its "
+                           "losses)", model_name[o->what], h + 1, o->drive_each[h],
+                           volt ? "V" : "A");
+        }
+        bo->hinge_T_each[h] = T;
+    }
+    bo->use_each = 1;
+    return MF_OK;
+}
+
 int mf_predict_check(const mf_predict_options *o, mf_error *err)
 {
     if (!o->np || !o->na)
@@ -943,6 +1095,13 @@ int mf_predict_check(const mf_predict_options *o, mf_error *err)
         return mf_fail(err, MF_EINVAL, "predict %s: --hinge-temperature replaces the heating "
                        "model: --voltage and --current do not apply with it",
                        model_name[o->what]);
+    if (o->ndrive && (o->what == MF_PREDICT_HEATING || o->what == MF_PREDICT_TRANSIENT))
+        return mf_fail(err, MF_EINVAL, "predict %s runs one drive (its history is one "
+                       "hinge's); one drive per hinge applies to bending and lock",
+                       model_name[o->what]);
+    if (o->ndrive && (o->given & BIT(10)))
+        return mf_fail(err, MF_EINVAL, "predict %s: a drive per hinge names the heated hinges "
+                       "(those not 0): --active does not apply with it", model_name[o->what]);
     if ((o->what == MF_PREDICT_LOCK || o->what == MF_PREDICT_TRANSIENT) &&
         (o->np > 1 || o->na > 1))
         return mf_fail(err, MF_EINVAL, "predict %s takes one pressure and one hinge set "
@@ -989,6 +1148,9 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
         return err ? err->code : MF_EINPUT;
     if (assumed && nassumed)
         snprintf(assumed, nassumed, "%s", m.assumed);
+    mf_predict_options oo;
+    unsigned sets[MF_HINGES_MAX + 1];
+    o = hinge_defaults(o, &a, &oo, sets);
     int rc = mf_predict_json(&m, &a, o, ro, doc, err);
     /* said where it is made: the geometry the file's calibration set, and
      * what the model assumed for what the file lacks */

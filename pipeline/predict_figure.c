@@ -68,10 +68,12 @@ static json_t *history(const json_t *d, const char *what)
     if (strcmp(what, "transient") == 0) {
         f = figure("The protocol in time: joints under the pressure, then released",
                    "time (s)", "joint angle (deg)", "hinge (degC)");
-        for (int j = 1; f && j <= 3; j++) {
+        /* every joint the document has: joint1_deg, joint2_deg, ... */
+        size_t nh = json_array_size(json_object_get(d, "locked_joint_deg"));
+        for (size_t j = 1; f && j <= nh; j++) {
             char key[16], name[32];
-            snprintf(key, sizeof key, "joint%d_deg", j);
-            snprintf(name, sizeof name, "joint %d (deg)", j);
+            snprintf(key, sizeof key, "joint%zu_deg", j);
+            snprintf(name, sizeof name, "joint %zu (deg)", j);
             json_array_append_new(json_object_get(f, "series"),
                                   series(name, "line", t, json_object_get(d, key)));
             band_of(json_object_get(f, "series"), d, key, t);

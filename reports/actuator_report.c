@@ -41,19 +41,27 @@ json_t *mf_report_heating_json(const mf_heating_result *r, const mf_materials *m
     return doc;
 }
 
+/* n angles as a JSON array (a new reference). */
+static json_t *angles(const double *v, int n)
+{
+    json_t *a = json_array();
+    for (int k = 0; a && k < n; k++)
+        json_array_append_new(a, json_real(v[k]));
+    return a;
+}
+
 json_t *mf_report_bending_row_json(const mf_bending_row *row, unsigned active)
 {
-    char an[MF_HINGES + 2];
+    char an[MF_HINGES_MAX + 2];
     mf_hinge_set_name(active, an);
     json_t *sx = json_array(), *sy = json_array();
     for (size_t k = 0; k < row->nshape; k++) {
         json_array_append_new(sx, json_real(row->shape_x[k]));
         json_array_append_new(sy, json_real(row->shape_y[k]));
     }
-    return json_pack("{s:f, s:s, s:[f,f,f], s:f, s:f, s:f, s:o, s:o, s:f, s:i}",
+    return json_pack("{s:f, s:s, s:o, s:f, s:f, s:f, s:o, s:o, s:f, s:i}",
                      "pressure_psi", row->pressure_Pa / MF_PA_PER_PSI, "active", an,
-                     "joint_deg", row->joint_deg[0], row->joint_deg[1], row->joint_deg[2],
-                     "tip_x_mm", row->tip_x_mm, "tip_y_mm", row->tip_y_mm, "tip_angle_deg",
+                     "joint_deg", angles(row->joint_deg, row->nhinges), "tip_x_mm", row->tip_x_mm, "tip_y_mm", row->tip_y_mm, "tip_angle_deg",
                      row->tip_angle_deg, "shape_x_mm", sx, "shape_y_mm", sy,
                      "silicone_stretch", row->silicone_stretch, "silicone_hinge",
                      row->silicone_hinge);
@@ -68,19 +76,18 @@ json_t *mf_report_bending_json(double hinge_T_C, int nonlinear, json_t *rows)
 json_t *mf_report_lock_json(const mf_lock_result *r, double pressure_Pa, unsigned active,
                             double tolerance_deg)
 {
-    char an[MF_HINGES + 2];
+    char an[MF_HINGES_MAX + 2];
     mf_hinge_set_name(active, an);
-    json_t *doc = json_pack("{s:f, s:s, s:[f,f,f], s:[f,f,f], s:f, s:i}", "pressure_psi",
+    json_t *doc = json_pack("{s:f, s:s, s:o, s:o, s:f, s:i}", "pressure_psi",
                             pressure_Pa / MF_PA_PER_PSI, "active", an, "active_joint_deg",
-                            r->active_deg[0], r->active_deg[1], r->active_deg[2],
-                            "locked_joint_deg", r->locked_deg[0], r->locked_deg[1],
-                            r->locked_deg[2], "tolerance_deg", tolerance_deg,
+                            angles(r->active_deg, r->nhinges), "locked_joint_deg",
+                            angles(r->locked_deg, r->nhinges), "tolerance_deg", tolerance_deg,
                             "paper_payload_g", (int)MF_PAPER_PAYLOAD_G);
     if (doc)
         json_object_set_new(doc, "silicone_stretch", json_real(r->silicone_stretch));
     /* each hinge: bent at what temperature, how much of it the glass held */
     json_t *h = json_array();
-    for (int k = 0; h && k < MF_HINGES; k++)
+    for (int k = 0; h && k < r->nhinges; k++)
         json_array_append_new(h, json_pack("{s:i, s:f, s:f, s:f, s:f, s:f, s:f}", "hinge", k + 1,
                                            "temperature_C", r->temperature_C[k], "fixity",
                                            r->fixity[k], "active_deg", r->active_deg[k],
@@ -151,7 +158,7 @@ json_t *mf_report_comparison_json(const mf_bending_comparison *c, const char *fi
     json_t *rows = json_array();
     for (size_t i = 0; i < c->n; i++) {
         const mf_bending_compare_row *r = &c->row[i];
-        char an[MF_HINGES + 2];
+        char an[MF_HINGES_MAX + 2];
         mf_hinge_set_name(r->active, an);
         json_t *rec = json_array(), *pre = json_array();
         for (int h = 0; h < MF_HINGES; h++) {

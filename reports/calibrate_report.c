@@ -24,7 +24,7 @@ void mf_report_calibration(FILE *out, const mf_calibration *c)
                 1e3 * c->heat_noise_A);
     if (!c->bending)
         return;
-    char name[MF_HINGES + 2];
+    char name[MF_HINGES_MAX + 2];
     mf_hinge_set_name(c->cal_set, name);
     fprintf(out, "Bending, calibrated on hinge set %s: rms %.3g deg (the geometry as given: "
                  "%.3g)\n",
@@ -55,7 +55,7 @@ json_t *mf_calibration_json(const mf_calibration *c)
                                       "from", q->from, "quantity", q->quantity));
     }
     for (size_t k = 0; k < c->nval; k++) {
-        char name[MF_HINGES + 2];
+        char name[MF_HINGES_MAX + 2];
         mf_hinge_set_name(c->val[k].set, name);
         json_array_append_new(val, json_pack("{s:s, s:I, s:o, s:o}", "set", name, "angles",
                                              (json_int_t)c->val[k].n, "rms_deg",
@@ -78,7 +78,7 @@ json_t *mf_calibration_json(const mf_calibration *c)
                                       mf_json_num(c->heat_rms_A), "noise_A",
                                       mf_json_num(c->heat_noise_A)));
     if (c->bending) {
-        char name[MF_HINGES + 2];
+        char name[MF_HINGES_MAX + 2];
         mf_hinge_set_name(c->cal_set, name);
         json_object_set_new(doc, "bending",
                             json_pack("{s:s, s:o, s:o}", "calibration_set", name, "rms_deg",

@@ -37,7 +37,7 @@ static const char *pm(const json_t *obj, const char *key, size_t i, char *buf, s
  * <key>_hi (empty where undefined). */
 static void csv_history(FILE *fp, const json_t *d, const char *const *cols, size_t nc)
 {
-    json_t *ci[16];
+    json_t *ci[8 + MF_HINGES_MAX];
     assert(nc <= sizeof ci / sizeof ci[0]);
     size_t n = json_array_size(json_object_get(d, cols[0]));
     for (size_t c = 0; c < nc; c++) {
@@ -147,17 +147,45 @@ static void bending_text(const json_t *d, FILE *fp, int csv)
     const json_t *s = json_object_get(d, "setting");
     const json_t *given = json_object_get(s, "pressure_given");
     size_t np = json_array_size(given);
-    if (csv)
-        fprintf(fp, "pressure_psi,active,joint1_deg,joint2_deg,joint3_deg,tip_x_mm,"
-                    "tip_y_mm,tip_angle_deg\n");
-    else
-        fprintf(fp, "Bending (%s silicone; activated hinges at %.1f degC, the others at "
-                    "%.1f degC)\n    %8s %6s %8s%-12s %8s%-12s %8s%-12s   %s\n",
-                json_is_true(json_object_get(s, "nonlinear")) ? "Ogden" : "linearised",
-                json_number_value(json_object_get(d, "hinge_temperature_C")),
-                SNUM(s, "ambient_C"), json_string_value(json_object_get(s, "pressure_unit")),
-                "active", "joint1", "", "joint2", "",
-                "joint3", "", "tip x, y (mm), angle (deg)");
+    /* the actuator's joints: as many as a row has */
+    size_t nh = json_array_size(json_object_get(json_array_get(json_object_get(d, "rows"), 0),
+                                                "joint_deg"));
+    if (csv) {
+        fputs("pressure_psi,active", fp);
+        for (size_t h = 0; h < nh; h++)
+            fprintf(fp, ",joint%zu_deg", h + 1);
+        fputs(",tip_x_mm,tip_y_mm,tip_angle_deg\n", fp);
+    } else {
+        /* one drive per hinge: each driven hinge's own temperature */
+        const json_t *dr = json_object_get(json_object_get(d, "drives"), "hinge_temperature_C");
+        char at[200] = "";
+        size_t o = 0;
+        for (size_t h = 0; json_is_array(dr) && h < json_array_size(dr) && o + 16 < sizeof at;
+             h++) {
+            const json_t *T = json_array_get(dr, h);
+            o += (size_t)snprintf(at + o, sizeof at - o, json_is_number(T) ? "%s%.1f" : "%s-",
+                                  h ? ", " : "", json_number_value(T));
+        }
+        if (o)
+            fprintf(fp, "Bending (%s silicone; each hinge at its own drive: %s degC, the "
+                        "others at %.1f degC)\n    %8s %6s",
+                    json_is_true(json_object_get(s, "nonlinear")) ? "Ogden" : "linearised", at,
+                    SNUM(s, "ambient_C"), json_string_value(json_object_get(s, "pressure_unit")),
+                    "active");
+        else
+            fprintf(fp, "Bending (%s silicone; activated hinges at %.1f degC, the others at "
+                        "%.1f degC)\n    %8s %6s",
+                    json_is_true(json_object_get(s, "nonlinear")) ? "Ogden" : "linearised",
+                    json_number_value(json_object_get(d, "hinge_temperature_C")),
+                    SNUM(s, "ambient_C"), json_string_value(json_object_get(s, "pressure_unit")),
+                    "active");
+        for (size_t h = 0; h < nh; h++) {
+            char name[16];
+            snprintf(name, sizeof name, "joint%zu", h + 1);
+            fprintf(fp, " %8s%-12s", name, "");
+        }
+        fprintf(fp, "   %s\n", "tip x, y (mm), angle (deg)");
+    }
     size_t k;
     json_t *row;
     json_array_foreach(json_object_get(d, "rows"), k, row)
@@ -165,21 +193,21 @@ static void bending_text(const json_t *d, FILE *fp, int csv)
         json_t *j = json_object_get(row, "joint_deg");
         double psi = json_number_value(json_object_get(row, "pressure_psi"));
         const char *an = json_string_value(json_object_get(row, "active"));
-        double j0 = json_number_value(json_array_get(j, 0)),
-               j1 = json_number_value(json_array_get(j, 1)),
-               j2 = json_number_value(json_array_get(j, 2));
         double tx = json_number_value(json_object_get(row, "tip_x_mm")),
                ty = json_number_value(json_object_get(row, "tip_y_mm")),
                ta = json_number_value(json_object_get(row, "tip_angle_deg"));
-        if (csv)
-            fprintf(fp, "%g,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", psi, an, j0, j1, j2, tx, ty,
-                    ta);
-        else {
-            char b[3][48];
-            fprintf(fp, "    %8g %6s %8.2f%-12s %8.2f%-12s %8.2f%-12s   %.1f, %.1f, %.1f\n",
-                    np ? SAT(s, "pressure_given", k % np) : psi, an, j0, pm(row, "joint_deg", 0, b[0], 48), j1,
-                    pm(row, "joint_deg", 1, b[1], 48), j2, pm(row, "joint_deg", 2, b[2], 48),
-                    tx, ty, ta);
+        if (csv) {
+            fprintf(fp, "%g,%s", psi, an);
+            for (size_t h = 0; h < nh; h++)
+                fprintf(fp, ",%.4g", json_number_value(json_array_get(j, h)));
+            fprintf(fp, ",%.4g,%.4g,%.4g\n", tx, ty, ta);
+        } else {
+            char b[48];
+            fprintf(fp, "    %8g %6s", np ? SAT(s, "pressure_given", k % np) : psi, an);
+            for (size_t h = 0; h < nh; h++)
+                fprintf(fp, " %8.2f%-12s", json_number_value(json_array_get(j, h)),
+                        pm(row, "joint_deg", h, b, sizeof b));
+            fprintf(fp, "   %.1f, %.1f, %.1f\n", tx, ty, ta);
         }
     }
 }
@@ -187,21 +215,23 @@ static void bending_text(const json_t *d, FILE *fp, int csv)
 /* The protocol in time: CSV per step, or what it reached and ended at. */
 static void transient_text(const json_t *d, FILE *fp, int csv)
 {
-    static const char *const cols[] = {"time_s",       "current_A",  "hinge_C",
-                                       "E_hinge_Pa",   "pressure_psi", "joint1_deg",
-                                       "joint2_deg",   "joint3_deg"};
-    size_t nc = sizeof cols / sizeof cols[0], n = json_array_size(json_object_get(d, "time_s"));
+    json_t *L = json_object_get(d, "locked_joint_deg");
+    size_t nh = json_array_size(L);
+    if (nh > MF_HINGES_MAX)
+        nh = MF_HINGES_MAX; /* not the library's document */
+    char jn[MF_HINGES_MAX][16];
+    const char *cols[5 + MF_HINGES_MAX] = {"time_s", "current_A", "hinge_C", "E_hinge_Pa",
+                                           "pressure_psi"};
+    for (size_t h = 0; h < nh; h++) {
+        snprintf(jn[h], sizeof jn[h], "joint%zu_deg", h + 1);
+        cols[5 + h] = jn[h];
+    }
+    size_t nc = 5 + nh, n = json_array_size(json_object_get(d, "time_s"));
     if (csv) {
         csv_history(fp, d, cols, nc);
         return;
     }
     json_t *p = json_object_get(d, "protocol");
-    json_t *L = json_object_get(d, "locked_joint_deg");
-    double jmax[3] = {0, 0, 0};
-    for (int j = 0; j < 3; j++)
-        for (size_t k = 0; k < n; k++)
-            jmax[j] = fmax(jmax[j], json_number_value(json_array_get(
-                                        json_object_get(d, cols[5 + j]), k)));
     fprintf(fp, "Protocol: %g psi held to %g s, hinges %s heated at %g %s for %g s\n",
             json_number_value(json_object_get(p, "pressure_psi")),
             json_number_value(json_object_get(p, "release_s")),
@@ -209,7 +239,7 @@ static void transient_text(const json_t *d, FILE *fp, int csv)
             json_number_value(json_object_get(p, "drive_value")),
             strcmp(json_string_value(json_object_get(p, "drive")), "voltage") ? "A" : "V",
             json_number_value(json_object_get(p, "on_s")));
-    char b[5][48];
+    char b[2][48];
     /* a hinge that never reaches Tg has no time to it (null in the
      * document): said, never "at 0.0 s" */
     char tg[96];
@@ -220,15 +250,21 @@ static void transient_text(const json_t *d, FILE *fp, int csv)
     else
         snprintf(tg, sizeof tg, "Tg = %.1f degC not reached",
                  SNUM(json_object_get(d, "setting"), "tg_C"));
-    fprintf(fp, "    hinge up to %.1f%s degC (%s); joints up to %.2f %.2f "
-                "%.2f deg under the pressure\n    after the release, at %g s: %.2f%s %.2f%s "
-                "%.2f%s deg\n",
+    fprintf(fp, "    hinge up to %.1f%s degC (%s); joints up to",
             json_number_value(json_object_get(d, "max_hinge_C")),
-            pm(d, "max_hinge_C", 0, b[0], sizeof b[0]), tg, jmax[0], jmax[1], jmax[2],
-            json_number_value(json_array_get(json_object_get(d, "time_s"), n ? n - 1 : 0)),
-            json_number_value(json_array_get(L, 0)), pm(d, "locked_joint_deg", 0, b[2], sizeof b[2]),
-            json_number_value(json_array_get(L, 1)), pm(d, "locked_joint_deg", 1, b[3], sizeof b[3]),
-            json_number_value(json_array_get(L, 2)), pm(d, "locked_joint_deg", 2, b[4], sizeof b[4]));
+            pm(d, "max_hinge_C", 0, b[0], sizeof b[0]), tg);
+    for (size_t h = 0; h < nh; h++) {
+        double jmax = 0;
+        for (size_t k = 0; k < n; k++)
+            jmax = fmax(jmax, json_number_value(json_array_get(json_object_get(d, jn[h]), k)));
+        fprintf(fp, " %.2f", jmax);
+    }
+    fprintf(fp, " deg under the pressure\n    after the release, at %g s:",
+            json_number_value(json_array_get(json_object_get(d, "time_s"), n ? n - 1 : 0)));
+    for (size_t h = 0; h < nh; h++)
+        fprintf(fp, " %.2f%s", json_number_value(json_array_get(L, h)),
+                pm(d, "locked_joint_deg", h, b[0], sizeof b[0]));
+    fputs(" deg\n", fp);
 }
 
 /* Inputs:  d the lock document; fp the stream
@@ -252,16 +288,21 @@ static void lock_text(const json_t *d, FILE *fp)
         snprintf(where, sizeof where, "the finger as a whole");
     else if (lh)
         snprintf(where, sizeof where, "hinge %d", lh);
-    fprintf(fp, "Lock at %g psi, hinges %s: active %.2f %.2f %.2f deg -> locked %.2f %.2f "
-                "%.2f deg after pressure off\n    tip payload (%s state; the first failure "
-                "below, or the opening: %s): %.0f%s g by %s, %s; the paper held 800 g without "
-                "dropping it\n",
+    fprintf(fp, "Lock at %g psi, hinges %s: active",
             json_number_value(json_object_get(d, "pressure_psi")),
-            json_string_value(json_object_get(d, "active")), AT(ad, 0), AT(ad, 1), AT(ad, 2),
-            AT(ld, 0), AT(ld, 1), AT(ld, 2),
+            json_string_value(json_object_get(d, "active")));
+    for (size_t h = 0; h < json_array_size(ad); h++)
+        fprintf(fp, " %.2f", AT(ad, h));
+    fputs(" deg -> locked", fp);
+    for (size_t h = 0; h < json_array_size(ld); h++)
+        fprintf(fp, " %.2f", AT(ld, h));
+    fprintf(fp, " deg after pressure off\n    tip payload (%s state; the first failure "
+                "below, or the opening: %s): %.0f%s g by %s, %s; the paper held %.0f g "
+                "without dropping it\n",
             json_string_value(json_object_get(d, "payload_state")), open,
             json_number_value(json_object_get(d, "max_payload_g")),
-            pm(d, "max_payload_g", 0, b, sizeof b), gov ? gov : "?", where);
+            pm(d, "max_payload_g", 0, b, sizeof b), gov ? gov : "?", where,
+            json_number_value(json_object_get(d, "paper_payload_g")));
     size_t k;
     json_t *h;
     json_array_foreach(json_object_get(d, "payload_limits"), k, h)

@@ -1359,6 +1359,81 @@ for g in '{"hinge_width_mm": {"value": 6, "se": -1}}' '{"hinge_width_mm": {"valu
     expect 1 "predict heating, geometry $g" "$M" predict heating --params "$P" --geometry "$T/bad_se.json"
     has "$T/err" "bad_se.json: '" "the geometry's bad standard error named"
 done
+# any number of hinges (1-9) at any positions: a heated hinge's joint is
+# its own section's, whatever the count; the defaults each hinge alone and
+# all; every output sized by the geometry; a set naming a hinge the
+# geometry lacks refused; a recording of three joints refused against five
+printf '{"hinge_pos_mm": [20, 45, 70, 95, 120]}\n' > "$T/g5.json"
+printf '{"hinge_pos_mm": [70]}\n' > "$T/g1.json"
+expect 0 "predict bending, five hinges" "$M" predict bending --json --params "$P" --geometry "$T/g5.json" --pressure 24 --sensitivity
+cp "$T/out" "$T/b5.json"
+expect 0 "predict bending, three hinges" "$M" predict bending --json --params "$P" --pressure 24
+cp "$T/out" "$T/b3.json"
+expect 0 "predict bending, one hinge" "$M" predict bending --json --params "$P" --geometry "$T/g1.json" --pressure 24
+cp "$T/out" "$T/b1.json"
+expect 0 "predict lock, five hinges" "$M" predict lock --json --params "$P" --geometry "$T/g5.json"
+cp "$T/out" "$T/l5.json"
+expect 0 "predict transient, five hinges" "$M" predict transient --json --params "$P" --geometry "$T/g5.json" --active 24 --dt 20
+cp "$T/out" "$T/t5.json"
+/usr/bin/python3 - "$T/b5.json" "$T/b3.json" "$T/b1.json" "$T/l5.json" "$T/t5.json" <<'PY' && ok || bad "any number of hinges"
+import json, sys
+b5, b3, b1, l5, t5 = (json.load(open(f)) for f in sys.argv[1:6])
+assert [r["active"] for r in b5["rows"]] == ["1", "2", "3", "4", "5", "12345"]
+assert [r["active"] for r in b1["rows"]] == ["1"]
+assert all(len(r["joint_deg"]) == 5 and len(r["joint_deg_ci95"]) == 5 for r in b5["rows"])
+hot3 = b3["rows"][0]["joint_deg"][0]           # hinge 1 alone, 24 psi
+assert abs(b5["rows"][0]["joint_deg"][0] - hot3) < 1e-9 and abs(b1["rows"][0]["joint_deg"][0] - hot3) < 1e-9
+# all five heated: each joint the heated hinge's; the tip turns by their sum and the stretches'
+allh = b5["rows"][5]
+assert all(abs(j - hot3) < 1e-9 for j in allh["joint_deg"])
+assert sum(allh["joint_deg"]) < allh["tip_angle_deg"] < sum(allh["joint_deg"]) + 10
+assert len(l5["active_joint_deg"]) == 5 == len(l5["locked_joint_deg"]) == len(l5["locked_joint_deg_ci95"])
+assert len(l5["hinges"]) == 5 and l5["active"] == "12345"
+assert len(t5["locked_joint_deg"]) == 5 and "joint5_deg" in t5 and "joint5_deg_ci95" in t5 and "joint6_deg" not in t5
+assert t5["locked_joint_deg"][1] > 1 and t5["locked_joint_deg"][0] < 0.1   # hinge 2 heated, 1 cold
+names = {e["output"] for e in b5["sensitivity"]}
+assert "joint5_deg at 24 psi, hinges 5" in names
+PY
+expect 0 "predict transient --csv, five hinges" "$M" predict transient --csv --params "$P" --geometry "$T/g5.json" --dt 30
+head -1 "$T/out" | grep -q ',joint5_deg,joint5_deg_lo,joint5_deg_hi$' && ok || bad "the transient's CSV lacks joint 5"
+expect 1 "predict bending, hinge 6 of five" "$M" predict bending --params "$P" --geometry "$T/g5.json" --active 6
+has "$T/err" "hinge set 6 names a hinge this actuator does not have (its geometry has 5" "the missing hinge named"
+printf '{"hinge_pos_mm": [10, 20, 30, 40, 50, 60, 70, 80, 90, 100]}\n' > "$T/g10.json"
+expect 1 "predict bending, ten hinges" "$M" predict bending --params "$P" --geometry "$T/g10.json"
+has "$T/err" "1 to 9 numbers" "the hinges' limit named"
+expect 1 "predict bending --compare, five hinges" "$M" predict bending --params "$P" --geometry "$T/g5.json" \
+    --compare datasets/cpla-ref/bending.csv
+has "$T/err" "holds the joints of 3 hinges" "a three-joint recording against five hinges refused"
+# one drive per hinge: each hinge at its own temperature, as if driven alone
+expect 0 "predict bending --voltage 12,0,9" "$M" predict bending --json --params "$P" --voltage 12,0,9 --pressure 24
+cp "$T/out" "$T/d.json"
+expect 0 "predict bending, hinge 1 at 12 V" "$M" predict bending --json --params "$P" --voltage 12 --active 1 --pressure 24
+cp "$T/out" "$T/d1.json"
+expect 0 "predict bending, hinge 3 at 9 V" "$M" predict bending --json --params "$P" --voltage 9 --active 3 --pressure 24
+cp "$T/out" "$T/d3.json"
+expect 0 "predict heating at 9 V" "$M" predict heating --json --params "$P" --voltage 9
+cp "$T/out" "$T/h9.json"
+/usr/bin/python3 - "$T/d.json" "$T/d1.json" "$T/d3.json" "$T/h9.json" <<'PY' && ok || bad "one drive per hinge"
+import json, sys
+d, d1, d3, h9 = (json.load(open(f)) for f in sys.argv[1:5])
+r = d["rows"]
+assert len(r) == 1 and r[0]["active"] == "13", r
+assert abs(r[0]["joint_deg"][0] - d1["rows"][0]["joint_deg"][0]) < 1e-9
+assert abs(r[0]["joint_deg"][2] - d3["rows"][0]["joint_deg"][2]) < 1e-9
+T = d["drives"]["hinge_temperature_C"]
+assert T[1] is None and abs(T[2] - h9["steady_C"]) < 1e-9 and abs(T[0] - d1["hinge_temperature_C"]) < 1e-9
+assert d["drives"]["value"] == [12, 0, 9] and d["drives"]["drive"] == "voltage"
+PY
+expect 0 "predict bending --voltage 12,0,9, text" "$M" predict bending --params "$P" --voltage 12,0,9 --pressure 24
+has "$T/out" "each hinge at its own drive: [0-9.]*, -, [0-9.]* degC" "the per-hinge temperatures in the text"
+expect 0 "predict lock --current per hinge" "$M" predict lock --params "$P" --current 0.05,0.06,0
+has "$T/out" "hinges 12:" "the driven hinges are the lock's set"
+expect 2 "predict transient with a drive per hinge" "$M" predict transient --params "$P" --voltage 12,9,6
+has "$T/err" "runs one drive" "the transient's one drive said"
+expect 2 "predict bending, a drive per hinge and --active" "$M" predict bending --params "$P" --voltage 12,9,6 --active 1
+expect 2 "predict bending, no hinge driven" "$M" predict bending --params "$P" --voltage 0,0,0
+expect 1 "predict bending, two drives for three hinges" "$M" predict bending --params "$P" --voltage 12,9
+has "$T/err" "2 drives, one per hinge, for an actuator of 3 hinges" "the drives' count said"
 expect 2 "predict lock --mount 120" "$M" predict lock --params "$P" --mount 120
 has "$T/err" "option 'mount' takes" "the mount's range said"
 expect 2 "predict bending --mount" "$M" predict bending --params "$P" --mount 90

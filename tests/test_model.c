@@ -496,7 +496,7 @@ static void test_hinge_sets(void **s)
     assert_int_equal(mf_hinge_set_from_number(4, &m), MF_EINPUT);
     assert_int_equal(mf_hinge_set_from_number(1.5, &m), MF_EINPUT);
     assert_int_equal(mf_hinge_set_from_number(-1, &m), MF_EINPUT);
-    char b[MF_HINGES + 2];
+    char b[MF_HINGES_MAX + 2];
     mf_hinge_set_name(6u, b);
     assert_string_equal(b, "23");
     mf_hinge_set_name(0, b);

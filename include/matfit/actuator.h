@@ -30,7 +30,15 @@
 extern "C" {
 #endif
 
+/* The paper's actuator's hinges, and the joints a bending recording
+ * holds (FORMATS.md: joint1_deg to joint3_deg). */
 #define MF_HINGES 3
+/* The most hinges a geometry may have: a hinge set is written as digits
+ * 1-9 ("135"), one per hinge. */
+#define MF_HINGES_MAX 9
+/* The shape's points of a bending row: one at the base, then four per
+ * segment, a finger of MF_HINGES_MAX hinges having 2 MF_HINGES_MAX + 1. */
+#define MF_SHAPE_MAX (1 + 4 * (2 * MF_HINGES_MAX + 1))
 
 /* The made dimensions that carry a standard error (mf_actuator.se). */
 #define MF_ACTUATOR_NSE 7
@@ -58,7 +66,8 @@ typedef struct mf_actuator {
     double hinge_width_mm;        /* assumption */
     double hinge_thickness_mm;    /* assumption */
     double hinge_length_mm;       /* assumption */
-    double hinge_pos_mm[MF_HINGES]; /* assumption: centres from the clamp */
+    int nhinges;                    /* 1..MF_HINGES_MAX (default 3, the paper's) */
+    double hinge_pos_mm[MF_HINGES_MAX]; /* assumption: centres from the clamp */
     double encap_below_mm, encap_above_mm; /* paper: 2 mm sheet, 2 mm margin */
     /* the body above the chamber floor is ribbed (the paper's "topographical
      * features", chambers separated by gaps): the share of it that carries
@@ -213,7 +222,7 @@ typedef struct mf_bending_options {
      * each hinge's own temperature, heated or not (NAN: the model's), for
      * heat spreading into neighbours; the reference batch's bending
      * recording is generated with it */
-    double hinge_T_each[MF_HINGES];
+    double hinge_T_each[MF_HINGES_MAX];
     int use_each;
     double drive_A;           /* > 0: the hinges heated at this constant
                                * current instead of drive_V */
@@ -226,9 +235,10 @@ typedef struct mf_bending_options {
 typedef struct mf_bending_row {
     double pressure_Pa;
     unsigned active;          /* bit i: hinge i+1 heated */
-    double joint_deg[MF_HINGES];
+    int nhinges;              /* the actuator's: joint_deg[0..nhinges) */
+    double joint_deg[MF_HINGES_MAX];
     double tip_x_mm, tip_y_mm, tip_angle_deg;
-    double shape_x[64], shape_y[64];
+    double shape_x[MF_SHAPE_MAX], shape_y[MF_SHAPE_MAX];
     size_t nshape;
     /* the silicone's largest stretch, its farthest fibre 1 + |ε₀| + c_s·|κ|
      * (the linear section's kinematic strain), and the hinge of the
@@ -244,13 +254,14 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
                        unsigned active, mf_bending_row *row, mf_error *err);
 
 typedef struct mf_lock_result {
-    double active_deg[MF_HINGES], locked_deg[MF_HINGES];
+    int nhinges;              /* the actuator's: the arrays' [0..nhinges) */
+    double active_deg[MF_HINGES_MAX], locked_deg[MF_HINGES_MAX];
     /* per hinge: the temperature it was bent at, the shape fixity
      * 1 − E(T)/E(ambient) (the share of its curvature the glass that forms
      * on cooling under load holds), the curvature so fixed as an angle,
      * and what it recovered after the pressure went off */
-    double temperature_C[MF_HINGES], fixity[MF_HINGES];
-    double fixed_deg[MF_HINGES], recovered_deg[MF_HINGES];
+    double temperature_C[MF_HINGES_MAX], fixity[MF_HINGES_MAX];
+    double fixed_deg[MF_HINGES_MAX], recovered_deg[MF_HINGES_MAX];
     /* the payload at the tip by each criterion, [0] the passive locked
      * state (pressure off, cooled), [1] the active one (pressure on,
      * hinges heated): a hinge turning by the tolerance (the finger opening
@@ -335,9 +346,10 @@ typedef struct mf_transient_result {
     size_t n;
     double *t, *I, *T, *E;     /* s, A, the heated hinges' degC, E(T) in Pa */
     double *p;                 /* Pa */
-    double *joint[MF_HINGES];  /* deg */
+    int nhinges;               /* the actuator's: joint[0..nhinges) */
+    double *joint[MF_HINGES_MAX];  /* deg */
     double max_T, time_to_tg_s;
-    double locked_deg[MF_HINGES]; /* at the end */
+    double locked_deg[MF_HINGES_MAX]; /* at the end */
     double silicone_stretch;   /* the silicone's largest stretch under the
                                 * pressure (mf_bending_row's), 1 without */
 } mf_transient_result;
@@ -362,7 +374,7 @@ int mf_hinge_set_parse(const char *s, size_t len, unsigned *mask);
 /* The same as a recording's numeric column has it (13; 0: none). */
 int mf_hinge_set_from_number(double v, unsigned *mask);
 /* "none" or the digits, into buf. */
-void mf_hinge_set_name(unsigned mask, char buf[MF_HINGES + 2]);
+void mf_hinge_set_name(unsigned mask, char buf[MF_HINGES_MAX + 2]);
 
 typedef struct mf_bending_compare_row {
     double pressure_psi;

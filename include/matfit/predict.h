@@ -49,6 +49,11 @@ typedef struct mf_predict_options {
     int active_state;          /* lock: the payload of the active state
                                 * (pressure on, hinges heated), not the
                                 * passive locked one */
+    /* bending, lock: each hinge's own drive (--voltage 12,0,9: one value
+     * per hinge of the geometry, 0 for a hinge not driven; its hinge set
+     * the driven hinges); ndrive 0: one drive for the heated hinges */
+    size_t ndrive;
+    double drive_each[MF_HINGES_MAX];
     int sensitivity;           /* each uncertain input's share of each scalar
                                 * output's variance, linearised (JSON
                                 * "sensitivity"; mf_predict_intervals) */

@@ -30,12 +30,14 @@ class Prediction(Document):
     def __repr__(self):
         return "<matfit.Prediction %s: %s>" % (self.what, ", ".join(self._doc))
 
-    def figure(self):
+    def figure(self, which=None):
         """The library's figure of the prediction (mf_predict_figure): the
         history of a heating run or of the protocol in time, or joint 1
         against the pressure per hinge set with its 95 % band; None for a
-        prediction without one (lock, a sweep)."""
-        p = lib.mf_predict_figure_text(json.dumps(self._doc).encode(), self.what.encode())
+        prediction without one (lock, a sweep).  which="sensitivity": the
+        tornado of a prediction made with sensitivity=True."""
+        kind = which or self.what
+        p = lib.mf_predict_figure_text(json.dumps(self._doc).encode(), kind.encode())
         return json.loads(_lib.take_text(p)) if p else None
 
     def text(self, csv: bool = False) -> str:
@@ -64,7 +66,7 @@ class Prediction(Document):
 
 class Bending(Prediction):
     """Bending rows: .pressure_psi, .active (hinge sets), .joint_deg (rows x
-    3), .tip_x_mm, .tip_y_mm, .tip_angle_deg as arrays; .rows the documents."""
+    the actuator's hinges), .tip_x_mm, .tip_y_mm, .tip_angle_deg as arrays; .rows the documents."""
 
     @property
     def rows(self):
@@ -84,7 +86,8 @@ class Bending(Prediction):
     @property
     def joint_deg(self):
         rows = [_arr.floats(r["joint_deg"]) for r in self.rows]
-        return _arr.np.array(rows, dtype=float).reshape(-1, 3) if _arr.np is not None else rows
+        nh = len(rows[0]) if rows else 0  # the actuator's hinges
+        return _arr.np.array(rows, dtype=float).reshape(-1, nh) if _arr.np is not None else rows
 
     @property
     def tip_x_mm(self):
@@ -162,5 +165,5 @@ def transient(params, geometry=None, **options):
     """The activation and locking protocol as one run: pressure= held to
     release= s, the drive (voltage= or current=, on= s), duration=, dt=,
     active=.  Arrays: .time_s, .current_A, .hinge_C, .E_hinge_Pa,
-    .pressure_psi, .joint1_deg, .joint2_deg, .joint3_deg; .locked_joint_deg."""
+    .pressure_psi, .joint1_deg, .joint2_deg, ... (one per hinge); .locked_joint_deg."""
     return _run("transient", params, geometry, **options)
