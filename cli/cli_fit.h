@@ -5,7 +5,6 @@
 
 #include "cli_read.h"
 #include "matfit/fitkind.h"
-#include "matfit/params.h"
 
 /* ---- the shared driver of every fit command ------------------------ */
 
@@ -27,10 +26,5 @@
  * parameter file.  Exit code as the CLI conventions say. */
 int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
                  const struct option *extra, cli_optfn fn, void *opts);
-
-/* Opens the parameter file to update (or a new one) and writes it back
- * atomically. */
-int cli_params_load(const char *path, const char *material, const char *batch,
-                    mf_params **P);
 
 #endif

@@ -1,6 +1,6 @@
 /* matfit calibrate: the actuator's unknown constants fitted to its own
  * recordings, stored in a new parameter file (matfit/calibrate.h). */
-#include "cli_fit.h"
+#include "cli_read.h"
 
 #include <stdlib.h>
 #include <string.h>

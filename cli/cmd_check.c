@@ -1,5 +1,5 @@
 /* matfit check NEW --against REFERENCE: gate a filament batch in CI. */
-#include "cli_fit.h"
+#include "cli.h"
 
 #include "matfit/check.h"
 

@@ -1,5 +1,5 @@
 /* matfit diagnose FILE...: where model and recording differ, and why. */
-#include "cli_fit.h"
+#include "cli_read.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -1,6 +1,6 @@
 /* matfit eval PARAMS QUANTITY X...: evaluate a quantity of a parameter file
  * (E(T), resistivity(T), ...) at the given values of its variable. */
-#include "cli_fit.h"
+#include "cli.h"
 
 #include <math.h>
 #include <stdlib.h>

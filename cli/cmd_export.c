@@ -1,5 +1,5 @@
 /* matfit export --format calculix|abaqus|ansys PARAMS: material cards. */
-#include "cli_fit.h"
+#include "cli.h"
 
 
 #include "matfit/export.h"

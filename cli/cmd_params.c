@@ -1,5 +1,5 @@
 /* matfit params FILE...: validate parameter files and list what they hold. */
-#include "cli_fit.h"
+#include "cli.h"
 
 #include <errno.h>
 #include <math.h>

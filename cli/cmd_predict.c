@@ -1,6 +1,6 @@
 /* matfit predict heating|bending|lock: the actuator model on a parameter
  * file. */
-#include "cli_fit.h"
+#include "cli_read.h"
 
 #include <stdlib.h>
 #include <string.h>

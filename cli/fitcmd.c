@@ -1,6 +1,7 @@
 /* The driver every fit command shares: options, then the library's fit set
  * (matfit/fitkind.h), its reports and the parameter file. */
 #include "cli_fit.h"
+#include "matfit/params.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -61,19 +62,6 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     }
 }
 
-int cli_params_load(const char *path, const char *material, const char *batch,
-                    mf_params **P)
-{
-    if (access(path, F_OK) == 0) {
-        mf_error err = {0};
-        if (mf_params_read(path, P, &err) != MF_OK)
-            return cli_fail(&err);
-        return CLI_OK;
-    }
-    *P = mf_params_alloc(material ? material : "", batch ? batch : "");
-    return *P ? CLI_OK : CLI_INPUT;
-}
-
 int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
                  const struct option *extra, cli_optfn fn, void *opts)
 {
@@ -109,15 +97,12 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     mf_params *PP = NULL;
     if (fo.params) {
         mf_error perr = {0};
-        if (!k->from_params)
-            return cli_usage(k->name, "--params: the %s fit takes nothing from a parameter "
-                             "file", k->name);
-        if (!(fo.params_optional && access(fo.params, F_OK) != 0) &&
-            (mf_params_read(fo.params, &PP, &perr) != MF_OK ||
-             mf_fitkind_opts_params(k, opts, PP, &perr) != MF_OK)) {
-            mf_params_free(PP);
+        int prc = mf_fitkind_opts_params_file(k, opts, fo.params, fo.params_optional, &PP,
+                                              &perr);
+        if (prc == MF_EINVAL)
+            return cli_usage(k->name, "%s", perr.msg);
+        if (prc != MF_OK)
             return cli_fail(&perr);
-        }
     }
     /* the library reads, fits and judges every file (matfit/fitkind.h);
      * here only what it found is said */
@@ -140,7 +125,6 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     if (set->msg[0])
         cli_msg("%s", set->msg);
     int bad = set->bad, skipped = set->skipped;
-    mf_dataset *const *ds = set->ds;
     n = set->nread;
     /* Every output of the run (-o, --json-out, the parameter file) is
      * written to its temporary file first and committed together only when
@@ -151,7 +135,6 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     memset(staged, 0, sizeof staged);
     mf_error werr = {0};
     int lk = -1;
-    mf_params *P = NULL;
     if (!bad && (rc = cli_out_open(&out, c.output)) == CLI_OK) {
         if (c.json)
             bad |= cli_json(out.fp, mf_fitset_json(set)) != CLI_OK;
@@ -167,30 +150,12 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
             else if (cli_json(staged[1].fp, mf_fitset_json(set)) != CLI_OK)
                 bad = 1;
         }
-        /* The parameter file: read, updated and staged under its lock,
-         * written only when every fit is valid. */
-        if (fo.write_params && !bad) {
-            const char *mat = fo.material ? fo.material
-                                          : mf_dataset_meta_string(ds[0], "material");
-            const char *bat = fo.batch ? fo.batch
-                                       : mf_dataset_meta_string(ds[0], "batch");
-            lk = mf_params_lock(fo.write_params);
-            int prc = cli_params_load(fo.write_params, mat, bat, &P);
-            char *text = NULL;
-            if (prc == CLI_OK && mf_fitset_to_params(set, P, &werr) != MF_OK)
-                prc = cli_fail(&werr);
-            if (prc == CLI_OK && !(text = mf_params_dumps(P))) {
-                cli_msg("%s: out of memory", fo.write_params);
-                prc = CLI_INPUT;
-            }
-            if (prc == CLI_OK && mf_atomic_open(&staged[2], fo.write_params, &werr) != MF_OK)
-                prc = cli_fail(&werr);
-            if (prc == CLI_OK && fputs(text, staged[2].fp) < 0)
-                prc = CLI_INPUT; /* the commit below says why */
-            free(text);
-            if (prc != CLI_OK)
-                bad = 1;
-        }
+        /* The parameter file: read, updated and staged under its lock by
+         * the library, written only when every fit is valid. */
+        if (fo.write_params && !bad &&
+            mf_fitset_stage_params(set, fo.write_params, fo.material, fo.batch, &staged[2],
+                                   &lk, &werr) != MF_OK)
+            bad = cli_fail(&werr) != CLI_OK;
         if (bad) {
             for (int k = 0; k < 3; k++)
                 if (staged[k].fp)
@@ -202,7 +167,6 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
             rc = cli_out_close(&out, 1); /* standard output's flush */
         }
         mf_params_unlock(lk);
-        mf_params_free(P);
     } else if (bad) {
         rc = CLI_INPUT;
     }

@@ -6,6 +6,7 @@
 #include <assert.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "matfit/guard.h"
 #include "matfit/memtext.h"
@@ -262,6 +263,60 @@ void mf_fitset_report(const mf_fitset *s, FILE *fp)
         }
     }
     mf_report_warnings(fp, &s->plausibility);
+}
+
+int mf_fitset_stage_params(const mf_fitset *s, const char *path, const char *material,
+                           const char *batch, mf_atomic *staged, int *lock, mf_error *err)
+{
+    assert(s && path && staged && lock);
+    memset(staged, 0, sizeof *staged);
+    if (s->bad || !s->nread)
+        return mf_fail(err, MF_EINVAL, "%s: not written: the fits did not all succeed", path);
+    const char *mat = material ? material : mf_dataset_meta_string(s->ds[0], "material");
+    const char *bat = batch ? batch : mf_dataset_meta_string(s->ds[0], "batch");
+    /* read, updated and staged under the lock: another run's update
+     * between the read and the rename would be lost */
+    *lock = mf_params_lock(path);
+    mf_params *P = NULL;
+    int rc = access(path, F_OK) == 0 ? mf_params_read(path, &P, err)
+             : (P = mf_params_alloc(mat ? mat : "", bat ? bat : ""))
+                 ? MF_OK
+                 : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    char *text = NULL;
+    if (rc == MF_OK)
+        rc = mf_fitset_to_params(s, P, err);
+    if (rc == MF_OK && !(text = mf_params_dumps(P)))
+        rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    if (rc == MF_OK)
+        rc = mf_atomic_open(staged, path, err);
+    if (rc == MF_OK && fputs(text, staged->fp) < 0) {
+        mf_atomic_abort(staged);
+        rc = mf_fail(err, MF_EIO, "%s: cannot write", path);
+    }
+    free(text);
+    mf_params_free(P);
+    if (rc != MF_OK) {
+        mf_params_unlock(*lock);
+        *lock = -1;
+    }
+    return rc;
+}
+
+int mf_fitkind_opts_params_file(const mf_fitkind *k, void *opts, const char *path,
+                                int optional, mf_params **P, mf_error *err)
+{
+    *P = NULL;
+    if (!k->from_params)
+        return mf_fail(err, MF_EINVAL, "--params: the %s fit takes nothing from a parameter "
+                       "file", k->name);
+    if (optional && access(path, F_OK) != 0)
+        return MF_OK;
+    int rc = mf_params_read(path, P, err);
+    if (rc == MF_OK && (rc = mf_fitkind_opts_params(k, opts, *P, err)) != MF_OK) {
+        mf_params_free(*P);
+        *P = NULL;
+    }
+    return rc;
 }
 
 int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err)

@@ -34,5 +34,19 @@ for f in core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c
     done
     if [ "$bad" -eq 0 ]; then pass=$((pass + 1)); else failn=$((failn + 1)); fi
 done
+# The front end is parse, one library call, render: each cli/ source
+# (with the cli headers it includes) imports at most three rooms besides
+# core/.
+incs() {
+    for h in $(sed -n 's/^#include "\(cli[a-z_]*\.h\)".*/\1/p' "$1"); do incs "cli/$h"; done
+    sed -n 's/^#include "matfit\/\([a-z0-9_]*\)\.h".*/\1/p' "$1"
+}
+for f in cli/*.c; do
+    rooms=$(for inc in $(incs "$f" | sort -u); do awk -v h="$inc" '$1 == h {print $2}' "$T"; done |
+            grep -v '^core$' | sort -u)
+    n=$(printf '%s\n' "$rooms" | grep -c .)
+    if [ "$n" -le 3 ]; then pass=$((pass + 1)); else
+        failn=$((failn + 1)); echo "FAIL: $f imports $n rooms ($(echo $rooms)); at most 3" >&2; fi
+done
 echo "rooms: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

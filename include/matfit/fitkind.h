@@ -18,6 +18,7 @@
 #include <jansson.h>
 #include <stdio.h>
 
+#include "matfit/atomic.h"
 #include "matfit/dataset.h"
 #include "matfit/error.h"
 #include "matfit/import.h"
@@ -242,6 +243,23 @@ json_t *mf_fitset_figure(const mf_fitset *s, size_t i);
 /* Adds the set's quantities to P, with the files' provenance.  Only for a
  * set without failures (MF_EINVAL otherwise). */
 int mf_fitset_to_params(const mf_fitset *s, mf_params *P, mf_error *err);
+/* The parameter file at path updated with the set's quantities, staged
+ * for the caller to commit with its other outputs (mf_atomic_commit_all)
+ * or abort: under the file's update lock (*lock, held until
+ * mf_params_unlock after the commit, as matfit's fit commands do), the
+ * file read where it exists, else a new one naming material and batch
+ * (NULL: the first file's 'material' and 'batch' metadata, else "").
+ * MF_OK with *staged open; otherwise err says why, nothing is staged and
+ * the lock is released (*lock -1). */
+int mf_fitset_stage_params(const mf_fitset *s, const char *path, const char *material,
+                           const char *batch, mf_atomic *staged, int *lock, mf_error *err);
+/* What the kind takes from the parameter file at path (its Tg, R(T)), as
+ * mf_fitkind_opts_params does: *P the file (the caller's, to outlive
+ * opts; NULL when optional and the file does not exist).  MF_EINVAL with
+ * err set for a kind that takes nothing from a parameter file (an option
+ * that would be ignored), else mf_params_read's or the hook's failure. */
+int mf_fitkind_opts_params_file(const mf_fitkind *k, void *opts, const char *path,
+                                int optional, mf_params **P, mf_error *err);
 /* Appends the set's warnings to out (the kind's warnings callback). */
 void mf_fitset_warnings(const mf_fitset *s, mf_warnings *out);
 /* The same as a JSON array of {severity, quantity, message}. */
