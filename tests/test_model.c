@@ -487,13 +487,21 @@ static void test_hinge_sets(void **s)
     assert_int_equal(m, 5u);
     assert_int_equal(mf_hinge_set_parse("none", 4, &m), MF_OK);
     assert_int_equal(m, 0u);
-    assert_int_equal(mf_hinge_set_parse("14", 2, &m), MF_EINPUT); /* no hinge 4 */
+    /* any hinge 1-9 (the geometry says which it has: the prediction
+     * refuses a hinge it lacks) */
+    assert_int_equal(mf_hinge_set_parse("14", 2, &m), MF_OK);
+    assert_int_equal(m, 9u);
+    assert_int_equal(mf_hinge_set_parse("10", 2, &m), MF_EINPUT); /* no hinge 0 */
+    assert_int_equal(mf_hinge_set_parse("1a", 2, &m), MF_EINPUT);
     assert_int_equal(mf_hinge_set_parse("", 0, &m), MF_EINPUT);
     assert_int_equal(mf_hinge_set_from_number(123, &m), MF_OK);
     assert_int_equal(m, 7u);
     assert_int_equal(mf_hinge_set_from_number(0, &m), MF_OK);
     assert_int_equal(m, 0u);
-    assert_int_equal(mf_hinge_set_from_number(4, &m), MF_EINPUT);
+    assert_int_equal(mf_hinge_set_from_number(4, &m), MF_OK); /* a recording's: compare.c
+                                                                 * holds it to three */
+    assert_int_equal(m, 8u);
+    assert_int_equal(mf_hinge_set_from_number(10, &m), MF_EINPUT);
     assert_int_equal(mf_hinge_set_from_number(1.5, &m), MF_EINPUT);
     assert_int_equal(mf_hinge_set_from_number(-1, &m), MF_EINPUT);
     char b[MF_HINGES_MAX + 2];

@@ -279,7 +279,7 @@ static void test_binding_api(void **s)
     assert_int_equal(mf_predict_set(po, "active", "none,13", &e), MF_OK);
     assert_int_equal(po->na, 2);
     assert_int_equal(po->active[1], 5);
-    assert_int_equal(mf_predict_set(po, "active", "4", &e), MF_EINVAL);
+    assert_int_equal(mf_predict_set(po, "active", "1x", &e), MF_EINVAL);
     assert_int_equal(po->na, 2);
     assert_int_equal(mf_predict_set(po, "pressure", "1,,2", &e), MF_EINVAL);
     assert_int_equal(po->np, 35);
