@@ -4,6 +4,7 @@
 #include "matfit/actuator.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,8 +17,11 @@ void mf_transient_result_free(mf_transient_result *r)
     free(r->T);
     free(r->E);
     free(r->p);
-    for (int j = 0; j < MF_HINGES_MAX; j++)
+    for (int j = 0; j < MF_HINGES_MAX; j++) {
         free(r->joint[j]);
+        free(r->T_each[j]);
+        free(r->I_each[j]);
+    }
     free(r);
 }
 
@@ -117,5 +121,91 @@ int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bendi
     for (int j = 0; j < a->nhinges; j++)
         r->locked_deg[j] = r->joint[j][n - 1];
     *out = r;
+    return MF_OK;
+}
+
+int mf_transient_run_each(const mf_materials *m, const mf_actuator *a,
+                          const mf_bending_options *o, const mf_transient_options *to,
+                          const double *drive, size_t ndrive, mf_transient_result **out,
+                          mf_error *err)
+{
+    *out = NULL;
+    if (ndrive != (size_t)a->nhinges)
+        return mf_fail(err, MF_EINVAL, "transient: %zu drives, one per hinge, for an actuator "
+                       "of %d hinges", ndrive, a->nhinges);
+    mf_transient_result *acc = NULL;
+    unsigned done = 0;
+    double hottest = -HUGE_VAL;
+    for (size_t h = 0; h < ndrive; h++) {
+        if (!(drive[h] > 0) || (done & (1u << h)))
+            continue;
+        /* every hinge of this drive value in one run */
+        unsigned set = 0;
+        for (size_t k = h; k < ndrive; k++)
+            if (drive[k] == drive[h])
+                set |= 1u << k;
+        mf_transient_options t1 = *to;
+        t1.ho.value = drive[h];
+        t1.active = set;
+        mf_transient_result *r = NULL;
+        int rc = mf_transient_run(m, a, o, &t1, &r, err);
+        if (rc != MF_OK) {
+            mf_transient_result_free(acc);
+            char why[sizeof err->msg];
+            snprintf(why, sizeof why, "%s", err ? err->msg : mf_strstatus(rc));
+            return mf_fail(err, rc, "transient: hinge %zu at %g %s: %s", h + 1, drive[h],
+                           to->ho.drive == MF_DRIVE_VOLTAGE ? "V" : "A", why);
+        }
+        int first = !acc;
+        if (first) {
+            acc = r;
+        } else if (r->n != acc->n) {
+            mf_transient_result_free(r);
+            mf_transient_result_free(acc);
+            return mf_fail(err, MF_EINVAL, "transient: the hinges' histories differ in length");
+        }
+        /* this run's hinges: their joints, temperatures and currents */
+        for (size_t k = 0; k < ndrive; k++) {
+            if (!(set & (1u << k)))
+                continue;
+            if (!first) {
+                double *tmp = acc->joint[k];
+                acc->joint[k] = r->joint[k];
+                r->joint[k] = tmp;
+                acc->locked_deg[k] = r->locked_deg[k];
+            }
+            acc->T_each[k] = malloc(r->n * sizeof *acc->T_each[k]);
+            acc->I_each[k] = malloc(r->n * sizeof *acc->I_each[k]);
+            if (!acc->T_each[k] || !acc->I_each[k]) {
+                if (!first)
+                    mf_transient_result_free(r);
+                mf_transient_result_free(acc);
+                return mf_fail(err, MF_ENOMEM, "transient: out of memory");
+            }
+            memcpy(acc->T_each[k], r->T, r->n * sizeof *r->T);
+            memcpy(acc->I_each[k], r->I, r->n * sizeof *r->I);
+        }
+        acc->silicone_stretch = fmax(acc->silicone_stretch, r->silicone_stretch);
+        if (!first && isfinite(r->time_to_tg_s) &&
+            !(acc->time_to_tg_s <= r->time_to_tg_s))
+            acc->time_to_tg_s = r->time_to_tg_s;
+        /* the aggregate series: the hottest hinge's */
+        if (r->max_T > hottest) {
+            hottest = r->max_T;
+            if (!first) {
+                double *sw[4][2] = {{acc->I, r->I}, {acc->T, r->T}, {acc->E, r->E},
+                                    {acc->t, r->t}};
+                for (int q = 0; q < 4; q++)
+                    memcpy(sw[q][0], sw[q][1], r->n * sizeof *r->T);
+                acc->max_T = r->max_T;
+            }
+        }
+        if (!first)
+            mf_transient_result_free(r);
+        done |= set;
+    }
+    if (!acc)
+        return mf_fail(err, MF_EINVAL, "transient: no hinge driven");
+    *out = acc;
     return MF_OK;
 }

@@ -391,7 +391,9 @@ static void run_outputs(const struct inputs *in, const mf_predict_options *o, do
         mf_transient_options to = {o->ho, o->pressure[0] * o->unit_Pa, o->active[0],
                                    o->release_s};
         mf_transient_result *r = NULL;
-        if (mf_transient_run(m, a0, &o->bo, &to, &r, NULL) == MF_OK) {
+        if ((o->ndrive ? mf_transient_run_each(m, a0, &o->bo, &to, o->drive_each, o->ndrive,
+                                               &r, NULL)
+                       : mf_transient_run(m, a0, &o->bo, &to, &r, NULL)) == MF_OK) {
             y[0] = r->max_T;
             y[1] = r->time_to_tg_s;
             memcpy(y + 2, r->locked_deg, Lo->nh * sizeof *y);

@@ -672,7 +672,8 @@ static json_t *transient_json(const mf_materials *m, const mf_actuator *a,
 {
     mf_transient_options to = {o->ho, o->pressure[0] * o->unit_Pa, o->active[0], o->release_s};
     mf_transient_result *r = NULL;
-    if (mf_transient_run(m, a, &o->bo, &to, &r, err) != MF_OK)
+    if ((o->ndrive ? mf_transient_run_each(m, a, &o->bo, &to, o->drive_each, o->ndrive, &r, err)
+                   : mf_transient_run(m, a, &o->bo, &to, &r, err)) != MF_OK)
         return NULL;
     int nh = r->nhinges, nc = 5 + nh;
     json_t *cols[5 + MF_HINGES_MAX];
@@ -709,6 +710,24 @@ static json_t *transient_json(const mf_materials *m, const mf_actuator *a,
     }
     if (doc)
         json_object_set_new(doc, "silicone_stretch", json_real(r->silicone_stretch));
+    /* one drive per hinge: each driven hinge's own history (the series
+     * above are the hottest hinge's) */
+    if (doc && o->ndrive) {
+        json_t *each = json_array();
+        for (int j = 0; each && j < nh; j++) {
+            if (!r->T_each[j])
+                continue;
+            json_t *T = json_array(), *I = json_array();
+            for (size_t k = 0; T && I && k < r->n; k++) {
+                json_array_append_new(T, mf_json_num(r->T_each[j][k]));
+                json_array_append_new(I, mf_json_num(r->I_each[j][k]));
+            }
+            json_array_append_new(each, json_pack("{s:i, s:f, s:o, s:o}", "hinge", j + 1,
+                                                  "drive_value", o->drive_each[j], "hinge_C",
+                                                  T, "current_A", I));
+        }
+        json_object_set_new(doc, "hinges", each);
+    }
     mf_transient_result_free(r);
     return doc;
 }
@@ -1095,10 +1114,9 @@ int mf_predict_check(const mf_predict_options *o, mf_error *err)
         return mf_fail(err, MF_EINVAL, "predict %s: --hinge-temperature replaces the heating "
                        "model: --voltage and --current do not apply with it",
                        model_name[o->what]);
-    if (o->ndrive && (o->what == MF_PREDICT_HEATING || o->what == MF_PREDICT_TRANSIENT))
-        return mf_fail(err, MF_EINVAL, "predict %s runs one drive (its history is one "
-                       "hinge's); one drive per hinge applies to bending and lock",
-                       model_name[o->what]);
+    if (o->ndrive && o->what == MF_PREDICT_HEATING)
+        return mf_fail(err, MF_EINVAL, "predict heating heats one hinge: one drive (a drive "
+                       "per hinge applies to bending, lock and transient)");
     if (o->ndrive && (o->given & BIT(10)))
         return mf_fail(err, MF_EINVAL, "predict %s: a drive per hinge names the heated hinges "
                        "(those not 0): --active does not apply with it", model_name[o->what]);

@@ -232,13 +232,25 @@ static void transient_text(const json_t *d, FILE *fp, int csv)
         return;
     }
     json_t *p = json_object_get(d, "protocol");
-    fprintf(fp, "Protocol: %g psi held to %g s, hinges %s heated at %g %s for %g s\n",
+    /* one drive per hinge: each driven hinge's value, in hinge order */
+    char drv[160];
+    size_t o = 0;
+    json_t *eh;
+    size_t ih;
+    json_array_foreach(json_object_get(d, "hinges"), ih, eh)
+        if (o + 16 < sizeof drv)
+            o += (size_t)snprintf(drv + o, sizeof drv - o, "%s%g", ih ? ", " : "",
+                                  json_number_value(json_object_get(eh, "drive_value")));
+    if (!o)
+        snprintf(drv, sizeof drv, "%g", json_number_value(json_object_get(p, "drive_value")));
+    fprintf(fp, "Protocol: %g psi held to %g s, hinges %s heated at %s %s for %g s\n",
             json_number_value(json_object_get(p, "pressure_psi")),
             json_number_value(json_object_get(p, "release_s")),
-            json_string_value(json_object_get(p, "active")),
-            json_number_value(json_object_get(p, "drive_value")),
+            json_string_value(json_object_get(p, "active")), drv,
             strcmp(json_string_value(json_object_get(p, "drive")), "voltage") ? "A" : "V",
             json_number_value(json_object_get(p, "on_s")));
+    if (o)
+        fputs("    (the hinge's temperature below: the hottest hinge's)\n", fp);
     char b[2][48];
     /* a hinge that never reaches Tg has no time to it (null in the
      * document): said, never "at 0.0 s" */

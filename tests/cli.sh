@@ -1428,8 +1428,26 @@ expect 0 "predict bending --voltage 12,0,9, text" "$M" predict bending --params 
 has "$T/out" "each hinge at its own drive: [0-9.]*, -, [0-9.]* degC" "the per-hinge temperatures in the text"
 expect 0 "predict lock --current per hinge" "$M" predict lock --params "$P" --current 0.05,0.06,0
 has "$T/out" "hinges 12:" "the driven hinges are the lock's set"
-expect 2 "predict transient with a drive per hinge" "$M" predict transient --params "$P" --voltage 12,9,6
-has "$T/err" "runs one drive" "the transient's one drive said"
+expect 0 "predict transient --voltage 12,0,9" "$M" predict transient --json --params "$P" --voltage 12,0,9 --dt 20
+cp "$T/out" "$T/te.json"
+expect 0 "predict transient, hinge 1 at 12 V" "$M" predict transient --json --params "$P" --voltage 12 --active 1 --dt 20
+cp "$T/out" "$T/te1.json"
+expect 0 "predict transient, hinge 3 at 9 V" "$M" predict transient --json --params "$P" --voltage 9 --active 3 --dt 20
+cp "$T/out" "$T/te3.json"
+/usr/bin/python3 - "$T/te.json" "$T/te1.json" "$T/te3.json" <<'PY' && ok || bad "transient: one drive per hinge"
+import json, sys
+e, e1, e3 = (json.load(open(f)) for f in sys.argv[1:4])
+assert e["joint1_deg"] == e1["joint1_deg"] and e["joint3_deg"] == e3["joint3_deg"]
+assert e["locked_joint_deg"][0] == e1["locked_joint_deg"][0] and e["locked_joint_deg"][2] == e3["locked_joint_deg"][2]
+h = {x["hinge"]: x for x in e["hinges"]}
+assert sorted(h) == [1, 3] and h[1]["hinge_C"] == e1["hinge_C"] and h[3]["hinge_C"] == e3["hinge_C"]
+assert e["hinge_C"] == e1["hinge_C"] and e["max_hinge_C"] == e1["max_hinge_C"]   # the hottest's
+assert e["time_to_tg_s"] == min(t for t in (e1["time_to_tg_s"], e3["time_to_tg_s"]) if t is not None)
+PY
+expect 0 "predict transient --voltage 12,0,9, text" "$M" predict transient --params "$P" --voltage 12,0,9 --dt 20
+has "$T/out" "hinges 13 heated at 12, 9 V" "each hinge's drive in the text"
+expect 2 "predict heating with a drive per hinge" "$M" predict heating --params "$P" --voltage 12,9,6
+has "$T/err" "heats one hinge" "the heating's one hinge said"
 expect 2 "predict bending, a drive per hinge and --active" "$M" predict bending --params "$P" --voltage 12,9,6 --active 1
 expect 2 "predict bending, no hinge driven" "$M" predict bending --params "$P" --voltage 0,0,0
 expect 1 "predict bending, two drives for three hinges" "$M" predict bending --params "$P" --voltage 12,9

@@ -352,6 +352,10 @@ typedef struct mf_transient_result {
     double locked_deg[MF_HINGES_MAX]; /* at the end */
     double silicone_stretch;   /* the silicone's largest stretch under the
                                 * pressure (mf_bending_row's), 1 without */
+    /* mf_transient_run_each: each driven hinge's temperature and current
+     * (NULL for a hinge not driven, and from mf_transient_run); t, I, T, E
+     * are then the hottest hinge's */
+    double *T_each[MF_HINGES_MAX], *I_each[MF_HINGES_MAX];
 } mf_transient_result;
 
 /* Runs the protocol: the heating model's history of the hinge; under the
@@ -364,6 +368,19 @@ typedef struct mf_transient_result {
 int mf_transient_run(const mf_materials *m, const mf_actuator *a, const mf_bending_options *o,
                      const mf_transient_options *to, mf_transient_result **out,
                      mf_error *err);
+/* The same with one drive per hinge (drive[h] for hinge h + 1, 0: not
+ * driven; ndrive = a->nhinges; to->ho.drive says volts or amperes): one
+ * run per drive value, merged: a joint depends on its own hinge's
+ * section and temperature only (the linear section balance of each
+ * segment), so each joint is its own drive's run's.  The series t, I, T,
+ * E are the hottest hinge's, time_to_tg_s the first hinge's to reach Tg;
+ * T_each and I_each each driven hinge's.  MF_EINVAL for a drive count
+ * that is not the actuator's hinges or no hinge driven; else as
+ * mf_transient_run, err naming the hinge. */
+int mf_transient_run_each(const mf_materials *m, const mf_actuator *a,
+                          const mf_bending_options *o, const mf_transient_options *to,
+                          const double *drive, size_t ndrive, mf_transient_result **out,
+                          mf_error *err);
 void mf_transient_result_free(mf_transient_result *r);
 
 /* ---- hinge sets and the comparison with a bending recording (compare.c) */
