@@ -91,7 +91,8 @@ int cmd_calibrate(int argc, char **argv)
     if (c.set && !c.bending)
         return cli_usage("calibrate", "--set takes effect with --bending only");
     unsigned set = 0;
-    if (c.set && (mf_hinge_set_parse(c.set, strlen(c.set), &set) != MF_OK || !set))
+    if (c.set && (mf_hinge_set_parse(c.set, strlen(c.set), &set) != MF_OK || !set ||
+                  (set >> MF_HINGES))) /* a recording's hinges */
         return cli_usage("calibrate", "--set takes heated hinges as digits 1-%d, not '%s'",
                          MF_HINGES, c.set);
     mf_error err = {0};

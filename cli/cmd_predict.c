@@ -196,10 +196,14 @@ int cmd_predict(int argc, char **argv)
     if (assumed[0])
         cli_msg("note: not in %s, assumed: %s", pc.params, assumed);
     if (rc != MF_OK) {
-        if (!pc.geometry || !strstr(err.msg, pc.geometry))
-            mf_error_at(&err, pc.params); /* what the parameter file lacks names it */
         mf_params_free(P);
         mf_predict_options_clear(&pc.o);
+        /* options that do not fit the actuator (a hinge it lacks, drives
+         * not one per hinge): bad usage, as the other option checks */
+        if (rc == MF_EINVAL)
+            return cli_usage("predict", "%s", err.msg);
+        if (!pc.geometry || !strstr(err.msg, pc.geometry))
+            mf_error_at(&err, pc.params); /* what the parameter file lacks names it */
         return cli_fail(&err);
     }
     const char *applied =

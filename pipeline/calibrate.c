@@ -20,7 +20,8 @@ int mf_calibrate_params(const mf_params *P, const char *geometry, mf_dataset *he
     if (text)
         *text = NULL;
     unsigned mask = 0;
-    if (set && *set && (mf_hinge_set_parse(set, strlen(set), &mask) != MF_OK || !mask))
+    if (set && *set &&
+        (mf_hinge_set_parse(set, strlen(set), &mask) != MF_OK || !mask || (mask >> MF_HINGES)))
         return mf_fail(err, MF_EINVAL, "the hinge set to calibrate on takes heated hinges as "
                                        "digits 1-%d, not '%s'", MF_HINGES, set);
     mf_actuator a;

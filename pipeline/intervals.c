@@ -146,7 +146,11 @@ static void add_scalar(struct inputs *in, const mf_params *P, const char *name, 
 /* The model's uncertain inputs from P, pointing into in->m (a copy of m);
  * the silicone as the model uses it: the Ogden terms for the nonlinear
  * section balance, the initial shear modulus (its own quantity and
- * standard error) for the linearised one. */
+ * standard error) for the linearised one.
+ * Inputs:  P the parameter file; m, a the estimate's materials and actuator;
+ *          nonlinear 1 for the Ogden section balance
+ * Outputs: *in the blocks (materials, made dimensions), E(T)'s other forms
+ * Returns: MF_OK or MF_ENOMEM (a covariance's factor). */
 static int gather_inputs(const mf_params *P, const mf_materials *m, const mf_actuator *a,
                          int nonlinear, struct inputs *in)
 {
@@ -598,7 +602,10 @@ static int linear(struct inputs *in, const mf_predict_options *o, size_t ny,
 #define MC_STORE ((size_t)1 << 23)
 
 /* Monte Carlo: the percentiles of each output over the draws where it is
- * defined; undefined (NAN) where fewer than 95 % of the draws define it. */
+ * defined; undefined (NAN) where fewer than 95 % of the draws define it.
+ * Inputs:  in the blocks; o the options (draws, seed); ny, Lo the outputs
+ * Outputs: lo, hi [ny]; *failed the draws some output was undefined in
+ * Returns: MF_OK or MF_ENOMEM. */
 static int monte_carlo(struct inputs *in, const mf_predict_options *o,
                        size_t ny, const struct layout *Lo, double *lo, double *hi,
                        size_t *failed)

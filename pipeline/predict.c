@@ -435,6 +435,11 @@ static json_t *heating_json(const mf_materials *m, const mf_actuator *a,
     return doc;
 }
 
+/* Bending per pressure and hinge set, and the comparison with a recording.
+ * Inputs:  m, a the materials and the actuator; o the options (their
+ *          per-hinge drives, mf_predict_hinge_drives); ro the recording's
+ *          reading options
+ * Returns: the bending document (a new reference), or NULL with err set. */
 static json_t *bending_json(const mf_materials *m, const mf_actuator *a,
                             const mf_predict_options *o, const mf_read_opts *ro,
                             mf_error *err)
@@ -666,7 +671,10 @@ static json_t *lock_json(const mf_materials *m, const mf_actuator *a0,
     return doc;
 }
 
-/* The protocol in time: arrays per step and what it ends at. */
+/* The protocol in time: arrays per step and what it ends at.
+ * Inputs:  m, a the materials and the actuator; o the options (one drive,
+ *          or one per hinge: mf_transient_run_each)
+ * Returns: the transient document (a new reference), or NULL with err set. */
 static json_t *transient_json(const mf_materials *m, const mf_actuator *a,
                               const mf_predict_options *o, mf_error *err)
 {

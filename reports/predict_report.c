@@ -142,6 +142,9 @@ static void heating_text(const json_t *d, FILE *fp, int csv)
 #undef NUM
 }
 
+/* Bending's rows as text or CSV, a column per joint of the actuator.
+ * Inputs:  d the bending document; fp the stream; csv 1 for CSV
+ * Returns: nothing (the caller checks fp's error state). */
 static void bending_text(const json_t *d, FILE *fp, int csv)
 {
     const json_t *s = json_object_get(d, "setting");
@@ -212,7 +215,9 @@ static void bending_text(const json_t *d, FILE *fp, int csv)
     }
 }
 
-/* The protocol in time: CSV per step, or what it reached and ended at. */
+/* The protocol in time: CSV per step, or what it reached and ended at.
+ * Inputs:  d the transient document; fp the stream; csv 1 for CSV
+ * Returns: nothing (the caller checks fp's error state). */
 static void transient_text(const json_t *d, FILE *fp, int csv)
 {
     json_t *L = json_object_get(d, "locked_joint_deg");

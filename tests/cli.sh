@@ -1238,7 +1238,7 @@ expect 0 "predict bending at 24 psi" "$M" predict bending --params "$P" --pressu
 grep -q "bending model describes" "$T/err" && bad "the paper's pressure flagged past the model" || ok
 expect 2 "predict a history of 1e9 steps" "$M" predict heating --params "$P" --duration 1e7 --dt 0.01
 has "$T/err" "MF_PREDICT_MAX_STEPS" "the history's limit named"
-expect 1 "predict lock with an object larger than the finger" "$M" predict lock --params "$P" --object 1e6
+expect 2 "predict lock with an object larger than the finger" "$M" predict lock --params "$P" --object 1e6
 has "$T/err" "larger than the finger" "the object's bound said"
 expect 2 "predict lock with a tolerance of 1000 deg" "$M" predict lock --params "$P" --tolerance 1000
 # the paper's payload (800 g held without failure): with the paper's own
@@ -1396,7 +1396,7 @@ assert "joint5_deg at 24 psi, hinges 5" in names
 PY
 expect 0 "predict transient --csv, five hinges" "$M" predict transient --csv --params "$P" --geometry "$T/g5.json" --dt 30
 head -1 "$T/out" | grep -q ',joint5_deg,joint5_deg_lo,joint5_deg_hi$' && ok || bad "the transient's CSV lacks joint 5"
-expect 1 "predict bending, hinge 6 of five" "$M" predict bending --params "$P" --geometry "$T/g5.json" --active 6
+expect 2 "predict bending, hinge 6 of five" "$M" predict bending --params "$P" --geometry "$T/g5.json" --active 6
 has "$T/err" "hinge set 6 names a hinge this actuator does not have (its geometry has 5" "the missing hinge named"
 printf '{"hinge_pos_mm": [10, 20, 30, 40, 50, 60, 70, 80, 90, 100]}\n' > "$T/g10.json"
 expect 1 "predict bending, ten hinges" "$M" predict bending --params "$P" --geometry "$T/g10.json"
@@ -1450,7 +1450,7 @@ expect 2 "predict heating with a drive per hinge" "$M" predict heating --params 
 has "$T/err" "heats one hinge" "the heating's one hinge said"
 expect 2 "predict bending, a drive per hinge and --active" "$M" predict bending --params "$P" --voltage 12,9,6 --active 1
 expect 2 "predict bending, no hinge driven" "$M" predict bending --params "$P" --voltage 0,0,0
-expect 1 "predict bending, two drives for three hinges" "$M" predict bending --params "$P" --voltage 12,9
+expect 2 "predict bending, two drives for three hinges" "$M" predict bending --params "$P" --voltage 12,9
 has "$T/err" "2 drives, one per hinge, for an actuator of 3 hinges" "the drives' count said"
 expect 2 "predict lock --mount 120" "$M" predict lock --params "$P" --mount 120
 has "$T/err" "option 'mount' takes" "the mount's range said"

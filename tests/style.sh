@@ -9,7 +9,8 @@ awk -v max="$MAX" '
 FNR == 1 { com = ""; incom = 0; start = 0 }
 /^\/\*/ { com = ""; incom = 1 }
 incom { com = com " " $0; if ($0 ~ /\*\//) incom = 0; next }
-/^static[^;=]*\(/ && $0 !~ /;[[:space:]]*$/ { start = FNR; name = $0; sig = com; next }
+/^static[^;=]*\(/ && $0 !~ /;[[:space:]]*$/ && $0 !~ /}[[:space:]]*$/ { start = FNR; name = $0; sig = com; next }
+/^[a-z].*\(/ && $0 !~ /;[[:space:]]*$/ { start = 0; com = ""; next }
 /^}/ && start {
     if (FNR - start >= max) {
         if (sig ~ /Inputs|Returns|Outputs/) pass++

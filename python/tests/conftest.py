@@ -13,6 +13,10 @@ CLI = os.environ.get("MATFIT_CLI", os.path.join(ROOT, "build", "matfit"))
 REF = os.path.join(ROOT, "datasets", "cpla-ref")
 SHARED = os.environ.get("MATFIT_SHARED", os.path.join(ROOT, os.pardir, "shared"))
 REAL = os.path.join(SHARED, "real")
+# The files' provenance times from one clock reading (the library honours
+# SOURCE_DATE_EPOCH): the tests that compare the package's parameter file
+# with the CLI's byte for byte run them in different seconds
+os.environ.setdefault("SOURCE_DATE_EPOCH", "1798761600")
 
 
 def cli(*args, ok=True):
