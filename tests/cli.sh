@@ -1353,12 +1353,6 @@ has "$T/tornado.svg" "1 hinge_thickness_mm [0-9]* %" "the tornado's largest bar 
 expect 0 "predict bending --sensitivity --uncertainty mc" "$M" predict bending --json --params "$P" \
     --sensitivity --uncertainty mc --draws 50
 has "$T/out" '"sensitivity"' "the sensitivity beside Monte Carlo intervals"
-for g in '{"hinge_width_mm": {"value": 6, "se": -1}}' '{"hinge_width_mm": {"value": 6, "se": 4}}' \
-         '{"chamber_fraction": {"value": 0.8, "se": 0.1}}' '{"hinge_width_mm": {"value": 6}}'; do
-    printf '%s\n' "$g" > "$T/bad_se.json"
-    expect 1 "predict heating, geometry $g" "$M" predict heating --params "$P" --geometry "$T/bad_se.json"
-    has "$T/err" "bad_se.json: '" "the geometry's bad standard error named"
-done
 # any number of hinges (1-9) at any positions: a heated hinge's joint is
 # its own section's, whatever the count; the defaults each hinge alone and
 # all; every output sized by the geometry; a set naming a hinge the
@@ -1497,7 +1491,11 @@ grep -q "reached at 0.0 s" "$T/out" && bad "a Tg never reached printed at 0.0 s"
 past=$(awk -v s="$(date +%N)" 'BEGIN { srand(s); printf "%.1f", 141 + 1000 * rand() }')
 for g in "{\"hinge_pos_mm\": [30, 70, $past]}|not inside the finger" \
          '{"hinge_pos_mm": [30, 32, 110]}|overlap' '{"hinge_pos_mm": ["a", 70, 110]}|not a number' \
-         '{"chamber_fraction": 5}|at most 1' '{"ambient_C": -500}|absolute zero'; do
+         '{"chamber_fraction": 5}|at most 1' '{"ambient_C": -500}|absolute zero' \
+         '{"hinge_width_mm": {"value": 6, "se": -1}}|0 <= S < V/2' \
+         '{"hinge_width_mm": {"value": 6, "se": 4}}|0 <= S < V/2' \
+         '{"hinge_width_mm": {"value": 6}}|0 <= S < V/2' \
+         '{"chamber_fraction": {"value": 0.8, "se": 0.1}}|only a made dimension'; do
     printf '%s\n' "${g%|*}" > "$T/geo_bad.json"
     expect 1 "predict with geometry ${g%|*}" "$M" predict bending --params "$P" --geometry "$T/geo_bad.json"
     has "$T/err" "${g#*|}" "the geometry's fault named (${g#*|})"
