@@ -33,6 +33,16 @@ int mf_error_at(mf_error *err, const char *where)
                    err->msg[0] ? err->msg : mf_strstatus(err->code));
 }
 
+int mf_error_at_code(mf_error *err, const char *where, int rc)
+{
+    if (rc == MF_OK)
+        rc = MF_EINPUT; /* a failure, whatever the caller passed */
+    if (err && err->code == MF_OK)
+        mf_fail(err, rc, "%s", mf_strstatus(rc));
+    mf_error_at(err, where);
+    return rc;
+}
+
 void mf_error_clear(mf_error *err)
 {
     if (err) {

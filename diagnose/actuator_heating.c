@@ -159,7 +159,7 @@ int mf_diag_actuator_heating_alloc(mf_dataset *ds, const mf_params *params,
         rc = mf_heating_recording_of(ds, &h->t, &h->V, &I, &T, &a.ambient_C, err);
     if (rc != MF_OK) {
         mf_diag_actuator_heating_free(h);
-        return mf_error_at(err, path);
+        return mf_error_at_code(err, path, rc);
     }
     /* the network's constants from the model's own geometry */
     mf_hinge_geom g;
@@ -168,7 +168,7 @@ int mf_diag_actuator_heating_alloc(mf_dataset *ds, const mf_params *params,
     mf_heating_result *hr = NULL;
     if ((rc = mf_heating_run(&h->m, &a, &g, &ho, &hr, err)) != MF_OK) {
         mf_diag_actuator_heating_free(h);
-        return mf_error_at(err, path);
+        return mf_error_at_code(err, path, rc);
     }
     h->C1 = hr->C1;
     h->C2 = hr->C2;

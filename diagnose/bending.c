@@ -206,7 +206,7 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
     int rc = mf_materials_from_params(params, &b->act, &b->mat, err);
     if (rc != MF_OK) {
         mf_diag_bending_free(b);
-        return mf_error_at(err, path);
+        return mf_error_at_code(err, path, rc);
     }
     mf_bending_options o = {0, NAN, 12, {NAN, NAN, NAN}, 0, 0, 0};
     mf_bending_drive_of(ds, &o);

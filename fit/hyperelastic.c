@@ -122,7 +122,7 @@ int mf_hyper_data_add(mf_hyper_data *d, mf_dataset *ds, mf_error *err)
     const double *l = mf_dataset_column(ds, "stretch", err);
     const double *P = l ? mf_dataset_response(ds, "nominal_stress_MPa", err) : NULL;
     if (!P)
-        return mf_error_at(err, mf_dataset_path(ds));
+        return mf_error_at_code(err, mf_dataset_path(ds), MF_EINPUT);
     if (!d->first_file[mode] && !(d->first_file[mode] = strdup(mf_dataset_path(ds))))
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", mf_dataset_path(ds));
     d->files[mode]++;
@@ -173,7 +173,7 @@ int mf_hyper_break(mf_dataset *ds, double *strength_Pa, double *stretch, int *fo
     const double *l = mf_dataset_column(ds, "stretch", err);
     const double *P = l ? mf_dataset_response(ds, "nominal_stress_MPa", err) : NULL;
     if (!P)
-        return mf_error_at(err, mf_dataset_path(ds));
+        return mf_error_at_code(err, mf_dataset_path(ds), MF_EINPUT);
     size_t n = mf_dataset_rows(ds), im = 0;
     for (size_t i = 1; i < n; i++)
         if (P[i] > P[im])

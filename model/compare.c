@@ -110,10 +110,10 @@ int mf_bending_compare(const mf_materials *m, const mf_actuator *a,
                            path, mf_dataset_row_line(ds, i), act[i], MF_HINGES);
         }
         mf_bending_row row;
-        if (mf_bending_predict(m, a, o, p[i] * MF_PA_PER_PSI, r->active, &row, err) !=
-            MF_OK) {
+        int rc = mf_bending_predict(m, a, o, p[i] * MF_PA_PER_PSI, r->active, &row, err);
+        if (rc != MF_OK) {
             mf_bending_comparison_free(c);
-            return mf_error_at(err, path);
+            return mf_error_at_code(err, path, rc);
         }
         for (int h = 0; h < MF_HINGES; h++) {
             r->recorded_deg[h] = j[h] ? j[h][i] : NAN;
@@ -160,6 +160,6 @@ int mf_heating_recording_of(mf_dataset *ds, const double **t, const double **V,
     *I = *V ? mf_dataset_column(ds, "current_A", err) : NULL;
     *T = *I ? mf_dataset_column(ds, "temperature_C", err) : NULL;
     if (!*T || mf_dataset_meta_number(ds, "ambient_C", ambient_C, err) != MF_OK)
-        return mf_error_at(err, path);
+        return mf_error_at_code(err, path, MF_EINPUT);
     return MF_OK;
 }

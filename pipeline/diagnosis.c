@@ -102,7 +102,7 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
         rc = mf_diagnose(&d->m, o, &d->r, err);
     if (rc != MF_OK) {
         mf_diagnosis_free(d);
-        return mf_error_at(err, mf_dataset_path(ds));
+        return mf_error_at_code(err, mf_dataset_path(ds), rc);
     }
     *out = d;
     return MF_OK;

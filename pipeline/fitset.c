@@ -72,7 +72,11 @@ static void run_file(const mf_fitkind *k, void *opts, mf_fitset_file *f,
                      const mf_read_opts *ro)
 {
     mf_error err = {0};
-    if (mf_dataset_open(f->path, ro, MF_READ_SHA256, &f->ds, &err) != MF_OK) {
+    /* the command is the kind where the file does not say it */
+    mf_read_opts hint = ro ? *ro : (mf_read_opts){0};
+    if (!hint.kind_hint)
+        hint.kind_hint = k->test;
+    if (mf_dataset_open(f->path, &hint, MF_READ_SHA256, &f->ds, &err) != MF_OK) {
         snprintf(f->msg, sizeof f->msg, "%s", err.msg);
         return;
     }

@@ -796,9 +796,10 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         free(c.figs);
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", final);
     }
-    if (mf_atomic_open(&a, final, err) != MF_OK) {
+    int orc = mf_atomic_open(&a, final, err);
+    if (orc != MF_OK) {
         free(c.figs);
-        return err ? err->code : MF_EIO;
+        return orc;
     }
     FILE *o = a.fp;
     const mf_params *P = r->params;

@@ -1151,8 +1151,9 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
     mf_materials m;
     *doc = NULL;
     mf_actuator_default(&a);
-    if (geometry && mf_actuator_load(geometry, &a, err) != MF_OK)
-        return err ? err->code : MF_EINPUT;
+    int lrc = geometry ? mf_actuator_load(geometry, &a, err) : MF_OK;
+    if (lrc != MF_OK)
+        return lrc;
     /* a value no material can have (a negative specific heat, h of 1e308)
      * is refused naming it, before the model fails on it as a "runaway" */
     mf_warnings w = {0};
@@ -1170,8 +1171,8 @@ int mf_predict_params_json(const mf_params *P, const char *geometry,
     mf_warnings_free(&w);
     char applied[512] = "";
     mf_actuator_from_params(P, &a, applied, sizeof applied); /* a calibration the file carries */
-    if (mf_materials_from_params(P, &a, &m, err) != MF_OK)
-        return err ? err->code : MF_EINPUT;
+    if ((lrc = mf_materials_from_params(P, &a, &m, err)) != MF_OK)
+        return lrc;
     if (assumed && nassumed)
         snprintf(assumed, nassumed, "%s", m.assumed);
     mf_predict_options oo;

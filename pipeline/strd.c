@@ -13,14 +13,15 @@ int mf_strd_check(const char *path, int start, double min_digits, json_t **out, 
     *all_ok = 1;
     mf_dataset *ds = NULL;
     mf_strd pb;
-    if (mf_dataset_read(path, MF_READ_ANY_KIND, &ds, err) != MF_OK)
-        return err ? err->code : MF_EINPUT;
-    if (mf_strd_load(ds, &pb, err) != MF_OK) {
+    int rc = mf_dataset_read(path, MF_READ_ANY_KIND, &ds, err);
+    if (rc != MF_OK)
+        return rc;
+    if ((rc = mf_strd_load(ds, &pb, err)) != MF_OK) {
         mf_dataset_free(ds);
-        return mf_error_at(err, path);
+        return mf_error_at_code(err, path, rc);
     }
     json_t *all = json_array();
-    int rc = all ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+    rc = all ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
     for (int s = 1; s <= 2 && rc == MF_OK; s++) {
         if (start && s != start)
             continue;

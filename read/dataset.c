@@ -1156,7 +1156,7 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
                 goto done;
             }
             if (add_meta(&r, s + lead, n - lead) != 0) {
-                rc = err ? err->code : MF_EINPUT;
+                rc = err && err->code ? err->code : MF_EINPUT;
                 goto done;
             }
             continue;
@@ -1194,7 +1194,7 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
             r.in_header = 0;
             have_header = 1;
             if (take_header(&r, k) != 0) {
-                rc = err ? err->code : MF_EINPUT;
+                rc = err && err->code ? err->code : MF_EINPUT;
                 goto done;
             }
             if (flags & MF_READ_HEAD) {

@@ -39,6 +39,12 @@ int mf_fail(mf_error *err, int code, const char *fmt, ...)
  * unless it already names it (a fit's dataset path, the parameter file
  * being written).  Returns err->code (MF_OK when err is NULL or clear). */
 int mf_error_at(mf_error *err, const char *where);
+/* The same for a failure rc (not MF_OK) a callee returned: err located at
+ * where, and given rc and its status text where the callee left it
+ * clear; returns rc whatever err holds (NULL too), never MF_OK.  For
+ * "return mf_error_at_code(err, path, rc);": mf_error_at alone returned
+ * MF_OK for a failure the callee did not describe. */
+int mf_error_at_code(mf_error *err, const char *where, int rc);
 
 void mf_error_clear(mf_error *err);
 

@@ -41,6 +41,10 @@ typedef struct mf_read_opts {
     int skip_bad_rows;         /* a line inside a table that is not a row is
                                 * left out and said, not an error */
     size_t max_bytes;          /* 0: MF_READ_MAX_BYTES; a larger file is refused */
+    const char *kind_hint;     /* the kind the caller expects (a fit command's:
+                                * mf_fitset_run sets it), taken where neither
+                                * kind, the file, its sidecar nor its columns
+                                * tell, and said */
 } mf_read_opts;
 
 /* Reading options that own their strings, set by the CLI's option names
