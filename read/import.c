@@ -480,15 +480,16 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     const char *kind = o && o->kind ? o->kind : sc->kind;
     if (!kind)
         kind = tb.kind;
-    if (!kind)
-        kind = mf_map_infer_kind(&tb);
-    /* the fit command is the kind (matfit joule FILE: joule), said */
+    /* the fit command is the kind (matfit joule FILE: joule), said, before
+     * a guess from the columns */
     if (!kind && o && o->kind_hint) {
         kind = o->kind_hint;
         size_t l = strlen(tb.note);
         snprintf(tb.note + l, sizeof tb.note - l, "%stest = %s: the command's (the file does "
                  "not say its kind; --kind sets another)", l ? "; " : "", kind);
     }
+    if (!kind)
+        kind = mf_map_infer_kind(&tb);
     if (!kind) {
         rc = mf_fail(err, MF_EINPUT,
                      "%s: read as %s (header on line %ld), but the test kind cannot "

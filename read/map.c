@@ -241,6 +241,10 @@ const char *mf_map_infer_kind(const struct mf_table *tb)
     const char *std = mf_table_meta_get(tb, "standard");
     if (std && (strstr(std, "D412") || strstr(std, "ISO 37")))
         return "uniaxial"; /* rubber in tension */
+    /* a stretch is a rubber's measure, not a tensile test's strain */
+    for (size_t s = 0; s < NSYN; s++)
+        if (strcmp(synonyms[s].canon, "stretch") == 0 && find_auto(tb, s, NULL) >= 0)
+            return "uniaxial";
     struct {
         const char *kind, *canon;
     } by[] = {{"dsc", "heat_flow_mW"},         {"tma", "dimension_change_um"},

@@ -725,6 +725,20 @@ expect 2 "calibrate without params" "$M" calibrate --bending datasets/actuator/b
 expect 2 "calibrate without recordings" "$M" calibrate --params "$T/evb/params.json" -o "$T/c.json"
 expect 2 "calibrate without -o" "$M" calibrate --params "$T/evb/params.json" --bending datasets/actuator/bending.csv
 expect 2 "calibrate --set 4" "$M" calibrate --params "$T/evb/params.json" --bending datasets/actuator/bending.csv --set 4 -o "$T/c.json"
+# the fit command is the kind where a file does not say it (and before a
+# guess from its columns): a generic log read by matfit ogden is a
+# uniaxial test, said; a Stretch column is a rubber's, never a tensile
+# test's strain
+printf 'Stretch,Force\n1,0\n1.2,0.09\n1.5,0.2\n2,0.35\n2.5,0.5\n3,0.7\n' > "$T/stretch.csv"
+expect 1 "ogden on a generic stretch log" "$M" ogden "$T/stretch.csv"
+has "$T/err" "test = uniaxial" "the command's kind taken"
+printf 'Stretch,Stress\n1,0\n1.2,0.09\n1.5,0.2\n2,0.35\n2.5,0.5\n3,0.7\n' > "$T/stretch2.csv"
+expect 1 "info on a Stretch,Stress table" "$M" info "$T/stretch2.csv"
+has "$T/err" "test = uniaxial" "a Stretch,Stress table read as uniaxial, not tensile"
+printf 'a;b;c\n1;2;3\n2;3;4\n3;4;5\n4;5;6\n5;6;7\n' > "$T/abc.csv"
+expect 1 "joule on an unnamed log" "$M" joule "$T/abc.csv" --map time_s=a --map current_A=b --map temperature_C=c
+has "$T/err" "test = joule" "the joule command's kind"
+grep -q "kind cannot be told" "$T/err" && bad "the command's kind not taken" || ok
 expect 2 "calibrate --set without bending" "$M" calibrate --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --set 1 -o "$T/c.json"
 expect 1 "calibrate a joule file as heating" "$M" calibrate --params "$T/evb/params.json" --heating "$R/joule_50mA_1.csv" -o "$T/c.json"
 has "$T/err" "joule_50mA_1.csv: test = joule; the heating calibration takes test = actuator_heating" "calibrate names the wrong kind"
