@@ -168,7 +168,11 @@ static const char *contract_unit(const char *canon)
     return NULL;
 }
 
-/* A --map entry for canon: "NAME=HEADER[*F|/F]". */
+/* A --map entry for canon: "NAME=HEADER[*F|/F]", HEADER a column's name
+ * (with or without its unit) or "#N", the N-th column.
+ * Outputs: m->col, and m->scale and m->how where a factor is given
+ * Returns: 1 mapped, 0 no entry for canon, -1 with err naming the entry
+ *          (no such column, a factor that is not a normal number). */
 static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char *canon,
                     struct mapped *m, mf_error *err)
 {
@@ -203,6 +207,25 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
         size_t hl = strlen(hdr);
         while (hl && hdr[hl - 1] == ' ')
             hdr[--hl] = '\0';
+        /* "#N": the N-th column (1-based), whatever it is named: a header in
+         * an encoding the terminal cannot type, or none */
+        if (hdr[0] == '#') {
+            char *end;
+            long pos = strtol(hdr + 1, &end, 10);
+            if (end == hdr + 1 || *end || pos < 1 || (size_t)pos > tb->ncols) {
+                mf_fail(err, MF_EINPUT, "%s:%ld: --map %s: no column %s; expected #1 to #%zu "
+                        "(the table's columns in order)", tb->name, tb->header_line, e, hdr,
+                        tb->ncols);
+                return -1;
+            }
+            m->col = pos - 1;
+            if (isfinite(factor)) { /* else the column's unit converts it */
+                m->scale = factor;
+                m->offset = 0;
+                snprintf(m->how, sizeof m->how, "column %ld x %g (--map)", pos, factor);
+            }
+            return 1;
+        }
         for (size_t j = 0; j < tb->ncols; j++) {
             char full[300];
             snprintf(full, sizeof full, "%s%s%s%s", tb->cols[j].name,

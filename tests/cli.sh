@@ -739,6 +739,12 @@ printf 'a;b;c\n1;2;3\n2;3;4\n3;4;5\n4;5;6\n5;6;7\n' > "$T/abc.csv"
 expect 1 "joule on an unnamed log" "$M" joule "$T/abc.csv" --map time_s=a --map current_A=b --map temperature_C=c
 has "$T/err" "test = joule" "the joule command's kind"
 grep -q "kind cannot be told" "$T/err" && bad "the command's kind not taken" || ok
+# a column by its position (#N: a header the terminal cannot type)
+expect 1 "joule on an unnamed log, columns by position" "$M" joule "$T/abc.csv" --map time_s=#1 \
+    --map current_A=#2 --map temperature_C=#3
+has "$T/err" "test = joule" "the columns by position read"
+expect 1 "a column past the table's" "$M" info "$T/abc.csv" --kind joule --map time_s=#9
+has "$T/err" "no column #9; expected #1 to #3" "a position past the table said"
 expect 2 "calibrate --set without bending" "$M" calibrate --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --set 1 -o "$T/c.json"
 expect 1 "calibrate a joule file as heating" "$M" calibrate --params "$T/evb/params.json" --heating "$R/joule_50mA_1.csv" -o "$T/c.json"
 has "$T/err" "joule_50mA_1.csv: test = joule; the heating calibration takes test = actuator_heating" "calibrate names the wrong kind"
