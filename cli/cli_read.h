@@ -28,8 +28,9 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
         {"segment", required_argument, NULL, 0x106},                           \
         {"no-sidecar", no_argument, NULL, 0x107},                              \
         {"max-bytes", required_argument, NULL, 0x108},                         \
-        {"skip-bad-rows", no_argument, NULL, 0x109}
-#define CLI_READ_NOPTS 9
+        {"skip-bad-rows", no_argument, NULL, 0x109},                           \
+        {"thousands", required_argument, NULL, 0x10a}
+#define CLI_READ_NOPTS 10
 /* The usage lines of those options. */
 #define CLI_READ_USAGE                                                           \
     "  --kind KIND           the test kind where an export does not say it\n"  \
@@ -38,6 +39,8 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
     "                        column, scaled by F (repeatable)\n"               \
     "  --delimiter C         , ; tab or space, where sniffing cannot decide\n" \
     "  --decimal , | .       the decimal mark, where the numbers cannot tell\n"\
+    "  --thousands C         the numbers' grouping mark: , . ' or space\n"    \
+    "                        (default: a well-formed , or . grouping)\n"      \
     "  --segment N|heating|cooling|last-heating|all\n"                         \
     "                        which segment of the file (DSC, TMA: the last\n"  \
     "                        heating by default)\n"                             \
@@ -49,9 +52,6 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
  * printing) for a bad value. */
 int cli_read_opt(struct cli_read *r, const char *cmd, int opt, const char *arg);
 void cli_read_free(struct cli_read *r);
-/* The reading options as argv words (for the batch's child commands):
- * appends to argv at *argc, at most max words. */
-void cli_read_argv(const struct cli_read *r, char **argv, int *argc, int max);
 /* The reading options of the command being run (empty for a command that
  * takes none); cli_parse clears them. */
 extern struct cli_read cli_read_global;

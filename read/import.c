@@ -459,6 +459,7 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     tb.format = f->name;
     tb.delimiter = o && o->delimiter ? o->delimiter : sc->delimiter;
     tb.decimal = o && o->decimal ? o->decimal : sc->decimal;
+    tb.thousands = o ? o->thousands : 0;
     tb.skip_bad_rows = o && o->skip_bad_rows;
     mf_dataset *ds = NULL;
     rc = f->parse(&t, &tb, err);

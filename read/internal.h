@@ -62,6 +62,7 @@ struct mf_table {
     const char *format;      /* static: the module's name */
     const char *kind;        /* static or NULL: the kind the format says */
     char delimiter, decimal;
+    char thousands;          /* the grouping mark (0: a well-formed one) */
     struct mf_tmeta *meta;
     size_t nmeta, capmeta;
     struct mf_tcol *cols;

@@ -93,6 +93,13 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
         if (strcmp(v, ",") != 0 && strcmp(v, ".") != 0)
             return mf_fail(err, MF_EINVAL, "--decimal '%s': expected , or .", v);
         c->o.decimal = v[0];
+    } else if (strcmp(name, "thousands") == 0) {
+        if (strcmp(v, "space") == 0)
+            c->o.thousands = ' ';
+        else if (strlen(v) == 1 && strchr(",. '", v[0]))
+            c->o.thousands = v[0];
+        else
+            return mf_fail(err, MF_EINVAL, "--thousands '%s': expected , . ' or space", v);
     } else if (strcmp(name, "segment") == 0) {
         if ((rc = replace(&c->segment, v)) == MF_OK)
             c->o.segment = c->segment;

@@ -215,13 +215,17 @@ size_t mf_split(char *line, char delim, char **field, size_t max)
     return nf;
 }
 
+static int grouped(const char *s, char dec, char mark, double *v);
+
 int mf_data_fields(char *const *f, size_t n)
 {
     size_t num = 0;
     double v;
     for (size_t k = 0; k < n; k++) {
         size_t l = strlen(f[k]);
-        if (mf_number_parse(f[k], l, &v) == 0 || mf_number_parse_dec(f[k], l, ',', &v) == 0)
+        if (mf_number_parse(f[k], l, &v) == 0 || mf_number_parse_dec(f[k], l, ',', &v) == 0 ||
+            grouped(f[k], '.', 0, &v) == 0 || grouped(f[k], ',', 0, &v) == 0 ||
+            grouped(f[k], '.', '\'', &v) == 0 || grouped(f[k], ',', '\'', &v) == 0)
             num++;
     }
     return num >= 2 && 3 * num >= 2 * n;
@@ -257,6 +261,54 @@ int mf_line_numeric(const char *line, char delim, char dec, size_t min)
         good++;
     }
     return good >= min;
+}
+
+/* A number with its thousands grouped ("1,004.80328" in a quoted field of
+ * a comma-delimited Instron export; "1.004,5"; "1 004,5"): mark the
+ * grouping character (0: the one of ',' and '.' that is not the decimal
+ * mark, and then only as digits in groups of three, so that "1,5" or
+ * "12,34" never lose a mark); the digits then parsed as usual.  0 and *v,
+ * or -1 (not such a number). */
+static int grouped(const char *s, char dec, char mark, double *v)
+{
+    if (!mark)
+        mark = dec == ',' ? '.' : ',';
+    if (mark == dec)
+        return -1;
+    char buf[96];
+    size_t n = 0, run = 0, groups = 0;
+    int in_int = 1, lead = 1, seen_mark = 0;
+    for (const char *p = s; *p; p++) {
+        if (n + 1 >= sizeof buf)
+            return -1;
+        if (*p == mark && in_int) {
+            /* a group mark needs a digit before it and, in groups of three,
+             * a first group of 1-3 digits */
+            if (lead || (seen_mark ? run != 3 : run < 1 || run > 3))
+                return -1;
+            seen_mark = 1;
+            run = 0;
+            groups++;
+            continue;
+        }
+        if (*p >= '0' && *p <= '9') {
+            run++;
+            lead = 0;
+        } else if (*p == dec || *p == 'e' || *p == 'E') {
+            if (seen_mark && in_int && run != 3)
+                return -1;
+            in_int = 0;
+        } else if ((*p == '-' || *p == '+') && lead) {
+            /* a sign */
+        } else if (*p != ' ' || mark == ' ') {
+            if (*p != ' ')
+                return -1;
+        }
+        buf[n++] = *p;
+    }
+    if (!groups || (in_int && run != 3))
+        return -1;
+    return mf_number_parse_dec(buf, n, dec, v);
 }
 
 /* The decimal mark, from the cells of lines [a, b): a comma is a decimal
@@ -400,6 +452,8 @@ int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
             struct mf_tcol *c = &tb->cols[j];
             double v;
             int pr = mf_number_parse_dec(f[j], strlen(f[j]), tb->decimal, &v);
+            if (pr != 0)
+                pr = grouped(f[j], tb->decimal, tb->thousands, &v);
             if (pr != 0) {
                 v = NAN;
                 if (!c->bad_line) {

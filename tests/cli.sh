@@ -745,6 +745,34 @@ expect 1 "joule on an unnamed log, columns by position" "$M" joule "$T/abc.csv" 
 has "$T/err" "test = joule" "the columns by position read"
 expect 1 "a column past the table's" "$M" info "$T/abc.csv" --kind joule --map time_s=#9
 has "$T/err" "no column #9; expected #1 to #3" "a position past the table said"
+# numbers with their thousands grouped, as a comma-delimited export
+# quotes them ("1,004.80328"), or with --thousands a mark of its own: read
+# as the numbers, random resistances of 1000-9000 ohm; a grouping that is
+# not in threes is not a number
+awk -v s="$(date +%N)" 'BEGIN { srand(s); r0 = 1000 + 8000 * rand(); print "T,R";
+    for (i = 0; i < 30; i++) { T = 23 + i; R = r0 * (1 + 0.004 * (T - 25));
+        printf "%.1f,\"%d,%03d.%05d\"\n", T, int(R / 1000), int(R) % 1000, int((R - int(R)) * 1e5) } }' > "$T/grouped.csv"
+sed 's/,"\([0-9]*\),\([0-9.]*\)"$/;\1'"'"'\2/; s/^\([0-9.]*\),/\1;/; s/^T,R$/T;R/' "$T/grouped.csv" > "$T/apos.csv"
+expect 0 "resistivity of grouped numbers" "$M" resistivity "$T/grouped.csv" --json --map temperature_C=T \
+    --map resistance_ohm=R --meta length_mm=1000 --meta width_mm=1 --meta thickness_mm=1
+cp "$T/out" "$T/grouped.json"
+expect 0 "resistivity of grouped numbers, --thousands \\'" "$M" resistivity "$T/apos.csv" --json \
+    --thousands "'" --map temperature_C=T --map resistance_ohm=R --meta length_mm=1000 \
+    --meta width_mm=1 --meta thickness_mm=1
+/usr/bin/python3 - "$T/grouped.json" "$T/out" "$T/grouped.csv" <<'PY' && ok || bad "grouped numbers read as the numbers"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+rows = [l.strip().split(",", 1) for l in open(sys.argv[3]).read().splitlines()[1:]]
+r25 = [float(r.strip('"').replace(",", "")) for t, r in rows if t == "25.0"][0]
+# rho = R * A / L = R * 1e-6 / 1 m: the reference resistivity the file's own at 25 degC
+for d in (a, b):
+    rho = d["rho_ref_ohm_m"] if "rho_ref_ohm_m" in d else d["fits"][0]["rho_ref_ohm_m"]
+    assert abs(rho - r25 * 1e-6) < 1e-6 * r25 * 1e-6, (rho, r25)
+PY
+printf 'T,R\n23,"1,00.5"\n24,"1,004.5"\n25,"1,008.5"\n26,"1,012.5"\n27,"1,016.5"\n' > "$T/badgroup.csv"
+expect 1 "a grouping not in threes" "$M" info "$T/badgroup.csv" --kind resistance --map temperature_C=T \
+    --map resistance_ohm=R --meta length_mm=1 --meta width_mm=1 --meta thickness_mm=1
+expect 2 "--thousands x" "$M" info "$T/grouped.csv" --thousands x
 expect 2 "calibrate --set without bending" "$M" calibrate --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --set 1 -o "$T/c.json"
 expect 1 "calibrate a joule file as heating" "$M" calibrate --params "$T/evb/params.json" --heating "$R/joule_50mA_1.csv" -o "$T/c.json"
 has "$T/err" "joule_50mA_1.csv: test = joule; the heating calibration takes test = actuator_heating" "calibrate names the wrong kind"

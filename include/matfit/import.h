@@ -35,6 +35,10 @@ typedef struct mf_read_opts {
     size_t nmap;
     char delimiter;            /* 0: sniffed; ',', ';', '\t' or ' ' (whitespace) */
     char decimal;              /* 0: sniffed; '.' or ',' */
+    char thousands;            /* 0: a well-formed grouping by the mark that
+                                * is not the decimal one ("1,004.80328") is
+                                * read; ',', '.', ' ' or '\'' the grouping
+                                * mark of every number */
     const char *segment;       /* NULL: the kind's default; "N" (1-based),
                                 * "heating", "cooling", "last-heating", "all" */
     int no_sidecar;            /* do not read FILE.meta */
@@ -56,7 +60,7 @@ typedef struct mf_read_opts {
  * until c is changed or freed. */
 typedef struct mf_read_config mf_read_config;
 #define MF_READ_OPTIONS                                                                   \
-    "kind meta map delimiter decimal segment no-sidecar skip-bad-rows max-bytes"
+    "kind meta map delimiter decimal thousands segment no-sidecar skip-bad-rows max-bytes"
 mf_read_config *mf_read_config_alloc(void);
 void mf_read_config_free(mf_read_config *c);
 int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err);

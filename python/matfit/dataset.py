@@ -8,15 +8,14 @@ from . import _arr, _lib, options as _opt
 from ._lib import lib
 from ._handle import Rebuilt
 
-READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "segment", "no_sidecar",
-                "skip_bad_rows",
-                "max_bytes")
+READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "thousands", "segment",
+                "no_sidecar", "skip_bad_rows", "max_bytes")
 
 
 class ReadConfig(Rebuilt):
     """An mf_read_config from read(**options): kind, meta (a dict or a list
     of "key=value"), map (a dict NAME: HEADER or a list), delimiter,
-    decimal, segment, no_sidecar, skip_bad_rows, max_bytes."""
+    decimal, thousands, segment, no_sidecar, skip_bad_rows, max_bytes."""
 
     def __init__(self, **options):
         self._h = lib.mf_read_config_alloc()
@@ -163,7 +162,7 @@ def _open(path, options, flags=0):
 def read(path, **options):
     """Reads a raw file: a FORMATS.md contract file exactly, an instrument
     export by mapping it onto the contract.  options: kind, meta, map,
-    delimiter, decimal, segment, no_sidecar, max_bytes (the CLI's reading
+    delimiter, decimal, thousands, segment, no_sidecar, max_bytes (the CLI's reading
     options).  Raises InputError (file, line, message) or MatfitIOError."""
     p = os.fspath(path)
     ds = Dataset(_open(p, options), ("path", p, options))
