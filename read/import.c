@@ -585,6 +585,100 @@ done:
  *          sidecar; flags MF_READ_*
  * Returns: MF_OK with *out the dataset; else err names the file and line,
  *          and *out is untouched. */
+/* A contract-style file ('# key = value' lines, then a table) with reading
+ * options the contract reader does not take (--delimiter, --decimal,
+ * --thousands, --map: a ';'-delimited file with decimal commas, a header
+ * 'Extension (mm),Force (N)'): its '# key = value' lines become metadata
+ * (before the caller's --meta, which overrides them; 'test' the kind where
+ * --kind is not given), blanked in a copy so that every line keeps its
+ * number, and the rest is read as an export with the options.
+ * Returns: as import_export. */
+static int contract_as_export(const char *name, const char *buf, size_t len, const char *enc,
+                              const mf_read_opts *o, const struct sidecar *sc, unsigned flags,
+                              mf_dataset **out, struct mf_source_owned *src, mf_error *err)
+{
+    char *copy = malloc(len + 1);
+    size_t cap = 8, nm = 0;
+    char **meta = malloc(cap * sizeof *meta);
+    char *kind = NULL;
+    int rc = copy && meta ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    if (rc == MF_OK)
+        memcpy(copy, buf, len);
+    size_t i = len >= 3 && (unsigned char)buf[0] == 0xEF ? 3 : 0;
+    while (rc == MF_OK && i < len) {
+        size_t e = i;
+        while (e < len && copy[e] != '\n')
+            e++;
+        size_t a = i;
+        while (a < e && (copy[a] == ' ' || copy[a] == '\t' || copy[a] == '\n'))
+            a++;
+        if (a == e) { /* a blank line */
+            i = e + 1;
+            continue;
+        }
+        if (copy[a] != '#')
+            break; /* the table */
+        const char *eq = memchr(copy + a, '=', e - a);
+        if (eq) {
+            size_t k0 = a + 1, k1 = (size_t)(eq - copy), v0 = k1 + 1, v1 = e;
+            while (k0 < k1 && (copy[k0] == ' ' || copy[k0] == '\t'))
+                k0++;
+            while (k1 > k0 && (copy[k1 - 1] == ' ' || copy[k1 - 1] == '\t'))
+                k1--;
+            while (v0 < v1 && (copy[v0] == ' ' || copy[v0] == '\t'))
+                v0++;
+            while (v1 > v0 && (copy[v1 - 1] == ' ' || copy[v1 - 1] == '\t' || copy[v1 - 1] == '\n'))
+                v1--;
+            char *kv = malloc(k1 - k0 + v1 - v0 + 2);
+            char **more = nm == cap ? realloc(meta, 2 * cap * sizeof *meta) : meta;
+            if (!kv || !more) {
+                free(kv);
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                break;
+            }
+            if (more != meta || nm == cap)
+                cap = nm == cap ? 2 * cap : cap;
+            meta = more;
+            snprintf(kv, k1 - k0 + v1 - v0 + 2, "%.*s=%.*s", (int)(k1 - k0), copy + k0,
+                     (int)(v1 - v0), copy + v0);
+            if (k1 - k0 == 4 && strncmp(copy + k0, "test", 4) == 0) {
+                free(kind);
+                kind = kv;
+                memmove(kind, kind + 5, strlen(kind + 5) + 1);
+            } else {
+                meta[nm++] = kv;
+            }
+        }
+        memset(copy + i, ' ', e - i); /* blanked, its newline kept */
+        i = e + 1;
+    }
+    if (rc == MF_OK) {
+        /* the file's metadata, then the caller's (which overrides) */
+        const char **all = malloc((nm + o->nmeta + 1) * sizeof *all);
+        if (!all) {
+            rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+        } else {
+            for (size_t k = 0; k < nm; k++)
+                all[k] = meta[k];
+            for (size_t k = 0; k < o->nmeta; k++)
+                all[nm + k] = o->meta[k];
+            mf_read_opts m2 = *o;
+            m2.meta = all;
+            m2.nmeta = nm + o->nmeta;
+            if (!m2.kind)
+                m2.kind = kind;
+            rc = import_export(name, copy, len, enc, &m2, sc, flags, out, src, err);
+            free(all);
+        }
+    }
+    for (size_t k = 0; k < nm; k++)
+        free(meta[k]);
+    free(meta);
+    free(kind);
+    free(copy);
+    return rc;
+}
+
 static int open_buf(const char *name, const char *buf, size_t len, const mf_read_opts *o,
                     const struct sidecar *sc, unsigned flags, mf_dataset **out,
                     mf_error *err)
@@ -636,7 +730,14 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
         return trc == MF_EINPUT ? mf_text_damaged(name, len, err)
                                 : mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     }
-    if (is_contract(u ? u : buf, u ? ulen : len)) {
+    /* the contract is comma-delimited with '.' decimals and its own column
+     * names: a contract-style file given options that say otherwise is read
+     * with them, never with them silently ignored */
+    int said = o->delimiter || o->decimal || o->thousands || o->nmap;
+    if (said && is_contract(u ? u : buf, u ? ulen : len)) {
+        rc = contract_as_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc, flags, &ds, src,
+                                err);
+    } else if (is_contract(u ? u : buf, u ? ulen : len)) {
         rc = mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len,
                                  flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
         if (rc == MF_OK) {

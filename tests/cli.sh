@@ -773,6 +773,22 @@ printf 'T,R\n23,"1,00.5"\n24,"1,004.5"\n25,"1,008.5"\n26,"1,012.5"\n27,"1,016.5"
 expect 1 "a grouping not in threes" "$M" info "$T/badgroup.csv" --kind resistance --map temperature_C=T \
     --map resistance_ohm=R --meta length_mm=1 --meta width_mm=1 --meta thickness_mm=1
 expect 2 "--thousands x" "$M" info "$T/grouped.csv" --thousands x
+# a contract-style file ('# key = value' lines) with reading options the
+# contract does not take: read with them, never with them ignored
+{ printf '# test = resistance\n# length_mm = 1000\n# width_mm = 1\n# thickness_mm = 1\nT;R\n'
+  awk 'BEGIN { for (i = 0; i < 20; i++) { T = 23 + i; s = sprintf("%.1f;%.4f", T, 100 * (1 + 0.004 * (T - 25))); gsub(/\./, ",", s); print s } }'; } > "$T/contract_semi.csv"
+expect 1 "a ;-delimited contract file without options" "$M" info "$T/contract_semi.csv"
+expect 0 "a ;-delimited contract file with --delimiter --decimal --map" "$M" resistivity --json \
+    "$T/contract_semi.csv" --delimiter ';' --decimal , --map temperature_C=T --map resistance_ohm=R
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the contract-style file read with the options"
+import json, sys
+d = json.load(open(sys.argv[1]))
+rho = d["rho_ref_ohm_m"] if "rho_ref_ohm_m" in d else d["fits"][0]["rho_ref_ohm_m"]
+assert abs(rho - 100e-6) < 1e-12, rho
+PY
+expect 1 "a contract file's line numbers kept" "$M" info "$T/contract_semi.csv" --delimiter ';' --decimal , \
+    --map temperature_C=T --map resistance_ohm=Q
+has "$T/err" "contract_semi.csv:5: --map resistance_ohm=Q: no column 'Q'" "the header's own line named"
 expect 2 "calibrate --set without bending" "$M" calibrate --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --set 1 -o "$T/c.json"
 expect 1 "calibrate a joule file as heating" "$M" calibrate --params "$T/evb/params.json" --heating "$R/joule_50mA_1.csv" -o "$T/c.json"
 has "$T/err" "joule_50mA_1.csv: test = joule; the heating calibration takes test = actuator_heating" "calibrate names the wrong kind"
