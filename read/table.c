@@ -121,6 +121,29 @@ void mf_name_unit(const char *s, char **name, char **unit)
             nn = (size_t)(sl - s);
         }
     }
+    /* "Tensile strain (Strain 1)": an extensometer's channel in the
+     * parentheses, not a unit (Instron Bluehill); the name keeps it out */
+    if (u) {
+        size_t k = 0;
+        while (k < un && isspace((unsigned char)u[k]))
+            k++;
+        static const char *const chan[] = {"strain", "extensometer", "channel", "ch"};
+        for (size_t c = 0; c < sizeof chan / sizeof chan[0]; c++) {
+            size_t cl = strlen(chan[c]);
+            if (un - k > cl && strncasecmp(u + k, chan[c], cl) == 0) {
+                size_t d = k + cl;
+                while (d < un && u[d] == ' ')
+                    d++;
+                size_t digits = d;
+                while (digits < un && isdigit((unsigned char)u[digits]))
+                    digits++;
+                if (digits > d && digits == un) {
+                    u = NULL; /* a channel label */
+                    break;
+                }
+            }
+        }
+    }
     *name = trim_n(s, nn);
     *unit = u ? trim_n(u, un) : strdup("");
 }

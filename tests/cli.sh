@@ -789,6 +789,36 @@ PY
 expect 1 "a contract file's line numbers kept" "$M" info "$T/contract_semi.csv" --delimiter ';' --decimal , \
     --map temperature_C=T --map resistance_ohm=Q
 has "$T/err" "contract_semi.csv:5: --map resistance_ohm=Q: no column 'Q'" "the header's own line named"
+# an extensometer's strain under an instrument's name ('Tensile strain
+# (Strain 1)': the parentheses a channel, not a unit) is the strain, and
+# the modulus is the extensometer's, not the compliant crosshead's: a
+# random E of 1-3 GPa, the crosshead carrying the machine's F/K too
+awk -v s="$(date +%N)" 'BEGIN { srand(s); E = 1000 + 2000 * rand(); A = 40; K = 2000;
+    print "Time (s),Extension (mm),Load (N),Tensile strain (Strain 1)";
+    for (i = 0; i <= 60; i++) { e = i * 0.0002; F = E * e * A; printf "%d,%.6f,%.4f,%.7f\n", i, e * 50 + F / K, F, e }
+    printf "%.6f\n", E * 1e6 > "/dev/stderr" }' > "$T/bluehill.csv" 2> "$T/bluehill_E"
+expect 0 "modulus of an export with an extensometer channel" "$M" modulus --json "$T/bluehill.csv" --kind tensile \
+    --meta width_mm=10 --meta thickness_mm=4 --meta temperature_C=23
+/usr/bin/python3 - "$T/out" "$T/bluehill_E" <<'PY' && ok || bad "the extensometer's strain taken"
+import json, sys
+d = json.load(open(sys.argv[1]))
+E = float(open(sys.argv[2]).read())
+def find(o):
+    if isinstance(o, dict):
+        for k, v in o.items():
+            if k in ("modulus_Pa", "E_Pa", "E") and isinstance(v, (int, float)):
+                return v
+            r = find(v)
+            if r is not None:
+                return r
+    if isinstance(o, list):
+        for v in o:
+            r = find(v)
+            if r is not None:
+                return r
+got = find(d)
+assert got is not None and abs(got / E - 1) < 0.01, (got, E)
+PY
 expect 2 "calibrate --set without bending" "$M" calibrate --params "$T/evb/params.json" --heating datasets/actuator/heating_hinge1.csv --set 1 -o "$T/c.json"
 expect 1 "calibrate a joule file as heating" "$M" calibrate --params "$T/evb/params.json" --heating "$R/joule_50mA_1.csv" -o "$T/c.json"
 has "$T/err" "joule_50mA_1.csv: test = joule; the heating calibration takes test = actuator_heating" "calibrate names the wrong kind"
