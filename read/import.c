@@ -581,10 +581,6 @@ done:
     return MF_OK;
 }
 
-/* Inputs:  name, buf, len the file; o the reading options; sc its
- *          sidecar; flags MF_READ_*
- * Returns: MF_OK with *out the dataset; else err names the file and line,
- *          and *out is untouched. */
 /* A contract-style file ('# key = value' lines, then a table) with reading
  * options the contract reader does not take (--delimiter, --decimal,
  * --thousands, --map: a ';'-delimited file with decimal commas, a header
@@ -679,6 +675,10 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
     return rc;
 }
 
+/* Inputs:  name, buf, len the file; o the reading options; sc its
+ *          sidecar; flags MF_READ_*
+ * Returns: MF_OK with *out the dataset; else err names the file and line,
+ *          and *out is untouched. */
 static int open_buf(const char *name, const char *buf, size_t len, const mf_read_opts *o,
                     const struct sidecar *sc, unsigned flags, mf_dataset **out,
                     mf_error *err)
