@@ -268,6 +268,36 @@ static size_t token_ends(const char *s, size_t *end, size_t max)
     return n;
 }
 
+/* A table without a names row (a logger's bare columns): its columns named
+ * by position, #1 to #N, for --map NAME=#N, and said.
+ * Inputs:  a the first data line; d the delimiter
+ * Returns: MF_OK with tb's columns and rows; else err says why. */
+static int headerless(const struct mf_text *t, struct mf_table *tb, size_t a, char d,
+                      mf_error *err)
+{
+    size_t width = numeric_width(t, a, d);
+    char **names = calloc(width ? width : 1, sizeof *names);
+    int rc = names ? MF_OK : mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+    for (size_t k = 0; rc == MF_OK && k < width; k++) {
+        char nm[16];
+        snprintf(nm, sizeof nm, "#%zu", k + 1);
+        if (!(names[k] = strdup(nm)))
+            rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+    }
+    if (rc == MF_OK && mf_table_columns(tb, width, names, NULL, 0) != MF_OK)
+        rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+    size_t end = a;
+    if (rc == MF_OK)
+        rc = mf_table_rows(tb, t, a, t->nlines, 1, 0, &end, err);
+    if (rc == MF_OK)
+        snprintf(tb->note, sizeof tb->note, "no names row: the columns are #1 to #%zu "
+                 "(--map NAME=#N binds them)", width);
+    for (size_t k = 0; names && k < width; k++)
+        free(names[k]);
+    free(names);
+    return rc;
+}
+
 int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                      const struct mf_generic_cfg *cfg, mf_error *err)
 {
@@ -284,10 +314,7 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
     while (h > 0 && blank_line(t, h - 1))
         h--;
     if (h == 0)
-        return mf_fail(err, MF_EINPUT,
-                       "%s:%zu: the numbers start without a row of column "
-                       "names above them; expected a names row",
-                       tb->name, a + 1);
+        return headerless(t, tb, a, d, err);
     char *b1 = NULL, *b2 = NULL, *f1[256], *f2[256];
     size_t width = numeric_width(t, a, d);
     size_t n2 = d == ' ' ? blank_names(t, h - 1, width, &b2, f2, 256)

@@ -491,6 +491,14 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     }
     if (!kind)
         kind = mf_map_infer_kind(&tb);
+    if (!kind && tb.header_line == 0) {
+        rc = mf_fail(err, MF_EINPUT,
+                     "%s: read as %s without a names row (its columns #1 to #%zu), but "
+                     "the test kind cannot be told from it; --kind KIND and --map NAME=#N "
+                     "(e.g. --map temperature_C=#1) read it",
+                     name, f->name, tb.ncols);
+        goto done;
+    }
     if (!kind) {
         rc = mf_fail(err, MF_EINPUT,
                      "%s: read as %s (header on line %ld), but the test kind cannot "

@@ -745,6 +745,16 @@ expect 1 "joule on an unnamed log, columns by position" "$M" joule "$T/abc.csv" 
 has "$T/err" "test = joule" "the columns by position read"
 expect 1 "a column past the table's" "$M" info "$T/abc.csv" --kind joule --map time_s=#9
 has "$T/err" "no column #9; expected #1 to #3" "a position past the table said"
+# a table without a names row: its columns #1 to #N, said; the message
+# suggests --map NAME=#N (a name cannot be mapped without a header)
+awk -v s="$(date +%N)" 'BEGIN { srand(s); r = 50 + 100 * rand(); for (i = 0; i < 12; i++) printf "%.1f;%.5f\n", 23 + i, r * (1 + 0.004 * i) }' > "$T/noheader.csv"
+expect 1 "info on a table without names" "$M" info "$T/noheader.csv"
+has "$T/err" "without a names row (its columns #1 to #2).*--map NAME=#N" "the headerless table's way out said"
+expect 0 "resistivity on a table without names" "$M" resistivity "$T/noheader.csv" --map temperature_C=#1 \
+    --map resistance_ohm=#2 --meta length_mm=1000 --meta width_mm=1 --meta thickness_mm=1
+expect 0 "info on a table without names, mapped" "$M" info "$T/noheader.csv" --kind resistance \
+    --map temperature_C=#1 --map resistance_ohm=#2 --meta length_mm=1 --meta width_mm=1 --meta thickness_mm=1
+has "$T/out" "no names row: the columns are #1 to #2" "the missing names row said"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is
