@@ -29,8 +29,9 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
         {"no-sidecar", no_argument, NULL, 0x107},                              \
         {"max-bytes", required_argument, NULL, 0x108},                         \
         {"skip-bad-rows", no_argument, NULL, 0x109},                           \
-        {"thousands", required_argument, NULL, 0x10a}
-#define CLI_READ_NOPTS 10
+        {"thousands", required_argument, NULL, 0x10a},                         \
+        {"encoding", required_argument, NULL, 0x10b}
+#define CLI_READ_NOPTS 11
 /* The usage lines of those options. */
 #define CLI_READ_USAGE                                                           \
     "  --kind KIND           the test kind where an export does not say it\n"  \
@@ -41,6 +42,8 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
     "  --decimal , | .       the decimal mark, where the numbers cannot tell\n"\
     "  --thousands C         the numbers' grouping mark: , . ' or space\n"    \
     "                        (default: a well-formed , or . grouping)\n"      \
+    "  --encoding NAME       the file's encoding (GBK, SHIFT_JIS, CP1252...;\n"\
+    "                        default: UTF-8, UTF-16 by its BOM, else CP1252)\n"\
     "  --segment N|heating|cooling|last-heating|all\n"                         \
     "                        which segment of the file (DSC, TMA: the last\n"  \
     "                        heating by default)\n"                             \

@@ -731,7 +731,17 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
     size_t ulen = 0;
     const char *uenc = "UTF-8";
     char *u = NULL;
-    int trc = mf_text_to_utf8(buf, len, &u, &ulen, &uenc);
+    /* the encoding the user names, else the file's (a BOM, valid UTF-8,
+     * else CP1252) */
+    int trc = o->encoding ? mf_text_iconv(name, buf, len, o->encoding, &u, &ulen, err)
+                          : mf_text_to_utf8(buf, len, &u, &ulen, &uenc);
+    if (o->encoding)
+        uenc = o->encoding;
+    if (trc != MF_OK && o->encoding) {
+        free(maps);
+        mf_source_free(src);
+        return trc;
+    }
     if (trc != MF_OK) {
         free(maps);
         mf_source_free(src);

@@ -44,6 +44,12 @@ int mf_text_damaged(const char *name, size_t len, mf_error *err);
 /* MF_OK, MF_ENOMEM, or MF_EINPUT for UTF-16 of an odd length. */
 int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,
                     const char **encoding);
+/* The bytes in the named encoding (--encoding GBK: iconv's names) as one
+ * UTF-8 buffer in *out (the caller's).  MF_OK; MF_EINPUT with err naming
+ * the file and the line of the first byte the encoding does not hold, or
+ * an encoding iconv does not know; MF_ENOMEM. */
+int mf_text_iconv(const char *name, const char *bytes, size_t len, const char *encoding,
+                  char **out, size_t *olen, mf_error *err);
 
 /* ---- the table an export parses into (read/table.c) ------------------ */
 

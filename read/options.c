@@ -12,7 +12,7 @@ struct mf_read_config {
     mf_read_opts o;   /* pointers into what follows */
     char **meta, **map;
     size_t cap_meta, cap_map;
-    char *kind, *segment;
+    char *kind, *segment, *encoding;
 };
 
 mf_read_config *mf_read_config_alloc(void) { return calloc(1, sizeof(mf_read_config)); }
@@ -29,6 +29,7 @@ void mf_read_config_free(mf_read_config *c)
     free(c->map);
     free(c->kind);
     free(c->segment);
+    free(c->encoding);
     free(c);
 }
 
@@ -103,6 +104,12 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
     } else if (strcmp(name, "segment") == 0) {
         if ((rc = replace(&c->segment, v)) == MF_OK)
             c->o.segment = c->segment;
+    } else if (strcmp(name, "encoding") == 0) {
+        if (!v[0] || strlen(v) > 40)
+            return mf_fail(err, MF_EINVAL, "--encoding '%s': expected an encoding's name "
+                           "(GBK, SHIFT_JIS, CP1252, ...)", v);
+        if ((rc = replace(&c->encoding, v)) == MF_OK)
+            c->o.encoding = c->encoding;
     } else if (strcmp(name, "no-sidecar") == 0 || strcmp(name, "skip-bad-rows") == 0) {
         if (value && strcmp(v, "0") && strcmp(v, "1"))
             return mf_fail(err, MF_EINVAL, "--%s takes no value (or 0 or 1), not '%s'", name,

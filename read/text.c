@@ -10,6 +10,8 @@
  * one line so that messages name the line an editor shows.
  */
 #include "internal.h"
+#include <errno.h>
+#include <iconv.h>
 
 #include <stdint.h>
 #include <stdlib.h>
@@ -273,4 +275,45 @@ int mf_text_to_utf8(const char *bytes, size_t len, char **out, size_t *olen,
     size_t skip;
     int nul;
     return convert((const unsigned char *)bytes, len, out, olen, &skip, encoding, &nul);
+}
+
+int mf_text_iconv(const char *name, const char *bytes, size_t len, const char *encoding,
+                  char **out, size_t *olen, mf_error *err)
+{
+    *out = NULL;
+    iconv_t cd = iconv_open("UTF-8", encoding);
+    if (cd == (iconv_t)-1)
+        return mf_fail(err, MF_EINPUT, "%s: --encoding %s: not an encoding this system "
+                       "converts (iconv's names: GBK, SHIFT_JIS, CP1252, ISO-8859-1, "
+                       "UTF-16LE, ...)", name, encoding);
+    /* a character is at most four bytes of UTF-8 per input byte */
+    size_t cap = 4 * len + 1;
+    char *buf = malloc(cap);
+    if (!buf) {
+        iconv_close(cd);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
+    char *in = (char *)bytes, *o = buf;
+    size_t inleft = len, outleft = cap - 1;
+    int rc = MF_OK;
+    if (iconv(cd, &in, &inleft, &o, &outleft) == (size_t)-1) {
+        /* the line of the first byte the encoding does not hold */
+        size_t at = (size_t)(in - bytes);
+        long line = 1;
+        for (size_t k = 0; k < at; k++)
+            line += bytes[k] == '\n';
+        rc = mf_fail(err, MF_EINPUT, "%s:%ld: byte 0x%02X is not %s (%s); expected text in "
+                     "the encoding --encoding names", name, line,
+                     at < len ? (unsigned char)bytes[at] : 0, encoding,
+                     errno == EINVAL ? "a character cut at the end" : "an invalid sequence");
+    }
+    iconv_close(cd);
+    if (rc != MF_OK) {
+        free(buf);
+        return rc;
+    }
+    *o = '\0';
+    *out = buf;
+    *olen = (size_t)(o - buf);
+    return MF_OK;
 }

@@ -755,6 +755,23 @@ expect 0 "resistivity on a table without names" "$M" resistivity "$T/noheader.cs
 expect 0 "info on a table without names, mapped" "$M" info "$T/noheader.csv" --kind resistance \
     --map temperature_C=#1 --map resistance_ohm=#2 --meta length_mm=1 --meta width_mm=1 --meta thickness_mm=1
 has "$T/out" "no names row: the columns are #1 to #2" "the missing names row said"
+# a header in another encoding (a Chinese tester's GBK): --encoding reads
+# it (iconv), its columns then mapped by their names; an encoding iconv
+# does not know is named
+/usr/bin/python3 -c "
+import sys
+rows = ['%d,%.4f,%.3f' % (i, i * 0.01, i * 2.0) for i in range(30)]
+open(sys.argv[1], 'wb').write(('\n'.join(['时间,位移,力'] + rows) + '\n').encode('gbk'))" "$T/gbk.csv"
+gbkopts="--kind tensile --map time_s=时间 --map extension_mm=位移 --map force_N=力 --meta width_mm=10 --meta thickness_mm=4 --meta temperature_C=23 --meta gauge_length_mm=50"
+expect 1 "a GBK header read as CP1252" "$M" info "$T/gbk.csv" $gbkopts
+expect 0 "a GBK header with --encoding GBK" "$M" info "$T/gbk.csv" --encoding GBK $gbkopts
+has "$T/out" "encoding GBK" "the encoding said"
+has "$T/out" "force_N *<- '力'" "the GBK column mapped by its name"
+expect 1 "--encoding NOPE" "$M" info "$T/gbk.csv" --encoding NOPE
+has "$T/err" "--encoding NOPE: not an encoding this system converts" "an unknown encoding named"
+printf 'a,b\n1,2\n\377\376,3\n' > "$T/badutf.csv"
+expect 1 "bytes the encoding does not hold" "$M" info "$T/badutf.csv" --encoding UTF-8
+has "$T/err" "badutf.csv:3: byte 0xFF is not UTF-8" "the line of the bad byte named"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is

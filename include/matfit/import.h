@@ -45,6 +45,8 @@ typedef struct mf_read_opts {
     int skip_bad_rows;         /* a line inside a table that is not a row is
                                 * left out and said, not an error */
     size_t max_bytes;          /* 0: MF_READ_MAX_BYTES; a larger file is refused */
+    const char *encoding;      /* NULL: detected (UTF-8, UTF-16 by its BOM,
+                                * else CP1252); an iconv name (GBK) */
     const char *kind_hint;     /* the kind the caller expects (a fit command's:
                                 * mf_fitset_run sets it), taken where neither
                                 * kind, the file, its sidecar nor its columns
@@ -60,7 +62,8 @@ typedef struct mf_read_opts {
  * until c is changed or freed. */
 typedef struct mf_read_config mf_read_config;
 #define MF_READ_OPTIONS                                                                   \
-    "kind meta map delimiter decimal thousands segment no-sidecar skip-bad-rows max-bytes"
+    "kind meta map delimiter decimal thousands encoding segment no-sidecar skip-bad-rows "      \
+    "max-bytes"
 mf_read_config *mf_read_config_alloc(void);
 void mf_read_config_free(mf_read_config *c);
 int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err);

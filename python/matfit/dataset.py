@@ -8,8 +8,8 @@ from . import _arr, _lib, options as _opt
 from ._lib import lib
 from ._handle import Rebuilt
 
-READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "thousands", "segment",
-                "no_sidecar", "skip_bad_rows", "max_bytes")
+READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "thousands", "encoding",
+                "segment", "no_sidecar", "skip_bad_rows", "max_bytes")
 
 
 class ReadConfig(Rebuilt):
