@@ -1520,12 +1520,18 @@ expect 1 "predict bending --compare, five hinges" "$M" predict bending --params 
     --compare datasets/cpla-ref/bending.csv
 has "$T/err" "holds the joints of 3 hinges" "a three-joint recording against five hinges refused"
 # one drive per hinge: each hinge at its own temperature, as if driven alone
-expect 0 "predict bending --voltage 12,0,9" "$M" predict bending --json --params "$P" --voltage 12,0,9 --pressure 24
-cp "$T/out" "$T/d.json"
-expect 0 "predict bending, hinge 1 at 12 V" "$M" predict bending --json --params "$P" --voltage 12 --active 1 --pressure 24
-cp "$T/out" "$T/d1.json"
-expect 0 "predict bending, hinge 3 at 9 V" "$M" predict bending --json --params "$P" --voltage 9 --active 3 --pressure 24
-cp "$T/out" "$T/d3.json"
+# (per_hinge_runs WHAT NAME ARGS...: 12,0,9 V into NAME.json, hinge 1 alone
+# at 12 V into NAME1.json, hinge 3 alone at 9 V into NAME3.json)
+per_hinge_runs() {
+    w=$1; nm=$2; shift 2
+    for run in "12,0,9|" "12|1" "9|3"; do
+        v=${run%|*}; a=${run#*|}
+        expect 0 "predict $w --voltage $v ${a:+--active $a}" "$M" predict "$w" --json --params "$P" \
+            --voltage "$v" ${a:+--active "$a"} "$@"
+        cp "$T/out" "$T/$nm$a.json"
+    done
+}
+per_hinge_runs bending d --pressure 24
 expect 0 "predict heating at 9 V" "$M" predict heating --json --params "$P" --voltage 9
 cp "$T/out" "$T/h9.json"
 /usr/bin/python3 - "$T/d.json" "$T/d1.json" "$T/d3.json" "$T/h9.json" <<'PY' && ok || bad "one drive per hinge"
@@ -1543,12 +1549,7 @@ expect 0 "predict bending --voltage 12,0,9, text" "$M" predict bending --params 
 has "$T/out" "each hinge at its own drive: [0-9.]*, -, [0-9.]* degC" "the per-hinge temperatures in the text"
 expect 0 "predict lock --current per hinge" "$M" predict lock --params "$P" --current 0.05,0.06,0
 has "$T/out" "hinges 12:" "the driven hinges are the lock's set"
-expect 0 "predict transient --voltage 12,0,9" "$M" predict transient --json --params "$P" --voltage 12,0,9 --dt 20
-cp "$T/out" "$T/te.json"
-expect 0 "predict transient, hinge 1 at 12 V" "$M" predict transient --json --params "$P" --voltage 12 --active 1 --dt 20
-cp "$T/out" "$T/te1.json"
-expect 0 "predict transient, hinge 3 at 9 V" "$M" predict transient --json --params "$P" --voltage 9 --active 3 --dt 20
-cp "$T/out" "$T/te3.json"
+per_hinge_runs transient te --dt 20
 /usr/bin/python3 - "$T/te.json" "$T/te1.json" "$T/te3.json" <<'PY' && ok || bad "transient: one drive per hinge"
 import json, sys
 e, e1, e3 = (json.load(open(f)) for f in sys.argv[1:4])
