@@ -366,6 +366,36 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
 
 /* A DSC export without a programmed rate: the rate of the segment read,
  * from a least-squares line of temperature against time. */
+/* A crosshead that runs negative in tension (its extension falls as the
+ * force rises to its maximum: a sign convention of some frames) is taken
+ * as its negative, and said in note (append). */
+static void crosshead_sign(mf_dataset *ds, char *note, size_t cap)
+{
+    if (strcmp(mf_dataset_kind(ds), "tensile") != 0 || !mf_dataset_has(ds, "extension_mm") ||
+        !mf_dataset_has(ds, "force_N"))
+        return;
+    double *x = (double *)mf_dataset_column(ds, "extension_mm", NULL);
+    const double *F = mf_dataset_column(ds, "force_N", NULL);
+    size_t n = mf_dataset_rows(ds), im = 0;
+    for (size_t i = 1; i < n; i++)
+        if (F[i] > F[im])
+            im = i;
+    if (!x || !F || n < 2 || !(F[im] > 0) || !(x[im] - x[0] < 0))
+        return;
+    /* most of the loading moves it down: not a slack or a reset */
+    size_t down = 0;
+    for (size_t i = 1; i <= im; i++)
+        down += x[i] < x[i - 1];
+    if (2 * down < im)
+        return;
+    for (size_t i = 0; i < n; i++)
+        x[i] = 0.0 - x[i]; /* never -0 */
+    size_t l = strlen(note);
+    snprintf(note + l, cap - l, "%sthe crosshead runs negative in tension (its extension falls "
+             "as the force rises): taken as its negative, a sign convention (--map "
+             "extension_mm=HEADER*-1 states it)", l ? "; " : "");
+}
+
 static int derive_rate(mf_dataset *ds)
 {
     if (strcmp(mf_dataset_kind(ds), "dsc") != 0 || mf_dataset_meta_string(ds, "rate_C_per_min") ||
@@ -562,6 +592,7 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
         rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         goto done;
     }
+    crosshead_sign(ds, tb.note, sizeof tb.note);
     if (tb.note[0] && !src->pub.note)
         src->pub.note = mf_source_str(src, tb.note);
     else if (tb.note[0]) {

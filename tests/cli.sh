@@ -772,6 +772,35 @@ has "$T/err" "--encoding NOPE: not an encoding this system converts" "an unknown
 printf 'a,b\n1,2\n\377\376,3\n' > "$T/badutf.csv"
 expect 1 "bytes the encoding does not hold" "$M" info "$T/badutf.csv" --encoding UTF-8
 has "$T/err" "badutf.csv:3: byte 0xFF is not UTF-8" "the line of the bad byte named"
+# a crosshead that runs negative in tension is a sign convention: taken as
+# its negative, said, and the modulus is the same as with a positive one
+awk -v s="$(date +%N)" -v sg=1 'BEGIN { srand(s); E = 1000 + 2000 * rand(); print "Time (s),Extension (mm),Load (N)";
+    for (i = 0; i <= 60; i++) { e = i * 0.0002; printf "%d,%.6f,%.4f\n", i, e * 50, E * e * 40 } }' > "$T/pos.csv"
+sed '2,$ s/^\([0-9]*\),\([0-9.]*\),/\1,-\2,/' "$T/pos.csv" > "$T/negx.csv"
+xopts="--kind tensile --meta width_mm=10 --meta thickness_mm=4 --meta temperature_C=23 --meta gauge_length_mm=50"
+expect 0 "modulus, a positive crosshead" "$M" modulus --json "$T/pos.csv" $xopts
+cp "$T/out" "$T/pos.json"
+expect 0 "modulus, a crosshead negative in tension" "$M" modulus --json "$T/negx.csv" $xopts
+/usr/bin/python3 - "$T/pos.json" "$T/out" <<'PY' && ok || bad "the negative crosshead's modulus"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+strip = lambda d: json.dumps(d, sort_keys=True).replace("negx.csv", "pos.csv")
+def nums(o, out):
+    if isinstance(o, dict):
+        for k, v in sorted(o.items()):
+            if k not in ("path", "file", "sha256", "source", "notes", "note", "warnings"):
+                nums(v, out)
+    elif isinstance(o, list):
+        for v in o:
+            nums(v, out)
+    elif isinstance(o, (int, float)) and not isinstance(o, bool):
+        out.append(o)
+    return out
+x, y = nums(a, []), nums(b, [])
+assert len(x) == len(y) and all(abs(p - q) <= 1e-9 * max(1, abs(p)) for p, q in zip(x, y)), "differ"
+PY
+expect 0 "info, a crosshead negative in tension" "$M" info "$T/negx.csv" $xopts
+has "$T/out" "the crosshead runs negative in tension" "the sign convention said"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is
