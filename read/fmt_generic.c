@@ -268,6 +268,31 @@ static size_t token_ends(const char *s, size_t *end, size_t max)
     return n;
 }
 
+/* A two-dimensional table, as sensors' tables are published (Pt100: a row
+ * per 10 degC, a column per degree, 0 to 9): a header of consecutive
+ * integers from 0 after a first cell, then rows whose first cells step
+ * evenly.  Line i is the header candidate.  1 when it is one. */
+static int two_d_table(const struct mf_text *t, size_t i, char d)
+{
+    if (i + 2 >= t->nlines)
+        return 0;
+    char *buf, *f[256];
+    size_t n = fields_of(t, i, d, &buf, f, 256);
+    int is = n >= 6;
+    for (size_t k = 1; is && k < n; k++) {
+        double v;
+        is = mf_number_parse(f[k], strlen(f[k]), &v) == 0 && v == (double)(k - 1);
+    }
+    free(buf);
+    double first[3];
+    for (size_t r = 0; is && r < 3; r++) {
+        n = fields_of(t, i + 1 + r, d, &buf, f, 256);
+        is = n >= 2 && mf_number_parse(f[0], strlen(f[0]), &first[r]) == 0;
+        free(buf);
+    }
+    return is && first[1] - first[0] > 0 && first[2] - first[1] == first[1] - first[0];
+}
+
 /* A table without a names row (a logger's bare columns): its columns named
  * by position, #1 to #N, for --map NAME=#N, and said.
  * Inputs:  a the first data line; d the delimiter
@@ -309,7 +334,15 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                        tb->name, tb->delimiter ? " split by the given delimiter" : "",
                        tb->delimiter ? "" : " (tried tab, ';', ',' and blanks)");
     tb->delimiter = d;
-    /* the header: the non-blank line(s) above the data */
+    /* a sensor's published two-dimensional table is not a recording */
+    for (size_t i = a > 0 ? a - 1 : a; i <= a; i++)
+        if (two_d_table(t, i, d))
+            return mf_fail(err, MF_EINPUT,
+                           "%s:%zu: a two-dimensional table (a row per step of the first "
+                           "column, a column per units digit 0-9, as a sensor's table is "
+                           "published), not a recording; expected one reading per row "
+                           "(write each cell as its own row: value of the first column "
+                           "plus the column's digit)", tb->name, i + 1);
     size_t h = a;
     while (h > 0 && blank_line(t, h - 1))
         h--;

@@ -801,6 +801,16 @@ assert len(x) == len(y) and all(abs(p - q) <= 1e-9 * max(1, abs(p)) for p, q in 
 PY
 expect 0 "info, a crosshead negative in tension" "$M" info "$T/negx.csv" $xopts
 has "$T/out" "the crosshead runs negative in tension" "the sign convention said"
+# a sensor's published two-dimensional table (a row per 10 degC, a column
+# per degree) is refused naming its layout, never read as a recording
+/usr/bin/python3 -c "
+import sys
+o = open(sys.argv[1], 'w')
+o.write('degC,' + ','.join(str(k) for k in range(10)) + '\n')
+for r in range(0, 60, 10):
+    o.write(str(r) + ',' + ','.join('%.2f' % (100 * (1 + 0.00385 * (r + k))) for k in range(10)) + '\n')" "$T/pt100.csv"
+expect 1 "a Pt100 table" "$M" info "$T/pt100.csv" --kind resistance
+has "$T/err" "pt100.csv:1: a two-dimensional table" "the 2-D layout named"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is
