@@ -30,8 +30,10 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
         {"max-bytes", required_argument, NULL, 0x108},                         \
         {"skip-bad-rows", no_argument, NULL, 0x109},                           \
         {"thousands", required_argument, NULL, 0x10a},                         \
-        {"encoding", required_argument, NULL, 0x10b}
-#define CLI_READ_NOPTS 11
+        {"encoding", required_argument, NULL, 0x10b},                          \
+        {"recipe", required_argument, NULL, 0x10c},                            \
+        {"meta-from", required_argument, NULL, 0x10d}
+#define CLI_READ_NOPTS 13
 /* The usage lines of those options. */
 #define CLI_READ_USAGE                                                           \
     "  --kind KIND           the test kind where an export does not say it\n"  \
@@ -40,10 +42,10 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
     "                        column, scaled by F (repeatable)\n"               \
     "  --delimiter C         , ; tab or space, where sniffing cannot decide\n" \
     "  --decimal , | .       the decimal mark, where the numbers cannot tell\n"\
-    "  --thousands C         the numbers' grouping mark: , . ' or space\n"    \
-    "                        (default: a well-formed , or . grouping)\n"      \
-    "  --encoding NAME       the file's encoding (GBK, SHIFT_JIS, CP1252...;\n"\
-    "                        default: UTF-8, UTF-16 by its BOM, else CP1252)\n"\
+    "  --thousands C         grouping mark: , . ' or space (default: , or .)\n" \
+    "  --recipe R            an import recipe (docs/FORMATS.md)\n"            \
+    "  --meta-from K=REGEX   metadata from a line above the table\n"          \
+    "  --encoding NAME       GBK, SHIFT_JIS, CP1252... (default: detected)\n"  \
     "  --segment N|heating|cooling|last-heating|all\n"                         \
     "                        which segment of the file (DSC, TMA: the last\n"  \
     "                        heating by default)\n"                             \

@@ -19,6 +19,9 @@ const char cmd_info_usage[] =
     "and what is still missing (then the exit status is 1).\n"
     "\n"
     CLI_READ_USAGE
+    "  --write-recipe R      the recipe that reads the (one) file as it was read\n"
+    "                        here, written to R (atomically): --recipe R reads\n"
+    "                        the lab's next export the same way\n"
     "  --json        machine-readable output\n"
     "  -o FILE       write the output to FILE (atomically)\n"
     "  -h, --help    this help\n"
@@ -86,21 +89,50 @@ static void say_ranges(const mf_dataset *ds, json_t *d, FILE *fp)
 
 static int info_opt(int opt, const char *arg, void *ctx)
 {
-    (void)ctx;
+    if (opt == 'R') {
+        *(const char **)ctx = arg;
+        return CLI_OK;
+    }
     int h = cli_read_handle("info", opt, arg);
     return h >= 0 ? h : CLI_USAGE;
+}
+
+/* --write-recipe: the library's recipe of how ds was read, atomically. */
+static int write_recipe(const char *path, const mf_dataset *ds)
+{
+    char *text = mf_dataset_recipe(ds, &cli_read_global.o);
+    if (!text) {
+        cli_msg("%s: out of memory", path);
+        return CLI_INPUT;
+    }
+    mf_error err = {0};
+    mf_atomic a;
+    int rc = mf_atomic_open(&a, path, &err);
+    if (rc == MF_OK && fputs(text, a.fp) < 0)
+        rc = mf_fail(&err, MF_EIO, "%s: cannot write", path);
+    if (rc == MF_OK)
+        rc = mf_atomic_commit(&a, &err);
+    else if (a.fp)
+        mf_atomic_abort(&a);
+    free(text);
+    return rc == MF_OK ? CLI_OK : cli_fail(&err);
 }
 
 int cmd_info(int argc, char **argv)
 {
     struct cli_common c;
     int first;
-    static const struct option extra[] = {CLI_READ_LONGOPTS, {0, 0, 0, 0}};
-    int rc = cli_parse("info", argc, argv, extra, &c, info_opt, NULL, &first);
+    static const struct option extra[] = {
+        CLI_READ_LONGOPTS, {"write-recipe", required_argument, NULL, 'R'}, {0, 0, 0, 0}};
+    const char *recipe = NULL;
+    int rc = cli_parse("info", argc, argv, extra, &c, info_opt, &recipe, &first);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
     if (first >= argc)
         return cli_usage("info", "no input files");
+    if (recipe && argc - first != 1)
+        return cli_usage("info", "--write-recipe writes the recipe of one file, not %d",
+                         argc - first);
     struct cli_out out;
     if ((rc = cli_out_open(&out, c.output)) != CLI_OK)
         return rc;
@@ -147,6 +179,10 @@ int cmd_info(int argc, char **argv)
             bad = 1;
         }
         json_array_append_new(all, d);
+        if (recipe && !missing && write_recipe(recipe, ds) != CLI_OK)
+            bad = 1;
+        else if (recipe && missing)
+            cli_msg("%s: no recipe written: the reading is not complete (above)", recipe);
         mf_dataset_free(ds);
     }
     if (c.json && !bad)

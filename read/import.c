@@ -6,6 +6,7 @@
 #include "matfit/sha256.h"
 
 #include <errno.h>
+#include <regex.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -61,6 +62,7 @@ void mf_source_free(struct mf_source_owned *s)
  * Its entries are kept in sc (strings owned by sc->buf). */
 struct sidecar {
     char *path, *buf;
+    const char *recipe; /* a folder recipe that applies (its path), or NULL */
     const char *kind, *segment;
     char delimiter, decimal;
     const char **meta, **map;
@@ -449,6 +451,46 @@ static int is_contract(const char *buf, size_t len)
     return 0;
 }
 
+/* --meta-from KEY=REGEX (a recipe's "meta_from"): the first line above the
+ * table the expression matches gives KEY its first group, the line kept
+ * for the provenance; --meta, applied after, wins.  A pattern no line
+ * matches adds nothing (the kind's check then names what is missing).
+ * Returns: MF_OK, MF_EINPUT for an expression that does not compile
+ * (checked when it was given), MF_ENOMEM. */
+static int meta_from(mf_dataset *ds, const struct mf_text *t, const struct mf_table *tb,
+                     const mf_read_opts *o, mf_error *err)
+{
+    size_t above = tb->header_line > 0 ? (size_t)tb->header_line - 1
+                   : tb->nrows         ? (size_t)tb->row_line[0] - 1
+                                       : t->nlines;
+    for (size_t p = 0; o && p < o->nmeta_from; p++) {
+        const char *kv = o->meta_from[p], *eq = strchr(kv, '=');
+        if (!eq)
+            continue;
+        char key[128];
+        snprintf(key, sizeof key, "%.*s", (int)(eq - kv), kv);
+        regex_t re;
+        if (regcomp(&re, eq + 1, REG_EXTENDED) != 0)
+            return mf_fail(err, MF_EINPUT, "%s: --meta-from %s: not a regular expression",
+                           tb->name, kv);
+        regmatch_t m[2];
+        for (size_t i = 0; i < above && i < t->nlines; i++) {
+            if (regexec(&re, t->line[i], 2, m, 0) != 0 || m[1].rm_so < 0)
+                continue;
+            char val[256];
+            snprintf(val, sizeof val, "%.*s", (int)(m[1].rm_eo - m[1].rm_so),
+                     t->line[i] + m[1].rm_so);
+            if (mf_dataset_set_meta(ds, key, val, (long)i + 1) != MF_OK) {
+                regfree(&re);
+                return mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+            }
+            break;
+        }
+        regfree(&re);
+    }
+    return MF_OK;
+}
+
 /* buf is UTF-8 already (open_buf converted it); enc names what the file
  * was written in.
  * Inputs:  name, buf, len  the export; enc its original encoding; o the
@@ -548,6 +590,7 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
             goto done;
         }
     if (mf_dataset_set_meta(ds, "test", kind, 0) != MF_OK ||
+        (rc = meta_from(ds, &t, &tb, o, err)) != MF_OK ||
         (rc = apply_meta(ds, sc, o, err)) != MF_OK) {
         rc = rc ? rc : MF_ENOMEM;
         goto done;
@@ -809,6 +852,13 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
         mf_source_free(src);
         return rc;
     }
+    if (sc->recipe) {
+        /* said: the folder's recipe read it */
+        char both[640];
+        snprintf(both, sizeof both, "%s%sthe recipe %s (its 'files' pattern matches)",
+                 src->pub.note ? src->pub.note : "", src->pub.note ? "; " : "", sc->recipe);
+        src->pub.note = mf_source_str(src, both);
+    }
     mf_dataset_set_source(ds, src);
     *out = ds;
     return MF_OK;
@@ -835,12 +885,107 @@ static void hash_into(mf_dataset *ds, const char *buf, size_t len)
     mf_dataset_set_sha256(ds, hex);
 }
 
+/* The options of a folder's recipe r under the caller's o: o's settings
+ * where given, o's maps before r's (the first binding wins), r's metadata
+ * before o's (the later wins), every pattern.  The arrays of *m are new
+ * (free m->map, m->meta, m->meta_from).  MF_OK or MF_ENOMEM. */
+static int overlay(const mf_read_opts *r, const mf_read_opts *o, mf_read_opts *m)
+{
+    static const mf_read_opts none;
+    if (!o)
+        o = &none;
+    *m = *r;
+#define OVER(f)                                                                            \
+    if (o->f)                                                                              \
+        m->f = o->f;
+    OVER(kind) OVER(delimiter) OVER(decimal) OVER(thousands) OVER(segment) OVER(encoding)
+    OVER(no_sidecar) OVER(skip_bad_rows) OVER(max_bytes) OVER(kind_hint)
+#undef OVER
+    const char **map = malloc((o->nmap + r->nmap + 1) * sizeof *map);
+    const char **meta = malloc((o->nmeta + r->nmeta + 1) * sizeof *meta);
+    const char **from = malloc((o->nmeta_from + r->nmeta_from + 1) * sizeof *from);
+    if (!map || !meta || !from) {
+        free(map);
+        free(meta);
+        free(from);
+        return MF_ENOMEM;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < o->nmap; i++)
+        map[k++] = o->map[i];
+    for (size_t i = 0; i < r->nmap; i++)
+        map[k++] = r->map[i];
+    m->map = map;
+    m->nmap = k;
+    k = 0;
+    for (size_t i = 0; i < r->nmeta; i++)
+        meta[k++] = r->meta[i];
+    for (size_t i = 0; i < o->nmeta; i++)
+        meta[k++] = o->meta[i];
+    m->meta = meta;
+    m->nmeta = k;
+    k = 0;
+    for (size_t i = 0; i < o->nmeta_from; i++)
+        from[k++] = o->meta_from[i];
+    for (size_t i = 0; i < r->nmeta_from; i++)
+        from[k++] = r->meta_from[i];
+    m->meta_from = from;
+    m->nmeta_from = k;
+    return MF_OK;
+}
+
+static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
+                     mf_dataset **out, struct sidecar *sc, mf_error *err);
+
 int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
                     mf_dataset **out, mf_error *err)
 {
     *out = NULL; /* on any failure too */
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
+    int rc = MF_OK;
+    if (!(opts && opts->no_sidecar) && (rc = sidecar_read(path, &sc, err)) != MF_OK) {
+        sidecar_free(&sc);
+        return rc;
+    }
+    /* no FILE.meta: a folder recipe whose pattern matches the file
+     * (docs/FORMATS.md, "Import recipes"), under the caller's options */
+    char *rpath = NULL;
+    if (!(opts && opts->no_sidecar) && !sc.path) {
+        const char *sl = strrchr(path, '/');
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%.*s", sl ? (int)(sl - path) : 1, sl ? path : ".");
+        rc = mf_recipe_find(dir, sl ? sl + 1 : path, &rpath, err);
+    }
+    if (rc == MF_OK && rpath) {
+        mf_read_config *cfg = mf_read_config_alloc();
+        mf_read_opts merged;
+        rc = cfg ? mf_read_config_recipe(cfg, rpath, err)
+                 : mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+        if (rc == MF_OK && overlay(mf_read_config_opts(cfg), opts, &merged) != MF_OK)
+            rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
+        if (rc == MF_OK) {
+            sc.recipe = rpath;
+            rc = open_file(path, &merged, flags, out, &sc, err);
+            free((void *)merged.map);
+            free((void *)merged.meta);
+            free((void *)merged.meta_from);
+        }
+        mf_read_config_free(cfg);
+    } else if (rc == MF_OK) {
+        rc = open_file(path, opts, flags, out, &sc, err);
+    }
+    free(rpath);
+    sidecar_free(&sc);
+    return rc;
+}
+
+/* The file read with opts and its sidecar (or folder recipe) sc.
+ * Returns: as mf_dataset_open; sc stays the caller's. */
+static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
+                     mf_dataset **out, struct sidecar *sc_, mf_error *err)
+{
+    struct sidecar *scp = sc_; /* the caller's */
     int rc;
     /* only regular files: opening a FIFO blocks, a device never ends */
     struct stat pst;
@@ -855,19 +1000,13 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
     if ((uintmax_t)pst.st_size > (uintmax_t)limit)
         return mf_fail(err, MF_EINPUT, "%s: %jd bytes, over the limit of %zu; --max-bytes "
                        "raises it", path, (intmax_t)pst.st_size, limit);
-    if (!(opts && opts->no_sidecar) && (rc = sidecar_read(path, &sc, err)) != MF_OK) {
-        sidecar_free(&sc);
-        return rc;
-    }
     FILE *fp = fopen(path, "rb");
     if (!fp) {
-        sidecar_free(&sc);
         return mf_fail(err, MF_EIO, "%s: cannot open: %s", path, strerror(errno));
     }
     struct stat st;
     if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
         fclose(fp);
-        sidecar_free(&sc);
         return mf_fail(err, MF_EIO, "%s: is a directory; expected a file", path);
     }
     size_t hint = fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size : 0;
@@ -881,10 +1020,9 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
         while (got && pre[got - 1] != '\n')
             got--;
         if (got && is_contract(pre, got) &&
-            open_buf(path, pre, got, opts, &sc, flags, out, NULL) == MF_OK) {
+            open_buf(path, pre, got, opts, scp, flags, out, NULL) == MF_OK) {
             free(pre);
             fclose(fp);
-            sidecar_free(&sc);
             return MF_OK;
         }
         free(pre);
@@ -898,10 +1036,9 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
     rc = mf_slurp(fp, path, hint, &buf, &len, err);
     fclose(fp);
     if (rc == MF_OK)
-        rc = open_buf(path, buf, len, opts, &sc, flags, out, err);
+        rc = open_buf(path, buf, len, opts, scp, flags, out, err);
     if (rc == MF_OK && (flags & MF_READ_SHA256))
         hash_into(*out, buf, len);
     free(buf);
-    sidecar_free(&sc);
-    return rc;
+        return rc;
 }

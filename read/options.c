@@ -4,14 +4,15 @@
 #include "matfit/import.h"
 
 #include <errno.h>
+#include <regex.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 struct mf_read_config {
     mf_read_opts o;   /* pointers into what follows */
-    char **meta, **map;
-    size_t cap_meta, cap_map;
+    char **meta, **map, **meta_from;
+    size_t cap_meta, cap_map, cap_meta_from;
     char *kind, *segment, *encoding;
 };
 
@@ -25,8 +26,11 @@ void mf_read_config_free(mf_read_config *c)
         free(c->meta[i]);
     for (size_t i = 0; i < c->o.nmap; i++)
         free(c->map[i]);
+    for (size_t i = 0; i < c->o.nmeta_from; i++)
+        free(c->meta_from[i]);
     free(c->meta);
     free(c->map);
+    free(c->meta_from);
     free(c->kind);
     free(c->segment);
     free(c->encoding);
@@ -104,6 +108,24 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
     } else if (strcmp(name, "segment") == 0) {
         if ((rc = replace(&c->segment, v)) == MF_OK)
             c->o.segment = c->segment;
+    } else if (strcmp(name, "meta-from") == 0) {
+        /* KEY=REGEX: the metadata from the first line above the table the
+         * regular expression matches, its first group (POSIX ERE) */
+        const char *eq = strchr(v, '=');
+        regex_t re;
+        if (!eq || eq == v || !eq[1] || regcomp(&re, eq + 1, REG_EXTENDED) != 0)
+            return mf_fail(err, MF_EINVAL, "--meta-from '%s': expected KEY=REGEX, a POSIX "
+                           "extended regular expression with one group, e.g. "
+                           "'width_mm=Width: *([0-9.]+)'", v);
+        size_t groups = re.re_nsub;
+        regfree(&re);
+        if (groups < 1)
+            return mf_fail(err, MF_EINVAL, "--meta-from '%s': the expression has no group "
+                           "(the value is the first one: '(...)')", v);
+        rc = push(&c->meta_from, &c->o.nmeta_from, &c->cap_meta_from, v);
+        c->o.meta_from = (const char *const *)c->meta_from;
+    } else if (strcmp(name, "recipe") == 0) {
+        return mf_read_config_recipe(c, v, err);
     } else if (strcmp(name, "encoding") == 0) {
         if (!v[0] || strlen(v) > 40)
             return mf_fail(err, MF_EINVAL, "--encoding '%s': expected an encoding's name "

@@ -811,6 +811,39 @@ for r in range(0, 60, 10):
     o.write(str(r) + ',' + ','.join('%.2f' % (100 * (1 + 0.00385 * (r + k))) for k in range(10)) + '\n')" "$T/pt100.csv"
 expect 1 "a Pt100 table" "$M" info "$T/pt100.csv" --kind resistance
 has "$T/err" "pt100.csv:1: a two-dimensional table" "the 2-D layout named"
+# import recipes: the options a user found once, written by info
+# --write-recipe, read the file again the same way (the same description,
+# byte for byte); a folder's recipe applies to the files its pattern
+# matches, with no option given, and says so; metadata from a header line
+# by a pattern; a recipe's unknown key or bad JSON named
+mkdir -p "$T/lab"
+{ echo "Instrument: HotBox 2"; echo "Sample width: 1.00 mm"; echo "Zeit;Widerstand"
+  awk -v s="$(date +%N)" 'BEGIN { srand(s); r = 50 + 100 * rand(); for (i = 0; i < 12; i++) { x = sprintf("%.1f;%.5f", 23 + i, r * (1 + 0.004 * i)); gsub(/\./, ",", x); print x } }'; } > "$T/lab/lab_01.txt"
+cp "$T/lab/lab_01.txt" "$T/lab/other.txt"
+ropts="--kind resistance --delimiter ; --decimal , --map temperature_C=Zeit --map resistance_ohm=Widerstand --meta length_mm=1000 --meta thickness_mm=1"
+expect 0 "info with the options, --write-recipe" "$M" info --json "$T/lab/lab_01.txt" $ropts \
+    --meta-from 'width_mm=width:[[:space:]]*([0-9.]+)' --write-recipe "$T/lab.recipe.json"
+cp "$T/out" "$T/opts.json"
+has "$T/lab.recipe.json" '"matfit_recipe": 1' "a recipe written"
+expect 0 "info with the recipe" "$M" info --json "$T/lab/lab_01.txt" --recipe "$T/lab.recipe.json"
+cmp -s "$T/out" "$T/opts.json" && ok || bad "the recipe reads the file as the options did"
+has "$T/out" '"width_mm": "1.00"' "metadata from a header line by the recipe's pattern"
+# the same recipe as the folder's, for lab_*.txt: no option needed
+/usr/bin/python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1])); r['files'] = 'lab_*.txt'
+json.dump(r, open(sys.argv[2], 'w'), indent=2)" "$T/lab.recipe.json" "$T/lab/lab.recipe.json"
+expect 0 "info, the folder's recipe" "$M" info "$T/lab/lab_01.txt"
+has "$T/out" "the recipe .*lab.recipe.json (its 'files' pattern matches)" "the folder recipe said"
+expect 0 "resistivity, the folder's recipe" "$M" resistivity "$T/lab/lab_01.txt"
+expect 1 "a file the pattern does not match" "$M" info "$T/lab/other.txt"
+printf '{"matfit_recipe": 1, "delimiter": ";", "colums": {}}\n' > "$T/bad.recipe.json"
+expect 2 "a recipe's unknown key" "$M" info "$T/lab/lab_01.txt" --recipe "$T/bad.recipe.json"
+has "$T/err" "bad.recipe.json: unknown recipe key 'colums'" "the recipe's unknown key named"
+printf '{"matfit_recipe": 1, "files": "lab_*",\n "delimiter": }\n' > "$T/lab/broken.recipe.json"
+expect 1 "a folder recipe that is not JSON" "$M" info "$T/lab/lab_01.txt"
+has "$T/err" "broken.recipe.json:2:.*not a recipe" "the broken folder recipe named, never skipped"
+rm -f "$T/lab/broken.recipe.json"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is

@@ -45,6 +45,9 @@ typedef struct mf_read_opts {
     int skip_bad_rows;         /* a line inside a table that is not a row is
                                 * left out and said, not an error */
     size_t max_bytes;          /* 0: MF_READ_MAX_BYTES; a larger file is refused */
+    const char *const *meta_from; /* "KEY=REGEX": metadata from the lines above
+                                * the table (its first group; --meta wins) */
+    size_t nmeta_from;
     const char *encoding;      /* NULL: detected (UTF-8, UTF-16 by its BOM,
                                 * else CP1252); an iconv name (GBK) */
     const char *kind_hint;     /* the kind the caller expects (a fit command's:
@@ -62,12 +65,37 @@ typedef struct mf_read_opts {
  * until c is changed or freed. */
 typedef struct mf_read_config mf_read_config;
 #define MF_READ_OPTIONS                                                                   \
-    "kind meta map delimiter decimal thousands encoding segment no-sidecar skip-bad-rows "      \
-    "max-bytes"
+    "kind meta map delimiter decimal thousands encoding meta-from recipe segment no-sidecar " \
+    "skip-bad-rows max-bytes"
 mf_read_config *mf_read_config_alloc(void);
 void mf_read_config_free(mf_read_config *c);
 int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err);
 const mf_read_opts *mf_read_config_opts(const mf_read_config *c);
+
+/* ---- import recipes (read/recipe.c; docs/FORMATS.md, "Import recipes") -- */
+
+/* Applies the recipe at path to c, as its options would be given one by
+ * one: {"matfit_recipe": 1, "files": GLOB, "kind", "encoding",
+ * "delimiter", "decimal", "thousands", "segment", "skip_bad_rows",
+ * "columns": {CONTRACT: HEADER | "#N" | {"column": HEADER or N, "factor":
+ * F}}, "meta": {KEY: VALUE}, "meta_from": {KEY: REGEX}}.  MF_EINPUT with
+ * err naming the file (and line, for JSON that is not) and the key for an
+ * unknown key or a value the option refuses; c keeps what was applied
+ * before the failure.  mf_read_config_recipe_mem: the same from a buffer
+ * (name for messages). */
+int mf_read_config_recipe(mf_read_config *c, const char *path, mf_error *err);
+int mf_read_config_recipe_mem(mf_read_config *c, const char *name, const char *buf, size_t len,
+                              mf_error *err);
+/* The recipe that reads ds as it was read with o (the kind, encoding,
+ * delimiter, decimal and grouping marks, every contract column bound to
+ * the export's, the metadata the options gave), as JSON text (free); NULL
+ * when out of memory.  Read with it, the file gives the same dataset. */
+char *mf_dataset_recipe(const mf_dataset *ds, const mf_read_opts *o);
+/* The recipe in dir ("*.recipe.json", in name order) whose "files" glob
+ * matches the file name base: MF_OK with *path a new string (free) or
+ * NULL when none matches; MF_EINPUT with err naming a recipe there that
+ * is not valid JSON (a recipe is never skipped silently), MF_ENOMEM. */
+int mf_recipe_find(const char *dir, const char *base, char **path, mf_error *err);
 
 /* The largest raw file read unless mf_read_opts.max_bytes says otherwise
  * (--max-bytes): a runaway file (a device, a log left running) is refused,

@@ -76,6 +76,7 @@ for _n, _r, _a in [
                                    ctypes.POINTER(DP), Z, Z, ctypes.POINTER(P), E]),
     ("mf_dataset_free", None, [P]),
     ("mf_dataset_describe", P, [P]),
+    ("mf_dataset_recipe", P, [P, P]),
     ("mf_dataset_rows", Z, [P]),
     ("mf_dataset_column", DP, [P, S, E]),
     ("mf_read_config_alloc", P, []),

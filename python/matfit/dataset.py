@@ -9,7 +9,7 @@ from ._lib import lib
 from ._handle import Rebuilt
 
 READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "thousands", "encoding",
-                "segment", "no_sidecar", "skip_bad_rows", "max_bytes")
+                "recipe", "meta_from", "segment", "no_sidecar", "skip_bad_rows", "max_bytes")
 
 
 class ReadConfig(Rebuilt):
@@ -28,7 +28,7 @@ class ReadConfig(Rebuilt):
                 raise TypeError("matfit: unknown reading option '%s' (there are: %s)"
                                 % (key, ", ".join(READ_OPTIONS)))
             values = value
-            if key in ("meta", "map"):
+            if key in ("meta", "map", "meta_from"):
                 if isinstance(value, Mapping):
                     values = ["%s=%s" % (k, _opt.text(v)) for k, v in value.items()]
                 elif isinstance(value, str):
@@ -106,6 +106,18 @@ class Dataset(Rebuilt):
             if p:
                 self.columns[c["name"]] = _arr.from_pointer(p, self.rows)
 
+    def recipe(self) -> str:
+        """The import recipe that reads this file as it was read here
+        (matfit info --write-recipe): JSON text; read(path, recipe=FILE)
+        with it saved reads the lab's next export the same way."""
+        if self._origin[0] != "path":
+            raise ValueError("matfit: a dataset made from arrays has no recipe")
+        cfg = ReadConfig(**(self._origin[2] or {}))
+        p = lib.mf_dataset_recipe(self._h, cfg.opts)
+        if not p:
+            raise MemoryError("matfit: out of memory")
+        return _lib.take_text(p)
+
     def __getitem__(self, name):
         return self.columns[name]
 
@@ -162,7 +174,8 @@ def _open(path, options, flags=0):
 def read(path, **options):
     """Reads a raw file: a FORMATS.md contract file exactly, an instrument
     export by mapping it onto the contract.  options: kind, meta, map,
-    delimiter, decimal, thousands, segment, no_sidecar, max_bytes (the CLI's reading
+    delimiter, decimal, thousands, encoding, recipe, meta_from, segment,
+    no_sidecar, max_bytes (the CLI's reading
     options).  Raises InputError (file, line, message) or MatfitIOError."""
     p = os.fspath(path)
     ds = Dataset(_open(p, options), ("path", p, options))

@@ -697,3 +697,25 @@ def test_params_set_equals_cli(tmp_path, batch_params):
                       ("bond_strength", "expected NAME=VALUE")):
         with pytest.raises(matfit.InputError, match=said):
             ps.set(bad, source="x")
+
+
+def test_recipe_equals_cli(tmp_path):
+    """Dataset.recipe() is matfit info --write-recipe's, and read(recipe=)
+    reads the file as the options did."""
+    f = tmp_path / "lab_01.txt"
+    rows = ["%.1f;%.5f" % (23 + i, 80 * (1 + 0.004 * i)) for i in range(12)]
+    f.write_text("Sample width: 2.50 mm\nZeit;Widerstand\n"
+                 + "\n".join(r.replace(".", ",") for r in rows) + "\n")
+    opts = dict(kind="resistance", delimiter=";", decimal=",",
+                map={"temperature_C": "Zeit", "resistance_ohm": "Widerstand"},
+                meta={"length_mm": 1000, "thickness_mm": 1},
+                meta_from={"width_mm": "width:[[:space:]]*([0-9.]+)"})
+    ds = matfit.read(f, **opts)
+    want = tmp_path / "cli.recipe.json"
+    cli("info", f, "--kind", "resistance", "--delimiter", ";", "--decimal", ",",
+        "--map", "temperature_C=Zeit", "--map", "resistance_ohm=Widerstand",
+        "--meta", "length_mm=1000", "--meta", "thickness_mm=1",
+        "--meta-from", "width_mm=width:[[:space:]]*([0-9.]+)", "--write-recipe", want)
+    assert ds.recipe() == want.read_text()
+    again = matfit.read(f, recipe=str(want))
+    assert again.info == ds.info and again.metadata["width_mm"] == "2.50"

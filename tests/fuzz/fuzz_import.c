@@ -3,12 +3,15 @@
  * crash, leak or overrun.  The first byte chooses the options (kind, decimal
  * mark, delimiter, segment, a --map); the rest is the file, read from memory
  * and through the file path, its last quarter also written as the sidecar
- * FILE.meta (the path's own checks, the sidecar's parser).
+ * FILE.meta (the path's own checks, the sidecar's parser) and parsed as an
+ * import recipe (read/recipe.c): applied, the body read with it, and the
+ * recipe of what was read written back.
  * Build: make fuzz; run: build/fuzz/fuzz_import tests/fuzz/corpus_import */
 #include <stddef.h>
 #include <stdint.h>
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include "matfit/import.h"
@@ -50,13 +53,30 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             mf_dataset_free(ds);
         }
     }
-    /* through the path, with a sidecar */
-    static char path[64], sidecar[72];
+    size_t body = size - 1, side = body / 4;
+    /* the last quarter as a recipe: refused with a message, or applied */
+    mf_read_config *rc = mf_read_config_alloc();
+    mf_error rerr = {0};
+    if (rc && mf_read_config_recipe_mem(rc, "fuzz.recipe.json", (const char *)data + 1 + body - side,
+                                        side, &rerr) == MF_OK) {
+        mf_dataset *ds = NULL;
+        if (mf_dataset_open_mem("fuzz.txt", (const char *)data + 1, body - side,
+                                mf_read_config_opts(rc), MF_READ_LENIENT, &ds, &rerr) == MF_OK) {
+            free(mf_dataset_recipe(ds, mf_read_config_opts(rc)));
+            mf_dataset_free(ds);
+        }
+    }
+    mf_read_config_free(rc);
+    /* through the path, with a sidecar (in a folder of its own: a folder's
+     * recipes are looked for beside every file) */
+    static char path[96], sidecar[104];
     if (!path[0]) {
-        snprintf(path, sizeof path, "/tmp/mf_fuzz_import_%d.txt", (int)getpid());
+        char dir[] = "/tmp/mf_fuzz_import_XXXXXX";
+        if (!mkdtemp(dir))
+            return 0;
+        snprintf(path, sizeof path, "%s/f.txt", dir);
         snprintf(sidecar, sizeof sidecar, "%s.meta", path);
     }
-    size_t body = size - 1, side = body / 4;
     FILE *fp = fopen(path, "wb"), *mp = fopen(sidecar, "wb");
     if (fp && mp) {
         fwrite(data + 1, 1, body - side, fp);
