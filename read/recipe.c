@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/dataset.h"
 #include "matfit/import.h"
 #include "matfit/slurp.h"
 
@@ -183,18 +184,18 @@ static const char *mark(char c, char buf[2])
 char *mf_dataset_recipe(const mf_dataset *ds, const mf_read_opts *o)
 {
     const mf_source *src = mf_dataset_source(ds);
-    json_t *doc = json_pack("{s:i, s:s, s:s}", "matfit_recipe", RECIPE_VERSION, "format",
-                            src && src->format ? src->format : "contract (FORMATS.md v1)",
-                            "kind", mf_dataset_kind(ds));
+    json_t *doc = json_pack("{s:i, s:s}", "matfit_recipe", RECIPE_VERSION, "format",
+                            src && src->format ? src->format : "contract (FORMATS.md v1)");
     if (!doc)
         return NULL;
+    /* a kind --kind takes (a TGA's is the format's to tell, not an option) */
+    if (mf_kind_known(mf_dataset_kind(ds)))
+        json_object_set_new(doc, "kind", json_string(mf_dataset_kind(ds)));
     char b1[2], b2[2], b3[2];
+    /* the encoding where the options named it: one detected (a UTF-16
+     * byte-order mark, CP1252's bytes) is detected again */
     if (o && o->encoding)
         json_object_set_new(doc, "encoding", json_string(o->encoding));
-    else if (src && src->encoding && strncmp(src->encoding, "UTF-16", 6) == 0)
-        json_object_set_new(doc, "encoding", json_string(src->encoding));
-    else if (src && src->encoding && strstr(src->encoding, "CP1252"))
-        json_object_set_new(doc, "encoding", json_string("CP1252"));
     if (src && src->delimiter)
         json_object_set_new(doc, "delimiter", json_string(mark(src->delimiter, b1)));
     if (src && src->decimal)

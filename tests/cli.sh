@@ -844,6 +844,19 @@ printf '{"matfit_recipe": 1, "files": "lab_*",\n "delimiter": }\n' > "$T/lab/bro
 expect 1 "a folder recipe that is not JSON" "$M" info "$T/lab/lab_01.txt"
 has "$T/err" "broken.recipe.json:2:.*not a recipe" "the broken folder recipe named, never skipped"
 rm -f "$T/lab/broken.recipe.json"
+# every real export info reads whole, read again through its own recipe:
+# the same description
+nreal=0
+for f in "$SHARED"/real/*/*; do
+    [ -f "$f" ] || continue
+    case $f in *.md|*.meta|*.json) continue ;; esac
+    "$M" info --json "$f" > "$T/real_a.json" 2>/dev/null || continue
+    "$M" info "$f" --write-recipe "$T/real.recipe.json" > /dev/null 2>&1 || { bad "$f: no recipe written"; continue; }
+    "$M" info --json "$f" --recipe "$T/real.recipe.json" > "$T/real_b.json" 2>/dev/null &&
+        cmp -s "$T/real_a.json" "$T/real_b.json" && ok || bad "$f: its recipe reads it otherwise"
+    nreal=$((nreal + 1))
+done
+[ "$nreal" -ge 3 ] && ok || bad "the recipe round trip ran on $nreal real exports"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is
