@@ -275,9 +275,10 @@ check-oom: $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 	@sh tests/oom.sh $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 
 # A short smoke run of every fuzz target (the long runs are `make fuzz`
-# and by hand): each on a scratch copy of its seed corpus, 10 s, any crash,
+# and by hand): each on a scratch copy of its seed corpus, 6 s (sized for
+# make check's 8 minutes; make check-full runs each for 600 s), any crash,
 # leak, overrun or hang fails the check.
-FUZZ_SMOKE_S ?= 10
+FUZZ_SMOKE_S ?= 6
 check-fuzz:
 	$(MAKE) -j2 $(FUZZ_TARGETS)
 	@sh tests/fuzz/smoke.sh $(FUZZ_SMOKE_S) $(FUZZ_TARGETS)
