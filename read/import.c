@@ -885,6 +885,18 @@ static void hash_into(mf_dataset *ds, const char *buf, size_t len)
     mf_dataset_set_sha256(ds, hex);
 }
 
+/* a[0..na) then b[0..nb) into out (room for both); *n their count. */
+static const char *const *concat(const char **out, const char *const *a, size_t na,
+                                 const char *const *b, size_t nb, size_t *n)
+{
+    for (size_t i = 0; i < na; i++)
+        out[i] = a[i];
+    for (size_t i = 0; i < nb; i++)
+        out[na + i] = b[i];
+    *n = na + nb;
+    return out;
+}
+
 /* The options of a folder's recipe r under the caller's o: o's settings
  * where given, o's maps before r's (the first binding wins), r's metadata
  * before o's (the later wins), every pattern.  The arrays of *m are new
@@ -910,27 +922,10 @@ static int overlay(const mf_read_opts *r, const mf_read_opts *o, mf_read_opts *m
         free(from);
         return MF_ENOMEM;
     }
-    size_t k = 0;
-    for (size_t i = 0; i < o->nmap; i++)
-        map[k++] = o->map[i];
-    for (size_t i = 0; i < r->nmap; i++)
-        map[k++] = r->map[i];
-    m->map = map;
-    m->nmap = k;
-    k = 0;
-    for (size_t i = 0; i < r->nmeta; i++)
-        meta[k++] = r->meta[i];
-    for (size_t i = 0; i < o->nmeta; i++)
-        meta[k++] = o->meta[i];
-    m->meta = meta;
-    m->nmeta = k;
-    k = 0;
-    for (size_t i = 0; i < o->nmeta_from; i++)
-        from[k++] = o->meta_from[i];
-    for (size_t i = 0; i < r->nmeta_from; i++)
-        from[k++] = r->meta_from[i];
-    m->meta_from = from;
-    m->nmeta_from = k;
+    m->map = concat(map, o->map, o->nmap, r->map, r->nmap, &m->nmap);
+    m->meta = concat(meta, r->meta, r->nmeta, o->meta, o->nmeta, &m->nmeta);
+    m->meta_from = concat(from, o->meta_from, o->nmeta_from, r->meta_from, r->nmeta_from,
+                          &m->nmeta_from);
     return MF_OK;
 }
 

@@ -181,6 +181,19 @@ static const char *mark(char c, char buf[2])
     return buf;
 }
 
+/* "KEY=VALUE" strings into obj as KEY: VALUE (obj NULL: nothing). */
+static void pairs_into(json_t *obj, const char *const *kv, size_t n)
+{
+    for (size_t i = 0; obj && i < n; i++) {
+        const char *eq = strchr(kv[i], '=');
+        if (!eq)
+            continue;
+        char k[128];
+        snprintf(k, sizeof k, "%.*s", (int)(eq - kv[i]), kv[i]);
+        json_object_set_new(obj, k, json_string(eq + 1));
+    }
+}
+
 char *mf_dataset_recipe(const mf_dataset *ds, const mf_read_opts *o)
 {
     const mf_source *src = mf_dataset_source(ds);
@@ -224,21 +237,9 @@ char *mf_dataset_recipe(const mf_dataset *ds, const mf_read_opts *o)
     json_object_set_new(doc, "columns", cols ? cols : json_object());
     /* the metadata and patterns the options gave (the file's own it has) */
     json_t *meta = json_object(), *from = json_object();
-    for (size_t i = 0; o && meta && i < o->nmeta; i++) {
-        const char *eq = strchr(o->meta[i], '=');
-        if (eq) {
-            char k[128];
-            snprintf(k, sizeof k, "%.*s", (int)(eq - o->meta[i]), o->meta[i]);
-            json_object_set_new(meta, k, json_string(eq + 1));
-        }
-    }
-    for (size_t i = 0; o && from && i < o->nmeta_from; i++) {
-        const char *eq = strchr(o->meta_from[i], '=');
-        if (eq) {
-            char k[128];
-            snprintf(k, sizeof k, "%.*s", (int)(eq - o->meta_from[i]), o->meta_from[i]);
-            json_object_set_new(from, k, json_string(eq + 1));
-        }
+    if (o) {
+        pairs_into(meta, o->meta, o->nmeta);
+        pairs_into(from, o->meta_from, o->nmeta_from);
     }
     if (meta && json_object_size(meta))
         json_object_set_new(doc, "meta", meta);
