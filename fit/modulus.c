@@ -141,17 +141,39 @@ static int compliance_table(mf_dataset *ds, const char *file, const double *F,
     o.no_sidecar = 1;
     mf_dataset *t = NULL;
     int rc = mf_dataset_open(path, &o, MF_READ_LENIENT, &t, err);
-    if (rc != MF_OK)
-        return rc;
-    const double *tf = mf_dataset_has(t, "force_N") ? mf_dataset_column(t, "force_N", NULL) : NULL;
-    const double *tx = mf_dataset_has(t, "extension_mm")
-                           ? mf_dataset_column(t, "extension_mm", NULL) : NULL;
-    size_t m = mf_dataset_rows(t);
+    if (rc == MF_EIO)
+        return rc; /* not there, not readable: said as such */
+    const double *tf = NULL, *tx = NULL;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) {
+            /* named otherwise, or not named: two columns in order, force
+             * then displacement */
+            static const char *const bypos[] = {"force_N=#1", "extension_mm=#2"};
+            mf_dataset_free(t);
+            t = NULL;
+            o.map = bypos;
+            o.nmap = 2;
+            mf_error e2 = {0};
+            if (mf_dataset_open(path, &o, MF_READ_LENIENT, &t, &e2) != MF_OK)
+                break;
+            rc = MF_OK;
+        }
+        if (rc != MF_OK && pass == 0)
+            continue;
+        tf = mf_dataset_has(t, "force_N") ? mf_dataset_column(t, "force_N", NULL) : NULL;
+        tx = mf_dataset_has(t, "extension_mm") ? mf_dataset_column(t, "extension_mm", NULL)
+                                               : NULL;
+        if (tf && tx)
+            break;
+    }
+    size_t m = t ? mf_dataset_rows(t) : 0;
     if (!tf || !tx || m < 2) {
         mf_dataset_free(t);
         return mf_fail(err, MF_EINPUT,
-                       "%s: a machine compliance table needs a force and a "
-                       "displacement column and two rows at least (for %s)",
+                       "%s: a machine compliance table needs a force column (force_N, Force, "
+                       "Load) and a displacement column (extension_mm, Displacement, "
+                       "system_displacement_mm, Deflection), or two columns in that order, "
+                       "and two rows at least (for %s)",
                        path, raw);
     }
     for (size_t k = 1; k < m; k++)

@@ -182,7 +182,11 @@ static void test_specimen_artefacts(void **s)
                  * 11 rows, interpolated */
                 int fd = mkstemp(table);
                 FILE *tf = fdopen(fd, "w");
-                fprintf(tf, "Force (N),Displacement (mm)\n");
+                /* under the names instruments give it, or none: two
+                 * columns in order */
+                static const char *const head[] = {"Force (N),Displacement (mm)\n",
+                                                   "force_N,system_displacement_mm\n", ""};
+                fputs(head[(k / 4) % 3], tf);
                 for (int r = 0; r <= 10; r++)
                     fprintf(tf, "%.6g,%.9g\n", 100.0 * r, 100.0 * r / K);
                 fclose(tf);
