@@ -126,7 +126,12 @@ static void linear_part(const double *e, const double *s, size_t n,
  * gauge length).  The caller frees both arrays. */
 /* The machine's displacement at each force, from its compliance table
  * (force, displacement), interpolated linearly and extended beyond the
- * table by its end segments.  disp[i] for F[i]. */
+ * table by its end segments.  disp[i] for F[i].
+ * Inputs:  ds the recording (the table's relative path is from its folder);
+ *          file the table; F[n] the recording's forces
+ * Outputs: disp[n]
+ * Returns: MF_OK; MF_EIO (the table cannot be read), MF_EINPUT naming the
+ *          table (no force and displacement, a force that does not rise). */
 static int compliance_table(mf_dataset *ds, const char *file, const double *F,
                             size_t n, double *disp, mf_error *err)
 {
