@@ -385,6 +385,30 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         }
         m[nm++] = x;
     }
+    /* a rubber's table: a stretch beside a stress is its nominal stress (the
+     * engineering stress on the undeformed section), a Stretch,Stress table
+     * a uniaxial test's */
+    if (strcmp(kind, "uniaxial") == 0) {
+        long st = -1, ns = -1, ss = -1, sn = -1;
+        for (size_t k = 0; k < nm; k++) {
+            const char *c = m[k].canon;
+            if (!strcmp(c, "stretch"))
+                st = (long)k;
+            else if (!strcmp(c, "nominal_stress_MPa"))
+                ns = (long)k;
+            else if (!strcmp(c, "stress_MPa"))
+                ss = (long)k;
+            else if (!strcmp(c, "strain"))
+                sn = (long)k;
+        }
+        if (st >= 0 && ns < 0 && ss >= 0 && sn < 0) {
+            m[ss].canon = "nominal_stress_MPa";
+            if (m[ss].assumed) /* its unit note names the column it became */
+                snprintf(m[ss].how, sizeof m[ss].how, "no unit stated: taken as %s (--map "
+                         "nominal_stress_MPa=%.60s*F converts another)", m[ss].assumed,
+                         tb->cols[m[ss].col].name);
+        }
+    }
     /* the values, converted; a cell that is not a number is an error */
     size_t n = tb->nrows;
     for (size_t k = 0; k < nm; k++) {
