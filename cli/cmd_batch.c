@@ -45,6 +45,8 @@ const char cmd_batch_usage[] =
     "  --follow-links        follow a symbolic link that leaves DIR (by default\n"
     "                        it is left out and said); a file reached twice\n"
     "                        (a link, a copy) is counted once either way\n"
+    "  --json                the run's document on stdout (each job, file and\n"
+    "                        diagnosis; an array for several materials)\n"
     "  --only-material M     only the files of material M (a folder of several\n"
     "                        materials runs once per material, into OUT/M/)\n"
     "Every file of DIR is read (a FORMATS.md file, or an instrument export\n"
@@ -130,14 +132,30 @@ static int say_jobs(const mf_batch_result *r)
 /* One material's run, said: its jobs, the consistency note, where its
  * report is.  Non-zero when anything failed. */
 static int say_run(const mf_batch_material_run *run, const char *dir, size_t nfiles,
-                   size_t nruns)
+                   size_t nruns, json_t *all)
 {
     if (!run->result) {
         cli_msg("%s%s%s", nruns > 1 ? run->material : "", nruns > 1 ? ": " : "", run->msg);
+        if (all)
+            json_array_append_new(all, json_pack("{s:s, s:s, s:b, s:s}", "material",
+                                                 run->material, "out", run->out, "ok", 0,
+                                                 "message", run->msg));
         return 1;
     }
     const mf_batch_result *r = run->result;
     int bad = say_jobs(r);
+    if (all) {
+        /* --json: the library's document of the run, its material and folder */
+        json_t *d = mf_batch_result_json(r);
+        if (d) {
+            json_object_set_new(d, "material", json_string(run->material));
+            json_object_set_new(d, "out", json_string(run->out));
+            json_object_set_new(d, "report_html", r->report_written ? json_string("report.html")
+                                                                    : json_null());
+            json_array_append_new(all, d);
+        }
+        return bad;
+    }
     if (r->disagree)
         cli_msg("note: %zu pair%s of the batch's tests disagree (matfit check --consistency "
                 "%s says which)", r->disagree, r->disagree == 1 ? "" : "s", r->params_path);
@@ -240,9 +258,14 @@ int cmd_batch(int argc, char **argv)
         cli_msg("batch: %zu materials (%s, %s%s): one run and parameter file each", runs->n,
                 runs->run[0].material, runs->run[1].material, runs->n > 2 ? ", ..." : "");
     rc = CLI_OK;
+    json_t *all = c.json ? json_array() : NULL;
     for (size_t k = 0; k < runs->n; k++)
-        if (say_run(&runs->run[k], dir, files->n, runs->n))
+        if (say_run(&runs->run[k], dir, files->n, runs->n, all))
             rc = CLI_INPUT;
+    /* --json: one document, or an array for several materials */
+    if (all && cli_json(stdout, runs->n == 1 ? json_incref(json_array_get(all, 0)) : json_incref(all)) != CLI_OK)
+        rc = CLI_INPUT;
+    json_decref(all);
     mf_batch_runs_free(runs);
     mf_batch_files_free(files);
     return bad ? CLI_INPUT : rc;

@@ -54,6 +54,9 @@ int cmd_export(int argc, char **argv)
     int rc = cli_parse("export", argc, argv, extra, &c, eopt, &o, &first);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
+    if (c.json)
+        return cli_usage("export", "--json does not apply: export writes its format's text "
+                         "(the parameter file is the JSON)");
     if (first != argc - 1)
         return cli_usage("export", "expected one parameter file");
     mf_error err = {0};

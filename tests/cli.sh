@@ -735,6 +735,19 @@ has "$T/err" "test = uniaxial" "the command's kind taken"
 printf 'Stretch,Stress\n1,0\n1.2,0.09\n1.5,0.2\n2,0.35\n2.5,0.5\n3,0.7\n' > "$T/stretch2.csv"
 expect 0 "info on a Stretch,Stress table" "$M" info "$T/stretch2.csv"
 has "$T/out" "test = uniaxial" "a Stretch,Stress table read as uniaxial, not tensile"
+# --json works on every command or is refused: batch prints the run's
+# document; export (its format's text) refuses it
+expect 0 "batch --params-only --json" "$M" batch --params-only --json datasets/cpla-ref -o "$T/bjson"
+/usr/bin/python3 - "$T/out" "$T/bjson/params.json" <<'PY' && ok || bad "batch --json: the run's document"
+import json, os, sys
+d = json.load(open(sys.argv[1]))
+assert d["ok"] is True and d["material"] == "CPLA" and d["report_html"] is None
+assert os.path.samefile(d["params_path"], sys.argv[2])
+assert sorted(j["kind"] for j in d["jobs"]) == sorted(["dsc", "tma", "modulus", "ogden", "resistivity", "joule"])
+assert all(j["ok"] for j in d["jobs"])
+PY
+expect 2 "export --json" "$M" export --json --format calculix "$T/bjson/params.json"
+has "$T/err" "--json does not apply" "export's --json refused, not ignored"
 has "$T/out" "nominal_stress_MPa *<- 'Stress', no unit stated: taken as MPa" "its stress the nominal one, the unit assumed said"
 expect 0 "ogden on a Stretch,Stress table" "$M" ogden "$T/stretch2.csv"
 printf 'a;b;c\n1;2;3\n2;3;4\n3;4;5\n4;5;6\n5;6;7\n' > "$T/abc.csv"
