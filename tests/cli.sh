@@ -735,6 +735,8 @@ has "$T/err" "test = uniaxial" "the command's kind taken"
 printf 'Stretch,Stress\n1,0\n1.2,0.09\n1.5,0.2\n2,0.35\n2.5,0.5\n3,0.7\n' > "$T/stretch2.csv"
 expect 0 "info on a Stretch,Stress table" "$M" info "$T/stretch2.csv"
 has "$T/out" "test = uniaxial" "a Stretch,Stress table read as uniaxial, not tensile"
+has "$T/out" "nominal_stress_MPa *<- 'Stress', no unit stated: taken as MPa" "its stress the nominal one, the unit assumed said"
+expect 0 "ogden on a Stretch,Stress table" "$M" ogden "$T/stretch2.csv"
 # --json works on every command or is refused: batch prints the run's
 # document; export (its format's text) refuses it
 expect 0 "batch --params-only --json" "$M" batch --params-only --json datasets/cpla-ref -o "$T/bjson"
@@ -748,8 +750,6 @@ assert all(j["ok"] for j in d["jobs"])
 PY
 expect 2 "export --json" "$M" export --json --format calculix "$T/bjson/params.json"
 has "$T/err" "--json does not apply" "export's --json refused, not ignored"
-has "$T/out" "nominal_stress_MPa *<- 'Stress', no unit stated: taken as MPa" "its stress the nominal one, the unit assumed said"
-expect 0 "ogden on a Stretch,Stress table" "$M" ogden "$T/stretch2.csv"
 printf 'a;b;c\n1;2;3\n2;3;4\n3;4;5\n4;5;6\n5;6;7\n' > "$T/abc.csv"
 expect 1 "joule on an unnamed log" "$M" joule "$T/abc.csv" --map time_s=a --map current_A=b --map temperature_C=c
 has "$T/err" "test = joule" "the joule command's kind"
