@@ -207,7 +207,7 @@ enum { CURV_OK = 0, CURV_E, CURV_NONLINEAR };
  * converge, which was returned as if it had. */
 static int curvature(const mf_materials *m, const mf_actuator *a,
                      const mf_bending_options *o, double w_mm, double t_mm, double T, double p,
-                     double *kappa)
+                     double *kappa, double *stretch)
 {
     double Ec;
     if (mf_quantity_eval(&m->E, T, &Ec, NULL) != MF_OK || !isfinite(Ec))
@@ -218,6 +218,10 @@ static int curvature(const mf_materials *m, const mf_actuator *a,
     mf_section_props(a, w_mm, t_mm, Ec, 3 * m->mu0, &s);
     double k_lin = F * (yF - s.y_na) / s.EI_na;
     *kappa = k_lin;
+    /* the silicone's farthest fibre on the linear section, |ε₀| + c_s·|κ|:
+     * its stretch for the prediction's Drucker and burst checks */
+    double e_axial = fabs(F / s.EA), c_sil = s.c_sil; /* ε₀ = F/EA */
+    *stretch = 1 + e_axial + c_sil * fabs(k_lin);
     if (!o || !o->nonlinear || p == 0)
         return isfinite(k_lin) ? CURV_OK : CURV_E;
     /* Newton on (ε0, κ): N = F, M = F·yF; from the linear solution */
@@ -246,6 +250,7 @@ static int curvature(const mf_materials *m, const mf_actuator *a,
     if (!converged)
         return CURV_NONLINEAR;
     *kappa = k;
+    *stretch = 1 + e_axial + c_sil * fabs(k);
     return CURV_OK;
 }
 
@@ -354,7 +359,8 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
         double Ti = hot ? Th : a->ambient_C;
         if (s[i].hinge && o && o->use_each && isfinite(o->hinge_T_each[s[i].hinge - 1]))
             Ti = o->hinge_T_each[s[i].hinge - 1];
-        int cs = curvature(m, a, o, s[i].w_mm, s[i].t_mm, Ti, p, &kappa[i]);
+        double stretch;
+        int cs = curvature(m, a, o, s[i].w_mm, s[i].t_mm, Ti, p, &kappa[i], &stretch);
         if (cs == CURV_E)
             return mf_fail(err, MF_EDOMAIN, "bending: E at %g degC cannot be evaluated (the "
                            "parameter file's E(T))", Ti);
@@ -367,18 +373,10 @@ int mf_bending_predict(const mf_materials *m, const mf_actuator *a,
                            s[i].hinge ? "hinge" : "segment", s[i].hinge ? s[i].hinge : i + 1);
         if (s[i].hinge)
             row->joint_deg[s[i].hinge - 1] = kappa[i] * s[i].len * 1e-3 * 180 / M_PI;
-        /* the silicone's farthest fibre: |ε₀| + c_s·|κ| (linear section),
-         * its largest stretch over the finger (the Drucker and burst
-         * checks of the prediction) */
-        double Ec;
-        mf_section sec;
-        if (mf_quantity_eval(&m->E, Ti, &Ec, NULL) == MF_OK) {
-            mf_section_props(a, s[i].w_mm, s[i].t_mm, Ec, 3 * m->mu0, &sec);
-            double l = 1 + fabs(pressure_strain(a, s[i].t_mm, p, &sec)) + sec.c_sil * fabs(kappa[i]);
-            if (l > row->silicone_stretch) {
-                row->silicone_stretch = l;
-                row->silicone_hinge = s[i].hinge;
-            }
+        /* the silicone's largest stretch over the finger */
+        if (stretch > row->silicone_stretch) {
+            row->silicone_stretch = stretch;
+            row->silicone_hinge = s[i].hinge;
         }
     }
     if (!o || !o->joints_only)
