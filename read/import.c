@@ -688,7 +688,7 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
         while (e < len && copy[e] != '\n')
             e++;
         size_t a = i;
-        while (a < e && (copy[a] == ' ' || copy[a] == '\t' || copy[a] == '\n'))
+        while (a < e && (copy[a] == ' ' || copy[a] == '\t' || copy[a] == '\r'))
             a++;
         if (a == e) { /* a blank line */
             i = e + 1;
@@ -705,18 +705,22 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
                 k1--;
             while (v0 < v1 && (copy[v0] == ' ' || copy[v0] == '\t'))
                 v0++;
-            while (v1 > v0 && (copy[v1 - 1] == ' ' || copy[v1 - 1] == '\t' || copy[v1 - 1] == '\n'))
+            while (v1 > v0 && (copy[v1 - 1] == ' ' || copy[v1 - 1] == '\t' || copy[v1 - 1] == '\r'))
                 v1--;
+            if (nm == cap) { /* room doubled: no cap */
+                char **more = realloc(meta, 2 * cap * sizeof *meta);
+                if (!more) {
+                    rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                    break;
+                }
+                meta = more;
+                cap *= 2;
+            }
             char *kv = malloc(k1 - k0 + v1 - v0 + 2);
-            char **more = nm == cap ? realloc(meta, 2 * cap * sizeof *meta) : meta;
-            if (!kv || !more) {
-                free(kv);
+            if (!kv) {
                 rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
                 break;
             }
-            if (more != meta || nm == cap)
-                cap = nm == cap ? 2 * cap : cap;
-            meta = more;
             snprintf(kv, k1 - k0 + v1 - v0 + 2, "%.*s=%.*s", (int)(k1 - k0), copy + k0,
                      (int)(v1 - v0), copy + v0);
             if (k1 - k0 == 4 && strncmp(copy + k0, "test", 4) == 0) {
@@ -826,10 +830,11 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
      * names: a contract-style file given options that say otherwise is read
      * with them, never with them silently ignored */
     int said = o->delimiter || o->decimal || o->thousands || o->nmap;
-    if (said && is_contract(u ? u : buf, u ? ulen : len)) {
+    int contract = is_contract(u ? u : buf, u ? ulen : len);
+    if (said && contract) {
         rc = contract_as_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc, flags, &ds, src,
                                 err);
-    } else if (is_contract(u ? u : buf, u ? ulen : len)) {
+    } else if (contract) {
         rc = mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len,
                                  flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
         if (rc == MF_OK) {

@@ -916,6 +916,18 @@ PY
 expect 1 "a contract file's line numbers kept" "$M" info "$T/contract_semi.csv" --delimiter ';' --decimal , \
     --map temperature_C=T --map resistance_ohm=Q
 has "$T/err" "contract_semi.csv:5: --map resistance_ohm=Q: no column 'Q'" "the header's own line named"
+# the same with CRLF line ends and more '# key = value' lines than the
+# reader first makes room for
+{ printf '# test = resistance\r\n'; for k in 1 2 3 4 5 6 7 8 9 10; do printf '# note_%d = lab %d\r\n' $k $k; done
+  sed -n '2,$p' "$T/contract_semi.csv" | sed 's/$/\r/'; } > "$T/contract_crlf.csv"
+expect 0 "a CRLF contract file with --delimiter --decimal --map" "$M" resistivity --json \
+    "$T/contract_crlf.csv" --delimiter ';' --decimal , --map temperature_C=T --map resistance_ohm=R
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the CRLF contract-style file read with the options"
+import json, sys
+d = json.load(open(sys.argv[1]))
+rho = d["rho_ref_ohm_m"] if "rho_ref_ohm_m" in d else d["fits"][0]["rho_ref_ohm_m"]
+assert abs(rho - 100e-6) < 1e-12, rho
+PY
 # an extensometer's strain under an instrument's name ('Tensile strain
 # (Strain 1)': the parentheses a channel, not a unit) is the strain, and
 # the modulus is the extensometer's, not the compliant crosshead's: a
