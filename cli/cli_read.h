@@ -32,8 +32,10 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
         {"thousands", required_argument, NULL, 0x10a},                         \
         {"encoding", required_argument, NULL, 0x10b},                          \
         {"recipe", required_argument, NULL, 0x10c},                            \
-        {"meta-from", required_argument, NULL, 0x10d}
-#define CLI_READ_NOPTS 13
+        {"meta-from", required_argument, NULL, 0x10d},                         \
+        {"header-line", required_argument, NULL, 0x10e},                       \
+        {"data-line", required_argument, NULL, 0x10f}
+#define CLI_READ_NOPTS 15
 /* The usage lines of those options. */
 #define CLI_READ_USAGE                                                           \
     "  --kind KIND           the test kind where an export does not say it\n"  \
@@ -46,6 +48,7 @@ int cli_read_add_meta(const char *cmd, const char *key, const char *value);
     "  --recipe R            an import recipe (docs/FORMATS.md)\n"            \
     "  --meta-from K=REGEX   metadata from a line above the table\n"          \
     "  --encoding NAME       GBK, SHIFT_JIS, CP1252... (default: detected)\n"  \
+    "  --header-line N|none, --data-line N  where the table's names and rows are\n" \
     "  --segment N|heating|cooling|last-heating|all\n"                         \
     "                        which segment of the file (DSC, TMA: the last\n"  \
     "                        heating by default)\n"                             \

@@ -327,12 +327,33 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                      const struct mf_generic_cfg *cfg, mf_error *err)
 {
     size_t a, b;
-    char d = mf_find_data(t, cfg ? cfg->skip_lines : 0, tb->delimiter, tb->decimal, &a, &b);
+    /* where the user placed the table (--data-line, --header-line), the
+     * search starts there: a preamble of numbers above it is not taken */
+    size_t from = tb->want_data > 0     ? (size_t)tb->want_data - 1
+                  : tb->want_header > 0 ? (size_t)tb->want_header
+                  : cfg                 ? cfg->skip_lines
+                                        : 0;
+    if (from >= t->nlines && (tb->want_data > 0 || tb->want_header > 0))
+        return mf_fail(err, MF_EINPUT, "%s: --%s %ld is past the table's possible start (the "
+                       "file has %zu lines); expected the line of the %s", tb->name,
+                       tb->want_data > 0 ? "data-line" : "header-line",
+                       tb->want_data > 0 ? tb->want_data : tb->want_header, t->nlines,
+                       tb->want_data > 0 ? "table's first row" : "column names");
+    char d = from < t->nlines ? mf_find_data(t, from, tb->delimiter, tb->decimal, &a, &b) : 0;
+    if (!d && (tb->want_data > 0 || tb->want_header > 0))
+        return mf_fail(err, MF_EINPUT, "%s:%zu: no rows of numbers from line %zu on%s (the "
+                       "file has %zu lines); expected the table there (--%s)", tb->name,
+                       from + 1, from + 1, tb->delimiter ? " split by the given delimiter" : "",
+                       t->nlines, tb->want_data > 0 ? "data-line" : "header-line");
     if (!d)
         return mf_fail(err, MF_EINPUT,
                        "%s: no rows of numbers found%s%s",
                        tb->name, tb->delimiter ? " split by the given delimiter" : "",
                        tb->delimiter ? "" : " (tried tab, ';', ',' and blanks)");
+    if (tb->want_data > 0 && a != from)
+        return mf_fail(err, MF_EINPUT, "%s:%zu: --data-line %ld: '%.60s' is not the first row "
+                       "of a table (the rows below it start on line %zu); expected a row of "
+                       "numbers", tb->name, from + 1, tb->want_data, t->line[from], a + 1);
     tb->delimiter = d;
     /* a sensor's published two-dimensional table is not a recording */
     for (size_t i = a > 0 ? a - 1 : a; i <= a; i++)
@@ -346,16 +367,42 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
     size_t h = a;
     while (h > 0 && blank_line(t, h - 1))
         h--;
-    if (h == 0)
+    if (h == 0 || tb->want_header < 0)
         return headerless(t, tb, a, d, err);
     char *b1 = NULL, *b2 = NULL, *f1[256], *f2[256];
     size_t width = numeric_width(t, a, d);
-    size_t n2 = d == ' ' ? blank_names(t, h - 1, width, &b2, f2, 256)
-                         : fields_of(t, h - 1, d, &b2, f2, 256);
-    size_t n1 = 0, hline = h - 1, pre_end = h - 1;
+    size_t n1 = 0, n2, hline = h - 1, uline = h - 1, pre_end = h - 1;
     char **names = f2, **units = NULL;
-    size_t nn = n2;
-    if (units_row(f2, n2) && h >= 2) {
+    size_t nn;
+    if (tb->want_header > 0) {
+        /* the names on the given line, and a units row under them */
+        hline = pre_end = (size_t)tb->want_header - 1;
+        if (hline >= a)
+            return mf_fail(err, MF_EINPUT, "%s:%zu: --header-line %ld is not above the "
+                           "table (its first row is line %zu); expected the line of the "
+                           "column names", tb->name, hline + 1, tb->want_header, a + 1);
+        n1 = d == ' ' ? blank_names(t, hline, width, &b1, f1, 256)
+                      : fields_of(t, hline, d, &b1, f1, 256);
+        names = f1;
+        nn = n1;
+        uline = hline + 1;
+        while (uline < a && blank_line(t, uline))
+            uline++;
+        n2 = 0;
+        if (uline < a) {
+            n2 = d == ' ' ? blank_names(t, uline, width, &b2, f2, 256)
+                          : fields_of(t, uline, d, &b2, f2, 256);
+            if (units_row(f2, n2))
+                units = f2;
+            else
+                n2 = 0;
+        }
+    } else {
+        n2 = d == ' ' ? blank_names(t, h - 1, width, &b2, f2, 256)
+                      : fields_of(t, h - 1, d, &b2, f2, 256);
+        nn = n2;
+    }
+    if (!tb->want_header && units_row(f2, n2) && h >= 2) {
         size_t h1 = h - 1;
         while (h1 > 0 && blank_line(t, h1 - 1))
             h1--;
@@ -381,7 +428,7 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
          * under "Index"): each unit belongs to the name it ends under */
         size_t en[256], eu[256];
         size_t kn = token_ends(t->line[hline], en, 256);
-        size_t ku = token_ends(t->line[h - 1], eu, 256);
+        size_t ku = token_ends(t->line[uline], eu, 256);
         for (size_t k = 0; k < ku && k < n2 && kn == nn; k++) {
             size_t best = 0;
             for (size_t j = 1; j < kn; j++)

@@ -521,7 +521,11 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     }
     const struct mf_format *f = &mf_fmt_generic;
     int best = 0;
-    for (size_t i = 0; i < NFORMATS; i++) {
+    /* a table placed by the user (--header-line, --data-line) is read as
+     * delimited text from there: the user knows the file, the sniffing
+     * only guesses */
+    int placed = o && (o->header_line || o->data_line);
+    for (size_t i = 0; i < NFORMATS && !placed; i++) {
         int s = formats[i]->detect(&t);
         if (s > best) {
             best = s;
@@ -533,10 +537,12 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     tb.decimal = o && o->decimal ? o->decimal : sc->decimal;
     tb.thousands = o ? o->thousands : 0;
     tb.skip_bad_rows = o && o->skip_bad_rows;
+    tb.want_header = o ? o->header_line : 0;
+    tb.want_data = o ? o->data_line : 0;
     mf_dataset *ds = NULL;
     rc = f->parse(&t, &tb, err);
     if (rc != MF_OK) {
-        if (f == &mf_fmt_generic) {
+        if (f == &mf_fmt_generic && !placed) {
             char why[1024];
             snprintf(why, sizeof why, "%s", err ? err->msg : "");
             mf_fail(err, rc,
@@ -544,8 +550,9 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
                     "export matfit recognises (tried TA Instruments, NETZSCH Proteus, "
                     "Mettler STARe, PerkinElmer Pyris, Setaram, DIL 805, MTS, "
                     "ZwickRoell testXpert, Instron Bluehill, generic delimited text: %s); "
-                    "--delimiter, --decimal, --kind, --map NAME=HEADER and --meta "
-                    "KEY=VALUE (or a sidecar %s.meta) make delimited text readable",
+                    "--delimiter, --decimal, --kind, --map NAME=HEADER, --meta "
+                    "KEY=VALUE (or a sidecar %s.meta) and --header-line N, --data-line N "
+                    "(where the table is) make delimited text readable",
                     name, why, name);
         }
         goto done;
@@ -829,7 +836,8 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
     /* the contract is comma-delimited with '.' decimals and its own column
      * names: a contract-style file given options that say otherwise is read
      * with them, never with them silently ignored */
-    int said = o->delimiter || o->decimal || o->thousands || o->nmap;
+    int said = o->delimiter || o->decimal || o->thousands || o->nmap || o->header_line ||
+               o->data_line;
     int contract = is_contract(u ? u : buf, u ? ulen : len);
     if (said && contract) {
         rc = contract_as_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc, flags, &ds, src,
@@ -916,7 +924,8 @@ static int overlay(const mf_read_opts *r, const mf_read_opts *o, mf_read_opts *m
     if (o->f)                                                                              \
         m->f = o->f;
     OVER(kind) OVER(delimiter) OVER(decimal) OVER(thousands) OVER(segment) OVER(encoding)
-    OVER(no_sidecar) OVER(skip_bad_rows) OVER(max_bytes) OVER(kind_hint)
+    OVER(no_sidecar) OVER(skip_bad_rows) OVER(max_bytes) OVER(kind_hint) OVER(header_line)
+    OVER(data_line)
 #undef OVER
     const char **map = malloc((o->nmap + r->nmap + 1) * sizeof *map);
     const char **meta = malloc((o->nmeta + r->nmeta + 1) * sizeof *meta);

@@ -80,6 +80,10 @@ struct mf_table {
     char note[256];          /* what the module noticed, for `info` */
     int skip_bad_rows;       /* the reading option: a line inside the
                               * table that is not a row is left out */
+    long want_header;        /* mf_read_opts.header_line: 0 found, N the
+                              * names row's line, -1 none */
+    long want_data;          /* mf_read_opts.data_line: 0 found, N the
+                              * first row's line */
 };
 
 void mf_table_free(struct mf_table *tb);

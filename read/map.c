@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <regex.h>
 #include <strings.h>
 
 /* The names instruments give each contract column, normalised (lower
@@ -145,6 +146,7 @@ struct mapped {
     long col;         /* table column, -1 for derived */
     double scale, offset;
     int per_mass, relative;
+    char unit[40];       /* the unit --map NAME=HEADER@UNIT says the column is in */
     char how[192];
     const char *assumed; /* the contract's unit, taken for a column with none */
 };
@@ -170,9 +172,11 @@ static const char *contract_unit(const char *canon)
     return NULL;
 }
 
-/* A --map entry for canon: "NAME=HEADER[*F|/F]", HEADER a column's name
- * (with or without its unit) or "#N", the N-th column.
- * Outputs: m->col, and m->scale and m->how where a factor is given
+/* A --map entry for canon: "NAME=HEADER[@UNIT][*F|/F]", HEADER a
+ * column's name (with or without its unit), "#N", the N-th column, or
+ * "~REGEX", the first column whose name matches (POSIX ERE, any case);
+ * @UNIT the column's unit where the export states none or another.
+ * Outputs: m->col, m->unit, and m->scale and m->how where a factor is given
  * Returns: 1 mapped, 0 no entry for canon, -1 with err naming the entry
  *          (no such column, a factor that is not a normal number). */
 static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char *canon,
@@ -188,7 +192,7 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
         char *op = strrchr(hdr, '*');
         char *dv = strrchr(hdr, '/');
         char *use = op && (!dv || op > dv) ? op : dv;
-        if (use) {
+        if (use && use[1]) {
             double f = NAN;
             if (mf_number_parse(use + 1, strlen(use + 1), &f) == 0 ||
                 strspn(use + 1, "0123456789.+-eE") == strlen(use + 1)) {
@@ -206,9 +210,47 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
                 *use = '\0';
             }
         }
+        char *at = strrchr(hdr, '@');
+        if (at) {
+            if (!at[1] || strlen(at + 1) >= sizeof m->unit ||
+                mf_unit_factor(at + 1, canon, &(double){0}, &(double){0}) < 0) {
+                mf_fail(err, MF_EINVAL, "--map %s: '%s' is not a unit of %s; expected "
+                        "HEADER@UNIT with UNIT one the column could be in", e, at + 1, canon);
+                return -1;
+            }
+            snprintf(m->unit, sizeof m->unit, "%s", at + 1);
+            *at = '\0';
+        }
         size_t hl = strlen(hdr);
         while (hl && hdr[hl - 1] == ' ')
             hdr[--hl] = '\0';
+        if (hdr[0] == '~') {
+            /* a pattern: the export names the column a little differently
+             * from file to file ("Force (kN) #2"), a recipe still finds it */
+            regex_t re;
+            if (regcomp(&re, hdr + 1, REG_EXTENDED | REG_ICASE | REG_NOSUB) != 0) {
+                mf_fail(err, MF_EINVAL, "--map %s: '%s' is not a POSIX extended regular "
+                        "expression", e, hdr + 1);
+                return -1;
+            }
+            size_t j = 0;
+            for (; j < tb->ncols; j++) {
+                char full[300];
+                snprintf(full, sizeof full, "%s%s%s%s", tb->cols[j].name,
+                         tb->cols[j].unit[0] ? " (" : "", tb->cols[j].unit,
+                         tb->cols[j].unit[0] ? ")" : "");
+                if (regexec(&re, full, 0, NULL, 0) == 0)
+                    break;
+            }
+            regfree(&re);
+            if (j == tb->ncols) {
+                mf_fail(err, MF_EINPUT, "%s:%ld: --map %s: no column's name matches '%s'; "
+                        "expected one of the names 'matfit info' lists to match", tb->name,
+                        tb->header_line, e, hdr + 1);
+                return -1;
+            }
+            snprintf(hdr, sizeof hdr, "#%zu", j + 1);
+        }
         /* "#N": the N-th column (1-based), whatever it is named: a header in
          * an encoding the terminal cannot type, or none */
         if (hdr[0] == '#') {
@@ -348,7 +390,7 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
     int rc = MF_OK;
     for (size_t w = 0; want[w] && nm < 12; w++) {
-        struct mapped x = {want[w], -1, 1, 0, 0, 0, "", NULL};
+        struct mapped x = {want[w], -1, 1, 0, 0, 0, "", "", NULL};
         int u = user_map(tb, o, want[w], &x, err);
         if (u < 0) {
             rc = MF_EINPUT;
@@ -363,13 +405,14 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
         }
         taken[x.col] = 1;
         const struct mf_tcol *c = &tb->cols[x.col];
+        const char *unit = x.unit[0] ? x.unit : c->unit;
         /* no unit and no factor: the contract's unit is taken, and said
          * (matfit info, the fit's notes, the parameter file's provenance) */
-        if (!x.how[0] && !c->unit[0] && (x.assumed = contract_unit(want[w])))
-            snprintf(x.how, sizeof x.how, "no unit stated: taken as %s (--map %s=%.60s*F "
-                     "converts another)", x.assumed, want[w], c->name);
-        if (!x.how[0] && c->unit[0]) {
-            int f = mf_unit_factor(c->unit, want[w], &x.scale, &x.offset);
+        if (!x.how[0] && !unit[0] && (x.assumed = contract_unit(want[w])))
+            snprintf(x.how, sizeof x.how, "no unit stated: taken as %s (--map %s=%.60s@UNIT "
+                     "says another)", x.assumed, want[w], c->name);
+        if (!x.how[0] && unit[0]) {
+            int f = mf_unit_factor(unit, want[w], &x.scale, &x.offset);
             if (f < 0) {
                 rc = mf_fail(err, MF_EINPUT,
                              "%s:%ld: column '%s' is in '%s', which is not a unit of "
@@ -379,9 +422,13 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
             }
             x.per_mass = f == 1 && strcmp(want[w], "heat_flow_mW") == 0;
             x.relative = f == 1 && !x.per_mass;
-            if (x.scale != 1 || x.offset != 0)
-                snprintf(x.how, sizeof x.how, "%s x %g%s%g", c->unit, x.scale,
-                         x.offset < 0 ? " - " : " + ", fabs(x.offset));
+            if (x.unit[0])
+                snprintf(x.how, sizeof x.how, "taken as %s (--map)", unit);
+            if (x.scale != 1 || x.offset != 0) {
+                size_t l = strlen(x.how);
+                snprintf(x.how + l, sizeof x.how - l, "%s%s x %g%s%g", l ? ": " : "", unit,
+                         x.scale, x.offset < 0 ? " - " : " + ", fabs(x.offset));
+            }
         }
         m[nm++] = x;
     }

@@ -3,6 +3,8 @@
  * alike; the configuration owns its strings. */
 #include "matfit/import.h"
 
+#include "internal.h" /* mf_unit_factor */
+
 #include <errno.h>
 #include <regex.h>
 #include <stdio.h>
@@ -81,6 +83,20 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
         if (!strchr(v, '=') || v[0] == '=')
             return mf_fail(err, MF_EINVAL, "--%s '%s': expected %s", name, v,
                            meta ? "KEY=VALUE" : "NAME=HEADER");
+        const char *at = meta ? NULL : strrchr(v, '@');
+        if (at) {
+            /* NAME=HEADER@UNIT[*F]: the unit checked against the contract
+             * column now, a usage error and not the file's */
+            char unit[48], canon[64];
+            size_t ul = strcspn(at + 1, "*"), cl = (size_t)(strchr(v, '=') - v);
+            snprintf(unit, sizeof unit, "%.*s", (int)ul, at + 1);
+            snprintf(canon, sizeof canon, "%.*s", (int)cl, v);
+            double sc, off;
+            if (!unit[0] || ul >= sizeof unit || mf_unit_factor(unit, canon, &sc, &off) < 0)
+                return mf_fail(err, MF_EINVAL, "--map '%s': '%s' is not a unit of %s; expected "
+                               "NAME=HEADER@UNIT with UNIT one the column could be in", v,
+                               unit, canon);
+        }
         rc = meta ? push(&c->meta, &c->o.nmeta, &c->cap_meta, v)
                   : push(&c->map, &c->o.nmap, &c->cap_map, v);
         c->o.meta = (const char *const *)c->meta;
@@ -138,6 +154,26 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
                            v);
         *(name[0] == 'n' ? &c->o.no_sidecar : &c->o.skip_bad_rows) =
             !value || strcmp(v, "1") == 0;
+    } else if (strcmp(name, "header-line") == 0 || strcmp(name, "data-line") == 0) {
+        /* where the table is, for an export whose preamble looks like rows
+         * (a column of settings) or whose header the search cannot find */
+        int header = name[0] == 'h';
+        char *end;
+        errno = 0;
+        long n = strtol(v, &end, 10);
+        if (header && strcmp(v, "none") == 0)
+            n = -1;
+        else if (errno || end == v || *end || n < 1 || n > 100000000L)
+            return mf_fail(err, MF_EINVAL, "--%s '%s': expected a line number (1 is the "
+                           "file's first line)%s", name, v,
+                           header ? " or none (the table has no names row)" : "");
+        *(header ? &c->o.header_line : &c->o.data_line) = n;
+        if (c->o.header_line > 0 && c->o.data_line > 0 && c->o.data_line <= c->o.header_line) {
+            long h = c->o.header_line, d = c->o.data_line;
+            *(header ? &c->o.header_line : &c->o.data_line) = 0;
+            return mf_fail(err, MF_EINVAL, "--data-line %ld is not below --header-line %ld; "
+                           "expected the table's rows after its names", d, h);
+        }
     } else if (strcmp(name, "max-bytes") == 0) {
         char *end;
         errno = 0;

@@ -53,29 +53,38 @@ static char *pair(const char *key, const json_t *v)
     return kv;
 }
 
-/* A "columns" entry: HEADER, N (the N-th column) or {"column": HEADER|N,
- * "factor": F}, as --map's NAME=HEADER[*F] or NAME=#N[*F]. */
+/* A "columns" entry: HEADER, N (the N-th column) or {"column": HEADER|N
+ * or "pattern": REGEX, "unit": U, "factor": F}, as --map's
+ * NAME=HEADER|#N|~REGEX[@U][*F]; NULL for any other shape. */
 static char *column_map(const char *canon, const json_t *v)
 {
-    const json_t *col = json_is_object(v) ? json_object_get(v, "column") : v;
-    const json_t *f = json_is_object(v) ? json_object_get(v, "factor") : NULL;
-    if (json_is_object(v) && (json_object_size(v) != 1 + (f != NULL) || (f && !json_is_number(f))))
+    int obj = json_is_object(v);
+    const json_t *col = obj ? json_object_get(v, "column") : v;
+    const json_t *pat = obj ? json_object_get(v, "pattern") : NULL;
+    const json_t *f = obj ? json_object_get(v, "factor") : NULL;
+    const json_t *u = obj ? json_object_get(v, "unit") : NULL;
+    size_t keys = 1 + (f != NULL) + (u != NULL);
+    if (obj && (json_object_size(v) != keys || (col != NULL) == (pat != NULL) ||
+                (f && !json_is_number(f)) || (u && !json_is_string(u)) ||
+                (pat && !json_is_string(pat))))
         return NULL;
     char head[300];
-    if (json_is_string(col))
+    if (pat)
+        snprintf(head, sizeof head, "~%s", json_string_value(pat));
+    else if (json_is_string(col))
         snprintf(head, sizeof head, "%s", json_string_value(col));
     else if (json_is_integer(col))
         snprintf(head, sizeof head, "#%lld", (long long)json_integer_value(col));
     else
         return NULL;
-    size_t l = strlen(canon) + strlen(head) + 48;
+    const char *unit = u ? json_string_value(u) : "";
+    size_t l = strlen(canon) + strlen(head) + strlen(unit) + 48;
     char *m = malloc(l);
     if (!m)
         return NULL;
+    int n = snprintf(m, l, "%s=%s%s%s", canon, head, u ? "@" : "", unit);
     if (f)
-        snprintf(m, l, "%s=%s*%.17g", canon, head, json_number_value(f));
-    else
-        snprintf(m, l, "%s=%s", canon, head);
+        snprintf(m + n, l - (size_t)n, "*%.17g", json_number_value(f));
     return m;
 }
 
@@ -118,6 +127,17 @@ int mf_read_config_recipe_mem(mf_read_config *c, const char *name, const char *b
             rc = json_is_string(v) ? apply(c, name, key, scalar[k].opt, json_string_value(v), err)
                                    : mf_fail(err, MF_EINPUT, "%s: '%s' takes a string", name,
                                              key);
+        } else if (!strcmp(key, "header_line") || !strcmp(key, "data_line")) {
+            char num[32];
+            if (json_is_integer(v))
+                snprintf(num, sizeof num, "%lld", (long long)json_integer_value(v));
+            if (json_is_integer(v) || (key[0] == 'h' && json_is_string(v) &&
+                                       !strcmp(json_string_value(v), "none")))
+                rc = apply(c, name, key, key[0] == 'h' ? "header-line" : "data-line",
+                           json_is_integer(v) ? num : "none", err);
+            else
+                rc = mf_fail(err, MF_EINPUT, "%s: '%s' takes a line number%s", name, key,
+                             key[0] == 'h' ? " or \"none\"" : "");
         } else if (!strcmp(key, "skip_bad_rows")) {
             rc = json_is_boolean(v) ? apply(c, name, key, "skip-bad-rows",
                                             json_is_true(v) ? "1" : "0", err)
@@ -138,7 +158,8 @@ int mf_read_config_recipe_mem(mf_read_config *c, const char *name, const char *b
                 if (!s) {
                     rc = mf_fail(err, MF_EINPUT, "%s: '%s' entry '%s': expected %s", name, key,
                                  k2,
-                                 cols   ? "a header, a column number or {\"column\", \"factor\"}"
+                                 cols   ? "a header, a column number or {\"column\" or \"pattern\", "
+                                          "\"unit\", \"factor\"}"
                                  : from ? "a regular expression (a string)"
                                         : "a string or a number");
                     break;
@@ -150,8 +171,9 @@ int mf_read_config_recipe_mem(mf_read_config *c, const char *name, const char *b
             }
         } else {
             rc = mf_fail(err, MF_EINPUT, "%s: unknown recipe key '%s' (a recipe holds kind, "
-                         "encoding, delimiter, decimal, thousands, segment, skip_bad_rows, "
-                         "columns, meta, meta_from, files, format, note)", name, key);
+                         "encoding, delimiter, decimal, thousands, header_line, data_line, "
+                         "segment, skip_bad_rows, columns, meta, meta_from, files, format, "
+                         "note)", name, key);
         }
     }
     json_decref(root);
@@ -219,18 +241,31 @@ char *mf_dataset_recipe(const mf_dataset *ds, const mf_read_opts *o)
         json_object_set_new(doc, "segment", json_string(o->segment));
     if (o && o->skip_bad_rows)
         json_object_set_new(doc, "skip_bad_rows", json_true());
+    if (o && o->header_line)
+        json_object_set_new(doc, "header_line", o->header_line < 0
+                                                    ? json_string("none")
+                                                    : json_integer(o->header_line));
+    if (o && o->data_line)
+        json_object_set_new(doc, "data_line", json_integer(o->data_line));
     /* every contract column bound to an export's, with a --map factor */
     json_t *cols = json_object();
     for (size_t i = 0; src && cols && i < src->ncols; i++) {
         const mf_source_col *c = &src->cols[i];
         if (!c->header || !c->header[0])
             continue; /* derived */
+        /* the binding's "how" says a --map unit ("taken as kN (--map)...") or a
+         * factor ("x 1000 (--map)"), read/map.c */
         double f;
+        char unit[48];
         const char *x = c->how ? strstr(c->how, "x ") : NULL;
-        int factor = x && strstr(c->how, "(--map)") && sscanf(x + 2, "%lf", &f) == 1;
+        int given = c->how && strstr(c->how, "(--map)") != NULL;
+        int in = given && sscanf(c->how, "taken as %47s (--map)", unit) == 1;
+        int factor = given && !in && x && sscanf(x + 2, "%lf", &f) == 1;
         json_t *v = c->header[0] == '#' ? json_integer(strtol(c->header + 1, NULL, 10))
                                         : json_string(c->header);
-        if (factor)
+        if (in)
+            v = json_pack("{s:o, s:s}", "column", v, "unit", unit);
+        else if (factor)
             v = json_pack("{s:o, s:f}", "column", v, "factor", f);
         json_object_set_new(cols, c->contract, v);
     }

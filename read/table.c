@@ -85,6 +85,31 @@ int mf_table_meta(struct mf_table *tb, const char *key, const char *value,
     return mf_table_meta_n(tb, key, strlen(key), value, strlen(value), line);
 }
 
+
+/* Non-zero when u[0..un) is an instrument's channel label ("Strain 1",
+ * "Ch 2", "Extensometer 1"): a word and a number, not a unit. */
+static int channel_label(const char *u, size_t un)
+{
+    size_t k = 0;
+    while (k < un && isspace((unsigned char)u[k]))
+        k++;
+    static const char *const chan[] = {"strain", "extensometer", "channel", "ch"};
+    for (size_t c = 0; c < sizeof chan / sizeof chan[0]; c++) {
+        size_t cl = strlen(chan[c]);
+        if (un - k > cl && strncasecmp(u + k, chan[c], cl) == 0) {
+            size_t d = k + cl;
+            while (d < un && u[d] == ' ')
+                d++;
+            size_t digits = d;
+            while (digits < un && isdigit((unsigned char)u[digits]))
+                digits++;
+            if (digits > d && digits == un)
+                return 1;
+        }
+    }
+    return 0;
+}
+
 /* "Temperature [°C]", "Time (min)", "temp(°C)", "Temp./°C", "Mass/%":
  * the name and the unit.  A '/' separates a unit only when what follows
  * is short and has no blank-separated words (NETZSCH writes
@@ -122,27 +147,19 @@ void mf_name_unit(const char *s, char **name, char **unit)
         }
     }
     /* "Tensile strain (Strain 1)": an extensometer's channel in the
-     * parentheses, not a unit (Instron Bluehill); the name keeps it out */
-    if (u) {
-        size_t k = 0;
-        while (k < un && isspace((unsigned char)u[k]))
-            k++;
-        static const char *const chan[] = {"strain", "extensometer", "channel", "ch"};
-        for (size_t c = 0; c < sizeof chan / sizeof chan[0]; c++) {
-            size_t cl = strlen(chan[c]);
-            if (un - k > cl && strncasecmp(u + k, chan[c], cl) == 0) {
-                size_t d = k + cl;
-                while (d < un && u[d] == ' ')
-                    d++;
-                size_t digits = d;
-                while (digits < un && isdigit((unsigned char)u[digits]))
-                    digits++;
-                if (digits > d && digits == un) {
-                    u = NULL; /* a channel label */
-                    break;
-                }
-            }
-        }
+     * parentheses, not a unit (Instron Bluehill); the name keeps it out,
+     * also before a unit ("Tensile strain (Strain 1) (mm/mm)") */
+    if (u && channel_label(u, un)) {
+        u = NULL;
+    } else if (u) {
+        size_t e = nn;
+        while (e > 0 && s[e - 1] == ' ')
+            e--;
+        size_t o = e;
+        while (o > 0 && s[o - 1] != '(')
+            o--;
+        if (e > 1 && s[e - 1] == ')' && o > 0 && channel_label(s + o, e - 1 - o))
+            nn = o - 1;
     }
     *name = trim_n(s, nn);
     *unit = u ? trim_n(u, un) : strdup("");

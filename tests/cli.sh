@@ -872,6 +872,63 @@ for f in "$SHARED"/real/*/*; do
     nreal=$((nreal + 1))
 done
 [ "$nreal" -ge 3 ] && ok || bad "the recipe round trip ran on $nreal real exports"
+# the example recipe of every built-in format (docs/recipes) reads the
+# real export its note names, and is what --write-recipe writes for it
+nrec=0
+for r in "$(dirname "$0")"/../docs/recipes/*.recipe.json; do
+    src=$(sed -n 's|.*"note": "reads \.\./shared/real/\([^"]*\) as matfit.*|\1|p' "$r")
+    [ -n "$src" ] || { bad "$r: no note naming its real export"; continue; }
+    [ -f "$SHARED/real/$src" ] || continue
+    "$M" info "$SHARED/real/$src" --recipe "$r" --write-recipe "$T/doc.recipe.json" > /dev/null 2>"$T/err" &&
+        python3 -c "import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+a.pop('note')
+sys.exit(a != b)" "$r" "$T/doc.recipe.json" && ok || bad "$r: does not read $src as written"
+    nrec=$((nrec + 1))
+done
+[ ! -d "$SHARED/real" ] || [ "$nrec" -ge 14 ] && ok || bad "the docs' recipes checked: $nrec"
+# where the table is: a settings table of numbers longer than the data
+# above the names (the search takes it for the table) is passed by
+# --header-line or --data-line; a recipe says the same, and a column found
+# by a pattern with its unit (@UNIT); a line past the file or not a row is
+# refused naming it
+awk 'BEGIN { print "Settings"; for (i = 0; i < 80; i++) print i ";" 2 * i ";" 3 * i;
+    print "Zeit;Weg;Kraft"; print "s;mm;kN";
+    for (i = 0; i < 50; i++) printf "%g;%g;%g\n", i / 10, i / 1000, i * 0.0008 }' > "$T/placed.csv"
+popts="--kind tensile --meta gauge_length_mm=50 --meta width_mm=10 --meta thickness_mm=1 --meta temperature_C=25"
+expect 1 "a preamble table longer than the data" "$M" info "$T/placed.csv" $popts
+has "$T/err" "header-line N, --data-line N" "the message names the options that place the table"
+expect 0 "--header-line" "$M" info "$T/placed.csv" $popts --header-line 82
+has "$T/out" "50 rows (header on line 82)" "the table under the given header"
+has "$T/out" "force_N  *<- 'Kraft' in kN" "its units row read"
+expect 0 "--data-line" "$M" info "$T/placed.csv" $popts --data-line 84
+has "$T/out" "50 rows (header on line 82)" "the names found above the given first row"
+expect 1 "--data-line on the units row" "$M" info "$T/placed.csv" $popts --data-line 83
+has "$T/err" "placed.csv:83: --data-line 83: 's;mm;kN' is not the first row" "the line named"
+expect 1 "--header-line past the file" "$M" info "$T/placed.csv" $popts --header-line 500
+has "$T/err" "header-line 500 is past" "past the end said"
+expect 2 "--data-line above --header-line" "$M" info "$T/placed.csv" --header-line 82 --data-line 10
+expect 2 "--header-line not a number" "$M" info "$T/placed.csv" --header-line x
+expect 0 "a column by pattern, in a stated unit" "$M" info "$T/placed.csv" $popts \
+    --header-line 82 --map 'force_N=~^kr@N'
+has "$T/out" "force_N  *<- 'Kraft' in kN, taken as N (--map)" "the pattern's column, its unit said"
+has "$T/out" "force_N  *0 .. 0.0392" "read in the stated unit"
+expect 1 "a pattern no column matches" "$M" info "$T/placed.csv" $popts --header-line 82 \
+    --map 'force_N=~^load'
+has "$T/err" "no column's name matches '^load'" "the pattern named"
+expect 2 "a unit of another kind" "$M" info "$T/placed.csv" $popts --map 'force_N=Kraft@mm'
+printf '{"matfit_recipe": 1, "kind": "tensile", "header_line": 82, "columns": {"force_N": {"pattern": "^kr", "unit": "N"}}, "meta": {"gauge_length_mm": 50, "width_mm": 10, "thickness_mm": 1, "temperature_C": 25}}\n' > "$T/placed.recipe.json"
+expect 0 "a recipe placing the table" "$M" info --json "$T/placed.csv" --recipe "$T/placed.recipe.json"
+cp "$T/out" "$T/placed_a.json"
+expect 0 "its recipe written again" "$M" info "$T/placed.csv" --recipe "$T/placed.recipe.json" \
+    --write-recipe "$T/placed2.recipe.json"
+has "$T/placed2.recipe.json" '"header_line": 82' "the header line in the written recipe"
+has "$T/placed2.recipe.json" '"unit": "N"' "the stated unit in the written recipe"
+expect 0 "read through the written recipe" "$M" info --json "$T/placed.csv" --recipe "$T/placed2.recipe.json"
+cmp -s "$T/out" "$T/placed_a.json" && ok || bad "the written recipe reads the file the same"
+printf '{"matfit_recipe": 1, "header_line": "two"}\n' > "$T/badline.recipe.json"
+expect 2 "a recipe's header_line not a number" "$M" info "$T/placed.csv" --recipe "$T/badline.recipe.json"
+has "$T/err" "'header_line' takes a line number" "the key and what it takes"
 # numbers with their thousands grouped, as a comma-delimited export
 # quotes them ("1,004.80328"), or with --thousands a mark of its own: read
 # as the numbers, random resistances of 1000-9000 ohm; a grouping that is

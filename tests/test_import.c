@@ -512,6 +512,184 @@ static void synthetic_layouts(void **state)
     }
 }
 
+/* A number as an export writes it: dec the decimal mark, grouped by
+ * thousands mark th (0: none) and quoted when the mark is the delimiter. */
+static void number_text(char *o, size_t cap, double v, char dec, char th, char delim)
+{
+    char raw[64];
+    snprintf(raw, sizeof raw, "%.9f", v);
+    char *dot = strchr(raw, '.');
+    size_t ip = dot ? (size_t)(dot - raw) : strlen(raw), sign = raw[0] == '-';
+    size_t k = 0;
+    int quote = th && th == delim;
+    if (quote)
+        o[k++] = '"';
+    for (size_t i = 0; i < ip && k + 4 < cap; i++) {
+        o[k++] = raw[i];
+        size_t left = ip - i - 1;
+        if (th && i >= sign && left > 0 && left % 3 == 0)
+            o[k++] = th;
+    }
+    if (dot) {
+        o[k++] = dec;
+        for (const char *p = dot + 1; *p && k + 2 < cap; p++)
+            o[k++] = *p;
+    }
+    if (quote)
+        o[k++] = '"';
+    o[k] = '\0';
+}
+
+/* Tensile exports of every layout issue "real files, round two" names, at
+ * random: names with units, an MTS names row over a units row, a table with
+ * no names row mapped by position, GBK names read with --encoding, a
+ * contract-style preamble read with the options, a preamble of numbers
+ * placed past by --header-line or --data-line; delimiters, decimal and
+ * grouping marks (quoted "1,004.8" in comma-delimited files), force in N or
+ * kN, a crosshead that runs negative, an extensometer's strain in mm/mm or
+ * %.  Read back to the values written (the numbers carry 9 decimals). */
+static void synthetic_tensile_layouts(void **state)
+{
+    (void)state;
+    rng_state = 20261222;
+    int seen[6] = {0};
+    for (int trial = 0; trial < 240; trial++) {
+        int layout = (int)(urand() * 6);
+        seen[layout]++;
+        char delim = ",;\t"[(int)(urand() * 3)];
+        char dec = delim != ',' && urand() < 0.5 ? ',' : '.';
+        char th = urand() < 0.5 ? (dec == '.' ? ',' : '.') : 0;
+        int kn = urand() < 0.5, neg = urand() < 0.4, strain = (int)(urand() * 3);
+        size_t n = 40 + (size_t)(urand() * 160);
+        double Fmax = 200 + 3000 * urand(), xmax = 1 + 4 * urand();
+        double L0 = round(25000 + 50000 * urand()) / 1000;
+        char *buf = malloc(160 * (n + 200));
+        size_t o = 0;
+        char d[2] = {delim, 0};
+        const char *su = strain == 2 ? "%" : "mm/mm";
+        int gbk = layout == 3;
+        /* the header (or none), with the preamble its layout has */
+        if (layout == 4)
+            o += (size_t)sprintf(buf + o, "# test = tensile\n# gauge_length_mm = %.3f\n"
+                                 "# width_mm = 10\n# thickness_mm = 2\n# temperature_C = 23\n",
+                                 L0);
+        if (layout == 5)
+            for (int i = 0; i < 70; i++) /* a settings table longer than 64 rows */
+                o += (size_t)sprintf(buf + o, "%d%s%d%s%d\n", i, d, 2 * i, d, 3 * i);
+        if (layout == 1) {
+            o += (size_t)sprintf(buf + o, "_Time%s_Extension%s_Load%s%s\nsec%smm%s%s%s%s\n", d, d,
+                                 strain ? d : "", strain ? "_Strain1" : "", d, d,
+                                 kn ? "kN" : "N", strain ? d : "", strain ? su : "");
+        } else if (layout == 3) {
+            o += (size_t)sprintf(buf + o, "\xca\xb1\xbc\xe4 (s)%s\xce\xbb\xd2\xc6 (mm)%s\xc1\xa6 "
+                                 "(%s)%s%s\n", d, d, kn ? "kN" : "N", strain ? d : "",
+                                 strain == 1 ? "Strain 1 (mm/mm)" : strain ? "Strain (%)" : "");
+        } else if (layout != 2) {
+            const char *fn = urand() < 0.5 ? "Force" : "Load",
+                       *xn = urand() < 0.5 ? "Extension" : "Crosshead";
+            o += (size_t)sprintf(buf + o, "Time (s)%s%s (mm)%s%s (%s)%s%s\n", d, xn, d, fn,
+                                 kn ? "kN" : "N", strain ? d : "",
+                                 strain == 1 ? "Tensile strain (Strain 1) (mm/mm)"
+                                 : strain    ? "Tensile strain (%)"
+                                             : "");
+        }
+        size_t header = 0; /* the names row's line, for layout 5 */
+        for (size_t i = 0; i < o; i++)
+            header += buf[i] == '\n';
+        double *F = malloc(n * sizeof *F), *X = malloc(n * sizeof *X), *E = malloc(n * sizeof *E);
+        for (size_t i = 0; i < n; i++) {
+            double u = (double)i / (double)(n - 1);
+            X[i] = xmax * u;
+            F[i] = Fmax * (u - 0.3 * u * u) + 0.5 * urand();
+            E[i] = X[i] / L0;
+            char a[64], b[64], c[64], e[64];
+            number_text(a, sizeof a, 0.1 * (double)i, dec, 0, delim);
+            number_text(b, sizeof b, neg ? -X[i] : X[i], dec, th, delim);
+            number_text(c, sizeof c, kn ? F[i] / 1e3 : F[i], dec, th, delim);
+            number_text(e, sizeof e, strain == 2 ? 100 * E[i] : E[i], dec, 0, delim);
+            o += (size_t)sprintf(buf + o, "%s%s%s%s%s%s%s\n", a, d, b, d, c, strain ? d : "",
+                                 strain ? e : "");
+        }
+        mf_read_opts opt = {0};
+        const char *meta[5] = {NULL}, *map[4] = {NULL};
+        char gl[64];
+        snprintf(gl, sizeof gl, "gauge_length_mm=%.3f", L0);
+        if (layout != 4) {
+            opt.kind = "tensile";
+            meta[0] = gl;
+            meta[1] = "width_mm=10";
+            meta[2] = "thickness_mm=2";
+            meta[3] = "temperature_C=23";
+            opt.meta = meta;
+            opt.nmeta = 4;
+        }
+        opt.decimal = dec;
+        opt.thousands = th;
+        opt.delimiter = layout == 4 ? delim : 0; /* a contract-style file is told */
+        char m3[64];
+        if (layout == 2 || (gbk && urand() < 0.5)) { /* by position */
+            map[0] = "time_s=#1";
+            map[1] = "extension_mm=#2";
+            snprintf(m3, sizeof m3, "force_N=#3%s", layout == 2 && kn ? "*1000" : "");
+            map[2] = m3;
+            map[3] = strain == 2 ? "strain=#4/100" : "strain=#4";
+            opt.map = map;
+            opt.nmap = strain ? 4 : 3;
+        } else if (gbk) { /* by the decoded name */
+            map[0] = "time_s=\xe6\x97\xb6\xe9\x97\xb4";
+            map[1] = "extension_mm=\xe4\xbd\x8d\xe7\xa7\xbb";
+            map[2] = "force_N=\xe5\x8a\x9b";
+            opt.map = map;
+            opt.nmap = 3;
+        }
+        if (gbk)
+            opt.encoding = "GBK";
+        if (layout == 5) {
+            if (urand() < 0.5)
+                opt.header_line = (long)header;
+            else
+                opt.data_line = (long)header + 1;
+        }
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        int rc = mf_dataset_open_mem("layout", buf, o, &opt, 0, &ds, &err);
+        if (rc != MF_OK) {
+            print_error("trial %d (layout %d, delim '%c', dec '%c', th '%c', strain %d): %s\n",
+                        trial, layout, delim, dec, th ? th : '0', strain, err.msg);
+            FILE *dump = fopen("build/tests/tensile_layout_failed.txt", "wb");
+            if (dump) {
+                fwrite(buf, 1, o, dump);
+                fclose(dump);
+            }
+        }
+        assert_int_equal(rc, MF_OK);
+        assert_int_equal(mf_dataset_rows(ds), n);
+        assert_close_rel(meta_d(ds, "gauge_length_mm"), L0, 1e-9);
+        const double *f = mf_dataset_column(ds, "force_N", &err);
+        const double *x = mf_dataset_column(ds, "extension_mm", &err);
+        assert_non_null(f);
+        assert_non_null(x);
+        const double *s = strain ? mf_dataset_column(ds, "strain", &err) : NULL;
+        if (strain && !s)
+            print_error("trial %d (layout %d, strain %d): %s\n", trial, layout, strain, err.msg);
+        if (strain)
+            assert_non_null(s);
+        for (size_t i = 0; i < n; i++) {
+            assert_close_abs(f[i], F[i], 1e-6);
+            assert_close_abs(x[i], X[i], 1e-8); /* a negative crosshead flipped, said */
+            if (s)
+                assert_close_abs(s[i], E[i], 1e-8);
+        }
+        mf_dataset_free(ds);
+        free(buf);
+        free(F);
+        free(X);
+        free(E);
+    }
+    for (int l = 0; l < 6; l++)
+        assert_true(seen[l] >= 20); /* every layout drawn */
+}
+
 /* A comma that may group thousands, with nothing to tell: an error that
  * names the option that decides. */
 static void ambiguous_decimal(void **state)
@@ -733,7 +911,7 @@ int main(void)
         cmocka_unit_test(tga_containers),    cmocka_unit_test(synthetic_layouts),
         cmocka_unit_test(ambiguous_decimal), cmocka_unit_test(unrecognised),
         cmocka_unit_test(segments_heat_cool_heat), cmocka_unit_test(sidecar),
-        cmocka_unit_test(ta_dsc_cp437),
+        cmocka_unit_test(ta_dsc_cp437), cmocka_unit_test(synthetic_tensile_layouts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

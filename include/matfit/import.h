@@ -54,6 +54,13 @@ typedef struct mf_read_opts {
                                 * mf_fitset_run sets it), taken where neither
                                 * kind, the file, its sidecar nor its columns
                                 * tell, and said */
+    long header_line;          /* 0: found; N >= 1: the names row is line N
+                                * (1-based; a units row may follow it);
+                                * -1: the table has no names row (#1..#N) */
+    long data_line;            /* 0: found; N >= 1: the table's first row is
+                                * line N.  Either one reads the file as
+                                * delimited text from there, whatever
+                                * instrument's it looks like */
 } mf_read_opts;
 
 /* Reading options that own their strings, set by the CLI's option names
@@ -66,7 +73,7 @@ typedef struct mf_read_opts {
 typedef struct mf_read_config mf_read_config;
 #define MF_READ_OPTIONS                                                                   \
     "kind meta map delimiter decimal thousands encoding meta-from recipe segment no-sidecar " \
-    "skip-bad-rows max-bytes"
+    "skip-bad-rows max-bytes header-line data-line"
 mf_read_config *mf_read_config_alloc(void);
 void mf_read_config_free(mf_read_config *c);
 int mf_read_config_set(mf_read_config *c, const char *name, const char *value, mf_error *err);
@@ -76,8 +83,9 @@ const mf_read_opts *mf_read_config_opts(const mf_read_config *c);
 
 /* Applies the recipe at path to c, as its options would be given one by
  * one: {"matfit_recipe": 1, "files": GLOB, "kind", "encoding",
- * "delimiter", "decimal", "thousands", "segment", "skip_bad_rows",
- * "columns": {CONTRACT: HEADER | "#N" | {"column": HEADER or N, "factor":
+ * "delimiter", "decimal", "thousands", "header_line" (N or "none"),
+ * "data_line", "segment", "skip_bad_rows", "columns": {CONTRACT: HEADER |
+ * N | {"column": HEADER or N, or "pattern": REGEX; "unit": U; "factor":
  * F}}, "meta": {KEY: VALUE}, "meta_from": {KEY: REGEX}}.  MF_EINPUT with
  * err naming the file (and line, for JSON that is not) and the key for an
  * unknown key or a value the option refuses; c keeps what was applied

@@ -9,7 +9,8 @@ from ._lib import lib
 from ._handle import Rebuilt
 
 READ_OPTIONS = ("kind", "meta", "map", "delimiter", "decimal", "thousands", "encoding",
-                "recipe", "meta_from", "segment", "no_sidecar", "skip_bad_rows", "max_bytes")
+                "recipe", "meta_from", "segment", "no_sidecar", "skip_bad_rows", "max_bytes",
+                "header_line", "data_line")
 
 
 class ReadConfig(Rebuilt):

@@ -719,3 +719,26 @@ def test_recipe_equals_cli(tmp_path):
     assert ds.recipe() == want.read_text()
     again = matfit.read(f, recipe=str(want))
     assert again.info == ds.info and again.metadata["width_mm"] == "2.50"
+
+
+def test_table_placed_by_line(tmp_path):
+    """header_line= and data_line= pass a preamble of numbers the search
+    would take for the table, as --header-line and --data-line do; a unit
+    stated with @ converts the column; the recipe keeps the line."""
+    f = tmp_path / "placed.csv"
+    pre = ["%d;%d;%d" % (i, 2 * i, 3 * i) for i in range(80)]
+    rows = ["%g;%g;%g" % (i / 10, i / 1000, i * 0.8) for i in range(30)]
+    f.write_text("\n".join(["Settings"] + pre + ["Zeit;Weg;Kraft"] + rows) + "\n")
+    meta = {"gauge_length_mm": 50, "width_mm": 10, "thickness_mm": 1, "temperature_C": 25}
+    with pytest.raises(matfit.InputError, match="--header-line N"):
+        matfit.read(f, kind="tensile", meta=meta)
+    ds = matfit.read(f, kind="tensile", meta=meta, header_line=82,
+                     map={"force_N": "~^kr@kN"})
+    assert len(ds["force_N"]) == 30
+    assert ds["force_N"][-1] == pytest.approx(29 * 0.8 * 1000)
+    again = matfit.read(f, kind="tensile", meta=meta, data_line=83,
+                        map={"force_N": "Kraft@kN"})
+    assert list(again["force_N"]) == list(ds["force_N"])
+    assert '"header_line": 82' in ds.recipe()
+    with pytest.raises(matfit.MatfitError, match="expected a line number"):
+        matfit.read(f, kind="tensile", meta=meta, header_line=0)
