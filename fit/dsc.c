@@ -799,6 +799,86 @@ out:
     free(cp);
 }
 
+/* ---- the temperature axis ------------------------------------------- */
+
+/* A sample temperature that reverses inside a scan recorded in time
+ * order — recalescence, a crystallisation's heat outrunning the cooling
+ * (the TA 2920 eicosane cooling run rises 0.01 K at its exotherm) — leaves
+ * no monotone temperature to analyse against; the furnace's programmed
+ * temperature is, and the least-squares line through the sample's T(t) is
+ * that program as the sample follows it (ISO 11357-1 reads events against
+ * the program where the sample's own temperature is not monotone).
+ * Inputs:  T the rows' temperatures (rising in row order but for the
+ *          reversal); rate the stated rate, K/min
+ * Returns: MF_OK with *prog a new array (the caller's) and note saying
+ *          what was done; MF_EINPUT where the rows are not such a scan (no
+ *          time column, time not monotone, the line's rate not the stated
+ *          one within 25 %, or T off the line by more than 15 % of its
+ *          span: segments, not a reversal); MF_ENOMEM. */
+static int programmed_axis(mf_dataset *ds, const double *T, size_t n, double rate,
+                           double **prog, char *note, size_t cap)
+{
+    const double *t = mf_dataset_has(ds, "time_s") ? mf_dataset_column(ds, "time_s", NULL)
+                                                   : NULL;
+    if (!t || n < 3)
+        return MF_EINPUT;
+    int dir = t[n - 1] > t[0] ? 1 : -1;
+    for (size_t i = 1; i < n; i++)
+        if (!(dir * (t[i] - t[i - 1]) > 0))
+            return MF_EINPUT;
+    /* the line through the rows the fold leaves alone: refitted without
+     * the rows off it by more than 3 robust sd (the fold would pull a
+     * plain line towards itself and shift every event) */
+    double b, a;
+    double *xs = malloc(2 * n * sizeof *xs), *ys = xs ? xs + n : NULL;
+    if (!xs)
+        return MF_ENOMEM;
+    if (mf_linreg(t, T, n, &b, NULL, &a, NULL) != 0) {
+        free(xs);
+        return MF_EINPUT;
+    }
+    for (int pass = 0; pass < 3; pass++) {
+        for (size_t i = 0; i < n; i++)
+            ys[i] = fabs(T[i] - (a + b * t[i]));
+        double cut = 3 * 1.4826 * mf_median(ys, n);
+        size_t m = 0;
+        for (size_t i = 0; i < n; i++)
+            if (fabs(T[i] - (a + b * t[i])) <= cut) {
+                xs[m] = t[i];
+                ys[m++] = T[i];
+            }
+        if (m < n / 2 || mf_linreg(xs, ys, m, &b, NULL, &a, NULL) != 0)
+            break;
+    }
+    free(xs);
+    if (!(dir * b > 0) || !(fabs(b) * 60 > 0.8 * rate && fabs(b) * 60 < 1.25 * rate))
+        return MF_EINPUT;
+    double dev = 0, fall = 0, top = T[0];
+    size_t at = 0;
+    for (size_t i = 0; i < n; i++) {
+        dev = fmax(dev, fabs(T[i] - (a + b * t[i])));
+        if (top - T[i] > fall) {
+            fall = top - T[i];
+            at = i;
+        }
+        top = fmax(top, T[i]);
+    }
+    if (!(dev < 0.15 * fabs(T[n - 1] - T[0])))
+        return MF_EINPUT;
+    double *p = malloc(n * sizeof *p);
+    if (!p)
+        return MF_ENOMEM;
+    for (size_t i = 0; i < n; i++)
+        p[i] = a + b * t[i];
+    snprintf(note, cap, "the sample temperature reverses by %.3g K near %.2f degC (line %ld: "
+             "recalescence, the heat of a crystallisation outrunning the %s); the events are "
+             "located on the programmed temperature, the line through T(t) at %.4g degC/min, "
+             "which the sample's own stays within %.2g K of", fall, T[at],
+             mf_dataset_row_line(ds, at), dir < 0 ? "cooling" : "scan", fabs(b) * 60, dev);
+    *prog = p;
+    return MF_OK;
+}
+
 /* ---- the whole analysis --------------------------------------------- */
 
 /* The analysis behind mf_dsc_fit (ISO 11357-1/-2, ASTM E1356): regions,
@@ -834,13 +914,48 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     if (!q)
         return MF_EINPUT;
     size_t n = mf_dataset_rows(ds);
-    if ((rc = mf_dataset_check_rising(ds, "temperature_C", T, "a heating scan",
-                                          err)))
-        return rc;
-    if (n < 50)
+    /* a cooling scan is read from low to high temperature (read/import.c):
+     * its time runs backwards along the rows, and its exotherms are the
+     * crystallisation from the melt */
+    const double *tcol = mf_dataset_has(ds, "time_s") ? mf_dataset_column(ds, "time_s", NULL)
+                                                      : NULL;
+    int cooling = tcol && n > 1 && tcol[n - 1] < tcol[0];
+    double *prog = NULL;
+    char axis_note[400] = "";
+    /* a cooling scan's sample temperature that folds back at all (beyond
+     * its noise: recalescence), or any scan whose rows reverse, is
+     * analysed on the programmed temperature where the time allows */
+    double fold = 0, top = n ? T[0] : 0;
+    for (size_t i = 0; i < n; i++) {
+        fold = fmax(fold, top - T[i]);
+        top = fmax(top, T[i]);
+    }
+    rc = mf_dataset_check_rising(ds, "temperature_C", T,
+                                 cooling ? "a cooling scan" : "a heating scan", err);
+    if (rc == MF_EINPUT || (rc == MF_OK && cooling && fold > mf_trend_tolerance(T, n))) {
+        int prc = programmed_axis(ds, T, n, rate, &prog, axis_note, sizeof axis_note);
+        if (prc == MF_ENOMEM)
+            return mf_fail(err, MF_ENOMEM, "out of memory");
+        if (prc == MF_OK) {
+            T = prog;
+            rc = MF_OK;
+        } else if (rc == MF_OK) {
+            /* a folded temperature is no axis, and no program stands in */
+            return mf_fail(err, MF_EINPUT, "%s: the sample temperature of this cooling scan "
+                           "folds back by %.3g K (recalescence) and no programmed temperature "
+                           "can stand in for it (expected a time column along which the "
+                           "temperature follows the stated %g degC/min within 15 %% of its "
+                           "span); the events cannot be located", path, fold, rate);
+        }
+    }
+    if (rc != MF_OK)
+        return rc; /* err says where the rows reverse */
+    if (n < 50) {
+        free(prog);
         return mf_fail(err, MF_EINPUT,
                        "%s: %zu rows; the DSC analysis needs at least 50",
                        path, n);
+    }
     /* the filler fraction is the sample's: the option, else the file's
      * metadata, else unfilled — one rule for `dsc`, `batch` and a binding,
      * and the choice is said (the crystallinity's w = 1 - F) */
@@ -851,18 +966,25 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
         fsrc = "not stated: unfilled assumed (--filler-fraction or metadata "
                            "filler_fraction sets it)";
         if (mf_dataset_meta_string(ds, "filler_fraction")) {
-            if ((rc = mf_dataset_meta_number_or(ds, "filler_fraction", 0, &ff, err)) != MF_OK)
+            if ((rc = mf_dataset_meta_number_or(ds, "filler_fraction", 0, &ff, err)) != MF_OK) {
+                free(prog);
                 return rc;
-            if (!(ff >= 0 && ff < 1))
+            }
+            if (!(ff >= 0 && ff < 1)) {
+                free(prog);
                 return mf_fail(err, MF_EINPUT, "%s: metadata filler_fraction = %g; expected a "
                                "mass fraction in [0, 1)", path, ff);
+            }
             fsrc = "metadata filler_fraction";
         }
     }
     mf_dsc_result *r = calloc(1, sizeof *r);
-    if (!r)
+    if (!r) {
+        free(prog);
         return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
     r->n = n;
+    r->cooling = cooling;
     r->mass_mg = mass;
     r->rate_K_s = rate / 60.0;
     r->exo_up = exo_up;
@@ -876,6 +998,7 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     double *d = r->dy = malloc(n * sizeof *d), *bg = malloc(n * sizeof *bg);
     struct region *rg = calloc(MF_DSC_MAX_EVENTS * 2, sizeof *rg);
     if (!r->T || !r->y || !r->ys || !r->baseline || !d || !bg || !rg) {
+        free(prog);
         free(bg);
         free(rg);
         mf_dsc_result_free(r);
@@ -887,6 +1010,9 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
         r->y[i] = (exo_up ? 1 : -1) * q[i] / mass;
         r->baseline[i] = NAN;
     }
+    free(prog);
+    if (axis_note[0])
+        mf_warn(&r->warnings, MF_SEV_NOTE, "temperature_axis", "%s", axis_note);
     r->noise = mf_noise_sd_diff2(r->y, n);
     if (!(r->noise > 0)) {
         /* a quantised heat flow (steps of q) whose second differences are
@@ -1009,7 +1135,9 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             goto nomem;
         }
     }
-    /* crystallinity: melting above Tg against cold crystallisation */
+    /* crystallinity: melting above Tg against cold crystallisation; on
+     * cooling, the crystallisation from the melt itself (its exotherms:
+     * Xc = ΔHc/(w·ΔH°), ISO 11357-3 §9), where nothing melts */
     for (size_t k = 0; k < r->nevents; k++) {
         const mf_dsc_event *e = &r->events[k];
         if (e->exo)
@@ -1018,8 +1146,8 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             r->dhm += e->enthalpy;
     }
     double w = 1.0 - r->filler_fraction;
-    r->xc = (w > 0 && opt->dh100 > 0) ? (r->dhm - r->dhcc) / (w * opt->dh100)
-                                      : NAN;
+    double crystal = cooling ? r->dhcc - r->dhm : r->dhm - r->dhcc;
+    r->xc = (w > 0 && opt->dh100 > 0) ? crystal / (w * opt->dh100) : NAN;
     /* Xc = (ΔHm − ΔHcc)/(w·ΔH°) is a fraction; outside [0, 1] the sample
      * is not what ΔH° and w describe.  ΔH° defaults to PLA's 93 J/g. */
     /* the sample's name, as the file gives it: its material, else its

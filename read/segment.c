@@ -53,6 +53,61 @@ struct channel {
 };
 static const struct channel temperature = {1.0, 0.02 / 60, "heating", "cooling", "isothermal"};
 
+/* A short reversal inside one ramp — a cooling's sample warming by its own
+ * crystallisation (recalescence: the TA 2920 eicosane run rises at its
+ * exotherm), a heating's brief dip — is the ramp's, not a segment: the
+ * rows between two runs of one direction whose span and length are both
+ * under a sixth of the smaller run's take that direction.  A programme's
+ * own segments are long beside any such fold.
+ * Inputs:  T the temperatures; cls each row's class (+1, -1, 0), n rows;
+ *          tol the least run against the ramp that is a reversal (noise)
+ * Outputs: cls with such folds taken into their ramp */
+static void fold_reversals(const double *T, int *cls, size_t n, double tol)
+{
+    /* prev: the last directed run [pa, pb); a run of the other direction
+     * after it is remembered as the fold candidate until the next run of
+     * prev's direction, or a long run, ends it */
+    size_t pa = 0, pb = 0;
+    int have = 0;
+    for (size_t a = 0, i = 1; i <= n; i++) {
+        if (i < n && cls[i] == cls[a])
+            continue;
+        if (cls[a] != 0) {
+            if (have && cls[pa] == cls[a] && a > pb) {
+                /* rows [pb, a) lie between two runs of one direction */
+                double lo = T[pb], hi = T[pb], back = 0, ext = T[pb - 1];
+                for (size_t k = pb; k < a; k++) {
+                    lo = fmin(lo, T[k]);
+                    hi = fmax(hi, T[k]);
+                    /* how far T runs against the ramp: a reversal, where
+                     * a programme's hold between two ramps stays level */
+                    ext = cls[a] < 0 ? fmin(ext, T[k]) : fmax(ext, T[k]);
+                    back = fmax(back, cls[a] < 0 ? T[k] - ext : ext - T[k]);
+                }
+                int inner = back > tol;
+                double sp = fmin(fabs(T[pb - 1] - T[pa]), fabs(T[i - 1] - T[a]));
+                size_t len = (pb - pa) < (i - a) ? pb - pa : i - a;
+                if (inner && hi - lo < sp / 6 && 6 * (a - pb) < len) {
+                    for (size_t k = pb; k < a; k++)
+                        cls[k] = cls[a];
+                    a = pa; /* one run from pa on */
+                }
+            }
+            /* a short run of the other direction does not end the ramp
+             * it may be folded into */
+            int fold = have && cls[pa] == -cls[a] &&
+                       6 * (i - a) < pb - pa && fabs(T[i - 1] - T[a]) <
+                                                   fabs(T[pb - 1] - T[pa]) / 6;
+            if (!fold) {
+                pa = a;
+                pb = i;
+                have = 1;
+            }
+        }
+        a = i;
+    }
+}
+
 /* The rows off..off+n-1 split where the temperature's rate changes sign
  * (heating, cooling, isothermal).
  * Inputs:  T, x the channels; row_line each row's line; ch the rates
@@ -138,6 +193,14 @@ static int by_temperature(const double *T, const double *x, const long *row_line
                     cls[k] = 0;
             a = i;
         }
+    if (ch == &temperature) {
+        double lo = T[0], hi = T[0];
+        for (size_t i = 1; i < n; i++) {
+            lo = fmin(lo, T[i]);
+            hi = fmax(hi, T[i]);
+        }
+        fold_reversals(T, cls, n, fmax(6 * sd, 1e-4 * (hi - lo)));
+    }
     int rc = MF_OK;
     size_t a = 0;
     for (size_t i = 1; i <= n && rc == MF_OK; i++)

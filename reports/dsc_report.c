@@ -7,8 +7,8 @@
 
 void mf_report_dsc(FILE *out, const mf_dsc_result *r)
 {
-    fprintf(out, "DSC heating scan: %.4g mg at %.4g degC/min, exo %s; noise "
-                 "%.3g W/g\n",
+    fprintf(out, "DSC %s scan: %.4g mg at %.4g degC/min, exo %s; noise "
+                 "%.3g W/g\n", r->cooling ? "cooling" : "heating",
             r->mass_mg, r->rate_K_s * 60, r->exo_up ? "up" : "down", r->noise);
     const mf_dsc_tg *g = &r->tg;
     if (g->found) {
@@ -34,10 +34,16 @@ void mf_report_dsc(FILE *out, const mf_dsc_result *r)
                 e->component ? "separated" : (e->sigmoidal ? "sigmoidal" : "linear"),
                 e->component ? " from an overlap" : "");
     }
-    fprintf(out, "Crystallinity Xc = (dHm - dHcc)/(w*dH100) = (%.3f - %.3f)/"
-                 "(%.3f*%.4g) = %.4f (filler fraction %g: %s)\n",
-            r->dhm, r->dhcc, 1 - r->filler_fraction, r->dh100, r->xc, r->filler_fraction,
-            r->filler_source ? r->filler_source : "given");
+    if (r->cooling)
+        fprintf(out, "Crystallinity on cooling Xc = (dHc - dHm)/(w*dH100) = (%.3f - %.3f)/"
+                     "(%.3f*%.4g) = %.4f (filler fraction %g: %s)\n",
+                r->dhcc, r->dhm, 1 - r->filler_fraction, r->dh100, r->xc, r->filler_fraction,
+                r->filler_source ? r->filler_source : "given");
+    else
+        fprintf(out, "Crystallinity Xc = (dHm - dHcc)/(w*dH100) = (%.3f - %.3f)/"
+                     "(%.3f*%.4g) = %.4f (filler fraction %g: %s)\n",
+                r->dhm, r->dhcc, 1 - r->filler_fraction, r->dh100, r->xc, r->filler_fraction,
+                r->filler_source ? r->filler_source : "given");
     if (r->has_cp)
         fprintf(out, "cp(T) over the baseline regions: %.4g J/(kg*K) at Tg "
                      "below, step %.4g (assumes the heat flow is "
@@ -103,9 +109,9 @@ json_t *mf_report_dsc_json(const mf_dsc_result *r)
                     r->cp_range[0], r->cp_range[1], "unit", "J/(kg*K)")
         : json_null();
     json_t *warnings = mf_report_warnings_json(&r->warnings);
-    return json_pack("{s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:s, s:o, s:b}, s:o, s:o, "
-                     "s:o}",
-                     "mass_mg", mf_json_num(r->mass_mg), "rate_C_per_min",
+    return json_pack("{s:s, s:o, s:o, s:o, s:o, s:o, s:{s:o, s:o, s:o, s:o, s:s, s:o, s:b}, s:o, "
+                     "s:o, s:o}",
+                     "scan", r->cooling ? "cooling" : "heating", "mass_mg", mf_json_num(r->mass_mg), "rate_C_per_min",
                      mf_json_num(r->rate_K_s * 60), "noise_W_per_g",
                      mf_json_num(r->noise), "tg", tg, "events", ev,
                      "crystallinity", "xc", mf_json_num(r->xc), "dhm_J_per_g",

@@ -9,6 +9,7 @@
 #include <gsl/gsl_randist.h>
 
 #include "matfit/dsc.h"
+#include "matfit/import.h"
 #include "matfit/tma.h"
 #include "synth.h"
 
@@ -363,6 +364,90 @@ static void test_dsc_reference_shape(void **s)
     gsl_rng_free(rng);
 }
 
+
+/* A heat-cool recording whose cooling crystallises with recalescence: the
+ * sample's temperature T = Tprog + R·q_c(t) rises while the exotherm's
+ * heat flow climbs faster than the cooling removes it (R chosen so the
+ * rise is 1.2-2.5 times the rate), randomised rate, sampling, peak, width,
+ * enthalpy and mass.  --segment cooling reads it in time order: one
+ * exotherm at the programmed peak within 0.5 K, its enthalpy within 5 %,
+ * Xc on cooling, the reversal said; without a time column it is refused
+ * (nothing to read the order by). */
+static void test_dsc_recalescence(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 2920);
+    for (int trial = 0; trial < 16; trial++) {
+        double rate = 1 + 9 * gsl_rng_uniform(rng), dt = 0.5 + 1.5 * gsl_rng_uniform(rng);
+        double Tc = 30 + 90 * gsl_rng_uniform(rng), w = 0.6 + 2 * gsl_rng_uniform(rng);
+        double H = 10 + 70 * gsl_rng_uniform(rng), mass = 2 + 8 * gsl_rng_uniform(rng);
+        double Thi = Tc + 40, Tlo = Tc - 40, b = rate / 60; /* K/s */
+        /* the exotherm in mW: H J/g over a Gaussian in program temperature */
+        double amp = H * mass * b / (w * sqrt(M_PI)); /* mW at the peak */
+        double slope = amp * sqrt(2 / M_E) / w * b;   /* its largest mW/s */
+        double R = (1.2 + 1.3 * gsl_rng_uniform(rng)) * b / slope; /* K/mW */
+        for (int with_time = 1; with_time >= 0; with_time--) {
+            char *buf;
+            size_t len;
+            FILE *fp = open_memstream(&buf, &len);
+            fprintf(fp, "# test = dsc\n# mass_mg = %.6f\n# rate_C_per_min = %.6f\n%s"
+                        "temperature_C,heat_flow_mW\n", mass, rate, with_time ? "time_s," : "");
+            double t = 0;
+            for (double T = Tlo; T < Thi; T += b * dt, t += dt)
+                fprintf(fp, with_time ? "%.3f,%.5f,%.6f\n" : "%.5f,%.6f\n",
+                        with_time ? t : T, with_time ? T : -0.2, -0.2);
+            for (double T = Thi; T > Tlo; T -= b * dt, t += dt) {
+                double qc = amp * exp(-((T - Tc) / w) * ((T - Tc) / w));
+                double Ts = T + R * qc + 0.0005 * (gsl_rng_uniform(rng) - 0.5);
+                if (with_time)
+                    fprintf(fp, "%.3f,%.5f,%.6f\n", t, Ts, 0.3 + qc);
+                else
+                    fprintf(fp, "%.5f,%.6f\n", Ts, 0.3 + qc);
+            }
+            fclose(fp);
+            mf_read_opts o = {0};
+            o.segment = "cooling";
+            mf_dataset *ds = NULL;
+            mf_error e = {0};
+            assert_int_equal(mf_dataset_open_mem("cool.csv", buf, len, &o, 0, &ds, &e), MF_OK);
+            free(buf);
+            mf_dsc_result *r = NULL;
+            int rc = mf_dsc_fit(ds, NULL, &r, &e);
+            if (!with_time) {
+                /* no time: the reversal cannot be read past */
+                assert_int_equal(rc, MF_EINPUT);
+                assert_non_null(strstr(e.msg, "reverse"));
+                mf_dataset_free(ds);
+                continue;
+            }
+            if (rc != MF_OK)
+                print_error("trial %d (rate %g, Tc %g, w %g): %s\n", trial, rate, Tc, w, e.msg);
+            assert_int_equal(rc, MF_OK);
+            if (!r->cooling)
+                print_error("trial %d: %zu rows, time %g .. %g\n", trial, mf_dataset_rows(ds),
+                            mf_dataset_column(ds, "time_s", NULL)[0],
+                            mf_dataset_column(ds, "time_s", NULL)[mf_dataset_rows(ds) - 1]);
+            assert_true(r->cooling);
+            if (r->nevents != 1)
+                print_error("trial %d (rate %g, dt %g, Tc %g, w %g, H %g): %zu events, noise %g\n",
+                            trial, rate, dt, Tc, w, H, r->nevents, r->noise);
+            assert_int_equal(r->nevents, 1);
+            assert_true(r->events[0].exo);
+            assert_close_abs(r->events[0].peak, Tc, 0.5);
+            assert_close_rel(r->events[0].enthalpy, H, 0.05);
+            assert_close_rel(r->xc, H / 93, 0.05);
+            int said = 0;
+            for (size_t k = 0; k < r->warnings.n; k++)
+                said |= strstr(r->warnings.w[k].message, "recalescence") != NULL;
+            assert_true(said);
+            mf_dsc_result_free(r);
+            mf_dataset_free(ds);
+        }
+    }
+    gsl_rng_free(rng);
+}
+
 /* Exo up and exo down give the same analysis of the same sample. */
 static void test_dsc_sign_convention(void **s)
 {
@@ -606,6 +691,7 @@ int main(void)
         cmocka_unit_test(test_dsc_tg_overshoot),
         cmocka_unit_test(test_dsc_two_steps),
         cmocka_unit_test(test_dsc_sign_convention),
+        cmocka_unit_test(test_dsc_recalescence),
         cmocka_unit_test(test_tma_truth),
         cmocka_unit_test(test_tma_gradient),
         cmocka_unit_test(test_tma_honesty),

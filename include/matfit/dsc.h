@@ -73,6 +73,9 @@ typedef struct mf_dsc_result {
                                * against, NAN outside the events */
     double mass_mg, rate_K_s, noise;
     int exo_up;
+    int cooling;              /* a cooling scan (read from low to high
+                               * temperature): its exotherms crystallise
+                               * from the melt, Xc = (dHc - dHm)/(w dH100) */
     mf_dsc_tg tg;
     size_t nevents;
     mf_dsc_event events[MF_DSC_MAX_EVENTS];
@@ -93,7 +96,7 @@ typedef struct mf_dsc_result {
     mf_warnings warnings;     /* what the data do not support (warning.h) */
 } mf_dsc_result;
 
-/* Analyses a DSC heating scan; *out is the caller's (mf_dsc_result_free),
+/* Analyses a DSC heating or cooling scan; *out is the caller's (mf_dsc_result_free),
  * NULL on error with err naming the file. */
 int mf_dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **out,
                mf_error *err);
