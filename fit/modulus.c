@@ -357,31 +357,123 @@ static void strain_source(mf_dataset *ds, mf_specimen *sp)
         sp->area_mm2 = W * t;
 }
 
+/* A machine compliance table whose first rows take up more slack than
+ * the recording did (a steep take-up measured on another set-up): the
+ * corrected strain falls while the force rises, to a minimum, and the
+ * over-correction goes on shrinking until the table's own take-up ends.
+ * Those rows are the table's residue, not the specimen: the curve is read
+ * from where the table's compliance has reached its linear part (its
+ * local slope within 25 % of its last segment's, ASTM D638 §A1: the
+ * machine's linear compliance is what the correction may assume), its
+ * strain counted from there.
+ * Inputs:  e, s the curve (*n rows), *imax its maximum stress's row
+ * Outputs: e, s shifted to start there, *n and *imax with them; *force the
+ *          force at the new start (N)
+ * Returns: MF_OK with *row0 the rows dropped (0 where no table is used, or
+ *          the strain does not fall beyond 3x its noise before half the
+ *          strength: a later fall is an unloading, the branch's); MF_EINPUT
+ *          where the table's take-up runs past half the loading (err says
+ *          so: the table is not this set-up's). */
+static int takeup_residue(mf_dataset *ds, double *e, double *s, size_t *n, size_t *imax,
+                          size_t *row0, double *force, mf_error *err)
+{
+    const char *table = mf_dataset_meta_string(ds, "machine_compliance");
+    *row0 = 0;
+    if (!table || *n < 40)
+        return MF_OK;
+    size_t imin = 0;
+    for (size_t i = 1; i <= *imax; i++)
+        if (e[i] < e[imin])
+            imin = i;
+    double tol = mf_trend_tolerance(e, *imax + 1);
+    if (imin < 5 || !(e[0] - e[imin] > 3 * tol) || !(s[imin] < 0.5 * s[*imax]) ||
+        *n - imin < 20)
+        return MF_OK;
+    /* the table's local compliance at each row's force, against its last
+     * segment's (piecewise linear: a central difference inside a segment) */
+    const double *F = mf_dataset_response(ds, "force_N", NULL);
+    size_t m = *imax + 1, start = imin;
+    double *q = F ? malloc(4 * m * sizeof *q) : NULL;
+    if (q) {
+        double *d = q + 2 * m, fmax_ = 0;
+        for (size_t i = 0; i < m; i++) {
+            double h = 1e-6 * (1 + fabs(F[i]));
+            q[2 * i] = F[i] - h;
+            q[2 * i + 1] = F[i] + h;
+            fmax_ = fmax(fmax_, F[i]);
+        }
+        double top[2] = {fmax_ * 10, fmax_ * 10 + 1};
+        double dtop[2];
+        if (compliance_table(ds, table, q, 2 * m, d, NULL) == MF_OK &&
+            compliance_table(ds, table, top, 2, dtop, NULL) == MF_OK) {
+            double cend = dtop[1] - dtop[0];
+            for (size_t i = m; i-- > imin;) {
+                double c = (d[2 * i + 1] - d[2 * i]) / (q[2 * i + 1] - q[2 * i]);
+                if (!(c <= 1.25 * cend)) {
+                    start = i + 1;
+                    break;
+                }
+            }
+        }
+        free(q);
+    }
+    if (start > *imax / 2 || *n - start < 20)
+        /* the table still takes up slack past half the test, where this
+         * recording shows none: it is not this set-up's, and no part of
+         * the curve is the specimen's alone */
+        return mf_fail(err, MF_EINPUT, "%s:%ld: the machine compliance table (%s) takes up "
+                       "more slack than this recording shows (the corrected strain falls %.3g "
+                       "%% to line %ld) and its compliance is still above its linear part's at "
+                       "line %ld, past half the loading: it does not describe this set-up; "
+                       "expected a table measured on it (or machine_stiffness_N_per_mm)",
+                       mf_dataset_path(ds), mf_dataset_row_line(ds, 0), table,
+                       100 * (e[0] - e[imin]), mf_dataset_row_line(ds, imin),
+                       mf_dataset_row_line(ds, start < *n ? start : *n - 1));
+    double e0 = e[start];
+    *force = F ? F[start] : NAN;
+    memmove(e, e + start, (*n - start) * sizeof *e);
+    memmove(s, s + start, (*n - start) * sizeof *s);
+    *n -= start;
+    *imax -= start;
+    for (size_t i = 0; i < *n; i++)
+        e[i] -= e0;
+    *row0 = start;
+    return MF_OK;
+}
+
 /* The loading branch of a tensile curve (e, s: n rows): the first loading,
  * up to its maximum stress, before any extensometer removal; said in
  * sp->loading_note.  *nout the rows used; MF_EINPUT (fewer than 20, the
  * cause named) leaves the caller to free the curve. */
 static int loading_branch(mf_dataset *ds, const double *e, const double *s, size_t n,
-                          size_t imax, mf_specimen *sp, size_t *nout, mf_error *err)
+                          size_t imax, size_t row0, double f0, mf_specimen *sp,
+                          size_t *nout, mf_error *err)
 {
     const char *path = mf_dataset_path(ds);
     if (mf_dataset_meta_string(ds, "machine_stiffness_N_per_mm") ||
         mf_dataset_meta_string(ds, "machine_compliance"))
         snprintf(sp->loading_note, sizeof sp->loading_note,
                  "crosshead extension corrected for the machine's compliance");
+    if (row0) {
+        size_t l = strlen(sp->loading_note);
+        snprintf(sp->loading_note + l, sizeof sp->loading_note - l,
+                 "%sthe table's take-up exceeds the recording's: read from line %ld "
+                 "(%.4g N), where it is linear", l ? "; " : "", mf_dataset_row_line(ds, row0),
+                 f0);
+    }
     size_t nl = first_loading(e, imax + 1);
     size_t off = extensometer_off(e, s, n);
     if (off < nl) {
         size_t l = strlen(sp->loading_note);
         snprintf(sp->loading_note + l, sizeof sp->loading_note - l,
                  "%sthe strain freezes from line %ld (an extensometer removed): "
-                 "the part before it", l ? "; " : "", mf_dataset_row_line(ds, off));
+                 "the part before it", l ? "; " : "", mf_dataset_row_line(ds, row0 + off));
         nl = off;
     } else if (nl < imax + 1) {
         size_t l = strlen(sp->loading_note);
         snprintf(sp->loading_note + l, sizeof sp->loading_note - l,
                  "%sthe first loading, to line %ld (the strain reverses there: "
-                 "an unloading)", l ? "; " : "", mf_dataset_row_line(ds, nl));
+                 "an unloading)", l ? "; " : "", mf_dataset_row_line(ds, row0 + nl));
     }
     imax = 0;
     for (size_t i = 0; i < nl; i++)
@@ -395,7 +487,8 @@ static int loading_branch(mf_dataset *ds, const double *e, const double *s, size
         return mf_fail(err, MF_EINPUT,
                        "%s: only %zu point%s up to the maximum stress (line %ld)%s%s%s%s; the "
                        "modulus needs at least 20",
-                       path, n, n == 1 ? "" : "s", nl ? mf_dataset_row_line(ds, imax) : 0L,
+                       path, n, n == 1 ? "" : "s",
+                       nl ? mf_dataset_row_line(ds, row0 + imax) : 0L,
                        n <= 2 ? ": the stress does not rise from its first value (a load "
                                 "channel that records nothing?)"
                               : "",
@@ -632,14 +725,21 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     if ((rc = mf_tensile_curve(ds, &e, &s, &n, err)))
         return rc;
     strain_source(ds, sp);
-    /* strength: the maximum stress of the whole recording (ISO 527-1 σm) */
     size_t imax = 0;
     for (size_t i = 0; i < n; i++)
         if (s[i] > s[imax])
             imax = i;
+    double f0 = NAN;
+    size_t row0 = 0;
+    if ((rc = takeup_residue(ds, e, s, &n, &imax, &row0, &f0, err)) != MF_OK) {
+        free(e);
+        free(s);
+        return rc;
+    }
+    /* strength: the maximum stress of the whole recording (ISO 527-1 σm) */
     sp->strength_Pa = n ? s[imax] : NAN;
     sp->strain_at_strength = n ? e[imax] : NAN;
-    if ((rc = loading_branch(ds, e, s, n, imax, sp, &n, err)) != MF_OK) {
+    if ((rc = loading_branch(ds, e, s, n, imax, row0, f0, sp, &n, err)) != MF_OK) {
         free(e);
         free(s);
         return rc;

@@ -250,6 +250,85 @@ static void test_specimen_artefacts(void **s)
     gsl_rng_free(rng);
 }
 
+/* A 10 Hz crosshead logger and a compliance table measured on another
+ * set-up, whose first rows carry a steeper take-up than the recording had
+ * (table A·(1 - e^(-F/F0)) + c·F, the recording ρ·A of it, ρ 0-0.3): the
+ * corrected strain falls at the start.  The curve is read from where the
+ * table's compliance is linear, said; the modulus within 3 % of E (a
+ * regression over the corrected curve's linear part), never "too few
+ * points".  A table whose take-up runs through the loading is refused: it
+ * is not this set-up's. */
+static void test_compliance_takeup(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 638);
+    for (int k = 0; k < 12; k++) {
+        double E = gsl_ran_flat(rng, 1000, 4000); /* MPa */
+        double W = gsl_ran_flat(rng, 8, 12), H = gsl_ran_flat(rng, 1.5, 4), L0 = 50;
+        /* a take-up that ends well inside the loading (its compliance
+         * within 25 % of the linear part's by a quarter of the force), and
+         * every third case one that runs through it: refused */
+        double Fend = E * 0.006 * W * H, A = gsl_ran_flat(rng, 0.03, 0.15);
+        int through = k % 3 == 2;
+        double F0 = through ? Fend / gsl_ran_flat(rng, 2.5, 4) : Fend / gsl_ran_flat(rng, 40, 80);
+        double c = 1 / gsl_ran_flat(rng, 2000, 10000), rho = gsl_ran_flat(rng, 0, 0.3);
+        double ks = E * W * H / L0; /* N/mm */
+        if (through) /* a take-up steep enough to show as a falling strain */
+            A = fmax(A, 3 * F0 / ks);
+        char table[64] = "/tmp/mf_takeup_XXXXXX";
+        int fd = mkstemp(table);
+        FILE *tf = fdopen(fd, "w");
+        fputs("force_N;system_displacement_mm\n", tf);
+        static const double Ft[] = {0, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 3000};
+        for (size_t r = 0; r < sizeof Ft / sizeof Ft[0]; r++)
+            fprintf(tf, "%g;%.9f\n", Ft[r], A * (1 - exp(-Ft[r] / F0)) + c * Ft[r]);
+        fclose(tf);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        fprintf(fp, "# test = tensile\n# gauge_length_mm = %g\n# width_mm = %.6f\n"
+                    "# thickness_mm = %.6f\n# temperature_C = 23\n# machine_compliance = %s\n"
+                    "time_s,extension_mm,force_N\n", L0, W, H, table);
+        /* to 0.6 % strain at 1 mm/min, 10 Hz: the force that puts the
+         * specimen and the machine's true deflection at the crosshead */
+        double xend = 0.006 * L0 + rho * A + c * ks * 0.006 * L0;
+        for (int i = 0; 0.1 * i / 60 < xend; i++) {
+            double x = 0.1 * i / 60, lo = 0, hi = 1e5;
+            for (int it = 0; it < 80; it++) {
+                double F = 0.5 * (lo + hi);
+                if (F / ks + rho * A * (1 - exp(-F / F0)) + c * F > x)
+                    hi = F;
+                else
+                    lo = F;
+            }
+            fprintf(fp, "%.1f,%.6f,%.4f\n", 0.1 * i, x, 0.5 * (lo + hi) + gsl_ran_gaussian(rng, 0.2));
+        }
+        fclose(fp);
+        mf_dataset *ds = read_buf(buf, len);
+        mf_specimen sp;
+        mf_error e = {0};
+        int rc = mf_specimen_fit(ds, NULL, &sp, &e);
+        remove(table);
+        if (through) {
+            assert_int_equal(rc, MF_EINPUT);
+            assert_non_null(strstr(e.msg, "does not describe this set-up"));
+            mf_dataset_free(ds);
+            continue;
+        }
+        if (rc != MF_OK)
+            print_error("case %d (A %g, F0 %g, rho %g): %s\n", k, A, F0, rho, e.msg);
+        assert_int_equal(rc, MF_OK);
+        if (fabs(sp.modulus_Pa / 1e6 - E) > 0.03 * E)
+            print_error("case %d (A %g F0 %g c %g rho %g, W %g H %g): E %.4g vs %.4g MPa, '%s'\n", k, A, F0, c, rho, W, H, sp.modulus_Pa / 1e6, E,
+                        sp.loading_note);
+        assert_close_rel(sp.modulus_Pa / 1e6, E, 0.03);
+        assert_non_null(strstr(sp.loading_note, "take-up exceeds the recording's"));
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
 /* Specimens group by material and temperature: three materials at the
  * same temperatures are three sets of means, never one pooled mean; their
  * E(T) is not fitted and a parameter file refuses them, naming each.  A
@@ -488,6 +567,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_specimen_truth),
         cmocka_unit_test(test_specimen_artefacts),
+        cmocka_unit_test(test_compliance_takeup),
         cmocka_unit_test(test_grouping),
         cmocka_unit_test(test_methods),
         cmocka_unit_test(test_grubbs),
