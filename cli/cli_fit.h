@@ -19,7 +19,9 @@
     "                        exit status 1)\n"                                 \
     "  --json                machine-readable output\n"                        \
     "  -o FILE               write the output to FILE (atomically)\n"          \
-    "  -h, --help            this help\n"
+    "  -h, --help            this help\n"                                       \
+    "A file that cannot be read or fitted is said and the others' results\n"   \
+    "shown (--json: it in \"errors\"); exit 1 and nothing written.\n"
 
 /* Runs a fit command: options (common ones, --write-params FILE,
  * --material, --batch, plus `extra` handled by fn), every file, reports,

@@ -37,12 +37,9 @@ const char cmd_diagnose_usage[] =
     "  --recalibrate   with --params: refit the base parameters\n"
     "  --geometry FILE a bending recording's actuator (docs/ACTUATOR.md;\n"
     "                  default: the paper's)\n"
-    "                  With --params holding the DSC's tg_dsc and delta_cp, the\n"
-    "                  heat-capacity step is tried as well at the DSC's Tg and\n"
-    "                  height (delta cp times the sample's mass over C), beside\n"
-    "                  the free step, by BIC; the text and the JSON's evidence\n"
-    "                  say what was used and whether the recording agrees\n"
-    "                  (within 10 of the free step's delta BIC).\n"
+    "                  With the DSC's tg_dsc and delta_cp in --params, the\n"
+    "                  heat-capacity step is tried at the DSC's Tg and height\n"
+    "                  too, by BIC; the JSON's evidence says if they agree.\n"
     "  --no-limits     skip the detection limits (the slow part)\n"
     "  --replicates N  noise realisations per detection limit (default 32)\n"
     "  --seed S        of those realisations (default 1): reproducible\n"
@@ -54,7 +51,9 @@ const char cmd_diagnose_usage[] =
     "  -o FILE         write the output to FILE (atomically)\n"
     "  -h, --help      this help\n"
     "\n"
-    "Exit status: 0 the diagnosis ran (whatever its verdict), 1 bad input.\n";
+    "Files are diagnosed one by one: one that cannot be (another kind, a bad\n"
+    "file) is said, and in --json its entry {file, ok: false, error}.\n"
+    "Exit status: 0 every diagnosis ran (whatever its verdict), 1 bad input.\n";
 
 struct dg {
     const char *params_path, *json_out;
@@ -131,8 +130,12 @@ int cmd_diagnose(int argc, char **argv)
         mf_diagnosis *dg = NULL;
         if (cli_open(argv[i], 0, &ds, &err) != MF_OK ||
             mf_diagnosis_run(ds, d.P, d.recal, &d.o, &dg, &err) != MF_OK) {
+            /* file by file: one that cannot be diagnosed (another kind, a
+             * bad file) says why in its entry; the others stand */
             cli_fail(&err);
             bad = 1;
+            json_array_append_new(all, json_pack("{s:s, s:b, s:s}", "file", argv[i], "ok", 0,
+                                                 "error", err.msg));
         } else {
             if (c.json || d.json_out) {
                 json_t *doc = mf_diagnosis_json(dg, ds);
@@ -146,12 +149,17 @@ int cmd_diagnose(int argc, char **argv)
         mf_diagnosis_free(dg);
         mf_dataset_free(ds);
     }
-    /* one file: its document; several: the array */
-    json_t *doc = argc - first == 1 ? json_array_get(all, 0) : all;
-    if (c.json && !bad)
+    /* one file: its document; several: the array, a failed file's entry
+     * among them (on standard output only: -o and --json-out are written
+     * when every file was diagnosed) */
+    int several = argc - first > 1;
+    json_t *doc = several ? all : json_array_get(all, 0);
+    if (c.json && (!bad || (several && !out.to_file)))
         cli_json(out.fp, json_incref(doc));
     if (d.json_out && !bad && cli_json_file(d.json_out, json_incref(doc)) != CLI_OK)
         bad = 1;
+    if (bad && several && (out.to_file || d.json_out))
+        cli_msg("diagnose: not written: a file could not be diagnosed");
     json_decref(all);
     mf_params_free(d.P);
     return cli_out_close(&out, !bad);

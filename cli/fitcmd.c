@@ -110,14 +110,14 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
     mf_error serr = {0};
     if (mf_fitset_run(k, opts, (const char *const *)argv + first, n, &cli_read_global.o,
                       (fo.skip_unreadable ? MF_FITSET_SKIP_UNREADABLE : 0) |
-                          (fo.strict ? MF_FITSET_STRICT : 0), &set,
+                          (fo.strict ? MF_FITSET_STRICT : 0) | MF_FITSET_PARTIAL, &set,
                       &serr) == MF_ENOMEM && !set) {
         mf_params_free(PP);
         return cli_fail(&serr);
     }
     for (size_t i = 0; i < set->n; i++) {
         const mf_fitset_file *f = &set->file[i];
-        if (f->skipped)
+        if (f->skipped && fo.skip_unreadable && !f->ds)
             cli_msg("skipped: %s", f->msg);
         else if (!f->ok)
             cli_msg("%s", f->msg);
@@ -126,6 +126,25 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         cli_msg("%s", set->msg);
     int bad = set->bad, skipped = set->skipped;
     n = set->nread;
+    if (set->failed) {
+        /* a list with a bad file: the others' results on standard output,
+         * each left out in "errors", exit 1; nothing is written (-o, the
+         * parameter file, --json-out): they would hold a set with a file
+         * missing */
+        if (!bad && !c.output) {
+            if (c.json)
+                cli_json(stdout, mf_fitset_json(set));
+            else
+                mf_fitset_report(set, stdout);
+        }
+        if (c.output || fo.json_out || fo.write_params)
+            cli_msg("%s: not written: %s failed (the others are %s)", k->name,
+                    n + 1 == set->n ? "a file" : "files",
+                    c.output ? "not shown either" : "shown above");
+        mf_fitset_free(set);
+        mf_params_free(PP);
+        return CLI_INPUT;
+    }
     /* Every output of the run (-o, --json-out, the parameter file) is
      * written to its temporary file first and committed together only when
      * all were written: a full disk, a file-size limit or a failed fit

@@ -136,6 +136,11 @@ int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine)
             s->skipped = 1;
             continue;
         }
+        if (!f->ok && (flags & MF_FITSET_PARTIAL)) {
+            f->skipped = 1; /* left out: the others stand without it */
+            s->failed = 1;
+            continue;
+        }
         if (!f->ok)
             s->bad = 1;
         if (f->ds) {
@@ -145,14 +150,15 @@ int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine)
         }
     }
     if (s->nread == 0 && !s->bad) {
-        snprintf(s->msg, sizeof s->msg, "%s: none of the input files could be read",
-                 k->name);
+        if (!s->failed) /* (failed files have each said why) */
+            snprintf(s->msg, sizeof s->msg, "%s: none of the input files could be read",
+                     k->name);
         s->bad = 1;
     }
     if (combine)
         mf_fitset_combine(s);
     MF_GUARD_END;
-    return s->bad || s->skipped ? MF_EINPUT : MF_OK;
+    return s->bad || s->skipped || s->failed ? MF_EINPUT : MF_OK;
 }
 
 /* The set's quantities (as the parameter file would get them) against the
@@ -253,6 +259,14 @@ json_t *mf_fitset_json(const mf_fitset *s)
     /* the set's plausibility warnings, beside the kind's own ("warnings") */
     if (doc && s->plausibility.n)
         json_object_set_new(doc, "plausibility", mf_report_warnings_json(&s->plausibility));
+    /* the files left out, each with why: the document is of the others */
+    json_t *errs = doc && (s->skipped || s->failed) ? json_array() : NULL;
+    for (size_t k = 0; errs && k < s->n; k++)
+        if (s->file[k].skipped)
+            json_array_append_new(errs, json_pack("{s:s, s:s}", "file", s->file[k].path,
+                                                  "message", s->file[k].msg));
+    if (errs)
+        json_object_set_new(doc, "errors", errs);
     return doc;
 }
 

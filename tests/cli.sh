@@ -611,6 +611,31 @@ for k in mismatch verdict regions noise_floor rmse_before rmse_after delta_bic c
 expect 0 "diagnose with params" "$M" diagnose --params "$T/p.json" "$R/joule_50mA_2.csv"
 expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
 has "$T/err" "takes joule recordings" "diagnose kind message"
+# a list of mixed kinds is diagnosed file by file: the others' documents
+# and the failed file's entry, exit 1; -o is not written for such a list
+expect 1 "diagnose a mixed list" "$M" diagnose --no-limits --json "$R/joule_50mA_1.csv" "$R/dsc.csv"
+python3 -c "import json, sys
+d = json.load(open(sys.argv[1]))
+assert len(d) == 2 and d[0]['verdict'] == 'none', d
+assert d[1]['ok'] is False and 'takes joule' in d[1]['error'] and d[1]['file'].endswith('dsc.csv')" "$T/out" &&
+    ok || bad "the mixed list's documents and the failed entry"
+expect 1 "diagnose a mixed list to -o" "$M" diagnose --no-limits --json -o "$T/mixed.json" "$R/joule_50mA_1.csv" "$R/dsc.csv"
+[ ! -e "$T/mixed.json" ] && ok || bad "-o written for a list with a failed file"
+has "$T/err" "not written" "the withheld -o said"
+# a fit over a list with one bad file: the good ones' results and the bad
+# one in "errors", exit 1; no parameter file, no -o
+printf '# test = dsc\n# mass_mg = 5\ntemperature_C,heat_flow_mW\n1,2\n' > "$T/bad_dsc.csv"
+expect 1 "dsc over a good and a bad file" "$M" dsc --json "$R/dsc.csv" "$T/bad_dsc.csv"
+python3 -c "import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['tg']['midpoint_C'] > 40, d
+assert len(d['errors']) == 1 and d['errors'][0]['file'].endswith('bad_dsc.csv') and 'rate_C_per_min' in d['errors'][0]['message']" "$T/out" &&
+    ok || bad "the good file's result and the bad file's error entry"
+has "$T/err" "bad_dsc.csv:1: metadata 'rate_C_per_min' is required" "the bad file said"
+expect 1 "dsc, a bad file, --write-params" "$M" dsc "$R/dsc.csv" "$T/bad_dsc.csv" --write-params "$T/partial.json"
+[ ! -e "$T/partial.json" ] && ok || bad "a parameter file written for a set with a failed file"
+has "$T/out" "Glass transition" "the good file's report shown"
+has "$T/err" "not written: a file failed" "the withheld parameter file said"
 expect 0 "diagnose tma" "$M" diagnose datasets/concealed/tma_01.csv "$R/tma.csv"
 has "$T/out" "Verdict" "diagnose tma verdict"
 

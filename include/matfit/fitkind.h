@@ -170,7 +170,8 @@ typedef struct mf_fitset_file {
     mf_dataset *ds;   /* NULL when it could not be read */
     void *res;        /* NULL when not read or the fit failed */
     int ok;           /* read, fitted, and valid */
-    int skipped;      /* left out: could not be read (MF_FITSET_SKIP_UNREADABLE) */
+    int skipped;      /* left out: could not be read (MF_FITSET_SKIP_UNREADABLE),
+                       * or read and fitted (MF_FITSET_PARTIAL) */
     char msg[1100];   /* what went wrong, naming the file; "" when ok */
 } mf_fitset_file;
 
@@ -194,13 +195,21 @@ typedef struct mf_fitset {
     mf_warnings plausibility;
     int judged;
     unsigned flags;          /* mf_fitset_finish's */
+    int failed;              /* some file failed and was left out
+                              * (MF_FITSET_PARTIAL): the rest stand
+                              * combined, the set is still a failure */
 } mf_fitset;
 
 enum {
     MF_FITSET_SKIP_UNREADABLE = 1, /* a file that cannot be read is left out */
     /* --strict: a warning (MF_SEV_WARNING, not a note) fails the set, so
      * an implausible result is not written */
-    MF_FITSET_STRICT = 2
+    MF_FITSET_STRICT = 2,
+    /* a file that cannot be read or fitted is left out and said, and the
+     * others are combined (a list with one bad file still shows the good
+     * ones): s->failed, the run returns MF_EINPUT, and what the set writes
+     * (a parameter file) is the caller's to withhold */
+    MF_FITSET_PARTIAL = 4
 };
 
 /* Reads each path with ro (mf_dataset_open), checks its test kind, fits it,
@@ -228,7 +237,9 @@ void mf_fitset_fit_dataset(mf_fitset *s, size_t i, mf_dataset *ds);
 int mf_fitset_finish(mf_fitset *s, unsigned flags, int combine);
 int mf_fitset_combine(mf_fitset *s);
 
-/* The set's JSON document (a new reference; NULL when out of memory). */
+/* The set's JSON document (a new reference; NULL when out of memory); the
+ * files left out (skipped, or failed under MF_FITSET_PARTIAL) listed in
+ * its "errors", each {"file", "message"}. */
 json_t *mf_fitset_json(const mf_fitset *s);
 /* The set's text report to fp (each file's, or the kind's report_all). */
 void mf_fitset_report(const mf_fitset *s, FILE *fp);
