@@ -45,7 +45,17 @@ struct cli_common {
 };
 #define CLI_COMMON_LONGOPTS                                                    \
     {"output", required_argument, NULL, 'o'},                                  \
-        {"json", no_argument, NULL, 'J'}, {"help", no_argument, NULL, 'h'}
+        {"json", no_argument, NULL, 'J'}, {"help", no_argument, NULL, 'h'},    \
+        {"quiet", no_argument, NULL, 'q'}
+
+/* ---- progress (cli/progress.c) --------------------------------------- */
+
+/* -q, --quiet: no progress bar (one is drawn only on a terminal anyway). */
+extern int cli_quiet;
+/* An mf_progress_fn: a bar on standard error when it is a terminal. */
+void cli_progress(void *ctx, size_t done, size_t total, const char *what);
+/* Clears a bar from the line (cli_msg does before it writes). */
+void cli_progress_clear(void);
 /* Handles a common option; returns 1 if handled, -1 for --help (exit 0). */
 int cli_common_opt(struct cli_common *c, int opt, const char *arg);
 

@@ -54,6 +54,7 @@ const char cmd_batch_usage[] =
     "*.json and hidden files are not. The reading options below apply to\n"
     "every file:\n"
     CLI_READ_USAGE
+    "  -q, --quiet           no progress bar (drawn on a terminal only)\n"
     "  -h, --help            this help\n";
 
 int cmd_batch(int, char **);
@@ -72,7 +73,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'O': b->only = arg; return CLI_OK;
     case 'f': b->filler = arg; return CLI_OK;
     case 'n': b->no_report = 1; return CLI_OK;
-    case 'q': b->params_only = b->no_report = 1; return CLI_OK;
+    case 0x201: b->params_only = b->no_report = 1; return CLI_OK;
     case 'p': b->png = 1; return CLI_OK;
     case 'L': b->limits = 1; return CLI_OK;
     case 'S': b->strict = 1; return CLI_OK;
@@ -81,19 +82,6 @@ static int bopt(int opt, const char *arg, void *ctx)
         int h = cli_read_handle("batch", opt, arg);
         return h >= 0 ? h : CLI_USAGE;
     }
-    }
-}
-
-static void progress(int k, int total, const char *what)
-{
-    if (isatty(STDERR_FILENO)) {
-        int w = 30, done = w * k / total;
-        fprintf(stderr, "\r[%.*s%*s] %d/%d %-24s", done,
-                "##############################", w - done, "", k, total, what);
-        if (k == total)
-            fputc('\n', stderr);
-    } else {
-        fprintf(stderr, "matfit batch: [%d/%d] %s\n", k, total, what);
     }
 }
 
@@ -177,7 +165,7 @@ int cmd_batch(int argc, char **argv)
         {"batch", required_argument, NULL, 'B'},
         {"filler-fraction", required_argument, NULL, 'f'},
         {"no-report", no_argument, NULL, 'n'},
-        {"params-only", no_argument, NULL, 'q'},
+        {"params-only", no_argument, NULL, 0x201},
         {"png", no_argument, NULL, 'p'},
         {"detection-limits", no_argument, NULL, 'L'},
         {"strict", no_argument, NULL, 'S'},
@@ -245,10 +233,8 @@ int cmd_batch(int argc, char **argv)
     o.intervals = !bo.no_report;
     o.report = !bo.no_report;
     o.png = bo.png;
-    progress(1, 1,
-             bo.params_only  ? "fits and parameter file"
-             : bo.no_report ? "fits, parameter file, diagnosis, actuator model"
-                            : "fits, parameters, diagnosis, actuator, report");
+    /* a bar on a terminal as the units finish (-q: none) */
+    o.progress = cli_progress;
     mf_batch_runs *runs = NULL;
     if (mf_batch_run_materials(files, &o, &runs, &err) != MF_OK && !runs) {
         mf_batch_files_free(files);

@@ -64,9 +64,15 @@ int cmd_eval(int argc, char **argv)
     json_t *rows = json_array();
     int ok = 1;
     int n = nx ? nx : 1;
+    /* tab-separated, one value per field (a spreadsheet, awk, gnuplot take
+     * it as it is): the variable, the value, its standard error (NA where
+     * none could be estimated), the unit, a flag */
     if (!c.json && q.is_function)
-        fprintf(out.fp, "# %s (%s) [%s], form %s\n", q.name, q.description,
-                q.unit, q.fn.form);
+        fprintf(out.fp, "# %s (%s) [%s], form %s\n# %s\tvalue\tstderr\tunit\tflag\n",
+                q.name, q.description, q.unit, q.fn.form,
+                q.fn.variable[0] ? q.fn.variable : "x");
+    else if (!c.json)
+        fprintf(out.fp, "# quantity\tvalue\tstderr\tunit\n");
     for (int i = 0; i < n && ok; i++) {
         double y;
         if (mf_quantity_eval(&q, xs[i], &y, &err) != MF_OK) {
@@ -92,11 +98,14 @@ int cmd_eval(int argc, char **argv)
             if (q.is_function)
                 fprintf(out.fp, "%g\t", xs[i]);
             else
-                fprintf(out.fp, "%s = ", q.name);
-            fprintf(out.fp, "%.10g", y);
+                fprintf(out.fp, "%s\t", q.name);
+            fprintf(out.fp, "%.10g\t", y);
             if (isfinite(se))
-                fprintf(out.fp, " +/- %.4g", se);
-            fprintf(out.fp, " %s%s\n", q.unit, outside ? " (extrapolated)" : "");
+                fprintf(out.fp, "%.4g", se);
+            else
+                fputs("NA", out.fp);
+            fprintf(out.fp, "\t%s%s%s\n", q.unit, q.is_function ? "\t" : "",
+                    outside ? "extrapolated" : "");
         }
     }
     if (c.json && ok)

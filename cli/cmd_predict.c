@@ -62,7 +62,7 @@ const char cmd_predict_usage[] =
     "--figure FILE.svg (heating, transient: the history; bending: joint 1\n"
     "against the pressure per hinge set with its 95 % band; written\n"
     "atomically, as a self-contained SVG),\n"
-    "  -o FILE, -h.\n"
+    "  -o FILE, -h, -q (no Monte Carlo progress bar on a terminal).\n"
     "An option the model does not use is refused (exit 2), as are options\n"
     "that contradict each other. E or the resistivity beyond its fitted range\n"
     "is warned of. A hinge past the CPLA's melting onset or the silicone's\n"
@@ -182,6 +182,7 @@ int cmd_predict(int argc, char **argv)
         mf_predict_options_clear(&pc.o);
         return rc < 0 ? CLI_OK : rc;
     }
+    pc.o.progress = cli_progress; /* the Monte Carlo's bar on a terminal */
     mf_params *P = NULL;
     json_t *doc = NULL;
     char assumed[256] = "";

@@ -33,6 +33,7 @@ void cli_msg(const char *fmt, ...)
     char buf[4096];
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    cli_progress_clear(); /* a note never runs into a bar */
     fputs("matfit: ", stderr);
     put_escaped(stderr, buf);
     fputc('\n', stderr);
@@ -44,7 +45,11 @@ int cli_usage(const char *cmd, const char *fmt, ...)
     va_start(ap, fmt);
     fprintf(stderr, "matfit %s: ", cmd ? cmd : "");
     vfprintf(stderr, fmt, ap);
-    fprintf(stderr, "\nTry 'matfit help %s'.\n", cmd ? cmd : "");
+    /* help's own mistakes point at the list of commands */
+    if (cmd && strcmp(cmd, "help") == 0)
+        fprintf(stderr, "\nTry 'matfit --help' for the commands.\n");
+    else
+        fprintf(stderr, "\nTry 'matfit help %s'.\n", cmd ? cmd : "");
     va_end(ap);
     return CLI_USAGE;
 }
@@ -98,6 +103,7 @@ int cli_common_opt(struct cli_common *c, int opt, const char *arg)
     switch (opt) {
     case 'o': c->output = arg; return 1;
     case 'J': c->json = 1; return 1;
+    case 'q': cli_quiet = 1; return 1;
     case 'h': return -1;
     default: return 0;
     }
@@ -179,7 +185,7 @@ int cli_parse(const char *cmd, int argc, char **argv,
         return CLI_INPUT;
     }
     /* Short options: -o FILE, -h, plus any single-letter extras. */
-    char shortopts[64] = ":o:h";
+    char shortopts[64] = ":o:hq";
     size_t sl = strlen(shortopts);
     for (size_t i = 0; i < ne && sl + 3 < sizeof shortopts; i++)
         if (extra[i].val > 0 && extra[i].val < 128 &&

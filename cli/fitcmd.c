@@ -48,7 +48,7 @@ static int fit_opt(int opt, const char *arg, void *ctx)
     case 'U': f->skip_unreadable = 1; return CLI_OK;
     case 'S': f->strict = 1; return CLI_OK;
     case 'p': f->params = arg; f->params_optional = 0; return CLI_OK;
-    case 'q': f->params = arg; f->params_optional = 1; return CLI_OK;
+    case 0x202: f->params = arg; f->params_optional = 1; return CLI_OK;
     case 'M': f->material = arg; return CLI_OK;
     case 'B': f->batch = arg; return CLI_OK;
     default: {
@@ -73,7 +73,7 @@ int cli_run_fits(const mf_fitkind *k, int argc, char **argv,
         {"skip-unreadable", no_argument, NULL, 'U'},
         {"strict", no_argument, NULL, 'S'},
         {"params", required_argument, NULL, 'p'},
-        {"params-if-present", required_argument, NULL, 'q'},
+        {"params-if-present", required_argument, NULL, 0x202},
         CLI_READ_LONGOPTS,
     };
     struct option *all = cli_options_join(base, sizeof base / sizeof base[0], extra);

@@ -85,8 +85,9 @@ static void usage(FILE *fp)
     fprintf(fp, "  %-12s %s\n", "help", "help on a command");
     fprintf(fp,
             "\nEvery command takes --json (machine output), -o FILE (written "
-            "atomically)\nand --help. Exit status: 0 success, 1 bad input or "
-            "failed fit, 2 bad usage.\n");
+            "atomically),\n-q (no progress bar; one is drawn only on a terminal) and "
+            "--help; '-' as\na file reads standard input. Exit status: 0 success, 1 bad "
+            "input or failed\nfit, 2 bad usage.\n");
 }
 
 int main(int argc, char **argv)
@@ -116,6 +117,12 @@ int main(int argc, char **argv)
         return CLI_OK;
     }
     if (strcmp(cmd, "help") == 0) {
+        /* help takes a command's name and nothing else: an option (--json)
+         * is refused, not ignored */
+        for (int i = 2; i < argc; i++)
+            if (argv[i][0] == '-' || i > 2)
+                return cli_usage("help", "'%s': help takes a command's name only (matfit "
+                                 "help COMMAND)", argv[i]);
         if (argc < 3) {
             usage(stdout);
             return CLI_OK;

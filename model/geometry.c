@@ -118,7 +118,7 @@ int mf_actuator_load(const char *path, mf_actuator *a, mf_error *err)
     int rc = mf_slurp_path(path, 0, &buf, &len, err);
     if (rc != MF_OK)
         return rc;
-    rc = mf_actuator_parse(path, buf, len, a, err);
+    rc = mf_actuator_parse(mf_path_is_stdin(path) ? MF_STDIN_NAME : path, buf, len, a, err);
     free(buf);
     return rc;
 }

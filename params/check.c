@@ -89,7 +89,7 @@ int mf_tolerances_read(const char *path, json_t **out, mf_error *err)
     *out = NULL;
     int rc = mf_slurp_path(path, 0, &buf, &len, err);
     if (rc == MF_OK)
-        rc = mf_tolerances_parse(path, buf, len, out, err);
+        rc = mf_tolerances_parse(mf_path_is_stdin(path) ? MF_STDIN_NAME : path, buf, len, out, err);
     free(buf);
     return rc;
 }

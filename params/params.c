@@ -838,7 +838,7 @@ int mf_params_read(const char *path, mf_params **out, mf_error *err)
     size_t len = 0;
     int rc = mf_slurp_path(path, 0, &buf, &len, err);
     if (rc == MF_OK)
-        rc = mf_params_parse(path, buf, len, out, err);
+        rc = mf_params_parse(mf_path_is_stdin(path) ? MF_STDIN_NAME : path, buf, len, out, err);
     free(buf);
     return rc;
 }

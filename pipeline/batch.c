@@ -808,6 +808,14 @@ static void *work(void *arg)
         } else if (x->type == U_PARAMS)
             s->params_done = 1;
         s->ndone++;
+        /* under the lock: one caller at a time; the report is one step more */
+        if (s->u->o->progress)
+            s->u->o->progress(s->u->o->progress_ctx, s->ndone, s->n + (s->u->o->report != 0),
+                              x->type == U_FILE     ? "reading and fitting"
+                              : x->type == U_GATHER ? "combining"
+                              : x->type == U_DIAG   ? "diagnosing"
+                              : x->type == U_PARAMS ? "parameter file"
+                                                    : "actuator model");
         pthread_cond_broadcast(&s->cv);
     }
     pthread_mutex_unlock(&s->mu);
@@ -1127,7 +1135,12 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
     json_decref(r->params ? mf_consistency_json(r->params, &r->disagree) : NULL);
     if (o->report) {
         mf_error e = {0};
-        if (mf_batch_html(o->out ? o->out : ".", r, r->nfiles, o->png, &e) == MF_OK) {
+        if (o->progress)
+            o->progress(o->progress_ctx, s.n, s.n + 1, "report");
+        int hrc = mf_batch_html(o->out ? o->out : ".", r, r->nfiles, o->png, &e);
+        if (o->progress)
+            o->progress(o->progress_ctx, s.n + 1, s.n + 1, "report");
+        if (hrc == MF_OK) {
             r->report_written = 1;
         } else {
             snprintf(r->report_msg, sizeof r->report_msg, "%s", e.msg);

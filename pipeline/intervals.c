@@ -625,10 +625,14 @@ static int monte_carlo(struct inputs *in, const mf_predict_options *o,
         return MF_ENOMEM;
     }
     *failed = 0;
+    size_t nchunks = (ny + chunk - 1) / (chunk ? chunk : 1), step = nd / 200 ? nd / 200 : 1;
     for (size_t c0 = 0; c0 < ny; c0 += chunk) {
         size_t nc = ny - c0 < chunk ? ny - c0 : chunk;
         gsl_rng_set(rng, o->seed);
         for (size_t d = 0; d < nd; d++) {
+            if (o->progress && d % step == 0)
+                o->progress(o->progress_ctx, (c0 / chunk) * nd + d, nchunks * nd,
+                            "Monte Carlo draws");
             /* every block drawn at once, z ~ N(0, I) */
             double z[MAXBLOCKS][MAXB];
             for (size_t j = 0; j < in->nb; j++)
@@ -669,6 +673,8 @@ static int monte_carlo(struct inputs *in, const mf_predict_options *o,
             }
         }
     }
+    if (o->progress)
+        o->progress(o->progress_ctx, nchunks * nd, nchunks * nd, "Monte Carlo draws");
     set_inputs(in, NULL);
     free(Y);
     free(y);

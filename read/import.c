@@ -953,6 +953,8 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
     int rc = MF_OK;
+    if (mf_path_is_stdin(path)) /* no sidecar, no folder beside it */
+        return open_file(path, opts, flags, out, &sc, err);
     if (!(opts && opts->no_sidecar) && (rc = sidecar_read(path, &sc, err)) != MF_OK) {
         sidecar_free(&sc);
         return rc;
@@ -996,6 +998,19 @@ static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
 {
     struct sidecar *scp = sc_; /* the caller's */
     int rc;
+    if (mf_path_is_stdin(path)) {
+        /* "-": standard input, whole (no sidecar, no folder recipe) */
+        char *buf = NULL;
+        size_t len = 0;
+        rc = mf_slurp_stdin(opts && opts->max_bytes ? opts->max_bytes : MF_READ_MAX_BYTES,
+                            &buf, &len, err);
+        if (rc == MF_OK)
+            rc = open_buf(MF_STDIN_NAME, buf, len, opts, scp, flags, out, err);
+        if (rc == MF_OK && (flags & MF_READ_SHA256))
+            hash_into(*out, buf, len);
+        free(buf);
+        return rc;
+    }
     /* only regular files: opening a FIFO blocks, a device never ends */
     struct stat pst;
     if (stat(path, &pst) != 0)

@@ -58,10 +58,51 @@ size_t mf_slurp_limit(size_t max_bytes, size_t dflt)
     return e && *e && !*end && v ? (size_t)v : dflt;
 }
 
+int mf_path_is_stdin(const char *path) { return path && strcmp(path, "-") == 0; }
+
+int mf_slurp_stdin(size_t max, char **buf, size_t *len, mf_error *err)
+{
+    *buf = NULL; /* on any failure too */
+    size_t cap = 65536, n = 0;
+    char *b = malloc(cap);
+    if (!b)
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", MF_STDIN_NAME);
+    for (;;) {
+        if (n == cap) {
+            char *g = realloc(b, 2 * cap);
+            if (!g) {
+                free(b);
+                return mf_fail(err, MF_ENOMEM, "%s: out of memory", MF_STDIN_NAME);
+            }
+            b = g;
+            cap *= 2;
+        }
+        size_t got = fread(b + n, 1, cap - n, stdin);
+        n += got;
+        if (n > max) {
+            free(b);
+            return mf_fail(err, MF_EINPUT, "%s: more than the limit of %zu bytes (--max-bytes "
+                           "or MATFIT_MAX_BYTES raises it)", MF_STDIN_NAME, max);
+        }
+        if (got == 0)
+            break;
+    }
+    if (ferror(stdin)) {
+        free(b);
+        return mf_fail(err, MF_EIO, "%s: read error: %s", MF_STDIN_NAME, strerror(errno));
+    }
+    b[n] = '\0';
+    *buf = b;
+    *len = n;
+    return MF_OK;
+}
+
 int mf_slurp_path(const char *path, size_t max_bytes, char **buf, size_t *len, mf_error *err)
 {
     *buf = NULL; /* on any failure too */
     size_t max = mf_slurp_limit(max_bytes, MF_JSON_MAX_BYTES);
+    if (mf_path_is_stdin(path))
+        return mf_slurp_stdin(max, buf, len, err);
     struct stat st;
     if (stat(path, &st) != 0)
         return mf_fail(err, MF_EIO, "%s: cannot open: %s", path, strerror(errno));

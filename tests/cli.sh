@@ -65,7 +65,7 @@ has "$T/out" "0.021" "eval value at 35"
 expect 0 "eval json" "$M" eval --json tests/data/sample_params.json resistivity 45
 has "$T/out" '"value": 0.02199999' "eval json value"
 expect 0 "eval scalar" "$M" eval tests/data/sample_params.json density
-has "$T/out" "density = 1210" "eval scalar"
+has "$T/out" "^density	1210	NA	kg/m^3$" "eval scalar: quantity, value, stderr (NA: none), unit, each a field"
 expect 1 "eval unknown quantity" "$M" eval tests/data/sample_params.json nope 1
 expect 2 "eval bad number" "$M" eval tests/data/sample_params.json resistivity warm
 expect 2 "eval function without x" "$M" eval tests/data/sample_params.json resistivity
@@ -355,6 +355,9 @@ for k in specimens file temperature_C modulus_Pa by_temperature mean_Pa sd_Pa '"
     has "$T/out" "$k" "modulus json key $k"; done
 expect 0 "eval E" "$M" eval "$T/p.json" E 25 55 80
 has "$T/out" "^25	" "eval E rows"
+awk -F'\t' '!/^#/ { if (NF != 5 || $2 + 0 <= 0 || $3 + 0 <= 0 || $4 != "Pa") bad = 1; n++ }
+    END { exit bad || n != 3 }' "$T/out" && ok || bad "eval rows: x, value, stderr, unit, flag, one per field"
+has "$T/out" "^# temperature_C	value	stderr	unit	flag$" "eval's header names the fields"
 expect 2 "modulus bad method" "$M" modulus --method secant "$R"/tensile/tensile_25C_1.csv
 # one test temperature: E constant there, with its between-specimen scatter
 expect 0 "modulus: one temperature writes E" "$M" modulus --write-params "$T/p2.json" "$R"/tensile/tensile_25C_*.csv
@@ -1372,7 +1375,7 @@ fi
 expect 0 "--strict on a clean fit" "$M" tma --strict datasets/cpla-ref/tma.csv
 expect 0 "params --set in MPa" "$M" params "$T/batch/params.json" --set 'bond_strength=0.3 MPa' --source lap-shear -o "$T/bond.json"
 expect 0 "eval the converted strength" "$M" eval "$T/bond.json" bond_strength
-has "$T/out" "300000 Pa" "0.3 MPa kept as 300000 Pa"
+has "$T/out" "300000	.*	Pa" "0.3 MPa kept as 300000 Pa"
 expect 1 "params --set another dimension" "$M" params "$T/batch/params.json" --set 'bond_strength=0.3 W/K' --source x -o "$T/bond2.json"
 has "$T/err" "not of stress" "the dimension named"
 expect 1 "params --set a negative strength" "$M" params "$T/batch/params.json" --set 'bond_strength=-5 Pa' --source x -o "$T/bond3.json"
@@ -1906,6 +1909,38 @@ if command -v gnuplot >/dev/null 2>&1; then
         { bad "a batch report into a relative folder failed ($rc)"; cat "$T/rel.err" >&2; }
 else
     echo "SKIPPED: gnuplot is absent (make deps installs it; CI has it)" >&2
+fi
+
+# "-" reads standard input wherever a file is read: a raw file (named
+# <stdin> in messages, no sidecar beside it), a parameter file, a geometry
+"$M" dsc --json datasets/cpla-ref/dsc.csv > "$T/dsc_file.json" 2>/dev/null
+cat datasets/cpla-ref/dsc.csv | "$M" dsc --json - > "$T/stdin.json" 2> "$T/err"
+python3 -c "import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+a.pop('files', None); b.pop('files', None)
+sys.exit(a != b)" "$T/stdin.json" "$T/dsc_file.json" && ok || bad "dsc - reads standard input as the file"
+sed 's/initial_height_mm = 1.7/initial_height_mm = -1/' datasets/cpla-ref/tma.csv | "$M" tma - > /dev/null 2> "$T/err"
+[ $? -eq 1 ] && grep -q '^matfit: <stdin>:2: initial_height_mm = -1' "$T/err" && ok || bad "a bad file on standard input named <stdin> and its line"
+"$M" eval - E 25 < "$P" > "$T/out" 2>&1 && grep -q "^25	" "$T/out" && ok || bad "eval - reads the parameter file from standard input"
+printf 'not json' | "$M" params - > /dev/null 2> "$T/err"
+[ $? -eq 1 ] && grep -q "<stdin>:1:" "$T/err" && ok || bad "a bad parameter file on standard input named <stdin>"
+head -c 2000000 /dev/zero | MATFIT_MAX_BYTES=1000000 "$M" params - > /dev/null 2> "$T/err"
+[ $? -eq 1 ] && grep -q "more than the limit of 1000000 bytes" "$T/err" && ok || bad "standard input past the limit refused"
+# help takes a command only; -q is every command's; the progress bar is a
+# terminal's only: none when piped, one on a terminal, none with -q
+expect 2 "help --json" "$M" help dsc --json
+has "$T/err" "help takes a command's name only" "help's extra argument refused"
+expect 0 "-q on a fit" "$M" tma -q datasets/cpla-ref/tma.csv
+expect 0 "predict mc, piped" "$M" predict heating --params "$P" --uncertainty mc --draws 400
+grep -q '%' "$T/err" && bad "a progress bar drawn into a pipe" || ok
+if command -v script >/dev/null 2>&1; then
+    script -qec "$M predict heating --params $P --uncertainty mc --draws 400 > /dev/null" /dev/null > "$T/tty.log" 2>&1
+    grep -q "Monte Carlo draws" "$T/tty.log" && ok || bad "no progress bar on a terminal"
+    script -qec "$M predict heating -q --params $P --uncertainty mc --draws 400 > /dev/null" /dev/null > "$T/tty.log" 2>&1
+    grep -q "Monte Carlo draws" "$T/tty.log" && bad "a progress bar despite -q" || ok
+    grep -q "matfit: note:" "$T/tty.log" && ok || bad "the notes still said under -q"
+else
+    echo "SKIPPED: script(1) is absent: the terminal's progress bar is not checked" >&2
 fi
 
 echo "cli: $pass passed, $failn failed"

@@ -24,6 +24,7 @@
 
 #include <stddef.h>
 
+#include "matfit/progress.h"
 #include "matfit/diagnose.h"
 #include "matfit/error.h"
 #include "matfit/fitkind.h"
@@ -109,6 +110,9 @@ typedef struct mf_batch_options {
     int report;           /* OUT/report.html and OUT/figures/ (mf_batch_html)
                            * once the run is done (0) */
     int png;              /* the figures as PNG as well (0) */
+    mf_progress_fn progress; /* the run's progress: units done of the
+                              * schedule, then the report (NULL: none) */
+    void *progress_ctx;
 } mf_batch_options;
 /* Fills *o with the batch's defaults (reports, JSON, diagnosis, actuator model). */
 void mf_batch_options_default(mf_batch_options *o);

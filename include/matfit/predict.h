@@ -11,6 +11,7 @@
 #include <jansson.h>
 #include <stddef.h>
 
+#include "matfit/progress.h"
 #include "matfit/actuator.h"
 #include "matfit/error.h"
 #include "matfit/import.h"
@@ -45,6 +46,8 @@ typedef struct mf_predict_options {
     int uncertainty;           /* MF_UNC_*: linearisation by default */
     size_t draws;              /* Monte Carlo draws (default 1000) */
     unsigned long seed;        /* of the draws (default 1): reproducible */
+    mf_progress_fn progress;   /* the draws' progress (NULL: none); */
+    void *progress_ctx;        /* its ctx, the caller's */
     double release_s;          /* transient: the pressure off (default 600 s) */
     int active_state;          /* lock: the payload of the active state
                                 * (pressure on, hinges heated), not the

@@ -28,8 +28,18 @@ int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *l
  * larger than max_bytes (0: MF_JSON_MAX_BYTES; the message says how to
  * raise it); a file whose size changes while it is read (an instrument
  * rewriting it) is an error naming it, never a partial read.  *buf (the
- * caller frees it) holds *len bytes and a NUL after them. */
+ * caller frees it) holds *len bytes and a NUL after them.  "-" is standard
+ * input (mf_slurp_stdin). */
 int mf_slurp_path(const char *path, size_t max_bytes, char **buf, size_t *len, mf_error *err);
+
+/* The path "-": standard input, read to its end (a pipe, a terminal, a
+ * redirected file alike) and refused once past max bytes (reading stops
+ * there: a stream that never ends is not read until memory runs out).
+ * MF_STDIN_NAME names it in messages.  *buf as mf_slurp_path's. */
+#define MF_STDIN_NAME "<stdin>"
+int mf_slurp_stdin(size_t max, char **buf, size_t *len, mf_error *err);
+/* Non-zero when path is "-", standard input. */
+int mf_path_is_stdin(const char *path);
 
 /* max_bytes as given, else MATFIT_MAX_BYTES from the environment, else
  * dflt. */
