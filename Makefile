@@ -323,6 +323,11 @@ install: all
 	install -m 644 docs/matfit.1 $(DESTDIR)$(PREFIX)/share/man/man1/matfit.1
 	install -d $(DESTDIR)$(PREFIX)/share/matfit
 	install -m 644 docs/tolerances.json $(DESTDIR)$(PREFIX)/share/matfit/tolerances.json
+	install -d $(DESTDIR)$(PREFIX)/share/bash-completion/completions \
+	    $(DESTDIR)$(PREFIX)/share/zsh/site-functions
+	install -m 644 cli/completion/matfit.bash \
+	    $(DESTDIR)$(PREFIX)/share/bash-completion/completions/matfit
+	install -m 644 cli/completion/_matfit $(DESTDIR)$(PREFIX)/share/zsh/site-functions/_matfit
 
 clean:
 	rm -rf build

@@ -184,6 +184,12 @@ int cmd_batch(int argc, char **argv)
     if (!c.output)
         return cli_usage("batch", "-o OUT/ (the output folder) is required");
     const char *dir = argv[first], *out = c.output;
+    /* "out/" given: out/params.json said, never out//params.json */
+    static char outbuf[4096];
+    snprintf(outbuf, sizeof outbuf, "%s", out);
+    for (size_t l = strlen(outbuf); l > 1 && outbuf[l - 1] == '/';)
+        outbuf[--l] = '\0';
+    out = outbuf;
     char *end;
     double ff = bo.filler ? strtod(bo.filler, &end) : 0;
     if (bo.filler && (end == bo.filler || *end || !(ff >= 0 && ff < 1)))

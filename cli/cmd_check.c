@@ -38,12 +38,14 @@ const char cmd_check_usage[] =
     "                    resistivity against the Joule recordings' V/I; each\n"
     "                    pair's difference, combined uncertainty, allowance and\n"
     "                    verdict; exits 1 when a pair disagrees (docs/PARAMS.md)\n"
+    "  --junit FILE      the result as JUnit XML as well (atomically), for CI\n"
+    "                    systems that read it: a test case per quantity\n"
     "  --json            machine-readable output\n"
     "  -o FILE           write the output to FILE (atomically)\n"
     "  -h, --help        this help\n";
 
 struct copts {
-    const char *against, *tol;
+    const char *against, *tol, *junit;
     int fail_on_warning, consistency;
 };
 
@@ -58,6 +60,8 @@ static int copt(int opt, const char *arg, void *ctx)
         o->fail_on_warning = 1;
     else if (opt == 'c')
         o->consistency = 1;
+    else if (opt == 0x301)
+        o->junit = arg;
     else
         return CLI_USAGE;
     return CLI_OK;
@@ -150,6 +154,7 @@ int cmd_check(int argc, char **argv)
         {"tolerances", required_argument, NULL, 't'},
         {"fail-on-warning", no_argument, NULL, 'w'},
         {"consistency", no_argument, NULL, 'c'},
+        {"junit", required_argument, NULL, 0x301},
         {0, 0, 0, 0}};
     struct copts o = {0};
     struct cli_common c;
@@ -157,6 +162,9 @@ int cmd_check(int argc, char **argv)
     int rc = cli_parse("check", argc, argv, extra, &c, copt, &o, &first);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
+    if (o.junit && o.consistency)
+        return cli_usage("check", "--junit is the --against gate's (--consistency has its "
+                                  "own table)");
     if (first == argc - 1 && o.consistency && !o.against)
         return check_consistency(argv[first], &c);
     if (first != argc - 1 || !o.against)
@@ -164,6 +172,8 @@ int cmd_check(int argc, char **argv)
                                   "--consistency NEW.json");
     if (o.consistency)
         return cli_usage("check", "--consistency takes the one file alone");
+    if (o.junit && c.output && strcmp(o.junit, c.output) == 0)
+        return cli_usage("check", "--junit and -o name one file");
     mf_error err = {0};
     mf_params *N = NULL, *R = NULL;
     if (mf_params_read(argv[first], &N, &err) != MF_OK ||
@@ -194,6 +204,19 @@ int cmd_check(int argc, char **argv)
             rc = cli_json(out.fp, json_incref(doc));
         else
             mf_report_check(out.fp, doc);
+        /* the JUnit file whatever the verdict: a failing gate is what CI
+         * shows from it */
+        if (rc == CLI_OK && o.junit) {
+            mf_atomic a;
+            mf_error werr = {0};
+            if (mf_atomic_open(&a, o.junit, &werr) != MF_OK) {
+                rc = cli_fail(&werr);
+            } else {
+                mf_report_check_junit(a.fp, doc);
+                if (mf_atomic_commit(&a, &werr) != MF_OK)
+                    rc = cli_fail(&werr);
+            }
+        }
         int orc = cli_out_close(&out, rc == CLI_OK);
         rc = rc != CLI_OK ? rc : orc != CLI_OK ? orc : pass ? CLI_OK : CLI_INPUT;
     }

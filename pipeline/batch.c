@@ -298,7 +298,9 @@ static void walk_dir(struct walk *w, const char *dir)
             w->nomem = 1;
             break;
         }
-        snprintf(p, l, "%s/%s", dir, e->d_name);
+        /* "dir/" given: one slash between, never "dir//name" */
+        size_t dl = strlen(dir);
+        snprintf(p, l, "%s%s%s", dir, dl && dir[dl - 1] == '/' ? "" : "/", e->d_name);
         struct stat st, lst;
         /* a link that leaves the batch folder: not the batch's, unless
          * asked (a link to /dev/zero, to another lab's share) */
@@ -1043,10 +1045,22 @@ static int write_diagnoses(const struct run *u, char *msg, size_t nmsg)
 }
 
 
-int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o,
+int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
                  mf_batch_result **out, mf_error *err)
 {
     *out = NULL;
+    /* the output folder without its trailing slashes ("out/" given: the
+     * files are out/params.json, never out//params.json) */
+    mf_batch_options oc = *o_in;
+    char outdir[4096];
+    if (o_in->out) {
+        snprintf(outdir, sizeof outdir, "%s", o_in->out);
+        size_t ol = strlen(outdir);
+        while (ol > 1 && outdir[ol - 1] == '/')
+            outdir[--ol] = '\0';
+        oc.out = outdir;
+    }
+    const mf_batch_options *o = &oc;
     mf_batch_result *r = calloc(1, sizeof *r);
     if (r)
         r->lock_fd = -1;

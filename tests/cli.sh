@@ -1323,6 +1323,19 @@ has "$T/err" "each warning needs a 'severity'" "the malformed warning named"
 sed 's/"value": 1210/"value": 1400/' "$T/batch/params.json" > "$T/shifted.json"
 expect 1 "check shifted density" "$M" check "$T/shifted.json" --against "$T/batch/params.json"
 has "$T/out" "density .* FAIL" "check names the failing quantity"
+# --junit: the same verdict as JUnit XML (written whatever it is), a case
+# per quantity, the failing one with its values and limit
+expect 1 "check shifted density --junit" "$M" check "$T/shifted.json" --against "$T/batch/params.json" --junit "$T/check.xml"
+python3 -c "import sys, xml.etree.ElementTree as E
+r = E.parse(sys.argv[1]).getroot()
+cases = r.findall('./testsuite/testcase')
+bad = [c for c in cases if c.find('failure') is not None]
+assert r.get('failures') == '1' and int(r.get('tests')) == len(cases) > 10, r.attrib
+assert bad[0].get('name') == 'density' and '1400' in bad[0].find('failure').get('message')" "$T/check.xml" &&
+    ok || bad "check --junit: the cases and the failing density"
+expect 0 "check self --junit" "$M" check "$T/batch/params.json" --against "$T/batch/params.json" --junit "$T/check_ok.xml"
+grep -q 'failures="0"' "$T/check_ok.xml" && ok || bad "a passing gate's JUnit has no failure"
+expect 2 "--junit with --consistency" "$M" check --consistency "$T/batch/params.json" --junit "$T/c.xml"
 expect 0 "check json" "$M" check --json "$T/batch/params.json" --against "$T/batch/params.json"
 has "$T/out" '"pass": true' "check json"
 expect 2 "check without reference" "$M" check "$T/batch/params.json"
@@ -1911,6 +1924,14 @@ else
     echo "SKIPPED: gnuplot is absent (make deps installs it; CI has it)" >&2
 fi
 
+# the README's CI example, as written: the bundled batch against the
+# shipped reference passes; paths are said without "//"
+(cd "$ROOTD" && "$Mabs" batch datasets/cpla-ref/ -o "$T/readme/" > "$T/readme.out" 2> "$T/readme.err")
+grep -q '//' "$T/readme.out" "$T/readme.err" && bad "a path printed with //" || ok
+grep -q "parameter file $T/readme/params.json" "$T/readme.out" && ok || bad "the parameter file's path said"
+(cd "$ROOTD" && "$Mabs" check "$T/readme/params.json" --against datasets/cpla-ref.reference.json > "$T/readme.out" 2>&1)
+[ $? -eq 0 ] && grep -q "^PASS" "$T/readme.out" && ok || { bad "the README's CI gate fails on the bundled batch"; tail -5 "$T/readme.out" >&2; }
+grep -q 'check out/params.json --against datasets/cpla-ref.reference.json' README.md && ok || bad "the README's CI line names the shipped reference"
 # "-" reads standard input wherever a file is read: a raw file (named
 # <stdin> in messages, no sidecar beside it), a parameter file, a geometry
 "$M" dsc --json datasets/cpla-ref/dsc.csv > "$T/dsc_file.json" 2>/dev/null

@@ -23,4 +23,21 @@ strip_times() { grep -v '"created"\|"time"' "$1"; }
 strip_times "$T/lib/params.json" > "$T/a"; strip_times "$T/cli/params.json" > "$T/b"
 cmp -s "$T/a" "$T/b" || { diff "$T/a" "$T/b" | head -20 >&2; fail "the library's params.json differs from the CLI's"; }
 [ "$(wc -l < "$T/a")" -gt 100 ] || fail "an empty parameter file compared"
-echo "examples: the installed library (pkg-config) reproduces the CLI's params.json"
+# the shell completions installed where bash-completion and zsh look, and
+# bash's completing from the installed binary's own --help
+bc="$T/prefix/share/bash-completion/completions/matfit"
+[ -f "$bc" ] && [ -f "$T/prefix/share/zsh/site-functions/_matfit" ] ||
+    fail "make install did not install the bash and zsh completions"
+if command -v bash >/dev/null 2>&1; then
+    got=$(PATH="$T/prefix/bin:$PATH" bash -c '. "$1"; COMP_WORDS=(matfit ba); COMP_CWORD=1; _matfit
+        printf "%s\n" "${COMPREPLY[@]}"; COMP_WORDS=(matfit dsc --stri); COMP_CWORD=2; _matfit
+        printf "%s\n" "${COMPREPLY[@]}"; COMP_WORDS=(matfit predict he); COMP_CWORD=2; _matfit
+        printf "%s\n" "${COMPREPLY[@]}"; COMP_WORDS=(matfit dsc --kind d); COMP_CWORD=3; _matfit
+        printf "%s\n" "${COMPREPLY[@]}"' _ "$bc")
+    [ "$(printf '%s\n' "$got" | tr '\n' ' ')" = "batch --strict heating dsc " ] ||
+        fail "bash completion: got '$got', expected batch, --strict, heating, dsc"
+fi
+if command -v zsh >/dev/null 2>&1; then
+    zsh -n "$T/prefix/share/zsh/site-functions/_matfit" || fail "the zsh completion does not parse"
+fi
+echo "examples: the installed library (pkg-config) reproduces the CLI's params.json; the completions install and complete"

@@ -28,6 +28,11 @@ json_t *mf_report_lsq_json(const mf_lsq_result *res);
  * `matfit check` prints: quantity, at, reference, new, difference, limit
  * and result, the new file's warnings, and the verdict line. */
 void mf_report_check(FILE *out, const json_t *doc);
+/* The same document as JUnit XML for CI systems that read it: a test case
+ * per quantity (a function's per point), a failure with the values and
+ * the limit for each out of tolerance or missing, the warnings in
+ * system-out (a failing case of their own under --fail-on-warning). */
+void mf_report_check_junit(FILE *out, const json_t *doc);
 
 /* The StRD self-check's verdict (mf_strd_check, matfit/selfcheck.h), one
  * line per problem and start. */
