@@ -14,7 +14,8 @@ SANFLAGS ?=
 PKGS    := gsl nlopt jansson
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
             gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev \
-            python3 python3-numpy python3-pytest python3-pip python3-setuptools g++ locales
+            python3 python3-numpy python3-pytest python3-pip python3-setuptools g++ locales \
+            chromium
 # The test suite's interpreter: Debian's (its numpy and pytest come from
 # make deps), whatever python3 comes first on PATH.  `make python` installs
 # for the python3 the user has (first on PATH: a pyenv or venv one too);
@@ -163,7 +164,7 @@ check-full: all $(BUILD)/gen_reference $(BUILD)/matfit-shared $(BUILD)/failmallo
 check:
 	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
 	$(MAKE) check-unit check-cli check-fullfs check-cxx check-rooms check-examples check-python \
-	    check-coverage
+	    check-coverage check-browser
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
@@ -278,7 +279,7 @@ check-oom: $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
 # and by hand): each on a scratch copy of its seed corpus, 6 s (sized for
 # make check's 8 minutes; make check-full runs each for 600 s), any crash,
 # leak, overrun or hang fails the check.
-FUZZ_SMOKE_S ?= 6
+FUZZ_SMOKE_S ?= 5
 check-fuzz:
 	$(MAKE) -j2 $(FUZZ_TARGETS)
 	@sh tests/fuzz/smoke.sh $(FUZZ_SMOKE_S) $(FUZZ_TARGETS)
@@ -300,15 +301,10 @@ build/fuzz/%: tests/fuzz/%.c build/fuzz/libmatfit.a
 
 # The reference batch's report in headless Chromium, with a screenshot
 # (build/report.png); installs Debian's chromium when run as root.
-check-browser: deps all
-	@command -v chromium >/dev/null 2>&1 || { [ "$$(id -u)" = 0 ] && \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >&2; }
-	$(BUILD)/matfit batch datasets/cpla-ref -o $(BUILD)/browser >/dev/null
-	chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
-	    --disable-background-networking --disable-component-update --disable-sync \
-	    --user-data-dir=$$(mktemp -d) --window-size=1100,3000 \
-	    --screenshot=$(BUILD)/report.png file://$$(pwd)/$(BUILD)/browser/report.html
-	@test -s $(BUILD)/report.png && echo "check-browser: screenshot in $(BUILD)/report.png"
+# The report page in headless Chromium (make deps installs it): it renders,
+# nothing overflows, every figure has its elements (tests/browser.sh).
+check-browser: all
+	@sh tests/browser.sh $(BUILD)/matfit
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 \

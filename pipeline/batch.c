@@ -1151,7 +1151,9 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
         mf_error e = {0};
         if (o->progress)
             o->progress(o->progress_ctx, s.n, s.n + 1, "report");
-        int hrc = mf_batch_html(o->out ? o->out : ".", r, r->nfiles, o->png, &e);
+        /* the page counts every raw file of the run (a bending recording is
+         * read by the actuator model, not by a fit) */
+        int hrc = mf_batch_html(o->out ? o->out : ".", r, files->n, o->png, &e);
         if (o->progress)
             o->progress(o->progress_ctx, s.n + 1, s.n + 1, "report");
         if (hrc == MF_OK) {

@@ -183,11 +183,22 @@ static json_t *dfigure(void *const *res, mf_dataset *const *ds, size_t n, size_t
         mf_fig_add(f, "baseline before Tg", "line", r->T, b, r->n, 1, 1);
         mf_fig_add(f, "baseline after Tg", "line", r->T, b + r->n, r->n, 1, 1);
     }
+    if (b && r->tg.found) {
+        /* the inflection tangent across the step only, as the report draws it */
+        for (size_t k = 0; k < r->n; k++)
+            b[k] = r->T[k] >= r->tg.onset - 8 && r->T[k] <= r->tg.end + 8
+                       ? r->tg.tangent[0] + r->tg.tangent[1] * r->T[k]
+                       : NAN;
+        mf_fig_add(f, "inflection tangent", "line", r->T, b, r->n, 1, 1);
+    }
     if (b && r->nevents) {
+        /* each event's area, its enthalpy, shaded between the baseline it
+         * was integrated against and the curve (the report's figure) */
         mf_fig_add(f, "event baselines", "line", r->T, r->baseline, r->n, 1, 1);
+        mf_fig_band(f, "event areas (enthalpy)", r->T, r->baseline, r->y, r->n);
         for (size_t k = 0; k < r->n; k++)
             b[k] = isfinite(r->baseline[k]) ? r->y[k] - r->baseline[k] : NAN;
-        mf_fig_residual(f, "heat flow - event baseline (W/g)", "events", r->T, b, r->n, 1, 1);
+        mf_fig_residual(f, "minus baseline (W/g)", "events", r->T, b, r->n, 1, 1);
     }
     free(b);
     if (!b) {

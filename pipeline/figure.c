@@ -49,3 +49,15 @@ void mf_fig_residual(json_t *fig, const char *label, const char *name, const dou
     json_object_set_new(res, "label", json_string(label));
     add(json_object_get(res, "series"), name, "points", x, r, n, xscale, rscale);
 }
+
+void mf_fig_band(json_t *fig, const char *name, const double *x, const double *lo,
+                 const double *hi, size_t n)
+{
+    json_t *all = fig ? json_object_get(fig, "series") : NULL;
+    if (!all)
+        return;
+    add(all, name, "band", x, lo, n, 1, 1);
+    size_t stride = n > MF_FIG_MAX_POINTS ? (n + MF_FIG_MAX_POINTS - 1) / MF_FIG_MAX_POINTS : 1;
+    json_object_set_new(json_array_get(all, json_array_size(all) - 1), "y2",
+                        values(hi, n, stride, 1));
+}

@@ -32,6 +32,7 @@
 #include "matfit/tma.h"
 #include "matfit/report.h"
 #include "matfit/predict.h"
+#include "html_page.h"
 
 struct fig {
     char name[64], title[160];
@@ -112,7 +113,16 @@ static int room(struct ctx *c)
     return 1;
 }
 
+static FILE *script_sized(struct ctx *c, const char *name, const char *title, int w, int h);
+
 static FILE *script(struct ctx *c, const char *name, const char *title)
+{
+    return script_sized(c, name, title, 760, 520);
+}
+
+/* A figure's gnuplot script, begun: the terminal (SVG w x h; PNG at twice
+ * that for slides), the title, the grid and the key. */
+static FILE *script_sized(struct ctx *c, const char *name, const char *title, int w, int h)
 {
     if (!room(c))
         return NULL;
@@ -122,14 +132,19 @@ static FILE *script(struct ctx *c, const char *name, const char *title)
     char base[64];
     snprintf(base, sizeof base, "%.*s", (int)(strlen(name) - 3), name);
     fprintf(gp, "# %s (matfit): edit and rerun 'gnuplot %s' to restyle,\n"
-                "# or 'gnuplot -e png=1 %s' for a PNG\n"
-                "if (exists('png')) {\n  set terminal png size 760,520\n"
+                "# or 'gnuplot -e png=1 %s' for a PNG (twice the SVG's size, for slides);\n"
+                "# from any folder: the data are read, and the figure written, beside\n"
+                "# this script\n"
+                "_dir = ''\ndo for [_i = 1:strlen(ARG0)] { if (ARG0[_i:_i] eq '/') { _dir = "
+                "ARG0[1:_i] } }\nif (strlen(_dir) > 0) { cd _dir }\n"
+                "if (exists('png')) {\n  set terminal pngcairo size %d,%d font 'sans,22' "
+                "linewidth 2\n"
                 "  set output (exists('outfile') ? outfile : '%s.png')\n"
-                "} else {\n  set terminal svg size 760,520 dynamic font 'sans,11'\n"
+                "} else {\n  set terminal svg size %d,%d dynamic font 'sans,11'\n"
                 "  set output (exists('outfile') ? outfile : '%s.svg')\n}\n"
                 "set title \"%s\" noenhanced\nset grid\n"
                 "set key top left noenhanced\n",
-            title, name, name, base, base, title);
+            title, name, name, 2 * w, 2 * h, base, w, h, base, title);
     snprintf(c->figs[c->nfig].name, sizeof c->figs[0].name, "%s", base);
     snprintf(c->figs[c->nfig].title, sizeof c->figs[0].title, "%s", title);
     c->figs[c->nfig].own = 0;
@@ -141,7 +156,9 @@ static FILE *script(struct ctx *c, const char *name, const char *title)
  * top one is begun here, the bottom one drawn by residual_pane(). */
 static void top_pane(FILE *gp)
 {
-    fprintf(gp, "set multiplot layout 2,1\nset format x ''\n");
+    /* the panes share their x axis: one left margin, the data's x range */
+    fprintf(gp, "set multiplot layout 2,1\nset lmargin 12\nset autoscale xfix\n"
+                "set format x ''\n");
 }
 
 static void residual_pane(FILE *gp, const char *xlabel, const char *ylabel,
@@ -163,6 +180,22 @@ static double line_at(json_t *l, double T)
 /* Inputs:  c the report's context (the batch's results)
  * Outputs: figures/dsc.* appended to c->figs; a failure in c->fail
  * Returns: nothing. */
+/* y at the row whose x is nearest to x0 (NAN for no rows). */
+static double nearest(const double *x, const double *y, size_t n, double x0)
+{
+    size_t b = 0;
+    for (size_t i = 1; i < n; i++)
+        if (fabs(x[i] - x0) < fabs(x[b] - x0))
+            b = i;
+    return n ? y[b] : NAN;
+}
+
+/* The DSC figure: the scan, the glass transition's construction with
+ * onset, midpoint and end labelled on the curve, each event's area shaded
+ * against its baseline and its enthalpy on its peak, the legend below.
+ * Inputs:  c the report (its DSC set and dsc.json)
+ * Returns: nothing; dsc.dat, dsc_events.dat and dsc.gp written, none where
+ *          the batch has no DSC fit. */
 static void fig_dsc(struct ctx *c)
 {
     json_t *j = load_kind(c, &mf_fitkind_dsc);
@@ -201,7 +234,8 @@ static void fig_dsc(struct ctx *c)
      * area, the enthalpy, is shaded between them */
     json_t *base = json_object_get(j, "event_baseline_W_per_g");
     FILE *ev = fopen_in(c->figdir, "dsc_events.dat", "w");
-    char evplot[2048] = "";
+    char evplot[4096] = "", labels[4096] = "";
+    int seen_kind = 0, nlab = 0;
     size_t k;
     json_t *e;
     json_array_foreach(json_object_get(j, "events"), k, e)
@@ -218,30 +252,55 @@ static void fig_dsc(struct ctx *c)
         if (ev)
             fprintf(ev, "\n\n");
         size_t used = strlen(evplot);
+        /* one legend entry per kind; the enthalpy labelled on its peak */
         snprintf(evplot + used, sizeof evplot - used,
                  "'dsc_events.dat' i %zu u 1:2:3 w filledcurves fc '%s' fs transparent "
-                 "solid 0.35 noborder t '%s %.1f J/g', ",
-                 k, exo_ev ? "red" : "blue", exo_ev ? "exotherm" : "endotherm",
-                 json_number_value(json_object_get(e, "enthalpy_J_per_g")));
+                 "solid 0.35 noborder t '%s', ",
+                 k, exo_ev ? "red" : "blue",
+                 (exo_ev ? !(seen_kind & 1) : !(seen_kind & 2))
+                     ? (exo_ev ? "exotherm (area: enthalpy)" : "endotherm (area: enthalpy)")
+                     : "");
+        seen_kind |= exo_ev ? 1 : 2;
+        double pk = json_number_value(json_object_get(e, "peak_C"));
+        double ypk = nearest(T, q, mf_dataset_rows(ds), pk) * sgn / mass;
+        if (isfinite(pk) && isfinite(ypk) && nlab < 16) {
+            used = strlen(labels);
+            snprintf(labels + used, sizeof labels - used,
+                     "set label '%.1f J/g' at %g, %g center offset 0,%s noenhanced\n",
+                     json_number_value(json_object_get(e, "enthalpy_J_per_g")), pk, ypk,
+                     exo_ev ? "0.9" : "-0.9");
+            nlab++;
+        }
     }
     if (ev)
         fclose(ev);
     FILE *gp = script(c, "dsc.gp", "DSC: heat flow with the glass transition and events");
     if (!gp)
         goto out;
-    fprintf(gp, "set xlabel 'temperature (degC)'\nset ylabel 'heat flow (W/g, exo up)'\n");
+    /* the legend below the plot, never over the step; onset, midpoint and
+     * end marked on the curve and labelled (as TRIOS does) */
+    fprintf(gp, "set xlabel 'temperature (degC)'\nset ylabel 'heat flow (W/g, exo up)'\n"
+                "set key below horizontal maxrows 2\n%s", labels);
     if (json_is_object(tg)) {
-        fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt 2 lc 'gray'\n",
-                json_number_value(json_object_get(tg, "onset_C")),
-                json_number_value(json_object_get(tg, "onset_C")));
-        fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt 3 lc 'gray'\n",
-                json_number_value(json_object_get(tg, "midpoint_C")),
-                json_number_value(json_object_get(tg, "midpoint_C")));
+        static const char *const at[] = {"onset_C", "midpoint_C", "end_C"};
+        static const char *const nm[] = {"onset", "midpoint", "end"};
+        for (int a = 0; a < 3; a++) {
+            double x = json_number_value(json_object_get(tg, at[a]));
+            double yv = nearest(T, q, mf_dataset_rows(ds), x) * sgn / mass;
+            if (!isfinite(x) || !isfinite(yv))
+                continue;
+            fprintf(gp, "set arrow from %g, graph 0 to %g, graph 1 nohead dt %d lc 'gray'\n"
+                        "set label '%s %.1f' at %g, %g point pt 7 ps 0.8 lc 'black' "
+                        "offset %s noenhanced\n",
+                    x, x, a == 1 ? 3 : 2, nm[a], x, x, yv,
+                    a == 0 ? "-1,1.2 right" : a == 1 ? "1,0.6 left" : "1,-1 left");
+        }
     }
     fprintf(gp, "plot %s'dsc.dat' u 1:2 w l lw 1.5 lc 'black' t 'heat flow'", evplot);
     if (con)
-        fprintf(gp, ", '' u 1:3 w l dt 2 t 'baseline before Tg', '' u 1:4 w l dt 2 t "
-                    "'baseline after Tg', '' u 1:5 w l dt 4 t 'inflection tangent'");
+        fprintf(gp, ", '' u 1:3 w l dt 2 lw 1.5 lc 'dark-orange' t 'baseline before Tg', "
+                    "'' u 1:4 w l dt 2 lw 1.5 lc 'dark-cyan' t 'baseline after Tg', "
+                    "'' u 1:5 w l dt 4 lw 1.5 lc 'dark-red' t 'inflection tangent'");
     fprintf(gp, "\n");
     fclose(gp);
 out:
@@ -264,6 +323,14 @@ static void fig_tma(struct ctx *c)
     for (int i = 0; i < 5; i++)
         p[i] = json_number_value(json_object_get(json_object_get(pp, nm[i]), "value"));
     FILE *d = fopen_in(c->figdir, "tma.dat", "w");
+    /* the axes fit the data: the two lines extended over the whole range
+     * would otherwise set them (to -10,000 um/m below a break) */
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t i = 0; i < mf_dataset_rows(ds); i++) {
+        lo = fmin(lo, 1e6 * dl[i] * 1e-3 / L0);
+        hi = fmax(hi, 1e6 * dl[i] * 1e-3 / L0);
+    }
+    double padv = 0.08 * (hi - lo > 0 ? hi - lo : 1);
     for (size_t i = 0; d && i < mf_dataset_rows(ds); i++) {
         double eps = dl[i] * 1e-3 / L0, m = mf_tma_model_eval(1, p, T[i]);
         fprintf(d, "%g %g %g %g %g %g\n", T[i], 1e6 * eps, 1e6 * m, 1e6 * (eps - m),
@@ -275,12 +342,13 @@ static void fig_tma(struct ctx *c)
     if (!gp)
         goto out;
     top_pane(gp);
-    fprintf(gp, "set ylabel 'dL/L0 (um/m)'\n"
+    fprintf(gp, "set ylabel 'dL/L0 (um/m)'\nset yrange [%g:%g]\n"
                 "set arrow from %g, graph 0 to %g, graph 1 nohead dt 3\n"
+                "set label 'break %.1f degC' at %g, graph 0.95 offset 0.5,0 noenhanced\n"
                 "plot 'tma.dat' u 1:2 w p pt 7 ps 0.3 t 'data', '' u 1:3 w l lw 2 t "
-                "'segmented fit', '' u 1:5 w l dt 2 t 'below Tg', '' u 1:6 w l dt 2 t "
-                "'above Tg'\n",
-            p[3], p[3]);
+                "'segmented fit', '' u 1:5 w l dt 2 t 'below Tg, extended', '' u 1:6 w l "
+                "dt 2 t 'above Tg, extended'\nunset label\nset autoscale y\n",
+            lo - padv, hi + padv, p[3], p[3], p[3], p[3]);
     residual_pane(gp, "temperature (degC)", "residual (um/m)",
                   "'tma.dat' u 1:4 w p pt 7 ps 0.3");
     fclose(gp);
@@ -404,76 +472,131 @@ static void fig_modulus(struct ctx *c)
  * chord, or the regression range where the chord fell back), strains from
  * the toe-compensated origin (ASTM D638 X1).
  * Inputs/Outputs/Returns: as fig_dsc. */
+/* A step of 1, 2 or 5 x 10^k at least raw (1 for none). */
+static double nice_step(double raw)
+{
+    if (!(raw > 0) || !isfinite(raw))
+        return 1;
+    double p = pow(10, floor(log10(raw))), m = raw / p;
+    return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * p;
+}
+
+/* The tensile curves by temperature, one panel each (small multiples):
+ * every specimen's curve, its modulus line over the strain range it was
+ * fitted on (thick), that range shaded, and the panel's mean modulus.
+ * Inputs:  c the report (its modulus set and modulus.json)
+ * Returns: nothing; tensile.dat and tensile.gp written, none without a
+ *          modulus fit. */
 static void fig_tensile(struct ctx *c)
 {
     const mf_fitset *set = set_of(c, &mf_fitkind_modulus);
     json_t *j = load_kind(c, &mf_fitkind_modulus);
     if (!j)
         return;
+    json_t *groups = json_object_get(j, "by_temperature");
+    size_t ng = json_array_size(groups);
     FILE *d = fopen_in(c->figdir, "tensile.dat", "w");
-    size_t k;
-    json_t *s;
-    double lastT = NAN, maxhi = 0;
+    /* blocks in order: per group, per specimen; each block's group index */
+    int *grp = malloc((json_array_size(json_object_get(j, "specimens")) + 1) * sizeof *grp);
+    double *xmax = calloc(ng ? ng : 1, sizeof *xmax), *lo_g = calloc(ng ? ng : 1, sizeof *lo_g),
+           *hi_g = calloc(ng ? ng : 1, sizeof *hi_g), *ymax = calloc(ng ? ng : 1, sizeof *ymax);
     int blocks = 0;
-    char titles[16][48];
-    json_array_foreach(json_object_get(j, "specimens"), k, s)
+    size_t g;
+    json_t *gr;
+    json_array_foreach(groups, g, gr)
     {
-        double T = json_number_value(json_object_get(s, "temperature_C"));
-        if (!d || T == lastT || blocks >= 16)
-            continue;
-        mf_dataset *ds = ds_of(set, json_string_value(json_object_get(s, "file")));
-        double *e = NULL, *sg = NULL;
-        size_t n = 0;
-        json_t *rg = json_object_get(s, "fit_range_strain");
-        double lo = json_number_value(json_array_get(rg, 0));
-        double hi = json_number_value(json_array_get(rg, 1));
-        double E = json_number_value(json_object_get(s, "modulus_Pa"));
-        double a = json_number_value(json_object_get(s, "intercept_Pa"));
-        double toe = json_number_value(json_object_get(s, "toe_strain"));
-        if (json_is_number(json_array_get(rg, 0)) && ds &&
-            mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK) {
-            for (size_t i = 0; i < n; i++) {
-                double x = e[i] - toe, in = x >= lo && x <= hi;
-                fprintf(d, "%g %g", 100 * x, sg[i] / 1e6);
-                if (in)
-                    fprintf(d, " %g %g\n", (a + E * x) / 1e6,
-                            100 * (sg[i] - a - E * x) / (E * (hi - lo)));
-                else
-                    fprintf(d, " NaN NaN\n");
+        double Tg = json_number_value(json_object_get(gr, "temperature_C"));
+        const char *mat = json_string_value(json_object_get(gr, "material"));
+        size_t k;
+        json_t *s;
+        json_array_foreach(json_object_get(j, "specimens"), k, s)
+        {
+            const char *smat = json_string_value(json_object_get(s, "material"));
+            if (!d || !grp || !xmax || !lo_g || !hi_g || !ymax ||
+                json_number_value(json_object_get(s, "temperature_C")) != Tg ||
+                (mat && smat && strcmp(mat, smat) != 0))
+                continue;
+            mf_dataset *ds = ds_of(set, json_string_value(json_object_get(s, "file")));
+            json_t *rg = json_object_get(s, "fit_range_strain");
+            double lo = json_number_value(json_array_get(rg, 0));
+            double hi = json_number_value(json_array_get(rg, 1));
+            double E = json_number_value(json_object_get(s, "modulus_Pa"));
+            double a = json_number_value(json_object_get(s, "intercept_Pa"));
+            double toe = json_number_value(json_object_get(s, "toe_strain"));
+            double es = json_number_value(json_object_get(s, "strain_at_strength"));
+            double *e = NULL, *sg = NULL;
+            size_t n = 0;
+            if (json_is_number(json_array_get(rg, 0)) && ds &&
+                mf_tensile_curve(ds, &e, &sg, &n, NULL) == MF_OK) {
+                /* to the strength, or three times the fitted range */
+                double xend = fmax(isfinite(es) ? es : 0, 3 * hi);
+                for (size_t i = 0; i < n; i++) {
+                    double x = e[i] - toe;
+                    if (x > xend)
+                        break;
+                    fprintf(d, "%g %g", 100 * x, sg[i] / 1e6);
+                    ymax[g] = fmax(ymax[g], sg[i] / 1e6);
+                    if (x >= lo && x <= hi)
+                        fprintf(d, " %g\n", (a + E * x) / 1e6);
+                    else
+                        fprintf(d, " NaN\n");
+                }
+                fprintf(d, "\n\n");
+                xmax[g] = fmax(xmax[g], 100 * xend);
+                lo_g[g] = 100 * lo;
+                hi_g[g] = 100 * hi;
+                grp[blocks++] = (int)g;
             }
-            fprintf(d, "\n\n");
-            snprintf(titles[blocks], sizeof titles[0], "%g degC", T);
-            maxhi = fmax(maxhi, hi);
-            blocks++;
-            lastT = T;
+            free(e);
+            free(sg);
         }
-        free(e);
-        free(sg);
     }
     if (d)
         fclose(d);
+    FILE *gp = NULL;
+    int cols = ng <= 3 ? (int)ng : ng <= 8 ? 4 : 5, rows = cols ? ((int)ng + cols - 1) / cols : 0;
+    if (blocks && rows)
+        gp = script_sized(c, "tensile.gp", "Tensile curves by temperature: each specimen, its "
+                          "modulus line over its fitted strain range (shaded)", 250 * cols,
+                          230 * rows + 60);
+    if (gp) {
+        fprintf(gp, "set multiplot layout %d,%d title \"Tensile curves by temperature: each "
+                    "specimen, its modulus line over its fitted strain range (shaded)\" "
+                    "noenhanced\nset title ''\nset key off\nset xlabel 'strain (%%)'\n"
+                    "set ylabel 'stress (MPa)'\nset lmargin 9\n",
+                rows, cols);
+        json_array_foreach(groups, g, gr)
+        {
+            /* four or five ticks a panel: a small one is read at a glance */
+            fprintf(gp, "set title '%g degC (n %lld): E %.4g MPa' noenhanced\n"
+                        "set xrange [0:%g]\nset xtics %g\nset ytics %g\nset yrange [0:*]\n"
+                        "set object 1 rect from %g, graph 0 to %g, graph 1 "
+                        "behind fc 'gray' fs solid 0.25 noborder\nplot ",
+                    json_number_value(json_object_get(gr, "temperature_C")),
+                    (long long)json_integer_value(json_object_get(gr, "n")),
+                    json_number_value(json_object_get(gr, "mean_Pa")) / 1e6,
+                    xmax[g] > 0 ? xmax[g] : 1, nice_step(xmax[g] / 4), nice_step(ymax[g] / 4),
+                    lo_g[g], hi_g[g]);
+            int first = 1;
+            for (int b = 0; b < blocks; b++)
+                if (grp[b] == (int)g) {
+                    fprintf(gp, "%s'tensile.dat' i %d u 1:2 w l lc %d, '' i %d u 1:3 w l lw 4 "
+                                "lc %d", first ? "" : ", ", b, b % 8 + 1, b, b % 8 + 1);
+                    first = 0;
+                }
+            if (first)
+                fprintf(gp, "NaN");
+            fprintf(gp, "\nunset object 1\n");
+        }
+        fprintf(gp, "unset multiplot\n");
+        fclose(gp);
+    }
+    free(grp);
+    free(xmax);
+    free(lo_g);
+    free(hi_g);
+    free(ymax);
     json_decref(j);
-    if (!blocks)
-        return;
-    FILE *gp = script(c, "tensile.gp", "Tensile: stress-strain curves and the modulus line "
-                                       "over its fitted range");
-    if (!gp)
-        return;
-    top_pane(gp);
-    fprintf(gp, "set ylabel 'stress (MPa)'\nset key top right maxrows 5\nset lmargin 10\n"
-                "plot ");
-    for (int b = 0; b < blocks; b++)
-        fprintf(gp, "%s'tensile.dat' i %d u 1:2 w l lc %d t '%s', '' i %d u 1:3 w l lw 4 "
-                    "lc %d notitle",
-                b ? ", " : "", b, b + 1, titles[b], b, b + 1);
-    fprintf(gp, "\n");
-    /* log strain below, so that a 0.05-0.25 % chord is as legible as a
-     * regression over 5 %; residuals in % of the line's rise over its range */
-    fprintf(gp, "set logscale x\nset xrange [0.01:%g]\n", 150 * maxhi);
-    residual_pane(gp, "strain (%, from the toe-compensated origin; log axis below)",
-                  "residual (% of rise)",
-                  "for [b=0:*] 'tensile.dat' i b u 1:4 w l lc b+1");
-    fclose(gp);
 }
 
 static void fig_ogden(struct ctx *c)
@@ -490,17 +613,28 @@ static void fig_ogden(struct ctx *c)
     }
     FILE *d = fopen_in(c->figdir, "ogden.dat", "w");
     int blocks = 0;
-    for (size_t i = 0; d && set && i < set->nread; i++) {
+    char names[16][96];
+    for (size_t i = 0; d && set && i < set->nread && blocks < 16; i++) {
         mf_dataset *ds = set->ds[i];
         const char *ms = mf_dataset_meta_string(ds, "mode");
         int mode = ms && !strcmp(ms, "equibiaxial") ? MF_EQUIBIAXIAL
                    : ms && !strcmp(ms, "planar") ? MF_PLANAR : MF_UNIAXIAL;
         const double *l = mf_dataset_column(ds, "stretch", NULL);
         const double *P = mf_dataset_column(ds, "nominal_stress_MPa", NULL);
-        for (size_t r = 0; r < mf_dataset_rows(ds); r++)
-            fprintf(d, "%g %g %g\n", l[r], P[r], mf_ogden_stress(mode, N, mu, al, l[r]) / 1e6);
+        for (size_t r = 0; r < mf_dataset_rows(ds); r++) {
+            fprintf(d, "%g %g %g", l[r], P[r], mf_ogden_stress(mode, N, mu, al, l[r]) / 1e6);
+            /* each term's own share of the stress (the modes named) */
+            for (int k = 0; k < N && k < 3; k++)
+                fprintf(d, " %g", mf_ogden_stress(mode, 1, mu + k, al + k, l[r]) / 1e6);
+            fputc('\n', d);
+        }
         fprintf(d, "\n\n");
-        blocks++;
+        if (blocks < 16) {
+            const char *base = strrchr(mf_dataset_path(ds), '/');
+            snprintf(names[blocks], sizeof names[0], "%s (%s)",
+                     base ? base + 1 : mf_dataset_path(ds), ms ? ms : "uniaxial");
+            blocks++;
+        }
     }
     if (d)
         fclose(d);
@@ -508,10 +642,15 @@ static void fig_ogden(struct ctx *c)
     if (gp) {
         top_pane(gp);
         fprintf(gp, "set ylabel 'nominal stress (MPa)'\nplot ");
-        for (int b = 0; b < blocks; b++)
-            fprintf(gp, "%s'ogden.dat' i %d u 1:2 w p pt 7 ps 0.4 t 'data %d', '' i %d u "
-                        "1:3 w l lw 2 t 'Ogden N=%d'",
-                    b ? ", " : "", b, b + 1, b, N);
+        for (int b = 0; b < blocks; b++) {
+            fprintf(gp, "%s'ogden.dat' i %d u 1:2 w p pt 7 ps 0.4 t '%s', '' i %d u "
+                        "1:3 w l lw 2 t '%sOgden, %d term%s'",
+                    b ? ", " : "", b, names[b], b, b ? "" : "", N, N == 1 ? "" : "s");
+            for (int k = 0; b == 0 && k < N && k < 3; k++)
+                fprintf(gp, ", '' i 0 u 1:%d w l dt %d lw 1.5 t 'term %d: mu %.3g MPa, "
+                            "alpha %.3g'",
+                        4 + k, k + 2, k + 1, mu[k] / 1e6, al[k]);
+        }
         fprintf(gp, "\n");
         residual_pane(gp, "stretch", "data - fit (MPa)",
                       "for [b=0:*] 'ogden.dat' i b u 1:($2-$3) w p pt 7 ps 0.4");
@@ -566,12 +705,13 @@ static void fig_joule(struct ctx *c)
         top_pane(gp);
         fprintf(gp, "set ylabel 'temperature (degC)'\nset key top right\nplot ");
         for (int b = 0; b < blocks; b++)
-            fprintf(gp, "%s'joule.dat' i %d u 1:2 w p pt 7 ps 0.25 t 'recording %d', '' i %d "
-                        "u 1:3 w l lw 1.5 t 'model %d'",
-                    b ? ", " : "", b, b + 1, b, b + 1);
+            /* a recording and its model in one colour, one legend entry */
+            fprintf(gp, "%s'joule.dat' i %d u 1:2 w p pt 7 ps 0.25 lc %d notitle, '' i %d "
+                        "u 1:3 w l lw 1.5 lc %d t 'recording %d (points) and Eq. (2)'",
+                    b ? ", " : "", b, b % 8 + 1, b, b % 8 + 1, b + 1);
         fprintf(gp, "\n");
         residual_pane(gp, "time (s)", "recording - model (K)",
-                      "for [b=0:*] 'joule.dat' i b u 1:($2-$3) w l");
+                      "for [b=0:*] 'joule.dat' i b u 1:($2-$3) w l lc b%8+1");
         fclose(gp);
     }
     gp = dblocks ? script(c, "diagnose.gp", "Diagnosis of the first recording: base and "
@@ -590,19 +730,45 @@ static void fig_joule(struct ctx *c)
     }
 }
 
+/* The actuator's bent shapes at 12 and 24 psi per hinge set, on a canvas
+ * of the shapes' own aspect (equal axes), the legend below.
+ * Inputs:  c the report (bending.json)
+ * Returns: nothing; bending.dat and bending.gp written, none without the
+ *          actuator model's output. */
 static void fig_bending(struct ctx *c)
 {
     json_t *j = load(c, "bending.json");
     if (!j)
         return;
-    FILE *d = fopen_in(c->figdir, "bending.dat", "w");
-    FILE *gp = script(c, "bending.gp", "Actuator: bent shapes at 12 psi (thin) and 24 psi");
     size_t k;
     json_t *row;
+    /* the canvas of the shapes' own aspect (equal axes: mm are mm), so an
+     * equal aspect leaves no empty half-page */
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    json_array_foreach(json_object_get(j, "rows"), k, row)
+    {
+        size_t q;
+        json_t *v;
+        json_array_foreach(json_object_get(row, "shape_x_mm"), q, v)
+        {
+            x0 = fmin(x0, json_number_value(v));
+            x1 = fmax(x1, json_number_value(v));
+        }
+        json_array_foreach(json_object_get(row, "shape_y_mm"), q, v)
+        {
+            y0 = fmin(y0, json_number_value(v));
+            y1 = fmax(y1, json_number_value(v));
+        }
+    }
+    double aspect = x1 > x0 && y1 >= y0 ? (y1 - y0) / (x1 - x0) : 0.5;
+    int h = (int)fmin(700, fmax(300, 620 * aspect + 200));
+    FILE *d = fopen_in(c->figdir, "bending.dat", "w");
+    FILE *gp = script_sized(c, "bending.gp", "Actuator: bent shapes at 12 psi (thin) and 24 psi",
+                            760, h);
     int b = 0;
     if (d && gp) {
         fprintf(gp, "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
-                    "set key outside right\nplot ");
+                    "set key below horizontal maxcols 4\nplot ");
         /* a colour per activated set (black: none heated); 24 psi bold,
          * 12 psi thin */
         const char *sets[8] = {0};
@@ -673,19 +839,6 @@ static void fig_bending_joints(struct ctx *c)
 
 /* Text as HTML: the markup characters and both quotes (an attribute's
  * value too); NULL writes nothing. */
-static void html_escape(FILE *o, const char *s)
-{
-    for (; s && *s; s++)
-        switch (*s) {
-        case '<': fputs("&lt;", o); break;
-        case '>': fputs("&gt;", o); break;
-        case '&': fputs("&amp;", o); break;
-        case '"': fputs("&quot;", o); break;
-        case '\'': fputs("&#39;", o); break;
-        default: fputc(*s, o);
-        }
-}
-
 static void embed_file(FILE *o, const char *dir, const char *name, int escape)
 {
     FILE *f = fopen_in(dir, name, "r");
@@ -696,7 +849,7 @@ static void embed_file(FILE *o, const char *dir, const char *name, int escape)
     while ((n = fread(buf, 1, sizeof buf - 1, f)) > 0) {
         buf[n] = '\0';
         if (escape)
-            html_escape(o, buf);
+            mf_html_escape(o, buf);
         else
             fwrite(buf, 1, n, o);
     }
@@ -803,30 +956,51 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     }
     FILE *o = a.fp;
     const mf_params *P = r->params;
+    /* whether the tests agree with each other (matfit/consistency.h): known
+     * before the contents are listed */
+    size_t nbad = 0;
+    json_t *cons = P ? mf_consistency_json(P, &nbad) : NULL;
     fprintf(o, "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>matfit batch "
                "report</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:"
                "auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid "
-               "#ccc;padding:3px 8px;text-align:left}pre{background:#f6f6f6;padding:8px;"
-               "overflow-x:auto;font-size:12px}.warn{background:#fff3cd;padding:8px}"
+               "#ccc;padding:3px 8px;text-align:left;vertical-align:top}table.par td{border:"
+               "none;padding:0 8px 0 0}pre{background:#f6f6f6;padding:8px;white-space:"
+               "pre-wrap;overflow-wrap:anywhere;font-size:12px}code{overflow-wrap:anywhere}"
+               "figure{margin:0}figure svg{max-width:100%%;height:auto}"
+               ".warn{background:#fff3cd;padding:8px}nav li{margin:2px 0}"
                "</style></head><body>\n<h1>matfit batch report</h1>\n");
+    /* the contents */
+    fprintf(o, "<nav><ul><li><a href='#batch'>Batch</a></li><li><a href='#warnings'>"
+               "Warnings</a></li><li><a href='#parameters'>Parameters</a></li>");
+    if (cons && json_array_size(cons))
+        fprintf(o, "<li><a href='#consistency'>Consistency</a></li>");
+    for (int k = 0; k < c.nfig; k++) {
+        fprintf(o, "<li><a href='#fig-");
+        mf_html_escape(o, c.figs[k].name);
+        fprintf(o, "'>");
+        mf_html_escape(o, c.figs[k].title);
+        fprintf(o, "</a></li>");
+    }
+    fprintf(o, "</ul></nav>\n");
     /* everything written into the page is escaped: a folder's name (the
      * batch's by default) or --material with markup must not inject */
-    fprintf(o, "<h2>Batch</h2><p>Material <b>");
-    html_escape(o, P ? mf_params_material(P) : "?");
+    fprintf(o, "<h2 id='batch'>Batch</h2><p>Material <b>");
+    mf_html_escape(o, P ? mf_params_material(P) : "?");
     fprintf(o, "</b>, batch <b>");
-    html_escape(o, P ? mf_params_batch(P) : "?");
+    mf_html_escape(o, P ? mf_params_batch(P) : "?");
     fprintf(o, "</b>; %zu raw files.</p>\n", nfiles);
+    mf_html_inputs(o, P);
     /* warnings first: every fit's and diagnosis's, as data */
-    fprintf(o, "<h2>Warnings</h2><div class='warn'><ul>\n");
+    fprintf(o, "<h2 id='warnings'>Warnings</h2><div class='warn'><ul>\n");
     mf_warnings w = {0};
     mf_batch_warnings(r, &w);
     int nw = 0;
     for (size_t k = 0; k < w.n; k++, nw++) {
         fprintf(o, "<li>%s%s", w.w[k].severity == MF_SEV_NOTE ? "note" : "warning",
                 w.w[k].quantity[0] ? ", " : "");
-        html_escape(o, w.w[k].quantity);
+        mf_html_escape(o, w.w[k].quantity);
         fprintf(o, ": ");
-        html_escape(o, w.w[k].message);
+        mf_html_escape(o, w.w[k].message);
         fprintf(o, "</li>\n");
     }
     if (w.nomem) {
@@ -836,49 +1010,10 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     mf_warnings_free(&w);
     if (!nw)
         fprintf(o, "<li>none</li>\n");
-    fprintf(o, "</ul></div>\n<h2>Parameters</h2><table><tr><th>quantity</th><th>value</th>"
-               "<th>unit</th><th>std. error</th><th>method</th></tr>\n");
-    for (size_t k = 0; P && k < mf_params_count(P); k++) {
-        mf_quantity q;
-        if (mf_params_get(P, mf_params_name(P, k), &q, NULL) != MF_OK)
-            continue;
-        fprintf(o, "<tr><td>");
-        html_escape(o, q.name);
-        fprintf(o, "</td><td>");
-        if (q.is_function) {
-            html_escape(o, q.fn.form);
-            fprintf(o, "(");
-            html_escape(o, q.fn.variable);
-            fprintf(o, "):");
-            for (size_t j = 0; j < q.fn.npar; j++) {
-                fprintf(o, " ");
-                html_escape(o, q.fn.names[j]);
-                fprintf(o, "=%.5g", q.fn.value[j]);
-            }
-        } else
-            fprintf(o, "%.6g", q.value);
-        fprintf(o, "</td><td>");
-        html_escape(o, q.unit);
-        fprintf(o, "</td><td>");
-        if (!q.is_function && isfinite(q.se))
-            fprintf(o, "%.3g", q.se);
-        else if (q.is_function) {
-            for (size_t j = 0; j < q.fn.npar; j++)
-                if (isfinite(q.fn.se[j])) {
-                    html_escape(o, q.fn.names[j]);
-                    fprintf(o, " %.3g ", q.fn.se[j]);
-                }
-        }
-        fprintf(o, "</td><td>");
-        html_escape(o, q.method);
-        fprintf(o, "</td></tr>\n");
-    }
-    fprintf(o, "</table>\n");
-    /* whether the tests agree with each other (matfit/consistency.h) */
-    size_t nbad = 0;
-    json_t *cons = P ? mf_consistency_json(P, &nbad) : NULL;
+    fprintf(o, "</ul></div>\n<h2 id='parameters'>Parameters</h2>\n");
+    mf_html_params(o, P);
     if (cons && json_array_size(cons)) {
-        fprintf(o, "<h2>Consistency</h2><p>One property by two tests: agree when the "
+        fprintf(o, "<h2 id='consistency'>Consistency</h2><p>One property by two tests: agree when the "
                    "difference is within twice the combined standard uncertainty plus the "
                    "allowance for what the methods measure differently (%zu disagree).</p>"
                    "<table><tr><th>property</th><th>a</th><th>b</th><th>a</th><th>b</th>"
@@ -889,16 +1024,16 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         json_array_foreach(cons, k, pr)
         {
             fprintf(o, "<tr><td>");
-            html_escape(o, json_string_value(json_object_get(pr, "property")));
+            mf_html_escape(o, json_string_value(json_object_get(pr, "property")));
             fprintf(o, "</td><td>");
-            html_escape(o, json_string_value(json_object_get(pr, "a")));
+            mf_html_escape(o, json_string_value(json_object_get(pr, "a")));
             fprintf(o, "</td><td>");
-            html_escape(o, json_string_value(json_object_get(pr, "b")));
+            mf_html_escape(o, json_string_value(json_object_get(pr, "b")));
             fprintf(o, "</td><td>%.6g</td><td>%.6g</td><td>%.4g ",
                     json_number_value(json_object_get(pr, "value_a")),
                     json_number_value(json_object_get(pr, "value_b")),
                     json_number_value(json_object_get(pr, "difference")));
-            html_escape(o, json_string_value(json_object_get(pr, "unit")));
+            mf_html_escape(o, json_string_value(json_object_get(pr, "unit")));
             fprintf(o, "</td><td>%.3g</td><td>%.3g</td><td>%s</td></tr>\n",
                     json_number_value(json_object_get(pr, "u_combined")),
                     json_number_value(json_object_get(pr, "allowance")),
@@ -908,8 +1043,10 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     }
     json_decref(cons);
     for (int k = 0; k < c.nfig; k++) {
-        fprintf(o, "<h2>");
-        html_escape(o, c.figs[k].title);
+        fprintf(o, "<h2 id='fig-");
+        mf_html_escape(o, c.figs[k].name);
+        fprintf(o, "'>");
+        mf_html_escape(o, c.figs[k].title);
         fprintf(o, "</h2>\n<figure>");
         char svg[96];
         snprintf(svg, sizeof svg, "%s.svg", c.figs[k].name);
@@ -930,7 +1067,9 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         }
     }
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
-               "figures/ (the joints' bands by matfit itself).</p></body></html>\n");
+               "figures/ (the joints' bands by matfit itself); <code>gnuplot -e png=1 "
+               "figures/X.gp</code>, from any folder, writes X.png beside its script at a "
+               "resolution for slides.</p></body></html>\n");
     free(c.figs);
     return mf_atomic_commit(&a, err);
 }

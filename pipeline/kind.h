@@ -77,6 +77,10 @@ json_t *mf_fig_new(const char *title, const char *xlabel, const char *ylabel, in
 void mf_fig_add(json_t *fig, const char *name, const char *kind, const double *x,
                 const double *y, size_t n, double xscale, double yscale);
 /* Adds a residual series (the pane below, labelled label). */
+/* A band between lo and hi over x (a shaded area; undefined rows, NAN,
+ * break it into pieces). */
+void mf_fig_band(json_t *fig, const char *name, const double *x, const double *lo,
+                 const double *hi, size_t n);
 void mf_fig_residual(json_t *fig, const char *label, const char *name, const double *x,
                      const double *r, size_t n, double xscale, double rscale);
 

@@ -119,9 +119,15 @@ static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *
     fprintf(o, "<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle'>", p->x0 + p->w / 2,
             p->y0 + p->h + 32);
     esc(o, xlabel);
-    fprintf(o, "</text>\n<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle' "
+    /* the y label along its pane, its font shrunk to fit the pane's
+     * height (a residual pane's label is never clipped), and no smaller
+     * than 8 px: a longer one is shortened by the caller */
+    double fs = 12, len = ylabel ? (double)strlen(ylabel) : 0;
+    if (len * 0.6 * fs > p->h + 2 * GAP * 0.6)
+        fs = fmax(8, (p->h + 2 * GAP * 0.6) / (len * 0.6));
+    fprintf(o, "</text>\n<text x='%.1f' y='%.1f' font-size='%.1f' text-anchor='middle' "
                "transform='rotate(-90 %.1f %.1f)'>",
-            p->x0 - 50, p->y0 + p->h / 2, p->x0 - 50, p->y0 + p->h / 2);
+            p->x0 - 50, p->y0 + p->h / 2, fs, p->x0 - 50, p->y0 + p->h / 2);
     esc(o, ylabel);
     fputs("</text>\n", o);
 }
@@ -138,14 +144,27 @@ static void series(FILE *o, const struct pane *p, const json_t *s, const char *c
         const json_t *y2 = json_object_get(s, "y2");
         if (json_array_size(y2) < n)
             return;
-        fprintf(o, "<polygon fill='%s' fill-opacity='0.2' stroke='none' points='", c);
-        for (size_t i = 0; i < n; i++)
-            fprintf(o, "%.1f,%.1f ", px(p, json_number_value(json_array_get(x, i))),
-                    py(p, json_number_value(json_array_get(y, i))));
-        for (size_t i = n; i-- > 0;)
-            fprintf(o, "%.1f,%.1f ", px(p, json_number_value(json_array_get(x, i))),
-                    py(p, json_number_value(json_array_get(y2, i))));
-        fputs("'/>\n", o);
+        /* one polygon per run of rows where both edges are defined (a
+         * DSC's events: shaded each between its baseline and the curve) */
+        for (size_t a = 0; a < n;) {
+            size_t b = a;
+            while (b < n && json_is_number(json_array_get(y, b)) &&
+                   json_is_number(json_array_get(y2, b)) &&
+                   isfinite(py(p, json_number_value(json_array_get(y, b)))) &&
+                   isfinite(py(p, json_number_value(json_array_get(y2, b)))))
+                b++;
+            if (b - a >= 2) {
+                fprintf(o, "<polygon fill='%s' fill-opacity='0.2' stroke='none' points='", c);
+                for (size_t i = a; i < b; i++)
+                    fprintf(o, "%.1f,%.1f ", px(p, json_number_value(json_array_get(x, i))),
+                            py(p, json_number_value(json_array_get(y, i))));
+                for (size_t i = b; i-- > a;)
+                    fprintf(o, "%.1f,%.1f ", px(p, json_number_value(json_array_get(x, i))),
+                            py(p, json_number_value(json_array_get(y2, i))));
+                fputs("'/>\n", o);
+            }
+            a = b > a ? b : a + 1;
+        }
         return;
     }
     int points = kind && strcmp(kind, "points") == 0, open = 0;
@@ -188,26 +207,68 @@ static size_t colour_of(const json_t *all, size_t i)
     return c;
 }
 
-static void legend(FILE *o, const json_t *all, double x, double y)
+/* The widest a band is drawn, in pixels of pane p (0 for no points). */
+static double band_px(const struct pane *p, const json_t *band)
 {
-    size_t i;
+    const json_t *lo = json_object_get(band, "y"), *hi = json_object_get(band, "y2");
+    double w = 0;
+    for (size_t i = 0; i < json_array_size(lo) && i < json_array_size(hi); i++) {
+        double a = json_number_value(json_array_get(lo, i)),
+               b = json_number_value(json_array_get(hi, i));
+        if (isfinite(a) && isfinite(b))
+            w = fmax(w, fabs(py(p, b) - py(p, a)));
+    }
+    return w;
+}
+
+/* The legend: an entry per series; the 95 % bands one entry between them
+ * ("shaded: 95 % bands") rather than one each, and such a band too thin to
+ * see (under 2 px) said below the legend, not drawn as if seen.
+ * Returns the y below the last line written. */
+static double legend(FILE *o, const struct pane *p, const json_t *all, double x, double y)
+{
+    size_t i, row = 0, nband = 0, thin = 0;
     json_t *s;
     json_array_foreach(all, i, s)
     {
         const char *kind = json_string_value(json_object_get(s, "kind"));
+        const char *name = json_string_value(json_object_get(s, "name"));
+        int band = kind && strcmp(kind, "band") == 0;
+        if (band && name && strstr(name, "95 % band")) {
+            nband++;
+            thin += band_px(p, s) < 2;
+            continue;
+        }
         const char *c = colour[colour_of(all, i) % NCOLOUR];
-        if (kind && strcmp(kind, "band") == 0)
+        double yy = y + 16 * (double)row++;
+        if (band) /* a band of its own (a bar, an event's area): its entry */
             fprintf(o, "<rect x='%.1f' y='%.1f' width='18' height='8' fill='%s' "
                        "fill-opacity='0.2'/>",
-                    x, y + 16 * (double)i - 7, c);
+                    x, yy - 7, c);
         else
             fprintf(o, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='%s' "
                        "stroke-width='2'/>",
-                    x, y + 16 * (double)i - 3, x + 18, y + 16 * (double)i - 3, c);
-        fprintf(o, "<text x='%.1f' y='%.1f' font-size='11'>", x + 24, y + 16 * (double)i);
+                    x, yy - 3, x + 18, yy - 3, c);
+        fprintf(o, "<text x='%.1f' y='%.1f' font-size='11'>", x + 24, yy);
         esc(o, json_string_value(json_object_get(s, "name")));
         fputs("</text>\n", o);
     }
+    if (nband > thin) {
+        double yy = y + 16 * (double)row++;
+        fprintf(o, "<rect x='%.1f' y='%.1f' width='18' height='8' fill='gray' "
+                   "fill-opacity='0.3'/><text x='%.1f' y='%.1f' font-size='11'>shaded: 95 %% "
+                   "band%s</text>\n",
+                x, yy - 7, x + 24, yy, nband - thin == 1 ? "" : "s");
+    }
+    if (thin) {
+        double yy = y + 16 * (double)row++;
+        fprintf(o, "<text x='%.1f' y='%.1f' font-size='10' fill='#555'>%zu 95 %% band%s "
+                   "thinner than</text><text x='%.1f' y='%.1f' font-size='10' fill='#555'>"
+                   "the line%s: not visible</text>\n",
+                x, yy, thin, thin == 1 ? "" : "s", x, yy + 12, thin == 1 ? "" : "s");
+        row++;
+    }
+    return y + 16 * (double)row;
 }
 
 void mf_svg_figure(FILE *o, const json_t *fig)
@@ -250,7 +311,7 @@ void mf_svg_figure(FILE *o, const json_t *fig)
                 fmax(main.x0, fmin(a, b)), main.y0, fmax(fabs(b - a), 1), main.h);
     }
     json_array_foreach(all, i, s) series(o, &main, s, colour[colour_of(all, i) % NCOLOUR]);
-    legend(o, all, W - R_MARGIN + 15, T_MARGIN + 10);
+    legend(o, &main, all, W - R_MARGIN + 15, T_MARGIN + 10);
     if (has_res) {
         struct pane rp = {L_MARGIN, H_MAIN, main.w, H_RES - GAP, main.xr,
                           {HUGE_VAL, -HUGE_VAL}, 0};

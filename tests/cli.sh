@@ -1163,9 +1163,32 @@ grep -c "<svg" "$T/batch/report.html" | grep -q '^10$' && ok || bad "report does
 grep -q "fill-opacity='0.2'" "$T/batch/figures/bending_joints.svg" && ok || bad "the bending figure has no band"
 grep -q '"joint_deg_ci95"' "$T/batch/bending.json" && ok || bad "the batch's bending.json lacks the intervals"
 # every fit's figure has its residual pane below
-for f in tma resistivity tensile modulus ogden joule diagnose; do
+for f in tma resistivity modulus ogden joule diagnose; do
     grep -q "set multiplot layout 2,1" "$T/batch/figures/$f.gp" && ok || bad "$f figure has no residual pane"
 done
+# the tensile curves by temperature: a panel per test temperature, each
+# with its chord range shaded and every specimen's modulus line
+ntemp=$(grep -c '"mean_Pa"' "$T/batch/modulus.json")
+[ "$(grep -c "^set title '[0-9.]* degC (n [0-9]*): E " "$T/batch/figures/tensile.gp")" -eq "$ntemp" ] &&
+    [ "$(grep -c '^set object 1 rect' "$T/batch/figures/tensile.gp")" -eq "$ntemp" ] && ok ||
+    bad "the tensile figure: not one panel with its shaded range per temperature ($ntemp)"
+# the DSC figure labels the enthalpy on each peak and onset, midpoint and end
+# on the curve; its legend below the plot, never over the step
+grep -q "J/g' at" "$T/batch/figures/dsc.gp" && grep -q "set label 'onset " "$T/batch/figures/dsc.gp" &&
+    grep -q "set label 'midpoint " "$T/batch/figures/dsc.gp" && grep -q "set label 'end " "$T/batch/figures/dsc.gp" &&
+    grep -q '^set key below' "$T/batch/figures/dsc.gp" && ok || bad "the DSC figure's labels"
+# the TMA axes fit the data, not the extended lines; the scripts run from any folder
+grep -q '^set yrange \[' "$T/batch/figures/tma.gp" && ok || bad "the TMA figure's y axis not fitted to the data"
+(cd / && gnuplot -e png=1 "$T/batch/figures/tma.gp") 2>/dev/null && [ -s "$T/batch/figures/tma.png" ] &&
+    file "$T/batch/figures/tma.png" 2>/dev/null | grep -q '1520 x 1040' && ok ||
+    bad "a figure script run from another folder did not write its slide-sized PNG beside it"
+# the page: contents, version and date, the inputs' hashes, functions as
+# equations in their own names
+for k in "<nav>" "href='#parameters'" "matfit $("$M" --version | cut -d' ' -f2)" "<th>SHA-256</th>" \
+    "E(T) = (E_glassy+E_rubbery)/2" "strength_glassy" "white-space:pre-wrap"; do
+    has "$T/batch/report.html" "$k" "the report page has $k"
+done
+grep -q "$(sha256sum "$R/dsc.csv" | cut -c1-64)" "$T/batch/report.html" && ok || bad "the DSC file's hash on the page"
 # the DSC figure shades each event's area against its baseline: one block per event
 nev=$(grep -c '^      "kind": "\(exo\|endo\)therm"' "$T/batch/dsc.json" || true)
 nblk=$(awk 'NF==0{if(l)b++;l=0;next}{l=1}END{if(l)b++;print b+0}' "$T/batch/figures/dsc_events.dat")
