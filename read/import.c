@@ -18,6 +18,10 @@
 #include "matfit/slurp.h"
 #include "matfit/stats.h"
 
+/* mf_dataset_open's own flag (above the public ones): the text is a
+ * contract-style file read as an export with the options given */
+#define READ_CONTRACT_STYLE (1u << 24)
+
 int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset *ds,
                    struct mf_source_owned *src, mf_error *err);
 const char *mf_map_infer_kind(const struct mf_table *tb);
@@ -542,7 +546,14 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
     mf_dataset *ds = NULL;
     rc = f->parse(&t, &tb, err);
     if (rc != MF_OK) {
-        if (f == &mf_fmt_generic && !placed) {
+        if (f == &mf_fmt_generic && (flags & READ_CONTRACT_STYLE)) {
+            /* a contract-style file read with the options: said as such, not
+             * as a file matfit recognises nothing in */
+            char why[1024];
+            snprintf(why, sizeof why, "%s", err ? err->msg : "");
+            mf_fail(err, rc, "%s: a contract-style file ('# key = value' lines, then a table) "
+                    "read as delimited text with the options given: %s", name, why);
+        } else if (f == &mf_fmt_generic && !placed) {
             char why[1024];
             snprintf(why, sizeof why, "%s", err ? err->msg : "");
             mf_fail(err, rc,
@@ -555,6 +566,19 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
                     "(where the table is) make delimited text readable",
                     name, why, name);
         }
+        goto done;
+    }
+    /* a delimiter the user gave that the format's reader did not split
+     * by (an instrument's fixed layout): refused, never ignored */
+    char want_d = o && o->delimiter ? o->delimiter : 0;
+    if (want_d && tb.delimiter && tb.delimiter != want_d) {
+        rc = mf_fail(err, MF_EINPUT, "%s: read as %s, whose columns are split by %s; "
+                     "--delimiter '%s' does not apply to it (--header-line N reads the file "
+                     "as delimited text with it instead)", name, f->name,
+                     tb.delimiter == '\t' ? "tabs" : tb.delimiter == ' ' ? "blanks"
+                     : tb.delimiter == ';' ? "';'" : tb.delimiter == ',' ? "','" : "'|'",
+                     want_d == '\t' ? "tab" : want_d == ' ' ? "space"
+                     : want_d == ';' ? ";" : want_d == ',' ? "," : "|");
         goto done;
     }
     const char *kind = o && o->kind ? o->kind : sc->kind;
@@ -756,7 +780,8 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
             m2.nmeta = nm + o->nmeta;
             if (!m2.kind)
                 m2.kind = kind;
-            rc = import_export(name, copy, len, enc, &m2, sc, flags, out, src, err);
+            rc = import_export(name, copy, len, enc, &m2, sc, flags | READ_CONTRACT_STYLE, out,
+                               src, err);
             free(all);
         }
     }

@@ -915,6 +915,16 @@ sys.exit(a != b)" "$r" "$T/doc.recipe.json" && ok || bad "$r: does not read $src
     nrec=$((nrec + 1))
 done
 [ ! -d "$SHARED/real" ] || [ "$nrec" -ge 14 ] && ok || bad "the docs' recipes checked: $nrec"
+# a delimiter an instrument's fixed layout does not use is refused, never
+# ignored; a contract-style file the options cannot read is said as such
+if [ -f "$SHARED/real/tga/TAInstruments_example_file.txt" ]; then
+    expect 1 "--delimiter on a TA export" "$M" info "$SHARED/real/tga/TAInstruments_example_file.txt" --delimiter ';'
+    has "$T/err" "whose columns are split by tabs; --delimiter ';' does not apply" "the fixed layout's delimiter said"
+    expect 0 "--delimiter tab on a TA export" "$M" info "$SHARED/real/tga/TAInstruments_example_file.txt" --delimiter tab
+fi
+expect 1 "a contract file with a wrong --delimiter" "$M" info datasets/cpla-ref/dsc.csv --delimiter ';'
+has "$T/err" "a contract-style file ('# key = value' lines, then a table) read as delimited text with the options given" "the contract-style reading said"
+grep -q "neither a FORMATS.md file" "$T/err" && bad "a contract file said to be none" || ok
 # where the table is: a settings table of numbers longer than the data
 # above the names (the search takes it for the table) is passed by
 # --header-line or --data-line; a recipe says the same, and a column found
