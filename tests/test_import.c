@@ -17,6 +17,8 @@
 #include "matfit/resistivity.h"
 #include "matfit/tma.h"
 
+#include "internal.h" /* mf_number_parse: the reader's own number parser */
+
 static char real_dir[512];
 
 static const char *real(const char *rel)
@@ -690,6 +692,93 @@ static void synthetic_tensile_layouts(void **state)
         assert_true(seen[l] >= 20); /* every layout drawn */
 }
 
+/* The reader's number parser (its fast path, Clinger's, and strtod for
+ * the rest) against the C library's strtod, bit for bit, on a randomised
+ * corpus: doubles of every magnitude (normal and subnormal, random bits)
+ * printed with 1 to 17 significant digits in %g, %e and %f forms, with and
+ * without a sign; integers near 2^53 and powers of ten at the fast path's
+ * edges (1e22, 1e23, 9007199254740993); a decimal comma through
+ * mf_number_parse_dec; and what is not a number refused. */
+static void number_parser_vs_strtod(void **state)
+{
+    (void)state;
+    rng_state = 5348;
+    char buf[128];
+    size_t n = 0;
+    for (int trial = 0; trial < 200000; trial++) {
+        double v;
+        uint64_t bits = 0;
+        int how = trial % 4;
+        if (how == 0) { /* random bits: every exponent, subnormals included */
+            for (int k = 0; k < 4; k++)
+                bits = bits << 16 | (uint64_t)(urand() * 65536);
+            memcpy(&v, &bits, sizeof v);
+            if (!isfinite(v))
+                continue;
+        } else if (how == 1) { /* a measurement's magnitude */
+            v = (urand() - 0.5) * pow(10, -8 + 16 * urand());
+        } else if (how == 2) { /* near 2^53 and the fast path's powers of ten */
+            v = ldexp(1, 53) + (double)(long)(urand() * 64) - 32;
+            v *= pow(10, (int)(urand() * 50) - 25);
+        } else { /* short decimals, as instruments write them */
+            v = round((urand() - 0.5) * 2e6) / pow(10, (int)(urand() * 7));
+        }
+        int digits = 1 + (int)(urand() * 17);
+        switch ((int)(urand() * 3)) {
+        case 0: snprintf(buf, sizeof buf, "%.*g", digits, v); break;
+        case 1: snprintf(buf, sizeof buf, "%.*e", digits - 1, v); break;
+        default:
+            if (fabs(v) > 1e20 || (fabs(v) < 1e-6 && v != 0))
+                snprintf(buf, sizeof buf, "%.*g", digits, v);
+            else
+                snprintf(buf, sizeof buf, "%.*f", digits % 10, v);
+        }
+        if (urand() < 0.1 && buf[0] != '-') { /* an explicit plus */
+            memmove(buf + 1, buf, strlen(buf) + 1);
+            buf[0] = '+';
+        }
+        double want = strtod(buf, NULL), got = NAN;
+        int rc = mf_number_parse(buf, strlen(buf), &got);
+        if (!isfinite(want)) { /* rounded past the largest double: flagged */
+            assert_int_equal(rc, -2);
+            continue;
+        }
+        if (rc != 0 || memcmp(&want, &got, sizeof want) != 0)
+            print_error("'%s': strtod %.17g, the reader %.17g (rc %d)\n", buf, want, got, rc);
+        assert_int_equal(rc, 0);
+        assert_memory_equal(&want, &got, sizeof want);
+        /* the same with a decimal comma */
+        char *dot = strchr(buf, '.');
+        if (dot) {
+            *dot = ',';
+            double gc = NAN;
+            assert_int_equal(mf_number_parse_dec(buf, strlen(buf), ',', &gc), 0);
+            assert_memory_equal(&want, &gc, sizeof want);
+        }
+        n++;
+    }
+    assert_true(n > 190000);
+    /* the edges, one by one */
+    static const char *const edge[] = {"9007199254740993", "9007199254740992", "1e22",
+                                       "1e23", "8.98846567431158e307", "4.9e-324",
+                                       "2.2250738585072011e-308", "-0", "0.1", "1e-400",
+                                       "123456789012345678901234567890", ".5", "5."};
+    for (size_t k = 0; k < sizeof edge / sizeof edge[0]; k++) {
+        double want = strtod(edge[k], NULL), got = NAN;
+        assert_int_equal(mf_number_parse(edge[k], strlen(edge[k]), &got), 0);
+        assert_memory_equal(&want, &got, sizeof want);
+    }
+    /* not numbers: refused, never read as strtod's prefix or its words */
+    static const char *const bad[] = {"", "-", "1e", "1e+", "1.2.3", "0x1p3", "inf", "nan",
+                                      "1,5", "12 34", "--1", "1d5"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        double got;
+        assert_int_not_equal(mf_number_parse(bad[k], strlen(bad[k]), &got), 0);
+    }
+    double big;
+    assert_int_equal(mf_number_parse("1e999", 5, &big), -2); /* not finite: said so */
+}
+
 /* A comma that may group thousands, with nothing to tell: an error that
  * names the option that decides. */
 static void ambiguous_decimal(void **state)
@@ -912,6 +1001,7 @@ int main(void)
         cmocka_unit_test(ambiguous_decimal), cmocka_unit_test(unrecognised),
         cmocka_unit_test(segments_heat_cool_heat), cmocka_unit_test(sidecar),
         cmocka_unit_test(ta_dsc_cp437), cmocka_unit_test(synthetic_tensile_layouts),
+        cmocka_unit_test(number_parser_vs_strtod),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
