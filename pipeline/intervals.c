@@ -27,6 +27,7 @@
 #include <gsl/gsl_statistics_double.h>
 #include <assert.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -601,12 +602,70 @@ static int linear(struct inputs *in, const mf_predict_options *o, size_t ny,
  * reseeded) run again for each. */
 #define MC_STORE ((size_t)1 << 23)
 
+/* The draws of one block, drawn in order by one generator (so that the
+ * results do not depend on how many threads evaluate them): every block's
+ * z ~ N(0, I), then the E(T) form's uniform where there are forms. */
+#define MC_BLOCK 512
+struct mc_draws {
+    double z[MC_BLOCK][MAXBLOCKS][MAXB];
+    double u[MC_BLOCK];
+};
+
+/* One thread's share of a block: draws [a, b) evaluated on its own copy of
+ * the inputs, their outputs c0.. into Y (row d0 + q of nc), the draws an
+ * output was undefined in counted into bad. */
+struct mc_job {
+    struct inputs *in;
+    const mf_predict_options *o;
+    const struct layout *Lo;
+    const struct mc_draws *D;
+    size_t a, b, d0, c0, nc, ny;
+    double *Y, *y;
+    size_t bad;
+};
+
+static void *mc_run(void *arg)
+{
+    struct mc_job *j = arg;
+    struct inputs *in = j->in;
+    MF_GUARD_BEGIN;
+    for (size_t q = j->a; q < j->b; q++) {
+        set_inputs(in, (double (*)[MAXB])j->D->z[q]);
+        /* the draw's E(T) form by the Akaike weights: another form at its
+         * own estimate (its parameters' spread is its own fit's, not the
+         * file's covariance) */
+        mf_function keep = in->m.E.fn;
+        if (in->nforms) {
+            double u = j->D->u[q] * (in->best_weight + total_weight(in)), c = in->best_weight;
+            for (size_t f = 0; f < in->nforms && u >= c; f++) {
+                c += in->forms[f].weight;
+                if (u < c)
+                    other_form(in, &in->forms[f],
+                               in->e_block < in->nb ? j->D->z[q][in->e_block] : NULL);
+            }
+        }
+        run_outputs(in, j->o, j->y, j->ny, j->Lo);
+        in->m.E.fn = keep;
+        int bad = 0;
+        for (size_t i = 0; i < j->ny; i++)
+            bad |= !isfinite(j->y[i]);
+        j->bad += j->c0 == 0 && bad;
+        memcpy(j->Y + (j->d0 + q) * j->nc, j->y + j->c0, j->nc * sizeof *j->Y);
+    }
+    MF_GUARD_END;
+    return NULL;
+}
+
 /* Monte Carlo: the percentiles of each output over the draws where it is
  * defined; undefined (NAN) where fewer than 95 % of the draws define it.
- * Inputs:  in the blocks; o the options (draws, seed); ny, Lo the outputs
+ * The draws are made in order by one generator, in blocks, and each block
+ * evaluated on two threads where in2 is given (a second copy of the
+ * inputs): the same draws, so the same intervals, on one core or two.
+ * Inputs:  in (and in2, NULL: one thread) the blocks; o the options
+ *          (draws, seed, progress); ny, Lo the outputs
  * Outputs: lo, hi [ny]; *failed the draws some output was undefined in
  * Returns: MF_OK or MF_ENOMEM. */
-static int monte_carlo(struct inputs *in, const mf_predict_options *o,
+static int monte_carlo(struct inputs *in, struct inputs *in2, const mf_predict_options *o,
                        size_t ny, const struct layout *Lo, double *lo, double *hi,
                        size_t *failed)
 {
@@ -614,51 +673,48 @@ static int monte_carlo(struct inputs *in, const mf_predict_options *o,
     size_t chunk = MC_STORE / nd ? MC_STORE / nd : 1;
     if (chunk > ny)
         chunk = ny;
-    double *Y = malloc(nd * (chunk ? chunk : 1) * sizeof *Y), *y = malloc(ny * sizeof *y),
-           *col = malloc(nd * sizeof *col);
+    double *Y = malloc(nd * (chunk ? chunk : 1) * sizeof *Y),
+           *y = malloc(2 * (ny ? ny : 1) * sizeof *y), *col = malloc(nd * sizeof *col);
+    struct mc_draws *D = malloc(sizeof *D);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!Y || !y || !col || !rng) {
+    if (!Y || !y || !col || !D || !rng) {
         free(Y);
         free(y);
         free(col);
+        free(D);
         gsl_rng_free(rng);
         return MF_ENOMEM;
     }
     *failed = 0;
-    size_t nchunks = (ny + chunk - 1) / (chunk ? chunk : 1), step = nd / 200 ? nd / 200 : 1;
+    size_t nchunks = (ny + chunk - 1) / (chunk ? chunk : 1);
     for (size_t c0 = 0; c0 < ny; c0 += chunk) {
         size_t nc = ny - c0 < chunk ? ny - c0 : chunk;
         gsl_rng_set(rng, o->seed);
-        for (size_t d = 0; d < nd; d++) {
-            if (o->progress && d % step == 0)
-                o->progress(o->progress_ctx, (c0 / chunk) * nd + d, nchunks * nd,
+        for (size_t d0 = 0; d0 < nd; d0 += MC_BLOCK) {
+            size_t nb = nd - d0 < MC_BLOCK ? nd - d0 : MC_BLOCK;
+            if (o->progress)
+                o->progress(o->progress_ctx, (c0 / chunk) * nd + d0, nchunks * nd,
                             "Monte Carlo draws");
-            /* every block drawn at once, z ~ N(0, I) */
-            double z[MAXBLOCKS][MAXB];
-            for (size_t j = 0; j < in->nb; j++)
-                for (size_t k = 0; k < in->b[j].n; k++)
-                    z[j][k] = gsl_ran_ugaussian(rng);
-            set_inputs(in, z);
-            /* the draw's E(T) form by the Akaike weights: another form at
-             * its own estimate (its parameters' spread is its own fit's,
-             * not the file's covariance) */
-            mf_function keep = in->m.E.fn;
-            if (in->nforms) {
-                double u = gsl_rng_uniform(rng) * (in->best_weight + total_weight(in)),
-                       c = in->best_weight;
-                for (size_t f = 0; f < in->nforms && u >= c; f++) {
-                    c += in->forms[f].weight;
-                    if (u < c)
-                        other_form(in, &in->forms[f], in->e_block < in->nb ? z[in->e_block] : NULL);
-                }
+            for (size_t q = 0; q < nb; q++) {
+                for (size_t j = 0; j < in->nb; j++)
+                    for (size_t k = 0; k < in->b[j].n; k++)
+                        D->z[q][j][k] = gsl_ran_ugaussian(rng);
+                D->u[q] = in->nforms ? gsl_rng_uniform(rng) : 0;
             }
-            run_outputs(in, o, y, ny, Lo);
-            in->m.E.fn = keep;
-            int bad = 0;
-            for (size_t i = 0; i < ny; i++)
-                bad |= !isfinite(y[i]);
-            *failed += c0 == 0 && bad;
-            memcpy(Y + d * nc, y + c0, nc * sizeof *Y);
+            struct mc_job job[2];
+            for (int t = 0; t < 2; t++)
+                job[t] = (struct mc_job){.in = t ? in2 : in, .o = o, .Lo = Lo, .D = D,
+                                         .a = t ? nb / 2 : 0, .b = t || !in2 ? nb : nb / 2,
+                                         .d0 = d0, .c0 = c0, .nc = nc, .ny = ny, .Y = Y,
+                                         .y = y + (size_t)t * ny};
+            pthread_t th;
+            int two = in2 && nb > 1 && pthread_create(&th, NULL, mc_run, &job[1]) == 0;
+            if (!two)
+                job[0].b = nb; /* one thread does the block */
+            mc_run(&job[0]);
+            if (two)
+                pthread_join(th, NULL);
+            *failed += job[0].bad + (two ? job[1].bad : 0);
         }
         for (size_t i = 0; i < nc; i++) {
             size_t m = 0;
@@ -676,9 +732,12 @@ static int monte_carlo(struct inputs *in, const mf_predict_options *o,
     if (o->progress)
         o->progress(o->progress_ctx, nchunks * nd, nchunks * nd, "Monte Carlo draws");
     set_inputs(in, NULL);
+    if (in2)
+        set_inputs(in2, NULL);
     free(Y);
     free(y);
     free(col);
+    free(D);
     gsl_rng_free(rng);
     return MF_OK;
 }
@@ -828,8 +887,18 @@ int mf_predict_intervals(const mf_params *P, const mf_materials *m, const mf_act
         rc = MF_ENOMEM;
     if (rc == MF_OK && (o->uncertainty == MF_UNC_LINEAR || o->sensitivity))
         rc = linear(in, o, ny, &L, lo, hi, contrib);
+    /* the Monte Carlo on both cores: a second copy of the inputs for the
+     * second thread (none when it cannot be had: one thread, same result) */
+    struct inputs *in2 = NULL;
+    if (rc == MF_OK && o->uncertainty == MF_UNC_MC && (o->draws ? o->draws : 1000) >= 64 &&
+        (in2 = malloc(sizeof *in2)) &&
+        gather_inputs(P, m, a, o->what != MF_PREDICT_HEATING && o->bo.nonlinear, in2) != MF_OK) {
+        free(in2);
+        in2 = NULL;
+    }
     if (rc == MF_OK && o->uncertainty == MF_UNC_MC)
-        rc = monte_carlo(in, o, ny, &L, lo, hi, &failed);
+        rc = monte_carlo(in, in2, o, ny, &L, lo, hi, &failed);
+    free(in2);
     MF_GUARD_END;
     if (rc == MF_OK && contrib) {
         json_t *sj = sensitivity_json(in, o, doc, &L, ny, contrib);
