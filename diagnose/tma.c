@@ -17,7 +17,7 @@ static const mf_mechanism registry[T_COUNT] = {
      "nozzle relaxes, pulling the expansion below the two lines",
      "anneal the specimen above Tg and repeat the run: an annealed part does "
      "not shrink again",
-     2, {"shrinkage", "T_shrink"}, {"1", "degC"}, {-0.02, 20}, {0.02, 150},
+     2, {"shrinkage", "T_shrink"}, {"1", "degC"}, {-0.02, 20}, {0, 150},
      {0, 60}, {{-1e-3, 60}, {-3e-3, 70}, {-1e-3, 50}}, 3, 1,
      0, {0, INFINITY}, -1, 1e-3,
      "run further above Tg, where the relaxation completes"},
@@ -25,7 +25,7 @@ static const mf_mechanism registry[T_COUNT] = {
      "the probe's load indents the softened specimen above Tg, a contraction "
      "growing with the temperature past the transition",
      "repeat the run with a smaller probe force, or a wider probe",
-     1, {"indentation"}, {"1/K^2"}, {-1e-4}, {1e-4}, {0}, {{-1e-6}, {-1e-5}}, 2, 0,
+     1, {"indentation"}, {"1/K^2"}, {-1e-4}, {0}, {0}, {{-1e-6}, {-1e-5}}, 2, 0,
      0, {0}, -1, 1e-7,
      "run further above Tg, or with a larger probe force, to make the "
      "indentation grow"},

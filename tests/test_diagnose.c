@@ -251,6 +251,59 @@ static int seen(mf_dataset *ds, const char *id)
     return yes;
 }
 
+
+/* A shrinkage and an indentation have a sign: a TMA run that expands by a
+ * step above Tg (a shrinkage's mirror image) is never named a shrinkage
+ * with a positive "shrinkage", nor an indentation with a positive one;
+ * a true shrinkage is named with its negative sign.  Randomised strength
+ * and seed. */
+static void test_tma_signs(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 831);
+    for (int trial = 0; trial < 8; trial++) {
+        struct synth_tma p;
+        synth_tma_default(&p);
+        double strength = gsl_ran_flat(rng, 1e-3, 3e-3);
+        int mirror = trial % 2 == 0;
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_tma_effect(fp, &p, 1, mirror ? -strength : strength, rng);
+        fclose(fp);
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_dataset_read_mem("tma.csv", buf, len, 0, &ds, &err), MF_OK);
+        free(buf);
+        mf_diag_tma *tm = NULL;
+        mf_diag_model m;
+        assert_int_equal(mf_diag_tma_alloc(ds, &tm, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        for (size_t k = 0; k < r->ncand; k++) {
+            const mf_diag_candidate *c = &r->cand[k];
+            /* whatever was tried: a shrinkage never positive */
+            for (size_t q = 0; q < m.nmech; q++)
+                if (c->mask & (1u << q)) {
+                    size_t off = m.nbase;
+                    for (size_t z = 0; z < q; z++)
+                        if (c->mask & (1u << z))
+                            off += m.mech[z].nextra;
+                    assert_true(c->p[off] <= 0);
+                }
+        }
+        if (mirror)
+            assert_string_not_equal(r->verdict, "residual_stress_shrinkage");
+        else
+            assert_string_equal(r->verdict, "residual_stress_shrinkage");
+        mf_diag_result_free(r);
+        mf_diag_tma_free(tm);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
 /* The detection limits against the observed detection rate: a clean
  * recording's limits for the sensor lag and the heat-capacity step, then
  * recordings of the generator (two-pole probe, erf-shaped step: not the
@@ -348,6 +401,7 @@ int main(void)
         cmocka_unit_test(test_noise_floor),
         cmocka_unit_test(test_concealed),
         cmocka_unit_test(test_concealed_tma),
+        cmocka_unit_test(test_tma_signs),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);
