@@ -10,7 +10,7 @@
 #include "matfit/fit_inputs.h"
 #include "matfit/joule.h"
 
-enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_COUNT };
+enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_PICKUP, M_COUNT };
 
 static const mf_mechanism registry[M_COUNT] = {
     {"sensor_lag",
@@ -60,6 +60,17 @@ static const mf_mechanism registry[M_COUNT] = {
      0, {0, NAN}, 1, 0.2,
      "heat further past Tg, or more slowly, so that the recording spends "
      "longer above the transition"},
+    {"drive_pickup",
+     "the probe reads an offset while the drive's current flows (a "
+     "thermocouple touching the heated track picks up its voltage, a ground "
+     "loop): the reading steps at switch-on and back at switch-off, which no "
+     "heat flow does",
+     "insulate the probe electrically from the sample, or read it once with "
+     "the drive briefly interrupted: a pickup vanishes at once, heat does not",
+     1, {"offset"}, {"K"}, {-10}, {10}, {0}, {{0.5}, {-0.5}}, 2, 0,
+     0, {0}, 1, 0.3,
+     "interrupt the drive for a second during the heating: the reading's "
+     "instant step is the pickup"},
 };
 
 const mf_mechanism *mf_joule_registry(size_t *n)
@@ -256,6 +267,11 @@ static int simulate(void *ctx, unsigned mask, const double *par, double *out)
             return -1;
         out[i + 1] = lag ? probe : y[0];
     }
+    /* the pickup is electrical: read, not lagged, while the current flows */
+    if (HAS(&p, M_PICKUP))
+        for (size_t i = 0; i < d->n; i++)
+            if (d->I[i < d->n - 1 ? i : d->n - 2 + (d->n < 2)] > 0)
+                out[i] += p.e[M_PICKUP][0];
     return 0;
 }
 

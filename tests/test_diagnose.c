@@ -252,6 +252,95 @@ static int seen(mf_dataset *ds, const char *id)
 }
 
 
+/* A thermocouple that picks up the drive: +0.3-0.9 K on the reading while
+ * the current flows (added to a clean generated recording's rows with the
+ * current on).  Named drive_pickup, its offset within its interval, and
+ * the base's heat capacity the sample's (within 10 % of the generator's
+ * m c), not an encapsulation with C collapsed to a sixth of it. */
+static void test_pickup(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 906);
+    for (int trial = 0; trial < 6; trial++) {
+        struct synth_concealed c;
+        memset(&c, 0, sizeof c);
+        synth_joule_default(&c.base);
+        c.base.noise_T = gsl_ran_flat(g, 0.03, 0.08);
+        c.base.h = gsl_ran_flat(g, 30, 50);
+        double off = gsl_ran_flat(g, 0.3, 0.9);
+        char *buf = NULL, *out = NULL;
+        size_t len = 0, olen = 0;
+        FILE *fp = open_memstream(&buf, &len);
+        gsl_rng *r2 = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(r2, 2000 + (unsigned long)trial);
+        synth_concealed(fp, &c, r2, NULL, NULL);
+        fclose(fp);
+        gsl_rng_free(r2);
+        /* the columns by the header; the offset on each row the current is on */
+        FILE *o = open_memstream(&out, &olen);
+        int icur = -1, itemp = -1, header = 0;
+        for (char *line = strtok(buf, "\n"); line; line = strtok(NULL, "\n")) {
+            if (line[0] == '#' || header == 0) {
+                if (line[0] != '#') {
+                    header = 1;
+                    /* a column's index: the commas before its name */
+                    const char *pc = strstr(line, "current_A"), *pt = strstr(line, "temperature_C");
+                    icur = itemp = 0;
+                    for (const char *q = line; pc && q < pc; q++)
+                        icur += *q == ',';
+                    for (const char *q = line; pt && q < pt; q++)
+                        itemp += *q == ',';
+                    if (!pc)
+                        icur = -1;
+                    if (!pt)
+                        itemp = -1;
+                }
+                fprintf(o, "%s\n", line);
+                continue;
+            }
+            double v[8] = {0};
+            int n = 0;
+            for (char *q = line; n < 8 && *q;) {
+                v[n++] = strtod(q, &q);
+                if (*q == ',')
+                    q++;
+            }
+            if (icur >= 0 && itemp >= 0 && v[icur] > 0)
+                v[itemp] += off;
+            for (int k = 0; k < n; k++)
+                fprintf(o, "%s%.6g", k ? "," : "", v[k]);
+            fputc('\n', o);
+        }
+        fclose(o);
+        free(buf);
+        assert_true(icur >= 0 && itemp >= 0);
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_dataset_read_mem("pickup.csv", out, olen, 0, &ds, &err), MF_OK);
+        free(out);
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        if (strcmp(r->verdict, "drive_pickup") != 0)
+            print_error("trial %d (offset %.2f K): verdict %s\n", trial, off, r->verdict);
+        assert_string_equal(r->verdict, "drive_pickup");
+        const mf_diag_candidate *b = &r->cand[r->best];
+        double got = b->p[m.nbase], se = b->se[m.nbase];
+        assert_true(fabs(got - off) <= 3 * se + 0.02);
+        double C = synth_joule_area(&c.base) > 0 ? c.base.L_mm * c.base.W_mm * c.base.t_mm *
+                                                       1e-9 * c.base.density * c.base.c
+                                                 : NAN;
+        assert_close_rel(b->p[0], C, 0.10);
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -340,7 +429,7 @@ static void test_limits(void **s)
         mf_diag_result *r = NULL;
         assert_int_equal(mf_diagnose(&m, NULL, &r, &err), MF_OK);
         assert_string_equal(r->verdict, "none");
-        assert_int_equal(r->nlimits, 5);
+        assert_int_equal(r->nlimits, m.nmech); /* one per mechanism */
         for (int which = 0; which < 2; which++) {
             const char *id = which == 0 ? "sensor_lag" : "heat_capacity_step";
             const mf_diag_limit *lim = NULL;
@@ -402,6 +491,7 @@ int main(void)
         cmocka_unit_test(test_concealed),
         cmocka_unit_test(test_concealed_tma),
         cmocka_unit_test(test_tma_signs),
+        cmocka_unit_test(test_pickup),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);
