@@ -4,11 +4,13 @@
 #include "matfit/diagnose.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "matfit/fit_inputs.h"
 #include "matfit/joule.h"
+#include "matfit/plausible.h"
 
 enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_PICKUP, M_COUNT };
 
@@ -83,7 +85,28 @@ struct mf_diag_joule {
     mf_joule_result *jr; /* the drive and the Eq. (2) fit */
     int borrowed;        /* jr is the caller's (mf_diag_joule_from_fit) */
     double dC_abs;       /* the DSC's step: delta cp × the sample's mass, J/K */
+    /* the specific heat a candidate may imply: the plausible range of the
+     * material class the plain fit's own c falls in (NAN: no gate) */
+    double c_lo, c_hi;
+    int cls;
 };
+
+/* A candidate's heat capacity against the sample's mass: C/m within the
+ * plausible specific heat of the class the plain Eq. (2) fit's c falls in
+ * (issue "every number right or flagged"): a mechanism that explains the
+ * recording by collapsing C to a sixth of m c is no explanation. */
+static int joule_plausible(void *ctx, unsigned mask, const double *p, char *why, size_t cap)
+{
+    (void)mask;
+    const mf_diag_joule *j = ctx;
+    double m = j->jr->mass_kg, c = m > 0 ? p[0] / m : NAN;
+    if (!isfinite(j->c_lo) || !isfinite(c) || (c >= j->c_lo && c <= j->c_hi))
+        return 1;
+    snprintf(why, cap, "C %.3g J/K is %.0f J/(kg*K) for the sample's %.3g g: outside the "
+             "%s range %g-%g J/(kg*K)", p[0], c, 1e3 * m, mf_class_name(j->cls), j->c_lo,
+             j->c_hi);
+    return 0;
+}
 
 /* The DSC's step is an absolute height, delta cp × m: over the heat
  * capacity C the fit finds, not the base's (which absorbed the step). */
@@ -377,6 +400,20 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
     model->mech = registry;
     model->simulate = simulate;
     model->ctx = j;
+    /* the class the plain fit's specific heat falls in (the first whose
+     * plausible range holds it): the range a mechanism's C must keep */
+    j->c_lo = j->c_hi = NAN;
+    const mf_plausible_range *pr = mf_plausible_find("specific_heat");
+    double c0 = jr->mass_kg > 0 ? model->base[0].value / jr->mass_kg : NAN;
+    for (int k = MF_CLASS_POLYMER; pr && isfinite(c0) && k < MF_NCLASSES; k++)
+        if (c0 >= pr->plausible[k][0] && c0 <= pr->plausible[k][1]) {
+            j->c_lo = pr->plausible[k][0];
+            j->c_hi = pr->plausible[k][1];
+            j->cls = k;
+            break;
+        }
+    if (isfinite(j->c_lo))
+        model->plausible = joule_plausible;
     *out = j;
     return MF_OK;
 }

@@ -521,6 +521,12 @@ static void score(const mf_diag_model *m, mf_diag_result *r, mf_diag_candidate *
     /* explained: of the residual variance above the noise floor */
     double excess = c->rmse * c->rmse - r->noise_sd * r->noise_sd;
     c->explained = excess0 > 0 ? fmax(0, 1 - fmax(excess, 0) / excess0) : 0;
+    /* a fit whose parameters no such sample has is not an explanation */
+    c->implausible = 0;
+    c->implausible_why[0] = '\0';
+    if (m->plausible &&
+        !m->plausible(m->ctx, mask, f->p, c->implausible_why, sizeof c->implausible_why))
+        c->implausible = 1;
 }
 
 /* The start of mask from the base and, for a pair, the single
@@ -635,7 +641,7 @@ static void try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
             f->chi2 = base->chi2;
         }
         score(m, r, c, mask, f, bic_base, mf_diag_np(m, mask), work);
-        if (c->delta_bic > best_d) {
+        if (!c->implausible && c->delta_bic > best_d) {
             best_d = c->delta_bic;
             r->best = (int)r->ncand - 1;
         }
@@ -695,7 +701,7 @@ static void try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
                 }
             }
             r->evid_agrees = tested ? agrees : c->delta_bic >= fr->delta_bic - 10;
-            if (c->delta_bic > best_d) {
+            if (!c->implausible && c->delta_bic > best_d) {
                 best_d = c->delta_bic;
                 r->best = r->evid_cand;
             }
@@ -744,7 +750,7 @@ static void try_pairs(const mf_diag_model *m, mf_diag_result *r,
         b = &r->cand[single];
         score(m, r, c, mask, f, bic_base, mf_diag_np(m, mask), work);
         c->delta_bic_pair = c->delta_bic - b->delta_bic;
-        if (c->delta_bic_pair >= 10 && c->explained >= 0.90 &&
+        if (!c->implausible && c->delta_bic_pair >= 10 && c->explained >= 0.90 &&
             (pair < 0 || c->delta_bic > r->cand[pair].delta_bic))
             pair = (int)r->ncand - 1;
     }
@@ -764,7 +770,7 @@ static void choose(mf_diag_result *r)
         /* another explanation (the evidence's variant of the same one is
          * not a rival: its agreement is said apart) */
         if ((int)k != r->best && c->mask != b->mask && c->delta_bic >= b->delta_bic - 2 &&
-            c->delta_bic >= 10)
+            c->delta_bic >= 10 && !c->implausible)
             r->indistinct[k] = 1;
     }
     size_t nb = b->mech->nextra + (b->mech2 ? b->mech2->nextra : 0);
@@ -789,7 +795,8 @@ static void choose(mf_diag_result *r)
         r->cand[k].weight = exp(0.5 * (r->cand[k].delta_bic - top)) / wsum;
     double second = -HUGE_VAL;
     for (size_t k = 0; k < r->ncand; k++)
-        if ((int)k != r->best && r->cand[k].mask != b->mask && r->cand[k].delta_bic > second) {
+        if ((int)k != r->best && r->cand[k].mask != b->mask && !r->cand[k].implausible &&
+            r->cand[k].delta_bic > second) {
             second = r->cand[k].delta_bic;
             r->runner_up = (int)k;
         }

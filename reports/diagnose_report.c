@@ -124,6 +124,8 @@ void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result 
                 c->id, c->delta_bic, c->weight, 100 * c->explained, c->rmse,
                 c->evidence ? "  (the batch's evidence)" : "",
                 (int)k == r->best ? "   <- best" : "");
+        if (c->implausible)
+            fprintf(out, "        not an explanation: %s\n", c->implausible_why);
     }
     if (m->has_evidence && r->evid_cand >= 0) {
         const mf_diag_candidate *e = &r->cand[r->evid_cand];
@@ -211,6 +213,10 @@ static json_t *candidate_json(const mf_diag_model *m, const mf_diag_result *r, s
                           mf_json_num(c->weight), "explained", mf_json_num(c->explained),
                           "parameters", p, "explanation", c->mech->explanation,
                           "experiment", c->mech->experiment, "indistinct", r->indistinct[k]);
+    if (o)
+        json_object_set_new(o, "implausible", c->implausible
+                                                  ? json_string(c->implausible_why)
+                                                  : json_null());
     if (o && c->evidence)
         json_object_set_new(o, "evidence", json_true());
     if (o && nm == 2)

@@ -334,6 +334,22 @@ static void test_pickup(void **s)
                                                        1e-9 * c.base.density * c.base.c
                                                  : NAN;
         assert_close_rel(b->p[0], C, 0.10);
+        /* a candidate whose C leaves any range a polymer's specific heat
+         * falls in (polymer 900-2500, elastomer 700-3500: the class is the
+         * plain fit's) for the sample's mass is flagged, with the reason,
+         * and never chosen */
+        int flagged = 0;
+        for (size_t k = 0; k < r->ncand; k++) {
+            double cm = r->cand[k].p[0] / (C / c.base.c);
+            if (cm < 700 || cm > 3500) {
+                assert_true(r->cand[k].implausible);
+                assert_non_null(strstr(r->cand[k].implausible_why, "J/(kg*K) for the sample's"));
+                assert_true((int)k != r->best);
+                flagged++;
+            }
+        }
+        if (trial == 0)
+            print_message("pickup: %d implausible candidate(s) flagged\n", flagged);
         mf_diag_result_free(r);
         mf_diag_joule_free(j);
         mf_dataset_free(ds);

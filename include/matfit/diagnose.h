@@ -107,6 +107,12 @@ typedef struct mf_diag_model {
      * step's height over the fitted heat capacity), iterated to a fixed
      * point; NULL: the values are fixed */
     void (*evid_update)(void *ctx, const double *p, double *evid_value);
+    /* optional: whether the parameters p of mask (the base's and the
+     * mechanisms') are physically plausible for the sample (a heat
+     * capacity against its mass, a probe's lag time): 1, or 0 with why
+     * filled.  An implausible candidate is no explanation: it is listed,
+     * never the verdict.  NULL: every fit is. */
+    int (*plausible)(void *ctx, unsigned mask, const double *p, char *why, size_t cap);
 } mf_diag_model;
 
 typedef struct mf_diag_candidate {
@@ -120,6 +126,9 @@ typedef struct mf_diag_candidate {
     double delta_bic_pair;
     int ok;
     int evidence;              /* its extra parameters were the evidence's */
+    int implausible;           /* its parameters leave the plausible range
+                                * (mf_diag_model.plausible): never chosen */
+    char implausible_why[200]; /* why, "" when plausible */
 } mf_diag_candidate;
 
 /* The empirical block: the best generic form for a mismatch the registry
