@@ -72,10 +72,10 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
     *out = NULL;
     const char *kind = mf_dataset_kind(ds);
     int tma = strcmp(kind, "tma") == 0, bending = strcmp(kind, "bending") == 0;
-    int aheat = strcmp(kind, "actuator_heating") == 0;
-    if (!tma && !bending && !aheat && strcmp(kind, "joule") != 0)
+    int aheat = strcmp(kind, "actuator_heating") == 0, res = strcmp(kind, "resistance") == 0;
+    if (!tma && !bending && !aheat && !res && strcmp(kind, "joule") != 0)
         return mf_fail(err, MF_EINPUT, "%s: test = %s; a diagnosis takes joule recordings, "
-                       "tma runs, bending and actuator_heating recordings",
+                       "tma runs, resistance, bending and actuator_heating recordings",
                        mf_dataset_path(ds), kind);
     mf_diagnosis *d = calloc(1, sizeof *d);
     if (!d)
@@ -95,8 +95,9 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
             return rc; /* the message names its file */
         }
     } else {
-        rc = tma ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
-                 : mf_diag_joule_alloc(ds, P, recalibrate, &d->joule, &d->m, err);
+        rc = tma   ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
+             : res ? mf_diag_resistance_alloc(ds, &d->resistance, &d->m, err)
+                   : mf_diag_joule_alloc(ds, P, recalibrate, &d->joule, &d->m, err);
     }
     if (rc == MF_OK)
         rc = mf_diagnose(&d->m, o, &d->r, err);
@@ -117,6 +118,7 @@ void mf_diagnosis_free(mf_diagnosis *d)
     mf_diag_tma_free(d->tma);
     mf_diag_bending_free(d->bending);
     mf_diag_actuator_heating_free(d->aheat);
+    mf_diag_resistance_free(d->resistance);
     free(d);
 }
 

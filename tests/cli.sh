@@ -614,6 +614,17 @@ for k in mismatch verdict regions noise_floor rmse_before rmse_after delta_bic c
 expect 0 "diagnose with params" "$M" diagnose --params "$T/p.json" "$R/joule_50mA_2.csv"
 expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
 has "$T/err" "takes joule recordings" "diagnose kind message"
+# a resistance sweep against the linear R(T): the reference batch's
+# curvature and hysteresis (its generator's 1.5e-5 1/K^2 and 1.2 %) named
+# as the pair, each within its interval
+expect 0 "diagnose a resistance sweep" "$M" diagnose --no-limits --json "$R/resistance.csv"
+python3 -c "import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['verdict'] == 'nonlinear_tcr+material_hysteresis', d['verdict']
+c = [c for c in d['candidates'] if c['mechanism'] == d['verdict']][0]
+b, h = c['parameters']['beta'], c['parameters']['hysteresis']
+assert abs(b['value'] - 1.5e-5) < 3 * b['stderr'] and abs(h['value'] - 0.012) < 3 * h['stderr'], (b, h)" "$T/out" &&
+    ok || bad "the reference resistance's curvature and hysteresis"
 # a list of mixed kinds is diagnosed file by file: the others' documents
 # and the failed file's entry, exit 1; -o is not written for such a list
 expect 1 "diagnose a mixed list" "$M" diagnose --no-limits --json "$R/joule_50mA_1.csv" "$R/dsc.csv"

@@ -357,6 +357,105 @@ static void test_pickup(void **s)
     gsl_rng_free(g);
 }
 
+/* A resistance sweep, heating then cooling at rate K/min, sampled every
+ * dt s: R = R0 (1 + alpha x + c3 x^3 + curv x^2) on the sample's own
+ * temperature, x = Ts - 25, with physics richer than the registry's: the
+ * sample lags the sensor through two poles (tau, 0.4 tau), the drift
+ * accelerates (d t + 0.3 d t^2 / t_end), the hysteresis lens is skewed
+ * (u^1.3 (1-u)); relative noise 0.2 %, the sensor's 0.05 K. */
+static mf_dataset *res_sweep(gsl_rng *g, double tau, double drift, double curv, double hyst)
+{
+    double rate = gsl_ran_flat(g, 0.5, 2) / 60, dt = 5, Tmin = 23, Tmax = 80;
+    double R0 = gsl_ran_flat(g, 100, 400), alpha = gsl_ran_flat(g, 0.002, 0.006);
+    double tend = 2 * (Tmax - Tmin) / rate + 600;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    fprintf(fp, "# test = resistance\n# length_mm = 10\n# width_mm = 10\n# thickness_mm = 2\n"
+                "time_s,temperature_C,resistance_ohm\n");
+    double y1 = Tmin, y2 = Tmin;
+    for (double t = 0; t <= tend; t += dt) {
+        double up = (Tmax - Tmin) / rate, T;
+        if (t < 300)
+            T = Tmin;
+        else if (t < 300 + up)
+            T = Tmin + rate * (t - 300);
+        else if (t < 300 + 2 * up)
+            T = Tmax - rate * (t - 300 - up);
+        else
+            T = Tmin;
+        /* two poles: the holder, then the sample (exact enough at dt << tau) */
+        if (tau > 0) {
+            y1 += (T - y1) * (1 - exp(-dt / tau));
+            y2 += (y1 - y2) * (1 - exp(-dt / (0.4 * tau)));
+        } else {
+            y1 = y2 = T;
+        }
+        double x = y2 - 25, u = (y2 - Tmin) / (Tmax - Tmin);
+        int cooling = t >= 300 + up;
+        double lens = cooling && u > 0 && u < 1 ? 4.5 * pow(u, 1.3) * (1 - u) : 0;
+        double R = R0 * (1 + alpha * x + curv * x * x + 0.1 * curv / 50 * x * x * x +
+                         hyst * lens) *
+                   (1 + drift * t + 0.3 * drift * t * t / tend);
+        fprintf(fp, "%.1f,%.4f,%.8g\n", t, T + gsl_ran_gaussian(g, 0.05),
+                R * (1 + gsl_ran_gaussian(g, 0.002)));
+    }
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("sweep.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+/* The resistance registry on generated sweeps: every clean one `none`; a
+ * lag, a drift, a curvature and a hysteresis each named (at least 90 % of
+ * them, none misnamed as an effect that is not there), randomised in rate,
+ * R0, alpha, size and seed. */
+static void test_resistance(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 1921);
+    static const char *const want[] = {"none", "thermal_lag", "resistance_drift",
+                                       "nonlinear_tcr", "material_hysteresis"};
+    int named = 0, total = 0;
+    for (int trial = 0; trial < 20; trial++) {
+        int e = trial % 5;
+        double tau = e == 1 ? gsl_ran_flat(g, 60, 200) : 0;
+        double drift = e == 2 ? gsl_ran_flat(g, 2e-6, 6e-6) * (gsl_rng_uniform(g) < 0.5 ? -1 : 1)
+                              : 0;
+        double curv = e == 3 ? gsl_ran_flat(g, 2e-5, 6e-5) : 0;
+        double hyst = e == 4 ? gsl_ran_flat(g, 0.01, 0.03) : 0;
+        mf_dataset *ds = res_sweep(g, tau, drift, curv, hyst);
+        mf_diag_resistance *d = NULL;
+        mf_diag_model m;
+        mf_error err = {0};
+        assert_int_equal(mf_diag_resistance_alloc(ds, &d, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        if (e == 0) {
+            if (strcmp(r->verdict, "none") != 0)
+                print_error("clean sweep %d: %s\n", trial, r->verdict);
+            assert_string_equal(r->verdict, "none");
+        } else {
+            total++;
+            named += strcmp(r->verdict, want[e]) == 0;
+            if (strcmp(r->verdict, want[e]) != 0)
+                print_message("sweep %d: %s read as %s\n", trial, want[e], r->verdict);
+            /* never an effect that is not there */
+            if (strcmp(r->verdict, "unexplained") != 0)
+                assert_non_null(strstr(r->verdict, want[e]));
+        }
+        mf_diag_result_free(r);
+        mf_diag_resistance_free(d);
+        mf_dataset_free(ds);
+    }
+    print_message("resistance: %d/%d named\n", named, total);
+    assert_true(named >= 0.9 * total);
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -508,6 +607,7 @@ int main(void)
         cmocka_unit_test(test_concealed_tma),
         cmocka_unit_test(test_tma_signs),
         cmocka_unit_test(test_pickup),
+        cmocka_unit_test(test_resistance),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);

@@ -277,6 +277,21 @@ int mf_diag_actuator_heating_alloc(mf_dataset *ds, const mf_params *params,
 void mf_diag_actuator_heating_free(mf_diag_actuator_heating *h);
 const mf_mechanism *mf_actuator_heating_registry(size_t *n);
 
+/* ---- resistance (diagnose/resistance.c) ---------------------------- */
+
+typedef struct mf_diag_resistance mf_diag_resistance;
+/* The linear resistance R = R25 (1 + alpha (T - 25)) over the recording's
+ * time as the base; thermal_lag (the sample trailing the sensor: a
+ * hysteresis growing with the rate), resistance_drift (with time),
+ * nonlinear_tcr (a coefficient that changes over the range),
+ * material_hysteresis (a lens between the branches).  Needs
+ * time_s; MF_EINPUT naming the file otherwise.  The caller frees *out
+ * (mf_diag_resistance_free); model points into it. */
+int mf_diag_resistance_alloc(mf_dataset *ds, mf_diag_resistance **out, mf_diag_model *model,
+                             mf_error *err);
+void mf_diag_resistance_free(mf_diag_resistance *d);
+const mf_mechanism *mf_resistance_registry(size_t *n);
+
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 
 typedef struct mf_diag_tma mf_diag_tma;

@@ -22,6 +22,7 @@ typedef struct mf_diagnosis {
     mf_diag_tma *tma;       /* owned; NULL for a Joule recording */
     mf_diag_bending *bending; /* owned; for an actuator's bending recording */
     mf_diag_actuator_heating *aheat; /* owned; for an actuator hinge's heating */
+    mf_diag_resistance *resistance;  /* owned; for a resistance recording */
 } mf_diagnosis;
 
 /* The pipeline's options (mf_diag_options_default) for a binding:
