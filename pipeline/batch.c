@@ -27,6 +27,8 @@
 #include "matfit/predict.h"
 #include "matfit/report_actuator.h"
 #include "matfit/report_diagnose.h"
+#include "matfit/resistivity.h"
+#include "matfit/tma.h"
 
 /* ---- discovery ---------------------------------------------------------- */
 
@@ -1002,6 +1004,88 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
     return MF_OK;
 }
 
+
+/* Whether a fit of kind k warns of a lack of fit that its kind's registry
+ * can diagnose: a resistance sweep whose linear fit is not adequate, a TMA
+ * run whose two lines leave residuals above the noise and structured (the
+ * fit's own test: mf_lack_of_fit). */
+static int misfit(const mf_fitkind *k, const void *res)
+{
+    if (!res)
+        return 0;
+    if (k == &mf_fitkind_resistivity)
+        return !((const mf_resistivity_result *)res)->adequate;
+    const mf_tma_result *t = res;
+    return t->lof_ratio > 2 && t->lof_runs_z < -3;
+}
+
+/* Every recording of kind k (resistivity or tma) whose fit warns of a lack
+ * of fit, diagnosed against its fit's model on the job's own reading of
+ * it; OUT/<base>.txt and .json.  One the diagnosis cannot take is said in
+ * its entry, as a Joule recording's.
+ * Returns: MF_OK, or MF_ENOMEM / the files' write error in err. */
+static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base,
+                            mf_error *err)
+{
+    mf_batch_result *r = u->r;
+    const mf_fitset *rs = job_of(r, k)->set;
+    size_t want = 0;
+    for (size_t i = 0; rs && i < rs->nread; i++)
+        want += misfit(k, rs->res[i]);
+    if (!want)
+        return MF_OK;
+    mf_batch_diagnosis *grown = realloc(r->lof_diag, (r->nlof_diag + want) * sizeof *grown);
+    if (!grown)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    r->lof_diag = grown;
+    memset(r->lof_diag + r->nlof_diag, 0, want * sizeof *grown);
+    mf_diag_options o;
+    mf_diag_options_default(&o);
+    o.limits = u->o->detection_limits;
+    json_t *all = json_array();
+    char path[4300];
+    snprintf(path, sizeof path, "%s/%s.txt", u->o->out, base);
+    mf_atomic at;
+    int rc = all ? mf_atomic_open(&at, path, err) : mf_fail(err, MF_ENOMEM, "out of memory");
+    for (size_t i = 0; rc == MF_OK && i < rs->nread; i++) {
+        if (!misfit(k, rs->res[i]))
+            continue;
+        mf_batch_diagnosis *d = &r->lof_diag[r->nlof_diag++];
+        d->ds = rs->ds[i];
+        d->path = mf_dataset_path(d->ds);
+        mf_error e = {0};
+        MF_GUARD_BEGIN;
+        int arc = k == &mf_fitkind_resistivity
+                      ? mf_diag_resistance_alloc(d->ds, &d->resistance, &d->m, &e)
+                      : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
+        if (arc != MF_OK || mf_diagnose(&d->m, &o, &d->r, &e) != MF_OK) {
+            mf_error_at(&e, d->path);
+            snprintf(d->msg, sizeof d->msg, "%s", e.msg);
+            d->r = NULL;
+        }
+        MF_GUARD_END;
+        fprintf(at.fp, "== %s (its fit warns of a lack of fit)\n", d->path);
+        if (d->r) {
+            mf_report_diagnose(at.fp, &d->m, d->r);
+            json_t *doc = mf_report_diagnose_json(&d->m, d->r);
+            if (doc)
+                json_object_set_new(doc, "file", json_string(d->path));
+            json_array_append_new(all, doc ? doc : json_null());
+        } else {
+            fprintf(at.fp, "not diagnosed: %s\n", d->msg);
+            json_array_append_new(all, json_pack("{s:s, s:b, s:s}", "file", d->path, "ok", 0,
+                                                 "error", d->msg));
+        }
+    }
+    if (rc == MF_OK && (rc = mf_atomic_commit(&at, err)) == MF_OK) {
+        snprintf(path, sizeof path, "%s/%s.json", u->o->out, base);
+        rc = write_json(path, all, err);
+        all = NULL; /* taken */
+    }
+    json_decref(all);
+    return rc;
+}
+
 /* OUT/diagnose.txt (each recording's) and OUT/diagnose.json (one
  * recording: its document; several: the array), as `matfit diagnose`
  * writes them; MF_OK or the error in msg. */
@@ -1139,6 +1223,14 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
         if (r->ndiag && (o->reports || o->json) &&
             write_diagnoses(&u, r->msg, sizeof r->msg) != MF_OK)
             r->bad = 1;
+        mf_error de = {0};
+        if ((o->reports || o->json) &&
+            (diagnose_misfits(&u, &mf_fitkind_resistivity, "resistance_diagnose", &de) !=
+                 MF_OK ||
+             diagnose_misfits(&u, &mf_fitkind_tma, "tma_diagnose", &de) != MF_OK)) {
+            snprintf(r->msg, sizeof r->msg, "%s", de.msg);
+            r->bad = 1;
+        }
     }
     MF_GUARD_END;
     free(paths);
@@ -1199,6 +1291,12 @@ void mf_batch_result_free(mf_batch_result *r)
     mf_diag_result_free(r->bending_diag.r);
     mf_diag_bending_free(r->bending_diag.bending);
     mf_dataset_free(r->bending_diag.ds);
+    for (size_t i = 0; i < r->nlof_diag; i++) {
+        mf_diag_result_free(r->lof_diag[i].r);
+        mf_diag_resistance_free(r->lof_diag[i].resistance);
+        mf_diag_tma_free(r->lof_diag[i].tma);
+    }
+    free(r->lof_diag);
     mf_params_free(r->params);
     free(r);
 }

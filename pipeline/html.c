@@ -1065,6 +1065,17 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
             embed_file(o, out, txt, 1);
             fprintf(o, "</pre>\n");
         }
+        /* a fit that warned of a lack of fit: its diagnosis beside it */
+        int res = strcmp(c.figs[k].name, "resistivity") == 0,
+            tma = strcmp(c.figs[k].name, "tma") == 0, have = 0;
+        for (size_t q = 0; q < r->nlof_diag; q++)
+            have |= (res && r->lof_diag[q].resistance) || (tma && r->lof_diag[q].tma) ||
+                    (!r->lof_diag[q].r && (res || tma));
+        if (have) {
+            fprintf(o, "<h3>Diagnosis of the fit's lack of fit</h3>\n<pre>");
+            embed_file(o, out, res ? "resistance_diagnose.txt" : "tma_diagnose.txt", 1);
+            fprintf(o, "</pre>\n");
+        }
     }
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
                "figures/ (the joints' bands by matfit itself); <code>gnuplot -e png=1 "

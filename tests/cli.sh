@@ -1174,6 +1174,20 @@ done
 # the bending recording diagnosed on the batch's own parameters
 grep -q '"verdict": "gravity_sag"' "$T/batch/bending_diagnose.json" && ok || bad "batch: bending_diagnose.json lacks the sag"
 grep -q "Verdict: gravity_sag" "$T/batch/bending_diagnose.txt" && ok || bad "batch: bending_diagnose.txt lacks the verdict"
+# the resistance sweep whose linear fit is not adequate, diagnosed beside
+# the fit: its curvature and hysteresis, in the files and on the page
+grep -q '"verdict": "nonlinear_tcr+material_hysteresis"' "$T/batch/resistance_diagnose.json" &&
+    grep -q "(its fit warns of a lack of fit)" "$T/batch/resistance_diagnose.txt" &&
+    grep -q "Diagnosis of the fit's lack of fit" "$T/batch/report.html" && ok ||
+    bad "batch: the resistance sweep's lack of fit not diagnosed beside its fit"
+# a batch of TMA runs: the one whose two lines lack fit (a concealed
+# indentation) is diagnosed and named; the clean one is not diagnosed
+mkdir -p "$T/tmab"; cp datasets/concealed/tma_06.csv datasets/concealed/tma_01.csv "$T/tmab/"
+expect 0 "batch of TMA runs" "$M" batch "$T/tmab" -o "$T/tmabo" --no-report
+grep -c '^== ' "$T/tmabo/tma_diagnose.txt" | grep -q '^1$' &&
+    grep -q "^== $T/tmab/tma_06.csv" "$T/tmabo/tma_diagnose.txt" &&
+    grep -q '"verdict": "probe_indentation"' "$T/tmabo/tma_diagnose.json" && ok ||
+    bad "batch: the TMA run that lacks fit not diagnosed (or the clean one diagnosed)"
 for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": {/\1/' | sort -u); do
     case "$q" in quantities|provenance|function|parameters|settings|metadata|details|stderr_with_lack_of_fit|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"

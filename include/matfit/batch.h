@@ -133,6 +133,8 @@ typedef struct mf_batch_diagnosis {
                             * a bending recording's: owned here) */
     mf_diag_joule *joule;  /* owned: the model behind m (on the Joule job's fit) */
     mf_diag_bending *bending; /* owned: a bending recording's model */
+    mf_diag_resistance *resistance; /* owned: a resistance sweep's model */
+    mf_diag_tma *tma;         /* owned: a TMA run's model */
     mf_diag_model m;
     mf_diag_result *r;     /* NULL when it could not run (msg says why) */
     char msg[1100];
@@ -147,6 +149,13 @@ typedef struct mf_batch_result {
      * parameters (opts.diagnose and opts.actuator; path NULL: none):
      * OUT/bending_diagnose.txt and .json */
     mf_batch_diagnosis bending_diag;
+    /* every recording whose fit warns of a lack of fit and whose kind has
+     * a registry - a resistance sweep whose linear fit is not adequate, a
+     * TMA run whose two lines leave structured residuals - diagnosed
+     * against its fit's model (opts.diagnose): OUT/resistance_diagnose.txt,
+     * OUT/tma_diagnose.txt and their .json */
+    size_t nlof_diag;
+    mf_batch_diagnosis *lof_diag; /* [nlof_diag] */
     mf_params *params;     /* the quantities written, NULL when none */
     char params_path[4200];/* OUT/params.json, "" when not written */
     int bad;               /* some job failed, or no parameter file */
