@@ -909,6 +909,17 @@ static int draw(const char *dir, const char *name, const char *ext, mf_error *er
     return MF_OK;
 }
 
+/* A figure's title marked with its anchor: open NAME'>TITLE close (the
+ * contents' link and the section's heading alike). */
+static void fig_link(FILE *o, const struct fig *f, const char *open, const char *close)
+{
+    fputs(open, o);
+    mf_html_escape(o, f->name);
+    fputs("'>", o);
+    mf_html_escape(o, f->title);
+    fputs(close, o);
+}
+
 int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int png,
                   mf_error *err)
 {
@@ -974,13 +985,8 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
                "Warnings</a></li><li><a href='#parameters'>Parameters</a></li>");
     if (cons && json_array_size(cons))
         fprintf(o, "<li><a href='#consistency'>Consistency</a></li>");
-    for (int k = 0; k < c.nfig; k++) {
-        fprintf(o, "<li><a href='#fig-");
-        mf_html_escape(o, c.figs[k].name);
-        fprintf(o, "'>");
-        mf_html_escape(o, c.figs[k].title);
-        fprintf(o, "</a></li>");
-    }
+    for (int k = 0; k < c.nfig; k++)
+        fig_link(o, &c.figs[k], "<li><a href='#fig-", "</a></li>");
     fprintf(o, "</ul></nav>\n");
     /* everything written into the page is escaped: a folder's name (the
      * batch's by default) or --material with markup must not inject */
@@ -1043,11 +1049,7 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     }
     json_decref(cons);
     for (int k = 0; k < c.nfig; k++) {
-        fprintf(o, "<h2 id='fig-");
-        mf_html_escape(o, c.figs[k].name);
-        fprintf(o, "'>");
-        mf_html_escape(o, c.figs[k].title);
-        fprintf(o, "</h2>\n<figure>");
+        fig_link(o, &c.figs[k], "<h2 id='fig-", "</h2>\n<figure>");
         char svg[96];
         snprintf(svg, sizeof svg, "%s.svg", c.figs[k].name);
         embed_file(o, c.figdir, svg, 0);

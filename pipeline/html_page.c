@@ -10,20 +10,10 @@
 #include <time.h>
 
 #include "matfit/forms.h"
+#include "matfit/report.h"
 #include "matfit/version.h"
 
-void mf_html_escape(FILE *o, const char *s)
-{
-    for (; s && *s; s++)
-        switch (*s) {
-        case '<': fputs("&lt;", o); break;
-        case '>': fputs("&gt;", o); break;
-        case '&': fputs("&amp;", o); break;
-        case '"': fputs("&quot;", o); break;
-        case '\'': fputs("&#39;", o); break;
-        default: fputc(*s, o);
-        }
-}
+void mf_html_escape(FILE *o, const char *s) { mf_report_xml_text(o, s); }
 
 void mf_html_inputs(FILE *o, const mf_params *P)
 {

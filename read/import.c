@@ -1016,6 +1016,19 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
     return rc;
 }
 
+/* A whole file read (rc: its reading's status): parsed as name, hashed
+ * where asked, and its buffer freed.  Returns: as mf_dataset_open. */
+static int open_read(int rc, const char *name, char *buf, size_t len, const mf_read_opts *opts,
+                     struct sidecar *sc, unsigned flags, mf_dataset **out, mf_error *err)
+{
+    if (rc == MF_OK)
+        rc = open_buf(name, buf, len, opts, sc, flags, out, err);
+    if (rc == MF_OK && (flags & MF_READ_SHA256))
+        hash_into(*out, buf, len);
+    free(buf);
+    return rc;
+}
+
 /* The file read with opts and its sidecar (or folder recipe) sc.
  * Returns: as mf_dataset_open; sc stays the caller's. */
 static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
@@ -1029,12 +1042,7 @@ static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
         size_t len = 0;
         rc = mf_slurp_stdin(opts && opts->max_bytes ? opts->max_bytes : MF_READ_MAX_BYTES,
                             &buf, &len, err);
-        if (rc == MF_OK)
-            rc = open_buf(MF_STDIN_NAME, buf, len, opts, scp, flags, out, err);
-        if (rc == MF_OK && (flags & MF_READ_SHA256))
-            hash_into(*out, buf, len);
-        free(buf);
-        return rc;
+        return open_read(rc, MF_STDIN_NAME, buf, len, opts, scp, flags, out, err);
     }
     /* only regular files: opening a FIFO blocks, a device never ends */
     struct stat pst;
@@ -1084,10 +1092,5 @@ static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
     size_t len = 0;
     rc = mf_slurp(fp, path, hint, &buf, &len, err);
     fclose(fp);
-    if (rc == MF_OK)
-        rc = open_buf(path, buf, len, opts, scp, flags, out, err);
-    if (rc == MF_OK && (flags & MF_READ_SHA256))
-        hash_into(*out, buf, len);
-    free(buf);
-        return rc;
+    return open_read(rc, path, buf, len, opts, scp, flags, out, err);
 }

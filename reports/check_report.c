@@ -39,9 +39,7 @@ void mf_report_check(FILE *out, const json_t *doc)
             fails == 1 ? "y" : "ies", wfail ? "; warnings present (--fail-on-warning)" : "");
 }
 
-/* s with XML's five special characters escaped (and control characters,
- * which XML 1.0 cannot hold, as '?'). */
-static void xml_text(FILE *out, const char *s)
+void mf_report_xml_text(FILE *out, const char *s)
 {
     for (; s && *s; s++) {
         unsigned char c = (unsigned char)*s;
@@ -70,11 +68,11 @@ void mf_report_check_junit(FILE *out, const json_t *doc)
     fprintf(out, "<testsuites name=\"matfit check\" tests=\"%zu\" failures=\"%zu\">\n",
             n + (size_t)wfail, fails + (size_t)wfail);
     fputs("  <testsuite name=\"", out);
-    xml_text(out, STR(doc, "new"));
+    mf_report_xml_text(out, STR(doc, "new"));
     fprintf(out, "\" tests=\"%zu\" failures=\"%zu\" errors=\"0\" skipped=\"0\">\n",
             n + (size_t)wfail, fails + (size_t)wfail);
     fputs("    <properties><property name=\"reference\" value=\"", out);
-    xml_text(out, STR(doc, "reference"));
+    mf_report_xml_text(out, STR(doc, "reference"));
     fputs("\"/></properties>\n", out);
     json_array_foreach(rows, k, r)
     {
@@ -86,7 +84,7 @@ void mf_report_check_junit(FILE *out, const json_t *doc)
         else
             snprintf(name, sizeof name, "%s", q);
         fputs("    <testcase classname=\"matfit.check\" name=\"", out);
-        xml_text(out, name);
+        mf_report_xml_text(out, name);
         if (strcmp(res, "PASS") == 0) {
             fputs("\"/>\n", out);
             continue;
@@ -99,7 +97,7 @@ void mf_report_check_junit(FILE *out, const json_t *doc)
                      STR(r, "unit") ? STR(r, "unit") : "", NUM(r, "difference"), NUM(r, "limit"));
         else
             snprintf(msg, sizeof msg, "%s", res);
-        xml_text(out, msg);
+        mf_report_xml_text(out, msg);
         fputs("\"/>\n    </testcase>\n", out);
     }
     if (wfail) {
@@ -107,9 +105,9 @@ void mf_report_check_junit(FILE *out, const json_t *doc)
               "message=\"the new file carries warnings (--fail-on-warning)\">", out);
         json_array_foreach(json_object_get(doc, "warnings"), k, r)
         {
-            xml_text(out, STR(r, "quantity"));
+            mf_report_xml_text(out, STR(r, "quantity"));
             fputs(": ", out);
-            xml_text(out, STR(r, "message"));
+            mf_report_xml_text(out, STR(r, "message"));
             fputc('\n', out);
         }
         fputs("</failure>\n    </testcase>\n", out);
@@ -118,11 +116,11 @@ void mf_report_check_junit(FILE *out, const json_t *doc)
     fputs("    <system-out>", out);
     json_array_foreach(json_object_get(doc, "warnings"), k, r)
     {
-        xml_text(out, STR(r, "severity"));
+        mf_report_xml_text(out, STR(r, "severity"));
         fputs(" ", out);
-        xml_text(out, STR(r, "quantity"));
+        mf_report_xml_text(out, STR(r, "quantity"));
         fputs(": ", out);
-        xml_text(out, STR(r, "message"));
+        mf_report_xml_text(out, STR(r, "message"));
         fputc('\n', out);
     }
     fputs("</system-out>\n  </testsuite>\n</testsuites>\n", out);

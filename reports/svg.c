@@ -22,17 +22,7 @@ static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                      "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 #define NCOLOUR (sizeof colour / sizeof colour[0])
 
-static void esc(FILE *o, const char *s)
-{
-    for (; s && *s; s++)
-        switch (*s) {
-        case '<': fputs("&lt;", o); break;
-        case '>': fputs("&gt;", o); break;
-        case '&': fputs("&amp;", o); break;
-        case '"': fputs("&quot;", o); break;
-        default: fputc(*s, o);
-        }
-}
+static void esc(FILE *o, const char *s) { mf_report_xml_text(o, s); }
 
 struct range {
     double lo, hi;

@@ -28,6 +28,9 @@ json_t *mf_report_lsq_json(const mf_lsq_result *res);
  * `matfit check` prints: quantity, at, reference, new, difference, limit
  * and result, the new file's warnings, and the verdict line. */
 void mf_report_check(FILE *out, const json_t *doc);
+/* s to out with XML's (and HTML's) five special characters escaped and a
+ * control character XML cannot hold written as '?' (NULL: nothing). */
+void mf_report_xml_text(FILE *out, const char *s);
 /* The same document as JUnit XML for CI systems that read it: a test case
  * per quantity (a function's per point), a failure with the values and
  * the limit for each out of tolerance or missing, the warnings in
