@@ -32,6 +32,10 @@ void mf_diag_fit_mask(const mf_diag_model *m, unsigned mask, int add, double phi
 
 double mf_diag_bic(double chi2, size_t n, size_t k);
 
+/* A first-order lag x' = (T - x)/tau over a step h with T linear from Ta to
+ * Tb, exactly: a probe's or a sample's temperature trailing another's. */
+double mf_diag_lag_step(double x, double Ta, double Tb, double tau, double h);
+
 /* The noise floor of y from the data alone (with the quiet stretch
  * [0, quiet_end) before the drive pooled in): sd, AR(1) φ, innovations. */
 void mf_diag_floor(const double *y, size_t n, size_t quiet_end, double *sd, double *phi,

@@ -2,6 +2,7 @@
  * and the physics it leaves out, one entry each
  * (include/matfit/diagnose.h). */
 #include "matfit/diagnose.h"
+#include "internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -166,12 +167,6 @@ static void rhs(const struct jp *p, double t, const double *y, double P, double 
     }
 }
 
-/* x' = (T − x)/τ over h with T rising linearly from Ta to Tb: exact. */
-static double lag_step(double x, double Ta, double Tb, double tau, double h)
-{
-    double s = (Tb - Ta) / h, e = exp(-h / tau);
-    return Tb - s * tau + (x - Ta + s * tau) * e;
-}
 
 /* y' = A·y + c over h for a 2×2 system, exactly: y* = −A⁻¹c and
  * e^{Ah} by Sylvester's formula (the network's eigenvalues are real). */
@@ -285,7 +280,7 @@ static int simulate(void *ctx, unsigned mask, const double *par, double *out)
             }
         }
         if (lag)
-            probe = lag_step(probe, T0, y[0], p.e[M_LAG][0], dt);
+            probe = mf_diag_lag_step(probe, T0, y[0], p.e[M_LAG][0], dt);
         if (!isfinite(y[0]) || !isfinite(y[1]) || !isfinite(probe))
             return -1;
         out[i + 1] = lag ? probe : y[0];

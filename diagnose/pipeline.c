@@ -220,6 +220,12 @@ void mf_diag_fit_mask(const mf_diag_model *m, unsigned mask, int add, double phi
     free(rp);
 }
 
+double mf_diag_lag_step(double x, double Ta, double Tb, double tau, double h)
+{
+    double s = (Tb - Ta) / h, e = exp(-h / tau);
+    return Tb - s * tau + (x - Ta + s * tau) * e;
+}
+
 double mf_diag_bic(double chi2, size_t n, size_t k)
 {
     return (double)n * log(chi2 / (double)n) + (double)k * log((double)n);

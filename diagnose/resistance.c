@@ -4,6 +4,7 @@
  * out, one entry each.  The independent variable is the time (a lag and a
  * drift are in time, not in temperature). */
 #include "matfit/diagnose.h"
+#include "internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -59,12 +60,6 @@ struct mf_diag_resistance {
                         * in the swept range), 0 on the heating ones */
 };
 
-/* x' = (T - x)/tau over h with T linear from Ta to Tb: exact. */
-static double lag_step(double x, double Ta, double Tb, double tau, double h)
-{
-    double s = (Tb - Ta) / h, e = exp(-h / tau);
-    return Tb - s * tau + (x - Ta + s * tau) * e;
-}
 
 static int simulate(void *ctx, unsigned mask, const double *p, double *out)
 {
@@ -84,7 +79,7 @@ static int simulate(void *ctx, unsigned mask, const double *p, double *out)
     double Ts = d->T[0];
     for (size_t i = 0; i < d->n; i++) {
         if (i && (mask & (1u << R_LAG)) && d->t[i] > d->t[i - 1])
-            Ts = lag_step(Ts, d->T[i - 1], d->T[i], tau, d->t[i] - d->t[i - 1]);
+            Ts = mf_diag_lag_step(Ts, d->T[i - 1], d->T[i], tau, d->t[i] - d->t[i - 1]);
         else if (!(mask & (1u << R_LAG)))
             Ts = d->T[i];
         double x = Ts - 25;

@@ -2,12 +2,14 @@
 #include "matfit/slurp.h"
 
 #include <errno.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
-int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *len,
-             mf_error *err)
+/* fp to its end, refused once past max bytes (SIZE_MAX: no bound). */
+static int slurp_bounded(FILE *fp, const char *path, size_t size_hint, size_t max, char **buf,
+                         size_t *len, mf_error *err)
 {
     *buf = NULL; /* on any failure too */
     /* one byte beyond a known size, so the end is seen without a regrow */
@@ -27,6 +29,11 @@ int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *l
         }
         size_t got = fread(b + n, 1, cap - n, fp);
         n += got;
+        if (n > max) {
+            free(b);
+            return mf_fail(err, MF_EINPUT, "%s: more than the limit of %zu bytes (--max-bytes "
+                           "or MATFIT_MAX_BYTES raises it)", path, max);
+        }
         if (got == 0)
             break;
     }
@@ -48,6 +55,12 @@ int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *l
     return MF_OK;
 }
 
+int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *len,
+             mf_error *err)
+{
+    return slurp_bounded(fp, path, size_hint, SIZE_MAX, buf, len, err);
+}
+
 size_t mf_slurp_limit(size_t max_bytes, size_t dflt)
 {
     if (max_bytes)
@@ -62,39 +75,7 @@ int mf_path_is_stdin(const char *path) { return path && strcmp(path, "-") == 0; 
 
 int mf_slurp_stdin(size_t max, char **buf, size_t *len, mf_error *err)
 {
-    *buf = NULL; /* on any failure too */
-    size_t cap = 65536, n = 0;
-    char *b = malloc(cap);
-    if (!b)
-        return mf_fail(err, MF_ENOMEM, "%s: out of memory", MF_STDIN_NAME);
-    for (;;) {
-        if (n == cap) {
-            char *g = realloc(b, 2 * cap);
-            if (!g) {
-                free(b);
-                return mf_fail(err, MF_ENOMEM, "%s: out of memory", MF_STDIN_NAME);
-            }
-            b = g;
-            cap *= 2;
-        }
-        size_t got = fread(b + n, 1, cap - n, stdin);
-        n += got;
-        if (n > max) {
-            free(b);
-            return mf_fail(err, MF_EINPUT, "%s: more than the limit of %zu bytes (--max-bytes "
-                           "or MATFIT_MAX_BYTES raises it)", MF_STDIN_NAME, max);
-        }
-        if (got == 0)
-            break;
-    }
-    if (ferror(stdin)) {
-        free(b);
-        return mf_fail(err, MF_EIO, "%s: read error: %s", MF_STDIN_NAME, strerror(errno));
-    }
-    b[n] = '\0';
-    *buf = b;
-    *len = n;
-    return MF_OK;
+    return slurp_bounded(stdin, MF_STDIN_NAME, 0, max, buf, len, err);
 }
 
 int mf_slurp_path(const char *path, size_t max_bytes, char **buf, size_t *len, mf_error *err)
