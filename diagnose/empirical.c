@@ -58,6 +58,19 @@ static const char *form_text[F_COUNT] = {
     "conditioner's)",
     "a smooth bump of no recognised shape within the located regions "
     "(Gaussian basis functions)"};
+/* The same forms in words for a recording that is not a heated sample's
+ * temperature in time (a resistance sweep, a TMA run, a hinge set's
+ * joints): no drive, no ambient, no draught to name. */
+static const char *form_text_other[F_COUNT] = {
+    "the recorded value jumps by a constant offset at one point (a sensor "
+    "offset step, a re-seated probe or contact)",
+    "the recorded value sags for a while and recovers with a lag (an input "
+    "lost for a time)",
+    "a transient excursion rises and decays smoothly once",
+    "a periodic term over the whole record (a cyclic disturbance of the room "
+    "or the instrument)",
+    "a smooth bump of no recognised shape within the located regions "
+    "(Gaussian basis functions)"};
 
 /* The least-squares amplitudes of k whitened bases against u; the chi²
  * (HUGE_VAL when singular).  Normal equations (k ≤ NLIN, well
@@ -318,7 +331,11 @@ int mf_diag_empirical_fit(const mf_diag_model *m, mf_diag_result *r, mf_error *e
         }
         out->ok = 1;
         out->form = form_name[E.form];
-        out->description = form_text[E.form];
+        /* the words of a heated sample's temperature in time (a drive, an
+         * ambient) only for such a recording */
+        int thermal = m->unit && strcmp(m->unit, "degC") == 0 &&
+                      (!m->t_unit || strcmp(m->t_unit, "s") == 0);
+        out->description = thermal ? form_text[E.form] : form_text_other[E.form];
         out->rmse_after = sqrt(s2 / n);
         out->delta_bic = bic0 - E.bic;
         /* of the excess above the floor, on the whitened residuals (the
