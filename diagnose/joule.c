@@ -287,9 +287,12 @@ static int simulate(void *ctx, unsigned mask, const double *par, double *out)
     }
     /* the pickup is electrical: read, not lagged, while the current flows */
     if (HAS(&p, M_PICKUP))
-        for (size_t i = 0; i < d->n; i++)
-            if (d->I[i < d->n - 1 ? i : d->n - 2 + (d->n < 2)] > 0)
+        for (size_t i = 0; i < d->n; i++) {
+            /* a sample's current: its interval's, the last one's for the last */
+            size_t k = i + 1 < d->n || i == 0 ? i : i - 1;
+            if (d->I[k] > 0)
                 out[i] += p.e[M_PICKUP][0];
+        }
     return 0;
 }
 

@@ -801,6 +801,22 @@ out:
 
 /* ---- the temperature axis ------------------------------------------- */
 
+/* How far T falls below its running maximum at the most (0 when it never
+ * does), the row where into *at. */
+static double largest_fold(const double *T, size_t n, size_t *at)
+{
+    double fall = 0, top = n ? T[0] : 0;
+    *at = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (top - T[i] > fall) {
+            fall = top - T[i];
+            *at = i;
+        }
+        top = fmax(top, T[i]);
+    }
+    return fall;
+}
+
 /* A sample temperature that reverses inside a scan recorded in time
  * order — recalescence, a crystallisation's heat outrunning the cooling
  * (the TA 2920 eicosane cooling run rises 0.01 K at its exotherm) — leaves
@@ -809,14 +825,15 @@ out:
  * that program as the sample follows it (ISO 11357-1 reads events against
  * the program where the sample's own temperature is not monotone).
  * Inputs:  T the rows' temperatures (rising in row order but for the
- *          reversal); rate the stated rate, K/min
+ *          reversal); rate the stated rate, K/min; fall, at the reversal's
+ *          size and row (largest_fold), for the note
  * Returns: MF_OK with *prog a new array (the caller's) and note saying
  *          what was done; MF_EINPUT where the rows are not such a scan (no
  *          time column, time not monotone, the line's rate not the stated
  *          one within 25 %, or T off the line by more than 15 % of its
  *          span: segments, not a reversal); MF_ENOMEM. */
 static int programmed_axis(mf_dataset *ds, const double *T, size_t n, double rate,
-                           double **prog, char *note, size_t cap)
+                           double fall, size_t at, double **prog, char *note, size_t cap)
 {
     const double *t = mf_dataset_has(ds, "time_s") ? mf_dataset_column(ds, "time_s", NULL)
                                                    : NULL;
@@ -853,16 +870,9 @@ static int programmed_axis(mf_dataset *ds, const double *T, size_t n, double rat
     free(xs);
     if (!(dir * b > 0) || !(fabs(b) * 60 > 0.8 * rate && fabs(b) * 60 < 1.25 * rate))
         return MF_EINPUT;
-    double dev = 0, fall = 0, top = T[0];
-    size_t at = 0;
-    for (size_t i = 0; i < n; i++) {
+    double dev = 0;
+    for (size_t i = 0; i < n; i++)
         dev = fmax(dev, fabs(T[i] - (a + b * t[i])));
-        if (top - T[i] > fall) {
-            fall = top - T[i];
-            at = i;
-        }
-        top = fmax(top, T[i]);
-    }
     if (!(dev < 0.15 * fabs(T[n - 1] - T[0])))
         return MF_EINPUT;
     double *p = malloc(n * sizeof *p);
@@ -925,15 +935,13 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     /* a cooling scan's sample temperature that folds back at all (beyond
      * its noise: recalescence), or any scan whose rows reverse, is
      * analysed on the programmed temperature where the time allows */
-    double fold = 0, top = n ? T[0] : 0;
-    for (size_t i = 0; i < n; i++) {
-        fold = fmax(fold, top - T[i]);
-        top = fmax(top, T[i]);
-    }
+    size_t fold_at;
+    double fold = largest_fold(T, n, &fold_at);
     rc = mf_dataset_check_rising(ds, "temperature_C", T,
                                  cooling ? "a cooling scan" : "a heating scan", err);
     if (rc == MF_EINPUT || (rc == MF_OK && cooling && fold > mf_trend_tolerance(T, n))) {
-        int prc = programmed_axis(ds, T, n, rate, &prog, axis_note, sizeof axis_note);
+        int prc = programmed_axis(ds, T, n, rate, fold, fold_at, &prog, axis_note,
+                                  sizeof axis_note);
         if (prc == MF_ENOMEM)
             return mf_fail(err, MF_ENOMEM, "out of memory");
         if (prc == MF_OK) {

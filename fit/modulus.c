@@ -393,20 +393,21 @@ static int takeup_residue(mf_dataset *ds, double *e, double *s, size_t *n, size_
      * segment's (piecewise linear: a central difference inside a segment) */
     const double *F = mf_dataset_response(ds, "force_N", NULL);
     size_t m = *imax + 1, start = imin;
-    double *q = F ? malloc(4 * m * sizeof *q) : NULL;
+    /* one reading of the table: each row's force either side, and two
+     * forces far past the largest (the table's last segment, extended) */
+    double *q = F ? malloc(4 * (m + 1) * sizeof *q) : NULL;
     if (q) {
-        double *d = q + 2 * m, fmax_ = 0;
+        double *d = q + 2 * (m + 1), fmax_ = 0;
         for (size_t i = 0; i < m; i++) {
             double h = 1e-6 * (1 + fabs(F[i]));
             q[2 * i] = F[i] - h;
             q[2 * i + 1] = F[i] + h;
             fmax_ = fmax(fmax_, F[i]);
         }
-        double top[2] = {fmax_ * 10, fmax_ * 10 + 1};
-        double dtop[2];
-        if (compliance_table(ds, table, q, 2 * m, d, NULL) == MF_OK &&
-            compliance_table(ds, table, top, 2, dtop, NULL) == MF_OK) {
-            double cend = dtop[1] - dtop[0];
+        q[2 * m] = fmax_ * 10;
+        q[2 * m + 1] = fmax_ * 10 + 1;
+        if (compliance_table(ds, table, q, 2 * (m + 1), d, NULL) == MF_OK) {
+            double cend = d[2 * m + 1] - d[2 * m];
             for (size_t i = m; i-- > imin;) {
                 double c = (d[2 * i + 1] - d[2 * i]) / (q[2 * i + 1] - q[2 * i]);
                 if (!(c <= 1.25 * cend)) {

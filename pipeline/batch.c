@@ -675,6 +675,24 @@ static void gather(struct run *u, mf_batch_job *j)
         j->status = MF_EIO;
 }
 
+
+/* One diagnosis's text under its heading "== FILE[ note]", and its JSON
+ * document with its file (NULL when out of memory): the form every
+ * diagnosis file of the batch holds. */
+static void diag_text(FILE *fp, const mf_batch_diagnosis *d, const char *note)
+{
+    fprintf(fp, "== %s%s\n", d->path, note ? note : "");
+    mf_report_diagnose(fp, &d->m, d->r);
+}
+
+static json_t *diag_doc(const mf_batch_diagnosis *d)
+{
+    json_t *doc = mf_report_diagnose_json(&d->m, d->r);
+    if (doc)
+        json_object_set_new(doc, "file", json_string(d->path));
+    return doc;
+}
+
 /* The bending recording rec (its reading *ds, taken over) against the
  * actuator model on the batch's new parameters (matfit/diagnose.h):
  * OUT/bending_diagnose.txt and .json, the verdict in the result. */
@@ -700,14 +718,12 @@ static int diagnose_bending(struct run *u, const char *rec, mf_dataset **ds, mf_
     mf_atomic at;
     if ((rc = mf_atomic_open(&at, path, err)) != MF_OK)
         return rc;
-    fprintf(at.fp, "== %s\n", rec);
-    mf_report_diagnose(at.fp, &d->m, d->r);
+    diag_text(at.fp, d, NULL);
     if ((rc = mf_atomic_commit(&at, err)) != MF_OK)
         return rc;
-    json_t *doc = mf_report_diagnose_json(&d->m, d->r);
+    json_t *doc = diag_doc(d);
     if (!doc)
         return mf_fail(err, MF_ENOMEM, "out of memory");
-    json_object_set_new(doc, "file", json_string(rec));
     snprintf(path, sizeof path, "%s/bending_diagnose.json", u->o->out);
     return write_json(path, doc, err);
 }
@@ -1064,15 +1080,13 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
             d->r = NULL;
         }
         MF_GUARD_END;
-        fprintf(at.fp, "== %s (its fit warns of a lack of fit)\n", d->path);
         if (d->r) {
-            mf_report_diagnose(at.fp, &d->m, d->r);
-            json_t *doc = mf_report_diagnose_json(&d->m, d->r);
-            if (doc)
-                json_object_set_new(doc, "file", json_string(d->path));
+            diag_text(at.fp, d, " (its fit warns of a lack of fit)");
+            json_t *doc = diag_doc(d);
             json_array_append_new(all, doc ? doc : json_null());
         } else {
-            fprintf(at.fp, "not diagnosed: %s\n", d->msg);
+            fprintf(at.fp, "== %s (its fit warns of a lack of fit)\nnot diagnosed: %s\n",
+                    d->path, d->msg);
             json_array_append_new(all, json_pack("{s:s, s:b, s:s}", "file", d->path, "ok", 0,
                                                  "error", d->msg));
         }
@@ -1102,8 +1116,7 @@ static int write_diagnoses(const struct run *u, char *msg, size_t nmsg)
             for (size_t i = 0; i < r->ndiag; i++) {
                 if (!r->diag[i].r)
                     continue; /* said by the caller (diag[i].msg) */
-                fprintf(a.fp, "== %s\n", r->diag[i].path);
-                mf_report_diagnose(a.fp, &r->diag[i].m, r->diag[i].r);
+                diag_text(a.fp, &r->diag[i], NULL);
             }
             rc = mf_atomic_commit(&a, &err);
         }
@@ -1114,9 +1127,7 @@ static int write_diagnoses(const struct run *u, char *msg, size_t nmsg)
         for (size_t i = 0; all && i < r->ndiag; i++) {
             if (!r->diag[i].r)
                 continue;
-            json_t *doc = mf_report_diagnose_json(&r->diag[i].m, r->diag[i].r);
-            json_object_set_new(doc, "file", json_string(r->diag[i].path));
-            json_array_append_new(all, doc);
+            json_array_append_new(all, diag_doc(&r->diag[i]));
         }
         json_t *doc = json_array_size(all) == 1 ? json_incref(json_array_get(all, 0))
                                                 : json_incref(all);

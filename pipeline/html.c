@@ -498,8 +498,10 @@ static void fig_tensile(struct ctx *c)
     FILE *d = fopen_in(c->figdir, "tensile.dat", "w");
     /* blocks in order: per group, per specimen; each block's group index */
     int *grp = malloc((json_array_size(json_object_get(j, "specimens")) + 1) * sizeof *grp);
-    double *xmax = calloc(ng ? ng : 1, sizeof *xmax), *lo_g = calloc(ng ? ng : 1, sizeof *lo_g),
-           *hi_g = calloc(ng ? ng : 1, sizeof *hi_g), *ymax = calloc(ng ? ng : 1, sizeof *ymax);
+    /* per panel: the strain and stress its curves reach, the fitted range */
+    struct panel {
+        double xmax, ymax, lo, hi;
+    } *pn = calloc(ng ? ng : 1, sizeof *pn);
     int blocks = 0;
     size_t g;
     json_t *gr;
@@ -512,7 +514,7 @@ static void fig_tensile(struct ctx *c)
         json_array_foreach(json_object_get(j, "specimens"), k, s)
         {
             const char *smat = json_string_value(json_object_get(s, "material"));
-            if (!d || !grp || !xmax || !lo_g || !hi_g || !ymax ||
+            if (!d || !grp || !pn ||
                 json_number_value(json_object_get(s, "temperature_C")) != Tg ||
                 (mat && smat && strcmp(mat, smat) != 0))
                 continue;
@@ -535,16 +537,16 @@ static void fig_tensile(struct ctx *c)
                     if (x > xend)
                         break;
                     fprintf(d, "%g %g", 100 * x, sg[i] / 1e6);
-                    ymax[g] = fmax(ymax[g], sg[i] / 1e6);
+                    pn[g].ymax = fmax(pn[g].ymax, sg[i] / 1e6);
                     if (x >= lo && x <= hi)
                         fprintf(d, " %g\n", (a + E * x) / 1e6);
                     else
                         fprintf(d, " NaN\n");
                 }
                 fprintf(d, "\n\n");
-                xmax[g] = fmax(xmax[g], 100 * xend);
-                lo_g[g] = 100 * lo;
-                hi_g[g] = 100 * hi;
+                pn[g].xmax = fmax(pn[g].xmax, 100 * xend);
+                pn[g].lo = 100 * lo;
+                pn[g].hi = 100 * hi;
                 grp[blocks++] = (int)g;
             }
             free(e);
@@ -575,8 +577,8 @@ static void fig_tensile(struct ctx *c)
                     json_number_value(json_object_get(gr, "temperature_C")),
                     (long long)json_integer_value(json_object_get(gr, "n")),
                     json_number_value(json_object_get(gr, "mean_Pa")) / 1e6,
-                    xmax[g] > 0 ? xmax[g] : 1, nice_step(xmax[g] / 4), nice_step(ymax[g] / 4),
-                    lo_g[g], hi_g[g]);
+                    pn[g].xmax > 0 ? pn[g].xmax : 1, nice_step(pn[g].xmax / 4),
+                    nice_step(pn[g].ymax / 4), pn[g].lo, pn[g].hi);
             int first = 1;
             for (int b = 0; b < blocks; b++)
                 if (grp[b] == (int)g) {
@@ -592,10 +594,7 @@ static void fig_tensile(struct ctx *c)
         fclose(gp);
     }
     free(grp);
-    free(xmax);
-    free(lo_g);
-    free(hi_g);
-    free(ymax);
+    free(pn);
     json_decref(j);
 }
 
@@ -849,7 +848,7 @@ static void embed_file(FILE *o, const char *dir, const char *name, int escape)
     while ((n = fread(buf, 1, sizeof buf - 1, f)) > 0) {
         buf[n] = '\0';
         if (escape)
-            mf_html_escape(o, buf);
+            mf_report_xml_text(o, buf);
         else
             fwrite(buf, 1, n, o);
     }
@@ -914,9 +913,9 @@ static int draw(const char *dir, const char *name, const char *ext, mf_error *er
 static void fig_link(FILE *o, const struct fig *f, const char *open, const char *close)
 {
     fputs(open, o);
-    mf_html_escape(o, f->name);
+    mf_report_xml_text(o, f->name);
     fputs("'>", o);
-    mf_html_escape(o, f->title);
+    mf_report_xml_text(o, f->title);
     fputs(close, o);
 }
 
@@ -991,9 +990,9 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     /* everything written into the page is escaped: a folder's name (the
      * batch's by default) or --material with markup must not inject */
     fprintf(o, "<h2 id='batch'>Batch</h2><p>Material <b>");
-    mf_html_escape(o, P ? mf_params_material(P) : "?");
+    mf_report_xml_text(o, P ? mf_params_material(P) : "?");
     fprintf(o, "</b>, batch <b>");
-    mf_html_escape(o, P ? mf_params_batch(P) : "?");
+    mf_report_xml_text(o, P ? mf_params_batch(P) : "?");
     fprintf(o, "</b>; %zu raw files.</p>\n", nfiles);
     mf_html_inputs(o, P);
     /* warnings first: every fit's and diagnosis's, as data */
@@ -1004,9 +1003,9 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     for (size_t k = 0; k < w.n; k++, nw++) {
         fprintf(o, "<li>%s%s", w.w[k].severity == MF_SEV_NOTE ? "note" : "warning",
                 w.w[k].quantity[0] ? ", " : "");
-        mf_html_escape(o, w.w[k].quantity);
+        mf_report_xml_text(o, w.w[k].quantity);
         fprintf(o, ": ");
-        mf_html_escape(o, w.w[k].message);
+        mf_report_xml_text(o, w.w[k].message);
         fprintf(o, "</li>\n");
     }
     if (w.nomem) {
@@ -1030,16 +1029,16 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         json_array_foreach(cons, k, pr)
         {
             fprintf(o, "<tr><td>");
-            mf_html_escape(o, json_string_value(json_object_get(pr, "property")));
+            mf_report_xml_text(o, json_string_value(json_object_get(pr, "property")));
             fprintf(o, "</td><td>");
-            mf_html_escape(o, json_string_value(json_object_get(pr, "a")));
+            mf_report_xml_text(o, json_string_value(json_object_get(pr, "a")));
             fprintf(o, "</td><td>");
-            mf_html_escape(o, json_string_value(json_object_get(pr, "b")));
+            mf_report_xml_text(o, json_string_value(json_object_get(pr, "b")));
             fprintf(o, "</td><td>%.6g</td><td>%.6g</td><td>%.4g ",
                     json_number_value(json_object_get(pr, "value_a")),
                     json_number_value(json_object_get(pr, "value_b")),
                     json_number_value(json_object_get(pr, "difference")));
-            mf_html_escape(o, json_string_value(json_object_get(pr, "unit")));
+            mf_report_xml_text(o, json_string_value(json_object_get(pr, "unit")));
             fprintf(o, "</td><td>%.3g</td><td>%.3g</td><td>%s</td></tr>\n",
                     json_number_value(json_object_get(pr, "u_combined")),
                     json_number_value(json_object_get(pr, "allowance")),

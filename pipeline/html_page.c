@@ -13,7 +13,6 @@
 #include "matfit/report.h"
 #include "matfit/version.h"
 
-void mf_html_escape(FILE *o, const char *s) { mf_report_xml_text(o, s); }
 
 void mf_html_inputs(FILE *o, const mf_params *P)
 {
@@ -49,13 +48,13 @@ void mf_html_inputs(FILE *o, const mf_params *P)
         json_object_foreach(seen, path, f)
         {
             fprintf(o, "<tr><td>");
-            mf_html_escape(o, path);
+            mf_report_xml_text(o, path);
             json_t *rows = json_object_get(f, "rows");
             fprintf(o, "</td><td>");
             if (json_is_integer(rows))
                 fprintf(o, "%lld", (long long)json_integer_value(rows));
             fprintf(o, "</td><td><code>");
-            mf_html_escape(o, json_string_value(json_object_get(f, "sha256")));
+            mf_report_xml_text(o, json_string_value(json_object_get(f, "sha256")));
             fprintf(o, "</code></td></tr>\n");
         }
         fprintf(o, "</table>\n");
@@ -117,38 +116,38 @@ void mf_html_params(FILE *o, const mf_params *P)
         if (mf_params_get(P, mf_params_name(P, k), &q, NULL) != MF_OK)
             continue;
         fprintf(o, "<tr><td>");
-        mf_html_escape(o, q.name);
+        mf_report_xml_text(o, q.name);
         fprintf(o, "</td><td>");
         const mf_form *f = q.is_function ? mf_form_find(q.fn.form) : NULL;
         if (f) {
             char eq[512];
             equation(&q, f, eq, sizeof eq);
             fprintf(o, "<code>");
-            mf_html_escape(o, eq);
+            mf_report_xml_text(o, eq);
             fprintf(o, "</code> (%s, fitted on %.4g to %.4g)<table class='par'>",
                     q.fn.form, q.fn.range[0], q.fn.range[1]);
             for (size_t j = 0; j < q.fn.npar; j++) {
                 char pn[96];
                 par_name(&q, q.fn.names[j], pn, sizeof pn);
                 fprintf(o, "<tr><td>");
-                mf_html_escape(o, pn);
+                mf_report_xml_text(o, pn);
                 fprintf(o, "</td><td>%.5g</td><td>", q.fn.value[j]);
                 if (isfinite(q.fn.se[j]))
                     fprintf(o, "&plusmn; %.3g", q.fn.se[j]);
                 else
                     fprintf(o, "(not estimated)");
                 fprintf(o, "</td><td>");
-                mf_html_escape(o, q.fn.units[j]);
+                mf_report_xml_text(o, q.fn.units[j]);
                 fprintf(o, "</td></tr>");
             }
             fprintf(o, "</table>");
         } else if (q.is_function) {
-            mf_html_escape(o, q.fn.form); /* a form this matfit does not know */
+            mf_report_xml_text(o, q.fn.form); /* a form this matfit does not know */
         } else {
             fprintf(o, "%.6g", q.value);
         }
         fprintf(o, "</td><td>");
-        mf_html_escape(o, q.unit);
+        mf_report_xml_text(o, q.unit);
         fprintf(o, "</td><td>");
         if (!q.is_function && isfinite(q.se))
             fprintf(o, "%.3g", q.se);
@@ -157,7 +156,7 @@ void mf_html_params(FILE *o, const mf_params *P)
         else
             fprintf(o, "(per parameter)");
         fprintf(o, "</td><td>");
-        mf_html_escape(o, q.method);
+        mf_report_xml_text(o, q.method);
         fprintf(o, "</td></tr>\n");
     }
     fprintf(o, "</table>\n");

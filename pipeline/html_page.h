@@ -9,8 +9,6 @@
 
 #include "matfit/params.h"
 
-/* s to o with HTML's special characters escaped. */
-void mf_html_escape(FILE *o, const char *s);
 /* matfit's version, the date (SOURCE_DATE_EPOCH where set: reproducible)
  * and every input file of P's quantities, once, with its rows and SHA-256
  * (the parameter file's provenance), as a paragraph and a table. */

@@ -323,6 +323,14 @@ static int headerless(const struct mf_text *t, struct mf_table *tb, size_t a, ch
     return rc;
 }
 
+/* The fields of a header line i (names or units) split as the rows are:
+ * blank-separated names aligned on width columns, else by d. */
+static size_t header_fields(const struct mf_text *t, size_t i, char d, size_t width,
+                            char **buf, char **f)
+{
+    return d == ' ' ? blank_names(t, i, width, buf, f, 256) : fields_of(t, i, d, buf, f, 256);
+}
+
 int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
                      const struct mf_generic_cfg *cfg, mf_error *err)
 {
@@ -381,8 +389,7 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
             return mf_fail(err, MF_EINPUT, "%s:%zu: --header-line %ld is not above the "
                            "table (its first row is line %zu); expected the line of the "
                            "column names", tb->name, hline + 1, tb->want_header, a + 1);
-        n1 = d == ' ' ? blank_names(t, hline, width, &b1, f1, 256)
-                      : fields_of(t, hline, d, &b1, f1, 256);
+        n1 = header_fields(t, hline, d, width, &b1, f1);
         names = f1;
         nn = n1;
         uline = hline + 1;
@@ -390,16 +397,14 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
             uline++;
         n2 = 0;
         if (uline < a) {
-            n2 = d == ' ' ? blank_names(t, uline, width, &b2, f2, 256)
-                          : fields_of(t, uline, d, &b2, f2, 256);
+            n2 = header_fields(t, uline, d, width, &b2, f2);
             if (units_row(f2, n2))
                 units = f2;
             else
                 n2 = 0;
         }
     } else {
-        n2 = d == ' ' ? blank_names(t, h - 1, width, &b2, f2, 256)
-                      : fields_of(t, h - 1, d, &b2, f2, 256);
+        n2 = header_fields(t, h - 1, d, width, &b2, f2);
         nn = n2;
     }
     if (!tb->want_header && units_row(f2, n2) && h >= 2) {
@@ -407,8 +412,7 @@ int mf_generic_parse(const struct mf_text *t, struct mf_table *tb,
         while (h1 > 0 && blank_line(t, h1 - 1))
             h1--;
         if (h1 > 0) {
-            n1 = d == ' ' ? blank_names(t, h1 - 1, width, &b1, f1, 256)
-                          : fields_of(t, h1 - 1, d, &b1, f1, 256);
+            n1 = header_fields(t, h1 - 1, d, width, &b1, f1);
             names = f1;
             nn = n1;
             units = f2;

@@ -187,6 +187,10 @@ void mf_table_translate(struct mf_table *tb, const struct mf_keymap *map);
 
 /* ---- units (read/units.c) -------------------------------------------- */
 
+/* A --map entry's @UNIT (read/map.c): MF_OK when unit is one the contract
+ * column canon can be in, else MF_EINVAL with err naming the entry. */
+int mf_map_unit_check(const char *entry, const char *canon, const char *unit, mf_error *err);
+
 /* scale and offset that turn a value in `unit` into the unit of the
  * contract name `canon` (e.g. "temperature_C", "mass_mg"); 0 on success,
  * -1 when the units are not of one dimension, +1 when the conversion needs

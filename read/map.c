@@ -172,6 +172,23 @@ static const char *contract_unit(const char *canon)
     return NULL;
 }
 
+/* A column's name as its export writes it: "Name (unit)", or "Name". */
+static void full_name(const struct mf_tcol *c, char *out, size_t cap)
+{
+    snprintf(out, cap, "%s%s%s%s", c->name, c->unit[0] ? " (" : "", c->unit,
+             c->unit[0] ? ")" : "");
+}
+
+int mf_map_unit_check(const char *entry, const char *canon, const char *unit, mf_error *err)
+{
+    double sc, off;
+    if (!unit[0] || mf_unit_factor(unit, canon, &sc, &off) < 0)
+        return mf_fail(err, MF_EINVAL, "--map '%s': '%s' is not a unit of %s; expected "
+                       "NAME=HEADER@UNIT with UNIT one the column could be in", entry, unit,
+                       canon);
+    return MF_OK;
+}
+
 /* A --map entry for canon: "NAME=HEADER[@UNIT][*F|/F]", HEADER a
  * column's name (with or without its unit), "#N", the N-th column, or
  * "~REGEX", the first column whose name matches (POSIX ERE, any case);
@@ -212,12 +229,10 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
         }
         char *at = strrchr(hdr, '@');
         if (at) {
-            if (!at[1] || strlen(at + 1) >= sizeof m->unit ||
-                mf_unit_factor(at + 1, canon, &(double){0}, &(double){0}) < 0) {
-                mf_fail(err, MF_EINVAL, "--map %s: '%s' is not a unit of %s; expected "
-                        "HEADER@UNIT with UNIT one the column could be in", e, at + 1, canon);
+            /* a unit longer than any is none */
+            if (mf_map_unit_check(e, canon, strlen(at + 1) < sizeof m->unit ? at + 1 : "",
+                                  err) != MF_OK)
                 return -1;
-            }
             snprintf(m->unit, sizeof m->unit, "%s", at + 1);
             *at = '\0';
         }
@@ -236,9 +251,7 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
             size_t j = 0;
             for (; j < tb->ncols; j++) {
                 char full[300];
-                snprintf(full, sizeof full, "%s%s%s%s", tb->cols[j].name,
-                         tb->cols[j].unit[0] ? " (" : "", tb->cols[j].unit,
-                         tb->cols[j].unit[0] ? ")" : "");
+                full_name(&tb->cols[j], full, sizeof full);
                 if (regexec(&re, full, 0, NULL, 0) == 0)
                     break;
             }
@@ -272,9 +285,7 @@ static int user_map(const struct mf_table *tb, const mf_read_opts *o, const char
         }
         for (size_t j = 0; j < tb->ncols; j++) {
             char full[300];
-            snprintf(full, sizeof full, "%s%s%s%s", tb->cols[j].name,
-                     tb->cols[j].unit[0] ? " (" : "", tb->cols[j].unit,
-                     tb->cols[j].unit[0] ? ")" : "");
+            full_name(&tb->cols[j], full, sizeof full);
             if (strcmp(full, hdr) != 0 && strcasecmp(tb->cols[j].name, hdr) != 0)
                 continue;
             m->col = (long)j;

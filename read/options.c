@@ -3,7 +3,7 @@
  * alike; the configuration owns its strings. */
 #include "matfit/import.h"
 
-#include "internal.h" /* mf_unit_factor */
+#include "internal.h" /* mf_map_unit_check */
 
 #include <errno.h>
 #include <regex.h>
@@ -91,11 +91,10 @@ int mf_read_config_set(mf_read_config *c, const char *name, const char *value, m
             size_t ul = strcspn(at + 1, "*"), cl = (size_t)(strchr(v, '=') - v);
             snprintf(unit, sizeof unit, "%.*s", (int)ul, at + 1);
             snprintf(canon, sizeof canon, "%.*s", (int)cl, v);
-            double sc, off;
-            if (!unit[0] || ul >= sizeof unit || mf_unit_factor(unit, canon, &sc, &off) < 0)
-                return mf_fail(err, MF_EINVAL, "--map '%s': '%s' is not a unit of %s; expected "
-                               "NAME=HEADER@UNIT with UNIT one the column could be in", v,
-                               unit, canon);
+            if (ul >= sizeof unit)
+                unit[0] = '\0'; /* too long for any unit */
+            if (mf_map_unit_check(v, canon, unit, err) != MF_OK)
+                return MF_EINVAL;
         }
         rc = meta ? push(&c->meta, &c->o.nmeta, &c->cap_meta, v)
                   : push(&c->map, &c->o.nmap, &c->cap_map, v);

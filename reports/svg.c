@@ -22,7 +22,6 @@ static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                      "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 #define NCOLOUR (sizeof colour / sizeof colour[0])
 
-static void esc(FILE *o, const char *s) { mf_report_xml_text(o, s); }
 
 struct range {
     double lo, hi;
@@ -108,7 +107,7 @@ static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *
                 p->ylog ? 3 : 6, p->ylog ? pow(10, y) : fabs(y) < 1e-12 * sy ? 0.0 : y);
     fprintf(o, "<text x='%.1f' y='%.1f' font-size='12' text-anchor='middle'>", p->x0 + p->w / 2,
             p->y0 + p->h + 32);
-    esc(o, xlabel);
+    mf_report_xml_text(o, xlabel);
     /* the y label along its pane, its font shrunk to fit the pane's
      * height (a residual pane's label is never clipped), and no smaller
      * than 8 px: a longer one is shortened by the caller */
@@ -118,7 +117,7 @@ static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *
     fprintf(o, "</text>\n<text x='%.1f' y='%.1f' font-size='%.1f' text-anchor='middle' "
                "transform='rotate(-90 %.1f %.1f)'>",
             p->x0 - 50, p->y0 + p->h / 2, fs, p->x0 - 50, p->y0 + p->h / 2);
-    esc(o, ylabel);
+    mf_report_xml_text(o, ylabel);
     fputs("</text>\n", o);
 }
 
@@ -240,7 +239,7 @@ static double legend(FILE *o, const struct pane *p, const json_t *all, double x,
                        "stroke-width='2'/>",
                     x, yy - 3, x + 18, yy - 3, c);
         fprintf(o, "<text x='%.1f' y='%.1f' font-size='11'>", x + 24, yy);
-        esc(o, json_string_value(json_object_get(s, "name")));
+        mf_report_xml_text(o, json_string_value(json_object_get(s, "name")));
         fputs("</text>\n", o);
     }
     if (nband > thin) {
@@ -287,7 +286,7 @@ void mf_svg_figure(FILE *o, const json_t *fig)
                "<rect width='100%%' height='100%%' fill='white'/>\n"
                "<text x='%.1f' y='22' font-size='14' text-anchor='middle'>",
             W, height, W, height, W / 2);
-    esc(o, json_string_value(json_object_get(fig, "title")));
+    mf_report_xml_text(o, json_string_value(json_object_get(fig, "title")));
     fputs("</text>\n", o);
     axes(o, &main, json_string_value(json_object_get(json_object_get(fig, "x"), "label")),
          json_string_value(json_object_get(json_object_get(fig, "y"), "label")));

@@ -418,6 +418,16 @@ static size_t put(char *buf, size_t o, const char *s, int enc)
     return o;
 }
 
+/* A generated file that did not read, kept for a look (its trial said). */
+static void dump_failed(const char *path, const char *buf, size_t len)
+{
+    FILE *dump = fopen(path, "wb");
+    if (dump) {
+        fwrite(buf, 1, len, dump);
+        fclose(dump);
+    }
+}
+
 /* A DSC export of random layout: delimiter, decimal mark, unit spellings
  * (K or °C, min or s, W or mW), units in the names or in a row, encoding,
  * line ends; read back to the values written (to 1e-9 relative: the
@@ -488,11 +498,7 @@ static void synthetic_layouts(void **state)
         if (rc != MF_OK) {
             print_error("trial %d (delim '%c', dec '%c', enc %d): %s\n", trial, delim, dec,
                         enc, err.msg);
-            FILE *dump = fopen("build/tests/synthetic_failed.txt", "wb");
-            if (dump) {
-                fwrite(buf, 1, o, dump);
-                fclose(dump);
-            }
+            dump_failed("build/tests/synthetic_failed.txt", buf, o);
         }
         assert_int_equal(rc, MF_OK);
         assert_int_equal(mf_dataset_rows(ds), n);
@@ -658,11 +664,7 @@ static void synthetic_tensile_layouts(void **state)
         if (rc != MF_OK) {
             print_error("trial %d (layout %d, delim '%c', dec '%c', th '%c', strain %d): %s\n",
                         trial, layout, delim, dec, th ? th : '0', strain, err.msg);
-            FILE *dump = fopen("build/tests/tensile_layout_failed.txt", "wb");
-            if (dump) {
-                fwrite(buf, 1, o, dump);
-                fclose(dump);
-            }
+            dump_failed("build/tests/tensile_layout_failed.txt", buf, o);
         }
         assert_int_equal(rc, MF_OK);
         assert_int_equal(mf_dataset_rows(ds), n);
