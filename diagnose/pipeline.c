@@ -715,12 +715,17 @@ static void try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
     }
 }
 
-/* 6. Forward selection: the best single mechanism with each other one;
- * a pair replaces it when it gains ΔBIC ≥ 10 over it and explains ≥ 90 %
- * of the excess where the single one did not.  (Relaxing the last —
- * trying a pair wherever the single one's residual is still a located
- * mismatch — named false pairs on single effects whose physics is richer
- * than the registry's, and was left out.)  r->best becomes the pair. */
+/* 6. Forward selection: the best single mechanism, and the runner-up
+ * single, each with every other one; a pair replaces the best when it
+ * gains ΔBIC ≥ 10 over its better member and explains ≥ 90 % of the
+ * excess where the single one did not.  (Relaxing the last - trying a
+ * pair wherever the single one's residual is still a located mismatch, or
+ * still above the floor by a fifth of its variance - named false pairs on
+ * single effects whose physics is richer than the registry's, and was
+ * left out.)
+ * Inputs:  base the base fit; work [n] scratch; threads 1 or 2
+ * Outputs: r's pair candidates appended, r->best the pair when one wins;
+ *          *oom set when a fit ran out of memory */
 static void try_pairs(const mf_diag_model *m, mf_diag_result *r,
                       const struct mf_diag_fit *base, double *work, int threads, int *oom)
 {
@@ -729,20 +734,37 @@ static void try_pairs(const mf_diag_model *m, mf_diag_result *r,
     const mf_diag_candidate *b0 = &r->cand[r->best];
     if (b0->explained >= 0.90 || b0->delta_bic < 10)
         return; /* explained by one, or by none */
-    size_t n = m->n, single = (size_t)r->best;
+    /* the seeds: the best single and the next plausible one (a broad
+     * mechanism - a curved baseline - can take a little of everything and
+     * come first without being either member of the pair) */
+    size_t n = m->n, seed[2] = {(size_t)r->best, (size_t)r->best}, nseed = 1;
+    for (size_t k = 0; k < r->ncand; k++) {
+        const mf_diag_candidate *c = &r->cand[k];
+        if (k != seed[0] && !c->mech2 && !c->implausible && c->ok && c->delta_bic >= 10 &&
+            c->mask != b0->mask &&
+            (nseed == 1 || c->delta_bic > r->cand[seed[1]].delta_bic)) {
+            seed[1] = k;
+            nseed = 2;
+        }
+    }
     double bic_base = mf_diag_bic(base->chi2, n, m->nbase);
     int pair = -1;
-    const mf_diag_candidate *b = &r->cand[single];
-    struct fit_job jobs[MF_DIAG_MAXMECH];
-    size_t nj = 0;
-    for (size_t k = 0; k < m->nmech && r->ncand + nj < MF_DIAG_MAXCAND; k++) {
-        if (b->mask & (1u << k))
-            continue;
-        unsigned mask = b->mask | (1u << k);
-        jobs[nj] = (struct fit_job){.m = m, .mask = mask, .add = (int)k, .phi = r->phi,
-                                    .stop = r->innov_sd * r->innov_sd};
-        start_of(m, mask, base->p, b, jobs[nj].start);
-        nj++;
+    struct fit_job jobs[2 * MF_DIAG_MAXMECH];
+    size_t of[2 * MF_DIAG_MAXMECH], nj = 0;
+    for (size_t s = 0; s < nseed; s++) {
+        const mf_diag_candidate *b = &r->cand[seed[s]];
+        for (size_t k = 0; k < m->nmech && r->ncand + nj < MF_DIAG_MAXCAND; k++) {
+            unsigned mask = b->mask | (1u << k);
+            int dup = (b->mask & (1u << k)) != 0;
+            for (size_t q = 0; q < nj && !dup; q++)
+                dup = jobs[q].mask == mask;
+            if (dup)
+                continue;
+            jobs[nj] = (struct fit_job){.m = m, .mask = mask, .add = (int)k, .phi = r->phi,
+                                        .stop = r->innov_sd * r->innov_sd};
+            start_of(m, mask, base->p, b, jobs[nj].start);
+            of[nj++] = seed[s];
+        }
     }
     run_fits(jobs, nj, threads);
     for (size_t q = 0; q < nj; q++)
@@ -753,9 +775,14 @@ static void try_pairs(const mf_diag_model *m, mf_diag_result *r,
             continue;
         unsigned mask = jobs[q].mask;
         mf_diag_candidate *c = &r->cand[r->ncand++];
-        b = &r->cand[single];
         score(m, r, c, mask, f, bic_base, mf_diag_np(m, mask), work);
-        c->delta_bic_pair = c->delta_bic - b->delta_bic;
+        /* over its better single member, seeded or not */
+        double single = r->cand[of[q]].delta_bic;
+        for (size_t k = 0; k < r->ncand - 1; k++)
+            if (!r->cand[k].mech2 && r->cand[k].ok && (r->cand[k].mask & mask) &&
+                r->cand[k].delta_bic > single)
+                single = r->cand[k].delta_bic;
+        c->delta_bic_pair = c->delta_bic - single;
         if (!c->implausible && c->delta_bic_pair >= 10 && c->explained >= 0.90 &&
             (pair < 0 || c->delta_bic > r->cand[pair].delta_bic))
             pair = (int)r->ncand - 1;

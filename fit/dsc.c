@@ -93,7 +93,17 @@ static void local_quad(const double *T, const double *y, size_t n, size_t i,
 struct region {
     size_t a, b; /* inclusive indices */
     int step;
+    double lev, abs_; /* net and total change of level across it (W/g) */
 };
+
+/* the glass transition read from a region it shares with an event */
+static void warn_overlap(mf_dsc_result *r, const struct region *rg)
+{
+    mf_warn(&r->warnings, MF_SEV_WARNING, "tg_overlap", "the glass transition at %.1f "
+            "degC overlaps a thermal event (%.1f-%.1f degC): its step is read across "
+            "the region that holds both (matfit diagnose names what overlaps)",
+            r->tg.midpoint, r->T[rg->a], r->T[rg->b]);
+}
 
 /* Robust cubic background of the derivative: refitted while excluding
  * points more than 3 robust sd away (and their neighbourhood). */
@@ -1090,19 +1100,45 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             abs_ += fabs(d[i] - bg[i]) * dt;
         }
         rg[j].step = fabs(lev) > 0.6 * abs_;
+        rg[j].lev = lev;
+        rg[j].abs_ = abs_;
         double size = rg[j].step ? fabs(lev) : 0.5 * abs_;
         if (size < thr * r->noise || rg[j].b - rg[j].a < 2 * hw)
             continue; /* noise, a wiggle or drift: not an event */
         rg[keep++] = rg[j];
     }
     nr = keep;
+    /* the glass transition: the largest endothermic step (a scan's other
+     * steps - a pan settling, a second phase - are smaller, and said) */
+    size_t tgj = nr;
+    for (size_t j = 0; j < nr; j++)
+        if (rg[j].step && r->ys[rg[j].b] < r->ys[rg[j].a] &&
+            (tgj == nr || fabs(rg[j].lev) > fabs(rg[tgj].lev)))
+            tgj = j;
     for (size_t j = 0; j < nr; j++) {
         double lo = j ? r->T[rg[j - 1].b] : r->T[0];
         double hi = j + 1 < nr ? r->T[rg[j + 1].a] : r->T[n - 1];
+        if (rg[j].step && j != tgj) {
+            mf_warn(&r->warnings, MF_SEV_NOTE, "dsc_step", "a further step of the heat "
+                    "flow at %.1f-%.1f degC (%.3g W/g), %s, is not analysed (a pan's "
+                    "contact, a second phase: matfit diagnose)", r->T[rg[j].a],
+                    r->T[rg[j].b], rg[j].lev,
+                    rg[j].lev > 0 ? "exothermic, so not a glass transition"
+                                  : "smaller than the glass transition's");
+            continue;
+        }
         if (rg[j].step) {
-            double lev = r->ys[rg[j].b] - r->ys[rg[j].a];
-            if (!r->tg.found && lev < 0)
+            /* an event straight after the step leaves no upper baseline
+             * (less than 3 K): the step is read across it, and said */
+            if (hi - r->T[rg[j].b] >= 3 || j + 1 == nr)
                 analyse_tg(r, &rg[j], lo, hi, opt, err);
+            if (!r->tg.found && j + 1 < nr) {
+                struct region both = {rg[j].a, rg[j + 1].b, 1, 0, 0};
+                double hi2 = j + 2 < nr ? r->T[rg[j + 2].a] : r->T[n - 1];
+                analyse_tg(r, &both, lo, hi2, opt, err);
+                if (r->tg.found)
+                    warn_overlap(r, &both);
+            }
             continue;
         }
         /* a region holding an exotherm and an endotherm side by side is
@@ -1142,6 +1178,23 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
         } else if (analyse_peaks(r, a, b, lo, hi, thr) != MF_OK) {
             goto nomem;
         }
+    }
+    /* a glass step overlapped by an event (an aged glass's overshoot, a
+     * crystallisation as soon as the glass is mobile): no step region of
+     * its own, but a region whose level falls by a quarter of its total
+     * change or more, beyond the threshold.  Its step model is fitted over
+     * the region and said to hold an event (the lack-of-fit test there
+     * says how well); a melting peak's change of heat capacity is a few
+     * per cent of its total, far below */
+    for (size_t j = 0; j < nr && !r->tg.found && !cooling; j++) {
+        if (rg[j].step || !(rg[j].lev < 0) || -rg[j].lev < 0.25 * rg[j].abs_ ||
+            -rg[j].lev < thr * r->noise)
+            continue;
+        double lo = j ? r->T[rg[j - 1].b] : r->T[0];
+        double hi = j + 1 < nr ? r->T[rg[j + 1].a] : r->T[n - 1];
+        analyse_tg(r, &rg[j], lo, hi, opt, err);
+        if (r->tg.found)
+            warn_overlap(r, &rg[j]);
     }
     /* crystallinity: melting above Tg against cold crystallisation; on
      * cooling, the crystallisation from the melt itself (its exotherms:

@@ -3,6 +3,7 @@
  * (DSC's Tg into the modulus's E(T)), the parameter file written once. */
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
+#include "matfit/dsc.h"
 #include "matfit/consistency.h"
 #include "matfit/sha256.h"
 #include "matfit/calibrate.h"
@@ -1024,18 +1025,29 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
 /* Whether a fit of kind k warns of a lack of fit that its kind's registry
  * can diagnose: a resistance sweep whose linear fit is not adequate, a TMA
  * run whose two lines leave residuals above the noise and structured (the
- * fit's own test: mf_lack_of_fit). */
+ * fit's own test: mf_lack_of_fit), a DSC scan whose step model at Tg does
+ * (the same test) or whose step was read across an event. */
 static int misfit(const mf_fitkind *k, const void *res)
 {
     if (!res)
         return 0;
     if (k == &mf_fitkind_resistivity)
         return !((const mf_resistivity_result *)res)->adequate;
+    if (k == &mf_fitkind_dsc) {
+        /* the step model's own lack-of-fit test at Tg, or a step read
+         * across an event (fit/dsc.c) */
+        const mf_dsc_result *d = res;
+        for (size_t i = 0; d->tg.found && i < d->warnings.n; i++)
+            if (strcmp(d->warnings.w[i].quantity, "tg_dsc") == 0 ||
+                strcmp(d->warnings.w[i].quantity, "tg_overlap") == 0)
+                return 1;
+        return 0;
+    }
     const mf_tma_result *t = res;
     return t->lof_ratio > 2 && t->lof_runs_z < -3;
 }
 
-/* Every recording of kind k (resistivity or tma) whose fit warns of a lack
+/* Every recording of kind k (resistivity, tma or dsc) whose fit warns of a lack
  * of fit, diagnosed against its fit's model on the job's own reading of
  * it; OUT/<base>.txt and .json.  One the diagnosis cannot take is said in
  * its entry, as a Joule recording's.
@@ -1071,9 +1083,11 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
         d->path = mf_dataset_path(d->ds);
         mf_error e = {0};
         MF_GUARD_BEGIN;
+        d->kind = k;
         int arc = k == &mf_fitkind_resistivity
                       ? mf_diag_resistance_alloc(d->ds, &d->resistance, &d->m, &e)
-                      : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
+                  : k == &mf_fitkind_dsc ? mf_diag_dsc_alloc(d->ds, &d->dsc, &d->m, &e)
+                                         : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
         if (arc != MF_OK || mf_diagnose(&d->m, &o, &d->r, &e) != MF_OK) {
             mf_error_at(&e, d->path);
             snprintf(d->msg, sizeof d->msg, "%s", e.msg);
@@ -1238,7 +1252,8 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
         if ((o->reports || o->json) &&
             (diagnose_misfits(&u, &mf_fitkind_resistivity, "resistance_diagnose", &de) !=
                  MF_OK ||
-             diagnose_misfits(&u, &mf_fitkind_tma, "tma_diagnose", &de) != MF_OK)) {
+             diagnose_misfits(&u, &mf_fitkind_tma, "tma_diagnose", &de) != MF_OK ||
+             diagnose_misfits(&u, &mf_fitkind_dsc, "dsc_diagnose", &de) != MF_OK)) {
             snprintf(r->msg, sizeof r->msg, "%s", de.msg);
             r->bad = 1;
         }
@@ -1306,6 +1321,7 @@ void mf_batch_result_free(mf_batch_result *r)
         mf_diag_result_free(r->lof_diag[i].r);
         mf_diag_resistance_free(r->lof_diag[i].resistance);
         mf_diag_tma_free(r->lof_diag[i].tma);
+        mf_diag_dsc_free(r->lof_diag[i].dsc);
     }
     free(r->lof_diag);
     mf_params_free(r->params);

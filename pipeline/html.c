@@ -1067,15 +1067,21 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
             fprintf(o, "</pre>\n");
         }
         /* a fit that warned of a lack of fit: its diagnosis beside it */
-        int res = strcmp(c.figs[k].name, "resistivity") == 0,
-            tma = strcmp(c.figs[k].name, "tma") == 0, have = 0;
-        for (size_t q = 0; q < r->nlof_diag; q++)
-            have |= (res && r->lof_diag[q].resistance) || (tma && r->lof_diag[q].tma) ||
-                    (!r->lof_diag[q].r && (res || tma));
-        if (have) {
-            fprintf(o, "<h3>Diagnosis of the fit's lack of fit</h3>\n<pre>");
-            embed_file(o, out, res ? "resistance_diagnose.txt" : "tma_diagnose.txt", 1);
-            fprintf(o, "</pre>\n");
+        static const struct {
+            const char *fig, *file;
+            const mf_fitkind *kind;
+        } lof[] = {{"resistivity", "resistance_diagnose.txt", &mf_fitkind_resistivity},
+                   {"tma", "tma_diagnose.txt", &mf_fitkind_tma},
+                   {"dsc", "dsc_diagnose.txt", &mf_fitkind_dsc}};
+        for (size_t l = 0; l < sizeof lof / sizeof lof[0]; l++) {
+            int have = 0;
+            for (size_t q = 0; q < r->nlof_diag; q++)
+                have |= r->lof_diag[q].kind == lof[l].kind;
+            if (have && strcmp(c.figs[k].name, lof[l].fig) == 0) {
+                fprintf(o, "<h3>Diagnosis of the fit's lack of fit</h3>\n<pre>");
+                embed_file(o, out, lof[l].file, 1);
+                fprintf(o, "</pre>\n");
+            }
         }
     }
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "

@@ -612,8 +612,14 @@ expect 0 "diagnose json" "$M" diagnose --json datasets/concealed/rec_08.csv
 for k in mismatch verdict regions noise_floor rmse_before rmse_after delta_bic candidates mechanism explanation; do
     has "$T/out" "\"$k\"" "diagnose json key $k"; done
 expect 0 "diagnose with params" "$M" diagnose --params "$T/p.json" "$R/joule_50mA_2.csv"
-expect 1 "diagnose a dsc file" "$M" diagnose "$R/dsc.csv"
-has "$T/err" "takes joule recordings" "diagnose kind message"
+# a DSC scan against the ISO 11357-2 step model at its Tg: the reference
+# batch's scan is clean there
+expect 0 "diagnose a dsc scan" "$M" diagnose --no-limits --json "$R/dsc.csv"
+has "$T/out" '"verdict": "none"' "the reference scan's step model adequate"
+printf '# test = dsc\n# mass_mg = 5\n# rate_C_per_min = 10\ntime_s,temperature_C,heat_flow_mW\n' > "$T/flat_dsc.csv"
+awk 'BEGIN { for (i = 0; i < 600; i++) printf "%d,%.2f,%.5f\n", i * 6, 20 + i * 0.1, -1 + 0.001 * sin(i) }' >> "$T/flat_dsc.csv"
+expect 1 "diagnose a dsc scan without a glass transition" "$M" diagnose --no-limits "$T/flat_dsc.csv"
+has "$T/err" "no glass transition found" "what a DSC diagnosis needs said"
 # a resistance sweep against the linear R(T): the reference batch's
 # curvature and hysteresis (its generator's 1.5e-5 1/K^2 and 1.2 %) named
 # as the pair, each within its interval
@@ -627,13 +633,13 @@ assert abs(b['value'] - 1.5e-5) < 3 * b['stderr'] and abs(h['value'] - 0.012) < 
     ok || bad "the reference resistance's curvature and hysteresis"
 # a list of mixed kinds is diagnosed file by file: the others' documents
 # and the failed file's entry, exit 1; -o is not written for such a list
-expect 1 "diagnose a mixed list" "$M" diagnose --no-limits --json "$R/joule_50mA_1.csv" "$R/dsc.csv"
+expect 1 "diagnose a mixed list" "$M" diagnose --no-limits --json "$R/joule_50mA_1.csv" "$T/flat_dsc.csv"
 python3 -c "import json, sys
 d = json.load(open(sys.argv[1]))
 assert len(d) == 2 and d[0]['verdict'] == 'none', d
-assert d[1]['ok'] is False and 'takes joule' in d[1]['error'] and d[1]['file'].endswith('dsc.csv')" "$T/out" &&
+assert d[1]['ok'] is False and 'no glass transition' in d[1]['error'] and d[1]['file'].endswith('flat_dsc.csv')" "$T/out" &&
     ok || bad "the mixed list's documents and the failed entry"
-expect 1 "diagnose a mixed list to -o" "$M" diagnose --no-limits --json -o "$T/mixed.json" "$R/joule_50mA_1.csv" "$R/dsc.csv"
+expect 1 "diagnose a mixed list to -o" "$M" diagnose --no-limits --json -o "$T/mixed.json" "$R/joule_50mA_1.csv" "$T/flat_dsc.csv"
 [ ! -e "$T/mixed.json" ] && ok || bad "-o written for a list with a failed file"
 has "$T/err" "not written" "the withheld -o said"
 # a fit over a list with one bad file: the good ones' results and the bad
@@ -1437,7 +1443,8 @@ import json, sys
 d = json.load(open('$T/out'))
 peaks = [e for e in d['events'] if 30 < e['peak_C'] < 31.5]
 sys.exit(0 if peaks and all(e['enthalpy_J_per_g'] < 350 for e in d['events']) else 1)" && ok || bad "the melting peak near 30.7 degC with a possible enthalpy"
-    expect 1 "--strict on a warning" "$M" dsc --strict --meta mass_mg=5 --map 'heat_flow_mW=power*0.001' --write-params "$T/strict.json" "$NANO"
+    # (a filler fraction that makes the crystallinity impossible: a warning)
+    expect 1 "--strict on a warning" "$M" dsc --strict --filler-fraction 0.9 --meta mass_mg=5 --map 'heat_flow_mW=power*0.001' --write-params "$T/strict.json" "$NANO"
     has "$T/err" "\-\-strict: " "--strict says why"
     [ ! -e "$T/strict.json" ] && ok || bad "--strict wrote its parameter file"
 else

@@ -21,7 +21,13 @@
 #include <jansson.h>
 
 #include "matfit/diagnose.h"
+#include "matfit/dsc.h"
+#include "matfit/report_diagnose.h"
 #include "synth.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 /* the verdicts alone: the detection limits have their own test */
 static const mf_diag_options no_limits = {
@@ -456,6 +462,232 @@ static void test_resistance(void **s)
     gsl_rng_free(g);
 }
 
+/* A DSC heating scan around a glass transition, with physics richer than
+ * the DSC registry's (an erf step, not a logistic; a three-stage lag; a
+ * bounded rational bow of the baseline; a gamma-shaped overshoot; an erf second step; a bi-Gaussian
+ * crystallisation; a contact step that settles exponentially; AR(1)
+ * noise): effect bits 1 lag, 2 curve, 4 relax, 8 step2, 16 cc, 32
+ * contact, 64 a periodic wiggle (outside the registry).  The effect's
+ * size comes from g within ranges each detectable alone. */
+static int dump_scan; /* write the next scan to $MATFIT_DUMP (debugging) */
+
+static mf_dataset *dsc_scan(gsl_rng *g, unsigned effect, double *truth /* [4] */)
+{
+    double beta = gsl_ran_flat(g, 5, 20) / 60, mass = gsl_ran_flat(g, 5, 10);
+    double Tg = gsl_ran_flat(g, 50, 110), sg = gsl_ran_flat(g, 1.5, 3);
+    double dcp = gsl_ran_flat(g, 0.25, 0.5), H = mass * beta * dcp; /* mW */
+    double noise = H * gsl_ran_flat(g, 0.003, 0.008), phi = gsl_ran_flat(g, 0.2, 0.6);
+    double T0 = Tg - 30, T1 = Tg + 45, dT = 0.1;
+    int exo_up = gsl_rng_uniform(g) < 0.5;
+    double tau = fmin(gsl_ran_flat(g, 1.5, 2.5) * sg / beta / 1.55, 40);
+    double c2 = H * gsl_ran_flat(g, 1.2, 2.4) * (gsl_rng_uniform(g) < 0.5 ? -1 : 1);
+    double xb = gsl_ran_flat(g, -10, 10);
+    double hrel = gsl_ran_flat(g, 0.6, 2), Trel = Tg + sg * gsl_ran_flat(g, 0.5, 1.2);
+    double d2 = gsl_ran_flat(g, 0.3, 0.6) * dcp, T2 = Tg + 2.5 * sg + gsl_ran_flat(g, 2, 5);
+    double s2 = gsl_ran_flat(g, 1, 2);
+    if (effect & (effect - 1)) {
+        /* two at once: sizes of one order, neither hiding the other */
+        hrel *= 0.5;
+        d2 *= 0.5;
+    }
+    double hcc = gsl_ran_flat(g, 1, 3), Tcc = Tg + 2.5 * sg + gsl_ran_flat(g, 6, 10);
+    double sl = gsl_ran_flat(g, 2, 3), sr = gsl_ran_flat(g, 3, 5);
+    double jump = H * gsl_ran_flat(g, 0.08, 0.15) * (gsl_rng_uniform(g) < 0.5 ? -1 : 1) *
+                  (effect & (effect - 1) ? 2 : 1);
+    double Tct = Tg - 2.5 * sg - gsl_ran_flat(g, 2, 6); /* in the lower baseline */
+    double wig = H * gsl_ran_flat(g, 0.02, 0.04), per = gsl_ran_flat(g, 5, 9);
+    if (truth) {
+        truth[0] = 1.55 * tau;
+        truth[1] = hrel;
+        truth[2] = hcc;
+        truth[3] = Tg;
+    }
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    fprintf(fp, "# test = dsc\n# mass_mg = %.6g\n# rate_C_per_min = %.6g\n# exo = %s\n",
+            mass, beta * 60, exo_up ? "up" : "down");
+    if (dump_scan)
+        fprintf(fp, "# truth = Tg %g sg %g dcp %g tau %g c2 %g hrel %g Trel %g d2 %g T2 %g "
+                    "hcc %g Tcc %g jump %g Tct %g\n", Tg, sg, dcp, tau, c2, hrel, Trel, d2, T2,
+                hcc, Tcc, jump / mass, Tct);
+    fprintf(fp, "time_s,temperature_C,heat_flow_mW\n");
+    size_t n = (size_t)((T1 - T0) / dT + 0.5) + 1;
+    double *hf = malloc(n * sizeof *hf);
+    for (size_t i = 0; i < n; i++) {
+        double T = T0 + dT * (double)i, x = T - Tg;
+        double cp = 1.2 + 0.004 * x + dcp * 0.5 * (1 + erf(x / (sqrt(2) * sg))) +
+                    (x > 0 ? 0.001 * x : 0) * 0.5 * (1 + erf(x / (sqrt(2) * sg)));
+        double v = -mass * beta * cp + 0.01 + 0.0002 * (T - T0); /* endothermic down */
+        if (effect & 2)
+            v += c2 * (x - xb) * (x - xb) / (2500 + (x - xb) * (x - xb)); /* a bounded bow */
+        if ((effect & 4) && T > Trel - sg) {
+            double z = (T - Trel + sg) / (0.8 * sg);
+            v -= mass * beta * hrel * z * z * exp(-z) / (2 * 0.8 * sg);
+        }
+        if (effect & 8)
+            v -= mass * beta * d2 * 0.5 * (1 + erf((T - T2) / (sqrt(2) * s2)));
+        if (effect & 16) {
+            double s = T < Tcc ? sl : sr;
+            v += mass * beta * hcc * exp(-0.5 * (T - Tcc) * (T - Tcc) / (s * s)) /
+                 (sqrt(2 * M_PI) * 0.5 * (sl + sr));
+        }
+        if ((effect & 32) && T > Tct)
+            v += jump * (1 - exp(-(T - Tct) / 0.3));
+        if (effect & 64)
+            v += wig * sin(2 * M_PI * T / per); /* the cell's controller hunting */
+        hf[i] = v;
+    }
+    if (effect & 1) {
+        /* three stages: the holder, the pan, the sample */
+        double y1 = hf[0], y2 = hf[0], y3 = hf[0], h = dT / beta;
+        for (size_t i = 0; i < n; i++) {
+            y1 += (hf[i] - y1) * (1 - exp(-h / tau));
+            y2 += (y1 - y2) * (1 - exp(-h / (0.4 * tau)));
+            y3 += (y2 - y3) * (1 - exp(-h / (0.15 * tau)));
+            hf[i] = y3;
+        }
+    }
+    double e = 0;
+    for (size_t i = 0; i < n; i++) {
+        double T = T0 + dT * (double)i;
+        e = phi * e + sqrt(1 - phi * phi) * gsl_ran_gaussian(g, noise);
+        fprintf(fp, "%.3f,%.3f,%.7f\n", (T - T0) / beta, T, (exo_up ? 1 : -1) * (hf[i] + e));
+    }
+    free(hf);
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    if (dump_scan && getenv("MATFIT_DUMP")) {
+        FILE *dump = fopen(getenv("MATFIT_DUMP"), "w");
+        if (dump) {
+            fwrite(buf, 1, len, dump);
+            fclose(dump);
+        }
+    }
+    dump_scan = 0;
+    assert_int_equal(mf_dataset_read_mem("scan.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+/* The DSC registry on generated scans (dsc_scan): every clean scan
+ * `none`; a lag, a curved baseline, an overshoot, a second step, a cold
+ * crystallisation and a contact step each named (at least 80 % of them),
+ * never an effect that is not there; two at once named as the pair in at
+ * least half the cases; a periodic wiggle outside the registry
+ * `unexplained` with an empirical form that removes most of it.
+ * Randomised in rate, mass, Tg, its width, the sizes and the noise. */
+static void test_dsc(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 11357);
+    static const char *const id[7] = {"thermal_lag", "curved_baseline",
+                                      "enthalpy_relaxation", "second_glass_step",
+                                      "cold_crystallisation", "pan_contact", "wiggle"};
+    static const unsigned cases[] = {0, 1, 2, 4, 8, 16, 32, 4 | 32, 8 | 32, 64};
+    int named = 0, total = 0, pairs = 0, npairs = 0;
+    for (int trial = 0; trial < 20; trial++) {
+        unsigned e = cases[trial % 10];
+        double truth[4];
+        if (getenv("MATFIT_TRIAL") && atoi(getenv("MATFIT_TRIAL")) != trial) {
+            mf_dataset_free(dsc_scan(g, e, truth));
+            continue;
+        }
+        dump_scan = getenv("MATFIT_DUMP") != NULL;
+        mf_dataset *ds = dsc_scan(g, e, truth);
+        mf_diag_dsc *d = NULL;
+        mf_diag_model m;
+        mf_error err = {0};
+        if (mf_diag_dsc_alloc(ds, &d, &m, &err) != MF_OK)
+            print_error("scan %d: %s\n", trial, err.msg);
+        assert_non_null(d);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        char want[64] = "";
+        for (int k = 0; k < 7; k++)
+            if (e & (1u << k))
+                snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s",
+                         *want ? "+" : "", id[k]);
+        print_message("scan %d: %s -> %s (explained %.2f)\n", trial, e ? want : "none",
+                      r->verdict, r->explained);
+        if (getenv("MATFIT_DEBUG"))
+            mf_report_diagnose(stdout, &m, r);
+        if (e == 0) {
+            assert_string_equal(r->verdict, "none");
+        } else if (e == 64) {
+            assert_string_equal(r->verdict, "unexplained");
+            assert_true(r->empirical.ok && r->empirical.explains > 0.5);
+        } else {
+            int pair = (e & (e - 1)) != 0;
+            if (pair) {
+                npairs++;
+                pairs += strcmp(r->verdict, want) == 0;
+            } else {
+                total++;
+                named += strcmp(r->verdict, want) == 0;
+            }
+            /* never an effect that is not there */
+            for (int k = 0; k < 6; k++)
+                if (!(e & (1u << k)) && strstr(r->verdict, id[k]))
+                    fail_msg("scan %d: %s read as %s", trial, want, r->verdict);
+            /* an enthalpy is the same whatever the peak's shape: a named
+             * crystallisation's within a quarter (or three standard errors)
+             * of the generator's; an overshoot's within a half, as its area
+             * trades against the step's own shape (docs/DIAGNOSE.md) */
+            if (!pair && (e == 4 || e == 16) && r->best >= 0 &&
+                strcmp(r->verdict, want) == 0) {
+                const mf_diag_candidate *c = &r->cand[r->best];
+                double H = c->p[m.nbase], se = c->se[m.nbase], t = e == 4 ? truth[1] : truth[2];
+                print_message("    enthalpy %.3g +/- %.2g J/g, generated %.3g\n", H, se, t);
+                assert_true(fabs(H - t) <= fmax(3 * se, (e == 4 ? 0.5 : 0.25) * t));
+            }
+        }
+        mf_diag_result_free(r);
+        mf_diag_dsc_free(d);
+        mf_dataset_free(ds);
+    }
+    print_message("dsc: %d/%d singles, %d/%d pairs named\n", named, total, pairs, npairs);
+    assert_true(named >= 0.8 * total);
+    assert_true(2 * pairs >= npairs);
+    gsl_rng_free(g);
+}
+
+/* The DSC fit beside what the registry names: a contact's step in the
+ * lower baseline is never taken for the glass transition (the largest
+ * endothermic step is), and said; a crystallisation straight after the
+ * step leaves no upper baseline, and the step is still found, across it,
+ * with the overlap or the step model's lack of fit said.  Randomised
+ * scans of dsc_scan; the generator's Tg is the erf step's centre. */
+static void test_dsc_fit_overlaps(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 113572);
+    for (int trial = 0; trial < 12; trial++) {
+        unsigned e = trial % 2 ? 16 : 32;
+        double truth[4];
+        mf_dataset *ds = dsc_scan(g, e, truth);
+        mf_dsc_result *r = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_dsc_fit(ds, NULL, &r, &err), MF_OK);
+        const char *w = mf_warnings_str(&r->warnings);
+        print_message("scan %d (%s): Tg %s %.2f, generated %.2f\n", trial,
+                      e == 16 ? "crystallisation" : "contact", r->tg.found ? "found" : "not found",
+                      r->tg.midpoint, truth[3]);
+        assert_true(r->tg.found);
+        assert_true(fabs(r->tg.midpoint - truth[3]) < (e == 16 ? 2.0 : 1.0));
+        /* said: as a step of its own, an overlap, or the step model's lack
+         * of fit over a baseline that holds it */
+        if (!strstr(w, e == 32 ? "further step of the heat flow" : "overlaps a thermal event"))
+            assert_non_null(strstr(w, "lack of fit at the glass transition"));
+        mf_dsc_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -601,6 +833,8 @@ static void test_limits(void **s)
 int main(void)
 {
     gsl_set_error_handler_off();
+    if (getenv("MATFIT_TEST"))
+        cmocka_set_test_filter(getenv("MATFIT_TEST")); /* one test, by name */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_noise_floor),
         cmocka_unit_test(test_concealed),
@@ -608,6 +842,8 @@ int main(void)
         cmocka_unit_test(test_tma_signs),
         cmocka_unit_test(test_pickup),
         cmocka_unit_test(test_resistance),
+        cmocka_unit_test(test_dsc),
+        cmocka_unit_test(test_dsc_fit_overlaps),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);

@@ -135,6 +135,9 @@ typedef struct mf_batch_diagnosis {
     mf_diag_bending *bending; /* owned: a bending recording's model */
     mf_diag_resistance *resistance; /* owned: a resistance sweep's model */
     mf_diag_tma *tma;         /* owned: a TMA run's model */
+    mf_diag_dsc *dsc;         /* owned: a DSC scan's model */
+    const mf_fitkind *kind; /* the fit whose lack of fit it diagnoses
+                             * (lof_diag); NULL otherwise */
     mf_diag_model m;
     mf_diag_result *r;     /* NULL when it could not run (msg says why) */
     char msg[1100];
@@ -151,9 +154,10 @@ typedef struct mf_batch_result {
     mf_batch_diagnosis bending_diag;
     /* every recording whose fit warns of a lack of fit and whose kind has
      * a registry - a resistance sweep whose linear fit is not adequate, a
-     * TMA run whose two lines leave structured residuals - diagnosed
-     * against its fit's model (opts.diagnose): OUT/resistance_diagnose.txt,
-     * OUT/tma_diagnose.txt and their .json */
+     * TMA run whose two lines leave structured residuals, a DSC scan whose
+     * step model at Tg does - diagnosed against its fit's model
+     * (opts.diagnose): OUT/resistance_diagnose.txt, OUT/tma_diagnose.txt,
+     * OUT/dsc_diagnose.txt and their .json */
     size_t nlof_diag;
     mf_batch_diagnosis *lof_diag; /* [nlof_diag] */
     mf_params *params;     /* the quantities written, NULL when none */

@@ -292,6 +292,22 @@ int mf_diag_resistance_alloc(mf_dataset *ds, mf_diag_resistance **out, mf_diag_m
 void mf_diag_resistance_free(mf_diag_resistance *d);
 const mf_mechanism *mf_resistance_registry(size_t *n);
 
+/* ---- DSC (diagnose/dsc.c) ----------------------------------------- */
+
+typedef struct mf_diag_dsc mf_diag_dsc;
+/* The DSC fit's step model of the glass transition (mf_dsc_fit, ISO
+ * 11357-2: two lines joined by a logistic step) over the fit's window as
+ * the base, in W/g exothermic up against the sample temperature; what a
+ * real scan adds there: thermal_lag (the sample trailing the sensor),
+ * curved_baseline, enthalpy_relaxation (an endothermic overshoot),
+ * second_glass_step, cold_crystallisation (an exotherm overlapping the
+ * step), pan_contact (a sudden step in the baseline).  MF_EINPUT naming
+ * the file when the scan has no glass transition.  The caller frees *out
+ * (mf_diag_dsc_free); model points into it. */
+int mf_diag_dsc_alloc(mf_dataset *ds, mf_diag_dsc **out, mf_diag_model *model, mf_error *err);
+void mf_diag_dsc_free(mf_diag_dsc *d);
+const mf_mechanism *mf_dsc_registry(size_t *n);
+
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 
 typedef struct mf_diag_tma mf_diag_tma;
