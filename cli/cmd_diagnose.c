@@ -40,6 +40,9 @@ const char cmd_diagnose_usage[] =
     "                  With the DSC's tg_dsc and delta_cp in --params, the\n"
     "                  heat-capacity step is tried at the DSC's Tg and height\n"
     "                  too, by BIC; the JSON's evidence says if they agree.\n"
+    "  --across-rates  the files are one sample's heating scans at several\n"
+    "                  rates: name a lag between sensor and sample (Tg moving\n"
+    "                  with the rate) or the glass's kinetics (with log rate)\n"
     "  --no-limits     skip the detection limits (the slow part)\n"
     "  --replicates N  noise realisations per detection limit (default 32)\n"
     "  --seed S        of those realisations (default 1): reproducible\n"
@@ -58,7 +61,7 @@ const char cmd_diagnose_usage[] =
 struct dg {
     const char *params_path, *json_out;
     mf_params *P;
-    int recal;
+    int recal, rates;
     mf_diag_options o;
 };
 
@@ -71,6 +74,10 @@ static int dopt(int opt, const char *arg, void *ctx)
     }
     if (opt == 'r') {
         d->recal = 1;
+        return CLI_OK;
+    }
+    if (opt == 'A') {
+        d->rates = 1;
         return CLI_OK;
     }
     if (opt == 'j') {
@@ -92,11 +99,47 @@ static int dopt(int opt, const char *arg, void *ctx)
     return h >= 0 ? h : CLI_USAGE;
 }
 
+/* --across-rates: the files as one sample's scans, one document */
+static int across_rates(char **paths, size_t n, const struct cli_common *c,
+                        const char *json_out)
+{
+    mf_dataset **ds = calloc(n, sizeof *ds);
+    mf_error err = {0};
+    mf_dsc_rates *R = NULL;
+    int rc = CLI_OK;
+    if (!ds) {
+        cli_msg("diagnose: out of memory");
+        return CLI_INPUT;
+    }
+    for (size_t i = 0; rc == CLI_OK && i < n; i++)
+        if (cli_open(paths[i], 0, &ds[i], &err) != MF_OK)
+            rc = cli_fail(&err);
+    if (rc == CLI_OK && mf_dsc_rates_fit(ds, n, &R, &err) != MF_OK)
+        rc = cli_fail(&err);
+    struct cli_out out;
+    if (rc == CLI_OK && (rc = cli_out_open(&out, c->output)) == CLI_OK) {
+        json_t *doc = mf_report_dsc_rates_json(R, (const char *const *)paths);
+        if (c->json)
+            cli_json(out.fp, json_incref(doc));
+        else
+            mf_report_dsc_rates(out.fp, R, (const char *const *)paths);
+        int ok = !json_out || cli_json_file(json_out, json_incref(doc)) == CLI_OK;
+        json_decref(doc);
+        rc = cli_out_close(&out, ok);
+    }
+    mf_dsc_rates_free(R);
+    for (size_t i = 0; i < n; i++)
+        mf_dataset_free(ds[i]);
+    free(ds);
+    return rc;
+}
+
 int cmd_diagnose(int argc, char **argv)
 {
     static const struct option extra[] = {
         {"params", required_argument, NULL, 'P'},
         {"recalibrate", no_argument, NULL, 'r'},
+        {"across-rates", no_argument, NULL, 'A'},
         {"json-out", required_argument, NULL, 'j'},
         {"no-limits", no_argument, NULL, 'L'},
         {"replicates", required_argument, NULL, 'R'},
@@ -118,6 +161,10 @@ int cmd_diagnose(int argc, char **argv)
     mf_error err = {0};
     if (d.params_path && mf_params_read(d.params_path, &d.P, &err) != MF_OK)
         return cli_fail(&err);
+    if (d.rates) {
+        mf_params_free(d.P);
+        return across_rates(argv + first, (size_t)(argc - first), &c, d.json_out);
+    }
     struct cli_out out;
     if ((rc = cli_out_open(&out, c.output)) != CLI_OK) {
         mf_params_free(d.P);

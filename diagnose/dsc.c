@@ -30,8 +30,9 @@ static const mf_mechanism registry[D_COUNT] = {
      "the sample's temperature trails the sensor's through the pan and its "
      "contact (two stages in series), so the step is smeared towards higher temperature on heating "
      "(lower on cooling) with a tail: an onset that moves with the rate",
-     "repeat the scan at half and twice the rate: a lag's onset moves by the "
-     "rate times tau, a material's Tg by much less",
+     "repeat the scan at half and twice the rate and give the scans to "
+     "matfit diagnose --across-rates: a lag's midpoint moves by the rate "
+     "times tau, the glass's own by a few kelvin per decade of rate",
      2, {"tau_lag", "pan_share"}, {"s", "1"}, {1e-3, 0}, {120, 0.5}, {1e-3, 0.2},
      {{3, 0.2}, {10, 0.2}, {30, 0.2}}, 3, 1,
      0, {0}, 1, 5,

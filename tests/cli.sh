@@ -620,6 +620,25 @@ printf '# test = dsc\n# mass_mg = 5\n# rate_C_per_min = 10\ntime_s,temperature_C
 awk 'BEGIN { for (i = 0; i < 600; i++) printf "%d,%.2f,%.5f\n", i * 6, 20 + i * 0.1, -1 + 0.001 * sin(i) }' >> "$T/flat_dsc.csv"
 expect 1 "diagnose a dsc scan without a glass transition" "$M" diagnose --no-limits "$T/flat_dsc.csv"
 has "$T/err" "no glass transition found" "what a DSC diagnosis needs said"
+# one sample's scans at 5, 10 and 20 K/min whose Tg moves by the rate
+# times 8 s: the lag across rates, and two rates that cannot tell
+for rate in 5 10 20; do
+    { printf '# test = dsc\n# mass_mg = 8\n# rate_C_per_min = %s\n# exo = up\ntime_s,temperature_C,heat_flow_mW\n' $rate
+      awk -v b=$rate 'BEGIN { srand(7 + b); tg = 60 + b / 60 * 8
+          for (i = 0; i <= 800; i++) { T = 20 + i * 0.1; x = (T - tg) / 1.2
+              printf "%.3f,%.3f,%.6f\n", (T - 20) * 60 / b, T, -8 * b / 60 * (1.2 + 0.004 * (T - tg) + 0.35 / (1 + exp(-x))) + 0.0004 * (rand() - 0.5) } }'
+    } > "$T/rate$rate.csv"
+done
+expect 0 "diagnose across rates" "$M" diagnose --across-rates --json "$T/rate5.csv" "$T/rate10.csv" "$T/rate20.csv"
+python3 -c "import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['verdict'] == 'thermal_lag', d['verdict']
+assert abs(d['lag']['tau_s'] - 8) < max(3 * d['lag']['tau_stderr_s'], 0.8), d['lag']" "$T/out" &&
+    ok || bad "the lag across rates named with its 8 s"
+expect 0 "diagnose across two rates" "$M" diagnose --across-rates "$T/rate5.csv" "$T/rate20.csv"
+has "$T/out" "Verdict: rate_dependent" "two rates say a shift, not which"
+expect 1 "across rates at one rate" "$M" diagnose --across-rates "$T/rate5.csv" "$T/rate5.csv"
+has "$T/err" "made at one rate" "one rate said"
 # a resistance sweep against the linear R(T): the reference batch's
 # curvature and hysteresis (its generator's 1.5e-5 1/K^2 and 1.2 %) named
 # as the pair, each within its interval

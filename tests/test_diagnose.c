@@ -470,6 +470,13 @@ static void test_resistance(void **s)
  * contact, 64 a periodic wiggle (outside the registry).  The effect's
  * size comes from g within ranges each detectable alone. */
 static int dump_scan; /* write the next scan to $MATFIT_DUMP (debugging) */
+/* one sample at several rates: the rate (K/min) and Tg held where > 0; the
+ * sample's temperature behind the sensor's by rate x shift_s (a ramp
+ * through the pan's first-order lag: a steady delay, invisible in one
+ * scan); its kinetic shift of Tg (K per decade of rate about 10 K/min) */
+static struct {
+    double rate, Tg, shift_s, kin;
+} scan_force;
 
 static mf_dataset *dsc_scan(gsl_rng *g, unsigned effect, double *truth /* [4] */)
 {
@@ -480,6 +487,18 @@ static mf_dataset *dsc_scan(gsl_rng *g, unsigned effect, double *truth /* [4] */
     double T0 = Tg - 30, T1 = Tg + 45, dT = 0.1;
     int exo_up = gsl_rng_uniform(g) < 0.5;
     double tau = fmin(gsl_ran_flat(g, 1.5, 2.5) * sg / beta / 1.55, 40);
+    if (scan_force.rate > 0) {
+        beta = scan_force.rate / 60;
+        Tg = scan_force.Tg + scan_force.kin * log10(scan_force.rate / 10) +
+             beta * scan_force.shift_s;
+        sg = 2;
+        dcp = 0.35;
+        mass = 8;
+        H = mass * beta * dcp;
+        noise = H * 0.004;
+        T0 = Tg - 30;
+        T1 = Tg + 45;
+    }
     double c2 = H * gsl_ran_flat(g, 1.2, 2.4) * (gsl_rng_uniform(g) < 0.5 ? -1 : 1);
     double xb = gsl_ran_flat(g, -10, 10);
     double hrel = gsl_ran_flat(g, 0.6, 2), Trel = Tg + sg * gsl_ran_flat(g, 0.5, 1.2);
@@ -540,11 +559,16 @@ static mf_dataset *dsc_scan(gsl_rng *g, unsigned effect, double *truth /* [4] */
     }
     if (effect & 1) {
         /* three stages: the holder, the pan, the sample */
-        double y1 = hf[0], y2 = hf[0], y3 = hf[0], h = dT / beta;
+        /* in 20 substeps a sample, the input interpolated: a continuous lag */
+        double y1 = hf[0], y2 = hf[0], y3 = hf[0], h = dT / beta / 20, prev = hf[0];
         for (size_t i = 0; i < n; i++) {
-            y1 += (hf[i] - y1) * (1 - exp(-h / tau));
-            y2 += (y1 - y2) * (1 - exp(-h / (0.4 * tau)));
-            y3 += (y2 - y3) * (1 - exp(-h / (0.15 * tau)));
+            for (int k = 1; k <= 20; k++) {
+                double in = prev + (hf[i] - prev) * k / 20.0;
+                y1 += (in - y1) * (1 - exp(-h / tau));
+                y2 += (y1 - y2) * (1 - exp(-h / (0.4 * tau)));
+                y3 += (y2 - y3) * (1 - exp(-h / (0.15 * tau)));
+            }
+            prev = hf[i];
             hf[i] = y3;
         }
     }
@@ -685,6 +709,54 @@ static void test_dsc_fit_overlaps(void **s)
         mf_dsc_result_free(r);
         mf_dataset_free(ds);
     }
+    gsl_rng_free(g);
+}
+
+/* A sample's scans at 5, 10, 20 and 40 K/min: with a lag the midpoint
+ * moves in proportion to the rate (thermal_lag, its lag within three
+ * standard errors of the generator's), with the glass's kinetics in
+ * proportion to its logarithm (glass_kinetics), with neither not at all
+ * (none); two rates alone say rate_dependent.  Randomised Tg, lag, shift
+ * and noise. */
+static void test_dsc_rates(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 11358);
+    static const double rates[4] = {5, 10, 20, 40};
+    for (int trial = 0; trial < 6; trial++) {
+        int kind = trial % 3; /* 0 lag, 1 kinetics, 2 neither */
+        scan_force.Tg = gsl_ran_flat(g, 50, 100);
+        scan_force.shift_s = kind == 0 ? gsl_ran_flat(g, 4, 15) : 0;
+        scan_force.kin = kind == 1 ? gsl_ran_flat(g, 2, 5) : 0;
+        mf_dataset *ds[4];
+        for (int k = 0; k < 4; k++) {
+            scan_force.rate = rates[k];
+            ds[k] = dsc_scan(g, 0, NULL);
+        }
+        mf_dsc_rates *R = NULL;
+        mf_error err = {0};
+        if (mf_dsc_rates_fit(ds, 4, &R, &err) != MF_OK)
+            fail_msg("rates %d: %s", trial, err.msg);
+        print_message("rates %d: %s (lag %.3g +/- %.2g s, generated %.3g; kinetics %.3g +/- "
+                      "%.2g K/decade, generated %.3g)\n", trial, R->verdict, R->tau,
+                      R->se_tau, scan_force.shift_s, R->kin, R->se_kin, scan_force.kin);
+        static const char *const want[3] = {"thermal_lag", "glass_kinetics", "none"};
+        assert_string_equal(R->verdict, want[kind]);
+        if (kind == 0)
+            assert_true(fabs(R->tau - scan_force.shift_s) <
+                        fmax(3 * R->se_tau, 0.1 * scan_force.shift_s));
+        mf_dsc_rates_free(R);
+        /* two rates: a shift, but not which */
+        if (kind < 2) {
+            assert_int_equal(mf_dsc_rates_fit(ds + 1, 2, &R, &err), MF_OK);
+            assert_string_equal(R->verdict, "rate_dependent");
+            mf_dsc_rates_free(R);
+        }
+        for (int k = 0; k < 4; k++)
+            mf_dataset_free(ds[k]);
+    }
+    memset(&scan_force, 0, sizeof scan_force);
     gsl_rng_free(g);
 }
 
@@ -844,6 +916,7 @@ int main(void)
         cmocka_unit_test(test_resistance),
         cmocka_unit_test(test_dsc),
         cmocka_unit_test(test_dsc_fit_overlaps),
+        cmocka_unit_test(test_dsc_rates),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);

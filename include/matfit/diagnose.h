@@ -308,6 +308,32 @@ int mf_diag_dsc_alloc(mf_dataset *ds, mf_diag_dsc **out, mf_diag_model *model, m
 void mf_diag_dsc_free(mf_diag_dsc *d);
 const mf_mechanism *mf_dsc_registry(size_t *n);
 
+/* ---- a sample's DSC scans at several rates (diagnose/dsc_rates.c) --- */
+
+/* The thermal lag between sensor and sample across rates: the glass
+ * transition's midpoint against the rate, as a lag (Tg = tg0 + tau * rate,
+ * rate in K/s) and as the glass's own kinetics (Tg = tg1 + kin *
+ * log10(rate in K/min)), each by weighted least squares.  verdict:
+ * thermal_lag | glass_kinetics (three rates or more, the one that fits
+ * better by half the chi-square, within its plausible size) | none (no
+ * shift beyond 3 standard errors) | rate_dependent (two rates, or both
+ * fit alike) | unexplained (a fall with rate, or an implausible size). */
+typedef struct mf_dsc_rates {
+    size_t n, nrates;          /* scans, distinct rates */
+    double *rate, *tg, *se, *logr; /* [n]: degC/min, midpoint degC, its se, log10 rate */
+    double tau, se_tau, tg0, se_tg0, chi2_lag;  /* s, degC */
+    double kin, se_kin, tg1, se_tg1, chi2_kin;  /* K per decade, degC at 1 K/min */
+    char verdict[32];
+    char why[400];
+} mf_dsc_rates;
+
+/* Fits every scan of ds[0..n) (one sample's heating scans; each must show
+ * its glass transition) and the two lines; *out is the caller's
+ * (mf_dsc_rates_free).  MF_EINPUT naming the file when a scan has no
+ * glass transition or is a cooling one, or when fewer than two rates. */
+int mf_dsc_rates_fit(mf_dataset *const *ds, size_t n, mf_dsc_rates **out, mf_error *err);
+void mf_dsc_rates_free(mf_dsc_rates *R);
+
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 
 typedef struct mf_diag_tma mf_diag_tma;

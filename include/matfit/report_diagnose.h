@@ -15,6 +15,10 @@ extern "C" {
  * the caller owns (json_decref), NULL when out of memory. */
 void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result *r);
 json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r);
+/* The same for a sample's scans across rates (mf_dsc_rates_fit); paths
+ * [R->n] name the scans. */
+void mf_report_dsc_rates(FILE *out, const mf_dsc_rates *R, const char *const *paths);
+json_t *mf_report_dsc_rates_json(const mf_dsc_rates *R, const char *const *paths);
 
 #ifdef __cplusplus
 }
