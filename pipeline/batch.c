@@ -4,6 +4,7 @@
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
 #include "matfit/dsc.h"
+#include "matfit/stats.h"
 #include "matfit/consistency.h"
 #include "matfit/sha256.h"
 #include "matfit/calibrate.h"
@@ -1026,11 +1027,27 @@ static int plan_sets(struct run *u, struct sched *s, mf_error *err)
  * can diagnose: a resistance sweep whose linear fit is not adequate, a TMA
  * run whose two lines leave residuals above the noise and structured (the
  * fit's own test: mf_lack_of_fit), a DSC scan whose step model at Tg does
- * (the same test) or whose step was read across an event. */
-static int misfit(const mf_fitkind *k, const void *res)
+ * (the same test) or whose step was read across an event, a silicone's
+ * recording whose Ogden fit does or that has branches after its first
+ * loading. */
+static int misfit(const mf_fitkind *k, const mf_fitset *rs, size_t i)
 {
+    const void *res = rs->res[i];
     if (!res)
         return 0;
+    if (k == &mf_fitkind_ogden) {
+        /* the joint Ogden fit's own lack-of-fit test, or a recording with
+         * branches after its first loading (they are not fitted: what
+         * they show is the registry's) */
+        const mf_ogden_kind_opts *oc = rs->opts;
+        for (size_t w = 0; oc && w < oc->res.warnings.n; w++)
+            if (strstr(oc->res.warnings.w[w].message, "lack of fit"))
+                return 1;
+        mf_trend_fall f;
+        const double *l = mf_dataset_column(rs->ds[i], "stretch", NULL);
+        return l && mf_trend_first_fall(l, mf_dataset_rows(rs->ds[i]), &f) == 0 &&
+               f.at < mf_dataset_rows(rs->ds[i]);
+    }
     if (k == &mf_fitkind_resistivity)
         return !((const mf_resistivity_result *)res)->adequate;
     if (k == &mf_fitkind_dsc) {
@@ -1047,7 +1064,7 @@ static int misfit(const mf_fitkind *k, const void *res)
     return t->lof_ratio > 2 && t->lof_runs_z < -3;
 }
 
-/* Every recording of kind k (resistivity, tma or dsc) whose fit warns of a lack
+/* Every recording of kind k (resistivity, tma, dsc or ogden) whose fit warns of a lack
  * of fit, diagnosed against its fit's model on the job's own reading of
  * it; OUT/<base>.txt and .json.  One the diagnosis cannot take is said in
  * its entry, as a Joule recording's.
@@ -1059,7 +1076,7 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
     const mf_fitset *rs = job_of(r, k)->set;
     size_t want = 0;
     for (size_t i = 0; rs && i < rs->nread; i++)
-        want += misfit(k, rs->res[i]);
+        want += misfit(k, rs, i);
     if (!want)
         return MF_OK;
     mf_batch_diagnosis *grown = realloc(r->lof_diag, (r->nlof_diag + want) * sizeof *grown);
@@ -1076,7 +1093,7 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
     mf_atomic at;
     int rc = all ? mf_atomic_open(&at, path, err) : mf_fail(err, MF_ENOMEM, "out of memory");
     for (size_t i = 0; rc == MF_OK && i < rs->nread; i++) {
-        if (!misfit(k, rs->res[i]))
+        if (!misfit(k, rs, i))
             continue;
         mf_batch_diagnosis *d = &r->lof_diag[r->nlof_diag++];
         d->ds = rs->ds[i];
@@ -1086,8 +1103,9 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
         d->kind = k;
         int arc = k == &mf_fitkind_resistivity
                       ? mf_diag_resistance_alloc(d->ds, &d->resistance, &d->m, &e)
-                  : k == &mf_fitkind_dsc ? mf_diag_dsc_alloc(d->ds, &d->dsc, &d->m, &e)
-                                         : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
+                  : k == &mf_fitkind_dsc   ? mf_diag_dsc_alloc(d->ds, &d->dsc, &d->m, &e)
+                  : k == &mf_fitkind_ogden ? mf_diag_uniaxial_alloc(d->ds, &d->uni, &d->m, &e)
+                                           : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
         if (arc != MF_OK || mf_diagnose(&d->m, &o, &d->r, &e) != MF_OK) {
             mf_error_at(&e, d->path);
             snprintf(d->msg, sizeof d->msg, "%s", e.msg);
@@ -1253,7 +1271,8 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
             (diagnose_misfits(&u, &mf_fitkind_resistivity, "resistance_diagnose", &de) !=
                  MF_OK ||
              diagnose_misfits(&u, &mf_fitkind_tma, "tma_diagnose", &de) != MF_OK ||
-             diagnose_misfits(&u, &mf_fitkind_dsc, "dsc_diagnose", &de) != MF_OK)) {
+             diagnose_misfits(&u, &mf_fitkind_dsc, "dsc_diagnose", &de) != MF_OK ||
+             diagnose_misfits(&u, &mf_fitkind_ogden, "uniaxial_diagnose", &de) != MF_OK)) {
             snprintf(r->msg, sizeof r->msg, "%s", de.msg);
             r->bad = 1;
         }
@@ -1322,6 +1341,7 @@ void mf_batch_result_free(mf_batch_result *r)
         mf_diag_resistance_free(r->lof_diag[i].resistance);
         mf_diag_tma_free(r->lof_diag[i].tma);
         mf_diag_dsc_free(r->lof_diag[i].dsc);
+        mf_diag_uniaxial_free(r->lof_diag[i].uni);
     }
     free(r->lof_diag);
     mf_params_free(r->params);

@@ -78,7 +78,7 @@ static const struct kind_spec kinds[] = {
      {NULL},
      {"mode=uniaxial|equibiaxial|planar", "to_break=yes|no"},
      {"stretch+nominal_stress_MPa|strain+stress_MPa"},
-     {NULL},
+     {"time_s"},
      3},
     {"joule",
      {"length_mm", "width_mm", "thickness_mm", "density_kg_m3|mass_g"},

@@ -620,6 +620,23 @@ printf '# test = dsc\n# mass_mg = 5\n# rate_C_per_min = 10\ntime_s,temperature_C
 awk 'BEGIN { for (i = 0; i < 600; i++) printf "%d,%.2f,%.5f\n", i * 6, 20 + i * 0.1, -1 + 0.001 * sin(i) }' >> "$T/flat_dsc.csv"
 expect 1 "diagnose a dsc scan without a glass transition" "$M" diagnose --no-limits "$T/flat_dsc.csv"
 has "$T/err" "no glass transition found" "what a DSC diagnosis needs said"
+# a silicone's recording against the Ogden fit of its first loading: the
+# reference batch's pull is clean; a cyclic recording (to stretch 1.5, 2,
+# 2.5) that is softer below the largest stretch seen is named
+expect 0 "diagnose a uniaxial recording" "$M" diagnose --no-limits "$R/silicone_uniaxial.csv"
+has "$T/out" "Verdict: none" "the reference silicone's Ogden fit adequate"
+{ printf '# test = uniaxial\n# mode = uniaxial\n# material = silicone (generated)\ntime_s,stretch,nominal_stress_MPa\n'
+  awk 'BEGIN { srand(3); mu = 0.06; a = 2.4; t = 0; M = 1; l = 1.01
+      for (c = 1; c <= 3; c++) { top = 1 + 0.5 * c
+          for (dir = 1; dir >= -1; dir -= 2) {
+              while ((dir > 0 && l < top) || (dir < 0 && l > 1.02)) {
+                  l += dir * 0.01; t += 0.1; if (l > M) M = l
+                  P = mu * (l ^ (a - 1) - l ^ (-a / 2 - 1))
+                  if (l < M - 1e-9) P *= 1 - 0.3 * (1 - (l - 1) / (M - 1)) ^ 1.3
+                  printf "%.2f,%.4f,%.7f\n", t, l, P * (1 + 0.002 * (rand() - 0.5)) } } } }'
+} > "$T/mullins.csv"
+expect 0 "diagnose a cyclic silicone recording" "$M" diagnose --no-limits "$T/mullins.csv"
+has "$T/out" "Verdict: mullins_softening" "the softening below the largest stretch named"
 # one sample's scans at 5, 10 and 20 K/min whose Tg moves by the rate
 # times 8 s: the lag across rates, and two rates that cannot tell
 for rate in 5 10 20; do
@@ -1213,6 +1230,12 @@ grep -c '^== ' "$T/tmabo/tma_diagnose.txt" | grep -q '^1$' &&
     grep -q "^== $T/tmab/tma_06.csv" "$T/tmabo/tma_diagnose.txt" &&
     grep -q '"verdict": "probe_indentation"' "$T/tmabo/tma_diagnose.json" && ok ||
     bad "batch: the TMA run that lacks fit not diagnosed (or the clean one diagnosed)"
+# a batch of a silicone's cyclic recording with a Mullins softening: its
+# later branches (not fitted) diagnosed beside the Ogden fit
+mkdir -p "$T/unib"; cp "$T/mullins.csv" "$T/unib/"
+expect 0 "batch of a cyclic silicone recording" "$M" batch "$T/unib" -o "$T/unibo" --no-report
+grep -q '"verdict": "mullins_softening"' "$T/unibo/uniaxial_diagnose.json" && ok ||
+    bad "batch: the cyclic recording's softening not diagnosed"
 for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": {/\1/' | sort -u); do
     case "$q" in quantities|provenance|function|parameters|settings|metadata|details|stderr_with_lack_of_fit|value|slope|ref|E_glassy|E_rubbery|T_k|k|T_m|s|T_beta|m|x0|delta|width|slope2|mu1|alpha1|mu2|alpha2|mu3|alpha3) continue ;; esac
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"

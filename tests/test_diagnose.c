@@ -22,6 +22,7 @@
 
 #include "matfit/diagnose.h"
 #include "matfit/dsc.h"
+#include "matfit/ogden.h"
 #include "matfit/report_diagnose.h"
 #include "synth.h"
 
@@ -760,6 +761,155 @@ static void test_dsc_rates(void **s)
     gsl_rng_free(g);
 }
 
+/* A silicone's cyclic uniaxial recording (three cycles to growing
+ * stretches, at a constant stretch rate), with physics richer than the
+ * uniaxial registry's: a two-term Ogden solid; effect bits 1 Mullins
+ * softening (Ogden-Roxburgh: 1 - erf((Wmax - W)/m)/r on the strain
+ * energy), 2 a hysteresis of its own shape on the unloadings, 4 a slack
+ * taken up smoothly (softplus), 8 two Prony terms (tau and 5 tau), 16 a
+ * grip slip (outside the registry: from a moment in the second loading
+ * the specimen is stretched less than the crosshead says); AR(1) noise,
+ * relative and absolute. */
+static mf_dataset *uni_rec(gsl_rng *g, unsigned effect, double *soft_at_1)
+{
+    double mu[2] = {gsl_ran_flat(g, 0.03, 0.1), gsl_ran_flat(g, 2e-4, 1e-3)};
+    double al[2] = {gsl_ran_flat(g, 1.5, 3), gsl_ran_flat(g, 4, 7)};
+    double A = gsl_ran_flat(g, 0.6, 1.0), rate = gsl_ran_flat(g, 0.05, 0.2); /* 1/s */
+    double r = gsl_ran_flat(g, 1.5, 3), h = gsl_ran_flat(g, 0.12, 0.25);
+    *soft_at_1 = erf(2.5) / r; /* the loss of stress back at stretch 1 */
+    double l0 = gsl_ran_flat(g, 1.03, 1.07), gv = gsl_ran_flat(g, 0.15, 0.3);
+    double tv = gsl_ran_flat(g, 2, 8), phi = gsl_ran_flat(g, 0.2, 0.5);
+    double slip = gsl_ran_flat(g, 0.06, 0.1), lslip = 1 + gsl_ran_flat(g, 0.5, 0.9) * A;
+    int slipped = 0;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    fprintf(fp, "# test = uniaxial\n# mode = uniaxial\n# material = silicone (generated)\n"
+                "time_s,stretch,nominal_stress_MPa\n");
+    /* the path: 1 -> 1 + A/2 -> 1.02 -> 1 + A -> 1.02 -> 1 + 1.5 A -> 1.02 */
+    double tops[3] = {1 + 0.5 * A, 1 + A, 1 + 1.5 * A}, l = 1.01, t = 0, M = 1, e = 0;
+    double Wmax = 0, y1 = 0, y2 = 0, prev = 0;
+#define OGW(x) (mu[0] / al[0] * (pow(x, al[0]) + 2 * pow(x, -al[0] / 2) - 3) + \
+                mu[1] / al[1] * (pow(x, al[1]) + 2 * pow(x, -al[1] / 2) - 3))
+    for (int c = 0; c < 3; c++) {
+        for (int dir = 1; dir >= -1; dir -= 2) {
+            double to = dir > 0 ? tops[c] : 1.02;
+            while (dir > 0 ? l < to : l > to) {
+                l += dir * 0.01;
+                t += 0.01 / rate;
+                double le = l;
+                if ((effect & 16) && c == 1 && dir > 0 && l >= lslip)
+                    slipped = 1;
+                if (slipped)
+                    le = l - slip * (l - 1);
+                if (effect & 4) /* a slack taken up over a few thousandths */
+                    le = 1 + 0.004 * log1p(exp((le / l0 - 1) / 0.004));
+                double s = le > 1 ? mf_ogden_stress(MF_UNIAXIAL, 2, mu, al, le) : 0;
+                if (effect & 4)
+                    s /= l0;
+                M = fmax(M, l);
+                double W = OGW(le);
+                Wmax = fmax(Wmax, W);
+                double u = (l - 1) / (M - 1);
+                if ((effect & 1) && l < M - 1e-9)
+                    s *= 1 - erf((Wmax - W) / (0.4 * Wmax)) / r;
+                if ((effect & 2) && dir < 0)
+                    s *= 1 - h * pow(1 - u, 0.7) * (1 + 0.3 * u);
+                if (effect & 8) {
+                    /* two Prony terms, tau and 5 tau */
+                    double dt = 0.01 / rate, e1 = exp(-dt / tv), e2 = exp(-dt / (5 * tv));
+                    y1 = y1 * e1 + (s - prev) * tv / dt * (1 - e1);
+                    y2 = y2 * e2 + (s - prev) * 5 * tv / dt * (1 - e2);
+                    prev = s;
+                    s = (1 - gv) * s + 0.5 * gv * (y1 + y2);
+                }
+                e = phi * e + sqrt(1 - phi * phi) * gsl_ran_gaussian(g, 1);
+                fprintf(fp, "%.3f,%.5f,%.7g\n", t, l, s * (1 + 0.003 * e) + 1e-5 * gsl_ran_gaussian(g, 1));
+            }
+        }
+    }
+#undef OGW
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("uniaxial.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+/* The uniaxial registry on generated cyclic recordings (uni_rec): every
+ * clean one `none`; a Mullins softening, a hysteresis, a slack and a
+ * viscoelastic relaxation each named (at least 80 % of them), never an
+ * effect that is not there.  Randomised Ogden terms, stretches, rate,
+ * sizes and noise. */
+static void test_uniaxial(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 412);
+    static const char *const id[4] = {"mullins_softening", "hysteresis", "slack",
+                                      "viscoelastic"};
+    static const unsigned cases[] = {0, 1, 2, 4, 8, 1 | 8, 1 | 4, 16};
+    int named = 0, total = 0, pairs = 0, npairs = 0;
+    for (int trial = 0; trial < 16; trial++) {
+        unsigned e = cases[trial % 8];
+        double soft;
+        mf_dataset *ds = uni_rec(g, e, &soft);
+        mf_diag_uniaxial *d = NULL;
+        mf_diag_model m;
+        mf_error err = {0};
+        if (mf_diag_uniaxial_alloc(ds, &d, &m, &err) != MF_OK)
+            fail_msg("recording %d: %s", trial, err.msg);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        char want[64] = "";
+        for (int k = 0; k < 4; k++)
+            if (e & (1u << k))
+                snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s",
+                         *want ? "+" : "", id[k]);
+        if (!*want)
+            snprintf(want, sizeof want, e == 16 ? "slip" : "none");
+        print_message("recording %d: %s -> %s (explained %.2f)\n", trial, want, r->verdict,
+                      r->explained);
+        if (getenv("MATFIT_DEBUG"))
+            mf_report_diagnose(stdout, &m, r);
+        if (e == 0) {
+            assert_string_equal(r->verdict, "none");
+        } else if (e == 16) {
+            /* outside the registry: unexplained, the empirical block
+             * locating it, never a mechanism */
+            assert_string_equal(r->verdict, "unexplained");
+            assert_true(r->empirical.ok);
+        } else if (e & (e - 1)) {
+            npairs++;
+            pairs += strcmp(r->verdict, want) == 0;
+            for (int k = 0; k < 4; k++)
+                if (!(e & (1u << k)) && strstr(r->verdict, id[k]))
+                    fail_msg("recording %d: %s read as %s", trial, want, r->verdict);
+        } else {
+            total++;
+            named += strcmp(r->verdict, want) == 0;
+            for (int k = 0; k < 4; k++)
+                if (!(e & (1u << k)) && strstr(r->verdict, id[k]))
+                    fail_msg("recording %d: %s read as %s", trial, want, r->verdict);
+            /* a named softening is the generator's loss back at stretch 1 */
+            if (e == 1 && strcmp(r->verdict, want) == 0) {
+                const mf_diag_candidate *c = &r->cand[r->best];
+                print_message("    softening %.3g +/- %.2g, generated %.3g\n", c->p[m.nbase],
+                              c->se[m.nbase], soft);
+                assert_true(fabs(c->p[m.nbase] - soft) < fmax(3 * c->se[m.nbase], 0.2 * soft));
+            }
+        }
+        mf_diag_result_free(r);
+        mf_diag_uniaxial_free(d);
+        mf_dataset_free(ds);
+    }
+    print_message("uniaxial: %d/%d singles, %d/%d pairs named\n", named, total, pairs, npairs);
+    assert_true(named >= 0.8 * total);
+    assert_true(2 * pairs >= npairs);
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -917,6 +1067,7 @@ int main(void)
         cmocka_unit_test(test_dsc),
         cmocka_unit_test(test_dsc_fit_overlaps),
         cmocka_unit_test(test_dsc_rates),
+        cmocka_unit_test(test_uniaxial),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);

@@ -136,6 +136,7 @@ typedef struct mf_batch_diagnosis {
     mf_diag_resistance *resistance; /* owned: a resistance sweep's model */
     mf_diag_tma *tma;         /* owned: a TMA run's model */
     mf_diag_dsc *dsc;         /* owned: a DSC scan's model */
+    mf_diag_uniaxial *uni;    /* owned: a silicone recording's model */
     const mf_fitkind *kind; /* the fit whose lack of fit it diagnoses
                              * (lof_diag); NULL otherwise */
     mf_diag_model m;
@@ -155,9 +156,11 @@ typedef struct mf_batch_result {
     /* every recording whose fit warns of a lack of fit and whose kind has
      * a registry - a resistance sweep whose linear fit is not adequate, a
      * TMA run whose two lines leave structured residuals, a DSC scan whose
-     * step model at Tg does - diagnosed against its fit's model
-     * (opts.diagnose): OUT/resistance_diagnose.txt, OUT/tma_diagnose.txt,
-     * OUT/dsc_diagnose.txt and their .json */
+     * step model at Tg does, a silicone recording whose Ogden fit does or
+     * with branches after its first loading - diagnosed against its fit's
+     * model (opts.diagnose): OUT/resistance_diagnose.txt,
+     * OUT/tma_diagnose.txt, OUT/dsc_diagnose.txt, OUT/uniaxial_diagnose.txt
+     * and their .json */
     size_t nlof_diag;
     mf_batch_diagnosis *lof_diag; /* [nlof_diag] */
     mf_params *params;     /* the quantities written, NULL when none */

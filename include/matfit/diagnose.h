@@ -334,6 +334,21 @@ typedef struct mf_dsc_rates {
 int mf_dsc_rates_fit(mf_dataset *const *ds, size_t n, mf_dsc_rates **out, mf_error *err);
 void mf_dsc_rates_free(mf_dsc_rates *R);
 
+/* ---- a silicone's uniaxial recording (diagnose/uniaxial.c) -------- */
+
+typedef struct mf_diag_uniaxial mf_diag_uniaxial;
+/* The Ogden fit of the recording's first loading (mf_hyper_fit, N by
+ * AICc) as the base over every row in the order recorded; what an
+ * elastomer adds: mullins_softening (softer below the largest stretch
+ * seen), hysteresis (every unloading below its loading), slack (the
+ * stretch zeroed off by a factor lambda0), viscoelastic (one Prony term on
+ * the time, where the file gives it or its rate and gauge length do).
+ * The caller frees *out (mf_diag_uniaxial_free); model points into it. */
+int mf_diag_uniaxial_alloc(mf_dataset *ds, mf_diag_uniaxial **out, mf_diag_model *model,
+                           mf_error *err);
+void mf_diag_uniaxial_free(mf_diag_uniaxial *d);
+const mf_mechanism *mf_uniaxial_registry(size_t *n);
+
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 
 typedef struct mf_diag_tma mf_diag_tma;
