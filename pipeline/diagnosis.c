@@ -74,9 +74,10 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
     int tma = strcmp(kind, "tma") == 0, bending = strcmp(kind, "bending") == 0;
     int aheat = strcmp(kind, "actuator_heating") == 0, res = strcmp(kind, "resistance") == 0;
     int dsc = strcmp(kind, "dsc") == 0, uni = strcmp(kind, "uniaxial") == 0;
-    if (!tma && !bending && !aheat && !res && !dsc && !uni && strcmp(kind, "joule") != 0)
+    int ten = strcmp(kind, "tensile") == 0;
+    if (!tma && !bending && !aheat && !res && !dsc && !uni && !ten && strcmp(kind, "joule") != 0)
         return mf_fail(err, MF_EINPUT, "%s: test = %s; a diagnosis takes joule recordings, "
-                       "dsc scans, tma runs, resistance, uniaxial, bending and "
+                       "dsc scans, tma runs, resistance, tensile, uniaxial, bending and "
                        "actuator_heating recordings", mf_dataset_path(ds), kind);
     mf_diagnosis *d = calloc(1, sizeof *d);
     if (!d)
@@ -99,6 +100,7 @@ int mf_diagnosis_run(mf_dataset *ds, const mf_params *P, int recalibrate,
         rc = tma   ? mf_diag_tma_alloc(ds, &d->tma, &d->m, err)
              : dsc ? mf_diag_dsc_alloc(ds, &d->dsc, &d->m, err)
              : uni ? mf_diag_uniaxial_alloc(ds, &d->uni, &d->m, err)
+             : ten ? mf_diag_tensile_alloc(ds, &d->ten, &d->m, err)
              : res ? mf_diag_resistance_alloc(ds, &d->resistance, &d->m, err)
                    : mf_diag_joule_alloc(ds, P, recalibrate, &d->joule, &d->m, err);
     }
@@ -124,6 +126,7 @@ void mf_diagnosis_free(mf_diagnosis *d)
     mf_diag_resistance_free(d->resistance);
     mf_diag_dsc_free(d->dsc);
     mf_diag_uniaxial_free(d->uni);
+    mf_diag_tensile_free(d->ten);
     free(d);
 }
 

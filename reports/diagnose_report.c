@@ -108,7 +108,7 @@ void mf_report_diagnose(FILE *out, const mf_diag_model *m, const mf_diag_result 
     fprintf(out, "Mismatch located in %zu region%s:", r->nregions_found,
             r->nregions_found == 1 ? "" : "s");
     for (size_t k = 0; k < r->nregions; k++)
-        fprintf(out, " %.1f-%.1f %s", r->region_from[k], r->region_to[k], tunit(m));
+        fprintf(out, " %.4g-%.4g %s", r->region_from[k], r->region_to[k], tunit(m));
     if (r->nregions_found > r->nregions)
         fprintf(out, " (the first %zu listed)", r->nregions);
     if (!r->nregions_found)

@@ -637,6 +637,18 @@ has "$T/out" "Verdict: none" "the reference silicone's Ogden fit adequate"
 } > "$T/mullins.csv"
 expect 0 "diagnose a cyclic silicone recording" "$M" diagnose --no-limits "$T/mullins.csv"
 has "$T/out" "Verdict: mullins_softening" "the softening below the largest stretch named"
+# a tensile specimen against its modulus's line: the reference batch's
+# 25 degC specimen is clean; at 80 degC the regression's linear region
+# runs past the generator's proportional limit (5 %), and the bend is named
+expect 0 "diagnose a tensile specimen" "$M" diagnose --no-limits "$R/tensile/tensile_25C_1.csv"
+has "$T/out" "Verdict: none" "the 25 degC specimen's line adequate"
+expect 0 "diagnose a soft tensile specimen" "$M" diagnose --no-limits --json "$R/tensile/tensile_80C_2.csv"
+python3 -c "import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['verdict'] == 'early_yield', d['verdict']
+c = [c for c in d['candidates'] if c['mechanism'] == 'early_yield'][0]
+b = c['parameters']['strain_at_bend']['value']
+assert 0.045 < b < 0.058, b" "$T/out" && ok || bad "the soft specimen's bend named near 5 % strain"
 # one sample's scans at 5, 10 and 20 K/min whose Tg moves by the rate
 # times 8 s: the lag across rates, and two rates that cannot tell
 for rate in 5 10 20; do

@@ -910,6 +910,115 @@ static void test_uniaxial(void **s)
     gsl_rng_free(g);
 }
 
+/* A tensile specimen's curve to 2 % strain (chord modulus 0.05-0.25 %)
+ * with physics richer than the tensile registry's: a linear solid that
+ * bends past 1.5 %; effect bits 1 a slack taken up exponentially well into
+ * the modulus's range, 2 a bend inside it (a power 1.7 past a strain), 4 a
+ * grip slip (a smoothstep of the strain at one load), 8 a crosshead strain
+ * with a seating compliance growing as a power 0.7 of the stress, 16 a
+ * load-cell vibration (outside the registry); AR(1) noise. */
+static mf_dataset *ten_rec(gsl_rng *g, unsigned effect)
+{
+    double E = gsl_ran_flat(g, 500, 3000); /* MPa */
+    double t = gsl_ran_flat(g, 1.5e-3, 2.5e-3), xb = gsl_ran_flat(g, 2.5e-3, 3.5e-3);
+    double kb = gsl_ran_flat(g, 0.3, 0.6), es = gsl_ran_flat(g, 1.5e-3, 3.5e-3);
+    double slip = gsl_ran_flat(g, 1e-4, 2e-4), cs = gsl_ran_flat(g, 1e-4, 2e-4);
+    double noise = E * 5e-3 * gsl_ran_flat(g, 5e-4, 1e-3), phi = gsl_ran_flat(g, 0, 0.4);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    fprintf(fp, "# test = tensile\n# temperature_C = 25\n# specimen = gen\n# width_mm = 13\n"
+                "# thickness_mm = 2\n# gauge_length_mm = 50\n# rate_mm_per_min = 1\n%s"
+                "strain,stress_MPa\n", effect & 8 ? "# strain_source = crosshead\n" : "");
+    double e0 = 0;
+    for (int i = 0; i <= 8000; i++) {
+        double e = 2.5e-6 * i, x = e;
+        if (effect & 1) /* the slack: strain of the specimen itself */
+            x = e - t * (1 - exp(-e / t));
+        if (effect & 4) {
+            double z = (e - es) / 5e-5, sm = z <= 0 ? 0 : z >= 1 ? 1 : z * z * (3 - 2 * z);
+            x -= slip * sm;
+        }
+        double sgm = E * x;
+        if (x > 0.015)
+            sgm = E * 0.015 + E * 0.005 * tanh((x - 0.015) / 0.005);
+        if ((effect & 2) && x > xb)
+            sgm -= E * kb * pow(x - xb, 1.7) / pow(0.002, 0.7);
+        double ea = e;
+        if (effect & 8) /* the crosshead also reads the seating */
+            ea = e + cs * pow(fmax(sgm, 0) / (E * 0.005), 0.7);
+        if (effect & 16)
+            sgm += 0.004 * E * 0.005 * sin(2 * M_PI * i / 140.0);
+        e0 = phi * e0 + sqrt(1 - phi * phi) * gsl_ran_gaussian(g, noise);
+        fprintf(fp, "%.8f,%.6f\n", ea, sgm + e0);
+    }
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("tensile.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+/* The tensile registry on generated specimens (ten_rec): every clean one
+ * `none`; a slack into the modulus's range, a bend inside it, a grip slip
+ * and a crosshead's seating each named (at least 80 % of them), never an
+ * effect that is not there; a vibration outside the registry
+ * `unexplained`.  Randomised modulus, sizes, places and noise. */
+static void test_tensile(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 638);
+    static const char *const id[4] = {"residual_toe", "early_yield", "grip_slip",
+                                      "seating_compliance"};
+    static const unsigned cases[] = {0, 1, 2, 4, 8, 16, 2 | 4, 1 | 4};
+    int named = 0, total = 0, pairs = 0, npairs = 0;
+    for (int trial = 0; trial < 16; trial++) {
+        unsigned e = cases[trial % 8];
+        mf_dataset *ds = ten_rec(g, e);
+        mf_diag_tensile *d = NULL;
+        mf_diag_model m;
+        mf_error err = {0};
+        if (mf_diag_tensile_alloc(ds, &d, &m, &err) != MF_OK)
+            fail_msg("specimen %d: %s", trial, err.msg);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        char want[64] = "";
+        for (int k = 0; k < 4; k++)
+            if (e & (1u << k))
+                snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s",
+                         *want ? "+" : "", id[k]);
+        if (!*want)
+            snprintf(want, sizeof want, e == 16 ? "vibration" : "none");
+        print_message("specimen %d: %s -> %s (explained %.2f)\n", trial, want, r->verdict,
+                      r->explained);
+        if (getenv("MATFIT_DEBUG"))
+            mf_report_diagnose(stdout, &m, r);
+        if (e == 0) {
+            assert_string_equal(r->verdict, "none");
+        } else if (e == 16) {
+            assert_string_equal(r->verdict, "unexplained");
+        } else {
+            int pair = (e & (e - 1)) != 0;
+            total += !pair;
+            npairs += pair;
+            named += !pair && strcmp(r->verdict, want) == 0;
+            pairs += pair && strcmp(r->verdict, want) == 0;
+            for (int k = 0; k < 4; k++)
+                if (!(e & (1u << k)) && strstr(r->verdict, id[k]))
+                    fail_msg("specimen %d: %s read as %s", trial, want, r->verdict);
+        }
+        mf_diag_result_free(r);
+        mf_diag_tensile_free(d);
+        mf_dataset_free(ds);
+    }
+    print_message("tensile: %d/%d singles, %d/%d pairs named\n", named, total, pairs, npairs);
+    assert_true(named >= 0.8 * total);
+    assert_true(2 * pairs >= npairs);
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -1068,6 +1177,7 @@ int main(void)
         cmocka_unit_test(test_dsc_fit_overlaps),
         cmocka_unit_test(test_dsc_rates),
         cmocka_unit_test(test_uniaxial),
+        cmocka_unit_test(test_tensile),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);

@@ -349,6 +349,23 @@ int mf_diag_uniaxial_alloc(mf_dataset *ds, mf_diag_uniaxial **out, mf_diag_model
 void mf_diag_uniaxial_free(mf_diag_uniaxial *d);
 const mf_mechanism *mf_uniaxial_registry(size_t *n);
 
+/* ---- a tensile specimen (diagnose/tensile.c) ------------------------ */
+
+typedef struct mf_diag_tensile mf_diag_tensile;
+/* The specimen fit's line (mf_specimen_fit: the chord or regression
+ * modulus, the toe compensated) as the base from the start of the
+ * modulus's strain range to twice its end (within the proportional limit),
+ * stress in MPa against strain; what a real test
+ * adds: residual_toe (a take-up inside the modulus's range), early_yield
+ * (a bend inside the modulus's range), grip_slip (a strain jump at one
+ * load), seating_compliance (a crosshead strain's stiffening extra
+ * compliance; plausible only for a crosshead strain).  The caller frees
+ * *out (mf_diag_tensile_free); model points into it. */
+int mf_diag_tensile_alloc(mf_dataset *ds, mf_diag_tensile **out, mf_diag_model *model,
+                          mf_error *err);
+void mf_diag_tensile_free(mf_diag_tensile *d);
+const mf_mechanism *mf_tensile_registry(size_t *n);
+
 /* ---- TMA (diagnose/tma.c) ----------------------------------------- */
 
 typedef struct mf_diag_tma mf_diag_tma;

@@ -25,6 +25,7 @@ typedef struct mf_diagnosis {
     mf_diag_resistance *resistance;  /* owned; for a resistance recording */
     mf_diag_dsc *dsc;                /* owned; for a DSC scan */
     mf_diag_uniaxial *uni;           /* owned; for a uniaxial recording */
+    mf_diag_tensile *ten;            /* owned; for a tensile specimen */
 } mf_diagnosis;
 
 /* The pipeline's options (mf_diag_options_default) for a binding:
@@ -38,8 +39,9 @@ void mf_diag_options_free(mf_diag_options *o);
 int mf_diag_options_set(mf_diag_options *o, const char *name, const char *value,
                         mf_error *err);
 
-/* Diagnoses ds (test = joule, dsc, tma, resistance, uniaxial, bending or
- * actuator_heating; ds must outlive *out) with
+/* Diagnoses ds (any kind but the parameters' own: joule, dsc, tma,
+ * resistance, tensile, uniaxial, bending or actuator_heating; ds must
+ * outlive *out) with
  * the pipeline's options o (NULL: mf_diag_options_default): with P (may
  * be NULL) a Joule recording's R(T) comes from the parameter file and,
  * unless recalibrate, the base parameters are its simulation; a bending
