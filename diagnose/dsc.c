@@ -374,6 +374,11 @@ int mf_diag_dsc_alloc(mf_dataset *ds, mf_diag_dsc **out, mf_diag_model *model, m
         s2->starts[k][2] = fmin(fmax(at[k][2] * sp[4], 0.5), 0.5 * span);
     }
     s2->probe[1] = fmin(15, 0.7 * hi);
+    /* the limits probe a contact in the lower baseline's middle, a
+     * crystallisation where the window has room for it (offsets, not the
+     * pipeline's absolute middle of the range) */
+    ct->probe[1] = 0.5 * lo;
+    d->reg[D_CC].probe[1] = fmin(12, 0.7 * hi);
     ct->lo[0] = -big;
     ct->hi[0] = big;
     ct->lo[1] = lo;

@@ -1128,14 +1128,24 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             continue;
         }
         if (rg[j].step) {
-            /* an event straight after the step leaves no upper baseline
-             * (less than 3 K): the step is read across it, and said */
-            if (hi - r->T[rg[j].b] >= 3 || j + 1 == nr)
+            /* an event straight after (or before) the step leaves no upper
+             * (lower) baseline, less than 3 K: the step is read across it,
+             * and said */
+            int after = hi - r->T[rg[j].b] >= 3 || j + 1 == nr;
+            int before = r->T[rg[j].a] - lo >= 3 || j == 0;
+            if (after && before)
                 analyse_tg(r, &rg[j], lo, hi, opt, err);
-            if (!r->tg.found && j + 1 < nr) {
+            if (!r->tg.found && !after) {
                 struct region both = {rg[j].a, rg[j + 1].b, 1, 0, 0};
                 double hi2 = j + 2 < nr ? r->T[rg[j + 2].a] : r->T[n - 1];
                 analyse_tg(r, &both, lo, hi2, opt, err);
+                if (r->tg.found)
+                    warn_overlap(r, &both);
+            }
+            if (!r->tg.found && !before) {
+                struct region both = {rg[j - 1].a, rg[j].b, 1, 0, 0};
+                double lo2 = j >= 2 ? r->T[rg[j - 2].b] : r->T[0];
+                analyse_tg(r, &both, lo2, hi, opt, err);
                 if (r->tg.found)
                     warn_overlap(r, &both);
             }

@@ -477,6 +477,9 @@ static int dump_scan; /* write the next scan to $MATFIT_DUMP (debugging) */
  * scan); its kinetic shift of Tg (K per decade of rate about 10 K/min) */
 static struct {
     double rate, Tg, shift_s, kin;
+    double hcc, cc_off, jump, ct_off; /* a crystallisation's or a contact's
+                                        * size (J/g; W/g) and offset from Tg
+                                        * (K), held where nonzero */
 } scan_force;
 
 static mf_dataset *dsc_scan(gsl_rng *g, unsigned effect, double *truth /* [4] */)
@@ -516,6 +519,15 @@ static mf_dataset *dsc_scan(gsl_rng *g, unsigned effect, double *truth /* [4] */
                   (effect & (effect - 1) ? 2 : 1);
     double Tct = Tg - 2.5 * sg - gsl_ran_flat(g, 2, 6); /* in the lower baseline */
     double wig = H * gsl_ran_flat(g, 0.02, 0.04), per = gsl_ran_flat(g, 5, 9);
+    if (scan_force.hcc > 0) {
+        hcc = scan_force.hcc;
+        Tcc = Tg + scan_force.cc_off;
+        sl = sr = 3;
+    }
+    if (scan_force.jump != 0) {
+        jump = scan_force.jump * mass;
+        Tct = Tg + scan_force.ct_off;
+    }
     if (truth) {
         truth[0] = 1.55 * tau;
         truth[1] = hrel;
@@ -1019,6 +1031,106 @@ static void test_tensile(void **s)
     gsl_rng_free(g);
 }
 
+/* Whether the full diagnosis of a DSC scan sees mechanism id (a located
+ * mismatch and its ΔBIC >= 10 as a single one, plausible), as the
+ * detection limits' detector asks. */
+static int seen_dsc(mf_dataset *ds, const char *id)
+{
+    static const mf_diag_options o = {.replicates = 8, .seed = 1, .threads = 1};
+    mf_diag_dsc *d = NULL;
+    mf_diag_model m;
+    mf_error err = {0};
+    if (mf_diag_dsc_alloc(ds, &d, &m, &err) != MF_OK)
+        fail_msg("%s", err.msg);
+    mf_diag_result *r = NULL;
+    assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
+    int yes = 0;
+    for (size_t k = 0; r->mismatch && k < r->ncand; k++)
+        yes |= !r->cand[k].mech2 && !r->cand[k].implausible &&
+               strcmp(r->cand[k].mech->id, id) == 0 && r->cand[k].delta_bic >= 10;
+    mf_diag_result_free(r);
+    mf_diag_dsc_free(d);
+    return yes;
+}
+
+/* The DSC registry's detection limits against the observed detection rate
+ * (as test_limits for a Joule recording): a clean scan's limits for a
+ * crystallisation (H_cc) and a contact (jump), then scans of the
+ * generator (a bi-Gaussian, an exponentially settling step: not the
+ * registry's forms) at 0.5x to 2x each limit at the limits' probe
+ * places, diagnosed in full; the strength seen half the time within a
+ * factor of 1.5 of the limit. */
+static void test_limits_dsc(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 113573);
+    static const double mult[] = {0.5, 0.7, 1.0, 1.4, 2.0};
+    enum { NM = 5, REP = 6 };
+    memset(&scan_force, 0, sizeof scan_force);
+    scan_force.rate = 10;
+    scan_force.Tg = gsl_ran_flat(g, 55, 95);
+    mf_dataset *ds0 = dsc_scan(g, 0, NULL);
+    mf_diag_dsc *d = NULL;
+    mf_diag_model m;
+    mf_error err = {0};
+    assert_int_equal(mf_diag_dsc_alloc(ds0, &d, &m, &err), MF_OK);
+    mf_diag_options o;
+    mf_diag_options_default(&o);
+    o.replicates = 16;
+    mf_diag_result *r = NULL;
+    assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
+    assert_string_equal(r->verdict, "none");
+    for (int which = 0; which < 2; which++) {
+        const char *id = which == 0 ? "cold_crystallisation" : "pan_contact";
+        const mf_diag_limit *lim = NULL;
+        for (size_t k = 0; k < r->nlimits; k++)
+            if (strcmp(r->limit[k].mech->id, id) == 0)
+                lim = &r->limit[k];
+        assert_non_null(lim);
+        assert_true(isfinite(lim->value) && lim->value > 0);
+        /* the probe's place, as an offset from the fitted step's centre */
+        double off = lim->mech->probe[1], x0 = r->base_p[3];
+        double frac[NM];
+        for (int q = 0; q < NM; q++) {
+            int yes = 0;
+            for (int k = 0; k < REP; k++) {
+                memset(&scan_force.hcc, 0, 4 * sizeof scan_force.hcc);
+                if (which == 0) {
+                    scan_force.hcc = lim->value * mult[q];
+                    scan_force.cc_off = x0 + off - scan_force.Tg;
+                } else {
+                    scan_force.jump = lim->value * mult[q];
+                    scan_force.ct_off = x0 + off - scan_force.Tg;
+                }
+                dump_scan = which == 1 && getenv("MATFIT_DUMP");
+                mf_dataset *ds = dsc_scan(g, which == 0 ? 16 : 32, NULL);
+                yes += seen_dsc(ds, id);
+                mf_dataset_free(ds);
+            }
+            frac[q] = (double)yes / REP;
+        }
+        double obs = NAN;
+        if (frac[0] >= 0.5)
+            obs = mult[0];
+        for (int q = 0; q + 1 < NM && isnan(obs); q++)
+            if (frac[q] < 0.5 && frac[q + 1] >= 0.5) {
+                double f = (0.5 - frac[q]) / (frac[q + 1] - frac[q]);
+                obs = exp(log(mult[q]) + f * (log(mult[q + 1]) - log(mult[q])));
+            }
+        print_message("%s: limit %.4g %s; observed detection at 0.5..2x: %.2f %.2f %.2f "
+                      "%.2f %.2f; 50 %% at %.2fx\n", id, lim->value, lim->unit, frac[0],
+                      frac[1], frac[2], frac[3], frac[4], obs);
+        assert_true(isfinite(obs));
+        assert_true(obs >= 1 / 1.5 && obs <= 1.5);
+    }
+    memset(&scan_force, 0, sizeof scan_force);
+    mf_diag_result_free(r);
+    mf_diag_dsc_free(d);
+    mf_dataset_free(ds0);
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -1178,6 +1290,7 @@ int main(void)
         cmocka_unit_test(test_dsc_rates),
         cmocka_unit_test(test_uniaxial),
         cmocka_unit_test(test_tensile),
+        cmocka_unit_test(test_limits_dsc),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);
