@@ -52,6 +52,9 @@ struct lim {
     size_t k, n, nb;
     unsigned R;
     double probe[3];          /* the mechanism's extras at strength 0 */
+    double known;             /* a strength the recording shows the
+                               * mechanism at (its verdict's), NAN: none */
+
     double *mu0, *mu, *delta, *y, *work, *u, *e;  /* [n] */
     double *noise;            /* [R·n] raw AR(1) noise realisations */
     double *J;                /* [nb·n] the base's raw Jacobian at the base fit */
@@ -230,6 +233,10 @@ static void one_limit(struct lim *L, mf_diag_limit *out)
                 return; /* not seen up to the largest: no limit (NAN) */
             lo = hi;
             hi = fmin(3 * hi, top);
+            /* the strength the recording itself shows is a rung too: the
+             * ladder must not step over where it is seen */
+            if (L->known > lo && L->known < hi && seen(L, L->known) == 1)
+                hi = L->known;
         } while (seen(L, hi) != 1);
     }
     while (hi / lo > 1.05) {
@@ -297,6 +304,14 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
         tmin = fmin(tmin, m->t[i]);
         tmax = fmax(tmax, m->t[i]);
     }
+    /* the verdict's mechanisms are probed at this recording's own values
+     * of their other parameters (the coupling of a second mass, a step's
+     * temperature): the limit is then of the effect as it is here, and a
+     * mechanism named is never one said to be below seeing */
+    const mf_diag_candidate *named =
+        r->best >= 0 && strcmp(r->verdict, "none") != 0 && strcmp(r->verdict, "unexplained") != 0
+            ? &r->cand[r->best]
+            : NULL;
     for (size_t k = 0; k < m->nmech && k < MF_DIAG_MAXMECH; k++) {
         const mf_mechanism *me = &m->mech[k];
         L.k = k;
@@ -304,8 +319,22 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
             L.probe[j] = isnan(me->probe[j])   ? 0.5 * (ymin + ymax)
                          : isinf(me->probe[j]) ? 0.5 * (tmin + tmax)
                                                : me->probe[j];
+        L.known = NAN;
+        if (named && (named->mask & (1u << k))) {
+            size_t off = mf_diag_offset(m, named->mask, k);
+            for (size_t j = 0; j < me->nextra; j++)
+                if (j != me->strength && isfinite(named->p[off + j]))
+                    L.probe[j] = named->p[off + j];
+            L.known = me->sign * (named->p[off + me->strength] - me->nested[me->strength]);
+        }
         mf_diag_limit *lim = &r->limit[r->nlimits++];
         one_limit(&L, lim);
+        /* the verdict names it at `known`: the limit is at most that (the
+         * linearised detector can miss what the full diagnosis sees), and
+         * is said to be a bound, never "not seen" */
+        lim->at_most = isfinite(L.known) && L.known > 0 && !(lim->value <= L.known);
+        if (lim->at_most)
+            lim->value = L.known;
         lim->advise = !(lim->value <= me->typical);
     }
 done:

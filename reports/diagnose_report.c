@@ -48,7 +48,11 @@ static void report_limits(FILE *out, const mf_diag_model *m, const mf_diag_resul
                  "recording's noise, injected into the base fit):\n");
     for (size_t k = 0; k < r->nlimits; k++) {
         const mf_diag_limit *l = &r->limit[k];
-        if (isfinite(l->value))
+        if (l->at_most)
+            fprintf(out, "    a %s is seen here at %s = %.3g %s (the verdict's); the "
+                    "injected noise placed no limit below it, so the limit is at most "
+                    "that\n", l->mech->id, l->parameter, l->value, l->unit);
+        else if (isfinite(l->value))
             fprintf(out, "    a %s with %s under %.3g %s would not be seen here\n",
                     l->mech->id, l->parameter, l->value, l->unit);
         else
@@ -247,11 +251,11 @@ static json_t *limits_json(const mf_diag_model *m, const mf_diag_result *r, json
     for (size_t k = 0; k < r->nlimits; k++) {
         const mf_diag_limit *l = &r->limit[k];
         json_object_set_new(o, l->mech->id,
-                            json_pack("{s:s, s:o, s:s, s:o, s:o, s:b}", "parameter",
+                            json_pack("{s:s, s:o, s:s, s:o, s:o, s:b, s:b}", "parameter",
                                       l->parameter, "value", mf_json_num(l->value), "unit",
                                       l->unit, "largest_tried", mf_json_num(l->largest),
                                       "typical", mf_json_num(l->mech->typical), "advise",
-                                      l->advise));
+                                      l->advise, "at_most", l->at_most));
         if (l->advise)
             json_array_append_new(*advice, json_pack("{s:s, s:s}", "mechanism", l->mech->id,
                                                      "advice", l->mech->advice));

@@ -1131,6 +1131,58 @@ static void test_limits_dsc(void **s)
     gsl_rng_free(g);
 }
 
+/* The detection limits never contradict the verdict: on the concealed
+ * encapsulations (a second thermal mass, C2/C 1.8-6.8 as fitted), the
+ * named mechanism's limit is a number at most its fitted strength (before,
+ * five of them said it "would not be seen even at C2/C = 20" while naming
+ * it), probed at the recording's own coupling. */
+static void test_limits_agree(void **s)
+{
+    (void)s;
+    static const char *const recs[] = {"rec_20.csv", "rec_26.csv", "rec_31.csv",
+                                       "rec_37.csv", "rec_40.csv"};
+    int bounds = 0;
+    for (size_t q = 0; q < sizeof recs / sizeof recs[0]; q++) {
+        char path[128];
+        snprintf(path, sizeof path, "datasets/concealed/%s", recs[q]);
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_dataset_read(path, 0, &ds, &err), MF_OK);
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
+        mf_diag_options o;
+        mf_diag_options_default(&o);
+        o.replicates = 16;
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
+        assert_true(r->best >= 0);
+        const mf_diag_candidate *c = &r->cand[r->best];
+        for (size_t k = 0; k < r->nlimits; k++) {
+            const mf_diag_limit *l = &r->limit[k];
+            size_t mk = (size_t)(l->mech - m.mech);
+            if (!(c->mask & (1u << mk)) || strcmp(r->verdict, "unexplained") == 0)
+                continue;
+            size_t off = m.nbase;
+            for (size_t z = 0; z < mk; z++)
+                if (c->mask & (1u << z))
+                    off += m.mech[z].nextra;
+            double strength = l->mech->sign * (c->p[off + l->mech->strength] -
+                                               l->mech->nested[l->mech->strength]);
+            print_message("%s: %s named at %.3g, limit %.3g%s\n", recs[q], l->mech->id,
+                          strength, l->value, l->at_most ? " (at most)" : "");
+            assert_true(isfinite(l->value));
+            assert_true(l->value <= strength * (1 + 1e-9));
+            bounds += l->at_most;
+        }
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        mf_dataset_free(ds);
+    }
+    /* most are limits found below the fitted strength, not bounds */
+    assert_true(bounds <= 2);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -1291,6 +1343,7 @@ int main(void)
         cmocka_unit_test(test_uniaxial),
         cmocka_unit_test(test_tensile),
         cmocka_unit_test(test_limits_dsc),
+        cmocka_unit_test(test_limits_agree),
         cmocka_unit_test(test_limits),
     };
     return cmocka_run_group_tests_name("diagnose", tests, NULL, NULL);

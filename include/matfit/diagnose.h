@@ -152,6 +152,9 @@ typedef struct mf_diag_limit {
     const char *parameter, *unit;
     double value;              /* NAN: not detected even at the largest tried */
     double largest;            /* the largest strength tried */
+    int at_most;               /* the verdict names the mechanism at value and
+                                * the detector placed no limit below it: value
+                                * is a bound, the recording's own strength */
     int advise;                /* the limit exceeds the mechanism's typical size */
 } mf_diag_limit;
 
