@@ -379,15 +379,18 @@ static void diagnose_once(mf_dataset *ds, const mf_diag_options *o, char *verdic
 
 static void diagnose_full(void)
 {
-    /* the whole diagnosis of a 1000-sample recording with a mismatch: two
+    /* the whole diagnosis of a recording with a mismatch: two
      * effects at once (a two-pole probe and a heat-capacity step, physics the
      * registry only approximates), the second-mechanism search and the
      * detection limits (the defaults); and of a clean one */
-    for (int pair = 0; pair <= 1; pair++) {
+    for (int run = 0; run < 3; run++) {
+        /* clean and a pair at ~1000 samples, the pair at ~5000 (issue: a
+         * 5000-sample diagnosis with the pair search and the limits) */
+        int pair = run > 0, mult = run == 2 ? 5 : 1;
         struct synth_concealed c;
         memset(&c, 0, sizeof c);
         synth_joule_default(&c.base);
-        c.base.dt = 0.26;
+        c.base.dt = 0.26 / mult;
         if (pair) {
             c.effect = SYN_LAG;
             c.strength = 0.9;
@@ -412,8 +415,9 @@ static void diagnose_full(void)
         diagnose_once(ds, &all, verdict, sizeof verdict);
         snprintf(extra, sizeof extra, ", \"samples\": %zu, \"verdict\": \"%s\"",
                  mf_dataset_rows(ds), verdict);
-        TIME(pair ? "diagnose_full_pair" : "diagnose_full_clean", 3,
-             diagnose_once(ds, &all, NULL, 0), extra);
+        TIME(run == 2 ? "diagnose_full_pair_5000" : pair ? "diagnose_full_pair"
+                                                          : "diagnose_full_clean",
+             3, diagnose_once(ds, &all, NULL, 0), extra);
         mf_dataset_free(ds);
     }
 }

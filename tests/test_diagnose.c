@@ -209,6 +209,8 @@ static void test_concealed_tma(void **s)
         } else {
             mech++;
             ok += strcmp(r->verdict, effect) == 0;
+            if (strcmp(r->verdict, effect) != 0)
+                print_message("%s: %s read as %s\n", name, effect, r->verdict);
         }
         mf_diag_result_free(r);
         mf_diag_tma_free(tm);
@@ -1183,6 +1185,67 @@ static void test_limits_agree(void **s)
     assert_true(bounds <= 2);
 }
 
+/* The TMA registry beyond shrinkage and indentation: runs to 110 degC of
+ * a cold crystallisation (an erf densification 30 K past Tg with a tail)
+ * and the probe seating (a hyperbolic settle), from the generator (not
+ * the registry's forms), and clean runs:
+ * every clean one `none`, at least 80 % named, none misnamed.  Randomised
+ * Tg, CTEs, sizes and noise. */
+static void test_tma_more(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 8312);
+    static const char *const id[5] = {"none", "", "", "cold_crystallisation",
+                                      "probe_seating"};
+    int named = 0, total = 0;
+    for (int trial = 0; trial < 12; trial++) {
+        int effect = (int[]){0, 3, 4}[trial % 3];
+        struct synth_tma p;
+        synth_tma_default(&p);
+        p.T1 = 110;
+        p.Tg = gsl_ran_flat(rng, 50, 65);
+        p.cte_below = gsl_ran_flat(rng, 100e-6, 200e-6);
+        p.cte_above = p.cte_below * gsl_ran_flat(rng, 2, 3);
+        double strength = effect == 3 ? gsl_ran_flat(rng, 1e-3, 3e-3)
+                                      : gsl_ran_flat(rng, 2e-4, 5e-4);
+        char *buf;
+        size_t len;
+        FILE *fp = open_memstream(&buf, &len);
+        synth_tma_effect(fp, &p, effect, strength, rng);
+        fclose(fp);
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_dataset_read_mem("tma.csv", buf, len, 0, &ds, &err), MF_OK);
+        free(buf);
+        mf_diag_tma *tm = NULL;
+        mf_diag_model m;
+        assert_int_equal(mf_diag_tma_alloc(ds, &tm, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        print_message("run %d: %s -> %s\n", trial, id[effect], r->verdict);
+        if (effect == 0) {
+            assert_string_equal(r->verdict, "none");
+        } else {
+            total++;
+            named += strcmp(r->verdict, id[effect]) == 0;
+            /* never a contraction or a lag that is not there */
+            static const char *const others[] = {"residual_stress_shrinkage",
+                                                 "probe_indentation", "cold_crystallisation",
+                                                 "probe_seating"};
+            for (int k = 0; k < 4; k++)
+                if (strcmp(others[k], id[effect]) != 0 && strstr(r->verdict, others[k]))
+                    fail_msg("run %d: %s read as %s", trial, id[effect], r->verdict);
+        }
+        mf_diag_result_free(r);
+        mf_diag_tma_free(tm);
+        mf_dataset_free(ds);
+    }
+    print_message("tma: %d/%d of the new mechanisms named\n", named, total);
+    assert_true(named >= 0.8 * total);
+    gsl_rng_free(rng);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -1214,9 +1277,10 @@ static void test_tma_signs(void **s)
         assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
         for (size_t k = 0; k < r->ncand; k++) {
             const mf_diag_candidate *c = &r->cand[k];
-            /* whatever was tried: a shrinkage never positive */
+            /* whatever was tried: a shrinkage, an indentation and a
+             * densification never positive (a seating has no such sign) */
             for (size_t q = 0; q < m.nmech; q++)
-                if (c->mask & (1u << q)) {
+                if ((c->mask & (1u << q)) && strcmp(m.mech[q].id, "probe_seating") != 0) {
                     size_t off = m.nbase;
                     for (size_t z = 0; z < q; z++)
                         if (c->mask & (1u << z))
@@ -1335,6 +1399,7 @@ int main(void)
         cmocka_unit_test(test_concealed),
         cmocka_unit_test(test_concealed_tma),
         cmocka_unit_test(test_tma_signs),
+        cmocka_unit_test(test_tma_more),
         cmocka_unit_test(test_pickup),
         cmocka_unit_test(test_resistance),
         cmocka_unit_test(test_dsc),

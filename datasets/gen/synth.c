@@ -405,6 +405,12 @@ int synth_tma_effect(FILE *fp, const struct synth_tma *p, int effect,
                                0.2 * (x > 0 ? 1 - exp(-x / 15) : 0));
         else if (effect == 2) /* indentation: compliance rising past Tg */
             eps -= x > 0 ? strength * pow(x / 20, 2.5) : 0;
+        else if (effect == 3) /* cold crystallisation: densification well
+                               * above Tg, an erf with a slow tail */
+            eps -= strength * (0.85 * 0.5 * erfc(-(T - p->Tg - 30) / 5.0) +
+                               0.15 * (x > 30 ? 1 - exp(-(x - 30) / 20) : 0));
+        else if (effect == 4) /* the probe seating: a hyperbolic settle */
+            eps -= strength * (1 - 1 / (1 + (T - p->T0) / 0.7));
         double dl = eps * p->L0_mm * 1e3 + gsl_ran_gaussian(rng, p->noise_um);
         fprintf(fp, "%.2f,%.4f,%.5f\n", (T - p->T0) / (p->rate / 60.0), T, dl);
     }

@@ -104,7 +104,9 @@ void synth_tma_default(struct synth_tma *p);
 int synth_tma(FILE *fp, const struct synth_tma *p, gsl_rng *rng);
 /* The same with an effect of printed parts above Tg: 1 shrinkage (an erf
  * relaxation with a slow tail), 2 probe indentation (growing as the
- * modulus falls); strength in strain. */
+ * modulus falls), 3 cold crystallisation (an erf densification 30 K past
+ * Tg with a tail), 4 the probe seating at the start (a hyperbolic
+ * settle); strength in strain. */
 int synth_tma_effect(FILE *fp, const struct synth_tma *p, int effect,
                      double strength, gsl_rng *rng);
 
