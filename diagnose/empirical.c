@@ -336,6 +336,12 @@ int mf_diag_empirical_fit(const mf_diag_model *m, mf_diag_result *r, mf_error *e
         int thermal = m->unit && strcmp(m->unit, "degC") == 0 &&
                       (!m->t_unit || strcmp(m->t_unit, "s") == 0);
         out->description = thermal ? form_text[E.form] : form_text_other[E.form];
+        /* a sag during the cooling is not the drive's: it is already off */
+        if (thermal && E.form == F_DROPOUT && m->has_drive_off && E.shape[0] >= m->t_drive_off)
+            out->description = "the recorded value sags for a while during the cooling, "
+                               "with the drive already off, and recovers with a lag: the "
+                               "reading lost for a time (a probe losing its contact), not "
+                               "the input";
         out->rmse_after = sqrt(s2 / n);
         out->delta_bic = bic0 - E.bic;
         /* of the excess above the floor, on the whitened residuals (the

@@ -394,6 +394,15 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
     while (q < jr->n && jr->I[q] <= 0)
         q++;
     model->quiet_end = q;
+    /* where the drive stops, the cooling begins: the last row with current */
+    for (size_t i = jr->n; i-- > q;)
+        if (jr->drive.I && jr->drive.I[i] > 0) {
+            if (i + 1 < jr->n) {
+                model->has_drive_off = 1;
+                model->t_drive_off = jr->t[i + 1];
+            }
+            break;
+        }
     model->nmech = M_COUNT;
     model->mech = registry;
     model->simulate = simulate;

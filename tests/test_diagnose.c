@@ -1246,6 +1246,70 @@ static void test_tma_more(void **s)
     gsl_rng_free(rng);
 }
 
+/* An input_dropout during the cooling is described as what it is: a clean
+ * generated recording whose reading sags for a while after the drive has
+ * stopped (a probe losing contact) is unexplained, its empirical block a
+ * sag during the cooling "with the drive already off", not the drive's
+ * effect dropping out. */
+static void test_cooling_sag(void **s)
+{
+    (void)s;
+    struct synth_joule p;
+    synth_joule_default(&p);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 606);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    struct synth_joule_truth tr;
+    synth_joule(fp, &p, rng, &tr);
+    fclose(fp);
+    gsl_rng_free(rng);
+    /* the reading sags by 1.5 K over a tenth of the cooling, recovering */
+    double tau = synth_joule_tau(&p), t1 = tr.t_off + 0.5 * tau, t2 = t1 + 0.3 * tau;
+    char *out = NULL;
+    size_t olen = 0;
+    FILE *o = open_memstream(&out, &olen);
+    char *save = NULL;
+    for (char *line = strtok_r(buf, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        double t, I, V, T;
+        if (line[0] != '#' && sscanf(line, "%lf,%lf,%lf,%lf", &t, &I, &V, &T) == 4) {
+            double x = t - t1, sag = 0;
+            if (t >= t1)
+                sag = t < t2 ? 1.5 * (1 - exp(-x / (0.05 * tau)))
+                             : 1.5 * (1 - exp(-(t2 - t1) / (0.05 * tau))) *
+                                   exp(-(t - t2) / (0.05 * tau));
+            fprintf(o, "%.3f,%.6g,%.6g,%.4f\n", t, I, V, T - sag);
+        } else {
+            fprintf(o, "%s\n", line);
+        }
+    }
+    fclose(o);
+    free(buf);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("sag.csv", out, olen, 0, &ds, &err), MF_OK);
+    free(out);
+    mf_diag_joule *j = NULL;
+    mf_diag_model m;
+    assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
+    assert_true(m.has_drive_off && fabs(m.t_drive_off - tr.t_off) < 2 * p.dt);
+    mf_diag_result *r = NULL;
+    assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+    print_message("cooling sag: %s, %s (%s)\n", r->verdict,
+                  r->empirical.ok ? r->empirical.form : "-",
+                  r->empirical.ok ? r->empirical.description : "-");
+    assert_string_equal(r->verdict, "unexplained");
+    assert_true(r->empirical.ok);
+    if (strcmp(r->empirical.form, "input_dropout") == 0)
+        assert_non_null(strstr(r->empirical.description, "drive already off"));
+    else
+        assert_null(strstr(r->empirical.description, "drive's effect"));
+    mf_diag_result_free(r);
+    mf_diag_joule_free(j);
+    mf_dataset_free(ds);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -1401,6 +1465,7 @@ int main(void)
         cmocka_unit_test(test_tma_signs),
         cmocka_unit_test(test_tma_more),
         cmocka_unit_test(test_pickup),
+        cmocka_unit_test(test_cooling_sag),
         cmocka_unit_test(test_resistance),
         cmocka_unit_test(test_dsc),
         cmocka_unit_test(test_dsc_fit_overlaps),

@@ -91,6 +91,9 @@ typedef struct mf_diag_model {
     int (*simulate)(void *ctx, unsigned mask, const double *p, double *out);
     void *ctx;
     size_t quiet_end;          /* rows [0, quiet_end) before the drive */
+    int has_drive_off;         /* a drive that stops: from t_drive_off on the
+                                * recording cools (0: none, or not known) */
+    double t_drive_off;
     /* optional: the noise sd of y from the data by the kind's own rule
      * (white noise, φ = 0), where the differences of a time series do not
      * apply (a bending recording's angles jump between hinge sets);
