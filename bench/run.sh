@@ -232,6 +232,12 @@ for name, what in (("diagnose_full_pair", "two effects at once, named as the pai
         verdict.append(f"- 1000-sample diagnosis with the second-mechanism search and the "
                        f"detection limits, {what} (verdict {res[name].get('verdict')}): "
                        f"{d * 1e3:.1f} ms" + (" — met" if d < 0.5 else " — NOT met"))
+d5 = med("diagnose_full_pair_5000")
+if d5 is not None:
+    verdict.append(f"- 5000-sample diagnosis with two effects, the pair search and the "
+                   f"detection limits, on 2 cores (verdict "
+                   f"{res['diagnose_full_pair_5000'].get('verdict')}): {d5:.2f} s"
+                   + (" — met" if d5 < 1 else " — NOT met (goal 1 s)"))
 for base in ("joule_fit", "diagnose"):
     t = [med(f"{base}_x{m}") for m in (1, 2, 4, 8)]
     if all(t):

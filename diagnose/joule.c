@@ -213,6 +213,18 @@ static void rk4(const struct jp *p, const mf_joule_drive *d, size_t i,
         y[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
 }
 
+static void rk2(const struct jp *p, const mf_joule_drive *d, size_t i,
+                double *y, double t, double h)
+{
+    double k1[2], k2[2], yt[2];
+    rhs(p, t, y, mf_joule_power(d, i, y[0]), k1);
+    for (int q = 0; q < 2; q++)
+        yt[q] = y[q] + 0.5 * h * k1[q];
+    rhs(p, t + h / 2, yt, mf_joule_power(d, i, yt[0]), k2);
+    for (int q = 0; q < 2; q++)
+        y[q] += h * k2[q];
+}
+
 /* One exponential Rosenbrock–Euler step of the two nodes: the right-hand
  * side linearised about y (its Jacobian by differences), y' = A·y + c
  * solved exactly over h (step2). */
@@ -235,6 +247,14 @@ static void exp_step(const struct jp *p, const mf_joule_drive *d, size_t i, doub
     step2(y, (const double(*)[2])A, c, h);
 }
 
+/* The recorded temperature for the base and the mechanisms of mask: the
+ * exact linear steps where the power is linear in T, else RK4 (RK2 where a
+ * step is under a hundredth of the time constant), exponential Rosenbrock
+ * steps for the encapsulation's stiff network; the probe's lag exact.
+ * Inputs:  par the base (C, H, Ta, T0), then the extras of mask in
+ *          registry order
+ * Outputs: out [n], degC
+ * Returns: 0, or -1 when par cannot be simulated */
 static int simulate(void *ctx, unsigned mask, const double *par, double *out)
 {
     mf_diag_joule *j = ctx;
@@ -271,10 +291,20 @@ static int simulate(void *ctx, unsigned mask, const double *par, double *out)
             if (HAS(&p, M_ENCAP)) {
                 /* the second node can be fast (a small C2): stiff.
                  * Exponential Rosenbrock–Euler steps, exact for the
-                 * linearised network, stable at any step */
-                double h = dt / 4, t = d->t[i];
-                for (int s = 0; s < 4; s++, t += h)
+                 * linearised network, stable at any step; four a sample,
+                 * or one where the sample is short beside the network's
+                 * fastest rate (a dense recording: the error of one step,
+                 * second order, is then below the four's of a sparse one) */
+                double C2 = p.C * p.e[M_ENCAP][0], G = p.H * p.e[M_ENCAP][1];
+                int ns = dt * ((G + p.H) / C2 + G / p.C) < 0.02 ? 1 : 4;
+                double h = dt / ns, t = d->t[i];
+                for (int s = 0; s < ns; s++, t += h)
                     exp_step(&p, d, i, y, t, h);
+            } else if (dt * p.H / p.C < 0.01) {
+                /* a step under a hundredth of the time constant: the
+                 * midpoint rule's error (dt/tau)^2 is far below the
+                 * noise, at half of RK4's cost */
+                rk2(&p, d, i, y, d->t[i], dt);
             } else {
                 rk4(&p, d, i, y, d->t[i], dt);
             }

@@ -19,6 +19,7 @@
 #include "matfit/diagnose.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,6 +55,8 @@ struct lim {
     double probe[3];          /* the mechanism's extras at strength 0 */
     double known;             /* a strength the recording shows the
                                * mechanism at (its verdict's), NAN: none */
+    double yr[2], tr[2];      /* the recording's range of y and of t */
+    size_t first, stride;     /* the mechanisms this worker takes */
 
     double *mu0, *mu, *delta, *y, *work, *u, *e;  /* [n] */
     double *noise;            /* [R·n] raw AR(1) noise realisations */
@@ -249,6 +252,49 @@ static void one_limit(struct lim *L, mf_diag_limit *out)
     out->value = sqrt(lo * hi);
 }
 
+/* The limits of mechanisms first, first + stride, ... into r->limit[k]
+ * (L's scratch its own; the rest shared and read only).  The verdict's
+ * mechanisms are probed at this recording's own values of their other
+ * parameters (the coupling of a second mass, a step's temperature): the
+ * limit is then of the effect as it is here, and a mechanism named is
+ * never one said to be below seeing. */
+static void *limits_worker(void *arg)
+{
+    struct lim *L = arg;
+    const mf_diag_model *m = L->m;
+    mf_diag_result *r = (mf_diag_result *)L->r;
+    const mf_diag_candidate *named =
+        r->best >= 0 && strcmp(r->verdict, "none") != 0 && strcmp(r->verdict, "unexplained") != 0
+            ? &r->cand[r->best]
+            : NULL;
+    for (size_t k = L->first; k < m->nmech && k < MF_DIAG_MAXMECH; k += L->stride) {
+        const mf_mechanism *me = &m->mech[k];
+        L->k = k;
+        for (size_t j = 0; j < me->nextra; j++)
+            L->probe[j] = isnan(me->probe[j])   ? 0.5 * (L->yr[0] + L->yr[1])
+                          : isinf(me->probe[j]) ? 0.5 * (L->tr[0] + L->tr[1])
+                                                : me->probe[j];
+        L->known = NAN;
+        if (named && (named->mask & (1u << k))) {
+            size_t off = mf_diag_offset(m, named->mask, k);
+            for (size_t j = 0; j < me->nextra; j++)
+                if (j != me->strength && isfinite(named->p[off + j]))
+                    L->probe[j] = named->p[off + j];
+            L->known = me->sign * (named->p[off + me->strength] - me->nested[me->strength]);
+        }
+        mf_diag_limit *lim = &r->limit[k];
+        one_limit(L, lim);
+        /* the verdict names it at `known`: the limit is at most that (the
+         * linearised detector can miss what the full diagnosis sees), and
+         * is said to be a bound, never "not seen" */
+        lim->at_most = isfinite(L->known) && L->known > 0 && !(lim->value <= L->known);
+        if (lim->at_most)
+            lim->value = L->known;
+        lim->advise = !(lim->value <= me->typical);
+    }
+    return NULL;
+}
+
 int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_result *r,
                    mf_error *err)
 {
@@ -304,39 +350,41 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
         tmin = fmin(tmin, m->t[i]);
         tmax = fmax(tmax, m->t[i]);
     }
-    /* the verdict's mechanisms are probed at this recording's own values
-     * of their other parameters (the coupling of a second mass, a step's
-     * temperature): the limit is then of the effect as it is here, and a
-     * mechanism named is never one said to be below seeing */
-    const mf_diag_candidate *named =
-        r->best >= 0 && strcmp(r->verdict, "none") != 0 && strcmp(r->verdict, "unexplained") != 0
-            ? &r->cand[r->best]
-            : NULL;
-    for (size_t k = 0; k < m->nmech && k < MF_DIAG_MAXMECH; k++) {
-        const mf_mechanism *me = &m->mech[k];
-        L.k = k;
-        for (size_t j = 0; j < me->nextra; j++)
-            L.probe[j] = isnan(me->probe[j])   ? 0.5 * (ymin + ymax)
-                         : isinf(me->probe[j]) ? 0.5 * (tmin + tmax)
-                                               : me->probe[j];
-        L.known = NAN;
-        if (named && (named->mask & (1u << k))) {
-            size_t off = mf_diag_offset(m, named->mask, k);
-            for (size_t j = 0; j < me->nextra; j++)
-                if (j != me->strength && isfinite(named->p[off + j]))
-                    L.probe[j] = named->p[off + j];
-            L.known = me->sign * (named->p[off + me->strength] - me->nested[me->strength]);
-        }
-        mf_diag_limit *lim = &r->limit[r->nlimits++];
-        one_limit(&L, lim);
-        /* the verdict names it at `known`: the limit is at most that (the
-         * linearised detector can miss what the full diagnosis sees), and
-         * is said to be a bound, never "not seen" */
-        lim->at_most = isfinite(L.known) && L.known > 0 && !(lim->value <= L.known);
-        if (lim->at_most)
-            lim->value = L.known;
-        lim->advise = !(lim->value <= me->typical);
+    L.yr[0] = ymin;
+    L.yr[1] = ymax;
+    L.tr[0] = tmin;
+    L.tr[1] = tmax;
+    size_t nk = m->nmech < MF_DIAG_MAXMECH ? m->nmech : MF_DIAG_MAXMECH;
+    /* the mechanisms on two threads where asked (odd ones on the second,
+     * its own scratch; the limits the same either way) */
+    struct lim L2 = L;
+    double **bufs2[] = {&L2.mu, &L2.delta, &L2.y, &L2.work, &L2.u, &L2.e, &L2.T, &L2.Q};
+    int two = o->threads > 1 && nk > 1;
+    for (size_t i = 0; two && i < sizeof bufs2 / sizeof bufs2[0]; i++)
+        *bufs2[i] = NULL;
+    if (two) {
+        int bad = 0;
+        for (size_t i = 0; i < 6; i++)
+            bad |= !(*bufs2[i] = malloc(n * sizeof **bufs2[i]));
+        bad |= !(L2.T = malloc(3 * n * sizeof *L2.T));
+        bad |= !(L2.Q = malloc((nb + 3) * n * sizeof *L2.Q));
+        L2.first = 1;
+        L2.stride = 2;
+        pthread_t th;
+        two = !bad && pthread_create(&th, NULL, limits_worker, &L2) == 0;
+        L.first = 0;
+        L.stride = two ? 2 : 1;
+        limits_worker(&L);
+        if (two)
+            pthread_join(th, NULL);
+    } else {
+        L.first = 0;
+        L.stride = 1;
+        limits_worker(&L);
     }
+    for (size_t i = 0; i < sizeof bufs2 / sizeof bufs2[0] && o->threads > 1 && nk > 1; i++)
+        free(*bufs2[i]);
+    r->nlimits = nk;
 done:
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
         free(*bufs[i]);

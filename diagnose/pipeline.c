@@ -715,8 +715,9 @@ static void try_mechanisms(const mf_diag_model *m, mf_diag_result *r,
     }
 }
 
-/* 6. Forward selection: the best single mechanism, and the runner-up
- * single, each with every other one; a pair replaces the best when it
+/* 6. Forward selection: the best single mechanism, and where none of its
+ * pairs is accepted the runner-up single, each with every other one; a
+ * pair replaces the best when it
  * gains ΔBIC ≥ 10 over its better member and explains ≥ 90 % of the
  * excess where the single one did not.  (Relaxing the last - trying a
  * pair wherever the single one's residual is still a located mismatch, or
@@ -749,43 +750,45 @@ static void try_pairs(const mf_diag_model *m, mf_diag_result *r,
     }
     double bic_base = mf_diag_bic(base->chi2, n, m->nbase);
     int pair = -1;
-    struct fit_job jobs[2 * MF_DIAG_MAXMECH];
-    size_t of[2 * MF_DIAG_MAXMECH], nj = 0;
-    for (size_t s = 0; s < nseed; s++) {
+    /* the best single's pairs first; the runner-up's only when none of
+     * those is accepted (half the fits where the best's pair is right) */
+    for (size_t s = 0; s < nseed && pair < 0 && !*oom; s++) {
+        struct fit_job jobs[MF_DIAG_MAXMECH];
+        size_t nj = 0;
         const mf_diag_candidate *b = &r->cand[seed[s]];
         for (size_t k = 0; k < m->nmech && r->ncand + nj < MF_DIAG_MAXCAND; k++) {
             unsigned mask = b->mask | (1u << k);
             int dup = (b->mask & (1u << k)) != 0;
-            for (size_t q = 0; q < nj && !dup; q++)
-                dup = jobs[q].mask == mask;
+            for (size_t q = 0; q < r->ncand && !dup; q++)
+                dup = r->cand[q].mask == mask;
             if (dup)
                 continue;
             jobs[nj] = (struct fit_job){.m = m, .mask = mask, .add = (int)k, .phi = r->phi,
                                         .stop = r->innov_sd * r->innov_sd};
             start_of(m, mask, base->p, b, jobs[nj].start);
-            of[nj++] = seed[s];
+            nj++;
         }
-    }
-    run_fits(jobs, nj, threads);
-    for (size_t q = 0; q < nj; q++)
-        *oom |= jobs[q].out.oom;
-    for (size_t q = 0; q < nj; q++) {
-        const struct mf_diag_fit *f = &jobs[q].out;
-        if (!f->ok)
-            continue;
-        unsigned mask = jobs[q].mask;
-        mf_diag_candidate *c = &r->cand[r->ncand++];
-        score(m, r, c, mask, f, bic_base, mf_diag_np(m, mask), work);
-        /* over its better single member, seeded or not */
-        double single = r->cand[of[q]].delta_bic;
-        for (size_t k = 0; k < r->ncand - 1; k++)
-            if (!r->cand[k].mech2 && r->cand[k].ok && (r->cand[k].mask & mask) &&
-                r->cand[k].delta_bic > single)
-                single = r->cand[k].delta_bic;
-        c->delta_bic_pair = c->delta_bic - single;
-        if (!c->implausible && c->delta_bic_pair >= 10 && c->explained >= 0.90 &&
-            (pair < 0 || c->delta_bic > r->cand[pair].delta_bic))
-            pair = (int)r->ncand - 1;
+        run_fits(jobs, nj, threads);
+        for (size_t q = 0; q < nj; q++)
+            *oom |= jobs[q].out.oom;
+        for (size_t q = 0; q < nj; q++) {
+            const struct mf_diag_fit *f = &jobs[q].out;
+            if (!f->ok)
+                continue;
+            unsigned mask = jobs[q].mask;
+            mf_diag_candidate *c = &r->cand[r->ncand++];
+            score(m, r, c, mask, f, bic_base, mf_diag_np(m, mask), work);
+            /* over its better single member, seeded or not */
+            double single = r->cand[seed[s]].delta_bic;
+            for (size_t k = 0; k < r->ncand - 1; k++)
+                if (!r->cand[k].mech2 && r->cand[k].ok && (r->cand[k].mask & mask) &&
+                    r->cand[k].delta_bic > single)
+                    single = r->cand[k].delta_bic;
+            c->delta_bic_pair = c->delta_bic - single;
+            if (!c->implausible && c->delta_bic_pair >= 10 && c->explained >= 0.90 &&
+                (pair < 0 || c->delta_bic > r->cand[pair].delta_bic))
+                pair = (int)r->ncand - 1;
+        }
     }
     if (pair >= 0)
         r->best = pair;

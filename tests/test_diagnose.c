@@ -1159,6 +1159,17 @@ static void test_limits_agree(void **s)
         mf_diag_result *r = NULL;
         assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
         assert_true(r->best >= 0);
+        if (q == 0) {
+            /* the limits on two threads are those of one, bit for bit */
+            mf_diag_options o2 = o;
+            o2.threads = 2;
+            mf_diag_result *r2 = NULL;
+            assert_int_equal(mf_diagnose(&m, &o2, &r2, &err), MF_OK);
+            assert_int_equal(r2->nlimits, r->nlimits);
+            for (size_t k = 0; k < r->nlimits; k++)
+                assert_memory_equal(&r2->limit[k].value, &r->limit[k].value, sizeof(double));
+            mf_diag_result_free(r2);
+        }
         const mf_diag_candidate *c = &r->cand[r->best];
         for (size_t k = 0; k < r->nlimits; k++) {
             const mf_diag_limit *l = &r->limit[k];
