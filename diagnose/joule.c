@@ -13,7 +13,11 @@
 #include "matfit/joule.h"
 #include "matfit/plausible.h"
 
-enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_PICKUP, M_COUNT };
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+enum { M_LAG, M_ENCAP, M_CONV, M_DRIFT, M_CSTEP, M_PICKUP, M_RAD, M_LATENT, M_COUNT };
 
 static const mf_mechanism registry[M_COUNT] = {
     {"sensor_lag",
@@ -74,6 +78,25 @@ static const mf_mechanism registry[M_COUNT] = {
      0, {0}, 1, 0.3,
      "interrupt the drive for a second during the heating: the reading's "
      "instant step is the pickup"},
+    {"radiation",
+     "the sample also radiates, a loss growing as the fourth power of its "
+     "absolute temperature (Stefan-Boltzmann over its surface), felt most at "
+     "the top of the heating",
+     "hold the sample at two steady temperatures far apart: radiation grows "
+     "as T^4, convection more slowly",
+     1, {"emissivity"}, {"1"}, {0}, {1}, {0}, {{0.5}, {0.9}}, 2, 0,
+     0, {0}, 1, 0.9,
+     "heat hotter: radiation grows as T^4"},
+    {"latent_heat",
+     "a phase change in the sample (a melt, a wax or a filler's transition) "
+     "takes up heat over a range of temperature: the heating stalls there "
+     "and the cooling is held back through it",
+     "run a DSC of the sample over the range: a latent peak at the same "
+     "temperature",
+     3, {"L_over_C", "T_latent", "w_latent"}, {"K", "degC", "K"}, {0, 20, 0.5},
+     {50, 250, 20}, {0, 55, 3}, {{2, 40, 3}, {2, 55, 3}, {2, 70, 3}}, 3, 1,
+     0, {0, NAN, 3}, 1, 1,
+     "heat through the transition more slowly, so that it spends longer there"},
 };
 
 const mf_mechanism *mf_joule_registry(size_t *n)
@@ -98,9 +121,34 @@ struct mf_diag_joule {
  * recording by collapsing C to a sixth of m c is no explanation. */
 static int joule_plausible(void *ctx, unsigned mask, const double *p, char *why, size_t cap)
 {
-    (void)mask;
     const mf_diag_joule *j = ctx;
     double m = j->jr->mass_kg, c = m > 0 ? p[0] / m : NAN;
+    if ((mask & (1u << M_LATENT)) && m > 0) {
+        /* a latent heat of a polymer, a wax or a filler: under 300 J/g */
+        size_t off = 4;
+        for (size_t k = 0; k < M_LATENT; k++)
+            off += (mask & (1u << k)) ? registry[k].nextra : 0;
+        double L = p[0] * p[off] / m / 1e3;
+        if (L > 300) {
+            snprintf(why, cap, "its latent heat is %.3g J/g of the sample: more than any "
+                     "polymer's or wax's melt (about 300 J/g at most)", L);
+            return 0;
+        }
+        /* a transition seen whole: two of its widths inside the range the
+         * sample's temperature covered (not a bump at the start standing
+         * in for a lag) */
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (size_t i = 0; i < j->jr->n; i++) {
+            lo = fmin(lo, j->jr->T[i]);
+            hi = fmax(hi, j->jr->T[i]);
+        }
+        double Tl = p[off + 1], w = p[off + 2];
+        if (Tl - 2 * w < lo || Tl + 2 * w > hi) {
+            snprintf(why, cap, "its transition at %.4g degC (width %.2g K) is not inside the "
+                     "recorded %.4g-%.4g degC: not a phase change seen whole", Tl, w, lo, hi);
+            return 0;
+        }
+    }
     if (!isfinite(j->c_lo) || !isfinite(c) || (c >= j->c_lo && c <= j->c_hi))
         return 1;
     snprintf(why, cap, "C %.3g J/K is %.0f J/(kg*K) for the sample's %.3g g: outside the "
@@ -137,7 +185,10 @@ struct jp {
     double e[M_COUNT][3];
     unsigned mask;
     double t0;
+    double area;       /* m², the sample's radiating surface */
 };
+
+#define STEFAN_BOLTZMANN 5.670374419e-8 /* W/(m² K⁴), CODATA 2018 */
 
 #define HAS(p, k) ((p)->mask & (1u << (k)))
 
@@ -151,11 +202,20 @@ static void rhs(const struct jp *p, double t, const double *y, double P, double 
          * step (ISO 11357-2's onset to endset); a wider one biases the
          * height a DSC's delta cp is compared with */
         C *= 1 + p->e[M_CSTEP][0] / (1 + exp(-(T - p->e[M_CSTEP][1]) / 1.0));
+    if (HAS(p, M_LATENT)) {
+        /* a latent heat L = L_over_C C spread as a Gaussian in T */
+        double w = p->e[M_LATENT][2], z = (T - p->e[M_LATENT][1]) / w;
+        C += p->C * p->e[M_LATENT][0] * exp(-0.5 * z * z) / (w * sqrt(2 * M_PI));
+    }
     double Tout = HAS(p, M_ENCAP) ? y[1] : T; /* the node that meets the air */
     double loss = p->H * (Tout - Ta);
     if (HAS(p, M_CONV)) {
         double d = fabs(Tout - Ta) / 10.0;
         loss *= d > 0 ? pow(d, p->e[M_CONV][0]) : 0;
+    }
+    if (HAS(p, M_RAD)) {
+        double a = Tout + 273.15, b = Ta + 273.15;
+        loss += p->e[M_RAD][0] * STEFAN_BOLTZMANN * p->area * (a * a * a * a - b * b * b * b);
     }
     if (HAS(p, M_ENCAP)) {
         double C2 = p->C * p->e[M_ENCAP][0], G = p->H * p->e[M_ENCAP][1];
@@ -259,7 +319,7 @@ static int simulate(void *ctx, unsigned mask, const double *par, double *out)
 {
     mf_diag_joule *j = ctx;
     const mf_joule_drive *d = &j->jr->drive;
-    struct jp p = {par[0], par[1], par[2], par[3], {{0}}, mask, d->t[0]};
+    struct jp p = {par[0], par[1], par[2], par[3], {{0}}, mask, d->t[0], j->jr->area_m2};
     size_t off = 4;
     for (size_t k = 0; k < M_COUNT; k++)
         if (HAS(&p, k))

@@ -739,7 +739,7 @@ assert abs(e["parameters"]["offset"]["value"] - t["parameter"]) < 0.3 * t["param
 assert e["explains"] >= 0.8 and e["rmse_after"] < d["rmse_before"]
 lim = d["detection_limits"]
 assert set(lim) == {"sensor_lag", "encapsulation", "natural_convection", "ambient_drift",
-                    "heat_capacity_step", "drive_pickup"}
+                    "heat_capacity_step", "drive_pickup", "radiation", "latent_heat"}
 assert lim["sensor_lag"]["parameter"] == "tau_sensor" and lim["sensor_lag"]["unit"] == "s"
 assert all(v["value"] is None or v["value"] > 0 for v in lim.values())
 assert isinstance(d["advice"], list)

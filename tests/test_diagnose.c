@@ -1321,6 +1321,100 @@ static void test_cooling_sag(void **s)
     mf_dataset_free(ds);
 }
 
+/* A lumped Joule recording of a CPLA-like sample (the paper's geometry,
+ * c 1500 J/(kg K), h 30 W/(m² K), a linear R(T)) with, where asked, what
+ * the registry's forms only approximate: 1 grey-body radiation at an
+ * emissivity (Stefan-Boltzmann over the sample's surface), 2 a latent heat
+ * of an asymmetric melt (a peak that ends sharply); the ODE by RK4 in 20
+ * substeps a sample, white noise of 0.05 K.  truth[0] the emissivity or
+ * the latent heat over C (K). */
+static mf_dataset *joule_phys(gsl_rng *g, int effect, double *truth)
+{
+    double L = 0.021, W = 0.0115, th = 0.0029, rho = 1210, c = 1500, h = 30;
+    double m = L * W * th * rho, A = 2 * (L * W + L * th + W * th), C = m * c, H = h * A;
+    double Ta = 24.5, R25 = 40, alpha = 0.002, eps = gsl_ran_flat(g, 0.6, 0.95);
+    double dTss = gsl_ran_flat(g, 70, 110), I = sqrt(H * dTss / R25);
+    double Tm = Ta + gsl_ran_flat(g, 0.45, 0.65) * dTss, Lat = C * gsl_ran_flat(g, 3, 6);
+    double tau = C / H, dt = tau / 40, t_on = 30 * dt, t_off = t_on + 3 * tau, t_end = t_off + 3 * tau;
+    if (truth)
+        truth[0] = effect == 1 ? eps : Lat / C;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    fprintf(fp, "# test = joule\n# length_mm = %g\n# width_mm = %g\n# thickness_mm = %g\n"
+                "# density_kg_m3 = %g\n# ambient_C = %g\n# drive = current\n"
+                "time_s,current_A,voltage_V,temperature_C\n", L * 1e3, W * 1e3, th * 1e3, rho, Ta);
+    double T = Ta;
+    for (double t = 0; t <= t_end + 1e-9; t += dt) {
+        double Ii = t >= t_on && t < t_off ? I : 0, R = R25 * (1 + alpha * (T - 25));
+        fprintf(fp, "%.3f,%.6g,%.6g,%.4f\n", t, Ii, Ii * R, T + gsl_ran_gaussian(g, 0.05));
+        for (int k = 0; k < 20; k++) {
+            double hh = dt / 20, kk[4], Tk = T;
+            for (int st = 0; st < 4; st++) {
+                double Tx = st == 0 ? T : T + (st == 3 ? 1 : 0.5) * hh * kk[st - 1];
+                double P = Ii * Ii * R25 * (1 + alpha * (Tx - 25)), loss = H * (Tx - Ta);
+                if (effect == 1)
+                    loss += eps * 5.670374419e-8 * A *
+                            (pow(Tx + 273.15, 4) - pow(Ta + 273.15, 4));
+                double Ce = C;
+                if (effect == 2) {
+                    /* an asymmetric melt: rising over 6 K, ending within 1 K */
+                    double x = Tx - Tm;
+                    double f = x < 0 ? exp(-0.5 * x * x / 9) : exp(-0.5 * x * x / 0.5);
+                    Ce += Lat * f / (sqrt(2 * M_PI) * 0.5 * (3 + sqrt(0.5)));
+                }
+                kk[st] = (P - loss) / Ce;
+            }
+            T = Tk + hh / 6 * (kk[0] + 2 * kk[1] + 2 * kk[2] + kk[3]);
+        }
+    }
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_read_mem("phys.csv", buf, len, 0, &ds, &err), MF_OK);
+    free(buf);
+    return ds;
+}
+
+/* Radiation and a latent heat are in the Joule registry: generated
+ * recordings with grey-body radiation (emissivity 0.6-0.95) or an
+ * asymmetric melt inside the heating's range are named `radiation` and
+ * `latent_heat`, the emissivity within a quarter of the generator's, the
+ * latent heat within a third; a clean recording of the same generator
+ * `none`.  Randomised emissivity, drive, melt and seed. */
+static void test_joule_phys(void **s)
+{
+    (void)s;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 1879);
+    static const char *const want[3] = {"none", "radiation", "latent_heat"};
+    for (int trial = 0; trial < 6; trial++) {
+        int e = trial % 3;
+        double truth[1];
+        mf_dataset *ds = joule_phys(g, e, truth);
+        mf_diag_joule *j = NULL;
+        mf_diag_model m;
+        mf_error err = {0};
+        assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
+        mf_diag_result *r = NULL;
+        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
+        double v = NAN;
+        if (e && r->best >= 0 && strcmp(r->verdict, want[e]) == 0)
+            v = r->cand[r->best].p[m.nbase];
+        print_message("recording %d: %s -> %s (%.3g, generated %.3g)\n", trial, want[e],
+                      r->verdict, v, e ? truth[0] : 0.0);
+        if (getenv("MATFIT_DEBUG"))
+            mf_report_diagnose(stdout, &m, r);
+        assert_string_equal(r->verdict, want[e]);
+        if (e)
+            assert_true(fabs(v - truth[0]) < (e == 1 ? 0.25 : 0.34) * truth[0]);
+        mf_diag_result_free(r);
+        mf_diag_joule_free(j);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(g);
+}
+
 /* A shrinkage and an indentation have a sign: a TMA run that expands by a
  * step above Tg (a shrinkage's mirror image) is never named a shrinkage
  * with a positive "shrinkage", nor an indentation with a positive one;
@@ -1477,6 +1571,7 @@ int main(void)
         cmocka_unit_test(test_tma_more),
         cmocka_unit_test(test_pickup),
         cmocka_unit_test(test_cooling_sag),
+        cmocka_unit_test(test_joule_phys),
         cmocka_unit_test(test_resistance),
         cmocka_unit_test(test_dsc),
         cmocka_unit_test(test_dsc_fit_overlaps),

@@ -528,7 +528,8 @@ def test_diagnose_second_generation():
                                    os.path.join(conc, out))
     assert e.verdict == "unexplained" and e.empirical["form"] == "offset_step"
     assert set(e.detection_limits) == {"sensor_lag", "encapsulation", "natural_convection",
-                                       "ambient_drift", "heat_capacity_step", "drive_pickup"}
+                                       "ambient_drift", "heat_capacity_step", "drive_pickup",
+                                       "radiation", "latent_heat"}
     assert any(s["name"].startswith("empirical") for s in e.figure()["series"])
     with pytest.raises(matfit.InputError, match="replicates"):
         matfit.diagnose(os.path.join(conc, out), replicates=2)
