@@ -113,6 +113,7 @@ struct mf_diag_joule {
      * material class the plain fit's own c falls in (NAN: no gate) */
     double c_lo, c_hi;
     int cls;
+    mf_mechanism reg[M_COUNT]; /* this recording's: a melt's starts in its range */
 };
 
 /* A candidate's heat capacity against the sample's mass: C/m within the
@@ -494,7 +495,21 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
             break;
         }
     model->nmech = M_COUNT;
-    model->mech = registry;
+    /* a latent heat's starts at a third and two thirds of the recorded
+     * range (two fits, not three at fixed temperatures) */
+    memcpy(j->reg, registry, sizeof registry);
+    {
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (size_t i = 0; i < jr->n; i++) {
+            lo = fmin(lo, jr->T[i]);
+            hi = fmax(hi, jr->T[i]);
+        }
+        mf_mechanism *lt = &j->reg[M_LATENT];
+        lt->nstarts = 2;
+        for (int k = 0; k < 2; k++)
+            lt->starts[k][1] = lo + (k ? 0.65 : 0.35) * (hi - lo);
+    }
+    model->mech = j->reg;
     model->simulate = simulate;
     model->ctx = j;
     /* the class the plain fit's specific heat falls in (the first whose
