@@ -15,11 +15,11 @@
 #include "matfit/constants.h"
 #include "internal.h"
 
-enum { B_SPREAD, B_GRADIENT, B_SAG, B_STIFFEN, B_CREEP, B_COUNT };
+enum { B_SPREAD, B_GRADIENT, B_SAG, B_STIFFEN, B_CREEP, B_HINGE, B_COUNT };
 
-/* Each mechanism has one parameter and a smooth response in it: one
- * further start beside the nested value is enough (two cost the batch
- * its time and named nothing more on the concealed bending set). */
+/* Each mechanism has a smooth response in its parameters: one further
+ * start beside the nested value is enough (two cost the batch its time
+ * and named nothing more on the concealed bending set). */
 
 static const mf_mechanism registry[B_COUNT] = {
     {"heat_spreading",
@@ -62,6 +62,17 @@ static const mf_mechanism registry[B_COUNT] = {
      1, {"creep_per_step"}, {"1"}, {0}, {0.5}, {0}, {{0.02}, {0.08}}, 1, 0,
      0, {0}, 1, 0.02,
      "record each pressure after the same hold, and one pressure over time"},
+    {"hinge_scale",
+     "one hinge bends more or less than the model says of it (a hinge that "
+     "stays below Tg and does not soften, one printed more compliant): each "
+     "joint its own scale (joint 3's the negative of the other two's sum, the "
+     "base's scale taking their mean)",
+     "drive each hinge alone and compare its joint with the model, or swap "
+     "two hinges' drives",
+     2, {"dev_joint1", "dev_joint2"}, {"1", "1"}, {-0.9, -0.9}, {2, 2}, {0, 0},
+     {{0.2, -0.1}}, 1, 0,
+     0, {0, 0}, 1, 0.1,
+     "drive each hinge alone and record all three joints"},
 };
 
 const mf_mechanism *mf_bending_registry(size_t *n)
@@ -99,11 +110,17 @@ void mf_diag_bending_free(mf_diag_bending *b)
 static int simulate(void *ctx, unsigned mask, const double *p, double *out)
 {
     const mf_diag_bending *b = ctx;
-    double e[B_COUNT] = {0};
+    double e[B_COUNT] = {0}, dev[MF_HINGES] = {0};
     size_t q = 1;
     for (size_t k = 0; k < B_COUNT; k++)
-        if (mask & (1u << k))
+        if (mask & (1u << k)) {
             e[k] = p[q++];
+            if (k == B_HINGE) {
+                dev[0] = e[k];
+                dev[1] = p[q++];
+                dev[2] = -(dev[0] + dev[1]);
+            }
+        }
     double Ta = b->act.ambient_C, rise = b->Th - Ta;
     for (size_t i = 0; i < b->rows; i++) {
         mf_bending_options o = {0, b->Th, 12, {0}, 1, 0, 1}; /* the joints only */
@@ -129,7 +146,7 @@ static int simulate(void *ctx, unsigned mask, const double *p, double *out)
         double x = b->p_psi[i] / b->p_max;
         double f = p[0] / (1 + e[B_STIFFEN] * x * x) * (1 + e[B_CREEP] * b->step[i]);
         for (int h = 0; h < MF_HINGES; h++)
-            out[3 * i + h] = f * row.joint_deg[h] + e[B_SAG];
+            out[3 * i + h] = f * (1 + dev[h]) * row.joint_deg[h] + e[B_SAG];
     }
     return 0;
 }

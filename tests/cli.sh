@@ -796,6 +796,20 @@ for k in sorted(truth):
 print("bending: %d/%d single mechanisms named, %d clean" % (named, single, clean))
 assert clean >= 3 and single >= 10 and named >= 0.8 * single
 PY
+# a hinge stuck below Tg: a clean concealed recording whose second joint
+# bends half as far wherever hinge 2 is driven (not the registry's scale on
+# every row): named hinge_scale, joint 2 the one that bends less
+awk -F, 'BEGIN { OFS = "," } /^#/ || /^pressure/ { print; next } { if ($2 ~ /2/) $4 = sprintf("%.3f", $4 * 0.5); print }' \
+    datasets/concealed/bend_06.csv > "$T/stuck.csv"
+expect 0 "diagnose a hinge stuck below Tg" "$M" diagnose --no-limits --json --params "$T/evb/params.json" "$T/stuck.csv"
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the stuck hinge named, joint 2 bending less"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["verdict"] == "hinge_scale", d["verdict"]
+c = [c for c in d["candidates"] if c["mechanism"] == "hinge_scale"][0]["parameters"]
+d1, d2 = c["dev_joint1"]["value"], c["dev_joint2"]["value"]
+assert d2 < -0.2 and d2 < d1 and d2 < -(d1 + d2), (d1, d2)
+PY
 
 # predict --figure: the prediction's own figure as SVG (atomically); lock
 # has none
