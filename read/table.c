@@ -400,11 +400,13 @@ static char sniff_decimal(const struct mf_text *t, size_t a, size_t b, char deli
     return *ambiguous ? 0 : '.';
 }
 
-static int grow(struct mf_table *tb)
+/* Room for `want` rows at least (the columns, line numbers and markers
+ * resized together); MF_ENOMEM leaves what was there. */
+static int reserve(struct mf_table *tb, size_t want)
 {
-    if (tb->nrows < tb->caprows)
+    if (want <= tb->caprows)
         return MF_OK;
-    size_t cap = tb->caprows ? 2 * tb->caprows : 1024;
+    size_t cap = want;
     long *rl = realloc(tb->row_line, cap * sizeof *rl);
     if (!rl)
         return MF_ENOMEM;
@@ -421,6 +423,46 @@ static int grow(struct mf_table *tb)
     }
     tb->caprows = cap;
     return MF_OK;
+}
+
+static int grow(struct mf_table *tb)
+{
+    if (tb->nrows < tb->caprows)
+        return MF_OK;
+    return reserve(tb, tb->caprows ? 2 * tb->caprows : 1024);
+}
+
+/* One row of plain numbers read in place, the common case at speed: a
+ * delimiter other than white space, no quote, exactly the header's count
+ * of fields, each a number in the table's decimal mark (spaces about a
+ * field, and tabs where they are not the delimiter, trimmed as mf_split
+ * trims them).  1 with v[] filled, 0 where the row needs the general path
+ * (a quote, grouping, a missing or extra field, text, a bad number). */
+static int plain_row(const struct mf_table *tb, const char *s, size_t n, double *v)
+{
+    char d = tb->delimiter;
+    if (d == ' ' || tb->ncols < 2 || memchr(s, '"', n))
+        return 0;
+    const char *p = s, *end = s + n;
+    for (size_t j = 0; j < tb->ncols; j++) {
+        const char *q = memchr(p, d, (size_t)(end - p));
+        if (!q) {
+            if (j + 1 != tb->ncols)
+                return 0; /* too few fields */
+            q = end;
+        } else if (j + 1 == tb->ncols) {
+            return 0; /* more fields than the header's */
+        }
+        const char *a = p, *e = q;
+        while (a < e && (*a == ' ' || (*a == '\t' && d != '\t')))
+            a++;
+        while (e > a && (e[-1] == ' ' || (e[-1] == '\t' && d != '\t')))
+            e--;
+        if (e == a || mf_number_parse_dec(a, (size_t)(e - a), tb->decimal, &v[j]) != 0)
+            return 0;
+        p = q + 1;
+    }
+    return 1;
 }
 
 int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
@@ -451,6 +493,15 @@ int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
     }
     int rc = MF_OK;
     size_t i;
+    /* the columns sized once for every line the range can hold (no
+     * doubling, no copies of a growing column) */
+    double *vals = malloc(tb->ncols * sizeof *vals);
+    if (!vals || reserve(tb, tb->nrows + (b > a ? b - a : 0)) != MF_OK) {
+        free(f);
+        free(tmp);
+        free(vals);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
+    }
     for (i = a; i < b; i++) {
         size_t n = t->len[i];
         const char *s = t->line[i];
@@ -459,6 +510,14 @@ int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
             lead++;
         if (lead == n)
             continue;
+        if (plain_row(tb, s, n, vals)) {
+            for (size_t j = 0; j < tb->ncols; j++)
+                tb->cols[j].v[tb->nrows] = vals[j];
+            tb->row_line[tb->nrows] = (long)i + 1;
+            tb->marker[tb->nrows] = marker;
+            tb->nrows++;
+            continue;
+        }
         if (n + 1 > cap) {
             cap = 2 * (n + 1);
             char *nt = realloc(tmp, cap);
@@ -509,6 +568,7 @@ int mf_table_rows(struct mf_table *tb, const struct mf_text *t, size_t a,
     }
     free(f);
     free(tmp);
+    free(vals);
     if (end)
         *end = i;
     return rc;
