@@ -24,6 +24,9 @@ void mf_specimen_options_default(mf_specimen_options *o)
 }
 
 /* Slope by least squares over the points with x in [lo, hi]. */
+static void line_lack_of_fit(const double *e, const double *s, size_t n, double a, double b,
+                             mf_specimen *sp);
+
 static int slope_in(const double *x, const double *y, size_t n, double lo,
                     double hi, double *b, double *se, double *r2, size_t *np,
                     double *a)
@@ -758,6 +761,8 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     double b = NAN, se = NAN, r2 = NAN, a = 0;
     size_t np = 0;
     int ok = modulus_by_method(o, e, s, n, start, toe_end, smax, win, sp, &b, &se, &r2, &np, &a);
+    if (ok == 0 && b > 0)
+        line_lack_of_fit(e, s, n, a, b, sp);
     free(e);
     free(s);
     if (ok != 0 || !(b > 0))
@@ -771,6 +776,41 @@ static int specimen_fit(mf_dataset *ds, const mf_specimen_options *o,
     sp->r2 = r2;
     sp->npoints = np;
     return MF_OK;
+}
+
+/* The line's own test (stats.h's mf_lack_of_fit: residuals above the
+ * stress's noise and structured) from the start of the range it was read
+ * on to twice its end, within the proportional limit reported: where the
+ * standard takes the line to hold.  A toe still being taken up, a bend
+ * before the limit, a slip - what matfit diagnose tells apart.  Sets
+ * sp->lack_of_fit and its note. */
+static void line_lack_of_fit(const double *e, const double *s, size_t n, double a, double b,
+                             mf_specimen *sp)
+{
+    double hi = fmin(2 * sp->fit_hi, fmax(sp->prop_limit_strain, sp->fit_hi));
+    size_t i0 = 0, i1;
+    while (i0 < n && e[i0] < sp->fit_lo)
+        i0++;
+    for (i1 = i0; i1 < n && e[i1] <= hi; i1++)
+        ;
+    size_t m = i1 - i0;
+    sp->lack_of_fit = 0;
+    sp->lof_note[0] = '\0';
+    double *res = m >= 10 ? malloc(m * sizeof *res) : NULL;
+    if (!res)
+        return;
+    for (size_t i = 0; i < m; i++)
+        res[i] = s[i0 + i] - (a + b * e[i0 + i]);
+    mf_lack_of_fit lof;
+    mf_lack_of_fit_eval(res, m, mf_noise_sd_diff2(s + i0, m), &lof);
+    free(res);
+    if (!lof.systematic)
+        return;
+    sp->lack_of_fit = 1;
+    snprintf(sp->lof_note, sizeof sp->lof_note, "lack of fit: the line read on strain "
+             "%.3g-%.3g %% leaves residuals %.1f times the noise to %.3g %%, structured "
+             "(runs z %.1f): not straight there (matfit diagnose names what bends it)",
+             100 * sp->fit_lo, 100 * sp->fit_hi, lof.ratio, 100 * hi, lof.runs_z);
 }
 
 /* ---- grouping -------------------------------------------------------- */

@@ -1050,6 +1050,8 @@ static int misfit(const mf_fitkind *k, const mf_fitset *rs, size_t i)
     }
     if (k == &mf_fitkind_resistivity)
         return !((const mf_resistivity_result *)res)->adequate;
+    if (k == &mf_fitkind_modulus)
+        return ((const mf_specimen *)res)->lack_of_fit;
     if (k == &mf_fitkind_dsc) {
         /* the step model's own lack-of-fit test at Tg, or a step read
          * across an event (fit/dsc.c) */
@@ -1105,6 +1107,7 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
                       ? mf_diag_resistance_alloc(d->ds, &d->resistance, &d->m, &e)
                   : k == &mf_fitkind_dsc   ? mf_diag_dsc_alloc(d->ds, &d->dsc, &d->m, &e)
                   : k == &mf_fitkind_ogden ? mf_diag_uniaxial_alloc(d->ds, &d->uni, &d->m, &e)
+                  : k == &mf_fitkind_modulus ? mf_diag_tensile_alloc(d->ds, &d->ten, &d->m, &e)
                                            : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
         if (arc != MF_OK || mf_diagnose(&d->m, &o, &d->r, &e) != MF_OK) {
             mf_error_at(&e, d->path);
@@ -1272,7 +1275,8 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
                  MF_OK ||
              diagnose_misfits(&u, &mf_fitkind_tma, "tma_diagnose", &de) != MF_OK ||
              diagnose_misfits(&u, &mf_fitkind_dsc, "dsc_diagnose", &de) != MF_OK ||
-             diagnose_misfits(&u, &mf_fitkind_ogden, "uniaxial_diagnose", &de) != MF_OK)) {
+             diagnose_misfits(&u, &mf_fitkind_ogden, "uniaxial_diagnose", &de) != MF_OK ||
+             diagnose_misfits(&u, &mf_fitkind_modulus, "tensile_diagnose", &de) != MF_OK)) {
             snprintf(r->msg, sizeof r->msg, "%s", de.msg);
             r->bad = 1;
         }
@@ -1342,6 +1346,7 @@ void mf_batch_result_free(mf_batch_result *r)
         mf_diag_tma_free(r->lof_diag[i].tma);
         mf_diag_dsc_free(r->lof_diag[i].dsc);
         mf_diag_uniaxial_free(r->lof_diag[i].uni);
+        mf_diag_tensile_free(r->lof_diag[i].ten);
     }
     free(r->lof_diag);
     mf_params_free(r->params);

@@ -1073,7 +1073,8 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         } lof[] = {{"resistivity", "resistance_diagnose.txt", &mf_fitkind_resistivity},
                    {"tma", "tma_diagnose.txt", &mf_fitkind_tma},
                    {"dsc", "dsc_diagnose.txt", &mf_fitkind_dsc},
-                   {"ogden", "uniaxial_diagnose.txt", &mf_fitkind_ogden}};
+                   {"ogden", "uniaxial_diagnose.txt", &mf_fitkind_ogden},
+                   {"tensile", "tensile_diagnose.txt", &mf_fitkind_modulus}};
         for (size_t l = 0; l < sizeof lof / sizeof lof[0]; l++) {
             int have = 0;
             for (size_t q = 0; q < r->nlof_diag; q++)

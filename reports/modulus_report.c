@@ -27,6 +27,8 @@ void mf_report_modulus(FILE *out, const mf_modulus_result *r)
                 method_name(s->method), s->method_note[0] ? ": " : "", s->method_note);
         if (s->loading_note[0])
             fprintf(out, "        %s\n", s->loading_note);
+        if (s->lof_note[0])
+            fprintf(out, "        %s\n", s->lof_note);
     }
     fprintf(out, "By temperature (outliers: Grubbs, two-sided, alpha = 0.05; "
                  "flagged, not dropped):\n");
@@ -130,6 +132,8 @@ json_t *mf_report_modulus_json(const mf_modulus_result *r)
         json_object_set_new(last, "strength_Pa", mf_json_num(s->strength_Pa));
         json_object_set_new(last, "strain_at_strength", mf_json_num(s->strain_at_strength));
         json_object_set_new(last, "loading", json_string(s->loading_note));
+        json_object_set_new(last, "lack_of_fit", s->lack_of_fit ? json_string(s->lof_note)
+                                                                : json_null());
     }
     for (size_t g = 0; g < r->ngroups; g++) {
         const mf_temp_group *G = &r->groups[g];

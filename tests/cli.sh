@@ -1256,6 +1256,28 @@ grep -c '^== ' "$T/tmabo/tma_diagnose.txt" | grep -q '^1$' &&
     grep -q "^== $T/tmab/tma_06.csv" "$T/tmabo/tma_diagnose.txt" &&
     grep -q '"verdict": "probe_indentation"' "$T/tmabo/tma_diagnose.json" && ok ||
     bad "batch: the TMA run that lacks fit not diagnosed (or the clean one diagnosed)"
+# a batch of two tensile specimens, one bending before its proportional
+# limit: its modulus fit warns of a lack of fit, the batch diagnoses it
+# (and only it) as early_yield
+mkdir -p "$T/tenb"
+for kind in clean bent; do
+    { printf '# test = tensile\n# temperature_C = 25\n# specimen = %s\n# width_mm = 13\n# thickness_mm = 2\n# gauge_length_mm = 50\n# rate_mm_per_min = 1\nstrain,stress_MPa\n' $kind
+      awk -v bent=$([ $kind = bent ] && echo 1 || echo 0) 'BEGIN { srand(5); E = 1000
+          for (i = 0; i <= 8000; i++) { e = 2.5e-6 * i; s = E * e
+              if (bent && e > 0.003) s -= E * 0.5 * (e - 0.003) ^ 1.7 / 0.002 ^ 0.7
+              if (e > 0.015) s = E * 0.015 + E * 0.005 * (1 - exp(-(e - 0.015) / 0.005))
+              printf "%.8f,%.6f\n", e, s + 0.004 * (rand() - 0.5) } }'
+    } > "$T/tenb/$kind.csv"
+done
+expect 0 "modulus of a bending specimen" "$M" modulus --json "$T/tenb/bent.csv"
+has "$T/out" '"lack_of_fit": "lack of fit: the line read on strain' "the line's lack of fit said"
+expect 0 "modulus of a straight specimen" "$M" modulus --json "$T/tenb/clean.csv"
+has "$T/out" '"lack_of_fit": null' "no lack of fit on a straight line"
+expect 0 "batch of tensile specimens" "$M" batch "$T/tenb" -o "$T/tenbo" --no-report
+grep -c '^== ' "$T/tenbo/tensile_diagnose.txt" | grep -q '^1$' &&
+    grep -q "^== $T/tenb/bent.csv" "$T/tenbo/tensile_diagnose.txt" &&
+    grep -q '"verdict": "early_yield"' "$T/tenbo/tensile_diagnose.json" && ok ||
+    bad "batch: the bending specimen not diagnosed (or the straight one diagnosed)"
 # a batch of a silicone's cyclic recording with a Mullins softening: its
 # later branches (not fitted) diagnosed beside the Ogden fit
 mkdir -p "$T/unib"; cp "$T/mullins.csv" "$T/unib/"

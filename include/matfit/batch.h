@@ -137,6 +137,7 @@ typedef struct mf_batch_diagnosis {
     mf_diag_tma *tma;         /* owned: a TMA run's model */
     mf_diag_dsc *dsc;         /* owned: a DSC scan's model */
     mf_diag_uniaxial *uni;    /* owned: a silicone recording's model */
+    mf_diag_tensile *ten;     /* owned: a tensile specimen's model */
     const mf_fitkind *kind; /* the fit whose lack of fit it diagnoses
                              * (lof_diag); NULL otherwise */
     mf_diag_model m;

@@ -70,6 +70,11 @@ typedef struct mf_specimen {
                                 * compliance given: E is low by the
                                 * machine's share of the deflection */
     double gauge_length_mm, area_mm2; /* NAN where the file has none */
+    int lack_of_fit;           /* the line, from its range's start to twice
+                                * its end (within the proportional limit),
+                                * leaves structured residuals above the
+                                * noise (mf_lack_of_fit) */
+    char lof_note[200];        /* what, "" when none */
 } mf_specimen;
 
 /* The loading curve of a tensile recording: strain and engineering stress
