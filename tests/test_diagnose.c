@@ -242,6 +242,32 @@ static mf_dataset *recording(const struct synth_concealed *c, unsigned long seed
 
 /* Whether the full diagnosis sees mechanism id in ds: a located mismatch
  * and the mechanism's own ΔBIC ≥ 10 (the limits' detector). */
+/* What the detection limits' detector asks of a full diagnosis: a located
+ * mismatch and the mechanism id alone at ΔBIC >= 10, its own fit (not the
+ * evidence's), plausible. */
+static int seen_in(const mf_diag_result *r, const char *id)
+{
+    int yes = 0;
+    for (size_t k = 0; r->mismatch && k < r->ncand; k++)
+        yes |= !r->cand[k].mech2 && !r->cand[k].evidence && !r->cand[k].implausible &&
+               strcmp(r->cand[k].mech->id, id) == 0 && r->cand[k].delta_bic >= 10;
+    return yes;
+}
+
+/* The strength seen half the time: the first crossing of 0.5 by frac[]
+ * over mult[] (n of them), interpolated in log strength; NAN when none. */
+static double half_crossing(const double *mult, const double *frac, int n)
+{
+    if (frac[0] >= 0.5)
+        return mult[0];
+    for (int q = 0; q + 1 < n; q++)
+        if (frac[q] < 0.5 && frac[q + 1] >= 0.5) {
+            double f = (0.5 - frac[q]) / (frac[q + 1] - frac[q]);
+            return exp(log(mult[q]) + f * (log(mult[q + 1]) - log(mult[q])));
+        }
+    return NAN;
+}
+
 static int seen(mf_dataset *ds, const char *id)
 {
     static const mf_diag_options o = {.replicates = 8, .seed = 1, .threads = 1};
@@ -251,10 +277,7 @@ static int seen(mf_dataset *ds, const char *id)
     assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
     mf_diag_result *r = NULL;
     assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
-    int yes = 0;
-    for (size_t k = 0; r->mismatch && k < r->ncand; k++)
-        yes |= !r->cand[k].mech2 && !r->cand[k].evidence &&
-               strcmp(r->cand[k].mech->id, id) == 0 && r->cand[k].delta_bic >= 10;
+    int yes = seen_in(r, id);
     mf_diag_result_free(r);
     mf_diag_joule_free(j);
     return yes;
@@ -1022,10 +1045,7 @@ static int seen_dsc(mf_dataset *ds, const char *id)
         fail_msg("%s", err.msg);
     mf_diag_result *r = NULL;
     assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
-    int yes = 0;
-    for (size_t k = 0; r->mismatch && k < r->ncand; k++)
-        yes |= !r->cand[k].mech2 && !r->cand[k].implausible &&
-               strcmp(r->cand[k].mech->id, id) == 0 && r->cand[k].delta_bic >= 10;
+    int yes = seen_in(r, id);
     mf_diag_result_free(r);
     mf_diag_dsc_free(d);
     return yes;
@@ -1088,14 +1108,7 @@ static void test_limits_dsc(void **s)
             }
             frac[q] = (double)yes / REP;
         }
-        double obs = NAN;
-        if (frac[0] >= 0.5)
-            obs = mult[0];
-        for (int q = 0; q + 1 < NM && isnan(obs); q++)
-            if (frac[q] < 0.5 && frac[q + 1] >= 0.5) {
-                double f = (0.5 - frac[q]) / (frac[q + 1] - frac[q]);
-                obs = exp(log(mult[q]) + f * (log(mult[q + 1]) - log(mult[q])));
-            }
+        double obs = half_crossing(mult, frac, NM);
         print_message("%s: limit %.4g %s; observed detection at 0.5..2x: %.2f %.2f %.2f "
                       "%.2f %.2f; 50 %% at %.2fx\n", id, lim->value, lim->unit, frac[0],
                       frac[1], frac[2], frac[3], frac[4], obs);
@@ -1511,14 +1524,7 @@ static void test_limits(void **s)
                 frac[q] = (double)yes / REP;
             }
             /* the observed 50 % point: the first crossing, in log strength */
-            double obs = NAN;
-            if (frac[0] >= 0.5)
-                obs = mult[0];
-            for (int q = 0; q + 1 < NM && isnan(obs); q++)
-                if (frac[q] < 0.5 && frac[q + 1] >= 0.5) {
-                    double f = (0.5 - frac[q]) / (frac[q + 1] - frac[q]);
-                    obs = exp(log(mult[q]) + f * (log(mult[q + 1]) - log(mult[q])));
-                }
+            double obs = half_crossing(mult, frac, NM);
             print_message("%s: limit %.4g %s; observed detection at 0.5..2x: %.2f %.2f %.2f "
                           "%.2f %.2f; 50 %% at %.2fx\n",
                           id, lim->value, lim->unit, frac[0], frac[1], frac[2], frac[3],
