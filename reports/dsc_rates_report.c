@@ -2,6 +2,7 @@
  * each scan's midpoint, the two lines and the verdict. */
 #include <math.h>
 
+#include "matfit/memtext.h"
 #include "matfit/report.h"
 #include "matfit/report_diagnose.h"
 
@@ -41,4 +42,21 @@ json_t *mf_report_dsc_rates_json(const mf_dsc_rates *R, const char *const *paths
                      "scans", scans ? scans : json_null(), "rates", (json_int_t)R->nrates,
                      "lag", lag ? lag : json_null(), "kinetics", kin ? kin : json_null(),
                      "verdict", R->verdict, "why", R->why);
+}
+
+struct rates_text {
+    const mf_dsc_rates *R;
+    const char *const *paths;
+};
+
+static void write_rates(FILE *fp, const void *ctx)
+{
+    const struct rates_text *t = ctx;
+    mf_report_dsc_rates(fp, t->R, t->paths);
+}
+
+char *mf_report_dsc_rates_text(const mf_dsc_rates *R, const char *const *paths)
+{
+    struct rates_text t = {R, paths};
+    return mf_memtext(write_rates, &t);
 }

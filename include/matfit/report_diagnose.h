@@ -19,6 +19,9 @@ json_t *mf_report_diagnose_json(const mf_diag_model *m, const mf_diag_result *r)
  * [R->n] name the scans. */
 void mf_report_dsc_rates(FILE *out, const mf_dsc_rates *R, const char *const *paths);
 json_t *mf_report_dsc_rates_json(const mf_dsc_rates *R, const char *const *paths);
+/* The text of mf_report_dsc_rates, malloc'd (mf_free); NULL when out of
+ * memory. */
+char *mf_report_dsc_rates_text(const mf_dsc_rates *R, const char *const *paths);
 
 #ifdef __cplusplus
 }

@@ -16,7 +16,7 @@ from .dataset import Dataset, read, dataset
 from .params import Param, ParamSet, load_params
 from .fits import FitResult, fit, dsc, tma, modulus, ogden, resistivity, joule
 from .batch import Batch, batch
-from .diagnose import Diagnosis, diagnose
+from .diagnose import AcrossRates, Diagnosis, across_rates, diagnose
 from .calibrate import Calibration, calibrate
 from .check import check
 from .selfcheck import StrdCheck, export, strd
@@ -27,5 +27,5 @@ __version__ = _lib.lib.mf_version().decode()
 __all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Dataset",
            "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
            "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
-           "diagnose", "Calibration", "calibrate", "check", "export", "strd", "StrdCheck", "predict",
-           "__version__"]
+           "diagnose", "AcrossRates", "across_rates", "Calibration", "calibrate", "check",
+           "export", "strd", "StrdCheck", "predict", "__version__"]

@@ -159,6 +159,10 @@ for _n, _r, _a in [
     ("mf_diagnosis_json", P, [P, P]),
     ("mf_diagnosis_text", P, [P]),
     ("mf_diagnosis_figure", P, [P]),
+    ("mf_dsc_rates_fit", I, [ctypes.POINTER(P), Z, ctypes.POINTER(P), E]),
+    ("mf_dsc_rates_free", None, [P]),
+    ("mf_report_dsc_rates_json", P, [P, ctypes.POINTER(S)]),
+    ("mf_report_dsc_rates_text", P, [P, ctypes.POINTER(S)]),
 ]:
     _proto(_n, _r, *_a)
 

@@ -92,3 +92,46 @@ def diagnose(source, params=None, recalibrate=False, limits=True, pairs=True, em
                                           replicates=replicates, seed=seed, threads=threads,
                                           geometry=geometry))
     return d
+
+
+class AcrossRates(Document):
+    """One sample's DSC scans at several rates (matfit.across_rates):
+    .verdict (thermal_lag, glass_kinetics, none, rate_dependent or
+    unexplained), .why, .scans ([{file, rate_C_per_min, tg_midpoint_C,
+    stderr_C}]), .lag ({tau_s, tau_stderr_s, tg0_C, ...}), .kinetics
+    ({K_per_decade, ...}), .to_dict() (the CLI's --json document),
+    .report() (its text)."""
+
+    def __init__(self, doc, text):
+        self._doc = doc
+        self._text = text
+
+    def report(self):
+        return self._text
+
+    def __str__(self):
+        return self._text
+
+    def __repr__(self):
+        return "<matfit.AcrossRates %d scans: %s>" % (len(self._doc.get("scans", [])),
+                                                      self._doc.get("verdict"))
+
+
+def across_rates(sources, **read_options):
+    """The lag between sensor and sample from one sample's DSC heating
+    scans at several rates (sources: paths or Datasets): the glass
+    transition's midpoint against the rate as a lag and as the glass's own
+    kinetics.  As `matfit diagnose --across-rates`."""
+    dss = [s if isinstance(s, Dataset) else read(s, **read_options) for s in sources]
+    n = len(dss)
+    hs = (ctypes.c_void_p * max(n, 1))(*[d._h for d in dss])
+    paths = (ctypes.c_char_p * max(n, 1))(*[_lib.b(d.path) for d in dss])
+    r = ctypes.c_void_p()
+    err = _lib.Error()
+    _lib.check(lib.mf_dsc_rates_fit(hs, n, ctypes.byref(r), ctypes.byref(err)), err)
+    try:
+        doc = _lib.take_json(lib.mf_report_dsc_rates_json(r, paths))
+        text = _lib.take_text(lib.mf_report_dsc_rates_text(r, paths))
+    finally:
+        lib.mf_dsc_rates_free(r)
+    return AcrossRates(doc, text)

@@ -743,3 +743,30 @@ def test_table_placed_by_line(tmp_path):
     assert '"header_line": 82' in ds.recipe()
     with pytest.raises(matfit.MatfitError, match="expected a line number"):
         matfit.read(f, kind="tensile", meta=meta, header_line=0)
+
+
+def test_across_rates(tmp_path):
+    """One sample's DSC scans at 5, 10 and 20 K/min whose Tg moves by the
+    rate times 8 s: the library names the lag as the CLI does, with the
+    same document; one rate alone is an InputError naming it."""
+    import math
+    import random
+    random.seed(7)
+    paths = []
+    for rate in (5, 10, 20):
+        p = tmp_path / ("rate%d.csv" % rate)
+        tg = 60 + rate / 60 * 8
+        rows = ["# test = dsc", "# mass_mg = 8", "# rate_C_per_min = %d" % rate,
+                "# exo = up", "time_s,temperature_C,heat_flow_mW"]
+        for i in range(801):
+            T = 20 + 0.1 * i
+            hf = -8 * rate / 60 * (1.2 + 0.004 * (T - tg) + 0.35 / (1 + math.exp(-(T - tg) / 1.2)))
+            rows.append("%.3f,%.3f,%.6f" % ((T - 20) * 60 / rate, T, hf + 2e-4 * random.gauss(0, 1)))
+        p.write_text("\n".join(rows) + "\n")
+        paths.append(str(p))
+    a = matfit.across_rates(paths)
+    assert a.verdict == "thermal_lag" and abs(a.lag["tau_s"] - 8) < 0.8
+    assert a.to_dict() == cli_json("diagnose", "--across-rates", *paths)
+    assert "Verdict: thermal_lag" in a.report()
+    with pytest.raises(matfit.InputError, match="one rate"):
+        matfit.across_rates([paths[0], paths[0]])
