@@ -91,6 +91,7 @@ struct mf_diag_bending {
     int *step;                 /* [rows] the row's place in its hinge set */
     double p_max;
     double *t, *y;             /* [3·rows] */
+    unsigned char *joint;      /* [3·rows] each sample's joint, 0..2 */
 };
 
 void mf_diag_bending_free(mf_diag_bending *b)
@@ -102,6 +103,7 @@ void mf_diag_bending_free(mf_diag_bending *b)
     free(b->step);
     free(b->t);
     free(b->y);
+    free(b->joint);
     free(b);
 }
 
@@ -248,7 +250,8 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
     b->step = malloc((n ? n : 1) * sizeof *b->step);
     b->t = malloc((n ? 3 * n : 1) * sizeof *b->t);
     b->y = malloc((n ? 3 * n : 1) * sizeof *b->y);
-    if (!b->p_psi || !b->active || !b->step || !b->t || !b->y) {
+    b->joint = malloc(n ? 3 * n : 1);
+    if (!b->p_psi || !b->active || !b->step || !b->t || !b->y || !b->joint) {
         mf_bending_comparison_free(c);
         mf_diag_bending_free(b);
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
@@ -271,6 +274,7 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
                                path, line, MF_HINGES);
             }
             b->t[3 * i + h] = (double)i + 0.25 * h;
+            b->joint[3 * i + h] = (unsigned char)h;
             b->y[3 * i + h] = c->row[i].recorded_deg[h];
         }
     }
@@ -293,6 +297,15 @@ int mf_diag_bending_alloc(mf_dataset *ds, const mf_params *params, const mf_actu
     model->mech = registry;
     model->simulate = simulate;
     model->floor = floor_of;
+    /* the empirical forms of a hinge set's joints: a step from a row on
+     * (a joint re-zeroed), a smooth bump, one joint off by a constant; no
+     * drive's dropout, no transient or periodic ambient in row order */
+    model->forms = 1u << 0 | 1u << 4 | 1u << 5;
+    model->ngroups = MF_HINGES;
+    model->group = b->joint;
+    model->group_text = "one joint reads off by a constant through the whole recording "
+                        "(its zero: an encoder's, or the reference line an image is "
+                        "measured from)";
     model->ctx = b;
     *out = b;
     return MF_OK;

@@ -43,10 +43,10 @@ struct emp {
     int form;
 };
 
-enum { F_STEP, F_DROPOUT, F_TRANSIENT, F_PERIODIC, F_SMOOTH, F_COUNT };
+enum { F_STEP, F_DROPOUT, F_TRANSIENT, F_PERIODIC, F_SMOOTH, F_GROUP, F_COUNT };
 
 static const char *form_name[F_COUNT] = {"offset_step", "input_dropout", "transient_loss",
-                                         "periodic_ambient", "smooth_basis"};
+                                         "periodic_ambient", "smooth_basis", "group_offset"};
 static const char *form_text[F_COUNT] = {
     "the recorded value jumps by a constant offset at one instant (a sensor "
     "offset step, a re-seated probe)",
@@ -57,7 +57,9 @@ static const char *form_text[F_COUNT] = {
     "a periodic term over the whole record (an ambient cycling, as an air "
     "conditioner's)",
     "a smooth bump of no recognised shape within the located regions "
-    "(Gaussian basis functions)"};
+    "(Gaussian basis functions)",
+    "one group of the samples reads off by a constant through the whole "
+    "recording"};
 /* The same forms in words for a recording that is not a heated sample's
  * temperature in time (a resistance sweep, a TMA run, a hinge set's
  * joints): no drive, no ambient, no draught to name. */
@@ -70,7 +72,9 @@ static const char *form_text_other[F_COUNT] = {
     "a periodic term over the whole record (a cyclic disturbance of the room "
     "or the instrument)",
     "a smooth bump of no recognised shape within the located regions "
-    "(Gaussian basis functions)"};
+    "(Gaussian basis functions)",
+    "one group of the samples reads off by a constant through the whole "
+    "recording"};
 
 /* The least-squares amplitudes of k whitened bases against u; the chi²
  * (HUGE_VAL when singular).  Normal equations (k ≤ NLIN, well
@@ -156,13 +160,18 @@ static size_t bases(struct emp *E, int f, const double *s)
         }
         return K;
     }
+    case F_GROUP: /* one group's samples (a joint of a hinge set) */
+        for (size_t q = 0; q < n; q++)
+            b[q] = E->m->group[q] == (unsigned char)s[0] ? 1 : 0;
+        return 1;
     default: return 0;
     }
 }
 
 static size_t nshape(int f)
 {
-    return f == F_STEP ? 1 : f == F_DROPOUT ? 3 : f == F_TRANSIENT ? 2 : f == F_PERIODIC ? 1 : 0;
+    return f == F_STEP ? 1 : f == F_DROPOUT ? 3 : f == F_TRANSIENT ? 2 : f == F_PERIODIC ? 1
+           : f == F_GROUP ? 1 : 0;
 }
 
 /* Tries form f at shape s: keeps it when its BIC is the best so far. */
@@ -203,6 +212,13 @@ static void search(struct emp *E, int f)
     if (f == F_SMOOTH) {
         for (size_t K = 2; K <= NLIN; K++) {
             s[1] = (double)K;
+            try_shape(E, f, s);
+        }
+        return;
+    }
+    if (f == F_GROUP) {
+        for (size_t g = 0; g < E->m->ngroups; g++) {
+            s[0] = (double)g;
             try_shape(E, f, s);
         }
         return;
@@ -301,8 +317,12 @@ int mf_diag_empirical_fit(const mf_diag_model *m, mf_diag_result *r, mf_error *e
     if (E.t_hi <= E.t_lo)
         E.t_hi = E.t_lo + (m->t[n - 1] - m->t[0]) / 25;
     E.t_on = m->t[m->quiet_end < n ? m->quiet_end : 0];
+    /* the forms the recording's kind allows (all but the group's where it
+     * does not say: a group needs its samples' groups) */
     for (int f = 0; f < F_COUNT; f++)
-        search(&E, f);
+        if (m->forms ? (m->forms & (1u << f)) != 0 : f != F_GROUP)
+            if (f != F_GROUP || (m->group && m->ngroups))
+                search(&E, f);
     double bic0 = mf_diag_bic(chi2_0, n, m->nbase);
     if (E.have && bic0 - E.bic >= 10) {
         /* the form's term, raw, at its amplitudes, and the base's first-
@@ -336,6 +356,8 @@ int mf_diag_empirical_fit(const mf_diag_model *m, mf_diag_result *r, mf_error *e
         int thermal = m->unit && strcmp(m->unit, "degC") == 0 &&
                       (!m->t_unit || strcmp(m->t_unit, "s") == 0);
         out->description = thermal ? form_text[E.form] : form_text_other[E.form];
+        if (E.form == F_GROUP && m->group_text)
+            out->description = m->group_text;
         /* a sag during the cooling is not the drive's: it is already off */
         if (thermal && E.form == F_DROPOUT && m->has_drive_off && E.shape[0] >= m->t_drive_off)
             out->description = "the recorded value sags for a while during the cooling, "
@@ -379,6 +401,10 @@ int mf_diag_empirical_fit(const mf_diag_model *m, mf_diag_result *r, mf_error *e
             PAR("period", tu, E.shape[3]);
             PAR("amplitude", m->unit, hypot(E.amp[0], E.amp[1]));
             PAR("phase", "rad", atan2(E.amp[1], E.amp[0]));
+            break;
+        case F_GROUP:
+            PAR("group", "1", E.shape[0] + 1);
+            PAR("offset", m->unit, E.amp[0]);
             break;
         default:
             PAR("from", tu, E.t_lo);

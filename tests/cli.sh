@@ -796,6 +796,19 @@ for k in sorted(truth):
 print("bending: %d/%d single mechanisms named, %d clean" % (named, single, clean))
 assert clean >= 3 and single >= 10 and named >= 0.8 * single
 PY
+# a joint read off by a constant (its zero): not physics of the registry;
+# the hinge set's own empirical form locates it, joint 3 at +1.5 deg
+awk -F, 'BEGIN { OFS = "," } /^#/ || /^pressure/ { print; next } { $5 = sprintf("%.3f", $5 + 1.5); print }' \
+    datasets/concealed/bend_06.csv > "$T/joff.csv"
+expect 0 "diagnose a joint read off by a constant" "$M" diagnose --no-limits --json --params "$T/evb/params.json" "$T/joff.csv"
+/usr/bin/python3 - "$T/out" <<'PY' && ok || bad "the joint's offset located by the group form"
+import json, sys
+d = json.load(open(sys.argv[1]))
+e = d["empirical"]
+assert d["verdict"] == "unexplained" and e["form"] == "group_offset", (d["verdict"], e)
+assert e["parameters"]["group"]["value"] == 3 and abs(e["parameters"]["offset"]["value"] - 1.5) < 0.2
+assert "joint" in e["description"]
+PY
 # a hinge stuck below Tg: a clean concealed recording whose second joint
 # bends half as far wherever hinge 2 is driven (not the registry's scale on
 # every row): named hinge_scale, joint 2 the one that bends less

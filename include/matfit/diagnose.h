@@ -94,6 +94,16 @@ typedef struct mf_diag_model {
     int has_drive_off;         /* a drive that stops: from t_drive_off on the
                                 * recording cools (0: none, or not known) */
     double t_drive_off;
+    /* optional: the empirical forms that suit the recording (bit k: form k
+     * of diagnose/empirical.c: offset_step, input_dropout, transient_loss,
+     * periodic_ambient, smooth_basis, group_offset); 0: all but the
+     * group's */
+    unsigned forms;
+    /* optional: each sample's group (a hinge set's joint), ngroups of them,
+     * for the group_offset form, and that form's words */
+    size_t ngroups;
+    const unsigned char *group;
+    const char *group_text;
     /* optional: the noise sd of y from the data by the kind's own rule
      * (white noise, φ = 0), where the differences of a time series do not
      * apply (a bending recording's angles jump between hinge sets);
@@ -139,7 +149,7 @@ typedef struct mf_diag_candidate {
 typedef struct mf_diag_empirical {
     int ok;
     const char *form;          /* offset_step | transient_loss | input_dropout |
-                                * periodic_ambient | smooth_basis */
+                                * periodic_ambient | smooth_basis | group_offset */
     const char *description;   /* what the form is, in words */
     size_t np;
     const char *names[MF_DIAG_MAXEMP], *units[MF_DIAG_MAXEMP];
