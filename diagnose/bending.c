@@ -40,11 +40,13 @@ static const mf_mechanism registry[B_COUNT] = {
      0, {0}, 1, 0.1,
      "record the joints at more pressures between 0 and the largest"},
     {"gravity_sag",
-     "the actuator's own weight bends every joint by about the same angle, "
-     "heated or not",
+     "the actuator's own weight bends every joint, a softened (heated) one "
+     "further: sag_deg at a cold hinge, (1 + soft_gain) times it at a heated "
+     "one",
      "record with the actuator hanging vertically, or turned over",
-     1, {"sag_deg"}, {"deg"}, {-10}, {10}, {0}, {{0.5}, {-0.5}}, 1, 0,
-     0, {0}, 1, 0.5,
+     2, {"sag_deg", "soft_gain"}, {"deg", "1"}, {-10, -1}, {10, 20}, {0, 0},
+     {{0.5, 0}, {-0.5, 0}}, 1, 0,
+     0, {0, 0}, 1, 0.5,
      "record the joints at zero pressure as well"},
     {"strain_stiffening",
      "the silicone stiffens at large strains (its Ogden curve beyond the "
@@ -57,10 +59,12 @@ static const mf_mechanism registry[B_COUNT] = {
      "record more pressures towards the largest"},
     {"creep",
      "the joints creep during each hold, so a joint bends further the "
-     "longer the set has been under pressure (rows in recorded order)",
+     "longer the set has been under pressure (rows in recorded order), the "
+     "creep saturating over a number of steps",
      "hold one pressure and record the joints over time",
-     1, {"creep_per_step"}, {"1"}, {0}, {0.5}, {0}, {{0.02}, {0.08}}, 1, 0,
-     0, {0}, 1, 0.02,
+     2, {"creep_per_step", "saturation_steps"}, {"1", "1"}, {0, 0.5}, {0.5, 1e4}, {0, 1e4},
+     {{0.02, 1e4}, {0.08, 3}}, 1, 0,
+     0, {0, 1e4}, 1, 0.02,
      "record each pressure after the same hold, and one pressure over time"},
     {"hinge_scale",
      "one hinge bends more or less than the model says of it (a hinge that "
@@ -112,7 +116,7 @@ void mf_diag_bending_free(mf_diag_bending *b)
 static int simulate(void *ctx, unsigned mask, const double *p, double *out)
 {
     const mf_diag_bending *b = ctx;
-    double e[B_COUNT] = {0}, dev[MF_HINGES] = {0};
+    double e[B_COUNT] = {0}, dev[MF_HINGES] = {0}, gain = 0, sat = 1e4;
     size_t q = 1;
     for (size_t k = 0; k < B_COUNT; k++)
         if (mask & (1u << k)) {
@@ -121,8 +125,14 @@ static int simulate(void *ctx, unsigned mask, const double *p, double *out)
                 dev[0] = e[k];
                 dev[1] = p[q++];
                 dev[2] = -(dev[0] + dev[1]);
+            } else if (k == B_SAG) {
+                gain = p[q++];
+            } else if (k == B_CREEP) {
+                sat = p[q++];
             }
         }
+    if (!(sat > 0))
+        return -1;
     double Ta = b->act.ambient_C, rise = b->Th - Ta;
     for (size_t i = 0; i < b->rows; i++) {
         mf_bending_options o = {0, b->Th, 12, {0}, 1, 0, 1}; /* the joints only */
@@ -146,9 +156,12 @@ static int simulate(void *ctx, unsigned mask, const double *p, double *out)
                                NULL) != MF_OK)
             return -1;
         double x = b->p_psi[i] / b->p_max;
-        double f = p[0] / (1 + e[B_STIFFEN] * x * x) * (1 + e[B_CREEP] * b->step[i]);
+        /* a creep that saturates over sat steps (linear as sat grows) */
+        double creep = e[B_CREEP] * sat * -expm1(-b->step[i] / sat);
+        double f = p[0] / (1 + e[B_STIFFEN] * x * x) * (1 + creep);
         for (int h = 0; h < MF_HINGES; h++)
-            out[3 * i + h] = f * (1 + dev[h]) * row.joint_deg[h] + e[B_SAG];
+            out[3 * i + h] = f * (1 + dev[h]) * row.joint_deg[h] +
+                             e[B_SAG] * (act & (1u << h) ? 1 + gain : 1);
     }
     return 0;
 }
