@@ -292,7 +292,8 @@ int mf_diag_uniaxial_alloc(mf_dataset *ds, mf_diag_uniaxial **out, mf_diag_model
     model->y = d->P;
     model->unit = d->p0 > 0 ? "MPa (asinh scale)" : "MPa";
     model->nbase = (size_t)(2 * d->N);
-    static const char *const mun[3] = {"mu1", "mu2", "mu3"}, *const aln[3] = {"alpha1", "alpha2", "alpha3"};
+    static const char *const mun[3] = {"mu1", "mu2", "mu3"};
+    static const char *const aln[3] = {"alpha1", "alpha2", "alpha3"};
     for (int k = 0; k < d->N; k++) {
         double mu = b->p[2 * k] / 1e6, al = b->p[2 * k + 1];
         /* mu_i alpha_i > 0 (Ogden's convention), the search's box for alpha */
