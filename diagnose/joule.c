@@ -114,6 +114,7 @@ struct mf_diag_joule {
     double c_lo, c_hi;
     int cls;
     mf_mechanism reg[M_COUNT]; /* this recording's: a melt's starts in its range */
+    double T_lo, T_hi;         /* the range its temperature covered */
 };
 
 /* A candidate's heat capacity against the sample's mass: C/m within the
@@ -138,12 +139,7 @@ static int joule_plausible(void *ctx, unsigned mask, const double *p, char *why,
         /* a transition seen whole: two of its widths inside the range the
          * sample's temperature covered (not a bump at the start standing
          * in for a lag) */
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (size_t i = 0; i < j->jr->n; i++) {
-            lo = fmin(lo, j->jr->T[i]);
-            hi = fmax(hi, j->jr->T[i]);
-        }
-        double Tl = p[off + 1], w = p[off + 2];
+        double lo = j->T_lo, hi = j->T_hi, Tl = p[off + 1], w = p[off + 2];
         if (Tl - 2 * w < lo || Tl + 2 * w > hi) {
             snprintf(why, cap, "its transition at %.4g degC (width %.2g K) is not inside the "
                      "recorded %.4g-%.4g degC: not a phase change seen whole", Tl, w, lo, hi);
@@ -498,17 +494,16 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
     /* a latent heat's starts at a third and two thirds of the recorded
      * range (two fits, not three at fixed temperatures) */
     memcpy(j->reg, registry, sizeof registry);
-    {
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (size_t i = 0; i < jr->n; i++) {
-            lo = fmin(lo, jr->T[i]);
-            hi = fmax(hi, jr->T[i]);
-        }
-        mf_mechanism *lt = &j->reg[M_LATENT];
-        lt->nstarts = 2;
-        for (int k = 0; k < 2; k++)
-            lt->starts[k][1] = lo + (k ? 0.65 : 0.35) * (hi - lo);
+    j->T_lo = HUGE_VAL;
+    j->T_hi = -HUGE_VAL;
+    for (size_t i = 0; i < jr->n; i++) {
+        j->T_lo = fmin(j->T_lo, jr->T[i]);
+        j->T_hi = fmax(j->T_hi, jr->T[i]);
     }
+    mf_mechanism *lt = &j->reg[M_LATENT];
+    lt->nstarts = 2;
+    for (int k = 0; k < 2; k++)
+        lt->starts[k][1] = j->T_lo + (k ? 0.65 : 0.35) * (j->T_hi - j->T_lo);
     model->mech = j->reg;
     model->simulate = simulate;
     model->ctx = j;
