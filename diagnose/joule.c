@@ -120,17 +120,18 @@ struct mf_diag_joule {
 /* A candidate's heat capacity against the sample's mass: C/m within the
  * plausible specific heat of the class the plain Eq. (2) fit's c falls in
  * (issue "every number right or flagged"): a mechanism that explains the
- * recording by collapsing C to a sixth of m c is no explanation. */
+ * recording by collapsing C to a sixth of m c is no explanation.  A latent
+ * heat: under 300 J/g of the sample, inside the recorded range. */
 static int joule_plausible(void *ctx, unsigned mask, const double *p, char *why, size_t cap)
 {
     const mf_diag_joule *j = ctx;
     double m = j->jr->mass_kg, c = m > 0 ? p[0] / m : NAN;
-    if ((mask & (1u << M_LATENT)) && m > 0) {
+    if (mask & (1u << M_LATENT)) {
         /* a latent heat of a polymer, a wax or a filler: under 300 J/g */
         size_t off = 4;
         for (size_t k = 0; k < M_LATENT; k++)
             off += (mask & (1u << k)) ? registry[k].nextra : 0;
-        double L = p[0] * p[off] / m / 1e3;
+        double L = m > 0 ? p[0] * p[off] / m / 1e3 : NAN;
         if (L > 300) {
             snprintf(why, cap, "its latent heat is %.3g J/g of the sample: more than any "
                      "polymer's or wax's melt (about 300 J/g at most)", L);
@@ -519,8 +520,9 @@ static int setup(mf_diag_joule *j, const mf_params *params, int recalibrate,
             j->cls = k;
             break;
         }
-    if (isfinite(j->c_lo))
-        model->plausible = joule_plausible;
+    /* always: a latent heat's place needs no class; the heat capacity's
+     * gate applies where a class was found */
+    model->plausible = joule_plausible;
     *out = j;
     return MF_OK;
 }
