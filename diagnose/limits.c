@@ -252,6 +252,33 @@ static void one_limit(struct lim *L, mf_diag_limit *out)
     out->value = sqrt(lo * hi);
 }
 
+/* A worker's own scratch (the injected curve, its residuals, the
+ * mechanism's Jacobian, the orthonormal columns); nonzero when one could
+ * not be had (scratch_free releases what was). */
+static int scratch_alloc(struct lim *L)
+{
+    size_t n = L->n;
+    double **v[] = {&L->mu, &L->delta, &L->y, &L->work, &L->u, &L->e};
+    int bad = 0;
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        bad |= !(*v[i] = malloc(n * sizeof **v[i]));
+    bad |= !(L->T = malloc(3 * n * sizeof *L->T));
+    bad |= !(L->Q = malloc((L->nb + 3) * n * sizeof *L->Q));
+    return bad;
+}
+
+static void scratch_free(struct lim *L)
+{
+    free(L->mu);
+    free(L->delta);
+    free(L->y);
+    free(L->work);
+    free(L->u);
+    free(L->e);
+    free(L->T);
+    free(L->Q);
+}
+
 /* The limits of mechanisms first, first + stride, ... into r->limit[k]
  * (L's scratch its own; the rest shared and read only).  The verdict's
  * mechanisms are probed at this recording's own values of their other
@@ -301,18 +328,14 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
     size_t n = m->n, nb = m->nbase;
     unsigned R = o->replicates < 3 ? 3 : o->replicates;
     struct lim L = {.m = m, .r = r, .n = n, .nb = nb, .R = R};
-    double **bufs[] = {&L.mu0, &L.mu, &L.delta, &L.y, &L.work, &L.u, &L.e};
-    int rc = MF_OK, oom = 0;
-    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
-        oom |= !(*bufs[i] = malloc(n * sizeof **bufs[i]));
+    int rc = MF_OK, oom = scratch_alloc(&L) != 0;
+    L.mu0 = malloc(n * sizeof *L.mu0);
     L.noise = malloc((size_t)R * n * sizeof *L.noise);
     L.J = malloc((nb ? nb : 1) * n * sizeof *L.J);
     L.Jw = malloc((nb ? nb : 1) * n * sizeof *L.Jw);
-    L.T = malloc(3 * n * sizeof *L.T);
-    L.Q = malloc((nb + 3) * n * sizeof *L.Q);
     L.Qraw = malloc((nb ? nb : 1) * n * sizeof *L.Qraw);
     r->nlimits = 0;
-    if (oom || !L.noise || !L.J || !L.Jw || !L.T || !L.Q || !L.Qraw) {
+    if (oom || !L.mu0 || !L.noise || !L.J || !L.Jw || !L.Qraw) {
         rc = mf_fail(err, MF_ENOMEM, "out of memory");
         goto done;
     }
@@ -358,41 +381,25 @@ int mf_diag_limits(const mf_diag_model *m, const mf_diag_options *o, mf_diag_res
     /* the mechanisms on two threads where asked (odd ones on the second,
      * its own scratch; the limits the same either way) */
     struct lim L2 = L;
-    double **bufs2[] = {&L2.mu, &L2.delta, &L2.y, &L2.work, &L2.u, &L2.e, &L2.T, &L2.Q};
-    int two = o->threads > 1 && nk > 1;
-    for (size_t i = 0; two && i < sizeof bufs2 / sizeof bufs2[0]; i++)
-        *bufs2[i] = NULL;
-    if (two) {
-        int bad = 0;
-        for (size_t i = 0; i < 6; i++)
-            bad |= !(*bufs2[i] = malloc(n * sizeof **bufs2[i]));
-        bad |= !(L2.T = malloc(3 * n * sizeof *L2.T));
-        bad |= !(L2.Q = malloc((nb + 3) * n * sizeof *L2.Q));
-        L2.first = 1;
-        L2.stride = 2;
-        pthread_t th;
-        two = !bad && pthread_create(&th, NULL, limits_worker, &L2) == 0;
-        L.first = 0;
-        L.stride = two ? 2 : 1;
-        limits_worker(&L);
-        if (two)
-            pthread_join(th, NULL);
-    } else {
-        L.first = 0;
-        L.stride = 1;
-        limits_worker(&L);
-    }
-    for (size_t i = 0; i < sizeof bufs2 / sizeof bufs2[0] && o->threads > 1 && nk > 1; i++)
-        free(*bufs2[i]);
+    L2.first = 1;
+    L2.stride = 2;
+    pthread_t th;
+    int two = o->threads > 1 && nk > 1 && scratch_alloc(&L2) == 0;
+    two = two && pthread_create(&th, NULL, limits_worker, &L2) == 0;
+    L.first = 0;
+    L.stride = two ? 2 : 1; /* without the second: every mechanism here */
+    limits_worker(&L);
+    if (two)
+        pthread_join(th, NULL);
+    if (o->threads > 1 && nk > 1)
+        scratch_free(&L2);
     r->nlimits = nk;
 done:
-    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
-        free(*bufs[i]);
+    scratch_free(&L);
+    free(L.mu0);
     free(L.noise);
     free(L.J);
     free(L.Jw);
-    free(L.T);
-    free(L.Q);
     free(L.Qraw);
     return rc;
 }
