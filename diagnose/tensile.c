@@ -136,14 +136,11 @@ static int plausible(void *ctx, unsigned mask, const double *p, char *why, size_
                  "yield point, not a bend within the modulus's range");
         return 0;
     }
-    q += 2 * ((mask & (1u << S_YIELD)) != 0);
-    q += 2 * ((mask & (1u << S_SLIP)) != 0);
     if ((mask & (1u << S_SEAT)) && !d->crosshead) {
         snprintf(why, cap, "the strain is an extensometer's: the load train's seating "
                  "is not in it");
         return 0;
     }
-    (void)q;
     return 1;
 }
 
