@@ -22,3 +22,18 @@ class Document:
 
     def __dir__(self):
         return sorted(set(super().__dir__()) | set(self.__dict__.get("_doc") or {}))
+
+
+class TextDocument(Document):
+    """A Document with the library's text report beside it: .report() and
+    str() give the text."""
+
+    def __init__(self, doc, text):
+        self._doc = doc
+        self._text = text
+
+    def report(self):
+        return self._text
+
+    def __str__(self):
+        return self._text

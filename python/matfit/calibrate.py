@@ -3,13 +3,13 @@ matfit.calibrate (docs/ACTUATOR.md, "Calibration apart from prediction")."""
 import ctypes
 
 from . import _lib
-from ._doc import Document
+from ._doc import TextDocument
 from ._lib import lib
 from .dataset import Dataset, read
 from .params import ParamSet, as_params
 
 
-class Calibration(Document):
+class Calibration(TextDocument):
     """.params (the new ParamSet: the old one with actuator_hinge_width,
     conductivity where calibrated, actuator_body_continuity), .calibrated
     ({key: {value, stderr, unit, before, from, quantity}}), .validation
@@ -19,15 +19,8 @@ class Calibration(Document):
     byte for byte as the CLI writes it)."""
 
     def __init__(self, params, doc, text):
+        super().__init__(doc, text)
         self.params = params
-        self._doc = doc
-        self._text = text
-
-    def report(self):
-        return self._text
-
-    def __str__(self):
-        return self._text
 
     def save(self, path):
         self.params.save(path)

@@ -4,7 +4,7 @@ import os
 
 from . import _lib
 from . import options as _opt
-from ._doc import Document
+from ._doc import Document, TextDocument
 from ._handle import Rebuilt
 from ._lib import lib
 from .dataset import Dataset, read
@@ -94,23 +94,13 @@ def diagnose(source, params=None, recalibrate=False, limits=True, pairs=True, em
     return d
 
 
-class AcrossRates(Document):
+class AcrossRates(TextDocument):
     """One sample's DSC scans at several rates (matfit.across_rates):
     .verdict (thermal_lag, glass_kinetics, none, rate_dependent or
     unexplained), .why, .scans ([{file, rate_C_per_min, tg_midpoint_C,
     stderr_C}]), .lag ({tau_s, tau_stderr_s, tg0_C, ...}), .kinetics
     ({K_per_decade, ...}), .to_dict() (the CLI's --json document),
     .report() (its text)."""
-
-    def __init__(self, doc, text):
-        self._doc = doc
-        self._text = text
-
-    def report(self):
-        return self._text
-
-    def __str__(self):
-        return self._text
 
     def __repr__(self):
         return "<matfit.AcrossRates %d scans: %s>" % (len(self._doc.get("scans", [])),
