@@ -21,6 +21,7 @@
 #include <jansson.h>
 
 #include "matfit/diagnose.h"
+#include "matfit/diagnosis.h"
 #include "matfit/dsc.h"
 #include "matfit/ogden.h"
 #include "matfit/report_diagnose.h"
@@ -540,6 +541,20 @@ static int score_one(struct score *sc, unsigned e, const mf_diag_result *r, int 
     return !pair && hit;
 }
 
+/* The diagnosis of ds by its kind's registry (mf_diagnosis_run, as matfit
+ * diagnose picks it), without the limits; the test fails naming why when
+ * it cannot run.  The caller frees it (mf_diagnosis_free). */
+static mf_diagnosis *diagnose_kind(mf_dataset *ds, int trial)
+{
+    mf_diagnosis *dg = NULL;
+    mf_error err = {0};
+    if (mf_diagnosis_run(ds, NULL, 0, &no_limits, &dg, &err) != MF_OK)
+        fail_msg("recording %d: %s", trial, err.msg);
+    if (getenv("MATFIT_DEBUG"))
+        mf_report_diagnose(stdout, &dg->m, dg->r);
+    return dg;
+}
+
 static void score_end(const struct score *sc, const char *what)
 {
     print_message("%s: %d/%d singles, %d/%d pairs named\n", what, sc->named, sc->total,
@@ -719,28 +734,20 @@ static void test_dsc(void **s)
         }
         dump_scan = getenv("MATFIT_DUMP") != NULL;
         mf_dataset *ds = dsc_scan(g, e, truth);
-        mf_diag_dsc *d = NULL;
-        mf_diag_model m;
-        mf_error err = {0};
-        if (mf_diag_dsc_alloc(ds, &d, &m, &err) != MF_OK)
-            print_error("scan %d: %s\n", trial, err.msg);
-        assert_non_null(d);
-        mf_diag_result *r = NULL;
-        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
-        if (getenv("MATFIT_DEBUG"))
-            mf_report_diagnose(stdout, &m, r);
+        mf_diagnosis *dg = diagnose_kind(ds, trial);
+        const mf_diag_result *r = dg->r;
         /* an enthalpy is the same whatever the peak's shape: a named
          * crystallisation's within a quarter (or three standard errors)
          * of the generator's; an overshoot's within a half, as its area
          * trades against the step's own shape (docs/DIAGNOSE.md) */
         if (score_one(&sc, e, r, trial) && (e == 4 || e == 16)) {
             const mf_diag_candidate *c = &r->cand[r->best];
-            double H = c->p[m.nbase], se = c->se[m.nbase], t = e == 4 ? truth[1] : truth[2];
+            size_t nb = dg->m.nbase;
+            double H = c->p[nb], se = c->se[nb], t = e == 4 ? truth[1] : truth[2];
             print_message("    enthalpy %.3g +/- %.2g J/g, generated %.3g\n", H, se, t);
             assert_true(fabs(H - t) <= fmax(3 * se, (e == 4 ? 0.5 : 0.25) * t));
         }
-        mf_diag_result_free(r);
-        mf_diag_dsc_free(d);
+        mf_diagnosis_free(dg);
         mf_dataset_free(ds);
     }
     score_end(&sc, "dsc");
@@ -923,24 +930,17 @@ static void test_uniaxial(void **s)
         unsigned e = cases[trial % 8];
         double soft;
         mf_dataset *ds = uni_rec(g, e, &soft);
-        mf_diag_uniaxial *d = NULL;
-        mf_diag_model m;
-        mf_error err = {0};
-        if (mf_diag_uniaxial_alloc(ds, &d, &m, &err) != MF_OK)
-            fail_msg("recording %d: %s", trial, err.msg);
-        mf_diag_result *r = NULL;
-        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
-        if (getenv("MATFIT_DEBUG"))
-            mf_report_diagnose(stdout, &m, r);
+        mf_diagnosis *dg = diagnose_kind(ds, trial);
+        const mf_diag_result *r = dg->r;
         /* a named softening is the generator's loss back at stretch 1 */
         if (score_one(&sc, e, r, trial) && e == 1) {
             const mf_diag_candidate *c = &r->cand[r->best];
-            print_message("    softening %.3g +/- %.2g, generated %.3g\n", c->p[m.nbase],
-                          c->se[m.nbase], soft);
-            assert_true(fabs(c->p[m.nbase] - soft) < fmax(3 * c->se[m.nbase], 0.2 * soft));
+            size_t nb = dg->m.nbase;
+            print_message("    softening %.3g +/- %.2g, generated %.3g\n", c->p[nb], c->se[nb],
+                          soft);
+            assert_true(fabs(c->p[nb] - soft) < fmax(3 * c->se[nb], 0.2 * soft));
         }
-        mf_diag_result_free(r);
-        mf_diag_uniaxial_free(d);
+        mf_diagnosis_free(dg);
         mf_dataset_free(ds);
     }
     score_end(&sc, "uniaxial");
@@ -1014,18 +1014,9 @@ static void test_tensile(void **s)
     for (int trial = 0; trial < 16; trial++) {
         unsigned e = cases[trial % 8];
         mf_dataset *ds = ten_rec(g, e);
-        mf_diag_tensile *d = NULL;
-        mf_diag_model m;
-        mf_error err = {0};
-        if (mf_diag_tensile_alloc(ds, &d, &m, &err) != MF_OK)
-            fail_msg("specimen %d: %s", trial, err.msg);
-        mf_diag_result *r = NULL;
-        assert_int_equal(mf_diagnose(&m, &no_limits, &r, &err), MF_OK);
-        if (getenv("MATFIT_DEBUG"))
-            mf_report_diagnose(stdout, &m, r);
-        score_one(&sc, e, r, trial);
-        mf_diag_result_free(r);
-        mf_diag_tensile_free(d);
+        mf_diagnosis *dg = diagnose_kind(ds, trial);
+        score_one(&sc, e, dg->r, trial);
+        mf_diagnosis_free(dg);
         mf_dataset_free(ds);
     }
     score_end(&sc, "tensile");
