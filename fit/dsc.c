@@ -96,15 +96,6 @@ struct region {
     double lev, abs_; /* net and total change of level across it (W/g) */
 };
 
-/* the glass transition read from a region it shares with an event */
-static void warn_overlap(mf_dsc_result *r, const struct region *rg)
-{
-    mf_warn(&r->warnings, MF_SEV_WARNING, "tg_overlap", "the glass transition at %.1f "
-            "degC overlaps a thermal event (%.1f-%.1f degC): its step is read across "
-            "the region that holds both (matfit diagnose names what overlaps)",
-            r->tg.midpoint, r->T[rg->a], r->T[rg->b]);
-}
-
 /* Robust cubic background of the derivative: refitted while excluding
  * points more than 3 robust sd away (and their neighbourhood). */
 static double background(const double *T, const double *d, size_t n,
@@ -337,6 +328,20 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
 /* ---- peaks ----------------------------------------------------------- */
 
 /* Normalised bi-Gaussian: area 1, widths sl (left) and sr (right). */
+/* The glass transition read across rows a..b, a region it shares with an
+ * event (the baselines within lo..hi), and said where found. */
+static void tg_across(mf_dsc_result *r, size_t a, size_t b, double lo, double hi,
+                      const mf_dsc_options *o, mf_error *err)
+{
+    struct region both = {a, b, 1, 0, 0};
+    analyse_tg(r, &both, lo, hi, o, err);
+    if (r->tg.found)
+        mf_warn(&r->warnings, MF_SEV_WARNING, "tg_overlap", "the glass transition at %.1f "
+                "degC overlaps a thermal event (%.1f-%.1f degC): its step is read across "
+                "the region that holds both (matfit diagnose names what overlaps)",
+                r->tg.midpoint, r->T[a], r->T[b]);
+}
+
 static double bigauss(double T, double c, double sl, double sr)
 {
     double s = T < c ? sl : sr;
@@ -1135,20 +1140,12 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             int before = r->T[rg[j].a] - lo >= 3 || j == 0;
             if (after && before)
                 analyse_tg(r, &rg[j], lo, hi, opt, err);
-            if (!r->tg.found && !after) {
-                struct region both = {rg[j].a, rg[j + 1].b, 1, 0, 0};
-                double hi2 = j + 2 < nr ? r->T[rg[j + 2].a] : r->T[n - 1];
-                analyse_tg(r, &both, lo, hi2, opt, err);
-                if (r->tg.found)
-                    warn_overlap(r, &both);
-            }
-            if (!r->tg.found && !before) {
-                struct region both = {rg[j - 1].a, rg[j].b, 1, 0, 0};
-                double lo2 = j >= 2 ? r->T[rg[j - 2].b] : r->T[0];
-                analyse_tg(r, &both, lo2, hi, opt, err);
-                if (r->tg.found)
-                    warn_overlap(r, &both);
-            }
+            if (!r->tg.found && !after)
+                tg_across(r, rg[j].a, rg[j + 1].b, lo,
+                          j + 2 < nr ? r->T[rg[j + 2].a] : r->T[n - 1], opt, err);
+            if (!r->tg.found && !before)
+                tg_across(r, rg[j - 1].a, rg[j].b, j >= 2 ? r->T[rg[j - 2].b] : r->T[0], hi,
+                          opt, err);
             continue;
         }
         /* a region holding an exotherm and an endotherm side by side is
@@ -1202,9 +1199,7 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             continue;
         double lo = j ? r->T[rg[j - 1].b] : r->T[0];
         double hi = j + 1 < nr ? r->T[rg[j + 1].a] : r->T[n - 1];
-        analyse_tg(r, &rg[j], lo, hi, opt, err);
-        if (r->tg.found)
-            warn_overlap(r, &rg[j]);
+        tg_across(r, rg[j].a, rg[j].b, lo, hi, opt, err);
     }
     /* crystallinity: melting above Tg against cold crystallisation; on
      * cooling, the crystallisation from the melt itself (its exotherms:
