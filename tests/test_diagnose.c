@@ -269,18 +269,18 @@ static double half_crossing(const double *mult, const double *frac, int n)
     return NAN;
 }
 
+/* Whether the full diagnosis of ds, by its kind's registry, sees
+ * mechanism id (seen_in): the detection limits' question asked of the
+ * pipeline itself. */
 static int seen(mf_dataset *ds, const char *id)
 {
     static const mf_diag_options o = {.replicates = 8, .seed = 1, .threads = 1};
-    mf_diag_joule *j = NULL;
-    mf_diag_model m;
+    mf_diagnosis *dg = NULL;
     mf_error err = {0};
-    assert_int_equal(mf_diag_joule_alloc(ds, NULL, 0, &j, &m, &err), MF_OK);
-    mf_diag_result *r = NULL;
-    assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
-    int yes = seen_in(r, id);
-    mf_diag_result_free(r);
-    mf_diag_joule_free(j);
+    if (mf_diagnosis_run(ds, NULL, 0, &o, &dg, &err) != MF_OK)
+        fail_msg("%s", err.msg);
+    int yes = seen_in(dg->r, id);
+    mf_diagnosis_free(dg);
     return yes;
 }
 
@@ -1023,25 +1023,6 @@ static void test_tensile(void **s)
     gsl_rng_free(g);
 }
 
-/* Whether the full diagnosis of a DSC scan sees mechanism id (a located
- * mismatch and its ΔBIC >= 10 as a single one, plausible), as the
- * detection limits' detector asks. */
-static int seen_dsc(mf_dataset *ds, const char *id)
-{
-    static const mf_diag_options o = {.replicates = 8, .seed = 1, .threads = 1};
-    mf_diag_dsc *d = NULL;
-    mf_diag_model m;
-    mf_error err = {0};
-    if (mf_diag_dsc_alloc(ds, &d, &m, &err) != MF_OK)
-        fail_msg("%s", err.msg);
-    mf_diag_result *r = NULL;
-    assert_int_equal(mf_diagnose(&m, &o, &r, &err), MF_OK);
-    int yes = seen_in(r, id);
-    mf_diag_result_free(r);
-    mf_diag_dsc_free(d);
-    return yes;
-}
-
 /* The DSC registry's detection limits against the observed detection rate
  * (as test_limits for a Joule recording): a clean scan's limits for a
  * crystallisation (H_cc) and a contact (jump), then scans of the
@@ -1094,7 +1075,7 @@ static void test_limits_dsc(void **s)
                 }
                 dump_scan = which == 1 && getenv("MATFIT_DUMP");
                 mf_dataset *ds = dsc_scan(g, which == 0 ? 16 : 32, NULL);
-                yes += seen_dsc(ds, id);
+                yes += seen(ds, id);
                 mf_dataset_free(ds);
             }
             frac[q] = (double)yes / REP;
