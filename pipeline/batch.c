@@ -3,6 +3,7 @@
  * (DSC's Tg into the modulus's E(T)), the parameter file written once. */
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
+#include "matfit/diagnosis.h"
 #include "matfit/dsc.h"
 #include "matfit/stats.h"
 #include "matfit/consistency.h"
@@ -1103,13 +1104,11 @@ static int diagnose_misfits(struct run *u, const mf_fitkind *k, const char *base
         mf_error e = {0};
         MF_GUARD_BEGIN;
         d->kind = k;
-        int arc = k == &mf_fitkind_resistivity
-                      ? mf_diag_resistance_alloc(d->ds, &d->resistance, &d->m, &e)
-                  : k == &mf_fitkind_dsc   ? mf_diag_dsc_alloc(d->ds, &d->dsc, &d->m, &e)
-                  : k == &mf_fitkind_ogden ? mf_diag_uniaxial_alloc(d->ds, &d->uni, &d->m, &e)
-                  : k == &mf_fitkind_modulus ? mf_diag_tensile_alloc(d->ds, &d->ten, &d->m, &e)
-                                           : mf_diag_tma_alloc(d->ds, &d->tma, &d->m, &e);
-        if (arc != MF_OK || mf_diagnose(&d->m, &o, &d->r, &e) != MF_OK) {
+        /* the kind's registry, as matfit diagnose picks it */
+        if (mf_diagnosis_run(d->ds, NULL, 0, &o, &d->lof, &e) == MF_OK) {
+            d->m = d->lof->m;
+            d->r = d->lof->r;
+        } else {
             mf_error_at(&e, d->path);
             snprintf(d->msg, sizeof d->msg, "%s", e.msg);
             d->r = NULL;
@@ -1340,14 +1339,8 @@ void mf_batch_result_free(mf_batch_result *r)
     mf_diag_result_free(r->bending_diag.r);
     mf_diag_bending_free(r->bending_diag.bending);
     mf_dataset_free(r->bending_diag.ds);
-    for (size_t i = 0; i < r->nlof_diag; i++) {
-        mf_diag_result_free(r->lof_diag[i].r);
-        mf_diag_resistance_free(r->lof_diag[i].resistance);
-        mf_diag_tma_free(r->lof_diag[i].tma);
-        mf_diag_dsc_free(r->lof_diag[i].dsc);
-        mf_diag_uniaxial_free(r->lof_diag[i].uni);
-        mf_diag_tensile_free(r->lof_diag[i].ten);
-    }
+    for (size_t i = 0; i < r->nlof_diag; i++)
+        mf_diagnosis_free(r->lof_diag[i].lof);
     free(r->lof_diag);
     mf_params_free(r->params);
     free(r);

@@ -133,15 +133,14 @@ typedef struct mf_batch_diagnosis {
                             * a bending recording's: owned here) */
     mf_diag_joule *joule;  /* owned: the model behind m (on the Joule job's fit) */
     mf_diag_bending *bending; /* owned: a bending recording's model */
-    mf_diag_resistance *resistance; /* owned: a resistance sweep's model */
-    mf_diag_tma *tma;         /* owned: a TMA run's model */
-    mf_diag_dsc *dsc;         /* owned: a DSC scan's model */
-    mf_diag_uniaxial *uni;    /* owned: a silicone recording's model */
-    mf_diag_tensile *ten;     /* owned: a tensile specimen's model */
+    /* owned: a lack-of-fit diagnosis by its kind's registry
+     * (mf_diagnosis_run; m and r are its own), NULL otherwise */
+    struct mf_diagnosis *lof;
     const mf_fitkind *kind; /* the fit whose lack of fit it diagnoses
                              * (lof_diag); NULL otherwise */
     mf_diag_model m;
-    mf_diag_result *r;     /* NULL when it could not run (msg says why) */
+    mf_diag_result *r;     /* NULL when it could not run (msg says why);
+                            * lof's own where lof is set */
     char msg[1100];
 } mf_batch_diagnosis;
 
