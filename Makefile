@@ -11,8 +11,9 @@ DESTDIR ?=
 BUILD   ?= build
 OPT     ?= -O2 -g
 SANFLAGS ?=
-PKGS    := gsl nlopt jansson
+PKGS    := gsl nlopt jansson sqlite3 libpq
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
+            libsqlite3-dev sqlite3 libpq-dev postgresql \
             gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev \
             python3 python3-numpy python3-pytest python3-pip python3-setuptools g++ locales \
             chromium
@@ -37,11 +38,11 @@ CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -fPIC \
              $(OPT) $(SANFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm -pthread $(SANFLAGS) $(LDFLAGS)
 
-LIB_SRC := $(wildcard core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c \
+LIB_SRC := $(wildcard core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c archive/*.c \
                       reports/*.c pipeline/*.c)
 CLI_SRC := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
-HDRS := $(wildcard include/matfit/*.h cli/*.h read/*.h)
+HDRS := $(wildcard include/matfit/*.h cli/*.h read/*.h archive/*.h)
 
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
@@ -88,7 +89,7 @@ $(BUILD)/matfit.pc: Makefile include/matfit/version.h
 	@mkdir -p $(dir $@)
 	printf '%s\n' 'prefix=$(PREFIX)' 'includedir=$${prefix}/include' 'libdir=$${prefix}/lib' '' \
 	    'Name: matfit' 'Description: material-test recordings to fitted material parameters' \
-	    'Version: $(VERSION)' 'Requires: gsl jansson' 'Requires.private: nlopt' \
+	    'Version: $(VERSION)' 'Requires: gsl jansson' 'Requires.private: nlopt sqlite3 libpq' \
 	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lmatfit' \
 	    'Libs.private: -lcsv -lm -pthread' > $@
 
@@ -99,7 +100,7 @@ $(BUILD)/matfit.pc: Makefile include/matfit/version.h
 CLI_STATIC := $(and $(wildcard /usr/lib/*/libgsl.a),$(wildcard /usr/lib/*/libgslcblas.a),\
                     $(wildcard /usr/lib/*/libjansson.a),$(wildcard /usr/lib/*/libcsv.a))
 CLI_LDLIBS = $(if $(CLI_STATIC),$(if $(SANFLAGS),$(LDLIBS_ALL),\
-                 -Wl,-Bstatic -lgsl -lgslcblas -ljansson -lcsv -Wl,-Bdynamic -lnlopt -lm \
+                 -Wl,-Bstatic -lgsl -lgslcblas -ljansson -lcsv -Wl,-Bdynamic -lnlopt -lsqlite3 -lpq -lm \
                  -pthread $(LDFLAGS)),$(LDLIBS_ALL))
 
 $(BUILD)/matfit: $(CLI_OBJ) $(BUILD)/libmatfit.a

@@ -1,5 +1,6 @@
 /* matfit check NEW --against REFERENCE: gate a filament batch in CI. */
 #include "cli.h"
+#include "cli_history.h"
 
 #include "matfit/check.h"
 
@@ -14,6 +15,7 @@
 const char cmd_check_usage[] =
     "Usage: matfit check NEW.json --against REFERENCE.json [--tolerance FILE]\n"
     "       matfit check --consistency NEW.json\n"
+    "       matfit check NEW.json --against-history DB [--rules R]\n"
     "Compare every quantity of a new batch's parameter file with a reference:\n"
     "scalars directly, functions at five points across the reference's range.\n"
     "Tolerances per quantity are relative, absolute, or in combined standard\n"
@@ -32,6 +34,11 @@ const char cmd_check_usage[] =
     "The warnings the new file carries (what its fits' data do not support)\n"
     "are listed after the table.\n"
     "  --fail-on-warning  fail as well when the new file carries a warning\n"
+    "  --against-history DB  every quantity against the process: z against the\n"
+    "                    between-lot distribution of DB's accepted lots (with\n"
+    "                    the new lot's own uncertainty), functions at five points,\n"
+    "                    Nelson's rules at the new lot (--rules: all, we, 1,2,5);\n"
+    "                    exits 1 when out of control (matfit trend, ARCHIVE.md)\n"
     "  --consistency     whether the batch's tests agree with each other: Tg by\n"
     "                    DSC, TMA and the E(T) transition, the Joule c against\n"
     "                    the DSC's cp over the same temperatures, the\n"
@@ -45,7 +52,7 @@ const char cmd_check_usage[] =
     "  -h, --help        this help\n";
 
 struct copts {
-    const char *against, *tol, *junit;
+    const char *against, *tol, *junit, *history, *rules;
     int fail_on_warning, consistency;
 };
 
@@ -62,6 +69,10 @@ static int copt(int opt, const char *arg, void *ctx)
         o->consistency = 1;
     else if (opt == 0x301)
         o->junit = arg;
+    else if (opt == 0x302)
+        o->history = arg;
+    else if (opt == 0x303)
+        o->rules = arg;
     else
         return CLI_USAGE;
     return CLI_OK;
@@ -155,6 +166,8 @@ int cmd_check(int argc, char **argv)
         {"fail-on-warning", no_argument, NULL, 'w'},
         {"consistency", no_argument, NULL, 'c'},
         {"junit", required_argument, NULL, 0x301},
+        {"against-history", required_argument, NULL, 0x302},
+        {"rules", required_argument, NULL, 0x303},
         {0, 0, 0, 0}};
     struct copts o = {0};
     struct cli_common c;
@@ -162,6 +175,15 @@ int cmd_check(int argc, char **argv)
     int rc = cli_parse("check", argc, argv, extra, &c, copt, &o, &first);
     if (rc)
         return rc < 0 ? CLI_OK : rc;
+    if (o.history) {
+        if (o.against || o.consistency || o.junit || o.tol || o.fail_on_warning)
+            return cli_usage("check", "--against-history is a gate of its own (no --against, "
+                                      "--consistency, --junit, --tolerances, "
+                                      "--fail-on-warning)");
+        return cli_check_history(argc, argv, first, o.history, o.rules, &c);
+    }
+    if (o.rules)
+        return cli_usage("check", "--rules is --against-history's");
     if (o.junit && o.consistency)
         return cli_usage("check", "--junit is the --against gate's (--consistency has its "
                                   "own table)");

@@ -27,6 +27,8 @@ COMMAND(calibrate)
 COMMAND(batch)
 COMMAND(check)
 COMMAND(export)
+COMMAND(archive)
+COMMAND(trend)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -34,6 +36,10 @@ static const struct cli_command commands[] = {
      "parameter file, the model, the report", cmd_batch_usage},
     {"check", cmd_check, "compare a batch's parameters with a reference (CI gate)",
      cmd_check_usage},
+    {"archive", cmd_archive, "every batch on record: add, list, show, export, remove",
+     cmd_archive_usage},
+    {"trend", cmd_trend, "a quantity's control chart across the archive's lots",
+     cmd_trend_usage},
     {"export", cmd_export, "material cards for CalculiX, Abaqus, ANSYS",
      cmd_export_usage},
     {"info", cmd_info, "validate raw files and show what they hold",

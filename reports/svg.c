@@ -22,6 +22,15 @@ static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                      "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 #define NCOLOUR (sizeof colour / sizeof colour[0])
 
+/* Series i's colour: its own "colour" (a chart whose series share one:
+ * a control chart's two limits), else the palette's by colour_of. */
+static size_t colour_of(const json_t *all, size_t i);
+static const char *colour_at(const json_t *all, size_t i)
+{
+    const char *own = json_string_value(json_object_get(json_array_get(all, i), "colour"));
+    return own ? own : colour[colour_of(all, i) % NCOLOUR];
+}
+
 
 struct range {
     double lo, hi;
@@ -156,14 +165,30 @@ static void series(FILE *o, const struct pane *p, const json_t *s, const char *c
         }
         return;
     }
+    if (kind && strcmp(kind, "errorbars") == 0) { /* each point's interval, y to y2 */
+        const json_t *y2 = json_object_get(s, "y2");
+        for (size_t i = 0; i < n && i < json_array_size(y2); i++) {
+            double X = px(p, json_number_value(json_array_get(x, i)));
+            double A = py(p, json_number_value(json_array_get(y, i))),
+                   B = py(p, json_number_value(json_array_get(y2, i)));
+            if (json_is_number(json_array_get(y, i)) && json_is_number(json_array_get(y2, i)) &&
+                isfinite(A) && isfinite(B))
+                fprintf(o, "<path d='M%.1f,%.1fV%.1fM%.1f,%.1fh6M%.1f,%.1fh6' stroke='%s' "
+                           "stroke-width='1' fill='none'/>\n",
+                        X, A, B, X - 3, A, X - 3, B, c);
+        }
+        return;
+    }
     int points = kind && strcmp(kind, "points") == 0, open = 0;
+    const json_t *size = json_object_get(s, "size"); /* a point's radius, px */
+    double rad = json_is_number(size) ? json_number_value(size) : 1.6;
     for (size_t i = 0; i < n; i++) {
         const json_t *xv = json_array_get(x, i), *yv = json_array_get(y, i);
         double X = px(p, json_number_value(xv)), Y = py(p, json_number_value(yv));
         int ok = json_is_number(xv) && json_is_number(yv) && isfinite(Y);
         if (points) {
             if (ok)
-                fprintf(o, "<circle cx='%.1f' cy='%.1f' r='1.6' fill='%s'/>\n", X, Y, c);
+                fprintf(o, "<circle cx='%.1f' cy='%.1f' r='%.1f' fill='%s'/>\n", X, Y, rad, c);
             continue;
         }
         if (!ok) {
@@ -228,7 +253,9 @@ static double legend(FILE *o, const struct pane *p, const json_t *all, double x,
             thin += band_px(p, s) < 2;
             continue;
         }
-        const char *c = colour[colour_of(all, i) % NCOLOUR];
+        if (!name) /* a series drawn without an entry (a second limit) */
+            continue;
+        const char *c = colour_at(all, i);
         double yy = y + 16 * (double)row++;
         if (band) /* a band of its own (a bar, an event's area): its entry */
             fprintf(o, "<rect x='%.1f' y='%.1f' width='18' height='8' fill='%s' "
@@ -299,7 +326,7 @@ void mf_svg_figure(FILE *o, const json_t *fig)
                    "fill-opacity='0.2'/>\n",
                 fmax(main.x0, fmin(a, b)), main.y0, fmax(fabs(b - a), 1), main.h);
     }
-    json_array_foreach(all, i, s) series(o, &main, s, colour[colour_of(all, i) % NCOLOUR]);
+    json_array_foreach(all, i, s) series(o, &main, s, colour_at(all, i));
     legend(o, &main, all, W - R_MARGIN + 15, T_MARGIN + 10);
     if (has_res) {
         struct pane rp = {L_MARGIN, H_MAIN, main.w, H_RES - GAP, main.xr,

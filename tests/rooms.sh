@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.." || exit 1
 rank() {
     case $1 in
         core) echo 0 ;; read) echo 1 ;; physics) echo 2 ;; fit) echo 3 ;; params) echo 4 ;;
-        model) echo 5 ;; diagnose) echo 6 ;; reports) echo 7 ;; pipeline) echo 8 ;; cli) echo 9 ;;
+        model) echo 5 ;; diagnose) echo 6 ;; archive) echo 7 ;; reports) echo 8 ;;
+        pipeline) echo 9 ;; cli) echo 10 ;;
         *) echo 99 ;;
     esac
 }
@@ -19,12 +20,13 @@ for h in include/matfit/*.h; do
     # the room that defines most of its functions (core where none: macros)
     room=$(for fn in $fns; do
         grep -lE "^[a-z].*[^a-z_]$fn\(" core/*.c read/*.c physics/*.c fit/*.c params/*.c \
-            model/*.c diagnose/*.c reports/*.c pipeline/*.c 2>/dev/null | head -1 | cut -d/ -f1
+            model/*.c diagnose/*.c archive/*.c reports/*.c pipeline/*.c 2>/dev/null | head -1 | cut -d/ -f1
     done | sort | uniq -c | sort -rn | awk 'NR == 1 {print $2}')
     echo "$b ${room:-core}" >> "$T"
 done
 pass=0; failn=0
-for f in core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c reports/*.c pipeline/*.c cli/*.c; do
+for f in core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c archive/*.c \
+         reports/*.c pipeline/*.c cli/*.c; do
     room=${f%%/*}; r=$(rank "$room"); bad=0
     for inc in $(sed -n 's/^#include "matfit\/\([a-z0-9_]*\)\.h".*/\1/p' "$f"); do
         hr=$(awk -v h="$inc" '$1 == h {print $2}' "$T")

@@ -51,7 +51,8 @@ void mf_report_warnings(FILE *out, const mf_warnings *w);
 json_t *mf_report_warnings_json(const mf_warnings *w);
 
 /* Writes a figure document (pipeline/figure.c's shape: title, x and y
- * labels, series of lines, points and bands {x, y, y2}, a residual pane)
+ * labels, series of lines, points (radius "size"), bands and error bars {x,
+ * y, y2}, a residual pane)
  * to o as a self-contained SVG (reports/svg.c); nothing is allocated. */
 void mf_svg_figure(FILE *o, const json_t *fig);
 /* The same from the figure's JSON text, as text (mf_free); NULL for text

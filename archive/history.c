@@ -1,0 +1,353 @@
+/* A quantity across the archive's lots (include/matfit/archive.h): the
+ * control chart of its lot-to-lot series, and a new lot judged against
+ * the process that series describes. */
+#include "internal.h"
+
+#include <stdio.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The lots of one material in test order, each with its parameter file
+ * read back (removed lots too: the chart lists them apart). */
+struct history {
+    size_t n;
+    mf_db_rows rows; /* id, lot, tested, status, reason */
+    mf_params **P;
+};
+
+static void history_free(struct history *h)
+{
+    for (size_t i = 0; h->P && i < h->n; i++)
+        mf_params_free(h->P[i]);
+    free(h->P);
+    mf_db_rows_free(&h->rows);
+}
+
+/* The material to chart: the one given, else the archive's only one. */
+static int material_of(mf_archive *A, const char *given, char out[128], mf_error *err)
+{
+    if (given) {
+        snprintf(out, 128, "%s", given);
+        return MF_OK;
+    }
+    mf_db_rows r;
+    if (mf_archive_sql(A, &r, err, "SELECT DISTINCT material FROM mf_lot ORDER BY material",
+                       NULL) != MF_OK)
+        return MF_EIO;
+    int rc = MF_OK;
+    if (r.nrow == 1) {
+        snprintf(out, 128, "%s", mf_db_cell(&r, 0, 0));
+    } else if (!r.nrow) {
+        rc = mf_fail(err, MF_EINPUT, "%s: the archive holds no lot", A->db->where);
+    } else {
+        char list[400] = "";
+        size_t u = 0;
+        for (size_t i = 0; i < r.nrow && u + 40 < sizeof list; i++)
+            u += (size_t)snprintf(list + u, sizeof list - u, "%s%s", i ? ", " : "",
+                                  mf_db_cell(&r, i, 0));
+        rc = mf_fail(err, MF_EINPUT, "%s: the archive holds %zu materials (%s): --material "
+                                     "names one", A->db->where, r.nrow, list);
+    }
+    mf_db_rows_free(&r);
+    return rc;
+}
+
+/* Inputs: A, the material, the id of a lot to leave out (NULL: none).
+ * Fills h with the material's lots; MF_EIO from the database, MF_EINPUT
+ * for a lot whose stored file no longer reads (err names it). */
+static int history_load(mf_archive *A, const char *material, const char *skip,
+                        struct history *h, mf_error *err)
+{
+    memset(h, 0, sizeof *h);
+    mf_db_rows r;
+    if (mf_archive_sql(A, &r, err, "SELECT id, lot, tested, status, reason, params FROM mf_lot "
+                                   "WHERE material = $1 AND id <> $2 ORDER BY tested, seq",
+                       material, skip ? skip : "", NULL) != MF_OK)
+        return MF_EIO;
+    h->P = calloc(r.nrow ? r.nrow : 1, sizeof *h->P);
+    if (!h->P) {
+        mf_db_rows_free(&r);
+        return mf_fail(err, MF_ENOMEM, "out of memory");
+    }
+    h->rows = r;
+    h->n = r.nrow;
+    for (size_t i = 0; i < h->n; i++) {
+        const char *t = mf_db_cell(&r, i, 5);
+        char name[100];
+        snprintf(name, sizeof name, "%s: lot %.12s", A->db->where, mf_db_cell(&r, i, 0));
+        if (mf_params_parse(name, t ? t : "", t ? strlen(t) : 0, &h->P[i], err) != MF_OK) {
+            history_free(h);
+            return MF_EINPUT;
+        }
+    }
+    return MF_OK;
+}
+
+static int removed(const struct history *h, size_t i)
+{
+    const char *s = mf_db_cell(&h->rows, i, 3);
+    return s && strcmp(s, "removed") == 0;
+}
+
+/* Lot i's value of the quantity at x: MF_OK with *v, *se; otherwise a
+ * note (the lot has no such quantity, or its function was not fitted
+ * over x) and MF_EINPUT. */
+static int value_of(const struct history *h, size_t i, const char *q, double x, double *v,
+                    double *se, char note[160])
+{
+    int outside = 0;
+    mf_error e = {0};
+    *v = *se = NAN;
+    if (!mf_params_has(h->P[i], q)) {
+        snprintf(note, 160, "no %s", q);
+        return MF_EINPUT;
+    }
+    if (mf_params_eval(h->P[i], q, x, v, se, &outside, &e) != MF_OK) {
+        snprintf(note, 160, "%s", e.msg);
+        return MF_EINPUT;
+    }
+    if (outside) {
+        snprintf(note, 160, "its %s was fitted over another range", q);
+        *v = *se = NAN;
+        return MF_EINPUT;
+    }
+    return MF_OK;
+}
+
+static json_t *num_or_null(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+static json_t *rules_array(unsigned m)
+{
+    json_t *a = json_array();
+    for (int k = 1; k <= 8; k++)
+        if (m & (1u << (k - 1)))
+            json_array_append_new(a, json_integer(k));
+    return a;
+}
+
+/* The chart's located change as JSON, lot names from h's charted rows. */
+static json_t *change_json(const mf_spc *s, const struct history *h, const size_t *idx)
+{
+    if (s->change == MF_SPC_STEP)
+        return json_pack("{s:s, s:s, s:s, s:o, s:o, s:f}", "kind", "step", "at_lot",
+                         mf_db_cell(&h->rows, idx[s->step_at], 1), "at_date",
+                         mf_db_cell(&h->rows, idx[s->step_at], 2), "size", num_or_null(s->step),
+                         "size_stderr", num_or_null(s->step_se), "delta_bic", s->delta_bic);
+    if (s->change == MF_SPC_TREND)
+        return json_pack("{s:s, s:o, s:o, s:f}", "kind", "trend", "per_lot",
+                         num_or_null(s->slope), "per_lot_stderr", num_or_null(s->slope_se),
+                         "delta_bic", s->delta_bic);
+    return json_pack("{s:s}", "kind", "none");
+}
+
+/* Inputs: A, the quantity (a function's at x when has_x), the material
+ * (NULL: the only one), the rules.  Returns the chart's document (see
+ * include/matfit/archive.h) or NULL with err: no such quantity in any
+ * lot, a function without x, fewer than MF_SPC_MIN_LOTS charted lots. */
+json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double x,
+                         const char *material, unsigned rules, mf_error *err)
+{
+    char mat[128];
+    struct history h;
+    if (material_of(A, material, mat, err) != MF_OK ||
+        history_load(A, mat, NULL, &h, err) != MF_OK)
+        return NULL;
+    /* the quantity's kind and unit from the first lot that has it */
+    mf_quantity q = {0};
+    int found = 0;
+    for (size_t i = 0; i < h.n && !found; i++)
+        found = mf_params_get(h.P[i], quantity, &q, NULL) == MF_OK;
+    if (!found || (q.is_function && !has_x)) {
+        if (!found)
+            mf_fail(err, MF_EINPUT, "%s: no lot of %s has a quantity '%s'", A->db->where, mat,
+                    quantity);
+        else
+            mf_fail(err, MF_EINPUT, "%s is a function of %s (fitted over %g to %g): --at "
+                                    "gives the point to chart", quantity, q.fn.variable,
+                    q.fn.range[0], q.fn.range[1]);
+        history_free(&h);
+        return NULL;
+    }
+    double *v = malloc((h.n + 1) * sizeof *v), *se = malloc((h.n + 1) * sizeof *se);
+    size_t *idx = malloc((h.n + 1) * sizeof *idx), m = 0;
+    char (*note)[160] = calloc(h.n + 1, sizeof *note);
+    mf_spc *s = NULL;
+    json_t *doc = NULL;
+    if (!v || !se || !idx || !note) {
+        mf_fail(err, MF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < h.n; i++)
+        if (!removed(&h, i) && value_of(&h, i, quantity, x, &v[m], &se[m], note[i]) == MF_OK)
+            idx[m++] = i;
+    if (!(s = mf_spc_alloc(m))) {
+        mf_fail(err, MF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if (mf_spc_fit(s, v, se, NULL, rules, err) != MF_OK) {
+        mf_error_at(err, quantity);
+        goto done;
+    }
+    json_t *lots = json_array(), *rem = json_array(), *ooc = json_array();
+    for (size_t i = 0, k = 0; i < h.n; i++) {
+        const char *id = mf_db_cell(&h.rows, i, 0), *name = mf_db_cell(&h.rows, i, 1),
+                   *date = mf_db_cell(&h.rows, i, 2);
+        if (removed(&h, i)) {
+            const char *why = mf_db_cell(&h.rows, i, 4);
+            json_array_append_new(rem, json_pack("{s:s, s:s, s:s, s:s}", "id", id, "lot", name,
+                                                 "date", date, "reason", why ? why : ""));
+            continue;
+        }
+        if (k < m && idx[k] == i) {
+            json_t *o = json_pack("{s:s, s:s, s:s, s:o, s:o, s:o, s:f, s:f, s:b, s:o}", "id",
+                                  id, "lot", name, "date", date, "value", num_or_null(v[k]),
+                                  "stderr", num_or_null(se[k]), "z", num_or_null(s->z[k]),
+                                  "lcl", s->lcl[k], "ucl", s->ucl[k], "used", s->used[k],
+                                  "rules", rules_array(s->fired[k]));
+            json_array_append_new(lots, o);
+            if (s->fired[k])
+                json_array_append_new(ooc, json_pack("{s:s, s:s, s:o}", "lot", name, "date",
+                                                     date, "rules", rules_array(s->fired[k])));
+            k++;
+        } else {
+            json_array_append_new(lots, json_pack("{s:s, s:s, s:s, s:n, s:s}", "id", id, "lot",
+                                                  name, "date", date, "value", "note", note[i]));
+        }
+    }
+    doc = json_pack("{s:s, s:o, s:s, s:s, s:s, s:o, s:f, s:f, s:f, s:o, s:o, s:o, s:I, s:I, "
+                    "s:o, s:o, s:o}",
+                    "quantity", quantity, "at", has_x && q.is_function ? json_real(x) : json_null(),
+                    "variable", q.is_function ? q.fn.variable : "", "unit", q.unit,
+                    "material", mat, "lots", lots, "centre", s->centre, "centre_stderr",
+                    s->centre_se, "tau", s->tau, "within", num_or_null(s->within), "rules",
+                    rules_array(s->rules), "false_alarm", num_or_null(s->false_alarm),
+                    "charted", (json_int_t)m, "used", (json_int_t)s->nused, "change",
+                    change_json(s, &h, idx), "removed", rem, "out_of_control", ooc);
+done:
+    mf_spc_free(s);
+    free(v);
+    free(se);
+    free(idx);
+    free(note);
+    history_free(&h);
+    return doc;
+}
+
+/* The points a new lot's quantity is judged at: a scalar's one, a
+ * function's five across its fitted range (ends and quarters). */
+static size_t points_of(const mf_quantity *q, double at[5])
+{
+    if (!q->is_function) {
+        at[0] = NAN;
+        return 1;
+    }
+    for (int k = 0; k < 5; k++)
+        at[k] = q->fn.range[0] + (q->fn.range[1] - q->fn.range[0]) * k / 4.0;
+    at[4] = q->fn.range[1]; /* the end itself, not past it by a rounding */
+    return 5;
+}
+
+/* Inputs: the history h, the new lot's value nv +- nse of quantity name
+ * at x, the rules; the arrays v, se, z of h.n + 1 doubles as scratch.
+ * Returns the row for the gate's document, or appends the reason to
+ * unjudged and returns NULL. */
+static json_t *judge(const struct history *h, const char *name, const char *unit, double x,
+                     double nv, double nse, unsigned rules, double *v, double *se, double *z,
+                     json_t *unjudged)
+{
+    size_t m = 0, nnote = 0;
+    char note[160] = "", last[160] = "";
+    for (size_t i = 0; i < h->n; i++) {
+        if (removed(h, i))
+            continue;
+        if (value_of(h, i, name, x, &v[m], &se[m], note) == MF_OK)
+            m++;
+        else
+            nnote++, memcpy(last, note, sizeof last);
+    }
+    mf_spc *s = mf_spc_alloc(m);
+    mf_error e = {0};
+    if (s && m < MF_SPC_MIN_LOTS && nnote)
+        mf_fail(&e, MF_EINPUT, "%zu lot%s with a value (control limits need %d); %zu without "
+                               "(%s)", m, m == 1 ? "" : "s", MF_SPC_MIN_LOTS, nnote, last);
+    if (!s || (m < MF_SPC_MIN_LOTS && nnote) ||
+        mf_spc_fit(s, v, se, NULL, rules | MF_SPC_NO_RATE, &e) != MF_OK) {
+        json_array_append_new(unjudged, json_pack("{s:s, s:o, s:s}", "quantity", name, "at",
+                                                  num_or_null(x), "reason",
+                                                  s ? e.msg : "out of memory"));
+        mf_spc_free(s);
+        return NULL;
+    }
+    double sd = sqrt(s->tau * s->tau + (isfinite(nse) ? nse * nse : 0));
+    memcpy(z, s->z, m * sizeof *z);
+    z[m] = sd > 0 ? (nv - s->centre) / sd : NAN;
+    unsigned fired = mf_spc_rules_at(z, m + 1, m, rules);
+    json_t *row = json_pack("{s:s, s:o, s:f, s:o, s:s, s:f, s:f, s:o, s:f, s:f, s:I, s:o, s:s}",
+                            "quantity", name, "at", num_or_null(x), "value", nv, "stderr",
+                            num_or_null(nse), "unit", unit, "centre", s->centre, "tau", s->tau,
+                            "z", num_or_null(z[m]), "lcl", s->centre - 3 * sd, "ucl",
+                            s->centre + 3 * sd, "lots", (json_int_t)m, "rules",
+                            rules_array(fired), "result",
+                            fired ? "OUT OF CONTROL" : "in control");
+    mf_spc_free(s);
+    return row;
+}
+
+json_t *mf_archive_check(mf_archive *A, const mf_params *N, const char *new_name,
+                         unsigned rules, mf_error *err)
+{
+    struct history h;
+    json_t *doc = NULL;
+    char id[65];
+    /* a lot already recorded is not its own history */
+    if (mf_archive_identity(N, id, err) != MF_OK ||
+        history_load(A, mf_params_material(N), id, &h, err) != MF_OK)
+        return NULL;
+    double *v = malloc((h.n + 2) * sizeof *v), *se = malloc((h.n + 2) * sizeof *se),
+           *z = malloc((h.n + 2) * sizeof *z);
+    json_t *rows = json_array(), *unj = json_array();
+    size_t bad = 0;
+    for (size_t i = 0; v && se && z && i < mf_params_count(N); i++) {
+        const char *name = mf_params_name(N, i);
+        mf_quantity q;
+        if (mf_params_get(N, name, &q, NULL) != MF_OK)
+            continue;
+        double at[5];
+        size_t np = points_of(&q, at);
+        for (size_t k = 0; k < np; k++) {
+            double nv, nse;
+            if (mf_quantity_eval(&q, at[k], &nv, NULL) != MF_OK)
+                continue;
+            nse = q.is_function ? mf_quantity_eval_se(&q, at[k]) : q.se;
+            json_t *row = judge(&h, name, q.unit, at[k], nv, nse, rules, v, se, z, unj);
+            if (!row)
+                continue;
+            bad += strcmp(json_string_value(json_object_get(row, "result")), "in control") != 0;
+            json_array_append_new(rows, row);
+        }
+    }
+    if (!v || !se || !z) {
+        mf_fail(err, MF_ENOMEM, "out of memory");
+        json_decref(rows);
+        json_decref(unj);
+    } else {
+        int judged = json_array_size(rows) > 0;
+        doc = json_pack("{s:s, s:s, s:s, s:I, s:o, s:o, s:I, s:b, s:o}", "new",
+                        new_name ? new_name : "", "archive", A->db->where, "material",
+                        mf_params_material(N), "lots", (json_int_t)h.n, "rows", rows,
+                        "unjudged", unj, "out_of_control", (json_int_t)bad, "pass",
+                        judged && !bad, "rules", rules_array(rules));
+        if (!judged)
+            json_object_set_new(doc, "reason",
+                                json_string("no quantity has a history to be judged against"));
+    }
+    free(v);
+    free(se);
+    free(z);
+    history_free(&h);
+    return doc;
+}
