@@ -130,6 +130,24 @@ static void axes(FILE *o, const struct pane *p, const char *xlabel, const char *
     fputs("</text>\n", o);
 }
 
+/* Each point's interval, y to y2, as a bar with caps (a control chart's
+ * lots). */
+static void errorbars(FILE *o, const struct pane *p, const json_t *s, size_t n, const char *c)
+{
+    const json_t *x = json_object_get(s, "x"), *y = json_object_get(s, "y");
+    const json_t *y2 = json_object_get(s, "y2");
+    for (size_t i = 0; i < n && i < json_array_size(y2); i++) {
+        double X = px(p, json_number_value(json_array_get(x, i)));
+        double A = py(p, json_number_value(json_array_get(y, i))),
+               B = py(p, json_number_value(json_array_get(y2, i)));
+        if (json_is_number(json_array_get(y, i)) && json_is_number(json_array_get(y2, i)) &&
+            isfinite(A) && isfinite(B))
+            fprintf(o, "<path d='M%.1f,%.1fV%.1fM%.1f,%.1fh6M%.1f,%.1fh6' stroke='%s' "
+                       "stroke-width='1' fill='none'/>\n",
+                    X, A, B, X - 3, A, X - 3, B, c);
+    }
+}
+
 /* One series: a line (broken at a missing value), points, or a band
  * between y and y2. */
 static void series(FILE *o, const struct pane *p, const json_t *s, const char *c)
@@ -165,18 +183,8 @@ static void series(FILE *o, const struct pane *p, const json_t *s, const char *c
         }
         return;
     }
-    if (kind && strcmp(kind, "errorbars") == 0) { /* each point's interval, y to y2 */
-        const json_t *y2 = json_object_get(s, "y2");
-        for (size_t i = 0; i < n && i < json_array_size(y2); i++) {
-            double X = px(p, json_number_value(json_array_get(x, i)));
-            double A = py(p, json_number_value(json_array_get(y, i))),
-                   B = py(p, json_number_value(json_array_get(y2, i)));
-            if (json_is_number(json_array_get(y, i)) && json_is_number(json_array_get(y2, i)) &&
-                isfinite(A) && isfinite(B))
-                fprintf(o, "<path d='M%.1f,%.1fV%.1fM%.1f,%.1fh6M%.1f,%.1fh6' stroke='%s' "
-                           "stroke-width='1' fill='none'/>\n",
-                        X, A, B, X - 3, A, X - 3, B, c);
-        }
+    if (kind && strcmp(kind, "errorbars") == 0) {
+        errorbars(o, p, s, n, c);
         return;
     }
     int points = kind && strcmp(kind, "points") == 0, open = 0;
