@@ -148,8 +148,10 @@ static void errorbars(FILE *o, const struct pane *p, const json_t *s, size_t n, 
     }
 }
 
-/* One series: a line (broken at a missing value), points, or a band
- * between y and y2. */
+/* One series: a line (broken at a missing value), points, error bars, or
+ * a band between y and y2.
+ * Inputs:  o the stream; p the pane; s the series; c its colour.
+ * Returns: nothing; a series of too few defined points draws nothing. */
 static void series(FILE *o, const struct pane *p, const json_t *s, const char *c)
 {
     const char *kind = json_string_value(json_object_get(s, "kind"));
