@@ -24,6 +24,11 @@ static int fail(mf_db *db, sqlite3 *h, const char *sql, mf_error *err)
     return mf_fail(err, MF_EIO, "%s: %s (in: %.80s)", db->where, sqlite3_errmsg(h), sql);
 }
 
+/* The interface's exec (archive/db.h) on SQLite.
+ * Inputs:  db the connection; sql one statement; param[np] its $k values
+ *          (NULL: SQL NULL); rows (may be NULL) for what it returns.
+ * Returns: MF_OK, MF_EIO naming the database and SQLite's message, or
+ *          MF_ENOMEM; rows is empty on failure. */
 static int sq_exec(mf_db *db, const char *sql, size_t np, const char *const *param,
                    mf_db_rows *rows, mf_error *err)
 {

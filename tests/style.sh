@@ -20,4 +20,4 @@ incom { com = com " " $0; if ($0 ~ /\*\//) incom = 0; next }
 }
 /^[^ \t\/*#]/ && !start { com = "" }
 END { printf "style: %d passed, %d failed\n", pass, fail; exit fail > 0 }
-' core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c reports/*.c pipeline/*.c cli/*.c
+' core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c archive/*.c reports/*.c pipeline/*.c cli/*.c
