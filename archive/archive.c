@@ -14,6 +14,7 @@
 
 #include "matfit/sha256.h"
 #include "matfit/version.h"
+#include "matfit/warning.h"
 
 int mf_archive_open(const char *location, mf_archive **out, mf_error *err)
 {
@@ -426,8 +427,9 @@ json_t *mf_archive_show(mf_archive *A, const char *lot, mf_error *err)
                                                  ? json_integer(atoll(mf_db_cell(&in, i, 2)))
                                                  : json_null()));
     for (size_t i = 0; i < w.nrow; i++)
-        json_array_append_new(ws, json_pack("{s:s, s:I, s:s}", "quantity", mf_db_cell(&w, i, 0),
-                                            "severity", (json_int_t)atoll(mf_db_cell(&w, i, 1)),
+        json_array_append_new(ws, json_pack("{s:s, s:s, s:s}", "quantity", mf_db_cell(&w, i, 0),
+                                            "severity", atoll(mf_db_cell(&w, i, 1)) == MF_SEV_NOTE
+                                                            ? "note" : "warning",
                                             "message", mf_db_cell(&w, i, 2)));
     json_t *sum = mf_db_cell(&ps, 0, 0) ? json_loads(mf_db_cell(&ps, 0, 0), 0, NULL) : NULL;
     json_t *par = mf_db_cell(&ps, 0, 1) ? json_loads(mf_db_cell(&ps, 0, 1), 0, NULL) : NULL;

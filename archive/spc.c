@@ -171,52 +171,95 @@ unsigned mf_spc_rules_at(const double *z, size_t n, size_t i, unsigned rules)
     return f;
 }
 
-/* tau^2 from the successive differences of the used lots (in order):
- * the root of sum d^2 / (2 tau^2 + v) = m, v = s_a^2 + s_b^2 (the
- * expectation of each term is 1), by bisection; differences wider than
- * SPC_DIFF_OUT of their sigma at the previous estimate are left out.
- * Returns tau^2 >= 0, or NAN when no difference is left. */
-static double tau2_mssd(const double *x, const double *se, const int *used, size_t n,
-                        double prev)
+/* The successive differences of the used lots (in order): d[k] and
+ * their own variance v[k] = s_a^2 + s_b^2; returns how many. */
+static size_t differences(const double *x, const double *se, const int *used, size_t n,
+                          double *d, double *v)
 {
-    double lo = 0, hi = 0, sum0 = 0;
     size_t m = 0, a = n;
     for (size_t i = 0; i < n; i++) {
         if (!used[i])
             continue;
         if (a < n) {
-            double d = x[i] - x[a], v = own(se, i) + own(se, a);
-            if (!isfinite(prev) || d * d <= SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * prev + v)) {
-                hi = fmax(hi, d * d);
-                sum0 += v > 0 ? d * d / v : (d != 0 ? HUGE_VAL : 0);
-                m++;
-            }
+            d[m] = x[i] - x[a];
+            v[m] = own(se, i) + own(se, a);
+            m++;
         }
         a = i;
     }
-    if (!m)
+    return m;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Inputs:  d[m], v[m] the differences and their own variances; prev
+ *          NAN for the robust start, else the previous tau^2; w[m]
+ *          scratch.
+ * Returns: tau^2 >= 0, the root of a decreasing function of t:
+ *          robust: median of d^2 / (2t + v) = 0.4549 (chi^2_1's median),
+ *          which one outlier or one step cannot move far; refined: the
+ *          mean of the same over the differences within SPC_DIFF_OUT of
+ *          their sigma at prev = 1 (the mean square successive
+ *          difference). NAN when no difference is left. */
+static double tau2_of(const double *d, const double *v, size_t m, double prev, double *w)
+{
+    int robust = !isfinite(prev);
+    size_t k = 0;
+    double hi = 0;
+    for (size_t j = 0; j < m; j++) {
+        if (!robust && d[j] * d[j] > SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * prev + v[j]))
+            continue;
+        hi = fmax(hi, d[j] * d[j]);
+        k++;
+    }
+    if (!k)
         return NAN;
-    if (sum0 <= (double)m)
-        return 0; /* the lots' own errors explain the differences */
-    for (int it = 0; it < 80; it++) {
-        double t = 0.5 * (lo + hi), f = 0;
-        a = n;
-        for (size_t i = 0; i < n; i++) {
-            if (!used[i])
+    double lo = 0;
+    for (int it = 0; it <= 80; it++) {
+        double t = it == 0 ? 0 : 0.5 * (lo + hi), f = 0;
+        size_t q = 0;
+        for (size_t j = 0; j < m; j++) {
+            if (!robust && d[j] * d[j] > SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * prev + v[j]))
                 continue;
-            if (a < n) {
-                double d = x[i] - x[a], v = own(se, i) + own(se, a);
-                if (!isfinite(prev) || d * d <= SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * prev + v))
-                    f += d * d / (2 * t + v);
-            }
-            a = i;
+            double den = 2 * t + v[j];
+            double r = den > 0 ? d[j] * d[j] / den : (d[j] != 0 ? HUGE_VAL : 0);
+            if (robust)
+                w[q++] = r;
+            else
+                f += r;
         }
-        if (f > (double)m)
+        if (robust) {
+            qsort(w, q, sizeof *w, cmp_double);
+            f = (q % 2 ? w[q / 2] : 0.5 * (w[q / 2 - 1] + w[q / 2])) - 0.4549;
+        } else {
+            f = f / (double)k - 1;
+        }
+        if (it == 0) {
+            if (f <= 0)
+                return 0; /* the lots' own errors explain the differences */
+            continue;
+        }
+        if (f > 0)
             lo = t;
         else
             hi = t;
     }
     return 0.5 * (lo + hi);
+}
+
+/* tau^2 of the used lots: the robust start, then the refined estimate
+ * (NAN when fewer than two lots are used). */
+static double tau2_mssd(const double *x, const double *se, const int *used, size_t n,
+                        double *scratch)
+{
+    double *d = scratch, *v = scratch + n, *w = scratch + 2 * n;
+    size_t m = differences(x, se, used, n, d, v);
+    double t = tau2_of(d, v, m, NAN, w);
+    return isfinite(t) ? tau2_of(d, v, m, t, w) : t;
 }
 
 /* Limits, z and rules of s for x, se and the lots allowed (ok[i]): phase
@@ -235,10 +278,11 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
         return mf_fail(err, MF_EINPUT, "%zu lot%s with a value: control limits need %d", nok,
                        nok == 1 ? "" : "s", MF_SPC_MIN_LOTS);
     double tau2 = NAN, mu = 0, W = 0;
+    double *scratch = malloc(3 * n * sizeof *scratch);
+    if (!scratch)
+        return mf_fail(err, MF_ENOMEM, "out of memory");
     for (int round = 0; round < SPC_PHASE1_ROUNDS; round++) {
-        double t = tau2_mssd(x, se, s->used, n, NAN);
-        if (isfinite(t)) /* once more without the differences that jump */
-            t = tau2_mssd(x, se, s->used, n, t);
+        double t = tau2_mssd(x, se, s->used, n, scratch);
         if (!isfinite(t))
             break;
         tau2 = t;
@@ -246,9 +290,11 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
         for (size_t i = 0; i < n; i++)
             if (s->used[i]) {
                 double v = tau2 + own(se, i);
-                if (!(v > 0))
+                if (!(v > 0)) {
+                    free(scratch);
                     return mf_fail(err, MF_EINPUT, "the lots' values do not vary and carry "
                                                    "no uncertainty: no limits can be set");
+                }
                 mu += x[i] / v;
                 W += 1 / v;
             }
@@ -266,6 +312,7 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
             if (s->used[i] && fabs(x[i] - mu) > 3 * sqrt(tau2 + own(se, i)))
                 s->used[i] = 0;
     }
+    free(scratch);
     if (!isfinite(tau2) || !(W > 0))
         return mf_fail(err, MF_EINPUT, "the lots' values do not vary and carry no "
                                        "uncertainty: no limits can be set");
@@ -346,11 +393,12 @@ static void locate(mf_spc *s, const double *x, const double *se, const int *ok)
     if (nok < MF_SPC_MIN_LOTS || !(tau2 + s->within * s->within > 0))
         return;
     double ln = log((double)nok);
-    double bic0 = chi2_of(x, se, ok, n, tau2, 0, 0, NULL, NULL) + ln;
-    double b, bse, best = bic0;
-    double bt = chi2_of(x, se, ok, n, tau2, 2, 0, &b, &bse) + 2 * ln;
-    if (bt < best) {
-        best = bt;
+    double chi0 = chi2_of(x, se, ok, n, tau2, 0, 0, NULL, NULL);
+    double b, bse, best = chi0 + ln, chibest = chi0;
+    int kbest = 1;
+    double ct = chi2_of(x, se, ok, n, tau2, 2, 0, &b, &bse);
+    if (ct + 2 * ln < best) {
+        best = ct + 2 * ln, chibest = ct, kbest = 2;
         s->change = MF_SPC_TREND;
         s->slope = b, s->slope_se = bse;
     }
@@ -360,16 +408,22 @@ static void locate(mf_spc *s, const double *x, const double *se, const int *ok)
         before += ok[m - 1] != 0;
         if (!ok[m] || before < 2 || nok - before < 2)
             continue;
-        double bs = chi2_of(x, se, ok, n, tau2, 1, m, &b, &bse) + 3 * ln;
-        if (bs < best) {
-            best = bs;
+        double cs = chi2_of(x, se, ok, n, tau2, 1, m, &b, &bse);
+        if (cs + 3 * ln < best) {
+            best = cs + 3 * ln, chibest = cs, kbest = 3;
             s->change = MF_SPC_STEP;
             s->step_at = m;
             s->step = b, s->step_se = bse;
             s->slope = s->slope_se = NAN;
         }
     }
-    s->delta_bic = bic0 - best;
+    /* the best model's residual scatter beyond what tau and the lots'
+     * errors allow (tau from few differences may come out small): the
+     * chi^2 gain is judged in that scale, and the change's errors too */
+    double phi = nok > (size_t)kbest ? fmax(1, chibest / (double)(nok - (size_t)kbest)) : 1;
+    s->delta_bic = (chi0 - chibest) / phi - (kbest - 1) * ln;
+    s->step_se *= sqrt(phi);
+    s->slope_se *= sqrt(phi);
     if (s->delta_bic < MF_SPC_CHANGE_BIC) {
         s->change = MF_SPC_STABLE;
         s->step = s->step_se = s->slope = s->slope_se = NAN;
@@ -377,22 +431,55 @@ static void locate(mf_spc *s, const double *x, const double *se, const int *ok)
     }
 }
 
-/* The chance that a series of this chart's length, own errors and tau,
- * in control, fires a rule somewhere: the same estimation on SPC_SIMS
- * seeded simulations (fixed seed: the same series states the same rate). */
-static double false_alarm(const mf_spc *s, const double *se, const int *ok)
+/* A draw of tau^2 given the chart's differences d[m], v[m]: the root of
+ * sum d^2 / (2 t + v) = q for q a chi^2_m draw (a generalised pivotal
+ * quantity, as Paule-Mandel's interval for a between-study variance), 0
+ * when even t = 0 leaves the sum below q.  The uncertainty of tau is
+ * then part of the rate: a short series whose tau came out small is not
+ * promised the rate of a known tau. */
+static double tau2_draw(gsl_rng *r, const double *d, const double *v, size_t m)
+{
+    double q = gsl_ran_chisq(r, (double)m), s0 = 0, sd = 0;
+    for (size_t j = 0; j < m; j++) {
+        s0 += v[j] > 0 ? d[j] * d[j] / v[j] : (d[j] != 0 ? HUGE_VAL : 0);
+        sd += d[j] * d[j];
+    }
+    if (s0 <= q)
+        return 0;
+    double lo = 0, hi = sd / (2 * q);
+    for (int it = 0; it < 60; it++) {
+        double t = 0.5 * (lo + hi), f = 0;
+        for (size_t j = 0; j < m; j++)
+            f += d[j] * d[j] / (2 * t + v[j]);
+        if (f > q)
+            lo = t;
+        else
+            hi = t;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* The chance that a series of this chart's length and own errors, in
+ * control, fires a rule somewhere: SPC_SIMS seeded simulations, each with
+ * a tau drawn as the data allow (tau2_draw), through the same estimation
+ * (a fixed seed: the same series states the same rate). */
+static double false_alarm(const mf_spc *s, const double *x0, const double *se, const int *ok)
 {
     size_t n = s->n;
     mf_spc *t = mf_spc_alloc(n);
-    double *x = malloc((n ? n : 1) * sizeof *x);
+    double *x = malloc((n ? 3 * n : 1) * sizeof *x);
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     double rate = NAN;
     if (t && x && r) {
+        double *d = x + n, *v = x + 2 * n;
+        size_t m = differences(x0, se, s->used, n, d, v);
         gsl_rng_set(r, 20261222u + (unsigned long)n);
         size_t alarms = 0, runs = 0;
         for (int k = 0; k < SPC_SIMS; k++) {
+            double tau2 = m ? tau2_draw(r, d, v, m) : s->tau * s->tau;
+            /* x is overwritten: the differences live past its n values */
             for (size_t i = 0; i < n; i++)
-                x[i] = ok[i] ? gsl_ran_gaussian(r, sqrt(s->tau * s->tau + own(se, i))) : NAN;
+                x[i] = ok[i] ? gsl_ran_gaussian(r, sqrt(tau2 + own(se, i))) : NAN;
             if (estimate(t, x, se, ok, s->rules, NULL) != MF_OK)
                 continue;
             runs++;
@@ -418,7 +505,7 @@ int mf_spc_fit(mf_spc *s, const double *x, const double *se, const int *accepted
     int rc = estimate(s, x, se, ok, rules & MF_SPC_RULES_ALL, err);
     if (rc == MF_OK) {
         locate(s, x, se, ok);
-        s->false_alarm = rules & MF_SPC_NO_RATE ? NAN : false_alarm(s, se, ok);
+        s->false_alarm = rules & MF_SPC_NO_RATE ? NAN : false_alarm(s, x, se, ok);
     }
     free(ok);
     return rc;

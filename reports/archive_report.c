@@ -74,7 +74,7 @@ void mf_report_archive_show(FILE *out, const json_t *lot)
         }
     }
     json_array_foreach(json_object_get(lot, "warnings"), i, e)
-        fprintf(out, "%s %s: %s\n", NUM(e, "severity") > 0 ? "WARNING" : "Note",
+        fprintf(out, "%s %s: %s\n", strcmp(STR(e, "severity"), "note") == 0 ? "Note" : "WARNING",
                 STR(e, "quantity"), STR(e, "message"));
 }
 

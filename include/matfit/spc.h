@@ -56,7 +56,10 @@ int mf_spc_rules_parse(const char *s, unsigned *mask, mf_error *err);
 
 /* What the chart located beyond point-wise rules: none, a step (a shift of
  * the mean between two lots) or a linear trend over the lots, when its
- * BIC beats the constant process's by MF_SPC_CHANGE_BIC. */
+ * BIC beats the constant process's by MF_SPC_CHANGE_BIC (the chi^2 gain
+ * in the scale of the best model's own residual scatter where that
+ * exceeds what tau and the lots' errors allow: in control, a change is
+ * located in 1 to 3 % of series of 15 to 60 lots). */
 enum { MF_SPC_STABLE = 0, MF_SPC_STEP = 1, MF_SPC_TREND = 2 };
 #define MF_SPC_CHANGE_BIC 10.0
 
