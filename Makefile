@@ -48,7 +48,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo check check-full check-unit check-cli check-fullfs check-cxx check-rooms check-asan check-fuzz check-oom bench fuzz check-examples \
+.PHONY: all deps demo check check-full check-unit check-cli check-archive check-fullfs check-cxx check-rooms check-asan check-fuzz check-oom bench fuzz check-examples \
         install clean datasets check-browser python check-python check-coverage
 
 all: $(BUILD)/matfit $(BUILD)/libmatfit.a $(BUILD)/libmatfit.so.$(VERSION) $(BUILD)/matfit.pc
@@ -164,8 +164,8 @@ check-full: all $(BUILD)/gen_reference $(BUILD)/matfit-shared $(BUILD)/failmallo
 # The builds run on both cores; the suites one after another.
 check:
 	$(MAKE) -j2 all $(TESTS) $(BUILD)/gen_reference
-	$(MAKE) check-unit check-cli check-fullfs check-cxx check-rooms check-examples check-python \
-	    check-coverage check-browser
+	$(MAKE) check-unit check-cli check-archive check-fullfs check-cxx check-rooms check-examples \
+	    check-python check-coverage check-browser
 	$(MAKE) check-asan
 	$(MAKE) check-fuzz
 	$(MAKE) check-oom
@@ -209,6 +209,13 @@ check-unit: $(TESTS)
 
 check-cli: $(BUILD)/matfit $(BUILD)/gen_reference
 	@sh tests/cli.sh $(BUILD)/matfit
+
+# The lot archive through the command line on SQLite (many writers at
+# once, kill -9 during add, a version-1 archive migrated) and on a
+# PostgreSQL server the script starts (make deps installs postgresql; said
+# plainly when it is absent).
+check-archive: $(BUILD)/matfit
+	@sh tests/archive.sh $(BUILD)/matfit $(PYTHON)
 
 # Every public header from C++ (g++ -Wall -Werror), linked and run.
 check-cxx: $(BUILD)/libmatfit.a

@@ -16,7 +16,7 @@
 #include "matfit/version.h"
 #include "matfit/warning.h"
 
-int mf_archive_open(const char *location, mf_archive **out, mf_error *err)
+int mf_archive_open(const char *location, int flags, mf_archive **out, mf_error *err)
 {
     *out = NULL;
     if (!location || !*location)
@@ -27,9 +27,9 @@ int mf_archive_open(const char *location, mf_archive **out, mf_error *err)
     int pg = strncmp(location, "postgresql://", 13) == 0 ||
              strncmp(location, "postgres://", 11) == 0;
     int rc = pg ? mf_db_pg_open(location, &A->db, err)
-                : mf_db_sqlite_open(location, &A->db, err);
+                : mf_db_sqlite_open(location, flags & MF_ARCHIVE_CREATE, &A->db, err);
     if (rc == MF_OK)
-        rc = mf_archive_schema(A, err);
+        rc = mf_archive_schema(A, flags & MF_ARCHIVE_CREATE, err);
     if (rc != MF_OK) {
         mf_archive_close(A);
         return rc;
@@ -57,14 +57,21 @@ int mf_archive_found_version(const mf_archive *A)
     return A->found_version;
 }
 
-/* YYYY-MM-DD with a month and day that exist (a time may follow). */
+/* YYYY-MM-DD of a day that exists (ISO 8601), alone or followed by a
+ * time ('T' or a space, then anything). */
 static int is_date(const char *s)
 {
     for (int k = 0; k < 10; k++)
         if (k == 4 || k == 7 ? s[k] != '-' : !isdigit((unsigned char)s[k]))
             return 0;
-    int m = atoi(s + 5), d = atoi(s + 8);
-    return m >= 1 && m <= 12 && d >= 1 && d <= 31;
+    if (s[10] && s[10] != 'T' && s[10] != ' ')
+        return 0;
+    int y = atoi(s), m = atoi(s + 5), d = atoi(s + 8);
+    static const int days[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (m < 1 || m > 12 || d < 1 || d > days[m - 1])
+        return 0;
+    int leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    return !(m == 2 && d == 29 && !leap);
 }
 
 /* The first input's metadata value of key, NULL when none has it. */

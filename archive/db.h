@@ -43,9 +43,10 @@ struct mf_db {
     char where[512]; /* the database as messages name it */
 };
 
-/* Opens (creating) the SQLite file at path in WAL mode with a busy
- * timeout; *out is the caller's (db->close).  MF_EIO naming the path. */
-int mf_db_sqlite_open(const char *path, mf_db **out, mf_error *err);
+/* Opens the SQLite file at path (creating it when create) in WAL mode
+ * with a busy timeout; *out is the caller's (db->close).  MF_EIO naming
+ * the path; MF_EINPUT for no file there without create. */
+int mf_db_sqlite_open(const char *path, int create, mf_db **out, mf_error *err);
 /* Connects to the PostgreSQL server of a libpq URI
  * ("postgresql://..." or "postgres://..."); MF_EIO with libpq's reason. */
 int mf_db_pg_open(const char *uri, mf_db **out, mf_error *err);

@@ -8,6 +8,7 @@
 #include <sqlite3.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* How long a writer waits for another to finish before it gives up: long
  * enough for many processes adding at once (each holds the lock for
@@ -105,9 +106,13 @@ static void sq_close(mf_db *db)
     free(db);
 }
 
-int mf_db_sqlite_open(const char *path, mf_db **out, mf_error *err)
+int mf_db_sqlite_open(const char *path, int create, mf_db **out, mf_error *err)
 {
     *out = NULL;
+    struct stat st;
+    if (!create && stat(path, &st) != 0)
+        return mf_fail(err, MF_EINPUT, "%s: no archive there (matfit archive add creates one)",
+                       path);
     struct db_sqlite *d = calloc(1, sizeof *d);
     if (!d)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
@@ -116,7 +121,8 @@ int mf_db_sqlite_open(const char *path, mf_db **out, mf_error *err)
     d->base.begin = sq_begin;
     d->base.close = sq_close;
     snprintf(d->base.where, sizeof d->base.where, "%s", path);
-    if (sqlite3_open_v2(path, &d->h, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL) !=
+    if (sqlite3_open_v2(path, &d->h, SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0),
+                        NULL) !=
         SQLITE_OK) {
         int rc = mf_fail(err, MF_EIO, "%s: cannot open the archive: %s", path,
                          d->h ? sqlite3_errmsg(d->h) : "out of memory");

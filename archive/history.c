@@ -4,6 +4,7 @@
 #include "internal.h"
 
 #include <stdio.h>
+#include <gsl/gsl_cdf.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -218,12 +219,13 @@ json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double 
                                                   name, "date", date, "value", "note", note[i]));
         }
     }
-    doc = json_pack("{s:s, s:o, s:s, s:s, s:s, s:o, s:f, s:f, s:f, s:o, s:o, s:o, s:I, s:I, "
-                    "s:o, s:o, s:o}",
+    doc = json_pack("{s:s, s:o, s:s, s:s, s:s, s:o, s:f, s:f, s:f, s:f, s:o, s:o, s:o, s:I, "
+                    "s:I, s:o, s:o, s:o}",
                     "quantity", quantity, "at", has_x && q.is_function ? json_real(x) : json_null(),
                     "variable", q.is_function ? q.fn.variable : "", "unit", q.unit,
                     "material", mat, "lots", lots, "centre", s->centre, "centre_stderr",
-                    s->centre_se, "tau", s->tau, "within", num_or_null(s->within), "rules",
+                    s->centre_se, "tau", s->tau, "tau_limit", s->tau_limit, "within",
+                    num_or_null(s->within), "rules",
                     rules_array(s->rules), "false_alarm", num_or_null(s->false_alarm),
                     "charted", (json_int_t)m, "used", (json_int_t)s->nused, "change",
                     change_json(s, &h, idx), "removed", rem, "out_of_control", ooc);
@@ -251,20 +253,30 @@ static size_t points_of(const mf_quantity *q, double at[5])
     return 5;
 }
 
-/* Inputs: the history h, the new lot's value nv +- nse of quantity name
- * at x, the rules; the arrays v, se, z of h.n + 1 doubles as scratch.
- * Returns the row for the gate's document, or appends the reason to
- * unjudged and returns NULL. */
-static json_t *judge(const struct history *h, const char *name, const char *unit, double x,
-                     double nv, double nse, unsigned rules, double *v, double *se, double *z,
-                     json_t *unjudged)
+/* The gate's scratch and tallies over one pass of the new lot. */
+struct gate {
+    const struct history *h;
+    unsigned rules;
+    double zlim;          /* rule 1's limit on the normal scale */
+    double *v, *se, *z;   /* h->n + 1 each */
+    json_t *rows, *unjudged;
+    size_t nq, bad;
+};
+
+/* Inputs: the gate g, the new lot's value nv +- nse of quantity name at
+ * x.  Appends the row for the gate's document (rule 1 at g->zlim, the
+ * run rules at the new lot appended to the series), or the reason it
+ * cannot be judged to g->unjudged.  Returns 1 when a row was added. */
+static int judge(struct gate *g, const char *name, const char *unit, double x, double nv,
+                 double nse)
 {
+    const struct history *h = g->h;
     size_t m = 0, nnote = 0;
     char note[160] = "", last[160] = "";
     for (size_t i = 0; i < h->n; i++) {
         if (removed(h, i))
             continue;
-        if (value_of(h, i, name, x, &v[m], &se[m], note) == MF_OK)
+        if (value_of(h, i, name, x, &g->v[m], &g->se[m], note) == MF_OK)
             m++;
         else
             nnote++, memcpy(last, note, sizeof last);
@@ -275,79 +287,104 @@ static json_t *judge(const struct history *h, const char *name, const char *unit
         mf_fail(&e, MF_EINPUT, "%zu lot%s with a value (control limits need %d); %zu without "
                                "(%s)", m, m == 1 ? "" : "s", MF_SPC_MIN_LOTS, nnote, last);
     if (!s || (m < MF_SPC_MIN_LOTS && nnote) ||
-        mf_spc_fit(s, v, se, NULL, rules | MF_SPC_NO_RATE, &e) != MF_OK) {
-        json_array_append_new(unjudged, json_pack("{s:s, s:o, s:s}", "quantity", name, "at",
-                                                  num_or_null(x), "reason",
-                                                  s ? e.msg : "out of memory"));
+        mf_spc_fit(s, g->v, g->se, NULL, g->rules | MF_SPC_NO_RATE, &e) != MF_OK) {
+        json_array_append_new(g->unjudged, json_pack("{s:s, s:o, s:s}", "quantity", name, "at",
+                                                     num_or_null(x), "reason",
+                                                     s ? e.msg : "out of memory"));
         mf_spc_free(s);
-        return NULL;
+        return 0;
     }
-    double sd = sqrt(s->tau * s->tau + (isfinite(nse) ? nse * nse : 0));
-    memcpy(z, s->z, m * sizeof *z);
-    z[m] = sd > 0 ? (nv - s->centre) / sd : NAN;
-    unsigned fired = mf_spc_rules_at(z, m + 1, m, rules);
-    json_t *row = json_pack("{s:s, s:o, s:f, s:o, s:s, s:f, s:f, s:o, s:f, s:f, s:I, s:o, s:s}",
-                            "quantity", name, "at", num_or_null(x), "value", nv, "stderr",
-                            num_or_null(nse), "unit", unit, "centre", s->centre, "tau", s->tau,
-                            "z", num_or_null(z[m]), "lcl", s->centre - 3 * sd, "ucl",
-                            s->centre + 3 * sd, "lots", (json_int_t)m, "rules",
-                            rules_array(fired), "result",
-                            fired ? "OUT OF CONTROL" : "in control");
+    memcpy(g->z, s->z, m * sizeof *g->z);
+    g->z[m] = mf_spc_z(s, nv, nse);
+    unsigned fired = mf_spc_rules_at(g->z, m + 1, m, g->rules & ~MF_SPC_RULE1);
+    if ((g->rules & MF_SPC_RULE1) && fabs(g->z[m]) > g->zlim)
+        fired |= MF_SPC_RULE1;
+    double hw = mf_spc_halfwidth(s, nse, g->zlim);
+    json_array_append_new(g->rows,
+                          json_pack("{s:s, s:o, s:f, s:o, s:s, s:f, s:f, s:o, s:f, s:f, s:I, s:o, "
+                                    "s:s}",
+                                    "quantity", name, "at", num_or_null(x), "value", nv,
+                                    "stderr", num_or_null(nse), "unit", unit, "centre",
+                                    s->centre, "tau", s->tau, "z", num_or_null(g->z[m]), "lcl",
+                                    s->centre - hw, "ucl", s->centre + hw, "lots",
+                                    (json_int_t)m, "rules", rules_array(fired), "result",
+                                    fired ? "OUT OF CONTROL" : "in control"));
+    g->bad += fired != 0;
     mf_spc_free(s);
-    return row;
+    return 1;
 }
 
-json_t *mf_archive_check(mf_archive *A, const mf_params *N, const char *new_name,
-                         unsigned rules, mf_error *err)
+/* One pass of the gate over the new lot's quantities: each judged at its
+ * points; g->nq counts the quantities judged (a function once). */
+static void gate_pass(struct gate *g, const mf_params *N)
 {
-    struct history h;
-    json_t *doc = NULL;
-    char id[65];
-    /* a lot already recorded is not its own history */
-    if (mf_archive_identity(N, id, err) != MF_OK ||
-        history_load(A, mf_params_material(N), id, &h, err) != MF_OK)
-        return NULL;
-    double *v = malloc((h.n + 2) * sizeof *v), *se = malloc((h.n + 2) * sizeof *se),
-           *z = malloc((h.n + 2) * sizeof *z);
-    json_t *rows = json_array(), *unj = json_array();
-    size_t bad = 0;
-    for (size_t i = 0; v && se && z && i < mf_params_count(N); i++) {
+    for (size_t i = 0; i < mf_params_count(N); i++) {
         const char *name = mf_params_name(N, i);
         mf_quantity q;
         if (mf_params_get(N, name, &q, NULL) != MF_OK)
             continue;
         double at[5];
         size_t np = points_of(&q, at);
+        int any = 0;
         for (size_t k = 0; k < np; k++) {
-            double nv, nse;
+            double nv;
             if (mf_quantity_eval(&q, at[k], &nv, NULL) != MF_OK)
                 continue;
-            nse = q.is_function ? mf_quantity_eval_se(&q, at[k]) : q.se;
-            json_t *row = judge(&h, name, q.unit, at[k], nv, nse, rules, v, se, z, unj);
-            if (!row)
-                continue;
-            bad += strcmp(json_string_value(json_object_get(row, "result")), "in control") != 0;
-            json_array_append_new(rows, row);
+            double nse = q.is_function ? mf_quantity_eval_se(&q, at[k]) : q.se;
+            any |= judge(g, name, q.unit, at[k], nv, nse);
         }
+        g->nq += any;
     }
-    if (!v || !se || !z) {
+}
+
+json_t *mf_archive_check(mf_archive *A, const mf_params *N, const char *new_name,
+                         unsigned rules, mf_error *err)
+{
+    struct history h;
+    char id[65];
+    /* a lot already recorded is not its own history */
+    if (mf_archive_identity(N, id, err) != MF_OK ||
+        history_load(A, mf_params_material(N), id, &h, err) != MF_OK)
+        return NULL;
+    struct gate g = {&h, rules, 3, malloc((h.n + 2) * sizeof *g.v),
+                     malloc((h.n + 2) * sizeof *g.se), malloc((h.n + 2) * sizeof *g.z), NULL,
+                     NULL, 0, 0};
+    json_t *doc = NULL;
+    if (!g.v || !g.se || !g.z) {
         mf_fail(err, MF_ENOMEM, "out of memory");
-        json_decref(rows);
-        json_decref(unj);
-    } else {
-        int judged = json_array_size(rows) > 0;
-        doc = json_pack("{s:s, s:s, s:s, s:I, s:o, s:o, s:I, s:b, s:o}", "new",
-                        new_name ? new_name : "", "archive", A->db->where, "material",
-                        mf_params_material(N), "lots", (json_int_t)h.n, "rows", rows,
-                        "unjudged", unj, "out_of_control", (json_int_t)bad, "pass",
-                        judged && !bad, "rules", rules_array(rules));
-        if (!judged)
-            json_object_set_new(doc, "reason",
-                                json_string("no quantity has a history to be judged against"));
+        goto done;
     }
-    free(v);
-    free(se);
-    free(z);
+    /* rule 1 at a limit that holds the gate's false alarms over all its
+     * quantities to rule 1's 0.27 % (Bonferroni; a function's five points
+     * count as one quantity, being one fit): a first pass counts them */
+    for (int pass = 0; pass < 2; pass++) {
+        json_decref(g.rows);
+        json_decref(g.unjudged);
+        g.rows = json_array();
+        g.unjudged = json_array();
+        if (pass)
+            g.zlim = gsl_cdf_ugaussian_Qinv(MF_SPC_RULE1_ALPHA / (2.0 * (double)g.nq));
+        g.nq = g.bad = 0;
+        gate_pass(&g, N);
+        if (!g.nq)
+            break;
+    }
+    int judged = json_array_size(g.rows) > 0;
+    doc = json_pack("{s:s, s:s, s:s, s:I, s:O, s:O, s:I, s:b, s:o, s:I, s:f}", "new",
+                    new_name ? new_name : "", "archive", A->db->where, "material",
+                    mf_params_material(N), "lots", (json_int_t)h.n, "rows", g.rows, "unjudged",
+                    g.unjudged, "out_of_control", (json_int_t)g.bad, "pass", judged && !g.bad,
+                    "rules", rules_array(rules), "quantities", (json_int_t)g.nq, "z_limit",
+                    g.zlim);
+    if (!judged)
+        json_object_set_new(doc, "reason",
+                            json_string("no quantity has a history to be judged against"));
+done:
+    json_decref(g.rows);
+    json_decref(g.unjudged);
+    free(g.v);
+    free(g.se);
+    free(g.z);
     history_free(&h);
     return doc;
 }

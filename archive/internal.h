@@ -11,11 +11,11 @@ struct mf_archive {
     int found_version; /* the schema version before this open migrated it */
 };
 
-/* Creates the schema of a new archive or migrates an older one to
- * MF_ARCHIVE_SCHEMA_VERSION (one transaction per step: a step is whole or
- * not done); records the version found in A.  MF_EINPUT for a newer
- * schema. */
-int mf_archive_schema(mf_archive *A, mf_error *err);
+/* Creates the schema of a new archive (create) or migrates an older one
+ * to MF_ARCHIVE_SCHEMA_VERSION (one transaction per step: a step is
+ * whole or not done); records the version found in A.  MF_EINPUT for a
+ * newer schema, or for none without create. */
+int mf_archive_schema(mf_archive *A, int create, mf_error *err);
 
 /* Runs one statement of up to 16 text parameters, NULL-terminated
  * (a shorthand for db->exec). */

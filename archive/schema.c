@@ -110,12 +110,15 @@ static int version_of(mf_archive *A, mf_error *err)
     return ver;
 }
 
-int mf_archive_schema(mf_archive *A, mf_error *err)
+int mf_archive_schema(mf_archive *A, int create, mf_error *err)
 {
     int ver = version_of(A, err);
     if (ver < 0)
         return MF_EIO;
     A->found_version = ver;
+    if (ver == 0 && !create)
+        return mf_fail(err, MF_EINPUT, "%s: holds no matfit archive (matfit archive add "
+                                       "creates one)", A->db->where);
     if (ver > MF_ARCHIVE_SCHEMA_VERSION)
         return mf_fail(err, MF_EINPUT, "%s: archive schema version %d is newer than this "
                                        "matfit's (%d): upgrade matfit to use it",

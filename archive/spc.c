@@ -5,6 +5,7 @@
 #include "matfit/spc.h"
 
 #include <stdio.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -17,8 +18,10 @@
 /* A successive difference this many of its own sigmas wide spans a step
  * or an outlier, not the process's scatter: left out of tau's estimate. */
 #define SPC_DIFF_OUT 3.5
-/* The simulations behind false_alarm (a rate near 0.2 known to +-0.01). */
-#define SPC_SIMS 2000
+/* The nodes of tau's predictive mean (tau2_pred). */
+#define SPC_PRED_NODES 16
+/* The simulations behind false_alarm (a rate near 0.2 known to +-0.013). */
+#define SPC_SIMS 1000
 
 static const char *const rule_text[8] = {
     "one point beyond 3 sigma",
@@ -200,11 +203,23 @@ static int cmp_double(const void *a, const void *b)
  *          NAN for the robust start, else the previous tau^2; w[m]
  *          scratch.
  * Returns: tau^2 >= 0, the root of a decreasing function of t:
- *          robust: median of d^2 / (2t + v) = 0.4549 (chi^2_1's median),
- *          which one outlier or one step cannot move far; refined: the
- *          mean of the same over the differences within SPC_DIFF_OUT of
- *          their sigma at prev = 1 (the mean square successive
- *          difference). NAN when no difference is left. */
+ *          robust: the mean of the smallest 90 % of r = d^2 / (2t + v)
+ *          equals what chi^2_1's smallest 90 % average (an outlier's two
+ *          differences, a step's one, fall in the top 10 % of a series of
+ *          20); refined: the mean of r over the differences within
+ *          SPC_DIFF_OUT of their sigma at prev is 1 (the mean square
+ *          successive difference). NAN when no difference is left. */
+/* What the smallest keep of q chi^2_1 draws average: E[X | X < c] with
+ * c chi^2_1's keep/q quantile, which is P(chi^2_3 < c) / (keep/q) (x
+ * times chi^2_1's density is chi^2_3's). */
+static double trim_target(size_t keep, size_t q)
+{
+    if (keep >= q)
+        return 1;
+    double p = (double)keep / (double)q;
+    return gsl_cdf_chisq_P(gsl_cdf_chisq_Pinv(p, 1), 3) / p;
+}
+
 static double tau2_of(const double *d, const double *v, size_t m, double prev, double *w)
 {
     int robust = !isfinite(prev);
@@ -218,8 +233,8 @@ static double tau2_of(const double *d, const double *v, size_t m, double prev, d
     }
     if (!k)
         return NAN;
-    double lo = 0;
-    for (int it = 0; it <= 80; it++) {
+    double lo = 0, target = 0;
+    for (int it = 0; it <= 52; it++) {
         double t = it == 0 ? 0 : 0.5 * (lo + hi), f = 0;
         size_t q = 0;
         for (size_t j = 0; j < m; j++) {
@@ -234,7 +249,13 @@ static double tau2_of(const double *d, const double *v, size_t m, double prev, d
         }
         if (robust) {
             qsort(w, q, sizeof *w, cmp_double);
-            f = (q % 2 ? w[q / 2] : 0.5 * (w[q / 2 - 1] + w[q / 2])) - 0.4549;
+            size_t keep = q - q / 10;
+            double sum = 0;
+            for (size_t j = 0; j < keep; j++)
+                sum += w[j];
+            if (!(target > 0))
+                target = trim_target(keep, q); /* q is the same each round */
+            f = sum / (double)keep - target;
         } else {
             f = f / (double)k - 1;
         }
@@ -262,12 +283,105 @@ static double tau2_mssd(const double *x, const double *se, const int *used, size
     return isfinite(t) ? tau2_of(d, v, m, t, w) : t;
 }
 
+/* The tau^2 at which the chart's differences d[m], v[m] give sum d^2 /
+ * (2 t + v) = q, 0 when even t = 0 leaves the sum below q.  Drawn for q
+ * from the sum's distribution it is a generalised pivotal quantity for
+ * tau^2 (as Paule-Mandel's interval for a between-study variance).
+ * Successive differences share a lot: the sum of their m squares has the
+ * mean of chi^2_m and about 1.5 times its variance (lag-one correlation
+ * -1/2), a scaled chi-square 1.5 chi^2(2m/3). */
+static double tau2_at(double q, const double *d, const double *v, size_t m)
+{
+    double s0 = 0, sd = 0;
+    for (size_t j = 0; j < m; j++) {
+        s0 += v[j] > 0 ? d[j] * d[j] / v[j] : (d[j] != 0 ? HUGE_VAL : 0);
+        sd += d[j] * d[j];
+    }
+    if (s0 <= q)
+        return 0;
+    double lo = 0, hi = sd / (2 * q);
+    for (int it = 0; it < 52; it++) {
+        double t = 0.5 * (lo + hi), f = 0;
+        for (size_t j = 0; j < m; j++)
+            f += d[j] * d[j] / (2 * t + v[j]);
+        if (f > q)
+            lo = t;
+        else
+            hi = t;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* The nodes of tau2_pred for m differences (m 0: none yet). */
+struct nodes {
+    size_t m;
+    double q[SPC_PRED_NODES];
+};
+
+/* The pivotal quantity's mean, by SPC_PRED_NODES equal-probability
+ * nodes of q (deterministic: the same series gives the same limits). */
+static double tau2_pred(const double *d, const double *v, size_t m, struct nodes *nd)
+{
+    if (nd->m != m) { /* the chi-square quantiles once per number of differences */
+        double nu = 2.0 * (double)m / 3.0;
+        for (int j = 0; j < SPC_PRED_NODES; j++)
+            nd->q[j] = 1.5 * gsl_cdf_chisq_Pinv((j + 0.5) / SPC_PRED_NODES, nu);
+        nd->m = m;
+    }
+    double sum = 0;
+    for (int j = 0; j < SPC_PRED_NODES; j++)
+        sum += tau2_at(nd->q[j], d, v, m);
+    return sum / SPC_PRED_NODES;
+}
+
+/* The degrees of freedom of a lot's total variance tau_L^2 + s^2 (the
+ * lot's own s^2 known, tau's from nu; Satterthwaite), infinite when tau_L
+ * is 0. */
+static double nu_eff(const mf_spc *s, double s2)
+{
+    double t2 = s->tau_limit * s->tau_limit;
+    if (!(t2 > 0) || !(s->nu > 0))
+        return HUGE_VAL;
+    double r = 1 + s2 / t2;
+    return s->nu * r * r;
+}
+
+/* The half-width, in total sigmas, whose Student tail equals the normal
+ * tail at zn (3 for the limits): zn itself when nu_eff is large. */
+static double limit_k(const mf_spc *s, double s2, double zn)
+{
+    double nu = nu_eff(s, s2);
+    return nu > 1e6 ? zn : gsl_cdf_tdist_Qinv(gsl_cdf_ugaussian_Q(zn), nu);
+}
+
+double mf_spc_halfwidth(const mf_spc *s, double se, double zn)
+{
+    double s2 = isfinite(se) ? se * se : 0;
+    return limit_k(s, s2, zn) * sqrt(s->tau_limit * s->tau_limit + s2);
+}
+
+double mf_spc_z(const mf_spc *s, double x, double se)
+{
+    double s2 = isfinite(se) ? se * se : 0;
+    double sd = sqrt(s->tau_limit * s->tau_limit + s2);
+    if (!(sd > 0) || !isfinite(x))
+        return NAN;
+    double t = (x - s->centre) / sd, nu = nu_eff(s, s2);
+    if (nu > 1e6)
+        return t;
+    /* the same tail probability on the normal scale (Q, not P: exact far
+     * out, where the rules look) */
+    double q = gsl_cdf_tdist_Q(fabs(t), nu);
+    double zn = q > 0 ? gsl_cdf_ugaussian_Qinv(q) : 40;
+    return t < 0 ? -zn : zn;
+}
+
 /* Limits, z and rules of s for x, se and the lots allowed (ok[i]): phase
  * I rounds, then every lot's z against the final limits and the rules
  * along the series.  Returns MF_OK or MF_EINPUT (err: too few lots, or
  * values without any scatter or uncertainty). */
 static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
-                    unsigned rules, mf_error *err)
+                    unsigned rules, struct nodes *nd, mf_error *err)
 {
     size_t n = s->n, nok = 0;
     for (size_t i = 0; i < n; i++) {
@@ -277,15 +391,16 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
     if (nok < MF_SPC_MIN_LOTS)
         return mf_fail(err, MF_EINPUT, "%zu lot%s with a value: control limits need %d", nok,
                        nok == 1 ? "" : "s", MF_SPC_MIN_LOTS);
-    double tau2 = NAN, mu = 0, W = 0;
+    double mu = 0, W = 0;
     double *scratch = malloc(3 * n * sizeof *scratch);
     if (!scratch)
         return mf_fail(err, MF_ENOMEM, "out of memory");
-    for (int round = 0; round < SPC_PHASE1_ROUNDS; round++) {
-        double t = tau2_mssd(x, se, s->used, n, scratch);
-        if (!isfinite(t))
-            break;
-        tau2 = t;
+    /* tau from every lot's successive differences, once: a difference
+     * that jumps (across a step, to an outlier) is left out by tau2_of,
+     * and setting lots aside cannot narrow it (lots near the centre alone
+     * would scatter less than the process does) */
+    double tau2 = tau2_mssd(x, se, s->used, n, scratch);
+    for (int round = 0; isfinite(tau2) && round < SPC_PHASE1_ROUNDS; round++) {
         mu = W = 0;
         for (size_t i = 0; i < n; i++)
             if (s->used[i]) {
@@ -299,19 +414,36 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
                 W += 1 / v;
             }
         mu /= W;
+        /* lots beyond 3 sigma of the median (a step's later lots pull a
+         * mean towards them and the earlier ones out of its limits; the
+         * median stays with the majority) */
         size_t out = 0, nused = 0;
         for (size_t i = 0; i < n; i++)
-            if (s->used[i] && fabs(x[i] - mu) > 3 * sqrt(tau2 + own(se, i)))
-                out++;
+            if (s->used[i])
+                scratch[nused++] = x[i];
+        qsort(scratch, nused, sizeof *scratch, cmp_double);
+        double med = nused % 2 ? scratch[nused / 2]
+                               : 0.5 * (scratch[nused / 2 - 1] + scratch[nused / 2]);
         for (size_t i = 0; i < n; i++)
-            nused += s->used[i] != 0;
+            if (s->used[i] && fabs(x[i] - med) > 3 * sqrt(tau2 + own(se, i)))
+                out++;
         /* set the lots beyond aside only while enough remain */
         if (!out || nused - out < MF_SPC_MIN_LOTS)
             break;
         for (size_t i = 0; i < n; i++)
-            if (s->used[i] && fabs(x[i] - mu) > 3 * sqrt(tau2 + own(se, i)))
+            if (s->used[i] && fabs(x[i] - med) > 3 * sqrt(tau2 + own(se, i)))
                 s->used[i] = 0;
     }
+    /* the between-lot variance the limits use: tau's own uncertainty
+     * averaged in (a prediction, not the point estimate: a short series
+     * whose tau came out small or 0 must not promise narrow limits) */
+    double tlim2 = NAN;
+    size_t m = 0;
+    if (isfinite(tau2)) {
+        m = differences(x, se, ok, n, scratch, scratch + n);
+        tlim2 = m ? fmax(tau2, tau2_pred(scratch, scratch + n, m, nd)) : tau2;
+    }
+    s->nu = 2.0 * (double)m / 3.0;
     free(scratch);
     if (!isfinite(tau2) || !(W > 0))
         return mf_fail(err, MF_EINPUT, "the lots' values do not vary and carry no "
@@ -319,16 +451,17 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
     s->centre = mu;
     s->centre_se = sqrt(1 / W);
     s->tau = sqrt(tau2);
+    s->tau_limit = sqrt(tlim2);
     s->rules = rules;
     s->any = 0;
     double ww = 0;
     size_t nw = 0;
     s->nused = 0;
     for (size_t i = 0; i < n; i++) {
-        double sd = sqrt(tau2 + own(se, i));
-        s->lcl[i] = mu - 3 * sd;
-        s->ucl[i] = mu + 3 * sd;
-        s->z[i] = ok[i] && sd > 0 ? (x[i] - mu) / sd : NAN;
+        double sd = sqrt(tlim2 + own(se, i)), k = limit_k(s, own(se, i), 3);
+        s->lcl[i] = mu - k * sd;
+        s->ucl[i] = mu + k * sd;
+        s->z[i] = ok[i] ? mf_spc_z(s, x[i], se ? se[i] : NAN) : NAN;
         s->nused += s->used[i] != 0;
         if (ok[i]) {
             ww += own(se, i);
@@ -431,32 +564,11 @@ static void locate(mf_spc *s, const double *x, const double *se, const int *ok)
     }
 }
 
-/* A draw of tau^2 given the chart's differences d[m], v[m]: the root of
- * sum d^2 / (2 t + v) = q for q a chi^2_m draw (a generalised pivotal
- * quantity, as Paule-Mandel's interval for a between-study variance), 0
- * when even t = 0 leaves the sum below q.  The uncertainty of tau is
- * then part of the rate: a short series whose tau came out small is not
- * promised the rate of a known tau. */
+/* A draw of tau^2 given the chart's differences (tau2_at of a draw of
+ * the sum's distribution: a generalised pivotal quantity). */
 static double tau2_draw(gsl_rng *r, const double *d, const double *v, size_t m)
 {
-    double q = gsl_ran_chisq(r, (double)m), s0 = 0, sd = 0;
-    for (size_t j = 0; j < m; j++) {
-        s0 += v[j] > 0 ? d[j] * d[j] / v[j] : (d[j] != 0 ? HUGE_VAL : 0);
-        sd += d[j] * d[j];
-    }
-    if (s0 <= q)
-        return 0;
-    double lo = 0, hi = sd / (2 * q);
-    for (int it = 0; it < 60; it++) {
-        double t = 0.5 * (lo + hi), f = 0;
-        for (size_t j = 0; j < m; j++)
-            f += d[j] * d[j] / (2 * t + v[j]);
-        if (f > q)
-            lo = t;
-        else
-            hi = t;
-    }
-    return 0.5 * (lo + hi);
+    return tau2_at(1.5 * gsl_ran_chisq(r, 2.0 * (double)m / 3.0), d, v, m);
 }
 
 /* The chance that a series of this chart's length and own errors, in
@@ -475,12 +587,13 @@ static double false_alarm(const mf_spc *s, const double *x0, const double *se, c
         size_t m = differences(x0, se, s->used, n, d, v);
         gsl_rng_set(r, 20261222u + (unsigned long)n);
         size_t alarms = 0, runs = 0;
+        struct nodes nd = {0};
         for (int k = 0; k < SPC_SIMS; k++) {
             double tau2 = m ? tau2_draw(r, d, v, m) : s->tau * s->tau;
             /* x is overwritten: the differences live past its n values */
             for (size_t i = 0; i < n; i++)
                 x[i] = ok[i] ? gsl_ran_gaussian(r, sqrt(tau2 + own(se, i))) : NAN;
-            if (estimate(t, x, se, ok, s->rules, NULL) != MF_OK)
+            if (estimate(t, x, se, ok, s->rules, &nd, NULL) != MF_OK)
                 continue;
             runs++;
             alarms += t->any != 0;
@@ -502,7 +615,8 @@ int mf_spc_fit(mf_spc *s, const double *x, const double *se, const int *accepted
         return mf_fail(err, MF_ENOMEM, "out of memory");
     for (size_t i = 0; i < n; i++)
         ok[i] = (!accepted || accepted[i]) && isfinite(x[i]) && (!se || !(se[i] < 0));
-    int rc = estimate(s, x, se, ok, rules & MF_SPC_RULES_ALL, err);
+    struct nodes nd0 = {0};
+    int rc = estimate(s, x, se, ok, rules & MF_SPC_RULES_ALL, &nd0, err);
     if (rc == MF_OK) {
         locate(s, x, se, ok);
         s->false_alarm = rules & MF_SPC_NO_RATE ? NAN : false_alarm(s, x, se, ok);

@@ -14,14 +14,16 @@ int cli_check_history(int argc, char **argv, int first, const char *history,
     if (first != argc - 1)
         return cli_usage("check", "expected NEW.json --against-history DB");
     mf_error err = {0};
-    unsigned rules = MF_SPC_RULES_ALL;
+    /* the gate's default: rule 1 at the family-wise limit; the run rules
+     * on request, each adding its own false alarms per quantity */
+    unsigned rules = MF_SPC_RULE1;
     if (rules_text && mf_spc_rules_parse(rules_text, &rules, &err) != MF_OK)
         return cli_usage("check", "%s", err.msg);
     mf_params *N = NULL;
     mf_archive *A = NULL;
     if (mf_params_read(argv[first], &N, &err) != MF_OK)
         return cli_fail(&err);
-    if (mf_archive_open(history, &A, &err) != MF_OK) {
+    if (mf_archive_open(history, 0, &A, &err) != MF_OK) {
         mf_params_free(N);
         return cli_fail(&err);
     }

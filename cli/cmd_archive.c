@@ -98,8 +98,13 @@ static const char *db_of(const struct aopts *o, const char *batch, char *buf, si
         return env;
     if (!batch)
         return NULL;
-    char dir[4096];
-    snprintf(buf, n, "%s/matfit-archive.db", mf_path_dir(batch, dir, sizeof dir));
+    /* the folder the batch is in: OUT/ and OUT name one batch */
+    char path[4096], dir[4096];
+    snprintf(path, sizeof path, "%s", batch);
+    for (size_t l = strlen(path); l > 1 && path[l - 1] == '/';)
+        path[--l] = '\0';
+    mf_path_dir(path, dir, sizeof dir);
+    snprintf(buf, n, "%s/matfit-archive.db", dir);
     return buf;
 }
 
@@ -193,7 +198,7 @@ int cmd_archive(int argc, char **argv)
         return cli_usage("archive", "no archive: --db DB, or MATFIT_DB in the environment");
     mf_error err = {0};
     mf_archive *A = NULL;
-    if (mf_archive_open(db, &A, &err) != MF_OK)
+    if (mf_archive_open(db, strcmp(sub, "add") == 0 ? MF_ARCHIVE_CREATE : 0, &A, &err) != MF_OK)
         return cli_fail(&err);
     if (mf_archive_found_version(A) && mf_archive_found_version(A) < MF_ARCHIVE_SCHEMA_VERSION)
         cli_msg("archive: %s migrated from schema version %d to %d", db,
@@ -249,7 +254,7 @@ int cmd_trend(int argc, char **argv)
     if (!db)
         return cli_usage("trend", "no archive: --db DB, or MATFIT_DB in the environment");
     mf_archive *A = NULL;
-    if (mf_archive_open(db, &A, &err) != MF_OK)
+    if (mf_archive_open(db, 0, &A, &err) != MF_OK)
         return cli_fail(&err);
     json_t *doc = mf_archive_trend(A, argv[first], o.has_at, o.at, o.material, rules, &err);
     mf_archive_close(A);

@@ -167,9 +167,10 @@ void mf_report_trend(FILE *out, const json_t *t)
                 json_is_true(json_object_get(l, "used")) ? "" : " (set aside from the limits)");
     }
     fprintf(out, "centre %.6g +/- %.2g; between-lot sd %.3g; lots' own sd (rms) %.3g; limits "
-                 "centre +- 3 sqrt(between^2 + own^2), from %lld lots\n",
+                 "centre +- 3 sqrt(%.3g^2 + own^2) (the between-lot sd with its own "
+                 "uncertainty), centre from %lld lots\n",
             NUM(t, "centre"), NUM(t, "centre_stderr"), NUM(t, "tau"), NUM(t, "within"),
-            (long long)json_integer_value(json_object_get(t, "used")));
+            NUM(t, "tau_limit"), (long long)json_integer_value(json_object_get(t, "used")));
     const json_t *ch = json_object_get(t, "change");
     const char *kind = STR(ch, "kind");
     if (kind && strcmp(kind, "step") == 0)
@@ -295,6 +296,9 @@ void mf_report_history_check(FILE *out, const json_t *doc)
     fprintf(out, "%s against the history of %lld lots of %s in %s\n", STR(doc, "new"),
             (long long)json_integer_value(json_object_get(doc, "lots")), STR(doc, "material"),
             STR(doc, "archive"));
+    fprintf(out, "rule 1 at |z| > %.2f: %lld quantities judged at once, their false alarms "
+                 "held to 0.27 %% together\n",
+            NUM(doc, "z_limit"), (long long)json_integer_value(json_object_get(doc, "quantities")));
     fprintf(out, "%-22s %8s %14s %14s %12s %8s %5s  %-7s %s\n", "quantity", "at", "new",
             "centre", "between sd", "z", "lots", "rules", "result");
     size_t k;

@@ -35,12 +35,19 @@ extern "C" {
 
 typedef struct mf_archive mf_archive;
 
-/* Opens the archive at location — a file path (SQLite, created when
- * missing) or a "postgresql://" / "postgres://" URI — creating or
- * migrating its schema.  *out is the caller's (mf_archive_close).
- * MF_EIO naming the database and the engine's reason; MF_EINPUT for an
+/* mf_archive_open's flags: MF_ARCHIVE_CREATE makes a new archive where
+ * there is none (a SQLite file, the schema in a PostgreSQL database);
+ * without it, a location that holds no archive is refused, so that a
+ * mistyped name is not taken for an empty history. */
+enum { MF_ARCHIVE_CREATE = 1 };
+
+/* Opens the archive at location — a file path (SQLite) or a
+ * "postgresql://" / "postgres://" URI — migrating an older schema (and
+ * creating one with MF_ARCHIVE_CREATE).  *out is the caller's
+ * (mf_archive_close).  MF_EIO naming the database and the engine's
+ * reason; MF_EINPUT for no archive there (without MF_ARCHIVE_CREATE), an
  * archive of a newer schema or a file that is not an archive. */
-int mf_archive_open(const char *location, mf_archive **out, mf_error *err);
+int mf_archive_open(const char *location, int flags, mf_archive **out, mf_error *err);
 void mf_archive_close(mf_archive *A);
 /* "sqlite" or "postgresql"; and the schema version found before any
  * migration this open ran (equal to MF_ARCHIVE_SCHEMA_VERSION when none). */
@@ -112,10 +119,15 @@ json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double 
  * against the between-lot distribution of the archive's accepted lots
  * of its material (the new lot itself left out when recorded), with the
  * new lot's own uncertainty; a function at five points across its fitted
- * range; the rules that fire at the new lot appended to each series.  The
- * document: {"new", "archive", "lots", "rows": [{quantity, at, value,
- * stderr, centre, tau, z, lcl, ucl, rules: [...], result}], "unjudged":
- * [{quantity, reason}], "out_of_control", "pass"}.  result: "in control",
+ * range.  Rule 1 (when in rules) at |z| > z_limit, the limit that holds
+ * the family of the k quantities judged to MF_SPC_RULE1_ALPHA
+ * (Bonferroni; a function one quantity): a good lot fails the whole gate
+ * as often as one quantity would at 3 sigma.  The other rules of the mask
+ * fire at the new lot appended to each series (each adds its own rate
+ * per quantity).  The document: {"new", "archive", "lots", "quantities",
+ * "z_limit", "rows": [{quantity, at, value, stderr, centre, tau, z, lcl,
+ * ucl, rules: [...], result}], "unjudged": [{quantity, reason}],
+ * "out_of_control", "pass"}.  result: "in control",
  * "OUT OF CONTROL"; a quantity with too short a history is unjudged (its
  * reason said), never passed as judged.  NULL with err on failure. */
 json_t *mf_archive_check(mf_archive *A, const mf_params *N, const char *new_name,
