@@ -145,23 +145,27 @@ static json_t *change_json(const mf_spc *s, const struct history *h, const size_
     return json_pack("{s:s}", "kind", "none");
 }
 
-/* Inputs: A, the quantity (a function's at x when has_x), the material
- * (NULL: the only one), the rules.  Returns the chart's document (see
- * include/matfit/archive.h) or NULL with err: no such quantity in any
- * lot, a function without x, fewer than MF_SPC_MIN_LOTS charted lots. */
-json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double x,
-                         const char *material, unsigned rules, mf_error *err)
+/* A lot not in the archive appended to a chart (the batch report's
+ * "this lot"): judged against the history, never setting its limits. */
+struct extra {
+    const mf_params *P;
+    const char *id, *name;
+};
+
+/* Inputs: A and its loaded history h of material mat; the quantity (a
+ * function's at x when has_x); the rules; e (may be NULL) a lot to
+ * append.  Returns the chart's document (include/matfit/archive.h) or
+ * NULL with err: no such quantity in any lot, a function without x, fewer
+ * than MF_SPC_MIN_LOTS charted lots. */
+static json_t *chart(mf_archive *A, const struct history *h, const char *mat,
+                     const char *quantity, int has_x, double x, unsigned rules,
+                     const struct extra *e, mf_error *err)
 {
-    char mat[128];
-    struct history h;
-    if (material_of(A, material, mat, err) != MF_OK ||
-        history_load(A, mat, NULL, &h, err) != MF_OK)
-        return NULL;
     /* the quantity's kind and unit from the first lot that has it */
     mf_quantity q = {0};
     int found = 0;
-    for (size_t i = 0; i < h.n && !found; i++)
-        found = mf_params_get(h.P[i], quantity, &q, NULL) == MF_OK;
+    for (size_t i = 0; i < h->n && !found; i++)
+        found = mf_params_get(h->P[i], quantity, &q, NULL) == MF_OK;
     if (!found || (q.is_function && !has_x)) {
         if (!found)
             mf_fail(err, MF_EINPUT, "%s: no lot of %s has a quantity '%s'", A->db->where, mat,
@@ -170,35 +174,47 @@ json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double 
             mf_fail(err, MF_EINPUT, "%s is a function of %s (fitted over %g to %g): --at "
                                     "gives the point to chart", quantity, q.fn.variable,
                     q.fn.range[0], q.fn.range[1]);
-        history_free(&h);
         return NULL;
     }
-    double *v = malloc((h.n + 1) * sizeof *v), *se = malloc((h.n + 1) * sizeof *se);
-    size_t *idx = malloc((h.n + 1) * sizeof *idx), m = 0;
-    char (*note)[160] = calloc(h.n + 1, sizeof *note);
+    double *v = malloc((h->n + 2) * sizeof *v), *se = malloc((h->n + 2) * sizeof *se);
+    size_t *idx = malloc((h->n + 2) * sizeof *idx), m = 0;
+    int *acc = malloc((h->n + 2) * sizeof *acc);
+    char (*note)[160] = calloc(h->n + 2, sizeof *note);
     mf_spc *s = NULL;
     json_t *doc = NULL;
-    if (!v || !se || !idx || !note) {
+    if (!v || !se || !idx || !note || !acc) {
         mf_fail(err, MF_ENOMEM, "out of memory");
         goto done;
     }
-    for (size_t i = 0; i < h.n; i++)
-        if (!removed(&h, i) && value_of(&h, i, quantity, x, &v[m], &se[m], note[i]) == MF_OK)
+    for (size_t i = 0; i < h->n; i++)
+        if (!removed(h, i) && value_of(h, i, quantity, x, &v[m], &se[m], note[i]) == MF_OK) {
+            acc[m] = 1;
             idx[m++] = i;
+        }
+    /* the appended lot: its value at x, charted, not a judge */
+    int extra = 0;
+    if (e && mf_params_has(e->P, quantity) &&
+        mf_params_eval(e->P, quantity, x, &v[m], &se[m], NULL, NULL) == MF_OK) {
+        acc[m] = 0;
+        idx[m++] = h->n;
+        extra = 1;
+    }
     if (!(s = mf_spc_alloc(m))) {
         mf_fail(err, MF_ENOMEM, "out of memory");
         goto done;
     }
-    if (mf_spc_fit(s, v, se, NULL, rules, err) != MF_OK) {
+    if (mf_spc_fit(s, v, se, acc, rules, err) != MF_OK) {
         mf_error_at(err, quantity);
         goto done;
     }
     json_t *lots = json_array(), *rem = json_array(), *ooc = json_array();
-    for (size_t i = 0, k = 0; i < h.n; i++) {
-        const char *id = mf_db_cell(&h.rows, i, 0), *name = mf_db_cell(&h.rows, i, 1),
-                   *date = mf_db_cell(&h.rows, i, 2);
-        if (removed(&h, i)) {
-            const char *why = mf_db_cell(&h.rows, i, 4);
+    for (size_t i = 0, k = 0; i < h->n + (size_t)extra; i++) {
+        int mine = i == h->n;
+        const char *id = mine ? e->id : mf_db_cell(&h->rows, i, 0),
+                   *name = mine ? e->name : mf_db_cell(&h->rows, i, 1),
+                   *date = mine ? "" : mf_db_cell(&h->rows, i, 2);
+        if (!mine && removed(h, i)) {
+            const char *why = mf_db_cell(&h->rows, i, 4);
             json_array_append_new(rem, json_pack("{s:s, s:s, s:s, s:s}", "id", id, "lot", name,
                                                  "date", date, "reason", why ? why : ""));
             continue;
@@ -209,12 +225,14 @@ json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double 
                                   "stderr", num_or_null(se[k]), "z", num_or_null(s->z[k]),
                                   "lcl", s->lcl[k], "ucl", s->ucl[k], "used", s->used[k],
                                   "rules", rules_array(s->fired[k]));
+            if (mine)
+                json_object_set_new(o, "this", json_true());
             json_array_append_new(lots, o);
             if (s->fired[k])
                 json_array_append_new(ooc, json_pack("{s:s, s:s, s:o}", "lot", name, "date",
                                                      date, "rules", rules_array(s->fired[k])));
             k++;
-        } else {
+        } else if (!mine) {
             json_array_append_new(lots, json_pack("{s:s, s:s, s:s, s:n, s:s}", "id", id, "lot",
                                                   name, "date", date, "value", "note", note[i]));
         }
@@ -228,15 +246,65 @@ json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double 
                     num_or_null(s->within), "rules",
                     rules_array(s->rules), "false_alarm", num_or_null(s->false_alarm),
                     "charted", (json_int_t)m, "used", (json_int_t)s->nused, "change",
-                    change_json(s, &h, idx), "removed", rem, "out_of_control", ooc);
+                    change_json(s, h, idx), "removed", rem, "out_of_control", ooc);
 done:
     mf_spc_free(s);
     free(v);
     free(se);
     free(idx);
+    free(acc);
     free(note);
+    return doc;
+}
+
+json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double x,
+                         const char *material, unsigned rules, mf_error *err)
+{
+    char mat[128];
+    struct history h;
+    if (material_of(A, material, mat, err) != MF_OK ||
+        history_load(A, mat, NULL, &h, err) != MF_OK)
+        return NULL;
+    json_t *doc = chart(A, &h, mat, quantity, has_x, x, rules, NULL, err);
     history_free(&h);
     return doc;
+}
+
+json_t *mf_archive_place(mf_archive *A, const mf_params *N, const char *name, unsigned rules,
+                         mf_error *err)
+{
+    struct history h;
+    char id[65];
+    if (mf_archive_identity(N, id, err) != MF_OK ||
+        history_load(A, mf_params_material(N), id, &h, err) != MF_OK)
+        return NULL;
+    struct extra e = {N, id, name ? name : mf_params_batch(N)};
+    json_t *charts = json_array(), *skipped = json_array();
+    for (size_t i = 0; i < mf_params_count(N); i++) {
+        const char *qn = mf_params_name(N, i);
+        mf_quantity q;
+        if (mf_params_get(N, qn, &q, NULL) != MF_OK)
+            continue;
+        /* a function at room temperature where it was fitted there (E at
+         * 25 degC, rho(25)), else at the middle of its range */
+        double x = NAN;
+        if (q.is_function)
+            x = strcmp(q.fn.variable, "temperature_C") == 0 && q.fn.range[0] <= 25 &&
+                        q.fn.range[1] >= 25
+                    ? 25
+                    : 0.5 * (q.fn.range[0] + q.fn.range[1]);
+        mf_error e2 = {0};
+        json_t *c = chart(A, &h, mf_params_material(N), qn, q.is_function, x,
+                          rules | MF_SPC_NO_RATE, &e, &e2);
+        if (c)
+            json_array_append_new(charts, c);
+        else
+            json_array_append_new(skipped, json_pack("{s:s, s:s}", "quantity", qn, "reason",
+                                                     e2.msg));
+    }
+    history_free(&h);
+    return json_pack("{s:s, s:s, s:I, s:o, s:o}", "id", id, "lot", e.name, "lots",
+                     (json_int_t)h.n, "charts", charts, "skipped", skipped);
 }
 
 /* The points a new lot's quantity is judged at: a scalar's one, a

@@ -381,12 +381,12 @@ double mf_spc_z(const mf_spc *s, double x, double se)
  * along the series.  Returns MF_OK or MF_EINPUT (err: too few lots, or
  * values without any scatter or uncertainty). */
 static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
-                    unsigned rules, struct nodes *nd, mf_error *err)
+                    const int *lim, unsigned rules, struct nodes *nd, mf_error *err)
 {
     size_t n = s->n, nok = 0;
     for (size_t i = 0; i < n; i++) {
-        s->used[i] = ok[i];
-        nok += ok[i] != 0;
+        s->used[i] = lim[i];
+        nok += lim[i] != 0;
     }
     if (nok < MF_SPC_MIN_LOTS)
         return mf_fail(err, MF_EINPUT, "%zu lot%s with a value: control limits need %d", nok,
@@ -440,7 +440,7 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
     double tlim2 = NAN;
     size_t m = 0;
     if (isfinite(tau2)) {
-        m = differences(x, se, ok, n, scratch, scratch + n);
+        m = differences(x, se, lim, n, scratch, scratch + n);
         tlim2 = m ? fmax(tau2, tau2_pred(scratch, scratch + n, m, nd)) : tau2;
     }
     s->nu = 2.0 * (double)m / 3.0;
@@ -593,7 +593,7 @@ static double false_alarm(const mf_spc *s, const double *x0, const double *se, c
             /* x is overwritten: the differences live past its n values */
             for (size_t i = 0; i < n; i++)
                 x[i] = ok[i] ? gsl_ran_gaussian(r, sqrt(tau2 + own(se, i))) : NAN;
-            if (estimate(t, x, se, ok, s->rules, &nd, NULL) != MF_OK)
+            if (estimate(t, x, se, ok, ok, s->rules, &nd, NULL) != MF_OK)
                 continue;
             runs++;
             alarms += t->any != 0;
@@ -610,16 +610,19 @@ int mf_spc_fit(mf_spc *s, const double *x, const double *se, const int *accepted
                unsigned rules, mf_error *err)
 {
     size_t n = s->n;
-    int *ok = malloc((n ? n : 1) * sizeof *ok);
+    int *ok = malloc((n ? 2 * n : 1) * sizeof *ok), *lim = ok + n;
     if (!ok)
         return mf_fail(err, MF_ENOMEM, "out of memory");
-    for (size_t i = 0; i < n; i++)
-        ok[i] = (!accepted || accepted[i]) && isfinite(x[i]) && (!se || !(se[i] < 0));
+    /* every lot with a value is charted; the accepted ones set the limits */
+    for (size_t i = 0; i < n; i++) {
+        ok[i] = isfinite(x[i]) && (!se || !(se[i] < 0));
+        lim[i] = ok[i] && (!accepted || accepted[i]);
+    }
     struct nodes nd0 = {0};
-    int rc = estimate(s, x, se, ok, rules & MF_SPC_RULES_ALL, &nd0, err);
+    int rc = estimate(s, x, se, ok, lim, rules & MF_SPC_RULES_ALL, &nd0, err);
     if (rc == MF_OK) {
-        locate(s, x, se, ok);
-        s->false_alarm = rules & MF_SPC_NO_RATE ? NAN : false_alarm(s, x, se, ok);
+        locate(s, x, se, lim);
+        s->false_alarm = rules & MF_SPC_NO_RATE ? NAN : false_alarm(s, x, se, lim);
     }
     free(ok);
     return rc;

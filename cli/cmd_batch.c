@@ -37,6 +37,8 @@ const char cmd_batch_usage[] =
     "                        each fit's text report) and nothing else: no\n"
     "                        JSON reports, actuator model, diagnosis, figures\n"
     "  --png                 figures as PNG as well as SVG\n"
+    "  --db DB               the report charts each quantity's lot history in\n"
+    "                        archive DB with this lot marked (matfit trend)\n"
     "  --detection-limits    each diagnosis with its detection limits (the\n"
     "                        smallest effect of each mechanism the recording\n"
     "                        would show; about 0.2 s per recording)\n"
@@ -60,7 +62,7 @@ const char cmd_batch_usage[] =
 int cmd_batch(int, char **);
 
 struct batch_opts {
-    const char *material, *batch, *filler, *only;
+    const char *material, *batch, *filler, *only, *db;
     int no_report, png, params_only, limits, strict, follow_links;
 };
 
@@ -75,6 +77,7 @@ static int bopt(int opt, const char *arg, void *ctx)
     case 'n': b->no_report = 1; return CLI_OK;
     case 0x201: b->params_only = b->no_report = 1; return CLI_OK;
     case 'p': b->png = 1; return CLI_OK;
+    case 0x202: b->db = arg; return CLI_OK;
     case 'L': b->limits = 1; return CLI_OK;
     case 'S': b->strict = 1; return CLI_OK;
     case 'F': b->follow_links = 1; return CLI_OK;
@@ -149,6 +152,8 @@ static int say_run(const mf_batch_material_run *run, const char *dir, size_t nfi
                 "%s says which)", r->disagree, r->disagree == 1 ? "" : "s", r->params_path);
     if (r->report_msg[0])
         cli_msg("%s", r->report_msg);
+    if (r->history_msg[0])
+        cli_msg("the lot history: %s", r->history_msg);
     printf("matfit batch: %zu raw files from %s%s%s; parameter file %s%s%s\n", nfiles, dir,
            nruns > 1 ? ", material " : "", nruns > 1 ? run->material : "",
            r->params_path[0] ? r->params_path : "(none)", r->report_written ? "; report " : "",
@@ -167,6 +172,7 @@ int cmd_batch(int argc, char **argv)
         {"no-report", no_argument, NULL, 'n'},
         {"params-only", no_argument, NULL, 0x201},
         {"png", no_argument, NULL, 'p'},
+        {"db", required_argument, NULL, 0x202},
         {"detection-limits", no_argument, NULL, 'L'},
         {"strict", no_argument, NULL, 'S'},
         {"follow-links", no_argument, NULL, 'F'},
@@ -239,6 +245,7 @@ int cmd_batch(int argc, char **argv)
     o.intervals = !bo.no_report;
     o.report = !bo.no_report;
     o.png = bo.png;
+    o.db = bo.db;
     /* a bar on a terminal as the units finish (-q: none) */
     o.progress = cli_progress;
     mf_batch_runs *runs = NULL;

@@ -3,6 +3,8 @@
  * (DSC's Tg into the modulus's E(T)), the parameter file written once. */
 #define _XOPEN_SOURCE 700
 #include "matfit/batch.h"
+
+#include "matfit/archive.h"
 #include "matfit/diagnosis.h"
 #include "matfit/dsc.h"
 #include "matfit/stats.h"
@@ -1287,6 +1289,18 @@ int mf_batch_run(const mf_batch_files *files, const mf_batch_options *o_in,
     /* whether the tests agree: counted, said by the caller, not a failure
      * (matfit check --consistency gates it) */
     json_decref(r->params ? mf_consistency_json(r->params, &r->disagree) : NULL);
+    /* the lot's place in the archive's history: asked for, so a database
+     * that cannot be read fails the run (the rest stays written) */
+    if (o->db && r->params) {
+        mf_archive *A = NULL;
+        mf_error e = {0};
+        if (mf_archive_open(o->db, 0, &A, &e) != MF_OK ||
+            !(r->history = mf_archive_place(A, r->params, NULL, MF_SPC_RULES_ALL, &e))) {
+            snprintf(r->history_msg, sizeof r->history_msg, "%s", e.msg);
+            r->bad = 1;
+        }
+        mf_archive_close(A);
+    }
     if (o->report) {
         mf_error e = {0};
         if (o->progress)
@@ -1343,5 +1357,6 @@ void mf_batch_result_free(mf_batch_result *r)
         mf_diagnosis_free(r->lof_diag[i].lof);
     free(r->lof_diag);
     mf_params_free(r->params);
+    json_decref(r->history);
     free(r);
 }

@@ -21,14 +21,14 @@ void mf_batch_options_free(mf_batch_options *o) { free(o); }
 
 #define BATCH_OPTIONS                                                                      \
     "out material batch only default-material filler-fraction threads reports json "      \
-    "diagnose detection-limits intervals actuator strict report png"
+    "diagnose detection-limits intervals actuator strict report png db"
 
 int mf_batch_options_set(mf_batch_options *o, const char *name, const char *value,
                          mf_error *err)
 {
     static const char *const strs[] = {"out", "material", "batch", "only",
-                                       "default-material"};
-    const char **slot[] = {&o->out, &o->material, &o->batch, &o->only, &o->dflt};
+                                       "default-material", "db"};
+    const char **slot[] = {&o->out, &o->material, &o->batch, &o->only, &o->dflt, &o->db};
     for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++)
         if (strcmp(name, strs[i]) == 0) {
             *slot[i] = value;
@@ -101,6 +101,11 @@ json_t *mf_batch_result_json(const mf_batch_result *r)
                             "actuator_note", r->actuator_note, "message", r->msg, "nfiles",
                             (json_int_t)r->nfiles, "report_written", r->report_written,
                             "report_message", r->report_msg);
+    /* the lot's place in the archive's history (opts.db) */
+    if (doc && r->history)
+        json_object_set_new(doc, "history", json_incref(r->history));
+    if (doc && r->history_msg[0])
+        json_object_set_new(doc, "history_message", json_string(r->history_msg));
     /* whether the batch's tests agree (matfit/consistency.h) */
     if (doc && r->params)
         json_object_set_new(doc, "consistency", mf_consistency_json(r->params, NULL));

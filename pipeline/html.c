@@ -32,6 +32,7 @@
 #include "matfit/tma.h"
 #include "matfit/report.h"
 #include "matfit/predict.h"
+#include "matfit/report_archive.h"
 #include "html_page.h"
 
 struct fig {
@@ -836,6 +837,50 @@ static void fig_bending_joints(struct ctx *c)
     json_decref(f);
 }
 
+/* The lot in the archive's history (opts.db, mf_archive_place): a
+ * control chart per quantity with this lot marked, drawn by matfit
+ * (mf_trend_figure through mf_svg_figure, as every own figure). */
+static void fig_history(struct ctx *c)
+{
+    const json_t *h = c->r->history;
+    const char *id = json_string_value(json_object_get(h, "id"));
+    size_t i;
+    json_t *ch;
+    json_array_foreach(json_object_get(h, "charts"), i, ch)
+    {
+        const char *q = json_string_value(json_object_get(ch, "quantity"));
+        json_t *f = mf_trend_figure(ch, id);
+        if (!f || !q || !room(c)) {
+            json_decref(f);
+            c->nomem |= !f;
+            return;
+        }
+        struct fig *g = &c->figs[c->nfig];
+        snprintf(g->name, sizeof g->name, "history_%.50s", q);
+        char path[4400];
+        snprintf(path, sizeof path, "%s/%s.svg", c->figdir, g->name);
+        mf_atomic a;
+        if (mf_atomic_open(&a, path, &c->fail) != MF_OK) {
+            json_decref(f);
+            return;
+        }
+        mf_svg_figure(a.fp, f);
+        json_decref(f);
+        if (mf_atomic_commit(&a, &c->fail) != MF_OK)
+            return;
+        const json_t *at = json_object_get(ch, "at");
+        if (json_is_number(at))
+            snprintf(g->title, sizeof g->title, "Lot history: %.60s at %g, this lot among "
+                                                "%lld", q, json_number_value(at),
+                     (long long)json_integer_value(json_object_get(ch, "charted")) - 1);
+        else
+            snprintf(g->title, sizeof g->title, "Lot history: %.60s, this lot among %lld", q,
+                     (long long)json_integer_value(json_object_get(ch, "charted")) - 1);
+        g->own = 1;
+        c->nfig++;
+    }
+}
+
 /* Text as HTML: the markup characters and both quotes (an attribute's
  * value too); NULL writes nothing. */
 static void embed_file(FILE *o, const char *dir, const char *name, int escape)
@@ -934,6 +979,8 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
     fig_joule(&c);
     fig_bending(&c);
     fig_bending_joints(&c);
+    if (r->history)
+        fig_history(&c);
     if (c.fail.code) {
         free(c.figs);
         if (err)
@@ -1057,7 +1104,8 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         /* the tensile curves precede the modulus figure, whose report follows it */
         const char *rep = strcmp(c.figs[k].name, "bending") == 0 ||
                                   strcmp(c.figs[k].name, "bending_joints") == 0 ||
-                                  strcmp(c.figs[k].name, "tensile") == 0
+                                  strcmp(c.figs[k].name, "tensile") == 0 ||
+                                  strncmp(c.figs[k].name, "history_", 8) == 0
                               ? NULL
                               : c.figs[k].name;
         if (rep) {

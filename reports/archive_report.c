@@ -277,8 +277,9 @@ json_t *mf_trend_figure(const json_t *t, const char *mark_id)
             add(mark, x, v, NAN);
     }
     json_t *fig = json_pack("{s:s, s:{s:s}, s:{s:s}, s:o}", "title", title, "x", "label",
-                            "lot, in test order (the table numbers them)", "y", "label", ylab,
-                            "series", all);
+                            mark_id ? "lot, in test order (this lot last)"
+                                    : "lot, in test order (the table numbers them)",
+                            "y", "label", ylab, "series", all);
     const json_t *ch = json_object_get(t, "change");
     if (STR(ch, "kind") && strcmp(STR(ch, "kind"), "step") == 0) {
         json_array_foreach(json_object_get(t, "lots"), i, l)

@@ -116,6 +116,14 @@ printf '{"rsquared": 0.999, "summary": {"rmse": 0.01}}\n' > "$T/batches/b1/resis
 expect 0 "show the folder's lot" -- "$M" archive show --db "$T/batches/matfit-archive.db" L10 --json
 has "$T/out" '"rmse"' "the fits' summary statistics recorded"
 
+# the batch report with the lot's place in the history
+expect 0 "batch --db" -- "$M" batch "$HERE/../datasets/cpla-ref" -o "$T/bout" --db "$T/a.db" -q
+[ -f "$T/bout/figures/history_tg_dsc.svg" ] && ok || bad "batch --db drew no history chart of Tg"
+has "$T/bout/report.html" "Lot history: tg_dsc" "the report's history section"
+expect 1 "batch --db with no archive there" -- "$M" batch "$HERE/../datasets/cpla-ref" -o "$T/bout2" --db "$T/none.db" -q --no-report
+has "$T/err" "no archive there" "batch says the archive is missing"
+[ -f "$T/bout2/params.json" ] && ok || bad "batch --db with no archive wrote no parameter file"
+
 # kill -9 during add: never corrupt, each lot whole or absent (the
 # archive made first, so that the kills land in lots' transactions; a
 # spread of delays, so that some land before, in and after them)

@@ -115,6 +115,17 @@ json_t *mf_archive_export(mf_archive *A, mf_error *err);
 json_t *mf_archive_trend(mf_archive *A, const char *quantity, int has_x, double x,
                          const char *material, unsigned rules, mf_error *err);
 
+/* A lot's place in the history (the batch report's charts): for every
+ * quantity of N (a function at 25 degC where it was fitted there, else at
+ * the middle of its range) the chart of mf_archive_trend with N appended
+ * as the last lot ("this": true), judged but not setting the limits (N
+ * itself left out of the history when it is recorded).  The document:
+ * {"id", "lot", "lots", "charts": [...], "skipped": [{quantity, reason}]}
+ * (a quantity without enough history is skipped with its reason).  NULL
+ * with err on failure. */
+json_t *mf_archive_place(mf_archive *A, const mf_params *N, const char *name, unsigned rules,
+                         mf_error *err);
+
 /* A new lot's parameter file against the process: each quantity's z
  * against the between-lot distribution of the archive's accepted lots
  * of its material (the new lot itself left out when recorded), with the

@@ -110,6 +110,9 @@ typedef struct mf_batch_options {
     int report;           /* OUT/report.html and OUT/figures/ (mf_batch_html)
                            * once the run is done (0) */
     int png;              /* the figures as PNG as well (0) */
+    const char *db;       /* a lot archive (matfit/archive.h): the report
+                           * charts each quantity's history with this lot
+                           * in it (NULL: none) */
     mf_progress_fn progress; /* the run's progress: units done of the
                               * schedule, then the report (NULL: none) */
     void *progress_ctx;
@@ -174,6 +177,9 @@ typedef struct mf_batch_result {
     size_t nfiles;         /* the raw files the run's fits read */
     int report_written;    /* opts.report: OUT/report.html was written */
     char report_msg[1100]; /* opts.report: why it was not, "" when it was */
+    struct json_t *history; /* opts.db: mf_archive_place's document (owned),
+                             * NULL when none */
+    char history_msg[1100]; /* opts.db: why there is none, "" otherwise */
     int lock_fd;           /* OUT/.matfit.lock, held (flock) until the
                             * result is freed: one run writes a folder at a
                             * time (-1: none) */

@@ -109,7 +109,9 @@ void mf_spc_free(mf_spc *s);
 
 /* The chart of x[n] (lot order) with standard errors se[n] (NAN or 0
  * where a lot has none: it then counts with tau alone); accepted (may be
- * NULL: all) marks the lots that may set the limits.  rules: the mask to
+ * NULL: all) marks the lots that may set the limits (every lot with a
+ * value is charted: z, rules; a lot not accepted is judged, never a
+ * judge).  rules: the mask to
  * apply.  MF_EINPUT when fewer than MF_SPC_MIN_LOTS accepted lots have a
  * finite value (err says how many), MF_EINVAL for n not s's. */
 int mf_spc_fit(mf_spc *s, const double *x, const double *se, const int *accepted,
