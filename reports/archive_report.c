@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "matfit/report.h"
@@ -329,4 +330,30 @@ void mf_report_history_check(FILE *out, const json_t *doc)
     else
         fprintf(out, "OUT OF CONTROL: %lld quantit%s where a rule fired\n", bad,
                 bad == 1 ? "y" : "ies");
+}
+
+/* A report into memory: render(doc) into a malloc'd string. */
+static char *as_text(void (*render)(FILE *, const json_t *), const json_t *doc)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *o = open_memstream(&buf, &len);
+    if (!o)
+        return NULL;
+    render(o, doc);
+    if (fclose(o) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+char *mf_report_trend_text(const json_t *trend)
+{
+    return as_text(mf_report_trend, trend);
+}
+
+char *mf_report_history_check_text(const json_t *doc)
+{
+    return as_text(mf_report_history_check, doc);
 }

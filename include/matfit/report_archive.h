@@ -23,6 +23,9 @@ void mf_report_archive_csv(FILE *out, const json_t *table);
  * limits and the rules that fired; the centre, the scatter, the located
  * change and the false-alarm rate. */
 void mf_report_trend(FILE *out, const json_t *trend);
+/* The same as text, malloc'd, the caller's (mf_free); NULL when out of
+ * memory. */
+char *mf_report_trend_text(const json_t *trend);
 /* The chart as a figure document for mf_svg_figure (matfit/report.h): the
  * lots in test order with their 95 % intervals, the centre line and each
  * lot's 3-sigma limits, the lots where a rule fired marked, a located step
@@ -32,6 +35,9 @@ json_t *mf_trend_figure(const json_t *trend, const char *mark_id);
 /* mf_archive_check's document: a line per quantity and point, the
  * unjudged ones with their reason, the verdict. */
 void mf_report_history_check(FILE *out, const json_t *doc);
+/* The same as text, malloc'd, the caller's (mf_free); NULL when out of
+ * memory. */
+char *mf_report_history_check_text(const json_t *doc);
 
 #ifdef __cplusplus
 }

@@ -6,6 +6,7 @@ numpy in and out when it is installed (lists without it).
     r.tg["midpoint_C"], r.params["tg_dsc"], r.to_dict()   # == matfit dsc --json
     b = matfit.batch("datasets/cpla-ref"); b.save("params.json")
     h = matfit.predict.heating(b.params, voltage=12); h.temperature_C
+    with matfit.archive.open("lots.db", create=True) as a: a.add("out/"); a.trend("E", at=25)
 
 Errors are exceptions carrying the file, the line and the library's
 message (InputError is a ValueError); nothing prints.
@@ -21,6 +22,7 @@ from .calibrate import Calibration, calibrate
 from .check import check
 from .selfcheck import StrdCheck, export, strd
 from . import predict
+from . import archive
 
 __version__ = _lib.lib.mf_version().decode()
 
@@ -28,4 +30,4 @@ __all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Da
            "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
            "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
            "diagnose", "AcrossRates", "across_rates", "Calibration", "calibrate", "check",
-           "export", "strd", "StrdCheck", "predict", "__version__"]
+           "export", "strd", "StrdCheck", "predict", "archive", "__version__"]
