@@ -30,6 +30,11 @@ _matfit()
             COMPREPLY=($(compgen -W "heating bending lock transient" -- "$cur"))
             return
         fi ;;
+    archive)
+        if [ "$COMP_CWORD" -eq 2 ]; then
+            COMPREPLY=($(compgen -W "add list show export remove" -- "$cur"))
+            return
+        fi ;;
     esac
     # values the options take from a fixed set
     case $prev in
@@ -38,6 +43,7 @@ _matfit()
     --segment) COMPREPLY=($(compgen -W "heating cooling last-heating all" -- "$cur")); return ;;
     --delimiter) COMPREPLY=($(compgen -W "tab space , ; |" -- "$cur")); return ;;
     --uncertainty) COMPREPLY=($(compgen -W "linear mc none" -- "$cur")); return ;;
+    --rules) COMPREPLY=($(compgen -W "all we 1 1,2,5,6" -- "$cur")); return ;;
     --encoding) COMPREPLY=($(compgen -W "UTF-8 UTF-16 CP1252 GBK SHIFT_JIS ISO-8859-1" -- "$cur")); return ;;
     esac
     case $cur in
