@@ -167,9 +167,17 @@ static json_t *chart(mf_archive *A, const struct history *h, const char *mat,
     for (size_t i = 0; i < h->n && !found; i++)
         found = mf_params_get(h->P[i], quantity, &q, NULL) == MF_OK;
     if (!found || (q.is_function && !has_x)) {
-        if (!found)
-            mf_fail(err, MF_EINPUT, "%s: no lot of %s has a quantity '%s'", A->db->where, mat,
-                    quantity);
+        if (!found) {
+            /* the names there are, from the latest lot */
+            char names[600] = "";
+            size_t u = 0;
+            const mf_params *L = h->n ? h->P[h->n - 1] : NULL;
+            for (size_t i = 0; L && i < mf_params_count(L) && u + 40 < sizeof names; i++)
+                u += (size_t)snprintf(names + u, sizeof names - u, "%s%s", i ? ", " : "",
+                                      mf_params_name(L, i));
+            mf_fail(err, MF_EINPUT, "%s: no lot of %s has a quantity '%s'%s%s%s", A->db->where,
+                    mat, quantity, u ? " (the latest has: " : "", names, u ? ")" : "");
+        }
         else
             mf_fail(err, MF_EINPUT, "%s is a function of %s (fitted over %g to %g): --at "
                                     "gives the point to chart", quantity, q.fn.variable,

@@ -127,13 +127,18 @@ has "$T/err" "no archive there" "batch says the archive is missing"
 # kill -9 during add: never corrupt, each lot whole or absent (the
 # archive made first, so that the kills land in lots' transactions; a
 # spread of delays, so that some land before, in and after them)
+t0=$(date +%s%N)
 expect 0 "the archive made" -- "$M" archive add --db "$T/k.db" "$T/more/p10.json"
+t1=$(date +%s%N)
+# the kills spread over 0 to 1.5 times one add's own duration on this
+# machine (a sanitizer build or a loaded CI host is slower)
+dur=$(( (t1 - t0) / 1000 ))
 i=0
 while [ $i -lt 24 ]; do
     f=$(printf '%s/more/p%02d.json' "$T" $((i + 11)))
     "$M" archive add --db "$T/k.db" "$f" > /dev/null 2>&1 &
     p=$!
-    sleep "0.0$((i % 4))$((i % 7))"
+    sleep "$(awk -v d="$dur" -v i="$i" 'BEGIN { printf "%.6f", d * 1.5 * i / 23 / 1e6 }')"
     kill -9 "$p" 2>/dev/null; wait "$p" 2>/dev/null
     i=$((i + 1))
 done

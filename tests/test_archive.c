@@ -484,7 +484,7 @@ static void test_gate_family_rate(void **state)
                                                       NULL, &err), MF_OK);
             }
             if (k < LOTS) {
-                char date[16];
+                char date[32];
                 snprintf(date, sizeof date, "2026-%02d-%02d", 1 + k / 28, 1 + k % 28);
                 mf_archive_lot_info info = {NULL, NULL, date, NULL};
                 assert_int_equal(mf_archive_add(A, P, NULL, &info, NULL, &err), MF_OK);
@@ -546,7 +546,7 @@ static void test_archive_bad_input(void **state)
     json_decref(l);
     /* too short a history: the chart refuses, the gate leaves it unjudged */
     for (int i = 0; i < 3; i++) {
-        char d[16];
+        char d[32];
         snprintf(d, sizeof d, "2026-01-0%d", i + 1);
         mf_params *Q = lot(d, 57 + 0.1 * i, 0.5);
         mf_archive_lot_info info = {NULL, NULL, d, NULL};
