@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "matfit/archive.h"
+#include "matfit/gnuplot.h"
 #include "matfit/report.h"
 #include "matfit/report_archive.h"
 
@@ -261,18 +262,13 @@ int cmd_trend(int argc, char **argv)
     if (!doc)
         return cli_fail(&err);
     size_t ooc = json_array_size(json_object_get(doc, "out_of_control"));
-    if (o.svg) {
+    if (o.svg) { /* drawn by gnuplot as every figure (one look) */
         json_t *fig = mf_trend_figure(doc, NULL);
-        mf_atomic a;
         if (!fig) {
             cli_msg("trend: out of memory");
             rc = CLI_INPUT;
-        } else if (mf_atomic_open(&a, o.svg, &err) != MF_OK) {
+        } else if (mf_gnuplot_figure(fig, o.svg, &err) != MF_OK) {
             rc = cli_fail(&err);
-        } else {
-            mf_svg_figure(a.fp, fig);
-            if (mf_atomic_commit(&a, &err) != MF_OK)
-                rc = cli_fail(&err);
         }
         json_decref(fig);
     }

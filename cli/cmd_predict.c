@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "matfit/atomic.h"
+#include "matfit/gnuplot.h"
 #include "matfit/predict.h"
 #include "matfit/report.h"
 #include "matfit/report_actuator.h"
@@ -109,13 +110,9 @@ static int write_figure(const json_t *doc, const struct predict_cli *pc)
     if (!f)
         return cli_usage("predict", "--figure: %s has no figure (heating, bending and "
                          "transient have)", pc->o.sweep ? "a sweep" : what[pc->o.what]);
+    /* drawn by gnuplot as every figure of the report (one look) */
     mf_error err = {0};
-    mf_atomic at;
-    int rc = mf_atomic_open(&at, pc->figure, &err);
-    if (rc == MF_OK) {
-        mf_svg_figure(at.fp, f);
-        rc = mf_atomic_commit(&at, &err);
-    }
+    int rc = mf_gnuplot_figure(f, pc->figure, &err);
     json_decref(f);
     return rc == MF_OK ? CLI_OK : cli_fail(&err);
 }

@@ -1,6 +1,7 @@
 /* The batch's HTML report (include/matfit/batch.h: mf_batch_html):
- * figures drawn by gnuplot from data and script files kept beside them (so
- * users can restyle them), and one self-contained HTML page, written
+ * every figure drawn by gnuplot (matfit/gnuplot.h: one look) from data and
+ * script files kept beside them (so users can restyle them), the library's
+ * own figure documents translated, and one self-contained HTML page, written
  * atomically.  Drawn from what the batch holds: each fit's datasets and
  * results (no raw file is read again), the fit's own model curves (the
  * Joule curve is the fit whose C and H went into the parameter file), the
@@ -32,12 +33,12 @@
 #include "matfit/tma.h"
 #include "matfit/report.h"
 #include "matfit/predict.h"
+#include "matfit/gnuplot.h"
 #include "matfit/report_archive.h"
 #include "html_page.h"
 
 struct fig {
     char name[64], title[160];
-    int own; /* drawn here (mf_svg_figure), not by a gnuplot script */
 };
 
 struct ctx {
@@ -132,23 +133,9 @@ static FILE *script_sized(struct ctx *c, const char *name, const char *title, in
         return NULL;
     char base[64];
     snprintf(base, sizeof base, "%.*s", (int)(strlen(name) - 3), name);
-    fprintf(gp, "# %s (matfit): edit and rerun 'gnuplot %s' to restyle,\n"
-                "# or 'gnuplot -e png=1 %s' for a PNG (twice the SVG's size, for slides);\n"
-                "# from any folder: the data are read, and the figure written, beside\n"
-                "# this script\n"
-                "_dir = ''\ndo for [_i = 1:strlen(ARG0)] { if (ARG0[_i:_i] eq '/') { _dir = "
-                "ARG0[1:_i] } }\nif (strlen(_dir) > 0) { cd _dir }\n"
-                "if (exists('png')) {\n  set terminal pngcairo size %d,%d font 'sans,22' "
-                "linewidth 2\n"
-                "  set output (exists('outfile') ? outfile : '%s.png')\n"
-                "} else {\n  set terminal svg size %d,%d dynamic font 'sans,11'\n"
-                "  set output (exists('outfile') ? outfile : '%s.svg')\n}\n"
-                "set title \"%s\" noenhanced\nset grid\n"
-                "set key top left noenhanced\n",
-            title, name, name, 2 * w, 2 * h, base, w, h, base, title);
+    mf_gnuplot_preamble(gp, base, title, w, h);
     snprintf(c->figs[c->nfig].name, sizeof c->figs[0].name, "%s", base);
     snprintf(c->figs[c->nfig].title, sizeof c->figs[0].title, "%s", title);
-    c->figs[c->nfig].own = 0;
     c->nfig++;
     return gp;
 }
@@ -818,28 +805,19 @@ static void fig_bending_joints(struct ctx *c)
     json_decref(j);
     if (!f)
         return;
-    /* atomically, as gnuplot's figures are (draw) */
-    char path[4400];
-    snprintf(path, sizeof path, "%s/bending_joints.svg", c->figdir);
-    mf_atomic a;
-    if (room(c) && mf_atomic_open(&a, path, &c->fail) == MF_OK) {
-        mf_svg_figure(a.fp, f);
-        if (mf_atomic_commit(&a, &c->fail) != MF_OK) {
-            json_decref(f);
-            return;
-        }
+    /* drawn by gnuplot as every figure of the report (one look) */
+    if (room(c) && mf_gnuplot_script(f, c->figdir, "bending_joints", 760, 520, &c->fail) == MF_OK) {
         struct fig *g = &c->figs[c->nfig++];
         snprintf(g->name, sizeof g->name, "bending_joints");
         snprintf(g->title, sizeof g->title, "Actuator: joint 1 against the pressure, with its "
                                             "95 %% band");
-        g->own = 1;
     }
     json_decref(f);
 }
 
 /* The lot in the archive's history (opts.db, mf_archive_place): a
- * control chart per quantity with this lot marked, drawn by matfit
- * (mf_trend_figure through mf_svg_figure, as every own figure). */
+ * control chart per quantity with this lot marked (mf_trend_figure),
+ * drawn by gnuplot as every figure of the report. */
 static void fig_history(struct ctx *c)
 {
     const json_t *h = c->r->history;
@@ -857,16 +835,9 @@ static void fig_history(struct ctx *c)
         }
         struct fig *g = &c->figs[c->nfig];
         snprintf(g->name, sizeof g->name, "history_%.50s", q);
-        char path[4400];
-        snprintf(path, sizeof path, "%s/%s.svg", c->figdir, g->name);
-        mf_atomic a;
-        if (mf_atomic_open(&a, path, &c->fail) != MF_OK) {
-            json_decref(f);
-            return;
-        }
-        mf_svg_figure(a.fp, f);
+        int rc = mf_gnuplot_script(f, c->figdir, g->name, 760, 520, &c->fail);
         json_decref(f);
-        if (mf_atomic_commit(&a, &c->fail) != MF_OK)
+        if (rc != MF_OK)
             return;
         const json_t *at = json_object_get(ch, "at");
         if (json_is_number(at))
@@ -876,7 +847,6 @@ static void fig_history(struct ctx *c)
         else
             snprintf(g->title, sizeof g->title, "Lot history: %.60s, this lot among %lld", q,
                      (long long)json_integer_value(json_object_get(ch, "charted")) - 1);
-        g->own = 1;
         c->nfig++;
     }
 }
@@ -898,59 +868,6 @@ static void embed_file(FILE *o, const char *dir, const char *name, int escape)
             fwrite(buf, 1, n, o);
     }
     fclose(f);
-}
-
-/* Draws figure name (its script name.gp in dir) as ext ("svg" or "png")
- * by gnuplot, run with an argument vector, never through a shell (a folder
- * named "it's here" is a folder), its errors appended to dir/gnuplot.log;
- * the figure is written to a temporary name and renamed when gnuplot
- * succeeded, so a killed run leaves no truncated figure.  MF_OK, or
- * MF_EIO with err saying what failed (gnuplot missing: how to get it). */
-static int draw(const char *dir, const char *name, const char *ext, mf_error *err)
-{
-    char gp[128], tmp[160], set_out[200], fin[4500], tpath[4500];
-    snprintf(gp, sizeof gp, "%s.gp", name);
-    snprintf(tmp, sizeof tmp, "%s.%s.tmp.%ld.gnuplot", name, ext, (long)getpid());
-    snprintf(set_out, sizeof set_out, "%soutfile='%s'", strcmp(ext, "png") == 0 ? "png=1; " : "",
-             tmp);
-    snprintf(fin, sizeof fin, "%s/%s.%s", dir, name, ext);
-    snprintf(tpath, sizeof tpath, "%s/%s", dir, tmp);
-    mf_atomic_sweep(fin); /* what a killed run's gnuplot left */
-    char *argv[] = {"gnuplot", "-e", set_out, gp, NULL};
-    posix_spawn_file_actions_t fa;
-    if (posix_spawn_file_actions_init(&fa) != 0)
-        return mf_fail(err, MF_ENOMEM, "%s: out of memory", fin);
-    char log[4500];
-    snprintf(log, sizeof log, "%s/gnuplot.log", dir);
-    /* the actions run in order: the log (a path from here, perhaps
-     * relative) opened before the child changes into the folder */
-    int rc = posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0) ||
-             posix_spawn_file_actions_addopen(&fa, 2, log, O_WRONLY | O_CREAT | O_APPEND, 0644) ||
-             posix_spawn_file_actions_addchdir_np(&fa, dir);
-    pid_t pid;
-    extern char **environ;
-    int e = rc ? rc : posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (e == ENOENT && access(dir, X_OK) != 0)
-        return mf_fail(err, MF_EIO, "%s: cannot run gnuplot in it: %s", dir, strerror(errno));
-    if (e == ENOENT)
-        return mf_fail(err, MF_EIO, "gnuplot is needed for the figures (make deps installs "
-                       "gnuplot-nox); use --no-report to skip them");
-    if (e)
-        return mf_fail(err, MF_EIO, "%s: cannot run gnuplot: %s", fin, strerror(e));
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
-        ;
-    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-        unlink(tpath);
-        return mf_fail(err, MF_EIO, "gnuplot failed on %s/%s (see %s)", dir, gp, log);
-    }
-    if (rename(tpath, fin) != 0) {
-        int re = errno;
-        unlink(tpath);
-        return mf_fail(err, MF_EIO, "%s: cannot write: %s", fin, strerror(re));
-    }
-    return MF_OK;
 }
 
 /* A figure's title marked with its anchor: open NAME'>TITLE close (the
@@ -988,12 +905,10 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         return MF_EIO;
     }
     for (int k = 0; k < c.nfig; k++) {
-        if (c.figs[k].own)
-            continue; /* drawn already */
         /* the PNG from the same script, which switches to PNG when png is
          * defined (a replot would redraw only a multiplot's last pane) */
-        if (draw(c.figdir, c.figs[k].name, "svg", err) != MF_OK ||
-            (png && draw(c.figdir, c.figs[k].name, "png", err) != MF_OK)) {
+        if (mf_gnuplot_draw(c.figdir, c.figs[k].name, "svg", err) != MF_OK ||
+            (png && mf_gnuplot_draw(c.figdir, c.figs[k].name, "png", err) != MF_OK)) {
             free(c.figs);
             return MF_EIO;
         }
@@ -1135,7 +1050,8 @@ int mf_batch_html(const char *out, const mf_batch_result *r, size_t nfiles, int 
         }
     }
     fprintf(o, "<p>Figures: SVG drawn by gnuplot from the data and scripts in "
-               "figures/ (the joints' bands by matfit itself); <code>gnuplot -e png=1 "
+               "figures/, every one of them (the fits', the actuator's, the lot history's); "
+               "<code>gnuplot -e png=1 "
                "figures/X.gp</code>, from any folder, writes X.png beside its script at a "
                "resolution for slides.</p></body></html>\n");
     free(c.figs);

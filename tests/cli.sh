@@ -827,13 +827,17 @@ PY
 # predict --figure: the prediction's own figure as SVG (atomically); lock
 # has none
 expect 0 "predict transient --figure" "$M" predict transient --params "$T/evb/params.json" --figure "$T/tr.svg"
-grep -q "The protocol in time" "$T/tr.svg" && grep -q "<polyline" "$T/tr.svg" && ok || bad "the transient figure"
-[ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/tr.svg")" -eq 3 ] && ok || bad "the transient figure's three joint bands"
+# drawn by gnuplot, as every figure of the report: its filled 95 % bands
+# are polygons at opacity 0.2, one more for the legend's one swatch
+bands() { grep -c "fill-opacity = '0.200000' points" "$1"; }
+grep -q "The protocol in time" "$T/tr.svg" && grep -q "<path" "$T/tr.svg" && ok || bad "the transient figure"
+[ "$(bands "$T/tr.svg")" -eq 4 ] && ok || bad "the transient figure's three joint bands"
+[ "$(grep -c "shaded: 95 % bands" "$T/tr.svg")" -ge 1 ] && ok || bad "the transient figure's one legend entry for its bands"
 expect 0 "predict bending --figure" "$M" predict bending --params "$T/evb/params.json" --active 1,123 --figure "$T/bd.svg"
-[ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/bd.svg")" -eq 2 ] && ok || bad "the bending figure's two bands"
+[ "$(bands "$T/bd.svg")" -eq 3 ] && ok || bad "the bending figure's two bands"
 expect 0 "predict heating --figure" "$M" predict heating --params "$T/evb/params.json" --figure "$T/ht.svg"
 grep -q "Hinge heating and cooling" "$T/ht.svg" && ok || bad "the heating figure"
-[ "$(grep -c "fill-opacity='0.2' stroke='none'" "$T/ht.svg")" -eq 2 ] && ok || bad "the heating figure's bands (hinge, silicone)"
+[ "$(bands "$T/ht.svg")" -ge 3 ] && ok || bad "the heating figure's bands (hinge, silicone)"
 expect 2 "predict lock --figure" "$M" predict lock --params "$T/evb/params.json" --figure "$T/lk.svg"
 [ ! -e "$T/lk.svg" ] && ok || bad "predict lock --figure wrote a file"
 
@@ -1302,9 +1306,12 @@ for q in $(grep -o '"[a-z_A-Z]*": {$' "$T/batch/params.json" | sed 's/"\(.*\)": 
     grep -q "<td>$q</td>" "$T/batch/report.html" && ok || bad "report table lacks $q"
 done
 grep -c "<svg" "$T/batch/report.html" | grep -q '^10$' && ok || bad "report does not inline 10 figures"
-# the joints with their 95 % bands, drawn by matfit from the intervals the
-# batch computed for the report (--no-report skips them)
-grep -q "fill-opacity='0.2'" "$T/batch/figures/bending_joints.svg" && ok || bad "the bending figure has no band"
+# the joints with their 95 % bands, from the intervals the batch computed
+# for the report (--no-report skips them), drawn by gnuplot as every
+# figure of the report: its script and data beside it
+grep -q "fill-opacity = '0.200000'" "$T/batch/figures/bending_joints.svg" && ok || bad "the bending figure has no band"
+[ -f "$T/batch/figures/bending_joints.gp" ] && [ -f "$T/batch/figures/bending_joints.dat" ] && ok ||
+    bad "the bending figure's script and data are not beside it"
 grep -q '"joint_deg_ci95"' "$T/batch/bending.json" && ok || bad "the batch's bending.json lacks the intervals"
 # every fit's figure has its residual pane below
 for f in tma resistivity modulus ogden joule diagnose; do

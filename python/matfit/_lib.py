@@ -151,6 +151,7 @@ for _n, _r, _a in [
     ("mf_strd_check", I, [S, I, D, ctypes.POINTER(P), ctypes.POINTER(I), E]),
     ("mf_report_strd_text", P, [P]),
     ("mf_svg_figure_text", P, [S]),
+    ("mf_gnuplot_figure_text", P, [S, E]),
     ("mf_diag_options_alloc", P, []),
     ("mf_diag_options_free", None, [P]),
     ("mf_diag_options_set", I, [P, S, S, E]),

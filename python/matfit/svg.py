@@ -3,6 +3,7 @@
 (mf_svg_figure_text, the drawing `matfit predict --figure` and the batch's
 report make), and the lmfit-style table of parameters.  Every number
 comes from the library."""
+import ctypes
 import html
 import json
 
@@ -16,10 +17,16 @@ def esc(s):
 
 def figure(doc):
     """An SVG of a figure document (mf_fitset_figure, mf_diagnosis_figure,
-    mf_predict_figure), drawn by the library; "" for none."""
+    mf_predict_figure): drawn by gnuplot as the report and `--figure` draw
+    it (one look) where gnuplot is installed, else by the library's own
+    in-process renderer; "" for none."""
     if not doc:
         return ""
-    p = lib.mf_svg_figure_text(json.dumps(doc).encode())
+    text = json.dumps(doc).encode()
+    err = _lib.Error()
+    p = lib.mf_gnuplot_figure_text(text, ctypes.byref(err))
+    if not p:  # no gnuplot here: the library draws it itself
+        p = lib.mf_svg_figure_text(text)
     return _lib.take_text(p)
 
 

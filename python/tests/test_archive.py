@@ -71,7 +71,7 @@ def test_trend_equals_cli_and_arrays(archive):
     assert t.change["kind"] == "step" and t.change["at_lot"] in ("L15", "L16", "L17")
     assert t.out_of_control
     assert str(t).startswith("Trend of tg_dsc")
-    assert t.svg().startswith("<svg")
+    assert "<svg" in t.svg() and "tg_dsc: control chart across lots" in t.svg()
 
 
 def test_check_against_history(archive):
