@@ -29,6 +29,7 @@ COMMAND(check)
 COMMAND(export)
 COMMAND(archive)
 COMMAND(trend)
+COMMAND(design)
 #undef COMMAND
 
 static const struct cli_command commands[] = {
@@ -40,6 +41,8 @@ static const struct cli_command commands[] = {
      cmd_archive_usage},
     {"trend", cmd_trend, "a quantity's control chart across the archive's lots",
      cmd_trend_usage},
+    {"design", cmd_design, "the actuator designed to targets (NLopt on the model)",
+     cmd_design_usage},
     {"export", cmd_export, "material cards for CalculiX, Abaqus, ANSYS",
      cmd_export_usage},
     {"info", cmd_info, "validate raw files and show what they hold",
