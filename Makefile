@@ -155,7 +155,9 @@ demo: deps
 # The statistical suites at full size (make check runs them sized for CI's
 # budget): the coverage over 400 replicate batches, each fuzz target for
 # ten minutes, the allocation-failure harness at every allocation.
-check-full: all $(BUILD)/gen_reference $(BUILD)/matfit-shared $(BUILD)/failmalloc.so
+check-full: all $(BUILD)/gen_reference $(BUILD)/matfit-shared $(BUILD)/failmalloc.so $(TESTS)
+	@MATFIT_FULL=1 $(BUILD)/tests/test_archive > /dev/null && echo "archive: the full randomised series passed"
+	@MATFIT_FULL=1 $(BUILD)/tests/test_design > /dev/null && echo "design: ten random designs recovered"
 	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 400
 	@sh tests/coverage.sh $(BUILD)/matfit $(BUILD)/gen_reference 400 other
 	$(MAKE) check-fuzz FUZZ_SMOKE_S=600

@@ -112,6 +112,13 @@ with open(f"{B}/matfit.jsonl", "a") as out:
           "--active", "123", "--uncertainty", "mc", "--draws", "10000", "--json"]
     t, _ = run(mc, 5)
     out.write(json.dumps({"bench": "predict_bending_mc_10k", "median_s": t}) + "\n")
+    # a design with three varied dimensions and two targets (matfit design)
+    dz = [M, "design", "--params", f"{B}/batch/params.json", "--target",
+          "steady_current_A=0.05", "--target", "time_to_tg_s=60", "--vary",
+          "hinge_width_mm=2:10", "--vary", "hinge_thickness_mm=0.5:2", "--vary", "voltage=6:15",
+          "--json"]
+    t, _ = run(dz, 3)
+    out.write(json.dumps({"bench": "design_3dims_2targets", "median_s": t}) + "\n")
     for k in cmds:
         out.write(json.dumps({"bench": k, "median_s": statistics.median(ts[k]),
                               "peak_rss_kB": rss[k], "files": nfiles,
@@ -270,6 +277,10 @@ mc = med("predict_bending_mc_10k")
 if mc is not None:
     verdict.append(f"- Monte Carlo intervals, 10^4 draws of the bending chain: {mc:.3f} s "
                    "(the whole process)" + (" — met (under 1 s)" if mc < 1 else " — NOT met"))
+dz = med("design_3dims_2targets")
+if dz is not None:
+    verdict.append(f"- a design, three varied dimensions and two targets: {dz:.2f} s (the whole "
+                   "process)" + (" — met (under 10 s)" if dz < 10 else " — NOT met"))
 for how in ("path", "arrays"):
     c, p = med(f"api_resistivity_c_{how}"), med(f"api_resistivity_py_{how}")
     if c and p:

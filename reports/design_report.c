@@ -2,6 +2,7 @@
 #include "matfit/report_design.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define STR(o, k) json_string_value(json_object_get(o, k))
@@ -51,4 +52,19 @@ void mf_report_design(FILE *out, const json_t *doc)
         fprintf(out, "FEASIBLE: every target met within its interval, every limit held\n");
     else
         fprintf(out, "NOT MET: %s\n", STR(doc, "message"));
+}
+
+char *mf_report_design_text(const json_t *doc)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *o = open_memstream(&buf, &len);
+    if (!o)
+        return NULL;
+    mf_report_design(o, doc);
+    if (fclose(o) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
 }

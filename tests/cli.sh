@@ -2139,5 +2139,23 @@ else
     echo "SKIPPED: script(1) is absent: the terminal's progress bar is not checked" >&2
 fi
 
+# matfit design (#30): the neck for 60 mA at 12 V, written as a geometry
+# that predict takes and that gives the 60 mA; an infeasible target said
+# with what stops it; a bad specification is bad usage
+R=datasets/cpla-ref.reference.json
+expect 0 "design the neck for 60 mA" "$M" design --params "$R" --target steady_current_A=0.06 \
+    --vary hinge_width_mm=2:10 --write-geometry "$T/neck.json"
+has "$T/out" "FEASIBLE" "design: the verdict"
+expect 0 "predict on the designed geometry" "$M" predict heating --params "$R" --geometry "$T/neck.json" --json
+/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if abs(d["steady_current_A"] - 0.06) < 6e-4 else 1)' \
+    "$T/out" && ok || bad "the designed geometry does not draw 60 mA under predict"
+expect 1 "design an infeasible current" "$M" design --params "$R" --target steady_current_A=2 --vary voltage=6:12
+has "$T/out" "NOT MET: steady_current_A reaches" "design says by how much"
+has "$T/out" "voltage at its upper" "design says what stops it"
+expect 2 "design without --vary" "$M" design --params "$R" --target steady_C=60
+expect 2 "design of an unknown dimension" "$M" design --params "$R" --target steady_C=60 --vary neck=1:2
+has "$T/err" "hinge_width_mm" "design lists the dimensions it varies"
+expect 2 "design without --params" "$M" design --target steady_C=60 --vary voltage=6:12
+
 echo "cli: $pass passed, $failn failed"
 [ "$failn" -eq 0 ]

@@ -13,6 +13,9 @@ extern "C" {
 /* The design, each target with its 95 % interval and whether it is met,
  * the limits, what is active, the sensitivities, the verdict. */
 void mf_report_design(FILE *out, const json_t *doc);
+/* The same as text, malloc'd, the caller's (mf_free); NULL when out of
+ * memory. */
+char *mf_report_design_text(const json_t *doc);
 
 #ifdef __cplusplus
 }

@@ -23,6 +23,7 @@ from .check import check
 from .selfcheck import StrdCheck, export, strd
 from . import predict
 from . import archive
+from .design import Design, design
 
 __version__ = _lib.lib.mf_version().decode()
 
@@ -30,4 +31,4 @@ __all__ = ["MatfitError", "InputError", "MatfitIOError", "ConvergenceError", "Da
            "read", "dataset", "Param", "ParamSet", "load_params", "FitResult", "fit", "dsc",
            "tma", "modulus", "ogden", "resistivity", "joule", "Batch", "batch", "Diagnosis",
            "diagnose", "AcrossRates", "across_rates", "Calibration", "calibrate", "check",
-           "export", "strd", "StrdCheck", "predict", "archive", "__version__"]
+           "export", "strd", "StrdCheck", "predict", "archive", "Design", "design", "__version__"]

@@ -111,3 +111,17 @@ def test_errors_are_exceptions(tmp_path):
             a.trend("tg_dsc")
         with pytest.raises(matfit.MatfitError, match="1 to 8"):
             a.trend("tg_dsc", rules="9")
+
+
+def test_design_equals_cli(tmp_path):
+    """matfit.design is `matfit design --json` (docs/ACTUATOR.md, "Design")."""
+    d = matfit.design(BASE, targets={"steady_current_A": 0.06},
+                      vary={"hinge_width_mm": (2, 10)})
+    same(d.to_dict(), cli_json("design", "--params", BASE, "--target", "steady_current_A=0.06",
+                               "--vary", "hinge_width_mm=2:10"))
+    assert d.feasible and abs(d.design["hinge_width_mm"] - 6.2) < 0.3
+    assert str(d).startswith("Design")
+    d.save_geometry(tmp_path / "g.json")
+    assert json.load(open(tmp_path / "g.json"))["hinge_width_mm"] == d.design["hinge_width_mm"]
+    with pytest.raises(matfit.InputError, match="hinge_width_mm"):
+        matfit.design(BASE, targets={"steady_C": 60}, vary={"neck": (1, 2)})
