@@ -11,7 +11,9 @@ DESTDIR ?=
 BUILD   ?= build
 OPT     ?= -O2 -g
 SANFLAGS ?=
-PKGS    := gsl nlopt jansson sqlite3 libpq
+PKGS    := gsl nlopt jansson sqlite3
+# libpq: its header only; the library dlopens it for a postgresql:// archive
+PQ_CFLAGS = $(shell pkg-config --cflags libpq 2>/dev/null)
 DEB_PKGS := libgsl-dev libnlopt-dev libcsv-dev libjansson-dev libcmocka-dev \
             libsqlite3-dev sqlite3 libpq-dev postgresql \
             gnuplot-nox pkg-config calculix-ccx clang libclang-rt-14-dev \
@@ -34,9 +36,9 @@ VERSION := $(shell sed -n 's/^\#define MF_VERSION "\(.*\)"/\1/p' include/matfit/
 SOMAJOR := $(firstword $(subst ., ,$(VERSION)))
 
 CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -fPIC \
-             -Werror=implicit-function-declaration -Iinclude -Iread $(PKG_CFLAGS) \
+             -Werror=implicit-function-declaration -Iinclude -Iread $(PKG_CFLAGS) $(PQ_CFLAGS) \
              $(OPT) $(SANFLAGS) $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm -pthread $(SANFLAGS) $(LDFLAGS)
+LDLIBS_ALL = $(PKG_LIBS) -lcsv -lm -ldl -pthread $(SANFLAGS) $(LDFLAGS)
 
 LIB_SRC := $(wildcard core/*.c read/*.c physics/*.c fit/*.c params/*.c model/*.c diagnose/*.c archive/*.c \
                       reports/*.c pipeline/*.c)
@@ -89,18 +91,19 @@ $(BUILD)/matfit.pc: Makefile include/matfit/version.h
 	@mkdir -p $(dir $@)
 	printf '%s\n' 'prefix=$(PREFIX)' 'includedir=$${prefix}/include' 'libdir=$${prefix}/lib' '' \
 	    'Name: matfit' 'Description: material-test recordings to fitted material parameters' \
-	    'Version: $(VERSION)' 'Requires: gsl jansson' 'Requires.private: nlopt sqlite3 libpq' \
+	    'Version: $(VERSION)' 'Requires: gsl jansson' 'Requires.private: nlopt sqlite3' \
 	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lmatfit' \
-	    'Libs.private: -lcsv -lm -pthread' > $@
+	    'Libs.private: -lcsv -lm -ldl -pthread' > $@
 
 # The command links GSL, jansson and libcsv statically where their archives
 # are installed (Debian's -dev packages ship them; NLopt's ships none):
 # the dynamic loader's mapping and relocation of libgsl is ~1.5 ms of every
 # run, a fortieth of a whole batch.  Sanitizer builds link as the library does.
 CLI_STATIC := $(and $(wildcard /usr/lib/*/libgsl.a),$(wildcard /usr/lib/*/libgslcblas.a),\
-                    $(wildcard /usr/lib/*/libjansson.a),$(wildcard /usr/lib/*/libcsv.a))
+                    $(wildcard /usr/lib/*/libjansson.a),$(wildcard /usr/lib/*/libcsv.a),\
+                    $(wildcard /usr/lib/*/libsqlite3.a))
 CLI_LDLIBS = $(if $(CLI_STATIC),$(if $(SANFLAGS),$(LDLIBS_ALL),\
-                 -Wl,-Bstatic -lgsl -lgslcblas -ljansson -lcsv -Wl,-Bdynamic -lnlopt -lsqlite3 -lpq -lm \
+                 -Wl,-Bstatic -lgsl -lgslcblas -ljansson -lcsv -lsqlite3 -Wl,-Bdynamic -lnlopt -ldl -lm \
                  -pthread $(LDFLAGS)),$(LDLIBS_ALL))
 
 $(BUILD)/matfit: $(CLI_OBJ) $(BUILD)/libmatfit.a
