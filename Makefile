@@ -299,7 +299,7 @@ check-fuzz:
 # The library once for every target: instrumented for libFuzzer, ASan and
 # UBSan (fuzzer-no-link), each target then linked against it.
 FUZZ_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Werror=implicit-function-declaration \
-              -Iinclude -Iread $(PKG_CFLAGS) -fno-sanitize-recover=all
+              -Iinclude -Iread $(PKG_CFLAGS) $(PQ_CFLAGS) -fno-sanitize-recover=all
 FUZZ_OBJ := $(LIB_SRC:%.c=build/fuzz/obj/%.o)
 build/fuzz/obj/%.o: %.c $(HDRS) core/clocale.h Makefile
 	@mkdir -p $(dir $@)
@@ -310,7 +310,7 @@ build/fuzz/libmatfit.a: $(FUZZ_OBJ)
 build/fuzz/%: tests/fuzz/%.c build/fuzz/libmatfit.a
 	@mkdir -p $(dir $@)
 	clang $(FUZZ_CFLAGS) -fsanitize=fuzzer,address,undefined $< build/fuzz/libmatfit.a -o $@ \
-	    $(PKG_LIBS) -lcsv -lm -pthread
+	    $(PKG_LIBS) -lcsv -lm -ldl -pthread
 
 # The reference batch's report in headless Chromium, with a screenshot
 # (build/report.png); installs Debian's chromium when run as root.
