@@ -246,7 +246,8 @@ static void test_in_control_rate(void **state)
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(r, 35004);
     const char *full = getenv("MATFIT_FULL");
-    int trials = full ? 2000 : 400;
+    /* the sanitizers' run checks the same paths on fewer series */
+    int trials = full ? 2000 : getenv("MATFIT_SANITIZED") ? 120 : 400;
     for (size_t n = 15; n <= 45; n += 30) {
         int alarms = 0, changes = 0;
         double stated = 0;
@@ -458,7 +459,8 @@ static void test_gate_family_rate(void **state)
     (void)state;
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(r, 35006);
-    enum { NQ = 12, LOTS = 30, HIST = 3, NEW = 150 };
+    enum { NQ = 12, LOTS = 30, HIST = 3 };
+    const int NEW = getenv("MATFIT_SANITIZED") ? 40 : 150;
     int fails = 0, judged = 0;
     for (int h = 0; h < HIST; h++) {
         char db[64];
@@ -518,7 +520,7 @@ static void test_gate_family_rate(void **state)
      * good lots of the wider true process: 1 to 2 % measured
      * (docs/ARCHIVE.md).  At 3 sigma per quantity it would be 3.2 %
      * with every tau known (1 - 0.9973^12). */
-    assert_true(fails <= 13);
+    assert_true(fails <= 4 + judged * 2 / 100);
     gsl_rng_free(r);
 }
 

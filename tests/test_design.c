@@ -47,7 +47,9 @@ static void test_design_recovers_known(void **state)
     mf_params *P = params();
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(r, 30001);
-    int trials = getenv("MATFIT_FULL") ? 10 : 3;
+    /* 10 in check-full, 3 in check, 1 under the sanitizers (the same code
+     * paths, five times slower) */
+    int trials = getenv("MATFIT_FULL") ? 10 : getenv("MATFIT_SANITIZED") ? 1 : 3;
     for (int k = 0; k < trials; k++) {
         /* a random neck and drive whose hinge reaches Tg; its current and
          * time to Tg the targets */
