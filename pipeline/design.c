@@ -386,14 +386,21 @@ struct nl {
     int penalty; /* the global stage: the constraints in the objective */
 };
 
+/* p's context evaluated at the unit point u. */
+static struct ctx *at(const struct nl *p, const double *u)
+{
+    double x[MF_DESIGN_MAX];
+    real_x(p->c->s, u, x);
+    evaluate(p->c, x, NULL);
+    return p->c;
+}
+
 static double f_obj(unsigned n, const double *u, double *grad, void *data)
 {
     (void)n;
     (void)grad;
     struct nl *p = data;
-    double x[MF_DESIGN_MAX];
-    real_x(p->c->s, u, x);
-    evaluate(p->c, x, NULL);
+    at(p, u);
     if (!p->c->ok)
         return 1e6;
     double f = misfit(p->c);
@@ -409,11 +416,8 @@ static double f_con(unsigned n, const double *u, double *grad, void *data)
 {
     (void)n;
     (void)grad;
-    struct nl *p = data;
-    double x[MF_DESIGN_MAX];
-    real_x(p->c->s, u, x);
-    evaluate(p->c, x, NULL);
-    return constraint(p->c, p->k);
+    const struct nl *p = data;
+    return constraint(at(p, u), p->k);
 }
 
 /* ---- the result ------------------------------------------------------ */

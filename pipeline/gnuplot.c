@@ -17,11 +17,8 @@
 #include <unistd.h>
 
 #include "matfit/atomic.h"
+#include "matfit/report.h"
 
-/* The palette every figure shares (a series' own "colour" wins). */
-static const char *const palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
-                                      "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-#define NPALETTE (sizeof palette / sizeof palette[0])
 /* A band narrower than this share of the y axis's span is under 2 px of
  * a 520 px figure: not drawn as if seen. */
 #define THIN_BAND 0.004
@@ -61,23 +58,6 @@ static const char *kind_of(const json_t *s)
 {
     const char *k = json_string_value(json_object_get(s, "kind"));
     return k ? k : "line";
-}
-
-/* Series i's colour: its own, or the palette's (a band takes the line
- * before it's, as the library's figures pair them). */
-static const char *colour_of(const json_t *all, size_t i)
-{
-    const char *own = json_string_value(json_object_get(json_array_get(all, i), "colour"));
-    if (own)
-        return own;
-    size_t c = 0;
-    for (size_t k = 0; k <= i; k++) {
-        int band = strcmp(kind_of(json_array_get(all, k)), "band") == 0;
-        if (k == i)
-            return palette[(band && c ? c - 1 : c) % NPALETTE];
-        c += !band;
-    }
-    return palette[0];
 }
 
 /* One series' rows as a data block: x y [y2], NaN where a value is not a
@@ -154,7 +134,7 @@ static void plot(FILE *gp, const char *base, const json_t *all, size_t first, si
     json_array_foreach(all, i, s)
     {
         const char *k = kind_of(s), *name = json_string_value(json_object_get(s, "name"));
-        const char *c = colour_of(all, i);
+        const char *c = mf_figure_colour(all, i);
         int band95 = strcmp(k, "band") == 0 && name && strstr(name, "95 % band");
         if (band95 && span > 0 && band_width(s) < THIN_BAND * span) {
             (*thin)++;

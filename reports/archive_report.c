@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/memtext.h"
 #include "matfit/report.h"
 #include "matfit/spc.h"
 
@@ -332,28 +333,23 @@ void mf_report_history_check(FILE *out, const json_t *doc)
                 bad == 1 ? "y" : "ies");
 }
 
-/* A report into memory: render(doc) into a malloc'd string. */
-static char *as_text(void (*render)(FILE *, const json_t *), const json_t *doc)
+/* The reports as mf_memtext's writers (a FILE* and a document). */
+static void trend_w(FILE *fp, const void *doc)
 {
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *o = open_memstream(&buf, &len);
-    if (!o)
-        return NULL;
-    render(o, doc);
-    if (fclose(o) != 0) {
-        free(buf);
-        return NULL;
-    }
-    return buf;
+    mf_report_trend(fp, doc);
+}
+
+static void history_w(FILE *fp, const void *doc)
+{
+    mf_report_history_check(fp, doc);
 }
 
 char *mf_report_trend_text(const json_t *trend)
 {
-    return as_text(mf_report_trend, trend);
+    return mf_memtext(trend_w, trend);
 }
 
 char *mf_report_history_check_text(const json_t *doc)
 {
-    return as_text(mf_report_history_check, doc);
+    return mf_memtext(history_w, doc);
 }

@@ -1,6 +1,8 @@
 /* The design's text (include/matfit/report_design.h). */
 #include "matfit/report_design.h"
 
+#include "matfit/memtext.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,17 +56,12 @@ void mf_report_design(FILE *out, const json_t *doc)
         fprintf(out, "NOT MET: %s\n", STR(doc, "message"));
 }
 
+static void design_w(FILE *fp, const void *doc)
+{
+    mf_report_design(fp, doc);
+}
+
 char *mf_report_design_text(const json_t *doc)
 {
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *o = open_memstream(&buf, &len);
-    if (!o)
-        return NULL;
-    mf_report_design(o, doc);
-    if (fclose(o) != 0) {
-        free(buf);
-        return NULL;
-    }
-    return buf;
+    return mf_memtext(design_w, doc);
 }

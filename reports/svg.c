@@ -22,10 +22,8 @@ static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                      "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 #define NCOLOUR (sizeof colour / sizeof colour[0])
 
-/* Series i's colour: its own "colour" (a chart whose series share one:
- * a control chart's two limits), else the palette's by colour_of. */
 static size_t colour_of(const json_t *all, size_t i);
-static const char *colour_at(const json_t *all, size_t i)
+const char *mf_figure_colour(const json_t *all, size_t i)
 {
     const char *own = json_string_value(json_object_get(json_array_get(all, i), "colour"));
     return own ? own : colour[colour_of(all, i) % NCOLOUR];
@@ -265,7 +263,7 @@ static double legend(FILE *o, const struct pane *p, const json_t *all, double x,
         }
         if (!name) /* a series drawn without an entry (a second limit) */
             continue;
-        const char *c = colour_at(all, i);
+        const char *c = mf_figure_colour(all, i);
         double yy = y + 16 * (double)row++;
         if (band) /* a band of its own (a bar, an event's area): its entry */
             fprintf(o, "<rect x='%.1f' y='%.1f' width='18' height='8' fill='%s' "
@@ -336,7 +334,7 @@ void mf_svg_figure(FILE *o, const json_t *fig)
                    "fill-opacity='0.2'/>\n",
                 fmax(main.x0, fmin(a, b)), main.y0, fmax(fabs(b - a), 1), main.h);
     }
-    json_array_foreach(all, i, s) series(o, &main, s, colour_at(all, i));
+    json_array_foreach(all, i, s) series(o, &main, s, mf_figure_colour(all, i));
     legend(o, &main, all, W - R_MARGIN + 15, T_MARGIN + 10);
     if (has_res) {
         struct pane rp = {L_MARGIN, H_MAIN, main.w, H_RES - GAP, main.xr,

@@ -55,6 +55,10 @@ json_t *mf_report_warnings_json(const mf_warnings *w);
  * y, y2}, a residual pane)
  * to o as a self-contained SVG (reports/svg.c); nothing is allocated. */
 void mf_svg_figure(FILE *o, const json_t *fig);
+/* Series i's colour in a figure document's series (all): its own
+ * "colour", else the palette's, a band the colour of the line before it
+ * (every renderer colours a figure alike); a static string. */
+const char *mf_figure_colour(const json_t *all, size_t i);
 /* The same from the figure's JSON text, as text (mf_free); NULL for text
  * that is not JSON or when out of memory. */
 char *mf_svg_figure_text(const char *fig_json);
