@@ -99,26 +99,9 @@ static int cmp_str(const void *a, const void *b)
  * quantities' names and values). */
 static json_t *inputs_of(const json_t *root, const mf_params *P, char id[65])
 {
-    json_t *files = json_array(), *seen = json_object();
-    const char *name;
-    json_t *q;
-    json_object_foreach(json_object_get(root, "quantities"), name, q)
-    {
-        size_t i;
-        json_t *f;
-        json_array_foreach(json_object_get(json_object_get(q, "provenance"), "files"), i, f)
-        {
-            const char *h = json_string_value(json_object_get(f, "sha256"));
-            const char *p = json_string_value(json_object_get(f, "path"));
-            char key[4200];
-            snprintf(key, sizeof key, "%s %s", h ? h : "", p ? p : "");
-            if (!h || json_object_get(seen, key))
-                continue;
-            json_object_set_new(seen, key, json_true());
-            json_array_append(files, f);
-        }
-    }
-    json_decref(seen);
+    json_t *files = mf_params_inputs(P);
+    if (!files)
+        return NULL;
     size_t n = json_array_size(files);
     const char **h = malloc((n ? n : 1) * sizeof *h);
     if (!h) {

@@ -842,3 +842,28 @@ int mf_params_read(const char *path, mf_params **out, mf_error *err)
     free(buf);
     return rc;
 }
+
+json_t *mf_params_inputs(const mf_params *P)
+{
+    json_t *files = json_array(), *seen = json_object();
+    const char *name;
+    json_t *q;
+    json_object_foreach(quantities(P), name, q)
+    {
+        size_t i;
+        json_t *f;
+        json_array_foreach(json_object_get(json_object_get(q, "provenance"), "files"), i, f)
+        {
+            const char *h = json_string_value(json_object_get(f, "sha256"));
+            const char *p = json_string_value(json_object_get(f, "path"));
+            char key[4300];
+            snprintf(key, sizeof key, "%s %s", h ? h : "", p ? p : "");
+            if (!files || !seen || json_object_get(seen, key))
+                continue;
+            json_object_set_new(seen, key, json_true());
+            json_array_append(files, f);
+        }
+    }
+    json_decref(seen);
+    return files;
+}

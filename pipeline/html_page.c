@@ -24,29 +24,14 @@ void mf_html_inputs(FILE *o, const mf_params *P)
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", &tm);
     fprintf(o, "<p>matfit %s, %s.</p>\n", mf_version(), date);
     /* the inputs as the parameter file's provenance records them */
-    char *text = P ? mf_params_dumps(P) : NULL;
-    json_t *doc = text ? json_loads(text, 0, NULL) : NULL;
-    free(text);
-    json_t *seen = json_object();
-    const char *name;
-    json_t *q;
-    json_object_foreach(json_object_get(doc, "quantities"), name, q)
-    {
-        size_t k;
-        json_t *f;
-        json_array_foreach(json_object_get(json_object_get(q, "provenance"), "files"), k, f)
-        {
-            const char *path = json_string_value(json_object_get(f, "path"));
-            if (path && seen && !json_object_get(seen, path))
-                json_object_set(seen, path, f);
-        }
-    }
-    if (seen && json_object_size(seen)) {
+    json_t *seen = P ? mf_params_inputs(P) : NULL;
+    if (json_array_size(seen)) {
         fprintf(o, "<table><tr><th>input</th><th>rows</th><th>SHA-256</th></tr>\n");
         json_t *f;
-        const char *path;
-        json_object_foreach(seen, path, f)
+        size_t k;
+        json_array_foreach(seen, k, f)
         {
+            const char *path = json_string_value(json_object_get(f, "path"));
             fprintf(o, "<tr><td>");
             mf_report_xml_text(o, path);
             json_t *rows = json_object_get(f, "rows");
@@ -60,7 +45,6 @@ void mf_html_inputs(FILE *o, const mf_params *P)
         fprintf(o, "</table>\n");
     }
     json_decref(seen);
-    json_decref(doc);
 }
 
 /* A form's parameter as the quantity names it: E's E_glassy is strength's

@@ -96,6 +96,12 @@ int mf_params_set_details(mf_params *P, const char *name, const char *json,
 struct json_t;
 struct json_t *mf_params_details(const mf_params *P, const char *name);
 
+/* Every input file the quantities of P were fitted from, once each (by
+ * its path and SHA-256), as a JSON array of the provenance's file objects
+ * {path, sha256, rows, metadata} in the order first met: a new reference
+ * (json_t of <jansson.h>), NULL when out of memory. */
+struct json_t *mf_params_inputs(const mf_params *P);
+
 /* The quantities of P, by index (names owned by P). */
 size_t mf_params_count(const mf_params *P);
 const char *mf_params_name(const mf_params *P, size_t i);
