@@ -2143,6 +2143,9 @@ fi
 # that predict takes and that gives the 60 mA; an infeasible target said
 # with what stops it; a bad specification is bad usage
 R=datasets/cpla-ref.reference.json
+# (the searches themselves run once, not again under the sanitizers: the
+# unit suite's designs do, test_design.c)
+if [ -z "$MATFIT_SANITIZED" ]; then
 expect 0 "design the neck for 60 mA" "$M" design --params "$R" --target steady_current_A=0.06 \
     --vary hinge_width_mm=2:10 --write-geometry "$T/neck.json"
 has "$T/out" "FEASIBLE" "design: the verdict"
@@ -2152,6 +2155,7 @@ expect 0 "predict on the designed geometry" "$M" predict heating --params "$R" -
 expect 1 "design an infeasible current" "$M" design --params "$R" --target steady_current_A=2 --vary voltage=6:12
 has "$T/out" "NOT MET: steady_current_A reaches" "design says by how much"
 has "$T/out" "voltage at its upper" "design says what stops it"
+fi
 expect 2 "design without --vary" "$M" design --params "$R" --target steady_C=60
 expect 2 "design of an unknown dimension" "$M" design --params "$R" --target steady_C=60 --vary neck=1:2
 has "$T/err" "hinge_width_mm" "design lists the dimensions it varies"

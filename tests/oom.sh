@@ -3,17 +3,17 @@
 # runs once per allocation N with the Nth malloc/calloc/realloc failing
 # (tests/oom/failmalloc.c, preloaded); each run must end cleanly (exit 0 or
 # 1, never a signal), and a failed one must say why on stderr.  STRIDE > 1
-# samples every STRIDE-th N of the long runs (at most 400 of each unless
-# OOM_ALL=1).  Prints "N passed, N failed".
+# samples every STRIDE-th N of the long runs (at most 250 of each unless
+# OOM_ALL=1: make check-full fails every one).  Prints "N passed, N failed".
 M=${1:-build/matfit}; SHIM=${2:-build/failmalloc.so}; STRIDE=${STRIDE:-1}
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 pass=0; failn=0
 run_all() { # run_all COMMAND...
     total=$(COUNT_ALLOC=1 LD_PRELOAD="$SHIM" "$M" "$@" 2>&1 >/dev/null | sed -n 's/^ALLOCS //p')
     [ -n "$total" ] || { failn=$((failn + 1)); echo "FAIL: cannot count the allocations of $*" >&2; return; }
-    # at most 400 samples of a long run (make check), every allocation with
-    # OOM_ALL=1 (make check-full)
-    step=$STRIDE; [ -z "$OOM_ALL" ] && [ $((total / step)) -gt 400 ] && step=$((total / 400))
+    # at most 250 samples of a long run (make check, sized for its 8
+    # minutes), every allocation with OOM_ALL=1 (make check-full)
+    step=$STRIDE; [ -z "$OOM_ALL" ] && [ $((total / step)) -gt 250 ] && step=$((total / 250))
     n=1; crashes=0; silent=0
     while [ "$n" -le "$total" ]; do
         FAIL_AT=$n LD_PRELOAD="$SHIM" "$M" "$@" >/dev/null 2>"$T/err"; rc=$?
