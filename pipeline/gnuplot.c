@@ -119,12 +119,29 @@ static double band_width(const json_t *s)
     return w;
 }
 
+/* Whether series s is a 95 % band too thin to see among all's span. */
+static int thin_band(const json_t *s, double span)
+{
+    const char *name = json_string_value(json_object_get(s, "name"));
+    return strcmp(kind_of(s), "band") == 0 && name && strstr(name, "95 % band") && span > 0 &&
+           band_width(s) < THIN_BAND * span;
+}
+
+/* How many of all's 95 % bands are too thin to see. */
+static size_t thin_bands(const json_t *all)
+{
+    double span = y_span(all);
+    size_t i, n = 0;
+    json_t *s;
+    json_array_foreach(all, i, s) n += thin_band(s, span);
+    return n;
+}
+
 /* Inputs:  gp the script; base the data file's stem; all the pane's
- *          series, their blocks from index first on; *thin counts the
- *          95 % bands too thin to see.
+ *          series, their blocks from index first on.
  * Returns: nothing; one plot command for the pane (a band one legend
  *          entry for all the 95 % bands, an unnamed series none). */
-static void plot(FILE *gp, const char *base, const json_t *all, size_t first, size_t *thin)
+static void plot(FILE *gp, const char *base, const json_t *all, size_t first)
 {
     double span = y_span(all);
     int band_said = 0, any = 0;
@@ -136,10 +153,8 @@ static void plot(FILE *gp, const char *base, const json_t *all, size_t first, si
         const char *k = kind_of(s), *name = json_string_value(json_object_get(s, "name"));
         const char *c = mf_figure_colour(all, i);
         int band95 = strcmp(k, "band") == 0 && name && strstr(name, "95 % band");
-        if (band95 && span > 0 && band_width(s) < THIN_BAND * span) {
-            (*thin)++;
-            continue; /* said in the note, not drawn as if seen */
-        }
+        if (thin_band(s, span))
+            continue; /* said in the figure's note, not drawn as if seen */
         fprintf(gp, "%s'%s.dat' i %zu ", any ? ", \\\n     " : "", base, first + i);
         any = 1;
         if (strcmp(k, "band") == 0)
@@ -223,19 +238,22 @@ int mf_gnuplot_script(const json_t *fig, const char *dir, const char *base, int 
     if (has_res) /* data above, residuals below on one x axis */
         fputs("set multiplot layout 2,1\nset lmargin 12\nset rmargin 28\n"
               "set autoscale xfix\n", gp);
-    size_t thin = 0;
-    plot(gp, base, all, 0, &thin);
+    /* the bands too thin to see said on the figure, not drawn as if seen */
+    size_t thin = thin_bands(all) + thin_bands(rs);
+    if (thin)
+        fprintf(gp, "set label 99 '%zu 95 %% band%s thinner than the line%s: not drawn' at "
+                    "screen 0.99, screen 0.015 right font ',9' tc rgb '#555555' noenhanced\n",
+                thin, thin == 1 ? "" : "s", thin == 1 ? "" : "s");
+    plot(gp, base, all, 0);
     if (has_res) {
-        fputs("unset object\nunset logscale y\nset title ''\nset xlabel ''\nset ylabel ", gp);
+        fputs("unset label 99\nunset object\nunset logscale y\nset title ''\nset xlabel ''\n"
+              "set ylabel ", gp);
         quoted(gp, json_string_value(json_object_get(res, "label")));
         fputs(" noenhanced\nset arrow from graph 0, first 0 to graph 1, first 0 nohead "
               "lc 'gray'\n", gp);
-        plot(gp, base, rs, nmain, &thin);
+        plot(gp, base, rs, nmain);
         fputs("unset multiplot\n", gp);
     }
-    if (thin) /* after the plot: a label set now shows on the next replot only */
-        fprintf(gp, "# %zu 95 %% band%s thinner than the line: not drawn\n", thin,
-                thin == 1 ? "" : "s");
     int bad = ferror(d) || ferror(gp);
     bad |= fclose(d) != 0;
     bad |= fclose(gp) != 0;

@@ -770,3 +770,19 @@ def test_across_rates(tmp_path):
     assert "Verdict: thermal_lag" in a.report()
     with pytest.raises(matfit.InputError, match="one rate"):
         matfit.across_rates([paths[0], paths[0]])
+
+
+def test_figure_thin_band_said():
+    """A 95 % band too thin to see is said on the figure, not drawn as if
+    seen; a band that shows is drawn with the one legend entry."""
+    from matfit import svg
+    doc = {"title": "t", "x": {"label": "x"}, "y": {"label": "y"}, "series": [
+        {"kind": "line", "name": "a", "x": [0, 1, 2], "y": [0, 10, 20]},
+        {"kind": "band", "name": "  95 % band", "x": [0, 1, 2], "y": [0, 10, 20],
+         "y2": [0.001, 10.001, 20.001]},
+        {"kind": "line", "name": "b", "x": [0, 1, 2], "y": [5, 6, 7]},
+        {"kind": "band", "name": "  95 % band", "x": [0, 1, 2], "y": [4, 5, 6],
+         "y2": [6, 7, 8]}]}
+    t = svg.figure(doc)
+    assert "1 95 % band thinner than the line: not drawn" in t
+    assert "shaded: 95 % bands" in t
