@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <spawn.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +19,7 @@
 
 #include "matfit/atomic.h"
 #include "matfit/report.h"
+#include "matfit/slurp.h"
 
 /* A band narrower than this share of the y axis's span is under 2 px of
  * a 520 px figure: not drawn as if seen. */
@@ -316,26 +318,43 @@ int mf_gnuplot_draw(const char *dir, const char *name, const char *ext, mf_error
 }
 
 
+/* fig drawn as figure.svg in the scratch folder dir (mkdtemp's template,
+ * made here) for the figure `what` names; the caller takes the figure
+ * from it, then scratch_free.  MF_EIO as mf_gnuplot_draw, or naming what
+ * when the folder cannot be made. */
+static int scratch_draw(const json_t *fig, char *dir, const char *what, mf_error *err)
+{
+    if (!mkdtemp(dir))
+        return mf_fail(err, MF_EIO, "%s: cannot make a scratch folder for the figure: %s", what,
+                       strerror(errno));
+    int rc = mf_gnuplot_script(fig, dir, "figure", 760, 520, err);
+    return rc == MF_OK ? mf_gnuplot_draw(dir, "figure", "svg", err) : rc;
+}
+
+/* Removes what scratch_draw left in dir, and dir (nothing when it was
+ * never made). */
+static void scratch_free(const char *dir)
+{
+    static const char *const leave[] = {"figure.svg", "figure.gp", "figure.dat", "gnuplot.log"};
+    char f[4500];
+    for (size_t k = 0; k < sizeof leave / sizeof *leave; k++) {
+        snprintf(f, sizeof f, "%s/%s", dir, leave[k]);
+        unlink(f);
+    }
+    rmdir(dir);
+}
+
 int mf_gnuplot_figure(const json_t *fig, const char *path, mf_error *err)
 {
-    char dir[4096], scratch[4400];
+    /* beside path, so that the figure is renamed into place */
+    char dir[4096], scratch[4400], f[4500];
     const char *base = mf_path_dir(path, dir, sizeof dir);
     snprintf(scratch, sizeof scratch, "%s/.%s.gnuplot.XXXXXX", dir, base);
-    if (!mkdtemp(scratch))
-        return mf_fail(err, MF_EIO, "%s: cannot write beside it: %s", path, strerror(errno));
-    int rc = mf_gnuplot_script(fig, scratch, "figure", 760, 520, err);
-    if (rc == MF_OK)
-        rc = mf_gnuplot_draw(scratch, "figure", "svg", err);
-    char f[4500];
+    int rc = scratch_draw(fig, scratch, path, err);
     snprintf(f, sizeof f, "%s/figure.svg", scratch);
     if (rc == MF_OK && rename(f, path) != 0)
         rc = mf_fail(err, MF_EIO, "%s: cannot write: %s", path, strerror(errno));
-    static const char *const leave[] = {"figure.svg", "figure.gp", "figure.dat", "gnuplot.log"};
-    for (size_t k = 0; k < sizeof leave / sizeof *leave; k++) {
-        snprintf(f, sizeof f, "%s/%s", scratch, leave[k]);
-        unlink(f);
-    }
-    rmdir(scratch);
+    scratch_free(scratch);
     return rc;
 }
 
@@ -350,34 +369,13 @@ char *mf_gnuplot_figure_text(const char *fig_json, mf_error *err)
     char dir[4096], path[4200];
     snprintf(dir, sizeof dir, "%s/matfit-figure.XXXXXX", tmp && *tmp ? tmp : "/tmp");
     char *text = NULL;
-    if (!mkdtemp(dir)) {
-        mf_fail(err, MF_EIO, "%s: cannot make a scratch folder: %s", dir, strerror(errno));
-    } else {
+    size_t len = 0;
+    if (scratch_draw(fig, dir, tmp && *tmp ? tmp : "/tmp", err) == MF_OK) {
         snprintf(path, sizeof path, "%s/figure.svg", dir);
-        FILE *f = NULL;
-        if (mf_gnuplot_figure(fig, path, err) == MF_OK && (f = fopen(path, "r"))) {
-            size_t cap = 1 << 16, n = 0, r;
-            text = malloc(cap);
-            while (text && (r = fread(text + n, 1, cap - n - 1, f)) > 0) {
-                n += r;
-                if (n + 1 == cap) {
-                    char *t = realloc(text, cap *= 2);
-                    if (!t) {
-                        free(text);
-                        text = NULL;
-                    }
-                    text = t;
-                }
-            }
-            if (text)
-                text[n] = '\0';
-            else
-                mf_fail(err, MF_ENOMEM, "out of memory");
-            fclose(f);
-        }
-        unlink(path);
-        rmdir(dir);
+        if (mf_slurp_path(path, SIZE_MAX, &text, &len, err) != MF_OK)
+            text = NULL;
     }
+    scratch_free(dir);
     json_decref(fig);
     return text;
 }
