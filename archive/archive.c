@@ -10,7 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 
 #include "matfit/sha256.h"
 #include "matfit/version.h"
@@ -156,6 +155,23 @@ static const char *num(char buf[32], double v)
     return buf;
 }
 
+int mf_archive_put_warnings(mf_archive *A, const char *id, const mf_params *P, mf_error *err)
+{
+    int rc = MF_OK;
+    for (size_t q = 0; q < mf_params_count(P) && rc == MF_OK; q++) {
+        const char *name = mf_params_name(P, q);
+        for (size_t w = 0; w < mf_params_warnings(P, name) && rc == MF_OK; w++) {
+            int sev = 0;
+            const char *msg = mf_params_warning(P, name, w, &sev);
+            char s[8];
+            snprintf(s, sizeof s, "%d", sev);
+            rc = mf_archive_sql(A, NULL, err, "INSERT INTO mf_warning VALUES ($1, $2, $3, $4)",
+                                id, name, s, msg, NULL);
+        }
+    }
+    return rc;
+}
+
 /* Inputs: A inside a write transaction, the lot's id, P and its parsed
  * text root.  Writes the lot's quantity, input and warning rows.
  * Returns MF_OK or the database's failure (err). */
@@ -183,15 +199,9 @@ static int add_rows(mf_archive *A, const char *id, const mf_params *P, const jso
                                     "value, stderr, function) VALUES ($1, $2, $3, $4, $5, $6, "
                                     "$7)", 7, p, NULL, err);
         free(ftext);
-        for (size_t w = 0; w < mf_params_warnings(P, name) && rc == MF_OK; w++) {
-            int sev = 0;
-            const char *msg = mf_params_warning(P, name, w, &sev);
-            char s[8];
-            snprintf(s, sizeof s, "%d", sev);
-            rc = mf_archive_sql(A, NULL, err, "INSERT INTO mf_warning VALUES ($1, $2, $3, $4)",
-                                id, name, s, msg, NULL);
-        }
     }
+    if (rc == MF_OK)
+        rc = mf_archive_put_warnings(A, id, P, err);
     size_t k;
     json_t *f;
     json_array_foreach(files, k, f)
@@ -249,9 +259,7 @@ int mf_archive_add(mf_archive *A, const mf_params *P, const json_t *summary,
                                      "inputs' 'date' metadata)",
                      lot, date ? date : "");
     char stamp[32];
-    time_t now = time(NULL);
-    struct tm tm;
-    strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", gmtime_r(&now, &tm));
+    mf_time_now(stamp, sizeof stamp);
     char *sum = summary ? json_dumps(summary, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
     int added = 0;
     const char *status = "accepted";
@@ -443,9 +451,7 @@ int mf_archive_remove(mf_archive *A, const char *lot, const char *reason, mf_err
     char id[65], stamp[32];
     if (mf_archive_find(A, lot, id, err) != MF_OK)
         return MF_EINPUT;
-    time_t now = time(NULL);
-    struct tm tm;
-    strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", gmtime_r(&now, &tm));
+    mf_time_now(stamp, sizeof stamp);
     if (A->db->begin(A->db, err) != MF_OK)
         return MF_EIO;
     mf_db_rows r;

@@ -26,6 +26,11 @@ int mf_archive_sql(mf_archive *A, mf_db_rows *rows, mf_error *err, const char *s
  * for none or several. */
 int mf_archive_find(mf_archive *A, const char *text, char id[65], mf_error *err);
 
+/* Inside a write transaction: the warnings of every quantity of P as
+ * lot id's rows of mf_warning (a new lot's, a migrated one's).  MF_OK or
+ * the database's failure (err). */
+int mf_archive_put_warnings(mf_archive *A, const char *id, const mf_params *P, mf_error *err);
+
 /* The id P would be recorded under (the SHA-256 of its material and its
  * inputs' hashes) into id[65]; MF_ENOMEM only. */
 int mf_archive_identity(const mf_params *P, char id[65], mf_error *err);

@@ -57,7 +57,8 @@ static const char *const schema_v2[] = {
     NULL};
 
 /* Version 2's data for the lots a version-1 archive holds: the warnings
- * and the operator their parameter files carry. */
+ * their parameter files carry (the operator was not recorded then: it
+ * stays NULL). */
 static int backfill_v2(mf_archive *A, mf_error *err)
 {
     mf_db_rows r;
@@ -74,17 +75,7 @@ static int backfill_v2(mf_archive *A, mf_error *err)
                          A->db->where, id, perr.msg);
             break;
         }
-        for (size_t q = 0; q < mf_params_count(P) && rc == MF_OK; q++) {
-            const char *name = mf_params_name(P, q);
-            for (size_t w = 0; w < mf_params_warnings(P, name) && rc == MF_OK; w++) {
-                int sev = 0;
-                const char *msg = mf_params_warning(P, name, w, &sev);
-                char s[8];
-                snprintf(s, sizeof s, "%d", sev);
-                rc = mf_archive_sql(A, NULL, err, "INSERT INTO mf_warning VALUES ($1, $2, $3, "
-                                                  "$4)", id, name, s, msg, NULL);
-            }
-        }
+        rc = mf_archive_put_warnings(A, id, P, err);
         mf_params_free(P);
     }
     mf_db_rows_free(&r);

@@ -86,7 +86,7 @@ static const char *fixed_unit(const char *name)
     return NULL;
 }
 
-static void iso_now(char *buf, size_t n)
+void mf_time_now(char *buf, size_t n)
 {
     /* SOURCE_DATE_EPOCH (reproducible builds) fixes the time for tests. */
     const char *sde = getenv("SOURCE_DATE_EPOCH");
@@ -169,7 +169,7 @@ int mf_prov_add_setting(mf_prov *p, const char *key, const char *value)
 static json_t *prov_json(const mf_prov *prov)
 {
     char now[32];
-    iso_now(now, sizeof now);
+    mf_time_now(now, sizeof now);
     /* "o" steals the reference of a new value, "O" adds one to a kept one */
     json_t *files = prov ? json_incref(prov->files) : json_array();
     json_t *settings = prov ? json_incref(prov->settings) : json_object();
@@ -185,7 +185,7 @@ mf_params *mf_params_alloc(const char *material, const char *batch)
     if (!P)
         return NULL;
     char now[32];
-    iso_now(now, sizeof now);
+    mf_time_now(now, sizeof now);
     P->root = json_pack("{s:s, s:i, s:s, s:s, s:s, s:s, s:{}}", "schema",
                         MF_PARAMS_SCHEMA, "schema_version",
                         MF_PARAMS_SCHEMA_VERSION, "material",

@@ -26,6 +26,11 @@ extern "C" {
 typedef struct mf_params mf_params;
 typedef struct mf_prov mf_prov;
 
+/* The time matfit records (a parameter file's creation, an archive's
+ * added and removed), UTC ISO 8601 "YYYY-MM-DDTHH:MM:SSZ", into buf[n]
+ * (n >= 21); SOURCE_DATE_EPOCH fixes it (reproducible runs). */
+void mf_time_now(char *buf, size_t n);
+
 /* Provenance: the raw files a quantity was fitted from. */
 mf_prov *mf_prov_alloc(void);
 void mf_prov_free(mf_prov *p);
