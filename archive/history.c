@@ -330,19 +330,30 @@ static size_t points_of(const mf_quantity *q, double at[5])
 }
 
 /* The gate's scratch and tallies over one pass of the new lot. */
+/* A row of the gate waiting for rule 1's limit, which depends on how
+ * many quantities are judged: its chart, the new lot's standard error
+ * and the run rules that fired. */
+struct pending {
+    mf_spc *s;
+    double nse;
+    unsigned fired;
+};
+
+/* The gate's scratch and tallies over the new lot. */
 struct gate {
     const struct history *h;
     unsigned rules;
-    double zlim;          /* rule 1's limit on the normal scale */
     double *v, *se, *z;   /* h->n + 1 each */
     json_t *rows, *unjudged;
-    size_t nq, bad;
+    struct pending *p;    /* [rows' size], grown */
+    size_t cap, nq;
 };
 
 /* Inputs: the gate g, the new lot's value nv +- nse of quantity name at
- * x.  Appends the row for the gate's document (rule 1 at g->zlim, the
- * run rules at the new lot appended to the series), or the reason it
- * cannot be judged to g->unjudged.  Returns 1 when a row was added. */
+ * x.  Appends the row for the gate's document (its z and the run rules
+ * at the new lot appended to the series; rule 1 and the limits wait for
+ * gate_finish), or the reason it cannot be judged to g->unjudged.
+ * Returns 1 when a row was added, 0 otherwise (-1: out of memory). */
 static int judge(struct gate *g, const char *name, const char *unit, double x, double nv,
                  double nse)
 {
@@ -370,29 +381,58 @@ static int judge(struct gate *g, const char *name, const char *unit, double x, d
         mf_spc_free(s);
         return 0;
     }
+    size_t n = json_array_size(g->rows);
+    if (n == g->cap) {
+        size_t cap = g->cap ? 2 * g->cap : 32;
+        struct pending *p = realloc(g->p, cap * sizeof *p);
+        if (!p) {
+            mf_spc_free(s);
+            return -1;
+        }
+        g->p = p, g->cap = cap;
+    }
     memcpy(g->z, s->z, m * sizeof *g->z);
     g->z[m] = mf_spc_z(s, nv, nse);
-    unsigned fired = mf_spc_rules_at(g->z, m + 1, m, g->rules & ~MF_SPC_RULE1);
-    if ((g->rules & MF_SPC_RULE1) && fabs(g->z[m]) > g->zlim)
-        fired |= MF_SPC_RULE1;
-    double hw = mf_spc_halfwidth(s, nse, g->zlim);
-    json_array_append_new(g->rows,
-                          json_pack("{s:s, s:o, s:f, s:o, s:s, s:f, s:f, s:o, s:f, s:f, s:I, s:o, "
-                                    "s:s}",
-                                    "quantity", name, "at", num_or_null(x), "value", nv,
-                                    "stderr", num_or_null(nse), "unit", unit, "centre",
-                                    s->centre, "tau", s->tau, "z", num_or_null(g->z[m]), "lcl",
-                                    s->centre - hw, "ucl", s->centre + hw, "lots",
-                                    (json_int_t)m, "rules", rules_array(fired), "result",
-                                    fired ? "OUT OF CONTROL" : "in control"));
-    g->bad += fired != 0;
-    mf_spc_free(s);
+    json_t *row = json_pack("{s:s, s:o, s:f, s:o, s:s, s:f, s:f, s:o, s:I}", "quantity", name,
+                            "at", num_or_null(x), "value", nv, "stderr", num_or_null(nse),
+                            "unit", unit, "centre", s->centre, "tau", s->tau, "z",
+                            num_or_null(g->z[m]), "lots", (json_int_t)m);
+    if (json_array_append_new(g->rows, row) != 0) { /* a row and its chart, or neither */
+        mf_spc_free(s);
+        return -1;
+    }
+    g->p[n] = (struct pending){s, nse, mf_spc_rules_at(g->z, m + 1, m, g->rules & ~MF_SPC_RULE1)};
     return 1;
 }
 
-/* One pass of the gate over the new lot's quantities: each judged at its
- * points; g->nq counts the quantities judged (a function once). */
-static void gate_pass(struct gate *g, const mf_params *N)
+/* Rule 1 at zlim and each row's limits and result, its chart freed;
+ * returns how many rows a rule fired at. */
+static size_t gate_finish(struct gate *g, double zlim)
+{
+    size_t bad = 0, i;
+    json_t *row;
+    json_array_foreach(g->rows, i, row)
+    {
+        struct pending *p = &g->p[i];
+        unsigned fired = p->fired;
+        if ((g->rules & MF_SPC_RULE1) &&
+            fabs(json_number_value(json_object_get(row, "z"))) > zlim)
+            fired |= MF_SPC_RULE1;
+        double hw = mf_spc_halfwidth(p->s, p->nse, zlim);
+        json_object_set_new(row, "lcl", json_real(p->s->centre - hw));
+        json_object_set_new(row, "ucl", json_real(p->s->centre + hw));
+        json_object_set_new(row, "rules", rules_array(fired));
+        json_object_set_new(row, "result", json_string(fired ? "OUT OF CONTROL" : "in control"));
+        mf_spc_free(p->s);
+        p->s = NULL;
+        bad += fired != 0;
+    }
+    return bad;
+}
+
+/* The gate over the new lot's quantities: each judged at its points;
+ * g->nq counts the quantities judged (a function once).  MF_ENOMEM. */
+static int gate_pass(struct gate *g, const mf_params *N)
 {
     for (size_t i = 0; i < mf_params_count(N); i++) {
         const char *name = mf_params_name(N, i);
@@ -407,10 +447,14 @@ static void gate_pass(struct gate *g, const mf_params *N)
             if (mf_quantity_eval(&q, at[k], &nv, NULL) != MF_OK)
                 continue;
             double nse = q.is_function ? mf_quantity_eval_se(&q, at[k]) : q.se;
-            any |= judge(g, name, q.unit, at[k], nv, nse);
+            int r = judge(g, name, q.unit, at[k], nv, nse);
+            if (r < 0)
+                return MF_ENOMEM;
+            any |= r;
         }
-        g->nq += any;
+        g->nq += any != 0;
     }
+    return MF_OK;
 }
 
 json_t *mf_archive_check(mf_archive *A, const mf_params *N, const char *new_name,
@@ -422,40 +466,33 @@ json_t *mf_archive_check(mf_archive *A, const mf_params *N, const char *new_name
     if (mf_archive_identity(N, id, err) != MF_OK ||
         history_load(A, mf_params_material(N), id, &h, err) != MF_OK)
         return NULL;
-    struct gate g = {&h, rules, 3, malloc((h.n + 2) * sizeof *g.v),
-                     malloc((h.n + 2) * sizeof *g.se), malloc((h.n + 2) * sizeof *g.z), NULL,
-                     NULL, 0, 0};
+    struct gate g = {&h, rules, malloc((h.n + 2) * sizeof *g.v),
+                     malloc((h.n + 2) * sizeof *g.se), malloc((h.n + 2) * sizeof *g.z),
+                     json_array(), json_array(), NULL, 0, 0};
     json_t *doc = NULL;
-    if (!g.v || !g.se || !g.z) {
+    if (!g.v || !g.se || !g.z || !g.rows || !g.unjudged || gate_pass(&g, N) != MF_OK) {
         mf_fail(err, MF_ENOMEM, "out of memory");
         goto done;
     }
     /* rule 1 at a limit that holds the gate's false alarms over all its
      * quantities to rule 1's 0.27 % (Bonferroni; a function's five points
-     * count as one quantity, being one fit): a first pass counts them */
-    for (int pass = 0; pass < 2; pass++) {
-        json_decref(g.rows);
-        json_decref(g.unjudged);
-        g.rows = json_array();
-        g.unjudged = json_array();
-        if (pass)
-            g.zlim = gsl_cdf_ugaussian_Qinv(MF_SPC_RULE1_ALPHA / (2.0 * (double)g.nq));
-        g.nq = g.bad = 0;
-        gate_pass(&g, N);
-        if (!g.nq)
-            break;
-    }
+     * count as one quantity, being one fit) */
+    double zlim = g.nq ? gsl_cdf_ugaussian_Qinv(MF_SPC_RULE1_ALPHA / (2.0 * (double)g.nq)) : 3;
+    size_t bad = gate_finish(&g, zlim);
     int judged = json_array_size(g.rows) > 0;
     doc = json_pack("{s:s, s:s, s:s, s:I, s:O, s:O, s:I, s:b, s:o, s:I, s:f}", "new",
                     new_name ? new_name : "", "archive", A->db->where, "material",
                     mf_params_material(N), "lots", (json_int_t)h.n, "rows", g.rows, "unjudged",
-                    g.unjudged, "out_of_control", (json_int_t)g.bad, "pass", judged && !g.bad,
+                    g.unjudged, "out_of_control", (json_int_t)bad, "pass", judged && !bad,
                     "rules", rules_array(rules), "quantities", (json_int_t)g.nq, "z_limit",
-                    g.zlim);
+                    zlim);
     if (!judged)
         json_object_set_new(doc, "reason",
                             json_string("no quantity has a history to be judged against"));
 done:
+    for (size_t i = 0; g.p && i < json_array_size(g.rows); i++)
+        mf_spc_free(g.p[i].s); /* what gate_finish did not reach (NULL: freed) */
+    free(g.p);
     json_decref(g.rows);
     json_decref(g.unjudged);
     free(g.v);
