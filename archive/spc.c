@@ -199,16 +199,6 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Inputs:  d[m], v[m] the differences and their own variances; prev
- *          NAN for the robust start, else the previous tau^2; w[m]
- *          scratch.
- * Returns: tau^2 >= 0, the root of a decreasing function of t:
- *          robust: the mean of the smallest 90 % of r = d^2 / (2t + v)
- *          equals what chi^2_1's smallest 90 % average (an outlier's two
- *          differences, a step's one, fall in the top 10 % of a series of
- *          20); refined: the mean of r over the differences within
- *          SPC_DIFF_OUT of their sigma at prev is 1 (the mean square
- *          successive difference). NAN when no difference is left. */
 /* What the smallest keep of q chi^2_1 draws average: E[X | X < c] with
  * c chi^2_1's keep/q quantile, which is P(chi^2_3 < c) / (keep/q) (x
  * times chi^2_1's density is chi^2_3's). */
@@ -220,45 +210,32 @@ static double trim_target(size_t keep, size_t q)
     return gsl_cdf_chisq_P(gsl_cdf_chisq_Pinv(p, 1), 3) / p;
 }
 
-static double tau2_of(const double *d, const double *v, size_t m, double prev, double *w)
+/* Inputs:  d[m], v[m] the differences and their own variances; w[m]
+ *          scratch.
+ * Returns: the robust start of tau^2 >= 0: the root in t of the mean of
+ *          the smallest 90 % of r = d^2 / (2t + v) equal to what chi^2_1's
+ *          smallest 90 % average (an outlier's two differences, a step's
+ *          one, fall in the top 10 % of a series of 20), by bisection; NAN
+ *          for no difference. */
+static double tau2_robust(const double *d, const double *v, size_t m, double *w)
 {
-    int robust = !isfinite(prev);
-    size_t k = 0;
-    double hi = 0;
-    for (size_t j = 0; j < m; j++) {
-        if (!robust && d[j] * d[j] > SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * prev + v[j]))
-            continue;
-        hi = fmax(hi, d[j] * d[j]);
-        k++;
-    }
-    if (!k)
+    if (!m)
         return NAN;
-    double lo = 0, target = 0;
+    double lo = 0, hi = 0, target = trim_target(m - m / 10, m);
+    for (size_t j = 0; j < m; j++)
+        hi = fmax(hi, d[j] * d[j]);
     for (int it = 0; it <= 52; it++) {
-        double t = it == 0 ? 0 : 0.5 * (lo + hi), f = 0;
-        size_t q = 0;
+        double t = it == 0 ? 0 : 0.5 * (lo + hi);
         for (size_t j = 0; j < m; j++) {
-            if (!robust && d[j] * d[j] > SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * prev + v[j]))
-                continue;
             double den = 2 * t + v[j];
-            double r = den > 0 ? d[j] * d[j] / den : (d[j] != 0 ? HUGE_VAL : 0);
-            if (robust)
-                w[q++] = r;
-            else
-                f += r;
+            w[j] = den > 0 ? d[j] * d[j] / den : (d[j] != 0 ? HUGE_VAL : 0);
         }
-        if (robust) {
-            qsort(w, q, sizeof *w, cmp_double);
-            size_t keep = q - q / 10;
-            double sum = 0;
-            for (size_t j = 0; j < keep; j++)
-                sum += w[j];
-            if (!(target > 0))
-                target = trim_target(keep, q); /* q is the same each round */
-            f = sum / (double)keep - target;
-        } else {
-            f = f / (double)k - 1;
-        }
+        qsort(w, m, sizeof *w, cmp_double);
+        size_t keep = m - m / 10;
+        double sum = 0;
+        for (size_t j = 0; j < keep; j++)
+            sum += w[j];
+        double f = sum / (double)keep - target;
         if (it == 0) {
             if (f <= 0)
                 return 0; /* the lots' own errors explain the differences */
@@ -272,15 +249,26 @@ static double tau2_of(const double *d, const double *v, size_t m, double prev, d
     return 0.5 * (lo + hi);
 }
 
+static double tau2_at(double q, const double *d, const double *v, size_t m);
+
 /* tau^2 of the used lots: the robust start, then the refined estimate
- * (NAN when fewer than two lots are used). */
+ * (NAN when fewer than two lots are used; scratch holds 3n doubles). */
 static double tau2_mssd(const double *x, const double *se, const int *used, size_t n,
                         double *scratch)
 {
     double *d = scratch, *v = scratch + n, *w = scratch + 2 * n;
     size_t m = differences(x, se, used, n, d, v);
-    double t = tau2_of(d, v, m, NAN, w);
-    return isfinite(t) ? tau2_of(d, v, m, t, w) : t;
+    double t = tau2_robust(d, v, m, w);
+    if (!isfinite(t))
+        return t;
+    /* refined: the mean square successive difference, sum d^2 / (2 tau^2
+     * + v) = k, over the k differences within SPC_DIFF_OUT of their own
+     * sigma at the start (d and v compacted to them in place) */
+    size_t k = 0;
+    for (size_t j = 0; j < m; j++)
+        if (d[j] * d[j] <= SPC_DIFF_OUT * SPC_DIFF_OUT * (2 * t + v[j]))
+            d[k] = d[j], v[k] = v[j], k++;
+    return k ? tau2_at((double)k, d, v, k) : NAN;
 }
 
 /* The tau^2 at which the chart's differences d[m], v[m] give sum d^2 /
@@ -396,7 +384,7 @@ static int estimate(mf_spc *s, const double *x, const double *se, const int *ok,
     if (!scratch)
         return mf_fail(err, MF_ENOMEM, "out of memory");
     /* tau from every lot's successive differences, once: a difference
-     * that jumps (across a step, to an outlier) is left out by tau2_of,
+     * that jumps (across a step, to an outlier) is left out by tau2_mssd,
      * and setting lots aside cannot narrow it (lots near the centre alone
      * would scatter less than the process does) */
     double tau2 = tau2_mssd(x, se, s->used, n, scratch);
