@@ -111,9 +111,12 @@ int mf_design_spec_add(mf_design_spec *s, const char *kind, const char *text, mf
         if (!number(text, &v) || !(v > 0))
             return mf_fail(err, MF_EINVAL, "design --%s '%s': expected a positive number",
                            kind, text);
+        int varied = 0; /* a varied drive stays the drive the models take */
+        for (size_t k = 0; k < s->nv; k++)
+            varied |= strcmp(s->v[k].name, "voltage") == 0 || strcmp(s->v[k].name, "current") == 0;
         if (strcmp(kind, "pressure") == 0)
             s->pressure_psi = v;
-        else
+        else if (!varied)
             s->drive = v, s->current = strcmp(kind, "current") == 0;
         return MF_OK;
     }
@@ -152,6 +155,9 @@ int mf_design_spec_add(mf_design_spec *s, const char *kind, const char *text, mf
         struct var *v = &s->v[s->nv++];
         snprintf(v->name, sizeof v->name, "%s", key);
         v->lo = lo, v->hi = hi;
+        /* a varied drive is the drive the models take */
+        if (strcmp(key, "voltage") == 0 || strcmp(key, "current") == 0)
+            s->current = strcmp(key, "current") == 0;
         return MF_OK;
     }
     int target = strcmp(kind, "target") == 0, limit = strcmp(kind, "limit") == 0;
@@ -243,12 +249,9 @@ static json_t *predict(struct ctx *c, const char *what, const double *x, int int
         return NULL;
     char v[40];
     const mf_design_spec *s = c->s;
-    int cur = s->current;
-    for (size_t k = 0; k < s->nv; k++)
-        cur = strcmp(s->v[k].name, "current") == 0 ? 1
-              : strcmp(s->v[k].name, "voltage") == 0 ? 0 : cur;
-    snprintf(v, sizeof v, "%.17g", setting(c, x, cur ? "current" : "voltage", s->drive));
-    int rc = mf_predict_set(&o, cur ? "current" : "voltage", v, &e);
+    const char *drive = s->current ? "current" : "voltage";
+    snprintf(v, sizeof v, "%.17g", setting(c, x, drive, s->drive));
+    int rc = mf_predict_set(&o, drive, v, &e);
     if (rc == MF_OK && strcmp(what, "heating")) {
         snprintf(v, sizeof v, "%.17g", setting(c, x, "pressure_psi", s->pressure_psi));
         rc = mf_predict_set(&o, "pressure", v, &e);
