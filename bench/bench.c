@@ -194,11 +194,10 @@ static double ogden_lm20(const struct ogj *o)
  * same physics, finer sampling), read from memory, and fitted once (twice
  * below 10^6 rows); the time is the fit's alone.  The issue's goal: every
  * fit linear or n log n in rows. */
-static mf_dataset *gen_rows(const char *kind, size_t rows, gsl_rng *rng)
+/* The recording of `kind` at the density that gives `rows` rows, written
+ * to fp (a contract file). */
+static void synth_rows(FILE *fp, const char *kind, size_t rows, gsl_rng *rng)
 {
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *fp = open_memstream(&buf, &len);
     double n = (double)rows;
     if (strcmp(kind, "dsc") == 0) {
         struct synth_dsc p;
@@ -233,6 +232,14 @@ static mf_dataset *gen_rows(const char *kind, size_t rows, gsl_rng *rng)
         p.npoints = (int)rows;
         synth_hyper(fp, &p, rng);
     }
+}
+
+static mf_dataset *gen_rows(const char *kind, size_t rows, gsl_rng *rng)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    synth_rows(fp, kind, rows, rng);
     fclose(fp);
     mf_dataset *ds = NULL;
     mf_error e = {0};
@@ -445,6 +452,20 @@ int main(int argc, char **argv)
         /* bench diagnose: only the whole diagnosis of 1000 samples */
         diagnose_full();
         return 0;
+    }
+    if (argc == 5 && strcmp(argv[1], "write") == 0) {
+        /* bench write KIND ROWS FILE: the rows benchmark's recording as a
+         * file, for the whole-process comparison with numpy/SciPy */
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, 20261222);
+        FILE *fp = fopen(argv[4], "w");
+        if (!fp) {
+            perror(argv[4]);
+            return 1;
+        }
+        synth_rows(fp, argv[2], (size_t)strtod(argv[3], NULL), rng);
+        gsl_rng_free(rng);
+        return fclose(fp) != 0;
     }
     if (argc > 1 && strcmp(argv[1], "rows") == 0) {
         /* bench rows [MAX [KIND]]: only the scaling in rows (default 5e6) */

@@ -1,12 +1,15 @@
 /* The contract reader: docs/FORMATS.md, contract v1, and the dataset every
  * reader builds.
  *
- * The whole file is in memory (mapped above a megabyte); lines are found
- * with memchr and parsed in place, the metadata block by hand, quoted rows
- * through libcsv and plain rows by a comma split (the hot loop).  Only the
- * columns the kind knows are stored; extra columns are ignored as the
- * contract says.  Each data row keeps its source line so that a fit can name
- * the line of a bad value long after reading.  The importer (read/import.c)
+ * The reader takes the file in pieces of whole lines (all of it at once
+ * from memory; a large file 256 KB at a time, read/import.c), so a file is
+ * never whole in memory beside its numbers.  The metadata block is parsed
+ * by hand, quoted rows through libcsv, and a plain row of numbers in one
+ * pass over its bytes (fast_row, the hot loop; read/number.c converts).
+ * Only the columns the kind knows are stored; extra columns are ignored as
+ * the contract says.  Each data row keeps its source line (as an offset
+ * while rows are consecutive lines) so that a fit can name the line of a
+ * bad value long after reading.  The importer (read/import.c)
  * builds datasets from exports through the hooks at the end of this file.
  */
 #define _GNU_SOURCE /* strdup, strncasecmp */
@@ -25,6 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/bigalloc.h"
 #include "matfit/slurp.h"
 #include "matfit/stats.h"
 #include "internal.h"
@@ -167,7 +171,11 @@ struct mf_dataset {
     struct column *cols;
     size_t ncols;
     long header_line;
+    /* row i's source line: row_line[i], or line0 + line_step * i while the
+     * rows are consecutive lines (a file without blank lines among its rows,
+     * the common case, keeps no array) */
     long *row_line;
+    long line0, line_step;
     size_t nrows, caprows;
     struct derived *der;
     size_t nder;
@@ -208,7 +216,9 @@ size_t mf_dataset_rows(const mf_dataset *ds) { return ds->nrows; }
 long mf_dataset_header_line(const mf_dataset *ds) { return ds->header_line; }
 long mf_dataset_row_line(const mf_dataset *ds, size_t i)
 {
-    return i < ds->nrows ? ds->row_line[i] : -1;
+    return i >= ds->nrows ? -1
+           : ds->row_line ? ds->row_line[i]
+                          : ds->line0 + ds->line_step * (long)i;
 }
 size_t mf_dataset_ncols(const mf_dataset *ds) { return ds->ncols; }
 const char *mf_dataset_colname(const mf_dataset *ds, size_t j)
@@ -247,115 +257,10 @@ const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key)
     return m ? m->value : NULL;
 }
 
-/* A decimal number, validated by hand (digits with '.' as decimal mark,
- * optional exponent).  Clinger's fast path converts it exactly when the
- * significand fits in 53 bits and the power of ten in [−22, 22]: both are
- * then exact doubles and one IEEE multiplication or division rounds
- * correctly, which is what strtod returns.  The rest goes to strtod. */
-/* isspace and isdigit of the C locale, without the locale table lookup
- * (the reader's innermost loop) */
-static int c_space(char c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r';
-}
-static int c_digit(char c) { return (unsigned)(c - '0') < 10u; }
-
-/* A decimal number in the C locale (the host's LC_NUMERIC never
- * matters), exactly rounded where the mantissa fits 53 bits.
- * Returns: 0 with *out set, or -1 (not a number; *out unchanged). */
+/* The contract's numbers are read/number.c's (mf_number_parse). */
 static int parse_number(const char *s, size_t len, double *out)
 {
-    static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    while (len && c_space(*s)) {
-        s++;
-        len--;
-    }
-    while (len && c_space(s[len - 1]))
-        len--;
-    if (len == 0 || len > 64)
-        return -1;
-    size_t i = 0, digits = 0;
-    int neg = 0, exact = 1;
-    uint64_t m = 0;
-    long e10 = 0;
-    if (s[i] == '+' || s[i] == '-')
-        neg = s[i++] == '-';
-    while (i < len && c_digit(s[i])) {
-        if (m > (UINT64_C(1) << 53) / 10)
-            exact = 0;
-        m = m * 10 + (uint64_t)(s[i] - '0');
-        i++;
-        digits++;
-    }
-    if (i < len && s[i] == '.') {
-        i++;
-        while (i < len && c_digit(s[i])) {
-            if (m > (UINT64_C(1) << 53) / 10)
-                exact = 0;
-            m = m * 10 + (uint64_t)(s[i] - '0');
-            e10--;
-            i++;
-            digits++;
-        }
-    }
-    if (digits == 0)
-        return -1;
-    if (i < len && (s[i] == 'e' || s[i] == 'E')) {
-        i++;
-        int eneg = 0;
-        long ex = 0;
-        if (i < len && (s[i] == '+' || s[i] == '-'))
-            eneg = s[i++] == '-';
-        if (i >= len || !c_digit(s[i]))
-            return -1;
-        while (i < len && c_digit(s[i])) {
-            if (ex < 100000)
-                ex = ex * 10 + (s[i] - '0');
-            i++;
-        }
-        e10 += eneg ? -ex : ex;
-    }
-    if (i != len)
-        return -1;
-    double v;
-    if (exact && m <= (UINT64_C(1) << 53) && e10 >= -22 && e10 <= 22) {
-        v = (double)m;
-        v = e10 < 0 ? v / p10[-e10] : v * p10[e10];
-        if (neg)
-            v = -v;
-    } else {
-        char buf[72];
-        memcpy(buf, s, len);
-        buf[len] = '\0';
-        errno = 0;
-        v = strtod(buf, NULL);
-    }
-    if (!isfinite(v))
-        return -2;
-    *out = v;
-    return 0;
-}
-
-int mf_number_parse(const char *s, size_t len, double *out)
-{
-    return parse_number(s, len, out);
-}
-
-int mf_number_parse_dec(const char *s, size_t len, char dec, double *out)
-{
-    if (dec != ',')
-        return parse_number(s, len, out);
-    char buf[72];
-    if (len >= sizeof buf)
-        return -1;
-    for (size_t i = 0; i < len; i++) {
-        if (s[i] == '.')
-            return -1; /* a point where the comma is the decimal mark */
-        buf[i] = s[i] == ',' ? '.' : s[i];
-    }
-    return parse_number(buf, len, out);
+    return mf_number_parse(s, len, out);
 }
 
 static int meta_number(const mf_dataset *ds, const struct meta *m, double *out,
@@ -428,7 +333,7 @@ const double *mf_dataset_response(mf_dataset *ds, const char *canonical, mf_erro
             mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g is subnormal (below %g): not "
                     "representable to double precision; expected the column in a unit "
                     "that keeps it normal (--map %s=HEADER*F rescales it)", ds->path,
-                    ds->row_line[i], canonical, v[i], DBL_MIN, canonical);
+                    mf_dataset_row_line(ds, i), canonical, v[i], DBL_MIN, canonical);
             return NULL;
         }
         lo = fmin(lo, v[i]);
@@ -493,7 +398,7 @@ int mf_dataset_check_increasing(const mf_dataset *ds, const char *name,
             return mf_fail(err, MF_EINPUT,
                            "%s:%ld: %s = %g does not increase (previous row %g); "
                            "expected %s",
-                           ds->path, ds->row_line[i], name, v[i], v[i - 1], what);
+                           ds->path, mf_dataset_row_line(ds, i), name, v[i], v[i - 1], what);
     return MF_OK;
 }
 
@@ -518,15 +423,15 @@ int mf_dataset_check_rising(const mf_dataset *ds, const char *name,
                        "more than its noise allows (%.3g); the rows reverse "
                        "here, expected %s (a file of several segments: "
                        "'matfit info' lists them, --segment chooses)",
-                       ds->path, ds->row_line[f.at], name, f.trend, f.max - f.trend, f.max,
-                       ds->row_line[f.imax], f.tol, what);
+                       ds->path, mf_dataset_row_line(ds, f.at), name, f.trend, f.max - f.trend, f.max,
+                       mf_dataset_row_line(ds, f.imax), f.tol, what);
     double tol = isnan(f.tol) ? mf_trend_tolerance(v, n) : f.tol;
     if (!(v[n - 1] - v[0] > tol))
         return mf_fail(err, MF_EINPUT,
                        "%s:%ld: %s goes from %g to %g (line %ld), within its "
                        "noise; expected %s",
-                       ds->path, ds->row_line[0], name, v[0], v[n - 1],
-                       ds->row_line[n - 1], what);
+                       ds->path, mf_dataset_row_line(ds, 0), name, v[0], v[n - 1],
+                       mf_dataset_row_line(ds, n - 1), what);
     return MF_OK;
 }
 
@@ -648,14 +553,16 @@ static int grow_rows(mf_dataset *ds, size_t hint)
     if (ds->nrows < ds->caprows)
         return 0;
     size_t cap = ds->caprows ? 2 * ds->caprows : (hint > 256 ? hint : 256);
-    long *rl = realloc(ds->row_line, cap * sizeof *rl);
-    if (!rl)
-        return -1;
-    ds->row_line = rl;
+    if (ds->row_line) {
+        long *rl = realloc(ds->row_line, cap * sizeof *rl);
+        if (!rl)
+            return -1;
+        ds->row_line = rl;
+    }
     for (size_t j = 0; j < ds->ncols; j++) {
         if (!ds->cols[j].read)
             continue;
-        double *v = realloc(ds->cols[j].v, cap * sizeof *v);
+        double *v = mf_big_realloc(ds->cols[j].v, cap * sizeof *v);
         if (!v)
             return -1;
         ds->cols[j].v = v;
@@ -923,7 +830,7 @@ static int physical_range(mf_dataset *ds, mf_error *err)
         for (size_t i = 0; c && i < ds->nrows; i++)
             if (c->v[i] < lim[q].lo || c->v[i] > lim[q].hi)
                 return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected %s",
-                               ds->path, ds->row_line[i], lim[q].col, c->v[i], lim[q].what);
+                               ds->path, mf_dataset_row_line(ds, i), lim[q].col, c->v[i], lim[q].what);
     }
     const struct column *act = find_col(ds, "active");
     const struct meta *heated = find_meta(ds, "hinge");
@@ -949,12 +856,12 @@ static int physical_range(mf_dataset *ds, mf_error *err)
             double a = act->v[i];
             if (a < 0 || a != floor(a) || a > 987654321)
                 return mf_fail(err, MF_EINPUT, "%s:%ld: active = %g; expected the activated "
-                               "hinges as digits (0 for none)", ds->path, ds->row_line[i], a);
+                               "hinges as digits (0 for none)", ds->path, mf_dataset_row_line(ds, i), a);
             for (long d = (long)a; d > 0; d /= 10)
                 if (d % 10 > (long)h)
                     return mf_fail(err, MF_EINPUT, "%s:%ld: active = %g names hinge %ld; the "
                                    "actuator has %g (metadata hinges)", ds->path,
-                                   ds->row_line[i], a, d % 10, h);
+                                   mf_dataset_row_line(ds, i), a, d % 10, h);
         }
     }
     return MF_OK;
@@ -1033,7 +940,7 @@ static int validate_kind(mf_dataset *ds, const struct kind_spec *k,
             return mf_fail(err, MF_EINPUT,
                            "%s:%ld: time_s = %g goes backwards (previous row %g); expected "
                            "the rows in the order they were recorded",
-                           ds->path, ds->row_line[i], tc->v[i], tc->v[i - 1]);
+                           ds->path, mf_dataset_row_line(ds, i), tc->v[i], tc->v[i - 1]);
     if (rows && ds->nrows < k->min_rows)
         return mf_fail(err, MF_EINPUT,
                        "%s:%ld: %zu data row%s; test = %s needs at least %zu",
@@ -1074,6 +981,79 @@ static int begin_header(struct reader *r, const char *name, unsigned flags,
     return MF_OK;
 }
 
+/* Row ds->nrows is on `line`: nothing kept while the rows are consecutive
+ * lines (line0 + i), an array of every row's line from the first that is
+ * not (a blank line among the rows).  Returns: 0, or -1 out of memory. */
+static int note_row_line(mf_dataset *ds, long line)
+{
+    if (!ds->row_line) {
+        if (ds->nrows == 0) {
+            ds->line0 = line;
+            ds->line_step = 1;
+            return 0;
+        }
+        if (line == ds->line0 + (long)ds->nrows)
+            return 0;
+        long *rl = malloc(ds->caprows * sizeof *rl);
+        if (!rl)
+            return -1;
+        for (size_t i = 0; i < ds->nrows; i++)
+            rl[i] = ds->line0 + (long)i;
+        ds->row_line = rl;
+    }
+    assert(ds->nrows < ds->caprows);
+    ds->row_line[ds->nrows] = line;
+    return 0;
+}
+
+/* The common data row in one pass over its bytes, straight from the
+ * buffer: every field a number (an unread column's any unquoted text)
+ * with spaces or tabs around it as libcsv trims them, ',' between, and
+ * the line's end ('\r's then '\n', or the file's end).  No line search,
+ * no field split, no copy: the reader's hot loop.
+ * Inputs:  s .. end  the file from the row's first byte
+ * Returns: the bytes the row takes with its line end, its values stored in
+ *          row ds->nrows (room made by the caller); 0 when the line is
+ *          anything else - blank, a comment, a quote, a NUL, a missing,
+ *          extra, bad or infinite field - and the general path reads it
+ *          (and names what is wrong), the values left are overwritten. */
+static size_t fast_row(mf_dataset *ds, const char *s, const char *end)
+{
+    const char *p = s;
+    size_t nr = ds->nrows;
+    for (size_t j = 0; j < ds->ncols; j++) {
+        while (p < end && (*p == ' ' || *p == '\t'))
+            p++;
+        if (ds->cols[j].read) {
+            double v;
+            const char *q = mf_number_scan(p, end, &v);
+            if (!q || !isfinite(v))
+                return 0;
+            ds->cols[j].v[nr] = v;
+            p = q;
+        } else {
+            if (j == 0 && (p == end || *p == '\n' || *p == '\r' || *p == '#'))
+                return 0; /* a blank line, or a comment where none may be */
+            while (p < end && *p != ',' && *p != '\n' && *p != '\r' && *p != '"' && *p != '\0')
+                p++;
+            if (p < end && (*p == '"' || *p == '\0'))
+                return 0;
+        }
+        while (p < end && (*p == ' ' || *p == '\t'))
+            p++;
+        if (j + 1 < ds->ncols) {
+            if (p == end || *p != ',')
+                return 0;
+            p++;
+        }
+    }
+    while (p < end && *p == '\r')
+        p++;
+    if (p < end && *p++ != '\n')
+        return 0;
+    return (size_t)(p - s);
+}
+
 /* A data row without quotes: its fields are the comma-separated pieces, as
  * libcsv would give them, without its per-character machinery (the
  * reader's hot loop). */
@@ -1096,39 +1076,122 @@ static inline void plain_row(struct reader *r, const char *s, size_t n)
     on_row(0, r);
 }
 
-/* A FORMATS.md file from memory, line by line: metadata, header, rows,
- * then the kind's requirements and the physical ranges.
- * Inputs:  buf, len  the file's bytes (not NUL-terminated); name for
- *                    messages; flags MF_READ_*
- * Returns: MF_OK with *out the dataset (mf_dataset_free); else err names
- *          the file and line, and *out is untouched. */
-static int read_buf(const char *buf, size_t len, const char *name, unsigned flags,
-                    mf_dataset **out, mf_error *err)
-{
-    mf_dataset *ds = calloc(1, sizeof *ds);
-    if (!ds || !(ds->path = strdup(name))) {
-        free(ds);
-        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
-    }
-    struct reader r = {.ds = ds, .err = err};
+/* The contract reader's state between pieces of a file (read/internal.h):
+ * the lines read so far, the header's kind, the parser of quoted rows. */
+struct mf_contract_reader {
+    struct reader r;
     struct csv_parser p;
-    if (csv_init(&p, CSV_APPEND_NULL) != 0) {
-        mf_dataset_free(ds);
+    char *name;
+    unsigned flags;
+    const struct kind_spec *k;
+    long test_line;
+    int have_header;
+    int done; /* MF_READ_HEAD: the header read, the rest unwanted */
+    int rc;   /* the first failure, kept: every later call returns it */
+    size_t rows_hint, size, seen;
+};
+
+int mf_contract_reader_alloc(const char *name, unsigned flags, size_t size,
+                             mf_contract_reader **out, mf_error *err)
+{
+    *out = NULL;
+    mf_contract_reader *rd = calloc(1, sizeof *rd);
+    mf_dataset *ds = calloc(1, sizeof *ds);
+    if (!rd || !ds || !(ds->path = strdup(name)) || !(rd->name = strdup(name)) ||
+        csv_init(&rd->p, CSV_APPEND_NULL) != 0) {
+        if (ds)
+            free(ds->path);
+        free(ds);
+        if (rd)
+            free(rd->name);
+        free(rd);
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     }
-    int have_header = 0;
-    const struct kind_spec *k = NULL;
-    long test_line = 1;
-    int rc = MF_OK;
-    size_t pos = 0, rows_hint = 0;
+    rd->r = (struct reader){.ds = ds, .err = err};
+    rd->flags = flags;
+    rd->test_line = 1;
+    rd->size = size;
+    *out = rd;
+    return MF_OK;
+}
 
-    while (pos < len) {
-        r.line++;
+void mf_contract_reader_free(mf_contract_reader *rd)
+{
+    if (!rd)
+        return;
+    for (size_t j = 0; j < rd->r.nhdr; j++)
+        free(rd->r.hdr[j]);
+    free(rd->r.hdr);
+    csv_free(&rd->p);
+    mf_dataset_free(rd->r.ds);
+    free(rd->name);
+    free(rd);
+}
+
+/* The rows the file holds, for the columns' one allocation: the lines
+ * left in this piece, and where the file's size is known and more is to
+ * come, as many again for the bytes not yet seen at this piece's density
+ * (a few percent over: room reserved, never touched, costs no memory). */
+static size_t rows_expected(const mf_contract_reader *rd, const char *rest, size_t n,
+                            int last)
+{
+    size_t lines = 1;
+    for (const char *q = rest; (q = memchr(q, '\n', (size_t)(rest + n - q))); q++)
+        lines++;
+    size_t after = rd->seen + n;
+    if (last || !rd->size || rd->size <= after || n == 0)
+        return lines;
+    double more = (double)(rd->size - after) * (double)lines / (double)n;
+    return lines + (size_t)(1.03 * more) + 64;
+}
+
+/* Whole lines of buf[0, len) through the contract reader: metadata, the
+ * header, rows (fast_row, else libcsv for a quoted row).  A last line
+ * without its '\n' waits for the next piece unless `last`.
+ * Inputs:  rd the reader; buf, len the bytes after those fed before
+ * Outputs: *used the bytes taken (whole lines; all of them when last)
+ * Returns: MF_OK, or the failure (err names the file and line), which
+ *          every later call returns too. */
+static int contract_lines(mf_contract_reader *rd, const char *buf, size_t len, int last,
+                          size_t *used, mf_error *err)
+{
+    struct reader *r = &rd->r;
+    mf_dataset *ds = r->ds;
+    const char *name = rd->name;
+    size_t pos = 0;
+    int rc = MF_OK;
+    r->err = err;
+    *used = 0;
+    if (rd->rc || rd->done)
+        return rd->rc;
+    size_t stop = len;
+    if (!last) {
+        const char *nl = memrchr(buf, '\n', len);
+        stop = nl ? (size_t)(nl - buf) + 1 : 0;
+    }
+    while (pos < stop) {
+        if (rd->have_header) {
+            if (grow_rows(ds, rd->rows_hint) != 0) {
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                goto done;
+            }
+            size_t n = fast_row(ds, buf + pos, buf + stop);
+            if (n) {
+                pos += n;
+                if (note_row_line(ds, ++r->line) != 0) {
+                    rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                    goto done;
+                }
+                ds->nrows++;
+                continue;
+            }
+        }
+        r->line++;
         const char *s = buf + pos;
-        const char *nl = memchr(s, '\n', len - pos);
-        size_t n = nl ? (size_t)(nl - s) + 1 : len - pos;
+        const char *nl = memchr(s, '\n', stop - pos);
+        size_t n = nl ? (size_t)(nl - s) + 1 : stop - pos;
         pos += n;
-        if (r.line == 1 && n >= 3 && (unsigned char)s[0] == 0xEF &&
+        if (r->line == 1 && n >= 3 && (unsigned char)s[0] == 0xEF &&
             (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF) {
             s += 3;
             n -= 3;
@@ -1140,114 +1203,142 @@ static int read_buf(const char *buf, size_t len, const char *name, unsigned flag
         if (memchr(s, '\0', n)) {
             rc = mf_fail(err, MF_EINPUT,
                          "%s:%ld: line holds a NUL byte; expected UTF-8 text",
-                         name, r.line);
+                         name, r->line);
             goto done;
         }
         size_t lead = 0;
         while (lead < n && isspace((unsigned char)s[lead]))
             lead++;
         if (s[lead] == '#') {
-            if (have_header) {
+            if (rd->have_header) {
                 rc = mf_fail(err, MF_EINPUT,
                              "%s:%ld: a '#' line after the header row; "
                              "expected metadata before the header and only "
                              "data rows after it",
-                             name, r.line);
+                             name, r->line);
                 goto done;
             }
-            if (add_meta(&r, s + lead, n - lead) != 0) {
+            if (add_meta(r, s + lead, n - lead) != 0) {
                 rc = err && err->code ? err->code : MF_EINPUT;
                 goto done;
             }
             continue;
         }
-        if (!have_header) {
-            if ((rc = begin_header(&r, name, flags, &k, &test_line)) != MF_OK)
+        if (!rd->have_header) {
+            if ((rc = begin_header(r, name, rd->flags, &rd->k, &rd->test_line)) != MF_OK)
                 goto done;
         } else {
-            if (grow_rows(ds, rows_hint) != 0) {
-                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
-                goto done;
-            }
-            r.field = 0;
+            r->field = 0; /* room for the row made above */
         }
-        r.row_open = 1;
-        if (have_header && !memchr(s, '"', n) && !memchr(s, '\r', n)) {
-            plain_row(&r, s, n);
-        } else if (csv_parse(&p, s, n, on_field, on_row, &r) != n ||
-            csv_fini(&p, on_field, on_row, &r) != 0) {
-            if (!r.failed)
+        r->row_open = 1;
+        if (rd->have_header && !memchr(s, '"', n) && !memchr(s, '\r', n)) {
+            plain_row(r, s, n);
+        } else if (csv_parse(&rd->p, s, n, on_field, on_row, r) != n ||
+                   csv_fini(&rd->p, on_field, on_row, r) != 0) {
+            if (!r->failed)
                 mf_fail(err, MF_EINPUT, "%s:%ld: malformed CSV (%s)", name,
-                        r.line, csv_strerror(csv_error(&p)));
-            rc = err ? err->code : MF_EINPUT;
-            if (!rc)
-                rc = MF_EINPUT;
+                        r->line, csv_strerror(csv_error(&rd->p)));
+            rc = err && err->code ? err->code : MF_EINPUT;
             goto done;
         }
-        if (r.failed) {
-            rc = err ? err->code : MF_EINPUT;
-            if (!rc)
-                rc = MF_EINPUT;
+        if (r->failed) {
+            rc = err && err->code ? err->code : MF_EINPUT;
             goto done;
         }
-        if (r.in_header) {
-            r.in_header = 0;
-            have_header = 1;
-            if (take_header(&r, k) != 0) {
+        if (r->in_header) {
+            r->in_header = 0;
+            rd->have_header = 1;
+            if (take_header(r, rd->k) != 0) {
                 rc = err && err->code ? err->code : MF_EINPUT;
                 goto done;
             }
-            if (flags & MF_READ_HEAD) {
+            if (rd->flags & MF_READ_HEAD) {
                 /* what the file is: metadata and columns as the kind asks */
-                if (k)
-                    rc = validate_kind(ds, k, test_line, 0, err);
+                if (rd->k)
+                    rc = validate_kind(ds, rd->k, rd->test_line, 0, err);
+                rd->done = 1;
+                pos = len;
                 goto done;
             }
-            for (const char *q = buf + pos; (q = memchr(q, '\n', (size_t)(buf + len - q)));
-                 q++)
-                rows_hint++;
-            rows_hint++;
+            rd->rows_hint = rows_expected(rd, buf + pos, len - pos, last);
             continue;
         }
-        if (r.field != ds->ncols) {
+        if (r->field != ds->ncols) {
             rc = mf_fail(err, MF_EINPUT,
                          "%s:%ld: row has %zu field%s; expected %zu as in the "
                          "header on line %ld",
-                         name, r.line, r.field, r.field == 1 ? "" : "s",
+                         name, r->line, r->field, r->field == 1 ? "" : "s",
                          ds->ncols, ds->header_line);
             goto done;
         }
-        ds->row_line[ds->nrows++] = r.line;
+        if (note_row_line(ds, r->line) != 0) {
+            rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        ds->nrows++;
     }
-    if (!have_header) {
+done:
+    rd->seen += pos;
+    rd->rc = rc;
+    *used = pos;
+    return rc;
+}
+
+int mf_contract_reader_feed(mf_contract_reader *rd, const char *buf, size_t len,
+                            size_t *used, mf_error *err)
+{
+    return contract_lines(rd, buf, len, 0, used, err);
+}
+
+int mf_contract_reader_finish(mf_contract_reader *rd, const char *rest, size_t len,
+                              mf_dataset **out, mf_error *err)
+{
+    *out = NULL;
+    size_t used;
+    int rc = contract_lines(rd, rest, len, 1, &used, err);
+    mf_dataset *ds = rd->r.ds;
+    if (rc == MF_OK && rd->done) {
+        /* MF_READ_HEAD: what the header said is all that was wanted */
+    } else if (rc == MF_OK && !rd->have_header) {
         if (!mf_dataset_meta_string(ds, "test"))
             rc = mf_fail(err, MF_EINPUT,
                          "%s:%ld: metadata '# test = KIND' is missing and no "
                          "header row follows; expected a FORMATS.md v1 file",
-                         name, r.line ? r.line : 1);
+                         rd->name, rd->r.line ? rd->r.line : 1);
         else
             rc = mf_fail(err, MF_EINPUT,
                          "%s:%ld: no header row; expected a line of column "
                          "names after the metadata",
-                         name, r.line ? r.line : 1);
-        goto done;
-    }
-    if (k)
-        rc = validate_kind(ds, k, test_line, 1, err);
-    else if (ds->nrows < 1)
+                         rd->name, rd->r.line ? rd->r.line : 1);
+    } else if (rc == MF_OK && rd->k) {
+        rc = validate_kind(ds, rd->k, rd->test_line, 1, err);
+    } else if (rc == MF_OK && ds->nrows < 1) {
         rc = mf_fail(err, MF_EINPUT, "%s:%ld: no data rows after the header",
-                     name, ds->header_line);
-done:
-    for (size_t j = 0; j < r.nhdr; j++)
-        free(r.hdr[j]);
-    free(r.hdr);
-    csv_free(&p);
-    if (rc != MF_OK) {
-        mf_dataset_free(ds);
-        return rc;
+                     rd->name, ds->header_line);
     }
-    *out = ds;
-    return MF_OK;
+    if (rc == MF_OK) {
+        *out = ds;
+        rd->r.ds = NULL;
+    }
+    mf_contract_reader_free(rd);
+    return rc;
+}
+
+/* A FORMATS.md file from memory: the contract reader given it whole.
+ * Returns: MF_OK with *out the dataset (mf_dataset_free); else err names
+ *          the file and line, and *out is untouched. */
+static int read_buf(const char *buf, size_t len, const char *name, unsigned flags,
+                    mf_dataset **out, mf_error *err)
+{
+    mf_contract_reader *rd;
+    int rc = mf_contract_reader_alloc(name, flags, len, &rd, err);
+    if (rc != MF_OK)
+        return rc;
+    mf_dataset *ds;
+    rc = mf_contract_reader_finish(rd, buf, len, &ds, err);
+    if (rc == MF_OK)
+        *out = ds;
+    return rc;
 }
 
 int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
@@ -1368,7 +1459,10 @@ void mf_dataset_keep_rows(mf_dataset *ds, size_t a, size_t b)
 {
     assert(a <= b && b < ds->nrows);
     size_t m = b - a + 1;
-    memmove(ds->row_line, ds->row_line + a, m * sizeof *ds->row_line);
+    if (ds->row_line)
+        memmove(ds->row_line, ds->row_line + a, m * sizeof *ds->row_line);
+    else
+        ds->line0 += ds->line_step * (long)a;
     for (size_t j = 0; j < ds->ncols; j++)
         if (ds->cols[j].read)
             memmove(ds->cols[j].v, ds->cols[j].v + a, m * sizeof(double));
@@ -1390,10 +1484,14 @@ void mf_dataset_reverse_rows(mf_dataset *ds)
 {
     size_t n = ds->nrows;
     ds->reversed = !ds->reversed;
-    for (size_t i = 0; i < n / 2; i++) {
+    for (size_t i = 0; ds->row_line && i < n / 2; i++) {
         long t = ds->row_line[i];
         ds->row_line[i] = ds->row_line[n - 1 - i];
         ds->row_line[n - 1 - i] = t;
+    }
+    if (!ds->row_line && n) {
+        ds->line0 += ds->line_step * (long)(n - 1);
+        ds->line_step = -ds->line_step;
     }
     for (size_t j = 0; j < ds->ncols; j++)
         if (ds->cols[j].read)

@@ -793,13 +793,102 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
     return rc;
 }
 
-/* Inputs:  name, buf, len the file; o the reading options; sc its
- *          sidecar; flags MF_READ_*
+/* The rest of a large file, beyond the piece that open_buf is given, to be
+ * read through the contract reader piece by piece (open_pieces). */
+struct pieces {
+    FILE *fp;          /* at the first byte after `piece` */
+    const char *piece; /* the bytes read so far: open_buf's, then a partial line */
+    size_t n, size;    /* their count; the file's size when it was opened */
+};
+
+/* A private return of open_buf: the file is to be read whole after all. */
+#define MF_RESTART (-100)
+/* A piece of a large file: small enough to stay in the cache. */
+#define MF_PIECE ((size_t)256 << 10)
+
+/* A contract file read through the contract reader piece by piece: never
+ * whole in memory (a 27 MB file of three columns needs its 24 MB of
+ * doubles and one piece), hashed as it goes.  For plain UTF-8 only: a
+ * later line that is not (a Latin-1 degree sign in a row) returns
+ * MF_RESTART and the file is read whole, as a converted one always is.
+ * Inputs:  name for messages; pc the piece read and the file; flags
+ * Returns: MF_OK with *out the dataset, MF_RESTART, or the failure. */
+static int stream_contract(const char *name, const struct pieces *pc, unsigned flags,
+                           mf_dataset **out, mf_error *err)
+{
+    mf_contract_reader *rd;
+    int rc = mf_contract_reader_alloc(name, flags, pc->size, &rd, err);
+    if (rc != MF_OK)
+        return rc;
+    size_t cap = 2 * MF_PIECE > pc->n ? 2 * MF_PIECE : 2 * pc->n, have = pc->n, total = pc->n;
+    char *b = malloc(cap);
+    if (!b) {
+        mf_contract_reader_free(rd);
+        return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+    }
+    memcpy(b, pc->piece, have);
+    mf_sha256 h;
+    int hash = (flags & MF_READ_SHA256) != 0;
+    mf_sha256_init(&h);
+    if (hash)
+        mf_sha256_update(&h, b, have);
+    for (;;) {
+        size_t used;
+        if ((rc = mf_contract_reader_feed(rd, b, have, &used, err)) != MF_OK)
+            break;
+        if (!mf_text_is_utf8(b, used)) {
+            rc = MF_RESTART;
+            break;
+        }
+        memmove(b, b + used, have - used);
+        have -= used;
+        if (cap - have < MF_PIECE) { /* a line longer than a piece */
+            char *g = realloc(b, 2 * cap);
+            if (!g) {
+                rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+                break;
+            }
+            b = g;
+            cap *= 2;
+        }
+        size_t got = fread(b + have, 1, cap - have, pc->fp);
+        if (got == 0)
+            break;
+        if (hash)
+            mf_sha256_update(&h, b + have, got);
+        have += got;
+        total += got;
+    }
+    if (rc == MF_OK && ferror(pc->fp))
+        rc = mf_fail(err, MF_EIO, "%s: read error: %s", name, strerror(errno));
+    if (rc == MF_OK && pc->size && total != pc->size)
+        rc = mf_slurp_changed(name, pc->size, total, err);
+    if (rc == MF_OK && !mf_text_is_utf8(b, have))
+        rc = MF_RESTART;
+    if (rc != MF_OK) {
+        mf_contract_reader_free(rd);
+        free(b);
+        return rc;
+    }
+    rc = mf_contract_reader_finish(rd, b, have, out, err);
+    free(b);
+    if (rc == MF_OK && hash) {
+        char hex[65];
+        mf_sha256_final(&h, hex);
+        mf_dataset_set_sha256(*out, hex);
+    }
+    return rc;
+}
+
+/* Inputs:  name, buf, len the file (with `more`: its first whole lines,
+ *          the rest to be streamed, or MF_RESTART when the file is not a
+ *          plain contract file read without options); o the reading
+ *          options; sc its sidecar; flags MF_READ_*
  * Returns: MF_OK with *out the dataset; else err names the file and line,
  *          and *out is untouched. */
 static int open_buf(const char *name, const char *buf, size_t len, const mf_read_opts *o,
                     const struct sidecar *sc, unsigned flags, mf_dataset **out,
-                    mf_error *err)
+                    const struct pieces *more, mf_error *err)
 {
     struct mf_source_owned *src = calloc(1, sizeof *src);
     if (!src)
@@ -834,6 +923,17 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
         merged.nmap = k;
     }
     o = &merged;
+    /* the contract is comma-delimited with '.' decimals and its own column
+     * names: a contract-style file given options that say otherwise is read
+     * with them, never with them silently ignored */
+    int said = o->delimiter || o->decimal || o->thousands || o->nmap || o->header_line ||
+               o->data_line;
+    if (more && (said || o->encoding || !is_contract(buf, len) || memchr(buf, '\0', len) ||
+                 !mf_text_is_utf8(buf, len))) {
+        free(maps);
+        mf_source_free(src);
+        return MF_RESTART; /* read whole: an export, a conversion, options */
+    }
     mf_dataset *ds = NULL;
     int rc;
     /* a contract file written in Latin-1 or UTF-16 (a Windows editor): its
@@ -858,18 +958,14 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
         return trc == MF_EINPUT ? mf_text_damaged(name, len, err)
                                 : mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
     }
-    /* the contract is comma-delimited with '.' decimals and its own column
-     * names: a contract-style file given options that say otherwise is read
-     * with them, never with them silently ignored */
-    int said = o->delimiter || o->decimal || o->thousands || o->nmap || o->header_line ||
-               o->data_line;
     int contract = is_contract(u ? u : buf, u ? ulen : len);
     if (said && contract) {
         rc = contract_as_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc, flags, &ds, src,
                                 err);
     } else if (contract) {
-        rc = mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len,
-                                 flags & ~(unsigned)MF_READ_LENIENT, &ds, err);
+        unsigned cf = flags & ~(unsigned)MF_READ_LENIENT;
+        rc = more ? stream_contract(name, more, cf, &ds, err)
+                  : mf_dataset_read_mem(name, u ? u : buf, u ? ulen : len, cf, &ds, err);
         if (rc == MF_OK) {
             src->pub.format = "contract (FORMATS.md v1)";
             src->pub.encoding = uenc;
@@ -909,7 +1005,7 @@ int mf_dataset_open_mem(const char *name, const char *buf, size_t len,
     *out = NULL; /* on any failure too */
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
-    return open_buf(name, buf ? buf : "", buf ? len : 0, opts, &sc, flags, out, err);
+    return open_buf(name, buf ? buf : "", buf ? len : 0, opts, &sc, flags, out, NULL, err);
 }
 
 /* The provenance's hash of the bytes just read, kept in the dataset. */
@@ -1022,7 +1118,7 @@ static int open_read(int rc, const char *name, char *buf, size_t len, const mf_r
                      struct sidecar *sc, unsigned flags, mf_dataset **out, mf_error *err)
 {
     if (rc == MF_OK)
-        rc = open_buf(name, buf, len, opts, sc, flags, out, err);
+        rc = open_buf(name, buf, len, opts, sc, flags, out, NULL, err);
     if (rc == MF_OK && (flags & MF_READ_SHA256))
         hash_into(*out, buf, len);
     free(buf);
@@ -1077,7 +1173,7 @@ static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
         while (got && pre[got - 1] != '\n')
             got--;
         if (got && is_contract(pre, got) &&
-            open_buf(path, pre, got, opts, scp, flags, out, NULL) == MF_OK) {
+            open_buf(path, pre, got, opts, scp, flags, out, NULL, NULL) == MF_OK) {
             free(pre);
             fclose(fp);
             return MF_OK;
@@ -1085,9 +1181,27 @@ static int open_file(const char *path, const mf_read_opts *opts, unsigned flags,
         free(pre);
         rewind(fp);
     }
-    /* read whole, never mapped: a mapped file truncated while it is parsed
-     * (an instrument rewriting its export) is a SIGBUS; a read one that
-     * changes size is an error naming it (mf_slurp) */
+    /* a large plain contract file piece by piece (stream_contract), else
+     * whole; never mapped: a mapped file truncated while it is parsed (an
+     * instrument rewriting its export) is a SIGBUS, a read one that changes
+     * size is an error naming it */
+    if (!(flags & MF_READ_HEAD) && hint > MF_PIECE) {
+        char *piece = malloc(MF_PIECE);
+        size_t got = piece ? fread(piece, 1, MF_PIECE, fp) : 0;
+        const char *nl = got ? memrchr(piece, '\n', got) : NULL;
+        rc = MF_RESTART;
+        if (nl) {
+            struct pieces pc = {fp, piece, got, hint};
+            rc = open_buf(path, piece, (size_t)(nl - piece) + 1, opts, scp, flags, out, &pc,
+                          err);
+        }
+        free(piece);
+        if (rc != MF_RESTART) {
+            fclose(fp);
+            return rc;
+        }
+        rewind(fp);
+    }
     char *buf = NULL;
     size_t len = 0;
     rc = mf_slurp(fp, path, hint, &buf, &len, err);

@@ -10,13 +10,42 @@
 #include "matfit/error.h"
 #include "matfit/import.h"
 
-/* ---- numbers (read/dataset.c) -------------------------------------- */
+/* ---- numbers (read/number.c) --------------------------------------- */
 
+/* The number that starts at s (no leading blank), read up to end at most:
+ * returns the first byte after it with *out its value, exactly as strtod
+ * rounds it in the C locale (a value past DBL_MAX is +-inf: the caller
+ * decides), or NULL when no number starts there (or no memory was to be
+ * had for a long one's copy), *out unchanged. */
+const char *mf_number_scan(const char *s, const char *end, double *out);
 /* A decimal number as the contract writes it (digits, '.', exponent);
  * 0, -1 not a number, -2 not finite.  Leading and trailing blanks allowed. */
 int mf_number_parse(const char *s, size_t len, double *out);
 /* The same with `dec` as the decimal mark ('.' or ','). */
 int mf_number_parse_dec(const char *s, size_t len, char dec, double *out);
+
+/* ---- the contract reader, piece by piece (read/dataset.c) ---------- */
+
+/* A contract file read as it arrives, so that a large one needs no copy of
+ * itself in memory: alloc, feed its bytes piece by piece (each call takes
+ * the whole lines it is given; the caller keeps the rest and gives it again
+ * with what follows), then finish with the last bytes.  `size` is the
+ * file's length when known (0: not), which sizes the columns once. */
+typedef struct mf_contract_reader mf_contract_reader;
+/* MF_OK with *out the reader (mf_contract_reader_free), or MF_ENOMEM. */
+int mf_contract_reader_alloc(const char *name, unsigned flags, size_t size,
+                             mf_contract_reader **out, mf_error *err);
+/* Parses the whole lines of buf[0, len); *used the bytes taken.  Returns
+ * MF_OK or the failure naming the file and line (and every later call
+ * returns it again). */
+int mf_contract_reader_feed(mf_contract_reader *rd, const char *buf, size_t len,
+                            size_t *used, mf_error *err);
+/* The last bytes (a final line without '\n' included), the kind's checks;
+ * MF_OK with *out the dataset, else err.  Frees rd either way. */
+int mf_contract_reader_finish(mf_contract_reader *rd, const char *rest, size_t len,
+                              mf_dataset **out, mf_error *err);
+/* A reader abandoned before finish (NULL: nothing). */
+void mf_contract_reader_free(mf_contract_reader *rd);
 
 /* ---- decoded text (read/text.c) ------------------------------------- */
 
@@ -30,6 +59,8 @@ struct mf_text {
     size_t *len;          /* their lengths */
     const char *encoding; /* static string */
 };
+/* 1 when the n bytes are valid UTF-8 (ASCII included), else 0. */
+int mf_text_is_utf8(const char *s, size_t n);
 /* Decodes len bytes; MF_OK or MF_ENOMEM/MF_EINPUT (a NUL in 8-bit text). */
 int mf_text_decode(const char *name, const char *bytes, size_t len,
                    struct mf_text *t, mf_error *err);

@@ -17,13 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "matfit/bigalloc.h"
 #include "matfit/stats.h"
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
 
 /* Appends segment [a, b] to *seg. */
 static int push(mf_segment **seg, size_t *nseg, size_t *cap, size_t a, size_t b,
@@ -124,8 +119,8 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     size_t w = n / 100 > 5 ? n / 100 : 5;
     if (w > 500)
         w = 500;
-    double *S = malloc(4 * (n + 1) * sizeof *S);
-    double *r = malloc(n * sizeof *r), *ar = malloc(n * sizeof *ar);
+    double *S = mf_big_realloc(NULL, 4 * (n + 1) * sizeof *S);
+    double *r = mf_big_realloc(NULL, n * sizeof *r), *ar = mf_big_realloc(NULL, n * sizeof *ar);
     int *cls = malloc(n * sizeof *cls);
     if (!S || !r || !ar || !cls) {
         free(S);
@@ -156,8 +151,8 @@ static int by_temperature(const double *T, const double *x, const long *row_line
         r[i] = den > 0 ? (sxt - sx * st / m) / den : 0;
         ar[i] = fabs(r[i]);
     }
-    qsort(ar, n, sizeof *ar, cmp_double);
-    double p95 = ar[(size_t)(0.95 * (double)(n - 1))];
+    /* the 95th percentile by selection, not a sort: linear in the rows */
+    double p95 = mf_select(ar, n, (size_t)(0.95 * (double)(n - 1)));
     double m = (double)(2 * w + 1);
     double se = sd * sqrt(12.0 / (m * m * m)) / dxm;
     /* a programme's slowest ramp is ~0.01 K/min (micro-DSC 0.1 K/min and

@@ -7,6 +7,13 @@
 #include <string.h>
 #include <sys/stat.h>
 
+int mf_slurp_changed(const char *path, size_t was, size_t read, mf_error *err)
+{
+    return mf_fail(err, MF_EIO, "%s: changed while it was read (%zu bytes when opened, "
+                   "%zu read): expected a file that is complete; read it again once "
+                   "the instrument has finished writing it", path, was, read);
+}
+
 /* fp to its end, refused once past max bytes (SIZE_MAX: no bound). */
 static int slurp_bounded(FILE *fp, const char *path, size_t size_hint, size_t max, char **buf,
                          size_t *len, mf_error *err)
@@ -45,9 +52,7 @@ static int slurp_bounded(FILE *fp, const char *path, size_t size_hint, size_t ma
      * the reader (an instrument rewriting its export): no partial read */
     if (size_hint && n != size_hint) {
         free(b);
-        return mf_fail(err, MF_EIO, "%s: changed while it was read (%zu bytes when opened, "
-                       "%zu read): expected a file that is complete; read it again once "
-                       "the instrument has finished writing it", path, size_hint, n);
+        return mf_slurp_changed(path, size_hint, n, err);
     }
     b[n] = '\0'; /* n < cap: the loop grows the buffer before each read */
     *buf = b;

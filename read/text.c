@@ -116,6 +116,11 @@ static char *from_utf16(const unsigned char *s, size_t n, int le, size_t *olen)
 /* DOS-era exports (TA Universal Analysis under CP437) write the degree
  * sign as 0xF8 and µ as 0xE6: in a file with no Latin-1 degree sign (0xB0)
  * where 0xF8 stands before C, F or K, those two bytes are read as CP437. */
+int mf_text_is_utf8(const char *s, size_t n)
+{
+    return valid_utf8((const unsigned char *)s, n);
+}
+
 static int cp437_signs(const unsigned char *s, size_t n)
 {
     int f8 = 0;

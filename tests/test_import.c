@@ -15,6 +15,7 @@
 #include "matfit/import.h"
 #include "matfit/modulus.h"
 #include "matfit/resistivity.h"
+#include "matfit/sha256.h"
 #include "matfit/tma.h"
 
 #include "internal.h" /* mf_number_parse: the reader's own number parser */
@@ -710,7 +711,7 @@ static void number_parser_vs_strtod(void **state)
     for (int trial = 0; trial < 200000; trial++) {
         double v;
         uint64_t bits = 0;
-        int how = trial % 4;
+        int how = trial % 5;
         if (how == 0) { /* random bits: every exponent, subnormals included */
             for (int k = 0; k < 4; k++)
                 bits = bits << 16 | (uint64_t)(urand() * 65536);
@@ -722,6 +723,8 @@ static void number_parser_vs_strtod(void **state)
         } else if (how == 2) { /* near 2^53 and the fast path's powers of ten */
             v = ldexp(1, 53) + (double)(long)(urand() * 64) - 32;
             v *= pow(10, (int)(urand() * 50) - 25);
+        } else if (how == 4) { /* a short significand past 1e22: the extended fast path */
+            v = (double)(long)(urand() * 1e6) * pow(10, 23 + (int)(urand() * 16));
         } else { /* short decimals, as instruments write them */
             v = round((urand() - 0.5) * 2e6) / pow(10, (int)(urand() * 7));
         }
@@ -764,7 +767,9 @@ static void number_parser_vs_strtod(void **state)
     static const char *const edge[] = {"9007199254740993", "9007199254740992", "1e22",
                                        "1e23", "8.98846567431158e307", "4.9e-324",
                                        "2.2250738585072011e-308", "-0", "0.1", "1e-400",
-                                       "123456789012345678901234567890", ".5", "5."};
+                                       "123456789012345678901234567890", ".5", "5.",
+                                       "123e25", "9e37", "-9007199254740992e15",
+                                       "900719925474099e23", "0e-99999", "1e38"};
     for (size_t k = 0; k < sizeof edge / sizeof edge[0]; k++) {
         double want = strtod(edge[k], NULL), got = NAN;
         assert_int_equal(mf_number_parse(edge[k], strlen(edge[k]), &got), 0);
@@ -779,6 +784,102 @@ static void number_parser_vs_strtod(void **state)
     }
     double big;
     assert_int_equal(mf_number_parse("1e999", 5, &big), -2); /* not finite: said so */
+}
+
+/* A large contract file is read piece by piece (256 KB at a time, never
+ * whole in memory): rows straddling the pieces, blank lines among the rows
+ * (each row's line still its own), CRLF ends, spaces around fields, quoted
+ * rows, numbers of every form; the values are strtod's, the hash the
+ * file's.  A Latin-1 byte on the last line makes it read whole (converted,
+ * said), with the same values. */
+static void reader_in_pieces(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/matfit-pieces-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    assert_non_null(fp);
+    rng_state = 771;
+    size_t n = 60000, line = 5;
+    double *T = malloc(n * sizeof *T), *F = malloc(n * sizeof *F);
+    long *L = malloc(n * sizeof *L);
+    assert_true(T && F && L);
+    fprintf(fp, "# test = dsc\n# mass_mg = 5\n# rate_C_per_min = 10\ntime_s,temperature_C,heat_flow_mW,note\n");
+    for (size_t i = 0; i < n; i++) {
+        char a[64], b[64];
+        T[i] = 30 + 100.0 * (double)i / (double)n;
+        snprintf(a, sizeof a, "%.*f", 1 + (int)(urand() * 6), T[i]);
+        double q = (urand() - 0.5) * pow(10, -3 + 6 * urand());
+        snprintf(b, sizeof b, urand() < 0.3 ? "%.17g" : urand() < 0.5 ? "%.6e" : "%.5f", q);
+        T[i] = strtod(a, NULL);
+        F[i] = strtod(b, NULL);
+        if (urand() < 0.001) { /* a blank line among the rows */
+            fputs(urand() < 0.5 ? "\n" : " \r\n", fp);
+            line++;
+        }
+        double u = urand();
+        if (u < 0.01)
+            fprintf(fp, "%zu,\"%s\",%s,\"x, y\"\n", i, a, b); /* libcsv's path */
+        else if (u < 0.05)
+            fprintf(fp, " %zu ,\t%s , %s,plain\r\n", i, a, b);
+        else
+            fprintf(fp, "%zu,%s,%s,\n", i, a, b);
+        L[i] = (long)line++;
+    }
+    long end_at = ftell(fp);
+    assert_int_equal(fclose(fp), 0);
+    for (int latin = 0; latin < 2; latin++) {
+        if (latin) { /* a degree sign in Latin-1 in the last row's note */
+            fp = fopen(path, "r+");
+            assert_non_null(fp);
+            fseek(fp, end_at - 1, SEEK_SET);
+            fputs("\xb0\n", fp);
+            fclose(fp);
+        }
+        mf_read_opts o = {0};
+        mf_dataset *ds = NULL;
+        mf_error err = {0};
+        int rc = mf_dataset_open(path, &o, MF_READ_SHA256, &ds, &err);
+        if (rc != MF_OK)
+            print_error("%s\n", err.msg);
+        assert_int_equal(rc, MF_OK);
+        assert_string_equal(mf_dataset_source(ds)->encoding, latin ? "Latin-1/CP1252" : "UTF-8");
+        char got[65], want[65];
+        assert_int_equal(mf_dataset_sha256(ds, got, &err), MF_OK);
+        assert_int_equal(mf_sha256_file(path, want, &err), MF_OK);
+        assert_string_equal(got, want);
+        /* the kind's last heating: every row here */
+        assert_int_equal(mf_dataset_rows(ds), n);
+        const double *t = mf_dataset_column(ds, "temperature_C", NULL);
+        const double *f = mf_dataset_column(ds, "heat_flow_mW", NULL);
+        for (size_t i = 0; i < n; i++) {
+            if (t[i] != T[i] || f[i] != F[i] || mf_dataset_row_line(ds, i) != L[i])
+                print_error("row %zu: %.17g %.17g line %ld, expected %.17g %.17g line %ld\n", i,
+                            t[i], f[i], mf_dataset_row_line(ds, i), T[i], F[i], L[i]);
+            assert_memory_equal(&t[i], &T[i], sizeof *t);
+            assert_memory_equal(&f[i], &F[i], sizeof *f);
+            assert_int_equal(mf_dataset_row_line(ds, i), L[i]);
+        }
+        mf_dataset_free(ds);
+    }
+    /* a bad value far into the file: named by its line, as whole */
+    fp = fopen(path, "a");
+    assert_non_null(fp);
+    fprintf(fp, "%zu,131,12x5,\n", n);
+    fclose(fp);
+    mf_dataset *ds = NULL;
+    mf_error err = {0};
+    assert_int_equal(mf_dataset_open(path, NULL, 0, &ds, &err), MF_EINPUT);
+    char at[64];
+    snprintf(at, sizeof at, ":%zu: column 3", line);
+    if (!strstr(err.msg, at))
+        print_error("'%s' lacks '%s'\n", err.msg, at);
+    assert_non_null(strstr(err.msg, at));
+    unlink(path);
+    free(T);
+    free(F);
+    free(L);
 }
 
 /* A comma that may group thousands, with nothing to tell: an error that
@@ -1003,7 +1104,7 @@ int main(void)
         cmocka_unit_test(ambiguous_decimal), cmocka_unit_test(unrecognised),
         cmocka_unit_test(segments_heat_cool_heat), cmocka_unit_test(sidecar),
         cmocka_unit_test(ta_dsc_cp437), cmocka_unit_test(synthetic_tensile_layouts),
-        cmocka_unit_test(number_parser_vs_strtod),
+        cmocka_unit_test(number_parser_vs_strtod), cmocka_unit_test(reader_in_pieces),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -18,6 +18,10 @@ extern "C" {
 int mf_slurp(FILE *fp, const char *path, size_t size_hint, char **buf, size_t *len,
              mf_error *err);
 
+/* MF_EIO: the regular file `path`, `was` bytes when opened, gave `read`
+ * (an instrument rewriting it): the message says to read it again. */
+int mf_slurp_changed(const char *path, size_t was, size_t read, mf_error *err);
+
 /* The largest JSON input (a parameter file, a geometry, a tolerance file)
  * read unless the caller says otherwise (MATFIT_MAX_BYTES in the
  * environment raises it). */
