@@ -66,6 +66,11 @@ static int names_row(const struct mf_text *t, size_t i, char d, size_t width)
 
 static size_t numeric_width(const struct mf_text *t, size_t i, char d)
 {
+    /* a line without the delimiter is one field, never a data row (two
+     * numbers at least): said without splitting it, which every candidate
+     * delimiter but the file's would otherwise do on every line */
+    if (!memchr(t->line[i], d, t->len[i]))
+        return 0;
     char *buf, *f[256];
     size_t n = fields_of(t, i, d, &buf, f, 256);
     if (!mf_data_fields(f, n))

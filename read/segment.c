@@ -57,7 +57,7 @@ static const struct channel temperature = {1.0, 0.02 / 60, "heating", "cooling",
  * Inputs:  T the temperatures; cls each row's class (+1, -1, 0), n rows;
  *          tol the least run against the ramp that is a reversal (noise)
  * Outputs: cls with such folds taken into their ramp */
-static void fold_reversals(const double *T, int *cls, size_t n, double tol)
+static void fold_reversals(const double *T, signed char *cls, size_t n, double tol)
 {
     /* prev: the last directed run [pa, pb); a run of the other direction
      * after it is remembered as the fold candidate until the next run of
@@ -115,42 +115,53 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     double sd = n >= 3 ? mf_noise_sd_diff2(T, n) : 0;
     if (n < 3)
         return push(seg, nseg, cap, off, off + n - 1, T - off, row_line, ch->hold);
-    /* the local rate by a windowed least-squares slope (prefix sums) */
+    /* the local rate by a windowed least-squares slope over rows
+     * [i - w, i + w], its sums kept as the window slides (no prefix
+     * arrays: the memory a million rows take is the time they take) */
     size_t w = n / 100 > 5 ? n / 100 : 5;
     if (w > 500)
         w = 500;
-    double *S = mf_big_realloc(NULL, 4 * (n + 1) * sizeof *S);
     double *r = mf_big_realloc(NULL, n * sizeof *r), *ar = mf_big_realloc(NULL, n * sizeof *ar);
-    int *cls = malloc(n * sizeof *cls);
-    if (!S || !r || !ar || !cls) {
-        free(S);
+    signed char *cls = mf_big_realloc(NULL, n);
+    if (!r || !ar || !cls) {
         free(r);
         free(ar);
         free(cls);
         return MF_ENOMEM;
     }
-    double *Sx = S, *St = S + (n + 1), *Sxx = S + 2 * (n + 1), *Sxt = S + 3 * (n + 1);
-    Sx[0] = St[0] = Sxx[0] = Sxt[0] = 0;
     double x0 = x ? x[0] : 0;
+    double sx = 0, st = 0, sxx = 0, sxt = 0;
+    size_t wa = 0, wb = 0; /* the window's rows [wa, wb) */
     for (size_t i = 0; i < n; i++) {
-        double xi = (x ? x[i] : (double)i) - x0, ti = T[i] - T[0];
-        Sx[i + 1] = Sx[i] + xi;
-        St[i + 1] = St[i] + ti;
-        Sxx[i + 1] = Sxx[i] + xi * xi;
-        Sxt[i + 1] = Sxt[i] + xi * ti;
-    }
-    double dxm = x && n > 1 ? fabs(x[n - 1] - x[0]) / (double)(n - 1) : 1;
-    if (!(dxm > 0))
-        dxm = 1;
-    for (size_t i = 0; i < n; i++) {
-        size_t a = i > w ? i - w : 0, b = i + w < n ? i + w + 1 : n;
-        double m = (double)(b - a);
-        double sx = Sx[b] - Sx[a], st = St[b] - St[a];
-        double sxx = Sxx[b] - Sxx[a], sxt = Sxt[b] - Sxt[a];
+        size_t na = i > w ? i - w : 0, nb = i + w < n ? i + w + 1 : n;
+        if (i % 8192 == 0) {
+            /* summed afresh now and then: the rounding of a million
+             * additions and subtractions never accumulates */
+            sx = st = sxx = sxt = 0;
+            wb = wa = na;
+        }
+        for (; wb < nb; wb++) {
+            double xi = (x ? x[wb] : (double)wb) - x0, ti = T[wb] - T[0];
+            sx += xi;
+            st += ti;
+            sxx += xi * xi;
+            sxt += xi * ti;
+        }
+        for (; wa < na; wa++) {
+            double xi = (x ? x[wa] : (double)wa) - x0, ti = T[wa] - T[0];
+            sx -= xi;
+            st -= ti;
+            sxx -= xi * xi;
+            sxt -= xi * ti;
+        }
+        double m = (double)(wb - wa);
         double den = sxx - sx * sx / m;
         r[i] = den > 0 ? (sxt - sx * st / m) / den : 0;
         ar[i] = fabs(r[i]);
     }
+    double dxm = x && n > 1 ? fabs(x[n - 1] - x[0]) / (double)(n - 1) : 1;
+    if (!(dxm > 0))
+        dxm = 1;
     /* the 95th percentile by selection, not a sort: linear in the rows */
     double p95 = mf_select(ar, n, (size_t)(0.95 * (double)(n - 1)));
     double m = (double)(2 * w + 1);
@@ -204,7 +215,6 @@ static int by_temperature(const double *T, const double *x, const long *row_line
             rc = push(seg, nseg, cap, off + a, off + i - 1, T - off, row_line, type);
             a = i;
         }
-    free(S);
     free(r);
     free(ar);
     free(cls);

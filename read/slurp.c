@@ -1,5 +1,6 @@
 /* A whole input file in memory (include/matfit/slurp.h). */
 #include "matfit/slurp.h"
+#include "matfit/bigalloc.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -21,12 +22,12 @@ static int slurp_bounded(FILE *fp, const char *path, size_t size_hint, size_t ma
     *buf = NULL; /* on any failure too */
     /* one byte beyond a known size, so the end is seen without a regrow */
     size_t cap = size_hint ? size_hint + 1 : 65536, n = 0;
-    char *b = malloc(cap);
+    char *b = mf_big_realloc(NULL, cap);
     if (!b)
         return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);
     for (;;) {
         if (n == cap) {
-            char *g = realloc(b, 2 * cap);
+            char *g = mf_big_realloc(b, 2 * cap);
             if (!g) {
                 free(b);
                 return mf_fail(err, MF_ENOMEM, "%s: out of memory", path);

@@ -3,6 +3,7 @@
  * (unit)" headers, header-key translation and the one row loop. */
 #define _GNU_SOURCE /* strdup, strndup, strncasecmp */
 #include "internal.h"
+#include "matfit/bigalloc.h"
 
 #include <assert.h>
 #include <ctype.h>
@@ -407,16 +408,16 @@ static int reserve(struct mf_table *tb, size_t want)
     if (want <= tb->caprows)
         return MF_OK;
     size_t cap = want;
-    long *rl = realloc(tb->row_line, cap * sizeof *rl);
+    long *rl = mf_big_realloc(tb->row_line, cap * sizeof *rl);
     if (!rl)
         return MF_ENOMEM;
     tb->row_line = rl;
-    int *mk = realloc(tb->marker, cap * sizeof *mk);
+    int *mk = mf_big_realloc(tb->marker, cap * sizeof *mk);
     if (!mk)
         return MF_ENOMEM;
     tb->marker = mk;
     for (size_t j = 0; j < tb->ncols; j++) {
-        double *v = realloc(tb->cols[j].v, cap * sizeof *v);
+        double *v = mf_big_realloc(tb->cols[j].v, cap * sizeof *v);
         if (!v)
             return MF_ENOMEM;
         tb->cols[j].v = v;

@@ -10,6 +10,9 @@
  * one line so that messages name the line an editor shows.
  */
 #include "internal.h"
+#include "matfit/bigalloc.h"
+
+#include <assert.h>
 #include <errno.h>
 #include <iconv.h>
 
@@ -218,34 +221,33 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
 
     if (!d) { /* UTF-8 already: a copy to cut into lines */
         n = len - skip;
-        d = malloc(n + 1);
+        d = mf_big_realloc(NULL, n + 1);
         if (!d)
             return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         memcpy(d, b + skip, n);
     }
     d[n] = '\0';
     t->buf = d;
-    size_t cap = 64;
-    t->line = malloc(cap * sizeof *t->line);
-    t->len = malloc(cap * sizeof *t->len);
+    /* the lines counted first (an LF, or a CR not before one, ends each),
+     * so that their index is allocated once */
+    size_t cap = 1;
+    for (const char *q = d; (q = memchr(q, '\n', (size_t)(d + n - q))); q++)
+        cap++;
+    for (const char *q = d; (q = memchr(q, '\r', (size_t)(d + n - q))); q++)
+        cap += q + 1 < d + n && q[1] != '\n';
+    t->line = mf_big_realloc(NULL, cap * sizeof *t->line);
+    t->len = mf_big_realloc(NULL, cap * sizeof *t->len);
     if (!t->line || !t->len)
         goto nomem;
     size_t i = 0;
     while (i < n) {
         size_t a = i;
-        while (i < n && d[i] != '\n' && d[i] != '\r')
-            i++;
-        if (t->nlines == cap) {
-            cap *= 2;
-            char **l = realloc(t->line, cap * sizeof *l);
-            if (!l)
-                goto nomem;
-            t->line = l;
-            size_t *m = realloc(t->len, cap * sizeof *m);
-            if (!m)
-                goto nomem;
-            t->len = m;
-        }
+        /* the line's end: the first LF, or a CR before it */
+        const char *lf = memchr(d + i, '\n', n - i);
+        size_t e = lf ? (size_t)(lf - d) : n;
+        const char *cr = memchr(d + i, '\r', e - i);
+        i = cr ? (size_t)(cr - d) : e;
+        assert(t->nlines < cap);
         t->line[t->nlines] = d + a;
         t->len[t->nlines] = i - a;
         t->nlines++;
