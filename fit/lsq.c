@@ -609,7 +609,12 @@ static int local_run(struct ctx *c, int which, const double *p0, int max_iter,
         gsl_multifit_nlinear_default_parameters();
     fp.trs = trs;
     fp.scale = gsl_multifit_nlinear_scale_more;
-    fp.solver = gsl_multifit_nlinear_solver_qr;
+    /* a tall problem's steps by the normal equations (one pass over J per
+     * step, where QR's Householder passes cost several): they only steer
+     * the trust region, the end point is the Gauss-Newton polish's (SVD),
+     * so its precision is QR's; small problems (NIST's) keep QR throughout */
+    fp.solver = c->n > 20000 ? gsl_multifit_nlinear_solver_cholesky
+                             : gsl_multifit_nlinear_solver_qr;
     if (trs == gsl_multifit_nlinear_trs_lmaccel)
         fp.avmax = 0.75;
     gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(
@@ -1108,6 +1113,32 @@ static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
                      "least squares: %zu data points cannot determine %zu "
                      "free parameters",
                      c.n, c.nf);
+        goto out;
+    }
+
+    /* A linear model: Gauss-Newton from the start lands on the minimum in
+     * one step (the polish's truncated SVD), a second confirms it; the
+     * trust region's iterations would only repeat that at the cost of many
+     * passes over a tall Jacobian. */
+    int bounded = 0;
+    for (size_t k = 0; k < c.nf; k++)
+        bounded |= has_lo(&pb->params[c.free_idx[k]]) || has_hi(&pb->params[c.free_idx[k]]);
+    if (pb->linear && !bounded && opt_in->loss == MF_LOSS_LINEAR &&
+        opt_in->global == MF_GLOBAL_NONE) {
+        double chi, gain_se;
+        int stationary;
+        size_t rank = polish(&c, &chi, &stationary, 3, &gain_se);
+        snprintf(res->method, sizeof res->method, "linear least squares (Gauss-Newton, SVD)");
+        if (stationary && rank == c.nf && isfinite(chi)) {
+            snprintf(res->reason, sizeof res->reason, "%s", info_reason(chi == 0.0 ? 4 : 3));
+        } else {
+            res->status = MF_ENOCONV;
+            snprintf(res->reason, sizeof res->reason, "did not converge: %s",
+                     rank < c.nf ? "the Jacobian is rank-deficient"
+                                 : "the Gauss-Newton step is not stationary (is the model "
+                                   "linear in its parameters?)");
+        }
+        finish_stats(&c, res);
         goto out;
     }
 

@@ -52,7 +52,7 @@ static int fit_line(struct line_data *ld, mf_lsq_result **res_out,
                            mf_lsq_par("slope", "ohm*m/K", 0.0)};
     mf_lsq_problem pb = {.n = n, .np = 2, .params = par, .f = line_resid,
                          .df = line_jac, .data = ld,
-                         .tss = mf_lsq_tss(ld->rho + ld->from, NULL, n)};
+                         .tss = mf_lsq_tss(ld->rho + ld->from, NULL, n), .linear = 1};
     mf_lsq_result *res = mf_lsq_result_alloc(n, 2);
     if (!res)
         return mf_fail(err, MF_ENOMEM, "out of memory");

@@ -60,6 +60,10 @@ typedef struct mf_lsq_problem {
     void *data;
     int absolute_sigma;    /* residuals are divided by true sigmas */
     double tss;            /* sum of squares about the mean, for R² (0: none) */
+    int linear;            /* the residuals are affine in the parameters: with
+                            * no bound, loss or global phase, the minimum is
+                            * one Gauss-Newton step, taken without the trust
+                            * region (and checked stationary) */
 } mf_lsq_problem;
 
 typedef struct mf_lsq_options {
