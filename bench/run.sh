@@ -129,6 +129,62 @@ with open(f"{B}/python.jsonl", "a") as out:
     out.write(json.dumps({"bench": "batch_pipeline", "median_s": statistics.median(pts),
                           "peak_rss_kB": prss, "reps": len(pts)}) + "\n")
 PY
+# every fit kind on one file of 10^4, 10^5 and 10^6 rows (BENCH_SIDE_ROWS
+# lowers the top), the whole matfit process beside the whole notebook
+# process (bench/python_rows.py: loadtxt and curve_fit, least_squares or
+# polyfit on the same model), medians and peak RSS; and the reader alone
+# (`matfit info`) beside loadtxt on the 10^6-row DSC file
+if /usr/bin/python3 -c 'import scipy' 2>/dev/null; then
+/usr/bin/python3 - "$M" "$B" "${BENCH_SIDE_ROWS:-1000000}" <<'PY' || echo "bench: the side-by-side rows failed" >&2
+import json, os, statistics, subprocess, sys, time
+M, B, top = sys.argv[1], sys.argv[2], int(float(sys.argv[3]))
+gen = os.path.join(B, "bench")
+cmd = {"dsc": "dsc", "tma": "tma", "resistivity": "resistivity", "joule": "joule",
+       "tensile": "modulus", "ogden": "ogden"}
+def run(argv, reps):
+    ts, rss = [], 0
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        p = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _, status, ru = os.wait4(p.pid, 0)
+        ts.append(time.perf_counter() - t0)
+        rss = max(rss, ru.ru_maxrss)
+        if os.waitstatus_to_exitcode(status) != 0:
+            return None, rss
+    return statistics.median(ts), rss
+mf = open(f"{B}/matfit.jsonl", "a")
+py = open(f"{B}/python.jsonl", "a")
+for kind, sub in cmd.items():
+    for rows in (10000, 100000, 1000000):
+        if rows > top:
+            continue
+        f = f"{B}/side_{kind}_{rows}.csv"
+        if not os.path.exists(f):
+            subprocess.run([gen, "write", kind, str(rows), f], check=True)
+        reps = 3 if rows < 1000000 else 1
+        name = f"side_{kind}_{rows}"
+        t, r = run([M, sub, "-q", f], reps)
+        pt, pr = run(["/usr/bin/python3", "bench/python_rows.py", kind, f], reps)
+        if t is not None:
+            mf.write(json.dumps({"bench": name, "median_s": t, "peak_rss_kB": r, "rows": rows}) + "\n")
+        else:
+            mf.write(json.dumps({"bench": name + "_failed", "median_s": 0, "rows": rows}) + "\n")
+        if pt is not None:
+            py.write(json.dumps({"bench": name, "median_s": pt, "peak_rss_kB": pr}) + "\n")
+        mf.flush(); py.flush()
+f = f"{B}/side_dsc_{min(top, 1000000)}.csv"
+mb = os.path.getsize(f) / 1e6
+t, r = run([M, "info", "-q", f], 3)
+pt, pr = run(["/usr/bin/python3", "bench/python_rows.py", "read", f], 3)
+# the numbers the file holds: three columns of doubles
+with open(f) as fh:
+    n = sum(1 for l in fh if l[:1].isdigit() or l[:1] == "-")
+mf.write(json.dumps({"bench": "read_contract", "median_s": t, "peak_rss_kB": r, "mb": mb,
+                     "data_kB": n * 3 * 8 / 1024}) + "\n")
+if pt is not None:
+    py.write(json.dumps({"bench": "read_contract", "median_s": pt, "peak_rss_kB": pr}) + "\n")
+PY
+fi
 ir=""
 if command -v valgrind >/dev/null 2>&1; then
     # the benchmark batch, both threads counted (one process)
@@ -184,6 +240,10 @@ for r in mf:
         extra = f"{r['samples']} samples"
     if name.startswith("rows_"):
         extra = f"{r['rows']} rows"
+    if name.startswith("side_") or name == "read_contract":
+        extra = (f"{r['rows']:,} rows, " if "rows" in r else f"{r['mb']:.1f} MB, {r['mb'] / r['median_s']:.0f} MB/s, ") + \
+                f"peak RSS {r['peak_rss_kB'] / 1024:.1f} MB" + \
+                (f" vs {p['peak_rss_kB'] / 1024:.1f} MB" if p else "")
     if name.endswith("_failed"):
         continue
     if "rows_each" in r:
@@ -289,6 +349,32 @@ for how in ("path", "arrays"):
                        f"against {c * 1e3:.3f} ms for the same library calls in C, an overhead of "
                        f"{over * 1e3:.3f} ms" + (" — met (under 1 ms)" if over < 1e-3 else
                                                 " — NOT met"))
+# large files, the whole process side by side (issue: every fit at least
+# 2x its numpy/SciPy equivalent at 10^4-10^6 rows with less memory; the
+# reader at 300 MB/s or more holding at most twice its numbers)
+for r in mf:
+    name = r["bench"]
+    if name.endswith("_failed") and name.startswith("side_"):
+        verdict.append(f"- {name[5:-7]}: matfit FAILED on the file")
+    if not name.startswith("side_") or name.endswith("_failed"):
+        continue
+    p = py.get(name)
+    if not p:
+        continue
+    ratio = p["median_s"] / r["median_s"]
+    ok = ratio >= 2 and r["peak_rss_kB"] < p["peak_rss_kB"]
+    verdict.append(f"- {name[5:]}: matfit {r['median_s']:.3g} s, {r['peak_rss_kB'] / 1024:.0f} MB; "
+                   f"numpy/SciPy {p['median_s']:.3g} s, {p['peak_rss_kB'] / 1024:.0f} MB; "
+                   f"{ratio:.1f}x" + (" — met" if ok else " — NOT met (goal 2x, less memory)"))
+rc = res.get("read_contract")
+if rc:
+    rate = rc["mb"] / rc["median_s"]
+    mem = rc["peak_rss_kB"] / rc["data_kB"]
+    p = py.get("read_contract")
+    verdict.append(f"- the reader, `matfit info` on a {rc['mb']:.1f} MB contract file: {rate:.0f} MB/s, "
+                   f"peak RSS {mem:.2f}x the doubles it holds"
+                   + (f" (loadtxt {p['median_s']:.3g} s, {p['peak_rss_kB'] / 1024:.0f} MB)" if p else "")
+                   + (" — met" if rate >= 300 and mem <= 2 else " — NOT met (goal 300 MB/s, 2x)"))
 a, b = med("tensile_x10"), med("tensile_x1000")
 if a and b:
     verdict.append(f"- tensile: 100x the specimens, {b / a:.1f}x the time")

@@ -78,6 +78,11 @@ double mf_aicc(double chi2, size_t n, size_t k)
            2.0 * (double)k * ((double)k + 1) / ((double)n - (double)k - 1);
 }
 
+size_t mf_lsq_search_stride(size_t n)
+{
+    return n > MF_LSQ_SEARCH_ROWS ? (n + MF_LSQ_SEARCH_ROWS - 1) / MF_LSQ_SEARCH_ROWS : 1;
+}
+
 double mf_lsq_tss(const double *y, const double *w, size_t n)
 {
     double sw = 0, m = 0;
@@ -980,10 +985,14 @@ static int multistart(struct ctx *c, const mf_lsq_options *opt_in, double *p0, d
     return MF_OK;
 }
 
-/* The local phase along the ladder of trust-region methods, from p0: the
- * best end point (converged beats not, full rank beats degenerate, then
- * the lower chi-square) into c->p, the method and the reason into res.
- * MF_OK, MF_ENOMEM, or MF_EDOMAIN when no step could be evaluated. */
+/* The local phase: Gauss-Newton alone from a start in the basin
+ * (opt->near), else the ladder of trust-region methods from p0.
+ * Inputs:  c the problem; opt_in the options; p0 the start; gname the
+ *          global phase's name for the method
+ * Outputs: c->p and best the best end point (converged beats not, full
+ *          rank beats degenerate, then the lower chi-square); res's
+ *          method, status and reason
+ * Returns: MF_OK, MF_ENOMEM, or MF_EDOMAIN when no step could be evaluated. */
 static int local_phase(struct ctx *c, const mf_lsq_options *opt_in, double *p0, double *best,
                        const char *gname, mf_lsq_result *res, mf_error *err)
 {
@@ -991,6 +1000,24 @@ static int local_phase(struct ctx *c, const mf_lsq_options *opt_in, double *p0, 
     struct run r, bestrun = {.chi2 = HUGE_VAL};
     int found = 0;
     int nmeth = opt_in->methods >= 1 ? opt_in->methods : 4;
+    if (opt_in->near) {
+        /* from inside the basin Gauss-Newton converges in a few steps where
+         * the trust region's iterations each pass over the tall Jacobian
+         * several times; a point that is not stationary after them goes to
+         * the ladder below like any start */
+        double chi, gain_se;
+        int stationary;
+        memcpy(c->p, p0, c->np * sizeof *p0);
+        size_t rank = polish(c, &chi, &stationary, 30, &gain_se);
+        if ((stationary || gain_se <= 1e-2) && rank == c->nf && isfinite(chi)) {
+            memcpy(best, c->p, c->np * sizeof *best);
+            snprintf(res->method, sizeof res->method, "%sGauss-Newton (SVD)", gname);
+            res->status = MF_OK;
+            snprintf(res->reason, sizeof res->reason, "%s", info_reason(chi == 0.0 ? 4 : 3));
+            return MF_OK;
+        }
+        memcpy(c->p, p0, c->np * sizeof *p0);
+    }
     for (int which = 0; which < nmeth && ladder(which, &(const char *){NULL});
          which++) {
         if ((rc = local_run(c, which, p0, opt_in->max_iter, 1, &r)) != MF_OK) {
@@ -1128,18 +1155,18 @@ static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
         double chi, gain_se;
         int stationary;
         size_t rank = polish(&c, &chi, &stationary, 3, &gain_se);
-        snprintf(res->method, sizeof res->method, "linear least squares (Gauss-Newton, SVD)");
-        if (stationary && rank == c.nf && isfinite(chi)) {
+        /* stationary, or a step left that moves no parameter by a tenth of
+         * its standard error: local_run's rule.  Anything else (a
+         * near-exact fit, whose chi-square is rounding) goes the general
+         * way below from the start */
+        if ((stationary || gain_se <= 1e-2) && rank == c.nf && isfinite(chi)) {
+            snprintf(res->method, sizeof res->method,
+                     "linear least squares (Gauss-Newton, SVD)");
             snprintf(res->reason, sizeof res->reason, "%s", info_reason(chi == 0.0 ? 4 : 3));
-        } else {
-            res->status = MF_ENOCONV;
-            snprintf(res->reason, sizeof res->reason, "did not converge: %s",
-                     rank < c.nf ? "the Jacobian is rank-deficient"
-                                 : "the Gauss-Newton step is not stationary (is the model "
-                                   "linear in its parameters?)");
+            finish_stats(&c, res);
+            goto out;
         }
-        finish_stats(&c, res);
-        goto out;
+        memcpy(c.p, p0, c.np * sizeof *p0);
     }
 
     /* Global phase: choose the start. */

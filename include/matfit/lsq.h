@@ -77,6 +77,10 @@ typedef struct mf_lsq_options {
     int global_maxeval;    /* DIRECT: chi-square evaluations (default 4000) */
     int polish;            /* Gauss–Newton polish of a converged run (1) */
     int methods;           /* trust-region methods to try in turn (1–4, 4) */
+    int near;              /* the start is in the minimum's basin already (a
+                            * search on a thinned copy found it): Gauss-Newton
+                            * steps alone, the trust region only if they do
+                            * not reach a stationary point (0) */
 } mf_lsq_options;
 
 /* Fills *o with the defaults (1000 iterations, 20 starts, every method). */
@@ -98,6 +102,14 @@ typedef struct mf_lsq_result {
     char method[96];
     char reason[160];
 } mf_lsq_result;
+
+/* A multistart's search for the basin needs the curve's shape, not every
+ * sample: a fit of more rows than this searches on a thinned copy (every
+ * mf_lsq_search_stride(n)-th row) and fits the whole recording from the
+ * best start found, saying so in its method. */
+#define MF_LSQ_SEARCH_ROWS 5000
+/* The stride that thins n rows to at most MF_LSQ_SEARCH_ROWS (1: none). */
+size_t mf_lsq_search_stride(size_t n);
 
 /* A result for n residuals and np parameters, owned by the caller
  * (mf_lsq_result_free); NULL when out of memory. */
