@@ -11,6 +11,7 @@
 
 #include "matfit/fitkind.h"
 #include "matfit/joule.h"
+#include "matfit/lsq.h"
 #include "matfit/resistivity.h"
 #include "synth.h"
 
@@ -228,6 +229,46 @@ static void test_joule_truth(void **s)
     gsl_rng_free(rng);
 }
 
+/* A long recording (12,000-40,000 rows): the starts search a thinned
+ * copy, the fit runs on every row from their best and says so; the
+ * estimates are the truth within four of their standard errors and 1 %. */
+static void test_joule_long_thinned(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 31415);
+    for (int k = 0; k < 4; k++) {
+        struct synth_joule p;
+        synth_joule_default(&p);
+        p.c = gsl_ran_flat(rng, 1200, 2400);
+        p.h = gsl_ran_flat(rng, 8, 80);
+        p.noise_T = gsl_ran_flat(rng, 0.02, 0.2);
+        p.current = synth_joule_current_for(&p, gsl_ran_flat(rng, 40, 90));
+        double tau = synth_joule_tau(&p);
+        p.t_end = 8 * tau;
+        p.dt = p.t_end / gsl_ran_flat(rng, 12000, 40000);
+        p.t_on = 5 * p.dt;
+        p.log_voltage = 1;
+        struct synth_joule_truth tr;
+        mf_dataset *ds = NULL;
+        SYNTH_READ(synth_joule(fp_, &p, rng, &tr), ds);
+        assert_true(mf_dataset_rows(ds) > 2 * MF_LSQ_SEARCH_ROWS);
+        mf_joule_result *r = NULL;
+        mf_error err = {0};
+        assert_int_equal(mf_joule_fit(ds, NULL, &r, &err), MF_OK);
+        assert_int_equal(r->status, MF_OK);
+        if (!strstr(r->lsq->method, "multistart on 1 row in"))
+            print_error("method: %s\n", r->lsq->method);
+        assert_non_null(strstr(r->lsq->method, "multistart on 1 row in"));
+        assert_true(fabs(r->C - tr.C) < 4 * r->se_C + 0.01 * tr.C);
+        assert_true(fabs(r->H - tr.H) < 4 * r->se_H + 0.01 * tr.H);
+        assert_true(r->lsq->nstarts >= 2);
+        mf_joule_result_free(r);
+        mf_dataset_free(ds);
+    }
+    gsl_rng_free(rng);
+}
+
 /* Without voltage_V the power is I²R(T) from the parameter file. */
 /* A recording rewritten with the columns given, from the dataset ds:
  * power_W = I·V (a logger's heater power), and the temperature plus
@@ -414,6 +455,7 @@ int main(void)
         cmocka_unit_test(test_resistivity_stderr),
         cmocka_unit_test(test_resistivity_adequacy),
         cmocka_unit_test(test_joule_truth),
+        cmocka_unit_test(test_joule_long_thinned),
         cmocka_unit_test(test_joule_params_resistivity),
         cmocka_unit_test(test_joule_support),
         cmocka_unit_test(test_closed_forms),
