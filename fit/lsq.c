@@ -12,6 +12,7 @@
  * solution, rank checked by SVD (numpy's matrix_rank tolerance).
  */
 #include "matfit/lsq.h"
+#include "matfit/bigalloc.h"
 
 #include <float.h>
 #include <gsl/gsl_blas.h>
@@ -1105,14 +1106,22 @@ static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
     c.free_idx = malloc((c.nf ? c.nf : 1) * sizeof *c.free_idx);
     c.p = malloc(c.np * sizeof *c.p);
     c.r = malloc(c.n * sizeof *c.r);
-    c.rp = malloc(c.n * sizeof *c.rp);
-    c.rm = malloc(c.n * sizeof *c.rm);
-    c.rp2 = malloc(c.n * sizeof *c.rp2);
-    c.rm2 = malloc(c.n * sizeof *c.rm2);
-    c.Jfull = calloc(c.n * c.np, sizeof *c.Jfull);
+    /* the differences' residual vectors only where there are differences
+     * to take (no analytic Jacobian): four n-vectors a tall problem with
+     * its own Jacobian does not need */
+    int diff = pb->df == NULL;
+    if (diff) {
+        c.rp = malloc(c.n * sizeof *c.rp);
+        c.rm = malloc(c.n * sizeof *c.rm);
+        c.rp2 = malloc(c.n * sizeof *c.rp2);
+        c.rm2 = malloc(c.n * sizeof *c.rm2);
+    }
+    c.Jfull = mf_big_realloc(NULL, c.n * c.np * sizeof *c.Jfull);
+    if (c.Jfull)
+        memset(c.Jfull, 0, c.n * c.np * sizeof *c.Jfull);
     double *p0 = malloc(c.np * sizeof *p0), *best = malloc(c.np * sizeof *best);
-    if (!c.free_idx || !c.p || !c.r || !c.rp || !c.rm || !c.rp2 || !c.rm2 || !c.Jfull || !p0 ||
-        !best) {
+    if (!c.free_idx || !c.p || !c.r || (diff && (!c.rp || !c.rm || !c.rp2 || !c.rm2)) ||
+        !c.Jfull || !p0 || !best) {
         rc = mf_fail(err, MF_ENOMEM, "least squares: out of memory");
         goto out;
     }

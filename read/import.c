@@ -272,18 +272,16 @@ static int choose_segment(mf_dataset *ds, const int *marker, const char *want,
         return MF_OK;
     if (n < 2)
         return MF_OK;
-    long *lines = malloc(n * sizeof *lines);
-    if (!lines)
-        return mf_fail(err, MF_ENOMEM, "out of memory");
-    for (size_t i = 0; i < n; i++)
-        lines[i] = mf_dataset_row_line(ds, i);
     mf_segment *seg;
     size_t ns;
-    int rc = mf_segments_find(thermal ? T : S, thermal || S ? x : NULL, marker, lines, n,
-                              S != NULL, &seg, &ns);
-    free(lines);
+    int rc = mf_segments_find(thermal ? T : S, thermal || S ? x : NULL, marker, n, S != NULL,
+                              &seg, &ns);
     if (rc != MF_OK)
         return mf_fail(err, MF_ENOMEM, "out of memory");
+    for (size_t k = 0; k < ns; k++) {
+        seg[k].first_line = mf_dataset_row_line(ds, seg[k].first);
+        seg[k].last_line = mf_dataset_row_line(ds, seg[k].last);
+    }
     src->segs = seg;
     src->pub.segments = seg;
     src->pub.nsegments = ns;

@@ -239,10 +239,10 @@ const char *mf_unit_dimension(const char *unit);
  * the channel T where there is one: heating, cooling and isothermal runs
  * of a temperature, or (strain set) loading, unloading and hold runs of a
  * strain or extension (x: time, or NULL for the row index), judged
- * against the channel's own noise.  *seg is allocated. */
-int mf_segments_find(const double *T, const double *x, const int *marker,
-                     const long *row_line, size_t n, int strain, mf_segment **seg,
-                     size_t *nseg);
+ * against the channel's own noise.  *seg is allocated; its first_line and
+ * last_line are -1, for the caller to set from its rows. */
+int mf_segments_find(const double *T, const double *x, const int *marker, size_t n,
+                     int strain, mf_segment **seg, size_t *nseg);
 
 /* ---- the dataset's builder hooks (read/dataset.c) ------------------- */
 

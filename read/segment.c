@@ -20,9 +20,9 @@
 #include "matfit/bigalloc.h"
 #include "matfit/stats.h"
 
-/* Appends segment [a, b] to *seg. */
+/* Appends segment [a, b] to *seg (its lines are the caller's to set). */
 static int push(mf_segment **seg, size_t *nseg, size_t *cap, size_t a, size_t b,
-                const double *T, const long *row_line, const char *type)
+                const double *T, const char *type)
 {
     if (*nseg == *cap) {
         size_t c = *cap ? 2 * *cap : 8;
@@ -32,8 +32,7 @@ static int push(mf_segment **seg, size_t *nseg, size_t *cap, size_t a, size_t b,
         *seg = s;
         *cap = c;
     }
-    (*seg)[(*nseg)++] = (mf_segment){a, b, row_line[a], row_line[b], type,
-                                     T ? T[a] : NAN, T ? T[b] : NAN};
+    (*seg)[(*nseg)++] = (mf_segment){a, b, -1, -1, type, T ? T[a] : NAN, T ? T[b] : NAN};
     return MF_OK;
 }
 
@@ -108,13 +107,13 @@ static void fold_reversals(const double *T, signed char *cls, size_t n, double t
  * Inputs:  T, x the channels; row_line each row's line; ch the rates
  * Outputs: segments appended to *seg (*nseg, *cap grown)
  * Returns: MF_OK or MF_ENOMEM (the segments so far kept). */
-static int by_temperature(const double *T, const double *x, const long *row_line,
-                          size_t off, size_t n, mf_segment **seg, size_t *nseg,
-                          size_t *cap, const struct channel *ch)
+static int by_temperature(const double *T, const double *x, size_t off, size_t n,
+                          mf_segment **seg, size_t *nseg, size_t *cap,
+                          const struct channel *ch)
 {
     double sd = n >= 3 ? mf_noise_sd_diff2(T, n) : 0;
     if (n < 3)
-        return push(seg, nseg, cap, off, off + n - 1, T - off, row_line, ch->hold);
+        return push(seg, nseg, cap, off, off + n - 1, T - off, ch->hold);
     /* the local rate by a windowed least-squares slope over rows
      * [i - w, i + w], its sums kept as the window slides (no prefix
      * arrays: the memory a million rows take is the time they take) */
@@ -212,7 +211,7 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     for (size_t i = 1; i <= n && rc == MF_OK; i++)
         if (i == n || cls[i] != cls[a]) {
             const char *type = cls[a] > 0 ? ch->up : cls[a] < 0 ? ch->down : ch->hold;
-            rc = push(seg, nseg, cap, off + a, off + i - 1, T - off, row_line, type);
+            rc = push(seg, nseg, cap, off + a, off + i - 1, T - off, type);
             a = i;
         }
     free(r);
@@ -221,9 +220,8 @@ static int by_temperature(const double *T, const double *x, const long *row_line
     return rc;
 }
 
-int mf_segments_find(const double *T, const double *x, const int *marker,
-                     const long *row_line, size_t n, int strain, mf_segment **seg,
-                     size_t *nseg)
+int mf_segments_find(const double *T, const double *x, const int *marker, size_t n,
+                     int strain, mf_segment **seg, size_t *nseg)
 {
     /* a strain channel: ramps of 2 % of its span or more, any rate */
     struct channel sc = {0, 0, "loading", "unloading", "hold"};
@@ -247,14 +245,13 @@ int mf_segments_find(const double *T, const double *x, const int *marker,
         if (marker[i] != marker[0])
             marked = 1;
     if (!marked && T)
-        return by_temperature(T, x, row_line, 0, n, seg, nseg, &cap, ch);
+        return by_temperature(T, x, 0, n, seg, nseg, &cap, ch);
     /* marked blocks, each divided by its temperature where there is one */
     size_t a = 0;
     for (size_t i = 1; i <= n; i++)
         if (i == n || (marker && marker[i] != marker[a])) {
-            int rc = T ? by_temperature(T + a, x ? x + a : NULL, row_line, a, i - a, seg,
-                                        nseg, &cap, ch)
-                       : push(seg, nseg, &cap, a, i - 1, NULL, row_line, "block");
+            int rc = T ? by_temperature(T + a, x ? x + a : NULL, a, i - a, seg, nseg, &cap, ch)
+                       : push(seg, nseg, &cap, a, i - 1, NULL, "block");
             if (rc != MF_OK)
                 return MF_ENOMEM;
             a = i;
