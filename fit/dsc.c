@@ -99,7 +99,7 @@ struct region {
 /* Robust cubic background of the derivative: refitted while excluding
  * points more than 3 robust sd away (and their neighbourhood). */
 static double background(const double *T, const double *d, size_t n,
-                         size_t hw, double *bg)
+                         size_t hw, size_t step, double *bg)
 {
     unsigned char *mask = malloc(n);
     double *x = malloc(n * sizeof *x), *v = malloc(n * sizeof *v),
@@ -109,8 +109,11 @@ static double background(const double *T, const double *d, size_t n,
         goto out;
     memset(mask, 1, n);
     for (int it = 0; it < 10; it++) {
+        /* the cubic and the scatter from every step-th row: the derivative
+         * is smoothed over 2 hw rows, so rows closer than that add no
+         * independent information, only cost */
         size_t k = 0;
-        for (size_t i = 0; i < n; i++)
+        for (size_t i = 0; i < n; i += step)
             if (mask[i]) {
                 x[k] = T[i];
                 v[k++] = d[i];
@@ -120,7 +123,7 @@ static double background(const double *T, const double *d, size_t n,
         k = 0;
         for (size_t i = 0; i < n; i++) {
             bg[i] = mf_polyval(coef, 3, xc, xs, T[i]);
-            if (mask[i])
+            if (mask[i] && i % step == 0)
                 res[k++] = fabs(d[i] - bg[i]);
         }
         s = 1.482602218505602 * mf_median(res, k);
@@ -199,6 +202,45 @@ static double form_slope(const mf_form *f, const double *p, double T)
 {
     double h = 1e-4;
     return (f->eval(p, T + h) - f->eval(p, T - h)) / (2 * h);
+}
+
+static int analyse_tg(mf_dsc_result *r, const struct region *rg, double lo_lim,
+                      double hi_lim, const mf_dsc_options *o, mf_error *err);
+
+/* A step region that left analyse_tg no baseline (it ran from the scan's
+ * start-up hook, or into the next event, through a baseline whose wander
+ * exceeds the derivative's noise): the step alone, from its steepest point
+ * out to where the derivative's excess falls below 2 % of its peak (or
+ * the noise), padded by the smoothing half-width, analysed again; said in
+ * a note when it is found so.
+ * Inputs:  rg the region; d, bg, sd the derivative, its background and
+ *          noise; hw the half-width; lo, hi the baselines' limits
+ * Outputs: r->tg (and the note) when the step is analysed */
+static void tg_tightened(mf_dsc_result *r, const struct region *rg, const double *d,
+                         const double *bg, double sd, size_t hw, double lo, double hi,
+                         const mf_dsc_options *o, mf_error *err)
+{
+    size_t im = rg->a;
+    for (size_t i = rg->a; i <= rg->b; i++)
+        if (fabs(d[i] - bg[i]) > fabs(d[im] - bg[im]))
+            im = i;
+    double stop = fmax(sd, 0.02 * fabs(d[im] - bg[im]));
+    size_t a = im, b = im;
+    while (a > rg->a && fabs(d[a - 1] - bg[a - 1]) > stop)
+        a--;
+    while (b < rg->b && fabs(d[b + 1] - bg[b + 1]) > stop)
+        b++;
+    struct region t = *rg;
+    t.a = a > rg->a + hw ? a - hw : rg->a;
+    t.b = b + hw < rg->b ? b + hw : rg->b;
+    if (t.a == rg->a && t.b == rg->b)
+        return; /* nothing tighter to try */
+    if (analyse_tg(r, &t, lo, hi, o, err) == MF_OK && r->tg.found)
+        mf_warn(&r->warnings, MF_SEV_NOTE, "tg_region",
+                "the glass step's region ran %.1f-%.1f degC (the baseline beside it wanders "
+                "beyond the noise); the step was taken as %.1f-%.1f degC, where its rate "
+                "exceeds 2 %% of its peak: --tg-before/--tg-after set the baselines",
+                r->T[rg->a], r->T[rg->b], r->T[t.a], r->T[t.b]);
 }
 
 /* ASTM E1356 / ISO 11357-2 on one step region: baselines before and
@@ -1050,9 +1092,24 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
     }
     double dTm = (r->T[n - 1] - r->T[0]) / (double)(n - 1);
     size_t hw = (size_t)fmax(3, floor(0.75 / dTm + 0.5));
-    for (size_t i = 0; i < n; i++)
+    /* a dense recording (more than MF_DSC_SMOOTH_ROWS rows each side of the
+     * 0.75 K window) is smoothed at every step-th row and interpolated
+     * linearly between: the filter's output varies on the window's scale,
+     * step rows are a 64th of its half-width, so the interpolation's error
+     * is under 1e-3 of the curve's own change across the window */
+    size_t step = hw > MF_DSC_SMOOTH_ROWS ? hw / MF_DSC_SMOOTH_ROWS : 1;
+    for (size_t i = 0; i < n; i += step) {
         local_quad(r->T, r->y, n, i, hw, &r->ys[i], &d[i]);
-    double sd = background(r->T, d, n, hw, bg);
+        size_t a = i >= step ? i - step : 0;
+        for (size_t j = a + 1; j < i; j++) {
+            double w = (double)(j - a) / (double)(i - a);
+            r->ys[j] = (1 - w) * r->ys[a] + w * r->ys[i];
+            d[j] = (1 - w) * d[a] + w * d[i];
+        }
+    }
+    for (size_t i = (n - 1) / step * step + 1; i < n; i++)
+        local_quad(r->T, r->y, n, i, hw, &r->ys[i], &d[i]);
+    double sd = background(r->T, d, n, hw, step, bg);
 
     /* Event regions: cores where the derivative is beyond thr·sd of its
      * background; cores closer than 3 °C are one event (the rising and
@@ -1140,6 +1197,8 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
             int before = r->T[rg[j].a] - lo >= 3 || j == 0;
             if (after && before)
                 analyse_tg(r, &rg[j], lo, hi, opt, err);
+            if (!r->tg.found && after && before)
+                tg_tightened(r, &rg[j], d, bg, sd, hw, lo, hi, opt, err);
             if (!r->tg.found && !after)
                 tg_across(r, rg[j].a, rg[j + 1].b, lo,
                           j + 2 < nr ? r->T[rg[j + 2].a] : r->T[n - 1], opt, err);
@@ -1201,6 +1260,14 @@ static int dsc_fit(mf_dataset *ds, const mf_dsc_options *opt, mf_dsc_result **ou
         double hi = j + 1 < nr ? r->T[rg[j + 1].a] : r->T[n - 1];
         tg_across(r, rg[j].a, rg[j].b, lo, hi, opt, err);
     }
+    /* an endothermic step found but not analysed: "no glass transition"
+     * would be a confident wrong answer; it is said, with where */
+    if (!r->tg.found && tgj < nr)
+        mf_warn(&r->warnings, MF_SEV_WARNING, "tg_dsc",
+                "an endothermic step of the heat flow at %.1f-%.1f degC (%.3g W/g) could not "
+                "be analysed as a glass transition (no baseline of five points either side, "
+                "or the step model did not converge): --tg-before/--tg-after set the baselines",
+                r->T[rg[tgj].a], r->T[rg[tgj].b], rg[tgj].lev);
     /* crystallinity: melting above Tg against cold crystallisation; on
      * cooling, the crystallisation from the melt itself (its exotherms:
      * Xc = ΔHc/(w·ΔH°), ISO 11357-3 §9), where nothing melts */

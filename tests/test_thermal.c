@@ -72,15 +72,19 @@ static const mf_dsc_event *match(const mf_dsc_result *r, double peak, int exo)
     return best;
 }
 
-static void test_dsc_truth(void **s)
+/* ncase random scans (seeded), sampled every dT in [dT_lo, dT_hi] degC
+ * (NAN: the instrument's own range), each event and the glass step
+ * recovered against the generator's truth. */
+static void dsc_truth_cases(unsigned long seed, int ncase, double dT_lo, double dT_hi)
 {
-    (void)s;
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(rng, 1944);
-    for (int k = 0; k < 40; k++) {
+    gsl_rng_set(rng, seed);
+    for (int k = 0; k < ncase; k++) {
         struct synth_dsc p;
         synth_dsc_default(&p);
         random_instrument(&p, rng);
+        if (isfinite(dT_lo)) /* log-uniform: every density from 1e3 to 1e5 rows */
+            p.dT = exp(gsl_ran_flat(rng, log(dT_lo), log(dT_hi)));
         p.tg_mid = gsl_ran_flat(rng, 40, 90);
         p.tg_sigma = gsl_ran_flat(rng, 0.6, 2.5);
         p.dcp_tg = gsl_ran_flat(rng, 0.2, 0.6);
@@ -157,6 +161,41 @@ static void test_dsc_truth(void **s)
         mf_dsc_result_free(r);
     }
     gsl_rng_free(rng);
+}
+
+static void test_dsc_truth(void **s)
+{
+    (void)s;
+    dsc_truth_cases(1944, 40, NAN, NAN);
+}
+
+/* Densely sampled scans (0.001-0.02 degC a row, ~5,000-100,000 rows):
+ * the glass step is still found and analysed (at 10,000 rows the start-up
+ * hook once merged with it, and "no glass transition" came out), the
+ * smoothing thinned above 64 rows a side still gives every event. */
+static void test_dsc_dense(void **s)
+{
+    (void)s;
+    dsc_truth_cases(2026, 8, 0.001, 0.02);
+    /* the default instrument (its baseline wiggle) at 10,000 rows, the
+     * scan that lost its glass transition, and at random densities */
+    for (int k = 0; k < 5; k++) {
+        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, k ? 77 + (unsigned long)k : 20261222);
+        struct synth_dsc p;
+        synth_dsc_default(&p);
+        double rows = k ? exp(gsl_ran_flat(rng, log(3000), log(1e5))) : 1e4;
+        p.dT = (p.T1 - p.T0) / rows;
+        struct synth_dsc_truth t;
+        mf_dsc_result *r = run_dsc(&p, rng, &t);
+        if (!r->tg.found)
+            print_error("%.0f rows: no Tg (truth %.2f)\n", rows, t.midpoint);
+        assert_true(r->tg.found);
+        assert_close_abs(r->tg.midpoint, t.midpoint, 0.5);
+        assert_close_rel(r->tg.delta_cp, t.delta_cp, 0.10);
+        mf_dsc_result_free(r);
+        gsl_rng_free(rng);
+    }
 }
 
 /* Two melting peaks that overlap are separated into two events. */
@@ -684,6 +723,7 @@ int main(void)
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dsc_truth),
+        cmocka_unit_test(test_dsc_dense),
         cmocka_unit_test(test_dsc_overlap),
         cmocka_unit_test(test_dsc_no_spurious),
         cmocka_unit_test(test_dsc_reference_shape),
