@@ -4,6 +4,7 @@
 #include "matfit/plausible.h"
 
 #include <math.h>
+#include <stdint.h>
 
 #include "matfit/guard.h"
 #include <stdarg.h>
@@ -127,13 +128,22 @@ static double background(const double *T, const double *d, size_t n,
                 res[k++] = fabs(d[i] - bg[i]);
         }
         s = 1.482602218505602 * mf_median(res, k);
-        memset(mask, 1, n);
-        for (size_t i = 0; i < n; i++)
-            if (fabs(d[i] - bg[i]) > 3 * s) {
-                size_t lo = i > 2 * hw ? i - 2 * hw : 0;
-                size_t hi = i + 2 * hw < n ? i + 2 * hw : n - 1;
-                memset(mask + lo, 0, hi - lo + 1);
-            }
+        /* the rows within 2 hw of any row beyond 3 s left out: the nearest
+         * such row before and after each, by two sweeps (linear in the
+         * rows, where clearing 4 hw rows around each took hw times that) */
+        size_t R = 2 * hw, last = SIZE_MAX;
+        for (size_t i = 0; i < n; i++) {
+            if (fabs(d[i] - bg[i]) > 3 * s)
+                last = i;
+            mask[i] = !(last != SIZE_MAX && i - last <= R);
+        }
+        last = SIZE_MAX;
+        for (size_t i = n; i-- > 0;) {
+            if (fabs(d[i] - bg[i]) > 3 * s)
+                last = i;
+            if (last != SIZE_MAX && last - i <= R)
+                mask[i] = 0;
+        }
     }
 out:
     free(mask);
