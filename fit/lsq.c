@@ -447,11 +447,60 @@ static double jac_at(struct ctx *c, double *Js, double *r0)
     return chi;
 }
 
+/* The R-SVD of a tall A (n >= 8 m and over 4096 rows): A = Q R by
+ * Householder, R = U_R S Vᵀ by Jacobi, so U = Q U_R is never formed: with
+ * b given, utb[q] = u_qᵀ b = (U_Rᵀ Qᵀ b)_q, what the caller wanted U for.
+ * V and S as gsl_linalg_SV_decomp_jacobi fills them; A is left holding
+ * the QR factors.  Returns 1 done (S all zero when GSL failed: rank 0),
+ * 0 not taken (a short A, or no memory for the scratch: A unchanged). */
+static int tall_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S, const gsl_vector *b,
+                    double *utb)
+{
+    size_t n = A->size1, m = A->size2;
+    if (n < 8 * m || n <= 4096)
+        return 0;
+    gsl_vector *tau = gsl_vector_alloc(m);
+    gsl_matrix *R = gsl_matrix_alloc(m, m);
+    gsl_vector *qb = b ? gsl_vector_alloc(n) : NULL;
+    int ok = tau && R && (!b || qb);
+    if (ok && gsl_linalg_QR_decomp(A, tau) != GSL_SUCCESS)
+        ok = -1; /* A is no longer the Jacobian: rank 0 below */
+    if (ok == 1) {
+        for (size_t i = 0; i < m; i++)
+            for (size_t j = 0; j < m; j++)
+                gsl_matrix_set(R, i, j, j >= i ? gsl_matrix_get(A, i, j) : 0.0);
+        if (gsl_linalg_SV_decomp_jacobi(R, V, S) != GSL_SUCCESS)
+            ok = -1;
+    }
+    if (ok == 1 && b) {
+        gsl_vector_memcpy(qb, b);
+        gsl_linalg_QR_QTvec(A, tau, qb);
+        for (size_t q = 0; q < m; q++) {
+            double t = 0;
+            for (size_t i = 0; i < m; i++)
+                t += gsl_matrix_get(R, i, q) * gsl_vector_get(qb, i);
+            utb[q] = t;
+        }
+    }
+    if (tau)
+        gsl_vector_free(tau);
+    if (R)
+        gsl_matrix_free(R);
+    if (qb)
+        gsl_vector_free(qb);
+    if (ok == -1) {
+        gsl_vector_set_zero(S);
+        return 1;
+    }
+    return ok;
+}
+
 /* SVD of the column-scaled Jacobian A (n × m): fills V, S and the column
  * scales; returns the numerical rank, singular values below rel_tol·s_max
  * counting as zero. */
 static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
-                         double *colscale, double rel_tol)
+                         double *colscale, double rel_tol, const gsl_vector *b,
+                         double *utb)
 {
     size_t m = A->size2;
     for (size_t q = 0; q < m; q++) {
@@ -463,9 +512,20 @@ static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
     /* one-sided Jacobi: accurate for the few columns of a fit, and it
      * allocates nothing (GSL 2.7's Golub–Kahan path allocates inside
      * gsl_linalg_bidiag_decomp and dereferences the result unchecked, so
-     * an allocation failure there crashes the host program) */
-    if (gsl_linalg_SV_decomp_jacobi(A, V, S) != GSL_SUCCESS)
-        return 0;
+     * an allocation failure there crashes the host program).  A tall A
+     * (many rows) is first reduced by Householder QR, A = Q R, and R's
+     * SVD taken, R = U_R S Vᵀ: the sweeps' rotations then run over m rows
+     * instead of n (Golub & Van Loan, 4th ed., §8.6.3, the R-SVD); where
+     * that scratch cannot be had, Jacobi on A itself.  With b, utb[q] =
+     * u_qᵀ b (the only use of U), from either path */
+    if (!tall_svd(A, V, S, b, utb)) {
+        if (gsl_linalg_SV_decomp_jacobi(A, V, S) != GSL_SUCCESS)
+            return 0;
+        for (size_t q = 0; b && q < m; q++) {
+            gsl_vector_view uq = gsl_matrix_column(A, q);
+            gsl_blas_ddot(&uq.vector, b, &utb[q]);
+        }
+    }
     double tol = gsl_vector_get(S, 0) * rel_tol;
     size_t rank = 0;
     for (size_t q = 0; q < m; q++)
@@ -489,6 +549,7 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
     size_t n = c->n, m = c->nf, rank = 0;
     double *Js = malloc(n * m * sizeof *Js), *r0 = malloc(n * sizeof *r0);
     double *cs = malloc(m * sizeof *cs), *p0 = malloc(c->np * sizeof *p0);
+    double *utb = malloc(m * sizeof *utb);
     gsl_matrix *V = gsl_matrix_alloc(m, m);
     gsl_vector *S = gsl_vector_alloc(m);
     gsl_vector *dx = gsl_vector_alloc(m);
@@ -496,7 +557,7 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
     double chi = HUGE_VAL;
     *stationary = 0;
     *gain_se = HUGE_VAL;
-    if (!Js || !r0 || !cs || !p0 || !V || !S || !dx || !b)
+    if (!Js || !r0 || !cs || !p0 || !utb || !V || !S || !dx || !b)
         goto out;
     for (int it = 0;; it++) {
         chi = jac_at(c, Js, r0);
@@ -506,7 +567,9 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
         size_t nbound = 0;
         for (size_t k = 0; k < m; k++)
             nbound += (size_t)on_bound(c, c->free_idx[k]);
-        rank = scaled_svd(&A.matrix, V, S, cs, rank_tol(c));
+        for (size_t i = 0; i < n; i++)
+            gsl_vector_set(b, i, -r0[i]);
+        rank = scaled_svd(&A.matrix, V, S, cs, rank_tol(c), b, utb);
         if (rank == 0) {
             rank = nbound;
             *stationary = nbound == m;
@@ -514,14 +577,10 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
         }
         rank += nbound; /* resting on a bound is determined, not degenerate */
         /* Truncated-SVD solution of A dz = -r, then dx = dz / colscale. */
-        for (size_t i = 0; i < n; i++)
-            gsl_vector_set(b, i, -r0[i]);
         gsl_vector_set_zero(dx);
         double predicted = 0; /* ||U1' r||²: the reduction a GN step promises */
         for (size_t q = 0; q < rank - nbound; q++) {
-            gsl_vector_view uq = gsl_matrix_column(&A.matrix, q);
-            double coef;
-            gsl_blas_ddot(&uq.vector, b, &coef);
+            double coef = utb[q];
             predicted += coef * coef;
             coef /= gsl_vector_get(S, q);
             for (size_t k = 0; k < m; k++)
@@ -565,6 +624,7 @@ out:
     free(r0);
     free(cs);
     free(p0);
+    free(utb);
     if (V)
         gsl_matrix_free(V);
     if (S)
@@ -865,7 +925,7 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
          * the rank test is not fooled by parameters of different sizes. */
         double *colscale = calloc(ne, sizeof *colscale);
         if (!colscale ||
-            scaled_svd(J, V, S, colscale, rank_tol(c)) < ne) {
+            scaled_svd(J, V, S, colscale, rank_tol(c), NULL, NULL) < ne) {
             singular = 1;
             oom |= !colscale;
         } else {
