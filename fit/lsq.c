@@ -547,7 +547,11 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
                      int max_steps, double *gain_se)
 {
     size_t n = c->n, m = c->nf, rank = 0;
-    double *Js = malloc(n * m * sizeof *Js), *r0 = malloc(n * sizeof *r0);
+    /* every parameter free and no loss: the scaled Jacobian is the user's
+     * own, taken in place (jac_at then writes each element onto itself),
+     * an n x m copy saved; the next user_jacobian refills it anyway */
+    int inplace = m == c->np && c->opt->loss == MF_LOSS_LINEAR;
+    double *Js = inplace ? c->Jfull : malloc(n * m * sizeof *Js), *r0 = malloc(n * sizeof *r0);
     double *cs = malloc(m * sizeof *cs), *p0 = malloc(c->np * sizeof *p0);
     double *utb = malloc(m * sizeof *utb);
     gsl_matrix *V = gsl_matrix_alloc(m, m);
@@ -620,7 +624,8 @@ static size_t polish(struct ctx *c, double *chi_out, int *stationary,
             break;
     }
 out:
-    free(Js);
+    if (!inplace)
+        free(Js);
     free(r0);
     free(cs);
     free(p0);
@@ -909,13 +914,17 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
         goto done;
     }
     memcpy(c->p, pcopy, np * sizeof *pcopy);
-    gsl_matrix *J = gsl_matrix_alloc(n, ne);
+    /* every parameter estimated and no loss: the Jacobian is used in place
+     * (nothing reads it after; the next user_jacobian refills it) */
+    int inplace = ne == np && c->opt->loss == MF_LOSS_LINEAR;
+    gsl_matrix_view Jv = gsl_matrix_view_array(c->Jfull, n, np);
+    gsl_matrix *J = inplace ? &Jv.matrix : gsl_matrix_alloc(n, ne);
     gsl_matrix *V = gsl_matrix_alloc(ne, ne);
     gsl_vector *S = gsl_vector_alloc(ne);
     if (!J || !V || !S) {
         singular = oom = 1;
     } else {
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; !inplace && i < n; i++) {
             double dr;
             robust(c, r0[i], &dr);
             for (size_t q = 0; q < ne; q++)
@@ -961,7 +970,7 @@ static void finish_stats(struct ctx *c, mf_lsq_result *res)
         }
         free(colscale);
     }
-    if (J)
+    if (J && !inplace)
         gsl_matrix_free(J);
     if (V)
         gsl_matrix_free(V);
