@@ -106,16 +106,22 @@ static long double seg_rss(const long double *S, size_t a, size_t b)
     return r > 0 ? r : 0;
 }
 
-static double scan_break(const double *T, const double *e, size_t n)
+/* The break's guess: the split of two straight lines with the least
+ * residual, scanned over every row (a long run's every stride-th row: a
+ * start for the fits, which refine it on every row). */
+static double scan_break(const double *T_all, const double *e_all, size_t n_all)
 {
-    double best = HUGE_VAL, Tb = T[n / 2];
+    size_t stride = mf_lsq_search_stride(n_all), n = (n_all + stride - 1) / stride;
+    double best = HUGE_VAL, Tb = T_all[n_all / 2];
     long double *S = malloc(6 * (n + 1) * sizeof *S);
     if (!S)
         return Tb;
     for (int q = 0; q < 6; q++)
         S[q] = 0;
+#define T(i) T_all[(i) * stride]
+#define e(i) e_all[(i) * stride]
     for (size_t i = 0; i < n; i++) {
-        long double x = (long double)T[i] - T[0], y = (long double)e[i] - e[0];
+        long double x = (long double)T(i) - T(0), y = (long double)e(i) - e(0);
         long double v[6] = {1, x, y, x * x, x * y, y * y};
         for (int q = 0; q < 6; q++)
             S[6 * (i + 1) + q] = S[6 * i + q] + v[q];
@@ -124,9 +130,11 @@ static double scan_break(const double *T, const double *e, size_t n)
         long double r1 = seg_rss(S, 0, k), r2 = seg_rss(S, k, n);
         if (r1 >= 0 && r2 >= 0 && (double)(r1 + r2) < best) {
             best = (double)(r1 + r2);
-            Tb = T[k];
+            Tb = T(k);
         }
     }
+#undef T
+#undef e
     free(S);
     return Tb;
 }
@@ -169,12 +177,16 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
     mf_lsq_options_default(&o);
     o.global = MF_GLOBAL_MULTISTART;
     o.n_starts = 6;
-    /* A long recording: the multistart search on every k-th row (at most
-     * MF_TMA_SEARCH_ROWS of them, the whole curve's shape), then one local
-     * fit on every row from its optimum, so the cost stays linear in rows
-     * with a small constant.  The result is the fit to all the data. */
-    if (r->n > MF_TMA_SEARCH_ROWS) {
-        size_t stride = (r->n + MF_TMA_SEARCH_ROWS - 1) / MF_TMA_SEARCH_ROWS;
+    /* A long recording: the multistart search on every stride-th row (at
+     * most MF_LSQ_SEARCH_ROWS of them, the whole curve's shape), then one
+     * local fit on every row from its optimum by Gauss-Newton (the trust
+     * region if that does not settle), so the cost stays linear in rows
+     * with a small constant.  The result is the fit to all the data, and
+     * its method says so. */
+    size_t stride = mf_lsq_search_stride(r->n);
+    double given[5];
+    int nstarts = 1, nfev = 0;
+    if (stride > 1) {
         struct tma_data ts = {r->T, r->eps, (r->n + stride - 1) / stride, stride, smooth};
         mf_lsq_problem ps = {.n = ts.n, .np = 5, .params = m->par, .f = tma_resid,
                              .df = tma_jac, .data = &ts};
@@ -183,12 +195,17 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
             return mf_fail(err, MF_ENOMEM, "out of memory");
         int rc = mf_lsq_fit(&ps, &o, rs, err);
         if (mf_lsq_ran(rc))
-            for (int k = 0; k < 5; k++)
+            for (int k = 0; k < 5; k++) {
+                given[k] = m->par[k].value;
                 m->par[k].value = rs->value[k];
+            }
+        nstarts = rs->nstarts;
+        nfev = rs->nfev;
         mf_lsq_result_free(rs);
         if (!mf_lsq_ran(rc))
             return rc;
         o.global = MF_GLOBAL_NONE;
+        o.near = 1;
     }
     struct tma_data td = {r->T, r->eps, r->n, 1, smooth};
     mf_lsq_problem pb = {.n = r->n, .np = 5, .params = m->par, .f = tma_resid,
@@ -198,6 +215,18 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
     if (!m->lsq)
         return mf_fail(err, MF_ENOMEM, "out of memory");
     int rc = mf_lsq_fit(&pb, &o, m->lsq, err);
+    if (stride > 1) {
+        for (int k = 0; k < 5; k++)
+            m->par[k].value = given[k]; /* the result's starts: the given ones */
+        if (mf_lsq_ran(rc)) {
+            char meth[sizeof m->lsq->method];
+            snprintf(meth, sizeof meth, "multistart on 1 row in %zu, then %s", stride,
+                     m->lsq->method);
+            memcpy(m->lsq->method, meth, sizeof meth);
+            m->lsq->nstarts = nstarts;
+            m->lsq->nfev += nfev;
+        }
+    }
     if (!mf_lsq_ran(rc))
         return rc;
     m->bic = m->lsq->bic;

@@ -22,8 +22,8 @@ extern "C" {
 #define MF_TMA_MAX_REGIONS 8
 /* Above this many rows the segmented fit's multistart search runs on an
  * evenly strided subset of this size, and one local fit on all rows
- * finishes it (linear cost in rows). */
-#define MF_TMA_SEARCH_ROWS 4000
+ * finishes it (linear cost in rows): the least-squares layer's rule. */
+#define MF_TMA_SEARCH_ROWS MF_LSQ_SEARCH_ROWS
 
 typedef struct mf_tma_options {
     double break_guess_C; /* NAN: found from the data */
