@@ -447,47 +447,159 @@ static double jac_at(struct ctx *c, double *Js, double *r0)
     return chi;
 }
 
-/* The R-SVD of a tall A (n >= 8 m and over 4096 rows): A = Q R by
- * Householder, R = U_R S Vᵀ by Jacobi, so U = Q U_R is never formed: with
- * b given, utb[q] = u_qᵀ b = (U_Rᵀ Qᵀ b)_q, what the caller wanted U for.
- * V and S as gsl_linalg_SV_decomp_jacobi fills them; A is left holding
- * the QR factors.  Returns 1 done (S all zero when GSL failed: rank 0),
- * 0 not taken (a short A, or no memory for the scratch: A unchanged). */
+/* Cholesky of the m x m symmetric G (row-major) into its upper factor R
+ * (G = Rᵀ R, R's lower part zero).  Returns 0, or -1 when G is not
+ * positive definite to working precision (a pivot under 1e-14 of the
+ * diagonal's largest: A's columns then nearly dependent). */
+static int chol_upper(const double *G, size_t m, double *R)
+{
+    double dmax = 0;
+    for (size_t i = 0; i < m; i++)
+        dmax = fmax(dmax, G[i * m + i]);
+    for (size_t i = 0; i < m * m; i++)
+        R[i] = 0;
+    for (size_t j = 0; j < m; j++) {
+        double d = G[j * m + j];
+        for (size_t k = 0; k < j; k++)
+            d -= R[k * m + j] * R[k * m + j];
+        if (!(d > 1e-14 * dmax))
+            return -1;
+        R[j * m + j] = sqrt(d);
+        for (size_t i = j + 1; i < m; i++) {
+            double v = G[j * m + i];
+            for (size_t k = 0; k < j; k++)
+                v -= R[k * m + j] * R[k * m + i];
+            R[j * m + i] = v / R[j * m + j];
+        }
+    }
+    return 0;
+}
+
+/* The triangular factor R of a tall A (n x m, row-major, m <= MF_LSQ_NP)
+ * by CholeskyQR2 (Yamamoto, Nakatsukasa, Yanagisawa & Fukaya, ETNA 44,
+ * 2015): R1 from AᵀA, then R2 from (A R1⁻¹)ᵀ(A R1⁻¹) computed row by row,
+ * R = R2 R1, as accurate as Householder while A's condition number is
+ * under ~1e7, in two passes over A and no copy of it; with b, qtb = Qᵀ b.
+ * Returns 0, or -1 (a Gram factor that is not positive definite: A too
+ * ill-conditioned for it, the caller takes Householder). */
+#define MF_LSQ_NP 16
+static int cholqr2(const gsl_matrix *A, const gsl_vector *b, double *Rout, double *qtb)
+{
+    size_t n = A->size1, m = A->size2, tda = A->tda;
+    double G[MF_LSQ_NP * MF_LSQ_NP] = {0}, c[MF_LSQ_NP] = {0}, R1[MF_LSQ_NP * MF_LSQ_NP],
+           R2[MF_LSQ_NP * MF_LSQ_NP], q[MF_LSQ_NP];
+    if (m > MF_LSQ_NP)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        const double *a = A->data + i * tda;
+        double bi = b ? gsl_vector_get(b, i) : 0;
+        for (size_t j = 0; j < m; j++) {
+            for (size_t k = j; k < m; k++)
+                G[j * m + k] += a[j] * a[k];
+            c[j] += a[j] * bi;
+        }
+    }
+    for (size_t j = 0; j < m; j++)
+        for (size_t k = 0; k < j; k++)
+            G[j * m + k] = G[k * m + j];
+    if (chol_upper(G, m, R1) != 0)
+        return -1;
+    /* the second pass: q = a R1⁻¹ row by row (forward substitution) */
+    double G2[MF_LSQ_NP * MF_LSQ_NP] = {0}, c2[MF_LSQ_NP] = {0};
+    for (size_t i = 0; i < n; i++) {
+        const double *a = A->data + i * tda;
+        double bi = b ? gsl_vector_get(b, i) : 0;
+        for (size_t j = 0; j < m; j++) {
+            double v = a[j];
+            for (size_t k = 0; k < j; k++)
+                v -= q[k] * R1[k * m + j];
+            q[j] = v / R1[j * m + j];
+        }
+        for (size_t j = 0; j < m; j++) {
+            for (size_t k = j; k < m; k++)
+                G2[j * m + k] += q[j] * q[k];
+            c2[j] += q[j] * bi;
+        }
+    }
+    for (size_t j = 0; j < m; j++)
+        for (size_t k = 0; k < j; k++)
+            G2[j * m + k] = G2[k * m + j];
+    if (chol_upper(G2, m, R2) != 0)
+        return -1;
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++) {
+            double v = 0;
+            for (size_t k = i; k <= j; k++)
+                v += R2[i * m + k] * R1[k * m + j];
+            Rout[i * m + j] = v;
+        }
+    /* Qᵀ b = R2⁻ᵀ (Q1ᵀ b): forward substitution with R2ᵀ */
+    for (size_t j = 0; b && j < m; j++) {
+        double v = c2[j];
+        for (size_t k = 0; k < j; k++)
+            v -= R2[k * m + j] * qtb[k];
+        qtb[j] = v / R2[j * m + j];
+    }
+    return 0;
+}
+
+/* The R-SVD of a tall A (n >= 8 m and over 4096 rows): A = Q R (by
+ * CholeskyQR2, else Householder), R = U_R S Vᵀ by Jacobi, so U = Q U_R is
+ * never formed: with b given, utb[q] = u_qᵀ b = (U_Rᵀ Qᵀ b)_q, what the
+ * caller wanted U for.  V and S as gsl_linalg_SV_decomp_jacobi fills them;
+ * A may be left holding the Householder factors.  Returns 1 done (S all
+ * zero when GSL failed: rank 0), 0 not taken (a short A, or no memory for
+ * the scratch: A unchanged). */
 static int tall_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S, const gsl_vector *b,
                     double *utb)
 {
     size_t n = A->size1, m = A->size2;
     if (n < 8 * m || n <= 4096)
         return 0;
-    gsl_vector *tau = gsl_vector_alloc(m);
     gsl_matrix *R = gsl_matrix_alloc(m, m);
-    gsl_vector *qb = b ? gsl_vector_alloc(n) : NULL;
-    int ok = tau && R && (!b || qb);
-    if (ok && gsl_linalg_QR_decomp(A, tau) != GSL_SUCCESS)
-        ok = -1; /* A is no longer the Jacobian: rank 0 below */
-    if (ok == 1) {
-        for (size_t i = 0; i < m; i++)
-            for (size_t j = 0; j < m; j++)
-                gsl_matrix_set(R, i, j, j >= i ? gsl_matrix_get(A, i, j) : 0.0);
-        if (gsl_linalg_SV_decomp_jacobi(R, V, S) != GSL_SUCCESS)
-            ok = -1;
+    double *qtb = malloc(m * sizeof *qtb);
+    if (!R || !qtb) {
+        if (R)
+            gsl_matrix_free(R);
+        free(qtb);
+        return 0;
     }
-    if (ok == 1 && b) {
-        gsl_vector_memcpy(qb, b);
-        gsl_linalg_QR_QTvec(A, tau, qb);
+    int ok = 1;
+    if (cholqr2(A, b, R->data, qtb) != 0) {
+        /* Householder: A's columns too close to dependent for the Gram */
+        gsl_vector *tau = gsl_vector_alloc(m);
+        gsl_vector *qb = b ? gsl_vector_alloc(n) : NULL;
+        if (!tau || (b && !qb)) {
+            ok = 0;
+        } else if (gsl_linalg_QR_decomp(A, tau) != GSL_SUCCESS) {
+            ok = -1; /* A is no longer the Jacobian: rank 0 below */
+        } else {
+            for (size_t i = 0; i < m; i++)
+                for (size_t j = 0; j < m; j++)
+                    gsl_matrix_set(R, i, j, j >= i ? gsl_matrix_get(A, i, j) : 0.0);
+            if (b) {
+                gsl_vector_memcpy(qb, b);
+                gsl_linalg_QR_QTvec(A, tau, qb);
+                for (size_t i = 0; i < m; i++)
+                    qtb[i] = gsl_vector_get(qb, i);
+            }
+        }
+        if (tau)
+            gsl_vector_free(tau);
+        if (qb)
+            gsl_vector_free(qb);
+    }
+    if (ok == 1 && gsl_linalg_SV_decomp_jacobi(R, V, S) != GSL_SUCCESS)
+        ok = -1;
+    if (ok == 1 && b)
         for (size_t q = 0; q < m; q++) {
             double t = 0;
             for (size_t i = 0; i < m; i++)
-                t += gsl_matrix_get(R, i, q) * gsl_vector_get(qb, i);
+                t += gsl_matrix_get(R, i, q) * qtb[i];
             utb[q] = t;
         }
-    }
-    if (tau)
-        gsl_vector_free(tau);
-    if (R)
-        gsl_matrix_free(R);
-    if (qb)
-        gsl_vector_free(qb);
+    gsl_matrix_free(R);
+    free(qtb);
     if (ok == -1) {
         gsl_vector_set_zero(S);
         return 1;
