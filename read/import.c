@@ -505,7 +505,8 @@ static int import_export(const char *name, const char *buf, size_t len, const ch
                          mf_dataset **out, struct mf_source_owned *src, mf_error *err)
 {
     struct mf_text t;
-    int rc = mf_text_decode(name, buf, len, &t, err);
+    int rc = flags & MF_READ_SCRATCH ? mf_text_decode_scratch(name, (char *)buf, len, &t, err)
+                                     : mf_text_decode(name, buf, len, &t, err);
     if (rc != MF_OK)
         return rc;
     struct mf_table tb = {.name = name};
@@ -778,7 +779,8 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
             m2.nmeta = nm + o->nmeta;
             if (!m2.kind)
                 m2.kind = kind;
-            rc = import_export(name, copy, len, enc, &m2, sc, flags | READ_CONTRACT_STYLE, out,
+            rc = import_export(name, copy, len, enc, &m2, sc,
+                               (flags & ~(unsigned)MF_READ_SCRATCH) | READ_CONTRACT_STYLE, out,
                                src, err);
             free(all);
         }
@@ -974,7 +976,8 @@ static int open_buf(const char *name, const char *buf, size_t len, const mf_read
                                     src, err);
         }
     } else {
-        rc = import_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc, flags, &ds, src,
+        rc = import_export(name, u ? u : buf, u ? ulen : len, uenc, o, sc,
+                           u ? flags & ~(unsigned)MF_READ_SCRATCH : flags, &ds, src,
                            err);
     }
     free(maps);
@@ -1004,17 +1007,6 @@ int mf_dataset_open_mem(const char *name, const char *buf, size_t len,
     struct sidecar sc;
     memset(&sc, 0, sizeof sc);
     return open_buf(name, buf ? buf : "", buf ? len : 0, opts, &sc, flags, out, NULL, err);
-}
-
-/* The provenance's hash of the bytes just read, kept in the dataset. */
-static void hash_into(mf_dataset *ds, const char *buf, size_t len)
-{
-    mf_sha256 h;
-    char hex[65];
-    mf_sha256_init(&h);
-    mf_sha256_update(&h, buf, len);
-    mf_sha256_final(&h, hex);
-    mf_dataset_set_sha256(ds, hex);
 }
 
 /* a[0..na) then b[0..nb) into out (room for both); *n their count. */
@@ -1115,10 +1107,19 @@ int mf_dataset_open(const char *path, const mf_read_opts *opts, unsigned flags,
 static int open_read(int rc, const char *name, char *buf, size_t len, const mf_read_opts *opts,
                      struct sidecar *sc, unsigned flags, mf_dataset **out, mf_error *err)
 {
+    /* the hash of the bytes as read, before an export's lines are cut in
+     * this buffer (it is the reader's scratch: freed here) */
+    char hex[65];
+    if (rc == MF_OK && (flags & MF_READ_SHA256)) {
+        mf_sha256 h;
+        mf_sha256_init(&h);
+        mf_sha256_update(&h, buf, len);
+        mf_sha256_final(&h, hex);
+    }
     if (rc == MF_OK)
-        rc = open_buf(name, buf, len, opts, sc, flags, out, NULL, err);
+        rc = open_buf(name, buf, len, opts, sc, flags | MF_READ_SCRATCH, out, NULL, err);
     if (rc == MF_OK && (flags & MF_READ_SHA256))
-        hash_into(*out, buf, len);
+        mf_dataset_set_sha256(*out, hex);
     free(buf);
     return rc;
 }

@@ -54,6 +54,7 @@ void mf_contract_reader_free(mf_contract_reader *rd);
  * line ends. */
 struct mf_text {
     char *buf;            /* the decoded text, lines NUL-terminated in place */
+    char *own;            /* what mf_text_free frees (NULL: buf is the caller's) */
     size_t nlines;
     char **line;          /* nlines pointers into buf */
     size_t *len;          /* their lengths */
@@ -64,6 +65,12 @@ int mf_text_is_utf8(const char *s, size_t n);
 /* Decodes len bytes; MF_OK or MF_ENOMEM/MF_EINPUT (a NUL in 8-bit text). */
 int mf_text_decode(const char *name, const char *bytes, size_t len,
                    struct mf_text *t, mf_error *err);
+/* The same where bytes are the caller's scratch (writable, a NUL's room
+ * after len, outliving t): UTF-8 is cut into lines in place, no copy. */
+int mf_text_decode_scratch(const char *name, char *bytes, size_t len, struct mf_text *t,
+                           mf_error *err);
+/* A reading flag of the importer's own: the buffer given is its scratch. */
+#define MF_READ_SCRATCH (1u << 30)
 void mf_text_free(struct mf_text *t);
 /* The bytes as one UTF-8 buffer (line ends kept) in *out, freed by the
  * caller, when they are UTF-16 or 8-bit text, *encoding naming what they

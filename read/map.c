@@ -5,6 +5,7 @@
  * times the mass, a relative length change). */
 #define _GNU_SOURCE
 #include "internal.h"
+#include "matfit/bigalloc.h"
 
 #include <ctype.h>
 #include <float.h>
@@ -471,7 +472,7 @@ int mf_map_columns(const struct mf_table *tb, const mf_read_opts *o, mf_dataset 
     size_t n = tb->nrows;
     for (size_t k = 0; k < nm; k++) {
         const struct mf_tcol *c = &tb->cols[m[k].col];
-        double *v = malloc((n ? n : 1) * sizeof *v);
+        double *v = mf_big_realloc(NULL, (n ? n : 1) * sizeof *v);
         if (!v) {
             rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", tb->name);
             goto done;

@@ -158,7 +158,7 @@ static char *from_cp1252(const unsigned char *s, size_t n, size_t *olen)
 
 void mf_text_free(struct mf_text *t)
 {
-    free(t->buf);
+    free(t->own);
     free(t->line);
     free(t->len);
     memset(t, 0, sizeof *t);
@@ -199,8 +199,14 @@ static int convert(const unsigned char *b, size_t len, char **out, size_t *n,
     return *out ? MF_OK : MF_ENOMEM;
 }
 
-int mf_text_decode(const char *name, const char *bytes, size_t len,
-                   struct mf_text *t, mf_error *err)
+/* mf_text_decode and mf_text_decode_scratch.
+ * Inputs:  name for messages; bytes, len the file; scratch NULL, or bytes
+ *          itself, writable with a NUL's room after len (cut into lines in
+ *          place when it needs no conversion)
+ * Outputs: *t the lines (mf_text_free)
+ * Returns: MF_OK, MF_EINPUT (NUL bytes, damaged UTF-16), MF_ENOMEM. */
+static int decode(const char *name, const char *bytes, size_t len, char *scratch,
+                  struct mf_text *t, mf_error *err)
 {
     memset(t, 0, sizeof *t);
     const unsigned char *b = (const unsigned char *)bytes;
@@ -219,12 +225,18 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
                        "be exported as text first)",
                        name);
 
-    if (!d) { /* UTF-8 already: a copy to cut into lines */
+    if (!d && scratch) { /* UTF-8 already, in the caller's scratch: cut in place */
+        n = len - skip;
+        d = scratch + skip;
+    } else if (!d) { /* UTF-8 already: a copy to cut into lines */
         n = len - skip;
         d = mf_big_realloc(NULL, n + 1);
         if (!d)
             return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         memcpy(d, b + skip, n);
+        t->own = d;
+    } else {
+        t->own = d;
     }
     d[n] = '\0';
     t->buf = d;
@@ -266,6 +278,18 @@ int mf_text_decode(const char *name, const char *bytes, size_t len,
 nomem:
     mf_text_free(t);
     return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
+}
+
+int mf_text_decode(const char *name, const char *bytes, size_t len,
+                   struct mf_text *t, mf_error *err)
+{
+    return decode(name, bytes, len, NULL, t, err);
+}
+
+int mf_text_decode_scratch(const char *name, char *bytes, size_t len, struct mf_text *t,
+                           mf_error *err)
+{
+    return decode(name, bytes, len, bytes, t, err);
 }
 
 int mf_text_damaged(const char *name, size_t len, mf_error *err)
