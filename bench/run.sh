@@ -112,6 +112,15 @@ with open(f"{B}/matfit.jsonl", "a") as out:
           "--active", "123", "--uncertainty", "mc", "--draws", "10000", "--json"]
     t, _ = run(mc, 5)
     out.write(json.dumps({"bench": "predict_bending_mc_10k", "median_s": t}) + "\n")
+    # 10^5 draws: the wall time beside the CPU time the process used (both
+    # cores busy: CPU / wall near 2)
+    mc5 = mc[:mc.index("--draws") + 1] + ["100000"] + mc[mc.index("--draws") + 2:]
+    t0 = time.perf_counter()
+    p = subprocess.Popen(mc5, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, ru = os.wait4(p.pid, 0)
+    wall = time.perf_counter() - t0
+    out.write(json.dumps({"bench": "predict_bending_mc_100k", "median_s": wall,
+                          "cpu_s": ru.ru_utime + ru.ru_stime}) + "\n")
     # a design with three varied dimensions and two targets (matfit design)
     dz = [M, "design", "--params", f"{B}/batch/params.json", "--target",
           "steady_current_A=0.05", "--target", "time_to_tg_s=60", "--vary",
@@ -333,6 +342,12 @@ for kind in ("dsc", "tma", "resistivity", "joule", "tensile", "ogden"):
                    f"({steps}; exponents " + ", ".join(f"{e:.2f}" for e in ex) + ") — "
                    + ("linear (top exponent at most 1.5)" if lin and not failed
                       else "NOT linear" if not failed else "a fit FAILED"))
+m5 = res.get("predict_bending_mc_100k")
+if m5:
+    use = m5["cpu_s"] / m5["median_s"]
+    verdict.append(f"- Monte Carlo, 10^5 draws of the bending chain: {m5['median_s']:.2f} s wall, "
+                   f"{m5['cpu_s']:.2f} s CPU ({use:.2f} cores busy)"
+                   + (" — met (both cores)" if use >= 1.6 else " — NOT met (one core)"))
 mc = med("predict_bending_mc_10k")
 if mc is not None:
     verdict.append(f"- Monte Carlo intervals, 10^4 draws of the bending chain: {mc:.3f} s "
