@@ -174,6 +174,109 @@ double mf_runs_z(const double *e, size_t n)
     return var > 0 ? ((double)runs - mu) / sqrt(var) : 0.0;
 }
 
+/* Cholesky of the m x m symmetric G (row-major) into its upper factor R
+ * (G = Rᵀ R, R's lower part zero).  Returns 0, or -1 when G is not
+ * positive definite to working precision (a pivot under 1e-14 of the
+ * diagonal's largest: the columns then nearly dependent). */
+static int chol_upper(const double *G, size_t m, double *R)
+{
+    double dmax = 0;
+    for (size_t i = 0; i < m; i++)
+        dmax = fmax(dmax, G[i * m + i]);
+    for (size_t i = 0; i < m * m; i++)
+        R[i] = 0;
+    for (size_t j = 0; j < m; j++) {
+        double d = G[j * m + j];
+        for (size_t k = 0; k < j; k++)
+            d -= R[k * m + j] * R[k * m + j];
+        if (!(d > 1e-14 * dmax))
+            return -1;
+        R[j * m + j] = sqrt(d);
+        for (size_t i = j + 1; i < m; i++) {
+            double v = G[j * m + i];
+            for (size_t k = 0; k < j; k++)
+                v -= R[k * m + j] * R[k * m + i];
+            R[j * m + i] = v / R[j * m + j];
+        }
+    }
+    return 0;
+}
+
+int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, double *qtb)
+{
+    double G[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, c[MF_CHOLQR_COLS] = {0},
+           R1[MF_CHOLQR_COLS * MF_CHOLQR_COLS], R2[MF_CHOLQR_COLS * MF_CHOLQR_COLS],
+           a[MF_CHOLQR_COLS], q[MF_CHOLQR_COLS];
+    if (m == 0 || m > MF_CHOLQR_COLS || n < m)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        double bi;
+        row(i, a, &bi, ctx);
+        for (size_t j = 0; j < m; j++) {
+            for (size_t k = j; k < m; k++)
+                G[j * m + k] += a[j] * a[k];
+            c[j] += a[j] * bi;
+        }
+    }
+    for (size_t j = 0; j < m; j++)
+        for (size_t k = 0; k < j; k++)
+            G[j * m + k] = G[k * m + j];
+    if (chol_upper(G, m, R1) != 0)
+        return -1;
+    /* the second pass: q = a R1⁻¹ row by row (forward substitution) */
+    double G2[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, c2[MF_CHOLQR_COLS] = {0};
+    for (size_t i = 0; i < n; i++) {
+        double bi;
+        row(i, a, &bi, ctx);
+        for (size_t j = 0; j < m; j++) {
+            double v = a[j];
+            for (size_t k = 0; k < j; k++)
+                v -= q[k] * R1[k * m + j];
+            q[j] = v / R1[j * m + j];
+        }
+        for (size_t j = 0; j < m; j++) {
+            for (size_t k = j; k < m; k++)
+                G2[j * m + k] += q[j] * q[k];
+            c2[j] += q[j] * bi;
+        }
+    }
+    for (size_t j = 0; j < m; j++)
+        for (size_t k = 0; k < j; k++)
+            G2[j * m + k] = G2[k * m + j];
+    if (chol_upper(G2, m, R2) != 0)
+        return -1;
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++) {
+            double v = 0;
+            for (size_t k = i; k <= j; k++)
+                v += R2[i * m + k] * R1[k * m + j];
+            Rout[i * m + j] = v;
+        }
+    /* Qᵀ b = R2⁻ᵀ (Q1ᵀ b): forward substitution with R2ᵀ */
+    for (size_t j = 0; qtb && j < m; j++) {
+        double v = c2[j];
+        for (size_t k = 0; k < j; k++)
+            v -= R2[k * m + j] * qtb[k];
+        qtb[j] = v / R2[j * m + j];
+    }
+    return 0;
+}
+
+/* A polynomial's row: the scaled Vandermonde (1, u, u², ...) of x[i]. */
+struct vander {
+    const double *x, *y;
+    double xc, xs;
+    size_t p;
+};
+static void vander_row(size_t i, double *a, double *b, void *ctx)
+{
+    const struct vander *v = ctx;
+    double u = (v->x[i] - v->xc) / v->xs, t = 1;
+    for (size_t k = 0; k < v->p; k++, t *= u)
+        a[k] = t;
+    *b = v->y[i];
+}
+
 double mf_polyfit(const double *x, const double *y, size_t n, int deg,
                   double *yfit, double *coef, double *xc_out, double *xs_out)
 {
@@ -188,6 +291,44 @@ double mf_polyfit(const double *x, const double *y, size_t n, int deg,
             hi = x[i];
     }
     double xc = 0.5 * (lo + hi), xs = hi > lo ? 0.5 * (hi - lo) : 1.0;
+    if (n >= 4096 && n >= 8 * p) {
+        /* a long series: R and Qᵀy by CholeskyQR2 over rows made on the
+         * fly (no n x p matrix, two passes), the coefficients by back
+         * substitution, the residual sum by a third pass (not from the
+         * norms, which would cancel); Householder below where R is near
+         * singular (all x alike) or the Gram not positive definite */
+        struct vander v = {x, y, xc, xs, p};
+        double R[36], qty[6], cc[6];
+        if (mf_cholqr2(n, p, vander_row, &v, R, qty) == 0) {
+            double r0 = fabs(R[0]), rmin = r0;
+            for (size_t k = 1; k < p; k++)
+                rmin = fmin(rmin, fabs(R[k * p + k]));
+            if (r0 > 0 && rmin > 1e-10 * r0) {
+                for (size_t k = p; k-- > 0;) {
+                    double s = qty[k];
+                    for (size_t j = k + 1; j < p; j++)
+                        s -= R[k * p + j] * cc[j];
+                    cc[k] = s / R[k * p + k];
+                }
+                double ss = 0;
+                for (size_t i = 0; i < n; i++) {
+                    double u = (x[i] - xc) / xs, f = 0;
+                    for (size_t k = p; k-- > 0;)
+                        f = f * u + cc[k];
+                    if (yfit)
+                        yfit[i] = f;
+                    ss += (y[i] - f) * (y[i] - f);
+                }
+                for (size_t k = 0; coef && k < p; k++)
+                    coef[k] = cc[k];
+                if (xc_out)
+                    *xc_out = xc;
+                if (xs_out)
+                    *xs_out = xs;
+                return ss;
+            }
+        }
+    }
     gsl_matrix *X = gsl_matrix_alloc(n, p), *QR = gsl_matrix_alloc(n, p);
     gsl_vector *Y = gsl_vector_alloc(n), *c = gsl_vector_alloc(p);
     gsl_vector *tau = gsl_vector_alloc(p), *res = gsl_vector_alloc(n);

@@ -23,6 +23,7 @@
 #include <math.h>
 
 #include "matfit/guard.h"
+#include "matfit/stats.h"
 #include <nlopt.h>
 #include <stdlib.h>
 #include <string.h>
@@ -447,100 +448,16 @@ static double jac_at(struct ctx *c, double *Js, double *r0)
     return chi;
 }
 
-/* Cholesky of the m x m symmetric G (row-major) into its upper factor R
- * (G = Rᵀ R, R's lower part zero).  Returns 0, or -1 when G is not
- * positive definite to working precision (a pivot under 1e-14 of the
- * diagonal's largest: A's columns then nearly dependent). */
-static int chol_upper(const double *G, size_t m, double *R)
+/* One row of a gsl_matrix (and of b) for mf_cholqr2. */
+struct mat_rows {
+    const gsl_matrix *A;
+    const gsl_vector *b;
+};
+static void mat_row(size_t i, double *a, double *bi, void *ctx)
 {
-    double dmax = 0;
-    for (size_t i = 0; i < m; i++)
-        dmax = fmax(dmax, G[i * m + i]);
-    for (size_t i = 0; i < m * m; i++)
-        R[i] = 0;
-    for (size_t j = 0; j < m; j++) {
-        double d = G[j * m + j];
-        for (size_t k = 0; k < j; k++)
-            d -= R[k * m + j] * R[k * m + j];
-        if (!(d > 1e-14 * dmax))
-            return -1;
-        R[j * m + j] = sqrt(d);
-        for (size_t i = j + 1; i < m; i++) {
-            double v = G[j * m + i];
-            for (size_t k = 0; k < j; k++)
-                v -= R[k * m + j] * R[k * m + i];
-            R[j * m + i] = v / R[j * m + j];
-        }
-    }
-    return 0;
-}
-
-/* The triangular factor R of a tall A (n x m, row-major, m <= MF_LSQ_NP)
- * by CholeskyQR2 (Yamamoto, Nakatsukasa, Yanagisawa & Fukaya, ETNA 44,
- * 2015): R1 from AᵀA, then R2 from (A R1⁻¹)ᵀ(A R1⁻¹) computed row by row,
- * R = R2 R1, as accurate as Householder while A's condition number is
- * under ~1e7, in two passes over A and no copy of it; with b, qtb = Qᵀ b.
- * Returns 0, or -1 (a Gram factor that is not positive definite: A too
- * ill-conditioned for it, the caller takes Householder). */
-#define MF_LSQ_NP 16
-static int cholqr2(const gsl_matrix *A, const gsl_vector *b, double *Rout, double *qtb)
-{
-    size_t n = A->size1, m = A->size2, tda = A->tda;
-    double G[MF_LSQ_NP * MF_LSQ_NP] = {0}, c[MF_LSQ_NP] = {0}, R1[MF_LSQ_NP * MF_LSQ_NP],
-           R2[MF_LSQ_NP * MF_LSQ_NP], q[MF_LSQ_NP];
-    if (m > MF_LSQ_NP)
-        return -1;
-    for (size_t i = 0; i < n; i++) {
-        const double *a = A->data + i * tda;
-        double bi = b ? gsl_vector_get(b, i) : 0;
-        for (size_t j = 0; j < m; j++) {
-            for (size_t k = j; k < m; k++)
-                G[j * m + k] += a[j] * a[k];
-            c[j] += a[j] * bi;
-        }
-    }
-    for (size_t j = 0; j < m; j++)
-        for (size_t k = 0; k < j; k++)
-            G[j * m + k] = G[k * m + j];
-    if (chol_upper(G, m, R1) != 0)
-        return -1;
-    /* the second pass: q = a R1⁻¹ row by row (forward substitution) */
-    double G2[MF_LSQ_NP * MF_LSQ_NP] = {0}, c2[MF_LSQ_NP] = {0};
-    for (size_t i = 0; i < n; i++) {
-        const double *a = A->data + i * tda;
-        double bi = b ? gsl_vector_get(b, i) : 0;
-        for (size_t j = 0; j < m; j++) {
-            double v = a[j];
-            for (size_t k = 0; k < j; k++)
-                v -= q[k] * R1[k * m + j];
-            q[j] = v / R1[j * m + j];
-        }
-        for (size_t j = 0; j < m; j++) {
-            for (size_t k = j; k < m; k++)
-                G2[j * m + k] += q[j] * q[k];
-            c2[j] += q[j] * bi;
-        }
-    }
-    for (size_t j = 0; j < m; j++)
-        for (size_t k = 0; k < j; k++)
-            G2[j * m + k] = G2[k * m + j];
-    if (chol_upper(G2, m, R2) != 0)
-        return -1;
-    for (size_t i = 0; i < m; i++)
-        for (size_t j = 0; j < m; j++) {
-            double v = 0;
-            for (size_t k = i; k <= j; k++)
-                v += R2[i * m + k] * R1[k * m + j];
-            Rout[i * m + j] = v;
-        }
-    /* Qᵀ b = R2⁻ᵀ (Q1ᵀ b): forward substitution with R2ᵀ */
-    for (size_t j = 0; b && j < m; j++) {
-        double v = c2[j];
-        for (size_t k = 0; k < j; k++)
-            v -= R2[k * m + j] * qtb[k];
-        qtb[j] = v / R2[j * m + j];
-    }
-    return 0;
+    const struct mat_rows *mr = ctx;
+    memcpy(a, mr->A->data + i * mr->A->tda, mr->A->size2 * sizeof *a);
+    *bi = mr->b ? gsl_vector_get(mr->b, i) : 0;
 }
 
 /* The R-SVD of a tall A (n >= 8 m and over 4096 rows): A = Q R (by
@@ -565,7 +482,8 @@ static int tall_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S, const gsl_vecto
         return 0;
     }
     int ok = 1;
-    if (cholqr2(A, b, R->data, qtb) != 0) {
+    struct mat_rows mr = {A, b};
+    if (mf_cholqr2(n, m, mat_row, &mr, R->data, b ? qtb : NULL) != 0) {
         /* Householder: A's columns too close to dependent for the Gram */
         gsl_vector *tau = gsl_vector_alloc(m);
         gsl_vector *qb = b ? gsl_vector_alloc(n) : NULL;

@@ -283,6 +283,67 @@ static void test_tall_linear(void **s)
     gsl_rng_free(rng);
 }
 
+/* mf_polyfit on a long series (its CholeskyQR2 path, rows made on the
+ * fly): the generator's coefficients, its residual sum recomputed here,
+ * and the Householder path's answer (below 4096 rows) on a tenth of the
+ * same rows; degrees 0-5, x of every offset and span. */
+static void test_polyfit_long(void **s)
+{
+    (void)s;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 496);
+    for (int trial = 0; trial < 12; trial++) {
+        int deg = trial % 6;
+        size_t n = 40000;
+        double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y), *f = malloc(n * sizeof *f);
+        double x0 = gsl_ran_flat(rng, -100, 300), span = exp(gsl_ran_flat(rng, log(0.1), log(1e3)));
+        double c[6];
+        for (int k = 0; k <= deg; k++)
+            c[k] = gsl_ran_flat(rng, -1, 1);
+        for (size_t i = 0; i < n; i++) {
+            x[i] = x0 + span * (double)i / (double)(n - 1);
+            double u = 2 * (double)i / (double)(n - 1) - 1, v = 0;
+            for (int k = deg; k >= 0; k--)
+                v = v * u + c[k];
+            y[i] = v + gsl_ran_gaussian(rng, 0.01);
+        }
+        double coef[6], xc, xs;
+        double rss = mf_polyfit(x, y, n, deg, f, coef, &xc, &xs);
+        assert_true(rss >= 0);
+        double ss = 0;
+        for (size_t i = 0; i < n; i++) {
+            assert_close_abs(f[i], mf_polyval(coef, deg, xc, xs, x[i]), 1e-9);
+            ss += (y[i] - f[i]) * (y[i] - f[i]);
+        }
+        assert_close_rel(rss, ss, 1e-9);
+        /* the generator's coefficients (x scaled to [-1, 1] the same way) */
+        for (int k = 0; k <= deg; k++)
+            assert_close_abs(coef[k], c[k], 2e-3);
+        /* and Householder's answer (below 4096 rows) on 4000 of the rows,
+         * against this path on the same rows each taken twice: the same
+         * least squares, so the same coefficients to rounding */
+        size_t m = 4000;
+        double *xd = malloc(2 * m * sizeof *xd), *yd = malloc(2 * m * sizeof *yd);
+        for (size_t i = 0; i < m; i++) {
+            xd[i] = xd[m + i] = x[10 * i];
+            yd[i] = yd[m + i] = y[10 * i];
+        }
+        double ch[6], c2[6], xch, xsh, xc2, xs2;
+        double rh = mf_polyfit(xd, yd, m, deg, NULL, ch, &xch, &xsh);
+        double r2 = mf_polyfit(xd, yd, 2 * m, deg, NULL, c2, &xc2, &xs2);
+        assert_true(rh >= 0 && r2 >= 0);
+        assert_close_rel(r2, 2 * rh, 1e-9);
+        for (int k = 0; k <= deg; k++)
+            assert_close_abs(c2[k], ch[k], 1e-9);
+        free(xd);
+        free(yd);
+        free(x);
+        free(y);
+        free(f);
+    }
+    gsl_rng_free(rng);
+}
+
 static void test_fixed_and_bounds(void **s)
 {
     (void)s;
@@ -497,6 +558,7 @@ int main(void)
         cmocka_unit_test(test_truth_coverage),
         cmocka_unit_test(test_statistics_line),
         cmocka_unit_test(test_tall_linear),
+        cmocka_unit_test(test_polyfit_long),
         cmocka_unit_test(test_fixed_and_bounds),
         cmocka_unit_test(test_robust),
         cmocka_unit_test(test_global),
