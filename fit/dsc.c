@@ -157,7 +157,7 @@ out:
 
 struct step_data {
     const double *T, *y;
-    size_t a, n;
+    size_t a, n, stride; /* rows a, a + stride, ...: n of them */
 };
 
 static int step_resid(const double *p, double *r, void *d)
@@ -165,7 +165,7 @@ static int step_resid(const double *p, double *r, void *d)
     const struct step_data *sd = d;
     const mf_form *f = mf_form_find("step");
     for (size_t i = 0; i < sd->n; i++)
-        r[i] = sd->y[sd->a + i] - f->eval(p, sd->T[sd->a + i]);
+        r[i] = sd->y[sd->a + i * sd->stride] - f->eval(p, sd->T[sd->a + i * sd->stride]);
     return 0;
 }
 
@@ -175,7 +175,7 @@ static int step_jac(const double *p, double *J, void *d)
     const struct step_data *sd = d;
     const mf_form *f = mf_form_find("step");
     for (size_t i = 0; i < sd->n; i++) {
-        f->grad(p, sd->T[sd->a + i], J + 6 * i);
+        f->grad(p, sd->T[sd->a + i * sd->stride], J + 6 * i);
         for (int k = 0; k < 6; k++)
             J[6 * i + k] = -J[6 * i + k];
     }
@@ -292,7 +292,7 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
         mf_lsq_par_bounded("x0", "degC", x0, Ta - 5, Tb + 5),
         mf_lsq_par_bounded("width", "K", w0, 0.02, 0.5 * (a1 - b0)),
         mf_lsq_par("slope2", "W/(g*K)", L2[1])};
-    struct step_data sd = {T, y, ib0, ia1 - ib0 + 1};
+    struct step_data sd = {T, y, ib0, ia1 - ib0 + 1, 1};
     mf_lsq_problem pb = {.n = sd.n, .np = 6, .params = par, .f = step_resid,
                          .df = step_jac, .data = &sd};
     mf_lsq_result *res = mf_lsq_result_alloc(sd.n, 6);
@@ -302,7 +302,27 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
      * caller goes on to the next; the report says when none was found), so
      * its error is not the analysis's */
     mf_error lerr = {0};
-    int rc = mf_lsq_fit(&pb, NULL, res, &lerr);
+    mf_lsq_options lso;
+    mf_lsq_options_default(&lso);
+    size_t stride = mf_lsq_search_stride(sd.n);
+    if (stride > 1) {
+        /* a dense window: the step's fit on 1 row in stride first, then
+         * every row by Gauss-Newton from it (the trust region if that
+         * does not settle); the estimate is every row's */
+        struct step_data th = {T, y, ib0, (sd.n - 1) / stride + 1, stride};
+        mf_lsq_problem tp = pb;
+        tp.n = th.n;
+        tp.data = &th;
+        mf_lsq_result *tr = mf_lsq_result_alloc(th.n, 6);
+        if (tr && mf_lsq_fit(&tp, NULL, tr, &lerr) == MF_OK) {
+            for (int k = 0; k < 6; k++)
+                par[k].value = tr->value[k];
+            lso.near = 1;
+        }
+        mf_lsq_result_free(tr);
+        lerr = (mf_error){0};
+    }
+    int rc = mf_lsq_fit(&pb, &lso, res, &lerr);
     if (rc != MF_OK) {
         mf_lsq_result_free(res);
         return MF_ENOCONV;
