@@ -204,18 +204,22 @@ static int chol_upper(const double *G, size_t m, double *R)
 
 int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, double *qtb)
 {
+    enum { BLOCK = 64 }; /* rows asked of row() at a time */
     double G[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, c[MF_CHOLQR_COLS] = {0},
-           R1[MF_CHOLQR_COLS * MF_CHOLQR_COLS], R2[MF_CHOLQR_COLS * MF_CHOLQR_COLS],
-           a[MF_CHOLQR_COLS], q[MF_CHOLQR_COLS];
+           R1[MF_CHOLQR_COLS * MF_CHOLQR_COLS], R2[MF_CHOLQR_COLS * MF_CHOLQR_COLS];
+    double a[BLOCK * MF_CHOLQR_COLS], bb[BLOCK];
     if (m == 0 || m > MF_CHOLQR_COLS || n < m)
         return -1;
-    for (size_t i = 0; i < n; i++) {
-        double bi;
-        row(i, a, &bi, ctx);
-        for (size_t j = 0; j < m; j++) {
-            for (size_t k = j; k < m; k++)
-                G[j * m + k] += a[j] * a[k];
-            c[j] += a[j] * bi;
+    for (size_t i0 = 0; i0 < n; i0 += BLOCK) {
+        size_t cnt = n - i0 < BLOCK ? n - i0 : BLOCK;
+        row(i0, cnt, a, bb, ctx);
+        for (size_t r = 0; r < cnt; r++) {
+            const double *ar = a + r * m;
+            for (size_t j = 0; j < m; j++) {
+                for (size_t k = j; k < m; k++)
+                    G[j * m + k] += ar[j] * ar[k];
+                c[j] += ar[j] * bb[r];
+            }
         }
     }
     for (size_t j = 0; j < m; j++)
@@ -225,19 +229,22 @@ int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, doubl
         return -1;
     /* the second pass: q = a R1⁻¹ row by row (forward substitution) */
     double G2[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, c2[MF_CHOLQR_COLS] = {0};
-    for (size_t i = 0; i < n; i++) {
-        double bi;
-        row(i, a, &bi, ctx);
-        for (size_t j = 0; j < m; j++) {
-            double v = a[j];
-            for (size_t k = 0; k < j; k++)
-                v -= q[k] * R1[k * m + j];
-            q[j] = v / R1[j * m + j];
-        }
-        for (size_t j = 0; j < m; j++) {
-            for (size_t k = j; k < m; k++)
-                G2[j * m + k] += q[j] * q[k];
-            c2[j] += q[j] * bi;
+    for (size_t i0 = 0; i0 < n; i0 += BLOCK) {
+        size_t cnt = n - i0 < BLOCK ? n - i0 : BLOCK;
+        row(i0, cnt, a, bb, ctx);
+        for (size_t r = 0; r < cnt; r++) {
+            double *q = a + r * m; /* in place: a's row becomes q */
+            for (size_t j = 0; j < m; j++) {
+                double v = q[j];
+                for (size_t k = 0; k < j; k++)
+                    v -= q[k] * R1[k * m + j];
+                q[j] = v / R1[j * m + j];
+            }
+            for (size_t j = 0; j < m; j++) {
+                for (size_t k = j; k < m; k++)
+                    G2[j * m + k] += q[j] * q[k];
+                c2[j] += q[j] * bb[r];
+            }
         }
     }
     for (size_t j = 0; j < m; j++)
@@ -268,13 +275,15 @@ struct vander {
     double xc, xs;
     size_t p;
 };
-static void vander_row(size_t i, double *a, double *b, void *ctx)
+static void vander_row(size_t i0, size_t cnt, double *a, double *b, void *ctx)
 {
     const struct vander *v = ctx;
-    double u = (v->x[i] - v->xc) / v->xs, t = 1;
-    for (size_t k = 0; k < v->p; k++, t *= u)
-        a[k] = t;
-    *b = v->y[i];
+    for (size_t r = 0; r < cnt; r++) {
+        double u = (v->x[i0 + r] - v->xc) / v->xs, t = 1;
+        for (size_t k = 0; k < v->p; k++, t *= u)
+            a[r * v->p + k] = t;
+        b[r] = v->y[i0 + r];
+    }
 }
 
 double mf_polyfit(const double *x, const double *y, size_t n, int deg,

@@ -453,11 +453,14 @@ struct mat_rows {
     const gsl_matrix *A;
     const gsl_vector *b;
 };
-static void mat_row(size_t i, double *a, double *bi, void *ctx)
+static void mat_row(size_t i0, size_t cnt, double *a, double *b, void *ctx)
 {
     const struct mat_rows *mr = ctx;
-    memcpy(a, mr->A->data + i * mr->A->tda, mr->A->size2 * sizeof *a);
-    *bi = mr->b ? gsl_vector_get(mr->b, i) : 0;
+    size_t m = mr->A->size2;
+    for (size_t r = 0; r < cnt; r++) {
+        memcpy(a + r * m, mr->A->data + (i0 + r) * mr->A->tda, m * sizeof *a);
+        b[r] = mr->b ? mr->b->data[(i0 + r) * mr->b->stride] : 0;
+    }
 }
 
 /* The R-SVD of a tall A (n >= 8 m and over 4096 rows): A = Q R (by

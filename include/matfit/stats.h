@@ -71,17 +71,17 @@ typedef struct mf_lack_of_fit {
 void mf_lack_of_fit_eval(const double *resid, size_t n, double noise_sd,
                          mf_lack_of_fit *out);
 
-/* Row i of a tall least-squares problem: its m values into a, its
- * right-hand side into *b. */
-typedef void (*mf_row_fn)(size_t i, double *a, double *b, void *ctx);
+/* Rows i0 .. i0 + cnt - 1 of a tall least-squares problem: their m values
+ * into a (cnt x m, row-major), their right-hand sides into b[cnt]. */
+typedef void (*mf_row_fn)(size_t i0, size_t cnt, double *a, double *b, void *ctx);
 /* The most columns mf_cholqr2 takes. */
 #define MF_CHOLQR_COLS 16
 /* The triangular factor R (m x m, row-major, upper) of the n x m matrix
  * whose rows row() gives, by CholeskyQR2 (Yamamoto, Nakatsukasa,
  * Yanagisawa & Fukaya, ETNA 44, 2015: the Gram's Cholesky factor, then
  * again on A R1⁻¹, R = R2 R1; as accurate as Householder while A's
- * condition number is under ~1e7), in two passes over the rows and no
- * copy of them; qtb (NULL: not wanted) = Qᵀ b.  Returns 0, or -1 (a Gram
+ * condition number is under ~1e7), in two passes over the rows (asked
+ * for 64 at a time) and no copy of them; qtb (NULL: not wanted) = Qᵀ b.  Returns 0, or -1 (a Gram
  * not positive definite: A too ill-conditioned, or m over MF_CHOLQR_COLS):
  * the caller takes Householder. */
 int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *R, double *qtb);
