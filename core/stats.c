@@ -97,15 +97,21 @@ double mf_sd(const double *x, size_t n)
 
 double mf_noise_sd_diff2(const double *y, size_t n)
 {
-    if (n < 5)
+    return mf_noise_sd_diff2_every(y, n, 1);
+}
+
+double mf_noise_sd_diff2_every(const double *y, size_t n, size_t stride)
+{
+    if (n < 5 || stride == 0)
         return NAN;
-    size_t m = n - 2;
+    size_t m = (n - 2 + stride - 1) / stride;
     double *d = malloc(m * sizeof *d);
     if (!d)
         return NAN;
     int nan = 0;
     for (size_t i = 0; i < m; i++) {
-        d[i] = y[i] - 2 * y[i + 1] + y[i + 2];
+        size_t j = i * stride;
+        d[i] = y[j] - 2 * y[j + 1] + y[j + 2];
         nan |= isnan(d[i]);
     }
     if (nan) {

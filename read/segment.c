@@ -111,7 +111,12 @@ static int by_temperature(const double *T, const double *x, size_t off, size_t n
                           mf_segment **seg, size_t *nseg, size_t *cap,
                           const struct channel *ch)
 {
-    double sd = n >= 3 ? mf_noise_sd_diff2(T, n) : 0;
+    /* the scales of the thresholds - the noise, the rates' 95th
+     * percentile - from at most 100,000 rows of a long record (every
+     * sub-th): the estimates' own scatter is then a fraction of a percent,
+     * far inside the factors (5, 6, 0.05) they are multiplied by */
+    size_t sub = n > 200000 ? n / 100000 : 1;
+    double sd = n >= 3 ? mf_noise_sd_diff2_every(T, n, sub) : 0;
     if (n < 3)
         return push(seg, nseg, cap, off, off + n - 1, T - off, ch->hold);
     /* the local rate by a windowed least-squares slope over rows
@@ -120,7 +125,8 @@ static int by_temperature(const double *T, const double *x, size_t off, size_t n
     size_t w = n / 100 > 5 ? n / 100 : 5;
     if (w > 500)
         w = 500;
-    double *r = mf_big_realloc(NULL, n * sizeof *r), *ar = mf_big_realloc(NULL, n * sizeof *ar);
+    double *r = mf_big_realloc(NULL, n * sizeof *r),
+           *ar = mf_big_realloc(NULL, ((n + sub - 1) / sub) * sizeof *ar);
     signed char *cls = mf_big_realloc(NULL, n);
     if (!r || !ar || !cls) {
         free(r);
@@ -156,13 +162,15 @@ static int by_temperature(const double *T, const double *x, size_t off, size_t n
         double m = (double)(wb - wa);
         double den = sxx - sx * sx / m;
         r[i] = den > 0 ? (sxt - sx * st / m) / den : 0;
-        ar[i] = fabs(r[i]);
+        if (i % sub == 0)
+            ar[i / sub] = fabs(r[i]);
     }
+    size_t nar = (n + sub - 1) / sub;
     double dxm = x && n > 1 ? fabs(x[n - 1] - x[0]) / (double)(n - 1) : 1;
     if (!(dxm > 0))
         dxm = 1;
     /* the 95th percentile by selection, not a sort: linear in the rows */
-    double p95 = mf_select(ar, n, (size_t)(0.95 * (double)(n - 1)));
+    double p95 = mf_select(ar, nar, (size_t)(0.95 * (double)(nar - 1)));
     double m = (double)(2 * w + 1);
     double se = sd * sqrt(12.0 / (m * m * m)) / dxm;
     /* a programme's slowest ramp is ~0.01 K/min (micro-DSC 0.1 K/min and

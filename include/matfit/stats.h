@@ -14,6 +14,9 @@ extern "C" {
  * second differences, d_i = y_{i-1} − 2y_i + y_{i+1}, divided by √6 — exact
  * for white noise on any curve that is locally linear over three samples. */
 double mf_noise_sd_diff2(const double *y, size_t n);
+/* The same from every stride-th second difference (each of consecutive
+ * samples): a long record's noise from a subsample, NAN as above. */
+double mf_noise_sd_diff2_every(const double *y, size_t n, size_t stride);
 
 /* Median of a copy of x. */
 double mf_median(const double *x, size_t n);
