@@ -192,6 +192,20 @@ mf.write(json.dumps({"bench": "read_contract", "median_s": t, "peak_rss_kB": r, 
                      "data_kB": n * 3 * 8 / 1024}) + "\n")
 if pt is not None:
     py.write(json.dumps({"bench": "read_contract", "median_s": pt, "peak_rss_kB": pr}) + "\n")
+# the same numbers as a generic export (no metadata, an instrument's
+# header), read with the metadata given on the command line
+fx = f"{B}/side_dsc_export.csv"
+with open(f) as src, open(fx, "w") as dst:
+    for l in src:
+        if l.startswith("#"):
+            continue
+        if l[:1].isalpha():
+            l = "Time (s),Temperature (C),Heat Flow (mW)\n"
+        dst.write(l)
+t, r = run([M, "info", "-q", "--kind", "dsc", "--meta", "mass_mg=8", "--meta", "rate_C_per_min=10",
+            fx], 3)
+mf.write(json.dumps({"bench": "read_export", "median_s": t, "peak_rss_kB": r,
+                     "mb": os.path.getsize(fx) / 1e6, "data_kB": n * 3 * 8 / 1024}) + "\n")
 PY
 fi
 ir=""
@@ -249,7 +263,7 @@ for r in mf:
         extra = f"{r['samples']} samples"
     if name.startswith("rows_"):
         extra = f"{r['rows']} rows"
-    if name.startswith("side_") or name == "read_contract":
+    if name.startswith("side_") or name in ("read_contract", "read_export"):
         extra = (f"{r['rows']:,} rows, " if "rows" in r else f"{r['mb']:.1f} MB, {r['mb'] / r['median_s']:.0f} MB/s, ") + \
                 f"peak RSS {r['peak_rss_kB'] / 1024:.1f} MB" + \
                 (f" vs {p['peak_rss_kB'] / 1024:.1f} MB" if p else "")
@@ -381,6 +395,13 @@ for r in mf:
     verdict.append(f"- {name[5:]}: matfit {r['median_s']:.3g} s, {r['peak_rss_kB'] / 1024:.0f} MB; "
                    f"numpy/SciPy {p['median_s']:.3g} s, {p['peak_rss_kB'] / 1024:.0f} MB; "
                    f"{ratio:.1f}x" + (" — met" if ok else " — NOT met (goal 2x, less memory)"))
+re_ = res.get("read_export")
+if re_:
+    rate = re_["mb"] / re_["median_s"]
+    mem = re_["peak_rss_kB"] / re_["data_kB"]
+    verdict.append(f"- the reader, `matfit info` on the same numbers as a {re_['mb']:.1f} MB generic "
+                   f"export: {rate:.0f} MB/s, peak RSS {mem:.2f}x the doubles it holds"
+                   + (" — met" if rate >= 300 and mem <= 2 else " — NOT met (goal 300 MB/s, 2x)"))
 rc = res.get("read_contract")
 if rc:
     rate = rc["mb"] / rc["median_s"]
