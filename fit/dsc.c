@@ -302,27 +302,14 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
      * caller goes on to the next; the report says when none was found), so
      * its error is not the analysis's */
     mf_error lerr = {0};
-    mf_lsq_options lso;
-    mf_lsq_options_default(&lso);
+    /* a dense window: the step's fit on 1 row in stride first, then every
+     * row by Gauss-Newton from it (mf_lsq_fit_thinned) */
     size_t stride = mf_lsq_search_stride(sd.n);
-    if (stride > 1) {
-        /* a dense window: the step's fit on 1 row in stride first, then
-         * every row by Gauss-Newton from it (the trust region if that
-         * does not settle); the estimate is every row's */
-        struct step_data th = {T, y, ib0, (sd.n - 1) / stride + 1, stride};
-        mf_lsq_problem tp = pb;
-        tp.n = th.n;
-        tp.data = &th;
-        mf_lsq_result *tr = mf_lsq_result_alloc(th.n, 6);
-        if (tr && mf_lsq_fit(&tp, NULL, tr, &lerr) == MF_OK) {
-            for (int k = 0; k < 6; k++)
-                par[k].value = tr->value[k];
-            lso.near = 1;
-        }
-        mf_lsq_result_free(tr);
-        lerr = (mf_error){0};
-    }
-    int rc = mf_lsq_fit(&pb, &lso, res, &lerr);
+    struct step_data th = {T, y, ib0, (sd.n - 1) / stride + 1, stride};
+    mf_lsq_problem tp = pb;
+    tp.n = th.n;
+    tp.data = &th;
+    int rc = mf_lsq_fit_thinned(&pb, stride > 1 ? &tp : NULL, stride, NULL, res, &lerr);
     if (rc != MF_OK) {
         mf_lsq_result_free(res);
         return MF_ENOCONV;

@@ -244,56 +244,35 @@ static int joule_jac(const double *p, double *J, void *data)
     return 0;
 }
 
-/* The multistart of pb on a copy of r thinned to every stride-th row.
- * Outputs: best[np] its best end point, nstarts[0] the starts it ran,
- *          nstarts[1] its model evaluations
- * Returns: MF_OK, MF_ENOMEM, or the search's failure (err set). */
-static int search_thinned(mf_joule_result *r, const mf_lsq_problem *pb,
-                          const mf_lsq_options *lo, size_t stride, double *best, int *nstarts,
-                          mf_error *err)
+/* A copy of r's recording thinned to every stride-th row, in sub (its
+ * arrays in *buf, the caller frees): the exact steps take any interval,
+ * the drive held over it.  Returns: MF_OK or MF_ENOMEM. */
+static int thinned(const mf_joule_result *r, size_t stride, mf_joule_result *sub, double **buf)
 {
     size_t m = (r->n - 1) / stride + 1;
-    mf_joule_result sub = *r;
-    double *buf = malloc(5 * m * sizeof *buf);
-    mf_lsq_result *res = mf_lsq_result_alloc(m, pb->np);
-    if (!buf || !res) {
-        free(buf);
-        mf_lsq_result_free(res);
-        return mf_fail(err, MF_ENOMEM, "out of memory");
-    }
-    double *t = buf, *T = buf + m, *I = buf + 2 * m, *V = buf + 3 * m;
+    *sub = *r;
+    double *t = *buf = malloc(5 * m * sizeof *t);
+    if (!t)
+        return MF_ENOMEM;
+    double *T = t + m, *I = t + 2 * m, *V = t + 3 * m;
     for (size_t i = 0; i < m; i++) {
         t[i] = r->t[i * stride];
         T[i] = r->T[i * stride];
         I[i] = r->I[i * stride];
         V[i] = r->V ? r->V[i * stride] : 0;
     }
-    sub.n = m;
-    sub.t = t;
-    sub.T = T;
-    sub.I = I;
-    sub.V = r->V ? V : NULL;
-    sub.Tmodel = buf + 4 * m;
-    sub.drive.n = m;
-    sub.drive.t = t;
-    sub.drive.I = I;
-    sub.drive.V = sub.V;
-    sub.drive.P = r->drive.P ? I : NULL;
-    mf_lsq_problem sp = *pb;
-    /* the starts kept: the result shows where the search began */
-    sp.n = m;
-    sp.data = &sub;
-    sp.tss = mf_lsq_tss(T, NULL, m);
-    int rc = mf_lsq_fit(&sp, lo, res, err);
-    if (mf_lsq_ran(rc)) {
-        memcpy(best, res->value, pb->np * sizeof *best);
-        nstarts[0] = res->nstarts;
-        nstarts[1] = res->nfev; /* a thinned copy's evaluations, counted as evaluations */
-        rc = MF_OK;
-    }
-    free(buf);
-    mf_lsq_result_free(res);
-    return rc;
+    sub->n = m;
+    sub->t = t;
+    sub->T = T;
+    sub->I = I;
+    sub->V = r->V ? V : NULL;
+    sub->Tmodel = t + 4 * m;
+    sub->drive.n = m;
+    sub->drive.t = t;
+    sub->drive.I = I;
+    sub->drive.V = sub->V;
+    sub->drive.P = r->drive.P ? I : NULL;
+    return MF_OK;
 }
 
 static double *copy_col(const double *v, size_t n)
@@ -604,39 +583,23 @@ static int joule_fit(mf_dataset *ds, const mf_joule_options *opt,
         mf_joule_result_free(r);
         return mf_fail(err, MF_ENOMEM, "out of memory");
     }
-    size_t stride = mf_lsq_search_stride(n);
-    char searched[96] = "";
-    double best[4], given[4];
-    int nstarts[2] = {1, 0};
-    if (stride > 1 && lo.n_starts > 1) {
-        /* the starts' basin search on every stride-th row (the exact steps
-         * take any interval, the drive held over it), the fit itself from
-         * its best on every row: the estimate and its errors are the whole
-         * recording's, only the choice of start is the thinned one's */
-        if ((rc = search_thinned(r, &pb, &lo, stride, best, nstarts, err)) != MF_OK) {
+    /* a long recording: the starts' search on 1 row in stride, the fit
+     * itself from its best on every row (mf_lsq_fit_thinned) */
+    size_t stride = lo.n_starts > 1 ? mf_lsq_search_stride(n) : 1;
+    mf_joule_result sub;
+    double *sbuf = NULL;
+    mf_lsq_problem sp = pb;
+    if (stride > 1) {
+        if (thinned(r, stride, &sub, &sbuf) != MF_OK) {
             mf_joule_result_free(r);
-            return rc;
+            return mf_fail(err, MF_ENOMEM, "out of memory");
         }
-        snprintf(searched, sizeof searched, "multistart on 1 row in %zu, then ", stride);
-        lo.global = MF_GLOBAL_NONE;
-        lo.near = 1;
-        for (size_t k = 0; k < 4; k++) {
-            given[k] = r->par[k].value;
-            r->par[k].value = best[k];
-        }
+        sp.n = sub.n;
+        sp.data = &sub;
+        sp.tss = mf_lsq_tss(sub.T, NULL, sub.n);
     }
-    rc = mf_lsq_fit(&pb, &lo, r->lsq, err);
-    if (searched[0]) {
-        for (size_t k = 0; k < 4; k++)
-            r->par[k].value = given[k]; /* the result's starts: the given ones */
-        if (mf_lsq_ran(rc)) {
-            char m[sizeof r->lsq->method];
-            snprintf(m, sizeof m, "%s%s", searched, r->lsq->method);
-            memcpy(r->lsq->method, m, sizeof m);
-            r->lsq->nstarts = nstarts[0];
-            r->lsq->nfev += nstarts[1];
-        }
-    }
+    rc = mf_lsq_fit_thinned(&pb, stride > 1 ? &sp : NULL, stride, &lo, r->lsq, err);
+    free(sbuf);
     if (!mf_lsq_ran(rc)) {
         mf_joule_result_free(r);
         return rc;

@@ -14,6 +14,7 @@
 #include "matfit/lsq.h"
 #include "matfit/bigalloc.h"
 
+#include <assert.h>
 #include <float.h>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
@@ -1318,6 +1319,58 @@ int mf_lsq_fit(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
     MF_GUARD_BEGIN;
     int rc = lsq_fit_run(pb, opt_in, res, err);
     MF_GUARD_END;
+    return rc;
+}
+
+int mf_lsq_fit_thinned(const mf_lsq_problem *pb, const mf_lsq_problem *thin, size_t stride,
+                       const mf_lsq_options *opt, mf_lsq_result *res, mf_error *err)
+{
+    if (!thin || stride <= 1)
+        return mf_lsq_fit(pb, opt, res, err);
+    assert(thin->np == pb->np && thin->params == pb->params);
+    mf_lsq_options o;
+    if (opt)
+        o = *opt;
+    else
+        mf_lsq_options_default(&o);
+    mf_lsq_result *rs = mf_lsq_result_alloc(thin->n, thin->np);
+    mf_lsq_param *par = malloc(pb->np * sizeof *par);
+    if (!rs || !par) {
+        mf_lsq_result_free(rs);
+        free(par);
+        return mf_fail(err, MF_ENOMEM, "least squares: out of memory");
+    }
+    int rc = mf_lsq_fit(thin, &o, rs, err);
+    if (mf_lsq_ran(rc)) {
+        /* every row from the thinned copy's end point */
+        memcpy(par, pb->params, pb->np * sizeof *par);
+        for (size_t k = 0; k < pb->np; k++)
+            par[k].value = rs->value[k];
+        mf_lsq_problem full = *pb;
+        full.params = par;
+        o.global = MF_GLOBAL_NONE;
+        o.near = 1;
+        char first[sizeof rs->method];
+        snprintf(first, sizeof first, "%s", rs->method);
+        rc = mf_lsq_fit(&full, &o, res, err);
+        res->params = pb->params; /* the names and the given starts */
+        if (mf_lsq_ran(rc)) {
+            /* both stages named; where the first's name leaves no room,
+             * a shorter form (never a name cut off) */
+            char m[sizeof res->method];
+            if ((size_t)snprintf(m, sizeof m, "%s on 1 row in %zu; every row: %s", first, stride,
+                                 res->method) >= sizeof m)
+                snprintf(m, sizeof m, "%s on 1 row in %zu; every row: %s",
+                         rs->nstarts > 1 ? "multistart" : "a fit", stride, res->method);
+            memcpy(res->method, m, sizeof m);
+            res->nstarts = rs->nstarts;
+            res->nfev += rs->nfev;
+            res->njev += rs->njev;
+            res->niter += rs->niter;
+        }
+    }
+    mf_lsq_result_free(rs);
+    free(par);
     return rc;
 }
 

@@ -184,49 +184,19 @@ static int fit_model(mf_tma_result *r, mf_tma_model *m, int smooth, double Tb0,
      * with a small constant.  The result is the fit to all the data, and
      * its method says so. */
     size_t stride = mf_lsq_search_stride(r->n);
-    double given[5];
-    int nstarts = 1, nfev = 0;
-    if (stride > 1) {
-        struct tma_data ts = {r->T, r->eps, (r->n + stride - 1) / stride, stride, smooth};
-        mf_lsq_problem ps = {.n = ts.n, .np = 5, .params = m->par, .f = tma_resid,
-                             .df = tma_jac, .data = &ts};
-        mf_lsq_result *rs = mf_lsq_result_alloc(ts.n, 5);
-        if (!rs)
-            return mf_fail(err, MF_ENOMEM, "out of memory");
-        int rc = mf_lsq_fit(&ps, &o, rs, err);
-        if (mf_lsq_ran(rc))
-            for (int k = 0; k < 5; k++) {
-                given[k] = m->par[k].value;
-                m->par[k].value = rs->value[k];
-            }
-        nstarts = rs->nstarts;
-        nfev = rs->nfev;
-        mf_lsq_result_free(rs);
-        if (!mf_lsq_ran(rc))
-            return rc;
-        o.global = MF_GLOBAL_NONE;
-        o.near = 1;
-    }
+    struct tma_data ts = {r->T, r->eps, (r->n + stride - 1) / stride, stride, smooth};
     struct tma_data td = {r->T, r->eps, r->n, 1, smooth};
     mf_lsq_problem pb = {.n = r->n, .np = 5, .params = m->par, .f = tma_resid,
                          .df = tma_jac,
                          .data = &td, .tss = mf_lsq_tss(r->eps, NULL, r->n)};
+    mf_lsq_problem ps = pb;
+    ps.n = ts.n;
+    ps.data = &ts;
+    ps.tss = 0;
     m->lsq = mf_lsq_result_alloc(r->n, 5);
     if (!m->lsq)
         return mf_fail(err, MF_ENOMEM, "out of memory");
-    int rc = mf_lsq_fit(&pb, &o, m->lsq, err);
-    if (stride > 1) {
-        for (int k = 0; k < 5; k++)
-            m->par[k].value = given[k]; /* the result's starts: the given ones */
-        if (mf_lsq_ran(rc)) {
-            char meth[sizeof m->lsq->method];
-            snprintf(meth, sizeof meth, "multistart on 1 row in %zu, then %s", stride,
-                     m->lsq->method);
-            memcpy(m->lsq->method, meth, sizeof meth);
-            m->lsq->nstarts = nstarts;
-            m->lsq->nfev += nfev;
-        }
-    }
+    int rc = mf_lsq_fit_thinned(&pb, stride > 1 ? &ps : NULL, stride, &o, m->lsq, err);
     if (!mf_lsq_ran(rc))
         return rc;
     m->bic = m->lsq->bic;

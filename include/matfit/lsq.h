@@ -110,6 +110,18 @@ typedef struct mf_lsq_result {
 #define MF_LSQ_SEARCH_ROWS 5000
 /* The stride that thins n rows to at most MF_LSQ_SEARCH_ROWS (1: none). */
 size_t mf_lsq_search_stride(size_t n);
+/* pb fitted from where opt's fit of `thin` ended: thin is the same model
+ * and parameters over a copy of pb's rows thinned to 1 in `stride` (the
+ * caller's, as mf_lsq_search_stride gives it), where the global phase and
+ * the trust region see the curve's shape at a fraction of the cost; pb
+ * then runs on every row by Gauss-Newton from there (opt->near), so the
+ * estimate and its errors are every row's.  thin NULL or stride 1: plain
+ * mf_lsq_fit.  res as mf_lsq_fit fills it, its method naming both stages,
+ * its starts and evaluations both stages'; pb->params (the given starts)
+ * unchanged.  Returns: as mf_lsq_fit (a failure of the thinned stage is
+ * the result's). */
+int mf_lsq_fit_thinned(const mf_lsq_problem *pb, const mf_lsq_problem *thin, size_t stride,
+                       const mf_lsq_options *opt, mf_lsq_result *res, mf_error *err);
 
 /* A result for n residuals and np parameters, owned by the caller
  * (mf_lsq_result_free); NULL when out of memory. */
