@@ -55,20 +55,15 @@ done
 # the actuator model and the diagnosis besides); timed around the process by
 # Python's perf_counter (a shell's `date` costs more than the batch), peak
 # memory by wait4, the same way for the Python pipeline
-/usr/bin/python3 - "$M" "$SREF" "$TRE" "$B" <<'PY' || { echo "bench: the pipeline timing failed" >&2; exit 1; }
+PYTHONPATH=bench /usr/bin/python3 - "$M" "$SREF" "$TRE" "$B" <<'PY' || { echo "bench: the pipeline timing failed" >&2; exit 1; }
 import json, os, statistics, subprocess, sys, time
+import timing
 M, REF, TRE, B = sys.argv[1:5]
 def run(cmd, reps):
-    ts, rss = [], 0
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        _, status, ru = os.wait4(p.pid, 0)
-        ts.append(time.perf_counter() - t0)
-        rss = max(rss, ru.ru_maxrss)
-        if os.waitstatus_to_exitcode(status) != 0:
-            sys.exit(f"bench: {' '.join(cmd)} failed")
-    return statistics.median(ts), rss
+    t, rss = timing.run(cmd, reps)
+    if t is None:
+        sys.exit(f"bench: {' '.join(cmd)} failed")
+    return t, rss
 nfiles = sum(f.endswith(".csv") for _, _, fs in os.walk(REF) for f in fs)
 # the tensile rows of the batch (its shape: ~5,000 per specimen)
 trows = 0
@@ -148,23 +143,13 @@ PY
 # polyfit on the same model), medians and peak RSS; and the reader alone
 # (`matfit info`) beside loadtxt on the 10^6-row DSC file
 if /usr/bin/python3 -c 'import scipy' 2>/dev/null; then
-/usr/bin/python3 - "$M" "$B" "${BENCH_SIDE_ROWS:-1000000}" <<'PY' || echo "bench: the side-by-side rows failed" >&2
-import json, os, statistics, subprocess, sys, time
+PYTHONPATH=bench /usr/bin/python3 - "$M" "$B" "${BENCH_SIDE_ROWS:-1000000}" <<'PY' || echo "bench: the side-by-side rows failed" >&2
+import json, os, subprocess, sys
+from timing import run
 M, B, top = sys.argv[1], sys.argv[2], int(float(sys.argv[3]))
 gen = os.path.join(B, "bench")
 cmd = {"dsc": "dsc", "tma": "tma", "resistivity": "resistivity", "joule": "joule",
        "tensile": "modulus", "ogden": "ogden"}
-def run(argv, reps):
-    ts, rss = [], 0
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        p = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        _, status, ru = os.wait4(p.pid, 0)
-        ts.append(time.perf_counter() - t0)
-        rss = max(rss, ru.ru_maxrss)
-        if os.waitstatus_to_exitcode(status) != 0:
-            return None, rss
-    return statistics.median(ts), rss
 mf = open(f"{B}/matfit.jsonl", "a")
 py = open(f"{B}/python.jsonl", "a")
 for kind, sub in cmd.items():

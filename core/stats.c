@@ -208,39 +208,23 @@ static int chol_upper(const double *G, size_t m, double *R)
     return 0;
 }
 
-int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, double *qtb)
+/* One pass of CholeskyQR over the rows: G = Σ qᵀq and c = Σ qᵀb, where q
+ * is each row itself (R1 NULL) or the row times R1⁻¹ (forward
+ * substitution), then G's upper factor into R.  Returns 0 or -1 (G not
+ * positive definite). */
+static int cholqr_pass(size_t n, size_t m, mf_row_fn row, void *ctx, const double *R1,
+                       double *R, double *c)
 {
     enum { BLOCK = 64 }; /* rows asked of row() at a time */
-    double G[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, c[MF_CHOLQR_COLS] = {0},
-           R1[MF_CHOLQR_COLS * MF_CHOLQR_COLS], R2[MF_CHOLQR_COLS * MF_CHOLQR_COLS];
-    double a[BLOCK * MF_CHOLQR_COLS], bb[BLOCK];
-    if (m == 0 || m > MF_CHOLQR_COLS || n < m)
-        return -1;
-    for (size_t i0 = 0; i0 < n; i0 += BLOCK) {
-        size_t cnt = n - i0 < BLOCK ? n - i0 : BLOCK;
-        row(i0, cnt, a, bb, ctx);
-        for (size_t r = 0; r < cnt; r++) {
-            const double *ar = a + r * m;
-            for (size_t j = 0; j < m; j++) {
-                for (size_t k = j; k < m; k++)
-                    G[j * m + k] += ar[j] * ar[k];
-                c[j] += ar[j] * bb[r];
-            }
-        }
-    }
+    double G[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, a[BLOCK * MF_CHOLQR_COLS], bb[BLOCK];
     for (size_t j = 0; j < m; j++)
-        for (size_t k = 0; k < j; k++)
-            G[j * m + k] = G[k * m + j];
-    if (chol_upper(G, m, R1) != 0)
-        return -1;
-    /* the second pass: q = a R1⁻¹ row by row (forward substitution) */
-    double G2[MF_CHOLQR_COLS * MF_CHOLQR_COLS] = {0}, c2[MF_CHOLQR_COLS] = {0};
+        c[j] = 0;
     for (size_t i0 = 0; i0 < n; i0 += BLOCK) {
         size_t cnt = n - i0 < BLOCK ? n - i0 : BLOCK;
         row(i0, cnt, a, bb, ctx);
         for (size_t r = 0; r < cnt; r++) {
-            double *q = a + r * m; /* in place: a's row becomes q */
-            for (size_t j = 0; j < m; j++) {
+            double *q = a + r * m; /* in place: the row becomes q */
+            for (size_t j = 0; R1 && j < m; j++) {
                 double v = q[j];
                 for (size_t k = 0; k < j; k++)
                     v -= q[k] * R1[k * m + j];
@@ -248,15 +232,26 @@ int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, doubl
             }
             for (size_t j = 0; j < m; j++) {
                 for (size_t k = j; k < m; k++)
-                    G2[j * m + k] += q[j] * q[k];
-                c2[j] += q[j] * bb[r];
+                    G[j * m + k] += q[j] * q[k];
+                c[j] += q[j] * bb[r];
             }
         }
     }
     for (size_t j = 0; j < m; j++)
         for (size_t k = 0; k < j; k++)
-            G2[j * m + k] = G2[k * m + j];
-    if (chol_upper(G2, m, R2) != 0)
+            G[j * m + k] = G[k * m + j];
+    return chol_upper(G, m, R);
+}
+
+int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, double *qtb)
+{
+    double R1[MF_CHOLQR_COLS * MF_CHOLQR_COLS], R2[MF_CHOLQR_COLS * MF_CHOLQR_COLS],
+           c[MF_CHOLQR_COLS];
+    if (m == 0 || m > MF_CHOLQR_COLS || n < m)
+        return -1;
+    /* R1 from AᵀA, then R2 from (A R1⁻¹)ᵀ(A R1⁻¹): R = R2 R1 */
+    if (cholqr_pass(n, m, row, ctx, NULL, R1, c) != 0 ||
+        cholqr_pass(n, m, row, ctx, R1, R2, c) != 0)
         return -1;
     for (size_t i = 0; i < m; i++)
         for (size_t j = 0; j < m; j++) {
@@ -267,7 +262,7 @@ int mf_cholqr2(size_t n, size_t m, mf_row_fn row, void *ctx, double *Rout, doubl
         }
     /* Qᵀ b = R2⁻ᵀ (Q1ᵀ b): forward substitution with R2ᵀ */
     for (size_t j = 0; qtb && j < m; j++) {
-        double v = c2[j];
+        double v = c[j];
         for (size_t k = 0; k < j; k++)
             v -= R2[k * m + j] * qtb[k];
         qtb[j] = v / R2[j * m + j];
