@@ -69,7 +69,7 @@ $(BUILD)/libmatfit.a: $(LIB_OBJ)
 
 # The public API: every header but the library's internal ones (installed,
 # and the only names the shared library exports).
-INTERNAL_HDRS := $(addprefix include/matfit/,guard.h slurp.h sha256.h memtext.h stats.h)
+INTERNAL_HDRS := $(addprefix include/matfit/,guard.h slurp.h sha256.h memtext.h stats.h bigalloc.h)
 PUBLIC_HDRS := $(filter-out $(INTERNAL_HDRS),$(wildcard include/matfit/*.h))
 
 # The shared library exports what the public headers declare and nothing

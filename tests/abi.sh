@@ -1,7 +1,7 @@
 #!/bin/sh
 # The shared library's exported names against the public headers: every
 # function or object it exports is declared in an installed header, none of
-# the internal ones (guard, slurp, sha256, memtext, stats) is exported, and
+# the internal ones (guard, slurp, sha256, memtext, stats, bigalloc) is exported, and
 # no public header includes an internal one.  Prints "N passed, N failed".
 so=$1; shift
 pass=0; failn=0
@@ -16,7 +16,7 @@ for s in $(nm -D --defined-only "$so" | awk '$2 ~ /[TDRB]/ {print $3}' | sed 's/
     esac
 done
 for h in "$@"; do
-    if grep -qE '#include "matfit/(guard|slurp|sha256|memtext|stats)\.h"' "$h"; then
+    if grep -qE '#include "matfit/(guard|slurp|sha256|memtext|stats|bigalloc)\.h"' "$h"; then
         failn=$((failn + 1)); echo "FAIL: public $h includes an internal header" >&2
     else pass=$((pass + 1)); fi
 done
