@@ -10,25 +10,20 @@
  * accurately", PLDI 1990, the "fast path").  A significand short enough
  * that m * 10^(p - 22) is still an exact integer below 2^53 takes the
  * fast path too (the extended form).  Everything else - 17 or more
- * significant digits, subnormals, exponents past 22 - goes to strtod_l in
- * the C locale, which is exact.  The fast path is where the reader spends
- * its time; the slow one is where exactness is hard, and glibc's is proven.
+ * significant digits, subnormals, exponents past 22 - goes to strtod,
+ * which is exact (and in the C locale: core/clocale.h makes every library
+ * source's strtod the C locale's).  The fast path is where the reader
+ * spends its time; the slow one is where exactness is hard, and glibc's
+ * is proven.
  */
-#define _GNU_SOURCE /* strtod_l, newlocale */
 #include "internal.h"
 
-#include <locale.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-static locale_t c_locale;
-static pthread_once_t c_locale_once = PTHREAD_ONCE_INIT;
-static void c_locale_init(void) { c_locale = newlocale(LC_ALL_MASK, "C", (locale_t)0); }
-
-/* strtod of [s, s + n) in the C locale (the text is well formed).
+/* strtod of [s, s + n) (the text is well formed).
  * Returns: the value; 0 with *ok 0 when no memory was to be had for a copy
  * of a text longer than the stack buffer. */
 static double slow(const char *s, size_t n, int *ok)
@@ -39,11 +34,7 @@ static double slow(const char *s, size_t n, int *ok)
         return 0;
     memcpy(b, s, n);
     b[n] = '\0';
-    pthread_once(&c_locale_once, c_locale_init);
-    /* newlocale failing leaves the host's locale; the grammar above holds
-     * only '.' then, which every locale's strtod reads in "C" too unless
-     * its decimal mark is another (and then the fast path alone is right) */
-    double v = c_locale ? strtod_l(b, NULL, c_locale) : strtod(b, NULL);
+    double v = strtod(b, NULL);
     if (b != small)
         free(b);
     return v;
