@@ -257,16 +257,10 @@ const char *mf_dataset_meta_string(const mf_dataset *ds, const char *key)
     return m ? m->value : NULL;
 }
 
-/* The contract's numbers are read/number.c's (mf_number_parse). */
-static int parse_number(const char *s, size_t len, double *out)
-{
-    return mf_number_parse(s, len, out);
-}
-
 static int meta_number(const mf_dataset *ds, const struct meta *m, double *out,
                        mf_error *err)
 {
-    int rc = parse_number(m->value, strlen(m->value), out);
+    int rc = mf_number_parse(m->value, strlen(m->value), out);
     if (rc == -2)
         return mf_fail(err, MF_EINPUT,
                        "%s:%ld: metadata '%s' = '%s' is not finite; expected a "
@@ -502,7 +496,7 @@ static void take_field(struct reader *r, const char *str, size_t len)
     if (j >= ds->ncols || !ds->cols[j].read)
         return; /* an extra field: counted, checked for raggedness later */
     double v;
-    int rc = parse_number(str, len, &v);
+    int rc = mf_number_parse(str, len, &v);
     if (rc != 0) {
         char shown[48];
         size_t n = len < sizeof shown - 4 ? len : sizeof shown - 4;
@@ -784,7 +778,7 @@ static int physical_range(mf_dataset *ds, mf_error *err)
     for (size_t q = 0; q < sizeof pos / sizeof pos[0]; q++) {
         const struct meta *m = find_meta(ds, pos[q].key);
         double v;
-        if (!m || parse_number(m->value, strlen(m->value), &v) != 0)
+        if (!m || mf_number_parse(m->value, strlen(m->value), &v) != 0)
             continue; /* absent, or not a number: the kind's checks say so */
         if (!(v > 0))
             return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a positive value",
@@ -799,7 +793,7 @@ static int physical_range(mf_dataset *ds, mf_error *err)
     for (size_t q = 0; temps[q]; q++) {
         const struct meta *m = find_meta(ds, temps[q]);
         double v;
-        if (m && parse_number(m->value, strlen(m->value), &v) == 0 &&
+        if (m && mf_number_parse(m->value, strlen(m->value), &v) == 0 &&
             !(v >= -273.15 && v <= 1e4))
             return mf_fail(err, MF_EINPUT, "%s:%ld: %s = %g; expected a temperature at or "
                            "above absolute zero (-273.15 degC) and below 1e4 degC",
@@ -837,11 +831,11 @@ static int physical_range(mf_dataset *ds, mf_error *err)
     if (act || heated) {
         double h = 3; /* the paper's actuator where the file does not say */
         const struct meta *m = find_meta(ds, "hinges");
-        if (m && (parse_number(m->value, strlen(m->value), &h) != 0 || !(h >= 1 && h <= 9)))
+        if (m && (mf_number_parse(m->value, strlen(m->value), &h) != 0 || !(h >= 1 && h <= 9)))
             return mf_fail(err, MF_EINPUT, "%s:%ld: hinges = %s; expected a count of 1 to 9",
                            ds->path, m->line, m->value);
         double hv;
-        if (heated && (parse_number(heated->value, strlen(heated->value), &hv) != 0 ||
+        if (heated && (mf_number_parse(heated->value, strlen(heated->value), &hv) != 0 ||
                        hv != floor(hv) || hv < 1 || hv > h))
             return mf_fail(err, MF_EINPUT, "%s:%ld: hinge = %s; expected the heated hinge's "
                            "number, 1 to %g (metadata hinges%s)", ds->path, heated->line,
@@ -851,7 +845,7 @@ static int physical_range(mf_dataset *ds, mf_error *err)
         double h = 3;
         const struct meta *m = find_meta(ds, "hinges");
         if (m)
-            parse_number(m->value, strlen(m->value), &h);
+            mf_number_parse(m->value, strlen(m->value), &h);
         for (size_t i = 0; i < ds->nrows; i++) {
             double a = act->v[i];
             if (a < 0 || a != floor(a) || a > 987654321)
@@ -981,19 +975,21 @@ static int begin_header(struct reader *r, const char *name, unsigned flags,
     return MF_OK;
 }
 
-/* Row ds->nrows is on `line`: nothing kept while the rows are consecutive
- * lines (line0 + i), an array of every row's line from the first that is
- * not (a blank line among the rows).  Returns: 0, or -1 out of memory. */
-static int note_row_line(mf_dataset *ds, long line)
+/* Row ds->nrows, its values stored, is on `line`: counted, its line kept
+ * as nothing while the rows are consecutive lines (line0 + i), in an array
+ * of every row's line from the first that is not (a blank line among the
+ * rows).  Returns: 0, or -1 out of memory (the row not counted). */
+static int end_row(mf_dataset *ds, long line)
 {
     if (!ds->row_line) {
         if (ds->nrows == 0) {
             ds->line0 = line;
             ds->line_step = 1;
+        }
+        if (line == ds->line0 + (long)ds->nrows) {
+            ds->nrows++;
             return 0;
         }
-        if (line == ds->line0 + (long)ds->nrows)
-            return 0;
         long *rl = malloc(ds->caprows * sizeof *rl);
         if (!rl)
             return -1;
@@ -1002,7 +998,7 @@ static int note_row_line(mf_dataset *ds, long line)
         ds->row_line = rl;
     }
     assert(ds->nrows < ds->caprows);
-    ds->row_line[ds->nrows] = line;
+    ds->row_line[ds->nrows++] = line;
     return 0;
 }
 
@@ -1178,11 +1174,10 @@ static int contract_lines(mf_contract_reader *rd, const char *buf, size_t len, i
             size_t n = fast_row(ds, buf + pos, buf + stop);
             if (n) {
                 pos += n;
-                if (note_row_line(ds, ++r->line) != 0) {
+                if (end_row(ds, ++r->line) != 0) {
                     rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
                     goto done;
                 }
-                ds->nrows++;
                 continue;
             }
         }
@@ -1271,11 +1266,10 @@ static int contract_lines(mf_contract_reader *rd, const char *buf, size_t len, i
                          ds->ncols, ds->header_line);
             goto done;
         }
-        if (note_row_line(ds, r->line) != 0) {
+        if (end_row(ds, r->line) != 0) {
             rc = mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
             goto done;
         }
-        ds->nrows++;
     }
 done:
     rd->seen += pos;
@@ -1326,19 +1320,13 @@ int mf_contract_reader_finish(mf_contract_reader *rd, const char *rest, size_t l
 
 /* A FORMATS.md file from memory: the contract reader given it whole.
  * Returns: MF_OK with *out the dataset (mf_dataset_free); else err names
- *          the file and line, and *out is untouched. */
+ *          the file and line, and *out is NULL. */
 static int read_buf(const char *buf, size_t len, const char *name, unsigned flags,
                     mf_dataset **out, mf_error *err)
 {
     mf_contract_reader *rd;
     int rc = mf_contract_reader_alloc(name, flags, len, &rd, err);
-    if (rc != MF_OK)
-        return rc;
-    mf_dataset *ds;
-    rc = mf_contract_reader_finish(rd, buf, len, &ds, err);
-    if (rc == MF_OK)
-        *out = ds;
-    return rc;
+    return rc != MF_OK ? rc : mf_contract_reader_finish(rd, buf, len, out, err);
 }
 
 int mf_dataset_read(const char *path, unsigned flags, mf_dataset **out,
