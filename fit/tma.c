@@ -118,10 +118,9 @@ static double scan_break(const double *T_all, const double *e_all, size_t n_all)
         return Tb;
     for (int q = 0; q < 6; q++)
         S[q] = 0;
-#define T(i) T_all[(i) * stride]
-#define e(i) e_all[(i) * stride]
     for (size_t i = 0; i < n; i++) {
-        long double x = (long double)T(i) - T(0), y = (long double)e(i) - e(0);
+        long double x = (long double)T_all[i * stride] - T_all[0],
+                    y = (long double)e_all[i * stride] - e_all[0];
         long double v[6] = {1, x, y, x * x, x * y, y * y};
         for (int q = 0; q < 6; q++)
             S[6 * (i + 1) + q] = S[6 * i + q] + v[q];
@@ -130,11 +129,9 @@ static double scan_break(const double *T_all, const double *e_all, size_t n_all)
         long double r1 = seg_rss(S, 0, k), r2 = seg_rss(S, k, n);
         if (r1 >= 0 && r2 >= 0 && (double)(r1 + r2) < best) {
             best = (double)(r1 + r2);
-            Tb = T(k);
+            Tb = T_all[k * stride];
         }
     }
-#undef T
-#undef e
     free(S);
     return Tb;
 }

@@ -793,11 +793,12 @@ static int contract_as_export(const char *name, const char *buf, size_t len, con
     return rc;
 }
 
-/* The rest of a large file, beyond the piece that open_buf is given, to be
- * read through the contract reader piece by piece (open_pieces). */
+/* A large file being read piece by piece (open_file's first piece, the
+ * rest streamed by stream_contract). */
 struct pieces {
     FILE *fp;          /* at the first byte after `piece` */
-    const char *piece; /* the bytes read so far: open_buf's, then a partial line */
+    const char *piece; /* the bytes read so far: the whole lines open_buf is
+                        * given, then the start of the next line */
     size_t n, size;    /* their count; the file's size when it was opened */
 };
 

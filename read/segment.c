@@ -104,7 +104,8 @@ static void fold_reversals(const double *T, signed char *cls, size_t n, double t
 
 /* The rows off..off+n-1 split where the temperature's rate changes sign
  * (heating, cooling, isothermal).
- * Inputs:  T, x the channels; row_line each row's line; ch the rates
+ * Inputs:  T, x the channels; off the first row's index in the file;
+ *          n rows; ch the rates
  * Outputs: segments appended to *seg (*nseg, *cap grown)
  * Returns: MF_OK or MF_ENOMEM (the segments so far kept). */
 static int by_temperature(const double *T, const double *x, size_t off, size_t n,

@@ -116,14 +116,14 @@ static char *from_utf16(const unsigned char *s, size_t n, int le, size_t *olen)
     return o;
 }
 
-/* DOS-era exports (TA Universal Analysis under CP437) write the degree
- * sign as 0xF8 and µ as 0xE6: in a file with no Latin-1 degree sign (0xB0)
- * where 0xF8 stands before C, F or K, those two bytes are read as CP437. */
 int mf_text_is_utf8(const char *s, size_t n)
 {
     return valid_utf8((const unsigned char *)s, n);
 }
 
+/* DOS-era exports (TA Universal Analysis under CP437) write the degree
+ * sign as 0xF8 and µ as 0xE6: in a file with no Latin-1 degree sign (0xB0)
+ * where 0xF8 stands before C, F or K, those two bytes are read as CP437. */
 static int cp437_signs(const unsigned char *s, size_t n)
 {
     int f8 = 0;
@@ -225,18 +225,17 @@ static int decode(const char *name, const char *bytes, size_t len, char *scratch
                        "be exported as text first)",
                        name);
 
-    if (!d && scratch) { /* UTF-8 already, in the caller's scratch: cut in place */
+    if (d) {
+        t->own = d; /* the conversion's */
+    } else if (scratch) { /* UTF-8 already, in the caller's scratch: cut in place */
         n = len - skip;
         d = scratch + skip;
-    } else if (!d) { /* UTF-8 already: a copy to cut into lines */
+    } else { /* UTF-8 already: a copy to cut into lines */
         n = len - skip;
-        d = mf_big_realloc(NULL, n + 1);
+        d = t->own = mf_big_realloc(NULL, n + 1);
         if (!d)
             return mf_fail(err, MF_ENOMEM, "%s: out of memory", name);
         memcpy(d, b + skip, n);
-        t->own = d;
-    } else {
-        t->own = d;
     }
     d[n] = '\0';
     t->buf = d;
