@@ -547,11 +547,12 @@ static size_t scaled_svd(gsl_matrix *A, gsl_matrix *V, gsl_vector *S,
      * allocates nothing (GSL 2.7's Golub–Kahan path allocates inside
      * gsl_linalg_bidiag_decomp and dereferences the result unchecked, so
      * an allocation failure there crashes the host program).  A tall A
-     * (many rows) is first reduced by Householder QR, A = Q R, and R's
-     * SVD taken, R = U_R S Vᵀ: the sweeps' rotations then run over m rows
-     * instead of n (Golub & Van Loan, 4th ed., §8.6.3, the R-SVD); where
-     * that scratch cannot be had, Jacobi on A itself.  With b, utb[q] =
-     * u_qᵀ b (the only use of U), from either path */
+     * (many rows) is first reduced to R, A = Q R (tall_svd: CholeskyQR2,
+     * else Householder), and R's SVD taken, R = U_R S Vᵀ: the sweeps'
+     * rotations then run over m rows instead of n (Golub & Van Loan, 4th
+     * ed., §8.6.3, the R-SVD); where that scratch cannot be had, Jacobi on
+     * A itself.  With b, utb[q] = u_qᵀ b (the only use of U), from either
+     * path */
     if (!tall_svd(A, V, S, b, utb)) {
         if (gsl_linalg_SV_decomp_jacobi(A, V, S) != GSL_SUCCESS)
             return 0;
@@ -1089,6 +1090,29 @@ static int multistart(struct ctx *c, const mf_lsq_options *opt_in, double *p0, d
     return MF_OK;
 }
 
+/* Gauss-Newton alone from p0 (the polish's steps, at most max_steps):
+ * settled when stationary, or a step left that moves no parameter by a
+ * tenth of its standard error (local_run's rule), at full rank.
+ * Outputs: settled, c->p there and res's status, method (`method`) and
+ *          reason set; else c->p back at p0 and res untouched
+ * Returns: 1 settled, 0 not. */
+static int gauss_newton_alone(struct ctx *c, const double *p0, int max_steps,
+                              const char *method, mf_lsq_result *res)
+{
+    double chi, gain_se;
+    int stationary;
+    memcpy(c->p, p0, c->np * sizeof *p0);
+    size_t rank = polish(c, &chi, &stationary, max_steps, &gain_se);
+    if ((stationary || gain_se <= 1e-2) && rank == c->nf && isfinite(chi)) {
+        res->status = MF_OK;
+        snprintf(res->method, sizeof res->method, "%s", method);
+        snprintf(res->reason, sizeof res->reason, "%s", info_reason(chi == 0.0 ? 4 : 3));
+        return 1;
+    }
+    memcpy(c->p, p0, c->np * sizeof *p0);
+    return 0;
+}
+
 /* The local phase: Gauss-Newton alone from a start in the basin
  * (opt->near), else the ladder of trust-region methods from p0.
  * Inputs:  c the problem; opt_in the options; p0 the start; gname the
@@ -1109,18 +1133,12 @@ static int local_phase(struct ctx *c, const mf_lsq_options *opt_in, double *p0, 
          * the trust region's iterations each pass over the tall Jacobian
          * several times; a point that is not stationary after them goes to
          * the ladder below like any start */
-        double chi, gain_se;
-        int stationary;
-        memcpy(c->p, p0, c->np * sizeof *p0);
-        size_t rank = polish(c, &chi, &stationary, 30, &gain_se);
-        if ((stationary || gain_se <= 1e-2) && rank == c->nf && isfinite(chi)) {
+        char method[sizeof res->method];
+        snprintf(method, sizeof method, "%sGauss-Newton (SVD)", gname);
+        if (gauss_newton_alone(c, p0, 30, method, res)) {
             memcpy(best, c->p, c->np * sizeof *best);
-            snprintf(res->method, sizeof res->method, "%sGauss-Newton (SVD)", gname);
-            res->status = MF_OK;
-            snprintf(res->reason, sizeof res->reason, "%s", info_reason(chi == 0.0 ? 4 : 3));
             return MF_OK;
         }
-        memcpy(c->p, p0, c->np * sizeof *p0);
     }
     for (int which = 0; which < nmeth && ladder(which, &(const char *){NULL});
          which++) {
@@ -1262,23 +1280,13 @@ static int lsq_fit_run(const mf_lsq_problem *pb, const mf_lsq_options *opt_in,
     int bounded = 0;
     for (size_t k = 0; k < c.nf; k++)
         bounded |= has_lo(&pb->params[c.free_idx[k]]) || has_hi(&pb->params[c.free_idx[k]]);
+    /* what does not settle (a near-exact fit, whose chi-square is
+     * rounding) goes the general way below from the start */
     if (pb->linear && !bounded && opt_in->loss == MF_LOSS_LINEAR &&
-        opt_in->global == MF_GLOBAL_NONE) {
-        double chi, gain_se;
-        int stationary;
-        size_t rank = polish(&c, &chi, &stationary, 3, &gain_se);
-        /* stationary, or a step left that moves no parameter by a tenth of
-         * its standard error: local_run's rule.  Anything else (a
-         * near-exact fit, whose chi-square is rounding) goes the general
-         * way below from the start */
-        if ((stationary || gain_se <= 1e-2) && rank == c.nf && isfinite(chi)) {
-            snprintf(res->method, sizeof res->method,
-                     "linear least squares (Gauss-Newton, SVD)");
-            snprintf(res->reason, sizeof res->reason, "%s", info_reason(chi == 0.0 ? 4 : 3));
-            finish_stats(&c, res);
-            goto out;
-        }
-        memcpy(c.p, p0, c.np * sizeof *p0);
+        opt_in->global == MF_GLOBAL_NONE &&
+        gauss_newton_alone(&c, p0, 3, "linear least squares (Gauss-Newton, SVD)", res)) {
+        finish_stats(&c, res);
+        goto out;
     }
 
     /* Global phase: choose the start. */
@@ -1350,16 +1358,14 @@ int mf_lsq_fit_thinned(const mf_lsq_problem *pb, const mf_lsq_problem *thin, siz
         full.params = par;
         o.global = MF_GLOBAL_NONE;
         o.near = 1;
-        char first[sizeof rs->method];
-        snprintf(first, sizeof first, "%s", rs->method);
         rc = mf_lsq_fit(&full, &o, res, err);
         res->params = pb->params; /* the names and the given starts */
         if (mf_lsq_ran(rc)) {
             /* both stages named; where the first's name leaves no room,
              * a shorter form (never a name cut off) */
             char m[sizeof res->method];
-            if ((size_t)snprintf(m, sizeof m, "%s on 1 row in %zu; every row: %s", first, stride,
-                                 res->method) >= sizeof m)
+            if ((size_t)snprintf(m, sizeof m, "%s on 1 row in %zu; every row: %s", rs->method,
+                                 stride, res->method) >= sizeof m)
                 snprintf(m, sizeof m, "%s on 1 row in %zu; every row: %s",
                          rs->nstarts > 1 ? "multistart" : "a fit", stride, res->method);
             memcpy(res->method, m, sizeof m);
