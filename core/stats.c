@@ -287,6 +287,43 @@ static void vander_row(size_t i0, size_t cnt, double *a, double *b, void *ctx)
     }
 }
 
+/* mf_polyfit of a long series: R and Qᵀy by CholeskyQR2 over rows made
+ * on the fly (no n x p matrix, two passes), the coefficients by back
+ * substitution, the residual sum by a third pass (not from the norms,
+ * which would cancel).  Returns 0 with *ss, yfit and coef set, or -1 (R
+ * near singular: all x alike, or the Gram not positive definite) for
+ * Householder to take over. */
+static int polyfit_long(const double *x, const double *y, size_t n, int deg, double xc,
+                        double xs, double *yfit, double *coef, double *ss)
+{
+    size_t p = (size_t)deg + 1;
+    struct vander v = {x, y, xc, xs, p};
+    double R[36], qty[6], cc[6];
+    if (mf_cholqr2(n, p, vander_row, &v, R, qty) != 0)
+        return -1;
+    double r0 = fabs(R[0]), rmin = r0;
+    for (size_t k = 1; k < p; k++)
+        rmin = fmin(rmin, fabs(R[k * p + k]));
+    if (!(r0 > 0 && rmin > 1e-10 * r0))
+        return -1;
+    for (size_t k = p; k-- > 0;) {
+        double s = qty[k];
+        for (size_t j = k + 1; j < p; j++)
+            s -= R[k * p + j] * cc[j];
+        cc[k] = s / R[k * p + k];
+    }
+    *ss = 0;
+    for (size_t i = 0; i < n; i++) {
+        double f = mf_polyval(cc, deg, xc, xs, x[i]);
+        if (yfit)
+            yfit[i] = f;
+        *ss += (y[i] - f) * (y[i] - f);
+    }
+    for (size_t k = 0; coef && k < p; k++)
+        coef[k] = cc[k];
+    return 0;
+}
+
 double mf_polyfit(const double *x, const double *y, size_t n, int deg,
                   double *yfit, double *coef, double *xc_out, double *xs_out)
 {
@@ -301,43 +338,13 @@ double mf_polyfit(const double *x, const double *y, size_t n, int deg,
             hi = x[i];
     }
     double xc = 0.5 * (lo + hi), xs = hi > lo ? 0.5 * (hi - lo) : 1.0;
-    if (n >= 4096 && n >= 8 * p) {
-        /* a long series: R and Qᵀy by CholeskyQR2 over rows made on the
-         * fly (no n x p matrix, two passes), the coefficients by back
-         * substitution, the residual sum by a third pass (not from the
-         * norms, which would cancel); Householder below where R is near
-         * singular (all x alike) or the Gram not positive definite */
-        struct vander v = {x, y, xc, xs, p};
-        double R[36], qty[6], cc[6];
-        if (mf_cholqr2(n, p, vander_row, &v, R, qty) == 0) {
-            double r0 = fabs(R[0]), rmin = r0;
-            for (size_t k = 1; k < p; k++)
-                rmin = fmin(rmin, fabs(R[k * p + k]));
-            if (r0 > 0 && rmin > 1e-10 * r0) {
-                for (size_t k = p; k-- > 0;) {
-                    double s = qty[k];
-                    for (size_t j = k + 1; j < p; j++)
-                        s -= R[k * p + j] * cc[j];
-                    cc[k] = s / R[k * p + k];
-                }
-                double ss = 0;
-                for (size_t i = 0; i < n; i++) {
-                    double u = (x[i] - xc) / xs, f = 0;
-                    for (size_t k = p; k-- > 0;)
-                        f = f * u + cc[k];
-                    if (yfit)
-                        yfit[i] = f;
-                    ss += (y[i] - f) * (y[i] - f);
-                }
-                for (size_t k = 0; coef && k < p; k++)
-                    coef[k] = cc[k];
-                if (xc_out)
-                    *xc_out = xc;
-                if (xs_out)
-                    *xs_out = xs;
-                return ss;
-            }
-        }
+    double ss;
+    if (n >= 4096 && n >= 8 * p && polyfit_long(x, y, n, deg, xc, xs, yfit, coef, &ss) == 0) {
+        if (xc_out)
+            *xc_out = xc;
+        if (xs_out)
+            *xs_out = xs;
+        return ss;
     }
     gsl_matrix *X = gsl_matrix_alloc(n, p), *QR = gsl_matrix_alloc(n, p);
     gsl_vector *Y = gsl_vector_alloc(n), *c = gsl_vector_alloc(p);
