@@ -214,45 +214,6 @@ static double form_slope(const mf_form *f, const double *p, double T)
     return (f->eval(p, T + h) - f->eval(p, T - h)) / (2 * h);
 }
 
-static int analyse_tg(mf_dsc_result *r, const struct region *rg, double lo_lim,
-                      double hi_lim, const mf_dsc_options *o, mf_error *err);
-
-/* A step region that left analyse_tg no baseline (it ran from the scan's
- * start-up hook, or into the next event, through a baseline whose wander
- * exceeds the derivative's noise): the step alone, from its steepest point
- * out to where the derivative's excess falls below 2 % of its peak (or
- * the noise), padded by the smoothing half-width, analysed again; said in
- * a note when it is found so.
- * Inputs:  rg the region; d, bg, sd the derivative, its background and
- *          noise; hw the half-width; lo, hi the baselines' limits
- * Outputs: r->tg (and the note) when the step is analysed */
-static void tg_tightened(mf_dsc_result *r, const struct region *rg, const double *d,
-                         const double *bg, double sd, size_t hw, double lo, double hi,
-                         const mf_dsc_options *o, mf_error *err)
-{
-    size_t im = rg->a;
-    for (size_t i = rg->a; i <= rg->b; i++)
-        if (fabs(d[i] - bg[i]) > fabs(d[im] - bg[im]))
-            im = i;
-    double stop = fmax(sd, 0.02 * fabs(d[im] - bg[im]));
-    size_t a = im, b = im;
-    while (a > rg->a && fabs(d[a - 1] - bg[a - 1]) > stop)
-        a--;
-    while (b < rg->b && fabs(d[b + 1] - bg[b + 1]) > stop)
-        b++;
-    struct region t = *rg;
-    t.a = a > rg->a + hw ? a - hw : rg->a;
-    t.b = b + hw < rg->b ? b + hw : rg->b;
-    if (t.a == rg->a && t.b == rg->b)
-        return; /* nothing tighter to try */
-    if (analyse_tg(r, &t, lo, hi, o, err) == MF_OK && r->tg.found)
-        mf_warn(&r->warnings, MF_SEV_NOTE, "tg_region",
-                "the glass step's region ran %.1f-%.1f degC (the baseline beside it wanders "
-                "beyond the noise); the step was taken as %.1f-%.1f degC, where its rate "
-                "exceeds 2 %% of its peak: --tg-before/--tg-after set the baselines",
-                r->T[rg->a], r->T[rg->b], r->T[t.a], r->T[t.b]);
-}
-
 /* ASTM E1356 / ISO 11357-2 on one step region: baselines before and
  * after, the midpoint, onset and end by tangents.
  * Inputs:  rg the step's region; lo_lim, hi_lim the baselines' limits
@@ -382,6 +343,42 @@ static int analyse_tg(mf_dsc_result *r, const struct region *rg,
     tg->found = 1;
     mf_lsq_result_free(res);
     return MF_OK;
+}
+
+/* A step region that left analyse_tg no baseline (it ran from the scan's
+ * start-up hook, or into the next event, through a baseline whose wander
+ * exceeds the derivative's noise): the step alone, from its steepest point
+ * out to where the derivative's excess falls below 2 % of its peak (or
+ * the noise), padded by the smoothing half-width, analysed again; said in
+ * a note when it is found so.
+ * Inputs:  rg the region; d, bg, sd the derivative, its background and
+ *          noise; hw the half-width; lo, hi the baselines' limits
+ * Outputs: r->tg (and the note) when the step is analysed */
+static void tg_tightened(mf_dsc_result *r, const struct region *rg, const double *d,
+                         const double *bg, double sd, size_t hw, double lo, double hi,
+                         const mf_dsc_options *o, mf_error *err)
+{
+    size_t im = rg->a;
+    for (size_t i = rg->a; i <= rg->b; i++)
+        if (fabs(d[i] - bg[i]) > fabs(d[im] - bg[im]))
+            im = i;
+    double stop = fmax(sd, 0.02 * fabs(d[im] - bg[im]));
+    size_t a = im, b = im;
+    while (a > rg->a && fabs(d[a - 1] - bg[a - 1]) > stop)
+        a--;
+    while (b < rg->b && fabs(d[b + 1] - bg[b + 1]) > stop)
+        b++;
+    struct region t = *rg;
+    t.a = a > rg->a + hw ? a - hw : rg->a;
+    t.b = b + hw < rg->b ? b + hw : rg->b;
+    if (t.a == rg->a && t.b == rg->b)
+        return; /* nothing tighter to try */
+    if (analyse_tg(r, &t, lo, hi, o, err) == MF_OK && r->tg.found)
+        mf_warn(&r->warnings, MF_SEV_NOTE, "tg_region",
+                "the glass step's region ran %.1f-%.1f degC (the baseline beside it wanders "
+                "beyond the noise); the step was taken as %.1f-%.1f degC, where its rate "
+                "exceeds 2 %% of its peak: --tg-before/--tg-after set the baselines",
+                r->T[rg->a], r->T[rg->b], r->T[t.a], r->T[t.b]);
 }
 
 /* ---- peaks ----------------------------------------------------------- */
